@@ -1,0 +1,17 @@
+//! lmp-rs: a LAMMPS/LIGGGHTS-compatible input reader, native granular DEM engine,
+//! emitter and verifier.
+//!
+//! Pipeline: `script` (lexing, substitution, variables, control flow) turns a deck into
+//! [`command::Command`]s; every command the interpreter does not handle itself goes to an
+//! [`command::Executor`] (the [`engine`] runs it, the checker only validates it).
+
+pub mod cli;
+pub mod command;
+pub mod diag;
+pub mod engine;
+pub mod expr;
+pub mod format;
+pub mod output;
+pub mod registry;
+pub mod script;
+pub mod variables;

@@ -1,0 +1,3 @@
+//! Syntax and the interpreter: logical lines, words, substitution, control flow.
+//!
+//! STUB: the front end fills this in.
