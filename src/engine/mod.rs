@@ -2,4 +2,6 @@
 //!
 //! STUB: the engine fills this in.
 
+pub mod physics;
 pub mod system;
+pub mod world;
