@@ -15,3 +15,4 @@ pub mod output;
 pub mod registry;
 pub mod script;
 pub mod variables;
+pub mod verify;

@@ -1,0 +1,330 @@
+//! Column-by-column comparison of two logs or two dumps, with a readable and a JSON report.
+
+use std::collections::BTreeMap;
+
+use super::dump::Frame;
+use super::log::ThermoBlock;
+
+/// When two numbers agree: |a − b| ≤ atol, or |a − b| ≤ rtol·max(|a|, |b|). NaN agrees
+/// only with NaN.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Tolerance {
+    pub rtol: f64,
+    pub atol: f64,
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Tolerance {
+            rtol: 1e-6,
+            atol: 0.0,
+        }
+    }
+}
+
+impl Tolerance {
+    pub fn agrees(&self, a: f64, b: f64) -> bool {
+        if a.is_nan() || b.is_nan() {
+            return a.is_nan() && b.is_nan();
+        }
+        if a == b {
+            return true;
+        }
+        let d = (a - b).abs();
+        d <= self.atol || d <= self.rtol * a.abs().max(b.abs())
+    }
+}
+
+/// Relative deviation |a − b| / max(|a|, |b|) (0 when both are 0).
+pub fn rel_dev(a: f64, b: f64) -> f64 {
+    let m = a.abs().max(b.abs());
+    if a == b {
+        0.0
+    } else if m == 0.0 || !m.is_finite() {
+        f64::INFINITY
+    } else {
+        (a - b).abs() / m
+    }
+}
+
+/// Worst deviation seen in one column.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ColumnDiff {
+    pub column: String,
+    pub compared: usize,
+    pub failed: usize,
+    pub max_abs: f64,
+    pub max_rel: f64,
+    /// Where the largest relative deviation is (e.g. `run 1 step 400` or `step 400 id 12`).
+    pub worst_at: String,
+}
+
+/// The whole comparison.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct DiffReport {
+    pub kind: &'static str,
+    pub tolerance: Tolerance,
+    pub columns: Vec<ColumnDiff>,
+    /// Structural problems (missing runs, columns, atoms, frames): always a failure.
+    pub problems: Vec<String>,
+}
+
+impl DiffReport {
+    pub fn passed(&self) -> bool {
+        self.problems.is_empty() && self.columns.iter().all(|c| c.failed == 0)
+    }
+
+    /// A table for people.
+    pub fn render(&self) -> String {
+        let mut s = format!(
+            "{} comparison, rtol {:e}, atol {:e}\n{:<16} {:>8} {:>7} {:>12} {:>12}  worst at\n",
+            self.kind,
+            self.tolerance.rtol,
+            self.tolerance.atol,
+            "column",
+            "values",
+            "failed",
+            "max abs",
+            "max rel"
+        );
+        for c in &self.columns {
+            s.push_str(&format!(
+                "{:<16} {:>8} {:>7} {:>12.3e} {:>12.3e}  {}\n",
+                c.column, c.compared, c.failed, c.max_abs, c.max_rel, c.worst_at
+            ));
+        }
+        for p in &self.problems {
+            s.push_str(&format!("problem: {p}\n"));
+        }
+        s.push_str(if self.passed() { "PASS\n" } else { "FAIL\n" });
+        s
+    }
+}
+
+struct Acc {
+    tol: Tolerance,
+    cols: BTreeMap<String, ColumnDiff>,
+    order: Vec<String>,
+}
+
+impl Acc {
+    fn new(tol: Tolerance) -> Self {
+        Acc {
+            tol,
+            cols: BTreeMap::new(),
+            order: Vec::new(),
+        }
+    }
+
+    fn add(&mut self, col: &str, a: f64, b: f64, at: impl FnOnce() -> String) {
+        if !self.cols.contains_key(col) {
+            self.order.push(col.to_string());
+        }
+        let e = self
+            .cols
+            .entry(col.to_string())
+            .or_insert_with(|| ColumnDiff {
+                column: col.to_string(),
+                compared: 0,
+                failed: 0,
+                max_abs: 0.0,
+                max_rel: 0.0,
+                worst_at: String::new(),
+            });
+        e.compared += 1;
+        let ok = self.tol.agrees(a, b);
+        if !ok {
+            e.failed += 1;
+        }
+        let abs = if a == b || (a.is_nan() && b.is_nan()) {
+            0.0
+        } else {
+            (a - b).abs()
+        };
+        let rel = if a.is_nan() && b.is_nan() {
+            0.0
+        } else {
+            rel_dev(a, b)
+        };
+        if abs > e.max_abs || abs.is_nan() {
+            e.max_abs = abs;
+        }
+        if rel > e.max_rel || (!ok && e.worst_at.is_empty()) {
+            e.max_rel = e.max_rel.max(rel);
+            e.worst_at = at();
+        }
+    }
+
+    fn finish(mut self, kind: &'static str, problems: Vec<String>) -> DiffReport {
+        let columns = self
+            .order
+            .iter()
+            .filter_map(|c| self.cols.remove(c))
+            .collect();
+        DiffReport {
+            kind,
+            tolerance: self.tol,
+            columns,
+            problems,
+        }
+    }
+}
+
+/// Compare thermo tables run by run; columns matched by name (optionally only `cols`),
+/// rows matched by `Step` when both have it.
+pub fn diff_logs(
+    a: &[ThermoBlock],
+    b: &[ThermoBlock],
+    tol: Tolerance,
+    cols: Option<&[String]>,
+) -> DiffReport {
+    let mut acc = Acc::new(tol);
+    let mut problems = Vec::new();
+    if a.len() != b.len() {
+        problems.push(format!("{} thermo blocks against {}", a.len(), b.len()));
+    }
+    if a.is_empty() && b.is_empty() {
+        problems.push("no thermo output in either log".into());
+    }
+    for (run, (ba, bb)) in a.iter().zip(b).enumerate() {
+        let names: Vec<&String> = match cols {
+            Some(c) => c.iter().collect(),
+            None => ba.columns.iter().collect(),
+        };
+        for name in &names {
+            if ba.column(name).is_none() || bb.column(name).is_none() {
+                problems.push(format!("run {}: column {name} missing in one log", run + 1));
+            }
+        }
+        if ba.rows.len() != bb.rows.len() {
+            problems.push(format!(
+                "run {}: {} rows against {}",
+                run + 1,
+                ba.rows.len(),
+                bb.rows.len()
+            ));
+        }
+        let step_a = ba.column("Step");
+        let step_b = bb.column("Step");
+        for (ra, rb) in ba.rows.iter().zip(&bb.rows) {
+            if let (Some(sa), Some(sb)) = (step_a, step_b) {
+                if ra[sa] != rb[sb] {
+                    problems.push(format!(
+                        "run {}: step {} against step {}",
+                        run + 1,
+                        ra[sa],
+                        rb[sb]
+                    ));
+                    break;
+                }
+            }
+            let step = step_a.map(|s| ra[s]).unwrap_or(f64::NAN);
+            for name in &names {
+                if let (Some(ia), Some(ib)) = (ba.column(name), bb.column(name)) {
+                    acc.add(name, ra[ia], rb[ib], || {
+                        format!("run {} step {}", run + 1, step)
+                    });
+                }
+            }
+        }
+    }
+    acc.finish("log", problems)
+}
+
+/// Compare dumps: frames matched by timestep, atoms by `id`, columns by name.
+pub fn diff_dumps(a: &[Frame], b: &[Frame], tol: Tolerance, cols: Option<&[String]>) -> DiffReport {
+    let mut acc = Acc::new(tol);
+    let mut problems = Vec::new();
+    let bmap: BTreeMap<i64, &Frame> = b.iter().map(|f| (f.timestep, f)).collect();
+    if a.len() != b.len() {
+        problems.push(format!("{} frames against {}", a.len(), b.len()));
+    }
+    for fa in a {
+        let Some(fb) = bmap.get(&fa.timestep) else {
+            problems.push(format!("timestep {} only in the first dump", fa.timestep));
+            continue;
+        };
+        let (Some(ida), Some(idb)) = (fa.column("id"), fb.column("id")) else {
+            problems.push("dumps need an id column to match atoms".into());
+            break;
+        };
+        let names: Vec<&String> = match cols {
+            Some(c) => c.iter().collect(),
+            None => fa.columns.iter().filter(|c| c.as_str() != "id").collect(),
+        };
+        let rows_b: BTreeMap<i64, &Vec<f64>> = fb.rows.iter().map(|r| (r[idb] as i64, r)).collect();
+        if fa.rows.len() != fb.rows.len() {
+            problems.push(format!(
+                "timestep {}: {} atoms against {}",
+                fa.timestep,
+                fa.rows.len(),
+                fb.rows.len()
+            ));
+        }
+        for name in &names {
+            if fa.column(name).is_none() || fb.column(name).is_none() {
+                problems.push(format!(
+                    "timestep {}: column {name} missing in one dump",
+                    fa.timestep
+                ));
+            }
+        }
+        for ra in &fa.rows {
+            let id = ra[ida] as i64;
+            let Some(rb) = rows_b.get(&id) else {
+                problems.push(format!(
+                    "timestep {}: atom {id} only in the first dump",
+                    fa.timestep
+                ));
+                continue;
+            };
+            for name in &names {
+                if let (Some(ia), Some(ib)) = (fa.column(name), fb.column(name)) {
+                    acc.add(name, ra[ia], rb[ib], || {
+                        format!("step {} id {id}", fa.timestep)
+                    });
+                }
+            }
+        }
+    }
+    acc.finish("dump", problems)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::verify::log::thermo_blocks;
+
+    fn log(rows: &str) -> Vec<ThermoBlock> {
+        thermo_blocks(&format!(
+            "Per MPI rank memory allocation (min/avg/max) = 1 | 1 | 1 Mbytes\nStep KinEng \n{rows}Loop time of 1 on 1 procs for 1 steps with 1 atoms\n"
+        ))
+    }
+
+    #[test]
+    fn tolerance_is_relative_and_absolute() {
+        let t = Tolerance {
+            rtol: 1e-6,
+            atol: 1e-12,
+        };
+        assert!(t.agrees(1.0, 1.0 + 5e-7));
+        assert!(!t.agrees(1.0, 1.0 + 5e-6));
+        assert!(t.agrees(0.0, 1e-13));
+        assert!(!t.agrees(f64::NAN, 1.0));
+        assert!(t.agrees(f64::NAN, f64::NAN));
+    }
+
+    #[test]
+    fn logs_within_and_outside_tolerance() {
+        let a = log("0 1.0\n10 2.0\n");
+        let b = log("0 1.0\n10 2.0000001\n");
+        let r = diff_logs(&a, &b, Tolerance::default(), None);
+        assert!(r.passed(), "{}", r.render());
+        let c = log("0 1.0\n10 2.1\n");
+        let r = diff_logs(&a, &c, Tolerance::default(), None);
+        assert!(!r.passed());
+        assert_eq!(r.columns[1].worst_at, "run 1 step 10");
+        let d = log("0 1.0\n");
+        assert!(!diff_logs(&a, &d, Tolerance::default(), None).passed());
+    }
+}

@@ -1,0 +1,121 @@
+//! Reading LAMMPS text dumps (`dump atom` / `dump custom`).
+
+/// One snapshot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    pub timestep: i64,
+    pub bounds: Vec<[f64; 2]>,
+    pub columns: Vec<String>,
+    /// One row per atom, in file order.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Frame {
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+}
+
+fn next<'a>(
+    lines: &mut std::iter::Enumerate<std::str::Lines<'a>>,
+    what: &str,
+) -> Result<(usize, &'a str), String> {
+    lines
+        .next()
+        .map(|(n, l)| (n + 1, l))
+        .ok_or_else(|| format!("dump ends early: expected {what}"))
+}
+
+/// Parse every frame of a dump file's text.
+pub fn frames(text: &str) -> Result<Vec<Frame>, String> {
+    let mut out = Vec::new();
+    let mut lines = text.lines().enumerate();
+    while let Some((n, line)) = lines.next() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        if line.trim() != "ITEM: TIMESTEP" {
+            return Err(format!(
+                "line {}: expected ITEM: TIMESTEP, found {line:?}",
+                n + 1
+            ));
+        }
+        let (n, l) = next(&mut lines, "timestep")?;
+        let timestep = l
+            .trim()
+            .parse()
+            .map_err(|_| format!("line {n}: bad timestep {l:?}"))?;
+        let (n, l) = next(&mut lines, "ITEM: NUMBER OF ATOMS")?;
+        if l.trim() != "ITEM: NUMBER OF ATOMS" {
+            return Err(format!("line {n}: expected ITEM: NUMBER OF ATOMS"));
+        }
+        let (n, l) = next(&mut lines, "atom count")?;
+        let natoms: usize = l
+            .trim()
+            .parse()
+            .map_err(|_| format!("line {n}: bad atom count {l:?}"))?;
+        let (n, l) = next(&mut lines, "ITEM: BOX BOUNDS")?;
+        if !l.starts_with("ITEM: BOX BOUNDS") {
+            return Err(format!("line {n}: expected ITEM: BOX BOUNDS"));
+        }
+        let mut bounds = Vec::new();
+        for _ in 0..3 {
+            let (n, l) = next(&mut lines, "box bounds")?;
+            let v: Vec<f64> = l
+                .split_whitespace()
+                .map(|w| w.parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| format!("line {n}: bad box bounds {l:?}"))?;
+            if v.len() < 2 {
+                return Err(format!("line {n}: bad box bounds {l:?}"));
+            }
+            bounds.push([v[0], v[1]]);
+        }
+        let (n, l) = next(&mut lines, "ITEM: ATOMS")?;
+        let Some(cols) = l.strip_prefix("ITEM: ATOMS") else {
+            return Err(format!("line {n}: expected ITEM: ATOMS"));
+        };
+        let columns: Vec<String> = cols.split_whitespace().map(str::to_string).collect();
+        let mut rows = Vec::with_capacity(natoms);
+        for _ in 0..natoms {
+            let (n, l) = next(&mut lines, "atom line")?;
+            let v: Vec<f64> = l
+                .split_whitespace()
+                .map(|w| super::log::parse_number(w).ok_or(()))
+                .collect::<Result<_, _>>()
+                .map_err(|_| format!("line {n}: bad atom line {l:?}"))?;
+            if v.len() != columns.len() {
+                return Err(format!(
+                    "line {n}: {} values for {} columns",
+                    v.len(),
+                    columns.len()
+                ));
+            }
+            rows.push(v);
+        }
+        out.push(Frame {
+            timestep,
+            bounds,
+            columns,
+            rows,
+        });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_lammps_custom_dump() {
+        let t = "ITEM: TIMESTEP\n400\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n\
+-5.0000000000000003e-02 5.0000000000000003e-02\n-5e-2 5e-2\n-1e-3 1e-3\n\
+ITEM: ATOMS id type x\n2 1 0.5\n1 1 -0.5\n";
+        let f = frames(t).unwrap();
+        assert_eq!(f.len(), 1);
+        assert_eq!(f[0].timestep, 400);
+        assert_eq!(f[0].rows[0], vec![2.0, 1.0, 0.5]);
+        assert!(frames("ITEM: TIMESTEP\n1\n").is_err());
+    }
+}

@@ -1,0 +1,38 @@
+//! Reading LAMMPS logs and dumps, and comparing two runs (`lmp-rs diff`).
+
+pub mod compare;
+pub mod dump;
+pub mod log;
+
+use compare::{DiffReport, Tolerance};
+
+/// Compare two files, deciding from their content whether they are logs or dumps.
+pub fn diff_files(
+    a: &str,
+    b: &str,
+    tol: Tolerance,
+    cols: Option<&[String]>,
+) -> Result<DiffReport, String> {
+    let ta = std::fs::read_to_string(a).map_err(|e| format!("cannot read {a}: {e}"))?;
+    let tb = std::fs::read_to_string(b).map_err(|e| format!("cannot read {b}: {e}"))?;
+    let is_dump = |t: &str| t.trim_start().starts_with("ITEM: TIMESTEP");
+    match (is_dump(&ta), is_dump(&tb)) {
+        (true, true) => {
+            let fa = dump::frames(&ta).map_err(|e| format!("{a}: {e}"))?;
+            let fb = dump::frames(&tb).map_err(|e| format!("{b}: {e}"))?;
+            Ok(compare::diff_dumps(&fa, &fb, tol, cols))
+        }
+        (false, false) => {
+            let la = log::thermo_blocks(&ta);
+            let lb = log::thermo_blocks(&tb);
+            if la.is_empty() {
+                return Err(format!("{a}: no thermo output found"));
+            }
+            if lb.is_empty() {
+                return Err(format!("{b}: no thermo output found"));
+            }
+            Ok(compare::diff_logs(&la, &lb, tol, cols))
+        }
+        _ => Err(format!("{a} and {b} are not both logs or both dumps")),
+    }
+}
