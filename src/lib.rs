@@ -7,6 +7,7 @@
 
 pub mod cli;
 pub mod command;
+pub mod data;
 pub mod diag;
 pub mod engine;
 pub mod expr;
