@@ -63,7 +63,9 @@ pub fn c_format(spec: &str, args: &[FmtArg]) -> Result<String, String> {
 /// `%g` with the given precision (what LAMMPS's default `%g` dump and print use).
 pub fn fmt_g(x: f64, precision: usize) -> String {
     let conv = Conversion {
-        precision: Some(precision),
+        // %g drops trailing zeros, and a double has at most 767 significant digits, so
+        // clamping an absurd precision changes nothing in the output.
+        precision: Some(precision.min(MAX_FIELD)),
         kind: 'g',
         ..Conversion::default()
     };
@@ -88,7 +90,7 @@ pub fn fmt_shortest(x: f64) -> String {
     if x == 0.0 {
         return format!("{sign}0");
     }
-    let (digits, exp) = split_exp_form(&format!("{:e}", x.abs()));
+    let (digits, exp) = shortest_digits(x.abs());
     let mut out = String::from(sign);
     if (-4..16).contains(&exp) {
         place_point(&digits, exp, &mut out);
@@ -101,6 +103,25 @@ pub fn fmt_shortest(x: f64) -> String {
         push_exponent(exp, 'e', &mut out);
     }
     out
+}
+
+/// Shortest round-trip digits of a positive finite `a` and the decimal exponent of the
+/// first digit, choosing as fmt's Dragonbox does: fewest digits, then the candidate nearest
+/// the exact value, ties to even. Rust's `{:e}` gives the fewest digits but may take the
+/// upper candidate on a tie (1000000000000000.25 -> ...0.3 where fmt prints ...0.2), so the
+/// correctly rounded value at that length (ties to even) wins whenever it round-trips.
+fn shortest_digits(a: f64) -> (String, i64) {
+    let (digits, exp) = split_exp_form(&format!("{a:e}"));
+    let precision = digits.len().saturating_sub(1);
+    let nearest = format!("{a:.precision$e}");
+    if nearest.parse::<f64>() == Ok(a) {
+        let (near_digits, near_exp) = split_exp_form(&nearest);
+        // Trailing zeros would mean a shorter form exists, which `{:e}` already found.
+        if near_digits.len() == digits.len() {
+            return (near_digits, near_exp);
+        }
+    }
+    (digits, exp)
 }
 
 /// One parsed `%...` conversion.
@@ -119,8 +140,9 @@ struct Conversion {
     kind: char,
 }
 
-/// Width and precision above this are refused, so a hostile format cannot ask for gigabytes.
-const MAX_FIELD: usize = 100_000;
+/// Width and precision above this are refused: a hostile format cannot ask for gigabytes,
+/// and Rust's formatter panics on a precision near `u16::MAX`.
+const MAX_FIELD: usize = 60_000;
 
 /// Parse the part of a conversion after `%`. Returns it and the number of bytes consumed.
 fn parse_conversion(s: &str) -> Result<(Conversion, usize), String> {
@@ -454,6 +476,21 @@ mod tests {
         assert!(c_format("%s", &[FmtArg::Int(1)]).is_err());
         assert!(c_format("%*d", &[FmtArg::Int(1)]).is_err());
         assert!(c_format("%99999999999999999999d", &[FmtArg::Int(1)]).is_err());
+        assert!(c_format("%.60001f", &[FmtArg::Float(1.5)]).is_err());
+        assert!(c_format("%60001d", &[FmtArg::Int(1)]).is_err());
+        assert_eq!(
+            c_format("%.60000e", &[FmtArg::Float(1.5)]).map(|s| s.len()),
+            Ok(60006)
+        );
+        assert_eq!(
+            c_format("%60000.60000f", &[FmtArg::Float(-1e308)]).map(|s| s.len()),
+            Ok(60311)
+        );
+        assert_eq!(fmt_g(1.5, usize::MAX), "1.5");
+        assert_eq!(
+            c_format("%#.60000g", &[FmtArg::Float(1.5)]).map(|s| s.len()),
+            Ok(60001)
+        );
         assert_eq!(
             c_format("100%% é %d", &[FmtArg::Int(-3)]).as_deref(),
             Ok("100% é -3")
