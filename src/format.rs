@@ -497,6 +497,20 @@ mod tests {
         );
     }
 
+    proptest::proptest! {
+        #[test]
+        fn arbitrary_formats_never_panic(
+            spec in "[%a-z0-9 .+#*$lhLé-]{0,12}",
+            ints in proptest::collection::vec(proptest::num::i64::ANY, 0..3),
+            x in proptest::num::f64::ANY,
+        ) {
+            let mut args: Vec<FmtArg> = ints.into_iter().map(FmtArg::Int).collect();
+            args.push(FmtArg::Float(x));
+            let _ = c_format(&spec, &args);
+            let _ = c_format(&spec, &args[..args.len() - 1]);
+        }
+    }
+
     #[test]
     fn shortest_examples() {
         assert_eq!(fmt_shortest(1.5e15), "1500000000000000");
