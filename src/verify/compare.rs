@@ -11,6 +11,10 @@ use super::log::ThermoBlock;
 pub struct Tolerance {
     pub rtol: f64,
     pub atol: f64,
+    /// Also accept |a − b| ≤ rtol·(largest |value| of that column in the reference run),
+    /// so a quantity that crosses zero (a shear stress, a residual force) is judged on
+    /// the scale it lives on rather than at its zero crossings.
+    pub column_scaled: bool,
 }
 
 impl Default for Tolerance {
@@ -18,11 +22,24 @@ impl Default for Tolerance {
         Tolerance {
             rtol: 1e-6,
             atol: 0.0,
+            column_scaled: false,
         }
     }
 }
 
 impl Tolerance {
+    /// The same tolerance with an absolute floor of rtol·`column_max` when column-scaled.
+    fn for_column(&self, column_max: f64) -> Tolerance {
+        if self.column_scaled && column_max.is_finite() {
+            Tolerance {
+                atol: self.atol.max(self.rtol * column_max),
+                ..*self
+            }
+        } else {
+            *self
+        }
+    }
+
     pub fn agrees(&self, a: f64, b: f64) -> bool {
         if a.is_nan() || b.is_nan() {
             return a.is_nan() && b.is_nan();
@@ -116,7 +133,7 @@ impl Acc {
         }
     }
 
-    fn add(&mut self, col: &str, a: f64, b: f64, at: impl FnOnce() -> String) {
+    fn add(&mut self, col: &str, a: f64, b: f64, tol: &Tolerance, at: impl FnOnce() -> String) {
         if !self.cols.contains_key(col) {
             self.order.push(col.to_string());
         }
@@ -132,7 +149,7 @@ impl Acc {
                 worst_at: String::new(),
             });
         e.compared += 1;
-        let ok = self.tol.agrees(a, b);
+        let ok = tol.agrees(a, b);
         if !ok {
             e.failed += 1;
         }
@@ -170,6 +187,31 @@ impl Acc {
     }
 }
 
+/// One tolerance per compared column, scaled by the reference column's largest magnitude
+/// when the tolerance asks for it.
+fn column_tolerances(
+    tol: &Tolerance,
+    names: &[&String],
+    reference_rows: &[Vec<f64>],
+    index: impl Fn(&str) -> Option<usize>,
+) -> Vec<Tolerance> {
+    names
+        .iter()
+        .map(|n| {
+            let max = index(n)
+                .map(|k| {
+                    reference_rows
+                        .iter()
+                        .map(|r| r[k].abs())
+                        .filter(|v| v.is_finite())
+                        .fold(0.0, f64::max)
+                })
+                .unwrap_or(0.0);
+            tol.for_column(max)
+        })
+        .collect()
+}
+
 /// Compare thermo tables run by run; columns matched by name (optionally only `cols`),
 /// rows matched by `Step` when both have it.
 pub fn diff_logs(
@@ -204,6 +246,7 @@ pub fn diff_logs(
                 bb.rows.len()
             ));
         }
+        let col_tol = column_tolerances(&tol, &names, &bb.rows, |n| bb.column(n));
         let step_a = ba.column("Step");
         let step_b = bb.column("Step");
         for (ra, rb) in ba.rows.iter().zip(&bb.rows) {
@@ -219,9 +262,9 @@ pub fn diff_logs(
                 }
             }
             let step = step_a.map(|s| ra[s]).unwrap_or(f64::NAN);
-            for name in &names {
+            for (name, t) in names.iter().zip(&col_tol) {
                 if let (Some(ia), Some(ib)) = (ba.column(name), bb.column(name)) {
-                    acc.add(name, ra[ia], rb[ib], || {
+                    acc.add(name, ra[ia], rb[ib], t, || {
                         format!("run {} step {}", run + 1, step)
                     });
                 }
@@ -269,6 +312,7 @@ pub fn diff_dumps(a: &[Frame], b: &[Frame], tol: Tolerance, cols: Option<&[Strin
                 ));
             }
         }
+        let col_tol = column_tolerances(&tol, &names, &fb.rows, |n| fb.column(n));
         for ra in &fa.rows {
             let id = ra[ida] as i64;
             let Some(rb) = rows_b.get(&id) else {
@@ -278,9 +322,9 @@ pub fn diff_dumps(a: &[Frame], b: &[Frame], tol: Tolerance, cols: Option<&[Strin
                 ));
                 continue;
             };
-            for name in &names {
+            for (name, t) in names.iter().zip(&col_tol) {
                 if let (Some(ia), Some(ib)) = (fa.column(name), fb.column(name)) {
-                    acc.add(name, ra[ia], rb[ib], || {
+                    acc.add(name, ra[ia], rb[ib], t, || {
                         format!("step {} id {id}", fa.timestep)
                     });
                 }
@@ -306,6 +350,7 @@ mod tests {
         let t = Tolerance {
             rtol: 1e-6,
             atol: 1e-12,
+            column_scaled: false,
         };
         assert!(t.agrees(1.0, 1.0 + 5e-7));
         assert!(!t.agrees(1.0, 1.0 + 5e-6));
@@ -324,6 +369,15 @@ mod tests {
         let r = diff_logs(&a, &c, Tolerance::default(), None);
         assert!(!r.passed());
         assert_eq!(r.columns[1].worst_at, "run 1 step 10");
+        // A zero crossing: fails plain relative, passes on the column's scale.
+        let z1 = log("0 1.0\n10 1e-9\n");
+        let z2 = log("0 1.0\n10 -1e-9\n");
+        assert!(!diff_logs(&z1, &z2, Tolerance::default(), None).passed());
+        let scaled = Tolerance {
+            column_scaled: true,
+            ..Tolerance::default()
+        };
+        assert!(diff_logs(&z1, &z2, scaled, None).passed());
         let d = log("0 1.0\n");
         assert!(!diff_logs(&a, &d, Tolerance::default(), None).passed());
     }
