@@ -38,7 +38,11 @@ impl Command {
         self.args.get(i).ok_or_else(|| {
             let end = self.args.last().unwrap_or(&self.name).span;
             Diagnostic::error_at(
-                Span { col: end.col + end.len, len: 1, ..end },
+                Span {
+                    col: end.col + end.len,
+                    len: 1,
+                    ..end
+                },
                 format!("Illegal {} command: missing {}", self.name.text, what),
             )
         })
@@ -118,6 +122,22 @@ pub trait EvalContext {
         Err(format!(
             "Group function {func}() in variable formula before simulation box is defined"
         ))
+    }
+
+    /// Special functions other than `is_file()` and `is_defined(variable,...)`:
+    /// `sum(c_ID)`, `min()`, `max()`, `ave()`, `trap()`, `slope()`, `is_active()`,
+    /// `is_defined()`, `is_available()`, ... `args` are the trimmed arguments.
+    fn special_function(&mut self, func: &str, args: &[&str]) -> Result<f64, String> {
+        let _ = args;
+        Err(format!(
+            "Special function {func}() in variable formula is not available here"
+        ))
+    }
+
+    /// During a run: (first step of the run, last step, timestep size), for `ramp()`,
+    /// `vdisplace()`, `swiggle()`, `cwiggle()`. `None` between runs.
+    fn run_window(&mut self) -> Option<(i64, i64, f64)> {
+        None
     }
 }
 

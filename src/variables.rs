@@ -1,39 +1,564 @@
-//! LAMMPS variables: index, loop, world, universe, uloop, string, getenv, file, atomfile,
-//! format, equal, vector, atom, internal, python (only the styles lmp-rs supports are
-//! accepted; the rest are reported as unsupported).
+//! LAMMPS variables of the styles lmp-rs supports: index, loop, string, getenv, format,
+//! equal, atom, internal. world, universe, uloop, file, atomfile, vector and python are
+//! reported as unsupported.
 //!
-//! STUB: the front end fills this in; the signatures below are the contract the engine
-//! codes against.
+//! Redefinition follows LAMMPS 2021: `index`, `loop` and `format` keep an existing
+//! variable (so a command-line `-var` wins over the script); `string`, `equal`, `atom`
+//! and `getenv` replace one of the same style; `internal` keeps its value (LAMMPS 2021
+//! stores the new value in the wrong slot, so a redefinition has no effect: verified
+//! with lmp). Redefining as a different style is an error.
 
 use crate::command::EvalContext;
+use crate::expr::{self, Mode, RanMars, Value};
+use crate::format::{c_format, FmtArg};
+
+/// The style and data of one variable.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Style {
+    Index {
+        values: Vec<String>,
+        which: usize,
+    },
+    Loop {
+        first: i64,
+        last: i64,
+        current: i64,
+        pad: usize,
+    },
+    Str(String),
+    Getenv(String),
+    Format {
+        var: String,
+        fmt: String,
+    },
+    Equal(String),
+    Atom(String),
+    Internal(f64),
+}
+
+impl Style {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Style::Index { .. } => "index",
+            Style::Loop { .. } => "loop",
+            Style::Str(_) => "string",
+            Style::Getenv(_) => "getenv",
+            Style::Format { .. } => "format",
+            Style::Equal(_) => "equal",
+            Style::Atom(_) => "atom",
+            Style::Internal(_) => "internal",
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Var {
+    name: String,
+    style: Style,
+    /// Being evaluated now (to report circular references instead of recursing).
+    busy: bool,
+}
 
 /// The variable store of one session.
 #[derive(Debug, Default)]
-pub struct Variables {}
+pub struct Variables {
+    vars: Vec<Var>,
+    random: Option<RanMars>,
+}
+
+/// Styles LAMMPS has that lmp-rs does not.
+const UNSUPPORTED_STYLES: &[&str] = &[
+    "world", "universe", "uloop", "file", "atomfile", "vector", "python",
+];
+
+/// Every style name `variable` accepts in LAMMPS 2021 (for "did you mean" hints).
+pub const ALL_STYLES: &[&str] = &[
+    "delete", "index", "loop", "world", "universe", "uloop", "string", "getenv", "file",
+    "atomfile", "format", "equal", "vector", "atom", "python", "internal",
+];
+
+/// Whether `name` is a valid LAMMPS ID (letters, digits, underscores).
+pub fn is_id(name: &str) -> bool {
+    !name.is_empty() && name.bytes().all(|c| c.is_ascii_alphanumeric() || c == b'_')
+}
+
+/// printf one float with a C format (through crate::format).
+pub fn format_float(spec: &str, x: f64) -> Result<String, String> {
+    c_format(spec, &[FmtArg::Float(x)])
+}
+
+/// C's `%.15g`, LAMMPS's format for equal-style values in `${name}`.
+pub fn fmt15(x: f64) -> String {
+    format_float("%.15g", x).unwrap_or_else(|_| format!("{x}"))
+}
+
+/// LAMMPS's `utils::inumeric`: an integer, or the LAMMPS error for anything else.
+pub fn inumeric(s: &str) -> Result<i64, String> {
+    let t = s.trim();
+    let digits = t.strip_prefix(['-', '+']).unwrap_or(t);
+    if digits.is_empty() || !digits.bytes().all(|c| c.is_ascii_digit()) {
+        return Err(format!(
+            "Expected integer parameter instead of '{s}' in input script or data file"
+        ));
+    }
+    t.parse::<i64>().map_err(|_| {
+        format!("Expected integer parameter instead of '{s}' in input script or data file")
+    })
+}
+
+/// LAMMPS's `utils::numeric`: a floating-point number, or the LAMMPS error.
+pub fn numeric(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    let ok = !t.is_empty()
+        && t.bytes()
+            .all(|c| c.is_ascii_digit() || b"+-.eE".contains(&c))
+        && t.parse::<f64>().is_ok();
+    if !ok {
+        return Err(format!(
+            "Expected floating point parameter instead of '{s}' in input script or data file"
+        ));
+    }
+    t.parse::<f64>().map_err(|e| e.to_string())
+}
 
 impl Variables {
-    /// Value of an equal-style (or any numeric-valued) variable, as `v_name` in thermo
-    /// output, `fix move variable` or `fix setforce v_name` uses it.
-    pub fn evaluate_equal(&mut self, name: &str, ctx: &mut dyn EvalContext) -> Result<f64, String> {
-        let _ = ctx;
-        Err(format!("Invalid variable name '{name}'"))
+    fn find(&self, name: &str) -> Option<usize> {
+        self.vars.iter().position(|v| v.name == name)
     }
 
-    /// Value of an atom-style variable, one entry per local atom.
-    pub fn evaluate_atom(&mut self, name: &str, ctx: &mut dyn EvalContext) -> Result<Vec<f64>, String> {
-        let _ = ctx;
-        Err(format!("Invalid variable name '{name}'"))
+    /// The style of variable `name`.
+    pub fn style(&self, name: &str) -> Option<&Style> {
+        self.find(name).map(|i| &self.vars[i].style)
     }
 
-    /// Whether `name` is an atom-style variable.
-    pub fn is_atom_style(&self, name: &str) -> bool {
-        let _ = name;
-        false
+    /// Names of all variables, in definition order.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.vars.iter().map(|v| v.name.as_str())
     }
 
     /// Whether a variable called `name` exists.
     pub fn exists(&self, name: &str) -> bool {
-        let _ = name;
-        false
+        self.find(name).is_some()
+    }
+
+    /// Whether `name` is an atom-style variable.
+    pub fn is_atom_style(&self, name: &str) -> bool {
+        matches!(self.style(name), Some(Style::Atom(_)))
+    }
+
+    /// Whether `name` is equal-style or internal-style (a numeric global value).
+    pub fn is_equal_style(&self, name: &str) -> bool {
+        matches!(self.style(name), Some(Style::Equal(_) | Style::Internal(_)))
+    }
+
+    /// The value of an internal-style variable.
+    pub fn internal_value(&self, name: &str) -> Option<f64> {
+        match self.style(name) {
+            Some(Style::Internal(x)) => Some(*x),
+            _ => None,
+        }
+    }
+
+    /// Set an internal-style variable (as fixes and `run every` do).
+    pub fn set_internal(&mut self, name: &str, value: f64) -> Result<(), String> {
+        match self.find(name) {
+            Some(i) => match &mut self.vars[i].style {
+                Style::Internal(x) => {
+                    *x = value;
+                    Ok(())
+                }
+                _ => Err(format!("Variable {name} is not internal-style")),
+            },
+            None => Err(format!("Invalid variable name '{name}'")),
+        }
+    }
+
+    /// The generator of `random()`/`normal()` in equal-style formulas, seeded on first use.
+    pub fn random_equal(&mut self, seed: i32) -> Result<&mut RanMars, String> {
+        if self.random.is_none() {
+            if seed <= 0 {
+                return Err("Invalid math function in variable formula".into());
+            }
+            self.random = Some(RanMars::new(seed)?);
+        }
+        self.random
+            .as_mut()
+            .ok_or_else(|| "Invalid math function in variable formula".to_string())
+    }
+
+    /// The `variable` command. `args` are the words after `variable`, with a string-style
+    /// value already substituted by the caller. Errors use LAMMPS's wording.
+    pub fn define(&mut self, args: &[&str]) -> Result<(), String> {
+        let illegal = || Err("Illegal variable command".to_string());
+        if args.len() < 2 {
+            return illegal();
+        }
+        let (name, style) = (args[0], args[1]);
+        let existing = self.find(name);
+        let new_style = match style {
+            "delete" => {
+                if args.len() != 2 {
+                    return illegal();
+                }
+                if let Some(i) = existing {
+                    self.vars.remove(i);
+                }
+                return Ok(());
+            }
+            "index" => {
+                if args.len() < 3 {
+                    return illegal();
+                }
+                if existing.is_some() {
+                    return Ok(());
+                }
+                Style::Index {
+                    values: args[2..].iter().map(|s| s.to_string()).collect(),
+                    which: 0,
+                }
+            }
+            "loop" => {
+                if existing.is_some() {
+                    return Ok(());
+                }
+                let padded = args.last() == Some(&"pad");
+                let nums = if padded {
+                    &args[2..args.len() - 1]
+                } else {
+                    &args[2..]
+                };
+                let (first, last) = match nums {
+                    [n] => {
+                        let n = inumeric(n)?;
+                        if n <= 0 {
+                            return illegal();
+                        }
+                        (1, n)
+                    }
+                    [a, b] => {
+                        let (a, b) = (inumeric(a)?, inumeric(b)?);
+                        if a > b || b < 0 {
+                            return illegal();
+                        }
+                        (a, b)
+                    }
+                    _ => return illegal(),
+                };
+                let pad = if padded { last.to_string().len() } else { 0 };
+                Style::Loop {
+                    first,
+                    last,
+                    current: first,
+                    pad,
+                }
+            }
+            "string" | "getenv" | "equal" | "atom" | "internal" => {
+                if args.len() != 3 {
+                    return illegal();
+                }
+                let text = args[2].to_string();
+                let st = match style {
+                    "string" => Style::Str(text),
+                    "getenv" => Style::Getenv(text),
+                    "equal" => Style::Equal(text),
+                    "atom" => Style::Atom(text),
+                    _ => Style::Internal(numeric(&text)?),
+                };
+                if let Some(i) = existing {
+                    if self.vars[i].style.name() != st.name() {
+                        return Err("Cannot redefine variable as a different style".into());
+                    }
+                    if !matches!(st, Style::Internal(_)) {
+                        self.vars[i].style = st;
+                    }
+                    return Ok(());
+                }
+                st
+            }
+            "format" => {
+                if args.len() != 4 {
+                    return illegal();
+                }
+                if existing.is_some() {
+                    return Ok(());
+                }
+                if !expr::valid_float_format(args[3]) {
+                    return Err("Incorrect conversion in format string".into());
+                }
+                Style::Format {
+                    var: args[2].to_string(),
+                    fmt: args[3].to_string(),
+                }
+            }
+            s if UNSUPPORTED_STYLES.contains(&s) => {
+                if existing.is_some()
+                    && matches!(s, "world" | "universe" | "uloop" | "file" | "atomfile")
+                {
+                    return Ok(());
+                }
+                return Err(format!("Variable style '{s}' is not supported by lmp-rs"));
+            }
+            _ => return illegal(),
+        };
+        if !is_id(name) {
+            return Err(format!(
+                "Variable name '{name}' must have only alphanumeric characters or underscores"
+            ));
+        }
+        self.vars.push(Var {
+            name: name.to_string(),
+            style: new_style,
+            busy: false,
+        });
+        Ok(())
+    }
+
+    /// A command-line `-var NAME v1 v2 ...`: an index-style variable, so that a later
+    /// `variable NAME index ...` in the script keeps it.
+    pub fn set_cli(&mut self, name: &str, values: &[String]) -> Result<(), String> {
+        let mut args = vec![name, "index"];
+        args.extend(values.iter().map(|s| s.as_str()));
+        self.define(&args)
+    }
+
+    /// The `next` command. Returns true when a variable was exhausted (it is then
+    /// deleted, and LAMMPS skips the next `jump`).
+    pub fn next(&mut self, names: &[&str]) -> Result<bool, String> {
+        let Some(first) = names.first() else {
+            return Err("Illegal next command".into());
+        };
+        let mut first_style = None;
+        for n in names {
+            let Some(i) = self.find(n) else {
+                return Err(format!("Invalid variable '{n}' in next command"));
+            };
+            let s = self.vars[i].style.name();
+            if *first_style.get_or_insert(s) != s {
+                return Err("All variables in next command must have same style".into());
+            }
+        }
+        let _ = first;
+        if !matches!(first_style, Some("index" | "loop")) {
+            return Err("Invalid variable style with next command".into());
+        }
+        let mut exhausted = false;
+        for n in names {
+            let Some(i) = self.find(n) else { continue };
+            let done = match &mut self.vars[i].style {
+                Style::Index { values, which } => {
+                    *which += 1;
+                    *which >= values.len()
+                }
+                Style::Loop { last, current, .. } => {
+                    *current += 1;
+                    *current > *last
+                }
+                _ => false,
+            };
+            if done {
+                exhausted = true;
+                self.vars.remove(i);
+            }
+        }
+        Ok(exhausted)
+    }
+
+    /// The text `${name}` substitutes; `Ok(None)` when there is no such variable or it
+    /// has no text form (atom style), which LAMMPS reports as "Substitution for illegal
+    /// variable".
+    pub fn retrieve(
+        &mut self,
+        name: &str,
+        ctx: &mut dyn EvalContext,
+    ) -> Result<Option<String>, String> {
+        let Some(i) = self.find(name) else {
+            return Ok(None);
+        };
+        if self.vars[i].busy {
+            return Err(format!("Variable {name}: has a circular dependency"));
+        }
+        let style = self.vars[i].style.clone();
+        let text = match style {
+            Style::Index { values, which } => values.get(which).cloned(),
+            Style::Loop { current, pad, .. } => Some(format!("{current:0pad$}")),
+            Style::Str(s) => Some(s),
+            Style::Getenv(var) => Some(std::env::var(&var).unwrap_or_default()),
+            Style::Internal(x) => Some(fmt15(x)),
+            Style::Atom(_) => None,
+            Style::Equal(formula) => {
+                let x = self.with_busy(i, |vars| {
+                    expr::evaluate(&formula, Mode::Equal, vars, ctx)?.scalar()
+                });
+                Some(fmt15(x.map_err(|e| prefix(name, e))?))
+            }
+            Style::Format { var, fmt } => {
+                if !self.is_equal_style(&var) {
+                    return Ok(None);
+                }
+                let x = self.with_busy(i, |vars| vars.evaluate_equal(&var, ctx))?;
+                Some(format_float(&fmt, x)?)
+            }
+        };
+        Ok(text)
+    }
+
+    fn with_busy<T>(
+        &mut self,
+        i: usize,
+        f: impl FnOnce(&mut Variables) -> Result<T, String>,
+    ) -> Result<T, String> {
+        let name = self.vars[i].name.clone();
+        self.vars[i].busy = true;
+        let r = f(self);
+        if let Some(j) = self.find(&name) {
+            self.vars[j].busy = false;
+        }
+        r
+    }
+
+    /// Value of an equal-style (or internal-style) variable, as `v_name` in thermo
+    /// output, `fix move variable` or `fix setforce v_name` uses it.
+    pub fn evaluate_equal(&mut self, name: &str, ctx: &mut dyn EvalContext) -> Result<f64, String> {
+        let Some(i) = self.find(name) else {
+            return Err(format!("Invalid variable name '{name}'"));
+        };
+        if self.vars[i].busy {
+            return Err(format!("Variable {name}: has a circular dependency"));
+        }
+        match self.vars[i].style.clone() {
+            Style::Internal(x) => Ok(x),
+            Style::Equal(formula) => self
+                .with_busy(i, |vars| {
+                    expr::evaluate(&formula, Mode::Equal, vars, ctx)?.scalar()
+                })
+                .map_err(|e| prefix(name, e)),
+            s => Err(format!(
+                "Variable {name} is {}-style, not equal-style",
+                s.name()
+            )),
+        }
+    }
+
+    /// Value of an atom-style variable, one entry per local atom.
+    pub fn evaluate_atom(
+        &mut self,
+        name: &str,
+        ctx: &mut dyn EvalContext,
+    ) -> Result<Vec<f64>, String> {
+        let Some(i) = self.find(name) else {
+            return Err(format!("Invalid variable name '{name}'"));
+        };
+        if self.vars[i].busy {
+            return Err(format!("Variable {name}: has a circular dependency"));
+        }
+        let Style::Atom(formula) = self.vars[i].style.clone() else {
+            return Err(format!("Variable {name} is not atom-style"));
+        };
+        let n = ctx.nlocal();
+        self.with_busy(i, |vars| expr::evaluate(&formula, Mode::Atom, vars, ctx))
+            .map(|v: Value| v.per_atom(n))
+            .map_err(|e| prefix(name, e))
+    }
+
+    /// An immediate `$(formula)`.
+    pub fn evaluate_immediate(
+        &mut self,
+        formula: &str,
+        ctx: &mut dyn EvalContext,
+    ) -> Result<f64, String> {
+        expr::evaluate(formula, Mode::Equal, self, ctx)?.scalar()
+    }
+}
+
+/// LAMMPS prefixes a formula error with the variable it belongs to, once.
+fn prefix(name: &str, e: String) -> String {
+    if e.starts_with("Variable ") {
+        e
+    } else {
+        format!("Variable {name}: {e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::command::NoSimulation;
+
+    fn def(v: &mut Variables, line: &str) -> Result<(), String> {
+        let args: Vec<&str> = line.split_whitespace().collect();
+        v.define(&args)
+    }
+
+    #[test]
+    fn index_redefinition_is_ignored_equal_replaces() {
+        let mut v = Variables::default();
+        v.set_cli("a", &["cli".into()]).unwrap();
+        def(&mut v, "a index script").unwrap();
+        let mut ctx = NoSimulation;
+        assert_eq!(v.retrieve("a", &mut ctx).unwrap().as_deref(), Some("cli"));
+        def(&mut v, "e equal 1+1").unwrap();
+        def(&mut v, "e equal 2+2").unwrap();
+        assert_eq!(v.retrieve("e", &mut ctx).unwrap().as_deref(), Some("4"));
+        assert!(def(&mut v, "e string x").is_err());
+    }
+
+    #[test]
+    fn loop_with_pad_and_next() {
+        let mut v = Variables::default();
+        def(&mut v, "n loop 8 10 pad").unwrap();
+        let mut ctx = NoSimulation;
+        assert_eq!(v.retrieve("n", &mut ctx).unwrap().as_deref(), Some("08"));
+        assert_eq!(v.next(&["n"]), Ok(false));
+        assert_eq!(v.next(&["n"]), Ok(false));
+        assert_eq!(v.retrieve("n", &mut ctx).unwrap().as_deref(), Some("10"));
+        assert_eq!(v.next(&["n"]), Ok(true));
+        assert!(!v.exists("n"));
+    }
+
+    #[test]
+    fn circular_reference_is_an_error() {
+        let mut v = Variables::default();
+        def(&mut v, "a equal v_b+1").unwrap();
+        def(&mut v, "b equal v_a+1").unwrap();
+        let mut ctx = NoSimulation;
+        let e = v.retrieve("a", &mut ctx).unwrap_err();
+        assert!(e.contains("circular dependency"), "{e}");
+        // The flags are cleared afterwards.
+        def(&mut v, "b equal 1").unwrap();
+        assert_eq!(v.evaluate_equal("a", &mut ctx), Ok(2.0));
+    }
+
+    #[test]
+    fn internal_keeps_first_value() {
+        let mut v = Variables::default();
+        def(&mut v, "i internal 3.5").unwrap();
+        def(&mut v, "i internal 4").unwrap();
+        assert_eq!(v.internal_value("i"), Some(3.5));
+        v.set_internal("i", 7.0).unwrap();
+        assert_eq!(v.internal_value("i"), Some(7.0));
+    }
+
+    #[test]
+    fn bad_definitions() {
+        let mut v = Variables::default();
+        assert!(def(&mut v, "x loop 0").is_err());
+        assert!(def(&mut v, "x loop 5 2").is_err());
+        assert!(def(&mut v, "x-y index 1")
+            .unwrap_err()
+            .contains("alphanumeric"));
+        assert!(def(&mut v, "f format a %d")
+            .unwrap_err()
+            .contains("Incorrect conversion"));
+        assert!(def(&mut v, "w world a")
+            .unwrap_err()
+            .contains("not supported"));
+        assert_eq!(
+            def(&mut v, "x bogus 1"),
+            Err("Illegal variable command".into())
+        );
+        assert_eq!(
+            v.next(&["nope"]),
+            Err("Invalid variable 'nope' in next command".into())
+        );
     }
 }

@@ -53,7 +53,10 @@ impl World {
 
     /// Mask bit of group `name`.
     pub fn group_bit(&self, name: &str) -> Option<u32> {
-        self.groups.iter().position(|g| g == name).map(|g| 1u32 << g)
+        self.groups
+            .iter()
+            .position(|g| g == name)
+            .map(|g| 1u32 << g)
     }
 }
 

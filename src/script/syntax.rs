@@ -1,0 +1,386 @@
+//! Input syntax as LAMMPS 2021 reads it: logical lines, comments, quotes, words.
+//!
+//! Text is kept as a sequence of [`Ch`]: a character plus the place in a source file it
+//! came from, so every word (also one produced by `$`-substitution or an `if` command
+//! string) can be traced back to its file, line and column.
+//!
+//! Facts (from LAMMPS's input.cpp, checked with lmp):
+//! * A physical line whose last non-blank character is `&` continues on the next line:
+//!   the `&` and the blanks after it are dropped and the next line is appended directly
+//!   (no space is inserted). This is decided before comments are stripped.
+//! * A line with an odd number of `"""` continues too, keeping its newline.
+//! * `#` starts a comment unless it is inside '...', "..." or """...""" (quotes count
+//!   wherever they appear in the line).
+//! * A word that starts with a quote extends to the matching quote, which must be
+//!   followed by white space or the end of the line; the quotes are removed.
+
+use crate::command::Word;
+use crate::diag::{Diagnostic, FileId, Span};
+
+/// Where one character of a logical line came from. `len` is 1 for a character read
+/// from the file and the length of the whole reference for text produced by `${x}`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Origin {
+    pub file: FileId,
+    pub line: u32,
+    pub col: u32,
+    pub len: u32,
+}
+
+/// A character with its origin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Ch {
+    pub c: char,
+    pub o: Origin,
+}
+
+pub type Text = Vec<Ch>;
+
+pub fn to_string(t: &[Ch]) -> String {
+    t.iter().map(|c| c.c).collect()
+}
+
+/// Text with every character at the same origin (for strings from outside a file).
+pub fn text_at(s: &str, o: Origin) -> Text {
+    s.chars().map(|c| Ch { c, o }).collect()
+}
+
+/// The span covering `t` (when it lies on one source line; else the first character).
+pub fn span_of(t: &[Ch]) -> Option<Span> {
+    let first = t.first()?.o;
+    let last = t.last()?.o;
+    let len = if first.file == last.file && first.line == last.line && last.col >= first.col {
+        (last.col + last.len).saturating_sub(first.col).max(1)
+    } else {
+        first.len.max(1)
+    };
+    Some(Span {
+        file: first.file,
+        line: first.line,
+        col: first.col,
+        len,
+    })
+}
+
+/// A source file split into physical lines (each with its newline, if any).
+#[derive(Clone, Debug)]
+pub struct Lines {
+    pub file: FileId,
+    pub lines: Vec<String>,
+}
+
+impl Lines {
+    pub fn new(file: FileId, text: &str) -> Self {
+        Lines {
+            file,
+            lines: text.split_inclusive('\n').map(str::to_string).collect(),
+        }
+    }
+}
+
+fn count_triple(t: &[Ch]) -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while i + 3 <= t.len() {
+        if t[i].c == '"' && t[i + 1].c == '"' && t[i + 2].c == '"' {
+            n += 1;
+            i += 3;
+        } else {
+            i += 1;
+        }
+    }
+    n
+}
+
+fn is_space(c: char) -> bool {
+    matches!(c, ' ' | '\t' | '\n' | '\x0b' | '\x0c' | '\r')
+}
+
+/// Read the next logical line starting at physical line `*pos`; `None` at end of file.
+pub fn read_logical(src: &Lines, pos: &mut usize) -> Option<Text> {
+    let mut buf: Text = Vec::new();
+    let mut keep = 0usize;
+    loop {
+        let Some(phys) = src.lines.get(*pos) else {
+            // At end of file LAMMPS keeps the buffer as read, including a trailing `&`.
+            return if keep > 0 { Some(buf) } else { None };
+        };
+        let lineno = (*pos + 1) as u32;
+        *pos += 1;
+        buf.truncate(keep);
+        for (k, c) in phys.chars().enumerate() {
+            buf.push(Ch {
+                c,
+                o: Origin {
+                    file: src.file,
+                    line: lineno,
+                    col: k as u32 + 1,
+                    len: 1,
+                },
+            });
+        }
+        if buf.last().map(|c| c.c) != Some('\n') {
+            // Last line without a newline: taken as it is.
+            keep = buf.len();
+            continue;
+        }
+        let mut m = buf.len() as isize - 1;
+        while m >= 0 && is_space(buf[m as usize].c) {
+            m -= 1;
+        }
+        if m >= 0 && buf[m as usize].c == '&' {
+            keep = m as usize;
+            continue;
+        }
+        if count_triple(&buf) % 2 == 1 {
+            keep = ((m + 2) as usize).min(buf.len());
+            continue;
+        }
+        buf.truncate((m + 1) as usize);
+        return Some(buf);
+    }
+}
+
+/// Tracks LAMMPS's quote state while scanning a line left to right.
+#[derive(Default)]
+pub struct Quotes {
+    /// 0 none, 1 single, 2 double, 3 triple.
+    pub flag: u8,
+}
+
+impl Quotes {
+    /// Update the state at position `i`; returns how many extra characters the quote
+    /// token covers (2 for `"""`, else 0).
+    pub fn step(&mut self, t: &[Ch], i: usize) -> usize {
+        let triple = i + 2 < t.len() && t[i].c == '"' && t[i + 1].c == '"' && t[i + 2].c == '"';
+        match self.flag {
+            0 => {
+                if triple {
+                    self.flag = 3;
+                    return 2;
+                } else if t[i].c == '"' {
+                    self.flag = 2;
+                } else if t[i].c == '\'' {
+                    self.flag = 1;
+                }
+            }
+            3 if triple => {
+                self.flag = 0;
+                return 2;
+            }
+            2 if t[i].c == '"' => self.flag = 0,
+            1 if t[i].c == '\'' => self.flag = 0,
+            _ => {}
+        }
+        0
+    }
+}
+
+/// Drop a `#` comment (outside quotes) and everything after it.
+pub fn strip_comment(t: &mut Text) {
+    let mut q = Quotes::default();
+    let mut i = 0;
+    while i < t.len() {
+        if t[i].c == '#' && q.flag == 0 {
+            t.truncate(i);
+            return;
+        }
+        i += q.step(t, i) + 1;
+    }
+}
+
+/// One word of a command line before conversion to a [`Word`].
+#[derive(Clone, Debug)]
+pub struct RawWord {
+    /// The characters without the quotes.
+    pub chars: Text,
+    /// The characters including the quotes (for the span).
+    pub whole: Text,
+    pub quoted: bool,
+}
+
+impl RawWord {
+    pub fn text(&self) -> String {
+        to_string(&self.chars)
+    }
+
+    pub fn span(&self, fallback: Span) -> Span {
+        span_of(&self.whole).unwrap_or(fallback)
+    }
+
+    pub fn to_word(&self, fallback: Span) -> Word {
+        Word {
+            text: self.text(),
+            span: self.span(fallback),
+            quoted: self.quoted,
+        }
+    }
+}
+
+fn err_at(t: &[Ch], msg: &str, fallback: Span) -> Diagnostic {
+    Diagnostic::error_at(span_of(t).unwrap_or(fallback), msg)
+}
+
+/// Split a (comment-stripped, substituted) line into words as LAMMPS's `nextword` does.
+pub fn split_words(t: &[Ch], fallback: Span) -> Result<Vec<RawWord>, Diagnostic> {
+    let mut words = Vec::new();
+    let mut i = 0;
+    let n = t.len();
+    loop {
+        while i < n && is_space(t[i].c) {
+            i += 1;
+        }
+        if i >= n {
+            return Ok(words);
+        }
+        let triple = i + 2 < n && t[i].c == '"' && t[i + 1].c == '"' && t[i + 2].c == '"';
+        let (qlen, quote) = if triple {
+            (3, Some('"'))
+        } else if t[i].c == '"' || t[i].c == '\'' {
+            (1, Some(t[i].c))
+        } else {
+            (0, None)
+        };
+        match quote {
+            Some(q) => {
+                let start = i + qlen;
+                let mut j = start;
+                let stop = loop {
+                    if j + qlen > n {
+                        break None;
+                    }
+                    if (0..qlen).all(|k| t[j + k].c == q) {
+                        break Some(j);
+                    }
+                    j += 1;
+                };
+                let Some(stop) = stop else {
+                    return Err(err_at(&t[i..], "Unbalanced quotes in input line", fallback));
+                };
+                let after = stop + qlen;
+                if after < n && !is_space(t[after].c) {
+                    return Err(err_at(
+                        &t[i..=after],
+                        "Input line quote not followed by white-space",
+                        fallback,
+                    ));
+                }
+                words.push(RawWord {
+                    chars: t[start..stop].to_vec(),
+                    whole: t[i..after].to_vec(),
+                    quoted: true,
+                });
+                i = after + 1;
+            }
+            None => {
+                let start = i;
+                while i < n && !is_space(t[i].c) {
+                    i += 1;
+                }
+                words.push(RawWord {
+                    chars: t[start..i].to_vec(),
+                    whole: t[start..i].to_vec(),
+                    quoted: false,
+                });
+                i += 1;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lines(s: &str) -> Vec<String> {
+        let src = Lines::new(0, s);
+        let mut pos = 0;
+        let mut out = Vec::new();
+        while let Some(t) = read_logical(&src, &mut pos) {
+            out.push(to_string(&t));
+        }
+        out
+    }
+
+    fn words(s: &str) -> Result<Vec<String>, String> {
+        let mut t = text_at(
+            s,
+            Origin {
+                file: 0,
+                line: 1,
+                col: 1,
+                len: 1,
+            },
+        );
+        // Give each character its own column.
+        for (k, c) in t.iter_mut().enumerate() {
+            c.o.col = k as u32 + 1;
+        }
+        strip_comment(&mut t);
+        split_words(&t, Span::default())
+            .map(|w| w.iter().map(|w| w.text()).collect())
+            .map_err(|d| d.message)
+    }
+
+    #[test]
+    fn continuation_joins_without_space() {
+        assert_eq!(lines("a b &\n c\nd\n"), vec!["a b  c", "d"]);
+        assert_eq!(lines("ab&  \ncd\n"), vec!["abcd"]);
+        // A comment does not stop continuation (it is decided first).
+        assert_eq!(lines("a # x &\nb\n"), vec!["a # x b"]);
+        assert_eq!(lines("last"), vec!["last"]);
+        assert_eq!(lines("x   \n\n"), vec!["x", ""]);
+    }
+
+    #[test]
+    fn triple_quotes_span_lines() {
+        assert_eq!(
+            lines("print \"\"\"a\nb\"\"\"\nnext\n"),
+            vec!["print \"\"\"a\nb\"\"\"", "next"]
+        );
+    }
+
+    #[test]
+    fn comments_and_quotes() {
+        assert_eq!(words("print 'a # b' # c").unwrap(), vec!["print", "a # b"]);
+        assert_eq!(words("a \"x y\" 'z'").unwrap(), vec!["a", "x y", "z"]);
+        assert_eq!(
+            words("a \"\"\"x \"y\" z\"\"\"").unwrap(),
+            vec!["a", "x \"y\" z"]
+        );
+        assert_eq!(words("a b\"c d\"").unwrap(), vec!["a", "b\"c", "d\""]);
+        assert!(words("a \"x").unwrap_err().contains("Unbalanced quotes"));
+        assert!(words("a \"x\"y")
+            .unwrap_err()
+            .contains("not followed by white-space"));
+        assert_eq!(words("   ").unwrap(), Vec::<String>::new());
+    }
+
+    #[test]
+    fn spans_point_at_words() {
+        let src = Lines::new(3, "  units   si\nfoo \"bar baz\"\n");
+        let mut pos = 0;
+        let t = read_logical(&src, &mut pos).unwrap();
+        let w = split_words(&t, Span::default()).unwrap();
+        assert_eq!(
+            w[1].span(Span::default()),
+            Span {
+                file: 3,
+                line: 1,
+                col: 11,
+                len: 2
+            }
+        );
+        let t = read_logical(&src, &mut pos).unwrap();
+        let w = split_words(&t, Span::default()).unwrap();
+        assert_eq!(
+            w[1].span(Span::default()),
+            Span {
+                file: 3,
+                line: 2,
+                col: 5,
+                len: 9
+            }
+        );
+    }
+}
