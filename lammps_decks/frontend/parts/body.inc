@@ -1,0 +1,2 @@
+# included from in.loops and in.include
+print "  body: j=${j}"
