@@ -124,6 +124,75 @@ pub const ATOM_VECTORS: &[&str] = &[
     "id", "mass", "type", "mol", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "q",
 ];
 
+/// Thermo keywords of LAMMPS 2021 (resolved through [`EvalContext::thermo_keyword`]).
+pub const THERMO_KEYWORDS: &[&str] = &[
+    "step",
+    "elapsed",
+    "elaplong",
+    "dt",
+    "time",
+    "cpu",
+    "tpcpu",
+    "spcpu",
+    "cpuremain",
+    "part",
+    "timeremain",
+    "atoms",
+    "temp",
+    "press",
+    "pe",
+    "ke",
+    "etotal",
+    "enthalpy",
+    "evdwl",
+    "ecoul",
+    "epair",
+    "ebond",
+    "eangle",
+    "edihed",
+    "eimp",
+    "emol",
+    "elong",
+    "etail",
+    "vol",
+    "density",
+    "lx",
+    "ly",
+    "lz",
+    "xlo",
+    "xhi",
+    "ylo",
+    "yhi",
+    "zlo",
+    "zhi",
+    "xy",
+    "xz",
+    "yz",
+    "xlat",
+    "ylat",
+    "zlat",
+    "bonds",
+    "angles",
+    "dihedrals",
+    "impropers",
+    "pxx",
+    "pyy",
+    "pzz",
+    "pxy",
+    "pxz",
+    "pyz",
+    "fmax",
+    "fnorm",
+    "nbuild",
+    "ndanger",
+    "cella",
+    "cellb",
+    "cellc",
+    "cellalpha",
+    "cellbeta",
+    "cellgamma",
+];
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Op {
     Done,
@@ -665,6 +734,11 @@ impl Evaluator<'_> {
         }
         match self.ctx.thermo_keyword(word) {
             Some(r) => r.map(Value::Scalar),
+            // A resolver that knows no thermo keyword has no box yet (NoSimulation):
+            // LAMMPS checks for the box first.
+            None if THERMO_KEYWORDS.contains(&word) => {
+                Err("Variable evaluation before simulation box is defined".into())
+            }
             None => Err(format!(
                 "Invalid thermo keyword '{word}' in variable formula"
             )),

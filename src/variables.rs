@@ -9,6 +9,7 @@
 //! with lmp). Redefining as a different style is an error.
 
 use crate::command::EvalContext;
+use crate::diag::Span;
 use crate::expr::{self, Mode, RanMars, Value};
 use crate::format::{c_format, FmtArg};
 
@@ -57,6 +58,8 @@ struct Var {
     style: Style,
     /// Being evaluated now (to report circular references instead of recursing).
     busy: bool,
+    /// Where the (current) definition is in the input, for diagnostics.
+    origin: Option<Span>,
 }
 
 /// The variable store of one session.
@@ -129,6 +132,18 @@ impl Variables {
     /// The style of variable `name`.
     pub fn style(&self, name: &str) -> Option<&Style> {
         self.find(name).map(|i| &self.vars[i].style)
+    }
+
+    /// Remember where variable `name` was defined (the interpreter calls this).
+    pub fn set_origin(&mut self, name: &str, span: Span) {
+        if let Some(i) = self.find(name) {
+            self.vars[i].origin = Some(span);
+        }
+    }
+
+    /// Where variable `name` was defined, if known.
+    pub fn origin(&self, name: &str) -> Option<Span> {
+        self.find(name).and_then(|i| self.vars[i].origin)
     }
 
     /// Names of all variables, in definition order.
@@ -309,6 +324,7 @@ impl Variables {
             name: name.to_string(),
             style: new_style,
             busy: false,
+            origin: None,
         });
         Ok(())
     }

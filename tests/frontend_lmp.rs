@@ -47,14 +47,14 @@ fn test_env() {
 }
 
 /// The lines `lmp` prints for a deck, without its banner and timing lines.
-fn lmp_lines(deck: &str, vars: &[(String, Vec<String>)]) -> Vec<String> {
+fn lmp_lines(deck: &str, vars: &[(String, Vec<String>)], echo: &str) -> Vec<String> {
     assert!(
         Path::new(LMP).exists(),
         "{LMP} is not installed: install Debian's lammps package (tools/test does) to run \
          the front-end comparison tests"
     );
     let mut cmd = Command::new(LMP);
-    cmd.args(["-in", deck, "-log", "none", "-echo", "none"]);
+    cmd.args(["-in", deck, "-log", "none", "-echo", echo]);
     for (name, vals) in vars {
         cmd.arg("-var").arg(name).args(vals);
     }
@@ -78,13 +78,18 @@ fn lmp_lines(deck: &str, vars: &[(String, Vec<String>)]) -> Vec<String> {
 }
 
 /// The lines lmp-rs's interpreter prints for a deck.
-fn lmp_rs_lines(deck: &str, vars: &[(String, Vec<String>)]) -> Vec<String> {
+fn lmp_rs_lines(deck: &str, vars: &[(String, Vec<String>)], echo: bool) -> Vec<String> {
     let (out, screen) = Output::capture();
     let env = Env {
         vars: Variables::default(),
         out,
     };
-    let mut interp = Interpreter::new(env, InterpOptions::default());
+    let opts = InterpOptions {
+        echo_screen: echo,
+        echo_log: false,
+        ..InterpOptions::default()
+    };
+    let mut interp = Interpreter::new(env, opts);
     for (name, vals) in vars {
         interp
             .set_cli_variable(name, vals.clone())
@@ -101,13 +106,15 @@ fn lmp_rs_lines(deck: &str, vars: &[(String, Vec<String>)]) -> Vec<String> {
         .collect()
 }
 
-fn compare(name: &str) {
+/// Compare printed lines; with `echo`, also every echoed input line and substitution step
+/// (`-echo screen`).
+fn compare(name: &str, echo: bool) {
     test_env();
     let deck = format!("{DECK_DIR}/{name}");
     let text = std::fs::read_to_string(&deck).expect("deck");
     let vars = deck_vars(&text);
-    let want = lmp_lines(&deck, &vars);
-    let got = lmp_rs_lines(&deck, &vars);
+    let want = lmp_lines(&deck, &vars, if echo { "screen" } else { "none" });
+    let got = lmp_rs_lines(&deck, &vars, echo);
     assert!(!want.is_empty(), "lmp printed nothing for {deck}");
     for (k, (w, g)) in want.iter().zip(&got).enumerate() {
         assert_eq!(
@@ -126,7 +133,12 @@ fn compare(name: &str) {
 
 macro_rules! decks {
     ($($test:ident => $file:literal),* $(,)?) => {
-        $( #[test] fn $test() { compare($file); } )*
+        mod printed {
+            $( #[test] fn $test() { super::compare($file, false); } )*
+        }
+        mod echoed {
+            $( #[test] fn $test() { super::compare($file, true); } )*
+        }
         const LISTED: &[&str] = &[$($file),*];
     };
 }

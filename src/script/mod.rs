@@ -412,7 +412,27 @@ impl Interpreter {
                 }
                 Ok(Err(d)?)
             }
-            Err(e) => Err(Diagnostic::error_at(span, e)),
+            Err(e) => Err(self.with_definition(Diagnostic::error_at(span, e))),
+        }
+    }
+
+    /// For an error inside a variable's formula, say where that variable was defined.
+    fn with_definition(&self, d: Diagnostic) -> Diagnostic {
+        let Some(rest) = d.message.strip_prefix("Variable ") else {
+            return d;
+        };
+        let name = rest.split(':').next().unwrap_or("").to_string();
+        match self.env.vars.origin(&name) {
+            Some(sp) if d.help.is_none() => {
+                let line = self
+                    .sources
+                    .line_text(sp.file, sp.line)
+                    .unwrap_or("")
+                    .trim();
+                let at = format!("{}:{}", self.sources.path(sp.file), sp.line);
+                d.with_help(format!("variable {name} is defined at {at}: {line}"))
+            }
+            _ => d,
         }
     }
 
@@ -438,7 +458,7 @@ impl Interpreter {
             .env
             .vars
             .evaluate_immediate(formula, ctx)
-            .map_err(|e| Diagnostic::error_at(span, e))?;
+            .map_err(|e| self.with_definition(Diagnostic::error_at(span, e)))?;
         let mut s = format_float(fmt, x).map_err(|e| Diagnostic::error_at(span, e))?;
         // LAMMPS formats into a 256-byte buffer.
         if s.len() > 255 {
@@ -671,10 +691,13 @@ impl Interpreter {
         if self.frames.len() >= MAX_FILES {
             let chain: Vec<&str> = self.frames.iter().map(|f| f.path.as_str()).collect();
             let mut d = Diagnostic::error_at(span, "Too many nested levels of input scripts");
-            if chain.contains(&path) {
-                let start = chain.iter().position(|p| *p == path).unwrap_or(0);
-                let mut cycle: Vec<&str> = chain[start..].to_vec();
-                cycle.dedup();
+            if let Some(start) = chain.iter().position(|p| *p == path) {
+                // The chain repeats; show one turn of it.
+                let turn = chain[start + 1..]
+                    .iter()
+                    .position(|p| *p == path)
+                    .map_or(chain.len(), |k| start + 1 + k);
+                let mut cycle: Vec<&str> = chain[start..turn].to_vec();
                 cycle.push(path);
                 d = d.with_help(format!(
                     "include cycle: {} (LAMMPS allows {MAX_FILES} nested input files)",
@@ -906,7 +929,16 @@ impl Interpreter {
             a[2] = to_string(&self.substitute(&args[2].chars, true, exec)?);
         }
         let refs: Vec<&str> = a.iter().map(String::as_str).collect();
-        self.env.vars.define(&refs).map_err(|e| {
+        let existed = refs.first().is_some_and(|n| self.env.vars.exists(n));
+        let defined = self.env.vars.define(&refs);
+        // index, loop, format and internal keep an existing definition.
+        let replaces = matches!(refs.get(1), Some(&("string" | "equal" | "atom" | "getenv")));
+        if defined.is_ok() && a.len() >= 3 && (!existed || replaces) {
+            if let Some(w) = args.first() {
+                self.env.vars.set_origin(&a[0], w.span(lspan));
+            }
+        }
+        defined.map_err(|e| {
             let span_at = |k: usize| args.get(k).map_or(nspan, |w| w.span(lspan));
             let mut d;
             if e == "Illegal variable command" && a.len() >= 2 && !ALL_STYLES.contains(&refs[1]) {

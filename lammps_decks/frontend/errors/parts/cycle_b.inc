@@ -1,0 +1,1 @@
+include lammps_decks/frontend/errors/parts/cycle_a.inc

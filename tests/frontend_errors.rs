@@ -1,0 +1,77 @@
+//! Invalid decks in `lammps_decks/frontend/errors/`: each names, on its first line
+//! (`# expect: ...`), a substring of the error lmp-rs must report. The rendered
+//! diagnostic (source line, caret under the offending word, help) is snapshot-tested, and
+//! Debian's `lmp` must stop on the same deck with an `ERROR:` line containing the same
+//! substring, unless the deck says `# lmp-differs: <why>`.
+
+use lmp_rs::command::{Env, NoSimulation};
+use lmp_rs::output::Output;
+use lmp_rs::script::{InterpOptions, Interpreter};
+use lmp_rs::variables::Variables;
+use std::path::Path;
+use std::process::Command;
+
+const LMP: &str = "/usr/bin/lmp";
+
+fn header(text: &str, key: &str) -> Option<String> {
+    text.lines()
+        .take_while(|l| l.starts_with('#'))
+        .find_map(|l| l.strip_prefix(key).map(|r| r.trim().to_string()))
+}
+
+fn lmp_error(deck: &str) -> String {
+    assert!(
+        Path::new(LMP).exists(),
+        "{LMP} is not installed: install Debian's lammps package (tools/test does)"
+    );
+    let out = Command::new(LMP)
+        .args(["-in", deck, "-log", "none", "-echo", "none"])
+        .env("OMP_NUM_THREADS", "1")
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {LMP}: {e}"));
+    let all = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    all.lines()
+        .find(|l| l.starts_with("ERROR"))
+        .unwrap_or("")
+        .to_string()
+}
+
+#[test]
+fn error_decks() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    insta::glob!("../lammps_decks/frontend/errors", "in.*", |path| {
+        let rel = path
+            .strip_prefix(root)
+            .map(|p| p.to_string_lossy().to_string())
+            .unwrap_or_else(|_| path.to_string_lossy().to_string());
+        let text = std::fs::read_to_string(path).expect("deck");
+        let expect = header(&text, "# expect:").expect("first line: # expect: <message>");
+        let (out, _screen) = Output::capture();
+        let env = Env {
+            vars: Variables::default(),
+            out,
+        };
+        let mut interp = Interpreter::new(env, InterpOptions::default());
+        let err = interp
+            .run_file(&rel, &mut NoSimulation)
+            .expect_err("the deck must fail");
+        assert!(
+            err.message.contains(&expect),
+            "{rel}: expected an error containing {expect:?}, got {:?}",
+            err.message
+        );
+        assert!(err.span.is_some(), "{rel}: the error has no span");
+        insta::assert_snapshot!(interp.sources().render(&err));
+        if header(&text, "# lmp-differs:").is_none() {
+            let lmp = lmp_error(&rel);
+            assert!(
+                lmp.contains(&expect),
+                "{rel}: lmp says {lmp:?}, expected {expect:?}"
+            );
+        }
+    });
+}
