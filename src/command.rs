@@ -123,6 +123,22 @@ pub trait EvalContext {
             "Group function {func}() in variable formula before simulation box is defined"
         ))
     }
+
+    /// Special functions other than `is_file()` and `is_defined(variable,...)`:
+    /// `sum(c_ID)`, `min()`, `max()`, `ave()`, `trap()`, `slope()`, `is_active()`,
+    /// `is_defined()`, `is_available()`, ... `args` are the trimmed arguments.
+    fn special_function(&mut self, func: &str, args: &[&str]) -> Result<f64, String> {
+        let _ = args;
+        Err(format!(
+            "Special function {func}() in variable formula is not available here"
+        ))
+    }
+
+    /// During a run: (first step of the run, last step, timestep size), for `ramp()`,
+    /// `vdisplace()`, `swiggle()`, `cwiggle()`. `None` between runs.
+    fn run_window(&mut self) -> Option<(i64, i64, f64)> {
+        None
+    }
 }
 
 /// An executor that knows no commands: the interpreter alone (used by front-end tests).
