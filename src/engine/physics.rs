@@ -1,8 +1,27 @@
 //! The force and time-integration side of the engine: pair styles, neighbour lists with
-//! contact history, fixes, and one velocity-Verlet step in LAMMPS's stage order.
+//! contact history, fixes, and one velocity-Verlet step in LAMMPS's stage order
+//! (`Verlet::setup`, `Verlet::run`, LAMMPS 29 Sep 2021, single process).
 //!
-//! STUB: the signatures below are the contract `engine::mod` codes against.
+//! Public API used by the setup side (`engine::mod`):
+//! * [`Physics::new`], [`Physics::command`] (`pair_style`, `pair_coeff`, `neighbor`,
+//!   `neigh_modify`, `fix` for the styles in [`fixes::STYLES`], `unfix`);
+//! * [`Physics::setup`] at the start of every `run` without `pre no`, then
+//!   [`Physics::step`] once per timestep;
+//! * results: [`Physics::virial_global`], [`Physics::virial_atom`],
+//!   [`Physics::contact_counts`], [`Physics::fix_vector`], [`Physics::neighbor_stats`],
+//!   [`Physics::has_fix`].
 
+mod args;
+pub mod fixes;
+pub mod granular;
+pub mod neighbor;
+
+use std::collections::HashMap;
+
+use self::fixes::{Fix, FixKind};
+use self::granular::{ComputeCtx, PairGranular};
+use self::neighbor::{Bins, Comm, ForceAccum, NeighList, Particles};
+use super::system::{Atoms, Domain};
 use super::world::World;
 use crate::command::Command;
 use crate::diag::Diagnostic;
@@ -16,9 +35,83 @@ pub struct ForceFlags {
     pub virial_atom: bool,
 }
 
+/// `neighbor` / `neigh_modify` settings (LAMMPS 2021 defaults).
+#[derive(Clone, Debug)]
+pub struct NeighSettings {
+    /// `None`: the unit style's default skin.
+    pub skin: Option<f64>,
+    pub every: i64,
+    pub delay: i64,
+    pub check: bool,
+    pub once: bool,
+    pub one: usize,
+    pub page: usize,
+    pub binsize_user: f64,
+}
+
+impl Default for NeighSettings {
+    fn default() -> Self {
+        NeighSettings {
+            skin: None,
+            every: 1,
+            delay: 10,
+            check: true,
+            once: false,
+            one: 2000,
+            page: 100000,
+            binsize_user: 0.0,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+enum PairStyle {
+    Granular(PairGranular),
+}
+
+/// Neighbour-list, ghost and force state that lives from one run setup to the next.
+#[derive(Debug, Default)]
+struct RunState {
+    ready: bool,
+    newton: bool,
+    p: Particles,
+    comm: Comm,
+    bins: Option<Bins>,
+    list: NeighList,
+    hist: Vec<f64>,
+    touch: Vec<bool>,
+    acc: ForceAccum,
+    dnum: usize,
+    beyond_contact: bool,
+    rescale: bool,
+    use_history: bool,
+    ago: i64,
+    xhold: Vec<[f64; 3]>,
+    nextsort: i64,
+    sort_binsize: f64,
+    skin: f64,
+    cutneighmax: f64,
+    cutghost: f64,
+    dt: f64,
+    freeze_bit: u32,
+    natoms: usize,
+    ncalls: u64,
+    ndanger: u64,
+    virial: [f64; 6],
+    vatom: Vec<[f64; 6]>,
+}
+
 /// Pair style, neighbour settings, fixes, and the run loop's physics.
 #[derive(Debug, Default)]
-pub struct Physics {}
+pub struct Physics {
+    pair: Option<PairStyle>,
+    neigh: NeighSettings,
+    fixes: Vec<Fix>,
+    run: RunState,
+}
+
+/// Contact history saved before a rebuild: for each owner tag, (partner tag, values).
+type Partners = HashMap<i64, Vec<(i64, usize)>>;
 
 impl Physics {
     pub fn new() -> Self {
@@ -27,48 +120,786 @@ impl Physics {
 
     /// Handle a physics command: `pair_style`, `pair_coeff`, `fix` (the styles this side
     /// implements), `unfix`, `neighbor`, `neigh_modify`. Returns `Ok(false)` when `cmd` is
-    /// not one of them.
+    /// not one of them (including `fix` styles and `unfix` IDs this side does not own).
     pub fn command(&mut self, cmd: &Command, world: &mut World) -> Result<bool, Diagnostic> {
-        let _ = (cmd, world);
-        Ok(false)
+        match cmd.name.text.as_str() {
+            "pair_style" => self.pair_style(cmd, world).map(|_| true),
+            "pair_coeff" => self.pair_coeff(cmd, world).map(|_| true),
+            "neighbor" => self.neighbor(cmd).map(|_| true),
+            "neigh_modify" => self.neigh_modify(cmd, world).map(|_| true),
+            "fix" => {
+                let Some(style) = cmd.args.get(2) else {
+                    return Err(args::missing(cmd, "fix ID, group and style"));
+                };
+                if !fixes::STYLES.contains(&style.text.as_str()) {
+                    return Ok(false);
+                }
+                let fix = Fix::parse(cmd, world)?;
+                if fix.style == "freeze"
+                    && self
+                        .fixes
+                        .iter()
+                        .any(|f| f.style == "freeze" && f.id != fix.id)
+                {
+                    return Err(Diagnostic::error_at(style.span, "More than one fix freeze"));
+                }
+                match self.fixes.iter().position(|f| f.id == fix.id) {
+                    Some(k) => {
+                        if self.fixes[k].style != fix.style {
+                            return Err(Diagnostic::error_at(
+                                style.span,
+                                "Replacing a fix, but new style != old style",
+                            ));
+                        }
+                        self.fixes[k] = fix;
+                    }
+                    None => self.fixes.push(fix),
+                }
+                Ok(true)
+            }
+            "unfix" => {
+                let id = cmd.arg(0, "fix ID")?;
+                if let Some(w) = cmd.args.get(1) {
+                    return Err(Diagnostic::error_at(w.span, "Illegal unfix command"));
+                }
+                match self.fixes.iter().position(|f| f.id == id.text) {
+                    Some(k) => {
+                        self.fixes.remove(k);
+                        Ok(true)
+                    }
+                    None => Ok(false),
+                }
+            }
+            _ => Ok(false),
+        }
+    }
+
+    fn pair_style(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
+        let style = cmd.arg(0, "pair style")?;
+        match style.text.as_str() {
+            "granular" => {
+                if let Some(PairStyle::Granular(p)) = &mut self.pair {
+                    return p.settings(cmd);
+                }
+                self.pair = Some(PairStyle::Granular(PairGranular::new(cmd, world.ntypes)?));
+                self.run.ready = false;
+                Ok(())
+            }
+            "none" => {
+                self.pair = None;
+                self.run.ready = false;
+                Ok(())
+            }
+            "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" => {
+                Err(Diagnostic::error_at(
+                    style.span,
+                    format!("pair_style {} is not supported yet", style.text),
+                )
+                .with_help(
+                    "use `pair_style granular` with `pair_coeff * * hooke ...` / `hertz ...`",
+                ))
+            }
+            _ => Err(Diagnostic::error_at(
+                style.span,
+                format!("Unrecognized pair style '{}'", style.text),
+            )
+            .with_help("this engine implements `pair_style granular`")),
+        }
+    }
+
+    fn pair_coeff(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
+        if world.domain.is_none() {
+            return Err(Diagnostic::error_at(
+                cmd.name.span,
+                "Pair_coeff command before simulation box is defined",
+            ));
+        }
+        match &mut self.pair {
+            None => Err(Diagnostic::error_at(
+                cmd.name.span,
+                "Pair_coeff command before pair_style is defined",
+            )),
+            Some(PairStyle::Granular(p)) => {
+                if p.ntypes != world.ntypes {
+                    // pair_style came before create_box: allocate now (LAMMPS allocates
+                    // at the first pair_coeff).
+                    p.ntypes = world.ntypes;
+                    p.coeffs = vec![None; (world.ntypes + 1) * (world.ntypes + 1)];
+                }
+                p.coeff(cmd)
+            }
+        }
+    }
+
+    fn neighbor(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let skin_w = cmd.arg(0, "skin distance")?;
+        let style = cmd.arg(1, "neighbor style (bin)")?;
+        if let Some(w) = cmd.args.get(2) {
+            return Err(Diagnostic::error_at(
+                w.span,
+                "Illegal neighbor command: too many arguments",
+            ));
+        }
+        let skin = args::float(skin_w, "the neighbor skin")?;
+        if skin < 0.0 {
+            return Err(Diagnostic::error_at(
+                skin_w.span,
+                "Illegal neighbor command: skin must be >= 0",
+            ));
+        }
+        match style.text.as_str() {
+            "bin" => {}
+            "nsq" | "multi" | "multi/old" => {
+                return Err(Diagnostic::error_at(
+                    style.span,
+                    format!(
+                        "neighbor style {} is not supported yet (use bin)",
+                        style.text
+                    ),
+                ))
+            }
+            _ => {
+                return Err(args::unknown(
+                    style,
+                    "neighbor",
+                    &["bin", "nsq", "multi", "multi/old"],
+                ))
+            }
+        }
+        self.neigh.skin = Some(skin);
+        Ok(())
+    }
+
+    fn neigh_modify(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
+        let a = &cmd.args;
+        if a.is_empty() {
+            return Err(args::missing(cmd, "keyword"));
+        }
+        let mut k = 0;
+        while k < a.len() {
+            let w = &a[k];
+            let val = || {
+                a.get(k + 1)
+                    .ok_or_else(|| args::missing(cmd, &format!("value for {}", w.text)))
+            };
+            match w.text.as_str() {
+                "every" => {
+                    let v = val()?;
+                    let n = args::int(v, "neigh_modify every")?;
+                    if n <= 0 {
+                        return Err(Diagnostic::error_at(
+                            v.span,
+                            "Illegal neigh_modify command: every must be > 0",
+                        ));
+                    }
+                    self.neigh.every = n;
+                }
+                "delay" => {
+                    let v = val()?;
+                    let n = args::int(v, "neigh_modify delay")?;
+                    if n < 0 {
+                        return Err(Diagnostic::error_at(
+                            v.span,
+                            "Illegal neigh_modify command: delay must be >= 0",
+                        ));
+                    }
+                    self.neigh.delay = n;
+                }
+                "check" => self.neigh.check = args::yes_no(val()?, "neigh_modify check")?,
+                "once" => self.neigh.once = args::yes_no(val()?, "neigh_modify once")?,
+                "one" | "page" => {
+                    let v = val()?;
+                    let n = args::int(v, &format!("neigh_modify {}", w.text))?;
+                    if n <= 0 {
+                        return Err(Diagnostic::error_at(
+                            v.span,
+                            format!("Illegal neigh_modify command: {} must be > 0", w.text),
+                        ));
+                    }
+                    if w.text == "one" {
+                        self.neigh.one = n as usize;
+                    } else {
+                        self.neigh.page = n as usize;
+                    }
+                }
+                "binsize" => {
+                    let v = val()?;
+                    self.neigh.binsize_user = args::float(v, "neigh_modify binsize")?.max(0.0);
+                }
+                "exclude" => {
+                    let v = val()?;
+                    if v.text == "none" {
+                        k += 2;
+                        continue;
+                    }
+                    return Err(Diagnostic::error_at(
+                        w.span,
+                        "neigh_modify exclude is not supported by this engine",
+                    )
+                    .with_help("excluded pairs would change which contacts exist; remove it or use `exclude none`"));
+                }
+                "include" | "cluster" | "collection/type" | "collection/interval" => {
+                    return Err(Diagnostic::error_at(
+                        w.span,
+                        format!("neigh_modify {} is not supported by this engine", w.text),
+                    ))
+                }
+                _ => {
+                    return Err(args::unknown(
+                        w,
+                        "neigh_modify",
+                        &[
+                            "every", "delay", "check", "once", "one", "page", "binsize", "exclude",
+                        ],
+                    ))
+                }
+            }
+            k += 2;
+        }
+        let _ = world;
+        if self.neigh.page < 10 * self.neigh.one {
+            return Err(Diagnostic::error_at(
+                cmd.name.span,
+                "Neighbor page size must be >= 10x the one atom setting",
+            ));
+        }
+        Ok(())
     }
 
     /// Whether a fix with this ID exists (for `f_ID` references and `unfix`).
     pub fn has_fix(&self, id: &str) -> bool {
-        let _ = id;
-        false
+        self.fixes.iter().any(|f| f.id == id)
+    }
+
+    /// `f_ID[i]` (1-based) of a fix with a global vector (setforce, freeze: the force on
+    /// the group before it was reset).
+    pub fn fix_vector(&self, id: &str, i: usize) -> Option<f64> {
+        self.fixes.iter().find(|f| f.id == id)?.vector(i)
+    }
+
+    /// (total neighbours in the pair list, list builds since the last setup, dangerous
+    /// builds) as LAMMPS prints them after a run.
+    pub fn neighbor_stats(&self) -> (usize, u64, u64) {
+        (self.run.list.j.len(), self.run.ncalls, self.run.ndanger)
+    }
+
+    fn skin(&self, world: &World) -> f64 {
+        self.neigh.skin.unwrap_or(world.units.skin)
+    }
+
+    /// Pair init: history layout and the neighbour cutoff (LAMMPS `Pair::init` +
+    /// `Neighbor::init`): cutneighmax = max over type pairs of sqrt(cutsq) + skin.
+    fn init_pair(
+        pair: &mut PairGranular,
+        world: &World,
+        freeze_bit: u32,
+        skin: f64,
+    ) -> Result<f64, Diagnostic> {
+        let n = world.ntypes;
+        let mut dyn_ = vec![0.0f64; n + 1];
+        let mut frz = vec![0.0f64; n + 1];
+        let a = &world.atoms;
+        for i in 0..a.len() {
+            let t = a.type_[i];
+            if t > n {
+                continue;
+            }
+            if a.mask[i] & freeze_bit != 0 {
+                frz[t] = frz[t].max(a.radius[i]);
+            } else {
+                dyn_[t] = dyn_[t].max(a.radius[i]);
+            }
+        }
+        let cutsq = pair.init(&dyn_, &frz)?;
+        let mut cutneighmax: f64 = 0.0;
+        for i in 1..=n {
+            for j in 1..=n {
+                let cutoff = cutsq[i * (n + 1) + j].sqrt();
+                let cut = if cutoff > 0.0 { cutoff + skin } else { 0.0 };
+                cutneighmax = cutneighmax.max(cut);
+            }
+        }
+        Ok(cutneighmax)
+    }
+
+    fn freeze_bit(&self) -> u32 {
+        self.fixes
+            .iter()
+            .find(|f| matches!(f.kind, FixKind::Freeze { .. }))
+            .map(|f| f.group_bit)
+            .unwrap_or(0)
     }
 
     /// Run setup (LAMMPS `Verlet::setup`): neighbour build, forces with history frozen,
     /// fix setup hooks. Called at the start of every `run` without `pre no`.
     pub fn setup(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
-        let _ = (world, flags);
+        let Some(domain) = world.domain.clone() else {
+            return Err(Diagnostic::error(
+                "Run command before simulation box is defined",
+            ));
+        };
+        for d in 0..3 {
+            if matches!(
+                domain.boundary[d][0],
+                super::system::Face::Shrink | super::system::Face::ShrinkMin
+            ) || matches!(
+                domain.boundary[d][1],
+                super::system::Face::Shrink | super::system::Face::ShrinkMin
+            ) {
+                return Err(Diagnostic::error(
+                    "shrink-wrapped boundaries (s, m) are not supported yet",
+                )
+                .with_help("use `boundary p` or `f` on every axis"));
+            }
+        }
+        // --- init ---
+        let skin = self.skin(world);
+        let freeze_bit = self.freeze_bit();
+        let mut cutneighmax = 0.0;
+        let (mut dnum, mut beyond, mut rescale, mut use_history) = (0, false, false, false);
+        if let Some(PairStyle::Granular(pair)) = &mut self.pair {
+            if !world.comm_vel {
+                return Err(
+                    Diagnostic::error("Pair granular requires ghost atoms store velocity")
+                        .with_help("add `comm_modify vel yes` before the run"),
+                );
+            }
+            cutneighmax = Self::init_pair(pair, world, freeze_bit, skin)?;
+            dnum = pair.layout.size;
+            beyond = pair.layout.beyond_contact;
+            rescale = pair.layout.rescale;
+            use_history = dnum > 0 || beyond;
+        }
+        for f in &mut self.fixes {
+            f.init(world)?;
+        }
+        let cutghost = cutneighmax.max(world.comm_cutoff);
+        let dimension = world.dimension;
+
+        // --- setup_pre_exchange: save contact history of the previous run ---
+        let partners =
+            if self.run.ready && self.run.use_history && use_history && self.run.dnum == dnum {
+                Some(self.save_history())
+            } else {
+                None
+            };
+
+        let rs = &mut self.run;
+        rs.dnum = dnum;
+        rs.beyond_contact = beyond;
+        rs.rescale = rescale;
+        rs.use_history = use_history;
+        rs.skin = skin;
+        rs.cutneighmax = cutneighmax;
+        rs.cutghost = cutghost;
+        rs.dt = world.dt;
+        rs.freeze_bit = freeze_bit;
+        rs.natoms = world.atoms.len();
+        rs.ncalls = 0;
+        rs.ndanger = 0;
+
+        pbc(&mut world.atoms, &domain);
+        rs.bins = Some(
+            Bins::setup(
+                &domain,
+                dimension,
+                cutneighmax,
+                cutghost,
+                self.neigh.binsize_user,
+                world.newton_pair,
+            )
+            .map_err(Diagnostic::error)?,
+        );
+        self.exchange(world, &domain)?;
+        // Atom::setup: sort bins from the current cutoff.
+        self.run.sort_binsize = if world.sort_every > 0 {
+            if world.sort_binsize > 0.0 {
+                world.sort_binsize
+            } else {
+                0.5 * cutneighmax
+            }
+        } else {
+            0.0
+        };
+        if world.sort_every > 0 && self.run.sort_binsize > 0.0 {
+            self.sort(world, &domain);
+        }
+        self.borders_and_build(world, &domain)?;
+        self.restore_history(partners.as_ref());
+        self.run.ncalls = 0;
+
+        // --- forces with history frozen ---
+        self.compute_forces(world, flags, false);
+        for f in &mut self.fixes {
+            if f.post_force_in_setup() {
+                f.post_force(&mut world.atoms);
+            }
+        }
+        self.run.ready = true;
         Ok(())
     }
 
     /// One timestep: increments `world.ntimestep`, integrates, rebuilds neighbours when
     /// due, computes forces, applies fixes. `flags` say what this step's output needs.
     pub fn step(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
-        let _ = flags;
+        if !self.run.ready {
+            self.setup(world, flags)?;
+        }
+        let Some(domain) = world.domain.clone() else {
+            return Err(Diagnostic::error(
+                "Run command before simulation box is defined",
+            ));
+        };
         world.ntimestep += 1;
+        let dt = self.run.dt;
+        let ftm2v = world.units.ftm2v;
+        let ntimestep = world.ntimestep;
+        for f in &mut self.fixes {
+            f.initial_integrate(&mut world.atoms, ntimestep, dt, ftm2v, Some(&domain));
+        }
+        if self.decide(world) {
+            let partners = if self.run.use_history {
+                Some(self.save_history())
+            } else {
+                None
+            };
+            pbc(&mut world.atoms, &domain);
+            self.exchange(world, &domain)?;
+            if world.sort_every > 0 && self.run.sort_binsize > 0.0 && ntimestep >= self.run.nextsort
+            {
+                self.sort(world, &domain);
+            }
+            self.borders_and_build(world, &domain)?;
+            self.restore_history(partners.as_ref());
+        } else {
+            self.run.p.load_local(&world.atoms);
+            self.run.comm.forward(&mut self.run.p);
+        }
+        self.compute_forces(world, flags, true);
+        for f in &mut self.fixes {
+            f.post_force(&mut world.atoms);
+        }
+        for f in &mut self.fixes {
+            f.final_integrate(&mut world.atoms, dt, ftm2v);
+        }
         Ok(())
+    }
+
+    /// `Neighbor::decide` + `check_distance`.
+    fn decide(&mut self, world: &World) -> bool {
+        let rs = &mut self.run;
+        rs.ago += 1;
+        let (every, delay) = (self.neigh.every, self.neigh.delay);
+        if rs.ago >= delay && rs.ago % every == 0 {
+            if self.neigh.once {
+                return false;
+            }
+            if !self.neigh.check {
+                return true;
+            }
+            let triggersq = 0.25 * rs.skin * rs.skin;
+            let mut flag = false;
+            for (i, x) in world.atoms.x.iter().enumerate() {
+                let h = rs.xhold.get(i).copied().unwrap_or([f64::INFINITY; 3]);
+                let dx = x[0] - h[0];
+                let dy = x[1] - h[1];
+                let dz = x[2] - h[2];
+                if dx * dx + dy * dy + dz * dz > triggersq {
+                    flag = true;
+                }
+            }
+            if flag && rs.ago == every.max(delay) {
+                rs.ndanger += 1;
+            }
+            flag
+        } else {
+            false
+        }
+    }
+
+    /// `comm->exchange` on one process: atoms outside a non-periodic face are lost (the
+    /// last atom fills the hole, as in LAMMPS).
+    fn exchange(&mut self, world: &mut World, domain: &Domain) -> Result<(), Diagnostic> {
+        let n = world.atoms.len();
+        let mut idx: Vec<usize> = (0..n).collect();
+        let mut nlocal = n;
+        for dim in 0..world.dimension {
+            let (lo, hi) = (domain.lo[dim], domain.hi[dim]);
+            let mut i = 0;
+            while i < nlocal {
+                let c = world.atoms.x[idx[i]][dim];
+                if c < lo || c >= hi {
+                    idx[i] = idx[nlocal - 1];
+                    nlocal -= 1;
+                } else {
+                    i += 1;
+                }
+            }
+        }
+        if nlocal != n {
+            idx.truncate(nlocal);
+            world.atoms.permute(&idx);
+            for f in &mut self.fixes {
+                f.permute(&idx);
+            }
+            return Err(Diagnostic::error(format!(
+                "Lost atoms: original {} current {}",
+                self.run.natoms.max(n),
+                nlocal
+            ))
+            .with_help("an atom left the box through a non-periodic (f) boundary"));
+        }
+        Ok(())
+    }
+
+    /// `Atom::sort`.
+    fn sort(&mut self, world: &mut World, domain: &Domain) {
+        let every = world.sort_every;
+        self.run.nextsort = (world.ntimestep / every) * every + every;
+        if let Some(perm) =
+            neighbor::sort_permutation(&world.atoms, domain, world.dimension, self.run.sort_binsize)
+        {
+            world.atoms.permute(&perm);
+            for f in &mut self.fixes {
+                f.permute(&perm);
+            }
+        }
+    }
+
+    fn borders_and_build(&mut self, world: &World, domain: &Domain) -> Result<(), Diagnostic> {
+        let rs = &mut self.run;
+        rs.p.load_local(&world.atoms);
+        rs.comm
+            .borders(&mut rs.p, domain, world.dimension, rs.cutghost);
+        rs.ago = 0;
+        rs.ncalls += 1;
+        rs.xhold.clear();
+        rs.xhold.extend_from_slice(&world.atoms.x);
+        if let Some(bins) = &mut rs.bins {
+            bins.build(&rs.p, rs.skin, self.neigh.one, &mut rs.list)
+                .map_err(Diagnostic::error)?;
+        }
+        Ok(())
+    }
+
+    /// `FixNeighHistory::pre_exchange`: copy every touching slot into per-owner partner
+    /// lists keyed by tag; the partner side gets the negated values (rescale variants keep
+    /// the sign of the stored contact radius).
+    fn save_history(&self) -> (Partners, Vec<f64>) {
+        let rs = &self.run;
+        let dnum = rs.dnum;
+        let p = &rs.p;
+        let mut partners: Partners = HashMap::new();
+        let mut values: Vec<f64> = Vec::new();
+        let nlocal = p.nlocal;
+        let mut ghost_side: Vec<(usize, usize)> = Vec::new();
+        if rs.list.first.len() != nlocal + 1 {
+            return (partners, values);
+        }
+        for i in 0..nlocal {
+            for slot in rs.list.first[i]..rs.list.first[i + 1] {
+                if !rs.touch.get(slot).copied().unwrap_or(false) {
+                    continue;
+                }
+                let j = rs.list.j[slot] as usize;
+                let h = &rs.hist[slot * dnum..slot * dnum + dnum];
+                let k = values.len();
+                values.extend_from_slice(h);
+                partners.entry(p.tag[i]).or_default().push((p.tag[j], k));
+                if j < nlocal {
+                    let k2 = values.len();
+                    for (c, &v) in h.iter().enumerate() {
+                        values.push(if rs.rescale && c == 3 { v } else { -v });
+                    }
+                    partners.entry(p.tag[j]).or_default().push((p.tag[i], k2));
+                } else if rs.newton {
+                    ghost_side.push((slot, i));
+                }
+            }
+        }
+        // Newton on: ghost partners arrive after the owners' own entries.
+        for (slot, i) in ghost_side {
+            let j = rs.list.j[slot] as usize;
+            let h = &rs.hist[slot * dnum..slot * dnum + dnum];
+            let k2 = values.len();
+            for (c, &v) in h.iter().enumerate() {
+                values.push(if rs.rescale && c == 3 { v } else { -v });
+            }
+            partners.entry(p.tag[j]).or_default().push((p.tag[i], k2));
+        }
+        (partners, values)
+    }
+
+    /// `FixNeighHistory::post_neighbor`: restore values for slots touching at build time
+    /// (every slot for JKR), zero the rest.
+    fn restore_history(&mut self, saved: Option<&(Partners, Vec<f64>)>) {
+        let rs = &mut self.run;
+        let dnum = rs.dnum;
+        let nslots = rs.list.j.len();
+        rs.hist.clear();
+        rs.hist.resize(nslots * dnum, 0.0);
+        rs.touch.clear();
+        rs.touch.resize(nslots, false);
+        let Some((partners, values)) = saved else {
+            return;
+        };
+        let p = &rs.p;
+        for i in 0..p.nlocal {
+            let Some(plist) = partners.get(&p.tag[i]) else {
+                continue;
+            };
+            for slot in rs.list.first[i]..rs.list.first[i + 1] {
+                if !(rs.list.touch_bit[slot] || rs.beyond_contact) {
+                    continue;
+                }
+                let jtag = p.tag[rs.list.j[slot] as usize];
+                if let Some(&(_, k)) = plist.iter().find(|(t, _)| *t == jtag) {
+                    rs.touch[slot] = true;
+                    rs.hist[slot * dnum..slot * dnum + dnum].copy_from_slice(&values[k..k + dnum]);
+                }
+            }
+        }
+    }
+
+    fn compute_forces(&mut self, world: &mut World, flags: ForceFlags, history_update: bool) {
+        let newton = world.newton_pair;
+        let rs = &mut self.run;
+        rs.newton = newton;
+        let nall = rs.p.nall();
+        rs.acc.clear(nall, flags.virial_global, flags.virial_atom);
+        if let Some(PairStyle::Granular(pair)) = &self.pair {
+            let ctx = ComputeCtx {
+                dt: rs.dt,
+                history_update,
+                newton_pair: newton,
+                freeze_group_bit: rs.freeze_bit,
+            };
+            pair.compute(
+                &rs.p,
+                &rs.list,
+                &mut rs.hist,
+                &mut rs.touch,
+                &ctx,
+                &mut rs.acc,
+            );
+        }
+        if newton {
+            rs.comm.reverse(&mut rs.acc);
+        }
+        let nlocal = rs.p.nlocal;
+        let atoms: &mut Atoms = &mut world.atoms;
+        atoms.f[..nlocal].copy_from_slice(&rs.acc.f[..nlocal]);
+        atoms.torque[..nlocal].copy_from_slice(&rs.acc.torque[..nlocal]);
+        if flags.virial_global {
+            rs.virial = rs.acc.virial;
+        }
+        if flags.virial_atom {
+            if newton {
+                rs.comm.reverse_vatom(&mut rs.acc.vatom);
+            }
+            rs.vatom.clear();
+            rs.vatom.extend_from_slice(&rs.acc.vatom[..nlocal]);
+        }
     }
 
     /// Global virial of the last force computation that asked for it, LAMMPS order
     /// xx yy zz xy xz yz (Σ over pairs of d_a·F_b).
     pub fn virial_global(&self) -> [f64; 6] {
-        [0.0; 6]
+        self.run.virial
     }
 
     /// Per-atom virial (local order) of the last force computation that asked for it.
     pub fn virial_atom(&self) -> &[[f64; 6]] {
-        &[]
+        &self.run.vatom
     }
 
     /// `compute contact/atom`: for each local atom, the number of atoms j with
-    /// r_ij ≤ r_i + r_j, counted for pairs whose i is in `group_bit`.
+    /// r_ij ≤ r_i + r_j, counted for pairs whose i is in `group_bit` (both i and j are
+    /// incremented), from a fresh half list of the current positions.
     pub fn contact_counts(&self, world: &World, group_bit: u32) -> Vec<f64> {
-        let _ = group_bit;
-        vec![0.0; world.atoms.len()]
+        let n = world.atoms.len();
+        let mut counts = vec![0.0; n];
+        let Some(domain) = &world.domain else {
+            return counts;
+        };
+        let (cutneighmax, skin) = if self.run.ready {
+            (self.run.cutneighmax, self.run.skin)
+        } else {
+            let skin = self.skin(world);
+            match &self.pair {
+                Some(PairStyle::Granular(p)) => {
+                    let mut p = p.clone();
+                    match Self::init_pair(&mut p, world, self.freeze_bit(), skin) {
+                        Ok(c) => (c, skin),
+                        Err(_) => return counts,
+                    }
+                }
+                None => return counts,
+            }
+        };
+        let cutghost = cutneighmax.max(world.comm_cutoff);
+        let mut p = Particles::default();
+        p.load_local(&world.atoms);
+        let mut comm = Comm::default();
+        comm.borders(&mut p, domain, world.dimension, cutghost);
+        let newton = world.newton_pair;
+        let Ok(mut bins) = Bins::setup(
+            domain,
+            world.dimension,
+            cutneighmax,
+            cutghost,
+            self.neigh.binsize_user,
+            newton,
+        ) else {
+            return counts;
+        };
+        let mut list = NeighList::default();
+        if bins.build(&p, skin, usize::MAX, &mut list).is_err() {
+            return counts;
+        }
+        let mut all = vec![0.0; p.nall()];
+        for i in 0..p.nlocal {
+            if p.mask[i] & group_bit == 0 {
+                continue;
+            }
+            for slot in list.first[i]..list.first[i + 1] {
+                let j = list.j[slot] as usize;
+                let dx = p.x[i][0] - p.x[j][0];
+                let dy = p.x[i][1] - p.x[j][1];
+                let dz = p.x[i][2] - p.x[j][2];
+                let rsq = dx * dx + dy * dy + dz * dz;
+                let radsum = p.radius[i] + p.radius[j];
+                if rsq <= radsum * radsum {
+                    all[i] += 1.0;
+                    all[j] += 1.0;
+                }
+            }
+        }
+        if newton {
+            comm.reverse_counts(&mut all);
+        }
+        counts.copy_from_slice(&all[..n]);
+        counts
+    }
+}
+
+/// `Domain::pbc`: wrap owned atoms into periodic dimensions, updating image flags.
+fn pbc(atoms: &mut Atoms, domain: &Domain) {
+    for i in 0..atoms.len() {
+        for d in 0..3 {
+            if !domain.periodic(d) {
+                continue;
+            }
+            let (lo, hi, period) = (domain.lo[d], domain.hi[d], domain.len(d));
+            if atoms.x[i][d] < lo {
+                atoms.x[i][d] += period;
+                atoms.image[i][d] -= 1;
+            }
+            if atoms.x[i][d] >= hi {
+                atoms.x[i][d] -= period;
+                atoms.x[i][d] = atoms.x[i][d].max(lo);
+                atoms.image[i][d] += 1;
+            }
+        }
     }
 }

@@ -1,0 +1,663 @@
+//! The time-integration and force-modifying fixes of the physics side, with LAMMPS 2021
+//! semantics: `nve/sphere`, `nve`, `enforce2d`, `setforce`, `move linear|wiggle`,
+//! `freeze`, `viscous`.
+
+use std::collections::HashMap;
+
+use super::args;
+use crate::command::Command;
+use crate::diag::Diagnostic;
+use crate::engine::system::Atoms;
+use crate::engine::world::World;
+
+#[derive(Clone, Debug)]
+pub enum MoveStyle {
+    /// Prescribed velocity per component (None = NULL: integrated).
+    Linear { v: [Option<f64>; 3] },
+    /// Amplitude per component and angular frequency 2π/period.
+    Wiggle { amp: [Option<f64>; 3], omega: f64 },
+}
+
+#[derive(Clone, Debug)]
+pub enum FixKind {
+    /// Inertia prefactor 0.4, or 0.5 with `disc`.
+    NveSphere {
+        inertia: f64,
+    },
+    Nve,
+    Enforce2d,
+    SetForce {
+        value: [Option<f64>; 3],
+        foriginal: [f64; 3],
+    },
+    Move {
+        style: MoveStyle,
+        time_origin: i64,
+        /// Unwrapped position at creation, by atom tag (LAMMPS `xoriginal`).
+        x0_by_tag: HashMap<i64, [f64; 3]>,
+        /// The same in the current local order (rebuilt at run setup, permuted on sort).
+        x0: Vec<[f64; 3]>,
+    },
+    Freeze {
+        foriginal: [f64; 3],
+    },
+    /// Drag coefficient per type (index 0 unused).
+    Viscous {
+        gamma: Vec<f64>,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub struct Fix {
+    pub id: String,
+    pub group_bit: u32,
+    pub style: String,
+    pub kind: FixKind,
+}
+
+/// Styles this side implements.
+pub const STYLES: &[&str] = &[
+    "nve/sphere",
+    "nve",
+    "enforce2d",
+    "setforce",
+    "move",
+    "freeze",
+    "viscous",
+];
+
+fn xyz_or_null(w: &crate::command::Word, what: &str) -> Result<Option<f64>, Diagnostic> {
+    if w.text == "NULL" {
+        return Ok(None);
+    }
+    if w.text.starts_with("v_") {
+        return Err(Diagnostic::error_at(
+            w.span,
+            format!(
+                "{what}: variable references ('{}') are not supported yet",
+                w.text
+            ),
+        )
+        .with_help("give a constant or NULL"));
+    }
+    args::float(w, what).map(Some)
+}
+
+/// Unwrapped coordinates (LAMMPS `Domain::unmap`).
+fn unmap(world: &World, i: usize) -> [f64; 3] {
+    let x = world.atoms.x[i];
+    let img = world.atoms.image[i];
+    match &world.domain {
+        Some(d) => [
+            x[0] + img[0] as f64 * d.len(0),
+            x[1] + img[1] as f64 * d.len(1),
+            x[2] + img[2] as f64 * d.len(2),
+        ],
+        None => x,
+    }
+}
+
+impl Fix {
+    /// Parse `fix ID group style args...` for one of [`STYLES`].
+    pub fn parse(cmd: &Command, world: &World) -> Result<Fix, Diagnostic> {
+        let a = &cmd.args;
+        let id = a.first().ok_or_else(|| args::missing(cmd, "fix ID"))?;
+        let group = a.get(1).ok_or_else(|| args::missing(cmd, "group ID"))?;
+        let style = a.get(2).ok_or_else(|| args::missing(cmd, "fix style"))?;
+        if !id.text.chars().all(|c| c.is_alphanumeric() || c == '_') {
+            return Err(Diagnostic::error_at(
+                id.span,
+                "Fix ID must be alphanumeric or underscore characters",
+            ));
+        }
+        let group_bit = args::group_bit(world, group)?;
+        let rest = &a[3..];
+        let need_box = || -> Result<(), Diagnostic> {
+            if world.domain.is_none() {
+                Err(Diagnostic::error_at(
+                    cmd.name.span,
+                    "Fix command before simulation box is defined",
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        need_box()?;
+        let no_more = |k: usize| -> Result<(), Diagnostic> {
+            match rest.get(k) {
+                Some(w) => Err(Diagnostic::error_at(
+                    w.span,
+                    format!(
+                        "Illegal fix {} command: unexpected argument '{}'",
+                        style.text, w.text
+                    ),
+                )),
+                None => Ok(()),
+            }
+        };
+        let kind = match style.text.as_str() {
+            "nve/sphere" => {
+                let mut inertia = 0.4;
+                let mut k = 0;
+                while k < rest.len() {
+                    let w = &rest[k];
+                    match w.text.as_str() {
+                        "disc" => {
+                            if world.dimension != 2 {
+                                return Err(Diagnostic::error_at(
+                                    w.span,
+                                    "Fix nve/sphere disc requires 2d simulation",
+                                ));
+                            }
+                            inertia = 0.5;
+                            k += 1;
+                        }
+                        "update" => {
+                            return Err(Diagnostic::error_at(
+                                w.span,
+                                "fix nve/sphere update dipole is not supported (atom style sphere has no dipole)",
+                            ))
+                        }
+                        _ => return Err(args::unknown(w, "fix nve/sphere", &["disc", "update"])),
+                    }
+                }
+                FixKind::NveSphere { inertia }
+            }
+            "nve" => {
+                no_more(0)?;
+                FixKind::Nve
+            }
+            "enforce2d" => {
+                no_more(0)?;
+                if world.dimension != 2 {
+                    return Err(Diagnostic::error_at(
+                        style.span,
+                        "Cannot use fix enforce2d with 3d simulation",
+                    ));
+                }
+                FixKind::Enforce2d
+            }
+            "setforce" => {
+                if rest.len() < 3 {
+                    return Err(args::missing(cmd, "fx fy fz"));
+                }
+                let value = [
+                    xyz_or_null(&rest[0], "fix setforce fx")?,
+                    xyz_or_null(&rest[1], "fix setforce fy")?,
+                    xyz_or_null(&rest[2], "fix setforce fz")?,
+                ];
+                if let Some(w) = rest.get(3) {
+                    if w.text == "region" {
+                        return Err(Diagnostic::error_at(
+                            w.span,
+                            "fix setforce region is not supported yet",
+                        ));
+                    }
+                    return Err(args::unknown(w, "fix setforce", &["region"]));
+                }
+                FixKind::SetForce {
+                    value,
+                    foriginal: [0.0; 3],
+                }
+            }
+            "freeze" => {
+                no_more(0)?;
+                FixKind::Freeze {
+                    foriginal: [0.0; 3],
+                }
+            }
+            "viscous" => {
+                let g = rest.first().ok_or_else(|| args::missing(cmd, "gamma"))?;
+                let gamma_one = args::float(g, "fix viscous gamma")?;
+                let ntypes = world.ntypes.max(1);
+                let mut gamma = vec![gamma_one; ntypes + 1];
+                let mut k = 1;
+                while k < rest.len() {
+                    let w = &rest[k];
+                    if w.text != "scale" {
+                        return Err(args::unknown(w, "fix viscous", &["scale"]));
+                    }
+                    if k + 2 >= rest.len() {
+                        return Err(args::missing(cmd, "scale type factor"));
+                    }
+                    let t = args::int(&rest[k + 1], "fix viscous scale type")?;
+                    if t <= 0 || t as usize > ntypes {
+                        return Err(Diagnostic::error_at(
+                            rest[k + 1].span,
+                            format!(
+                                "Illegal fix viscous command: type {t} out of range 1-{ntypes}"
+                            ),
+                        ));
+                    }
+                    let s = args::float(&rest[k + 2], "fix viscous scale factor")?;
+                    gamma[t as usize] = gamma_one * s;
+                    k += 3;
+                }
+                FixKind::Viscous { gamma }
+            }
+            "move" => Self::parse_move(cmd, world, rest, group_bit)?,
+            _ => unreachable_style(style)?,
+        };
+        Ok(Fix {
+            id: id.text.clone(),
+            group_bit,
+            style: style.text.clone(),
+            kind,
+        })
+    }
+
+    fn parse_move(
+        cmd: &Command,
+        world: &World,
+        rest: &[crate::command::Word],
+        group_bit: u32,
+    ) -> Result<FixKind, Diagnostic> {
+        let m = rest
+            .first()
+            .ok_or_else(|| args::missing(cmd, "move style"))?;
+        let (mut style, mut k) = match m.text.as_str() {
+            "linear" => {
+                if rest.len() < 4 {
+                    return Err(args::missing(cmd, "Vx Vy Vz"));
+                }
+                let v = [
+                    xyz_or_null(&rest[1], "fix move linear Vx")?,
+                    xyz_or_null(&rest[2], "fix move linear Vy")?,
+                    xyz_or_null(&rest[3], "fix move linear Vz")?,
+                ];
+                (MoveStyle::Linear { v }, 4)
+            }
+            "wiggle" => {
+                if rest.len() < 5 {
+                    return Err(args::missing(cmd, "Ax Ay Az period"));
+                }
+                let amp = [
+                    xyz_or_null(&rest[1], "fix move wiggle Ax")?,
+                    xyz_or_null(&rest[2], "fix move wiggle Ay")?,
+                    xyz_or_null(&rest[3], "fix move wiggle Az")?,
+                ];
+                let period = args::float(&rest[4], "fix move wiggle period")?;
+                if period <= 0.0 {
+                    return Err(Diagnostic::error_at(
+                        rest[4].span,
+                        "Illegal fix move command: period must be > 0",
+                    ));
+                }
+                (
+                    MoveStyle::Wiggle {
+                        amp,
+                        omega: std::f64::consts::TAU / period,
+                    },
+                    5,
+                )
+            }
+            "rotate" | "variable" => {
+                return Err(Diagnostic::error_at(
+                    m.span,
+                    format!("fix move {} is not supported yet", m.text),
+                )
+                .with_help("supported: linear, wiggle"))
+            }
+            _ => {
+                return Err(args::unknown(
+                    m,
+                    "fix move",
+                    &["linear", "wiggle", "rotate", "variable"],
+                ))
+            }
+        };
+        let mut scale = true;
+        while k < rest.len() {
+            let w = &rest[k];
+            if w.text != "units" {
+                return Err(args::unknown(w, "fix move", &["units"]));
+            }
+            let u = rest
+                .get(k + 1)
+                .ok_or_else(|| args::missing(cmd, "box or lattice"))?;
+            scale = match u.text.as_str() {
+                "box" => false,
+                "lattice" => true,
+                _ => return Err(args::unknown(u, "fix move units", &["box", "lattice"])),
+            };
+            k += 2;
+        }
+        if world.dimension == 2 {
+            let z = match &style {
+                MoveStyle::Linear { v } => v[2],
+                MoveStyle::Wiggle { amp, .. } => amp[2],
+            };
+            if matches!(z, Some(z) if z != 0.0) {
+                let which = if matches!(style, MoveStyle::Linear { .. }) {
+                    "linear"
+                } else {
+                    "wiggle"
+                };
+                return Err(Diagnostic::error_at(
+                    rest.get(3).map(|w| w.span).unwrap_or(m.span),
+                    format!("Fix move cannot set {which} z motion for 2d problem"),
+                ));
+            }
+        }
+        if scale {
+            let s = world.lattice_spacing;
+            let vals = match &mut style {
+                MoveStyle::Linear { v } => v,
+                MoveStyle::Wiggle { amp, .. } => amp,
+            };
+            for d in 0..3 {
+                if let Some(x) = vals[d].as_mut() {
+                    *x *= s[d];
+                }
+            }
+        }
+        let mut x0_by_tag = HashMap::new();
+        for i in 0..world.atoms.len() {
+            if world.atoms.mask[i] & group_bit != 0 {
+                x0_by_tag.insert(world.atoms.tag[i], unmap(world, i));
+            }
+        }
+        Ok(FixKind::Move {
+            style,
+            time_origin: world.ntimestep,
+            x0_by_tag,
+            x0: Vec::new(),
+        })
+    }
+
+    /// Per-run init: re-derive local-order data.
+    pub fn init(&mut self, world: &World) -> Result<(), Diagnostic> {
+        match &mut self.kind {
+            FixKind::NveSphere { .. } => {
+                for i in 0..world.atoms.len() {
+                    if world.atoms.mask[i] & self.group_bit != 0 && world.atoms.radius[i] == 0.0 {
+                        return Err(Diagnostic::error(format!(
+                            "Fix nve/sphere requires extended particles (atom {} has radius 0)",
+                            world.atoms.tag[i]
+                        )));
+                    }
+                }
+            }
+            FixKind::Move { x0_by_tag, x0, .. } => {
+                x0.clear();
+                for i in 0..world.atoms.len() {
+                    // Atoms created after the fix get their current position (LAMMPS
+                    // set_arrays); others outside the group never use theirs.
+                    let v = x0_by_tag
+                        .get(&world.atoms.tag[i])
+                        .copied()
+                        .unwrap_or_else(|| unmap(world, i));
+                    x0.push(v);
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Reorder local-order data after atoms were permuted (new k = old perm[k]).
+    pub fn permute(&mut self, perm: &[usize]) {
+        if let FixKind::Move { x0, .. } = &mut self.kind {
+            let old = std::mem::take(x0);
+            x0.extend(
+                perm.iter()
+                    .map(|&i| old.get(i).copied().unwrap_or([0.0; 3])),
+            );
+        }
+    }
+
+    pub fn initial_integrate(
+        &mut self,
+        atoms: &mut Atoms,
+        ntimestep: i64,
+        dt: f64,
+        ftm2v: f64,
+        domain: Option<&crate::engine::system::Domain>,
+    ) {
+        let dtv = dt;
+        let dtf = 0.5 * dt * ftm2v;
+        let bit = self.group_bit;
+        let n = atoms.len();
+        match &mut self.kind {
+            FixKind::NveSphere { inertia } => {
+                let dtfrotate = dtf / *inertia;
+                for i in 0..n {
+                    if atoms.mask[i] & bit == 0 {
+                        continue;
+                    }
+                    let dtfm = dtf / atoms.rmass[i];
+                    for d in 0..3 {
+                        atoms.v[i][d] += dtfm * atoms.f[i][d];
+                    }
+                    for d in 0..3 {
+                        atoms.x[i][d] += dtv * atoms.v[i][d];
+                    }
+                    let r = atoms.radius[i];
+                    let dtirotate = dtfrotate / (r * r * atoms.rmass[i]);
+                    for d in 0..3 {
+                        atoms.omega[i][d] += dtirotate * atoms.torque[i][d];
+                    }
+                }
+            }
+            FixKind::Nve => {
+                for i in 0..n {
+                    if atoms.mask[i] & bit == 0 {
+                        continue;
+                    }
+                    let dtfm = dtf / atoms.rmass[i];
+                    for d in 0..3 {
+                        atoms.v[i][d] += dtfm * atoms.f[i][d];
+                    }
+                    for d in 0..3 {
+                        atoms.x[i][d] += dtv * atoms.v[i][d];
+                    }
+                }
+            }
+            FixKind::Move {
+                style,
+                time_origin,
+                x0,
+                ..
+            } => {
+                let delta = (ntimestep - *time_origin) as f64 * dt;
+                let (vals, wiggle) = match style {
+                    MoveStyle::Linear { v } => (*v, None),
+                    MoveStyle::Wiggle { amp, omega } => {
+                        let arg = *omega * delta;
+                        (*amp, Some((*omega, arg.sin(), arg.cos())))
+                    }
+                };
+                for i in 0..n {
+                    if atoms.mask[i] & bit == 0 {
+                        continue;
+                    }
+                    let xold = atoms.x[i];
+                    let x0i = x0.get(i).copied().unwrap_or(xold);
+                    for d in 0..3 {
+                        match (vals[d], wiggle) {
+                            (Some(vd), None) => {
+                                atoms.v[i][d] = vd;
+                                atoms.x[i][d] = x0i[d] + vd * delta;
+                            }
+                            (Some(ad), Some((om, sine, cosine))) => {
+                                atoms.v[i][d] = ad * om * cosine;
+                                atoms.x[i][d] = x0i[d] + ad * sine;
+                            }
+                            (None, _) => {
+                                let dtfm = dtf / atoms.rmass[i];
+                                atoms.v[i][d] += dtfm * atoms.f[i][d];
+                                atoms.x[i][d] += dtv * atoms.v[i][d];
+                            }
+                        }
+                    }
+                    if let Some(dom) = domain {
+                        remap_near(&mut atoms.x[i], &xold, dom);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// post_force (also run by the setup of each run).
+    pub fn post_force(&mut self, atoms: &mut Atoms) {
+        let bit = self.group_bit;
+        let n = atoms.len();
+        match &mut self.kind {
+            FixKind::Enforce2d => {
+                for i in 0..n {
+                    if atoms.mask[i] & bit != 0 {
+                        atoms.v[i][2] = 0.0;
+                        atoms.f[i][2] = 0.0;
+                        atoms.omega[i][0] = 0.0;
+                        atoms.omega[i][1] = 0.0;
+                        atoms.torque[i][0] = 0.0;
+                        atoms.torque[i][1] = 0.0;
+                    }
+                }
+            }
+            FixKind::SetForce { value, foriginal } => {
+                *foriginal = [0.0; 3];
+                for i in 0..n {
+                    if atoms.mask[i] & bit != 0 {
+                        for d in 0..3 {
+                            foriginal[d] += atoms.f[i][d];
+                        }
+                        for d in 0..3 {
+                            if let Some(v) = value[d] {
+                                atoms.f[i][d] = v;
+                            }
+                        }
+                    }
+                }
+            }
+            FixKind::Freeze { foriginal } => {
+                *foriginal = [0.0; 3];
+                for i in 0..n {
+                    if atoms.mask[i] & bit != 0 {
+                        for d in 0..3 {
+                            foriginal[d] += atoms.f[i][d];
+                        }
+                        atoms.f[i] = [0.0; 3];
+                        atoms.torque[i] = [0.0; 3];
+                    }
+                }
+            }
+            FixKind::Viscous { gamma } => {
+                for i in 0..n {
+                    if atoms.mask[i] & bit != 0 {
+                        let drag = gamma.get(atoms.type_[i]).copied().unwrap_or(0.0);
+                        for d in 0..3 {
+                            atoms.f[i][d] -= drag * atoms.v[i][d];
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// Whether this fix has a setup() that re-runs post_force.
+    pub fn post_force_in_setup(&self) -> bool {
+        matches!(
+            self.kind,
+            FixKind::Enforce2d
+                | FixKind::SetForce { .. }
+                | FixKind::Freeze { .. }
+                | FixKind::Viscous { .. }
+        )
+    }
+
+    pub fn final_integrate(&mut self, atoms: &mut Atoms, dt: f64, ftm2v: f64) {
+        let dtf = 0.5 * dt * ftm2v;
+        let bit = self.group_bit;
+        let n = atoms.len();
+        match &self.kind {
+            FixKind::NveSphere { inertia } => {
+                let dtfrotate = dtf / *inertia;
+                for i in 0..n {
+                    if atoms.mask[i] & bit == 0 {
+                        continue;
+                    }
+                    let dtfm = dtf / atoms.rmass[i];
+                    for d in 0..3 {
+                        atoms.v[i][d] += dtfm * atoms.f[i][d];
+                    }
+                    let r = atoms.radius[i];
+                    let dtirotate = dtfrotate / (r * r * atoms.rmass[i]);
+                    for d in 0..3 {
+                        atoms.omega[i][d] += dtirotate * atoms.torque[i][d];
+                    }
+                }
+            }
+            FixKind::Nve => {
+                for i in 0..n {
+                    if atoms.mask[i] & bit == 0 {
+                        continue;
+                    }
+                    let dtfm = dtf / atoms.rmass[i];
+                    for d in 0..3 {
+                        atoms.v[i][d] += dtfm * atoms.f[i][d];
+                    }
+                }
+            }
+            FixKind::Move { style, .. } => {
+                let vals = match style {
+                    MoveStyle::Linear { v } => *v,
+                    MoveStyle::Wiggle { amp, .. } => *amp,
+                };
+                for i in 0..n {
+                    if atoms.mask[i] & bit == 0 {
+                        continue;
+                    }
+                    for d in 0..3 {
+                        if vals[d].is_none() {
+                            let dtfm = dtf / atoms.rmass[i];
+                            atoms.v[i][d] += dtfm * atoms.f[i][d];
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// Global vector of the fix (`f_ID[i]`, 1-based), where LAMMPS defines one.
+    pub fn vector(&self, i: usize) -> Option<f64> {
+        match &self.kind {
+            FixKind::SetForce { foriginal, .. } | FixKind::Freeze { foriginal } => {
+                foriginal.get(i.checked_sub(1)?).copied()
+            }
+            _ => None,
+        }
+    }
+}
+
+fn unreachable_style(style: &crate::command::Word) -> Result<FixKind, Diagnostic> {
+    Err(args::unknown(style, "fix (physics)", STYLES))
+}
+
+/// LAMMPS `Domain::remap_near`: move `xnew` to the periodic image closest to `xold`.
+fn remap_near(xnew: &mut [f64; 3], xold: &[f64; 3], dom: &crate::engine::system::Domain) {
+    for d in 0..3 {
+        if !dom.periodic(d) {
+            continue;
+        }
+        let period = dom.len(d);
+        let half = 0.5 * period;
+        if xnew[d] - xold[d] > period {
+            let n = ((xnew[d] - xold[d]) / period) as i64;
+            xnew[d] -= n as f64 * period;
+        }
+        while xnew[d] - xold[d] > half {
+            xnew[d] -= period;
+        }
+        if xold[d] - xnew[d] > period {
+            let n = ((xold[d] - xnew[d]) / period) as i64;
+            xnew[d] += n as f64 * period;
+        }
+        while xold[d] - xnew[d] > half {
+            xnew[d] += period;
+        }
+    }
+}

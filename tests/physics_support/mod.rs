@@ -1,0 +1,451 @@
+//! Test harness for the physics side: one description of a small system becomes both a
+//! World built by hand (the setup side is another helper's) and a LAMMPS deck; the deck is
+//! run with Debian's `lmp` into a temporary directory and its `%.17g` dump is compared with
+//! the engine's state at the same steps.
+
+#![allow(dead_code)]
+
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::process::Command as Proc;
+
+use lmp_rs::command::{Command, Word};
+use lmp_rs::diag::Span;
+use lmp_rs::engine::physics::{ForceFlags, Physics};
+use lmp_rs::engine::system::{Domain, Face, Units};
+use lmp_rs::engine::world::World;
+
+#[derive(Clone, Debug)]
+pub struct Particle {
+    pub type_: usize,
+    pub x: [f64; 3],
+    pub diameter: f64,
+    pub density: f64,
+    pub v: [f64; 3],
+    pub omega: [f64; 3],
+}
+
+impl Particle {
+    pub fn new(x: [f64; 3], diameter: f64, density: f64) -> Self {
+        Particle {
+            type_: 1,
+            x,
+            diameter,
+            density,
+            v: [0.0; 3],
+            omega: [0.0; 3],
+        }
+    }
+    pub fn vel(mut self, v: [f64; 3]) -> Self {
+        self.v = v;
+        self
+    }
+    pub fn spin(mut self, w: [f64; 3]) -> Self {
+        self.omega = w;
+        self
+    }
+    pub fn of_type(mut self, t: usize) -> Self {
+        self.type_ = t;
+        self
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Case {
+    pub name: String,
+    pub dimension: usize,
+    /// e.g. "p p p"
+    pub boundary: String,
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+    pub ntypes: usize,
+    pub newton: bool,
+    /// `atom_modify sort N binsize` (None: LAMMPS default 1000 / half cutoff).
+    pub sort: Option<(i64, f64)>,
+    pub particles: Vec<Particle>,
+    /// Groups by atom ID (IDs are 1-based creation order).
+    pub groups: Vec<(String, Vec<usize>)>,
+    /// pair_style, pair_coeff, neighbor, neigh_modify and fix lines, in deck order.
+    pub physics: Vec<String>,
+    pub dt: f64,
+    pub steps: i64,
+    pub dump_every: i64,
+    /// Also compare the per-atom virial (dumped as `compute stress/atom NULL virial`).
+    pub virial: bool,
+}
+
+impl Case {
+    pub fn new(name: &str, dimension: usize) -> Self {
+        Case {
+            name: name.into(),
+            dimension,
+            boundary: "p p p".into(),
+            lo: [-0.05, -0.05, -0.001],
+            hi: [0.05, 0.05, 0.001],
+            ntypes: 1,
+            newton: true,
+            sort: None,
+            particles: Vec::new(),
+            groups: Vec::new(),
+            physics: Vec::new(),
+            dt: 1e-6,
+            steps: 100,
+            dump_every: 10,
+            virial: false,
+        }
+    }
+
+    pub fn deck(&self, dump: &str) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "units si\ndimension {}\natom_style sphere",
+            self.dimension
+        );
+        let _ = writeln!(s, "boundary {}", self.boundary);
+        let _ = writeln!(s, "newton {}", if self.newton { "on" } else { "off" });
+        let _ = writeln!(s, "comm_modify vel yes");
+        match self.sort {
+            Some((n, b)) => {
+                let _ = writeln!(s, "atom_modify map array sort {n} {b:e}");
+            }
+            None => {
+                let _ = writeln!(s, "atom_modify map array");
+            }
+        }
+        let _ = writeln!(
+            s,
+            "region box block {:e} {:e} {:e} {:e} {:e} {:e} units box",
+            self.lo[0], self.hi[0], self.lo[1], self.hi[1], self.lo[2], self.hi[2]
+        );
+        let _ = writeln!(s, "create_box {} box", self.ntypes);
+        for p in &self.particles {
+            let _ = writeln!(
+                s,
+                "create_atoms {} single {:e} {:e} {:e} units box",
+                p.type_, p.x[0], p.x[1], p.x[2]
+            );
+        }
+        for (k, p) in self.particles.iter().enumerate() {
+            let id = k + 1;
+            let _ = writeln!(
+                s,
+                "set atom {id} diameter {:e} density {:e}",
+                p.diameter, p.density
+            );
+            if self.dimension == 3 {
+                let _ = writeln!(
+                    s,
+                    "set atom {id} vx {:e} vy {:e} vz {:e}",
+                    p.v[0], p.v[1], p.v[2]
+                );
+                let _ = writeln!(
+                    s,
+                    "set atom {id} omega {:e} {:e} {:e}",
+                    p.omega[0], p.omega[1], p.omega[2]
+                );
+            } else {
+                let _ = writeln!(s, "set atom {id} vx {:e} vy {:e}", p.v[0], p.v[1]);
+                let _ = writeln!(s, "set atom {id} omega 0 0 {:e}", p.omega[2]);
+            }
+        }
+        for (g, ids) in &self.groups {
+            let list: Vec<String> = ids.iter().map(|i| i.to_string()).collect();
+            let _ = writeln!(s, "group {g} id {}", list.join(" "));
+        }
+        for l in &self.physics {
+            let _ = writeln!(s, "{l}");
+        }
+        let _ = writeln!(s, "timestep {:e}", self.dt);
+        let mut cols = String::from("id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz");
+        if self.virial {
+            let _ = writeln!(s, "compute s all stress/atom NULL virial");
+            cols.push_str(" c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]");
+        }
+        let _ = writeln!(s, "dump d all custom {} {dump} {cols}", self.dump_every);
+        let _ = writeln!(s, "dump_modify d format float %.17g sort id");
+        let _ = writeln!(s, "thermo {}", self.steps);
+        let _ = writeln!(s, "run {}", self.steps);
+        s
+    }
+
+    /// The same system as a World built by hand, with the physics lines already handed to
+    /// the engine.
+    pub fn build(&self) -> (World, Physics) {
+        let mut w = World::new();
+        w.units = Units::si();
+        w.dt = w.units.dt;
+        w.dimension = self.dimension;
+        let faces: Vec<Face> = self
+            .boundary
+            .split_whitespace()
+            .map(|b| match b {
+                "p" => Face::Periodic,
+                "f" => Face::Fixed,
+                "s" => Face::Shrink,
+                _ => Face::ShrinkMin,
+            })
+            .collect();
+        w.domain = Some(Domain {
+            dimension: self.dimension,
+            lo: self.lo,
+            hi: self.hi,
+            boundary: [[faces[0]; 2], [faces[1]; 2], [faces[2]; 2]],
+        });
+        w.ntypes = self.ntypes;
+        w.newton_pair = self.newton;
+        w.comm_vel = true;
+        w.atom_map = true;
+        if let Some((n, b)) = self.sort {
+            w.sort_every = n;
+            w.sort_binsize = b;
+        }
+        for (k, p) in self.particles.iter().enumerate() {
+            // Same parse path as LAMMPS: the deck prints with {:e}, so round-trip it.
+            let rt = |v: f64| format!("{v:e}").parse::<f64>().unwrap();
+            w.atoms.push_default(
+                (k + 1) as i64,
+                p.type_,
+                [rt(p.x[0]), rt(p.x[1]), rt(p.x[2])],
+            );
+            let r = 0.5 * rt(p.diameter);
+            w.atoms.radius[k] = r;
+            w.atoms.rmass[k] = 4.0 * std::f64::consts::PI / 3.0 * r * r * r * rt(p.density);
+            w.atoms.v[k] = [
+                rt(p.v[0]),
+                rt(p.v[1]),
+                if self.dimension == 3 { rt(p.v[2]) } else { 0.0 },
+            ];
+            w.atoms.omega[k] = if self.dimension == 3 {
+                [rt(p.omega[0]), rt(p.omega[1]), rt(p.omega[2])]
+            } else {
+                [0.0, 0.0, rt(p.omega[2])]
+            };
+        }
+        for (g, ids) in &self.groups {
+            w.groups.push(g.clone());
+            let bit = 1u32 << (w.groups.len() - 1);
+            for &id in ids {
+                w.atoms.mask[id - 1] |= bit;
+            }
+        }
+        let mut phys = Physics::new();
+        for l in &self.physics {
+            let c = command(l);
+            match phys.command(&c, &mut w) {
+                Ok(true) => {}
+                Ok(false) => panic!("physics did not accept `{l}`"),
+                Err(d) => panic!("`{l}`: {}", d.message),
+            }
+        }
+        w.dt = format!("{:e}", self.dt).parse().unwrap();
+        (w, phys)
+    }
+}
+
+/// Split a line into a Command (file 0, line 1).
+pub fn command(line: &str) -> Command {
+    let mut words = Vec::new();
+    let mut col = 1u32;
+    let mut rest = line;
+    while !rest.is_empty() {
+        let trimmed = rest.trim_start();
+        col += (rest.len() - trimmed.len()) as u32;
+        if trimmed.is_empty() {
+            break;
+        }
+        let end = trimmed.find(char::is_whitespace).unwrap_or(trimmed.len());
+        let text = &trimmed[..end];
+        words.push(Word {
+            text: text.to_string(),
+            span: Span {
+                file: 0,
+                line: 1,
+                col,
+                len: text.len() as u32,
+            },
+            quoted: false,
+        });
+        col += end as u32;
+        rest = &trimmed[end..];
+    }
+    let name = words.remove(0);
+    Command {
+        span: name.span,
+        name,
+        args: words,
+        text: line.to_string(),
+    }
+}
+
+/// One dump frame: step → id → values (in dump column order after id).
+pub type Frames = Vec<(i64, HashMap<i64, Vec<f64>>)>;
+
+pub fn parse_dump(text: &str) -> Frames {
+    let mut frames = Vec::new();
+    let mut lines = text.lines();
+    while let Some(l) = lines.next() {
+        if l.starts_with("ITEM: TIMESTEP") {
+            let step: i64 = lines.next().unwrap().trim().parse().unwrap();
+            lines.next();
+            let n: usize = lines.next().unwrap().trim().parse().unwrap();
+            for _ in 0..4 {
+                lines.next();
+            }
+            lines.next(); // ITEM: ATOMS ...
+            let mut m = HashMap::new();
+            for _ in 0..n {
+                let vals: Vec<f64> = lines
+                    .next()
+                    .unwrap()
+                    .split_whitespace()
+                    .map(|t| t.parse().unwrap())
+                    .collect();
+                m.insert(vals[0] as i64, vals[1..].to_vec());
+            }
+            frames.push((step, m));
+        }
+    }
+    frames
+}
+
+/// Run the deck with Debian's lmp. Fails loudly when lmp is missing.
+pub fn run_lammps(case: &Case) -> Frames {
+    let dir = tempfile::tempdir().unwrap();
+    let deck = case.deck("dump.out");
+    std::fs::write(dir.path().join("in.deck"), &deck).unwrap();
+    let lmp = if Path::new("/usr/bin/lmp").exists() {
+        "/usr/bin/lmp".to_string()
+    } else {
+        "lmp".to_string()
+    };
+    let out = Proc::new(&lmp)
+        .args(["-in", "in.deck", "-log", "log.lammps", "-screen", "none"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("cannot run LAMMPS (`{lmp}`): {e}; the physics tests need Debian's lmp")
+        });
+    let log = std::fs::read_to_string(dir.path().join("log.lammps")).unwrap_or_default();
+    assert!(
+        out.status.success(),
+        "lmp failed for {}:\n{deck}\n{log}",
+        case.name
+    );
+    if std::env::var("PHYSICS_KEEP").is_ok() {
+        let keep = Path::new("target").join(format!("physics-{}", case.name));
+        let _ = std::fs::create_dir_all(&keep);
+        let _ = std::fs::write(keep.join("in.deck"), &deck);
+        let _ = std::fs::write(keep.join("log.lammps"), &log);
+        let _ = std::fs::copy(dir.path().join("dump.out"), keep.join("dump.out"));
+    }
+    parse_dump(&std::fs::read_to_string(dir.path().join("dump.out")).unwrap())
+}
+
+/// The engine's values in dump column order, by tag.
+pub fn snapshot(w: &World, phys: &Physics, virial: bool) -> HashMap<i64, Vec<f64>> {
+    let a = &w.atoms;
+    let mut m = HashMap::new();
+    let vat = phys.virial_atom();
+    for i in 0..a.len() {
+        let mut v = Vec::new();
+        v.extend_from_slice(&a.x[i]);
+        v.extend_from_slice(&a.v[i]);
+        v.extend_from_slice(&a.omega[i]);
+        v.extend_from_slice(&a.f[i]);
+        v.extend_from_slice(&a.torque[i]);
+        if virial {
+            for k in 0..6 {
+                v.push(-vat.get(i).map(|r| r[k]).unwrap_or(f64::NAN));
+            }
+        }
+        m.insert(a.tag[i], v);
+    }
+    m
+}
+
+/// Result of a comparison: the worst relative deviation and where it was.
+#[derive(Debug, Default)]
+pub struct Deviation {
+    pub max_rel: f64,
+    pub where_: String,
+    pub compared: usize,
+    pub identical: usize,
+}
+
+/// Relative deviation with a floor: |a-b| / max(|a|,|b|, floor·scale) per column, where
+/// scale is the column's largest magnitude in the frame (so values that are zero up to
+/// roundoff do not dominate).
+pub fn compare_frame(
+    step: i64,
+    lmp: &HashMap<i64, Vec<f64>>,
+    ours: &HashMap<i64, Vec<f64>>,
+    dev: &mut Deviation,
+) {
+    assert_eq!(lmp.len(), ours.len(), "atom count differs at step {step}");
+    let ncol = lmp.values().next().map(|v| v.len()).unwrap_or(0);
+    let mut scale = vec![0.0f64; ncol];
+    for v in lmp.values() {
+        for (c, x) in v.iter().enumerate() {
+            scale[c] = scale[c].max(x.abs());
+        }
+    }
+    const NAMES: [&str; 21] = [
+        "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz", "tqx", "tqy", "tqz",
+        "s1", "s2", "s3", "s4", "s5", "s6",
+    ];
+    for (id, lv) in lmp {
+        let ov = ours
+            .get(id)
+            .unwrap_or_else(|| panic!("atom {id} missing at step {step}"));
+        for c in 0..ncol {
+            let (a, b) = (lv[c], ov[c]);
+            dev.compared += 1;
+            if a == b || (a == 0.0 && b == 0.0) {
+                dev.identical += 1;
+                continue;
+            }
+            let den = a.abs().max(b.abs()).max(1e-9 * scale[c]);
+            let rel = if den > 0.0 { (a - b).abs() / den } else { 0.0 };
+            let rel = if rel.is_nan() { f64::INFINITY } else { rel };
+            if rel > dev.max_rel {
+                dev.max_rel = rel;
+                dev.where_ = format!("step {step} atom {id} {}: lmp {a:e} ours {b:e}", NAMES[c]);
+            }
+        }
+    }
+}
+
+/// Run both and compare at every dump step.
+pub fn run_and_compare(case: &Case) -> Deviation {
+    let frames = run_lammps(case);
+    let (mut w, mut phys) = case.build();
+    let flags = ForceFlags {
+        virial_global: case.virial,
+        virial_atom: case.virial,
+    };
+    phys.setup(&mut w, flags)
+        .unwrap_or_else(|d| panic!("setup: {}", d.message));
+    let mut dev = Deviation::default();
+    let mut fi = frames.iter().peekable();
+    if let Some((0, f)) = fi.peek() {
+        compare_frame(0, f, &snapshot(&w, &phys, case.virial), &mut dev);
+        fi.next();
+    }
+    for (step, f) in fi {
+        while w.ntimestep < *step {
+            let last = w.ntimestep + 1 == *step;
+            let fl = if last { flags } else { ForceFlags::default() };
+            phys.step(&mut w, fl)
+                .unwrap_or_else(|d| panic!("step {}: {}", w.ntimestep, d.message));
+        }
+        compare_frame(*step, f, &snapshot(&w, &phys, case.virial), &mut dev);
+    }
+    assert!(dev.compared > 0, "nothing compared for {}", case.name);
+    eprintln!(
+        "{}: {} values, {} identical, max rel {:e} ({})",
+        case.name, dev.compared, dev.identical, dev.max_rel, dev.where_
+    );
+    dev
+}
