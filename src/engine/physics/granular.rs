@@ -1076,8 +1076,11 @@ mod tests {
 
     #[test]
     fn tsuji_matches_reference_values() {
-        assert_eq!(tsuji_alpha(0.8), 0.11270417920000053);
-        assert!((tsuji_alpha(0.5) - 0.34074).abs() < 1e-12);
+        // Exact doubles of LAMMPS's evaluation order (the two-disc tsuji run against lmp
+        // is bit-identical with this function). The reference notes print α(0.8) as
+        // ...0053, which is not what this order of operations gives.
+        assert_eq!(tsuji_alpha(0.8), 0.11270417920000253);
+        assert_eq!(tsuji_alpha(0.5), 0.3407406250000001);
         assert!((tsuji_alpha(0.9) - 0.0529).abs() < 1e-4);
     }
 
