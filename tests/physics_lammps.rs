@@ -45,3 +45,161 @@ fn two_disc_sliding_bit_exact_newton_on() {
     let d = run_and_compare(&c);
     assert_eq!(d.max_rel, 0.0, "not bit-identical: {}", d.where_);
 }
+
+/// Deterministic pseudo-random numbers in [0, 1) (a 64-bit LCG; the values only need to
+/// be reproducible, and are printed into the deck with round-trip precision).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A dense periodic 2-d gas of polydisperse discs on a jittered grid with random
+/// velocities and spins: many collisions, neighbour rebuilds, periodic images and (with
+/// `sort`) atom sorts.
+fn gas_2d(name: &str, n_side: usize, newton: bool, steps: i64) -> Case {
+    let mut c = Case::new(name, 2);
+    c.newton = newton;
+    let l = 0.1;
+    c.lo = [0.0, 0.0, -0.001];
+    c.hi = [l, l, 0.001];
+    let mut rng = Lcg(12345);
+    let cell = l / n_side as f64;
+    for iy in 0..n_side {
+        for ix in 0..n_side {
+            let d = 0.85 * cell * (0.8 + 0.2 * rng.next());
+            let x = (ix as f64 + 0.5 + 0.2 * (rng.next() - 0.5)) * cell;
+            let y = (iy as f64 + 0.5 + 0.2 * (rng.next() - 0.5)) * cell;
+            let v = [10.0 * (rng.next() - 0.5), 10.0 * (rng.next() - 0.5), 0.0];
+            let w = [0.0, 0.0, 100.0 * (rng.next() - 0.5)];
+            c.particles
+                .push(Particle::new([x, y, 0.0], d, RHO).vel(v).spin(w));
+        }
+    }
+    c.physics = vec![
+        "pair_style granular".into(),
+        "pair_coeff * * hertz/material 1e7 0.8 0.3 damping tsuji tangential mindlin NULL 1.0 0.3"
+            .into(),
+        "neighbor 0.001 bin".into(),
+        "neigh_modify delay 0 every 1 check yes".into(),
+        "fix 1 all nve/sphere disc".into(),
+        "fix 2 all enforce2d".into(),
+    ];
+    c.dt = 2e-6;
+    c.steps = steps;
+    c.dump_every = 100;
+    c
+}
+
+#[test]
+fn periodic_gas_2d_newton_on() {
+    let mut c = gas_2d("gas2d_newton_on", 6, true, 5000);
+    c.virial = true;
+    let d = run_and_compare(&c);
+    assert!(
+        d.max_rel <= 1e-6,
+        "deviation {:e} at {}",
+        d.max_rel,
+        d.where_
+    );
+}
+
+#[test]
+fn periodic_gas_2d_newton_off() {
+    let d = run_and_compare(&gas_2d("gas2d_newton_off", 6, false, 5000));
+    assert!(
+        d.max_rel <= 1e-6,
+        "deviation {:e} at {}",
+        d.max_rel,
+        d.where_
+    );
+}
+
+/// Two spheres, oblique 3-d collision with spin on all axes.
+fn two_sphere_3d(name: &str, coeff: &str, newton: bool, steps: i64) -> Case {
+    let mut c = Case::new(name, 3);
+    c.newton = newton;
+    c.lo = [-0.05, -0.05, -0.05];
+    c.hi = [0.05, 0.05, 0.05];
+    c.particles = vec![
+        Particle::new([-0.0052, 0.0, 0.0], 0.01, RHO)
+            .vel([1.0, 0.1, -0.2])
+            .spin([5.0, -20.0, 30.0]),
+        Particle::new([0.0052, 0.0012, 0.0021], 0.012, RHO)
+            .vel([-1.0, 0.0, 0.1])
+            .spin([-3.0, 8.0, -10.0]),
+    ];
+    c.physics = vec![
+        "pair_style granular".into(),
+        format!("pair_coeff * * {coeff}"),
+        "neighbor 0.002 bin".into(),
+        "neigh_modify delay 0 every 1 check yes".into(),
+        "fix 1 all nve/sphere".into(),
+    ];
+    c.steps = steps;
+    c.dump_every = 20;
+    c.virial = true;
+    c
+}
+
+fn assert_exact(c: &Case) {
+    let d = run_and_compare(c);
+    assert_eq!(
+        d.max_rel, 0.0,
+        "{}: not bit-identical: {}",
+        c.name, d.where_
+    );
+}
+
+#[test]
+fn oblique_3d_sticking_and_sliding() {
+    for (tag, mu) in [("stick", 10.0), ("slide", 0.02)] {
+        for newton in [true, false] {
+            let coeff = format!(
+                "hertz/material 1e7 0.8 0.3 damping tsuji tangential mindlin NULL 1.0 {mu}"
+            );
+            assert_exact(&two_sphere_3d(
+                &format!("oblique3d_{tag}_{newton}"),
+                &coeff,
+                newton,
+                1500,
+            ));
+        }
+    }
+}
+
+/// Every contact model family, each through a full collision.
+#[test]
+fn contact_model_zoo_3d() {
+    let models = [
+        ("hooke_vel", "hooke 1e4 0.5 damping velocity tangential linear_nohistory 0.5 0.3"),
+        ("hooke_massvel_hist", "hooke 1e4 50 damping mass_velocity tangential linear_history 5e3 0.5 0.2"),
+        ("hertz_visco", "hertz 1e6 20 tangential linear_history 5e5 0.5 0.2"),
+        ("hertzmat_limit", "hertz/material 1e7 50 0.3 tangential mindlin 5e6 1.0 0.2 limit_damping"),
+        ("rescale", "hertz/material 1e7 0.5 0.3 damping tsuji tangential mindlin_rescale NULL 1.0 0.1"),
+        ("mindlin_force", "hertz/material 1e7 0.5 0.3 damping tsuji tangential mindlin/force NULL 1.0 0.1"),
+        ("rescale_force", "hertz/material 1e7 0.5 0.3 damping tsuji tangential mindlin_rescale/force NULL 1.0 0.1"),
+        ("roll_twist_sds", "hertz/material 1e7 0.8 0.3 damping tsuji tangential mindlin NULL 1.0 0.3 rolling sds 1e3 1e-2 0.1 twisting sds 1e2 1e-3 0.05"),
+        ("twist_marshall", "hertz/material 1e7 0.8 0.3 damping tsuji tangential mindlin NULL 1.0 0.3 twisting marshall"),
+        ("dmt", "dmt 1e7 0.5 0.3 0.5 damping tsuji tangential mindlin NULL 1.0 0.3"),
+        ("jkr", "jkr 1e7 0.5 0.3 0.5 damping tsuji tangential mindlin NULL 1.0 0.3"),
+    ];
+    let mut failures = Vec::new();
+    for (tag, m) in models {
+        let c = two_sphere_3d(&format!("zoo_{tag}"), m, true, 1500);
+        let d = run_and_compare(&c);
+        if d.max_rel != 0.0 {
+            failures.push(format!("{tag}: {:e} at {}", d.max_rel, d.where_));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "not bit-identical:\n{}",
+        failures.join("\n")
+    );
+}

@@ -14,6 +14,7 @@
 mod args;
 pub mod fixes;
 pub mod granular;
+mod libm;
 pub mod neighbor;
 
 use std::collections::HashMap;

@@ -5,6 +5,7 @@
 //! by operation, because the goal is bit-identical trajectories; do not "simplify" it.
 
 use super::args;
+use super::libm::cbrt;
 use super::neighbor::{ForceAccum, NeighList, Particles};
 use crate::command::Command;
 use crate::diag::Diagnostic;
@@ -627,7 +628,7 @@ impl PairGranular {
         }
         let coh = c.cohesion;
         let e = c.kn * THREEQUARTERS;
-        let a = (9.0 * PI * coh * reff * reff / (4.0 * e)).cbrt();
+        let a = cbrt(9.0 * PI * coh * reff * reff / (4.0 * e));
         a * a / reff - 2.0 * (PI * coh * a / e).sqrt()
     }
 
@@ -684,6 +685,11 @@ impl PairGranular {
         let nlocal = p.nlocal;
         let dt = ctx.dt;
         let historyupdate = ctx.history_update;
+        // LAMMPS declares the surface energy `coh` once per compute() and assigns it only
+        // for JKR pairs, yet DMT's F_ncrit reads it: Debian's binary behaves as if it
+        // starts at 0 and carries the last JKR value (verified: pure DMT runs match lmp
+        // bit for bit with F_ncrit = |F_ne|).
+        let mut coh = 0.0;
         for i in 0..nlocal {
             let xi = p.x[i];
             let itype = p.type_[i];
@@ -708,8 +714,8 @@ impl PairGranular {
                     e *= THREEQUARTERS;
                     if touch[slot] {
                         let r2 = reff * reff;
-                        let coh = c.cohesion;
-                        let a = (9.0 * PI * coh * r2 / (4.0 * e)).cbrt();
+                        coh = c.cohesion;
+                        let a = cbrt(9.0 * PI * coh * r2 / (4.0 * e));
                         let delta_pulloff = a * a / reff - 2.0 * (PI * coh * a / e).sqrt();
                         let dist_pulloff = radsum - delta_pulloff;
                         rsq < dist_pulloff * dist_pulloff
@@ -757,7 +763,6 @@ impl PairGranular {
                 let a;
                 let knfac;
                 let mut fne;
-                let mut coh = 0.0;
                 if c.normal == Normal::Jkr {
                     touch[slot] = true;
                     let r2 = reff * reff;
@@ -768,7 +773,7 @@ impl PairGranular {
                     let t2 = 8.0 * dr * dr2 * e * e * e;
                     let t3 = 4.0 * dr2 * e;
                     let sqrt1 = max0(t0 * (t1 + 2.0 * t2));
-                    let t4 = (t1 + t2 + THREEROOT3 * PI * sqrt1.sqrt()).cbrt();
+                    let t4 = cbrt(t1 + t2 + THREEROOT3 * PI * sqrt1.sqrt());
                     let t5 = t3 / t4 + t4 / e;
                     let sqrt2 = max0(2.0 * dr + t5);
                     let t6 = sqrt2.sqrt();
@@ -787,10 +792,7 @@ impl PairGranular {
                     }
                     knfac = k;
                     if c.normal == Normal::Dmt {
-                        // LAMMPS reads an unset local here for DMT; the intended value is
-                        // the pair's surface energy.
-                        coh = c.cohesion;
-                        fne -= 4.0 * PI * coh * reff;
+                        fne -= 4.0 * PI * c.cohesion * reff;
                     }
                 }
 

@@ -28,8 +28,11 @@ impl Particles {
     /// Refresh the owned part from the atoms (ghost part is kept).
     pub fn load_local(&mut self, atoms: &Atoms) {
         let n = atoms.len();
-        self.nlocal = n;
-        self.truncate(n);
+        if self.nlocal != n || self.x.len() < n {
+            // Atom count changed: ghosts are invalid until the next borders().
+            self.nlocal = n;
+            self.truncate(n);
+        }
         for i in 0..n {
             self.x[i] = atoms.x[i];
             self.v[i] = atoms.v[i];
