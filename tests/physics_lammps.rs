@@ -100,6 +100,7 @@ fn gas_2d(name: &str, n_side: usize, newton: bool, steps: i64) -> Case {
 fn periodic_gas_2d_newton_on() {
     let mut c = gas_2d("gas2d_newton_on", 6, true, 5000);
     c.virial = true;
+    c.contacts = true;
     let d = run_and_compare(&c);
     assert!(
         d.max_rel <= 1e-6,
@@ -111,7 +112,9 @@ fn periodic_gas_2d_newton_on() {
 
 #[test]
 fn periodic_gas_2d_newton_off() {
-    let d = run_and_compare(&gas_2d("gas2d_newton_off", 6, false, 5000));
+    let mut c = gas_2d("gas2d_newton_off", 6, false, 5000);
+    c.contacts = true;
+    let d = run_and_compare(&c);
     assert!(
         d.max_rel <= 1e-6,
         "deviation {:e} at {}",
@@ -202,4 +205,87 @@ fn contact_model_zoo_3d() {
         "not bit-identical:\n{}",
         failures.join("\n")
     );
+}
+
+/// A 2-d pack between particle walls, `boundary p f p`: the bottom row is frozen (fix
+/// freeze, also the meff rule), the top row is driven by fix move (shear + compression,
+/// default lattice units), the bulk has nve/sphere disc + viscous, one probe particle has
+/// setforce, enforce2d comes last.
+fn sheared_pack(name: &str, newton: bool, steps: i64, sort: Option<(i64, f64)>) -> Case {
+    let mut c = Case::new(name, 2);
+    c.newton = newton;
+    c.boundary = "p f p".into();
+    let l = 0.06;
+    c.lo = [0.0, 0.0, -0.001];
+    c.hi = [l, l, 0.001];
+    c.ntypes = 2;
+    c.sort = sort;
+    let mut rng = Lcg(777);
+    let nwall = 10;
+    let dw = l / nwall as f64;
+    let mut bottom = Vec::new();
+    let mut top = Vec::new();
+    let mut bulk = Vec::new();
+    for k in 0..nwall {
+        c.particles
+            .push(Particle::new([(k as f64 + 0.5) * dw, 0.004, 0.0], dw, RHO).of_type(2));
+        bottom.push(c.particles.len());
+    }
+    let (nx, ny) = (8, 7);
+    let (cx, cy) = (l / nx as f64, 0.044 / ny as f64);
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let d = 0.9 * cx.min(cy) * (0.85 + 0.15 * rng.next());
+            let x = (ix as f64 + 0.5 + 0.1 * (rng.next() - 0.5)) * cx;
+            let y = 0.008 + (iy as f64 + 0.5) * cy;
+            let v = [0.2 * (rng.next() - 0.5), 0.2 * (rng.next() - 0.5), 0.0];
+            c.particles.push(Particle::new([x, y, 0.0], d, RHO).vel(v));
+            bulk.push(c.particles.len());
+        }
+    }
+    for k in 0..nwall {
+        c.particles
+            .push(Particle::new([(k as f64 + 0.5) * dw, 0.056, 0.0], dw, RHO).of_type(2));
+        top.push(c.particles.len());
+    }
+    let probe = vec![bulk[bulk.len() / 2]];
+    c.groups = vec![
+        ("bottom".into(), bottom),
+        ("top".into(), top),
+        ("bulk".into(), bulk),
+        ("probe".into(), probe),
+    ];
+    c.physics = vec![
+        "pair_style granular".into(),
+        "pair_coeff * * hertz/material 1e7 0.5 0.3 damping tsuji tangential mindlin NULL 1.0 0.4"
+            .into(),
+        "pair_coeff 1 2 hertz/material 2e7 0.6 0.25 damping tsuji tangential mindlin_rescale NULL 1.0 0.5".into(),
+        "neighbor 0.001 bin".into(),
+        "neigh_modify delay 0 every 1 check yes".into(),
+        "fix 1 bulk nve/sphere disc".into(),
+        "fix 2 top move linear 0.5 -0.2 0".into(),
+        "fix 3 bottom freeze".into(),
+        "fix 4 bulk viscous 1e-3".into(),
+        "fix 5 probe setforce NULL 0.0 NULL".into(),
+        "fix 6 all enforce2d".into(),
+    ];
+    c.dt = 2e-6;
+    c.steps = steps;
+    c.dump_every = 250;
+    c.virial = true;
+    c.contacts = true;
+    c
+}
+
+#[test]
+fn sheared_pack_2d_newton_on_and_off() {
+    let mut failures = Vec::new();
+    for newton in [true, false] {
+        let c = sheared_pack(&format!("shear_newton_{newton}"), newton, 12000, None);
+        let d = run_and_compare(&c);
+        if d.max_rel > 1e-6 {
+            failures.push(format!("newton {newton}: {:e} at {}", d.max_rel, d.where_));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -73,6 +73,8 @@ pub struct Case {
     pub dump_every: i64,
     /// Also compare the per-atom virial (dumped as `compute stress/atom NULL virial`).
     pub virial: bool,
+    /// Also compare `compute contact/atom` (group all) with `Physics::contact_counts`.
+    pub contacts: bool,
 }
 
 impl Case {
@@ -93,6 +95,7 @@ impl Case {
             steps: 100,
             dump_every: 10,
             virial: false,
+            contacts: false,
         }
     }
 
@@ -162,6 +165,10 @@ impl Case {
         if self.virial {
             let _ = writeln!(s, "compute s all stress/atom NULL virial");
             cols.push_str(" c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]");
+        }
+        if self.contacts {
+            let _ = writeln!(s, "compute ca all contact/atom");
+            cols.push_str(" c_ca");
         }
         let _ = writeln!(s, "dump d all custom {} {dump} {cols}", self.dump_every);
         let _ = writeln!(s, "dump_modify d format float %.17g sort id");
@@ -312,6 +319,11 @@ pub fn parse_dump(text: &str) -> Frames {
 
 /// Run the deck with Debian's lmp. Fails loudly when lmp is missing.
 pub fn run_lammps(case: &Case) -> Frames {
+    run_lammps_log(case).0
+}
+
+/// (frames, log text).
+pub fn run_lammps_log(case: &Case) -> (Frames, String) {
     let dir = tempfile::tempdir().unwrap();
     let deck = case.deck("dump.out");
     std::fs::write(dir.path().join("in.deck"), &deck).unwrap();
@@ -340,14 +352,38 @@ pub fn run_lammps(case: &Case) -> Frames {
         let _ = std::fs::write(keep.join("log.lammps"), &log);
         let _ = std::fs::copy(dir.path().join("dump.out"), keep.join("dump.out"));
     }
-    parse_dump(&std::fs::read_to_string(dir.path().join("dump.out")).unwrap())
+    (
+        parse_dump(&std::fs::read_to_string(dir.path().join("dump.out")).unwrap()),
+        log,
+    )
+}
+
+/// An integer after `key` in the last run summary of a log.
+pub fn log_value(log: &str, key: &str) -> Option<u64> {
+    log.lines()
+        .rev()
+        .find_map(|l| l.strip_prefix(key)?.trim().parse().ok())
 }
 
 /// The engine's values in dump column order, by tag.
 pub fn snapshot(w: &World, phys: &Physics, virial: bool) -> HashMap<i64, Vec<f64>> {
+    snapshot_with(w, phys, virial, false)
+}
+
+pub fn snapshot_with(
+    w: &World,
+    phys: &Physics,
+    virial: bool,
+    contacts: bool,
+) -> HashMap<i64, Vec<f64>> {
     let a = &w.atoms;
     let mut m = HashMap::new();
     let vat = phys.virial_atom();
+    let counts = if contacts {
+        phys.contact_counts(w, 1)
+    } else {
+        Vec::new()
+    };
     for i in 0..a.len() {
         let mut v = Vec::new();
         v.extend_from_slice(&a.x[i]);
@@ -359,6 +395,9 @@ pub fn snapshot(w: &World, phys: &Physics, virial: bool) -> HashMap<i64, Vec<f64
             for k in 0..6 {
                 v.push(-vat.get(i).map(|r| r[k]).unwrap_or(f64::NAN));
             }
+        }
+        if contacts {
+            v.push(counts[i]);
         }
         m.insert(a.tag[i], v);
     }
@@ -391,9 +430,9 @@ pub fn compare_frame(
             scale[c] = scale[c].max(x.abs());
         }
     }
-    const NAMES: [&str; 21] = [
+    const NAMES: [&str; 22] = [
         "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz", "tqx", "tqy", "tqz",
-        "s1", "s2", "s3", "s4", "s5", "s6",
+        "s1", "s2", "s3", "s4", "s5", "s6", "c_ca",
     ];
     for (id, lv) in lmp {
         let ov = ours
@@ -402,6 +441,11 @@ pub fn compare_frame(
         for c in 0..ncol {
             let (a, b) = (lv[c], ov[c]);
             dev.compared += 1;
+            let name = if c >= 15 && (ncol == 16 || c == 21) {
+                "c_ca"
+            } else {
+                NAMES[c]
+            };
             if a == b || (a == 0.0 && b == 0.0) {
                 dev.identical += 1;
                 continue;
@@ -411,7 +455,7 @@ pub fn compare_frame(
             let rel = if rel.is_nan() { f64::INFINITY } else { rel };
             if rel > dev.max_rel {
                 dev.max_rel = rel;
-                dev.where_ = format!("step {step} atom {id} {}: lmp {a:e} ours {b:e}", NAMES[c]);
+                dev.where_ = format!("step {step} atom {id} {name}: lmp {a:e} ours {b:e}");
             }
         }
     }
@@ -419,7 +463,7 @@ pub fn compare_frame(
 
 /// Run both and compare at every dump step.
 pub fn run_and_compare(case: &Case) -> Deviation {
-    let frames = run_lammps(case);
+    let (frames, log) = run_lammps_log(case);
     let (mut w, mut phys) = case.build();
     let flags = ForceFlags {
         virial_global: case.virial,
@@ -430,7 +474,12 @@ pub fn run_and_compare(case: &Case) -> Deviation {
     let mut dev = Deviation::default();
     let mut fi = frames.iter().peekable();
     if let Some((0, f)) = fi.peek() {
-        compare_frame(0, f, &snapshot(&w, &phys, case.virial), &mut dev);
+        compare_frame(
+            0,
+            f,
+            &snapshot_with(&w, &phys, case.virial, case.contacts),
+            &mut dev,
+        );
         fi.next();
     }
     for (step, f) in fi {
@@ -440,9 +489,34 @@ pub fn run_and_compare(case: &Case) -> Deviation {
             phys.step(&mut w, fl)
                 .unwrap_or_else(|d| panic!("step {}: {}", w.ntimestep, d.message));
         }
-        compare_frame(*step, f, &snapshot(&w, &phys, case.virial), &mut dev);
+        compare_frame(
+            *step,
+            f,
+            &snapshot_with(&w, &phys, case.virial, case.contacts),
+            &mut dev,
+        );
     }
     assert!(dev.compared > 0, "nothing compared for {}", case.name);
+    // Neighbour statistics of the run summary.
+    let (total, builds, dangerous) = phys.neighbor_stats();
+    assert_eq!(
+        Some(builds),
+        log_value(&log, "Neighbor list builds ="),
+        "{}: builds",
+        case.name
+    );
+    assert_eq!(
+        Some(dangerous),
+        log_value(&log, "Dangerous builds ="),
+        "{}: dangerous builds",
+        case.name
+    );
+    assert_eq!(
+        Some(total as u64),
+        log_value(&log, "Total # of neighbors ="),
+        "{}: neighbours",
+        case.name
+    );
     eprintln!(
         "{}: {} values, {} identical, max rel {:e} ({})",
         case.name, dev.compared, dev.identical, dev.max_rel, dev.where_
