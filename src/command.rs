@@ -38,7 +38,11 @@ impl Command {
         self.args.get(i).ok_or_else(|| {
             let end = self.args.last().unwrap_or(&self.name).span;
             Diagnostic::error_at(
-                Span { col: end.col + end.len, len: 1, ..end },
+                Span {
+                    col: end.col + end.len,
+                    len: 1,
+                    ..end
+                },
                 format!("Illegal {} command: missing {}", self.name.text, what),
             )
         })

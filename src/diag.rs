@@ -187,7 +187,10 @@ mod tests {
 
     #[test]
     fn suggests_near_names() {
-        assert_eq!(suggest("pair_stlye", ["pair_style", "pair_coeff"]), Some("pair_style"));
+        assert_eq!(
+            suggest("pair_stlye", ["pair_style", "pair_coeff"]),
+            Some("pair_style")
+        );
         assert_eq!(suggest("zzz", ["pair_style"]), None);
     }
 
@@ -195,8 +198,16 @@ mod tests {
     fn renders_caret_under_word() {
         let mut sm = SourceMap::default();
         let f = sm.add("in.x", "units si\npair_stlye granular\n");
-        let d = Diagnostic::error_at(Span { file: f, line: 2, col: 1, len: 10 }, "Unknown command")
-            .with_help("did you mean `pair_style`?");
+        let d = Diagnostic::error_at(
+            Span {
+                file: f,
+                line: 2,
+                col: 1,
+                len: 10,
+            },
+            "Unknown command",
+        )
+        .with_help("did you mean `pair_style`?");
         let r = sm.render(&d);
         assert!(r.contains("--> in.x:2:1"), "{r}");
         assert!(r.contains("2 | pair_stlye granular"), "{r}");

@@ -20,7 +20,11 @@ impl Variables {
     }
 
     /// Value of an atom-style variable, one entry per local atom.
-    pub fn evaluate_atom(&mut self, name: &str, ctx: &mut dyn EvalContext) -> Result<Vec<f64>, String> {
+    pub fn evaluate_atom(
+        &mut self,
+        name: &str,
+        ctx: &mut dyn EvalContext,
+    ) -> Result<Vec<f64>, String> {
         let _ = ctx;
         Err(format!("Invalid variable name '{name}'"))
     }

@@ -1,7 +1,968 @@
 //! The native DEM engine: executes the commands of a deck with LAMMPS's semantics.
 //!
-//! STUB: the engine fills this in.
+//! The setup and output side lives here (units, box, lattice, regions, atoms, groups,
+//! `set`, `velocity`, computes, thermo, dumps, `run`); forces, neighbour lists, fixes
+//! and the Verlet step are in [`physics`], driven through its small API.
 
+pub mod args;
+pub mod atomfield;
+pub mod compute;
+pub mod create;
+pub mod dump;
+pub mod group;
+pub mod lattice;
 pub mod physics;
+pub mod region;
+pub mod run;
+pub mod set;
 pub mod system;
+pub mod thermo;
 pub mod world;
+
+use std::time::Instant;
+
+use self::args::{err_at, illegal, parse_f64, parse_i64};
+use self::compute::{Compute, ComputeStyle};
+use self::dump::Dump;
+use self::lattice::Lattice;
+use self::physics::Physics;
+use self::region::Region;
+use self::system::{Face, Units};
+use self::thermo::Thermo;
+use self::world::World;
+use crate::command::{Command, Env, EvalContext, Executor, Flow};
+use crate::diag::Diagnostic;
+
+/// Commands the engine executes itself (the physics side adds its own).
+const ENGINE_COMMANDS: &[&str] = &[
+    "units",
+    "dimension",
+    "boundary",
+    "atom_style",
+    "atom_modify",
+    "comm_modify",
+    "newton",
+    "timestep",
+    "region",
+    "create_box",
+    "lattice",
+    "create_atoms",
+    "set",
+    "group",
+    "velocity",
+    "reset_timestep",
+    "run",
+    "thermo",
+    "thermo_style",
+    "thermo_modify",
+    "compute",
+    "uncompute",
+    "dump",
+    "dump_modify",
+    "undump",
+    "write_dump",
+    "pair_style",
+    "pair_coeff",
+    "fix",
+    "unfix",
+    "neighbor",
+    "neigh_modify",
+];
+
+/// LAMMPS commands that lmp-rs does not implement (yet).
+const LAMMPS_UNSUPPORTED: &[&str] = &[
+    "angle_coeff",
+    "angle_style",
+    "atom_modify_first",
+    "balance",
+    "bond_coeff",
+    "bond_style",
+    "bond_write",
+    "change_box",
+    "comm_style",
+    "create_bonds",
+    "delete_atoms",
+    "delete_bonds",
+    "dielectric",
+    "dihedral_coeff",
+    "dihedral_style",
+    "displace_atoms",
+    "group2ndx",
+    "improper_coeff",
+    "improper_style",
+    "info",
+    "kspace_modify",
+    "kspace_style",
+    "mass",
+    "min_modify",
+    "min_style",
+    "minimize",
+    "molecule",
+    "neb",
+    "package",
+    "pair_modify",
+    "pair_write",
+    "partition",
+    "processors",
+    "read_data",
+    "read_dump",
+    "read_restart",
+    "replicate",
+    "rerun",
+    "reset_atom_ids",
+    "reset_mol_ids",
+    "restart",
+    "run_style",
+    "special_bonds",
+    "suffix",
+    "tad",
+    "temper",
+    "timer",
+    "velocity_create",
+    "write_coeff",
+    "write_data",
+    "write_restart",
+    "box",
+    "prd",
+    "hyper",
+    "labelmap",
+    "mdi",
+    "plugin",
+    "kim",
+    "fitpod",
+];
+
+/// The engine: world state, physics, and the output machinery.
+pub struct Engine {
+    pub world: World,
+    pub physics: Physics,
+    pub(crate) dry_run: bool,
+    /// `atom_style` given (only `sphere` is accepted).
+    pub(crate) atom_style: Option<String>,
+    pub(crate) boundary: [[Face; 2]; 3],
+    pub lattice: Lattice,
+    pub regions: Vec<Region>,
+    pub computes: Vec<Compute>,
+    pub dumps: Vec<Dump>,
+    pub(crate) thermo: Thermo,
+    pub(crate) thermo_every: i64,
+    /// Elapsed simulated time up to `atimestep` (LAMMPS `update->atime`).
+    pub(crate) atime: f64,
+    pub(crate) atimestep: i64,
+    pub(crate) firststep: i64,
+    pub(crate) laststep: i64,
+    pub(crate) beginstep: i64,
+    pub(crate) endstep: i64,
+    /// A run with setup has happened (so `run ... pre no` may skip it).
+    pub(crate) first_run_done: bool,
+    pub(crate) in_run: bool,
+    pub(crate) in_setup_output: bool,
+    pub(crate) virial_global_step: Option<i64>,
+    pub(crate) virial_atom_step: Option<i64>,
+    pub(crate) run_timer: Option<Instant>,
+    pub(crate) started: Instant,
+    pub(crate) comm_cutoff: Option<f64>,
+    pub(crate) newton_bond: bool,
+}
+
+impl Engine {
+    pub fn new(dry_run: bool) -> Self {
+        let mut e = Engine {
+            world: World::new(),
+            physics: Physics::new(),
+            dry_run,
+            atom_style: None,
+            boundary: [[Face::Periodic; 2]; 3],
+            lattice: Lattice::none(1.0),
+            regions: Vec::new(),
+            computes: Vec::new(),
+            dumps: Vec::new(),
+            thermo: Thermo::one(),
+            thermo_every: 0,
+            atime: 0.0,
+            atimestep: 0,
+            firststep: 0,
+            laststep: 0,
+            beginstep: 0,
+            endstep: 0,
+            first_run_done: false,
+            in_run: false,
+            in_setup_output: false,
+            virial_global_step: None,
+            virial_atom_step: None,
+            run_timer: None,
+            started: Instant::now(),
+            comm_cutoff: None,
+            newton_bond: true,
+        };
+        e.add_thermo_computes();
+        e
+    }
+
+    /// LAMMPS creates these at startup; decks may refer to them.
+    fn add_thermo_computes(&mut self) {
+        let mk = |id: &str, style| Compute {
+            id: id.into(),
+            group: "all".into(),
+            style,
+            invoked: None,
+        };
+        self.computes.push(mk("thermo_temp", ComputeStyle::Temp));
+        self.computes.push(mk(
+            "thermo_press",
+            ComputeStyle::Pressure {
+                temp: Some("thermo_temp".into()),
+                ke: true,
+                virial: true,
+            },
+        ));
+        self.computes.push(mk("thermo_pe", ComputeStyle::Pe));
+    }
+
+    /// Whether `check` mode (validate, no integration).
+    pub fn is_dry_run(&self) -> bool {
+        self.dry_run
+    }
+
+    pub(crate) fn require_atom_style(&self, at: &crate::command::Word) -> Result<(), Diagnostic> {
+        match &self.atom_style {
+            Some(_) => Ok(()),
+            None => Err(err_at(
+                at,
+                "atom_style atomic (the LAMMPS default) is not supported by lmp-rs yet; add `atom_style sphere`",
+            )),
+        }
+    }
+
+    pub(crate) fn require_sphere(
+        &self,
+        at: &crate::command::Word,
+        msg: &str,
+    ) -> Result<(), Diagnostic> {
+        if self.atom_style.as_deref() == Some("sphere") {
+            Ok(())
+        } else {
+            Err(err_at(at, msg))
+        }
+    }
+
+    fn box_exists(&self) -> bool {
+        self.world.domain.is_some()
+    }
+
+    fn cmd_units(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let w = cmd.arg(0, "unit style")?;
+        if self.box_exists() {
+            return Err(err_at(
+                &cmd.name,
+                "Units command after simulation box is defined",
+            ));
+        }
+        if let Some(extra) = cmd.args.get(1) {
+            return Err(illegal(cmd, extra, "unexpected argument"));
+        }
+        let units = match w.text.as_str() {
+            "si" => Units::si(),
+            "lj" => Units::lj(),
+            "real" | "metal" | "cgs" | "electron" | "micro" | "nano" => {
+                return Err(err_at(
+                    w,
+                    format!("Units style {} is not supported by lmp-rs yet", w.text),
+                ))
+            }
+            other => {
+                return Err(err_at(
+                    w,
+                    format!("Illegal units command: unknown unit style '{other}'"),
+                ))
+            }
+        };
+        self.world.units = units;
+        self.world.dt = units.dt;
+        Ok(())
+    }
+
+    fn cmd_dimension(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let w = cmd.arg(0, "dimension")?;
+        if self.box_exists() {
+            return Err(err_at(
+                &cmd.name,
+                "Dimension command after simulation box is defined",
+            ));
+        }
+        let d = parse_i64(w)?;
+        if d != 2 && d != 3 {
+            return Err(illegal(cmd, w, "dimension must be 2 or 3"));
+        }
+        if let Some(extra) = cmd.args.get(1) {
+            return Err(illegal(cmd, extra, "unexpected argument"));
+        }
+        self.world.dimension = d as usize;
+        Ok(())
+    }
+
+    fn cmd_boundary(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        if self.box_exists() {
+            return Err(err_at(
+                &cmd.name,
+                "Boundary command after simulation box is defined",
+            ));
+        }
+        let mut b = [[Face::Periodic; 2]; 3];
+        for axis in 0..3 {
+            let w = cmd.arg(axis, "boundary style for each of x, y, z")?;
+            let chars: Vec<char> = w.text.chars().collect();
+            if chars.is_empty() || chars.len() > 2 {
+                return Err(illegal(cmd, w, "each boundary is 1 or 2 of p, f, s, m"));
+            }
+            for side in 0..2 {
+                let c = chars.get(side).copied().unwrap_or(chars[0]);
+                b[axis][side] = match c {
+                    'p' => Face::Periodic,
+                    'f' => Face::Fixed,
+                    's' | 'm' => {
+                        return Err(err_at(
+                            w,
+                            "Shrink-wrapped boundaries (s, m) are not supported by lmp-rs yet",
+                        ))
+                    }
+                    _ => return Err(illegal(cmd, w, &format!("unknown boundary style '{c}'"))),
+                };
+            }
+            if (b[axis][0] == Face::Periodic) != (b[axis][1] == Face::Periodic) {
+                return Err(err_at(w, "Both sides of boundary must be periodic"));
+            }
+        }
+        if let Some(extra) = cmd.args.get(3) {
+            return Err(illegal(cmd, extra, "unexpected argument"));
+        }
+        self.boundary = b;
+        Ok(())
+    }
+
+    fn cmd_atom_style(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let w = cmd.arg(0, "atom style")?;
+        if self.box_exists() {
+            return Err(err_at(
+                &cmd.name,
+                "Atom_style command after simulation box is defined",
+            ));
+        }
+        let known = [
+            "atomic",
+            "angle",
+            "body",
+            "bond",
+            "bpm/sphere",
+            "charge",
+            "dielectric",
+            "dipole",
+            "dpd",
+            "edpd",
+            "electron",
+            "ellipsoid",
+            "full",
+            "line",
+            "mdpd",
+            "molecular",
+            "oxdna",
+            "peri",
+            "smd",
+            "sph",
+            "spin",
+            "tdpd",
+            "template",
+            "tri",
+            "wavepacket",
+            "hybrid",
+            "granular",
+        ];
+        match w.text.as_str() {
+            "sphere" => {
+                if let Some(flag) = cmd.args.get(1) {
+                    match flag.text.as_str() {
+                        "0" | "1" => {}
+                        _ => return Err(illegal(cmd, flag, "atom_style sphere takes 0 or 1")),
+                    }
+                }
+                self.atom_style = Some("sphere".into());
+                Ok(())
+            }
+            s if known.contains(&s) => Err(err_at(
+                w,
+                format!("Atom style {s} is not supported by lmp-rs yet"),
+            )),
+            s => Err(err_at(w, format!("Unrecognized atom style '{s}'"))),
+        }
+    }
+
+    fn cmd_atom_modify(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        if cmd.args.is_empty() {
+            return Err(illegal(cmd, &cmd.name, "no keywords"));
+        }
+        let mut i = 0;
+        while i < cmd.args.len() {
+            let kw = &cmd.args[i];
+            match kw.text.as_str() {
+                "map" => {
+                    let v = cmd.arg(i + 1, "map style")?;
+                    if self.box_exists() {
+                        return Err(err_at(
+                            kw,
+                            "Atom_modify map command after simulation box is defined",
+                        ));
+                    }
+                    match v.text.as_str() {
+                        "array" | "hash" | "yes" => self.world.atom_map = true,
+                        _ => return Err(illegal(cmd, v, "map must be array, hash or yes")),
+                    }
+                    i += 2;
+                }
+                "sort" => {
+                    let n = parse_i64(cmd.arg(i + 1, "sort frequency")?)?;
+                    let b = parse_f64(cmd.arg(i + 2, "sort bin size")?)?;
+                    if n < 0 || b < 0.0 {
+                        return Err(illegal(cmd, kw, "sort values must be >= 0"));
+                    }
+                    self.world.sort_every = n;
+                    self.world.sort_binsize = b;
+                    i += 3;
+                }
+                "id" => {
+                    let v = cmd.arg(i + 1, "yes or no")?;
+                    if self.box_exists() {
+                        return Err(err_at(
+                            kw,
+                            "Atom_modify id command after simulation box is defined",
+                        ));
+                    }
+                    if v.text != "yes" {
+                        return Err(err_at(
+                            v,
+                            "atom_modify id no is not supported by lmp-rs yet",
+                        ));
+                    }
+                    i += 2;
+                }
+                "first" => {
+                    return Err(err_at(
+                        kw,
+                        "atom_modify first is not supported by lmp-rs yet",
+                    ))
+                }
+                _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
+            }
+        }
+        Ok(())
+    }
+
+    fn cmd_comm_modify(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        if cmd.args.is_empty() {
+            return Err(illegal(cmd, &cmd.name, "no keywords"));
+        }
+        let mut i = 0;
+        while i < cmd.args.len() {
+            let kw = &cmd.args[i];
+            let v = cmd.arg(i + 1, "keyword value")?;
+            match kw.text.as_str() {
+                "vel" => self.world.comm_vel = args::parse_yes_no(cmd, v)?,
+                "cutoff" => {
+                    let c = parse_f64(v)?;
+                    if c < 0.0 {
+                        return Err(illegal(cmd, v, "cutoff must be >= 0"));
+                    }
+                    self.comm_cutoff = Some(c);
+                }
+                "mode" => {
+                    if v.text != "single" {
+                        return Err(err_at(
+                            v,
+                            "comm_modify mode multi is not supported by lmp-rs yet",
+                        ));
+                    }
+                }
+                "group" | "cutoff/multi" | "reduce/multi" => {
+                    return Err(err_at(
+                        kw,
+                        format!("comm_modify {} is not supported by lmp-rs yet", kw.text),
+                    ))
+                }
+                _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
+            }
+            i += 2;
+        }
+        Ok(())
+    }
+
+    fn cmd_newton(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let w = cmd.arg(0, "on or off")?;
+        let onoff = |w: &crate::command::Word| match w.text.as_str() {
+            "on" => Ok(true),
+            "off" => Ok(false),
+            _ => Err(illegal(cmd, w, "expected on or off")),
+        };
+        let pair = onoff(w)?;
+        let bond = match cmd.args.get(1) {
+            Some(b) => onoff(b)?,
+            None => pair,
+        };
+        if let Some(extra) = cmd.args.get(2) {
+            return Err(illegal(cmd, extra, "unexpected argument"));
+        }
+        // atom_style sphere has no bonds, so a newton bond change is harmless, but LAMMPS
+        // still refuses it once the box exists
+        if self.box_exists() && bond != self.newton_bond {
+            return Err(err_at(
+                &cmd.name,
+                "Newton bond change after simulation box is defined",
+            ));
+        }
+        self.newton_bond = bond;
+        self.world.newton_pair = pair;
+        Ok(())
+    }
+
+    fn cmd_timestep(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let w = cmd.arg(0, "timestep size")?;
+        if let Some(extra) = cmd.args.get(1) {
+            return Err(illegal(cmd, extra, "unexpected argument"));
+        }
+        self.world.dt = parse_f64(w)?;
+        Ok(())
+    }
+
+    fn cmd_lattice(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
+        let lat = Lattice::from_command(cmd, self.world.dimension, self.world.units.name)?;
+        if lat.style != lattice::LatticeStyle::None {
+            env.out.message(&format!(
+                "Lattice spacing in x,y,z = {} {} {}",
+                create::fmt8(lat.spacing[0]),
+                create::fmt8(lat.spacing[1]),
+                create::fmt8(lat.spacing[2])
+            ));
+        }
+        self.world.lattice_spacing = lat.spacing;
+        self.lattice = lat;
+        Ok(())
+    }
+
+    fn cmd_region(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let id = cmd.arg(0, "region ID")?;
+        if cmd.args.get(1).map(|w| w.text.as_str()) == Some("delete") {
+            let idx = self
+                .regions
+                .iter()
+                .position(|r| r.id == id.text)
+                .ok_or_else(|| err_at(id, "Delete region ID does not exist"))?;
+            self.regions.remove(idx);
+            return Ok(());
+        }
+        if self.regions.iter().any(|r| r.id == id.text) {
+            return Err(err_at(id, "Reuse of region ID"));
+        }
+        if !id
+            .text
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
+            return Err(err_at(
+                id,
+                "Region ID must be alphanumeric or underscore characters",
+            ));
+        }
+        let r = Region::from_command(cmd, self.lattice.spacing, self.world.domain.as_ref())?;
+        self.regions.push(r);
+        Ok(())
+    }
+
+    fn cmd_reset_timestep(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let w = cmd.arg(0, "new timestep")?;
+        if let Some(extra) = cmd.args.get(1) {
+            return Err(err_at(
+                extra,
+                "reset_timestep keywords are not supported by lmp-rs yet",
+            ));
+        }
+        let n = parse_i64(w)?;
+        if n < 0 {
+            return Err(err_at(w, "Timestep must be >= 0"));
+        }
+        self.world.ntimestep = n;
+        self.atimestep = n;
+        self.virial_global_step = None;
+        self.virial_atom_step = None;
+        for c in &mut self.computes {
+            c.invoked = None;
+        }
+        for d in &mut self.dumps {
+            d.last_dump = None;
+        }
+        Ok(())
+    }
+
+    fn cmd_write_dump(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
+        // write_dump group style file cols... [modify ...]: build a temporary dump
+        let group = cmd.arg(0, "group ID")?;
+        let style = cmd.arg(1, "dump style")?;
+        let file = cmd.arg(2, "file name")?;
+        let mut cols_end = cmd.args.len();
+        if let Some(p) = cmd.args.iter().position(|w| w.text == "modify") {
+            cols_end = p;
+        }
+        let tmp_id = "WRITE_DUMP".to_string();
+        let mut dump_args = vec![
+            crate::command::Word {
+                text: tmp_id.clone(),
+                span: cmd.name.span,
+                quoted: false,
+            },
+            group.clone(),
+            style.clone(),
+            crate::command::Word {
+                text: "1".into(),
+                span: style.span,
+                quoted: false,
+            },
+            file.clone(),
+        ];
+        dump_args.extend(cmd.args[3..cols_end].iter().cloned());
+        let dcmd = Command {
+            name: crate::command::Word {
+                text: "dump".into(),
+                ..cmd.name.clone()
+            },
+            args: dump_args,
+            span: cmd.span,
+            text: cmd.text.clone(),
+        };
+        self.cmd_dump(&dcmd, env)?;
+        let result = (|| -> Result<(), Diagnostic> {
+            if cols_end < cmd.args.len() {
+                let mut margs = vec![crate::command::Word {
+                    text: tmp_id.clone(),
+                    span: cmd.name.span,
+                    quoted: false,
+                }];
+                margs.extend(cmd.args[cols_end + 1..].iter().cloned());
+                let mcmd = Command {
+                    name: crate::command::Word {
+                        text: "dump_modify".into(),
+                        ..cmd.name.clone()
+                    },
+                    args: margs,
+                    span: cmd.span,
+                    text: cmd.text.clone(),
+                };
+                self.cmd_dump_modify(&mcmd)?;
+            }
+            if !self.dry_run {
+                let di = self.dumps.len() - 1;
+                self.write_dump(di, &mut env.vars)
+                    .map_err(|e| err_at(&cmd.name, e))?;
+            }
+            Ok(())
+        })();
+        if let Some(p) = self.dumps.iter().position(|d| d.id == tmp_id) {
+            self.dumps.remove(p);
+        }
+        result
+    }
+
+    fn unknown_command(&self, cmd: &Command) -> Diagnostic {
+        let name = cmd.name.text.as_str();
+        if LAMMPS_UNSUPPORTED.contains(&name) {
+            return err_at(
+                &cmd.name,
+                format!("Command {name} is not supported by lmp-rs yet"),
+            );
+        }
+        let mut d = err_at(&cmd.name, format!("Unknown command: {}", cmd.text));
+        if let Some(s) = crate::diag::suggest(name, ENGINE_COMMANDS.iter().copied()) {
+            d = d.with_help(format!("did you mean `{s}`?"));
+        }
+        d
+    }
+}
+
+impl Executor for Engine {
+    fn execute(&mut self, cmd: &Command, env: &mut Env) -> Result<Flow, Diagnostic> {
+        let name = cmd.name.text.as_str();
+        match name {
+            "units" => self.cmd_units(cmd)?,
+            "dimension" => self.cmd_dimension(cmd)?,
+            "boundary" => self.cmd_boundary(cmd)?,
+            "atom_style" => self.cmd_atom_style(cmd)?,
+            "atom_modify" => self.cmd_atom_modify(cmd)?,
+            "comm_modify" => self.cmd_comm_modify(cmd)?,
+            "newton" => self.cmd_newton(cmd)?,
+            "timestep" => self.cmd_timestep(cmd)?,
+            "lattice" => self.cmd_lattice(cmd, env)?,
+            "region" => self.cmd_region(cmd)?,
+            "create_box" => self.cmd_create_box(cmd, env)?,
+            "create_atoms" => self.cmd_create_atoms(cmd, env)?,
+            "set" => self.cmd_set(cmd, env)?,
+            "group" => self.cmd_group(cmd, env)?,
+            "velocity" => self.cmd_velocity(cmd, env)?,
+            "reset_timestep" => self.cmd_reset_timestep(cmd)?,
+            "thermo" => self.cmd_thermo(cmd)?,
+            "thermo_style" => self.cmd_thermo_style(cmd)?,
+            "thermo_modify" => self.cmd_thermo_modify(cmd)?,
+            "compute" => {
+                if self.world.domain.is_none() && !cmd.args.is_empty() {
+                    // LAMMPS allows computes before the box only in rare cases; group
+                    // lookup works since `all` always exists
+                }
+                self.cmd_compute(cmd)?
+            }
+            "uncompute" => self.cmd_uncompute(cmd)?,
+            "dump" => self.cmd_dump(cmd, env)?,
+            "dump_modify" => self.cmd_dump_modify(cmd)?,
+            "undump" => self.cmd_undump(cmd)?,
+            "write_dump" => self.cmd_write_dump(cmd, env)?,
+            "run" => self.cmd_run(cmd, env)?,
+            _ => {
+                let handled = self.physics.command(cmd, &mut self.world)?;
+                if !handled {
+                    return Err(self.unknown_command(cmd));
+                }
+            }
+        }
+        Ok(Flow::Continue)
+    }
+
+    fn clear(&mut self) {
+        self.flush_dumps();
+        let dry = self.dry_run;
+        let started = self.started;
+        *self = Engine::new(dry);
+        self.started = started;
+    }
+
+    fn finish(&mut self, env: &mut Env) {
+        self.flush_dumps();
+        let secs = self.started.elapsed().as_secs();
+        env.out.message(&format!(
+            "Total wall time: {}:{:02}:{:02}",
+            secs / 3600,
+            (secs / 60) % 60,
+            secs % 60
+        ));
+    }
+}
+
+impl EvalContext for Engine {
+    fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {
+        self.thermo_keyword_value(name)
+    }
+
+    fn compute_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+        if self.world.domain.is_none() {
+            return Err("Variable evaluation before simulation box is defined".into());
+        }
+        let ci = self
+            .find_compute(id)
+            .ok_or_else(|| format!("Invalid compute ID '{id}' in variable formula"))?;
+        if j != 0 {
+            return Err(format!(
+                "Mismatched compute {id} in variable formula: no global arrays in lmp-rs"
+            ));
+        }
+        if !self.in_run && self.computes[ci].invoked != Some(self.world.ntimestep) && !self.dry_run
+        {
+            return Err("Compute used in variable between runs is not current".into());
+        }
+        if i == 0 {
+            if !self.computes[ci].has_scalar() {
+                return Err(format!(
+                    "Mismatched compute in variable formula: {id} has no scalar"
+                ));
+            }
+            self.compute_scalar(ci, None)
+        } else {
+            if self.computes[ci].vector_len() == 0 {
+                return Err(format!(
+                    "Mismatched compute in variable formula: {id} has no vector"
+                ));
+            }
+            self.compute_vector(ci, i, None)
+        }
+    }
+
+    fn fix_global(&mut self, id: &str, _i: usize, _j: usize) -> Result<f64, String> {
+        if self.physics.has_fix(id) {
+            Err(format!(
+                "Fix {id} values in variables are not supported by lmp-rs yet"
+            ))
+        } else {
+            Err(format!("Invalid fix ID '{id}' in variable formula"))
+        }
+    }
+
+    fn atom_value(&mut self, name: &str, id: i64) -> Result<f64, String> {
+        if self.world.domain.is_none() {
+            return Err("Variable evaluation before simulation box is defined".into());
+        }
+        if !self.world.atom_map {
+            return Err(format!(
+                "Indexed per-atom vector {name} in variable formula without atom map"
+            ));
+        }
+        let field = atomfield::AtomField::parse(name)
+            .filter(|f| {
+                !matches!(
+                    f,
+                    atomfield::AtomField::Radius
+                        | atomfield::AtomField::Diameter
+                        | atomfield::AtomField::Xu(_)
+                        | atomfield::AtomField::Image(_)
+                        | atomfield::AtomField::Omega(_)
+                        | atomfield::AtomField::Torque(_)
+                )
+            })
+            .ok_or_else(|| format!("Invalid atom vector {name} in variable formula"))?;
+        let i = self
+            .world
+            .atoms
+            .tag
+            .iter()
+            .position(|&t| t == id)
+            .ok_or_else(|| format!("Variable atom ID {id} is out of range"))?;
+        Ok(field.value(&self.world, i))
+    }
+
+    fn per_atom(&mut self, name: &str) -> Option<Result<Vec<f64>, String>> {
+        if let Some(f) = atomfield::AtomField::parse(name) {
+            let allowed = matches!(
+                f,
+                atomfield::AtomField::Id
+                    | atomfield::AtomField::Type
+                    | atomfield::AtomField::Mass
+                    | atomfield::AtomField::X(_)
+                    | atomfield::AtomField::V(_)
+                    | atomfield::AtomField::F(_)
+            );
+            if !allowed {
+                return None;
+            }
+            let n = self.world.atoms.len();
+            return Some(Ok((0..n).map(|i| f.value(&self.world, i)).collect()));
+        }
+        match args::split_reference(name) {
+            Some(('c', id, idx)) => {
+                let ci = self.find_compute(id)?;
+                self.computes[ci].peratom_cols()?;
+                let idx = match idx {
+                    Ok(v) => v,
+                    Err(()) => {
+                        return Some(Err(format!("Invalid reference {name} in variable formula")))
+                    }
+                };
+                Some(self.compute_peratom(ci, idx, None))
+            }
+            Some(('f', id, _)) => {
+                if self.physics.has_fix(id) {
+                    Some(Err(format!(
+                        "Per-atom fix {id} values in variables are not supported by lmp-rs yet"
+                    )))
+                } else {
+                    None
+                }
+            }
+            _ => None,
+        }
+    }
+
+    fn nlocal(&self) -> usize {
+        self.world.atoms.len()
+    }
+
+    fn group_function(&mut self, func: &str, group: &str, args: &[&str]) -> Result<f64, String> {
+        if self.world.domain.is_none() {
+            return Err(format!(
+                "Group function {func}() in variable formula before simulation box is defined"
+            ));
+        }
+        let bit = self
+            .world
+            .group_bit(group)
+            .ok_or_else(|| format!("Group ID {group} in variable formula does not exist"))?;
+        let a = &self.world.atoms;
+        let members: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & bit != 0).collect();
+        let masstotal: f64 = {
+            let mut m = 0.0;
+            for &i in &members {
+                m += a.rmass[i];
+            }
+            m
+        };
+        let axis = |s: &str| match s {
+            "x" => Ok(0),
+            "y" => Ok(1),
+            "z" => Ok(2),
+            _ => Err(format!(
+                "Invalid group function {func}() argument '{s}' in variable formula"
+            )),
+        };
+        match func {
+            "count" => Ok(members.len() as f64),
+            "mass" => Ok(masstotal),
+            "xcm" | "vcm" | "fcm" => {
+                let k = axis(args.first().copied().unwrap_or(""))?;
+                let mut s = 0.0;
+                match func {
+                    "xcm" => {
+                        // group->xcm unwraps positions with image flags
+                        let d = self.world.domain.as_ref().ok_or("no box")?;
+                        for &i in &members {
+                            let x = a.x[i][k] + a.image[i][k] as f64 * d.len(k);
+                            s += x * a.rmass[i];
+                        }
+                        if masstotal > 0.0 {
+                            s /= masstotal;
+                        }
+                    }
+                    "vcm" => {
+                        for &i in &members {
+                            s += a.v[i][k] * a.rmass[i];
+                        }
+                        if masstotal > 0.0 {
+                            s /= masstotal;
+                        }
+                    }
+                    _ => {
+                        for &i in &members {
+                            s += a.f[i][k];
+                        }
+                    }
+                }
+                Ok(s)
+            }
+            "bound" => {
+                let which = args.first().copied().unwrap_or("");
+                let (k, lo) = match which {
+                    "xmin" => (0, true),
+                    "xmax" => (0, false),
+                    "ymin" => (1, true),
+                    "ymax" => (1, false),
+                    "zmin" => (2, true),
+                    "zmax" => (2, false),
+                    _ => return Err(format!("Invalid group function bound() argument '{which}'")),
+                };
+                // group->bounds starts from ±BIG (1e20)
+                let mut v: f64 = if lo { 1.0e20 } else { -1.0e20 };
+                for &i in &members {
+                    let x = a.x[i][k];
+                    if lo {
+                        v = v.min(x);
+                    } else {
+                        v = v.max(x);
+                    }
+                }
+                Ok(v)
+            }
+            _ => Err(format!(
+                "Group function {func}() is not supported by lmp-rs yet"
+            )),
+        }
+    }
+}

@@ -19,7 +19,15 @@ pub struct Units {
 
 impl Units {
     pub fn lj() -> Self {
-        Units { name: "lj", ftm2v: 1.0, mvv2e: 1.0, nktv2p: 1.0, boltz: 1.0, dt: 0.005, skin: 0.3 }
+        Units {
+            name: "lj",
+            ftm2v: 1.0,
+            mvv2e: 1.0,
+            nktv2p: 1.0,
+            boltz: 1.0,
+            dt: 0.005,
+            skin: 0.3,
+        }
     }
     pub fn si() -> Self {
         Units {
@@ -118,7 +126,8 @@ impl Atoms {
         self.omega.push([0.0; 3]);
         self.torque.push([0.0; 3]);
         self.radius.push(0.5);
-        self.rmass.push(4.0 * std::f64::consts::PI / 3.0 * 0.5 * 0.5 * 0.5);
+        self.rmass
+            .push(4.0 * std::f64::consts::PI / 3.0 * 0.5 * 0.5 * 0.5);
         self.image.push([0; 3]);
     }
 

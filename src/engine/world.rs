@@ -14,6 +14,8 @@ pub struct World {
     /// `None` until `create_box` / `read_data`.
     pub domain: Option<Domain>,
     pub atoms: Atoms,
+    /// Number of atom types (`create_box N`); types are 1..=ntypes.
+    pub ntypes: usize,
     /// Group names; group g has mask bit `1 << g`. Group 0 is `all`. At most 32 groups.
     pub groups: Vec<String>,
     /// xlattice, ylattice, zlattice of the current `lattice` (1 with no lattice).
@@ -39,6 +41,7 @@ impl World {
             dimension: 3,
             domain: None,
             atoms: Atoms::default(),
+            ntypes: 0,
             groups: vec!["all".to_string()],
             lattice_spacing: [1.0; 3],
             ntimestep: 0,
@@ -53,7 +56,14 @@ impl World {
 
     /// Mask bit of group `name`.
     pub fn group_bit(&self, name: &str) -> Option<u32> {
-        self.groups.iter().position(|g| g == name).map(|g| 1u32 << g)
+        // a deleted group leaves an empty name in its slot
+        if name.is_empty() {
+            return None;
+        }
+        self.groups
+            .iter()
+            .position(|g| g == name)
+            .map(|g| 1u32 << g)
     }
 }
 

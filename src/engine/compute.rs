@@ -1,0 +1,849 @@
+//! `compute` styles on the setup/output side: temp, ke, erotate/sphere, pressure, pe,
+//! stress/atom, contact/atom, property/atom and reduce. They are evaluated on demand at
+//! output time, in LAMMPS's summation order (serial, local atom order).
+
+use super::args::{err_at, illegal, split_reference};
+use super::atomfield::AtomField;
+use super::Engine;
+use crate::command::{Command, Word};
+use crate::diag::Diagnostic;
+use crate::variables::Variables;
+
+/// `compute erotate/sphere` and `temp/sphere` inertia prefactor: always 0.4.
+const INERTIA: f64 = 0.4;
+/// LAMMPS's "huge" initial value for reduce min/max.
+const BIG: f64 = 1.0e20;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReduceMode {
+    Sum,
+    SumSq,
+    Min,
+    Max,
+    Ave,
+    AveSq,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReduceInput {
+    Atom(AtomField),
+    /// Per-atom compute; column 0 = its per-atom vector, else 1-based array column.
+    Compute(String, usize),
+    /// Atom-style variable.
+    Variable(String),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ComputeStyle {
+    Temp,
+    Ke,
+    ERotateSphere,
+    /// Always 0: pair styles lmp-rs implements (granular) tally no energy.
+    Pe,
+    Pressure {
+        temp: Option<String>,
+        ke: bool,
+        virial: bool,
+    },
+    StressAtom {
+        temp: Option<String>,
+        ke: bool,
+        virial: bool,
+    },
+    ContactAtom,
+    PropertyAtom(Vec<AtomField>),
+    Reduce {
+        mode: ReduceMode,
+        inputs: Vec<ReduceInput>,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub struct Compute {
+    pub id: String,
+    pub group: String,
+    pub style: ComputeStyle,
+    /// Step of the last evaluation (LAMMPS `invoked_*`), for "not current" checks.
+    pub invoked: Option<i64>,
+}
+
+impl Compute {
+    pub fn has_scalar(&self) -> bool {
+        match &self.style {
+            ComputeStyle::Temp
+            | ComputeStyle::Ke
+            | ComputeStyle::ERotateSphere
+            | ComputeStyle::Pe
+            | ComputeStyle::Pressure { .. } => true,
+            ComputeStyle::Reduce { inputs, .. } => inputs.len() == 1,
+            _ => false,
+        }
+    }
+
+    /// Length of the global vector (0 = none).
+    pub fn vector_len(&self) -> usize {
+        match &self.style {
+            ComputeStyle::Temp | ComputeStyle::Pressure { .. } => 6,
+            ComputeStyle::Reduce { inputs, .. } if inputs.len() > 1 => inputs.len(),
+            _ => 0,
+        }
+    }
+
+    /// `Some(0)` per-atom vector, `Some(n)` per-atom array with n columns, `None` none.
+    pub fn peratom_cols(&self) -> Option<usize> {
+        match &self.style {
+            ComputeStyle::StressAtom { .. } => Some(6),
+            ComputeStyle::ContactAtom => Some(0),
+            ComputeStyle::PropertyAtom(f) if f.len() == 1 => Some(0),
+            ComputeStyle::PropertyAtom(f) => Some(f.len()),
+            _ => None,
+        }
+    }
+
+    /// Whether thermo `norm yes` divides the scalar by N.
+    pub fn extensive_scalar(&self) -> bool {
+        match &self.style {
+            ComputeStyle::Ke | ComputeStyle::ERotateSphere | ComputeStyle::Pe => true,
+            ComputeStyle::Reduce { mode, .. } => {
+                matches!(mode, ReduceMode::Sum | ReduceMode::SumSq)
+            }
+            _ => false,
+        }
+    }
+
+    pub fn extensive_vector(&self) -> bool {
+        match &self.style {
+            ComputeStyle::Temp => true,
+            ComputeStyle::Reduce { mode, .. } => {
+                matches!(mode, ReduceMode::Sum | ReduceMode::SumSq)
+            }
+            _ => false,
+        }
+    }
+
+    /// Needs the global virial on the steps it is evaluated.
+    pub fn needs_virial_global(&self) -> bool {
+        matches!(self.style, ComputeStyle::Pressure { virial: true, .. })
+    }
+
+    /// Needs the per-atom virial on the steps it is evaluated.
+    pub fn needs_virial_atom(&self) -> bool {
+        matches!(self.style, ComputeStyle::StressAtom { virial: true, .. })
+    }
+}
+
+const SUPPORTED: &[&str] = &[
+    "temp",
+    "ke",
+    "erotate/sphere",
+    "pressure",
+    "pe",
+    "stress/atom",
+    "contact/atom",
+    "property/atom",
+    "reduce",
+];
+
+const KNOWN_UNSUPPORTED: &[&str] = &[
+    "temp/sphere",
+    "pair/local",
+    "coord/atom",
+    "ke/atom",
+    "erotate/sphere/atom",
+    "centro/atom",
+    "cluster/atom",
+    "com",
+    "msd",
+    "rdf",
+    "group/group",
+    "chunk/atom",
+    "fabric",
+    "displace/atom",
+    "voronoi/atom",
+    "property/local",
+    "reduce/region",
+    "temp/partial",
+    "temp/com",
+    "temp/region",
+    "temp/profile",
+    "pe/atom",
+    "vacf",
+    "gyration",
+    "heat/flux",
+    "global/atom",
+    "slice",
+];
+
+impl Engine {
+    pub(crate) fn find_compute(&self, id: &str) -> Option<usize> {
+        self.computes.iter().position(|c| c.id == id)
+    }
+
+    /// `compute ID group style args...`
+    pub(crate) fn cmd_compute(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let id_w = cmd.arg(0, "compute ID")?;
+        let group_w = cmd.arg(1, "group ID")?;
+        let style_w = cmd.arg(2, "compute style")?;
+        if !id_w
+            .text
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
+            return Err(err_at(
+                id_w,
+                "Compute ID must be alphanumeric or underscore characters",
+            ));
+        }
+        if self.world.group_bit(&group_w.text).is_none() {
+            return Err(err_at(group_w, "Could not find compute group ID"));
+        }
+        if self.find_compute(&id_w.text).is_some() {
+            return Err(err_at(id_w, format!("Reuse of compute ID '{}'", id_w.text)));
+        }
+        let args = &cmd.args[3..];
+        let all_group = group_w.text == "all";
+        let style = match style_w.text.as_str() {
+            "temp" | "ke" | "erotate/sphere" | "pe" | "contact/atom" => {
+                if let Some(extra) = args.first() {
+                    if style_w.text != "pe" {
+                        return Err(illegal(cmd, extra, "this compute style takes no arguments"));
+                    }
+                    return Err(err_at(
+                        extra,
+                        "compute pe keywords are not supported by lmp-rs yet",
+                    ));
+                }
+                match style_w.text.as_str() {
+                    "temp" => ComputeStyle::Temp,
+                    "ke" => ComputeStyle::Ke,
+                    "erotate/sphere" => {
+                        self.require_sphere(
+                            style_w,
+                            "Compute erotate/sphere requires atom style sphere",
+                        )?;
+                        ComputeStyle::ERotateSphere
+                    }
+                    "pe" => {
+                        if !all_group {
+                            return Err(err_at(group_w, "Compute pe must use group all"));
+                        }
+                        ComputeStyle::Pe
+                    }
+                    _ => {
+                        self.require_sphere(
+                            style_w,
+                            "Compute contact/atom requires atom style sphere",
+                        )?;
+                        ComputeStyle::ContactAtom
+                    }
+                }
+            }
+            "pressure" => {
+                if !all_group {
+                    return Err(err_at(group_w, "Compute pressure must use group all"));
+                }
+                let t = args.first().ok_or_else(|| {
+                    illegal(cmd, style_w, "missing temperature compute ID (or NULL)")
+                })?;
+                let temp =
+                    self.temp_reference(t, "Could not find compute pressure temperature ID")?;
+                let (mut ke, mut virial) = (true, true);
+                if args.len() > 1 {
+                    ke = false;
+                    virial = false;
+                    for w in &args[1..] {
+                        match w.text.as_str() {
+                            "ke" => ke = true,
+                            "virial" | "pair" => virial = true,
+                            "bond" | "angle" | "dihedral" | "improper" | "kspace" | "fix" => {}
+                            "pair/hybrid" => {
+                                return Err(err_at(
+                                    w,
+                                    "compute pressure pair/hybrid is not supported by lmp-rs yet",
+                                ))
+                            }
+                            _ => {
+                                return Err(illegal(
+                                    cmd,
+                                    w,
+                                    &format!("unknown keyword '{}'", w.text),
+                                ))
+                            }
+                        }
+                    }
+                }
+                if ke && temp.is_none() {
+                    return Err(err_at(
+                        &args[0],
+                        "Compute pressure requires temperature ID to include kinetic energy",
+                    ));
+                }
+                ComputeStyle::Pressure { temp, ke, virial }
+            }
+            "stress/atom" => {
+                let t = args.first().ok_or_else(|| {
+                    illegal(cmd, style_w, "missing temperature compute ID (or NULL)")
+                })?;
+                let temp =
+                    self.temp_reference(t, "Could not find compute stress/atom temperature ID")?;
+                let (mut ke, mut virial) = (true, true);
+                if args.len() > 1 {
+                    ke = false;
+                    virial = false;
+                    for w in &args[1..] {
+                        match w.text.as_str() {
+                            "ke" => ke = true,
+                            "pair" | "virial" => virial = true,
+                            "bond" | "angle" | "dihedral" | "improper" | "kspace" | "fix" => {}
+                            _ => {
+                                return Err(illegal(
+                                    cmd,
+                                    w,
+                                    &format!("unknown keyword '{}'", w.text),
+                                ))
+                            }
+                        }
+                    }
+                }
+                ComputeStyle::StressAtom { temp, ke, virial }
+            }
+            "property/atom" => {
+                if args.is_empty() {
+                    return Err(illegal(cmd, style_w, "missing attribute names"));
+                }
+                let mut fields = Vec::new();
+                for w in args {
+                    match AtomField::parse(&w.text) {
+                        Some(f) => fields.push(f),
+                        None => return Err(err_at(
+                            w,
+                            format!(
+                                "Compute property/atom attribute '{}' is not supported by lmp-rs",
+                                w.text
+                            ),
+                        )),
+                    }
+                }
+                ComputeStyle::PropertyAtom(fields)
+            }
+            "reduce" => self.parse_reduce(cmd, args, style_w)?,
+            other if KNOWN_UNSUPPORTED.contains(&other) || other.contains('/') => {
+                return Err(err_at(
+                    style_w,
+                    format!("Compute style {other} is not supported by lmp-rs yet"),
+                ))
+            }
+            other => {
+                let mut d = err_at(style_w, format!("Unrecognized compute style '{other}'"));
+                if let Some(s) = crate::diag::suggest(other, SUPPORTED.iter().copied()) {
+                    d = d.with_help(format!("did you mean `{s}`?"));
+                }
+                return Err(d);
+            }
+        };
+        self.computes.push(Compute {
+            id: id_w.text.clone(),
+            group: group_w.text.clone(),
+            style,
+            invoked: None,
+        });
+        Ok(())
+    }
+
+    fn temp_reference(&self, w: &Word, missing: &str) -> Result<Option<String>, Diagnostic> {
+        if w.text == "NULL" {
+            return Ok(None);
+        }
+        let idx = self
+            .find_compute(&w.text)
+            .ok_or_else(|| err_at(w, missing))?;
+        if !matches!(self.computes[idx].style, ComputeStyle::Temp) {
+            return Err(err_at(
+                w,
+                "Compute temperature ID does not compute temperature",
+            ));
+        }
+        Ok(Some(w.text.clone()))
+    }
+
+    fn parse_reduce(
+        &self,
+        cmd: &Command,
+        args: &[Word],
+        style_w: &Word,
+    ) -> Result<ComputeStyle, Diagnostic> {
+        let mode_w = args
+            .first()
+            .ok_or_else(|| illegal(cmd, style_w, "missing reduce mode"))?;
+        let mode = match mode_w.text.as_str() {
+            "sum" => ReduceMode::Sum,
+            "sumsq" => ReduceMode::SumSq,
+            "min" => ReduceMode::Min,
+            "max" => ReduceMode::Max,
+            "ave" => ReduceMode::Ave,
+            "avesq" => ReduceMode::AveSq,
+            _ => {
+                return Err(illegal(
+                    cmd,
+                    mode_w,
+                    "mode must be sum, sumsq, min, max, ave or avesq",
+                ))
+            }
+        };
+        let mut inputs = Vec::new();
+        for w in &args[1..] {
+            if w.text == "replace" {
+                return Err(err_at(
+                    w,
+                    "compute reduce replace is not supported by lmp-rs yet",
+                ));
+            }
+            if let Some(f) = AtomField::parse(&w.text) {
+                let ok = matches!(f, AtomField::X(_) | AtomField::V(_) | AtomField::F(_));
+                if !ok {
+                    return Err(illegal(
+                        cmd,
+                        w,
+                        &format!("'{}' is not a reduce input", w.text),
+                    ));
+                }
+                inputs.push(ReduceInput::Atom(f));
+                continue;
+            }
+            match split_reference(&w.text) {
+                Some(('c', id, idx)) => {
+                    let idx = idx.map_err(|_| illegal(cmd, w, "bad index"))?;
+                    let ci = self
+                        .find_compute(id)
+                        .ok_or_else(|| err_at(w, "Compute ID for compute reduce does not exist"))?;
+                    let c = &self.computes[ci];
+                    match (c.peratom_cols(), idx) {
+                        (Some(0), 0) => {}
+                        (Some(n), i) if n > 0 && i > 0 && i <= n => {}
+                        (Some(n), 0) if n > 0 => {
+                            return Err(err_at(
+                                w,
+                                "Compute reduce compute does not calculate a per-atom vector",
+                            ))
+                        }
+                        (Some(0), _) => {
+                            return Err(err_at(
+                                w,
+                                "Compute reduce compute does not calculate a per-atom array",
+                            ))
+                        }
+                        (Some(_), _) => {
+                            return Err(err_at(
+                                w,
+                                "Compute reduce compute array is accessed out-of-range",
+                            ))
+                        }
+                        (None, _) => {
+                            return Err(err_at(
+                                w,
+                                "Compute reduce compute does not calculate per-atom values",
+                            ))
+                        }
+                    }
+                    inputs.push(ReduceInput::Compute(id.to_string(), idx));
+                }
+                Some(('f', _, _)) => {
+                    return Err(err_at(
+                        w,
+                        "compute reduce of fix values is not supported by lmp-rs yet",
+                    ))
+                }
+                Some(('v', name, Ok(0))) => inputs.push(ReduceInput::Variable(name.to_string())),
+                _ => {
+                    return Err(illegal(
+                        cmd,
+                        w,
+                        &format!("unknown reduce input '{}'", w.text),
+                    ))
+                }
+            }
+        }
+        if inputs.is_empty() {
+            return Err(illegal(cmd, mode_w, "no values to reduce"));
+        }
+        Ok(ComputeStyle::Reduce { mode, inputs })
+    }
+
+    /// `uncompute ID`.
+    pub(crate) fn cmd_uncompute(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let id = cmd.arg(0, "compute ID")?;
+        let idx = self
+            .find_compute(&id.text)
+            .ok_or_else(|| err_at(id, format!("Could not find uncompute ID '{}'", id.text)))?;
+        self.computes.remove(idx);
+        Ok(())
+    }
+
+    fn group_bit_of(&self, group: &str) -> Result<u32, String> {
+        self.world
+            .group_bit(group)
+            .ok_or_else(|| format!("Group '{group}' used by a compute no longer exists"))
+    }
+
+    fn compute_by_id(&self, id: &str) -> Result<usize, String> {
+        self.find_compute(id)
+            .ok_or_else(|| format!("Could not find compute ID '{id}'"))
+    }
+
+    /// Degrees of freedom of a temperature compute over `bit` (dimension·N − dimension).
+    fn temp_dof(&self, bit: u32) -> f64 {
+        let n = self
+            .world
+            .atoms
+            .mask
+            .iter()
+            .filter(|&&m| m & bit != 0)
+            .count() as f64;
+        let dim = self.world.dimension as f64;
+        dim * n - dim
+    }
+
+    /// Global scalar of compute `idx`.
+    pub(crate) fn compute_scalar(
+        &mut self,
+        idx: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<f64, String> {
+        let c = self.computes.get(idx).ok_or("invalid compute")?.clone();
+        let bit = self.group_bit_of(&c.group)?;
+        let w = &self.world;
+        let a = &w.atoms;
+        let value = match &c.style {
+            ComputeStyle::Temp => {
+                let mut t = 0.0;
+                for i in 0..a.len() {
+                    if a.mask[i] & bit != 0 {
+                        let v = a.v[i];
+                        t += (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * a.rmass[i];
+                    }
+                }
+                let dof = self.temp_dof(bit);
+                let tfactor = if dof > 0.0 {
+                    w.units.mvv2e / (dof * w.units.boltz)
+                } else {
+                    0.0
+                };
+                t * tfactor
+            }
+            ComputeStyle::Ke => {
+                let mut ke = 0.0;
+                for i in 0..a.len() {
+                    if a.mask[i] & bit != 0 {
+                        let v = a.v[i];
+                        ke += a.rmass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                    }
+                }
+                ke * (0.5 * w.units.mvv2e)
+            }
+            ComputeStyle::ERotateSphere => {
+                let mut e = 0.0;
+                for i in 0..a.len() {
+                    if a.mask[i] & bit != 0 {
+                        let o = a.omega[i];
+                        e += (o[0] * o[0] + o[1] * o[1] + o[2] * o[2])
+                            * a.radius[i]
+                            * a.radius[i]
+                            * a.rmass[i];
+                    }
+                }
+                e * (0.5 * w.units.mvv2e * INERTIA)
+            }
+            ComputeStyle::Pe => 0.0,
+            ComputeStyle::Pressure { temp, ke, virial } => {
+                let vir = self.global_virial_checked(*virial)?;
+                let dofkt = match (ke, temp) {
+                    (true, Some(t)) => {
+                        let ti = self.compute_by_id(t)?;
+                        let tbit = self.group_bit_of(&self.computes[ti].group)?;
+                        let dof = self.temp_dof(tbit);
+                        let tval = self.compute_scalar(ti, None)?;
+                        Some(dof * self.world.units.boltz * tval)
+                    }
+                    _ => None,
+                };
+                let w = &self.world;
+                let dimension = w.dimension;
+                let d = w
+                    .domain
+                    .as_ref()
+                    .ok_or("Compute pressure before simulation box is defined")?;
+                let nktv2p = w.units.nktv2p;
+                if dimension == 3 {
+                    let inv_volume = 1.0 / (d.len(0) * d.len(1) * d.len(2));
+                    match dofkt {
+                        Some(k) => (k + vir[0] + vir[1] + vir[2]) / 3.0 * inv_volume * nktv2p,
+                        None => (vir[0] + vir[1] + vir[2]) / 3.0 * inv_volume * nktv2p,
+                    }
+                } else {
+                    let inv_volume = 1.0 / (d.len(0) * d.len(1));
+                    match dofkt {
+                        Some(k) => (k + vir[0] + vir[1]) / 2.0 * inv_volume * nktv2p,
+                        None => (vir[0] + vir[1]) / 2.0 * inv_volume * nktv2p,
+                    }
+                }
+            }
+            ComputeStyle::Reduce { mode, inputs } if inputs.len() == 1 => {
+                let (mode, input) = (*mode, inputs[0].clone());
+                self.reduce_one(mode, &input, bit, vars)?
+            }
+            _ => return Err(format!("Compute {} does not compute a scalar", c.id)),
+        };
+        if let Some(cm) = self.computes.get_mut(idx) {
+            cm.invoked = Some(self.world.ntimestep);
+        }
+        Ok(value)
+    }
+
+    /// Global vector element `i` (1-based) of compute `idx`.
+    pub(crate) fn compute_vector(
+        &mut self,
+        idx: usize,
+        i: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<f64, String> {
+        let c = self.computes.get(idx).ok_or("invalid compute")?.clone();
+        let n = c.vector_len();
+        if n == 0 {
+            return Err(format!("Compute {} does not compute a vector", c.id));
+        }
+        if i == 0 || i > n {
+            return Err(format!("Compute {} vector is accessed out-of-range", c.id));
+        }
+        let bit = self.group_bit_of(&c.group)?;
+        let value = match &c.style {
+            ComputeStyle::Temp => self.temp_tensor(bit)[i - 1],
+            ComputeStyle::Pressure { temp, ke, virial } => {
+                let vir = self.global_virial_checked(*virial)?;
+                let ke_tensor = match (ke, temp) {
+                    (true, Some(t)) => {
+                        let ti = self.compute_by_id(t)?;
+                        let tbit = self.group_bit_of(&self.computes[ti].group)?;
+                        Some(self.temp_tensor(tbit))
+                    }
+                    _ => None,
+                };
+                let w = &self.world;
+                let d = w
+                    .domain
+                    .as_ref()
+                    .ok_or("Compute pressure before simulation box is defined")?;
+                let nktv2p = w.units.nktv2p;
+                let mut out = [0.0; 6];
+                if w.dimension == 3 {
+                    let inv_volume = 1.0 / (d.len(0) * d.len(1) * d.len(2));
+                    for k in 0..6 {
+                        out[k] = match ke_tensor {
+                            Some(t) => (t[k] + vir[k]) * inv_volume * nktv2p,
+                            None => vir[k] * inv_volume * nktv2p,
+                        };
+                    }
+                } else {
+                    let inv_volume = 1.0 / (d.len(0) * d.len(1));
+                    for k in [0, 1, 3] {
+                        out[k] = match ke_tensor {
+                            Some(t) => (t[k] + vir[k]) * inv_volume * nktv2p,
+                            None => vir[k] * inv_volume * nktv2p,
+                        };
+                    }
+                }
+                out[i - 1]
+            }
+            ComputeStyle::Reduce { mode, inputs } => {
+                let (mode, input) = (*mode, inputs[i - 1].clone());
+                self.reduce_one(mode, &input, bit, vars)?
+            }
+            _ => return Err(format!("Compute {} does not compute a vector", c.id)),
+        };
+        if let Some(cm) = self.computes.get_mut(idx) {
+            cm.invoked = Some(self.world.ntimestep);
+        }
+        Ok(value)
+    }
+
+    /// Σ m v_a v_b over the group, LAMMPS order xx yy zz xy xz yz.
+    fn temp_tensor(&self, bit: u32) -> [f64; 6] {
+        let a = &self.world.atoms;
+        let mut t = [0.0; 6];
+        for i in 0..a.len() {
+            if a.mask[i] & bit != 0 {
+                let m = a.rmass[i];
+                let v = a.v[i];
+                t[0] += m * v[0] * v[0];
+                t[1] += m * v[1] * v[1];
+                t[2] += m * v[2] * v[2];
+                t[3] += m * v[0] * v[1];
+                t[4] += m * v[0] * v[2];
+                t[5] += m * v[1] * v[2];
+            }
+        }
+        let mvv2e = self.world.units.mvv2e;
+        t.map(|x| x * mvv2e)
+    }
+
+    fn global_virial_checked(&self, wanted: bool) -> Result<[f64; 6], String> {
+        if !wanted {
+            return Ok([0.0; 6]);
+        }
+        if self.dry_run {
+            return Ok([0.0; 6]);
+        }
+        if self.virial_global_step != Some(self.world.ntimestep) {
+            return Err("Virial was not tallied on needed timestep".into());
+        }
+        Ok(self.physics.virial_global())
+    }
+
+    /// Per-atom values of compute `idx`: column 0 = its per-atom vector, else the
+    /// 1-based array column.
+    pub(crate) fn compute_peratom(
+        &mut self,
+        idx: usize,
+        col: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<Vec<f64>, String> {
+        let _ = vars;
+        let c = self.computes.get(idx).ok_or("invalid compute")?.clone();
+        let cols = c
+            .peratom_cols()
+            .ok_or_else(|| format!("Compute {} does not compute per-atom values", c.id))?;
+        if (cols == 0 && col != 0) || (cols > 0 && (col == 0 || col > cols)) {
+            return Err(format!(
+                "Compute {} per-atom values are accessed out-of-range",
+                c.id
+            ));
+        }
+        let bit = self.group_bit_of(&c.group)?;
+        let n = self.world.atoms.len();
+        let out = match &c.style {
+            ComputeStyle::ContactAtom => {
+                let mut v = self.physics.contact_counts(&self.world, bit);
+                v.resize(n, 0.0);
+                v
+            }
+            ComputeStyle::PropertyAtom(fields) => {
+                let f = fields[if cols == 0 { 0 } else { col - 1 }];
+                let a = &self.world.atoms;
+                (0..n)
+                    .map(|i| {
+                        if a.mask[i] & bit != 0 {
+                            f.value(&self.world, i)
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            }
+            ComputeStyle::StressAtom { temp, ke, virial } => {
+                let _ = temp; // temp/NULL only selects a velocity bias; plain temp has none
+                let k = col - 1;
+                let a = &self.world.atoms;
+                let mut s = vec![0.0; n];
+                if *virial && !self.dry_run {
+                    if self.virial_atom_step != Some(self.world.ntimestep) {
+                        return Err("Per-atom virial was not tallied on needed timestep".into());
+                    }
+                    // an empty slice means no pair style tallied anything (LAMMPS: no pair)
+                    let va = self.physics.virial_atom();
+                    if !va.is_empty() {
+                        for i in 0..n {
+                            s[i] += va.get(i).map(|r| r[k]).unwrap_or(0.0);
+                        }
+                    }
+                }
+                for i in 0..n {
+                    if a.mask[i] & bit == 0 {
+                        s[i] = 0.0;
+                    }
+                }
+                if *ke {
+                    let (p, q) = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)][k];
+                    let mvv2e = self.world.units.mvv2e;
+                    for i in 0..n {
+                        if a.mask[i] & bit != 0 {
+                            let onemass = mvv2e * a.rmass[i];
+                            s[i] += onemass * a.v[i][p] * a.v[i][q];
+                        }
+                    }
+                }
+                let nktv2p = -self.world.units.nktv2p;
+                for i in 0..n {
+                    if a.mask[i] & bit != 0 {
+                        s[i] *= nktv2p;
+                    }
+                }
+                s
+            }
+            _ => return Err(format!("Compute {} does not compute per-atom values", c.id)),
+        };
+        if let Some(cm) = self.computes.get_mut(idx) {
+            cm.invoked = Some(self.world.ntimestep);
+        }
+        Ok(out)
+    }
+
+    fn reduce_one(
+        &mut self,
+        mode: ReduceMode,
+        input: &ReduceInput,
+        bit: u32,
+        vars: Option<&mut Variables>,
+    ) -> Result<f64, String> {
+        let values: Vec<f64> = match input {
+            ReduceInput::Atom(f) => (0..self.world.atoms.len()).map(|i| f.value(&self.world, i)).collect(),
+            ReduceInput::Compute(id, col) => {
+                let ci = self.compute_by_id(id)?;
+                self.compute_peratom(ci, *col, None)?
+            }
+            ReduceInput::Variable(name) => match vars {
+                Some(v) => {
+                    if !v.is_atom_style(name) {
+                        return Err(format!("Compute reduce variable {name} is not atom-style variable"));
+                    }
+                    v.evaluate_atom(name, self)?
+                }
+                None => {
+                    return Err(format!(
+                        "compute reduce of v_{name} inside a variable formula is not supported by lmp-rs yet"
+                    ))
+                }
+            },
+        };
+        let mask = &self.world.atoms.mask;
+        let mut one = match mode {
+            ReduceMode::Min => BIG,
+            ReduceMode::Max => -BIG,
+            _ => 0.0,
+        };
+        let mut count = 0i64;
+        for (i, &m) in mask.iter().enumerate() {
+            if m & bit == 0 {
+                continue;
+            }
+            count += 1;
+            let two = values.get(i).copied().unwrap_or(0.0);
+            match mode {
+                ReduceMode::Sum | ReduceMode::Ave => one += two,
+                ReduceMode::SumSq | ReduceMode::AveSq => one += two * two,
+                ReduceMode::Min => {
+                    if two < one {
+                        one = two
+                    }
+                }
+                ReduceMode::Max => {
+                    if two > one {
+                        one = two
+                    }
+                }
+            }
+        }
+        if matches!(mode, ReduceMode::Ave | ReduceMode::AveSq) && count > 0 {
+            one /= count as f64;
+        }
+        Ok(one)
+    }
+}

@@ -1,0 +1,350 @@
+//! `create_box` and `create_atoms` (create_box.cpp, create_atoms.cpp): the box from a
+//! region's extent, and atoms on lattice sites in LAMMPS's k, j, i, basis order.
+
+use super::args::{err_at, illegal, parse_f64, parse_i64};
+use super::lattice::LatticeStyle;
+use super::system::{Domain, Face};
+use super::Engine;
+use crate::command::{Command, Env};
+use crate::diag::Diagnostic;
+use crate::format::{c_format, FmtArg};
+
+/// fmt's `{:.8}` for a double as LAMMPS's box/lattice messages print it (`%#.8g`-like:
+/// eight significant digits, trailing zeros kept).
+pub(crate) fn fmt8(x: f64) -> String {
+    c_format("%#.8g", &[FmtArg::Float(x)]).unwrap_or_else(|_| format!("{x}"))
+}
+
+impl Engine {
+    pub(crate) fn box_message(&self, prefix: &str) -> Option<String> {
+        let d = self.world.domain.as_ref()?;
+        Some(format!(
+            "{prefix}orthogonal box = ({} {} {}) to ({} {} {})",
+            fmt8(d.lo[0]),
+            fmt8(d.lo[1]),
+            fmt8(d.lo[2]),
+            fmt8(d.hi[0]),
+            fmt8(d.hi[1]),
+            fmt8(d.hi[2])
+        ))
+    }
+
+    /// `create_box N region-ID`.
+    pub(crate) fn cmd_create_box(
+        &mut self,
+        cmd: &Command,
+        env: &mut Env,
+    ) -> Result<(), Diagnostic> {
+        let n_w = cmd.arg(0, "number of atom types")?;
+        let r_w = cmd.arg(1, "region ID")?;
+        if self.world.domain.is_some() {
+            return Err(err_at(
+                &cmd.name,
+                "Cannot create_box after simulation box is defined",
+            ));
+        }
+        self.require_atom_style(&cmd.name)?;
+        if self.world.dimension == 2 && self.boundary[2][0] != Face::Periodic {
+            return Err(err_at(
+                &cmd.name,
+                "Cannot run 2d simulation with nonperiodic Z dimension",
+            ));
+        }
+        let region = self
+            .regions
+            .iter()
+            .find(|r| r.id == r_w.text)
+            .ok_or_else(|| err_at(r_w, "Create_box region ID does not exist"))?;
+        let (lo, hi) = region
+            .extent()
+            .ok_or_else(|| err_at(r_w, "Create_box region does not support a bounding box"))?;
+        let ntypes = parse_i64(n_w)?;
+        if ntypes <= 0 {
+            return Err(err_at(n_w, "Invalid atom type count in create_box command"));
+        }
+        if let Some(extra) = cmd.args.get(2) {
+            return Err(err_at(
+                extra,
+                format!(
+                    "create_box keyword {} is not supported by lmp-rs yet",
+                    extra.text
+                ),
+            ));
+        }
+        for axis in 0..3 {
+            if lo[axis] >= hi[axis] {
+                return Err(err_at(r_w, "Box bounds are invalid or missing"));
+            }
+        }
+        self.world.domain = Some(Domain {
+            dimension: self.world.dimension,
+            lo,
+            hi,
+            boundary: self.boundary,
+        });
+        self.world.ntypes = ntypes as usize;
+        if let Some(m) = self.box_message("Created ") {
+            env.out.message(&m);
+        }
+        env.out.message("  1 by 1 by 1 MPI processor grid");
+        Ok(())
+    }
+
+    /// `create_atoms T box | region R | single x y z [units box|lattice] [remap yes|no] [basis i t]`.
+    pub(crate) fn cmd_create_atoms(
+        &mut self,
+        cmd: &Command,
+        env: &mut Env,
+    ) -> Result<(), Diagnostic> {
+        let domain = self.world.domain.clone().ok_or_else(|| {
+            err_at(
+                &cmd.name,
+                "Create_atoms command before simulation box is defined",
+            )
+        })?;
+        let lat = self.lattice.clone();
+        {
+            use LatticeStyle::*;
+            let bad = if self.world.dimension == 2 {
+                matches!(lat.style, Sc | Bcc | Fcc | Hcp | Diamond)
+            } else {
+                matches!(lat.style, Sq | Sq2 | Hex)
+            };
+            if bad {
+                return Err(err_at(
+                    &cmd.name,
+                    "Lattice style incompatible with simulation dimension",
+                ));
+            }
+        }
+        let t_w = cmd.arg(0, "atom type")?;
+        let style_w = cmd.arg(1, "create_atoms style (box, region or single)")?;
+        enum Style {
+            Box,
+            Region(usize),
+            Single([f64; 3]),
+        }
+        let (style, mut iarg) = match style_w.text.as_str() {
+            "box" => (Style::Box, 2),
+            "region" => {
+                let r = cmd.arg(2, "region ID")?;
+                let ri = self
+                    .regions
+                    .iter()
+                    .position(|x| x.id == r.text)
+                    .ok_or_else(|| err_at(r, "Create_atoms region ID does not exist"))?;
+                (Style::Region(ri), 3)
+            }
+            "single" => {
+                let x = [
+                    parse_f64(cmd.arg(2, "x coordinate")?)?,
+                    parse_f64(cmd.arg(3, "y coordinate")?)?,
+                    parse_f64(cmd.arg(4, "z coordinate")?)?,
+                ];
+                (Style::Single(x), 5)
+            }
+            "random" => {
+                return Err(err_at(
+                    style_w,
+                    "create_atoms random is not supported by lmp-rs yet",
+                ))
+            }
+            _ => {
+                return Err(illegal(
+                    cmd,
+                    style_w,
+                    "style must be box, region, single or random",
+                ))
+            }
+        };
+        let ntype = parse_i64(t_w)?;
+        let nbasis = lat.basis.len();
+        let mut basistype = vec![ntype; nbasis];
+        let mut lattice_units = true;
+        let mut remap = false;
+        while iarg < cmd.args.len() {
+            let kw = &cmd.args[iarg];
+            match kw.text.as_str() {
+                "basis" => {
+                    let ib = parse_i64(cmd.arg(iarg + 1, "basis index")?)?;
+                    let it = parse_i64(cmd.arg(iarg + 2, "basis type")?)?;
+                    if ib <= 0 || ib as usize > nbasis || it <= 0 || it as usize > self.world.ntypes
+                    {
+                        return Err(err_at(kw, "Invalid basis setting in create_atoms command"));
+                    }
+                    basistype[(ib - 1) as usize] = it;
+                    iarg += 3;
+                }
+                "units" => {
+                    let v = cmd.arg(iarg + 1, "units value")?;
+                    lattice_units = match v.text.as_str() {
+                        "box" => false,
+                        "lattice" => true,
+                        _ => return Err(illegal(cmd, v, "units must be box or lattice")),
+                    };
+                    iarg += 2;
+                }
+                "remap" => {
+                    let v = cmd.arg(iarg + 1, "remap value")?;
+                    remap = super::args::parse_yes_no(cmd, v)?;
+                    iarg += 2;
+                }
+                "mol" | "var" | "set" | "rotate" | "ratio" | "subset" => {
+                    return Err(err_at(
+                        kw,
+                        format!(
+                            "create_atoms keyword {} is not supported by lmp-rs yet",
+                            kw.text
+                        ),
+                    ))
+                }
+                _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
+            }
+        }
+        if ntype <= 0 || ntype as usize > self.world.ntypes {
+            return Err(err_at(t_w, "Invalid atom type in create_atoms command"));
+        }
+        let is_lattice_style = !matches!(style, Style::Single(_));
+        if is_lattice_style && nbasis == 0 {
+            return Err(err_at(
+                style_w,
+                "Cannot create atoms with undefined lattice",
+            ));
+        }
+
+        // insertion subdomain; for lattice styles shifted inward on periodic axes so a
+        // site on the upper periodic face is not created twice
+        let mut sublo = domain.lo;
+        let mut subhi = domain.hi;
+        if is_lattice_style {
+            for axis in 0..3 {
+                if domain.periodic(axis) {
+                    let eps = domain.len(axis) * 1.0e-6;
+                    sublo[axis] -= eps;
+                    subhi[axis] -= 2.0 * eps;
+                }
+            }
+        }
+        let inside = |x: &[f64; 3]| (0..3).all(|k| x[k] >= sublo[k] && x[k] < subhi[k]);
+
+        let mut created: Vec<([f64; 3], usize)> = Vec::new();
+        match style {
+            Style::Single(mut x) => {
+                if lattice_units {
+                    x[0] *= lat.spacing[0];
+                    x[1] *= lat.spacing[1];
+                    x[2] *= lat.spacing[2];
+                }
+                if remap {
+                    x = remap_into(&domain, x);
+                }
+                if inside(&x) {
+                    created.push((x, ntype as usize));
+                }
+            }
+            Style::Box | Style::Region(_) => {
+                let region = match style {
+                    Style::Region(ri) => self.regions.get(ri).cloned(),
+                    _ => None,
+                };
+                let mut blo = domain.lo;
+                let mut bhi = domain.hi;
+                if let Some((rlo, rhi)) = region.as_ref().and_then(|r| r.extent()) {
+                    for k in 0..3 {
+                        if rlo[k] > blo[k] {
+                            blo[k] = if rlo[k] > bhi[k] { bhi[k] } else { rlo[k] };
+                        }
+                        if rhi[k] < bhi[k] {
+                            bhi[k] = if rhi[k] < blo[k] { blo[k] } else { rhi[k] };
+                        }
+                    }
+                }
+                let mut lmin = [1.0e30f64; 3];
+                let mut lmax = [-1.0e30f64; 3];
+                for corner in 0..8 {
+                    let p = [
+                        if corner & 1 == 0 { blo[0] } else { bhi[0] },
+                        if corner & 2 == 0 { blo[1] } else { bhi[1] },
+                        if corner & 4 == 0 { blo[2] } else { bhi[2] },
+                    ];
+                    let q = lat.box2lattice(p);
+                    for k in 0..3 {
+                        lmin[k] = lmin[k].min(q[k]);
+                        lmax[k] = lmax[k].max(q[k]);
+                    }
+                }
+                // C++ static_cast<int> truncates toward zero; one extra cell on each side
+                let lo_i = |v: f64| -> i64 { (v as i64) - 1 - i64::from(v < 0.0) };
+                let hi_i = |v: f64| -> i64 { (v as i64) + 1 };
+                let (ilo, ihi) = (lo_i(lmin[0]), hi_i(lmax[0]));
+                let (jlo, jhi) = (lo_i(lmin[1]), hi_i(lmax[1]));
+                let (klo, khi) = (lo_i(lmin[2]), hi_i(lmax[2]));
+                let ncells =
+                    (ihi - ilo + 1) as f64 * (jhi - jlo + 1) as f64 * (khi - klo + 1) as f64;
+                if ncells * nbasis as f64 > 2.0e9 {
+                    return Err(err_at(
+                        style_w,
+                        "Create_atoms lattice size overflow on 1 or more procs",
+                    ));
+                }
+                for k in klo..=khi {
+                    for j in jlo..=jhi {
+                        for i in ilo..=ihi {
+                            for (m, b) in lat.basis.iter().enumerate() {
+                                let x = lat.lattice2box([
+                                    i as f64 + b[0],
+                                    j as f64 + b[1],
+                                    k as f64 + b[2],
+                                ]);
+                                if let Some(r) = &region {
+                                    if !r.matches(x) {
+                                        continue;
+                                    }
+                                }
+                                if !inside(&x) {
+                                    continue;
+                                }
+                                created.push((x, basistype[m] as usize));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let mut next = self.world.atoms.tag.iter().copied().max().unwrap_or(0);
+        let count = created.len();
+        for (x, t) in created {
+            next += 1;
+            self.world.atoms.push_default(next, t, x);
+        }
+        env.out.message(&format!("Created {count} atoms"));
+        let prefix = if lattice_units {
+            "  using lattice units in "
+        } else {
+            "  using box units in "
+        };
+        if let Some(m) = self.box_message(prefix) {
+            env.out.message(&m);
+        }
+        env.out.message("  create_atoms CPU = 0.000 seconds");
+        Ok(())
+    }
+}
+
+/// Map a point into the periodic box (LAMMPS `Domain::remap` without image bookkeeping).
+fn remap_into(d: &Domain, mut x: [f64; 3]) -> [f64; 3] {
+    for k in 0..3 {
+        if !d.periodic(k) {
+            continue;
+        }
+        let len = d.len(k);
+        if x[k] < d.lo[k] {
+            x[k] += len;
+        }
+        if x[k] >= d.hi[k] {
+            x[k] -= len;
+        }
+        x[k] = x[k].max(d.lo[k]);
+    }
+    x
+}

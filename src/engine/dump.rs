@@ -1,0 +1,527 @@
+//! `dump ID group custom|atom N file cols...`, `dump_modify`, `undump`, `write_dump`.
+//! Text layout as dump_custom.cpp / dump_atom.cpp write it: the ITEM header, bounds with
+//! `%-1.16e`, ints `%d` and doubles `%g` separated by single spaces.
+
+use std::io::Write;
+
+use super::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
+use super::atomfield::AtomField;
+use super::Engine;
+use crate::command::{Command, Env, Word};
+use crate::diag::Diagnostic;
+use crate::format::{c_format, FmtArg};
+use crate::variables::Variables;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum DumpColumn {
+    Atom(AtomField),
+    /// Scaled position (dump atom): (x − lo)/L.
+    Scaled(usize),
+    /// Per-atom compute, column 0 = its vector.
+    Compute(String, usize),
+    Variable(String),
+}
+
+impl DumpColumn {
+    fn is_int(&self) -> bool {
+        matches!(self, DumpColumn::Atom(f) if f.is_int())
+    }
+}
+
+pub struct Dump {
+    pub id: String,
+    pub group: String,
+    pub every: i64,
+    pub path: String,
+    pub header: String,
+    pub columns: Vec<DumpColumn>,
+    pub sort_id: bool,
+    pub first: bool,
+    pub format_line: Option<Vec<String>>,
+    pub format_int: Option<String>,
+    pub format_float: Option<String>,
+    pub format_column: Vec<Option<String>>,
+    pub last_dump: Option<i64>,
+    pub file: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+impl std::fmt::Debug for Dump {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Dump")
+            .field("id", &self.id)
+            .field("path", &self.path)
+            .finish()
+    }
+}
+
+impl Dump {
+    /// printf format of column `j`: column > int/float > line > default.
+    fn format_of(&self, j: usize) -> String {
+        if let Some(Some(f)) = self.format_column.get(j) {
+            return f.clone();
+        }
+        let is_int = self.columns.get(j).map(|c| c.is_int()).unwrap_or(false);
+        if is_int {
+            if let Some(f) = &self.format_int {
+                return f.clone();
+            }
+        } else if let Some(f) = &self.format_float {
+            return f.clone();
+        }
+        if let Some(words) = &self.format_line {
+            if let Some(w) = words.get(j) {
+                return w.clone();
+            }
+        }
+        if is_int {
+            "%d".into()
+        } else {
+            "%g".into()
+        }
+    }
+
+    /// The computes this dump evaluates (for virial scheduling).
+    pub fn compute_ids(&self) -> Vec<String> {
+        self.columns
+            .iter()
+            .filter_map(|c| match c {
+                DumpColumn::Compute(id, _) => Some(id.clone()),
+                _ => None,
+            })
+            .collect()
+    }
+
+    pub fn uses_variables(&self) -> bool {
+        self.columns
+            .iter()
+            .any(|c| matches!(c, DumpColumn::Variable(_)))
+    }
+}
+
+impl Engine {
+    fn find_dump(&self, id: &str) -> Option<usize> {
+        self.dumps.iter().position(|d| d.id == id)
+    }
+
+    /// `dump ID group style N file args...`
+    pub(crate) fn cmd_dump(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
+        let id = cmd.arg(0, "dump ID")?;
+        let group = cmd.arg(1, "group ID")?;
+        let style = cmd.arg(2, "dump style")?;
+        let every_w = cmd.arg(3, "dump frequency")?;
+        let file_w = cmd.arg(4, "dump file name")?;
+        if self.world.domain.is_none() {
+            return Err(err_at(
+                &cmd.name,
+                "Dump command before simulation box is defined",
+            ));
+        }
+        if self.find_dump(&id.text).is_some() {
+            return Err(err_at(id, format!("Reuse of dump ID '{}'", id.text)));
+        }
+        if self.world.group_bit(&group.text).is_none() {
+            return Err(err_at(group, "Could not find dump group ID"));
+        }
+        let every = parse_i64(every_w)?;
+        if every <= 0 {
+            return Err(illegal(cmd, every_w, "dump frequency must be > 0"));
+        }
+        if file_w.text.contains('*') || file_w.text.contains('%') {
+            return Err(err_at(
+                file_w,
+                "Multi-file dumps (* or % in the name) are not supported by lmp-rs yet",
+            ));
+        }
+        if file_w.text.ends_with(".gz")
+            || file_w.text.ends_with(".bin")
+            || file_w.text.ends_with(".zst")
+        {
+            return Err(err_at(
+                file_w,
+                "Compressed or binary dump files are not supported by lmp-rs yet",
+            ));
+        }
+        let (columns, header) = match style.text.as_str() {
+            "atom" => {
+                if let Some(extra) = cmd.args.get(5) {
+                    return Err(illegal(cmd, extra, "dump atom takes no columns"));
+                }
+                (
+                    vec![
+                        DumpColumn::Atom(AtomField::Id),
+                        DumpColumn::Atom(AtomField::Type),
+                        DumpColumn::Scaled(0),
+                        DumpColumn::Scaled(1),
+                        DumpColumn::Scaled(2),
+                    ],
+                    "id type xs ys zs".to_string(),
+                )
+            }
+            "custom" => {
+                if cmd.args.len() < 6 {
+                    return Err(illegal(
+                        cmd,
+                        file_w,
+                        "dump custom needs at least one column",
+                    ));
+                }
+                let mut cols = Vec::new();
+                for w in &cmd.args[5..] {
+                    cols.push(self.parse_dump_column(w, &env.vars)?);
+                }
+                let header = cmd.args[5..]
+                    .iter()
+                    .map(|w| w.text.as_str())
+                    .collect::<Vec<_>>()
+                    .join(" ");
+                (cols, header)
+            }
+            "xyz" | "local" | "cfg" | "image" | "movie" | "netcdf" | "h5md" | "yaml" | "grid" => {
+                return Err(err_at(
+                    style,
+                    format!("Dump style {} is not supported by lmp-rs yet", style.text),
+                ))
+            }
+            other => return Err(err_at(style, format!("Unrecognized dump style '{other}'"))),
+        };
+        let file = if self.dry_run {
+            None
+        } else {
+            let f = std::fs::File::create(&file_w.text).map_err(|e| {
+                err_at(
+                    file_w,
+                    format!("Cannot open dump file {}: {e}", file_w.text),
+                )
+            })?;
+            Some(std::io::BufWriter::new(f))
+        };
+        let n = columns.len();
+        self.dumps.push(Dump {
+            id: id.text.clone(),
+            group: group.text.clone(),
+            every,
+            path: file_w.text.clone(),
+            header,
+            columns,
+            sort_id: false,
+            first: false,
+            format_line: None,
+            format_int: None,
+            format_float: None,
+            format_column: vec![None; n],
+            last_dump: None,
+            file,
+        });
+        Ok(())
+    }
+
+    fn parse_dump_column(&self, w: &Word, vars: &Variables) -> Result<DumpColumn, Diagnostic> {
+        if let Some(f) = AtomField::parse(&w.text) {
+            return Ok(DumpColumn::Atom(f));
+        }
+        match split_reference(&w.text) {
+            Some(('c', id, idx)) => {
+                let idx = idx.map_err(|_| err_at(w, "Invalid attribute in dump custom command"))?;
+                let ci = self
+                    .find_compute(id)
+                    .ok_or_else(|| err_at(w, "Could not find dump custom compute ID"))?;
+                match (self.computes[ci].peratom_cols(), idx) {
+                    (None, _) => Err(err_at(
+                        w,
+                        "Dump custom compute does not compute per-atom info",
+                    )),
+                    (Some(0), 0) => Ok(DumpColumn::Compute(id.into(), 0)),
+                    (Some(0), _) => Err(err_at(
+                        w,
+                        "Dump custom compute does not calculate per-atom array",
+                    )),
+                    (Some(_), 0) => Err(err_at(
+                        w,
+                        "Dump custom compute does not calculate per-atom vector",
+                    )),
+                    (Some(n), i) if i > n => Err(err_at(
+                        w,
+                        "Dump custom compute vector is accessed out-of-range",
+                    )),
+                    (Some(_), i) => Ok(DumpColumn::Compute(id.into(), i)),
+                }
+            }
+            Some(('v', name, Ok(0))) => {
+                if !vars.exists(name) {
+                    return Err(err_at(w, "Could not find dump custom variable name"));
+                }
+                if !vars.is_atom_style(name) {
+                    return Err(err_at(w, "Dump custom variable is not atom-style variable"));
+                }
+                Ok(DumpColumn::Variable(name.into()))
+            }
+            Some(('f', _, _)) => Err(err_at(
+                w,
+                "Dump custom fix columns are not supported by lmp-rs yet",
+            )),
+            _ => {
+                let known = [
+                    "mol", "proc", "procp1", "element", "q", "xs", "ys", "zs", "xsu", "ysu", "zsu",
+                    "mux", "muy", "muz", "mu", "angmomx", "angmomy", "angmomz",
+                ];
+                if known.contains(&w.text.as_str()) {
+                    Err(err_at(
+                        w,
+                        format!(
+                            "Dump custom attribute {} is not supported by lmp-rs yet",
+                            w.text
+                        ),
+                    ))
+                } else {
+                    Err(err_at(
+                        w,
+                        format!("Invalid attribute {} in dump custom command", w.text),
+                    ))
+                }
+            }
+        }
+    }
+
+    /// `dump_modify ID keyword value ...`
+    pub(crate) fn cmd_dump_modify(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let id = cmd.arg(0, "dump ID")?;
+        let di = self
+            .find_dump(&id.text)
+            .ok_or_else(|| err_at(id, "Could not find dump_modify ID"))?;
+        if cmd.args.len() < 2 {
+            return Err(illegal(cmd, id, "no keywords"));
+        }
+        let mut i = 1;
+        while i < cmd.args.len() {
+            let kw = &cmd.args[i];
+            match kw.text.as_str() {
+                "sort" => {
+                    let v = cmd.arg(i + 1, "sort value")?;
+                    self.dumps[di].sort_id = match v.text.as_str() {
+                        "off" => false,
+                        "id" => true,
+                        _ => {
+                            return Err(err_at(
+                                v,
+                                "dump_modify sort by a column is not supported by lmp-rs yet",
+                            ))
+                        }
+                    };
+                    i += 2;
+                }
+                "every" => {
+                    let v = cmd.arg(i + 1, "every value")?;
+                    let n = parse_i64(v)?;
+                    if n <= 0 {
+                        return Err(illegal(cmd, v, "every must be > 0"));
+                    }
+                    self.dumps[di].every = n;
+                    i += 2;
+                }
+                "first" => {
+                    let v = cmd.arg(i + 1, "first value")?;
+                    self.dumps[di].first = parse_yes_no(cmd, v)?;
+                    i += 2;
+                }
+                "flush" => {
+                    let v = cmd.arg(i + 1, "flush value")?;
+                    parse_yes_no(cmd, v)?;
+                    i += 2;
+                }
+                "format" => {
+                    let what = cmd.arg(i + 1, "format target")?;
+                    let d = &mut self.dumps[di];
+                    if what.text == "none" {
+                        d.format_line = None;
+                        d.format_int = None;
+                        d.format_float = None;
+                        d.format_column = vec![None; d.columns.len()];
+                        i += 2;
+                        continue;
+                    }
+                    let spec_w = cmd.arg(i + 2, "format string")?;
+                    let spec = spec_w.text.clone();
+                    match what.text.as_str() {
+                        "line" => {
+                            let words: Vec<String> =
+                                spec.split_whitespace().map(String::from).collect();
+                            if words.len() < d.columns.len() {
+                                return Err(err_at(spec_w, "Dump_modify format line is too short"));
+                            }
+                            for (j, f) in words.iter().enumerate().take(d.columns.len()) {
+                                check_dump_format(spec_w, f, d.columns[j].is_int())?;
+                            }
+                            d.format_line = Some(words);
+                        }
+                        "int" => {
+                            check_dump_format(spec_w, &spec, true)?;
+                            d.format_int = Some(spec);
+                        }
+                        "float" => {
+                            check_dump_format(spec_w, &spec, false)?;
+                            d.format_float = Some(spec);
+                        }
+                        _ => {
+                            let n = parse_i64(what)?;
+                            let nc = d.columns.len() as i64;
+                            if n < 1 || n > nc {
+                                return Err(illegal(
+                                    cmd,
+                                    what,
+                                    &format!("column must be in 1..{nc}"),
+                                ));
+                            }
+                            check_dump_format(spec_w, &spec, d.columns[(n - 1) as usize].is_int())?;
+                            d.format_column[(n - 1) as usize] = Some(spec);
+                        }
+                    }
+                    i += 3;
+                }
+                other => {
+                    return Err(err_at(
+                        kw,
+                        format!("dump_modify {other} is not supported by lmp-rs yet"),
+                    ))
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// `undump ID`.
+    pub(crate) fn cmd_undump(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let id = cmd.arg(0, "dump ID")?;
+        let di = self
+            .find_dump(&id.text)
+            .ok_or_else(|| err_at(id, "Could not find undump ID"))?;
+        let mut d = self.dumps.remove(di);
+        if let Some(f) = d.file.as_mut() {
+            let _ = f.flush();
+        }
+        Ok(())
+    }
+
+    /// Write dump `di` for the current step.
+    pub(crate) fn write_dump(&mut self, di: usize, vars: &mut Variables) -> Result<(), String> {
+        let text = self.dump_text(di, vars)?;
+        let step = self.world.ntimestep;
+        let d = self.dumps.get_mut(di).ok_or("invalid dump")?;
+        d.last_dump = Some(step);
+        if let Some(f) = d.file.as_mut() {
+            f.write_all(text.as_bytes())
+                .and_then(|_| f.flush())
+                .map_err(|e| format!("Error writing dump file {}: {e}", d.path))?;
+        }
+        Ok(())
+    }
+
+    /// The text of one dump snapshot.
+    pub(crate) fn dump_text(&mut self, di: usize, vars: &mut Variables) -> Result<String, String> {
+        let (group, columns, sort_id, header) = {
+            let d = self.dumps.get(di).ok_or("invalid dump")?;
+            (
+                d.group.clone(),
+                d.columns.clone(),
+                d.sort_id,
+                d.header.clone(),
+            )
+        };
+        let bit = self
+            .world
+            .group_bit(&group)
+            .ok_or("Dump group no longer exists")?;
+        let domain = self
+            .world
+            .domain
+            .clone()
+            .ok_or("Dump before simulation box is defined")?;
+        // evaluate per-atom inputs first (computes and variables over all local atoms)
+        let mut colvals: Vec<Option<Vec<f64>>> = Vec::with_capacity(columns.len());
+        for c in &columns {
+            colvals.push(match c {
+                DumpColumn::Compute(id, col) => {
+                    let ci = self
+                        .find_compute(id)
+                        .ok_or_else(|| format!("Could not find dump custom compute ID {id}"))?;
+                    Some(self.compute_peratom(ci, *col, Some(vars))?)
+                }
+                DumpColumn::Variable(name) => Some(vars.evaluate_atom(name, self)?),
+                _ => None,
+            });
+        }
+        let a = &self.world.atoms;
+        let mut rows: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & bit != 0).collect();
+        if sort_id {
+            rows.sort_by_key(|&i| a.tag[i]);
+        }
+        let mut s = String::new();
+        s.push_str("ITEM: TIMESTEP\n");
+        s.push_str(&format!("{}\n", self.world.ntimestep));
+        s.push_str("ITEM: NUMBER OF ATOMS\n");
+        s.push_str(&format!("{}\n", rows.len()));
+        let mut bstr = String::new();
+        for axis in 0..3 {
+            if axis > 0 {
+                bstr.push(' ');
+            }
+            bstr.push(domain.boundary[axis][0].letter());
+            bstr.push(domain.boundary[axis][1].letter());
+        }
+        s.push_str(&format!("ITEM: BOX BOUNDS {bstr}\n"));
+        for axis in 0..3 {
+            s.push_str(&c_format(
+                "%-1.16e %-1.16e\n",
+                &[
+                    FmtArg::Float(domain.lo[axis]),
+                    FmtArg::Float(domain.hi[axis]),
+                ],
+            )?);
+        }
+        s.push_str(&format!("ITEM: ATOMS {header}\n"));
+        let d = self.dumps.get(di).ok_or("invalid dump")?;
+        let formats: Vec<String> = (0..columns.len()).map(|j| d.format_of(j)).collect();
+        for &i in &rows {
+            for (j, c) in columns.iter().enumerate() {
+                if j > 0 {
+                    s.push(' ');
+                }
+                let arg = match c {
+                    DumpColumn::Atom(f) if f.is_int() => FmtArg::Int(f.int_value(&self.world, i)),
+                    DumpColumn::Atom(f) => FmtArg::Float(f.value(&self.world, i)),
+                    DumpColumn::Scaled(k) => {
+                        FmtArg::Float((a.x[i][*k] - domain.lo[*k]) * (1.0 / domain.len(*k)))
+                    }
+                    _ => FmtArg::Float(
+                        colvals[j]
+                            .as_ref()
+                            .and_then(|v| v.get(i))
+                            .copied()
+                            .unwrap_or(0.0),
+                    ),
+                };
+                s.push_str(&c_format(&formats[j], &[arg])?);
+            }
+            s.push('\n');
+        }
+        Ok(s)
+    }
+
+    pub(crate) fn flush_dumps(&mut self) {
+        for d in &mut self.dumps {
+            if let Some(f) = d.file.as_mut() {
+                let _ = f.flush();
+            }
+        }
+    }
+}
+
+fn check_dump_format(w: &Word, spec: &str, is_int: bool) -> Result<(), Diagnostic> {
+    let arg = if is_int {
+        FmtArg::Int(1)
+    } else {
+        FmtArg::Float(1.0)
+    };
+    c_format(spec, &[arg])
+        .map(|_| ())
+        .map_err(|e| err_at(w, format!("Invalid dump format '{spec}': {e}")))
+}

@@ -1,0 +1,328 @@
+//! `run N [upto] [start a] [stop b] [pre yes|no] [post yes|no]`: the run loop and the
+//! output schedule (output.cpp): dumps then thermo at setup, thermo every N steps and
+//! always at the last step, dumps every N steps; LAMMPS's vflag rules decide when the
+//! physics must tally the global and per-atom virial.
+
+use std::collections::BTreeSet;
+use std::time::Instant;
+
+use super::args::{err_at, illegal, parse_i64, parse_yes_no};
+use super::compute::{ComputeStyle, ReduceInput};
+use super::physics::ForceFlags;
+use super::thermo::{format_row, ThermoValue};
+use super::Engine;
+use crate::command::{Command, Env};
+use crate::diag::Diagnostic;
+use crate::format::{c_format, fmt_shortest, FmtArg};
+
+/// Per-atom bytes of the sphere arrays lmp-rs keeps (for the memory line).
+const BYTES_PER_ATOM: f64 = (8 + 8 + 4 + 5 * 24 + 8 + 8 + 12) as f64;
+
+impl Engine {
+    /// IDs of the computes an output evaluates, with what they depend on.
+    fn close_over(&self, mut ids: BTreeSet<String>, all: bool) -> BTreeSet<String> {
+        if all {
+            return self.computes.iter().map(|c| c.id.clone()).collect();
+        }
+        loop {
+            let mut more = Vec::new();
+            for id in &ids {
+                if let Some(ci) = self.find_compute(id) {
+                    match &self.computes[ci].style {
+                        ComputeStyle::Pressure { temp: Some(t), .. }
+                        | ComputeStyle::StressAtom { temp: Some(t), .. } => more.push(t.clone()),
+                        ComputeStyle::Reduce { inputs, .. } => {
+                            for inp in inputs {
+                                match inp {
+                                    ReduceInput::Compute(c, _) => more.push(c.clone()),
+                                    // an atom-style variable may reference any compute
+                                    ReduceInput::Variable(_) => {
+                                        return self.computes.iter().map(|c| c.id.clone()).collect()
+                                    }
+                                    ReduceInput::Atom(_) => {}
+                                }
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+            }
+            let before = ids.len();
+            ids.extend(more);
+            if ids.len() == before {
+                return ids;
+            }
+        }
+    }
+
+    fn thermo_computes(&self) -> BTreeSet<String> {
+        let mut ids = BTreeSet::new();
+        let mut all = false;
+        for f in &self.thermo.fields {
+            match &f.value {
+                ThermoValue::Keyword(k) => match *k {
+                    "temp" | "ke" | "etotal" => {
+                        ids.insert("thermo_temp".to_string());
+                    }
+                    "press" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => {
+                        ids.insert("thermo_press".to_string());
+                    }
+                    "pe" => {
+                        ids.insert("thermo_pe".to_string());
+                    }
+                    _ => {}
+                },
+                ThermoValue::Compute(id, _) => {
+                    ids.insert(id.clone());
+                }
+                ThermoValue::Variable(_) | ThermoValue::Fix(..) => all = true,
+            }
+        }
+        self.close_over(ids, all)
+    }
+
+    fn dump_computes(&self, di: usize) -> BTreeSet<String> {
+        let d = &self.dumps[di];
+        self.close_over(d.compute_ids().into_iter().collect(), d.uses_variables())
+    }
+
+    fn flags_for(&self, ids: &BTreeSet<String>) -> ForceFlags {
+        let mut f = ForceFlags::default();
+        for id in ids {
+            if let Some(ci) = self.find_compute(id) {
+                let c = &self.computes[ci];
+                f.virial_global |= c.needs_virial_global();
+                f.virial_atom |= c.needs_virial_atom();
+            }
+        }
+        f
+    }
+
+    /// At setup LAMMPS marks every compute as wanted on the first step.
+    fn setup_flags(&self) -> ForceFlags {
+        let all: BTreeSet<String> = self.computes.iter().map(|c| c.id.clone()).collect();
+        self.flags_for(&all)
+    }
+
+    fn step_flags(&self, step: i64, next_thermo: i64) -> ForceFlags {
+        let mut ids = BTreeSet::new();
+        if step == next_thermo {
+            ids.extend(self.thermo_computes());
+        }
+        for di in 0..self.dumps.len() {
+            if step % self.dumps[di].every == 0 {
+                ids.extend(self.dump_computes(di));
+            }
+        }
+        self.flags_for(&ids)
+    }
+
+    fn next_thermo_after(&self, step: i64) -> i64 {
+        if self.thermo_every > 0 {
+            let n = (step / self.thermo_every) * self.thermo_every + self.thermo_every;
+            n.min(self.laststep)
+        } else {
+            self.laststep
+        }
+    }
+
+    fn thermo_line(&mut self, env: &mut Env) -> Result<(), String> {
+        let values = self.thermo_values(&mut env.vars)?;
+        let row = format_row(&self.thermo, &values)?;
+        env.out.message(&row);
+        Ok(())
+    }
+
+    /// `run ...`
+    pub(crate) fn cmd_run(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
+        let n_w = cmd.arg(0, "number of steps")?;
+        if self.world.domain.is_none() {
+            return Err(err_at(
+                &cmd.name,
+                "Run command before simulation box is defined",
+            ));
+        }
+        let n_input = parse_i64(n_w)?;
+        let (mut upto, mut pre, mut post) = (false, true, true);
+        let (mut start, mut stop) = (None, None);
+        let mut i = 1;
+        while i < cmd.args.len() {
+            let kw = &cmd.args[i];
+            match kw.text.as_str() {
+                "upto" => {
+                    upto = true;
+                    i += 1;
+                }
+                "start" | "stop" => {
+                    let v = parse_i64(cmd.arg(i + 1, "step")?)?;
+                    if kw.text == "start" {
+                        start = Some((v, &cmd.args[i + 1]));
+                    } else {
+                        stop = Some((v, &cmd.args[i + 1]));
+                    }
+                    i += 2;
+                }
+                "pre" => {
+                    pre = parse_yes_no(cmd, cmd.arg(i + 1, "yes or no")?)?;
+                    i += 2;
+                }
+                "post" => {
+                    post = parse_yes_no(cmd, cmd.arg(i + 1, "yes or no")?)?;
+                    i += 2;
+                }
+                "every" => return Err(err_at(kw, "run every is not supported by lmp-rs yet")),
+                _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
+            }
+        }
+        let nt = self.world.ntimestep;
+        let nsteps = if upto {
+            let delta = n_input - nt;
+            if delta < 0 || delta > i64::from(i32::MAX) {
+                return Err(err_at(n_w, "Invalid run command upto value"));
+            }
+            delta
+        } else {
+            if n_input < 0 || n_input > i64::from(i32::MAX) {
+                return Err(err_at(n_w, "Invalid run command N value"));
+            }
+            n_input
+        };
+        if let Some((s, w)) = start {
+            if s < 0 {
+                return Err(err_at(w, "Invalid run command start/stop value"));
+            }
+            if s > nt {
+                return Err(err_at(w, "Run command start value is after start of run"));
+            }
+        }
+        if let Some((s, w)) = stop {
+            if s < 0 {
+                return Err(err_at(w, "Invalid run command start/stop value"));
+            }
+            if s < nt + nsteps {
+                return Err(err_at(w, "Run command stop value is before end of run"));
+            }
+        }
+        self.firststep = nt;
+        self.laststep = nt + nsteps;
+        self.beginstep = start.map(|s| s.0).unwrap_or(nt);
+        self.endstep = stop.map(|s| s.0).unwrap_or(self.laststep);
+
+        if self.dry_run {
+            // check mode: the setup is built and validated, nothing is integrated
+            self.world.ntimestep = self.laststep;
+            return Ok(());
+        }
+
+        let at = |e: String| err_at(&cmd.name, e);
+        let do_setup = pre || !self.first_run_done;
+        self.in_run = true;
+        let result = (|| -> Result<(), Diagnostic> {
+            if do_setup {
+                env.out.screen_line("Setting up Verlet run ...");
+                env.out
+                    .screen_line(&format!("  Unit style    : {}", self.world.units.name));
+                env.out
+                    .screen_line(&format!("  Current step  : {}", self.world.ntimestep));
+                env.out.screen_line(&format!(
+                    "  Time step     : {}",
+                    fmt_shortest(self.world.dt)
+                ));
+                let flags = self.setup_flags();
+                self.physics
+                    .setup(&mut self.world, flags)
+                    .map_err(|d| d.with_span(cmd.name.span))?;
+                self.note_virial(flags);
+                self.first_run_done = true;
+            }
+            let t0 = Instant::now();
+            self.run_timer = Some(t0);
+            // output setup: dumps first, then the memory line and the thermo header/line
+            self.in_setup_output = true;
+            let step = self.world.ntimestep;
+            for di in 0..self.dumps.len() {
+                let d = &self.dumps[di];
+                let due = step % d.every == 0 && d.last_dump != Some(step);
+                let first = d.last_dump.is_none() && d.first;
+                if due || first {
+                    self.write_dump(di, &mut env.vars).map_err(at)?;
+                }
+            }
+            if do_setup {
+                let mb = self.world.atoms.len() as f64 * BYTES_PER_ATOM / (1024.0 * 1024.0);
+                let m = c_format("%.4g", &[FmtArg::Float(mb)]).map_err(at)?;
+                env.out.message(&format!(
+                    "Per MPI rank memory allocation (min/avg/max) = {m} | {m} | {m} Mbytes"
+                ));
+            }
+            env.out.message(&self.thermo.header());
+            self.thermo_line(env).map_err(at)?;
+            self.in_setup_output = false;
+            let mut next_thermo = self.next_thermo_after(step);
+
+            for _ in 0..nsteps {
+                let next = self.world.ntimestep + 1;
+                let flags = self.step_flags(next, next_thermo);
+                self.physics
+                    .step(&mut self.world, flags)
+                    .map_err(|d| d.with_span(cmd.name.span))?;
+                if self.world.ntimestep != next {
+                    return Err(err_at(
+                        &cmd.name,
+                        "internal error: physics step did not advance the timestep by one",
+                    ));
+                }
+                self.note_virial(flags);
+                for di in 0..self.dumps.len() {
+                    if next % self.dumps[di].every == 0 {
+                        self.write_dump(di, &mut env.vars).map_err(at)?;
+                    }
+                }
+                if next == next_thermo {
+                    self.thermo_line(env).map_err(at)?;
+                    next_thermo = self.next_thermo_after(next);
+                }
+            }
+            let loop_time = t0.elapsed().as_secs_f64();
+            // Verlet::cleanup → update_time
+            self.atime += (self.world.ntimestep - self.atimestep) as f64 * self.world.dt;
+            self.atimestep = self.world.ntimestep;
+            let lt = c_format("%.6g", &[FmtArg::Float(loop_time)]).map_err(at)?;
+            env.out.message(&format!(
+                "Loop time of {lt} on 1 procs for {nsteps} steps with {} atoms",
+                self.world.atoms.len()
+            ));
+            env.out.message("");
+            if post
+                && nsteps > 0
+                && self.world.dt != 0.0
+                && self.world.units.name == "lj"
+                && loop_time > 0.0
+            {
+                let t_step = loop_time / nsteps as f64;
+                let step_t = 1.0 / t_step;
+                let tau_day = 24.0 * 3600.0 / t_step * self.world.dt;
+                let a = c_format("%.3f", &[FmtArg::Float(tau_day)]).map_err(at)?;
+                let b = c_format("%.3f", &[FmtArg::Float(step_t)]).map_err(at)?;
+                env.out
+                    .message(&format!("Performance: {a} tau/day, {b} timesteps/s"));
+            }
+            self.flush_dumps();
+            Ok(())
+        })();
+        self.in_run = false;
+        self.in_setup_output = false;
+        self.run_timer = None;
+        result
+    }
+
+    fn note_virial(&mut self, flags: ForceFlags) {
+        let step = self.world.ntimestep;
+        if flags.virial_global {
+            self.virial_global_step = Some(step);
+        }
+        if flags.virial_atom {
+            self.virial_atom_step = Some(step);
+        }
+    }
+}

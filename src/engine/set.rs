@@ -1,0 +1,401 @@
+//! `set` (set.cpp) and `velocity set|zero` (velocity.cpp). `set` applies its keywords left
+//! to right, each over the whole selection, so `diameter` then `density` differs from
+//! the reverse order exactly as in LAMMPS.
+
+use super::args::{bounds, err_at, illegal, parse_f64, parse_i64, parse_yes_no};
+use super::Engine;
+use crate::command::{Command, Env, Word};
+use crate::diag::Diagnostic;
+
+/// A per-keyword value: a constant or a `v_name` (atom-style or equal-style) variable.
+enum Val {
+    Const(f64),
+    Var(String),
+}
+
+impl Engine {
+    fn set_value(w: &Word) -> Result<Val, Diagnostic> {
+        match w.text.strip_prefix("v_") {
+            Some(name) => Ok(Val::Var(name.to_string())),
+            None => Ok(Val::Const(parse_f64(w)?)),
+        }
+    }
+
+    /// Per-atom values of `val` (a variable is evaluated once over all atoms).
+    fn set_values(&mut self, val: &Val, w: &Word, env: &mut Env) -> Result<Vec<f64>, Diagnostic> {
+        let n = self.world.atoms.len();
+        match val {
+            Val::Const(c) => Ok(vec![*c; n]),
+            Val::Var(name) => {
+                if !env.vars.exists(name) {
+                    return Err(err_at(
+                        w,
+                        format!("Variable name {name} for set command does not exist"),
+                    ));
+                }
+                let r = if env.vars.is_atom_style(name) {
+                    env.vars.evaluate_atom(name, self)
+                } else {
+                    env.vars.evaluate_equal(name, self).map(|x| vec![x; n])
+                };
+                r.map_err(|e| err_at(w, e))
+            }
+        }
+    }
+
+    /// `set atom|type|group|region ID keyword value ...`.
+    pub(crate) fn cmd_set(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
+        if self.world.domain.is_none() {
+            return Err(err_at(
+                &cmd.name,
+                "Set command before simulation box is defined",
+            ));
+        }
+        if self.world.atoms.is_empty() {
+            return Err(err_at(&cmd.name, "Set command with no atoms existing"));
+        }
+        let style = cmd.arg(0, "selection style (atom, type, group, region)")?;
+        let id = cmd.arg(1, "selection ID")?;
+        cmd.arg(2, "keyword")?;
+        let n = self.world.atoms.len();
+        let a = &self.world.atoms;
+        let select: Vec<bool> = match style.text.as_str() {
+            "atom" => {
+                let (lo, hi) = bounds(id, 1, i64::from(i32::MAX))?;
+                a.tag.iter().map(|&t| t >= lo && t <= hi).collect()
+            }
+            "type" => {
+                let (lo, hi) = bounds(id, 1, self.world.ntypes as i64)?;
+                a.type_
+                    .iter()
+                    .map(|&t| (t as i64) >= lo && (t as i64) <= hi)
+                    .collect()
+            }
+            "group" => {
+                let bit = self
+                    .world
+                    .group_bit(&id.text)
+                    .ok_or_else(|| err_at(id, "Could not find set group ID"))?;
+                a.mask.iter().map(|&m| m & bit != 0).collect()
+            }
+            "region" => {
+                let r = self
+                    .regions
+                    .iter()
+                    .find(|r| r.id == id.text)
+                    .ok_or_else(|| err_at(id, "Set region ID does not exist"))?;
+                a.x.iter().map(|&x| r.matches(x)).collect()
+            }
+            "mol" => {
+                return Err(err_at(
+                    style,
+                    "Cannot use set mol with no molecule IDs defined",
+                ))
+            }
+            _ => {
+                return Err(illegal(
+                    cmd,
+                    style,
+                    "selection must be atom, type, group or region",
+                ))
+            }
+        };
+        let count = select.iter().filter(|&&s| s).count();
+        // validate every keyword first so a bad one changes nothing (LAMMPS would
+        // abort part-way; the order of the valid ones is unaffected)
+        let mut i = 2;
+        let mut plan: Vec<(usize, usize)> = Vec::new();
+        while i < cmd.args.len() {
+            let kw = &cmd.args[i];
+            let nvals = match kw.text.as_str() {
+                "type" | "x" | "y" | "z" | "vx" | "vy" | "vz" | "mass" | "diameter" | "density"
+                | "density/disc" | "image" => {
+                    if kw.text == "image" {
+                        return Err(err_at(kw, "set image is not supported by lmp-rs yet"));
+                    }
+                    1
+                }
+                "omega" => 3,
+                "type/fraction" | "type/ratio" | "type/subset" | "mol" | "charge" | "dipole"
+                | "dipole/random" | "quat" | "quat/random" | "angmom" | "theta"
+                | "theta/random" | "shape" | "length" | "tri" | "volume" | "bond" | "angle"
+                | "dihedral" | "improper" | "spin" | "spin/random" => {
+                    return Err(err_at(
+                        kw,
+                        format!("set keyword {} is not supported by lmp-rs yet", kw.text),
+                    ))
+                }
+                other => return Err(illegal(cmd, kw, &format!("unknown keyword '{other}'"))),
+            };
+            for k in 1..=nvals {
+                cmd.arg(i + k, "value")?;
+            }
+            if kw.text != "type" {
+                for k in 1..=nvals {
+                    Self::set_value(&cmd.args[i + k])?;
+                }
+            }
+            if kw.text == "density/disc" && self.world.dimension != 2 {
+                return Err(err_at(kw, "Density/disc option requires 2d simulation"));
+            }
+            let density_kw = kw.text == "density" || kw.text == "density/disc";
+            if density_kw
+                && !cmd.args[i + 1].text.starts_with("v_")
+                && parse_f64(&cmd.args[i + 1])? <= 0.0
+            {
+                return Err(err_at(&cmd.args[i + 1], "Invalid density in set command"));
+            }
+            plan.push((i, nvals));
+            i += 1 + nvals;
+        }
+        env.out.message("Setting atom values ...");
+        for (i, nvals) in plan {
+            let kw = cmd.args[i].text.clone();
+            let vw = &cmd.args[i + 1];
+            match kw.as_str() {
+                "type" => {
+                    let vals: Vec<f64> = if vw.text.starts_with("v_") {
+                        let v = Self::set_value(vw)?;
+                        self.set_values(&v, vw, env)?
+                    } else {
+                        vec![parse_i64(vw)? as f64; n]
+                    };
+                    for j in 0..n {
+                        if select[j] {
+                            let t = vals[j] as i64;
+                            if t <= 0 || t as usize > self.world.ntypes {
+                                return Err(err_at(vw, "Invalid value in set command"));
+                            }
+                            self.world.atoms.type_[j] = t as usize;
+                        }
+                    }
+                }
+                "omega" => {
+                    let mut cols = Vec::new();
+                    for k in 0..3 {
+                        let w = &cmd.args[i + 1 + k];
+                        let v = Self::set_value(w)?;
+                        cols.push(self.set_values(&v, w, env)?);
+                    }
+                    for j in 0..n {
+                        if select[j] {
+                            self.world.atoms.omega[j] = [cols[0][j], cols[1][j], cols[2][j]];
+                        }
+                    }
+                }
+                _ => {
+                    let v = Self::set_value(vw)?;
+                    let vals = self.set_values(&v, vw, env)?;
+                    let atoms = &mut self.world.atoms;
+                    for j in 0..n {
+                        if !select[j] {
+                            continue;
+                        }
+                        let d = vals[j];
+                        match kw.as_str() {
+                            "x" => atoms.x[j][0] = d,
+                            "y" => atoms.x[j][1] = d,
+                            "z" => atoms.x[j][2] = d,
+                            "vx" => atoms.v[j][0] = d,
+                            "vy" => atoms.v[j][1] = d,
+                            "vz" => atoms.v[j][2] = d,
+                            "mass" => {
+                                if d <= 0.0 {
+                                    return Err(err_at(vw, "Invalid mass in set command"));
+                                }
+                                atoms.rmass[j] = d;
+                            }
+                            "diameter" => {
+                                if d < 0.0 {
+                                    return Err(err_at(vw, "Invalid diameter in set command"));
+                                }
+                                atoms.radius[j] = 0.5 * d;
+                            }
+                            "density" | "density/disc" => {
+                                if d <= 0.0 {
+                                    return Err(err_at(vw, "Invalid density in set command"));
+                                }
+                                let r = atoms.radius[j];
+                                atoms.rmass[j] = if r > 0.0 {
+                                    if kw == "density/disc" {
+                                        std::f64::consts::PI * r * r * d
+                                    } else {
+                                        4.0 * std::f64::consts::PI / 3.0 * r * r * r * d
+                                    }
+                                } else {
+                                    d
+                                };
+                            }
+                            _ => {}
+                        }
+                    }
+                }
+            }
+            let _ = nvals;
+            env.out
+                .message(&format!("  {count} settings made for {kw}"));
+        }
+        Ok(())
+    }
+
+    /// `velocity group set vx vy vz [keywords]` and `velocity group zero linear`.
+    pub(crate) fn cmd_velocity(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
+        if self.world.domain.is_none() {
+            return Err(err_at(
+                &cmd.name,
+                "Velocity command before simulation box is defined",
+            ));
+        }
+        if self.world.atoms.is_empty() {
+            return Err(err_at(&cmd.name, "Velocity command with no atoms existing"));
+        }
+        let g = cmd.arg(0, "group ID")?;
+        let style = cmd.arg(1, "velocity style")?;
+        let bit = self
+            .world
+            .group_bit(&g.text)
+            .ok_or_else(|| err_at(g, "Could not find velocity group ID"))?;
+        let nfixed = match style.text.as_str() {
+            "set" => 3,
+            "zero" => 1,
+            "create" | "scale" | "ramp" => {
+                return Err(err_at(
+                    style,
+                    format!("velocity {} is not supported by lmp-rs yet", style.text),
+                ))
+            }
+            _ => {
+                return Err(illegal(
+                    cmd,
+                    style,
+                    "style must be create, set, scale, ramp or zero",
+                ))
+            }
+        };
+        for k in 0..nfixed {
+            cmd.arg(2 + k, "value")?;
+        }
+        let mut sum = false;
+        let mut lattice_units = true;
+        let mut i = 2 + nfixed;
+        while i < cmd.args.len() {
+            let kw = &cmd.args[i];
+            let v = cmd.arg(i + 1, "keyword value")?;
+            match kw.text.as_str() {
+                "sum" => sum = parse_yes_no(cmd, v)?,
+                "units" => {
+                    lattice_units = match v.text.as_str() {
+                        "box" => false,
+                        "lattice" => true,
+                        _ => return Err(illegal(cmd, v, "units must be box or lattice")),
+                    }
+                }
+                "mom" | "rot" | "dist" | "loop" => {}
+                "temp" | "bias" | "rigid" => {
+                    return Err(err_at(
+                        kw,
+                        format!(
+                            "velocity keyword {} is not supported by lmp-rs yet",
+                            kw.text
+                        ),
+                    ))
+                }
+                _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
+            }
+            i += 2;
+        }
+        let n = self.world.atoms.len();
+        if style.text == "zero" {
+            let what = &cmd.args[2];
+            if what.text == "angular" {
+                return Err(err_at(
+                    what,
+                    "velocity zero angular is not supported by lmp-rs yet",
+                ));
+            }
+            if what.text != "linear" {
+                return Err(illegal(cmd, what, "zero takes linear or angular"));
+            }
+            // group->vcm: Σ v·m per component, divided by the group mass
+            let a = &self.world.atoms;
+            let mut p = [0.0; 3];
+            let mut masstotal = 0.0;
+            for j in 0..n {
+                if a.mask[j] & bit != 0 {
+                    masstotal += a.rmass[j];
+                }
+            }
+            for j in 0..n {
+                if a.mask[j] & bit != 0 {
+                    let m = a.rmass[j];
+                    p[0] += a.v[j][0] * m;
+                    p[1] += a.v[j][1] * m;
+                    p[2] += a.v[j][2] * m;
+                }
+            }
+            if masstotal > 0.0 {
+                p = [p[0] / masstotal, p[1] / masstotal, p[2] / masstotal];
+            }
+            for j in 0..n {
+                if self.world.atoms.mask[j] & bit != 0 {
+                    for k in 0..3 {
+                        self.world.atoms.v[j][k] -= p[k];
+                    }
+                }
+            }
+            return Ok(());
+        }
+        // set: constants scaled by the lattice spacing (default units lattice), NULL kept
+        let mut comps: Vec<Option<Vec<f64>>> = Vec::new();
+        for k in 0..3 {
+            let w = &cmd.args[2 + k];
+            if w.text == "NULL" {
+                comps.push(None);
+                continue;
+            }
+            let vals = match Self::set_value(w)? {
+                Val::Const(c) => {
+                    let mut c = c;
+                    if lattice_units {
+                        c *= self.lattice.spacing[k];
+                    }
+                    if k == 2 && self.world.dimension == 2 && c != 0.0 {
+                        return Err(err_at(
+                            w,
+                            "Cannot set non-zero z velocity for 2d simulation",
+                        ));
+                    }
+                    vec![c; n]
+                }
+                Val::Var(name) => {
+                    if k == 2 && self.world.dimension == 2 {
+                        return Err(err_at(
+                            w,
+                            "Cannot set variable z velocity for 2d simulation",
+                        ));
+                    }
+                    if !env.vars.exists(&name) {
+                        return Err(err_at(w, "Variable name for velocity set does not exist"));
+                    }
+                    self.set_values(&Val::Var(name), w, env)?
+                }
+            };
+            comps.push(Some(vals));
+        }
+        for j in 0..n {
+            if self.world.atoms.mask[j] & bit == 0 {
+                continue;
+            }
+            for (k, c) in comps.iter().enumerate() {
+                if let Some(vals) = c {
+                    if sum {
+                        self.world.atoms.v[j][k] += vals[j];
+                    } else {
+                        self.world.atoms.v[j][k] = vals[j];
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
