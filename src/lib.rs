@@ -7,6 +7,7 @@
 
 pub mod cli;
 pub mod command;
+pub mod data;
 pub mod diag;
 pub mod engine;
 pub mod expr;
@@ -15,3 +16,4 @@ pub mod output;
 pub mod registry;
 pub mod script;
 pub mod variables;
+pub mod verify;

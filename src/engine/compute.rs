@@ -315,13 +315,15 @@ impl Engine {
                 for w in args {
                     match AtomField::parse(&w.text) {
                         Some(f) => fields.push(f),
-                        None => return Err(err_at(
-                            w,
-                            format!(
+                        None => {
+                            return Err(err_at(
+                                w,
+                                format!(
                                 "Compute property/atom attribute '{}' is not supported by lmp-rs",
                                 w.text
                             ),
-                        )),
+                            ))
+                        }
                     }
                 }
                 ComputeStyle::PropertyAtom(fields)
