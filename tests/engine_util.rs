@@ -188,7 +188,8 @@ pub fn col(s: &Snapshot, row: usize, col: &str) -> f64 {
         .unwrap_or_else(|_| panic!("bad number {}", s.rows[row][j]))
 }
 
-/// Lines of an lmp log between the thermo header and `Loop time`, plus the header.
+/// Thermo blocks of a log: from each header (the memory line or, after `run ... pre
+/// no`, the `Step` header) to `Loop time`, warnings left out.
 pub fn thermo_block(log: &str) -> Vec<String> {
     let mut out = Vec::new();
     let mut inside = false;
@@ -196,6 +197,9 @@ pub fn thermo_block(log: &str) -> Vec<String> {
         if l.starts_with("Per MPI rank memory") {
             inside = true;
             continue;
+        }
+        if l.starts_with("Step ") {
+            inside = true;
         }
         if l.starts_with("Loop time") {
             inside = false;

@@ -234,6 +234,9 @@ impl Engine {
                     .map_err(|d| d.with_span(cmd.name.span))?;
                 self.note_virial(flags);
                 self.first_run_done = true;
+                self.thermo.init_norm = None;
+                let norm = self.thermo_norm();
+                self.thermo.init(norm);
             }
             let t0 = Instant::now();
             self.run_timer = Some(t0);

@@ -48,6 +48,10 @@ pub struct Thermo {
     pub format_column: Vec<Option<String>>,
     pub lost: Lost,
     pub flush: bool,
+    /// Formats and norm fixed at the last run init (LAMMPS `Thermo::init`); a
+    /// `run ... pre no` reuses them even if `thermo_modify` changed since.
+    pub init_formats: Option<Vec<String>>,
+    pub init_norm: Option<bool>,
 }
 
 /// (keyword, header, type). The thermo keywords lmp-rs evaluates.
@@ -164,6 +168,8 @@ impl Thermo {
             format_column: vec![None; n],
             lost: Lost::Error,
             flush: false,
+            init_formats: None,
+            init_norm: None,
         }
     }
 
@@ -191,8 +197,19 @@ impl Thermo {
         s
     }
 
+    /// Fix formats and norm as a run init does.
+    pub fn init(&mut self, norm: bool) {
+        self.init_formats = None;
+        let formats = (0..self.fields.len()).map(|i| self.format_of(i)).collect();
+        self.init_formats = Some(formats);
+        self.init_norm = Some(norm);
+    }
+
     /// The printf format of field `i`, without the trailing space.
     pub fn format_of(&self, i: usize) -> String {
+        if let Some(f) = self.init_formats.as_ref().and_then(|v| v.get(i)) {
+            return f.clone();
+        }
         if let Some(Some(f)) = self.format_column.get(i) {
             return f.clone();
         }

@@ -1,0 +1,147 @@
+//! Output side against Debian's lmp on static configurations (no pair style, no fixes,
+//! so nothing moves in either program): thermo header and rows, the output schedule
+//! over several runs, computes (ke, erotate/sphere, temp, pressure, stress/atom,
+//! reduce, property/atom) and dump text, byte for byte.
+
+#[path = "engine_util.rs"]
+mod util;
+
+use util::*;
+
+fn static_deck(dump1: &str, dump2: &str) -> String {
+    format!(
+        "\
+units si
+dimension 2
+atom_style sphere
+boundary p p p
+atom_modify map array
+lattice hex 0.01
+region box block 0 6 0 4 -0.5 0.5
+create_box 2 box
+create_atoms 1 box
+set type 1 diameter 0.009 density 2500
+set atom 1*10 type 2
+velocity all set 0.3 -0.2 0 units box
+set atom 5 vx 1.5 omega 0 0 20
+set atom 6 vy 0.7 omega 0 0 -3
+group g2 type 2
+compute k all ke
+compute r all erotate/sphere
+compute t2 g2 temp
+compute p all pressure thermo_temp
+compute pv all pressure NULL virial
+compute s all stress/atom NULL
+compute sk g2 stress/atom NULL ke
+compute red all reduce sum c_s[1] c_s[2] c_s[4]
+compute mx g2 reduce max vx c_s[1]
+compute av all reduce ave vy
+compute mn all reduce min c_sk[2]
+compute pa all property/atom mass radius id
+thermo_style custom step elapsed elaplong dt time atoms temp ke pe etotal press pxx pyy pzz pxy pxz pyz vol lx ly lz xlo xhi ylo yhi zlo zhi epair ebond emol c_k c_r c_t2 c_p c_p[1] c_p[4] c_pv c_red[1] c_red[2] c_red[3] c_mx[1] c_mx[2] c_av c_mn xlat ylat
+thermo 3
+dump d1 all custom 4 {dump1} id type x y z vx vy mass radius diameter c_s[1] c_s[4] c_sk[2] c_pa[1] c_pa[3] omegaz ix
+dump_modify d1 sort id
+dump d2 g2 atom 5 {dump2}
+dump_modify d2 sort id
+run 10
+thermo_modify format float %.17g norm yes
+run 5
+thermo_modify format none
+thermo_modify format int %5d format 3 %10.3e
+run 4 pre no
+reset_timestep 100
+thermo_style custom step time c_k c_red[1]
+timestep 1e-3
+run 2
+run 105 upto
+thermo 0
+run 4 start 90 stop 110
+"
+    )
+}
+
+#[test]
+fn thermo_rows_and_dumps_match_lmp_on_a_static_configuration() {
+    let theirs = tempdir();
+    let mine = tempdir();
+    let deck_lmp = static_deck("d1.dump", "d2.dump");
+    let log = run_lmp(theirs.path(), &deck_lmp);
+    let deck_ours = static_deck(
+        &path_str(mine.path(), "d1.dump"),
+        &path_str(mine.path(), "d2.dump"),
+    );
+    let ours = run_ours(&deck_ours, false);
+    if let Some(e) = &ours.error {
+        panic!("our engine failed: {} at {:?}", e.message, e.span);
+    }
+    let a = thermo_block(&log);
+    let b = thermo_block(&ours.screen);
+    assert!(a.len() > 15, "lmp printed too few thermo lines: {a:?}");
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert_eq!(y, x, "thermo line {k} differs");
+    }
+    assert_eq!(a.len(), b.len(), "number of thermo lines");
+    for name in ["d1.dump", "d2.dump"] {
+        let t = std::fs::read_to_string(theirs.path().join(name)).expect("lmp dump");
+        let o = std::fs::read_to_string(mine.path().join(name)).expect("our dump");
+        let (tl, ol): (Vec<&str>, Vec<&str>) = (t.lines().collect(), o.lines().collect());
+        for (k, (x, y)) in tl.iter().zip(&ol).enumerate() {
+            assert_eq!(y, x, "{name} line {k} differs");
+        }
+        assert_eq!(tl.len(), ol.len(), "{name} line count");
+    }
+}
+
+/// `Loop time of ... on 1 procs for N steps with M atoms` and the blank line after it.
+#[test]
+fn loop_time_line_has_lammps_layout() {
+    let deck = "\
+units si
+atom_style sphere
+region box block 0 1 0 1 0 1 units box
+create_box 1 box
+create_atoms 1 single 0.5 0.5 0.5 units box
+run 7
+";
+    let ours = run_ours(deck, false);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    let lines: Vec<&str> = ours.screen.lines().collect();
+    let k = lines
+        .iter()
+        .position(|l| l.starts_with("Loop time of "))
+        .expect("loop line");
+    let l = lines[k];
+    assert!(l.ends_with(" on 1 procs for 7 steps with 1 atoms"), "{l}");
+    assert_eq!(lines.get(k + 1), Some(&""), "blank line after Loop time");
+    // thermo_style one by default: header with trailing space, rows at 0 and 7
+    let h = lines
+        .iter()
+        .position(|l| l.starts_with("Step "))
+        .expect("header");
+    assert_eq!(lines[h], "Step Temp E_pair E_mol TotEng Press ");
+    assert!(lines[h + 1].starts_with("       0 "), "{}", lines[h + 1]);
+    assert!(lines[h + 2].starts_with("       7 "), "{}", lines[h + 2]);
+    assert!(lines[h - 1].starts_with("Per MPI rank memory allocation (min/avg/max) = "));
+}
+
+#[test]
+fn check_mode_does_not_integrate_or_write() {
+    let dir = tempdir();
+    let dump = path_str(dir.path(), "never.dump");
+    let deck = format!(
+        "units si\natom_style sphere\nregion box block 0 1 0 1 0 1 units box\ncreate_box 1 box\n\
+         create_atoms 1 single 0.5 0.5 0.5 units box\ndump d all custom 1 {dump} id x\nrun 10\n"
+    );
+    let ours = run_ours(&deck, true);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    assert!(
+        !std::path::Path::new(&dump).exists(),
+        "check mode wrote a dump"
+    );
+    assert!(!ours.screen.contains("Loop time"), "check mode ran");
+    assert_eq!(
+        ours.engine.world.ntimestep, 10,
+        "the step counter still advances"
+    );
+}
