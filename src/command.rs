@@ -67,6 +67,12 @@ pub struct Env {
 pub trait Executor: EvalContext {
     fn execute(&mut self, cmd: &Command, env: &mut Env) -> Result<Flow, Diagnostic>;
 
+    /// Sees each command the interpreter handles itself (`variable`, `print`, `next`,
+    /// `jump`, ...), after substitution and before it runs. The emitter records them.
+    fn observe(&mut self, _cmd: &Command) -> Result<(), Diagnostic> {
+        Ok(())
+    }
+
     /// `clear`: forget the system, keep variables.
     fn clear(&mut self) {}
 

@@ -9,6 +9,7 @@ pub mod cli;
 pub mod command;
 pub mod data;
 pub mod diag;
+pub mod emit;
 pub mod engine;
 pub mod expr;
 pub mod format;

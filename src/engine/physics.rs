@@ -367,6 +367,11 @@ impl Physics {
         Ok(())
     }
 
+    /// The neighbour settings in force (`neighbor`, `neigh_modify`, or the defaults).
+    pub fn neigh_settings(&self) -> &NeighSettings {
+        &self.neigh
+    }
+
     /// Whether a fix with this ID exists (for `f_ID` references and `unfix`).
     pub fn has_fix(&self, id: &str) -> bool {
         self.fixes.iter().any(|f| f.id == id)

@@ -31,8 +31,6 @@ pub struct World {
     /// `atom_modify sort Nfreq binsize` (LAMMPS default 1000, 0 = half the neighbour cutoff).
     pub sort_every: i64,
     pub sort_binsize: f64,
-    /// Number of atom types (`create_box N`, `read_data`); 0 before the box exists.
-    pub ntypes: usize,
     /// `comm_modify cutoff` (LAMMPS cutghostuser; 0 = none).
     pub comm_cutoff: f64,
 }
@@ -55,7 +53,6 @@ impl World {
             atom_map: false,
             sort_every: 1000,
             sort_binsize: 0.0,
-            ntypes: 0,
             comm_cutoff: 0.0,
         }
     }

@@ -484,6 +484,17 @@ impl Interpreter {
         let illegal = |what: &str| Diagnostic::error_at(nspan, format!("Illegal {what} command"));
         let a: Vec<String> = args.iter().map(RawWord::text).collect();
         let aspan = |k: usize| args.get(k).map_or(nspan, |w| w.span(lspan));
+        if INTERPRETER_COMMANDS.contains(&cmd.as_str()) {
+            // Let the executor see the interpreter's own commands too (the emitter
+            // records `variable` and `print`).
+            let command = Command {
+                name: name.to_word(lspan),
+                args: args.iter().map(|w| w.to_word(lspan)).collect::<Vec<Word>>(),
+                span: lspan,
+                text: text.to_string(),
+            };
+            exec.observe(&command)?;
+        }
         match cmd.as_str() {
             "clear" => {
                 if !args.is_empty() {

@@ -1,0 +1,383 @@
+//! `lmp-rs emit`: write an equivalent LAMMPS deck (and optionally a data file) that real
+//! LAMMPS runs with the same results, on one core or under MPI.
+//!
+//! The deck is run through the interpreter with a dry-run engine, and every command that
+//! reaches the engine (plus `variable` and `print`) is recorded with all substitution,
+//! loops, conditionals and includes resolved. Defaults that a reader could take
+//! differently are written out (`units lattice` where LAMMPS assumes it, the neighbour
+//! settings). A value that depends on simulation results (a substitution that reads a
+//! thermo keyword or compute after a `run`) cannot be resolved without running: for a
+//! `print` the line is kept as a comment with a warning; for anything else emit fails,
+//! naming the line, rather than write a deck that would silently differ.
+
+use crate::command::{Command, Env, EvalContext, Executor, Flow, Word};
+use crate::data::{DataAtom, DataFile};
+use crate::diag::{Diagnostic, Span};
+use crate::engine::Engine;
+
+/// What to write.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EmitOptions {
+    /// Replace the atom set-up before the first `run` by `read_data data.lammps`.
+    pub data: bool,
+}
+
+/// One recorded line of the emitted deck.
+#[derive(Clone, Debug, PartialEq)]
+struct Line {
+    text: String,
+    name: String,
+    span: Span,
+    /// Before the first `run` (candidates for replacement by the data file).
+    before_first_run: bool,
+}
+
+/// An executor that runs the dry-run engine and records what it executes.
+pub struct Recorder<'a> {
+    pub engine: &'a mut Engine,
+    opts: EmitOptions,
+    lines: Vec<Line>,
+    runs: usize,
+    /// Simulation state was read while the current line was substituted.
+    read_state: bool,
+    data: Option<DataFile>,
+    pub warnings: Vec<Diagnostic>,
+}
+
+/// Commands whose position-like arguments default to lattice units in LAMMPS.
+const LATTICE_UNIT_COMMANDS: &[&str] = &["region", "velocity", "displace_atoms"];
+
+/// Commands that build or change the atoms before the first run; with `--data` their
+/// effect is carried by the data file.
+const ATOM_SETUP_COMMANDS: &[&str] = &[
+    "create_box",
+    "create_atoms",
+    "read_data",
+    "set",
+    "velocity",
+    "displace_atoms",
+    "delete_atoms",
+];
+
+impl<'a> Recorder<'a> {
+    pub fn new(engine: &'a mut Engine, opts: EmitOptions) -> Self {
+        Recorder {
+            engine,
+            opts,
+            lines: Vec::new(),
+            runs: 0,
+            read_state: false,
+            data: None,
+            warnings: Vec::new(),
+        }
+    }
+
+    fn note_read(&mut self) {
+        if self.runs > 0 {
+            self.read_state = true;
+        }
+    }
+
+    fn record(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let name = cmd.name.text.clone();
+        let dynamic = std::mem::take(&mut self.read_state);
+        if dynamic {
+            if name == "print" {
+                self.warnings.push(
+                    Diagnostic::warning(
+                        "print depends on simulation results; emitted as a comment",
+                    )
+                    .with_span(cmd.span),
+                );
+                self.lines.push(Line {
+                    text: format!(
+                        "# (print of run results, not resolvable without running) {}",
+                        cmd.text
+                    ),
+                    name: "#".into(),
+                    span: cmd.span,
+                    before_first_run: self.runs == 0,
+                });
+                return Ok(());
+            }
+            return Err(Diagnostic::error_at(
+                cmd.span,
+                format!(
+                    "emit cannot resolve this `{name}` command: its substituted values come from simulation results"
+                ),
+            )
+            .with_help("run the deck with lmp-rs or lmp instead, or make the value a variable the deck defines"));
+        }
+        self.lines.push(Line {
+            text: normalize(cmd),
+            name,
+            span: cmd.span,
+            before_first_run: self.runs == 0,
+        });
+        Ok(())
+    }
+
+    /// Snapshot the atoms for the data file (at the first `run`).
+    fn capture_data(&mut self) {
+        let w = &self.engine.world;
+        let Some(domain) = &w.domain else {
+            return;
+        };
+        let a = &w.atoms;
+        let mut atoms: Vec<DataAtom> = (0..a.len())
+            .map(|i| DataAtom {
+                id: a.tag[i],
+                type_: a.type_[i],
+                diameter: 2.0 * a.radius[i],
+                density: crate::data::sphere_density(a.radius[i], a.rmass[i]),
+                x: a.x[i],
+                image: a.image[i],
+                v: a.v[i],
+                omega: a.omega[i],
+            })
+            .collect();
+        atoms.sort_by_key(|d| d.id);
+        self.data = Some(DataFile {
+            timestep: w.ntimestep,
+            ntypes: w.ntypes,
+            lo: domain.lo,
+            hi: domain.hi,
+            atoms,
+        });
+    }
+
+    /// The emitted input deck and, with `--data`, the data file.
+    pub fn finish(self, header: &str) -> (String, Option<String>) {
+        let mut out = String::new();
+        for l in header.lines() {
+            out.push_str(&format!("# {l}\n"));
+        }
+        out.push('\n');
+        let mut seen_neighbor = false;
+        let mut seen_neigh_modify = false;
+        let mut first_run = true;
+        let mut read_data_written = false;
+        let neigh = self.engine.physics.neigh_settings().clone();
+        let skin = neigh.skin.unwrap_or(self.engine.world.units.skin);
+        for l in &self.lines {
+            if self.opts.data
+                && l.before_first_run
+                && ATOM_SETUP_COMMANDS.contains(&l.name.as_str())
+            {
+                if (l.name == "create_box" || l.name == "read_data") && !read_data_written {
+                    out.push_str("read_data data.lammps\n");
+                    read_data_written = true;
+                }
+                continue;
+            }
+            match l.name.as_str() {
+                "neighbor" => seen_neighbor = true,
+                "neigh_modify" => seen_neigh_modify = true,
+                "run" if first_run => {
+                    first_run = false;
+                    if !seen_neighbor {
+                        out.push_str(&format!(
+                            "neighbor {} bin\n",
+                            crate::format::fmt_g(skin, 17)
+                        ));
+                    }
+                    if !seen_neigh_modify {
+                        out.push_str(&format!(
+                            "neigh_modify every {} delay {} check {}\n",
+                            neigh.every,
+                            neigh.delay,
+                            if neigh.check { "yes" } else { "no" }
+                        ));
+                    }
+                }
+                _ => {}
+            }
+            out.push_str(&l.text);
+            out.push('\n');
+        }
+        let data = if self.opts.data {
+            self.data.as_ref().map(crate::data::write)
+        } else {
+            None
+        };
+        (out, data)
+    }
+}
+
+/// A word as LAMMPS must read it back: quoted when it was quoted or holds spaces.
+fn quote(w: &Word) -> String {
+    let t = &w.text;
+    let needs = w.quoted || t.is_empty() || t.contains(char::is_whitespace) || t.contains('#');
+    if !needs {
+        t.clone()
+    } else if !t.contains('"') {
+        format!("\"{t}\"")
+    } else if !t.contains('\'') {
+        format!("'{t}'")
+    } else {
+        format!("\"\"\"{t}\"\"\"")
+    }
+}
+
+/// The command with its words requoted and LAMMPS's implicit defaults made explicit.
+fn normalize(cmd: &Command) -> String {
+    let mut words: Vec<String> = std::iter::once(&cmd.name)
+        .chain(&cmd.args)
+        .map(quote)
+        .collect();
+    let name = cmd.name.text.as_str();
+    let has_units = cmd.args.iter().any(|w| w.text == "units");
+    let lattice_default = LATTICE_UNIT_COMMANDS.contains(&name)
+        || (name == "create_atoms" && cmd.args.get(1).is_some_and(|w| w.text == "single"))
+        || (name == "fix" && cmd.args.get(2).is_some_and(|w| w.text == "move"));
+    // `velocity ... create/ramp` keep their own keyword tails; `units` goes last either way.
+    if lattice_default
+        && !has_units
+        && !(name == "region" && cmd.args.get(1).is_some_and(|w| w.text == "delete"))
+    {
+        words.push("units".into());
+        words.push("lattice".into());
+    }
+    words.join(" ")
+}
+
+impl EvalContext for Recorder<'_> {
+    fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {
+        let r = self.engine.thermo_keyword(name);
+        if r.is_some() {
+            self.note_read();
+        }
+        r
+    }
+    fn compute_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+        self.note_read();
+        self.engine.compute_global(id, i, j)
+    }
+    fn fix_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+        self.note_read();
+        self.engine.fix_global(id, i, j)
+    }
+    fn atom_value(&mut self, name: &str, id: i64) -> Result<f64, String> {
+        self.note_read();
+        self.engine.atom_value(name, id)
+    }
+    fn per_atom(&mut self, name: &str) -> Option<Result<Vec<f64>, String>> {
+        let r = self.engine.per_atom(name);
+        if r.is_some() {
+            self.note_read();
+        }
+        r
+    }
+    fn nlocal(&self) -> usize {
+        self.engine.nlocal()
+    }
+    fn group_function(&mut self, func: &str, group: &str, args: &[&str]) -> Result<f64, String> {
+        self.note_read();
+        self.engine.group_function(func, group, args)
+    }
+    fn special_function(&mut self, func: &str, args: &[&str]) -> Result<f64, String> {
+        self.note_read();
+        self.engine.special_function(func, args)
+    }
+    fn run_window(&mut self) -> Option<(i64, i64, f64)> {
+        self.engine.run_window()
+    }
+}
+
+impl Executor for Recorder<'_> {
+    fn execute(&mut self, cmd: &Command, env: &mut Env) -> Result<Flow, Diagnostic> {
+        if cmd.name.text == "run" && self.runs == 0 && self.opts.data {
+            self.capture_data();
+        }
+        let flow = self.engine.execute(cmd, env)?;
+        self.record(cmd)?;
+        if cmd.name.text == "run" {
+            self.runs += 1;
+        }
+        Ok(flow)
+    }
+
+    fn observe(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        match cmd.name.text.as_str() {
+            "variable" | "print" => self.record(cmd),
+            _ => {
+                self.read_state = false;
+                Ok(())
+            }
+        }
+    }
+
+    fn clear(&mut self) {
+        self.engine.clear();
+        self.lines.push(Line {
+            text: "clear".into(),
+            name: "clear".into(),
+            span: Span::default(),
+            before_first_run: self.runs == 0,
+        });
+    }
+
+    fn finish(&mut self, env: &mut Env) {
+        self.engine.finish(env);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn w(t: &str) -> Word {
+        Word {
+            text: t.into(),
+            span: Span::default(),
+            quoted: false,
+        }
+    }
+
+    fn cmd(line: &str) -> Command {
+        let mut it = line.split_whitespace().map(w);
+        let name = it.next().unwrap();
+        Command {
+            name,
+            args: it.collect(),
+            span: Span::default(),
+            text: line.into(),
+        }
+    }
+
+    #[test]
+    fn lattice_unit_defaults_are_written_out() {
+        assert_eq!(
+            normalize(&cmd("region r block 0 1 0 1 0 1")),
+            "region r block 0 1 0 1 0 1 units lattice"
+        );
+        assert_eq!(
+            normalize(&cmd("region r block 0 1 0 1 0 1 units box")),
+            "region r block 0 1 0 1 0 1 units box"
+        );
+        assert_eq!(
+            normalize(&cmd("fix m top move linear 1 0 0")),
+            "fix m top move linear 1 0 0 units lattice"
+        );
+        assert_eq!(
+            normalize(&cmd("fix 1 all nve/sphere")),
+            "fix 1 all nve/sphere"
+        );
+        assert_eq!(
+            normalize(&cmd("create_atoms 1 single 0 0 0")),
+            "create_atoms 1 single 0 0 0 units lattice"
+        );
+        assert_eq!(normalize(&cmd("create_atoms 1 box")), "create_atoms 1 box");
+    }
+
+    #[test]
+    fn quoted_words_stay_quoted() {
+        let mut c = cmd("print x");
+        c.args[0] = Word {
+            text: "a b \"c\"".into(),
+            span: Span::default(),
+            quoted: true,
+        };
+        assert_eq!(normalize(&c), "print 'a b \"c\"'");
+    }
+}
