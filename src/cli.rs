@@ -67,6 +67,8 @@ Usage: lmp-rs [flags]            run a LAMMPS deck (standard input when -in is a
        lmp-rs emit -in FILE -o DIR [--data] [--dialect lammps]
                                  write DIR/in.lammps (and DIR/data.lammps) that real LAMMPS runs
                                  with the same results
+       lmp-rs verify -in FILE [-var ...] [--lmp PATH] [--np N] [--rtol R] [--column-scaled]
+                                 run lmp-rs and LAMMPS on the deck and diff their logs and dumps
        lmp-rs diff A B [--rtol R] [--atol A] [--cols c1,c2] [--json]
                                  compare two logs or two dumps (exit 0 agree, 1 differ, 2 error)
 
@@ -195,6 +197,7 @@ pub fn run(args: Vec<String>) -> i32 {
         },
         Some("diff") => diff(&args[1..]),
         Some("emit") => emit(&args[1..]),
+        Some("verify") => verify(&args[1..]),
         Some("styles") => {
             let markdown = args.iter().any(|a| a == "--markdown");
             print!("{}", crate::registry::render(markdown));
@@ -454,6 +457,82 @@ fn emit(args: &[String]) -> i32 {
         }
         Err(e) => {
             eprintln!("ERROR: cannot write to {dir}: {e}");
+            EXIT_ERROR
+        }
+    }
+}
+
+fn verify(args: &[String]) -> i32 {
+    let mut rest = args.to_vec();
+    let parsed = (|| -> Result<(crate::verify::run::VerifyOptions, bool), String> {
+        let lmp = take_flag(&mut rest, &["--lmp"], true)?.unwrap_or_else(|| "lmp".into());
+        let np = match take_flag(&mut rest, &["--np", "-np"], true)? {
+            Some(n) => n
+                .parse()
+                .ok()
+                .filter(|&n: &usize| n > 0)
+                .ok_or(format!("--np {n}: not a rank count"))?,
+            None => 1,
+        };
+        let rtol = match take_flag(&mut rest, &["--rtol"], true)? {
+            Some(r) => r.parse().map_err(|_| format!("--rtol {r}: not a number"))?,
+            None => 1e-6,
+        };
+        let atol = match take_flag(&mut rest, &["--atol"], true)? {
+            Some(r) => r.parse().map_err(|_| format!("--atol {r}: not a number"))?,
+            None => 0.0,
+        };
+        let column_scaled = take_flag(&mut rest, &["--column-scaled"], false)?.is_some();
+        let json = take_flag(&mut rest, &["--json"], false)?.is_some();
+        let a = parse_run_args(&rest)?;
+        let deck = a.input.ok_or("verify needs -in FILE")?;
+        Ok((
+            crate::verify::run::VerifyOptions {
+                deck: deck.into(),
+                vars: a.vars,
+                lmp,
+                np,
+                tolerance: crate::verify::compare::Tolerance {
+                    rtol,
+                    atol,
+                    column_scaled,
+                },
+            },
+            json,
+        ))
+    })();
+    let (opts, json) = match parsed {
+        Ok(p) => p,
+        Err(e) => return usage_error(&e),
+    };
+    match crate::verify::run::verify(&opts) {
+        Ok(reports) if reports.is_empty() => {
+            eprintln!("ERROR: the two runs wrote no common log or dump to compare");
+            EXIT_ERROR
+        }
+        Ok(reports) => {
+            let mut pass = true;
+            if json {
+                let v: Vec<_> = reports
+                    .iter()
+                    .map(|r| serde_json::json!({"file": r.file, "report": r.report}))
+                    .collect();
+                println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+            }
+            for r in &reports {
+                pass &= r.report.passed();
+                if !json {
+                    print!("== {}\n{}", r.file, r.report.render());
+                }
+            }
+            if pass {
+                0
+            } else {
+                1
+            }
+        }
+        Err(e) => {
+            eprintln!("ERROR: {e}");
             EXIT_ERROR
         }
     }

@@ -3,6 +3,7 @@
 pub mod compare;
 pub mod dump;
 pub mod log;
+pub mod run;
 
 use compare::{DiffReport, Tolerance};
 

@@ -1,0 +1,128 @@
+//! `lmp-rs verify`: run lmp-rs and real LAMMPS on the same deck, each in its own scratch
+//! directory, and compare their logs and every dump file both wrote.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use super::compare::{DiffReport, Tolerance};
+
+/// How to run the two programs.
+#[derive(Clone, Debug)]
+pub struct VerifyOptions {
+    pub deck: PathBuf,
+    /// `-var` pairs, passed to both programs.
+    pub vars: Vec<(String, Vec<String>)>,
+    pub lmp: String,
+    /// MPI ranks for LAMMPS (`mpirun -np N lmp` when N > 1).
+    pub np: usize,
+    pub tolerance: Tolerance,
+}
+
+/// One compared file.
+pub struct FileReport {
+    pub file: String,
+    pub report: DiffReport,
+}
+
+fn var_args(vars: &[(String, Vec<String>)]) -> Vec<String> {
+    let mut a = Vec::new();
+    for (n, v) in vars {
+        a.push("-var".to_string());
+        a.push(n.clone());
+        a.extend(v.iter().cloned());
+    }
+    a
+}
+
+fn run(mut cmd: Command, dir: &Path, what: &str) -> Result<(), String> {
+    let out = cmd
+        .current_dir(dir)
+        .output()
+        .map_err(|e| format!("cannot start {what}: {e}"))?;
+    if out.status.success() {
+        return Ok(());
+    }
+    let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap_or_default();
+    let tail: Vec<&str> = log.lines().rev().take(8).collect();
+    Err(format!(
+        "{what} failed ({}):\n{}{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr),
+        tail.into_iter().rev().collect::<Vec<_>>().join("\n")
+    ))
+}
+
+/// Run both programs and compare. Relative paths inside the deck resolve against each
+/// scratch directory.
+pub fn verify(opts: &VerifyOptions) -> Result<Vec<FileReport>, String> {
+    let deck = std::fs::canonicalize(&opts.deck)
+        .map_err(|e| format!("cannot open input script {}: {e}", opts.deck.display()))?;
+    let ours_dir = tempfile::Builder::new()
+        .prefix("lmp-rs-verify-ours-")
+        .tempdir()
+        .map_err(|e| e.to_string())?;
+    let theirs_dir = tempfile::Builder::new()
+        .prefix("lmp-rs-verify-lmp-")
+        .tempdir()
+        .map_err(|e| e.to_string())?;
+    let common: Vec<String> = ["-in".to_string(), deck.to_string_lossy().into_owned()]
+        .into_iter()
+        .chain(var_args(&opts.vars))
+        .chain(["-log", "log.lammps", "-screen", "none"].map(String::from))
+        .collect();
+
+    let me = std::env::current_exe().map_err(|e| e.to_string())?;
+    let mut ours = Command::new(me);
+    ours.args(&common);
+    run(ours, ours_dir.path(), "lmp-rs")?;
+
+    let mut theirs = if opts.np > 1 {
+        let mut c = Command::new("mpirun");
+        // Debian's Open MPI refuses root without this; harmless otherwise.
+        c.args([
+            "--allow-run-as-root",
+            "-np",
+            &opts.np.to_string(),
+            &opts.lmp,
+        ]);
+        c
+    } else {
+        Command::new(&opts.lmp)
+    };
+    theirs.args(&common).env("OMP_NUM_THREADS", "1");
+    run(theirs, theirs_dir.path(), "LAMMPS")?;
+
+    let mut reports = Vec::new();
+    let read =
+        |p: PathBuf| std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()));
+    let mut names: Vec<String> = std::fs::read_dir(ours_dir.path())
+        .map_err(|e| e.to_string())?
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    for name in names {
+        let a = ours_dir.path().join(&name);
+        let b = theirs_dir.path().join(&name);
+        if !b.exists() {
+            continue;
+        }
+        let ta = read(a)?;
+        let report = if name == "log.lammps" {
+            super::compare::diff_logs(
+                &super::log::thermo_blocks(&ta),
+                &super::log::thermo_blocks(&read(b)?),
+                opts.tolerance,
+                None,
+            )
+        } else if ta.starts_with("ITEM: TIMESTEP") {
+            let fa = super::dump::frames(&ta).map_err(|e| format!("lmp-rs {name}: {e}"))?;
+            let fb = super::dump::frames(&read(b)?).map_err(|e| format!("LAMMPS {name}: {e}"))?;
+            super::compare::diff_dumps(&fa, &fb, opts.tolerance, None)
+        } else {
+            continue;
+        };
+        reports.push(FileReport { file: name, report });
+    }
+    Ok(reports)
+}
