@@ -16,5 +16,6 @@ pub mod format;
 pub mod output;
 pub mod registry;
 pub mod script;
+pub mod signal;
 pub mod variables;
 pub mod verify;
