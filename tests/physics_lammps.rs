@@ -289,3 +289,48 @@ fn sheared_pack_2d_newton_on_and_off() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// A dense periodic 3-d gas (3-d stencils, z ghosts), both newton settings.
+#[test]
+fn periodic_gas_3d() {
+    let mut failures = Vec::new();
+    for newton in [true, false] {
+        let mut c = Case::new(&format!("gas3d_newton_{newton}"), 3);
+        c.newton = newton;
+        let l = 0.04;
+        c.lo = [0.0; 3];
+        c.hi = [l; 3];
+        let n = 4;
+        let cell = l / n as f64;
+        let mut rng = Lcg(4242);
+        for iz in 0..n {
+            for iy in 0..n {
+                for ix in 0..n {
+                    let d = 0.85 * cell * (0.8 + 0.2 * rng.next());
+                    let j = |k: usize, r: f64| (k as f64 + 0.5 + 0.2 * (r - 0.5)) * cell;
+                    let x = [j(ix, rng.next()), j(iy, rng.next()), j(iz, rng.next())];
+                    let v = [0.0, 1.0, 2.0].map(|_| 6.0 * (rng.next() - 0.5));
+                    let w = [0.0, 1.0, 2.0].map(|_| 100.0 * (rng.next() - 0.5));
+                    c.particles.push(Particle::new(x, d, RHO).vel(v).spin(w));
+                }
+            }
+        }
+        c.physics = vec![
+            "pair_style granular".into(),
+            "pair_coeff * * hertz/material 1e7 0.7 0.3 damping tsuji tangential mindlin NULL 1.0 0.3 rolling sds 1e3 1e-2 0.1".into(),
+            "neighbor 0.001 bin".into(),
+            "neigh_modify delay 0 every 1 check yes".into(),
+            "fix 1 all nve/sphere".into(),
+        ];
+        c.dt = 2e-6;
+        c.steps = 4000;
+        c.dump_every = 200;
+        c.virial = true;
+        c.contacts = true;
+        let d = run_and_compare(&c);
+        if d.max_rel > 1e-6 {
+            failures.push(format!("newton {newton}: {:e} at {}", d.max_rel, d.where_));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
