@@ -334,3 +334,47 @@ fn periodic_gas_3d() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The classic gran/* pair styles through oblique 3-d collisions and the 2-d gas.
+#[test]
+fn classic_gran_styles() {
+    let styles = [
+        ("hooke", "gran/hooke 2e4 NULL 50 NULL 0.5 1"),
+        ("hooke_history", "gran/hooke/history 2e4 NULL 50 NULL 0.5 1"),
+        (
+            "hooke_history_limit",
+            "gran/hooke/history 2e4 1e4 200 NULL 0.3 1 limit_damping",
+        ),
+        (
+            "hertz_history",
+            "gran/hertz/history 2e6 NULL 2e3 NULL 0.3 1",
+        ),
+        (
+            "hertz_history_nodamp_t",
+            "gran/hertz/history 2e6 NULL 2e3 NULL 0.05 0",
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (tag, st) in styles {
+        for newton in [true, false] {
+            let mut c = two_sphere_3d(&format!("classic_{tag}_{newton}"), "", newton, 1500);
+            c.physics[0] = format!("pair_style {st}");
+            c.physics[1] = "pair_coeff * *".into();
+            let d = run_and_compare(&c);
+            if d.max_rel != 0.0 {
+                failures.push(format!(
+                    "{tag} newton {newton}: {:e} at {}",
+                    d.max_rel, d.where_
+                ));
+            }
+        }
+        let mut g = gas_2d(&format!("classic_gas_{tag}"), 5, true, 3000);
+        g.physics[0] = format!("pair_style {st}");
+        g.physics[1] = "pair_coeff * *".into();
+        let d = run_and_compare(&g);
+        if d.max_rel > 1e-6 {
+            failures.push(format!("{tag} gas: {:e} at {}", d.max_rel, d.where_));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -12,6 +12,7 @@
 //!   [`Physics::has_fix`].
 
 mod args;
+pub mod classic;
 pub mod fixes;
 pub mod granular;
 mod libm;
@@ -19,6 +20,7 @@ pub mod neighbor;
 
 use std::collections::HashMap;
 
+use self::classic::ClassicPair;
 use self::fixes::{Fix, FixKind};
 use self::granular::{ComputeCtx, PairGranular};
 use self::neighbor::{Bins, Comm, ForceAccum, NeighList, Particles};
@@ -68,6 +70,17 @@ impl Default for NeighSettings {
 #[derive(Clone, Debug)]
 enum PairStyle {
     Granular(PairGranular),
+    Classic(ClassicPair),
+}
+
+impl PairStyle {
+    /// (history values per contact, JKR keeps all slots, rescale transfer rule).
+    fn layout(&self) -> (usize, bool, bool) {
+        match self {
+            PairStyle::Granular(p) => (p.layout.size, p.layout.beyond_contact, p.layout.rescale),
+            PairStyle::Classic(p) => (if p.history() { 3 } else { 0 }, false, false),
+        }
+    }
 }
 
 /// Neighbour-list, ghost and force state that lives from one run setup to the next.
@@ -192,13 +205,16 @@ impl Physics {
                 Ok(())
             }
             "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" => {
-                Err(Diagnostic::error_at(
-                    style.span,
-                    format!("pair_style {} is not supported yet", style.text),
-                )
-                .with_help(
-                    "use `pair_style granular` with `pair_coeff * * hooke ...` / `hertz ...`",
-                ))
+                let mut p = ClassicPair::new(cmd, world.ntypes, world.units.nktv2p)?;
+                // Re-issuing the same classic style keeps its pair_coeff settings.
+                if let Some(PairStyle::Classic(old)) = &self.pair {
+                    if old.kind == p.kind {
+                        p.set = old.set.clone();
+                    }
+                }
+                self.pair = Some(PairStyle::Classic(p));
+                self.run.ready = false;
+                Ok(())
             }
             _ => Err(Diagnostic::error_at(
                 style.span,
@@ -226,6 +242,13 @@ impl Physics {
                     // at the first pair_coeff).
                     p.ntypes = world.ntypes;
                     p.coeffs = vec![None; (world.ntypes + 1) * (world.ntypes + 1)];
+                }
+                p.coeff(cmd)
+            }
+            Some(PairStyle::Classic(p)) => {
+                if p.ntypes != world.ntypes {
+                    p.ntypes = world.ntypes;
+                    p.set = vec![false; (world.ntypes + 1) * (world.ntypes + 1)];
                 }
                 p.coeff(cmd)
             }
@@ -391,7 +414,7 @@ impl Physics {
     /// Pair init: history layout and the neighbour cutoff (LAMMPS `Pair::init` +
     /// `Neighbor::init`): cutneighmax = max over type pairs of sqrt(cutsq) + skin.
     fn init_pair(
-        pair: &mut PairGranular,
+        pair: &mut PairStyle,
         world: &World,
         freeze_bit: u32,
         skin: f64,
@@ -411,7 +434,10 @@ impl Physics {
                 dyn_[t] = dyn_[t].max(a.radius[i]);
             }
         }
-        let cutsq = pair.init(&dyn_, &frz)?;
+        let cutsq = match pair {
+            PairStyle::Granular(p) => p.init(&dyn_, &frz)?,
+            PairStyle::Classic(p) => p.init(&dyn_, &frz)?,
+        };
         let mut cutneighmax: f64 = 0.0;
         for i in 1..=n {
             for j in 1..=n {
@@ -458,7 +484,7 @@ impl Physics {
         let freeze_bit = self.freeze_bit();
         let mut cutneighmax = 0.0;
         let (mut dnum, mut beyond, mut rescale, mut use_history) = (0, false, false, false);
-        if let Some(PairStyle::Granular(pair)) = &mut self.pair {
+        if let Some(pair) = &mut self.pair {
             if !world.comm_vel {
                 return Err(
                     Diagnostic::error("Pair granular requires ghost atoms store velocity")
@@ -466,9 +492,7 @@ impl Physics {
                 );
             }
             cutneighmax = Self::init_pair(pair, world, freeze_bit, skin)?;
-            dnum = pair.layout.size;
-            beyond = pair.layout.beyond_contact;
-            rescale = pair.layout.rescale;
+            (dnum, beyond, rescale) = pair.layout();
             use_history = dnum > 0 || beyond;
         }
         for f in &mut self.fixes {
@@ -768,21 +792,35 @@ impl Physics {
         rs.newton = newton;
         let nall = rs.p.nall();
         rs.acc.clear(nall, flags.virial_global, flags.virial_atom);
-        if let Some(PairStyle::Granular(pair)) = &self.pair {
-            let ctx = ComputeCtx {
-                dt: rs.dt,
-                history_update,
-                newton_pair: newton,
-                freeze_group_bit: rs.freeze_bit,
-            };
-            pair.compute(
+        match &self.pair {
+            Some(PairStyle::Granular(pair)) => {
+                let ctx = ComputeCtx {
+                    dt: rs.dt,
+                    history_update,
+                    newton_pair: newton,
+                    freeze_group_bit: rs.freeze_bit,
+                };
+                pair.compute(
+                    &rs.p,
+                    &rs.list,
+                    &mut rs.hist,
+                    &mut rs.touch,
+                    &ctx,
+                    &mut rs.acc,
+                );
+            }
+            Some(PairStyle::Classic(pair)) => pair.compute(
                 &rs.p,
                 &rs.list,
                 &mut rs.hist,
                 &mut rs.touch,
-                &ctx,
+                rs.dt,
+                history_update,
+                newton,
+                rs.freeze_bit,
                 &mut rs.acc,
-            );
+            ),
+            None => {}
         }
         if newton {
             rs.comm.reverse(&mut rs.acc);
@@ -828,7 +866,7 @@ impl Physics {
         } else {
             let skin = self.skin(world);
             match &self.pair {
-                Some(PairStyle::Granular(p)) => {
+                Some(p) => {
                     let mut p = p.clone();
                     match Self::init_pair(&mut p, world, self.freeze_bit(), skin) {
                         Ok(c) => (c, skin),

@@ -497,6 +497,10 @@ pub fn run_and_compare(case: &Case) -> Deviation {
         );
     }
     assert!(dev.compared > 0, "nothing compared for {}", case.name);
+    eprintln!(
+        "{}: {} values, {} identical, max rel {:e} ({})",
+        case.name, dev.compared, dev.identical, dev.max_rel, dev.where_
+    );
     // Neighbour statistics of the run summary.
     let (total, builds, dangerous) = phys.neighbor_stats();
     assert_eq!(
@@ -516,10 +520,6 @@ pub fn run_and_compare(case: &Case) -> Deviation {
         log_value(&log, "Total # of neighbors ="),
         "{}: neighbours",
         case.name
-    );
-    eprintln!(
-        "{}: {} values, {} identical, max rel {:e} ({})",
-        case.name, dev.compared, dev.identical, dev.max_rel, dev.where_
     );
     dev
 }
