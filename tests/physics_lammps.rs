@@ -378,3 +378,24 @@ fn classic_gran_styles() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// `run 250` + `run 150` re-runs setup (forces from full-step velocities, history frozen,
+/// history carried over); `run ... pre no` continues without setup.
+#[test]
+fn consecutive_runs_with_and_without_setup() {
+    let mut failures = Vec::new();
+    for pre in [true, false] {
+        for newton in [true, false] {
+            let mut c = sheared_pack(&format!("runs_pre{pre}_newton{newton}"), newton, 3000, None);
+            c.runs = vec![(1250, true), (1000, pre), (750, pre)];
+            let d = run_and_compare(&c);
+            if d.max_rel != 0.0 {
+                failures.push(format!(
+                    "pre {pre} newton {newton}: {:e} at {}",
+                    d.max_rel, d.where_
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

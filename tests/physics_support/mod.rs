@@ -75,6 +75,8 @@ pub struct Case {
     pub virial: bool,
     /// Also compare `compute contact/atom` (group all) with `Physics::contact_counts`.
     pub contacts: bool,
+    /// Several `run` commands (steps, pre yes/no) instead of one `run steps`.
+    pub runs: Vec<(i64, bool)>,
 }
 
 impl Case {
@@ -96,6 +98,15 @@ impl Case {
             dump_every: 10,
             virial: false,
             contacts: false,
+            runs: Vec::new(),
+        }
+    }
+
+    pub fn segments(&self) -> Vec<(i64, bool)> {
+        if self.runs.is_empty() {
+            vec![(self.steps, true)]
+        } else {
+            self.runs.clone()
         }
     }
 
@@ -173,7 +184,9 @@ impl Case {
         let _ = writeln!(s, "dump d all custom {} {dump} {cols}", self.dump_every);
         let _ = writeln!(s, "dump_modify d format float %.17g sort id");
         let _ = writeln!(s, "thermo {}", self.steps);
-        let _ = writeln!(s, "run {}", self.steps);
+        for (n, pre) in self.segments() {
+            let _ = writeln!(s, "run {n}{}", if pre { "" } else { " pre no" });
+        }
         s
     }
 
@@ -469,32 +482,47 @@ pub fn run_and_compare(case: &Case) -> Deviation {
         virial_global: case.virial,
         virial_atom: case.virial,
     };
-    phys.setup(&mut w, flags)
-        .unwrap_or_else(|d| panic!("setup: {}", d.message));
     let mut dev = Deviation::default();
     let mut fi = frames.iter().peekable();
-    if let Some((0, f)) = fi.peek() {
-        compare_frame(
-            0,
-            f,
-            &snapshot_with(&w, &phys, case.virial, case.contacts),
-            &mut dev,
-        );
-        fi.next();
-    }
-    for (step, f) in fi {
-        while w.ntimestep < *step {
-            let last = w.ntimestep + 1 == *step;
-            let fl = if last { flags } else { ForceFlags::default() };
-            phys.step(&mut w, fl)
-                .unwrap_or_else(|d| panic!("step {}: {}", w.ntimestep, d.message));
+    let mut end = 0;
+    for (k, (n, pre)) in case.segments().into_iter().enumerate() {
+        if k == 0 || pre {
+            phys.setup(&mut w, flags)
+                .unwrap_or_else(|d| panic!("setup: {}", d.message));
         }
-        compare_frame(
-            *step,
-            f,
-            &snapshot_with(&w, &phys, case.virial, case.contacts),
-            &mut dev,
-        );
+        if k == 0 {
+            if let Some((0, f)) = fi.peek() {
+                compare_frame(
+                    0,
+                    f,
+                    &snapshot_with(&w, &phys, case.virial, case.contacts),
+                    &mut dev,
+                );
+                fi.next();
+            }
+        }
+        end += n;
+        while let Some((step, f)) = fi.peek() {
+            if *step > end {
+                break;
+            }
+            while w.ntimestep < *step {
+                let last = w.ntimestep + 1 == *step;
+                let fl = if last { flags } else { ForceFlags::default() };
+                phys.step(&mut w, fl)
+                    .unwrap_or_else(|d| panic!("step {}: {}", w.ntimestep, d.message));
+            }
+            compare_frame(
+                *step,
+                f,
+                &snapshot_with(&w, &phys, case.virial, case.contacts),
+                &mut dev,
+            );
+            fi.next();
+        }
+        while w.ntimestep < end {
+            phys.step(&mut w, ForceFlags::default()).unwrap();
+        }
     }
     assert!(dev.compared > 0, "nothing compared for {}", case.name);
     eprintln!(
