@@ -399,3 +399,24 @@ fn consecutive_runs_with_and_without_setup() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// fix move wiggle in lattice units (the default), NULL components integrated, and a
+/// user atom-sort bin size with frequent sorts.
+#[test]
+fn wiggle_lattice_units_and_frequent_sort() {
+    let mut failures = Vec::new();
+    for newton in [true, false] {
+        let mut c = sheared_pack(&format!("wiggle_newton_{newton}"), newton, 6000, Some((100, 0.004)));
+        c.lattice = Some(("sq".into(), 0.01));
+        for l in c.physics.iter_mut() {
+            if l.starts_with("fix 2 ") {
+                *l = "fix 2 top move wiggle 0.2 NULL 0 0.004".into();
+            }
+        }
+        let d = run_and_compare(&c);
+        if d.max_rel != 0.0 {
+            failures.push(format!("newton {newton}: {:e} at {}", d.max_rel, d.where_));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -77,6 +77,9 @@ pub struct Case {
     pub contacts: bool,
     /// Several `run` commands (steps, pre yes/no) instead of one `run steps`.
     pub runs: Vec<(i64, bool)>,
+    /// A `lattice` line (style, scale) before the physics lines; sets the lattice spacing
+    /// that `units lattice` (the fix move default) multiplies by.
+    pub lattice: Option<(String, f64)>,
 }
 
 impl Case {
@@ -99,6 +102,7 @@ impl Case {
             virial: false,
             contacts: false,
             runs: Vec::new(),
+            lattice: None,
         }
     }
 
@@ -167,6 +171,9 @@ impl Case {
         for (g, ids) in &self.groups {
             let list: Vec<String> = ids.iter().map(|i| i.to_string()).collect();
             let _ = writeln!(s, "group {g} id {}", list.join(" "));
+        }
+        if let Some((style, a)) = &self.lattice {
+            let _ = writeln!(s, "lattice {style} {a:e}");
         }
         for l in &self.physics {
             let _ = writeln!(s, "{l}");
@@ -249,6 +256,11 @@ impl Case {
             for &id in ids {
                 w.atoms.mask[id - 1] |= bit;
             }
+        }
+        if let Some((style, a)) = &self.lattice {
+            // sq/sq2/hex in 2-d, sc in 3-d: spacing a in x, hex has sqrt(3)·a in y.
+            let y = if style == "hex" { 3f64.sqrt() * a } else { *a };
+            w.lattice_spacing = [*a, y, *a];
         }
         let mut phys = Physics::new();
         for l in &self.physics {
