@@ -567,7 +567,8 @@ impl Physics {
     /// One timestep: increments `world.ntimestep`, integrates, rebuilds neighbours when
     /// due, computes forces, applies fixes. `flags` say what this step's output needs.
     pub fn step(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
-        if !self.run.ready {
+        // A run without setup after the atom count changed would index stale lists.
+        if !self.run.ready || world.atoms.len() != self.run.xhold.len() {
             self.setup(world, flags)?;
         }
         let Some(domain) = world.domain.clone() else {

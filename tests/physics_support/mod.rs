@@ -351,6 +351,11 @@ pub fn run_lammps(case: &Case) -> Frames {
 pub fn run_lammps_log(case: &Case) -> (Frames, String) {
     let dir = tempfile::tempdir().unwrap();
     let deck = case.deck("dump.out");
+    // PHYSICS_WRITE_DECKS=dir keeps a copy of every generated deck (lammps_decks/physics).
+    if let Ok(keep) = std::env::var("PHYSICS_WRITE_DECKS") {
+        let _ = std::fs::create_dir_all(&keep);
+        let _ = std::fs::write(Path::new(&keep).join(format!("in.{}", case.name)), &deck);
+    }
     std::fs::write(dir.path().join("in.deck"), &deck).unwrap();
     let lmp = if Path::new("/usr/bin/lmp").exists() {
         "/usr/bin/lmp".to_string()
