@@ -239,11 +239,8 @@ fn fix_and_neighbor_errors() {
     );
     err_at(&mut p, &mut w2, "neighbor -1 bin", "-1", "skin");
     // Styles and IDs owned elsewhere are not ours.
-    assert_eq!(
-        run(&mut p, &mut w2, "fix p all print 10 hello").unwrap(),
-        false
-    );
-    assert_eq!(run(&mut p, &mut w2, "unfix p").unwrap(), false);
+    assert!(!run(&mut p, &mut w2, "fix p all print 10 hello").unwrap());
+    assert!(!run(&mut p, &mut w2, "unfix p").unwrap());
     assert!(run(&mut p, &mut w2, "fix f all freeze").unwrap());
     err_at(
         &mut p,
