@@ -810,6 +810,24 @@ impl Physics {
                     &mut rs.acc,
                 );
             }
+            Some(PairStyle::Classic(pair)) if pair.uses_fdotr(newton) && rs.acc.virial_global => {
+                // gran/hooke with newton on: LAMMPS sums the global virial as F·r over
+                // owned + ghost atoms after the pair loop, not pair by pair.
+                rs.acc.virial_global = false;
+                pair.compute(
+                    &rs.p,
+                    &rs.list,
+                    &mut rs.hist,
+                    &mut rs.touch,
+                    rs.dt,
+                    history_update,
+                    newton,
+                    rs.freeze_bit,
+                    &mut rs.acc,
+                );
+                rs.acc.virial_global = true;
+                rs.acc.virial_fdotr(&rs.p);
+            }
             Some(PairStyle::Classic(pair)) => pair.compute(
                 &rs.p,
                 &rs.list,

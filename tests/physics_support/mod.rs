@@ -190,7 +190,18 @@ impl Case {
         }
         let _ = writeln!(s, "dump d all custom {} {dump} {cols}", self.dump_every);
         let _ = writeln!(s, "dump_modify d format float %.17g sort id");
-        let _ = writeln!(s, "thermo {}", self.steps);
+        if self.virial {
+            // Global virial through the virial-only pressure tensor, full precision.
+            let _ = writeln!(s, "compute p all pressure NULL virial");
+            let _ = writeln!(
+                s,
+                "thermo_style custom step c_p[1] c_p[2] c_p[3] c_p[4] c_p[5] c_p[6]"
+            );
+            let _ = writeln!(s, "thermo_modify format float %.17g");
+            let _ = writeln!(s, "thermo {}", self.dump_every);
+        } else {
+            let _ = writeln!(s, "thermo {}", self.steps);
+        }
         for (n, pre) in self.segments() {
             let _ = writeln!(s, "run {n}{}", if pre { "" } else { " pre no" });
         }
@@ -388,6 +399,45 @@ pub fn run_lammps_log(case: &Case) -> (Frames, String) {
     )
 }
 
+/// Thermo rows `step c_p[1..6]` of a log (runs with `virial`).
+pub fn parse_thermo(log: &str) -> HashMap<i64, Vec<f64>> {
+    let mut m = HashMap::new();
+    let mut on = false;
+    for l in log.lines() {
+        if l.starts_with("Step c_p[1]") {
+            on = true;
+            continue;
+        }
+        if l.starts_with("Loop time") {
+            on = false;
+        }
+        if on {
+            let v: Vec<f64> = l
+                .split_whitespace()
+                .filter_map(|t| t.parse().ok())
+                .collect();
+            if v.len() == 7 {
+                m.insert(v[0] as i64, v[1..].to_vec());
+            }
+        }
+    }
+    m
+}
+
+/// The engine's virial-only pressure tensor (LAMMPS `compute pressure NULL virial`).
+pub fn pressure_vector(w: &World, phys: &Physics) -> Vec<f64> {
+    let d = w.domain.as_ref().unwrap();
+    let vir = phys.virial_global();
+    if w.dimension == 3 {
+        let inv = 1.0 / (d.len(0) * d.len(1) * d.len(2));
+        vir.iter().map(|v| v * inv * w.units.nktv2p).collect()
+    } else {
+        let inv = 1.0 / (d.len(0) * d.len(1));
+        let f = |k: usize| vir[k] * inv * w.units.nktv2p;
+        vec![f(0), f(1), 0.0, f(3), 0.0, 0.0]
+    }
+}
+
 /// An integer after `key` in the last run summary of a log.
 pub fn log_value(log: &str, key: &str) -> Option<u64> {
     log.lines()
@@ -501,6 +551,32 @@ pub fn run_and_compare(case: &Case) -> Deviation {
     };
     let mut dev = Deviation::default();
     let mut fi = frames.iter().peekable();
+    let thermo = parse_thermo(&log);
+    if case.virial {
+        assert!(
+            !thermo.is_empty(),
+            "{}: no thermo rows in the log",
+            case.name
+        );
+    }
+    let mut compare_thermo = |step: i64, w: &World, phys: &Physics, dev: &mut Deviation| {
+        if let Some(row) = thermo.get(&step) {
+            let ours = pressure_vector(w, phys);
+            for k in 0..6 {
+                dev.compared += 1;
+                let (a, b) = (row[k], ours[k]);
+                if a == b {
+                    dev.identical += 1;
+                    continue;
+                }
+                let rel = (a - b).abs() / a.abs().max(b.abs());
+                if rel > dev.max_rel {
+                    dev.max_rel = rel;
+                    dev.where_ = format!("step {step} pressure[{k}]: lmp {a:e} ours {b:e}");
+                }
+            }
+        }
+    };
     let mut end = 0;
     for (k, (n, pre)) in case.segments().into_iter().enumerate() {
         if k == 0 || pre {
@@ -515,6 +591,7 @@ pub fn run_and_compare(case: &Case) -> Deviation {
                     &snapshot_with(&w, &phys, case.virial, case.contacts),
                     &mut dev,
                 );
+                compare_thermo(0, &w, &phys, &mut dev);
                 fi.next();
             }
         }
@@ -535,6 +612,7 @@ pub fn run_and_compare(case: &Case) -> Deviation {
                 &snapshot_with(&w, &phys, case.virial, case.contacts),
                 &mut dev,
             );
+            compare_thermo(*step, &w, &phys, &mut dev);
             fi.next();
         }
         while w.ntimestep < end {

@@ -112,6 +112,11 @@ impl ClassicPair {
         })
     }
 
+    /// gran/hooke (only) computes its global virial as F·r when newton is on.
+    pub fn uses_fdotr(&self, newton: bool) -> bool {
+        self.kind == ClassicKind::Hooke && newton
+    }
+
     pub fn history(&self) -> bool {
         self.kind != ClassicKind::Hooke
     }

@@ -112,6 +112,19 @@ impl ForceAccum {
         }
     }
 
+    /// LAMMPS `Pair::virial_fdotr_compute`: Σ over owned + ghost atoms of x_a·f_b.
+    pub fn virial_fdotr(&mut self, p: &Particles) {
+        for i in 0..p.nall() {
+            let (f, x) = (self.f[i], p.x[i]);
+            self.virial[0] += f[0] * x[0];
+            self.virial[1] += f[1] * x[1];
+            self.virial[2] += f[2] * x[2];
+            self.virial[3] += f[1] * x[0];
+            self.virial[4] += f[2] * x[0];
+            self.virial[5] += f[2] * x[1];
+        }
+    }
+
     /// LAMMPS `Pair::ev_tally_xyz` with zero energy.
     #[inline]
     pub fn tally(
