@@ -406,7 +406,12 @@ fn consecutive_runs_with_and_without_setup() {
 fn wiggle_lattice_units_and_frequent_sort() {
     let mut failures = Vec::new();
     for newton in [true, false] {
-        let mut c = sheared_pack(&format!("wiggle_newton_{newton}"), newton, 6000, Some((100, 0.004)));
+        let mut c = sheared_pack(
+            &format!("wiggle_newton_{newton}"),
+            newton,
+            6000,
+            Some((100, 0.004)),
+        );
         c.lattice = Some(("sq".into(), 0.01));
         for l in c.physics.iter_mut() {
             if l.starts_with("fix 2 ") {

@@ -559,7 +559,7 @@ pub fn run_and_compare(case: &Case) -> Deviation {
             case.name
         );
     }
-    let mut compare_thermo = |step: i64, w: &World, phys: &Physics, dev: &mut Deviation| {
+    let compare_thermo = |step: i64, w: &World, phys: &Physics, dev: &mut Deviation| {
         if let Some(row) = thermo.get(&step) {
             let ours = pressure_vector(w, phys);
             for k in 0..6 {
