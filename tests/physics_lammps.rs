@@ -425,3 +425,44 @@ fn wiggle_lattice_units_and_frequent_sort() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Gravity-driven settling onto a frozen floor (fix gravity vector and spherical forms,
+/// 2-d and 3-d).
+#[test]
+fn gravity_settling() {
+    let mut failures = Vec::new();
+    let cases = [
+        (2, "fix g bulk gravity 9.81 vector 0 -1 0"),
+        (2, "fix g bulk gravity 9.81 spherical 0 -170"),
+        // Thin periodic z slab: ghosts need two swaps per side, images of an atom meet
+        // their own original.
+        (3, "fix g bulk gravity 9.81 vector 0.1 -1 0.05"),
+    ];
+    for (k, (dim, grav)) in cases.into_iter().enumerate() {
+        let mut c = sheared_pack(&format!("gravity_{k}_{dim}d"), true, 8000, None);
+        c.physics
+            .retain(|l| !l.starts_with("fix 2 ") && !l.starts_with("fix 5 "));
+        if dim == 3 {
+            c.dimension = 3;
+            c.lo[2] = -0.004;
+            c.hi[2] = 0.004;
+            c.physics.retain(|l| !l.contains("enforce2d"));
+            for l in c.physics.iter_mut() {
+                if l.starts_with("fix 1 ") {
+                    *l = "fix 1 bulk nve/sphere".into();
+                }
+            }
+        }
+        let k = c
+            .physics
+            .iter()
+            .position(|l| l.starts_with("fix 3 "))
+            .unwrap();
+        c.physics.insert(k + 1, grav.into());
+        let d = run_and_compare(&c);
+        if d.max_rel != 0.0 {
+            failures.push(format!("{grav} ({dim}d): {:e} at {}", d.max_rel, d.where_));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

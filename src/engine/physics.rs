@@ -401,6 +401,11 @@ impl Physics {
         self.fixes.iter().find(|f| f.id == id)?.vector(i)
     }
 
+    /// `f_ID` of a fix with a global scalar (gravity: its potential energy).
+    pub fn fix_scalar(&self, id: &str) -> Option<f64> {
+        self.fixes.iter().find(|f| f.id == id)?.scalar()
+    }
+
     /// (total neighbours in the pair list, list builds since the last setup, dangerous
     /// builds) as LAMMPS prints them after a run.
     pub fn neighbor_stats(&self) -> (usize, u64, u64) {

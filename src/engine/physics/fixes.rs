@@ -45,6 +45,11 @@ pub enum FixKind {
     Viscous {
         gamma: Vec<f64>,
     },
+    /// Constant acceleration (xacc, yacc, zacc); `egrav` is the scalar (potential energy).
+    Gravity {
+        acc: [f64; 3],
+        egrav: f64,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -64,6 +69,7 @@ pub const STYLES: &[&str] = &[
     "move",
     "freeze",
     "viscous",
+    "gravity",
 ];
 
 fn xyz_or_null(w: &crate::command::Word, what: &str) -> Result<Option<f64>, Diagnostic> {
@@ -236,6 +242,7 @@ impl Fix {
                 FixKind::Viscous { gamma }
             }
             "move" => Self::parse_move(cmd, world, rest, group_bit)?,
+            "gravity" => Self::parse_gravity(cmd, world, rest)?,
             _ => unreachable_style(style)?,
         };
         Ok(Fix {
@@ -363,6 +370,95 @@ impl Fix {
             x0_by_tag,
             x0: Vec::new(),
         })
+    }
+
+    /// `fix ID g gravity magnitude chute|spherical|vector ... [disable]` with constants.
+    fn parse_gravity(
+        cmd: &Command,
+        world: &World,
+        rest: &[crate::command::Word],
+    ) -> Result<FixKind, Diagnostic> {
+        let num = |k: usize, what: &str| -> Result<f64, Diagnostic> {
+            let w = rest.get(k).ok_or_else(|| args::missing(cmd, what))?;
+            if w.text.starts_with("v_") {
+                return Err(Diagnostic::error_at(
+                    w.span,
+                    format!(
+                        "fix gravity: variable references ('{}') are not supported yet",
+                        w.text
+                    ),
+                ));
+            }
+            args::float(w, &format!("fix gravity {what}"))
+        };
+        let magnitude = num(0, "magnitude")?;
+        let style = rest
+            .get(1)
+            .ok_or_else(|| args::missing(cmd, "chute, spherical or vector"))?;
+        let degree2rad = std::f64::consts::PI / 180.0;
+        let three_d = world.dimension == 3;
+        let (grav, next) = match style.text.as_str() {
+            "chute" | "spherical" => {
+                let (phi, theta, next) = if style.text == "chute" {
+                    let vert = num(2, "vertical angle")?;
+                    (0.0, 180.0 - vert, 3)
+                } else {
+                    (num(2, "phi")?, num(3, "theta")?, 4)
+                };
+                let g = if three_d {
+                    [
+                        (degree2rad * theta).sin() * (degree2rad * phi).cos(),
+                        (degree2rad * theta).sin() * (degree2rad * phi).sin(),
+                        (degree2rad * theta).cos(),
+                    ]
+                } else {
+                    [(degree2rad * theta).sin(), (degree2rad * theta).cos(), 0.0]
+                };
+                (g, next)
+            }
+            "vector" => {
+                let (x, y, z) = (num(2, "x")?, num(3, "y")?, num(4, "z")?);
+                let g = if three_d {
+                    let length = (x * x + y * y + z * z).sqrt();
+                    [x / length, y / length, z / length]
+                } else {
+                    let length = (x * x + y * y).sqrt();
+                    [x / length, y / length, 0.0]
+                };
+                (g, 5)
+            }
+            _ => {
+                return Err(args::unknown(
+                    style,
+                    "fix gravity",
+                    &["chute", "spherical", "vector"],
+                ))
+            }
+        };
+        let mut disable = false;
+        for w in &rest[next.min(rest.len())..] {
+            if w.text == "disable" {
+                disable = true;
+            } else {
+                return Err(args::unknown(w, "fix gravity", &["disable"]));
+            }
+        }
+        let acc = if disable {
+            [0.0; 3]
+        } else {
+            [
+                magnitude * grav[0],
+                magnitude * grav[1],
+                magnitude * grav[2],
+            ]
+        };
+        if acc.iter().any(|a| !a.is_finite()) {
+            return Err(Diagnostic::error_at(
+                style.span,
+                "fix gravity: the direction vector has zero length",
+            ));
+        }
+        Ok(FixKind::Gravity { acc, egrav: 0.0 })
     }
 
     /// Per-run init: re-derive local-order data.
@@ -543,6 +639,20 @@ impl Fix {
                     }
                 }
             }
+            FixKind::Gravity { acc, egrav } => {
+                // `disable` is folded into acc = 0 (LAMMPS skips the loop; adding 0 is the same).
+                *egrav = 0.0;
+                for i in 0..n {
+                    if atoms.mask[i] & bit != 0 {
+                        let massone = atoms.rmass[i];
+                        atoms.f[i][0] += massone * acc[0];
+                        atoms.f[i][1] += massone * acc[1];
+                        atoms.f[i][2] += massone * acc[2];
+                        let x = atoms.x[i];
+                        *egrav -= massone * (acc[0] * x[0] + acc[1] * x[1] + acc[2] * x[2]);
+                    }
+                }
+            }
             FixKind::Viscous { gamma } => {
                 for i in 0..n {
                     if atoms.mask[i] & bit != 0 {
@@ -565,6 +675,7 @@ impl Fix {
                 | FixKind::SetForce { .. }
                 | FixKind::Freeze { .. }
                 | FixKind::Viscous { .. }
+                | FixKind::Gravity { .. }
         )
     }
 
@@ -619,6 +730,14 @@ impl Fix {
                 }
             }
             _ => {}
+        }
+    }
+
+    /// Global scalar of the fix (`f_ID`), where LAMMPS defines one.
+    pub fn scalar(&self) -> Option<f64> {
+        match &self.kind {
+            FixKind::Gravity { egrav, .. } => Some(*egrav),
+            _ => None,
         }
     }
 
