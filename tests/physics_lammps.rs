@@ -466,3 +466,13 @@ fn gravity_settling() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// A larger 2-d gas (400 discs, 8000 steps): many bins, sorts and rebuilds.
+#[test]
+fn larger_gas_2d_stays_bit_identical() {
+    let mut c = gas_2d("gas2d_400", 20, true, 8000);
+    c.dump_every = 1000;
+    c.contacts = true;
+    let d = run_and_compare(&c);
+    assert_eq!(d.max_rel, 0.0, "deviation {:e} at {}", d.max_rel, d.where_);
+}

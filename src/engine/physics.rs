@@ -38,6 +38,31 @@ pub struct ForceFlags {
     pub virial_atom: bool,
 }
 
+/// What LAMMPS prints in its "Neighbor list info ..." block and run summary, from the
+/// last run setup (see [`Physics::neighbor_info`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct NeighborInfo {
+    pub every: i64,
+    pub delay: i64,
+    pub check: bool,
+    pub one: usize,
+    pub page: usize,
+    /// "master list distance cutoff" (pair cutoff + skin).
+    pub cutneighmax: f64,
+    /// "ghost atom cutoff".
+    pub cutghost: f64,
+    /// "binsize = ..., bins = nx ny nz" as printed (ceil(box/binsize) per axis).
+    pub binsize: f64,
+    pub bins: [f64; 3],
+    /// Pair style name, e.g. `granular`, `gran/hooke/history`; None without a pair style.
+    pub pair_style: Option<String>,
+    /// "pair build: half/size/bin/newton" etc. and "stencil: half/bin/2d" etc.
+    pub pair_build: String,
+    pub stencil: String,
+    /// Ghost atoms after the last rebuild (run summary "Nghost").
+    pub nghost: usize,
+}
+
 /// `neighbor` / `neigh_modify` settings (LAMMPS 2021 defaults).
 #[derive(Clone, Debug)]
 pub struct NeighSettings {
@@ -399,6 +424,52 @@ impl Physics {
     /// the group before it was reset).
     pub fn fix_vector(&self, id: &str, i: usize) -> Option<f64> {
         self.fixes.iter().find(|f| f.id == id)?.vector(i)
+    }
+
+    /// Neighbour-list facts of the last setup, for the log (valid after [`Physics::setup`]).
+    pub fn neighbor_info(&self, world: &World) -> NeighborInfo {
+        let rs = &self.run;
+        let mut bins = [0.0; 3];
+        let mut binsize = if self.neigh.binsize_user > 0.0 {
+            self.neigh.binsize_user
+        } else {
+            0.5 * rs.cutneighmax
+        };
+        if let Some(d) = &world.domain {
+            if binsize == 0.0 {
+                binsize = d.len(0);
+            }
+            for (k, b) in bins.iter_mut().enumerate() {
+                *b = (d.len(k) / binsize).ceil();
+            }
+        }
+        let dim = if world.dimension == 2 { "2d" } else { "3d" };
+        let newton = world.newton_pair;
+        NeighborInfo {
+            every: self.neigh.every,
+            delay: self.neigh.delay,
+            check: self.neigh.check,
+            one: self.neigh.one,
+            page: self.neigh.page,
+            cutneighmax: rs.cutneighmax,
+            cutghost: rs.cutghost,
+            binsize,
+            bins,
+            pair_style: self.pair.as_ref().map(|p| match p {
+                PairStyle::Granular(_) => "granular".to_string(),
+                PairStyle::Classic(c) => match c.kind {
+                    classic::ClassicKind::Hooke => "gran/hooke".into(),
+                    classic::ClassicKind::HookeHistory => "gran/hooke/history".into(),
+                    classic::ClassicKind::HertzHistory => "gran/hertz/history".into(),
+                },
+            }),
+            pair_build: format!(
+                "half/size/bin/{}",
+                if newton { "newton" } else { "newtoff" }
+            ),
+            stencil: format!("{}/bin/{dim}", if newton { "half" } else { "full" }),
+            nghost: rs.p.nall().saturating_sub(rs.p.nlocal),
+        }
     }
 
     /// `f_ID` of a fix with a global scalar (gravity: its potential energy).

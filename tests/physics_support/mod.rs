@@ -624,6 +624,56 @@ pub fn run_and_compare(case: &Case) -> Deviation {
         "{}: {} values, {} identical, max rel {:e} ({})",
         case.name, dev.compared, dev.identical, dev.max_rel, dev.where_
     );
+    // Neighbour list info block and ghost count.
+    let info = phys.neighbor_info(&w);
+    let grab = |key: &str| -> Option<f64> {
+        log.lines().rev().find_map(|l| {
+            let r = l.trim_start().strip_prefix(key)?;
+            r.split(|c: char| c == ',' || c.is_whitespace())
+                .find(|t| !t.is_empty())?
+                .parse()
+                .ok()
+        })
+    };
+    let close =
+        |a: f64, b: Option<f64>| b.map(|b| (a - b).abs() <= 1e-7 * b.abs()).unwrap_or(false);
+    assert!(
+        close(info.cutneighmax, grab("master list distance cutoff =")),
+        "{}: cutoff {}",
+        case.name,
+        info.cutneighmax
+    );
+    assert!(
+        close(info.cutghost, grab("ghost atom cutoff =")),
+        "{}: ghost cutoff {}",
+        case.name,
+        info.cutghost
+    );
+    assert!(
+        close(info.binsize, grab("binsize =")),
+        "{}: binsize {}",
+        case.name,
+        info.binsize
+    );
+    let bins_line = log
+        .lines()
+        .rev()
+        .find(|l| l.trim_start().starts_with("binsize ="))
+        .unwrap_or("");
+    let bins: Vec<f64> = bins_line
+        .split("bins =")
+        .nth(1)
+        .unwrap_or("")
+        .split_whitespace()
+        .filter_map(|t| t.parse().ok())
+        .collect();
+    assert_eq!(bins, info.bins.to_vec(), "{}: bins", case.name);
+    assert_eq!(
+        Some(info.nghost as f64),
+        grab("Nghost:"),
+        "{}: ghosts",
+        case.name
+    );
     // Neighbour statistics of the run summary.
     let (total, builds, dangerous) = phys.neighbor_stats();
     assert_eq!(
