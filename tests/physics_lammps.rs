@@ -281,7 +281,9 @@ fn sheared_pack(name: &str, newton: bool, steps: i64, sort: Option<(i64, f64)>) 
 fn sheared_pack_2d_newton_on_and_off() {
     let mut failures = Vec::new();
     for newton in [true, false] {
-        let c = sheared_pack(&format!("shear_newton_{newton}"), newton, 12000, None);
+        let mut c = sheared_pack(&format!("shear_newton_{newton}"), newton, 12000, None);
+        // contact/atom on a partial group: counts are asymmetric in LAMMPS too.
+        c.contacts_group = "bulk".into();
         let d = run_and_compare(&c);
         if d.max_rel > 1e-6 {
             failures.push(format!("newton {newton}: {:e} at {}", d.max_rel, d.where_));

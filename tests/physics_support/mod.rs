@@ -80,6 +80,8 @@ pub struct Case {
     /// A `lattice` line (style, scale) before the physics lines; sets the lattice spacing
     /// that `units lattice` (the fix move default) multiplies by.
     pub lattice: Option<(String, f64)>,
+    /// Group of the contact/atom compute (default all).
+    pub contacts_group: String,
 }
 
 impl Case {
@@ -103,6 +105,7 @@ impl Case {
             contacts: false,
             runs: Vec::new(),
             lattice: None,
+            contacts_group: "all".into(),
         }
     }
 
@@ -185,7 +188,7 @@ impl Case {
             cols.push_str(" c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]");
         }
         if self.contacts {
-            let _ = writeln!(s, "compute ca all contact/atom");
+            let _ = writeln!(s, "compute ca {} contact/atom", self.contacts_group);
             cols.push_str(" c_ca");
         }
         let _ = writeln!(s, "dump d all custom {} {dump} {cols}", self.dump_every);
@@ -456,11 +459,21 @@ pub fn snapshot_with(
     virial: bool,
     contacts: bool,
 ) -> HashMap<i64, Vec<f64>> {
+    snapshot_group(w, phys, virial, contacts, "all")
+}
+
+pub fn snapshot_group(
+    w: &World,
+    phys: &Physics,
+    virial: bool,
+    contacts: bool,
+    group: &str,
+) -> HashMap<i64, Vec<f64>> {
     let a = &w.atoms;
     let mut m = HashMap::new();
     let vat = phys.virial_atom();
     let counts = if contacts {
-        phys.contact_counts(w, 1)
+        phys.contact_counts(w, w.group_bit(group).expect("contact group"))
     } else {
         Vec::new()
     };
@@ -588,7 +601,7 @@ pub fn run_and_compare(case: &Case) -> Deviation {
                 compare_frame(
                     0,
                     f,
-                    &snapshot_with(&w, &phys, case.virial, case.contacts),
+                    &snapshot_group(&w, &phys, case.virial, case.contacts, &case.contacts_group),
                     &mut dev,
                 );
                 compare_thermo(0, &w, &phys, &mut dev);
@@ -609,7 +622,7 @@ pub fn run_and_compare(case: &Case) -> Deviation {
             compare_frame(
                 *step,
                 f,
-                &snapshot_with(&w, &phys, case.virial, case.contacts),
+                &snapshot_group(&w, &phys, case.virial, case.contacts, &case.contacts_group),
                 &mut dev,
             );
             compare_thermo(*step, &w, &phys, &mut dev);
