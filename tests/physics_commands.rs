@@ -311,3 +311,38 @@ fn no_panic_on_truncated_or_garbage_arguments() {
         let _ = run(&mut p, &mut w, l);
     }
 }
+
+#[test]
+fn atoms_leaving_a_fixed_box_are_reported_lost() {
+    let mut c = Case::new("lost", 3);
+    c.boundary = "f f f".into();
+    c.lo = [-0.01; 3];
+    c.hi = [0.01; 3];
+    c.particles = vec![
+        Particle::new([0.0, 0.0, 0.0], 0.002, 2500.0).vel([10.0, 0.0, 0.0]),
+        Particle::new([0.0, 0.005, 0.0], 0.002, 2500.0),
+    ];
+    c.physics = vec![
+        "pair_style granular".into(),
+        "pair_coeff * * hooke 1e4 0.5 tangential linear_nohistory 0 0".into(),
+        "neighbor 0.001 bin".into(),
+        "neigh_modify delay 0".into(),
+        "fix 1 all nve/sphere".into(),
+    ];
+    c.dt = 1e-5;
+    let (mut w, mut p) = c.build();
+    p.setup(&mut w, ForceFlags::default()).unwrap();
+    let mut err = None;
+    for _ in 0..1000 {
+        if let Err(d) = p.step(&mut w, ForceFlags::default()) {
+            err = Some(d);
+            break;
+        }
+    }
+    let d = err.expect("the fast atom must be lost");
+    assert!(
+        d.message.contains("Lost atoms: original 2 current 1"),
+        "{}",
+        d.message
+    );
+}

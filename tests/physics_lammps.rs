@@ -478,3 +478,48 @@ fn larger_gas_2d_stays_bit_identical() {
     let d = run_and_compare(&c);
     assert_eq!(d.max_rel, 0.0, "deviation {:e} at {}", d.max_rel, d.where_);
 }
+
+/// Rebuild decisions: LAMMPS defaults (delay 10, with dangerous builds), `every`/`check
+/// no`, `once`-free variants; counts of builds and dangerous builds are compared too.
+#[test]
+fn neighbor_rebuild_policies() {
+    let mut failures = Vec::new();
+    let policies = [
+        ("default", None),
+        (
+            "every3_nocheck",
+            Some("neigh_modify delay 0 every 3 check no"),
+        ),
+        (
+            "every2_delay4",
+            Some("neigh_modify delay 4 every 2 check yes"),
+        ),
+        // Tiny skin with the default delay 10: dangerous builds (missed contacts) happen,
+        // identically in both.
+        ("default_tinyskin", Some("neighbor 0.00005 bin")),
+    ];
+    for (tag, policy) in policies {
+        let mut c = gas_2d(&format!("neigh_{tag}"), 6, true, 4000);
+        c.physics.retain(|l| !l.starts_with("neigh_modify"));
+        if let Some(p) = policy {
+            c.physics.push(p.into());
+        }
+        let d = run_and_compare(&c);
+        if d.max_rel != 0.0 {
+            failures.push(format!("{tag}: {:e} at {}", d.max_rel, d.where_));
+        }
+    }
+    // Non-periodic box: no ghosts at all.
+    let mut c = two_sphere_3d(
+        "oblique3d_fff",
+        "hertz/material 1e7 0.8 0.3 damping tsuji tangential mindlin NULL 1.0 0.3",
+        true,
+        1500,
+    );
+    c.boundary = "f f f".into();
+    let d = run_and_compare(&c);
+    if d.max_rel != 0.0 {
+        failures.push(format!("fff: {:e} at {}", d.max_rel, d.where_));
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

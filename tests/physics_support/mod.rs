@@ -695,12 +695,14 @@ pub fn run_and_compare(case: &Case) -> Deviation {
         "{}: builds",
         case.name
     );
-    assert_eq!(
-        Some(dangerous),
-        log_value(&log, "Dangerous builds ="),
-        "{}: dangerous builds",
-        case.name
-    );
+    if !log.contains("Dangerous builds not checked") {
+        assert_eq!(
+            Some(dangerous),
+            log_value(&log, "Dangerous builds ="),
+            "{}: dangerous builds",
+            case.name
+        );
+    }
     assert_eq!(
         Some(total as u64),
         log_value(&log, "Total # of neighbors ="),
