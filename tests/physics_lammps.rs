@@ -523,3 +523,78 @@ fn neighbor_rebuild_policies() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The paper's protocol in miniature: a hexagonal 2-d crystal between particle walls
+/// (Hertz–Mindlin–Tsuji, e = 0.6, ν = 0.45, E = 1 MPa), relaxed frictionless with the
+/// walls' y fixed and the top wall free to slide as a unit (aveforce), then friction is
+/// switched on (pair_coeff between runs, history carried) and the top wall is driven.
+#[test]
+fn paper_like_shear_of_a_hexagonal_crystal() {
+    for newton in [true, false] {
+        let mut c = Case::new(&format!("paper_like_newton_{newton}"), 2);
+        c.newton = newton;
+        c.boundary = "p f p".into();
+        let d = 0.01;
+        let alpha = 0.95;
+        let (nx, ny) = (8usize, 6usize);
+        let a = alpha * d;
+        let h = 3f64.sqrt() / 2.0 * a;
+        let l = nx as f64 * a;
+        c.lo = [0.0, -0.5 * d, -0.001];
+        c.hi = [l, (ny as f64 + 1.0) * h + 0.5 * d, 0.001];
+        let mut groups: [Vec<usize>; 3] = Default::default();
+        for row in 0..=ny + 1 {
+            let off = if row % 2 == 1 { 0.5 * a } else { 0.0 };
+            for k in 0..nx {
+                let x = (k as f64 + 0.25) * a + off;
+                // Slight polydispersity so the crystal is not perfectly symmetric.
+                let dk = d * (1.0 - 0.01 * ((row * 7 + k * 3) % 5) as f64);
+                c.particles
+                    .push(Particle::new([x, row as f64 * h, 0.0], dk, 1000.0));
+                let g = if row == 0 {
+                    0
+                } else if row == ny + 1 {
+                    1
+                } else {
+                    2
+                };
+                groups[g].push(c.particles.len());
+            }
+        }
+        let [bottom, top, bulk] = groups;
+        c.groups = vec![
+            ("bottom".into(), bottom),
+            ("top".into(), top),
+            ("bulk".into(), bulk),
+        ];
+        c.physics = vec![
+            "pair_style granular".into(),
+            "pair_coeff * * hertz/material 1e6 0.6 0.45 damping tsuji tangential mindlin NULL 1.0 0.0".into(),
+            "neighbor 0.002 bin".into(),
+            "neigh_modify delay 0".into(),
+            "fix 1 all nve/sphere disc".into(),
+            "fix 2 bottom setforce 0 0 0".into(),
+            "fix 3 top setforce NULL 0 NULL".into(),
+            "fix 4 top aveforce 0 NULL NULL".into(),
+            "fix 5 all enforce2d".into(),
+        ];
+        c.dt = 8.9e-6;
+        c.runs = vec![(1500, true), (2500, true)];
+        c.interludes = vec![vec![
+            "pair_coeff * * hertz/material 1e6 0.6 0.45 damping tsuji tangential mindlin NULL 1.0 0.3".into(),
+            "unfix 4".into(),
+            "fix 6 top move linear 0.2 0 0 units box".into(),
+            "fix 5 all enforce2d".into(),
+        ]];
+        c.dump_every = 250;
+        c.virial = true;
+        c.contacts = true;
+        c.contacts_group = "bulk".into();
+        let dev = run_and_compare(&c);
+        assert_eq!(
+            dev.max_rel, 0.0,
+            "newton {newton}: {:e} at {}",
+            dev.max_rel, dev.where_
+        );
+    }
+}

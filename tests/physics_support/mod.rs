@@ -82,6 +82,8 @@ pub struct Case {
     pub lattice: Option<(String, f64)>,
     /// Group of the contact/atom compute (default all).
     pub contacts_group: String,
+    /// Physics lines issued after run k (index k) and before the next run.
+    pub interludes: Vec<Vec<String>>,
 }
 
 impl Case {
@@ -106,6 +108,7 @@ impl Case {
             runs: Vec::new(),
             lattice: None,
             contacts_group: "all".into(),
+            interludes: Vec::new(),
         }
     }
 
@@ -205,8 +208,11 @@ impl Case {
         } else {
             let _ = writeln!(s, "thermo {}", self.steps);
         }
-        for (n, pre) in self.segments() {
+        for (k, (n, pre)) in self.segments().into_iter().enumerate() {
             let _ = writeln!(s, "run {n}{}", if pre { "" } else { " pre no" });
+            for l in self.interludes.get(k).into_iter().flatten() {
+                let _ = writeln!(s, "{l}");
+            }
         }
         s
     }
@@ -420,7 +426,8 @@ pub fn parse_thermo(log: &str) -> HashMap<i64, Vec<f64>> {
                 .filter_map(|t| t.parse().ok())
                 .collect();
             if v.len() == 7 {
-                m.insert(v[0] as i64, v[1..].to_vec());
+                // A run boundary prints the step twice; the first row is the end of the run.
+                m.entry(v[0] as i64).or_insert_with(|| v[1..].to_vec());
             }
         }
     }
@@ -630,6 +637,12 @@ pub fn run_and_compare(case: &Case) -> Deviation {
         }
         while w.ntimestep < end {
             phys.step(&mut w, ForceFlags::default()).unwrap();
+        }
+        for l in case.interludes.get(k).into_iter().flatten() {
+            match phys.command(&command(l), &mut w) {
+                Ok(true) => {}
+                other => panic!("interlude `{l}`: {other:?}"),
+            }
         }
     }
     assert!(dev.compared > 0, "nothing compared for {}", case.name);

@@ -45,6 +45,12 @@ pub enum FixKind {
     Viscous {
         gamma: Vec<f64>,
     },
+    /// Sets each non-NULL component to the group average plus the value; `fsum` is the
+    /// group's total force before the change (the fix's global vector).
+    AveForce {
+        value: [Option<f64>; 3],
+        fsum: [f64; 3],
+    },
     /// Constant acceleration (xacc, yacc, zacc); `egrav` is the scalar (potential energy).
     Gravity {
         acc: [f64; 3],
@@ -70,6 +76,7 @@ pub const STYLES: &[&str] = &[
     "freeze",
     "viscous",
     "gravity",
+    "aveforce",
 ];
 
 fn xyz_or_null(w: &crate::command::Word, what: &str) -> Result<Option<f64>, Diagnostic> {
@@ -204,6 +211,29 @@ impl Fix {
                 FixKind::SetForce {
                     value,
                     foriginal: [0.0; 3],
+                }
+            }
+            "aveforce" => {
+                if rest.len() < 3 {
+                    return Err(args::missing(cmd, "fx fy fz"));
+                }
+                let value = [
+                    xyz_or_null(&rest[0], "fix aveforce fx")?,
+                    xyz_or_null(&rest[1], "fix aveforce fy")?,
+                    xyz_or_null(&rest[2], "fix aveforce fz")?,
+                ];
+                if let Some(w) = rest.get(3) {
+                    if w.text == "region" {
+                        return Err(Diagnostic::error_at(
+                            w.span,
+                            "fix aveforce region is not supported yet",
+                        ));
+                    }
+                    return Err(args::unknown(w, "fix aveforce", &["region"]));
+                }
+                FixKind::AveForce {
+                    value,
+                    fsum: [0.0; 3],
                 }
             }
             "freeze" => {
@@ -639,6 +669,35 @@ impl Fix {
                     }
                 }
             }
+            FixKind::AveForce { value, fsum } => {
+                let mut sum = [0.0f64; 4];
+                for i in 0..n {
+                    if atoms.mask[i] & bit != 0 {
+                        for d in 0..3 {
+                            sum[d] += atoms.f[i][d];
+                        }
+                        sum[3] += 1.0;
+                    }
+                }
+                *fsum = [sum[0], sum[1], sum[2]];
+                let ncount = sum[3] as i64;
+                if ncount == 0 {
+                    return;
+                }
+                let mut fave = [0.0; 3];
+                for d in 0..3 {
+                    fave[d] = sum[d] / ncount as f64 + value[d].unwrap_or(0.0);
+                }
+                for i in 0..n {
+                    if atoms.mask[i] & bit != 0 {
+                        for d in 0..3 {
+                            if value[d].is_some() {
+                                atoms.f[i][d] = fave[d];
+                            }
+                        }
+                    }
+                }
+            }
             FixKind::Gravity { acc, egrav } => {
                 // `disable` is folded into acc = 0 (LAMMPS skips the loop; adding 0 is the same).
                 *egrav = 0.0;
@@ -676,6 +735,7 @@ impl Fix {
                 | FixKind::Freeze { .. }
                 | FixKind::Viscous { .. }
                 | FixKind::Gravity { .. }
+                | FixKind::AveForce { .. }
         )
     }
 
@@ -744,9 +804,11 @@ impl Fix {
     /// Global vector of the fix (`f_ID[i]`, 1-based), where LAMMPS defines one.
     pub fn vector(&self, i: usize) -> Option<f64> {
         match &self.kind {
-            FixKind::SetForce { foriginal, .. } | FixKind::Freeze { foriginal } => {
-                foriginal.get(i.checked_sub(1)?).copied()
-            }
+            FixKind::SetForce { foriginal, .. }
+            | FixKind::Freeze { foriginal }
+            | FixKind::AveForce {
+                fsum: foriginal, ..
+            } => foriginal.get(i.checked_sub(1)?).copied(),
             _ => None,
         }
     }
