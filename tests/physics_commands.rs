@@ -238,6 +238,21 @@ fn fix_and_neighbor_errors() {
         "not supported",
     );
     err_at(&mut p, &mut w2, "neighbor -1 bin", "-1", "skin");
+    err_at(
+        &mut p,
+        &mut w2,
+        "fix w all wall/gran hooke 1 NULL 1 NULL 0.5 1 xplane 0 1",
+        "xplane",
+        "periodic",
+    );
+    err_at(
+        &mut p,
+        &mut w2,
+        "fix w all wall/gran granular hooke 1 0 tangential mindlin NULL 1 0.5 yplane 0 1",
+        "NULL",
+        "material",
+    );
+    err_at(&mut p, &mut w2, "fix w all wall/gran granular tangential mindlin NULL 1 0.5 hertz/material 1e7 0.5 0.3 yplane 0 1", "NULL", "before");
     // Styles and IDs owned elsewhere are not ours.
     assert!(!run(&mut p, &mut w2, "fix p all print 10 hello").unwrap());
     assert!(!run(&mut p, &mut w2, "unfix p").unwrap());

@@ -598,3 +598,65 @@ fn paper_like_shear_of_a_hexagonal_crystal() {
         );
     }
 }
+
+/// fix wall/gran: granular (2021 wall modulus, Mindlin-NULL and re-applied Tsuji bugs),
+/// classic styles, both planes of `zplane lo hi`, wiggle, shear and a z cylinder.
+#[test]
+fn granular_walls() {
+    let walls = [
+        ("granular_zplane", "p p f", "fix w all wall/gran granular hertz/material 1e7 0.8 0.3 damping tsuji tangential mindlin NULL 1.0 0.4 zplane 0.0 NULL"),
+        ("granular_roll_limit", "p p f", "fix w all wall/gran granular hertz/material 1e7 0.8 0.3 tangential mindlin_rescale 1e6 1.0 0.4 rolling sds 1e3 1e-3 0.1 twisting marshall limit_damping zplane 0.0 NULL"),
+        // Not compared: a JKR wall makes lmp itself fail (non-numeric coordinates), and
+        // LAMMPS's DMT wall reads an uninitialised surface energy in its friction limit.
+        ("hooke_hist_two_planes", "p p f", "fix w all wall/gran hooke/history 2e4 NULL 50 NULL 0.5 1 zplane 0.0 0.03"),
+        ("hertz_hist_wiggle", "p p f", "fix w all wall/gran hertz/history 2e6 NULL 2e3 NULL 0.3 1 zplane 0.0 NULL wiggle z 0.001 0.01"),
+        ("hooke_shear", "p p f", "fix w all wall/gran hooke 2e4 NULL 50 NULL 0.5 1 zplane 0.0 NULL shear x 0.3"),
+        ("cylinder", "f f p", "fix w all wall/gran hertz/history 2e6 NULL 2e3 NULL 0.3 1 zcylinder 0.012"),
+    ];
+    let mut failures = Vec::new();
+    for (tag, boundary, wall) in walls {
+        let mut c = Case::new(&format!("wall_{tag}"), 3);
+        c.boundary = boundary.into();
+        c.lo = [-0.015, -0.015, 0.0];
+        c.hi = [0.015, 0.015, 0.03];
+        let mut rng = Lcg(99);
+        for iz in 0..2 {
+            for iy in 0..3 {
+                for ix in 0..3 {
+                    let x = [
+                        -0.008 + 0.008 * ix as f64 + 0.001 * (rng.next() - 0.5),
+                        -0.008 + 0.008 * iy as f64 + 0.001 * (rng.next() - 0.5),
+                        0.006 + 0.008 * iz as f64,
+                    ];
+                    let v = [0.5 * (rng.next() - 0.5), 0.5 * (rng.next() - 0.5), -0.3];
+                    let w = [20.0 * (rng.next() - 0.5), 20.0 * (rng.next() - 0.5), 0.0];
+                    c.particles.push(
+                        Particle::new(x, 0.006 + 0.001 * rng.next(), RHO)
+                            .vel(v)
+                            .spin(w),
+                    );
+                }
+            }
+        }
+        c.physics = vec![
+            "pair_style granular".into(),
+            "pair_coeff * * hertz/material 1e7 0.8 0.3 damping tsuji tangential mindlin NULL 1.0 0.3".into(),
+            "neighbor 0.001 bin".into(),
+            "neigh_modify delay 0".into(),
+            "fix 1 all nve/sphere".into(),
+            "fix g all gravity 9.81 vector 0 0 -1".into(),
+            wall.into(),
+        ];
+        c.dt = 2e-6;
+        // Several runs: the 2021 wall re-applies its Tsuji conversion at every init.
+        c.runs = vec![(2000, true), (2000, true), (2000, false)];
+
+        c.dump_every = 200;
+        c.virial = true;
+        let d = run_and_compare(&c);
+        if d.max_rel != 0.0 {
+            failures.push(format!("{tag}: {:e} at {}", d.max_rel, d.where_));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -17,6 +17,7 @@ pub mod fixes;
 pub mod granular;
 mod libm;
 pub mod neighbor;
+pub mod wall;
 
 use std::collections::HashMap;
 
@@ -533,6 +534,17 @@ impl Physics {
             .unwrap_or(0)
     }
 
+    /// LAMMPS `lmp->init()` outside a run: call it where LAMMPS re-initialises without
+    /// running (`write_data` without `noinit`, `write_restart`, `minimize`,
+    /// `delete_atoms`, ...). It matters only for the 2021 `fix wall/gran` bug that
+    /// re-applies its Tsuji conversion at every init. [`Physics::setup`] does this itself.
+    pub fn reinit(&mut self, world: &World) -> Result<(), Diagnostic> {
+        for f in &mut self.fixes {
+            f.init(world)?;
+        }
+        Ok(())
+    }
+
     /// Run setup (LAMMPS `Verlet::setup`): neighbour build, forces with history frozen,
     /// fix setup hooks. Called at the start of every `run` without `pre no`.
     pub fn setup(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
@@ -633,7 +645,7 @@ impl Physics {
         self.compute_forces(world, flags, false);
         for f in &mut self.fixes {
             if f.post_force_in_setup() {
-                f.post_force(&mut world.atoms);
+                f.post_force(&mut world.atoms, world.ntimestep, true);
             }
         }
         self.run.ready = true;
@@ -679,7 +691,7 @@ impl Physics {
         }
         self.compute_forces(world, flags, true);
         for f in &mut self.fixes {
-            f.post_force(&mut world.atoms);
+            f.post_force(&mut world.atoms, ntimestep, false);
         }
         for f in &mut self.fixes {
             f.final_integrate(&mut world.atoms, dt, ftm2v);

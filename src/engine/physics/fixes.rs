@@ -51,6 +51,7 @@ pub enum FixKind {
         value: [Option<f64>; 3],
         fsum: [f64; 3],
     },
+    WallGran(Box<super::wall::WallGran>),
     /// Constant acceleration (xacc, yacc, zacc); `egrav` is the scalar (potential energy).
     Gravity {
         acc: [f64; 3],
@@ -77,6 +78,7 @@ pub const STYLES: &[&str] = &[
     "viscous",
     "gravity",
     "aveforce",
+    "wall/gran",
 ];
 
 fn xyz_or_null(w: &crate::command::Word, what: &str) -> Result<Option<f64>, Diagnostic> {
@@ -273,6 +275,9 @@ impl Fix {
             }
             "move" => Self::parse_move(cmd, world, rest, group_bit)?,
             "gravity" => Self::parse_gravity(cmd, world, rest)?,
+            "wall/gran" => {
+                FixKind::WallGran(Box::new(super::wall::WallGran::parse(cmd, world, rest)?))
+            }
             _ => unreachable_style(style)?,
         };
         Ok(Fix {
@@ -494,6 +499,7 @@ impl Fix {
     /// Per-run init: re-derive local-order data.
     pub fn init(&mut self, world: &World) -> Result<(), Diagnostic> {
         match &mut self.kind {
+            FixKind::WallGran(w) => w.init(world),
             FixKind::NveSphere { .. } => {
                 for i in 0..world.atoms.len() {
                     if world.atoms.mask[i] & self.group_bit != 0 && world.atoms.radius[i] == 0.0 {
@@ -523,6 +529,9 @@ impl Fix {
 
     /// Reorder local-order data after atoms were permuted (new k = old perm[k]).
     pub fn permute(&mut self, perm: &[usize]) {
+        if let FixKind::WallGran(w) = &mut self.kind {
+            w.permute(perm);
+        }
         if let FixKind::Move { x0, .. } = &mut self.kind {
             let old = std::mem::take(x0);
             x0.extend(
@@ -625,11 +634,13 @@ impl Fix {
         }
     }
 
-    /// post_force (also run by the setup of each run).
-    pub fn post_force(&mut self, atoms: &mut Atoms) {
+    /// post_force (also run by the setup of each run, `setup` = true: no history
+    /// increments).
+    pub fn post_force(&mut self, atoms: &mut Atoms, ntimestep: i64, setup: bool) {
         let bit = self.group_bit;
         let n = atoms.len();
         match &mut self.kind {
+            FixKind::WallGran(w) => w.post_force(atoms, bit, ntimestep, setup),
             FixKind::Enforce2d => {
                 for i in 0..n {
                     if atoms.mask[i] & bit != 0 {
@@ -736,6 +747,7 @@ impl Fix {
                 | FixKind::Viscous { .. }
                 | FixKind::Gravity { .. }
                 | FixKind::AveForce { .. }
+                | FixKind::WallGran(_)
         )
     }
 
