@@ -784,7 +784,8 @@ impl Physics {
         let rs = &mut self.run;
         rs.p.load_local(&world.atoms);
         rs.comm
-            .borders(&mut rs.p, domain, world.dimension, rs.cutghost);
+            .borders(&mut rs.p, domain, world.dimension, rs.cutghost)
+            .map_err(Diagnostic::error)?;
         rs.ago = 0;
         rs.ncalls += 1;
         rs.xhold.clear();
@@ -987,7 +988,12 @@ impl Physics {
         let mut p = Particles::default();
         p.load_local(&world.atoms);
         let mut comm = Comm::default();
-        comm.borders(&mut p, domain, world.dimension, cutghost);
+        if comm
+            .borders(&mut p, domain, world.dimension, cutghost)
+            .is_err()
+        {
+            return counts;
+        }
         let newton = world.newton_pair;
         let Ok(mut bins) = Bins::setup(
             domain,

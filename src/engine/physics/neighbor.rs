@@ -199,12 +199,18 @@ pub struct Comm {
 impl Comm {
     /// `CommBrick::setup` + `borders`: create ghost images of owned (and earlier ghost)
     /// atoms within `cutghost` of periodic faces, dimension by dimension.
-    pub fn borders(&mut self, p: &mut Particles, domain: &Domain, dimension: usize, cutghost: f64) {
+    pub fn borders(
+        &mut self,
+        p: &mut Particles,
+        domain: &Domain,
+        dimension: usize,
+        cutghost: f64,
+    ) -> Result<(), String> {
         self.cutghost = cutghost;
         self.swaps.clear();
         p.truncate(p.nlocal);
         if cutghost <= 0.0 {
-            return;
+            return Ok(());
         }
         for dim in 0..3 {
             // One process: only periodic dimensions exchange with (images of) themselves.
@@ -212,6 +218,12 @@ impl Comm {
                 continue;
             }
             let prd = domain.len(dim);
+            // LAMMPS would stack this many periodic images; beyond a few it is a mistake.
+            if prd.is_nan() || prd <= 0.0 || cutghost / prd > 100.0 {
+                return Err(format!(
+                    "Periodic box length {prd} is far smaller than the ghost cutoff {cutghost}"
+                ));
+            }
             let maxneed = (cutghost / prd) as usize + 1;
             let sublo = domain.lo[dim];
             let subhi = domain.hi[dim];
@@ -254,6 +266,7 @@ impl Comm {
                 });
             }
         }
+        Ok(())
     }
 
     /// `forward_comm`: refresh ghost positions and velocities from their sources.
