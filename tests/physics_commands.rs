@@ -183,8 +183,15 @@ fn fix_and_neighbor_errors() {
     err_at(
         &mut p,
         &mut w2,
-        "fix 1 all move rotate 0 0 0 0 0 1 1",
-        "rotate",
+        "fix 1 all move rotate 0 0 0 1 0 0 1",
+        "1 0 0 1",
+        "non z-axis",
+    );
+    err_at(
+        &mut p,
+        &mut w2,
+        "fix 1 all move variable v_a NULL NULL NULL NULL NULL",
+        "variable",
         "not supported",
     );
     err_at(

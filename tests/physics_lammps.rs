@@ -660,3 +660,52 @@ fn granular_walls() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// fix move rotate: the top wall row of the pack swings about the box centre (2-d), and
+/// in 3-d a group spins about a tilted axis (positions, velocities and ω prescribed).
+#[test]
+fn move_rotate() {
+    let mut failures = Vec::new();
+    let mut c = sheared_pack("rotate_2d", true, 4000, None);
+    for l in c.physics.iter_mut() {
+        if l.starts_with("fix 2 ") {
+            *l = "fix 2 top move rotate 0.03 0.03 0 0 0 1 0.5 units box".into();
+        }
+    }
+    let d = run_and_compare(&c);
+    if d.max_rel != 0.0 {
+        failures.push(format!("2d: {:e} at {}", d.max_rel, d.where_));
+    }
+    let mut c = Case::new("rotate_3d", 3);
+    c.lo = [0.0; 3];
+    c.hi = [0.04; 3];
+    let mut rng = Lcg(31);
+    for iz in 0..3 {
+        for iy in 0..3 {
+            for ix in 0..3 {
+                let mut j = |k: usize| 0.0067 + 0.0133 * k as f64 + 0.001 * (rng.next() - 0.5);
+                let x = [j(ix), j(iy), j(iz)];
+                let v = [0.0, 1.0, 2.0].map(|_| 2.0 * (rng.next() - 0.5));
+                c.particles.push(Particle::new(x, 0.009, RHO).vel(v));
+            }
+        }
+    }
+    c.groups = vec![("spin".into(), (1..=9).collect())];
+    c.physics = vec![
+        "pair_style granular".into(),
+        "pair_coeff * * hertz/material 1e7 0.8 0.3 damping tsuji tangential mindlin NULL 1.0 0.3"
+            .into(),
+        "neighbor 0.001 bin".into(),
+        "neigh_modify delay 0".into(),
+        "fix 1 all nve/sphere".into(),
+        "fix 2 spin move rotate 0.02 0.02 0.02 1 2 0.5 0.2".into(),
+    ];
+    c.steps = 3000;
+    c.dt = 2e-6;
+    c.dump_every = 300;
+    let d = run_and_compare(&c);
+    if d.max_rel != 0.0 {
+        failures.push(format!("3d: {:e} at {}", d.max_rel, d.where_));
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -16,6 +16,12 @@ pub enum MoveStyle {
     Linear { v: [Option<f64>; 3] },
     /// Amplitude per component and angular frequency 2π/period.
     Wiggle { amp: [Option<f64>; 3], omega: f64 },
+    /// Rigid rotation of X0 about the axis through `point` along `runit`.
+    Rotate {
+        point: [f64; 3],
+        runit: [f64; 3],
+        omega: f64,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -333,12 +339,49 @@ impl Fix {
                     5,
                 )
             }
-            "rotate" | "variable" => {
-                return Err(Diagnostic::error_at(
-                    m.span,
-                    format!("fix move {} is not supported yet", m.text),
+            "rotate" => {
+                if rest.len() < 8 {
+                    return Err(args::missing(cmd, "Px Py Pz Rx Ry Rz period"));
+                }
+                let mut v = [0.0; 6];
+                for (k, x) in v.iter_mut().enumerate() {
+                    *x = args::float(&rest[1 + k], "fix move rotate point/axis")?;
+                }
+                let period = args::float(&rest[7], "fix move rotate period")?;
+                if period <= 0.0 {
+                    return Err(Diagnostic::error_at(
+                        rest[7].span,
+                        "Illegal fix move command: period must be > 0",
+                    ));
+                }
+                let axis = [v[3], v[4], v[5]];
+                let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+                if len == 0.0 {
+                    return Err(Diagnostic::error_at(
+                        rest[4].span,
+                        "Zero length rotation vector with fix move",
+                    ));
+                }
+                if world.dimension == 2 && (axis[0] != 0.0 || axis[1] != 0.0) {
+                    return Err(Diagnostic::error_at(
+                        rest[4].span,
+                        "Fix move cannot rotate around non z-axis for 2d problem",
+                    ));
+                }
+                (
+                    MoveStyle::Rotate {
+                        point: [v[0], v[1], v[2]],
+                        runit: [axis[0] / len, axis[1] / len, axis[2] / len],
+                        omega: std::f64::consts::TAU / period,
+                    },
+                    8,
                 )
-                .with_help("supported: linear, wiggle"))
+            }
+            "variable" => {
+                return Err(
+                    Diagnostic::error_at(m.span, "fix move variable is not supported yet")
+                        .with_help("supported: linear, wiggle, rotate"),
+                )
             }
             _ => {
                 return Err(args::unknown(
@@ -368,6 +411,7 @@ impl Fix {
             let z = match &style {
                 MoveStyle::Linear { v } => v[2],
                 MoveStyle::Wiggle { amp, .. } => amp[2],
+                MoveStyle::Rotate { .. } => None,
             };
             if matches!(z, Some(z) if z != 0.0) {
                 let which = if matches!(style, MoveStyle::Linear { .. }) {
@@ -383,13 +427,18 @@ impl Fix {
         }
         if scale {
             let s = world.lattice_spacing;
-            let vals = match &mut style {
-                MoveStyle::Linear { v } => v,
-                MoveStyle::Wiggle { amp, .. } => amp,
-            };
-            for d in 0..3 {
-                if let Some(x) = vals[d].as_mut() {
-                    *x *= s[d];
+            match &mut style {
+                MoveStyle::Linear { v: vals } | MoveStyle::Wiggle { amp: vals, .. } => {
+                    for d in 0..3 {
+                        if let Some(x) = vals[d].as_mut() {
+                            *x *= s[d];
+                        }
+                    }
+                }
+                MoveStyle::Rotate { point, .. } => {
+                    for d in 0..3 {
+                        point[d] *= s[d];
+                    }
                 }
             }
         }
@@ -595,12 +644,61 @@ impl Fix {
                 ..
             } => {
                 let delta = (ntimestep - *time_origin) as f64 * dt;
+                if let MoveStyle::Rotate {
+                    point,
+                    runit,
+                    omega,
+                } = style
+                {
+                    let arg = *omega * delta;
+                    let cosine = arg.cos();
+                    let sine = arg.sin();
+                    let (p, r, om) = (*point, *runit, *omega);
+                    for i in 0..n {
+                        if atoms.mask[i] & bit == 0 {
+                            continue;
+                        }
+                        let xold = atoms.x[i];
+                        let x0i = x0.get(i).copied().unwrap_or(xold);
+                        let d = [x0i[0] - p[0], x0i[1] - p[1], x0i[2] - p[2]];
+                        let ddotr = d[0] * r[0] + d[1] * r[1] + d[2] * r[2];
+                        let c = [ddotr * r[0], ddotr * r[1], ddotr * r[2]];
+                        let a = [d[0] - c[0], d[1] - c[1], d[2] - c[2]];
+                        let b = [
+                            r[1] * a[2] - r[2] * a[1],
+                            r[2] * a[0] - r[0] * a[2],
+                            r[0] * a[1] - r[1] * a[0],
+                        ];
+                        let disp = [
+                            a[0] * cosine + b[0] * sine,
+                            a[1] * cosine + b[1] * sine,
+                            a[2] * cosine + b[2] * sine,
+                        ];
+                        for k in 0..3 {
+                            atoms.x[i][k] = p[k] + c[k] + disp[k];
+                        }
+                        atoms.v[i] = [
+                            om * (r[1] * disp[2] - r[2] * disp[1]),
+                            om * (r[2] * disp[0] - r[0] * disp[2]),
+                            om * (r[0] * disp[1] - r[1] * disp[0]),
+                        ];
+                        // Spheres also spin with the rotation.
+                        if atoms.radius[i] > 0.0 {
+                            atoms.omega[i] = [om * r[0], om * r[1], om * r[2]];
+                        }
+                        if let Some(dom) = domain {
+                            remap_near(&mut atoms.x[i], &xold, dom);
+                        }
+                    }
+                    return;
+                }
                 let (vals, wiggle) = match style {
                     MoveStyle::Linear { v } => (*v, None),
                     MoveStyle::Wiggle { amp, omega } => {
                         let arg = *omega * delta;
                         (*amp, Some((*omega, arg.sin(), arg.cos())))
                     }
+                    MoveStyle::Rotate { .. } => return,
                 };
                 for i in 0..n {
                     if atoms.mask[i] & bit == 0 {
@@ -788,6 +886,8 @@ impl Fix {
                 let vals = match style {
                     MoveStyle::Linear { v } => *v,
                     MoveStyle::Wiggle { amp, .. } => *amp,
+                    // Every component is prescribed.
+                    MoveStyle::Rotate { .. } => return,
                 };
                 for i in 0..n {
                     if atoms.mask[i] & bit == 0 {
