@@ -3,13 +3,25 @@
 //! (`Verlet::setup`, `Verlet::run`, LAMMPS 29 Sep 2021, single process).
 //!
 //! Public API used by the setup side (`engine::mod`):
-//! * [`Physics::new`], [`Physics::command`] (`pair_style`, `pair_coeff`, `neighbor`,
-//!   `neigh_modify`, `fix` for the styles in [`fixes::STYLES`], `unfix`);
-//! * [`Physics::setup`] at the start of every `run` without `pre no`, then
-//!   [`Physics::step`] once per timestep;
-//! * results: [`Physics::virial_global`], [`Physics::virial_atom`],
-//!   [`Physics::contact_counts`], [`Physics::fix_vector`], [`Physics::neighbor_stats`],
-//!   [`Physics::has_fix`].
+//! * [`Physics::new`]; [`Physics::command`] handles `pair_style` (granular, gran/hooke,
+//!   gran/hooke/history, gran/hertz/history, none), `pair_coeff`, `neighbor`,
+//!   `neigh_modify`, `fix` for the styles in [`fixes::STYLES`] and `unfix` of those fixes;
+//!   it returns `Ok(false)` for other commands, other fix styles and unknown unfix IDs.
+//! * `run N`: call [`Physics::setup`] at the start unless `pre no` (and not the first run),
+//!   then [`Physics::step`] N times. `step` increments `world.ntimestep` itself. Pass
+//!   [`ForceFlags`] asking for the virial on the steps whose output needs it.
+//! * After `setup`/`step`, `world.atoms` holds x, v, ω, f, τ as LAMMPS has them at the end
+//!   of that step (f after the post_force fixes). Atoms may have been re-ordered (LAMMPS's
+//!   spatial sort) and wrapped into periodic boxes (image flags updated).
+//! * Results: [`Physics::virial_global`], [`Physics::virial_atom`] (local order),
+//!   [`Physics::contact_counts`] (compute contact/atom), [`Physics::fix_scalar`] /
+//!   [`Physics::fix_vector`] (`f_ID`, `f_ID[i]`), [`Physics::neighbor_stats`] and
+//!   [`Physics::neighbor_info`] (log lines), [`Physics::has_fix`].
+//! * [`Physics::reinit`] where LAMMPS runs `init()` outside a run (write_data, ...).
+//!
+//! World fields read: units, dimension, domain, atoms, groups (mask bits), ntypes,
+//! lattice_spacing (fix move default units), ntimestep, dt, newton_pair, comm_vel,
+//! comm_cutoff, sort_every, sort_binsize.
 
 mod args;
 pub mod classic;
