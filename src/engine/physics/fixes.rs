@@ -576,7 +576,7 @@ impl Fix {
         Ok(())
     }
 
-    /// Reorder local-order data after atoms were permuted (new k = old perm[k]).
+    /// Reorder local-order data after atoms were permuted (new k = old `perm[k]`).
     pub fn permute(&mut self, perm: &[usize]) {
         if let FixKind::WallGran(w) = &mut self.kind {
             w.permute(perm);

@@ -90,11 +90,11 @@ pub struct PairCoeff {
     pub roll: Roll,
     pub twist: Twist,
     pub limit_damping: bool,
-    /// normal_coeffs[0]: kn (hooke, hertz) or 4/3·E* (material models).
+    /// `normal_coeffs[0]`: kn (hooke, hertz) or 4/3·E* (material models).
     pub kn: f64,
-    /// normal_coeffs[1]: damping coefficient (tsuji: already converted from e).
+    /// `normal_coeffs[1]`: damping coefficient (tsuji: already converted from e).
     pub damp: f64,
-    /// normal_coeffs[3]: surface energy (dmt, jkr).
+    /// `normal_coeffs[3]`: surface energy (dmt, jkr).
     pub cohesion: f64,
     pub emod: f64,
     pub poiss: f64,
