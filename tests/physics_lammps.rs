@@ -709,3 +709,31 @@ fn move_rotate() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Cutoffs and bin sizes change the bins and therefore the neighbour order (and so the
+/// force summation order): global and per-pair pair cutoffs, `neigh_modify binsize`,
+/// `comm_modify cutoff`, atom sort bin size.
+#[test]
+fn cutoffs_and_bin_sizes() {
+    let mut failures = Vec::new();
+    let variants: [(&str, fn(&mut Case)); 5] = [
+        ("global_cutoff", |c| {
+            c.physics[0] = "pair_style granular 0.025".into()
+        }),
+        ("pair_cutoff", |c| c.physics[1].push_str(" cutoff 0.03")),
+        ("user_binsize", |c| {
+            c.physics.push("neigh_modify binsize 0.004".into())
+        }),
+        ("comm_cutoff", |c| c.comm_cutoff = 0.04),
+        ("sort_binsize", |c| c.sort = Some((50, 0.02))),
+    ];
+    for (tag, f) in variants {
+        let mut c = gas_2d(&format!("cut_{tag}"), 7, true, 3000);
+        f(&mut c);
+        let d = run_and_compare(&c);
+        if d.max_rel != 0.0 {
+            failures.push(format!("{tag}: {:e} at {}", d.max_rel, d.where_));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

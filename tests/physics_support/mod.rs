@@ -84,6 +84,8 @@ pub struct Case {
     pub contacts_group: String,
     /// Physics lines issued after run k (index k) and before the next run.
     pub interludes: Vec<Vec<String>>,
+    /// `comm_modify cutoff` (0: not given).
+    pub comm_cutoff: f64,
 }
 
 impl Case {
@@ -109,6 +111,7 @@ impl Case {
             lattice: None,
             contacts_group: "all".into(),
             interludes: Vec::new(),
+            comm_cutoff: 0.0,
         }
     }
 
@@ -129,7 +132,11 @@ impl Case {
         );
         let _ = writeln!(s, "boundary {}", self.boundary);
         let _ = writeln!(s, "newton {}", if self.newton { "on" } else { "off" });
-        let _ = writeln!(s, "comm_modify vel yes");
+        if self.comm_cutoff > 0.0 {
+            let _ = writeln!(s, "comm_modify vel yes cutoff {:e}", self.comm_cutoff);
+        } else {
+            let _ = writeln!(s, "comm_modify vel yes");
+        }
         match self.sort {
             Some((n, b)) => {
                 let _ = writeln!(s, "atom_modify map array sort {n} {b:e}");
@@ -243,6 +250,7 @@ impl Case {
         w.ntypes = self.ntypes;
         w.newton_pair = self.newton;
         w.comm_vel = true;
+        w.comm_cutoff = self.comm_cutoff;
         w.atom_map = true;
         if let Some((n, b)) = self.sort {
             w.sort_every = n;
