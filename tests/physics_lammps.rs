@@ -716,7 +716,8 @@ fn move_rotate() {
 #[test]
 fn cutoffs_and_bin_sizes() {
     let mut failures = Vec::new();
-    let variants: [(&str, fn(&mut Case)); 5] = [
+    type Variant = (&'static str, fn(&mut Case));
+    let variants: [Variant; 5] = [
         ("global_cutoff", |c| {
             c.physics[0] = "pair_style granular 0.025".into()
         }),
