@@ -101,6 +101,7 @@ fn periodic_gas_2d_newton_on() {
     let mut c = gas_2d("gas2d_newton_on", 6, true, 5000);
     c.virial = true;
     c.contacts = true;
+    c.coord = Some(0.013);
     let d = run_and_compare(&c);
     assert!(
         d.max_rel <= 1e-6,
@@ -114,6 +115,7 @@ fn periodic_gas_2d_newton_on() {
 fn periodic_gas_2d_newton_off() {
     let mut c = gas_2d("gas2d_newton_off", 6, false, 5000);
     c.contacts = true;
+    c.coord = Some(0.013);
     let d = run_and_compare(&c);
     assert!(
         d.max_rel <= 1e-6,
@@ -329,6 +331,7 @@ fn periodic_gas_3d() {
         c.dump_every = 200;
         c.virial = true;
         c.contacts = true;
+        c.coord = Some(0.008);
         let d = run_and_compare(&c);
         if d.max_rel > 1e-6 {
             failures.push(format!("newton {newton}: {:e} at {}", d.max_rel, d.where_));

@@ -143,6 +143,10 @@ struct RunState {
     sort_binsize: f64,
     skin: f64,
     cutneighmax: f64,
+    /// Largest pair cutoff (LAMMPS `cutforce`).
+    cutforce: f64,
+    /// Per type pair (pair cutoff + skin)², index i*(ntypes+1)+j (LAMMPS `cutneighsq`).
+    cutneighsq: Vec<f64>,
     cutghost: f64,
     dt: f64,
     freeze_bit: u32,
@@ -507,7 +511,7 @@ impl Physics {
         world: &World,
         freeze_bit: u32,
         skin: f64,
-    ) -> Result<f64, Diagnostic> {
+    ) -> Result<(f64, f64, Vec<f64>), Diagnostic> {
         let n = world.ntypes;
         let mut dyn_ = vec![0.0f64; n + 1];
         let mut frz = vec![0.0f64; n + 1];
@@ -527,15 +531,21 @@ impl Physics {
             PairStyle::Granular(p) => p.init(&dyn_, &frz)?,
             PairStyle::Classic(p) => p.init(&dyn_, &frz)?,
         };
+        let mut cutforce: f64 = 0.0;
+        for c in &cutsq {
+            cutforce = cutforce.max(c.sqrt());
+        }
         let mut cutneighmax: f64 = 0.0;
+        let mut cutneighsq = vec![0.0; (n + 1) * (n + 1)];
         for i in 1..=n {
             for j in 1..=n {
                 let cutoff = cutsq[i * (n + 1) + j].sqrt();
                 let cut = if cutoff > 0.0 { cutoff + skin } else { 0.0 };
+                cutneighsq[i * (n + 1) + j] = cut * cut;
                 cutneighmax = cutneighmax.max(cut);
             }
         }
-        Ok(cutneighmax)
+        Ok((cutneighmax, cutforce, cutneighsq))
     }
 
     fn freeze_bit(&self) -> u32 {
@@ -583,6 +593,8 @@ impl Physics {
         let skin = self.skin(world);
         let freeze_bit = self.freeze_bit();
         let mut cutneighmax = 0.0;
+        let mut cutforce = 0.0;
+        let mut cutneighsq = Vec::new();
         let (mut dnum, mut beyond, mut rescale, mut use_history) = (0, false, false, false);
         if let Some(pair) = &mut self.pair {
             if !world.comm_vel {
@@ -591,7 +603,7 @@ impl Physics {
                         .with_help("add `comm_modify vel yes` before the run"),
                 );
             }
-            cutneighmax = Self::init_pair(pair, world, freeze_bit, skin)?;
+            (cutneighmax, cutforce, cutneighsq) = Self::init_pair(pair, world, freeze_bit, skin)?;
             (dnum, beyond, rescale) = pair.layout();
             use_history = dnum > 0 || beyond;
         }
@@ -616,6 +628,8 @@ impl Physics {
         rs.use_history = use_history;
         rs.skin = skin;
         rs.cutneighmax = cutneighmax;
+        rs.cutforce = cutforce;
+        rs.cutneighsq = cutneighsq;
         rs.cutghost = cutghost;
         rs.dt = world.dt;
         rs.freeze_bit = freeze_bit;
@@ -989,7 +1003,7 @@ impl Physics {
                 Some(p) => {
                     let mut p = p.clone();
                     match Self::init_pair(&mut p, world, self.freeze_bit(), skin) {
-                        Ok(c) => (c, skin),
+                        Ok((c, _, _)) => (c, skin),
                         Err(_) => return counts,
                     }
                 }
@@ -1044,6 +1058,67 @@ impl Physics {
         }
         counts.copy_from_slice(&all[..n]);
         counts
+    }
+}
+
+impl Physics {
+    /// `compute ID g coord/atom cutoff rc [group g2]`: for each local atom in `group_bit`,
+    /// the number of atoms in `jgroup_bit` (ghost images included) closer than `rc`;
+    /// 0 for atoms outside the group. Uses the current positions and the cutoffs of the
+    /// last run setup. Errors as LAMMPS: no pair style, or rc longer than the pair cutoff.
+    /// Also returns the size of LAMMPS's occasional full list, which LAMMPS's run summary
+    /// uses: "Total # of neighbors" = max(pair list size, this) when coord/atom ran last.
+    pub fn coord_counts(
+        &self,
+        world: &World,
+        rc: f64,
+        group_bit: u32,
+        jgroup_bit: u32,
+    ) -> Result<(Vec<f64>, usize), Diagnostic> {
+        if self.pair.is_none() {
+            return Err(Diagnostic::error(
+                "Compute coord/atom requires a pair style be defined",
+            ));
+        }
+        if !self.run.ready {
+            return Err(Diagnostic::error(
+                "compute coord/atom is available after the first run setup",
+            ));
+        }
+        if rc > self.run.cutforce {
+            return Err(Diagnostic::error(format!(
+                "Compute coord/atom cutoff is longer than pairwise cutoff ({} > {})",
+                rc, self.run.cutforce
+            )));
+        }
+        let Some(domain) = &world.domain else {
+            return Err(Diagnostic::error(
+                "compute coord/atom before the box exists",
+            ));
+        };
+        let mut p = Particles::default();
+        p.load_local(&world.atoms);
+        let mut comm = Comm::default();
+        comm.borders(&mut p, domain, world.dimension, self.run.cutghost)
+            .map_err(Diagnostic::error)?;
+        let mut bins = Bins::setup(
+            domain,
+            world.dimension,
+            self.run.cutneighmax,
+            self.run.cutghost,
+            self.neigh.binsize_user,
+            false,
+        )
+        .map_err(Diagnostic::error)?;
+        bins.count_within(
+            &p,
+            rc,
+            group_bit,
+            jgroup_bit,
+            &self.run.cutneighsq,
+            world.ntypes,
+        )
+        .map_err(Diagnostic::error)
     }
 }
 

@@ -86,6 +86,8 @@ pub struct Case {
     pub interludes: Vec<Vec<String>>,
     /// `comm_modify cutoff` (0: not given).
     pub comm_cutoff: f64,
+    /// Also compare `compute coord/atom cutoff rc` (group all).
+    pub coord: Option<f64>,
 }
 
 impl Case {
@@ -112,6 +114,7 @@ impl Case {
             contacts_group: "all".into(),
             interludes: Vec::new(),
             comm_cutoff: 0.0,
+            coord: None,
         }
     }
 
@@ -200,6 +203,10 @@ impl Case {
         if self.contacts {
             let _ = writeln!(s, "compute ca {} contact/atom", self.contacts_group);
             cols.push_str(" c_ca");
+        }
+        if let Some(rc) = self.coord {
+            let _ = writeln!(s, "compute cn all coord/atom cutoff {rc:e}");
+            cols.push_str(" c_cn");
         }
         let _ = writeln!(s, "dump d all custom {} {dump} {cols}", self.dump_every);
         let _ = writeln!(s, "dump_modify d format float %.17g sort id");
@@ -474,7 +481,7 @@ pub fn snapshot_with(
     virial: bool,
     contacts: bool,
 ) -> HashMap<i64, Vec<f64>> {
-    snapshot_group(w, phys, virial, contacts, "all")
+    snapshot_group(w, phys, virial, contacts, "all", None)
 }
 
 pub fn snapshot_group(
@@ -483,10 +490,12 @@ pub fn snapshot_group(
     virial: bool,
     contacts: bool,
     group: &str,
+    coord_rc: Option<f64>,
 ) -> HashMap<i64, Vec<f64>> {
     let a = &w.atoms;
     let mut m = HashMap::new();
     let vat = phys.virial_atom();
+    let coord = coord_rc.map(|rc| phys.coord_counts(w, rc, 1, 1).expect("coord/atom").0);
     let counts = if contacts {
         phys.contact_counts(w, w.group_bit(group).expect("contact group"))
     } else {
@@ -506,6 +515,9 @@ pub fn snapshot_group(
         }
         if contacts {
             v.push(counts[i]);
+        }
+        if let Some(cn) = &coord {
+            v.push(cn[i]);
         }
         m.insert(a.tag[i], v);
     }
@@ -549,10 +561,10 @@ pub fn compare_frame(
         for c in 0..ncol {
             let (a, b) = (lv[c], ov[c]);
             dev.compared += 1;
-            let name = if c >= 15 && (ncol == 16 || c == 21) {
-                "c_ca"
+            let name = if c < 15 {
+                NAMES[c].to_string()
             } else {
-                NAMES[c]
+                format!("extra column {c} (virial/c_ca/c_cn)")
             };
             if a == b || (a == 0.0 && b == 0.0) {
                 dev.identical += 1;
@@ -616,7 +628,14 @@ pub fn run_and_compare(case: &Case) -> Deviation {
                 compare_frame(
                     0,
                     f,
-                    &snapshot_group(&w, &phys, case.virial, case.contacts, &case.contacts_group),
+                    &snapshot_group(
+                        &w,
+                        &phys,
+                        case.virial,
+                        case.contacts,
+                        &case.contacts_group,
+                        case.coord,
+                    ),
                     &mut dev,
                 );
                 compare_thermo(0, &w, &phys, &mut dev);
@@ -637,7 +656,14 @@ pub fn run_and_compare(case: &Case) -> Deviation {
             compare_frame(
                 *step,
                 f,
-                &snapshot_group(&w, &phys, case.virial, case.contacts, &case.contacts_group),
+                &snapshot_group(
+                    &w,
+                    &phys,
+                    case.virial,
+                    case.contacts,
+                    &case.contacts_group,
+                    case.coord,
+                ),
                 &mut dev,
             );
             compare_thermo(*step, &w, &phys, &mut dev);
@@ -724,6 +750,11 @@ pub fn run_and_compare(case: &Case) -> Deviation {
             case.name
         );
     }
+    // With coord/atom, LAMMPS reports the larger of the pair list and its full list.
+    let total = match case.coord {
+        Some(rc) => total.max(phys.coord_counts(&w, rc, 1, 1).expect("coord/atom").1),
+        None => total,
+    };
     assert_eq!(
         Some(total as u64),
         log_value(&log, "Total # of neighbors ="),

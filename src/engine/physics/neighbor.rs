@@ -640,6 +640,66 @@ impl Bins {
     }
 }
 
+impl Bins {
+    /// `compute coord/atom cutoff rc group g2`: for each owned atom in `igroup`, the
+    /// number of other atoms (ghost images included) in `jgroup` with r < rc; also the
+    /// size of LAMMPS's occasional full list (pairs with rsq ≤ `cutneighsq` of the two
+    /// types, table index ti*(ntypes+1)+tj). Needs bins with the full (newton off) stencil.
+    pub fn count_within(
+        &mut self,
+        p: &Particles,
+        rc: f64,
+        igroup: u32,
+        jgroup: u32,
+        cutneighsq: &[f64],
+        ntypes: usize,
+    ) -> Result<(Vec<f64>, usize), String> {
+        if self.half_stencil {
+            return Err("count_within needs a full stencil".into());
+        }
+        self.bin_atoms(p)?;
+        let cutsq = rc * rc;
+        let nb = self.binhead.len() as i32;
+        let mut out = vec![0.0; p.nlocal];
+        let mut full = 0usize;
+        for (i, o) in out.iter_mut().enumerate() {
+            let xi = p.x[i];
+            let ti = p.type_[i];
+            let in_group = p.mask[i] & igroup != 0;
+            let mut n = 0u64;
+            for &s in &self.stencil {
+                let b = self.atom2bin[i] + s;
+                if b < 0 || b >= nb {
+                    continue;
+                }
+                let mut j = self.binhead[b as usize];
+                while j >= 0 {
+                    let ju = j as usize;
+                    if ju != i {
+                        let dx = xi[0] - p.x[ju][0];
+                        let dy = xi[1] - p.x[ju][1];
+                        let dz = xi[2] - p.x[ju][2];
+                        let rsq = dx * dx + dy * dy + dz * dz;
+                        let cn = cutneighsq
+                            .get(ti * (ntypes + 1) + p.type_[ju])
+                            .copied()
+                            .unwrap_or(0.0);
+                        if rsq <= cn {
+                            full += 1;
+                        }
+                        if in_group && p.mask[ju] & jgroup != 0 && rsq < cutsq {
+                            n += 1;
+                        }
+                    }
+                    j = self.next[ju];
+                }
+            }
+            *o = n as f64;
+        }
+        Ok((out, full))
+    }
+}
+
 /// Half neighbour list: the neighbours of owned atom i are `j[first[i]..first[i+1]]`.
 #[derive(Clone, Debug, Default)]
 pub struct NeighList {
