@@ -741,3 +741,23 @@ fn cutoffs_and_bin_sizes() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// compute pair/local (both cutoff styles, newton on/off de-duplication, rolling and
+/// twisting columns) against lmp's dump local.
+#[test]
+fn pair_local_rows() {
+    let mut failures = Vec::new();
+    for (newton, radius) in [(true, false), (false, false), (true, true), (false, true)] {
+        let mut c = gas_2d(&format!("pair_local_{newton}_{radius}"), 5, newton, 2000);
+        c.physics[1] = "pair_coeff * * hertz/material 1e7 0.8 0.3 damping tsuji tangential mindlin NULL 1.0 0.3 rolling sds 1e3 1e-2 0.1 twisting marshall".into();
+        c.pair_local = Some(radius);
+        let d = run_and_compare(&c);
+        if d.max_rel != 0.0 {
+            failures.push(format!(
+                "newton {newton} radius {radius}: {:e} at {}",
+                d.max_rel, d.where_
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

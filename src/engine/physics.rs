@@ -147,6 +147,8 @@ struct RunState {
     cutforce: f64,
     /// Per type pair (pair cutoff + skin)², index i*(ntypes+1)+j (LAMMPS `cutneighsq`).
     cutneighsq: Vec<f64>,
+    /// Per type pair cutoff², same indexing (LAMMPS pair `cutsq`).
+    cutsq: Vec<f64>,
     cutghost: f64,
     dt: f64,
     freeze_bit: u32,
@@ -511,7 +513,7 @@ impl Physics {
         world: &World,
         freeze_bit: u32,
         skin: f64,
-    ) -> Result<(f64, f64, Vec<f64>), Diagnostic> {
+    ) -> Result<(f64, f64, Vec<f64>, Vec<f64>), Diagnostic> {
         let n = world.ntypes;
         let mut dyn_ = vec![0.0f64; n + 1];
         let mut frz = vec![0.0f64; n + 1];
@@ -545,7 +547,7 @@ impl Physics {
                 cutneighmax = cutneighmax.max(cut);
             }
         }
-        Ok((cutneighmax, cutforce, cutneighsq))
+        Ok((cutneighmax, cutforce, cutneighsq, cutsq))
     }
 
     fn freeze_bit(&self) -> u32 {
@@ -595,6 +597,7 @@ impl Physics {
         let mut cutneighmax = 0.0;
         let mut cutforce = 0.0;
         let mut cutneighsq = Vec::new();
+        let mut cutsq = Vec::new();
         let (mut dnum, mut beyond, mut rescale, mut use_history) = (0, false, false, false);
         if let Some(pair) = &mut self.pair {
             if !world.comm_vel {
@@ -603,7 +606,8 @@ impl Physics {
                         .with_help("add `comm_modify vel yes` before the run"),
                 );
             }
-            (cutneighmax, cutforce, cutneighsq) = Self::init_pair(pair, world, freeze_bit, skin)?;
+            (cutneighmax, cutforce, cutneighsq, cutsq) =
+                Self::init_pair(pair, world, freeze_bit, skin)?;
             (dnum, beyond, rescale) = pair.layout();
             use_history = dnum > 0 || beyond;
         }
@@ -630,6 +634,7 @@ impl Physics {
         rs.cutneighmax = cutneighmax;
         rs.cutforce = cutforce;
         rs.cutneighsq = cutneighsq;
+        rs.cutsq = cutsq;
         rs.cutghost = cutghost;
         rs.dt = world.dt;
         rs.freeze_bit = freeze_bit;
@@ -1003,7 +1008,7 @@ impl Physics {
                 Some(p) => {
                     let mut p = p.clone();
                     match Self::init_pair(&mut p, world, self.freeze_bit(), skin) {
-                        Ok((c, _, _)) => (c, skin),
+                        Ok((c, _, _, _)) => (c, skin),
                         Err(_) => return counts,
                     }
                 }
@@ -1119,6 +1124,154 @@ impl Physics {
             world.ntypes,
         )
         .map_err(Diagnostic::error)
+    }
+}
+
+/// One row of `compute pair/local` (see [`Physics::pair_local`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairLocalRow {
+    pub itag: i64,
+    pub jtag: i64,
+    /// `dist`
+    pub dist: f64,
+    /// `force` (= F_ntot, the signed normal force including damping)
+    pub force: f64,
+    /// `fx fy fz` (normal part only: del·F_ntot/r)
+    pub fxyz: [f64; 3],
+    /// `p1 .. p12`: tangential force (3), |fs|, rolling force (3), |fr|, twisting torque,
+    /// del (3).
+    pub p: [f64; 12],
+}
+
+impl Physics {
+    /// `compute ID g pair/local ... [cutoff type|radius]` for pair granular: one row per
+    /// pair with both atoms in `group_bit`, in LAMMPS's row order (a half size list built
+    /// from the current positions), with its newton-off de-duplication of own-ghost pairs;
+    /// contact history comes from the pair's own list. `cutoff_radius` selects
+    /// `cutoff radius` (r < ri+rj) instead of the default `cutoff type`. Like LAMMPS, the
+    /// values use the current owned velocities but the ghost velocities of the last
+    /// force computation.
+    pub fn pair_local(
+        &self,
+        world: &World,
+        group_bit: u32,
+        cutoff_radius: bool,
+    ) -> Result<Vec<PairLocalRow>, Diagnostic> {
+        let Some(PairStyle::Granular(pair)) = &self.pair else {
+            return Err(Diagnostic::error(
+                "compute pair/local is implemented for pair_style granular only",
+            ));
+        };
+        let rs = &self.run;
+        if !rs.ready || rs.list.first.len() != rs.p.nlocal + 1 {
+            return Err(Diagnostic::error(
+                "compute pair/local is available after a run setup",
+            ));
+        }
+        let p = &rs.p;
+        let a = &world.atoms;
+        let nlocal = p.nlocal;
+        if a.len() != nlocal {
+            return Err(Diagnostic::error(
+                "atoms changed since the last force computation",
+            ));
+        }
+        let n1 = world.ntypes + 1;
+        let dnum = rs.dnum;
+        // LAMMPS builds this occasional list at output time: bins of the last rebuild,
+        // distances of the current (ghost: last communicated) positions.
+        let Some(bins) = &rs.bins else {
+            return Err(Diagnostic::error(
+                "compute pair/local is available after a run setup",
+            ));
+        };
+        let mut list = NeighList::default();
+        bins.build_from_bins(p, rs.skin, usize::MAX, &mut list)
+            .map_err(Diagnostic::error)?;
+        let vel = |k: usize| -> ([f64; 3], [f64; 3]) {
+            if k < nlocal {
+                (a.v[k], a.omega[k])
+            } else {
+                (p.v[k], p.omega[k])
+            }
+        };
+        let mut rows = Vec::new();
+        for i in 0..nlocal {
+            if p.mask[i] & group_bit == 0 {
+                continue;
+            }
+            let (xi, itag, itype) = (p.x[i], p.tag[i], p.type_[i]);
+            for slot in list.first[i]..list.first[i + 1] {
+                let j = list.j[slot] as usize;
+                if p.mask[j] & group_bit == 0 {
+                    continue;
+                }
+                if !rs.newton && j >= nlocal {
+                    let jtag = p.tag[j];
+                    let xj = p.x[j];
+                    let skip = if itag > jtag {
+                        (itag + jtag) % 2 == 0
+                    } else if itag < jtag {
+                        (itag + jtag) % 2 == 1
+                    } else {
+                        xj[2] < xi[2]
+                            || (xj[2] == xi[2]
+                                && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0])))
+                    };
+                    if skip {
+                        continue;
+                    }
+                }
+                let delx = xi[0] - p.x[j][0];
+                let dely = xi[1] - p.x[j][1];
+                let delz = xi[2] - p.x[j][2];
+                let rsq = delx * delx + dely * dely + delz * delz;
+                let jtype = p.type_[j];
+                if cutoff_radius {
+                    let radsum = p.radius[i] + p.radius[j];
+                    if rsq >= radsum * radsum {
+                        continue;
+                    }
+                } else if rsq >= rs.cutsq.get(itype * n1 + jtype).copied().unwrap_or(0.0) {
+                    continue;
+                }
+                let (vi, wi) = vel(i);
+                let (vj, wj) = vel(j);
+                // The pair's history slot for (i, j) (LAMMPS searches i's pair list).
+                let (s0, s1) = (rs.list.first[i], rs.list.first[i + 1]);
+                let pslot = (s0..s1).find(|&k| rs.list.j[k] as usize == j);
+                let hist = pslot
+                    .and_then(|k| rs.hist.get(k * dnum..k * dnum + dnum))
+                    .unwrap_or(&[]);
+                let s = pair.single(
+                    xi,
+                    p.x[j],
+                    vi,
+                    vj,
+                    wi,
+                    wj,
+                    p.radius[i],
+                    p.radius[j],
+                    p.rmass[i],
+                    p.rmass[j],
+                    itype,
+                    jtype,
+                    p.mask[i] & rs.freeze_bit != 0,
+                    p.mask[j] & rs.freeze_bit != 0,
+                    hist,
+                );
+                let r = rsq.sqrt();
+                rows.push(PairLocalRow {
+                    itag,
+                    jtag: p.tag[j],
+                    dist: r,
+                    force: r * s.fforce,
+                    fxyz: [delx * s.fforce, dely * s.fforce, delz * s.fforce],
+                    p: s.svector,
+                });
+            }
+        }
+        Ok(rows)
     }
 }
 

@@ -88,6 +88,8 @@ pub struct Case {
     pub comm_cutoff: f64,
     /// Also compare `compute coord/atom cutoff rc` (group all).
     pub coord: Option<f64>,
+    /// Also compare `compute pair/local` rows (`cutoff radius` when true).
+    pub pair_local: Option<bool>,
 }
 
 impl Case {
@@ -115,6 +117,7 @@ impl Case {
             interludes: Vec::new(),
             comm_cutoff: 0.0,
             coord: None,
+            pair_local: None,
         }
     }
 
@@ -209,6 +212,21 @@ impl Case {
             cols.push_str(" c_cn");
         }
         let _ = writeln!(s, "dump d all custom {} {dump} {cols}", self.dump_every);
+        if let Some(radius) = self.pair_local {
+            let cut = if radius { " cutoff radius" } else { "" };
+            let _ = writeln!(
+                s,
+                "compute pl all pair/local dist force fx fy fz p1 p2 p3 p4 p5 p6 p7 p8 p9 p10 p11 p12{cut}"
+            );
+            let cols: Vec<String> = (1..=17).map(|k| format!("c_pl[{k}]")).collect();
+            let _ = writeln!(
+                s,
+                "dump dl all local {} dump.local {}",
+                self.dump_every,
+                cols.join(" ")
+            );
+            let _ = writeln!(s, "dump_modify dl format float %.17g");
+        }
         let _ = writeln!(s, "dump_modify d format float %.17g sort id");
         if self.virial {
             // Global virial through the virial-only pressure tensor, full precision.
@@ -377,6 +395,35 @@ pub fn parse_dump(text: &str) -> Frames {
     frames
 }
 
+/// `dump local` frames: step → rows.
+pub fn parse_local(text: &str) -> HashMap<i64, Vec<Vec<f64>>> {
+    let mut out = HashMap::new();
+    let mut lines = text.lines();
+    while let Some(l) = lines.next() {
+        if l.starts_with("ITEM: TIMESTEP") {
+            let step: i64 = lines.next().unwrap().trim().parse().unwrap();
+            lines.next();
+            let n: usize = lines.next().unwrap().trim().parse().unwrap();
+            for _ in 0..4 {
+                lines.next();
+            }
+            lines.next();
+            let rows = (0..n)
+                .map(|_| {
+                    lines
+                        .next()
+                        .unwrap()
+                        .split_whitespace()
+                        .map(|t| t.parse().unwrap())
+                        .collect()
+                })
+                .collect();
+            out.entry(step).or_insert(rows);
+        }
+    }
+    out
+}
+
 /// Run the deck with Debian's lmp. Fails loudly when lmp is missing.
 pub fn run_lammps(case: &Case) -> Frames {
     run_lammps_log(case).0
@@ -416,6 +463,13 @@ pub fn run_lammps_log(case: &Case) -> (Frames, String) {
         let _ = std::fs::write(keep.join("in.deck"), &deck);
         let _ = std::fs::write(keep.join("log.lammps"), &log);
         let _ = std::fs::copy(dir.path().join("dump.out"), keep.join("dump.out"));
+    }
+    let local = dir.path().join("dump.local");
+    if local.exists() {
+        let _ = std::fs::copy(
+            &local,
+            std::env::temp_dir().join(format!("physics-{}.local", case.name)),
+        );
     }
     (
         parse_dump(&std::fs::read_to_string(dir.path().join("dump.out")).unwrap()),
@@ -592,6 +646,44 @@ pub fn run_and_compare(case: &Case) -> Deviation {
     let mut dev = Deviation::default();
     let mut fi = frames.iter().peekable();
     let thermo = parse_thermo(&log);
+    let local = case.pair_local.map(|_| {
+        let f = std::env::temp_dir().join(format!("physics-{}.local", case.name));
+        let l = parse_local(&std::fs::read_to_string(&f).expect("dump.local"));
+        let _ = std::fs::remove_file(f);
+        l
+    });
+    let compare_local = |step: i64, w: &World, phys: &Physics, dev: &mut Deviation| {
+        let (Some(local), Some(radius)) = (&local, case.pair_local) else {
+            return;
+        };
+        let Some(rows) = local.get(&step) else { return };
+        let ours = phys.pair_local(w, 1, radius).expect("pair/local");
+        assert_eq!(
+            rows.len(),
+            ours.len(),
+            "{}: pair/local rows at step {step}",
+            case.name
+        );
+        for (k, (a, b)) in rows.iter().zip(&ours).enumerate() {
+            let mut v = vec![b.dist, b.force, b.fxyz[0], b.fxyz[1], b.fxyz[2]];
+            v.extend_from_slice(&b.p);
+            for c in 0..17 {
+                dev.compared += 1;
+                if a[c] == v[c] {
+                    dev.identical += 1;
+                    continue;
+                }
+                let rel = (a[c] - v[c]).abs() / a[c].abs().max(v[c].abs());
+                if rel > dev.max_rel {
+                    dev.max_rel = rel;
+                    dev.where_ = format!(
+                        "step {step} pair/local row {k} col {c}: lmp {:e} ours {:e}",
+                        a[c], v[c]
+                    );
+                }
+            }
+        }
+    };
     if case.virial {
         assert!(
             !thermo.is_empty(),
@@ -639,6 +731,7 @@ pub fn run_and_compare(case: &Case) -> Deviation {
                     &mut dev,
                 );
                 compare_thermo(0, &w, &phys, &mut dev);
+                compare_local(0, &w, &phys, &mut dev);
                 fi.next();
             }
         }
@@ -667,6 +760,7 @@ pub fn run_and_compare(case: &Case) -> Deviation {
                 &mut dev,
             );
             compare_thermo(*step, &w, &phys, &mut dev);
+            compare_local(*step, &w, &phys, &mut dev);
             fi.next();
         }
         while w.ntimestep < end {

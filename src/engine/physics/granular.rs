@@ -1072,6 +1072,270 @@ impl PairGranular {
     }
 }
 
+/// One row of `compute pair/local` for pair granular (`PairGranular::single`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairSingle {
+    /// F_ntot / r (LAMMPS `fforce`).
+    pub fforce: f64,
+    /// svector: fs1 fs2 fs3 |fs| fr1 fr2 fr3 |fr| twist-torque delx dely delz.
+    pub svector: [f64; 12],
+}
+
+impl PairGranular {
+    /// `PairGranular::single` for the pair (i, j): no history update; `hist` is the
+    /// pair's history slot. The particle data are what `compute pair/local` sees.
+    #[allow(clippy::too_many_arguments)]
+    pub fn single(
+        &self,
+        xi: [f64; 3],
+        xj: [f64; 3],
+        vi: [f64; 3],
+        vj: [f64; 3],
+        wi: [f64; 3],
+        wj: [f64; 3],
+        radi: f64,
+        radj: f64,
+        mi: f64,
+        mj: f64,
+        itype: usize,
+        jtype: usize,
+        frozen_i: bool,
+        frozen_j: bool,
+        hist: &[f64],
+    ) -> PairSingle {
+        let zero = PairSingle {
+            fforce: 0.0,
+            svector: [0.0; 12],
+        };
+        let Some(c) = self.coeff_at(itype, jtype) else {
+            return zero;
+        };
+        let delx = xi[0] - xj[0];
+        let dely = xi[1] - xj[1];
+        let delz = xi[2] - xj[2];
+        let rsq = delx * delx + dely * dely + delz * delz;
+        let radsum = radi + radj;
+        let reff = if radsum > 0.0 {
+            radi * radj / radsum
+        } else {
+            0.0
+        };
+        let mut e = c.kn;
+        let mut coh = 0.0;
+        let mut r2 = 0.0;
+        let touch = if c.normal == Normal::Jkr {
+            e *= THREEQUARTERS;
+            r2 = reff * reff;
+            coh = c.cohesion;
+            let a = cbrt(9.0 * PI * coh * r2 / (4.0 * e));
+            let delta_pulloff = a * a / reff - 2.0 * (PI * coh * a / e).sqrt();
+            // LAMMPS adds the pull-off distance here (the force loop subtracts it).
+            let dist_pulloff = radsum + delta_pulloff;
+            rsq <= dist_pulloff * dist_pulloff
+        } else {
+            rsq <= radsum * radsum
+        };
+        if !touch {
+            return zero;
+        }
+        let h = |k: usize| hist.get(k).copied().unwrap_or(0.0);
+        let r = rsq.sqrt();
+        let rinv = 1.0 / r;
+        let nx = delx * rinv;
+        let ny = dely * rinv;
+        let nz = delz * rinv;
+        let vr1 = vi[0] - vj[0];
+        let vr2 = vi[1] - vj[1];
+        let vr3 = vi[2] - vj[2];
+        let vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
+        let vn1 = nx * vnnr;
+        let vn2 = ny * vnnr;
+        let vn3 = nz * vnnr;
+        let vt1 = vr1 - vn1;
+        let vt2 = vr2 - vn2;
+        let vt3 = vr3 - vn3;
+        let wr1 = radi * wi[0] + radj * wj[0];
+        let wr2 = radi * wi[1] + radj * wj[1];
+        let wr3 = radi * wi[2] + radj * wj[2];
+        let mut meff = mi * mj / (mi + mj);
+        if frozen_i {
+            meff = mj;
+        }
+        if frozen_j {
+            meff = mi;
+        }
+        let delta = radsum - r;
+        let dr = delta * reff;
+        let a;
+        let knfac;
+        let mut fne;
+        if c.normal == Normal::Jkr {
+            let dr2 = dr * dr;
+            let t0 = coh * coh * r2 * r2 * e;
+            let t1 = PI27SQ * t0;
+            let t2 = 8.0 * dr * dr2 * e * e * e;
+            let t3 = 4.0 * dr2 * e;
+            let sqrt1 = max0(t0 * (t1 + 2.0 * t2));
+            let t4 = cbrt(t1 + t2 + THREEROOT3 * PI * sqrt1.sqrt());
+            let t5 = t3 / t4 + t4 / e;
+            let sqrt2 = max0(2.0 * dr + t5);
+            let t6 = sqrt2.sqrt();
+            let sqrt3 = max0(4.0 * dr - t5 + SIXROOT6 * coh * PI * r2 / (e * t6));
+            a = INVROOT6 * (t6 + sqrt3.sqrt());
+            let a2 = a * a;
+            knfac = c.kn * a;
+            fne = knfac * a2 / reff - TWO_PI * a2 * (4.0 * coh * e / (PI * a)).sqrt();
+        } else {
+            let mut k = e;
+            fne = k * delta;
+            a = dr.sqrt();
+            if c.normal != Normal::Hooke {
+                fne *= a;
+                k *= a;
+            }
+            knfac = k;
+            if c.normal == Normal::Dmt {
+                fne -= 4.0 * PI * c.cohesion * reff;
+            }
+        }
+        let damp_normal = match c.damping {
+            Damping::Velocity => 1.0,
+            Damping::MassVelocity => meff,
+            Damping::Viscoelastic => a * meff,
+            Damping::Tsuji => (meff * knfac).sqrt(),
+        };
+        let damp_normal_prefactor = c.damp * damp_normal;
+        let fdamp = -damp_normal_prefactor * vnnr;
+        let mut fntot = fne + fdamp;
+        if c.limit_damping && fntot < 0.0 {
+            fntot = 0.0;
+        }
+        let vtr1 = vt1 - (nz * wr2 - ny * wr3);
+        let vtr2 = vt2 - (nx * wr3 - nz * wr1);
+        let vtr3 = vt3 - (ny * wr1 - nx * wr2);
+        let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
+        let fncrit = match c.normal {
+            Normal::Jkr => (fne + 2.0 * (3.0 * PI * coh * reff)).abs(),
+            Normal::Dmt => (fne + 2.0 * (4.0 * PI * coh * reff)).abs(),
+            _ => fntot.abs(),
+        };
+        let fscrit = c.mu * fncrit;
+        let mut k_tangential = c.kt;
+        let damp_tangential = c.xgammat * damp_normal_prefactor;
+        let (mut fs1, mut fs2, mut fs3, mut fs);
+        if self.tangential_history {
+            if c.tangential != Tangential::LinearHistory {
+                k_tangential *= a;
+            }
+            let shrmag = (h(0) * h(0) + h(1) * h(1) + h(2) * h(2)).sqrt();
+            if c.tangential.displacement() {
+                fs1 = -k_tangential * h(0) - damp_tangential * vtr1;
+                fs2 = -k_tangential * h(1) - damp_tangential * vtr2;
+                fs3 = -k_tangential * h(2) - damp_tangential * vtr3;
+            } else {
+                fs1 = h(0) - damp_tangential * vtr1;
+                fs2 = h(1) - damp_tangential * vtr2;
+                fs3 = h(2) - damp_tangential * vtr3;
+            }
+            fs = (fs1 * fs1 + fs2 * fs2 + fs3 * fs3).sqrt();
+            if fs > fscrit {
+                if shrmag != 0.0 {
+                    fs1 *= fscrit / fs;
+                    fs2 *= fscrit / fs;
+                    fs3 *= fscrit / fs;
+                    fs *= fscrit / fs;
+                } else {
+                    fs1 = 0.0;
+                    fs2 = 0.0;
+                    fs3 = 0.0;
+                    fs = 0.0;
+                }
+            }
+        } else {
+            let f = damp_tangential * vrel;
+            let ft = if vrel != 0.0 {
+                fscrit.min(f) / vrel
+            } else {
+                0.0
+            };
+            fs1 = -ft * vtr1;
+            fs2 = -ft * vtr2;
+            fs3 = -ft * vtr3;
+            fs = ft * vrel;
+        }
+        let (mut fr1, mut fr2, mut fr3, mut fr) = (0.0, 0.0, 0.0, 0.0);
+        let (mut relrot1, mut relrot2, mut relrot3) = (0.0, 0.0, 0.0);
+        if c.roll != Roll::None || c.twist != Twist::None {
+            relrot1 = wi[0] - wj[0];
+            relrot2 = wi[1] - wj[1];
+            relrot3 = wi[2] - wj[2];
+            let vrl1 = reff * (relrot2 * nz - relrot3 * ny);
+            let vrl2 = reff * (relrot3 * nx - relrot1 * nz);
+            let vrl3 = reff * (relrot1 * ny - relrot2 * nx);
+            let ri = self.layout.roll_index;
+            let rollmag = (h(ri) * h(ri) + h(ri + 1) * h(ri + 1) + h(ri + 2) * h(ri + 2)).sqrt();
+            let [k_roll, damp_roll, mu_roll] = c.roll_coeffs;
+            fr1 = -k_roll * h(ri) - damp_roll * vrl1;
+            fr2 = -k_roll * h(ri + 1) - damp_roll * vrl2;
+            fr3 = -k_roll * h(ri + 2) - damp_roll * vrl3;
+            let frcrit = mu_roll * fncrit;
+            fr = (fr1 * fr1 + fr2 * fr2 + fr3 * fr3).sqrt();
+            if fr > frcrit {
+                if rollmag != 0.0 {
+                    fr1 *= frcrit / fr;
+                    fr2 *= frcrit / fr;
+                    fr3 *= frcrit / fr;
+                    fr *= frcrit / fr;
+                } else {
+                    fr1 = 0.0;
+                    fr2 = 0.0;
+                    fr3 = 0.0;
+                    fr = 0.0;
+                }
+            }
+        }
+        let mut magtortwist = 0.0;
+        if c.twist != Twist::None {
+            let magtwist = relrot1 * nx + relrot2 * ny + relrot3 * nz;
+            let (k_twist, damp_twist, mu_twist) = if c.twist == Twist::Marshall {
+                (
+                    0.5 * k_tangential * a * a,
+                    0.5 * damp_tangential * a * a,
+                    TWOTHIRDS * a * c.mu,
+                )
+            } else {
+                (c.twist_coeffs[0], c.twist_coeffs[1], c.twist_coeffs[2])
+            };
+            let t = -k_twist * h(self.layout.twist_index) - damp_twist * magtwist;
+            let signtwist = ((magtwist > 0.0) as i32 - (magtwist < 0.0) as i32) as f64;
+            let mtcrit = mu_twist * fncrit;
+            // As in LAMMPS 2021: below the limit the reported torque is 0.
+            magtortwist = if t.abs() > mtcrit {
+                -mtcrit * signtwist
+            } else {
+                0.0
+            };
+        }
+        PairSingle {
+            fforce: fntot * rinv,
+            svector: [
+                fs1,
+                fs2,
+                fs3,
+                fs,
+                fr1,
+                fr2,
+                fr3,
+                fr,
+                magtortwist,
+                delx,
+                dely,
+                delz,
+            ],
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

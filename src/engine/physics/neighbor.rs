@@ -565,6 +565,21 @@ impl Bins {
         list: &mut NeighList,
     ) -> Result<(), String> {
         self.bin_atoms(p)?;
+        self.build_from_bins(p, skin, one, list)
+    }
+
+    /// The list from the bins of the last `build` (LAMMPS's occasional lists reuse the
+    /// binning of the last rebuild) with distances from the current positions.
+    pub fn build_from_bins(
+        &self,
+        p: &Particles,
+        skin: f64,
+        one: usize,
+        list: &mut NeighList,
+    ) -> Result<(), String> {
+        if self.atom2bin.len() != p.nall() {
+            return Err("neighbor bins are out of date".into());
+        }
         let nlocal = p.nlocal;
         list.first.clear();
         list.j.clear();
