@@ -14,9 +14,11 @@
 //!   of that step (f after the post_force fixes). Atoms may have been re-ordered (LAMMPS's
 //!   spatial sort) and wrapped into periodic boxes (image flags updated).
 //! * Results: [`Physics::virial_global`], [`Physics::virial_atom`] (local order),
-//!   [`Physics::contact_counts`] (compute contact/atom), [`Physics::fix_scalar`] /
-//!   [`Physics::fix_vector`] (`f_ID`, `f_ID[i]`), [`Physics::neighbor_stats`] and
-//!   [`Physics::neighbor_info`] (log lines), [`Physics::has_fix`].
+//!   [`Physics::contact_counts`] (compute contact/atom), [`Physics::coord_counts`]
+//!   (compute coord/atom), [`Physics::pair_local`] (compute pair/local),
+//!   [`Physics::fix_scalar`] / [`Physics::fix_vector`] (`f_ID`, `f_ID[i]`),
+//!   [`Physics::neighbor_stats`] and [`Physics::neighbor_info`] (log lines),
+//!   [`Physics::has_fix`].
 //! * [`Physics::reinit`] where LAMMPS runs `init()` outside a run (write_data, ...).
 //!
 //! World fields read: units, dimension, domain, atoms, groups (mask bits), ntypes,
