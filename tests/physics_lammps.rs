@@ -720,7 +720,8 @@ fn move_rotate() {
 fn cutoffs_and_bin_sizes() {
     let mut failures = Vec::new();
     type Variant = (&'static str, fn(&mut Case));
-    let variants: [Variant; 5] = [
+    let variants: [Variant; 6] = [
+        ("no_sort", |c| c.sort = Some((0, 0.0))),
         ("global_cutoff", |c| {
             c.physics[0] = "pair_style granular 0.025".into()
         }),
