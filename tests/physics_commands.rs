@@ -335,7 +335,7 @@ fn no_panic_on_truncated_or_garbage_arguments() {
 }
 
 #[test]
-fn atoms_leaving_a_fixed_box_are_reported_lost() {
+fn atoms_leaving_a_fixed_box_are_deleted_silently() {
     let mut c = Case::new("lost", 3);
     c.boundary = "f f f".into();
     c.lo = [-0.01; 3];
@@ -354,17 +354,14 @@ fn atoms_leaving_a_fixed_box_are_reported_lost() {
     c.dt = 1e-5;
     let (mut w, mut p) = c.build();
     p.setup(&mut w, ForceFlags::default()).unwrap();
-    let mut err = None;
+    // As in LAMMPS the atom is dropped at the next rebuild without an error; the thermo
+    // output's `thermo_modify lost` check reports it.
     for _ in 0..1000 {
-        if let Err(d) = p.step(&mut w, ForceFlags::default()) {
-            err = Some(d);
-            break;
-        }
+        p.step(&mut w, ForceFlags::default()).unwrap();
     }
-    let d = err.expect("the fast atom must be lost");
-    assert!(
-        d.message.contains("Lost atoms: original 2 current 1"),
-        "{}",
-        d.message
+    assert_eq!(w.atoms.tag, vec![2]);
+    assert_eq!(
+        (w.atoms.x.len(), w.atoms.f.len(), w.atoms.v.len()),
+        (1, 1, 1)
     );
 }

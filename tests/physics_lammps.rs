@@ -762,3 +762,14 @@ fn pair_local_rows() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Atoms leaving through fixed boundaries are deleted (the last atom fills the hole),
+/// which reorders the survivors; `thermo_modify lost ignore` keeps lmp running.
+#[test]
+fn lost_atoms_through_fixed_faces() {
+    let mut c = gas_2d("lost_atoms", 6, true, 3000);
+    c.boundary = "f f p".into();
+    c.deck_only = vec!["thermo_modify lost ignore".into()];
+    let d = run_and_compare(&c);
+    assert_eq!(d.max_rel, 0.0, "deviation {:e} at {}", d.max_rel, d.where_);
+}

@@ -154,7 +154,6 @@ struct RunState {
     cutghost: f64,
     dt: f64,
     freeze_bit: u32,
-    natoms: usize,
     ncalls: u64,
     ndanger: u64,
     virial: [f64; 6],
@@ -640,7 +639,6 @@ impl Physics {
         rs.cutghost = cutghost;
         rs.dt = world.dt;
         rs.freeze_bit = freeze_bit;
-        rs.natoms = world.atoms.len();
         rs.ncalls = 0;
         rs.ndanger = 0;
 
@@ -764,8 +762,9 @@ impl Physics {
         }
     }
 
-    /// `comm->exchange` on one process: atoms outside a non-periodic face are lost (the
-    /// last atom fills the hole, as in LAMMPS).
+    /// `comm->exchange` on one process: atoms outside a non-periodic face are deleted
+    /// (the last atom fills the hole, as in LAMMPS). Like LAMMPS this is silent; the
+    /// thermo output's lost-atom check (`thermo_modify lost`) decides what to do.
     fn exchange(&mut self, world: &mut World, domain: &Domain) -> Result<(), Diagnostic> {
         let n = world.atoms.len();
         let mut idx: Vec<usize> = (0..n).collect();
@@ -789,12 +788,6 @@ impl Physics {
             for f in &mut self.fixes {
                 f.permute(&idx);
             }
-            return Err(Diagnostic::error(format!(
-                "Lost atoms: original {} current {}",
-                self.run.natoms.max(n),
-                nlocal
-            ))
-            .with_help("an atom left the box through a non-periodic (f) boundary"));
         }
         Ok(())
     }

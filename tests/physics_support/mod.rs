@@ -90,6 +90,8 @@ pub struct Case {
     pub coord: Option<f64>,
     /// Also compare `compute pair/local` rows (`cutoff radius` when true).
     pub pair_local: Option<bool>,
+    /// Lines only for the LAMMPS deck, after the thermo settings (e.g. thermo_modify).
+    pub deck_only: Vec<String>,
 }
 
 impl Case {
@@ -118,6 +120,7 @@ impl Case {
             comm_cutoff: 0.0,
             coord: None,
             pair_local: None,
+            deck_only: Vec::new(),
         }
     }
 
@@ -239,6 +242,9 @@ impl Case {
             let _ = writeln!(s, "thermo {}", self.dump_every);
         } else {
             let _ = writeln!(s, "thermo {}", self.steps);
+        }
+        for l in &self.deck_only {
+            let _ = writeln!(s, "{l}");
         }
         for (k, (n, pre)) in self.segments().into_iter().enumerate() {
             let _ = writeln!(s, "run {n}{}", if pre { "" } else { " pre no" });
