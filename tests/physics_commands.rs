@@ -365,3 +365,19 @@ fn atoms_leaving_a_fixed_box_are_deleted_silently() {
         (1, 1, 1)
     );
 }
+
+#[test]
+fn reissued_pair_style_with_rolling_is_refused_not_a_crash() {
+    let mut w = world(3, 1);
+    let mut p = Physics::new();
+    for l in [
+        "pair_style granular",
+        "pair_coeff * * hertz/material 1e7 0.5 0.3 tangential mindlin NULL 1 0.5 rolling sds 1 1 1",
+        "pair_style granular",
+        "fix 1 all nve/sphere",
+    ] {
+        run(&mut p, &mut w, l).unwrap();
+    }
+    let d = p.setup(&mut w, ForceFlags::default()).unwrap_err();
+    assert!(d.message.contains("given again"), "{}", d.message);
+}

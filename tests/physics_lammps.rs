@@ -773,3 +773,18 @@ fn lost_atoms_through_fixed_faces() {
     let d = run_and_compare(&c);
     assert_eq!(d.max_rel, 0.0, "deviation {:e} at {}", d.max_rel, d.where_);
 }
+
+/// LAMMPS quirk: a repeated `pair_style granular` keeps the coefficients but clears the
+/// history flags, so Mindlin contacts fall back to the history-free tangential branch.
+#[test]
+fn reissued_pair_style_drops_tangential_history() {
+    let mut c = two_sphere_3d(
+        "reissued_pair_style",
+        "hertz/material 1e7 0.8 0.3 damping tsuji tangential mindlin NULL 1.0 0.3",
+        true,
+        1500,
+    );
+    c.physics.insert(2, "pair_style granular".into());
+    let d = run_and_compare(&c);
+    assert_eq!(d.max_rel, 0.0, "deviation {:e} at {}", d.max_rel, d.where_);
+}

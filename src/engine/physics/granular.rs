@@ -576,6 +576,19 @@ impl PairGranular {
                 }
             }
         }
+        // A re-issued `pair_style granular` clears the history flags but keeps the
+        // coefficients; LAMMPS then indexes rolling/twisting history it never allocated.
+        let needs = |f: &dyn Fn(&PairCoeff) -> bool| {
+            (1..=n).any(|i| (i..=n).any(|j| self.coeffs[i * n1 + j].as_ref().is_some_and(f)))
+        };
+        if (!self.roll_history && needs(&|c| c.roll != Roll::None))
+            || (!self.twist_history && needs(&|c| c.twist != Twist::None))
+        {
+            return Err(Diagnostic::error(
+                "pair_style granular was given again after pair_coeff commands with rolling or twisting",
+            )
+            .with_help("repeat the pair_coeff commands after the last pair_style granular"));
+        }
         let th = self.tangential_history as usize;
         let rh = self.roll_history as usize;
         let twh = self.twist_history as usize;
