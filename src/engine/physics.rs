@@ -3,22 +3,39 @@
 //! (`Verlet::setup`, `Verlet::run`, LAMMPS 29 Sep 2021, single process).
 //!
 //! Public API used by the setup side (`engine::mod`):
-//! * [`Physics::new`], [`Physics::command`] (`pair_style`, `pair_coeff`, `neighbor`,
-//!   `neigh_modify`, `fix` for the styles in [`fixes::STYLES`], `unfix`);
-//! * [`Physics::setup`] at the start of every `run` without `pre no`, then
-//!   [`Physics::step`] once per timestep;
-//! * results: [`Physics::virial_global`], [`Physics::virial_atom`],
-//!   [`Physics::contact_counts`], [`Physics::fix_vector`], [`Physics::neighbor_stats`],
+//! * [`Physics::new`]; [`Physics::command`] handles `pair_style` (granular, gran/hooke,
+//!   gran/hooke/history, gran/hertz/history, none), `pair_coeff`, `neighbor`,
+//!   `neigh_modify`, `fix` for the styles in [`fixes::STYLES`] and `unfix` of those fixes;
+//!   it returns `Ok(false)` for other commands, other fix styles and unknown unfix IDs.
+//! * `run N`: call [`Physics::setup`] at the start unless `pre no` (and not the first run),
+//!   then [`Physics::step`] N times. `step` increments `world.ntimestep` itself. Pass
+//!   [`ForceFlags`] asking for the virial on the steps whose output needs it.
+//! * After `setup`/`step`, `world.atoms` holds x, v, ω, f, τ as LAMMPS has them at the end
+//!   of that step (f after the post_force fixes). Atoms may have been re-ordered (LAMMPS's
+//!   spatial sort) and wrapped into periodic boxes (image flags updated).
+//! * Results: [`Physics::virial_global`], [`Physics::virial_atom`] (local order),
+//!   [`Physics::contact_counts`] (compute contact/atom), [`Physics::coord_counts`]
+//!   (compute coord/atom), [`Physics::pair_local`] (compute pair/local),
+//!   [`Physics::fix_scalar`] / [`Physics::fix_vector`] (`f_ID`, `f_ID[i]`),
+//!   [`Physics::neighbor_stats`] and [`Physics::neighbor_info`] (log lines),
 //!   [`Physics::has_fix`].
+//! * [`Physics::reinit`] where LAMMPS runs `init()` outside a run (write_data, ...).
+//!
+//! World fields read: units, dimension, domain, atoms, groups (mask bits), ntypes,
+//! lattice_spacing (fix move default units), ntimestep, dt, newton_pair, comm_vel,
+//! comm_cutoff, sort_every, sort_binsize.
 
 mod args;
+pub mod classic;
 pub mod fixes;
 pub mod granular;
 mod libm;
 pub mod neighbor;
+pub mod wall;
 
 use std::collections::HashMap;
 
+use self::classic::ClassicPair;
 use self::fixes::{Fix, FixKind};
 use self::granular::{ComputeCtx, PairGranular};
 use self::neighbor::{Bins, Comm, ForceAccum, NeighList, Particles};
@@ -34,6 +51,31 @@ pub struct ForceFlags {
     pub virial_global: bool,
     /// Per-atom virial (`compute stress/atom`).
     pub virial_atom: bool,
+}
+
+/// What LAMMPS prints in its "Neighbor list info ..." block and run summary, from the
+/// last run setup (see [`Physics::neighbor_info`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct NeighborInfo {
+    pub every: i64,
+    pub delay: i64,
+    pub check: bool,
+    pub one: usize,
+    pub page: usize,
+    /// "master list distance cutoff" (pair cutoff + skin).
+    pub cutneighmax: f64,
+    /// "ghost atom cutoff".
+    pub cutghost: f64,
+    /// "binsize = ..., bins = nx ny nz" as printed (ceil(box/binsize) per axis).
+    pub binsize: f64,
+    pub bins: [f64; 3],
+    /// Pair style name, e.g. `granular`, `gran/hooke/history`; None without a pair style.
+    pub pair_style: Option<String>,
+    /// "pair build: half/size/bin/newton" etc. and "stencil: half/bin/2d" etc.
+    pub pair_build: String,
+    pub stencil: String,
+    /// Ghost atoms after the last rebuild (run summary "Nghost").
+    pub nghost: usize,
 }
 
 /// `neighbor` / `neigh_modify` settings (LAMMPS 2021 defaults).
@@ -68,6 +110,17 @@ impl Default for NeighSettings {
 #[derive(Clone, Debug)]
 enum PairStyle {
     Granular(PairGranular),
+    Classic(ClassicPair),
+}
+
+impl PairStyle {
+    /// (history values per contact, JKR keeps all slots, rescale transfer rule).
+    fn layout(&self) -> (usize, bool, bool) {
+        match self {
+            PairStyle::Granular(p) => (p.layout.size, p.layout.beyond_contact, p.layout.rescale),
+            PairStyle::Classic(p) => (if p.history() { 3 } else { 0 }, false, false),
+        }
+    }
 }
 
 /// Neighbour-list, ghost and force state that lives from one run setup to the next.
@@ -92,10 +145,15 @@ struct RunState {
     sort_binsize: f64,
     skin: f64,
     cutneighmax: f64,
+    /// Largest pair cutoff (LAMMPS `cutforce`).
+    cutforce: f64,
+    /// Per type pair (pair cutoff + skin)², index i*(ntypes+1)+j (LAMMPS `cutneighsq`).
+    cutneighsq: Vec<f64>,
+    /// Per type pair cutoff², same indexing (LAMMPS pair `cutsq`).
+    cutsq: Vec<f64>,
     cutghost: f64,
     dt: f64,
     freeze_bit: u32,
-    natoms: usize,
     ncalls: u64,
     ndanger: u64,
     virial: [f64; 6],
@@ -192,13 +250,16 @@ impl Physics {
                 Ok(())
             }
             "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" => {
-                Err(Diagnostic::error_at(
-                    style.span,
-                    format!("pair_style {} is not supported yet", style.text),
-                )
-                .with_help(
-                    "use `pair_style granular` with `pair_coeff * * hooke ...` / `hertz ...`",
-                ))
+                let mut p = ClassicPair::new(cmd, world.ntypes, world.units.nktv2p)?;
+                // Re-issuing the same classic style keeps its pair_coeff settings.
+                if let Some(PairStyle::Classic(old)) = &self.pair {
+                    if old.kind == p.kind {
+                        p.set = old.set.clone();
+                    }
+                }
+                self.pair = Some(PairStyle::Classic(p));
+                self.run.ready = false;
+                Ok(())
             }
             _ => Err(Diagnostic::error_at(
                 style.span,
@@ -226,6 +287,13 @@ impl Physics {
                     // at the first pair_coeff).
                     p.ntypes = world.ntypes;
                     p.coeffs = vec![None; (world.ntypes + 1) * (world.ntypes + 1)];
+                }
+                p.coeff(cmd)
+            }
+            Some(PairStyle::Classic(p)) => {
+                if p.ntypes != world.ntypes {
+                    p.ntypes = world.ntypes;
+                    p.set = vec![false; (world.ntypes + 1) * (world.ntypes + 1)];
                 }
                 p.coeff(cmd)
             }
@@ -383,6 +451,57 @@ impl Physics {
         self.fixes.iter().find(|f| f.id == id)?.vector(i)
     }
 
+    /// Neighbour-list facts of the last setup, for the log (valid after [`Physics::setup`]).
+    pub fn neighbor_info(&self, world: &World) -> NeighborInfo {
+        let rs = &self.run;
+        let mut bins = [0.0; 3];
+        let mut binsize = if self.neigh.binsize_user > 0.0 {
+            self.neigh.binsize_user
+        } else {
+            0.5 * rs.cutneighmax
+        };
+        if let Some(d) = &world.domain {
+            if binsize == 0.0 {
+                binsize = d.len(0);
+            }
+            for (k, b) in bins.iter_mut().enumerate() {
+                *b = (d.len(k) / binsize).ceil();
+            }
+        }
+        let dim = if world.dimension == 2 { "2d" } else { "3d" };
+        let newton = world.newton_pair;
+        NeighborInfo {
+            every: self.neigh.every,
+            delay: self.neigh.delay,
+            check: self.neigh.check,
+            one: self.neigh.one,
+            page: self.neigh.page,
+            cutneighmax: rs.cutneighmax,
+            cutghost: rs.cutghost,
+            binsize,
+            bins,
+            pair_style: self.pair.as_ref().map(|p| match p {
+                PairStyle::Granular(_) => "granular".to_string(),
+                PairStyle::Classic(c) => match c.kind {
+                    classic::ClassicKind::Hooke => "gran/hooke".into(),
+                    classic::ClassicKind::HookeHistory => "gran/hooke/history".into(),
+                    classic::ClassicKind::HertzHistory => "gran/hertz/history".into(),
+                },
+            }),
+            pair_build: format!(
+                "half/size/bin/{}",
+                if newton { "newton" } else { "newtoff" }
+            ),
+            stencil: format!("{}/bin/{dim}", if newton { "half" } else { "full" }),
+            nghost: rs.p.nall().saturating_sub(rs.p.nlocal),
+        }
+    }
+
+    /// `f_ID` of a fix with a global scalar (gravity: its potential energy).
+    pub fn fix_scalar(&self, id: &str) -> Option<f64> {
+        self.fixes.iter().find(|f| f.id == id)?.scalar()
+    }
+
     /// (total neighbours in the pair list, list builds since the last setup, dangerous
     /// builds) as LAMMPS prints them after a run.
     pub fn neighbor_stats(&self) -> (usize, u64, u64) {
@@ -396,11 +515,11 @@ impl Physics {
     /// Pair init: history layout and the neighbour cutoff (LAMMPS `Pair::init` +
     /// `Neighbor::init`): cutneighmax = max over type pairs of sqrt(cutsq) + skin.
     fn init_pair(
-        pair: &mut PairGranular,
+        pair: &mut PairStyle,
         world: &World,
         freeze_bit: u32,
         skin: f64,
-    ) -> Result<f64, Diagnostic> {
+    ) -> Result<(f64, f64, Vec<f64>, Vec<f64>), Diagnostic> {
         let n = world.ntypes;
         let mut dyn_ = vec![0.0f64; n + 1];
         let mut frz = vec![0.0f64; n + 1];
@@ -416,16 +535,25 @@ impl Physics {
                 dyn_[t] = dyn_[t].max(a.radius[i]);
             }
         }
-        let cutsq = pair.init(&dyn_, &frz)?;
+        let cutsq = match pair {
+            PairStyle::Granular(p) => p.init(&dyn_, &frz)?,
+            PairStyle::Classic(p) => p.init(&dyn_, &frz)?,
+        };
+        let mut cutforce: f64 = 0.0;
+        for c in &cutsq {
+            cutforce = cutforce.max(c.sqrt());
+        }
         let mut cutneighmax: f64 = 0.0;
+        let mut cutneighsq = vec![0.0; (n + 1) * (n + 1)];
         for i in 1..=n {
             for j in 1..=n {
                 let cutoff = cutsq[i * (n + 1) + j].sqrt();
                 let cut = if cutoff > 0.0 { cutoff + skin } else { 0.0 };
+                cutneighsq[i * (n + 1) + j] = cut * cut;
                 cutneighmax = cutneighmax.max(cut);
             }
         }
-        Ok(cutneighmax)
+        Ok((cutneighmax, cutforce, cutneighsq, cutsq))
     }
 
     fn freeze_bit(&self) -> u32 {
@@ -434,6 +562,17 @@ impl Physics {
             .find(|f| matches!(f.kind, FixKind::Freeze { .. }))
             .map(|f| f.group_bit)
             .unwrap_or(0)
+    }
+
+    /// LAMMPS `lmp->init()` outside a run: call it where LAMMPS re-initialises without
+    /// running (`write_data` without `noinit`, `write_restart`, `minimize`,
+    /// `delete_atoms`, ...). It matters only for the 2021 `fix wall/gran` bug that
+    /// re-applies its Tsuji conversion at every init. [`Physics::setup`] does this itself.
+    pub fn reinit(&mut self, world: &World) -> Result<(), Diagnostic> {
+        for f in &mut self.fixes {
+            f.init(world)?;
+        }
+        Ok(())
     }
 
     /// Run setup (LAMMPS `Verlet::setup`): neighbour build, forces with history frozen,
@@ -462,18 +601,20 @@ impl Physics {
         let skin = self.skin(world);
         let freeze_bit = self.freeze_bit();
         let mut cutneighmax = 0.0;
+        let mut cutforce = 0.0;
+        let mut cutneighsq = Vec::new();
+        let mut cutsq = Vec::new();
         let (mut dnum, mut beyond, mut rescale, mut use_history) = (0, false, false, false);
-        if let Some(PairStyle::Granular(pair)) = &mut self.pair {
+        if let Some(pair) = &mut self.pair {
             if !world.comm_vel {
                 return Err(
                     Diagnostic::error("Pair granular requires ghost atoms store velocity")
                         .with_help("add `comm_modify vel yes` before the run"),
                 );
             }
-            cutneighmax = Self::init_pair(pair, world, freeze_bit, skin)?;
-            dnum = pair.layout.size;
-            beyond = pair.layout.beyond_contact;
-            rescale = pair.layout.rescale;
+            (cutneighmax, cutforce, cutneighsq, cutsq) =
+                Self::init_pair(pair, world, freeze_bit, skin)?;
+            (dnum, beyond, rescale) = pair.layout();
             use_history = dnum > 0 || beyond;
         }
         for f in &mut self.fixes {
@@ -497,10 +638,12 @@ impl Physics {
         rs.use_history = use_history;
         rs.skin = skin;
         rs.cutneighmax = cutneighmax;
+        rs.cutforce = cutforce;
+        rs.cutneighsq = cutneighsq;
+        rs.cutsq = cutsq;
         rs.cutghost = cutghost;
         rs.dt = world.dt;
         rs.freeze_bit = freeze_bit;
-        rs.natoms = world.atoms.len();
         rs.ncalls = 0;
         rs.ndanger = 0;
 
@@ -538,7 +681,7 @@ impl Physics {
         self.compute_forces(world, flags, false);
         for f in &mut self.fixes {
             if f.post_force_in_setup() {
-                f.post_force(&mut world.atoms);
+                f.post_force(&mut world.atoms, world.ntimestep, true);
             }
         }
         self.run.ready = true;
@@ -548,7 +691,8 @@ impl Physics {
     /// One timestep: increments `world.ntimestep`, integrates, rebuilds neighbours when
     /// due, computes forces, applies fixes. `flags` say what this step's output needs.
     pub fn step(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
-        if !self.run.ready {
+        // A run without setup after the atom count changed would index stale lists.
+        if !self.run.ready || world.atoms.len() != self.run.xhold.len() {
             self.setup(world, flags)?;
         }
         let Some(domain) = world.domain.clone() else {
@@ -583,7 +727,7 @@ impl Physics {
         }
         self.compute_forces(world, flags, true);
         for f in &mut self.fixes {
-            f.post_force(&mut world.atoms);
+            f.post_force(&mut world.atoms, ntimestep, false);
         }
         for f in &mut self.fixes {
             f.final_integrate(&mut world.atoms, dt, ftm2v);
@@ -623,8 +767,9 @@ impl Physics {
         }
     }
 
-    /// `comm->exchange` on one process: atoms outside a non-periodic face are lost (the
-    /// last atom fills the hole, as in LAMMPS).
+    /// `comm->exchange` on one process: atoms outside a non-periodic face are deleted
+    /// (the last atom fills the hole, as in LAMMPS). Like LAMMPS this is silent; the
+    /// thermo output's lost-atom check (`thermo_modify lost`) decides what to do.
     fn exchange(&mut self, world: &mut World, domain: &Domain) -> Result<(), Diagnostic> {
         let n = world.atoms.len();
         let mut idx: Vec<usize> = (0..n).collect();
@@ -648,12 +793,6 @@ impl Physics {
             for f in &mut self.fixes {
                 f.permute(&idx);
             }
-            return Err(Diagnostic::error(format!(
-                "Lost atoms: original {} current {}",
-                self.run.natoms.max(n),
-                nlocal
-            ))
-            .with_help("an atom left the box through a non-periodic (f) boundary"));
         }
         Ok(())
     }
@@ -676,7 +815,8 @@ impl Physics {
         let rs = &mut self.run;
         rs.p.load_local(&world.atoms);
         rs.comm
-            .borders(&mut rs.p, domain, world.dimension, rs.cutghost);
+            .borders(&mut rs.p, domain, world.dimension, rs.cutghost)
+            .map_err(Diagnostic::error)?;
         rs.ago = 0;
         rs.ncalls += 1;
         rs.xhold.clear();
@@ -773,21 +913,53 @@ impl Physics {
         rs.newton = newton;
         let nall = rs.p.nall();
         rs.acc.clear(nall, flags.virial_global, flags.virial_atom);
-        if let Some(PairStyle::Granular(pair)) = &self.pair {
-            let ctx = ComputeCtx {
-                dt: rs.dt,
-                history_update,
-                newton_pair: newton,
-                freeze_group_bit: rs.freeze_bit,
-            };
-            pair.compute(
+        match &self.pair {
+            Some(PairStyle::Granular(pair)) => {
+                let ctx = ComputeCtx {
+                    dt: rs.dt,
+                    history_update,
+                    newton_pair: newton,
+                    freeze_group_bit: rs.freeze_bit,
+                };
+                pair.compute(
+                    &rs.p,
+                    &rs.list,
+                    &mut rs.hist,
+                    &mut rs.touch,
+                    &ctx,
+                    &mut rs.acc,
+                );
+            }
+            Some(PairStyle::Classic(pair)) if pair.uses_fdotr(newton) && rs.acc.virial_global => {
+                // gran/hooke with newton on: LAMMPS sums the global virial as F·r over
+                // owned + ghost atoms after the pair loop, not pair by pair.
+                rs.acc.virial_global = false;
+                pair.compute(
+                    &rs.p,
+                    &rs.list,
+                    &mut rs.hist,
+                    &mut rs.touch,
+                    rs.dt,
+                    history_update,
+                    newton,
+                    rs.freeze_bit,
+                    &mut rs.acc,
+                );
+                rs.acc.virial_global = true;
+                rs.acc.virial_fdotr(&rs.p);
+            }
+            Some(PairStyle::Classic(pair)) => pair.compute(
                 &rs.p,
                 &rs.list,
                 &mut rs.hist,
                 &mut rs.touch,
-                &ctx,
+                rs.dt,
+                history_update,
+                newton,
+                rs.freeze_bit,
                 &mut rs.acc,
-            );
+            ),
+            None => {}
         }
         if newton {
             rs.comm.reverse(&mut rs.acc);
@@ -833,10 +1005,10 @@ impl Physics {
         } else {
             let skin = self.skin(world);
             match &self.pair {
-                Some(PairStyle::Granular(p)) => {
+                Some(p) => {
                     let mut p = p.clone();
                     match Self::init_pair(&mut p, world, self.freeze_bit(), skin) {
-                        Ok(c) => (c, skin),
+                        Ok((c, _, _, _)) => (c, skin),
                         Err(_) => return counts,
                     }
                 }
@@ -847,7 +1019,12 @@ impl Physics {
         let mut p = Particles::default();
         p.load_local(&world.atoms);
         let mut comm = Comm::default();
-        comm.borders(&mut p, domain, world.dimension, cutghost);
+        if comm
+            .borders(&mut p, domain, world.dimension, cutghost)
+            .is_err()
+        {
+            return counts;
+        }
         let newton = world.newton_pair;
         let Ok(mut bins) = Bins::setup(
             domain,
@@ -886,6 +1063,215 @@ impl Physics {
         }
         counts.copy_from_slice(&all[..n]);
         counts
+    }
+}
+
+impl Physics {
+    /// `compute ID g coord/atom cutoff rc [group g2]`: for each local atom in `group_bit`,
+    /// the number of atoms in `jgroup_bit` (ghost images included) closer than `rc`;
+    /// 0 for atoms outside the group. Uses the current positions and the cutoffs of the
+    /// last run setup. Errors as LAMMPS: no pair style, or rc longer than the pair cutoff.
+    /// Also returns the size of LAMMPS's occasional full list, which LAMMPS's run summary
+    /// uses: "Total # of neighbors" = max(pair list size, this) when coord/atom ran last.
+    pub fn coord_counts(
+        &self,
+        world: &World,
+        rc: f64,
+        group_bit: u32,
+        jgroup_bit: u32,
+    ) -> Result<(Vec<f64>, usize), Diagnostic> {
+        if self.pair.is_none() {
+            return Err(Diagnostic::error(
+                "Compute coord/atom requires a pair style be defined",
+            ));
+        }
+        if !self.run.ready {
+            return Err(Diagnostic::error(
+                "compute coord/atom is available after the first run setup",
+            ));
+        }
+        if rc > self.run.cutforce {
+            return Err(Diagnostic::error(format!(
+                "Compute coord/atom cutoff is longer than pairwise cutoff ({} > {})",
+                rc, self.run.cutforce
+            )));
+        }
+        let Some(domain) = &world.domain else {
+            return Err(Diagnostic::error(
+                "compute coord/atom before the box exists",
+            ));
+        };
+        let mut p = Particles::default();
+        p.load_local(&world.atoms);
+        let mut comm = Comm::default();
+        comm.borders(&mut p, domain, world.dimension, self.run.cutghost)
+            .map_err(Diagnostic::error)?;
+        let mut bins = Bins::setup(
+            domain,
+            world.dimension,
+            self.run.cutneighmax,
+            self.run.cutghost,
+            self.neigh.binsize_user,
+            false,
+        )
+        .map_err(Diagnostic::error)?;
+        bins.count_within(
+            &p,
+            rc,
+            group_bit,
+            jgroup_bit,
+            &self.run.cutneighsq,
+            world.ntypes,
+        )
+        .map_err(Diagnostic::error)
+    }
+}
+
+/// One row of `compute pair/local` (see [`Physics::pair_local`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairLocalRow {
+    pub itag: i64,
+    pub jtag: i64,
+    /// `dist`
+    pub dist: f64,
+    /// `force` (= F_ntot, the signed normal force including damping)
+    pub force: f64,
+    /// `fx fy fz` (normal part only: del·F_ntot/r)
+    pub fxyz: [f64; 3],
+    /// `p1 .. p12`: tangential force (3), |fs|, rolling force (3), |fr|, twisting torque,
+    /// del (3).
+    pub p: [f64; 12],
+}
+
+impl Physics {
+    /// `compute ID g pair/local ... [cutoff type|radius]` for pair granular: one row per
+    /// pair with both atoms in `group_bit`, in LAMMPS's row order (a half size list built
+    /// from the current positions), with its newton-off de-duplication of own-ghost pairs;
+    /// contact history comes from the pair's own list. `cutoff_radius` selects
+    /// `cutoff radius` (r < ri+rj) instead of the default `cutoff type`. Like LAMMPS, the
+    /// values use the current owned velocities but the ghost velocities of the last
+    /// force computation.
+    pub fn pair_local(
+        &self,
+        world: &World,
+        group_bit: u32,
+        cutoff_radius: bool,
+    ) -> Result<Vec<PairLocalRow>, Diagnostic> {
+        let Some(PairStyle::Granular(pair)) = &self.pair else {
+            return Err(Diagnostic::error(
+                "compute pair/local is implemented for pair_style granular only",
+            ));
+        };
+        let rs = &self.run;
+        if !rs.ready || rs.list.first.len() != rs.p.nlocal + 1 {
+            return Err(Diagnostic::error(
+                "compute pair/local is available after a run setup",
+            ));
+        }
+        let p = &rs.p;
+        let a = &world.atoms;
+        let nlocal = p.nlocal;
+        if a.len() != nlocal {
+            return Err(Diagnostic::error(
+                "atoms changed since the last force computation",
+            ));
+        }
+        let n1 = world.ntypes + 1;
+        let dnum = rs.dnum;
+        // LAMMPS builds this occasional list at output time: bins of the last rebuild,
+        // distances of the current (ghost: last communicated) positions.
+        let Some(bins) = &rs.bins else {
+            return Err(Diagnostic::error(
+                "compute pair/local is available after a run setup",
+            ));
+        };
+        let mut list = NeighList::default();
+        bins.build_from_bins(p, rs.skin, usize::MAX, &mut list)
+            .map_err(Diagnostic::error)?;
+        let vel = |k: usize| -> ([f64; 3], [f64; 3]) {
+            if k < nlocal {
+                (a.v[k], a.omega[k])
+            } else {
+                (p.v[k], p.omega[k])
+            }
+        };
+        let mut rows = Vec::new();
+        for i in 0..nlocal {
+            if p.mask[i] & group_bit == 0 {
+                continue;
+            }
+            let (xi, itag, itype) = (p.x[i], p.tag[i], p.type_[i]);
+            for slot in list.first[i]..list.first[i + 1] {
+                let j = list.j[slot] as usize;
+                if p.mask[j] & group_bit == 0 {
+                    continue;
+                }
+                if !rs.newton && j >= nlocal {
+                    let jtag = p.tag[j];
+                    let xj = p.x[j];
+                    let skip = if itag > jtag {
+                        (itag + jtag) % 2 == 0
+                    } else if itag < jtag {
+                        (itag + jtag) % 2 == 1
+                    } else {
+                        xj[2] < xi[2]
+                            || (xj[2] == xi[2]
+                                && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0])))
+                    };
+                    if skip {
+                        continue;
+                    }
+                }
+                let delx = xi[0] - p.x[j][0];
+                let dely = xi[1] - p.x[j][1];
+                let delz = xi[2] - p.x[j][2];
+                let rsq = delx * delx + dely * dely + delz * delz;
+                let jtype = p.type_[j];
+                if cutoff_radius {
+                    let radsum = p.radius[i] + p.radius[j];
+                    if rsq >= radsum * radsum {
+                        continue;
+                    }
+                } else if rsq >= rs.cutsq.get(itype * n1 + jtype).copied().unwrap_or(0.0) {
+                    continue;
+                }
+                let (vi, wi) = vel(i);
+                let (vj, wj) = vel(j);
+                // The pair's history slot for (i, j) (LAMMPS searches i's pair list).
+                let (s0, s1) = (rs.list.first[i], rs.list.first[i + 1]);
+                let pslot = (s0..s1).find(|&k| rs.list.j[k] as usize == j);
+                let hist = pslot
+                    .and_then(|k| rs.hist.get(k * dnum..k * dnum + dnum))
+                    .unwrap_or(&[]);
+                let s = pair.single(
+                    xi,
+                    p.x[j],
+                    vi,
+                    vj,
+                    wi,
+                    wj,
+                    p.radius[i],
+                    p.radius[j],
+                    p.rmass[i],
+                    p.rmass[j],
+                    itype,
+                    jtype,
+                    p.mask[i] & rs.freeze_bit != 0,
+                    p.mask[j] & rs.freeze_bit != 0,
+                    hist,
+                );
+                let r = rsq.sqrt();
+                rows.push(PairLocalRow {
+                    itag,
+                    jtag: p.tag[j],
+                    dist: r,
+                    force: r * s.fforce,
+                    fxyz: [delx * s.fforce, dely * s.fforce, delz * s.fforce],
+                    p: s.svector,
+                });
+            }
+        }
+        Ok(rows)
     }
 }
 

@@ -16,6 +16,12 @@ pub enum MoveStyle {
     Linear { v: [Option<f64>; 3] },
     /// Amplitude per component and angular frequency 2π/period.
     Wiggle { amp: [Option<f64>; 3], omega: f64 },
+    /// Rigid rotation of X0 about the axis through `point` along `runit`.
+    Rotate {
+        point: [f64; 3],
+        runit: [f64; 3],
+        omega: f64,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -45,6 +51,18 @@ pub enum FixKind {
     Viscous {
         gamma: Vec<f64>,
     },
+    /// Sets each non-NULL component to the group average plus the value; `fsum` is the
+    /// group's total force before the change (the fix's global vector).
+    AveForce {
+        value: [Option<f64>; 3],
+        fsum: [f64; 3],
+    },
+    WallGran(Box<super::wall::WallGran>),
+    /// Constant acceleration (xacc, yacc, zacc); `egrav` is the scalar (potential energy).
+    Gravity {
+        acc: [f64; 3],
+        egrav: f64,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -64,6 +82,9 @@ pub const STYLES: &[&str] = &[
     "move",
     "freeze",
     "viscous",
+    "gravity",
+    "aveforce",
+    "wall/gran",
 ];
 
 fn xyz_or_null(w: &crate::command::Word, what: &str) -> Result<Option<f64>, Diagnostic> {
@@ -200,6 +221,29 @@ impl Fix {
                     foriginal: [0.0; 3],
                 }
             }
+            "aveforce" => {
+                if rest.len() < 3 {
+                    return Err(args::missing(cmd, "fx fy fz"));
+                }
+                let value = [
+                    xyz_or_null(&rest[0], "fix aveforce fx")?,
+                    xyz_or_null(&rest[1], "fix aveforce fy")?,
+                    xyz_or_null(&rest[2], "fix aveforce fz")?,
+                ];
+                if let Some(w) = rest.get(3) {
+                    if w.text == "region" {
+                        return Err(Diagnostic::error_at(
+                            w.span,
+                            "fix aveforce region is not supported yet",
+                        ));
+                    }
+                    return Err(args::unknown(w, "fix aveforce", &["region"]));
+                }
+                FixKind::AveForce {
+                    value,
+                    fsum: [0.0; 3],
+                }
+            }
             "freeze" => {
                 no_more(0)?;
                 FixKind::Freeze {
@@ -236,6 +280,10 @@ impl Fix {
                 FixKind::Viscous { gamma }
             }
             "move" => Self::parse_move(cmd, world, rest, group_bit)?,
+            "gravity" => Self::parse_gravity(cmd, world, rest)?,
+            "wall/gran" => {
+                FixKind::WallGran(Box::new(super::wall::WallGran::parse(cmd, world, rest)?))
+            }
             _ => unreachable_style(style)?,
         };
         Ok(Fix {
@@ -291,12 +339,49 @@ impl Fix {
                     5,
                 )
             }
-            "rotate" | "variable" => {
-                return Err(Diagnostic::error_at(
-                    m.span,
-                    format!("fix move {} is not supported yet", m.text),
+            "rotate" => {
+                if rest.len() < 8 {
+                    return Err(args::missing(cmd, "Px Py Pz Rx Ry Rz period"));
+                }
+                let mut v = [0.0; 6];
+                for (k, x) in v.iter_mut().enumerate() {
+                    *x = args::float(&rest[1 + k], "fix move rotate point/axis")?;
+                }
+                let period = args::float(&rest[7], "fix move rotate period")?;
+                if period <= 0.0 {
+                    return Err(Diagnostic::error_at(
+                        rest[7].span,
+                        "Illegal fix move command: period must be > 0",
+                    ));
+                }
+                let axis = [v[3], v[4], v[5]];
+                let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+                if len == 0.0 {
+                    return Err(Diagnostic::error_at(
+                        rest[4].span,
+                        "Zero length rotation vector with fix move",
+                    ));
+                }
+                if world.dimension == 2 && (axis[0] != 0.0 || axis[1] != 0.0) {
+                    return Err(Diagnostic::error_at(
+                        rest[4].span,
+                        "Fix move cannot rotate around non z-axis for 2d problem",
+                    ));
+                }
+                (
+                    MoveStyle::Rotate {
+                        point: [v[0], v[1], v[2]],
+                        runit: [axis[0] / len, axis[1] / len, axis[2] / len],
+                        omega: std::f64::consts::TAU / period,
+                    },
+                    8,
                 )
-                .with_help("supported: linear, wiggle"))
+            }
+            "variable" => {
+                return Err(
+                    Diagnostic::error_at(m.span, "fix move variable is not supported yet")
+                        .with_help("supported: linear, wiggle, rotate"),
+                )
             }
             _ => {
                 return Err(args::unknown(
@@ -326,6 +411,7 @@ impl Fix {
             let z = match &style {
                 MoveStyle::Linear { v } => v[2],
                 MoveStyle::Wiggle { amp, .. } => amp[2],
+                MoveStyle::Rotate { .. } => None,
             };
             if matches!(z, Some(z) if z != 0.0) {
                 let which = if matches!(style, MoveStyle::Linear { .. }) {
@@ -341,13 +427,18 @@ impl Fix {
         }
         if scale {
             let s = world.lattice_spacing;
-            let vals = match &mut style {
-                MoveStyle::Linear { v } => v,
-                MoveStyle::Wiggle { amp, .. } => amp,
-            };
-            for d in 0..3 {
-                if let Some(x) = vals[d].as_mut() {
-                    *x *= s[d];
+            match &mut style {
+                MoveStyle::Linear { v: vals } | MoveStyle::Wiggle { amp: vals, .. } => {
+                    for d in 0..3 {
+                        if let Some(x) = vals[d].as_mut() {
+                            *x *= s[d];
+                        }
+                    }
+                }
+                MoveStyle::Rotate { point, .. } => {
+                    for d in 0..3 {
+                        point[d] *= s[d];
+                    }
                 }
             }
         }
@@ -365,9 +456,99 @@ impl Fix {
         })
     }
 
+    /// `fix ID g gravity magnitude chute|spherical|vector ... [disable]` with constants.
+    fn parse_gravity(
+        cmd: &Command,
+        world: &World,
+        rest: &[crate::command::Word],
+    ) -> Result<FixKind, Diagnostic> {
+        let num = |k: usize, what: &str| -> Result<f64, Diagnostic> {
+            let w = rest.get(k).ok_or_else(|| args::missing(cmd, what))?;
+            if w.text.starts_with("v_") {
+                return Err(Diagnostic::error_at(
+                    w.span,
+                    format!(
+                        "fix gravity: variable references ('{}') are not supported yet",
+                        w.text
+                    ),
+                ));
+            }
+            args::float(w, &format!("fix gravity {what}"))
+        };
+        let magnitude = num(0, "magnitude")?;
+        let style = rest
+            .get(1)
+            .ok_or_else(|| args::missing(cmd, "chute, spherical or vector"))?;
+        let degree2rad = std::f64::consts::PI / 180.0;
+        let three_d = world.dimension == 3;
+        let (grav, next) = match style.text.as_str() {
+            "chute" | "spherical" => {
+                let (phi, theta, next) = if style.text == "chute" {
+                    let vert = num(2, "vertical angle")?;
+                    (0.0, 180.0 - vert, 3)
+                } else {
+                    (num(2, "phi")?, num(3, "theta")?, 4)
+                };
+                let g = if three_d {
+                    [
+                        (degree2rad * theta).sin() * (degree2rad * phi).cos(),
+                        (degree2rad * theta).sin() * (degree2rad * phi).sin(),
+                        (degree2rad * theta).cos(),
+                    ]
+                } else {
+                    [(degree2rad * theta).sin(), (degree2rad * theta).cos(), 0.0]
+                };
+                (g, next)
+            }
+            "vector" => {
+                let (x, y, z) = (num(2, "x")?, num(3, "y")?, num(4, "z")?);
+                let g = if three_d {
+                    let length = (x * x + y * y + z * z).sqrt();
+                    [x / length, y / length, z / length]
+                } else {
+                    let length = (x * x + y * y).sqrt();
+                    [x / length, y / length, 0.0]
+                };
+                (g, 5)
+            }
+            _ => {
+                return Err(args::unknown(
+                    style,
+                    "fix gravity",
+                    &["chute", "spherical", "vector"],
+                ))
+            }
+        };
+        let mut disable = false;
+        for w in &rest[next.min(rest.len())..] {
+            if w.text == "disable" {
+                disable = true;
+            } else {
+                return Err(args::unknown(w, "fix gravity", &["disable"]));
+            }
+        }
+        let acc = if disable {
+            [0.0; 3]
+        } else {
+            [
+                magnitude * grav[0],
+                magnitude * grav[1],
+                magnitude * grav[2],
+            ]
+        };
+        if acc.iter().any(|a| !a.is_finite()) {
+            return Err(Diagnostic::error_at(
+                style.span,
+                "fix gravity: the direction vector has zero length",
+            ));
+        }
+        Ok(FixKind::Gravity { acc, egrav: 0.0 })
+    }
+
     /// Per-run init: re-derive local-order data.
     pub fn init(&mut self, world: &World) -> Result<(), Diagnostic> {
         match &mut self.kind {
+            FixKind::WallGran(w) => w.init(world),
             FixKind::NveSphere { .. } => {
                 for i in 0..world.atoms.len() {
                     if world.atoms.mask[i] & self.group_bit != 0 && world.atoms.radius[i] == 0.0 {
@@ -395,8 +576,11 @@ impl Fix {
         Ok(())
     }
 
-    /// Reorder local-order data after atoms were permuted (new k = old perm[k]).
+    /// Reorder local-order data after atoms were permuted (new k = old `perm[k]`).
     pub fn permute(&mut self, perm: &[usize]) {
+        if let FixKind::WallGran(w) = &mut self.kind {
+            w.permute(perm);
+        }
         if let FixKind::Move { x0, .. } = &mut self.kind {
             let old = std::mem::take(x0);
             x0.extend(
@@ -460,12 +644,61 @@ impl Fix {
                 ..
             } => {
                 let delta = (ntimestep - *time_origin) as f64 * dt;
+                if let MoveStyle::Rotate {
+                    point,
+                    runit,
+                    omega,
+                } = style
+                {
+                    let arg = *omega * delta;
+                    let cosine = arg.cos();
+                    let sine = arg.sin();
+                    let (p, r, om) = (*point, *runit, *omega);
+                    for i in 0..n {
+                        if atoms.mask[i] & bit == 0 {
+                            continue;
+                        }
+                        let xold = atoms.x[i];
+                        let x0i = x0.get(i).copied().unwrap_or(xold);
+                        let d = [x0i[0] - p[0], x0i[1] - p[1], x0i[2] - p[2]];
+                        let ddotr = d[0] * r[0] + d[1] * r[1] + d[2] * r[2];
+                        let c = [ddotr * r[0], ddotr * r[1], ddotr * r[2]];
+                        let a = [d[0] - c[0], d[1] - c[1], d[2] - c[2]];
+                        let b = [
+                            r[1] * a[2] - r[2] * a[1],
+                            r[2] * a[0] - r[0] * a[2],
+                            r[0] * a[1] - r[1] * a[0],
+                        ];
+                        let disp = [
+                            a[0] * cosine + b[0] * sine,
+                            a[1] * cosine + b[1] * sine,
+                            a[2] * cosine + b[2] * sine,
+                        ];
+                        for k in 0..3 {
+                            atoms.x[i][k] = p[k] + c[k] + disp[k];
+                        }
+                        atoms.v[i] = [
+                            om * (r[1] * disp[2] - r[2] * disp[1]),
+                            om * (r[2] * disp[0] - r[0] * disp[2]),
+                            om * (r[0] * disp[1] - r[1] * disp[0]),
+                        ];
+                        // Spheres also spin with the rotation.
+                        if atoms.radius[i] > 0.0 {
+                            atoms.omega[i] = [om * r[0], om * r[1], om * r[2]];
+                        }
+                        if let Some(dom) = domain {
+                            remap_near(&mut atoms.x[i], &xold, dom);
+                        }
+                    }
+                    return;
+                }
                 let (vals, wiggle) = match style {
                     MoveStyle::Linear { v } => (*v, None),
                     MoveStyle::Wiggle { amp, omega } => {
                         let arg = *omega * delta;
                         (*amp, Some((*omega, arg.sin(), arg.cos())))
                     }
+                    MoveStyle::Rotate { .. } => return,
                 };
                 for i in 0..n {
                     if atoms.mask[i] & bit == 0 {
@@ -499,11 +732,13 @@ impl Fix {
         }
     }
 
-    /// post_force (also run by the setup of each run).
-    pub fn post_force(&mut self, atoms: &mut Atoms) {
+    /// post_force (also run by the setup of each run, `setup` = true: no history
+    /// increments).
+    pub fn post_force(&mut self, atoms: &mut Atoms, ntimestep: i64, setup: bool) {
         let bit = self.group_bit;
         let n = atoms.len();
         match &mut self.kind {
+            FixKind::WallGran(w) => w.post_force(atoms, bit, ntimestep, setup),
             FixKind::Enforce2d => {
                 for i in 0..n {
                     if atoms.mask[i] & bit != 0 {
@@ -543,6 +778,49 @@ impl Fix {
                     }
                 }
             }
+            FixKind::AveForce { value, fsum } => {
+                let mut sum = [0.0f64; 4];
+                for i in 0..n {
+                    if atoms.mask[i] & bit != 0 {
+                        for d in 0..3 {
+                            sum[d] += atoms.f[i][d];
+                        }
+                        sum[3] += 1.0;
+                    }
+                }
+                *fsum = [sum[0], sum[1], sum[2]];
+                let ncount = sum[3] as i64;
+                if ncount == 0 {
+                    return;
+                }
+                let mut fave = [0.0; 3];
+                for d in 0..3 {
+                    fave[d] = sum[d] / ncount as f64 + value[d].unwrap_or(0.0);
+                }
+                for i in 0..n {
+                    if atoms.mask[i] & bit != 0 {
+                        for d in 0..3 {
+                            if value[d].is_some() {
+                                atoms.f[i][d] = fave[d];
+                            }
+                        }
+                    }
+                }
+            }
+            FixKind::Gravity { acc, egrav } => {
+                // `disable` is folded into acc = 0 (LAMMPS skips the loop; adding 0 is the same).
+                *egrav = 0.0;
+                for i in 0..n {
+                    if atoms.mask[i] & bit != 0 {
+                        let massone = atoms.rmass[i];
+                        atoms.f[i][0] += massone * acc[0];
+                        atoms.f[i][1] += massone * acc[1];
+                        atoms.f[i][2] += massone * acc[2];
+                        let x = atoms.x[i];
+                        *egrav -= massone * (acc[0] * x[0] + acc[1] * x[1] + acc[2] * x[2]);
+                    }
+                }
+            }
             FixKind::Viscous { gamma } => {
                 for i in 0..n {
                     if atoms.mask[i] & bit != 0 {
@@ -565,6 +843,9 @@ impl Fix {
                 | FixKind::SetForce { .. }
                 | FixKind::Freeze { .. }
                 | FixKind::Viscous { .. }
+                | FixKind::Gravity { .. }
+                | FixKind::AveForce { .. }
+                | FixKind::WallGran(_)
         )
     }
 
@@ -605,6 +886,8 @@ impl Fix {
                 let vals = match style {
                     MoveStyle::Linear { v } => *v,
                     MoveStyle::Wiggle { amp, .. } => *amp,
+                    // Every component is prescribed.
+                    MoveStyle::Rotate { .. } => return,
                 };
                 for i in 0..n {
                     if atoms.mask[i] & bit == 0 {
@@ -622,12 +905,22 @@ impl Fix {
         }
     }
 
+    /// Global scalar of the fix (`f_ID`), where LAMMPS defines one.
+    pub fn scalar(&self) -> Option<f64> {
+        match &self.kind {
+            FixKind::Gravity { egrav, .. } => Some(*egrav),
+            _ => None,
+        }
+    }
+
     /// Global vector of the fix (`f_ID[i]`, 1-based), where LAMMPS defines one.
     pub fn vector(&self, i: usize) -> Option<f64> {
         match &self.kind {
-            FixKind::SetForce { foriginal, .. } | FixKind::Freeze { foriginal } => {
-                foriginal.get(i.checked_sub(1)?).copied()
-            }
+            FixKind::SetForce { foriginal, .. }
+            | FixKind::Freeze { foriginal }
+            | FixKind::AveForce {
+                fsum: foriginal, ..
+            } => foriginal.get(i.checked_sub(1)?).copied(),
             _ => None,
         }
     }

@@ -112,6 +112,19 @@ impl ForceAccum {
         }
     }
 
+    /// LAMMPS `Pair::virial_fdotr_compute`: Σ over owned + ghost atoms of x_a·f_b.
+    pub fn virial_fdotr(&mut self, p: &Particles) {
+        for i in 0..p.nall() {
+            let (f, x) = (self.f[i], p.x[i]);
+            self.virial[0] += f[0] * x[0];
+            self.virial[1] += f[1] * x[1];
+            self.virial[2] += f[2] * x[2];
+            self.virial[3] += f[1] * x[0];
+            self.virial[4] += f[2] * x[0];
+            self.virial[5] += f[2] * x[1];
+        }
+    }
+
     /// LAMMPS `Pair::ev_tally_xyz` with zero energy.
     #[inline]
     pub fn tally(
@@ -186,12 +199,18 @@ pub struct Comm {
 impl Comm {
     /// `CommBrick::setup` + `borders`: create ghost images of owned (and earlier ghost)
     /// atoms within `cutghost` of periodic faces, dimension by dimension.
-    pub fn borders(&mut self, p: &mut Particles, domain: &Domain, dimension: usize, cutghost: f64) {
+    pub fn borders(
+        &mut self,
+        p: &mut Particles,
+        domain: &Domain,
+        dimension: usize,
+        cutghost: f64,
+    ) -> Result<(), String> {
         self.cutghost = cutghost;
         self.swaps.clear();
         p.truncate(p.nlocal);
         if cutghost <= 0.0 {
-            return;
+            return Ok(());
         }
         for dim in 0..3 {
             // One process: only periodic dimensions exchange with (images of) themselves.
@@ -199,6 +218,12 @@ impl Comm {
                 continue;
             }
             let prd = domain.len(dim);
+            // LAMMPS would stack this many periodic images; beyond a few it is a mistake.
+            if prd.is_nan() || prd <= 0.0 || cutghost / prd > 100.0 {
+                return Err(format!(
+                    "Periodic box length {prd} is far smaller than the ghost cutoff {cutghost}"
+                ));
+            }
             let maxneed = (cutghost / prd) as usize + 1;
             let sublo = domain.lo[dim];
             let subhi = domain.hi[dim];
@@ -241,6 +266,7 @@ impl Comm {
                 });
             }
         }
+        Ok(())
     }
 
     /// `forward_comm`: refresh ghost positions and velocities from their sources.
@@ -539,6 +565,21 @@ impl Bins {
         list: &mut NeighList,
     ) -> Result<(), String> {
         self.bin_atoms(p)?;
+        self.build_from_bins(p, skin, one, list)
+    }
+
+    /// The list from the bins of the last `build` (LAMMPS's occasional lists reuse the
+    /// binning of the last rebuild) with distances from the current positions.
+    pub fn build_from_bins(
+        &self,
+        p: &Particles,
+        skin: f64,
+        one: usize,
+        list: &mut NeighList,
+    ) -> Result<(), String> {
+        if self.atom2bin.len() != p.nall() {
+            return Err("neighbor bins are out of date".into());
+        }
         let nlocal = p.nlocal;
         list.first.clear();
         list.j.clear();
@@ -611,6 +652,66 @@ impl Bins {
             list.first.push(list.j.len());
         }
         Ok(())
+    }
+}
+
+impl Bins {
+    /// `compute coord/atom cutoff rc group g2`: for each owned atom in `igroup`, the
+    /// number of other atoms (ghost images included) in `jgroup` with r < rc; also the
+    /// size of LAMMPS's occasional full list (pairs with rsq ≤ `cutneighsq` of the two
+    /// types, table index ti*(ntypes+1)+tj). Needs bins with the full (newton off) stencil.
+    pub fn count_within(
+        &mut self,
+        p: &Particles,
+        rc: f64,
+        igroup: u32,
+        jgroup: u32,
+        cutneighsq: &[f64],
+        ntypes: usize,
+    ) -> Result<(Vec<f64>, usize), String> {
+        if self.half_stencil {
+            return Err("count_within needs a full stencil".into());
+        }
+        self.bin_atoms(p)?;
+        let cutsq = rc * rc;
+        let nb = self.binhead.len() as i32;
+        let mut out = vec![0.0; p.nlocal];
+        let mut full = 0usize;
+        for (i, o) in out.iter_mut().enumerate() {
+            let xi = p.x[i];
+            let ti = p.type_[i];
+            let in_group = p.mask[i] & igroup != 0;
+            let mut n = 0u64;
+            for &s in &self.stencil {
+                let b = self.atom2bin[i] + s;
+                if b < 0 || b >= nb {
+                    continue;
+                }
+                let mut j = self.binhead[b as usize];
+                while j >= 0 {
+                    let ju = j as usize;
+                    if ju != i {
+                        let dx = xi[0] - p.x[ju][0];
+                        let dy = xi[1] - p.x[ju][1];
+                        let dz = xi[2] - p.x[ju][2];
+                        let rsq = dx * dx + dy * dy + dz * dz;
+                        let cn = cutneighsq
+                            .get(ti * (ntypes + 1) + p.type_[ju])
+                            .copied()
+                            .unwrap_or(0.0);
+                        if rsq <= cn {
+                            full += 1;
+                        }
+                        if in_group && p.mask[ju] & jgroup != 0 && rsq < cutsq {
+                            n += 1;
+                        }
+                    }
+                    j = self.next[ju];
+                }
+            }
+            *o = n as f64;
+        }
+        Ok((out, full))
     }
 }
 
