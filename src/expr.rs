@@ -322,11 +322,10 @@ pub struct Evaluator<'a> {
     pub vars: &'a mut Variables,
     pub ctx: &'a mut dyn EvalContext,
     pub mode: Mode,
-    /// Nesting depth, to stop runaway recursion through parentheses.
-    depth: usize,
 }
 
-const MAX_DEPTH: usize = 200;
+/// Nesting allowed in the `if` test (parentheses).
+const MAX_DEPTH: usize = 128;
 
 /// Evaluate `formula`. Errors carry LAMMPS's wording (without the variable-name prefix).
 pub fn evaluate(
@@ -335,12 +334,7 @@ pub fn evaluate(
     vars: &mut Variables,
     ctx: &mut dyn EvalContext,
 ) -> Result<Value, String> {
-    let mut ev = Evaluator {
-        vars,
-        ctx,
-        mode,
-        depth: 0,
-    };
+    let mut ev = Evaluator { vars, ctx, mode };
     ev.eval(formula)
 }
 
@@ -485,13 +479,12 @@ impl Evaluator<'_> {
 
     /// Evaluate one formula (or the contents of parentheses / a function argument).
     pub fn eval(&mut self, formula: &str) -> Result<Value, String> {
-        self.depth += 1;
-        if self.depth > MAX_DEPTH {
-            self.depth -= 1;
+        if self.vars.depth >= crate::variables::MAX_DEPTH {
             return Err("Variable formula is nested too deeply".into());
         }
+        self.vars.depth += 1;
         let r = self.eval_inner(formula);
-        self.depth -= 1;
+        self.vars.depth -= 1;
         r
     }
 

@@ -67,7 +67,13 @@ struct Var {
 pub struct Variables {
     vars: Vec<Var>,
     random: Option<RanMars>,
+    /// Nesting of evaluations right now: variables inside variables and parentheses or
+    /// function arguments inside formulas (bounded to keep the stack bounded).
+    pub(crate) depth: usize,
 }
+
+/// Nesting allowed (variables and parentheses together).
+pub(crate) const MAX_DEPTH: usize = 128;
 
 /// Styles LAMMPS has that lmp-rs does not.
 const UNSUPPORTED_STYLES: &[&str] = &[
@@ -423,9 +429,14 @@ impl Variables {
         i: usize,
         f: impl FnOnce(&mut Variables) -> Result<T, String>,
     ) -> Result<T, String> {
+        if self.depth >= MAX_DEPTH {
+            return Err("Variable formula is nested too deeply".into());
+        }
         let name = self.vars[i].name.clone();
         self.vars[i].busy = true;
+        self.depth += 1;
         let r = f(self);
+        self.depth -= 1;
         if let Some(j) = self.find(&name) {
             self.vars[j].busy = false;
         }

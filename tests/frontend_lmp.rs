@@ -152,6 +152,7 @@ decks! {
     deck_include => "in.include",
     deck_print => "in.print",
     deck_format => "in.format",
+    deck_utf8 => "in.utf8",
 }
 
 #[test]

@@ -25,8 +25,8 @@ use crate::expr;
 use crate::variables::{self, format_float, ALL_STYLES};
 use std::io::Write as _;
 use syntax::{
-    read_logical, span_of, split_words, strip_comment, to_string, Ch, Lines, Origin, Quotes,
-    RawWord, Text,
+    ascii_substitute, read_logical, span_of, split_words, strip_comment, to_string, Ch, Lines,
+    Origin, Quotes, RawWord, Text,
 };
 
 /// Commands the interpreter runs itself.
@@ -63,6 +63,8 @@ pub struct InterpOptions {
     /// `jump`s allowed in a row with no `next` and no executor command in between,
     /// before the loop is stopped as infinite.
     pub max_idle_jumps: u64,
+    /// Stop after this many logical lines (a budget for untrusted input; LAMMPS has none).
+    pub max_lines: u64,
 }
 
 impl Default for InterpOptions {
@@ -73,6 +75,7 @@ impl Default for InterpOptions {
             echo_screen: false,
             echo_log: true,
             max_idle_jumps: 1_000_000,
+            max_lines: u64::MAX,
         }
     }
 }
@@ -99,7 +102,16 @@ pub struct Interpreter {
     diagnostics: Vec<Diagnostic>,
     idle_jumps: u64,
     exit_status: Option<i32>,
+    /// The non-ASCII warning was printed (LAMMPS prints it once).
+    utf8_warned: bool,
+    /// Logical lines processed so far (for `max_lines`).
+    lines_run: u64,
+    /// Nesting of `if` commands run from `if` commands.
+    if_depth: usize,
 }
+
+/// Nested `if` commands allowed (a string variable can make `if` run itself).
+const MAX_IF_DEPTH: usize = 64;
 
 /// The span of a whole first physical line, for commands that have no better place.
 fn line_span(t: &[Ch]) -> Span {
@@ -140,6 +152,9 @@ impl Interpreter {
             diagnostics: Vec::new(),
             idle_jumps: 0,
             exit_status: None,
+            utf8_warned: false,
+            lines_run: 0,
+            if_depth: 0,
         }
     }
 
@@ -252,7 +267,9 @@ impl Interpreter {
                 Ok(Flow::Continue) => {}
                 Ok(Flow::Stop) => return Ok(Flow::Stop),
                 Err(d) => {
-                    if self.opts.check && !d.message.starts_with("Infinite loop") {
+                    let fatal = d.message.starts_with("Infinite loop")
+                        || d.message.starts_with("Input stopped after");
+                    if self.opts.check && !fatal {
                         self.diagnostics.push(d);
                     } else {
                         return Err(d);
@@ -276,7 +293,25 @@ impl Interpreter {
         exec: &mut dyn Executor,
     ) -> Result<Flow, Diagnostic> {
         let lspan = line_span(&line);
+        self.lines_run += 1;
+        if self.lines_run > self.opts.max_lines {
+            return Err(Diagnostic::error_at(
+                lspan,
+                format!(
+                    "Input stopped after {} lines (line budget)",
+                    self.opts.max_lines
+                ),
+            ));
+        }
         strip_comment(&mut line);
+        if ascii_substitute(&mut line) && !self.utf8_warned {
+            self.utf8_warned = true;
+            // Worded (and located) exactly as lmp prints it.
+            self.env.out.message(
+                "WARNING: Detected non-ASCII characters in input. Will try to continue by \
+                 replacing with ASCII equivalents where known. (src/input.cpp:431)",
+            );
+        }
         let source_text = to_string(&line);
         if self.label.is_none() {
             line = self.substitute(&line, true, exec)?;
@@ -644,12 +679,19 @@ impl Interpreter {
                         return Err(Diagnostic::error_at(w.span(nspan), "Illegal if command"));
                     }
                 }
+                if self.if_depth >= MAX_IF_DEPTH {
+                    return Err(Diagnostic::error_at(nspan, "if commands nested too deeply"));
+                }
+                self.if_depth += 1;
+                let mut flow = Ok(Flow::Continue);
                 for w in &args[first..last] {
-                    if self.one(w.chars.clone(), exec)? == Flow::Stop {
-                        return Ok(Flow::Stop);
+                    flow = self.one(w.chars.clone(), exec);
+                    if flow != Ok(Flow::Continue) {
+                        break;
                     }
                 }
-                return Ok(Flow::Continue);
+                self.if_depth -= 1;
+                return flow;
             }
             if iarg >= n {
                 return Ok(Flow::Continue);

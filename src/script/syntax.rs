@@ -141,6 +141,39 @@ pub fn read_logical(src: &Lines, pos: &mut usize) -> Option<Text> {
     }
 }
 
+/// The ASCII character LAMMPS 2021 substitutes for a Unicode look-alike (non-breaking
+/// and other spaces, typographic quotes, minus and plus signs, byte-order mark).
+pub fn ascii_equivalent(c: char) -> Option<char> {
+    Some(match c {
+        '\u{00a0}'
+        | '\u{2000}'..='\u{200b}'
+        | '\u{202f}'
+        | '\u{2060}'
+        | '\u{2063}'
+        | '\u{feff}' => ' ',
+        '\u{02d6}' | '\u{2064}' => '+',
+        '\u{02d7}' | '\u{2212}' => '-',
+        '\u{2018}' | '\u{2019}' => '\'',
+        '\u{201c}' | '\u{201d}' => '"',
+        _ => return None,
+    })
+}
+
+/// Replace known Unicode look-alikes by ASCII; returns whether the text had any
+/// non-ASCII character (LAMMPS then warns once).
+pub fn ascii_substitute(t: &mut [Ch]) -> bool {
+    let mut any = false;
+    for ch in t.iter_mut() {
+        if !ch.c.is_ascii() {
+            any = true;
+            if let Some(a) = ascii_equivalent(ch.c) {
+                ch.c = a;
+            }
+        }
+    }
+    any
+}
+
 /// Tracks LAMMPS's quote state while scanning a line left to right.
 #[derive(Default)]
 pub struct Quotes {
