@@ -55,7 +55,12 @@ fn error_decks() {
             vars: Variables::default(),
             out,
         };
-        let mut interp = Interpreter::new(env, InterpOptions::default());
+        // `# max-idle-jumps: N` shortens the infinite-loop deck (the default is a million).
+        let mut opts = InterpOptions::default();
+        if let Some(n) = header(&text, "# max-idle-jumps:") {
+            opts.max_idle_jumps = n.parse().expect("max-idle-jumps");
+        }
+        let mut interp = Interpreter::new(env, opts);
         let err = interp
             .run_file(&rel, &mut NoSimulation)
             .expect_err("the deck must fail");

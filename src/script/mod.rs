@@ -138,6 +138,38 @@ fn io_reason(e: &std::io::Error) -> String {
     }
 }
 
+/// "Did you mean" for an unknown thermo keyword or function in a formula.
+fn formula_hint(d: Diagnostic) -> Diagnostic {
+    if d.help.is_some() {
+        return d;
+    }
+    let quoted = |m: &str| {
+        m.split('\'')
+            .nth(1)
+            .map(|w| w.trim_end_matches("()").to_string())
+    };
+    let msg = d.message.clone();
+    let (word, pool): (Option<String>, Vec<&str>) = if msg.contains("Invalid thermo keyword") {
+        let mut pool: Vec<&str> = expr::THERMO_KEYWORDS.to_vec();
+        pool.extend(["PI", "version", "yes", "no", "on", "off", "true", "false"]);
+        (quoted(&msg), pool)
+    } else if msg.contains("Invalid math/group/special function") {
+        let mut pool: Vec<&str> = expr::MATH_FUNCTIONS.to_vec();
+        pool.extend(expr::GROUP_FUNCTIONS);
+        pool.extend(expr::SPECIAL_FUNCTIONS);
+        (quoted(&msg), pool)
+    } else {
+        (None, Vec::new())
+    };
+    // Only names with the same first letter: short names are otherwise all "near".
+    let first = word.as_deref().and_then(|w| w.chars().next());
+    let pool = pool.into_iter().filter(|p| p.chars().next() == first);
+    match word.as_deref().and_then(|w| suggest(w, pool)) {
+        Some(s) => d.with_help(format!("did you mean `{s}`?")),
+        None => d,
+    }
+}
+
 impl Interpreter {
     pub fn new(env: Env, opts: InterpOptions) -> Self {
         Interpreter {
@@ -451,8 +483,10 @@ impl Interpreter {
         }
     }
 
-    /// For an error inside a variable's formula, say where that variable was defined.
+    /// For an error inside a variable's formula, say where that variable was defined, or
+    /// suggest the name that was probably meant.
     fn with_definition(&self, d: Diagnostic) -> Diagnostic {
+        let d = formula_hint(d);
         let Some(rest) = d.message.strip_prefix("Variable ") else {
             return d;
         };
@@ -720,7 +754,17 @@ impl Interpreter {
                 format!("Cannot open input script {path}: {}", io_reason(&e)),
             )
         })?;
-        let file: FileId = self.sources.add(path, text.as_str());
+        // A file read again (a loop over `include`, `jump file`) keeps one copy.
+        let known = self
+            .sources
+            .files
+            .iter()
+            .position(|f| f.path == path && f.text == text)
+            .and_then(|k| FileId::try_from(k).ok());
+        let file: FileId = match known {
+            Some(k) => k,
+            None => self.sources.add(path, text.as_str()),
+        };
         Ok(Lines::new(file, &text))
     }
 
