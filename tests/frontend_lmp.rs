@@ -153,6 +153,7 @@ decks! {
     deck_print => "in.print",
     deck_format => "in.format",
     deck_utf8 => "in.utf8",
+    deck_edge => "in.edge",
 }
 
 #[test]

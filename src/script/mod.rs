@@ -17,16 +17,16 @@
 //! assert_eq!(String::from_utf8(screen.lock().unwrap().clone()).unwrap(), "a = 64\n");
 //! ```
 
+pub mod subst;
 pub mod syntax;
 
 use crate::command::{Command, Env, EvalContext, Executor, Flow, Word};
 use crate::diag::{suggest, Diagnostic, FileId, SourceMap, Span};
 use crate::expr;
-use crate::variables::{self, format_float, ALL_STYLES};
+use crate::variables::{self, ALL_STYLES};
 use std::io::Write as _;
 use syntax::{
-    ascii_substitute, read_logical, span_of, split_words, strip_comment, to_string, Ch, Lines,
-    Origin, Quotes, RawWord, Text,
+    ascii_substitute, read_logical, split_words, strip_comment, to_string, Ch, Lines, RawWord, Text,
 };
 
 /// Commands the interpreter runs itself.
@@ -378,109 +378,26 @@ impl Interpreter {
         d
     }
 
-    /// `$x`, `${name}`, `$(formula)` and `$(formula:%fmt)` outside quotes.
+    /// `$x`, `${name}`, `$(formula)` and `$(formula:%fmt)` outside quotes; with `echo`,
+    /// every step is echoed as LAMMPS does.
     fn substitute(
         &mut self,
         t: &[Ch],
         echo: bool,
         exec: &mut dyn Executor,
     ) -> Result<Text, Diagnostic> {
-        let mut out: Text = Vec::with_capacity(t.len());
-        let mut q = Quotes::default();
-        let mut i = 0;
-        while i < t.len() {
-            if t[i].c == '$' && q.flag == 0 {
-                let next = t.get(i + 1).map(|c| c.c);
-                let (value, end) = match next {
-                    Some('{') => {
-                        let close = t[i + 2..].iter().position(|c| c.c == '}');
-                        let Some(k) = close else {
-                            return Err(Diagnostic::error_at(
-                                span_of(&t[i..]).unwrap_or_default(),
-                                "Invalid variable name",
-                            ));
-                        };
-                        let end = i + 2 + k + 1;
-                        let name = to_string(&t[i + 2..end - 1]);
-                        (self.retrieve(&name, &t[i..end], exec)?, end)
-                    }
-                    Some('(') => {
-                        let mut level = 0i32;
-                        let mut j = i + 2;
-                        while j < t.len() && !(t[j].c == ')' && level == 0) {
-                            match t[j].c {
-                                '(' => level += 1,
-                                ')' => level -= 1,
-                                _ => {}
-                            }
-                            j += 1;
-                        }
-                        if j >= t.len() {
-                            return Err(Diagnostic::error_at(
-                                span_of(&t[i..]).unwrap_or_default(),
-                                "Invalid immediate variable",
-                            ));
-                        }
-                        let end = j + 1;
-                        let reference = &t[i..end];
-                        (
-                            self.immediate(&to_string(&t[i + 2..j]), reference, exec)?,
-                            end,
-                        )
-                    }
-                    _ => {
-                        let end = (i + 2).min(t.len());
-                        let name = next.map(String::from).unwrap_or_default();
-                        (self.retrieve(&name, &t[i..end], exec)?, end)
-                    }
-                };
-                let o = span_of(&t[i..end]).map_or(t[i].o, |s| Origin {
-                    file: s.file,
-                    line: s.line,
-                    col: s.col,
-                    len: s.len,
-                });
-                out.extend(value.chars().map(|c| Ch { c, o }));
-                i = end;
-                if echo {
-                    let progress = format!("{}{}", to_string(&out), to_string(&t[i..]));
-                    self.echo(&progress);
-                }
-                continue;
-            }
-            let extra = q.step(t, i);
-            for k in 0..=extra {
-                if let Some(c) = t.get(i + k) {
-                    out.push(*c);
-                }
-            }
-            i += extra + 1;
-        }
-        Ok(out)
-    }
-
-    fn retrieve(
-        &mut self,
-        name: &str,
-        reference: &[Ch],
-        exec: &mut dyn Executor,
-    ) -> Result<String, Diagnostic> {
-        let span = span_of(reference).unwrap_or_default();
+        let (echo_screen, echo_log) = (self.echo_screen && echo, self.echo_log && echo);
+        let Env { vars, out } = &mut self.env;
         let ctx: &mut dyn EvalContext = exec;
-        match self.env.vars.retrieve(name, ctx) {
-            Ok(Some(v)) => Ok(v),
-            Ok(None) => {
-                let mut d =
-                    Diagnostic::error_at(span, format!("Substitution for illegal variable {name}"));
-                if let Some(s) = suggest(name, self.env.vars.names().collect::<Vec<_>>()) {
-                    d = d.with_help(format!("did you mean `{s}`?"));
-                } else if self.env.vars.is_atom_style(name) {
-                    d = d.with_help("atom-style variables have no single value to substitute");
-                }
-                Ok(Err(d)?)
+        let mut on_step = |line: &str| {
+            if echo_screen {
+                out.screen_line(line);
             }
-            Err(e) => Err(self.with_definition(Diagnostic::error_at(span, e))),
-        }
+            if echo_log {
+                out.log_line(line);
+            }
+        };
+        subst::substitute(t, vars, ctx, &mut on_step).map_err(|d| self.with_definition(d))
     }
 
     /// For an error inside a variable's formula, say where that variable was defined, or
@@ -503,41 +420,6 @@ impl Interpreter {
             }
             _ => d,
         }
-    }
-
-    fn immediate(
-        &mut self,
-        inner: &str,
-        reference: &[Ch],
-        exec: &mut dyn Executor,
-    ) -> Result<String, Diagnostic> {
-        let span = span_of(reference).unwrap_or_default();
-        let (formula, fmt) = match inner.rfind(':') {
-            Some(k) if inner[k + 1..].starts_with('%') => (&inner[..k], &inner[k + 1..]),
-            _ => (inner, "%.20g"),
-        };
-        if !expr::valid_float_format(fmt) {
-            return Err(Diagnostic::error_at(
-                span,
-                "Incorrect conversion in format string",
-            ));
-        }
-        let ctx: &mut dyn EvalContext = exec;
-        let x = self
-            .env
-            .vars
-            .evaluate_immediate(formula, ctx)
-            .map_err(|e| self.with_definition(Diagnostic::error_at(span, e)))?;
-        let mut s = format_float(fmt, x).map_err(|e| Diagnostic::error_at(span, e))?;
-        // LAMMPS formats into a 256-byte buffer.
-        if s.len() > 255 {
-            let mut k = 255;
-            while !s.is_char_boundary(k) {
-                k -= 1;
-            }
-            s.truncate(k);
-        }
-        Ok(s)
     }
 
     fn execute(

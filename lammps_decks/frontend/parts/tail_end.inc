@@ -1,0 +1,1 @@
+print "tail_end read after the deck"
