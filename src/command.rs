@@ -104,7 +104,9 @@ pub trait EvalContext {
 
     /// A per-atom vector in local atom order for atom-style formulas: atom vectors
     /// (`x`, `vx`, `fx`, `mass`, `type`, `id`, ...) and per-atom `c_ID`, `c_ID[i]`,
-    /// `f_ID`, `f_ID[i]`. `None` when `name` is not a per-atom quantity.
+    /// `f_ID`, `f_ID[i]`, and the masks `gmask(GROUP)`, `rmask(REGION)`,
+    /// `grmask(GROUP,REGION)` (1 or 0 per atom). `None` when `name` is not a per-atom
+    /// quantity.
     fn per_atom(&mut self, name: &str) -> Option<Result<Vec<f64>, String>> {
         let _ = name;
         None

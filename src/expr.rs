@@ -751,6 +751,22 @@ impl Evaluator<'_> {
                 .group_function(word, group, rest)
                 .map(Value::Scalar);
         }
+        if matches!(word, "gmask" | "rmask" | "grmask") {
+            // Per-atom masks: the resolver provides them as `gmask(group)` etc.
+            if self.mode == Mode::Equal {
+                let mut cap = word.to_string();
+                cap[..1].make_ascii_uppercase();
+                return Err(format!("{cap} function in equal-style variable formula"));
+            }
+            let parts = split_args(contents)?;
+            let name = format!("{word}({})", parts.join(","));
+            return match self.ctx.per_atom(&name) {
+                Some(r) => r.map(Value::PerAtom),
+                None => Err(format!(
+                    "Invalid special function {word}() in variable formula"
+                )),
+            };
+        }
         if SPECIAL_FUNCTIONS.contains(&word) {
             let parts = split_args(contents)?;
             return self.special_function(word, &parts).map(Value::Scalar);
@@ -1422,6 +1438,10 @@ mod tests {
             .unwrap_err()
             .contains("Invalid variable reference v_nope"));
         assert!(ev("ramp(0,1)").unwrap_err().contains("between runs"));
+        assert_eq!(
+            ev("gmask(all)"),
+            Err("Gmask function in equal-style variable formula".into())
+        );
     }
 
     #[test]

@@ -914,6 +914,18 @@ impl Interpreter {
                 if let Some(s) = suggest(refs[1], ALL_STYLES.iter().copied()) {
                     d = d.with_help(format!("did you mean `{s}`?"));
                 }
+            } else if e == "Illegal variable command"
+                && a.len() > 3
+                && matches!(refs[1], "equal" | "atom" | "string" | "getenv" | "internal")
+            {
+                // The usual cause: a formula with spaces, not quoted.
+                d = Diagnostic::error_at(span_at(3), e).with_help(format!(
+                    "{} style takes one value; quote it: variable {} {} \"{}\"",
+                    refs[1],
+                    refs[0],
+                    refs[1],
+                    refs[2..].join(" ")
+                ));
             } else if e.starts_with("Variable name") || e.starts_with("Cannot redefine") {
                 d = Diagnostic::error_at(span_at(0), e);
             } else if e.starts_with("Expected") || e.starts_with("Incorrect") {
