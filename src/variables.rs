@@ -1,8 +1,8 @@
-//! LAMMPS variables of the styles lmp-rs supports: index, loop, string, getenv, format,
-//! equal, atom, internal. world, universe, uloop, file, atomfile, vector and python are
+//! LAMMPS variables of the styles lmp-rs supports: index, loop, string, getenv, file,
+//! format, equal, atom, internal. world, universe, uloop, atomfile, vector and python are
 //! reported as unsupported.
 //!
-//! Redefinition follows LAMMPS 2021: `index`, `loop` and `format` keep an existing
+//! Redefinition follows LAMMPS 2021: `index`, `loop`, `file` and `format` keep an existing
 //! variable (so a command-line `-var` wins over the script); `string`, `equal`, `atom`
 //! and `getenv` replace one of the same style; `internal` keeps its value (LAMMPS 2021
 //! stores the new value in the wrong slot, so a redefinition has no effect: verified
@@ -35,6 +35,24 @@ pub enum Style {
     Equal(String),
     Atom(String),
     Internal(f64),
+    /// `file`: the values still to come (first word of each non-blank line, after
+    /// comments are stripped) and the current one.
+    File {
+        current: String,
+        rest: std::collections::VecDeque<String>,
+    },
+}
+
+/// The values of a file-style variable file, as LAMMPS reads them.
+fn file_values(text: &str) -> std::collections::VecDeque<String> {
+    text.lines()
+        .filter_map(|l| {
+            let l = l.split('#').next().unwrap_or("");
+            l.split([' ', '\t', '\r', '\x0c'])
+                .find(|w| !w.is_empty())
+                .map(str::to_string)
+        })
+        .collect()
 }
 
 impl Style {
@@ -48,6 +66,7 @@ impl Style {
             Style::Equal(_) => "equal",
             Style::Atom(_) => "atom",
             Style::Internal(_) => "internal",
+            Style::File { .. } => "file",
         }
     }
 }
@@ -311,6 +330,24 @@ impl Variables {
                     fmt: args[3].to_string(),
                 }
             }
+            "file" => {
+                if args.len() != 3 {
+                    return illegal();
+                }
+                if existing.is_some() {
+                    return Ok(());
+                }
+                let text = std::fs::read_to_string(args[2]).map_err(|e| {
+                    let why = e.to_string();
+                    let why = why.split(" (os error").next().unwrap_or("").to_string();
+                    format!("Cannot open file variable file {}: {why}", args[2])
+                })?;
+                let mut rest = file_values(&text);
+                let Some(current) = rest.pop_front() else {
+                    return Err("File variable could not read value".into());
+                };
+                Style::File { current, rest }
+            }
             s if UNSUPPORTED_STYLES.contains(&s) => {
                 if existing.is_some()
                     && matches!(s, "world" | "universe" | "uloop" | "file" | "atomfile")
@@ -360,7 +397,7 @@ impl Variables {
             }
         }
         let _ = first;
-        if !matches!(first_style, Some("index" | "loop")) {
+        if !matches!(first_style, Some("index" | "loop" | "file")) {
             return Err("Invalid variable style with next command".into());
         }
         let mut exhausted = false;
@@ -375,6 +412,13 @@ impl Variables {
                     *current += 1;
                     *current > *last
                 }
+                Style::File { current, rest } => match rest.pop_front() {
+                    Some(v) => {
+                        *current = v;
+                        false
+                    }
+                    None => true,
+                },
                 _ => false,
             };
             if done {
@@ -404,6 +448,7 @@ impl Variables {
             Style::Index { values, which } => values.get(which).cloned(),
             Style::Loop { current, pad, .. } => Some(format!("{current:0pad$}")),
             Style::Str(s) => Some(s),
+            Style::File { current, .. } => Some(current),
             Style::Getenv(var) => Some(std::env::var(&var).unwrap_or_default()),
             Style::Internal(x) => Some(fmt15(x)),
             Style::Atom(_) => None,

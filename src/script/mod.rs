@@ -268,6 +268,33 @@ impl Interpreter {
         r
     }
 
+    /// Run one command line given as text (LAMMPS's `Input::one`, as `run every` and
+    /// `fix print`-like callers need): echoed, substituted and executed. `name` labels it
+    /// in diagnostics.
+    pub fn run_line(
+        &mut self,
+        name: &str,
+        line: &str,
+        exec: &mut dyn Executor,
+    ) -> Result<Flow, Diagnostic> {
+        let file = self.sources.add(name, line);
+        let text: Text = line
+            .chars()
+            .take_while(|&c| c != '\n')
+            .enumerate()
+            .map(|(k, c)| Ch {
+                c,
+                o: syntax::Origin {
+                    file,
+                    line: 1,
+                    col: k as u32 + 1,
+                    len: 1,
+                },
+            })
+            .collect();
+        self.one(text, exec)
+    }
+
     fn echo(&mut self, s: &str) {
         if self.echo_screen {
             self.env.out.screen_line(s);

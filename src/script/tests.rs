@@ -404,3 +404,23 @@ fn missing_input_file_is_reported() {
         "Cannot open input script /nonexistent/in.deck: No such file or directory"
     );
 }
+
+#[test]
+fn run_line_runs_one_command() {
+    let (mut it, screen) = interp(InterpOptions::default());
+    let mut rec = Recorder::default();
+    it.run_str("in.x", "variable n equal 4\n", &mut rec)
+        .unwrap();
+    it.run_line("run every", "print \"n=${n}\" # c", &mut rec)
+        .unwrap();
+    it.run_line("run every", "fix 1 all move ${n}", &mut rec)
+        .unwrap();
+    assert_eq!(screen_text(&screen), "n=4\n");
+    assert_eq!(rec.seen[0].text, "fix 1 all move 4");
+    let e = it.run_line("cmd", "print ${zz}", &mut rec).unwrap_err();
+    assert!(
+        it.sources().render(&e).contains("--> cmd:1:7"),
+        "{}",
+        it.sources().render(&e)
+    );
+}
