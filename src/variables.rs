@@ -41,6 +41,19 @@ pub enum Style {
         current: String,
         rest: std::collections::VecDeque<String>,
     },
+    /// `world` with one partition: its single value.
+    World(String),
+    /// `universe` with one partition.
+    Universe {
+        values: Vec<String>,
+        which: usize,
+    },
+    /// `uloop N [pad]` with one partition: the value is `which + 1`.
+    Uloop {
+        count: i64,
+        which: i64,
+        pad: usize,
+    },
 }
 
 /// The values of a file-style variable file, as LAMMPS reads them.
@@ -55,6 +68,22 @@ fn file_values(text: &str) -> std::collections::VecDeque<String> {
         .collect()
 }
 
+/// What `next` did.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct NextOutcome {
+    pub exhausted: bool,
+    pub message: Option<String>,
+}
+
+/// How many values a universe/uloop variable has (0 for other styles).
+fn universe_count(s: &Style) -> i64 {
+    match s {
+        Style::Universe { values, .. } => values.len() as i64,
+        Style::Uloop { count, .. } => *count,
+        _ => 0,
+    }
+}
+
 impl Style {
     pub fn name(&self) -> &'static str {
         match self {
@@ -67,6 +96,9 @@ impl Style {
             Style::Atom(_) => "atom",
             Style::Internal(_) => "internal",
             Style::File { .. } => "file",
+            Style::World(_) => "world",
+            Style::Universe { .. } => "universe",
+            Style::Uloop { .. } => "uloop",
         }
     }
 }
@@ -86,6 +118,9 @@ struct Var {
 pub struct Variables {
     vars: Vec<Var>,
     random: Option<RanMars>,
+    /// The shared counter of universe/uloop variables (LAMMPS keeps it in the file
+    /// tmp.lammps.variable; with one partition it restarts at 1 at each definition).
+    universe_next: i64,
     /// Nesting of evaluations right now: variables inside variables and parentheses or
     /// function arguments inside formulas (bounded to keep the stack bounded).
     pub(crate) depth: usize,
@@ -330,6 +365,64 @@ impl Variables {
                     fmt: args[3].to_string(),
                 }
             }
+            "world" => {
+                if args.len() < 3 {
+                    return illegal();
+                }
+                if existing.is_some() {
+                    return Ok(());
+                }
+                // lmp-rs runs one partition.
+                if args.len() != 3 {
+                    return Err("World variable count doesn't match # of partitions".into());
+                }
+                Style::World(args[2].to_string())
+            }
+            "universe" | "uloop" => {
+                let st = if style == "universe" {
+                    if args.len() < 3 {
+                        return illegal();
+                    }
+                    if existing.is_some() {
+                        return Ok(());
+                    }
+                    Style::Universe {
+                        values: args[2..].iter().map(|s| s.to_string()).collect(),
+                        which: 0,
+                    }
+                } else {
+                    if args.len() < 3 || args.len() > 4 || (args.len() == 4 && args[3] != "pad") {
+                        return illegal();
+                    }
+                    if existing.is_some() {
+                        return Ok(());
+                    }
+                    let count = inumeric(args[2])?;
+                    let pad = if args.len() == 4 {
+                        count.to_string().len()
+                    } else {
+                        0
+                    };
+                    Style::Uloop {
+                        count,
+                        which: 0,
+                        pad,
+                    }
+                };
+                let n = universe_count(&st);
+                if n < 1 {
+                    return Err("Universe/uloop variable count < # of partitions".into());
+                }
+                self.universe_next = 1;
+                let mismatch = self.vars.iter().any(|v| {
+                    let m = universe_count(&v.style);
+                    m > 0 && m != n
+                });
+                if mismatch {
+                    return Err("All universe/uloop variables must have same # of values".into());
+                }
+                st
+            }
             "file" => {
                 if args.len() != 3 {
                     return illegal();
@@ -380,25 +473,64 @@ impl Variables {
         self.define(&args)
     }
 
-    /// The `next` command. Returns true when a variable was exhausted (it is then
-    /// deleted, and LAMMPS skips the next `jump`).
-    pub fn next(&mut self, names: &[&str]) -> Result<bool, String> {
-        let Some(first) = names.first() else {
+    /// The `next` command. `exhausted` when a variable ran out (it is then deleted, and
+    /// LAMMPS skips the next `jump`); `message` is a line LAMMPS prints (universe styles).
+    pub fn next(&mut self, names: &[&str]) -> Result<NextOutcome, String> {
+        if names.is_empty() {
             return Err("Illegal next command".into());
-        };
+        }
+        let universal = |s: &str| s == "universe" || s == "uloop";
         let mut first_style = None;
         for n in names {
             let Some(i) = self.find(n) else {
                 return Err(format!("Invalid variable '{n}' in next command"));
             };
             let s = self.vars[i].style.name();
-            if *first_style.get_or_insert(s) != s {
+            let f = *first_style.get_or_insert(s);
+            if f != s && !(universal(f) && universal(s)) {
                 return Err("All variables in next command must have same style".into());
             }
         }
-        let _ = first;
-        if !matches!(first_style, Some("index" | "loop" | "file")) {
+        let Some(style) = first_style else {
+            return Err("Illegal next command".into());
+        };
+        if !matches!(style, "index" | "loop" | "file" | "universe" | "uloop") {
             return Err("Invalid variable style with next command".into());
+        }
+        let mut out = NextOutcome::default();
+        if universal(style) {
+            if self
+                .vars
+                .iter()
+                .any(|v| universal(v.style.name()) && !names.contains(&v.name.as_str()))
+            {
+                return Err("Next command must list all universe and uloop variables".into());
+            }
+            let index = self.universe_next;
+            self.universe_next += 1;
+            out.message = Some(format!(
+                "Increment via next: value {} on partition 0",
+                index + 1
+            ));
+            for n in names {
+                let Some(i) = self.find(n) else { continue };
+                let done = match &mut self.vars[i].style {
+                    Style::Universe { values, which } => {
+                        *which = usize::try_from(index).unwrap_or(usize::MAX);
+                        *which >= values.len()
+                    }
+                    Style::Uloop { count, which, .. } => {
+                        *which = index;
+                        *which >= *count
+                    }
+                    _ => false,
+                };
+                if done {
+                    out.exhausted = true;
+                    self.vars.remove(i);
+                }
+            }
+            return Ok(out);
         }
         let mut exhausted = false;
         for n in names {
@@ -426,7 +558,8 @@ impl Variables {
                 self.vars.remove(i);
             }
         }
-        Ok(exhausted)
+        out.exhausted = exhausted;
+        Ok(out)
     }
 
     /// The text `${name}` substitutes; `Ok(None)` when there is no such variable or it
@@ -449,6 +582,9 @@ impl Variables {
             Style::Loop { current, pad, .. } => Some(format!("{current:0pad$}")),
             Style::Str(s) => Some(s),
             Style::File { current, .. } => Some(current),
+            Style::World(v) => Some(v),
+            Style::Universe { values, which } => values.get(which).cloned(),
+            Style::Uloop { which, pad, .. } => Some(format!("{:0pad$}", which + 1)),
             Style::Getenv(var) => Some(std::env::var(&var).unwrap_or_default()),
             Style::Internal(x) => Some(fmt15(x)),
             Style::Atom(_) => None,
@@ -580,10 +716,10 @@ mod tests {
         def(&mut v, "n loop 8 10 pad").unwrap();
         let mut ctx = NoSimulation;
         assert_eq!(v.retrieve("n", &mut ctx).unwrap().as_deref(), Some("08"));
-        assert_eq!(v.next(&["n"]), Ok(false));
-        assert_eq!(v.next(&["n"]), Ok(false));
+        assert!(!v.next(&["n"]).unwrap().exhausted);
+        assert!(!v.next(&["n"]).unwrap().exhausted);
         assert_eq!(v.retrieve("n", &mut ctx).unwrap().as_deref(), Some("10"));
-        assert_eq!(v.next(&["n"]), Ok(true));
+        assert!(v.next(&["n"]).unwrap().exhausted);
         assert!(!v.exists("n"));
     }
 
@@ -621,9 +757,16 @@ mod tests {
         assert!(def(&mut v, "f format a %d")
             .unwrap_err()
             .contains("Incorrect conversion"));
-        assert!(def(&mut v, "w world a")
+        assert!(def(&mut v, "w vector 1")
             .unwrap_err()
             .contains("not supported"));
+        assert!(def(&mut v, "w world a b")
+            .unwrap_err()
+            .contains("partitions"));
+        def(&mut v, "u universe a b").unwrap();
+        assert!(def(&mut v, "l uloop 3")
+            .unwrap_err()
+            .contains("same # of values"));
         assert_eq!(
             def(&mut v, "x bogus 1"),
             Err("Illegal variable command".into())

@@ -54,7 +54,17 @@ fn lmp_lines(deck: &str, vars: &[(String, Vec<String>)], echo: &str) -> Vec<Stri
          the front-end comparison tests"
     );
     let mut cmd = Command::new(LMP);
-    cmd.args(["-in", deck, "-log", "none", "-echo", echo]);
+    // `# lmp-cwd: temp`: run lmp in a fresh directory (for decks whose lmp side effects,
+    // like the universe-variable lock file, would collide between concurrent runs).
+    let text = std::fs::read_to_string(deck).unwrap_or_default();
+    let tmp = tempfile::tempdir().expect("tempdir");
+    if text.lines().any(|l| l.trim() == "# lmp-cwd: temp") {
+        let abs = std::fs::canonicalize(deck).expect("deck path");
+        cmd.current_dir(tmp.path()).arg("-in").arg(abs);
+    } else {
+        cmd.args(["-in", deck]);
+    }
+    cmd.args(["-log", "none", "-echo", echo]);
     for (name, vals) in vars {
         cmd.arg("-var").arg(name).args(vals);
     }
@@ -154,6 +164,7 @@ decks! {
     deck_format => "in.format",
     deck_utf8 => "in.utf8",
     deck_edge => "in.edge",
+    deck_universe => "in.universe",
 }
 
 #[test]

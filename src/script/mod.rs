@@ -530,7 +530,7 @@ impl Interpreter {
             }
             "next" => {
                 let names: Vec<&str> = a.iter().map(String::as_str).collect();
-                let exhausted = self.env.vars.next(&names).map_err(|e| {
+                let outcome = self.env.vars.next(&names).map_err(|e| {
                     let k = a
                         .iter()
                         .position(|n| e.contains(&format!("'{n}'")))
@@ -538,7 +538,10 @@ impl Interpreter {
                     Diagnostic::error_at(if a.is_empty() { nspan } else { aspan(k) }, e)
                 })?;
                 self.idle_jumps = 0;
-                if exhausted {
+                if let Some(m) = &outcome.message {
+                    self.env.out.message(m);
+                }
+                if outcome.exhausted {
                     self.jump_skip = true;
                 }
                 Ok(Flow::Continue)
@@ -955,6 +958,8 @@ impl Interpreter {
                 ));
             } else if e.starts_with("Variable name") || e.starts_with("Cannot redefine") {
                 d = Diagnostic::error_at(span_at(0), e);
+            } else if e.starts_with("Cannot open") {
+                d = Diagnostic::error_at(span_at(2), e);
             } else if e.starts_with("Expected") || e.starts_with("Incorrect") {
                 d = Diagnostic::error_at(span_at(a.len().saturating_sub(1)), e);
             } else if a.len() >= 2 {
