@@ -376,6 +376,16 @@ pub fn atof(s: &str) -> f64 {
     }
     let lower = t.to_ascii_lowercase();
     let rest = &lower[end..];
+    // glibc's strtod also reads hexadecimal integers.
+    if let Some(hex) = rest.strip_prefix("0x") {
+        let digits: String = hex.chars().take_while(|c| c.is_ascii_hexdigit()).collect();
+        if !digits.is_empty() {
+            let v = digits.chars().fold(0.0f64, |acc, c| {
+                acc * 16.0 + f64::from(c.to_digit(16).unwrap_or(0))
+            });
+            return if b.first() == Some(&b'-') { -v } else { v };
+        }
+    }
     if rest.starts_with("inf") || rest.starts_with("nan") {
         let v = if rest.starts_with("inf") {
             f64::INFINITY
@@ -1483,5 +1493,7 @@ mod tests {
         assert_eq!(atof("-2e3"), -2000.0);
         assert_eq!(atof("1e"), 1.0);
         assert_eq!(atof("inf"), f64::INFINITY);
+        assert_eq!(atof("0x10"), 16.0);
+        assert_eq!(atof("-0x1F"), -31.0);
     }
 }

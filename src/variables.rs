@@ -737,6 +737,25 @@ mod tests {
     }
 
     #[test]
+    fn deep_nesting_is_an_error_not_a_crash() {
+        let mut v = Variables::default();
+        let mut ctx = NoSimulation;
+        let deep = format!("{}1{}", "(".repeat(500), ")".repeat(500));
+        let e = v.evaluate_immediate(&deep, &mut ctx).unwrap_err();
+        assert!(e.contains("nested too deeply"), "{e}");
+        let ok = format!("{}1{}", "sqrt(".repeat(60), ")".repeat(60));
+        assert_eq!(v.evaluate_immediate(&ok, &mut ctx), Ok(1.0));
+        for k in 0..300 {
+            def(&mut v, &format!("c{k} equal v_c{}+1", k + 1)).unwrap();
+        }
+        def(&mut v, "c300 equal 0").unwrap();
+        let e = v.evaluate_equal("c0", &mut ctx).unwrap_err();
+        assert!(e.contains("nested too deeply"), "{e}");
+        // A chain within the bound works: c250 = 50.
+        assert_eq!(v.evaluate_equal("c250", &mut ctx), Ok(50.0));
+    }
+
+    #[test]
     fn internal_keeps_first_value() {
         let mut v = Variables::default();
         def(&mut v, "i internal 3.5").unwrap();

@@ -54,6 +54,9 @@ fn formula() -> impl Strategy<Value = String> {
             Just("count(all)".to_string()),
             Just("PI".to_string()),
             Just("step".to_string()),
+            Just("\u{e9}".to_string()),
+            Just("\u{a0}".to_string()),
+            Just("$".to_string()),
         ],
         0..30,
     )
