@@ -777,7 +777,8 @@ impl Interpreter {
                     None => d,
                 }
             };
-            if i + 1 >= a.len() {
+            let keyword = matches!(a[i].as_str(), "file" | "append" | "screen" | "universe");
+            if keyword && i + 1 >= a.len() {
                 return Err(bad(Some(format!("`{}` needs a value", a[i]))));
             }
             match a[i].as_str() {
@@ -817,8 +818,11 @@ impl Interpreter {
                 }
                 other => {
                     let help = suggest(other, ["file", "append", "screen", "universe"])
-                        .map(|s| format!("did you mean `{s}`?"));
-                    return Err(bad(help));
+                        .map(|s| format!("did you mean `{s}`?"))
+                        .unwrap_or_else(|| {
+                            "print takes one text argument: quote text with spaces".into()
+                        });
+                    return Err(bad(Some(help)));
                 }
             }
             i += 2;
