@@ -108,6 +108,8 @@ pub struct Interpreter {
     lines_run: u64,
     /// Nesting of `if` commands run from `if` commands.
     if_depth: usize,
+    /// Variables whose definition failed (check mode does not report their later use).
+    failed_vars: Vec<String>,
 }
 
 /// Nested `if` commands allowed (a string variable can make `if` run itself).
@@ -187,6 +189,7 @@ impl Interpreter {
             utf8_warned: false,
             lines_run: 0,
             if_depth: 0,
+            failed_vars: Vec::new(),
         }
     }
 
@@ -329,12 +332,24 @@ impl Interpreter {
                     let fatal = d.message.starts_with("Infinite loop")
                         || d.message.starts_with("Input stopped after");
                     if self.opts.check && !fatal {
-                        self.diagnostics.push(d);
+                        self.record(d);
                     } else {
                         return Err(d);
                     }
                 }
             }
+        }
+    }
+
+    /// Check mode: keep a diagnostic unless it repeats one already kept (a loop runs the
+    /// same line again) or follows from a variable whose definition already failed.
+    fn record(&mut self, d: Diagnostic) {
+        let cascade = d
+            .message
+            .strip_prefix("Substitution for illegal variable ")
+            .is_some_and(|n| self.failed_vars.iter().any(|f| f == n));
+        if !cascade && !self.diagnostics.contains(&d) {
+            self.diagnostics.push(d);
         }
     }
 
@@ -933,6 +948,13 @@ impl Interpreter {
         let refs: Vec<&str> = a.iter().map(String::as_str).collect();
         let existed = refs.first().is_some_and(|n| self.env.vars.exists(n));
         let defined = self.env.vars.define(&refs);
+        if let Some(name) = refs.first() {
+            if defined.is_err() {
+                self.failed_vars.push(name.to_string());
+            } else {
+                self.failed_vars.retain(|f| f != name);
+            }
+        }
         // index, loop, format and internal keep an existing definition.
         let replaces = matches!(refs.get(1), Some(&("string" | "equal" | "atom" | "getenv")));
         if defined.is_ok() && a.len() >= 3 && (!existed || replaces) {

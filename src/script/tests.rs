@@ -424,3 +424,26 @@ fn run_line_runs_one_command() {
         it.sources().render(&e)
     );
 }
+
+#[test]
+fn check_mode_skips_repeats_and_cascades() {
+    let (mut it, _) = interp(InterpOptions {
+        check: true,
+        ..InterpOptions::default()
+    });
+    let text = "variable a equal 1 + 2\nprint ${a}\nprint x${a}y\n\
+                variable i loop 3\nlabel l\nprint $(1/0)\nnext i\njump SELF l\n";
+    it.run_str("in.x", text, &mut NoSimulation).unwrap();
+    let msgs: Vec<&str> = it
+        .diagnostics()
+        .iter()
+        .map(|d| d.message.as_str())
+        .collect();
+    assert_eq!(
+        msgs,
+        [
+            "Illegal variable command",
+            "Divide by 0 in variable formula"
+        ]
+    );
+}
