@@ -3,6 +3,20 @@
 //! `label`, `jump`, `include`, `log`, `echo`, `quit`, `clear`, `shell`) and hands every
 //! other command, fully substituted, to an [`Executor`].
 //!
+//! LAMMPS 2021 behaviour reproduced here (each checked against Debian's `lmp` by the
+//! decks in `lammps_decks/frontend/`):
+//! * Input lines are echoed (per `echo`, default: log only) before substitution, and each
+//!   substitution step is echoed again, except while scanning for a label.
+//! * `print`, `if` tests and string-style values are substituted a second time when the
+//!   command runs, so `$` inside their quotes is substituted then.
+//! * `next` on an exhausted variable deletes it and makes the next `jump` (wherever it
+//!   is) do nothing; a `jump` inside `if` skips the rest of that `if`'s commands while
+//!   the label is searched; `jump SELF` without a label re-reads the file from the top.
+//! * `include` and `jump FILE` paths are relative to the working directory; nesting is
+//!   limited to 16 files (an include cycle stops there, with the cycle named).
+//! * Non-ASCII look-alikes (non-breaking space, typographic quotes, minus sign, BOM) are
+//!   replaced by ASCII with one warning.
+//!
 //! ```
 //! use lmp_rs::command::{Env, NoSimulation};
 //! use lmp_rs::output::Output;
