@@ -693,21 +693,25 @@ impl Evaluator<'_> {
                     let id = self.ctx.per_atom("id");
                     return pick_atom(all, id, k).map(Value::Scalar);
                 }
-                return Err("Mismatched variable in variable formula".into());
+                return Err(format!(
+                    "Variable {name}: Mismatched variable in variable formula"
+                ));
             }
             if self.vars.is_atom_style(name) {
                 if self.mode == Mode::Equal {
-                    return Err("Atom-style variable in equal-style variable formula".into());
+                    // LAMMPS names the referenced variable here.
+                    return Err(format!(
+                        "Variable {name}: Atom-style variable in equal-style variable formula"
+                    ));
                 }
                 return self.vars.evaluate_atom(name, self.ctx).map(Value::PerAtom);
             }
             if let Some(x) = self.vars.internal_value(name) {
                 return Ok(Value::Scalar(x));
             }
-            let text = self
-                .vars
-                .retrieve(name, self.ctx)?
-                .ok_or_else(|| "Invalid variable evaluation in variable formula".to_string())?;
+            let text = self.vars.retrieve(name, self.ctx)?.ok_or_else(|| {
+                format!("Variable {name}: Invalid variable evaluation in variable formula")
+            })?;
             return Ok(Value::Scalar(atof(&text)));
         }
         if at(*i) == b'(' {
