@@ -1,8 +1,8 @@
 //! Invalid decks in `lammps_decks/frontend/errors/`: each names, on its first line
 //! (`# expect: ...`), a substring of the error lmp-rs must report. The rendered
 //! diagnostic (source line, caret under the offending word, help) is snapshot-tested, and
-//! Debian's `lmp` must stop on the same deck with an `ERROR:` line containing the same
-//! substring, unless the deck says `# lmp-differs: <why>`.
+//! Debian's `lmp` must stop on the same deck with exactly the same error message, unless
+//! the deck says `# lmp-differs: <why>`.
 
 use lmp_rs::command::{Env, NoSimulation};
 use lmp_rs::output::Output;
@@ -34,10 +34,13 @@ fn lmp_error(deck: &str) -> String {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
-    all.lines()
-        .find(|l| l.starts_with("ERROR"))
-        .unwrap_or("")
-        .to_string()
+    let line = all.lines().find(|l| l.starts_with("ERROR")).unwrap_or("");
+    // "ERROR: msg (src/file.cpp:123)" or "ERROR on proc 0: msg (src/...)": keep msg.
+    let msg = line.split_once(": ").map_or("", |(_, m)| m);
+    match msg.rfind(" (src/") {
+        Some(k) => msg[..k].to_string(),
+        None => msg.to_string(),
+    }
 }
 
 #[test]
@@ -72,10 +75,11 @@ fn error_decks() {
         assert!(err.span.is_some(), "{rel}: the error has no span");
         insta::assert_snapshot!(interp.sources().render(&err));
         if header(&text, "# lmp-differs:").is_none() {
+            // The whole message, word for word.
             let lmp = lmp_error(&rel);
-            assert!(
-                lmp.contains(&expect),
-                "{rel}: lmp says {lmp:?}, expected {expect:?}"
+            assert_eq!(
+                err.message, lmp,
+                "{rel}: lmp-rs and lmp disagree on the error"
             );
         }
     });
