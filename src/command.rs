@@ -77,6 +77,13 @@ pub trait Executor: EvalContext {
 /// Resolves the names an expression can refer to. The default methods say there is no
 /// simulation box, which is what LAMMPS says before `create_box`.
 pub trait EvalContext {
+    /// Whether the simulation box exists (`create_box`/`read_data` ran). Before it, LAMMPS
+    /// answers every compute, fix, atom or thermo reference in a formula with "Variable
+    /// evaluation before simulation box is defined".
+    fn box_exists(&self) -> bool {
+        false
+    }
+
     /// A thermo keyword (`step`, `time`, `dt`, `atoms`, `vol`, `lx`, `ke`, `press`, `pxx`,
     /// ...). `None` when `name` is not a thermo keyword at all.
     fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {

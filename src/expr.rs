@@ -124,6 +124,8 @@ pub const ATOM_VECTORS: &[&str] = &[
     "id", "mass", "type", "mol", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "q",
 ];
 
+const NO_BOX: &str = "Variable evaluation before simulation box is defined";
+
 /// Thermo keywords of LAMMPS 2021 (resolved through [`EvalContext::thermo_keyword`]).
 pub const THERMO_KEYWORDS: &[&str] = &[
     // The common ones first: "did you mean" prefers the earliest of equally near names.
@@ -654,6 +656,9 @@ impl Evaluator<'_> {
         let at = |k: usize| b.get(k).copied().unwrap_or(0);
         let lower2 = word.get(..2).map(|p| p.to_ascii_lowercase());
         if lower2.as_deref() == Some("c_") || lower2.as_deref() == Some("f_") {
+            if !self.ctx.box_exists() {
+                return Err(NO_BOX.into());
+            }
             let id = &word[2..];
             let is_compute = lower2.as_deref() == Some("c_");
             let mut idx = [0usize; 2];
@@ -721,12 +726,18 @@ impl Evaluator<'_> {
             return self.function(word, contents);
         }
         if at(*i) == b'[' {
+            if !self.ctx.box_exists() {
+                return Err(NO_BOX.into());
+            }
             let k = self.bracket_index(s, i)?;
             return self.ctx.atom_value(word, k).map(Value::Scalar);
         }
         if ATOM_VECTORS.contains(&word) {
+            if !self.ctx.box_exists() {
+                return Err(NO_BOX.into());
+            }
             return match self.ctx.per_atom(word) {
-                None => Err("Variable evaluation before simulation box is defined".into()),
+                None => Err(format!("Invalid atom vector {word} in variable formula")),
                 Some(Err(e)) => Err(e),
                 Some(Ok(v)) => {
                     if self.mode == Mode::Equal {
@@ -740,13 +751,11 @@ impl Evaluator<'_> {
         if let Some(c) = constant(word) {
             return Ok(Value::Scalar(c));
         }
+        if !self.ctx.box_exists() {
+            return Err(NO_BOX.into());
+        }
         match self.ctx.thermo_keyword(word) {
             Some(r) => r.map(Value::Scalar),
-            // A resolver that knows no thermo keyword has no box yet (NoSimulation):
-            // LAMMPS checks for the box first.
-            None if THERMO_KEYWORDS.contains(&word) => {
-                Err("Variable evaluation before simulation box is defined".into())
-            }
             None => Err(format!(
                 "Invalid thermo keyword '{word}' in variable formula"
             )),

@@ -678,9 +678,24 @@ impl Variables {
     }
 }
 
+/// Formula errors LAMMPS reports without naming the variable (they are raised outside
+/// its variable-error helper, or with the name shadowed by a missing reference).
+const UNPREFIXED: &[&str] = &[
+    "Invalid variable reference",
+    "Mismatched brackets in variable",
+    "Empty brackets in variable",
+    "Non digit character between brackets",
+    "Index between variable brackets",
+    "Invalid variable name in variable formula",
+    "Variable name between brackets",
+    "Too many args in variable function",
+    "Calls to variable exceeded limit",
+    "Atom vector in equal-style variable formula",
+];
+
 /// LAMMPS prefixes a formula error with the variable it belongs to, once.
 fn prefix(name: &str, e: String) -> String {
-    if e.starts_with("Variable ") {
+    if e.starts_with("Variable ") || UNPREFIXED.iter().any(|u| e.starts_with(u)) {
         e
     } else {
         format!("Variable {name}: {e}")

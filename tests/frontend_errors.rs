@@ -43,9 +43,44 @@ fn lmp_error(deck: &str) -> String {
     }
 }
 
+/// lmp's error for every deck, run a few at a time (each lmp start takes a while).
+fn lmp_errors(root: &str) -> std::collections::HashMap<String, String> {
+    let dir = Path::new(root).join("lammps_decks/frontend/errors");
+    let mut decks: Vec<String> = std::fs::read_dir(dir)
+        .expect("errors dir")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .filter(|n| n.starts_with("in."))
+        .map(|n| format!("lammps_decks/frontend/errors/{n}"))
+        .filter(|p| {
+            let text = std::fs::read_to_string(p).unwrap_or_default();
+            header(&text, "# lmp-differs:").is_none()
+        })
+        .collect();
+    decks.sort();
+    let per_thread = decks.len().div_ceil(4).max(1);
+    std::thread::scope(|s| {
+        let handles: Vec<_> = decks
+            .chunks(per_thread)
+            .map(|c| {
+                s.spawn(move || {
+                    c.iter()
+                        .map(|d| (d.clone(), lmp_error(d)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("lmp thread"))
+            .collect()
+    })
+}
+
 #[test]
 fn error_decks() {
     let root = env!("CARGO_MANIFEST_DIR");
+    let lmp = lmp_errors(root);
     insta::glob!("../lammps_decks/frontend/errors", "in.*", |path| {
         let rel = path
             .strip_prefix(root)
@@ -76,9 +111,9 @@ fn error_decks() {
         insta::assert_snapshot!(interp.sources().render(&err));
         if header(&text, "# lmp-differs:").is_none() {
             // The whole message, word for word.
-            let lmp = lmp_error(&rel);
+            let want = lmp.get(&rel).cloned().unwrap_or_default();
             assert_eq!(
-                err.message, lmp,
+                err.message, want,
                 "{rel}: lmp-rs and lmp disagree on the error"
             );
         }

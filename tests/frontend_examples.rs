@@ -33,6 +33,9 @@ const SYNTAX_ERRORS: &[&str] = &[
 struct AcceptAll;
 
 impl EvalContext for AcceptAll {
+    fn box_exists(&self) -> bool {
+        true
+    }
     fn thermo_keyword(&mut self, _name: &str) -> Option<Result<f64, String>> {
         Some(Ok(1.0))
     }

@@ -617,7 +617,11 @@ impl Interpreter {
         nspan: Span,
         exec: &mut dyn Executor,
     ) -> Result<Flow, Diagnostic> {
-        let illegal = || Diagnostic::error_at(nspan, "Illegal if command");
+        let illegal = || {
+            Diagnostic::error_at(nspan, "Illegal if command").with_help(
+                "usage: if \"test\" then \"command\" ... [elif \"test\" \"command\" ...] [else \"command\" ...]",
+            )
+        };
         if args.len() < 3 {
             return Err(illegal());
         }

@@ -32,6 +32,9 @@ struct Recorder {
 }
 
 impl EvalContext for Recorder {
+    fn box_exists(&self) -> bool {
+        true
+    }
     fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {
         match name {
             "step" => Some(Ok(250.0)),
@@ -445,5 +448,29 @@ fn check_mode_skips_repeats_and_cascades() {
             "Illegal variable command",
             "Divide by 0 in variable formula"
         ]
+    );
+}
+
+#[test]
+fn formula_typos_get_hints() {
+    let (mut it, _) = interp(InterpOptions::default());
+    let mut rec = Recorder::default();
+    let e = it
+        .run_str("in.x", "print $(tmep*2)\n", &mut rec)
+        .unwrap_err();
+    assert_eq!(
+        e.message,
+        "Invalid thermo keyword 'tmep' in variable formula"
+    );
+    assert_eq!(e.help.as_deref(), Some("did you mean `temp`?"));
+    let e = it
+        .run_str("in.y", "print $(sqr(2))\n", &mut rec)
+        .unwrap_err();
+    assert_eq!(e.help.as_deref(), Some("did you mean `sqrt`?"));
+    // Without a box, LAMMPS (and lmp-rs) stop at the box first.
+    let (r, _, _) = run("print $(temp)\n");
+    assert_eq!(
+        r.unwrap_err().message,
+        "Variable evaluation before simulation box is defined"
     );
 }
