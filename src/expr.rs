@@ -769,6 +769,9 @@ impl Evaluator<'_> {
         if GROUP_FUNCTIONS.contains(&word) {
             let parts = split_args(contents)?;
             let (group, rest) = parts.split_first().ok_or_else(syntax)?;
+            if !self.ctx.box_exists() {
+                return group_function_before_box(word, group, rest).map(Value::Scalar);
+            }
             return self
                 .ctx
                 .group_function(word, group, rest)
@@ -1093,6 +1096,46 @@ impl Evaluator<'_> {
             )),
         }
     }
+}
+
+/// Group functions before the box exists, as LAMMPS answers them: only group `all`
+/// exists, it is empty (sums 0, `bound()` gives +-1e20), and no region exists yet.
+fn group_function_before_box(func: &str, group: &str, args: &[&str]) -> Result<f64, String> {
+    if group != "all" {
+        return Err(format!(
+            "Group ID '{group}' in variable formula does not exist"
+        ));
+    }
+    let bad = || Err::<f64, String>("Invalid group function in variable formula".into());
+    let (keyword, extra): (Option<&str>, &[&str]) = match func {
+        "count" | "mass" | "charge" | "ke" | "gyration" => (None, args),
+        _ => match args.split_first() {
+            Some((k, rest)) => (Some(*k), rest),
+            None => return bad(),
+        },
+    };
+    if extra.len() > 1 {
+        return bad();
+    }
+    if let Some(r) = extra.first() {
+        return Err(format!(
+            "Region ID '{r}' in variable formula does not exist"
+        ));
+    }
+    let Some(k) = keyword else { return Ok(0.0) };
+    let valid = match func {
+        "bound" => ["xmin", "xmax", "ymin", "ymax", "zmin", "zmax"].contains(&k),
+        "inertia" => ["xx", "yy", "zz", "xy", "yz", "xz"].contains(&k),
+        _ => ["x", "y", "z"].contains(&k),
+    };
+    if !valid {
+        return bad();
+    }
+    Ok(match (func, k.ends_with("min")) {
+        ("bound", true) => 1e20,
+        ("bound", false) => -1e20,
+        _ => 0.0,
+    })
 }
 
 /// The value of atom `id` in a per-atom vector (LAMMPS's `v_name[id]`).
