@@ -810,11 +810,38 @@ impl Evaluator<'_> {
                 }
                 Ok(truth(std::fs::File::open(parts[0]).is_ok()))
             }
-            "is_defined" if parts.first() == Some(&"variable") => {
+            "is_defined" => {
                 if parts.len() != 2 {
                     return Err("Invalid is_defined() function in variable formula".into());
                 }
-                Ok(truth(self.vars.exists(parts[1])))
+                let (category, name) = (parts[0], parts[1]);
+                match category {
+                    "variable" => Ok(truth(self.vars.exists(name))),
+                    "compute" | "dump" | "fix" | "group" | "region" if !self.ctx.box_exists() => {
+                        // Before the box only group `all` exists.
+                        Ok(truth(category == "group" && name == "all"))
+                    }
+                    "compute" | "dump" | "fix" | "group" | "region" => {
+                        self.ctx.special_function(word, parts)
+                    }
+                    _ => Err(format!(
+                        "Unknown category for info is_defined(): {category}"
+                    )),
+                }
+            }
+            "sum" | "min" | "max" | "ave" | "trap" | "slope" if !self.ctx.box_exists() => {
+                // No compute or fix exists before the box.
+                let arg = parts.first().copied().unwrap_or("");
+                let id = arg.split('[').next().unwrap_or("");
+                if parts.len() != 1 {
+                    Err("Invalid special function in variable formula".into())
+                } else if let Some(c) = id.strip_prefix("c_") {
+                    Err(format!("Invalid compute ID '{c}' in variable formula"))
+                } else if let Some(f) = id.strip_prefix("f_") {
+                    Err(format!("Invalid fix ID '{f}' in variable formula"))
+                } else {
+                    self.ctx.special_function(word, parts)
+                }
             }
             _ => self.ctx.special_function(word, parts),
         }
