@@ -1030,6 +1030,11 @@ impl Evaluator<'_> {
                 if a <= 0 || b <= 1 || c <= 0 || c - a + 1 < b {
                     return bad();
                 }
+                // LAMMPS runs the loop below and then reports this; the loop has no
+                // effect, so report it first (a huge step would loop for ages).
+                if step > c {
+                    return Err("Calls to variable exceeded limit".into());
+                }
                 let mut value = a as f64;
                 if step >= a {
                     let mut logsp = a as f64;
@@ -1044,9 +1049,6 @@ impl Evaluator<'_> {
                             logsp.ceil() - ((logsp.ceil() as i64 - 1) / c) as f64
                         };
                     }
-                }
-                if step > c {
-                    return Err("Calls to variable exceeded limit".into());
                 }
                 Ok(value)
             }
