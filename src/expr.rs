@@ -124,25 +124,38 @@ pub const ATOM_VECTORS: &[&str] = &[
     "id", "mass", "type", "mol", "x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz", "q",
 ];
 
+const NO_BOX: &str = "Variable evaluation before simulation box is defined";
+
 /// Thermo keywords of LAMMPS 2021 (resolved through [`EvalContext::thermo_keyword`]).
 pub const THERMO_KEYWORDS: &[&str] = &[
+    // The common ones first: "did you mean" prefers the earliest of equally near names.
+    "temp",
+    "press",
+    "pe",
+    "ke",
+    "etotal",
+    "vol",
     "step",
+    "atoms",
+    "time",
+    "dt",
+    "lx",
+    "ly",
+    "lz",
+    "pxx",
+    "pyy",
+    "pzz",
+    "pxy",
+    "pxz",
+    "pyz",
     "elapsed",
     "elaplong",
-    "dt",
-    "time",
     "cpu",
     "tpcpu",
     "spcpu",
     "cpuremain",
     "part",
     "timeremain",
-    "atoms",
-    "temp",
-    "press",
-    "pe",
-    "ke",
-    "etotal",
     "enthalpy",
     "evdwl",
     "ecoul",
@@ -154,11 +167,7 @@ pub const THERMO_KEYWORDS: &[&str] = &[
     "emol",
     "elong",
     "etail",
-    "vol",
     "density",
-    "lx",
-    "ly",
-    "lz",
     "xlo",
     "xhi",
     "ylo",
@@ -175,12 +184,6 @@ pub const THERMO_KEYWORDS: &[&str] = &[
     "angles",
     "dihedrals",
     "impropers",
-    "pxx",
-    "pyy",
-    "pzz",
-    "pxy",
-    "pxz",
-    "pyz",
     "fmax",
     "fnorm",
     "nbuild",
@@ -322,11 +325,10 @@ pub struct Evaluator<'a> {
     pub vars: &'a mut Variables,
     pub ctx: &'a mut dyn EvalContext,
     pub mode: Mode,
-    /// Nesting depth, to stop runaway recursion through parentheses.
-    depth: usize,
 }
 
-const MAX_DEPTH: usize = 200;
+/// Nesting allowed in the `if` test (parentheses).
+const MAX_DEPTH: usize = 128;
 
 /// Evaluate `formula`. Errors carry LAMMPS's wording (without the variable-name prefix).
 pub fn evaluate(
@@ -335,12 +337,7 @@ pub fn evaluate(
     vars: &mut Variables,
     ctx: &mut dyn EvalContext,
 ) -> Result<Value, String> {
-    let mut ev = Evaluator {
-        vars,
-        ctx,
-        mode,
-        depth: 0,
-    };
+    let mut ev = Evaluator { vars, ctx, mode };
     ev.eval(formula)
 }
 
@@ -381,6 +378,16 @@ pub fn atof(s: &str) -> f64 {
     }
     let lower = t.to_ascii_lowercase();
     let rest = &lower[end..];
+    // glibc's strtod also reads hexadecimal integers.
+    if let Some(hex) = rest.strip_prefix("0x") {
+        let digits: String = hex.chars().take_while(|c| c.is_ascii_hexdigit()).collect();
+        if !digits.is_empty() {
+            let v = digits.chars().fold(0.0f64, |acc, c| {
+                acc * 16.0 + f64::from(c.to_digit(16).unwrap_or(0))
+            });
+            return if b.first() == Some(&b'-') { -v } else { v };
+        }
+    }
     if rest.starts_with("inf") || rest.starts_with("nan") {
         let v = if rest.starts_with("inf") {
             f64::INFINITY
@@ -485,13 +492,12 @@ impl Evaluator<'_> {
 
     /// Evaluate one formula (or the contents of parentheses / a function argument).
     pub fn eval(&mut self, formula: &str) -> Result<Value, String> {
-        self.depth += 1;
-        if self.depth > MAX_DEPTH {
-            self.depth -= 1;
+        if self.vars.depth >= crate::variables::MAX_DEPTH {
             return Err("Variable formula is nested too deeply".into());
         }
+        self.vars.depth += 1;
         let r = self.eval_inner(formula);
-        self.depth -= 1;
+        self.vars.depth -= 1;
         r
     }
 
@@ -650,6 +656,9 @@ impl Evaluator<'_> {
         let at = |k: usize| b.get(k).copied().unwrap_or(0);
         let lower2 = word.get(..2).map(|p| p.to_ascii_lowercase());
         if lower2.as_deref() == Some("c_") || lower2.as_deref() == Some("f_") {
+            if !self.ctx.box_exists() {
+                return Err(NO_BOX.into());
+            }
             let id = &word[2..];
             let is_compute = lower2.as_deref() == Some("c_");
             let mut idx = [0usize; 2];
@@ -689,21 +698,25 @@ impl Evaluator<'_> {
                     let id = self.ctx.per_atom("id");
                     return pick_atom(all, id, k).map(Value::Scalar);
                 }
-                return Err("Mismatched variable in variable formula".into());
+                return Err(format!(
+                    "Variable {name}: Mismatched variable in variable formula"
+                ));
             }
             if self.vars.is_atom_style(name) {
                 if self.mode == Mode::Equal {
-                    return Err("Atom-style variable in equal-style variable formula".into());
+                    // LAMMPS names the referenced variable here.
+                    return Err(format!(
+                        "Variable {name}: Atom-style variable in equal-style variable formula"
+                    ));
                 }
                 return self.vars.evaluate_atom(name, self.ctx).map(Value::PerAtom);
             }
             if let Some(x) = self.vars.internal_value(name) {
                 return Ok(Value::Scalar(x));
             }
-            let text = self
-                .vars
-                .retrieve(name, self.ctx)?
-                .ok_or_else(|| "Invalid variable evaluation in variable formula".to_string())?;
+            let text = self.vars.retrieve(name, self.ctx)?.ok_or_else(|| {
+                format!("Variable {name}: Invalid variable evaluation in variable formula")
+            })?;
             return Ok(Value::Scalar(atof(&text)));
         }
         if at(*i) == b'(' {
@@ -713,12 +726,18 @@ impl Evaluator<'_> {
             return self.function(word, contents);
         }
         if at(*i) == b'[' {
+            if !self.ctx.box_exists() {
+                return Err(NO_BOX.into());
+            }
             let k = self.bracket_index(s, i)?;
             return self.ctx.atom_value(word, k).map(Value::Scalar);
         }
         if ATOM_VECTORS.contains(&word) {
+            if !self.ctx.box_exists() {
+                return Err(NO_BOX.into());
+            }
             return match self.ctx.per_atom(word) {
-                None => Err("Variable evaluation before simulation box is defined".into()),
+                None => Err(format!("Invalid atom vector {word} in variable formula")),
                 Some(Err(e)) => Err(e),
                 Some(Ok(v)) => {
                     if self.mode == Mode::Equal {
@@ -732,13 +751,11 @@ impl Evaluator<'_> {
         if let Some(c) = constant(word) {
             return Ok(Value::Scalar(c));
         }
+        if !self.ctx.box_exists() {
+            return Err(NO_BOX.into());
+        }
         match self.ctx.thermo_keyword(word) {
             Some(r) => r.map(Value::Scalar),
-            // A resolver that knows no thermo keyword has no box yet (NoSimulation):
-            // LAMMPS checks for the box first.
-            None if THERMO_KEYWORDS.contains(&word) => {
-                Err("Variable evaluation before simulation box is defined".into())
-            }
             None => Err(format!(
                 "Invalid thermo keyword '{word}' in variable formula"
             )),
@@ -752,10 +769,29 @@ impl Evaluator<'_> {
         if GROUP_FUNCTIONS.contains(&word) {
             let parts = split_args(contents)?;
             let (group, rest) = parts.split_first().ok_or_else(syntax)?;
+            if !self.ctx.box_exists() {
+                return group_function_before_box(word, group, rest).map(Value::Scalar);
+            }
             return self
                 .ctx
                 .group_function(word, group, rest)
                 .map(Value::Scalar);
+        }
+        if matches!(word, "gmask" | "rmask" | "grmask") {
+            // Per-atom masks: the resolver provides them as `gmask(group)` etc.
+            if self.mode == Mode::Equal {
+                let mut cap = word.to_string();
+                cap[..1].make_ascii_uppercase();
+                return Err(format!("{cap} function in equal-style variable formula"));
+            }
+            let parts = split_args(contents)?;
+            let name = format!("{word}({})", parts.join(","));
+            return match self.ctx.per_atom(&name) {
+                Some(r) => r.map(Value::PerAtom),
+                None => Err(format!(
+                    "Invalid special function {word}() in variable formula"
+                )),
+            };
         }
         if SPECIAL_FUNCTIONS.contains(&word) {
             let parts = split_args(contents)?;
@@ -774,11 +810,38 @@ impl Evaluator<'_> {
                 }
                 Ok(truth(std::fs::File::open(parts[0]).is_ok()))
             }
-            "is_defined" if parts.first() == Some(&"variable") => {
+            "is_defined" => {
                 if parts.len() != 2 {
                     return Err("Invalid is_defined() function in variable formula".into());
                 }
-                Ok(truth(self.vars.exists(parts[1])))
+                let (category, name) = (parts[0], parts[1]);
+                match category {
+                    "variable" => Ok(truth(self.vars.exists(name))),
+                    "compute" | "dump" | "fix" | "group" | "region" if !self.ctx.box_exists() => {
+                        // Before the box only group `all` exists.
+                        Ok(truth(category == "group" && name == "all"))
+                    }
+                    "compute" | "dump" | "fix" | "group" | "region" => {
+                        self.ctx.special_function(word, parts)
+                    }
+                    _ => Err(format!(
+                        "Unknown category for info is_defined(): {category}"
+                    )),
+                }
+            }
+            "sum" | "min" | "max" | "ave" | "trap" | "slope" if !self.ctx.box_exists() => {
+                // No compute or fix exists before the box.
+                let arg = parts.first().copied().unwrap_or("");
+                let id = arg.split('[').next().unwrap_or("");
+                if parts.len() != 1 {
+                    Err("Invalid special function in variable formula".into())
+                } else if let Some(c) = id.strip_prefix("c_") {
+                    Err(format!("Invalid compute ID '{c}' in variable formula"))
+                } else if let Some(f) = id.strip_prefix("f_") {
+                    Err(format!("Invalid fix ID '{f}' in variable formula"))
+                } else {
+                    self.ctx.special_function(word, parts)
+                }
             }
             _ => self.ctx.special_function(word, parts),
         }
@@ -967,6 +1030,11 @@ impl Evaluator<'_> {
                 if a <= 0 || b <= 1 || c <= 0 || c - a + 1 < b {
                     return bad();
                 }
+                // LAMMPS runs the loop below and then reports this; the loop has no
+                // effect, so report it first (a huge step would loop for ages).
+                if step > c {
+                    return Err("Calls to variable exceeded limit".into());
+                }
                 let mut value = a as f64;
                 if step >= a {
                     let mut logsp = a as f64;
@@ -981,9 +1049,6 @@ impl Evaluator<'_> {
                             logsp.ceil() - ((logsp.ceil() as i64 - 1) / c) as f64
                         };
                     }
-                }
-                if step > c {
-                    return Err("Calls to variable exceeded limit".into());
                 }
                 Ok(value)
             }
@@ -1060,6 +1125,46 @@ impl Evaluator<'_> {
             )),
         }
     }
+}
+
+/// Group functions before the box exists, as LAMMPS answers them: only group `all`
+/// exists, it is empty (sums 0, `bound()` gives +-1e20), and no region exists yet.
+fn group_function_before_box(func: &str, group: &str, args: &[&str]) -> Result<f64, String> {
+    if group != "all" {
+        return Err(format!(
+            "Group ID '{group}' in variable formula does not exist"
+        ));
+    }
+    let bad = || Err::<f64, String>("Invalid group function in variable formula".into());
+    let (keyword, extra): (Option<&str>, &[&str]) = match func {
+        "count" | "mass" | "charge" | "ke" | "gyration" => (None, args),
+        _ => match args.split_first() {
+            Some((k, rest)) => (Some(*k), rest),
+            None => return bad(),
+        },
+    };
+    if extra.len() > 1 {
+        return bad();
+    }
+    if let Some(r) = extra.first() {
+        return Err(format!(
+            "Region ID '{r}' in variable formula does not exist"
+        ));
+    }
+    let Some(k) = keyword else { return Ok(0.0) };
+    let valid = match func {
+        "bound" => ["xmin", "xmax", "ymin", "ymax", "zmin", "zmax"].contains(&k),
+        "inertia" => ["xx", "yy", "zz", "xy", "yz", "xz"].contains(&k),
+        _ => ["x", "y", "z"].contains(&k),
+    };
+    if !valid {
+        return bad();
+    }
+    Ok(match (func, k.ends_with("min")) {
+        ("bound", true) => 1e20,
+        ("bound", false) => -1e20,
+        _ => 0.0,
+    })
 }
 
 /// The value of atom `id` in a per-atom vector (LAMMPS's `v_name[id]`).
@@ -1428,6 +1533,10 @@ mod tests {
             .unwrap_err()
             .contains("Invalid variable reference v_nope"));
         assert!(ev("ramp(0,1)").unwrap_err().contains("between runs"));
+        assert_eq!(
+            ev("gmask(all)"),
+            Err("Gmask function in equal-style variable formula".into())
+        );
     }
 
     #[test]
@@ -1469,5 +1578,7 @@ mod tests {
         assert_eq!(atof("-2e3"), -2000.0);
         assert_eq!(atof("1e"), 1.0);
         assert_eq!(atof("inf"), f64::INFINITY);
+        assert_eq!(atof("0x10"), 16.0);
+        assert_eq!(atof("-0x1F"), -31.0);
     }
 }
