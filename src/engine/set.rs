@@ -38,7 +38,14 @@ impl Engine {
                 } else {
                     env.vars.evaluate_equal(name, self).map(|x| vec![x; n])
                 };
-                r.map_err(|e| err_at(w, e))
+                let vals = r.map_err(|e| err_at(w, e))?;
+                if vals.len() != n {
+                    return Err(err_at(
+                        w,
+                        format!("Variable {name} gave {} values for {n} atoms", vals.len()),
+                    ));
+                }
+                Ok(vals)
             }
         }
     }
