@@ -145,3 +145,79 @@ fn check_mode_does_not_integrate_or_write() {
         "the step counter still advances"
     );
 }
+
+#[test]
+fn write_dump_matches_lmp() {
+    let theirs = tempdir();
+    let mine = tempdir();
+    let deck = |f: &str| {
+        format!(
+            "units si\ndimension 2\natom_style sphere\nlattice sq 0.01\nregion box block 0 4 0 3 -0.5 0.5\n\
+             create_box 2 box\ncreate_atoms 1 box\nset atom 2*5 type 2 diameter 0.004 density 1000\n\
+             velocity all set 0.1 0.2 0\n\
+             write_dump all custom {f} id type x y vx vy mass diameter modify sort id format float %.17g\n"
+        )
+    };
+    run_lmp(theirs.path(), &deck("w.dump"));
+    let ours = run_ours(&deck(&path_str(mine.path(), "w.dump")), false);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    let t = std::fs::read_to_string(theirs.path().join("w.dump")).unwrap();
+    let o = std::fs::read_to_string(mine.path().join("w.dump")).unwrap();
+    assert_eq!(o, t);
+    assert!(
+        ours.engine.dumps.is_empty(),
+        "write_dump leaves no dump behind"
+    );
+}
+
+/// Thermo keywords in variables need a current compute between runs, like LAMMPS.
+#[test]
+fn thermo_keywords_between_runs_follow_lammps() {
+    use lmp_rs::command::EvalContext;
+    let deck =
+        "units si\natom_style sphere\nregion box block 0 1 0 1 0 1 units box\ncreate_box 1 box\n\
+                create_atoms 1 single 0.5 0.5 0.5 units box\nvelocity all set 1 0 0\n";
+    let mut ours = run_ours(deck, false);
+    let err = ours.engine.thermo_keyword("temp").unwrap().unwrap_err();
+    assert_eq!(
+        err,
+        "Thermo keyword in variable requires thermo to use/init temp"
+    );
+    let dir = tempdir();
+    std::fs::write(
+        dir.path().join("in.deck"),
+        format!("{deck}print \"$(temp)\"\n"),
+    )
+    .unwrap();
+    let st = std::process::Command::new(LMP)
+        .args(["-in", "in.deck", "-log", "log.lammps", "-screen", "none"])
+        .current_dir(dir.path())
+        .status()
+        .expect("run lmp");
+    assert!(!st.success(), "lmp accepted $(temp) between runs");
+    let log = std::fs::read_to_string(dir.path().join("log.lammps")).unwrap_or_default();
+    assert!(log.contains("requires thermo to use/init temp"), "{log}");
+    // after a run that printed temp, the value is current
+    let mut after = run_ours(
+        &format!("{deck}thermo_style custom step temp\nrun 0\n"),
+        false,
+    );
+    assert!(after.error.is_none(), "{:?}", after.error);
+    assert!(after.engine.thermo_keyword("temp").unwrap().is_ok());
+    // a thermo style without temp: lmp refuses $(temp) even after a run
+    let mut none = run_ours(&format!("{deck}thermo_style custom step\nrun 0\n"), false);
+    let err = none.engine.thermo_keyword("temp").unwrap().unwrap_err();
+    assert_eq!(
+        err,
+        "Thermo keyword in variable requires thermo to use/init temp"
+    );
+    let dir = tempdir();
+    let d2 = format!("{deck}thermo_style custom step\nrun 0\nprint \"$(temp)\"\n");
+    std::fs::write(dir.path().join("in.deck"), d2).unwrap();
+    let st = std::process::Command::new(LMP)
+        .args(["-in", "in.deck", "-log", "log.lammps", "-screen", "none"])
+        .current_dir(dir.path())
+        .status()
+        .expect("run lmp");
+    assert!(!st.success(), "lmp accepted $(temp) without temp in thermo");
+}

@@ -7,6 +7,8 @@ use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
 
 const MAX_GROUP: usize = 32;
+/// Name held by the slot of a deleted group.
+const DELETED: &str = " deleted";
 
 impl Engine {
     pub(crate) fn cmd_group(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
@@ -43,8 +45,9 @@ impl Engine {
                 for m in &mut self.world.atoms.mask {
                     *m &= keep;
                 }
-                // free the slot but keep other groups' bits where they are
-                self.world.groups[g] = String::new();
+                // free the slot but keep other groups' bits where they are; the
+                // placeholder cannot collide with a group ID (those are alphanumeric)
+                self.world.groups[g] = DELETED.to_string();
                 return Ok(());
             }
             "clear" => {
@@ -194,7 +197,7 @@ impl Engine {
         let g = match self.group_index(name) {
             Some(g) => g,
             None => {
-                let free = self.world.groups.iter().position(|s| s.is_empty());
+                let free = self.world.groups.iter().position(|s| s == DELETED);
                 match free {
                     Some(f) => {
                         self.world.groups[f] = name.to_string();
@@ -228,7 +231,7 @@ impl Engine {
     }
 
     pub(crate) fn group_index(&self, name: &str) -> Option<usize> {
-        if name.is_empty() {
+        if name == DELETED {
             return None;
         }
         self.world.groups.iter().position(|g| g == name)

@@ -161,7 +161,6 @@ pub struct Engine {
     pub(crate) virial_atom_step: Option<i64>,
     pub(crate) run_timer: Option<Instant>,
     pub(crate) started: Instant,
-    pub(crate) comm_cutoff: Option<f64>,
     pub(crate) newton_bond: bool,
 }
 
@@ -192,7 +191,6 @@ impl Engine {
             virial_atom_step: None,
             run_timer: None,
             started: Instant::now(),
-            comm_cutoff: None,
             newton_bond: true,
         };
         e.add_thermo_computes();
@@ -471,7 +469,7 @@ impl Engine {
                     if c < 0.0 {
                         return Err(illegal(cmd, v, "cutoff must be >= 0"));
                     }
-                    self.comm_cutoff = Some(c);
+                    self.world.comm_cutoff = c;
                 }
                 "mode" => {
                     if v.text != "single" {

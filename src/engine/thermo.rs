@@ -510,6 +510,39 @@ impl Engine {
     /// Evaluate a thermo keyword (also used by `EvalContext::thermo_keyword`).
     pub(crate) fn thermo_keyword_value(&mut self, name: &str) -> Option<Result<f64, String>> {
         let key = keyword_static(name)?;
+        // between runs a keyword backed by a compute must have been computed this step
+        let backing = match key {
+            "temp" | "ke" | "etotal" => Some("thermo_temp"),
+            "press" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => Some("thermo_press"),
+            _ => None,
+        };
+        if let Some(id) = backing {
+            let press = id == "thermo_press";
+            let uses = self.thermo.fields.iter().any(|f| match f.value {
+                ThermoValue::Keyword(k) => {
+                    let is_press =
+                        matches!(k, "press" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz");
+                    is_press || (!press && matches!(k, "temp" | "ke" | "etotal"))
+                }
+                _ => false,
+            });
+            // LAMMPS needs the thermo style to use the compute and a run init to have happened
+            if !self.dry_run && (!uses || self.thermo.init_formats.is_none()) {
+                let what = if press { "press" } else { "temp" };
+                return Some(Err(format!(
+                    "Thermo keyword in variable requires thermo to use/init {what}"
+                )));
+            }
+            let current = self
+                .find_compute(id)
+                .map(|ci| self.computes[ci].invoked == Some(self.world.ntimestep))
+                .unwrap_or(false);
+            if !self.in_run && !self.dry_run && !current {
+                return Some(Err(
+                    "Compute used in variable thermo keyword between runs is not current".into(),
+                ));
+            }
+        }
         Some(self.eval_keyword(key))
     }
 
