@@ -65,6 +65,17 @@ pub struct Compute {
     pub style: ComputeStyle,
     /// Step of the last evaluation (LAMMPS `invoked_*`), for "not current" checks.
     pub invoked: Option<i64>,
+    /// Values computed at a step, reused while the step is unchanged (LAMMPS returns a
+    /// compute's stored result when it was already invoked on this step).
+    pub cache: ComputeCache,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct ComputeCache {
+    pub scalar: Option<(i64, f64)>,
+    pub vector: Option<(i64, Vec<f64>)>,
+    /// (step, column, values).
+    pub peratom: Vec<(i64, usize, Vec<f64>)>,
 }
 
 impl Compute {
@@ -348,6 +359,7 @@ impl Engine {
             group: group_w.text.clone(),
             style,
             invoked: None,
+            cache: ComputeCache::default(),
         });
         Ok(())
     }
@@ -505,8 +517,96 @@ impl Engine {
         dim * n - dim
     }
 
-    /// Global scalar of compute `idx`.
+    /// Start of an output pass (a thermo line, a dump snapshot): LAMMPS recomputes every
+    /// compute the pass uses, even if it was invoked earlier on the same step.
+    pub(crate) fn clear_compute_caches(&mut self) {
+        for c in &mut self.computes {
+            c.cache = ComputeCache::default();
+        }
+    }
+
+    /// Global scalar of compute `idx` (cached per step).
     pub(crate) fn compute_scalar(
+        &mut self,
+        idx: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<f64, String> {
+        let step = self.world.ntimestep;
+        if let Some((s, v)) = self.computes.get(idx).and_then(|c| c.cache.scalar) {
+            if s == step {
+                return Ok(v);
+            }
+        }
+        let v = self.compute_scalar_raw(idx, vars)?;
+        if let Some(c) = self.computes.get_mut(idx) {
+            c.cache.scalar = Some((step, v));
+        }
+        Ok(v)
+    }
+
+    /// Global vector element `i` (1-based) of compute `idx`; the whole vector is
+    /// computed at once and cached per step.
+    pub(crate) fn compute_vector(
+        &mut self,
+        idx: usize,
+        i: usize,
+        mut vars: Option<&mut Variables>,
+    ) -> Result<f64, String> {
+        let step = self.world.ntimestep;
+        let n = self.computes.get(idx).map(|c| c.vector_len()).unwrap_or(0);
+        let cached = self.computes.get(idx).and_then(|c| c.cache.vector.clone());
+        let values = match cached {
+            Some((s, v)) if s == step => v,
+            _ => {
+                let mut v = Vec::with_capacity(n);
+                for k in 1..=n {
+                    v.push(self.compute_vector_raw(idx, k, vars.as_deref_mut())?);
+                }
+                if let Some(c) = self.computes.get_mut(idx) {
+                    c.cache.vector = Some((step, v.clone()));
+                }
+                v
+            }
+        };
+        if n == 0 {
+            return self.compute_vector_raw(idx, i, vars);
+        }
+        values.get(i.wrapping_sub(1)).copied().ok_or_else(|| {
+            format!(
+                "Compute {} vector is accessed out-of-range",
+                self.computes[idx].id
+            )
+        })
+    }
+
+    /// Per-atom column `col` (0 = vector) of compute `idx`, cached per step.
+    pub(crate) fn compute_peratom(
+        &mut self,
+        idx: usize,
+        col: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<Vec<f64>, String> {
+        let step = self.world.ntimestep;
+        if let Some(c) = self.computes.get(idx) {
+            if let Some((_, _, v)) = c
+                .cache
+                .peratom
+                .iter()
+                .find(|(s, k, _)| *s == step && *k == col)
+            {
+                return Ok(v.clone());
+            }
+        }
+        let v = self.compute_peratom_raw(idx, col, vars)?;
+        if let Some(c) = self.computes.get_mut(idx) {
+            c.cache.peratom.retain(|(s, _, _)| *s == step);
+            c.cache.peratom.push((step, col, v.clone()));
+        }
+        Ok(v)
+    }
+
+    /// Global scalar of compute `idx`.
+    fn compute_scalar_raw(
         &mut self,
         idx: usize,
         vars: Option<&mut Variables>,
@@ -602,7 +702,7 @@ impl Engine {
     }
 
     /// Global vector element `i` (1-based) of compute `idx`.
-    pub(crate) fn compute_vector(
+    fn compute_vector_raw(
         &mut self,
         idx: usize,
         i: usize,
@@ -702,7 +802,7 @@ impl Engine {
 
     /// Per-atom values of compute `idx`: column 0 = its per-atom vector, else the
     /// 1-based array column.
-    pub(crate) fn compute_peratom(
+    fn compute_peratom_raw(
         &mut self,
         idx: usize,
         col: usize,

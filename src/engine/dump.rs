@@ -403,6 +403,7 @@ impl Engine {
 
     /// Write dump `di` for the current step.
     pub(crate) fn write_dump(&mut self, di: usize, vars: &mut Variables) -> Result<(), String> {
+        self.clear_compute_caches();
         let text = self.dump_text(di, vars)?;
         let step = self.world.ntimestep;
         let d = self.dumps.get_mut(di).ok_or("invalid dump")?;

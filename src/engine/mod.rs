@@ -204,6 +204,7 @@ impl Engine {
             group: "all".into(),
             style,
             invoked: None,
+            cache: compute::ComputeCache::default(),
         };
         self.computes.push(mk("thermo_temp", ComputeStyle::Temp));
         self.computes.push(mk(
@@ -591,6 +592,7 @@ impl Engine {
         self.virial_atom_step = None;
         for c in &mut self.computes {
             c.invoked = None;
+            c.cache = compute::ComputeCache::default();
         }
         for d in &mut self.dumps {
             d.last_dump = None;
@@ -668,6 +670,34 @@ impl Engine {
 
     fn unknown_command(&self, cmd: &Command) -> Diagnostic {
         let name = cmd.name.text.as_str();
+        // physics commands the physics side declined: name the style it lacks
+        match name {
+            "fix" => {
+                if let Some(style) = cmd.args.get(2) {
+                    return err_at(
+                        style,
+                        format!("Fix style {} is not supported by lmp-rs yet", style.text),
+                    );
+                }
+                return illegal(cmd, &cmd.name, "missing fix ID, group or style");
+            }
+            "pair_style" => {
+                if let Some(style) = cmd.args.first() {
+                    return err_at(
+                        style,
+                        format!("Pair style {} is not supported by lmp-rs yet", style.text),
+                    );
+                }
+                return illegal(cmd, &cmd.name, "missing pair style");
+            }
+            "pair_coeff" | "unfix" | "neighbor" | "neigh_modify" => {
+                return err_at(
+                    &cmd.name,
+                    format!("Command {name} is not supported by lmp-rs yet"),
+                );
+            }
+            _ => {}
+        }
         if LAMMPS_UNSUPPORTED.contains(&name) {
             return err_at(
                 &cmd.name,

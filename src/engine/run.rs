@@ -127,6 +127,7 @@ impl Engine {
     }
 
     fn thermo_line(&mut self, env: &mut Env) -> Result<(), String> {
+        self.clear_compute_caches();
         let values = self.thermo_values(&mut env.vars)?;
         let row = format_row(&self.thermo, &values)?;
         env.out.message(&row);
