@@ -15,6 +15,7 @@ pub mod physics;
 pub mod region;
 pub mod run;
 pub mod set;
+pub mod support;
 pub mod system;
 pub mod thermo;
 pub mod world;

@@ -1,0 +1,82 @@
+//! Support rows for the setup/output commands and styles of the engine, in the shape of
+//! [`crate::registry::Entry`], for the registry table (`lmp-rs styles`, README).
+
+use crate::registry::{Entry, Kind, Support};
+
+const fn e(name: &'static str, kind: Kind, support: Support, note: &'static str) -> Entry {
+    Entry {
+        name,
+        kind,
+        support,
+        note,
+    }
+}
+
+use Kind::*;
+use Support::*;
+
+pub const ENTRIES: &[Entry] = &[
+    e("units", Command, Partial, "si, lj; other unit styles refused"),
+    e("dimension", Command, Full, ""),
+    e("boundary", Command, Partial, "p and f; shrink-wrapped s/m refused"),
+    e("atom_style", Command, Partial, "sphere only"),
+    e("atom_modify", Command, Partial, "map, sort, id yes; first refused"),
+    e("comm_modify", Command, Partial, "vel, cutoff, mode single"),
+    e("newton", Command, Full, ""),
+    e("timestep", Command, Full, ""),
+    e("lattice", Command, Full, "all styles; origin, orient, spacing, a1-a3, basis"),
+    e("region", Command, Partial, "block, sphere, cylinder; units, side; move/rotate/open refused"),
+    e("create_box", Command, Partial, "orthogonal; bond/angle keywords refused"),
+    e("create_atoms", Command, Partial, "box, region, single; basis, units, remap; random/mol/var refused"),
+    e("set", Command, Partial, "type, x y z, vx vy vz, mass, diameter, density, density/disc, omega (constants or v_)"),
+    e("group", Command, Partial, "type, id (lists, ranges, conditions), region, union, subtract, intersect, delete, clear, empty"),
+    e("velocity", Command, Partial, "set (units, sum, NULL, v_), zero linear; create/scale/ramp refused"),
+    e("reset_timestep", Command, Full, ""),
+    e("run", Command, Partial, "N, upto, start, stop, pre, post; every refused"),
+    e("thermo", Command, Full, ""),
+    e("thermo_style", Command, Partial, "one, custom; multi/yaml refused"),
+    e("thermo_modify", Command, Partial, "norm, format, lost, flush; temp/press refused"),
+    e("compute", Command, Full, ""),
+    e("uncompute", Command, Full, ""),
+    e("dump", Command, Full, ""),
+    e("dump_modify", Command, Partial, "sort id/off, format, every, first, flush"),
+    e("undump", Command, Full, ""),
+    e("write_dump", Command, Full, "custom and atom styles"),
+    e("temp", Compute, Full, ""),
+    e("ke", Compute, Full, ""),
+    e("erotate/sphere", Compute, Full, "inertia 0.4 always, as LAMMPS"),
+    e("pe", Compute, Partial, "0: granular pair styles tally no energy"),
+    e("pressure", Compute, Partial, "temp-ID or NULL, ke, virial/pair; pair/hybrid refused"),
+    e("stress/atom", Compute, Full, "temp-ID or NULL (no velocity bias), ke, pair, virial"),
+    e("contact/atom", Compute, Full, ""),
+    e("property/atom", Compute, Partial, "id type mass radius diameter x y z xu yu zu ix iy iz vx vy vz fx fy fz omegax.. tqx.."),
+    e("reduce", Compute, Partial, "sum sumsq min max ave avesq of x v f, per-atom c_ and atom-style v_; replace refused"),
+    e("custom", Dump, Partial, "atom attributes, per-atom c_ID/c_ID[i], v_name; f_ refused"),
+    e("atom", Dump, Full, "scaled coordinates"),
+    e("block", Region, Full, ""),
+    e("sphere", Region, Full, ""),
+    e("cylinder", Region, Full, ""),
+    e("prism", Region, No, ""),
+    e("cone", Region, No, ""),
+    e("plane", Region, No, ""),
+    e("union", Region, No, ""),
+    e("intersect", Region, No, ""),
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_per_kind() {
+        for (i, a) in ENTRIES.iter().enumerate() {
+            for b in &ENTRIES[i + 1..] {
+                assert!(
+                    !(a.name == b.name && a.kind == b.kind),
+                    "duplicate {}",
+                    a.name
+                );
+            }
+        }
+    }
+}
