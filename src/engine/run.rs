@@ -210,7 +210,15 @@ impl Engine {
         self.endstep = stop.map(|s| s.0).unwrap_or(self.laststep);
 
         if self.dry_run {
-            // check mode: the setup is built and validated, nothing is integrated
+            // check mode: the physics setup is built (so its init errors surface), nothing
+            // is integrated and no output is written
+            if pre || !self.first_run_done {
+                let flags = self.setup_flags();
+                self.physics
+                    .setup(&mut self.world, flags)
+                    .map_err(|d| d.with_span(cmd.name.span))?;
+                self.first_run_done = true;
+            }
             self.world.ntimestep = self.laststep;
             return Ok(());
         }
