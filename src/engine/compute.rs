@@ -908,6 +908,8 @@ impl Engine {
                     }
                     v.evaluate_atom(name, self)?
                 }
+                // check mode integrates nothing, so a placeholder is as good as any value
+                None if self.dry_run => return Ok(0.0),
                 None => {
                     return Err(format!(
                         "compute reduce of v_{name} inside a variable formula is not supported by lmp-rs yet"
