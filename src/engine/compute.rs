@@ -791,8 +791,9 @@ impl Engine {
         if !wanted {
             return Ok([0.0; 6]);
         }
+        // check mode keeps the values of the last setup (it integrates nothing)
         if self.dry_run {
-            return Ok([0.0; 6]);
+            return Ok(self.physics.virial_global());
         }
         if self.virial_global_step != Some(self.world.ntimestep) {
             return Err("Virial was not tallied on needed timestep".into());
@@ -845,8 +846,8 @@ impl Engine {
                 let k = col - 1;
                 let a = &self.world.atoms;
                 let mut s = vec![0.0; n];
-                if *virial && !self.dry_run {
-                    if self.virial_atom_step != Some(self.world.ntimestep) {
+                if *virial {
+                    if !self.dry_run && self.virial_atom_step != Some(self.world.ntimestep) {
                         return Err("Per-atom virial was not tallied on needed timestep".into());
                     }
                     // an empty slice means no pair style tallied anything (LAMMPS: no pair)
