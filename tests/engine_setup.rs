@@ -313,3 +313,39 @@ fn lmp_agrees_these_decks_are_errors() {
         assert!(ours.error.is_some(), "we accepted deck:\n{deck}");
     }
 }
+
+/// `velocity create` (Park–Miller per atom ID, or per local atom with loop local),
+/// momentum zeroing and the rescale to T, bit-identical with lmp.
+#[test]
+fn velocity_create_matches_lmp() {
+    let base = "\
+units si
+dimension DIM
+atom_style sphere
+boundary p p p
+lattice LAT 0.01
+region box block 0 5 0 4 ZLO ZHI
+create_box 2 box
+create_atoms 1 box
+set type 1 diameter 0.008 density 2500
+set atom 1*7 type 2 diameter 0.006
+group g2 type 2
+";
+    for (dim, lat, zlo, zhi) in [("2", "hex", "-0.5", "0.5"), ("3", "fcc", "0", "2")] {
+        let setup = base
+            .replace("DIM", dim)
+            .replace("LAT", lat)
+            .replace("ZLO", zlo)
+            .replace("ZHI", zhi);
+        for extra in [
+            "velocity all create 300 4928459\n",
+            "velocity all create 1e-3 87287 dist gaussian\n",
+            "velocity g2 create 5 12345 mom no loop local\n",
+            "velocity all set 0.1 0 0 units box\nvelocity g2 create 2 777 sum yes dist gaussian\n",
+        ] {
+            let deck = format!("{setup}{extra}");
+            let (ours, snap) = compare_atoms(&deck);
+            assert_same_atoms(&ours, &snap);
+        }
+    }
+}

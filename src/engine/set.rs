@@ -265,7 +265,8 @@ impl Engine {
         let nfixed = match style.text.as_str() {
             "set" => 3,
             "zero" => 1,
-            "create" | "scale" | "ramp" => {
+            "create" => 2,
+            "scale" | "ramp" => {
                 return Err(err_at(
                     style,
                     format!("velocity {} is not supported by lmp-rs yet", style.text),
@@ -284,6 +285,7 @@ impl Engine {
         }
         let mut sum = false;
         let mut lattice_units = true;
+        let (mut mom, mut gaussian, mut loop_local) = (true, false, false);
         let mut i = 2 + nfixed;
         while i < cmd.args.len() {
             let kw = &cmd.args[i];
@@ -297,7 +299,32 @@ impl Engine {
                         _ => return Err(illegal(cmd, v, "units must be box or lattice")),
                     }
                 }
-                "mom" | "rot" | "dist" | "loop" => {}
+                "mom" => mom = parse_yes_no(cmd, v)?,
+                "rot" => {
+                    if parse_yes_no(cmd, v)? {
+                        return Err(err_at(v, "velocity rot yes is not supported by lmp-rs yet"));
+                    }
+                }
+                "dist" => {
+                    gaussian = match v.text.as_str() {
+                        "uniform" => false,
+                        "gaussian" => true,
+                        _ => return Err(illegal(cmd, v, "dist must be uniform or gaussian")),
+                    }
+                }
+                "loop" => {
+                    loop_local = match v.text.as_str() {
+                        "all" => false,
+                        "local" => true,
+                        "geom" => {
+                            return Err(err_at(
+                                v,
+                                "velocity loop geom is not supported by lmp-rs yet",
+                            ))
+                        }
+                        _ => return Err(illegal(cmd, v, "loop must be all, local or geom")),
+                    }
+                }
                 "temp" | "bias" | "rigid" => {
                     return Err(err_at(
                         kw,
@@ -311,7 +338,20 @@ impl Engine {
             }
             i += 2;
         }
-        let n = self.world.atoms.len();
+        if style.text == "create" {
+            let t_w = &cmd.args[2];
+            let t_desired = parse_f64(t_w)?;
+            let seed_w = &cmd.args[3];
+            let seed = parse_i64(seed_w)?;
+            if seed <= 0 || seed > i64::from(i32::MAX) {
+                return Err(illegal(
+                    cmd,
+                    seed_w,
+                    "seed must be a positive 32-bit integer",
+                ));
+            }
+            return self.velocity_create(cmd, bit, t_desired, seed, mom, gaussian, loop_local, sum);
+        }
         if style.text == "zero" {
             let what = &cmd.args[2];
             if what.text == "angular" {
@@ -323,6 +363,16 @@ impl Engine {
             if what.text != "linear" {
                 return Err(illegal(cmd, what, "zero takes linear or angular"));
             }
+            self.zero_momentum(bit);
+            return Ok(());
+        }
+        self.velocity_set(cmd, bit, sum, lattice_units, env)
+    }
+
+    /// Subtract the group's centre-of-mass velocity (LAMMPS `Velocity::zero_momentum`).
+    fn zero_momentum(&mut self, bit: u32) {
+        let n = self.world.atoms.len();
+        {
             // group->vcm: Σ v·m per component, divided by the group mass
             let a = &self.world.atoms;
             let mut p = [0.0; 3];
@@ -350,59 +400,232 @@ impl Engine {
                     }
                 }
             }
-            return Ok(());
         }
-        // set: constants scaled by the lattice spacing (default units lattice), NULL kept
-        let mut comps: Vec<Option<Vec<f64>>> = Vec::new();
-        for k in 0..3 {
-            let w = &cmd.args[2 + k];
-            if w.text == "NULL" {
-                comps.push(None);
-                continue;
+    }
+
+    /// `velocity create T seed` (velocity.cpp): Park–Miller numbers per atom ID (loop
+    /// all) or per local atom (loop local), scaled by 1/√m, momentum zeroed, then
+    /// rescaled to T with a temperature compute over the group.
+    fn velocity_create(
+        &mut self,
+        cmd: &Command,
+        bit: u32,
+        t_desired: f64,
+        seed: i64,
+        mom: bool,
+        gaussian: bool,
+        loop_local: bool,
+        sum: bool,
+    ) -> Result<(), Diagnostic> {
+        let n = self.world.atoms.len();
+        let dim3 = self.world.dimension == 3;
+        let hold: Vec<[f64; 3]> = self.world.atoms.v.clone();
+        let mut rng = RanPark::new(seed as i32);
+        let draw = |rng: &mut RanPark| -> [f64; 3] {
+            if gaussian {
+                [rng.gaussian(), rng.gaussian(), rng.gaussian()]
+            } else {
+                [
+                    rng.uniform() - 0.5,
+                    rng.uniform() - 0.5,
+                    rng.uniform() - 0.5,
+                ]
             }
-            let vals = match Self::set_value(w)? {
-                Val::Const(c) => {
-                    let mut c = c;
-                    if lattice_units {
-                        c *= self.lattice.spacing[k];
-                    }
-                    if k == 2 && self.world.dimension == 2 && c != 0.0 {
-                        return Err(err_at(
-                            w,
-                            "Cannot set non-zero z velocity for 2d simulation",
-                        ));
-                    }
-                    vec![c; n]
+        };
+        let assign = |atoms: &mut super::system::Atoms, m: usize, r: [f64; 3]| {
+            let factor = 1.0 / atoms.rmass[m].sqrt();
+            atoms.v[m][0] = r[0] * factor;
+            atoms.v[m][1] = r[1] * factor;
+            atoms.v[m][2] = if dim3 { r[2] * factor } else { 0.0 };
+        };
+        if loop_local {
+            for _ in 0..100 {
+                rng.uniform();
+            }
+            for m in 0..n {
+                if self.world.atoms.mask[m] & bit != 0 {
+                    let r = draw(&mut rng);
+                    assign(&mut self.world.atoms, m, r);
                 }
-                Val::Var(name) => {
-                    if k == 2 && self.world.dimension == 2 {
-                        return Err(err_at(
-                            w,
-                            "Cannot set variable z velocity for 2d simulation",
-                        ));
-                    }
-                    if !env.vars.exists(&name) {
-                        return Err(err_at(w, "Variable name for velocity set does not exist"));
-                    }
-                    self.set_values(&Val::Var(name), w, env)?
+            }
+        } else {
+            let maxtag = self.world.atoms.tag.iter().copied().max().unwrap_or(0);
+            let mut index = vec![usize::MAX; n + 1];
+            for (m, &t) in self.world.atoms.tag.iter().enumerate() {
+                if t >= 1 && (t as usize) <= n {
+                    index[t as usize] = m;
                 }
-            };
-            comps.push(Some(vals));
+            }
+            if maxtag != n as i64 || index[1..].contains(&usize::MAX) {
+                return Err(err_at(
+                    &cmd.args[1],
+                    "Atom IDs must be consecutive for velocity create loop all",
+                ));
+            }
+            for id in 1..=n {
+                let r = draw(&mut rng);
+                let m = index[id];
+                if self.world.atoms.mask[m] & bit != 0 {
+                    assign(&mut self.world.atoms, m, r);
+                }
+            }
         }
-        for j in 0..n {
-            if self.world.atoms.mask[j] & bit == 0 {
-                continue;
+        if mom {
+            if !self.world.atoms.mask.iter().any(|&m| m & bit != 0) {
+                return Err(err_at(&cmd.args[0], "Cannot zero momentum of no atoms"));
             }
-            for (k, c) in comps.iter().enumerate() {
-                if let Some(vals) = c {
-                    if sum {
-                        self.world.atoms.v[j][k] += vals[j];
-                    } else {
-                        self.world.atoms.v[j][k] = vals[j];
+            self.zero_momentum(bit);
+        }
+        let t = self.group_temperature(bit);
+        if t == 0.0 {
+            return Err(err_at(
+                &cmd.args[2],
+                "Attempting to rescale a 0.0 temperature",
+            ));
+        }
+        let factor = (t_desired / t).sqrt();
+        let atoms = &mut self.world.atoms;
+        for m in 0..n {
+            if atoms.mask[m] & bit != 0 {
+                for k in 0..3 {
+                    atoms.v[m][k] *= factor;
+                }
+                if sum {
+                    for k in 0..3 {
+                        atoms.v[m][k] += hold[m][k];
                     }
                 }
             }
         }
         Ok(())
+    }
+
+    /// `compute temp` over a group, evaluated now.
+    fn group_temperature(&self, bit: u32) -> f64 {
+        let a = &self.world.atoms;
+        let mut t = 0.0;
+        let mut count = 0usize;
+        for i in 0..a.len() {
+            if a.mask[i] & bit != 0 {
+                let v = a.v[i];
+                t += (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * a.rmass[i];
+                count += 1;
+            }
+        }
+        let dim = self.world.dimension as f64;
+        let dof = dim * count as f64 - dim;
+        let tfactor = if dof > 0.0 {
+            self.world.units.mvv2e / (dof * self.world.units.boltz)
+        } else {
+            0.0
+        };
+        t * tfactor
+    }
+
+    fn velocity_set(
+        &mut self,
+        cmd: &Command,
+        bit: u32,
+        sum: bool,
+        lattice_units: bool,
+        env: &mut Env,
+    ) -> Result<(), Diagnostic> {
+        let n = self.world.atoms.len();
+        {
+            // set: constants scaled by the lattice spacing (default units lattice), NULL kept
+            let mut comps: Vec<Option<Vec<f64>>> = Vec::new();
+            for k in 0..3 {
+                let w = &cmd.args[2 + k];
+                if w.text == "NULL" {
+                    comps.push(None);
+                    continue;
+                }
+                let vals = match Self::set_value(w)? {
+                    Val::Const(c) => {
+                        let mut c = c;
+                        if lattice_units {
+                            c *= self.lattice.spacing[k];
+                        }
+                        if k == 2 && self.world.dimension == 2 && c != 0.0 {
+                            return Err(err_at(
+                                w,
+                                "Cannot set non-zero z velocity for 2d simulation",
+                            ));
+                        }
+                        vec![c; n]
+                    }
+                    Val::Var(name) => {
+                        if k == 2 && self.world.dimension == 2 {
+                            return Err(err_at(
+                                w,
+                                "Cannot set variable z velocity for 2d simulation",
+                            ));
+                        }
+                        if !env.vars.exists(&name) {
+                            return Err(err_at(w, "Variable name for velocity set does not exist"));
+                        }
+                        self.set_values(&Val::Var(name), w, env)?
+                    }
+                };
+                comps.push(Some(vals));
+            }
+            for j in 0..n {
+                if self.world.atoms.mask[j] & bit == 0 {
+                    continue;
+                }
+                for (k, c) in comps.iter().enumerate() {
+                    if let Some(vals) = c {
+                        if sum {
+                            self.world.atoms.v[j][k] += vals[j];
+                        } else {
+                            self.world.atoms.v[j][k] = vals[j];
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// LAMMPS's Park–Miller minimal standard generator (random_park.cpp).
+struct RanPark {
+    seed: i32,
+    save: Option<f64>,
+}
+
+impl RanPark {
+    const IA: i32 = 16807;
+    const IM: i32 = 2147483647;
+    const IQ: i32 = 127773;
+    const IR: i32 = 2836;
+
+    fn new(seed: i32) -> Self {
+        RanPark { seed, save: None }
+    }
+
+    fn uniform(&mut self) -> f64 {
+        let k = self.seed / Self::IQ;
+        self.seed = Self::IA * (self.seed - k * Self::IQ) - Self::IR * k;
+        if self.seed < 0 {
+            self.seed += Self::IM;
+        }
+        (1.0 / Self::IM as f64) * self.seed as f64
+    }
+
+    fn gaussian(&mut self) -> f64 {
+        if let Some(s) = self.save.take() {
+            return s;
+        }
+        loop {
+            let v1 = 2.0 * self.uniform() - 1.0;
+            let v2 = 2.0 * self.uniform() - 1.0;
+            let rsq = v1 * v1 + v2 * v2;
+            if rsq < 1.0 && rsq != 0.0 {
+                let fac = (-2.0 * rsq.ln() / rsq).sqrt();
+                self.save = Some(v1 * fac);
+                return v2 * fac;
+            }
+        }
     }
 }

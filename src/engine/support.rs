@@ -30,7 +30,7 @@ pub const ENTRIES: &[Entry] = &[
     e("create_atoms", Command, Partial, "box, region, single; basis, units, remap; random/mol/var refused"),
     e("set", Command, Partial, "type, x y z, vx vy vz, mass, diameter, density, density/disc, omega (constants or v_)"),
     e("group", Command, Partial, "type, id (lists, ranges, conditions), region, union, subtract, intersect, delete, clear, empty"),
-    e("velocity", Command, Partial, "set (units, sum, NULL, v_), zero linear; create/scale/ramp refused"),
+    e("velocity", Command, Partial, "create (dist, mom, loop all/local, sum), set (units, sum, NULL, v_), zero linear; rot yes, loop geom, temp/bias, scale, ramp refused"),
     e("reset_timestep", Command, Full, ""),
     e("run", Command, Partial, "N, upto, start, stop, pre, post; every refused"),
     e("thermo", Command, Full, ""),
