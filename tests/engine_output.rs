@@ -38,9 +38,10 @@ compute mx g2 reduce max vx c_s[1]
 compute av all reduce ave vy
 compute mn all reduce min c_sk[2]
 compute pa all property/atom mass radius id
-thermo_style custom step elapsed elaplong dt time atoms temp ke pe etotal press pxx pyy pzz pxy pxz pyz vol lx ly lz xlo xhi ylo yhi zlo zhi epair ebond emol c_k c_r c_t2 c_p c_p[1] c_p[4] c_pv c_red[1] c_red[2] c_red[3] c_mx[1] c_mx[2] c_av c_mn xlat ylat
+compute rw all reduce max c_s[1*2] c_sk[*3]
+thermo_style custom step elapsed elaplong dt time atoms temp ke pe etotal press pxx pyy pzz pxy pxz pyz vol lx ly lz xlo xhi ylo yhi zlo zhi epair ebond emol c_k c_r c_t2 c_p c_p[1] c_p[4] c_pv c_red[1] c_red[2] c_red[3] c_mx[1] c_mx[2] c_av c_mn xlat ylat c_rw[*] c_p[4*]
 thermo 3
-dump d1 all custom 4 {dump1} id type x y z vx vy mass radius diameter c_s[1] c_s[4] c_sk[2] c_pa[1] c_pa[3] omegaz ix
+dump d1 all custom 4 {dump1} id type x y z vx vy mass radius diameter c_s[1] c_s[4] c_sk[2] c_pa[1] c_pa[3] omegaz ix c_sk[4*]
 dump_modify d1 sort id
 dump d2 g2 atom 5 {dump2}
 dump_modify d2 sort id

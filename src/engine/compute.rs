@@ -405,7 +405,8 @@ impl Engine {
             }
         };
         let mut inputs = Vec::new();
-        for w in &args[1..] {
+        let expanded = self.expand_wildcards(&args[1..], false)?;
+        for w in &expanded {
             if w.text == "replace" {
                 return Err(err_at(
                     w,
@@ -481,6 +482,58 @@ impl Engine {
             return Err(illegal(cmd, mode_w, "no values to reduce"));
         }
         Ok(ComputeStyle::Reduce { mode, inputs })
+    }
+
+    /// LAMMPS `utils::expand_args`: `c_ID[*]`, `c_ID[2*]`, `c_ID[*3]`, `c_ID[2*4]` become
+    /// one word per index. `global` (thermo) expands a global vector first; otherwise,
+    /// and as a fallback, a per-atom array's columns. Other words pass through.
+    pub(crate) fn expand_wildcards(
+        &self,
+        words: &[Word],
+        global: bool,
+    ) -> Result<Vec<Word>, Diagnostic> {
+        let mut out = Vec::with_capacity(words.len());
+        for w in words {
+            let t = w.text.as_str();
+            let expanded = (|| {
+                let rest = t.strip_prefix("c_")?;
+                let open = rest.find('[')?;
+                let close = rest[open..].find(']')? + open;
+                let wc = &rest[open + 1..close];
+                if !wc.contains('*') || !wc.chars().all(|c| c.is_ascii_digit() || c == '*') {
+                    return None;
+                }
+                let id = &rest[..open];
+                let tail = &rest[close + 1..];
+                let c = &self.computes[self.find_compute(id)?];
+                let nmax = if global && c.vector_len() > 0 {
+                    c.vector_len()
+                } else {
+                    match c.peratom_cols() {
+                        Some(n) if n > 0 => n,
+                        _ => return None,
+                    }
+                };
+                Some((id.to_string(), wc.to_string(), tail.to_string(), nmax))
+            })();
+            match expanded {
+                None => out.push(w.clone()),
+                Some((id, wc, tail, nmax)) => {
+                    let range = Word {
+                        text: wc,
+                        ..w.clone()
+                    };
+                    let (lo, hi) = super::args::bounds(&range, 1, nmax as i64)?;
+                    for k in lo..=hi {
+                        out.push(Word {
+                            text: format!("c_{id}[{k}]{tail}"),
+                            ..w.clone()
+                        });
+                    }
+                }
+            }
+        }
+        Ok(out)
     }
 
     /// `uncompute ID`.

@@ -166,10 +166,11 @@ impl Engine {
                     ));
                 }
                 let mut cols = Vec::new();
-                for w in &cmd.args[5..] {
+                let words = self.expand_wildcards(&cmd.args[5..], false)?;
+                for w in &words {
                     cols.push(self.parse_dump_column(w, &env.vars)?);
                 }
-                let header = cmd.args[5..]
+                let header = words
                     .iter()
                     .map(|w| w.text.as_str())
                     .collect::<Vec<_>>()

@@ -297,7 +297,8 @@ impl Engine {
                     return Err(illegal(cmd, style, "custom needs at least one keyword"));
                 }
                 let mut fields = Vec::new();
-                for w in &cmd.args[1..] {
+                let words = self.expand_wildcards(&cmd.args[1..], true)?;
+                for w in &words {
                     let f = self.parse_thermo_field(w)?;
                     fields.push(f);
                 }
@@ -326,7 +327,7 @@ impl Engine {
         if t.contains('*') {
             return Err(err_at(
                 w,
-                "thermo_style wildcards are not supported by lmp-rs yet",
+                format!("Unknown keyword '{t}' in thermo_style custom command"),
             ));
         }
         match split_reference(t) {
