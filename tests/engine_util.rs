@@ -212,3 +212,22 @@ pub fn thermo_block(log: &str) -> Vec<String> {
     }
     out
 }
+
+/// Like [`run_ours`] but keeps going after errors (as the interpreter's check mode
+/// does); returns the number of failing commands.
+pub fn run_ours_all(deck: &str, dry_run: bool) -> usize {
+    let (out, _buf) = Output::capture();
+    let mut env = Env {
+        vars: Variables::default(),
+        out,
+    };
+    let mut engine = Engine::new(dry_run);
+    let mut errors = 0;
+    for cmd in commands(deck) {
+        if engine.execute(&cmd, &mut env).is_err() {
+            errors += 1;
+        }
+    }
+    engine.finish(&mut env);
+    errors
+}
