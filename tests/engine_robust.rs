@@ -122,8 +122,8 @@ proptest! {
     }
 }
 
-/// A fixed prefix that builds a valid world, then random commands: exercises the
-/// commands past their "before box" checks.
+// A fixed prefix that builds a valid world, then random commands: exercises the
+// commands past their "before box" checks.
 proptest! {
     #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
     #[test]
