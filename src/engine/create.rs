@@ -317,6 +317,7 @@ impl Engine {
             next += 1;
             self.world.atoms.push_default(next, t, x);
         }
+        self.natoms_ref = self.world.atoms.len();
         env.out.message(&format!("Created {count} atoms"));
         let prefix = if lattice_units {
             "  using lattice units in "

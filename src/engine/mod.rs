@@ -163,6 +163,9 @@ pub struct Engine {
     pub(crate) run_timer: Option<Instant>,
     pub(crate) started: Instant,
     pub(crate) newton_bond: bool,
+    /// LAMMPS `atom->natoms`: the count thermo's lost-atom check compares against.
+    pub(crate) natoms_ref: usize,
+    pub(crate) lost_warned: bool,
 }
 
 impl Engine {
@@ -193,6 +196,8 @@ impl Engine {
             run_timer: None,
             started: Instant::now(),
             newton_bond: true,
+            natoms_ref: 0,
+            lost_warned: false,
         };
         e.add_thermo_computes();
         e

@@ -9,7 +9,7 @@ use std::time::Instant;
 use super::args::{err_at, illegal, parse_i64, parse_yes_no};
 use super::compute::{ComputeStyle, ReduceInput};
 use super::physics::ForceFlags;
-use super::thermo::{format_row, ThermoValue};
+use super::thermo::{format_row, Lost, ThermoValue};
 use super::Engine;
 use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
@@ -128,6 +128,7 @@ impl Engine {
 
     fn thermo_line(&mut self, env: &mut Env) -> Result<(), String> {
         self.clear_compute_caches();
+        self.lost_check(env)?;
         let values = self.thermo_values(&mut env.vars)?;
         let row = format_row(&self.thermo, &values)?;
         env.out.message(&row);
@@ -326,6 +327,28 @@ impl Engine {
         self.in_setup_output = false;
         self.run_timer = None;
         result
+    }
+
+    /// Thermo's lost-atom check (LAMMPS `Thermo::lost_check`), per `thermo_modify lost`.
+    fn lost_check(&mut self, env: &mut Env) -> Result<(), String> {
+        let n = self.world.atoms.len();
+        if n == self.natoms_ref {
+            return Ok(());
+        }
+        let msg = format!("Lost atoms: original {} current {n}", self.natoms_ref);
+        match self.thermo.lost {
+            Lost::Ignore => {}
+            Lost::Error => return Err(msg),
+            Lost::Warn => {
+                if !self.lost_warned {
+                    env.out.message(&format!("WARNING: {msg}"));
+                    self.lost_warned = true;
+                }
+            }
+        }
+        // thermo stores the new total as the reference (atom->natoms = lost_check())
+        self.natoms_ref = n;
+        Ok(())
     }
 
     fn note_virial(&mut self, flags: ForceFlags) {
