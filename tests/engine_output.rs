@@ -222,3 +222,23 @@ fn thermo_keywords_between_runs_follow_lammps() {
         .expect("run lmp");
     assert!(!st.success(), "lmp accepted $(temp) without temp in thermo");
 }
+
+#[test]
+fn changing_units_after_timestep_warns_like_lmp() {
+    let deck = "timestep 0.1\nunits si\n";
+    let ours = run_ours(deck, false);
+    let dir = tempdir();
+    let log = run_lmp(dir.path(), deck);
+    let theirs = log
+        .lines()
+        .find(|l| l.starts_with("WARNING: Changing timestep"))
+        .expect("lmp warning");
+    // LAMMPS appends the C++ source location; the message itself must match
+    let theirs = theirs.split(" (src/").next().unwrap_or(theirs);
+    assert!(
+        ours.screen.lines().any(|l| l == theirs),
+        "ours:\n{}\nlmp: {theirs}",
+        ours.screen
+    );
+    assert_eq!(ours.engine.world.dt, 1e-8);
+}

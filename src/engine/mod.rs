@@ -166,6 +166,8 @@ pub struct Engine {
     /// LAMMPS `atom->natoms`: the count thermo's lost-atom check compares against.
     pub(crate) natoms_ref: usize,
     pub(crate) lost_warned: bool,
+    /// The timestep is the unit style's default (no `timestep` since `units`).
+    pub(crate) dt_default: bool,
 }
 
 impl Engine {
@@ -198,6 +200,7 @@ impl Engine {
             newton_bond: true,
             natoms_ref: 0,
             lost_warned: false,
+            dt_default: true,
         };
         e.add_thermo_computes();
         e
@@ -255,7 +258,7 @@ impl Engine {
         self.world.domain.is_some()
     }
 
-    fn cmd_units(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+    fn cmd_units(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
         let w = cmd.arg(0, "unit style")?;
         if self.box_exists() {
             return Err(err_at(
@@ -282,8 +285,22 @@ impl Engine {
                 ))
             }
         };
+        let dt_old = self.world.dt;
         self.world.units = units;
         self.world.dt = units.dt;
+        if !self.dt_default {
+            let g = |x: f64| {
+                crate::format::c_format("%#.6g", &[crate::format::FmtArg::Float(x)])
+                    .unwrap_or_default()
+            };
+            env.out.message(&format!(
+                "WARNING: Changing timestep from {} to {} due to changing units to {}",
+                g(dt_old),
+                g(units.dt),
+                units.name
+            ));
+        }
+        self.dt_default = true;
         Ok(())
     }
 
@@ -533,6 +550,7 @@ impl Engine {
             return Err(illegal(cmd, extra, "unexpected argument"));
         }
         self.world.dt = parse_f64(w)?;
+        self.dt_default = false;
         Ok(())
     }
 
@@ -722,7 +740,7 @@ impl Executor for Engine {
     fn execute(&mut self, cmd: &Command, env: &mut Env) -> Result<Flow, Diagnostic> {
         let name = cmd.name.text.as_str();
         match name {
-            "units" => self.cmd_units(cmd)?,
+            "units" => self.cmd_units(cmd, env)?,
             "dimension" => self.cmd_dimension(cmd)?,
             "boundary" => self.cmd_boundary(cmd)?,
             "atom_style" => self.cmd_atom_style(cmd)?,
