@@ -242,3 +242,35 @@ fn changing_units_after_timestep_warns_like_lmp() {
     );
     assert_eq!(ours.engine.world.dt, 1e-8);
 }
+
+/// A dump already written at a step number is not written again at the next run's setup,
+/// even across reset_timestep; `dump_modify first yes` forces the first snapshot.
+#[test]
+fn dump_schedule_across_reset_timestep_matches_lmp() {
+    let theirs = tempdir();
+    let mine = tempdir();
+    let deck = |a: &str, b: &str| {
+        format!(
+            "units si\natom_style sphere\nregion box block 0 1 0 1 0 1 units box\ncreate_box 1 box\n\
+             create_atoms 1 single 0.5 0.5 0.5 units box\n\
+             dump a all custom 3 {a} id x\ndump b all custom 4 {b} id x\ndump_modify b first yes\n\
+             run 0\nreset_timestep 0\nrun 5\nreset_timestep 3\nrun 2\nreset_timestep 7\nrun 0\n"
+        )
+    };
+    run_lmp(theirs.path(), &deck("a.dump", "b.dump"));
+    let ours = run_ours(
+        &deck(
+            &path_str(mine.path(), "a.dump"),
+            &path_str(mine.path(), "b.dump"),
+        ),
+        false,
+    );
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    for f in ["a.dump", "b.dump"] {
+        let t = std::fs::read_to_string(theirs.path().join(f)).unwrap();
+        let o = std::fs::read_to_string(mine.path().join(f)).unwrap();
+        let steps = |s: &str| parse_dump(s).iter().map(|x| x.step).collect::<Vec<_>>();
+        assert_eq!(steps(&o), steps(&t), "{f} steps");
+        assert_eq!(o, t, "{f}");
+    }
+}

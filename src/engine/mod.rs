@@ -618,9 +618,8 @@ impl Engine {
             c.invoked = None;
             c.cache = compute::ComputeCache::default();
         }
-        for d in &mut self.dumps {
-            d.last_dump = None;
-        }
+        // dumps keep their last written step (Output::reset_timestep leaves it), so a
+        // snapshot already written at this step number is not repeated at the next setup
         Ok(())
     }
 

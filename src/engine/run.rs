@@ -287,7 +287,9 @@ impl Engine {
                 }
                 self.note_virial(flags);
                 for di in 0..self.dumps.len() {
-                    if next % self.dumps[di].every == 0 {
+                    let d = &self.dumps[di];
+                    // a step already dumped (e.g. before a reset_timestep) is not repeated
+                    if next % d.every == 0 && d.last_dump != Some(next) {
                         self.write_dump(di, &mut env.vars).map_err(at)?;
                     }
                 }
