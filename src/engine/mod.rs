@@ -168,6 +168,8 @@ pub struct Engine {
     pub(crate) lost_warned: bool,
     /// The timestep is the unit style's default (no `timestep` since `units`).
     pub(crate) dt_default: bool,
+    /// A `thermo_modify` since the last `thermo_style` (LAMMPS warns when it is lost).
+    pub(crate) thermo_modified: bool,
 }
 
 impl Engine {
@@ -201,6 +203,7 @@ impl Engine {
             natoms_ref: 0,
             lost_warned: false,
             dt_default: true,
+            thermo_modified: false,
         };
         e.add_thermo_computes();
         e
@@ -756,15 +759,9 @@ impl Executor for Engine {
             "velocity" => self.cmd_velocity(cmd, env)?,
             "reset_timestep" => self.cmd_reset_timestep(cmd)?,
             "thermo" => self.cmd_thermo(cmd)?,
-            "thermo_style" => self.cmd_thermo_style(cmd)?,
+            "thermo_style" => self.cmd_thermo_style(cmd, env)?,
             "thermo_modify" => self.cmd_thermo_modify(cmd)?,
-            "compute" => {
-                if self.world.domain.is_none() && !cmd.args.is_empty() {
-                    // LAMMPS allows computes before the box only in rare cases; group
-                    // lookup works since `all` always exists
-                }
-                self.cmd_compute(cmd)?
-            }
+            "compute" => self.cmd_compute(cmd)?,
             "uncompute" => self.cmd_uncompute(cmd)?,
             "dump" => self.cmd_dump(cmd, env)?,
             "dump_modify" => self.cmd_dump_modify(cmd)?,

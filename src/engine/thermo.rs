@@ -278,8 +278,24 @@ impl Engine {
     }
 
     /// `thermo_style one|custom ...`.
-    pub(crate) fn cmd_thermo_style(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+    pub(crate) fn cmd_thermo_style(
+        &mut self,
+        cmd: &Command,
+        env: &mut crate::command::Env,
+    ) -> Result<(), Diagnostic> {
         let style = cmd.arg(0, "thermo style")?;
+        if self.world.domain.is_none() {
+            return Err(err_at(
+                &cmd.name,
+                "Thermo_style command before simulation box is defined",
+            ));
+        }
+        if self.thermo_modified {
+            env.out.message(
+                "WARNING: New thermo_style command, previous thermo_modify settings will be lost",
+            );
+        }
+        self.thermo_modified = false;
         match style.text.as_str() {
             "one" => {
                 if let Some(extra) = cmd.args.get(1) {
@@ -398,6 +414,7 @@ impl Engine {
         if cmd.args.is_empty() {
             return Err(illegal(cmd, &cmd.name, "no keywords"));
         }
+        self.thermo_modified = true;
         let mut i = 0;
         while i < cmd.args.len() {
             let kw = &cmd.args[i];
