@@ -349,3 +349,15 @@ group g2 type 2
         }
     }
 }
+
+/// `set ... type/fraction` seeds a Park–Miller generator from (seed, x) per atom.
+#[test]
+fn set_type_fraction_matches_lmp() {
+    let deck = format!(
+        "{HEX_2D}set type 1 type/fraction 2 0.3 12345\nregion r2 block 2 4 0 6 INF INF\n\
+         set region r2 type/fraction 3 0.5 999\nset group all type/fraction 1 0.05 7\n"
+    );
+    let (ours, snap) = compare_atoms(&deck);
+    assert_same_atoms(&ours, &snap);
+    compare_info(&deck, &ours);
+}

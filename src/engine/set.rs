@@ -122,11 +122,11 @@ impl Engine {
                     }
                     1
                 }
-                "omega" => 3,
-                "type/fraction" | "type/ratio" | "type/subset" | "mol" | "charge" | "dipole"
-                | "dipole/random" | "quat" | "quat/random" | "angmom" | "theta"
-                | "theta/random" | "shape" | "length" | "tri" | "volume" | "bond" | "angle"
-                | "dihedral" | "improper" | "spin" | "spin/random" => {
+                "omega" | "type/fraction" => 3,
+                "type/ratio" | "type/subset" | "mol" | "charge" | "dipole" | "dipole/random"
+                | "quat" | "quat/random" | "angmom" | "theta" | "theta/random" | "shape"
+                | "length" | "tri" | "volume" | "bond" | "angle" | "dihedral" | "improper"
+                | "spin" | "spin/random" => {
                     return Err(err_at(
                         kw,
                         format!("set keyword {} is not supported by lmp-rs yet", kw.text),
@@ -137,7 +137,23 @@ impl Engine {
             for k in 1..=nvals {
                 cmd.arg(i + k, "value")?;
             }
-            if kw.text != "type" {
+            if kw.text == "type/fraction" {
+                let t = parse_i64(&cmd.args[i + 1])?;
+                let frac = parse_f64(&cmd.args[i + 2])?;
+                let seed = parse_i64(&cmd.args[i + 3])?;
+                if t <= 0 || t as usize > self.world.ntypes {
+                    return Err(err_at(&cmd.args[i + 1], "Invalid value in set command"));
+                }
+                if !(0.0..=1.0).contains(&frac) {
+                    return Err(err_at(&cmd.args[i + 2], "Invalid value in set command"));
+                }
+                if seed <= 0 || seed > i64::from(i32::MAX) {
+                    return Err(err_at(
+                        &cmd.args[i + 3],
+                        "Invalid random number seed in set command",
+                    ));
+                }
+            } else if kw.text != "type" {
                 for k in 1..=nvals {
                     Self::set_value(&cmd.args[i + k])?;
                 }
@@ -176,6 +192,28 @@ impl Engine {
                             self.world.atoms.type_[j] = t as usize;
                         }
                     }
+                }
+                "type/fraction" => {
+                    // each selected atom draws from a generator seeded by (seed, x):
+                    // RanPark::reset, then one uniform against the fraction
+                    let t = parse_i64(&cmd.args[i + 1])? as usize;
+                    let frac = parse_f64(&cmd.args[i + 2])?;
+                    let seed = parse_i64(&cmd.args[i + 3])? as i32;
+                    let mut changed = 0usize;
+                    for j in 0..n {
+                        if !select[j] {
+                            continue;
+                        }
+                        let mut rng = RanPark::reset(seed, self.world.atoms.x[j]);
+                        if rng.uniform() > frac {
+                            continue;
+                        }
+                        self.world.atoms.type_[j] = t;
+                        changed += 1;
+                    }
+                    env.out
+                        .message(&format!("  {changed} settings made for {kw}"));
+                    continue;
                 }
                 "omega" => {
                     let mut cols = Vec::new();
@@ -602,6 +640,37 @@ impl RanPark {
 
     fn new(seed: i32) -> Self {
         RanPark { seed, save: None }
+    }
+
+    /// LAMMPS `RanPark::reset(ibase, coord)`: a one-at-a-time hash of the seed's and the
+    /// coordinates' bytes (as signed chars), 27 bits kept, then five warm-up draws.
+    fn reset(ibase: i32, coord: [f64; 3]) -> Self {
+        let mut hash: u32 = 0;
+        let mut mix = |b: u8| {
+            hash = hash.wrapping_add(b as i8 as i32 as u32);
+            hash = hash.wrapping_add(hash << 10);
+            hash ^= hash >> 6;
+        };
+        for b in ibase.to_le_bytes() {
+            mix(b);
+        }
+        for c in coord {
+            for b in c.to_le_bytes() {
+                mix(b);
+            }
+        }
+        hash = hash.wrapping_add(hash << 3);
+        hash ^= hash >> 11;
+        hash = hash.wrapping_add(hash << 15);
+        let mut seed = (hash & 0x7ffffff) as i32;
+        if seed == 0 {
+            seed = 1;
+        }
+        let mut r = RanPark { seed, save: None };
+        for _ in 0..5 {
+            r.uniform();
+        }
+        r
     }
 
     fn uniform(&mut self) -> f64 {

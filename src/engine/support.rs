@@ -28,7 +28,7 @@ pub const ENTRIES: &[Entry] = &[
     e("region", Command, Partial, "block, sphere, cylinder; units, side; move/rotate/open refused"),
     e("create_box", Command, Partial, "orthogonal; bond/angle keywords refused"),
     e("create_atoms", Command, Partial, "box, region, single; basis, units, remap; random/mol/var refused"),
-    e("set", Command, Partial, "type, x y z, vx vy vz, mass, diameter, density, density/disc, omega (constants or v_)"),
+    e("set", Command, Partial, "type, type/fraction, x y z, vx vy vz, mass, diameter, density, density/disc, omega (constants or v_); type/ratio, type/subset, image refused"),
     e("group", Command, Partial, "type, id (lists, ranges, conditions), region, union, subtract, intersect, delete, clear, empty"),
     e("velocity", Command, Partial, "create (dist, mom, loop all/local, sum), set (units, sum, NULL, v_), zero linear; rot yes, loop geom, temp/bias, scale, ramp refused"),
     e("reset_timestep", Command, Full, ""),
