@@ -361,3 +361,31 @@ fn set_type_fraction_matches_lmp() {
     assert_same_atoms(&ours, &snap);
     compare_info(&deck, &ours);
 }
+
+#[test]
+fn union_and_intersect_regions_match_lmp() {
+    let deck = "\
+units si
+dimension 2
+atom_style sphere
+boundary p p p
+lattice sq 0.01
+region box block 0 12 0 10 -0.5 0.5
+create_box 3 box
+region a sphere 3 3 0 2.2
+region b block 6 9 1 4 INF INF
+region c sphere 8 7 0 2.5
+region hole sphere 8 7 0 1.2 side out
+region u union 2 a b
+region i intersect 2 c hole
+region o union 2 a c side out
+create_atoms 1 region u
+create_atoms 2 region i
+group outside region o
+set group outside type 3
+";
+    let (ours, snap) = compare_atoms(deck);
+    assert!(ours.engine.world.atoms.len() > 30);
+    assert_same_atoms(&ours, &snap);
+    compare_info(deck, &ours);
+}

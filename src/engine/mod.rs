@@ -596,7 +596,12 @@ impl Engine {
                 "Region ID must be alphanumeric or underscore characters",
             ));
         }
-        let r = Region::from_command(cmd, self.lattice.spacing, self.world.domain.as_ref())?;
+        let r = Region::from_command(
+            cmd,
+            self.lattice.spacing,
+            self.world.domain.as_ref(),
+            &self.regions,
+        )?;
         self.regions.push(r);
         Ok(())
     }

@@ -29,6 +29,9 @@ pub enum Shape {
         lo: f64,
         hi: f64,
     },
+    /// Copies of the sub-regions as they were when this region was defined.
+    Union(Vec<Region>),
+    Intersect(Vec<Region>),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -44,15 +47,32 @@ impl Region {
         cmd: &Command,
         spacing: [f64; 3],
         domain: Option<&Domain>,
+        existing: &[Region],
     ) -> Result<Self, Diagnostic> {
         let id = cmd.arg(0, "region ID")?;
         let style = cmd.arg(1, "region style")?;
+        let mut subs: Vec<Region> = Vec::new();
         let nshape = match style.text.as_str() {
             "block" => 6,
             "sphere" => 4,
             "cylinder" => 6,
+            "union" | "intersect" => {
+                let nw = cmd.arg(2, "number of sub-regions")?;
+                let n = super::args::parse_i64(nw)?;
+                if n < 2 {
+                    return Err(illegal(cmd, nw, "needs at least 2 sub-regions"));
+                }
+                for k in 0..n as usize {
+                    let w = cmd.arg(3 + k, "sub-region ID")?;
+                    let r = existing.iter().find(|r| r.id == w.text).ok_or_else(|| {
+                        err_at(w, format!("Region {} region ID does not exist", style.text))
+                    })?;
+                    subs.push(r.clone());
+                }
+                1 + n as usize
+            }
             "none" => return Err(err_at(style, "Unrecognized region style 'none'")),
-            "cone" | "plane" | "prism" | "union" | "intersect" | "ellipsoid" => {
+            "cone" | "plane" | "prism" | "ellipsoid" => {
                 return Err(err_at(
                     style,
                     format!("Region style {} is not supported by lmp-rs yet", style.text),
@@ -108,6 +128,8 @@ impl Region {
         let scale = if lattice_units { spacing } else { [1.0; 3] };
         let a = |k: usize| &cmd.args[2 + k];
         let shape = match style.text.as_str() {
+            "union" => Shape::Union(subs),
+            "intersect" => Shape::Intersect(subs),
             "block" => {
                 let mut lo = [0.0; 3];
                 let mut hi = [0.0; 3];
@@ -172,6 +194,8 @@ impl Region {
 
     fn inside(&self, x: [f64; 3]) -> bool {
         match &self.shape {
+            Shape::Union(subs) => subs.iter().any(|r| r.matches(x)),
+            Shape::Intersect(subs) => subs.iter().all(|r| r.matches(x)),
             Shape::Block { lo, hi } => {
                 x[0] >= lo[0]
                     && x[0] <= hi[0]
@@ -215,6 +239,34 @@ impl Region {
             return None;
         }
         Some(match &self.shape {
+            Shape::Union(subs) => {
+                // a bounding box only if every sub-region has one
+                let mut lo = [BIG; 3];
+                let mut hi = [-BIG; 3];
+                for r in subs {
+                    let (a, b) = r.extent()?;
+                    for k in 0..3 {
+                        lo[k] = lo[k].min(a[k]);
+                        hi[k] = hi[k].max(b[k]);
+                    }
+                }
+                (lo, hi)
+            }
+            Shape::Intersect(subs) => {
+                // the overlap of the sub-regions that have a bounding box
+                let mut acc: Option<([f64; 3], [f64; 3])> = None;
+                for r in subs {
+                    let Some((a, b)) = r.extent() else { continue };
+                    acc = Some(match acc {
+                        None => (a, b),
+                        Some((lo, hi)) => (
+                            [lo[0].max(a[0]), lo[1].max(a[1]), lo[2].max(a[2])],
+                            [hi[0].min(b[0]), hi[1].min(b[1]), hi[2].min(b[2])],
+                        ),
+                    });
+                }
+                acc?
+            }
             Shape::Block { lo, hi } => (*lo, *hi),
             Shape::Sphere { c, r } => (
                 [c[0] - r, c[1] - r, c[2] - r],
