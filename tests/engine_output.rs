@@ -274,3 +274,32 @@ fn dump_schedule_across_reset_timestep_matches_lmp() {
         assert_eq!(o, t, "{f}");
     }
 }
+
+/// compute_modify extra/dof and dynamic/dof change temp, ke and press like in lmp.
+#[test]
+fn compute_modify_dof_matches_lmp() {
+    let deck = "\
+processors * * 1
+units si
+dimension 2
+atom_style sphere
+lattice sq 0.01
+region box block 0 4 0 3 -0.5 0.5
+create_box 1 box
+create_atoms 1 box
+set type 1 diameter 0.009 density 2500
+velocity all set 0.3 -0.2 0 units box
+set atom 3 vx 1.1
+compute_modify thermo_temp extra/dof 0
+compute t2 all temp
+compute_modify t2 extra 1 dynamic/dof yes
+thermo_style custom step temp ke etotal press c_t2
+thermo_modify format float %.17g
+run 0
+";
+    let dir = tempdir();
+    let log = run_lmp(dir.path(), deck);
+    let ours = run_ours(deck, false);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    assert_eq!(thermo_block(&ours.screen), thermo_block(&log));
+}

@@ -68,6 +68,11 @@ pub struct Compute {
     /// Values computed at a step, reused while the step is unchanged (LAMMPS returns a
     /// compute's stored result when it was already invoked on this step).
     pub cache: ComputeCache,
+    /// `compute_modify extra/dof` (None: the dimension) and `dynamic/dof`.
+    pub extra_dof: Option<f64>,
+    pub dynamic_dof: bool,
+    /// Temperature computes: dof counted at the last run init.
+    pub dof_at_init: Option<f64>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -360,6 +365,9 @@ impl Engine {
             style,
             invoked: None,
             cache: ComputeCache::default(),
+            extra_dof: None,
+            dynamic_dof: false,
+            dof_at_init: None,
         });
         Ok(())
     }
@@ -557,8 +565,22 @@ impl Engine {
             .ok_or_else(|| format!("Could not find compute ID '{id}'"))
     }
 
-    /// Degrees of freedom of a temperature compute over `bit` (dimension·N − dimension).
-    fn temp_dof(&self, bit: u32) -> f64 {
+    /// Degrees of freedom of temperature compute `ci`: dimension·N − extra (default
+    /// the dimension). Without `dynamic/dof` it is the count fixed at the last run init.
+    pub(crate) fn temp_dof(&self, ci: usize) -> f64 {
+        let Some(c) = self.computes.get(ci) else {
+            return 0.0;
+        };
+        if !c.dynamic_dof {
+            if let Some(d) = c.dof_at_init {
+                return d;
+            }
+        }
+        self.current_dof(c)
+    }
+
+    fn current_dof(&self, c: &Compute) -> f64 {
+        let bit = self.world.group_bit(&c.group).unwrap_or(0);
         let n = self
             .world
             .atoms
@@ -567,7 +589,46 @@ impl Engine {
             .filter(|&&m| m & bit != 0)
             .count() as f64;
         let dim = self.world.dimension as f64;
-        dim * n - dim
+        dim * n - c.extra_dof.unwrap_or(dim)
+    }
+
+    /// Run init: temperature computes fix their degrees of freedom (ComputeTemp::setup).
+    pub(crate) fn init_computes(&mut self) {
+        let dofs: Vec<Option<f64>> = self
+            .computes
+            .iter()
+            .map(|c| matches!(c.style, ComputeStyle::Temp).then(|| self.current_dof(c)))
+            .collect();
+        for (c, d) in self.computes.iter_mut().zip(dofs) {
+            c.dof_at_init = d;
+        }
+    }
+
+    /// `compute_modify ID extra/dof N | dynamic/dof yes|no`.
+    pub(crate) fn cmd_compute_modify(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let id = cmd.arg(0, "compute ID")?;
+        let ci = self
+            .find_compute(&id.text)
+            .ok_or_else(|| err_at(id, "Could not find compute_modify ID"))?;
+        if cmd.args.len() < 2 {
+            return Err(illegal(cmd, id, "no keywords"));
+        }
+        let mut i = 1;
+        while i < cmd.args.len() {
+            let kw = &cmd.args[i];
+            let v = cmd.arg(i + 1, "keyword value")?;
+            match kw.text.as_str() {
+                "extra" | "extra/dof" => {
+                    self.computes[ci].extra_dof = Some(super::args::parse_f64(v)?)
+                }
+                "dynamic" | "dynamic/dof" => {
+                    self.computes[ci].dynamic_dof = super::args::parse_yes_no(cmd, v)?
+                }
+                _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
+            }
+            i += 2;
+        }
+        Ok(())
     }
 
     /// Start of an output pass (a thermo line, a dump snapshot): LAMMPS recomputes every
@@ -677,7 +738,7 @@ impl Engine {
                         t += (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * a.rmass[i];
                     }
                 }
-                let dof = self.temp_dof(bit);
+                let dof = self.temp_dof(idx);
                 let tfactor = if dof > 0.0 {
                     w.units.mvv2e / (dof * w.units.boltz)
                 } else {
@@ -714,8 +775,7 @@ impl Engine {
                 let dofkt = match (ke, temp) {
                     (true, Some(t)) => {
                         let ti = self.compute_by_id(t)?;
-                        let tbit = self.group_bit_of(&self.computes[ti].group)?;
-                        let dof = self.temp_dof(tbit);
+                        let dof = self.temp_dof(ti);
                         let tval = self.compute_scalar(ti, None)?;
                         Some(dof * self.world.units.boltz * tval)
                     }

@@ -58,6 +58,8 @@ const ENGINE_COMMANDS: &[&str] = &[
     "thermo_modify",
     "compute",
     "uncompute",
+    "compute_modify",
+    "processors",
     "dump",
     "dump_modify",
     "undump",
@@ -104,7 +106,6 @@ const LAMMPS_UNSUPPORTED: &[&str] = &[
     "pair_modify",
     "pair_write",
     "partition",
-    "processors",
     "read_data",
     "read_dump",
     "read_restart",
@@ -217,6 +218,9 @@ impl Engine {
             style,
             invoked: None,
             cache: compute::ComputeCache::default(),
+            extra_dof: None,
+            dynamic_dof: false,
+            dof_at_init: None,
         };
         self.computes.push(mk("thermo_temp", ComputeStyle::Temp));
         self.computes.push(mk(
@@ -547,6 +551,32 @@ impl Engine {
         Ok(())
     }
 
+    /// `processors Px Py Pz`: lmp-rs is one process, so only `*` or 1 per axis.
+    fn cmd_processors(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        for k in 0..3 {
+            let w = cmd.arg(k, "processor count for each of x, y, z")?;
+            if w.text != "*" {
+                let n = parse_i64(w)?;
+                if n <= 0 {
+                    return Err(illegal(cmd, w, "processor counts must be > 0 or *"));
+                }
+                if n != 1 {
+                    return Err(err_at(w, "Specified processors != physical processors"));
+                }
+            }
+        }
+        if let Some(extra) = cmd.args.get(3) {
+            return Err(err_at(
+                extra,
+                format!(
+                    "processors keyword {} is not supported by lmp-rs yet",
+                    extra.text
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     fn cmd_timestep(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
         let w = cmd.arg(0, "timestep size")?;
         if let Some(extra) = cmd.args.get(1) {
@@ -768,6 +798,8 @@ impl Executor for Engine {
             "thermo_modify" => self.cmd_thermo_modify(cmd)?,
             "compute" => self.cmd_compute(cmd)?,
             "uncompute" => self.cmd_uncompute(cmd)?,
+            "compute_modify" => self.cmd_compute_modify(cmd)?,
+            "processors" => self.cmd_processors(cmd)?,
             "dump" => self.cmd_dump(cmd, env)?,
             "dump_modify" => self.cmd_dump_modify(cmd)?,
             "undump" => self.cmd_undump(cmd)?,

@@ -214,6 +214,7 @@ impl Engine {
             // check mode: the physics setup is built (so its init errors surface), nothing
             // is integrated and no output is written
             if pre || !self.first_run_done {
+                self.init_computes();
                 let flags = self.setup_flags();
                 self.physics
                     .setup(&mut self.world, flags)
@@ -238,6 +239,7 @@ impl Engine {
                     "  Time step     : {}",
                     fmt_shortest(self.world.dt)
                 ));
+                self.init_computes();
                 let flags = self.setup_flags();
                 self.physics
                     .setup(&mut self.world, flags)

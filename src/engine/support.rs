@@ -38,6 +38,8 @@ pub const ENTRIES: &[Entry] = &[
     e("thermo_modify", Command, Partial, "norm, format, lost, flush; temp/press refused"),
     e("compute", Command, Full, ""),
     e("uncompute", Command, Full, ""),
+    e("compute_modify", Command, Full, "extra/dof, dynamic/dof"),
+    e("processors", Command, Partial, "1 process: * or 1 per axis; grid/map keywords refused"),
     e("dump", Command, Full, ""),
     e("dump_modify", Command, Partial, "sort id/off, format, every, first, flush"),
     e("undump", Command, Full, ""),

@@ -606,16 +606,7 @@ impl Engine {
                     .find_compute("thermo_temp")
                     .ok_or("Could not find thermo_temp")?;
                 let t = self.compute_scalar(ci, None)?;
-                let bit = self.world.group_bit(&self.computes[ci].group).unwrap_or(1);
-                let n = self
-                    .world
-                    .atoms
-                    .mask
-                    .iter()
-                    .filter(|&&m| m & bit != 0)
-                    .count() as f64;
-                let dim = self.world.dimension as f64;
-                let dof = dim * n - dim;
+                let dof = self.temp_dof(ci);
                 let mut ke = t;
                 ke *= 0.5 * dof * self.world.units.boltz;
                 if norm {
