@@ -336,7 +336,10 @@ impl Engine {
     /// Thermo's lost-atom check (LAMMPS `Thermo::lost_check`), per `thermo_modify lost`.
     fn lost_check(&mut self, env: &mut Env) -> Result<(), String> {
         let n = self.world.atoms.len();
-        if n == self.natoms_ref {
+        // more atoms than before means a fix (pour, deposit) added them, which LAMMPS
+        // books into atom->natoms itself; only fewer atoms are lost ones
+        if n >= self.natoms_ref {
+            self.natoms_ref = n;
             return Ok(());
         }
         let msg = format!("Lost atoms: original {} current {n}", self.natoms_ref);
