@@ -265,7 +265,7 @@ impl Engine {
             }
             if do_setup {
                 let mb = self.world.atoms.len() as f64 * BYTES_PER_ATOM / (1024.0 * 1024.0);
-                let m = c_format("%.4g", &[FmtArg::Float(mb)]).map_err(at)?;
+                let m = c_format("%#.4g", &[FmtArg::Float(mb)]).map_err(at)?;
                 env.out.message(&format!(
                     "Per MPI rank memory allocation (min/avg/max) = {m} | {m} | {m} Mbytes"
                 ));
