@@ -133,3 +133,34 @@ fn per_atom_vectors_are_in_local_order() {
     assert_eq!(ty.iter().filter(|&&t| t == 2.0).count(), 10);
     assert!(e.per_atom("nonsense").is_none());
 }
+
+/// c_ID[i] of a per-atom vector and c_ID[i][j] of a per-atom array give atom i's value.
+#[test]
+fn indexed_per_atom_compute_values_match_lmp() {
+    let extra = "compute pa all property/atom mass\ncompute s all stress/atom NULL\n\
+                 dump d all custom 1 /dev/null id c_pa c_s[1] c_s[4]\nrun 0\n";
+    let mut deck = format!("{SETUP}{extra}");
+    for q in ["c_pa[3]", "c_s[5][1]", "c_s[7][4]"] {
+        deck.push_str(&format!("print \"VAL {q} $({q}:%.17g)\"\n"));
+    }
+    let dir = tempdir();
+    let log = run_lmp(dir.path(), &deck);
+    let theirs: Vec<f64> = log
+        .lines()
+        .filter_map(|l| l.strip_prefix("VAL "))
+        .filter_map(|l| l.split_whitespace().nth(1)?.parse().ok())
+        .collect();
+    assert_eq!(theirs.len(), 3, "{log}");
+    let mut ours = run_ours(&format!("{SETUP}{extra}"), false);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    let e = &mut ours.engine;
+    let mine = [
+        e.compute_global("pa", 3, 0).unwrap(),
+        e.compute_global("s", 5, 1).unwrap(),
+        e.compute_global("s", 7, 4).unwrap(),
+    ];
+    for (m, t) in mine.iter().zip(&theirs) {
+        assert_eq!(m.to_bits(), t.to_bits(), "ours {m:e} lmp {t:e}");
+    }
+    assert!(e.compute_global("s", 5, 7).is_err());
+}

@@ -847,14 +847,38 @@ impl EvalContext for Engine {
         let ci = self
             .find_compute(id)
             .ok_or_else(|| format!("Invalid compute ID '{id}' in variable formula"))?;
+        let c = &self.computes[ci];
+        let stale = !self.in_run && c.invoked != Some(self.world.ntimestep) && !self.dry_run;
+        // c_ID[i] of a per-atom vector and c_ID[i][j] of a per-atom array name atom i
+        let peratom = match (c.vector_len(), c.peratom_cols(), i, j) {
+            (0, Some(0), i, 0) if i > 0 => Some(0),
+            (_, Some(n), i, j) if n > 0 && i > 0 && j > 0 => {
+                if j > n {
+                    return Err("Variable formula compute array is accessed out-of-range".into());
+                }
+                Some(j)
+            }
+            _ => None,
+        };
+        if stale {
+            return Err("Compute used in variable between runs is not current".into());
+        }
+        if let Some(col) = peratom {
+            if !self.world.atom_map {
+                return Err("Indexed per-atom vector in variable formula without atom map".into());
+            }
+            let maxtag = self.world.atoms.tag.iter().copied().max().unwrap_or(0);
+            if i as i64 > maxtag {
+                return Err("Variable atom ID is too large".into());
+            }
+            let values = self.compute_peratom(ci, col, None)?;
+            let local = self.world.atoms.tag.iter().position(|&t| t == i as i64);
+            return Ok(local.and_then(|k| values.get(k).copied()).unwrap_or(0.0));
+        }
         if j != 0 {
             return Err(format!(
-                "Mismatched compute {id} in variable formula: no global arrays in lmp-rs"
+                "Mismatched compute in variable formula: {id} has no global array"
             ));
-        }
-        if !self.in_run && self.computes[ci].invoked != Some(self.world.ntimestep) && !self.dry_run
-        {
-            return Err("Compute used in variable between runs is not current".into());
         }
         if i == 0 {
             if !self.computes[ci].has_scalar() {
