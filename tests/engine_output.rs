@@ -303,3 +303,38 @@ run 0
     assert!(ours.error.is_none(), "{:?}", ours.error);
     assert_eq!(thermo_block(&ours.screen), thermo_block(&log));
 }
+
+/// write_dump of a per-atom compute needs it current (invoked on this step), as in lmp.
+#[test]
+fn write_dump_of_a_stale_compute_is_an_error_like_lmp() {
+    let base =
+        "units si\natom_style sphere\nregion box block 0 1 0 1 0 1 units box\ncreate_box 1 box\n\
+                create_atoms 1 single 0.5 0.5 0.5 units box\ncompute pa all property/atom mass\n";
+    let stale = format!("{base}write_dump all custom /dev/null id c_pa\n");
+    let ours = run_ours(&stale, false);
+    assert_eq!(
+        ours.error.map(|e| e.message),
+        Some("Compute used in dump between runs is not current".to_string())
+    );
+    let dir = tempdir();
+    std::fs::write(dir.path().join("in.deck"), &stale).unwrap();
+    let st = std::process::Command::new(LMP)
+        .args(["-in", "in.deck", "-log", "log.lammps", "-screen", "none"])
+        .current_dir(dir.path())
+        .status()
+        .expect("run lmp");
+    assert!(!st.success());
+    let log = std::fs::read_to_string(dir.path().join("log.lammps")).unwrap_or_default();
+    assert!(
+        log.contains("Compute used in dump between runs is not current"),
+        "{log}"
+    );
+    // current after a run whose output used it
+    let ok = format!(
+        "{base}compute r all reduce sum c_pa\nthermo_style custom step c_r\nrun 0\n\
+         write_dump all custom /dev/null id c_pa\n"
+    );
+    assert!(run_ours(&ok, false).error.is_none());
+    let dir = tempdir();
+    run_lmp(dir.path(), &ok);
+}

@@ -445,6 +445,10 @@ impl Engine {
                     let ci = self
                         .find_compute(id)
                         .ok_or_else(|| format!("Could not find dump custom compute ID {id}"))?;
+                    let current = self.computes[ci].invoked == Some(self.world.ntimestep);
+                    if !self.in_run && !self.dry_run && !current {
+                        return Err("Compute used in dump between runs is not current".into());
+                    }
                     Some(self.compute_peratom(ci, *col, Some(vars))?)
                 }
                 DumpColumn::Variable(name) => Some(vars.evaluate_atom(name, self)?),
