@@ -3,6 +3,18 @@
 //! The setup and output side lives here (units, box, lattice, regions, atoms, groups,
 //! `set`, `velocity`, computes, thermo, dumps, `run`); forces, neighbour lists, fixes
 //! and the Verlet step are in [`physics`], driven through its small API.
+//!
+//! Use: `let mut e = Engine::new(dry_run)`, then hand every command the interpreter does
+//! not handle itself to [`Executor::execute`]; `e` is also the [`EvalContext`] for
+//! variables. `dry_run` (the `check` subcommand) validates everything and builds each
+//! run's physics setup, but integrates nothing and writes no dump files.
+//!
+//! Per run (run.rs): physics `setup` (unless `pre no`), then dumps and the thermo header
+//! and line at the first step, then `step` N times with [`physics::ForceFlags`] asking
+//! for the global virial on output steps that evaluate a pressure compute and for the
+//! per-atom virial on those that evaluate `stress/atom` (all of them at setup, as
+//! LAMMPS's `addstep_compute_all`). Computes are evaluated at output time and cached
+//! for the rest of that step (variables between runs reuse them, like LAMMPS).
 
 pub mod args;
 pub mod atomfield;
