@@ -9,7 +9,7 @@ pub fn err_at(word: &Word, msg: impl Into<String>) -> Diagnostic {
     Diagnostic::error_at(word.span, msg)
 }
 
-/// "Illegal <cmd> command" at `word` (LAMMPS's generic wording), with a hint of what
+/// "Illegal `cmd` command" at `word` (LAMMPS's generic wording), with a hint of what
 /// was wrong.
 pub fn illegal(cmd: &Command, word: &Word, detail: &str) -> Diagnostic {
     let msg = if detail.is_empty() {

@@ -18,7 +18,7 @@ pub enum VType {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ThermoValue {
     Keyword(&'static str),
-    /// c_ID (index 0) or c_ID[i].
+    /// `c_ID` (index 0) or `c_ID[i]`.
     Compute(String, usize),
     Fix(String, usize),
     Variable(String),
