@@ -65,6 +65,22 @@ pub struct Compute {
     pub style: ComputeStyle,
     /// Step of the last evaluation (LAMMPS `invoked_*`), for "not current" checks.
     pub invoked: Option<i64>,
+    /// Values computed at a step, reused while the step is unchanged (LAMMPS returns a
+    /// compute's stored result when it was already invoked on this step).
+    pub cache: ComputeCache,
+    /// `compute_modify extra/dof` (None: the dimension) and `dynamic/dof`.
+    pub extra_dof: Option<f64>,
+    pub dynamic_dof: bool,
+    /// Temperature computes: dof counted at the last run init.
+    pub dof_at_init: Option<f64>,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct ComputeCache {
+    pub scalar: Option<(i64, f64)>,
+    pub vector: Option<(i64, Vec<f64>)>,
+    /// (step, column, values).
+    pub peratom: Vec<(i64, usize, Vec<f64>)>,
 }
 
 impl Compute {
@@ -348,6 +364,10 @@ impl Engine {
             group: group_w.text.clone(),
             style,
             invoked: None,
+            cache: ComputeCache::default(),
+            extra_dof: None,
+            dynamic_dof: false,
+            dof_at_init: None,
         });
         Ok(())
     }
@@ -393,7 +413,8 @@ impl Engine {
             }
         };
         let mut inputs = Vec::new();
-        for w in &args[1..] {
+        let expanded = self.expand_wildcards(&args[1..], false)?;
+        for w in &expanded {
             if w.text == "replace" {
                 return Err(err_at(
                     w,
@@ -471,6 +492,58 @@ impl Engine {
         Ok(ComputeStyle::Reduce { mode, inputs })
     }
 
+    /// LAMMPS `utils::expand_args`: `c_ID[*]`, `c_ID[2*]`, `c_ID[*3]`, `c_ID[2*4]` become
+    /// one word per index. `global` (thermo) expands a global vector first; otherwise,
+    /// and as a fallback, a per-atom array's columns. Other words pass through.
+    pub(crate) fn expand_wildcards(
+        &self,
+        words: &[Word],
+        global: bool,
+    ) -> Result<Vec<Word>, Diagnostic> {
+        let mut out = Vec::with_capacity(words.len());
+        for w in words {
+            let t = w.text.as_str();
+            let expanded = (|| {
+                let rest = t.strip_prefix("c_")?;
+                let open = rest.find('[')?;
+                let close = rest[open..].find(']')? + open;
+                let wc = &rest[open + 1..close];
+                if !wc.contains('*') || !wc.chars().all(|c| c.is_ascii_digit() || c == '*') {
+                    return None;
+                }
+                let id = &rest[..open];
+                let tail = &rest[close + 1..];
+                let c = &self.computes[self.find_compute(id)?];
+                let nmax = if global && c.vector_len() > 0 {
+                    c.vector_len()
+                } else {
+                    match c.peratom_cols() {
+                        Some(n) if n > 0 => n,
+                        _ => return None,
+                    }
+                };
+                Some((id.to_string(), wc.to_string(), tail.to_string(), nmax))
+            })();
+            match expanded {
+                None => out.push(w.clone()),
+                Some((id, wc, tail, nmax)) => {
+                    let range = Word {
+                        text: wc,
+                        ..w.clone()
+                    };
+                    let (lo, hi) = super::args::bounds(&range, 1, nmax as i64)?;
+                    for k in lo..=hi {
+                        out.push(Word {
+                            text: format!("c_{id}[{k}]{tail}"),
+                            ..w.clone()
+                        });
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+
     /// `uncompute ID`.
     pub(crate) fn cmd_uncompute(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
         let id = cmd.arg(0, "compute ID")?;
@@ -492,8 +565,22 @@ impl Engine {
             .ok_or_else(|| format!("Could not find compute ID '{id}'"))
     }
 
-    /// Degrees of freedom of a temperature compute over `bit` (dimension·N − dimension).
-    fn temp_dof(&self, bit: u32) -> f64 {
+    /// Degrees of freedom of temperature compute `ci`: dimension·N − extra (default
+    /// the dimension). Without `dynamic/dof` it is the count fixed at the last run init.
+    pub(crate) fn temp_dof(&self, ci: usize) -> f64 {
+        let Some(c) = self.computes.get(ci) else {
+            return 0.0;
+        };
+        if !c.dynamic_dof {
+            if let Some(d) = c.dof_at_init {
+                return d;
+            }
+        }
+        self.current_dof(c)
+    }
+
+    fn current_dof(&self, c: &Compute) -> f64 {
+        let bit = self.world.group_bit(&c.group).unwrap_or(0);
         let n = self
             .world
             .atoms
@@ -502,11 +589,138 @@ impl Engine {
             .filter(|&&m| m & bit != 0)
             .count() as f64;
         let dim = self.world.dimension as f64;
-        dim * n - dim
+        dim * n - c.extra_dof.unwrap_or(dim)
+    }
+
+    /// Run init: temperature computes fix their degrees of freedom (ComputeTemp::setup).
+    pub(crate) fn init_computes(&mut self) {
+        let dofs: Vec<Option<f64>> = self
+            .computes
+            .iter()
+            .map(|c| matches!(c.style, ComputeStyle::Temp).then(|| self.current_dof(c)))
+            .collect();
+        for (c, d) in self.computes.iter_mut().zip(dofs) {
+            c.dof_at_init = d;
+        }
+    }
+
+    /// `compute_modify ID extra/dof N | dynamic/dof yes|no`.
+    pub(crate) fn cmd_compute_modify(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let id = cmd.arg(0, "compute ID")?;
+        let ci = self
+            .find_compute(&id.text)
+            .ok_or_else(|| err_at(id, "Could not find compute_modify ID"))?;
+        if cmd.args.len() < 2 {
+            return Err(illegal(cmd, id, "no keywords"));
+        }
+        let mut i = 1;
+        while i < cmd.args.len() {
+            let kw = &cmd.args[i];
+            let v = cmd.arg(i + 1, "keyword value")?;
+            match kw.text.as_str() {
+                "extra" | "extra/dof" => {
+                    self.computes[ci].extra_dof = Some(super::args::parse_f64(v)?)
+                }
+                "dynamic" | "dynamic/dof" => {
+                    self.computes[ci].dynamic_dof = super::args::parse_yes_no(cmd, v)?
+                }
+                _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
+            }
+            i += 2;
+        }
+        Ok(())
+    }
+
+    /// Start of an output pass (a thermo line, a dump snapshot): LAMMPS recomputes every
+    /// compute the pass uses, even if it was invoked earlier on the same step.
+    pub(crate) fn clear_compute_caches(&mut self) {
+        for c in &mut self.computes {
+            c.cache = ComputeCache::default();
+        }
+    }
+
+    /// Global scalar of compute `idx` (cached per step).
+    pub(crate) fn compute_scalar(
+        &mut self,
+        idx: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<f64, String> {
+        let step = self.world.ntimestep;
+        if let Some((s, v)) = self.computes.get(idx).and_then(|c| c.cache.scalar) {
+            if s == step {
+                return Ok(v);
+            }
+        }
+        let v = self.compute_scalar_raw(idx, vars)?;
+        if let Some(c) = self.computes.get_mut(idx) {
+            c.cache.scalar = Some((step, v));
+        }
+        Ok(v)
+    }
+
+    /// Global vector element `i` (1-based) of compute `idx`; the whole vector is
+    /// computed at once and cached per step.
+    pub(crate) fn compute_vector(
+        &mut self,
+        idx: usize,
+        i: usize,
+        mut vars: Option<&mut Variables>,
+    ) -> Result<f64, String> {
+        let step = self.world.ntimestep;
+        let n = self.computes.get(idx).map(|c| c.vector_len()).unwrap_or(0);
+        let cached = self.computes.get(idx).and_then(|c| c.cache.vector.clone());
+        let values = match cached {
+            Some((s, v)) if s == step => v,
+            _ => {
+                let mut v = Vec::with_capacity(n);
+                for k in 1..=n {
+                    v.push(self.compute_vector_raw(idx, k, vars.as_deref_mut())?);
+                }
+                if let Some(c) = self.computes.get_mut(idx) {
+                    c.cache.vector = Some((step, v.clone()));
+                }
+                v
+            }
+        };
+        if n == 0 {
+            return self.compute_vector_raw(idx, i, vars);
+        }
+        values.get(i.wrapping_sub(1)).copied().ok_or_else(|| {
+            format!(
+                "Compute {} vector is accessed out-of-range",
+                self.computes[idx].id
+            )
+        })
+    }
+
+    /// Per-atom column `col` (0 = vector) of compute `idx`, cached per step.
+    pub(crate) fn compute_peratom(
+        &mut self,
+        idx: usize,
+        col: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<Vec<f64>, String> {
+        let step = self.world.ntimestep;
+        if let Some(c) = self.computes.get(idx) {
+            if let Some((_, _, v)) = c
+                .cache
+                .peratom
+                .iter()
+                .find(|(s, k, _)| *s == step && *k == col)
+            {
+                return Ok(v.clone());
+            }
+        }
+        let v = self.compute_peratom_raw(idx, col, vars)?;
+        if let Some(c) = self.computes.get_mut(idx) {
+            c.cache.peratom.retain(|(s, _, _)| *s == step);
+            c.cache.peratom.push((step, col, v.clone()));
+        }
+        Ok(v)
     }
 
     /// Global scalar of compute `idx`.
-    pub(crate) fn compute_scalar(
+    fn compute_scalar_raw(
         &mut self,
         idx: usize,
         vars: Option<&mut Variables>,
@@ -524,7 +738,7 @@ impl Engine {
                         t += (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * a.rmass[i];
                     }
                 }
-                let dof = self.temp_dof(bit);
+                let dof = self.temp_dof(idx);
                 let tfactor = if dof > 0.0 {
                     w.units.mvv2e / (dof * w.units.boltz)
                 } else {
@@ -561,8 +775,7 @@ impl Engine {
                 let dofkt = match (ke, temp) {
                     (true, Some(t)) => {
                         let ti = self.compute_by_id(t)?;
-                        let tbit = self.group_bit_of(&self.computes[ti].group)?;
-                        let dof = self.temp_dof(tbit);
+                        let dof = self.temp_dof(ti);
                         let tval = self.compute_scalar(ti, None)?;
                         Some(dof * self.world.units.boltz * tval)
                     }
@@ -602,7 +815,7 @@ impl Engine {
     }
 
     /// Global vector element `i` (1-based) of compute `idx`.
-    pub(crate) fn compute_vector(
+    fn compute_vector_raw(
         &mut self,
         idx: usize,
         i: usize,
@@ -691,8 +904,9 @@ impl Engine {
         if !wanted {
             return Ok([0.0; 6]);
         }
+        // check mode keeps the values of the last setup (it integrates nothing)
         if self.dry_run {
-            return Ok([0.0; 6]);
+            return Ok(self.physics.virial_global());
         }
         if self.virial_global_step != Some(self.world.ntimestep) {
             return Err("Virial was not tallied on needed timestep".into());
@@ -702,7 +916,7 @@ impl Engine {
 
     /// Per-atom values of compute `idx`: column 0 = its per-atom vector, else the
     /// 1-based array column.
-    pub(crate) fn compute_peratom(
+    fn compute_peratom_raw(
         &mut self,
         idx: usize,
         col: usize,
@@ -745,8 +959,8 @@ impl Engine {
                 let k = col - 1;
                 let a = &self.world.atoms;
                 let mut s = vec![0.0; n];
-                if *virial && !self.dry_run {
-                    if self.virial_atom_step != Some(self.world.ntimestep) {
+                if *virial {
+                    if !self.dry_run && self.virial_atom_step != Some(self.world.ntimestep) {
                         return Err("Per-atom virial was not tallied on needed timestep".into());
                     }
                     // an empty slice means no pair style tallied anything (LAMMPS: no pair)
@@ -808,6 +1022,8 @@ impl Engine {
                     }
                     v.evaluate_atom(name, self)?
                 }
+                // check mode integrates nothing, so a placeholder is as good as any value
+                None if self.dry_run => return Ok(0.0),
                 None => {
                     return Err(format!(
                         "compute reduce of v_{name} inside a variable formula is not supported by lmp-rs yet"

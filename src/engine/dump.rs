@@ -166,10 +166,11 @@ impl Engine {
                     ));
                 }
                 let mut cols = Vec::new();
-                for w in &cmd.args[5..] {
+                let words = self.expand_wildcards(&cmd.args[5..], false)?;
+                for w in &words {
                     cols.push(self.parse_dump_column(w, &env.vars)?);
                 }
-                let header = cmd.args[5..]
+                let header = words
                     .iter()
                     .map(|w| w.text.as_str())
                     .collect::<Vec<_>>()
@@ -403,6 +404,7 @@ impl Engine {
 
     /// Write dump `di` for the current step.
     pub(crate) fn write_dump(&mut self, di: usize, vars: &mut Variables) -> Result<(), String> {
+        self.clear_compute_caches();
         let text = self.dump_text(di, vars)?;
         let step = self.world.ntimestep;
         let d = self.dumps.get_mut(di).ok_or("invalid dump")?;
@@ -443,6 +445,10 @@ impl Engine {
                     let ci = self
                         .find_compute(id)
                         .ok_or_else(|| format!("Could not find dump custom compute ID {id}"))?;
+                    let current = self.computes[ci].invoked == Some(self.world.ntimestep);
+                    if !self.in_run && !self.dry_run && !current {
+                        return Err("Compute used in dump between runs is not current".into());
+                    }
                     Some(self.compute_peratom(ci, *col, Some(vars))?)
                 }
                 DumpColumn::Variable(name) => Some(vars.evaluate_atom(name, self)?),

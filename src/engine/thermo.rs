@@ -18,7 +18,7 @@ pub enum VType {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ThermoValue {
     Keyword(&'static str),
-    /// c_ID (index 0) or c_ID[i].
+    /// `c_ID` (index 0) or `c_ID[i]`.
     Compute(String, usize),
     Fix(String, usize),
     Variable(String),
@@ -278,8 +278,24 @@ impl Engine {
     }
 
     /// `thermo_style one|custom ...`.
-    pub(crate) fn cmd_thermo_style(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+    pub(crate) fn cmd_thermo_style(
+        &mut self,
+        cmd: &Command,
+        env: &mut crate::command::Env,
+    ) -> Result<(), Diagnostic> {
         let style = cmd.arg(0, "thermo style")?;
+        if self.world.domain.is_none() {
+            return Err(err_at(
+                &cmd.name,
+                "Thermo_style command before simulation box is defined",
+            ));
+        }
+        if self.thermo_modified {
+            env.out.message(
+                "WARNING: New thermo_style command, previous thermo_modify settings will be lost",
+            );
+        }
+        self.thermo_modified = false;
         match style.text.as_str() {
             "one" => {
                 if let Some(extra) = cmd.args.get(1) {
@@ -297,7 +313,8 @@ impl Engine {
                     return Err(illegal(cmd, style, "custom needs at least one keyword"));
                 }
                 let mut fields = Vec::new();
-                for w in &cmd.args[1..] {
+                let words = self.expand_wildcards(&cmd.args[1..], true)?;
+                for w in &words {
                     let f = self.parse_thermo_field(w)?;
                     fields.push(f);
                 }
@@ -326,7 +343,7 @@ impl Engine {
         if t.contains('*') {
             return Err(err_at(
                 w,
-                "thermo_style wildcards are not supported by lmp-rs yet",
+                format!("Unknown keyword '{t}' in thermo_style custom command"),
             ));
         }
         match split_reference(t) {
@@ -397,6 +414,7 @@ impl Engine {
         if cmd.args.is_empty() {
             return Err(illegal(cmd, &cmd.name, "no keywords"));
         }
+        self.thermo_modified = true;
         let mut i = 0;
         while i < cmd.args.len() {
             let kw = &cmd.args[i];
@@ -510,6 +528,39 @@ impl Engine {
     /// Evaluate a thermo keyword (also used by `EvalContext::thermo_keyword`).
     pub(crate) fn thermo_keyword_value(&mut self, name: &str) -> Option<Result<f64, String>> {
         let key = keyword_static(name)?;
+        // between runs a keyword backed by a compute must have been computed this step
+        let backing = match key {
+            "temp" | "ke" | "etotal" => Some("thermo_temp"),
+            "press" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => Some("thermo_press"),
+            _ => None,
+        };
+        if let Some(id) = backing {
+            let press = id == "thermo_press";
+            let uses = self.thermo.fields.iter().any(|f| match f.value {
+                ThermoValue::Keyword(k) => {
+                    let is_press =
+                        matches!(k, "press" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz");
+                    is_press || (!press && matches!(k, "temp" | "ke" | "etotal"))
+                }
+                _ => false,
+            });
+            // LAMMPS needs the thermo style to use the compute and a run init to have happened
+            if !self.dry_run && (!uses || self.thermo.init_formats.is_none()) {
+                let what = if press { "press" } else { "temp" };
+                return Some(Err(format!(
+                    "Thermo keyword in variable requires thermo to use/init {what}"
+                )));
+            }
+            let current = self
+                .find_compute(id)
+                .map(|ci| self.computes[ci].invoked == Some(self.world.ntimestep))
+                .unwrap_or(false);
+            if !self.in_run && !self.dry_run && !current {
+                return Some(Err(
+                    "Compute used in variable thermo keyword between runs is not current".into(),
+                ));
+            }
+        }
         Some(self.eval_keyword(key))
     }
 
@@ -555,16 +606,7 @@ impl Engine {
                     .find_compute("thermo_temp")
                     .ok_or("Could not find thermo_temp")?;
                 let t = self.compute_scalar(ci, None)?;
-                let bit = self.world.group_bit(&self.computes[ci].group).unwrap_or(1);
-                let n = self
-                    .world
-                    .atoms
-                    .mask
-                    .iter()
-                    .filter(|&&m| m & bit != 0)
-                    .count() as f64;
-                let dim = self.world.dimension as f64;
-                let dof = dim * n - dim;
+                let dof = self.temp_dof(ci);
                 let mut ke = t;
                 ke *= 0.5 * dof * self.world.units.boltz;
                 if norm {
