@@ -14,8 +14,6 @@ pub struct World {
     /// `None` until `create_box` / `read_data`.
     pub domain: Option<Domain>,
     pub atoms: Atoms,
-    /// Number of atom types (`create_box N`); types are 1..=ntypes.
-    pub ntypes: usize,
     /// Group names; group g has mask bit `1 << g`. Group 0 is `all`. At most 32 groups.
     pub groups: Vec<String>,
     /// xlattice, ylattice, zlattice of the current `lattice` (1 with no lattice).
@@ -31,6 +29,8 @@ pub struct World {
     /// `atom_modify sort Nfreq binsize` (LAMMPS default 1000, 0 = half the neighbour cutoff).
     pub sort_every: i64,
     pub sort_binsize: f64,
+    /// Number of atom types (`create_box N`, `read_data`); 0 before the box exists.
+    pub ntypes: usize,
     /// `comm_modify cutoff` (LAMMPS cutghostuser; 0 = none).
     pub comm_cutoff: f64,
 }
@@ -43,7 +43,6 @@ impl World {
             dimension: 3,
             domain: None,
             atoms: Atoms::default(),
-            ntypes: 0,
             groups: vec!["all".to_string()],
             lattice_spacing: [1.0; 3],
             ntimestep: 0,
@@ -53,16 +52,13 @@ impl World {
             atom_map: false,
             sort_every: 1000,
             sort_binsize: 0.0,
+            ntypes: 0,
             comm_cutoff: 0.0,
         }
     }
 
     /// Mask bit of group `name`.
     pub fn group_bit(&self, name: &str) -> Option<u32> {
-        // a deleted group leaves an empty name in its slot
-        if name.is_empty() {
-            return None;
-        }
         self.groups
             .iter()
             .position(|g| g == name)
