@@ -242,6 +242,9 @@ fn normalize(cmd: &Command) -> String {
 }
 
 impl EvalContext for Recorder<'_> {
+    fn box_exists(&self) -> bool {
+        self.engine.box_exists()
+    }
     fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {
         let r = self.engine.thermo_keyword(name);
         if r.is_some() {

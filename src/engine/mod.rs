@@ -848,6 +848,10 @@ impl Executor for Engine {
 }
 
 impl EvalContext for Engine {
+    fn box_exists(&self) -> bool {
+        self.world.domain.is_some()
+    }
+
     fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {
         self.thermo_keyword_value(name)
     }
