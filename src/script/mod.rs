@@ -601,7 +601,14 @@ impl Interpreter {
                 };
                 exec.execute(&command, &mut self.env).map_err(|d| {
                     if d.help.is_none() && d.message.starts_with("Unknown command") {
-                        if let Some(s) = suggest(&cmd, INTERPRETER_COMMANDS.iter().copied()) {
+                        // Interpreter commands and every command the registry knows.
+                        let known = INTERPRETER_COMMANDS.iter().copied().chain(
+                            crate::registry::ENTRIES
+                                .iter()
+                                .filter(|e| e.kind == crate::registry::Kind::Command)
+                                .map(|e| e.name),
+                        );
+                        if let Some(s) = suggest(&cmd, known) {
                             return d.with_help(format!("did you mean `{s}`?"));
                         }
                     }
