@@ -169,6 +169,49 @@ pub fn inumeric(s: &str) -> Result<i64, String> {
     })
 }
 
+/// LAMMPS's `utils::bounds`: a range `N`, `*`, `*N`, `N*` or `M*N` within
+/// `[nmin, nmax]` (as pair_coeff, mass and partition take them).
+pub fn bounds(s: &str, nmin: i64, nmax: i64) -> Result<(i64, i64), String> {
+    if !s
+        .chars()
+        .all(|c| c == '*' || c == '-' || c.is_ascii_digit())
+    {
+        return Err(format!("Invalid range string: {s}"));
+    }
+    // strtol: the leading integer, 0 when there is none.
+    let num = |t: &str| -> i64 {
+        let end = t
+            .char_indices()
+            .take_while(|&(k, c)| c.is_ascii_digit() || (k == 0 && c == '-'))
+            .count();
+        t[..end].parse().unwrap_or(0)
+    };
+    let (lo, hi) = match s.find('*') {
+        None => (num(s), num(s)),
+        Some(_) if s.len() == 1 => (nmin, nmax),
+        Some(0) => (nmin, num(&s[1..])),
+        Some(k) if k + 1 == s.len() => (num(s), nmax),
+        Some(k) => (num(s), num(&s[k + 1..])),
+    };
+    if lo <= 0 || hi <= 0 {
+        return Err(format!("Invalid range string: {s}"));
+    }
+    if lo < nmin {
+        return Err(format!(
+            "Numeric index {lo} is out of bounds ({nmin}-{nmax})"
+        ));
+    }
+    if hi > nmax {
+        return Err(format!(
+            "Numeric index {hi} is out of bounds ({nmin}-{nmax})"
+        ));
+    }
+    if lo > hi {
+        return Err(format!("Numeric index {lo} is out of bounds ({nmin}-{hi})"));
+    }
+    Ok((lo, hi))
+}
+
 /// LAMMPS's `utils::numeric`: a floating-point number, or the LAMMPS error.
 pub fn numeric(s: &str) -> Result<f64, String> {
     let t = s.trim();
@@ -768,6 +811,25 @@ mod tests {
         assert!(e.contains("nested too deeply"), "{e}");
         // A chain within the bound works: c250 = 50.
         assert_eq!(v.evaluate_equal("c250", &mut ctx), Ok(50.0));
+    }
+
+    #[test]
+    fn bounds_like_lammps() {
+        assert_eq!(bounds("*", 1, 4), Ok((1, 4)));
+        assert_eq!(bounds("2*", 1, 4), Ok((2, 4)));
+        assert_eq!(bounds("*3", 1, 4), Ok((1, 3)));
+        assert_eq!(bounds("2*3", 1, 4), Ok((2, 3)));
+        assert_eq!(bounds("3", 1, 4), Ok((3, 3)));
+        assert_eq!(
+            bounds("5", 1, 4),
+            Err("Numeric index 5 is out of bounds (1-4)".into())
+        );
+        assert_eq!(
+            bounds("3*2", 1, 4),
+            Err("Numeric index 3 is out of bounds (1-2)".into())
+        );
+        assert_eq!(bounds("a", 1, 4), Err("Invalid range string: a".into()));
+        assert_eq!(bounds("0", 1, 4), Err("Invalid range string: 0".into()));
     }
 
     #[test]

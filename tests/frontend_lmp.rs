@@ -165,6 +165,7 @@ decks! {
     deck_utf8 => "in.utf8",
     deck_edge => "in.edge",
     deck_universe => "in.universe",
+    deck_partition => "in.partition",
 }
 
 #[test]

@@ -391,6 +391,7 @@ impl Interpreter {
                 ),
             ));
         }
+        let raw = line.clone();
         strip_comment(&mut line);
         if ascii_substitute(&mut line) && !self.utf8_warned {
             self.utf8_warned = true;
@@ -421,7 +422,7 @@ impl Interpreter {
             return Ok(Flow::Continue);
         }
         let text = to_string(&line).trim().to_string();
-        self.execute(name, args, lspan, &text, exec)
+        self.execute(name, args, lspan, &text, &raw, exec)
             .map_err(|d| self.expanded(d, &line, &source_text))
     }
 
@@ -484,6 +485,7 @@ impl Interpreter {
         args: &[RawWord],
         lspan: Span,
         text: &str,
+        raw: &[Ch],
         exec: &mut dyn Executor,
     ) -> Result<Flow, Diagnostic> {
         let cmd = name.text();
@@ -587,7 +589,8 @@ impl Interpreter {
             }
             "shell" => self.shell(&a, nspan),
             "variable" => self.variable(args, nspan, lspan, exec),
-            "partition" | "python" => Err(Diagnostic::error_at(
+            "partition" => self.partition(&a, args, nspan, lspan, raw, exec),
+            "python" => Err(Diagnostic::error_at(
                 nspan,
                 format!("The {cmd} command is not supported by lmp-rs"),
             )),
@@ -616,6 +619,49 @@ impl Interpreter {
                 })
             }
         }
+    }
+
+    /// `partition yes|no N command...` with the single partition lmp-rs runs (number 1).
+    fn partition(
+        &mut self,
+        a: &[String],
+        args: &[RawWord],
+        nspan: Span,
+        lspan: Span,
+        raw: &[Ch],
+        exec: &mut dyn Executor,
+    ) -> Result<Flow, Diagnostic> {
+        let illegal = |sp: Span| Diagnostic::error_at(sp, "Illegal partition command");
+        if a.len() < 3 {
+            return Err(illegal(nspan));
+        }
+        let yes = match a[0].as_str() {
+            "yes" => true,
+            "no" => false,
+            _ => return Err(illegal(args[0].span(lspan))),
+        };
+        let (lo, hi) = variables::bounds(&a[1], 1, 1)
+            .map_err(|e| Diagnostic::error_at(args[1].span(lspan), e))?;
+        if a[2] == "partition" {
+            return Err(illegal(args[2].span(lspan)));
+        }
+        let mine = (lo..=hi).contains(&1);
+        if yes != mine {
+            return Ok(Flow::Continue);
+        }
+        // LAMMPS runs the raw line from the first occurrence of the command word.
+        let word: Vec<char> = a[2].chars().collect();
+        let start = (0..raw.len()).find(|&k| {
+            raw[k..]
+                .iter()
+                .map(|c| c.c)
+                .take(word.len())
+                .eq(word.iter().copied())
+        });
+        let Some(start) = start else {
+            return Err(illegal(args[2].span(lspan)));
+        };
+        self.one(raw[start..].to_vec(), exec)
     }
 
     fn if_command(
