@@ -12,7 +12,7 @@ use super::syntax::{span_of, text_at, to_string, Ch, Origin, Quotes, Text};
 use crate::command::EvalContext;
 use crate::diag::{suggest, Diagnostic};
 use crate::expr;
-use crate::variables::{format_float, Variables};
+use crate::variables::{format_float, Style, Variables};
 
 /// Substitute `text` (no spans: errors carry LAMMPS's message only).
 pub fn substitute_str(
@@ -122,12 +122,24 @@ fn retrieve(
         Ok(None) => {
             let mut d =
                 Diagnostic::error_at(span, format!("Substitution for illegal variable {name}"));
-            if let Some(s) = suggest(name, vars.names().collect::<Vec<_>>()) {
+            if let Some(Style::Format { var, .. }) = vars.style(name) {
+                let why = if vars.exists(var) {
+                    "is not an equal-style variable"
+                } else {
+                    "is not defined"
+                };
+                d = d.with_help(format!(
+                    "format variable {name} formats `{var}`, which {why}"
+                ));
+            } else if let Some(st) = vars.style(name) {
+                d = d.with_help(format!(
+                    "variable {name} has no single value to substitute (it is {}-style)",
+                    st.name()
+                ));
+            } else if let Some(s) = suggest(name, vars.names().filter(|n| *n != name)) {
                 d = d.with_help(format!("did you mean `{s}`?"));
-            } else if vars.is_atom_style(name) {
-                d = d.with_help("atom-style variables have no single value to substitute");
             }
-            Ok(Err(d)?)
+            Err(d)
         }
         Err(e) => Err(Diagnostic::error_at(span, e)),
     }
@@ -196,5 +208,20 @@ mod tests {
             "Incorrect conversion in format string"
         );
         assert_eq!(sub("$").unwrap_err(), "Substitution for illegal variable ");
+        vars.define(&["at", "atom", "x"]).unwrap();
+        let t = text_at(
+            "${at}",
+            Origin {
+                file: 0,
+                line: 1,
+                col: 1,
+                len: 1,
+            },
+        );
+        let d = substitute(&t, &mut vars, &mut ctx, &mut |_| {}).unwrap_err();
+        assert_eq!(
+            d.help.as_deref(),
+            Some("variable at has no single value to substitute (it is atom-style)")
+        );
     }
 }
