@@ -460,7 +460,17 @@ impl Interpreter {
     /// For an error inside a variable's formula, say where that variable was defined, or
     /// suggest the name that was probably meant.
     fn with_definition(&self, d: Diagnostic) -> Diagnostic {
-        let d = formula_hint(d);
+        let mut d = formula_hint(d);
+        let unknown = d
+            .message
+            .strip_prefix("Invalid variable reference v_")
+            .and_then(|r| r.split(' ').next())
+            .map(str::to_string);
+        if let (Some(u), None) = (unknown, &d.help) {
+            if let Some(s) = suggest(&u, self.env.vars.names()) {
+                d = d.with_help(format!("did you mean `v_{s}`?"));
+            }
+        }
         let Some(rest) = d.message.strip_prefix("Variable ") else {
             return d;
         };

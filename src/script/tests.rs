@@ -467,6 +467,14 @@ fn formula_typos_get_hints() {
         .run_str("in.y", "print $(sqr(2))\n", &mut rec)
         .unwrap_err();
     assert_eq!(e.help.as_deref(), Some("did you mean `sqrt`?"));
+    let e = it
+        .run_str(
+            "in.z",
+            "variable speed equal 2\nprint $(v_sped*2)\n",
+            &mut rec,
+        )
+        .unwrap_err();
+    assert_eq!(e.help.as_deref(), Some("did you mean `v_speed`?"));
     // Without a box, LAMMPS (and lmp-rs) stop at the box first.
     let (r, _, _) = run("print $(temp)\n");
     assert_eq!(
