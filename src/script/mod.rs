@@ -466,7 +466,8 @@ impl Interpreter {
             .strip_prefix("Invalid variable reference v_")
             .and_then(|r| r.split(' ').next())
             .map(str::to_string);
-        if let (Some(u), None) = (unknown, &d.help) {
+        // Names shorter than 3 characters are all "near" each other: no hint.
+        if let (Some(u), None) = (unknown.filter(|u| u.len() >= 3), &d.help) {
             if let Some(s) = suggest(&u, self.env.vars.names()) {
                 d = d.with_help(format!("did you mean `v_{s}`?"));
             }

@@ -136,7 +136,10 @@ fn retrieve(
                     "variable {name} has no single value to substitute (it is {}-style)",
                     st.name()
                 ));
-            } else if let Some(s) = suggest(name, vars.names().filter(|n| *n != name)) {
+            } else if let Some(s) = (name.len() >= 3)
+                .then(|| suggest(name, vars.names().filter(|n| *n != name)))
+                .flatten()
+            {
                 d = d.with_help(format!("did you mean `{s}`?"));
             }
             Err(d)
