@@ -391,6 +391,7 @@ impl Interpreter {
                 ),
             ));
         }
+        let raw = line.clone();
         strip_comment(&mut line);
         if ascii_substitute(&mut line) && !self.utf8_warned {
             self.utf8_warned = true;
@@ -421,7 +422,7 @@ impl Interpreter {
             return Ok(Flow::Continue);
         }
         let text = to_string(&line).trim().to_string();
-        self.execute(name, args, lspan, &text, exec)
+        self.execute(name, args, lspan, &text, &raw, exec)
             .map_err(|d| self.expanded(d, &line, &source_text))
     }
 
@@ -459,7 +460,18 @@ impl Interpreter {
     /// For an error inside a variable's formula, say where that variable was defined, or
     /// suggest the name that was probably meant.
     fn with_definition(&self, d: Diagnostic) -> Diagnostic {
-        let d = formula_hint(d);
+        let mut d = formula_hint(d);
+        let unknown = d
+            .message
+            .strip_prefix("Invalid variable reference v_")
+            .and_then(|r| r.split(' ').next())
+            .map(str::to_string);
+        // Names shorter than 3 characters are all "near" each other: no hint.
+        if let (Some(u), None) = (unknown.filter(|u| u.len() >= 3), &d.help) {
+            if let Some(s) = suggest(&u, self.env.vars.names()) {
+                d = d.with_help(format!("did you mean `v_{s}`?"));
+            }
+        }
         let Some(rest) = d.message.strip_prefix("Variable ") else {
             return d;
         };
@@ -484,6 +496,7 @@ impl Interpreter {
         args: &[RawWord],
         lspan: Span,
         text: &str,
+        raw: &[Ch],
         exec: &mut dyn Executor,
     ) -> Result<Flow, Diagnostic> {
         let cmd = name.text();
@@ -598,7 +611,8 @@ impl Interpreter {
             }
             "shell" => self.shell(&a, nspan),
             "variable" => self.variable(args, nspan, lspan, exec),
-            "partition" | "python" => Err(Diagnostic::error_at(
+            "partition" => self.partition(&a, args, nspan, lspan, raw, exec),
+            "python" => Err(Diagnostic::error_at(
                 nspan,
                 format!("The {cmd} command is not supported by lmp-rs"),
             )),
@@ -612,7 +626,14 @@ impl Interpreter {
                 };
                 exec.execute(&command, &mut self.env).map_err(|d| {
                     if d.help.is_none() && d.message.starts_with("Unknown command") {
-                        if let Some(s) = suggest(&cmd, INTERPRETER_COMMANDS.iter().copied()) {
+                        // Interpreter commands and every command the registry knows.
+                        let known = INTERPRETER_COMMANDS.iter().copied().chain(
+                            crate::registry::ENTRIES
+                                .iter()
+                                .filter(|e| e.kind == crate::registry::Kind::Command)
+                                .map(|e| e.name),
+                        );
+                        if let Some(s) = suggest(&cmd, known) {
                             return d.with_help(format!("did you mean `{s}`?"));
                         }
                     }
@@ -620,6 +641,49 @@ impl Interpreter {
                 })
             }
         }
+    }
+
+    /// `partition yes|no N command...` with the single partition lmp-rs runs (number 1).
+    fn partition(
+        &mut self,
+        a: &[String],
+        args: &[RawWord],
+        nspan: Span,
+        lspan: Span,
+        raw: &[Ch],
+        exec: &mut dyn Executor,
+    ) -> Result<Flow, Diagnostic> {
+        let illegal = |sp: Span| Diagnostic::error_at(sp, "Illegal partition command");
+        if a.len() < 3 {
+            return Err(illegal(nspan));
+        }
+        let yes = match a[0].as_str() {
+            "yes" => true,
+            "no" => false,
+            _ => return Err(illegal(args[0].span(lspan))),
+        };
+        let (lo, hi) = variables::bounds(&a[1], 1, 1)
+            .map_err(|e| Diagnostic::error_at(args[1].span(lspan), e))?;
+        if a[2] == "partition" {
+            return Err(illegal(args[2].span(lspan)));
+        }
+        let mine = (lo..=hi).contains(&1);
+        if yes != mine {
+            return Ok(Flow::Continue);
+        }
+        // LAMMPS runs the raw line from the first occurrence of the command word.
+        let word: Vec<char> = a[2].chars().collect();
+        let start = (0..raw.len()).find(|&k| {
+            raw[k..]
+                .iter()
+                .map(|c| c.c)
+                .take(word.len())
+                .eq(word.iter().copied())
+        });
+        let Some(start) = start else {
+            return Err(illegal(args[2].span(lspan)));
+        };
+        self.one(raw[start..].to_vec(), exec)
     }
 
     fn if_command(
