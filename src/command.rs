@@ -77,6 +77,13 @@ pub trait Executor: EvalContext {
 /// Resolves the names an expression can refer to. The default methods say there is no
 /// simulation box, which is what LAMMPS says before `create_box`.
 pub trait EvalContext {
+    /// Whether the simulation box exists (`create_box`/`read_data` ran). Before it, LAMMPS
+    /// answers every compute, fix, atom or thermo reference in a formula with "Variable
+    /// evaluation before simulation box is defined".
+    fn box_exists(&self) -> bool {
+        false
+    }
+
     /// A thermo keyword (`step`, `time`, `dt`, `atoms`, `vol`, `lx`, `ke`, `press`, `pxx`,
     /// ...). `None` when `name` is not a thermo keyword at all.
     fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {
@@ -104,7 +111,9 @@ pub trait EvalContext {
 
     /// A per-atom vector in local atom order for atom-style formulas: atom vectors
     /// (`x`, `vx`, `fx`, `mass`, `type`, `id`, ...) and per-atom `c_ID`, `c_ID[i]`,
-    /// `f_ID`, `f_ID[i]`. `None` when `name` is not a per-atom quantity.
+    /// `f_ID`, `f_ID[i]`, and the masks `gmask(GROUP)`, `rmask(REGION)`,
+    /// `grmask(GROUP,REGION)` (1 or 0 per atom). `None` when `name` is not a per-atom
+    /// quantity.
     fn per_atom(&mut self, name: &str) -> Option<Result<Vec<f64>, String>> {
         let _ = name;
         None
@@ -122,6 +131,22 @@ pub trait EvalContext {
         Err(format!(
             "Group function {func}() in variable formula before simulation box is defined"
         ))
+    }
+
+    /// Special functions other than `is_file()` and `is_defined(variable,...)`:
+    /// `sum(c_ID)`, `min()`, `max()`, `ave()`, `trap()`, `slope()`, `is_active()`,
+    /// `is_defined()`, `is_available()`, ... `args` are the trimmed arguments.
+    fn special_function(&mut self, func: &str, args: &[&str]) -> Result<f64, String> {
+        let _ = args;
+        Err(format!(
+            "Special function {func}() in variable formula is not available here"
+        ))
+    }
+
+    /// During a run: (first step of the run, last step, timestep size), for `ramp()`,
+    /// `vdisplace()`, `swiggle()`, `cwiggle()`. `None` between runs.
+    fn run_window(&mut self) -> Option<(i64, i64, f64)> {
+        None
     }
 }
 

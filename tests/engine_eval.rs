@@ -164,3 +164,64 @@ fn indexed_per_atom_compute_values_match_lmp() {
     }
     assert!(e.compute_global("s", 5, 7).is_err());
 }
+
+/// sum/min/max/ave/trap/slope over a compute's global vector, is_defined, and the
+/// per-atom masks, against lmp's values.
+#[test]
+fn special_functions_and_masks_match_lmp() {
+    let extra = "compute r all reduce sum vx vy x y\nthermo_style custom step c_r[1]\nrun 0\n\
+                 region left block INF 0.02 INF INF INF INF units box\n";
+    let mut deck = format!("{SETUP}{extra}");
+    let queries = [
+        "sum(c_r)",
+        "min(c_r)",
+        "max(c_r)",
+        "ave(c_r)",
+        "trap(c_r)",
+        "slope(c_r)",
+        "is_defined(compute,r)",
+        "is_defined(group,g2)",
+        "is_defined(region,nope)",
+    ];
+    for (k, q) in queries.iter().enumerate() {
+        deck.push_str(&format!("print \"VAL q{k} $({q}:%.17g)\"\n"));
+    }
+    deck.push_str("variable gm atom gmask(g2)*rmask(left)+2*grmask(all,left)\n");
+    deck.push_str("compute gs all reduce sum v_gm\nthermo_style custom step c_gs\nthermo_modify format float %.17g\nrun 0\n");
+    let dir = tempdir();
+    let log = run_lmp(dir.path(), &deck);
+    let theirs: Vec<f64> = log
+        .lines()
+        .filter_map(|l| l.strip_prefix("VAL "))
+        .filter_map(|l| l.split_whitespace().nth(1)?.parse().ok())
+        .collect();
+    assert_eq!(theirs.len(), queries.len(), "{log}");
+    let mut ours = run_ours(&format!("{SETUP}{extra}"), false);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    let e = &mut ours.engine;
+    for ((q, t), k) in queries.iter().zip(&theirs).zip(0..) {
+        let (func, rest) = q.split_once('(').unwrap();
+        let args: Vec<&str> = rest.trim_end_matches(')').split(',').collect();
+        let m = e
+            .special_function(func, &args)
+            .unwrap_or_else(|err| panic!("{q}: {err}"));
+        assert_eq!(m.to_bits(), t.to_bits(), "q{k} {q}: ours {m:e} lmp {t:e}");
+    }
+    // masks: the sum over atoms of the same atom-style expression
+    let g = e.per_atom("gmask(g2)").unwrap().unwrap();
+    let r = e.per_atom("rmask(left)").unwrap().unwrap();
+    let gr = e.per_atom("grmask(all,left)").unwrap().unwrap();
+    let mut total = 0.0;
+    for i in 0..g.len() {
+        total += g[i] * r[i] + 2.0 * gr[i];
+    }
+    let row = thermo_block(&log)
+        .into_iter()
+        .rev()
+        .find(|l| l.trim_start().starts_with('0'))
+        .unwrap();
+    let lmp_total: f64 = row.split_whitespace().nth(1).unwrap().parse().unwrap();
+    assert_eq!(total, lmp_total);
+    assert!(e.per_atom("gmask(nope)").unwrap().is_err());
+    assert_eq!(e.run_window(), None, "no run window between runs");
+}

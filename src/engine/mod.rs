@@ -785,6 +785,55 @@ impl Engine {
     }
 }
 
+impl Engine {
+    /// `gmask(g)`, `rmask(r)`, `grmask(g,r)`: 1 for atoms in the group / region.
+    fn mask_vector(&self, func: &str, inner: &str) -> Result<Vec<f64>, String> {
+        let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
+        let group_of = |g: &str| {
+            self.world
+                .group_bit(g)
+                .ok_or_else(|| format!("Group ID '{g}' in variable formula does not exist"))
+        };
+        let region_of = |r: &str| {
+            self.regions
+                .iter()
+                .find(|x| x.id == r)
+                .ok_or_else(|| format!("Region ID '{r}' in variable formula does not exist"))
+        };
+        let a = &self.world.atoms;
+        let n = a.len();
+        let bad = || format!("Invalid special function {}) in variable formula", func);
+        Ok(match (func, parts.as_slice()) {
+            ("gmask(", [g]) => {
+                let bit = group_of(g)?;
+                (0..n)
+                    .map(|i| if a.mask[i] & bit != 0 { 1.0 } else { 0.0 })
+                    .collect()
+            }
+            ("rmask(", [r]) => {
+                let reg = region_of(r)?;
+                (0..n)
+                    .map(|i| if reg.matches(a.x[i]) { 1.0 } else { 0.0 })
+                    .collect()
+            }
+            ("grmask(", [g, r]) => {
+                let bit = group_of(g)?;
+                let reg = region_of(r)?;
+                (0..n)
+                    .map(|i| {
+                        if a.mask[i] & bit != 0 && reg.matches(a.x[i]) {
+                            1.0
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            }
+            _ => return Err(bad()),
+        })
+    }
+}
+
 impl Executor for Engine {
     fn execute(&mut self, cmd: &Command, env: &mut Env) -> Result<Flow, Diagnostic> {
         let name = cmd.name.text.as_str();
@@ -848,6 +897,116 @@ impl Executor for Engine {
 }
 
 impl EvalContext for Engine {
+    fn box_exists(&self) -> bool {
+        self.world.domain.is_some()
+    }
+
+    fn run_window(&mut self) -> Option<(i64, i64, f64)> {
+        // LAMMPS's ramp(), vdisplace(), swiggle() and cwiggle() count from beginstep to
+        // endstep (the run's start/stop), and exist only during a run
+        self.in_run
+            .then_some((self.beginstep, self.endstep, self.world.dt))
+    }
+
+    fn special_function(&mut self, func: &str, args: &[&str]) -> Result<f64, String> {
+        match func {
+            "is_defined" => {
+                let (category, name) = match args {
+                    [c, n] => (*c, *n),
+                    _ => return Err("Invalid is_defined() function in variable formula".into()),
+                };
+                let yes = match category {
+                    "compute" => self.find_compute(name).is_some(),
+                    "dump" => self.dumps.iter().any(|d| d.id == name),
+                    "fix" => self.physics.has_fix(name),
+                    "group" => self.group_index(name).is_some(),
+                    "region" => self.regions.iter().any(|r| r.id == name),
+                    _ => {
+                        return Err(format!(
+                            "Unknown category for info is_defined(): {category}"
+                        ))
+                    }
+                };
+                Ok(if yes { 1.0 } else { 0.0 })
+            }
+            "sum" | "min" | "max" | "ave" | "trap" | "slope" => {
+                let arg = match args {
+                    [a] => *a,
+                    _ => return Err("Invalid special function in variable formula".into()),
+                };
+                let Some((kind, id, idx)) = args::split_reference(arg) else {
+                    return Err("Invalid special function in variable formula".into());
+                };
+                match kind {
+                    'c' => {}
+                    'f' => {
+                        return Err(if self.physics.has_fix(id) {
+                            format!("Special function {func}() of fix values is not supported by lmp-rs yet")
+                        } else {
+                            format!("Invalid fix ID '{id}' in variable formula")
+                        })
+                    }
+                    _ => return Err(format!("Special function {func}() of vector-style variables is not supported by lmp-rs yet")),
+                }
+                let ci = self
+                    .find_compute(id)
+                    .ok_or_else(|| format!("Invalid compute ID '{id}' in variable formula"))?;
+                let nvec = self.computes[ci].vector_len();
+                if idx != Ok(0) || nvec == 0 {
+                    return Err("Mismatched compute in variable formula".into());
+                }
+                if !self.in_run
+                    && !self.dry_run
+                    && self.computes[ci].invoked != Some(self.world.ntimestep)
+                {
+                    return Err("Compute used in variable between runs is not current".into());
+                }
+                let mut vec = Vec::with_capacity(nvec);
+                for k in 1..=nvec {
+                    vec.push(self.compute_vector(ci, k, None)?);
+                }
+                let big = 1.0e20;
+                let mut value: f64 = match func {
+                    "min" => big,
+                    "max" => -big,
+                    _ => 0.0,
+                };
+                let (mut sx, mut sy, mut sxx, mut sxy) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+                for (i, &v) in vec.iter().enumerate() {
+                    match func {
+                        "min" => value = value.min(v),
+                        "max" => value = value.max(v),
+                        "slope" => {
+                            let x = i as f64;
+                            sx += x;
+                            sy += v;
+                            sxx += x * x;
+                            sxy += x * v;
+                        }
+                        _ => value += v,
+                    }
+                }
+                let n = nvec as f64;
+                Ok(match func {
+                    "trap" => value - (0.5 * vec[0] + 0.5 * vec[nvec - 1]),
+                    "ave" => value / n,
+                    "slope" => {
+                        let den = n * sxx - sx * sx;
+                        if den != 0.0 {
+                            (n * sxy - sx * sy) / den
+                        } else {
+                            big
+                        }
+                    }
+                    _ => value,
+                })
+            }
+            _ => Err(format!(
+                "Special function {func}() is not supported by lmp-rs yet"
+            )),
+        }
+    }
+
     fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {
         self.thermo_keyword_value(name)
     }
@@ -952,6 +1111,13 @@ impl EvalContext for Engine {
     }
 
     fn per_atom(&mut self, name: &str) -> Option<Result<Vec<f64>, String>> {
+        if let Some(inner) = ["gmask(", "rmask(", "grmask("].iter().find_map(|p| {
+            name.strip_prefix(p)
+                .and_then(|r| r.strip_suffix(')'))
+                .map(|r| (*p, r))
+        }) {
+            return Some(self.mask_vector(inner.0, inner.1));
+        }
         if let Some(f) = atomfield::AtomField::parse(name) {
             let allowed = matches!(
                 f,
