@@ -338,3 +338,46 @@ fn write_dump_of_a_stale_compute_is_an_error_like_lmp() {
     let dir = tempdir();
     run_lmp(dir.path(), &ok);
 }
+
+/// compute temp/sphere (dof all and rotate) and thermo_modify temp, 2-d and 3-d.
+#[test]
+fn temp_sphere_and_thermo_modify_temp_match_lmp() {
+    for (dim, lat, z) in [("2", "hex", "-0.5 0.5"), ("3", "fcc", "0 1")] {
+        let deck = format!(
+            "\
+units si
+dimension {dim}
+atom_style sphere
+lattice {lat} 0.01
+region box block 0 3 0 3 {z}
+create_box 1 box
+create_atoms 1 box
+set type 1 diameter 0.009 density 2500
+set atom 2 diameter 0
+velocity all create 1e18 4321 dist gaussian
+set atom 1*5 omega 0 0 3
+set atom 6*9 omega 1 -2 0.5
+group some id 1:10
+compute ts all temp/sphere
+compute tr some temp/sphere dof rotate
+compute_modify tr extra/dof 1
+thermo_style custom step temp ke etotal press pxx pyy pxy c_ts c_ts[1] c_ts[4] c_tr c_tr[2]
+thermo_modify temp ts format float %.17g
+run 0
+thermo_modify temp tr
+run 0
+"
+        );
+        let dir = tempdir();
+        let log = run_lmp(dir.path(), &deck);
+        let ours = run_ours(&deck, false);
+        assert!(ours.error.is_none(), "{:?}", ours.error);
+        assert_eq!(
+            thermo_block(&ours.screen),
+            thermo_block(&log),
+            "dimension {dim}"
+        );
+        let warn = "WARNING: Temperature for thermo pressure is not for group all";
+        assert!(log.contains(warn) && ours.screen.contains(warn));
+    }
+}

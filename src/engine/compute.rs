@@ -36,6 +36,10 @@ pub enum ReduceInput {
 #[derive(Clone, Debug, PartialEq)]
 pub enum ComputeStyle {
     Temp,
+    /// `temp/sphere [dof all|rotate]`: translational + rotational (inertia 0.4).
+    TempSphere {
+        rotate_only: bool,
+    },
     Ke,
     ERotateSphere,
     /// Always 0: pair styles lmp-rs implements (granular) tally no energy.
@@ -87,6 +91,7 @@ impl Compute {
     pub fn has_scalar(&self) -> bool {
         match &self.style {
             ComputeStyle::Temp
+            | ComputeStyle::TempSphere { .. }
             | ComputeStyle::Ke
             | ComputeStyle::ERotateSphere
             | ComputeStyle::Pe
@@ -99,7 +104,9 @@ impl Compute {
     /// Length of the global vector (0 = none).
     pub fn vector_len(&self) -> usize {
         match &self.style {
-            ComputeStyle::Temp | ComputeStyle::Pressure { .. } => 6,
+            ComputeStyle::Temp
+            | ComputeStyle::TempSphere { .. }
+            | ComputeStyle::Pressure { .. } => 6,
             ComputeStyle::Reduce { inputs, .. } if inputs.len() > 1 => inputs.len(),
             _ => 0,
         }
@@ -129,12 +136,20 @@ impl Compute {
 
     pub fn extensive_vector(&self) -> bool {
         match &self.style {
-            ComputeStyle::Temp => true,
+            ComputeStyle::Temp | ComputeStyle::TempSphere { .. } => true,
             ComputeStyle::Reduce { mode, .. } => {
                 matches!(mode, ReduceMode::Sum | ReduceMode::SumSq)
             }
             _ => false,
         }
+    }
+
+    /// A temperature compute (usable as temp-ID by pressure and thermo_modify temp).
+    pub fn is_temperature(&self) -> bool {
+        matches!(
+            self.style,
+            ComputeStyle::Temp | ComputeStyle::TempSphere { .. }
+        )
     }
 
     /// Needs the global virial on the steps it is evaluated.
@@ -150,6 +165,7 @@ impl Compute {
 
 const SUPPORTED: &[&str] = &[
     "temp",
+    "temp/sphere",
     "ke",
     "erotate/sphere",
     "pressure",
@@ -161,7 +177,6 @@ const SUPPORTED: &[&str] = &[
 ];
 
 const KNOWN_UNSUPPORTED: &[&str] = &[
-    "temp/sphere",
     "pair/local",
     "coord/atom",
     "ke/atom",
@@ -345,6 +360,35 @@ impl Engine {
                 ComputeStyle::PropertyAtom(fields)
             }
             "reduce" => self.parse_reduce(cmd, args, style_w)?,
+            "temp/sphere" => {
+                self.require_sphere(style_w, "Compute temp/sphere requires atom style sphere")?;
+                let mut rotate_only = false;
+                let mut k = 0;
+                while k < args.len() {
+                    let kw = &args[k];
+                    let v = cmd.arg(3 + k + 1, "keyword value")?;
+                    match kw.text.as_str() {
+                        "dof" => {
+                            rotate_only = match v.text.as_str() {
+                                "all" => false,
+                                "rotate" => true,
+                                _ => return Err(illegal(cmd, v, "dof must be all or rotate")),
+                            }
+                        }
+                        "bias" => {
+                            return Err(err_at(
+                                kw,
+                                "compute temp/sphere bias is not supported by lmp-rs yet",
+                            ))
+                        }
+                        _ => {
+                            return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text)))
+                        }
+                    }
+                    k += 2;
+                }
+                ComputeStyle::TempSphere { rotate_only }
+            }
             other if KNOWN_UNSUPPORTED.contains(&other) || other.contains('/') => {
                 return Err(err_at(
                     style_w,
@@ -379,7 +423,7 @@ impl Engine {
         let idx = self
             .find_compute(&w.text)
             .ok_or_else(|| err_at(w, missing))?;
-        if !matches!(self.computes[idx].style, ComputeStyle::Temp) {
+        if !self.computes[idx].is_temperature() {
             return Err(err_at(
                 w,
                 "Compute temperature ID does not compute temperature",
@@ -589,6 +633,29 @@ impl Engine {
             .filter(|&&m| m & bit != 0)
             .count() as f64;
         let dim = self.world.dimension as f64;
+        if let ComputeStyle::TempSphere { rotate_only } = c.style {
+            // 6/3 dof per finite/point particle in 3-d, 3/2 in 2-d (rotate: 3/0, 1/0);
+            // dof rotate has no default extra dof
+            let a = &self.world.atoms;
+            let mut count = 0i64;
+            for i in 0..a.len() {
+                if a.mask[i] & bit == 0 {
+                    continue;
+                }
+                let point = a.radius[i] == 0.0;
+                count += match (self.world.dimension == 3, point, rotate_only) {
+                    (true, true, false) => 3,
+                    (true, false, false) => 6,
+                    (true, false, true) => 3,
+                    (false, true, false) => 2,
+                    (false, false, false) => 3,
+                    (false, false, true) => 1,
+                    (_, true, true) => 0,
+                };
+            }
+            let extra = c.extra_dof.unwrap_or(if rotate_only { 0.0 } else { dim });
+            return count as f64 - extra;
+        }
         dim * n - c.extra_dof.unwrap_or(dim)
     }
 
@@ -597,7 +664,7 @@ impl Engine {
         let dofs: Vec<Option<f64>> = self
             .computes
             .iter()
-            .map(|c| matches!(c.style, ComputeStyle::Temp).then(|| self.current_dof(c)))
+            .map(|c| c.is_temperature().then(|| self.current_dof(c)))
             .collect();
         for (c, d) in self.computes.iter_mut().zip(dofs) {
             c.dof_at_init = d;
@@ -746,6 +813,25 @@ impl Engine {
                 };
                 t * tfactor
             }
+            ComputeStyle::TempSphere { rotate_only } => {
+                let mut t = 0.0;
+                for i in 0..a.len() {
+                    if a.mask[i] & bit != 0 {
+                        let (v, o, m, r) = (a.v[i], a.omega[i], a.rmass[i], a.radius[i]);
+                        if !rotate_only {
+                            t += (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * m;
+                        }
+                        t += (o[0] * o[0] + o[1] * o[1] + o[2] * o[2]) * INERTIA * m * r * r;
+                    }
+                }
+                let dof = self.temp_dof(idx);
+                let tfactor = if dof > 0.0 {
+                    w.units.mvv2e / (dof * w.units.boltz)
+                } else {
+                    0.0
+                };
+                t * tfactor
+            }
             ComputeStyle::Ke => {
                 let mut ke = 0.0;
                 for i in 0..a.len() {
@@ -832,13 +918,19 @@ impl Engine {
         let bit = self.group_bit_of(&c.group)?;
         let value = match &c.style {
             ComputeStyle::Temp => self.temp_tensor(bit)[i - 1],
+            ComputeStyle::TempSphere { rotate_only } => {
+                self.temp_sphere_tensor(bit, *rotate_only)[i - 1]
+            }
             ComputeStyle::Pressure { temp, ke, virial } => {
                 let vir = self.global_virial_checked(*virial)?;
                 let ke_tensor = match (ke, temp) {
                     (true, Some(t)) => {
                         let ti = self.compute_by_id(t)?;
-                        let tbit = self.group_bit_of(&self.computes[ti].group)?;
-                        Some(self.temp_tensor(tbit))
+                        let mut tt = [0.0; 6];
+                        for (k, slot) in tt.iter_mut().enumerate() {
+                            *slot = self.compute_vector(ti, k + 1, None)?;
+                        }
+                        Some(tt)
                     }
                     _ => None,
                 };
@@ -895,6 +987,36 @@ impl Engine {
                 t[4] += m * v[0] * v[2];
                 t[5] += m * v[1] * v[2];
             }
+        }
+        let mvv2e = self.world.units.mvv2e;
+        t.map(|x| x * mvv2e)
+    }
+
+    /// temp/sphere's tensor: Σ m v_a v_b (unless rotate) + Σ 0.4 m r² ω_a ω_b.
+    fn temp_sphere_tensor(&self, bit: u32, rotate_only: bool) -> [f64; 6] {
+        let a = &self.world.atoms;
+        let mut t = [0.0; 6];
+        for i in 0..a.len() {
+            if a.mask[i] & bit == 0 {
+                continue;
+            }
+            let (v, o) = (a.v[i], a.omega[i]);
+            if !rotate_only {
+                let m = a.rmass[i];
+                t[0] += m * v[0] * v[0];
+                t[1] += m * v[1] * v[1];
+                t[2] += m * v[2] * v[2];
+                t[3] += m * v[0] * v[1];
+                t[4] += m * v[0] * v[2];
+                t[5] += m * v[1] * v[2];
+            }
+            let inertia = INERTIA * a.rmass[i] * a.radius[i] * a.radius[i];
+            t[0] += inertia * o[0] * o[0];
+            t[1] += inertia * o[1] * o[1];
+            t[2] += inertia * o[2] * o[2];
+            t[3] += inertia * o[0] * o[1];
+            t[4] += inertia * o[0] * o[2];
+            t[5] += inertia * o[1] * o[2];
         }
         let mvv2e = self.world.units.mvv2e;
         t.map(|x| x * mvv2e)

@@ -183,6 +183,8 @@ pub struct Engine {
     pub(crate) dt_default: bool,
     /// A `thermo_modify` since the last `thermo_style` (LAMMPS warns when it is lost).
     pub(crate) thermo_modified: bool,
+    /// Temperature compute of thermo's temp/ke/etotal (`thermo_modify temp`).
+    pub(crate) thermo_temp_id: String,
 }
 
 impl Engine {
@@ -217,6 +219,7 @@ impl Engine {
             lost_warned: false,
             dt_default: true,
             thermo_modified: false,
+            thermo_temp_id: "thermo_temp".to_string(),
         };
         e.add_thermo_computes();
         e
@@ -856,7 +859,7 @@ impl Executor for Engine {
             "reset_timestep" => self.cmd_reset_timestep(cmd)?,
             "thermo" => self.cmd_thermo(cmd)?,
             "thermo_style" => self.cmd_thermo_style(cmd, env)?,
-            "thermo_modify" => self.cmd_thermo_modify(cmd)?,
+            "thermo_modify" => self.cmd_thermo_modify(cmd, env)?,
             "compute" => self.cmd_compute(cmd)?,
             "uncompute" => self.cmd_uncompute(cmd)?,
             "compute_modify" => self.cmd_compute_modify(cmd)?,

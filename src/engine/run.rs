@@ -62,7 +62,7 @@ impl Engine {
             match &f.value {
                 ThermoValue::Keyword(k) => match *k {
                     "temp" | "ke" | "etotal" => {
-                        ids.insert("thermo_temp".to_string());
+                        ids.insert(self.thermo_temp_id.clone());
                     }
                     "press" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => {
                         ids.insert("thermo_press".to_string());

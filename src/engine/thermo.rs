@@ -296,6 +296,7 @@ impl Engine {
             );
         }
         self.thermo_modified = false;
+        self.thermo_temp_id = "thermo_temp".to_string();
         match style.text.as_str() {
             "one" => {
                 if let Some(extra) = cmd.args.get(1) {
@@ -410,11 +411,16 @@ impl Engine {
     }
 
     /// `thermo_modify keyword value ...`.
-    pub(crate) fn cmd_thermo_modify(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+    pub(crate) fn cmd_thermo_modify(
+        &mut self,
+        cmd: &Command,
+        env: &mut crate::command::Env,
+    ) -> Result<(), Diagnostic> {
         if cmd.args.is_empty() {
             return Err(illegal(cmd, &cmd.name, "no keywords"));
         }
         self.thermo_modified = true;
+        let mut warnings: Vec<String> = Vec::new();
         let mut i = 0;
         while i < cmd.args.len() {
             let kw = &cmd.args[i];
@@ -506,14 +512,66 @@ impl Engine {
                     }
                     i += 3;
                 }
-                "temp" | "press" => {
+                "temp" => {
+                    let v = cmd.arg(i + 1, "temperature compute ID")?;
+                    let uses_temp = self.thermo.fields.iter().any(|f| {
+                        matches!(
+                            f.value,
+                            ThermoValue::Keyword(
+                                "temp"
+                                    | "ke"
+                                    | "etotal"
+                                    | "press"
+                                    | "pxx"
+                                    | "pyy"
+                                    | "pzz"
+                                    | "pxy"
+                                    | "pxz"
+                                    | "pyz"
+                            )
+                        )
+                    });
+                    if !uses_temp {
+                        return Err(err_at(kw, "Thermo style does not use temp"));
+                    }
+                    let ci = self
+                        .find_compute(&v.text)
+                        .ok_or_else(|| err_at(v, "Could not find thermo_modify temperature ID"))?;
+                    if !self.computes[ci].is_temperature() {
+                        return Err(err_at(
+                            v,
+                            "Thermo_modify temperature ID does not compute temperature",
+                        ));
+                    }
+                    if self.computes[ci].group != "all" {
+                        warnings.push(
+                            "WARNING: Temperature for thermo pressure is not for group all"
+                                .to_string(),
+                        );
+                    }
+                    self.thermo_temp_id = v.text.clone();
+                    // the thermo pressure now uses this temperature too (LAMMPS resets
+                    // thermo_press's temperature compute, permanently)
+                    if let Some(pi) = self.find_compute("thermo_press") {
+                        if let super::compute::ComputeStyle::Pressure { temp, .. } =
+                            &mut self.computes[pi].style
+                        {
+                            *temp = Some(v.text.clone());
+                        }
+                    }
+                    i += 2;
+                }
+                "press" => {
                     return Err(err_at(
                         kw,
-                        format!("thermo_modify {} is not supported by lmp-rs yet", kw.text),
+                        "thermo_modify press is not supported by lmp-rs yet",
                     ))
                 }
                 _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
             }
+        }
+        for w in warnings {
+            env.out.message(&w);
         }
         Ok(())
     }
@@ -530,12 +588,15 @@ impl Engine {
         let key = keyword_static(name)?;
         // between runs a keyword backed by a compute must have been computed this step
         let backing = match key {
-            "temp" | "ke" | "etotal" => Some("thermo_temp"),
-            "press" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => Some("thermo_press"),
+            "temp" | "ke" | "etotal" => Some(self.thermo_temp_id.clone()),
+            "press" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => {
+                Some("thermo_press".to_string())
+            }
             _ => None,
         };
         if let Some(id) = backing {
             let press = id == "thermo_press";
+            let id = id.as_str();
             let uses = self.thermo.fields.iter().any(|f| match f.value {
                 ThermoValue::Keyword(k) => {
                     let is_press =
@@ -597,13 +658,13 @@ impl Engine {
             "atoms" => natoms,
             "temp" => {
                 let ci = self
-                    .find_compute("thermo_temp")
+                    .find_compute(&self.thermo_temp_id.clone())
                     .ok_or("Could not find thermo_temp")?;
                 self.compute_scalar(ci, None)?
             }
             "ke" => {
                 let ci = self
-                    .find_compute("thermo_temp")
+                    .find_compute(&self.thermo_temp_id.clone())
                     .ok_or("Could not find thermo_temp")?;
                 let t = self.compute_scalar(ci, None)?;
                 let dof = self.temp_dof(ci);
