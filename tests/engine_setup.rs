@@ -383,6 +383,8 @@ create_atoms 1 region u
 create_atoms 2 region i
 group outside region o
 set group outside type 3
+region ring sphere 6 5 0 3 side out
+create_atoms 2 region ring
 ";
     let (ours, snap) = compare_atoms(deck);
     assert!(ours.engine.world.atoms.len() > 30);
