@@ -391,3 +391,45 @@ create_atoms 2 region ring
     assert_same_atoms(&ours, &snap);
     compare_info(deck, &ours);
 }
+
+/// write_data (with its init-time periodic wrap), then read_data of that file, against
+/// lmp's files and atoms.
+#[test]
+fn write_data_and_read_data_match_lmp() {
+    let theirs = tempdir();
+    let mine = tempdir();
+    let deck = |dir: &std::path::Path| {
+        let out = path_str(dir, "out.data");
+        let back = path_str(dir, "back.data");
+        format!(
+            "units si\ndimension 2\natom_style sphere\nboundary p f p\nlattice hex 0.01\n\
+             region box block 0 4 0 3 -0.5 0.5\ncreate_box 2 box\ncreate_atoms 1 box\n\
+             set atom 3*5 type 2 diameter 0.004 density 1000\nset atom 7 density/disc 300\n\
+             velocity all set 0.1 0.2 0 units box\nset atom 2 omega 0 0 5\nset atom 4 x -0.001\n\
+             write_data {out}\nclear\nunits si\ndimension 2\natom_style sphere\nboundary p f p\n\
+             read_data {out}\nwrite_data {back} noinit\n"
+        )
+    };
+    let log = run_lmp(theirs.path(), &deck(theirs.path()));
+    let ours = run_ours(&deck(mine.path()), false);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    for f in ["out.data", "back.data"] {
+        let t = std::fs::read_to_string(theirs.path().join(f)).unwrap();
+        let o = std::fs::read_to_string(mine.path().join(f)).unwrap();
+        assert_eq!(o, t, "{f}");
+    }
+    let pick = |s: &str| -> Vec<String> {
+        s.lines()
+            .filter(|l| {
+                l.starts_with("Reading data")
+                    || l.starts_with("  orthogonal box")
+                    || l.starts_with("  reading")
+                    || l.ends_with(" atoms") && l.starts_with("  ")
+                    || l.ends_with(" velocities")
+                    || l.starts_with("System init")
+            })
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(pick(&ours.screen), pick(&log));
+}

@@ -94,6 +94,11 @@ pub fn run_ours(deck: &str, dry_run: bool) -> Ours {
     let mut engine = Engine::new(dry_run);
     let mut error = None;
     for cmd in commands(deck) {
+        // `clear` belongs to the interpreter, which calls Executor::clear
+        if cmd.name.text == "clear" {
+            engine.clear();
+            continue;
+        }
         if let Err(e) = engine.execute(&cmd, &mut env) {
             error = Some(e);
             break;

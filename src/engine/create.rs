@@ -96,6 +96,7 @@ impl Engine {
         cmd: &Command,
         env: &mut Env,
     ) -> Result<(), Diagnostic> {
+        let t0 = std::time::Instant::now();
         let domain = self.world.domain.clone().ok_or_else(|| {
             err_at(
                 &cmd.name,
@@ -327,7 +328,10 @@ impl Engine {
         if let Some(m) = self.box_message(prefix) {
             env.out.message(&m);
         }
-        env.out.message("  create_atoms CPU = 0.000 seconds");
+        let secs =
+            c_format("%.3f", &[FmtArg::Float(t0.elapsed().as_secs_f64())]).unwrap_or_default();
+        env.out
+            .message(&format!("  create_atoms CPU = {secs} seconds"));
         Ok(())
     }
 }

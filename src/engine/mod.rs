@@ -20,6 +20,7 @@ pub mod args;
 pub mod atomfield;
 pub mod compute;
 pub mod create;
+pub mod datafile;
 pub mod dump;
 pub mod group;
 pub mod lattice;
@@ -76,6 +77,8 @@ const ENGINE_COMMANDS: &[&str] = &[
     "dump_modify",
     "undump",
     "write_dump",
+    "read_data",
+    "write_data",
     "pair_style",
     "pair_coeff",
     "fix",
@@ -118,7 +121,6 @@ const LAMMPS_UNSUPPORTED: &[&str] = &[
     "pair_modify",
     "pair_write",
     "partition",
-    "read_data",
     "read_dump",
     "read_restart",
     "replicate",
@@ -134,7 +136,6 @@ const LAMMPS_UNSUPPORTED: &[&str] = &[
     "timer",
     "velocity_create",
     "write_coeff",
-    "write_data",
     "write_restart",
     "box",
     "prd",
@@ -868,6 +869,8 @@ impl Executor for Engine {
             "dump_modify" => self.cmd_dump_modify(cmd)?,
             "undump" => self.cmd_undump(cmd)?,
             "write_dump" => self.cmd_write_dump(cmd, env)?,
+            "read_data" => self.cmd_read_data(cmd, env)?,
+            "write_data" => self.cmd_write_data(cmd, env)?,
             "run" => self.cmd_run(cmd, env)?,
             _ => {
                 let handled = self.physics.command(cmd, &mut self.world)?;

@@ -44,6 +44,8 @@ pub const ENTRIES: &[Entry] = &[
     e("dump_modify", Command, Partial, "sort id/off, format, every, first, flush"),
     e("undump", Command, Full, ""),
     e("write_dump", Command, Full, "custom and atom styles"),
+    e("read_data", Command, Partial, "atom_style sphere, new box only; add/offset/shift/extra refused"),
+    e("write_data", Command, Partial, "noinit; init wraps atoms periodically but runs no physics init (wall/gran tsuji re-conversion not reproduced)"),
     e("temp", Compute, Full, ""),
     e("temp/sphere", Compute, Partial, "dof all|rotate; bias refused"),
     e("ke", Compute, Full, ""),
