@@ -248,8 +248,7 @@ fn ordering_errors_are_caught_in_check_mode() {
         ("atom_style sphere\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\ngroup g region zz\n", "Group region ID does not exist", 16),
         ("atom_style atomic\n", "Atom style atomic is not supported by lmp-rs yet", 12),
         ("units metal\n", "Units style metal is not supported by lmp-rs yet", 7),
-        ("minimize 1e-4 1e-6 100 1000
-", "Command minimize is not supported by lmp-rs yet", 1),
+        ("minimize 1e-4 1e-6 100 1000\n", "Command minimize is not supported by lmp-rs yet", 1),
         ("dimension 2\nlattice fcc 1.0\n", "Lattice style incompatible with simulation dimension", 9),
         (
             "atom_style sphere\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\ncreate_atoms 1 single 0.5 0.5 0.5\nset atom 1 density -2\n",
