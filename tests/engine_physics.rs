@@ -75,13 +75,13 @@ fn compare_run(deck_for: impl Fn(&str) -> String, files: &[&str]) {
 }
 
 #[test]
-#[ignore = "needs physics"]
+
 fn stress_atom_and_contact_atom_on_static_overlaps_match_lmp_newton_on() {
     compare_run(|d| overlap_deck(d, "on"), &["s.dump"]);
 }
 
 #[test]
-#[ignore = "needs physics"]
+
 fn stress_atom_and_contact_atom_on_static_overlaps_match_lmp_newton_off() {
     compare_run(|d| overlap_deck(d, "off"), &["s.dump"]);
 }
@@ -125,7 +125,7 @@ run 150 pre no
 }
 
 #[test]
-#[ignore = "needs physics"]
+
 fn two_disc_collision_run_matches_lmp() {
     compare_run(collision_deck, &["t1.dump"]);
 }

@@ -248,7 +248,7 @@ fn ordering_errors_are_caught_in_check_mode() {
         ("atom_style sphere\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\ngroup g region zz\n", "Group region ID does not exist", 16),
         ("atom_style atomic\n", "Atom style atomic is not supported by lmp-rs yet", 12),
         ("units metal\n", "Units style metal is not supported by lmp-rs yet", 7),
-        ("read_data x.data\n", "Command read_data is not supported by lmp-rs yet", 1),
+        ("minimize 1e-4 1e-6 100 1000\n", "Command minimize is not supported by lmp-rs yet", 1),
         ("dimension 2\nlattice fcc 1.0\n", "Lattice style incompatible with simulation dimension", 9),
         (
             "atom_style sphere\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\ncreate_atoms 1 single 0.5 0.5 0.5\nset atom 1 density -2\n",
@@ -383,9 +383,53 @@ create_atoms 1 region u
 create_atoms 2 region i
 group outside region o
 set group outside type 3
+region ring sphere 6 5 0 3 side out
+create_atoms 2 region ring
 ";
     let (ours, snap) = compare_atoms(deck);
     assert!(ours.engine.world.atoms.len() > 30);
     assert_same_atoms(&ours, &snap);
     compare_info(deck, &ours);
+}
+
+/// write_data (with its init-time periodic wrap), then read_data of that file, against
+/// lmp's files and atoms.
+#[test]
+fn write_data_and_read_data_match_lmp() {
+    let theirs = tempdir();
+    let mine = tempdir();
+    let deck = |dir: &std::path::Path| {
+        let out = path_str(dir, "out.data");
+        let back = path_str(dir, "back.data");
+        format!(
+            "units si\ndimension 2\natom_style sphere\nboundary p f p\nlattice hex 0.01\n\
+             region box block 0 4 0 3 -0.5 0.5\ncreate_box 2 box\ncreate_atoms 1 box\n\
+             set atom 3*5 type 2 diameter 0.004 density 1000\nset atom 7 density/disc 300\n\
+             velocity all set 0.1 0.2 0 units box\nset atom 2 omega 0 0 5\nset atom 4 x -0.001\n\
+             write_data {out}\nclear\nunits si\ndimension 2\natom_style sphere\nboundary p f p\n\
+             read_data {out}\nwrite_data {back} noinit\n"
+        )
+    };
+    let log = run_lmp(theirs.path(), &deck(theirs.path()));
+    let ours = run_ours(&deck(mine.path()), false);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    for f in ["out.data", "back.data"] {
+        let t = std::fs::read_to_string(theirs.path().join(f)).unwrap();
+        let o = std::fs::read_to_string(mine.path().join(f)).unwrap();
+        assert_eq!(o, t, "{f}");
+    }
+    let pick = |s: &str| -> Vec<String> {
+        s.lines()
+            .filter(|l| {
+                l.starts_with("Reading data")
+                    || l.starts_with("  orthogonal box")
+                    || l.starts_with("  reading")
+                    || l.ends_with(" atoms") && l.starts_with("  ")
+                    || l.ends_with(" velocities")
+                    || l.starts_with("System init")
+            })
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(pick(&ours.screen), pick(&log));
 }
