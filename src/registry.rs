@@ -70,7 +70,9 @@ const fn e(name: &'static str, kind: Kind, support: Support, note: &'static str)
 use Kind::*;
 use Support::*;
 
-/// Every command and style lmp-rs recognises.
+/// The interpreter's commands, the physics side's styles and the LAMMPS commands lmp-rs
+/// does not have; the engine's setup and output rows live beside their code in
+/// `engine::support` and are joined by [`entries`].
 pub const ENTRIES: &[Entry] = &[
     e("variable", Command, Partial, "index loop world universe uloop string getenv file format equal atom internal; atomfile/vector/python refused"),
     e("next", Command, Full, ""),
@@ -85,38 +87,12 @@ pub const ENTRIES: &[Entry] = &[
     e("if", Command, Full, "then/elif/else"),
     e("jump", Command, Full, "SELF or file; a loop with no next or command is stopped"),
     e("shell", Command, Partial, "refused unless --allow-shell"),
-    e("units", Command, Full, "si, lj (others refused)"),
-    e("dimension", Command, Full, ""),
-    e("timestep", Command, Full, ""),
-    e("reset_timestep", Command, Full, ""),
-    e("newton", Command, Full, ""),
-    e("comm_modify", Command, Full, ""),
     e("neighbor", Command, Full, ""),
-    e("boundary", Command, Partial, "p and f; s/m refused"),
-    e("atom_style", Command, Partial, "sphere only"),
-    e("atom_modify", Command, Full, "map, sort (LAMMPS's spatial sort reproduced)"),
     e("neigh_modify", Command, Partial, "every delay check once one page binsize; exclude refused"),
-    e("region", Command, Full, "block sphere cylinder; units box|lattice, side, INF/EDGE"),
-    e("create_box", Command, Full, ""),
-    e("lattice", Command, Full, ""),
-    e("group", Command, Full, ""),
-    e("uncompute", Command, Full, ""),
-    e("undump", Command, Full, ""),
     e("unfix", Command, Full, ""),
-    e("thermo", Command, Full, ""),
-    e("create_atoms", Command, Full, "box, region, single; LAMMPS's loop and ID order"),
-    e("set", Command, Full, "type group atom region: diameter density density/disc mass type v omega"),
-    e("velocity", Command, Partial, "set, zero (create refused: LAMMPS's RNG not reproduced)"),
-    e("run", Command, Full, "N, upto, start/stop, pre/post"),
-    e("thermo_style", Command, Full, "one, custom"),
-    e("thermo_modify", Command, Full, "norm, format, lost"),
-    e("compute", Command, Full, "styles listed below"),
     e("fix", Command, Full, "styles listed below"),
     e("pair_style", Command, Full, "styles listed below"),
     e("pair_coeff", Command, Full, "styles listed below"),
-    e("dump", Command, Full, "styles listed below"),
-    e("dump_modify", Command, Full, "sort id, format, every, first"),
-    e("write_dump", Command, Full, ""),
     e("angle_coeff", Command, No, ""),
     e("angle_style", Command, No, ""),
     e("balance", Command, No, ""),
@@ -147,7 +123,6 @@ pub const ENTRIES: &[Entry] = &[
     e("package", Command, No, ""),
     e("pair_modify", Command, No, ""),
     e("pair_write", Command, No, ""),
-    e("read_data", Command, No, ""),
     e("read_dump", Command, No, ""),
     e("read_restart", Command, No, ""),
     e("replicate", Command, No, ""),
@@ -162,7 +137,6 @@ pub const ENTRIES: &[Entry] = &[
     e("temper", Command, No, ""),
     e("timer", Command, No, ""),
     e("write_coeff", Command, No, ""),
-    e("write_data", Command, No, ""),
     e("write_restart", Command, No, ""),
     e("hyper", Command, No, ""),
     e("labelmap", Command, No, ""),
@@ -190,16 +164,6 @@ pub const ENTRIES: &[Entry] = &[
     e("nve/limit", Fix, No, ""),
     e("langevin", Fix, No, ""),
     e("rigid", Fix, No, ""),
-    e("temp", Compute, Full, ""),
-    e("ke", Compute, Full, ""),
-    e("erotate/sphere", Compute, Full, ""),
-    e("pressure", Compute, Full, ""),
-    e("pe", Compute, Full, ""),
-    e("property/atom", Compute, Full, ""),
-    e("reduce", Compute, Full, ""),
-    e("stress/atom", Compute, Full, "ke pair virial keywords, LAMMPS sign and units"),
-    e("contact/atom", Compute, Full, "r <= ri+rj, as LAMMPS 2021 (including its stale list after a sorted second run)"),
-    e("temp/sphere", Compute, No, ""),
     e("pair/local", Compute, No, ""),
     e("coord/atom", Compute, No, ""),
     e("ke/atom", Compute, No, ""),
@@ -226,8 +190,6 @@ pub const ENTRIES: &[Entry] = &[
     e("heat/flux", Compute, No, ""),
     e("global/atom", Compute, No, ""),
     e("slice", Compute, No, ""),
-    e("custom", Dump, Full, "LAMMPS text layout; dump_modify sort id, format"),
-    e("atom", Dump, Full, "LAMMPS text layout; dump_modify sort id, format"),
     e("local", Dump, No, ""),
     e("xyz", Dump, No, ""),
     e("cfg", Dump, No, ""),
@@ -236,9 +198,6 @@ pub const ENTRIES: &[Entry] = &[
     e("netcdf", Dump, No, ""),
     e("h5md", Dump, No, ""),
     e("yaml", Dump, No, ""),
-    e("block", Region, Full, ""),
-    e("sphere", Region, Full, ""),
-    e("cylinder", Region, Full, ""),
     e("none", Lattice, Full, ""),
     e("sc", Lattice, Full, ""),
     e("bcc", Lattice, Full, ""),
@@ -251,9 +210,21 @@ pub const ENTRIES: &[Entry] = &[
     e("diamond", Lattice, Full, ""),
 ];
 
+/// Every command and style lmp-rs recognises, grouped by kind.
+pub fn entries() -> Vec<&'static Entry> {
+    let mut all: Vec<&'static Entry> = ENTRIES
+        .iter()
+        .chain(crate::engine::support::ENTRIES)
+        .collect();
+    all.sort_by_key(|r| r.kind as u8);
+    all
+}
+
 /// Look a name up by kind.
 pub fn find(kind: Kind, name: &str) -> Option<&'static Entry> {
-    ENTRIES.iter().find(|r| r.kind == kind && r.name == name)
+    entries()
+        .into_iter()
+        .find(|r| r.kind == kind && r.name == name)
 }
 
 /// The table as plain text (`lmp-rs styles`) or as a Markdown table (README).
@@ -261,7 +232,7 @@ pub fn render(markdown: bool) -> String {
     let mut s = String::new();
     if markdown {
         s.push_str("| kind | name | support | note |\n|---|---|---|---|\n");
-        for r in ENTRIES {
+        for r in entries() {
             s.push_str(&format!(
                 "| {} | `{}` | {} | {} |\n",
                 r.kind.label(),
@@ -271,7 +242,7 @@ pub fn render(markdown: bool) -> String {
             ));
         }
     } else {
-        for r in ENTRIES {
+        for r in entries() {
             s.push_str(&format!(
                 "{:<11} {:<24} {:<8} {}\n",
                 r.kind.label(),
@@ -290,8 +261,9 @@ mod tests {
 
     #[test]
     fn names_are_unique_per_kind() {
-        for (i, a) in ENTRIES.iter().enumerate() {
-            for b in &ENTRIES[i + 1..] {
+        let all = entries();
+        for (i, a) in all.iter().enumerate() {
+            for b in &all[i + 1..] {
                 assert!(
                     !(a.kind == b.kind && a.name == b.name),
                     "duplicate {}",

@@ -47,106 +47,6 @@ use self::world::World;
 use crate::command::{Command, Env, EvalContext, Executor, Flow};
 use crate::diag::Diagnostic;
 
-/// Commands the engine executes itself (the physics side adds its own).
-const ENGINE_COMMANDS: &[&str] = &[
-    "units",
-    "dimension",
-    "boundary",
-    "atom_style",
-    "atom_modify",
-    "comm_modify",
-    "newton",
-    "timestep",
-    "region",
-    "create_box",
-    "lattice",
-    "create_atoms",
-    "set",
-    "group",
-    "velocity",
-    "reset_timestep",
-    "run",
-    "thermo",
-    "thermo_style",
-    "thermo_modify",
-    "compute",
-    "uncompute",
-    "compute_modify",
-    "processors",
-    "dump",
-    "dump_modify",
-    "undump",
-    "write_dump",
-    "read_data",
-    "write_data",
-    "pair_style",
-    "pair_coeff",
-    "fix",
-    "unfix",
-    "neighbor",
-    "neigh_modify",
-];
-
-/// LAMMPS commands that lmp-rs does not implement (yet).
-const LAMMPS_UNSUPPORTED: &[&str] = &[
-    "angle_coeff",
-    "angle_style",
-    "atom_modify_first",
-    "balance",
-    "bond_coeff",
-    "bond_style",
-    "bond_write",
-    "change_box",
-    "comm_style",
-    "create_bonds",
-    "delete_atoms",
-    "delete_bonds",
-    "dielectric",
-    "dihedral_coeff",
-    "dihedral_style",
-    "displace_atoms",
-    "group2ndx",
-    "improper_coeff",
-    "improper_style",
-    "info",
-    "kspace_modify",
-    "kspace_style",
-    "mass",
-    "min_modify",
-    "min_style",
-    "minimize",
-    "molecule",
-    "neb",
-    "package",
-    "pair_modify",
-    "pair_write",
-    "partition",
-    "read_dump",
-    "read_restart",
-    "replicate",
-    "rerun",
-    "reset_atom_ids",
-    "reset_mol_ids",
-    "restart",
-    "run_style",
-    "special_bonds",
-    "suffix",
-    "tad",
-    "temper",
-    "timer",
-    "velocity_create",
-    "write_coeff",
-    "write_restart",
-    "box",
-    "prd",
-    "hyper",
-    "labelmap",
-    "mdi",
-    "plugin",
-    "kim",
-    "fitpod",
-];
-
 /// The engine: world state, physics, and the output machinery.
 pub struct Engine {
     pub world: World,
@@ -775,14 +675,22 @@ impl Engine {
             }
             _ => {}
         }
-        if LAMMPS_UNSUPPORTED.contains(&name) {
+        let known = crate::registry::find(crate::registry::Kind::Command, name);
+        if known.is_some_and(|e| e.support == crate::registry::Support::No) {
             return err_at(
                 &cmd.name,
                 format!("Command {name} is not supported by lmp-rs yet"),
             );
         }
         let mut d = err_at(&cmd.name, format!("Unknown command: {}", cmd.text));
-        if let Some(s) = crate::diag::suggest(name, ENGINE_COMMANDS.iter().copied()) {
+        let commands = crate::registry::entries()
+            .into_iter()
+            .filter(|e| {
+                e.kind == crate::registry::Kind::Command
+                    && e.support != crate::registry::Support::No
+            })
+            .map(|e| e.name);
+        if let Some(s) = crate::diag::suggest(name, commands) {
             d = d.with_help(format!("did you mean `{s}`?"));
         }
         d

@@ -628,8 +628,8 @@ impl Interpreter {
                     if d.help.is_none() && d.message.starts_with("Unknown command") {
                         // Interpreter commands and every command the registry knows.
                         let known = INTERPRETER_COMMANDS.iter().copied().chain(
-                            crate::registry::ENTRIES
-                                .iter()
+                            crate::registry::entries()
+                                .into_iter()
                                 .filter(|e| e.kind == crate::registry::Kind::Command)
                                 .map(|e| e.name),
                         );
