@@ -303,6 +303,7 @@ fn run_deck(a: &RunArgs) -> i32 {
         "lmp-rs {} (LAMMPS 29 Sep 2021 - Update 2 semantics)",
         env!("CARGO_PKG_VERSION")
     ));
+    crate::signal::install();
     let mut engine = Engine::new(false);
     // The interpreter calls Engine::finish at the end of the input, whatever happened, so
     // dumps and logs keep what was written.
@@ -320,7 +321,10 @@ fn run_deck(a: &RunArgs) -> i32 {
         }
     };
     interp.env_mut().out.flush();
-    code
+    match crate::signal::pending() {
+        Some(sig) => crate::signal::exit_code(sig),
+        None => code,
+    }
 }
 
 fn check(a: &RunArgs) -> i32 {

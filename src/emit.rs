@@ -11,7 +11,7 @@
 //! naming the line, rather than write a deck that would silently differ.
 
 use crate::command::{Command, Env, EvalContext, Executor, Flow, Word};
-use crate::data::{DataAtom, DataFile};
+use crate::data::DataFile;
 use crate::diag::{Diagnostic, Span};
 use crate::engine::Engine;
 
@@ -120,30 +120,10 @@ impl<'a> Recorder<'a> {
     /// Snapshot the atoms for the data file (at the first `run`).
     fn capture_data(&mut self) {
         let w = &self.engine.world;
-        let Some(domain) = &w.domain else {
-            return;
-        };
-        let a = &w.atoms;
-        let mut atoms: Vec<DataAtom> = (0..a.len())
-            .map(|i| DataAtom {
-                id: a.tag[i],
-                type_: a.type_[i],
-                diameter: 2.0 * a.radius[i],
-                density: crate::data::sphere_density(a.radius[i], a.rmass[i]),
-                x: a.x[i],
-                image: a.image[i],
-                v: a.v[i],
-                omega: a.omega[i],
-            })
-            .collect();
-        atoms.sort_by_key(|d| d.id);
-        self.data = Some(DataFile {
-            timestep: w.ntimestep,
-            ntypes: w.ntypes,
-            lo: domain.lo,
-            hi: domain.hi,
-            atoms,
-        });
+        self.data = w
+            .domain
+            .as_ref()
+            .map(|d| crate::engine::datafile::snapshot(w, d));
     }
 
     /// The emitted input deck and, with `--data`, the data file.

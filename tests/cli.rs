@@ -209,3 +209,49 @@ fn styles_lists_the_registry() {
     let s = text(&out.stdout);
     assert!(s.contains("variable"), "{s}");
 }
+
+#[test]
+fn sigint_finishes_the_step_keeps_the_log_and_saves_the_atoms() {
+    let dir = tempfile::tempdir().unwrap();
+    let dislocation = Path::new(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/in.dislocation");
+    // The embedded default runs for about a minute: long enough to be interrupted.
+    let mut child = bin()
+        .arg("-in")
+        .arg(dislocation)
+        .args(["-log", "log.lammps", "-screen", "none"])
+        .current_dir(dir.path())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the shear run has printed thermo, then interrupt.
+    let log = dir.path().join("log.lammps");
+    let started = std::time::Instant::now();
+    while !std::fs::read_to_string(&log).is_ok_and(|t| t.matches("Loop time").count() >= 1) {
+        assert!(
+            started.elapsed().as_secs() < 60,
+            "relax phase did not finish in time"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    assert!(err.contains("interrupted by signal 2"), "{err}");
+    let saved: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with("interrupted."))
+        .collect();
+    assert_eq!(saved.len(), 1, "one data file expected");
+    let data = lmp_rs::data::parse(&std::fs::read_to_string(saved[0].path()).unwrap()).unwrap();
+    assert_eq!(data.atoms.len(), 585);
+    // Every thermo line written before the signal is in the log.
+    let blocks = lmp_rs::verify::log::thermo_blocks(&std::fs::read_to_string(&log).unwrap());
+    assert_eq!(blocks.len(), 2);
+    assert!(!blocks[1].rows.is_empty());
+}

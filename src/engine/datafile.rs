@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use super::args::err_at;
 use super::system::{Domain, Face};
+use super::world::World;
 use super::Engine;
 use crate::command::{Command, Env};
 use crate::data::{self, DataAtom, DataFile};
@@ -162,28 +163,33 @@ impl Engine {
         if self.dry_run {
             return Ok(());
         }
-        let a = &self.world.atoms;
-        let atoms = (0..a.len())
-            .map(|i| DataAtom {
-                id: a.tag[i],
-                type_: a.type_[i],
-                diameter: 2.0 * a.radius[i],
-                density: data::sphere_density(a.radius[i], a.rmass[i]),
-                x: a.x[i],
-                image: a.image[i],
-                v: a.v[i],
-                omega: a.omega[i],
-            })
-            .collect();
-        let d = DataFile {
-            timestep: self.world.ntimestep,
-            ntypes: self.world.ntypes,
-            lo: domain.lo,
-            hi: domain.hi,
-            atoms,
-        };
+        let d = snapshot(&self.world, &domain);
         data::write_atomic(&file.text, &data::write(&d))
             .map_err(|e| err_at(file, format!("Cannot open data file {}: {e}", file.text)))
+    }
+}
+
+/// The atoms as a data file holds them, in local order (as write_data on one process).
+pub fn snapshot(world: &World, domain: &Domain) -> DataFile {
+    let a = &world.atoms;
+    let atoms = (0..a.len())
+        .map(|i| DataAtom {
+            id: a.tag[i],
+            type_: a.type_[i],
+            diameter: 2.0 * a.radius[i],
+            density: data::sphere_density(a.radius[i], a.rmass[i]),
+            x: a.x[i],
+            image: a.image[i],
+            v: a.v[i],
+            omega: a.omega[i],
+        })
+        .collect();
+    DataFile {
+        timestep: world.ntimestep,
+        ntypes: world.ntypes,
+        lo: domain.lo,
+        hi: domain.hi,
+        atoms,
     }
 }
 

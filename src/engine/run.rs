@@ -299,6 +299,9 @@ impl Engine {
                     self.thermo_line(env).map_err(at)?;
                     next_thermo = self.next_thermo_after(next);
                 }
+                if let Some(sig) = crate::signal::pending() {
+                    return Err(self.interrupted(sig, env, &cmd.name));
+                }
             }
             let loop_time = t0.elapsed().as_secs_f64();
             // Verlet::cleanup → update_time
@@ -331,6 +334,29 @@ impl Engine {
         self.in_setup_output = false;
         self.run_timer = None;
         result
+    }
+
+    /// SIGINT/SIGTERM arrived: the step in progress has finished; dumps are flushed and
+    /// the atoms are saved as a data file, then the run stops with an error naming it.
+    /// (No extra thermo line: the virials it may need were not tallied on this step.)
+    fn interrupted(&mut self, sig: i32, env: &mut Env, at: &crate::command::Word) -> Diagnostic {
+        let step = self.world.ntimestep;
+        self.flush_dumps();
+        let name = format!("interrupted.{step}.data");
+        let saved = match &self.world.domain {
+            Some(d) => crate::data::write_atomic(
+                &name,
+                &crate::data::write(&super::datafile::snapshot(&self.world, d)),
+            )
+            .map(|_| format!("; atoms saved to {name} (read_data restores positions and velocities, not contact history)"))
+            .unwrap_or_else(|e| format!("; could not write {name}: {e}")),
+            None => String::new(),
+        };
+        env.out.flush();
+        err_at(
+            at,
+            format!("Run interrupted by signal {sig} after step {step}{saved}"),
+        )
     }
 
     /// Thermo's lost-atom check (LAMMPS `Thermo::lost_check`), per `thermo_modify lost`.
