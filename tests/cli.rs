@@ -215,7 +215,7 @@ fn sigint_finishes_the_step_keeps_the_log_and_saves_the_atoms() {
     let dir = tempfile::tempdir().unwrap();
     let dislocation = Path::new(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/in.dislocation");
     // The embedded default runs for about a minute: long enough to be interrupted.
-    let mut child = bin()
+    let child = bin()
         .arg("-in")
         .arg(dislocation)
         .args(["-log", "log.lammps", "-screen", "none"])
