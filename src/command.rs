@@ -73,6 +73,10 @@ pub trait Executor: EvalContext {
         Ok(())
     }
 
+    /// A new top-level input line is about to be substituted and run (not called for the
+    /// commands an `if` runs, which belong to the `if`'s line).
+    fn line_start(&mut self) {}
+
     /// `clear`: forget the system, keep variables.
     fn clear(&mut self) {}
 

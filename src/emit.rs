@@ -283,11 +283,12 @@ impl Executor for Recorder<'_> {
     fn observe(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
         match cmd.name.text.as_str() {
             "variable" | "print" => self.record(cmd),
-            _ => {
-                self.read_state = false;
-                Ok(())
-            }
+            _ => Ok(()),
         }
+    }
+
+    fn line_start(&mut self) {
+        self.read_state = false;
     }
 
     fn clear(&mut self) {

@@ -339,6 +339,7 @@ impl Interpreter {
             if self.label.is_none() {
                 self.echo(&to_string(&line));
             }
+            exec.line_start();
             match self.process_line(line, exec) {
                 Ok(Flow::Continue) => {}
                 Ok(Flow::Stop) => return Ok(Flow::Stop),
@@ -504,7 +505,8 @@ impl Interpreter {
         let illegal = |what: &str| Diagnostic::error_at(nspan, format!("Illegal {what} command"));
         let a: Vec<String> = args.iter().map(RawWord::text).collect();
         let aspan = |k: usize| args.get(k).map_or(nspan, |w| w.span(lspan));
-        if INTERPRETER_COMMANDS.contains(&cmd.as_str()) {
+        // `print` is shown to the executor after its text is substituted (in `print`).
+        if INTERPRETER_COMMANDS.contains(&cmd.as_str()) && cmd != "print" {
             // Let the executor see the interpreter's own commands too (the emitter
             // records `variable` and `print`).
             let command = Command {
@@ -871,6 +873,22 @@ impl Interpreter {
             return Err(Diagnostic::error_at(nspan, "Illegal print command"));
         };
         let text = to_string(&self.substitute(&first.chars, false, exec)?);
+        exec.observe(&Command {
+            name: Word {
+                text: "print".into(),
+                span: nspan,
+                quoted: false,
+            },
+            args: std::iter::once(Word {
+                text: text.clone(),
+                span: first.span(lspan),
+                quoted: true,
+            })
+            .chain(args[1..].iter().map(|w| w.to_word(lspan)))
+            .collect(),
+            span: lspan,
+            text: text.clone(),
+        })?;
         let a: Vec<String> = args.iter().map(RawWord::text).collect();
         let mut file: Option<std::fs::File> = None;
         let mut screen = true;
