@@ -91,8 +91,8 @@ impl<'a> Recorder<'a> {
                 );
                 self.lines.push(Line {
                     text: format!(
-                        "# (print of run results, not resolvable without running) {}",
-                        cmd.text
+                        "# print at line {} omitted: its text depends on run results",
+                        cmd.span.line
                     ),
                     name: "#".into(),
                     span: cmd.span,
