@@ -80,8 +80,9 @@ fn compare_case(case: &Case, tol: Tolerance) -> Result<String, String> {
         let ours = tmp.path().join(&fname);
         let gold = entry.path();
         let r = if fname == "log.lammps" {
-            let a = log::thermo_blocks(&read(&ours)?);
+            let mut a = log::thermo_blocks(&read(&ours)?);
             let b = log::thermo_blocks(&read(&gold)?);
+            excuse_lammps_bugs(&case.name, &mut a, &b)?;
             diff_logs(&a, &b, tol, None)
         } else if fname.starts_with("dump.") {
             let a = dump::frames(&read(&ours)?).map_err(|e| format!("{fname}: {e}"))?;
@@ -98,6 +99,58 @@ fn compare_case(case: &Case, tol: Tolerance) -> Result<String, String> {
     } else {
         Ok(report)
     }
+}
+
+/// Values where LAMMPS 2021 is wrong and lmp-rs does not copy the bug: (case, run,
+/// column, step, why). For each, lmp-rs's value must differ from the golden (so the entry
+/// is still needed) and is then taken as the golden's for the comparison.
+const LAMMPS_BUGS: &[(&str, usize, &str, f64, &str)] = &[(
+    "compress2d_sort1000",
+    1,
+    "c_zbar",
+    4000.0,
+    "compute contact/atom reuses a list built before the second run's setup re-sorted the atoms (golden/README.md)",
+)];
+
+fn excuse_lammps_bugs(
+    case: &str,
+    ours: &mut [log::ThermoBlock],
+    gold: &[log::ThermoBlock],
+) -> Result<(), String> {
+    for &(c, run, col, step, why) in LAMMPS_BUGS.iter().filter(|b| b.0 == case) {
+        let (Some(a), Some(b)) = (ours.get_mut(run), gold.get(run)) else {
+            return Err(format!("{c}: run {run} missing"));
+        };
+        let (Some(ka), Some(kb), Some(sa), Some(sb)) = (
+            a.column(col),
+            b.column(col),
+            a.column("Step"),
+            b.column("Step"),
+        ) else {
+            return Err(format!("{c}: column {col} or Step missing"));
+        };
+        let rb = b
+            .rows
+            .iter()
+            .find(|r| r[sb] == step)
+            .ok_or(format!("{c}: no step {step}"))?;
+        let ra = a
+            .rows
+            .iter_mut()
+            .find(|r| r[sa] == step)
+            .ok_or(format!("{c}: no step {step}"))?;
+        if ra[ka] == rb[kb] {
+            return Err(format!(
+                "{c}: {col} at step {step} now equals LAMMPS's; drop the entry ({why})"
+            ));
+        }
+        eprintln!(
+            "{c}: {col} at step {step}: lmp-rs {} vs LAMMPS {} ({why})",
+            ra[ka], rb[kb]
+        );
+        ra[ka] = rb[kb];
+    }
+    Ok(())
 }
 
 fn read(p: &Path) -> Result<String, String> {
@@ -139,4 +192,39 @@ fn compressed_pack_matches_lammps() {
 #[test]
 fn dislocation_scene_matches_lammps() {
     run_cases(|n| n.starts_with("dislocation") || n.starts_with("perfect"));
+}
+
+/// Every golden file is byte for byte what tools/make-golden recorded from `lmp` (its
+/// sha256 is in meta.json), so none has been edited by hand or lost from the repository.
+#[test]
+fn golden_files_are_the_recorded_lmp_outputs() {
+    let mut checked = 0;
+    for c in cases() {
+        let meta: serde_json::Value =
+            serde_json::from_str(&read(&c.dir.join("meta.json")).unwrap()).unwrap();
+        let outputs = meta["outputs_sha256"].as_object().expect("outputs_sha256");
+        assert!(
+            outputs.contains_key("log.lammps"),
+            "{}: no log recorded",
+            c.name
+        );
+        for (file, sha) in outputs {
+            let path = c.dir.join(file);
+            let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let out = std::process::Command::new("sha256sum")
+                .arg(&path)
+                .output()
+                .unwrap();
+            let got = String::from_utf8_lossy(&out.stdout);
+            assert!(!bytes.is_empty());
+            assert_eq!(
+                got.split_whitespace().next(),
+                sha.as_str(),
+                "{} changed",
+                path.display()
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 0);
 }

@@ -275,8 +275,12 @@ impl Engine {
             self.in_setup_output = false;
             let mut next_thermo = self.next_thermo_after(step);
 
+            let progress = progress_bar(nsteps, self.world.ntimestep);
             for _ in 0..nsteps {
                 let next = self.world.ntimestep + 1;
+                if next % 64 == 0 {
+                    progress.set_position((next - self.firststep) as u64);
+                }
                 let flags = self.step_flags(next, next_thermo);
                 self.physics
                     .step(&mut self.world, flags)
@@ -303,6 +307,7 @@ impl Engine {
                     return Err(self.interrupted(sig, env, &cmd.name));
                 }
             }
+            progress.finish_and_clear();
             let loop_time = t0.elapsed().as_secs_f64();
             // Verlet::cleanup → update_time
             self.atime += (self.world.ntimestep - self.atimestep) as f64 * self.world.dt;
@@ -393,4 +398,21 @@ impl Engine {
             self.virial_atom_step = Some(step);
         }
     }
+}
+
+/// A progress bar for runs long enough to want one; hidden unless stderr is a terminal
+/// (indicatif draws nothing then), so logs and pipes never see it.
+fn progress_bar(nsteps: i64, first: i64) -> indicatif::ProgressBar {
+    use std::io::IsTerminal as _;
+    if nsteps < 10_000 || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(nsteps as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{bar:40} {percent:>3}% step {msg} ({per_sec}, eta {eta})",
+    ) {
+        bar.set_style(style);
+    }
+    bar.set_message(format!("{first}+"));
+    bar
 }
