@@ -14,6 +14,7 @@ pub mod engine;
 pub mod expr;
 pub mod format;
 pub mod output;
+pub mod plot;
 pub mod registry;
 pub mod script;
 pub mod variables;
