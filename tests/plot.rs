@@ -145,6 +145,19 @@ fn oscillation_period_of_a_sawtooth_stress() {
         .collect();
     let p = oscillation_period(&t, &y, 1e-6).unwrap();
     assert!((p - 0.04).abs() < 2e-4, "period {p}");
+    // irregular stick-slip: teeth of 0.02, 0.02, 0.08 (mid-tooth crossings 0.02, 0.05,
+    // 0.05 apart) have no single period
+    let mut irregular = Vec::new();
+    let mut t0 = 0.0;
+    for k in 0..40 {
+        let gap = if k % 3 == 2 { 0.08 } else { 0.02 };
+        for i in 0..20 {
+            irregular.push((t0 + gap * i as f64 / 20.0, (i as f64 / 20.0 - 0.5) * 1e-5));
+        }
+        t0 += gap;
+    }
+    let (ti, yi): (Vec<f64>, Vec<f64>) = irregular.into_iter().unzip();
+    assert!(oscillation_period(&ti, &yi, 1e-6).is_none());
     let flat = vec![1.0; 50];
     assert!(oscillation_period(&t[..50], &flat, 0.1).is_none());
 }

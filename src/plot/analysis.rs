@@ -157,7 +157,8 @@ pub fn orowan_period(t: &[f64], x_wrapped: &[f64], box_len: f64) -> Option<(f64,
 /// Mean period of an oscillating signal from its upward crossings of its own mean
 /// (linear interpolation between rows): (t_last - t_first) / (crossings - 1). A crossing
 /// only counts after the signal has been below mean - `hysteresis` since the previous
-/// one, so noise near the mean does not add crossings.
+/// one, so noise near the mean does not add crossings. Needs 3 crossings, and None when
+/// the gaps between crossings scatter by more than 25 % (no single period).
 pub fn oscillation_period(t: &[f64], y: &[f64], hysteresis: f64) -> Option<f64> {
     let n = t.len().min(y.len());
     let finite: Vec<usize> = (0..n)
@@ -180,7 +181,14 @@ pub fn oscillation_period(t: &[f64], y: &[f64], hysteresis: f64) -> Option<f64> 
             armed = false;
         }
     }
-    if crossings.len() < 2 {
+    if crossings.len() < 3 {
+        return None;
+    }
+    let gaps: Vec<f64> = crossings.windows(2).map(|w| w[1] - w[0]).collect();
+    let mean_gap = gaps.iter().sum::<f64>() / gaps.len() as f64;
+    let var = gaps.iter().map(|g| (g - mean_gap).powi(2)).sum::<f64>() / gaps.len() as f64;
+    // an irregular (stick-slip) signal has no single period
+    if var.sqrt() > 0.25 * mean_gap {
         return None;
     }
     Some((crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64)

@@ -214,6 +214,8 @@ struct RunResult {
     /// Orowan period in gamma H / (alpha d) from the core position, and from sigma_xy.
     orowan_dump: Option<f64>,
     orowan_sxy: Option<f64>,
+    /// Crystal order kept: mean Zbar over the last tenth of the run >= Zbar(0) - 3 / N_bulk.
+    intact: bool,
     interface: Option<Interface>,
     last_frame: Option<dump::Frame>,
 }
@@ -229,12 +231,23 @@ fn analyse(r: &RunInfo, modulus: f64, rule: YieldRule) -> Result<RunResult, Stri
     let yp = pick_yield(&curves.gamma, &curves.sxy, rule).map(|y| (y.sigma, y.gamma));
     let n = curves.step.len() - 1;
     let end = (curves.sxx[n], curves.syy[n], curves.zbar[n]);
+    let nbulk = if r.crystal == "perfect" {
+        r.nx * r.ny
+    } else {
+        (2 * r.nx + 1) * r.ny / 2
+    };
+    // judged on the last tenth of the run: a core widening for a moment or a slip event
+    // in the perfect crystal dips Zbar briefly without breaking the order
+    let tail = &curves.zbar[curves.zbar.len() - curves.zbar.len().div_ceil(10)..];
+    let zend = tail.iter().sum::<f64>() / tail.len() as f64;
+    let intact = zend >= curves.zbar[0] - 3.0 / nbulk.max(1) as f64;
     let mut res = RunResult {
         info: r.clone(),
         yield_pt: yp,
         end,
         orowan_dump: None,
         orowan_sxy: None,
+        intact,
         interface: None,
         last_frame: None,
         curves,
@@ -247,7 +260,9 @@ fn analyse(r: &RunInfo, modulus: f64, rule: YieldRule) -> Result<RunResult, Stri
             .and_then(|(_, gy)| res.curves.gamma.iter().position(|&x| x >= gy))
             .unwrap_or(0);
         let (ts, ys) = (&t[from..], &res.curves.sxy[from..]);
-        if let Some(fit) = fit_line(ts, ys) {
+        // a single gliding core (and its sigma_xy oscillation) exists only while the
+        // crystal is intact
+        if let Some(fit) = fit_line(ts, ys).filter(|_| intact) {
             let det: Vec<f64> = ts
                 .iter()
                 .zip(ys)
@@ -259,12 +274,17 @@ fn analyse(r: &RunInfo, modulus: f64, rule: YieldRule) -> Result<RunResult, Stri
         let shear_start = res.curves.step[0] as i64;
         if r.dir.join("dump.dislocation").exists() {
             let (iface, frames) = read_interface(r, g, shear_start)?;
-            let ok: Vec<usize> = (0..iface.t.len())
+            // the core starts gliding at the yield point: fit its motion after it
+            let t_yield = yp.map(|y| y.1 * g.h / g.a).unwrap_or(0.0);
+            let after: Vec<usize> = (0..iface.t.len())
+                .filter(|&i| iface.t[i] >= t_yield)
+                .collect();
+            let ok: Vec<usize> = after
+                .iter()
+                .copied()
                 .filter(|&i| iface.core_x[i].is_finite())
                 .collect();
-            // a pass needs the core found in most frames; broken crystals have Z != 6
-            // everywhere and no single core
-            if ok.len() * 10 >= iface.t.len() * 9 {
+            if intact && ok.len() >= 3 && ok.len() * 10 >= after.len() * 9 {
                 let t: Vec<f64> = ok.iter().map(|&i| iface.t[i]).collect();
                 let x: Vec<f64> = ok.iter().map(|&i| iface.core_x[i]).collect();
                 res.orowan_dump = orowan_period(&t, &x, g.l).map(|p| p.0);
@@ -327,13 +347,13 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
 
     // ---- tables ----
     let mut csv = String::from(
-        "mu_p,crystal,sigma_Y_over_E,gamma_Y,sigma_xx_over_E_end,sigma_yy_over_E_end,zbar_end,gamma_end,wall_s,orowan_period_core,orowan_period_sxy\n",
+        "mu_p,crystal,sigma_Y_over_E,gamma_Y,sigma_xx_over_E_end,sigma_yy_over_E_end,zbar_end,gamma_end,intact,wall_s,orowan_period_core,orowan_period_sxy\n",
     );
     for r in disl.iter().chain(&perf) {
         let gend = r.curves.gamma.last().copied().unwrap_or(f64::NAN);
         let _ = writeln!(
             csv,
-            "{},{},{},{},{:.6e},{:.6e},{:.6},{:.5},{:.1},{},{}",
+            "{},{},{},{},{:.6e},{:.6e},{:.6},{:.5},{},{:.1},{},{}",
             r.info.mu,
             r.info.crystal,
             fmt_opt(r.yield_pt.map(|y| y.0)),
@@ -342,6 +362,7 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
             r.end.1,
             r.end.2,
             gend,
+            u8::from(r.intact),
             r.info.wall_s,
             fmt_opt(r.orowan_dump),
             fmt_opt(r.orowan_sxy),
@@ -404,7 +425,7 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
         "paper: sigma_Y/E = {PAPER_A:.1e} + {PAPER_B:.1e} mu_p"
     );
     for r in &disl {
-        if r.info.mu <= 0.1 + 1e-12 {
+        if r.intact {
             let nx = r.info.nx as f64;
             let _ = writeln!(
                 summary,
