@@ -49,7 +49,7 @@ impl Series {
 }
 
 /// One chart panel.
-#[derive(Clone, Debug, PartialEq, Default)]
+#[derive(Clone, Default)]
 pub struct Chart {
     pub title: String,
     pub xlabel: String,
@@ -61,6 +61,8 @@ pub struct Chart {
     /// Fixed ranges (else from the data, with 4% padding).
     pub xrange: Option<(f64, f64)>,
     pub yrange: Option<(f64, f64)>,
+    /// Where the legend goes (default upper left).
+    pub legend: Option<SeriesLabelPosition>,
 }
 
 fn padded(lo: f64, hi: f64, log: bool) -> (f64, f64) {
@@ -84,7 +86,7 @@ fn tick_label(v: f64, log: bool) -> String {
         if (v - v.round()).abs() < 1e-9 {
             return format!("1e{}", v.round() as i64);
         }
-        return format!("{:.1e}", 10f64.powf(v));
+        return format!("{:.2e}", 10f64.powf(v));
     }
     let a = v.abs();
     if a == 0.0 {
@@ -223,7 +225,12 @@ pub fn draw_chart<DB: DrawingBackend>(
             .label_font((FONT, font))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(
+                chart
+                    .legend
+                    .clone()
+                    .unwrap_or(SeriesLabelPosition::UpperLeft),
+            )
             .draw()
             .map_err(err)?;
     }
@@ -267,6 +274,9 @@ pub fn write_png(path: &str, width: u32, height: u32, rgb: &[u8]) -> Result<(), 
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), width, height);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
+    // figures are committed: small files matter more than encoding time
+    enc.set_compression(png::Compression::Best);
+    enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
     let mut w = enc.write_header().map_err(|e| format!("{path}: {e}"))?;
     w.write_image_data(rgb)
         .map_err(|e| format!("{path}: {e}"))?;

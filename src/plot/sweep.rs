@@ -343,7 +343,11 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
     let disl = sweep("dislocation");
     let perf = sweep("perfect");
     let mut rate_runs: Vec<&RunResult> = results.iter().filter(|r| r.info.kind == "rate").collect();
-    rate_runs.sort_by(|a, b| a.info.rate.total_cmp(&b.info.rate));
+    rate_runs.sort_by(|a, b| {
+        (a.info.mu, a.info.rate)
+            .partial_cmp(&(b.info.mu, b.info.rate))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
 
     // ---- tables ----
     let mut csv = String::from(
@@ -520,7 +524,7 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
     let mut f2c = Chart {
         title: "Fig. 2(c): mean contact number of the bulk (with dislocation)".into(),
         xlabel: "γ".into(),
-        ylabel: "Z̄".into(),
+        ylabel: "mean contact number Z".into(),
         ..Chart::default()
     };
     for (i, r) in disl.iter().enumerate() {
@@ -533,16 +537,20 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
     save_chart(&out.join("fig2c_zbar.png"), 1000, 650, &[f2c], 1)?;
     // Fig. 4: sigma_Y vs mu_p
     fig4(&out, &disl, &perf, fit)?;
-    // rate dependence
-    if !rate_runs.is_empty() {
+    // rate dependence: one panel per mu_p of the rate series
+    let mut rate_mus: Vec<f64> = rate_runs.iter().map(|r| r.info.mu).collect();
+    rate_mus.sort_by(f64::total_cmp);
+    rate_mus.dedup();
+    let mut panels = Vec::new();
+    for &mu in &rate_mus {
         let pts: Vec<(f64, f64)> = rate_runs
             .iter()
+            .filter(|r| r.info.mu == mu)
             .filter_map(|r| r.yield_pt.map(|y| (r.info.rate, y.0)))
             .collect();
-        let mu = rate_runs[0].info.mu;
         let mut s = Series::line("", pts.clone(), RED);
         s.mark = Mark::Line { width: 1 };
-        let mut d = Series::line(&format!("with dislocation, μp = {mu}"), pts, RED);
+        let mut d = Series::line("with dislocation: first peak", pts, RED);
         d.mark = Mark::Dots { radius: 5 };
         let mut paper = Series::line(
             "paper's fit at this μp (rate 1e-3 /s)",
@@ -553,16 +561,20 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
             RGBColor(120, 120, 120),
         );
         paper.mark = Mark::Dashed { width: 2 };
-        let c = Chart {
-            title: "Rate dependence of the first peak".into(),
+        panels.push(Chart {
+            title: format!("Rate dependence of σY, μp = {mu}"),
             xlabel: "shear rate (1/s)".into(),
             ylabel: "σY / E".into(),
             logx: true,
             logy: true,
             series: vec![s, d, paper],
+            legend: Some(SeriesLabelPosition::LowerRight),
             ..Chart::default()
-        };
-        save_chart(&out.join("fig_rate.png"), 900, 600, &[c], 1)?;
+        });
+    }
+    if !panels.is_empty() {
+        let w = 700 * panels.len() as u32;
+        save_chart(&out.join("fig_rate.png"), w, 550, &panels, panels.len())?;
     }
     fig2a(&out, &disl)?;
     fig2b(&out, &disl)?;
@@ -595,7 +607,7 @@ fn fig4(
     let fit_series = |upto: f64| {
         fit.map(|f| {
             Series::line(
-                &format!("fit μp <= 0.1: {:.2e} + {:.2e} μp", f.a, f.b),
+                &format!("fit μp ≤ 0.1: {:.2e} + {:.2e} μp", f.a, f.b),
                 xs.iter()
                     .filter(|&&m| m <= upto)
                     .map(|&m| (m, f.a + f.b * m))
@@ -614,6 +626,7 @@ fn fig4(
             dots("perfect crystal", pts(perf), RGBColor(31, 119, 180)),
             paper.clone(),
         ],
+        legend: Some(SeriesLabelPosition::LowerRight),
         ..Chart::default()
     };
     if let Some(s) = fit_series(1.0) {
@@ -627,7 +640,7 @@ fn fig4(
     let mut p2 = paper;
     p2.points.retain(|p| p.0 <= 0.2 + 1e-12);
     let mut right = Chart {
-        title: "with dislocation, μp <= 0.2 (linear axes)".into(),
+        title: "with dislocation, μp ≤ 0.2 (linear axes)".into(),
         xlabel: "μp".into(),
         ylabel: "σY / E".into(),
         series: vec![
@@ -674,7 +687,7 @@ fn fig2a(out: &Path, disl: &[&RunResult]) -> Result<(), String> {
         let (head, body) = root.split_vertically(30);
         super::chart::register_font();
         head.draw(&Text::new(
-            "Fig. 2(a): last dumped frame; yellow Z = 6, red Z != 6",
+            "Fig. 2(a): last dumped frame; yellow Z = 6, red Z ≠ 6",
             (8, 6),
             (super::chart::FONT, 18.0).into_font().color(&BLACK),
         ))
