@@ -17,5 +17,6 @@ pub mod output;
 pub mod plot;
 pub mod registry;
 pub mod script;
+pub mod signal;
 pub mod variables;
 pub mod verify;

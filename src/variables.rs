@@ -1,8 +1,8 @@
-//! LAMMPS variables of the styles lmp-rs supports: index, loop, string, getenv, format,
-//! equal, atom, internal. world, universe, uloop, file, atomfile, vector and python are
+//! LAMMPS variables of the styles lmp-rs supports: index, loop, string, getenv, file,
+//! format, equal, atom, internal. world, universe, uloop, atomfile, vector and python are
 //! reported as unsupported.
 //!
-//! Redefinition follows LAMMPS 2021: `index`, `loop` and `format` keep an existing
+//! Redefinition follows LAMMPS 2021: `index`, `loop`, `file` and `format` keep an existing
 //! variable (so a command-line `-var` wins over the script); `string`, `equal`, `atom`
 //! and `getenv` replace one of the same style; `internal` keeps its value (LAMMPS 2021
 //! stores the new value in the wrong slot, so a redefinition has no effect: verified
@@ -35,6 +35,53 @@ pub enum Style {
     Equal(String),
     Atom(String),
     Internal(f64),
+    /// `file`: the values still to come (first word of each non-blank line, after
+    /// comments are stripped) and the current one.
+    File {
+        current: String,
+        rest: std::collections::VecDeque<String>,
+    },
+    /// `world` with one partition: its single value.
+    World(String),
+    /// `universe` with one partition.
+    Universe {
+        values: Vec<String>,
+        which: usize,
+    },
+    /// `uloop N [pad]` with one partition: the value is `which + 1`.
+    Uloop {
+        count: i64,
+        which: i64,
+        pad: usize,
+    },
+}
+
+/// The values of a file-style variable file, as LAMMPS reads them.
+fn file_values(text: &str) -> std::collections::VecDeque<String> {
+    text.lines()
+        .filter_map(|l| {
+            let l = l.split('#').next().unwrap_or("");
+            l.split([' ', '\t', '\r', '\x0c'])
+                .find(|w| !w.is_empty())
+                .map(str::to_string)
+        })
+        .collect()
+}
+
+/// What `next` did.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct NextOutcome {
+    pub exhausted: bool,
+    pub message: Option<String>,
+}
+
+/// How many values a universe/uloop variable has (0 for other styles).
+fn universe_count(s: &Style) -> i64 {
+    match s {
+        Style::Universe { values, .. } => values.len() as i64,
+        Style::Uloop { count, .. } => *count,
+        _ => 0,
+    }
 }
 
 impl Style {
@@ -48,6 +95,10 @@ impl Style {
             Style::Equal(_) => "equal",
             Style::Atom(_) => "atom",
             Style::Internal(_) => "internal",
+            Style::File { .. } => "file",
+            Style::World(_) => "world",
+            Style::Universe { .. } => "universe",
+            Style::Uloop { .. } => "uloop",
         }
     }
 }
@@ -67,7 +118,16 @@ struct Var {
 pub struct Variables {
     vars: Vec<Var>,
     random: Option<RanMars>,
+    /// The shared counter of universe/uloop variables (LAMMPS keeps it in the file
+    /// tmp.lammps.variable; with one partition it restarts at 1 at each definition).
+    universe_next: i64,
+    /// Nesting of evaluations right now: variables inside variables and parentheses or
+    /// function arguments inside formulas (bounded to keep the stack bounded).
+    pub(crate) depth: usize,
 }
+
+/// Nesting allowed (variables and parentheses together).
+pub(crate) const MAX_DEPTH: usize = 128;
 
 /// Styles LAMMPS has that lmp-rs does not.
 const UNSUPPORTED_STYLES: &[&str] = &[
@@ -305,6 +365,82 @@ impl Variables {
                     fmt: args[3].to_string(),
                 }
             }
+            "world" => {
+                if args.len() < 3 {
+                    return illegal();
+                }
+                if existing.is_some() {
+                    return Ok(());
+                }
+                // lmp-rs runs one partition.
+                if args.len() != 3 {
+                    return Err("World variable count doesn't match # of partitions".into());
+                }
+                Style::World(args[2].to_string())
+            }
+            "universe" | "uloop" => {
+                let st = if style == "universe" {
+                    if args.len() < 3 {
+                        return illegal();
+                    }
+                    if existing.is_some() {
+                        return Ok(());
+                    }
+                    Style::Universe {
+                        values: args[2..].iter().map(|s| s.to_string()).collect(),
+                        which: 0,
+                    }
+                } else {
+                    if args.len() < 3 || args.len() > 4 || (args.len() == 4 && args[3] != "pad") {
+                        return illegal();
+                    }
+                    if existing.is_some() {
+                        return Ok(());
+                    }
+                    let count = inumeric(args[2])?;
+                    let pad = if args.len() == 4 {
+                        count.to_string().len()
+                    } else {
+                        0
+                    };
+                    Style::Uloop {
+                        count,
+                        which: 0,
+                        pad,
+                    }
+                };
+                let n = universe_count(&st);
+                if n < 1 {
+                    return Err("Universe/uloop variable count < # of partitions".into());
+                }
+                self.universe_next = 1;
+                let mismatch = self.vars.iter().any(|v| {
+                    let m = universe_count(&v.style);
+                    m > 0 && m != n
+                });
+                if mismatch {
+                    return Err("All universe/uloop variables must have same # of values".into());
+                }
+                st
+            }
+            "file" => {
+                if args.len() != 3 {
+                    return illegal();
+                }
+                if existing.is_some() {
+                    return Ok(());
+                }
+                let text = std::fs::read_to_string(args[2]).map_err(|e| {
+                    let why = e.to_string();
+                    let why = why.split(" (os error").next().unwrap_or("").to_string();
+                    format!("Cannot open file variable file {}: {why}", args[2])
+                })?;
+                let mut rest = file_values(&text);
+                let Some(current) = rest.pop_front() else {
+                    return Err("File variable could not read value".into());
+                };
+                Style::File { current, rest }
+            }
             s if UNSUPPORTED_STYLES.contains(&s) => {
                 if existing.is_some()
                     && matches!(s, "world" | "universe" | "uloop" | "file" | "atomfile")
@@ -337,25 +473,64 @@ impl Variables {
         self.define(&args)
     }
 
-    /// The `next` command. Returns true when a variable was exhausted (it is then
-    /// deleted, and LAMMPS skips the next `jump`).
-    pub fn next(&mut self, names: &[&str]) -> Result<bool, String> {
-        let Some(first) = names.first() else {
+    /// The `next` command. `exhausted` when a variable ran out (it is then deleted, and
+    /// LAMMPS skips the next `jump`); `message` is a line LAMMPS prints (universe styles).
+    pub fn next(&mut self, names: &[&str]) -> Result<NextOutcome, String> {
+        if names.is_empty() {
             return Err("Illegal next command".into());
-        };
+        }
+        let universal = |s: &str| s == "universe" || s == "uloop";
         let mut first_style = None;
         for n in names {
             let Some(i) = self.find(n) else {
                 return Err(format!("Invalid variable '{n}' in next command"));
             };
             let s = self.vars[i].style.name();
-            if *first_style.get_or_insert(s) != s {
+            let f = *first_style.get_or_insert(s);
+            if f != s && !(universal(f) && universal(s)) {
                 return Err("All variables in next command must have same style".into());
             }
         }
-        let _ = first;
-        if !matches!(first_style, Some("index" | "loop")) {
+        let Some(style) = first_style else {
+            return Err("Illegal next command".into());
+        };
+        if !matches!(style, "index" | "loop" | "file" | "universe" | "uloop") {
             return Err("Invalid variable style with next command".into());
+        }
+        let mut out = NextOutcome::default();
+        if universal(style) {
+            if self
+                .vars
+                .iter()
+                .any(|v| universal(v.style.name()) && !names.contains(&v.name.as_str()))
+            {
+                return Err("Next command must list all universe and uloop variables".into());
+            }
+            let index = self.universe_next;
+            self.universe_next += 1;
+            out.message = Some(format!(
+                "Increment via next: value {} on partition 0",
+                index + 1
+            ));
+            for n in names {
+                let Some(i) = self.find(n) else { continue };
+                let done = match &mut self.vars[i].style {
+                    Style::Universe { values, which } => {
+                        *which = usize::try_from(index).unwrap_or(usize::MAX);
+                        *which >= values.len()
+                    }
+                    Style::Uloop { count, which, .. } => {
+                        *which = index;
+                        *which >= *count
+                    }
+                    _ => false,
+                };
+                if done {
+                    out.exhausted = true;
+                    self.vars.remove(i);
+                }
+            }
+            return Ok(out);
         }
         let mut exhausted = false;
         for n in names {
@@ -369,6 +544,13 @@ impl Variables {
                     *current += 1;
                     *current > *last
                 }
+                Style::File { current, rest } => match rest.pop_front() {
+                    Some(v) => {
+                        *current = v;
+                        false
+                    }
+                    None => true,
+                },
                 _ => false,
             };
             if done {
@@ -376,7 +558,8 @@ impl Variables {
                 self.vars.remove(i);
             }
         }
-        Ok(exhausted)
+        out.exhausted = exhausted;
+        Ok(out)
     }
 
     /// The text `${name}` substitutes; `Ok(None)` when there is no such variable or it
@@ -398,6 +581,10 @@ impl Variables {
             Style::Index { values, which } => values.get(which).cloned(),
             Style::Loop { current, pad, .. } => Some(format!("{current:0pad$}")),
             Style::Str(s) => Some(s),
+            Style::File { current, .. } => Some(current),
+            Style::World(v) => Some(v),
+            Style::Universe { values, which } => values.get(which).cloned(),
+            Style::Uloop { which, pad, .. } => Some(format!("{:0pad$}", which + 1)),
             Style::Getenv(var) => Some(std::env::var(&var).unwrap_or_default()),
             Style::Internal(x) => Some(fmt15(x)),
             Style::Atom(_) => None,
@@ -423,9 +610,14 @@ impl Variables {
         i: usize,
         f: impl FnOnce(&mut Variables) -> Result<T, String>,
     ) -> Result<T, String> {
+        if self.depth >= MAX_DEPTH {
+            return Err("Variable formula is nested too deeply".into());
+        }
         let name = self.vars[i].name.clone();
         self.vars[i].busy = true;
+        self.depth += 1;
         let r = f(self);
+        self.depth -= 1;
         if let Some(j) = self.find(&name) {
             self.vars[j].busy = false;
         }
@@ -486,9 +678,24 @@ impl Variables {
     }
 }
 
+/// Formula errors LAMMPS reports without naming the variable (they are raised outside
+/// its variable-error helper, or with the name shadowed by a missing reference).
+const UNPREFIXED: &[&str] = &[
+    "Invalid variable reference",
+    "Mismatched brackets in variable",
+    "Empty brackets in variable",
+    "Non digit character between brackets",
+    "Index between variable brackets",
+    "Invalid variable name in variable formula",
+    "Variable name between brackets",
+    "Too many args in variable function",
+    "Calls to variable exceeded limit",
+    "Atom vector in equal-style variable formula",
+];
+
 /// LAMMPS prefixes a formula error with the variable it belongs to, once.
 fn prefix(name: &str, e: String) -> String {
-    if e.starts_with("Variable ") {
+    if e.starts_with("Variable ") || UNPREFIXED.iter().any(|u| e.starts_with(u)) {
         e
     } else {
         format!("Variable {name}: {e}")
@@ -524,10 +731,10 @@ mod tests {
         def(&mut v, "n loop 8 10 pad").unwrap();
         let mut ctx = NoSimulation;
         assert_eq!(v.retrieve("n", &mut ctx).unwrap().as_deref(), Some("08"));
-        assert_eq!(v.next(&["n"]), Ok(false));
-        assert_eq!(v.next(&["n"]), Ok(false));
+        assert!(!v.next(&["n"]).unwrap().exhausted);
+        assert!(!v.next(&["n"]).unwrap().exhausted);
         assert_eq!(v.retrieve("n", &mut ctx).unwrap().as_deref(), Some("10"));
-        assert_eq!(v.next(&["n"]), Ok(true));
+        assert!(v.next(&["n"]).unwrap().exhausted);
         assert!(!v.exists("n"));
     }
 
@@ -542,6 +749,25 @@ mod tests {
         // The flags are cleared afterwards.
         def(&mut v, "b equal 1").unwrap();
         assert_eq!(v.evaluate_equal("a", &mut ctx), Ok(2.0));
+    }
+
+    #[test]
+    fn deep_nesting_is_an_error_not_a_crash() {
+        let mut v = Variables::default();
+        let mut ctx = NoSimulation;
+        let deep = format!("{}1{}", "(".repeat(500), ")".repeat(500));
+        let e = v.evaluate_immediate(&deep, &mut ctx).unwrap_err();
+        assert!(e.contains("nested too deeply"), "{e}");
+        let ok = format!("{}1{}", "sqrt(".repeat(60), ")".repeat(60));
+        assert_eq!(v.evaluate_immediate(&ok, &mut ctx), Ok(1.0));
+        for k in 0..300 {
+            def(&mut v, &format!("c{k} equal v_c{}+1", k + 1)).unwrap();
+        }
+        def(&mut v, "c300 equal 0").unwrap();
+        let e = v.evaluate_equal("c0", &mut ctx).unwrap_err();
+        assert!(e.contains("nested too deeply"), "{e}");
+        // A chain within the bound works: c250 = 50.
+        assert_eq!(v.evaluate_equal("c250", &mut ctx), Ok(50.0));
     }
 
     #[test]
@@ -565,9 +791,16 @@ mod tests {
         assert!(def(&mut v, "f format a %d")
             .unwrap_err()
             .contains("Incorrect conversion"));
-        assert!(def(&mut v, "w world a")
+        assert!(def(&mut v, "w vector 1")
             .unwrap_err()
             .contains("not supported"));
+        assert!(def(&mut v, "w world a b")
+            .unwrap_err()
+            .contains("partitions"));
+        def(&mut v, "u universe a b").unwrap();
+        assert!(def(&mut v, "l uloop 3")
+            .unwrap_err()
+            .contains("same # of values"));
         assert_eq!(
             def(&mut v, "x bogus 1"),
             Err("Illegal variable command".into())

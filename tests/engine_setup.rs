@@ -313,3 +313,79 @@ fn lmp_agrees_these_decks_are_errors() {
         assert!(ours.error.is_some(), "we accepted deck:\n{deck}");
     }
 }
+
+/// `velocity create` (Park–Miller per atom ID, or per local atom with loop local),
+/// momentum zeroing and the rescale to T, bit-identical with lmp.
+#[test]
+fn velocity_create_matches_lmp() {
+    let base = "\
+units si
+dimension DIM
+atom_style sphere
+boundary p p p
+lattice LAT 0.01
+region box block 0 5 0 4 ZLO ZHI
+create_box 2 box
+create_atoms 1 box
+set type 1 diameter 0.008 density 2500
+set atom 1*7 type 2 diameter 0.006
+group g2 type 2
+";
+    for (dim, lat, zlo, zhi) in [("2", "hex", "-0.5", "0.5"), ("3", "fcc", "0", "2")] {
+        let setup = base
+            .replace("DIM", dim)
+            .replace("LAT", lat)
+            .replace("ZLO", zlo)
+            .replace("ZHI", zhi);
+        for extra in [
+            "velocity all create 300 4928459\n",
+            "velocity all create 1e-3 87287 dist gaussian\n",
+            "velocity g2 create 5 12345 mom no loop local\n",
+            "velocity all set 0.1 0 0 units box\nvelocity g2 create 2 777 sum yes dist gaussian\n",
+        ] {
+            let deck = format!("{setup}{extra}");
+            let (ours, snap) = compare_atoms(&deck);
+            assert_same_atoms(&ours, &snap);
+        }
+    }
+}
+
+/// `set ... type/fraction` seeds a Park–Miller generator from (seed, x) per atom.
+#[test]
+fn set_type_fraction_matches_lmp() {
+    let deck = format!(
+        "{HEX_2D}set type 1 type/fraction 2 0.3 12345\nregion r2 block 2 4 0 6 INF INF\n\
+         set region r2 type/fraction 3 0.5 999\nset group all type/fraction 1 0.05 7\n"
+    );
+    let (ours, snap) = compare_atoms(&deck);
+    assert_same_atoms(&ours, &snap);
+    compare_info(&deck, &ours);
+}
+
+#[test]
+fn union_and_intersect_regions_match_lmp() {
+    let deck = "\
+units si
+dimension 2
+atom_style sphere
+boundary p p p
+lattice sq 0.01
+region box block 0 12 0 10 -0.5 0.5
+create_box 3 box
+region a sphere 3 3 0 2.2
+region b block 6 9 1 4 INF INF
+region c sphere 8 7 0 2.5
+region hole sphere 8 7 0 1.2 side out
+region u union 2 a b
+region i intersect 2 c hole
+region o union 2 a c side out
+create_atoms 1 region u
+create_atoms 2 region i
+group outside region o
+set group outside type 3
+";
+    let (ours, snap) = compare_atoms(deck);
+    assert!(ours.engine.world.atoms.len() > 30);
+    assert_same_atoms(&ours, &snap);
+    compare_info(deck, &ours);
+}

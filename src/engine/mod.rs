@@ -3,6 +3,18 @@
 //! The setup and output side lives here (units, box, lattice, regions, atoms, groups,
 //! `set`, `velocity`, computes, thermo, dumps, `run`); forces, neighbour lists, fixes
 //! and the Verlet step are in [`physics`], driven through its small API.
+//!
+//! Use: `let mut e = Engine::new(dry_run)`, then hand every command the interpreter does
+//! not handle itself to [`Executor::execute`]; `e` is also the [`EvalContext`] for
+//! variables. `dry_run` (the `check` subcommand) validates everything and builds each
+//! run's physics setup, but integrates nothing and writes no dump files.
+//!
+//! Per run (run.rs): physics `setup` (unless `pre no`), then dumps and the thermo header
+//! and line at the first step, then `step` N times with [`physics::ForceFlags`] asking
+//! for the global virial on output steps that evaluate a pressure compute and for the
+//! per-atom virial on those that evaluate `stress/atom` (all of them at setup, as
+//! LAMMPS's `addstep_compute_all`). Computes are evaluated at output time and cached
+//! for the rest of that step (variables between runs reuse them, like LAMMPS).
 
 pub mod args;
 pub mod atomfield;
@@ -15,6 +27,7 @@ pub mod physics;
 pub mod region;
 pub mod run;
 pub mod set;
+pub mod support;
 pub mod system;
 pub mod thermo;
 pub mod world;
@@ -57,6 +70,8 @@ const ENGINE_COMMANDS: &[&str] = &[
     "thermo_modify",
     "compute",
     "uncompute",
+    "compute_modify",
+    "processors",
     "dump",
     "dump_modify",
     "undump",
@@ -103,7 +118,6 @@ const LAMMPS_UNSUPPORTED: &[&str] = &[
     "pair_modify",
     "pair_write",
     "partition",
-    "processors",
     "read_data",
     "read_dump",
     "read_restart",
@@ -161,8 +175,14 @@ pub struct Engine {
     pub(crate) virial_atom_step: Option<i64>,
     pub(crate) run_timer: Option<Instant>,
     pub(crate) started: Instant,
-    pub(crate) comm_cutoff: Option<f64>,
     pub(crate) newton_bond: bool,
+    /// LAMMPS `atom->natoms`: the count thermo's lost-atom check compares against.
+    pub(crate) natoms_ref: usize,
+    pub(crate) lost_warned: bool,
+    /// The timestep is the unit style's default (no `timestep` since `units`).
+    pub(crate) dt_default: bool,
+    /// A `thermo_modify` since the last `thermo_style` (LAMMPS warns when it is lost).
+    pub(crate) thermo_modified: bool,
 }
 
 impl Engine {
@@ -192,8 +212,11 @@ impl Engine {
             virial_atom_step: None,
             run_timer: None,
             started: Instant::now(),
-            comm_cutoff: None,
             newton_bond: true,
+            natoms_ref: 0,
+            lost_warned: false,
+            dt_default: true,
+            thermo_modified: false,
         };
         e.add_thermo_computes();
         e
@@ -206,6 +229,10 @@ impl Engine {
             group: "all".into(),
             style,
             invoked: None,
+            cache: compute::ComputeCache::default(),
+            extra_dof: None,
+            dynamic_dof: false,
+            dof_at_init: None,
         };
         self.computes.push(mk("thermo_temp", ComputeStyle::Temp));
         self.computes.push(mk(
@@ -250,7 +277,7 @@ impl Engine {
         self.world.domain.is_some()
     }
 
-    fn cmd_units(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+    fn cmd_units(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
         let w = cmd.arg(0, "unit style")?;
         if self.box_exists() {
             return Err(err_at(
@@ -277,8 +304,22 @@ impl Engine {
                 ))
             }
         };
+        let dt_old = self.world.dt;
         self.world.units = units;
         self.world.dt = units.dt;
+        if !self.dt_default {
+            let g = |x: f64| {
+                crate::format::c_format("%#.6g", &[crate::format::FmtArg::Float(x)])
+                    .unwrap_or_default()
+            };
+            env.out.message(&format!(
+                "WARNING: Changing timestep from {} to {} due to changing units to {}",
+                g(dt_old),
+                g(units.dt),
+                units.name
+            ));
+        }
+        self.dt_default = true;
         Ok(())
     }
 
@@ -471,7 +512,7 @@ impl Engine {
                     if c < 0.0 {
                         return Err(illegal(cmd, v, "cutoff must be >= 0"));
                     }
-                    self.comm_cutoff = Some(c);
+                    self.world.comm_cutoff = c;
                 }
                 "mode" => {
                     if v.text != "single" {
@@ -522,12 +563,39 @@ impl Engine {
         Ok(())
     }
 
+    /// `processors Px Py Pz`: lmp-rs is one process, so only `*` or 1 per axis.
+    fn cmd_processors(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        for k in 0..3 {
+            let w = cmd.arg(k, "processor count for each of x, y, z")?;
+            if w.text != "*" {
+                let n = parse_i64(w)?;
+                if n <= 0 {
+                    return Err(illegal(cmd, w, "processor counts must be > 0 or *"));
+                }
+                if n != 1 {
+                    return Err(err_at(w, "Specified processors != physical processors"));
+                }
+            }
+        }
+        if let Some(extra) = cmd.args.get(3) {
+            return Err(err_at(
+                extra,
+                format!(
+                    "processors keyword {} is not supported by lmp-rs yet",
+                    extra.text
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     fn cmd_timestep(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
         let w = cmd.arg(0, "timestep size")?;
         if let Some(extra) = cmd.args.get(1) {
             return Err(illegal(cmd, extra, "unexpected argument"));
         }
         self.world.dt = parse_f64(w)?;
+        self.dt_default = false;
         Ok(())
     }
 
@@ -570,7 +638,12 @@ impl Engine {
                 "Region ID must be alphanumeric or underscore characters",
             ));
         }
-        let r = Region::from_command(cmd, self.lattice.spacing, self.world.domain.as_ref())?;
+        let r = Region::from_command(
+            cmd,
+            self.lattice.spacing,
+            self.world.domain.as_ref(),
+            &self.regions,
+        )?;
         self.regions.push(r);
         Ok(())
     }
@@ -593,10 +666,10 @@ impl Engine {
         self.virial_atom_step = None;
         for c in &mut self.computes {
             c.invoked = None;
+            c.cache = compute::ComputeCache::default();
         }
-        for d in &mut self.dumps {
-            d.last_dump = None;
-        }
+        // dumps keep their last written step (Output::reset_timestep leaves it), so a
+        // snapshot already written at this step number is not repeated at the next setup
         Ok(())
     }
 
@@ -670,6 +743,34 @@ impl Engine {
 
     fn unknown_command(&self, cmd: &Command) -> Diagnostic {
         let name = cmd.name.text.as_str();
+        // physics commands the physics side declined: name the style it lacks
+        match name {
+            "fix" => {
+                if let Some(style) = cmd.args.get(2) {
+                    return err_at(
+                        style,
+                        format!("Fix style {} is not supported by lmp-rs yet", style.text),
+                    );
+                }
+                return illegal(cmd, &cmd.name, "missing fix ID, group or style");
+            }
+            "pair_style" => {
+                if let Some(style) = cmd.args.first() {
+                    return err_at(
+                        style,
+                        format!("Pair style {} is not supported by lmp-rs yet", style.text),
+                    );
+                }
+                return illegal(cmd, &cmd.name, "missing pair style");
+            }
+            "pair_coeff" | "unfix" | "neighbor" | "neigh_modify" => {
+                return err_at(
+                    &cmd.name,
+                    format!("Command {name} is not supported by lmp-rs yet"),
+                );
+            }
+            _ => {}
+        }
         if LAMMPS_UNSUPPORTED.contains(&name) {
             return err_at(
                 &cmd.name,
@@ -688,7 +789,7 @@ impl Executor for Engine {
     fn execute(&mut self, cmd: &Command, env: &mut Env) -> Result<Flow, Diagnostic> {
         let name = cmd.name.text.as_str();
         match name {
-            "units" => self.cmd_units(cmd)?,
+            "units" => self.cmd_units(cmd, env)?,
             "dimension" => self.cmd_dimension(cmd)?,
             "boundary" => self.cmd_boundary(cmd)?,
             "atom_style" => self.cmd_atom_style(cmd)?,
@@ -705,16 +806,12 @@ impl Executor for Engine {
             "velocity" => self.cmd_velocity(cmd, env)?,
             "reset_timestep" => self.cmd_reset_timestep(cmd)?,
             "thermo" => self.cmd_thermo(cmd)?,
-            "thermo_style" => self.cmd_thermo_style(cmd)?,
+            "thermo_style" => self.cmd_thermo_style(cmd, env)?,
             "thermo_modify" => self.cmd_thermo_modify(cmd)?,
-            "compute" => {
-                if self.world.domain.is_none() && !cmd.args.is_empty() {
-                    // LAMMPS allows computes before the box only in rare cases; group
-                    // lookup works since `all` always exists
-                }
-                self.cmd_compute(cmd)?
-            }
+            "compute" => self.cmd_compute(cmd)?,
             "uncompute" => self.cmd_uncompute(cmd)?,
+            "compute_modify" => self.cmd_compute_modify(cmd)?,
+            "processors" => self.cmd_processors(cmd)?,
             "dump" => self.cmd_dump(cmd, env)?,
             "dump_modify" => self.cmd_dump_modify(cmd)?,
             "undump" => self.cmd_undump(cmd)?,
@@ -762,14 +859,38 @@ impl EvalContext for Engine {
         let ci = self
             .find_compute(id)
             .ok_or_else(|| format!("Invalid compute ID '{id}' in variable formula"))?;
+        let c = &self.computes[ci];
+        let stale = !self.in_run && c.invoked != Some(self.world.ntimestep) && !self.dry_run;
+        // c_ID[i] of a per-atom vector and c_ID[i][j] of a per-atom array name atom i
+        let peratom = match (c.vector_len(), c.peratom_cols(), i, j) {
+            (0, Some(0), i, 0) if i > 0 => Some(0),
+            (_, Some(n), i, j) if n > 0 && i > 0 && j > 0 => {
+                if j > n {
+                    return Err("Variable formula compute array is accessed out-of-range".into());
+                }
+                Some(j)
+            }
+            _ => None,
+        };
+        if stale {
+            return Err("Compute used in variable between runs is not current".into());
+        }
+        if let Some(col) = peratom {
+            if !self.world.atom_map {
+                return Err("Indexed per-atom vector in variable formula without atom map".into());
+            }
+            let maxtag = self.world.atoms.tag.iter().copied().max().unwrap_or(0);
+            if i as i64 > maxtag {
+                return Err("Variable atom ID is too large".into());
+            }
+            let values = self.compute_peratom(ci, col, None)?;
+            let local = self.world.atoms.tag.iter().position(|&t| t == i as i64);
+            return Ok(local.and_then(|k| values.get(k).copied()).unwrap_or(0.0));
+        }
         if j != 0 {
             return Err(format!(
-                "Mismatched compute {id} in variable formula: no global arrays in lmp-rs"
+                "Mismatched compute in variable formula: {id} has no global array"
             ));
-        }
-        if !self.in_run && self.computes[ci].invoked != Some(self.world.ntimestep) && !self.dry_run
-        {
-            return Err("Compute used in variable between runs is not current".into());
         }
         if i == 0 {
             if !self.computes[ci].has_scalar() {

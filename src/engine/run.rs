@@ -9,7 +9,7 @@ use std::time::Instant;
 use super::args::{err_at, illegal, parse_i64, parse_yes_no};
 use super::compute::{ComputeStyle, ReduceInput};
 use super::physics::ForceFlags;
-use super::thermo::{format_row, ThermoValue};
+use super::thermo::{format_row, Lost, ThermoValue};
 use super::Engine;
 use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
@@ -127,6 +127,8 @@ impl Engine {
     }
 
     fn thermo_line(&mut self, env: &mut Env) -> Result<(), String> {
+        self.clear_compute_caches();
+        self.lost_check(env)?;
         let values = self.thermo_values(&mut env.vars)?;
         let row = format_row(&self.thermo, &values)?;
         env.out.message(&row);
@@ -209,7 +211,16 @@ impl Engine {
         self.endstep = stop.map(|s| s.0).unwrap_or(self.laststep);
 
         if self.dry_run {
-            // check mode: the setup is built and validated, nothing is integrated
+            // check mode: the physics setup is built (so its init errors surface), nothing
+            // is integrated and no output is written
+            if pre || !self.first_run_done {
+                self.init_computes();
+                let flags = self.setup_flags();
+                self.physics
+                    .setup(&mut self.world, flags)
+                    .map_err(|d| d.with_span(cmd.name.span))?;
+                self.first_run_done = true;
+            }
             self.world.ntimestep = self.laststep;
             return Ok(());
         }
@@ -228,6 +239,7 @@ impl Engine {
                     "  Time step     : {}",
                     fmt_shortest(self.world.dt)
                 ));
+                self.init_computes();
                 let flags = self.setup_flags();
                 self.physics
                     .setup(&mut self.world, flags)
@@ -253,7 +265,7 @@ impl Engine {
             }
             if do_setup {
                 let mb = self.world.atoms.len() as f64 * BYTES_PER_ATOM / (1024.0 * 1024.0);
-                let m = c_format("%.4g", &[FmtArg::Float(mb)]).map_err(at)?;
+                let m = c_format("%#.4g", &[FmtArg::Float(mb)]).map_err(at)?;
                 env.out.message(&format!(
                     "Per MPI rank memory allocation (min/avg/max) = {m} | {m} | {m} Mbytes"
                 ));
@@ -277,7 +289,9 @@ impl Engine {
                 }
                 self.note_virial(flags);
                 for di in 0..self.dumps.len() {
-                    if next % self.dumps[di].every == 0 {
+                    let d = &self.dumps[di];
+                    // a step already dumped (e.g. before a reset_timestep) is not repeated
+                    if next % d.every == 0 && d.last_dump != Some(next) {
                         self.write_dump(di, &mut env.vars).map_err(at)?;
                     }
                 }
@@ -317,6 +331,31 @@ impl Engine {
         self.in_setup_output = false;
         self.run_timer = None;
         result
+    }
+
+    /// Thermo's lost-atom check (LAMMPS `Thermo::lost_check`), per `thermo_modify lost`.
+    fn lost_check(&mut self, env: &mut Env) -> Result<(), String> {
+        let n = self.world.atoms.len();
+        // more atoms than before means a fix (pour, deposit) added them, which LAMMPS
+        // books into atom->natoms itself; only fewer atoms are lost ones
+        if n >= self.natoms_ref {
+            self.natoms_ref = n;
+            return Ok(());
+        }
+        let msg = format!("Lost atoms: original {} current {n}", self.natoms_ref);
+        match self.thermo.lost {
+            Lost::Ignore => {}
+            Lost::Error => return Err(msg),
+            Lost::Warn => {
+                if !self.lost_warned {
+                    env.out.message(&format!("WARNING: {msg}"));
+                    self.lost_warned = true;
+                }
+            }
+        }
+        // thermo stores the new total as the reference (atom->natoms = lost_check())
+        self.natoms_ref = n;
+        Ok(())
     }
 
     fn note_virial(&mut self, flags: ForceFlags) {

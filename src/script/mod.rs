@@ -3,6 +3,20 @@
 //! `label`, `jump`, `include`, `log`, `echo`, `quit`, `clear`, `shell`) and hands every
 //! other command, fully substituted, to an [`Executor`].
 //!
+//! LAMMPS 2021 behaviour reproduced here (each checked against Debian's `lmp` by the
+//! decks in `lammps_decks/frontend/`):
+//! * Input lines are echoed (per `echo`, default: log only) before substitution, and each
+//!   substitution step is echoed again, except while scanning for a label.
+//! * `print`, `if` tests and string-style values are substituted a second time when the
+//!   command runs, so `$` inside their quotes is substituted then.
+//! * `next` on an exhausted variable deletes it and makes the next `jump` (wherever it
+//!   is) do nothing; a `jump` inside `if` skips the rest of that `if`'s commands while
+//!   the label is searched; `jump SELF` without a label re-reads the file from the top.
+//! * `include` and `jump FILE` paths are relative to the working directory; nesting is
+//!   limited to 16 files (an include cycle stops there, with the cycle named).
+//! * Non-ASCII look-alikes (non-breaking space, typographic quotes, minus sign, BOM) are
+//!   replaced by ASCII with one warning.
+//!
 //! ```
 //! use lmp_rs::command::{Env, NoSimulation};
 //! use lmp_rs::output::Output;
@@ -17,16 +31,16 @@
 //! assert_eq!(String::from_utf8(screen.lock().unwrap().clone()).unwrap(), "a = 64\n");
 //! ```
 
+pub mod subst;
 pub mod syntax;
 
 use crate::command::{Command, Env, EvalContext, Executor, Flow, Word};
 use crate::diag::{suggest, Diagnostic, FileId, SourceMap, Span};
 use crate::expr;
-use crate::variables::{self, format_float, ALL_STYLES};
+use crate::variables::{self, ALL_STYLES};
 use std::io::Write as _;
 use syntax::{
-    read_logical, span_of, split_words, strip_comment, to_string, Ch, Lines, Origin, Quotes,
-    RawWord, Text,
+    ascii_substitute, read_logical, split_words, strip_comment, to_string, Ch, Lines, RawWord, Text,
 };
 
 /// Commands the interpreter runs itself.
@@ -63,6 +77,8 @@ pub struct InterpOptions {
     /// `jump`s allowed in a row with no `next` and no executor command in between,
     /// before the loop is stopped as infinite.
     pub max_idle_jumps: u64,
+    /// Stop after this many logical lines (a budget for untrusted input; LAMMPS has none).
+    pub max_lines: u64,
 }
 
 impl Default for InterpOptions {
@@ -73,6 +89,7 @@ impl Default for InterpOptions {
             echo_screen: false,
             echo_log: true,
             max_idle_jumps: 1_000_000,
+            max_lines: u64::MAX,
         }
     }
 }
@@ -99,7 +116,18 @@ pub struct Interpreter {
     diagnostics: Vec<Diagnostic>,
     idle_jumps: u64,
     exit_status: Option<i32>,
+    /// The non-ASCII warning was printed (LAMMPS prints it once).
+    utf8_warned: bool,
+    /// Logical lines processed so far (for `max_lines`).
+    lines_run: u64,
+    /// Nesting of `if` commands run from `if` commands.
+    if_depth: usize,
+    /// Variables whose definition failed (check mode does not report their later use).
+    failed_vars: Vec<String>,
 }
+
+/// Nested `if` commands allowed (a string variable can make `if` run itself).
+const MAX_IF_DEPTH: usize = 64;
 
 /// The span of a whole first physical line, for commands that have no better place.
 fn line_span(t: &[Ch]) -> Span {
@@ -126,6 +154,38 @@ fn io_reason(e: &std::io::Error) -> String {
     }
 }
 
+/// "Did you mean" for an unknown thermo keyword or function in a formula.
+fn formula_hint(d: Diagnostic) -> Diagnostic {
+    if d.help.is_some() {
+        return d;
+    }
+    let quoted = |m: &str| {
+        m.split('\'')
+            .nth(1)
+            .map(|w| w.trim_end_matches("()").to_string())
+    };
+    let msg = d.message.clone();
+    let (word, pool): (Option<String>, Vec<&str>) = if msg.contains("Invalid thermo keyword") {
+        let mut pool: Vec<&str> = expr::THERMO_KEYWORDS.to_vec();
+        pool.extend(["PI", "version", "yes", "no", "on", "off", "true", "false"]);
+        (quoted(&msg), pool)
+    } else if msg.contains("Invalid math/group/special function") {
+        let mut pool: Vec<&str> = expr::MATH_FUNCTIONS.to_vec();
+        pool.extend(expr::GROUP_FUNCTIONS);
+        pool.extend(expr::SPECIAL_FUNCTIONS);
+        (quoted(&msg), pool)
+    } else {
+        (None, Vec::new())
+    };
+    // Only names with the same first letter: short names are otherwise all "near".
+    let first = word.as_deref().and_then(|w| w.chars().next());
+    let pool = pool.into_iter().filter(|p| p.chars().next() == first);
+    match word.as_deref().and_then(|w| suggest(w, pool)) {
+        Some(s) => d.with_help(format!("did you mean `{s}`?")),
+        None => d,
+    }
+}
+
 impl Interpreter {
     pub fn new(env: Env, opts: InterpOptions) -> Self {
         Interpreter {
@@ -140,6 +200,10 @@ impl Interpreter {
             diagnostics: Vec::new(),
             idle_jumps: 0,
             exit_status: None,
+            utf8_warned: false,
+            lines_run: 0,
+            if_depth: 0,
+            failed_vars: Vec::new(),
         }
     }
 
@@ -221,6 +285,33 @@ impl Interpreter {
         r
     }
 
+    /// Run one command line given as text (LAMMPS's `Input::one`, as `run every` and
+    /// `fix print`-like callers need): echoed, substituted and executed. `name` labels it
+    /// in diagnostics.
+    pub fn run_line(
+        &mut self,
+        name: &str,
+        line: &str,
+        exec: &mut dyn Executor,
+    ) -> Result<Flow, Diagnostic> {
+        let file = self.sources.add(name, line);
+        let text: Text = line
+            .chars()
+            .take_while(|&c| c != '\n')
+            .enumerate()
+            .map(|(k, c)| Ch {
+                c,
+                o: syntax::Origin {
+                    file,
+                    line: 1,
+                    col: k as u32 + 1,
+                    len: 1,
+                },
+            })
+            .collect();
+        self.one(text, exec)
+    }
+
     fn echo(&mut self, s: &str) {
         if self.echo_screen {
             self.env.out.screen_line(s);
@@ -252,13 +343,27 @@ impl Interpreter {
                 Ok(Flow::Continue) => {}
                 Ok(Flow::Stop) => return Ok(Flow::Stop),
                 Err(d) => {
-                    if self.opts.check && !d.message.starts_with("Infinite loop") {
-                        self.diagnostics.push(d);
+                    let fatal = d.message.starts_with("Infinite loop")
+                        || d.message.starts_with("Input stopped after");
+                    if self.opts.check && !fatal {
+                        self.record(d);
                     } else {
                         return Err(d);
                     }
                 }
             }
+        }
+    }
+
+    /// Check mode: keep a diagnostic unless it repeats one already kept (a loop runs the
+    /// same line again) or follows from a variable whose definition already failed.
+    fn record(&mut self, d: Diagnostic) {
+        let cascade = d
+            .message
+            .strip_prefix("Substitution for illegal variable ")
+            .is_some_and(|n| self.failed_vars.iter().any(|f| f == n));
+        if !cascade && !self.diagnostics.contains(&d) {
+            self.diagnostics.push(d);
         }
     }
 
@@ -276,7 +381,25 @@ impl Interpreter {
         exec: &mut dyn Executor,
     ) -> Result<Flow, Diagnostic> {
         let lspan = line_span(&line);
+        self.lines_run += 1;
+        if self.lines_run > self.opts.max_lines {
+            return Err(Diagnostic::error_at(
+                lspan,
+                format!(
+                    "Input stopped after {} lines (line budget)",
+                    self.opts.max_lines
+                ),
+            ));
+        }
         strip_comment(&mut line);
+        if ascii_substitute(&mut line) && !self.utf8_warned {
+            self.utf8_warned = true;
+            // Worded (and located) exactly as lmp prints it.
+            self.env.out.message(
+                "WARNING: Detected non-ASCII characters in input. Will try to continue by \
+                 replacing with ASCII equivalents where known. (src/input.cpp:431)",
+            );
+        }
         let source_text = to_string(&line);
         if self.label.is_none() {
             line = self.substitute(&line, true, exec)?;
@@ -311,113 +434,32 @@ impl Interpreter {
         d
     }
 
-    /// `$x`, `${name}`, `$(formula)` and `$(formula:%fmt)` outside quotes.
+    /// `$x`, `${name}`, `$(formula)` and `$(formula:%fmt)` outside quotes; with `echo`,
+    /// every step is echoed as LAMMPS does.
     fn substitute(
         &mut self,
         t: &[Ch],
         echo: bool,
         exec: &mut dyn Executor,
     ) -> Result<Text, Diagnostic> {
-        let mut out: Text = Vec::with_capacity(t.len());
-        let mut q = Quotes::default();
-        let mut i = 0;
-        while i < t.len() {
-            if t[i].c == '$' && q.flag == 0 {
-                let next = t.get(i + 1).map(|c| c.c);
-                let (value, end) = match next {
-                    Some('{') => {
-                        let close = t[i + 2..].iter().position(|c| c.c == '}');
-                        let Some(k) = close else {
-                            return Err(Diagnostic::error_at(
-                                span_of(&t[i..]).unwrap_or_default(),
-                                "Invalid variable name",
-                            ));
-                        };
-                        let end = i + 2 + k + 1;
-                        let name = to_string(&t[i + 2..end - 1]);
-                        (self.retrieve(&name, &t[i..end], exec)?, end)
-                    }
-                    Some('(') => {
-                        let mut level = 0i32;
-                        let mut j = i + 2;
-                        while j < t.len() && !(t[j].c == ')' && level == 0) {
-                            match t[j].c {
-                                '(' => level += 1,
-                                ')' => level -= 1,
-                                _ => {}
-                            }
-                            j += 1;
-                        }
-                        if j >= t.len() {
-                            return Err(Diagnostic::error_at(
-                                span_of(&t[i..]).unwrap_or_default(),
-                                "Invalid immediate variable",
-                            ));
-                        }
-                        let end = j + 1;
-                        let reference = &t[i..end];
-                        (
-                            self.immediate(&to_string(&t[i + 2..j]), reference, exec)?,
-                            end,
-                        )
-                    }
-                    _ => {
-                        let end = (i + 2).min(t.len());
-                        let name = next.map(String::from).unwrap_or_default();
-                        (self.retrieve(&name, &t[i..end], exec)?, end)
-                    }
-                };
-                let o = span_of(&t[i..end]).map_or(t[i].o, |s| Origin {
-                    file: s.file,
-                    line: s.line,
-                    col: s.col,
-                    len: s.len,
-                });
-                out.extend(value.chars().map(|c| Ch { c, o }));
-                i = end;
-                if echo {
-                    let progress = format!("{}{}", to_string(&out), to_string(&t[i..]));
-                    self.echo(&progress);
-                }
-                continue;
-            }
-            let extra = q.step(t, i);
-            for k in 0..=extra {
-                if let Some(c) = t.get(i + k) {
-                    out.push(*c);
-                }
-            }
-            i += extra + 1;
-        }
-        Ok(out)
-    }
-
-    fn retrieve(
-        &mut self,
-        name: &str,
-        reference: &[Ch],
-        exec: &mut dyn Executor,
-    ) -> Result<String, Diagnostic> {
-        let span = span_of(reference).unwrap_or_default();
+        let (echo_screen, echo_log) = (self.echo_screen && echo, self.echo_log && echo);
+        let Env { vars, out } = &mut self.env;
         let ctx: &mut dyn EvalContext = exec;
-        match self.env.vars.retrieve(name, ctx) {
-            Ok(Some(v)) => Ok(v),
-            Ok(None) => {
-                let mut d =
-                    Diagnostic::error_at(span, format!("Substitution for illegal variable {name}"));
-                if let Some(s) = suggest(name, self.env.vars.names().collect::<Vec<_>>()) {
-                    d = d.with_help(format!("did you mean `{s}`?"));
-                } else if self.env.vars.is_atom_style(name) {
-                    d = d.with_help("atom-style variables have no single value to substitute");
-                }
-                Ok(Err(d)?)
+        let mut on_step = |line: &str| {
+            if echo_screen {
+                out.screen_line(line);
             }
-            Err(e) => Err(self.with_definition(Diagnostic::error_at(span, e))),
-        }
+            if echo_log {
+                out.log_line(line);
+            }
+        };
+        subst::substitute(t, vars, ctx, &mut on_step).map_err(|d| self.with_definition(d))
     }
 
-    /// For an error inside a variable's formula, say where that variable was defined.
+    /// For an error inside a variable's formula, say where that variable was defined, or
+    /// suggest the name that was probably meant.
     fn with_definition(&self, d: Diagnostic) -> Diagnostic {
+        let d = formula_hint(d);
         let Some(rest) = d.message.strip_prefix("Variable ") else {
             return d;
         };
@@ -434,41 +476,6 @@ impl Interpreter {
             }
             _ => d,
         }
-    }
-
-    fn immediate(
-        &mut self,
-        inner: &str,
-        reference: &[Ch],
-        exec: &mut dyn Executor,
-    ) -> Result<String, Diagnostic> {
-        let span = span_of(reference).unwrap_or_default();
-        let (formula, fmt) = match inner.rfind(':') {
-            Some(k) if inner[k + 1..].starts_with('%') => (&inner[..k], &inner[k + 1..]),
-            _ => (inner, "%.20g"),
-        };
-        if !expr::valid_float_format(fmt) {
-            return Err(Diagnostic::error_at(
-                span,
-                "Incorrect conversion in format string",
-            ));
-        }
-        let ctx: &mut dyn EvalContext = exec;
-        let x = self
-            .env
-            .vars
-            .evaluate_immediate(formula, ctx)
-            .map_err(|e| self.with_definition(Diagnostic::error_at(span, e)))?;
-        let mut s = format_float(fmt, x).map_err(|e| Diagnostic::error_at(span, e))?;
-        // LAMMPS formats into a 256-byte buffer.
-        if s.len() > 255 {
-            let mut k = 255;
-            while !s.is_char_boundary(k) {
-                k -= 1;
-            }
-            s.truncate(k);
-        }
-        Ok(s)
     }
 
     fn execute(
@@ -563,7 +570,7 @@ impl Interpreter {
             }
             "next" => {
                 let names: Vec<&str> = a.iter().map(String::as_str).collect();
-                let exhausted = self.env.vars.next(&names).map_err(|e| {
+                let outcome = self.env.vars.next(&names).map_err(|e| {
                     let k = a
                         .iter()
                         .position(|n| e.contains(&format!("'{n}'")))
@@ -571,7 +578,10 @@ impl Interpreter {
                     Diagnostic::error_at(if a.is_empty() { nspan } else { aspan(k) }, e)
                 })?;
                 self.idle_jumps = 0;
-                if exhausted {
+                if let Some(m) = &outcome.message {
+                    self.env.out.message(m);
+                }
+                if outcome.exhausted {
                     self.jump_skip = true;
                 }
                 Ok(Flow::Continue)
@@ -618,7 +628,11 @@ impl Interpreter {
         nspan: Span,
         exec: &mut dyn Executor,
     ) -> Result<Flow, Diagnostic> {
-        let illegal = || Diagnostic::error_at(nspan, "Illegal if command");
+        let illegal = || {
+            Diagnostic::error_at(nspan, "Illegal if command").with_help(
+                "usage: if \"test\" then \"command\" ... [elif \"test\" \"command\" ...] [else \"command\" ...]",
+            )
+        };
         if args.len() < 3 {
             return Err(illegal());
         }
@@ -655,12 +669,19 @@ impl Interpreter {
                         return Err(Diagnostic::error_at(w.span(nspan), "Illegal if command"));
                     }
                 }
+                if self.if_depth >= MAX_IF_DEPTH {
+                    return Err(Diagnostic::error_at(nspan, "if commands nested too deeply"));
+                }
+                self.if_depth += 1;
+                let mut flow = Ok(Flow::Continue);
                 for w in &args[first..last] {
-                    if self.one(w.chars.clone(), exec)? == Flow::Stop {
-                        return Ok(Flow::Stop);
+                    flow = self.one(w.chars.clone(), exec);
+                    if flow != Ok(Flow::Continue) {
+                        break;
                     }
                 }
-                return Ok(Flow::Continue);
+                self.if_depth -= 1;
+                return flow;
             }
             if iarg >= n {
                 return Ok(Flow::Continue);
@@ -689,7 +710,17 @@ impl Interpreter {
                 format!("Cannot open input script {path}: {}", io_reason(&e)),
             )
         })?;
-        let file: FileId = self.sources.add(path, text.as_str());
+        // A file read again (a loop over `include`, `jump file`) keeps one copy.
+        let known = self
+            .sources
+            .files
+            .iter()
+            .position(|f| f.path == path && f.text == text)
+            .and_then(|k| FileId::try_from(k).ok());
+        let file: FileId = match known {
+            Some(k) => k,
+            None => self.sources.add(path, text.as_str()),
+        };
         Ok(Lines::new(file, &text))
     }
 
@@ -790,7 +821,8 @@ impl Interpreter {
                     None => d,
                 }
             };
-            if i + 1 >= a.len() {
+            let keyword = matches!(a[i].as_str(), "file" | "append" | "screen" | "universe");
+            if keyword && i + 1 >= a.len() {
                 return Err(bad(Some(format!("`{}` needs a value", a[i]))));
             }
             match a[i].as_str() {
@@ -830,8 +862,11 @@ impl Interpreter {
                 }
                 other => {
                     let help = suggest(other, ["file", "append", "screen", "universe"])
-                        .map(|s| format!("did you mean `{s}`?"));
-                    return Err(bad(help));
+                        .map(|s| format!("did you mean `{s}`?"))
+                        .unwrap_or_else(|| {
+                            "print takes one text argument: quote text with spaces".into()
+                        });
+                    return Err(bad(Some(help)));
                 }
             }
             i += 2;
@@ -942,6 +977,13 @@ impl Interpreter {
         let refs: Vec<&str> = a.iter().map(String::as_str).collect();
         let existed = refs.first().is_some_and(|n| self.env.vars.exists(n));
         let defined = self.env.vars.define(&refs);
+        if let Some(name) = refs.first() {
+            if defined.is_err() {
+                self.failed_vars.push(name.to_string());
+            } else {
+                self.failed_vars.retain(|f| f != name);
+            }
+        }
         // index, loop, format and internal keep an existing definition.
         let replaces = matches!(refs.get(1), Some(&("string" | "equal" | "atom" | "getenv")));
         if defined.is_ok() && a.len() >= 3 && (!existed || replaces) {
@@ -957,8 +999,22 @@ impl Interpreter {
                 if let Some(s) = suggest(refs[1], ALL_STYLES.iter().copied()) {
                     d = d.with_help(format!("did you mean `{s}`?"));
                 }
+            } else if e == "Illegal variable command"
+                && a.len() > 3
+                && matches!(refs[1], "equal" | "atom" | "string" | "getenv" | "internal")
+            {
+                // The usual cause: a formula with spaces, not quoted.
+                d = Diagnostic::error_at(span_at(3), e).with_help(format!(
+                    "{} style takes one value; quote it: variable {} {} \"{}\"",
+                    refs[1],
+                    refs[0],
+                    refs[1],
+                    refs[2..].join(" ")
+                ));
             } else if e.starts_with("Variable name") || e.starts_with("Cannot redefine") {
                 d = Diagnostic::error_at(span_at(0), e);
+            } else if e.starts_with("Cannot open") {
+                d = Diagnostic::error_at(span_at(2), e);
             } else if e.starts_with("Expected") || e.starts_with("Incorrect") {
                 d = Diagnostic::error_at(span_at(a.len().saturating_sub(1)), e);
             } else if a.len() >= 2 {

@@ -75,6 +75,23 @@ pub struct Case {
     pub virial: bool,
     /// Also compare `compute contact/atom` (group all) with `Physics::contact_counts`.
     pub contacts: bool,
+    /// Several `run` commands (steps, pre yes/no) instead of one `run steps`.
+    pub runs: Vec<(i64, bool)>,
+    /// A `lattice` line (style, scale) before the physics lines; sets the lattice spacing
+    /// that `units lattice` (the fix move default) multiplies by.
+    pub lattice: Option<(String, f64)>,
+    /// Group of the contact/atom compute (default all).
+    pub contacts_group: String,
+    /// Physics lines issued after run k (index k) and before the next run.
+    pub interludes: Vec<Vec<String>>,
+    /// `comm_modify cutoff` (0: not given).
+    pub comm_cutoff: f64,
+    /// Also compare `compute coord/atom cutoff rc` (group all).
+    pub coord: Option<f64>,
+    /// Also compare `compute pair/local` rows (`cutoff radius` when true).
+    pub pair_local: Option<bool>,
+    /// Lines only for the LAMMPS deck, after the thermo settings (e.g. thermo_modify).
+    pub deck_only: Vec<String>,
 }
 
 impl Case {
@@ -96,6 +113,22 @@ impl Case {
             dump_every: 10,
             virial: false,
             contacts: false,
+            runs: Vec::new(),
+            lattice: None,
+            contacts_group: "all".into(),
+            interludes: Vec::new(),
+            comm_cutoff: 0.0,
+            coord: None,
+            pair_local: None,
+            deck_only: Vec::new(),
+        }
+    }
+
+    pub fn segments(&self) -> Vec<(i64, bool)> {
+        if self.runs.is_empty() {
+            vec![(self.steps, true)]
+        } else {
+            self.runs.clone()
         }
     }
 
@@ -108,7 +141,11 @@ impl Case {
         );
         let _ = writeln!(s, "boundary {}", self.boundary);
         let _ = writeln!(s, "newton {}", if self.newton { "on" } else { "off" });
-        let _ = writeln!(s, "comm_modify vel yes");
+        if self.comm_cutoff > 0.0 {
+            let _ = writeln!(s, "comm_modify vel yes cutoff {:e}", self.comm_cutoff);
+        } else {
+            let _ = writeln!(s, "comm_modify vel yes");
+        }
         match self.sort {
             Some((n, b)) => {
                 let _ = writeln!(s, "atom_modify map array sort {n} {b:e}");
@@ -157,6 +194,9 @@ impl Case {
             let list: Vec<String> = ids.iter().map(|i| i.to_string()).collect();
             let _ = writeln!(s, "group {g} id {}", list.join(" "));
         }
+        if let Some((style, a)) = &self.lattice {
+            let _ = writeln!(s, "lattice {style} {a:e}");
+        }
         for l in &self.physics {
             let _ = writeln!(s, "{l}");
         }
@@ -167,13 +207,51 @@ impl Case {
             cols.push_str(" c_s[1] c_s[2] c_s[3] c_s[4] c_s[5] c_s[6]");
         }
         if self.contacts {
-            let _ = writeln!(s, "compute ca all contact/atom");
+            let _ = writeln!(s, "compute ca {} contact/atom", self.contacts_group);
             cols.push_str(" c_ca");
         }
+        if let Some(rc) = self.coord {
+            let _ = writeln!(s, "compute cn all coord/atom cutoff {rc:e}");
+            cols.push_str(" c_cn");
+        }
         let _ = writeln!(s, "dump d all custom {} {dump} {cols}", self.dump_every);
+        if let Some(radius) = self.pair_local {
+            let cut = if radius { " cutoff radius" } else { "" };
+            let _ = writeln!(
+                s,
+                "compute pl all pair/local dist force fx fy fz p1 p2 p3 p4 p5 p6 p7 p8 p9 p10 p11 p12{cut}"
+            );
+            let cols: Vec<String> = (1..=17).map(|k| format!("c_pl[{k}]")).collect();
+            let _ = writeln!(
+                s,
+                "dump dl all local {} dump.local {}",
+                self.dump_every,
+                cols.join(" ")
+            );
+            let _ = writeln!(s, "dump_modify dl format float %.17g");
+        }
         let _ = writeln!(s, "dump_modify d format float %.17g sort id");
-        let _ = writeln!(s, "thermo {}", self.steps);
-        let _ = writeln!(s, "run {}", self.steps);
+        if self.virial {
+            // Global virial through the virial-only pressure tensor, full precision.
+            let _ = writeln!(s, "compute p all pressure NULL virial");
+            let _ = writeln!(
+                s,
+                "thermo_style custom step c_p[1] c_p[2] c_p[3] c_p[4] c_p[5] c_p[6]"
+            );
+            let _ = writeln!(s, "thermo_modify format float %.17g");
+            let _ = writeln!(s, "thermo {}", self.dump_every);
+        } else {
+            let _ = writeln!(s, "thermo {}", self.steps);
+        }
+        for l in &self.deck_only {
+            let _ = writeln!(s, "{l}");
+        }
+        for (k, (n, pre)) in self.segments().into_iter().enumerate() {
+            let _ = writeln!(s, "run {n}{}", if pre { "" } else { " pre no" });
+            for l in self.interludes.get(k).into_iter().flatten() {
+                let _ = writeln!(s, "{l}");
+            }
+        }
         s
     }
 
@@ -203,6 +281,7 @@ impl Case {
         w.ntypes = self.ntypes;
         w.newton_pair = self.newton;
         w.comm_vel = true;
+        w.comm_cutoff = self.comm_cutoff;
         w.atom_map = true;
         if let Some((n, b)) = self.sort {
             w.sort_every = n;
@@ -236,6 +315,11 @@ impl Case {
             for &id in ids {
                 w.atoms.mask[id - 1] |= bit;
             }
+        }
+        if let Some((style, a)) = &self.lattice {
+            // sq/sq2/hex in 2-d, sc in 3-d: spacing a in x, hex has sqrt(3)·a in y.
+            let y = if style == "hex" { 3f64.sqrt() * a } else { *a };
+            w.lattice_spacing = [*a, y, *a];
         }
         let mut phys = Physics::new();
         for l in &self.physics {
@@ -317,6 +401,35 @@ pub fn parse_dump(text: &str) -> Frames {
     frames
 }
 
+/// `dump local` frames: step → rows.
+pub fn parse_local(text: &str) -> HashMap<i64, Vec<Vec<f64>>> {
+    let mut out = HashMap::new();
+    let mut lines = text.lines();
+    while let Some(l) = lines.next() {
+        if l.starts_with("ITEM: TIMESTEP") {
+            let step: i64 = lines.next().unwrap().trim().parse().unwrap();
+            lines.next();
+            let n: usize = lines.next().unwrap().trim().parse().unwrap();
+            for _ in 0..4 {
+                lines.next();
+            }
+            lines.next();
+            let rows = (0..n)
+                .map(|_| {
+                    lines
+                        .next()
+                        .unwrap()
+                        .split_whitespace()
+                        .map(|t| t.parse().unwrap())
+                        .collect()
+                })
+                .collect();
+            out.entry(step).or_insert(rows);
+        }
+    }
+    out
+}
+
 /// Run the deck with Debian's lmp. Fails loudly when lmp is missing.
 pub fn run_lammps(case: &Case) -> Frames {
     run_lammps_log(case).0
@@ -326,6 +439,11 @@ pub fn run_lammps(case: &Case) -> Frames {
 pub fn run_lammps_log(case: &Case) -> (Frames, String) {
     let dir = tempfile::tempdir().unwrap();
     let deck = case.deck("dump.out");
+    // PHYSICS_WRITE_DECKS=dir keeps a copy of every generated deck (lammps_decks/physics).
+    if let Ok(keep) = std::env::var("PHYSICS_WRITE_DECKS") {
+        let _ = std::fs::create_dir_all(&keep);
+        let _ = std::fs::write(Path::new(&keep).join(format!("in.{}", case.name)), &deck);
+    }
     std::fs::write(dir.path().join("in.deck"), &deck).unwrap();
     let lmp = if Path::new("/usr/bin/lmp").exists() {
         "/usr/bin/lmp".to_string()
@@ -352,10 +470,57 @@ pub fn run_lammps_log(case: &Case) -> (Frames, String) {
         let _ = std::fs::write(keep.join("log.lammps"), &log);
         let _ = std::fs::copy(dir.path().join("dump.out"), keep.join("dump.out"));
     }
+    let local = dir.path().join("dump.local");
+    if local.exists() {
+        let _ = std::fs::copy(
+            &local,
+            std::env::temp_dir().join(format!("physics-{}.local", case.name)),
+        );
+    }
     (
         parse_dump(&std::fs::read_to_string(dir.path().join("dump.out")).unwrap()),
         log,
     )
+}
+
+/// Thermo rows `step c_p[1..6]` of a log (runs with `virial`).
+pub fn parse_thermo(log: &str) -> HashMap<i64, Vec<f64>> {
+    let mut m = HashMap::new();
+    let mut on = false;
+    for l in log.lines() {
+        if l.starts_with("Step c_p[1]") {
+            on = true;
+            continue;
+        }
+        if l.starts_with("Loop time") {
+            on = false;
+        }
+        if on {
+            let v: Vec<f64> = l
+                .split_whitespace()
+                .filter_map(|t| t.parse().ok())
+                .collect();
+            if v.len() == 7 {
+                // A run boundary prints the step twice; the first row is the end of the run.
+                m.entry(v[0] as i64).or_insert_with(|| v[1..].to_vec());
+            }
+        }
+    }
+    m
+}
+
+/// The engine's virial-only pressure tensor (LAMMPS `compute pressure NULL virial`).
+pub fn pressure_vector(w: &World, phys: &Physics) -> Vec<f64> {
+    let d = w.domain.as_ref().unwrap();
+    let vir = phys.virial_global();
+    if w.dimension == 3 {
+        let inv = 1.0 / (d.len(0) * d.len(1) * d.len(2));
+        vir.iter().map(|v| v * inv * w.units.nktv2p).collect()
+    } else {
+        let inv = 1.0 / (d.len(0) * d.len(1));
+        let f = |k: usize| vir[k] * inv * w.units.nktv2p;
+        vec![f(0), f(1), 0.0, f(3), 0.0, 0.0]
+    }
 }
 
 /// An integer after `key` in the last run summary of a log.
@@ -376,11 +541,23 @@ pub fn snapshot_with(
     virial: bool,
     contacts: bool,
 ) -> HashMap<i64, Vec<f64>> {
+    snapshot_group(w, phys, virial, contacts, "all", None)
+}
+
+pub fn snapshot_group(
+    w: &World,
+    phys: &Physics,
+    virial: bool,
+    contacts: bool,
+    group: &str,
+    coord_rc: Option<f64>,
+) -> HashMap<i64, Vec<f64>> {
     let a = &w.atoms;
     let mut m = HashMap::new();
     let vat = phys.virial_atom();
+    let coord = coord_rc.map(|rc| phys.coord_counts(w, rc, 1, 1).expect("coord/atom").0);
     let counts = if contacts {
-        phys.contact_counts(w, 1)
+        phys.contact_counts(w, w.group_bit(group).expect("contact group"))
     } else {
         Vec::new()
     };
@@ -398,6 +575,9 @@ pub fn snapshot_with(
         }
         if contacts {
             v.push(counts[i]);
+        }
+        if let Some(cn) = &coord {
+            v.push(cn[i]);
         }
         m.insert(a.tag[i], v);
     }
@@ -441,10 +621,10 @@ pub fn compare_frame(
         for c in 0..ncol {
             let (a, b) = (lv[c], ov[c]);
             dev.compared += 1;
-            let name = if c >= 15 && (ncol == 16 || c == 21) {
-                "c_ca"
+            let name = if c < 15 {
+                NAMES[c].to_string()
             } else {
-                NAMES[c]
+                format!("extra column {c} (virial/c_ca/c_cn)")
             };
             if a == b || (a == 0.0 && b == 0.0) {
                 dev.identical += 1;
@@ -469,34 +649,191 @@ pub fn run_and_compare(case: &Case) -> Deviation {
         virial_global: case.virial,
         virial_atom: case.virial,
     };
-    phys.setup(&mut w, flags)
-        .unwrap_or_else(|d| panic!("setup: {}", d.message));
     let mut dev = Deviation::default();
     let mut fi = frames.iter().peekable();
-    if let Some((0, f)) = fi.peek() {
-        compare_frame(
-            0,
-            f,
-            &snapshot_with(&w, &phys, case.virial, case.contacts),
-            &mut dev,
+    let thermo = parse_thermo(&log);
+    let local = case.pair_local.map(|_| {
+        let f = std::env::temp_dir().join(format!("physics-{}.local", case.name));
+        let l = parse_local(&std::fs::read_to_string(&f).expect("dump.local"));
+        let _ = std::fs::remove_file(f);
+        l
+    });
+    let compare_local = |step: i64, w: &World, phys: &Physics, dev: &mut Deviation| {
+        let (Some(local), Some(radius)) = (&local, case.pair_local) else {
+            return;
+        };
+        let Some(rows) = local.get(&step) else { return };
+        let ours = phys.pair_local(w, 1, radius).expect("pair/local");
+        assert_eq!(
+            rows.len(),
+            ours.len(),
+            "{}: pair/local rows at step {step}",
+            case.name
         );
-        fi.next();
-    }
-    for (step, f) in fi {
-        while w.ntimestep < *step {
-            let last = w.ntimestep + 1 == *step;
-            let fl = if last { flags } else { ForceFlags::default() };
-            phys.step(&mut w, fl)
-                .unwrap_or_else(|d| panic!("step {}: {}", w.ntimestep, d.message));
+        for (k, (a, b)) in rows.iter().zip(&ours).enumerate() {
+            let mut v = vec![b.dist, b.force, b.fxyz[0], b.fxyz[1], b.fxyz[2]];
+            v.extend_from_slice(&b.p);
+            for c in 0..17 {
+                dev.compared += 1;
+                if a[c] == v[c] {
+                    dev.identical += 1;
+                    continue;
+                }
+                let rel = (a[c] - v[c]).abs() / a[c].abs().max(v[c].abs());
+                if rel > dev.max_rel {
+                    dev.max_rel = rel;
+                    dev.where_ = format!(
+                        "step {step} pair/local row {k} col {c}: lmp {:e} ours {:e}",
+                        a[c], v[c]
+                    );
+                }
+            }
         }
-        compare_frame(
-            *step,
-            f,
-            &snapshot_with(&w, &phys, case.virial, case.contacts),
-            &mut dev,
+    };
+    if case.virial {
+        assert!(
+            !thermo.is_empty(),
+            "{}: no thermo rows in the log",
+            case.name
         );
+    }
+    let compare_thermo = |step: i64, w: &World, phys: &Physics, dev: &mut Deviation| {
+        if let Some(row) = thermo.get(&step) {
+            let ours = pressure_vector(w, phys);
+            for k in 0..6 {
+                dev.compared += 1;
+                let (a, b) = (row[k], ours[k]);
+                if a == b {
+                    dev.identical += 1;
+                    continue;
+                }
+                let rel = (a - b).abs() / a.abs().max(b.abs());
+                if rel > dev.max_rel {
+                    dev.max_rel = rel;
+                    dev.where_ = format!("step {step} pressure[{k}]: lmp {a:e} ours {b:e}");
+                }
+            }
+        }
+    };
+    let mut end = 0;
+    for (k, (n, pre)) in case.segments().into_iter().enumerate() {
+        if k == 0 || pre {
+            phys.setup(&mut w, flags)
+                .unwrap_or_else(|d| panic!("setup: {}", d.message));
+        }
+        if k == 0 {
+            if let Some((0, f)) = fi.peek() {
+                compare_frame(
+                    0,
+                    f,
+                    &snapshot_group(
+                        &w,
+                        &phys,
+                        case.virial,
+                        case.contacts,
+                        &case.contacts_group,
+                        case.coord,
+                    ),
+                    &mut dev,
+                );
+                compare_thermo(0, &w, &phys, &mut dev);
+                compare_local(0, &w, &phys, &mut dev);
+                fi.next();
+            }
+        }
+        end += n;
+        while let Some((step, f)) = fi.peek() {
+            if *step > end {
+                break;
+            }
+            while w.ntimestep < *step {
+                let last = w.ntimestep + 1 == *step;
+                let fl = if last { flags } else { ForceFlags::default() };
+                phys.step(&mut w, fl)
+                    .unwrap_or_else(|d| panic!("step {}: {}", w.ntimestep, d.message));
+            }
+            compare_frame(
+                *step,
+                f,
+                &snapshot_group(
+                    &w,
+                    &phys,
+                    case.virial,
+                    case.contacts,
+                    &case.contacts_group,
+                    case.coord,
+                ),
+                &mut dev,
+            );
+            compare_thermo(*step, &w, &phys, &mut dev);
+            compare_local(*step, &w, &phys, &mut dev);
+            fi.next();
+        }
+        while w.ntimestep < end {
+            phys.step(&mut w, ForceFlags::default()).unwrap();
+        }
+        for l in case.interludes.get(k).into_iter().flatten() {
+            match phys.command(&command(l), &mut w) {
+                Ok(true) => {}
+                other => panic!("interlude `{l}`: {other:?}"),
+            }
+        }
     }
     assert!(dev.compared > 0, "nothing compared for {}", case.name);
+    eprintln!(
+        "{}: {} values, {} identical, max rel {:e} ({})",
+        case.name, dev.compared, dev.identical, dev.max_rel, dev.where_
+    );
+    // Neighbour list info block and ghost count.
+    let info = phys.neighbor_info(&w);
+    let grab = |key: &str| -> Option<f64> {
+        log.lines().rev().find_map(|l| {
+            let r = l.trim_start().strip_prefix(key)?;
+            r.split(|c: char| c == ',' || c.is_whitespace())
+                .find(|t| !t.is_empty())?
+                .parse()
+                .ok()
+        })
+    };
+    let close =
+        |a: f64, b: Option<f64>| b.map(|b| (a - b).abs() <= 1e-7 * b.abs()).unwrap_or(false);
+    assert!(
+        close(info.cutneighmax, grab("master list distance cutoff =")),
+        "{}: cutoff {}",
+        case.name,
+        info.cutneighmax
+    );
+    assert!(
+        close(info.cutghost, grab("ghost atom cutoff =")),
+        "{}: ghost cutoff {}",
+        case.name,
+        info.cutghost
+    );
+    assert!(
+        close(info.binsize, grab("binsize =")),
+        "{}: binsize {}",
+        case.name,
+        info.binsize
+    );
+    let bins_line = log
+        .lines()
+        .rev()
+        .find(|l| l.trim_start().starts_with("binsize ="))
+        .unwrap_or("");
+    let bins: Vec<f64> = bins_line
+        .split("bins =")
+        .nth(1)
+        .unwrap_or("")
+        .split_whitespace()
+        .filter_map(|t| t.parse().ok())
+        .collect();
+    assert_eq!(bins, info.bins.to_vec(), "{}: bins", case.name);
+    assert_eq!(
+        Some(info.nghost as f64),
+        grab("Nghost:"),
+        "{}: ghosts",
+        case.name
+    );
     // Neighbour statistics of the run summary.
     let (total, builds, dangerous) = phys.neighbor_stats();
     assert_eq!(
@@ -505,21 +842,24 @@ pub fn run_and_compare(case: &Case) -> Deviation {
         "{}: builds",
         case.name
     );
-    assert_eq!(
-        Some(dangerous),
-        log_value(&log, "Dangerous builds ="),
-        "{}: dangerous builds",
-        case.name
-    );
+    if !log.contains("Dangerous builds not checked") {
+        assert_eq!(
+            Some(dangerous),
+            log_value(&log, "Dangerous builds ="),
+            "{}: dangerous builds",
+            case.name
+        );
+    }
+    // With coord/atom, LAMMPS reports the larger of the pair list and its full list.
+    let total = match case.coord {
+        Some(rc) => total.max(phys.coord_counts(&w, rc, 1, 1).expect("coord/atom").1),
+        None => total,
+    };
     assert_eq!(
         Some(total as u64),
         log_value(&log, "Total # of neighbors ="),
         "{}: neighbours",
         case.name
-    );
-    eprintln!(
-        "{}: {} values, {} identical, max rel {:e} ({})",
-        case.name, dev.compared, dev.identical, dev.max_rel, dev.where_
     );
     dev
 }
