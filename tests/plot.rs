@@ -348,6 +348,13 @@ fn render_colours_discs_at_the_atom_positions() {
     ] {
         assert_eq!(render_main(&args(&bad)), 1, "{bad:?}");
     }
+    // a zero-width box would give an unbounded pixel scale
+    let flat = dump_text().replace("\n0 10\n", "\n3 3\n");
+    std::fs::write(&dump, flat).unwrap();
+    assert_eq!(
+        render_main(&args(&[d, "--color", "c_zc", "--diameter", "1", "-o", o])),
+        1
+    );
     std::fs::write(&dump, "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n").unwrap();
     assert_eq!(
         render_main(&args(&[d, "--color", "c_zc", "--diameter", "1", "-o", o])),

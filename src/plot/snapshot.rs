@@ -67,6 +67,17 @@ impl Snapshot {
                 frame.timestep
             ));
         };
+        let extent = |b: &[f64; 2]| b[1] - b[0];
+        if !(extent(bx) > 0.0
+            && extent(by) > 0.0
+            && extent(bx).is_finite()
+            && extent(by).is_finite())
+        {
+            return Err(format!(
+                "dump frame {} has an empty or non-finite x/y box",
+                frame.timestep
+            ));
+        }
         let mut s = Snapshot {
             x: Vec::new(),
             y: Vec::new(),
