@@ -361,3 +361,16 @@ fn render_colours_discs_at_the_atom_positions() {
         1
     );
 }
+
+#[test]
+fn thermo_columns_joins_runs_and_drops_the_repeated_boundary_row() {
+    use lmp_rs::plot::thermo_columns;
+    let all = thermo_columns(LOG, &["Step", "v_sxy"], None).unwrap();
+    assert_eq!(all[0], [0.0, 100.0, 200.0, 300.0]);
+    assert_eq!(all[1], [-5.0, 10.0, 20.0, 15.0]);
+    let second = thermo_columns(LOG, &["Step"], Some(2)).unwrap();
+    assert_eq!(second[0], [200.0, 300.0]);
+    assert!(thermo_columns(LOG, &["Step"], Some(0)).is_err());
+    assert!(thermo_columns(LOG, &["nope"], None).is_err());
+    assert!(thermo_columns("no thermo here", &["Step"], None).is_err());
+}
