@@ -2,8 +2,8 @@
 //! with known answers, and `plot` / `render` writing PNGs that are decoded back.
 
 use lmp_rs::plot::analysis::{
-    fit_line, orowan_period, oscillation_period, periodic_centre, pick_yield, unwrap_periodic,
-    YieldRule,
+    fit_line, orowan_period, oscillation_period, periodic_centre, periodic_concentration,
+    pick_yield, unwrap_periodic, YieldRule,
 };
 use lmp_rs::plot::{plot_main, render_main};
 
@@ -121,12 +121,30 @@ fn orowan_period_of_a_sawtooth() {
         })
         .collect();
     assert!(wrapped.iter().any(|&x| x < 0.1 * l) && wrapped.iter().any(|&x| x > 0.9 * l));
-    let (p, _) = orowan_period(&t, &wrapped, l).unwrap();
-    assert!((p - period).abs() < 1e-3 * period, "period {p}");
+    let g = orowan_period(&t, &wrapped, l).unwrap();
+    assert!(
+        (g.period - period).abs() < 1e-3 * period,
+        "period {}",
+        g.period
+    );
+    assert!(g.rms < 1e-3, "steady glide, rms {}", g.rms);
     // gliding to -x gives the same period
     let back: Vec<f64> = wrapped.iter().map(|x| (l - x).rem_euclid(l)).collect();
-    let (pb, fit) = orowan_period(&t, &back, l).unwrap();
-    assert!((pb - period).abs() < 1e-3 * period && fit.b < 0.0);
+    let gb = orowan_period(&t, &back, l).unwrap();
+    assert!((gb.period - period).abs() < 1e-3 * period && gb.fit.b < 0.0);
+    // a core stuck for half the time, then gliding fast, is far from a straight line
+    let stick: Vec<f64> = t
+        .iter()
+        .map(|&t| {
+            if t < 1.5 {
+                0.3 * l
+            } else {
+                (0.3 * l + 3.0 * v * (t - 1.5)).rem_euclid(l)
+            }
+        })
+        .collect();
+    let gs = orowan_period(&t, &stick, l).unwrap();
+    assert!(gs.rms > 0.2, "stick-then-jump rms {}", gs.rms);
     // unwrapping keeps NaN holes without losing count of the wraps
     let mut holed = wrapped.clone();
     holed[100] = f64::NAN;
@@ -169,6 +187,19 @@ fn periodic_centre_straddles_the_face() {
     let c = periodic_centre(&[4.0, 5.0, 6.0], 10.0).unwrap();
     assert!((c - 5.0).abs() < 1e-9);
     assert!(periodic_centre(&[], 10.0).is_none());
+    // concentration: one point 1; evenly over a fraction f of the box sin(pi f) / (pi f)
+    assert!((periodic_concentration(&[3.0], 10.0) - 1.0).abs() < 1e-12);
+    let spread = |f: f64, n: usize| -> Vec<f64> {
+        (0..n)
+            .map(|i| f * 10.0 * (i as f64 + 0.5) / n as f64)
+            .collect()
+    };
+    for f in [0.25, 0.5, 1.0] {
+        let want = (std::f64::consts::PI * f).sin() / (std::f64::consts::PI * f);
+        let got = periodic_concentration(&spread(f, 400), 10.0);
+        assert!((got - want).abs() < 1e-4, "f {f}: {got} vs {want}");
+    }
+    assert_eq!(periodic_concentration(&[], 10.0), 0.0);
 }
 
 fn decode(path: &std::path::Path) -> (u32, u32, Vec<u8>) {

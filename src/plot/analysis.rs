@@ -141,17 +141,39 @@ pub fn unwrap_periodic(x: &[f64], period: f64) -> Vec<f64> {
     out
 }
 
+/// A straight-line fit to a gliding defect's unwrapped position.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GlideFit {
+    /// t-span of one pass through the box: box_len / |velocity|.
+    pub period: f64,
+    pub fit: LineFit,
+    /// RMS distance of the unwrapped positions from the line, in units of box_len: small
+    /// for steady glide (site-by-site steps give ~0.3 / N_sites), large for a core that
+    /// sticks and then jumps.
+    pub rms: f64,
+}
+
 /// Orowan period from a wrapped position x(t) of a defect gliding through a periodic box
-/// of length `box_len` (a sawtooth): unwrap, fit x = x0 + v t, period = box_len / |v|
-/// (the t-span of one pass). Returns (period, fit). Needs the samples to be closer than
-/// half a pass apart in x.
-pub fn orowan_period(t: &[f64], x_wrapped: &[f64], box_len: f64) -> Option<(f64, LineFit)> {
+/// of length `box_len` (a sawtooth): unwrap, fit x = x0 + v t, period = box_len / |v|.
+/// Needs the samples to be closer than half a pass apart in x.
+pub fn orowan_period(t: &[f64], x_wrapped: &[f64], box_len: f64) -> Option<GlideFit> {
     let xu = unwrap_periodic(x_wrapped, box_len);
     let fit = fit_line(t, &xu)?;
-    if fit.b == 0.0 || !fit.b.is_finite() {
+    if fit.b == 0.0 || !fit.b.is_finite() || box_len <= 0.0 {
         return None;
     }
-    Some((box_len / fit.b.abs(), fit))
+    let res: Vec<f64> = t
+        .iter()
+        .zip(&xu)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(&a, &b)| (b - fit.a - fit.b * a).powi(2))
+        .collect();
+    let rms = (res.iter().sum::<f64>() / res.len().max(1) as f64).sqrt() / box_len;
+    Some(GlideFit {
+        period: box_len / fit.b.abs(),
+        fit,
+        rms,
+    })
 }
 
 /// Mean period of an oscillating signal from its upward crossings of its own mean
@@ -208,4 +230,18 @@ pub fn periodic_centre(x: &[f64], box_len: f64) -> Option<f64> {
         return None;
     }
     Some(s.atan2(c).rem_euclid(std::f64::consts::TAU) / k)
+}
+
+/// How tightly points cluster on a periodic line: |mean of exp(2 pi i x / box_len)|, 1 for
+/// a single point, sin(pi f) / (pi f) for points spread evenly over a fraction f of the
+/// box, 0 for an even spread over the whole box (or no points).
+pub fn periodic_concentration(x: &[f64], box_len: f64) -> f64 {
+    if x.is_empty() || box_len <= 0.0 {
+        return 0.0;
+    }
+    let k = std::f64::consts::TAU / box_len;
+    let (s, c) = x.iter().fold((0.0, 0.0), |(s, c), &v| {
+        (s + (k * v).sin(), c + (k * v).cos())
+    });
+    s.hypot(c) / x.len() as f64
 }

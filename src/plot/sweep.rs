@@ -5,7 +5,8 @@
 //! run's log.lammps and, for sweep runs, dump.dislocation (id type x y c_zc).
 
 use super::analysis::{
-    fit_line, orowan_period, oscillation_period, periodic_centre, pick_yield, LineFit, YieldRule,
+    fit_line, orowan_period, oscillation_period, periodic_centre, periodic_concentration,
+    pick_yield, LineFit, YieldRule,
 };
 use super::chart::{draw_chart, ramp, Canvas, Chart, Mark, Series};
 use super::snapshot::{draw_snapshot, Coloring, Snapshot, MATCH_COLOR, OTHER_COLOR};
@@ -23,6 +24,11 @@ const ALPHA: f64 = 0.95;
 /// The paper's fit (Fig. 4): sigma_Y / E = 9.8e-6 + 1.5e-2 mu_p.
 const PAPER_A: f64 = 9.8e-6;
 const PAPER_B: f64 = 1.5e-2;
+/// Largest RMS deviation (in units of L) of the core from steady glide for its Orowan
+/// period to be reported.
+const GLIDE_RMS_MAX: f64 = 0.1;
+/// Smallest concentration of the interface row's Z != 6 atoms for them to count as one core.
+const CORE_CONCENTRATION_MIN: f64 = 0.6;
 
 #[derive(Clone, Debug)]
 struct RunInfo {
@@ -199,8 +205,15 @@ fn read_interface(
             }
         }
         out.t.push(t);
-        out.core_x
-            .push(periodic_centre(&defect_x, g.l).unwrap_or(f64::NAN));
+        // one compact core: the Z != 6 atoms of the row span less than ~55 % of the box
+        // (concentration sin(pi f)/(pi f) >= 0.6); a stalled or broken interface has
+        // Z != 6 atoms spread over most of it
+        let core = if periodic_concentration(&defect_x, g.l) >= CORE_CONCENTRATION_MIN {
+            periodic_centre(&defect_x, g.l)
+        } else {
+            None
+        };
+        out.core_x.push(core.unwrap_or(f64::NAN));
     }
     Ok((out, frames))
 }
@@ -260,9 +273,8 @@ fn analyse(r: &RunInfo, modulus: f64, rule: YieldRule) -> Result<RunResult, Stri
             .and_then(|(_, gy)| res.curves.gamma.iter().position(|&x| x >= gy))
             .unwrap_or(0);
         let (ts, ys) = (&t[from..], &res.curves.sxy[from..]);
-        // a single gliding core (and its sigma_xy oscillation) exists only while the
-        // crystal is intact
-        if let Some(fit) = fit_line(ts, ys).filter(|_| intact) {
+        // an irregular (stick-slip, broken-crystal) signal is rejected by the estimator
+        if let Some(fit) = fit_line(ts, ys) {
             let det: Vec<f64> = ts
                 .iter()
                 .zip(ys)
@@ -284,10 +296,16 @@ fn analyse(r: &RunInfo, modulus: f64, rule: YieldRule) -> Result<RunResult, Stri
                 .copied()
                 .filter(|&i| iface.core_x[i].is_finite())
                 .collect();
-            if intact && ok.len() >= 3 && ok.len() * 10 >= after.len() * 9 {
+            // steady glide: one compact core in 90 % of the frames, staying within
+            // 10 % of L of a straight line (a core that sticks and jumps does not)
+            if ok.len() >= 3 && ok.len() * 10 >= after.len() * 9 {
                 let t: Vec<f64> = ok.iter().map(|&i| iface.t[i]).collect();
                 let x: Vec<f64> = ok.iter().map(|&i| iface.core_x[i]).collect();
-                res.orowan_dump = orowan_period(&t, &x, g.l).map(|p| p.0);
+                // and it must glide at least half the box over the fitted frames
+                let span = t.last().copied().unwrap_or(0.0) - t.first().copied().unwrap_or(0.0);
+                res.orowan_dump = orowan_period(&t, &x, g.l)
+                    .filter(|f| f.rms < GLIDE_RMS_MAX && span >= 0.5 * f.period)
+                    .map(|f| f.period);
             }
             res.interface = Some(iface);
             res.last_frame = frames.into_iter().last();
@@ -429,7 +447,7 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
         "paper: sigma_Y/E = {PAPER_A:.1e} + {PAPER_B:.1e} mu_p"
     );
     for r in &disl {
-        if r.intact {
+        if r.orowan_dump.is_some() || r.orowan_sxy.is_some() {
             let nx = r.info.nx as f64;
             let _ = writeln!(
                 summary,
