@@ -48,7 +48,8 @@ fn write_log(dir: &Path, peak: f64) {
 }
 
 /// Core (the one Z = 5 atom of the upper interface row) at x = L t / period, t = gamma H / a.
-fn write_dump(dir: &Path, period: f64) {
+/// With `spread`, every other atom of the row also has Z = 4 (a broken interface).
+fn write_dump(dir: &Path, period: f64, spread: bool) {
     let l = NX as f64 * a();
     let mut t = String::new();
     for step in (1000..=251000).step_by(1000) {
@@ -66,7 +67,13 @@ fn write_dump(dir: &Path, period: f64) {
         for i in 0..NX + 1 {
             let x = (i as f64 + 0.5) * up;
             let d = (x - core).rem_euclid(l).min((core - x).rem_euclid(l));
-            let z = if d < 0.5 * up { 5 } else { 6 };
+            let z = if d < 0.5 * up {
+                5
+            } else if spread && i % 2 == 0 {
+                4
+            } else {
+                6
+            };
             let _ = writeln!(t, "{} 1 {x} {} {z}", 3 + i, 2.0 * row_h());
         }
     }
@@ -87,7 +94,16 @@ fn sweep_finds_the_constructed_yield_points_fit_and_orowan_period() {
             "{name}\tsweep\tdislocation\t{mu}\t{RATE}\t{NX}\t{NY}\t1.5"
         );
     }
-    write_dump(&runs.path().join("d0"), 0.1);
+    write_dump(&runs.path().join("d0"), 0.1, false);
+    // a run whose interface has Z != 6 atoms all along it: no single core, no period
+    let broken = runs.path().join("d3");
+    std::fs::create_dir(&broken).unwrap();
+    write_log(&broken, 3000.0);
+    write_dump(&broken, 0.1, true);
+    let _ = writeln!(
+        index,
+        "d3\tsweep\tdislocation\t0.3\t{RATE}\t{NX}\t{NY}\t1.5"
+    );
     std::fs::write(runs.path().join("runs.tsv"), index).unwrap();
     let code = plot_main(&[
         "--sweep".into(),
@@ -102,7 +118,9 @@ fn sweep_finds_the_constructed_yield_points_fit_and_orowan_period() {
         .skip(1)
         .map(|l| l.split(',').collect())
         .collect();
-    assert_eq!(rows.len(), 2);
+    assert_eq!(rows.len(), 3);
+    assert_eq!(rows[2][0], "0.3");
+    assert_eq!(rows[2][10], "nan", "broken interface: {:?}", rows[2]);
     let num = |s: &str| s.parse::<f64>().unwrap();
     // sigma_Y / E with E = 1e6 Pa: the last row before the kink at gamma 2e-3 (rows are
     // 4.45e-5 apart in gamma, so none falls on the kink)
