@@ -341,15 +341,22 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
     if let Some(v) = a.number("--gamma-skip")? {
         rule.gamma_skip = v;
     }
-    if let Some(v) = a.number("--window")? {
-        rule.window = v;
-    }
+    let window = a.number("--window")?;
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let index = read_index(&runs)?;
     let mut results = Vec::new();
+    let mut windows = Vec::new();
     for r in &index {
-        results.push(analyse(r, modulus, rule)?);
+        // the window must stay under half the Peierls oscillation period of sigma_xy,
+        // alpha d / (H (N_x + 1)) in gamma, which shrinks with the box
+        let g = geometry(r);
+        let w = window.unwrap_or_else(|| rule.window.min(0.4 * g.a / (g.h * (r.nx as f64 + 1.0))));
+        windows.push(w);
+        results.push(analyse(r, modulus, YieldRule { window: w, ..rule })?);
     }
+    windows.sort_by(f64::total_cmp);
+    windows.dedup();
+    let windows: Vec<String> = windows.iter().map(|w| format!("{w:.3e}")).collect();
     let sweep = |crystal: &str| -> Vec<&RunResult> {
         let mut v: Vec<&RunResult> = results
             .iter()
@@ -427,8 +434,9 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
     }
     let _ = writeln!(
         summary,
-        "sigma_Y rule: first row with gamma >= {:e} and sigma_xy > 0 that is the strict maximum of sigma_xy over gamma +- {:e}",
-        rule.gamma_skip, rule.window
+        "sigma_Y rule: first row with gamma >= {:e} and sigma_xy > 0 that is the strict maximum of sigma_xy over gamma +- window, window = {} (min(1e-3, 0.4 alpha d / (H (N_x + 1))) unless --window)",
+        rule.gamma_skip,
+        windows.join(", ")
     );
     match fit {
         Some(f) => {
