@@ -17,10 +17,11 @@ pub struct YieldRule {
 }
 
 impl Default for YieldRule {
-    /// gamma_skip 2e-4: the start-up elastic wave crosses the reduced box in ~1e-3 s, i.e.
-    /// gamma ~ 1e-4 at rate 0.05 /s. window 1e-3: under half the Peierls oscillation
-    /// period of sigma_xy (alpha d / (H (N_x + 1)) = 3.5e-3 at N_x 24, N_y 12, 2.1e-3 at
-    /// N_x 32, N_y 16), so the first glide peak is not swallowed by the next one.
+    /// gamma_skip 2e-4: the start-up elastic wave crosses the reduced box in ~1e-3 s
+    /// (estimate), i.e. gamma ~ 1e-4 at rate 0.05 /s. window 1e-3: under half the Peierls
+    /// oscillation period of sigma_xy (alpha d / (H (N_x + 1)) = 3.5e-3 at N_x 24, N_y 12),
+    /// so the first glide peak is not swallowed by the next one; `plot --sweep` narrows it
+    /// to 0.4 alpha d / (H (N_x + 1)) for larger boxes.
     fn default() -> Self {
         YieldRule {
             gamma_skip: 2e-4,
