@@ -69,6 +69,8 @@ Usage: lmp-rs [flags]            run a LAMMPS deck (standard input when -in is a
                                  with the same results
        lmp-rs verify -in FILE [-var ...] [--lmp PATH] [--np N] [--rtol R] [--column-scaled]
                                  run lmp-rs and LAMMPS on the deck and diff their logs and dumps
+       lmp-rs plot LOG --x COL --y COL[,COL] [--logy] -o OUT.png    thermo columns as a figure
+       lmp-rs render DUMP --color COL [--frame STEP|last] -o OUT.png  2-D snapshot of a dump
        lmp-rs diff A B [--rtol R] [--atol A] [--cols c1,c2] [--json]
                                  compare two logs or two dumps (exit 0 agree, 1 differ, 2 error)
 
@@ -198,6 +200,8 @@ pub fn run(args: Vec<String>) -> i32 {
         Some("diff") => diff(&args[1..]),
         Some("emit") => emit(&args[1..]),
         Some("verify") => verify(&args[1..]),
+        Some("plot") => crate::plot::plot_main(&args[1..]),
+        Some("render") => crate::plot::render_main(&args[1..]),
         Some("styles") => {
             let markdown = args.iter().any(|a| a == "--markdown");
             print!("{}", crate::registry::render(markdown));
