@@ -1,5 +1,5 @@
 //! `compute` styles on the setup/output side: temp, ke, erotate/sphere, pressure, pe,
-//! stress/atom, contact/atom, property/atom and reduce. They are evaluated on demand at
+//! stress/atom, contact/atom, property/atom, reduce and pair/local. They are evaluated on demand at
 //! output time, in LAMMPS's summation order (serial, local atom order).
 
 use super::args::{err_at, illegal, split_reference};
@@ -33,6 +33,21 @@ pub enum ReduceInput {
     Variable(String),
 }
 
+/// One value of `compute pair/local` (compute_pair_local.cpp keywords).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PairValue {
+    Dist,
+    Eng,
+    Force,
+    /// `fx fy fz`: component 0..2.
+    F(usize),
+    /// `pN`: 0-based index into the pair's single() extra values.
+    P(usize),
+}
+
+/// Extra values pair granular's single() provides (LAMMPS `single_extra`).
+const PAIR_GRANULAR_EXTRA: usize = 12;
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum ComputeStyle {
     Temp,
@@ -60,6 +75,11 @@ pub enum ComputeStyle {
         mode: ReduceMode,
         inputs: Vec<ReduceInput>,
     },
+    /// `pair/local values... [cutoff type|radius]`: one row per neighbour pair.
+    PairLocal {
+        values: Vec<PairValue>,
+        cutoff_radius: bool,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -85,6 +105,8 @@ pub struct ComputeCache {
     pub vector: Option<(i64, Vec<f64>)>,
     /// (step, column, values).
     pub peratom: Vec<(i64, usize, Vec<f64>)>,
+    /// (step, rows) of a local compute.
+    pub local: Option<(i64, std::rc::Rc<Vec<Vec<f64>>>)>,
 }
 
 impl Compute {
@@ -119,6 +141,15 @@ impl Compute {
             ComputeStyle::ContactAtom => Some(0),
             ComputeStyle::PropertyAtom(f) if f.len() == 1 => Some(0),
             ComputeStyle::PropertyAtom(f) => Some(f.len()),
+            _ => None,
+        }
+    }
+
+    /// `Some(0)` local vector, `Some(n)` local array with n columns, `None` no local data.
+    pub fn local_cols(&self) -> Option<usize> {
+        match &self.style {
+            ComputeStyle::PairLocal { values, .. } if values.len() == 1 => Some(0),
+            ComputeStyle::PairLocal { values, .. } => Some(values.len()),
             _ => None,
         }
     }
@@ -174,10 +205,10 @@ const SUPPORTED: &[&str] = &[
     "contact/atom",
     "property/atom",
     "reduce",
+    "pair/local",
 ];
 
 const KNOWN_UNSUPPORTED: &[&str] = &[
-    "pair/local",
     "coord/atom",
     "ke/atom",
     "erotate/sphere/atom",
@@ -360,6 +391,7 @@ impl Engine {
                 ComputeStyle::PropertyAtom(fields)
             }
             "reduce" => self.parse_reduce(cmd, args, style_w)?,
+            "pair/local" => parse_pair_local(cmd, args, style_w)?,
             "temp/sphere" => {
                 self.require_sphere(style_w, "Compute temp/sphere requires atom style sphere")?;
                 let mut rotate_only = false;
@@ -561,8 +593,8 @@ impl Engine {
                 let nmax = if global && c.vector_len() > 0 {
                     c.vector_len()
                 } else {
-                    match c.peratom_cols() {
-                        Some(n) if n > 0 => n,
+                    match (c.peratom_cols(), c.local_cols()) {
+                        (Some(n), _) | (None, Some(n)) if n > 0 => n,
                         _ => return None,
                     }
                 };
@@ -1185,5 +1217,147 @@ impl Engine {
             one /= count as f64;
         }
         Ok(one)
+    }
+}
+
+/// `compute ID g pair/local values... [cutoff type|radius]` (values end at the first
+/// word that is not one; only the cutoff keyword may follow).
+fn parse_pair_local(
+    cmd: &Command,
+    args: &[Word],
+    style_w: &Word,
+) -> Result<ComputeStyle, Diagnostic> {
+    if args.is_empty() {
+        return Err(illegal(cmd, style_w, "missing values"));
+    }
+    let mut values = Vec::new();
+    let mut k = 0;
+    while let Some(w) = args.get(k) {
+        let v = match w.text.as_str() {
+            "dist" => PairValue::Dist,
+            "eng" => PairValue::Eng,
+            "force" => PairValue::Force,
+            "fx" => PairValue::F(0),
+            "fy" => PairValue::F(1),
+            "fz" => PairValue::F(2),
+            t if t.starts_with('p') && t != "p" => {
+                let n = t[1..]
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|&n| n > 0)
+                    .ok_or_else(|| err_at(w, "Invalid keyword in compute pair/local command"))?;
+                PairValue::P(n - 1)
+            }
+            _ => break,
+        };
+        values.push(v);
+        k += 1;
+    }
+    if values.is_empty() {
+        return Err(illegal(
+            cmd,
+            &args[0],
+            &format!("'{}' is not a pair/local value", args[0].text),
+        ));
+    }
+    let mut cutoff_radius = false;
+    while let Some(w) = args.get(k) {
+        if w.text != "cutoff" {
+            return Err(illegal(cmd, w, &format!("unknown keyword '{}'", w.text)));
+        }
+        let v = cmd.arg(3 + k + 1, "type or radius")?;
+        cutoff_radius = match v.text.as_str() {
+            "type" => false,
+            "radius" => true,
+            _ => return Err(illegal(cmd, v, "cutoff must be type or radius")),
+        };
+        k += 2;
+    }
+    Ok(ComputeStyle::PairLocal {
+        values,
+        cutoff_radius,
+    })
+}
+
+impl Engine {
+    /// Run init checks of the local computes (ComputePairLocal::init).
+    pub(crate) fn check_local_computes(&self) -> Result<(), String> {
+        let pair = self.physics.neighbor_info(&self.world).pair_style;
+        for c in &self.computes {
+            let ComputeStyle::PairLocal { values, .. } = &c.style else {
+                continue;
+            };
+            let Some(style) = pair.as_deref() else {
+                // LAMMPS needs no pair for `dist` alone, but lmp-rs's list comes from it
+                return Err(if values.iter().all(|v| *v == PairValue::Dist) {
+                    "compute pair/local without a pair style is not supported by lmp-rs yet".into()
+                } else {
+                    "No pair style is defined for compute pair/local".into()
+                });
+            };
+            if style != "granular" {
+                return Err(format!(
+                    "compute pair/local with pair_style {style} is not supported by lmp-rs yet"
+                ));
+            }
+            if values
+                .iter()
+                .any(|v| matches!(v, PairValue::P(n) if *n >= PAIR_GRANULAR_EXTRA))
+            {
+                return Err(
+                    "Pair style does not have extra field requested by compute pair/local".into(),
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// Rows of local compute `idx` at the current step (cached per step), each with one
+    /// value per column of the compute.
+    pub(crate) fn compute_local(
+        &mut self,
+        idx: usize,
+    ) -> Result<std::rc::Rc<Vec<Vec<f64>>>, String> {
+        let step = self.world.ntimestep;
+        let c = self.computes.get(idx).ok_or("invalid compute")?;
+        if let Some((s, rows)) = &c.cache.local {
+            if *s == step {
+                return Ok(rows.clone());
+            }
+        }
+        let ComputeStyle::PairLocal {
+            values,
+            cutoff_radius,
+        } = c.style.clone()
+        else {
+            return Err(format!("Compute {} does not compute local info", c.id));
+        };
+        let bit = self.group_bit_of(&c.group.clone())?;
+        let pairs = self
+            .physics
+            .pair_local(&self.world, bit, cutoff_radius)
+            .map_err(|d| d.message)?;
+        let rows: Vec<Vec<f64>> = pairs
+            .iter()
+            .map(|r| {
+                values
+                    .iter()
+                    .map(|v| match *v {
+                        PairValue::Dist => r.dist,
+                        // pair styles lmp-rs implements (granular) tally no energy
+                        PairValue::Eng => 0.0,
+                        PairValue::Force => r.force,
+                        PairValue::F(k) => r.fxyz[k],
+                        PairValue::P(k) => r.p.get(k).copied().unwrap_or(0.0),
+                    })
+                    .collect()
+            })
+            .collect();
+        let rows = std::rc::Rc::new(rows);
+        if let Some(cm) = self.computes.get_mut(idx) {
+            cm.invoked = Some(step);
+            cm.cache.local = Some((step, rows.clone()));
+        }
+        Ok(rows)
     }
 }

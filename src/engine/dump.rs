@@ -1,6 +1,7 @@
-//! `dump ID group custom|atom N file cols...`, `dump_modify`, `undump`, `write_dump`.
-//! Text layout as dump_custom.cpp / dump_atom.cpp write it: the ITEM header, bounds with
-//! `%-1.16e`, ints `%d` and doubles `%g` separated by single spaces.
+//! `dump ID group custom|atom|local N file cols...`, `dump_modify`, `undump`,
+//! `write_dump`. Text layout as dump_custom.cpp / dump_atom.cpp / dump_local.cpp write
+//! it: the ITEM header, bounds with `%-1.16e`, ints `%d` and doubles `%g` separated by
+//! single spaces (dump local also ends its column list and every row with a space).
 
 use std::io::Write;
 
@@ -20,11 +21,15 @@ pub enum DumpColumn {
     /// Per-atom compute, column 0 = its vector.
     Compute(String, usize),
     Variable(String),
+    /// Dump local: a local compute, column 0 = its vector.
+    Local(String, usize),
+    /// Dump local `index`: the row number, from 1.
+    Index,
 }
 
 impl DumpColumn {
     fn is_int(&self) -> bool {
-        matches!(self, DumpColumn::Atom(f) if f.is_int())
+        matches!(self, DumpColumn::Atom(f) if f.is_int()) || *self == DumpColumn::Index
     }
 }
 
@@ -43,6 +48,10 @@ pub struct Dump {
     pub format_column: Vec<Option<String>>,
     pub last_dump: Option<i64>,
     pub file: Option<std::io::BufWriter<std::fs::File>>,
+    /// `dump local`: rows are local-compute entries, not atoms.
+    pub local: bool,
+    /// Dump local's `ITEM: NUMBER OF <label>` / `ITEM: <label> ...` (`dump_modify label`).
+    pub label: String,
 }
 
 impl std::fmt::Debug for Dump {
@@ -85,7 +94,7 @@ impl Dump {
         self.columns
             .iter()
             .filter_map(|c| match c {
-                DumpColumn::Compute(id, _) => Some(id.clone()),
+                DumpColumn::Compute(id, _) | DumpColumn::Local(id, _) => Some(id.clone()),
                 _ => None,
             })
             .collect()
@@ -177,7 +186,26 @@ impl Engine {
                     .join(" ");
                 (cols, header)
             }
-            "xyz" | "local" | "cfg" | "image" | "movie" | "netcdf" | "h5md" | "yaml" | "grid" => {
+            "local" => {
+                if cmd.args.len() < 6 {
+                    return Err(err_at(file_w, "No dump local arguments specified"));
+                }
+                let words = self.expand_wildcards(&cmd.args[5..], false)?;
+                let mut cols = Vec::new();
+                for w in &words {
+                    cols.push(self.parse_local_column(w)?);
+                }
+                if !cols.iter().any(|c| matches!(c, DumpColumn::Local(..))) {
+                    return Err(err_at(
+                        &cmd.args[5],
+                        "Dump local attributes contain no compute or fix",
+                    ));
+                }
+                // dump_local.cpp keeps a space after every column name
+                let header = words.iter().map(|w| format!("{} ", w.text)).collect();
+                (cols, header)
+            }
+            "xyz" | "cfg" | "image" | "movie" | "netcdf" | "h5md" | "yaml" | "grid" => {
                 return Err(err_at(
                     style,
                     format!("Dump style {} is not supported by lmp-rs yet", style.text),
@@ -212,8 +240,50 @@ impl Engine {
             format_column: vec![None; n],
             last_dump: None,
             file,
+            local: style.text == "local",
+            label: "ENTRIES".into(),
         });
         Ok(())
+    }
+
+    /// A dump local column: `index`, `c_ID` or `c_ID[i]` of a local compute.
+    fn parse_local_column(&self, w: &Word) -> Result<DumpColumn, Diagnostic> {
+        if w.text == "index" {
+            return Ok(DumpColumn::Index);
+        }
+        match split_reference(&w.text) {
+            Some(('c', id, idx)) => {
+                let idx = idx.map_err(|_| err_at(w, "Invalid attribute in dump local command"))?;
+                let ci = self
+                    .find_compute(id)
+                    .ok_or_else(|| err_at(w, "Could not find dump local compute ID"))?;
+                match (self.computes[ci].local_cols(), idx) {
+                    (None, _) => Err(err_at(w, "Dump local compute does not compute local info")),
+                    (Some(n), 0) if n > 0 => Err(err_at(
+                        w,
+                        "Dump local compute does not calculate local vector",
+                    )),
+                    (Some(0), i) if i > 0 => Err(err_at(
+                        w,
+                        "Dump local compute does not calculate local array",
+                    )),
+                    (Some(n), i) if i > n => Err(err_at(
+                        w,
+                        "Dump local compute vector is accessed out-of-range",
+                    )),
+                    (Some(_), i) => Ok(DumpColumn::Local(id.into(), i)),
+                }
+            }
+            Some(('f', id, _)) => Err(err_at(
+                w,
+                if self.physics.has_fix(id) {
+                    "Dump local fix columns are not supported by lmp-rs yet"
+                } else {
+                    "Could not find dump local fix ID"
+                },
+            )),
+            _ => Err(err_at(w, "Invalid attribute in dump local command")),
+        }
     }
 
     fn parse_dump_column(&self, w: &Word, vars: &Variables) -> Result<DumpColumn, Diagnostic> {
@@ -223,36 +293,42 @@ impl Engine {
         match split_reference(&w.text) {
             Some(('c', id, idx)) => {
                 let idx = idx.map_err(|_| err_at(w, "Invalid attribute in dump custom command"))?;
-                let ci = self
-                    .find_compute(id)
-                    .ok_or_else(|| err_at(w, "Could not find dump custom compute ID"))?;
+                let ci = self.find_compute(id).ok_or_else(|| {
+                    err_at(w, format!("Could not find dump custom compute ID: {id}"))
+                })?;
                 match (self.computes[ci].peratom_cols(), idx) {
                     (None, _) => Err(err_at(
                         w,
-                        "Dump custom compute does not compute per-atom info",
+                        format!("Dump custom compute {id} does not compute per-atom info"),
                     )),
                     (Some(0), 0) => Ok(DumpColumn::Compute(id.into(), 0)),
                     (Some(0), _) => Err(err_at(
                         w,
-                        "Dump custom compute does not calculate per-atom array",
+                        format!("Dump custom compute {id} does not calculate per-atom array"),
                     )),
                     (Some(_), 0) => Err(err_at(
                         w,
-                        "Dump custom compute does not calculate per-atom vector",
+                        format!("Dump custom compute {id} does not calculate per-atom vector"),
                     )),
                     (Some(n), i) if i > n => Err(err_at(
                         w,
-                        "Dump custom compute vector is accessed out-of-range",
+                        format!("Dump custom compute {id} vector is accessed out-of-range"),
                     )),
                     (Some(_), i) => Ok(DumpColumn::Compute(id.into(), i)),
                 }
             }
             Some(('v', name, Ok(0))) => {
                 if !vars.exists(name) {
-                    return Err(err_at(w, "Could not find dump custom variable name"));
+                    return Err(err_at(
+                        w,
+                        format!("Could not find dump custom variable name {name}"),
+                    ));
                 }
                 if !vars.is_atom_style(name) {
-                    return Err(err_at(w, "Dump custom variable is not atom-style variable"));
+                    return Err(err_at(
+                        w,
+                        format!("Dump custom variable {name} is not atom-style variable"),
+                    ));
                 }
                 Ok(DumpColumn::Variable(name.into()))
             }
@@ -298,6 +374,9 @@ impl Engine {
             match kw.text.as_str() {
                 "sort" => {
                     let v = cmd.arg(i + 1, "sort value")?;
+                    if self.dumps[di].local && v.text == "id" {
+                        return Err(err_at(v, "Dump local cannot sort by atom ID"));
+                    }
                     self.dumps[di].sort_id = match v.text.as_str() {
                         "off" => false,
                         "id" => true,
@@ -317,6 +396,11 @@ impl Engine {
                         return Err(illegal(cmd, v, "every must be > 0"));
                     }
                     self.dumps[di].every = n;
+                    i += 2;
+                }
+                "label" if self.dumps[di].local => {
+                    let v = cmd.arg(i + 1, "label")?;
+                    self.dumps[di].label = v.text.clone();
                     i += 2;
                 }
                 "first" => {
@@ -419,6 +503,9 @@ impl Engine {
 
     /// The text of one dump snapshot.
     pub(crate) fn dump_text(&mut self, di: usize, vars: &mut Variables) -> Result<String, String> {
+        if self.dumps.get(di).map(|d| d.local) == Some(true) {
+            return self.dump_local_text(di);
+        }
         let (group, columns, sort_id, header) = {
             let d = self.dumps.get(di).ok_or("invalid dump")?;
             (
@@ -465,24 +552,7 @@ impl Engine {
         s.push_str(&format!("{}\n", self.world.ntimestep));
         s.push_str("ITEM: NUMBER OF ATOMS\n");
         s.push_str(&format!("{}\n", rows.len()));
-        let mut bstr = String::new();
-        for axis in 0..3 {
-            if axis > 0 {
-                bstr.push(' ');
-            }
-            bstr.push(domain.boundary[axis][0].letter());
-            bstr.push(domain.boundary[axis][1].letter());
-        }
-        s.push_str(&format!("ITEM: BOX BOUNDS {bstr}\n"));
-        for axis in 0..3 {
-            s.push_str(&c_format(
-                "%-1.16e %-1.16e\n",
-                &[
-                    FmtArg::Float(domain.lo[axis]),
-                    FmtArg::Float(domain.hi[axis]),
-                ],
-            )?);
-        }
+        s.push_str(&box_bounds(&domain)?);
         s.push_str(&format!("ITEM: ATOMS {header}\n"));
         let d = self.dumps.get(di).ok_or("invalid dump")?;
         let formats: Vec<String> = (0..columns.len()).map(|j| d.format_of(j)).collect();
@@ -512,6 +582,67 @@ impl Engine {
         Ok(s)
     }
 
+    /// One dump local snapshot: every column's local compute is evaluated (once per
+    /// compute) and all must have the same number of rows.
+    fn dump_local_text(&mut self, di: usize) -> Result<String, String> {
+        let (columns, header, label) = {
+            let d = self.dumps.get(di).ok_or("invalid dump")?;
+            (d.columns.clone(), d.header.clone(), d.label.clone())
+        };
+        let domain = self
+            .world
+            .domain
+            .clone()
+            .ok_or("Dump before simulation box is defined")?;
+        let mut tables = Vec::with_capacity(columns.len());
+        let mut nrows: Option<usize> = None;
+        for c in &columns {
+            let DumpColumn::Local(id, _) = c else {
+                tables.push(None);
+                continue;
+            };
+            let ci = self
+                .find_compute(id)
+                .ok_or_else(|| format!("Could not find dump local compute ID {id}"))?;
+            let current = self.computes[ci].invoked == Some(self.world.ntimestep);
+            if !self.in_run && !self.dry_run && !current {
+                return Err("Compute used in dump between runs is not current".into());
+            }
+            let rows = self.compute_local(ci)?;
+            if nrows.is_some_and(|n| n != rows.len()) {
+                return Err("Dump local count is not consistent across input fields".into());
+            }
+            nrows = Some(rows.len());
+            tables.push(Some(rows));
+        }
+        let n = nrows.unwrap_or(0);
+        let mut s = String::new();
+        s.push_str("ITEM: TIMESTEP\n");
+        s.push_str(&format!("{}\n", self.world.ntimestep));
+        s.push_str(&format!("ITEM: NUMBER OF {label}\n{n}\n"));
+        s.push_str(&box_bounds(&domain)?);
+        s.push_str(&format!("ITEM: {label} {header}\n"));
+        let d = self.dumps.get(di).ok_or("invalid dump")?;
+        let formats: Vec<String> = (0..columns.len()).map(|j| d.format_of(j)).collect();
+        for row in 0..n {
+            for (j, c) in columns.iter().enumerate() {
+                let arg = match c {
+                    DumpColumn::Index => FmtArg::Int(row as i64 + 1),
+                    DumpColumn::Local(_, col) => {
+                        let table = tables[j].as_ref().ok_or("invalid dump column")?;
+                        let k = col.saturating_sub(1);
+                        FmtArg::Float(table[row].get(k).copied().unwrap_or(0.0))
+                    }
+                    _ => return Err("invalid dump local column".into()),
+                };
+                s.push_str(&c_format(&formats[j], &[arg])?);
+                s.push(' ');
+            }
+            s.push('\n');
+        }
+        Ok(s)
+    }
+
     pub(crate) fn flush_dumps(&mut self) {
         for d in &mut self.dumps {
             if let Some(f) = d.file.as_mut() {
@@ -519,6 +650,29 @@ impl Engine {
             }
         }
     }
+}
+
+/// `ITEM: BOX BOUNDS` and the three bounds lines (orthogonal boxes).
+fn box_bounds(domain: &super::system::Domain) -> Result<String, String> {
+    let mut bstr = String::new();
+    for axis in 0..3 {
+        if axis > 0 {
+            bstr.push(' ');
+        }
+        bstr.push(domain.boundary[axis][0].letter());
+        bstr.push(domain.boundary[axis][1].letter());
+    }
+    let mut s = format!("ITEM: BOX BOUNDS {bstr}\n");
+    for axis in 0..3 {
+        s.push_str(&c_format(
+            "%-1.16e %-1.16e\n",
+            &[
+                FmtArg::Float(domain.lo[axis]),
+                FmtArg::Float(domain.hi[axis]),
+            ],
+        )?);
+    }
+    Ok(s)
 }
 
 fn check_dump_format(w: &Word, spec: &str, is_int: bool) -> Result<(), Diagnostic> {

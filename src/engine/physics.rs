@@ -445,6 +445,15 @@ impl Physics {
         self.fixes.iter().any(|f| f.id == id)
     }
 
+    /// Style name of a fix (e.g. `setforce`), for the output side's LAMMPS flags
+    /// (extensive or intensive values).
+    pub fn fix_style(&self, id: &str) -> Option<&str> {
+        self.fixes
+            .iter()
+            .find(|f| f.id == id)
+            .map(|f| f.style.as_str())
+    }
+
     /// `f_ID[i]` (1-based) of a fix with a global vector (setforce, freeze: the force on
     /// the group before it was reset).
     pub fn fix_vector(&self, id: &str, i: usize) -> Option<f64> {

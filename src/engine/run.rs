@@ -215,6 +215,8 @@ impl Engine {
             // is integrated and no output is written
             if pre || !self.first_run_done {
                 self.init_computes();
+                self.check_local_computes()
+                    .map_err(|e| err_at(&cmd.name, e))?;
                 let flags = self.setup_flags();
                 self.physics
                     .setup(&mut self.world, flags)
@@ -240,6 +242,8 @@ impl Engine {
                     fmt_shortest(self.world.dt)
                 ));
                 self.init_computes();
+                self.check_local_computes()
+                    .map_err(|e| err_at(&cmd.name, e))?;
                 let flags = self.setup_flags();
                 self.physics
                     .setup(&mut self.world, flags)

@@ -274,7 +274,8 @@ pub fn diff_logs(
     acc.finish("log", problems)
 }
 
-/// Compare dumps: frames matched by timestep, atoms by `id`, columns by name.
+/// Compare dumps: frames matched by timestep, atoms by `id`, columns by name. Dumps
+/// without an `id` column in either file (dump local) have their rows matched in order.
 pub fn diff_dumps(a: &[Frame], b: &[Frame], tol: Tolerance, cols: Option<&[String]>) -> DiffReport {
     let mut acc = Acc::new(tol);
     let mut problems = Vec::new();
@@ -287,18 +288,22 @@ pub fn diff_dumps(a: &[Frame], b: &[Frame], tol: Tolerance, cols: Option<&[Strin
             problems.push(format!("timestep {} only in the first dump", fa.timestep));
             continue;
         };
-        let (Some(ida), Some(idb)) = (fa.column("id"), fb.column("id")) else {
-            problems.push("dumps need an id column to match atoms".into());
-            break;
+        let ids = match (fa.column("id"), fb.column("id")) {
+            (Some(ida), Some(idb)) => Some((ida, idb)),
+            (None, None) => None,
+            _ => {
+                problems.push("dumps need an id column to match atoms".into());
+                break;
+            }
         };
         let names: Vec<&String> = match cols {
             Some(c) => c.iter().collect(),
             None => fa.columns.iter().filter(|c| c.as_str() != "id").collect(),
         };
-        let rows_b: BTreeMap<i64, &Vec<f64>> = fb.rows.iter().map(|r| (r[idb] as i64, r)).collect();
         if fa.rows.len() != fb.rows.len() {
+            let what = if ids.is_some() { "atoms" } else { "rows" };
             problems.push(format!(
-                "timestep {}: {} atoms against {}",
+                "timestep {}: {} {what} against {}",
                 fa.timestep,
                 fa.rows.len(),
                 fb.rows.len()
@@ -313,19 +318,37 @@ pub fn diff_dumps(a: &[Frame], b: &[Frame], tol: Tolerance, cols: Option<&[Strin
             }
         }
         let col_tol = column_tolerances(&tol, &names, &fb.rows, |n| fb.column(n));
-        for ra in &fa.rows {
-            let id = ra[ida] as i64;
-            let Some(rb) = rows_b.get(&id) else {
-                problems.push(format!(
-                    "timestep {}: atom {id} only in the first dump",
-                    fa.timestep
-                ));
-                continue;
-            };
+        // (row of a, matching row of b, label for the report)
+        let pairs: Vec<(&Vec<f64>, &Vec<f64>, String)> = match ids {
+            Some((ida, idb)) => {
+                let rows_b: BTreeMap<i64, &Vec<f64>> =
+                    fb.rows.iter().map(|r| (r[idb] as i64, r)).collect();
+                let mut v = Vec::with_capacity(fa.rows.len());
+                for ra in &fa.rows {
+                    let id = ra[ida] as i64;
+                    match rows_b.get(&id) {
+                        Some(rb) => v.push((ra, *rb, format!("id {id}"))),
+                        None => problems.push(format!(
+                            "timestep {}: atom {id} only in the first dump",
+                            fa.timestep
+                        )),
+                    }
+                }
+                v
+            }
+            None => fa
+                .rows
+                .iter()
+                .zip(&fb.rows)
+                .enumerate()
+                .map(|(k, (ra, rb))| (ra, rb, format!("row {}", k + 1)))
+                .collect(),
+        };
+        for (ra, rb, label) in &pairs {
             for (name, t) in names.iter().zip(&col_tol) {
                 if let (Some(ia), Some(ib)) = (fa.column(name), fb.column(name)) {
                     acc.add(name, ra[ia], rb[ib], t, || {
-                        format!("step {} id {id}", fa.timestep)
+                        format!("step {} {label}", fa.timestep)
                     });
                 }
             }
@@ -380,5 +403,25 @@ mod tests {
         assert!(diff_logs(&z1, &z2, scaled, None).passed());
         let d = log("0 1.0\n");
         assert!(!diff_logs(&a, &d, Tolerance::default(), None).passed());
+    }
+
+    #[test]
+    fn local_dumps_match_rows_in_order() {
+        let frame = |rows: Vec<Vec<f64>>| Frame {
+            timestep: 6,
+            bounds: vec![[0.0, 1.0]; 3],
+            columns: vec!["c_pl[1]".into(), "c_pl[2]".into()],
+            rows,
+        };
+        let a = [frame(vec![vec![1.0, 2.0], vec![3.0, 4.0]])];
+        let same = [frame(vec![vec![1.0, 2.0], vec![3.0, 4.0]])];
+        assert!(diff_dumps(&a, &same, Tolerance::default(), None).passed());
+        // same rows in another order: a different dump
+        let swapped = [frame(vec![vec![3.0, 4.0], vec![1.0, 2.0]])];
+        let r = diff_dumps(&a, &swapped, Tolerance::default(), None);
+        assert!(!r.passed());
+        assert_eq!(r.columns[0].worst_at, "step 6 row 1");
+        let fewer = [frame(vec![vec![1.0, 2.0]])];
+        assert!(!diff_dumps(&a, &fewer, Tolerance::default(), None).passed());
     }
 }

@@ -1,4 +1,6 @@
-//! Reading LAMMPS text dumps (`dump atom` / `dump custom`).
+//! Reading LAMMPS text dumps (`dump atom` / `dump custom`, and `dump local`, whose
+//! header says `NUMBER OF ENTRIES` / `ENTRIES` (or its `dump_modify label`) instead of
+//! `ATOMS`).
 
 /// One snapshot.
 #[derive(Clone, Debug, PartialEq)]
@@ -6,7 +8,7 @@ pub struct Frame {
     pub timestep: i64,
     pub bounds: Vec<[f64; 2]>,
     pub columns: Vec<String>,
-    /// One row per atom, in file order.
+    /// One row per atom (dump local: per entry), in file order.
     pub rows: Vec<Vec<f64>>,
 }
 
@@ -46,9 +48,13 @@ pub fn frames(text: &str) -> Result<Vec<Frame>, String> {
             .parse()
             .map_err(|_| format!("line {n}: bad timestep {l:?}"))?;
         let (n, l) = next(&mut lines, "ITEM: NUMBER OF ATOMS")?;
-        if l.trim() != "ITEM: NUMBER OF ATOMS" {
+        let Some(label) = l
+            .trim()
+            .strip_prefix("ITEM: NUMBER OF ")
+            .filter(|s| !s.is_empty())
+        else {
             return Err(format!("line {n}: expected ITEM: NUMBER OF ATOMS"));
-        }
+        };
         let (n, l) = next(&mut lines, "atom count")?;
         let natoms: usize = l
             .trim()
@@ -72,8 +78,12 @@ pub fn frames(text: &str) -> Result<Vec<Frame>, String> {
             bounds.push([v[0], v[1]]);
         }
         let (n, l) = next(&mut lines, "ITEM: ATOMS")?;
-        let Some(cols) = l.strip_prefix("ITEM: ATOMS") else {
-            return Err(format!("line {n}: expected ITEM: ATOMS"));
+        let Some(cols) = l
+            .strip_prefix("ITEM: ")
+            .and_then(|r| r.strip_prefix(label))
+            .filter(|r| r.is_empty() || r.starts_with(' '))
+        else {
+            return Err(format!("line {n}: expected ITEM: {label}"));
         };
         let columns: Vec<String> = cols.split_whitespace().map(str::to_string).collect();
         let mut rows = Vec::with_capacity(natoms);
@@ -117,5 +127,24 @@ ITEM: ATOMS id type x\n2 1 0.5\n1 1 -0.5\n";
         assert_eq!(f[0].timestep, 400);
         assert_eq!(f[0].rows[0], vec![2.0, 1.0, 0.5]);
         assert!(frames("ITEM: TIMESTEP\n1\n").is_err());
+    }
+
+    #[test]
+    fn reads_lammps_local_dump() {
+        // dump_local.cpp: trailing spaces after the column names and every value
+        let t = "ITEM: TIMESTEP\n22\nITEM: NUMBER OF ENTRIES\n2\nITEM: BOX BOUNDS pp pp pp\n\
+-5e-03 5e-03\n-5e-03 5e-03\n-5e-04 5e-04\nITEM: ENTRIES c_pl[1] c_pl[2] \n\
+0.00099868302514587561 6.9572335319712458e-05 \n1 -2 \n\
+ITEM: TIMESTEP\n24\nITEM: NUMBER OF ENTRIES\n0\nITEM: BOX BOUNDS pp pp pp\n\
+0 1\n0 1\n0 1\nITEM: ENTRIES c_pl[1] c_pl[2] \n";
+        let f = frames(t).unwrap();
+        assert_eq!(f.len(), 2);
+        assert_eq!(f[0].columns, vec!["c_pl[1]", "c_pl[2]"]);
+        assert_eq!(f[0].rows[1], vec![1.0, -2.0]);
+        assert_eq!(f[1].timestep, 24);
+        assert!(f[1].rows.is_empty());
+        // the label of the count line must match the label of the column line
+        let bad = t.replacen("ITEM: ENTRIES c_pl", "ITEM: ATOMS c_pl", 1);
+        assert!(frames(&bad).is_err());
     }
 }
