@@ -568,8 +568,8 @@ impl Engine {
         Ok(ComputeStyle::Reduce { mode, inputs })
     }
 
-    /// LAMMPS `utils::expand_args`: `c_ID[*]`, `c_ID[2*]`, `c_ID[*3]`, `c_ID[2*4]` become
-    /// one word per index. `global` (thermo) expands a global vector first; otherwise,
+    /// LAMMPS `utils::expand_args`: `c_ID[*]`, `c_ID[2*]`, `c_ID[*3]`, `c_ID[2*4]` (and
+    /// `f_ID[*]` of a fix's global vector, in thermo) become one word per index. `global` (thermo) expands a global vector first; otherwise,
     /// and as a fallback, a per-atom array's columns. Other words pass through.
     pub(crate) fn expand_wildcards(
         &self,
@@ -580,7 +580,11 @@ impl Engine {
         for w in words {
             let t = w.text.as_str();
             let expanded = (|| {
-                let rest = t.strip_prefix("c_")?;
+                let (kind, rest) = match t.get(..2)? {
+                    "c_" => ('c', &t[2..]),
+                    "f_" => ('f', &t[2..]),
+                    _ => return None,
+                };
                 let open = rest.find('[')?;
                 let close = rest[open..].find(']')? + open;
                 let wc = &rest[open + 1..close];
@@ -589,6 +593,12 @@ impl Engine {
                 }
                 let id = &rest[..open];
                 let tail = &rest[close + 1..];
+                if kind == 'f' {
+                    // a fix's global vector (thermo); lmp-rs fixes have no per-atom arrays
+                    let n = self.fix_vector_len(id);
+                    return (global && n > 0)
+                        .then(|| (kind, id.to_string(), wc.to_string(), tail.to_string(), n));
+                }
                 let c = &self.computes[self.find_compute(id)?];
                 let nmax = if global && c.vector_len() > 0 {
                     c.vector_len()
@@ -598,11 +608,11 @@ impl Engine {
                         _ => return None,
                     }
                 };
-                Some((id.to_string(), wc.to_string(), tail.to_string(), nmax))
+                Some((kind, id.to_string(), wc.to_string(), tail.to_string(), nmax))
             })();
             match expanded {
                 None => out.push(w.clone()),
-                Some((id, wc, tail, nmax)) => {
+                Some((kind, id, wc, tail, nmax)) => {
                     let range = Word {
                         text: wc,
                         ..w.clone()
@@ -610,7 +620,7 @@ impl Engine {
                     let (lo, hi) = super::args::bounds(&range, 1, nmax as i64)?;
                     for k in lo..=hi {
                         out.push(Word {
-                            text: format!("c_{id}[{k}]{tail}"),
+                            text: format!("{kind}_{id}[{k}]{tail}"),
                             ..w.clone()
                         });
                     }

@@ -1074,13 +1074,26 @@ impl EvalContext for Engine {
         }
     }
 
-    fn fix_global(&mut self, id: &str, _i: usize, _j: usize) -> Result<f64, String> {
-        if self.physics.has_fix(id) {
-            Err(format!(
-                "Fix {id} values in variables are not supported by lmp-rs yet"
-            ))
-        } else {
-            Err(format!("Invalid fix ID '{id}' in variable formula"))
+    fn fix_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+        // LAMMPS variable.cpp's f_ID rules; every fix here has global_freq 1, so values
+        // are current at any step, and between runs they are those of the last step
+        if self.world.domain.is_none() {
+            return Err("Variable evaluation before simulation box is defined".into());
+        }
+        if !self.physics.has_fix(id) {
+            return Err(format!("Invalid fix ID '{id}' in variable formula"));
+        }
+        let nvec = self.fix_vector_len(id);
+        match (i, j) {
+            (0, 0) if self.physics.fix_scalar(id).is_some() => self.fix_value(id, 0),
+            (0, 0) if nvec > 0 => Err("Fix global vector in equal-style variable formula".into()),
+            (i, 0) if i > 0 && nvec > 0 => {
+                if i > nvec {
+                    return Err("Variable formula fix vector is accessed out-of-range".into());
+                }
+                self.fix_value(id, i)
+            }
+            _ => Err("Mismatched fix in variable formula".into()),
         }
     }
 

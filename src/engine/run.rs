@@ -75,7 +75,9 @@ impl Engine {
                 ThermoValue::Compute(id, _) => {
                     ids.insert(id.clone());
                 }
-                ThermoValue::Variable(_) | ThermoValue::Fix(..) => all = true,
+                // fixes evaluate no compute; a variable may reference any
+                ThermoValue::Fix(..) => {}
+                ThermoValue::Variable(_) => all = true,
             }
         }
         self.close_over(ids, all)

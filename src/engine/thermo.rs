@@ -349,6 +349,10 @@ impl Engine {
         }
         match split_reference(t) {
             Some((kind, id, idx)) => {
+                // f_ID[i][j]: no fix lmp-rs implements has a global array
+                if kind == 'f' && t.contains("][") && self.physics.has_fix(id) {
+                    return Err(err_at(w, "Thermo fix does not compute array"));
+                }
                 let idx = idx.map_err(|_| err_at(w, format!("Invalid thermo keyword '{t}'")))?;
                 let value = match kind {
                     'c' => {
@@ -376,10 +380,22 @@ impl Engine {
                         if !self.physics.has_fix(id) {
                             return Err(err_at(w, "Could not find thermo custom fix ID"));
                         }
-                        return Err(err_at(
-                            w,
-                            "Thermo output of fix values is not supported by lmp-rs yet",
-                        ));
+                        if idx == 0 && self.physics.fix_scalar(id).is_none() {
+                            return Err(err_at(w, "Thermo fix does not compute scalar"));
+                        }
+                        if idx > 0 {
+                            let n = self.fix_vector_len(id);
+                            if n == 0 {
+                                return Err(err_at(w, "Thermo fix does not compute vector"));
+                            }
+                            if idx > n {
+                                return Err(err_at(
+                                    w,
+                                    "Thermo fix vector is accessed out-of-range",
+                                ));
+                            }
+                        }
+                        ThermoValue::Fix(id.into(), idx)
                     }
                     _ => {
                         if idx != 0 {
@@ -770,10 +786,23 @@ impl Engine {
                     }
                     ThermoNumber::Float(x)
                 }
-                ThermoValue::Fix(id, _) => {
-                    return Err(format!(
-                        "Thermo output of fix {id} is not supported by lmp-rs yet"
-                    ))
+                ThermoValue::Fix(id, idx) => {
+                    if !self.physics.has_fix(id) {
+                        return Err("Could not find thermo fix ID".into());
+                    }
+                    let mut x = self.fix_value(id, *idx)?;
+                    if norm {
+                        match self.physics.fix_style(id).and_then(fix_style_extensive) {
+                            Some(true) => x /= natoms,
+                            Some(false) => {}
+                            None => {
+                                return Err(format!(
+                                    "thermo_modify norm yes with fix {id}: lmp-rs does not know whether its values are extensive"
+                                ))
+                            }
+                        }
+                    }
+                    ThermoNumber::Float(x)
                 }
                 ThermoValue::Variable(name) => {
                     if !vars.exists(name) {
@@ -785,6 +814,36 @@ impl Engine {
             out.push(v);
         }
         Ok(out)
+    }
+}
+
+/// LAMMPS's `extscalar` / `extvector` of the fix styles with global values that lmp-rs
+/// implements: setforce, freeze and aveforce (the force on the group before the reset)
+/// and gravity (its potential energy) are all extensive.
+fn fix_style_extensive(style: &str) -> Option<bool> {
+    match style {
+        "setforce" | "freeze" | "aveforce" | "gravity" => Some(true),
+        _ => None,
+    }
+}
+
+impl Engine {
+    /// Length of fix `id`'s global vector (0: none).
+    pub(crate) fn fix_vector_len(&self, id: &str) -> usize {
+        // the physics side answers None past the end
+        (1..=4096)
+            .take_while(|&i| self.physics.fix_vector(id, i).is_some())
+            .count()
+    }
+
+    /// `f_ID` (index 0: the global scalar) or `f_ID[i]` of an existing fix.
+    pub(crate) fn fix_value(&self, id: &str, idx: usize) -> Result<f64, String> {
+        let v = if idx == 0 {
+            self.physics.fix_scalar(id)
+        } else {
+            self.physics.fix_vector(id, idx)
+        };
+        v.ok_or_else(|| format!("Fix {id} has no global value {idx}"))
     }
 }
 
