@@ -75,7 +75,9 @@ impl Engine {
                 ThermoValue::Compute(id, _) => {
                     ids.insert(id.clone());
                 }
-                ThermoValue::Variable(_) | ThermoValue::Fix(..) => all = true,
+                // fixes evaluate no compute; a variable may reference any
+                ThermoValue::Fix(..) => {}
+                ThermoValue::Variable(_) => all = true,
             }
         }
         self.close_over(ids, all)
@@ -215,6 +217,8 @@ impl Engine {
             // is integrated and no output is written
             if pre || !self.first_run_done {
                 self.init_computes();
+                self.check_local_computes()
+                    .map_err(|e| err_at(&cmd.name, e))?;
                 let flags = self.setup_flags();
                 self.physics
                     .setup(&mut self.world, flags)
@@ -240,6 +244,8 @@ impl Engine {
                     fmt_shortest(self.world.dt)
                 ));
                 self.init_computes();
+                self.check_local_computes()
+                    .map_err(|e| err_at(&cmd.name, e))?;
                 let flags = self.setup_flags();
                 self.physics
                     .setup(&mut self.world, flags)
