@@ -36,5 +36,7 @@ fn emitted_decks() {
 const DECKS: &[&str] = &[
     "lammps_decks/in.dislocation",
     "lammps_decks/in.compress2d",
+    "lammps_decks/in.collide2d",
+    "lammps_decks/in.collide3d",
     "lammps_decks/cli/in.loop_pack",
 ];

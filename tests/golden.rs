@@ -179,7 +179,6 @@ fn run_cases(filter: impl Fn(&str) -> bool) {
 }
 
 #[test]
-#[ignore = "the collision decks dump compute pair/local, not wired to dump local yet"]
 fn collisions_match_lammps() {
     run_cases(|n| n.starts_with("collide"));
 }
