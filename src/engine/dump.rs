@@ -340,6 +340,20 @@ impl Engine {
                         i += 2;
                         continue;
                     }
+                    if what.text.contains('%') {
+                        // LIGGGHTS (old LAMMPS) form: `format "STRING"` is the whole line
+                        let words: Vec<String> =
+                            what.text.split_whitespace().map(String::from).collect();
+                        if words.len() < d.columns.len() {
+                            return Err(err_at(what, "Dump_modify format line is too short"));
+                        }
+                        for (j, f) in words.iter().enumerate().take(d.columns.len()) {
+                            check_dump_format(what, f, d.columns[j].is_int())?;
+                        }
+                        d.format_line = Some(words);
+                        i += 2;
+                        continue;
+                    }
                     let spec_w = cmd.arg(i + 2, "format string")?;
                     let spec = spec_w.text.clone();
                     match what.text.as_str() {

@@ -419,7 +419,8 @@ impl Engine {
             "granular",
         ];
         match w.text.as_str() {
-            "sphere" => {
+            // LIGGGHTS's `granular` is its sphere style (same columns and per-atom data)
+            "sphere" | "granular" => {
                 if let Some(flag) = cmd.args.get(1) {
                     match flag.text.as_str() {
                         "0" | "1" => {}
@@ -795,6 +796,7 @@ impl Executor for Engine {
             "atom_style" => self.cmd_atom_style(cmd)?,
             "atom_modify" => self.cmd_atom_modify(cmd)?,
             "comm_modify" => self.cmd_comm_modify(cmd)?,
+            "communicate" => physics::liggghts::communicate(cmd, &mut self.world.comm_vel)?,
             "newton" => self.cmd_newton(cmd)?,
             "timestep" => self.cmd_timestep(cmd)?,
             "lattice" => self.cmd_lattice(cmd, env)?,

@@ -30,6 +30,8 @@ pub mod classic;
 pub mod fixes;
 pub mod granular;
 mod libm;
+pub mod liggghts;
+pub mod liggghts_props;
 pub mod neighbor;
 pub mod wall;
 
@@ -111,6 +113,7 @@ impl Default for NeighSettings {
 enum PairStyle {
     Granular(PairGranular),
     Classic(ClassicPair),
+    Liggghts(liggghts::PairGran),
 }
 
 impl PairStyle {
@@ -119,6 +122,7 @@ impl PairStyle {
         match self {
             PairStyle::Granular(p) => (p.layout.size, p.layout.beyond_contact, p.layout.rescale),
             PairStyle::Classic(p) => (if p.history() { 3 } else { 0 }, false, false),
+            PairStyle::Liggghts(p) => (if p.history() { 3 } else { 0 }, false, false),
         }
     }
 }
@@ -167,6 +171,8 @@ pub struct Physics {
     neigh: NeighSettings,
     fixes: Vec<Fix>,
     run: RunState,
+    /// LIGGGHTS `fix property/global` material tables.
+    pub liggghts_props: liggghts_props::Props,
 }
 
 /// Contact history saved before a rebuild: for each owner tag, (partner tag, values).
@@ -190,6 +196,9 @@ impl Physics {
                 let Some(style) = cmd.args.get(2) else {
                     return Err(args::missing(cmd, "fix ID, group and style"));
                 };
+                if liggghts_props::STYLES.contains(&style.text.as_str()) {
+                    return liggghts::fix_property_global(self, cmd);
+                }
                 if !fixes::STYLES.contains(&style.text.as_str()) {
                     return Ok(false);
                 }
@@ -226,7 +235,7 @@ impl Physics {
                         self.fixes.remove(k);
                         Ok(true)
                     }
-                    None => Ok(false),
+                    None => Ok(self.liggghts_props.remove(&id.text)),
                 }
             }
             _ => Ok(false),
@@ -241,6 +250,12 @@ impl Physics {
                     return p.settings(cmd);
                 }
                 self.pair = Some(PairStyle::Granular(PairGranular::new(cmd, world.ntypes)?));
+                self.run.ready = false;
+                Ok(())
+            }
+            "gran" => {
+                let p = liggghts::PairGran::new(cmd, world.ntypes, world.units.nktv2p)?;
+                self.pair = Some(PairStyle::Liggghts(p));
                 self.run.ready = false;
                 Ok(())
             }
@@ -297,6 +312,7 @@ impl Physics {
                 }
                 p.coeff(cmd)
             }
+            Some(PairStyle::Liggghts(p)) => p.coeff(cmd, world.ntypes),
         }
     }
 
@@ -442,7 +458,7 @@ impl Physics {
 
     /// Whether a fix with this ID exists (for `f_ID` references and `unfix`).
     pub fn has_fix(&self, id: &str) -> bool {
-        self.fixes.iter().any(|f| f.id == id)
+        self.fixes.iter().any(|f| f.id == id) || self.liggghts_props.has_fix(id)
     }
 
     /// `f_ID[i]` (1-based) of a fix with a global vector (setforce, freeze: the force on
@@ -487,6 +503,7 @@ impl Physics {
                     classic::ClassicKind::HookeHistory => "gran/hooke/history".into(),
                     classic::ClassicKind::HertzHistory => "gran/hertz/history".into(),
                 },
+                PairStyle::Liggghts(_) => "gran".into(),
             }),
             pair_build: format!(
                 "half/size/bin/{}",
@@ -516,6 +533,7 @@ impl Physics {
     /// `Neighbor::init`): cutneighmax = max over type pairs of sqrt(cutsq) + skin.
     fn init_pair(
         pair: &mut PairStyle,
+        props: &liggghts_props::Props,
         world: &World,
         freeze_bit: u32,
         skin: f64,
@@ -538,6 +556,10 @@ impl Physics {
         let cutsq = match pair {
             PairStyle::Granular(p) => p.init(&dyn_, &frz)?,
             PairStyle::Classic(p) => p.init(&dyn_, &frz)?,
+            PairStyle::Liggghts(p) => {
+                p.resolve(props, world)?;
+                p.init(&dyn_, &frz)?
+            }
         };
         let mut cutforce: f64 = 0.0;
         for c in &cutsq {
@@ -613,7 +635,7 @@ impl Physics {
                 );
             }
             (cutneighmax, cutforce, cutneighsq, cutsq) =
-                Self::init_pair(pair, world, freeze_bit, skin)?;
+                Self::init_pair(pair, &self.liggghts_props, world, freeze_bit, skin)?;
             (dnum, beyond, rescale) = pair.layout();
             use_history = dnum > 0 || beyond;
         }
@@ -959,6 +981,17 @@ impl Physics {
                 rs.freeze_bit,
                 &mut rs.acc,
             ),
+            Some(PairStyle::Liggghts(pair)) => pair.compute(
+                &rs.p,
+                &rs.list,
+                &mut rs.hist,
+                &mut rs.touch,
+                rs.dt,
+                history_update,
+                newton,
+                rs.freeze_bit,
+                &mut rs.acc,
+            ),
             None => {}
         }
         if newton {
@@ -1007,7 +1040,13 @@ impl Physics {
             match &self.pair {
                 Some(p) => {
                     let mut p = p.clone();
-                    match Self::init_pair(&mut p, world, self.freeze_bit(), skin) {
+                    match Self::init_pair(
+                        &mut p,
+                        &self.liggghts_props,
+                        world,
+                        self.freeze_bit(),
+                        skin,
+                    ) {
                         Ok((c, _, _, _)) => (c, skin),
                         Err(_) => return counts,
                     }

@@ -116,7 +116,7 @@ impl Engine {
             let kw = &cmd.args[i];
             let nvals = match kw.text.as_str() {
                 "type" | "x" | "y" | "z" | "vx" | "vy" | "vz" | "mass" | "diameter" | "density"
-                | "density/disc" | "image" => {
+                | "density/disc" | "image" | "omegax" | "omegay" | "omegaz" => {
                     if kw.text == "image" {
                         return Err(err_at(kw, "set image is not supported by lmp-rs yet"));
                     }
@@ -244,6 +244,10 @@ impl Engine {
                             "vx" => atoms.v[j][0] = d,
                             "vy" => atoms.v[j][1] = d,
                             "vz" => atoms.v[j][2] = d,
+                            // LIGGGHTS spells `omega` per component
+                            "omegax" => atoms.omega[j][0] = d,
+                            "omegay" => atoms.omega[j][1] = d,
+                            "omegaz" => atoms.omega[j][2] = d,
                             "mass" => {
                                 if d <= 0.0 {
                                     return Err(err_at(vw, "Invalid mass in set command"));

@@ -45,7 +45,10 @@ pub fn thermo_blocks(text: &str) -> Vec<ThermoBlock> {
     let mut blocks = Vec::new();
     let mut lines = text.lines().enumerate().peekable();
     while let Some((_, line)) = lines.next() {
-        if !line.starts_with("Per MPI rank memory allocation") {
+        // LIGGGHTS 3.8 prints "Memory usage per processor = ..." before its header
+        if !(line.starts_with("Per MPI rank memory allocation")
+            || line.starts_with("Memory usage per processor"))
+        {
             continue;
         }
         let Some((hline, header)) = lines.next() else {

@@ -1,0 +1,728 @@
+//! LIGGGHTS-PUBLIC 3.8.0 `pair_style gran model hertz|hooke [tangential history|no_history]
+//! [key on|off ...]` with its own contact laws (not LAMMPS's): material properties from
+//! `fix property/global` mixed per type pair, damping from the restitution coefficient,
+//! the elastic-only Coulomb test, shear += v dt then projected, lever arms r − δ/2.
+//!
+//! Written from the LIGGGHTS sources as facts (surface_model_default.h,
+//! normal_model_hertz.h, normal_model_hooke.h, tangential_model_history.h,
+//! tangential_model_no_history.h, global_properties.cpp, pair_gran_base.h); arithmetic is
+//! in LIGGGHTS's evaluation order so results agree bit for bit on x86-64 (no FMA).
+//!
+//! History semantics that differ from LAMMPS: a contact's shear is **not** reset when the
+//! pair separates (LIGGGHTS only clears it in `surfacesClose`, which with the default
+//! contact distance factor 1 is never called). It survives until the next neighbour
+//! rebuild, where only pairs overlapping at build time keep it (as in LAMMPS).
+
+use super::args;
+use super::liggghts_props::Props;
+use super::neighbor::{ForceAccum, NeighList, Particles};
+use crate::command::{Command, Word};
+use crate::diag::Diagnostic;
+
+/// √(5/6), the literal LIGGGHTS writes (rounded to a double by the compiler, as in C).
+#[allow(clippy::excessive_precision)]
+const SQRT_FIVE_OVER_SIX: f64 = 0.91287092917527685576161630466800355658790782499663875;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NormalModel {
+    Hertz,
+    Hooke,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TangentialModel {
+    /// No tangential force (LIGGGHTS's default when `tangential` is omitted).
+    Off,
+    History,
+    NoHistory,
+}
+
+/// `pair_style gran` settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GranSettings {
+    pub normal: NormalModel,
+    pub tangential: TangentialModel,
+    /// `tangential_damping on|off` (default on).
+    pub tangential_damping: bool,
+    /// `limitForce on|off` (default off): clip a negative total normal force to 0.
+    pub limit_force: bool,
+    /// hooke `ktToKnUser on`: kt = kn·0.285714286 instead of kt = kn.
+    pub kt_to_kn: bool,
+}
+
+/// Effective material quantities per type pair (index i*(n+1)+j), as LIGGGHTS's
+/// `createYeff`, `createGeff`, `createBetaEff` / `createCoeffRestLog`, `createCoeffFrict`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Materials {
+    pub ntypes: usize,
+    pub yeff: Vec<f64>,
+    pub geff: Vec<f64>,
+    /// hertz: β = ln e / sqrt(ln²e + π²).
+    pub betaeff: Vec<f64>,
+    /// hooke: ln e.
+    pub coeff_rest_log: Vec<f64>,
+    pub coeff_frict: Vec<f64>,
+    /// hooke: characteristicVelocity.
+    pub char_vel: f64,
+}
+
+impl Materials {
+    /// Derive the tables from the property/global fixes, with LIGGGHTS's sanity checks
+    /// (SI: 5e6 ≤ Y ≤ 1e9; 0 ≤ ν ≤ 0.5; 0.05 < e ≤ 1).
+    pub fn from_props(
+        props: &Props,
+        ntypes: usize,
+        units: &str,
+        s: &GranSettings,
+        caller: &str,
+    ) -> Result<Self, Diagnostic> {
+        let n1 = ntypes + 1;
+        let y = props.per_type("youngsModulus", ntypes, caller)?;
+        let nu = props.per_type("poissonsRatio", ntypes, caller)?;
+        for t in 1..=ntypes {
+            let (lo, hi) = match units {
+                "si" => (5e6, 1e9),
+                "cgs" => (5e7, 1e10),
+                _ => (f64::NEG_INFINITY, f64::INFINITY),
+            };
+            if y[t] < lo {
+                return Err(Diagnostic::error(format!(
+                    "youngsModulus >= {lo:e} required for {} units (use command 'soft_particles yes' to override)",
+                    units.to_uppercase()
+                ))
+                .with_help(format!("atom type {t} has youngsModulus {}", y[t])));
+            }
+            if y[t] > hi {
+                return Err(Diagnostic::error(format!(
+                    "youngsModulus <= {hi:e} required for {} units (use command 'hard_particles yes' to override)",
+                    units.to_uppercase()
+                )));
+            }
+            if !(0.0..=0.5).contains(&nu[t]) {
+                return Err(Diagnostic::error("0 <= poissonsRatio <= 0.5 required")
+                    .with_help(format!("atom type {t} has poissonsRatio {}", nu[t])));
+            }
+        }
+        let cor = props.per_type_pair("coefficientRestitution", ntypes, caller)?;
+        let mut m = Materials {
+            ntypes,
+            yeff: vec![0.0; n1 * n1],
+            geff: vec![0.0; n1 * n1],
+            betaeff: vec![0.0; n1 * n1],
+            coeff_rest_log: vec![0.0; n1 * n1],
+            coeff_frict: vec![0.0; n1 * n1],
+            char_vel: 0.0,
+        };
+        for i in 1..=ntypes {
+            for j in 1..=ntypes {
+                let k = i * n1 + j;
+                let e = cor[k];
+                if e <= 0.05 || e > 1.0 {
+                    return Err(
+                        Diagnostic::error("0.05 < coefficientRestitution <= 1 required")
+                            .with_help(format!("types {i} {j} have {e}")),
+                    );
+                }
+                let (yi, yj, vi, vj) = (y[i], y[j], nu[i], nu[j]);
+                // pow(v, 2.) is compiled to v*v (exact transformation).
+                m.yeff[k] = 1. / ((1. - vi * vi) / yi + (1. - vj * vj) / yj);
+                m.geff[k] =
+                    1. / (2. * (2. - vi) * (1. + vi) / yi + 2. * (2. - vj) * (1. + vj) / yj);
+                let l = e.ln();
+                m.coeff_rest_log[k] = l;
+                let pi = std::f64::consts::PI;
+                m.betaeff[k] = l / (l * l + pi * pi).sqrt();
+            }
+        }
+        if s.tangential != TangentialModel::Off {
+            m.coeff_frict = props.per_type_pair("coefficientFriction", ntypes, caller)?;
+        }
+        if s.normal == NormalModel::Hooke {
+            let cv = props.scalar("characteristicVelocity", caller)?;
+            if units == "si" && cv < 1e-2 {
+                return Err(Diagnostic::error(
+                    "characteristicVelocity >= 1e-2 required for SI units",
+                ));
+            }
+            m.char_vel = cv;
+        }
+        Ok(m)
+    }
+}
+
+/// `pair_style gran ...` with its resolved materials.
+#[derive(Clone, Debug)]
+pub struct PairGran {
+    pub settings: GranSettings,
+    pub ntypes: usize,
+    /// setflag per (i,j), i ≤ j, from `pair_coeff`.
+    pub set: Vec<bool>,
+    /// Resolved at run init from the property/global fixes ([`PairGran::resolve`]).
+    pub mat: Materials,
+    pub nktv2p: f64,
+}
+
+fn on_off(w: &Word) -> Result<bool, Diagnostic> {
+    match w.text.as_str() {
+        "on" | "yes" => Ok(true),
+        "off" | "no" => Ok(false),
+        _ => Err(Diagnostic::error_at(
+            w.span,
+            format!("expected on or off, got '{}'", w.text),
+        )),
+    }
+}
+
+/// Parse the model words of `pair_style gran` or `fix wall/gran` starting at `a[0]`
+/// (`model X [tangential Y] [cohesion Z] [rolling_friction R] [surface S] [key on|off]...`).
+/// Returns the settings and the number of words consumed.
+pub fn parse_models(
+    a: &[Word],
+    anchor: &Word,
+    what: &str,
+) -> Result<(GranSettings, usize), Diagnostic> {
+    let mut s = GranSettings {
+        normal: NormalModel::Hertz,
+        tangential: TangentialModel::Off,
+        tangential_damping: true,
+        limit_force: false,
+        kt_to_kn: false,
+    };
+    let mut k = 0;
+    let word = |k: usize, why: &str| {
+        a.get(k).ok_or_else(|| {
+            Diagnostic::error_at(anchor.span, format!("Illegal {what} command: {why}"))
+        })
+    };
+    let mw = word(0, "expected `model hertz|hooke`")?;
+    if mw.text != "model" {
+        return Err(Diagnostic::error_at(
+            mw.span,
+            format!("Illegal {what} command: expected `model hertz|hooke`"),
+        ));
+    }
+    let m = word(1, "missing the normal model after `model`")?;
+    s.normal = match m.text.as_str() {
+        "hertz" => NormalModel::Hertz,
+        "hooke" => NormalModel::Hooke,
+        "hertz/stiffness"
+        | "hooke/stiffness"
+        | "hooke/hysteresis"
+        | "luding"
+        | "thornton_ning"
+        | "edinburgh"
+        | "edinburgh/stiffness" => {
+            return Err(Diagnostic::error_at(
+                m.span,
+                format!(
+                    "LIGGGHTS normal model {} is not supported by lmp-rs yet",
+                    m.text
+                ),
+            ))
+        }
+        _ => return Err(args::unknown(m, "model", &["hertz", "hooke"])),
+    };
+    k += 2;
+    if a.get(k).map(|w| w.text.as_str()) == Some("tangential") {
+        let t = word(k + 1, "missing the tangential model")?;
+        s.tangential = match t.text.as_str() {
+            "history" => TangentialModel::History,
+            "no_history" => TangentialModel::NoHistory,
+            "off" => TangentialModel::Off,
+            _ => {
+                return Err(args::unknown(
+                    t,
+                    "tangential",
+                    &["history", "no_history", "off"],
+                ))
+            }
+        };
+        k += 2;
+    }
+    for key in ["cohesion", "rolling_friction", "surface"] {
+        if a.get(k).map(|w| w.text.as_str()) == Some(key) {
+            let v = word(k + 1, &format!("missing the {key} model"))?;
+            let fine = matches!((key, v.text.as_str()), (_, "off") | ("surface", "default"));
+            if !fine {
+                return Err(Diagnostic::error_at(
+                    v.span,
+                    format!(
+                        "LIGGGHTS {key} model {} is not supported by lmp-rs yet",
+                        v.text
+                    ),
+                ));
+            }
+            k += 2;
+        }
+    }
+    // settings: key on|off pairs
+    while k < a.len() {
+        let key = &a[k];
+        let val = match key.text.as_str() {
+            "tangential_damping"
+            | "limitForce"
+            | "ktToKnUser"
+            | "viscous"
+            | "heating_normal_hertz"
+            | "heating_normal_hooke"
+            | "heating_tracking"
+            | "heating_tangential_history"
+            | "computeElasticPotential"
+            | "computeDissipatedEnergy"
+            | "disableNormalWhenBonded" => {
+                on_off(word(k + 1, &format!("missing on|off after {}", key.text))?)?
+            }
+            _ => break,
+        };
+        match key.text.as_str() {
+            "tangential_damping" => s.tangential_damping = val,
+            "limitForce" => s.limit_force = val,
+            "ktToKnUser" if s.normal == NormalModel::Hooke => s.kt_to_kn = val,
+            _ if !val => {}
+            _ => {
+                return Err(Diagnostic::error_at(
+                    key.span,
+                    format!(
+                        "LIGGGHTS option {} is not supported by lmp-rs yet",
+                        key.text
+                    ),
+                ))
+            }
+        }
+        k += 2;
+    }
+    Ok((s, k))
+}
+
+impl PairGran {
+    /// `pair_style gran model ... `.
+    pub fn new(cmd: &Command, ntypes: usize, nktv2p: f64) -> Result<Self, Diagnostic> {
+        let a = &cmd.args[1..];
+        let (settings, used) = parse_models(a, &cmd.args[0], "pair_style gran")?;
+        if let Some(w) = a.get(used) {
+            return Err(Diagnostic::error_at(
+                w.span,
+                format!("Illegal pair_style gran command: unexpected '{}'", w.text),
+            )
+            .with_help("pair_style gran model hertz|hooke [tangential history|no_history] [limitForce on|off] [tangential_damping on|off]"));
+        }
+        Ok(PairGran {
+            settings,
+            ntypes,
+            set: vec![false; (ntypes + 1) * (ntypes + 1)],
+            mat: Materials::default(),
+            nktv2p,
+        })
+    }
+
+    pub fn history(&self) -> bool {
+        self.settings.tangential == TangentialModel::History
+    }
+
+    /// `pair_coeff I J` (no further arguments for the gran styles).
+    pub fn coeff(&mut self, cmd: &Command, ntypes: usize) -> Result<(), Diagnostic> {
+        let a = &cmd.args;
+        if a.len() < 2 {
+            return Err(args::missing(cmd, "type ranges I J"));
+        }
+        if let Some(w) = a.get(2) {
+            return Err(Diagnostic::error_at(
+                w.span,
+                "Incorrect args for pair coefficients: pair_style gran takes its parameters from fix property/global",
+            ));
+        }
+        if self.ntypes != ntypes || self.set.len() != (ntypes + 1) * (ntypes + 1) {
+            self.ntypes = ntypes;
+            self.set = vec![false; (ntypes + 1) * (ntypes + 1)];
+        }
+        let (ilo, ihi) = args::type_range(&a[0], ntypes)?;
+        let (jlo, jhi) = args::type_range(&a[1], ntypes)?;
+        let mut count = 0;
+        for i in ilo..=ihi {
+            for j in jlo.max(i)..=jhi {
+                self.set[i * (ntypes + 1) + j] = true;
+                count += 1;
+            }
+        }
+        if count == 0 {
+            return Err(Diagnostic::error_at(
+                a[1].span,
+                "Incorrect args for pair coefficients",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Run init: read the materials from the property/global fixes.
+    pub fn resolve(&mut self, props: &Props, world: &super::World) -> Result<(), Diagnostic> {
+        if self.history() && world.newton_pair {
+            return Err(Diagnostic::error(
+                "Pair granular with shear history requires newton pair off",
+            )
+            .with_help("add `newton off` (LIGGGHTS refuses newton on here)"));
+        }
+        self.mat = Materials::from_props(
+            props,
+            world.ntypes,
+            world.units.name,
+            &self.settings,
+            "pair gran",
+        )?;
+        Ok(())
+    }
+
+    /// `init_one` for every pair: cutsq (index i*(n+1)+j), from the largest radii.
+    pub fn init(&self, dyn_: &[f64], frz: &[f64]) -> Result<Vec<f64>, Diagnostic> {
+        let n = self.ntypes;
+        let g = |v: &[f64], k: usize| v.get(k).copied().unwrap_or(0.0);
+        let mut cutsq = vec![0.0; (n + 1) * (n + 1)];
+        for i in 1..=n {
+            for j in i..=n {
+                if !self.set.get(i * (n + 1) + j).copied().unwrap_or(false) {
+                    return Err(Diagnostic::error(format!(
+                        "All pair coeffs are not set (types {i} {j})"
+                    ))
+                    .with_help("add `pair_coeff * *`"));
+                }
+                let mut cut = g(dyn_, i) + g(dyn_, j);
+                cut = cut.max(g(frz, i) + g(dyn_, j));
+                cut = cut.max(g(dyn_, i) + g(frz, j));
+                cutsq[i * (n + 1) + j] = cut * cut;
+                cutsq[j * (n + 1) + i] = cut * cut;
+            }
+        }
+        Ok(cutsq)
+    }
+}
+
+/// One contact's inputs (particle–particle, or particle–wall with `wall = true`, where
+/// j's radius is unused, R_eff = r_i, m_eff = m_i and the lever arm is r_i − δ/2).
+#[derive(Clone, Copy, Debug)]
+pub struct ContactIn {
+    /// x_i − x_j (for a wall: from the wall's contact point to x_i).
+    pub del: [f64; 3],
+    pub rsq: f64,
+    pub radi: f64,
+    pub radj: f64,
+    pub radsum: f64,
+    pub vi: [f64; 3],
+    pub vj: [f64; 3],
+    pub wi: [f64; 3],
+    pub wj: [f64; 3],
+    pub meff: f64,
+    pub itype: usize,
+    pub jtype: usize,
+    pub wall: bool,
+}
+
+/// One contact's result: force and torque on i (and torque on j for pairs).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ContactOut {
+    pub fi: [f64; 3],
+    pub fj: [f64; 3],
+    pub ti: [f64; 3],
+    pub tj: [f64; 3],
+}
+
+/// LIGGGHTS's contact law for one touching contact (surface default + normal model +
+/// tangential model), arithmetic in its order. `shear` is the contact's 3 history values
+/// (ignored unless the tangential model is `history`).
+pub fn contact(
+    s: &GranSettings,
+    mat: &Materials,
+    nktv2p: f64,
+    c: &ContactIn,
+    shear: &mut [f64],
+    dt: f64,
+    update_history: bool,
+) -> ContactOut {
+    let n1 = mat.ntypes + 1;
+    let k = c.itype * n1 + c.jtype;
+    let tab = |v: &[f64]| v.get(k).copied().unwrap_or(0.0);
+    let r = c.rsq.sqrt();
+    let rinv = 1.0 / r;
+    let en = [c.del[0] * rinv, c.del[1] * rinv, c.del[2] * rinv];
+    // --- surface model (default)
+    let vr1 = c.vi[0] - c.vj[0];
+    let vr2 = c.vi[1] - c.vj[1];
+    let vr3 = c.vi[2] - c.vj[2];
+    let vn = vr1 * en[0] + vr2 * en[1] + vr3 * en[2];
+    let vt1 = vr1 - vn * en[0];
+    let vt2 = vr2 - vn * en[1];
+    let vt3 = vr3 - vn * en[2];
+    let deltan = c.radsum - r;
+    let (dx, dy, dz) = (c.del[0], c.del[1], c.del[2]);
+    let (cri, crj);
+    let (wr1, wr2, wr3);
+    if c.wall {
+        cri = c.radi - 0.5 * deltan;
+        crj = 0.0;
+        wr1 = cri * c.wi[0] * rinv;
+        wr2 = cri * c.wi[1] * rinv;
+        wr3 = cri * c.wi[2] * rinv;
+    } else {
+        cri = c.radi - 0.5 * deltan;
+        crj = c.radj - 0.5 * deltan;
+        wr1 = (cri * c.wi[0] + crj * c.wj[0]) * rinv;
+        wr2 = (cri * c.wi[1] + crj * c.wj[1]) * rinv;
+        wr3 = (cri * c.wi[2] + crj * c.wj[2]) * rinv;
+    }
+    let vtr1 = vt1 - (dz * wr2 - dy * wr3);
+    let vtr2 = vt2 - (dx * wr3 - dz * wr1);
+    let vtr3 = vt3 - (dy * wr1 - dx * wr2);
+    // --- normal model
+    let reff = if c.wall {
+        c.radi
+    } else {
+        c.radi * c.radj / (c.radi + c.radj)
+    };
+    let meff = c.meff;
+    let yeff = tab(&mat.yeff);
+    let (mut kn, mut kt, gamman, gammat);
+    match s.normal {
+        NormalModel::Hertz => {
+            let sqrtval = (reff * deltan).sqrt();
+            let sn = 2. * yeff * sqrtval;
+            let st = 8. * tab(&mat.geff) * sqrtval;
+            kn = 4. / 3. * yeff * sqrtval;
+            kt = st;
+            let beta = tab(&mat.betaeff);
+            gamman = -2. * SQRT_FIVE_OVER_SIX * beta * (sn * meff).sqrt();
+            gammat = if s.tangential_damping {
+                -2. * SQRT_FIVE_OVER_SIX * beta * (st * meff).sqrt()
+            } else {
+                0.0
+            };
+        }
+        NormalModel::Hooke => {
+            let sqrtval = reff.sqrt();
+            let cv = mat.char_vel;
+            kn = 16. / 15.
+                * sqrtval
+                * yeff
+                * (15. * meff * cv * cv / (16. * sqrtval * yeff)).powf(0.2);
+            kt = kn;
+            if s.kt_to_kn {
+                kt *= 0.285714286;
+            }
+            let l = tab(&mat.coeff_rest_log);
+            let lsq = l * l;
+            let pi = std::f64::consts::PI;
+            gamman = (4. * meff * kn * lsq / (lsq + pi * pi)).sqrt();
+            gammat = if s.tangential_damping { gamman } else { 0.0 };
+        }
+    }
+    kn /= nktv2p;
+    kt /= nktv2p;
+    let fn_damping = -gamman * vn;
+    let fn_contact = kn * deltan;
+    let mut fnorm = fn_damping + fn_contact;
+    if s.limit_force && fnorm < 0.0 {
+        fnorm = 0.0;
+    }
+    // ForceData starts at zero; each model adds into it.
+    let mut out = ContactOut::default();
+    out.fi[0] += fnorm * en[0];
+    out.fi[1] += fnorm * en[1];
+    out.fi[2] += fnorm * en[2];
+    if !c.wall {
+        out.fj[0] += -out.fi[0];
+        out.fj[1] += -out.fi[1];
+        out.fj[2] += -out.fi[2];
+    }
+    // --- tangential model
+    let xmu = tab(&mat.coeff_frict);
+    let ft = match s.tangential {
+        TangentialModel::Off => None,
+        TangentialModel::History => {
+            if update_history {
+                shear[0] += vtr1 * dt;
+                shear[1] += vtr2 * dt;
+                shear[2] += vtr3 * dt;
+                let rsht = shear[0] * en[0] + shear[1] * en[1] + shear[2] * en[2];
+                shear[0] -= rsht * en[0];
+                shear[1] -= rsht * en[1];
+                shear[2] -= rsht * en[2];
+            }
+            let shrmag = (shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]).sqrt();
+            let mut f = [-(kt * shear[0]), -(kt * shear[1]), -(kt * shear[2])];
+            let ft_shear = kt * shrmag;
+            let ft_friction = xmu * fnorm.abs();
+            if ft_shear > ft_friction {
+                if shrmag != 0.0 {
+                    let ratio = ft_friction / ft_shear;
+                    f[0] *= ratio;
+                    f[1] *= ratio;
+                    f[2] *= ratio;
+                    if update_history {
+                        shear[0] = -f[0] / kt;
+                        shear[1] = -f[1] / kt;
+                        shear[2] = -f[2] / kt;
+                    }
+                } else {
+                    f = [0.0; 3];
+                }
+            } else {
+                f[0] -= gammat * vtr1;
+                f[1] -= gammat * vtr2;
+                f[2] -= gammat * vtr3;
+            }
+            Some(f)
+        }
+        TangentialModel::NoHistory => {
+            let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
+            let ft_friction = xmu * fnorm.abs();
+            let gamma = if ft_friction < gammat * vrel {
+                ft_friction / vrel
+            } else {
+                gammat
+            };
+            Some([-gamma * vtr1, -gamma * vtr2, -gamma * vtr3])
+        }
+    };
+    if let Some(f) = ft {
+        let tor1 = en[1] * f[2] - en[2] * f[1];
+        let tor2 = en[2] * f[0] - en[0] * f[2];
+        let tor3 = en[0] * f[1] - en[1] * f[0];
+        out.fi[0] += f[0];
+        out.fi[1] += f[1];
+        out.fi[2] += f[2];
+        out.ti[0] += -cri * tor1;
+        out.ti[1] += -cri * tor2;
+        out.ti[2] += -cri * tor3;
+        if !c.wall {
+            out.fj[0] += -f[0];
+            out.fj[1] += -f[1];
+            out.fj[2] += -f[2];
+            out.tj[0] += -crj * tor1;
+            out.tj[1] += -crj * tor2;
+            out.tj[2] += -crj * tor3;
+        }
+    }
+    out
+}
+
+impl PairGran {
+    /// The pair loop (`PairStyles::Granular::compute_force`): i in list order, j in i's
+    /// list. Touching slots get `touch = true` and keep it (and their shear) until the next
+    /// rebuild, as LIGGGHTS's contact flags do.
+    #[allow(clippy::too_many_arguments)]
+    pub fn compute(
+        &self,
+        p: &Particles,
+        list: &NeighList,
+        hist: &mut [f64],
+        touch: &mut [bool],
+        dt: f64,
+        shearupdate: bool,
+        newton_pair: bool,
+        freeze_group_bit: u32,
+        acc: &mut ForceAccum,
+    ) {
+        let nlocal = p.nlocal;
+        let history = self.history();
+        let mut scratch = [0.0f64; 3];
+        for i in 0..nlocal {
+            let xi = p.x[i];
+            let radi = p.radius[i];
+            for slot in list.first[i]..list.first[i + 1] {
+                let j = list.j[slot] as usize;
+                let delx = xi[0] - p.x[j][0];
+                let dely = xi[1] - p.x[j][1];
+                let delz = xi[2] - p.x[j][2];
+                let rsq = delx * delx + dely * dely + delz * delz;
+                let radj = p.radius[j];
+                let radsum = radi + radj;
+                if rsq >= radsum * radsum {
+                    continue;
+                }
+                let (mi, mj) = (p.rmass[i], p.rmass[j]);
+                let mut meff = mi * mj / (mi + mj);
+                if p.mask[i] & freeze_group_bit != 0 {
+                    meff = mj;
+                }
+                if p.mask[j] & freeze_group_bit != 0 {
+                    meff = mi;
+                }
+                let c = ContactIn {
+                    del: [delx, dely, delz],
+                    rsq,
+                    radi,
+                    radj,
+                    radsum,
+                    vi: p.v[i],
+                    vj: p.v[j],
+                    wi: p.omega[i],
+                    wj: p.omega[j],
+                    meff,
+                    itype: p.type_[i],
+                    jtype: p.type_[j],
+                    wall: false,
+                };
+                let shear: &mut [f64] = if history {
+                    touch[slot] = true;
+                    &mut hist[3 * slot..3 * slot + 3]
+                } else {
+                    &mut scratch
+                };
+                let o = contact(
+                    &self.settings,
+                    &self.mat,
+                    self.nktv2p,
+                    &c,
+                    shear,
+                    dt,
+                    shearupdate,
+                );
+                // force_update with relax = 1
+                for d in 0..3 {
+                    acc.f[i][d] += 1.0 * o.fi[d];
+                    acc.torque[i][d] += 1.0 * o.ti[d];
+                }
+                if newton_pair || j < nlocal {
+                    for d in 0..3 {
+                        acc.f[j][d] += 1.0 * o.fj[d];
+                        acc.torque[j][d] += 1.0 * o.tj[d];
+                    }
+                }
+                acc.tally(i, j, nlocal, newton_pair, o.fi, [delx, dely, delz]);
+            }
+        }
+    }
+}
+
+/// `fix ID group property/global ...` (physics.rs forwards it here).
+pub fn fix_property_global(phys: &mut super::Physics, cmd: &Command) -> Result<bool, Diagnostic> {
+    let p = super::liggghts_props::GlobalProperty::parse(cmd)?;
+    phys.liggghts_props.add(p, cmd)?;
+    Ok(true)
+}
+
+/// LIGGGHTS `communicate single vel yes|no` (= `comm_modify vel ...`; `multi` refused).
+pub fn communicate(cmd: &Command, comm_vel: &mut bool) -> Result<(), Diagnostic> {
+    let a = &cmd.args;
+    let Some(mode) = a.first() else {
+        return Err(args::missing(cmd, "communicate style (single)"));
+    };
+    if mode.text != "single" {
+        return Err(Diagnostic::error_at(
+            mode.span,
+            format!(
+                "communicate {} is not supported by lmp-rs yet (use single)",
+                mode.text
+            ),
+        ));
+    }
+    let mut k = 1;
+    while k < a.len() {
+        let v = a
+            .get(k + 1)
+            .ok_or_else(|| args::missing(cmd, &format!("value for {}", a[k].text)))?;
+        match a[k].text.as_str() {
+            "vel" => *comm_vel = args::yes_no(v, "communicate vel")?,
+            _ => return Err(args::unknown(&a[k], "communicate", &["vel"])),
+        }
+        k += 2;
+    }
+    Ok(())
+}
