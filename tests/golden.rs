@@ -34,6 +34,9 @@ fn cases() -> Vec<Case> {
         let v: serde_json::Value = serde_json::from_str(&text).expect("meta.json is JSON");
         let cmd = v["command"].as_str().expect("meta.json has a command");
         let mut argv: Vec<String> = cmd.split_whitespace().map(str::to_string).collect();
+        if argv[0] == "liggghts" {
+            continue; // LIGGGHTS goldens: tests/liggghts_golden.rs
+        }
         assert_eq!(
             argv[0],
             "lmp",
