@@ -199,6 +199,7 @@ impl Physics {
                 if liggghts_props::STYLES.contains(&style.text.as_str()) {
                     return liggghts::fix_property_global(self, cmd);
                 }
+                liggghts::refuse_wall_gran_model(cmd)?;
                 if !fixes::STYLES.contains(&style.text.as_str()) {
                     return Ok(false);
                 }

@@ -726,3 +726,18 @@ pub fn communicate(cmd: &Command, comm_vel: &mut bool) -> Result<(), Diagnostic>
     }
     Ok(())
 }
+
+/// LIGGGHTS's `fix ID g wall/gran model ... primitive type N ...` is not implemented yet:
+/// refuse it clearly instead of letting LAMMPS's wall/gran parser misread it.
+pub fn refuse_wall_gran_model(cmd: &Command) -> Result<(), Diagnostic> {
+    if cmd.args.get(2).map(|w| w.text.as_str()) == Some("wall/gran")
+        && cmd.args.get(3).map(|w| w.text.as_str()) == Some("model")
+    {
+        return Err(Diagnostic::error_at(
+            cmd.args[3].span,
+            "LIGGGHTS fix wall/gran (model ... primitive type N ...) is not supported by lmp-rs yet",
+        )
+        .with_help("LAMMPS 2021 `fix wall/gran granular ...` is supported, but its formulas differ from LIGGGHTS's (see lammps_decks/liggghts/README.md)"));
+    }
+    Ok(())
+}

@@ -1,0 +1,100 @@
+//! LIGGGHTS decks that Debian's liggghts 3.8.0 refuses are refused by lmp-rs with the same
+//! message (each expected text below was copied from the binary's `ERROR:` line, for the
+//! deck lammps_decks/liggghts/in.collide3d with the one-line edit shown), and LIGGGHTS
+//! syntax lmp-rs lacks is refused by name rather than misread.
+
+use std::path::PathBuf;
+
+fn run_edited(from: &str, to: &str) -> (bool, String) {
+    let deck = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/liggghts/in.collide3d");
+    let text = std::fs::read_to_string(&deck).expect("deck");
+    assert!(text.contains(from), "edit anchor {from:?} not in the deck");
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let path = tmp.path().join("in.edited");
+    std::fs::write(&path, text.replacen(from, to, 1)).expect("write deck");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+        .args([
+            "-in",
+            path.to_str().expect("utf-8 path"),
+            "-var",
+            "steps",
+            "10",
+        ])
+        .args(["-screen", "none", "-log", "none"])
+        .current_dir(tmp.path())
+        .output()
+        .expect("run lmp-rs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn refused(from: &str, to: &str, message: &str) {
+    let (ok, stderr) = run_edited(from, to);
+    assert!(!ok, "lmp-rs accepted the deck edited {from:?} -> {to:?}");
+    assert!(
+        stderr.contains(message),
+        "expected {message:?} in:\n{stderr}"
+    );
+}
+
+#[test]
+fn unedited_deck_runs() {
+    let (ok, stderr) = run_edited("run ${steps}", "run ${steps}");
+    assert!(ok, "{stderr}");
+}
+
+#[test]
+fn history_needs_newton_off() {
+    refused(
+        "newton ${newton}",
+        "newton on",
+        "Pair granular with shear history requires newton pair off",
+    );
+}
+
+#[test]
+fn missing_friction_property() {
+    refused(
+        "fix m4 all property/global coefficientFriction peratomtypepair 1 ${mu}",
+        "",
+        "Could not locate a fix/property storing value(s) for coefficientFriction",
+    );
+}
+
+#[test]
+fn soft_particles_refused() {
+    refused(
+        "youngsModulus peratomtype 1e7",
+        "youngsModulus peratomtype 1e6",
+        "youngsModulus >= 5e6 required for SI units",
+    );
+}
+
+#[test]
+fn asymmetric_pair_matrix_refused() {
+    refused(
+        "coefficientRestitution peratomtypepair 1 ${e}",
+        "coefficientRestitution peratomtypepair 2 0.8 0.7 0.6 0.8",
+        "per-atomtype property matrix must be symmetric",
+    );
+}
+
+#[test]
+fn liggghts_wall_refused_by_name() {
+    refused(
+        "fix 1 all nve/sphere",
+        "fix w all wall/gran model hertz tangential history primitive type 1 zplane -0.04\nfix 1 all nve/sphere",
+        "LIGGGHTS fix wall/gran (model ... primitive type N ...) is not supported",
+    );
+}
+
+#[test]
+fn unsupported_rolling_friction_refused_by_name() {
+    refused(
+        "tangential ${tang}",
+        "tangential ${tang} rolling_friction cdt",
+        "LIGGGHTS rolling_friction model cdt is not supported by lmp-rs yet",
+    );
+}
