@@ -82,11 +82,21 @@ fn asymmetric_pair_matrix_refused() {
 }
 
 #[test]
-fn liggghts_wall_refused_by_name() {
+fn liggghts_cylinder_wall_refused_by_name() {
     refused(
         "fix 1 all nve/sphere",
-        "fix w all wall/gran model hertz tangential history primitive type 1 zplane -0.04\nfix 1 all nve/sphere",
-        "LIGGGHTS fix wall/gran (model ... primitive type N ...) is not supported",
+        "fix w all wall/gran model hertz tangential history primitive type 1 zcylinder 0.04 0 0\nfix 1 all nve/sphere",
+        "LIGGGHTS primitive wall zcylinder is not supported by lmp-rs yet",
+    );
+}
+
+#[test]
+fn liggghts_wall_settings_before_primitive_refused() {
+    // liggghts: "Fix wall/gran (id w): Unknown argument or wrong keyword order: 'primitive'"
+    refused(
+        "fix 1 all nve/sphere",
+        "fix w all wall/gran model hertz tangential history limitForce on primitive type 1 zplane -0.04\nfix 1 all nve/sphere",
+        "Unknown argument or wrong keyword order: 'primitive'",
     );
 }
 

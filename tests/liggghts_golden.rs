@@ -187,3 +187,8 @@ fn liggghts_collisions_bit_identical() {
 fn liggghts_pack_bit_identical() {
     run(|n| n.starts_with("liggghts_pack"));
 }
+
+#[test]
+fn liggghts_walls_bit_identical() {
+    run(|n| n.starts_with("liggghts_wall"));
+}

@@ -199,7 +199,9 @@ impl Physics {
                 if liggghts_props::STYLES.contains(&style.text.as_str()) {
                     return liggghts::fix_property_global(self, cmd);
                 }
-                liggghts::refuse_wall_gran_model(cmd)?;
+                if liggghts::LiggghtsWall::is_liggghts_syntax(cmd) {
+                    return liggghts::add_wall(self, cmd, world);
+                }
                 if !fixes::STYLES.contains(&style.text.as_str()) {
                     return Ok(false);
                 }
@@ -641,6 +643,9 @@ impl Physics {
             use_history = dnum > 0 || beyond;
         }
         for f in &mut self.fixes {
+            if let FixKind::LiggghtsWall(w) = &mut f.kind {
+                w.resolve(&self.liggghts_props, world)?;
+            }
             f.init(world)?;
         }
         let cutghost = cutneighmax.max(world.comm_cutoff);

@@ -58,6 +58,8 @@ pub enum FixKind {
         fsum: [f64; 3],
     },
     WallGran(Box<super::wall::WallGran>),
+    /// LIGGGHTS `wall/gran model ... primitive` (built by physics.rs, see liggghts.rs).
+    LiggghtsWall(Box<super::liggghts::LiggghtsWall>),
     /// Constant acceleration (xacc, yacc, zacc); `egrav` is the scalar (potential energy).
     Gravity {
         acc: [f64; 3],
@@ -581,6 +583,9 @@ impl Fix {
         if let FixKind::WallGran(w) = &mut self.kind {
             w.permute(perm);
         }
+        if let FixKind::LiggghtsWall(w) = &mut self.kind {
+            w.permute(perm);
+        }
         if let FixKind::Move { x0, .. } = &mut self.kind {
             let old = std::mem::take(x0);
             x0.extend(
@@ -739,6 +744,7 @@ impl Fix {
         let n = atoms.len();
         match &mut self.kind {
             FixKind::WallGran(w) => w.post_force(atoms, bit, ntimestep, setup),
+            FixKind::LiggghtsWall(w) => w.post_force(atoms, bit, setup),
             FixKind::Enforce2d => {
                 for i in 0..n {
                     if atoms.mask[i] & bit != 0 {
@@ -846,6 +852,7 @@ impl Fix {
                 | FixKind::Gravity { .. }
                 | FixKind::AveForce { .. }
                 | FixKind::WallGran(_)
+                | FixKind::LiggghtsWall(_)
         )
     }
 

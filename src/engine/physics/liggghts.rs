@@ -401,7 +401,10 @@ impl PairGran {
 pub struct ContactIn {
     /// x_i − x_j (for a wall: from the wall's contact point to x_i).
     pub del: [f64; 3],
-    pub rsq: f64,
+    /// |del| as LIGGGHTS has it: sqrt(rsq) for pairs; for walls r_i − overlap.
+    pub r: f64,
+    /// Walls only: the overlap the wall fix passes in (the lever arm r_i − ½ of it).
+    pub wall_overlap: f64,
     pub radi: f64,
     pub radj: f64,
     pub radsum: f64,
@@ -439,7 +442,7 @@ pub fn contact(
     let n1 = mat.ntypes + 1;
     let k = c.itype * n1 + c.jtype;
     let tab = |v: &[f64]| v.get(k).copied().unwrap_or(0.0);
-    let r = c.rsq.sqrt();
+    let r = c.r;
     let rinv = 1.0 / r;
     let en = [c.del[0] * rinv, c.del[1] * rinv, c.del[2] * rinv];
     // --- surface model (default)
@@ -455,7 +458,7 @@ pub fn contact(
     let (cri, crj);
     let (wr1, wr2, wr3);
     if c.wall {
-        cri = c.radi - 0.5 * deltan;
+        cri = c.radi - 0.5 * c.wall_overlap;
         crj = 0.0;
         wr1 = cri * c.wi[0] * rinv;
         wr2 = cri * c.wi[1] * rinv;
@@ -646,7 +649,8 @@ impl PairGran {
                 }
                 let c = ContactIn {
                     del: [delx, dely, delz],
-                    rsq,
+                    r: rsq.sqrt(),
+                    wall_overlap: 0.0,
                     radi,
                     radj,
                     radsum,
@@ -727,17 +731,282 @@ pub fn communicate(cmd: &Command, comm_vel: &mut bool) -> Result<(), Diagnostic>
     Ok(())
 }
 
-/// LIGGGHTS's `fix ID g wall/gran model ... primitive type N ...` is not implemented yet:
-/// refuse it clearly instead of letting LAMMPS's wall/gran parser misread it.
-pub fn refuse_wall_gran_model(cmd: &Command) -> Result<(), Diagnostic> {
-    if cmd.args.get(2).map(|w| w.text.as_str()) == Some("wall/gran")
-        && cmd.args.get(3).map(|w| w.text.as_str()) == Some("model")
-    {
-        return Err(Diagnostic::error_at(
-            cmd.args[3].span,
-            "LIGGGHTS fix wall/gran (model ... primitive type N ...) is not supported by lmp-rs yet",
-        )
-        .with_help("LAMMPS 2021 `fix wall/gran granular ...` is supported, but its formulas differ from LIGGGHTS's (see lammps_decks/liggghts/README.md)"));
+/// LIGGGHTS `fix ID group wall/gran model ... primitive type N xplane|yplane|zplane POS`:
+/// a flat wall of material type N, one contact per particle with 3 shear values of history
+/// (LIGGGHTS `FixWallGran::post_force_primitive` and the wall branch of the contact
+/// models: R* = r_i, m* = m_i, wall velocity 0).
+#[derive(Clone, Debug)]
+pub struct LiggghtsWall {
+    pub settings: GranSettings,
+    pub wall_type: usize,
+    pub axis: usize,
+    pub pos: f64,
+    pub mat: Materials,
+    nktv2p: f64,
+    dt: f64,
+    /// 3 values per local atom, and the tags they belong to.
+    history: Vec<f64>,
+    history_tags: Vec<i64>,
+}
+
+impl LiggghtsWall {
+    /// Whether this `fix` line is LIGGGHTS's wall/gran syntax (`... wall/gran model ...`).
+    pub fn is_liggghts_syntax(cmd: &Command) -> bool {
+        cmd.args.get(2).map(|w| w.text.as_str()) == Some("wall/gran")
+            && cmd.args.get(3).map(|w| w.text.as_str()) == Some("model")
     }
-    Ok(())
+
+    /// Parse `fix ID g wall/gran model ... primitive type N xplane|yplane|zplane POS`.
+    pub fn parse(cmd: &Command, world: &super::World) -> Result<Self, Diagnostic> {
+        let rest = &cmd.args[3..];
+        // LIGGGHTS reads the model words, then the wall (`primitive ...`), then the model
+        // settings (`limitForce on` ...) from the words after the wall's.
+        let p = rest
+            .iter()
+            .position(|w| w.text == "primitive" || w.text == "mesh")
+            .unwrap_or(rest.len());
+        if let Some(g) = rest.get(p + 3) {
+            if g.text.ends_with("cylinder") {
+                return Err(Diagnostic::error_at(
+                    g.span,
+                    format!(
+                        "LIGGGHTS primitive wall {} is not supported by lmp-rs yet",
+                        g.text
+                    ),
+                ));
+            }
+        }
+        let (_, used_models) = parse_models(&rest[..p], &cmd.args[2], "fix wall/gran")?;
+        let model_keys = [
+            "model",
+            "tangential",
+            "cohesion",
+            "rolling_friction",
+            "surface",
+        ];
+        let settings_first = rest[..p]
+            .iter()
+            .step_by(2)
+            .any(|w| !model_keys.contains(&w.text.as_str()));
+        if used_models < p || settings_first {
+            return Err(Diagnostic::error_at(
+                rest.get(p).map(|w| w.span).unwrap_or(cmd.name.span),
+                format!(
+                    "Fix wall/gran: Unknown argument or wrong keyword order: '{}'",
+                    rest.get(p).map(|w| w.text.as_str()).unwrap_or("")
+                ),
+            )
+            .with_help("LIGGGHTS takes the wall's model settings (limitForce on ...) after the wall geometry"));
+        }
+        let mut model_words: Vec<Word> = rest[..p].to_vec();
+        model_words.extend(rest.iter().skip(p + 5).cloned());
+        let (settings, used) = parse_models(&model_words, &cmd.args[2], "fix wall/gran")?;
+        if let Some(w) = model_words.get(used) {
+            return Err(Diagnostic::error_at(
+                w.span,
+                format!(
+                    "Fix wall/gran: Unknown argument or wrong keyword order: '{}'",
+                    w.text
+                ),
+            ));
+        }
+        let a = &rest[p..rest.len().min(p + 5)];
+        let help = "fix ID group wall/gran model hertz|hooke [tangential history|no_history] primitive type N xplane|yplane|zplane POS";
+        let bad = |w: Option<&Word>, what: &str| {
+            Diagnostic::error_at(
+                w.map(|w| w.span).unwrap_or(cmd.name.span),
+                format!("Illegal fix wall/gran command: {what}"),
+            )
+            .with_help(help)
+        };
+        match a.first().map(|w| w.text.as_str()) {
+            Some("primitive") => {}
+            Some("mesh") => {
+                return Err(Diagnostic::error_at(
+                    a[0].span,
+                    "LIGGGHTS mesh walls are not supported by lmp-rs yet",
+                ))
+            }
+            _ => return Err(bad(a.first(), "expected `primitive type N ...`")),
+        }
+        if a.get(1).map(|w| w.text.as_str()) != Some("type") {
+            return Err(bad(a.get(1), "expected `type N` after primitive"));
+        }
+        let tw = a
+            .get(2)
+            .ok_or_else(|| bad(None, "missing the wall's atom type"))?;
+        let wall_type = args::int(tw, "wall atom type")?;
+        if wall_type < 1 || wall_type as usize > world.ntypes {
+            return Err(Diagnostic::error_at(
+                tw.span,
+                format!("wall atom type {wall_type} out of range 1-{}", world.ntypes),
+            ));
+        }
+        let geom = a
+            .get(3)
+            .ok_or_else(|| bad(None, "missing the wall geometry"))?;
+        let axis = match geom.text.as_str() {
+            "xplane" => 0,
+            "yplane" => 1,
+            "zplane" => 2,
+            "zcylinder" | "xcylinder" | "ycylinder" => {
+                return Err(Diagnostic::error_at(
+                    geom.span,
+                    format!(
+                        "LIGGGHTS primitive wall {} is not supported by lmp-rs yet",
+                        geom.text
+                    ),
+                ))
+            }
+            _ => {
+                return Err(args::unknown(
+                    geom,
+                    "primitive wall",
+                    &["xplane", "yplane", "zplane"],
+                ))
+            }
+        };
+        let pw = a
+            .get(4)
+            .ok_or_else(|| bad(None, "missing the plane position"))?;
+        let pos = args::float(pw, "plane position")?;
+        Ok(LiggghtsWall {
+            settings,
+            wall_type: wall_type as usize,
+            axis,
+            pos,
+            mat: Materials::default(),
+            nktv2p: world.units.nktv2p,
+            dt: world.dt,
+            history: Vec::new(),
+            history_tags: Vec::new(),
+        })
+    }
+
+    /// Run init: materials from the property/global fixes; history carried by tag.
+    pub fn resolve(&mut self, props: &Props, world: &super::World) -> Result<(), Diagnostic> {
+        self.mat = Materials::from_props(
+            props,
+            world.ntypes,
+            world.units.name,
+            &self.settings,
+            "fix wall/gran",
+        )?;
+        self.dt = world.dt;
+        if self.history_tags != world.atoms.tag {
+            let mut by_tag = std::collections::HashMap::new();
+            for (k, t) in self.history_tags.iter().enumerate() {
+                if let Some(h) = self.history.get(3 * k..3 * k + 3) {
+                    by_tag.insert(*t, [h[0], h[1], h[2]]);
+                }
+            }
+            self.history.clear();
+            for t in &world.atoms.tag {
+                self.history
+                    .extend_from_slice(&by_tag.get(t).copied().unwrap_or([0.0; 3]));
+            }
+            self.history_tags = world.atoms.tag.clone();
+        }
+        Ok(())
+    }
+
+    /// Atoms were re-ordered (new k = old `perm[k]`).
+    pub fn permute(&mut self, perm: &[usize]) {
+        let old = std::mem::take(&mut self.history);
+        let old_tags = std::mem::take(&mut self.history_tags);
+        for &i in perm {
+            match old.get(3 * i..3 * i + 3) {
+                Some(h) => self.history.extend_from_slice(h),
+                None => self.history.extend_from_slice(&[0.0; 3]),
+            }
+            self.history_tags
+                .push(old_tags.get(i).copied().unwrap_or(0));
+        }
+    }
+
+    /// post_force (and its run-setup call, `setup` = true: no shear increment).
+    pub fn post_force(
+        &mut self,
+        atoms: &mut super::super::system::Atoms,
+        group_bit: u32,
+        setup: bool,
+    ) {
+        let n = atoms.len();
+        if self.history.len() != 3 * n {
+            self.history.resize(3 * n, 0.0);
+            self.history_tags = atoms.tag.clone();
+        }
+        let (ax, pos) = (self.axis, self.pos);
+        for i in 0..n {
+            if atoms.mask[i] & group_bit == 0 {
+                continue;
+            }
+            let radi = atoms.radius[i];
+            let xa = atoms.x[i][ax];
+            // Plane::resolveContact: signed gap and the vector from the particle to the wall
+            let gap = if xa > pos {
+                xa - pos - radi
+            } else {
+                pos - xa - radi
+            };
+            let shear = &mut self.history[3 * i..3 * i + 3];
+            if gap > 0.0 {
+                shear.fill(0.0);
+                continue;
+            }
+            let overlap = -gap;
+            let mut del = [-0.0f64; 3];
+            del[ax] = -(pos - xa);
+            let c = ContactIn {
+                del,
+                r: radi - overlap,
+                wall_overlap: overlap,
+                radi,
+                radj: 0.0,
+                radsum: radi,
+                vi: atoms.v[i],
+                vj: [0.0; 3],
+                wi: atoms.omega[i],
+                wj: [0.0; 3],
+                meff: atoms.rmass[i],
+                itype: atoms.type_[i],
+                jtype: self.wall_type,
+                wall: true,
+            };
+            let o = contact(
+                &self.settings,
+                &self.mat,
+                self.nktv2p,
+                &c,
+                shear,
+                self.dt,
+                !setup,
+            );
+            for d in 0..3 {
+                atoms.f[i][d] += o.fi[d];
+                atoms.torque[i][d] += o.ti[d];
+            }
+        }
+    }
+}
+
+/// `fix ID g wall/gran model ...` (LIGGGHTS syntax; physics.rs forwards it here).
+pub fn add_wall(
+    phys: &mut super::Physics,
+    cmd: &Command,
+    world: &super::World,
+) -> Result<bool, Diagnostic> {
+    let wall = LiggghtsWall::parse(cmd, world)?;
+    let group = cmd.args.get(1).ok_or_else(|| args::missing(cmd, "group"))?;
+    let fix = super::fixes::Fix {
+        id: cmd.args[0].text.clone(),
+        group_bit: args::group_bit(world, group)?,
+        style: "wall/gran".into(),
+        kind: super::fixes::FixKind::LiggghtsWall(Box::new(wall)),
+    };
+    match phys.fixes.iter().position(|f| f.id == fix.id) {
+        Some(k) => phys.fixes[k] = fix,
+        None => phys.fixes.push(fix),
+    }
+    Ok(true)
 }
