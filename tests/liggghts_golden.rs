@@ -192,3 +192,8 @@ fn liggghts_pack_bit_identical() {
 fn liggghts_walls_bit_identical() {
     run(|n| n.starts_with("liggghts_wall"));
 }
+
+#[test]
+fn liggghts_shear_survives_separation_until_rebuild() {
+    run(|n| n == "liggghts_rebounce");
+}
