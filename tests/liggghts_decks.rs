@@ -108,3 +108,46 @@ fn unsupported_rolling_friction_refused_by_name() {
         "LIGGGHTS rolling_friction model cdt is not supported by lmp-rs yet",
     );
 }
+
+#[path = "engine_util.rs"]
+mod engine_util;
+
+const LIGGGHTS_DECK: &str = "units si
+atom_style granular
+boundary p p p
+newton off
+communicate single vel yes
+region box block -0.05 0.05 -0.05 0.05 -0.05 0.05 units box
+create_box 1 box
+create_atoms 1 single 0 0 0 units box
+set type 1 diameter 0.01 density 2500
+fix m1 all property/global youngsModulus peratomtype 1e7
+fix m2 all property/global poissonsRatio peratomtype 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.8
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+";
+
+#[test]
+fn emit_liggghts_accepts_gran_and_refuses_lammps_granular() {
+    use lmp_rs::engine::physics::liggghts::check_emit_liggghts;
+    let gran = format!(
+        "{LIGGGHTS_DECK}pair_style gran model hertz tangential history\npair_coeff * *\n\
+         fix w all wall/gran model hertz tangential history primitive type 1 zplane -0.04\n"
+    );
+    let ours = engine_util::run_ours(&gran, true);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    assert!(check_emit_liggghts(&ours.engine.physics).is_ok());
+
+    let lammps = format!(
+        "{LIGGGHTS_DECK}pair_style granular\npair_coeff * * hertz/material 1e7 0.8 0.3 tangential linear_history 1e3 0 0.5\n"
+    );
+    let ours = engine_util::run_ours(&lammps, true);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    let e = check_emit_liggghts(&ours.engine.physics).expect_err("pair granular must be refused");
+    assert!(
+        e.message
+            .contains("pair_style granular has no LIGGGHTS equivalent"),
+        "{}",
+        e.message
+    );
+}

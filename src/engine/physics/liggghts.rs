@@ -1010,3 +1010,43 @@ pub fn add_wall(
     }
     Ok(true)
 }
+
+/// First line of the header of a deck emitted for LIGGGHTS (`lmp-rs emit --dialect
+/// liggghts`): the cli writes `DIR/in.liggghts` with it instead of the LAMMPS note.
+pub const EMIT_HEADER_NOTE: &str =
+    "LIGGGHTS-PUBLIC 3.8.0 syntax; variables, loops and includes are resolved.";
+
+/// Whether the deck recorded by the emitter (its dry-run engine's physics) can be written
+/// for LIGGGHTS as recorded. The recorder writes the commands as given, so a deck in
+/// LIGGGHTS syntax goes through unchanged (checked: the emitted in.wall reproduces
+/// liggghts's dump byte for byte). LAMMPS-only physics (pair_style granular or gran/*,
+/// LAMMPS's fix wall/gran) has no LIGGGHTS equivalent with the same numbers, so it is
+/// refused here rather than translated (see lammps_decks/liggghts/README.md).
+pub fn check_emit_liggghts(phys: &super::Physics) -> Result<(), Diagnostic> {
+    let help = "LIGGGHTS has other contact formulas (lammps_decks/liggghts/README.md); write the deck with pair_style gran and fix property/global";
+    match &phys.pair {
+        None | Some(super::PairStyle::Liggghts(_)) => {}
+        Some(super::PairStyle::Granular(_)) => {
+            return Err(Diagnostic::error(
+                "emit --dialect liggghts: pair_style granular has no LIGGGHTS equivalent with the same numbers",
+            )
+            .with_help(help))
+        }
+        Some(super::PairStyle::Classic(_)) => {
+            return Err(Diagnostic::error(
+                "emit --dialect liggghts: pair_style gran/* (LAMMPS) has no LIGGGHTS equivalent with the same numbers",
+            )
+            .with_help(help))
+        }
+    }
+    for f in &phys.fixes {
+        if let super::fixes::FixKind::WallGran(_) = f.kind {
+            return Err(Diagnostic::error(format!(
+                "emit --dialect liggghts: fix {} is LAMMPS's wall/gran, which LIGGGHTS cannot reproduce",
+                f.id
+            ))
+            .with_help(help));
+        }
+    }
+    Ok(())
+}
