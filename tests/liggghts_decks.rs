@@ -151,3 +151,18 @@ fn emit_liggghts_accepts_gran_and_refuses_lammps_granular() {
         e.message
     );
 }
+
+#[test]
+fn two_d_liggghts_refused() {
+    let deck = format!(
+        "dimension 2\n{}pair_style gran model hertz tangential history\npair_coeff * *\nrun 0\n",
+        LIGGGHTS_DECK.replace("-0.05 0.05 units box", "-0.001 0.001 units box")
+    );
+    let ours = engine_util::run_ours(&deck, false);
+    let e = ours.error.expect("2-d LIGGGHTS deck must be refused");
+    assert!(
+        e.message.contains("2-d LIGGGHTS decks are not supported"),
+        "{}",
+        e.message
+    );
+}

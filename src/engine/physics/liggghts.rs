@@ -355,6 +355,7 @@ impl PairGran {
 
     /// Run init: read the materials from the property/global fixes.
     pub fn resolve(&mut self, props: &Props, world: &super::World) -> Result<(), Diagnostic> {
+        refuse_2d(world)?;
         if self.history() && world.newton_pair {
             return Err(Diagnostic::error(
                 "Pair granular with shear history requires newton pair off",
@@ -885,6 +886,7 @@ impl LiggghtsWall {
 
     /// Run init: materials from the property/global fixes; history carried by tag.
     pub fn resolve(&mut self, props: &Props, world: &super::World) -> Result<(), Diagnostic> {
+        refuse_2d(world)?;
         self.mat = Materials::from_props(
             props,
             world.ntypes,
@@ -1047,6 +1049,19 @@ pub fn check_emit_liggghts(phys: &super::Physics) -> Result<(), Diagnostic> {
             ))
             .with_help(help));
         }
+    }
+    Ok(())
+}
+
+/// 2-d LIGGGHTS runs differ from LAMMPS's outside the contact law (LIGGGHTS gives discs
+/// the mass π r² ρ and `fix nve/sphere` the inertia 0.5 m r² by itself), which this
+/// engine's LAMMPS-side `set` and integrator do not do: refuse instead of differing.
+fn refuse_2d(world: &super::World) -> Result<(), Diagnostic> {
+    if world.dimension == 2 {
+        return Err(Diagnostic::error(
+            "2-d LIGGGHTS decks are not supported by lmp-rs yet",
+        )
+        .with_help("LIGGGHTS uses disc masses (pi r^2 rho) and disc inertia in 2-d; run the deck in 3-d"));
     }
     Ok(())
 }
