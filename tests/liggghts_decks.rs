@@ -1,0 +1,168 @@
+//! LIGGGHTS decks that Debian's liggghts 3.8.0 refuses are refused by lmp-rs with the same
+//! message (each expected text below was copied from the binary's `ERROR:` line, for the
+//! deck lammps_decks/liggghts/in.collide3d with the one-line edit shown), and LIGGGHTS
+//! syntax lmp-rs lacks is refused by name rather than misread.
+
+use std::path::PathBuf;
+
+fn run_edited(from: &str, to: &str) -> (bool, String) {
+    let deck = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/liggghts/in.collide3d");
+    let text = std::fs::read_to_string(&deck).expect("deck");
+    assert!(text.contains(from), "edit anchor {from:?} not in the deck");
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let path = tmp.path().join("in.edited");
+    std::fs::write(&path, text.replacen(from, to, 1)).expect("write deck");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+        .args([
+            "-in",
+            path.to_str().expect("utf-8 path"),
+            "-var",
+            "steps",
+            "10",
+        ])
+        .args(["-screen", "none", "-log", "none"])
+        .current_dir(tmp.path())
+        .output()
+        .expect("run lmp-rs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn refused(from: &str, to: &str, message: &str) {
+    let (ok, stderr) = run_edited(from, to);
+    assert!(!ok, "lmp-rs accepted the deck edited {from:?} -> {to:?}");
+    assert!(
+        stderr.contains(message),
+        "expected {message:?} in:\n{stderr}"
+    );
+}
+
+#[test]
+fn unedited_deck_runs() {
+    let (ok, stderr) = run_edited("run ${steps}", "run ${steps}");
+    assert!(ok, "{stderr}");
+}
+
+#[test]
+fn history_needs_newton_off() {
+    refused(
+        "newton ${newton}",
+        "newton on",
+        "Pair granular with shear history requires newton pair off",
+    );
+}
+
+#[test]
+fn missing_friction_property() {
+    refused(
+        "fix m4 all property/global coefficientFriction peratomtypepair 1 ${mu}",
+        "",
+        "Could not locate a fix/property storing value(s) for coefficientFriction",
+    );
+}
+
+#[test]
+fn soft_particles_refused() {
+    refused(
+        "youngsModulus peratomtype 1e7",
+        "youngsModulus peratomtype 1e6",
+        "youngsModulus >= 5e6 required for SI units",
+    );
+}
+
+#[test]
+fn asymmetric_pair_matrix_refused() {
+    refused(
+        "coefficientRestitution peratomtypepair 1 ${e}",
+        "coefficientRestitution peratomtypepair 2 0.8 0.7 0.6 0.8",
+        "per-atomtype property matrix must be symmetric",
+    );
+}
+
+#[test]
+fn liggghts_cylinder_wall_refused_by_name() {
+    refused(
+        "fix 1 all nve/sphere",
+        "fix w all wall/gran model hertz tangential history primitive type 1 zcylinder 0.04 0 0\nfix 1 all nve/sphere",
+        "LIGGGHTS primitive wall zcylinder is not supported by lmp-rs yet",
+    );
+}
+
+#[test]
+fn liggghts_wall_settings_before_primitive_refused() {
+    // liggghts: "Fix wall/gran (id w): Unknown argument or wrong keyword order: 'primitive'"
+    refused(
+        "fix 1 all nve/sphere",
+        "fix w all wall/gran model hertz tangential history limitForce on primitive type 1 zplane -0.04\nfix 1 all nve/sphere",
+        "Unknown argument or wrong keyword order: 'primitive'",
+    );
+}
+
+#[test]
+fn unsupported_rolling_friction_refused_by_name() {
+    refused(
+        "tangential ${tang}",
+        "tangential ${tang} rolling_friction cdt",
+        "LIGGGHTS rolling_friction model cdt is not supported by lmp-rs yet",
+    );
+}
+
+#[path = "engine_util.rs"]
+mod engine_util;
+
+const LIGGGHTS_DECK: &str = "units si
+atom_style granular
+boundary p p p
+newton off
+communicate single vel yes
+region box block -0.05 0.05 -0.05 0.05 -0.05 0.05 units box
+create_box 1 box
+create_atoms 1 single 0 0 0 units box
+set type 1 diameter 0.01 density 2500
+fix m1 all property/global youngsModulus peratomtype 1e7
+fix m2 all property/global poissonsRatio peratomtype 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.8
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+";
+
+#[test]
+fn emit_liggghts_accepts_gran_and_refuses_lammps_granular() {
+    use lmp_rs::engine::physics::liggghts::check_emit_liggghts;
+    let gran = format!(
+        "{LIGGGHTS_DECK}pair_style gran model hertz tangential history\npair_coeff * *\n\
+         fix w all wall/gran model hertz tangential history primitive type 1 zplane -0.04\n"
+    );
+    let ours = engine_util::run_ours(&gran, true);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    assert!(check_emit_liggghts(&ours.engine.physics).is_ok());
+
+    let lammps = format!(
+        "{LIGGGHTS_DECK}pair_style granular\npair_coeff * * hertz/material 1e7 0.8 0.3 tangential linear_history 1e3 0 0.5\n"
+    );
+    let ours = engine_util::run_ours(&lammps, true);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    let e = check_emit_liggghts(&ours.engine.physics).expect_err("pair granular must be refused");
+    assert!(
+        e.message
+            .contains("pair_style granular has no LIGGGHTS equivalent"),
+        "{}",
+        e.message
+    );
+}
+
+#[test]
+fn two_d_liggghts_refused() {
+    let deck = format!(
+        "dimension 2\n{}pair_style gran model hertz tangential history\npair_coeff * *\nrun 0\n",
+        LIGGGHTS_DECK.replace("-0.05 0.05 units box", "-0.001 0.001 units box")
+    );
+    let ours = engine_util::run_ours(&deck, false);
+    let e = ours.error.expect("2-d LIGGGHTS deck must be refused");
+    assert!(
+        e.message.contains("2-d LIGGGHTS decks are not supported"),
+        "{}",
+        e.message
+    );
+}
