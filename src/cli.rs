@@ -64,7 +64,7 @@ pub const USAGE: &str = "\
 Usage: lmp-rs [flags]            run a LAMMPS deck (standard input when -in is absent)
        lmp-rs check -in FILE     validate a whole deck without running it (exit 0 clean, 2 otherwise)
        lmp-rs styles [--markdown]  list every command and style with its support level
-       lmp-rs emit -in FILE -o DIR [--data] [--dialect lammps]
+       lmp-rs emit -in FILE -o DIR [--data] [--dialect lammps|liggghts]
                                  write DIR/in.lammps (and DIR/data.lammps) that real LAMMPS runs
                                  with the same results
        lmp-rs verify -in FILE [-var ...] [--lmp PATH] [--np N] [--rtol R] [--column-scaled]
@@ -388,23 +388,24 @@ fn take_flag(
 
 fn emit(args: &[String]) -> i32 {
     let mut rest = args.to_vec();
-    let parsed = (|| -> Result<(String, bool, RunArgs), String> {
+    let parsed = (|| -> Result<(String, bool, bool, RunArgs), String> {
         let dir = take_flag(&mut rest, &["-o", "--out"], true)?.ok_or("emit needs -o DIR")?;
         let data = take_flag(&mut rest, &["--data", "-data"], false)?.is_some();
-        match take_flag(&mut rest, &["--dialect", "-dialect"], true)?.as_deref() {
-            None | Some("lammps") => {}
-            Some("liggghts") => {
-                return Err("--dialect liggghts is not supported by lmp-rs yet".into())
+        let liggghts = match take_flag(&mut rest, &["--dialect", "-dialect"], true)?.as_deref() {
+            None | Some("lammps") => false,
+            Some("liggghts") if data => {
+                return Err("--data is not available with --dialect liggghts".into())
             }
-            Some(other) => return Err(format!("unknown dialect {other} (lammps)")),
-        }
+            Some("liggghts") => true,
+            Some(other) => return Err(format!("unknown dialect {other} (lammps, liggghts)")),
+        };
         let a = parse_run_args(&rest)?;
         if a.input.is_none() {
             return Err("emit needs -in FILE".into());
         }
-        Ok((dir, data, a))
+        Ok((dir, data, liggghts, a))
     })();
-    let (dir, data, a) = match parsed {
+    let (dir, data, liggghts, a) = match parsed {
         Ok(p) => p,
         Err(e) => return usage_error(&e),
     };
@@ -437,15 +438,27 @@ fn emit(args: &[String]) -> i32 {
         .iter()
         .map(|(n, v)| format!("-var {n} {}", v.join(" ")))
         .collect();
+    if liggghts {
+        if let Err(d) = crate::engine::physics::liggghts::check_emit_liggghts(&rec.engine.physics) {
+            eprint!("{}", interp.sources().render(&d));
+            return EXIT_ERROR;
+        }
+    }
+    let dialect_note = if liggghts {
+        crate::engine::physics::liggghts::EMIT_HEADER_NOTE
+    } else {
+        "LAMMPS 29 Sep 2021 syntax; variables, loops and includes are resolved."
+    };
     let header = format!(
-        "Emitted by lmp-rs {} from {name} {}\nLAMMPS 29 Sep 2021 syntax; variables, loops and includes are resolved.",
+        "Emitted by lmp-rs {} from {name} {}\n{dialect_note}",
         env!("CARGO_PKG_VERSION"),
         vars.join(" ")
     );
+    let deck_name = if liggghts { "in.liggghts" } else { "in.lammps" };
     let (deck, datafile) = rec.finish(&header);
     let write = || -> std::io::Result<()> {
         std::fs::create_dir_all(&dir)?;
-        std::fs::write(format!("{dir}/in.lammps"), &deck)?;
+        std::fs::write(format!("{dir}/{deck_name}"), &deck)?;
         if let Some(d) = &datafile {
             crate::data::write_atomic(&format!("{dir}/data.lammps"), d)?;
         }
@@ -454,7 +467,7 @@ fn emit(args: &[String]) -> i32 {
     match write() {
         Ok(()) => {
             println!(
-                "wrote {dir}/in.lammps{}",
+                "wrote {dir}/{deck_name}{}",
                 if datafile.is_some() {
                     " and data.lammps"
                 } else {

@@ -255,3 +255,76 @@ fn sigint_finishes_the_step_keeps_the_log_and_saves_the_atoms() {
     assert_eq!(blocks.len(), 2);
     assert!(!blocks[1].rows.is_empty());
 }
+
+#[test]
+fn emitted_liggghts_deck_runs_the_same_in_liggghts() {
+    let ok = Command::new("liggghts")
+        .arg("-h")
+        .output()
+        .is_ok_and(|o| !o.stdout.is_empty());
+    assert!(
+        ok,
+        "Debian's liggghts is required (apt-get install liggghts)"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let deck = Path::new(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/liggghts/in.wall");
+    let short = ["-var", "steps", "2000", "-var", "every", "500"];
+    let ours = run_in(
+        dir.path(),
+        bin()
+            .arg("-in")
+            .arg(&deck)
+            .args(short)
+            .args(["-log", "none", "-screen", "none"]),
+    );
+    assert!(ours.status.success(), "{}", text(&ours.stderr));
+    let emit = run_in(
+        dir.path(),
+        bin()
+            .args(["emit", "--dialect", "liggghts", "-in"])
+            .arg(&deck)
+            .args(short)
+            .args(["-o", "out"]),
+    );
+    assert!(emit.status.success(), "{}", text(&emit.stderr));
+    let out = dir.path().join("out");
+    let lig = run_in(
+        &out,
+        Command::new("liggghts").args(["-in", "in.liggghts", "-log", "none", "-screen", "none"]),
+    );
+    assert!(lig.status.success(), "liggghts failed on the emitted deck");
+    let mut compared = 0;
+    for e in std::fs::read_dir(&out).unwrap().flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with("dump") {
+            let d = bin()
+                .arg("diff")
+                .arg(e.path())
+                .arg(dir.path().join(&name))
+                .args(["--rtol", "0"])
+                .output()
+                .unwrap();
+            assert_eq!(d.status.code(), Some(0), "{}", text(&d.stdout));
+            compared += 1;
+        }
+    }
+    assert!(compared > 0, "no dump to compare");
+    // A LAMMPS pair_style granular deck has no LIGGGHTS equivalent with the same numbers.
+    let refused = run_in(
+        dir.path(),
+        bin()
+            .args(["emit", "--dialect", "liggghts", "-in"])
+            .arg(deck_path("lammps_decks/in.collide3d"))
+            .args(["-o", "no"]),
+    );
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(
+        text(&refused.stderr).contains("no LIGGGHTS equivalent"),
+        "{}",
+        text(&refused.stderr)
+    );
+}
+
+fn deck_path(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
