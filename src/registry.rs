@@ -58,7 +58,8 @@ pub struct Entry {
     pub note: &'static str,
 }
 
-const fn e(name: &'static str, kind: Kind, support: Support, note: &'static str) -> Entry {
+/// A table row (short name: the tables here and in `engine::support` are long).
+pub const fn e(name: &'static str, kind: Kind, support: Support, note: &'static str) -> Entry {
     Entry {
         name,
         kind,

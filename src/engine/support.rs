@@ -1,16 +1,7 @@
 //! Support rows for the setup/output commands and styles of the engine, in the shape of
 //! [`crate::registry::Entry`], for the registry table (`lmp-rs styles`, README).
 
-use crate::registry::{Entry, Kind, Support};
-
-const fn e(name: &'static str, kind: Kind, support: Support, note: &'static str) -> Entry {
-    Entry {
-        name,
-        kind,
-        support,
-        note,
-    }
-}
+use crate::registry::{e, Entry, Kind, Support};
 
 use Kind::*;
 use Support::*;
