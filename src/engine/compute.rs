@@ -97,6 +97,9 @@ pub struct Compute {
     pub dynamic_dof: bool,
     /// Temperature computes: dof counted at the last run init.
     pub dof_at_init: Option<f64>,
+    /// Distinguishes a compute from an earlier one with the same ID (neighbour
+    /// requests are per compute object in LAMMPS).
+    pub serial: u64,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -435,7 +438,9 @@ impl Engine {
                 return Err(d);
             }
         };
+        self.compute_serial += 1;
         self.computes.push(Compute {
+            serial: self.compute_serial,
             id: id_w.text.clone(),
             group: group_w.text.clone(),
             style,

@@ -186,6 +186,13 @@ pub struct Engine {
     pub(crate) thermo_modified: bool,
     /// Temperature compute of thermo's temp/ke/etotal (`thermo_modify temp`).
     pub(crate) thermo_temp_id: String,
+    /// Counts `pair_style` commands: each makes a new pair object, whose neighbour
+    /// request LAMMPS sees as new (it reprints "Neighbor list info").
+    pub(crate) pair_instance: u64,
+    /// Serial number of the last compute defined (same purpose, for computes).
+    pub(crate) compute_serial: u64,
+    /// The neighbour requests of the last "Neighbor list info" block.
+    pub(crate) neigh_printed: run::NeighSignature,
 }
 
 impl Engine {
@@ -221,6 +228,9 @@ impl Engine {
             dt_default: true,
             thermo_modified: false,
             thermo_temp_id: "thermo_temp".to_string(),
+            pair_instance: 0,
+            compute_serial: 0,
+            neigh_printed: run::NeighSignature::default(),
         };
         e.add_thermo_computes();
         e
@@ -237,6 +247,7 @@ impl Engine {
             extra_dof: None,
             dynamic_dof: false,
             dof_at_init: None,
+            serial: 0,
         };
         self.computes.push(mk("thermo_temp", ComputeStyle::Temp));
         self.computes.push(mk(
@@ -767,7 +778,20 @@ impl Engine {
                 }
                 return illegal(cmd, &cmd.name, "missing pair style");
             }
-            "pair_coeff" | "unfix" | "neighbor" | "neigh_modify" => {
+            "unfix" => {
+                // the physics side removes the fixes it has; any other ID is unknown
+                return match cmd.args.first() {
+                    Some(id) if !self.physics.has_fix(&id.text) => {
+                        err_at(id, "Could not find fix ID to delete")
+                    }
+                    Some(_) => err_at(
+                        &cmd.name,
+                        format!("Command {name} is not supported by lmp-rs yet"),
+                    ),
+                    None => illegal(cmd, &cmd.name, "missing fix ID"),
+                };
+            }
+            "pair_coeff" | "neighbor" | "neigh_modify" => {
                 return err_at(
                     &cmd.name,
                     format!("Command {name} is not supported by lmp-rs yet"),
@@ -877,6 +901,7 @@ impl Executor for Engine {
                 if !handled {
                     return Err(self.unknown_command(cmd));
                 }
+                self.pair_instance += u64::from(name == "pair_style");
             }
         }
         Ok(Flow::Continue)

@@ -511,6 +511,17 @@ impl Physics {
         self.fixes.iter().find(|f| f.id == id)?.scalar()
     }
 
+    /// Number of fixes defined (LAMMPS warns "No fixes defined" at run init when 0).
+    pub fn fix_count(&self) -> usize {
+        self.fixes.len()
+    }
+
+    /// Whether the pair style of the last setup keeps contact history (the `history`
+    /// attribute of its neighbour request in the "Neighbor list info" block).
+    pub fn pair_uses_history(&self) -> bool {
+        self.run.use_history
+    }
+
     /// (total neighbours in the pair list, list builds since the last setup, dangerous
     /// builds) as LAMMPS prints them after a run.
     pub fn neighbor_stats(&self) -> (usize, u64, u64) {

@@ -15,6 +15,59 @@ use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
 use crate::format::{c_format, fmt_shortest, FmtArg};
 
+/// The neighbour lists LAMMPS would have requested at a run init, for deciding when
+/// it prints "Neighbor list info ..." (Neighbor::init_pair: when `neigh_modify one` or
+/// `page` or any request differs from the previous init's).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NeighSignature {
+    one: usize,
+    page: usize,
+    requests: Vec<ListRequest>,
+}
+
+impl Default for NeighSignature {
+    /// LAMMPS starts with the default sizes and no requests, so a deck without any
+    /// neighbour list never prints the block.
+    fn default() -> Self {
+        let d = super::physics::NeighSettings::default();
+        NeighSignature {
+            one: d.one,
+            page: d.page,
+            requests: Vec::new(),
+        }
+    }
+}
+
+/// One neighbour request: its requestor (a pair object or a compute object) and the
+/// attributes LAMMPS's `NeighRequest::identical` compares.
+#[derive(Clone, Debug, PartialEq)]
+struct ListRequest {
+    /// `pair <style>` or `compute <style>`, as the block names it.
+    label: String,
+    /// Pair instance or compute serial.
+    instance: u64,
+    occasional: bool,
+    history: bool,
+}
+
+/// `{:.N}` of the {fmt} library LAMMPS logs with: like `%#.Ng`, but a number whose
+/// digits fill the precision keeps one zero after the point (`216000.0`).
+fn fmt_general(x: f64, prec: usize) -> Result<String, String> {
+    let mut s = c_format(&format!("%#.{prec}g"), &[FmtArg::Float(x)])?;
+    if s.ends_with('.') {
+        s.push('0');
+    }
+    Ok(s)
+}
+
+/// `{:W.N}`: [`fmt_general`] right-aligned in W columns. For 0 the bundled {fmt}
+/// pads one column more than the width (measured: `Neighs:         0.00000`).
+fn fmt_general_width(x: f64, width: usize, prec: usize) -> Result<String, String> {
+    let s = fmt_general(x, prec)?;
+    let width = if x == 0.0 { width + 1 } else { width };
+    Ok(format!("{s:>width$}"))
+}
+
 /// Per-atom bytes of the sphere arrays lmp-rs keeps (for the memory line).
 const BYTES_PER_ATOM: f64 = (8 + 8 + 4 + 5 * 24 + 8 + 8 + 12) as f64;
 
@@ -234,6 +287,42 @@ impl Engine {
         self.in_run = true;
         let result = (|| -> Result<(), Diagnostic> {
             if do_setup {
+                // lmp->init(): Verlet::init warns first, Neighbor::init prints its list
+                // info, then Verlet::setup announces itself (screen only)
+                // every granular pair style adds an internal fix (NEIGH_HISTORY dummy)
+                let pair = self.physics.neighbor_info(&self.world).pair_style;
+                if self.physics.fix_count() == 0 && pair.is_none() {
+                    env.out
+                        .message("WARNING: No fixes defined, atoms won't move");
+                }
+                self.init_computes();
+                self.check_local_computes()
+                    .map_err(|e| err_at(&cmd.name, e))?;
+                let flags = self.setup_flags();
+                self.physics
+                    .setup(&mut self.world, flags)
+                    .map_err(|d| d.with_span(cmd.name.span))?;
+                self.print_neighbor_info(env).map_err(at)?;
+                // Atom::setup_sort_bins: no bin size to sort with turns sorting off for
+                // good (later runs with a pair style do not sort either)
+                let cut = self.physics.neighbor_info(&self.world).cutneighmax;
+                if self.world.sort_every > 0 && self.world.sort_binsize == 0.0 && cut == 0.0 {
+                    self.world.sort_every = 0;
+                    env.out.message(
+                        "WARNING: No pairwise cutoff or binsize set. Atom sorting therefore disabled.",
+                    );
+                }
+                // CommBrick::setup → Comm::get_comm_cutoff
+                let user = self.world.comm_cutoff;
+                if user > 0.0 && cut > user {
+                    env.out.message(&format!(
+                        "WARNING: Communication cutoff adjusted to {}",
+                        fmt_shortest(cut)
+                    ));
+                }
+                if cut.max(user) == 0.0 {
+                    env.out.message("WARNING: Communication cutoff is 0.0. No ghost atoms will be generated. Atoms may get lost.");
+                }
                 env.out.screen_line("Setting up Verlet run ...");
                 env.out
                     .screen_line(&format!("  Unit style    : {}", self.world.units.name));
@@ -243,13 +332,6 @@ impl Engine {
                     "  Time step     : {}",
                     fmt_shortest(self.world.dt)
                 ));
-                self.init_computes();
-                self.check_local_computes()
-                    .map_err(|e| err_at(&cmd.name, e))?;
-                let flags = self.setup_flags();
-                self.physics
-                    .setup(&mut self.world, flags)
-                    .map_err(|d| d.with_span(cmd.name.span))?;
                 self.note_virial(flags);
                 self.first_run_done = true;
                 self.thermo.init_norm = None;
@@ -330,6 +412,9 @@ impl Engine {
                 env.out
                     .message(&format!("Performance: {a} tau/day, {b} timesteps/s"));
             }
+            if post {
+                self.print_run_summary(env).map_err(at)?;
+            }
             self.flush_dumps();
             Ok(())
         })();
@@ -337,6 +422,169 @@ impl Engine {
         self.in_setup_output = false;
         self.run_timer = None;
         result
+    }
+
+    /// The neighbour requests of this run init, in LAMMPS's order: the pair style's
+    /// (Force::init comes first), then the computes that build occasional lists, in
+    /// the order they were defined.
+    fn neighbor_requests(&self) -> Vec<ListRequest> {
+        let mut out = Vec::new();
+        let info = self.physics.neighbor_info(&self.world);
+        if let Some(style) = &info.pair_style {
+            out.push(ListRequest {
+                label: format!("pair {style}"),
+                instance: self.pair_instance,
+                occasional: false,
+                history: self.physics.pair_uses_history(),
+            });
+        }
+        for c in &self.computes {
+            let style = match c.style {
+                ComputeStyle::ContactAtom => "contact/atom",
+                ComputeStyle::PairLocal { .. } => "pair/local",
+                _ => continue,
+            };
+            out.push(ListRequest {
+                label: format!("compute {style}"),
+                instance: c.serial,
+                occasional: true,
+                history: false,
+            });
+        }
+        out
+    }
+
+    /// Neighbor::print_pairwise_info, when the requests changed since the last block.
+    fn print_neighbor_info(&mut self, env: &mut Env) -> Result<(), String> {
+        let ns = self.physics.neigh_settings();
+        let sig = NeighSignature {
+            one: ns.one,
+            page: ns.page,
+            requests: self.neighbor_requests(),
+        };
+        if sig == self.neigh_printed {
+            return Ok(());
+        }
+        let info = self.physics.neighbor_info(&self.world);
+        let g8 = |x: f64| c_format("%.8g", &[FmtArg::Float(x)]);
+        let g = |x: f64| c_format("%g", &[FmtArg::Float(x)]);
+        let newton = if self.world.newton_pair { "on" } else { "off" };
+        let mut lines = vec![
+            "Neighbor list info ...".to_string(),
+            format!(
+                "  update every {} steps, delay {} steps, check {}",
+                info.every,
+                info.delay,
+                if info.check { "yes" } else { "no" }
+            ),
+            format!(
+                "  max neighbors/atom: {}, page size: {}",
+                info.one, info.page
+            ),
+            format!("  master list distance cutoff = {}", g8(info.cutneighmax)?),
+            format!("  ghost atom cutoff = {}", g8(info.cutghost)?),
+            format!(
+                "  binsize = {}, bins = {} {} {}",
+                g8(info.binsize)?,
+                g(info.bins[0])?,
+                g(info.bins[1])?,
+                g(info.bins[2])?
+            ),
+        ];
+        let noccasional = sig.requests.iter().filter(|r| r.occasional).count();
+        lines.push(format!(
+            "  {} neighbor lists, perpetual/occasional/extra = {} {} 0",
+            sig.requests.len(),
+            sig.requests.len() - noccasional,
+            noccasional
+        ));
+        // Neighbor::morph_copy: an occasional list with the same attributes as the
+        // pair's perpetual list (the pair keeps no history) becomes a copy of it
+        let pair_plain = sig
+            .requests
+            .first()
+            .filter(|r| !r.occasional && !r.history)
+            .is_some();
+        for (k, r) in sig.requests.iter().enumerate() {
+            let kind = if r.occasional {
+                "occasional"
+            } else {
+                "perpetual"
+            };
+            let copy = r.occasional && pair_plain;
+            let from = if copy { ", copy from (1)" } else { "" };
+            lines.push(format!("  ({}) {}, {kind}{from}", k + 1, r.label));
+            let history = if r.history { ", history" } else { "" };
+            // every granular list is a size list (the pair's, and the computes copy it)
+            lines.push(format!(
+                "      attributes: half, newton {newton}, size{history}"
+            ));
+            if copy {
+                lines.push("      pair build: copy".to_string());
+                lines.push("      stencil: none".to_string());
+                lines.push("      bin: none".to_string());
+            } else {
+                lines.push(format!("      pair build: {}", info.pair_build));
+                lines.push(format!("      stencil: {}", info.stencil));
+                lines.push("      bin: standard".to_string());
+            }
+        }
+        for l in &lines {
+            env.out.message(l);
+        }
+        self.neigh_printed = sig;
+        Ok(())
+    }
+
+    /// Finish::end's statistics after `Loop time` (and Performance). The CPU-use line
+    /// and the timing table are left out: lmp-rs does not time its sections.
+    fn print_run_summary(&self, env: &mut Env) -> Result<(), String> {
+        let nlocal = self.world.atoms.len() as f64;
+        let info = self.physics.neighbor_info(&self.world);
+        let (total, builds, dangerous) = self.physics.neighbor_stats();
+        // a deck without a pair style has no list (LAMMPS counts 0)
+        let total = if info.pair_style.is_some() {
+            total as f64
+        } else {
+            0.0
+        };
+        let g6 = |x: f64| c_format("%11.6g", &[FmtArg::Float(x)]);
+        env.out.message("");
+        let mut rows = vec![("Nlocal", nlocal)];
+        // with a zero ghost cutoff LAMMPS still images atoms lying exactly on a lower
+        // periodic face, which lmp-rs does not: leave out a count it cannot vouch for
+        if info.cutghost > 0.0 || nlocal == 0.0 {
+            rows.push(("Nghost", info.nghost as f64));
+        }
+        rows.push(("Neighs", total));
+        for (name, v) in rows {
+            // one process: ave = max = min, and the histogram has one entry
+            env.out.message(&format!(
+                "{name}:    {} ave {} max {} min",
+                fmt_general_width(v, 11, 6)?,
+                g6(v)?,
+                g6(v)?
+            ));
+            env.out.message("Histogram: 1 0 0 0 0 0 0 0 0 0");
+        }
+        env.out.message("");
+        env.out.message(&format!(
+            "Total # of neighbors = {}",
+            c_format("%.8g", &[FmtArg::Float(total)])?
+        ));
+        if nlocal > 0.0 {
+            env.out.message(&format!(
+                "Ave neighs/atom = {}",
+                fmt_general(total / nlocal, 8)?
+            ));
+        }
+        env.out.message(&format!("Neighbor list builds = {builds}"));
+        if info.check {
+            env.out.message(&format!("Dangerous builds = {dangerous}"));
+        } else {
+            env.out.message("Dangerous builds not checked");
+        }
+        Ok(())
     }
 
     /// Thermo's lost-atom check (LAMMPS `Thermo::lost_check`), per `thermo_modify lost`.
