@@ -1,7 +1,7 @@
 //! `compute pair/local` and `dump local` against Debian's lmp: a 48-atom granular pack
 //! with rolling and twisting friction (all 18 values, `cutoff type` and `cutoff radius`,
 //! `index`, `dump_modify label/format/every`), byte for byte, with newton on and off;
-//! and the errors LAMMPS gives for mismatched references.
+//! compute reduce over local rows; and the errors LAMMPS gives for mismatched references.
 
 #[path = "engine_util.rs"]
 mod util;
@@ -157,4 +157,59 @@ fn write_dump_local_matches_lmp() {
     let o = std::fs::read_to_string(mine.path().join("w.dump")).unwrap();
     assert!(t.contains("ITEM: NUMBER OF ENTRIES\n1\n"), "{t}");
     assert_eq!(o, t);
+}
+
+/// compute reduce over local rows (sum/ave/max/min/avesq of pair/local columns; the
+/// reduce group does not filter rows, `ave` divides by the row count), in thermo with
+/// `norm yes`, and its errors, against lmp.
+#[test]
+fn reduce_of_pair_local_matches_lmp() {
+    let base = "units si\natom_style sphere\nboundary p p p\ncomm_modify vel yes\n\
+                lattice sc 0.00099\nregion box block 0 4 0 4 0 3\ncreate_box 1 box\n\
+                create_atoms 1 box\nset group all diameter 0.001 density 1000.0\n\
+                velocity all create 4e12 4928459 dist gaussian\ngroup half id <= 24\n\
+                pair_style granular\n\
+                pair_coeff * * hertz/material 1e6 0.6 0.45 damping tsuji tangential mindlin NULL 1.0 0.3\n\
+                neighbor 0.0002 bin\nneigh_modify delay 0 every 1 check yes\ntimestep 8.9e-6\n\
+                fix integ all nve/sphere\ncompute pl all pair/local dist force p4\n\
+                compute pf half pair/local force cutoff radius\n";
+    let deck = format!(
+        "{base}compute r1 all reduce sum c_pl[2] c_pl[3]\ncompute r2 half reduce ave c_pl[1]\n\
+         compute r3 all reduce max c_pf\ncompute r4 all reduce min c_pl[2]\n\
+         compute r5 all reduce avesq c_pf\n\
+         thermo_style custom step c_r1[1] c_r1[2] c_r2 c_r3 c_r4 c_r5\n\
+         thermo_modify format float %.17g norm yes\nthermo 10\nrun 30\n"
+    );
+    let dir = tempdir();
+    let t = thermo_block(&run_lmp(dir.path(), &deck));
+    let ours = run_ours(&deck, false);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    assert_eq!(t.len(), 1 + 4 + 1, "{t:?}");
+    assert_eq!(thermo_block(&ours.screen), t);
+    for (tail, msg) in [
+        (
+            "compute bad all reduce sum c_pl\n",
+            "Compute reduce compute does not calculate a local vector",
+        ),
+        (
+            "compute bad all reduce sum c_pf[1]\n",
+            "Compute reduce compute does not calculate a local array",
+        ),
+        (
+            "compute bad all reduce sum c_pl[4]\n",
+            "Compute reduce compute array is accessed out-of-range",
+        ),
+        (
+            "compute bad all reduce sum c_thermo_temp\n",
+            "Compute reduce compute calculates global values",
+        ),
+    ] {
+        let got = run_ours(&format!("{base}{tail}"), false)
+            .error
+            .map(|e| e.message)
+            .unwrap_or_default();
+        assert_eq!(got, msg, "ours for {tail:?}");
+        let log = lmp_error(&format!("{base}{tail}"));
+        assert!(log.contains(msg), "lmp for {tail:?}:\n{log}");
+    }
 }

@@ -31,6 +31,9 @@ pub enum ReduceInput {
     Compute(String, usize),
     /// Atom-style variable.
     Variable(String),
+    /// Local compute (pair/local); column 0 = its local vector, else 1-based column.
+    /// Its rows are reduced whatever the group (LAMMPS's LOCAL flavor).
+    Local(String, usize),
 }
 
 /// One value of `compute pair/local` (compute_pair_local.cpp keywords).
@@ -521,6 +524,25 @@ impl Engine {
                         .find_compute(id)
                         .ok_or_else(|| err_at(w, "Compute ID for compute reduce does not exist"))?;
                     let c = &self.computes[ci];
+                    if let (None, Some(n)) = (c.peratom_cols(), c.local_cols()) {
+                        let msg = match idx {
+                            0 if n > 0 => {
+                                Some("Compute reduce compute does not calculate a local vector")
+                            }
+                            i if i > 0 && n == 0 => {
+                                Some("Compute reduce compute does not calculate a local array")
+                            }
+                            i if i > n => {
+                                Some("Compute reduce compute array is accessed out-of-range")
+                            }
+                            _ => None,
+                        };
+                        if let Some(m) = msg {
+                            return Err(err_at(w, m));
+                        }
+                        inputs.push(ReduceInput::Local(id.to_string(), idx));
+                        continue;
+                    }
                     match (c.peratom_cols(), idx) {
                         (Some(0), 0) => {}
                         (Some(n), i) if n > 0 && i > 0 && i <= n => {}
@@ -545,7 +567,7 @@ impl Engine {
                         (None, _) => {
                             return Err(err_at(
                                 w,
-                                "Compute reduce compute does not calculate per-atom values",
+                                "Compute reduce compute calculates global values",
                             ))
                         }
                     }
@@ -1178,7 +1200,19 @@ impl Engine {
         bit: u32,
         vars: Option<&mut Variables>,
     ) -> Result<f64, String> {
+        if let ReduceInput::Local(id, col) = input {
+            let ci = self.compute_by_id(id)?;
+            let rows = self.compute_local(ci)?;
+            let k = col.saturating_sub(1);
+            let values: Vec<f64> = rows
+                .iter()
+                .map(|r| r.get(k).copied().unwrap_or(0.0))
+                .collect();
+            return Ok(reduce_values(mode, &values));
+        }
         let values: Vec<f64> = match input {
+            // handled above
+            ReduceInput::Local(..) => return Err("compute reduce: local input".into()),
             ReduceInput::Atom(f) => (0..self.world.atoms.len()).map(|i| f.value(&self.world, i)).collect(),
             ReduceInput::Compute(id, col) => {
                 let ci = self.compute_by_id(id)?;
@@ -1233,6 +1267,36 @@ impl Engine {
         }
         Ok(one)
     }
+}
+
+/// compute reduce over local rows: every row counts (no group), `ave` divides by the
+/// number of rows (ComputeReduce::combine and count for the LOCAL flavor).
+fn reduce_values(mode: ReduceMode, values: &[f64]) -> f64 {
+    let mut one = match mode {
+        ReduceMode::Min => BIG,
+        ReduceMode::Max => -BIG,
+        _ => 0.0,
+    };
+    for &two in values {
+        match mode {
+            ReduceMode::Sum | ReduceMode::Ave => one += two,
+            ReduceMode::SumSq | ReduceMode::AveSq => one += two * two,
+            ReduceMode::Min => {
+                if two < one {
+                    one = two
+                }
+            }
+            ReduceMode::Max => {
+                if two > one {
+                    one = two
+                }
+            }
+        }
+    }
+    if matches!(mode, ReduceMode::Ave | ReduceMode::AveSq) && !values.is_empty() {
+        one /= values.len() as f64;
+    }
+    one
 }
 
 /// `compute ID g pair/local values... [cutoff type|radius]` (values end at the first

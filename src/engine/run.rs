@@ -87,7 +87,9 @@ impl Engine {
                         ComputeStyle::Reduce { inputs, .. } => {
                             for inp in inputs {
                                 match inp {
-                                    ReduceInput::Compute(c, _) => more.push(c.clone()),
+                                    ReduceInput::Compute(c, _) | ReduceInput::Local(c, _) => {
+                                        more.push(c.clone())
+                                    }
                                     // an atom-style variable may reference any compute
                                     ReduceInput::Variable(_) => {
                                         return self.computes.iter().map(|c| c.id.clone()).collect()
