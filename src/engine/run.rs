@@ -365,8 +365,12 @@ impl Engine {
             self.in_setup_output = false;
             let mut next_thermo = self.next_thermo_after(step);
 
+            let progress = progress_bar(nsteps, self.world.ntimestep);
             for _ in 0..nsteps {
                 let next = self.world.ntimestep + 1;
+                if next % 64 == 0 {
+                    progress.set_position((next - self.firststep) as u64);
+                }
                 let flags = self.step_flags(next, next_thermo);
                 self.physics
                     .step(&mut self.world, flags)
@@ -389,7 +393,11 @@ impl Engine {
                     self.thermo_line(env).map_err(at)?;
                     next_thermo = self.next_thermo_after(next);
                 }
+                if let Some(sig) = crate::signal::pending() {
+                    return Err(self.interrupted(sig, env, &cmd.name));
+                }
             }
+            progress.finish_and_clear();
             let loop_time = t0.elapsed().as_secs_f64();
             // Verlet::cleanup → update_time
             self.atime += (self.world.ntimestep - self.atimestep) as f64 * self.world.dt;
@@ -589,6 +597,29 @@ impl Engine {
         Ok(())
     }
 
+    /// SIGINT/SIGTERM arrived: the step in progress has finished; dumps are flushed and
+    /// the atoms are saved as a data file, then the run stops with an error naming it.
+    /// (No extra thermo line: the virials it may need were not tallied on this step.)
+    fn interrupted(&mut self, sig: i32, env: &mut Env, at: &crate::command::Word) -> Diagnostic {
+        let step = self.world.ntimestep;
+        self.flush_dumps();
+        let name = format!("interrupted.{step}.data");
+        let saved = match &self.world.domain {
+            Some(d) => crate::data::write_atomic(
+                &name,
+                &crate::data::write(&super::datafile::snapshot(&self.world, d)),
+            )
+            .map(|_| format!("; atoms saved to {name} (read_data restores positions and velocities, not contact history)"))
+            .unwrap_or_else(|e| format!("; could not write {name}: {e}")),
+            None => String::new(),
+        };
+        env.out.flush();
+        err_at(
+            at,
+            format!("Run interrupted by signal {sig} after step {step}{saved}"),
+        )
+    }
+
     /// Thermo's lost-atom check (LAMMPS `Thermo::lost_check`), per `thermo_modify lost`.
     fn lost_check(&mut self, env: &mut Env) -> Result<(), String> {
         let n = self.world.atoms.len();
@@ -623,4 +654,21 @@ impl Engine {
             self.virial_atom_step = Some(step);
         }
     }
+}
+
+/// A progress bar for runs long enough to want one; hidden unless stderr is a terminal
+/// (indicatif draws nothing then), so logs and pipes never see it.
+fn progress_bar(nsteps: i64, first: i64) -> indicatif::ProgressBar {
+    use std::io::IsTerminal as _;
+    if nsteps < 10_000 || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(nsteps as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{bar:40} {percent:>3}% step {msg} ({per_sec}, eta {eta})",
+    ) {
+        bar.set_style(style);
+    }
+    bar.set_message(format!("{first}+"));
+    bar
 }
