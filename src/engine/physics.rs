@@ -29,6 +29,7 @@ mod args;
 pub mod classic;
 pub mod fixes;
 pub mod granular;
+pub mod hot;
 mod libm;
 pub mod neighbor;
 pub mod wall;
@@ -38,6 +39,7 @@ use std::collections::HashMap;
 use self::classic::ClassicPair;
 use self::fixes::{Fix, FixKind};
 use self::granular::{ComputeCtx, PairGranular};
+use self::hot::{HotModel, HotState};
 use self::neighbor::{Bins, Comm, ForceAccum, NeighList, Particles};
 use super::system::{Atoms, Domain};
 use super::world::World;
@@ -158,6 +160,9 @@ struct RunState {
     ndanger: u64,
     virial: [f64; 6],
     vatom: Vec<[f64; 6]>,
+    /// The specialised parallel contact kernel, when the pair model allows it.
+    hot_model: Option<HotModel>,
+    hot: HotState,
 }
 
 /// Pair style, neighbour settings, fixes, and the run loop's physics.
@@ -617,6 +622,12 @@ impl Physics {
             (dnum, beyond, rescale) = pair.layout();
             use_history = dnum > 0 || beyond;
         }
+        let hot_model = match &self.pair {
+            Some(PairStyle::Granular(p)) if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none() => {
+                HotModel::detect(p)
+            }
+            _ => None,
+        };
         for f in &mut self.fixes {
             f.init(world)?;
         }
@@ -646,6 +657,7 @@ impl Physics {
         rs.freeze_bit = freeze_bit;
         rs.ncalls = 0;
         rs.ndanger = 0;
+        rs.hot_model = hot_model;
 
         pbc(&mut world.atoms, &domain);
         rs.bins = Some(
@@ -819,6 +831,7 @@ impl Physics {
             .map_err(Diagnostic::error)?;
         rs.ago = 0;
         rs.ncalls += 1;
+        rs.hot.invalidate();
         rs.xhold.clear();
         rs.xhold.extend_from_slice(&world.atoms.x);
         if let Some(bins) = &mut rs.bins {
@@ -914,6 +927,22 @@ impl Physics {
         let nall = rs.p.nall();
         rs.acc.clear(nall, flags.virial_global, flags.virial_atom);
         match &self.pair {
+            Some(PairStyle::Granular(_)) if rs.hot_model.is_some() => {
+                if let Some(model) = &rs.hot_model {
+                    rs.hot.compute(
+                        model,
+                        &rs.p,
+                        &rs.list,
+                        &mut rs.hist,
+                        &mut rs.touch,
+                        rs.dt,
+                        history_update,
+                        newton,
+                        rs.freeze_bit,
+                        &mut rs.acc,
+                    );
+                }
+            }
             Some(PairStyle::Granular(pair)) => {
                 let ctx = ComputeCtx {
                     dt: rs.dt,

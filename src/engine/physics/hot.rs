@@ -1,0 +1,502 @@
+//! The contact kernel specialised to the model the granular decks use most
+//! (`hertz` or `hertz/material`, `damping tsuji`, `tangential mindlin`, no rolling, no
+//! twisting, no `limit_damping`), evaluated in parallel and summed deterministically.
+//!
+//! [`PairGranular::compute`](super::granular::PairGranular::compute) walks the half list
+//! and adds each contact's force into f[i] and f[j] as it goes, which serialises the loop.
+//! Here the work is split in two passes that give the same bits for any thread count:
+//!
+//! 1. **evaluate** every list slot independently (rayon over chunks of slots): the force,
+//!    the two torque contributions and the updated contact history, into per-slot
+//!    results. A slot's history belongs to that slot only, so there are no races.
+//! 2. **gather** (rayon over atoms): each atom sums its per-slot contributions in
+//!    increasing slot order, which is exactly the order in which LAMMPS's serial loop adds
+//!    them to that atom. The incidence lists (which slots touch which atom) are built once
+//!    per neighbour-list build.
+//!
+//! The per-contact arithmetic repeats `PairGranular::compute` operation by operation for
+//! this model (no fused multiply-adds, same association), so results stay bit-identical
+//! with LAMMPS. The virial is tallied serially in slot order, only on steps that need it.
+
+use rayon::prelude::*;
+
+use super::granular::{Damping, Normal, PairGranular, Roll, Tangential, Twist};
+use super::neighbor::{ForceAccum, NeighList, Particles};
+
+/// LAMMPS's EPSILON in the tangential frame-update test.
+const EPSILON: f64 = 1e-10;
+
+/// Slots per rayon task in the evaluation pass: large enough that scheduling is cheap,
+/// small enough that two threads balance.
+const SLOT_CHUNK: usize = 2048;
+/// Atoms per rayon task in the gather pass.
+const ATOM_CHUNK: usize = 1024;
+
+/// Coefficients of one type pair that the specialised kernel reads.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct HotCoeff {
+    kn: f64,
+    damp: f64,
+    kt: f64,
+    xgammat: f64,
+    mu: f64,
+}
+
+/// The specialised model, when every type pair uses it (see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HotModel {
+    n1: usize,
+    /// Index itype*(ntypes+1)+jtype; `None` for pairs without coefficients (index 0).
+    coeffs: Vec<Option<HotCoeff>>,
+}
+
+impl HotModel {
+    /// The kernel applies when the pair's history is exactly the three Mindlin shear
+    /// displacements and every set type pair is hertz(/material) + tsuji + mindlin.
+    pub fn detect(pair: &PairGranular) -> Option<HotModel> {
+        let l = pair.layout;
+        if l.size != 3 || l.rescale || l.beyond_contact || !pair.tangential_history {
+            return None;
+        }
+        if pair.roll_history || pair.twist_history {
+            return None;
+        }
+        let n1 = pair.ntypes + 1;
+        let mut coeffs = vec![None; n1 * n1];
+        for i in 1..n1 {
+            for j in 1..n1 {
+                let Some(c) = pair.coeffs.get(i * n1 + j).copied().flatten() else {
+                    continue;
+                };
+                let ok = matches!(c.normal, Normal::Hertz | Normal::HertzMaterial)
+                    && c.damping == Damping::Tsuji
+                    && c.tangential == Tangential::Mindlin
+                    && c.roll == Roll::None
+                    && c.twist == Twist::None
+                    && !c.limit_damping;
+                if !ok {
+                    return None;
+                }
+                coeffs[i * n1 + j] = Some(HotCoeff {
+                    kn: c.kn,
+                    damp: c.damp,
+                    kt: c.kt,
+                    xgammat: c.xgammat,
+                    mu: c.mu,
+                });
+            }
+        }
+        Some(HotModel { n1, coeffs })
+    }
+}
+
+/// One slot's contribution: force on i (j gets its negative) and the two torque terms
+/// LAMMPS subtracts from torque[i] and torque[j].
+#[derive(Clone, Copy, Debug, Default)]
+struct SlotOut {
+    f: [f64; 3],
+    ti: [f64; 3],
+    tj: [f64; 3],
+}
+
+/// Per-list scratch of the specialised kernel.
+#[derive(Clone, Debug, Default)]
+pub struct HotState {
+    /// False after a neighbour-list build: the incidence lists must be rebuilt.
+    valid: bool,
+    newton: bool,
+    nall: usize,
+    /// Owner atom i of each slot.
+    slot_i: Vec<u32>,
+    out: Vec<SlotOut>,
+    /// Per atom (owned + ghost), the slots it takes part in, ascending:
+    /// `inc[inc_first[a]..inc_first[a+1]]`, each `slot << 1 | role` (role 1: atom is j).
+    inc_first: Vec<u32>,
+    inc: Vec<u32>,
+}
+
+impl HotState {
+    /// Forget the incidence lists (call after every neighbour-list build).
+    pub fn invalidate(&mut self) {
+        self.valid = false;
+    }
+
+    fn build(&mut self, list: &NeighList, nlocal: usize, nall: usize, newton: bool) {
+        let nslots = list.j.len();
+        self.slot_i.clear();
+        self.slot_i.reserve(nslots);
+        for i in 0..nlocal {
+            let n = list.first[i + 1] - list.first[i];
+            self.slot_i.extend(std::iter::repeat_n(i as u32, n));
+        }
+        let mut count = vec![0u32; nall + 1];
+        for (slot, &j) in list.j.iter().enumerate() {
+            count[self.slot_i[slot] as usize] += 1;
+            if newton || (j as usize) < nlocal {
+                count[j as usize] += 1;
+            }
+        }
+        self.inc_first.clear();
+        self.inc_first.reserve(nall + 1);
+        let mut acc = 0u32;
+        for &c in &count[..nall] {
+            self.inc_first.push(acc);
+            acc += c;
+        }
+        self.inc_first.push(acc);
+        let mut fill: Vec<u32> = self.inc_first[..nall].to_vec();
+        self.inc.clear();
+        self.inc.resize(acc as usize, 0);
+        // Walking slots in order fills each atom's incidences in ascending slot order.
+        for (slot, &j) in list.j.iter().enumerate() {
+            let i = self.slot_i[slot] as usize;
+            self.inc[fill[i] as usize] = (slot as u32) << 1;
+            fill[i] += 1;
+            let j = j as usize;
+            if newton || j < nlocal {
+                self.inc[fill[j] as usize] = ((slot as u32) << 1) | 1;
+                fill[j] += 1;
+            }
+        }
+        self.out.clear();
+        self.out.resize(nslots, SlotOut::default());
+        self.newton = newton;
+        self.nall = nall;
+        self.valid = true;
+    }
+
+    /// One force evaluation (LAMMPS `PairGranular::compute` for this model): fills
+    /// `acc.f` and `acc.torque` for owned + ghost atoms (ghost parts still to be
+    /// reverse-communicated) and tallies the virial when `acc` asks for it.
+    #[allow(clippy::too_many_arguments)]
+    pub fn compute(
+        &mut self,
+        model: &HotModel,
+        p: &Particles,
+        list: &NeighList,
+        hist: &mut [f64],
+        touch: &mut [bool],
+        dt: f64,
+        history_update: bool,
+        newton: bool,
+        freeze_bit: u32,
+        acc: &mut ForceAccum,
+    ) {
+        let nlocal = p.nlocal;
+        let nall = p.nall();
+        let nslots = list.j.len();
+        if !self.valid
+            || self.newton != newton
+            || self.nall != nall
+            || self.slot_i.len() != nslots
+            || list.first.len() != nlocal + 1
+        {
+            self.build(list, nlocal, nall, newton);
+        }
+        if hist.len() != 3 * nslots || touch.len() != nslots {
+            return;
+        }
+        // Pass 1: per-slot contributions, in parallel.
+        let slot_i = &self.slot_i;
+        self.out
+            .par_chunks_mut(SLOT_CHUNK)
+            .zip(hist.par_chunks_mut(3 * SLOT_CHUNK))
+            .zip(touch.par_chunks_mut(SLOT_CHUNK))
+            .enumerate()
+            .for_each(|(c, ((out, hist), touch))| {
+                let base = c * SLOT_CHUNK;
+                let mut blk = Block::default();
+                let mut k0 = 0;
+                while k0 < out.len() {
+                    let n = BLOCK.min(out.len() - k0);
+                    let s0 = base + k0;
+                    let bi = &slot_i[s0..s0 + n];
+                    let bj = &list.j[s0..s0 + n];
+                    blk.normal(model, p, bi, bj, freeze_bit);
+                    let h = &mut hist[3 * k0..3 * (k0 + n)];
+                    if history_update {
+                        blk.history(h, dt);
+                    }
+                    blk.tangential(h, &mut out[k0..k0 + n], &mut touch[k0..k0 + n]);
+                    k0 += n;
+                }
+            });
+
+        // Pass 2: each atom sums its contributions in slot order, in parallel.
+        let out = &self.out;
+        let touch: &[bool] = touch;
+        let inc_first = &self.inc_first;
+        let inc = &self.inc;
+        acc.f
+            .par_chunks_mut(ATOM_CHUNK)
+            .zip(acc.torque.par_chunks_mut(ATOM_CHUNK))
+            .enumerate()
+            .for_each(|(c, (f, tq))| {
+                let base = c * ATOM_CHUNK;
+                for (k, (fa, ta)) in f.iter_mut().zip(tq.iter_mut()).enumerate() {
+                    let a = base + k;
+                    let (s, e) = (inc_first[a] as usize, inc_first[a + 1] as usize);
+                    let mut fs = [0.0f64; 3];
+                    let mut ts = [0.0f64; 3];
+                    for &code in &inc[s..e] {
+                        let slot = (code >> 1) as usize;
+                        if !touch[slot] {
+                            continue;
+                        }
+                        let o = &out[slot];
+                        if code & 1 == 0 {
+                            fs[0] += o.f[0];
+                            fs[1] += o.f[1];
+                            fs[2] += o.f[2];
+                            ts[0] -= o.ti[0];
+                            ts[1] -= o.ti[1];
+                            ts[2] -= o.ti[2];
+                        } else {
+                            fs[0] -= o.f[0];
+                            fs[1] -= o.f[1];
+                            fs[2] -= o.f[2];
+                            ts[0] -= o.tj[0];
+                            ts[1] -= o.tj[1];
+                            ts[2] -= o.tj[2];
+                        }
+                    }
+                    *fa = fs;
+                    *ta = ts;
+                }
+            });
+
+        // Virial, serially in LAMMPS's order, only when asked for.
+        if acc.virial_global || acc.virial_atom {
+            for slot in 0..nslots {
+                if !touch[slot] {
+                    continue;
+                }
+                let i = self.slot_i[slot] as usize;
+                let j = list.j[slot] as usize;
+                let (xi, xj) = (p.x[i], p.x[j]);
+                let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+                acc.tally(i, j, nlocal, newton, self.out[slot].f, d);
+            }
+        }
+    }
+}
+
+/// Slots evaluated stage by stage: each stage is a short loop whose iterations are
+/// independent and branch-free (selects instead of `if`), so the CPU overlaps the long
+/// sqrt/division chains of many contacts instead of waiting on one contact's chain, and
+/// unpredictable branches (frame update, sliding) cost no pipeline flushes. The values
+/// are those of LAMMPS's branchy code: both sides are computed, one is kept.
+const BLOCK: usize = 64;
+
+#[derive(Clone, Copy)]
+struct Block {
+    n: usize,
+    touch: [bool; BLOCK],
+    nx: [f64; BLOCK],
+    ny: [f64; BLOCK],
+    nz: [f64; BLOCK],
+    vtr1: [f64; BLOCK],
+    vtr2: [f64; BLOCK],
+    vtr3: [f64; BLOCK],
+    fntot: [f64; BLOCK],
+    fscrit: [f64; BLOCK],
+    k_t: [f64; BLOCK],
+    damp_t: [f64; BLOCK],
+    dist_i: [f64; BLOCK],
+    dist_j: [f64; BLOCK],
+}
+
+impl Default for Block {
+    fn default() -> Self {
+        Block {
+            n: 0,
+            touch: [false; BLOCK],
+            nx: [0.0; BLOCK],
+            ny: [0.0; BLOCK],
+            nz: [0.0; BLOCK],
+            vtr1: [0.0; BLOCK],
+            vtr2: [0.0; BLOCK],
+            vtr3: [0.0; BLOCK],
+            fntot: [0.0; BLOCK],
+            fscrit: [0.0; BLOCK],
+            k_t: [0.0; BLOCK],
+            damp_t: [0.0; BLOCK],
+            dist_i: [0.0; BLOCK],
+            dist_j: [0.0; BLOCK],
+        }
+    }
+}
+
+impl Block {
+    /// Geometry, Hertz normal force with Tsuji damping, relative tangential velocity,
+    /// Coulomb limit (LAMMPS's order of operations).
+    fn normal(&mut self, model: &HotModel, p: &Particles, bi: &[u32], bj: &[u32], freeze_bit: u32) {
+        self.n = bi.len().min(BLOCK);
+        for k in 0..self.n {
+            let i = bi[k] as usize;
+            let j = bj[k] as usize;
+            let xi = p.x[i];
+            let xj = p.x[j];
+            let delx = xi[0] - xj[0];
+            let dely = xi[1] - xj[1];
+            let delz = xi[2] - xj[2];
+            let rsq = delx * delx + dely * dely + delz * delz;
+            let radi = p.radius[i];
+            let radj = p.radius[j];
+            let radsum = radi + radj;
+            let coeff = model
+                .coeffs
+                .get(p.type_[i] * model.n1 + p.type_[j])
+                .copied()
+                .flatten();
+            let c = coeff.unwrap_or_default();
+            self.touch[k] = coeff.is_some() && rsq < radsum * radsum;
+            let e = c.kn;
+            let reff = radi * radj / radsum;
+            let r = rsq.sqrt();
+            let rinv = 1.0 / r;
+            let nx = delx * rinv;
+            let ny = dely * rinv;
+            let nz = delz * rinv;
+
+            let (vi, vj) = (p.v[i], p.v[j]);
+            let vr1 = vi[0] - vj[0];
+            let vr2 = vi[1] - vj[1];
+            let vr3 = vi[2] - vj[2];
+            let vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
+            let vn1 = nx * vnnr;
+            let vn2 = ny * vnnr;
+            let vn3 = nz * vnnr;
+
+            let mi = p.rmass[i];
+            let mj = p.rmass[j];
+            let mut meff = mi * mj / (mi + mj);
+            if p.mask[i] & freeze_bit != 0 {
+                meff = mj;
+            }
+            if p.mask[j] & freeze_bit != 0 {
+                meff = mi;
+            }
+
+            let delta = radsum - r;
+            let dr = delta * reff;
+            let mut kk = e;
+            let mut fne = kk * delta;
+            let a = dr.sqrt();
+            fne *= a;
+            kk *= a;
+            let knfac = kk;
+
+            let damp_normal = (meff * knfac).sqrt();
+            let damp_normal_prefactor = c.damp * damp_normal;
+            let fdamp = -damp_normal_prefactor * vnnr;
+            let fntot = fne + fdamp;
+
+            let (wi, wj) = (p.omega[i], p.omega[j]);
+            let vt1 = vr1 - vn1;
+            let vt2 = vr2 - vn2;
+            let vt3 = vr3 - vn3;
+            let wr1 = radi * wi[0] + radj * wj[0];
+            let wr2 = radi * wi[1] + radj * wj[1];
+            let wr3 = radi * wi[2] + radj * wj[2];
+            self.vtr1[k] = vt1 - (nz * wr2 - ny * wr3);
+            self.vtr2[k] = vt2 - (nx * wr3 - nz * wr1);
+            self.vtr3[k] = vt3 - (ny * wr1 - nx * wr2);
+
+            let fncrit = fntot.abs();
+            self.fscrit[k] = c.mu * fncrit;
+            let mut k_tangential = c.kt;
+            self.damp_t[k] = c.xgammat * damp_normal_prefactor;
+            k_tangential *= a;
+            self.k_t[k] = k_tangential;
+            self.nx[k] = nx;
+            self.ny[k] = ny;
+            self.nz[k] = nz;
+            self.fntot[k] = fntot;
+            self.dist_i[k] = radi - 0.5 * delta;
+            self.dist_j[k] = radj - 0.5 * delta;
+        }
+    }
+
+    /// Mindlin history update: rotate the stored shear displacement into the current
+    /// tangent plane (when its normal part is not negligible), then add vtr·dt.
+    fn history(&self, hist: &mut [f64], dt: f64) {
+        for (k, h) in hist.chunks_exact_mut(3).take(self.n).enumerate() {
+            let (nx, ny, nz) = (self.nx[k], self.ny[k], self.nz[k]);
+            let (h0, h1, h2) = (h[0], h[1], h[2]);
+            let rsht = h0 * nx + h1 * ny + h2 * nz;
+            let frameupdate = rsht.abs() * self.k_t[k] > EPSILON * self.fscrit[k];
+            let shrmag = (h0 * h0 + h1 * h1 + h2 * h2).sqrt();
+            let p0 = h0 - rsht * nx;
+            let p1 = h1 - rsht * ny;
+            let p2 = h2 - rsht * nz;
+            let prjmag = (p0 * p0 + p1 * p1 + p2 * p2).sqrt();
+            let scalefac = if prjmag > 0.0 { shrmag / prjmag } else { 0.0 };
+            let (h0, h1, h2) = if frameupdate {
+                (p0 * scalefac, p1 * scalefac, p2 * scalefac)
+            } else {
+                (h0, h1, h2)
+            };
+            h[0] = h0 + self.vtr1[k] * dt;
+            h[1] = h1 + self.vtr2[k] * dt;
+            h[2] = h2 + self.vtr3[k] * dt;
+        }
+    }
+
+    /// Tangential force with the Coulomb cap (history rescaled when sliding), the
+    /// per-slot force and torque terms; non-touching slots get zero history.
+    fn tangential(&self, hist: &mut [f64], out: &mut [SlotOut], touch: &mut [bool]) {
+        for (k, ((h, o), t)) in hist
+            .chunks_exact_mut(3)
+            .zip(out.iter_mut())
+            .zip(touch.iter_mut())
+            .take(self.n)
+            .enumerate()
+        {
+            let (k_t, damp_t, fscrit) = (self.k_t[k], self.damp_t[k], self.fscrit[k]);
+            let (vtr1, vtr2, vtr3) = (self.vtr1[k], self.vtr2[k], self.vtr3[k]);
+            let (h0, h1, h2) = (h[0], h[1], h[2]);
+            let fs1 = -k_t * h0 - damp_t * vtr1;
+            let fs2 = -k_t * h1 - damp_t * vtr2;
+            let fs3 = -k_t * h2 - damp_t * vtr3;
+            let fs = (fs1 * fs1 + fs2 * fs2 + fs3 * fs3).sqrt();
+            let slide = fs > fscrit;
+            let shrmag = (h0 * h0 + h1 * h1 + h2 * h2).sqrt();
+            let minv = -1.0 / k_t;
+            let s0 = minv * (fscrit * fs1 / fs + damp_t * vtr1);
+            let s1 = minv * (fscrit * fs2 / fs + damp_t * vtr2);
+            let s2 = minv * (fscrit * fs3 / fs + damp_t * vtr3);
+            let ratio = fscrit / fs;
+            let ((fs1, fs2, fs3), (h0, h1, h2)) = if slide {
+                if shrmag != 0.0 {
+                    ((fs1 * ratio, fs2 * ratio, fs3 * ratio), (s0, s1, s2))
+                } else {
+                    ((0.0, 0.0, 0.0), (h0, h1, h2))
+                }
+            } else {
+                ((fs1, fs2, fs3), (h0, h1, h2))
+            };
+            let touching = self.touch[k];
+            *t = touching;
+            let (nx, ny, nz) = (self.nx[k], self.ny[k], self.nz[k]);
+            let fntot = self.fntot[k];
+            let tor1 = ny * fs3 - nz * fs2;
+            let tor2 = nz * fs1 - nx * fs3;
+            let tor3 = nx * fs2 - ny * fs1;
+            let (di, dj) = (self.dist_i[k], self.dist_j[k]);
+            if touching {
+                h[0] = h0;
+                h[1] = h1;
+                h[2] = h2;
+                o.f = [nx * fntot + fs1, ny * fntot + fs2, nz * fntot + fs3];
+                o.ti = [di * tor1, di * tor2, di * tor3];
+                o.tj = [dj * tor1, dj * tor2, dj * tor3];
+            } else {
+                h[0] = 0.0;
+                h[1] = 0.0;
+                h[2] = 0.0;
+                *o = SlotOut::default();
+            }
+        }
+    }
+}
