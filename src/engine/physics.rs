@@ -760,15 +760,14 @@ impl Physics {
                 return true;
             }
             let triggersq = 0.25 * rs.skin * rs.skin;
-            let mut flag = false;
-            for (i, x) in world.atoms.x.iter().enumerate() {
-                let h = rs.xhold.get(i).copied().unwrap_or([f64::INFINITY; 3]);
+            // Branch-free scan (an `any` with early exit would also do, but atoms rarely
+            // move that far, so the whole array is read either way).
+            let mut flag = world.atoms.x.len() != rs.xhold.len();
+            for (x, h) in world.atoms.x.iter().zip(rs.xhold.iter()) {
                 let dx = x[0] - h[0];
                 let dy = x[1] - h[1];
                 let dz = x[2] - h[2];
-                if dx * dx + dy * dy + dz * dz > triggersq {
-                    flag = true;
-                }
+                flag |= dx * dx + dy * dy + dz * dz > triggersq;
             }
             if flag && rs.ago == every.max(delay) {
                 rs.ndanger += 1;
@@ -925,7 +924,12 @@ impl Physics {
         let rs = &mut self.run;
         rs.newton = newton;
         let nall = rs.p.nall();
-        rs.acc.clear(nall, flags.virial_global, flags.virial_atom);
+        let overwrite = matches!(self.pair, Some(PairStyle::Granular(_))) && rs.hot_model.is_some();
+        if overwrite {
+            rs.acc.prepare(nall, flags.virial_global, flags.virial_atom);
+        } else {
+            rs.acc.clear(nall, flags.virial_global, flags.virial_atom);
+        }
         match &self.pair {
             Some(PairStyle::Granular(_)) if rs.hot_model.is_some() => {
                 if let Some(model) = &rs.hot_model {

@@ -605,21 +605,29 @@ impl Fix {
         match &mut self.kind {
             FixKind::NveSphere { inertia } => {
                 let dtfrotate = dtf / *inertia;
-                for i in 0..n {
-                    if atoms.mask[i] & bit == 0 {
+                // Zipped iterators: no bounds checks in the per-atom loop.
+                let a = &mut *atoms;
+                for (((((x, v), w), (f, t)), (&m, &r)), &mask) in
+                    a.x.iter_mut()
+                        .zip(a.v.iter_mut())
+                        .zip(a.omega.iter_mut())
+                        .zip(a.f.iter().zip(a.torque.iter()))
+                        .zip(a.rmass.iter().zip(a.radius.iter()))
+                        .zip(a.mask.iter())
+                {
+                    if mask & bit == 0 {
                         continue;
                     }
-                    let dtfm = dtf / atoms.rmass[i];
+                    let dtfm = dtf / m;
                     for d in 0..3 {
-                        atoms.v[i][d] += dtfm * atoms.f[i][d];
+                        v[d] += dtfm * f[d];
                     }
                     for d in 0..3 {
-                        atoms.x[i][d] += dtv * atoms.v[i][d];
+                        x[d] += dtv * v[d];
                     }
-                    let r = atoms.radius[i];
-                    let dtirotate = dtfrotate / (r * r * atoms.rmass[i]);
+                    let dtirotate = dtfrotate / (r * r * m);
                     for d in 0..3 {
-                        atoms.omega[i][d] += dtirotate * atoms.torque[i][d];
+                        w[d] += dtirotate * t[d];
                     }
                 }
             }
@@ -740,14 +748,21 @@ impl Fix {
         match &mut self.kind {
             FixKind::WallGran(w) => w.post_force(atoms, bit, ntimestep, setup),
             FixKind::Enforce2d => {
-                for i in 0..n {
-                    if atoms.mask[i] & bit != 0 {
-                        atoms.v[i][2] = 0.0;
-                        atoms.f[i][2] = 0.0;
-                        atoms.omega[i][0] = 0.0;
-                        atoms.omega[i][1] = 0.0;
-                        atoms.torque[i][0] = 0.0;
-                        atoms.torque[i][1] = 0.0;
+                let a = &mut *atoms;
+                for ((((v, f), w), t), &mask) in
+                    a.v.iter_mut()
+                        .zip(a.f.iter_mut())
+                        .zip(a.omega.iter_mut())
+                        .zip(a.torque.iter_mut())
+                        .zip(a.mask.iter())
+                {
+                    if mask & bit != 0 {
+                        v[2] = 0.0;
+                        f[2] = 0.0;
+                        w[0] = 0.0;
+                        w[1] = 0.0;
+                        t[0] = 0.0;
+                        t[1] = 0.0;
                     }
                 }
             }
@@ -856,18 +871,24 @@ impl Fix {
         match &self.kind {
             FixKind::NveSphere { inertia } => {
                 let dtfrotate = dtf / *inertia;
-                for i in 0..n {
-                    if atoms.mask[i] & bit == 0 {
+                let a = &mut *atoms;
+                for ((((v, w), (f, t)), (&m, &r)), &mask) in
+                    a.v.iter_mut()
+                        .zip(a.omega.iter_mut())
+                        .zip(a.f.iter().zip(a.torque.iter()))
+                        .zip(a.rmass.iter().zip(a.radius.iter()))
+                        .zip(a.mask.iter())
+                {
+                    if mask & bit == 0 {
                         continue;
                     }
-                    let dtfm = dtf / atoms.rmass[i];
+                    let dtfm = dtf / m;
                     for d in 0..3 {
-                        atoms.v[i][d] += dtfm * atoms.f[i][d];
+                        v[d] += dtfm * f[d];
                     }
-                    let r = atoms.radius[i];
-                    let dtirotate = dtfrotate / (r * r * atoms.rmass[i]);
+                    let dtirotate = dtfrotate / (r * r * m);
                     for d in 0..3 {
-                        atoms.omega[i][d] += dtirotate * atoms.torque[i][d];
+                        w[d] += dtirotate * t[d];
                     }
                 }
             }

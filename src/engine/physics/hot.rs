@@ -108,6 +108,10 @@ pub struct HotState {
     nall: usize,
     /// Owner atom i of each slot.
     slot_i: Vec<u32>,
+    /// Per slot (reff, meff): they depend only on radii, masses and the freeze group,
+    /// which do not change between neighbour builds, so their two divisions are done
+    /// once per build instead of every step.
+    pair_const: Vec<[f64; 2]>,
     out: Vec<SlotOut>,
     /// Per atom (owned + ghost), the slots it takes part in, ascending:
     /// `inc[inc_first[a]..inc_first[a+1]]`, each `slot << 1 | role` (role 1: atom is j).
@@ -121,8 +125,9 @@ impl HotState {
         self.valid = false;
     }
 
-    fn build(&mut self, list: &NeighList, nlocal: usize, nall: usize, newton: bool) {
+    fn build(&mut self, list: &NeighList, p: &Particles, freeze_bit: u32, newton: bool) {
         let nslots = list.j.len();
+        let (nlocal, nall) = (p.nlocal, p.nall());
         self.slot_i.clear();
         self.slot_i.reserve(nslots);
         for i in 0..nlocal {
@@ -158,6 +163,24 @@ impl HotState {
                 fill[j] += 1;
             }
         }
+        self.pair_const.clear();
+        self.pair_const.reserve(nslots);
+        for (slot, &j) in list.j.iter().enumerate() {
+            let i = self.slot_i[slot] as usize;
+            let j = j as usize;
+            let (radi, radj) = (p.radius[i], p.radius[j]);
+            let radsum = radi + radj;
+            let reff = radi * radj / radsum;
+            let (mi, mj) = (p.rmass[i], p.rmass[j]);
+            let mut meff = mi * mj / (mi + mj);
+            if p.mask[i] & freeze_bit != 0 {
+                meff = mj;
+            }
+            if p.mask[j] & freeze_bit != 0 {
+                meff = mi;
+            }
+            self.pair_const.push([reff, meff]);
+        }
         self.out.clear();
         self.out.resize(nslots, SlotOut::default());
         self.newton = newton;
@@ -191,13 +214,14 @@ impl HotState {
             || self.slot_i.len() != nslots
             || list.first.len() != nlocal + 1
         {
-            self.build(list, nlocal, nall, newton);
+            self.build(list, p, freeze_bit, newton);
         }
         if hist.len() != 3 * nslots || touch.len() != nslots {
             return;
         }
         // Pass 1: per-slot contributions, in parallel.
         let slot_i = &self.slot_i;
+        let pair_const = &self.pair_const;
         self.out
             .par_chunks_mut(SLOT_CHUNK)
             .zip(hist.par_chunks_mut(3 * SLOT_CHUNK))
@@ -212,7 +236,7 @@ impl HotState {
                     let s0 = base + k0;
                     let bi = &slot_i[s0..s0 + n];
                     let bj = &list.j[s0..s0 + n];
-                    blk.normal(model, p, bi, bj, freeze_bit);
+                    blk.normal(model, p, bi, bj, &pair_const[s0..s0 + n]);
                     let h = &mut hist[3 * k0..3 * (k0 + n)];
                     if history_update {
                         blk.history(h, dt);
@@ -330,8 +354,8 @@ impl Default for Block {
 impl Block {
     /// Geometry, Hertz normal force with Tsuji damping, relative tangential velocity,
     /// Coulomb limit (LAMMPS's order of operations).
-    fn normal(&mut self, model: &HotModel, p: &Particles, bi: &[u32], bj: &[u32], freeze_bit: u32) {
-        self.n = bi.len().min(BLOCK);
+    fn normal(&mut self, model: &HotModel, p: &Particles, bi: &[u32], bj: &[u32], pc: &[[f64; 2]]) {
+        self.n = bi.len().min(bj.len()).min(pc.len()).min(BLOCK);
         for k in 0..self.n {
             let i = bi[k] as usize;
             let j = bj[k] as usize;
@@ -352,7 +376,7 @@ impl Block {
             let c = coeff.unwrap_or_default();
             self.touch[k] = coeff.is_some() && rsq < radsum * radsum;
             let e = c.kn;
-            let reff = radi * radj / radsum;
+            let reff = pc[k][0];
             let r = rsq.sqrt();
             let rinv = 1.0 / r;
             let nx = delx * rinv;
@@ -368,15 +392,7 @@ impl Block {
             let vn2 = ny * vnnr;
             let vn3 = nz * vnnr;
 
-            let mi = p.rmass[i];
-            let mj = p.rmass[j];
-            let mut meff = mi * mj / (mi + mj);
-            if p.mask[i] & freeze_bit != 0 {
-                meff = mj;
-            }
-            if p.mask[j] & freeze_bit != 0 {
-                meff = mi;
-            }
+            let meff = pc[k][1];
 
             let delta = radsum - r;
             let dr = delta * reff;

@@ -33,16 +33,15 @@ impl Particles {
             self.nlocal = n;
             self.truncate(n);
         }
-        for i in 0..n {
-            self.x[i] = atoms.x[i];
-            self.v[i] = atoms.v[i];
-            self.omega[i] = atoms.omega[i];
-            self.radius[i] = atoms.radius[i];
-            self.rmass[i] = atoms.rmass[i];
-            self.type_[i] = atoms.type_[i];
-            self.mask[i] = atoms.mask[i];
-            self.tag[i] = atoms.tag[i];
-        }
+        // Whole-array copies (memcpy) instead of per-element indexing.
+        self.x[..n].copy_from_slice(&atoms.x[..n]);
+        self.v[..n].copy_from_slice(&atoms.v[..n]);
+        self.omega[..n].copy_from_slice(&atoms.omega[..n]);
+        self.radius[..n].copy_from_slice(&atoms.radius[..n]);
+        self.rmass[..n].copy_from_slice(&atoms.rmass[..n]);
+        self.type_[..n].copy_from_slice(&atoms.type_[..n]);
+        self.mask[..n].copy_from_slice(&atoms.mask[..n]);
+        self.tag[..n].copy_from_slice(&atoms.tag[..n]);
     }
 
     fn truncate(&mut self, n: usize) {
@@ -99,9 +98,15 @@ pub struct ForceAccum {
 impl ForceAccum {
     /// `Verlet::force_clear` plus `ev_setup`: zero everything for `nall` atoms.
     pub fn clear(&mut self, nall: usize, virial_global: bool, virial_atom: bool) {
-        self.f.clear();
+        self.prepare(nall, virial_global, virial_atom);
+        self.f.fill([0.0; 3]);
+        self.torque.fill([0.0; 3]);
+    }
+
+    /// Like [`ForceAccum::clear`] but leaves f and torque unzeroed, for a kernel that
+    /// overwrites every entry.
+    pub fn prepare(&mut self, nall: usize, virial_global: bool, virial_atom: bool) {
         self.f.resize(nall, [0.0; 3]);
-        self.torque.clear();
         self.torque.resize(nall, [0.0; 3]);
         self.virial_global = virial_global;
         self.virial_atom = virial_atom;
