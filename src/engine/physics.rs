@@ -36,6 +36,8 @@ pub mod wall;
 
 use std::collections::HashMap;
 
+use rayon::prelude::*;
+
 use self::classic::ClassicPair;
 use self::fixes::{Fix, FixKind};
 use self::granular::{ComputeCtx, PairGranular};
@@ -703,6 +705,16 @@ impl Physics {
     /// One timestep: increments `world.ntimestep`, integrates, rebuilds neighbours when
     /// due, computes forces, applies fixes. `flags` say what this step's output needs.
     pub fn step(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
+        // The step's parallel loops run on rayon's pool. Entering the pool once per step
+        // (instead of once per parallel loop, each a cross-thread hand-off from the main
+        // thread) keeps the 1-thread case as cheap as serial code.
+        if rayon::current_thread_index().is_none() {
+            return rayon::scope(|_| self.step_in_pool(world, flags));
+        }
+        self.step_in_pool(world, flags)
+    }
+
+    fn step_in_pool(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
         // A run without setup after the atom count changed would index stale lists.
         if !self.run.ready || world.atoms.len() != self.run.xhold.len() {
             self.setup(world, flags)?;
@@ -760,15 +772,21 @@ impl Physics {
                 return true;
             }
             let triggersq = 0.25 * rs.skin * rs.skin;
-            // Branch-free scan (an `any` with early exit would also do, but atoms rarely
-            // move that far, so the whole array is read either way).
-            let mut flag = world.atoms.x.len() != rs.xhold.len();
-            for (x, h) in world.atoms.x.iter().zip(rs.xhold.iter()) {
+            let moved = |(x, h): (&[f64; 3], &[f64; 3])| {
                 let dx = x[0] - h[0];
                 let dy = x[1] - h[1];
                 let dz = x[2] - h[2];
-                flag |= dx * dx + dy * dy + dz * dz > triggersq;
-            }
+                dx * dx + dy * dy + dz * dz > triggersq
+            };
+            // Parallel over atoms (an OR is the same for any split).
+            let flag = world.atoms.x.len() != rs.xhold.len()
+                || world
+                    .atoms
+                    .x
+                    .par_iter()
+                    .zip(rs.xhold.par_iter())
+                    .with_min_len(4096)
+                    .any(moved);
             if flag && rs.ago == every.max(delay) {
                 rs.ndanger += 1;
             }

@@ -4,11 +4,17 @@
 
 use std::collections::HashMap;
 
+use rayon::prelude::*;
+
 use super::args;
 use crate::command::Command;
 use crate::diag::Diagnostic;
 use crate::engine::system::Atoms;
 use crate::engine::world::World;
+
+/// Per-atom loops split into rayon tasks of at least this many atoms (scheduling costs
+/// microseconds; small systems stay on one thread).
+const PAR_MIN_ATOMS: usize = 2048;
 
 #[derive(Clone, Debug)]
 pub enum MoveStyle {
@@ -605,31 +611,32 @@ impl Fix {
         match &mut self.kind {
             FixKind::NveSphere { inertia } => {
                 let dtfrotate = dtf / *inertia;
-                // Zipped iterators: no bounds checks in the per-atom loop.
+                // Zipped iterators (no bounds checks), atoms in parallel: each atom's
+                // update is independent, so every thread count gives the same bits.
                 let a = &mut *atoms;
-                for (((((x, v), w), (f, t)), (&m, &r)), &mask) in
-                    a.x.iter_mut()
-                        .zip(a.v.iter_mut())
-                        .zip(a.omega.iter_mut())
-                        .zip(a.f.iter().zip(a.torque.iter()))
-                        .zip(a.rmass.iter().zip(a.radius.iter()))
-                        .zip(a.mask.iter())
-                {
-                    if mask & bit == 0 {
-                        continue;
-                    }
-                    let dtfm = dtf / m;
-                    for d in 0..3 {
-                        v[d] += dtfm * f[d];
-                    }
-                    for d in 0..3 {
-                        x[d] += dtv * v[d];
-                    }
-                    let dtirotate = dtfrotate / (r * r * m);
-                    for d in 0..3 {
-                        w[d] += dtirotate * t[d];
-                    }
-                }
+                a.x.par_iter_mut()
+                    .zip(a.v.par_iter_mut())
+                    .zip(a.omega.par_iter_mut())
+                    .zip(a.f.par_iter().zip(a.torque.par_iter()))
+                    .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
+                    .zip(a.mask.par_iter())
+                    .with_min_len(PAR_MIN_ATOMS)
+                    .for_each(|(((((x, v), w), (f, t)), (&m, &r)), &mask)| {
+                        if mask & bit == 0 {
+                            return;
+                        }
+                        let dtfm = dtf / m;
+                        for d in 0..3 {
+                            v[d] += dtfm * f[d];
+                        }
+                        for d in 0..3 {
+                            x[d] += dtv * v[d];
+                        }
+                        let dtirotate = dtfrotate / (r * r * m);
+                        for d in 0..3 {
+                            w[d] += dtirotate * t[d];
+                        }
+                    });
             }
             FixKind::Nve => {
                 for i in 0..n {
@@ -749,22 +756,22 @@ impl Fix {
             FixKind::WallGran(w) => w.post_force(atoms, bit, ntimestep, setup),
             FixKind::Enforce2d => {
                 let a = &mut *atoms;
-                for ((((v, f), w), t), &mask) in
-                    a.v.iter_mut()
-                        .zip(a.f.iter_mut())
-                        .zip(a.omega.iter_mut())
-                        .zip(a.torque.iter_mut())
-                        .zip(a.mask.iter())
-                {
-                    if mask & bit != 0 {
-                        v[2] = 0.0;
-                        f[2] = 0.0;
-                        w[0] = 0.0;
-                        w[1] = 0.0;
-                        t[0] = 0.0;
-                        t[1] = 0.0;
-                    }
-                }
+                a.v.par_iter_mut()
+                    .zip(a.f.par_iter_mut())
+                    .zip(a.omega.par_iter_mut())
+                    .zip(a.torque.par_iter_mut())
+                    .zip(a.mask.par_iter())
+                    .with_min_len(PAR_MIN_ATOMS)
+                    .for_each(|((((v, f), w), t), &mask)| {
+                        if mask & bit != 0 {
+                            v[2] = 0.0;
+                            f[2] = 0.0;
+                            w[0] = 0.0;
+                            w[1] = 0.0;
+                            t[0] = 0.0;
+                            t[1] = 0.0;
+                        }
+                    });
             }
             FixKind::SetForce { value, foriginal } => {
                 *foriginal = [0.0; 3];
@@ -872,25 +879,25 @@ impl Fix {
             FixKind::NveSphere { inertia } => {
                 let dtfrotate = dtf / *inertia;
                 let a = &mut *atoms;
-                for ((((v, w), (f, t)), (&m, &r)), &mask) in
-                    a.v.iter_mut()
-                        .zip(a.omega.iter_mut())
-                        .zip(a.f.iter().zip(a.torque.iter()))
-                        .zip(a.rmass.iter().zip(a.radius.iter()))
-                        .zip(a.mask.iter())
-                {
-                    if mask & bit == 0 {
-                        continue;
-                    }
-                    let dtfm = dtf / m;
-                    for d in 0..3 {
-                        v[d] += dtfm * f[d];
-                    }
-                    let dtirotate = dtfrotate / (r * r * m);
-                    for d in 0..3 {
-                        w[d] += dtirotate * t[d];
-                    }
-                }
+                a.v.par_iter_mut()
+                    .zip(a.omega.par_iter_mut())
+                    .zip(a.f.par_iter().zip(a.torque.par_iter()))
+                    .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
+                    .zip(a.mask.par_iter())
+                    .with_min_len(PAR_MIN_ATOMS)
+                    .for_each(|((((v, w), (f, t)), (&m, &r)), &mask)| {
+                        if mask & bit == 0 {
+                            return;
+                        }
+                        let dtfm = dtf / m;
+                        for d in 0..3 {
+                            v[d] += dtfm * f[d];
+                        }
+                        let dtirotate = dtfrotate / (r * r * m);
+                        for d in 0..3 {
+                            w[d] += dtirotate * t[d];
+                        }
+                    });
             }
             FixKind::Nve => {
                 for i in 0..n {

@@ -1,0 +1,73 @@
+//! The parallel contact kernel must give the same bits for every thread count (issue #5):
+//! the dislocation deck, large enough that the pair list spans several rayon chunks, run
+//! with -threads 1, 2 and 3 must print identical thermo output and an identical
+//! full-precision final dump; the generic serial kernel (LMP_RS_GENERIC_KERNEL) must
+//! agree too, since it is the one that reproduces LAMMPS's loop literally.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn deck() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/in.dislocation")
+}
+
+/// (thermo lines of the log, final dump) of one run.
+fn run(threads: &str, generic: bool) -> (String, String) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_lmp-rs"));
+    cmd.current_dir(dir.path())
+        .args(["-in", deck().to_str().expect("utf-8 path")])
+        .args(["-log", "log.t", "-screen", "none", "-threads", threads]);
+    // 2211 atoms, ~6500 list slots: 4 evaluation chunks, 3 gather chunks.
+    for (k, v) in [
+        ("Nx", "100"),
+        ("Ny", "20"),
+        ("mu", "0.1"),
+        ("rate", "0.05"),
+        ("relax_steps", "150"),
+        ("shear_steps", "250"),
+        ("thermo_every", "50"),
+        ("final_dump", "1"),
+    ] {
+        cmd.args(["-var", k, v]);
+    }
+    if generic {
+        cmd.env("LMP_RS_GENERIC_KERNEL", "1");
+    }
+    let out = cmd.output().expect("run lmp-rs");
+    assert!(
+        out.status.success(),
+        "lmp-rs failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let log = std::fs::read_to_string(dir.path().join("log.t")).expect("log");
+    let thermo: String = log
+        .lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|w| w.parse::<i64>().is_ok())
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let dump = std::fs::read_to_string(dir.path().join("dump.final")).expect("dump.final");
+    (thermo, dump)
+}
+
+#[test]
+fn every_thread_count_gives_the_same_bits() {
+    let (thermo1, dump1) = run("1", false);
+    assert!(
+        thermo1.lines().count() >= 10,
+        "expected thermo lines, got:\n{thermo1}"
+    );
+    assert!(dump1.lines().count() > 2211, "dump too short");
+    for threads in ["2", "3"] {
+        let (thermo, dump) = run(threads, false);
+        assert_eq!(thermo, thermo1, "thermo differs with {threads} threads");
+        assert!(dump == dump1, "final dump differs with {threads} threads");
+    }
+    let (thermo, dump) = run("2", true);
+    assert_eq!(thermo, thermo1, "generic kernel thermo differs");
+    assert!(dump == dump1, "generic kernel final dump differs");
+}
