@@ -328,6 +328,21 @@ struct Block {
     damp_t: [f64; BLOCK],
     dist_i: [f64; BLOCK],
     dist_j: [f64; BLOCK],
+    coeff: [HotCoeff; BLOCK],
+    dx: [f64; BLOCK],
+    dy: [f64; BLOCK],
+    dz: [f64; BLOCK],
+    r: [f64; BLOCK],
+    radi: [f64; BLOCK],
+    radj: [f64; BLOCK],
+    vr1: [f64; BLOCK],
+    vr2: [f64; BLOCK],
+    vr3: [f64; BLOCK],
+    wr1: [f64; BLOCK],
+    wr2: [f64; BLOCK],
+    wr3: [f64; BLOCK],
+    delta: [f64; BLOCK],
+    a: [f64; BLOCK],
 }
 
 impl Default for Block {
@@ -347,18 +362,48 @@ impl Default for Block {
             damp_t: [0.0; BLOCK],
             dist_i: [0.0; BLOCK],
             dist_j: [0.0; BLOCK],
+            coeff: [HotCoeff::default(); BLOCK],
+            dx: [0.0; BLOCK],
+            dy: [0.0; BLOCK],
+            dz: [0.0; BLOCK],
+            r: [0.0; BLOCK],
+            radi: [0.0; BLOCK],
+            radj: [0.0; BLOCK],
+            vr1: [0.0; BLOCK],
+            vr2: [0.0; BLOCK],
+            vr3: [0.0; BLOCK],
+            wr1: [0.0; BLOCK],
+            wr2: [0.0; BLOCK],
+            wr3: [0.0; BLOCK],
+            delta: [0.0; BLOCK],
+            a: [0.0; BLOCK],
         }
     }
 }
 
 impl Block {
     /// Geometry, Hertz normal force with Tsuji damping, relative tangential velocity,
-    /// Coulomb limit (LAMMPS's order of operations).
+    /// Coulomb limit (LAMMPS's order of operations), in three short loops, each with a
+    /// single sqrt on its dependency chain, so that many slots are in flight at once.
     fn normal(&mut self, model: &HotModel, p: &Particles, bi: &[u32], bj: &[u32], pc: &[[f64; 2]]) {
-        self.n = bi.len().min(bj.len()).min(pc.len()).min(BLOCK);
-        for k in 0..self.n {
+        let n = bi.len().min(bj.len()).min(pc.len()).min(BLOCK);
+        self.n = n;
+        // One range test against the shortest particle array lets the compiler drop the
+        // per-array bounds checks below (they were ~20% of the kernel's samples).
+        let lim =
+            p.x.len()
+                .min(p.v.len())
+                .min(p.omega.len())
+                .min(p.radius.len())
+                .min(p.type_.len());
+        // (1) gather, distance
+        for k in 0..n {
             let i = bi[k] as usize;
             let j = bj[k] as usize;
+            if i >= lim || j >= lim {
+                self.touch[k] = false;
+                continue;
+            }
             let xi = p.x[i];
             let xj = p.x[j];
             let delx = xi[0] - xj[0];
@@ -373,32 +418,52 @@ impl Block {
                 .get(p.type_[i] * model.n1 + p.type_[j])
                 .copied()
                 .flatten();
-            let c = coeff.unwrap_or_default();
             self.touch[k] = coeff.is_some() && rsq < radsum * radsum;
-            let e = c.kn;
-            let reff = pc[k][0];
-            let r = rsq.sqrt();
-            let rinv = 1.0 / r;
-            let nx = delx * rinv;
-            let ny = dely * rinv;
-            let nz = delz * rinv;
-
+            self.coeff[k] = coeff.unwrap_or_default();
+            self.dx[k] = delx;
+            self.dy[k] = dely;
+            self.dz[k] = delz;
+            self.r[k] = rsq.sqrt();
+            self.radi[k] = radi;
+            self.radj[k] = radj;
             let (vi, vj) = (p.v[i], p.v[j]);
-            let vr1 = vi[0] - vj[0];
-            let vr2 = vi[1] - vj[1];
-            let vr3 = vi[2] - vj[2];
+            self.vr1[k] = vi[0] - vj[0];
+            self.vr2[k] = vi[1] - vj[1];
+            self.vr3[k] = vi[2] - vj[2];
+            let (wi, wj) = (p.omega[i], p.omega[j]);
+            self.wr1[k] = radi * wi[0] + radj * wj[0];
+            self.wr2[k] = radi * wi[1] + radj * wj[1];
+            self.wr3[k] = radi * wi[2] + radj * wj[2];
+        }
+        // (2) normal, overlap, contact radius a = sqrt(delta reff)
+        for k in 0..n {
+            let r = self.r[k];
+            let radsum = self.radi[k] + self.radj[k];
+            let reff = pc[k][0];
+            let rinv = 1.0 / r;
+            self.nx[k] = self.dx[k] * rinv;
+            self.ny[k] = self.dy[k] * rinv;
+            self.nz[k] = self.dz[k] * rinv;
+            let delta = radsum - r;
+            self.delta[k] = delta;
+            let dr = delta * reff;
+            self.a[k] = dr.sqrt();
+        }
+        // (3) Hertz + Tsuji normal force, tangential relative velocity, Coulomb limit
+        for k in 0..n {
+            let c = self.coeff[k];
+            let (nx, ny, nz) = (self.nx[k], self.ny[k], self.nz[k]);
+            let (vr1, vr2, vr3) = (self.vr1[k], self.vr2[k], self.vr3[k]);
             let vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
             let vn1 = nx * vnnr;
             let vn2 = ny * vnnr;
             let vn3 = nz * vnnr;
-
             let meff = pc[k][1];
-
-            let delta = radsum - r;
-            let dr = delta * reff;
+            let delta = self.delta[k];
+            let a = self.a[k];
+            let e = c.kn;
             let mut kk = e;
             let mut fne = kk * delta;
-            let a = dr.sqrt();
             fne *= a;
             kk *= a;
             let knfac = kk;
@@ -408,13 +473,10 @@ impl Block {
             let fdamp = -damp_normal_prefactor * vnnr;
             let fntot = fne + fdamp;
 
-            let (wi, wj) = (p.omega[i], p.omega[j]);
             let vt1 = vr1 - vn1;
             let vt2 = vr2 - vn2;
             let vt3 = vr3 - vn3;
-            let wr1 = radi * wi[0] + radj * wj[0];
-            let wr2 = radi * wi[1] + radj * wj[1];
-            let wr3 = radi * wi[2] + radj * wj[2];
+            let (wr1, wr2, wr3) = (self.wr1[k], self.wr2[k], self.wr3[k]);
             self.vtr1[k] = vt1 - (nz * wr2 - ny * wr3);
             self.vtr2[k] = vt2 - (nx * wr3 - nz * wr1);
             self.vtr3[k] = vt3 - (ny * wr1 - nx * wr2);
@@ -425,19 +487,20 @@ impl Block {
             self.damp_t[k] = c.xgammat * damp_normal_prefactor;
             k_tangential *= a;
             self.k_t[k] = k_tangential;
-            self.nx[k] = nx;
-            self.ny[k] = ny;
-            self.nz[k] = nz;
             self.fntot[k] = fntot;
-            self.dist_i[k] = radi - 0.5 * delta;
-            self.dist_j[k] = radj - 0.5 * delta;
+            self.dist_i[k] = self.radi[k] - 0.5 * delta;
+            self.dist_j[k] = self.radj[k] - 0.5 * delta;
         }
     }
 
     /// Mindlin history update: rotate the stored shear displacement into the current
     /// tangent plane (when its normal part is not negligible), then add vtr·dt.
     fn history(&self, hist: &mut [f64], dt: f64) {
-        for (k, h) in hist.chunks_exact_mut(3).take(self.n).enumerate() {
+        let n = self.n.min(BLOCK);
+        for (k, h) in hist.chunks_exact_mut(3).take(n).enumerate() {
+            if k >= n {
+                break;
+            }
             let (nx, ny, nz) = (self.nx[k], self.ny[k], self.nz[k]);
             let (h0, h1, h2) = (h[0], h[1], h[2]);
             let rsht = h0 * nx + h1 * ny + h2 * nz;
@@ -466,9 +529,12 @@ impl Block {
             .chunks_exact_mut(3)
             .zip(out.iter_mut())
             .zip(touch.iter_mut())
-            .take(self.n)
+            .take(self.n.min(BLOCK))
             .enumerate()
         {
+            if k >= BLOCK {
+                break;
+            }
             let (k_t, damp_t, fscrit) = (self.k_t[k], self.damp_t[k], self.fscrit[k]);
             let (vtr1, vtr2, vtr3) = (self.vtr1[k], self.vtr2[k], self.vtr3[k]);
             let (h0, h1, h2) = (h[0], h[1], h[2]);
