@@ -705,10 +705,13 @@ impl Physics {
     /// One timestep: increments `world.ntimestep`, integrates, rebuilds neighbours when
     /// due, computes forces, applies fixes. `flags` say what this step's output needs.
     pub fn step(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
-        // The step's parallel loops run on rayon's pool. Entering the pool once per step
-        // (instead of once per parallel loop, each a cross-thread hand-off from the main
-        // thread) keeps the 1-thread case as cheap as serial code.
-        if rayon::current_thread_index().is_none() {
+        // The step's parallel loops run on rayon's pool. It is entered once per step
+        // (each entry from the main thread is a cross-thread hand-off), and only with
+        // several threads and enough atoms; otherwise every loop runs serially.
+        if !hot::in_pool()
+            && rayon::current_num_threads() > 1
+            && world.atoms.len() >= hot::PAR_MIN_ATOMS
+        {
             return rayon::scope(|_| self.step_in_pool(world, flags));
         }
         self.step_in_pool(world, flags)
@@ -780,13 +783,17 @@ impl Physics {
             };
             // Parallel over atoms (an OR is the same for any split).
             let flag = world.atoms.x.len() != rs.xhold.len()
-                || world
-                    .atoms
-                    .x
-                    .par_iter()
-                    .zip(rs.xhold.par_iter())
-                    .with_min_len(4096)
-                    .any(moved);
+                || if hot::in_pool() {
+                    world
+                        .atoms
+                        .x
+                        .par_iter()
+                        .zip(rs.xhold.par_iter())
+                        .with_min_len(4096)
+                        .any(moved)
+                } else {
+                    world.atoms.x.iter().zip(rs.xhold.iter()).any(moved)
+                };
             if flag && rs.ago == every.max(delay) {
                 rs.ndanger += 1;
             }

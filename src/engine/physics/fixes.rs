@@ -6,6 +6,37 @@ use std::collections::HashMap;
 
 use rayon::prelude::*;
 
+use super::hot::in_pool;
+
+/// Per-atom items of the zipped integrator loops (x, v, ω, (f, τ), (m, r), mask) etc.
+type NveSphereItem<'a> = (
+    (
+        (
+            ((&'a mut [f64; 3], &'a mut [f64; 3]), &'a mut [f64; 3]),
+            (&'a [f64; 3], &'a [f64; 3]),
+        ),
+        (&'a f64, &'a f64),
+    ),
+    &'a u32,
+);
+type Enforce2dItem<'a> = (
+    (
+        ((&'a mut [f64; 3], &'a mut [f64; 3]), &'a mut [f64; 3]),
+        &'a mut [f64; 3],
+    ),
+    &'a u32,
+);
+type NveSphereFinalItem<'a> = (
+    (
+        (
+            (&'a mut [f64; 3], &'a mut [f64; 3]),
+            (&'a [f64; 3], &'a [f64; 3]),
+        ),
+        (&'a f64, &'a f64),
+    ),
+    &'a u32,
+);
+
 use super::args;
 use crate::command::Command;
 use crate::diag::Diagnostic;
@@ -614,29 +645,40 @@ impl Fix {
                 // Zipped iterators (no bounds checks), atoms in parallel: each atom's
                 // update is independent, so every thread count gives the same bits.
                 let a = &mut *atoms;
-                a.x.par_iter_mut()
-                    .zip(a.v.par_iter_mut())
-                    .zip(a.omega.par_iter_mut())
-                    .zip(a.f.par_iter().zip(a.torque.par_iter()))
-                    .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
-                    .zip(a.mask.par_iter())
-                    .with_min_len(PAR_MIN_ATOMS)
-                    .for_each(|(((((x, v), w), (f, t)), (&m, &r)), &mask)| {
-                        if mask & bit == 0 {
-                            return;
-                        }
-                        let dtfm = dtf / m;
-                        for d in 0..3 {
-                            v[d] += dtfm * f[d];
-                        }
-                        for d in 0..3 {
-                            x[d] += dtv * v[d];
-                        }
-                        let dtirotate = dtfrotate / (r * r * m);
-                        for d in 0..3 {
-                            w[d] += dtirotate * t[d];
-                        }
-                    });
+                let per_atom = |(((((x, v), w), (f, t)), (&m, &r)), &mask): NveSphereItem<'_>| {
+                    if mask & bit == 0 {
+                        return;
+                    }
+                    let dtfm = dtf / m;
+                    for d in 0..3 {
+                        v[d] += dtfm * f[d];
+                    }
+                    for d in 0..3 {
+                        x[d] += dtv * v[d];
+                    }
+                    let dtirotate = dtfrotate / (r * r * m);
+                    for d in 0..3 {
+                        w[d] += dtirotate * t[d];
+                    }
+                };
+                if in_pool() {
+                    a.x.par_iter_mut()
+                        .zip(a.v.par_iter_mut())
+                        .zip(a.omega.par_iter_mut())
+                        .zip(a.f.par_iter().zip(a.torque.par_iter()))
+                        .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
+                        .zip(a.mask.par_iter())
+                        .with_min_len(PAR_MIN_ATOMS)
+                        .for_each(per_atom);
+                } else {
+                    a.x.iter_mut()
+                        .zip(a.v.iter_mut())
+                        .zip(a.omega.iter_mut())
+                        .zip(a.f.iter().zip(a.torque.iter()))
+                        .zip(a.rmass.iter().zip(a.radius.iter()))
+                        .zip(a.mask.iter())
+                        .for_each(per_atom);
+                }
             }
             FixKind::Nve => {
                 for i in 0..n {
@@ -756,22 +798,32 @@ impl Fix {
             FixKind::WallGran(w) => w.post_force(atoms, bit, ntimestep, setup),
             FixKind::Enforce2d => {
                 let a = &mut *atoms;
-                a.v.par_iter_mut()
-                    .zip(a.f.par_iter_mut())
-                    .zip(a.omega.par_iter_mut())
-                    .zip(a.torque.par_iter_mut())
-                    .zip(a.mask.par_iter())
-                    .with_min_len(PAR_MIN_ATOMS)
-                    .for_each(|((((v, f), w), t), &mask)| {
-                        if mask & bit != 0 {
-                            v[2] = 0.0;
-                            f[2] = 0.0;
-                            w[0] = 0.0;
-                            w[1] = 0.0;
-                            t[0] = 0.0;
-                            t[1] = 0.0;
-                        }
-                    });
+                let per_atom = |((((v, f), w), t), &mask): Enforce2dItem<'_>| {
+                    if mask & bit != 0 {
+                        v[2] = 0.0;
+                        f[2] = 0.0;
+                        w[0] = 0.0;
+                        w[1] = 0.0;
+                        t[0] = 0.0;
+                        t[1] = 0.0;
+                    }
+                };
+                if in_pool() {
+                    a.v.par_iter_mut()
+                        .zip(a.f.par_iter_mut())
+                        .zip(a.omega.par_iter_mut())
+                        .zip(a.torque.par_iter_mut())
+                        .zip(a.mask.par_iter())
+                        .with_min_len(PAR_MIN_ATOMS)
+                        .for_each(per_atom);
+                } else {
+                    a.v.iter_mut()
+                        .zip(a.f.iter_mut())
+                        .zip(a.omega.iter_mut())
+                        .zip(a.torque.iter_mut())
+                        .zip(a.mask.iter())
+                        .for_each(per_atom);
+                }
             }
             FixKind::SetForce { value, foriginal } => {
                 *foriginal = [0.0; 3];
@@ -879,25 +931,35 @@ impl Fix {
             FixKind::NveSphere { inertia } => {
                 let dtfrotate = dtf / *inertia;
                 let a = &mut *atoms;
-                a.v.par_iter_mut()
-                    .zip(a.omega.par_iter_mut())
-                    .zip(a.f.par_iter().zip(a.torque.par_iter()))
-                    .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
-                    .zip(a.mask.par_iter())
-                    .with_min_len(PAR_MIN_ATOMS)
-                    .for_each(|((((v, w), (f, t)), (&m, &r)), &mask)| {
-                        if mask & bit == 0 {
-                            return;
-                        }
-                        let dtfm = dtf / m;
-                        for d in 0..3 {
-                            v[d] += dtfm * f[d];
-                        }
-                        let dtirotate = dtfrotate / (r * r * m);
-                        for d in 0..3 {
-                            w[d] += dtirotate * t[d];
-                        }
-                    });
+                let per_atom = |((((v, w), (f, t)), (&m, &r)), &mask): NveSphereFinalItem<'_>| {
+                    if mask & bit == 0 {
+                        return;
+                    }
+                    let dtfm = dtf / m;
+                    for d in 0..3 {
+                        v[d] += dtfm * f[d];
+                    }
+                    let dtirotate = dtfrotate / (r * r * m);
+                    for d in 0..3 {
+                        w[d] += dtirotate * t[d];
+                    }
+                };
+                if in_pool() {
+                    a.v.par_iter_mut()
+                        .zip(a.omega.par_iter_mut())
+                        .zip(a.f.par_iter().zip(a.torque.par_iter()))
+                        .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
+                        .zip(a.mask.par_iter())
+                        .with_min_len(PAR_MIN_ATOMS)
+                        .for_each(per_atom);
+                } else {
+                    a.v.iter_mut()
+                        .zip(a.omega.iter_mut())
+                        .zip(a.f.iter().zip(a.torque.iter()))
+                        .zip(a.rmass.iter().zip(a.radius.iter()))
+                        .zip(a.mask.iter())
+                        .for_each(per_atom);
+                }
             }
             FixKind::Nve => {
                 for i in 0..n {

@@ -23,6 +23,21 @@ use rayon::prelude::*;
 use super::granular::{Damping, Normal, PairGranular, Roll, Tangential, Twist};
 use super::neighbor::{ForceAccum, NeighList, Particles};
 
+/// One evaluation task: chunk index, its slot results, history and touch flags.
+type SlotChunk<'a> = (usize, ((&'a mut [SlotOut], &'a mut [f64]), &'a mut [bool]));
+
+/// One gather task: chunk index, its atoms' forces and torques.
+type AtomChunk<'a> = (usize, (&'a mut [[f64; 3]], &'a mut [[f64; 3]]));
+
+/// Whether this thread is one of rayon's workers: parallel loops run only there.
+pub fn in_pool() -> bool {
+    rayon::current_thread_index().is_some()
+}
+
+/// Atoms from which a step uses more than one thread (below, rayon's scheduling costs
+/// more than it saves: the 427-atom deck ran slower on 2 threads than on 1).
+pub const PAR_MIN_ATOMS: usize = 4096;
+
 /// LAMMPS's EPSILON in the tangential frame-update test.
 const EPSILON: f64 = 1e-10;
 
@@ -222,72 +237,94 @@ impl HotState {
         // Pass 1: per-slot contributions, in parallel.
         let slot_i = &self.slot_i;
         let pair_const = &self.pair_const;
-        self.out
-            .par_chunks_mut(SLOT_CHUNK)
-            .zip(hist.par_chunks_mut(3 * SLOT_CHUNK))
-            .zip(touch.par_chunks_mut(SLOT_CHUNK))
-            .enumerate()
-            .for_each(|(c, ((out, hist), touch))| {
-                let base = c * SLOT_CHUNK;
-                let mut blk = Block::default();
-                let mut k0 = 0;
-                while k0 < out.len() {
-                    let n = BLOCK.min(out.len() - k0);
-                    let s0 = base + k0;
-                    let bi = &slot_i[s0..s0 + n];
-                    let bj = &list.j[s0..s0 + n];
-                    blk.normal(model, p, bi, bj, &pair_const[s0..s0 + n]);
-                    let h = &mut hist[3 * k0..3 * (k0 + n)];
-                    if history_update {
-                        blk.history(h, dt);
-                    }
-                    blk.tangential(h, &mut out[k0..k0 + n], &mut touch[k0..k0 + n]);
-                    k0 += n;
+        let pass1 = |(c, ((out, hist), touch)): SlotChunk<'_>| {
+            let base = c * SLOT_CHUNK;
+            let mut blk = Block::default();
+            let mut k0 = 0;
+            while k0 < out.len() {
+                let n = BLOCK.min(out.len() - k0);
+                let s0 = base + k0;
+                let bi = &slot_i[s0..s0 + n];
+                let bj = &list.j[s0..s0 + n];
+                blk.normal(model, p, bi, bj, &pair_const[s0..s0 + n]);
+                let h = &mut hist[3 * k0..3 * (k0 + n)];
+                if history_update {
+                    blk.history(h, dt);
                 }
-            });
+                blk.tangential(h, &mut out[k0..k0 + n], &mut touch[k0..k0 + n]);
+                k0 += n;
+            }
+        };
+        // Parallel only inside the pool (Physics::step enters it for large systems with
+        // more than one thread); otherwise the same closure runs serially, with no
+        // cross-thread hand-off.
+        if in_pool() {
+            self.out
+                .par_chunks_mut(SLOT_CHUNK)
+                .zip(hist.par_chunks_mut(3 * SLOT_CHUNK))
+                .zip(touch.par_chunks_mut(SLOT_CHUNK))
+                .enumerate()
+                .for_each(pass1);
+        } else {
+            self.out
+                .chunks_mut(SLOT_CHUNK)
+                .zip(hist.chunks_mut(3 * SLOT_CHUNK))
+                .zip(touch.chunks_mut(SLOT_CHUNK))
+                .enumerate()
+                .for_each(&pass1);
+        }
 
         // Pass 2: each atom sums its contributions in slot order, in parallel.
         let out = &self.out;
         let touch: &[bool] = touch;
         let inc_first = &self.inc_first;
         let inc = &self.inc;
-        acc.f
-            .par_chunks_mut(ATOM_CHUNK)
-            .zip(acc.torque.par_chunks_mut(ATOM_CHUNK))
-            .enumerate()
-            .for_each(|(c, (f, tq))| {
-                let base = c * ATOM_CHUNK;
-                for (k, (fa, ta)) in f.iter_mut().zip(tq.iter_mut()).enumerate() {
-                    let a = base + k;
-                    let (s, e) = (inc_first[a] as usize, inc_first[a + 1] as usize);
-                    let mut fs = [0.0f64; 3];
-                    let mut ts = [0.0f64; 3];
-                    for &code in &inc[s..e] {
-                        let slot = (code >> 1) as usize;
-                        if !touch[slot] {
-                            continue;
-                        }
-                        let o = &out[slot];
-                        if code & 1 == 0 {
-                            fs[0] += o.f[0];
-                            fs[1] += o.f[1];
-                            fs[2] += o.f[2];
-                            ts[0] -= o.ti[0];
-                            ts[1] -= o.ti[1];
-                            ts[2] -= o.ti[2];
-                        } else {
-                            fs[0] -= o.f[0];
-                            fs[1] -= o.f[1];
-                            fs[2] -= o.f[2];
-                            ts[0] -= o.tj[0];
-                            ts[1] -= o.tj[1];
-                            ts[2] -= o.tj[2];
-                        }
+        let pass2 = |(c, (f, tq)): AtomChunk<'_>| {
+            let base = c * ATOM_CHUNK;
+            for (k, (fa, ta)) in f.iter_mut().zip(tq.iter_mut()).enumerate() {
+                let a = base + k;
+                let (s, e) = (inc_first[a] as usize, inc_first[a + 1] as usize);
+                let mut fs = [0.0f64; 3];
+                let mut ts = [0.0f64; 3];
+                for &code in &inc[s..e] {
+                    let slot = (code >> 1) as usize;
+                    if !touch[slot] {
+                        continue;
                     }
-                    *fa = fs;
-                    *ta = ts;
+                    let o = &out[slot];
+                    if code & 1 == 0 {
+                        fs[0] += o.f[0];
+                        fs[1] += o.f[1];
+                        fs[2] += o.f[2];
+                        ts[0] -= o.ti[0];
+                        ts[1] -= o.ti[1];
+                        ts[2] -= o.ti[2];
+                    } else {
+                        fs[0] -= o.f[0];
+                        fs[1] -= o.f[1];
+                        fs[2] -= o.f[2];
+                        ts[0] -= o.tj[0];
+                        ts[1] -= o.tj[1];
+                        ts[2] -= o.tj[2];
+                    }
                 }
-            });
+                *fa = fs;
+                *ta = ts;
+            }
+        };
+        if in_pool() {
+            acc.f
+                .par_chunks_mut(ATOM_CHUNK)
+                .zip(acc.torque.par_chunks_mut(ATOM_CHUNK))
+                .enumerate()
+                .for_each(pass2);
+        } else {
+            acc.f
+                .chunks_mut(ATOM_CHUNK)
+                .zip(acc.torque.chunks_mut(ATOM_CHUNK))
+                .enumerate()
+                .for_each(&pass2);
+        }
 
         // Virial, serially in LAMMPS's order, only when asked for.
         if acc.virial_global || acc.virial_atom {
