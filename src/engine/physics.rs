@@ -29,6 +29,7 @@ mod args;
 pub mod classic;
 pub mod fixes;
 pub mod granular;
+pub mod hot;
 mod libm;
 pub mod liggghts;
 pub mod liggghts_props;
@@ -37,9 +38,12 @@ pub mod wall;
 
 use std::collections::HashMap;
 
+use rayon::prelude::*;
+
 use self::classic::ClassicPair;
 use self::fixes::{Fix, FixKind};
 use self::granular::{ComputeCtx, PairGranular};
+use self::hot::{HotModel, HotState};
 use self::neighbor::{Bins, Comm, ForceAccum, NeighList, Particles};
 use super::system::{Atoms, Domain};
 use super::world::World;
@@ -162,6 +166,9 @@ struct RunState {
     ndanger: u64,
     virial: [f64; 6],
     vatom: Vec<[f64; 6]>,
+    /// The specialised parallel contact kernel, when the pair model allows it.
+    hot_model: Option<HotModel>,
+    hot: HotState,
 }
 
 /// Pair style, neighbour settings, fixes, and the run loop's physics.
@@ -662,6 +669,12 @@ impl Physics {
             (dnum, beyond, rescale) = pair.layout();
             use_history = dnum > 0 || beyond;
         }
+        let hot_model = match &self.pair {
+            Some(PairStyle::Granular(p)) if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none() => {
+                HotModel::detect(p)
+            }
+            _ => None,
+        };
         for f in &mut self.fixes {
             if let FixKind::LiggghtsWall(w) = &mut f.kind {
                 w.resolve(&self.liggghts_props, world)?;
@@ -694,6 +707,7 @@ impl Physics {
         rs.freeze_bit = freeze_bit;
         rs.ncalls = 0;
         rs.ndanger = 0;
+        rs.hot_model = hot_model;
 
         pbc(&mut world.atoms, &domain);
         rs.bins = Some(
@@ -739,6 +753,19 @@ impl Physics {
     /// One timestep: increments `world.ntimestep`, integrates, rebuilds neighbours when
     /// due, computes forces, applies fixes. `flags` say what this step's output needs.
     pub fn step(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
+        // The step's parallel loops run on rayon's pool. It is entered once per step
+        // (each entry from the main thread is a cross-thread hand-off), and only with
+        // several threads and enough atoms; otherwise every loop runs serially.
+        if !hot::in_pool()
+            && rayon::current_num_threads() > 1
+            && world.atoms.len() >= hot::PAR_MIN_ATOMS
+        {
+            return rayon::scope(|_| self.step_in_pool(world, flags));
+        }
+        self.step_in_pool(world, flags)
+    }
+
+    fn step_in_pool(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
         // A run without setup after the atom count changed would index stale lists.
         if !self.run.ready || world.atoms.len() != self.run.xhold.len() {
             self.setup(world, flags)?;
@@ -796,16 +823,25 @@ impl Physics {
                 return true;
             }
             let triggersq = 0.25 * rs.skin * rs.skin;
-            let mut flag = false;
-            for (i, x) in world.atoms.x.iter().enumerate() {
-                let h = rs.xhold.get(i).copied().unwrap_or([f64::INFINITY; 3]);
+            let moved = |(x, h): (&[f64; 3], &[f64; 3])| {
                 let dx = x[0] - h[0];
                 let dy = x[1] - h[1];
                 let dz = x[2] - h[2];
-                if dx * dx + dy * dy + dz * dz > triggersq {
-                    flag = true;
-                }
-            }
+                dx * dx + dy * dy + dz * dz > triggersq
+            };
+            // Parallel over atoms (an OR is the same for any split).
+            let flag = world.atoms.x.len() != rs.xhold.len()
+                || if hot::in_pool() {
+                    world
+                        .atoms
+                        .x
+                        .par_iter()
+                        .zip(rs.xhold.par_iter())
+                        .with_min_len(4096)
+                        .any(moved)
+                } else {
+                    world.atoms.x.iter().zip(rs.xhold.iter()).any(moved)
+                };
             if flag && rs.ago == every.max(delay) {
                 rs.ndanger += 1;
             }
@@ -867,6 +903,7 @@ impl Physics {
             .map_err(Diagnostic::error)?;
         rs.ago = 0;
         rs.ncalls += 1;
+        rs.hot.invalidate();
         rs.xhold.clear();
         rs.xhold.extend_from_slice(&world.atoms.x);
         if let Some(bins) = &mut rs.bins {
@@ -960,8 +997,29 @@ impl Physics {
         let rs = &mut self.run;
         rs.newton = newton;
         let nall = rs.p.nall();
-        rs.acc.clear(nall, flags.virial_global, flags.virial_atom);
+        let overwrite = matches!(self.pair, Some(PairStyle::Granular(_))) && rs.hot_model.is_some();
+        if overwrite {
+            rs.acc.prepare(nall, flags.virial_global, flags.virial_atom);
+        } else {
+            rs.acc.clear(nall, flags.virial_global, flags.virial_atom);
+        }
         match &self.pair {
+            Some(PairStyle::Granular(_)) if rs.hot_model.is_some() => {
+                if let Some(model) = &rs.hot_model {
+                    rs.hot.compute(
+                        model,
+                        &rs.p,
+                        &rs.list,
+                        &mut rs.hist,
+                        &mut rs.touch,
+                        rs.dt,
+                        history_update,
+                        newton,
+                        rs.freeze_bit,
+                        &mut rs.acc,
+                    );
+                }
+            }
             Some(PairStyle::Granular(pair)) => {
                 let ctx = ComputeCtx {
                     dt: rs.dt,

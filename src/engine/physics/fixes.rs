@@ -4,11 +4,48 @@
 
 use std::collections::HashMap;
 
+use rayon::prelude::*;
+
+use super::hot::in_pool;
+
+/// Per-atom items of the zipped integrator loops (x, v, ω, (f, τ), (m, r), mask) etc.
+type NveSphereItem<'a> = (
+    (
+        (
+            ((&'a mut [f64; 3], &'a mut [f64; 3]), &'a mut [f64; 3]),
+            (&'a [f64; 3], &'a [f64; 3]),
+        ),
+        (&'a f64, &'a f64),
+    ),
+    &'a u32,
+);
+type Enforce2dItem<'a> = (
+    (
+        ((&'a mut [f64; 3], &'a mut [f64; 3]), &'a mut [f64; 3]),
+        &'a mut [f64; 3],
+    ),
+    &'a u32,
+);
+type NveSphereFinalItem<'a> = (
+    (
+        (
+            (&'a mut [f64; 3], &'a mut [f64; 3]),
+            (&'a [f64; 3], &'a [f64; 3]),
+        ),
+        (&'a f64, &'a f64),
+    ),
+    &'a u32,
+);
+
 use super::args;
 use crate::command::Command;
 use crate::diag::Diagnostic;
 use crate::engine::system::Atoms;
 use crate::engine::world::World;
+
+/// Per-atom loops split into rayon tasks of at least this many atoms (scheduling costs
+/// microseconds; small systems stay on one thread).
+const PAR_MIN_ATOMS: usize = 2048;
 
 #[derive(Clone, Debug)]
 pub enum MoveStyle {
@@ -610,22 +647,42 @@ impl Fix {
         match &mut self.kind {
             FixKind::NveSphere { inertia } => {
                 let dtfrotate = dtf / *inertia;
-                for i in 0..n {
-                    if atoms.mask[i] & bit == 0 {
-                        continue;
+                // Zipped iterators (no bounds checks), atoms in parallel: each atom's
+                // update is independent, so every thread count gives the same bits.
+                let a = &mut *atoms;
+                let per_atom = |(((((x, v), w), (f, t)), (&m, &r)), &mask): NveSphereItem<'_>| {
+                    if mask & bit == 0 {
+                        return;
                     }
-                    let dtfm = dtf / atoms.rmass[i];
+                    let dtfm = dtf / m;
                     for d in 0..3 {
-                        atoms.v[i][d] += dtfm * atoms.f[i][d];
+                        v[d] += dtfm * f[d];
                     }
                     for d in 0..3 {
-                        atoms.x[i][d] += dtv * atoms.v[i][d];
+                        x[d] += dtv * v[d];
                     }
-                    let r = atoms.radius[i];
-                    let dtirotate = dtfrotate / (r * r * atoms.rmass[i]);
+                    let dtirotate = dtfrotate / (r * r * m);
                     for d in 0..3 {
-                        atoms.omega[i][d] += dtirotate * atoms.torque[i][d];
+                        w[d] += dtirotate * t[d];
                     }
+                };
+                if in_pool() {
+                    a.x.par_iter_mut()
+                        .zip(a.v.par_iter_mut())
+                        .zip(a.omega.par_iter_mut())
+                        .zip(a.f.par_iter().zip(a.torque.par_iter()))
+                        .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
+                        .zip(a.mask.par_iter())
+                        .with_min_len(PAR_MIN_ATOMS)
+                        .for_each(per_atom);
+                } else {
+                    a.x.iter_mut()
+                        .zip(a.v.iter_mut())
+                        .zip(a.omega.iter_mut())
+                        .zip(a.f.iter().zip(a.torque.iter()))
+                        .zip(a.rmass.iter().zip(a.radius.iter()))
+                        .zip(a.mask.iter())
+                        .for_each(per_atom);
                 }
             }
             FixKind::Nve => {
@@ -746,15 +803,32 @@ impl Fix {
             FixKind::WallGran(w) => w.post_force(atoms, bit, ntimestep, setup),
             FixKind::LiggghtsWall(w) => w.post_force(atoms, bit, setup),
             FixKind::Enforce2d => {
-                for i in 0..n {
-                    if atoms.mask[i] & bit != 0 {
-                        atoms.v[i][2] = 0.0;
-                        atoms.f[i][2] = 0.0;
-                        atoms.omega[i][0] = 0.0;
-                        atoms.omega[i][1] = 0.0;
-                        atoms.torque[i][0] = 0.0;
-                        atoms.torque[i][1] = 0.0;
+                let a = &mut *atoms;
+                let per_atom = |((((v, f), w), t), &mask): Enforce2dItem<'_>| {
+                    if mask & bit != 0 {
+                        v[2] = 0.0;
+                        f[2] = 0.0;
+                        w[0] = 0.0;
+                        w[1] = 0.0;
+                        t[0] = 0.0;
+                        t[1] = 0.0;
                     }
+                };
+                if in_pool() {
+                    a.v.par_iter_mut()
+                        .zip(a.f.par_iter_mut())
+                        .zip(a.omega.par_iter_mut())
+                        .zip(a.torque.par_iter_mut())
+                        .zip(a.mask.par_iter())
+                        .with_min_len(PAR_MIN_ATOMS)
+                        .for_each(per_atom);
+                } else {
+                    a.v.iter_mut()
+                        .zip(a.f.iter_mut())
+                        .zip(a.omega.iter_mut())
+                        .zip(a.torque.iter_mut())
+                        .zip(a.mask.iter())
+                        .for_each(per_atom);
                 }
             }
             FixKind::SetForce { value, foriginal } => {
@@ -863,19 +937,35 @@ impl Fix {
         match &self.kind {
             FixKind::NveSphere { inertia } => {
                 let dtfrotate = dtf / *inertia;
-                for i in 0..n {
-                    if atoms.mask[i] & bit == 0 {
-                        continue;
+                let a = &mut *atoms;
+                let per_atom = |((((v, w), (f, t)), (&m, &r)), &mask): NveSphereFinalItem<'_>| {
+                    if mask & bit == 0 {
+                        return;
                     }
-                    let dtfm = dtf / atoms.rmass[i];
+                    let dtfm = dtf / m;
                     for d in 0..3 {
-                        atoms.v[i][d] += dtfm * atoms.f[i][d];
+                        v[d] += dtfm * f[d];
                     }
-                    let r = atoms.radius[i];
-                    let dtirotate = dtfrotate / (r * r * atoms.rmass[i]);
+                    let dtirotate = dtfrotate / (r * r * m);
                     for d in 0..3 {
-                        atoms.omega[i][d] += dtirotate * atoms.torque[i][d];
+                        w[d] += dtirotate * t[d];
                     }
+                };
+                if in_pool() {
+                    a.v.par_iter_mut()
+                        .zip(a.omega.par_iter_mut())
+                        .zip(a.f.par_iter().zip(a.torque.par_iter()))
+                        .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
+                        .zip(a.mask.par_iter())
+                        .with_min_len(PAR_MIN_ATOMS)
+                        .for_each(per_atom);
+                } else {
+                    a.v.iter_mut()
+                        .zip(a.omega.iter_mut())
+                        .zip(a.f.iter().zip(a.torque.iter()))
+                        .zip(a.rmass.iter().zip(a.radius.iter()))
+                        .zip(a.mask.iter())
+                        .for_each(per_atom);
                 }
             }
             FixKind::Nve => {
