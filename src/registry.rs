@@ -165,7 +165,6 @@ pub const ENTRIES: &[Entry] = &[
     e("nve/limit", Fix, No, ""),
     e("langevin", Fix, No, ""),
     e("rigid", Fix, No, ""),
-    e("pair/local", Compute, No, ""),
     e("coord/atom", Compute, No, ""),
     e("ke/atom", Compute, No, ""),
     e("erotate/sphere/atom", Compute, No, ""),

@@ -7,6 +7,7 @@ use super::atomfield::AtomField;
 use super::Engine;
 use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
+use crate::registry::{Kind, Support};
 use crate::variables::Variables;
 
 /// `compute erotate/sphere` and `temp/sphere` inertia prefactor: always 0.4.
@@ -200,48 +201,6 @@ impl Compute {
     }
 }
 
-const SUPPORTED: &[&str] = &[
-    "temp",
-    "temp/sphere",
-    "ke",
-    "erotate/sphere",
-    "pressure",
-    "pe",
-    "stress/atom",
-    "contact/atom",
-    "property/atom",
-    "reduce",
-    "pair/local",
-];
-
-const KNOWN_UNSUPPORTED: &[&str] = &[
-    "coord/atom",
-    "ke/atom",
-    "erotate/sphere/atom",
-    "centro/atom",
-    "cluster/atom",
-    "com",
-    "msd",
-    "rdf",
-    "group/group",
-    "chunk/atom",
-    "fabric",
-    "displace/atom",
-    "voronoi/atom",
-    "property/local",
-    "reduce/region",
-    "temp/partial",
-    "temp/com",
-    "temp/region",
-    "temp/profile",
-    "pe/atom",
-    "vacf",
-    "gyration",
-    "heat/flux",
-    "global/atom",
-    "slice",
-];
-
 impl Engine {
     pub(crate) fn find_compute(&self, id: &str) -> Option<usize> {
         self.computes.iter().position(|c| c.id == id)
@@ -427,7 +386,11 @@ impl Engine {
                 }
                 ComputeStyle::TempSphere { rotate_only }
             }
-            other if KNOWN_UNSUPPORTED.contains(&other) || other.contains('/') => {
+            other
+                if other.contains('/')
+                    || crate::registry::find(Kind::Compute, other)
+                        .is_some_and(|e| e.support == Support::No) =>
+            {
                 return Err(err_at(
                     style_w,
                     format!("Compute style {other} is not supported by lmp-rs yet"),
@@ -435,7 +398,11 @@ impl Engine {
             }
             other => {
                 let mut d = err_at(style_w, format!("Unrecognized compute style '{other}'"));
-                if let Some(s) = crate::diag::suggest(other, SUPPORTED.iter().copied()) {
+                let supported = crate::registry::entries()
+                    .into_iter()
+                    .filter(|e| e.kind == Kind::Compute && e.support != Support::No)
+                    .map(|e| e.name);
+                if let Some(s) = crate::diag::suggest(other, supported) {
                     d = d.with_help(format!("did you mean `{s}`?"));
                 }
                 return Err(d);

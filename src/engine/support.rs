@@ -46,6 +46,7 @@ pub const ENTRIES: &[Entry] = &[
     e("stress/atom", Compute, Full, "temp-ID or NULL (no velocity bias), ke, pair, virial"),
     e("contact/atom", Compute, Full, ""),
     e("property/atom", Compute, Partial, "id type mass radius diameter x y z xu yu zu ix iy iz vx vy vz fx fy fz omegax.. tqx.."),
+    e("pair/local", Compute, Partial, "dist eng force fx fy fz p1..p12, cutoff type|radius; granular pair styles"),
     e("reduce", Compute, Partial, "sum sumsq min max ave avesq of x v f, per-atom c_ and atom-style v_; replace refused"),
     e("custom", Dump, Partial, "atom attributes, per-atom c_ID/c_ID[i], v_name; f_ refused"),
     e("atom", Dump, Full, "scaled coordinates"),
