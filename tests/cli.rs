@@ -23,8 +23,11 @@ fn text(b: &[u8]) -> String {
 }
 
 fn require_lmp() {
+    // From a scratch directory: LAMMPS-family binaries open a log where they start.
+    let tmp = tempfile::tempdir().unwrap();
     let ok = Command::new("lmp")
         .arg("-h")
+        .current_dir(tmp.path())
         .output()
         .is_ok_and(|o| o.status.success());
     assert!(ok, "Debian's lmp is required (apt-get install lammps)");
@@ -258,8 +261,11 @@ fn sigint_finishes_the_step_keeps_the_log_and_saves_the_atoms() {
 
 #[test]
 fn emitted_liggghts_deck_runs_the_same_in_liggghts() {
+    // From a scratch directory: LAMMPS-family binaries open a log where they start.
+    let tmp = tempfile::tempdir().unwrap();
     let ok = Command::new("liggghts")
         .arg("-h")
+        .current_dir(tmp.path())
         .output()
         .is_ok_and(|o| !o.stdout.is_empty());
     assert!(
