@@ -100,7 +100,6 @@ pub const ENTRIES: &[Entry] = &[
     e("bond_coeff", Command, No, ""),
     e("bond_style", Command, No, ""),
     e("bond_write", Command, No, ""),
-    e("change_box", Command, No, ""),
     e("comm_style", Command, No, ""),
     e("create_bonds", Command, No, ""),
     e("delete_atoms", Command, No, ""),

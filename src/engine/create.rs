@@ -86,6 +86,8 @@ impl Engine {
         if let Some(m) = self.box_message("Created ") {
             env.out.message(&m);
         }
+        // shrink-wrap margins after the message (LAMMPS prints the region's box)
+        self.world.set_initial_box();
         env.out.message("  1 by 1 by 1 MPI processor grid");
         Ok(())
     }

@@ -64,6 +64,8 @@ impl Engine {
         if let Some(m) = self.box_message("  ") {
             env.out.message(&m);
         }
+        // shrink-wrap margins after the message, the box to the atoms after reading them
+        self.world.set_initial_box();
         env.out.message("  1 by 1 by 1 MPI processor grid");
         env.out.message("  reading atoms ...");
         let mut seen = std::collections::HashSet::new();
@@ -94,6 +96,7 @@ impl Engine {
             atoms.omega[k] = a.omega;
         }
         self.natoms_ref = self.world.atoms.len();
+        self.world.reset_box().map_err(|e| err_at(&cmd.name, e))?;
         env.out.message(&format!("  {} atoms", d.atoms.len()));
         if text
             .lines()
@@ -194,7 +197,7 @@ pub fn snapshot(world: &World, domain: &Domain) -> DataFile {
 }
 
 /// LAMMPS `Domain::remap(x, image)`: wrap into the periodic box, counting images.
-fn remap(d: &Domain, mut x: [f64; 3], mut image: [i32; 3]) -> ([f64; 3], [i32; 3]) {
+pub(crate) fn remap(d: &Domain, mut x: [f64; 3], mut image: [i32; 3]) -> ([f64; 3], [i32; 3]) {
     for k in 0..3 {
         if !d.periodic(k) {
             continue;

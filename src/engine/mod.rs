@@ -18,6 +18,7 @@
 
 pub mod args;
 pub mod atomfield;
+pub mod change_box;
 pub mod compute;
 pub mod create;
 pub mod datafile;
@@ -264,35 +265,10 @@ impl Engine {
                 "Boundary command after simulation box is defined",
             ));
         }
-        let mut b = [[Face::Periodic; 2]; 3];
-        for axis in 0..3 {
-            let w = cmd.arg(axis, "boundary style for each of x, y, z")?;
-            let chars: Vec<char> = w.text.chars().collect();
-            if chars.is_empty() || chars.len() > 2 {
-                return Err(illegal(cmd, w, "each boundary is 1 or 2 of p, f, s, m"));
-            }
-            for side in 0..2 {
-                let c = chars.get(side).copied().unwrap_or(chars[0]);
-                b[axis][side] = match c {
-                    'p' => Face::Periodic,
-                    'f' => Face::Fixed,
-                    's' | 'm' => {
-                        return Err(err_at(
-                            w,
-                            "Shrink-wrapped boundaries (s, m) are not supported by lmp-rs yet",
-                        ))
-                    }
-                    _ => return Err(illegal(cmd, w, &format!("unknown boundary style '{c}'"))),
-                };
-            }
-            if (b[axis][0] == Face::Periodic) != (b[axis][1] == Face::Periodic) {
-                return Err(err_at(w, "Both sides of boundary must be periodic"));
-            }
-        }
         if let Some(extra) = cmd.args.get(3) {
             return Err(illegal(cmd, extra, "unexpected argument"));
         }
-        self.boundary = b;
+        self.boundary = parse_boundary(cmd, 0)?;
         Ok(())
     }
 
@@ -787,6 +763,7 @@ impl Executor for Engine {
             "lattice" => self.cmd_lattice(cmd, env)?,
             "region" => self.cmd_region(cmd)?,
             "create_box" => self.cmd_create_box(cmd, env)?,
+            "change_box" => self.cmd_change_box(cmd, env)?,
             "create_atoms" => self.cmd_create_atoms(cmd, env)?,
             "set" => self.cmd_set(cmd, env)?,
             "group" => self.cmd_group(cmd, env)?,
@@ -835,6 +812,33 @@ impl Executor for Engine {
             secs % 60
         ));
     }
+}
+
+/// The three per-axis words `p`, `f`, `s`, `m` (or two letters, lo and hi face) of
+/// `boundary` and `change_box ... boundary`, starting at argument `first`.
+pub(crate) fn parse_boundary(cmd: &Command, first: usize) -> Result<[[Face; 2]; 3], Diagnostic> {
+    let mut b = [[Face::Periodic; 2]; 3];
+    for axis in 0..3 {
+        let w = cmd.arg(first + axis, "boundary style for each of x, y, z")?;
+        let chars: Vec<char> = w.text.chars().collect();
+        if chars.is_empty() || chars.len() > 2 {
+            return Err(illegal(cmd, w, "each boundary is 1 or 2 of p, f, s, m"));
+        }
+        for side in 0..2 {
+            let c = chars.get(side).copied().unwrap_or(chars[0]);
+            b[axis][side] = match c {
+                'p' => Face::Periodic,
+                'f' => Face::Fixed,
+                's' => Face::Shrink,
+                'm' => Face::ShrinkMin,
+                _ => return Err(illegal(cmd, w, &format!("unknown boundary style '{c}'"))),
+            };
+        }
+        if (b[axis][0] == Face::Periodic) != (b[axis][1] == Face::Periodic) {
+            return Err(err_at(w, "Both sides of boundary must be periodic"));
+        }
+    }
+    Ok(b)
 }
 
 impl EvalContext for Engine {

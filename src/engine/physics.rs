@@ -169,6 +169,8 @@ struct RunState {
     /// The specialised parallel contact kernel, when the pair model allows it.
     hot_model: Option<HotModel>,
     hot: HotState,
+    /// Box lengths at the last run's init, before its shrink-wrap (the log's "bins =").
+    init_box_len: Option<[f64; 3]>,
 }
 
 /// Pair style, neighbour settings, fixes, and the run loop's physics.
@@ -496,11 +498,15 @@ impl Physics {
             0.5 * rs.cutneighmax
         };
         if let Some(d) = &world.domain {
+            let len = match rs.init_box_len {
+                Some(l) if rs.ready => l,
+                _ => [d.len(0), d.len(1), d.len(2)],
+            };
             if binsize == 0.0 {
-                binsize = d.len(0);
+                binsize = len[0];
             }
             for (k, b) in bins.iter_mut().enumerate() {
-                *b = (d.len(k) / binsize).ceil();
+                *b = (len[k] / binsize).ceil();
             }
         }
         let dim = if world.dimension == 2 { "2d" } else { "3d" };
@@ -635,20 +641,6 @@ impl Physics {
                 "Run command before simulation box is defined",
             ));
         };
-        for d in 0..3 {
-            if matches!(
-                domain.boundary[d][0],
-                super::system::Face::Shrink | super::system::Face::ShrinkMin
-            ) || matches!(
-                domain.boundary[d][1],
-                super::system::Face::Shrink | super::system::Face::ShrinkMin
-            ) {
-                return Err(Diagnostic::error(
-                    "shrink-wrapped boundaries (s, m) are not supported yet",
-                )
-                .with_help("use `boundary p` or `f` on every axis"));
-            }
-        }
         // --- init ---
         let skin = self.skin(world);
         let freeze_bit = self.freeze_bit();
@@ -710,6 +702,10 @@ impl Physics {
         rs.hot_model = hot_model;
 
         pbc(&mut world.atoms, &domain);
+        // Neighbor::init reports bins of the box before Verlet::setup shrink-wraps it
+        rs.init_box_len = Some([domain.len(0), domain.len(1), domain.len(2)]);
+        world.reset_box().map_err(Diagnostic::error)?;
+        let domain = world.domain.clone().unwrap_or(domain);
         rs.bins = Some(
             Bins::setup(
                 &domain,
@@ -789,6 +785,7 @@ impl Physics {
                 None
             };
             pbc(&mut world.atoms, &domain);
+            let domain = self.shrink_wrap(world, domain)?;
             self.exchange(world, &domain)?;
             if world.sort_every > 0 && self.run.sort_binsize > 0.0 && ntimestep >= self.run.nextsort
             {
@@ -808,6 +805,29 @@ impl Physics {
             f.final_integrate(&mut world.atoms, dt, ftm2v);
         }
         Ok(())
+    }
+
+    /// Verlet's `if (domain->box_change)` at a reneighbouring: shrink-wrap the box to the
+    /// atoms and re-bin for it (`reset_box`, `neighbor->setup_bins`); returns the new box.
+    fn shrink_wrap(&mut self, world: &mut World, domain: Domain) -> Result<Domain, Diagnostic> {
+        if !domain.shrink_wrapped() {
+            return Ok(domain);
+        }
+        world.reset_box().map_err(Diagnostic::error)?;
+        let domain = world.domain.clone().unwrap_or(domain);
+        let rs = &mut self.run;
+        rs.bins = Some(
+            Bins::setup(
+                &domain,
+                world.dimension,
+                rs.cutneighmax,
+                rs.cutghost,
+                self.neigh.binsize_user,
+                world.newton_pair,
+            )
+            .map_err(Diagnostic::error)?,
+        );
+        Ok(domain)
     }
 
     /// `Neighbor::decide` + `check_distance`.
@@ -1399,7 +1419,7 @@ impl Physics {
 }
 
 /// `Domain::pbc`: wrap owned atoms into periodic dimensions, updating image flags.
-fn pbc(atoms: &mut Atoms, domain: &Domain) {
+pub(crate) fn pbc(atoms: &mut Atoms, domain: &Domain) {
     for i in 0..atoms.len() {
         for d in 0..3 {
             if !domain.periodic(d) {

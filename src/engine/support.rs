@@ -9,7 +9,8 @@ use Support::*;
 pub const ENTRIES: &[Entry] = &[
     e("units", Command, Partial, "si, lj; other unit styles refused"),
     e("dimension", Command, Full, ""),
-    e("boundary", Command, Partial, "p and f; shrink-wrapped s/m refused"),
+    e("boundary", Command, Full, "p, f, s, m per face (shrink-wrap at setup and every reneighbouring)"),
+    e("change_box", Command, Partial, "x/y/z final, delta, scale; boundary, ortho, set, remap, units; volume and triclinic refused"),
     e("atom_style", Command, Partial, "sphere only"),
     e("atom_modify", Command, Partial, "map, sort, id yes; first refused"),
     e("comm_modify", Command, Partial, "vel, cutoff, mode single"),

@@ -76,6 +76,14 @@ impl Domain {
     pub fn periodic(&self, axis: usize) -> bool {
         self.boundary[axis][0] == Face::Periodic
     }
+    /// Some face is shrink-wrapped (`s` or `m`; LAMMPS `nonperiodic == 2`): the box
+    /// follows the atoms at every reneighbouring.
+    pub fn shrink_wrapped(&self) -> bool {
+        self.boundary
+            .iter()
+            .flatten()
+            .any(|f| matches!(f, Face::Shrink | Face::ShrinkMin))
+    }
     pub fn len(&self, axis: usize) -> f64 {
         self.hi[axis] - self.lo[axis]
     }

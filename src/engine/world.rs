@@ -4,7 +4,7 @@
 //! Owned by the engine's setup side (`engine::mod`); the physics side (`engine::physics`)
 //! reads it and moves the atoms.
 
-use super::system::{Atoms, Domain, Units};
+use super::system::{Atoms, Domain, Face, Units};
 
 /// The simulated world between commands.
 #[derive(Clone, Debug)]
@@ -33,6 +33,12 @@ pub struct World {
     pub ntypes: usize,
     /// `comm_modify cutoff` (LAMMPS cutghostuser; 0 = none).
     pub comm_cutoff: f64,
+    /// Shrink-wrap margins (LAMMPS `Domain::small`: 1e-4 of each box length when the box
+    /// was last set by create_box, read_data or change_box).
+    pub box_small: [f64; 3],
+    /// Bounds an `m` face never shrinks inside (LAMMPS minxlo, minxhi, ...).
+    pub box_min_lo: [f64; 3],
+    pub box_min_hi: [f64; 3],
 }
 
 impl World {
@@ -54,6 +60,9 @@ impl World {
             sort_binsize: 0.0,
             ntypes: 0,
             comm_cutoff: 0.0,
+            box_small: [0.0; 3],
+            box_min_lo: [0.0; 3],
+            box_min_hi: [0.0; 3],
         }
     }
 
@@ -63,6 +72,74 @@ impl World {
             .iter()
             .position(|g| g == name)
             .map(|g| 1u32 << g)
+    }
+}
+
+/// LAMMPS domain.cpp `SMALL`: the shrink-wrap margin as a fraction of the box length.
+const SHRINK_SMALL: f64 = 1.0e-4;
+
+impl World {
+    /// LAMMPS `Domain::set_initial_box(1)` (create_box, read_data, each change_box step):
+    /// margins from the current box lengths; `s` faces move out by the margin, `m` faces
+    /// remember the current bound as their minimum extent.
+    pub fn set_initial_box(&mut self) {
+        let Some(d) = self.domain.as_mut() else {
+            return;
+        };
+        for k in 0..3 {
+            self.box_small[k] = SHRINK_SMALL * (d.hi[k] - d.lo[k]);
+            match d.boundary[k][0] {
+                Face::Shrink => d.lo[k] -= self.box_small[k],
+                Face::ShrinkMin => self.box_min_lo[k] = d.lo[k],
+                _ => {}
+            }
+            match d.boundary[k][1] {
+                Face::Shrink => d.hi[k] += self.box_small[k],
+                Face::ShrinkMin => self.box_min_hi[k] = d.hi[k],
+                _ => {}
+            }
+        }
+    }
+
+    /// LAMMPS `Domain::reset_box` (run setup, every reneighbouring, change_box): each
+    /// shrink-wrapped face goes to the atom extent plus the margin (`m`: never inside its
+    /// minimum). Does nothing without shrink-wrapped faces or atoms.
+    pub fn reset_box(&mut self) -> Result<(), String> {
+        let Some(d) = self.domain.as_mut() else {
+            return Ok(());
+        };
+        if !d.shrink_wrapped() || self.atoms.is_empty() {
+            return Ok(());
+        }
+        const BIG: f64 = 1.0e20;
+        let mut lo = [BIG; 3];
+        let mut hi = [-BIG; 3];
+        for x in &self.atoms.x {
+            for k in 0..3 {
+                lo[k] = lo[k].min(x[k]);
+                hi[k] = hi[k].max(x[k]);
+            }
+        }
+        for k in 0..3 {
+            if d.periodic(k) {
+                continue;
+            }
+            let s = self.box_small[k];
+            match d.boundary[k][0] {
+                Face::Shrink => d.lo[k] = lo[k] - s,
+                Face::ShrinkMin => d.lo[k] = (lo[k] - s).min(self.box_min_lo[k]),
+                _ => {}
+            }
+            match d.boundary[k][1] {
+                Face::Shrink => d.hi[k] = hi[k] + s,
+                Face::ShrinkMin => d.hi[k] = (hi[k] + s).max(self.box_min_hi[k]),
+                _ => {}
+            }
+            if d.lo[k] > d.hi[k] {
+                return Err("Illegal simulation box".into());
+            }
+        }
+        Ok(())
     }
 }
 
