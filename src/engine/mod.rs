@@ -806,6 +806,10 @@ impl Executor for Engine {
             "read_data" => self.cmd_read_data(cmd, env)?,
             "write_data" => self.cmd_write_data(cmd, env)?,
             "run" => self.cmd_run(cmd, env)?,
+            "fix" if cmd.args.get(2).is_some_and(|w| w.text == "pour") => {
+                let msg = self.physics.fix_pour(cmd, &self.world, &self.regions)?;
+                env.out.message(&msg);
+            }
             _ => {
                 let handled = self.physics.command(cmd, &mut self.world)?;
                 if !handled {

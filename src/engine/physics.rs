@@ -34,6 +34,7 @@ mod libm;
 pub mod liggghts;
 pub mod liggghts_props;
 pub mod neighbor;
+pub mod pour;
 pub mod wall;
 
 use std::collections::HashMap;
@@ -180,6 +181,8 @@ pub struct Physics {
     run: RunState,
     /// LIGGGHTS `fix property/global` material tables.
     pub liggghts_props: liggghts_props::Props,
+    /// Atoms and warnings from fix pour since the last [`Physics::take_inserted`].
+    inserted: pour::Inserted,
 }
 
 /// Contact history saved before a rebuild: for each owner tag, (partner tag, values).
@@ -213,26 +216,7 @@ impl Physics {
                     return Ok(false);
                 }
                 let fix = Fix::parse(cmd, world)?;
-                if fix.style == "freeze"
-                    && self
-                        .fixes
-                        .iter()
-                        .any(|f| f.style == "freeze" && f.id != fix.id)
-                {
-                    return Err(Diagnostic::error_at(style.span, "More than one fix freeze"));
-                }
-                match self.fixes.iter().position(|f| f.id == fix.id) {
-                    Some(k) => {
-                        if self.fixes[k].style != fix.style {
-                            return Err(Diagnostic::error_at(
-                                style.span,
-                                "Replacing a fix, but new style != old style",
-                            ));
-                        }
-                        self.fixes[k] = fix;
-                    }
-                    None => self.fixes.push(fix),
-                }
+                self.install(fix, style)?;
                 Ok(true)
             }
             "unfix" => {
@@ -250,6 +234,60 @@ impl Physics {
             }
             _ => Ok(false),
         }
+    }
+
+    /// Add `fix` or replace the fix of the same ID (LAMMPS `Modify::add_fix`).
+    fn install(&mut self, fix: Fix, style: &crate::command::Word) -> Result<(), Diagnostic> {
+        if fix.style == "freeze"
+            && self
+                .fixes
+                .iter()
+                .any(|f| f.style == "freeze" && f.id != fix.id)
+        {
+            return Err(Diagnostic::error_at(style.span, "More than one fix freeze"));
+        }
+        match self.fixes.iter().position(|f| f.id == fix.id) {
+            Some(k) => {
+                if self.fixes[k].style != fix.style {
+                    return Err(Diagnostic::error_at(
+                        style.span,
+                        "Replacing a fix, but new style != old style",
+                    ));
+                }
+                self.fixes[k] = fix;
+            }
+            None => self.fixes.push(fix),
+        }
+        Ok(())
+    }
+
+    /// `fix ID group pour ...` (it needs the regions, which the setup side owns).
+    /// Returns the "Particle insertion: ..." line to print.
+    pub fn fix_pour(
+        &mut self,
+        cmd: &Command,
+        world: &World,
+        regions: &[super::region::Region],
+    ) -> Result<String, Diagnostic> {
+        let id = cmd.arg(0, "fix ID")?;
+        let group = cmd.arg(1, "group ID")?;
+        let style = cmd.arg(2, "fix style")?;
+        let group_bit = args::group_bit(world, group)?;
+        let (p, message) = pour::Pour::parse(cmd, world, regions, &self.fixes)?;
+        let fix = Fix {
+            id: id.text.clone(),
+            group_bit,
+            style: "pour".into(),
+            kind: FixKind::Pour(Box::new(p)),
+        };
+        self.install(fix, style)?;
+        Ok(message)
+    }
+
+    /// Atoms fix pour added and the warnings it raised since the last call.
+    pub fn take_inserted(&mut self) -> (usize, Vec<String>) {
+        let t = std::mem::take(&mut self.inserted);
+        (t.atoms, t.messages)
     }
 
     fn pair_style(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
@@ -565,12 +603,22 @@ impl Physics {
         pair: &mut PairStyle,
         props: &liggghts_props::Props,
         world: &World,
+        fixes: &[Fix],
         freeze_bit: u32,
         skin: f64,
     ) -> Result<(f64, f64, Vec<f64>, Vec<f64>), Diagnostic> {
         let n = world.ntypes;
         let mut dyn_ = vec![0.0f64; n + 1];
         let mut frz = vec![0.0f64; n + 1];
+        // future particles of the first fix pour count as dynamic (pair init_style)
+        if let Some(p) = fixes.iter().find_map(|f| match &f.kind {
+            FixKind::Pour(p) => Some(p),
+            _ => None,
+        }) {
+            for (t, r) in dyn_.iter_mut().enumerate().skip(1) {
+                *r = p.radius_of_type(t);
+            }
+        }
         let a = &world.atoms;
         for i in 0..a.len() {
             let t = a.type_[i];
@@ -664,8 +712,14 @@ impl Physics {
                         .with_help("add `comm_modify vel yes` before the run"),
                 );
             }
-            (cutneighmax, cutforce, cutneighsq, cutsq) =
-                Self::init_pair(pair, &self.liggghts_props, world, freeze_bit, skin)?;
+            (cutneighmax, cutforce, cutneighsq, cutsq) = Self::init_pair(
+                pair,
+                &self.liggghts_props,
+                world,
+                &self.fixes,
+                freeze_bit,
+                skin,
+            )?;
             (dnum, beyond, rescale) = pair.layout();
             use_history = dnum > 0 || beyond;
         }
@@ -681,10 +735,21 @@ impl Physics {
             }
             f.init(world)?;
         }
+        for f in &self.fixes {
+            if let FixKind::Pour(p) = &f.kind {
+                p.init(world, &self.fixes)?;
+            }
+        }
         let cutghost = cutneighmax.max(world.comm_cutoff);
         let dimension = world.dimension;
 
-        // --- setup_pre_exchange: save contact history of the previous run ---
+        // --- setup_pre_exchange: fix pour schedules its insertion, the contact history
+        // of the previous run is saved ---
+        for f in &mut self.fixes {
+            if let FixKind::Pour(p) = &mut f.kind {
+                p.setup_pre_exchange(world.ntimestep);
+            }
+        }
         let partners =
             if self.run.ready && self.run.use_history && use_history && self.run.dnum == dnum {
                 Some(self.save_history())
@@ -788,6 +853,7 @@ impl Physics {
             } else {
                 None
             };
+            self.pre_exchange(world, &domain);
             pbc(&mut world.atoms, &domain);
             self.exchange(world, &domain)?;
             if world.sort_every > 0 && self.run.sort_binsize > 0.0 && ntimestep >= self.run.nextsort
@@ -810,8 +876,42 @@ impl Physics {
         Ok(())
     }
 
+    /// `Modify::pre_exchange`: fix pour inserts, in fix order; the other fixes grow
+    /// their per-atom data for the new atoms.
+    fn pre_exchange(&mut self, world: &mut World, domain: &Domain) {
+        let n0 = world.atoms.len();
+        for f in &mut self.fixes {
+            if let FixKind::Pour(p) = &mut f.kind {
+                let ins = p.pre_exchange(
+                    &mut world.atoms,
+                    domain,
+                    world.dimension,
+                    world.ntimestep,
+                    world.dt,
+                    f.group_bit,
+                );
+                self.inserted.atoms += ins.atoms;
+                self.inserted.messages.extend(ins.messages);
+            }
+        }
+        if world.atoms.len() != n0 {
+            for f in &mut self.fixes {
+                f.atoms_added(&world.atoms);
+            }
+        }
+    }
+
     /// `Neighbor::decide` + `check_distance`.
     fn decide(&mut self, world: &World) -> bool {
+        // a fix that inserts atoms forces the rebuild (before `ago` advances)
+        let n = world.ntimestep;
+        if self
+            .fixes
+            .iter()
+            .any(|f| matches!(&f.kind, FixKind::Pour(p) if p.next_reneighbor == n))
+        {
+            return true;
+        }
         let rs = &mut self.run;
         rs.ago += 1;
         let (every, delay) = (self.neigh.every, self.neigh.delay);
@@ -1128,6 +1228,7 @@ impl Physics {
                         &mut p,
                         &self.liggghts_props,
                         world,
+                        &self.fixes,
                         self.freeze_bit(),
                         skin,
                     ) {

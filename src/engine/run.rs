@@ -382,6 +382,12 @@ impl Engine {
                     ));
                 }
                 self.note_virial(flags);
+                // fix pour books its atoms into atom->natoms (the lost-atom reference)
+                let (added, warnings) = self.physics.take_inserted();
+                self.natoms_ref += added;
+                for w in warnings {
+                    env.out.message(&w);
+                }
                 for di in 0..self.dumps.len() {
                     let d = &self.dumps[di];
                     // a step already dumped (e.g. before a reset_timestep) is not repeated

@@ -631,7 +631,8 @@ impl Engine {
 }
 
 /// LAMMPS's Park–Miller minimal standard generator (random_park.cpp).
-struct RanPark {
+#[derive(Clone, Debug)]
+pub(crate) struct RanPark {
     seed: i32,
     save: Option<f64>,
 }
@@ -642,7 +643,7 @@ impl RanPark {
     const IQ: i32 = 127773;
     const IR: i32 = 2836;
 
-    fn new(seed: i32) -> Self {
+    pub(crate) fn new(seed: i32) -> Self {
         RanPark { seed, save: None }
     }
 
@@ -677,7 +678,7 @@ impl RanPark {
         r
     }
 
-    fn uniform(&mut self) -> f64 {
+    pub(crate) fn uniform(&mut self) -> f64 {
         let k = self.seed / Self::IQ;
         self.seed = Self::IA * (self.seed - k * Self::IQ) - Self::IR * k;
         if self.seed < 0 {

@@ -102,6 +102,8 @@ pub enum FixKind {
         acc: [f64; 3],
         egrav: f64,
     },
+    /// Particle insertion (built by physics.rs from the regions, see pour.rs).
+    Pour(Box<super::pour::Pour>),
 }
 
 #[derive(Clone, Debug)]
@@ -613,6 +615,20 @@ impl Fix {
             _ => {}
         }
         Ok(())
+    }
+
+    /// Atoms were appended to `atoms` (fix pour): extend local-order data with what
+    /// LAMMPS's `create_attribute` gives a new atom (zero wall history, x as xoriginal).
+    pub fn atoms_added(&mut self, atoms: &Atoms) {
+        match &mut self.kind {
+            FixKind::WallGran(w) => w.atoms_added(&atoms.tag),
+            FixKind::LiggghtsWall(w) => w.atoms_added(&atoms.tag),
+            FixKind::Move { x0, .. } if x0.len() <= atoms.len() => {
+                let from = x0.len();
+                x0.extend_from_slice(&atoms.x[from..]);
+            }
+            _ => {}
+        }
     }
 
     /// Reorder local-order data after atoms were permuted (new k = old `perm[k]`).

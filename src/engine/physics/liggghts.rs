@@ -913,6 +913,13 @@ impl LiggghtsWall {
     }
 
     /// Atoms were re-ordered (new k = old `perm[k]`).
+    /// Atoms appended after the known ones start with zero history.
+    pub fn atoms_added(&mut self, tags: &[i64]) {
+        let from = self.history_tags.len().min(tags.len());
+        self.history_tags.extend_from_slice(&tags[from..]);
+        self.history.resize(self.history_tags.len() * 3, 0.0);
+    }
+
     pub fn permute(&mut self, perm: &[usize]) {
         let old = std::mem::take(&mut self.history);
         let old_tags = std::mem::take(&mut self.history_tags);

@@ -623,6 +623,14 @@ impl WallGran {
         }
     }
 
+    /// Atoms appended after the known ones start with zero history.
+    pub fn atoms_added(&mut self, tags: &[i64]) {
+        let from = self.history_tags.len().min(tags.len());
+        self.history_tags.extend_from_slice(&tags[from..]);
+        self.history
+            .resize(self.history_tags.len() * self.size_history, 0.0);
+    }
+
     pub fn permute(&mut self, perm: &[usize]) {
         let n = self.size_history;
         let old = std::mem::take(&mut self.history);
