@@ -53,6 +53,19 @@ fn pour_cylinders_two_types_two_runs() {
     same_as_lammps("in.pour_cyl", &[("steps", "2000")]);
 }
 
+/// The comparison sees a one-off seed: the particles depend on it.
+#[test]
+fn another_seed_is_detected() {
+    let files = vec![repo_file("lammps_decks/physics/in.pour_3d")];
+    let lmp = run_lmp(&files, "in.pour_3d", &[("steps", "1500")]);
+    let rs = run_rs(
+        &files,
+        "in.pour_3d",
+        &[("steps", "1500"), ("seed", "300720")],
+    );
+    assert!(compare(&lmp, &rs, EXACT).is_err());
+}
+
 /// Errors LAMMPS raises for fix pour: lmp-rs exits 2 with LAMMPS's message.
 #[test]
 fn pour_errors_match_lammps() {

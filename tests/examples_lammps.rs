@@ -1,0 +1,288 @@
+//! Debian's LAMMPS example decks (`lammps-examples`: /usr/share/lammps/examples/granular
+//! and /pour) under `lmp` and lmp-rs. Each deck is copied with its directory into a
+//! scratch directory, its `run N` lines are shortened and its `thermo N` made denser (in
+//! the copy only), and both programs run it there; thermo columns must agree to a
+//! relative 1e-6 on every printed step.
+//!
+//! [`DECKS`] says, for every deck, what is expected. A deck that needs commands other
+//! branches are adding is `Blocked`: lmp-rs must exit 2 with an error naming one of its
+//! blockers, so this test fails (and the table must be updated) when support appears.
+//! A blocked deck may also carry a `variant`: the same deck with the blocking lines
+//! replaced by equivalents lmp-rs has, compared with `lmp` running the same variant.
+
+mod live_deck;
+
+use live_deck::{compare, run_lmp, run_rs, tail};
+use lmp_rs::verify::compare::Tolerance;
+
+const EXAMPLES: &str = "/usr/share/lammps/examples";
+
+/// Textual edits (old, new), each of which must apply once.
+struct Variant {
+    edits: &'static [(&'static str, &'static str)],
+    why: &'static str,
+}
+
+enum Plan {
+    /// Runs as shipped; thermo compared. (No deck runs as shipped on this branch yet.)
+    #[allow(dead_code)]
+    Compare,
+    /// (text lmp-rs's error contains, what is missing) — the first blocker met stops it.
+    Blocked {
+        needs: &'static [(&'static str, &'static str)],
+        variant: Option<Variant>,
+    },
+}
+
+struct Deck {
+    /// Relative to [`EXAMPLES`].
+    path: &'static str,
+    /// New step count of each `run` line, in order.
+    runs: &'static [i64],
+    /// `thermo N` in the copy.
+    thermo: i64,
+    plan: Plan,
+}
+
+const SHRINK_M: (&str, &str) = (
+    "Shrink-wrapped boundaries",
+    "boundary m (shrink-wrap with minimum), branch domain",
+);
+const CHANGE_BOX: (&str, &str) = (
+    "Command change_box is not supported",
+    "change_box, branch domain",
+);
+
+const DECKS: &[Deck] = &[
+    Deck {
+        path: "pour/in.pour",
+        runs: &[4000, 1000],
+        thermo: 100,
+        plan: Plan::Blocked {
+            needs: &[SHRINK_M],
+            // no atom ever reaches z = 16, so `fm` keeps the initial box: `f` is the same
+            variant: Some(Variant {
+                edits: &[("boundary\tp p fm", "boundary\tp p f")],
+                why: "upper z face f instead of m (no atom reaches it)",
+            }),
+        },
+    },
+    Deck {
+        path: "pour/in.pour.2d",
+        runs: &[6000],
+        thermo: 100,
+        plan: Plan::Blocked {
+            needs: &[SHRINK_M],
+            variant: Some(Variant {
+                edits: &[("boundary\tf fm p", "boundary\tf f p")],
+                why: "upper y face f instead of m (no atom reaches it)",
+            }),
+        },
+    },
+    Deck {
+        path: "pour/in.pour.2d.molecule",
+        runs: &[2000],
+        thermo: 100,
+        plan: Plan::Blocked {
+            needs: &[
+                SHRINK_M,
+                (
+                    "Fix style property/atom is not supported",
+                    "fix property/atom mol (molecule IDs)",
+                ),
+                (
+                    "molecule",
+                    "molecule templates, fix rigid/small, fix pour mol/rigid: out of scope",
+                ),
+            ],
+            variant: None,
+        },
+    },
+    Deck {
+        path: "granular/in.pour.flatwall",
+        runs: &[1500],
+        thermo: 100,
+        plan: Plan::Blocked {
+            needs: &[CHANGE_BOX],
+            // change_box on an empty box only sets the boundary
+            variant: Some(Variant {
+                edits: &[
+                    ("change_box      all boundary p p f", ""),
+                    (
+                        "region          boxreg",
+                        "boundary p p f\nregion          boxreg",
+                    ),
+                ],
+                why: "boundary p p f before create_box instead of change_box after it",
+            }),
+        },
+    },
+    Deck {
+        path: "granular/in.pour.drum",
+        runs: &[1000, 500],
+        thermo: 100,
+        plan: Plan::Blocked {
+            needs: &[
+                CHANGE_BOX,
+                (
+                    "Region keyword 'rotate'",
+                    "region rotate v_theta, branch regions",
+                ),
+                ("Region style plane", "region plane, branch regions"),
+                ("Fix style balance", "fix balance (a no-op on one process)"),
+                ("wall/gran/region", "fix wall/gran/region, branch regions"),
+                ("dynamic", "group dynamic, delete_atoms group"),
+            ],
+            variant: None,
+        },
+    },
+];
+
+/// The deck's directory as (name, text) files, the deck edited: runs, thermo, variant.
+fn prepare(d: &Deck, variant: Option<&Variant>) -> (Vec<(String, String)>, String) {
+    let path = std::path::Path::new(EXAMPLES).join(d.path);
+    let deck = path.file_name().unwrap().to_string_lossy().into_owned();
+    let mut files = Vec::new();
+    for e in std::fs::read_dir(path.parent().unwrap())
+        .unwrap_or_else(|e| panic!("{}: {e} (install Debian's lammps-examples)", path.display()))
+        .flatten()
+    {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Ok(mut text) = std::fs::read_to_string(e.path()) else {
+            continue;
+        };
+        if name == deck {
+            text = edit(d, variant, &text);
+        }
+        files.push((name, text));
+    }
+    (files, deck)
+}
+
+fn edit(d: &Deck, variant: Option<&Variant>, text: &str) -> String {
+    let mut text = text.to_string();
+    if let Some(v) = variant {
+        for (old, new) in v.edits {
+            assert_eq!(
+                text.matches(old).count(),
+                1,
+                "{}: edit '{old}' no longer applies",
+                d.path
+            );
+            text = text.replacen(old, new, 1);
+        }
+    }
+    let mut runs = d.runs.iter();
+    let mut out = String::new();
+    for line in text.lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        match words.as_slice() {
+            ["run", n] if n.parse::<i64>().is_ok() => {
+                let k = runs
+                    .next()
+                    .unwrap_or_else(|| panic!("{}: more run lines than the table has", d.path));
+                out.push_str(&format!("run {k}\n"));
+            }
+            ["thermo", n] if n.parse::<i64>().is_ok() => {
+                out.push_str(&format!("thermo {}\n", d.thermo));
+            }
+            _ => {
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+    }
+    assert!(
+        runs.next().is_none(),
+        "{}: fewer run lines than the table has",
+        d.path
+    );
+    out
+}
+
+fn compare_deck(d: &Deck, variant: Option<&Variant>) {
+    let (files, deck) = prepare(d, variant);
+    let lmp = run_lmp(&files, &deck, &[]);
+    let rs = run_rs(&files, &deck, &[]);
+    if let Err(report) = compare(&lmp, &rs, Tolerance::default()) {
+        let what = variant.map(|v| v.why).unwrap_or("as shipped");
+        panic!("{} ({what}) differs from lmp:\n{report}", d.path);
+    }
+}
+
+fn check(path: &str) {
+    let d = DECKS
+        .iter()
+        .find(|d| d.path == path)
+        .unwrap_or_else(|| panic!("{path} is not in DECKS"));
+    match &d.plan {
+        Plan::Compare => compare_deck(d, None),
+        Plan::Blocked { needs, variant } => {
+            let (files, deck) = prepare(d, None);
+            let rs = run_rs(&files, &deck, &[]);
+            assert_eq!(
+                rs.code,
+                Some(2),
+                "{path} was expected to stop on one of {needs:?}; it exited with {:?} \
+                 (support arrived? update DECKS):\n{}",
+                rs.code,
+                tail(&rs.stderr)
+            );
+            let first = rs.stderr.lines().next().unwrap_or_default();
+            assert!(
+                needs.iter().any(|(needle, _)| first.contains(needle)),
+                "{path}: error names none of the known blockers {needs:?}:\n{}",
+                rs.stderr
+            );
+            if let Some(v) = variant {
+                compare_deck(d, Some(v));
+            }
+        }
+    }
+}
+
+#[test]
+fn every_example_deck_is_in_the_table() {
+    let mut found = Vec::new();
+    for dir in ["granular", "pour"] {
+        let p = std::path::Path::new(EXAMPLES).join(dir);
+        for e in std::fs::read_dir(&p)
+            .unwrap_or_else(|e| panic!("{}: {e} (install Debian's lammps-examples)", p.display()))
+            .flatten()
+        {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with("in.") {
+                found.push(format!("{dir}/{name}"));
+            }
+        }
+    }
+    found.sort();
+    let mut listed: Vec<String> = DECKS.iter().map(|d| d.path.to_string()).collect();
+    listed.sort();
+    assert_eq!(found, listed);
+}
+
+#[test]
+fn pour_in_pour() {
+    check("pour/in.pour");
+}
+
+#[test]
+fn pour_in_pour_2d() {
+    check("pour/in.pour.2d");
+}
+
+#[test]
+fn pour_in_pour_2d_molecule() {
+    check("pour/in.pour.2d.molecule");
+}
+
+#[test]
+fn granular_in_pour_flatwall() {
+    check("granular/in.pour.flatwall");
+}
+
+#[test]
+fn granular_in_pour_drum() {
+    check("granular/in.pour.drum");
+}
