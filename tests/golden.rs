@@ -5,74 +5,20 @@
 //! compares every thermo column of every run and every dump frame (atoms matched by id)
 //! with the golden, to a relative 1e-6 of each value.
 
-use std::path::{Path, PathBuf};
+mod common;
 
+use common::{read, Case};
 use lmp_rs::verify::compare::{diff_dumps, diff_logs, Tolerance};
 use lmp_rs::verify::{dump, log};
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-struct Case {
-    name: String,
-    dir: PathBuf,
-    argv: Vec<String>,
-}
-
-/// The recorded command with `lmp` replaced by lmp-rs and the deck path made absolute.
+/// The recorded `lmp` commands with `lmp` replaced by lmp-rs and the deck path made
+/// absolute (LIGGGHTS goldens: tests/liggghts_golden.rs).
 fn cases() -> Vec<Case> {
-    let mut out = Vec::new();
-    let Ok(entries) = std::fs::read_dir(repo().join("golden")) else {
-        return out;
-    };
-    for e in entries.flatten() {
-        let meta = e.path().join("meta.json");
-        let Ok(text) = std::fs::read_to_string(&meta) else {
-            continue;
-        };
-        let v: serde_json::Value = serde_json::from_str(&text).expect("meta.json is JSON");
-        let cmd = v["command"].as_str().expect("meta.json has a command");
-        let mut argv: Vec<String> = cmd.split_whitespace().map(str::to_string).collect();
-        if argv[0] == "liggghts" {
-            continue; // LIGGGHTS goldens: tests/liggghts_golden.rs
-        }
-        assert_eq!(
-            argv[0],
-            "lmp",
-            "{}: command does not start with lmp",
-            meta.display()
-        );
-        argv.remove(0);
-        for a in argv.iter_mut() {
-            if a.starts_with("lammps_decks/") {
-                *a = repo().join(&*a).to_string_lossy().into_owned();
-            }
-        }
-        out.push(Case {
-            name: e.file_name().to_string_lossy().into_owned(),
-            dir: e.path(),
-            argv,
-        });
-    }
-    out.sort_by(|a, b| a.name.cmp(&b.name));
-    out
+    common::cases("lmp", None)
 }
 
 fn compare_case(case: &Case, tol: Tolerance) -> Result<String, String> {
-    let tmp = tempfile::tempdir().map_err(|e| e.to_string())?;
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
-        .args(&case.argv)
-        .current_dir(tmp.path())
-        .output()
-        .map_err(|e| e.to_string())?;
-    if !out.status.success() {
-        return Err(format!(
-            "lmp-rs exited with {}:\n{}",
-            out.status,
-            String::from_utf8_lossy(&out.stderr)
-        ));
-    }
+    let tmp = common::run_lmp_rs(case)?;
     let mut report = String::new();
     let mut failed = false;
     for entry in std::fs::read_dir(&case.dir)
@@ -156,10 +102,6 @@ fn excuse_lammps_bugs(
     Ok(())
 }
 
-fn read(p: &Path) -> Result<String, String> {
-    std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
-}
-
 fn run_cases(filter: impl Fn(&str) -> bool) {
     let all = cases();
     assert!(!all.is_empty(), "no goldens found under golden/");
@@ -200,33 +142,5 @@ fn dislocation_scene_matches_lammps() {
 /// sha256 is in meta.json), so none has been edited by hand or lost from the repository.
 #[test]
 fn golden_files_are_the_recorded_lmp_outputs() {
-    let mut checked = 0;
-    for c in cases() {
-        let meta: serde_json::Value =
-            serde_json::from_str(&read(&c.dir.join("meta.json")).unwrap()).unwrap();
-        let outputs = meta["outputs_sha256"].as_object().expect("outputs_sha256");
-        assert!(
-            outputs.contains_key("log.lammps"),
-            "{}: no log recorded",
-            c.name
-        );
-        for (file, sha) in outputs {
-            let path = c.dir.join(file);
-            let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            let out = std::process::Command::new("sha256sum")
-                .arg(&path)
-                .output()
-                .unwrap();
-            let got = String::from_utf8_lossy(&out.stdout);
-            assert!(!bytes.is_empty());
-            assert_eq!(
-                got.split_whitespace().next(),
-                sha.as_str(),
-                "{} changed",
-                path.display()
-            );
-            checked += 1;
-        }
-    }
-    assert!(checked > 0);
+    assert!(common::check_recorded_outputs(&cases(), "log.lammps") > 0);
 }

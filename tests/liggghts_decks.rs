@@ -82,11 +82,39 @@ fn asymmetric_pair_matrix_refused() {
 }
 
 #[test]
-fn liggghts_cylinder_wall_refused_by_name() {
+fn liggghts_mesh_wall_refused_by_name() {
     refused(
         "fix 1 all nve/sphere",
-        "fix w all wall/gran model hertz tangential history primitive type 1 zcylinder 0.04 0 0\nfix 1 all nve/sphere",
-        "LIGGGHTS primitive wall zcylinder is not supported by lmp-rs yet",
+        "fix w all wall/gran model hertz tangential history mesh n_meshes 1 meshes cad\nfix 1 all nve/sphere",
+        "LIGGGHTS mesh walls (fix wall/gran ... mesh n_meshes N meshes ...) are not supported by lmp-rs yet",
+    );
+}
+
+#[test]
+fn missing_rolling_friction_property() {
+    refused(
+        "tangential ${tang}",
+        "tangential ${tang} rolling_friction cdt",
+        "Could not locate a fix/property storing value(s) for coefficientRollingFriction as requested by rolling_model cdt.",
+    );
+}
+
+#[test]
+fn missing_cohesion_property() {
+    refused(
+        "tangential ${tang}",
+        "tangential ${tang} cohesion sjkr",
+        "Could not locate a fix/property storing value(s) for cohesionEnergyDensity as requested by cohesion_model sjkr.",
+    );
+}
+
+#[test]
+fn torsion_torque_without_rolling_model_refused() {
+    // liggghts: "Unknown argument or wrong keyword order: 'torsionTorque' (./src/pair_gran_base.h:129)"
+    refused(
+        "tangential ${tang}",
+        "tangential ${tang} torsionTorque off",
+        "Unknown argument or wrong keyword order: 'torsionTorque'",
     );
 }
 
@@ -104,8 +132,8 @@ fn liggghts_wall_settings_before_primitive_refused() {
 fn unsupported_rolling_friction_refused_by_name() {
     refused(
         "tangential ${tang}",
-        "tangential ${tang} rolling_friction cdt",
-        "LIGGGHTS rolling_friction model cdt is not supported by lmp-rs yet",
+        "tangential ${tang} rolling_friction luding",
+        "LIGGGHTS rolling_friction model luding is not supported by lmp-rs yet",
     );
 }
 

@@ -10,77 +10,18 @@
 //! LIGGGHTS prints `c_ID` columns without the `c_` prefix, so columns are matched by
 //! position after checking the names agree up to that prefix.
 
-use std::path::PathBuf;
+mod common;
 
+use common::{read, Case};
 use lmp_rs::verify::{dump, log};
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-struct Case {
-    name: String,
-    dir: PathBuf,
-    argv: Vec<String>,
-}
-
 fn cases() -> Vec<Case> {
-    let mut out = Vec::new();
-    let Ok(entries) = std::fs::read_dir(repo().join("golden")) else {
-        return out;
-    };
-    for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        if !name.starts_with("liggghts_") {
-            continue;
-        }
-        let text = std::fs::read_to_string(e.path().join("meta.json")).expect("meta.json");
-        let v: serde_json::Value = serde_json::from_str(&text).expect("meta.json is JSON");
-        let cmd = v["command"].as_str().expect("meta.json has a command");
-        let mut argv: Vec<String> = cmd.split_whitespace().map(str::to_string).collect();
-        assert_eq!(
-            argv[0], "liggghts",
-            "{name}: command does not start with liggghts"
-        );
-        argv.remove(0);
-        for a in argv.iter_mut() {
-            if a.starts_with("lammps_decks/") {
-                *a = repo().join(&*a).to_string_lossy().into_owned();
-            }
-            if a == "log.liggghts" {
-                *a = "log.lmp-rs".into();
-            }
-        }
-        out.push(Case {
-            name,
-            dir: e.path(),
-            argv,
-        });
-    }
-    out.sort_by(|a, b| a.name.cmp(&b.name));
-    out
-}
-
-fn read(p: &std::path::Path) -> String {
-    let bytes = std::fs::read(p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()));
-    String::from_utf8_lossy(&bytes).into_owned()
+    common::cases("liggghts", Some(("log.liggghts", "log.lmp-rs")))
 }
 
 /// Compare one case; returns (dump values compared, thermo values compared) or a report.
 fn compare(case: &Case) -> Result<(usize, usize), String> {
-    let tmp = tempfile::tempdir().map_err(|e| e.to_string())?;
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
-        .args(&case.argv)
-        .current_dir(tmp.path())
-        .output()
-        .map_err(|e| e.to_string())?;
-    if !out.status.success() {
-        return Err(format!(
-            "lmp-rs exited with {}:\n{}",
-            out.status,
-            String::from_utf8_lossy(&out.stderr)
-        ));
-    }
+    let tmp = common::run_lmp_rs(case)?;
     let mut ndump = 0;
     let mut nthermo = 0;
     for entry in std::fs::read_dir(&case.dir)
@@ -89,8 +30,8 @@ fn compare(case: &Case) -> Result<(usize, usize), String> {
     {
         let fname = entry.file_name().to_string_lossy().into_owned();
         if fname == "log.liggghts" {
-            let gold = log::thermo_blocks(&read(&entry.path()));
-            let ours = log::thermo_blocks(&read(&tmp.path().join("log.lmp-rs")));
+            let gold = log::thermo_blocks(&read(&entry.path())?);
+            let ours = log::thermo_blocks(&read(&tmp.path().join("log.lmp-rs"))?);
             if gold.is_empty() || gold.len() != ours.len() {
                 return Err(format!(
                     "thermo blocks: golden {} ours {}",
@@ -124,8 +65,8 @@ fn compare(case: &Case) -> Result<(usize, usize), String> {
                 }
             }
         } else if fname.starts_with("dump.") {
-            let gold = dump::frames(&read(&entry.path())).map_err(|e| format!("{fname}: {e}"))?;
-            let ours = dump::frames(&read(&tmp.path().join(&fname)))
+            let gold = dump::frames(&read(&entry.path())?).map_err(|e| format!("{fname}: {e}"))?;
+            let ours = dump::frames(&read(&tmp.path().join(&fname))?)
                 .map_err(|e| format!("{fname}: {e}"))?;
             if gold.len() != ours.len() || gold.is_empty() {
                 return Err(format!("{fname}: {} frames vs {}", gold.len(), ours.len()));
@@ -196,4 +137,35 @@ fn liggghts_walls_bit_identical() {
 #[test]
 fn liggghts_shear_survives_separation_until_rebuild() {
     run(|n| n == "liggghts_rebounce");
+}
+
+#[test]
+fn liggghts_rolling_friction_bit_identical() {
+    run(|n| {
+        n.starts_with("liggghts_silo_cdt")
+            || n.starts_with("liggghts_silo_epsd")
+            || n == "liggghts_silo_sjkr_reduce"
+    });
+}
+
+#[test]
+fn liggghts_cohesion_bit_identical() {
+    run(|n| n.starts_with("liggghts_silo_sjkr") || n == "liggghts_silo_epsd_nohist");
+}
+
+#[test]
+fn liggghts_cylinder_walls_bit_identical() {
+    run(|n| {
+        matches!(
+            n,
+            "liggghts_silo_hertz" | "liggghts_silo_xcyl" | "liggghts_silo_ycyl"
+        )
+    });
+}
+
+/// Every LIGGGHTS golden file is byte for byte what tools/make-golden recorded from
+/// `liggghts` (its sha256 is in meta.json).
+#[test]
+fn golden_files_are_the_recorded_liggghts_outputs() {
+    assert!(common::check_recorded_outputs(&cases(), "log.liggghts") > 0);
 }

@@ -126,7 +126,7 @@ impl PairStyle {
         match self {
             PairStyle::Granular(p) => (p.layout.size, p.layout.beyond_contact, p.layout.rescale),
             PairStyle::Classic(p) => (if p.history() { 3 } else { 0 }, false, false),
-            PairStyle::Liggghts(p) => (if p.history() { 3 } else { 0 }, false, false),
+            PairStyle::Liggghts(p) => (p.history_size(), false, false),
         }
     }
 }

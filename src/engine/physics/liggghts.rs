@@ -37,6 +37,28 @@ pub enum TangentialModel {
     NoHistory,
 }
 
+/// `cohesion MODEL` (LIGGGHTS cohesion_model_sjkr.h, cohesion_model_sjkr2.h).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CohesionModel {
+    Off,
+    /// F = −k_c A with A the lens area of the two spheres (π r_i² − ... for a wall).
+    Sjkr,
+    /// F = −k_c 2π(2R*)δ: the area of a sphere cap.
+    Sjkr2,
+}
+
+/// `rolling_friction MODEL` (LIGGGHTS rolling_model_cdt.h, _epsd.h, _epsd2.h).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RollingModel {
+    Off,
+    /// Constant directional torque μ_r k_n δ R* along the relative spin.
+    Cdt,
+    /// Elastic-plastic spring-dashpot (spring k_r = 2.25 k_n μ_r² R*², viscous dashpot).
+    Epsd,
+    /// Elastic-plastic spring (k_r = k_t R*²), no dashpot.
+    Epsd2,
+}
+
 /// `pair_style gran` settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GranSettings {
@@ -48,6 +70,32 @@ pub struct GranSettings {
     pub limit_force: bool,
     /// hooke `ktToKnUser on`: kt = kn·0.285714286 instead of kt = kn.
     pub kt_to_kn: bool,
+    pub cohesion: CohesionModel,
+    /// cohesion `tangential_reduce on`: the cohesive force enters the Coulomb limit.
+    pub tangential_reduce: bool,
+    pub rolling: RollingModel,
+    /// rolling `torsionTorque on`: keep the normal (torsion) part of the relative spin.
+    pub torsion_torque: bool,
+}
+
+impl GranSettings {
+    /// History values per contact: 3 tangential (history), then 3 rolling (epsd, epsd2).
+    pub fn history_size(&self) -> usize {
+        self.rolling_offset() + if self.rolling_history() { 3 } else { 0 }
+    }
+
+    /// Where the rolling torque's history starts (after the tangential shear).
+    fn rolling_offset(&self) -> usize {
+        if self.tangential == TangentialModel::History {
+            3
+        } else {
+            0
+        }
+    }
+
+    fn rolling_history(&self) -> bool {
+        matches!(self.rolling, RollingModel::Epsd | RollingModel::Epsd2)
+    }
 }
 
 /// Effective material quantities per type pair (index i*(n+1)+j), as LIGGGHTS's
@@ -64,6 +112,14 @@ pub struct Materials {
     pub coeff_frict: Vec<f64>,
     /// hooke: characteristicVelocity.
     pub char_vel: f64,
+    /// rolling: coefficientRollingFriction.
+    pub coeff_roll_frict: Vec<f64>,
+    /// epsd: coefficientRollingViscousDamping.
+    pub coeff_roll_visc: Vec<f64>,
+    /// sjkr, sjkr2: cohesionEnergyDensity.
+    pub coh_energy_dens: Vec<f64>,
+    /// 2-d run (epsd's rolling inertia factor 1.5 instead of 1.4).
+    pub dim2: bool,
 }
 
 impl Materials {
@@ -112,6 +168,7 @@ impl Materials {
             coeff_rest_log: vec![0.0; n1 * n1],
             coeff_frict: vec![0.0; n1 * n1],
             char_vel: 0.0,
+            ..Materials::default()
         };
         for i in 1..=ntypes {
             for j in 1..=ntypes {
@@ -145,6 +202,31 @@ impl Materials {
                 ));
             }
             m.char_vel = cv;
+        }
+        // LIGGGHTS names the model as the requester ("rolling_model cdt")
+        let rolling = match s.rolling {
+            RollingModel::Off => None,
+            RollingModel::Cdt => Some("rolling_model cdt"),
+            RollingModel::Epsd => Some("rolling_model epsd"),
+            RollingModel::Epsd2 => Some("rolling_model epsd2"),
+        };
+        if let Some(who) = rolling {
+            m.coeff_roll_frict = props.per_type_pair("coefficientRollingFriction", ntypes, who)?;
+        }
+        if s.rolling == RollingModel::Epsd {
+            m.coeff_roll_visc = props.per_type_pair(
+                "coefficientRollingViscousDamping",
+                ntypes,
+                "rolling_model epsd",
+            )?;
+        }
+        let cohesion = match s.cohesion {
+            CohesionModel::Off => None,
+            CohesionModel::Sjkr => Some("cohesion_model sjkr"),
+            CohesionModel::Sjkr2 => Some("cohesion_model sjkr2"),
+        };
+        if let Some(who) = cohesion {
+            m.coh_energy_dens = props.per_type_pair("cohesionEnergyDensity", ntypes, who)?;
         }
         Ok(m)
     }
@@ -187,6 +269,10 @@ pub fn parse_models(
         tangential_damping: true,
         limit_force: false,
         kt_to_kn: false,
+        cohesion: CohesionModel::Off,
+        tangential_reduce: false,
+        rolling: RollingModel::Off,
+        torsion_torque: false,
     };
     let mut k = 0;
     let word = |k: usize, why: &str| {
@@ -242,15 +328,27 @@ pub fn parse_models(
     for key in ["cohesion", "rolling_friction", "surface"] {
         if a.get(k).map(|w| w.text.as_str()) == Some(key) {
             let v = word(k + 1, &format!("missing the {key} model"))?;
-            let fine = matches!((key, v.text.as_str()), (_, "off") | ("surface", "default"));
-            if !fine {
-                return Err(Diagnostic::error_at(
-                    v.span,
-                    format!(
-                        "LIGGGHTS {key} model {} is not supported by lmp-rs yet",
-                        v.text
-                    ),
-                ));
+            match (key, v.text.as_str()) {
+                ("cohesion", "sjkr") => s.cohesion = CohesionModel::Sjkr,
+                ("cohesion", "sjkr2") => s.cohesion = CohesionModel::Sjkr2,
+                ("rolling_friction", "cdt") => s.rolling = RollingModel::Cdt,
+                ("rolling_friction", "epsd") => s.rolling = RollingModel::Epsd,
+                ("rolling_friction", "epsd2") => s.rolling = RollingModel::Epsd2,
+                (_, "off") | ("surface", "default") => {}
+                _ => {
+                    return Err(Diagnostic::error_at(
+                        v.span,
+                        format!(
+                            "LIGGGHTS {key} model {} is not supported by lmp-rs yet",
+                            v.text
+                        ),
+                    )
+                    .with_help(match key {
+                        "cohesion" => "supported: cohesion off|sjkr|sjkr2",
+                        "rolling_friction" => "supported: rolling_friction off|cdt|epsd|epsd2",
+                        _ => "supported: surface default",
+                    }))
+                }
             }
             k += 2;
         }
@@ -262,6 +360,8 @@ pub fn parse_models(
             "tangential_damping"
             | "limitForce"
             | "ktToKnUser"
+            | "torsionTorque"
+            | "tangential_reduce"
             | "viscous"
             | "heating_normal_hertz"
             | "heating_normal_hooke"
@@ -278,6 +378,20 @@ pub fn parse_models(
             "tangential_damping" => s.tangential_damping = val,
             "limitForce" => s.limit_force = val,
             "ktToKnUser" if s.normal == NormalModel::Hooke => s.kt_to_kn = val,
+            "torsionTorque" if s.rolling != RollingModel::Off => s.torsion_torque = val,
+            "tangential_reduce" if s.cohesion != CohesionModel::Off => s.tangential_reduce = val,
+            // only the chosen models register these keys; LIGGGHTS refuses them otherwise
+            "torsionTorque" | "tangential_reduce" => {
+                return Err(Diagnostic::error_at(
+                    key.span,
+                    format!("Unknown argument or wrong keyword order: '{}'", key.text),
+                )
+                .with_help(if key.text == "torsionTorque" {
+                    "torsionTorque needs rolling_friction cdt|epsd|epsd2"
+                } else {
+                    "tangential_reduce needs cohesion sjkr|sjkr2"
+                }))
+            }
             _ if !val => {}
             _ => {
                 return Err(Diagnostic::error_at(
@@ -315,8 +429,14 @@ impl PairGran {
         })
     }
 
+    /// Whether contacts keep history (tangential shear or the epsd rolling torque).
     pub fn history(&self) -> bool {
-        self.settings.tangential == TangentialModel::History
+        self.history_size() > 0
+    }
+
+    /// History values per contact slot.
+    pub fn history_size(&self) -> usize {
+        self.settings.history_size()
     }
 
     /// `pair_coeff I J` (no further arguments for the gran styles).
@@ -414,6 +534,9 @@ pub struct ContactIn {
     pub wi: [f64; 3],
     pub wj: [f64; 3],
     pub meff: f64,
+    /// The masses themselves (epsd's rolling inertia); mj unused for walls.
+    pub mi: f64,
+    pub mj: f64,
     pub itype: usize,
     pub jtype: usize,
     pub wall: bool,
@@ -429,8 +552,9 @@ pub struct ContactOut {
 }
 
 /// LIGGGHTS's contact law for one touching contact (surface default + normal model +
-/// tangential model), arithmetic in its order. `shear` is the contact's 3 history values
-/// (ignored unless the tangential model is `history`).
+/// tangential model + rolling model), arithmetic in its order. `shear` is the contact's
+/// history ([`GranSettings::history_size`] values: tangential shear, then the rolling
+/// torque of epsd/epsd2).
 pub fn contact(
     s: &GranSettings,
     mat: &Materials,
@@ -520,6 +644,7 @@ pub fn contact(
     kt /= nktv2p;
     let fn_damping = -gamman * vn;
     let fn_contact = kn * deltan;
+    // sidata.Fn: the normal model's force (plus cohesion with tangential_reduce)
     let mut fnorm = fn_damping + fn_contact;
     if s.limit_force && fnorm < 0.0 {
         fnorm = 0.0;
@@ -533,6 +658,31 @@ pub fn contact(
         out.fj[0] += -out.fi[0];
         out.fj[1] += -out.fi[1];
         out.fj[2] += -out.fi[2];
+    }
+    // --- cohesion model (sidata.Fn only changes with tangential_reduce)
+    if s.cohesion != CohesionModel::Off {
+        let pi = std::f64::consts::PI;
+        let (ri, rj) = (c.radi, c.radj);
+        // primitive walls have area_ratio 1 (applied twice by LIGGGHTS, exact either way)
+        let acont = match (s.cohesion, c.wall) {
+            (CohesionModel::Sjkr, true) => (ri * ri - r * r) * pi * 1.0,
+            (CohesionModel::Sjkr, false) => {
+                -pi / 4. * ((r - ri - rj) * (r + ri - rj) * (r - ri + rj) * (r + ri + rj)) / (r * r)
+            }
+            (_, true) => pi * 2. * ri * (ri - r) * 1.0,
+            (_, false) => pi * 2. * (2. * ri * rj / (ri + rj)) * (ri + rj - r),
+        };
+        let fn_coh = -tab(&mat.coh_energy_dens) * acont;
+        if s.tangential_reduce {
+            fnorm += fn_coh;
+        }
+        let f = [fn_coh * en[0], fn_coh * en[1], fn_coh * en[2]];
+        for d in 0..3 {
+            out.fi[d] += f[d];
+            if !c.wall {
+                out.fj[d] -= f[d];
+            }
+        }
     }
     // --- tangential model
     let xmu = tab(&mat.coeff_frict);
@@ -603,7 +753,149 @@ pub fn contact(
             out.tj[2] += -crj * tor3;
         }
     }
+    // --- rolling model
+    if s.rolling != RollingModel::Off {
+        let rmu = tab(&mat.coeff_roll_frict);
+        // cdt between particles and every epsd use their own relative spin: ω_i − ω_j for
+        // pairs, the surface model's cr ω_i / r for walls
+        let wr = if c.wall {
+            [wr1, wr2, wr3]
+        } else {
+            [c.wi[0] - c.wj[0], c.wi[1] - c.wj[1], c.wi[2] - c.wj[2]]
+        };
+        let rt = match s.rolling {
+            RollingModel::Cdt => rolling_cdt(s, c, &en, wr, rmu, kn, deltan, reff),
+            _ => {
+                let off = s.rolling_offset();
+                let hist = &mut shear[off..off + 3];
+                rolling_epsd(
+                    s,
+                    mat,
+                    c,
+                    &en,
+                    wr,
+                    rmu,
+                    (kn, kt),
+                    fnorm,
+                    reff,
+                    hist,
+                    dt,
+                    update_history,
+                    k,
+                )
+            }
+        };
+        for d in 0..3 {
+            out.ti[d] -= rt[d];
+            out.tj[d] += rt[d];
+        }
+    }
     out
+}
+
+/// The part of a torque (or spin) along the normal removed, as LIGGGHTS writes it.
+fn remove_normal(v: [f64; 3], en: &[f64; 3]) -> [f64; 3] {
+    let dot = v[0] * en[0] + v[1] * en[1] + v[2] * en[2];
+    let n = [en[0] * dot, en[1] * dot, en[2] * dot];
+    [v[0] - n[0], v[1] - n[1], v[2] - n[2]]
+}
+
+/// rolling_friction cdt: the torque μ_r k_n δ R* along the relative spin (subtracted from
+/// i, added to j by the caller).
+#[allow(clippy::too_many_arguments)]
+fn rolling_cdt(
+    s: &GranSettings,
+    c: &ContactIn,
+    en: &[f64; 3],
+    wr: [f64; 3],
+    rmu: f64,
+    kn: f64,
+    deltan: f64,
+    reff: f64,
+) -> [f64; 3] {
+    let wrmag = (wr[0] * wr[0] + wr[1] * wr[1] + wr[2] * wr[2]).sqrt();
+    if wrmag <= 0. {
+        return [0.0; 3];
+    }
+    let t = if c.wall {
+        let fn_ = deltan * kn;
+        [
+            rmu * fn_ * wr[0] / wrmag * reff,
+            rmu * fn_ * wr[1] / wrmag * reff,
+            rmu * fn_ * wr[2] / wrmag * reff,
+        ]
+    } else {
+        let f = rmu * kn * deltan * reff / wrmag;
+        [f * wr[0], f * wr[1], f * wr[2]]
+    };
+    if s.torsion_torque {
+        t
+    } else {
+        remove_normal(t, en)
+    }
+}
+
+/// rolling_friction epsd / epsd2: an elastic-plastic spring on the relative rolling
+/// angle, kept in `hist` (the spring torque), capped at μ_r |F_n| R*; epsd adds a dashpot
+/// while the spring is not at its cap.
+#[allow(clippy::too_many_arguments)]
+fn rolling_epsd(
+    s: &GranSettings,
+    mat: &Materials,
+    c: &ContactIn,
+    en: &[f64; 3],
+    wr: [f64; 3],
+    rmu: f64,
+    (kn, kt): (f64, f64),
+    fnorm: f64,
+    reff: f64,
+    hist: &mut [f64],
+    dt: f64,
+    update_history: bool,
+    k: usize,
+) -> [f64; 3] {
+    let epsd = s.rolling == RollingModel::Epsd;
+    let wr_tot = if s.torsion_torque {
+        wr
+    } else {
+        remove_normal(wr, en)
+    };
+    let kr = if epsd {
+        2.25 * kn * rmu * rmu * reff * reff
+    } else {
+        kt * reff * reff
+    };
+    let m = dt * kr;
+    let dr = [m * wr_tot[0], m * wr_tot[1], m * wr_tot[2]];
+    let mut t = [hist[0] + dr[0], hist[1] + dr[1], hist[2] + dr[2]];
+    let mag = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+    let max = fnorm.abs() * reff * rmu;
+    let capped = mag > max;
+    if capped {
+        let factor = max / mag;
+        t[0] *= factor;
+        t[1] *= factor;
+        t[2] *= factor;
+    }
+    if update_history {
+        hist.copy_from_slice(&t);
+    }
+    if epsd && !capped {
+        let fac = if mat.dim2 { 1.5 } else { 1.4 };
+        let r_inertia = if c.wall {
+            fac * c.mi * reff * reff
+        } else {
+            let ii = c.mi * c.radi * c.radi;
+            let ij = c.mj * c.radj * c.radj;
+            fac * ii * ij / (ii + ij)
+        };
+        let visc = mat.coeff_roll_visc.get(k).copied().unwrap_or(0.0);
+        let r_coef = visc * 2. * (r_inertia * kr).sqrt();
+        t[0] += r_coef * wr_tot[0];
+        t[1] += r_coef * wr_tot[1];
+        t[2] += r_coef * wr_tot[2];
+    }
+    t
 }
 
 impl PairGran {
@@ -624,8 +916,8 @@ impl PairGran {
         acc: &mut ForceAccum,
     ) {
         let nlocal = p.nlocal;
-        let history = self.history();
-        let mut scratch = [0.0f64; 3];
+        let hs = self.history_size();
+        let mut scratch = [0.0f64; 6];
         for i in 0..nlocal {
             let xi = p.x[i];
             let radi = p.radius[i];
@@ -660,13 +952,15 @@ impl PairGran {
                     wi: p.omega[i],
                     wj: p.omega[j],
                     meff,
+                    mi,
+                    mj,
                     itype: p.type_[i],
                     jtype: p.type_[j],
                     wall: false,
                 };
-                let shear: &mut [f64] = if history {
+                let shear: &mut [f64] = if hs > 0 {
                     touch[slot] = true;
-                    &mut hist[3 * slot..3 * slot + 3]
+                    &mut hist[hs * slot..hs * slot + hs]
                 } else {
                     &mut scratch
                 };
@@ -732,16 +1026,76 @@ pub fn communicate(cmd: &Command, comm_vel: &mut bool) -> Result<(), Diagnostic>
     Ok(())
 }
 
-/// LIGGGHTS `fix ID group wall/gran model ... primitive type N xplane|yplane|zplane POS`:
-/// a flat wall of material type N, one contact per particle with 3 shear values of history
+/// History values per atom of a primitive wall (3 shear, 3 rolling torque).
+const WALL_HIST: usize = 6;
+
+/// A primitive wall's geometry (LIGGGHTS primitive_wall_definitions.h).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WallGeom {
+    /// `xplane|yplane|zplane POS`.
+    Plane { axis: usize, pos: f64 },
+    /// `xcylinder|ycylinder|zcylinder R C1 C2`: the axis is parallel to `axis` through
+    /// (C1, C2) in the coordinates (axis+1)%3 and (axis+2)%3, as LIGGGHTS reads them; so
+    /// `ycylinder R C1 C2` has its axis at z = C1, x = C2.
+    Cylinder {
+        axis: usize,
+        radius: f64,
+        c: [f64; 2],
+    },
+}
+
+impl WallGeom {
+    /// `resolveContact`: the gap (negative when overlapping) and the vector from the
+    /// particle's centre towards the wall, in LIGGGHTS's arithmetic.
+    fn resolve(&self, x: &[f64; 3], r: f64) -> (f64, [f64; 3]) {
+        match *self {
+            WallGeom::Plane { axis, pos } => {
+                let mut delta = [0.0; 3];
+                delta[axis] = pos - x[axis];
+                let gap = if x[axis] > pos {
+                    x[axis] - pos - r
+                } else {
+                    pos - x[axis] - r
+                };
+                (gap, delta)
+            }
+            WallGeom::Cylinder { axis, radius, c } => {
+                let (ay, az) = ((axis + 1) % 3, (axis + 2) % 3);
+                let dy = x[ay] - c[0];
+                let dz = x[az] - c[1];
+                let dist = (dy * dy + dz * dz).sqrt();
+                let mut delta = [0.0; 3];
+                // MathExtraLiggghts::compDouble(dist, 0) (precision 1e-13): on the axis
+                if dist < 1e-13 && dist > -1e-13 {
+                    return (0.0, delta);
+                }
+                let gap;
+                if dist > radius {
+                    gap = dist - radius - r;
+                    let fact = (dist - radius) / dist;
+                    delta[ay] = -dy * fact;
+                    delta[az] = -dz * fact;
+                } else {
+                    gap = radius - dist - r;
+                    let fact = (radius - dist) / dist;
+                    delta[ay] = dy * fact;
+                    delta[az] = dz * fact;
+                }
+                (gap, delta)
+            }
+        }
+    }
+}
+
+/// LIGGGHTS `fix ID group wall/gran model ... primitive type N GEOMETRY ARGS`: a plane or
+/// a cylinder of material type N, one contact per particle with its history
 /// (LIGGGHTS `FixWallGran::post_force_primitive` and the wall branch of the contact
 /// models: R* = r_i, m* = m_i, wall velocity 0).
 #[derive(Clone, Debug)]
 pub struct LiggghtsWall {
     pub settings: GranSettings,
     pub wall_type: usize,
-    pub axis: usize,
-    pub pos: f64,
+    pub geom: WallGeom,
     pub mat: Materials,
     nktv2p: f64,
     dt: f64,
@@ -766,17 +1120,6 @@ impl LiggghtsWall {
             .iter()
             .position(|w| w.text == "primitive" || w.text == "mesh")
             .unwrap_or(rest.len());
-        if let Some(g) = rest.get(p + 3) {
-            if g.text.ends_with("cylinder") {
-                return Err(Diagnostic::error_at(
-                    g.span,
-                    format!(
-                        "LIGGGHTS primitive wall {} is not supported by lmp-rs yet",
-                        g.text
-                    ),
-                ));
-            }
-        }
         let (_, used_models) = parse_models(&rest[..p], &cmd.args[2], "fix wall/gran")?;
         let model_keys = [
             "model",
@@ -799,8 +1142,12 @@ impl LiggghtsWall {
             )
             .with_help("LIGGGHTS takes the wall's model settings (limitForce on ...) after the wall geometry"));
         }
+        let nparam = match rest.get(p + 3).map(|w| w.text.as_str()) {
+            Some(g) if g.ends_with("cylinder") => 3,
+            _ => 1,
+        };
         let mut model_words: Vec<Word> = rest[..p].to_vec();
-        model_words.extend(rest.iter().skip(p + 5).cloned());
+        model_words.extend(rest.iter().skip(p + 4 + nparam).cloned());
         let (settings, used) = parse_models(&model_words, &cmd.args[2], "fix wall/gran")?;
         if let Some(w) = model_words.get(used) {
             return Err(Diagnostic::error_at(
@@ -811,8 +1158,8 @@ impl LiggghtsWall {
                 ),
             ));
         }
-        let a = &rest[p..rest.len().min(p + 5)];
-        let help = "fix ID group wall/gran model hertz|hooke [tangential history|no_history] primitive type N xplane|yplane|zplane POS";
+        let a = &rest[p..rest.len().min(p + 4)];
+        let help = "fix ID group wall/gran model hertz|hooke [tangential history|no_history] primitive type N xplane|yplane|zplane POS | xcylinder|ycylinder|zcylinder R C1 C2";
         let bad = |w: Option<&Word>, what: &str| {
             Diagnostic::error_at(
                 w.map(|w| w.span).unwrap_or(cmd.name.span),
@@ -825,8 +1172,9 @@ impl LiggghtsWall {
             Some("mesh") => {
                 return Err(Diagnostic::error_at(
                     a[0].span,
-                    "LIGGGHTS mesh walls are not supported by lmp-rs yet",
-                ))
+                    "LIGGGHTS mesh walls (fix wall/gran ... mesh n_meshes N meshes ...) are not supported by lmp-rs yet",
+                )
+                .with_help("use primitive walls: xplane|yplane|zplane|xcylinder|ycylinder|zcylinder"))
             }
             _ => return Err(bad(a.first(), "expected `primitive type N ...`")),
         }
@@ -846,36 +1194,57 @@ impl LiggghtsWall {
         let geom = a
             .get(3)
             .ok_or_else(|| bad(None, "missing the wall geometry"))?;
-        let axis = match geom.text.as_str() {
-            "xplane" => 0,
-            "yplane" => 1,
-            "zplane" => 2,
-            "zcylinder" | "xcylinder" | "ycylinder" => {
-                return Err(Diagnostic::error_at(
-                    geom.span,
-                    format!(
-                        "LIGGGHTS primitive wall {} is not supported by lmp-rs yet",
-                        geom.text
-                    ),
-                ))
-            }
+        let (cyl, axis) = match geom.text.as_str() {
+            "xplane" => (false, 0),
+            "yplane" => (false, 1),
+            "zplane" => (false, 2),
+            "xcylinder" => (true, 0),
+            "ycylinder" => (true, 1),
+            "zcylinder" => (true, 2),
             _ => {
                 return Err(args::unknown(
                     geom,
                     "primitive wall",
-                    &["xplane", "yplane", "zplane"],
+                    &[
+                        "xplane",
+                        "yplane",
+                        "zplane",
+                        "xcylinder",
+                        "ycylinder",
+                        "zcylinder",
+                    ],
                 ))
             }
         };
-        let pw = a
-            .get(4)
-            .ok_or_else(|| bad(None, "missing the plane position"))?;
-        let pos = args::float(pw, "plane position")?;
+        let nparam = if cyl { 3 } else { 1 };
+        let mut param = [0.0; 3];
+        for (q, v) in param.iter_mut().enumerate().take(nparam) {
+            let what = match (cyl, q) {
+                (false, _) => "plane position",
+                (true, 0) => "cylinder radius",
+                _ => "cylinder axis coordinate",
+            };
+            let w = rest
+                .get(p + 4 + q)
+                .ok_or_else(|| bad(None, &format!("missing the {what}")))?;
+            *v = args::float(w, what)?;
+        }
+        let geom = if cyl {
+            WallGeom::Cylinder {
+                axis,
+                radius: param[0],
+                c: [param[1], param[2]],
+            }
+        } else {
+            WallGeom::Plane {
+                axis,
+                pos: param[0],
+            }
+        };
         Ok(LiggghtsWall {
             settings,
             wall_type: wall_type as usize,
-            axis,
-            pos,
+            geom,
             mat: Materials::default(),
             nktv2p: world.units.nktv2p,
             dt: world.dt,
@@ -898,14 +1267,16 @@ impl LiggghtsWall {
         if self.history_tags != world.atoms.tag {
             let mut by_tag = std::collections::HashMap::new();
             for (k, t) in self.history_tags.iter().enumerate() {
-                if let Some(h) = self.history.get(3 * k..3 * k + 3) {
-                    by_tag.insert(*t, [h[0], h[1], h[2]]);
+                if let Some(h) = self.history.get(WALL_HIST * k..WALL_HIST * (k + 1)) {
+                    by_tag.insert(*t, h.to_vec());
                 }
             }
             self.history.clear();
             for t in &world.atoms.tag {
-                self.history
-                    .extend_from_slice(&by_tag.get(t).copied().unwrap_or([0.0; 3]));
+                match by_tag.get(t) {
+                    Some(h) => self.history.extend_from_slice(h),
+                    None => self.history.extend_from_slice(&[0.0; WALL_HIST]),
+                }
             }
             self.history_tags = world.atoms.tag.clone();
         }
@@ -917,9 +1288,9 @@ impl LiggghtsWall {
         let old = std::mem::take(&mut self.history);
         let old_tags = std::mem::take(&mut self.history_tags);
         for &i in perm {
-            match old.get(3 * i..3 * i + 3) {
+            match old.get(WALL_HIST * i..WALL_HIST * (i + 1)) {
                 Some(h) => self.history.extend_from_slice(h),
-                None => self.history.extend_from_slice(&[0.0; 3]),
+                None => self.history.extend_from_slice(&[0.0; WALL_HIST]),
             }
             self.history_tags
                 .push(old_tags.get(i).copied().unwrap_or(0));
@@ -934,31 +1305,25 @@ impl LiggghtsWall {
         setup: bool,
     ) {
         let n = atoms.len();
-        if self.history.len() != 3 * n {
-            self.history.resize(3 * n, 0.0);
+        if self.history.len() != WALL_HIST * n {
+            self.history.resize(WALL_HIST * n, 0.0);
             self.history_tags = atoms.tag.clone();
         }
-        let (ax, pos) = (self.axis, self.pos);
+        let hs = self.settings.history_size();
         for i in 0..n {
             if atoms.mask[i] & group_bit == 0 {
                 continue;
             }
             let radi = atoms.radius[i];
-            let xa = atoms.x[i][ax];
-            // Plane::resolveContact: signed gap and the vector from the particle to the wall
-            let gap = if xa > pos {
-                xa - pos - radi
-            } else {
-                pos - xa - radi
-            };
-            let shear = &mut self.history[3 * i..3 * i + 3];
+            let (gap, delta) = self.geom.resolve(&atoms.x[i], radi);
+            let shear = &mut self.history[WALL_HIST * i..WALL_HIST * i + hs];
             if gap > 0.0 {
                 shear.fill(0.0);
                 continue;
             }
             let overlap = -gap;
-            let mut del = [-0.0f64; 3];
-            del[ax] = -(pos - xa);
+            // sidata.delta = −delta (its untouched components are −0.0)
+            let del = [-delta[0], -delta[1], -delta[2]];
             let c = ContactIn {
                 del,
                 r: radi - overlap,
@@ -971,6 +1336,8 @@ impl LiggghtsWall {
                 wi: atoms.omega[i],
                 wj: [0.0; 3],
                 meff: atoms.rmass[i],
+                mi: atoms.rmass[i],
+                mj: 0.0,
                 itype: atoms.type_[i],
                 jtype: self.wall_type,
                 wall: true,
