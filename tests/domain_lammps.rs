@@ -1,4 +1,5 @@
-//! Shrink-wrapped boundaries (`s`, `m`), `change_box` and variable-driven fixes against
+//! Shrink-wrapped boundaries (`s`, `m`), `change_box` and variable-driven fixes (gravity,
+//! setforce, aveforce, move variable) against
 //! Debian's lmp: each deck of `lammps_decks/physics/domain/` runs live in `lmp` and in the
 //! lmp-rs binary (each in its own temporary directory); the thermo rows (printed with
 //! `%.17g`, so equal text is equal bits), the box messages, `print` lines and dump files
@@ -89,4 +90,14 @@ fn shrink_wrapped_2d_gas_with_sorting() {
 #[test]
 fn change_box_boundary_resize_remap_between_runs() {
     compare("in.change_box_run", &[]);
+}
+
+#[test]
+fn variables_drive_gravity_setforce_and_aveforce() {
+    compare("in.var_force_fixes", &[]);
+}
+
+#[test]
+fn fix_move_variable_displacement_and_velocity_rules() {
+    compare("in.var_move", &[]);
 }

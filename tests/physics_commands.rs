@@ -190,16 +190,16 @@ fn fix_and_neighbor_errors() {
     err_at(
         &mut p,
         &mut w2,
-        "fix 1 all move variable v_a NULL NULL NULL NULL NULL",
+        "fix 1 all move variable v_a NULL v_z NULL NULL NULL",
         "variable",
-        "not supported",
+        "z or vz variable for 2d",
     );
     err_at(
         &mut p,
         &mut w2,
-        "fix 1 all setforce v_fx 0 NULL",
-        "v_fx",
-        "not supported",
+        "fix 1 all move variable a NULL NULL NULL NULL NULL",
+        "a NULL",
+        "v_name or NULL",
     );
     err_at(
         &mut p,

@@ -23,6 +23,7 @@ pub mod compute;
 pub mod create;
 pub mod datafile;
 pub mod dump;
+pub mod fixvars;
 pub mod group;
 pub mod lattice;
 pub mod physics;

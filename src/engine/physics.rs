@@ -473,6 +473,11 @@ impl Physics {
         self.fixes.iter().any(|f| f.id == id) || self.liggghts_props.has_fix(id)
     }
 
+    /// Some fix has `v_name` arguments (see [`Physics::step_with`]).
+    pub fn fixes_need_vars(&self) -> bool {
+        self.fixes.iter().any(Fix::has_vars)
+    }
+
     /// Style name of a fix (e.g. `setforce`), for the output side's LAMMPS flags
     /// (extensive or intensive values).
     pub fn fix_style(&self, id: &str) -> Option<&str> {
@@ -636,6 +641,16 @@ impl Physics {
     /// Run setup (LAMMPS `Verlet::setup`): neighbour build, forces with history frozen,
     /// fix setup hooks. Called at the start of every `run` without `pre no`.
     pub fn setup(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
+        self.setup_with(world, flags, &mut fixes::NoVars)
+    }
+
+    /// [`Physics::setup`] with the variables the fixes' `v_` arguments name.
+    pub fn setup_with(
+        &mut self,
+        world: &mut World,
+        flags: ForceFlags,
+        vars: &mut dyn fixes::FixVars,
+    ) -> Result<(), Diagnostic> {
         let Some(domain) = world.domain.clone() else {
             return Err(Diagnostic::error(
                 "Run command before simulation box is defined",
@@ -739,6 +754,9 @@ impl Physics {
         self.compute_forces(world, flags, false);
         for f in &mut self.fixes {
             if f.post_force_in_setup() {
+                if f.has_vars() {
+                    f.update_vars(world, vars, false)?;
+                }
                 f.post_force(&mut world.atoms, world.ntimestep, true);
             }
         }
@@ -749,6 +767,20 @@ impl Physics {
     /// One timestep: increments `world.ntimestep`, integrates, rebuilds neighbours when
     /// due, computes forces, applies fixes. `flags` say what this step's output needs.
     pub fn step(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
+        self.step_with(world, flags, &mut fixes::NoVars)
+    }
+
+    /// [`Physics::step`] with the variables the fixes' `v_` arguments name (such steps
+    /// run serially: the evaluator stays on this thread).
+    pub fn step_with(
+        &mut self,
+        world: &mut World,
+        flags: ForceFlags,
+        vars: &mut dyn fixes::FixVars,
+    ) -> Result<(), Diagnostic> {
+        if self.fixes.iter().any(Fix::has_vars) {
+            return self.step_in_pool(world, flags, vars);
+        }
         // The step's parallel loops run on rayon's pool. It is entered once per step
         // (each entry from the main thread is a cross-thread hand-off), and only with
         // several threads and enough atoms; otherwise every loop runs serially.
@@ -756,15 +788,20 @@ impl Physics {
             && rayon::current_num_threads() > 1
             && world.atoms.len() >= hot::PAR_MIN_ATOMS
         {
-            return rayon::scope(|_| self.step_in_pool(world, flags));
+            return rayon::scope(|_| self.step_in_pool(world, flags, &mut fixes::NoVars));
         }
-        self.step_in_pool(world, flags)
+        self.step_in_pool(world, flags, vars)
     }
 
-    fn step_in_pool(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
+    fn step_in_pool(
+        &mut self,
+        world: &mut World,
+        flags: ForceFlags,
+        vars: &mut dyn fixes::FixVars,
+    ) -> Result<(), Diagnostic> {
         // A run without setup after the atom count changed would index stale lists.
         if !self.run.ready || world.atoms.len() != self.run.xhold.len() {
-            self.setup(world, flags)?;
+            self.setup_with(world, flags, vars)?;
         }
         let Some(domain) = world.domain.clone() else {
             return Err(Diagnostic::error(
@@ -776,6 +813,9 @@ impl Physics {
         let ftm2v = world.units.ftm2v;
         let ntimestep = world.ntimestep;
         for f in &mut self.fixes {
+            if f.has_vars() {
+                f.update_vars(world, vars, true)?;
+            }
             f.initial_integrate(&mut world.atoms, ntimestep, dt, ftm2v, Some(&domain));
         }
         if self.decide(world) {
@@ -799,6 +839,9 @@ impl Physics {
         }
         self.compute_forces(world, flags, true);
         for f in &mut self.fixes {
+            if f.has_vars() {
+                f.update_vars(world, vars, false)?;
+            }
             f.post_force(&mut world.atoms, ntimestep, false);
         }
         for f in &mut self.fixes {

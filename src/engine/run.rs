@@ -275,8 +275,7 @@ impl Engine {
                 self.check_local_computes()
                     .map_err(|e| err_at(&cmd.name, e))?;
                 let flags = self.setup_flags();
-                self.physics
-                    .setup(&mut self.world, flags)
+                self.physics_setup(flags, &mut env.vars)
                     .map_err(|d| d.with_span(cmd.name.span))?;
                 self.first_run_done = true;
             }
@@ -301,8 +300,7 @@ impl Engine {
                 self.check_local_computes()
                     .map_err(|e| err_at(&cmd.name, e))?;
                 let flags = self.setup_flags();
-                self.physics
-                    .setup(&mut self.world, flags)
+                self.physics_setup(flags, &mut env.vars)
                     .map_err(|d| d.with_span(cmd.name.span))?;
                 self.print_neighbor_info(env).map_err(at)?;
                 // Atom::setup_sort_bins: no bin size to sort with turns sorting off for
@@ -372,8 +370,7 @@ impl Engine {
                     progress.set_position((next - self.firststep) as u64);
                 }
                 let flags = self.step_flags(next, next_thermo);
-                self.physics
-                    .step(&mut self.world, flags)
+                self.physics_step(flags, &mut env.vars)
                     .map_err(|d| d.with_span(cmd.name.span))?;
                 if self.world.ntimestep != next {
                     return Err(err_at(

@@ -43,6 +43,113 @@ use crate::diag::Diagnostic;
 use crate::engine::system::Atoms;
 use crate::engine::world::World;
 
+/// Style of a variable a fix names (`v_name`), as the fixes' init checks need it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarStyle {
+    Missing,
+    /// equal (or internal) style: one value.
+    Equal,
+    /// atom style: one value per local atom.
+    Atom,
+    Other,
+}
+
+/// Variable evaluation for fixes during a run (the setup side owns the variables).
+pub trait FixVars {
+    fn style(&self, name: &str) -> VarStyle;
+    fn equal(&mut self, world: &mut World, name: &str) -> Result<f64, String>;
+    /// One value per local atom, in local order.
+    fn atom(&mut self, world: &mut World, name: &str) -> Result<Vec<f64>, String>;
+}
+
+/// No variables (physics driven without the interpreter): every `v_` fails.
+pub struct NoVars;
+
+impl FixVars for NoVars {
+    fn style(&self, _: &str) -> VarStyle {
+        VarStyle::Missing
+    }
+    fn equal(&mut self, _: &mut World, name: &str) -> Result<f64, String> {
+        Err(format!("Variable {name} is not available here"))
+    }
+    fn atom(&mut self, _: &mut World, name: &str) -> Result<Vec<f64>, String> {
+        Err(format!("Variable {name} is not available here"))
+    }
+}
+
+/// A fix argument given as `v_name`, with its values from the last evaluation.
+#[derive(Clone, Debug)]
+pub struct VarArg {
+    pub name: String,
+    pub atom: bool,
+    pub value: f64,
+    pub per_atom: Vec<f64>,
+}
+
+impl VarArg {
+    fn new(name: &str) -> Self {
+        VarArg {
+            name: name.to_string(),
+            atom: false,
+            value: 0.0,
+            per_atom: Vec::new(),
+        }
+    }
+
+    /// Value for local atom i.
+    fn get(&self, i: usize) -> f64 {
+        if self.atom {
+            self.per_atom.get(i).copied().unwrap_or(0.0)
+        } else {
+            self.value
+        }
+    }
+
+    /// LAMMPS init's check, then compute_equal / compute_atom.
+    fn evaluate(
+        &mut self,
+        world: &mut World,
+        vars: &mut dyn FixVars,
+        fix: &str,
+        atom_ok: bool,
+    ) -> Result<(), Diagnostic> {
+        match vars.style(&self.name) {
+            VarStyle::Missing => {
+                return Err(Diagnostic::error(format!(
+                    "Variable name {} for fix {fix} does not exist",
+                    self.name
+                )))
+            }
+            VarStyle::Equal => {
+                self.atom = false;
+                self.value = vars.equal(world, &self.name).map_err(Diagnostic::error)?;
+            }
+            VarStyle::Atom if atom_ok => {
+                self.atom = true;
+                self.per_atom = vars.atom(world, &self.name).map_err(Diagnostic::error)?;
+            }
+            _ => {
+                return Err(Diagnostic::error(format!(
+                    "Variable {} for fix {fix} is invalid style",
+                    self.name
+                )))
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A constant, `NULL`, or `v_name` argument.
+fn arg_or_var(
+    w: &crate::command::Word,
+    what: &str,
+) -> Result<(Option<f64>, Option<VarArg>), Diagnostic> {
+    if let Some(name) = w.text.strip_prefix("v_") {
+        return Ok((None, Some(VarArg::new(name))));
+    }
+    xyz_or_null(w, what).map(|v| (v, None))
+}
+
 /// Per-atom loops split into rayon tasks of at least this many atoms (scheduling costs
 /// microseconds; small systems stay on one thread).
 const PAR_MIN_ATOMS: usize = 2048;
@@ -59,6 +166,14 @@ pub enum MoveStyle {
         runit: [f64; 3],
         omega: f64,
     },
+    /// `variable`: displacement from X0 and velocity per component (None = NULL).
+    Variable(Box<MoveVars>),
+}
+
+#[derive(Clone, Debug)]
+pub struct MoveVars {
+    disp: [Option<VarArg>; 3],
+    vel: [Option<VarArg>; 3],
 }
 
 #[derive(Clone, Debug)]
@@ -71,6 +186,8 @@ pub enum FixKind {
     Enforce2d,
     SetForce {
         value: [Option<f64>; 3],
+        /// `v_name` components (equal- or atom-style), evaluated at each post_force.
+        vars: [Option<VarArg>; 3],
         foriginal: [f64; 3],
     },
     Move {
@@ -92,6 +209,8 @@ pub enum FixKind {
     /// group's total force before the change (the fix's global vector).
     AveForce {
         value: [Option<f64>; 3],
+        /// `v_name` components (equal-style), evaluated at each post_force.
+        vars: [Option<VarArg>; 3],
         fsum: [f64; 3],
     },
     WallGran(Box<super::wall::WallGran>),
@@ -101,7 +220,66 @@ pub enum FixKind {
     Gravity {
         acc: [f64; 3],
         egrav: f64,
+        /// With `v_` arguments: the arguments, re-evaluated at each post_force.
+        spec: Option<Box<GravitySpec>>,
     },
+}
+
+/// `fix gravity` arguments when some are variables: magnitude, then the style's angles
+/// (chute: vert; spherical: phi theta) or vector components; constants as given.
+#[derive(Clone, Debug)]
+pub struct GravitySpec {
+    style: GravityStyle,
+    consts: [f64; 4],
+    vars: [Option<VarArg>; 4],
+    three_d: bool,
+    disable: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum GravityStyle {
+    Chute,
+    Spherical,
+    Vector,
+}
+
+/// `FixGravity::set_acceleration`: magnitude and direction to (xacc, yacc, zacc).
+fn gravity_acc(style: GravityStyle, a: [f64; 4], three_d: bool) -> [f64; 3] {
+    let degree2rad = std::f64::consts::PI / 180.0;
+    let magnitude = a[0];
+    let grav = match style {
+        GravityStyle::Chute | GravityStyle::Spherical => {
+            let (phi, theta) = if style == GravityStyle::Chute {
+                (0.0, 180.0 - a[1])
+            } else {
+                (a[1], a[2])
+            };
+            if three_d {
+                [
+                    (degree2rad * theta).sin() * (degree2rad * phi).cos(),
+                    (degree2rad * theta).sin() * (degree2rad * phi).sin(),
+                    (degree2rad * theta).cos(),
+                ]
+            } else {
+                [(degree2rad * theta).sin(), (degree2rad * theta).cos(), 0.0]
+            }
+        }
+        GravityStyle::Vector => {
+            let (x, y, z) = (a[1], a[2], a[3]);
+            if three_d {
+                let length = (x * x + y * y + z * z).sqrt();
+                [x / length, y / length, z / length]
+            } else {
+                let length = (x * x + y * y).sqrt();
+                [x / length, y / length, 0.0]
+            }
+        }
+    };
+    [
+        magnitude * grav[0],
+        magnitude * grav[1],
+        magnitude * grav[2],
+    ]
 }
 
 #[derive(Clone, Debug)]
@@ -241,11 +419,13 @@ impl Fix {
                 if rest.len() < 3 {
                     return Err(args::missing(cmd, "fx fy fz"));
                 }
-                let value = [
-                    xyz_or_null(&rest[0], "fix setforce fx")?,
-                    xyz_or_null(&rest[1], "fix setforce fy")?,
-                    xyz_or_null(&rest[2], "fix setforce fz")?,
-                ];
+                let (x, y, z) = (
+                    arg_or_var(&rest[0], "fix setforce fx")?,
+                    arg_or_var(&rest[1], "fix setforce fy")?,
+                    arg_or_var(&rest[2], "fix setforce fz")?,
+                );
+                let value = [x.0, y.0, z.0];
+                let vars = [x.1, y.1, z.1];
                 if let Some(w) = rest.get(3) {
                     if w.text == "region" {
                         return Err(Diagnostic::error_at(
@@ -257,6 +437,7 @@ impl Fix {
                 }
                 FixKind::SetForce {
                     value,
+                    vars,
                     foriginal: [0.0; 3],
                 }
             }
@@ -264,11 +445,13 @@ impl Fix {
                 if rest.len() < 3 {
                     return Err(args::missing(cmd, "fx fy fz"));
                 }
-                let value = [
-                    xyz_or_null(&rest[0], "fix aveforce fx")?,
-                    xyz_or_null(&rest[1], "fix aveforce fy")?,
-                    xyz_or_null(&rest[2], "fix aveforce fz")?,
-                ];
+                let (x, y, z) = (
+                    arg_or_var(&rest[0], "fix aveforce fx")?,
+                    arg_or_var(&rest[1], "fix aveforce fy")?,
+                    arg_or_var(&rest[2], "fix aveforce fz")?,
+                );
+                let value = [x.0, y.0, z.0];
+                let vars = [x.1, y.1, z.1];
                 if let Some(w) = rest.get(3) {
                     if w.text == "region" {
                         return Err(Diagnostic::error_at(
@@ -280,6 +463,7 @@ impl Fix {
                 }
                 FixKind::AveForce {
                     value,
+                    vars,
                     fsum: [0.0; 3],
                 }
             }
@@ -417,9 +601,38 @@ impl Fix {
                 )
             }
             "variable" => {
-                return Err(
-                    Diagnostic::error_at(m.span, "fix move variable is not supported yet")
-                        .with_help("supported: linear, wiggle, rotate"),
+                if rest.len() < 7 {
+                    return Err(args::missing(cmd, "x y z vx vy vz (v_name or NULL)"));
+                }
+                let mut v: [Option<VarArg>; 6] = Default::default();
+                for (k, slot) in v.iter_mut().enumerate() {
+                    let w = &rest[1 + k];
+                    if w.text == "NULL" {
+                        continue;
+                    }
+                    match w.text.strip_prefix("v_") {
+                        Some(name) if !name.is_empty() => *slot = Some(VarArg::new(name)),
+                        _ => {
+                            return Err(Diagnostic::error_at(
+                                w.span,
+                                "Illegal fix move command: expected v_name or NULL",
+                            ))
+                        }
+                    }
+                }
+                if world.dimension == 2 && (v[2].is_some() || v[5].is_some()) {
+                    return Err(Diagnostic::error_at(
+                        m.span,
+                        "Fix move cannot define z or vz variable for 2d problem",
+                    ));
+                }
+                let [x, y, z, vx, vy, vz] = v;
+                (
+                    MoveStyle::Variable(Box::new(MoveVars {
+                        disp: [x, y, z],
+                        vel: [vx, vy, vz],
+                    })),
+                    7,
                 )
             }
             _ => {
@@ -450,7 +663,7 @@ impl Fix {
             let z = match &style {
                 MoveStyle::Linear { v } => v[2],
                 MoveStyle::Wiggle { amp, .. } => amp[2],
-                MoveStyle::Rotate { .. } => None,
+                MoveStyle::Rotate { .. } | MoveStyle::Variable(_) => None,
             };
             if matches!(z, Some(z) if z != 0.0) {
                 let which = if matches!(style, MoveStyle::Linear { .. }) {
@@ -479,6 +692,8 @@ impl Fix {
                         point[d] *= s[d];
                     }
                 }
+                // LAMMPS scales only linear, wiggle and rotate
+                MoveStyle::Variable(_) => {}
             }
         }
         let mut x0_by_tag = HashMap::new();
@@ -495,64 +710,45 @@ impl Fix {
         })
     }
 
-    /// `fix ID g gravity magnitude chute|spherical|vector ... [disable]` with constants.
+    /// `fix ID g gravity magnitude chute|spherical|vector ... [disable]`; each number
+    /// may be an equal-style `v_name` (then re-evaluated at every post_force).
     fn parse_gravity(
         cmd: &Command,
         world: &World,
         rest: &[crate::command::Word],
     ) -> Result<FixKind, Diagnostic> {
-        let num = |k: usize, what: &str| -> Result<f64, Diagnostic> {
+        let num = |k: usize, what: &str| -> Result<(f64, Option<VarArg>), Diagnostic> {
             let w = rest.get(k).ok_or_else(|| args::missing(cmd, what))?;
-            if w.text.starts_with("v_") {
-                return Err(Diagnostic::error_at(
-                    w.span,
-                    format!(
-                        "fix gravity: variable references ('{}') are not supported yet",
-                        w.text
-                    ),
-                ));
+            if let Some(name) = w.text.strip_prefix("v_") {
+                return Ok((0.0, Some(VarArg::new(name))));
             }
-            args::float(w, &format!("fix gravity {what}"))
+            args::float(w, &format!("fix gravity {what}")).map(|x| (x, None))
         };
-        let magnitude = num(0, "magnitude")?;
-        let style = rest
+        let mut consts = [0.0; 4];
+        let mut vars: [Option<VarArg>; 4] = Default::default();
+        (consts[0], vars[0]) = num(0, "magnitude")?;
+        let style_w = rest
             .get(1)
             .ok_or_else(|| args::missing(cmd, "chute, spherical or vector"))?;
-        let degree2rad = std::f64::consts::PI / 180.0;
-        let three_d = world.dimension == 3;
-        let (grav, next) = match style.text.as_str() {
-            "chute" | "spherical" => {
-                let (phi, theta, next) = if style.text == "chute" {
-                    let vert = num(2, "vertical angle")?;
-                    (0.0, 180.0 - vert, 3)
-                } else {
-                    (num(2, "phi")?, num(3, "theta")?, 4)
-                };
-                let g = if three_d {
-                    [
-                        (degree2rad * theta).sin() * (degree2rad * phi).cos(),
-                        (degree2rad * theta).sin() * (degree2rad * phi).sin(),
-                        (degree2rad * theta).cos(),
-                    ]
-                } else {
-                    [(degree2rad * theta).sin(), (degree2rad * theta).cos(), 0.0]
-                };
-                (g, next)
+        let (style, next) = match style_w.text.as_str() {
+            "chute" => {
+                (consts[1], vars[1]) = num(2, "vertical angle")?;
+                (GravityStyle::Chute, 3)
+            }
+            "spherical" => {
+                (consts[1], vars[1]) = num(2, "phi")?;
+                (consts[2], vars[2]) = num(3, "theta")?;
+                (GravityStyle::Spherical, 4)
             }
             "vector" => {
-                let (x, y, z) = (num(2, "x")?, num(3, "y")?, num(4, "z")?);
-                let g = if three_d {
-                    let length = (x * x + y * y + z * z).sqrt();
-                    [x / length, y / length, z / length]
-                } else {
-                    let length = (x * x + y * y).sqrt();
-                    [x / length, y / length, 0.0]
-                };
-                (g, 5)
+                (consts[1], vars[1]) = num(2, "x")?;
+                (consts[2], vars[2]) = num(3, "y")?;
+                (consts[3], vars[3]) = num(4, "z")?;
+                (GravityStyle::Vector, 5)
             }
             _ => {
                 return Err(args::unknown(
-                    style,
+                    style_w,
                     "fix gravity",
                     &["chute", "spherical", "vector"],
                 ))
@@ -566,22 +762,100 @@ impl Fix {
                 return Err(args::unknown(w, "fix gravity", &["disable"]));
             }
         }
+        let three_d = world.dimension == 3;
+        if vars.iter().any(Option::is_some) {
+            let spec = GravitySpec {
+                style,
+                consts,
+                vars,
+                three_d,
+                disable,
+            };
+            return Ok(FixKind::Gravity {
+                acc: [0.0; 3],
+                egrav: 0.0,
+                spec: Some(Box::new(spec)),
+            });
+        }
         let acc = if disable {
             [0.0; 3]
         } else {
-            [
-                magnitude * grav[0],
-                magnitude * grav[1],
-                magnitude * grav[2],
-            ]
+            gravity_acc(style, consts, three_d)
         };
         if acc.iter().any(|a| !a.is_finite()) {
             return Err(Diagnostic::error_at(
-                style.span,
+                style_w.span,
                 "fix gravity: the direction vector has zero length",
             ));
         }
-        Ok(FixKind::Gravity { acc, egrav: 0.0 })
+        Ok(FixKind::Gravity {
+            acc,
+            egrav: 0.0,
+            spec: None,
+        })
+    }
+
+    /// Evaluate the fix's `v_` arguments for the hook about to run (`initial`: the
+    /// initial_integrate of fix move; otherwise post_force), as LAMMPS does inside it.
+    pub fn update_vars(
+        &mut self,
+        world: &mut World,
+        vars: &mut dyn FixVars,
+        initial: bool,
+    ) -> Result<(), Diagnostic> {
+        match &mut self.kind {
+            FixKind::SetForce { vars: v, .. } if !initial => {
+                for a in v.iter_mut().flatten() {
+                    a.evaluate(world, vars, "setforce", true)?;
+                }
+            }
+            FixKind::AveForce { vars: v, .. } if !initial => {
+                for a in v.iter_mut().flatten() {
+                    a.evaluate(world, vars, "aveforce", false)?;
+                }
+            }
+            FixKind::Gravity {
+                acc,
+                spec: Some(spec),
+                ..
+            } if !initial => {
+                let mut vals = spec.consts;
+                for (k, a) in spec.vars.iter_mut().enumerate() {
+                    if let Some(a) = a {
+                        a.evaluate(world, vars, "gravity", false)?;
+                        vals[k] = a.value;
+                    }
+                }
+                *acc = if spec.disable {
+                    [0.0; 3]
+                } else {
+                    gravity_acc(spec.style, vals, spec.three_d)
+                };
+            }
+            FixKind::Move {
+                style: MoveStyle::Variable(mv),
+                ..
+            } if initial => {
+                let mv = &mut **mv;
+                for a in mv.disp.iter_mut().chain(mv.vel.iter_mut()).flatten() {
+                    a.evaluate(world, vars, "move", true)?;
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Whether [`Fix::update_vars`] has anything to do (a fix with `v_` arguments).
+    pub fn has_vars(&self) -> bool {
+        match &self.kind {
+            FixKind::SetForce { vars, .. } | FixKind::AveForce { vars, .. } => {
+                vars.iter().any(Option::is_some)
+            }
+            FixKind::Gravity { spec, .. } => spec.is_some(),
+            FixKind::Move { style, .. } => matches!(style, MoveStyle::Variable(_)),
+            _ => false,
+        }
     }
 
     /// Per-run init: re-derive local-order data.
@@ -754,13 +1028,46 @@ impl Fix {
                     }
                     return;
                 }
+                if let MoveStyle::Variable(mv) = style {
+                    let (disp, vel) = (&mv.disp, &mv.vel);
+                    for i in 0..n {
+                        if atoms.mask[i] & bit == 0 {
+                            continue;
+                        }
+                        let xold = atoms.x[i];
+                        let x0i = x0.get(i).copied().unwrap_or(xold);
+                        for d in 0..3 {
+                            match (&disp[d], &vel[d]) {
+                                (Some(dx), Some(vx)) => {
+                                    atoms.v[i][d] = vx.get(i);
+                                    atoms.x[i][d] = x0i[d] + dx.get(i);
+                                }
+                                // the velocity is left as it is
+                                (Some(dx), None) => atoms.x[i][d] = x0i[d] + dx.get(i),
+                                (None, Some(vx)) => {
+                                    atoms.v[i][d] = vx.get(i);
+                                    atoms.x[i][d] += dtv * atoms.v[i][d];
+                                }
+                                (None, None) => {
+                                    let dtfm = dtf / atoms.rmass[i];
+                                    atoms.v[i][d] += dtfm * atoms.f[i][d];
+                                    atoms.x[i][d] += dtv * atoms.v[i][d];
+                                }
+                            }
+                        }
+                        if let Some(dom) = domain {
+                            remap_near(&mut atoms.x[i], &xold, dom);
+                        }
+                    }
+                    return;
+                }
                 let (vals, wiggle) = match style {
                     MoveStyle::Linear { v } => (*v, None),
                     MoveStyle::Wiggle { amp, omega } => {
                         let arg = *omega * delta;
                         (*amp, Some((*omega, arg.sin(), arg.cos())))
                     }
-                    MoveStyle::Rotate { .. } => return,
+                    MoveStyle::Rotate { .. } | MoveStyle::Variable(_) => return,
                 };
                 for i in 0..n {
                     if atoms.mask[i] & bit == 0 {
@@ -831,7 +1138,11 @@ impl Fix {
                         .for_each(per_atom);
                 }
             }
-            FixKind::SetForce { value, foriginal } => {
+            FixKind::SetForce {
+                value,
+                vars,
+                foriginal,
+            } => {
                 *foriginal = [0.0; 3];
                 for i in 0..n {
                     if atoms.mask[i] & bit != 0 {
@@ -839,7 +1150,9 @@ impl Fix {
                             foriginal[d] += atoms.f[i][d];
                         }
                         for d in 0..3 {
-                            if let Some(v) = value[d] {
+                            if let Some(var) = &vars[d] {
+                                atoms.f[i][d] = var.get(i);
+                            } else if let Some(v) = value[d] {
                                 atoms.f[i][d] = v;
                             }
                         }
@@ -858,7 +1171,12 @@ impl Fix {
                     }
                 }
             }
-            FixKind::AveForce { value, fsum } => {
+            FixKind::AveForce { value, vars, fsum } => {
+                for d in 0..3 {
+                    if let Some(var) = &vars[d] {
+                        value[d] = Some(var.value);
+                    }
+                }
                 let mut sum = [0.0f64; 4];
                 for i in 0..n {
                     if atoms.mask[i] & bit != 0 {
@@ -887,7 +1205,7 @@ impl Fix {
                     }
                 }
             }
-            FixKind::Gravity { acc, egrav } => {
+            FixKind::Gravity { acc, egrav, .. } => {
                 // `disable` is folded into acc = 0 (LAMMPS skips the loop; adding 0 is the same).
                 *egrav = 0.0;
                 for i in 0..n {
@@ -985,6 +1303,12 @@ impl Fix {
                     MoveStyle::Wiggle { amp, .. } => *amp,
                     // Every component is prescribed.
                     MoveStyle::Rotate { .. } => return,
+                    // a component with either variable is not integrated
+                    MoveStyle::Variable(mv) => {
+                        let (disp, vel) = (&mv.disp, &mv.vel);
+                        let set = |d: usize| (disp[d].is_some() || vel[d].is_some()).then_some(0.0);
+                        [set(0), set(1), set(2)]
+                    }
                 };
                 for i in 0..n {
                     if atoms.mask[i] & bit == 0 {

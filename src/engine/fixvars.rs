@@ -1,0 +1,98 @@
+//! Variables for the fixes' `v_name` arguments during a run (fix setforce, aveforce,
+//! gravity, move variable): the physics step asks for values at the hook where LAMMPS
+//! evaluates them, and this side answers with the interpreter's variables.
+//!
+//! While a step runs the engine's physics and world are moved out of it (the step owns
+//! them); each evaluation swaps the world back in. So a variable evaluated for a fix sees
+//! the current atoms, box, step and time, but no fix values (`f_ID`) and no compute that
+//! needs the pair style's neighbour lists.
+
+use super::physics::fixes::{FixVars, VarStyle};
+use super::physics::ForceFlags;
+use super::world::World;
+use super::Engine;
+use crate::diag::Diagnostic;
+use crate::variables::Variables;
+
+struct Hook<'a> {
+    engine: &'a mut Engine,
+    vars: &'a mut Variables,
+}
+
+impl Hook<'_> {
+    fn with_world<T>(&mut self, world: &mut World, f: impl FnOnce(&mut Self) -> T) -> T {
+        std::mem::swap(&mut self.engine.world, world);
+        let r = f(self);
+        std::mem::swap(&mut self.engine.world, world);
+        r
+    }
+}
+
+impl FixVars for Hook<'_> {
+    fn style(&self, name: &str) -> VarStyle {
+        if self.vars.is_atom_style(name) {
+            VarStyle::Atom
+        } else if self.vars.is_equal_style(name) {
+            VarStyle::Equal
+        } else if self.vars.exists(name) {
+            VarStyle::Other
+        } else {
+            VarStyle::Missing
+        }
+    }
+
+    fn equal(&mut self, world: &mut World, name: &str) -> Result<f64, String> {
+        self.with_world(world, |h| h.vars.evaluate_equal(name, &mut *h.engine))
+    }
+
+    fn atom(&mut self, world: &mut World, name: &str) -> Result<Vec<f64>, String> {
+        self.with_world(world, |h| h.vars.evaluate_atom(name, &mut *h.engine))
+    }
+}
+
+impl Engine {
+    /// Move physics and world out, run `f` with a variable hook, put them back.
+    fn with_fix_vars(
+        &mut self,
+        vars: &mut Variables,
+        f: impl FnOnce(
+            &mut super::physics::Physics,
+            &mut World,
+            &mut dyn FixVars,
+        ) -> Result<(), Diagnostic>,
+    ) -> Result<(), Diagnostic> {
+        let mut physics = std::mem::take(&mut self.physics);
+        let mut world = std::mem::take(&mut self.world);
+        let r = {
+            let mut hook = Hook { engine: self, vars };
+            f(&mut physics, &mut world, &mut hook)
+        };
+        self.world = world;
+        self.physics = physics;
+        r
+    }
+
+    /// Physics run setup, with variables when a fix needs them.
+    pub(crate) fn physics_setup(
+        &mut self,
+        flags: ForceFlags,
+        vars: &mut Variables,
+    ) -> Result<(), Diagnostic> {
+        if !self.physics.fixes_need_vars() {
+            return self.physics.setup(&mut self.world, flags);
+        }
+        self.with_fix_vars(vars, |p, w, v| p.setup_with(w, flags, v))
+    }
+
+    /// One physics step, with variables when a fix needs them.
+    pub(crate) fn physics_step(
+        &mut self,
+        flags: ForceFlags,
+        vars: &mut Variables,
+    ) -> Result<(), Diagnostic> {
+        if !self.physics.fixes_need_vars() {
+            return self.physics.step(&mut self.world, flags);
+        }
+        self.with_fix_vars(vars, |p, w, v| p.step_with(w, flags, v))
+    }
+}
