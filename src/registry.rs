@@ -159,7 +159,7 @@ pub const ENTRIES: &[Entry] = &[
     e("gravity", Fix, Partial, "constants; v_ variables refused"),
     e("move", Fix, Partial, "linear wiggle rotate; variable refused"),
     e("wall/gran", Fix, Partial, "granular (2021 wall bugs reproduced) and classic; planes, zcylinder, wiggle, shear; contacts refused"),
-    e("pour", Fix, No, ""),
+    e("pour", Fix, Partial, "atoms (LAMMPS RanPark: same seed, same particles); block or z-cylinder region; diam one/range/poly, dens, vol, rate, vel, id, ignore; mol/rigid/shake refused"),
     e("deposit", Fix, No, ""),
     e("wall/gran/region", Fix, No, ""),
     e("nve/limit", Fix, No, ""),

@@ -196,6 +196,12 @@ fn dislocation_scene_matches_lammps() {
     run_cases(|n| n.starts_with("dislocation") || n.starts_with("perfect"));
 }
 
+/// fix pour (branch pour): insertion, settling, two runs.
+#[test]
+fn pour_matches_lammps() {
+    run_cases(|n| n.starts_with("pour"));
+}
+
 /// Every golden file is byte for byte what tools/make-golden recorded from `lmp` (its
 /// sha256 is in meta.json), so none has been edited by hand or lost from the repository.
 #[test]

@@ -5,7 +5,8 @@
 //! Public API used by the setup side (`engine::mod`):
 //! * [`Physics::new`]; [`Physics::command`] handles `pair_style` (granular, gran/hooke,
 //!   gran/hooke/history, gran/hertz/history, none), `pair_coeff`, `neighbor`,
-//!   `neigh_modify`, `fix` for the styles in [`fixes::STYLES`] and `unfix` of those fixes;
+//!   `neigh_modify`, `fix` for the styles in [`fixes::STYLES`] (and `fix pour` through
+//!   [`Physics::fix_pour`], which needs the regions) and `unfix` of those fixes;
 //!   it returns `Ok(false)` for other commands, other fix styles and unknown unfix IDs.
 //! * `run N`: call [`Physics::setup`] at the start unless `pre no` (and not the first run),
 //!   then [`Physics::step`] N times. `step` increments `world.ntimestep` itself. Pass
