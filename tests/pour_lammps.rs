@@ -53,6 +53,25 @@ fn pour_cylinders_two_types_two_runs() {
     same_as_lammps("in.pour_cyl", &[("steps", "2000")]);
 }
 
+/// No floor: poured atoms fall out through the fixed bottom face. The lost-atom check
+/// counts the inserted ones as LAMMPS does (atom->natoms grows with each insertion).
+#[test]
+fn lost_atoms_while_pouring() {
+    let (name, text) = repo_file("lammps_decks/physics/in.pour_3d");
+    let floor = text.lines().find(|l| l.starts_with("fix zlower")).unwrap();
+    let text = text.replace(floor, "").replace("lost ignore", "lost warn");
+    let files = vec![(name.clone(), text)];
+    let vars = [("steps", "8000")];
+    let lmp = run_lmp(&files, &name, &vars);
+    let rs = run_rs(&files, &name, &vars);
+    if let Err(report) = compare(&lmp, &rs, EXACT) {
+        panic!("lost atoms deck differs from lmp:\n{report}");
+    }
+    let warn = lines_with(&lmp.log, &["WARNING"]);
+    assert!(warn.iter().any(|l| l.contains("Lost atoms")), "{warn:?}");
+    assert_eq!(lines_with(&rs.log, &["WARNING"]), warn);
+}
+
 /// The comparison sees a one-off seed: the particles depend on it.
 #[test]
 fn another_seed_is_detected() {

@@ -641,7 +641,8 @@ impl Engine {
             Lost::Error => return Err(msg),
             Lost::Warn => {
                 if !self.lost_warned {
-                    env.out.message(&format!("WARNING: {msg}"));
+                    env.out
+                        .message(&format!("WARNING: {msg} (src/thermo.cpp:445)"));
                     self.lost_warned = true;
                 }
             }
