@@ -72,6 +72,24 @@ fn lost_atoms_while_pouring() {
     assert_eq!(lines_with(&rs.log, &["WARNING"]), warn);
 }
 
+/// Insertion regions reaching the periodic faces: the near-atom test counts images across
+/// x and y (whole width, and one side only), and new particles avoid their images.
+#[test]
+fn regions_at_periodic_faces() {
+    let (name, text) = repo_file("lammps_decks/physics/in.pour_3d");
+    for slab in ["-5 5 -5 5 9 10.5", "-5 3 -2 5 9 10.5"] {
+        let t = text.replace("-4 4 -4 4 9 10.5", slab);
+        assert_ne!(t, text);
+        let files = vec![(name.clone(), t)];
+        let vars = [("steps", "6000")];
+        let lmp = run_lmp(&files, &name, &vars);
+        let rs = run_rs(&files, &name, &vars);
+        if let Err(report) = compare(&lmp, &rs, EXACT) {
+            panic!("slab {slab} differs from lmp:\n{report}");
+        }
+    }
+}
+
 /// The comparison sees a one-off seed: the particles depend on it.
 #[test]
 fn another_seed_is_detected() {
