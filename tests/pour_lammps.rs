@@ -53,6 +53,43 @@ fn pour_cylinders_two_types_two_runs() {
     same_as_lammps("in.pour_cyl", &[("steps", "2000")]);
 }
 
+/// No floor: poured atoms fall out through the fixed bottom face. The lost-atom check
+/// counts the inserted ones as LAMMPS does (atom->natoms grows with each insertion).
+#[test]
+fn lost_atoms_while_pouring() {
+    let (name, text) = repo_file("lammps_decks/physics/in.pour_3d");
+    let floor = text.lines().find(|l| l.starts_with("fix zlower")).unwrap();
+    let text = text.replace(floor, "").replace("lost ignore", "lost warn");
+    let files = vec![(name.clone(), text)];
+    let vars = [("steps", "8000")];
+    let lmp = run_lmp(&files, &name, &vars);
+    let rs = run_rs(&files, &name, &vars);
+    if let Err(report) = compare(&lmp, &rs, EXACT) {
+        panic!("lost atoms deck differs from lmp:\n{report}");
+    }
+    let warn = lines_with(&lmp.log, &["WARNING"]);
+    assert!(warn.iter().any(|l| l.contains("Lost atoms")), "{warn:?}");
+    assert_eq!(lines_with(&rs.log, &["WARNING"]), warn);
+}
+
+/// Insertion regions reaching the periodic faces: the near-atom test counts images across
+/// x and y (whole width, and one side only), and new particles avoid their images.
+#[test]
+fn regions_at_periodic_faces() {
+    let (name, text) = repo_file("lammps_decks/physics/in.pour_3d");
+    for slab in ["-5 5 -5 5 9 10.5", "-5 3 -2 5 9 10.5"] {
+        let t = text.replace("-4 4 -4 4 9 10.5", slab);
+        assert_ne!(t, text);
+        let files = vec![(name.clone(), t)];
+        let vars = [("steps", "6000")];
+        let lmp = run_lmp(&files, &name, &vars);
+        let rs = run_rs(&files, &name, &vars);
+        if let Err(report) = compare(&lmp, &rs, EXACT) {
+            panic!("slab {slab} differs from lmp:\n{report}");
+        }
+    }
+}
+
 /// The comparison sees a one-off seed: the particles depend on it.
 #[test]
 fn another_seed_is_detected() {
