@@ -24,6 +24,7 @@ pub mod datafile;
 pub mod dump;
 pub mod group;
 pub mod lattice;
+pub mod liggghts_log;
 pub mod physics;
 pub mod region;
 pub mod run;
@@ -827,6 +828,9 @@ impl Executor for Engine {
 
     fn finish(&mut self, env: &mut Env) {
         self.flush_dumps();
+        if self.thermo.liggghts {
+            return; // LIGGGHTS 3.8 prints no total wall time
+        }
         let secs = self.started.elapsed().as_secs();
         env.out.message(&format!(
             "Total wall time: {}:{:02}:{:02}",

@@ -289,6 +289,9 @@ impl Engine {
         self.in_run = true;
         let result = (|| -> Result<(), Diagnostic> {
             if do_setup {
+                self.thermo.liggghts = super::physics::liggghts::is_liggghts_deck(&self.physics);
+            }
+            if do_setup {
                 // lmp->init(): Verlet::init warns first, Neighbor::init prints its list
                 // info, then Verlet::setup announces itself (screen only)
                 // every granular pair style adds an internal fix (NEIGH_HISTORY dummy)
@@ -304,7 +307,9 @@ impl Engine {
                 self.physics
                     .setup(&mut self.world, flags)
                     .map_err(|d| d.with_span(cmd.name.span))?;
-                self.print_neighbor_info(env).map_err(at)?;
+                if !self.thermo.liggghts {
+                    self.print_neighbor_info(env).map_err(at)?;
+                }
                 // Atom::setup_sort_bins: no bin size to sort with turns sorting off for
                 // good (later runs with a pair style do not sort either)
                 let cut = self.physics.neighbor_info(&self.world).cutneighmax;
@@ -325,15 +330,17 @@ impl Engine {
                 if cut.max(user) == 0.0 {
                     env.out.message("WARNING: Communication cutoff is 0.0. No ghost atoms will be generated. Atoms may get lost.");
                 }
-                env.out.screen_line("Setting up Verlet run ...");
-                env.out
-                    .screen_line(&format!("  Unit style    : {}", self.world.units.name));
-                env.out
-                    .screen_line(&format!("  Current step  : {}", self.world.ntimestep));
-                env.out.screen_line(&format!(
-                    "  Time step     : {}",
-                    fmt_shortest(self.world.dt)
-                ));
+                if !self.thermo.liggghts {
+                    env.out.screen_line("Setting up Verlet run ...");
+                    env.out
+                        .screen_line(&format!("  Unit style    : {}", self.world.units.name));
+                    env.out
+                        .screen_line(&format!("  Current step  : {}", self.world.ntimestep));
+                    env.out.screen_line(&format!(
+                        "  Time step     : {}",
+                        fmt_shortest(self.world.dt)
+                    ));
+                }
                 self.note_virial(flags);
                 self.first_run_done = true;
                 self.thermo.init_norm = None;
@@ -355,10 +362,17 @@ impl Engine {
             }
             if do_setup {
                 let mb = self.world.atoms.len() as f64 * BYTES_PER_ATOM / (1024.0 * 1024.0);
-                let m = c_format("%#.4g", &[FmtArg::Float(mb)]).map_err(at)?;
-                env.out.message(&format!(
-                    "Per MPI rank memory allocation (min/avg/max) = {m} | {m} | {m} Mbytes"
-                ));
+                if self.thermo.liggghts {
+                    let now = std::time::SystemTime::now();
+                    for l in super::liggghts_log::setup_lines(now, mb).map_err(at)? {
+                        env.out.message(&l);
+                    }
+                } else {
+                    let m = c_format("%#.4g", &[FmtArg::Float(mb)]).map_err(at)?;
+                    env.out.message(&format!(
+                        "Per MPI rank memory allocation (min/avg/max) = {m} | {m} | {m} Mbytes"
+                    ));
+                }
             }
             env.out.message(&self.thermo.header());
             self.thermo_line(env).map_err(at)?;
@@ -402,12 +416,22 @@ impl Engine {
             // Verlet::cleanup → update_time
             self.atime += (self.world.ntimestep - self.atimestep) as f64 * self.world.dt;
             self.atimestep = self.world.ntimestep;
-            let lt = c_format("%.6g", &[FmtArg::Float(loop_time)]).map_err(at)?;
-            env.out.message(&format!(
-                "Loop time of {lt} on 1 procs for {nsteps} steps with {} atoms",
-                self.world.atoms.len()
-            ));
-            env.out.message("");
+            if self.thermo.liggghts {
+                let now = std::time::SystemTime::now();
+                let natoms = self.world.atoms.len();
+                for l in
+                    super::liggghts_log::loop_lines(loop_time, nsteps, natoms, now).map_err(at)?
+                {
+                    env.out.message(&l);
+                }
+            } else {
+                let lt = c_format("%.6g", &[FmtArg::Float(loop_time)]).map_err(at)?;
+                env.out.message(&format!(
+                    "Loop time of {lt} on 1 procs for {nsteps} steps with {} atoms",
+                    self.world.atoms.len()
+                ));
+                env.out.message("");
+            }
             if post
                 && nsteps > 0
                 && self.world.dt != 0.0
@@ -558,6 +582,15 @@ impl Engine {
         } else {
             0.0
         };
+        if self.thermo.liggghts {
+            let nghost = (info.cutghost > 0.0 || nlocal == 0.0).then_some(info.nghost as f64);
+            let lines =
+                super::liggghts_log::summary_lines(nlocal, nghost, total, builds, dangerous)?;
+            for l in lines {
+                env.out.message(&l);
+            }
+            return Ok(());
+        }
         let g6 = |x: f64| c_format("%11.6g", &[FmtArg::Float(x)]);
         env.out.message("");
         let mut rows = vec![("Nlocal", nlocal)];

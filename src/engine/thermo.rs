@@ -52,6 +52,9 @@ pub struct Thermo {
     /// `run ... pre no` reuses them even if `thermo_modify` changed since.
     pub init_formats: Option<Vec<String>>,
     pub init_norm: Option<bool>,
+    /// LIGGGHTS layout (set at run setup for a LIGGGHTS deck): its header and default
+    /// float format (engine/liggghts_log.rs).
+    pub liggghts: bool,
 }
 
 /// (keyword, header, type). The thermo keywords lmp-rs evaluates.
@@ -170,6 +173,7 @@ impl Thermo {
             flush: false,
             init_formats: None,
             init_norm: None,
+            liggghts: false,
         }
     }
 
@@ -189,6 +193,9 @@ impl Thermo {
 
     /// The header line (each name followed by a space, as LAMMPS prints it).
     pub fn header(&self) -> String {
+        if self.liggghts {
+            return super::liggghts_log::thermo_header(self);
+        }
         let mut s = String::new();
         for f in &self.fields {
             s.push_str(&f.header);
@@ -215,11 +222,13 @@ impl Thermo {
         }
         let line_word = self.format_line.as_ref().and_then(|l| l.get(i)).cloned();
         match self.fields.get(i).map(|f| f.vtype).unwrap_or(VType::Float) {
-            VType::Float => self
-                .format_float
-                .clone()
-                .or(line_word)
-                .unwrap_or_else(|| "%12.8g".into()),
+            VType::Float => self.format_float.clone().or(line_word).unwrap_or_else(|| {
+                if self.liggghts {
+                    super::liggghts_log::FLOAT_FORMAT.into()
+                } else {
+                    "%12.8g".into()
+                }
+            }),
             VType::Int => self
                 .format_int
                 .clone()

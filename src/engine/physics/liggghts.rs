@@ -1380,6 +1380,17 @@ pub fn add_wall(
     Ok(true)
 }
 
+/// Whether the deck is a LIGGGHTS deck (LIGGGHTS's pair style, walls or material
+/// properties): its runs then print LIGGGHTS's log layout (engine/liggghts_log.rs).
+pub fn is_liggghts_deck(phys: &super::Physics) -> bool {
+    matches!(phys.pair, Some(super::PairStyle::Liggghts(_)))
+        || !phys.liggghts_props.list.is_empty()
+        || phys
+            .fixes
+            .iter()
+            .any(|f| matches!(f.kind, super::fixes::FixKind::LiggghtsWall(_)))
+}
+
 /// First line of the header of a deck emitted for LIGGGHTS (`lmp-rs emit --dialect
 /// liggghts`): the cli writes `DIR/in.liggghts` with it instead of the LAMMPS note.
 pub const EMIT_HEADER_NOTE: &str =
