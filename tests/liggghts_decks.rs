@@ -181,16 +181,79 @@ fn emit_liggghts_accepts_gran_and_refuses_lammps_granular() {
 }
 
 #[test]
-fn two_d_liggghts_refused() {
+fn two_d_liggghts_physics_needs_atom_style_granular() {
+    // with atom_style sphere lmp-rs would give LAMMPS's sphere masses, not LIGGGHTS's discs
     let deck = format!(
         "dimension 2\n{}pair_style gran model hertz tangential history\npair_coeff * *\nrun 0\n",
-        LIGGGHTS_DECK.replace("-0.05 0.05 units box", "-0.001 0.001 units box")
+        LIGGGHTS_DECK
+            .replace("-0.05 0.05 units box", "-0.001 0.001 units box")
+            .replace("atom_style granular", "atom_style sphere")
     );
     let ours = engine_util::run_ours(&deck, false);
-    let e = ours.error.expect("2-d LIGGGHTS deck must be refused");
+    let e = ours
+        .error
+        .expect("2-d LIGGGHTS physics with atom_style sphere must be refused");
     assert!(
-        e.message.contains("2-d LIGGGHTS decks are not supported"),
+        e.message
+            .contains("2-d LIGGGHTS decks need atom_style granular"),
         "{}",
         e.message
     );
+}
+
+/// `lmp-rs emit --dialect liggghts` of decks with rolling friction, cohesion, a cylinder
+/// wall and 2-d: liggghts run on the emitted deck writes the golden's dump byte for byte.
+#[test]
+fn emitted_rolling_cohesion_cylinder_decks_run_the_same_in_liggghts() {
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    for (case, dump) in [
+        ("liggghts_silo_xcyl", "dump.silo"),
+        ("liggghts_silo_epsd_nohist", "dump.silo"),
+        ("liggghts_pack2d_epsd_sjkr", "dump.pack2d"),
+    ] {
+        let meta: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(repo.join("golden").join(case).join("meta.json")).unwrap(),
+        )
+        .unwrap();
+        let words: Vec<String> = meta["command"]
+            .as_str()
+            .unwrap()
+            .split_whitespace()
+            .map(str::to_string)
+            .collect();
+        // liggghts -in DECK -var ... -log log.liggghts -screen none
+        let deck = repo.join(&words[2]);
+        let vars: Vec<&String> = words[3..]
+            .iter()
+            .take_while(|w| w.as_str() != "-log")
+            .collect();
+        let tmp = tempfile::tempdir().unwrap();
+        let emit = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+            .args(["emit", "--dialect", "liggghts", "-in"])
+            .arg(&deck)
+            .args(&vars)
+            .args(["-o", "out"])
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        assert!(
+            emit.status.success(),
+            "{case}: {}",
+            String::from_utf8_lossy(&emit.stderr)
+        );
+        let out = tmp.path().join("out");
+        let lig = std::process::Command::new("liggghts")
+            .args(["-in", "in.liggghts", "-log", "none", "-screen", "none"])
+            .current_dir(&out)
+            .output()
+            .expect("Debian's liggghts is required (apt-get install liggghts)");
+        assert!(
+            lig.status.success(),
+            "{case}: liggghts failed on the emitted deck"
+        );
+        let ours = std::fs::read(out.join(dump)).unwrap();
+        let gold = std::fs::read(repo.join("golden").join(case).join(dump)).unwrap();
+        assert!(!gold.is_empty());
+        assert!(ours == gold, "{case}: dump differs from the golden");
+    }
 }

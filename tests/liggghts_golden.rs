@@ -249,3 +249,8 @@ fn liggghts_log_layout_matches() {
         assert_eq!(ours, gold, "{}: log layout differs", c.name);
     }
 }
+
+#[test]
+fn liggghts_2d_bit_identical() {
+    run(|n| n.starts_with("liggghts_pack2d"));
+}

@@ -344,6 +344,7 @@ impl Engine {
                     }
                 }
                 self.atom_style = Some("sphere".into());
+                self.world.liggghts_atoms = w.text == "granular";
                 Ok(())
             }
             s if known.contains(&s) => Err(err_at(

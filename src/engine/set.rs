@@ -266,7 +266,10 @@ impl Engine {
                                 }
                                 let r = atoms.radius[j];
                                 atoms.rmass[j] = if r > 0.0 {
-                                    if kw == "density/disc" {
+                                    // LIGGGHTS: every 2-d density is a disc's
+                                    let lig2d =
+                                        self.world.liggghts_atoms && self.world.dimension == 2;
+                                    if kw == "density/disc" || lig2d {
                                         std::f64::consts::PI * r * r * d
                                     } else {
                                         4.0 * std::f64::consts::PI / 3.0 * r * r * r * d

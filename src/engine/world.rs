@@ -33,6 +33,9 @@ pub struct World {
     pub ntypes: usize,
     /// `comm_modify cutoff` (LAMMPS cutghostuser; 0 = none).
     pub comm_cutoff: f64,
+    /// `atom_style granular` (LIGGGHTS): in 2-d, `set density` gives disc masses and
+    /// `fix nve/sphere` disc inertia, as LIGGGHTS does.
+    pub liggghts_atoms: bool,
 }
 
 impl World {
@@ -40,6 +43,7 @@ impl World {
         let units = Units::lj();
         World {
             units,
+            liggghts_atoms: false,
             dimension: 3,
             domain: None,
             atoms: Atoms::default(),

@@ -197,7 +197,9 @@ impl Fix {
         };
         let kind = match style.text.as_str() {
             "nve/sphere" => {
-                let mut inertia = 0.4;
+                // LIGGGHTS integrates 2-d granular atoms as discs by itself
+                let lig2d = world.liggghts_atoms && world.dimension == 2;
+                let mut inertia = if lig2d { 0.5 } else { 0.4 };
                 let mut k = 0;
                 while k < rest.len() {
                     let w = &rest[k];

@@ -489,6 +489,7 @@ impl PairGran {
             &self.settings,
             "pair gran",
         )?;
+        self.mat.dim2 = world.dimension == 2;
         Ok(())
     }
 
@@ -1263,6 +1264,7 @@ impl LiggghtsWall {
             &self.settings,
             "fix wall/gran",
         )?;
+        self.mat.dim2 = world.dimension == 2;
         self.dt = world.dt;
         if self.history_tags != world.atoms.tag {
             let mut by_tag = std::collections::HashMap::new();
@@ -1431,15 +1433,16 @@ pub fn check_emit_liggghts(phys: &super::Physics) -> Result<(), Diagnostic> {
     Ok(())
 }
 
-/// 2-d LIGGGHTS runs differ from LAMMPS's outside the contact law (LIGGGHTS gives discs
-/// the mass π r² ρ and `fix nve/sphere` the inertia 0.5 m r² by itself), which this
-/// engine's LAMMPS-side `set` and integrator do not do: refuse instead of differing.
+/// 2-d LIGGGHTS runs differ from LAMMPS's outside the contact law: LIGGGHTS gives discs
+/// the mass π r² ρ and `fix nve/sphere` the inertia 0.5 m r² by itself. lmp-rs does the
+/// same for `atom_style granular` (World::liggghts_atoms); a 2-d deck that uses LIGGGHTS's
+/// physics with `atom_style sphere` would get LAMMPS's sphere masses, so it is refused.
 fn refuse_2d(world: &super::World) -> Result<(), Diagnostic> {
-    if world.dimension == 2 {
+    if world.dimension == 2 && !world.liggghts_atoms {
         return Err(Diagnostic::error(
-            "2-d LIGGGHTS decks are not supported by lmp-rs yet",
+            "2-d LIGGGHTS decks need atom_style granular in lmp-rs",
         )
-        .with_help("LIGGGHTS uses disc masses (pi r^2 rho) and disc inertia in 2-d; run the deck in 3-d"));
+        .with_help("LIGGGHTS uses disc masses (pi r^2 rho) and disc inertia in 2-d; lmp-rs does so for atom_style granular"));
     }
     Ok(())
 }
