@@ -26,6 +26,7 @@ pub mod dump;
 pub mod fixvars;
 pub mod group;
 pub mod lattice;
+pub mod liggghts_log;
 pub mod physics;
 pub mod region;
 pub mod run;
@@ -320,6 +321,7 @@ impl Engine {
                     }
                 }
                 self.atom_style = Some("sphere".into());
+                self.world.liggghts_atoms = w.text == "granular";
                 Ok(())
             }
             s if known.contains(&s) => Err(err_at(
@@ -809,6 +811,9 @@ impl Executor for Engine {
 
     fn finish(&mut self, env: &mut Env) {
         self.flush_dumps();
+        if self.thermo.liggghts {
+            return; // LIGGGHTS 3.8 prints no total wall time
+        }
         let secs = self.started.elapsed().as_secs();
         env.out.message(&format!(
             "Total wall time: {}:{:02}:{:02}",

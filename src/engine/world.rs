@@ -39,6 +39,9 @@ pub struct World {
     /// Bounds an `m` face never shrinks inside (LAMMPS minxlo, minxhi, ...).
     pub box_min_lo: [f64; 3],
     pub box_min_hi: [f64; 3],
+    /// `atom_style granular` (LIGGGHTS): in 2-d, `set density` gives disc masses and
+    /// `fix nve/sphere` disc inertia, as LIGGGHTS does.
+    pub liggghts_atoms: bool,
 }
 
 impl World {
@@ -46,6 +49,7 @@ impl World {
         let units = Units::lj();
         World {
             units,
+            liggghts_atoms: false,
             dimension: 3,
             domain: None,
             atoms: Atoms::default(),
