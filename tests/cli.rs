@@ -248,7 +248,10 @@ fn sigint_finishes_the_step_keeps_the_log_and_saves_the_atoms() {
     let saved: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()
         .flatten()
-        .filter(|e| e.file_name().to_string_lossy().starts_with("interrupted."))
+        .filter(|e| {
+            let n = e.file_name().to_string_lossy().into_owned();
+            n.starts_with("interrupted.") && n.ends_with(".data")
+        })
         .collect();
     assert_eq!(saved.len(), 1, "one data file expected");
     let data = lmp_rs::data::parse(&std::fs::read_to_string(saved[0].path()).unwrap()).unwrap();

@@ -26,6 +26,8 @@ pub mod group;
 pub mod lattice;
 pub mod physics;
 pub mod region;
+pub mod restart;
+pub mod robust;
 pub mod run;
 pub mod set;
 pub mod support;
@@ -93,6 +95,10 @@ pub struct Engine {
     pub(crate) compute_serial: u64,
     /// The neighbour requests of the last "Neighbor list info" block.
     pub(crate) neigh_printed: run::NeighSignature,
+    /// `restart N file [file2]` (restart.rs).
+    pub(crate) restart_schedule: Option<restart::Schedule>,
+    /// Critical-timestep and NaN guards (robust.rs).
+    pub(crate) guards: robust::Guards,
 }
 
 impl Engine {
@@ -131,6 +137,8 @@ impl Engine {
             pair_instance: 0,
             compute_serial: 0,
             neigh_printed: run::NeighSignature::default(),
+            restart_schedule: None,
+            guards: robust::Guards::default(),
         };
         e.add_thermo_computes();
         e
@@ -805,6 +813,9 @@ impl Executor for Engine {
             "write_dump" => self.cmd_write_dump(cmd, env)?,
             "read_data" => self.cmd_read_data(cmd, env)?,
             "write_data" => self.cmd_write_data(cmd, env)?,
+            "write_restart" => self.cmd_write_restart(cmd, env)?,
+            "read_restart" => self.cmd_read_restart(cmd, env)?,
+            "restart" => self.cmd_restart(cmd)?,
             "run" => self.cmd_run(cmd, env)?,
             _ => {
                 let handled = self.physics.command(cmd, &mut self.world)?;

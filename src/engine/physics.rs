@@ -34,6 +34,8 @@ mod libm;
 pub mod liggghts;
 pub mod liggghts_props;
 pub mod neighbor;
+pub mod restart;
+pub mod stability;
 pub mod wall;
 
 use std::collections::HashMap;
@@ -180,6 +182,8 @@ pub struct Physics {
     run: RunState,
     /// LIGGGHTS `fix property/global` material tables.
     pub liggghts_props: liggghts_props::Props,
+    /// A restart read and not yet used by a run setup (restart.rs).
+    resume: Option<Box<restart::Pending>>,
 }
 
 /// Contact history saved before a rebuild: for each owner tag, (partner tag, values).
@@ -708,6 +712,16 @@ impl Physics {
         rs.ncalls = 0;
         rs.ndanger = 0;
         rs.hot_model = hot_model;
+        // read_restart: continue exactly, or restore contact history by tags (restart.rs)
+        let partners = match self.resume_setup(world, &domain, flags)? {
+            restart::Resumed::Exact => {
+                self.run.ready = true;
+                return Ok(());
+            }
+            restart::Resumed::History(p) => p,
+            restart::Resumed::None => partners,
+        };
+        let rs = &mut self.run;
 
         pbc(&mut world.atoms, &domain);
         rs.bins = Some(

@@ -275,6 +275,7 @@ impl Engine {
                 self.check_local_computes()
                     .map_err(|e| err_at(&cmd.name, e))?;
                 let flags = self.setup_flags();
+                self.physics.apply_restart_fixes();
                 self.physics
                     .setup(&mut self.world, flags)
                     .map_err(|d| d.with_span(cmd.name.span))?;
@@ -301,9 +302,13 @@ impl Engine {
                 self.check_local_computes()
                     .map_err(|e| err_at(&cmd.name, e))?;
                 let flags = self.setup_flags();
+                for note in self.physics.apply_restart_fixes() {
+                    env.out.message(&note);
+                }
                 self.physics
                     .setup(&mut self.world, flags)
                     .map_err(|d| d.with_span(cmd.name.span))?;
+                self.stability_setup(env);
                 self.print_neighbor_info(env).map_err(at)?;
                 // Atom::setup_sort_bins: no bin size to sort with turns sorting off for
                 // good (later runs with a pair style do not sort either)
@@ -382,6 +387,8 @@ impl Engine {
                     ));
                 }
                 self.note_virial(flags);
+                self.fault_check(next == next_thermo).map_err(at)?;
+                self.restart_due(next).map_err(at)?;
                 for di in 0..self.dumps.len() {
                     let d = &self.dumps[di];
                     // a step already dumped (e.g. before a reset_timestep) is not repeated
@@ -603,20 +610,29 @@ impl Engine {
     fn interrupted(&mut self, sig: i32, env: &mut Env, at: &crate::command::Word) -> Diagnostic {
         let step = self.world.ntimestep;
         self.flush_dumps();
+        let restart = format!("interrupted.{step}.restart");
+        let resumable = match self.write_restart_file(&restart) {
+            Ok(()) => {
+                format!("; state saved to {restart} (read_restart continues the run exactly)")
+            }
+            Err(e) => format!("; could not write {restart}: {e}"),
+        };
+        env.out
+            .message(&format!("Restart file written on signal {sig}: {restart}"));
         let name = format!("interrupted.{step}.data");
         let saved = match &self.world.domain {
             Some(d) => crate::data::write_atomic(
                 &name,
                 &crate::data::write(&super::datafile::snapshot(&self.world, d)),
             )
-            .map(|_| format!("; atoms saved to {name} (read_data restores positions and velocities, not contact history)"))
+            .map(|_| format!("; atoms also saved to {name} (read_data restores positions and velocities, not contact history)"))
             .unwrap_or_else(|e| format!("; could not write {name}: {e}")),
             None => String::new(),
         };
         env.out.flush();
         err_at(
             at,
-            format!("Run interrupted by signal {sig} after step {step}{saved}"),
+            format!("Run interrupted by signal {sig} after step {step}{resumable}{saved}"),
         )
     }
 
@@ -627,9 +643,21 @@ impl Engine {
         // books into atom->natoms itself; only fewer atoms are lost ones
         if n >= self.natoms_ref {
             self.natoms_ref = n;
+            self.note_tags();
             return Ok(());
         }
-        let msg = format!("Lost atoms: original {} current {n}", self.natoms_ref);
+        let ids = self.lost_ids();
+        let mut msg = format!("Lost atoms: original {} current {n}", self.natoms_ref);
+        // warn keeps LAMMPS's exact text (logs are compared with lmp's)
+        if !ids.is_empty() && self.thermo.lost == Lost::Error {
+            let list: Vec<String> = ids.iter().take(10).map(|t| t.to_string()).collect();
+            let more = if ids.len() > 10 { " ..." } else { "" };
+            msg.push_str(&format!(
+                " (atom ID {}{more} left through a non-periodic boundary by step {})",
+                list.join(" "),
+                self.world.ntimestep
+            ));
+        }
         match self.thermo.lost {
             Lost::Ignore => {}
             Lost::Error => return Err(msg),

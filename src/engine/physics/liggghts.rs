@@ -912,6 +912,17 @@ impl LiggghtsWall {
         Ok(())
     }
 
+    /// (per-atom history, its tags) for a restart file (restart.rs).
+    pub(crate) fn restart_state(&self) -> (&[f64], &[i64]) {
+        (&self.history, &self.history_tags)
+    }
+
+    /// Restore [`LiggghtsWall::restart_state`]; `init` remaps the history by tags.
+    pub(crate) fn set_restart_state(&mut self, h: &[f64], tags: &[i64]) {
+        self.history = h.to_vec();
+        self.history_tags = tags.to_vec();
+    }
+
     /// Atoms were re-ordered (new k = old `perm[k]`).
     pub fn permute(&mut self, perm: &[usize]) {
         let old = std::mem::take(&mut self.history);

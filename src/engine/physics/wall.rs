@@ -623,6 +623,20 @@ impl WallGran {
         }
     }
 
+    /// (time origin, per-atom history, its tags) for a restart file (restart.rs).
+    pub(crate) fn restart_state(&self) -> (i64, &[f64], &[i64]) {
+        (self.time_origin, &self.history, &self.history_tags)
+    }
+
+    /// Restore [`WallGran::restart_state`]; `init` remaps the history by tags.
+    pub(crate) fn set_restart_state(&mut self, origin: Option<i64>, h: &[f64], tags: &[i64]) {
+        if let Some(t) = origin {
+            self.time_origin = t;
+        }
+        self.history = h.to_vec();
+        self.history_tags = tags.to_vec();
+    }
+
     pub fn permute(&mut self, perm: &[usize]) {
         let n = self.size_history;
         let old = std::mem::take(&mut self.history);
