@@ -209,6 +209,22 @@ pub fn parse(text: &str) -> Result<DataFile, String> {
                 if a.type_ == 0 || a.type_ > d.ntypes {
                     return Err(format!("line {n}: invalid atom type {}", a.type_));
                 }
+                // read_data's own checks (atom_vec_sphere.cpp), and no Inf/NaN coordinates
+                if !(a.diameter >= 0.0 && a.diameter.is_finite()) {
+                    return Err(format!(
+                        "line {n}: Invalid diameter {} in Atoms section",
+                        w[2]
+                    ));
+                }
+                if !(a.density > 0.0 && a.density.is_finite()) {
+                    return Err(format!(
+                        "line {n}: Invalid density {} in Atoms section",
+                        w[3]
+                    ));
+                }
+                if a.x.iter().any(|c| !c.is_finite()) {
+                    return Err(format!("line {n}: atom coordinates must be finite numbers"));
+                }
                 if by_id.insert(a.id, d.atoms.len()).is_some() {
                     return Err(format!("line {n}: duplicate atom ID {}", a.id));
                 }
@@ -289,5 +305,14 @@ Velocities
         assert!(parse("t\n\n2 atoms\n1 atom types\n\nAtoms\n\n1 1 1 1 0 0 0\n").is_err());
         assert!(parse("t\n\n1 atoms\n1 atom types\n\nBonds\n\n1 1 1 1\n").is_err());
         assert!(parse("t\n\n1 atoms\n1 atom types\n\nAtoms\n\n1 1 x 1 0 0 0\n").is_err());
+        let atoms = |l: &str| parse(&format!("t\n\n1 atoms\n1 atom types\n\nAtoms\n\n{l}\n"));
+        assert!(atoms("1 1 -1 1 0 0 0")
+            .unwrap_err()
+            .contains("Invalid diameter -1"));
+        assert!(atoms("1 1 1 0 0 0 0")
+            .unwrap_err()
+            .contains("Invalid density 0"));
+        assert!(atoms("1 1 1 1 1e999 0 0").is_err());
+        assert!(atoms("1 1 0 1 0 0 0").is_ok());
     }
 }

@@ -151,3 +151,143 @@ proptest! {
         let _ = util::run_ours_all(&format!("{prefix}{d}"), dry);
     }
 }
+
+// ---- engine faults, critical timestep, invalid physical input ----
+
+const PAIR3: &str = "units si
+dimension 2
+atom_style sphere
+boundary p p p
+comm_modify vel yes
+region box block 0 0.1 0 0.1 -0.001 0.001 units box
+create_box 1 box
+create_atoms 1 single 0.05 0.05 0 units box
+create_atoms 1 single 0.0595 0.05 0 units box
+create_atoms 1 single 0.069 0.05 0 units box
+set type 1 diameter 0.01 density 2500
+pair_style gran/hooke 1e3 NULL 0 NULL 0 0
+pair_coeff * *
+fix 1 all nve/sphere
+fix 2 all enforce2d
+";
+
+/// m* = m/2 with m = 2500·(4/3)π·0.005³; Hooke bound 2·sqrt(m*/kn), kn = 1e3.
+fn hooke_bound() -> f64 {
+    let m = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.005f64.powi(3);
+    2.0 * (0.5 * m / 1e3).sqrt()
+}
+
+#[test]
+fn critical_timestep_api_matches_the_closed_form() {
+    use lmp_rs::engine::physics::stability::{critical_timestep, ContactLaw};
+    let m = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.005f64.powi(3);
+    let dt = critical_timestep(ContactLaw::Hooke { kn: 1e3 }, 0.5 * m, 0.0);
+    assert!((dt - hooke_bound()).abs() <= 1e-15 * dt, "{dt}");
+}
+
+#[test]
+fn timestep_above_the_safe_fraction_warns_once() {
+    let bound = hooke_bound();
+    let warn = "WARNING: Timestep";
+    // 0.05 of the bound: below the 0.1 safe fraction, no warning
+    let ours = util::run_ours(&format!("{PAIR3}timestep {}\nrun 1\n", 0.05 * bound), false);
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    assert!(!ours.screen.contains(warn), "{}", ours.screen);
+    // 0.5 of the bound: warned once, with the estimate and the law
+    let ours = util::run_ours(
+        &format!("{PAIR3}timestep {}\nrun 1\nrun 1\n", 0.5 * bound),
+        false,
+    );
+    assert!(ours.error.is_none(), "{:?}", ours.error);
+    assert_eq!(ours.screen.matches(warn).count(), 1, "{}", ours.screen);
+    let line = ours.screen.lines().find(|l| l.contains(warn)).unwrap();
+    assert!(
+        line.contains("is 0.5x the estimated critical timestep"),
+        "{line}"
+    );
+    assert!(line.contains("hooke, types 1-1"), "{line}");
+}
+
+fn bin() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+}
+
+#[test]
+fn non_finite_state_stops_the_run_naming_step_atom_and_cause() {
+    let dir = util::tempdir();
+    // two atoms at the same place: the contact normal is 0/0 from the first force pass
+    let deck = format!(
+        "{PAIR3}create_atoms 1 single 0.05 0.05 0 units box\nset atom 4 diameter 0.01 density 2500\ntimestep 1e-5\nthermo 10\n\
+         dump d all custom 5 dump.out id x y vx\nrun 2000\n"
+    );
+    std::fs::write(dir.path().join("in.nan"), deck).unwrap();
+    let out = bin()
+        .args(["-in", "in.nan", "-log", "log.nan"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("Non-finite"), "{err}");
+    assert!(err.contains("of atom "), "{err}");
+    assert!(
+        err.contains("Non-finite force of atom 1 at step 0 "),
+        "{err}"
+    );
+    assert!(err.contains("overlapping"), "{err}");
+    assert!(err.contains("in.nan:21:1"), "{err}");
+    // the log has the error; no snapshot of NaN was dumped
+    let log = std::fs::read_to_string(dir.path().join("log.nan")).unwrap();
+    assert!(log.contains("ERROR: Non-finite force"), "{log}");
+    let dump = std::fs::read_to_string(dir.path().join("dump.out")).unwrap_or_default();
+    assert!(!dump.contains("nan"), "{dump}");
+}
+
+#[test]
+fn lost_atoms_name_their_ids_and_the_timestep_cause() {
+    let deck = format!(
+        "{}timestep {}\nthermo 100\nthermo_modify lost error\nvelocity all set 0 0 0\nset atom 3 vy 400\nrun 300\n",
+        PAIR3.replace("boundary p p p", "boundary p f p"),
+        2.0 * hooke_bound()
+    );
+    let ours = util::run_ours(&deck, false);
+    let e = ours.error.expect("lost atoms must stop the run");
+    let m = &e.message;
+    assert!(m.starts_with("Lost atoms: original 3 current "), "{m}");
+    assert!(
+        m.contains(" left the box by step 100; likely cause: the timestep "),
+        "{m}"
+    );
+    assert!(m.contains(" is 2x the estimated critical timestep "), "{m}");
+}
+
+#[test]
+fn invalid_physical_input_is_an_error_at_the_word() {
+    let base = PAIR3.replace(
+        "pair_style gran/hooke 1e3 NULL 0 NULL 0 0\npair_coeff * *\n",
+        "pair_style granular\n",
+    );
+    let cases = [
+        ("pair_coeff * * hertz/material 1e7 0.5 0.7 tangential linear_nohistory 1 0.3", "0.7", "Poisson's ratio 0.7 must lie in (-1, 0.5]"),
+        ("pair_coeff * * hertz/material 1e7 0.5 -1 tangential linear_nohistory 1 0.3", "-1", "Poisson's ratio -1"),
+        ("pair_coeff * * hertz/material -1e7 0.5 0.3 tangential linear_nohistory 1 0.3", "-1e7", "Young's modulus E -1e7 must be > 0"),
+        ("pair_coeff * * hertz/material 1e7 1.5 0.3 damping tsuji tangential linear_nohistory 1 0.3", "1.5", "restitution coefficient (damping tsuji) 1.5 must lie in [0, 1]"),
+        ("pair_coeff * * hooke 1e3 0.5 tangential linear_history NULL 1 -0.3", "-0.3", "friction coefficient -0.3 must be >= 0"),
+        ("fix w all wall/gran granular hertz/material 1e7 0.5 0.6 tangential mindlin NULL 1 0.3 yplane 0 NULL", "0.6", "Poisson's ratio 0.6"),
+        ("set atom 1 density 0", "0", "Invalid density"),
+        ("set atom 1 mass -1", "-1", "Invalid mass"),
+        ("set atom 1 diameter -0.01", "-0.01", "Invalid diameter"),
+        ("set atom 1 vx 1e999", "1e999", "out of range"),
+    ];
+    for (line, word, want) in cases {
+        let deck = format!("{base}{line}\n");
+        let ours = util::run_ours(&deck, false);
+        let e = ours.error.unwrap_or_else(|| panic!("{line}: accepted"));
+        assert!(e.message.contains(want), "{line}: {}", e.message);
+        let sp = e.span.expect("span");
+        let lineno = deck.lines().count() as u32;
+        assert_eq!(sp.line, lineno, "{line}");
+        let col = line.find(&format!(" {word}")).unwrap() as u32 + 2;
+        assert_eq!(sp.col, col, "{line}: {}", e.message);
+    }
+}

@@ -32,14 +32,20 @@ pub fn parse_f64(word: &Word) -> Result<f64, Diagnostic> {
     } else {
         None
     };
-    value.ok_or_else(|| {
-        err_at(
+    match value {
+        // an overflowing literal (1e999) would seed Inf/NaN into the run
+        Some(v) if !v.is_finite() => Err(err_at(
+            word,
+            format!("Floating point parameter '{s}' is out of range"),
+        )),
+        Some(v) => Ok(v),
+        None => Err(err_at(
             word,
             format!(
                 "Expected floating point parameter instead of '{s}' in input script or data file"
             ),
-        )
-    })
+        )),
+    }
 }
 
 /// LAMMPS `utils::inumeric` / `bnumeric`: digits and signs only.

@@ -36,6 +36,7 @@ pub mod liggghts_props;
 pub mod neighbor;
 pub mod restart;
 pub mod stability;
+pub mod validate;
 pub mod wall;
 
 use std::collections::HashMap;
@@ -200,7 +201,12 @@ impl Physics {
     pub fn command(&mut self, cmd: &Command, world: &mut World) -> Result<bool, Diagnostic> {
         match cmd.name.text.as_str() {
             "pair_style" => self.pair_style(cmd, world).map(|_| true),
-            "pair_coeff" => self.pair_coeff(cmd, world).map(|_| true),
+            "pair_coeff" => {
+                if matches!(self.pair, Some(PairStyle::Granular(_))) {
+                    validate::granular_models(cmd.args.get(2..).unwrap_or(&[]), "pair_coeff")?;
+                }
+                self.pair_coeff(cmd, world).map(|_| true)
+            }
             "neighbor" => self.neighbor(cmd).map(|_| true),
             "neigh_modify" => self.neigh_modify(cmd, world).map(|_| true),
             "fix" => {
@@ -215,6 +221,11 @@ impl Physics {
                 }
                 if !fixes::STYLES.contains(&style.text.as_str()) {
                     return Ok(false);
+                }
+                if style.text == "wall/gran"
+                    && cmd.args.get(3).is_some_and(|w| w.text == "granular")
+                {
+                    validate::granular_models(&cmd.args[4..], "fix wall/gran")?;
                 }
                 let fix = Fix::parse(cmd, world)?;
                 if fix.style == "freeze"

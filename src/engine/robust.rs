@@ -76,17 +76,9 @@ impl Engine {
             .count();
         let step = self.world.ntimestep;
         let dt = self.world.dt;
-        let cause = match &self.guards.estimate {
-            Some(e) if dt > SAFE_FRACTION * e.dt_crit => format!(
-                "likely cause: the timestep {} is {}x the estimated critical timestep {} ({}); \
-                 use at most {}",
-                fmt_shortest(dt),
-                ratio(dt / e.dt_crit),
-                g4(e.dt_crit),
-                e.describe(),
-                g4(SAFE_FRACTION * e.dt_crit)
-            ),
-            Some(e) => format!(
+        let cause = match (&self.guards.estimate, self.unsafe_timestep()) {
+            (_, Some(c)) => format!("likely cause: {c}"),
+            (Some(e), None) => format!(
                 "the timestep {} is only {}x the estimated critical timestep {}, so the likely \
                  cause is the setup: overlapping or zero-size particles, extreme coefficients \
                  or velocities",
@@ -94,9 +86,11 @@ impl Engine {
                 ratio(dt / e.dt_crit),
                 g4(e.dt_crit)
             ),
-            None => "likely cause: an unstable setup (no contact model to estimate a critical \
+            (None, None) => {
+                "likely cause: an unstable setup (no contact model to estimate a critical \
                      timestep from): check the timestep, masses and applied forces"
-                .to_string(),
+                    .to_string()
+            }
         };
         Err(format!(
             "Non-finite {what} of atom {} at step {step} ({}, {}, {}); {nbad} atom(s) affected; {cause}",
@@ -105,6 +99,23 @@ impl Engine {
             fmt_shortest(val[1]),
             fmt_shortest(val[2]),
         ))
+    }
+
+    /// "the timestep ... is Nx the estimated critical timestep ..." when dt is above the
+    /// safe fraction of the last setup's estimate.
+    pub(crate) fn unsafe_timestep(&self) -> Option<String> {
+        let e = self.guards.estimate.as_ref()?;
+        let dt = self.world.dt;
+        (dt > SAFE_FRACTION * e.dt_crit).then(|| {
+            format!(
+                "the timestep {} is {}x the estimated critical timestep {} ({}); use at most {}",
+                fmt_shortest(dt),
+                ratio(dt / e.dt_crit),
+                g4(e.dt_crit),
+                e.describe(),
+                g4(SAFE_FRACTION * e.dt_crit)
+            )
+        })
     }
 
     /// The IDs lost since the last check (sorted), and remember the current ones.

@@ -309,6 +309,7 @@ impl Engine {
                     .setup(&mut self.world, flags)
                     .map_err(|d| d.with_span(cmd.name.span))?;
                 self.stability_setup(env);
+                self.fault_check(true).map_err(at)?;
                 self.print_neighbor_info(env).map_err(at)?;
                 // Atom::setup_sort_bins: no bin size to sort with turns sorting off for
                 // good (later runs with a pair style do not sort either)
@@ -387,7 +388,8 @@ impl Engine {
                     ));
                 }
                 self.note_virial(flags);
-                self.fault_check(next == next_thermo).map_err(at)?;
+                let output = next == next_thermo || self.dumps.iter().any(|d| next % d.every == 0);
+                self.fault_check(output).map_err(at)?;
                 self.restart_due(next).map_err(at)?;
                 for di in 0..self.dumps.len() {
                     let d = &self.dumps[di];
@@ -653,9 +655,12 @@ impl Engine {
             let list: Vec<String> = ids.iter().take(10).map(|t| t.to_string()).collect();
             let more = if ids.len() > 10 { " ..." } else { "" };
             msg.push_str(&format!(
-                " (atom ID {}{more} left through a non-periodic boundary by step {})",
+                " (atom ID {}{more} left the box by step {}{})",
                 list.join(" "),
-                self.world.ntimestep
+                self.world.ntimestep,
+                self.unsafe_timestep()
+                    .map(|c| format!("; likely cause: {c}"))
+                    .unwrap_or_default()
             ));
         }
         match self.thermo.lost {

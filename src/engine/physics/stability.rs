@@ -114,7 +114,11 @@ impl Physics {
             rmin[t] = rmin[t].min(a.radius[i]);
             mmin[t] = mmin[t].min(a.rmass[i]);
             let v = a.v[i];
-            vmax = vmax.max((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt());
+            let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            // a non-finite speed is the NaN check's business, not an impact speed
+            if speed.is_finite() {
+                vmax = vmax.max(speed);
+            }
         }
         let mut v_impact = 2.0 * vmax;
         if let Some(d) = &world.domain {
