@@ -29,6 +29,8 @@ pub mod lattice;
 pub mod liggghts_log;
 pub mod physics;
 pub mod region;
+pub mod restart;
+pub mod robust;
 pub mod run;
 pub mod set;
 pub mod support;
@@ -96,6 +98,10 @@ pub struct Engine {
     pub(crate) compute_serial: u64,
     /// The neighbour requests of the last "Neighbor list info" block.
     pub(crate) neigh_printed: run::NeighSignature,
+    /// `restart N file [file2]` (restart.rs).
+    pub(crate) restart_schedule: Option<restart::Schedule>,
+    /// Critical-timestep and NaN guards (robust.rs).
+    pub(crate) guards: robust::Guards,
 }
 
 impl Engine {
@@ -134,6 +140,8 @@ impl Engine {
             pair_instance: 0,
             compute_serial: 0,
             neigh_printed: run::NeighSignature::default(),
+            restart_schedule: None,
+            guards: robust::Guards::default(),
         };
         e.add_thermo_computes();
         e
@@ -785,6 +793,9 @@ impl Executor for Engine {
             "write_dump" => self.cmd_write_dump(cmd, env)?,
             "read_data" => self.cmd_read_data(cmd, env)?,
             "write_data" => self.cmd_write_data(cmd, env)?,
+            "write_restart" => self.cmd_write_restart(cmd, env)?,
+            "read_restart" => self.cmd_read_restart(cmd, env)?,
+            "restart" => self.cmd_restart(cmd)?,
             "run" => self.cmd_run(cmd, env)?,
             "fix" if cmd.args.get(2).is_some_and(|w| w.text == "pour") => {
                 let msg = self.physics.fix_pour(cmd, &self.world, &self.regions)?;

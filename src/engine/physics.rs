@@ -36,6 +36,9 @@ pub mod liggghts;
 pub mod liggghts_props;
 pub mod neighbor;
 pub mod pour;
+pub mod restart;
+pub mod stability;
+pub mod validate;
 pub mod wall;
 
 use std::collections::HashMap;
@@ -186,6 +189,8 @@ pub struct Physics {
     pub liggghts_props: liggghts_props::Props,
     /// Atoms and warnings from fix pour since the last [`Physics::take_inserted`].
     inserted: pour::Inserted,
+    /// A restart read and not yet used by a run setup (restart.rs).
+    resume: Option<Box<restart::Pending>>,
 }
 
 /// Contact history saved before a rebuild: for each owner tag, (partner tag, values).
@@ -202,7 +207,12 @@ impl Physics {
     pub fn command(&mut self, cmd: &Command, world: &mut World) -> Result<bool, Diagnostic> {
         match cmd.name.text.as_str() {
             "pair_style" => self.pair_style(cmd, world).map(|_| true),
-            "pair_coeff" => self.pair_coeff(cmd, world).map(|_| true),
+            "pair_coeff" => {
+                if matches!(self.pair, Some(PairStyle::Granular(_))) {
+                    validate::granular_models(cmd.args.get(2..).unwrap_or(&[]), "pair_coeff")?;
+                }
+                self.pair_coeff(cmd, world).map(|_| true)
+            }
             "neighbor" => self.neighbor(cmd).map(|_| true),
             "neigh_modify" => self.neigh_modify(cmd, world).map(|_| true),
             "fix" => {
@@ -217,6 +227,11 @@ impl Physics {
                 }
                 if !fixes::STYLES.contains(&style.text.as_str()) {
                     return Ok(false);
+                }
+                if style.text == "wall/gran"
+                    && cmd.args.get(3).is_some_and(|w| w.text == "granular")
+                {
+                    validate::granular_models(&cmd.args[4..], "fix wall/gran")?;
                 }
                 let fix = Fix::parse(cmd, world)?;
                 self.install(fix, style)?;
@@ -781,6 +796,16 @@ impl Physics {
         rs.ncalls = 0;
         rs.ndanger = 0;
         rs.hot_model = hot_model;
+        // read_restart: continue exactly, or restore contact history by tags (restart.rs)
+        let partners = match self.resume_setup(world, &domain, flags)? {
+            restart::Resumed::Exact => {
+                self.run.ready = true;
+                return Ok(());
+            }
+            restart::Resumed::History(p) => p,
+            restart::Resumed::None => partners,
+        };
+        let rs = &mut self.run;
 
         pbc(&mut world.atoms, &domain);
         // Neighbor::init reports bins of the box before Verlet::setup shrink-wraps it
