@@ -1,88 +1,12 @@
-//! Closed-form checks of the contact laws (no LAMMPS needed): Hertz contact time and
-//! maximum overlap, the 2021 Tsuji restitution, energy conservation without damping.
+//! Closed-form checks of the contact laws (no LAMMPS needed): Hertz contact time, maximum
+//! overlap and peak force from 1e4 to 1e9 Pa of Young's modulus (Chung & Ooi 2011, cases 1-2
+//! style), the 2021 Tsuji restitution, the restitution of a linear spring-dashpot from
+//! e = 0.01 to 1, energy conservation without damping.
 
+mod closed_form_support;
 mod physics_support;
 
-use lmp_rs::engine::physics::{ForceFlags, Physics};
-use lmp_rs::engine::world::World;
-use physics_support::{Case, Particle};
-
-const R: f64 = 0.005;
-const RHO: f64 = 2500.0;
-const E: f64 = 1e7;
-const NU: f64 = 0.3;
-
-/// Head-on collision of two equal spheres approaching at ±v0 along x in a large
-/// non-periodic box.
-fn head_on(coeff: &str, v0: f64, dt: f64) -> (World, Physics) {
-    let mut c = Case::new("head_on", 3);
-    c.boundary = "f f f".into();
-    c.lo = [-0.1; 3];
-    c.hi = [0.1; 3];
-    let gap = 1e-4;
-    c.particles = vec![
-        Particle::new([-(R + gap / 2.0), 0.0, 0.0], 2.0 * R, RHO).vel([v0, 0.0, 0.0]),
-        Particle::new([R + gap / 2.0, 0.0, 0.0], 2.0 * R, RHO).vel([-v0, 0.0, 0.0]),
-    ];
-    c.physics = vec![
-        "pair_style granular".into(),
-        format!("pair_coeff * * {coeff}"),
-        "neighbor 0.002 bin".into(),
-        "neigh_modify delay 0 every 1 check yes".into(),
-        "fix 1 all nve/sphere".into(),
-    ];
-    c.dt = dt;
-    c.build()
-}
-
-struct Collision {
-    max_overlap: f64,
-    contact_time: f64,
-    /// Relative normal velocity after / before (restitution coefficient).
-    restitution: f64,
-    ke_ratio: f64,
-}
-
-fn collide(coeff: &str, v0: f64, dt: f64) -> Collision {
-    let (mut w, mut p) = head_on(coeff, v0, dt);
-    let ke = |w: &World| -> f64 {
-        (0..2)
-            .map(|i| 0.5 * w.atoms.rmass[i] * w.atoms.v[i][0] * w.atoms.v[i][0])
-            .sum()
-    };
-    let ke0 = ke(&w);
-    p.setup(&mut w, ForceFlags::default()).unwrap();
-    let (mut max_overlap, mut in_contact, mut steps_in_contact) = (0.0f64, false, 0u64);
-    let mut separated = false;
-    for _ in 0..200_000 {
-        p.step(&mut w, ForceFlags::default()).unwrap();
-        let r = (w.atoms.x[1][0] - w.atoms.x[0][0]).abs();
-        let overlap = 2.0 * R - r;
-        if overlap > 0.0 {
-            in_contact = true;
-            steps_in_contact += 1;
-            max_overlap = max_overlap.max(overlap);
-        } else if in_contact {
-            separated = true;
-            break;
-        }
-    }
-    assert!(separated, "particles never separated");
-    eprintln!("{coeff}: max overlap {max_overlap:e}, contact steps {steps_in_contact}");
-    let (i, j) = if w.atoms.tag[0] == 1 { (0, 1) } else { (1, 0) };
-    let vrel_after = w.atoms.v[j][0] - w.atoms.v[i][0];
-    eprintln!(
-        "  e = {:.6}, KE ratio {:.6}",
-        vrel_after / (2.0 * v0),
-        ke(&w) / ke0
-    );
-    Collision {
-        max_overlap,
-        contact_time: steps_in_contact as f64 * dt,
-        restitution: vrel_after / (2.0 * v0),
-        ke_ratio: ke(&w) / ke0,
-    }
-}
+use closed_form_support::{collide, hertz_closed_form, mass, rel, E, NU};
 
 #[test]
 fn hertz_head_on_matches_theory() {
@@ -94,13 +18,7 @@ fn hertz_head_on_matches_theory() {
         v0,
         1e-7,
     );
-    // Hertz theory for equal spheres: E* = E/(2(1-ν²)), R* = R/2, m* = m/2, v = 2 v0.
-    let m = 4.0 / 3.0 * std::f64::consts::PI * R * R * R * RHO;
-    let (es, rs, ms, v) = (E / (2.0 * (1.0 - NU * NU)), R / 2.0, m / 2.0, 2.0 * v0);
-    let dmax = (15.0 * ms * v * v / (16.0 * es * rs.sqrt())).powf(0.4);
-    // Contact time 2·∫ dδ/sqrt(v² - (16/15)(E*√R*/m*) δ^{5/2}) = 2.9432 δmax / v.
-    let tc = 2.943_2 * dmax / v;
-    let rel = |a: f64, b: f64| (a - b).abs() / b;
+    let (dmax, tc, _) = hertz_closed_form(E, 2.0 * v0);
     assert!(
         rel(col.max_overlap, dmax) < 0.01,
         "overlap {} vs {}",
@@ -175,8 +93,7 @@ fn hooke_contact_time_is_half_period() {
         0.05,
         1e-6,
     );
-    let m = 4.0 / 3.0 * std::f64::consts::PI * R * R * R * RHO;
-    let ms = m / 2.0;
+    let ms = mass() / 2.0;
     let tc = std::f64::consts::PI * (ms / kn).sqrt();
     let dmax = 0.1 * (ms / kn).sqrt();
     assert!(
@@ -191,4 +108,77 @@ fn hooke_contact_time_is_half_period() {
         col.max_overlap,
         dmax
     );
+}
+
+#[test]
+fn hertz_peak_force_overlap_and_contact_time_from_1e4_to_1e9_pa() {
+    // Chung & Ooi (2011) cases 1-2 style: a fixed impact speed (0.2 m/s relative) and
+    // E over five decades (δmax / R from 0.3 down to 0.003); dt is a fixed 1/500 of the
+    // closed-form contact time, so each collision takes ~500 steps whatever E is.
+    let v0 = 0.1;
+    for e_mod in [1e4, 1e5, 1e6, 1e7, 1e8, 1e9] {
+        let (dmax, tc, fmax) = hertz_closed_form(e_mod, 2.0 * v0);
+        let col = collide(
+            &format!(
+                "hertz/material {e_mod:e} 0.0 {NU} damping viscoelastic tangential linear_nohistory 0.0 0.0"
+            ),
+            v0,
+            tc / 500.0,
+        );
+        eprintln!(
+            "E {e_mod:e}: δmax {:.4e} (theory {dmax:.4e}), t_c {:.4e} ({tc:.4e}), F_max {:.4e} ({fmax:.4e})",
+            col.max_overlap, col.contact_time, col.max_force
+        );
+        assert!(rel(col.max_overlap, dmax) < 0.01, "E {e_mod}: overlap");
+        assert!(rel(col.contact_time, tc) < 0.01, "E {e_mod}: contact time");
+        assert!(rel(col.max_force, fmax) < 0.01, "E {e_mod}: peak force");
+        assert!((col.restitution - 1.0).abs() < 1e-3, "E {e_mod}: e");
+    }
+}
+
+/// Normal damping coefficient η of `damping mass_velocity` (force −η m* v_n) for which a
+/// linear spring k gives restitution e: m* δ'' + η m* δ' + k δ = 0 separates at δ = 0
+/// after half a damped period, so e = exp(−π ζ / sqrt(1 − ζ²)) with ζ = η / (2 ω0),
+/// ω0 = sqrt(k / m*): ζ = −ln e / sqrt(π² + ln² e).
+fn mass_velocity_eta(e: f64, kn: f64, ms: f64) -> f64 {
+    let l = e.ln();
+    let zeta = l.abs() / (std::f64::consts::PI.powi(2) + l * l).sqrt();
+    2.0 * zeta * (kn / ms).sqrt()
+}
+
+#[test]
+fn spring_dashpot_restitution_from_0_01_to_1() {
+    let kn = 1e4;
+    let ms = mass() / 2.0;
+    let w0 = (kn / ms).sqrt();
+    // ω0 dt = 9.7e-4 (~3200 steps per undamped contact). The damping force sees the
+    // half-step velocity, an O(ω0 dt) error in ζ that ln e amplifies: at e = 0.01 and
+    // dt = 1e-6 the measured e was 1.8 % low; here it is ~0.5 %.
+    let dt = 2.5e-7;
+    for e in [0.01, 0.6, 0.99, 1.0] {
+        let eta = mass_velocity_eta(e, kn, ms);
+        let col = collide(
+            &format!(
+                "hooke {kn} {eta:e} damping mass_velocity tangential linear_nohistory 0.0 0.0"
+            ),
+            0.05,
+            dt,
+        );
+        eprintln!("e {e}: measured {:.6}", col.restitution);
+        assert!(
+            rel(col.restitution, e) < 0.01,
+            "e {e}: measured {}",
+            col.restitution
+        );
+        if e == 1.0 {
+            // velocity Verlet on an undamped spring: the energy error comes from the
+            // steps where the contact starts and ends, O((ω0 dt)²) of the kinetic energy
+            let bound = (w0 * dt).powi(2);
+            assert!(
+                (col.ke_ratio - 1.0).abs() < bound,
+                "KE ratio {} (bound {bound:e})",
+                col.ke_ratio
+            );
+        }
+    }
 }

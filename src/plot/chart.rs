@@ -63,6 +63,8 @@ pub struct Chart {
     pub yrange: Option<(f64, f64)>,
     /// Where the legend goes (default upper left).
     pub legend: Option<SeriesLabelPosition>,
+    /// Text labels at data points (x, y, text), drawn just right of the point.
+    pub notes: Vec<(f64, f64, String)>,
 }
 
 fn padded(lo: f64, hi: f64, log: bool) -> (f64, f64) {
@@ -177,6 +179,15 @@ pub fn draw_chart<DB: DrawingBackend>(
         .y_labels(6)
         .draw()
         .map_err(err)?;
+    for (x, y, text) in &chart.notes {
+        if let Some(q) = to_plot((*x, *y), chart) {
+            let style = (FONT, font - 2).into_font().color(&BLACK);
+            cc.draw_series(std::iter::once(
+                EmptyElement::at(q) + Text::new(text.clone(), (7, -6), style),
+            ))
+            .map_err(err)?;
+        }
+    }
     let mut any_label = false;
     for (s, p) in chart.series.iter().zip(&pts) {
         let color = s.color;

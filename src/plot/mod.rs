@@ -2,6 +2,7 @@
 //! frame as discs coloured by a column) and `lmp-rs plot --sweep` (the analysis and
 //! figures of the paper reproduction; see tools/paper-sweep and golden/paper/README.md).
 
+pub mod accuracy;
 pub mod analysis;
 pub mod chart;
 pub mod snapshot;
@@ -14,7 +15,8 @@ use snapshot::{draw_snapshot, select_frame, Coloring, Snapshot};
 const PLOT_USAGE: &str =
     "usage: lmp-rs plot LOG [LOG...] --x COL --y COL[,COL...] [--logy] [--run K] \
 [--xscale F] [--yscale F] [--title T] [--xlabel T] [--ylabel T] [--size WxH] -o OUT.png\n       \
-lmp-rs plot --sweep RUNS_DIR -o OUT_DIR [--modulus E]";
+lmp-rs plot --sweep RUNS_DIR -o OUT_DIR [--modulus E]\n       \
+lmp-rs plot --accuracy RUNS_DIR -o OUT_DIR [--modulus E] [--gamma-skip G]";
 const RENDER_USAGE: &str = "usage: lmp-rs render DUMP [--frame STEP|first|last] --color COL \
 [--discrete V] [--diameter D] [--title T] [--width W] -o OUT.png";
 
@@ -242,7 +244,9 @@ pub fn plot_main(args: &[String]) -> i32 {
         return 0;
     }
     let result = Args::parse(args, &["--logy"]).and_then(|a| {
-        if a.has("--sweep") {
+        if a.has("--accuracy") {
+            accuracy::accuracy_main(&a)
+        } else if a.has("--sweep") {
             sweep::sweep_main(&a)
         } else {
             plot_logs(&a)

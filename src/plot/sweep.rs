@@ -80,16 +80,16 @@ fn read_index(runs: &Path) -> Result<Vec<RunInfo>, String> {
 
 /// The shear run's curves (the last thermo block), stresses divided by E.
 #[derive(Clone, Debug, Default)]
-struct Curves {
-    step: Vec<f64>,
-    gamma: Vec<f64>,
-    sxx: Vec<f64>,
-    syy: Vec<f64>,
-    sxy: Vec<f64>,
-    zbar: Vec<f64>,
+pub(super) struct Curves {
+    pub step: Vec<f64>,
+    pub gamma: Vec<f64>,
+    pub sxx: Vec<f64>,
+    pub syy: Vec<f64>,
+    pub sxy: Vec<f64>,
+    pub zbar: Vec<f64>,
 }
 
-fn read_curves(path: &Path, modulus: f64) -> Result<Curves, String> {
+pub(super) fn read_curves(path: &Path, modulus: f64) -> Result<Curves, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let blocks = log::thermo_blocks(&text);
@@ -143,6 +143,16 @@ fn geometry(r: &RunInfo) -> Geometry {
         h: (r.ny as f64 + 1.0) * row_h,
         row_h,
     }
+}
+
+/// The yield rule's window for an N_x x N_y box: `rule.window`, narrowed to
+/// 0.4 alpha d / (H (N_x + 1)) (under half the Peierls oscillation period of sigma_xy in
+/// gamma, which shrinks with the box).
+pub(super) fn yield_window(rule: YieldRule, nx: usize, ny: usize) -> f64 {
+    let a = ALPHA * D;
+    let row_h = 3f64.sqrt() / 2.0 * a;
+    let h = (ny as f64 + 1.0) * row_h;
+    rule.window.min(0.4 * a / (h * (nx as f64 + 1.0)))
 }
 
 /// What the dumps say about the upper interface row.
@@ -233,7 +243,7 @@ struct RunResult {
     last_frame: Option<dump::Frame>,
 }
 
-fn fmt_opt(v: Option<f64>) -> String {
+pub(super) fn fmt_opt(v: Option<f64>) -> String {
     v.map(|x| format!("{x:.6e}"))
         .unwrap_or_else(|| "nan".into())
 }
@@ -314,7 +324,13 @@ fn analyse(r: &RunInfo, modulus: f64, rule: YieldRule) -> Result<RunResult, Stri
     Ok(res)
 }
 
-fn save_chart(path: &Path, w: u32, h: u32, panels: &[Chart], cols: usize) -> Result<(), String> {
+pub(super) fn save_chart(
+    path: &Path,
+    w: u32,
+    h: u32,
+    panels: &[Chart],
+    cols: usize,
+) -> Result<(), String> {
     let mut canvas = Canvas::new(w, h);
     let rows = panels.len().div_ceil(cols.max(1));
     canvas.draw(|root| {
@@ -349,8 +365,7 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
     for r in &index {
         // the window must stay under half the Peierls oscillation period of sigma_xy,
         // alpha d / (H (N_x + 1)) in gamma, which shrinks with the box
-        let g = geometry(r);
-        let w = window.unwrap_or_else(|| rule.window.min(0.4 * g.a / (g.h * (r.nx as f64 + 1.0))));
+        let w = window.unwrap_or_else(|| yield_window(rule, r.nx, r.ny));
         windows.push(w);
         results.push(analyse(r, modulus, YieldRule { window: w, ..rule })?);
     }
@@ -763,6 +778,6 @@ fn fig2b(out: &Path, disl: &[&RunResult]) -> Result<(), String> {
     )
 }
 
-fn write(path: &Path, text: &str) -> Result<(), String> {
+pub(super) fn write(path: &Path, text: &str) -> Result<(), String> {
     std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
