@@ -280,7 +280,7 @@ pub(super) fn accuracy_main(a: &Args) -> Result<(), String> {
         xlabel: "CPU time of the run (s, user + sys)".into(),
         ylabel: "σY / E".into(),
         logx: true,
-        legend: Some(SeriesLabelPosition::UpperRight),
+        legend: Some(SeriesLabelPosition::LowerRight),
         ..Chart::default()
     };
     for (k, knob) in knobs.iter().enumerate() {
@@ -317,6 +317,16 @@ pub(super) fn accuracy_main(a: &Args) -> Result<(), String> {
             chart.series.push(line);
             chart.series.push(dots);
         }
+    }
+    // room on the right for the value labels (log axis: a factor, not a margin)
+    let (lo, hi) = runs
+        .iter()
+        .map(|r| r.cpu_s)
+        .filter(|c| *c > 0.0)
+        .fold((f64::INFINITY, 0.0f64), |(a, b), c| (a.min(c), b.max(c)));
+    if lo.is_finite() && hi > 0.0 {
+        err_chart.xrange = Some((lo / 1.3, hi * 2.0));
+        val_chart.xrange = err_chart.xrange;
     }
     save_chart(
         &out.join("accuracy.png"),
