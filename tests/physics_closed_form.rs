@@ -1,12 +1,15 @@
 //! Closed-form checks of the contact laws (no LAMMPS needed): Hertz contact time, maximum
 //! overlap and peak force from 1e4 to 1e9 Pa of Young's modulus (Chung & Ooi 2011, cases 1-2
 //! style), the 2021 Tsuji restitution, the restitution of a linear spring-dashpot from
-//! e = 0.01 to 1, energy conservation without damping.
+//! e = 0.01 to 1, energy conservation without damping, the spin after an oblique impact in
+//! gross sliding.
 
 mod closed_form_support;
 mod physics_support;
 
-use closed_form_support::{collide, hertz_closed_form, mass, rel, E, NU};
+use closed_form_support::{
+    collide, hertz_closed_form, mass, rel, run_collision, two_spheres, E, NU, R,
+};
 
 #[test]
 fn hertz_head_on_matches_theory() {
@@ -181,4 +184,39 @@ fn spring_dashpot_restitution_from_0_01_to_1() {
             );
         }
     }
+}
+
+#[test]
+fn oblique_impact_in_gross_sliding_spins_by_the_coulomb_impulse() {
+    // Chung & Ooi (2011) oblique-impact style: relative normal speed vn = 0.2 m/s,
+    // tangential vt = 0.2 m/s, μ = 0.05, no damping (e = 1). Sliding lasts the whole
+    // contact when the contact-point slip 3.5 μ (1 + e) vn = 0.07 m/s is below vt. Then the
+    // tangential impulse is μ times the normal one, J_n = m* (1 + e) vn, and each sphere
+    // leaves spinning at |ω| = μ J_n R / I = 1.25 μ (1 + e) vn / R = 5 rad/s.
+    // The closed form is for a flat contact: sliding past each other by Δy shortens the
+    // overlap by Δy²/4R, so ω comes out 0.35 % low here (E = 1e9, vt/vn = 1; it was 1 %
+    // low at vt/vn = 2, μ = 0.1).
+    let (mu, v0, vt) = (0.05, 0.1, 0.2);
+    let e_mod = 1e9;
+    let (_, tc, _) = hertz_closed_form(e_mod, 2.0 * v0);
+    let coeff = format!(
+        "hertz/material {e_mod:e} 0.0 {NU} damping viscoelastic tangential mindlin NULL 0.0 {mu}"
+    );
+    let (mut w, mut p) = two_spheres(&coeff, v0, vt, 1e-6, tc / 2000.0);
+    let col = run_collision(&mut w, &mut p, v0, 100_000, |_, _| {});
+    assert!(col.separated, "never separated");
+    let expect = 1.25 * mu * 2.0 * (2.0 * v0) / R;
+    for i in 0..2 {
+        let wz = w.atoms.omega[i][2].abs();
+        eprintln!(
+            "sphere {i}: |ω_z| {wz:.6} (theory {expect:.6}), e_n {}",
+            col.restitution
+        );
+        assert!(rel(wz, expect) < 0.01, "sphere {i}: |ω_z| {wz} vs {expect}");
+    }
+    assert!(
+        (col.restitution - 1.0).abs() < 0.01,
+        "e_n {}",
+        col.restitution
+    );
 }
