@@ -243,9 +243,15 @@ fn unfix_of_an_unknown_id_fails_like_lmp() {
     let e = ours.error.expect("second unfix fails");
     assert_eq!(e.message, "Could not find fix ID to delete");
     assert_eq!(e.span.map(|s| s.line), Some(7));
-    // check mode goes on after errors: a fix it could not create is unknown to unfix
+    // check mode goes on after errors: a fix it could not create (a wall in a periodic
+    // dimension) is unknown to unfix
+    let bad = "units si\natom_style sphere\nregion box block 0 1 0 1 0 1 units box\n\
+               create_box 1 box\nfix w all wall/gran hooke 1 NULL 1 NULL 0.5 0 zplane 0 1\n\
+               unfix w\n";
+    std::fs::write(dir.path().join("in.bad"), bad).unwrap();
     let check = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
-        .args(["check", "-in", "/usr/share/lammps/examples/pour/in.pour"])
+        .args(["check", "-in", "in.bad"])
+        .current_dir(dir.path())
         .output()
         .expect("run lmp-rs check");
     let text = String::from_utf8_lossy(&check.stderr).into_owned()
