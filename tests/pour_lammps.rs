@@ -14,11 +14,17 @@ fn same_as_lammps(deck: &str, vars: &[(&str, &str)]) {
     if let Err(report) = compare(&lmp, &rs, EXACT) {
         panic!("{deck} {vars:?} differs from lmp:\n{report}");
     }
-    let msgs = ["Particle insertion", "WARNING"];
+    let msgs = [
+        "Particle insertion",
+        "WARNING",
+        "Neighbor list builds",
+        "Dangerous builds",
+        "Total # of neighbors",
+    ];
     assert_eq!(
         lines_with(&rs.log, &msgs),
         lines_with(&lmp.log, &msgs),
-        "{deck}: insertion messages"
+        "{deck}: insertion messages and neighbour statistics"
     );
 }
 
