@@ -101,3 +101,8 @@ fn variables_drive_gravity_setforce_and_aveforce() {
 fn fix_move_variable_displacement_and_velocity_rules() {
     compare("in.var_move", &[]);
 }
+
+#[test]
+fn write_data_shrink_wraps_first() {
+    compare("in.shrink_write_data", &["d.data"]);
+}

@@ -162,10 +162,13 @@ impl Engine {
                     atoms.x[i][k] = atoms.x[i][k].max(domain.lo[k]);
                 }
             }
+            // ... and shrink-wraps the box to them (Domain::reset_box)
+            self.world.reset_box().map_err(|e| err_at(&cmd.name, e))?;
         }
         if self.dry_run {
             return Ok(());
         }
+        let domain = self.world.domain.clone().unwrap_or(domain);
         let d = snapshot(&self.world, &domain);
         data::write_atomic(&file.text, &data::write(&d))
             .map_err(|e| err_at(file, format!("Cannot open data file {}: {e}", file.text)))

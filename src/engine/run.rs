@@ -336,6 +336,12 @@ impl Engine {
                 self.first_run_done = true;
                 self.thermo.init_norm = None;
                 let norm = self.thermo_norm();
+                let box_change = self
+                    .world
+                    .domain
+                    .as_ref()
+                    .is_some_and(|d| d.shrink_wrapped());
+                self.thermo.volume_for_box_change(box_change);
                 self.thermo.init(norm);
             }
             let t0 = Instant::now();

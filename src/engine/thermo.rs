@@ -52,6 +52,8 @@ pub struct Thermo {
     /// `run ... pre no` reuses them even if `thermo_modify` changed since.
     pub init_formats: Option<Vec<String>>,
     pub init_norm: Option<bool>,
+    /// `thermo_style one`, whose run init adds a Volume column while the box can change.
+    pub style_one: bool,
 }
 
 /// (keyword, header, type). The thermo keywords lmp-rs evaluates.
@@ -170,6 +172,29 @@ impl Thermo {
             flush: false,
             init_formats: None,
             init_norm: None,
+            style_one: false,
+        }
+    }
+
+    /// LAMMPS `Thermo::init`: a non-custom style gets a trailing Volume column while the
+    /// box can change (shrink-wrapped faces), and loses it when it cannot.
+    pub fn volume_for_box_change(&mut self, box_change: bool) {
+        if !self.style_one {
+            return;
+        }
+        let has = self.fields.len() == 7;
+        if box_change && !has {
+            if let Some(&(k, h, t)) = KEYWORDS.iter().find(|e| e.0 == "vol") {
+                self.fields.push(ThermoField {
+                    header: h.to_string(),
+                    value: ThermoValue::Keyword(k),
+                    vtype: t,
+                });
+                self.format_column.push(None);
+            }
+        } else if !box_change && has {
+            self.fields.pop();
+            self.format_column.pop();
         }
     }
 
@@ -184,7 +209,9 @@ impl Thermo {
                 vtype: t,
             })
             .collect();
-        Thermo::with_fields(fields)
+        let mut t = Thermo::with_fields(fields);
+        t.style_one = true;
+        t
     }
 
     /// The header line (each name followed by a space, as LAMMPS prints it).
