@@ -55,6 +55,8 @@ pub struct Thermo {
     /// LIGGGHTS layout (set at run setup for a LIGGGHTS deck): its header and default
     /// float format (engine/liggghts_log.rs).
     pub liggghts: bool,
+    /// `thermo_style one`, whose run init adds a Volume column while the box can change.
+    pub style_one: bool,
 }
 
 /// (keyword, header, type). The thermo keywords lmp-rs evaluates.
@@ -174,6 +176,29 @@ impl Thermo {
             init_formats: None,
             init_norm: None,
             liggghts: false,
+            style_one: false,
+        }
+    }
+
+    /// LAMMPS `Thermo::init`: a non-custom style gets a trailing Volume column while the
+    /// box can change (shrink-wrapped faces), and loses it when it cannot.
+    pub fn volume_for_box_change(&mut self, box_change: bool) {
+        if !self.style_one {
+            return;
+        }
+        let has = self.fields.len() == 7;
+        if box_change && !has {
+            if let Some(&(k, h, t)) = KEYWORDS.iter().find(|e| e.0 == "vol") {
+                self.fields.push(ThermoField {
+                    header: h.to_string(),
+                    value: ThermoValue::Keyword(k),
+                    vtype: t,
+                });
+                self.format_column.push(None);
+            }
+        } else if !box_change && has {
+            self.fields.pop();
+            self.format_column.pop();
         }
     }
 
@@ -188,7 +213,9 @@ impl Thermo {
                 vtype: t,
             })
             .collect();
-        Thermo::with_fields(fields)
+        let mut t = Thermo::with_fields(fields);
+        t.style_one = true;
+        t
     }
 
     /// The header line (each name followed by a space, as LAMMPS prints it).
