@@ -196,6 +196,13 @@ fn dislocation_scene_matches_lammps() {
     run_cases(|n| n.starts_with("dislocation") || n.starts_with("perfect"));
 }
 
+#[test]
+fn region_walls_and_atom_edits_match_lammps() {
+    // branch regions: wall/gran/region on moving and rotating regions, delete_atoms,
+    // displace_atoms
+    run_cases(|n| n.starts_with("region_"));
+}
+
 /// Every golden file is byte for byte what tools/make-golden recorded from `lmp` (its
 /// sha256 is in meta.json), so none has been edited by hand or lost from the repository.
 #[test]

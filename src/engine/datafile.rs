@@ -194,7 +194,7 @@ pub fn snapshot(world: &World, domain: &Domain) -> DataFile {
 }
 
 /// LAMMPS `Domain::remap(x, image)`: wrap into the periodic box, counting images.
-fn remap(d: &Domain, mut x: [f64; 3], mut image: [i32; 3]) -> ([f64; 3], [i32; 3]) {
+pub(crate) fn remap(d: &Domain, mut x: [f64; 3], mut image: [i32; 3]) -> ([f64; 3], [i32; 3]) {
     for k in 0..3 {
         if !d.periodic(k) {
             continue;

@@ -22,6 +22,7 @@ pub mod compute;
 pub mod create;
 pub mod datafile;
 pub mod dump;
+pub mod edit;
 pub mod group;
 pub mod lattice;
 pub mod physics;
@@ -539,6 +540,7 @@ impl Engine {
                 .position(|r| r.id == id.text)
                 .ok_or_else(|| err_at(id, "Delete region ID does not exist"))?;
             self.regions.remove(idx);
+            self.world.regions = self.regions.clone();
             return Ok(());
         }
         if self.regions.iter().any(|r| r.id == id.text) {
@@ -561,6 +563,7 @@ impl Engine {
             &self.regions,
         )?;
         self.regions.push(r);
+        self.world.regions = self.regions.clone();
         Ok(())
     }
 
@@ -806,6 +809,9 @@ impl Executor for Engine {
             "read_data" => self.cmd_read_data(cmd, env)?,
             "write_data" => self.cmd_write_data(cmd, env)?,
             "run" => self.cmd_run(cmd, env)?,
+            "delete_atoms" => self.cmd_delete_atoms(cmd, env)?,
+            "displace_atoms" => self.cmd_displace_atoms(cmd, env)?,
+            "balance" => self.cmd_balance(cmd, env)?,
             _ => {
                 let handled = self.physics.command(cmd, &mut self.world)?;
                 if !handled {

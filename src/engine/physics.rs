@@ -35,6 +35,7 @@ pub mod liggghts;
 pub mod liggghts_props;
 pub mod neighbor;
 pub mod wall;
+pub mod wall_region;
 
 use std::collections::HashMap;
 
@@ -466,6 +467,42 @@ impl Physics {
         &self.neigh
     }
 
+    /// The equal-style variables the fixes read each step (dynamic regions of
+    /// wall/gran/region), which the run loop evaluates before each setup and step.
+    pub fn step_variables(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for v in self.fixes.iter().flat_map(|f| f.step_variables()) {
+            if !out.contains(&v) {
+                out.push(v);
+            }
+        }
+        out
+    }
+
+    /// Reorder (or drop) atoms between runs (new k = old `perm[k]`), moving the fixes'
+    /// per-atom data along, as LAMMPS's `avec->copy` does (delete_atoms).
+    pub fn permute_atoms(&mut self, world: &mut World, perm: &[usize]) {
+        world.atoms.permute(perm);
+        for f in &mut self.fixes {
+            f.permute(perm);
+        }
+    }
+
+    /// The atoms were given new IDs in place (delete_atoms compress): per-atom fix data
+    /// stays with the atoms.
+    pub fn retag(&mut self, tags: &[i64]) {
+        for f in &mut self.fixes {
+            f.retag(tags);
+        }
+    }
+
+    /// Hand the values of [`Physics::step_variables`] to the fixes.
+    pub fn set_step_variables(&mut self, values: &[(String, f64)]) {
+        for f in &mut self.fixes {
+            f.set_step_variables(values);
+        }
+    }
+
     /// Whether a fix with this ID exists (for `f_ID` references and `unfix`).
     pub fn has_fix(&self, id: &str) -> bool {
         self.fixes.iter().any(|f| f.id == id) || self.liggghts_props.has_fix(id)
@@ -743,7 +780,7 @@ impl Physics {
         self.compute_forces(world, flags, false);
         for f in &mut self.fixes {
             if f.post_force_in_setup() {
-                f.post_force(&mut world.atoms, world.ntimestep, true);
+                f.post_force(&mut world.atoms, world.ntimestep, true)?;
             }
         }
         self.run.ready = true;
@@ -802,7 +839,7 @@ impl Physics {
         }
         self.compute_forces(world, flags, true);
         for f in &mut self.fixes {
-            f.post_force(&mut world.atoms, ntimestep, false);
+            f.post_force(&mut world.atoms, ntimestep, false)?;
         }
         for f in &mut self.fixes {
             f.final_integrate(&mut world.atoms, dt, ftm2v);

@@ -1,6 +1,14 @@
-//! The `region` command: block, sphere and cylinder with `units box|lattice` (LAMMPS's
-//! default is lattice), `side in|out`, and `INF`/`EDGE` bounds. Inside tests are
-//! inclusive, as in region_block.cpp & co.
+//! The `region` command: block, sphere, cylinder, plane, union and intersect with
+//! `units box|lattice` (LAMMPS's default is lattice), `side in|out`, `INF`/`EDGE` bounds
+//! and the time-dependent `move v_x v_y v_z` / `rotate v_theta Px Py Pz Rx Ry Rz`
+//! keywords. Inside tests are inclusive, as in region_block.cpp & co.
+//!
+//! Also LAMMPS's `Region::surface` (the contact points fix wall/gran/region uses) and the
+//! motion bookkeeping of dynamic regions (`prematch`, `set_velocity`,
+//! `velocity_contact`), with LAMMPS 29 Sep 2021's quirks:
+//! * the angular velocity is dθ/dt times the rotation vector as given, not its unit vector;
+//! * the first step after a region is defined differences against a zero displacement;
+//! * move displacements are not scaled by the lattice (only the rotation point is).
 
 use super::args::{err_at, illegal, parse_f64};
 use super::system::Domain;
@@ -29,20 +37,78 @@ pub enum Shape {
         lo: f64,
         hi: f64,
     },
+    /// Point on the plane and unit normal; inside is the normal side.
+    Plane {
+        p: [f64; 3],
+        n: [f64; 3],
+    },
     /// Copies of the sub-regions as they were when this region was defined.
     Union(Vec<Region>),
     Intersect(Vec<Region>),
 }
 
+/// One contact of a sphere with a region surface (LAMMPS `Region::Contact`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Contact {
+    /// Distance from the particle centre to the surface point.
+    pub r: f64,
+    /// Vector from the surface point to the particle centre.
+    pub del: [f64; 3],
+    /// Curvature radius for granular walls (0 flat, negative concave).
+    pub radius: f64,
+    /// Which surface of the region (history is kept per surface).
+    pub iwall: usize,
+}
+
+/// `rotate v_theta Px Py Pz Rx Ry Rz`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rotation {
+    pub var: String,
+    pub point: [f64; 3],
+    pub axis: [f64; 3],
+    pub runit: [f64; 3],
+}
+
+/// Motion keywords of a dynamic region and its current state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motion {
+    /// `move` variables (None: NULL); `moving` is set by the keyword even if all NULL.
+    pub moving: bool,
+    pub vars: [Option<String>; 3],
+    pub rotation: Option<Rotation>,
+    pub disp: [f64; 3],
+    pub theta: f64,
+    /// dx, dy, dz, θ at the previous velocity update (LAMMPS `prev`).
+    prev: [f64; 4],
+    v: [f64; 3],
+    omega: [f64; 3],
+    rpoint: [f64; 3],
+    vel_timestep: i64,
+}
+
+impl Motion {
+    /// Variable names in the order `prematch` evaluates them.
+    pub fn variables(&self) -> Vec<String> {
+        let mut out: Vec<String> = self.vars.iter().flatten().cloned().collect();
+        if let Some(r) = &self.rotation {
+            out.push(r.var.clone());
+        }
+        out
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Region {
     pub id: String,
+    pub style: String,
     pub shape: Shape,
     pub interior: bool,
+    pub motion: Option<Box<Motion>>,
 }
 
 impl Region {
-    /// Parse `region ID style args... [units box|lattice] [side in|out]`.
+    /// Parse `region ID style args... [units box|lattice] [side in|out] [move ...]
+    /// [rotate ...]`.
     pub fn from_command(
         cmd: &Command,
         spacing: [f64; 3],
@@ -56,6 +122,7 @@ impl Region {
             "block" => 6,
             "sphere" => 4,
             "cylinder" => 6,
+            "plane" => 6,
             "union" | "intersect" => {
                 let nw = cmd.arg(2, "number of sub-regions")?;
                 let n = super::args::parse_i64(nw)?;
@@ -67,12 +134,21 @@ impl Region {
                     let r = existing.iter().find(|r| r.id == w.text).ok_or_else(|| {
                         err_at(w, format!("Region {} region ID does not exist", style.text))
                     })?;
+                    if r.motion.is_some() {
+                        return Err(err_at(
+                            w,
+                            format!(
+                                "Region {} with a moving or rotating sub-region is not supported by lmp-rs yet",
+                                style.text
+                            ),
+                        ));
+                    }
                     subs.push(r.clone());
                 }
                 1 + n as usize
             }
             "none" => return Err(err_at(style, "Unrecognized region style 'none'")),
-            "cone" | "plane" | "prism" | "ellipsoid" => {
+            "cone" | "prism" | "ellipsoid" => {
                 return Err(err_at(
                     style,
                     format!("Region style {} is not supported by lmp-rs yet", style.text),
@@ -91,7 +167,16 @@ impl Region {
         // options come first in LAMMPS because the scale they set applies to the shape
         let mut interior = true;
         let mut lattice_units = true;
+        let mut moving = false;
+        let mut vars: [Option<String>; 3] = [None, None, None];
+        let mut rotation: Option<(String, [f64; 3], [f64; 3], &Word)> = None;
         let mut i = 2 + nshape;
+        let var_name = |w: &Word| -> Result<String, Diagnostic> {
+            match w.text.strip_prefix("v_") {
+                Some(n) => Ok(n.to_string()),
+                None => Err(illegal(cmd, w, "motion values must be v_name")),
+            }
+        };
         while i < cmd.args.len() {
             let kw = &cmd.args[i];
             match kw.text.as_str() {
@@ -113,19 +198,72 @@ impl Region {
                     };
                     i += 2;
                 }
-                "move" | "rotate" | "open" => {
+                "move" => {
+                    for (d, slot) in vars.iter_mut().enumerate() {
+                        let w = cmd.arg(i + 1 + d, "move variable (v_name or NULL)")?;
+                        if w.text != "NULL" {
+                            *slot = Some(var_name(w)?);
+                        }
+                    }
+                    moving = true;
+                    i += 4;
+                }
+                "rotate" => {
+                    let w = cmd.arg(i + 1, "rotate variable")?;
+                    let var = var_name(w)?;
+                    let mut p = [0.0; 3];
+                    let mut a = [0.0; 3];
+                    for d in 0..3 {
+                        p[d] = parse_f64(cmd.arg(i + 2 + d, "rotation point")?)?;
+                    }
+                    for d in 0..3 {
+                        a[d] = parse_f64(cmd.arg(i + 5 + d, "rotation axis")?)?;
+                    }
+                    rotation = Some((var, p, a, kw));
+                    i += 8;
+                }
+                "open" => {
                     return Err(err_at(
                         kw,
-                        format!(
-                            "Region keyword '{}' is not supported by lmp-rs yet",
-                            kw.text
-                        ),
+                        "Region keyword 'open' is not supported by lmp-rs yet",
                     ))
                 }
                 _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
             }
         }
+        if (moving || rotation.is_some()) && matches!(style.text.as_str(), "union" | "intersect") {
+            return Err(err_at(style, "Region union or intersect cannot be dynamic"));
+        }
         let scale = if lattice_units { spacing } else { [1.0; 3] };
+        let rotation = match rotation {
+            None => None,
+            Some((var, p, axis, kw)) => {
+                let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+                if len == 0.0 {
+                    return Err(err_at(kw, "Region cannot have 0 length rotation vector"));
+                }
+                Some(Rotation {
+                    var,
+                    point: [p[0] * scale[0], p[1] * scale[1], p[2] * scale[2]],
+                    axis,
+                    runit: [axis[0] / len, axis[1] / len, axis[2] / len],
+                })
+            }
+        };
+        let motion = (moving || rotation.is_some()).then(|| {
+            Box::new(Motion {
+                moving,
+                vars,
+                rotation,
+                disp: [0.0; 3],
+                theta: 0.0,
+                prev: [0.0; 4],
+                v: [0.0; 3],
+                omega: [0.0; 3],
+                rpoint: [0.0; 3],
+                vel_timestep: -1,
+            })
+        });
         let a = |k: usize| &cmd.args[2 + k];
         let shape = match style.text.as_str() {
             "union" => Shape::Union(subs),
@@ -153,6 +291,26 @@ impl Region {
                     return Err(illegal(cmd, a(3), "radius must be >= 0"));
                 }
                 Shape::Sphere { c, r }
+            }
+            "plane" => {
+                let p = [
+                    scale[0] * number(a(0))?,
+                    scale[1] * number(a(1))?,
+                    scale[2] * number(a(2))?,
+                ];
+                let mut n = [
+                    scale[0] * number(a(3))?,
+                    scale[1] * number(a(4))?,
+                    scale[2] * number(a(5))?,
+                ];
+                let rsq = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+                if rsq == 0.0 {
+                    return Err(illegal(cmd, a(3), "the plane normal has zero length"));
+                }
+                for c in &mut n {
+                    *c /= rsq.sqrt();
+                }
+                Shape::Plane { p, n }
             }
             _ => {
                 let axis = match a(0).text.as_str() {
@@ -187,8 +345,10 @@ impl Region {
         };
         Ok(Region {
             id: id.text.clone(),
+            style: style.text.clone(),
             shape,
             interior,
+            motion,
         })
     }
 
@@ -224,12 +384,387 @@ impl Region {
                 let (d1, d2) = (a - c1, b - c2);
                 (d1 * d1 + d2 * d2).sqrt() <= *r && along >= *lo && along <= *hi
             }
+            Shape::Plane { p, n } => {
+                (x[0] - p[0]) * n[0] + (x[1] - p[1]) * n[1] + (x[2] - p[2]) * n[2] >= 0.0
+            }
         }
     }
 
-    /// LAMMPS `Region::match`: inside XOR side out.
+    /// LAMMPS `Region::match`: inside XOR side out, in the region's own frame.
     pub fn matches(&self, x: [f64; 3]) -> bool {
+        let x = self.inverse_transform(x);
         self.inside(x) == self.interior
+    }
+
+    /// How many contacts one particle can have with this region (LAMMPS `tmax`).
+    pub fn tmax(&self) -> usize {
+        match &self.shape {
+            Shape::Block { .. } if self.interior => 3,
+            Shape::Cylinder { .. } if self.interior => 2,
+            Shape::Union(s) | Shape::Intersect(s) => {
+                if self.interior {
+                    s.iter().map(|r| r.tmax()).sum()
+                } else {
+                    s.len()
+                }
+            }
+            _ => 1,
+        }
+    }
+
+    /// The variables a dynamic region reads each step.
+    pub fn variables(&self) -> Vec<String> {
+        self.motion
+            .as_ref()
+            .map(|m| m.variables())
+            .unwrap_or_default()
+    }
+
+    /// LAMMPS `Region::prematch` → `pretransform`: read the motion variables, looked up
+    /// by name in `value`.
+    pub fn prematch(&mut self, value: &dyn Fn(&str) -> f64) {
+        let Some(m) = self.motion.as_mut() else {
+            return;
+        };
+        if m.moving {
+            for d in 0..3 {
+                if let Some(v) = &m.vars[d] {
+                    m.disp[d] = value(v);
+                }
+            }
+        }
+        if let Some(r) = &m.rotation {
+            m.theta = value(&r.var);
+        }
+    }
+
+    /// LAMMPS `Region::init` part that matters here: the velocity is recomputed once
+    /// per step, starting afresh at each run.
+    pub fn init_motion(&mut self) {
+        if let Some(m) = self.motion.as_mut() {
+            m.vel_timestep = -1;
+        }
+    }
+
+    /// LAMMPS `Region::set_velocity`: finite-difference velocities of the motion.
+    pub fn set_velocity(&mut self, ntimestep: i64, dt: f64) {
+        let Some(m) = self.motion.as_mut() else {
+            return;
+        };
+        if m.vel_timestep == ntimestep {
+            return;
+        }
+        m.vel_timestep = ntimestep;
+        if m.moving {
+            for d in 0..3 {
+                m.v[d] = if ntimestep > 0 {
+                    (m.disp[d] - m.prev[d]) / dt
+                } else {
+                    0.0
+                };
+                m.prev[d] = m.disp[d];
+            }
+        }
+        if let Some(r) = &m.rotation {
+            for d in 0..3 {
+                m.rpoint[d] = r.point[d] + m.disp[d];
+            }
+            if ntimestep > 0 {
+                let angvel = (m.theta - m.prev[3]) / dt;
+                for d in 0..3 {
+                    m.omega[d] = angvel * r.axis[d];
+                }
+            } else {
+                m.omega = [0.0; 3];
+            }
+            m.prev[3] = m.theta;
+        }
+    }
+
+    /// LAMMPS `Region::velocity_contact`: the wall velocity at a contact of a particle at x.
+    pub fn velocity_contact(&self, x: [f64; 3], c: &Contact) -> [f64; 3] {
+        let mut vw = [0.0; 3];
+        let Some(m) = self.motion.as_ref() else {
+            return vw;
+        };
+        if m.moving {
+            vw = m.v;
+        }
+        if m.rotation.is_some() {
+            let xc = [x[0] - c.del[0], x[1] - c.del[1], x[2] - c.del[2]];
+            let (o, rp) = (m.omega, m.rpoint);
+            vw[0] += o[1] * (xc[2] - rp[2]) - o[2] * (xc[1] - rp[1]);
+            vw[1] += o[2] * (xc[0] - rp[0]) - o[0] * (xc[2] - rp[2]);
+            vw[2] += o[0] * (xc[1] - rp[1]) - o[1] * (xc[0] - rp[0]);
+        }
+        vw
+    }
+
+    fn inverse_transform(&self, mut x: [f64; 3]) -> [f64; 3] {
+        let Some(m) = self.motion.as_ref() else {
+            return x;
+        };
+        if m.moving {
+            for d in 0..3 {
+                x[d] -= m.disp[d];
+            }
+        }
+        if let Some(r) = &m.rotation {
+            x = rotate(r, x, -m.theta);
+        }
+        x
+    }
+
+    fn forward_transform(&self, mut x: [f64; 3]) -> [f64; 3] {
+        let Some(m) = self.motion.as_ref() else {
+            return x;
+        };
+        if let Some(r) = &m.rotation {
+            x = rotate(r, x, m.theta);
+        }
+        if m.moving {
+            for d in 0..3 {
+                x[d] += m.disp[d];
+            }
+        }
+        x
+    }
+
+    /// LAMMPS `Region::surface`: the contacts of a sphere at x with this region's surface
+    /// closer than `cutoff`, into `out` (cleared first). Only block, sphere, cylinder and
+    /// plane regions have surfaces here.
+    pub fn surface(&self, x: [f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
+        out.clear();
+        let xnear = self.inverse_transform(x);
+        if self.interior {
+            self.surface_interior(xnear, cutoff, out);
+        } else {
+            self.surface_exterior(xnear, cutoff, out);
+        }
+        let rotating = self.motion.as_ref().is_some_and(|m| m.rotation.is_some());
+        if rotating {
+            for c in out.iter_mut() {
+                let xs = [
+                    xnear[0] - c.del[0],
+                    xnear[1] - c.del[1],
+                    xnear[2] - c.del[2],
+                ];
+                let xs = self.forward_transform(xs);
+                c.del = [x[0] - xs[0], x[1] - xs[1], x[2] - xs[2]];
+            }
+        }
+    }
+
+    /// Whether [`Region::surface`] is implemented for this region.
+    pub fn has_surface(&self) -> bool {
+        !matches!(self.shape, Shape::Union(_) | Shape::Intersect(_))
+    }
+
+    fn surface_interior(&self, x: [f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
+        let flat = |r: f64, d: usize, sign: f64, iwall: usize| {
+            let mut del = [0.0; 3];
+            del[d] = sign * r;
+            Contact {
+                r,
+                del,
+                radius: 0.0,
+                iwall,
+            }
+        };
+        match &self.shape {
+            Shape::Block { lo, hi } => {
+                if (0..3).any(|d| x[d] < lo[d] || x[d] > hi[d]) {
+                    return;
+                }
+                for d in 0..3 {
+                    let delta = x[d] - lo[d];
+                    if delta < cutoff {
+                        out.push(flat(delta, d, 1.0, 2 * d));
+                    }
+                    let delta = hi[d] - x[d];
+                    if delta < cutoff {
+                        out.push(flat(delta, d, -1.0, 2 * d + 1));
+                    }
+                }
+            }
+            Shape::Cylinder {
+                axis,
+                c1,
+                c2,
+                r: radius,
+                lo,
+                hi,
+            } => {
+                let (a1, a2) = match axis {
+                    0 => (1, 2),
+                    1 => (0, 2),
+                    _ => (0, 1),
+                };
+                let del1 = x[a1] - c1;
+                let del2 = x[a2] - c2;
+                let r = (del1 * del1 + del2 * del2).sqrt();
+                if r > *radius || x[*axis] < *lo || x[*axis] > *hi {
+                    return;
+                }
+                let delta = radius - r;
+                if delta < cutoff && r > 0.0 {
+                    let mut del = [0.0; 3];
+                    del[a1] = del1 * (1.0 - radius / r);
+                    del[a2] = del2 * (1.0 - radius / r);
+                    out.push(Contact {
+                        r: delta,
+                        del,
+                        radius: -2.0 * radius,
+                        iwall: 2,
+                    });
+                }
+                let delta = x[*axis] - lo;
+                if delta < cutoff {
+                    out.push(flat(delta, *axis, 1.0, 0));
+                }
+                let delta = hi - x[*axis];
+                if delta < cutoff {
+                    out.push(flat(delta, *axis, -1.0, 1));
+                }
+            }
+            Shape::Sphere { c, r: radius } => {
+                let del = [x[0] - c[0], x[1] - c[1], x[2] - c[2]];
+                let r = (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt();
+                if r > *radius || r == 0.0 {
+                    return;
+                }
+                let delta = radius - r;
+                if delta < cutoff {
+                    let f = 1.0 - radius / r;
+                    out.push(Contact {
+                        r: delta,
+                        del: [del[0] * f, del[1] * f, del[2] * f],
+                        radius: -radius,
+                        iwall: 0,
+                    });
+                }
+            }
+            Shape::Plane { p, n } => {
+                let dot = (x[0] - p[0]) * n[0] + (x[1] - p[1]) * n[1] + (x[2] - p[2]) * n[2];
+                if dot < cutoff && dot >= 0.0 {
+                    out.push(Contact {
+                        r: dot,
+                        del: [dot * n[0], dot * n[1], dot * n[2]],
+                        radius: 0.0,
+                        iwall: 0,
+                    });
+                }
+            }
+            Shape::Union(_) | Shape::Intersect(_) => {}
+        }
+    }
+
+    fn surface_exterior(&self, x: [f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
+        // LAMMPS add_contact: one contact to the nearest surface point
+        let mut add = |xp: [f64; 3], radius: f64| {
+            let del = [x[0] - xp[0], x[1] - xp[1], x[2] - xp[2]];
+            let r = (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt();
+            if r < cutoff {
+                out.push(Contact {
+                    r,
+                    del,
+                    radius,
+                    iwall: 0,
+                });
+            }
+        };
+        match &self.shape {
+            Shape::Block { lo, hi } => {
+                if (0..3).any(|d| x[d] <= lo[d] - cutoff || x[d] >= hi[d] + cutoff) {
+                    return;
+                }
+                if (0..3).all(|d| x[d] > lo[d] && x[d] < hi[d]) {
+                    return;
+                }
+                let mut xp = [0.0; 3];
+                for d in 0..3 {
+                    xp[d] = if x[d] < lo[d] {
+                        lo[d]
+                    } else if x[d] > hi[d] {
+                        hi[d]
+                    } else {
+                        x[d]
+                    };
+                }
+                add(xp, 0.0);
+            }
+            Shape::Cylinder {
+                axis,
+                c1,
+                c2,
+                r: radius,
+                lo,
+                hi,
+            } => {
+                let (a1, a2) = match axis {
+                    0 => (1, 2),
+                    1 => (0, 2),
+                    _ => (0, 1),
+                };
+                let ax = *axis;
+                let del1 = x[a1] - c1;
+                let del2 = x[a2] - c2;
+                let r = (del1 * del1 + del2 * del2).sqrt();
+                if r >= radius + cutoff || x[ax] <= lo - cutoff || x[ax] >= hi + cutoff {
+                    return;
+                }
+                if r < *radius && x[ax] > *lo && x[ax] < *hi {
+                    return;
+                }
+                let mut xp = [0.0; 3];
+                let mut crad = 0.0;
+                if r > *radius {
+                    xp[a1] = c1 + del1 * radius / r;
+                    xp[a2] = c2 + del2 * radius / r;
+                    crad = 2.0 * radius;
+                } else {
+                    xp[a1] = x[a1];
+                    xp[a2] = x[a2];
+                }
+                xp[ax] = if x[ax] < *lo {
+                    *lo
+                } else if x[ax] > *hi {
+                    *hi
+                } else {
+                    x[ax]
+                };
+                add(xp, crad);
+            }
+            Shape::Sphere { c, r: radius } => {
+                let del = [x[0] - c[0], x[1] - c[1], x[2] - c[2]];
+                let r = (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt();
+                if r < *radius {
+                    return;
+                }
+                let delta = r - radius;
+                if delta < cutoff {
+                    let f = 1.0 - radius / r;
+                    out.push(Contact {
+                        r: delta,
+                        del: [del[0] * f, del[1] * f, del[2] * f],
+                        radius: *radius,
+                        iwall: 0,
+                    });
+                }
+            }
+            Shape::Plane { p, n } => {
+                let dot = -((x[0] - p[0]) * n[0] + (x[1] - p[1]) * n[1] + (x[2] - p[2]) * n[2]);
+                if dot < cutoff && dot >= 0.0 {
+                    out.push(Contact {
+                        r: dot,
+                        del: [-dot * n[0], -dot * n[1], -dot * n[2]],
+                        radius: 0.0,
+                        iwall: 0,
+                    });
+                }
+            }
+            Shape::Union(_) | Shape::Intersect(_) => {}
+        }
     }
 
     /// The bounding box of an interior region (`None` for `side out`), as
@@ -267,6 +802,7 @@ impl Region {
                 }
                 acc?
             }
+            Shape::Plane { .. } => return None,
             Shape::Block { lo, hi } => (*lo, *hi),
             Shape::Sphere { c, r } => (
                 [c[0] - r, c[1] - r, c[2] - r],
@@ -286,6 +822,28 @@ impl Region {
             },
         })
     }
+}
+
+/// LAMMPS `Region::rotate`: right-hand rotation of x by `angle` about the line through
+/// the rotation point along the unit axis.
+fn rotate(r: &Rotation, x: [f64; 3], angle: f64) -> [f64; 3] {
+    let (sine, cosine) = (angle.sin(), angle.cos());
+    let u = r.runit;
+    let d = [x[0] - r.point[0], x[1] - r.point[1], x[2] - r.point[2]];
+    let x0dotr = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
+    let c = [x0dotr * u[0], x0dotr * u[1], x0dotr * u[2]];
+    let a = [d[0] - c[0], d[1] - c[1], d[2] - c[2]];
+    let b = [
+        u[1] * a[2] - u[2] * a[1],
+        u[2] * a[0] - u[0] * a[2],
+        u[0] * a[1] - u[1] * a[0],
+    ];
+    let mut out = [0.0; 3];
+    for k in 0..3 {
+        let disp = a[k] * cosine + b[k] * sine;
+        out[k] = r.point[k] + c[k] + disp;
+    }
+    out
 }
 
 fn number(w: &Word) -> Result<f64, Diagnostic> {

@@ -275,6 +275,8 @@ impl Engine {
                 self.check_local_computes()
                     .map_err(|e| err_at(&cmd.name, e))?;
                 let flags = self.setup_flags();
+                self.feed_step_variables(env, self.world.ntimestep)
+                    .map_err(|e| err_at(&cmd.name, e))?;
                 self.physics
                     .setup(&mut self.world, flags)
                     .map_err(|d| d.with_span(cmd.name.span))?;
@@ -301,6 +303,8 @@ impl Engine {
                 self.check_local_computes()
                     .map_err(|e| err_at(&cmd.name, e))?;
                 let flags = self.setup_flags();
+                self.feed_step_variables(env, self.world.ntimestep)
+                    .map_err(|e| err_at(&cmd.name, e))?;
                 self.physics
                     .setup(&mut self.world, flags)
                     .map_err(|d| d.with_span(cmd.name.span))?;
@@ -372,6 +376,7 @@ impl Engine {
                     progress.set_position((next - self.firststep) as u64);
                 }
                 let flags = self.step_flags(next, next_thermo);
+                self.feed_step_variables(env, next).map_err(at)?;
                 self.physics
                     .step(&mut self.world, flags)
                     .map_err(|d| d.with_span(cmd.name.span))?;

@@ -631,7 +631,7 @@ impl Engine {
 }
 
 /// LAMMPS's Park–Miller minimal standard generator (random_park.cpp).
-struct RanPark {
+pub(crate) struct RanPark {
     seed: i32,
     save: Option<f64>,
 }
@@ -648,7 +648,7 @@ impl RanPark {
 
     /// LAMMPS `RanPark::reset(ibase, coord)`: a one-at-a-time hash of the seed's and the
     /// coordinates' bytes (as signed chars), 27 bits kept, then five warm-up draws.
-    fn reset(ibase: i32, coord: [f64; 3]) -> Self {
+    pub(crate) fn reset(ibase: i32, coord: [f64; 3]) -> Self {
         let mut hash: u32 = 0;
         let mut mix = |b: u8| {
             hash = hash.wrapping_add(b as i8 as i32 as u32);
@@ -677,7 +677,7 @@ impl RanPark {
         r
     }
 
-    fn uniform(&mut self) -> f64 {
+    pub(crate) fn uniform(&mut self) -> f64 {
         let k = self.seed / Self::IQ;
         self.seed = Self::IA * (self.seed - k * Self::IQ) - Self::IR * k;
         if self.seed < 0 {

@@ -823,6 +823,8 @@ impl Engine {
 fn fix_style_extensive(style: &str) -> Option<bool> {
     match style {
         "setforce" | "freeze" | "aveforce" | "gravity" => Some(true),
+        // the imbalance factor
+        "balance" => Some(false),
         _ => None,
     }
 }

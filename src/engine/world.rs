@@ -33,6 +33,8 @@ pub struct World {
     pub ntypes: usize,
     /// `comm_modify cutoff` (LAMMPS cutghostuser; 0 = none).
     pub comm_cutoff: f64,
+    /// The regions defined (a copy of the engine's list, for fix wall/gran/region).
+    pub regions: Vec<super::region::Region>,
 }
 
 impl World {
@@ -54,6 +56,7 @@ impl World {
             sort_binsize: 0.0,
             ntypes: 0,
             comm_cutoff: 0.0,
+            regions: Vec::new(),
         }
     }
 

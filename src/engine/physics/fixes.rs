@@ -95,6 +95,11 @@ pub enum FixKind {
         fsum: [f64; 3],
     },
     WallGran(Box<super::wall::WallGran>),
+    WallGranRegion(Box<super::wall_region::WallGranRegion>),
+    /// `fix balance`: moves work between MPI ranks, so nothing to do on one process;
+    /// its scalar (the imbalance factor after the last rebalance) stays 0 because with
+    /// one rank LAMMPS never computes one.
+    Balance,
     /// LIGGGHTS `wall/gran model ... primitive` (built by physics.rs, see liggghts.rs).
     LiggghtsWall(Box<super::liggghts::LiggghtsWall>),
     /// Constant acceleration (xacc, yacc, zacc); `egrav` is the scalar (potential energy).
@@ -124,6 +129,8 @@ pub const STYLES: &[&str] = &[
     "gravity",
     "aveforce",
     "wall/gran",
+    "wall/gran/region",
+    "balance",
 ];
 
 fn xyz_or_null(w: &crate::command::Word, what: &str) -> Result<Option<f64>, Diagnostic> {
@@ -323,6 +330,23 @@ impl Fix {
             "wall/gran" => {
                 FixKind::WallGran(Box::new(super::wall::WallGran::parse(cmd, world, rest)?))
             }
+            "balance" => {
+                let nevery = rest.first().ok_or_else(|| args::missing(cmd, "Nevery"))?;
+                if args::int(nevery, "Nevery")? < 0 {
+                    return Err(Diagnostic::error_at(
+                        nevery.span,
+                        "Illegal fix balance command",
+                    ));
+                }
+                let th = rest.get(1).ok_or_else(|| args::missing(cmd, "thresh"))?;
+                args::float(th, "thresh")?;
+                rest.get(2)
+                    .ok_or_else(|| args::missing(cmd, "balance style (shift or rcb)"))?;
+                FixKind::Balance
+            }
+            "wall/gran/region" => FixKind::WallGranRegion(Box::new(
+                super::wall_region::WallGranRegion::parse(cmd, world, rest)?,
+            )),
             _ => unreachable_style(style)?,
         };
         Ok(Fix {
@@ -588,6 +612,7 @@ impl Fix {
     pub fn init(&mut self, world: &World) -> Result<(), Diagnostic> {
         match &mut self.kind {
             FixKind::WallGran(w) => w.init(world),
+            FixKind::WallGranRegion(w) => w.init(world)?,
             FixKind::NveSphere { .. } => {
                 for i in 0..world.atoms.len() {
                     if world.atoms.mask[i] & self.group_bit != 0 && world.atoms.radius[i] == 0.0 {
@@ -621,6 +646,9 @@ impl Fix {
             w.permute(perm);
         }
         if let FixKind::LiggghtsWall(w) = &mut self.kind {
+            w.permute(perm);
+        }
+        if let FixKind::WallGranRegion(w) = &mut self.kind {
             w.permute(perm);
         }
         if let FixKind::Move { x0, .. } = &mut self.kind {
@@ -796,11 +824,17 @@ impl Fix {
 
     /// post_force (also run by the setup of each run, `setup` = true: no history
     /// increments).
-    pub fn post_force(&mut self, atoms: &mut Atoms, ntimestep: i64, setup: bool) {
+    pub fn post_force(
+        &mut self,
+        atoms: &mut Atoms,
+        ntimestep: i64,
+        setup: bool,
+    ) -> Result<(), Diagnostic> {
         let bit = self.group_bit;
         let n = atoms.len();
         match &mut self.kind {
             FixKind::WallGran(w) => w.post_force(atoms, bit, ntimestep, setup),
+            FixKind::WallGranRegion(w) => w.post_force(atoms, bit, ntimestep, setup)?,
             FixKind::LiggghtsWall(w) => w.post_force(atoms, bit, setup),
             FixKind::Enforce2d => {
                 let a = &mut *atoms;
@@ -871,7 +905,7 @@ impl Fix {
                 *fsum = [sum[0], sum[1], sum[2]];
                 let ncount = sum[3] as i64;
                 if ncount == 0 {
-                    return;
+                    return Ok(());
                 }
                 let mut fave = [0.0; 3];
                 for d in 0..3 {
@@ -913,6 +947,7 @@ impl Fix {
             }
             _ => {}
         }
+        Ok(())
     }
 
     /// Whether this fix has a setup() that re-runs post_force.
@@ -926,6 +961,7 @@ impl Fix {
                 | FixKind::Gravity { .. }
                 | FixKind::AveForce { .. }
                 | FixKind::WallGran(_)
+                | FixKind::WallGranRegion(_)
                 | FixKind::LiggghtsWall(_)
         )
     }
@@ -1006,6 +1042,7 @@ impl Fix {
     pub fn scalar(&self) -> Option<f64> {
         match &self.kind {
             FixKind::Gravity { egrav, .. } => Some(*egrav),
+            FixKind::Balance => Some(0.0),
             _ => None,
         }
     }
@@ -1048,6 +1085,32 @@ fn remap_near(xnew: &mut [f64; 3], xold: &[f64; 3], dom: &crate::engine::system:
         }
         while xold[d] - xnew[d] > half {
             xnew[d] += period;
+        }
+    }
+}
+
+impl Fix {
+    /// The equal-style variables this fix needs each step (dynamic regions).
+    pub fn step_variables(&self) -> Vec<String> {
+        match &self.kind {
+            FixKind::WallGranRegion(w) => w.variables(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// New atom IDs in the current local order (delete_atoms compress).
+    pub fn retag(&mut self, tags: &[i64]) {
+        match &mut self.kind {
+            FixKind::WallGran(w) => w.retag(tags),
+            FixKind::WallGranRegion(w) => w.retag(tags),
+            _ => {}
+        }
+    }
+
+    /// Values of [`Fix::step_variables`] for the step about to be computed.
+    pub fn set_step_variables(&mut self, values: &[(String, f64)]) {
+        if let FixKind::WallGranRegion(w) = &mut self.kind {
+            w.set_values(values);
         }
     }
 }

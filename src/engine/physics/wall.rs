@@ -29,14 +29,14 @@ const TWOTHIRDS: f64 = 2.0 / 3.0;
 const EPSILON: f64 = 1e-10;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Classic {
+pub(super) enum Classic {
     Hooke,
     HookeHistory,
     HertzHistory,
 }
 
 #[derive(Clone, Debug)]
-struct GranularWall {
+pub(super) struct GranularWall {
     normal: Normal,
     damping: Damping,
     tangential: Tangential,
@@ -54,7 +54,7 @@ struct GranularWall {
 }
 
 #[derive(Clone, Debug)]
-enum Model {
+pub(super) enum Model {
     Classic {
         kind: Classic,
         kn: f64,
@@ -103,8 +103,14 @@ fn wall_tsuji(cor: f64) -> f64 {
         + 4.8218 * p(6.0)
 }
 
-impl WallGran {
-    pub fn parse(cmd: &Command, world: &World, rest: &[Word]) -> Result<WallGran, Diagnostic> {
+impl Model {
+    /// The interaction part of `fix wall/gran` / `wall/gran/region` (the words after the
+    /// group and style); returns the model and the index of the next word.
+    pub(super) fn parse(
+        cmd: &Command,
+        world: &World,
+        rest: &[Word],
+    ) -> Result<(Model, usize), Diagnostic> {
         let style = rest
             .first()
             .ok_or_else(|| args::missing(cmd, "wall/gran interaction style"))?;
@@ -171,7 +177,7 @@ impl WallGran {
             }
             "granular" => {
                 k = 1;
-                let (g, next) = Self::parse_granular(cmd, rest, k)?;
+                let (g, next) = WallGran::parse_granular(cmd, rest, k)?;
                 k = next;
                 Model::Granular(Box::new(g))
             }
@@ -182,6 +188,126 @@ impl WallGran {
                     &["hooke", "hooke/history", "hertz/history", "granular"],
                 ))
             }
+        };
+        Ok((model, k))
+    }
+
+    /// (history values per contact, whether history is kept): FixWallGran's layout.
+    pub(super) fn history_layout(&self) -> (usize, bool) {
+        match self {
+            Model::Classic { kind, .. } => (3, *kind != Classic::Hooke),
+            Model::Granular(g) => {
+                let mut s = 3 * g.tangential_history as usize
+                    + 3 * (g.roll != Roll::None) as usize
+                    + (g.twist != Twist::None) as usize;
+                if g.normal == Normal::Jkr {
+                    s += 1;
+                }
+                if matches!(
+                    g.tangential,
+                    Tangential::MindlinRescale | Tangential::MindlinRescaleForce
+                ) {
+                    s += 1;
+                }
+                (s, true)
+            }
+        }
+    }
+
+    /// FixWallGran::init: the 2021 Tsuji conversion applied again at every init.
+    pub(super) fn init(&mut self) {
+        if let Model::Granular(g) = self {
+            if g.damping == Damping::Tsuji {
+                g.normal_coeffs[1] = wall_tsuji(g.normal_coeffs[1]);
+            }
+        }
+    }
+
+    /// JKR: the granular model with the JKR normal law (contacts reach beyond touching).
+    pub(super) fn is_jkr(&self) -> bool {
+        matches!(self, Model::Granular(g) if g.normal == Normal::Jkr)
+    }
+
+    /// The contact reach for a sphere of this radius (radius + JKR pull-off distance).
+    pub(super) fn reach(&self, radius: f64) -> f64 {
+        match self {
+            Model::Granular(g) if g.normal == Normal::Jkr => {
+                radius + WallGran::pulloff_distance(g, radius)
+            }
+            _ => radius,
+        }
+    }
+
+    /// One sphere/wall interaction (FixWallGran's hooke, hooke_history, hertz_history or
+    /// granular): the force and the torque additions in LAMMPS's order.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn force(
+        &self,
+        rsq: f64,
+        d: [f64; 3],
+        vwall: [f64; 3],
+        rwall: f64,
+        v: [f64; 3],
+        omega: [f64; 3],
+        radius: f64,
+        meff: f64,
+        history: &mut [f64],
+        history_update: bool,
+        dt: f64,
+    ) -> ([f64; 3], Torques) {
+        match self {
+            Model::Classic {
+                kind,
+                kn,
+                kt,
+                gamman,
+                gammat,
+                xmu,
+                limit_damping,
+            } => classic_force(
+                *kind,
+                *kn,
+                *kt,
+                *gamman,
+                *gammat,
+                *xmu,
+                *limit_damping,
+                rsq,
+                d,
+                vwall,
+                rwall,
+                v,
+                omega,
+                radius,
+                meff,
+                history,
+                history_update,
+                dt,
+            ),
+            Model::Granular(g) => granular_force(
+                g,
+                rsq,
+                d,
+                vwall,
+                rwall,
+                v,
+                omega,
+                radius,
+                meff,
+                history,
+                history_update,
+                dt,
+            ),
+        }
+    }
+}
+
+impl WallGran {
+    pub fn parse(cmd: &Command, world: &World, rest: &[Word]) -> Result<WallGran, Diagnostic> {
+        let (model, mut k) = Model::parse(cmd, world, rest)?;
+        let num = |k: usize, what: &str| -> Result<f64, Diagnostic> {
+            let w = rest.get(k).ok_or_else(|| args::missing(cmd, what))?;
+            args::float(w, what)
         };
         let wsw = rest
             .get(k)
@@ -299,24 +425,7 @@ impl WallGran {
                 ));
             }
         }
-        let (size_history, use_history) = match &model {
-            Model::Classic { kind, .. } => (3, *kind != Classic::Hooke),
-            Model::Granular(g) => {
-                let mut s = 3 * g.tangential_history as usize
-                    + 3 * (g.roll != Roll::None) as usize
-                    + (g.twist != Twist::None) as usize;
-                if g.normal == Normal::Jkr {
-                    s += 1;
-                }
-                if matches!(
-                    g.tangential,
-                    Tangential::MindlinRescale | Tangential::MindlinRescaleForce
-                ) {
-                    s += 1;
-                }
-                (s, true)
-            }
-        };
+        let (size_history, use_history) = model.history_layout();
         Ok(WallGran {
             model,
             geometry,
@@ -598,11 +707,7 @@ impl WallGran {
     /// `FixWallGran::init`: dt, and the 2021 Tsuji conversion applied again.
     pub fn init(&mut self, world: &World) {
         self.dt = world.dt;
-        if let Model::Granular(g) = &mut self.model {
-            if g.damping == Damping::Tsuji {
-                g.normal_coeffs[1] = wall_tsuji(g.normal_coeffs[1]);
-            }
-        }
+        self.model.init();
         // Carry per-atom history across changes of the atom set by tag.
         if self.history_tags != world.atoms.tag {
             let n = self.size_history;
@@ -620,6 +725,13 @@ impl WallGran {
                 }
             }
             self.history_tags = world.atoms.tag.clone();
+        }
+    }
+
+    /// New atom IDs in the current local order: the history stays with the atoms.
+    pub fn retag(&mut self, tags: &[i64]) {
+        if self.history_tags.len() == tags.len() {
+            self.history_tags = tags.to_vec();
         }
     }
 
@@ -716,12 +828,7 @@ impl WallGran {
             }
             let rsq = dx * dx + dy * dy + dz * dz;
             let h = &mut self.history[i * nh..i * nh + nh];
-            let rad = match &self.model {
-                Model::Granular(g) if g.normal == Normal::Jkr => {
-                    radius + Self::pulloff_distance(g, radius)
-                }
-                _ => radius,
-            };
+            let rad = self.model.reach(radius);
             if rsq > rad * rad {
                 if self.use_history {
                     h.fill(0.0);
@@ -740,50 +847,19 @@ impl WallGran {
             let meff = atoms.rmass[i];
             let d = [dx, dy, dz];
             let (v, omega) = (atoms.v[i], atoms.omega[i]);
-            let (f, t) = match &self.model {
-                Model::Classic {
-                    kind,
-                    kn,
-                    kt,
-                    gamman,
-                    gammat,
-                    xmu,
-                    limit_damping,
-                } => classic_force(
-                    *kind,
-                    *kn,
-                    *kt,
-                    *gamman,
-                    *gammat,
-                    *xmu,
-                    *limit_damping,
-                    rsq,
-                    d,
-                    vwall,
-                    rwall,
-                    v,
-                    omega,
-                    radius,
-                    meff,
-                    h,
-                    history_update,
-                    self.dt,
-                ),
-                Model::Granular(g) => granular_force(
-                    g,
-                    rsq,
-                    d,
-                    vwall,
-                    rwall,
-                    v,
-                    omega,
-                    radius,
-                    meff,
-                    h,
-                    history_update,
-                    self.dt,
-                ),
-            };
+            let (f, t) = self.model.force(
+                rsq,
+                d,
+                vwall,
+                rwall,
+                v,
+                omega,
+                radius,
+                meff,
+                h,
+                history_update,
+                self.dt,
+            );
             for c in 0..3 {
                 atoms.f[i][c] += f[c];
             }
@@ -798,7 +874,7 @@ impl WallGran {
     }
 }
 
-type Torques = [Option<[f64; 3]>; 3];
+pub(super) type Torques = [Option<[f64; 3]>; 3];
 
 #[allow(clippy::too_many_arguments)]
 fn classic_force(
