@@ -119,6 +119,16 @@ const LINES: &[&str] = &[
     "dump d3 all custom 1 /dev/null id c_s[*] c_pa[*]",
     "thermo_modify lost warn",
     "timestep 1e-4",
+    "variable t equal step*0.01",
+    "region p plane 0 0 0 0 0 1 rotate v_t 0 0 0 0 0 1",
+    "region mv block 0 1 0 1 0 1 move v_t NULL v_nope",
+    "fix wr all wall/gran/region hooke 1 NULL 1 NULL 0.5 0 region p",
+    "fix wr2 all wall/gran/region granular hertz 1 1 tangential linear_history 1 0.5 0.5 region mv",
+    "delete_atoms overlap 0.1 all all",
+    "delete_atoms region s compress no",
+    "displace_atoms all random 0.1 0.1 0.1 5",
+    "displace_atoms all rotate 0 0 0 0 0 1 45",
+    "balance 1.0 shift x 5 1.1",
     "",
 ];
 

@@ -104,6 +104,9 @@ pub struct Region {
     pub shape: Shape,
     pub interior: bool,
     pub motion: Option<Box<Motion>>,
+    /// `open N` faces (block: 1-6 = xlo xhi ylo yhi zlo zhi; cylinder: 1-3 = lo cap,
+    /// hi cap, curved side), 0-based here.
+    pub open: [bool; 6],
 }
 
 impl Region {
@@ -170,6 +173,7 @@ impl Region {
         let mut moving = false;
         let mut vars: [Option<String>; 3] = [None, None, None];
         let mut rotation: Option<(String, [f64; 3], [f64; 3], &Word)> = None;
+        let mut open = [false; 6];
         let mut i = 2 + nshape;
         let var_name = |w: &Word| -> Result<String, Diagnostic> {
             match w.text.strip_prefix("v_") {
@@ -223,10 +227,22 @@ impl Region {
                     i += 8;
                 }
                 "open" => {
-                    return Err(err_at(
-                        kw,
-                        "Region keyword 'open' is not supported by lmp-rs yet",
-                    ))
+                    let v = cmd.arg(i + 1, "face index (1-6)")?;
+                    let f = super::args::parse_i64(v)?;
+                    if !(1..=6).contains(&f) {
+                        return Err(illegal(cmd, v, "face index must be 1-6"));
+                    }
+                    if matches!(style.text.as_str(), "union" | "intersect") {
+                        return Err(err_at(
+                            kw,
+                            "Region keyword 'open' on union/intersect is not supported by lmp-rs yet",
+                        ));
+                    }
+                    if style.text == "cylinder" && f > 3 {
+                        return Err(err_at(v, "Invalid region cylinder open setting"));
+                    }
+                    open[f as usize - 1] = true;
+                    i += 2;
                 }
                 _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
             }
@@ -349,7 +365,12 @@ impl Region {
             shape,
             interior,
             motion,
+            open,
         })
+    }
+
+    fn openflag(&self) -> bool {
+        self.open.iter().any(|&o| o)
     }
 
     fn inside(&self, x: [f64; 3]) -> bool {
@@ -392,6 +413,10 @@ impl Region {
 
     /// LAMMPS `Region::match`: inside XOR side out, in the region's own frame.
     pub fn matches(&self, x: [f64; 3]) -> bool {
+        // LAMMPS: every point matches a region with open faces
+        if self.openflag() {
+            return true;
+        }
         let x = self.inverse_transform(x);
         self.inside(x) == self.interior
     }
@@ -536,7 +561,13 @@ impl Region {
     pub fn surface(&self, x: [f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
         out.clear();
         let xnear = self.inverse_transform(x);
-        if self.interior {
+        if self.openflag() {
+            // LAMMPS adds both (one of them is empty)
+            self.surface_exterior(xnear, cutoff, out);
+            if out.is_empty() {
+                self.surface_interior(xnear, cutoff, out);
+            }
+        } else if self.interior {
             self.surface_interior(xnear, cutoff, out);
         } else {
             self.surface_exterior(xnear, cutoff, out);
@@ -578,11 +609,11 @@ impl Region {
                 }
                 for d in 0..3 {
                     let delta = x[d] - lo[d];
-                    if delta < cutoff {
+                    if delta < cutoff && !self.open[2 * d] {
                         out.push(flat(delta, d, 1.0, 2 * d));
                     }
                     let delta = hi[d] - x[d];
-                    if delta < cutoff {
+                    if delta < cutoff && !self.open[2 * d + 1] {
                         out.push(flat(delta, d, -1.0, 2 * d + 1));
                     }
                 }
@@ -607,7 +638,7 @@ impl Region {
                     return;
                 }
                 let delta = radius - r;
-                if delta < cutoff && r > 0.0 {
+                if delta < cutoff && r > 0.0 && !self.open[2] {
                     let mut del = [0.0; 3];
                     del[a1] = del1 * (1.0 - radius / r);
                     del[a2] = del2 * (1.0 - radius / r);
@@ -619,11 +650,11 @@ impl Region {
                     });
                 }
                 let delta = x[*axis] - lo;
-                if delta < cutoff {
+                if delta < cutoff && !self.open[0] {
                     out.push(flat(delta, *axis, 1.0, 0));
                 }
                 let delta = hi - x[*axis];
-                if delta < cutoff {
+                if delta < cutoff && !self.open[1] {
                     out.push(flat(delta, *axis, -1.0, 1));
                 }
             }
@@ -682,14 +713,28 @@ impl Region {
                     return;
                 }
                 let mut xp = [0.0; 3];
-                for d in 0..3 {
-                    xp[d] = if x[d] < lo[d] {
-                        lo[d]
-                    } else if x[d] > hi[d] {
-                        hi[d]
-                    } else {
-                        x[d]
-                    };
+                if !self.openflag() {
+                    for d in 0..3 {
+                        xp[d] = if x[d] < lo[d] {
+                            lo[d]
+                        } else if x[d] > hi[d] {
+                            hi[d]
+                        } else {
+                            x[d]
+                        };
+                    }
+                } else {
+                    let mut mindist = BIG;
+                    for face in 0..6 {
+                        if self.open[face] {
+                            continue;
+                        }
+                        let (dist, xc) = block_closest_point(*lo, *hi, face, x);
+                        if dist < mindist {
+                            xp = xc;
+                            mindist = dist;
+                        }
+                    }
                 }
                 add(xp, 0.0);
             }
@@ -718,21 +763,67 @@ impl Region {
                 }
                 let mut xp = [0.0; 3];
                 let mut crad = 0.0;
-                if r > *radius {
-                    xp[a1] = c1 + del1 * radius / r;
-                    xp[a2] = c2 + del2 * radius / r;
-                    crad = 2.0 * radius;
+                if !self.openflag() {
+                    if r > *radius {
+                        xp[a1] = c1 + del1 * radius / r;
+                        xp[a2] = c2 + del2 * radius / r;
+                        crad = 2.0 * radius;
+                    } else {
+                        xp[a1] = x[a1];
+                        xp[a2] = x[a2];
+                    }
+                    xp[ax] = if x[ax] < *lo {
+                        *lo
+                    } else if x[ax] > *hi {
+                        *hi
+                    } else {
+                        x[ax]
+                    };
                 } else {
+                    // nearest of the closed surfaces; no curvature in this branch (as
+                    // LAMMPS). LAMMPS leaves the radial coordinates unset when the
+                    // curved side is open and a cap is nearest from outside the radius;
+                    // the particle's own are used here.
                     xp[a1] = x[a1];
                     xp[a2] = x[a2];
+                    let dr = r - radius;
+                    let dr2 = dr * dr;
+                    let mut d2prev = BIG;
+                    if !self.open[2] {
+                        xp[a1] = c1 + del1 * radius / r;
+                        xp[a2] = c2 + del2 * radius / r;
+                        let dx;
+                        if x[ax] < *lo {
+                            dx = lo - x[ax];
+                            xp[ax] = *lo;
+                        } else if x[ax] > *hi {
+                            dx = x[ax] - hi;
+                            xp[ax] = *hi;
+                        } else {
+                            dx = 0.0;
+                            xp[ax] = x[ax];
+                        }
+                        d2prev = dr2 + dx * dx;
+                    }
+                    for (face, cap) in [(0, *lo), (1, *hi)] {
+                        if self.open[face] {
+                            continue;
+                        }
+                        let dx = cap - x[ax];
+                        let d2 = if r < *radius { dx * dx } else { dr2 + dx * dx };
+                        if d2 < d2prev {
+                            xp[ax] = cap;
+                            if r < *radius {
+                                xp[a1] = x[a1];
+                                xp[a2] = x[a2];
+                            }
+                            // LAMMPS does not update the best distance after the top cap
+                            if face == 0 {
+                                d2prev = d2;
+                            }
+                        }
+                    }
                 }
-                xp[ax] = if x[ax] < *lo {
-                    *lo
-                } else if x[ax] > *hi {
-                    *hi
-                } else {
-                    x[ax]
-                };
                 add(xp, crad);
             }
             Shape::Sphere { c, r: radius } => {
@@ -824,6 +915,98 @@ impl Region {
     }
 }
 
+/// RegBlock::find_closest_point: squared distance from x to face `face` of the block
+/// and the nearest point (on the face, or else on one of its four edges).
+fn block_closest_point(lo: [f64; 3], hi: [f64; 3], face: usize, x: [f64; 3]) -> (f64, [f64; 3]) {
+    let (l, h) = (lo, hi);
+    let corners: [[f64; 3]; 4] = match face {
+        0 => [
+            [l[0], l[1], l[2]],
+            [l[0], l[1], h[2]],
+            [l[0], h[1], h[2]],
+            [l[0], h[1], l[2]],
+        ],
+        1 => [
+            [h[0], l[1], l[2]],
+            [h[0], l[1], h[2]],
+            [h[0], h[1], h[2]],
+            [h[0], h[1], l[2]],
+        ],
+        2 => [
+            [l[0], l[1], l[2]],
+            [h[0], l[1], l[2]],
+            [h[0], l[1], h[2]],
+            [l[0], l[1], h[2]],
+        ],
+        3 => [
+            [l[0], h[1], l[2]],
+            [l[0], h[1], h[2]],
+            [h[0], h[1], h[2]],
+            [h[0], h[1], l[2]],
+        ],
+        4 => [
+            [l[0], l[1], l[2]],
+            [l[0], h[1], l[2]],
+            [h[0], h[1], l[2]],
+            [h[0], l[1], l[2]],
+        ],
+        _ => [
+            [l[0], l[1], h[2]],
+            [h[0], l[1], h[2]],
+            [h[0], h[1], h[2]],
+            [l[0], h[1], h[2]],
+        ],
+    };
+    let mut n = [0.0; 3];
+    n[face / 2] = if face.is_multiple_of(2) { -1.0 } else { 1.0 };
+    let c0 = corners[0];
+    let xr = [x[0] - c0[0], x[1] - c0[1], x[2] - c0[2]];
+    let dot = n[0] * xr[0] + n[1] * xr[1] + n[2] * xr[2];
+    let xproj = [xr[0] - dot * n[0], xr[1] - dot * n[1], xr[2] - dot * n[2]];
+    // inside_face: strictly within the face's extent along its two in-plane axes
+    let (u, w) = match face / 2 {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    };
+    let inside =
+        xproj[u] > 0.0 && xproj[u] < h[u] - l[u] && xproj[w] > 0.0 && xproj[w] < h[w] - l[w];
+    if inside {
+        return (
+            dot * dot,
+            [xproj[0] + c0[0], xproj[1] + c0[1], xproj[2] + c0[2]],
+        );
+    }
+    let mut d2min = BIG;
+    let mut best = [0.0; 3];
+    for k in 0..4 {
+        let p = point_on_line_segment(corners[k], corners[(k + 1) % 4], x);
+        let d2 = (p[0] - x[0]) * (p[0] - x[0])
+            + (p[1] - x[1]) * (p[1] - x[1])
+            + (p[2] - x[2]) * (p[2] - x[2]);
+        if d2 < d2min {
+            d2min = d2;
+            best = p;
+        }
+    }
+    (d2min, best)
+}
+
+/// Region::point_on_line_segment: the point of segment a-b nearest to c.
+fn point_on_line_segment(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
+    let ba = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    let ca = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+    let t = (ca[0] * ba[0] + ca[1] * ba[1] + ca[2] * ba[2])
+        / (ba[0] * ba[0] + ba[1] * ba[1] + ba[2] * ba[2]);
+    if t <= 0.0 {
+        a
+    } else if t >= 1.0 {
+        b
+    } else {
+        [a[0] + t * ba[0], a[1] + t * ba[1], a[2] + t * ba[2]]
+    }
+}
+
 /// LAMMPS `Region::rotate`: right-hand rotation of x by `angle` about the line through
 /// the rotation point along the unit axis.
 fn rotate(r: &Rotation, x: [f64; 3], angle: f64) -> [f64; 3] {
@@ -877,5 +1060,128 @@ fn bound(
             })
         }
         _ => Ok(scale * parse_f64(w)?),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diag::Span;
+
+    fn cmd(line: &str) -> Command {
+        let w = |t: &str| Word {
+            text: t.into(),
+            span: Span::default(),
+            quoted: false,
+        };
+        let mut it = line.split_whitespace().map(w);
+        let name = it.next().unwrap();
+        Command {
+            name,
+            args: it.collect(),
+            span: Span::default(),
+            text: line.into(),
+        }
+    }
+
+    fn region(line: &str) -> Region {
+        Region::from_command(&cmd(line), [1.0; 3], None, &[]).unwrap()
+    }
+
+    fn close(a: [f64; 3], b: [f64; 3]) -> bool {
+        (0..3).all(|k| (a[k] - b[k]).abs() < 1e-12)
+    }
+
+    #[test]
+    fn block_interior_corner_has_three_contacts_in_face_order() {
+        let r = region("region r block 0 10 0 10 0 10 units box");
+        let mut c = Vec::new();
+        r.surface([0.3, 9.8, 0.4], 0.5, &mut c);
+        let walls: Vec<usize> = c.iter().map(|c| c.iwall).collect();
+        assert_eq!(walls, vec![0, 3, 4]);
+        assert!(close(c[0].del, [0.3, 0.0, 0.0]));
+        assert!((c[1].r - 0.2).abs() < 1e-12 && c[1].del[1] < 0.0);
+        assert_eq!(r.tmax(), 3);
+    }
+
+    #[test]
+    fn cylinder_inside_and_outside_contacts() {
+        let r = region("region r cylinder z 0 0 2 0 5 units box");
+        let mut c = Vec::new();
+        r.surface([1.7, 0.0, 2.5], 0.5, &mut c);
+        assert_eq!(c.len(), 1);
+        assert!((c[0].r - 0.3).abs() < 1e-12);
+        assert!(close(c[0].del, [-0.3, 0.0, 0.0]));
+        assert_eq!(c[0].radius, -4.0);
+        let out = region("region r cylinder z 0 0 2 0 5 side out units box");
+        out.surface([0.0, 2.4, 2.5], 0.5, &mut c);
+        assert_eq!(c.len(), 1);
+        assert!(close(c[0].del, [0.0, 0.4, 0.0]));
+        assert_eq!(c[0].radius, 4.0);
+        // beyond the cap edge: nearest point is on the rim
+        out.surface([0.0, 2.3, 5.4], 0.6, &mut c);
+        assert!(close(c[0].del, [0.0, 0.3, 0.4]));
+        assert!((c[0].r - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn plane_and_sphere_contacts() {
+        let p = region("region p plane 0 0 1 0 0 2 units box");
+        assert!(matches!(p.shape, Shape::Plane { n, .. } if close(n, [0.0, 0.0, 1.0])));
+        let mut c = Vec::new();
+        p.surface([3.0, 4.0, 1.25], 0.5, &mut c);
+        assert!(close(c[0].del, [0.0, 0.0, 0.25]));
+        assert!(p.matches([0.0, 0.0, 1.0]) && !p.matches([0.0, 0.0, 0.999]));
+        assert_eq!(p.extent(), None);
+        let s = region("region s sphere 1 1 1 2 side out units box");
+        s.surface([1.0, 1.0, 3.5], 1.0, &mut c);
+        assert!((c[0].r - 0.5).abs() < 1e-12 && c[0].radius == 2.0);
+    }
+
+    #[test]
+    fn rotating_region_moves_its_surface_and_has_a_wall_velocity() {
+        // a plane x = 1 rotated by 90° about z through the origin becomes y = 1
+        let mut r = region("region p plane 1 0 0 -1 0 0 units box rotate v_t 0 0 0 0 0 2");
+        assert_eq!(r.variables(), vec!["t".to_string()]);
+        r.prematch(&|_| 0.0);
+        r.set_velocity(0, 0.1);
+        r.prematch(&|_| std::f64::consts::FRAC_PI_2);
+        r.set_velocity(1, 0.1);
+        assert!(r.matches([0.0, 0.5, 0.0]) && !r.matches([0.0, 1.5, 0.0]));
+        let mut c = Vec::new();
+        r.surface([0.3, 0.8, 0.0], 0.5, &mut c);
+        assert_eq!(c.len(), 1);
+        assert!(close(c[0].del, [0.0, -0.2, 0.0]));
+        // LAMMPS's ω is dθ/dt times the rotation vector as given (length 2 here)
+        let w = std::f64::consts::FRAC_PI_2 / 0.1 * 2.0;
+        let v = r.velocity_contact([0.3, 0.8, 0.0], &c[0]);
+        assert!(close(v, [-w * 1.0, w * 0.3, 0.0]), "{v:?}");
+    }
+
+    #[test]
+    fn moving_region_velocity_is_a_finite_difference_from_zero() {
+        let mut r = region("region b block 0 1 0 1 0 1 units box move v_x NULL NULL");
+        r.prematch(&|_| 0.5);
+        r.set_velocity(3, 0.25);
+        let c = Contact::default();
+        // the first update after definition differences against displacement 0
+        assert!(close(r.velocity_contact([0.0; 3], &c), [2.0, 0.0, 0.0]));
+        assert!(r.matches([1.4, 0.5, 0.5]) && !r.matches([0.4, 0.5, 0.5]));
+        r.set_velocity(3, 0.25);
+        assert!(close(r.velocity_contact([0.0; 3], &c), [2.0, 0.0, 0.0]));
+    }
+
+    #[test]
+    fn dynamic_union_and_bad_rotation_are_refused() {
+        let e = Region::from_command(
+            &cmd("region p plane 0 0 0 0 0 1 rotate v_t 0 0 0 0 0 0"),
+            [1.0; 3],
+            None,
+            &[],
+        );
+        assert!(e.unwrap_err().message.contains("0 length rotation vector"));
+        let a = region("region a sphere 0 0 0 1 move v_x NULL NULL");
+        let e = Region::from_command(&cmd("region u union 2 a a"), [1.0; 3], None, &[a]);
+        assert!(e.is_err());
     }
 }

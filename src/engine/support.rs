@@ -16,7 +16,7 @@ pub const ENTRIES: &[Entry] = &[
     e("newton", Command, Full, ""),
     e("timestep", Command, Full, ""),
     e("lattice", Command, Full, "all styles; origin, orient, spacing, a1-a3, basis"),
-    e("region", Command, Partial, "block, sphere, cylinder, union, intersect; units, side, delete; move/rotate/open refused"),
+    e("region", Command, Partial, "block, sphere, cylinder, plane, union, intersect; units, side, move, rotate (equal-style v_), open, delete; variable shape parameters refused"),
     e("create_box", Command, Partial, "orthogonal; bond/angle keywords refused"),
     e("create_atoms", Command, Partial, "box, region, single; basis, units, remap; random/mol/var refused"),
     e("set", Command, Partial, "type, type/fraction, x y z, vx vy vz, mass, diameter, density, density/disc, omega (constants or v_); type/ratio, type/subset, image refused"),
@@ -55,9 +55,10 @@ pub const ENTRIES: &[Entry] = &[
     e("cylinder", Region, Full, ""),
     e("prism", Region, No, ""),
     e("cone", Region, No, ""),
-    e("plane", Region, No, ""),
+    e("plane", Region, Full, ""),
     e("union", Region, Full, "sub-regions copied at definition"),
     e("intersect", Region, Full, "sub-regions copied at definition"),
+    e("balance", Fix, Full, "one process: nothing to redistribute; scalar 0 as lmp on 1 rank"),
 ];
 
 #[cfg(test)]

@@ -114,8 +114,8 @@ impl WallGranRegion {
     }
 
     /// FixWallGranRegion::init: model init (Tsuji re-conversion), the region looked up
-    /// again by ID (its shape may have been redefined; its motion state stays with this
-    /// fix), and per-atom arrays carried across changes of the atom set by tag.
+    /// again by ID (it may have been redefined), and per-atom arrays carried across
+    /// changes of the atom set by tag.
     pub fn init(&mut self, world: &World) -> Result<(), Diagnostic> {
         self.dt = world.dt;
         self.model.init();
@@ -126,14 +126,21 @@ impl WallGranRegion {
             .ok_or_else(|| {
                 Diagnostic::error("Region ID for fix wall/gran/region does not exist")
             })?;
-        if r.style != self.region.style || r.shape != self.region.shape {
-            let motion = self.region.motion.take();
+        if r.style != self.region.style
+            || r.shape != self.region.shape
+            || r.interior != self.region.interior
+        {
+            // a redefined region is a new object in LAMMPS, with its motion from rest
             self.region = r.clone();
-            if self.region.motion.is_some() && motion.is_some() {
-                self.region.motion = motion;
+            if self.region.tmax() != self.tmax {
+                // a new layout: start without contacts
+                self.tmax = self.region.tmax();
+                let n = self.ncontact.len();
+                self.ncontact = vec![0; n];
+                self.walls = vec![0; n * self.tmax];
+                self.history = vec![0.0; n * self.tmax * self.size_history];
+                self.c2r = vec![0; self.tmax];
             }
-            self.tmax = self.region.tmax();
-            self.c2r = vec![0; self.tmax];
         }
         self.region.init_motion();
         if self.tags != world.atoms.tag {
