@@ -161,7 +161,7 @@ pub const ENTRIES: &[Entry] = &[
     e("wall/gran", Fix, Partial, "granular (2021 wall bugs reproduced) and classic; planes, zcylinder, wiggle, shear; contacts refused"),
     e("pour", Fix, No, ""),
     e("deposit", Fix, No, ""),
-    e("wall/gran/region", Fix, Partial, "hooke, hooke/history, hertz/history, granular on block/sphere/cylinder/plane regions, moving and rotating; history per region surface as LAMMPS; union/intersect regions and contacts refused"),
+    e("wall/gran/region", Fix, Partial, "hooke, hooke/history, hertz/history, granular on block/sphere/cylinder/plane/union/intersect regions, moving, rotating, open faces; history per region surface as LAMMPS; contacts refused"),
     e("nve/limit", Fix, No, ""),
     e("langevin", Fix, No, ""),
     e("rigid", Fix, No, ""),

@@ -112,7 +112,7 @@ fn wall_gran_region_refusals_and_errors() {
         "{m}"
     );
     let m = err(&format!(
-        "{pre}fix w all wall/gran/region hooke 1 NULL 1 NULL 0.5 0 region u\n"
+        "{pre}fix w all wall/gran/region hooke 1 NULL 1 NULL 0.5 0 region u contacts\n"
     ));
     assert!(m.contains("not supported"), "{m}");
     let m = err(&format!(

@@ -413,12 +413,85 @@ impl Region {
 
     /// LAMMPS `Region::match`: inside XOR side out, in the region's own frame.
     pub fn matches(&self, x: [f64; 3]) -> bool {
+        self.matches_side(x, self.interior)
+    }
+
+    fn matches_side(&self, x: [f64; 3], interior: bool) -> bool {
         // LAMMPS: every point matches a region with open faces
         if self.openflag() {
             return true;
         }
         let x = self.inverse_transform(x);
-        self.inside(x) == self.interior
+        self.inside(x) == interior
+    }
+
+    /// LAMMPS `cmax`: the most contacts the region's own surface code can report.
+    fn cmax(&self) -> usize {
+        match &self.shape {
+            Shape::Block { .. } => 6,
+            Shape::Cylinder { .. } => 3,
+            Shape::Union(s) | Shape::Intersect(s) => s.iter().map(|r| r.cmax()).sum(),
+            _ => 1,
+        }
+    }
+
+    /// RegUnion/RegIntersect surface_interior and surface_exterior: the sub-regions'
+    /// contacts whose surface point is not inside (union) / inside (intersect) the others.
+    /// Exterior contacts are numbered by sub-region; interior ones offset by `cmax`.
+    /// LAMMPS 2021's union exterior stores the curvature flag in the distance (its `r` is
+    /// overwritten with `varflag`: 1 on curved sphere/cylinder surfaces, else 0); that is
+    /// reproduced.
+    fn compound_surface(
+        &self,
+        subs: &[Region],
+        union: bool,
+        x: [f64; 3],
+        cutoff: f64,
+        interior: bool,
+        out: &mut Vec<Contact>,
+    ) {
+        let mut sub_contacts = Vec::new();
+        let mut walloffset = 0;
+        for (i, ri) in subs.iter().enumerate() {
+            let side_i = if interior { ri.interior } else { !ri.interior };
+            ri.surface_side(x, cutoff, side_i, &mut sub_contacts);
+            for c in &sub_contacts {
+                let xs = [x[0] - c.del[0], x[1] - c.del[1], x[2] - c.del[2]];
+                let keep = subs
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, _)| *j != i)
+                    .all(|(_, rj)| match (union, interior) {
+                        (true, true) => !rj.matches_side(xs, rj.interior) || rj.openflag(),
+                        (true, false) => rj.matches_side(xs, !rj.interior),
+                        (false, true) => rj.matches_side(xs, rj.interior),
+                        (false, false) => !rj.matches_side(xs, !rj.interior),
+                    });
+                if !keep {
+                    continue;
+                }
+                let mut k = *c;
+                if interior {
+                    k.iwall = c.iwall + walloffset;
+                } else {
+                    k.iwall = i;
+                    if union {
+                        k.r = if ri.curved_contact(c) { 1.0 } else { 0.0 };
+                    }
+                }
+                out.push(k);
+            }
+            walloffset += ri.cmax();
+        }
+    }
+
+    /// LAMMPS's `varflag` of a contact: on the curved surface of a sphere or cylinder.
+    fn curved_contact(&self, c: &Contact) -> bool {
+        match &self.shape {
+            Shape::Sphere { .. } => true,
+            Shape::Cylinder { .. } => c.radius != 0.0,
+            _ => false,
+        }
     }
 
     /// How many contacts one particle can have with this region (LAMMPS `tmax`).
@@ -559,6 +632,12 @@ impl Region {
     /// closer than `cutoff`, into `out` (cleared first). Only block, sphere, cylinder and
     /// plane regions have surfaces here.
     pub fn surface(&self, x: [f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
+        self.surface_side(x, cutoff, self.interior, out);
+    }
+
+    /// [`Region::surface`] with the side given (union/intersect flip their sub-regions'
+    /// sides while they look for exterior contacts, as LAMMPS does).
+    fn surface_side(&self, x: [f64; 3], cutoff: f64, interior: bool, out: &mut Vec<Contact>) {
         out.clear();
         let xnear = self.inverse_transform(x);
         if self.openflag() {
@@ -567,7 +646,7 @@ impl Region {
             if out.is_empty() {
                 self.surface_interior(xnear, cutoff, out);
             }
-        } else if self.interior {
+        } else if interior {
             self.surface_interior(xnear, cutoff, out);
         } else {
             self.surface_exterior(xnear, cutoff, out);
@@ -588,7 +667,7 @@ impl Region {
 
     /// Whether [`Region::surface`] is implemented for this region.
     pub fn has_surface(&self) -> bool {
-        !matches!(self.shape, Shape::Union(_) | Shape::Intersect(_))
+        true
     }
 
     fn surface_interior(&self, x: [f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
@@ -686,7 +765,8 @@ impl Region {
                     });
                 }
             }
-            Shape::Union(_) | Shape::Intersect(_) => {}
+            Shape::Union(subs) => self.compound_surface(subs, true, x, cutoff, true, out),
+            Shape::Intersect(subs) => self.compound_surface(subs, false, x, cutoff, true, out),
         }
     }
 
@@ -854,7 +934,8 @@ impl Region {
                     });
                 }
             }
-            Shape::Union(_) | Shape::Intersect(_) => {}
+            Shape::Union(subs) => self.compound_surface(subs, true, x, cutoff, false, out),
+            Shape::Intersect(subs) => self.compound_surface(subs, false, x, cutoff, false, out),
         }
     }
 
