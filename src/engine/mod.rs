@@ -24,6 +24,7 @@ pub mod create;
 pub mod datafile;
 pub mod dump;
 pub mod fixvars;
+pub mod edit;
 pub mod group;
 pub mod lattice;
 pub mod liggghts_log;
@@ -526,6 +527,7 @@ impl Engine {
                 .position(|r| r.id == id.text)
                 .ok_or_else(|| err_at(id, "Delete region ID does not exist"))?;
             self.regions.remove(idx);
+            self.world.regions = self.regions.clone();
             return Ok(());
         }
         if self.regions.iter().any(|r| r.id == id.text) {
@@ -548,6 +550,7 @@ impl Engine {
             &self.regions,
         )?;
         self.regions.push(r);
+        self.world.regions = self.regions.clone();
         Ok(())
     }
 
@@ -801,6 +804,9 @@ impl Executor for Engine {
                 let msg = self.physics.fix_pour(cmd, &self.world, &self.regions)?;
                 env.out.message(&msg);
             }
+            "delete_atoms" => self.cmd_delete_atoms(cmd, env)?,
+            "displace_atoms" => self.cmd_displace_atoms(cmd, env)?,
+            "balance" => self.cmd_balance(cmd, env)?,
             _ => {
                 let handled = self.physics.command(cmd, &mut self.world)?;
                 if !handled {

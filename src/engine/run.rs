@@ -276,6 +276,8 @@ impl Engine {
                     .map_err(|e| err_at(&cmd.name, e))?;
                 let flags = self.setup_flags();
                 self.physics.apply_restart_fixes();
+                self.feed_step_variables(env, self.world.ntimestep)
+                    .map_err(|e| err_at(&cmd.name, e))?;
                 self.physics_setup(flags, &mut env.vars)
                     .map_err(|d| d.with_span(cmd.name.span))?;
                 self.first_run_done = true;
@@ -307,6 +309,8 @@ impl Engine {
                 for note in self.physics.apply_restart_fixes() {
                     env.out.message(&note);
                 }
+                self.feed_step_variables(env, self.world.ntimestep)
+                    .map_err(|e| err_at(&cmd.name, e))?;
                 self.physics_setup(flags, &mut env.vars)
                     .map_err(|d| d.with_span(cmd.name.span))?;
                 self.stability_setup(env);
@@ -396,6 +400,7 @@ impl Engine {
                     progress.set_position((next - self.firststep) as u64);
                 }
                 let flags = self.step_flags(next, next_thermo);
+                self.feed_step_variables(env, next).map_err(at)?;
                 self.physics_step(flags, &mut env.vars)
                     .map_err(|d| d.with_span(cmd.name.span))?;
                 if self.world.ntimestep != next {

@@ -652,7 +652,7 @@ impl RanPark {
 
     /// LAMMPS `RanPark::reset(ibase, coord)`: a one-at-a-time hash of the seed's and the
     /// coordinates' bytes (as signed chars), 27 bits kept, then five warm-up draws.
-    fn reset(ibase: i32, coord: [f64; 3]) -> Self {
+    pub(crate) fn reset(ibase: i32, coord: [f64; 3]) -> Self {
         let mut hash: u32 = 0;
         let mut mix = |b: u8| {
             hash = hash.wrapping_add(b as i8 as i32 as u32);

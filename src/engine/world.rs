@@ -42,6 +42,8 @@ pub struct World {
     /// `atom_style granular` (LIGGGHTS): in 2-d, `set density` gives disc masses and
     /// `fix nve/sphere` disc inertia, as LIGGGHTS does.
     pub liggghts_atoms: bool,
+    /// The regions defined (a copy of the engine's list, for fix wall/gran/region).
+    pub regions: Vec<super::region::Region>,
 }
 
 impl World {
@@ -67,6 +69,7 @@ impl World {
             box_small: [0.0; 3],
             box_min_lo: [0.0; 3],
             box_min_hi: [0.0; 3],
+            regions: Vec::new(),
         }
     }
 
