@@ -106,3 +106,25 @@ fn fix_move_variable_displacement_and_velocity_rules() {
 fn write_data_shrink_wraps_first() {
     compare("in.shrink_write_data", &["d.data"]);
 }
+
+/// A compute in a variable a fix evaluates mid-step is refused (lmp-rs cannot reach the
+/// computes then) with a message, exit 2, never a silent zero.
+#[test]
+fn compute_in_a_fix_variable_is_an_error() {
+    let deck = std::fs::read_to_string(deck_path("in.var_force_fixes")).expect("deck");
+    let deck = deck.replace(
+        "variable fx equal 0.01*sin(2*PI*elapsed/200)",
+        "compute k all ke\nvariable fx equal 0.001*c_k",
+    );
+    assert!(deck.contains("c_k"));
+    let dir = tempdir();
+    std::fs::write(dir.path().join("in.deck"), deck).expect("write");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+        .args(["-in", "in.deck", "-log", "none", "-screen", "none"])
+        .current_dir(dir.path())
+        .output()
+        .expect("run lmp-rs");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("cannot read compute k"), "{err}");
+}

@@ -4,8 +4,8 @@
 //!
 //! While a step runs the engine's physics and world are moved out of it (the step owns
 //! them); each evaluation swaps the world back in. So a variable evaluated for a fix sees
-//! the current atoms, box, step and time, but no fix values (`f_ID`) and no compute that
-//! needs the pair style's neighbour lists.
+//! the current atoms, box, step and time; a reference to a compute or a fix value there
+//! is an error (`Engine::in_fix_vars`), not a silently empty value.
 
 use super::physics::fixes::{FixVars, VarStyle};
 use super::physics::ForceFlags;
@@ -63,10 +63,12 @@ impl Engine {
     ) -> Result<(), Diagnostic> {
         let mut physics = std::mem::take(&mut self.physics);
         let mut world = std::mem::take(&mut self.world);
+        self.in_fix_vars = true;
         let r = {
             let mut hook = Hook { engine: self, vars };
             f(&mut physics, &mut world, &mut hook)
         };
+        self.in_fix_vars = false;
         self.world = world;
         self.physics = physics;
         r

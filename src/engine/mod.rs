@@ -95,6 +95,8 @@ pub struct Engine {
     pub(crate) compute_serial: u64,
     /// The neighbour requests of the last "Neighbor list info" block.
     pub(crate) neigh_printed: run::NeighSignature,
+    /// A fix's variable is being evaluated inside a step (physics moved out, fixvars.rs).
+    pub(crate) in_fix_vars: bool,
 }
 
 impl Engine {
@@ -133,6 +135,7 @@ impl Engine {
             pair_instance: 0,
             compute_serial: 0,
             neigh_printed: run::NeighSignature::default(),
+            in_fix_vars: false,
         };
         e.add_thermo_computes();
         e
@@ -700,6 +703,17 @@ impl Engine {
 }
 
 impl Engine {
+    /// Computes and fix values are out of reach of a variable a fix evaluates mid-step
+    /// (the physics is moved out then): an error rather than stale or empty values.
+    fn no_fix_vars_reference(&self, kind: &str, id: &str) -> Result<(), String> {
+        if self.in_fix_vars {
+            return Err(format!(
+                "A variable evaluated by a fix during a run cannot read {kind} {id} in lmp-rs yet"
+            ));
+        }
+        Ok(())
+    }
+
     /// `gmask(g)`, `rmask(r)`, `grmask(g,r)`: 1 for atoms in the group / region.
     fn mask_vector(&self, func: &str, inner: &str) -> Result<Vec<f64>, String> {
         let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
@@ -958,6 +972,7 @@ impl EvalContext for Engine {
     }
 
     fn compute_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+        self.no_fix_vars_reference("compute", id)?;
         if self.world.domain.is_none() {
             return Err("Variable evaluation before simulation box is defined".into());
         }
@@ -1015,6 +1030,7 @@ impl EvalContext for Engine {
     }
 
     fn fix_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+        self.no_fix_vars_reference("fix", id)?;
         // LAMMPS variable.cpp's f_ID rules; every fix here has global_freq 1, so values
         // are current at any step, and between runs they are those of the last step
         if self.world.domain.is_none() {
@@ -1095,6 +1111,9 @@ impl EvalContext for Engine {
         }
         match args::split_reference(name) {
             Some(('c', id, idx)) => {
+                if let Err(e) = self.no_fix_vars_reference("compute", id) {
+                    return Some(Err(e));
+                }
                 let ci = self.find_compute(id)?;
                 self.computes[ci].peratom_cols()?;
                 let idx = match idx {
