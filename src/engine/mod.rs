@@ -103,6 +103,8 @@ pub struct Engine {
     pub(crate) restart_schedule: Option<restart::Schedule>,
     /// Critical-timestep and NaN guards (robust.rs).
     pub(crate) guards: robust::Guards,
+    /// A fix's variable is being evaluated inside a step (physics moved out, fixvars.rs).
+    pub(crate) in_fix_vars: bool,
 }
 
 impl Engine {
@@ -143,6 +145,7 @@ impl Engine {
             neigh_printed: run::NeighSignature::default(),
             restart_schedule: None,
             guards: robust::Guards::default(),
+            in_fix_vars: false,
         };
         e.add_thermo_computes();
         e
@@ -713,6 +716,17 @@ impl Engine {
 }
 
 impl Engine {
+    /// Computes and fix values are out of reach of a variable a fix evaluates mid-step
+    /// (the physics is moved out then): an error rather than stale or empty values.
+    fn no_fix_vars_reference(&self, kind: &str, id: &str) -> Result<(), String> {
+        if self.in_fix_vars {
+            return Err(format!(
+                "A variable evaluated by a fix during a run cannot read {kind} {id} in lmp-rs yet"
+            ));
+        }
+        Ok(())
+    }
+
     /// `gmask(g)`, `rmask(r)`, `grmask(g,r)`: 1 for atoms in the group / region.
     fn mask_vector(&self, func: &str, inner: &str) -> Result<Vec<f64>, String> {
         let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
@@ -984,6 +998,7 @@ impl EvalContext for Engine {
     }
 
     fn compute_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+        self.no_fix_vars_reference("compute", id)?;
         if self.world.domain.is_none() {
             return Err("Variable evaluation before simulation box is defined".into());
         }
@@ -1041,6 +1056,7 @@ impl EvalContext for Engine {
     }
 
     fn fix_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+        self.no_fix_vars_reference("fix", id)?;
         // LAMMPS variable.cpp's f_ID rules; every fix here has global_freq 1, so values
         // are current at any step, and between runs they are those of the last step
         if self.world.domain.is_none() {
@@ -1121,6 +1137,9 @@ impl EvalContext for Engine {
         }
         match args::split_reference(name) {
             Some(('c', id, idx)) => {
+                if let Err(e) = self.no_fix_vars_reference("compute", id) {
+                    return Some(Err(e));
+                }
                 let ci = self.find_compute(id)?;
                 self.computes[ci].peratom_cols()?;
                 let idx = match idx {
