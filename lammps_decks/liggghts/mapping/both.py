@@ -16,8 +16,8 @@ def va(v):
     r=[]
     for i in range(0,len(v),2): r+=['-var',v[i],v[i+1].replace('~',' ')]
     return r
-subprocess.run(['lmp','-in','../in.lmp']+va(lv)+['-screen','none'],cwd='A',check=True)
-subprocess.run(['liggghts','-in','../in.lig']+va(gv)+['-screen','none'],cwd='B',check=True)
+subprocess.run(['lmp','-in','../'+os.environ.get('LMPDECK','in.lmp')]+va(lv)+['-screen','none'],cwd='A',check=True)
+subprocess.run(['liggghts','-in','../'+os.environ.get('LIGDECK','in.lig')]+va(gv)+['-screen','none'],cwd='B',check=True)
 a=frames('A/dump.c'); b=frames('B/dump.c')
 worst={}
 for (s,ca,ra),(s2,cb,rb) in zip(a,b):
