@@ -24,8 +24,7 @@ struct Variant {
 }
 
 enum Plan {
-    /// Runs as shipped; thermo compared. (No deck runs as shipped on this branch yet.)
-    #[allow(dead_code)]
+    /// Runs as shipped; thermo compared.
     Compare,
     /// (text lmp-rs's error contains, what is missing) — the first blocker met stops it.
     Blocked {
@@ -44,40 +43,18 @@ struct Deck {
     plan: Plan,
 }
 
-const SHRINK_M: (&str, &str) = (
-    "Shrink-wrapped boundaries",
-    "boundary m (shrink-wrap with minimum), branch domain",
-);
-const CHANGE_BOX: (&str, &str) = (
-    "Command change_box is not supported",
-    "change_box, branch domain",
-);
-
 const DECKS: &[Deck] = &[
     Deck {
         path: "pour/in.pour",
         runs: &[4000, 1000],
         thermo: 100,
-        plan: Plan::Blocked {
-            needs: &[SHRINK_M],
-            // no atom ever reaches z = 16, so `fm` keeps the initial box: `f` is the same
-            variant: Some(Variant {
-                edits: &[("boundary\tp p fm", "boundary\tp p f")],
-                why: "upper z face f instead of m (no atom reaches it)",
-            }),
-        },
+        plan: Plan::Compare,
     },
     Deck {
         path: "pour/in.pour.2d",
         runs: &[6000],
         thermo: 100,
-        plan: Plan::Blocked {
-            needs: &[SHRINK_M],
-            variant: Some(Variant {
-                edits: &[("boundary\tf fm p", "boundary\tf f p")],
-                why: "upper y face f instead of m (no atom reaches it)",
-            }),
-        },
+        plan: Plan::Compare,
     },
     Deck {
         path: "pour/in.pour.2d.molecule",
@@ -85,7 +62,6 @@ const DECKS: &[Deck] = &[
         thermo: 100,
         plan: Plan::Blocked {
             needs: &[
-                SHRINK_M,
                 (
                     "Fix style property/atom is not supported",
                     "fix property/atom mol (molecule IDs)",
@@ -102,20 +78,7 @@ const DECKS: &[Deck] = &[
         path: "granular/in.pour.flatwall",
         runs: &[1500],
         thermo: 100,
-        plan: Plan::Blocked {
-            needs: &[CHANGE_BOX],
-            // change_box on an empty box only sets the boundary
-            variant: Some(Variant {
-                edits: &[
-                    ("change_box      all boundary p p f", ""),
-                    (
-                        "region          boxreg",
-                        "boundary p p f\nregion          boxreg",
-                    ),
-                ],
-                why: "boundary p p f before create_box instead of change_box after it",
-            }),
-        },
+        plan: Plan::Compare,
     },
     Deck {
         path: "granular/in.pour.drum",
@@ -123,7 +86,6 @@ const DECKS: &[Deck] = &[
         thermo: 100,
         plan: Plan::Blocked {
             needs: &[
-                CHANGE_BOX,
                 (
                     "Region keyword 'rotate'",
                     "region rotate v_theta, branch regions",
