@@ -169,6 +169,8 @@ struct RunState {
     /// The specialised parallel contact kernel, when the pair model allows it.
     hot_model: Option<HotModel>,
     hot: HotState,
+    /// The 2-D kernel may leave out f_z and τ_x, τ_y (see [`Physics::enforce2d_first`]).
+    twod: bool,
 }
 
 /// Pair style, neighbour settings, fixes, and the run loop's physics.
@@ -738,6 +740,9 @@ impl Physics {
         self.borders_and_build(world, &domain)?;
         self.restore_history(partners.as_ref());
         self.run.ncalls = 0;
+        // LMP_RS_KERNEL_3D: keep the 3-D kernel (tests compare the two).
+        self.run.twod =
+            self.enforce2d_first(world) && std::env::var_os("LMP_RS_KERNEL_3D").is_none();
 
         // --- forces with history frozen ---
         self.compute_forces(world, flags, false);
@@ -808,6 +813,27 @@ impl Physics {
             f.final_integrate(&mut world.atoms, dt, ftm2v);
         }
         Ok(())
+    }
+
+    /// Whether, after the pair forces, the first fix to touch forces is `fix enforce2d`
+    /// over every atom, in a 2-D run: it overwrites f_z, τ_x and τ_y with +0 before
+    /// anything reads them, so a kernel may store +0 there instead of computing them.
+    /// Fixes that only integrate (nve, nve/sphere, move) come before forces are read;
+    /// any other fix before it disables this.
+    fn enforce2d_first(&self, world: &World) -> bool {
+        if world.dimension != 2 {
+            return false;
+        }
+        for f in &self.fixes {
+            match f.kind {
+                FixKind::Nve | FixKind::NveSphere { .. } | FixKind::Move { .. } => {}
+                FixKind::Enforce2d => {
+                    return world.atoms.mask.iter().all(|&m| m & f.group_bit != 0);
+                }
+                _ => return false,
+            }
+        }
+        false
     }
 
     /// `Neighbor::decide` + `check_distance`.
@@ -1016,6 +1042,7 @@ impl Physics {
                         history_update,
                         newton,
                         rs.freeze_bit,
+                        rs.twod,
                         &mut rs.acc,
                     );
                 }

@@ -161,23 +161,27 @@ fn benches(c: &mut Criterion) {
         });
         let model = HotModel::detect(&s.pair).expect("the bench model is the hot one");
         let mut hot = HotState::default();
-        for threads in [1usize, 2] {
-            let pl = pool(threads);
-            g.bench_with_input(
-                BenchmarkId::new(format!("hot_{threads}t"), n),
-                &n,
-                |b, _| {
-                    b.iter(|| {
-                        pl.install(|| {
-                            acc.prepare(nall, false, false);
-                            hot.compute(
-                                &model, &s.p, &s.list, &mut hist, &mut touch, DT, true, true, 0,
-                                &mut acc,
-                            );
+        // "hot": the 3-D specialised kernel; "hot2d": its 2-D form (the crystal is planar
+        // and nothing here reads f_z or the x/y torques).
+        for (name, twod) in [("hot", false), ("hot2d", true)] {
+            for threads in [1usize, 2] {
+                let pl = pool(threads);
+                g.bench_with_input(
+                    BenchmarkId::new(format!("{name}_{threads}t"), n),
+                    &n,
+                    |b, _| {
+                        b.iter(|| {
+                            pl.install(|| {
+                                acc.prepare(nall, false, false);
+                                hot.compute(
+                                    &model, &s.p, &s.list, &mut hist, &mut touch, DT, true, true,
+                                    0, twod, &mut acc,
+                                );
+                            })
                         })
-                    })
-                },
-            );
+                    },
+                );
+            }
         }
         g.finish();
     }

@@ -23,6 +23,8 @@ use rayon::prelude::*;
 use super::granular::{Damping, Normal, PairGranular, Roll, Tangential, Twist};
 use super::neighbor::{ForceAccum, NeighList, Particles};
 
+mod twod;
+
 /// One evaluation task: chunk index, its slot results, history and touch flags.
 type SlotChunk<'a> = (usize, ((&'a mut [SlotOut], &'a mut [f64]), &'a mut [bool]));
 
@@ -63,6 +65,10 @@ pub struct HotModel {
     n1: usize,
     /// Index itype*(ntypes+1)+jtype; `None` for pairs without coefficients (index 0).
     coeffs: Vec<Option<HotCoeff>>,
+    /// Every type pair has these coefficients (no per-slot type lookup).
+    uniform: Option<HotCoeff>,
+    /// The coefficients allow the 2-D kernel (see `twod`).
+    twod_ok: bool,
 }
 
 impl HotModel {
@@ -101,7 +107,21 @@ impl HotModel {
                 });
             }
         }
-        Some(HotModel { n1, coeffs })
+        let set: Vec<HotCoeff> = (1..n1)
+            .flat_map(|i| (1..n1).map(move |j| i * n1 + j))
+            .filter_map(|k| coeffs[k])
+            .collect();
+        let uniform = match set.first() {
+            Some(&c) if set.len() == (n1 - 1) * (n1 - 1) && set.iter().all(|&d| d == c) => Some(c),
+            _ => None,
+        };
+        let twod_ok = set.iter().all(twod::coeffs_ok);
+        Some(HotModel {
+            n1,
+            coeffs,
+            uniform,
+            twod_ok,
+        })
     }
 }
 
@@ -128,6 +148,11 @@ pub struct HotState {
     /// once per build instead of every step.
     pair_const: Vec<[f64; 2]>,
     out: Vec<SlotOut>,
+    /// 2-D kernel: two gather rows per slot (see `twod`).
+    rows: Vec<[f64; 3]>,
+    /// Every stored z history value is known to be a zero (set by the 2-D kernel,
+    /// cleared by a list build or a 3-D evaluation).
+    zhist_zero: bool,
     /// Per atom (owned + ghost), the slots it takes part in, ascending:
     /// `inc[inc_first[a]..inc_first[a+1]]`, each `slot << 1 | role` (role 1: atom is j).
     inc_first: Vec<u32>,
@@ -138,6 +163,7 @@ impl HotState {
     /// Forget the incidence lists (call after every neighbour-list build).
     pub fn invalidate(&mut self) {
         self.valid = false;
+        self.zhist_zero = false;
     }
 
     fn build(&mut self, list: &NeighList, p: &Particles, freeze_bit: u32, newton: bool) {
@@ -201,6 +227,7 @@ impl HotState {
         self.newton = newton;
         self.nall = nall;
         self.valid = true;
+        self.zhist_zero = false;
     }
 
     /// One force evaluation (LAMMPS `PairGranular::compute` for this model): fills
@@ -218,6 +245,7 @@ impl HotState {
         history_update: bool,
         newton: bool,
         freeze_bit: u32,
+        twod: bool,
         acc: &mut ForceAccum,
     ) {
         let nlocal = p.nlocal;
@@ -234,6 +262,24 @@ impl HotState {
         if hist.len() != 3 * nslots || touch.len() != nslots {
             return;
         }
+        // The 2-D kernel, when the caller allows it (no virial on this step, enforce2d
+        // zeroes what it leaves out) and the state satisfies its invariants: every
+        // stored z history value a zero, the particles planar.
+        if twod
+            && history_update
+            && model.twod_ok
+            && !(acc.virial_global || acc.virial_atom)
+            && (self.zhist_zero
+                || hist
+                    .chunks_exact(3)
+                    .fold(0u64, |o, h| o | h[2].to_bits() << 1)
+                    == 0)
+            && twod::planar(p)
+        {
+            self.compute_2d(model, p, list, hist, touch, dt, acc);
+            return;
+        }
+        self.zhist_zero = false;
         // Pass 1: per-slot contributions, in parallel.
         let slot_i = &self.slot_i;
         let pair_const = &self.pair_const;

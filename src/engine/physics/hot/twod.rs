@@ -1,0 +1,452 @@
+//! The 2-D form of the specialised kernel: the x and y force, the z torque and the three
+//! history values of [`HotState::compute`]'s 3-D arithmetic, bit for bit, with the
+//! z components that are provably zero (or provably irrelevant) left out.
+//!
+//! It applies when every particle (owned and ghost) has the same bits in x_z, and +0 in
+//! v_z, ω_x and ω_y (what `fix enforce2d` leaves behind), the coefficients are finite
+//! with kt > 0 and kn, damp, γ_t, μ not negative (sign bit clear), and the history is
+//! being updated (not a run setup). Then, in the 3-D code (IEEE round-to-nearest, no
+//! NaN in the x/y state):
+//!
+//! * dz = +0, vr3 = +0, wr1 = wr2 = +0 (r·(+0) + r·(+0)), nz = dz/r = +0;
+//! * rsq = (dx²+dy²) + (+0) and the other sums of squares gain an exact +0 (a sum of
+//!   squares is never −0), so dropping the z term changes no bit;
+//! * vnnr = (vr1 nx + vr2 ny) + (+0): kept literally (`+ 0.0` turns −0 into +0);
+//! * vtr1 = vt1 − ((+0) − ny wr3): kept literally; vtr2 = vt2 − (nx wr3 − (+0)) = vt2 −
+//!   nx wr3 exactly (x − (+0) = x for every x);
+//! * vt3 = +0 − (+0)·vnnr = +0 and vtr3 = +0 − (±0) = +0, so after the history update
+//!   h_z = (±0)·s + (+0)·dt = +0 for every slot;
+//! * rsht = (h0 nx + h1 ny) + (±0): it differs only in the sign of a zero, and a zero
+//!   rsht is used only through |rsht| in the frame-update test (false) and in the
+//!   projection that test then discards;
+//! * fs3 = (−kt)(+0) − damp_t (+0) = −0; when sliding with a non-zero history the
+//!   rescaled h_z = minv ((fscrit (−0))/fs + damp_t (+0)) = minv (+0) = −0 (minv < 0),
+//!   otherwise h_z stays +0; non-touching slots store +0.
+//!
+//! The z force and the x/y torques are not computed: the caller uses this kernel only
+//! when `fix enforce2d` over every atom is the first fix to touch forces after the pair
+//! (it overwrites them with +0, which is what this kernel stores) and no virial is
+//! tallied on the step.
+//!
+//! Each slot stores two gather rows, (−f_x, −f_y, τ_i,z) for its atom i and (f_x, f_y,
+//! τ_j,z) for j, so that the gather is `sum -= row` with no branch on the role:
+//! x − (−y) is x + y exactly, and a non-touching slot's row of +0 leaves every sum
+//! unchanged, as skipping it does.
+
+use rayon::prelude::*;
+
+use super::{in_pool, HotCoeff, HotModel, HotState, ATOM_CHUNK, EPSILON, SLOT_CHUNK};
+use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
+
+/// One evaluation task: chunk index, its gather rows, history and touch flags.
+type SlotChunk<'a> = (usize, ((&'a mut [[f64; 3]], &'a mut [f64]), &'a mut [bool]));
+
+/// One gather task: chunk index, its atoms' forces and torques.
+type AtomChunk<'a> = (usize, (&'a mut [[f64; 3]], &'a mut [[f64; 3]]));
+
+/// Slots per stage loop (as in the 3-D kernel).
+const BLOCK: usize = 64;
+
+/// Whether the particles satisfy the 2-D invariants of the module docs.
+pub(super) fn planar(p: &Particles) -> bool {
+    let Some(z0) = p.x.first().map(|x| x[2].to_bits()) else {
+        return true;
+    };
+    // One OR over everything that must be zero (x_z XOR the first x_z, v_z, ω_x, ω_y),
+    // tested once at the end: no branch per atom.
+    let mut acc = 0u64;
+    for ((x, v), w) in p.x.iter().zip(p.v.iter()).zip(p.omega.iter()) {
+        acc |= (x[2].to_bits() ^ z0) | v[2].to_bits() | w[0].to_bits() | w[1].to_bits();
+    }
+    acc == 0 && p.x.len() == p.v.len() && p.x.len() == p.omega.len()
+}
+
+/// Whether the coefficients satisfy the sign conditions of the module docs.
+pub(super) fn coeffs_ok(c: &HotCoeff) -> bool {
+    let nonneg = |x: f64| x.is_finite() && x.is_sign_positive();
+    nonneg(c.kn)
+        && nonneg(c.damp)
+        && nonneg(c.xgammat)
+        && nonneg(c.mu)
+        && nonneg(c.kt)
+        && c.kt > 0.0
+}
+
+impl HotState {
+    /// The 2-D force evaluation (see the module docs for when the caller may use it).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn compute_2d(
+        &mut self,
+        model: &HotModel,
+        p: &Particles,
+        list: &NeighList,
+        hist: &mut [f64],
+        touch: &mut [bool],
+        dt: f64,
+        acc: &mut ForceAccum,
+    ) {
+        let nslots = list.j.len();
+        if self.rows.len() != 2 * nslots {
+            self.rows.clear();
+            self.rows.resize(2 * nslots, [0.0; 3]);
+        }
+        let slot_i = &self.slot_i;
+        let pair_const = &self.pair_const;
+        let pass1 = |(c, ((rows, hist), touch)): SlotChunk<'_>| {
+            let base = c * SLOT_CHUNK;
+            let mut blk = Block::default();
+            let mut k0 = 0;
+            let nc = touch.len();
+            while k0 < nc {
+                let n = BLOCK.min(nc - k0);
+                let s0 = base + k0;
+                let bi = &slot_i[s0..s0 + n];
+                let bj = &list.j[s0..s0 + n];
+                let pc = &pair_const[s0..s0 + n];
+                match &model.uniform {
+                    Some(u) => blk.normal::<true>(model, u, p, bi, bj, pc),
+                    None => blk.normal::<false>(model, &HotCoeff::default(), p, bi, bj, pc),
+                }
+                let h = &mut hist[3 * k0..3 * (k0 + n)];
+                let r = &mut rows[2 * k0..2 * (k0 + n)];
+                blk.history_tangential(h, r, &mut touch[k0..k0 + n], dt);
+                blk.slide(h, r);
+                k0 += n;
+            }
+        };
+        // Every slot's z history is a zero from here on (until the next list build or
+        // 3-D evaluation), so the next step need not scan for it.
+        self.zhist_zero = true;
+        if in_pool() {
+            self.rows
+                .par_chunks_mut(2 * SLOT_CHUNK)
+                .zip(hist.par_chunks_mut(3 * SLOT_CHUNK))
+                .zip(touch.par_chunks_mut(SLOT_CHUNK))
+                .enumerate()
+                .for_each(pass1);
+        } else {
+            self.rows
+                .chunks_mut(2 * SLOT_CHUNK)
+                .zip(hist.chunks_mut(3 * SLOT_CHUNK))
+                .zip(touch.chunks_mut(SLOT_CHUNK))
+                .enumerate()
+                .for_each(&pass1);
+        }
+
+        // Gather: each atom's rows in increasing slot order (LAMMPS's summation order).
+        let rows = &self.rows;
+        let inc_first = &self.inc_first;
+        let inc = &self.inc;
+        let pass2 = |(c, (f, tq)): AtomChunk<'_>| {
+            let base = c * ATOM_CHUNK;
+            for (k, (fa, ta)) in f.iter_mut().zip(tq.iter_mut()).enumerate() {
+                let a = base + k;
+                let (s, e) = (inc_first[a] as usize, inc_first[a + 1] as usize);
+                let (mut fx, mut fy, mut tz) = (0.0f64, 0.0f64, 0.0f64);
+                for &code in inc.get(s..e).unwrap_or(&[]) {
+                    let Some(r) = rows.get(code as usize) else {
+                        continue;
+                    };
+                    fx -= r[0];
+                    fy -= r[1];
+                    tz -= r[2];
+                }
+                *fa = [fx, fy, 0.0];
+                *ta = [0.0, 0.0, tz];
+            }
+        };
+        if in_pool() {
+            acc.f
+                .par_chunks_mut(ATOM_CHUNK)
+                .zip(acc.torque.par_chunks_mut(ATOM_CHUNK))
+                .enumerate()
+                .for_each(pass2);
+        } else {
+            acc.f
+                .chunks_mut(ATOM_CHUNK)
+                .zip(acc.torque.chunks_mut(ATOM_CHUNK))
+                .enumerate()
+                .for_each(&pass2);
+        }
+    }
+}
+
+/// Slots evaluated stage by stage, as in the 3-D kernel's `Block`.
+#[derive(Clone, Copy)]
+struct Block {
+    n: usize,
+    touch: [bool; BLOCK],
+    coeff: [HotCoeff; BLOCK],
+    dx: [f64; BLOCK],
+    dy: [f64; BLOCK],
+    r: [f64; BLOCK],
+    radi: [f64; BLOCK],
+    radj: [f64; BLOCK],
+    vr1: [f64; BLOCK],
+    vr2: [f64; BLOCK],
+    wr3: [f64; BLOCK],
+    nx: [f64; BLOCK],
+    ny: [f64; BLOCK],
+    delta: [f64; BLOCK],
+    a: [f64; BLOCK],
+    vtr1: [f64; BLOCK],
+    vtr2: [f64; BLOCK],
+    fntot: [f64; BLOCK],
+    fscrit: [f64; BLOCK],
+    k_t: [f64; BLOCK],
+    damp_t: [f64; BLOCK],
+    fs1: [f64; BLOCK],
+    fs2: [f64; BLOCK],
+    fs: [f64; BLOCK],
+    /// Sliding slots of the block (indices), `nslide` of them.
+    sl: [u8; BLOCK],
+    nslide: usize,
+}
+
+impl Default for Block {
+    fn default() -> Self {
+        let z = [0.0; BLOCK];
+        Block {
+            n: 0,
+            touch: [false; BLOCK],
+            coeff: [HotCoeff::default(); BLOCK],
+            dx: z,
+            dy: z,
+            r: z,
+            radi: z,
+            radj: z,
+            vr1: z,
+            vr2: z,
+            wr3: z,
+            nx: z,
+            ny: z,
+            delta: z,
+            a: z,
+            vtr1: z,
+            vtr2: z,
+            fntot: z,
+            fscrit: z,
+            k_t: z,
+            damp_t: z,
+            fs1: z,
+            fs2: z,
+            fs: z,
+            sl: [0; BLOCK],
+            nslide: 0,
+        }
+    }
+}
+
+impl Block {
+    /// Geometry, Hertz + Tsuji normal force, tangential relative velocity and Coulomb
+    /// limit; `U`: every type pair has the coefficients `uc`.
+    fn normal<const U: bool>(
+        &mut self,
+        model: &HotModel,
+        uc: &HotCoeff,
+        p: &Particles,
+        bi: &[u32],
+        bj: &[u32],
+        pc: &[[f64; 2]],
+    ) {
+        let n = bi.len().min(bj.len()).min(pc.len()).min(BLOCK);
+        self.n = n;
+        let lim =
+            p.x.len()
+                .min(p.v.len())
+                .min(p.omega.len())
+                .min(p.radius.len())
+                .min(p.type_.len());
+        // (1) gather, distance
+        for k in 0..n {
+            let i = bi[k] as usize;
+            let j = bj[k] as usize;
+            if i >= lim || j >= lim {
+                self.touch[k] = false;
+                continue;
+            }
+            let (xi, xj) = (p.x[i], p.x[j]);
+            let delx = xi[0] - xj[0];
+            let dely = xi[1] - xj[1];
+            let rsq = delx * delx + dely * dely;
+            let radi = p.radius[i];
+            let radj = p.radius[j];
+            let radsum = radi + radj;
+            let within = rsq < radsum * radsum;
+            if U {
+                self.touch[k] = within;
+            } else {
+                let coeff = model
+                    .coeffs
+                    .get(p.type_[i] * model.n1 + p.type_[j])
+                    .copied()
+                    .flatten();
+                self.touch[k] = coeff.is_some() && within;
+                self.coeff[k] = coeff.unwrap_or_default();
+            }
+            self.dx[k] = delx;
+            self.dy[k] = dely;
+            self.r[k] = rsq.sqrt();
+            self.radi[k] = radi;
+            self.radj[k] = radj;
+            let (vi, vj) = (p.v[i], p.v[j]);
+            self.vr1[k] = vi[0] - vj[0];
+            self.vr2[k] = vi[1] - vj[1];
+            self.wr3[k] = radi * p.omega[i][2] + radj * p.omega[j][2];
+        }
+        // (2) normal, overlap, contact radius a = sqrt(delta reff)
+        for k in 0..n {
+            let r = self.r[k];
+            let radsum = self.radi[k] + self.radj[k];
+            let rinv = 1.0 / r;
+            self.nx[k] = self.dx[k] * rinv;
+            self.ny[k] = self.dy[k] * rinv;
+            let delta = radsum - r;
+            self.delta[k] = delta;
+            self.a[k] = (delta * pc[k][0]).sqrt();
+        }
+        // (3) Hertz + Tsuji normal force, tangential relative velocity, Coulomb limit
+        for k in 0..n {
+            let c = if U { *uc } else { self.coeff[k] };
+            let (nx, ny) = (self.nx[k], self.ny[k]);
+            let (vr1, vr2) = (self.vr1[k], self.vr2[k]);
+            let vnnr = vr1 * nx + vr2 * ny + 0.0;
+            let vn1 = nx * vnnr;
+            let vn2 = ny * vnnr;
+            let meff = pc[k][1];
+            let delta = self.delta[k];
+            let a = self.a[k];
+            let fne = c.kn * delta * a;
+            let knfac = c.kn * a;
+            let damp_normal_prefactor = c.damp * (meff * knfac).sqrt();
+            let fdamp = -damp_normal_prefactor * vnnr;
+            let fntot = fne + fdamp;
+            let wr3 = self.wr3[k];
+            self.vtr1[k] = (vr1 - vn1) - (0.0 - ny * wr3);
+            self.vtr2[k] = (vr2 - vn2) - nx * wr3;
+            self.fscrit[k] = c.mu * fntot.abs();
+            self.damp_t[k] = c.xgammat * damp_normal_prefactor;
+            self.k_t[k] = c.kt * a;
+            self.fntot[k] = fntot;
+        }
+    }
+
+    /// Mindlin history update (the z value is +0 afterwards, see the module docs), the
+    /// tangential force with the Coulomb cap, and the slot's two gather rows, in one
+    /// loop. Sliding slots (fs > fscrit, a minority) are written as if sticking and
+    /// queued; [`Block::slide`] then redoes them, so that the rescale's four divisions
+    /// are paid only where they are used.
+    fn history_tangential(
+        &mut self,
+        hist: &mut [f64],
+        rows: &mut [[f64; 3]],
+        touch: &mut [bool],
+        dt: f64,
+    ) {
+        let mut ns = 0usize;
+        for (k, ((h, o), t)) in hist
+            .chunks_exact_mut(3)
+            .zip(rows.chunks_exact_mut(2))
+            .zip(touch.iter_mut())
+            .take(self.n.min(BLOCK))
+            .enumerate()
+        {
+            if k >= BLOCK {
+                break;
+            }
+            let (nx, ny) = (self.nx[k], self.ny[k]);
+            let (k_t, damp_t, fscrit) = (self.k_t[k], self.damp_t[k], self.fscrit[k]);
+            let (vtr1, vtr2) = (self.vtr1[k], self.vtr2[k]);
+            // history
+            let (h0, h1) = (h[0], h[1]);
+            let rsht = h0 * nx + h1 * ny;
+            let frameupdate = rsht.abs() * k_t > EPSILON * fscrit;
+            let shrmag = (h0 * h0 + h1 * h1).sqrt();
+            let p0 = h0 - rsht * nx;
+            let p1 = h1 - rsht * ny;
+            let prjmag = (p0 * p0 + p1 * p1).sqrt();
+            let scalefac = if prjmag > 0.0 { shrmag / prjmag } else { 0.0 };
+            let (h0, h1) = if frameupdate {
+                (p0 * scalefac, p1 * scalefac)
+            } else {
+                (h0, h1)
+            };
+            let h0 = h0 + vtr1 * dt;
+            let h1 = h1 + vtr2 * dt;
+            // tangential force, as if sticking
+            let fs1 = -k_t * h0 - damp_t * vtr1;
+            let fs2 = -k_t * h1 - damp_t * vtr2;
+            let fs = (fs1 * fs1 + fs2 * fs2).sqrt();
+            self.fs1[k] = fs1;
+            self.fs2[k] = fs2;
+            self.fs[k] = fs;
+            self.sl[ns] = k as u8;
+            ns += usize::from(fs > fscrit);
+            let touching = self.touch[k];
+            *t = touching;
+            let fntot = self.fntot[k];
+            let tor3 = nx * fs2 - ny * fs1;
+            let delta = self.delta[k];
+            let di = self.radi[k] - 0.5 * delta;
+            let dj = self.radj[k] - 0.5 * delta;
+            if touching {
+                h[0] = h0;
+                h[1] = h1;
+                h[2] = 0.0;
+                let fx = nx * fntot + fs1;
+                let fy = ny * fntot + fs2;
+                o[0] = [-fx, -fy, di * tor3];
+                o[1] = [fx, fy, dj * tor3];
+            } else {
+                h[0] = 0.0;
+                h[1] = 0.0;
+                h[2] = 0.0;
+                o[0] = [0.0; 3];
+                o[1] = [0.0; 3];
+            }
+        }
+        self.nslide = ns;
+    }
+
+    /// The sliding slots queued by [`Block::history_tangential`]: Coulomb rescale of
+    /// the force and the history (LAMMPS's order of operations), rows rewritten.
+    fn slide(&self, hist: &mut [f64], rows: &mut [[f64; 3]]) {
+        for &k in &self.sl[..self.nslide.min(BLOCK)] {
+            let k = usize::from(k);
+            if !self.touch[k] {
+                continue;
+            }
+            let (Some(h), Some(o)) = (
+                hist.get_mut(3 * k..3 * k + 3),
+                rows.get_mut(2 * k..2 * k + 2),
+            ) else {
+                continue;
+            };
+            let (k_t, damp_t, fscrit) = (self.k_t[k], self.damp_t[k], self.fscrit[k]);
+            let (vtr1, vtr2) = (self.vtr1[k], self.vtr2[k]);
+            let (fs1, fs2, fs) = (self.fs1[k], self.fs2[k], self.fs[k]);
+            let (h0, h1) = (h[0], h[1]);
+            // shrmag != 0 exactly when its square-sum is (sqrt of a positive is positive)
+            let (fs1, fs2) = if h0 * h0 + h1 * h1 != 0.0 {
+                let ratio = fscrit / fs;
+                let minv = -1.0 / k_t;
+                h[0] = minv * (fscrit * fs1 / fs + damp_t * vtr1);
+                h[1] = minv * (fscrit * fs2 / fs + damp_t * vtr2);
+                h[2] = -0.0;
+                (fs1 * ratio, fs2 * ratio)
+            } else {
+                (0.0, 0.0)
+            };
+            let (nx, ny) = (self.nx[k], self.ny[k]);
+            let fntot = self.fntot[k];
+            let tor3 = nx * fs2 - ny * fs1;
+            let delta = self.delta[k];
+            let di = self.radi[k] - 0.5 * delta;
+            let dj = self.radj[k] - 0.5 * delta;
+            let fx = nx * fntot + fs1;
+            let fy = ny * fntot + fs2;
+            o[0] = [-fx, -fy, di * tor3];
+            o[1] = [fx, fy, dj * tor3];
+        }
+    }
+}
