@@ -1110,8 +1110,8 @@ impl Physics {
         }
         let nlocal = rs.p.nlocal;
         let atoms: &mut Atoms = &mut world.atoms;
-        atoms.f[..nlocal].copy_from_slice(&rs.acc.f[..nlocal]);
-        atoms.torque[..nlocal].copy_from_slice(&rs.acc.torque[..nlocal]);
+        neighbor::copy_par(&mut atoms.f[..nlocal], &rs.acc.f[..nlocal]);
+        neighbor::copy_par(&mut atoms.torque[..nlocal], &rs.acc.torque[..nlocal]);
         if flags.virial_global {
             rs.virial = rs.acc.virial;
         }

@@ -4,7 +4,22 @@
 //! `Atom::sort`). The order in which these create ghosts and list neighbours decides the
 //! order in which forces are summed, which is what makes long runs bit-identical.
 
+use rayon::prelude::*;
+
 use crate::engine::system::{Atoms, Domain};
+
+/// `dst.copy_from_slice(src)`, split over the pool's threads inside a parallel step (a
+/// serial copy is part of the step's serial fraction).
+pub fn copy_par<T: Copy + Send + Sync>(dst: &mut [T], src: &[T]) {
+    const CHUNK: usize = 4096;
+    if super::hot::in_pool() && dst.len() > CHUNK && dst.len() == src.len() {
+        dst.par_chunks_mut(CHUNK)
+            .zip(src.par_chunks(CHUNK))
+            .for_each(|(d, s)| d.copy_from_slice(s));
+    } else {
+        dst.copy_from_slice(src);
+    }
+}
 
 /// Owned atoms (indices `0..nlocal`, copied from `World::atoms`) followed by ghost images.
 #[derive(Clone, Debug, Default)]
@@ -34,9 +49,9 @@ impl Particles {
             self.truncate(n);
         }
         // Whole-array copies (memcpy) instead of per-element indexing.
-        self.x[..n].copy_from_slice(&atoms.x[..n]);
-        self.v[..n].copy_from_slice(&atoms.v[..n]);
-        self.omega[..n].copy_from_slice(&atoms.omega[..n]);
+        copy_par(&mut self.x[..n], &atoms.x[..n]);
+        copy_par(&mut self.v[..n], &atoms.v[..n]);
+        copy_par(&mut self.omega[..n], &atoms.omega[..n]);
         self.radius[..n].copy_from_slice(&atoms.radius[..n]);
         self.rmass[..n].copy_from_slice(&atoms.rmass[..n]);
         self.type_[..n].copy_from_slice(&atoms.type_[..n]);

@@ -53,11 +53,23 @@ pub(super) fn planar(p: &Particles) -> bool {
         return true;
     };
     // One OR over everything that must be zero (x_z XOR the first x_z, v_z, ω_x, ω_y),
-    // tested once at the end: no branch per atom.
-    let mut acc = 0u64;
-    for ((x, v), w) in p.x.iter().zip(p.v.iter()).zip(p.omega.iter()) {
-        acc |= (x[2].to_bits() ^ z0) | v[2].to_bits() | w[0].to_bits() | w[1].to_bits();
-    }
+    // tested once at the end: no branch per atom (an OR is the same for any split).
+    let bits = |((x, v), w): ((&[f64; 3], &[f64; 3]), &[f64; 3])| {
+        (x[2].to_bits() ^ z0) | v[2].to_bits() | w[0].to_bits() | w[1].to_bits()
+    };
+    let acc = if in_pool() {
+        p.x.par_iter()
+            .zip(p.v.par_iter())
+            .zip(p.omega.par_iter())
+            .with_min_len(4096)
+            .map(bits)
+            .reduce(|| 0, |a, b| a | b)
+    } else {
+        p.x.iter()
+            .zip(p.v.iter())
+            .zip(p.omega.iter())
+            .fold(0u64, |a, t| a | bits(t))
+    };
     acc == 0 && p.x.len() == p.v.len() && p.x.len() == p.omega.len()
 }
 
