@@ -222,8 +222,6 @@ impl HotState {
             }
             self.pair_const.push([reff, meff]);
         }
-        self.out.clear();
-        self.out.resize(nslots, SlotOut::default());
         self.newton = newton;
         self.nall = nall;
         self.valid = true;
@@ -280,6 +278,11 @@ impl HotState {
             return;
         }
         self.zhist_zero = false;
+        // Sized here, not in build: a 2-D run may never need the 3-D results.
+        if self.out.len() != nslots {
+            self.out.clear();
+            self.out.resize(nslots, SlotOut::default());
+        }
         // Pass 1: per-slot contributions, in parallel.
         let slot_i = &self.slot_i;
         let pair_const = &self.pair_const;
