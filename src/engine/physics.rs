@@ -177,6 +177,8 @@ struct RunState {
     hot: HotState,
     /// Box lengths at the last run's init, before its shrink-wrap (the log's "bins =").
     init_box_len: Option<[f64; 3]>,
+    /// The 2-D kernel may leave out f_z and τ_x, τ_y (see [`Physics::enforce2d_first`]).
+    twod: bool,
 }
 
 /// Pair style, neighbour settings, fixes, and the run loop's physics.
@@ -877,6 +879,9 @@ impl Physics {
         self.borders_and_build(world, &domain)?;
         self.restore_history(partners.as_ref());
         self.run.ncalls = 0;
+        // LMP_RS_KERNEL_3D: keep the 3-D kernel (tests compare the two).
+        self.run.twod =
+            self.enforce2d_first(world) && std::env::var_os("LMP_RS_KERNEL_3D").is_none();
 
         // --- forces with history frozen ---
         self.compute_forces(world, flags, false);
@@ -1025,6 +1030,27 @@ impl Physics {
                 f.atoms_added(&world.atoms);
             }
         }
+    }
+
+    /// Whether, after the pair forces, the first fix to touch forces is `fix enforce2d`
+    /// over every atom, in a 2-D run: it overwrites f_z, τ_x and τ_y with +0 before
+    /// anything reads them, so a kernel may store +0 there instead of computing them.
+    /// Fixes that only integrate (nve, nve/sphere, move) come before forces are read;
+    /// any other fix before it disables this.
+    fn enforce2d_first(&self, world: &World) -> bool {
+        if world.dimension != 2 {
+            return false;
+        }
+        for f in &self.fixes {
+            match f.kind {
+                FixKind::Nve | FixKind::NveSphere { .. } | FixKind::Move { .. } => {}
+                FixKind::Enforce2d => {
+                    return world.atoms.mask.iter().all(|&m| m & f.group_bit != 0);
+                }
+                _ => return false,
+            }
+        }
+        false
     }
 
     /// `Neighbor::decide` + `check_distance`.
@@ -1242,6 +1268,7 @@ impl Physics {
                         history_update,
                         newton,
                         rs.freeze_bit,
+                        rs.twod,
                         &mut rs.acc,
                     );
                 }
@@ -1309,8 +1336,8 @@ impl Physics {
         }
         let nlocal = rs.p.nlocal;
         let atoms: &mut Atoms = &mut world.atoms;
-        atoms.f[..nlocal].copy_from_slice(&rs.acc.f[..nlocal]);
-        atoms.torque[..nlocal].copy_from_slice(&rs.acc.torque[..nlocal]);
+        neighbor::copy_par(&mut atoms.f[..nlocal], &rs.acc.f[..nlocal]);
+        neighbor::copy_par(&mut atoms.torque[..nlocal], &rs.acc.torque[..nlocal]);
         if flags.virial_global {
             rs.virial = rs.acc.virial;
         }
