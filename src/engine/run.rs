@@ -288,6 +288,7 @@ impl Engine {
         let at = |e: String| err_at(&cmd.name, e);
         let do_setup = pre || !self.first_run_done;
         self.in_run = true;
+        crate::signal::set_in_run(true);
         let result = (|| -> Result<(), Diagnostic> {
             if do_setup {
                 // lmp->init(): Verlet::init warns first, Neighbor::init prints its list
@@ -438,6 +439,7 @@ impl Engine {
             Ok(())
         })();
         self.in_run = false;
+        crate::signal::set_in_run(false);
         self.in_setup_output = false;
         self.run_timer = None;
         result
