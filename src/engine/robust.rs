@@ -22,7 +22,8 @@ pub struct Guards {
 
 impl Engine {
     /// Run setup: estimate the critical timestep and warn once per timestep when it is
-    /// above the safe fraction.
+    /// above the safe fraction (on the screen; LAMMPS has no such warning, and logs are
+    /// compared with lmp's).
     pub(crate) fn stability_setup(&mut self, env: &mut Env) {
         self.guards.builds = 0;
         let est = self.physics.critical_timestep_estimate(&self.world);
@@ -31,7 +32,8 @@ impl Engine {
             let safe = SAFE_FRACTION * e.dt_crit;
             if dt > safe && !self.guards.warned.contains(&dt.to_bits()) {
                 self.guards.warned.push(dt.to_bits());
-                env.out.message(&format!(
+                // screen only: the log stays line-for-line comparable with lmp's
+                env.out.screen_line(&format!(
                     "WARNING: Timestep {} is {}x the estimated critical timestep {} ({}); \
                      keep it below {} ({} of critical) for a stable run",
                     fmt_shortest(dt),
