@@ -144,6 +144,12 @@ fn pour_matches_lammps() {
     run_cases(|n| n.starts_with("pour"));
 }
 
+/// A 3-d pack settling onto a floor, each fix wall/gran style (tools/make-golden settle3d_*).
+#[test]
+fn settling_pack_each_wall_style_matches_lammps() {
+    run_cases(|n| n.starts_with("settle3d"));
+}
+
 #[test]
 fn region_walls_and_atom_edits_match_lammps() {
     // branch regions: wall/gran/region on moving and rotating regions, delete_atoms,
