@@ -84,19 +84,7 @@ const DECKS: &[Deck] = &[
         path: "granular/in.pour.drum",
         runs: &[1000, 500],
         thermo: 100,
-        plan: Plan::Blocked {
-            needs: &[
-                (
-                    "Region keyword 'rotate'",
-                    "region rotate v_theta, branch regions",
-                ),
-                ("Region style plane", "region plane, branch regions"),
-                ("Fix style balance", "fix balance (a no-op on one process)"),
-                ("wall/gran/region", "fix wall/gran/region, branch regions"),
-                ("dynamic", "group dynamic, delete_atoms group"),
-            ],
-            variant: None,
-        },
+        plan: Plan::Compare,
     },
 ];
 

@@ -1074,7 +1074,7 @@ impl Engine {
 
     /// Per-atom values of compute `idx`: column 0 = its per-atom vector, else the
     /// 1-based array column.
-    fn compute_peratom_raw(
+    pub(crate) fn compute_peratom_raw(
         &mut self,
         idx: usize,
         col: usize,

@@ -48,6 +48,14 @@ impl FixVars for Hook<'_> {
     fn atom(&mut self, world: &mut World, name: &str) -> Result<Vec<f64>, String> {
         self.with_world(world, |h| h.vars.evaluate_atom(name, &mut *h.engine))
     }
+
+    fn post_integrate_due(&self, step: i64) -> bool {
+        self.engine.dynamic_groups_due(step)
+    }
+
+    fn post_integrate(&mut self, world: &mut World, setup: bool) -> Result<(), String> {
+        self.with_world(world, |h| h.engine.update_dynamic_groups(h.vars, setup))
+    }
 }
 
 impl Engine {
@@ -80,7 +88,8 @@ impl Engine {
         flags: ForceFlags,
         vars: &mut Variables,
     ) -> Result<(), Diagnostic> {
-        if !self.physics.fixes_need_vars() {
+        self.check_dynamic_groups(vars).map_err(Diagnostic::error)?;
+        if !self.physics.fixes_need_vars() && self.dynamic_groups.is_empty() {
             return self.physics.setup(&mut self.world, flags);
         }
         self.with_fix_vars(vars, |p, w, v| p.setup_with(w, flags, v))
@@ -92,7 +101,7 @@ impl Engine {
         flags: ForceFlags,
         vars: &mut Variables,
     ) -> Result<(), Diagnostic> {
-        if !self.physics.fixes_need_vars() {
+        if !self.physics.fixes_need_vars() && !self.dynamic_groups_due(self.world.ntimestep + 1) {
             return self.physics.step(&mut self.world, flags);
         }
         self.with_fix_vars(vars, |p, w, v| p.step_with(w, flags, v))

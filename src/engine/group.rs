@@ -1,10 +1,12 @@
 //! The `group` command (group.cpp): type / id lists and ranges, logical conditions,
-//! region, union, subtract, intersect, delete, clear, empty. At most 32 groups.
+//! region, union, subtract, intersect, delete, clear, empty, dynamic, static. At most
+//! 32 groups.
 
 use super::args::{err_at, illegal};
 use super::Engine;
 use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
+use crate::variables::Variables;
 
 const MAX_GROUP: usize = 32;
 /// Name held by the slot of a deleted group.
@@ -41,6 +43,11 @@ impl Engine {
                 if self.dumps.iter().any(|d| d.group == name) {
                     return Err(err_at(id, "Cannot delete group currently used by a dump"));
                 }
+                // the internal fix GROUP_<child> of a dynamic group belongs to its parent
+                if self.dynamic_groups.iter().any(|d| d.parent == name) {
+                    return Err(err_at(id, "Cannot delete group currently used by a fix"));
+                }
+                self.dynamic_groups.retain(|d| d.group != name);
                 let keep = !(1u32 << g);
                 for m in &mut self.world.atoms.mask {
                     *m &= keep;
@@ -165,6 +172,17 @@ impl Engine {
                 }
                 let mut bits = Vec::new();
                 for w in &cmd.args[2..] {
+                    if self.group_index(&w.text).is_some() && self.is_dynamic(&w.text) {
+                        let verb = match style.text.as_str() {
+                            "union" => "union",
+                            "subtract" => "subtract",
+                            _ => "intersect",
+                        };
+                        return Err(err_at(
+                            w,
+                            format!("Cannot {verb} groups using a dynamic group"),
+                        ));
+                    }
                     let b = self
                         .world
                         .group_bit(&w.text)
@@ -180,7 +198,21 @@ impl Engine {
                     };
                 }
             }
-            "variable" | "include" | "dynamic" | "static" => {
+            "dynamic" => {
+                let dynamic = self.parse_dynamic(cmd)?;
+                self.group_slot(id)?;
+                self.dynamic_groups.retain(|d| d.group != name);
+                self.dynamic_groups.push(dynamic);
+                env.out.message(&format!("dynamic group {name} defined"));
+                return Ok(());
+            }
+            "static" => {
+                if cmd.args.len() != 2 {
+                    return Err(illegal(cmd, &cmd.args[2], "static takes no arguments"));
+                }
+                self.dynamic_groups.retain(|d| d.group != name);
+            }
+            "variable" | "include" => {
                 return Err(err_at(
                     style,
                     format!("group {} is not supported by lmp-rs yet", style.text),
@@ -194,25 +226,7 @@ impl Engine {
                 ))
             }
         }
-        let g = match self.group_index(name) {
-            Some(g) => g,
-            None => {
-                let free = self.world.groups.iter().position(|s| s == DELETED);
-                match free {
-                    Some(f) => {
-                        self.world.groups[f] = name.to_string();
-                        f
-                    }
-                    None => {
-                        if self.world.groups.len() >= MAX_GROUP {
-                            return Err(err_at(id, "Too many groups"));
-                        }
-                        self.world.groups.push(name.to_string());
-                        self.world.groups.len() - 1
-                    }
-                }
-            }
-        };
+        let g = self.group_slot(id)?;
         let bit = 1u32 << g;
         for (m, &yes) in self.world.atoms.mask.iter_mut().zip(&add) {
             if yes {
@@ -230,12 +244,234 @@ impl Engine {
         Ok(())
     }
 
+    /// The slot of group `id`, created if new.
+    fn group_slot(&mut self, id: &crate::command::Word) -> Result<usize, Diagnostic> {
+        let name = id.text.as_str();
+        if let Some(g) = self.group_index(name) {
+            return Ok(g);
+        }
+        let free = self.world.groups.iter().position(|s| s == DELETED);
+        Ok(match free {
+            Some(f) => {
+                self.world.groups[f] = name.to_string();
+                f
+            }
+            None => {
+                if self.world.groups.len() >= MAX_GROUP {
+                    return Err(err_at(id, "Too many groups"));
+                }
+                self.world.groups.push(name.to_string());
+                self.world.groups.len() - 1
+            }
+        })
+    }
+
+    pub(crate) fn is_dynamic(&self, name: &str) -> bool {
+        self.dynamic_groups.iter().any(|d| d.group == name)
+    }
+
+    /// `group ID dynamic parent [region R] [var V] [every N]`, checked as group.cpp and
+    /// the constructor of fix_group.cpp do.
+    fn parse_dynamic(&self, cmd: &Command) -> Result<Dynamic, Diagnostic> {
+        let id = &cmd.args[0];
+        if cmd.args.len() < 4 {
+            let w = cmd.args.get(2).unwrap_or(&cmd.args[1]);
+            return Err(illegal(
+                cmd,
+                w,
+                "dynamic needs a parent group and a keyword",
+            ));
+        }
+        let parent = &cmd.args[2];
+        if parent.text == id.text {
+            return Err(err_at(parent, "Group dynamic cannot reference itself"));
+        }
+        if self.group_index(&parent.text).is_none() {
+            return Err(err_at(parent, "Group dynamic parent group does not exist"));
+        }
+        if id.text == "all" {
+            return Err(err_at(id, "Group all cannot be made dynamic"));
+        }
+        let mut d = Dynamic {
+            group: id.text.clone(),
+            parent: parent.text.clone(),
+            region: None,
+            var: None,
+            every: 1,
+        };
+        let mut k = 3;
+        while k < cmd.args.len() {
+            let key = &cmd.args[k];
+            let Some(value) = cmd.args.get(k + 1) else {
+                return Err(illegal(cmd, key, "missing value"));
+            };
+            match key.text.as_str() {
+                "region" => {
+                    if !self.regions.iter().any(|r| r.id == value.text) {
+                        return Err(err_at(value, "Region ID for group dynamic does not exist"));
+                    }
+                    d.region = Some(value.text.clone());
+                }
+                "var" => d.var = Some(value.text.clone()),
+                "every" => {
+                    d.every = super::args::parse_i64(value)?;
+                    if d.every <= 0 {
+                        return Err(illegal(cmd, value, "every must be positive"));
+                    }
+                }
+                "property" => {
+                    return Err(err_at(
+                        key,
+                        "group dynamic property is not supported by lmp-rs yet",
+                    ))
+                }
+                _ => return Err(illegal(cmd, key, "unknown group dynamic keyword")),
+            }
+            k += 2;
+        }
+        Ok(d)
+    }
+
+    /// LAMMPS Modify::init's refusal of fixes that do not allow dynamic groups, and
+    /// FixGroup::init's checks. Called at run setup, before the physics setup.
+    pub(crate) fn check_dynamic_groups(&self, vars: &Variables) -> Result<(), String> {
+        // the fix styles lmp-rs has that set dynamic_group_allow in LAMMPS 2021
+        const ALLOW: &[&str] = &[
+            "nve",
+            "gravity",
+            "setforce",
+            "viscous",
+            "addforce",
+            "aveforce",
+            "wall/region",
+            "wall/reflect",
+            "ave/time",
+            "ave/histo",
+            "momentum",
+            "langevin",
+            "planeforce",
+            "lineforce",
+            "nve/limit",
+            "spring",
+            "recenter",
+            "temp/rescale",
+            "temp/berendsen",
+        ];
+        for (id, style, bit) in self.physics.fix_groups() {
+            let dynamic = self
+                .dynamic_groups
+                .iter()
+                .any(|d| self.world.group_bit(&d.group) == Some(bit));
+            if dynamic && !ALLOW.contains(&style) {
+                return Err(format!("Fix {id} does not allow use with a dynamic group"));
+            }
+        }
+        for d in &self.dynamic_groups {
+            if self.is_dynamic(&d.parent) {
+                return Err("Group dynamic parent group cannot be dynamic".into());
+            }
+            if let Some(r) = &d.region {
+                if !self.regions.iter().any(|x| &x.id == r) {
+                    return Err("Region ID for group dynamic does not exist".into());
+                }
+            }
+            if let Some(v) = &d.var {
+                if !vars.exists(v) {
+                    return Err("Variable name for group dynamic does not exist".into());
+                }
+                if !vars.is_atom_style(v) {
+                    return Err("Variable for group dynamic is invalid style".into());
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// FixGroup::set_group of every dynamic group due: at setup, and at the
+    /// post_integrate of steps that are multiples of its `every`.
+    pub(crate) fn update_dynamic_groups(
+        &mut self,
+        vars: &mut Variables,
+        setup: bool,
+    ) -> Result<(), String> {
+        let step = self.world.ntimestep;
+        let due: Vec<Dynamic> = self
+            .dynamic_groups
+            .iter()
+            .filter(|d| setup || step % d.every == 0)
+            .cloned()
+            .collect();
+        for d in due {
+            let (Some(bit), Some(parent)) = (
+                self.world.group_bit(&d.group),
+                self.world.group_bit(&d.parent),
+            ) else {
+                continue;
+            };
+            let values = match &d.var {
+                Some(v) => Some(vars.evaluate_atom(v, self)?),
+                None => None,
+            };
+            let region = match &d.region {
+                Some(r) => {
+                    let mut reg = self
+                        .regions
+                        .iter()
+                        .find(|x| &x.id == r)
+                        .cloned()
+                        .ok_or("Region ID for group dynamic does not exist")?;
+                    let mut vals = Vec::new();
+                    for n in reg.variables() {
+                        let v = vars.evaluate_equal(&n, self)?;
+                        vals.push((n, v));
+                    }
+                    reg.prematch(&|name: &str| {
+                        vals.iter()
+                            .find(|(n, _)| n == name)
+                            .map_or(0.0, |(_, v)| *v)
+                    });
+                    Some(reg)
+                }
+                None => None,
+            };
+            let a = &mut self.world.atoms;
+            for i in 0..a.len() {
+                let inside = a.mask[i] & parent != 0
+                    && region.as_ref().is_none_or(|r| r.matches(a.x[i]))
+                    && values
+                        .as_ref()
+                        .is_none_or(|v| v.get(i).copied().unwrap_or(0.0) != 0.0);
+                if inside {
+                    a.mask[i] |= bit;
+                } else {
+                    a.mask[i] &= !bit;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A dynamic group is due at the post_integrate of `step`.
+    pub(crate) fn dynamic_groups_due(&self, step: i64) -> bool {
+        self.dynamic_groups.iter().any(|d| step % d.every == 0)
+    }
+
     pub(crate) fn group_index(&self, name: &str) -> Option<usize> {
         if name == DELETED {
             return None;
         }
         self.world.groups.iter().position(|g| g == name)
     }
+}
+
+/// A dynamic group: LAMMPS's fix GROUP_<group> on the parent group.
+#[derive(Clone, Debug)]
+pub(crate) struct Dynamic {
+    pub group: String,
+    pub parent: String,
+    pub region: Option<String>,
+    pub var: Option<String>,
+    pub every: i64,
 }
 
 /// `N`, `M:N`, `M:N:S` as group.cpp accepts them.

@@ -105,6 +105,8 @@ pub struct Engine {
     pub(crate) guards: robust::Guards,
     /// A fix's variable is being evaluated inside a step (physics moved out, fixvars.rs).
     pub(crate) in_fix_vars: bool,
+    /// `group ID dynamic ...`: LAMMPS's internal fixes GROUP_ID (group.rs).
+    pub(crate) dynamic_groups: Vec<group::Dynamic>,
 }
 
 impl Engine {
@@ -146,6 +148,7 @@ impl Engine {
             restart_schedule: None,
             guards: robust::Guards::default(),
             in_fix_vars: false,
+            dynamic_groups: Vec::new(),
         };
         e.add_thermo_computes();
         e
@@ -1137,8 +1140,18 @@ impl EvalContext for Engine {
         }
         match args::split_reference(name) {
             Some(('c', id, idx)) => {
-                if let Err(e) = self.no_fix_vars_reference("compute", id) {
-                    return Some(Err(e));
+                // property/atom reads only the atoms, so it is in reach mid-step (a dynamic
+                // group's variable); uncached, as the atoms change later in the step
+                let pure = self.find_compute(id).is_some_and(|ci| {
+                    matches!(
+                        self.computes[ci].style,
+                        compute::ComputeStyle::PropertyAtom(_)
+                    )
+                });
+                if !pure {
+                    if let Err(e) = self.no_fix_vars_reference("compute", id) {
+                        return Some(Err(e));
+                    }
                 }
                 let ci = self.find_compute(id)?;
                 self.computes[ci].peratom_cols()?;
@@ -1148,6 +1161,9 @@ impl EvalContext for Engine {
                         return Some(Err(format!("Invalid reference {name} in variable formula")))
                     }
                 };
+                if self.in_fix_vars {
+                    return Some(self.compute_peratom_raw(ci, idx, None));
+                }
                 Some(self.compute_peratom(ci, idx, None))
             }
             Some(('f', id, _)) => {

@@ -177,6 +177,11 @@ struct RunState {
     hot: HotState,
     /// Box lengths at the last run's init, before its shrink-wrap (the log's "bins =").
     init_box_len: Option<[f64; 3]>,
+    /// New IDs of the owned atoms from delete_atoms compress, until the next borders.
+    /// LAMMPS saved the contact history at the end of the run (FixNeighHistory::post_run)
+    /// as per-atom partner lists of old IDs, which stay with the atoms: the next setup
+    /// finds them under the atoms' new IDs, naming partners by their old ones.
+    new_tags: Option<Vec<i64>>,
 }
 
 /// Pair style, neighbour settings, fixes, and the run loop's physics.
@@ -550,6 +555,9 @@ impl Physics {
         for f in &mut self.fixes {
             f.retag(tags);
         }
+        if self.run.p.nlocal == tags.len() && self.run.p.tag.len() >= tags.len() {
+            self.run.new_tags = Some(tags.to_vec());
+        }
     }
 
     /// Hand the values of [`Physics::step_variables`] to the fixes.
@@ -641,6 +649,13 @@ impl Physics {
     }
 
     /// Number of fixes defined (LAMMPS warns "No fixes defined" at run init when 0).
+    /// (ID, style, group bit) of every fix, in order.
+    pub fn fix_groups(&self) -> impl Iterator<Item = (&str, &str, u32)> {
+        self.fixes
+            .iter()
+            .map(|f| (f.id.as_str(), f.style.as_str(), f.group_bit))
+    }
+
     pub fn fix_count(&self) -> usize {
         self.fixes.len()
     }
@@ -880,6 +895,8 @@ impl Physics {
 
         // --- forces with history frozen ---
         self.compute_forces(world, flags, false);
+        vars.post_integrate(world, true)
+            .map_err(Diagnostic::error)?;
         for f in &mut self.fixes {
             if f.post_force_in_setup() {
                 if f.has_vars() {
@@ -906,7 +923,7 @@ impl Physics {
         flags: ForceFlags,
         vars: &mut dyn fixes::FixVars,
     ) -> Result<(), Diagnostic> {
-        if self.fixes.iter().any(Fix::has_vars) {
+        if self.fixes.iter().any(Fix::has_vars) || vars.post_integrate_due(world.ntimestep + 1) {
             return self.step_in_pool(world, flags, vars);
         }
         // The step's parallel loops run on rayon's pool. It is entered once per step
@@ -945,6 +962,10 @@ impl Physics {
                 f.update_vars(world, vars, true)?;
             }
             f.initial_integrate(&mut world.atoms, ntimestep, dt, ftm2v, Some(&domain));
+        }
+        if vars.post_integrate_due(ntimestep) {
+            vars.post_integrate(world, false)
+                .map_err(Diagnostic::error)?;
         }
         if self.decide(world) {
             let partners = if self.run.use_history {
@@ -1031,11 +1052,12 @@ impl Physics {
     fn decide(&mut self, world: &World) -> bool {
         // a fix that inserts atoms forces the rebuild (before `ago` advances)
         let n = world.ntimestep;
-        if self
-            .fixes
-            .iter()
-            .any(|f| matches!(&f.kind, FixKind::Pour(p) if p.next_reneighbor == n))
-        {
+        if self.fixes.iter().any(|f| match &f.kind {
+            FixKind::Pour(p) => p.next_reneighbor == n,
+            // its next_reneighbor is the next multiple of nevery after the setup step
+            FixKind::Balance { nevery } => *nevery > 0 && n % nevery == 0,
+            _ => false,
+        }) {
             return true;
         }
         let rs = &mut self.run;
@@ -1124,6 +1146,7 @@ impl Physics {
     fn borders_and_build(&mut self, world: &World, domain: &Domain) -> Result<(), Diagnostic> {
         let rs = &mut self.run;
         rs.p.load_local(&world.atoms);
+        rs.new_tags = None;
         rs.comm
             .borders(&mut rs.p, domain, world.dimension, rs.cutghost)
             .map_err(Diagnostic::error)?;
@@ -1149,6 +1172,7 @@ impl Physics {
         let mut partners: Partners = HashMap::new();
         let mut values: Vec<f64> = Vec::new();
         let nlocal = p.nlocal;
+        let key = |i: usize| rs.new_tags.as_ref().map_or(p.tag[i], |t| t[i]);
         let mut ghost_side: Vec<(usize, usize)> = Vec::new();
         if rs.list.first.len() != nlocal + 1 {
             return (partners, values);
@@ -1162,27 +1186,34 @@ impl Physics {
                 let h = &rs.hist[slot * dnum..slot * dnum + dnum];
                 let k = values.len();
                 values.extend_from_slice(h);
-                partners.entry(p.tag[i]).or_default().push((p.tag[j], k));
+                partners.entry(key(i)).or_default().push((p.tag[j], k));
                 if j < nlocal {
                     let k2 = values.len();
                     for (c, &v) in h.iter().enumerate() {
                         values.push(if rs.rescale && c == 3 { v } else { -v });
                     }
-                    partners.entry(p.tag[j]).or_default().push((p.tag[i], k2));
+                    partners.entry(key(j)).or_default().push((p.tag[i], k2));
                 } else if rs.newton {
                     ghost_side.push((slot, i));
                 }
             }
         }
-        // Newton on: ghost partners arrive after the owners' own entries.
+        // Newton on: ghost partners arrive after the owners' own entries (the reverse
+        // communication hands them to the owner, under its current ID).
+        let owners = if rs.new_tags.is_some() && !ghost_side.is_empty() {
+            Some(rs.comm.owners(p))
+        } else {
+            None
+        };
         for (slot, i) in ghost_side {
             let j = rs.list.j[slot] as usize;
+            let owner = owners.as_ref().map_or(j, |o| o[j]);
             let h = &rs.hist[slot * dnum..slot * dnum + dnum];
             let k2 = values.len();
             for (c, &v) in h.iter().enumerate() {
                 values.push(if rs.rescale && c == 3 { v } else { -v });
             }
-            partners.entry(p.tag[j]).or_default().push((p.tag[i], k2));
+            partners.entry(key(owner)).or_default().push((p.tag[i], k2));
         }
         (partners, values)
     }

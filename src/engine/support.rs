@@ -21,7 +21,7 @@ pub const ENTRIES: &[Entry] = &[
     e("create_box", Command, Partial, "orthogonal; bond/angle keywords refused"),
     e("create_atoms", Command, Partial, "box, region, single; basis, units, remap; random/mol/var refused"),
     e("set", Command, Partial, "type, type/fraction, x y z, vx vy vz, mass, diameter, density, density/disc, omega (constants or v_); type/ratio, type/subset, image refused"),
-    e("group", Command, Partial, "type, id (lists, ranges, conditions), region, union, subtract, intersect, delete, clear, empty"),
+    e("group", Command, Partial, "type, id (lists, ranges, conditions), region, union, subtract, intersect, delete, clear, empty, dynamic (region, var, every), static"),
     e("velocity", Command, Partial, "create (dist, mom, loop all/local, sum), set (units, sum, NULL, v_), zero linear; rot yes, loop geom, temp/bias, scale, ramp refused"),
     e("reset_timestep", Command, Full, ""),
     e("run", Command, Partial, "N, upto, start, stop, pre, post; every refused"),

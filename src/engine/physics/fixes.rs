@@ -60,6 +60,15 @@ pub trait FixVars {
     fn equal(&mut self, world: &mut World, name: &str) -> Result<f64, String>;
     /// One value per local atom, in local order.
     fn atom(&mut self, world: &mut World, name: &str) -> Result<Vec<f64>, String>;
+    /// Some dynamic group is re-evaluated at the post_integrate of `step`.
+    fn post_integrate_due(&self, _step: i64) -> bool {
+        false
+    }
+    /// Re-evaluate the dynamic groups due (all of them at `setup`): LAMMPS's fixes
+    /// GROUP_ID, at their setup and post_integrate.
+    fn post_integrate(&mut self, _world: &mut World, _setup: bool) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// No variables (physics driven without the interpreter): every `v_` fails.
@@ -217,8 +226,11 @@ pub enum FixKind {
     WallGranRegion(Box<super::wall_region::WallGranRegion>),
     /// `fix balance`: moves work between MPI ranks, so nothing to do on one process;
     /// its scalar (the imbalance factor after the last rebalance) stays 0 because with
-    /// one rank LAMMPS never computes one.
-    Balance,
+    /// one rank LAMMPS never computes one. It still forces a reneighbouring every
+    /// `nevery` steps (its next_reneighbor), which moves the atom sort.
+    Balance {
+        nevery: i64,
+    },
     /// LIGGGHTS `wall/gran model ... primitive` (built by physics.rs, see liggghts.rs).
     LiggghtsWall(Box<super::liggghts::LiggghtsWall>),
     /// Constant acceleration (xacc, yacc, zacc); `egrav` is the scalar (potential energy).
@@ -520,7 +532,8 @@ impl Fix {
             }
             "balance" => {
                 let nevery = rest.first().ok_or_else(|| args::missing(cmd, "Nevery"))?;
-                if args::int(nevery, "Nevery")? < 0 {
+                let nevery_value = args::int(nevery, "Nevery")?;
+                if nevery_value < 0 {
                     return Err(Diagnostic::error_at(
                         nevery.span,
                         "Illegal fix balance command",
@@ -530,7 +543,9 @@ impl Fix {
                 args::float(th, "thresh")?;
                 rest.get(2)
                     .ok_or_else(|| args::missing(cmd, "balance style (shift or rcb)"))?;
-                FixKind::Balance
+                FixKind::Balance {
+                    nevery: nevery_value,
+                }
             }
             "wall/gran/region" => FixKind::WallGranRegion(Box::new(
                 super::wall_region::WallGranRegion::parse(cmd, world, rest)?,
@@ -1384,7 +1399,7 @@ impl Fix {
     pub fn scalar(&self) -> Option<f64> {
         match &self.kind {
             FixKind::Gravity { egrav, .. } => Some(*egrav),
-            FixKind::Balance => Some(0.0),
+            FixKind::Balance { .. } => Some(0.0),
             _ => None,
         }
     }
