@@ -103,6 +103,11 @@ fn fix_move_variable_displacement_and_velocity_rules() {
 }
 
 #[test]
+fn dynamic_groups_by_region_and_variable_then_static() {
+    compare("in.group_dynamic", &[]);
+}
+
+#[test]
 fn write_data_shrink_wraps_first() {
     compare("in.shrink_write_data", &["d.data"]);
 }
