@@ -30,22 +30,6 @@ use crate::format::{c_format, FmtArg};
 pub const FORMAT: &str = "lmp-rs restart";
 pub const VERSION: u32 = 1;
 
-/// Per-atom arrays (local order).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct AtomArrays {
-    pub tag: Vec<i64>,
-    pub type_: Vec<usize>,
-    pub mask: Vec<u32>,
-    pub x: Vec<[f64; 3]>,
-    pub v: Vec<[f64; 3]>,
-    pub f: Vec<[f64; 3]>,
-    pub omega: Vec<[f64; 3]>,
-    pub torque: Vec<[f64; 3]>,
-    pub radius: Vec<f64>,
-    pub rmass: Vec<f64>,
-    pub image: Vec<[i32; 3]>,
-}
-
 /// The file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RestartFile {
@@ -78,7 +62,7 @@ pub struct RestartFile {
     pub lattice_spacing: [f64; 3],
     /// Atom count thermo's lost-atom check compares with.
     pub natoms_ref: usize,
-    pub atoms: AtomArrays,
+    pub atoms: Atoms,
     pub physics: PhysicsState,
 }
 
@@ -262,19 +246,7 @@ impl Engine {
             sort_binsize: w.sort_binsize,
             lattice_spacing: w.lattice_spacing,
             natoms_ref: self.natoms_ref,
-            atoms: AtomArrays {
-                tag: a.tag.clone(),
-                type_: a.type_.clone(),
-                mask: a.mask.clone(),
-                x: a.x.clone(),
-                v: a.v.clone(),
-                f: a.f.clone(),
-                omega: a.omega.clone(),
-                torque: a.torque.clone(),
-                radius: a.radius.clone(),
-                rmass: a.rmass.clone(),
-                image: a.image.clone(),
-            },
+            atoms: a.clone(),
             physics,
         })
     }
@@ -410,20 +382,7 @@ impl Engine {
         w.sort_binsize = r.sort_binsize;
         w.lattice_spacing = r.lattice_spacing;
         self.atom_style = Some("sphere".into());
-        let a = r.atoms;
-        w.atoms = Atoms {
-            tag: a.tag,
-            type_: a.type_,
-            mask: a.mask,
-            x: a.x,
-            v: a.v,
-            f: a.f,
-            omega: a.omega,
-            torque: a.torque,
-            radius: a.radius,
-            rmass: a.rmass,
-            image: a.image,
-        };
+        w.atoms = r.atoms;
         self.natoms_ref = r.natoms_ref;
         self.physics.set_restart(r.physics, &self.world.atoms);
         if let Some(m) = self.box_message("  ") {

@@ -97,8 +97,9 @@ impl Domain {
     }
 }
 
-/// Per-atom arrays for `atom_style sphere`. Index = local index.
-#[derive(Clone, Debug, Default)]
+/// Per-atom arrays for `atom_style sphere`. Index = local index. Serialized as they are
+/// into restart files (restart.rs).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Atoms {
     pub tag: Vec<i64>,
     pub type_: Vec<usize>,
