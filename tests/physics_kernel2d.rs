@@ -5,20 +5,12 @@
 //! the 2-D one, so the history passes between them), thermo output and a %.17g final
 //! dump of x, v, ω, f and τ (all components) compared.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn deck() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/in.dislocation")
-}
-
+/// (thermo lines of the log, final dump) of one run, with the kernel switch `env` set.
 fn run(env: Option<&str>, threads: &str) -> (String, String) {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_lmp-rs"));
-    cmd.current_dir(dir.path())
-        .args(["-log", "log.t", "-screen", "none", "-threads", threads]);
-    for (k, v) in [
-        // 4173 atoms: enough for the step to enter the thread pool with 2 threads
+    // 4173 atoms: enough for the step to enter the thread pool with 2 threads
+    let vars = [
         ("Nx", "160"),
         ("Ny", "24"),
         ("mu", "0.1"),
@@ -26,42 +18,11 @@ fn run(env: Option<&str>, threads: &str) -> (String, String) {
         ("relax_steps", "100"),
         ("shear_steps", "300"),
         ("thermo_every", "20"),
-    ] {
-        cmd.args(["-var", k, v]);
-    }
-    if let Some(e) = env {
-        cmd.env(e, "1");
-    }
-    // append a full dump of every vector component after the deck's runs
-    let post = dir.path().join("post.in");
-    std::fs::write(
-        &post,
-        "write_dump all custom dump.all id x y z vx vy vz omegax omegay omegaz \
-         fx fy fz tqx tqy tqz modify sort id format float %.17g\n",
-    )
-    .expect("write post.in");
-    let input = std::fs::read_to_string(deck()).expect("deck") + "\ninclude post.in\n";
-    let inp = dir.path().join("in.t");
-    std::fs::write(&inp, input).expect("write deck");
-    cmd.args(["-in", inp.to_str().expect("utf-8 path")]);
-    let out = cmd.output().expect("run lmp-rs");
-    assert!(
-        out.status.success(),
-        "lmp-rs failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let log = std::fs::read_to_string(dir.path().join("log.t")).expect("log");
-    let thermo: String = log
-        .lines()
-        .filter(|l| {
-            l.split_whitespace()
-                .next()
-                .is_some_and(|w| w.parse::<i64>().is_ok())
-        })
-        .map(|l| format!("{l}\n"))
-        .collect();
-    let dump = std::fs::read_to_string(dir.path().join("dump.all")).expect("dump.all");
-    (thermo, dump)
+    ];
+    // a full dump of every vector component after the deck's runs
+    let post = "write_dump all custom dump.all id x y z vx vy vz omegax omegay omegaz \
+                fx fy fz tqx tqy tqz modify sort id format float %.17g\n";
+    common::run_dislocation(&vars, threads, env, Some(post), "dump.all")
 }
 
 #[test]

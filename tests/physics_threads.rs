@@ -4,22 +4,12 @@
 //! full-precision final dump; the generic serial kernel (LMP_RS_GENERIC_KERNEL) must
 //! agree too, since it is the one that reproduces LAMMPS's loop literally.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn deck() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/in.dislocation")
-}
+mod common;
 
 /// (thermo lines of the log, final dump) of one run.
 fn run(threads: &str, generic: bool) -> (String, String) {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_lmp-rs"));
-    cmd.current_dir(dir.path())
-        .args(["-in", deck().to_str().expect("utf-8 path")])
-        .args(["-log", "log.t", "-screen", "none", "-threads", threads]);
     // 2211 atoms, ~6500 list slots: 4 evaluation chunks, 3 gather chunks.
-    for (k, v) in [
+    let vars = [
         ("Nx", "100"),
         ("Ny", "20"),
         ("mu", "0.1"),
@@ -28,30 +18,9 @@ fn run(threads: &str, generic: bool) -> (String, String) {
         ("shear_steps", "250"),
         ("thermo_every", "50"),
         ("final_dump", "1"),
-    ] {
-        cmd.args(["-var", k, v]);
-    }
-    if generic {
-        cmd.env("LMP_RS_GENERIC_KERNEL", "1");
-    }
-    let out = cmd.output().expect("run lmp-rs");
-    assert!(
-        out.status.success(),
-        "lmp-rs failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let log = std::fs::read_to_string(dir.path().join("log.t")).expect("log");
-    let thermo: String = log
-        .lines()
-        .filter(|l| {
-            l.split_whitespace()
-                .next()
-                .is_some_and(|w| w.parse::<i64>().is_ok())
-        })
-        .map(|l| format!("{l}\n"))
-        .collect();
-    let dump = std::fs::read_to_string(dir.path().join("dump.final")).expect("dump.final");
-    (thermo, dump)
+    ];
+    let env = generic.then_some("LMP_RS_GENERIC_KERNEL");
+    common::run_dislocation(&vars, threads, env, None, "dump.final")
 }
 
 #[test]

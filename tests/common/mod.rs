@@ -1,6 +1,7 @@
 //! Shared by tests/golden.rs (Debian's `lmp`) and tests/liggghts_golden.rs (Debian's
 //! `liggghts`): the golden cases tools/make-golden recorded, with each recorded command
-//! turned into an lmp-rs command line.
+//! turned into an lmp-rs command line. Also the dislocation-deck run that the kernel
+//! equality tests (tests/physics_threads.rs, tests/physics_kernel2d.rs) compare.
 
 #![allow(dead_code)]
 
@@ -114,4 +115,54 @@ pub fn check_recorded_outputs(cases: &[Case], log: &str) -> usize {
         }
     }
     checked
+}
+
+/// Run lammps_decks/in.dislocation with lmp-rs in a fresh scratch directory: `-var K V`
+/// for each of `vars`, `-threads threads`, the environment variable `env` (a kernel
+/// switch) set to 1 if given, and the input `post` run after the deck if given (then the
+/// deck runs from a copy in the scratch directory that includes post.in at its end).
+/// Returns (the thermo rows of the log, the text of the dump file `dump`).
+pub fn run_dislocation(
+    vars: &[(&str, &str)],
+    threads: &str,
+    env: Option<&str>,
+    post: Option<&str>,
+    dump: &str,
+) -> (String, String) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut deck = repo().join("lammps_decks/in.dislocation");
+    if let Some(post) = post {
+        std::fs::write(dir.path().join("post.in"), post).expect("write post.in");
+        let input = std::fs::read_to_string(&deck).expect("deck") + "\ninclude post.in\n";
+        deck = dir.path().join("in.t");
+        std::fs::write(&deck, input).expect("write deck");
+    }
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"));
+    cmd.current_dir(dir.path())
+        .args(["-log", "log.t", "-screen", "none", "-threads", threads]);
+    for (k, v) in vars {
+        cmd.args(["-var", k, v]);
+    }
+    if let Some(e) = env {
+        cmd.env(e, "1");
+    }
+    cmd.args(["-in", deck.to_str().expect("utf-8 path")]);
+    let out = cmd.output().expect("run lmp-rs");
+    assert!(
+        out.status.success(),
+        "lmp-rs failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let log = std::fs::read_to_string(dir.path().join("log.t")).expect("log");
+    let thermo: String = log
+        .lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|w| w.parse::<i64>().is_ok())
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let dump = std::fs::read_to_string(dir.path().join(dump)).expect(dump);
+    (thermo, dump)
 }
