@@ -1,31 +1,29 @@
 //! `lmp-rs plot --accuracy` on a synthetic runs directory whose yield points are known by
 //! construction: the per-series references, relative errors, CSV, summary and PNG.
 
+mod common;
+
 use lmp_rs::plot::accuracy::{parse_index, reference_of, relative_errors};
 use lmp_rs::plot::plot_main;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// sigma_xy (Pa) rising linearly to `peak` at gamma 2e-3, then dropping to ~80 % and
-/// oscillating below the peak; thermo rows every 1e-4 in gamma up to 0.01.
-fn write_log(dir: &Path, peak: f64) {
-    let mut t = String::from("LAMMPS (29 Sep 2021 - Update 2)\n");
-    t += "Per MPI rank memory allocation (min/avg/max) = 1 | 1 | 1 Mbytes\n";
-    t += "Step Atoms v_sxx v_syy v_sxy v_gamma c_zbar \n0 18 -1 -1 0 -0.001 6 \n";
-    t += "Loop time of 1 on 1 procs for 1000 steps with 18 atoms\n\n";
-    t += "Per MPI rank memory allocation (min/avg/max) = 1 | 1 | 1 Mbytes\n";
-    t += "Step Atoms v_sxx v_syy v_sxy v_gamma c_zbar \n";
-    for k in 0..=100 {
-        let g = k as f64 * 1e-4;
-        let s = if g <= 2e-3 + 1e-12 {
-            peak * g / 2e-3
-        } else {
-            peak * (0.8 + 0.1 * (std::f64::consts::TAU * (g - 2e-3) / 3e-3).cos())
-        };
-        let _ = writeln!(t, "{} 18 -11000 -9000 {s} {g} 5.9 ", 1000 + 10 * k);
-    }
-    t += "Loop time of 1 on 1 procs for 1000 steps with 18 atoms\n";
-    std::fs::write(dir.join("log.lammps"), t).unwrap();
+/// RUNS/NAME/log.lammps: sigma_xy (Pa) rising linearly to `peak` at gamma 2e-3, then
+/// dropping to ~80 % and oscillating below the peak; thermo rows every 1e-4 in gamma up
+/// to 0.01.
+fn write_log(runs: &Path, name: &str, peak: f64) {
+    let shear: Vec<(u64, f64, f64)> = (0..=100u64)
+        .map(|k| {
+            let g = k as f64 * 1e-4;
+            let s = if g <= 2e-3 + 1e-12 {
+                peak * g / 2e-3
+            } else {
+                peak * (0.8 + 0.1 * (std::f64::consts::TAU * (g - 2e-3) / 3e-3).cos())
+            };
+            (1000 + 10 * k, s, g)
+        })
+        .collect();
+    common::write_run_log(runs, name, "0 18 -1 -1 0 -0.001 6 \n", &shear, 1000);
 }
 
 const HEADER: &str = "dir\tknob\tvalue\tnx\tny\tmu\trate\tdt\tskin\tsteps\tcpu_s\twall_s\n";
@@ -94,45 +92,30 @@ fn accuracy_writes_the_table_and_the_figure() {
         ("r2", "rate", 0.05, 1420.0, 10.0),
         ("r3", "rate", 0.001, 1400.0, 100.0),
     ] {
-        let d = runs.path().join(dir);
-        std::fs::create_dir(&d).unwrap();
-        write_log(&d, peak);
+        write_log(runs.path(), dir, peak);
         let _ = writeln!(
             idx,
             "{dir}\t{knob}\t{rate}\t4\t2\t0.1\t{rate}\t8.9e-6\t2e-4\t10000\t{cpu}\t{cpu}"
         );
     }
     std::fs::write(runs.path().join("accuracy.tsv"), idx).unwrap();
-    let args = |o: &Path| -> Vec<String> {
-        vec![
-            "--accuracy".into(),
-            runs.path().to_string_lossy().into_owned(),
-            "-o".into(),
-            o.to_string_lossy().into_owned(),
-        ]
-    };
-    assert_eq!(plot_main(&args(&out)), 0);
-    let csv = std::fs::read_to_string(out.join("accuracy.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').collect())
-        .collect();
+    let args = common::plot_args("--accuracy", runs.path(), &out);
+    assert_eq!(plot_main(&args), 0);
+    let rows = common::csv_rows(&out.join("accuracy.csv"));
     assert_eq!(rows.len(), 3);
     let num = |s: &str| s.parse::<f64>().unwrap();
     // sigma_Y / E = peak / 1e6 at gamma 2e-3; error against the slowest rate
-    assert!((num(rows[0][10]) - 1.5e-3).abs() < 1e-12, "{:?}", rows[0]);
-    assert!((num(rows[0][11]) - 2e-3).abs() < 1e-9, "{:?}", rows[0]);
-    assert!((num(rows[0][13]) - (1500.0 / 1400.0 - 1.0)).abs() < 1e-6);
-    assert!((num(rows[2][13])).abs() < 1e-12);
+    assert!((num(&rows[0][10]) - 1.5e-3).abs() < 1e-12, "{:?}", rows[0]);
+    assert!((num(&rows[0][11]) - 2e-3).abs() < 1e-9, "{:?}", rows[0]);
+    assert!((num(&rows[0][13]) - (1500.0 / 1400.0 - 1.0)).abs() < 1e-6);
+    assert!((num(&rows[2][13])).abs() < 1e-12);
     assert_eq!(rows[0][12], "0.001", "reference value");
     // CPU ns per atom-step: 1 s / (10000 steps * 18 atoms)
-    assert!((num(rows[0][16]) - 5555.6).abs() < 0.1, "{:?}", rows[0]);
+    assert!((num(&rows[0][16]) - 5555.6).abs() < 0.1, "{:?}", rows[0]);
     let summary = std::fs::read_to_string(out.join("summary.txt")).unwrap();
     assert!(summary.contains("| rate | 0.001 |") && summary.contains("reference"));
-    let png = std::fs::read(out.join("accuracy.png")).unwrap();
-    assert_eq!(&png[1..4], b"PNG");
+    common::assert_png(&out.join("accuracy.png"));
     // a missing log is an error, not a panic
     std::fs::remove_file(runs.path().join("r2").join("log.lammps")).unwrap();
-    assert_eq!(plot_main(&args(&out)), 1);
+    assert_eq!(plot_main(&args), 1);
 }

@@ -1,9 +1,11 @@
 //! `lmp-rs plot --sweep` end to end on a synthetic runs directory whose yield points,
 //! fit and Orowan period are known by construction.
 
+mod common;
+
 use lmp_rs::plot::plot_main;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 const DT: f64 = 8.9e-6;
 const RATE: f64 = 0.05;
@@ -30,21 +32,16 @@ fn sxy(gamma: f64, peak: f64) -> f64 {
     }
 }
 
-fn write_log(dir: &Path, peak: f64) {
-    let mut t = String::from("LAMMPS (29 Sep 2021 - Update 2)\n");
-    t += "Per MPI rank memory allocation (min/avg/max) = 1 | 1 | 1 Mbytes\n";
-    t += "Step Atoms v_sxx v_syy v_sxy v_gamma c_zbar \n";
-    t += "0 18 -1 -1 0 -0.00445 6 \n1000 18 -1 -1 0 0 6 \n";
-    t += "Loop time of 1 on 1 procs for 1000 steps with 18 atoms\n\n";
-    t += "Per MPI rank memory allocation (min/avg/max) = 1 | 1 | 1 Mbytes\n";
-    t += "Step Atoms v_sxx v_syy v_sxy v_gamma c_zbar \n";
-    for k in 0..=2500 {
-        let step = 1000 + 100 * k;
-        let g = (100 * k) as f64 * DT * RATE;
-        let _ = writeln!(t, "{step} 18 -11000 -9000 {} {g} 5.9 ", sxy(g, peak));
-    }
-    t += "Loop time of 1 on 1 procs for 250000 steps with 18 atoms\n";
-    std::fs::write(dir.join("log.lammps"), t).unwrap();
+/// RUNS/NAME/log.lammps with the shear run's sigma_xy (Pa) from [`sxy`].
+fn write_log(runs: &Path, name: &str, peak: f64) -> PathBuf {
+    let shear: Vec<(u64, f64, f64)> = (0..=2500u64)
+        .map(|k| {
+            let g = (100 * k) as f64 * DT * RATE;
+            (1000 + 100 * k, sxy(g, peak), g)
+        })
+        .collect();
+    let relax = "0 18 -1 -1 0 -0.00445 6 \n1000 18 -1 -1 0 0 6 \n";
+    common::write_run_log(runs, name, relax, &shear, 250000)
 }
 
 /// Core (the one Z = 5 atom of the upper interface row) at x = L t / period, t = gamma H / a.
@@ -86,9 +83,7 @@ fn sweep_finds_the_constructed_yield_points_fit_and_orowan_period() {
     let out = runs.path().join("out");
     let mut index = String::from("dir\tkind\tcrystal\tmu\trate\tnx\tny\twall_s\n");
     for (name, mu, peak) in [("d0", 0.0, 5.0), ("d1", 0.1, 100.0)] {
-        let dir = runs.path().join(name);
-        std::fs::create_dir(&dir).unwrap();
-        write_log(&dir, peak);
+        write_log(runs.path(), name, peak);
         let _ = writeln!(
             index,
             "{name}\tsweep\tdislocation\t{mu}\t{RATE}\t{NX}\t{NY}\t1.5"
@@ -96,28 +91,16 @@ fn sweep_finds_the_constructed_yield_points_fit_and_orowan_period() {
     }
     write_dump(&runs.path().join("d0"), 0.1, false);
     // a run whose interface has Z != 6 atoms all along it: no single core, no period
-    let broken = runs.path().join("d3");
-    std::fs::create_dir(&broken).unwrap();
-    write_log(&broken, 3000.0);
+    let broken = write_log(runs.path(), "d3", 3000.0);
     write_dump(&broken, 0.1, true);
     let _ = writeln!(
         index,
         "d3\tsweep\tdislocation\t0.3\t{RATE}\t{NX}\t{NY}\t1.5"
     );
     std::fs::write(runs.path().join("runs.tsv"), index).unwrap();
-    let code = plot_main(&[
-        "--sweep".into(),
-        runs.path().to_string_lossy().into_owned(),
-        "-o".into(),
-        out.to_string_lossy().into_owned(),
-    ]);
-    assert_eq!(code, 0);
-    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').collect())
-        .collect();
+    let args = common::plot_args("--sweep", runs.path(), &out);
+    assert_eq!(plot_main(&args), 0);
+    let rows = common::csv_rows(&out.join("sweep.csv"));
     assert_eq!(rows.len(), 3);
     assert_eq!(rows[2][0], "0.3");
     assert_eq!(rows[2][10], "nan", "broken interface: {:?}", rows[2]);
@@ -126,24 +109,24 @@ fn sweep_finds_the_constructed_yield_points_fit_and_orowan_period() {
     // 4.45e-5 apart in gamma, so none falls on the kink)
     let dg = 100.0 * DT * RATE;
     let g_peak = (2e-3 / dg).floor() * dg;
-    assert!((num(rows[0][3]) - g_peak).abs() < 1e-9, "{:?}", rows[0]);
+    assert!((num(&rows[0][3]) - g_peak).abs() < 1e-9, "{:?}", rows[0]);
     assert!(
-        (num(rows[0][2]) - sxy(g_peak, 5.0) / 1e6).abs() < 1e-12,
+        (num(&rows[0][2]) - sxy(g_peak, 5.0) / 1e6).abs() < 1e-12,
         "{:?}",
         rows[0]
     );
     assert!(
-        (num(rows[1][2]) - sxy(g_peak, 100.0) / 1e6).abs() < 1e-11,
+        (num(&rows[1][2]) - sxy(g_peak, 100.0) / 1e6).abs() < 1e-11,
         "{:?}",
         rows[1]
     );
     assert_eq!(rows[0][8], "1", "intact");
     // Orowan period from the core: 0.1 by construction (5 sites, so a staircase)
-    let p = num(rows[0][10]);
+    let p = num(&rows[0][10]);
     assert!((p - 0.1).abs() < 0.003, "period {p}");
     assert_eq!(rows[1][10], "nan", "no dump, no core period");
     // from sigma_xy: N_x oscillations (period 3e-3 in gamma) per pass
-    let p_sxy = num(rows[0][11]);
+    let p_sxy = num(&rows[0][11]);
     let expect = NX as f64 * 3e-3 * height() / a();
     assert!(
         (p_sxy - expect).abs() < 0.01 * expect,
@@ -168,18 +151,9 @@ fn sweep_finds_the_constructed_yield_points_fit_and_orowan_period() {
         "fig3b_syy_sxx.png",
         "fig4_yield.png",
     ] {
-        let bytes = std::fs::read(out.join(f)).unwrap();
-        assert_eq!(&bytes[1..4], b"PNG", "{f}");
+        common::assert_png(&out.join(f));
     }
     // a broken index is an error, not a panic
     std::fs::write(runs.path().join("runs.tsv"), "header\nd0\tsweep\n").unwrap();
-    assert_eq!(
-        plot_main(&[
-            "--sweep".into(),
-            runs.path().to_string_lossy().into_owned(),
-            "-o".into(),
-            out.to_string_lossy().into_owned()
-        ]),
-        1
-    );
+    assert_eq!(plot_main(&args), 1);
 }

@@ -1,7 +1,9 @@
 //! Shared by tests/golden.rs (Debian's `lmp`) and tests/liggghts_golden.rs (Debian's
 //! `liggghts`): the golden cases tools/make-golden recorded, with each recorded command
 //! turned into an lmp-rs command line. Also the dislocation-deck run that the kernel
-//! equality tests (tests/physics_threads.rs, tests/physics_kernel2d.rs) compare.
+//! equality tests (tests/physics_threads.rs, tests/physics_kernel2d.rs) compare, and the
+//! synthetic runs directories of the `lmp-rs plot` tests (tests/plot_accuracy.rs,
+//! tests/plot_sweep.rs).
 
 #![allow(dead_code)]
 
@@ -165,4 +167,60 @@ pub fn run_dislocation(
         .collect();
     let dump = std::fs::read_to_string(dir.path().join(dump)).expect(dump);
     (thermo, dump)
+}
+
+/// RUNS/NAME/ (created) with a log.lammps as the dislocation deck prints it for 18 atoms:
+/// a relax run of 1000 steps whose thermo rows are `relax_rows`, then a shear run of
+/// `shear_steps` steps with one row per (step, sigma_xy, gamma) of `shear`.
+pub fn write_run_log(
+    runs: &Path,
+    name: &str,
+    relax_rows: &str,
+    shear: &[(u64, f64, f64)],
+    shear_steps: u64,
+) -> PathBuf {
+    use std::fmt::Write as _;
+    let dir = runs.join(name);
+    std::fs::create_dir(&dir).unwrap();
+    let mut t = String::from("LAMMPS (29 Sep 2021 - Update 2)\n");
+    t += "Per MPI rank memory allocation (min/avg/max) = 1 | 1 | 1 Mbytes\n";
+    t += "Step Atoms v_sxx v_syy v_sxy v_gamma c_zbar \n";
+    t += relax_rows;
+    t += "Loop time of 1 on 1 procs for 1000 steps with 18 atoms\n\n";
+    t += "Per MPI rank memory allocation (min/avg/max) = 1 | 1 | 1 Mbytes\n";
+    t += "Step Atoms v_sxx v_syy v_sxy v_gamma c_zbar \n";
+    for (step, s, g) in shear {
+        let _ = writeln!(t, "{step} 18 -11000 -9000 {s} {g} 5.9 ");
+    }
+    let _ = writeln!(
+        t,
+        "Loop time of 1 on 1 procs for {shear_steps} steps with 18 atoms"
+    );
+    std::fs::write(dir.join("log.lammps"), t).unwrap();
+    dir
+}
+
+/// `lmp-rs plot MODE RUNS -o OUT` arguments (MODE: --sweep, --accuracy).
+pub fn plot_args(mode: &str, runs: &Path, out: &Path) -> Vec<String> {
+    vec![
+        mode.into(),
+        runs.to_string_lossy().into_owned(),
+        "-o".into(),
+        out.to_string_lossy().into_owned(),
+    ]
+}
+
+/// The data rows (header skipped) of a CSV file `plot` wrote, split at commas.
+pub fn csv_rows(path: &Path) -> Vec<Vec<String>> {
+    let csv = std::fs::read_to_string(path).unwrap();
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+/// The file is a PNG image.
+pub fn assert_png(path: &Path) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG", "{}", path.display());
 }
