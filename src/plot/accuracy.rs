@@ -11,7 +11,8 @@
 use super::analysis::{pick_yield, YieldRule};
 use super::chart::{ramp, Chart, Mark, Series};
 use super::sweep::{fmt_opt, read_curves, save_chart, write, yield_window};
-use super::Args;
+use super::tsv;
+use super::{read_text, Args};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -45,47 +46,36 @@ impl AccuracyRun {
 /// Parse accuracy.tsv (header line first).
 pub fn parse_index(text: &str, what: &str) -> Result<Vec<AccuracyRun>, String> {
     let mut out = Vec::new();
-    for (n, line) in text.lines().enumerate().skip(1) {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let f: Vec<&str> = line.split('\t').collect();
-        let bad = || {
-            format!(
-                "{what}:{}: expected 12 tab-separated fields, got {line:?}",
-                n + 1
-            )
-        };
-        if f.len() != 12 {
-            return Err(bad());
-        }
-        let num = |s: &str| {
-            s.parse::<f64>()
+    for row in tsv::rows(text, what, 12) {
+        let row = row?;
+        let f = &row.f;
+        let num = |i: usize| {
+            row.parse::<f64>(i)
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(bad)
+                .ok_or_else(|| row.bad())
         };
-        let int = |s: &str| s.parse::<u64>().map_err(|_| bad());
+        let int = |i: usize| row.parse::<u64>(i);
         if !["rate", "dt", "size", "skin"].contains(&f[1]) {
             return Err(format!(
-                "{what}:{}: unknown knob {:?} (rate, dt, size, skin)",
-                n + 1,
+                "{}: unknown knob {:?} (rate, dt, size, skin)",
+                row.at(),
                 f[1]
             ));
         }
         out.push(AccuracyRun {
             dir: f[0].to_string(),
             knob: f[1].to_string(),
-            value: num(f[2])?,
-            nx: int(f[3])? as usize,
-            ny: int(f[4])? as usize,
-            mu: num(f[5])?,
-            rate: num(f[6])?,
-            dt: num(f[7])?,
-            skin: num(f[8])?,
-            steps: int(f[9])?,
-            cpu_s: num(f[10])?,
-            wall_s: num(f[11])?,
+            value: num(2)?,
+            nx: int(3)? as usize,
+            ny: int(4)? as usize,
+            mu: num(5)?,
+            rate: num(6)?,
+            dt: num(7)?,
+            skin: num(8)?,
+            steps: int(9)?,
+            cpu_s: num(10)?,
+            wall_s: num(11)?,
         });
     }
     Ok(out)
@@ -170,8 +160,7 @@ pub(super) fn accuracy_main(a: &Args) -> Result<(), String> {
         rule.gamma_skip = v;
     }
     let p = runs_dir.join("accuracy.tsv");
-    let text =
-        std::fs::read_to_string(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+    let text = read_text(&p)?;
     let runs = parse_index(&text, &p.to_string_lossy())?;
     if runs.is_empty() {
         return Err(format!("{}: no runs", p.display()));

@@ -7,10 +7,12 @@ pub mod analysis;
 pub mod chart;
 pub mod snapshot;
 pub mod sweep;
+mod tsv;
 
 use crate::verify::{dump, log};
 use chart::{draw_chart, ramp, Canvas, Chart, Series};
 use snapshot::{draw_snapshot, select_frame, Coloring, Snapshot};
+use std::path::Path;
 
 const PLOT_USAGE: &str =
     "usage: lmp-rs plot LOG [LOG...] --x COL --y COL[,COL...] [--logy] [--run K] \
@@ -82,6 +84,11 @@ impl Args {
             })
             .transpose()
     }
+}
+
+/// A file's text, or "cannot read PATH: why" (every input of the plots is read so).
+fn read_text(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -199,7 +206,7 @@ fn plot_logs(a: &Args) -> Result<(), String> {
     };
     let mut dropped = 0usize;
     for (fi, path) in a.positional.iter().enumerate() {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?;
+        let text = read_text(Path::new(path))?;
         let mut cols = vec![xcol];
         cols.extend(&ycols);
         let data = thermo_columns(&text, &cols, run).map_err(|e| format!("{path}: {e}"))?;
@@ -288,7 +295,7 @@ fn render(a: &Args) -> Result<(), String> {
             .ok_or_else(|| format!("--width wants 16..8000 pixels, got {v:?}"))?,
         None => 1200,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?;
+    let text = read_text(Path::new(path))?;
     let frames = dump::frames(&text).map_err(|e| format!("{path}: {e}"))?;
     let frame = select_frame(&frames, a.get("--frame").unwrap_or("last"))?;
     let snap = Snapshot::from_frame(frame, color, diameter)?;

@@ -10,7 +10,8 @@ use super::analysis::{
 };
 use super::chart::{draw_chart, ramp, Canvas, Chart, Mark, Series};
 use super::snapshot::{draw_snapshot, Coloring, Snapshot, MATCH_COLOR, OTHER_COLOR};
-use super::Args;
+use super::tsv;
+use super::{read_text, Args};
 use crate::verify::{dump, log};
 use plotters::prelude::*;
 use std::fmt::Write as _;
@@ -44,35 +45,21 @@ struct RunInfo {
 
 fn read_index(runs: &Path) -> Result<Vec<RunInfo>, String> {
     let p = runs.join("runs.tsv");
-    let text =
-        std::fs::read_to_string(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+    let text = read_text(&p)?;
+    let what = p.display().to_string();
     let mut out = Vec::new();
-    for (n, line) in text.lines().enumerate().skip(1) {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let f: Vec<&str> = line.split('\t').collect();
-        let bad = || {
-            format!(
-                "{}:{}: expected 8 tab-separated fields, got {line:?}",
-                p.display(),
-                n + 1
-            )
-        };
-        if f.len() != 8 {
-            return Err(bad());
-        }
-        let num = |s: &str| s.parse::<f64>().map_err(|_| bad());
-        let int = |s: &str| s.parse::<usize>().map_err(|_| bad());
+    for row in tsv::rows(&text, &what, 8) {
+        let row = row?;
+        let f = &row.f;
         out.push(RunInfo {
             dir: runs.join(f[0]),
             kind: f[1].to_string(),
             crystal: f[2].to_string(),
-            mu: num(f[3])?,
-            rate: num(f[4])?,
-            nx: int(f[5])?,
-            ny: int(f[6])?,
-            wall_s: num(f[7])?,
+            mu: row.parse(3)?,
+            rate: row.parse(4)?,
+            nx: row.parse(5)?,
+            ny: row.parse(6)?,
+            wall_s: row.parse(7)?,
         });
     }
     Ok(out)
@@ -90,8 +77,7 @@ pub(super) struct Curves {
 }
 
 pub(super) fn read_curves(path: &Path, modulus: f64) -> Result<Curves, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let text = read_text(path)?;
     let blocks = log::thermo_blocks(&text);
     let b = blocks
         .iter()
@@ -172,8 +158,7 @@ fn read_interface(
     shear_start: i64,
 ) -> Result<(Interface, Vec<dump::Frame>), String> {
     let p = r.dir.join("dump.dislocation");
-    let text =
-        std::fs::read_to_string(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+    let text = read_text(&p)?;
     let frames = dump::frames(&text).map_err(|e| format!("{}: {e}", p.display()))?;
     let start = frames
         .iter()
