@@ -37,12 +37,7 @@ impl Engine {
         cmd: &Command,
         env: &mut Env,
     ) -> Result<(), Diagnostic> {
-        if self.world.domain.is_none() {
-            return Err(err_at(
-                &cmd.name,
-                "Change_box command before simulation box is defined",
-            ));
-        }
+        self.world.domain_or_err(cmd, "Change_box")?;
         if cmd.args.len() < 2 {
             return Err(illegal(cmd, &cmd.name, "expected group-ID and parameters"));
         }

@@ -99,12 +99,7 @@ impl Engine {
         env: &mut Env,
     ) -> Result<(), Diagnostic> {
         let t0 = std::time::Instant::now();
-        let domain = self.world.domain.clone().ok_or_else(|| {
-            err_at(
-                &cmd.name,
-                "Create_atoms command before simulation box is defined",
-            )
-        })?;
+        let domain = self.world.domain_or_err(cmd, "Create_atoms")?.clone();
         let lat = self.lattice.clone();
         {
             use LatticeStyle::*;

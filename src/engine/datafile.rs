@@ -134,12 +134,7 @@ impl Engine {
                 }
             }
         }
-        let domain = self.world.domain.clone().ok_or_else(|| {
-            err_at(
-                &cmd.name,
-                "Write_data command before simulation box is defined",
-            )
-        })?;
+        let domain = self.world.domain_or_err(cmd, "Write_data")?.clone();
         if init {
             // LAMMPS's init before writing wraps atoms into the periodic box (Domain::pbc);
             // the physics side has no init hook to call here

@@ -88,12 +88,7 @@ impl Engine {
         cmd: &Command,
         env: &mut Env,
     ) -> Result<(), Diagnostic> {
-        if self.world.domain.is_none() {
-            return Err(err_at(
-                &cmd.name,
-                "Delete_atoms command before simulation box is defined",
-            ));
-        }
+        self.world.domain_or_err(cmd, "Delete_atoms")?;
         let style = cmd.arg(0, "delete_atoms style")?;
         let n = self.world.atoms.len();
         let group_bit = |e: &Engine, w: &Word| -> Result<u32, Diagnostic> {
@@ -293,12 +288,7 @@ impl Engine {
         cmd: &Command,
         env: &mut Env,
     ) -> Result<(), Diagnostic> {
-        let Some(domain) = self.world.domain.clone() else {
-            return Err(err_at(
-                &cmd.name,
-                "Displace_atoms command before simulation box is defined",
-            ));
-        };
+        let domain = self.world.domain_or_err(cmd, "Displace_atoms")?.clone();
         let gw = cmd.arg(0, "group ID")?;
         let style = cmd.arg(1, "displace_atoms style")?;
         env.out.message("Displacing atoms ...");
@@ -500,12 +490,7 @@ impl Engine {
     /// `balance thresh style args...`: load balancing across MPI ranks; with one process
     /// there is nothing to move, so only the arguments are checked.
     pub(crate) fn cmd_balance(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
-        if self.world.domain.is_none() {
-            return Err(err_at(
-                &cmd.name,
-                "Balance command before simulation box is defined",
-            ));
-        }
+        self.world.domain_or_err(cmd, "Balance")?;
         env.out.message("Balancing ...");
         let thresh = parse_f64(cmd.arg(0, "threshold")?)?;
         if thresh < 0.0 {

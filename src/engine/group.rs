@@ -14,12 +14,7 @@ const DELETED: &str = " deleted";
 
 impl Engine {
     pub(crate) fn cmd_group(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
-        if self.world.domain.is_none() {
-            return Err(err_at(
-                &cmd.name,
-                "Group command before simulation box is defined",
-            ));
-        }
+        self.world.domain_or_err(cmd, "Group")?;
         let id = cmd.arg(0, "group ID")?;
         let style = cmd.arg(1, "group style")?;
         let name = id.text.as_str();

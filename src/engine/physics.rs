@@ -359,12 +359,7 @@ impl Physics {
     }
 
     fn pair_coeff(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
-        if world.domain.is_none() {
-            return Err(Diagnostic::error_at(
-                cmd.name.span,
-                "Pair_coeff command before simulation box is defined",
-            ));
-        }
+        world.domain_or_err(cmd, "Pair_coeff")?;
         match &mut self.pair {
             None => Err(Diagnostic::error_at(
                 cmd.name.span,

@@ -278,12 +278,7 @@ impl Engine {
                 _ => return Err(illegal(cmd, w, &format!("unknown keyword '{}'", w.text))),
             }
         }
-        if self.world.domain.is_none() {
-            return Err(err_at(
-                &cmd.name,
-                "Write_restart command before simulation box is defined",
-            ));
-        }
+        self.world.domain_or_err(cmd, "Write_restart")?;
         if init {
             // lmp->init(), as LAMMPS's write_restart does
             env.out.message("System init for write_restart ...");

@@ -52,12 +52,7 @@ impl Engine {
 
     /// `set atom|type|group|region ID keyword value ...`.
     pub(crate) fn cmd_set(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
-        if self.world.domain.is_none() {
-            return Err(err_at(
-                &cmd.name,
-                "Set command before simulation box is defined",
-            ));
-        }
+        self.world.domain_or_err(cmd, "Set")?;
         if self.world.atoms.is_empty() {
             return Err(err_at(&cmd.name, "Set command with no atoms existing"));
         }
@@ -292,12 +287,7 @@ impl Engine {
 
     /// `velocity group set vx vy vz [keywords]` and `velocity group zero linear`.
     pub(crate) fn cmd_velocity(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
-        if self.world.domain.is_none() {
-            return Err(err_at(
-                &cmd.name,
-                "Velocity command before simulation box is defined",
-            ));
-        }
+        self.world.domain_or_err(cmd, "Velocity")?;
         if self.world.atoms.is_empty() {
             return Err(err_at(&cmd.name, "Velocity command with no atoms existing"));
         }

@@ -320,12 +320,7 @@ impl Engine {
         env: &mut crate::command::Env,
     ) -> Result<(), Diagnostic> {
         let style = cmd.arg(0, "thermo style")?;
-        if self.world.domain.is_none() {
-            return Err(err_at(
-                &cmd.name,
-                "Thermo_style command before simulation box is defined",
-            ));
-        }
+        self.world.domain_or_err(cmd, "Thermo_style")?;
         if self.thermo_modified {
             env.out.message(
                 "WARNING: New thermo_style command, previous thermo_modify settings will be lost",

@@ -5,6 +5,8 @@
 //! reads it and moves the atoms.
 
 use super::system::{Atoms, Domain, Face, Units};
+use crate::command::Command;
+use crate::diag::Diagnostic;
 
 /// The simulated world between commands.
 #[derive(Clone, Debug)]
@@ -79,6 +81,17 @@ impl World {
             .iter()
             .position(|g| g == name)
             .map(|g| 1u32 << g)
+    }
+
+    /// The box, or LAMMPS's "`what` command before simulation box is defined" at the
+    /// command's name (the prologue of every command that needs a box).
+    pub fn domain_or_err(&self, cmd: &Command, what: &str) -> Result<&Domain, Diagnostic> {
+        self.domain.as_ref().ok_or_else(|| {
+            Diagnostic::error_at(
+                cmd.name.span,
+                format!("{what} command before simulation box is defined"),
+            )
+        })
     }
 }
 

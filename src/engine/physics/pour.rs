@@ -117,12 +117,7 @@ impl Pour {
         if rest.len() < 3 {
             return Err(args::missing(cmd, "fix pour N, type and seed"));
         }
-        let Some(domain) = world.domain.as_ref() else {
-            return Err(Diagnostic::error_at(
-                cmd.name.span,
-                "Fix command before simulation box is defined",
-            ));
-        };
+        let domain = world.domain_or_err(cmd, "Fix")?;
         let ninsert = args::int(&rest[0], "fix pour N")?;
         let ntype = args::int(&rest[1], "fix pour type")?;
         let seed = args::int(&rest[2], "fix pour seed")?;
