@@ -9,7 +9,7 @@ mod common;
 
 use common::{read, Case};
 use lmp_rs::verify::compare::{diff_dumps, diff_logs, Tolerance};
-use lmp_rs::verify::{dump, log};
+use lmp_rs::verify::log;
 
 /// The recorded `lmp` commands with `lmp` replaced by lmp-rs and the deck path made
 /// absolute (LIGGGHTS goldens: tests/liggghts_golden.rs).
@@ -21,21 +21,16 @@ fn compare_case(case: &Case, tol: Tolerance) -> Result<String, String> {
     let tmp = common::run_lmp_rs(case)?;
     let mut report = String::new();
     let mut failed = false;
-    for entry in std::fs::read_dir(&case.dir)
-        .map_err(|e| e.to_string())?
-        .flatten()
-    {
-        let fname = entry.file_name().to_string_lossy().into_owned();
+    for (fname, gold) in common::golden_files(case)? {
         let ours = tmp.path().join(&fname);
-        let gold = entry.path();
         let r = if fname == "log.lammps" {
             let mut a = log::thermo_blocks(&read(&ours)?);
             let b = log::thermo_blocks(&read(&gold)?);
             excuse_lammps_bugs(&case.name, &mut a, &b)?;
             diff_logs(&a, &b, tol, None)
         } else if fname.starts_with("dump.") {
-            let a = dump::frames(&read(&ours)?).map_err(|e| format!("{fname}: {e}"))?;
-            let b = dump::frames(&read(&gold)?).map_err(|e| format!("{fname}: {e}"))?;
+            let a = common::read_frames(&ours, &fname)?;
+            let b = common::read_frames(&gold, &fname)?;
             diff_dumps(&a, &b, tol, None)
         } else {
             continue;
@@ -110,17 +105,11 @@ fn run_cases(filter: impl Fn(&str) -> bool) {
         atol: 0.0,
         column_scaled: false,
     };
-    let mut failures = Vec::new();
-    let mut ran = 0;
-    for c in all.iter().filter(|c| filter(&c.name)) {
-        ran += 1;
-        match compare_case(c, tol) {
-            Ok(_) => eprintln!("golden {}: ok", c.name),
-            Err(e) => failures.push(format!("golden {} FAILED\n{e}", c.name)),
-        }
-    }
-    assert!(ran > 0, "filter matched no golden case");
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    common::check_cases(&all, filter, "filter matched no golden case", |c| {
+        compare_case(c, tol)
+            .map(|_| format!("golden {}: ok", c.name))
+            .map_err(|e| format!("golden {} FAILED\n{e}", c.name))
+    });
 }
 
 #[test]

@@ -13,7 +13,7 @@
 mod common;
 
 use common::{read, Case};
-use lmp_rs::verify::{dump, log};
+use lmp_rs::verify::log;
 
 fn cases() -> Vec<Case> {
     common::cases("liggghts", Some(("log.liggghts", "log.lmp-rs")))
@@ -24,13 +24,9 @@ fn compare(case: &Case) -> Result<(usize, usize), String> {
     let tmp = common::run_lmp_rs(case)?;
     let mut ndump = 0;
     let mut nthermo = 0;
-    for entry in std::fs::read_dir(&case.dir)
-        .map_err(|e| e.to_string())?
-        .flatten()
-    {
-        let fname = entry.file_name().to_string_lossy().into_owned();
+    for (fname, path) in common::golden_files(case)? {
         if fname == "log.liggghts" {
-            let gold = log::thermo_blocks(&read(&entry.path())?);
+            let gold = log::thermo_blocks(&read(&path)?);
             let ours = log::thermo_blocks(&read(&tmp.path().join("log.lmp-rs"))?);
             if gold.is_empty() || gold.len() != ours.len() {
                 return Err(format!(
@@ -65,9 +61,8 @@ fn compare(case: &Case) -> Result<(usize, usize), String> {
                 }
             }
         } else if fname.starts_with("dump.") {
-            let gold = dump::frames(&read(&entry.path())?).map_err(|e| format!("{fname}: {e}"))?;
-            let ours = dump::frames(&read(&tmp.path().join(&fname))?)
-                .map_err(|e| format!("{fname}: {e}"))?;
+            let gold = common::read_frames(&path, &fname)?;
+            let ours = common::read_frames(&tmp.path().join(&fname), &fname)?;
             if gold.len() != ours.len() || gold.is_empty() {
                 return Err(format!("{fname}: {} frames vs {}", gold.len(), ours.len()));
             }
@@ -99,24 +94,14 @@ fn compare(case: &Case) -> Result<(usize, usize), String> {
 }
 
 fn run(filter: impl Fn(&str) -> bool) {
-    let all = cases();
-    let mut ran = 0;
-    let mut failures = Vec::new();
-    for c in all.iter().filter(|c| filter(&c.name)) {
-        ran += 1;
-        match compare(c) {
-            Ok((d, t)) => {
-                assert!(d > 0, "{}: no dump values compared", c.name);
-                eprintln!(
-                    "{}: {d} dump values bit-identical, {t} thermo values",
-                    c.name
-                );
-            }
-            Err(e) => failures.push(format!("{} FAILED: {e}", c.name)),
-        }
-    }
-    assert!(ran > 0, "no liggghts golden matched");
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    common::check_cases(&cases(), filter, "no liggghts golden matched", |c| {
+        let (d, t) = compare(c).map_err(|e| format!("{} FAILED: {e}", c.name))?;
+        assert!(d > 0, "{}: no dump values compared", c.name);
+        Ok(format!(
+            "{}: {d} dump values bit-identical, {t} thermo values",
+            c.name
+        ))
+    });
 }
 
 #[test]

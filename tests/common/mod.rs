@@ -83,6 +83,42 @@ pub fn run_lmp_rs(case: &Case) -> Result<tempfile::TempDir, String> {
     Ok(tmp)
 }
 
+/// Run `check` on every case whose name `filter` selects, printing the line it returns
+/// for a pass; then fail with `none` if no case was selected, or with every failure
+/// report `check` returned.
+pub fn check_cases(
+    cases: &[Case],
+    filter: impl Fn(&str) -> bool,
+    none: &str,
+    check: impl Fn(&Case) -> Result<String, String>,
+) {
+    let mut failures = Vec::new();
+    let mut ran = 0;
+    for c in cases.iter().filter(|c| filter(&c.name)) {
+        ran += 1;
+        match check(c) {
+            Ok(line) => eprintln!("{line}"),
+            Err(e) => failures.push(e),
+        }
+    }
+    assert!(ran > 0, "{none}");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// (file name, path) of every file golden/NAME/ holds, in directory order.
+pub fn golden_files(case: &Case) -> Result<Vec<(String, PathBuf)>, String> {
+    Ok(std::fs::read_dir(&case.dir)
+        .map_err(|e| e.to_string())?
+        .flatten()
+        .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path()))
+        .collect())
+}
+
+/// The frames of dump file `p`; errors are prefixed with its golden file name `fname`.
+pub fn read_frames(p: &Path, fname: &str) -> Result<Vec<lmp_rs::verify::dump::Frame>, String> {
+    lmp_rs::verify::dump::frames(&read(p)?).map_err(|e| format!("{fname}: {e}"))
+}
+
 /// A file as text (lossy: LIGGGHTS logs may hold non-UTF-8 bytes).
 pub fn read(p: &Path) -> Result<String, String> {
     let bytes = std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
