@@ -6,6 +6,7 @@ use std::io::Read as _;
 
 use crate::command::{Env, Executor, Flow};
 use crate::diag::Diagnostic;
+use crate::engine::world::WallLaw;
 use crate::engine::Engine;
 use crate::output::Output;
 use crate::script::{InterpOptions, Interpreter};
@@ -42,6 +43,8 @@ pub struct RunArgs {
     pub help: bool,
     pub allow_shell: bool,
     pub threads: Option<usize>,
+    /// `-wall-law 2021|corrected` (fix wall/gran granular's contact law).
+    pub wall_law: WallLaw,
 }
 
 impl Default for RunArgs {
@@ -56,6 +59,7 @@ impl Default for RunArgs {
             help: false,
             allow_shell: false,
             threads: None,
+            wall_law: WallLaw::Lammps2021,
         }
     }
 }
@@ -83,6 +87,8 @@ Flags (as LAMMPS spells them):
   -nocite, -nc               no citation reminder (lmp-rs prints none anyway)
   -help, -h                  this text
   -threads N                 worker threads (default: RAYON_NUM_THREADS or all cores)
+  -wall-law 2021|corrected   fix wall/gran granular's law: LAMMPS 2021's, bugs included
+                             (default), or corrected (README: Where LAMMPS 2021 differs)
   --allow-shell              let the deck run `shell` commands (refused otherwise)
 ";
 
@@ -169,6 +175,13 @@ pub fn parse_run_args(args: &[String]) -> Result<RunArgs, String> {
                 out.threads = Some(n);
                 i += 2;
             }
+            "-wall-law" | "--wall-law" => {
+                let v = value(i, flag)?;
+                out.wall_law = WallLaw::parse(&v).ok_or_else(|| {
+                    format!("Invalid command-line argument: -wall-law {v} (2021 or corrected)")
+                })?;
+                i += 2;
+            }
             "-suffix" | "-sf" | "-package" | "-pk" | "-partition" | "-p" | "-restart2data"
             | "-r2data" | "-restart2dump" | "-r2dump" | "-mpicolor" | "-cite" | "-kokkos"
             | "-k" | "-reorder" | "-nonbuf" | "-nb" | "-plog" | "-pscreen" | "-skiprun" | "-sr" => {
@@ -178,7 +191,15 @@ pub fn parse_run_args(args: &[String]) -> Result<RunArgs, String> {
             }
             other => {
                 let known = [
-                    "-in", "-var", "-log", "-screen", "-echo", "-nocite", "-help", "-threads",
+                    "-in",
+                    "-var",
+                    "-log",
+                    "-screen",
+                    "-echo",
+                    "-nocite",
+                    "-help",
+                    "-threads",
+                    "-wall-law",
                 ];
                 let hint = crate::diag::suggest(other, known)
                     .map(|s| format!(" (did you mean {s}?)"))
@@ -309,6 +330,7 @@ fn run_deck(a: &RunArgs) -> i32 {
     ));
     crate::signal::install();
     let mut engine = Engine::new(false);
+    engine.world.wall_law = a.wall_law;
     // The interpreter calls Engine::finish at the end of the input, whatever happened, so
     // dumps and logs keep what was written.
     let result = interp.run_str(&name, &text, &mut engine);
@@ -347,6 +369,7 @@ fn check(a: &RunArgs) -> i32 {
         }
     };
     let mut engine = Engine::new(true);
+    engine.world.wall_law = a.wall_law;
     // A fatal error is recorded among the diagnostics too.
     let _ = interp.run_str(&name, &text, &mut engine);
     let problems: Vec<Diagnostic> = interp.diagnostics().to_vec();
@@ -424,6 +447,7 @@ fn emit(args: &[String]) -> i32 {
         }
     };
     let mut engine = Engine::new(true);
+    engine.world.wall_law = a.wall_law;
     let mut rec = crate::emit::Recorder::new(&mut engine, crate::emit::EmitOptions { data });
     let result = interp.run_str(&name, &text, &mut rec);
     for w in &rec.warnings {
@@ -506,6 +530,13 @@ fn verify(args: &[String]) -> i32 {
         let column_scaled = take_flag(&mut rest, &["--column-scaled"], false)?.is_some();
         let json = take_flag(&mut rest, &["--json"], false)?.is_some();
         let a = parse_run_args(&rest)?;
+        if a.wall_law != WallLaw::Lammps2021 {
+            return Err(
+                "verify compares with LAMMPS 2021, which applies its own wall law; \
+                 -wall-law corrected has no lmp counterpart (use lmp-rs emit --wall-law, README)"
+                    .into(),
+            );
+        }
         let deck = a.input.ok_or("verify needs -in FILE")?;
         Ok((
             crate::verify::run::VerifyOptions {

@@ -829,6 +829,18 @@ impl Executor for Engine {
                 if !handled {
                     return Err(self.unknown_command(cmd));
                 }
+                if name == "fix"
+                    && self.world.wall_law == world::WallLaw::Corrected
+                    && physics::is_granular_wall(cmd)
+                {
+                    // The log must say which law produced the numbers.
+                    env.out.message(&format!(
+                        "fix {}: corrected wall law (-wall-law corrected): E* = E/(2(1-nu^2)), \
+                         Mindlin NULL kt = 8G*, Tsuji conversion once, torque arm R - delta/2, \
+                         JKR pull-off as pair granular",
+                        cmd.args.first().map_or("", |w| w.text.as_str())
+                    ));
+                }
                 self.pair_instance += u64::from(name == "pair_style");
             }
         }
@@ -839,8 +851,11 @@ impl Executor for Engine {
         self.flush_dumps();
         let dry = self.dry_run;
         let started = self.started;
+        let wall_law = self.world.wall_law;
         *self = Engine::new(dry);
         self.started = started;
+        // A command-line setting, not deck state: `clear` keeps it.
+        self.world.wall_law = wall_law;
     }
 
     fn finish(&mut self, env: &mut Env) {

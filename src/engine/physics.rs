@@ -201,6 +201,17 @@ pub struct Physics {
     resume: Option<Box<restart::Pending>>,
 }
 
+/// `fix ID group wall/gran granular ...` or `wall/gran/region granular ...`: the commands
+/// whose law `-wall-law` selects.
+pub fn is_granular_wall(cmd: &Command) -> bool {
+    cmd.name.text == "fix"
+        && cmd
+            .args
+            .get(2)
+            .is_some_and(|w| w.text == "wall/gran" || w.text == "wall/gran/region")
+        && cmd.args.get(3).is_some_and(|w| w.text == "granular")
+}
+
 /// Contact history saved before a rebuild: for each owner tag, (partner tag, values).
 type Partners = HashMap<i64, Vec<(i64, usize)>>;
 

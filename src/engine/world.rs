@@ -44,6 +44,32 @@ pub struct World {
     pub liggghts_atoms: bool,
     /// The regions defined (a copy of the engine's list, for fix wall/gran/region).
     pub regions: Vec<super::region::Region>,
+    /// The contact law of `fix wall/gran(/region) granular` (command-line `-wall-law`).
+    pub wall_law: WallLaw,
+}
+
+/// Which law `fix wall/gran granular` applies. LAMMPS 29 Sep 2021 has four wall-only
+/// departures from pair granular (README, "Where LAMMPS 2021 differs"); `Corrected` treats
+/// the wall as a particle of the same material with infinite radius and mass under pair
+/// granular's own law.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WallLaw {
+    /// LAMMPS 2021's wall law, bugs included: what Debian's `lmp` computes.
+    #[default]
+    Lammps2021,
+    /// E* = E/(2(1−ν²)), Mindlin NULL k_t = 8G*, Tsuji conversion once, torque arm R − δ/2.
+    Corrected,
+}
+
+impl WallLaw {
+    /// The `-wall-law` value: `2021` or `corrected`.
+    pub fn parse(s: &str) -> Option<WallLaw> {
+        match s {
+            "2021" | "lammps2021" => Some(WallLaw::Lammps2021),
+            "corrected" => Some(WallLaw::Corrected),
+            _ => None,
+        }
+    }
 }
 
 impl World {
@@ -70,6 +96,7 @@ impl World {
             box_min_lo: [0.0; 3],
             box_min_hi: [0.0; 3],
             regions: Vec::new(),
+            wall_law: WallLaw::Lammps2021,
         }
     }
 

@@ -114,7 +114,7 @@ const PI27SQ: f64 = 266.479_318_829_412_65;
 const THREEROOT3: f64 = 5.196_152_422_706_632;
 const SIXROOT6: f64 = 14.696_938_456_699_067;
 const INVROOT6: f64 = 0.408_248_290_463_863_1;
-const FOURTHIRDS: f64 = 4.0 / 3.0;
+pub(super) const FOURTHIRDS: f64 = 4.0 / 3.0;
 const THREEQUARTERS: f64 = 0.75;
 const TWOTHIRDS: f64 = 2.0 / 3.0;
 const EPSILON: f64 = 1e-10;
@@ -146,11 +146,11 @@ pub fn tsuji_alpha(cor: f64) -> f64 {
         + 4.8218 * powint(cor, 6)
 }
 
-fn mix_stiffness_e(eii: f64, ejj: f64, pii: f64, pjj: f64) -> f64 {
+pub(super) fn mix_stiffness_e(eii: f64, ejj: f64, pii: f64, pjj: f64) -> f64 {
     1.0 / ((1.0 - pii * pii) / eii + (1.0 - pjj * pjj) / ejj)
 }
 
-fn mix_stiffness_g(eii: f64, ejj: f64, pii: f64, pjj: f64) -> f64 {
+pub(super) fn mix_stiffness_g(eii: f64, ejj: f64, pii: f64, pjj: f64) -> f64 {
     1.0 / ((2.0 * (2.0 - pii) * (1.0 + pii) / eii) + (2.0 * (2.0 - pjj) * (1.0 + pjj) / ejj))
 }
 

@@ -3,16 +3,32 @@
 //! * Mindlin NULL wall stiffness is (E/4)(2−ν)(1+ν) (no factor 8, multiplied);
 //! * the Tsuji conversion is re-applied to the already converted value at every init;
 //! * contact is r ≤ R (inclusive), R_eff = R (planes), m_eff = m_i, torque arm = R;
+//! * JKR reaches R + δ_pulloff with a0 = cbrt(9πγR/(4E)) (R, not R²: reference §8.1 misses it);
+//! * DMT's friction limit reads an unset surface energy, which is rsq in Debian's binary;
 //! * `xplane lo hi` acts on the nearer plane only and both share one history;
 //! * wiggle is lo + A − A·cos(ωΔt) with v = Aω·sin(ωΔt), time from fix creation.
+//!
+//! With `-wall-law corrected` (`WallLaw::Corrected`) the `granular` wall is instead a
+//! particle of the same material with infinite radius and mass under pair granular's law:
+//! E* = E/(2(1−ν²)) and k_n = (4/3)E*, Mindlin NULL k_t = 8G* = 8·E/(4(2−ν)(1+ν)) (both
+//! with pair granular's own mixing functions, so a wall and a frozen huge sphere agree), the
+//! Tsuji conversion applied once (pair granular's evaluation), the torque arm R − δ/2, and
+//! JKR's pull-off reach R − δ_pulloff with a0 = cbrt(9πγR²/(4E)) (2021: R + δ_pulloff with
+//! R in place of R², so a wall contact outlives its end and can turn NaN), and DMT's friction
+//! limit |F_ne| (pair granular 2021 reads its unset pull-off term as 0).
+//! The classic styles (hooke, hooke/history, hertz/history) have no such bugs and are the
+//! same under both laws; the geometry rules above (r ≤ R, nearer plane) are kept.
 
 use super::args;
-use super::granular::{Damping, Normal, Roll, Tangential, Twist};
+use super::granular::{
+    mix_stiffness_e, mix_stiffness_g, tsuji_alpha, Damping, Normal, Roll, Tangential, Twist,
+    FOURTHIRDS,
+};
 use super::libm::cbrt;
 use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
 use crate::engine::system::Atoms;
-use crate::engine::world::World;
+use crate::engine::world::{WallLaw, World};
 
 const PI: f64 = std::f64::consts::PI;
 const PI27SQ: f64 = 266.479_318_829_412_65;
@@ -51,6 +67,8 @@ pub(super) struct GranularWall {
     tangential_index: usize,
     roll_index: usize,
     twist_index: usize,
+    /// `-wall-law corrected` (module docs).
+    corrected: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -177,7 +195,8 @@ impl Model {
             }
             "granular" => {
                 k = 1;
-                let (g, next) = WallGran::parse_granular(cmd, rest, k)?;
+                let corrected = world.wall_law == WallLaw::Corrected;
+                let (g, next) = WallGran::parse_granular(cmd, rest, k, corrected)?;
                 k = next;
                 Model::Granular(Box::new(g))
             }
@@ -214,10 +233,11 @@ impl Model {
         }
     }
 
-    /// FixWallGran::init: the 2021 Tsuji conversion applied again at every init.
+    /// FixWallGran::init: the 2021 Tsuji conversion applied again at every init (the
+    /// corrected law converted once, at parse time).
     pub(super) fn init(&mut self) {
         if let Model::Granular(g) = self {
-            if g.damping == Damping::Tsuji {
+            if g.damping == Damping::Tsuji && !g.corrected {
                 g.normal_coeffs[1] = wall_tsuji(g.normal_coeffs[1]);
             }
         }
@@ -231,6 +251,11 @@ impl Model {
     /// The contact reach for a sphere of this radius (radius + JKR pull-off distance).
     pub(super) fn reach(&self, radius: f64) -> f64 {
         match self {
+            // 2021 adds the pull-off overlap (the contact outlives its physical end, and
+            // the JKR radius solution can turn NaN); pair granular subtracts it.
+            Model::Granular(g) if g.normal == Normal::Jkr && g.corrected => {
+                radius - WallGran::pulloff_distance(g, radius)
+            }
             Model::Granular(g) if g.normal == Normal::Jkr => {
                 radius + WallGran::pulloff_distance(g, radius)
             }
@@ -444,6 +469,7 @@ impl WallGran {
         cmd: &Command,
         rest: &[Word],
         mut k: usize,
+        corrected: bool,
     ) -> Result<(GranularWall, usize), Diagnostic> {
         let num = |k: usize, what: &str| -> Result<f64, Diagnostic> {
             let w = rest.get(k).ok_or_else(|| args::missing(cmd, what))?;
@@ -464,6 +490,7 @@ impl WallGran {
             tangential_index: 0,
             roll_index: 0,
             twist_index: 0,
+            corrected,
         };
         let (mut have_normal, mut have_tangential) = (false, false);
         let mut material: Option<(f64, f64)> = None;
@@ -490,8 +517,12 @@ impl WallGran {
                     let e = num(k + 1, "Young's modulus E")?;
                     g.normal_coeffs[1] = num(k + 2, "the normal damping")?;
                     let nu = num(k + 3, "Poisson's ratio")?;
-                    // 2021 wall bug: (1 - ν), not (1 - ν²); truncated 4/3.
-                    g.normal_coeffs[0] = e / (2.0 * (1.0 - nu)) * FOURTHIRDS_WALL;
+                    g.normal_coeffs[0] = if corrected {
+                        FOURTHIRDS * mix_stiffness_e(e, e, nu, nu)
+                    } else {
+                        // 2021 wall bug: (1 - ν), not (1 - ν²); truncated 4/3.
+                        e / (2.0 * (1.0 - nu)) * FOURTHIRDS_WALL
+                    };
                     g.normal_coeffs[2] = nu;
                     material = Some((e, nu));
                     k += 4;
@@ -562,8 +593,12 @@ impl WallGran {
                             let Some((e, nu)) = material else {
                                 return Err(Diagnostic::error_at(ktw.span, "fix wall/gran: give the material normal model before `tangential ... NULL` (LAMMPS would read an unset modulus)"));
                             };
-                            // 2021 wall bug: multiplied by (2−ν)(1+ν), no factor 8.
-                            g.tangential_coeffs[0] = e / 4.0 * (2.0 - nu) * (1.0 + nu);
+                            g.tangential_coeffs[0] = if corrected {
+                                8.0 * mix_stiffness_g(e, e, nu, nu)
+                            } else {
+                                // 2021 wall bug: multiplied by (2−ν)(1+ν), no factor 8.
+                                e / 4.0 * (2.0 - nu) * (1.0 + nu)
+                            };
                         } else {
                             g.tangential_coeffs[0] = args::float(ktw, "kt")?;
                         }
@@ -667,6 +702,9 @@ impl WallGran {
                 cmd.name.span,
                 "Illegal fix wall/gran command, cannot limit damping with JKR or DMT model",
             ));
+        }
+        if corrected && g.damping == Damping::Tsuji {
+            g.normal_coeffs[1] = tsuji_alpha(g.normal_coeffs[1]);
         }
         // History layout (FixWallGran::init).
         let (th, rh, twh) = (
@@ -774,7 +812,12 @@ impl WallGran {
     fn pulloff_distance(g: &GranularWall, radius: f64) -> f64 {
         let coh = g.normal_coeffs[3];
         let e = g.normal_coeffs[0] * THREEQUARTERS;
-        let a = cbrt(9.0 * PI * coh * radius / (4.0 * e));
+        // 2021 has R where JKR's a0 = cbrt(9πγR²/(4E)) needs R² (pair granular has R²).
+        let a = if g.corrected {
+            cbrt(9.0 * PI * coh * (radius * radius) / (4.0 * e))
+        } else {
+            cbrt(9.0 * PI * coh * radius / (4.0 * e))
+        };
         a * a / radius - 2.0 * (PI * coh * a / e).sqrt()
     }
 
@@ -1058,8 +1101,15 @@ fn granular_force(
     let a;
     let knfac;
     let mut fne;
-    // As in the pair style, DMT's F_ncrit reads a surface energy assigned only for JKR.
-    let mut coh = 0.0;
+    // DMT's F_ncrit reads a surface energy LAMMPS 2021 assigns only for JKR. The pair style
+    // reads 0 there; Debian's wall code reads what its register holds, which is rsq (the
+    // call's first argument; found in the binary's disassembly, matched bit for bit). The
+    // corrected law reads 0, as pair granular does.
+    let mut coh = if g.normal == Normal::Dmt && !g.corrected {
+        rsq
+    } else {
+        0.0
+    };
     if g.normal == Normal::Jkr {
         h[0] = 1.0;
         e *= THREEQUARTERS;
@@ -1308,6 +1358,13 @@ fn granular_force(
     let tor1 = ny * fs3 - nz * fs2;
     let tor2 = nz * fs1 - nx * fs3;
     let tor3 = nx * fs2 - ny * fs1;
+    // 2021 uses the full radius; pair granular (and the corrected law) the distance from
+    // the centre to the middle of the overlap.
+    let arm = if g.corrected {
+        radius - 0.5 * delta
+    } else {
+        radius
+    };
     let roll = if g.roll != Roll::None {
         Some([
             reff * (ny * fr3 - nz * fr2),
@@ -1320,7 +1377,7 @@ fn granular_force(
     (
         f,
         [
-            Some([-(radius * tor1), -(radius * tor2), -(radius * tor3)]),
+            Some([-(arm * tor1), -(arm * tor2), -(arm * tor3)]),
             twist,
             roll,
         ],
