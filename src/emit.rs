@@ -79,6 +79,17 @@ impl<'a> Recorder<'a> {
     }
 
     fn record(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        if self.engine.world.wall_law == crate::engine::world::WallLaw::Corrected
+            && crate::engine::physics::is_granular_wall(cmd)
+        {
+            // No LAMMPS 2021 input gives the corrected law: its wall code fixes the torque
+            // arm, the JKR reach and the Tsuji re-conversion whatever the coefficients.
+            return Err(Diagnostic::error_at(
+                cmd.span,
+                "emit cannot write this wall for LAMMPS 2021: -wall-law corrected has no equivalent there (its fix wall/gran granular always applies the 2021 law)",
+            )
+            .with_help("emit without -wall-law corrected (the deck then runs the 2021 law, as lmp does), or model the wall as a frozen particle of huge radius under pair granular (lammps_decks/physics/wall_law/in.wall_impact_pair)"));
+        }
         let name = cmd.name.text.clone();
         let dynamic = std::mem::take(&mut self.read_state);
         if dynamic {

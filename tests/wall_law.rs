@@ -358,3 +358,37 @@ fn default_law_and_the_pair_equivalent_match_lmp_bit_for_bit() {
         );
     }
 }
+
+#[test]
+fn emit_refuses_a_corrected_wall_and_writes_the_2021_one() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let emit = |law: Option<&str>| {
+        let mut cmd = Command::new(EXE);
+        cmd.arg("emit").arg("-in").arg(deck("in.wall_impact"));
+        if let Some(l) = law {
+            cmd.args(["-wall-law", l]);
+        }
+        cmd.arg("-o")
+            .arg(dir.path().join("out"))
+            .output()
+            .expect("run emit")
+    };
+    let refused = emit(Some("corrected"));
+    assert_eq!(refused.status.code(), Some(2));
+    let msg = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        msg.contains("no equivalent there") && msg.contains("in.wall_impact:"),
+        "{msg}"
+    );
+    let written = emit(None);
+    assert!(
+        written.status.success(),
+        "{}",
+        String::from_utf8_lossy(&written.stderr)
+    );
+    let deck = std::fs::read_to_string(dir.path().join("out/in.lammps")).expect("emitted deck");
+    assert!(
+        deck.contains("wall/gran granular hertz/material 1e7 0.8 0.3"),
+        "{deck}"
+    );
+}
