@@ -294,6 +294,28 @@ fn the_log_names_the_corrected_law_and_bad_values_are_refused() {
     );
     let r = run_ok("in.wall_impact", None, &[("steps", "10"), ("every", "10")]);
     assert!(!r.log.contains("corrected wall law"));
+    // A command-line setting: `clear` does not reset it.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let wrapper = dir.path().join("in.clear");
+    std::fs::write(
+        &wrapper,
+        format!("clear\ninclude {}\n", deck("in.wall_impact").display()),
+    )
+    .expect("write deck");
+    let out = Command::new(EXE)
+        .args(["-wall-law", "corrected", "-var", "steps", "10", "-in"])
+        .arg(&wrapper)
+        .args(["-log", "log.lammps", "-screen", "none"])
+        .current_dir(dir.path())
+        .output()
+        .expect("run");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let log = std::fs::read_to_string(dir.path().join("log.lammps")).unwrap_or_default();
+    assert!(log.contains("corrected wall law"), "{log}");
     let bad = Command::new(EXE)
         .args(["-wall-law", "2022", "-in", "none", "-log", "none"])
         .output()
