@@ -30,6 +30,7 @@ mod args;
 pub mod classic;
 pub mod fixes;
 pub mod granular;
+mod history;
 pub mod hot;
 mod libm;
 pub mod liggghts;
@@ -203,6 +204,7 @@ pub struct Physics {
 
 /// Contact history saved before a rebuild: for each owner tag, (partner tag, values).
 type Partners = HashMap<i64, Vec<(i64, usize)>>;
+use history::PartnerTable;
 
 impl Physics {
     pub fn new() -> Self {
@@ -856,7 +858,7 @@ impl Physics {
                 self.run.ready = true;
                 return Ok(());
             }
-            restart::Resumed::History(p) => p,
+            restart::Resumed::History(p) => p.map(|(m, v)| (PartnerTable::from_map(&m), v)),
             restart::Resumed::None => partners,
         };
         let rs = &mut self.run;
@@ -912,6 +914,12 @@ impl Physics {
         }
         self.run.ready = true;
         Ok(())
+    }
+
+    /// A run is starting (with or without setup): atom properties may have been edited
+    /// since the last step, so the next one reloads them all.
+    pub fn begin_run(&mut self) {
+        self.run.p.invalidate_static();
     }
 
     /// One timestep: increments `world.ntimestep`, integrates, rebuilds neighbours when
@@ -989,11 +997,25 @@ impl Physics {
             self.borders_and_build(world, &domain)?;
             self.restore_history(partners.as_ref());
         } else {
-            self.run.p.load_local(&world.atoms);
-            self.run.comm.forward(&mut self.run.p);
+            if self.run.p.load_step(&world.atoms) {
+                self.run.comm.forward(&mut self.run.p);
+            } else {
+                self.run.comm.forward_moving(&mut self.run.p);
+            }
         }
         self.compute_forces(world, flags, true);
+        // After the 2-D kernel, the first enforce2d (only integrators before it) is a
+        // no-op (HotState::used_2d): skipped.
+        let mut skip2d = self.run.hot_model.is_some() && self.run.hot.used_2d();
         for f in &mut self.fixes {
+            if skip2d && matches!(f.kind, FixKind::Enforce2d) && !f.has_vars() {
+                skip2d = false;
+                continue;
+            }
+            skip2d &= matches!(
+                f.kind,
+                FixKind::Nve | FixKind::NveSphere { .. } | FixKind::Move { .. }
+            );
             if f.has_vars() {
                 f.update_vars(world, vars, false)?;
             }
@@ -1191,17 +1213,18 @@ impl Physics {
     /// `FixNeighHistory::pre_exchange`: copy every touching slot into per-owner partner
     /// lists keyed by tag; the partner side gets the negated values (rescale variants keep
     /// the sign of the stored contact radius).
-    fn save_history(&self) -> (Partners, Vec<f64>) {
+    fn save_history(&self) -> (PartnerTable, Vec<f64>) {
         let rs = &self.run;
         let dnum = rs.dnum;
         let p = &rs.p;
-        let mut partners: Partners = HashMap::new();
+        // (owner tag, partner tag, value offset) in save order; grouped by owner below
+        let mut partners: Vec<(i64, i64, usize)> = Vec::new();
         let mut values: Vec<f64> = Vec::new();
         let nlocal = p.nlocal;
         let key = |i: usize| rs.new_tags.as_ref().map_or(p.tag[i], |t| t[i]);
         let mut ghost_side: Vec<(usize, usize)> = Vec::new();
         if rs.list.first.len() != nlocal + 1 {
-            return (partners, values);
+            return (PartnerTable::default(), values);
         }
         for i in 0..nlocal {
             for slot in rs.list.first[i]..rs.list.first[i + 1] {
@@ -1212,13 +1235,13 @@ impl Physics {
                 let h = &rs.hist[slot * dnum..slot * dnum + dnum];
                 let k = values.len();
                 values.extend_from_slice(h);
-                partners.entry(key(i)).or_default().push((p.tag[j], k));
+                partners.push((key(i), p.tag[j], k));
                 if j < nlocal {
                     let k2 = values.len();
                     for (c, &v) in h.iter().enumerate() {
                         values.push(if rs.rescale && c == 3 { v } else { -v });
                     }
-                    partners.entry(key(j)).or_default().push((p.tag[i], k2));
+                    partners.push((key(j), p.tag[i], k2));
                 } else if rs.newton {
                     ghost_side.push((slot, i));
                 }
@@ -1239,14 +1262,14 @@ impl Physics {
             for (c, &v) in h.iter().enumerate() {
                 values.push(if rs.rescale && c == 3 { v } else { -v });
             }
-            partners.entry(key(owner)).or_default().push((p.tag[i], k2));
+            partners.push((key(owner), p.tag[i], k2));
         }
-        (partners, values)
+        (PartnerTable::new(&partners), values)
     }
 
     /// `FixNeighHistory::post_neighbor`: restore values for slots touching at build time
     /// (every slot for JKR), zero the rest.
-    fn restore_history(&mut self, saved: Option<&(Partners, Vec<f64>)>) {
+    fn restore_history(&mut self, saved: Option<&(PartnerTable, Vec<f64>)>) {
         let rs = &mut self.run;
         let dnum = rs.dnum;
         let nslots = rs.list.j.len();
@@ -1259,9 +1282,10 @@ impl Physics {
         };
         let p = &rs.p;
         for i in 0..p.nlocal {
-            let Some(plist) = partners.get(&p.tag[i]) else {
+            let plist = partners.get(p.tag[i]);
+            if plist.is_empty() {
                 continue;
-            };
+            }
             for slot in rs.list.first[i]..rs.list.first[i + 1] {
                 if !(rs.list.touch_bit[slot] || rs.beyond_contact) {
                     continue;
@@ -1367,8 +1391,17 @@ impl Physics {
         }
         let nlocal = rs.p.nlocal;
         let atoms: &mut Atoms = &mut world.atoms;
-        neighbor::copy_par(&mut atoms.f[..nlocal], &rs.acc.f[..nlocal]);
-        neighbor::copy_par(&mut atoms.torque[..nlocal], &rs.acc.torque[..nlocal]);
+        if atoms.f.len() == nlocal && atoms.torque.len() == nlocal {
+            // Hand the buffers over instead of copying (nothing reads acc.f or
+            // acc.torque afterwards; the next evaluation resizes and refills them).
+            std::mem::swap(&mut atoms.f, &mut rs.acc.f);
+            std::mem::swap(&mut atoms.torque, &mut rs.acc.torque);
+            atoms.f.truncate(nlocal);
+            atoms.torque.truncate(nlocal);
+        } else {
+            neighbor::copy_par(&mut atoms.f[..nlocal], &rs.acc.f[..nlocal]);
+            neighbor::copy_par(&mut atoms.torque[..nlocal], &rs.acc.torque[..nlocal]);
+        }
         if flags.virial_global {
             rs.virial = rs.acc.virial;
         }

@@ -288,6 +288,7 @@ impl Engine {
 
         let at = |e: String| err_at(&cmd.name, e);
         let do_setup = pre || !self.first_run_done;
+        self.physics.begin_run();
         self.in_run = true;
         crate::signal::set_in_run(true);
         let result = (|| -> Result<(), Diagnostic> {

@@ -153,6 +153,8 @@ pub struct HotState {
     /// Every stored z history value is known to be a zero (set by the 2-D kernel,
     /// cleared by a list build or a 3-D evaluation).
     zhist_zero: bool,
+    /// The last evaluation used the 2-D kernel (see [`HotState::used_2d`]).
+    used_2d: bool,
     /// Per atom (owned + ghost), the slots it takes part in, ascending:
     /// `inc[inc_first[a]..inc_first[a+1]]`, each `slot << 1 | role` (role 1: atom is j).
     inc_first: Vec<u32>,
@@ -160,6 +162,13 @@ pub struct HotState {
 }
 
 impl HotState {
+    /// Whether the last evaluation was the 2-D kernel's: it stored +0 in f_z, τ_x, τ_y of
+    /// every owned and ghost atom and found v_z, ω_x, ω_y all +0, so a `fix enforce2d`
+    /// run right after it (before any other fix touches forces) changes no bit.
+    pub fn used_2d(&self) -> bool {
+        self.used_2d
+    }
+
     /// Forget the incidence lists (call after every neighbour-list build).
     pub fn invalidate(&mut self) {
         self.valid = false;
@@ -257,6 +266,7 @@ impl HotState {
         {
             self.build(list, p, freeze_bit, newton);
         }
+        self.used_2d = false;
         if hist.len() != 3 * nslots || touch.len() != nslots {
             return;
         }
@@ -275,6 +285,7 @@ impl HotState {
             && twod::planar(p)
         {
             self.compute_2d(model, p, list, hist, touch, dt, acc);
+            self.used_2d = true;
             return;
         }
         self.zhist_zero = false;
@@ -286,9 +297,9 @@ impl HotState {
         // Pass 1: per-slot contributions, in parallel.
         let slot_i = &self.slot_i;
         let pair_const = &self.pair_const;
-        let pass1 = |(c, ((out, hist), touch)): SlotChunk<'_>| {
+        // One scratch block per task (zeroing it per chunk cost a memset of ~12 KB).
+        let pass1 = |blk: &mut Block, (c, ((out, hist), touch)): SlotChunk<'_>| {
             let base = c * SLOT_CHUNK;
-            let mut blk = Block::default();
             let mut k0 = 0;
             while k0 < out.len() {
                 let n = BLOCK.min(out.len() - k0);
@@ -313,14 +324,18 @@ impl HotState {
                 .zip(hist.par_chunks_mut(3 * SLOT_CHUNK))
                 .zip(touch.par_chunks_mut(SLOT_CHUNK))
                 .enumerate()
-                .for_each(pass1);
+                .for_each_init(Block::default, pass1);
         } else {
-            self.out
+            let mut blk = Block::default();
+            for t in self
+                .out
                 .chunks_mut(SLOT_CHUNK)
                 .zip(hist.chunks_mut(3 * SLOT_CHUNK))
                 .zip(touch.chunks_mut(SLOT_CHUNK))
                 .enumerate()
-                .for_each(&pass1);
+            {
+                pass1(&mut blk, t);
+            }
         }
 
         // Pass 2: each atom sums its contributions in slot order, in parallel.

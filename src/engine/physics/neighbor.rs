@@ -33,6 +33,9 @@ pub struct Particles {
     pub type_: Vec<usize>,
     pub mask: Vec<u32>,
     pub tag: Vec<i64>,
+    /// The owned radius, rmass, type and tag equal the atoms' (set by a full load,
+    /// cleared by [`Particles::invalidate_static`]): a step copies only what moves.
+    static_ok: bool,
 }
 
 impl Particles {
@@ -57,6 +60,31 @@ impl Particles {
         self.type_[..n].copy_from_slice(&atoms.type_[..n]);
         self.mask[..n].copy_from_slice(&atoms.mask[..n]);
         self.tag[..n].copy_from_slice(&atoms.tag[..n]);
+        self.static_ok = true;
+    }
+
+    /// The per-step refresh between neighbour builds: x, v, ω and the mask (dynamic
+    /// groups change it during a run); radius, rmass, type and tag change only between
+    /// runs (`set`, `group`, fix pour's insertions force a rebuild), so they are copied
+    /// only when [`Particles::invalidate_static`] was called or the count changed.
+    /// Returns whether everything was reloaded (the ghosts then need
+    /// [`Comm::forward`], otherwise [`Comm::forward_moving`] suffices).
+    pub fn load_step(&mut self, atoms: &Atoms) -> bool {
+        let n = atoms.len();
+        if !self.static_ok || self.nlocal != n || self.x.len() < n {
+            self.load_local(atoms);
+            return true;
+        }
+        copy_par(&mut self.x[..n], &atoms.x[..n]);
+        copy_par(&mut self.v[..n], &atoms.v[..n]);
+        copy_par(&mut self.omega[..n], &atoms.omega[..n]);
+        self.mask[..n].copy_from_slice(&atoms.mask[..n]);
+        false
+    }
+
+    /// The atoms' static properties may have been edited (a run without setup).
+    pub fn invalidate_static(&mut self) {
+        self.static_ok = false;
     }
 
     fn truncate(&mut self, n: usize) {
@@ -287,6 +315,20 @@ impl Comm {
             }
         }
         Ok(())
+    }
+
+    /// [`Comm::forward`] of what changes every step (x, v, ω; LAMMPS's `pack_comm_vel`
+    /// without `radvary`), when the sources' radius and rmass are unchanged.
+    pub fn forward_moving(&self, p: &mut Particles) {
+        for s in &self.swaps {
+            for (k, &src) in s.sendlist.iter().enumerate() {
+                let g = s.firstrecv + k;
+                let x = p.x[src];
+                p.x[g] = [x[0] + s.shift[0], x[1] + s.shift[1], x[2] + s.shift[2]];
+                p.v[g] = p.v[src];
+                p.omega[g] = p.omega[src];
+            }
+        }
     }
 
     /// `forward_comm`: refresh ghost positions and velocities from their sources.

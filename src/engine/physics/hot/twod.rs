@@ -104,9 +104,9 @@ impl HotState {
         }
         let slot_i = &self.slot_i;
         let pair_const = &self.pair_const;
-        let pass1 = |(c, ((rows, hist), touch)): SlotChunk<'_>| {
+        // One scratch block per task (zeroing it per chunk was ~50 Ir/atom-step of memset).
+        let pass1 = |blk: &mut Block, (c, ((rows, hist), touch)): SlotChunk<'_>| {
             let base = c * SLOT_CHUNK;
-            let mut blk = Block::default();
             let mut k0 = 0;
             let nc = touch.len();
             while k0 < nc {
@@ -135,14 +135,18 @@ impl HotState {
                 .zip(hist.par_chunks_mut(3 * SLOT_CHUNK))
                 .zip(touch.par_chunks_mut(SLOT_CHUNK))
                 .enumerate()
-                .for_each(pass1);
+                .for_each_init(Block::default, pass1);
         } else {
-            self.rows
+            let mut blk = Block::default();
+            for t in self
+                .rows
                 .chunks_mut(2 * SLOT_CHUNK)
                 .zip(hist.chunks_mut(3 * SLOT_CHUNK))
                 .zip(touch.chunks_mut(SLOT_CHUNK))
                 .enumerate()
-                .for_each(&pass1);
+            {
+                pass1(&mut blk, t);
+            }
         }
 
         // Gather: each atom's rows in increasing slot order (LAMMPS's summation order).

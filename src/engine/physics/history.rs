@@ -1,0 +1,169 @@
+//! Contact history saved across a neighbour rebuild (`FixNeighHistory::pre_exchange` /
+//! `post_neighbor`), looked up by owner tag.
+//!
+//! The table holds, for each owner tag, its (partner tag, offset into the saved values)
+//! entries in the order they were saved, which is what the restore's "first entry with
+//! this partner" lookup depends on. It is built once per rebuild from a flat list: a
+//! counting sort by tag when the tags are dense (the usual case: 1..=natoms), otherwise a
+//! stable sort. A `HashMap` of `Vec`s did the same with one hash and one allocation per
+//! owner; it was ~95 of the ~1140 instructions per atom-step of the paper deck's shear
+//! phase (one rebuild per ~20 steps there).
+
+use std::collections::HashMap;
+
+/// Saved entries grouped by owner tag, each group in insertion order.
+#[derive(Clone, Debug, Default)]
+pub struct PartnerTable {
+    /// Dense: `rows[first[t - lo]..first[t - lo + 1]]` are tag t's entries.
+    dense: bool,
+    lo: i64,
+    /// The distinct owner tags, ascending. Sparse: group k is `rows[first[k]..first[k+1]]`.
+    keys: Vec<i64>,
+    first: Vec<usize>,
+    rows: Vec<(i64, usize)>,
+}
+
+impl PartnerTable {
+    /// From (owner tag, partner tag, value offset) entries in save order.
+    pub fn new(entries: &[(i64, i64, usize)]) -> Self {
+        let Some(lo) = entries.iter().map(|e| e.0).min() else {
+            return PartnerTable::default();
+        };
+        let hi = entries.iter().map(|e| e.0).max().unwrap_or(lo);
+        let span = hi.abs_diff(lo);
+        if span <= 4 * entries.len() as u64 + 1024 {
+            // Counting sort by tag: stable, O(entries + span).
+            let span = span as usize;
+            let mut first = vec![0usize; span + 2];
+            for e in entries {
+                first[(e.0 - lo) as usize + 1] += 1;
+            }
+            for t in 0..=span {
+                first[t + 1] += first[t];
+            }
+            let mut fill = first.clone();
+            let mut rows = vec![(0i64, 0usize); entries.len()];
+            for e in entries {
+                let slot = &mut fill[(e.0 - lo) as usize];
+                rows[*slot] = (e.1, e.2);
+                *slot += 1;
+            }
+            let keys = (0..=span)
+                .filter(|&t| first[t + 1] > first[t])
+                .map(|t| lo + t as i64)
+                .collect();
+            return PartnerTable {
+                dense: true,
+                lo,
+                keys,
+                first,
+                rows,
+            };
+        }
+        let mut order: Vec<usize> = (0..entries.len()).collect();
+        // stable: equal tags keep their save order
+        order.sort_by_key(|&k| entries[k].0);
+        let mut keys = Vec::new();
+        let mut first = Vec::new();
+        let mut rows = Vec::with_capacity(entries.len());
+        for &k in &order {
+            let e = entries[k];
+            if keys.last() != Some(&e.0) {
+                keys.push(e.0);
+                first.push(rows.len());
+            }
+            rows.push((e.1, e.2));
+        }
+        first.push(rows.len());
+        PartnerTable {
+            dense: false,
+            lo,
+            keys,
+            first,
+            rows,
+        }
+    }
+
+    /// From a map of owner tag to entries (restart files).
+    pub fn from_map(map: &HashMap<i64, Vec<(i64, usize)>>) -> Self {
+        let entries: Vec<(i64, i64, usize)> = map
+            .iter()
+            .flat_map(|(&t, v)| v.iter().map(move |&(j, k)| (t, j, k)))
+            .collect();
+        PartnerTable::new(&entries)
+    }
+
+    /// The owner tags that have entries, ascending.
+    pub fn keys(&self) -> std::slice::Iter<'_, i64> {
+        self.keys.iter()
+    }
+
+    /// The entries of owner `tag`, in save order (empty when it has none).
+    pub fn get(&self, tag: i64) -> &[(i64, usize)] {
+        let g = if self.dense {
+            match tag.checked_sub(self.lo) {
+                Some(d) if d >= 0 && (d as u64) < self.first.len().saturating_sub(1) as u64 => {
+                    d as usize
+                }
+                _ => return &[],
+            }
+        } else {
+            match self.keys.binary_search(&tag) {
+                Ok(g) => g,
+                Err(_) => return &[],
+            }
+        };
+        match (self.first.get(g), self.first.get(g + 1)) {
+            (Some(&s), Some(&e)) => self.rows.get(s..e).unwrap_or(&[]),
+            _ => &[],
+        }
+    }
+}
+
+impl std::ops::Index<&i64> for PartnerTable {
+    type Output = [(i64, usize)];
+    fn index(&self, tag: &i64) -> &[(i64, usize)] {
+        self.get(*tag)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both layouts give each tag its entries in save order, and nothing for others.
+    #[test]
+    fn groups_in_save_order() {
+        let entries = [
+            (5, 1, 0),
+            (3, 9, 1),
+            (5, 2, 2),
+            (3, 9, 3),
+            (7, 4, 4),
+            (5, 1, 5),
+        ];
+        let sparse: Vec<_> = entries
+            .iter()
+            .map(|&(t, j, k)| (t * 1_000_000_000, j, k))
+            .collect();
+        for (table, scale) in [
+            (PartnerTable::new(&entries), 1),
+            (PartnerTable::new(&sparse), 1_000_000_000),
+        ] {
+            assert_eq!(table.get(5 * scale), &[(1, 0), (2, 2), (1, 5)]);
+            assert_eq!(table.get(3 * scale), &[(9, 1), (9, 3)]);
+            assert_eq!(table.get(7 * scale), &[(4, 4)]);
+            let keys: Vec<i64> = table.keys().copied().collect();
+            assert_eq!(keys, [3 * scale, 5 * scale, 7 * scale]);
+            assert_eq!(&table[&(3 * scale)], &[(9, 1), (9, 3)]);
+            for t in [0, 4, 6, 8, -1] {
+                assert!(table.get(t * scale).is_empty());
+            }
+            assert!(table.get(i64::MIN).is_empty() && table.get(i64::MAX).is_empty());
+        }
+        let mut map = HashMap::new();
+        map.insert(2i64, vec![(8i64, 1usize), (6, 0)]);
+        assert_eq!(PartnerTable::from_map(&map).get(2), &[(8, 1), (6, 0)]);
+        assert!(PartnerTable::new(&[]).get(0).is_empty());
+    }
+}
