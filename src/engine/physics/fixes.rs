@@ -159,159 +159,6 @@ fn arg_or_var(
     xyz_or_null(w, what).map(|v| (v, None))
 }
 
-/// The values that must be +0 (and the step factors that must be finite) for the 2-D
-/// form of nve/sphere to equal the 3-D one: then v_z + dtfm f_z = +0 + (±0) = +0,
-/// ω_x,y + dtirotate τ_x,y = +0, and x_z + dtv v_z = x_z (x_z not −0, dtv finite,
-/// checked by the caller). Non-zero means "do the left-out components too".
-fn sphere_2d_bits(
-    f: &[f64; 3],
-    v: &[f64; 3],
-    w: &[f64; 3],
-    t: &[f64; 3],
-    dtfm: f64,
-    dtir: f64,
-) -> u64 {
-    f[2].to_bits()
-        | v[2].to_bits()
-        | w[0].to_bits()
-        | w[1].to_bits()
-        | t[0].to_bits()
-        | t[1].to_bits()
-        | u64::from(!(dtfm.is_finite() && dtir.is_finite()))
-}
-
-/// nve/sphere's first half step over the group; `FLAT`: only x, y, v_x, v_y and ω_z
-/// (each component's update reads only that component, so the others can be done
-/// later by [`sphere_initial_rest`] with the same result). Returns the OR of
-/// [`sphere_2d_bits`] (and x_z = −0) over the group, before the update.
-fn sphere_initial<const FLAT: bool>(
-    a: &mut Atoms,
-    bit: u32,
-    dtf: f64,
-    dtv: f64,
-    dtfrotate: f64,
-) -> u64 {
-    // Zipped iterators (no bounds checks), atoms in parallel: each atom's update is
-    // independent, so every thread count gives the same bits (an OR likewise).
-    let per_atom = |(((((x, v), w), (f, t)), (&m, &r)), &mask): NveSphereItem<'_>| -> u64 {
-        if mask & bit == 0 {
-            return 0;
-        }
-        let dtfm = dtf / m;
-        let dtirotate = dtfrotate / (r * r * m);
-        let z = sphere_2d_bits(f, v, w, t, dtfm, dtirotate)
-            | u64::from(x[2].to_bits() == (-0.0f64).to_bits());
-        let nd = if FLAT { 2 } else { 3 };
-        for d in 0..nd {
-            v[d] += dtfm * f[d];
-        }
-        for d in 0..nd {
-            x[d] += dtv * v[d];
-        }
-        if FLAT {
-            w[2] += dtirotate * t[2];
-        } else {
-            for d in 0..3 {
-                w[d] += dtirotate * t[d];
-            }
-        }
-        z
-    };
-    if in_pool() {
-        a.x.par_iter_mut()
-            .zip(a.v.par_iter_mut())
-            .zip(a.omega.par_iter_mut())
-            .zip(a.f.par_iter().zip(a.torque.par_iter()))
-            .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
-            .zip(a.mask.par_iter())
-            .with_min_len(PAR_MIN_ATOMS)
-            .map(per_atom)
-            .reduce(|| 0, |p, q| p | q)
-    } else {
-        a.x.iter_mut()
-            .zip(a.v.iter_mut())
-            .zip(a.omega.iter_mut())
-            .zip(a.f.iter().zip(a.torque.iter()))
-            .zip(a.rmass.iter().zip(a.radius.iter()))
-            .zip(a.mask.iter())
-            .fold(0, |z, item| z | per_atom(item))
-    }
-}
-
-/// The components [`sphere_initial`]`::<true>` left out (v_z, x_z, ω_x, ω_y).
-fn sphere_initial_rest(a: &mut Atoms, bit: u32, dtf: f64, dtv: f64, dtfrotate: f64) {
-    for i in 0..a.len() {
-        if a.mask[i] & bit == 0 {
-            continue;
-        }
-        let (m, r) = (a.rmass[i], a.radius[i]);
-        let dtfm = dtf / m;
-        a.v[i][2] += dtfm * a.f[i][2];
-        a.x[i][2] += dtv * a.v[i][2];
-        let dtirotate = dtfrotate / (r * r * m);
-        for d in 0..2 {
-            a.omega[i][d] += dtirotate * a.torque[i][d];
-        }
-    }
-}
-
-/// nve/sphere's second half step; `FLAT` as in [`sphere_initial`].
-fn sphere_final<const FLAT: bool>(a: &mut Atoms, bit: u32, dtf: f64, dtfrotate: f64) -> u64 {
-    let per_atom = |((((v, w), (f, t)), (&m, &r)), &mask): NveSphereFinalItem<'_>| -> u64 {
-        if mask & bit == 0 {
-            return 0;
-        }
-        let dtfm = dtf / m;
-        let dtirotate = dtfrotate / (r * r * m);
-        let z = sphere_2d_bits(f, v, w, t, dtfm, dtirotate);
-        let nd = if FLAT { 2 } else { 3 };
-        for d in 0..nd {
-            v[d] += dtfm * f[d];
-        }
-        if FLAT {
-            w[2] += dtirotate * t[2];
-        } else {
-            for d in 0..3 {
-                w[d] += dtirotate * t[d];
-            }
-        }
-        z
-    };
-    if in_pool() {
-        a.v.par_iter_mut()
-            .zip(a.omega.par_iter_mut())
-            .zip(a.f.par_iter().zip(a.torque.par_iter()))
-            .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
-            .zip(a.mask.par_iter())
-            .with_min_len(PAR_MIN_ATOMS)
-            .map(per_atom)
-            .reduce(|| 0, |p, q| p | q)
-    } else {
-        a.v.iter_mut()
-            .zip(a.omega.iter_mut())
-            .zip(a.f.iter().zip(a.torque.iter()))
-            .zip(a.rmass.iter().zip(a.radius.iter()))
-            .zip(a.mask.iter())
-            .fold(0, |z, item| z | per_atom(item))
-    }
-}
-
-/// The components [`sphere_final`]`::<true>` left out (v_z, ω_x, ω_y).
-fn sphere_final_rest(a: &mut Atoms, bit: u32, dtf: f64, dtfrotate: f64) {
-    for i in 0..a.len() {
-        if a.mask[i] & bit == 0 {
-            continue;
-        }
-        let (m, r) = (a.rmass[i], a.radius[i]);
-        let dtfm = dtf / m;
-        a.v[i][2] += dtfm * a.f[i][2];
-        let dtirotate = dtfrotate / (r * r * m);
-        for d in 0..2 {
-            a.omega[i][d] += dtirotate * a.torque[i][d];
-        }
-    }
-}
-
 /// Per-atom loops split into rayon tasks of at least this many atoms (scheduling costs
 /// microseconds; small systems stay on one thread).
 const PAR_MIN_ATOMS: usize = 2048;
@@ -343,9 +190,6 @@ pub enum FixKind {
     /// Inertia prefactor 0.4, or 0.5 with `disc`.
     NveSphere {
         inertia: f64,
-        /// The last update found the group planar ([`sphere_2d_bits`] all zero): the
-        /// next one tries the 2-D form first.
-        planar: bool,
     },
     Nve,
     Enforce2d,
@@ -578,10 +422,7 @@ impl Fix {
                         _ => return Err(args::unknown(w, "fix nve/sphere", &["disc", "update"])),
                     }
                 }
-                FixKind::NveSphere {
-                    inertia,
-                    planar: true,
-                }
+                FixKind::NveSphere { inertia }
             }
             "nve" => {
                 no_more(0)?;
@@ -1139,18 +980,45 @@ impl Fix {
         let bit = self.group_bit;
         let n = atoms.len();
         match &mut self.kind {
-            FixKind::NveSphere { inertia, planar } => {
+            FixKind::NveSphere { inertia } => {
                 let dtfrotate = dtf / *inertia;
-                let flat = *planar && dtv.is_finite();
-                let bits = if flat {
-                    sphere_initial::<true>(atoms, bit, dtf, dtv, dtfrotate)
-                } else {
-                    sphere_initial::<false>(atoms, bit, dtf, dtv, dtfrotate)
+                // Zipped iterators (no bounds checks), atoms in parallel: each atom's
+                // update is independent, so every thread count gives the same bits.
+                let a = &mut *atoms;
+                let per_atom = |(((((x, v), w), (f, t)), (&m, &r)), &mask): NveSphereItem<'_>| {
+                    if mask & bit == 0 {
+                        return;
+                    }
+                    let dtfm = dtf / m;
+                    for d in 0..3 {
+                        v[d] += dtfm * f[d];
+                    }
+                    for d in 0..3 {
+                        x[d] += dtv * v[d];
+                    }
+                    let dtirotate = dtfrotate / (r * r * m);
+                    for d in 0..3 {
+                        w[d] += dtirotate * t[d];
+                    }
                 };
-                if flat && bits != 0 {
-                    sphere_initial_rest(atoms, bit, dtf, dtv, dtfrotate);
+                if in_pool() {
+                    a.x.par_iter_mut()
+                        .zip(a.v.par_iter_mut())
+                        .zip(a.omega.par_iter_mut())
+                        .zip(a.f.par_iter().zip(a.torque.par_iter()))
+                        .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
+                        .zip(a.mask.par_iter())
+                        .with_min_len(PAR_MIN_ATOMS)
+                        .for_each(per_atom);
+                } else {
+                    a.x.iter_mut()
+                        .zip(a.v.iter_mut())
+                        .zip(a.omega.iter_mut())
+                        .zip(a.f.iter().zip(a.torque.iter()))
+                        .zip(a.rmass.iter().zip(a.radius.iter()))
+                        .zip(a.mask.iter())
+                        .for_each(per_atom);
                 }
-                *planar = bits == 0;
             }
             FixKind::Nve => {
                 for i in 0..n {
@@ -1453,19 +1321,39 @@ impl Fix {
         let dtf = 0.5 * dt * ftm2v;
         let bit = self.group_bit;
         let n = atoms.len();
-        match &mut self.kind {
-            FixKind::NveSphere { inertia, planar } => {
+        match &self.kind {
+            FixKind::NveSphere { inertia } => {
                 let dtfrotate = dtf / *inertia;
-                let flat = *planar;
-                let bits = if flat {
-                    sphere_final::<true>(atoms, bit, dtf, dtfrotate)
-                } else {
-                    sphere_final::<false>(atoms, bit, dtf, dtfrotate)
+                let a = &mut *atoms;
+                let per_atom = |((((v, w), (f, t)), (&m, &r)), &mask): NveSphereFinalItem<'_>| {
+                    if mask & bit == 0 {
+                        return;
+                    }
+                    let dtfm = dtf / m;
+                    for d in 0..3 {
+                        v[d] += dtfm * f[d];
+                    }
+                    let dtirotate = dtfrotate / (r * r * m);
+                    for d in 0..3 {
+                        w[d] += dtirotate * t[d];
+                    }
                 };
-                if flat && bits != 0 {
-                    sphere_final_rest(atoms, bit, dtf, dtfrotate);
+                if in_pool() {
+                    a.v.par_iter_mut()
+                        .zip(a.omega.par_iter_mut())
+                        .zip(a.f.par_iter().zip(a.torque.par_iter()))
+                        .zip(a.rmass.par_iter().zip(a.radius.par_iter()))
+                        .zip(a.mask.par_iter())
+                        .with_min_len(PAR_MIN_ATOMS)
+                        .for_each(per_atom);
+                } else {
+                    a.v.iter_mut()
+                        .zip(a.omega.iter_mut())
+                        .zip(a.f.iter().zip(a.torque.iter()))
+                        .zip(a.rmass.iter().zip(a.radius.iter()))
+                        .zip(a.mask.iter())
+                        .for_each(per_atom);
                 }
-                *planar = bits == 0;
             }
             FixKind::Nve => {
                 for i in 0..n {
@@ -1580,67 +1468,6 @@ impl Fix {
     pub fn set_step_variables(&mut self, values: &[(String, f64)]) {
         if let FixKind::WallGranRegion(w) = &mut self.kind {
             w.set_values(values);
-        }
-    }
-}
-
-#[cfg(test)]
-mod sphere_2d_tests {
-    use super::*;
-
-    /// A group with planar atoms, atoms with non-zero z parts (v_z, f_z, ω_x, τ_y, x_z =
-    /// −0) and an atom outside the group: the 2-D form plus the left-out components, and
-    /// the 2-D form alone where it reports planarity, give the 3-D update's bits.
-    #[test]
-    fn two_d_form_equals_three_d() {
-        let mut a = Atoms::default();
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
-        for k in 0..40 {
-            a.push_default(k + 1, 1, [rnd(), rnd(), 0.0]);
-            let i = k as usize;
-            a.v[i] = [rnd(), rnd(), 0.0];
-            a.f[i] = [rnd(), rnd(), 0.0];
-            a.omega[i] = [0.0, 0.0, rnd()];
-            a.torque[i] = [0.0, 0.0, rnd()];
-            a.radius[i] = 0.4 + rnd().abs();
-            a.rmass[i] = 1.0 + rnd().abs();
-            a.mask[i] = if k == 7 { 1 } else { 3 };
-        }
-        let (bit, dtf, dtv, dtfr) = (2, 0.3, 0.01, 0.3 / 0.4);
-        for case in 0..6 {
-            let mut b = a.clone();
-            match case {
-                1 => b.v[3][2] = 1e-3,
-                2 => b.f[5][2] = -2.0,
-                3 => b.omega[9][0] = 0.5,
-                4 => b.torque[11][1] = 0.25,
-                5 => b.x[13][2] = -0.0,
-                _ => {}
-            }
-            let mut three = b.clone();
-            sphere_initial::<false>(&mut three, bit, dtf, dtv, dtfr);
-            sphere_final::<false>(&mut three, bit, dtf, dtfr);
-            let mut two = b.clone();
-            let z = sphere_initial::<true>(&mut two, bit, dtf, dtv, dtfr);
-            assert_eq!(z == 0, case == 0);
-            if z != 0 {
-                sphere_initial_rest(&mut two, bit, dtf, dtv, dtfr);
-            }
-            if sphere_final::<true>(&mut two, bit, dtf, dtfr) != 0 {
-                sphere_final_rest(&mut two, bit, dtf, dtfr);
-            }
-            let bits = |at: &Atoms| {
-                (at.x.iter().chain(&at.v).chain(&at.omega))
-                    .flat_map(|c| c.map(f64::to_bits))
-                    .collect::<Vec<u64>>()
-            };
-            assert_eq!(bits(&two), bits(&three), "case {case}");
         }
     }
 }
