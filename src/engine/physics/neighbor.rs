@@ -21,6 +21,40 @@ pub fn copy_par<T: Copy + Send + Sync>(dst: &mut [T], src: &[T]) {
     }
 }
 
+/// Copies x, v, ω and returns the OR of (x_z XOR the first x_z) | v_z | ω_x | ω_y (bits)
+/// over them, in one pass (in parallel inside a parallel step; an OR is the same for any
+/// split).
+type Moving<'a> = (&'a mut [[f64; 3]], &'a mut [[f64; 3]], &'a mut [[f64; 3]]);
+type MovingSrc<'a> = (&'a [[f64; 3]], &'a [[f64; 3]], &'a [[f64; 3]]);
+fn copy_moving(dst: Moving<'_>, src: MovingSrc<'_>) -> u64 {
+    const CHUNK: usize = 4096;
+    let z0 = src.0.first().map_or(0, |x| x[2].to_bits());
+    let run = |(dx, dv, dw): Moving<'_>, (sx, sv, sw): MovingSrc<'_>| -> u64 {
+        let mut o = 0u64;
+        for (((((dx, dv), dw), x), v), w) in dx.iter_mut().zip(dv).zip(dw).zip(sx).zip(sv).zip(sw) {
+            *dx = *x;
+            *dv = *v;
+            *dw = *w;
+            o |= (x[2].to_bits() ^ z0) | v[2].to_bits() | w[0].to_bits() | w[1].to_bits();
+        }
+        o
+    };
+    let n = src.0.len();
+    if super::hot::in_pool() && n > CHUNK {
+        dst.0
+            .par_chunks_mut(CHUNK)
+            .zip(dst.1.par_chunks_mut(CHUNK))
+            .zip(dst.2.par_chunks_mut(CHUNK))
+            .zip(src.0.par_chunks(CHUNK))
+            .zip(src.1.par_chunks(CHUNK))
+            .zip(src.2.par_chunks(CHUNK))
+            .map(|(((((dx, dv), dw), sx), sv), sw)| run((dx, dv, dw), (sx, sv, sw)))
+            .reduce(|| 0, |a, b| a | b)
+    } else {
+        run(dst, src)
+    }
+}
+
 /// Owned atoms (indices `0..nlocal`, copied from `World::atoms`) followed by ghost images.
 #[derive(Clone, Debug, Default)]
 pub struct Particles {
@@ -36,6 +70,10 @@ pub struct Particles {
     /// The owned radius, rmass, type and tag equal the atoms' (set by a full load,
     /// cleared by [`Particles::invalidate_static`]): a step copies only what moves.
     static_ok: bool,
+    /// Set by [`Particles::load_step`]: the OR over the owned atoms of
+    /// (x_z XOR the first x_z) | v_z | ω_x | ω_y, as bits (the 2-D kernel's planarity
+    /// test, done during the copy); `None` after any other load.
+    owned_flat: Option<u64>,
 }
 
 impl Particles {
@@ -61,6 +99,12 @@ impl Particles {
         self.mask[..n].copy_from_slice(&atoms.mask[..n]);
         self.tag[..n].copy_from_slice(&atoms.tag[..n]);
         self.static_ok = true;
+        self.owned_flat = None;
+    }
+
+    /// See the field `owned_flat`.
+    pub fn owned_flat(&self) -> Option<u64> {
+        self.owned_flat
     }
 
     /// The per-step refresh between neighbour builds: x, v, ω and the mask (dynamic
@@ -75,9 +119,10 @@ impl Particles {
             self.load_local(atoms);
             return true;
         }
-        copy_par(&mut self.x[..n], &atoms.x[..n]);
-        copy_par(&mut self.v[..n], &atoms.v[..n]);
-        copy_par(&mut self.omega[..n], &atoms.omega[..n]);
+        self.owned_flat = Some(copy_moving(
+            (&mut self.x[..n], &mut self.v[..n], &mut self.omega[..n]),
+            (&atoms.x[..n], &atoms.v[..n], &atoms.omega[..n]),
+        ));
         self.mask[..n].copy_from_slice(&atoms.mask[..n]);
         false
     }
@@ -831,4 +876,56 @@ pub fn sort_permutation(
     // Stable by bin; within a bin the old order (the linked lists are built in forward order).
     keyed.sort_by_key(|&(b, i)| (b, i));
     Some(keyed.into_iter().map(|(_, i)| i).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `load_step` copies x, v, ω exactly and reports a non-zero planarity OR exactly
+    /// when some owned atom has another x_z than the first (including −0 against +0) or a
+    /// non-+0 v_z, ω_x or ω_y.
+    #[test]
+    fn load_step_copies_and_tests_planarity() {
+        let mut atoms = Atoms::default();
+        for k in 0..10 {
+            atoms.push_default(k + 1, 1, [k as f64, 0.5 * k as f64, 0.25]);
+            atoms.v[k as usize] = [0.1 * k as f64, -0.2, 0.0];
+            atoms.omega[k as usize] = [0.0, 0.0, 3.0 - k as f64];
+        }
+        let mut p = Particles::default();
+        p.load_local(&atoms);
+        assert_eq!(p.owned_flat(), None);
+        let cases: [fn(&mut Atoms); 6] = [
+            |_| {},
+            |a| a.x[4][2] = 0.5,
+            |a| a.v[9][2] = -0.0,
+            |a| a.omega[0][0] = 1e-300,
+            |a| a.omega[3][1] = 2.0,
+            |a| {
+                for x in &mut a.x {
+                    x[2] = -0.0;
+                }
+                a.x[6][2] = 0.0;
+            },
+        ];
+        for (c, edit) in cases.iter().enumerate() {
+            let mut a = atoms.clone();
+            edit(&mut a);
+            for x in &mut a.x {
+                x[0] += 0.125;
+            }
+            assert!(
+                !p.load_step(&a),
+                "case {c}: statics unchanged, no full reload"
+            );
+            assert_eq!(p.x, a.x);
+            assert_eq!(p.v, a.v);
+            assert_eq!(p.omega, a.omega);
+            assert_eq!(p.owned_flat() == Some(0), c == 0, "case {c}");
+        }
+        p.invalidate_static();
+        assert!(p.load_step(&atoms));
+        assert_eq!(p.owned_flat(), None);
+    }
 }

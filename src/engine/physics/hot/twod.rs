@@ -57,6 +57,16 @@ pub(super) fn planar(p: &Particles) -> bool {
     let bits = |((x, v), w): ((&[f64; 3], &[f64; 3]), &[f64; 3])| {
         (x[2].to_bits() ^ z0) | v[2].to_bits() | w[0].to_bits() | w[1].to_bits()
     };
+    // The owned part was tested while copied (`Particles::load_step`): only the ghosts.
+    if let Some(owned) = p.owned_flat() {
+        let lo = p.nlocal.min(p.x.len());
+        let ghosts = p.x[lo..]
+            .iter()
+            .zip(p.v.get(lo..).unwrap_or(&[]))
+            .zip(p.omega.get(lo..).unwrap_or(&[]))
+            .fold(owned, |a, t| a | bits(t));
+        return ghosts == 0 && p.x.len() == p.v.len() && p.x.len() == p.omega.len();
+    }
     let acc = if in_pool() {
         p.x.par_iter()
             .zip(p.v.par_iter())
