@@ -3,9 +3,9 @@
 //! in Debian's `lmp` and in lmp-rs with `-threads 1` and `-threads 2` (and once with the
 //! generic serial kernel): the thermo rows and every dump frame (both printed with
 //! `%.17g`, so equal text is equal bits) must be identical. Covers atom sorting every
-//! 1000 steps and never, newton on and off, `pair_style granular` (the specialised 3-D
-//! kernel) and `gran/hertz/history`, and a 5120-atom pack above the size from which lmp-rs
-//! evaluates contacts in parallel.
+//! 1000 steps and never, newton on and off, two consecutive runs, `pair_style granular`
+//! (the specialised 3-D kernel) and `gran/hertz/history`, and a 5120-atom pack above the
+//! size from which lmp-rs evaluates contacts in parallel.
 
 #[path = "engine_util.rs"]
 mod util;
@@ -139,6 +139,21 @@ fn hertz_history_sorted_every_1000_newton_on() {
 #[test]
 fn hertz_history_unsorted_newton_off() {
     compare(&[("pair", "hist"), ("sort", "0"), ("newton", "off")], false);
+}
+
+/// Two runs (700 + 1300 steps): contact history saved and restored by tags across the
+/// run boundary, atoms re-sorted at the second setup.
+#[test]
+fn granular_two_runs_sorted_newton_on() {
+    compare(
+        &[
+            ("pre", "700"),
+            ("steps", "1300"),
+            ("sort", "1000"),
+            ("newton", "on"),
+        ],
+        false,
+    );
 }
 
 /// 5120 atoms: with two threads the contacts are evaluated and gathered in parallel.
