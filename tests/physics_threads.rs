@@ -3,6 +3,7 @@
 //! with -threads 1, 2 and 3 must print identical thermo output and an identical
 //! full-precision final dump; the generic serial kernel (LMP_RS_GENERIC_KERNEL) must
 //! agree too, since it is the one that reproduces LAMMPS's loop literally.
+//! (tests/dense3d_lammps.rs covers a deck above the parallel threshold with lmp itself.)
 
 mod common;
 
@@ -19,7 +20,13 @@ fn run(threads: &str, generic: bool) -> (String, String) {
         ("thermo_every", "50"),
         ("final_dump", "1"),
     ];
-    let env = generic.then_some("LMP_RS_GENERIC_KERNEL");
+    // The deck is below the atom count from which a step goes parallel (4096): lower the
+    // threshold so that -threads 2 and 3 really run the parallel path.
+    let env = Some(if generic {
+        "LMP_RS_GENERIC_KERNEL"
+    } else {
+        "LMP_RS_PAR_MIN_ATOMS"
+    });
     common::run_dislocation(&vars, threads, env, None, "dump.final")
 }
 

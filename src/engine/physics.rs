@@ -950,7 +950,7 @@ impl Physics {
         // several threads and enough atoms; otherwise every loop runs serially.
         if !hot::in_pool()
             && rayon::current_num_threads() > 1
-            && world.atoms.len() >= hot::PAR_MIN_ATOMS
+            && world.atoms.len() >= hot::par_min_atoms()
         {
             return rayon::scope(|_| self.step_in_pool(world, flags, &mut fixes::NoVars));
         }

@@ -40,6 +40,19 @@ pub fn in_pool() -> bool {
 /// more than it saves: the 427-atom deck ran slower on 2 threads than on 1).
 pub const PAR_MIN_ATOMS: usize = 4096;
 
+/// [`PAR_MIN_ATOMS`], or `LMP_RS_PAR_MIN_ATOMS` from the environment: the thread tests set
+/// it to 1 so that their small decks take the parallel path, and a user can move the
+/// threshold to where threads pay on their machine (README, "Speed").
+pub fn par_min_atoms() -> usize {
+    static MIN: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *MIN.get_or_init(|| {
+        std::env::var("LMP_RS_PAR_MIN_ATOMS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(PAR_MIN_ATOMS)
+    })
+}
+
 /// LAMMPS's EPSILON in the tangential frame-update test.
 const EPSILON: f64 = 1e-10;
 
