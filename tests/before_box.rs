@@ -5,7 +5,7 @@
 use std::process::Command;
 
 /// (command line, its name in the message). Not `dump`: lmp 2021 accepts a dump before
-/// the box (and writes it once there is one), where lmp-rs stops.
+/// the box and writes it once there is one (the last test).
 const CASES: &[(&str, &str)] = &[
     ("change_box all x final 0 1", "Change_box"),
     ("delete_atoms group all", "Delete_atoms"),
@@ -54,4 +54,33 @@ fn commands_before_the_box_fail_as_in_lammps() {
             "{line}: lmp printed:\n{out}"
         );
     }
+}
+
+#[test]
+fn a_dump_defined_before_the_box_is_written_as_lmp_writes_it() {
+    let deck = "units si\natom_style sphere\ndimension 2\n\
+        dump d all custom 10 dump.t id x y vx\n\
+        dump_modify d format float %.17g\n\
+        region box block 0 1 0 1 -0.5 0.5 units box\ncreate_box 1 box\n\
+        create_atoms 1 single 0.5 0.5 0 units box\nset atom 1 diameter 0.1 density 1\n\
+        velocity all set 0.3 0 0 units box\nfix 1 all nve/sphere\nfix 2 all enforce2d\n\
+        run 20\n";
+    let run = |exe: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("in.t"), deck).unwrap();
+        let out = Command::new(exe)
+            .args(["-in", "in.t", "-log", "none", "-screen", "none"])
+            .current_dir(dir.path())
+            .output()
+            .unwrap_or_else(|e| panic!("run {exe}: {e}"));
+        assert!(
+            out.status.success(),
+            "{exe}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::read_to_string(dir.path().join("dump.t")).unwrap_or_default()
+    };
+    let ours = run(env!("CARGO_BIN_EXE_lmp-rs"));
+    assert_eq!(ours.matches("ITEM: TIMESTEP").count(), 3, "{ours}");
+    assert_eq!(ours, run("lmp"));
 }

@@ -119,7 +119,6 @@ impl Engine {
         let style = cmd.arg(2, "dump style")?;
         let every_w = cmd.arg(3, "dump frequency")?;
         let file_w = cmd.arg(4, "dump file name")?;
-        self.world.domain_or_err(cmd, "Dump")?;
         if self.find_dump(&id.text).is_some() {
             return Err(err_at(id, format!("Reuse of dump ID '{}'", id.text)));
         }
