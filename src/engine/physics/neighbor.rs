@@ -376,15 +376,14 @@ impl Comm {
         }
     }
 
-    /// `forward_comm`: refresh ghost positions and velocities from their sources.
+    /// `forward_comm`: refresh ghost positions and velocities from their sources, and their
+    /// radius and mass (a second pass in the same swap order, so a ghost that is a later
+    /// swap's source is already refreshed).
     pub fn forward(&self, p: &mut Particles) {
+        self.forward_moving(p);
         for s in &self.swaps {
             for (k, &src) in s.sendlist.iter().enumerate() {
                 let g = s.firstrecv + k;
-                let x = p.x[src];
-                p.x[g] = [x[0] + s.shift[0], x[1] + s.shift[1], x[2] + s.shift[2]];
-                p.v[g] = p.v[src];
-                p.omega[g] = p.omega[src];
                 p.radius[g] = p.radius[src];
                 p.rmass[g] = p.rmass[src];
             }
