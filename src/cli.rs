@@ -245,12 +245,15 @@ fn usage_error(e: &str) -> i32 {
 }
 
 fn apply_threads(threads: Option<usize>) {
-    if let Some(n) = threads {
-        // Only fails when a pool was already built, in which case the first setting stands.
-        let _ = rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global();
-    }
+    // The main thread is worker 0 of the pool: a step's parallel loops start from it
+    // directly instead of handing the step to another thread and sleeping until it is
+    // done (two cross-thread wake-ups per step, and with N workers N + 1 threads on N
+    // cores). 0 lets rayon read RAYON_NUM_THREADS or count the cores.
+    // Only fails when a pool was already built, in which case the first setting stands.
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .use_current_thread()
+        .build_global();
 }
 
 /// The deck text and the name diagnostics should call it by.

@@ -942,19 +942,24 @@ impl Physics {
         flags: ForceFlags,
         vars: &mut dyn fixes::FixVars,
     ) -> Result<(), Diagnostic> {
+        let par = rayon::current_num_threads() > 1 && world.atoms.len() >= hot::par_min_atoms();
+        let pool_thread = rayon::current_thread_index().is_some();
         if self.fixes.iter().any(Fix::has_vars) || vars.post_integrate_due(world.ntimestep + 1) {
-            return self.step_in_pool(world, flags, vars);
+            // Variables are evaluated on this thread: parallel loops only if it is a
+            // worker itself (the command-line pool makes the main thread worker 0).
+            return hot::with_parallel(par && pool_thread, || {
+                self.step_in_pool(world, flags, vars)
+            });
         }
-        // The step's parallel loops run on rayon's pool. It is entered once per step
-        // (each entry from the main thread is a cross-thread hand-off), and only with
-        // several threads and enough atoms; otherwise every loop runs serially.
-        if !hot::in_pool()
-            && rayon::current_num_threads() > 1
-            && world.atoms.len() >= hot::par_min_atoms()
-        {
-            return rayon::scope(|_| self.step_in_pool(world, flags, &mut fixes::NoVars));
+        // The step's parallel loops run on rayon's pool, only with several threads and
+        // enough atoms. From a thread outside the pool the step is handed to a worker
+        // (one cross-thread hand-off per step).
+        if par && !pool_thread {
+            return rayon::scope(|_| {
+                hot::with_parallel(true, || self.step_in_pool(world, flags, &mut fixes::NoVars))
+            });
         }
-        self.step_in_pool(world, flags, vars)
+        hot::with_parallel(par, || self.step_in_pool(world, flags, vars))
     }
 
     fn step_in_pool(

@@ -31,9 +31,24 @@ type SlotChunk<'a> = (usize, ((&'a mut [SlotOut], &'a mut [f64]), &'a mut [bool]
 /// One gather task: chunk index, its atoms' forces and torques.
 type AtomChunk<'a> = (usize, (&'a mut [[f64; 3]], &'a mut [[f64; 3]]));
 
-/// Whether this thread is one of rayon's workers: parallel loops run only there.
+thread_local! {
+    /// Whether the step running on this thread uses the pool (see [`with_parallel`]).
+    static PARALLEL: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Whether this thread runs a step whose loops are parallel: it is one of rayon's
+/// workers and the step asked for threads ([`with_parallel`]).
 pub fn in_pool() -> bool {
-    rayon::current_thread_index().is_some()
+    PARALLEL.with(std::cell::Cell::get) && rayon::current_thread_index().is_some()
+}
+
+/// Runs `f` with this thread's parallel loops switched on or off, then restores the
+/// previous setting.
+pub fn with_parallel<R>(on: bool, f: impl FnOnce() -> R) -> R {
+    let before = PARALLEL.with(|p| p.replace(on));
+    let r = f();
+    PARALLEL.with(|p| p.set(before));
+    r
 }
 
 /// Atoms from which a step uses more than one thread (below, rayon's scheduling costs
