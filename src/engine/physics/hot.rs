@@ -71,11 +71,25 @@ pub fn par_min_atoms() -> usize {
 /// LAMMPS's EPSILON in the tangential frame-update test.
 const EPSILON: f64 = 1e-10;
 
-/// Slots per rayon task in the evaluation pass: large enough that scheduling is cheap,
-/// small enough that two threads balance.
+/// Slots per task of the serial evaluation pass (any size gives the same bits).
 const SLOT_CHUNK: usize = 2048;
-/// Atoms per rayon task in the gather pass.
+/// Atoms per task of the serial gather pass.
 const ATOM_CHUNK: usize = 1024;
+
+/// Items per task in a parallel pass over `n` items: one contiguous piece per thread
+/// (a multiple of 64, the kernel's block), so that the evaluation and the gather give
+/// each thread the same range of slots and atoms every step and the data it writes
+/// stay in its own core's cache. With 2048-slot pieces taken by work-stealing the force
+/// computation of the paper deck took ~10% longer on two threads. (The per-atom loops
+/// of the fixes keep rayon's adaptive split: forced to one piece per thread they were
+/// slower, since the second thread often joins late.) Serially: `serial`.
+pub(crate) fn task_len(n: usize, serial: usize) -> usize {
+    if !in_pool() {
+        return serial;
+    }
+    let threads = rayon::current_num_threads().max(1);
+    n.div_ceil(threads).div_ceil(64).max(1) * 64
+}
 
 /// Coefficients of one type pair that the specialised kernel reads.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -323,11 +337,13 @@ impl HotState {
             self.out.resize(nslots, SlotOut::default());
         }
         // Pass 1: per-slot contributions, in parallel.
+        let slot_chunk = task_len(nslots, SLOT_CHUNK);
+        let atom_chunk = task_len(acc.f.len(), ATOM_CHUNK);
         let slot_i = &self.slot_i;
         let pair_const = &self.pair_const;
         // One scratch block per task (zeroing it per chunk cost a memset of ~12 KB).
         let pass1 = |blk: &mut Block, (c, ((out, hist), touch)): SlotChunk<'_>| {
-            let base = c * SLOT_CHUNK;
+            let base = c * slot_chunk;
             let mut k0 = 0;
             while k0 < out.len() {
                 let n = BLOCK.min(out.len() - k0);
@@ -348,18 +364,18 @@ impl HotState {
         // cross-thread hand-off.
         if in_pool() {
             self.out
-                .par_chunks_mut(SLOT_CHUNK)
-                .zip(hist.par_chunks_mut(3 * SLOT_CHUNK))
-                .zip(touch.par_chunks_mut(SLOT_CHUNK))
+                .par_chunks_mut(slot_chunk)
+                .zip(hist.par_chunks_mut(3 * slot_chunk))
+                .zip(touch.par_chunks_mut(slot_chunk))
                 .enumerate()
                 .for_each_init(Block::default, pass1);
         } else {
             let mut blk = Block::default();
             for t in self
                 .out
-                .chunks_mut(SLOT_CHUNK)
-                .zip(hist.chunks_mut(3 * SLOT_CHUNK))
-                .zip(touch.chunks_mut(SLOT_CHUNK))
+                .chunks_mut(slot_chunk)
+                .zip(hist.chunks_mut(3 * slot_chunk))
+                .zip(touch.chunks_mut(slot_chunk))
                 .enumerate()
             {
                 pass1(&mut blk, t);
@@ -372,7 +388,7 @@ impl HotState {
         let inc_first = &self.inc_first;
         let inc = &self.inc;
         let pass2 = |(c, (f, tq)): AtomChunk<'_>| {
-            let base = c * ATOM_CHUNK;
+            let base = c * atom_chunk;
             for (k, (fa, ta)) in f.iter_mut().zip(tq.iter_mut()).enumerate() {
                 let a = base + k;
                 let (s, e) = (inc_first[a] as usize, inc_first[a + 1] as usize);
@@ -406,14 +422,14 @@ impl HotState {
         };
         if in_pool() {
             acc.f
-                .par_chunks_mut(ATOM_CHUNK)
-                .zip(acc.torque.par_chunks_mut(ATOM_CHUNK))
+                .par_chunks_mut(atom_chunk)
+                .zip(acc.torque.par_chunks_mut(atom_chunk))
                 .enumerate()
                 .for_each(pass2);
         } else {
             acc.f
-                .chunks_mut(ATOM_CHUNK)
-                .zip(acc.torque.chunks_mut(ATOM_CHUNK))
+                .chunks_mut(atom_chunk)
+                .zip(acc.torque.chunks_mut(atom_chunk))
                 .enumerate()
                 .for_each(&pass2);
         }

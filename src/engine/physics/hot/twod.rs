@@ -35,7 +35,7 @@
 
 use rayon::prelude::*;
 
-use super::{in_pool, HotCoeff, HotModel, HotState, ATOM_CHUNK, EPSILON, SLOT_CHUNK};
+use super::{in_pool, task_len, HotCoeff, HotModel, HotState, ATOM_CHUNK, EPSILON, SLOT_CHUNK};
 use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
 
 /// One evaluation task: chunk index, its gather rows, history and touch flags.
@@ -112,11 +112,13 @@ impl HotState {
             self.rows.clear();
             self.rows.resize(2 * nslots, [0.0; 3]);
         }
+        let slot_chunk = task_len(nslots, SLOT_CHUNK);
+        let atom_chunk = task_len(acc.f.len(), ATOM_CHUNK);
         let slot_i = &self.slot_i;
         let pair_const = &self.pair_const;
         // One scratch block per task (zeroing it per chunk was ~50 Ir/atom-step of memset).
         let pass1 = |blk: &mut Block, (c, ((rows, hist), touch)): SlotChunk<'_>| {
-            let base = c * SLOT_CHUNK;
+            let base = c * slot_chunk;
             let mut k0 = 0;
             let nc = touch.len();
             while k0 < nc {
@@ -141,18 +143,18 @@ impl HotState {
         self.zhist_zero = true;
         if in_pool() {
             self.rows
-                .par_chunks_mut(2 * SLOT_CHUNK)
-                .zip(hist.par_chunks_mut(3 * SLOT_CHUNK))
-                .zip(touch.par_chunks_mut(SLOT_CHUNK))
+                .par_chunks_mut(2 * slot_chunk)
+                .zip(hist.par_chunks_mut(3 * slot_chunk))
+                .zip(touch.par_chunks_mut(slot_chunk))
                 .enumerate()
                 .for_each_init(Block::default, pass1);
         } else {
             let mut blk = Block::default();
             for t in self
                 .rows
-                .chunks_mut(2 * SLOT_CHUNK)
-                .zip(hist.chunks_mut(3 * SLOT_CHUNK))
-                .zip(touch.chunks_mut(SLOT_CHUNK))
+                .chunks_mut(2 * slot_chunk)
+                .zip(hist.chunks_mut(3 * slot_chunk))
+                .zip(touch.chunks_mut(slot_chunk))
                 .enumerate()
             {
                 pass1(&mut blk, t);
@@ -164,7 +166,7 @@ impl HotState {
         let inc_first = &self.inc_first;
         let inc = &self.inc;
         let pass2 = |(c, (f, tq)): AtomChunk<'_>| {
-            let base = c * ATOM_CHUNK;
+            let base = c * atom_chunk;
             for (k, (fa, ta)) in f.iter_mut().zip(tq.iter_mut()).enumerate() {
                 let a = base + k;
                 let (s, e) = (inc_first[a] as usize, inc_first[a + 1] as usize);
@@ -183,14 +185,14 @@ impl HotState {
         };
         if in_pool() {
             acc.f
-                .par_chunks_mut(ATOM_CHUNK)
-                .zip(acc.torque.par_chunks_mut(ATOM_CHUNK))
+                .par_chunks_mut(atom_chunk)
+                .zip(acc.torque.par_chunks_mut(atom_chunk))
                 .enumerate()
                 .for_each(pass2);
         } else {
             acc.f
-                .chunks_mut(ATOM_CHUNK)
-                .zip(acc.torque.chunks_mut(ATOM_CHUNK))
+                .chunks_mut(atom_chunk)
+                .zip(acc.torque.chunks_mut(atom_chunk))
                 .enumerate()
                 .for_each(&pass2);
         }
