@@ -107,6 +107,13 @@ impl HotState {
         dt: f64,
         acc: &mut ForceAccum,
     ) {
+        // Every slot's z history is a zero from here on (until the next list build or
+        // 3-D evaluation), so the next step need not scan for it.
+        self.zhist_zero = true;
+        if !in_pool() {
+            self.scatter_serial(model, p, list, hist, touch, dt, acc);
+            return;
+        }
         let nslots = list.j.len();
         if self.rows.len() != 2 * nslots {
             self.rows.clear();
@@ -127,39 +134,18 @@ impl HotState {
                 let bi = &slot_i[s0..s0 + n];
                 let bj = &list.j[s0..s0 + n];
                 let pc = &pair_const[s0..s0 + n];
-                match &model.uniform {
-                    Some(u) => blk.normal::<true>(model, u, p, bi, bj, pc),
-                    None => blk.normal::<false>(model, &HotCoeff::default(), p, bi, bj, pc),
-                }
                 let h = &mut hist[3 * k0..3 * (k0 + n)];
                 let r = &mut rows[2 * k0..2 * (k0 + n)];
-                blk.history_tangential(h, r, &mut touch[k0..k0 + n], dt);
-                blk.slide(h, r);
+                blk.eval(model, p, (bi, bj, pc), h, r, &mut touch[k0..k0 + n], dt);
                 k0 += n;
             }
         };
-        // Every slot's z history is a zero from here on (until the next list build or
-        // 3-D evaluation), so the next step need not scan for it.
-        self.zhist_zero = true;
-        if in_pool() {
-            self.rows
-                .par_chunks_mut(2 * slot_chunk)
-                .zip(hist.par_chunks_mut(3 * slot_chunk))
-                .zip(touch.par_chunks_mut(slot_chunk))
-                .enumerate()
-                .for_each_init(Block::default, pass1);
-        } else {
-            let mut blk = Block::default();
-            for t in self
-                .rows
-                .chunks_mut(2 * slot_chunk)
-                .zip(hist.chunks_mut(3 * slot_chunk))
-                .zip(touch.chunks_mut(slot_chunk))
-                .enumerate()
-            {
-                pass1(&mut blk, t);
-            }
-        }
+        self.rows
+            .par_chunks_mut(2 * slot_chunk)
+            .zip(hist.par_chunks_mut(3 * slot_chunk))
+            .zip(touch.par_chunks_mut(slot_chunk))
+            .enumerate()
+            .for_each_init(Block::default, pass1);
 
         // Gather: each atom's rows in increasing slot order (LAMMPS's summation order).
         let rows = &self.rows;
@@ -183,18 +169,60 @@ impl HotState {
                 *ta = [0.0, 0.0, tz];
             }
         };
-        if in_pool() {
-            acc.f
-                .par_chunks_mut(atom_chunk)
-                .zip(acc.torque.par_chunks_mut(atom_chunk))
-                .enumerate()
-                .for_each(pass2);
-        } else {
-            acc.f
-                .chunks_mut(atom_chunk)
-                .zip(acc.torque.chunks_mut(atom_chunk))
-                .enumerate()
-                .for_each(&pass2);
+        acc.f
+            .par_chunks_mut(atom_chunk)
+            .zip(acc.torque.par_chunks_mut(atom_chunk))
+            .enumerate()
+            .for_each(pass2);
+    }
+
+    /// The one-thread form of [`HotState::compute_2d`]: each block's two rows per slot
+    /// are subtracted from its atoms' sums as soon as they are computed, walking the
+    /// slots in order. Each atom thus sums its rows in increasing slot order from +0,
+    /// exactly what the gather does (the same bits), without the gather's pass over the
+    /// incidence table and the rows written to memory and read back (~12% of a step).
+    #[allow(clippy::too_many_arguments)]
+    fn scatter_serial(
+        &mut self,
+        model: &HotModel,
+        p: &Particles,
+        list: &NeighList,
+        hist: &mut [f64],
+        touch: &mut [bool],
+        dt: f64,
+        acc: &mut ForceAccum,
+    ) {
+        acc.f.fill([0.0; 3]);
+        acc.torque.fill([0.0; 3]);
+        let (nlocal, newton) = (p.nlocal, self.newton);
+        let nslots = list.j.len().min(touch.len()).min(self.slot_i.len());
+        let mut rows = [[0.0f64; 3]; 2 * BLOCK];
+        let mut blk = Block::default();
+        let mut s0 = 0;
+        while s0 < nslots {
+            let n = BLOCK.min(nslots - s0);
+            let bi = &self.slot_i[s0..s0 + n];
+            let bj = &list.j[s0..s0 + n];
+            let pc = &self.pair_const[s0..s0 + n];
+            let h = &mut hist[3 * s0..3 * (s0 + n)];
+            let r = &mut rows[..2 * n];
+            blk.eval(model, p, (bi, bj, pc), h, r, &mut touch[s0..s0 + n], dt);
+            for ((&i, &j), r) in bi.iter().zip(bj).zip(r.chunks_exact(2)) {
+                let (i, j) = (i as usize, j as usize);
+                if let (Some(f), Some(t)) = (acc.f.get_mut(i), acc.torque.get_mut(i)) {
+                    f[0] -= r[0][0];
+                    f[1] -= r[0][1];
+                    t[2] -= r[0][2];
+                }
+                if newton || j < nlocal {
+                    if let (Some(f), Some(t)) = (acc.f.get_mut(j), acc.torque.get_mut(j)) {
+                        f[0] -= r[1][0];
+                        f[1] -= r[1][1];
+                        t[2] -= r[1][2];
+                    }
+                }
+            }
+            s0 += n;
         }
     }
 }
@@ -226,6 +254,9 @@ struct Block {
     fs1: [f64; BLOCK],
     fs2: [f64; BLOCK],
     fs: [f64; BLOCK],
+    /// History x and y, loaded from the slot's three values, then updated.
+    hx: [f64; BLOCK],
+    hy: [f64; BLOCK],
     /// Sliding slots of the block (indices), `nslide` of them.
     sl: [u8; BLOCK],
     nslide: usize,
@@ -259,6 +290,8 @@ impl Default for Block {
             fs1: z,
             fs2: z,
             fs: z,
+            hx: z,
+            hy: z,
             sl: [0; BLOCK],
             nslide: 0,
         }
@@ -266,6 +299,27 @@ impl Default for Block {
 }
 
 impl Block {
+    /// All stages for one block of slots: `slots` = (i, j, pair constants) per slot.
+    #[allow(clippy::too_many_arguments)]
+    fn eval(
+        &mut self,
+        model: &HotModel,
+        p: &Particles,
+        slots: (&[u32], &[u32], &[[f64; 2]]),
+        hist: &mut [f64],
+        rows: &mut [[f64; 3]],
+        touch: &mut [bool],
+        dt: f64,
+    ) {
+        let (bi, bj, pc) = slots;
+        match &model.uniform {
+            Some(u) => self.normal::<true>(model, u, p, bi, bj, pc),
+            None => self.normal::<false>(model, &HotCoeff::default(), p, bi, bj, pc),
+        }
+        self.history_tangential(hist, rows, touch, dt);
+        self.slide(hist, rows);
+    }
+
     /// Geometry, Hertz + Tsuji normal force, tangential relative velocity and Coulomb
     /// limit; `U`: every type pair has the coefficients `uc`.
     fn normal<const U: bool>(
@@ -314,7 +368,9 @@ impl Block {
             }
             self.dx[k] = delx;
             self.dy[k] = dely;
-            self.r[k] = rsq.sqrt();
+            // Its square root is taken in (2), a loop without indirect access that the
+            // compiler packs two to an instruction (sqrtpd: twice sqrtsd's throughput).
+            self.r[k] = rsq;
             self.radi[k] = radi;
             self.radj[k] = radj;
             let (vi, vj) = (p.v[i], p.v[j]);
@@ -324,7 +380,8 @@ impl Block {
         }
         // (2) normal, overlap, contact radius a = sqrt(delta reff)
         for k in 0..n {
-            let r = self.r[k];
+            let r = self.r[k].sqrt();
+            self.r[k] = r;
             let radsum = self.radi[k] + self.radj[k];
             let rinv = 1.0 / r;
             self.nx[k] = self.dx[k] * rinv;
@@ -371,29 +428,30 @@ impl Block {
         touch: &mut [bool],
         dt: f64,
     ) {
-        let mut ns = 0usize;
-        for (k, ((h, o), t)) in hist
-            .chunks_exact_mut(3)
-            .zip(rows.chunks_exact_mut(2))
-            .zip(touch.iter_mut())
-            .take(self.n.min(BLOCK))
-            .enumerate()
-        {
+        let n = self.n.min(BLOCK);
+        for (k, h) in hist.chunks_exact(3).take(n).enumerate() {
             if k >= BLOCK {
                 break;
             }
+            self.hx[k] = h[0];
+            self.hy[k] = h[1];
+        }
+        // History update and the tangential force as if sticking: only arithmetic and
+        // selects over the block's arrays, so that the three square roots and the
+        // division are packed (sqrtpd/divpd) like stage (2)'s.
+        for k in 0..n {
             let (nx, ny) = (self.nx[k], self.ny[k]);
             let (k_t, damp_t, fscrit) = (self.k_t[k], self.damp_t[k], self.fscrit[k]);
             let (vtr1, vtr2) = (self.vtr1[k], self.vtr2[k]);
-            // history
-            let (h0, h1) = (h[0], h[1]);
+            let (h0, h1) = (self.hx[k], self.hy[k]);
             let rsht = h0 * nx + h1 * ny;
             let frameupdate = rsht.abs() * k_t > EPSILON * fscrit;
             let shrmag = (h0 * h0 + h1 * h1).sqrt();
             let p0 = h0 - rsht * nx;
             let p1 = h1 - rsht * ny;
             let prjmag = (p0 * p0 + p1 * p1).sqrt();
-            let scalefac = if prjmag > 0.0 { shrmag / prjmag } else { 0.0 };
+            let q = shrmag / prjmag;
+            let scalefac = if prjmag > 0.0 { q } else { 0.0 };
             let (h0, h1) = if frameupdate {
                 (p0 * scalefac, p1 * scalefac)
             } else {
@@ -401,15 +459,29 @@ impl Block {
             };
             let h0 = h0 + vtr1 * dt;
             let h1 = h1 + vtr2 * dt;
-            // tangential force, as if sticking
             let fs1 = -k_t * h0 - damp_t * vtr1;
             let fs2 = -k_t * h1 - damp_t * vtr2;
-            let fs = (fs1 * fs1 + fs2 * fs2).sqrt();
+            self.hx[k] = h0;
+            self.hy[k] = h1;
             self.fs1[k] = fs1;
             self.fs2[k] = fs2;
-            self.fs[k] = fs;
+            self.fs[k] = (fs1 * fs1 + fs2 * fs2).sqrt();
+        }
+        let mut ns = 0usize;
+        for (k, ((h, o), t)) in hist
+            .chunks_exact_mut(3)
+            .zip(rows.chunks_exact_mut(2))
+            .zip(touch.iter_mut())
+            .take(n)
+            .enumerate()
+        {
+            if k >= BLOCK {
+                break;
+            }
+            let (nx, ny) = (self.nx[k], self.ny[k]);
+            let (fs1, fs2) = (self.fs1[k], self.fs2[k]);
             self.sl[ns] = k as u8;
-            ns += usize::from(fs > fscrit);
+            ns += usize::from(self.fs[k] > self.fscrit[k]);
             let touching = self.touch[k];
             *t = touching;
             let fntot = self.fntot[k];
@@ -418,8 +490,8 @@ impl Block {
             let di = self.radi[k] - 0.5 * delta;
             let dj = self.radj[k] - 0.5 * delta;
             if touching {
-                h[0] = h0;
-                h[1] = h1;
+                h[0] = self.hx[k];
+                h[1] = self.hy[k];
                 h[2] = 0.0;
                 let fx = nx * fntot + fs1;
                 let fy = ny * fntot + fs2;
