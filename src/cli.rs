@@ -327,9 +327,11 @@ fn run_deck(a: &RunArgs) -> i32 {
             return EXIT_ERROR;
         }
     };
+    // The second line in the place of LAMMPS's "using 1 OpenMP thread(s) per MPI task".
     interp.env_mut().out.message(&format!(
-        "lmp-rs {} (LAMMPS 29 Sep 2021 - Update 2 semantics)",
-        env!("CARGO_PKG_VERSION")
+        "lmp-rs {} (LAMMPS 29 Sep 2021 - Update 2 semantics)\n  using {} thread(s)",
+        env!("CARGO_PKG_VERSION"),
+        rayon::current_num_threads()
     ));
     crate::signal::install();
     let mut engine = Engine::new(false);

@@ -47,3 +47,41 @@ fn every_thread_count_gives_the_same_bits() {
     assert_eq!(thermo, thermo1, "generic kernel thermo differs");
     assert!(dump == dump1, "generic kernel final dump differs");
 }
+
+/// The thread count comes from -threads, else from RAYON_NUM_THREADS, else the cores;
+/// the log says which was used.
+#[test]
+fn thread_count_from_the_flag_or_the_environment() {
+    let deck = "print ok\n";
+    let threads_line = |env: Option<&str>, flag: Option<&str>| {
+        let dir = tempfile::tempdir().expect("temp dir");
+        std::fs::write(dir.path().join("in.t"), deck).expect("write deck");
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"));
+        cmd.current_dir(dir.path())
+            .args(["-in", "in.t", "-log", "log.t", "-screen", "none"])
+            .env_remove("RAYON_NUM_THREADS");
+        if let Some(n) = env {
+            cmd.env("RAYON_NUM_THREADS", n);
+        }
+        if let Some(n) = flag {
+            cmd.args(["-threads", n]);
+        }
+        let out = cmd.output().expect("run lmp-rs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let log = std::fs::read_to_string(dir.path().join("log.t")).expect("log");
+        log.lines()
+            .find(|l| l.contains("thread(s)"))
+            .unwrap_or("(no thread line)")
+            .trim()
+            .to_string()
+    };
+    assert_eq!(threads_line(Some("3"), None), "using 3 thread(s)");
+    assert_eq!(threads_line(Some("3"), Some("2")), "using 2 thread(s)");
+    assert_eq!(threads_line(None, Some("1")), "using 1 thread(s)");
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    assert_eq!(threads_line(None, None), format!("using {cores} thread(s)"));
+}
