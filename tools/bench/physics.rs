@@ -15,7 +15,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use lmp_rs::command::{Command, Word};
 use lmp_rs::diag::Span;
 use lmp_rs::engine::physics::granular::{ComputeCtx, PairGranular};
-use lmp_rs::engine::physics::hot::{HotModel, HotState};
+use lmp_rs::engine::physics::hot::{with_parallel, HotModel, HotState};
 use lmp_rs::engine::physics::neighbor::{Bins, Comm, ForceAccum, NeighList, Particles};
 use lmp_rs::engine::system::{Domain, Face};
 use std::time::Duration;
@@ -171,12 +171,15 @@ fn benches(c: &mut Criterion) {
                     &n,
                     |b, _| {
                         b.iter(|| {
+                            // A step switches its parallel loops on only with threads > 1.
                             pl.install(|| {
-                                acc.prepare(nall, false, false);
-                                hot.compute(
-                                    &model, &s.p, &s.list, &mut hist, &mut touch, DT, true, true,
-                                    0, twod, &mut acc,
-                                );
+                                with_parallel(threads > 1, || {
+                                    acc.prepare(nall, false, false);
+                                    hot.compute(
+                                        &model, &s.p, &s.list, &mut hist, &mut touch, DT, true,
+                                        true, 0, twod, &mut acc,
+                                    );
+                                })
                             })
                         })
                     },
