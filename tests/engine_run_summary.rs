@@ -25,7 +25,7 @@ fn run_lmp_rs(dir: &std::path::Path, deck: &str) -> (bool, String) {
 }
 
 /// A log without what depends on the clock or the program: timings, the CPU table,
-/// the banner, the memory estimate, LAMMPS's `(src/file.cpp:N)` suffixes; runs of
+/// the banner and thread count, the memory estimate, LAMMPS's `(src/file.cpp:N)` suffixes; runs of
 /// blank lines collapse to one.
 fn comparable(log: &str) -> Vec<String> {
     let drop = |l: &str| {
@@ -38,6 +38,7 @@ fn comparable(log: &str) -> Vec<String> {
             || l.starts_with("LAMMPS (")
             || l.starts_with("lmp-rs ")
             || l.contains("OpenMP thread")
+            || (l.starts_with("  using ") && l.ends_with(" thread(s)"))
             || l.starts_with("Per MPI rank memory")
             || l.starts_with("Total wall time")
             || l.contains("CPU = ")
