@@ -14,6 +14,11 @@
 //!    them to that atom. The incidence lists (which slots touch which atom) are built once
 //!    per neighbour-list build.
 //!
+//! Outside a parallel step the two passes fuse: each block of slots is evaluated and
+//! added into f and τ of its atoms at once, in increasing slot order (each atom again
+//! gets its terms in LAMMPS's order), so no per-slot results or incidence lists are
+//! stored (they were ~80 B per slot, most of the memory of a large run).
+//!
 //! The per-contact arithmetic repeats `PairGranular::compute` operation by operation for
 //! this model (no fused multiply-adds, same association), so results stay bit-identical
 //! with LAMMPS. The virial is tallied serially in slot order, only on steps that need it.
@@ -201,6 +206,8 @@ pub struct HotState {
     /// `inc[inc_first[a]..inc_first[a+1]]`, each `slot << 1 | role` (role 1: atom is j).
     inc_first: Vec<u32>,
     inc: Vec<u32>,
+    /// `inc_first`/`inc` match the current list (only the parallel gather needs them).
+    inc_valid: bool,
 }
 
 impl HotState {
@@ -226,6 +233,37 @@ impl HotState {
             let n = list.first[i + 1] - list.first[i];
             self.slot_i.extend(std::iter::repeat_n(i as u32, n));
         }
+        self.pair_const.clear();
+        self.pair_const.reserve(nslots);
+        for (slot, &j) in list.j.iter().enumerate() {
+            let i = self.slot_i[slot] as usize;
+            let j = j as usize;
+            let (radi, radj) = (p.radius[i], p.radius[j]);
+            let radsum = radi + radj;
+            let reff = radi * radj / radsum;
+            let (mi, mj) = (p.rmass[i], p.rmass[j]);
+            let mut meff = mi * mj / (mi + mj);
+            if p.mask[i] & freeze_bit != 0 {
+                meff = mj;
+            }
+            if p.mask[j] & freeze_bit != 0 {
+                meff = mi;
+            }
+            self.pair_const.push([reff, meff]);
+        }
+        self.newton = newton;
+        self.nall = nall;
+        self.valid = true;
+        self.inc_valid = false;
+        self.zhist_zero = false;
+    }
+
+    /// The incidence lists of the parallel gather, for the list of the last `build`.
+    fn build_inc(&mut self, list: &NeighList, nlocal: usize) {
+        if self.inc_valid {
+            return;
+        }
+        let (nall, newton) = (self.nall, self.newton);
         let mut count = vec![0u32; nall + 1];
         for (slot, &j) in list.j.iter().enumerate() {
             count[self.slot_i[slot] as usize] += 1;
@@ -255,28 +293,7 @@ impl HotState {
                 fill[j] += 1;
             }
         }
-        self.pair_const.clear();
-        self.pair_const.reserve(nslots);
-        for (slot, &j) in list.j.iter().enumerate() {
-            let i = self.slot_i[slot] as usize;
-            let j = j as usize;
-            let (radi, radj) = (p.radius[i], p.radius[j]);
-            let radsum = radi + radj;
-            let reff = radi * radj / radsum;
-            let (mi, mj) = (p.rmass[i], p.rmass[j]);
-            let mut meff = mi * mj / (mi + mj);
-            if p.mask[i] & freeze_bit != 0 {
-                meff = mj;
-            }
-            if p.mask[j] & freeze_bit != 0 {
-                meff = mi;
-            }
-            self.pair_const.push([reff, meff]);
-        }
-        self.newton = newton;
-        self.nall = nall;
-        self.valid = true;
-        self.zhist_zero = false;
+        self.inc_valid = true;
     }
 
     /// One force evaluation (LAMMPS `PairGranular::compute` for this model): fills
@@ -331,9 +348,15 @@ impl HotState {
             return;
         }
         self.zhist_zero = false;
-        // Sized here, not in build: a 2-D run may never need the 3-D results.
+        if !in_pool() {
+            self.compute_serial(model, p, list, hist, touch, dt, history_update, acc);
+            return;
+        }
+        self.build_inc(list, nlocal);
+        // Sized here, not in build: a 2-D or serial run never needs the 3-D results.
         if self.out.len() != nslots {
             self.out.clear();
+            self.out.reserve_exact(nslots);
             self.out.resize(nslots, SlotOut::default());
         }
         // Pass 1: per-slot contributions, in parallel.
@@ -359,28 +382,12 @@ impl HotState {
                 k0 += n;
             }
         };
-        // Parallel only inside the pool (Physics::step enters it for large systems with
-        // more than one thread); otherwise the same closure runs serially, with no
-        // cross-thread hand-off.
-        if in_pool() {
-            self.out
-                .par_chunks_mut(slot_chunk)
-                .zip(hist.par_chunks_mut(3 * slot_chunk))
-                .zip(touch.par_chunks_mut(slot_chunk))
-                .enumerate()
-                .for_each_init(Block::default, pass1);
-        } else {
-            let mut blk = Block::default();
-            for t in self
-                .out
-                .chunks_mut(slot_chunk)
-                .zip(hist.chunks_mut(3 * slot_chunk))
-                .zip(touch.chunks_mut(slot_chunk))
-                .enumerate()
-            {
-                pass1(&mut blk, t);
-            }
-        }
+        self.out
+            .par_chunks_mut(slot_chunk)
+            .zip(hist.par_chunks_mut(3 * slot_chunk))
+            .zip(touch.par_chunks_mut(slot_chunk))
+            .enumerate()
+            .for_each_init(Block::default, pass1);
 
         // Pass 2: each atom sums its contributions in slot order, in parallel.
         let out = &self.out;
@@ -420,19 +427,11 @@ impl HotState {
                 *ta = ts;
             }
         };
-        if in_pool() {
-            acc.f
-                .par_chunks_mut(atom_chunk)
-                .zip(acc.torque.par_chunks_mut(atom_chunk))
-                .enumerate()
-                .for_each(pass2);
-        } else {
-            acc.f
-                .chunks_mut(atom_chunk)
-                .zip(acc.torque.chunks_mut(atom_chunk))
-                .enumerate()
-                .for_each(&pass2);
-        }
+        acc.f
+            .par_chunks_mut(atom_chunk)
+            .zip(acc.torque.par_chunks_mut(atom_chunk))
+            .enumerate()
+            .for_each(pass2);
 
         // Virial, serially in LAMMPS's order, only when asked for.
         if acc.virial_global || acc.virial_atom {
@@ -446,6 +445,81 @@ impl HotState {
                 let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
                 acc.tally(i, j, nlocal, newton, self.out[slot].f, d);
             }
+        }
+    }
+
+    /// [`HotState::compute`] on one thread: each block of slots is evaluated and its
+    /// contributions added to f and τ of i and j at once. Slots are visited in
+    /// increasing order, so every atom receives its terms in the gather's order (the
+    /// same additions from the same +0 start give the same bits), and no per-slot
+    /// result buffer or incidence list is needed (72 B per slot and 8 B per slot,
+    /// streamed through memory every step).
+    #[allow(clippy::too_many_arguments)]
+    fn compute_serial(
+        &self,
+        model: &HotModel,
+        p: &Particles,
+        list: &NeighList,
+        hist: &mut [f64],
+        touch: &mut [bool],
+        dt: f64,
+        history_update: bool,
+        acc: &mut ForceAccum,
+    ) {
+        let (nlocal, newton) = (p.nlocal, self.newton);
+        let nslots = list
+            .j
+            .len()
+            .min(self.slot_i.len())
+            .min(self.pair_const.len());
+        acc.f.fill([0.0; 3]);
+        acc.torque.fill([0.0; 3]);
+        let tally = acc.virial_global || acc.virial_atom;
+        let mut blk = Block::default();
+        let mut out = [SlotOut::default(); BLOCK];
+        let mut s0 = 0;
+        while s0 < nslots {
+            let n = BLOCK.min(nslots - s0);
+            let bi = &self.slot_i[s0..s0 + n];
+            let bj = &list.j[s0..s0 + n];
+            blk.normal(model, p, bi, bj, &self.pair_const[s0..s0 + n]);
+            let h = &mut hist[3 * s0..3 * (s0 + n)];
+            if history_update {
+                blk.history(h, dt);
+            }
+            let t = &mut touch[s0..s0 + n];
+            blk.tangential(h, &mut out[..n], t);
+            for k in 0..n {
+                if !t[k] {
+                    continue;
+                }
+                let (i, j) = (bi[k] as usize, bj[k] as usize);
+                let o = &out[k];
+                let fi = &mut acc.f[i];
+                fi[0] += o.f[0];
+                fi[1] += o.f[1];
+                fi[2] += o.f[2];
+                let ti = &mut acc.torque[i];
+                ti[0] -= o.ti[0];
+                ti[1] -= o.ti[1];
+                ti[2] -= o.ti[2];
+                if newton || j < nlocal {
+                    let fj = &mut acc.f[j];
+                    fj[0] -= o.f[0];
+                    fj[1] -= o.f[1];
+                    fj[2] -= o.f[2];
+                    let tj = &mut acc.torque[j];
+                    tj[0] -= o.tj[0];
+                    tj[1] -= o.tj[1];
+                    tj[2] -= o.tj[2];
+                }
+                if tally {
+                    let (xi, xj) = (p.x[i], p.x[j]);
+                    let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+                    acc.tally(i, j, nlocal, newton, o.f, d);
+                }
+            }
+            s0 += n;
         }
     }
 }

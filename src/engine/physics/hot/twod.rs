@@ -108,8 +108,17 @@ impl HotState {
         acc: &mut ForceAccum,
     ) {
         let nslots = list.j.len();
+        // Every slot's z history is a zero from here on (until the next list build or
+        // 3-D evaluation), so the next step need not scan for it.
+        self.zhist_zero = true;
+        if !in_pool() {
+            self.compute_2d_serial(model, p, list, hist, touch, dt, acc);
+            return;
+        }
+        self.build_inc(list, p.nlocal);
         if self.rows.len() != 2 * nslots {
             self.rows.clear();
+            self.rows.reserve_exact(2 * nslots);
             self.rows.resize(2 * nslots, [0.0; 3]);
         }
         let slot_chunk = task_len(nslots, SLOT_CHUNK);
@@ -138,28 +147,12 @@ impl HotState {
                 k0 += n;
             }
         };
-        // Every slot's z history is a zero from here on (until the next list build or
-        // 3-D evaluation), so the next step need not scan for it.
-        self.zhist_zero = true;
-        if in_pool() {
-            self.rows
-                .par_chunks_mut(2 * slot_chunk)
-                .zip(hist.par_chunks_mut(3 * slot_chunk))
-                .zip(touch.par_chunks_mut(slot_chunk))
-                .enumerate()
-                .for_each_init(Block::default, pass1);
-        } else {
-            let mut blk = Block::default();
-            for t in self
-                .rows
-                .chunks_mut(2 * slot_chunk)
-                .zip(hist.chunks_mut(3 * slot_chunk))
-                .zip(touch.chunks_mut(slot_chunk))
-                .enumerate()
-            {
-                pass1(&mut blk, t);
-            }
-        }
+        self.rows
+            .par_chunks_mut(2 * slot_chunk)
+            .zip(hist.par_chunks_mut(3 * slot_chunk))
+            .zip(touch.par_chunks_mut(slot_chunk))
+            .enumerate()
+            .for_each_init(Block::default, pass1);
 
         // Gather: each atom's rows in increasing slot order (LAMMPS's summation order).
         let rows = &self.rows;
@@ -183,19 +176,95 @@ impl HotState {
                 *ta = [0.0, 0.0, tz];
             }
         };
-        if in_pool() {
-            acc.f
-                .par_chunks_mut(atom_chunk)
-                .zip(acc.torque.par_chunks_mut(atom_chunk))
-                .enumerate()
-                .for_each(pass2);
-        } else {
-            acc.f
-                .chunks_mut(atom_chunk)
-                .zip(acc.torque.chunks_mut(atom_chunk))
-                .enumerate()
-                .for_each(&pass2);
+        acc.f
+            .par_chunks_mut(atom_chunk)
+            .zip(acc.torque.par_chunks_mut(atom_chunk))
+            .enumerate()
+            .for_each(pass2);
+    }
+
+    /// [`HotState::compute_2d`] on one thread: each block's two rows per slot are
+    /// subtracted from i's and j's sums at once (see [`HotState::compute_serial`] for
+    /// why this is the gather's order and bits), so no per-slot rows are stored.
+    #[allow(clippy::too_many_arguments)]
+    fn compute_2d_serial(
+        &self,
+        model: &HotModel,
+        p: &Particles,
+        list: &NeighList,
+        hist: &mut [f64],
+        touch: &mut [bool],
+        dt: f64,
+        acc: &mut ForceAccum,
+    ) {
+        let (nlocal, newton) = (p.nlocal, self.newton);
+        let nslots = list
+            .j
+            .len()
+            .min(self.slot_i.len())
+            .min(self.pair_const.len());
+        // f_z and τ_x, τ_y stay +0, as the gather stores them.
+        acc.f.fill([0.0; 3]);
+        acc.torque.fill([0.0; 3]);
+        let mut blk = Block::default();
+        let mut rows = [[0.0f64; 3]; 2 * BLOCK];
+        // Atom i's own slots are consecutive (slot_i ascends): its sums stay in
+        // registers over them, loaded with what earlier slots added to it as a j and
+        // stored back before later slots can add to it again.
+        let (mut ci, mut fx, mut fy, mut tz) = (usize::MAX, 0.0f64, 0.0f64, 0.0f64);
+        let mut s0 = 0;
+        while s0 < nslots {
+            let n = BLOCK.min(nslots - s0);
+            let bi = &self.slot_i[s0..s0 + n];
+            let bj = &list.j[s0..s0 + n];
+            let pc = &self.pair_const[s0..s0 + n];
+            match &model.uniform {
+                Some(u) => blk.normal::<true>(model, u, p, bi, bj, pc),
+                None => blk.normal::<false>(model, &HotCoeff::default(), p, bi, bj, pc),
+            }
+            let h = &mut hist[3 * s0..3 * (s0 + n)];
+            let r = &mut rows[..2 * n];
+            blk.history_tangential(h, r, &mut touch[s0..s0 + n], dt);
+            blk.slide(h, r);
+            // A non-touching slot's rows are +0: subtracting them changes no sum.
+            for ((&i, &j), rr) in bi.iter().zip(bj).zip(r.chunks_exact(2)) {
+                let (i, j) = (i as usize, j as usize);
+                if i != ci {
+                    store(acc, ci, fx, fy, tz);
+                    ci = i;
+                    (fx, fy, tz) = load(acc, i);
+                }
+                fx -= rr[0][0];
+                fy -= rr[0][1];
+                tz -= rr[0][2];
+                if newton || j < nlocal {
+                    if let (Some(fj), Some(tj)) = (acc.f.get_mut(j), acc.torque.get_mut(j)) {
+                        fj[0] -= rr[1][0];
+                        fj[1] -= rr[1][1];
+                        tj[2] -= rr[1][2];
+                    }
+                }
+            }
+            s0 += n;
         }
+        store(acc, ci, fx, fy, tz);
+    }
+}
+
+/// Atom `a`'s f_x, f_y, τ_z (nothing for an index past the end).
+fn load(acc: &ForceAccum, a: usize) -> (f64, f64, f64) {
+    match (acc.f.get(a), acc.torque.get(a)) {
+        (Some(f), Some(t)) => (f[0], f[1], t[2]),
+        _ => (0.0, 0.0, 0.0),
+    }
+}
+
+/// Stores what [`load`] loaded (nothing for an index past the end, e.g. `usize::MAX`).
+fn store(acc: &mut ForceAccum, a: usize, fx: f64, fy: f64, tz: f64) {
+    if let (Some(f), Some(t)) = (acc.f.get_mut(a), acc.torque.get_mut(a)) {
+        f[0] = fx;
+        f[1] = fy;
+        t[2] = tz;
     }
 }
 
