@@ -185,6 +185,8 @@ struct RunState {
     /// as per-atom partner lists of old IDs, which stay with the atoms: the next setup
     /// finds them under the atoms' new IDs, naming partners by their old ones.
     new_tags: Option<Vec<i64>>,
+    /// The box of the last `borders` (the ghosts' periodic shifts).
+    borders_domain: Option<Domain>,
 }
 
 /// Pair style, neighbour settings, fixes, and the run loop's physics.
@@ -216,6 +218,37 @@ pub fn is_granular_wall(cmd: &Command) -> bool {
 /// Contact history saved before a rebuild: for each owner tag, (partner tag, values).
 type Partners = HashMap<i64, Vec<(i64, usize)>>;
 use history::PartnerTable;
+
+/// Contact history saved across a rebuild: per owner tag, (partner tag, code) entries,
+/// code = offset into `values` << 1, | 1 for the partner side's view (the values
+/// negated, except a rescale variant's contact radius, value 3).
+struct SavedHistory {
+    table: PartnerTable,
+    values: Vec<f64>,
+    rescale: bool,
+}
+
+impl SavedHistory {
+    /// The values of entry `code` into `dst` (one contact's worth).
+    fn values_into(&self, code: usize, dst: &mut [f64]) {
+        decode_values(&self.values, code, self.rescale, dst);
+    }
+}
+
+/// See [`SavedHistory`]: the values an entry's code names.
+fn decode_values(values: &[f64], code: usize, rescale: bool, dst: &mut [f64]) {
+    let k = code >> 1;
+    let Some(src) = values.get(k..k + dst.len()) else {
+        return;
+    };
+    if code & 1 == 0 {
+        dst.copy_from_slice(src);
+    } else {
+        for (c, (d, &v)) in dst.iter_mut().zip(src).enumerate() {
+            *d = if rescale && c == 3 { v } else { -v };
+        }
+    }
+}
 
 impl Physics {
     pub fn new() -> Self {
@@ -837,7 +870,7 @@ impl Physics {
         }
         let partners =
             if self.run.ready && self.run.use_history && use_history && self.run.dnum == dnum {
-                Some(self.save_history())
+                Some(self.take_history())
             } else {
                 None
             };
@@ -864,7 +897,16 @@ impl Physics {
                 self.run.ready = true;
                 return Ok(());
             }
-            restart::Resumed::History(p) => p.map(|(m, v)| (PartnerTable::from_map(&m), v)),
+            restart::Resumed::History(p) => p.map(|(mut m, v)| {
+                for e in m.values_mut().flatten() {
+                    e.1 <<= 1;
+                }
+                SavedHistory {
+                    table: PartnerTable::from_map(&m),
+                    values: v,
+                    rescale,
+                }
+            }),
             restart::Resumed::None => partners,
         };
         let rs = &mut self.run;
@@ -993,7 +1035,7 @@ impl Physics {
         }
         if self.decide(world) {
             let partners = if self.run.use_history {
-                Some(self.save_history())
+                Some(self.take_history())
             } else {
                 None
             };
@@ -1206,9 +1248,11 @@ impl Physics {
         let rs = &mut self.run;
         rs.p.load_local(&world.atoms);
         rs.new_tags = None;
+        rs.borders_domain = None;
         rs.comm
             .borders(&mut rs.p, domain, world.dimension, rs.cutghost)
             .map_err(Diagnostic::error)?;
+        rs.borders_domain = Some(domain.clone());
         rs.ago = 0;
         rs.ncalls += 1;
         rs.hot.invalidate();
@@ -1221,66 +1265,73 @@ impl Physics {
         Ok(())
     }
 
-    /// `FixNeighHistory::pre_exchange`: copy every touching slot into per-owner partner
-    /// lists keyed by tag; the partner side gets the negated values (rescale variants keep
-    /// the sign of the stored contact radius).
-    fn save_history(&self) -> (PartnerTable, Vec<f64>) {
+    /// `FixNeighHistory::pre_exchange`: every touching slot's values go into per-owner
+    /// partner lists keyed by tag; the partner side gets the negated values (rescale
+    /// variants keep the sign of the stored contact radius). The table's codes point into
+    /// the current `hist` (see [`SavedHistory`]); nothing is copied.
+    fn save_history(&self) -> PartnerTable {
         let rs = &self.run;
         let dnum = rs.dnum;
         let p = &rs.p;
-        // (owner tag, partner tag, value offset) in save order; grouped by owner below
-        let mut partners: Vec<(i64, i64, usize)> = Vec::new();
-        let mut values: Vec<f64> = Vec::new();
         let nlocal = p.nlocal;
+        if rs.list.first.len() != nlocal + 1 || nlocal == 0 {
+            return PartnerTable::default();
+        }
         let key = |i: usize| rs.new_tags.as_ref().map_or(p.tag[i], |t| t[i]);
-        let mut ghost_side: Vec<(usize, usize)> = Vec::new();
-        if rs.list.first.len() != nlocal + 1 {
-            return (PartnerTable::default(), values);
-        }
-        for i in 0..nlocal {
-            for slot in rs.list.first[i]..rs.list.first[i + 1] {
-                if !rs.touch.get(slot).copied().unwrap_or(false) {
-                    continue;
-                }
-                let j = rs.list.j[slot] as usize;
-                let h = &rs.hist[slot * dnum..slot * dnum + dnum];
-                let k = values.len();
-                values.extend_from_slice(h);
-                partners.push((key(i), p.tag[j], k));
-                if j < nlocal {
-                    let k2 = values.len();
-                    for (c, &v) in h.iter().enumerate() {
-                        values.push(if rs.rescale && c == 3 { v } else { -v });
+        // Newton on: ghost partners go to the owner, under its current ID.
+        let owners = (rs.new_tags.is_some() && rs.newton).then(|| rs.comm.owners(p));
+        let touching = |slot: usize| rs.touch.get(slot).copied().unwrap_or(false);
+        let slots = |i: usize| rs.list.first[i]..rs.list.first[i + 1];
+        let each = |emit: &mut dyn FnMut(i64, i64, usize)| {
+            for i in 0..nlocal {
+                for slot in slots(i) {
+                    if !touching(slot) {
+                        continue;
                     }
-                    partners.push((key(j), p.tag[i], k2));
-                } else if rs.newton {
-                    ghost_side.push((slot, i));
+                    let j = rs.list.j[slot] as usize;
+                    emit(key(i), p.tag[j], (slot * dnum) << 1);
+                    if j < nlocal {
+                        emit(key(j), p.tag[i], (slot * dnum) << 1 | 1);
+                    }
                 }
             }
-        }
-        // Newton on: ghost partners arrive after the owners' own entries (the reverse
-        // communication hands them to the owner, under its current ID).
-        let owners = if rs.new_tags.is_some() && !ghost_side.is_empty() {
-            Some(rs.comm.owners(p))
-        } else {
-            None
-        };
-        for (slot, i) in ghost_side {
-            let j = rs.list.j[slot] as usize;
-            let owner = owners.as_ref().map_or(j, |o| o[j]);
-            let h = &rs.hist[slot * dnum..slot * dnum + dnum];
-            let k2 = values.len();
-            for (c, &v) in h.iter().enumerate() {
-                values.push(if rs.rescale && c == 3 { v } else { -v });
+            // the ghost partners' entries arrive after the owners' own (reverse comm)
+            if rs.newton {
+                for i in 0..nlocal {
+                    for slot in slots(i) {
+                        let j = rs.list.j[slot] as usize;
+                        if j < nlocal || !touching(slot) {
+                            continue;
+                        }
+                        let owner = owners.as_ref().map_or(j, |o| o[j]);
+                        emit(key(owner), p.tag[i], (slot * dnum) << 1 | 1);
+                    }
+                }
             }
-            partners.push((key(owner), p.tag[i], k2));
+        };
+        let (mut lo, mut hi) = (i64::MAX, i64::MIN);
+        for i in 0..nlocal {
+            lo = lo.min(key(i));
+            hi = hi.max(key(i));
         }
-        (PartnerTable::new(&partners), values)
+        let dense = hi.abs_diff(lo) <= 4 * nlocal as u64 + 1024;
+        PartnerTable::collect(lo, hi, dense, each)
+    }
+
+    /// [`Physics::save_history`] before a rebuild: the table and the history it points
+    /// into (moved out; [`Physics::restore_history`] allocates the new one).
+    fn take_history(&mut self) -> SavedHistory {
+        let table = self.save_history();
+        SavedHistory {
+            table,
+            values: std::mem::take(&mut self.run.hist),
+            rescale: self.run.rescale,
+        }
     }
 
     /// `FixNeighHistory::post_neighbor`: restore values for slots touching at build time
     /// (every slot for JKR), zero the rest.
-    fn restore_history(&mut self, saved: Option<&(PartnerTable, Vec<f64>)>) {
+    fn restore_history(&mut self, saved: Option<&SavedHistory>) {
         let rs = &mut self.run;
         let dnum = rs.dnum;
         let nslots = rs.list.j.len();
@@ -1288,12 +1339,12 @@ impl Physics {
         rs.hist.resize(nslots * dnum, 0.0);
         rs.touch.clear();
         rs.touch.resize(nslots, false);
-        let Some((partners, values)) = saved else {
+        let Some(saved) = saved else {
             return;
         };
         let p = &rs.p;
         for i in 0..p.nlocal {
-            let plist = partners.get(p.tag[i]);
+            let plist = saved.table.get(p.tag[i]);
             if plist.is_empty() {
                 continue;
             }
@@ -1302,9 +1353,9 @@ impl Physics {
                     continue;
                 }
                 let jtag = p.tag[rs.list.j[slot] as usize];
-                if let Some(&(_, k)) = plist.iter().find(|(t, _)| *t == jtag) {
+                if let Some(&(_, code)) = plist.iter().find(|(t, _)| *t == jtag) {
                     rs.touch[slot] = true;
-                    rs.hist[slot * dnum..slot * dnum + dnum].copy_from_slice(&values[k..k + dnum]);
+                    saved.values_into(code, &mut rs.hist[slot * dnum..slot * dnum + dnum]);
                 }
             }
         }
@@ -1315,6 +1366,18 @@ impl Physics {
         let rs = &mut self.run;
         rs.newton = newton;
         let nall = rs.p.nall();
+        let nlocal = rs.p.nlocal;
+        // One buffer each for the atoms' f and τ and the evaluation's (owned + ghost):
+        // the atoms' are handed over here (their values are recomputed from scratch)
+        // and come back below; the per-atom virial likewise reuses the last one's.
+        let handed = world.atoms.f.len() == nlocal && world.atoms.torque.len() == nlocal;
+        if handed {
+            rs.acc.f = std::mem::take(&mut world.atoms.f);
+            rs.acc.torque = std::mem::take(&mut world.atoms.torque);
+        }
+        if flags.virial_atom {
+            rs.acc.vatom = std::mem::take(&mut rs.vatom);
+        }
         let overwrite = matches!(self.pair, Some(PairStyle::Granular(_))) && rs.hot_model.is_some();
         if overwrite {
             rs.acc.prepare(nall, flags.virial_global, flags.virial_atom);
@@ -1400,13 +1463,10 @@ impl Physics {
         if newton {
             rs.comm.reverse(&mut rs.acc);
         }
-        let nlocal = rs.p.nlocal;
         let atoms: &mut Atoms = &mut world.atoms;
-        if atoms.f.len() == nlocal && atoms.torque.len() == nlocal {
-            // Hand the buffers over instead of copying (nothing reads acc.f or
-            // acc.torque afterwards; the next evaluation resizes and refills them).
-            std::mem::swap(&mut atoms.f, &mut rs.acc.f);
-            std::mem::swap(&mut atoms.torque, &mut rs.acc.torque);
+        if handed {
+            atoms.f = std::mem::take(&mut rs.acc.f);
+            atoms.torque = std::mem::take(&mut rs.acc.torque);
             atoms.f.truncate(nlocal);
             atoms.torque.truncate(nlocal);
         } else {
@@ -1420,8 +1480,8 @@ impl Physics {
             if newton {
                 rs.comm.reverse_vatom(&mut rs.acc.vatom);
             }
-            rs.vatom.clear();
-            rs.vatom.extend_from_slice(&rs.acc.vatom[..nlocal]);
+            rs.vatom = std::mem::take(&mut rs.acc.vatom);
+            rs.vatom.truncate(nlocal);
         }
     }
 
@@ -1434,6 +1494,35 @@ impl Physics {
     /// Per-atom virial (local order) of the last force computation that asked for it.
     pub fn virial_atom(&self) -> &[[f64; 6]] {
         &self.run.vatom
+    }
+
+    /// Whether the run's particles are the current atoms' with their ghosts as a fresh
+    /// `borders` would make them: same box, ghost cutoff and owned x, radius and mask
+    /// (bits), which a step's forward communication keeps the ghosts in line with.
+    fn run_particles_current(&self, world: &World, domain: &Domain, cutghost: f64) -> bool {
+        let rs = &self.run;
+        let a = &world.atoms;
+        let n = a.len();
+        let p = &rs.p;
+        let bits = |u: &[[f64; 3]], v: &[[f64; 3]]| {
+            u.iter()
+                .zip(v)
+                .all(|(x, y)| (0..3).all(|c| x[c].to_bits() == y[c].to_bits()))
+        };
+        rs.ready
+            && rs.borders_domain.as_ref() == Some(domain)
+            && rs.comm.cutghost.to_bits() == cutghost.to_bits()
+            && p.nlocal == n
+            && p.x.len() >= n
+            && p.radius.len() >= n
+            && p.mask.len() >= n
+            && p.x.len() == p.radius.len()
+            && bits(&p.x[..n], &a.x)
+            && p.radius[..n]
+                .iter()
+                .zip(&a.radius)
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+            && p.mask[..n] == a.mask[..]
     }
 
     /// `compute contact/atom`: for each local atom, the number of atoms j with
@@ -1468,15 +1557,21 @@ impl Physics {
             }
         };
         let cutghost = cutneighmax.max(world.comm_cutoff);
-        let mut p = Particles::default();
-        p.load_local(&world.atoms);
-        let mut comm = Comm::default();
-        if comm
-            .borders(&mut p, domain, world.dimension, cutghost)
-            .is_err()
-        {
-            return counts;
-        }
+        // The run's owned and ghost particles when they are those of the current atoms
+        // (as LAMMPS's occasional list uses the ghosts it has); otherwise fresh ones.
+        let (mut fresh_p, mut fresh_comm) = (Particles::default(), Comm::default());
+        let (p, comm) = if self.run_particles_current(world, domain, cutghost) {
+            (&self.run.p, &self.run.comm)
+        } else {
+            fresh_p.load_local(&world.atoms);
+            if fresh_comm
+                .borders(&mut fresh_p, domain, world.dimension, cutghost)
+                .is_err()
+            {
+                return counts;
+            }
+            (&fresh_p, &fresh_comm)
+        };
         let newton = world.newton_pair;
         let Ok(mut bins) = Bins::setup(
             domain,
@@ -1489,7 +1584,7 @@ impl Physics {
             return counts;
         };
         let mut list = NeighList::default();
-        if bins.build(&p, skin, usize::MAX, &mut list).is_err() {
+        if bins.build(p, skin, usize::MAX, &mut list).is_err() {
             return counts;
         }
         let mut all = vec![0.0; p.nall()];

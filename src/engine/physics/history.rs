@@ -84,6 +84,60 @@ impl PartnerTable {
         }
     }
 
+    /// From the (owner tag, partner tag, code) entries `each` produces, in save order;
+    /// `each` is called twice and must produce the same entries both times. With
+    /// `dense`, every owner tag lies in `lo..=hi` and the entries are counted, then
+    /// placed (no list of all entries is kept, which at a reneighbouring was the
+    /// largest transient: 24 B per entry on top of the table).
+    pub fn collect(
+        lo: i64,
+        hi: i64,
+        dense: bool,
+        each: impl Fn(&mut dyn FnMut(i64, i64, usize)),
+    ) -> Self {
+        if !dense || hi < lo {
+            let mut entries = Vec::new();
+            each(&mut |o, j, k| entries.push((o, j, k)));
+            return PartnerTable::new(&entries);
+        }
+        let span = hi.abs_diff(lo) as usize;
+        // Counts at [t + 2], prefix sums: [t + 1] is where tag t's group starts and is
+        // its cursor while filling, after which [t] is the start and [t + 1] the end.
+        let mut first = vec![0usize; span + 3];
+        each(&mut |o, _, _| {
+            if let Some(c) = first.get_mut(o.abs_diff(lo) as usize + 2) {
+                *c += 1;
+            }
+        });
+        for t in 2..span + 3 {
+            first[t] += first[t - 1];
+        }
+        let mut rows = vec![(0i64, 0usize); first[span + 2]];
+        each(&mut |o, j, k| {
+            if let Some(c) = first.get_mut(o.abs_diff(lo) as usize + 1) {
+                if let Some(r) = rows.get_mut(*c) {
+                    *r = (j, k);
+                }
+                *c += 1;
+            }
+        });
+        first.pop();
+        if rows.is_empty() {
+            return PartnerTable::default();
+        }
+        let keys = (0..=span)
+            .filter(|&t| first[t + 1] > first[t])
+            .map(|t| lo + t as i64)
+            .collect();
+        PartnerTable {
+            dense: true,
+            lo,
+            keys,
+            first,
+            rows,
+        }
+    }
+
     /// From a map of owner tag to entries (restart files).
     pub fn from_map(map: &HashMap<i64, Vec<(i64, usize)>>) -> Self {
         let entries: Vec<(i64, i64, usize)> = map
@@ -160,6 +214,18 @@ mod tests {
                 assert!(table.get(t * scale).is_empty());
             }
             assert!(table.get(i64::MIN).is_empty() && table.get(i64::MAX).is_empty());
+        }
+        for dense in [true, false] {
+            let t = PartnerTable::collect(3, 7, dense, |emit| {
+                for &(o, j, k) in &entries {
+                    emit(o, j, k);
+                }
+            });
+            assert_eq!(t.get(5), &[(1, 0), (2, 2), (1, 5)]);
+            assert_eq!(t.get(3), &[(9, 1), (9, 3)]);
+            assert_eq!(t.get(7), &[(4, 4)]);
+            assert!(t.get(4).is_empty() && t.get(8).is_empty() && t.get(2).is_empty());
+            assert_eq!(t.keys().copied().collect::<Vec<_>>(), [3, 5, 7]);
         }
         let mut map = HashMap::new();
         map.insert(2i64, vec![(8i64, 1usize), (6, 0)]);

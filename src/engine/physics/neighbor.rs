@@ -134,6 +134,17 @@ impl Particles {
 
     fn truncate(&mut self, n: usize) {
         let grow = n.saturating_sub(self.x.len());
+        if grow > 0 {
+            // exact sizes: growing by doubling leaves the copies it outgrew behind
+            self.x.reserve_exact(grow);
+            self.v.reserve_exact(grow);
+            self.omega.reserve_exact(grow);
+            self.radius.reserve_exact(grow);
+            self.rmass.reserve_exact(grow);
+            self.type_.reserve_exact(grow);
+            self.mask.reserve_exact(grow);
+            self.tag.reserve_exact(grow);
+        }
         self.x.truncate(n);
         self.v.truncate(n);
         self.omega.truncate(n);

@@ -142,13 +142,15 @@ impl Physics {
         let fixes = self.fixes.iter().map(fix_state).collect();
         let rs = &self.run;
         let neigh = (rs.ready && rs.list.first.len() == rs.p.nlocal + 1).then(|| {
-            let (partners, values) = self.save_history();
+            let partners = self.save_history();
             let mut flat: Vec<(i64, i64, Vec<f64>)> = Vec::new();
             let mut owners: Vec<&i64> = partners.keys().collect();
             owners.sort();
             for itag in owners {
-                for &(jtag, k) in &partners[itag] {
-                    flat.push((*itag, jtag, values[k..k + rs.dnum].to_vec()));
+                for &(jtag, code) in &partners[itag] {
+                    let mut v = vec![0.0; rs.dnum];
+                    super::decode_values(&rs.hist, code, rs.rescale, &mut v);
+                    flat.push((*itag, jtag, v));
                 }
             }
             NeighState {
