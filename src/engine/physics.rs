@@ -187,6 +187,9 @@ struct RunState {
     new_tags: Option<Vec<i64>>,
     /// The box of the last `borders` (the ghosts' periodic shifts).
     borders_domain: Option<Domain>,
+    /// The buffers of the last saved history, reused by the next save (allocating them
+    /// at every reneighbouring left the heap with holes that stayed resident).
+    saved: SavedHistory,
 }
 
 /// Pair style, neighbour settings, fixes, and the run loop's physics.
@@ -222,6 +225,7 @@ use history::PartnerTable;
 /// Contact history saved across a rebuild: per owner tag, (partner tag, code) entries,
 /// code = offset into `values` << 1, | 1 for the partner side's view (the values
 /// negated, except a rescale variant's contact radius, value 3).
+#[derive(Debug, Default)]
 struct SavedHistory {
     table: PartnerTable,
     values: Vec<f64>,
@@ -943,6 +947,7 @@ impl Physics {
         }
         self.borders_and_build(world, &domain)?;
         self.restore_history(partners.as_ref());
+        self.keep_history(partners);
         self.run.ncalls = 0;
         // LMP_RS_KERNEL_3D: keep the 3-D kernel (tests compare the two).
         self.run.twod =
@@ -1049,6 +1054,7 @@ impl Physics {
             }
             self.borders_and_build(world, &domain)?;
             self.restore_history(partners.as_ref());
+            self.keep_history(partners);
         } else {
             if self.run.p.load_step(&world.atoms) {
                 self.run.comm.forward(&mut self.run.p);
@@ -1270,12 +1276,20 @@ impl Physics {
     /// variants keep the sign of the stored contact radius). The table's codes point into
     /// the current `hist` (see [`SavedHistory`]); nothing is copied.
     fn save_history(&self) -> PartnerTable {
+        let mut table = PartnerTable::default();
+        self.save_history_into(&mut table);
+        table
+    }
+
+    /// [`Physics::save_history`] into `table`'s buffers.
+    fn save_history_into(&self, table: &mut PartnerTable) {
         let rs = &self.run;
         let dnum = rs.dnum;
         let p = &rs.p;
         let nlocal = p.nlocal;
         if rs.list.first.len() != nlocal + 1 || nlocal == 0 {
-            return PartnerTable::default();
+            *table = PartnerTable::default();
+            return;
         }
         let key = |i: usize| rs.new_tags.as_ref().map_or(p.tag[i], |t| t[i]);
         // Newton on: ghost partners go to the owner, under its current ID.
@@ -1315,17 +1329,24 @@ impl Physics {
             hi = hi.max(key(i));
         }
         let dense = hi.abs_diff(lo) <= 4 * nlocal as u64 + 1024;
-        PartnerTable::collect(lo, hi, dense, each)
+        table.refill(lo, hi, dense, each);
     }
 
     /// [`Physics::save_history`] before a rebuild: the table and the history it points
-    /// into (moved out; [`Physics::restore_history`] allocates the new one).
+    /// into (swapped with the spare buffer, which becomes the new history); hand it
+    /// back with [`Physics::keep_history`] after the restore.
     fn take_history(&mut self) -> SavedHistory {
-        let table = self.save_history();
-        SavedHistory {
-            table,
-            values: std::mem::take(&mut self.run.hist),
-            rescale: self.run.rescale,
+        let mut saved = std::mem::take(&mut self.run.saved);
+        self.save_history_into(&mut saved.table);
+        std::mem::swap(&mut saved.values, &mut self.run.hist);
+        saved.rescale = self.run.rescale;
+        saved
+    }
+
+    /// Keeps the buffers of a restored history for the next save.
+    fn keep_history(&mut self, saved: Option<SavedHistory>) {
+        if let Some(s) = saved {
+            self.run.saved = s;
         }
     }
 
@@ -1353,7 +1374,7 @@ impl Physics {
                     continue;
                 }
                 let jtag = p.tag[rs.list.j[slot] as usize];
-                if let Some(&(_, code)) = plist.iter().find(|(t, _)| *t == jtag) {
+                if let Some(code) = plist.find(jtag) {
                     rs.touch[slot] = true;
                     saved.values_into(code, &mut rs.hist[slot * dnum..slot * dnum + dnum]);
                 }
@@ -1377,6 +1398,9 @@ impl Physics {
         }
         if flags.virial_atom {
             rs.acc.vatom = std::mem::take(&mut rs.vatom);
+        } else {
+            // only the step that tallied it reads it (compute stress/atom, restart)
+            rs.vatom = Vec::new();
         }
         let overwrite = matches!(self.pair, Some(PairStyle::Granular(_))) && rs.hot_model.is_some();
         if overwrite {
@@ -1583,27 +1607,16 @@ impl Physics {
         ) else {
             return counts;
         };
-        let mut list = NeighList::default();
-        if bins.build(p, skin, usize::MAX, &mut list).is_err() {
-            return counts;
-        }
+        // Counted as the pairs are found: the list itself is not needed.
         let mut all = vec![0.0; p.nall()];
-        for i in 0..p.nlocal {
-            if p.mask[i] & group_bit == 0 {
-                continue;
+        let counted = bins.each_listed_pair(p, skin, |i, j, rsq, radsum| {
+            if p.mask[i] & group_bit != 0 && rsq <= radsum * radsum {
+                all[i] += 1.0;
+                all[j] += 1.0;
             }
-            for slot in list.first[i]..list.first[i + 1] {
-                let j = list.j[slot] as usize;
-                let dx = p.x[i][0] - p.x[j][0];
-                let dy = p.x[i][1] - p.x[j][1];
-                let dz = p.x[i][2] - p.x[j][2];
-                let rsq = dx * dx + dy * dy + dz * dz;
-                let radsum = p.radius[i] + p.radius[j];
-                if rsq <= radsum * radsum {
-                    all[i] += 1.0;
-                    all[j] += 1.0;
-                }
-            }
+        });
+        if counted.is_err() {
+            return counts;
         }
         if newton {
             comm.reverse_counts(&mut all);

@@ -21,6 +21,44 @@ pub struct PartnerTable {
     keys: Vec<i64>,
     first: Vec<usize>,
     rows: Vec<(i64, usize)>,
+    /// `rows` as (partner, code) u32 pairs when every one fits (half the memory; a
+    /// reneighbouring's table holds two entries per touching contact).
+    compact: Option<Vec<[u32; 2]>>,
+}
+
+/// One owner's entries, in save order.
+#[derive(Clone, Copy, Debug)]
+pub enum Group<'a> {
+    Wide(&'a [(i64, usize)]),
+    Compact(&'a [[u32; 2]]),
+}
+
+impl Group<'_> {
+    pub fn is_empty(&self) -> bool {
+        match self {
+            Group::Wide(r) => r.is_empty(),
+            Group::Compact(r) => r.is_empty(),
+        }
+    }
+
+    /// The code of the first entry with partner tag `partner`.
+    pub fn find(&self, partner: i64) -> Option<usize> {
+        match self {
+            Group::Wide(r) => r.iter().find(|e| e.0 == partner).map(|e| e.1),
+            Group::Compact(r) => {
+                let p = u32::try_from(partner).ok()?;
+                r.iter().find(|e| e[0] == p).map(|e| e[1] as usize)
+            }
+        }
+    }
+
+    /// The (partner tag, code) entries.
+    pub fn to_vec(self) -> Vec<(i64, usize)> {
+        match self {
+            Group::Wide(r) => r.to_vec(),
+            Group::Compact(r) => r.iter().map(|e| (i64::from(e[0]), e[1] as usize)).collect(),
+        }
+    }
 }
 
 impl PartnerTable {
@@ -58,6 +96,7 @@ impl PartnerTable {
                 keys,
                 first,
                 rows,
+                compact: None,
             };
         }
         let mut order: Vec<usize> = (0..entries.len()).collect();
@@ -81,61 +120,77 @@ impl PartnerTable {
             keys,
             first,
             rows,
+            compact: None,
         }
     }
 
-    /// From the (owner tag, partner tag, code) entries `each` produces, in save order;
-    /// `each` is called twice and must produce the same entries both times. With
-    /// `dense`, every owner tag lies in `lo..=hi` and the entries are counted, then
-    /// placed (no list of all entries is kept, which at a reneighbouring was the
-    /// largest transient: 24 B per entry on top of the table).
-    pub fn collect(
+    /// Refills the table with the (owner tag, partner tag, code) entries `each`
+    /// produces, in save order, reusing its buffers; `each` is called twice and must
+    /// produce the same entries both times. With `dense`, every owner tag lies in
+    /// `lo..=hi` and the entries are counted, then placed (no list of all entries is
+    /// kept: at a reneighbouring that list was the largest transient, 24 B per entry).
+    pub fn refill(
+        &mut self,
         lo: i64,
         hi: i64,
         dense: bool,
         each: impl Fn(&mut dyn FnMut(i64, i64, usize)),
-    ) -> Self {
+    ) {
         if !dense || hi < lo {
             let mut entries = Vec::new();
             each(&mut |o, j, k| entries.push((o, j, k)));
-            return PartnerTable::new(&entries);
+            *self = PartnerTable::new(&entries);
+            return;
         }
         let span = hi.abs_diff(lo) as usize;
         // Counts at [t + 2], prefix sums: [t + 1] is where tag t's group starts and is
         // its cursor while filling, after which [t] is the start and [t + 1] the end.
-        let mut first = vec![0usize; span + 3];
-        each(&mut |o, _, _| {
+        let first = &mut self.first;
+        first.clear();
+        first.resize(span + 3, 0);
+        let mut fits = true;
+        each(&mut |o, j, k| {
             if let Some(c) = first.get_mut(o.abs_diff(lo) as usize + 2) {
                 *c += 1;
             }
+            fits &= u32::try_from(j).is_ok() && u32::try_from(k).is_ok();
         });
         for t in 2..span + 3 {
             first[t] += first[t - 1];
         }
-        let mut rows = vec![(0i64, 0usize); first[span + 2]];
-        each(&mut |o, j, k| {
-            if let Some(c) = first.get_mut(o.abs_diff(lo) as usize + 1) {
-                if let Some(r) = rows.get_mut(*c) {
-                    *r = (j, k);
+        let n = first[span + 2];
+        let mut compact = self.compact.take().unwrap_or_default();
+        if fits {
+            self.rows = Vec::new();
+            compact.clear();
+            compact.resize(n, [0, 0]);
+            each(&mut |o, j, k| {
+                if let Some(c) = first.get_mut(o.abs_diff(lo) as usize + 1) {
+                    if let Some(r) = compact.get_mut(*c) {
+                        *r = [j as u32, k as u32];
+                    }
+                    *c += 1;
                 }
-                *c += 1;
-            }
-        });
+            });
+            self.compact = Some(compact);
+        } else {
+            let rows = &mut self.rows;
+            rows.clear();
+            rows.resize(n, (0, 0));
+            each(&mut |o, j, k| {
+                if let Some(c) = first.get_mut(o.abs_diff(lo) as usize + 1) {
+                    if let Some(r) = rows.get_mut(*c) {
+                        *r = (j, k);
+                    }
+                    *c += 1;
+                }
+            });
+        }
         first.pop();
-        if rows.is_empty() {
-            return PartnerTable::default();
-        }
-        let keys = (0..=span)
-            .filter(|&t| first[t + 1] > first[t])
-            .map(|t| lo + t as i64)
-            .collect();
-        PartnerTable {
-            dense: true,
-            lo,
-            keys,
-            first,
-            rows,
-        }
+        // dense: the owner tags are found from `first` when asked for
+        self.keys.clear();
+        self.dense = true;
+        self.lo = lo;
     }
 
     /// From a map of owner tag to entries (restart files).
@@ -148,36 +203,39 @@ impl PartnerTable {
     }
 
     /// The owner tags that have entries, ascending.
-    pub fn keys(&self) -> std::slice::Iter<'_, i64> {
-        self.keys.iter()
+    pub fn keys(&self) -> Vec<i64> {
+        if !self.dense {
+            return self.keys.clone();
+        }
+        (0..self.first.len().saturating_sub(1))
+            .filter(|&t| self.first[t + 1] > self.first[t])
+            .map(|t| self.lo + t as i64)
+            .collect()
     }
 
     /// The entries of owner `tag`, in save order (empty when it has none).
-    pub fn get(&self, tag: i64) -> &[(i64, usize)] {
+    pub fn get(&self, tag: i64) -> Group<'_> {
+        let empty = Group::Wide(&[]);
         let g = if self.dense {
             match tag.checked_sub(self.lo) {
                 Some(d) if d >= 0 && (d as u64) < self.first.len().saturating_sub(1) as u64 => {
                     d as usize
                 }
-                _ => return &[],
+                _ => return empty,
             }
         } else {
             match self.keys.binary_search(&tag) {
                 Ok(g) => g,
-                Err(_) => return &[],
+                Err(_) => return empty,
             }
         };
-        match (self.first.get(g), self.first.get(g + 1)) {
-            (Some(&s), Some(&e)) => self.rows.get(s..e).unwrap_or(&[]),
-            _ => &[],
+        let (Some(&s), Some(&e)) = (self.first.get(g), self.first.get(g + 1)) else {
+            return empty;
+        };
+        match &self.compact {
+            Some(c) => Group::Compact(c.get(s..e).unwrap_or(&[])),
+            None => Group::Wide(self.rows.get(s..e).unwrap_or(&[])),
         }
-    }
-}
-
-impl std::ops::Index<&i64> for PartnerTable {
-    type Output = [(i64, usize)];
-    fn index(&self, tag: &i64) -> &[(i64, usize)] {
-        self.get(*tag)
     }
 }
 
@@ -204,32 +262,37 @@ mod tests {
             (PartnerTable::new(&entries), 1),
             (PartnerTable::new(&sparse), 1_000_000_000),
         ] {
-            assert_eq!(table.get(5 * scale), &[(1, 0), (2, 2), (1, 5)]);
-            assert_eq!(table.get(3 * scale), &[(9, 1), (9, 3)]);
-            assert_eq!(table.get(7 * scale), &[(4, 4)]);
-            let keys: Vec<i64> = table.keys().copied().collect();
-            assert_eq!(keys, [3 * scale, 5 * scale, 7 * scale]);
-            assert_eq!(&table[&(3 * scale)], &[(9, 1), (9, 3)]);
+            assert_eq!(table.get(5 * scale).to_vec(), [(1, 0), (2, 2), (1, 5)]);
+            assert_eq!(table.get(3 * scale).to_vec(), [(9, 1), (9, 3)]);
+            assert_eq!(table.get(7 * scale).to_vec(), [(4, 4)]);
+            assert_eq!(table.keys(), [3 * scale, 5 * scale, 7 * scale]);
+            assert_eq!(table.get(3 * scale).find(9), Some(1));
             for t in [0, 4, 6, 8, -1] {
                 assert!(table.get(t * scale).is_empty());
             }
             assert!(table.get(i64::MIN).is_empty() && table.get(i64::MAX).is_empty());
         }
         for dense in [true, false] {
-            let t = PartnerTable::collect(3, 7, dense, |emit| {
+            let mut t = PartnerTable::new(&sparse);
+            t.refill(3, 7, dense, |emit| {
                 for &(o, j, k) in &entries {
                     emit(o, j, k);
                 }
             });
-            assert_eq!(t.get(5), &[(1, 0), (2, 2), (1, 5)]);
-            assert_eq!(t.get(3), &[(9, 1), (9, 3)]);
-            assert_eq!(t.get(7), &[(4, 4)]);
+            assert_eq!(t.get(5).to_vec(), [(1, 0), (2, 2), (1, 5)]);
+            assert_eq!(t.get(3).to_vec(), [(9, 1), (9, 3)]);
+            assert_eq!(t.get(7).to_vec(), [(4, 4)]);
+            let found = (t.get(5).find(1), t.get(5).find(2), t.get(5).find(3));
+            assert_eq!(found, (Some(0), Some(2), None));
             assert!(t.get(4).is_empty() && t.get(8).is_empty() && t.get(2).is_empty());
-            assert_eq!(t.keys().copied().collect::<Vec<_>>(), [3, 5, 7]);
+            assert_eq!(t.keys(), [3, 5, 7]);
         }
         let mut map = HashMap::new();
         map.insert(2i64, vec![(8i64, 1usize), (6, 0)]);
-        assert_eq!(PartnerTable::from_map(&map).get(2), &[(8, 1), (6, 0)]);
+        assert_eq!(
+            PartnerTable::from_map(&map).get(2).to_vec(),
+            [(8, 1), (6, 0)]
+        );
         assert!(PartnerTable::new(&[]).get(0).is_empty());
     }
 }

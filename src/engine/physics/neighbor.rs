@@ -702,12 +702,11 @@ impl Bins {
         list.j.clear();
         list.touch_bit.clear();
         list.first.push(0);
-        let nb = self.binhead.len() as i32;
         for i in 0..nlocal {
             let start = list.j.len();
             let xi = p.x[i];
             let radi = p.radius[i];
-            let consider = |j: usize, list: &mut NeighList| {
+            self.candidates(p, i, |j| {
                 let dx = xi[0] - p.x[j][0];
                 let dy = xi[1] - p.x[j][1];
                 let dz = xi[2] - p.x[j][2];
@@ -718,57 +717,92 @@ impl Bins {
                     list.j.push(j as u32);
                     list.touch_bit.push(rsq < radsum * radsum);
                 }
-            };
-            let ibin = self.atom2bin[i];
-            if self.half_stencil {
-                let mut j = self.next[i];
-                while j >= 0 {
-                    let ju = j as usize;
-                    let keep = if ju >= nlocal {
-                        let xj = p.x[ju];
-                        !(xj[2] < xi[2]
-                            || (xj[2] == xi[2]
-                                && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0]))))
-                    } else {
-                        true
-                    };
-                    if keep {
-                        consider(ju, list);
-                    }
-                    j = self.next[ju];
-                }
-                for &s in &self.stencil {
-                    let b = ibin + s;
-                    if b < 0 || b >= nb {
-                        continue;
-                    }
-                    let mut j = self.binhead[b as usize];
-                    while j >= 0 {
-                        consider(j as usize, list);
-                        j = self.next[j as usize];
-                    }
-                }
-            } else {
-                for &s in &self.stencil {
-                    let b = ibin + s;
-                    if b < 0 || b >= nb {
-                        continue;
-                    }
-                    let mut j = self.binhead[b as usize];
-                    while j >= 0 {
-                        if j as usize > i {
-                            consider(j as usize, list);
-                        }
-                        j = self.next[j as usize];
-                    }
-                }
-            }
+            });
             if list.j.len() - start > one {
                 return Err("Neighbor list overflow, boost neigh_modify one".into());
             }
             list.first.push(list.j.len());
         }
         Ok(())
+    }
+
+    /// The pairs a fresh [`Bins::build`] would list, in its order, as (i, j, rsq, ri+rj),
+    /// without storing the list.
+    pub fn each_listed_pair(
+        &mut self,
+        p: &Particles,
+        skin: f64,
+        mut f: impl FnMut(usize, usize, f64, f64),
+    ) -> Result<(), String> {
+        self.bin_atoms(p)?;
+        for i in 0..p.nlocal {
+            let xi = p.x[i];
+            let radi = p.radius[i];
+            self.candidates(p, i, |j| {
+                let dx = xi[0] - p.x[j][0];
+                let dy = xi[1] - p.x[j][1];
+                let dz = xi[2] - p.x[j][2];
+                let rsq = dx * dx + dy * dy + dz * dz;
+                let radsum = radi + p.radius[j];
+                let cutsq = (radsum + skin) * (radsum + skin);
+                if rsq <= cutsq {
+                    f(i, j, rsq, radsum);
+                }
+            });
+        }
+        Ok(())
+    }
+
+    /// Owned atom i's candidate neighbours j in the list's order (its own bin's later
+    /// atoms, or the half stencil's rule for ghosts there, then the stencil bins).
+    #[inline(always)]
+    fn candidates(&self, p: &Particles, i: usize, mut consider: impl FnMut(usize)) {
+        let nlocal = p.nlocal;
+        let nb = self.binhead.len() as i32;
+        let xi = p.x[i];
+        let ibin = self.atom2bin[i];
+        if self.half_stencil {
+            let mut j = self.next[i];
+            while j >= 0 {
+                let ju = j as usize;
+                let keep = if ju >= nlocal {
+                    let xj = p.x[ju];
+                    !(xj[2] < xi[2]
+                        || (xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0]))))
+                } else {
+                    true
+                };
+                if keep {
+                    consider(ju);
+                }
+                j = self.next[ju];
+            }
+            for &s in &self.stencil {
+                let b = ibin + s;
+                if b < 0 || b >= nb {
+                    continue;
+                }
+                let mut j = self.binhead[b as usize];
+                while j >= 0 {
+                    consider(j as usize);
+                    j = self.next[j as usize];
+                }
+            }
+        } else {
+            for &s in &self.stencil {
+                let b = ibin + s;
+                if b < 0 || b >= nb {
+                    continue;
+                }
+                let mut j = self.binhead[b as usize];
+                while j >= 0 {
+                    if j as usize > i {
+                        consider(j as usize);
+                    }
+                    j = self.next[j as usize];
+                }
+            }
+        }
     }
 }
 

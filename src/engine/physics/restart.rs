@@ -144,13 +144,11 @@ impl Physics {
         let neigh = (rs.ready && rs.list.first.len() == rs.p.nlocal + 1).then(|| {
             let partners = self.save_history();
             let mut flat: Vec<(i64, i64, Vec<f64>)> = Vec::new();
-            let mut owners: Vec<&i64> = partners.keys().collect();
-            owners.sort();
-            for itag in owners {
-                for &(jtag, code) in &partners[itag] {
+            for itag in partners.keys() {
+                for (jtag, code) in partners.get(itag).to_vec() {
                     let mut v = vec![0.0; rs.dnum];
                     super::decode_values(&rs.hist, code, rs.rescale, &mut v);
-                    flat.push((*itag, jtag, v));
+                    flat.push((itag, jtag, v));
                 }
             }
             NeighState {
