@@ -181,6 +181,35 @@ struct SlotOut {
     tj: [f64; 3],
 }
 
+/// The slots' (reff, meff), or one pair for all when every slot has the same bits (one
+/// radius and mass, no freeze group: 16 B per slot less to store and to stream
+/// through memory every step).
+#[derive(Clone, Debug, Default)]
+struct PairConst {
+    per_slot: Vec<[f64; 2]>,
+    uniform: Option<[[f64; 2]; BLOCK]>,
+}
+
+impl PairConst {
+    /// Slots `s0..s0 + n` (n ≤ BLOCK).
+    #[inline]
+    fn get(&self, s0: usize, n: usize) -> &[[f64; 2]] {
+        match &self.uniform {
+            Some(b) => &b[..n],
+            None => &self.per_slot[s0..s0 + n],
+        }
+    }
+
+    /// How many slots it covers.
+    fn len(&self) -> usize {
+        if self.uniform.is_some() {
+            usize::MAX
+        } else {
+            self.per_slot.len()
+        }
+    }
+}
+
 /// Per-list scratch of the specialised kernel.
 #[derive(Clone, Debug, Default)]
 pub struct HotState {
@@ -193,7 +222,7 @@ pub struct HotState {
     /// Per slot (reff, meff): they depend only on radii, masses and the freeze group,
     /// which do not change between neighbour builds, so their two divisions are done
     /// once per build instead of every step.
-    pair_const: Vec<[f64; 2]>,
+    pair_const: PairConst,
     out: Vec<SlotOut>,
     /// 2-D kernel: two gather rows per slot (see `twod`).
     rows: Vec<[f64; 3]>,
@@ -233,9 +262,7 @@ impl HotState {
             let n = list.first[i + 1] - list.first[i];
             self.slot_i.extend(std::iter::repeat_n(i as u32, n));
         }
-        self.pair_const.clear();
-        self.pair_const.reserve(nslots);
-        for (slot, &j) in list.j.iter().enumerate() {
+        let pair = |slot: usize, j: u32| {
             let i = self.slot_i[slot] as usize;
             let j = j as usize;
             let (radi, radj) = (p.radius[i], p.radius[j]);
@@ -249,7 +276,31 @@ impl HotState {
             if p.mask[j] & freeze_bit != 0 {
                 meff = mi;
             }
-            self.pair_const.push([reff, meff]);
+            [reff, meff]
+        };
+        let bits = |c: [f64; 2]| [c[0].to_bits(), c[1].to_bits()];
+        let first = list.j.first().map(|&j| pair(0, j));
+        let same = first.is_some_and(|c0| {
+            let b0 = bits(c0);
+            list.j
+                .iter()
+                .enumerate()
+                .all(|(slot, &j)| bits(pair(slot, j)) == b0)
+        });
+        let pc = &mut self.pair_const;
+        match first {
+            Some(c0) if same => {
+                pc.per_slot = Vec::new();
+                pc.uniform = Some([c0; BLOCK]);
+            }
+            _ => {
+                pc.uniform = None;
+                pc.per_slot.clear();
+                pc.per_slot.reserve(nslots);
+                for (slot, &j) in list.j.iter().enumerate() {
+                    pc.per_slot.push(pair(slot, j));
+                }
+            }
         }
         self.newton = newton;
         self.nall = nall;
@@ -373,7 +424,7 @@ impl HotState {
                 let s0 = base + k0;
                 let bi = &slot_i[s0..s0 + n];
                 let bj = &list.j[s0..s0 + n];
-                blk.normal(model, p, bi, bj, &pair_const[s0..s0 + n]);
+                blk.normal(model, p, bi, bj, pair_const.get(s0, n));
                 let h = &mut hist[3 * k0..3 * (k0 + n)];
                 if history_update {
                     blk.history(h, dt);
@@ -482,7 +533,7 @@ impl HotState {
             let n = BLOCK.min(nslots - s0);
             let bi = &self.slot_i[s0..s0 + n];
             let bj = &list.j[s0..s0 + n];
-            blk.normal(model, p, bi, bj, &self.pair_const[s0..s0 + n]);
+            blk.normal(model, p, bi, bj, self.pair_const.get(s0, n));
             let h = &mut hist[3 * s0..3 * (s0 + n)];
             if history_update {
                 blk.history(h, dt);

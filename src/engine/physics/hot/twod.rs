@@ -135,7 +135,7 @@ impl HotState {
                 let s0 = base + k0;
                 let bi = &slot_i[s0..s0 + n];
                 let bj = &list.j[s0..s0 + n];
-                let pc = &pair_const[s0..s0 + n];
+                let pc = pair_const.get(s0, n);
                 match &model.uniform {
                     Some(u) => blk.normal::<true>(model, u, p, bi, bj, pc),
                     None => blk.normal::<false>(model, &HotCoeff::default(), p, bi, bj, pc),
@@ -217,7 +217,7 @@ impl HotState {
             let n = BLOCK.min(nslots - s0);
             let bi = &self.slot_i[s0..s0 + n];
             let bj = &list.j[s0..s0 + n];
-            let pc = &self.pair_const[s0..s0 + n];
+            let pc = self.pair_const.get(s0, n);
             match &model.uniform {
                 Some(u) => blk.normal::<true>(model, u, p, bi, bj, pc),
                 None => blk.normal::<false>(model, &HotCoeff::default(), p, bi, bj, pc),
