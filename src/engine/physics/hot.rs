@@ -31,7 +31,7 @@ use super::neighbor::{ForceAccum, NeighList, Particles};
 mod twod;
 
 /// One evaluation task: chunk index, its slot results, history and touch flags.
-type SlotChunk<'a> = (usize, ((&'a mut [SlotOut], &'a mut [f64]), &'a mut [bool]));
+type SlotChunk<'a> = (usize, ((&'a mut [[f64; 3]], &'a mut [f64]), &'a mut [bool]));
 
 /// One gather task: chunk index, its atoms' forces and torques.
 type AtomChunk<'a> = (usize, (&'a mut [[f64; 3]], &'a mut [[f64; 3]]));
@@ -172,15 +172,6 @@ impl HotModel {
     }
 }
 
-/// One slot's contribution: force on i (j gets its negative) and the two torque terms
-/// LAMMPS subtracts from torque[i] and torque[j].
-#[derive(Clone, Copy, Debug, Default)]
-struct SlotOut {
-    f: [f64; 3],
-    ti: [f64; 3],
-    tj: [f64; 3],
-}
-
 /// The slots' (reff, meff), or one pair for all when every slot has the same bits (one
 /// radius and mass, no freeze group: 16 B per slot less to store and to stream
 /// through memory every step).
@@ -223,8 +214,9 @@ pub struct HotState {
     /// which do not change between neighbour builds, so their two divisions are done
     /// once per build instead of every step.
     pair_const: PairConst,
-    out: Vec<SlotOut>,
-    /// 2-D kernel: two gather rows per slot (see `twod`).
+    /// Per-slot results of a parallel evaluation, one buffer for both kernels: the 3-D
+    /// kernel's three rows per slot (force on i, j gets its negative; the torque terms
+    /// LAMMPS subtracts from τ_i and τ_j), or the 2-D kernel's two (see `twod`).
     rows: Vec<[f64; 3]>,
     /// Every stored z history value is known to be a zero (set by the 2-D kernel,
     /// cleared by a list build or a 3-D evaluation).
@@ -405,10 +397,10 @@ impl HotState {
         }
         self.build_inc(list, nlocal);
         // Sized here, not in build: a 2-D or serial run never needs the 3-D results.
-        if self.out.len() != nslots {
-            self.out.clear();
-            self.out.reserve_exact(nslots);
-            self.out.resize(nslots, SlotOut::default());
+        if self.rows.len() != 3 * nslots {
+            self.rows.clear();
+            self.rows.reserve_exact(3 * nslots);
+            self.rows.resize(3 * nslots, [0.0; 3]);
         }
         // Pass 1: per-slot contributions, in parallel.
         let slot_chunk = task_len(nslots, SLOT_CHUNK);
@@ -419,8 +411,9 @@ impl HotState {
         let pass1 = |blk: &mut Block, (c, ((out, hist), touch)): SlotChunk<'_>| {
             let base = c * slot_chunk;
             let mut k0 = 0;
-            while k0 < out.len() {
-                let n = BLOCK.min(out.len() - k0);
+            let nc = touch.len();
+            while k0 < nc {
+                let n = BLOCK.min(nc - k0);
                 let s0 = base + k0;
                 let bi = &slot_i[s0..s0 + n];
                 let bj = &list.j[s0..s0 + n];
@@ -429,19 +422,19 @@ impl HotState {
                 if history_update {
                     blk.history(h, dt);
                 }
-                blk.tangential(h, &mut out[k0..k0 + n], &mut touch[k0..k0 + n]);
+                blk.tangential(h, &mut out[3 * k0..3 * (k0 + n)], &mut touch[k0..k0 + n]);
                 k0 += n;
             }
         };
-        self.out
-            .par_chunks_mut(slot_chunk)
+        self.rows
+            .par_chunks_mut(3 * slot_chunk)
             .zip(hist.par_chunks_mut(3 * slot_chunk))
             .zip(touch.par_chunks_mut(slot_chunk))
             .enumerate()
             .for_each_init(Block::default, pass1);
 
         // Pass 2: each atom sums its contributions in slot order, in parallel.
-        let out = &self.out;
+        let out = &self.rows;
         let touch: &[bool] = touch;
         let inc_first = &self.inc_first;
         let inc = &self.inc;
@@ -457,21 +450,21 @@ impl HotState {
                     if !touch[slot] {
                         continue;
                     }
-                    let o = &out[slot];
+                    let (f, ti, tj) = (out[3 * slot], out[3 * slot + 1], out[3 * slot + 2]);
                     if code & 1 == 0 {
-                        fs[0] += o.f[0];
-                        fs[1] += o.f[1];
-                        fs[2] += o.f[2];
-                        ts[0] -= o.ti[0];
-                        ts[1] -= o.ti[1];
-                        ts[2] -= o.ti[2];
+                        fs[0] += f[0];
+                        fs[1] += f[1];
+                        fs[2] += f[2];
+                        ts[0] -= ti[0];
+                        ts[1] -= ti[1];
+                        ts[2] -= ti[2];
                     } else {
-                        fs[0] -= o.f[0];
-                        fs[1] -= o.f[1];
-                        fs[2] -= o.f[2];
-                        ts[0] -= o.tj[0];
-                        ts[1] -= o.tj[1];
-                        ts[2] -= o.tj[2];
+                        fs[0] -= f[0];
+                        fs[1] -= f[1];
+                        fs[2] -= f[2];
+                        ts[0] -= tj[0];
+                        ts[1] -= tj[1];
+                        ts[2] -= tj[2];
                     }
                 }
                 *fa = fs;
@@ -494,7 +487,7 @@ impl HotState {
                 let j = list.j[slot] as usize;
                 let (xi, xj) = (p.x[i], p.x[j]);
                 let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-                acc.tally(i, j, nlocal, newton, self.out[slot].f, d);
+                acc.tally(i, j, nlocal, newton, self.rows[3 * slot], d);
             }
         }
     }
@@ -527,7 +520,7 @@ impl HotState {
         acc.torque.fill([0.0; 3]);
         let tally = acc.virial_global || acc.virial_atom;
         let mut blk = Block::default();
-        let mut out = [SlotOut::default(); BLOCK];
+        let mut out = [[0.0f64; 3]; 3 * BLOCK];
         let mut s0 = 0;
         while s0 < nslots {
             let n = BLOCK.min(nslots - s0);
@@ -539,35 +532,35 @@ impl HotState {
                 blk.history(h, dt);
             }
             let t = &mut touch[s0..s0 + n];
-            blk.tangential(h, &mut out[..n], t);
+            blk.tangential(h, &mut out[..3 * n], t);
             for k in 0..n {
                 if !t[k] {
                     continue;
                 }
                 let (i, j) = (bi[k] as usize, bj[k] as usize);
-                let o = &out[k];
+                let (f, oti, otj) = (out[3 * k], out[3 * k + 1], out[3 * k + 2]);
                 let fi = &mut acc.f[i];
-                fi[0] += o.f[0];
-                fi[1] += o.f[1];
-                fi[2] += o.f[2];
+                fi[0] += f[0];
+                fi[1] += f[1];
+                fi[2] += f[2];
                 let ti = &mut acc.torque[i];
-                ti[0] -= o.ti[0];
-                ti[1] -= o.ti[1];
-                ti[2] -= o.ti[2];
+                ti[0] -= oti[0];
+                ti[1] -= oti[1];
+                ti[2] -= oti[2];
                 if newton || j < nlocal {
                     let fj = &mut acc.f[j];
-                    fj[0] -= o.f[0];
-                    fj[1] -= o.f[1];
-                    fj[2] -= o.f[2];
+                    fj[0] -= f[0];
+                    fj[1] -= f[1];
+                    fj[2] -= f[2];
                     let tj = &mut acc.torque[j];
-                    tj[0] -= o.tj[0];
-                    tj[1] -= o.tj[1];
-                    tj[2] -= o.tj[2];
+                    tj[0] -= otj[0];
+                    tj[1] -= otj[1];
+                    tj[2] -= otj[2];
                 }
                 if tally {
                     let (xi, xj) = (p.x[i], p.x[j]);
                     let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-                    acc.tally(i, j, nlocal, newton, o.f, d);
+                    acc.tally(i, j, nlocal, newton, f, d);
                 }
             }
             s0 += n;
@@ -793,11 +786,12 @@ impl Block {
     }
 
     /// Tangential force with the Coulomb cap (history rescaled when sliding), the
-    /// per-slot force and torque terms; non-touching slots get zero history.
-    fn tangential(&self, hist: &mut [f64], out: &mut [SlotOut], touch: &mut [bool]) {
+    /// per-slot force and torque terms (three rows per slot: f, τ_i and τ_j terms);
+    /// non-touching slots get zero history and rows.
+    fn tangential(&self, hist: &mut [f64], out: &mut [[f64; 3]], touch: &mut [bool]) {
         for (k, ((h, o), t)) in hist
             .chunks_exact_mut(3)
-            .zip(out.iter_mut())
+            .zip(out.chunks_exact_mut(3))
             .zip(touch.iter_mut())
             .take(self.n.min(BLOCK))
             .enumerate()
@@ -840,14 +834,14 @@ impl Block {
                 h[0] = h0;
                 h[1] = h1;
                 h[2] = h2;
-                o.f = [nx * fntot + fs1, ny * fntot + fs2, nz * fntot + fs3];
-                o.ti = [di * tor1, di * tor2, di * tor3];
-                o.tj = [dj * tor1, dj * tor2, dj * tor3];
+                o[0] = [nx * fntot + fs1, ny * fntot + fs2, nz * fntot + fs3];
+                o[1] = [di * tor1, di * tor2, di * tor3];
+                o[2] = [dj * tor1, dj * tor2, dj * tor3];
             } else {
                 h[0] = 0.0;
                 h[1] = 0.0;
                 h[2] = 0.0;
-                *o = SlotOut::default();
+                o.fill([0.0; 3]);
             }
         }
     }
