@@ -14,6 +14,11 @@
 //!    them to that atom. The incidence lists (which slots touch which atom) are built once
 //!    per neighbour-list build.
 //!
+//! Outside a parallel step the two passes fuse: each block of slots is evaluated and
+//! added into f and τ of its atoms at once, in increasing slot order (each atom again
+//! gets its terms in LAMMPS's order), so no per-slot results or incidence lists are
+//! stored (they were ~80 B per slot, most of the memory of a large run).
+//!
 //! The per-contact arithmetic repeats `PairGranular::compute` operation by operation for
 //! this model (no fused multiply-adds, same association), so results stay bit-identical
 //! with LAMMPS. The virial is tallied serially in slot order, only on steps that need it.
@@ -26,7 +31,7 @@ use super::neighbor::{ForceAccum, NeighList, Particles};
 mod twod;
 
 /// One evaluation task: chunk index, its slot results, history and touch flags.
-type SlotChunk<'a> = (usize, ((&'a mut [SlotOut], &'a mut [f64]), &'a mut [bool]));
+type SlotChunk<'a> = (usize, ((&'a mut [[f64; 3]], &'a mut [f64]), &'a mut [bool]));
 
 /// One gather task: chunk index, its atoms' forces and torques.
 type AtomChunk<'a> = (usize, (&'a mut [[f64; 3]], &'a mut [[f64; 3]]));
@@ -167,13 +172,33 @@ impl HotModel {
     }
 }
 
-/// One slot's contribution: force on i (j gets its negative) and the two torque terms
-/// LAMMPS subtracts from torque[i] and torque[j].
-#[derive(Clone, Copy, Debug, Default)]
-struct SlotOut {
-    f: [f64; 3],
-    ti: [f64; 3],
-    tj: [f64; 3],
+/// The slots' (reff, meff), or one pair for all when every slot has the same bits (one
+/// radius and mass, no freeze group: 16 B per slot less to store and to stream
+/// through memory every step).
+#[derive(Clone, Debug, Default)]
+struct PairConst {
+    per_slot: Vec<[f64; 2]>,
+    uniform: Option<[[f64; 2]; BLOCK]>,
+}
+
+impl PairConst {
+    /// Slots `s0..s0 + n` (n ≤ BLOCK).
+    #[inline]
+    fn get(&self, s0: usize, n: usize) -> &[[f64; 2]] {
+        match &self.uniform {
+            Some(b) => &b[..n],
+            None => &self.per_slot[s0..s0 + n],
+        }
+    }
+
+    /// How many slots it covers.
+    fn len(&self) -> usize {
+        if self.uniform.is_some() {
+            usize::MAX
+        } else {
+            self.per_slot.len()
+        }
+    }
 }
 
 /// Per-list scratch of the specialised kernel.
@@ -188,9 +213,10 @@ pub struct HotState {
     /// Per slot (reff, meff): they depend only on radii, masses and the freeze group,
     /// which do not change between neighbour builds, so their two divisions are done
     /// once per build instead of every step.
-    pair_const: Vec<[f64; 2]>,
-    out: Vec<SlotOut>,
-    /// 2-D kernel: two gather rows per slot (see `twod`).
+    pair_const: PairConst,
+    /// Per-slot results of a parallel evaluation, one buffer for both kernels: the 3-D
+    /// kernel's three rows per slot (force on i, j gets its negative; the torque terms
+    /// LAMMPS subtracts from τ_i and τ_j), or the 2-D kernel's two (see `twod`).
     rows: Vec<[f64; 3]>,
     /// Every stored z history value is known to be a zero (set by the 2-D kernel,
     /// cleared by a list build or a 3-D evaluation).
@@ -201,6 +227,8 @@ pub struct HotState {
     /// `inc[inc_first[a]..inc_first[a+1]]`, each `slot << 1 | role` (role 1: atom is j).
     inc_first: Vec<u32>,
     inc: Vec<u32>,
+    /// `inc_first`/`inc` match the current list (only the parallel gather needs them).
+    inc_valid: bool,
 }
 
 impl HotState {
@@ -226,6 +254,59 @@ impl HotState {
             let n = list.first[i + 1] - list.first[i];
             self.slot_i.extend(std::iter::repeat_n(i as u32, n));
         }
+        let pair = |slot: usize, j: u32| {
+            let i = self.slot_i[slot] as usize;
+            let j = j as usize;
+            let (radi, radj) = (p.radius[i], p.radius[j]);
+            let radsum = radi + radj;
+            let reff = radi * radj / radsum;
+            let (mi, mj) = (p.rmass[i], p.rmass[j]);
+            let mut meff = mi * mj / (mi + mj);
+            if p.mask[i] & freeze_bit != 0 {
+                meff = mj;
+            }
+            if p.mask[j] & freeze_bit != 0 {
+                meff = mi;
+            }
+            [reff, meff]
+        };
+        let bits = |c: [f64; 2]| [c[0].to_bits(), c[1].to_bits()];
+        let first = list.j.first().map(|&j| pair(0, j));
+        let same = first.is_some_and(|c0| {
+            let b0 = bits(c0);
+            list.j
+                .iter()
+                .enumerate()
+                .all(|(slot, &j)| bits(pair(slot, j)) == b0)
+        });
+        let pc = &mut self.pair_const;
+        match first {
+            Some(c0) if same => {
+                pc.per_slot = Vec::new();
+                pc.uniform = Some([c0; BLOCK]);
+            }
+            _ => {
+                pc.uniform = None;
+                pc.per_slot.clear();
+                pc.per_slot.reserve(nslots);
+                for (slot, &j) in list.j.iter().enumerate() {
+                    pc.per_slot.push(pair(slot, j));
+                }
+            }
+        }
+        self.newton = newton;
+        self.nall = nall;
+        self.valid = true;
+        self.inc_valid = false;
+        self.zhist_zero = false;
+    }
+
+    /// The incidence lists of the parallel gather, for the list of the last `build`.
+    fn build_inc(&mut self, list: &NeighList, nlocal: usize) {
+        if self.inc_valid {
+            return;
+        }
+        let (nall, newton) = (self.nall, self.newton);
         let mut count = vec![0u32; nall + 1];
         for (slot, &j) in list.j.iter().enumerate() {
             count[self.slot_i[slot] as usize] += 1;
@@ -255,28 +336,7 @@ impl HotState {
                 fill[j] += 1;
             }
         }
-        self.pair_const.clear();
-        self.pair_const.reserve(nslots);
-        for (slot, &j) in list.j.iter().enumerate() {
-            let i = self.slot_i[slot] as usize;
-            let j = j as usize;
-            let (radi, radj) = (p.radius[i], p.radius[j]);
-            let radsum = radi + radj;
-            let reff = radi * radj / radsum;
-            let (mi, mj) = (p.rmass[i], p.rmass[j]);
-            let mut meff = mi * mj / (mi + mj);
-            if p.mask[i] & freeze_bit != 0 {
-                meff = mj;
-            }
-            if p.mask[j] & freeze_bit != 0 {
-                meff = mi;
-            }
-            self.pair_const.push([reff, meff]);
-        }
-        self.newton = newton;
-        self.nall = nall;
-        self.valid = true;
-        self.zhist_zero = false;
+        self.inc_valid = true;
     }
 
     /// One force evaluation (LAMMPS `PairGranular::compute` for this model): fills
@@ -331,10 +391,16 @@ impl HotState {
             return;
         }
         self.zhist_zero = false;
-        // Sized here, not in build: a 2-D run may never need the 3-D results.
-        if self.out.len() != nslots {
-            self.out.clear();
-            self.out.resize(nslots, SlotOut::default());
+        if !in_pool() {
+            self.compute_serial(model, p, list, hist, touch, dt, history_update, acc);
+            return;
+        }
+        self.build_inc(list, nlocal);
+        // Sized here, not in build: a 2-D or serial run never needs the 3-D results.
+        if self.rows.len() != 3 * nslots {
+            self.rows.clear();
+            self.rows.reserve_exact(3 * nslots);
+            self.rows.resize(3 * nslots, [0.0; 3]);
         }
         // Pass 1: per-slot contributions, in parallel.
         let slot_chunk = task_len(nslots, SLOT_CHUNK);
@@ -345,45 +411,30 @@ impl HotState {
         let pass1 = |blk: &mut Block, (c, ((out, hist), touch)): SlotChunk<'_>| {
             let base = c * slot_chunk;
             let mut k0 = 0;
-            while k0 < out.len() {
-                let n = BLOCK.min(out.len() - k0);
+            let nc = touch.len();
+            while k0 < nc {
+                let n = BLOCK.min(nc - k0);
                 let s0 = base + k0;
                 let bi = &slot_i[s0..s0 + n];
                 let bj = &list.j[s0..s0 + n];
-                blk.normal(model, p, bi, bj, &pair_const[s0..s0 + n]);
+                blk.normal(model, p, bi, bj, pair_const.get(s0, n));
                 let h = &mut hist[3 * k0..3 * (k0 + n)];
                 if history_update {
                     blk.history(h, dt);
                 }
-                blk.tangential(h, &mut out[k0..k0 + n], &mut touch[k0..k0 + n]);
+                blk.tangential(h, &mut out[3 * k0..3 * (k0 + n)], &mut touch[k0..k0 + n]);
                 k0 += n;
             }
         };
-        // Parallel only inside the pool (Physics::step enters it for large systems with
-        // more than one thread); otherwise the same closure runs serially, with no
-        // cross-thread hand-off.
-        if in_pool() {
-            self.out
-                .par_chunks_mut(slot_chunk)
-                .zip(hist.par_chunks_mut(3 * slot_chunk))
-                .zip(touch.par_chunks_mut(slot_chunk))
-                .enumerate()
-                .for_each_init(Block::default, pass1);
-        } else {
-            let mut blk = Block::default();
-            for t in self
-                .out
-                .chunks_mut(slot_chunk)
-                .zip(hist.chunks_mut(3 * slot_chunk))
-                .zip(touch.chunks_mut(slot_chunk))
-                .enumerate()
-            {
-                pass1(&mut blk, t);
-            }
-        }
+        self.rows
+            .par_chunks_mut(3 * slot_chunk)
+            .zip(hist.par_chunks_mut(3 * slot_chunk))
+            .zip(touch.par_chunks_mut(slot_chunk))
+            .enumerate()
+            .for_each_init(Block::default, pass1);
 
         // Pass 2: each atom sums its contributions in slot order, in parallel.
-        let out = &self.out;
+        let out = &self.rows;
         let touch: &[bool] = touch;
         let inc_first = &self.inc_first;
         let inc = &self.inc;
@@ -399,40 +450,32 @@ impl HotState {
                     if !touch[slot] {
                         continue;
                     }
-                    let o = &out[slot];
+                    let (f, ti, tj) = (out[3 * slot], out[3 * slot + 1], out[3 * slot + 2]);
                     if code & 1 == 0 {
-                        fs[0] += o.f[0];
-                        fs[1] += o.f[1];
-                        fs[2] += o.f[2];
-                        ts[0] -= o.ti[0];
-                        ts[1] -= o.ti[1];
-                        ts[2] -= o.ti[2];
+                        fs[0] += f[0];
+                        fs[1] += f[1];
+                        fs[2] += f[2];
+                        ts[0] -= ti[0];
+                        ts[1] -= ti[1];
+                        ts[2] -= ti[2];
                     } else {
-                        fs[0] -= o.f[0];
-                        fs[1] -= o.f[1];
-                        fs[2] -= o.f[2];
-                        ts[0] -= o.tj[0];
-                        ts[1] -= o.tj[1];
-                        ts[2] -= o.tj[2];
+                        fs[0] -= f[0];
+                        fs[1] -= f[1];
+                        fs[2] -= f[2];
+                        ts[0] -= tj[0];
+                        ts[1] -= tj[1];
+                        ts[2] -= tj[2];
                     }
                 }
                 *fa = fs;
                 *ta = ts;
             }
         };
-        if in_pool() {
-            acc.f
-                .par_chunks_mut(atom_chunk)
-                .zip(acc.torque.par_chunks_mut(atom_chunk))
-                .enumerate()
-                .for_each(pass2);
-        } else {
-            acc.f
-                .chunks_mut(atom_chunk)
-                .zip(acc.torque.chunks_mut(atom_chunk))
-                .enumerate()
-                .for_each(&pass2);
-        }
+        acc.f
+            .par_chunks_mut(atom_chunk)
+            .zip(acc.torque.par_chunks_mut(atom_chunk))
+            .enumerate()
+            .for_each(pass2);
 
         // Virial, serially in LAMMPS's order, only when asked for.
         if acc.virial_global || acc.virial_atom {
@@ -444,8 +487,83 @@ impl HotState {
                 let j = list.j[slot] as usize;
                 let (xi, xj) = (p.x[i], p.x[j]);
                 let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-                acc.tally(i, j, nlocal, newton, self.out[slot].f, d);
+                acc.tally(i, j, nlocal, newton, self.rows[3 * slot], d);
             }
+        }
+    }
+
+    /// [`HotState::compute`] on one thread: each block of slots is evaluated and its
+    /// contributions added to f and τ of i and j at once. Slots are visited in
+    /// increasing order, so every atom receives its terms in the gather's order (the
+    /// same additions from the same +0 start give the same bits), and no per-slot
+    /// result buffer or incidence list is needed (72 B per slot and 8 B per slot,
+    /// streamed through memory every step).
+    #[allow(clippy::too_many_arguments)]
+    fn compute_serial(
+        &self,
+        model: &HotModel,
+        p: &Particles,
+        list: &NeighList,
+        hist: &mut [f64],
+        touch: &mut [bool],
+        dt: f64,
+        history_update: bool,
+        acc: &mut ForceAccum,
+    ) {
+        let (nlocal, newton) = (p.nlocal, self.newton);
+        let nslots = list
+            .j
+            .len()
+            .min(self.slot_i.len())
+            .min(self.pair_const.len());
+        acc.f.fill([0.0; 3]);
+        acc.torque.fill([0.0; 3]);
+        let tally = acc.virial_global || acc.virial_atom;
+        let mut blk = Block::default();
+        let mut out = [[0.0f64; 3]; 3 * BLOCK];
+        let mut s0 = 0;
+        while s0 < nslots {
+            let n = BLOCK.min(nslots - s0);
+            let bi = &self.slot_i[s0..s0 + n];
+            let bj = &list.j[s0..s0 + n];
+            blk.normal(model, p, bi, bj, self.pair_const.get(s0, n));
+            let h = &mut hist[3 * s0..3 * (s0 + n)];
+            if history_update {
+                blk.history(h, dt);
+            }
+            let t = &mut touch[s0..s0 + n];
+            blk.tangential(h, &mut out[..3 * n], t);
+            for k in 0..n {
+                if !t[k] {
+                    continue;
+                }
+                let (i, j) = (bi[k] as usize, bj[k] as usize);
+                let (f, oti, otj) = (out[3 * k], out[3 * k + 1], out[3 * k + 2]);
+                let fi = &mut acc.f[i];
+                fi[0] += f[0];
+                fi[1] += f[1];
+                fi[2] += f[2];
+                let ti = &mut acc.torque[i];
+                ti[0] -= oti[0];
+                ti[1] -= oti[1];
+                ti[2] -= oti[2];
+                if newton || j < nlocal {
+                    let fj = &mut acc.f[j];
+                    fj[0] -= f[0];
+                    fj[1] -= f[1];
+                    fj[2] -= f[2];
+                    let tj = &mut acc.torque[j];
+                    tj[0] -= otj[0];
+                    tj[1] -= otj[1];
+                    tj[2] -= otj[2];
+                }
+                if tally {
+                    let (xi, xj) = (p.x[i], p.x[j]);
+                    let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+                    acc.tally(i, j, nlocal, newton, f, d);
+                }
+            }
+            s0 += n;
         }
     }
 }
@@ -668,11 +786,12 @@ impl Block {
     }
 
     /// Tangential force with the Coulomb cap (history rescaled when sliding), the
-    /// per-slot force and torque terms; non-touching slots get zero history.
-    fn tangential(&self, hist: &mut [f64], out: &mut [SlotOut], touch: &mut [bool]) {
+    /// per-slot force and torque terms (three rows per slot: f, τ_i and τ_j terms);
+    /// non-touching slots get zero history and rows.
+    fn tangential(&self, hist: &mut [f64], out: &mut [[f64; 3]], touch: &mut [bool]) {
         for (k, ((h, o), t)) in hist
             .chunks_exact_mut(3)
-            .zip(out.iter_mut())
+            .zip(out.chunks_exact_mut(3))
             .zip(touch.iter_mut())
             .take(self.n.min(BLOCK))
             .enumerate()
@@ -715,14 +834,14 @@ impl Block {
                 h[0] = h0;
                 h[1] = h1;
                 h[2] = h2;
-                o.f = [nx * fntot + fs1, ny * fntot + fs2, nz * fntot + fs3];
-                o.ti = [di * tor1, di * tor2, di * tor3];
-                o.tj = [dj * tor1, dj * tor2, dj * tor3];
+                o[0] = [nx * fntot + fs1, ny * fntot + fs2, nz * fntot + fs3];
+                o[1] = [di * tor1, di * tor2, di * tor3];
+                o[2] = [dj * tor1, dj * tor2, dj * tor3];
             } else {
                 h[0] = 0.0;
                 h[1] = 0.0;
                 h[2] = 0.0;
-                *o = SlotOut::default();
+                o.fill([0.0; 3]);
             }
         }
     }
