@@ -1055,6 +1055,7 @@ impl Physics {
             self.borders_and_build(world, &domain)?;
             self.restore_history(partners.as_ref());
             self.keep_history(partners);
+            self.run.ready = true;
         } else {
             if self.run.p.load_step(&world.atoms) {
                 self.run.comm.forward(&mut self.run.p);
@@ -1340,6 +1341,9 @@ impl Physics {
         self.save_history_into(&mut saved.table);
         std::mem::swap(&mut saved.values, &mut self.run.hist);
         saved.rescale = self.run.rescale;
+        // `hist` is not the list's until the restore: an error before it leaves the
+        // state for a fresh setup.
+        self.run.ready = false;
         saved
     }
 
