@@ -214,10 +214,13 @@ pub struct HotState {
     /// which do not change between neighbour builds, so their two divisions are done
     /// once per build instead of every step.
     pair_const: PairConst,
-    /// Per-slot results of a parallel evaluation, one buffer for both kernels: the 3-D
-    /// kernel's three rows per slot (force on i, j gets its negative; the torque terms
-    /// LAMMPS subtracts from τ_i and τ_j), or the 2-D kernel's two (see `twod`).
+    /// Per-slot results of a parallel 3-D evaluation: three rows per slot (force on i,
+    /// j gets its negative; the torque terms LAMMPS subtracts from τ_i and τ_j).
     rows: Vec<[f64; 3]>,
+    /// Per-slot results of a parallel 2-D evaluation: (f_x, f_y, τ_i,z, τ_j,z) on j
+    /// (see `twod`). A run that may use the 2-D kernel does its 3-D steps serially, so
+    /// it holds only these 32 B per slot.
+    rows2d: Vec<[f64; 4]>,
     /// Every stored z history value is known to be a zero (set by the 2-D kernel,
     /// cleared by a list build or a 3-D evaluation).
     zhist_zero: bool,
@@ -391,7 +394,11 @@ impl HotState {
             return;
         }
         self.zhist_zero = false;
-        if !in_pool() {
+        // In a run whose ordinary steps may take the 2-D kernel, the 3-D one is left for
+        // setups and virial steps (thermo output): those go serially, so the run never
+        // holds the 3-D kernel's 72 B/slot of parallel results (2 threads, 145321
+        // atoms: max RSS 147.6 -> 126.7 MiB, against 135.8 for `lmp -np 1`).
+        if !in_pool() || (twod && model.twod_ok) {
             self.compute_serial(model, p, list, hist, touch, dt, history_update, acc);
             return;
         }

@@ -28,10 +28,13 @@
 //! (it overwrites them with +0, which is what this kernel stores) and no virial is
 //! tallied on the step.
 //!
-//! Each slot stores two gather rows, (−f_x, −f_y, τ_i,z) for its atom i and (f_x, f_y,
-//! τ_j,z) for j, so that the gather is `sum -= row` with no branch on the role:
-//! x − (−y) is x + y exactly, and a non-touching slot's row of +0 leaves every sum
-//! unchanged, as skipping it does.
+//! Each slot gives two rows, (−f_x, −f_y, τ_i,z) for its atom i and (f_x, f_y, τ_j,z)
+//! for j, so that adding them in is `sum -= row` with no branch on the role: x − (−y)
+//! is x + y exactly, and a non-touching slot's rows of +0 leave every sum unchanged, as
+//! skipping it does. On one thread they are subtracted at once; a parallel step keeps
+//! (f_x, f_y, τ_i,z, τ_j,z) per slot and its gather negates f for i (the same −f_x
+//! bits) and skips non-touching slots (whose stored zeros would, negated, turn a −0 sum
+//! into +0).
 
 use rayon::prelude::*;
 
@@ -39,7 +42,10 @@ use super::{in_pool, task_len, HotCoeff, HotModel, HotState, ATOM_CHUNK, EPSILON
 use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
 
 /// One evaluation task: chunk index, its gather rows, history and touch flags.
-type SlotChunk<'a> = (usize, ((&'a mut [[f64; 3]], &'a mut [f64]), &'a mut [bool]));
+type SlotChunk<'a> = (usize, ((&'a mut [[f64; 4]], &'a mut [f64]), &'a mut [bool]));
+
+/// A task's scratch: the block and its slots' two gather rows.
+type Scratch = (Block, [[f64; 3]; 2 * BLOCK]);
 
 /// One gather task: chunk index, its atoms' forces and torques.
 type AtomChunk<'a> = (usize, (&'a mut [[f64; 3]], &'a mut [[f64; 3]]));
@@ -116,17 +122,17 @@ impl HotState {
             return;
         }
         self.build_inc(list, p.nlocal);
-        if self.rows.len() != 2 * nslots {
-            self.rows.clear();
-            self.rows.reserve_exact(2 * nslots);
-            self.rows.resize(2 * nslots, [0.0; 3]);
+        if self.rows2d.len() != nslots {
+            self.rows2d.clear();
+            self.rows2d.reserve_exact(nslots);
+            self.rows2d.resize(nslots, [0.0; 4]);
         }
         let slot_chunk = task_len(nslots, SLOT_CHUNK);
         let atom_chunk = task_len(acc.f.len(), ATOM_CHUNK);
         let slot_i = &self.slot_i;
         let pair_const = &self.pair_const;
         // One scratch block per task (zeroing it per chunk was ~50 Ir/atom-step of memset).
-        let pass1 = |blk: &mut Block, (c, ((rows, hist), touch)): SlotChunk<'_>| {
+        let pass1 = |(blk, local): &mut Scratch, (c, ((rows, hist), touch)): SlotChunk<'_>| {
             let base = c * slot_chunk;
             let mut k0 = 0;
             let nc = touch.len();
@@ -137,20 +143,27 @@ impl HotState {
                 let bj = &list.j[s0..s0 + n];
                 let pc = pair_const.get(s0, n);
                 let h = &mut hist[3 * k0..3 * (k0 + n)];
-                let r = &mut rows[2 * k0..2 * (k0 + n)];
+                let r = &mut local[..2 * n];
                 blk.eval(model, p, (bi, bj, pc), h, r, &mut touch[k0..k0 + n], dt);
+                // Row i is (−f_x, −f_y, τ_i), row j (f_x, f_y, τ_j): j's force and both
+                // torques are kept; the gather negates for i, as the kernel did.
+                for (o, r) in rows[k0..k0 + n].iter_mut().zip(r.chunks_exact(2)) {
+                    *o = [r[1][0], r[1][1], r[0][2], r[1][2]];
+                }
                 k0 += n;
             }
         };
-        self.rows
-            .par_chunks_mut(2 * slot_chunk)
+        self.rows2d
+            .par_chunks_mut(slot_chunk)
             .zip(hist.par_chunks_mut(3 * slot_chunk))
             .zip(touch.par_chunks_mut(slot_chunk))
             .enumerate()
-            .for_each_init(Block::default, pass1);
+            .for_each_init(|| (Block::default(), [[0.0; 3]; 2 * BLOCK]), pass1);
 
         // Gather: each atom's rows in increasing slot order (LAMMPS's summation order).
-        let rows = &self.rows;
+        // A non-touching slot is skipped, as subtracting its +0 rows would change nothing.
+        let rows = &self.rows2d;
+        let touch: &[bool] = touch;
         let inc_first = &self.inc_first;
         let inc = &self.inc;
         let pass2 = |(c, (f, tq)): AtomChunk<'_>| {
@@ -160,12 +173,19 @@ impl HotState {
                 let (s, e) = (inc_first[a] as usize, inc_first[a + 1] as usize);
                 let (mut fx, mut fy, mut tz) = (0.0f64, 0.0f64, 0.0f64);
                 for &code in inc.get(s..e).unwrap_or(&[]) {
-                    let Some(r) = rows.get(code as usize) else {
+                    let slot = (code >> 1) as usize;
+                    let (Some(r), Some(true)) = (rows.get(slot), touch.get(slot)) else {
                         continue;
                     };
-                    fx -= r[0];
-                    fy -= r[1];
-                    tz -= r[2];
+                    if code & 1 == 1 {
+                        fx -= r[0];
+                        fy -= r[1];
+                        tz -= r[3];
+                    } else {
+                        fx -= -r[0];
+                        fy -= -r[1];
+                        tz -= r[2];
+                    }
                 }
                 *fa = [fx, fy, 0.0];
                 *ta = [0.0, 0.0, tz];
