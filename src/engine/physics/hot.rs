@@ -499,6 +499,17 @@ impl HotState {
         }
     }
 
+    /// Start of a one-thread evaluation, which adds each block's terms into f and τ:
+    /// zeroes them and returns how many slots there are to walk.
+    fn serial_start(&self, list: &NeighList, acc: &mut ForceAccum) -> usize {
+        acc.f.fill([0.0; 3]);
+        acc.torque.fill([0.0; 3]);
+        list.j
+            .len()
+            .min(self.slot_i.len())
+            .min(self.pair_const.len())
+    }
+
     /// [`HotState::compute`] on one thread: each block of slots is evaluated and its
     /// contributions added to f and τ of i and j at once. Slots are visited in
     /// increasing order, so every atom receives its terms in the gather's order (the
@@ -518,13 +529,7 @@ impl HotState {
         acc: &mut ForceAccum,
     ) {
         let (nlocal, newton) = (p.nlocal, self.newton);
-        let nslots = list
-            .j
-            .len()
-            .min(self.slot_i.len())
-            .min(self.pair_const.len());
-        acc.f.fill([0.0; 3]);
-        acc.torque.fill([0.0; 3]);
+        let nslots = self.serial_start(list, acc);
         let tally = acc.virial_global || acc.virial_atom;
         let mut blk = Block::default();
         let mut out = [[0.0f64; 3]; 3 * BLOCK];

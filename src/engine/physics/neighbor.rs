@@ -704,19 +704,9 @@ impl Bins {
         list.first.push(0);
         for i in 0..nlocal {
             let start = list.j.len();
-            let xi = p.x[i];
-            let radi = p.radius[i];
-            self.candidates(p, i, |j| {
-                let dx = xi[0] - p.x[j][0];
-                let dy = xi[1] - p.x[j][1];
-                let dz = xi[2] - p.x[j][2];
-                let rsq = dx * dx + dy * dy + dz * dz;
-                let radsum = radi + p.radius[j];
-                let cutsq = (radsum + skin) * (radsum + skin);
-                if rsq <= cutsq {
-                    list.j.push(j as u32);
-                    list.touch_bit.push(rsq < radsum * radsum);
-                }
+            self.listed(p, i, skin, |j, rsq, radsum| {
+                list.j.push(j as u32);
+                list.touch_bit.push(rsq < radsum * radsum);
             });
             if list.j.len() - start > one {
                 return Err("Neighbor list overflow, boost neigh_modify one".into());
@@ -736,21 +726,28 @@ impl Bins {
     ) -> Result<(), String> {
         self.bin_atoms(p)?;
         for i in 0..p.nlocal {
-            let xi = p.x[i];
-            let radi = p.radius[i];
-            self.candidates(p, i, |j| {
-                let dx = xi[0] - p.x[j][0];
-                let dy = xi[1] - p.x[j][1];
-                let dz = xi[2] - p.x[j][2];
-                let rsq = dx * dx + dy * dy + dz * dz;
-                let radsum = radi + p.radius[j];
-                let cutsq = (radsum + skin) * (radsum + skin);
-                if rsq <= cutsq {
-                    f(i, j, rsq, radsum);
-                }
-            });
+            self.listed(p, i, skin, |j, rsq, radsum| f(i, j, rsq, radsum));
         }
         Ok(())
+    }
+
+    /// Owned atom i's list entries in the list's order: each candidate j within
+    /// ri + rj + skin, with rsq and ri + rj (LAMMPS's `NPairHalfSize*` test).
+    #[inline(always)]
+    fn listed(&self, p: &Particles, i: usize, skin: f64, mut f: impl FnMut(usize, f64, f64)) {
+        let xi = p.x[i];
+        let radi = p.radius[i];
+        self.candidates(p, i, |j| {
+            let dx = xi[0] - p.x[j][0];
+            let dy = xi[1] - p.x[j][1];
+            let dz = xi[2] - p.x[j][2];
+            let rsq = dx * dx + dy * dy + dz * dz;
+            let radsum = radi + p.radius[j];
+            let cutsq = (radsum + skin) * (radsum + skin);
+            if rsq <= cutsq {
+                f(j, rsq, radsum);
+            }
+        });
     }
 
     /// Owned atom i's candidate neighbours j in the list's order (its own bin's later

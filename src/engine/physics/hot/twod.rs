@@ -213,14 +213,8 @@ impl HotState {
         acc: &mut ForceAccum,
     ) {
         let (nlocal, newton) = (p.nlocal, self.newton);
-        let nslots = list
-            .j
-            .len()
-            .min(self.slot_i.len())
-            .min(self.pair_const.len());
         // f_z and τ_x, τ_y stay +0, as the gather stores them.
-        acc.f.fill([0.0; 3]);
-        acc.torque.fill([0.0; 3]);
+        let nslots = self.serial_start(list, acc);
         let mut blk = Block::default();
         let mut rows = [[0.0f64; 3]; 2 * BLOCK];
         // Atom i's own slots are consecutive (slot_i ascends): its sums stay in
