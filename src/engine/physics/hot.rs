@@ -76,22 +76,14 @@ pub fn par_min_atoms() -> usize {
 /// LAMMPS's EPSILON in the tangential frame-update test.
 const EPSILON: f64 = 1e-10;
 
-/// Slots per task of the serial evaluation pass (any size gives the same bits).
-const SLOT_CHUNK: usize = 2048;
-/// Atoms per task of the serial gather pass.
-const ATOM_CHUNK: usize = 1024;
-
 /// Items per task in a parallel pass over `n` items: one contiguous piece per thread
 /// (a multiple of 64, the kernel's block), so that the evaluation and the gather give
 /// each thread the same range of slots and atoms every step and the data it writes
 /// stay in its own core's cache. With 2048-slot pieces taken by work-stealing the force
 /// computation of the paper deck took ~10% longer on two threads. (The per-atom loops
 /// of the fixes keep rayon's adaptive split: forced to one piece per thread they were
-/// slower, since the second thread often joins late.) Serially: `serial`.
-pub(crate) fn task_len(n: usize, serial: usize) -> usize {
-    if !in_pool() {
-        return serial;
-    }
+/// slower, since the second thread often joins late.)
+fn task_len(n: usize) -> usize {
     let threads = rayon::current_num_threads().max(1);
     n.div_ceil(threads).div_ceil(64).max(1) * 64
 }
@@ -397,7 +389,8 @@ impl HotState {
         // In a run whose ordinary steps may take the 2-D kernel, the 3-D one is left for
         // setups and virial steps (thermo output): those go serially, so the run never
         // holds the 3-D kernel's 72 B/slot of parallel results (2 threads, 145321
-        // atoms: max RSS 147.6 -> 126.7 MiB, against 135.8 for `lmp -np 1`).
+        // atoms: max RSS 147.6 -> 137.7 MiB; 131.0 with the 2-D kernel's 32 B/slot,
+        // against 135.8 for `lmp -np 1`).
         if !in_pool() || (twod && model.twod_ok) {
             self.compute_serial(model, p, list, hist, touch, dt, history_update, acc);
             return;
@@ -410,8 +403,8 @@ impl HotState {
             self.rows.resize(3 * nslots, [0.0; 3]);
         }
         // Pass 1: per-slot contributions, in parallel.
-        let slot_chunk = task_len(nslots, SLOT_CHUNK);
-        let atom_chunk = task_len(acc.f.len(), ATOM_CHUNK);
+        let slot_chunk = task_len(nslots);
+        let atom_chunk = task_len(acc.f.len());
         let slot_i = &self.slot_i;
         let pair_const = &self.pair_const;
         // One scratch block per task (zeroing it per chunk cost a memset of ~12 KB).

@@ -38,7 +38,7 @@
 
 use rayon::prelude::*;
 
-use super::{in_pool, task_len, HotCoeff, HotModel, HotState, ATOM_CHUNK, EPSILON, SLOT_CHUNK};
+use super::{in_pool, task_len, HotCoeff, HotModel, HotState, EPSILON};
 use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
 
 /// One evaluation task: chunk index, its gather rows, history and touch flags.
@@ -127,8 +127,8 @@ impl HotState {
             self.rows2d.reserve_exact(nslots);
             self.rows2d.resize(nslots, [0.0; 4]);
         }
-        let slot_chunk = task_len(nslots, SLOT_CHUNK);
-        let atom_chunk = task_len(acc.f.len(), ATOM_CHUNK);
+        let slot_chunk = task_len(nslots);
+        let atom_chunk = task_len(acc.f.len());
         let slot_i = &self.slot_i;
         let pair_const = &self.pair_const;
         // One scratch block per task (zeroing it per chunk was ~50 Ir/atom-step of memset).
@@ -161,7 +161,8 @@ impl HotState {
             .for_each_init(|| (Block::default(), [[0.0; 3]; 2 * BLOCK]), pass1);
 
         // Gather: each atom's rows in increasing slot order (LAMMPS's summation order).
-        // A non-touching slot is skipped, as subtracting its +0 rows would change nothing.
+        // A non-touching slot is skipped: its stored zeros, negated for i, would turn a
+        // −0 sum into +0 (the kernel's +0 rows leave every sum as it is).
         let rows = &self.rows2d;
         let touch: &[bool] = touch;
         let inc_first = &self.inc_first;
