@@ -16,40 +16,35 @@
 //! LAMMPS's `addstep_compute_all`). Computes are evaluated at output time and cached
 //! for the rest of that step (variables between runs reuse them, like LAMMPS).
 
-pub mod args;
-pub mod atomfield;
-pub mod change_box;
 pub mod compute;
-pub mod create;
-pub mod datafile;
 pub mod dump;
-pub mod edit;
-pub mod fixvars;
-pub mod group;
-pub mod lattice;
+pub mod geometry;
 pub mod liggghts_log;
 pub mod physics;
-pub mod region;
 pub mod restart;
 pub mod robust;
 pub mod run;
-pub mod set;
+pub mod setup;
+pub mod state;
 pub mod support;
-pub mod system;
 pub mod thermo;
-pub mod world;
+
+// SHIM(#15): old module paths, imported by physics/, compute, output, tests and tools.
+pub use geometry::region; // SHIM(#15)
+pub use setup::{args, change_box, create, datafile, edit, fixvars, group, lattice, set}; // SHIM(#15)
+pub use state::{atomfield, system, world}; // SHIM(#15)
 
 use std::time::Instant;
 
-use self::args::{err_at, illegal, parse_f64, parse_i64};
 use self::compute::{Compute, ComputeStyle};
 use self::dump::Dump;
-use self::lattice::Lattice;
+use self::geometry::region::Region;
 use self::physics::Physics;
-use self::region::Region;
-use self::system::{Face, Units};
+use self::setup::args::{err_at, illegal, parse_f64, parse_i64};
+use self::setup::lattice::Lattice;
+use self::state::system::{Face, Units};
+use self::state::world::World;
 use self::thermo::Thermo;
-use self::world::World;
 use crate::command::{Command, Env, EvalContext, Executor, Flow};
 use crate::diag::Diagnostic;
 
@@ -106,7 +101,7 @@ pub struct Engine {
     /// A fix's variable is being evaluated inside a step (physics moved out, fixvars.rs).
     pub(crate) in_fix_vars: bool,
     /// `group ID dynamic ...`: LAMMPS's internal fixes GROUP_ID (group.rs).
-    pub(crate) dynamic_groups: Vec<group::Dynamic>,
+    pub(crate) dynamic_groups: Vec<setup::group::Dynamic>,
 }
 
 impl Engine {
@@ -416,7 +411,7 @@ impl Engine {
             let kw = &cmd.args[i];
             let v = cmd.arg(i + 1, "keyword value")?;
             match kw.text.as_str() {
-                "vel" => self.world.comm_vel = args::parse_yes_no(cmd, v)?,
+                "vel" => self.world.comm_vel = setup::args::parse_yes_no(cmd, v)?,
                 "cutoff" => {
                     let c = parse_f64(v)?;
                     if c < 0.0 {
@@ -511,12 +506,12 @@ impl Engine {
 
     fn cmd_lattice(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
         let lat = Lattice::from_command(cmd, self.world.dimension, self.world.units.name)?;
-        if lat.style != lattice::LatticeStyle::None {
+        if lat.style != setup::lattice::LatticeStyle::None {
             env.out.message(&format!(
                 "Lattice spacing in x,y,z = {} {} {}",
-                create::fmt8(lat.spacing[0]),
-                create::fmt8(lat.spacing[1]),
-                create::fmt8(lat.spacing[2])
+                setup::create::fmt8(lat.spacing[0]),
+                setup::create::fmt8(lat.spacing[1]),
+                setup::create::fmt8(lat.spacing[2])
             ));
         }
         self.world.lattice_spacing = lat.spacing;
@@ -830,7 +825,7 @@ impl Executor for Engine {
                     return Err(self.unknown_command(cmd));
                 }
                 if name == "fix"
-                    && self.world.wall_law == world::WallLaw::Corrected
+                    && self.world.wall_law == state::world::WallLaw::Corrected
                     && physics::is_granular_wall(cmd)
                 {
                     // The log must say which law produced the numbers.
@@ -938,7 +933,7 @@ impl EvalContext for Engine {
                     [a] => *a,
                     _ => return Err("Invalid special function in variable formula".into()),
                 };
-                let Some((kind, id, idx)) = args::split_reference(arg) else {
+                let Some((kind, id, idx)) = setup::args::split_reference(arg) else {
                     return Err("Invalid special function in variable formula".into());
                 };
                 match kind {
@@ -1153,7 +1148,7 @@ impl EvalContext for Engine {
             let n = self.world.atoms.len();
             return Some(Ok((0..n).map(|i| f.value(&self.world, i)).collect()));
         }
-        match args::split_reference(name) {
+        match setup::args::split_reference(name) {
             Some(('c', id, idx)) => {
                 // property/atom reads only the atoms, so it is in reach mid-step (a dynamic
                 // group's variable); uncached, as the atoms change later in the step

@@ -2,10 +2,10 @@
 //! to right, each over the whole selection, so `diameter` then `density` differs from
 //! the reverse order exactly as in LAMMPS.
 
-use super::args::{bounds, err_at, illegal, parse_f64, parse_i64, parse_yes_no};
-use super::Engine;
 use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
+use crate::engine::setup::args::{bounds, err_at, illegal, parse_f64, parse_i64, parse_yes_no};
+use crate::engine::Engine;
 
 /// A per-keyword value: a constant or a `v_name` (atom-style or equal-style) variable.
 enum Val {
@@ -467,7 +467,7 @@ impl Engine {
                 ]
             }
         };
-        let assign = |atoms: &mut super::system::Atoms, m: usize, r: [f64; 3]| {
+        let assign = |atoms: &mut crate::engine::state::system::Atoms, m: usize, r: [f64; 3]| {
             let factor = 1.0 / atoms.rmass[m].sqrt();
             atoms.v[m][0] = r[0] * factor;
             atoms.v[m][1] = r[1] * factor;

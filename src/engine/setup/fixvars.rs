@@ -7,11 +7,11 @@
 //! the current atoms, box, step and time; a reference to a compute or a fix value there
 //! is an error (`Engine::in_fix_vars`), not a silently empty value.
 
-use super::physics::fixes::{FixVars, VarStyle};
-use super::physics::ForceFlags;
-use super::world::World;
-use super::Engine;
 use crate::diag::Diagnostic;
+use crate::engine::physics::fixes::{FixVars, VarStyle};
+use crate::engine::physics::ForceFlags;
+use crate::engine::state::world::World;
+use crate::engine::Engine;
 use crate::variables::Variables;
 
 struct Hook<'a> {
@@ -64,7 +64,7 @@ impl Engine {
         &mut self,
         vars: &mut Variables,
         f: impl FnOnce(
-            &mut super::physics::Physics,
+            &mut crate::engine::physics::Physics,
             &mut World,
             &mut dyn FixVars,
         ) -> Result<(), Diagnostic>,

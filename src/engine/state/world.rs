@@ -4,9 +4,9 @@
 //! Owned by the engine's setup side (`engine::mod`); the physics side (`engine::physics`)
 //! reads it and moves the atoms.
 
-use super::system::{Atoms, Domain, Face, Units};
 use crate::command::Command;
 use crate::diag::Diagnostic;
+use crate::engine::state::system::{Atoms, Domain, Face, Units};
 
 /// The simulated world between commands.
 #[derive(Clone, Debug)]
@@ -45,7 +45,7 @@ pub struct World {
     /// `fix nve/sphere` disc inertia, as LIGGGHTS does.
     pub liggghts_atoms: bool,
     /// The regions defined (a copy of the engine's list, for fix wall/gran/region).
-    pub regions: Vec<super::region::Region>,
+    pub regions: Vec<crate::engine::geometry::region::Region>,
     /// The contact law of `fix wall/gran(/region) granular` (command-line `-wall-law`).
     pub wall_law: WallLaw,
 }

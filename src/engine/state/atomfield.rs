@@ -1,7 +1,7 @@
 //! Per-atom attributes by their LAMMPS keyword, as `dump custom`, `compute property/atom`
 //! and `compute reduce` name them.
 
-use super::world::World;
+use crate::engine::state::world::World;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AtomField {

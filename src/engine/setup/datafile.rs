@@ -4,13 +4,13 @@
 
 use std::time::Instant;
 
-use super::args::err_at;
-use super::system::{Domain, Face};
-use super::world::World;
-use super::Engine;
 use crate::command::{Command, Env};
 use crate::data::{self, DataAtom, DataFile};
 use crate::diag::Diagnostic;
+use crate::engine::setup::args::err_at;
+use crate::engine::state::system::{Domain, Face};
+use crate::engine::state::world::World;
+use crate::engine::Engine;
 use crate::format::{c_format, FmtArg};
 
 impl Engine {

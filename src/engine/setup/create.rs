@@ -1,12 +1,12 @@
 //! `create_box` and `create_atoms` (create_box.cpp, create_atoms.cpp): the box from a
 //! region's extent, and atoms on lattice sites in LAMMPS's k, j, i, basis order.
 
-use super::args::{err_at, illegal, parse_f64, parse_i64};
-use super::lattice::LatticeStyle;
-use super::system::{Domain, Face};
-use super::Engine;
 use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
+use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
+use crate::engine::setup::lattice::LatticeStyle;
+use crate::engine::state::system::{Domain, Face};
+use crate::engine::Engine;
 use crate::format::{c_format, FmtArg};
 
 /// fmt's `{:.8}` for a double as LAMMPS's box/lattice messages print it (`%#.8g`-like:
@@ -184,7 +184,7 @@ impl Engine {
                 }
                 "remap" => {
                     let v = cmd.arg(iarg + 1, "remap value")?;
-                    remap = super::args::parse_yes_no(cmd, v)?;
+                    remap = crate::engine::setup::args::parse_yes_no(cmd, v)?;
                     iarg += 2;
                 }
                 "mol" | "var" | "set" | "rotate" | "ratio" | "subset" => {

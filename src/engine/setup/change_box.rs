@@ -4,12 +4,12 @@
 //! box saved at the start (or at the last `set` / `remap`) to the current one; at the end
 //! the box is shrink-wrapped again and every atom is wrapped into the periodic axes.
 
-use super::args::{err_at, illegal, parse_f64};
-use super::physics::pbc;
-use super::system::Face;
-use super::Engine;
 use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
+use crate::engine::physics::pbc;
+use crate::engine::setup::args::{err_at, illegal, parse_f64};
+use crate::engine::state::system::Face;
+use crate::engine::Engine;
 
 #[derive(Clone, Copy, Debug)]
 enum Op {
@@ -98,7 +98,7 @@ impl Engine {
                 }
                 "boundary" => {
                     // validated here, applied in order below
-                    super::parse_boundary(cmd, k + 1)?;
+                    crate::engine::parse_boundary(cmd, k + 1)?;
                     ops.push(Op::Boundary(k + 1));
                     k += 4;
                 }
@@ -193,7 +193,7 @@ impl Engine {
                     self.changed_box(cmd, env)?;
                 }
                 Op::Boundary(first) => {
-                    let b = super::parse_boundary(cmd, first)?;
+                    let b = crate::engine::parse_boundary(cmd, first)?;
                     if dimension == 2 && b[2][0] != Face::Periodic {
                         return Err(err_at(
                             &a[first + 2],
@@ -264,7 +264,8 @@ impl Engine {
         if let Some(d) = self.world.domain.clone() {
             let atoms = &mut self.world.atoms;
             for i in 0..atoms.len() {
-                let (x, image) = super::datafile::remap(&d, atoms.x[i], atoms.image[i]);
+                let (x, image) =
+                    crate::engine::setup::datafile::remap(&d, atoms.x[i], atoms.image[i]);
                 atoms.x[i] = x;
                 atoms.image[i] = image;
             }
@@ -288,7 +289,7 @@ impl Engine {
         s
     }
 
-    fn edit_box(&mut self, f: impl FnOnce(&mut super::system::Domain)) {
+    fn edit_box(&mut self, f: impl FnOnce(&mut crate::engine::state::system::Domain)) {
         if let Some(d) = self.world.domain.as_mut() {
             f(d);
         }

@@ -10,10 +10,10 @@
 //! * the first step after a region is defined differences against a zero displacement;
 //! * move displacements are not scaled by the lattice (only the rotation point is).
 
-use super::args::{err_at, illegal, parse_f64};
-use super::system::Domain;
 use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
+use crate::engine::setup::args::{err_at, illegal, parse_f64};
+use crate::engine::state::system::Domain;
 
 /// LAMMPS's "infinite" region bound.
 const BIG: f64 = 1.0e20;
@@ -128,7 +128,7 @@ impl Region {
             "plane" => 6,
             "union" | "intersect" => {
                 let nw = cmd.arg(2, "number of sub-regions")?;
-                let n = super::args::parse_i64(nw)?;
+                let n = crate::engine::setup::args::parse_i64(nw)?;
                 if n < 2 {
                     return Err(illegal(cmd, nw, "needs at least 2 sub-regions"));
                 }
@@ -228,7 +228,7 @@ impl Region {
                 }
                 "open" => {
                     let v = cmd.arg(i + 1, "face index (1-6)")?;
-                    let f = super::args::parse_i64(v)?;
+                    let f = crate::engine::setup::args::parse_i64(v)?;
                     if !(1..=6).contains(&f) {
                         return Err(illegal(cmd, v, "face index must be 1-6"));
                     }

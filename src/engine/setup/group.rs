@@ -2,10 +2,10 @@
 //! region, union, subtract, intersect, delete, clear, empty, dynamic, static. At most
 //! 32 groups.
 
-use super::args::{err_at, illegal};
-use super::Engine;
 use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
+use crate::engine::setup::args::{err_at, illegal};
+use crate::engine::Engine;
 use crate::variables::Variables;
 
 const MAX_GROUP: usize = 32;
@@ -116,12 +116,12 @@ impl Engine {
                 let ops = ["<", ">", "<=", ">=", "==", "!=", "<>"];
                 let op = cmd.args[2].text.as_str();
                 if cmd.args.len() > 3 && ops.contains(&op) {
-                    let b1 = super::args::parse_i64(&cmd.args[3])?;
+                    let b1 = crate::engine::setup::args::parse_i64(&cmd.args[3])?;
                     let b2 = if op == "<>" {
                         if cmd.args.len() != 5 {
                             return Err(illegal(cmd, &cmd.args[2], "<> needs two bounds"));
                         }
-                        super::args::parse_i64(&cmd.args[4])?
+                        crate::engine::setup::args::parse_i64(&cmd.args[4])?
                     } else {
                         if cmd.args.len() != 4 {
                             return Err(illegal(cmd, &cmd.args[4], "unexpected argument"));
@@ -309,7 +309,7 @@ impl Engine {
                 }
                 "var" => d.var = Some(value.text.clone()),
                 "every" => {
-                    d.every = super::args::parse_i64(value)?;
+                    d.every = crate::engine::setup::args::parse_i64(value)?;
                     if d.every <= 0 {
                         return Err(illegal(cmd, value, "every must be positive"));
                     }

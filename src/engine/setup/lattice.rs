@@ -1,9 +1,9 @@
 //! The `lattice` command: unit cell, basis, orientation and the lattice↔box maps, with
 //! LAMMPS's operation order (lattice.cpp) so that created positions are bit-identical.
 
-use super::args::{illegal, parse_f64, parse_i64};
 use crate::command::Command;
 use crate::diag::Diagnostic;
+use crate::engine::setup::args::{illegal, parse_f64, parse_i64};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LatticeStyle {
@@ -85,13 +85,13 @@ impl Lattice {
         }
         use LatticeStyle::*;
         if dimension == 2 && matches!(style, Sc | Bcc | Fcc | Hcp | Diamond) {
-            return Err(super::args::err_at(
+            return Err(crate::engine::setup::args::err_at(
                 style_w,
                 "Lattice style incompatible with simulation dimension",
             ));
         }
         if dimension == 3 && matches!(style, Sq | Sq2 | Hex) {
-            return Err(super::args::err_at(
+            return Err(crate::engine::setup::args::err_at(
                 style_w,
                 "Lattice style incompatible with simulation dimension",
             ));
@@ -199,7 +199,7 @@ impl Lattice {
                 "a1" | "a2" | "a3" => {
                     need(3)?;
                     if style != Custom {
-                        return Err(super::args::err_at(
+                        return Err(crate::engine::setup::args::err_at(
                             kw,
                             "Invalid option in lattice command for non-custom style",
                         ));
@@ -211,7 +211,7 @@ impl Lattice {
                 "basis" => {
                     need(3)?;
                     if style != Custom {
-                        return Err(super::args::err_at(
+                        return Err(crate::engine::setup::args::err_at(
                             kw,
                             "Invalid option in lattice command for non-custom style",
                         ));
@@ -234,7 +234,7 @@ impl Lattice {
         }
 
         let whole = &cmd.name;
-        let fail = |msg: &str| super::args::err_at(whole, msg);
+        let fail = |msg: &str| crate::engine::setup::args::err_at(whole, msg);
         if basis.is_empty() {
             return Err(fail("No basis atoms in lattice"));
         }

@@ -8,11 +8,11 @@
 //! `avec->copy`), so the order of the remaining atoms is LAMMPS's; per-atom fix data
 //! moves with the atoms. `compress yes` (the default) renumbers the IDs 1..N in that order.
 
-use super::args::{err_at, illegal, parse_f64, parse_i64};
-use super::region::Region;
-use super::Engine;
 use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
+use crate::engine::geometry::region::Region;
+use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
+use crate::engine::Engine;
 
 const PI: f64 = std::f64::consts::PI;
 
@@ -413,7 +413,7 @@ impl Engine {
                 let x = &mut self.world.atoms.x;
                 for i in 0..n {
                     if in_group[i] {
-                        let mut rng = super::set::RanPark::reset(seed as i32, x[i]);
+                        let mut rng = crate::engine::setup::set::RanPark::reset(seed as i32, x[i]);
                         x[i][0] += dx * 2.0 * (rng.uniform() - 0.5);
                         x[i][1] += dy * 2.0 * (rng.uniform() - 0.5);
                         x[i][2] += dz * 2.0 * (rng.uniform() - 0.5);
@@ -480,7 +480,8 @@ impl Engine {
         // Domain::remap of every atom
         let atoms = &mut self.world.atoms;
         for i in 0..n {
-            let (x, img) = super::datafile::remap(&domain, atoms.x[i], atoms.image[i]);
+            let (x, img) =
+                crate::engine::setup::datafile::remap(&domain, atoms.x[i], atoms.image[i]);
             atoms.x[i] = x;
             atoms.image[i] = img;
         }
