@@ -8,8 +8,19 @@ use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
 use crate::engine::physics::pbc;
 use crate::engine::setup::args::{err_at, illegal, parse_f64};
+use crate::engine::setup::Handler;
 use crate::engine::state::system::Face;
 use crate::engine::Engine;
+use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
+
+pub(crate) const REGISTRY: &[Entry] = &[e(
+    "change_box",
+    Cmd,
+    Partial,
+    "x/y/z final, delta, scale; boundary, ortho, set, remap, units; volume and triclinic refused",
+)];
+
+pub(crate) const COMMANDS: &[(&str, Handler)] = &[("change_box", Engine::cmd_change_box)];
 
 #[derive(Clone, Copy, Debug)]
 enum Op {
@@ -98,7 +109,7 @@ impl Engine {
                 }
                 "boundary" => {
                     // validated here, applied in order below
-                    crate::engine::parse_boundary(cmd, k + 1)?;
+                    crate::engine::setup::settings::parse_boundary(cmd, k + 1)?;
                     ops.push(Op::Boundary(k + 1));
                     k += 4;
                 }
@@ -193,7 +204,7 @@ impl Engine {
                     self.changed_box(cmd, env)?;
                 }
                 Op::Boundary(first) => {
-                    let b = crate::engine::parse_boundary(cmd, first)?;
+                    let b = crate::engine::setup::settings::parse_boundary(cmd, first)?;
                     if dimension == 2 && b[2][0] != Face::Periodic {
                         return Err(err_at(
                             &a[first + 2],

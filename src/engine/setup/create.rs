@@ -5,9 +5,31 @@ use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
 use crate::engine::setup::lattice::LatticeStyle;
+use crate::engine::setup::Handler;
 use crate::engine::state::system::{Domain, Face};
 use crate::engine::Engine;
 use crate::format::{c_format, FmtArg};
+use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
+
+pub(crate) const REGISTRY: &[Entry] = &[
+    e(
+        "create_box",
+        Cmd,
+        Partial,
+        "orthogonal; bond/angle keywords refused",
+    ),
+    e(
+        "create_atoms",
+        Cmd,
+        Partial,
+        "box, region, single; basis, units, remap; random/mol/var refused",
+    ),
+];
+
+pub(crate) const COMMANDS: &[(&str, Handler)] = &[
+    ("create_box", Engine::cmd_create_box),
+    ("create_atoms", Engine::cmd_create_atoms),
+];
 
 /// fmt's `{:.8}` for a double as LAMMPS's box/lattice messages print it (`%#.8g`-like:
 /// eight significant digits, trailing zeros kept).

@@ -8,10 +8,22 @@ use crate::command::{Command, Env};
 use crate::data::{self, DataAtom, DataFile};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::err_at;
+use crate::engine::setup::Handler;
 use crate::engine::state::system::{Domain, Face};
 use crate::engine::state::world::World;
 use crate::engine::Engine;
 use crate::format::{c_format, FmtArg};
+use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
+
+pub(crate) const REGISTRY: &[Entry] = &[
+    e("read_data", Cmd, Partial, "atom_style sphere, new box only; add/offset/shift/extra refused"),
+    e("write_data", Cmd, Partial, "noinit; init wraps atoms periodically but runs no physics init (wall/gran tsuji re-conversion not reproduced)"),
+];
+
+pub(crate) const COMMANDS: &[(&str, Handler)] = &[
+    ("read_data", Engine::cmd_read_data),
+    ("write_data", Engine::cmd_write_data),
+];
 
 impl Engine {
     /// `read_data FILE` (no keywords).

@@ -12,7 +12,24 @@ use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
 use crate::engine::geometry::region::Region;
 use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
+use crate::engine::setup::Handler;
 use crate::engine::Engine;
+use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
+
+/// These rows are still also in `crate::registry::ENTRIES` (CLI's list), which the
+/// registry reads today; the integrator removes them there and wires this table.
+#[allow(dead_code)] // read by support.rs's test until the integrator wires it (#15)
+pub(crate) const REGISTRY: &[Entry] = &[
+    e("balance", Cmd, Full, "accepted and checked; one process: nothing to redistribute (the thermo is unchanged, as with lmp on 1 rank)"),
+    e("delete_atoms", Cmd, Partial, "group, region (moving/rotating regions too), overlap; compress yes|no (compress after a run with pair contact history is not LAMMPS's stale-tag matching); porosity, bond/mol yes refused (no molecules)"),
+    e("displace_atoms", Cmd, Full, "move (constants, equal- and atom-style v_), ramp, random (RanPark), rotate; units box|lattice"),
+];
+
+pub(crate) const COMMANDS: &[(&str, Handler)] = &[
+    ("balance", Engine::cmd_balance),
+    ("delete_atoms", Engine::cmd_delete_atoms),
+    ("displace_atoms", Engine::cmd_displace_atoms),
+];
 
 const PI: f64 = std::f64::consts::PI;
 

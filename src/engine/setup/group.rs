@@ -5,8 +5,16 @@
 use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal};
+use crate::engine::setup::Handler;
 use crate::engine::Engine;
+use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
 use crate::variables::Variables;
+
+pub(crate) const REGISTRY: &[Entry] = &[
+    e("group", Cmd, Partial, "type, id (lists, ranges, conditions), region, union, subtract, intersect, delete, clear, empty, dynamic (region, var, every), static"),
+];
+
+pub(crate) const COMMANDS: &[(&str, Handler)] = &[("group", Engine::cmd_group)];
 
 const MAX_GROUP: usize = 32;
 /// Name held by the slot of a deleted group.

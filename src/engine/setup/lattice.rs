@@ -2,8 +2,53 @@
 //! LAMMPS's operation order (lattice.cpp) so that created positions are bit-identical.
 
 use crate::command::Command;
+use crate::command::Env;
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{illegal, parse_f64, parse_i64};
+use crate::engine::setup::create::fmt8;
+use crate::engine::state::world::World;
+use crate::registry::{e, Entry, Kind, Support::*};
+
+/// The `lattice` command's row, then its styles' rows (the style rows are still also in
+/// `crate::registry::ENTRIES`, CLI's list; the integrator removes them there).
+pub(crate) const REGISTRY: &[Entry] = &[
+    e(
+        "lattice",
+        Kind::Command,
+        Full,
+        "all styles; origin, orient, spacing, a1-a3, basis",
+    ),
+    e("none", Kind::Lattice, Full, ""),
+    e("sc", Kind::Lattice, Full, ""),
+    e("bcc", Kind::Lattice, Full, ""),
+    e("fcc", Kind::Lattice, Full, ""),
+    e("sq", Kind::Lattice, Full, ""),
+    e("sq2", Kind::Lattice, Full, ""),
+    e("hex", Kind::Lattice, Full, ""),
+    e("custom", Kind::Lattice, Full, ""),
+    e("hcp", Kind::Lattice, Full, ""),
+    e("diamond", Kind::Lattice, Full, ""),
+];
+
+/// `lattice style scale [keywords]`: the new lattice, after printing its spacing (as
+/// LAMMPS does for every style but `none`) and recording it in the world.
+pub(crate) fn command(
+    cmd: &Command,
+    world: &mut World,
+    env: &mut Env,
+) -> Result<Lattice, Diagnostic> {
+    let lat = Lattice::from_command(cmd, world.dimension, world.units.name)?;
+    if lat.style != LatticeStyle::None {
+        env.out.message(&format!(
+            "Lattice spacing in x,y,z = {} {} {}",
+            fmt8(lat.spacing[0]),
+            fmt8(lat.spacing[1]),
+            fmt8(lat.spacing[2])
+        ));
+    }
+    world.lattice_spacing = lat.spacing;
+    Ok(lat)
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LatticeStyle {

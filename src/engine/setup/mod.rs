@@ -1,5 +1,9 @@
-//! The setup commands: box, lattice, atoms, groups, `set`, editing commands, data files,
-//! and the one argument parser they (and physics) share.
+//! The setup commands: settings (units, box, atom style...), lattice, atoms, groups,
+//! `set`/`velocity`, editing commands, data files, and the one argument parser the setup
+//! and physics commands share.
+//!
+//! Each command file holds its support rows (`REGISTRY`) and a `COMMANDS` table pairing
+//! each command name with its handler; the engine's dispatch reads [`handler`].
 
 pub mod args;
 pub mod change_box;
@@ -10,3 +14,48 @@ pub mod fixvars;
 pub mod group;
 pub mod lattice;
 pub mod set;
+pub mod settings;
+
+use crate::command::{Command, Env};
+use crate::diag::Diagnostic;
+use crate::engine::Engine;
+
+/// A setup command's handler.
+pub(crate) type Handler = fn(&mut Engine, &Command, &mut Env) -> Result<(), Diagnostic>;
+
+/// `lattice` and `region` keep their state in the engine (the current lattice, the
+/// region list mirrored in the world): their handlers live here, their code in
+/// lattice.rs and geometry/region.
+const STATE_COMMANDS: &[(&str, Handler)] = &[
+    ("lattice", |e, c, env| {
+        e.lattice = lattice::command(c, &mut e.world, env)?;
+        Ok(())
+    }),
+    ("region", |e, c, _| {
+        let domain = e.world.domain.as_ref();
+        crate::engine::geometry::region::command(c, &mut e.regions, e.lattice.spacing, domain)?;
+        e.world.regions = e.regions.clone();
+        Ok(())
+    }),
+];
+
+/// Every setup command table.
+const TABLES: &[&[(&str, Handler)]] = &[
+    settings::COMMANDS,
+    STATE_COMMANDS,
+    change_box::COMMANDS,
+    create::COMMANDS,
+    set::COMMANDS,
+    group::COMMANDS,
+    datafile::COMMANDS,
+    edit::COMMANDS,
+];
+
+/// The handler of setup command `name`, if it is one.
+pub(crate) fn handler(name: &str) -> Option<Handler> {
+    TABLES
+        .iter()
+        .flat_map(|t| t.iter())
+        .find(|(n, _)| *n == name)
+        .map(|&(_, h)| h)
+}

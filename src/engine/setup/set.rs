@@ -5,7 +5,17 @@
 use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{bounds, err_at, illegal, parse_f64, parse_i64, parse_yes_no};
+use crate::engine::setup::Handler;
 use crate::engine::Engine;
+use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
+
+pub(crate) const REGISTRY: &[Entry] = &[
+    e("set", Cmd, Partial, "type, type/fraction, x y z, vx vy vz, mass, diameter, density, density/disc, omega (constants or v_); type/ratio, type/subset, image refused"),
+    e("velocity", Cmd, Partial, "create (dist, mom, loop all/local, sum), set (units, sum, NULL, v_), zero linear; rot yes, loop geom, temp/bias, scale, ramp refused"),
+];
+
+pub(crate) const COMMANDS: &[(&str, Handler)] =
+    &[("set", Engine::cmd_set), ("velocity", Engine::cmd_velocity)];
 
 /// A per-keyword value: a constant or a `v_name` (atom-style or equal-style) variable.
 enum Val {
