@@ -10,6 +10,7 @@ use crate::engine::physics::pbc;
 use crate::engine::setup::args::{err_at, illegal, parse_f64};
 use crate::engine::setup::Handler;
 use crate::engine::state::system::Face;
+use crate::engine::state::world::BoxError;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
 
@@ -169,7 +170,7 @@ impl Engine {
             [1.0; 3]
         };
         let move_atoms = ops.iter().any(|o| !matches!(o, Op::Ortho));
-        let err = |e: String| err_at(&cmd.name, e);
+        let err = |e: BoxError| err_at(&cmd.name, e);
 
         // atoms into the current box, the box to the atoms, then remember it
         if let Some(d) = self.world.domain.clone() {

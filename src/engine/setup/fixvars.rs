@@ -88,7 +88,7 @@ impl Engine {
         flags: ForceFlags,
         vars: &mut Variables,
     ) -> Result<(), Diagnostic> {
-        self.check_dynamic_groups(vars).map_err(Diagnostic::error)?;
+        self.check_dynamic_groups(vars)?;
         if !self.physics.fixes_need_vars() && self.dynamic_groups.is_empty() {
             return self.physics.setup(&mut self.world, flags);
         }

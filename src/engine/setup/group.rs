@@ -337,7 +337,12 @@ impl Engine {
 
     /// LAMMPS Modify::init's refusal of fixes that do not allow dynamic groups, and
     /// FixGroup::init's checks. Called at run setup, before the physics setup.
-    pub(crate) fn check_dynamic_groups(&self, vars: &Variables) -> Result<(), String> {
+    pub(crate) fn check_dynamic_groups(&self, vars: &Variables) -> Result<(), Diagnostic> {
+        self.dynamic_groups_valid(vars).map_err(Diagnostic::error)
+    }
+
+    /// The checks of [`Self::check_dynamic_groups`], as LAMMPS's bare messages.
+    fn dynamic_groups_valid(&self, vars: &Variables) -> Result<(), String> {
         // the fix styles lmp-rs has that set dynamic_group_allow in LAMMPS 2021
         const ALLOW: &[&str] = &[
             "nve",

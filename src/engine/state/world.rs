@@ -151,7 +151,7 @@ impl World {
     /// LAMMPS `Domain::reset_box` (run setup, every reneighbouring, change_box): each
     /// shrink-wrapped face goes to the atom extent plus the margin (`m`: never inside its
     /// minimum). Does nothing without shrink-wrapped faces or atoms.
-    pub fn reset_box(&mut self) -> Result<(), String> {
+    pub fn reset_box(&mut self) -> Result<(), BoxError> {
         let Some(d) = self.domain.as_mut() else {
             return Ok(());
         };
@@ -183,10 +183,25 @@ impl World {
                 _ => {}
             }
             if d.lo[k] > d.hi[k] {
-                return Err("Illegal simulation box".into());
+                return Err(BoxError::Illegal);
             }
         }
         Ok(())
+    }
+}
+
+/// The box went wrong (LAMMPS's message, placed by the caller on its command).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum BoxError {
+    /// Shrink-wrapping left a face beyond the opposite one.
+    #[error("Illegal simulation box")]
+    Illegal,
+}
+
+/// Callers that build a `Diagnostic` from a message (`Diagnostic::error`, `err_at`).
+impl From<BoxError> for String {
+    fn from(e: BoxError) -> String {
+        e.to_string()
     }
 }
 
