@@ -253,37 +253,9 @@ impl Region {
         };
         match &self.shape {
             Shape::Block { lo, hi } => {
-                if (0..3).any(|d| x[d] <= lo[d] - cutoff || x[d] >= hi[d] + cutoff) {
-                    return;
+                if let Some(xp) = self.block_exterior_point(lo, hi, x, cutoff) {
+                    add(xp, 0.0);
                 }
-                if (0..3).all(|d| x[d] > lo[d] && x[d] < hi[d]) {
-                    return;
-                }
-                let mut xp = [0.0; 3];
-                if !self.openflag() {
-                    for d in 0..3 {
-                        xp[d] = if x[d] < lo[d] {
-                            lo[d]
-                        } else if x[d] > hi[d] {
-                            hi[d]
-                        } else {
-                            x[d]
-                        };
-                    }
-                } else {
-                    let mut mindist = BIG;
-                    for face in 0..6 {
-                        if self.open[face] {
-                            continue;
-                        }
-                        let (dist, xc) = block_closest_point(*lo, *hi, face, x);
-                        if dist < mindist {
-                            xp = xc;
-                            mindist = dist;
-                        }
-                    }
-                }
-                add(xp, 0.0);
             }
             Shape::Cylinder {
                 axis,
@@ -293,85 +265,11 @@ impl Region {
                 lo,
                 hi,
             } => {
-                let (a1, a2) = match axis {
-                    0 => (1, 2),
-                    1 => (0, 2),
-                    _ => (0, 1),
-                };
-                let ax = *axis;
-                let del1 = x[a1] - c1;
-                let del2 = x[a2] - c2;
-                let r = (del1 * del1 + del2 * del2).sqrt();
-                if r >= radius + cutoff || x[ax] <= lo - cutoff || x[ax] >= hi + cutoff {
-                    return;
+                if let Some((xp, crad)) =
+                    self.cylinder_exterior_point(*axis, c1, c2, radius, lo, hi, x, cutoff)
+                {
+                    add(xp, crad);
                 }
-                if r < *radius && x[ax] > *lo && x[ax] < *hi {
-                    return;
-                }
-                let mut xp = [0.0; 3];
-                let mut crad = 0.0;
-                if !self.openflag() {
-                    if r > *radius {
-                        xp[a1] = c1 + del1 * radius / r;
-                        xp[a2] = c2 + del2 * radius / r;
-                        crad = 2.0 * radius;
-                    } else {
-                        xp[a1] = x[a1];
-                        xp[a2] = x[a2];
-                    }
-                    xp[ax] = if x[ax] < *lo {
-                        *lo
-                    } else if x[ax] > *hi {
-                        *hi
-                    } else {
-                        x[ax]
-                    };
-                } else {
-                    // nearest of the closed surfaces; no curvature in this branch (as
-                    // LAMMPS). LAMMPS leaves the radial coordinates unset when the
-                    // curved side is open and a cap is nearest from outside the radius;
-                    // the particle's own are used here.
-                    xp[a1] = x[a1];
-                    xp[a2] = x[a2];
-                    let dr = r - radius;
-                    let dr2 = dr * dr;
-                    let mut d2prev = BIG;
-                    if !self.open[2] {
-                        xp[a1] = c1 + del1 * radius / r;
-                        xp[a2] = c2 + del2 * radius / r;
-                        let dx;
-                        if x[ax] < *lo {
-                            dx = lo - x[ax];
-                            xp[ax] = *lo;
-                        } else if x[ax] > *hi {
-                            dx = x[ax] - hi;
-                            xp[ax] = *hi;
-                        } else {
-                            dx = 0.0;
-                            xp[ax] = x[ax];
-                        }
-                        d2prev = dr2 + dx * dx;
-                    }
-                    for (face, cap) in [(0, *lo), (1, *hi)] {
-                        if self.open[face] {
-                            continue;
-                        }
-                        let dx = cap - x[ax];
-                        let d2 = if r < *radius { dx * dx } else { dr2 + dx * dx };
-                        if d2 < d2prev {
-                            xp[ax] = cap;
-                            if r < *radius {
-                                xp[a1] = x[a1];
-                                xp[a2] = x[a2];
-                            }
-                            // LAMMPS does not update the best distance after the top cap
-                            if face == 0 {
-                                d2prev = d2;
-                            }
-                        }
-                    }
-                }
-                add(xp, crad);
             }
             Shape::Sphere { c, r: radius } => {
                 let del = [x[0] - c[0], x[1] - c[1], x[2] - c[2]];
@@ -404,6 +302,142 @@ impl Region {
             Shape::Union(subs) => self.compound_surface(subs, true, x, cutoff, false, out),
             Shape::Intersect(subs) => self.compound_surface(subs, false, x, cutoff, false, out),
         }
+    }
+
+    /// The nearest point of a block's closed faces to x outside it (None: too far, or
+    /// inside).
+    fn block_exterior_point(
+        &self,
+        lo: &[f64; 3],
+        hi: &[f64; 3],
+        x: [f64; 3],
+        cutoff: f64,
+    ) -> Option<[f64; 3]> {
+        if (0..3).any(|d| x[d] <= lo[d] - cutoff || x[d] >= hi[d] + cutoff) {
+            return None;
+        }
+        if (0..3).all(|d| x[d] > lo[d] && x[d] < hi[d]) {
+            return None;
+        }
+        let mut xp = [0.0; 3];
+        if !self.openflag() {
+            for d in 0..3 {
+                xp[d] = if x[d] < lo[d] {
+                    lo[d]
+                } else if x[d] > hi[d] {
+                    hi[d]
+                } else {
+                    x[d]
+                };
+            }
+        } else {
+            let mut mindist = BIG;
+            for face in 0..6 {
+                if self.open[face] {
+                    continue;
+                }
+                let (dist, xc) = block_closest_point(*lo, *hi, face, x);
+                if dist < mindist {
+                    xp = xc;
+                    mindist = dist;
+                }
+            }
+        }
+        Some(xp)
+    }
+
+    /// The nearest point of a cylinder's closed surfaces to x outside it, and the
+    /// curvature radius of the contact (None: too far, or inside).
+    fn cylinder_exterior_point(
+        &self,
+        axis: usize,
+        c1: &f64,
+        c2: &f64,
+        radius: &f64,
+        lo: &f64,
+        hi: &f64,
+        x: [f64; 3],
+        cutoff: f64,
+    ) -> Option<([f64; 3], f64)> {
+        let (a1, a2) = match axis {
+            0 => (1, 2),
+            1 => (0, 2),
+            _ => (0, 1),
+        };
+        let ax = axis;
+        let del1 = x[a1] - c1;
+        let del2 = x[a2] - c2;
+        let r = (del1 * del1 + del2 * del2).sqrt();
+        if r >= radius + cutoff || x[ax] <= lo - cutoff || x[ax] >= hi + cutoff {
+            return None;
+        }
+        if r < *radius && x[ax] > *lo && x[ax] < *hi {
+            return None;
+        }
+        let mut xp = [0.0; 3];
+        let mut crad = 0.0;
+        if !self.openflag() {
+            if r > *radius {
+                xp[a1] = c1 + del1 * radius / r;
+                xp[a2] = c2 + del2 * radius / r;
+                crad = 2.0 * radius;
+            } else {
+                xp[a1] = x[a1];
+                xp[a2] = x[a2];
+            }
+            xp[ax] = if x[ax] < *lo {
+                *lo
+            } else if x[ax] > *hi {
+                *hi
+            } else {
+                x[ax]
+            };
+        } else {
+            // nearest of the closed surfaces; no curvature in this branch (as
+            // LAMMPS). LAMMPS leaves the radial coordinates unset when the
+            // curved side is open and a cap is nearest from outside the radius;
+            // the particle's own are used here.
+            xp[a1] = x[a1];
+            xp[a2] = x[a2];
+            let dr = r - radius;
+            let dr2 = dr * dr;
+            let mut d2prev = BIG;
+            if !self.open[2] {
+                xp[a1] = c1 + del1 * radius / r;
+                xp[a2] = c2 + del2 * radius / r;
+                let dx;
+                if x[ax] < *lo {
+                    dx = lo - x[ax];
+                    xp[ax] = *lo;
+                } else if x[ax] > *hi {
+                    dx = x[ax] - hi;
+                    xp[ax] = *hi;
+                } else {
+                    dx = 0.0;
+                    xp[ax] = x[ax];
+                }
+                d2prev = dr2 + dx * dx;
+            }
+            for (face, cap) in [(0, *lo), (1, *hi)] {
+                if self.open[face] {
+                    continue;
+                }
+                let dx = cap - x[ax];
+                let d2 = if r < *radius { dx * dx } else { dr2 + dx * dx };
+                if d2 < d2prev {
+                    xp[ax] = cap;
+                    if r < *radius {
+                        xp[a1] = x[a1];
+                        xp[a2] = x[a2];
+                    }
+                    // LAMMPS does not update the best distance after the top cap
+                    if face == 0 {
+                        d2prev = d2;
+                    }
+                }
+            }
+        }
+        Some((xp, crad))
     }
 }
 
