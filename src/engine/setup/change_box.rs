@@ -58,105 +58,7 @@ impl Engine {
             .world
             .group_bit(&group.text)
             .ok_or_else(|| err_at(group, "Could not find change_box group ID"))?;
-        let dimension = self.world.dimension;
-        let a = &cmd.args;
-        let num = |k: usize| -> Result<f64, Diagnostic> {
-            parse_f64(
-                a.get(k)
-                    .ok_or_else(|| illegal(cmd, &a[k - 1], "missing value"))?,
-            )
-        };
-        let mut ops = Vec::new();
-        let mut k = 1;
-        while k < a.len() {
-            let w = &a[k];
-            match w.text.as_str() {
-                "x" | "y" | "z" => {
-                    let axis = match w.text.as_str() {
-                        "x" => 0,
-                        "y" => 1,
-                        _ => 2,
-                    };
-                    if dimension == 2 && axis == 2 {
-                        return Err(err_at(
-                            w,
-                            "Cannot change_box in z dimension for 2d simulation",
-                        ));
-                    }
-                    let style = a
-                        .get(k + 1)
-                        .ok_or_else(|| illegal(cmd, w, "missing final, delta or scale"))?;
-                    match style.text.as_str() {
-                        "final" => {
-                            ops.push(Op::Final(axis, num(k + 2)?, num(k + 3)?));
-                            k += 4;
-                        }
-                        "delta" => {
-                            ops.push(Op::Delta(axis, num(k + 2)?, num(k + 3)?));
-                            k += 4;
-                        }
-                        "scale" => {
-                            ops.push(Op::Scale(axis, num(k + 2)?));
-                            k += 3;
-                        }
-                        "volume" => {
-                            return Err(err_at(
-                                style,
-                                "change_box volume is not supported by lmp-rs yet",
-                            ))
-                        }
-                        _ => return Err(illegal(cmd, style, "expected final, delta or scale")),
-                    }
-                }
-                "boundary" => {
-                    // validated here, applied in order below
-                    crate::engine::setup::settings::parse_boundary(cmd, k + 1)?;
-                    ops.push(Op::Boundary(k + 1));
-                    k += 4;
-                }
-                "ortho" => {
-                    ops.push(Op::Ortho);
-                    k += 1;
-                }
-                "set" => {
-                    ops.push(Op::Set);
-                    k += 1;
-                }
-                "remap" => {
-                    ops.push(Op::Remap);
-                    k += 1;
-                }
-                "xy" | "xz" | "yz" | "triclinic" => {
-                    return Err(err_at(
-                        w,
-                        format!(
-                            "change_box {} is not supported by lmp-rs yet (orthogonal boxes only)",
-                            w.text
-                        ),
-                    ))
-                }
-                _ => break,
-            }
-        }
-        if ops.is_empty() {
-            return Err(illegal(cmd, &a[k.min(a.len() - 1)], "no box parameter"));
-        }
-        let mut lattice_units = true;
-        while k < a.len() {
-            let w = &a[k];
-            if w.text != "units" {
-                return Err(illegal(cmd, w, &format!("unknown keyword '{}'", w.text)));
-            }
-            let u: &Word = a
-                .get(k + 1)
-                .ok_or_else(|| illegal(cmd, w, "missing box or lattice"))?;
-            lattice_units = match u.text.as_str() {
-                "box" => false,
-                "lattice" => true,
-                _ => return Err(illegal(cmd, u, "units must be box or lattice")),
-            };
-            k += 2;
-        }
+        let (ops, lattice_units) = parse_ops(cmd, self.world.dimension)?;
         if ops.iter().any(|o| matches!(o, Op::Ortho)) && !self.dumps.is_empty() {
             return Err(err_at(
                 &cmd.name,
@@ -177,6 +79,45 @@ impl Engine {
             pbc(&mut self.world.atoms, &d);
         }
         self.world.reset_box().map_err(err)?;
+        self.apply_box_ops(cmd, env, ops, scale, groupbit)?;
+        if self
+            .world
+            .domain
+            .as_ref()
+            .is_some_and(|d| d.shrink_wrapped())
+        {
+            self.world.reset_box().map_err(err)?;
+        }
+        if !move_atoms {
+            return Ok(());
+        }
+        // Domain::remap of every atom (not pbc: the box may have moved far), then the box
+        // follows the atoms; one process keeps atoms outside non-periodic faces (the next
+        // run's exchange drops them, as LAMMPS does)
+        if let Some(d) = self.world.domain.clone() {
+            let atoms = &mut self.world.atoms;
+            for i in 0..atoms.len() {
+                let (x, image) =
+                    crate::engine::setup::datafile::remap(&d, atoms.x[i], atoms.image[i]);
+                atoms.x[i] = x;
+                atoms.image[i] = image;
+            }
+        }
+        self.world.reset_box().map_err(err)?;
+        Ok(())
+    }
+
+    /// The box parameters in order (LAMMPS applies each, then re-sets the box).
+    fn apply_box_ops(
+        &mut self,
+        cmd: &Command,
+        env: &mut Env,
+        ops: Vec<Op>,
+        scale: [f64; 3],
+        groupbit: u32,
+    ) -> Result<(), Diagnostic> {
+        let dimension = self.world.dimension;
+        let a = &cmd.args;
         let mut saved = self.box_state();
         for op in ops {
             match op {
@@ -259,30 +200,6 @@ impl Engine {
                 }
             }
         }
-        if self
-            .world
-            .domain
-            .as_ref()
-            .is_some_and(|d| d.shrink_wrapped())
-        {
-            self.world.reset_box().map_err(err)?;
-        }
-        if !move_atoms {
-            return Ok(());
-        }
-        // Domain::remap of every atom (not pbc: the box may have moved far), then the box
-        // follows the atoms; one process keeps atoms outside non-periodic faces (the next
-        // run's exchange drops them, as LAMMPS does)
-        if let Some(d) = self.world.domain.clone() {
-            let atoms = &mut self.world.atoms;
-            for i in 0..atoms.len() {
-                let (x, image) =
-                    crate::engine::setup::datafile::remap(&d, atoms.x[i], atoms.image[i]);
-                atoms.x[i] = x;
-                atoms.image[i] = image;
-            }
-        }
-        self.world.reset_box().map_err(err)?;
         Ok(())
     }
 
@@ -320,4 +237,107 @@ impl Engine {
         }
         Ok(())
     }
+}
+
+/// The box parameters in order, and whether `units lattice` (the default) applies.
+fn parse_ops(cmd: &Command, dimension: usize) -> Result<(Vec<Op>, bool), Diagnostic> {
+    let a = &cmd.args;
+    let num = |k: usize| -> Result<f64, Diagnostic> {
+        parse_f64(
+            a.get(k)
+                .ok_or_else(|| illegal(cmd, &a[k - 1], "missing value"))?,
+        )
+    };
+    let mut ops = Vec::new();
+    let mut k = 1;
+    while k < a.len() {
+        let w = &a[k];
+        match w.text.as_str() {
+            "x" | "y" | "z" => {
+                let axis = match w.text.as_str() {
+                    "x" => 0,
+                    "y" => 1,
+                    _ => 2,
+                };
+                if dimension == 2 && axis == 2 {
+                    return Err(err_at(
+                        w,
+                        "Cannot change_box in z dimension for 2d simulation",
+                    ));
+                }
+                let style = a
+                    .get(k + 1)
+                    .ok_or_else(|| illegal(cmd, w, "missing final, delta or scale"))?;
+                match style.text.as_str() {
+                    "final" => {
+                        ops.push(Op::Final(axis, num(k + 2)?, num(k + 3)?));
+                        k += 4;
+                    }
+                    "delta" => {
+                        ops.push(Op::Delta(axis, num(k + 2)?, num(k + 3)?));
+                        k += 4;
+                    }
+                    "scale" => {
+                        ops.push(Op::Scale(axis, num(k + 2)?));
+                        k += 3;
+                    }
+                    "volume" => {
+                        return Err(err_at(
+                            style,
+                            "change_box volume is not supported by lmp-rs yet",
+                        ))
+                    }
+                    _ => return Err(illegal(cmd, style, "expected final, delta or scale")),
+                }
+            }
+            "boundary" => {
+                // validated here, applied in order below
+                crate::engine::setup::settings::parse_boundary(cmd, k + 1)?;
+                ops.push(Op::Boundary(k + 1));
+                k += 4;
+            }
+            "ortho" => {
+                ops.push(Op::Ortho);
+                k += 1;
+            }
+            "set" => {
+                ops.push(Op::Set);
+                k += 1;
+            }
+            "remap" => {
+                ops.push(Op::Remap);
+                k += 1;
+            }
+            "xy" | "xz" | "yz" | "triclinic" => {
+                return Err(err_at(
+                    w,
+                    format!(
+                        "change_box {} is not supported by lmp-rs yet (orthogonal boxes only)",
+                        w.text
+                    ),
+                ))
+            }
+            _ => break,
+        }
+    }
+    if ops.is_empty() {
+        return Err(illegal(cmd, &a[k.min(a.len() - 1)], "no box parameter"));
+    }
+    let mut lattice_units = true;
+    while k < a.len() {
+        let w = &a[k];
+        if w.text != "units" {
+            return Err(illegal(cmd, w, &format!("unknown keyword '{}'", w.text)));
+        }
+        let u: &Word = a
+            .get(k + 1)
+            .ok_or_else(|| illegal(cmd, w, "missing box or lattice"))?;
+        lattice_units = match u.text.as_str() {
+            "box" => false,
+            "lattice" => true,
+            _ => return Err(illegal(cmd, u, "units must be box or lattice")),
+        };
+        k += 2;
+    }
+    Ok((ops, lattice_units))
 }
