@@ -1,10 +1,12 @@
 //! `create_box` and `create_atoms` (create_box.cpp, create_atoms.cpp): the box from a
 //! region's extent, and atoms on lattice sites in LAMMPS's k, j, i, basis order.
 
+use crate::command::Word;
 use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
+use crate::engine::geometry::region::Region;
 use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
-use crate::engine::setup::lattice::LatticeStyle;
+use crate::engine::setup::lattice::{Lattice, LatticeStyle};
 use crate::engine::setup::Handler;
 use crate::engine::state::system::{Domain, Face};
 use crate::engine::Engine;
@@ -267,68 +269,8 @@ impl Engine {
                     Style::Region(ri) => self.regions.get(ri).cloned(),
                     _ => None,
                 };
-                let mut blo = domain.lo;
-                let mut bhi = domain.hi;
-                if let Some((rlo, rhi)) = region.as_ref().and_then(|r| r.extent()) {
-                    for k in 0..3 {
-                        if rlo[k] > blo[k] {
-                            blo[k] = if rlo[k] > bhi[k] { bhi[k] } else { rlo[k] };
-                        }
-                        if rhi[k] < bhi[k] {
-                            bhi[k] = if rhi[k] < blo[k] { blo[k] } else { rhi[k] };
-                        }
-                    }
-                }
-                let mut lmin = [1.0e30f64; 3];
-                let mut lmax = [-1.0e30f64; 3];
-                for corner in 0..8 {
-                    let p = [
-                        if corner & 1 == 0 { blo[0] } else { bhi[0] },
-                        if corner & 2 == 0 { blo[1] } else { bhi[1] },
-                        if corner & 4 == 0 { blo[2] } else { bhi[2] },
-                    ];
-                    let q = lat.box2lattice(p);
-                    for k in 0..3 {
-                        lmin[k] = lmin[k].min(q[k]);
-                        lmax[k] = lmax[k].max(q[k]);
-                    }
-                }
-                // C++ static_cast<int> truncates toward zero; one extra cell on each side
-                let lo_i = |v: f64| -> i64 { (v as i64) - 1 - i64::from(v < 0.0) };
-                let hi_i = |v: f64| -> i64 { (v as i64) + 1 };
-                let (ilo, ihi) = (lo_i(lmin[0]), hi_i(lmax[0]));
-                let (jlo, jhi) = (lo_i(lmin[1]), hi_i(lmax[1]));
-                let (klo, khi) = (lo_i(lmin[2]), hi_i(lmax[2]));
-                let ncells =
-                    (ihi - ilo + 1) as f64 * (jhi - jlo + 1) as f64 * (khi - klo + 1) as f64;
-                if ncells * nbasis as f64 > 2.0e9 {
-                    return Err(err_at(
-                        style_w,
-                        "Create_atoms lattice size overflow on 1 or more procs",
-                    ));
-                }
-                for k in klo..=khi {
-                    for j in jlo..=jhi {
-                        for i in ilo..=ihi {
-                            for (m, b) in lat.basis.iter().enumerate() {
-                                let x = lat.lattice2box([
-                                    i as f64 + b[0],
-                                    j as f64 + b[1],
-                                    k as f64 + b[2],
-                                ]);
-                                if let Some(r) = &region {
-                                    if !r.matches(x) {
-                                        continue;
-                                    }
-                                }
-                                if !inside(&x) {
-                                    continue;
-                                }
-                                created.push((x, basistype[m] as usize));
-                            }
-                        }
-                    }
-                }
+                created =
+                    lattice_sites(&lat, &domain, region.as_ref(), &basistype, inside, style_w)?;
             }
         }
         let mut next = self.world.atoms.tag.iter().copied().max().unwrap_or(0);
@@ -371,4 +313,76 @@ fn remap_into(d: &Domain, mut x: [f64; 3]) -> [f64; 3] {
         x[k] = x[k].max(d.lo[k]);
     }
     x
+}
+
+/// CreateAtoms::add_lattice: the lattice sites (in LAMMPS's k, j, i, basis order) in
+/// the box or the region's extent, kept if inside the region and the insertion box.
+fn lattice_sites(
+    lat: &Lattice,
+    domain: &Domain,
+    region: Option<&Region>,
+    basistype: &[i64],
+    inside: impl Fn(&[f64; 3]) -> bool,
+    style_w: &Word,
+) -> Result<Vec<([f64; 3], usize)>, Diagnostic> {
+    let mut created: Vec<([f64; 3], usize)> = Vec::new();
+    let nbasis = lat.basis.len();
+    let mut blo = domain.lo;
+    let mut bhi = domain.hi;
+    if let Some((rlo, rhi)) = region.and_then(|r| r.extent()) {
+        for k in 0..3 {
+            if rlo[k] > blo[k] {
+                blo[k] = if rlo[k] > bhi[k] { bhi[k] } else { rlo[k] };
+            }
+            if rhi[k] < bhi[k] {
+                bhi[k] = if rhi[k] < blo[k] { blo[k] } else { rhi[k] };
+            }
+        }
+    }
+    let mut lmin = [1.0e30f64; 3];
+    let mut lmax = [-1.0e30f64; 3];
+    for corner in 0..8 {
+        let p = [
+            if corner & 1 == 0 { blo[0] } else { bhi[0] },
+            if corner & 2 == 0 { blo[1] } else { bhi[1] },
+            if corner & 4 == 0 { blo[2] } else { bhi[2] },
+        ];
+        let q = lat.box2lattice(p);
+        for k in 0..3 {
+            lmin[k] = lmin[k].min(q[k]);
+            lmax[k] = lmax[k].max(q[k]);
+        }
+    }
+    // C++ static_cast<int> truncates toward zero; one extra cell on each side
+    let lo_i = |v: f64| -> i64 { (v as i64) - 1 - i64::from(v < 0.0) };
+    let hi_i = |v: f64| -> i64 { (v as i64) + 1 };
+    let (ilo, ihi) = (lo_i(lmin[0]), hi_i(lmax[0]));
+    let (jlo, jhi) = (lo_i(lmin[1]), hi_i(lmax[1]));
+    let (klo, khi) = (lo_i(lmin[2]), hi_i(lmax[2]));
+    let ncells = (ihi - ilo + 1) as f64 * (jhi - jlo + 1) as f64 * (khi - klo + 1) as f64;
+    if ncells * nbasis as f64 > 2.0e9 {
+        return Err(err_at(
+            style_w,
+            "Create_atoms lattice size overflow on 1 or more procs",
+        ));
+    }
+    for k in klo..=khi {
+        for j in jlo..=jhi {
+            for i in ilo..=ihi {
+                for (m, b) in lat.basis.iter().enumerate() {
+                    let x = lat.lattice2box([i as f64 + b[0], j as f64 + b[1], k as f64 + b[2]]);
+                    if let Some(r) = region {
+                        if !r.matches(x) {
+                            continue;
+                        }
+                    }
+                    if !inside(&x) {
+                        continue;
+                    }
+                    created.push((x, basistype[m] as usize));
+                }
+            }
+        }
+    }
+    Ok(created)
 }
