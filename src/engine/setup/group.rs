@@ -2,11 +2,19 @@
 //! region, union, subtract, intersect, delete, clear, empty, dynamic, static. At most
 //! 32 groups.
 
-use super::args::{err_at, illegal};
-use super::Engine;
 use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
+use crate::engine::setup::args::{err_at, illegal};
+use crate::engine::setup::Handler;
+use crate::engine::Engine;
+use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
 use crate::variables::Variables;
+
+pub(crate) const REGISTRY: &[Entry] = &[
+    e("group", Cmd, Partial, "type, id (lists, ranges, conditions), region, union, subtract, intersect, delete, clear, empty, dynamic (region, var, every), static"),
+];
+
+pub(crate) const COMMANDS: &[(&str, Handler)] = &[("group", Engine::cmd_group)];
 
 const MAX_GROUP: usize = 32;
 /// Name held by the slot of a deleted group.
@@ -116,12 +124,12 @@ impl Engine {
                 let ops = ["<", ">", "<=", ">=", "==", "!=", "<>"];
                 let op = cmd.args[2].text.as_str();
                 if cmd.args.len() > 3 && ops.contains(&op) {
-                    let b1 = super::args::parse_i64(&cmd.args[3])?;
+                    let b1 = crate::engine::setup::args::parse_i64(&cmd.args[3])?;
                     let b2 = if op == "<>" {
                         if cmd.args.len() != 5 {
                             return Err(illegal(cmd, &cmd.args[2], "<> needs two bounds"));
                         }
-                        super::args::parse_i64(&cmd.args[4])?
+                        crate::engine::setup::args::parse_i64(&cmd.args[4])?
                     } else {
                         if cmd.args.len() != 4 {
                             return Err(illegal(cmd, &cmd.args[4], "unexpected argument"));
@@ -309,7 +317,7 @@ impl Engine {
                 }
                 "var" => d.var = Some(value.text.clone()),
                 "every" => {
-                    d.every = super::args::parse_i64(value)?;
+                    d.every = crate::engine::setup::args::parse_i64(value)?;
                     if d.every <= 0 {
                         return Err(illegal(cmd, value, "every must be positive"));
                     }
@@ -329,7 +337,12 @@ impl Engine {
 
     /// LAMMPS Modify::init's refusal of fixes that do not allow dynamic groups, and
     /// FixGroup::init's checks. Called at run setup, before the physics setup.
-    pub(crate) fn check_dynamic_groups(&self, vars: &Variables) -> Result<(), String> {
+    pub(crate) fn check_dynamic_groups(&self, vars: &Variables) -> Result<(), Diagnostic> {
+        self.dynamic_groups_valid(vars).map_err(Diagnostic::error)
+    }
+
+    /// The checks of [`Self::check_dynamic_groups`], as LAMMPS's bare messages.
+    fn dynamic_groups_valid(&self, vars: &Variables) -> Result<(), String> {
         // the fix styles lmp-rs has that set dynamic_group_allow in LAMMPS 2021
         const ALLOW: &[&str] = &[
             "nve",

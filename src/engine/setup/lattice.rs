@@ -1,9 +1,54 @@
 //! The `lattice` command: unit cell, basis, orientation and the lattice↔box maps, with
 //! LAMMPS's operation order (lattice.cpp) so that created positions are bit-identical.
 
-use super::args::{illegal, parse_f64, parse_i64};
 use crate::command::Command;
+use crate::command::Env;
 use crate::diag::Diagnostic;
+use crate::engine::setup::args::{illegal, parse_f64, parse_i64};
+use crate::engine::setup::create::fmt8;
+use crate::engine::state::world::World;
+use crate::registry::{e, Entry, Kind, Support::*};
+
+/// The `lattice` command's row, then its styles' rows (the style rows are still also in
+/// `crate::registry::ENTRIES`, CLI's list; the integrator removes them there).
+pub(crate) const REGISTRY: &[Entry] = &[
+    e(
+        "lattice",
+        Kind::Command,
+        Full,
+        "all styles; origin, orient, spacing, a1-a3, basis",
+    ),
+    e("none", Kind::Lattice, Full, ""),
+    e("sc", Kind::Lattice, Full, ""),
+    e("bcc", Kind::Lattice, Full, ""),
+    e("fcc", Kind::Lattice, Full, ""),
+    e("sq", Kind::Lattice, Full, ""),
+    e("sq2", Kind::Lattice, Full, ""),
+    e("hex", Kind::Lattice, Full, ""),
+    e("custom", Kind::Lattice, Full, ""),
+    e("hcp", Kind::Lattice, Full, ""),
+    e("diamond", Kind::Lattice, Full, ""),
+];
+
+/// `lattice style scale [keywords]`: the new lattice, after printing its spacing (as
+/// LAMMPS does for every style but `none`) and recording it in the world.
+pub(crate) fn command(
+    cmd: &Command,
+    world: &mut World,
+    env: &mut Env,
+) -> Result<Lattice, Diagnostic> {
+    let lat = Lattice::from_command(cmd, world.dimension, world.units.name)?;
+    if lat.style != LatticeStyle::None {
+        env.out.message(&format!(
+            "Lattice spacing in x,y,z = {} {} {}",
+            fmt8(lat.spacing[0]),
+            fmt8(lat.spacing[1]),
+            fmt8(lat.spacing[2])
+        ));
+    }
+    world.lattice_spacing = lat.spacing;
+    Ok(lat)
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LatticeStyle {
@@ -85,13 +130,13 @@ impl Lattice {
         }
         use LatticeStyle::*;
         if dimension == 2 && matches!(style, Sc | Bcc | Fcc | Hcp | Diamond) {
-            return Err(super::args::err_at(
+            return Err(crate::engine::setup::args::err_at(
                 style_w,
                 "Lattice style incompatible with simulation dimension",
             ));
         }
         if dimension == 3 && matches!(style, Sq | Sq2 | Hex) {
-            return Err(super::args::err_at(
+            return Err(crate::engine::setup::args::err_at(
                 style_w,
                 "Lattice style incompatible with simulation dimension",
             ));
@@ -199,7 +244,7 @@ impl Lattice {
                 "a1" | "a2" | "a3" => {
                     need(3)?;
                     if style != Custom {
-                        return Err(super::args::err_at(
+                        return Err(crate::engine::setup::args::err_at(
                             kw,
                             "Invalid option in lattice command for non-custom style",
                         ));
@@ -211,7 +256,7 @@ impl Lattice {
                 "basis" => {
                     need(3)?;
                     if style != Custom {
-                        return Err(super::args::err_at(
+                        return Err(crate::engine::setup::args::err_at(
                             kw,
                             "Invalid option in lattice command for non-custom style",
                         ));
@@ -234,7 +279,7 @@ impl Lattice {
         }
 
         let whole = &cmd.name;
-        let fail = |msg: &str| super::args::err_at(whole, msg);
+        let fail = |msg: &str| crate::engine::setup::args::err_at(whole, msg);
         if basis.is_empty() {
             return Err(fail("No basis atoms in lattice"));
         }
