@@ -22,21 +22,22 @@ pub mod change_box;
 pub mod compute;
 pub mod create;
 pub mod datafile;
-pub mod dump;
+pub use output::dump; // SHIM(#15): old path
 pub mod edit;
 pub mod fixvars;
 pub mod group;
 pub mod lattice;
-pub mod liggghts_log;
+pub mod output;
 pub mod physics;
 pub mod region;
-pub mod restart;
-pub mod robust;
+pub use output::restart; // SHIM(#15): old path
+pub mod guards;
+pub use guards as robust; // SHIM(#15): old path
 pub mod run;
 pub mod set;
 pub mod support;
 pub mod system;
-pub mod thermo;
+pub use output::thermo; // SHIM(#15): old path
 pub mod world;
 
 use std::time::Instant;

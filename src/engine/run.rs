@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use super::args::{err_at, illegal, parse_i64, parse_yes_no};
 use super::compute::{ComputeStyle, ReduceInput};
+use super::output::thermo::{format_row, Lost, ThermoValue};
 use super::physics::ForceFlags;
-use super::thermo::{format_row, Lost, ThermoValue};
 use super::Engine;
 use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
@@ -380,7 +380,7 @@ impl Engine {
                 let mb = self.world.atoms.len() as f64 * BYTES_PER_ATOM / (1024.0 * 1024.0);
                 if self.thermo.liggghts {
                     let now = std::time::SystemTime::now();
-                    for l in super::liggghts_log::setup_lines(now, mb).map_err(at)? {
+                    for l in super::output::thermo::liggghts::setup_lines(now, mb).map_err(at)? {
                         env.out.message(&l);
                     }
                 } else {
@@ -444,8 +444,8 @@ impl Engine {
             if self.thermo.liggghts {
                 let now = std::time::SystemTime::now();
                 let natoms = self.world.atoms.len();
-                for l in
-                    super::liggghts_log::loop_lines(loop_time, nsteps, natoms, now).map_err(at)?
+                for l in super::output::thermo::liggghts::loop_lines(loop_time, nsteps, natoms, now)
+                    .map_err(at)?
                 {
                     env.out.message(&l);
                 }
@@ -610,8 +610,9 @@ impl Engine {
         };
         if self.thermo.liggghts {
             let nghost = (info.cutghost > 0.0 || nlocal == 0.0).then_some(info.nghost as f64);
-            let lines =
-                super::liggghts_log::summary_lines(nlocal, nghost, total, builds, dangerous)?;
+            let lines = super::output::thermo::liggghts::summary_lines(
+                nlocal, nghost, total, builds, dangerous,
+            )?;
             for l in lines {
                 env.out.message(&l);
             }

@@ -5,11 +5,11 @@
 
 use std::io::Write;
 
-use super::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
-use super::atomfield::AtomField;
-use super::Engine;
 use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
+use crate::engine::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
+use crate::engine::atomfield::AtomField;
+use crate::engine::Engine;
 use crate::format::{c_format, FmtArg};
 use crate::variables::Variables;
 
@@ -661,7 +661,7 @@ impl Engine {
 }
 
 /// `ITEM: BOX BOUNDS` and the three bounds lines (orthogonal boxes).
-fn box_bounds(domain: &super::system::Domain) -> Result<String, String> {
+fn box_bounds(domain: &crate::engine::system::Domain) -> Result<String, String> {
     let mut bstr = String::new();
     for axis in 0..3 {
         if axis > 0 {

@@ -19,12 +19,12 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use super::args::{err_at, illegal, parse_i64};
-use super::physics::restart::PhysicsState;
-use super::system::{Atoms, Domain, Face, Units};
-use super::Engine;
 use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
+use crate::engine::args::{err_at, illegal, parse_i64};
+use crate::engine::physics::restart::PhysicsState;
+use crate::engine::system::{Atoms, Domain, Face, Units};
+use crate::engine::Engine;
 use crate::format::{c_format, FmtArg};
 
 pub const FORMAT: &str = "lmp-rs restart";

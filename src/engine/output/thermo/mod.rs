@@ -2,10 +2,12 @@
 //! and how each is printed (thermo.cpp: `%8ld` for step-like integers, `%8d` ints,
 //! `%12.8g` floats, every value followed by one space).
 
-use super::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
-use super::Engine;
+pub mod liggghts;
+
 use crate::command::Command;
 use crate::diag::Diagnostic;
+use crate::engine::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
+use crate::engine::Engine;
 use crate::format::{c_format, FmtArg};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -221,7 +223,7 @@ impl Thermo {
     /// The header line (each name followed by a space, as LAMMPS prints it).
     pub fn header(&self) -> String {
         if self.liggghts {
-            return super::liggghts_log::thermo_header(self);
+            return liggghts::thermo_header(self);
         }
         let mut s = String::new();
         for f in &self.fields {
@@ -251,7 +253,7 @@ impl Thermo {
         match self.fields.get(i).map(|f| f.vtype).unwrap_or(VType::Float) {
             VType::Float => self.format_float.clone().or(line_word).unwrap_or_else(|| {
                 if self.liggghts {
-                    super::liggghts_log::FLOAT_FORMAT.into()
+                    liggghts::FLOAT_FORMAT.into()
                 } else {
                     "%12.8g".into()
                 }
@@ -600,7 +602,7 @@ impl Engine {
                     // the thermo pressure now uses this temperature too (LAMMPS resets
                     // thermo_press's temperature compute, permanently)
                     if let Some(pi) = self.find_compute("thermo_press") {
-                        if let super::compute::ComputeStyle::Pressure { temp, .. } =
+                        if let crate::engine::compute::ComputeStyle::Pressure { temp, .. } =
                             &mut self.computes[pi].style
                         {
                             *temp = Some(v.text.clone());

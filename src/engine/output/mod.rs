@@ -1,0 +1,6 @@
+//! What a run writes besides the physics: the thermo lines (in the layout of the program
+//! being reproduced), dump files, restart files and the end-of-run summary.
+
+pub mod dump;
+pub mod restart;
+pub mod thermo;
