@@ -11,65 +11,28 @@ use super::compute::{ComputeStyle, ReduceInput};
 use super::output::thermo::{format_row, Lost, ThermoValue};
 use super::physics::ForceFlags;
 use super::Engine;
-use crate::command::{Command, Env};
+use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
 use crate::format::{c_format, fmt_shortest, FmtArg};
 
-/// The neighbour lists LAMMPS would have requested at a run init, for deciding when
-/// it prints "Neighbor list info ..." (Neighbor::init_pair: when `neigh_modify one` or
-/// `page` or any request differs from the previous init's).
-#[derive(Clone, Debug, PartialEq)]
-pub struct NeighSignature {
-    one: usize,
-    page: usize,
-    requests: Vec<ListRequest>,
-}
-
-impl Default for NeighSignature {
-    /// LAMMPS starts with the default sizes and no requests, so a deck without any
-    /// neighbour list never prints the block.
-    fn default() -> Self {
-        let d = super::physics::NeighSettings::default();
-        NeighSignature {
-            one: d.one,
-            page: d.page,
-            requests: Vec::new(),
-        }
-    }
-}
-
-/// One neighbour request: its requestor (a pair object or a compute object) and the
-/// attributes LAMMPS's `NeighRequest::identical` compares.
-#[derive(Clone, Debug, PartialEq)]
-struct ListRequest {
-    /// `pair <style>` or `compute <style>`, as the block names it.
-    label: String,
-    /// Pair instance or compute serial.
-    instance: u64,
-    occasional: bool,
-    history: bool,
-}
-
-/// `{:.N}` of the {fmt} library LAMMPS logs with: like `%#.Ng`, but a number whose
-/// digits fill the precision keeps one zero after the point (`216000.0`).
-fn fmt_general(x: f64, prec: usize) -> Result<String, String> {
-    let mut s = c_format(&format!("%#.{prec}g"), &[FmtArg::Float(x)])?;
-    if s.ends_with('.') {
-        s.push('0');
-    }
-    Ok(s)
-}
-
-/// `{:W.N}`: [`fmt_general`] right-aligned in W columns. For 0 the bundled {fmt}
-/// pads one column more than the width (measured: `Neighs:         0.00000`).
-fn fmt_general_width(x: f64, width: usize, prec: usize) -> Result<String, String> {
-    let s = fmt_general(x, prec)?;
-    let width = if x == 0.0 { width + 1 } else { width };
-    Ok(format!("{s:>width$}"))
-}
+pub use super::output::run_summary::NeighSignature; // SHIM(#15): engine/mod.rs names run::NeighSignature
 
 /// Per-atom bytes of the sphere arrays lmp-rs keeps (for the memory line).
 const BYTES_PER_ATOM: f64 = (8 + 8 + 4 + 5 * 24 + 8 + 8 + 12) as f64;
+
+/// The keywords of one `run` command, checked.
+struct RunArgs {
+    nsteps: i64,
+    pre: bool,
+    post: bool,
+    start: Option<i64>,
+    stop: Option<i64>,
+}
+
+/// A run error without a place of its own, placed at the `run` word.
+fn at(name: &Word) -> impl Fn(String) -> Diagnostic + '_ {
+    move |e| err_at(name, e)
+}
 
 impl Engine {
     /// IDs of the computes an output evaluates, with what they depend on.
@@ -187,13 +150,48 @@ impl Engine {
         self.clear_compute_caches();
         self.lost_check(env)?;
         let values = self.thermo_values(&mut env.vars)?;
-        let row = format_row(&self.thermo, &values)?;
+        let row = format_row(&self.thermo, &values).map_err(|d| d.message)?;
         env.out.message(&row);
         Ok(())
     }
 
     /// `run ...`
     pub(crate) fn cmd_run(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
+        let ra = self.parse_run(cmd)?;
+        let nt = self.world.ntimestep;
+        self.firststep = nt;
+        self.laststep = nt + ra.nsteps;
+        self.beginstep = ra.start.unwrap_or(nt);
+        self.endstep = ra.stop.unwrap_or(self.laststep);
+
+        if self.dry_run {
+            return self.run_check_mode(cmd, env, ra.pre);
+        }
+        let do_setup = ra.pre || !self.first_run_done;
+        self.physics.begin_run();
+        self.in_run = true;
+        crate::signal::set_in_run(true);
+        let result = (|| -> Result<(), Diagnostic> {
+            if do_setup {
+                self.thermo.liggghts = super::physics::liggghts::is_liggghts_deck(&self.physics);
+                self.run_setup(cmd, env)?;
+            }
+            let t0 = Instant::now();
+            self.run_timer = Some(t0);
+            self.setup_output(cmd, env, do_setup)?;
+            self.run_loop(cmd, env, ra.nsteps)?;
+            self.run_finish(cmd, env, &ra, t0.elapsed().as_secs_f64())
+        })();
+        self.in_run = false;
+        crate::signal::set_in_run(false);
+        self.in_setup_output = false;
+        self.run_timer = None;
+        result
+    }
+
+    /// `N [upto] [start a] [stop b] [pre yes|no] [post yes|no]`, checked against the
+    /// current step as Run::command does.
+    fn parse_run(&self, cmd: &Command) -> Result<RunArgs, Diagnostic> {
         let n_w = cmd.arg(0, "number of steps")?;
         if self.world.domain.is_none() {
             return Err(err_at(
@@ -262,398 +260,243 @@ impl Engine {
                 return Err(err_at(w, "Run command stop value is before end of run"));
             }
         }
-        self.firststep = nt;
-        self.laststep = nt + nsteps;
-        self.beginstep = start.map(|s| s.0).unwrap_or(nt);
-        self.endstep = stop.map(|s| s.0).unwrap_or(self.laststep);
-
-        if self.dry_run {
-            // check mode: the physics setup is built (so its init errors surface), nothing
-            // is integrated and no output is written
-            if pre || !self.first_run_done {
-                self.init_computes();
-                self.check_local_computes()
-                    .map_err(|e| err_at(&cmd.name, e))?;
-                let flags = self.setup_flags();
-                self.physics.apply_restart_fixes();
-                self.feed_step_variables(env, self.world.ntimestep)
-                    .map_err(|e| err_at(&cmd.name, e))?;
-                self.physics_setup(flags, &mut env.vars)
-                    .map_err(|d| d.with_span(cmd.name.span))?;
-                self.first_run_done = true;
-            }
-            self.world.ntimestep = self.laststep;
-            return Ok(());
-        }
-
-        let at = |e: String| err_at(&cmd.name, e);
-        let do_setup = pre || !self.first_run_done;
-        self.physics.begin_run();
-        self.in_run = true;
-        crate::signal::set_in_run(true);
-        let result = (|| -> Result<(), Diagnostic> {
-            if do_setup {
-                self.thermo.liggghts = super::physics::liggghts::is_liggghts_deck(&self.physics);
-            }
-            if do_setup {
-                // lmp->init(): Verlet::init warns first, Neighbor::init prints its list
-                // info, then Verlet::setup announces itself (screen only)
-                // every granular pair style adds an internal fix (NEIGH_HISTORY dummy)
-                let pair = self.physics.neighbor_info(&self.world).pair_style;
-                if self.physics.fix_count() == 0 && pair.is_none() {
-                    env.out
-                        .message("WARNING: No fixes defined, atoms won't move");
-                }
-                self.init_computes();
-                self.check_local_computes()
-                    .map_err(|e| err_at(&cmd.name, e))?;
-                let flags = self.setup_flags();
-                for note in self.physics.apply_restart_fixes() {
-                    env.out.message(&note);
-                }
-                self.feed_step_variables(env, self.world.ntimestep)
-                    .map_err(|e| err_at(&cmd.name, e))?;
-                self.physics_setup(flags, &mut env.vars)
-                    .map_err(|d| d.with_span(cmd.name.span))?;
-                self.stability_setup(env);
-                self.fault_check(true).map_err(at)?;
-                if !self.thermo.liggghts {
-                    self.print_neighbor_info(env).map_err(at)?;
-                }
-                // Atom::setup_sort_bins: no bin size to sort with turns sorting off for
-                // good (later runs with a pair style do not sort either)
-                let cut = self.physics.neighbor_info(&self.world).cutneighmax;
-                if self.world.sort_every > 0 && self.world.sort_binsize == 0.0 && cut == 0.0 {
-                    self.world.sort_every = 0;
-                    env.out.message(
-                        "WARNING: No pairwise cutoff or binsize set. Atom sorting therefore disabled.",
-                    );
-                }
-                // CommBrick::setup → Comm::get_comm_cutoff
-                let user = self.world.comm_cutoff;
-                if user > 0.0 && cut > user {
-                    env.out.message(&format!(
-                        "WARNING: Communication cutoff adjusted to {}",
-                        fmt_shortest(cut)
-                    ));
-                }
-                if cut.max(user) == 0.0 {
-                    env.out.message("WARNING: Communication cutoff is 0.0. No ghost atoms will be generated. Atoms may get lost.");
-                }
-                if !self.thermo.liggghts {
-                    env.out.screen_line("Setting up Verlet run ...");
-                    env.out
-                        .screen_line(&format!("  Unit style    : {}", self.world.units.name));
-                    env.out
-                        .screen_line(&format!("  Current step  : {}", self.world.ntimestep));
-                    env.out.screen_line(&format!(
-                        "  Time step     : {}",
-                        fmt_shortest(self.world.dt)
-                    ));
-                }
-                self.note_virial(flags);
-                self.first_run_done = true;
-                self.thermo.init_norm = None;
-                let norm = self.thermo_norm();
-                let box_change = self
-                    .world
-                    .domain
-                    .as_ref()
-                    .is_some_and(|d| d.shrink_wrapped());
-                self.thermo.volume_for_box_change(box_change);
-                self.thermo.init(norm);
-            }
-            let t0 = Instant::now();
-            self.run_timer = Some(t0);
-            // output setup: dumps first, then the memory line and the thermo header/line
-            self.in_setup_output = true;
-            let step = self.world.ntimestep;
-            for di in 0..self.dumps.len() {
-                let d = &self.dumps[di];
-                let due = step % d.every == 0 && d.last_dump != Some(step);
-                let first = d.last_dump.is_none() && d.first;
-                if due || first {
-                    self.write_dump(di, &mut env.vars).map_err(at)?;
-                }
-            }
-            if do_setup {
-                let mb = self.world.atoms.len() as f64 * BYTES_PER_ATOM / (1024.0 * 1024.0);
-                if self.thermo.liggghts {
-                    let now = std::time::SystemTime::now();
-                    for l in super::output::thermo::liggghts::setup_lines(now, mb).map_err(at)? {
-                        env.out.message(&l);
-                    }
-                } else {
-                    let m = c_format("%#.4g", &[FmtArg::Float(mb)]).map_err(at)?;
-                    env.out.message(&format!(
-                        "Per MPI rank memory allocation (min/avg/max) = {m} | {m} | {m} Mbytes"
-                    ));
-                }
-            }
-            env.out.message(&self.thermo.header());
-            self.thermo_line(env).map_err(at)?;
-            self.in_setup_output = false;
-            let mut next_thermo = self.next_thermo_after(step);
-
-            let progress = progress_bar(nsteps, self.world.ntimestep);
-            for _ in 0..nsteps {
-                let next = self.world.ntimestep + 1;
-                if next % 64 == 0 {
-                    progress.set_position((next - self.firststep) as u64);
-                }
-                let flags = self.step_flags(next, next_thermo);
-                self.feed_step_variables(env, next).map_err(at)?;
-                self.physics_step(flags, &mut env.vars)
-                    .map_err(|d| d.with_span(cmd.name.span))?;
-                if self.world.ntimestep != next {
-                    return Err(err_at(
-                        &cmd.name,
-                        "internal error: physics step did not advance the timestep by one",
-                    ));
-                }
-                self.note_virial(flags);
-                // fix pour books its atoms into atom->natoms (the lost-atom reference)
-                let (added, warnings) = self.physics.take_inserted();
-                self.natoms_ref += added;
-                for w in warnings {
-                    env.out.message(&w);
-                }
-                let output = next == next_thermo || self.dumps.iter().any(|d| next % d.every == 0);
-                self.fault_check(output).map_err(at)?;
-                self.restart_due(next).map_err(at)?;
-                for di in 0..self.dumps.len() {
-                    let d = &self.dumps[di];
-                    // a step already dumped (e.g. before a reset_timestep) is not repeated
-                    if next % d.every == 0 && d.last_dump != Some(next) {
-                        self.write_dump(di, &mut env.vars).map_err(at)?;
-                    }
-                }
-                if next == next_thermo {
-                    self.thermo_line(env).map_err(at)?;
-                    next_thermo = self.next_thermo_after(next);
-                }
-                if let Some(sig) = crate::signal::pending() {
-                    return Err(self.interrupted(sig, env, &cmd.name));
-                }
-            }
-            progress.finish_and_clear();
-            let loop_time = t0.elapsed().as_secs_f64();
-            // Verlet::cleanup → update_time
-            self.atime += (self.world.ntimestep - self.atimestep) as f64 * self.world.dt;
-            self.atimestep = self.world.ntimestep;
-            if self.thermo.liggghts {
-                let now = std::time::SystemTime::now();
-                let natoms = self.world.atoms.len();
-                for l in super::output::thermo::liggghts::loop_lines(loop_time, nsteps, natoms, now)
-                    .map_err(at)?
-                {
-                    env.out.message(&l);
-                }
-            } else {
-                let lt = c_format("%.6g", &[FmtArg::Float(loop_time)]).map_err(at)?;
-                env.out.message(&format!(
-                    "Loop time of {lt} on 1 procs for {nsteps} steps with {} atoms",
-                    self.world.atoms.len()
-                ));
-                env.out.message("");
-            }
-            if post
-                && nsteps > 0
-                && self.world.dt != 0.0
-                && self.world.units.name == "lj"
-                && loop_time > 0.0
-            {
-                let t_step = loop_time / nsteps as f64;
-                let step_t = 1.0 / t_step;
-                let tau_day = 24.0 * 3600.0 / t_step * self.world.dt;
-                let a = c_format("%.3f", &[FmtArg::Float(tau_day)]).map_err(at)?;
-                let b = c_format("%.3f", &[FmtArg::Float(step_t)]).map_err(at)?;
-                env.out
-                    .message(&format!("Performance: {a} tau/day, {b} timesteps/s"));
-            }
-            if post {
-                self.print_run_summary(env).map_err(at)?;
-            }
-            self.flush_dumps();
-            Ok(())
-        })();
-        self.in_run = false;
-        crate::signal::set_in_run(false);
-        self.in_setup_output = false;
-        self.run_timer = None;
-        result
+        Ok(RunArgs {
+            nsteps,
+            pre,
+            post,
+            start: start.map(|s| s.0),
+            stop: stop.map(|s| s.0),
+        })
     }
 
-    /// The neighbour requests of this run init, in LAMMPS's order: the pair style's
-    /// (Force::init comes first), then the computes that build occasional lists, in
-    /// the order they were defined.
-    fn neighbor_requests(&self) -> Vec<ListRequest> {
-        let mut out = Vec::new();
-        let info = self.physics.neighbor_info(&self.world);
-        if let Some(style) = &info.pair_style {
-            out.push(ListRequest {
-                label: format!("pair {style}"),
-                instance: self.pair_instance,
-                occasional: false,
-                history: self.physics.pair_uses_history(),
-            });
+    /// Check mode: the physics setup is built (so its init errors surface), nothing is
+    /// integrated and no output is written.
+    fn run_check_mode(
+        &mut self,
+        cmd: &Command,
+        env: &mut Env,
+        pre: bool,
+    ) -> Result<(), Diagnostic> {
+        if pre || !self.first_run_done {
+            self.init_computes();
+            self.check_local_computes()
+                .map_err(|e| err_at(&cmd.name, e))?;
+            let flags = self.setup_flags();
+            self.physics.apply_restart_fixes();
+            self.feed_step_variables(env, self.world.ntimestep)
+                .map_err(|e| err_at(&cmd.name, e))?;
+            self.physics_setup(flags, &mut env.vars)
+                .map_err(|d| d.with_span(cmd.name.span))?;
+            self.first_run_done = true;
         }
-        for c in &self.computes {
-            let style = match c.style {
-                ComputeStyle::ContactAtom => "contact/atom",
-                ComputeStyle::PairLocal { .. } => "pair/local",
-                _ => continue,
-            };
-            out.push(ListRequest {
-                label: format!("compute {style}"),
-                instance: c.serial,
-                occasional: true,
-                history: false,
-            });
-        }
-        out
-    }
-
-    /// Neighbor::print_pairwise_info, when the requests changed since the last block.
-    fn print_neighbor_info(&mut self, env: &mut Env) -> Result<(), String> {
-        let ns = self.physics.neigh_settings();
-        let sig = NeighSignature {
-            one: ns.one,
-            page: ns.page,
-            requests: self.neighbor_requests(),
-        };
-        if sig == self.neigh_printed {
-            return Ok(());
-        }
-        let info = self.physics.neighbor_info(&self.world);
-        let g8 = |x: f64| c_format("%.8g", &[FmtArg::Float(x)]);
-        let g = |x: f64| c_format("%g", &[FmtArg::Float(x)]);
-        let newton = if self.world.newton_pair { "on" } else { "off" };
-        let mut lines = vec![
-            "Neighbor list info ...".to_string(),
-            format!(
-                "  update every {} steps, delay {} steps, check {}",
-                info.every,
-                info.delay,
-                if info.check { "yes" } else { "no" }
-            ),
-            format!(
-                "  max neighbors/atom: {}, page size: {}",
-                info.one, info.page
-            ),
-            format!("  master list distance cutoff = {}", g8(info.cutneighmax)?),
-            format!("  ghost atom cutoff = {}", g8(info.cutghost)?),
-            format!(
-                "  binsize = {}, bins = {} {} {}",
-                g8(info.binsize)?,
-                g(info.bins[0])?,
-                g(info.bins[1])?,
-                g(info.bins[2])?
-            ),
-        ];
-        let noccasional = sig.requests.iter().filter(|r| r.occasional).count();
-        lines.push(format!(
-            "  {} neighbor lists, perpetual/occasional/extra = {} {} 0",
-            sig.requests.len(),
-            sig.requests.len() - noccasional,
-            noccasional
-        ));
-        // Neighbor::morph_copy: an occasional list with the same attributes as the
-        // pair's perpetual list (the pair keeps no history) becomes a copy of it
-        let pair_plain = sig
-            .requests
-            .first()
-            .filter(|r| !r.occasional && !r.history)
-            .is_some();
-        for (k, r) in sig.requests.iter().enumerate() {
-            let kind = if r.occasional {
-                "occasional"
-            } else {
-                "perpetual"
-            };
-            let copy = r.occasional && pair_plain;
-            let from = if copy { ", copy from (1)" } else { "" };
-            lines.push(format!("  ({}) {}, {kind}{from}", k + 1, r.label));
-            let history = if r.history { ", history" } else { "" };
-            // every granular list is a size list (the pair's, and the computes copy it)
-            lines.push(format!(
-                "      attributes: half, newton {newton}, size{history}"
-            ));
-            if copy {
-                lines.push("      pair build: copy".to_string());
-                lines.push("      stencil: none".to_string());
-                lines.push("      bin: none".to_string());
-            } else {
-                lines.push(format!("      pair build: {}", info.pair_build));
-                lines.push(format!("      stencil: {}", info.stencil));
-                lines.push("      bin: standard".to_string());
-            }
-        }
-        for l in &lines {
-            env.out.message(l);
-        }
-        self.neigh_printed = sig;
+        self.world.ntimestep = self.laststep;
         Ok(())
     }
 
-    /// Finish::end's statistics after `Loop time` (and Performance). The CPU-use line
-    /// and the timing table are left out: lmp-rs does not time its sections.
-    fn print_run_summary(&self, env: &mut Env) -> Result<(), String> {
-        let nlocal = self.world.atoms.len() as f64;
-        let info = self.physics.neighbor_info(&self.world);
-        let (total, builds, dangerous) = self.physics.neighbor_stats();
-        // a deck without a pair style has no list (LAMMPS counts 0)
-        let total = if info.pair_style.is_some() {
-            total as f64
-        } else {
-            0.0
-        };
-        if self.thermo.liggghts {
-            let nghost = (info.cutghost > 0.0 || nlocal == 0.0).then_some(info.nghost as f64);
-            let lines = super::output::thermo::liggghts::summary_lines(
-                nlocal, nghost, total, builds, dangerous,
-            )?;
+    /// lmp->init() and Verlet::setup: Verlet::init warns first, Neighbor::init prints
+    /// its list info, then Verlet::setup announces itself (screen only).
+    fn run_setup(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
+        let at = at(&cmd.name);
+        // every granular pair style adds an internal fix (NEIGH_HISTORY dummy)
+        let pair = self.physics.neighbor_info(&self.world).pair_style;
+        if self.physics.fix_count() == 0 && pair.is_none() {
+            env.out
+                .message("WARNING: No fixes defined, atoms won't move");
+        }
+        self.init_computes();
+        self.check_local_computes()
+            .map_err(|e| err_at(&cmd.name, e))?;
+        let flags = self.setup_flags();
+        for note in self.physics.apply_restart_fixes() {
+            env.out.message(&note);
+        }
+        self.feed_step_variables(env, self.world.ntimestep)
+            .map_err(|e| err_at(&cmd.name, e))?;
+        self.physics_setup(flags, &mut env.vars)
+            .map_err(|d| d.with_span(cmd.name.span))?;
+        self.stability_setup(env);
+        self.fault_check(true).map_err(&at)?;
+        if !self.thermo.liggghts {
+            self.print_neighbor_info(env)
+                .map_err(|d| d.with_span(cmd.name.span))?;
+        }
+        self.setup_comm_warnings(env);
+        if !self.thermo.liggghts {
+            env.out.screen_line("Setting up Verlet run ...");
+            env.out
+                .screen_line(&format!("  Unit style    : {}", self.world.units.name));
+            env.out
+                .screen_line(&format!("  Current step  : {}", self.world.ntimestep));
+            env.out.screen_line(&format!(
+                "  Time step     : {}",
+                fmt_shortest(self.world.dt)
+            ));
+        }
+        self.note_virial(flags);
+        self.first_run_done = true;
+        self.thermo.init_norm = None;
+        let norm = self.thermo_norm();
+        let box_change = self
+            .world
+            .domain
+            .as_ref()
+            .is_some_and(|d| d.shrink_wrapped());
+        self.thermo.volume_for_box_change(box_change);
+        self.thermo.init(norm);
+        Ok(())
+    }
+
+    /// Atom::setup_sort_bins and CommBrick::setup's warnings.
+    fn setup_comm_warnings(&mut self, env: &mut Env) {
+        // Atom::setup_sort_bins: no bin size to sort with turns sorting off for
+        // good (later runs with a pair style do not sort either)
+        let cut = self.physics.neighbor_info(&self.world).cutneighmax;
+        if self.world.sort_every > 0 && self.world.sort_binsize == 0.0 && cut == 0.0 {
+            self.world.sort_every = 0;
+            env.out.message(
+                "WARNING: No pairwise cutoff or binsize set. Atom sorting therefore disabled.",
+            );
+        }
+        // CommBrick::setup → Comm::get_comm_cutoff
+        let user = self.world.comm_cutoff;
+        if user > 0.0 && cut > user {
+            env.out.message(&format!(
+                "WARNING: Communication cutoff adjusted to {}",
+                fmt_shortest(cut)
+            ));
+        }
+        if cut.max(user) == 0.0 {
+            env.out.message("WARNING: Communication cutoff is 0.0. No ghost atoms will be generated. Atoms may get lost.");
+        }
+    }
+
+    /// Output::setup: dumps first, then the memory line and the thermo header/line.
+    fn setup_output(
+        &mut self,
+        cmd: &Command,
+        env: &mut Env,
+        do_setup: bool,
+    ) -> Result<(), Diagnostic> {
+        let at = at(&cmd.name);
+        self.in_setup_output = true;
+        let step = self.world.ntimestep;
+        for di in 0..self.dumps.len() {
+            let d = &self.dumps[di];
+            let due = step % d.every == 0 && d.last_dump != Some(step);
+            let first = d.last_dump.is_none() && d.first;
+            if due || first {
+                self.write_dump(di, &mut env.vars).map_err(&at)?;
+            }
+        }
+        if do_setup {
+            let mb = self.world.atoms.len() as f64 * BYTES_PER_ATOM / (1024.0 * 1024.0);
+            let now = std::time::SystemTime::now();
+            let lines = self
+                .thermo
+                .layout()
+                .setup_lines(now, mb)
+                .map_err(|d| d.with_span(cmd.name.span))?;
             for l in lines {
                 env.out.message(&l);
             }
-            return Ok(());
         }
-        let g6 = |x: f64| c_format("%11.6g", &[FmtArg::Float(x)]);
-        env.out.message("");
-        let mut rows = vec![("Nlocal", nlocal)];
-        // with a zero ghost cutoff LAMMPS still images atoms lying exactly on a lower
-        // periodic face, which lmp-rs does not: leave out a count it cannot vouch for
-        if info.cutghost > 0.0 || nlocal == 0.0 {
-            rows.push(("Nghost", info.nghost as f64));
+        env.out.message(&self.thermo.header());
+        self.thermo_line(env).map_err(&at)?;
+        self.in_setup_output = false;
+        Ok(())
+    }
+
+    /// The steps: physics, then restart files, dumps and thermo when they are due.
+    fn run_loop(&mut self, cmd: &Command, env: &mut Env, nsteps: i64) -> Result<(), Diagnostic> {
+        let at = at(&cmd.name);
+        let mut next_thermo = self.next_thermo_after(self.world.ntimestep);
+        let progress = progress_bar(nsteps, self.world.ntimestep);
+        for _ in 0..nsteps {
+            let next = self.world.ntimestep + 1;
+            if next % 64 == 0 {
+                progress.set_position((next - self.firststep) as u64);
+            }
+            let flags = self.step_flags(next, next_thermo);
+            self.feed_step_variables(env, next).map_err(&at)?;
+            self.physics_step(flags, &mut env.vars)
+                .map_err(|d| d.with_span(cmd.name.span))?;
+            if self.world.ntimestep != next {
+                return Err(err_at(
+                    &cmd.name,
+                    "internal error: physics step did not advance the timestep by one",
+                ));
+            }
+            self.note_virial(flags);
+            // fix pour books its atoms into atom->natoms (the lost-atom reference)
+            let (added, warnings) = self.physics.take_inserted();
+            self.natoms_ref += added;
+            for w in warnings {
+                env.out.message(&w);
+            }
+            let output = next == next_thermo || self.dumps.iter().any(|d| next % d.every == 0);
+            self.fault_check(output).map_err(&at)?;
+            self.restart_due(next).map_err(&at)?;
+            for di in 0..self.dumps.len() {
+                let d = &self.dumps[di];
+                // a step already dumped (e.g. before a reset_timestep) is not repeated
+                if next % d.every == 0 && d.last_dump != Some(next) {
+                    self.write_dump(di, &mut env.vars).map_err(&at)?;
+                }
+            }
+            if next == next_thermo {
+                self.thermo_line(env).map_err(&at)?;
+                next_thermo = self.next_thermo_after(next);
+            }
+            if let Some(sig) = crate::signal::pending() {
+                return Err(self.interrupted(sig, env, &cmd.name));
+            }
         }
-        rows.push(("Neighs", total));
-        for (name, v) in rows {
-            // one process: ave = max = min, and the histogram has one entry
-            env.out.message(&format!(
-                "{name}:    {} ave {} max {} min",
-                fmt_general_width(v, 11, 6)?,
-                g6(v)?,
-                g6(v)?
-            ));
-            env.out.message("Histogram: 1 0 0 0 0 0 0 0 0 0");
+        progress.finish_and_clear();
+        Ok(())
+    }
+
+    /// Verlet::cleanup and Finish::end: the loop time, Performance and the statistics.
+    fn run_finish(
+        &mut self,
+        cmd: &Command,
+        env: &mut Env,
+        ra: &RunArgs,
+        loop_time: f64,
+    ) -> Result<(), Diagnostic> {
+        let at = at(&cmd.name);
+        let nsteps = ra.nsteps;
+        // Verlet::cleanup → update_time
+        self.atime += (self.world.ntimestep - self.atimestep) as f64 * self.world.dt;
+        self.atimestep = self.world.ntimestep;
+        let now = std::time::SystemTime::now();
+        let natoms = self.world.atoms.len();
+        let lines = self
+            .thermo
+            .layout()
+            .loop_lines(loop_time, nsteps, natoms, now)
+            .map_err(|d| d.with_span(cmd.name.span))?;
+        for l in lines {
+            env.out.message(&l);
         }
-        env.out.message("");
-        env.out.message(&format!(
-            "Total # of neighbors = {}",
-            c_format("%.8g", &[FmtArg::Float(total)])?
-        ));
-        if nlocal > 0.0 {
-            env.out.message(&format!(
-                "Ave neighs/atom = {}",
-                fmt_general(total / nlocal, 8)?
-            ));
+        if ra.post
+            && nsteps > 0
+            && self.world.dt != 0.0
+            && self.world.units.name == "lj"
+            && loop_time > 0.0
+        {
+            let t_step = loop_time / nsteps as f64;
+            let step_t = 1.0 / t_step;
+            let tau_day = 24.0 * 3600.0 / t_step * self.world.dt;
+            let a = c_format("%.3f", &[FmtArg::Float(tau_day)]).map_err(&at)?;
+            let b = c_format("%.3f", &[FmtArg::Float(step_t)]).map_err(&at)?;
+            env.out
+                .message(&format!("Performance: {a} tau/day, {b} timesteps/s"));
         }
-        env.out.message(&format!("Neighbor list builds = {builds}"));
-        if info.check {
-            env.out.message(&format!("Dangerous builds = {dangerous}"));
-        } else {
-            env.out.message("Dangerous builds not checked");
+        if ra.post {
+            self.print_run_summary(env)
+                .map_err(|d| d.with_span(cmd.name.span))?;
         }
+        self.flush_dumps();
         Ok(())
     }
 

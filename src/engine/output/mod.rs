@@ -3,4 +3,5 @@
 
 pub mod dump;
 pub mod restart;
+pub mod run_summary;
 pub mod thermo;

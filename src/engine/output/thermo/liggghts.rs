@@ -12,7 +12,8 @@
 
 use std::time::SystemTime;
 
-use super::{Thermo, ThermoValue, VType};
+use super::{Layout, RunStats, Thermo, ThermoValue, VType};
+use crate::diag::Diagnostic;
 use crate::format::{c_format, FmtArg};
 
 /// C `ctime` without its newline, for UTC ("Tue Dec 15 07:53:08 2026").
@@ -49,93 +50,99 @@ pub fn ctime(t: SystemTime) -> String {
     )
 }
 
-/// `Thermo::header`: "%8s " for integer columns, "%14s " for float ones.
-pub fn thermo_header(t: &Thermo) -> String {
-    let mut s = String::new();
-    for f in &t.fields {
-        let name = match &f.value {
-            // the ID after c_/f_/v_ (brackets included), at most 8 characters
-            ThermoValue::Compute(..) | ThermoValue::Fix(..) | ThermoValue::Variable(_) => {
-                f.header.get(2..).unwrap_or("").chars().take(8).collect()
-            }
-            ThermoValue::Keyword(_) => f.header.clone(),
-        };
-        // LIGGGHTS makes every c_/f_/v_ column a float
-        let float = !matches!(f.value, ThermoValue::Keyword(_)) || f.vtype == VType::Float;
-        if float {
-            s.push_str(&format!("{name:>14} "));
-        } else {
-            s.push_str(&format!("{name:>8} "));
-        }
-    }
-    s
-}
+/// LIGGGHTS-PUBLIC 3.8.0, as Debian ships it.
+pub struct Liggghts380;
 
 /// The default one-line float format of LIGGGHTS's thermo output.
 pub const FLOAT_FORMAT: &str = "%14.8g";
 
 /// `%g`.
-pub fn g(x: f64) -> Result<String, String> {
-    c_format("%g", &[FmtArg::Float(x)])
+pub fn g(x: f64) -> Result<String, Diagnostic> {
+    c_format("%g", &[FmtArg::Float(x)]).map_err(Diagnostic::error)
 }
 
-/// The lines that open a run's output (Verlet::setup, Output::setup).
-pub fn setup_lines(now: SystemTime, mbytes: f64) -> Result<Vec<String>, String> {
-    Ok(vec![
-        format!("Setting up run at {}", ctime(now)),
-        String::new(),
-        format!("Memory usage per processor = {} Mbytes", g(mbytes)?),
-    ])
-}
+impl Layout for Liggghts380 {
+    /// `Thermo::header`: "%8s " for integer columns, "%14s " for float ones.
+    fn header(&self, t: &Thermo) -> String {
+        let mut s = String::new();
+        for f in &t.fields {
+            let name = match &f.value {
+                // the ID after c_/f_/v_ (brackets included), at most 8 characters
+                ThermoValue::Compute(..) | ThermoValue::Fix(..) | ThermoValue::Variable(_) => {
+                    f.header.get(2..).unwrap_or("").chars().take(8).collect()
+                }
+                ThermoValue::Keyword(_) => f.header.clone(),
+            };
+            // LIGGGHTS makes every c_/f_/v_ column a float
+            let float = !matches!(f.value, ThermoValue::Keyword(_)) || f.vtype == VType::Float;
+            if float {
+                s.push_str(&format!("{name:>14} "));
+            } else {
+                s.push_str(&format!("{name:>8} "));
+            }
+        }
+        s
+    }
 
-/// Finish::end's "Loop time" line and the blank lines after it.
-pub fn loop_lines(
-    loop_time: f64,
-    nsteps: i64,
-    natoms: usize,
-    now: SystemTime,
-) -> Result<Vec<String>, String> {
-    Ok(vec![
-        format!(
-            "Loop time of {} on 1 procs for {nsteps} steps with {natoms} atoms, finish time {}",
-            g(loop_time)?,
-            ctime(now)
-        ),
-        String::new(),
-    ])
-}
+    fn float_format(&self) -> &'static str {
+        FLOAT_FORMAT
+    }
 
-/// Finish::end's statistics: Nlocal/Nghost/Neighs with `%g`, the neighbour totals.
-pub fn summary_lines(
-    nlocal: f64,
-    nghost: Option<f64>,
-    neighs: f64,
-    builds: u64,
-    dangerous: u64,
-) -> Result<Vec<String>, String> {
-    let mut out = vec![String::new()];
-    let mut rows = vec![("Nlocal", nlocal)];
-    if let Some(n) = nghost {
-        rows.push(("Nghost", n));
+    /// The lines that open a run's output (Verlet::setup, Output::setup).
+    fn setup_lines(&self, now: SystemTime, mbytes: f64) -> Result<Vec<String>, Diagnostic> {
+        Ok(vec![
+            format!("Setting up run at {}", ctime(now)),
+            String::new(),
+            format!("Memory usage per processor = {} Mbytes", g(mbytes)?),
+        ])
     }
-    rows.push(("Neighs", neighs));
-    for (name, v) in rows {
-        let v = g(v)?;
-        out.push(format!("{name}:    {v} ave {v} max {v} min"));
-        out.push("Histogram: 1 0 0 0 0 0 0 0 0 0".into());
+
+    /// Finish::end's "Loop time" line and the blank lines after it.
+    fn loop_lines(
+        &self,
+        loop_time: f64,
+        nsteps: i64,
+        natoms: usize,
+        now: SystemTime,
+    ) -> Result<Vec<String>, Diagnostic> {
+        Ok(vec![
+            format!(
+                "Loop time of {} on 1 procs for {nsteps} steps with {natoms} atoms, finish time {}",
+                g(loop_time)?,
+                ctime(now)
+            ),
+            String::new(),
+        ])
     }
-    out.push(String::new());
-    if neighs < 2.0e9 {
-        out.push(format!("Total # of neighbors = {}", neighs as i64));
-    } else {
-        out.push(format!("Total # of neighbors = {}", g(neighs)?));
+
+    /// Finish::end's statistics: Nlocal/Nghost/Neighs with `%g`, the neighbour totals
+    /// (LIGGGHTS prints the dangerous builds whether or not they were checked).
+    fn summary_lines(&self, s: &RunStats) -> Result<Vec<String>, Diagnostic> {
+        let (nlocal, neighs) = (s.nlocal, s.neighs);
+        let mut out = vec![String::new()];
+        let mut rows = vec![("Nlocal", nlocal)];
+        if let Some(n) = s.nghost {
+            rows.push(("Nghost", n));
+        }
+        rows.push(("Neighs", neighs));
+        for (name, v) in rows {
+            let v = g(v)?;
+            out.push(format!("{name}:    {v} ave {v} max {v} min"));
+            out.push("Histogram: 1 0 0 0 0 0 0 0 0 0".into());
+        }
+        out.push(String::new());
+        if neighs < 2.0e9 {
+            out.push(format!("Total # of neighbors = {}", neighs as i64));
+        } else {
+            out.push(format!("Total # of neighbors = {}", g(neighs)?));
+        }
+        if nlocal > 0.0 {
+            out.push(format!("Ave neighs/atom = {}", g(neighs / nlocal)?));
+        }
+        out.push(format!("Neighbor list builds = {}", s.builds));
+        out.push(format!("Dangerous builds = {}", s.dangerous));
+        Ok(out)
     }
-    if nlocal > 0.0 {
-        out.push(format!("Ave neighs/atom = {}", g(neighs / nlocal)?));
-    }
-    out.push(format!("Neighbor list builds = {builds}"));
-    out.push(format!("Dangerous builds = {dangerous}"));
-    Ok(out)
 }
 
 #[cfg(test)]

@@ -1,0 +1,188 @@
+//! What a run init and a run's end print about the neighbour lists and the atoms:
+//! LAMMPS's "Neighbor list info" block (Neighbor::print_pairwise_info) and Finish::end's
+//! statistics, in the layout of the program being reproduced.
+
+use super::thermo::RunStats;
+use crate::command::Env;
+use crate::diag::Diagnostic;
+use crate::engine::compute::ComputeStyle;
+use crate::engine::Engine;
+use crate::format::{c_format, FmtArg};
+
+/// The neighbour lists LAMMPS would have requested at a run init, for deciding when
+/// it prints "Neighbor list info ..." (Neighbor::init_pair: when `neigh_modify one` or
+/// `page` or any request differs from the previous init's).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NeighSignature {
+    one: usize,
+    page: usize,
+    requests: Vec<ListRequest>,
+}
+
+impl Default for NeighSignature {
+    /// LAMMPS starts with the default sizes and no requests, so a deck without any
+    /// neighbour list never prints the block.
+    fn default() -> Self {
+        let d = crate::engine::physics::NeighSettings::default();
+        NeighSignature {
+            one: d.one,
+            page: d.page,
+            requests: Vec::new(),
+        }
+    }
+}
+
+/// One neighbour request: its requestor (a pair object or a compute object) and the
+/// attributes LAMMPS's `NeighRequest::identical` compares.
+#[derive(Clone, Debug, PartialEq)]
+struct ListRequest {
+    /// `pair <style>` or `compute <style>`, as the block names it.
+    label: String,
+    /// Pair instance or compute serial.
+    instance: u64,
+    occasional: bool,
+    history: bool,
+}
+
+impl Engine {
+    /// The neighbour requests of this run init, in LAMMPS's order: the pair style's
+    /// (Force::init comes first), then the computes that build occasional lists, in
+    /// the order they were defined.
+    fn neighbor_requests(&self) -> Vec<ListRequest> {
+        let mut out = Vec::new();
+        let info = self.physics.neighbor_info(&self.world);
+        if let Some(style) = &info.pair_style {
+            out.push(ListRequest {
+                label: format!("pair {style}"),
+                instance: self.pair_instance,
+                occasional: false,
+                history: self.physics.pair_uses_history(),
+            });
+        }
+        for c in &self.computes {
+            let style = match c.style {
+                ComputeStyle::ContactAtom => "contact/atom",
+                ComputeStyle::PairLocal { .. } => "pair/local",
+                _ => continue,
+            };
+            out.push(ListRequest {
+                label: format!("compute {style}"),
+                instance: c.serial,
+                occasional: true,
+                history: false,
+            });
+        }
+        out
+    }
+
+    /// Neighbor::print_pairwise_info, when the requests changed since the last block.
+    pub(crate) fn print_neighbor_info(&mut self, env: &mut Env) -> Result<(), Diagnostic> {
+        let ns = self.physics.neigh_settings();
+        let sig = NeighSignature {
+            one: ns.one,
+            page: ns.page,
+            requests: self.neighbor_requests(),
+        };
+        if sig == self.neigh_printed {
+            return Ok(());
+        }
+        let info = self.physics.neighbor_info(&self.world);
+        let g8 = |x: f64| c_format("%.8g", &[FmtArg::Float(x)]).map_err(Diagnostic::error);
+        let g = |x: f64| c_format("%g", &[FmtArg::Float(x)]).map_err(Diagnostic::error);
+        let newton = if self.world.newton_pair { "on" } else { "off" };
+        let mut lines = vec![
+            "Neighbor list info ...".to_string(),
+            format!(
+                "  update every {} steps, delay {} steps, check {}",
+                info.every,
+                info.delay,
+                if info.check { "yes" } else { "no" }
+            ),
+            format!(
+                "  max neighbors/atom: {}, page size: {}",
+                info.one, info.page
+            ),
+            format!("  master list distance cutoff = {}", g8(info.cutneighmax)?),
+            format!("  ghost atom cutoff = {}", g8(info.cutghost)?),
+            format!(
+                "  binsize = {}, bins = {} {} {}",
+                g8(info.binsize)?,
+                g(info.bins[0])?,
+                g(info.bins[1])?,
+                g(info.bins[2])?
+            ),
+        ];
+        let noccasional = sig.requests.iter().filter(|r| r.occasional).count();
+        lines.push(format!(
+            "  {} neighbor lists, perpetual/occasional/extra = {} {} 0",
+            sig.requests.len(),
+            sig.requests.len() - noccasional,
+            noccasional
+        ));
+        // Neighbor::morph_copy: an occasional list with the same attributes as the
+        // pair's perpetual list (the pair keeps no history) becomes a copy of it
+        let pair_plain = sig
+            .requests
+            .first()
+            .filter(|r| !r.occasional && !r.history)
+            .is_some();
+        for (k, r) in sig.requests.iter().enumerate() {
+            let kind = if r.occasional {
+                "occasional"
+            } else {
+                "perpetual"
+            };
+            let copy = r.occasional && pair_plain;
+            let from = if copy { ", copy from (1)" } else { "" };
+            lines.push(format!("  ({}) {}, {kind}{from}", k + 1, r.label));
+            let history = if r.history { ", history" } else { "" };
+            // every granular list is a size list (the pair's, and the computes copy it)
+            lines.push(format!(
+                "      attributes: half, newton {newton}, size{history}"
+            ));
+            if copy {
+                lines.push("      pair build: copy".to_string());
+                lines.push("      stencil: none".to_string());
+                lines.push("      bin: none".to_string());
+            } else {
+                lines.push(format!("      pair build: {}", info.pair_build));
+                lines.push(format!("      stencil: {}", info.stencil));
+                lines.push("      bin: standard".to_string());
+            }
+        }
+        for l in &lines {
+            env.out.message(l);
+        }
+        self.neigh_printed = sig;
+        Ok(())
+    }
+
+    /// Finish::end's statistics after `Loop time` (and Performance). The CPU-use line
+    /// and the timing table are left out: lmp-rs does not time its sections.
+    pub(crate) fn print_run_summary(&self, env: &mut Env) -> Result<(), Diagnostic> {
+        let nlocal = self.world.atoms.len() as f64;
+        let info = self.physics.neighbor_info(&self.world);
+        let (total, builds, dangerous) = self.physics.neighbor_stats();
+        // a deck without a pair style has no list (LAMMPS counts 0)
+        let total = if info.pair_style.is_some() {
+            total as f64
+        } else {
+            0.0
+        };
+        // with a zero ghost cutoff LAMMPS still images atoms lying exactly on a lower
+        // periodic face, which lmp-rs does not: leave out a count it cannot vouch for
+        let nghost = (info.cutghost > 0.0 || nlocal == 0.0).then_some(info.nghost as f64);
+        let stats = RunStats {
+            nlocal,
+            nghost,
+            neighs: total,
+            builds,
+            dangerous,
+            check: info.check,
+        };
+        for l in self.thermo.layout().summary_lines(&stats)? {
+            env.out.message(&l);
+        }
+        Ok(())
+    }
+}

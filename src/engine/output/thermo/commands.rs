@@ -1,0 +1,359 @@
+//! `thermo N`, `thermo_style one|custom ...` and `thermo_modify ...`.
+
+use super::{Lost, Thermo, ThermoField, ThermoValue, VType, KEYWORDS, UNSUPPORTED};
+use crate::command::{Command, Word};
+use crate::diag::Diagnostic;
+use crate::engine::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
+use crate::engine::Engine;
+use crate::format::{c_format, FmtArg};
+
+impl Engine {
+    /// `thermo N`.
+    pub(crate) fn cmd_thermo(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let w = cmd.arg(0, "thermo frequency")?;
+        if w.text.starts_with("v_") {
+            return Err(err_at(
+                w,
+                "thermo with a variable frequency is not supported by lmp-rs yet",
+            ));
+        }
+        let n = parse_i64(w)?;
+        if n < 0 {
+            return Err(illegal(cmd, w, "frequency must be >= 0"));
+        }
+        if let Some(extra) = cmd.args.get(1) {
+            return Err(illegal(cmd, extra, "unexpected argument"));
+        }
+        self.thermo_every = n;
+        Ok(())
+    }
+
+    /// `thermo_style one|custom ...`.
+    pub(crate) fn cmd_thermo_style(
+        &mut self,
+        cmd: &Command,
+        env: &mut crate::command::Env,
+    ) -> Result<(), Diagnostic> {
+        let style = cmd.arg(0, "thermo style")?;
+        self.world.domain_or_err(cmd, "Thermo_style")?;
+        if self.thermo_modified {
+            env.out.message(
+                "WARNING: New thermo_style command, previous thermo_modify settings will be lost",
+            );
+        }
+        self.thermo_modified = false;
+        self.thermo_temp_id = "thermo_temp".to_string();
+        match style.text.as_str() {
+            "one" => {
+                if let Some(extra) = cmd.args.get(1) {
+                    return Err(illegal(cmd, extra, "unexpected argument"));
+                }
+                self.thermo = Thermo::one();
+                Ok(())
+            }
+            "multi" | "yaml" => Err(err_at(
+                style,
+                format!("thermo_style {} is not supported by lmp-rs yet", style.text),
+            )),
+            "custom" => {
+                if cmd.args.len() < 2 {
+                    return Err(illegal(cmd, style, "custom needs at least one keyword"));
+                }
+                let mut fields = Vec::new();
+                let words = self.expand_wildcards(&cmd.args[1..], true)?;
+                for w in &words {
+                    let f = self.parse_thermo_field(w)?;
+                    fields.push(f);
+                }
+                self.thermo = Thermo::with_fields(fields);
+                Ok(())
+            }
+            _ => Err(illegal(cmd, style, "style must be one or custom")),
+        }
+    }
+
+    fn parse_thermo_field(&self, w: &crate::command::Word) -> Result<ThermoField, Diagnostic> {
+        let t = w.text.as_str();
+        if let Some((k, h, ty)) = KEYWORDS.iter().find(|e| e.0 == t).copied() {
+            return Ok(ThermoField {
+                header: h.into(),
+                value: ThermoValue::Keyword(k),
+                vtype: ty,
+            });
+        }
+        if UNSUPPORTED.contains(&t) {
+            return Err(err_at(
+                w,
+                format!("Thermo keyword {t} is not supported by lmp-rs yet"),
+            ));
+        }
+        if t.contains('*') {
+            return Err(err_at(
+                w,
+                format!("Unknown keyword '{t}' in thermo_style custom command"),
+            ));
+        }
+        match split_reference(t) {
+            Some((kind, id, idx)) => {
+                // f_ID[i][j]: no fix lmp-rs implements has a global array
+                if kind == 'f' && t.contains("][") && self.physics.has_fix(id) {
+                    return Err(err_at(w, "Thermo fix does not compute array"));
+                }
+                let idx = idx.map_err(|_| err_at(w, format!("Invalid thermo keyword '{t}'")))?;
+                let value = match kind {
+                    'c' => {
+                        let ci = self
+                            .find_compute(id)
+                            .ok_or_else(|| err_at(w, "Could not find thermo custom compute ID"))?;
+                        let c = &self.computes[ci];
+                        if idx == 0 && !c.has_scalar() {
+                            return Err(err_at(w, "Thermo compute does not compute scalar"));
+                        }
+                        if idx > 0 {
+                            if c.vector_len() == 0 {
+                                return Err(err_at(w, "Thermo compute does not compute vector"));
+                            }
+                            if idx > c.vector_len() {
+                                return Err(err_at(
+                                    w,
+                                    "Thermo compute vector is accessed out-of-range",
+                                ));
+                            }
+                        }
+                        ThermoValue::Compute(id.into(), idx)
+                    }
+                    'f' => {
+                        if !self.physics.has_fix(id) {
+                            return Err(err_at(w, "Could not find thermo custom fix ID"));
+                        }
+                        if idx == 0 && self.physics.fix_scalar(id).is_none() {
+                            return Err(err_at(w, "Thermo fix does not compute scalar"));
+                        }
+                        if idx > 0 {
+                            let n = self.fix_vector_len(id);
+                            if n == 0 {
+                                return Err(err_at(w, "Thermo fix does not compute vector"));
+                            }
+                            if idx > n {
+                                return Err(err_at(
+                                    w,
+                                    "Thermo fix vector is accessed out-of-range",
+                                ));
+                            }
+                        }
+                        ThermoValue::Fix(id.into(), idx)
+                    }
+                    _ => {
+                        if idx != 0 {
+                            return Err(err_at(
+                                w,
+                                "thermo v_name[i] is not supported by lmp-rs yet",
+                            ));
+                        }
+                        ThermoValue::Variable(id.into())
+                    }
+                };
+                Ok(ThermoField {
+                    header: t.into(),
+                    value,
+                    vtype: VType::Float,
+                })
+            }
+            None => {
+                let mut d = err_at(
+                    w,
+                    format!("Unknown keyword '{t}' in thermo_style custom command"),
+                );
+                if let Some(s) = crate::diag::suggest(t, KEYWORDS.iter().map(|k| k.0)) {
+                    d = d.with_help(format!("did you mean `{s}`?"));
+                }
+                Err(d)
+            }
+        }
+    }
+
+    /// `thermo_modify keyword value ...`.
+    pub(crate) fn cmd_thermo_modify(
+        &mut self,
+        cmd: &Command,
+        env: &mut crate::command::Env,
+    ) -> Result<(), Diagnostic> {
+        if cmd.args.is_empty() {
+            return Err(illegal(cmd, &cmd.name, "no keywords"));
+        }
+        self.thermo_modified = true;
+        let mut warnings: Vec<String> = Vec::new();
+        let mut i = 0;
+        while i < cmd.args.len() {
+            let kw = &cmd.args[i];
+            match kw.text.as_str() {
+                "norm" => {
+                    let v = cmd.arg(i + 1, "norm value")?;
+                    self.thermo.norm_user = Some(parse_yes_no(cmd, v)?);
+                    i += 2;
+                }
+                "flush" => {
+                    let v = cmd.arg(i + 1, "flush value")?;
+                    self.thermo.flush = parse_yes_no(cmd, v)?;
+                    i += 2;
+                }
+                "lost" => {
+                    let v = cmd.arg(i + 1, "lost value")?;
+                    self.thermo.lost = match v.text.as_str() {
+                        "ignore" => Lost::Ignore,
+                        "warn" => Lost::Warn,
+                        "error" => Lost::Error,
+                        _ => return Err(illegal(cmd, v, "lost must be ignore, warn or error")),
+                    };
+                    i += 2;
+                }
+                "lost/bond" | "warn" => {
+                    cmd.arg(i + 1, "value")?;
+                    i += 2;
+                }
+                "line" => {
+                    let v = cmd.arg(i + 1, "line value")?;
+                    if v.text != "one" {
+                        return Err(err_at(
+                            v,
+                            "thermo_modify line multi/yaml is not supported by lmp-rs yet",
+                        ));
+                    }
+                    i += 2;
+                }
+                "format" => i += self.thermo_modify_format(cmd, i)?,
+                "temp" => {
+                    let v = cmd.arg(i + 1, "temperature compute ID")?;
+                    self.thermo_modify_temp(kw, v, &mut warnings)?;
+                    i += 2;
+                }
+                "press" => {
+                    return Err(err_at(
+                        kw,
+                        "thermo_modify press is not supported by lmp-rs yet",
+                    ))
+                }
+                _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
+            }
+        }
+        for w in warnings {
+            env.out.message(&w);
+        }
+        Ok(())
+    }
+
+    /// `thermo_modify ... format line|float|int|N spec` or `format none` at word `i`;
+    /// the number of words it took.
+    fn thermo_modify_format(&mut self, cmd: &Command, i: usize) -> Result<usize, Diagnostic> {
+        let what = cmd.arg(i + 1, "format target")?;
+        if what.text == "none" {
+            let n = self.thermo.fields.len();
+            self.thermo.format_line = None;
+            self.thermo.format_float = None;
+            self.thermo.format_int = None;
+            self.thermo.format_column = vec![None; n];
+            return Ok(2);
+        }
+        let spec_w = cmd.arg(i + 2, "format string")?;
+        let spec = spec_w.text.clone();
+        match what.text.as_str() {
+            "line" => {
+                let words: Vec<String> = spec.split_whitespace().map(String::from).collect();
+                for (k, f) in words.iter().enumerate() {
+                    let ty = self
+                        .thermo
+                        .fields
+                        .get(k)
+                        .map(|f| f.vtype)
+                        .unwrap_or(VType::Float);
+                    check_format(spec_w, f, ty)?;
+                }
+                self.thermo.format_line = Some(words);
+            }
+            "float" => {
+                check_format(spec_w, &spec, VType::Float)?;
+                self.thermo.format_float = Some(spec);
+            }
+            "int" => {
+                check_format(spec_w, &spec, VType::Int)?;
+                self.thermo.format_int = Some(spec);
+            }
+            _ => {
+                let n = parse_i64(what)?;
+                let nf = self.thermo.fields.len() as i64;
+                if n < 1 || n > nf {
+                    return Err(illegal(cmd, what, &format!("column must be in 1..{nf}")));
+                }
+                let ty = self.thermo.fields[(n - 1) as usize].vtype;
+                check_format(spec_w, &spec, ty)?;
+                self.thermo.format_column[(n - 1) as usize] = Some(spec);
+            }
+        }
+        Ok(3)
+    }
+
+    /// `thermo_modify ... temp ID`: thermo's temperature, and thermo_press's.
+    fn thermo_modify_temp(
+        &mut self,
+        kw: &Word,
+        v: &Word,
+        warnings: &mut Vec<String>,
+    ) -> Result<(), Diagnostic> {
+        let uses_temp = self.thermo.fields.iter().any(|f| {
+            matches!(
+                f.value,
+                ThermoValue::Keyword(
+                    "temp"
+                        | "ke"
+                        | "etotal"
+                        | "press"
+                        | "pxx"
+                        | "pyy"
+                        | "pzz"
+                        | "pxy"
+                        | "pxz"
+                        | "pyz"
+                )
+            )
+        });
+        if !uses_temp {
+            return Err(err_at(kw, "Thermo style does not use temp"));
+        }
+        let ci = self
+            .find_compute(&v.text)
+            .ok_or_else(|| err_at(v, "Could not find thermo_modify temperature ID"))?;
+        if !self.computes[ci].is_temperature() {
+            return Err(err_at(
+                v,
+                "Thermo_modify temperature ID does not compute temperature",
+            ));
+        }
+        if self.computes[ci].group != "all" {
+            warnings
+                .push("WARNING: Temperature for thermo pressure is not for group all".to_string());
+        }
+        self.thermo_temp_id = v.text.clone();
+        // the thermo pressure now uses this temperature too (LAMMPS resets
+        // thermo_press's temperature compute, permanently)
+        if let Some(pi) = self.find_compute("thermo_press") {
+            if let crate::engine::compute::ComputeStyle::Pressure { temp, .. } =
+                &mut self.computes[pi].style
+            {
+                *temp = Some(v.text.clone());
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Reject a user format that the printf engine cannot render for this value type.
+fn check_format(w: &crate::command::Word, spec: &str, ty: VType) -> Result<(), Diagnostic> {
+    let arg = if ty == VType::Float {
+        FmtArg::Float(1.0)
+    } else {
+        FmtArg::Int(1)
+    };
+    c_format(spec, &[arg])
+        .map(|_| ())
+        .map_err(|e| err_at(w, format!("Invalid thermo format '{spec}': {e}")))
+}
