@@ -17,21 +17,20 @@
 //! for the rest of that step (variables between runs reuse them, like LAMMPS).
 
 pub mod compute;
-pub mod dump;
 mod eval;
 pub mod geometry;
-pub mod liggghts_log;
+pub mod guards;
+pub mod output;
 pub mod physics;
-pub mod restart;
-pub mod robust;
 pub mod run;
 pub mod setup;
 pub mod state;
 pub mod support;
-pub mod thermo;
 
 // SHIM(#15): old module paths, imported by physics/, compute, output, tests and tools.
 pub use geometry::region; // SHIM(#15)
+pub use guards as robust; // SHIM(#15)
+pub use output::{dump, restart, thermo}; // SHIM(#15)
 pub use setup::{args, change_box, create, datafile, edit, fixvars, group, lattice, set}; // SHIM(#15)
 pub use state::{atomfield, system, world}; // SHIM(#15)
 

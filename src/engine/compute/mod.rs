@@ -1,0 +1,622 @@
+//! `compute` styles on the setup/output side: temp, ke, erotate/sphere, pressure, pe,
+//! stress/atom, contact/atom, property/atom, reduce and pair/local. They are evaluated on demand at
+//! output time, in LAMMPS's summation order (serial, local atom order).
+//!
+//! Each style lives in its own file with its registry row and its parser; [`STYLES`]
+//! pairs every name `compute` accepts with that parser.
+
+mod contact_atom;
+mod erotate_sphere;
+mod ke;
+mod pair_local;
+mod pe;
+mod pressure;
+mod property_atom;
+mod reduce;
+mod stress_atom;
+mod temp;
+mod temp_sphere;
+mod wildcards;
+
+pub use pair_local::PairValue;
+pub use reduce::{ReduceInput, ReduceMode};
+
+use crate::command::{Command, Word};
+use crate::diag::Diagnostic;
+use crate::engine::args::{err_at, illegal};
+use crate::engine::atomfield::AtomField;
+use crate::engine::Engine;
+use crate::registry::{Entry, Kind, Support};
+use crate::variables::Variables;
+
+/// `compute erotate/sphere` and `temp/sphere` inertia prefactor: always 0.4.
+const INERTIA: f64 = 0.4;
+/// LAMMPS's "huge" initial value for reduce min/max.
+const BIG: f64 = 1.0e20;
+
+/// The words of one `compute ID group style args...` a style's parser reads.
+#[derive(Clone, Copy)]
+pub(crate) struct StyleArgs<'a> {
+    pub cmd: &'a Command,
+    /// The words after the style name.
+    pub args: &'a [Word],
+    pub style_w: &'a Word,
+    pub group_w: &'a Word,
+}
+
+impl StyleArgs<'_> {
+    /// The styles that take no arguments (temp, ke, erotate/sphere, pe, contact/atom).
+    fn no_args(&self) -> Result<(), Diagnostic> {
+        if let Some(extra) = self.args.first() {
+            if self.style_w.text != "pe" {
+                return Err(illegal(
+                    self.cmd,
+                    extra,
+                    "this compute style takes no arguments",
+                ));
+            }
+            return Err(err_at(
+                extra,
+                "compute pe keywords are not supported by lmp-rs yet",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Parses a style's arguments into its [`ComputeStyle`].
+pub(crate) type Parser = fn(&Engine, &StyleArgs) -> Result<ComputeStyle, Diagnostic>;
+
+/// Every compute style lmp-rs runs, with its parser.
+pub(crate) const STYLES: &[(&str, Parser)] = &[
+    ("temp", temp::parse),
+    ("ke", ke::parse),
+    ("erotate/sphere", erotate_sphere::parse),
+    ("pe", pe::parse),
+    ("contact/atom", contact_atom::parse),
+    ("pressure", pressure::parse),
+    ("stress/atom", stress_atom::parse),
+    ("property/atom", property_atom::parse),
+    ("reduce", reduce::parse),
+    ("pair/local", pair_local::parse),
+    ("temp/sphere", temp_sphere::parse),
+];
+
+/// The registry rows of the styles above, in the order engine::support lists them
+/// (`pub` until `registry::entries` reads it; the integrator wires it, #15).
+pub const REGISTRY: &[&[Entry]] = &[
+    temp::REGISTRY,
+    temp_sphere::REGISTRY,
+    ke::REGISTRY,
+    erotate_sphere::REGISTRY,
+    pe::REGISTRY,
+    pressure::REGISTRY,
+    stress_atom::REGISTRY,
+    contact_atom::REGISTRY,
+    property_atom::REGISTRY,
+    pair_local::REGISTRY,
+    reduce::REGISTRY,
+];
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ComputeStyle {
+    Temp,
+    /// `temp/sphere [dof all|rotate]`: translational + rotational (inertia 0.4).
+    TempSphere {
+        rotate_only: bool,
+    },
+    Ke,
+    ERotateSphere,
+    /// Always 0: pair styles lmp-rs implements (granular) tally no energy.
+    Pe,
+    Pressure {
+        temp: Option<String>,
+        ke: bool,
+        virial: bool,
+    },
+    StressAtom {
+        temp: Option<String>,
+        ke: bool,
+        virial: bool,
+    },
+    ContactAtom,
+    PropertyAtom(Vec<AtomField>),
+    Reduce {
+        mode: ReduceMode,
+        inputs: Vec<ReduceInput>,
+    },
+    /// `pair/local values... [cutoff type|radius]`: one row per neighbour pair.
+    PairLocal {
+        values: Vec<PairValue>,
+        cutoff_radius: bool,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub struct Compute {
+    pub id: String,
+    pub group: String,
+    pub style: ComputeStyle,
+    /// Step of the last evaluation (LAMMPS `invoked_*`), for "not current" checks.
+    pub invoked: Option<i64>,
+    /// Values computed at a step, reused while the step is unchanged (LAMMPS returns a
+    /// compute's stored result when it was already invoked on this step).
+    pub cache: ComputeCache,
+    /// `compute_modify extra/dof` (None: the dimension) and `dynamic/dof`.
+    pub extra_dof: Option<f64>,
+    pub dynamic_dof: bool,
+    /// Temperature computes: dof counted at the last run init.
+    pub dof_at_init: Option<f64>,
+    /// Distinguishes a compute from an earlier one with the same ID (neighbour
+    /// requests are per compute object in LAMMPS).
+    pub serial: u64,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct ComputeCache {
+    pub scalar: Option<(i64, f64)>,
+    pub vector: Option<(i64, Vec<f64>)>,
+    /// (step, column, values).
+    pub peratom: Vec<(i64, usize, Vec<f64>)>,
+    /// (step, rows) of a local compute.
+    pub local: Option<(i64, std::rc::Rc<Vec<Vec<f64>>>)>,
+}
+
+impl Compute {
+    pub fn has_scalar(&self) -> bool {
+        match &self.style {
+            ComputeStyle::Temp
+            | ComputeStyle::TempSphere { .. }
+            | ComputeStyle::Ke
+            | ComputeStyle::ERotateSphere
+            | ComputeStyle::Pe
+            | ComputeStyle::Pressure { .. } => true,
+            ComputeStyle::Reduce { inputs, .. } => inputs.len() == 1,
+            _ => false,
+        }
+    }
+
+    /// Length of the global vector (0 = none).
+    pub fn vector_len(&self) -> usize {
+        match &self.style {
+            ComputeStyle::Temp
+            | ComputeStyle::TempSphere { .. }
+            | ComputeStyle::Pressure { .. } => 6,
+            ComputeStyle::Reduce { inputs, .. } if inputs.len() > 1 => inputs.len(),
+            _ => 0,
+        }
+    }
+
+    /// `Some(0)` per-atom vector, `Some(n)` per-atom array with n columns, `None` none.
+    pub fn peratom_cols(&self) -> Option<usize> {
+        match &self.style {
+            ComputeStyle::StressAtom { .. } => Some(6),
+            ComputeStyle::ContactAtom => Some(0),
+            ComputeStyle::PropertyAtom(f) if f.len() == 1 => Some(0),
+            ComputeStyle::PropertyAtom(f) => Some(f.len()),
+            _ => None,
+        }
+    }
+
+    /// `Some(0)` local vector, `Some(n)` local array with n columns, `None` no local data.
+    pub fn local_cols(&self) -> Option<usize> {
+        match &self.style {
+            ComputeStyle::PairLocal { values, .. } if values.len() == 1 => Some(0),
+            ComputeStyle::PairLocal { values, .. } => Some(values.len()),
+            _ => None,
+        }
+    }
+
+    /// Whether thermo `norm yes` divides the scalar by N.
+    pub fn extensive_scalar(&self) -> bool {
+        match &self.style {
+            ComputeStyle::Ke | ComputeStyle::ERotateSphere | ComputeStyle::Pe => true,
+            ComputeStyle::Reduce { mode, .. } => {
+                matches!(mode, ReduceMode::Sum | ReduceMode::SumSq)
+            }
+            _ => false,
+        }
+    }
+
+    pub fn extensive_vector(&self) -> bool {
+        match &self.style {
+            ComputeStyle::Temp | ComputeStyle::TempSphere { .. } => true,
+            ComputeStyle::Reduce { mode, .. } => {
+                matches!(mode, ReduceMode::Sum | ReduceMode::SumSq)
+            }
+            _ => false,
+        }
+    }
+
+    /// A temperature compute (usable as temp-ID by pressure and thermo_modify temp).
+    pub fn is_temperature(&self) -> bool {
+        matches!(
+            self.style,
+            ComputeStyle::Temp | ComputeStyle::TempSphere { .. }
+        )
+    }
+
+    /// Needs the global virial on the steps it is evaluated.
+    pub fn needs_virial_global(&self) -> bool {
+        matches!(self.style, ComputeStyle::Pressure { virial: true, .. })
+    }
+
+    /// Needs the per-atom virial on the steps it is evaluated.
+    pub fn needs_virial_atom(&self) -> bool {
+        matches!(self.style, ComputeStyle::StressAtom { virial: true, .. })
+    }
+}
+
+impl Engine {
+    pub(crate) fn find_compute(&self, id: &str) -> Option<usize> {
+        self.computes.iter().position(|c| c.id == id)
+    }
+
+    /// `compute ID group style args...`
+    pub(crate) fn cmd_compute(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let id_w = cmd.arg(0, "compute ID")?;
+        let group_w = cmd.arg(1, "group ID")?;
+        let style_w = cmd.arg(2, "compute style")?;
+        if !id_w
+            .text
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
+            return Err(err_at(
+                id_w,
+                "Compute ID must be alphanumeric or underscore characters",
+            ));
+        }
+        if self.world.group_bit(&group_w.text).is_none() {
+            return Err(err_at(group_w, "Could not find compute group ID"));
+        }
+        if self.find_compute(&id_w.text).is_some() {
+            return Err(err_at(id_w, format!("Reuse of compute ID '{}'", id_w.text)));
+        }
+        let args = &cmd.args[3..];
+        let style = match STYLES.iter().find(|(name, _)| *name == style_w.text) {
+            Some((_, parse)) => parse(
+                self,
+                &StyleArgs {
+                    cmd,
+                    args,
+                    style_w,
+                    group_w,
+                },
+            )?,
+            None => return Err(unknown_style(style_w)),
+        };
+        self.compute_serial += 1;
+        self.computes.push(Compute {
+            serial: self.compute_serial,
+            id: id_w.text.clone(),
+            group: group_w.text.clone(),
+            style,
+            invoked: None,
+            cache: ComputeCache::default(),
+            extra_dof: None,
+            dynamic_dof: false,
+            dof_at_init: None,
+        });
+        Ok(())
+    }
+
+    fn temp_reference(&self, w: &Word, missing: &str) -> Result<Option<String>, Diagnostic> {
+        if w.text == "NULL" {
+            return Ok(None);
+        }
+        let idx = self
+            .find_compute(&w.text)
+            .ok_or_else(|| err_at(w, missing))?;
+        if !self.computes[idx].is_temperature() {
+            return Err(err_at(
+                w,
+                "Compute temperature ID does not compute temperature",
+            ));
+        }
+        Ok(Some(w.text.clone()))
+    }
+
+    /// `uncompute ID`.
+    pub(crate) fn cmd_uncompute(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let id = cmd.arg(0, "compute ID")?;
+        let idx = self
+            .find_compute(&id.text)
+            .ok_or_else(|| err_at(id, format!("Could not find uncompute ID '{}'", id.text)))?;
+        self.computes.remove(idx);
+        Ok(())
+    }
+
+    fn group_bit_of(&self, group: &str) -> Result<u32, String> {
+        self.world
+            .group_bit(group)
+            .ok_or_else(|| format!("Group '{group}' used by a compute no longer exists"))
+    }
+
+    fn compute_by_id(&self, id: &str) -> Result<usize, String> {
+        self.find_compute(id)
+            .ok_or_else(|| format!("Could not find compute ID '{id}'"))
+    }
+
+    /// `compute_modify ID extra/dof N | dynamic/dof yes|no`.
+    pub(crate) fn cmd_compute_modify(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let id = cmd.arg(0, "compute ID")?;
+        let ci = self
+            .find_compute(&id.text)
+            .ok_or_else(|| err_at(id, "Could not find compute_modify ID"))?;
+        if cmd.args.len() < 2 {
+            return Err(illegal(cmd, id, "no keywords"));
+        }
+        let mut i = 1;
+        while i < cmd.args.len() {
+            let kw = &cmd.args[i];
+            let v = cmd.arg(i + 1, "keyword value")?;
+            match kw.text.as_str() {
+                "extra" | "extra/dof" => {
+                    self.computes[ci].extra_dof = Some(crate::engine::args::parse_f64(v)?)
+                }
+                "dynamic" | "dynamic/dof" => {
+                    self.computes[ci].dynamic_dof = crate::engine::args::parse_yes_no(cmd, v)?
+                }
+                _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
+            }
+            i += 2;
+        }
+        Ok(())
+    }
+
+    /// Start of an output pass (a thermo line, a dump snapshot): LAMMPS recomputes every
+    /// compute the pass uses, even if it was invoked earlier on the same step.
+    pub(crate) fn clear_compute_caches(&mut self) {
+        for c in &mut self.computes {
+            c.cache = ComputeCache::default();
+        }
+    }
+
+    /// Global scalar of compute `idx` (cached per step).
+    pub(crate) fn compute_scalar(
+        &mut self,
+        idx: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<f64, String> {
+        let step = self.world.ntimestep;
+        if let Some((s, v)) = self.computes.get(idx).and_then(|c| c.cache.scalar) {
+            if s == step {
+                return Ok(v);
+            }
+        }
+        let v = self.compute_scalar_raw(idx, vars)?;
+        if let Some(c) = self.computes.get_mut(idx) {
+            c.cache.scalar = Some((step, v));
+        }
+        Ok(v)
+    }
+
+    /// Global vector element `i` (1-based) of compute `idx`; the whole vector is
+    /// computed at once and cached per step.
+    pub(crate) fn compute_vector(
+        &mut self,
+        idx: usize,
+        i: usize,
+        mut vars: Option<&mut Variables>,
+    ) -> Result<f64, String> {
+        let step = self.world.ntimestep;
+        let n = self.computes.get(idx).map(|c| c.vector_len()).unwrap_or(0);
+        let cached = self.computes.get(idx).and_then(|c| c.cache.vector.clone());
+        let values = match cached {
+            Some((s, v)) if s == step => v,
+            _ => {
+                let mut v = Vec::with_capacity(n);
+                for k in 1..=n {
+                    v.push(self.compute_vector_raw(idx, k, vars.as_deref_mut())?);
+                }
+                if let Some(c) = self.computes.get_mut(idx) {
+                    c.cache.vector = Some((step, v.clone()));
+                }
+                v
+            }
+        };
+        if n == 0 {
+            return self.compute_vector_raw(idx, i, vars);
+        }
+        values.get(i.wrapping_sub(1)).copied().ok_or_else(|| {
+            format!(
+                "Compute {} vector is accessed out-of-range",
+                self.computes[idx].id
+            )
+        })
+    }
+
+    /// Per-atom column `col` (0 = vector) of compute `idx`, cached per step.
+    pub(crate) fn compute_peratom(
+        &mut self,
+        idx: usize,
+        col: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<Vec<f64>, String> {
+        let step = self.world.ntimestep;
+        if let Some(c) = self.computes.get(idx) {
+            if let Some((_, _, v)) = c
+                .cache
+                .peratom
+                .iter()
+                .find(|(s, k, _)| *s == step && *k == col)
+            {
+                return Ok(v.clone());
+            }
+        }
+        let v = self.compute_peratom_raw(idx, col, vars)?;
+        if let Some(c) = self.computes.get_mut(idx) {
+            c.cache.peratom.retain(|(s, _, _)| *s == step);
+            c.cache.peratom.push((step, col, v.clone()));
+        }
+        Ok(v)
+    }
+
+    /// Global scalar of compute `idx`.
+    fn compute_scalar_raw(
+        &mut self,
+        idx: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<f64, String> {
+        let c = self.computes.get(idx).ok_or("invalid compute")?.clone();
+        let bit = self.group_bit_of(&c.group)?;
+        let value = match &c.style {
+            ComputeStyle::Temp => self.temp_scalar(idx, bit),
+            ComputeStyle::TempSphere { rotate_only } => {
+                self.temp_sphere_scalar(idx, bit, *rotate_only)
+            }
+            ComputeStyle::Ke => self.ke_scalar(bit),
+            ComputeStyle::ERotateSphere => self.erotate_sphere_scalar(bit),
+            ComputeStyle::Pe => 0.0,
+            ComputeStyle::Pressure { temp, ke, virial } => {
+                self.pressure_scalar(temp, *ke, *virial)?
+            }
+            ComputeStyle::Reduce { mode, inputs } if inputs.len() == 1 => {
+                let (mode, input) = (*mode, inputs[0].clone());
+                self.reduce_one(mode, &input, bit, vars)?
+            }
+            _ => return Err(format!("Compute {} does not compute a scalar", c.id)),
+        };
+        if let Some(cm) = self.computes.get_mut(idx) {
+            cm.invoked = Some(self.world.ntimestep);
+        }
+        Ok(value)
+    }
+
+    /// Global vector element `i` (1-based) of compute `idx`.
+    fn compute_vector_raw(
+        &mut self,
+        idx: usize,
+        i: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<f64, String> {
+        let c = self.computes.get(idx).ok_or("invalid compute")?.clone();
+        let n = c.vector_len();
+        if n == 0 {
+            return Err(format!("Compute {} does not compute a vector", c.id));
+        }
+        if i == 0 || i > n {
+            return Err(format!("Compute {} vector is accessed out-of-range", c.id));
+        }
+        let bit = self.group_bit_of(&c.group)?;
+        let value = match &c.style {
+            ComputeStyle::Temp => self.temp_tensor(bit)[i - 1],
+            ComputeStyle::TempSphere { rotate_only } => {
+                self.temp_sphere_tensor(bit, *rotate_only)[i - 1]
+            }
+            ComputeStyle::Pressure { temp, ke, virial } => {
+                self.pressure_tensor(temp, *ke, *virial)?[i - 1]
+            }
+            ComputeStyle::Reduce { mode, inputs } => {
+                let (mode, input) = (*mode, inputs[i - 1].clone());
+                self.reduce_one(mode, &input, bit, vars)?
+            }
+            _ => return Err(format!("Compute {} does not compute a vector", c.id)),
+        };
+        if let Some(cm) = self.computes.get_mut(idx) {
+            cm.invoked = Some(self.world.ntimestep);
+        }
+        Ok(value)
+    }
+
+    /// Per-atom values of compute `idx`: column 0 = its per-atom vector, else the
+    /// 1-based array column.
+    pub(crate) fn compute_peratom_raw(
+        &mut self,
+        idx: usize,
+        col: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<Vec<f64>, String> {
+        let _ = vars;
+        let c = self.computes.get(idx).ok_or("invalid compute")?.clone();
+        let cols = c
+            .peratom_cols()
+            .ok_or_else(|| format!("Compute {} does not compute per-atom values", c.id))?;
+        if (cols == 0 && col != 0) || (cols > 0 && (col == 0 || col > cols)) {
+            return Err(format!(
+                "Compute {} per-atom values are accessed out-of-range",
+                c.id
+            ));
+        }
+        let bit = self.group_bit_of(&c.group)?;
+        let out = match &c.style {
+            ComputeStyle::ContactAtom => self.contact_atom_values(bit),
+            ComputeStyle::PropertyAtom(fields) => {
+                self.property_atom_values(fields[if cols == 0 { 0 } else { col - 1 }], bit)
+            }
+            // temp/NULL only selects a velocity bias; plain temp has none
+            ComputeStyle::StressAtom { ke, virial, .. } => {
+                self.stress_atom_values(col, bit, *ke, *virial)?
+            }
+            _ => return Err(format!("Compute {} does not compute per-atom values", c.id)),
+        };
+        if let Some(cm) = self.computes.get_mut(idx) {
+            cm.invoked = Some(self.world.ntimestep);
+        }
+        Ok(out)
+    }
+}
+
+/// `compute ID g NAME` with a NAME lmp-rs does not run: "not supported yet" for a LAMMPS
+/// style, "Unrecognized" (with a near name) otherwise.
+fn unknown_style(style_w: &Word) -> Diagnostic {
+    match style_w.text.as_str() {
+        other
+            if other.contains('/')
+                || crate::registry::find(Kind::Compute, other)
+                    .is_some_and(|e| e.support == Support::No) =>
+        {
+            err_at(
+                style_w,
+                format!("Compute style {other} is not supported by lmp-rs yet"),
+            )
+        }
+        other => {
+            let mut d = err_at(style_w, format!("Unrecognized compute style '{other}'"));
+            let supported = crate::registry::entries()
+                .into_iter()
+                .filter(|e| e.kind == Kind::Compute && e.support != Support::No)
+                .map(|e| e.name);
+            if let Some(s) = crate::diag::suggest(other, supported) {
+                d = d.with_help(format!("did you mean `{s}`?"));
+            }
+            d
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every dispatched name has a registry row and every row is dispatched.
+    #[test]
+    fn styles_and_rows_agree() {
+        let rows: Vec<&Entry> = REGISTRY.iter().flat_map(|r| r.iter()).collect();
+        for (name, _) in STYLES {
+            assert!(rows.iter().any(|e| e.name == *name), "{name} has no row");
+        }
+        for e in &rows {
+            assert_eq!(e.kind, Kind::Compute);
+            assert!(e.support != Support::No, "{}", e.name);
+            assert!(
+                STYLES.iter().any(|(n, _)| *n == e.name),
+                "{} not dispatched",
+                e.name
+            );
+        }
+    }
+
+    /// The rows are the ones engine::support lists today, byte for byte.
+    #[test]
+    fn rows_match_support_table() {
+        for e in REGISTRY.iter().flat_map(|r| r.iter()) {
+            let s = crate::engine::support::ENTRIES
+                .iter()
+                .find(|s| s.kind == Kind::Compute && s.name == e.name);
+            let Some(s) = s else { continue };
+            assert_eq!((s.support, s.note), (e.support, e.note), "{}", e.name);
+        }
+    }
+}
