@@ -27,31 +27,30 @@
 //! comm_cutoff, sort_every, sort_binsize.
 
 mod args;
-pub mod classic;
+pub mod contact;
 pub mod fixes;
-pub mod granular;
 mod history;
 pub mod hot;
-mod libm;
-pub mod liggghts;
-pub mod liggghts_props;
 pub mod neighbor;
+pub mod pair;
 pub mod pour;
 pub mod restart;
-pub mod stability;
-pub mod validate;
 pub mod wall;
 pub mod wall_region;
+
+pub use contact::{stability, validate}; // SHIM(#15): old paths physics::{stability, validate}
+pub use pair::{classic, granular, liggghts, liggghts_props}; // SHIM(#15): old paths
 
 use std::collections::HashMap;
 
 use rayon::prelude::*;
 
-use self::classic::ClassicPair;
 use self::fixes::{Fix, FixKind};
-use self::granular::{ComputeCtx, PairGranular};
 use self::hot::{HotModel, HotState};
 use self::neighbor::{Bins, Comm, ForceAccum, NeighList, Particles};
+use self::pair::classic::ClassicPair;
+use self::pair::granular::{ComputeCtx, PairGranular};
+use self::pair::PairStyle;
 use super::system::{Atoms, Domain};
 use super::world::World;
 use crate::command::Command;
@@ -116,24 +115,6 @@ impl Default for NeighSettings {
             one: 2000,
             page: 100000,
             binsize_user: 0.0,
-        }
-    }
-}
-
-#[derive(Clone, Debug)]
-enum PairStyle {
-    Granular(PairGranular),
-    Classic(ClassicPair),
-    Liggghts(liggghts::PairGran),
-}
-
-impl PairStyle {
-    /// (history values per contact, JKR keeps all slots, rescale transfer rule).
-    fn layout(&self) -> (usize, bool, bool) {
-        match self {
-            PairStyle::Granular(p) => (p.layout.size, p.layout.beyond_contact, p.layout.rescale),
-            PairStyle::Classic(p) => (if p.history() { 3 } else { 0 }, false, false),
-            PairStyle::Liggghts(p) => (p.history_size(), false, false),
         }
     }
 }

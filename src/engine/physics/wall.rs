@@ -20,29 +20,25 @@
 //! same under both laws; the geometry rules above (r ≤ R, nearer plane) are kept.
 
 use super::args;
-use super::granular::{
-    mix_stiffness_e, mix_stiffness_g, tsuji_alpha, Damping, Normal, Roll, Tangential, Twist,
-    FOURTHIRDS,
-};
-use super::libm::cbrt;
 use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
+use crate::engine::physics::contact::classic as tangential;
+use crate::engine::physics::contact::law::{
+    self, tsuji_alpha, tsuji_alpha_pow, Damping, Kinematics, Normal, PairCoeff, Roll, Slots, Step,
+    Tangential, Twist, Variant, PI,
+};
 use crate::engine::system::Atoms;
 use crate::engine::world::{WallLaw, World};
 
-const PI: f64 = std::f64::consts::PI;
-const PI27SQ: f64 = 266.479_318_829_412_65;
-const THREEROOT3: f64 = 5.196_152_422_706_632;
-const SIXROOT6: f64 = 14.696_938_456_699_067;
-const INVROOT6: f64 = 0.408_248_290_463_863_1;
-/// The wall's own (truncated) constants.
-const FOURTHIRDS_WALL: f64 = 1.333333333333333;
-/// LAMMPS writes 2π as the literal 6.28318530717959 here, which is not `TAU`.
-#[allow(clippy::approx_constant)]
-const TWOPI_WALL: f64 = 6.28318530717959;
-const THREEQUARTERS: f64 = 0.75;
-const TWOTHIRDS: f64 = 2.0 / 3.0;
-const EPSILON: f64 = 1e-10;
+/// The registry row of `fix wall/gran` (moved from `registry::ENTRIES`).
+// Until the integrator joins it into `registry::entries` (issue #15).
+#[allow(dead_code)]
+pub(crate) const REGISTRY: &[crate::registry::Entry] = &[crate::registry::e(
+    "wall/gran",
+    crate::registry::Kind::Fix,
+    crate::registry::Support::Partial,
+    "granular (2021 wall bugs reproduced) and classic; planes, zcylinder, wiggle, shear; contacts refused",
+)];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Classic {
@@ -53,22 +49,12 @@ pub(super) enum Classic {
 
 #[derive(Clone, Debug)]
 pub(super) struct GranularWall {
-    normal: Normal,
-    damping: Damping,
-    tangential: Tangential,
-    roll: Roll,
-    twist: Twist,
-    limit_damping: bool,
-    normal_coeffs: [f64; 4],
-    tangential_coeffs: [f64; 3],
-    roll_coeffs: [f64; 3],
-    twist_coeffs: [f64; 3],
+    /// The model and its coefficients, as pair granular stores them.
+    c: PairCoeff,
     tangential_history: bool,
-    tangential_index: usize,
-    roll_index: usize,
-    twist_index: usize,
-    /// `-wall-law corrected` (module docs).
-    corrected: bool,
+    slots: Slots,
+    /// The 2021 wall law, or `-wall-law corrected` (module docs).
+    law: Variant,
 }
 
 #[derive(Clone, Debug)]
@@ -110,16 +96,6 @@ pub struct WallGran {
 }
 
 const BIG: f64 = 1.0e20;
-
-fn wall_tsuji(cor: f64) -> f64 {
-    // The wall uses pow(); black_box keeps LLVM from expanding the constant powers into
-    // multiplications (glibc's pow rounds differently from repeated products). GCC folds
-    // only pow(x, 2) = x·x, which is exact either way.
-    let p = |k: f64| cor.powf(std::hint::black_box(k));
-    1.2728 - 4.2783 * cor + 11.087 * (cor * cor) - 22.348 * p(3.0) + 27.467 * p(4.0)
-        - 18.022 * p(5.0)
-        + 4.8218 * p(6.0)
-}
 
 impl Model {
     /// The interaction part of `fix wall/gran` / `wall/gran/region` (the words after the
@@ -217,13 +193,13 @@ impl Model {
             Model::Classic { kind, .. } => (3, *kind != Classic::Hooke),
             Model::Granular(g) => {
                 let mut s = 3 * g.tangential_history as usize
-                    + 3 * (g.roll != Roll::None) as usize
-                    + (g.twist != Twist::None) as usize;
-                if g.normal == Normal::Jkr {
+                    + 3 * (g.c.roll != Roll::None) as usize
+                    + (g.c.twist != Twist::None) as usize;
+                if g.c.normal == Normal::Jkr {
                     s += 1;
                 }
                 if matches!(
-                    g.tangential,
+                    g.c.tangential,
                     Tangential::MindlinRescale | Tangential::MindlinRescaleForce
                 ) {
                     s += 1;
@@ -237,15 +213,15 @@ impl Model {
     /// corrected law converted once, at parse time).
     pub(super) fn init(&mut self) {
         if let Model::Granular(g) = self {
-            if g.damping == Damping::Tsuji && !g.corrected {
-                g.normal_coeffs[1] = wall_tsuji(g.normal_coeffs[1]);
+            if g.c.damping == Damping::Tsuji && g.law.tsuji_every_init {
+                g.c.damp = tsuji_alpha_pow(g.c.damp);
             }
         }
     }
 
     /// JKR: the granular model with the JKR normal law (contacts reach beyond touching).
     pub(super) fn is_jkr(&self) -> bool {
-        matches!(self, Model::Granular(g) if g.normal == Normal::Jkr)
+        matches!(self, Model::Granular(g) if g.c.normal == Normal::Jkr)
     }
 
     /// The contact reach for a sphere of this radius (radius + JKR pull-off distance).
@@ -253,11 +229,8 @@ impl Model {
         match self {
             // 2021 adds the pull-off overlap (the contact outlives its physical end, and
             // the JKR radius solution can turn NaN); pair granular subtracts it.
-            Model::Granular(g) if g.normal == Normal::Jkr && g.corrected => {
-                radius - WallGran::pulloff_distance(g, radius)
-            }
-            Model::Granular(g) if g.normal == Normal::Jkr => {
-                radius + WallGran::pulloff_distance(g, radius)
+            Model::Granular(g) if g.c.normal == Normal::Jkr => {
+                g.law.jkr_reach(&g.c, radius, radius)
             }
             _ => radius,
         }
@@ -465,206 +438,59 @@ impl WallGran {
         })
     }
 
+    /// `granular <model blocks>`: the keyword loop; stops at the wall style word.
     fn parse_granular(
         cmd: &Command,
         rest: &[Word],
         mut k: usize,
         corrected: bool,
     ) -> Result<(GranularWall, usize), Diagnostic> {
-        let num = |k: usize, what: &str| -> Result<f64, Diagnostic> {
-            let w = rest.get(k).ok_or_else(|| args::missing(cmd, what))?;
-            args::float(w, what)
-        };
         let mut g = GranularWall {
-            normal: Normal::Hooke,
-            damping: Damping::Viscoelastic,
-            tangential: Tangential::LinearNoHistory,
-            roll: Roll::None,
-            twist: Twist::None,
-            limit_damping: false,
-            normal_coeffs: [0.0; 4],
-            tangential_coeffs: [0.0; 3],
-            roll_coeffs: [0.0; 3],
-            twist_coeffs: [0.0; 3],
+            c: PairCoeff {
+                normal: Normal::Hooke,
+                damping: Damping::Viscoelastic,
+                tangential: Tangential::LinearNoHistory,
+                roll: Roll::None,
+                twist: Twist::None,
+                limit_damping: false,
+                kn: 0.0,
+                damp: 0.0,
+                cohesion: 0.0,
+                emod: 0.0,
+                poiss: 0.0,
+                kt: 0.0,
+                xgammat: 0.0,
+                mu: 0.0,
+                roll_coeffs: [0.0; 3],
+                twist_coeffs: [0.0; 3],
+                cutoff: -1.0,
+            },
             tangential_history: false,
-            tangential_index: 0,
-            roll_index: 0,
-            twist_index: 0,
-            corrected,
+            slots: Slots::default(),
+            law: if corrected {
+                Variant::WALL_CORRECTED
+            } else {
+                Variant::WALL_2021
+            },
         };
-        let (mut have_normal, mut have_tangential) = (false, false);
-        let mut material: Option<(f64, f64)> = None;
+        let mut p = WallParse {
+            cmd,
+            rest,
+            have_normal: false,
+            have_tangential: false,
+            material: None,
+        };
         while k < rest.len() {
             let w = &rest[k];
-            match w.text.as_str() {
-                "hooke" | "hertz" => {
-                    g.normal = if w.text == "hooke" {
-                        Normal::Hooke
-                    } else {
-                        Normal::Hertz
-                    };
-                    g.normal_coeffs[0] = num(k + 1, "kn")?;
-                    g.normal_coeffs[1] = num(k + 2, "the normal damping")?;
-                    have_normal = true;
-                    k += 3;
-                }
-                "hertz/material" | "dmt" | "jkr" => {
-                    g.normal = match w.text.as_str() {
-                        "hertz/material" => Normal::HertzMaterial,
-                        "dmt" => Normal::Dmt,
-                        _ => Normal::Jkr,
-                    };
-                    let e = num(k + 1, "Young's modulus E")?;
-                    g.normal_coeffs[1] = num(k + 2, "the normal damping")?;
-                    let nu = num(k + 3, "Poisson's ratio")?;
-                    g.normal_coeffs[0] = if corrected {
-                        FOURTHIRDS * mix_stiffness_e(e, e, nu, nu)
-                    } else {
-                        // 2021 wall bug: (1 - ν), not (1 - ν²); truncated 4/3.
-                        e / (2.0 * (1.0 - nu)) * FOURTHIRDS_WALL
-                    };
-                    g.normal_coeffs[2] = nu;
-                    material = Some((e, nu));
-                    k += 4;
-                    if g.normal != Normal::HertzMaterial {
-                        g.normal_coeffs[3] = num(k, "the surface energy")?;
-                        k += 1;
-                    }
-                    have_normal = true;
-                }
-                "damping" => {
-                    let m = rest
-                        .get(k + 1)
-                        .ok_or_else(|| args::missing(cmd, "damping model"))?;
-                    g.damping = match m.text.as_str() {
-                        "velocity" => Damping::Velocity,
-                        "mass_velocity" => Damping::MassVelocity,
-                        "viscoelastic" => Damping::Viscoelastic,
-                        "tsuji" => Damping::Tsuji,
-                        _ => {
-                            return Err(args::unknown(
-                                m,
-                                "fix wall/gran (damping model)",
-                                &["velocity", "mass_velocity", "viscoelastic", "tsuji"],
-                            ))
-                        }
-                    };
-                    k += 2;
-                }
-                "tangential" => {
-                    let m = rest
-                        .get(k + 1)
-                        .ok_or_else(|| args::missing(cmd, "tangential model"))?;
-                    g.tangential = match m.text.as_str() {
-                        "linear_nohistory" => Tangential::LinearNoHistory,
-                        "linear_history" => Tangential::LinearHistory,
-                        "mindlin" => Tangential::Mindlin,
-                        "mindlin_rescale" => Tangential::MindlinRescale,
-                        "mindlin/force" => Tangential::MindlinForce,
-                        "mindlin_rescale/force" => Tangential::MindlinRescaleForce,
-                        _ => {
-                            return Err(args::unknown(
-                                m,
-                                "fix wall/gran (tangential model)",
-                                &[
-                                    "linear_nohistory",
-                                    "linear_history",
-                                    "mindlin",
-                                    "mindlin_rescale",
-                                    "mindlin/force",
-                                    "mindlin_rescale/force",
-                                ],
-                            ))
-                        }
-                    };
-                    have_tangential = true;
-                    if g.tangential == Tangential::LinearNoHistory {
-                        g.tangential_coeffs[0] = 0.0;
-                        g.tangential_coeffs[1] = num(k + 2, "x_gammat")?;
-                        g.tangential_coeffs[2] = num(k + 3, "the friction coefficient")?;
-                        k += 4;
-                    } else {
-                        let ktw = rest.get(k + 2).ok_or_else(|| args::missing(cmd, "kt"))?;
-                        let mindlin = !matches!(g.tangential, Tangential::LinearHistory);
-                        if mindlin && ktw.text == "NULL" {
-                            if matches!(g.normal, Normal::Hooke | Normal::Hertz) && have_normal {
-                                return Err(Diagnostic::error_at(ktw.span, "NULL setting for Mindlin tangential stiffness requires a normal contact model that specifies material properties"));
-                            }
-                            let Some((e, nu)) = material else {
-                                return Err(Diagnostic::error_at(ktw.span, "fix wall/gran: give the material normal model before `tangential ... NULL` (LAMMPS would read an unset modulus)"));
-                            };
-                            g.tangential_coeffs[0] = if corrected {
-                                8.0 * mix_stiffness_g(e, e, nu, nu)
-                            } else {
-                                // 2021 wall bug: multiplied by (2−ν)(1+ν), no factor 8.
-                                e / 4.0 * (2.0 - nu) * (1.0 + nu)
-                            };
-                        } else {
-                            g.tangential_coeffs[0] = args::float(ktw, "kt")?;
-                        }
-                        g.tangential_history = true;
-                        g.tangential_coeffs[1] = num(k + 3, "x_gammat")?;
-                        g.tangential_coeffs[2] = num(k + 4, "the friction coefficient")?;
-                        k += 5;
-                    }
-                }
-                "rolling" => {
-                    let m = rest
-                        .get(k + 1)
-                        .ok_or_else(|| args::missing(cmd, "rolling model"))?;
-                    match m.text.as_str() {
-                        "none" => {
-                            g.roll = Roll::None;
-                            k += 2;
-                        }
-                        "sds" => {
-                            g.roll = Roll::Sds;
-                            for c in 0..3 {
-                                g.roll_coeffs[c] = num(k + 2 + c, "rolling coefficient")?;
-                            }
-                            k += 5;
-                        }
-                        _ => {
-                            return Err(args::unknown(
-                                m,
-                                "fix wall/gran (rolling model)",
-                                &["none", "sds"],
-                            ))
-                        }
-                    }
-                }
-                "twisting" => {
-                    let m = rest
-                        .get(k + 1)
-                        .ok_or_else(|| args::missing(cmd, "twisting model"))?;
-                    match m.text.as_str() {
-                        "none" => {
-                            g.twist = Twist::None;
-                            k += 2;
-                        }
-                        "marshall" => {
-                            g.twist = Twist::Marshall;
-                            k += 2;
-                        }
-                        "sds" => {
-                            g.twist = Twist::Sds;
-                            for c in 0..3 {
-                                g.twist_coeffs[c] = num(k + 2 + c, "twisting coefficient")?;
-                            }
-                            k += 5;
-                        }
-                        _ => {
-                            return Err(args::unknown(
-                                m,
-                                "fix wall/gran (twisting model)",
-                                &["none", "marshall", "sds"],
-                            ))
-                        }
-                    }
-                }
+            k = match w.text.as_str() {
+                "hooke" | "hertz" | "hertz/material" | "dmt" | "jkr" => p.normal(&mut g, k)?,
+                "damping" => p.damping(&mut g, k)?,
+                "tangential" => p.tangential(&mut g, k)?,
+                "rolling" => p.rolling(&mut g, k)?,
+                "twisting" => p.twisting(&mut g, k)?,
                 "limit_damping" => {
-                    g.limit_damping = true;
-                    k += 1;
+                    g.c.limit_damping = true;
+                    k + 1
                 }
                 "xplane" | "yplane" | "zplane" | "zcylinder" | "region" => break,
                 _ => {
@@ -689,56 +515,24 @@ impl WallGran {
                         ],
                     ))
                 }
-            }
+            };
         }
-        if !have_normal || !have_tangential {
+        if !p.have_normal || !p.have_tangential {
             return Err(Diagnostic::error_at(
                 cmd.name.span,
                 "fix wall/gran granular needs a normal model and a tangential model",
             ));
         }
-        if g.limit_damping && matches!(g.normal, Normal::Jkr | Normal::Dmt) {
+        if g.c.limit_damping && matches!(g.c.normal, Normal::Jkr | Normal::Dmt) {
             return Err(Diagnostic::error_at(
                 cmd.name.span,
                 "Illegal fix wall/gran command, cannot limit damping with JKR or DMT model",
             ));
         }
-        if corrected && g.damping == Damping::Tsuji {
-            g.normal_coeffs[1] = tsuji_alpha(g.normal_coeffs[1]);
+        if !g.law.tsuji_every_init && g.c.damping == Damping::Tsuji {
+            g.c.damp = tsuji_alpha(g.c.damp);
         }
-        // History layout (FixWallGran::init).
-        let (th, rh, twh) = (
-            g.tangential_history,
-            g.roll != Roll::None,
-            g.twist != Twist::None,
-        );
-        g.tangential_index = 0;
-        g.roll_index = if rh {
-            if th {
-                3
-            } else {
-                0
-            }
-        } else {
-            0
-        };
-        g.twist_index = if twh {
-            3 * th as usize + 3 * rh as usize
-        } else {
-            0
-        };
-        if g.normal == Normal::Jkr {
-            g.tangential_index += 1;
-            g.roll_index += 1;
-            g.twist_index += 1;
-        }
-        if matches!(
-            g.tangential,
-            Tangential::MindlinRescale | Tangential::MindlinRescaleForce
-        ) {
-            g.roll_index += 1;
-            g.twist_index += 1;
-        }
+        g.slots = wall_slots(&g);
         Ok((g, k))
     }
 
@@ -807,18 +601,6 @@ impl WallGran {
             self.history_tags
                 .push(old_tags.get(i).copied().unwrap_or(0));
         }
-    }
-
-    fn pulloff_distance(g: &GranularWall, radius: f64) -> f64 {
-        let coh = g.normal_coeffs[3];
-        let e = g.normal_coeffs[0] * THREEQUARTERS;
-        // 2021 has R where JKR's a0 = cbrt(9πγR²/(4E)) needs R² (pair granular has R²).
-        let a = if g.corrected {
-            cbrt(9.0 * PI * coh * (radius * radius) / (4.0 * e))
-        } else {
-            cbrt(9.0 * PI * coh * radius / (4.0 * e))
-        };
-        a * a / radius - 2.0 * (PI * coh * a / e).sqrt()
     }
 
     /// post_force (and setup): wall forces on the group's atoms.
@@ -901,7 +683,7 @@ impl WallGran {
                 continue;
             }
             if let Model::Granular(g) = &self.model {
-                if g.normal == Normal::Jkr
+                if g.c.normal == Normal::Jkr
                     && h.first().copied() == Some(0.0)
                     && rsq > radius * radius
                 {
@@ -999,55 +781,25 @@ fn classic_force(
     let vtr2 = vt2 - (dx * wr3 - dz * wr1);
     let vtr3 = vt3 - (dy * wr1 - dx * wr2);
     let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
-    let (mut fs1, mut fs2, mut fs3);
-    if kind == Classic::Hooke {
-        let fnc = xmu * (ccel * r).abs();
-        let fs = meff * gammat * vrel;
-        let ft = if vrel != 0.0 { fnc.min(fs) / vrel } else { 0.0 };
-        fs1 = -ft * vtr1;
-        fs2 = -ft * vtr2;
-        fs3 = -ft * vtr3;
+    let fnc = xmu * (ccel * r).abs();
+    let vtr = [vtr1, vtr2, vtr3];
+    let [fs1, fs2, fs3] = if kind == Classic::Hooke {
+        tangential::no_history(vtr, vrel, meff, gammat, fnc)
     } else {
-        let h = history;
-        if history_update {
-            h[0] += vtr1 * dt;
-            h[1] += vtr2 * dt;
-            h[2] += vtr3 * dt;
-        }
-        let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
-        let mut rsht = h[0] * dx + h[1] * dy + h[2] * dz;
-        rsht *= rsqinv;
-        if history_update {
-            h[0] -= rsht * dx;
-            h[1] -= rsht * dy;
-            h[2] -= rsht * dz;
-        }
-        if kind == Classic::HertzHistory {
-            fs1 = -polyhertz * (kt * h[0] + meff * gammat * vtr1);
-            fs2 = -polyhertz * (kt * h[1] + meff * gammat * vtr2);
-            fs3 = -polyhertz * (kt * h[2] + meff * gammat * vtr3);
-        } else {
-            fs1 = -(kt * h[0] + meff * gammat * vtr1);
-            fs2 = -(kt * h[1] + meff * gammat * vtr2);
-            fs3 = -(kt * h[2] + meff * gammat * vtr3);
-        }
-        let fs = (fs1 * fs1 + fs2 * fs2 + fs3 * fs3).sqrt();
-        let fnc = xmu * (ccel * r).abs();
-        if fs > fnc {
-            if shrmag != 0.0 {
-                h[0] = (fnc / fs) * (h[0] + meff * gammat * vtr1 / kt) - meff * gammat * vtr1 / kt;
-                h[1] = (fnc / fs) * (h[1] + meff * gammat * vtr2 / kt) - meff * gammat * vtr2 / kt;
-                h[2] = (fnc / fs) * (h[2] + meff * gammat * vtr3 / kt) - meff * gammat * vtr3 / kt;
-                fs1 *= fnc / fs;
-                fs2 *= fnc / fs;
-                fs3 *= fnc / fs;
-            } else {
-                fs1 = 0.0;
-                fs2 = 0.0;
-                fs3 = 0.0;
-            }
-        }
-    }
+        tangential::history(
+            history,
+            d,
+            rsqinv,
+            vtr,
+            kt,
+            meff,
+            gammat,
+            (kind == Classic::HertzHistory).then_some(polyhertz),
+            fnc,
+            history_update,
+            dt,
+        )
+    };
     let f = [dx * ccel + fs1, dy * ccel + fs2, dz * ccel + fs3];
     let tor1 = rinv * (dy * fs3 - dz * fs2);
     let tor2 = rinv * (dz * fs1 - dx * fs3);
@@ -1062,6 +814,8 @@ fn classic_force(
     )
 }
 
+/// FixWallGran's granular model: the one contact law with the wall as body j (no
+/// velocity but the wall's, no spin, R_eff = R or R·R_wall/(R + R_wall)).
 #[allow(clippy::too_many_arguments)]
 fn granular_force(
     g: &GranularWall,
@@ -1078,302 +832,55 @@ fn granular_force(
     dt: f64,
 ) -> ([f64; 3], Torques) {
     let h = history;
+    let c = &g.c;
     let r = rsq.sqrt();
-    let mut e = g.normal_coeffs[0];
     let reff = if rwall == 0.0 {
         radius
     } else {
         radius * rwall / (radius + rwall)
     };
     let rinv = 1.0 / r;
-    let nx = d[0] * rinv;
-    let ny = d[1] * rinv;
-    let nz = d[2] * rinv;
-    let vr1 = v[0] - vwall[0];
-    let vr2 = v[1] - vwall[1];
-    let vr3 = v[2] - vwall[2];
-    let vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
-    let vn1 = nx * vnnr;
-    let vn2 = ny * vnnr;
-    let vn3 = nz * vnnr;
+    let n = [d[0] * rinv, d[1] * rinv, d[2] * rinv];
+    let vr = [v[0] - vwall[0], v[1] - vwall[1], v[2] - vwall[2]];
+    let wr = [radius * omega[0], radius * omega[1], radius * omega[2]];
+    let (vnnr, vtr, vrel) = law::relative_velocity(n, vr, wr);
     let delta = radius - r;
-    let dr = delta * reff;
-    let a;
-    let knfac;
-    let mut fne;
-    // DMT's F_ncrit reads a surface energy LAMMPS 2021 assigns only for JKR. The pair style
-    // reads 0 there; Debian's wall code reads what its register holds, which is rsq (the
-    // call's first argument; found in the binary's disassembly, matched bit for bit). The
-    // corrected law reads 0, as pair granular does.
-    let mut coh = if g.normal == Normal::Dmt && !g.corrected {
-        rsq
-    } else {
-        0.0
-    };
-    if g.normal == Normal::Jkr {
+    let mut coh = g.law.dmt_coh(c, rsq);
+    if c.normal == Normal::Jkr {
+        // slot 0 marks a JKR contact that has touched (post_force's pull-off rule)
         h[0] = 1.0;
-        e *= THREEQUARTERS;
-        let r2 = reff * reff;
-        coh = g.normal_coeffs[3];
-        let dr2 = dr * dr;
-        let t0 = coh * coh * r2 * r2 * e;
-        let t1 = PI27SQ * t0;
-        let t2 = 8.0 * dr * dr2 * e * e * e;
-        let t3 = 4.0 * dr2 * e;
-        let sqrt1 = if 0.0 > t0 * (t1 + 2.0 * t2) {
-            0.0
-        } else {
-            t0 * (t1 + 2.0 * t2)
-        };
-        let t4 = cbrt(t1 + t2 + THREEROOT3 * PI * sqrt1.sqrt());
-        let t5 = t3 / t4 + t4 / e;
-        let s2 = 2.0 * dr + t5;
-        let sqrt2 = if 0.0 > s2 { 0.0 } else { s2 };
-        let t6 = sqrt2.sqrt();
-        let s3 = 4.0 * dr - t5 + SIXROOT6 * coh * PI * r2 / (e * t6);
-        let sqrt3 = if 0.0 > s3 { 0.0 } else { s3 };
-        a = INVROOT6 * (t6 + sqrt3.sqrt());
-        let a2 = a * a;
-        knfac = g.normal_coeffs[0] * a;
-        fne = knfac * a2 / reff - TWOPI_WALL * a2 * (4.0 * coh * e / (PI * a)).sqrt();
-    } else {
-        let mut k = e;
-        a = dr.sqrt();
-        fne = k * delta;
-        if g.normal != Normal::Hooke {
-            fne *= a;
-            k *= a;
-        }
-        knfac = k;
-        if g.normal == Normal::Dmt {
-            fne -= 4.0 * PI * g.normal_coeffs[3] * reff;
-        }
     }
-    let damp_normal = match g.damping {
-        Damping::Velocity => 1.0,
-        Damping::MassVelocity => meff,
-        Damping::Viscoelastic => a * meff,
-        Damping::Tsuji => (meff * knfac).sqrt(),
+    let k = Kinematics {
+        n,
+        rinv,
+        delta,
+        reff,
+        meff,
+        vnnr,
+        vtr,
+        vrel,
+        relrot: omega,
     };
-    let damp_normal_prefactor = g.normal_coeffs[1] * damp_normal;
-    let fdamp = -damp_normal_prefactor * vnnr;
-    let mut fntot = fne + fdamp;
-    if g.limit_damping && fntot < 0.0 {
-        fntot = 0.0;
-    }
-    let vt1 = vr1 - vn1;
-    let vt2 = vr2 - vn2;
-    let vt3 = vr3 - vn3;
-    let wr1 = radius * omega[0];
-    let wr2 = radius * omega[1];
-    let wr3 = radius * omega[2];
-    let vtr1 = vt1 - (nz * wr2 - ny * wr3);
-    let vtr2 = vt2 - (nx * wr3 - nz * wr1);
-    let vtr3 = vt3 - (ny * wr1 - nx * wr2);
-    let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
-    let fncrit = match g.normal {
-        Normal::Jkr => (fne + 2.0 * (3.0 * PI * coh * reff)).abs(),
-        Normal::Dmt => (fne + 2.0 * (4.0 * PI * coh * reff)).abs(),
-        _ => fntot.abs(),
+    let step = Step {
+        dt,
+        update: history_update,
+        probe: false,
     };
-    let mut k_tangential = g.tangential_coeffs[0];
-    let damp_tangential = g.tangential_coeffs[1] * damp_normal_prefactor;
-    let fscrit = g.tangential_coeffs[2] * fncrit;
-    let (t0, t1, t2) = (
-        g.tangential_index,
-        g.tangential_index + 1,
-        g.tangential_index + 2,
+    let out = law::contact(
+        &g.law,
+        c,
+        g.tangential_history,
+        g.slots,
+        &k,
+        h,
+        &mut coh,
+        step,
     );
-    let tm = g.tangential;
-    let displacement = matches!(
-        tm,
-        Tangential::LinearHistory | Tangential::Mindlin | Tangential::MindlinRescale
-    );
-    let rescale = matches!(
-        tm,
-        Tangential::MindlinRescale | Tangential::MindlinRescaleForce
-    );
-    let (mut fs1, mut fs2, mut fs3);
-    if g.tangential_history {
-        if matches!(tm, Tangential::Mindlin | Tangential::MindlinForce) {
-            k_tangential *= a;
-        } else if rescale {
-            k_tangential *= a;
-            if a < h[t2 + 1] {
-                let factor = a / h[t2 + 1];
-                h[t0] *= factor;
-                h[t1] *= factor;
-                h[t2] *= factor;
-            }
-        }
-        if history_update {
-            let rsht = h[t0] * nx + h[t1] * ny + h[t2] * nz;
-            let frameupdate = if matches!(
-                tm,
-                Tangential::MindlinForce | Tangential::MindlinRescaleForce
-            ) {
-                rsht.abs() > EPSILON * fscrit
-            } else {
-                rsht.abs() * k_tangential > EPSILON * fscrit
-            };
-            if frameupdate {
-                let shrmag = (h[t0] * h[t0] + h[t1] * h[t1] + h[t2] * h[t2]).sqrt();
-                h[t0] -= rsht * nx;
-                h[t1] -= rsht * ny;
-                h[t2] -= rsht * nz;
-                let prjmag = (h[t0] * h[t0] + h[t1] * h[t1] + h[t2] * h[t2]).sqrt();
-                let scalefac = if prjmag > 0.0 { shrmag / prjmag } else { 0.0 };
-                h[t0] *= scalefac;
-                h[t1] *= scalefac;
-                h[t2] *= scalefac;
-            }
-            if displacement {
-                h[t0] += vtr1 * dt;
-                h[t1] += vtr2 * dt;
-                h[t2] += vtr3 * dt;
-            } else {
-                h[t0] -= k_tangential * vtr1 * dt;
-                h[t1] -= k_tangential * vtr2 * dt;
-                h[t2] -= k_tangential * vtr3 * dt;
-            }
-            if rescale {
-                h[t2 + 1] = a;
-            }
-        }
-        if displacement {
-            fs1 = -k_tangential * h[t0] - damp_tangential * vtr1;
-            fs2 = -k_tangential * h[t1] - damp_tangential * vtr2;
-            fs3 = -k_tangential * h[t2] - damp_tangential * vtr3;
-        } else {
-            fs1 = h[t0] - damp_tangential * vtr1;
-            fs2 = h[t1] - damp_tangential * vtr2;
-            fs3 = h[t2] - damp_tangential * vtr3;
-        }
-        let fs = (fs1 * fs1 + fs2 * fs2 + fs3 * fs3).sqrt();
-        if fs > fscrit {
-            let shrmag = (h[t0] * h[t0] + h[t1] * h[t1] + h[t2] * h[t2]).sqrt();
-            if shrmag != 0.0 {
-                if displacement {
-                    h[t0] = -1.0 / k_tangential * (fscrit * fs1 / fs + damp_tangential * vtr1);
-                    h[t1] = -1.0 / k_tangential * (fscrit * fs2 / fs + damp_tangential * vtr2);
-                    h[t2] = -1.0 / k_tangential * (fscrit * fs3 / fs + damp_tangential * vtr3);
-                } else {
-                    h[t0] = fscrit * fs1 / fs + damp_tangential * vtr1;
-                    h[t1] = fscrit * fs2 / fs + damp_tangential * vtr2;
-                    h[t2] = fscrit * fs3 / fs + damp_tangential * vtr3;
-                }
-                fs1 *= fscrit / fs;
-                fs2 *= fscrit / fs;
-                fs3 *= fscrit / fs;
-            } else {
-                fs1 = 0.0;
-                fs2 = 0.0;
-                fs3 = 0.0;
-            }
-        }
-    } else {
-        let fs = damp_tangential * vrel;
-        let ft = if vrel != 0.0 {
-            fscrit.min(fs) / vrel
-        } else {
-            0.0
-        };
-        fs1 = -ft * vtr1;
-        fs2 = -ft * vtr2;
-        fs3 = -ft * vtr3;
-    }
-    let relrot = omega;
-    let (mut fr1, mut fr2, mut fr3) = (0.0, 0.0, 0.0);
-    if g.roll != Roll::None {
-        let vrl1 = reff * (relrot[1] * nz - relrot[2] * ny);
-        let vrl2 = reff * (relrot[2] * nx - relrot[0] * nz);
-        let vrl3 = reff * (relrot[0] * ny - relrot[1] * nx);
-        let ri = g.roll_index;
-        let [k_roll, damp_roll, mu_roll] = g.roll_coeffs;
-        let frcrit = mu_roll * fncrit;
-        if history_update {
-            let rolldotn = h[ri] * nx + h[ri + 1] * ny + h[ri + 2] * nz;
-            if rolldotn.abs() * k_roll > EPSILON * frcrit {
-                let rollmag =
-                    (h[ri] * h[ri] + h[ri + 1] * h[ri + 1] + h[ri + 2] * h[ri + 2]).sqrt();
-                h[ri] -= rolldotn * nx;
-                h[ri + 1] -= rolldotn * ny;
-                h[ri + 2] -= rolldotn * nz;
-                let prjmag = (h[ri] * h[ri] + h[ri + 1] * h[ri + 1] + h[ri + 2] * h[ri + 2]).sqrt();
-                let scalefac = if prjmag > 0.0 { rollmag / prjmag } else { 0.0 };
-                h[ri] *= scalefac;
-                h[ri + 1] *= scalefac;
-                h[ri + 2] *= scalefac;
-            }
-            h[ri] += vrl1 * dt;
-            h[ri + 1] += vrl2 * dt;
-            h[ri + 2] += vrl3 * dt;
-        }
-        fr1 = -k_roll * h[ri] - damp_roll * vrl1;
-        fr2 = -k_roll * h[ri + 1] - damp_roll * vrl2;
-        fr3 = -k_roll * h[ri + 2] - damp_roll * vrl3;
-        let fr = (fr1 * fr1 + fr2 * fr2 + fr3 * fr3).sqrt();
-        if fr > frcrit {
-            let rollmag = (h[ri] * h[ri] + h[ri + 1] * h[ri + 1] + h[ri + 2] * h[ri + 2]).sqrt();
-            if rollmag != 0.0 {
-                h[ri] = -1.0 / k_roll * (frcrit * fr1 / fr + damp_roll * vrl1);
-                h[ri + 1] = -1.0 / k_roll * (frcrit * fr2 / fr + damp_roll * vrl2);
-                h[ri + 2] = -1.0 / k_roll * (frcrit * fr3 / fr + damp_roll * vrl3);
-                fr1 *= frcrit / fr;
-                fr2 *= frcrit / fr;
-                fr3 *= frcrit / fr;
-            } else {
-                fr1 = 0.0;
-                fr2 = 0.0;
-                fr3 = 0.0;
-            }
-        }
-    }
-    let mut twist = None;
-    if g.twist != Twist::None {
-        let magtwist = relrot[0] * nx + relrot[1] * ny + relrot[2] * nz;
-        let (k_twist, damp_twist, mu_twist) = if g.twist == Twist::Marshall {
-            (
-                0.5 * k_tangential * a * a,
-                0.5 * damp_tangential * a * a,
-                TWOTHIRDS * a * g.tangential_coeffs[2],
-            )
-        } else {
-            (g.twist_coeffs[0], g.twist_coeffs[1], g.twist_coeffs[2])
-        };
-        let ti = g.twist_index;
-        if history_update {
-            h[ti] += magtwist * dt;
-        }
-        let mut magtortwist = -k_twist * h[ti] - damp_twist * magtwist;
-        let signtwist = ((magtwist > 0.0) as i32 - (magtwist < 0.0) as i32) as f64;
-        let mtcrit = mu_twist * fncrit;
-        if magtortwist.abs() > mtcrit {
-            h[ti] = 1.0 / k_twist * (mtcrit * signtwist - damp_twist * magtwist);
-            magtortwist = -mtcrit * signtwist;
-        }
-        twist = Some([magtortwist * nx, magtortwist * ny, magtortwist * nz]);
-    }
-    let f = [nx * fntot + fs1, ny * fntot + fs2, nz * fntot + fs3];
-    let tor1 = ny * fs3 - nz * fs2;
-    let tor2 = nz * fs1 - nx * fs3;
-    let tor3 = nx * fs2 - ny * fs1;
-    // 2021 uses the full radius; pair granular (and the corrected law) the distance from
-    // the centre to the middle of the overlap.
-    let arm = if g.corrected {
-        radius - 0.5 * delta
-    } else {
-        radius
-    };
-    let roll = if g.roll != Roll::None {
-        Some([
-            reff * (ny * fr3 - nz * fr2),
-            reff * (nz * fr1 - nx * fr3),
-            reff * (nx * fr2 - ny * fr1),
-        ])
-    } else {
-        None
-    };
+    let f = out.force(n);
+    let [tor1, tor2, tor3] = out.tangential_torque(n);
+    let arm = g.law.arm(radius, delta);
+    let twist = (c.twist != Twist::None).then(|| out.twist_torque(n));
+    let roll = (c.roll != Roll::None).then(|| out.roll_torque(n, reff));
     (
         f,
         [
@@ -1382,4 +889,181 @@ fn granular_force(
             roll,
         ],
     )
+}
+
+/// History layout of a granular wall (FixWallGran::init): JKR's touch flag first, then
+/// tangential, rolling, the rescale contact radius, twisting.
+fn wall_slots(g: &GranularWall) -> Slots {
+    let (th, rh, twh) = (
+        g.tangential_history,
+        g.c.roll != Roll::None,
+        g.c.twist != Twist::None,
+    );
+    let mut slots = Slots {
+        tangential: 0,
+        roll: if rh && th { 3 } else { 0 },
+        twist: if twh {
+            3 * th as usize + 3 * rh as usize
+        } else {
+            0
+        },
+    };
+    if g.c.normal == Normal::Jkr {
+        slots.tangential += 1;
+        slots.roll += 1;
+        slots.twist += 1;
+    }
+    if g.c.tangential.rescale() {
+        slots.roll += 1;
+        slots.twist += 1;
+    }
+    slots
+}
+
+/// The `fix wall/gran ... granular` keyword handlers; each returns the next word index.
+struct WallParse<'a> {
+    cmd: &'a Command,
+    rest: &'a [Word],
+    have_normal: bool,
+    have_tangential: bool,
+    /// (E, ν) of a material normal model, for Mindlin's `NULL` stiffness.
+    material: Option<(f64, f64)>,
+}
+
+impl WallParse<'_> {
+    fn num(&self, k: usize, what: &str) -> Result<f64, Diagnostic> {
+        let w = self
+            .rest
+            .get(k)
+            .ok_or_else(|| args::missing(self.cmd, what))?;
+        args::float(w, what)
+    }
+
+    fn model_word(&self, k: usize, what: &str) -> Result<&Word, Diagnostic> {
+        self.rest
+            .get(k + 1)
+            .ok_or_else(|| args::missing(self.cmd, what))
+    }
+
+    fn normal(&mut self, g: &mut GranularWall, k: usize) -> Result<usize, Diagnostic> {
+        let w = &self.rest[k];
+        if w.text == "hooke" || w.text == "hertz" {
+            g.c.normal = if w.text == "hooke" {
+                Normal::Hooke
+            } else {
+                Normal::Hertz
+            };
+            g.c.kn = self.num(k + 1, "kn")?;
+            g.c.damp = self.num(k + 2, "the normal damping")?;
+            self.have_normal = true;
+            return Ok(k + 3);
+        }
+        g.c.normal = match w.text.as_str() {
+            "hertz/material" => Normal::HertzMaterial,
+            "dmt" => Normal::Dmt,
+            _ => Normal::Jkr,
+        };
+        let e = self.num(k + 1, "Young's modulus E")?;
+        g.c.damp = self.num(k + 2, "the normal damping")?;
+        let nu = self.num(k + 3, "Poisson's ratio")?;
+        g.c.kn = (g.law.kn_material)(e, nu);
+        g.c.poiss = nu;
+        self.material = Some((e, nu));
+        let mut k = k + 4;
+        if g.c.normal != Normal::HertzMaterial {
+            g.c.cohesion = self.num(k, "the surface energy")?;
+            k += 1;
+        }
+        self.have_normal = true;
+        Ok(k)
+    }
+
+    fn damping(&mut self, g: &mut GranularWall, k: usize) -> Result<usize, Diagnostic> {
+        let m = self.model_word(k, "damping model")?;
+        g.c.damping = Damping::from_name(&m.text)
+            .ok_or_else(|| args::unknown(m, "fix wall/gran (damping model)", Damping::NAMES))?;
+        Ok(k + 2)
+    }
+
+    fn tangential(&mut self, g: &mut GranularWall, k: usize) -> Result<usize, Diagnostic> {
+        let m = self.model_word(k, "tangential model")?;
+        g.c.tangential = Tangential::from_name(&m.text).ok_or_else(|| {
+            args::unknown(m, "fix wall/gran (tangential model)", Tangential::NAMES)
+        })?;
+        self.have_tangential = true;
+        if g.c.tangential == Tangential::LinearNoHistory {
+            g.c.kt = 0.0;
+            g.c.xgammat = self.num(k + 2, "x_gammat")?;
+            g.c.mu = self.num(k + 3, "the friction coefficient")?;
+            return Ok(k + 4);
+        }
+        let ktw = self
+            .rest
+            .get(k + 2)
+            .ok_or_else(|| args::missing(self.cmd, "kt"))?;
+        let mindlin = !matches!(g.c.tangential, Tangential::LinearHistory);
+        if mindlin && ktw.text == "NULL" {
+            if matches!(g.c.normal, Normal::Hooke | Normal::Hertz) && self.have_normal {
+                return Err(Diagnostic::error_at(ktw.span, "NULL setting for Mindlin tangential stiffness requires a normal contact model that specifies material properties"));
+            }
+            let Some((e, nu)) = self.material else {
+                return Err(Diagnostic::error_at(ktw.span, "fix wall/gran: give the material normal model before `tangential ... NULL` (LAMMPS would read an unset modulus)"));
+            };
+            g.c.kt = (g.law.kt_mindlin_null)(e, nu);
+        } else {
+            g.c.kt = args::float(ktw, "kt")?;
+        }
+        g.tangential_history = true;
+        g.c.xgammat = self.num(k + 3, "x_gammat")?;
+        g.c.mu = self.num(k + 4, "the friction coefficient")?;
+        Ok(k + 5)
+    }
+
+    fn rolling(&mut self, g: &mut GranularWall, k: usize) -> Result<usize, Diagnostic> {
+        let m = self.model_word(k, "rolling model")?;
+        match m.text.as_str() {
+            "none" => {
+                g.c.roll = Roll::None;
+                Ok(k + 2)
+            }
+            "sds" => {
+                g.c.roll = Roll::Sds;
+                for c in 0..3 {
+                    g.c.roll_coeffs[c] = self.num(k + 2 + c, "rolling coefficient")?;
+                }
+                Ok(k + 5)
+            }
+            _ => Err(args::unknown(
+                m,
+                "fix wall/gran (rolling model)",
+                &["none", "sds"],
+            )),
+        }
+    }
+
+    fn twisting(&mut self, g: &mut GranularWall, k: usize) -> Result<usize, Diagnostic> {
+        let m = self.model_word(k, "twisting model")?;
+        match m.text.as_str() {
+            "none" => {
+                g.c.twist = Twist::None;
+                Ok(k + 2)
+            }
+            "marshall" => {
+                g.c.twist = Twist::Marshall;
+                Ok(k + 2)
+            }
+            "sds" => {
+                g.c.twist = Twist::Sds;
+                for c in 0..3 {
+                    g.c.twist_coeffs[c] = self.num(k + 2 + c, "twisting coefficient")?;
+                }
+                Ok(k + 5)
+            }
+            _ => Err(args::unknown(
+                m,
+                "fix wall/gran (twisting model)",
+                &["none", "marshall", "sds"],
+            )),
+        }
+    }
 }

@@ -16,6 +16,16 @@ use crate::engine::region::{Contact, Region};
 use crate::engine::system::Atoms;
 use crate::engine::world::World;
 
+/// The registry row of `fix wall/gran/region` (moved from `registry::ENTRIES`).
+// Until the integrator joins it into `registry::entries` (issue #15).
+#[allow(dead_code)]
+pub(crate) const REGISTRY: &[crate::registry::Entry] = &[crate::registry::e(
+    "wall/gran/region",
+    crate::registry::Kind::Fix,
+    crate::registry::Support::Partial,
+    "hooke, hooke/history, hertz/history, granular on block/sphere/cylinder/plane/union/intersect regions, moving, rotating, open faces; history per region surface as LAMMPS; contacts refused",
+)];
+
 #[derive(Clone, Debug)]
 pub struct WallGranRegion {
     model: Model,

@@ -7,9 +7,9 @@
 //! derived by the pair style at run init, as LIGGGHTS does (see
 //! `physics::liggghts::Materials`).
 
-use super::args;
 use crate::command::Command;
 use crate::diag::Diagnostic;
+use crate::engine::physics::args;
 
 /// How a property/global stores its values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -2,10 +2,23 @@
 //! `gran/hertz/history` (LAMMPS 29 Sep 2021): one global coefficient set from
 //! `pair_style`, `pair_coeff * *` without arguments. Arithmetic in LAMMPS's order.
 
-use super::args;
-use super::neighbor::{ForceAccum, NeighList, Particles};
 use crate::command::Command;
 use crate::diag::Diagnostic;
+use crate::engine::physics::args;
+use crate::engine::physics::contact::classic as tangential;
+use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
+
+/// The registry rows of the classic granular pair styles (moved from `registry::ENTRIES`).
+// Until the integrator joins it into `registry::entries` (issue #15).
+#[allow(dead_code)]
+pub(crate) const REGISTRY: &[crate::registry::Entry] = {
+    use crate::registry::{e, Kind::PairStyle, Support::Full};
+    &[
+        e("gran/hooke", PairStyle, Full, ""),
+        e("gran/hooke/history", PairStyle, Full, ""),
+        e("gran/hertz/history", PairStyle, Full, ""),
+    ]
+};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ClassicKind {
@@ -249,59 +262,26 @@ impl ClassicPair {
                 let vtr2 = vt2 - (delx * wr3 - delz * wr1);
                 let vtr3 = vt3 - (dely * wr1 - delx * wr2);
                 let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
-                let (mut fs1, mut fs2, mut fs3);
-                if history {
+                let fnc = xmu * (ccel * r).abs();
+                let vtr = [vtr1, vtr2, vtr3];
+                let [fs1, fs2, fs3] = if history {
                     touch[slot] = true;
-                    let sh = &mut hist[3 * slot..3 * slot + 3];
-                    if shearupdate {
-                        sh[0] += vtr1 * dt;
-                        sh[1] += vtr2 * dt;
-                        sh[2] += vtr3 * dt;
-                    }
-                    let shrmag = (sh[0] * sh[0] + sh[1] * sh[1] + sh[2] * sh[2]).sqrt();
-                    let mut rsht = sh[0] * delx + sh[1] * dely + sh[2] * delz;
-                    rsht *= rsqinv;
-                    if shearupdate {
-                        sh[0] -= rsht * delx;
-                        sh[1] -= rsht * dely;
-                        sh[2] -= rsht * delz;
-                    }
-                    if hertz {
-                        fs1 = -polyhertz * (kt * sh[0] + meff * gammat * vtr1);
-                        fs2 = -polyhertz * (kt * sh[1] + meff * gammat * vtr2);
-                        fs3 = -polyhertz * (kt * sh[2] + meff * gammat * vtr3);
-                    } else {
-                        fs1 = -(kt * sh[0] + meff * gammat * vtr1);
-                        fs2 = -(kt * sh[1] + meff * gammat * vtr2);
-                        fs3 = -(kt * sh[2] + meff * gammat * vtr3);
-                    }
-                    let fs = (fs1 * fs1 + fs2 * fs2 + fs3 * fs3).sqrt();
-                    let fnc = xmu * (ccel * r).abs();
-                    if fs > fnc {
-                        if shrmag != 0.0 {
-                            sh[0] = (fnc / fs) * (sh[0] + meff * gammat * vtr1 / kt)
-                                - meff * gammat * vtr1 / kt;
-                            sh[1] = (fnc / fs) * (sh[1] + meff * gammat * vtr2 / kt)
-                                - meff * gammat * vtr2 / kt;
-                            sh[2] = (fnc / fs) * (sh[2] + meff * gammat * vtr3 / kt)
-                                - meff * gammat * vtr3 / kt;
-                            fs1 *= fnc / fs;
-                            fs2 *= fnc / fs;
-                            fs3 *= fnc / fs;
-                        } else {
-                            fs1 = 0.0;
-                            fs2 = 0.0;
-                            fs3 = 0.0;
-                        }
-                    }
+                    tangential::history(
+                        &mut hist[3 * slot..3 * slot + 3],
+                        [delx, dely, delz],
+                        rsqinv,
+                        vtr,
+                        kt,
+                        meff,
+                        gammat,
+                        hertz.then_some(polyhertz),
+                        fnc,
+                        shearupdate,
+                        dt,
+                    )
                 } else {
-                    let fnc = xmu * (ccel * r).abs();
-                    let fs = meff * gammat * vrel;
-                    let ft = if vrel != 0.0 { fnc.min(fs) / vrel } else { 0.0 };
-                    fs1 = -ft * vtr1;
-                    fs2 = -ft * vtr2;
-                    fs3 = -ft * vtr3;
-                }
+                    tangential::no_history(vtr, vrel, meff, gammat, fnc)
+                };
                 let fx = delx * ccel + fs1;
                 let fy = dely * ccel + fs2;
                 let fz = delz * ccel + fs3;

@@ -10,7 +10,9 @@
 //! steps, hence the warning fires above [`SAFE_FRACTION`] of the bound (dt > 0.2/ω,
 //! about t_c/16).
 
-use super::{FixKind, PairStyle, Physics};
+use crate::engine::physics::fixes::FixKind;
+use crate::engine::physics::pair::PairStyle;
+use crate::engine::physics::Physics;
 use crate::engine::world::World;
 
 /// The run setup warns when dt exceeds this fraction of [`critical_timestep`].
@@ -159,8 +161,8 @@ impl Physics {
 
 /// The normal law of type pair (i, j), i ≤ j.
 fn law_of(pair: &PairStyle, i: usize, j: usize, r_star: f64) -> Option<ContactLaw> {
-    use super::classic::ClassicKind;
-    use super::granular::Normal;
+    use super::law::Normal;
+    use crate::engine::physics::pair::classic::ClassicKind;
     match pair {
         PairStyle::Granular(p) => {
             let c = p.coeff_at(i, j)?;

@@ -13,11 +13,11 @@
 //! contact distance factor 1 is never called). It survives until the next neighbour
 //! rebuild, where only pairs overlapping at build time keep it (as in LAMMPS).
 
-use super::args;
-use super::liggghts_props::Props;
-use super::neighbor::{ForceAccum, NeighList, Particles};
 use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
+use crate::engine::physics::args;
+use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
+use crate::engine::physics::pair::liggghts_props::Props;
 
 /// √(5/6), the literal LIGGGHTS writes (rounded to a double by the compiler, as in C).
 #[allow(clippy::excessive_precision)]
@@ -474,7 +474,11 @@ impl PairGran {
     }
 
     /// Run init: read the materials from the property/global fixes.
-    pub fn resolve(&mut self, props: &Props, world: &super::World) -> Result<(), Diagnostic> {
+    pub fn resolve(
+        &mut self,
+        props: &Props,
+        world: &crate::engine::world::World,
+    ) -> Result<(), Diagnostic> {
         refuse_2d(world)?;
         if self.history() && world.newton_pair {
             return Err(Diagnostic::error(
@@ -992,8 +996,11 @@ impl PairGran {
 }
 
 /// `fix ID group property/global ...` (physics.rs forwards it here).
-pub fn fix_property_global(phys: &mut super::Physics, cmd: &Command) -> Result<bool, Diagnostic> {
-    let p = super::liggghts_props::GlobalProperty::parse(cmd)?;
+pub fn fix_property_global(
+    phys: &mut crate::engine::physics::Physics,
+    cmd: &Command,
+) -> Result<bool, Diagnostic> {
+    let p = crate::engine::physics::pair::liggghts_props::GlobalProperty::parse(cmd)?;
     phys.liggghts_props.add(p, cmd)?;
     Ok(true)
 }
@@ -1113,7 +1120,7 @@ impl LiggghtsWall {
     }
 
     /// Parse `fix ID g wall/gran model ... primitive type N xplane|yplane|zplane POS`.
-    pub fn parse(cmd: &Command, world: &super::World) -> Result<Self, Diagnostic> {
+    pub fn parse(cmd: &Command, world: &crate::engine::world::World) -> Result<Self, Diagnostic> {
         let rest = &cmd.args[3..];
         // LIGGGHTS reads the model words, then the wall (`primitive ...`), then the model
         // settings (`limitForce on` ...) from the words after the wall's.
@@ -1255,7 +1262,11 @@ impl LiggghtsWall {
     }
 
     /// Run init: materials from the property/global fixes; history carried by tag.
-    pub fn resolve(&mut self, props: &Props, world: &super::World) -> Result<(), Diagnostic> {
+    pub fn resolve(
+        &mut self,
+        props: &Props,
+        world: &crate::engine::world::World,
+    ) -> Result<(), Diagnostic> {
         refuse_2d(world)?;
         self.mat = Materials::from_props(
             props,
@@ -1320,7 +1331,7 @@ impl LiggghtsWall {
     /// post_force (and its run-setup call, `setup` = true: no shear increment).
     pub fn post_force(
         &mut self,
-        atoms: &mut super::super::system::Atoms,
+        atoms: &mut crate::engine::system::Atoms,
         group_bit: u32,
         setup: bool,
     ) {
@@ -1381,17 +1392,17 @@ impl LiggghtsWall {
 
 /// `fix ID g wall/gran model ...` (LIGGGHTS syntax; physics.rs forwards it here).
 pub fn add_wall(
-    phys: &mut super::Physics,
+    phys: &mut crate::engine::physics::Physics,
     cmd: &Command,
-    world: &super::World,
+    world: &crate::engine::world::World,
 ) -> Result<bool, Diagnostic> {
     let wall = LiggghtsWall::parse(cmd, world)?;
     let group = cmd.args.get(1).ok_or_else(|| args::missing(cmd, "group"))?;
-    let fix = super::fixes::Fix {
+    let fix = crate::engine::physics::fixes::Fix {
         id: cmd.args[0].text.clone(),
         group_bit: args::group_bit(world, group)?,
         style: "wall/gran".into(),
-        kind: super::fixes::FixKind::LiggghtsWall(Box::new(wall)),
+        kind: crate::engine::physics::fixes::FixKind::LiggghtsWall(Box::new(wall)),
     };
     match phys.fixes.iter().position(|f| f.id == fix.id) {
         Some(k) => phys.fixes[k] = fix,
@@ -1402,13 +1413,15 @@ pub fn add_wall(
 
 /// Whether the deck is a LIGGGHTS deck (LIGGGHTS's pair style, walls or material
 /// properties): its runs then print LIGGGHTS's log layout (engine/liggghts_log.rs).
-pub fn is_liggghts_deck(phys: &super::Physics) -> bool {
+pub fn is_liggghts_deck(phys: &crate::engine::physics::Physics) -> bool {
     matches!(phys.pair, Some(super::PairStyle::Liggghts(_)))
         || !phys.liggghts_props.list.is_empty()
-        || phys
-            .fixes
-            .iter()
-            .any(|f| matches!(f.kind, super::fixes::FixKind::LiggghtsWall(_)))
+        || phys.fixes.iter().any(|f| {
+            matches!(
+                f.kind,
+                crate::engine::physics::fixes::FixKind::LiggghtsWall(_)
+            )
+        })
 }
 
 /// First line of the header of a deck emitted for LIGGGHTS (`lmp-rs emit --dialect
@@ -1422,7 +1435,7 @@ pub const EMIT_HEADER_NOTE: &str =
 /// liggghts's dump byte for byte). LAMMPS-only physics (pair_style granular or gran/*,
 /// LAMMPS's fix wall/gran) has no LIGGGHTS equivalent with the same numbers, so it is
 /// refused here rather than translated (see lammps_decks/liggghts/README.md).
-pub fn check_emit_liggghts(phys: &super::Physics) -> Result<(), Diagnostic> {
+pub fn check_emit_liggghts(phys: &crate::engine::physics::Physics) -> Result<(), Diagnostic> {
     let help = "LIGGGHTS has other contact formulas (lammps_decks/liggghts/README.md); write the deck with pair_style gran and fix property/global";
     match &phys.pair {
         None | Some(super::PairStyle::Liggghts(_)) => {}
@@ -1440,7 +1453,7 @@ pub fn check_emit_liggghts(phys: &super::Physics) -> Result<(), Diagnostic> {
         }
     }
     for f in &phys.fixes {
-        if let super::fixes::FixKind::WallGran(_) = f.kind {
+        if let crate::engine::physics::fixes::FixKind::WallGran(_) = f.kind {
             return Err(Diagnostic::error(format!(
                 "emit --dialect liggghts: fix {} is LAMMPS's wall/gran, which LIGGGHTS cannot reproduce",
                 f.id
@@ -1455,7 +1468,7 @@ pub fn check_emit_liggghts(phys: &super::Physics) -> Result<(), Diagnostic> {
 /// the mass π r² ρ and `fix nve/sphere` the inertia 0.5 m r² by itself. lmp-rs does the
 /// same for `atom_style granular` (World::liggghts_atoms); a 2-d deck that uses LIGGGHTS's
 /// physics with `atom_style sphere` would get LAMMPS's sphere masses, so it is refused.
-fn refuse_2d(world: &super::World) -> Result<(), Diagnostic> {
+fn refuse_2d(world: &crate::engine::world::World) -> Result<(), Diagnostic> {
     if world.dimension == 2 && !world.liggghts_atoms {
         return Err(Diagnostic::error(
             "2-d LIGGGHTS decks need atom_style granular in lmp-rs",

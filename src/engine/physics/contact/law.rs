@@ -1,0 +1,669 @@
+//! The one granular contact law (LAMMPS 29 Sep 2021 `pair_style granular` and the
+//! `granular` model of `fix wall/gran` / `wall/gran/region`), as sub-models: [`normal`]
+//! (Hooke, Hertz, Hertz/material, DMT, JKR), [`damping`], [`fncrit`], [`tangential`]
+//! (with its history), [`rolling`] and [`twisting`], and [`contact`] running them in
+//! LAMMPS's order.
+//!
+//! LAMMPS 2021 wrote this law three times (pair compute, pair single, wall) and the copies
+//! drifted apart; the drifts are reproduced through a [`Variant`] chosen once at setup, and
+//! `single()` (compute pair/local) runs the same code as a read-only probe ([`Step::probe`]).
+//! Every expression keeps LAMMPS's operation order, because the goal is bit-identical
+//! trajectories; do not "simplify" it.
+
+use super::libm::cbrt;
+pub use super::model::{
+    mix_stiffness_e, mix_stiffness_g, tsuji_alpha, tsuji_alpha_pow, Damping, Normal, PairCoeff,
+    Roll, Tangential, Twist,
+};
+
+pub const PI: f64 = std::f64::consts::PI;
+const TWO_PI: f64 = std::f64::consts::TAU;
+const PI27SQ: f64 = 266.479_318_829_412_65;
+const THREEROOT3: f64 = 5.196_152_422_706_632;
+const SIXROOT6: f64 = 14.696_938_456_699_067;
+const INVROOT6: f64 = 0.408_248_290_463_863_1;
+pub const FOURTHIRDS: f64 = 4.0 / 3.0;
+pub const THREEQUARTERS: f64 = 0.75;
+const TWOTHIRDS: f64 = 2.0 / 3.0;
+const EPSILON: f64 = 1e-10;
+/// The 2021 wall's truncated 4/3.
+const FOURTHIRDS_WALL: f64 = 1.333333333333333;
+/// The 2021 wall writes 2π as the literal 6.28318530717959, which is not `TAU`.
+#[allow(clippy::approx_constant)]
+const TWOPI_WALL: f64 = 6.28318530717959;
+
+/// Where the users of the law differ. LAMMPS 2021's wall copy of the law has the bugs
+/// README lists under "Where LAMMPS 2021 differs"; `-wall-law corrected` replaces them
+/// with the pair's choices; pair `single()` adds the pull-off distance where compute
+/// subtracts it.
+#[derive(Clone, Copy, Debug)]
+pub struct Variant {
+    /// 2π in JKR's adhesive force term.
+    pub two_pi: f64,
+    /// The JKR pull-off a0 = cbrt(9πγ·X/(4E)) with X = R_eff² (true) or R_eff (2021 wall).
+    pub pulloff_r2: bool,
+    /// The JKR contact reaches R + δ_pulloff (true: 2021 wall, pair single) instead of
+    /// R − δ_pulloff.
+    pub pulloff_added: bool,
+    /// Torque arm: the full radius (2021 wall) instead of R − δ/2.
+    pub full_radius_arm: bool,
+    /// DMT's friction limit reads an unset surface energy, which is rsq in Debian's wall
+    /// code (pair granular reads 0, or the last JKR pair's).
+    pub dmt_coh_is_rsq: bool,
+    /// The Tsuji conversion is applied (with pow()) at every init instead of once at parse.
+    pub tsuji_every_init: bool,
+    /// 4/3·E* of a material model from one (E, ν).
+    pub kn_material: fn(f64, f64) -> f64,
+    /// Mindlin `NULL` tangential stiffness from (E, ν).
+    pub kt_mindlin_null: fn(f64, f64) -> f64,
+}
+
+fn kn_material_pair(e: f64, nu: f64) -> f64 {
+    FOURTHIRDS * mix_stiffness_e(e, e, nu, nu)
+}
+
+fn kt_mindlin_pair(e: f64, nu: f64) -> f64 {
+    8.0 * mix_stiffness_g(e, e, nu, nu)
+}
+
+/// 2021 wall bug: (1 − ν), not (1 − ν²); truncated 4/3.
+fn kn_material_wall_2021(e: f64, nu: f64) -> f64 {
+    e / (2.0 * (1.0 - nu)) * FOURTHIRDS_WALL
+}
+
+/// 2021 wall bug: multiplied by (2−ν)(1+ν), no factor 8.
+fn kt_mindlin_wall_2021(e: f64, nu: f64) -> f64 {
+    e / 4.0 * (2.0 - nu) * (1.0 + nu)
+}
+
+impl Variant {
+    /// `pair_style granular` compute.
+    pub const PAIR: Variant = Variant {
+        two_pi: TWO_PI,
+        pulloff_r2: true,
+        pulloff_added: false,
+        full_radius_arm: false,
+        dmt_coh_is_rsq: false,
+        tsuji_every_init: false,
+        kn_material: kn_material_pair,
+        kt_mindlin_null: kt_mindlin_pair,
+    };
+    /// `pair_style granular` single() (compute pair/local): adds the pull-off distance.
+    pub const PAIR_SINGLE: Variant = Variant {
+        pulloff_added: true,
+        ..Variant::PAIR
+    };
+    /// `fix wall/gran granular` as LAMMPS 2021 has it.
+    pub const WALL_2021: Variant = Variant {
+        two_pi: TWOPI_WALL,
+        pulloff_r2: false,
+        pulloff_added: true,
+        full_radius_arm: true,
+        dmt_coh_is_rsq: true,
+        tsuji_every_init: true,
+        kn_material: kn_material_wall_2021,
+        kt_mindlin_null: kt_mindlin_wall_2021,
+    };
+    /// `-wall-law corrected`: the wall is a particle of infinite radius and mass under pair
+    /// granular's law.
+    pub const WALL_CORRECTED: Variant = Variant {
+        two_pi: TWOPI_WALL,
+        ..Variant::PAIR
+    };
+
+    /// The distance from a centre at which the torque of the tangential force acts.
+    #[inline(always)]
+    pub fn arm(&self, radius: f64, delta: f64) -> f64 {
+        if self.full_radius_arm {
+            radius
+        } else {
+            radius - 0.5 * delta
+        }
+    }
+
+    /// The JKR pull-off overlap for an effective radius.
+    #[inline(always)]
+    pub fn pulloff(&self, c: &PairCoeff, reff: f64) -> f64 {
+        let coh = c.cohesion;
+        let e = c.kn * THREEQUARTERS;
+        let x = if self.pulloff_r2 { reff * reff } else { reff };
+        let a = cbrt(9.0 * PI * coh * x / (4.0 * e));
+        a * a / reff - 2.0 * (PI * coh * a / e).sqrt()
+    }
+
+    /// The centre distance up to which a JKR contact holds (`radsum` the touching distance).
+    #[inline(always)]
+    pub fn jkr_reach(&self, c: &PairCoeff, radsum: f64, reff: f64) -> f64 {
+        if self.pulloff_added {
+            radsum + self.pulloff(c, reff)
+        } else {
+            radsum - self.pulloff(c, reff)
+        }
+    }
+
+    /// The surface energy DMT's friction limit reads before any JKR contact set it.
+    #[inline(always)]
+    pub fn dmt_coh(&self, c: &PairCoeff, rsq: f64) -> f64 {
+        if self.dmt_coh_is_rsq && c.normal == Normal::Dmt {
+            rsq
+        } else {
+            0.0
+        }
+    }
+}
+
+/// `0 > x ? 0 : x` (C's MAX(0, x), which passes NaN through).
+#[inline(always)]
+fn max0(x: f64) -> f64 {
+    if 0.0 > x {
+        0.0
+    } else {
+        x
+    }
+}
+
+/// The normal relative speed, the relative tangential velocity at the contact point and
+/// its magnitude, from the normal `n`, the relative velocity `vr` and the rotational part
+/// `wr` (R_i ω_i + R_j ω_j).
+#[inline(always)]
+pub fn relative_velocity(n: [f64; 3], vr: [f64; 3], wr: [f64; 3]) -> (f64, [f64; 3], f64) {
+    let [nx, ny, nz] = n;
+    let vnnr = vr[0] * nx + vr[1] * ny + vr[2] * nz;
+    let vn1 = nx * vnnr;
+    let vn2 = ny * vnnr;
+    let vn3 = nz * vnnr;
+    let vt1 = vr[0] - vn1;
+    let vt2 = vr[1] - vn2;
+    let vt3 = vr[2] - vn3;
+    let vtr1 = vt1 - (nz * wr[1] - ny * wr[2]);
+    let vtr2 = vt2 - (nx * wr[2] - nz * wr[0]);
+    let vtr3 = vt3 - (ny * wr[0] - nx * wr[1]);
+    let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
+    (vnnr, [vtr1, vtr2, vtr3], vrel)
+}
+
+/// The elastic normal force and what damping and friction need of it.
+#[derive(Clone, Copy, Debug)]
+pub struct NormalForce {
+    /// Contact radius.
+    pub a: f64,
+    /// Normal stiffness (Tsuji damping).
+    pub knfac: f64,
+    /// Elastic (and adhesive) normal force F_ne.
+    pub fne: f64,
+}
+
+/// The normal sub-model for overlap `delta` (`dr` = δ·R_eff). JKR sets `coh` to its
+/// surface energy (LAMMPS's function-wide variable, which DMT's friction limit reads).
+#[inline(always)]
+pub fn normal(
+    v: &Variant,
+    c: &PairCoeff,
+    delta: f64,
+    dr: f64,
+    reff: f64,
+    coh: &mut f64,
+) -> NormalForce {
+    let e = c.kn;
+    if c.normal == Normal::Jkr {
+        let e = e * THREEQUARTERS;
+        let r2 = reff * reff;
+        *coh = c.cohesion;
+        let coh = *coh;
+        let dr2 = dr * dr;
+        let t0 = coh * coh * r2 * r2 * e;
+        let t1 = PI27SQ * t0;
+        let t2 = 8.0 * dr * dr2 * e * e * e;
+        let t3 = 4.0 * dr2 * e;
+        let sqrt1 = max0(t0 * (t1 + 2.0 * t2));
+        let t4 = cbrt(t1 + t2 + THREEROOT3 * PI * sqrt1.sqrt());
+        let t5 = t3 / t4 + t4 / e;
+        let sqrt2 = max0(2.0 * dr + t5);
+        let t6 = sqrt2.sqrt();
+        let sqrt3 = max0(4.0 * dr - t5 + SIXROOT6 * coh * PI * r2 / (e * t6));
+        let a = INVROOT6 * (t6 + sqrt3.sqrt());
+        let a2 = a * a;
+        let knfac = c.kn * a;
+        let fne = knfac * a2 / reff - v.two_pi * a2 * (4.0 * coh * e / (PI * a)).sqrt();
+        NormalForce { a, knfac, fne }
+    } else {
+        let mut k = e;
+        let mut fne = k * delta;
+        let a = dr.sqrt();
+        if c.normal != Normal::Hooke {
+            fne *= a;
+            k *= a;
+        }
+        if c.normal == Normal::Dmt {
+            fne -= 4.0 * PI * c.cohesion * reff;
+        }
+        NormalForce { a, knfac: k, fne }
+    }
+}
+
+/// The damping sub-model: the normal damping prefactor (η_n).
+#[inline(always)]
+pub fn damping(c: &PairCoeff, meff: f64, nf: &NormalForce) -> f64 {
+    let damp_normal = match c.damping {
+        Damping::Velocity => 1.0,
+        Damping::MassVelocity => meff,
+        Damping::Viscoelastic => nf.a * meff,
+        Damping::Tsuji => (meff * nf.knfac).sqrt(),
+    };
+    c.damp * damp_normal
+}
+
+/// The total normal force: elastic plus damping, floored at 0 with `limit_damping`.
+#[inline(always)]
+pub fn normal_total(c: &PairCoeff, fne: f64, damp_normal_prefactor: f64, vnnr: f64) -> f64 {
+    let fdamp = -damp_normal_prefactor * vnnr;
+    let fntot = fne + fdamp;
+    if c.limit_damping && fntot < 0.0 {
+        0.0
+    } else {
+        fntot
+    }
+}
+
+/// The normal force the friction limits scale with.
+#[inline(always)]
+pub fn fncrit(c: &PairCoeff, fne: f64, fntot: f64, coh: f64, reff: f64) -> f64 {
+    match c.normal {
+        Normal::Jkr => {
+            let f_pulloff = 3.0 * PI * coh * reff;
+            (fne + 2.0 * f_pulloff).abs()
+        }
+        Normal::Dmt => {
+            let f_pulloff = 4.0 * PI * coh * reff;
+            (fne + 2.0 * f_pulloff).abs()
+        }
+        _ => fntot.abs(),
+    }
+}
+
+/// How one evaluation treats the history.
+#[derive(Clone, Copy, Debug)]
+pub struct Step {
+    pub dt: f64,
+    /// Advance the history (false in setup and in `single()`).
+    pub update: bool,
+    /// `single()`: read the history only, and report magnitudes as LAMMPS 2021's single()
+    /// does (its own stiffness rule, no rescale, twist torque 0 below the limit).
+    pub probe: bool,
+}
+
+/// Where a contact's history keeps each sub-model's values.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Slots {
+    pub tangential: usize,
+    pub roll: usize,
+    pub twist: usize,
+}
+
+/// The tangential sub-model's result.
+#[derive(Clone, Copy, Debug)]
+pub struct Tangent {
+    /// k_t (times a for Mindlin) and η_t, which Marshall twisting reuses.
+    pub k: f64,
+    pub damp: f64,
+    pub f: [f64; 3],
+    /// |F_t| as single() reports it.
+    pub mag: f64,
+}
+
+/// The tangential sub-model: force and history (`history`: the pair style or wall keeps a
+/// tangential history at all; `t` its first slot, a rescale model's contact radius at t+3).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn tangential(
+    c: &PairCoeff,
+    history: bool,
+    h: &mut [f64],
+    t: usize,
+    n: [f64; 3],
+    a: f64,
+    fscrit: f64,
+    damp_normal_prefactor: f64,
+    vtr: [f64; 3],
+    vrel: f64,
+    step: Step,
+) -> Tangent {
+    let [vtr1, vtr2, vtr3] = vtr;
+    let mut k_tangential = c.kt;
+    let damp_tangential = c.xgammat * damp_normal_prefactor;
+    let (mut fs1, mut fs2, mut fs3, mut fs);
+    if history {
+        let tm = c.tangential;
+        if step.probe {
+            // 2021 single(): every model but linear_history scales kt by a.
+            if tm != Tangential::LinearHistory {
+                k_tangential *= a;
+            }
+        } else if tm.mindlin() {
+            k_tangential *= a;
+            if tm.rescale() && a < h[t + 3] {
+                let factor = a / h[t + 3];
+                h[t] *= factor;
+                h[t + 1] *= factor;
+                h[t + 2] *= factor;
+            }
+        }
+        if step.update {
+            let [nx, ny, nz] = n;
+            let rsht = h[t] * nx + h[t + 1] * ny + h[t + 2] * nz;
+            let frameupdate = if tm.force_variant() {
+                rsht.abs() > EPSILON * fscrit
+            } else {
+                rsht.abs() * k_tangential > EPSILON * fscrit
+            };
+            if frameupdate {
+                rotate_into_plane(h, t, rsht, n);
+            }
+            let dt = step.dt;
+            if tm.displacement() {
+                h[t] += vtr1 * dt;
+                h[t + 1] += vtr2 * dt;
+                h[t + 2] += vtr3 * dt;
+            } else {
+                h[t] -= k_tangential * vtr1 * dt;
+                h[t + 1] -= k_tangential * vtr2 * dt;
+                h[t + 2] -= k_tangential * vtr3 * dt;
+            }
+            if tm.rescale() {
+                h[t + 3] = a;
+            }
+        }
+        if tm.displacement() {
+            fs1 = -k_tangential * h[t] - damp_tangential * vtr1;
+            fs2 = -k_tangential * h[t + 1] - damp_tangential * vtr2;
+            fs3 = -k_tangential * h[t + 2] - damp_tangential * vtr3;
+        } else {
+            fs1 = h[t] - damp_tangential * vtr1;
+            fs2 = h[t + 1] - damp_tangential * vtr2;
+            fs3 = h[t + 2] - damp_tangential * vtr3;
+        }
+        fs = (fs1 * fs1 + fs2 * fs2 + fs3 * fs3).sqrt();
+        if fs > fscrit {
+            let shrmag = (h[t] * h[t] + h[t + 1] * h[t + 1] + h[t + 2] * h[t + 2]).sqrt();
+            if shrmag != 0.0 {
+                if !step.probe {
+                    if tm.displacement() {
+                        h[t] = -1.0 / k_tangential * (fscrit * fs1 / fs + damp_tangential * vtr1);
+                        h[t + 1] =
+                            -1.0 / k_tangential * (fscrit * fs2 / fs + damp_tangential * vtr2);
+                        h[t + 2] =
+                            -1.0 / k_tangential * (fscrit * fs3 / fs + damp_tangential * vtr3);
+                    } else {
+                        h[t] = fscrit * fs1 / fs + damp_tangential * vtr1;
+                        h[t + 1] = fscrit * fs2 / fs + damp_tangential * vtr2;
+                        h[t + 2] = fscrit * fs3 / fs + damp_tangential * vtr3;
+                    }
+                }
+                fs1 *= fscrit / fs;
+                fs2 *= fscrit / fs;
+                fs3 *= fscrit / fs;
+                fs *= fscrit / fs;
+            } else {
+                fs1 = 0.0;
+                fs2 = 0.0;
+                fs3 = 0.0;
+                fs = 0.0;
+            }
+        }
+    } else {
+        let f = damp_tangential * vrel;
+        let ft = if vrel != 0.0 {
+            fscrit.min(f) / vrel
+        } else {
+            0.0
+        };
+        fs1 = -ft * vtr1;
+        fs2 = -ft * vtr2;
+        fs3 = -ft * vtr3;
+        fs = ft * vrel;
+    }
+    Tangent {
+        k: k_tangential,
+        damp: damp_tangential,
+        f: [fs1, fs2, fs3],
+        mag: fs,
+    }
+}
+
+/// Rotate the history vector at `h[k..k+3]` (normal component `dotn`) into the tangent
+/// plane, keeping its length.
+#[inline(always)]
+fn rotate_into_plane(h: &mut [f64], k: usize, dotn: f64, n: [f64; 3]) {
+    let [nx, ny, nz] = n;
+    let mag = (h[k] * h[k] + h[k + 1] * h[k + 1] + h[k + 2] * h[k + 2]).sqrt();
+    h[k] -= dotn * nx;
+    h[k + 1] -= dotn * ny;
+    h[k + 2] -= dotn * nz;
+    let prjmag = (h[k] * h[k] + h[k + 1] * h[k + 1] + h[k + 2] * h[k + 2]).sqrt();
+    let scalefac = if prjmag > 0.0 { mag / prjmag } else { 0.0 };
+    h[k] *= scalefac;
+    h[k + 1] *= scalefac;
+    h[k + 2] *= scalefac;
+}
+
+/// The rolling sub-model (SDS): the rolling resistance force and |F_r| as single()
+/// reports it; history at `h[r..r+3]`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn rolling(
+    c: &PairCoeff,
+    h: &mut [f64],
+    r: usize,
+    n: [f64; 3],
+    relrot: [f64; 3],
+    reff: f64,
+    fncrit: f64,
+    step: Step,
+) -> ([f64; 3], f64) {
+    let [nx, ny, nz] = n;
+    let [relrot1, relrot2, relrot3] = relrot;
+    let vrl1 = reff * (relrot2 * nz - relrot3 * ny);
+    let vrl2 = reff * (relrot3 * nx - relrot1 * nz);
+    let vrl3 = reff * (relrot1 * ny - relrot2 * nx);
+    let [k_roll, damp_roll, mu_roll] = c.roll_coeffs;
+    let frcrit = mu_roll * fncrit;
+    if step.update {
+        let rolldotn = h[r] * nx + h[r + 1] * ny + h[r + 2] * nz;
+        if rolldotn.abs() * k_roll > EPSILON * frcrit {
+            rotate_into_plane(h, r, rolldotn, n);
+        }
+        let dt = step.dt;
+        h[r] += vrl1 * dt;
+        h[r + 1] += vrl2 * dt;
+        h[r + 2] += vrl3 * dt;
+    }
+    let mut fr1 = -k_roll * h[r] - damp_roll * vrl1;
+    let mut fr2 = -k_roll * h[r + 1] - damp_roll * vrl2;
+    let mut fr3 = -k_roll * h[r + 2] - damp_roll * vrl3;
+    let mut fr = (fr1 * fr1 + fr2 * fr2 + fr3 * fr3).sqrt();
+    if fr > frcrit {
+        let rollmag = (h[r] * h[r] + h[r + 1] * h[r + 1] + h[r + 2] * h[r + 2]).sqrt();
+        if rollmag != 0.0 {
+            if !step.probe {
+                h[r] = -1.0 / k_roll * (frcrit * fr1 / fr + damp_roll * vrl1);
+                h[r + 1] = -1.0 / k_roll * (frcrit * fr2 / fr + damp_roll * vrl2);
+                h[r + 2] = -1.0 / k_roll * (frcrit * fr3 / fr + damp_roll * vrl3);
+            }
+            fr1 *= frcrit / fr;
+            fr2 *= frcrit / fr;
+            fr3 *= frcrit / fr;
+            fr *= frcrit / fr;
+        } else {
+            fr1 = 0.0;
+            fr2 = 0.0;
+            fr3 = 0.0;
+            fr = 0.0;
+        }
+    }
+    ([fr1, fr2, fr3], fr)
+}
+
+/// The twisting sub-model (Marshall or SDS): the twisting torque magnitude; history at
+/// `h[w]`. `tan` is the tangential result (Marshall derives its coefficients from it).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn twisting(
+    c: &PairCoeff,
+    h: &mut [f64],
+    w: usize,
+    n: [f64; 3],
+    relrot: [f64; 3],
+    a: f64,
+    tan: &Tangent,
+    fncrit: f64,
+    step: Step,
+) -> f64 {
+    let magtwist = relrot[0] * n[0] + relrot[1] * n[1] + relrot[2] * n[2];
+    let (k_twist, damp_twist, mu_twist) = if c.twist == Twist::Marshall {
+        (
+            0.5 * tan.k * a * a,
+            0.5 * tan.damp * a * a,
+            TWOTHIRDS * a * c.mu,
+        )
+    } else {
+        (c.twist_coeffs[0], c.twist_coeffs[1], c.twist_coeffs[2])
+    };
+    if step.update {
+        h[w] += magtwist * step.dt;
+    }
+    let magtortwist = -k_twist * h[w] - damp_twist * magtwist;
+    let signtwist = ((magtwist > 0.0) as i32 - (magtwist < 0.0) as i32) as f64;
+    let mtcrit = mu_twist * fncrit;
+    if magtortwist.abs() > mtcrit {
+        if !step.probe {
+            h[w] = 1.0 / k_twist * (mtcrit * signtwist - damp_twist * magtwist);
+        }
+        -mtcrit * signtwist
+    } else if step.probe {
+        // As in LAMMPS 2021: below the limit single() reports 0.
+        0.0
+    } else {
+        magtortwist
+    }
+}
+
+/// One touching contact, as the law sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct Kinematics {
+    /// Unit normal (from j, or the wall, to i).
+    pub n: [f64; 3],
+    /// 1/r.
+    pub rinv: f64,
+    /// Overlap δ and R_eff.
+    pub delta: f64,
+    pub reff: f64,
+    pub meff: f64,
+    pub vnnr: f64,
+    pub vtr: [f64; 3],
+    pub vrel: f64,
+    /// ω_i − ω_j (or ω_i at a wall); read only with rolling or twisting.
+    pub relrot: [f64; 3],
+}
+
+/// What one evaluation of the law produced.
+#[derive(Clone, Copy, Debug)]
+pub struct Outcome {
+    pub fntot: f64,
+    pub fs: [f64; 3],
+    pub fs_mag: f64,
+    pub fr: [f64; 3],
+    pub fr_mag: f64,
+    pub twist: f64,
+}
+
+impl Outcome {
+    /// The total force on i.
+    #[inline(always)]
+    pub fn force(&self, n: [f64; 3]) -> [f64; 3] {
+        [
+            n[0] * self.fntot + self.fs[0],
+            n[1] * self.fntot + self.fs[1],
+            n[2] * self.fntot + self.fs[2],
+        ]
+    }
+    /// n × F_t, which each side's torque arm multiplies.
+    #[inline(always)]
+    pub fn tangential_torque(&self, n: [f64; 3]) -> [f64; 3] {
+        let [nx, ny, nz] = n;
+        let [fs1, fs2, fs3] = self.fs;
+        [
+            ny * fs3 - nz * fs2,
+            nz * fs1 - nx * fs3,
+            nx * fs2 - ny * fs1,
+        ]
+    }
+    #[inline(always)]
+    pub fn twist_torque(&self, n: [f64; 3]) -> [f64; 3] {
+        [self.twist * n[0], self.twist * n[1], self.twist * n[2]]
+    }
+    #[inline(always)]
+    pub fn roll_torque(&self, n: [f64; 3], reff: f64) -> [f64; 3] {
+        let [nx, ny, nz] = n;
+        let [fr1, fr2, fr3] = self.fr;
+        [
+            reff * (ny * fr3 - nz * fr2),
+            reff * (nz * fr1 - nx * fr3),
+            reff * (nx * fr2 - ny * fr1),
+        ]
+    }
+}
+
+/// The whole law for one touching contact, sub-model by sub-model in LAMMPS's order.
+/// `tangential_history`: the pair style or wall keeps tangential history; `coh` is
+/// LAMMPS's function-wide surface energy (see [`normal`], [`Variant::dmt_coh`]).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn contact(
+    v: &Variant,
+    c: &PairCoeff,
+    tangential_history: bool,
+    slots: Slots,
+    k: &Kinematics,
+    h: &mut [f64],
+    coh: &mut f64,
+    step: Step,
+) -> Outcome {
+    let dr = k.delta * k.reff;
+    let nf = normal(v, c, k.delta, dr, k.reff, coh);
+    let damp_normal_prefactor = damping(c, k.meff, &nf);
+    let fntot = normal_total(c, nf.fne, damp_normal_prefactor, k.vnnr);
+    let fncrit = fncrit(c, nf.fne, fntot, *coh, k.reff);
+    let fscrit = c.mu * fncrit;
+    let tan = tangential(
+        c,
+        tangential_history,
+        h,
+        slots.tangential,
+        k.n,
+        nf.a,
+        fscrit,
+        damp_normal_prefactor,
+        k.vtr,
+        k.vrel,
+        step,
+    );
+    // single() evaluates the rolling model whenever twisting is on too.
+    let (fr, fr_mag) = if c.roll != Roll::None || (step.probe && c.twist != Twist::None) {
+        rolling(c, h, slots.roll, k.n, k.relrot, k.reff, fncrit, step)
+    } else {
+        ([0.0; 3], 0.0)
+    };
+    let twist = if c.twist != Twist::None {
+        twisting(c, h, slots.twist, k.n, k.relrot, nf.a, &tan, fncrit, step)
+    } else {
+        0.0
+    };
+    Outcome {
+        fntot,
+        fs: tan.f,
+        fs_mag: tan.mag,
+        fr,
+        fr_mag,
+        twist,
+    }
+}
