@@ -5,6 +5,7 @@
 use super::physics::stability::{Estimate, SAFE_FRACTION};
 use super::Engine;
 use crate::command::Env;
+use crate::diag::Diagnostic;
 use crate::format::fmt_shortest;
 
 /// Engine state of these guards.
@@ -49,7 +50,7 @@ impl Engine {
     }
 
     /// After a step: check for non-finite state on thermo steps and after a rebuild.
-    pub(crate) fn fault_check(&mut self, thermo_step: bool) -> Result<(), String> {
+    pub(crate) fn fault_check(&mut self, thermo_step: bool) -> Result<(), Diagnostic> {
         let builds = self.physics.neighbor_stats().1;
         if !thermo_step && builds == self.guards.builds {
             return Ok(());
@@ -94,13 +95,13 @@ impl Engine {
                     .to_string()
             }
         };
-        Err(format!(
+        Err(Diagnostic::error(format!(
             "Non-finite {what} of atom {} at step {step} ({}, {}, {}); {nbad} atom(s) affected; {cause}",
             a.tag[i],
             fmt_shortest(val[0]),
             fmt_shortest(val[1]),
             fmt_shortest(val[2]),
-        ))
+        )))
     }
 
     /// "the timestep ... is Nx the estimated critical timestep ..." when dt is above the

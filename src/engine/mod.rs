@@ -644,7 +644,7 @@ impl Engine {
             if !self.dry_run {
                 let di = self.dumps.len() - 1;
                 self.write_dump(di, &mut env.vars)
-                    .map_err(|e| err_at(&cmd.name, e))?;
+                    .map_err(|d| d.with_span(cmd.name.span))?;
             }
             Ok(())
         })();
@@ -968,7 +968,7 @@ impl EvalContext for Engine {
                 }
                 let mut vec = Vec::with_capacity(nvec);
                 for k in 1..=nvec {
-                    vec.push(self.compute_vector(ci, k, None)?);
+                    vec.push(self.compute_vector(ci, k, None).map_err(|d| d.message)?);
                 }
                 let big = 1.0e20;
                 let mut value: f64 = match func {
@@ -1014,6 +1014,7 @@ impl EvalContext for Engine {
 
     fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {
         self.thermo_keyword_value(name)
+            .map(|r| r.map_err(|d| d.message))
     }
 
     fn compute_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
@@ -1048,7 +1049,7 @@ impl EvalContext for Engine {
             if i as i64 > maxtag {
                 return Err("Variable atom ID is too large".into());
             }
-            let values = self.compute_peratom(ci, col, None)?;
+            let values = self.compute_peratom(ci, col, None).map_err(|d| d.message)?;
             let local = self.world.atoms.tag.iter().position(|&t| t == i as i64);
             return Ok(local.and_then(|k| values.get(k).copied()).unwrap_or(0.0));
         }
@@ -1063,14 +1064,14 @@ impl EvalContext for Engine {
                     "Mismatched compute in variable formula: {id} has no scalar"
                 ));
             }
-            self.compute_scalar(ci, None)
+            self.compute_scalar(ci, None).map_err(|d| d.message)
         } else {
             if self.computes[ci].vector_len() == 0 {
                 return Err(format!(
                     "Mismatched compute in variable formula: {id} has no vector"
                 ));
             }
-            self.compute_vector(ci, i, None)
+            self.compute_vector(ci, i, None).map_err(|d| d.message)
         }
     }
 
@@ -1086,13 +1087,15 @@ impl EvalContext for Engine {
         }
         let nvec = self.fix_vector_len(id);
         match (i, j) {
-            (0, 0) if self.physics.fix_scalar(id).is_some() => self.fix_value(id, 0),
+            (0, 0) if self.physics.fix_scalar(id).is_some() => {
+                self.fix_value(id, 0).map_err(|d| d.message)
+            }
             (0, 0) if nvec > 0 => Err("Fix global vector in equal-style variable formula".into()),
             (i, 0) if i > 0 && nvec > 0 => {
                 if i > nvec {
                     return Err("Variable formula fix vector is accessed out-of-range".into());
                 }
-                self.fix_value(id, i)
+                self.fix_value(id, i).map_err(|d| d.message)
             }
             _ => Err("Mismatched fix in variable formula".into()),
         }
@@ -1178,9 +1181,12 @@ impl EvalContext for Engine {
                     }
                 };
                 if self.in_fix_vars {
-                    return Some(self.compute_peratom_raw(ci, idx, None));
+                    return Some(
+                        self.compute_peratom_raw(ci, idx, None)
+                            .map_err(|d| d.message),
+                    );
                 }
-                Some(self.compute_peratom(ci, idx, None))
+                Some(self.compute_peratom(ci, idx, None).map_err(|d| d.message))
             }
             Some(('f', id, _)) => {
                 if self.physics.has_fix(id) {

@@ -34,6 +34,11 @@ fn at(name: &Word) -> impl Fn(String) -> Diagnostic + '_ {
     move |e| err_at(name, e)
 }
 
+/// The same for an error that is already a [`Diagnostic`] (without a span).
+fn place(name: &Word) -> impl Fn(Diagnostic) -> Diagnostic + '_ {
+    move |d| d.with_span(name.span)
+}
+
 impl Engine {
     /// IDs of the computes an output evaluates, with what they depend on.
     fn close_over(&self, mut ids: BTreeSet<String>, all: bool) -> BTreeSet<String> {
@@ -146,11 +151,11 @@ impl Engine {
         }
     }
 
-    fn thermo_line(&mut self, env: &mut Env) -> Result<(), String> {
+    fn thermo_line(&mut self, env: &mut Env) -> Result<(), Diagnostic> {
         self.clear_compute_caches();
         self.lost_check(env)?;
         let values = self.thermo_values(&mut env.vars)?;
-        let row = format_row(&self.thermo, &values).map_err(|d| d.message)?;
+        let row = format_row(&self.thermo, &values)?;
         env.out.message(&row);
         Ok(())
     }
@@ -280,7 +285,7 @@ impl Engine {
         if pre || !self.first_run_done {
             self.init_computes();
             self.check_local_computes()
-                .map_err(|e| err_at(&cmd.name, e))?;
+                .map_err(|d| d.with_span(cmd.name.span))?;
             let flags = self.setup_flags();
             self.physics.apply_restart_fixes();
             self.feed_step_variables(env, self.world.ntimestep)
@@ -296,7 +301,7 @@ impl Engine {
     /// lmp->init() and Verlet::setup: Verlet::init warns first, Neighbor::init prints
     /// its list info, then Verlet::setup announces itself (screen only).
     fn run_setup(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
-        let at = at(&cmd.name);
+        let place = place(&cmd.name);
         // every granular pair style adds an internal fix (NEIGH_HISTORY dummy)
         let pair = self.physics.neighbor_info(&self.world).pair_style;
         if self.physics.fix_count() == 0 && pair.is_none() {
@@ -305,7 +310,7 @@ impl Engine {
         }
         self.init_computes();
         self.check_local_computes()
-            .map_err(|e| err_at(&cmd.name, e))?;
+            .map_err(|d| d.with_span(cmd.name.span))?;
         let flags = self.setup_flags();
         for note in self.physics.apply_restart_fixes() {
             env.out.message(&note);
@@ -315,7 +320,7 @@ impl Engine {
         self.physics_setup(flags, &mut env.vars)
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.stability_setup(env);
-        self.fault_check(true).map_err(&at)?;
+        self.fault_check(true).map_err(&place)?;
         if !self.thermo.liggghts {
             self.print_neighbor_info(env)
                 .map_err(|d| d.with_span(cmd.name.span))?;
@@ -377,7 +382,7 @@ impl Engine {
         env: &mut Env,
         do_setup: bool,
     ) -> Result<(), Diagnostic> {
-        let at = at(&cmd.name);
+        let place = place(&cmd.name);
         self.in_setup_output = true;
         let step = self.world.ntimestep;
         for di in 0..self.dumps.len() {
@@ -385,7 +390,7 @@ impl Engine {
             let due = step % d.every == 0 && d.last_dump != Some(step);
             let first = d.last_dump.is_none() && d.first;
             if due || first {
-                self.write_dump(di, &mut env.vars).map_err(&at)?;
+                self.write_dump(di, &mut env.vars).map_err(&place)?;
             }
         }
         if do_setup {
@@ -401,14 +406,14 @@ impl Engine {
             }
         }
         env.out.message(&self.thermo.header());
-        self.thermo_line(env).map_err(&at)?;
+        self.thermo_line(env).map_err(&place)?;
         self.in_setup_output = false;
         Ok(())
     }
 
     /// The steps: physics, then restart files, dumps and thermo when they are due.
     fn run_loop(&mut self, cmd: &Command, env: &mut Env, nsteps: i64) -> Result<(), Diagnostic> {
-        let at = at(&cmd.name);
+        let (at, place) = (at(&cmd.name), place(&cmd.name));
         let mut next_thermo = self.next_thermo_after(self.world.ntimestep);
         let progress = progress_bar(nsteps, self.world.ntimestep);
         for _ in 0..nsteps {
@@ -434,17 +439,17 @@ impl Engine {
                 env.out.message(&w);
             }
             let output = next == next_thermo || self.dumps.iter().any(|d| next % d.every == 0);
-            self.fault_check(output).map_err(&at)?;
-            self.restart_due(next).map_err(&at)?;
+            self.fault_check(output).map_err(&place)?;
+            self.restart_due(next).map_err(&place)?;
             for di in 0..self.dumps.len() {
                 let d = &self.dumps[di];
                 // a step already dumped (e.g. before a reset_timestep) is not repeated
                 if next % d.every == 0 && d.last_dump != Some(next) {
-                    self.write_dump(di, &mut env.vars).map_err(&at)?;
+                    self.write_dump(di, &mut env.vars).map_err(&place)?;
                 }
             }
             if next == next_thermo {
-                self.thermo_line(env).map_err(&at)?;
+                self.thermo_line(env).map_err(&place)?;
                 next_thermo = self.next_thermo_after(next);
             }
             if let Some(sig) = crate::signal::pending() {
@@ -533,7 +538,7 @@ impl Engine {
     }
 
     /// Thermo's lost-atom check (LAMMPS `Thermo::lost_check`), per `thermo_modify lost`.
-    fn lost_check(&mut self, env: &mut Env) -> Result<(), String> {
+    fn lost_check(&mut self, env: &mut Env) -> Result<(), Diagnostic> {
         let n = self.world.atoms.len();
         // more atoms than before means a fix (pour, deposit) added them, which LAMMPS
         // books into atom->natoms itself; only fewer atoms are lost ones
@@ -559,7 +564,7 @@ impl Engine {
         }
         match self.thermo.lost {
             Lost::Ignore => {}
-            Lost::Error => return Err(msg),
+            Lost::Error => return Err(Diagnostic::error(msg)),
             Lost::Warn => {
                 if !self.lost_warned {
                     env.out

@@ -327,15 +327,17 @@ impl Engine {
         Ok(())
     }
 
-    fn group_bit_of(&self, group: &str) -> Result<u32, String> {
-        self.world
-            .group_bit(group)
-            .ok_or_else(|| format!("Group '{group}' used by a compute no longer exists"))
+    fn group_bit_of(&self, group: &str) -> Result<u32, Diagnostic> {
+        self.world.group_bit(group).ok_or_else(|| {
+            Diagnostic::error(format!(
+                "Group '{group}' used by a compute no longer exists"
+            ))
+        })
     }
 
-    fn compute_by_id(&self, id: &str) -> Result<usize, String> {
+    fn compute_by_id(&self, id: &str) -> Result<usize, Diagnostic> {
         self.find_compute(id)
-            .ok_or_else(|| format!("Could not find compute ID '{id}'"))
+            .ok_or_else(|| Diagnostic::error(format!("Could not find compute ID '{id}'")))
     }
 
     /// `compute_modify ID extra/dof N | dynamic/dof yes|no`.
@@ -378,7 +380,7 @@ impl Engine {
         &mut self,
         idx: usize,
         vars: Option<&mut Variables>,
-    ) -> Result<f64, String> {
+    ) -> Result<f64, Diagnostic> {
         let step = self.world.ntimestep;
         if let Some((s, v)) = self.computes.get(idx).and_then(|c| c.cache.scalar) {
             if s == step {
@@ -399,7 +401,7 @@ impl Engine {
         idx: usize,
         i: usize,
         mut vars: Option<&mut Variables>,
-    ) -> Result<f64, String> {
+    ) -> Result<f64, Diagnostic> {
         let step = self.world.ntimestep;
         let n = self.computes.get(idx).map(|c| c.vector_len()).unwrap_or(0);
         let cached = self.computes.get(idx).and_then(|c| c.cache.vector.clone());
@@ -420,10 +422,10 @@ impl Engine {
             return self.compute_vector_raw(idx, i, vars);
         }
         values.get(i.wrapping_sub(1)).copied().ok_or_else(|| {
-            format!(
+            Diagnostic::error(format!(
                 "Compute {} vector is accessed out-of-range",
                 self.computes[idx].id
-            )
+            ))
         })
     }
 
@@ -433,7 +435,7 @@ impl Engine {
         idx: usize,
         col: usize,
         vars: Option<&mut Variables>,
-    ) -> Result<Vec<f64>, String> {
+    ) -> Result<Vec<f64>, Diagnostic> {
         let step = self.world.ntimestep;
         if let Some(c) = self.computes.get(idx) {
             if let Some((_, _, v)) = c
@@ -458,8 +460,12 @@ impl Engine {
         &mut self,
         idx: usize,
         vars: Option<&mut Variables>,
-    ) -> Result<f64, String> {
-        let c = self.computes.get(idx).ok_or("invalid compute")?.clone();
+    ) -> Result<f64, Diagnostic> {
+        let c = self
+            .computes
+            .get(idx)
+            .ok_or_else(|| Diagnostic::error("invalid compute"))?
+            .clone();
         let bit = self.group_bit_of(&c.group)?;
         let value = match &c.style {
             ComputeStyle::Temp => self.temp_scalar(idx, bit),
@@ -476,7 +482,12 @@ impl Engine {
                 let (mode, input) = (*mode, inputs[0].clone());
                 self.reduce_one(mode, &input, bit, vars)?
             }
-            _ => return Err(format!("Compute {} does not compute a scalar", c.id)),
+            _ => {
+                return Err(Diagnostic::error(format!(
+                    "Compute {} does not compute a scalar",
+                    c.id
+                )))
+            }
         };
         if let Some(cm) = self.computes.get_mut(idx) {
             cm.invoked = Some(self.world.ntimestep);
@@ -490,14 +501,24 @@ impl Engine {
         idx: usize,
         i: usize,
         vars: Option<&mut Variables>,
-    ) -> Result<f64, String> {
-        let c = self.computes.get(idx).ok_or("invalid compute")?.clone();
+    ) -> Result<f64, Diagnostic> {
+        let c = self
+            .computes
+            .get(idx)
+            .ok_or_else(|| Diagnostic::error("invalid compute"))?
+            .clone();
         let n = c.vector_len();
         if n == 0 {
-            return Err(format!("Compute {} does not compute a vector", c.id));
+            return Err(Diagnostic::error(format!(
+                "Compute {} does not compute a vector",
+                c.id
+            )));
         }
         if i == 0 || i > n {
-            return Err(format!("Compute {} vector is accessed out-of-range", c.id));
+            return Err(Diagnostic::error(format!(
+                "Compute {} vector is accessed out-of-range",
+                c.id
+            )));
         }
         let bit = self.group_bit_of(&c.group)?;
         let value = match &c.style {
@@ -512,7 +533,12 @@ impl Engine {
                 let (mode, input) = (*mode, inputs[i - 1].clone());
                 self.reduce_one(mode, &input, bit, vars)?
             }
-            _ => return Err(format!("Compute {} does not compute a vector", c.id)),
+            _ => {
+                return Err(Diagnostic::error(format!(
+                    "Compute {} does not compute a vector",
+                    c.id
+                )))
+            }
         };
         if let Some(cm) = self.computes.get_mut(idx) {
             cm.invoked = Some(self.world.ntimestep);
@@ -527,17 +553,21 @@ impl Engine {
         idx: usize,
         col: usize,
         vars: Option<&mut Variables>,
-    ) -> Result<Vec<f64>, String> {
+    ) -> Result<Vec<f64>, Diagnostic> {
         let _ = vars;
-        let c = self.computes.get(idx).ok_or("invalid compute")?.clone();
-        let cols = c
-            .peratom_cols()
-            .ok_or_else(|| format!("Compute {} does not compute per-atom values", c.id))?;
+        let c = self
+            .computes
+            .get(idx)
+            .ok_or_else(|| Diagnostic::error("invalid compute"))?
+            .clone();
+        let cols = c.peratom_cols().ok_or_else(|| {
+            Diagnostic::error(format!("Compute {} does not compute per-atom values", c.id))
+        })?;
         if (cols == 0 && col != 0) || (cols > 0 && (col == 0 || col > cols)) {
-            return Err(format!(
+            return Err(Diagnostic::error(format!(
                 "Compute {} per-atom values are accessed out-of-range",
                 c.id
-            ));
+            )));
         }
         let bit = self.group_bit_of(&c.group)?;
         let out = match &c.style {
@@ -549,7 +579,12 @@ impl Engine {
             ComputeStyle::StressAtom { ke, virial, .. } => {
                 self.stress_atom_values(col, bit, *ke, *virial)?
             }
-            _ => return Err(format!("Compute {} does not compute per-atom values", c.id)),
+            _ => {
+                return Err(Diagnostic::error(format!(
+                    "Compute {} does not compute per-atom values",
+                    c.id
+                )))
+            }
         };
         if let Some(cm) = self.computes.get_mut(idx) {
             cm.invoked = Some(self.world.ntimestep);

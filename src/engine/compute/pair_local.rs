@@ -89,7 +89,7 @@ pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnosti
 
 impl Engine {
     /// Run init checks of the local computes (ComputePairLocal::init).
-    pub(crate) fn check_local_computes(&self) -> Result<(), String> {
+    pub(crate) fn check_local_computes(&self) -> Result<(), Diagnostic> {
         let pair = self.physics.neighbor_info(&self.world).pair_style;
         for c in &self.computes {
             let ComputeStyle::PairLocal { values, .. } = &c.style else {
@@ -98,23 +98,25 @@ impl Engine {
             let Some(style) = pair.as_deref() else {
                 // LAMMPS needs no pair for `dist` alone, but lmp-rs's list comes from it
                 return Err(if values.iter().all(|v| *v == PairValue::Dist) {
-                    "compute pair/local without a pair style is not supported by lmp-rs yet".into()
+                    Diagnostic::error(
+                        "compute pair/local without a pair style is not supported by lmp-rs yet",
+                    )
                 } else {
-                    "No pair style is defined for compute pair/local".into()
+                    Diagnostic::error("No pair style is defined for compute pair/local")
                 });
             };
             if style != "granular" {
-                return Err(format!(
+                return Err(Diagnostic::error(format!(
                     "compute pair/local with pair_style {style} is not supported by lmp-rs yet"
-                ));
+                )));
             }
             if values
                 .iter()
                 .any(|v| matches!(v, PairValue::P(n) if *n >= PAIR_GRANULAR_EXTRA))
             {
-                return Err(
-                    "Pair style does not have extra field requested by compute pair/local".into(),
-                );
+                return Err(Diagnostic::error(
+                    "Pair style does not have extra field requested by compute pair/local",
+                ));
             }
         }
         Ok(())
@@ -125,9 +127,12 @@ impl Engine {
     pub(crate) fn compute_local(
         &mut self,
         idx: usize,
-    ) -> Result<std::rc::Rc<Vec<Vec<f64>>>, String> {
+    ) -> Result<std::rc::Rc<Vec<Vec<f64>>>, Diagnostic> {
         let step = self.world.ntimestep;
-        let c = self.computes.get(idx).ok_or("invalid compute")?;
+        let c = self
+            .computes
+            .get(idx)
+            .ok_or_else(|| Diagnostic::error("invalid compute"))?;
         if let Some((s, rows)) = &c.cache.local {
             if *s == step {
                 return Ok(rows.clone());
@@ -138,13 +143,16 @@ impl Engine {
             cutoff_radius,
         } = c.style.clone()
         else {
-            return Err(format!("Compute {} does not compute local info", c.id));
+            return Err(Diagnostic::error(format!(
+                "Compute {} does not compute local info",
+                c.id
+            )));
         };
         let bit = self.group_bit_of(&c.group.clone())?;
         let pairs = self
             .physics
             .pair_local(&self.world, bit, cutoff_radius)
-            .map_err(|d| d.message)?;
+            .map_err(|d| Diagnostic::error(d.message))?;
         let rows: Vec<Vec<f64>> = pairs
             .iter()
             .map(|r| {

@@ -63,7 +63,7 @@ impl Engine {
         temp: &Option<String>,
         ke: bool,
         virial: bool,
-    ) -> Result<f64, String> {
+    ) -> Result<f64, Diagnostic> {
         let vir = self.global_virial_checked(virial)?;
         let dofkt = match (ke, temp) {
             (true, Some(t)) => {
@@ -76,10 +76,9 @@ impl Engine {
         };
         let w = &self.world;
         let dimension = w.dimension;
-        let d = w
-            .domain
-            .as_ref()
-            .ok_or("Compute pressure before simulation box is defined")?;
+        let d = w.domain.as_ref().ok_or_else(|| {
+            Diagnostic::error("Compute pressure before simulation box is defined")
+        })?;
         let nktv2p = w.units.nktv2p;
         Ok(if dimension == 3 {
             let inv_volume = 1.0 / (d.len(0) * d.len(1) * d.len(2));
@@ -102,7 +101,7 @@ impl Engine {
         temp: &Option<String>,
         ke: bool,
         virial: bool,
-    ) -> Result<[f64; 6], String> {
+    ) -> Result<[f64; 6], Diagnostic> {
         let vir = self.global_virial_checked(virial)?;
         let ke_tensor = match (ke, temp) {
             (true, Some(t)) => {
@@ -116,10 +115,9 @@ impl Engine {
             _ => None,
         };
         let w = &self.world;
-        let d = w
-            .domain
-            .as_ref()
-            .ok_or("Compute pressure before simulation box is defined")?;
+        let d = w.domain.as_ref().ok_or_else(|| {
+            Diagnostic::error("Compute pressure before simulation box is defined")
+        })?;
         let nktv2p = w.units.nktv2p;
         let mut out = [0.0; 6];
         if w.dimension == 3 {
@@ -142,7 +140,7 @@ impl Engine {
         Ok(out)
     }
 
-    fn global_virial_checked(&self, wanted: bool) -> Result<[f64; 6], String> {
+    fn global_virial_checked(&self, wanted: bool) -> Result<[f64; 6], Diagnostic> {
         if !wanted {
             return Ok([0.0; 6]);
         }
@@ -151,7 +149,9 @@ impl Engine {
             return Ok(self.physics.virial_global());
         }
         if self.virial_global_step != Some(self.world.ntimestep) {
-            return Err("Virial was not tallied on needed timestep".into());
+            return Err(Diagnostic::error(
+                "Virial was not tallied on needed timestep",
+            ));
         }
         Ok(self.physics.virial_global())
     }

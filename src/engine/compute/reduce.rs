@@ -161,7 +161,7 @@ impl Engine {
         input: &ReduceInput,
         bit: u32,
         vars: Option<&mut Variables>,
-    ) -> Result<f64, String> {
+    ) -> Result<f64, Diagnostic> {
         if let ReduceInput::Local(id, col) = input {
             let ci = self.compute_by_id(id)?;
             let rows = self.compute_local(ci)?;
@@ -174,7 +174,7 @@ impl Engine {
         }
         let values: Vec<f64> = match input {
             // handled above
-            ReduceInput::Local(..) => return Err("compute reduce: local input".into()),
+            ReduceInput::Local(..) => return Err(Diagnostic::error("compute reduce: local input")),
             ReduceInput::Atom(f) => (0..self.world.atoms.len())
                 .map(|i| f.value(&self.world, i))
                 .collect(),
@@ -185,18 +185,18 @@ impl Engine {
             ReduceInput::Variable(name) => match vars {
                 Some(v) => {
                     if !v.is_atom_style(name) {
-                        return Err(format!(
+                        return Err(Diagnostic::error(format!(
                             "Compute reduce variable {name} is not atom-style variable"
-                        ));
+                        )));
                     }
-                    v.evaluate_atom(name, self)?
+                    v.evaluate_atom(name, self).map_err(Diagnostic::error)?
                 }
                 // check mode integrates nothing, so a placeholder is as good as any value
                 None if self.dry_run => return Ok(0.0),
                 None => {
-                    return Err(format!(
+                    return Err(Diagnostic::error(format!(
                         "compute reduce of v_{name} inside a variable formula is not supported by lmp-rs yet"
-                    ))
+                    )))
                 }
             },
         };

@@ -46,14 +46,16 @@ impl Engine {
         bit: u32,
         ke: bool,
         virial: bool,
-    ) -> Result<Vec<f64>, String> {
+    ) -> Result<Vec<f64>, Diagnostic> {
         let n = self.world.atoms.len();
         let k = col - 1;
         let a = &self.world.atoms;
         let mut s = vec![0.0; n];
         if virial {
             if !self.dry_run && self.virial_atom_step != Some(self.world.ntimestep) {
-                return Err("Per-atom virial was not tallied on needed timestep".into());
+                return Err(Diagnostic::error(
+                    "Per-atom virial was not tallied on needed timestep",
+                ));
             }
             // an empty slice means no pair style tallied anything (LAMMPS: no pair)
             let va = self.physics.virial_atom();

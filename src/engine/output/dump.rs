@@ -495,27 +495,39 @@ impl Engine {
     }
 
     /// Write dump `di` for the current step.
-    pub(crate) fn write_dump(&mut self, di: usize, vars: &mut Variables) -> Result<(), String> {
+    pub(crate) fn write_dump(&mut self, di: usize, vars: &mut Variables) -> Result<(), Diagnostic> {
         self.clear_compute_caches();
         let text = self.dump_text(di, vars)?;
         let step = self.world.ntimestep;
-        let d = self.dumps.get_mut(di).ok_or("invalid dump")?;
+        let d = self
+            .dumps
+            .get_mut(di)
+            .ok_or_else(|| Diagnostic::error("invalid dump"))?;
         d.last_dump = Some(step);
         if let Some(f) = d.file.as_mut() {
             f.write_all(text.as_bytes())
                 .and_then(|_| f.flush())
-                .map_err(|e| format!("Error writing dump file {}: {e}", d.path))?;
+                .map_err(|e| {
+                    Diagnostic::error(format!("Error writing dump file {}: {e}", d.path))
+                })?;
         }
         Ok(())
     }
 
     /// The text of one dump snapshot.
-    pub(crate) fn dump_text(&mut self, di: usize, vars: &mut Variables) -> Result<String, String> {
+    pub(crate) fn dump_text(
+        &mut self,
+        di: usize,
+        vars: &mut Variables,
+    ) -> Result<String, Diagnostic> {
         if self.dumps.get(di).map(|d| d.local) == Some(true) {
             return self.dump_local_text(di);
         }
         let (group, columns, sort_id, header) = {
-            let d = self.dumps.get(di).ok_or("invalid dump")?;
+            let d = self
+                .dumps
+                .get(di)
+                .ok_or_else(|| Diagnostic::error("invalid dump"))?;
             (
                 d.group.clone(),
                 d.columns.clone(),
@@ -526,27 +538,31 @@ impl Engine {
         let bit = self
             .world
             .group_bit(&group)
-            .ok_or("Dump group no longer exists")?;
+            .ok_or_else(|| Diagnostic::error("Dump group no longer exists"))?;
         let domain = self
             .world
             .domain
             .clone()
-            .ok_or("Dump before simulation box is defined")?;
+            .ok_or_else(|| Diagnostic::error("Dump before simulation box is defined"))?;
         // evaluate per-atom inputs first (computes and variables over all local atoms)
         let mut colvals: Vec<Option<Vec<f64>>> = Vec::with_capacity(columns.len());
         for c in &columns {
             colvals.push(match c {
                 DumpColumn::Compute(id, col) => {
-                    let ci = self
-                        .find_compute(id)
-                        .ok_or_else(|| format!("Could not find dump custom compute ID {id}"))?;
+                    let ci = self.find_compute(id).ok_or_else(|| {
+                        Diagnostic::error(format!("Could not find dump custom compute ID {id}"))
+                    })?;
                     let current = self.computes[ci].invoked == Some(self.world.ntimestep);
                     if !self.in_run && !self.dry_run && !current {
-                        return Err("Compute used in dump between runs is not current".into());
+                        return Err(Diagnostic::error(
+                            "Compute used in dump between runs is not current",
+                        ));
                     }
                     Some(self.compute_peratom(ci, *col, Some(vars))?)
                 }
-                DumpColumn::Variable(name) => Some(vars.evaluate_atom(name, self)?),
+                DumpColumn::Variable(name) => {
+                    Some(vars.evaluate_atom(name, self).map_err(Diagnostic::error)?)
+                }
                 _ => None,
             });
         }
@@ -562,7 +578,10 @@ impl Engine {
         s.push_str(&format!("{}\n", rows.len()));
         s.push_str(&box_bounds(&domain)?);
         s.push_str(&format!("ITEM: ATOMS {header}\n"));
-        let d = self.dumps.get(di).ok_or("invalid dump")?;
+        let d = self
+            .dumps
+            .get(di)
+            .ok_or_else(|| Diagnostic::error("invalid dump"))?;
         let formats: Vec<String> = (0..columns.len()).map(|j| d.format_of(j)).collect();
         for &i in &rows {
             for (j, c) in columns.iter().enumerate() {
@@ -583,7 +602,7 @@ impl Engine {
                             .unwrap_or(0.0),
                     ),
                 };
-                s.push_str(&c_format(&formats[j], &[arg])?);
+                s.push_str(&c_format(&formats[j], &[arg]).map_err(Diagnostic::error)?);
             }
             s.push('\n');
         }
@@ -592,16 +611,19 @@ impl Engine {
 
     /// One dump local snapshot: every column's local compute is evaluated (once per
     /// compute) and all must have the same number of rows.
-    fn dump_local_text(&mut self, di: usize) -> Result<String, String> {
+    fn dump_local_text(&mut self, di: usize) -> Result<String, Diagnostic> {
         let (columns, header, label) = {
-            let d = self.dumps.get(di).ok_or("invalid dump")?;
+            let d = self
+                .dumps
+                .get(di)
+                .ok_or_else(|| Diagnostic::error("invalid dump"))?;
             (d.columns.clone(), d.header.clone(), d.label.clone())
         };
         let domain = self
             .world
             .domain
             .clone()
-            .ok_or("Dump before simulation box is defined")?;
+            .ok_or_else(|| Diagnostic::error("Dump before simulation box is defined"))?;
         let mut tables = Vec::with_capacity(columns.len());
         let mut nrows: Option<usize> = None;
         for c in &columns {
@@ -609,16 +631,20 @@ impl Engine {
                 tables.push(None);
                 continue;
             };
-            let ci = self
-                .find_compute(id)
-                .ok_or_else(|| format!("Could not find dump local compute ID {id}"))?;
+            let ci = self.find_compute(id).ok_or_else(|| {
+                Diagnostic::error(format!("Could not find dump local compute ID {id}"))
+            })?;
             let current = self.computes[ci].invoked == Some(self.world.ntimestep);
             if !self.in_run && !self.dry_run && !current {
-                return Err("Compute used in dump between runs is not current".into());
+                return Err(Diagnostic::error(
+                    "Compute used in dump between runs is not current",
+                ));
             }
             let rows = self.compute_local(ci)?;
             if nrows.is_some_and(|n| n != rows.len()) {
-                return Err("Dump local count is not consistent across input fields".into());
+                return Err(Diagnostic::error(
+                    "Dump local count is not consistent across input fields",
+                ));
             }
             nrows = Some(rows.len());
             tables.push(Some(rows));
@@ -630,20 +656,25 @@ impl Engine {
         s.push_str(&format!("ITEM: NUMBER OF {label}\n{n}\n"));
         s.push_str(&box_bounds(&domain)?);
         s.push_str(&format!("ITEM: {label} {header}\n"));
-        let d = self.dumps.get(di).ok_or("invalid dump")?;
+        let d = self
+            .dumps
+            .get(di)
+            .ok_or_else(|| Diagnostic::error("invalid dump"))?;
         let formats: Vec<String> = (0..columns.len()).map(|j| d.format_of(j)).collect();
         for row in 0..n {
             for (j, c) in columns.iter().enumerate() {
                 let arg = match c {
                     DumpColumn::Index => FmtArg::Int(row as i64 + 1),
                     DumpColumn::Local(_, col) => {
-                        let table = tables[j].as_ref().ok_or("invalid dump column")?;
+                        let table = tables[j]
+                            .as_ref()
+                            .ok_or_else(|| Diagnostic::error("invalid dump column"))?;
                         let k = col.saturating_sub(1);
                         FmtArg::Float(table[row].get(k).copied().unwrap_or(0.0))
                     }
-                    _ => return Err("invalid dump local column".into()),
+                    _ => return Err(Diagnostic::error("invalid dump local column")),
                 };
-                s.push_str(&c_format(&formats[j], &[arg])?);
+                s.push_str(&c_format(&formats[j], &[arg]).map_err(Diagnostic::error)?);
                 s.push(' ');
             }
             s.push('\n');
@@ -661,7 +692,7 @@ impl Engine {
 }
 
 /// `ITEM: BOX BOUNDS` and the three bounds lines (orthogonal boxes).
-fn box_bounds(domain: &crate::engine::system::Domain) -> Result<String, String> {
+fn box_bounds(domain: &crate::engine::system::Domain) -> Result<String, Diagnostic> {
     let mut bstr = String::new();
     for axis in 0..3 {
         if axis > 0 {
@@ -672,13 +703,16 @@ fn box_bounds(domain: &crate::engine::system::Domain) -> Result<String, String> 
     }
     let mut s = format!("ITEM: BOX BOUNDS {bstr}\n");
     for axis in 0..3 {
-        s.push_str(&c_format(
-            "%-1.16e %-1.16e\n",
-            &[
-                FmtArg::Float(domain.lo[axis]),
-                FmtArg::Float(domain.hi[axis]),
-            ],
-        )?);
+        s.push_str(
+            &c_format(
+                "%-1.16e %-1.16e\n",
+                &[
+                    FmtArg::Float(domain.lo[axis]),
+                    FmtArg::Float(domain.hi[axis]),
+                ],
+            )
+            .map_err(Diagnostic::error)?,
+        );
     }
     Ok(s)
 }

@@ -100,30 +100,36 @@ fn parse_face(c: char) -> Option<Face> {
 
 impl RestartFile {
     /// Parse and check a restart file's text. Errors say what is wrong.
-    pub fn parse(text: &str) -> Result<RestartFile, String> {
-        let h: Header = serde_json::from_str(text)
-            .map_err(|e| format!("not an lmp-rs restart file (not JSON: {e})"))?;
+    pub fn parse(text: &str) -> Result<RestartFile, Diagnostic> {
+        let h: Header = serde_json::from_str(text).map_err(|e| {
+            Diagnostic::error(format!("not an lmp-rs restart file (not JSON: {e})"))
+        })?;
         if h.format.as_deref() != Some(FORMAT) {
-            return Err(format!(
+            return Err(Diagnostic::error(format!(
                 "not an lmp-rs restart file (its \"format\" is not \"{FORMAT}\")"
-            ));
+            )));
         }
         match h.version {
             Some(VERSION) => {}
             Some(v) if v > VERSION => {
-                return Err(format!(
+                return Err(Diagnostic::error(format!(
                     "restart format version {v} is newer than this lmp-rs reads (version {VERSION})"
-                ))
+                )))
             }
-            Some(v) => return Err(format!("unknown restart format version {v}")),
-            None => return Err("restart file has no \"version\"".into()),
+            Some(v) => {
+                return Err(Diagnostic::error(format!(
+                    "unknown restart format version {v}"
+                )))
+            }
+            None => return Err(Diagnostic::error("restart file has no \"version\"")),
         }
-        let r: RestartFile = serde_json::from_str(text).map_err(|e| format!("{e}"))?;
+        let r: RestartFile =
+            serde_json::from_str(text).map_err(|e| Diagnostic::error(format!("{e}")))?;
         r.check()?;
         Ok(r)
     }
 
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), Diagnostic> {
         let a = &self.atoms;
         let n = a.tag.len();
         let lens = [
@@ -139,69 +145,89 @@ impl RestartFile {
             a.image.len(),
         ];
         if lens.iter().any(|&l| l != n) {
-            return Err("per-atom arrays of different lengths".into());
+            return Err(Diagnostic::error("per-atom arrays of different lengths"));
         }
         if !matches!(self.units.as_str(), "si" | "lj") {
-            return Err(format!("unknown unit style '{}'", self.units));
+            return Err(Diagnostic::error(format!(
+                "unknown unit style '{}'",
+                self.units
+            )));
         }
         if self.dimension != 2 && self.dimension != 3 {
-            return Err(format!("invalid dimension {}", self.dimension));
+            return Err(Diagnostic::error(format!(
+                "invalid dimension {}",
+                self.dimension
+            )));
         }
         if self.ntypes == 0 {
-            return Err("no atom types".into());
+            return Err(Diagnostic::error("no atom types"));
         }
         if self.groups.is_empty() || self.groups.len() > 32 || self.groups[0] != "all" {
-            return Err("invalid group list".into());
+            return Err(Diagnostic::error("invalid group list"));
         }
         for k in 0..3 {
             if !self.lo[k].is_finite() || !self.hi[k].is_finite() || self.lo[k] >= self.hi[k] {
-                return Err("invalid box bounds".into());
+                return Err(Diagnostic::error("invalid box bounds"));
             }
             let b: Vec<char> = self.boundary[k].chars().collect();
             if b.len() != 2 || parse_face(b[0]).is_none() || parse_face(b[1]).is_none() {
-                return Err(format!("invalid boundary '{}'", self.boundary[k]));
+                return Err(Diagnostic::error(format!(
+                    "invalid boundary '{}'",
+                    self.boundary[k]
+                )));
             }
         }
         let mut seen = std::collections::HashSet::new();
         for i in 0..n {
             if a.tag[i] <= 0 || !seen.insert(a.tag[i]) {
-                return Err(format!("invalid or duplicate atom ID {}", a.tag[i]));
+                return Err(Diagnostic::error(format!(
+                    "invalid or duplicate atom ID {}",
+                    a.tag[i]
+                )));
             }
             if a.type_[i] == 0 || a.type_[i] > self.ntypes {
-                return Err(format!("atom {} has invalid type {}", a.tag[i], a.type_[i]));
+                return Err(Diagnostic::error(format!(
+                    "atom {} has invalid type {}",
+                    a.tag[i], a.type_[i]
+                )));
             }
             let ok = a.radius[i].is_finite() && a.radius[i] >= 0.0 && a.rmass[i].is_finite();
             if !ok || a.rmass[i] <= 0.0 {
-                return Err(format!("atom {} has invalid radius or mass", a.tag[i]));
+                return Err(Diagnostic::error(format!(
+                    "atom {} has invalid radius or mass",
+                    a.tag[i]
+                )));
             }
         }
         if let Some(ns) = &self.physics.neigh {
             if ns.xhold.len() != n || ns.hist.len() != ns.nslots * ns.dnum {
-                return Err("neighbour state does not match the atoms".into());
+                return Err(Diagnostic::error(
+                    "neighbour state does not match the atoms",
+                ));
             }
             if ns.partners.iter().any(|(_, _, v)| v.len() != ns.dnum) {
-                return Err("contact history of the wrong size".into());
+                return Err(Diagnostic::error("contact history of the wrong size"));
             }
         }
         if self.physics.vatom.as_ref().is_some_and(|v| v.len() != n) {
-            return Err("per-atom virial does not match the atoms".into());
+            return Err(Diagnostic::error(
+                "per-atom virial does not match the atoms",
+            ));
         }
         Ok(())
     }
 
-    pub fn to_json(&self) -> Result<String, String> {
-        serde_json::to_string(self).map_err(|e| e.to_string())
+    pub fn to_json(&self) -> Result<String, Diagnostic> {
+        serde_json::to_string(self).map_err(|e| Diagnostic::error(e.to_string()))
     }
 }
 
 impl Engine {
     /// The restart of the current state.
-    pub(crate) fn restart_snapshot(&self) -> Result<RestartFile, String> {
-        let d = self
-            .world
-            .domain
-            .as_ref()
-            .ok_or("Write_restart command before simulation box is defined")?;
+    pub(crate) fn restart_snapshot(&self) -> Result<RestartFile, Diagnostic> {
+        let d = self.world.domain.as_ref().ok_or_else(|| {
+            Diagnostic::error("Write_restart command before simulation box is defined")
+        })?;
         let w = &self.world;
         let a = &w.atoms;
         // JSON has no NaN or Inf: a blown-up state cannot be saved (nor resumed)
@@ -212,9 +238,9 @@ impl Engine {
             && finite3(&a.omega)
             && finite3(&a.torque))
         {
-            return Err(
-                "Cannot write a restart file: atom state is not finite (NaN or Inf)".into(),
-            );
+            return Err(Diagnostic::error(
+                "Cannot write a restart file: atom state is not finite (NaN or Inf)",
+            ));
         }
         let step = w.ntimestep;
         let physics = self.physics.restart_state(
@@ -252,10 +278,10 @@ impl Engine {
     }
 
     /// Write the restart of the current state to `path` (temporary file + rename).
-    pub(crate) fn write_restart_file(&self, path: &str) -> Result<(), String> {
+    pub(crate) fn write_restart_file(&self, path: &str) -> Result<(), Diagnostic> {
         let text = self.restart_snapshot()?.to_json()?;
         crate::data::write_atomic(path, &text)
-            .map_err(|e| format!("Cannot open restart file {path}: {e}"))
+            .map_err(|e| Diagnostic::error(format!("Cannot open restart file {path}: {e}")))
     }
 
     /// `write_restart FILE [noinit]`.
@@ -290,7 +316,8 @@ impl Engine {
             return Ok(());
         }
         let path = file_name(&file.text, self.world.ntimestep);
-        self.write_restart_file(&path).map_err(|e| err_at(file, e))
+        self.write_restart_file(&path)
+            .map_err(|d| d.with_span(file.span))
     }
 
     /// `read_restart FILE`.
@@ -428,7 +455,7 @@ impl Engine {
     }
 
     /// Run loop hook: write the scheduled restart of step `step`, if due.
-    pub(crate) fn restart_due(&mut self, step: i64) -> Result<(), String> {
+    pub(crate) fn restart_due(&mut self, step: i64) -> Result<(), Diagnostic> {
         let Some(s) = &self.restart_schedule else {
             return Ok(());
         };

@@ -1,6 +1,7 @@
 //! The values of a thermo line and of thermo keywords in variables.
 
 use super::{keyword_static, ThermoNumber, ThermoValue, VType};
+use crate::diag::Diagnostic;
 use crate::engine::Engine;
 
 impl Engine {
@@ -12,7 +13,7 @@ impl Engine {
     }
 
     /// Evaluate a thermo keyword (also used by `EvalContext::thermo_keyword`).
-    pub(crate) fn thermo_keyword_value(&mut self, name: &str) -> Option<Result<f64, String>> {
+    pub(crate) fn thermo_keyword_value(&mut self, name: &str) -> Option<Result<f64, Diagnostic>> {
         let key = keyword_static(name)?;
         // between runs a keyword backed by a compute must have been computed this step
         let backing = match key {
@@ -36,24 +37,24 @@ impl Engine {
             // LAMMPS needs the thermo style to use the compute and a run init to have happened
             if !self.dry_run && (!uses || self.thermo.init_formats.is_none()) {
                 let what = if press { "press" } else { "temp" };
-                return Some(Err(format!(
+                return Some(Err(Diagnostic::error(format!(
                     "Thermo keyword in variable requires thermo to use/init {what}"
-                )));
+                ))));
             }
             let current = self
                 .find_compute(id)
                 .map(|ci| self.computes[ci].invoked == Some(self.world.ntimestep))
                 .unwrap_or(false);
             if !self.in_run && !self.dry_run && !current {
-                return Some(Err(
-                    "Compute used in variable thermo keyword between runs is not current".into(),
-                ));
+                return Some(Err(Diagnostic::error(
+                    "Compute used in variable thermo keyword between runs is not current",
+                )));
             }
         }
         Some(self.eval_keyword(key))
     }
 
-    fn eval_keyword(&mut self, key: &str) -> Result<f64, String> {
+    fn eval_keyword(&mut self, key: &str) -> Result<f64, Diagnostic> {
         let natoms = self.world.atoms.len() as f64;
         let norm = self.thermo_norm() && natoms > 0.0;
         let needs_box = !matches!(
@@ -61,13 +62,13 @@ impl Engine {
             "step" | "elapsed" | "elaplong" | "dt" | "time" | "cpu" | "atoms"
         );
         if needs_box && self.world.domain.is_none() {
-            return Err(format!(
+            return Err(Diagnostic::error(format!(
                 "Thermo keyword {key} in variable requires simulation box to be defined"
-            ));
+            )));
         }
         let w = &self.world;
         let d = w.domain.clone();
-        let dd = || d.clone().ok_or_else(|| "no box".to_string());
+        let dd = || d.clone().ok_or_else(|| Diagnostic::error("no box"));
         let v = match key {
             "step" => w.ntimestep as f64,
             "elapsed" => (w.ntimestep - self.firststep) as f64,
@@ -87,13 +88,13 @@ impl Engine {
             "temp" => {
                 let ci = self
                     .find_compute(&self.thermo_temp_id.clone())
-                    .ok_or("Could not find thermo_temp")?;
+                    .ok_or_else(|| Diagnostic::error("Could not find thermo_temp"))?;
                 self.compute_scalar(ci, None)?
             }
             "ke" => {
                 let ci = self
                     .find_compute(&self.thermo_temp_id.clone())
-                    .ok_or("Could not find thermo_temp")?;
+                    .ok_or_else(|| Diagnostic::error("Could not find thermo_temp"))?;
                 let t = self.compute_scalar(ci, None)?;
                 let dof = self.temp_dof(ci);
                 let mut ke = t;
@@ -114,13 +115,13 @@ impl Engine {
             "press" => {
                 let ci = self
                     .find_compute("thermo_press")
-                    .ok_or("Could not find thermo_press")?;
+                    .ok_or_else(|| Diagnostic::error("Could not find thermo_press"))?;
                 self.compute_scalar(ci, None)?
             }
             "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => {
                 let ci = self
                     .find_compute("thermo_press")
-                    .ok_or("Could not find thermo_press")?;
+                    .ok_or_else(|| Diagnostic::error("Could not find thermo_press"))?;
                 let k = ["pxx", "pyy", "pzz", "pxy", "pxz", "pyz"]
                     .iter()
                     .position(|&s| s == key)
@@ -155,9 +156,9 @@ impl Engine {
                 s.sqrt()
             }
             _ => {
-                return Err(format!(
+                return Err(Diagnostic::error(format!(
                     "Thermo keyword {key} is not supported by lmp-rs yet"
-                ))
+                )))
             }
         };
         Ok(v)
@@ -167,7 +168,7 @@ impl Engine {
     pub(crate) fn thermo_values(
         &mut self,
         vars: &mut crate::variables::Variables,
-    ) -> Result<Vec<ThermoNumber>, String> {
+    ) -> Result<Vec<ThermoNumber>, Diagnostic> {
         let fields = self.thermo.fields.clone();
         let natoms = self.world.atoms.len() as f64;
         let norm = self.thermo_norm() && natoms > 0.0;
@@ -185,7 +186,7 @@ impl Engine {
                 ThermoValue::Compute(id, idx) => {
                     let ci = self
                         .find_compute(id)
-                        .ok_or_else(|| "Could not find thermo compute ID".to_string())?;
+                        .ok_or_else(|| Diagnostic::error("Could not find thermo compute ID"))?;
                     let (mut x, ext) = if *idx == 0 {
                         let ext = self.computes[ci].extensive_scalar();
                         (self.compute_scalar(ci, Some(vars))?, ext)
@@ -200,7 +201,7 @@ impl Engine {
                 }
                 ThermoValue::Fix(id, idx) => {
                     if !self.physics.has_fix(id) {
-                        return Err("Could not find thermo fix ID".into());
+                        return Err(Diagnostic::error("Could not find thermo fix ID"));
                     }
                     let mut x = self.fix_value(id, *idx)?;
                     if norm {
@@ -208,9 +209,9 @@ impl Engine {
                             Some(true) => x /= natoms,
                             Some(false) => {}
                             None => {
-                                return Err(format!(
+                                return Err(Diagnostic::error(format!(
                                     "thermo_modify norm yes with fix {id}: lmp-rs does not know whether its values are extensive"
-                                ))
+                                )))
                             }
                         }
                     }
@@ -218,9 +219,9 @@ impl Engine {
                 }
                 ThermoValue::Variable(name) => {
                     if !vars.exists(name) {
-                        return Err("Could not find thermo variable name".into());
+                        return Err(Diagnostic::error("Could not find thermo variable name"));
                     }
-                    ThermoNumber::Float(vars.evaluate_equal(name, self)?)
+                    ThermoNumber::Float(vars.evaluate_equal(name, self).map_err(Diagnostic::error)?)
                 }
             };
             out.push(v);
@@ -251,12 +252,12 @@ impl Engine {
     }
 
     /// `f_ID` (index 0: the global scalar) or `f_ID[i]` of an existing fix.
-    pub(crate) fn fix_value(&self, id: &str, idx: usize) -> Result<f64, String> {
+    pub(crate) fn fix_value(&self, id: &str, idx: usize) -> Result<f64, Diagnostic> {
         let v = if idx == 0 {
             self.physics.fix_scalar(id)
         } else {
             self.physics.fix_vector(id, idx)
         };
-        v.ok_or_else(|| format!("Fix {id} has no global value {idx}"))
+        v.ok_or_else(|| Diagnostic::error(format!("Fix {id} has no global value {idx}")))
     }
 }
