@@ -263,7 +263,7 @@ impl Engine {
             if !self.dry_run {
                 let di = self.dumps.len() - 1;
                 self.write_dump(di, &mut env.vars)
-                    .map_err(|e| err_at(&cmd.name, e))?;
+                    .map_err(|d| d.with_span(cmd.name.span))?;
             }
             Ok(())
         })();
