@@ -6,7 +6,7 @@ use std::collections::HashMap;
 
 use rayon::prelude::*;
 
-use super::hot::in_pool;
+use super::parallel::in_pool;
 
 /// Per-atom items of the zipped integrator loops (x, v, ω, (f, τ), (m, r), mask) etc.
 type NveSphereItem<'a> = (

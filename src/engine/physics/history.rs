@@ -11,6 +11,8 @@
 
 use std::collections::HashMap;
 
+use super::Physics;
+
 /// Saved entries grouped by owner tag, each group in insertion order.
 #[derive(Clone, Debug, Default)]
 pub struct PartnerTable {
@@ -239,13 +241,164 @@ impl PartnerTable {
     }
 }
 
+/// Contact history saved before a rebuild: for each owner tag, (partner tag, values).
+pub(super) type Partners = HashMap<i64, Vec<(i64, usize)>>;
+
+/// Contact history saved across a rebuild: per owner tag, (partner tag, code) entries,
+/// code = offset into `values` << 1, | 1 for the partner side's view (the values
+/// negated, except a rescale variant's contact radius, value 3).
+#[derive(Debug, Default)]
+pub(super) struct SavedHistory {
+    pub(super) table: PartnerTable,
+    pub(super) values: Vec<f64>,
+    pub(super) rescale: bool,
+}
+
+impl SavedHistory {
+    /// The values of entry `code` into `dst` (one contact's worth).
+    pub(super) fn values_into(&self, code: usize, dst: &mut [f64]) {
+        decode_values(&self.values, code, self.rescale, dst);
+    }
+}
+
+/// See [`SavedHistory`]: the values an entry's code names.
+pub(super) fn decode_values(values: &[f64], code: usize, rescale: bool, dst: &mut [f64]) {
+    let k = code >> 1;
+    let Some(src) = values.get(k..k + dst.len()) else {
+        return;
+    };
+    if code & 1 == 0 {
+        dst.copy_from_slice(src);
+    } else {
+        for (c, (d, &v)) in dst.iter_mut().zip(src).enumerate() {
+            *d = if rescale && c == 3 { v } else { -v };
+        }
+    }
+}
+
+impl Physics {
+    /// `FixNeighHistory::pre_exchange`: every touching slot's values go into per-owner
+    /// partner lists keyed by tag; the partner side gets the negated values (rescale
+    /// variants keep the sign of the stored contact radius). The table's codes point into
+    /// the current `hist` (see [`SavedHistory`]); nothing is copied.
+    pub(super) fn save_history(&self) -> PartnerTable {
+        let mut table = PartnerTable::default();
+        self.save_history_into(&mut table);
+        table
+    }
+
+    /// [`Physics::save_history`] into `table`'s buffers.
+    pub(super) fn save_history_into(&self, table: &mut PartnerTable) {
+        let rs = &self.run;
+        let dnum = rs.dnum;
+        let p = &rs.p;
+        let nlocal = p.nlocal;
+        if rs.list.first.len() != nlocal + 1 || nlocal == 0 {
+            *table = PartnerTable::default();
+            return;
+        }
+        let key = |i: usize| rs.new_tags.as_ref().map_or(p.tag[i], |t| t[i]);
+        // Newton on: ghost partners go to the owner, under its current ID.
+        let owners = (rs.new_tags.is_some() && rs.newton).then(|| rs.comm.owners(p));
+        let touching = |slot: usize| rs.touch.get(slot).copied().unwrap_or(false);
+        let slots = |i: usize| rs.list.first[i]..rs.list.first[i + 1];
+        let each = |emit: &mut dyn FnMut(i64, i64, usize)| {
+            for i in 0..nlocal {
+                for slot in slots(i) {
+                    if !touching(slot) {
+                        continue;
+                    }
+                    let j = rs.list.j[slot] as usize;
+                    emit(key(i), p.tag[j], (slot * dnum) << 1);
+                    if j < nlocal {
+                        emit(key(j), p.tag[i], (slot * dnum) << 1 | 1);
+                    }
+                }
+            }
+            // the ghost partners' entries arrive after the owners' own (reverse comm)
+            if rs.newton {
+                for i in 0..nlocal {
+                    for slot in slots(i) {
+                        let j = rs.list.j[slot] as usize;
+                        if j < nlocal || !touching(slot) {
+                            continue;
+                        }
+                        let owner = owners.as_ref().map_or(j, |o| o[j]);
+                        emit(key(owner), p.tag[i], (slot * dnum) << 1 | 1);
+                    }
+                }
+            }
+        };
+        let (mut lo, mut hi) = (i64::MAX, i64::MIN);
+        for i in 0..nlocal {
+            lo = lo.min(key(i));
+            hi = hi.max(key(i));
+        }
+        let dense = hi.abs_diff(lo) <= 4 * nlocal as u64 + 1024;
+        table.refill(lo, hi, dense, each);
+    }
+
+    /// [`Physics::save_history`] before a rebuild: the table and the history it points
+    /// into (swapped with the spare buffer, which becomes the new history); hand it
+    /// back with [`Physics::keep_history`] after the restore.
+    pub(super) fn take_history(&mut self) -> SavedHistory {
+        let mut saved = std::mem::take(&mut self.run.saved);
+        self.save_history_into(&mut saved.table);
+        std::mem::swap(&mut saved.values, &mut self.run.hist);
+        saved.rescale = self.run.rescale;
+        // `hist` is not the list's until the restore: an error before it leaves the
+        // state for a fresh setup.
+        self.run.ready = false;
+        saved
+    }
+
+    /// Keeps the buffers of a restored history for the next save.
+    pub(super) fn keep_history(&mut self, saved: Option<SavedHistory>) {
+        if let Some(s) = saved {
+            self.run.saved = s;
+        }
+    }
+
+    /// `FixNeighHistory::post_neighbor`: restore values for slots touching at build time
+    /// (every slot for JKR), zero the rest.
+    pub(super) fn restore_history(&mut self, saved: Option<&SavedHistory>) {
+        let rs = &mut self.run;
+        let dnum = rs.dnum;
+        let nslots = rs.list.j.len();
+        rs.hist.clear();
+        rs.hist.resize(nslots * dnum, 0.0);
+        rs.touch.clear();
+        rs.touch.resize(nslots, false);
+        let Some(saved) = saved else {
+            return;
+        };
+        let p = &rs.p;
+        for i in 0..p.nlocal {
+            let plist = saved.table.get(p.tag[i]);
+            if plist.is_empty() {
+                continue;
+            }
+            for slot in rs.list.first[i]..rs.list.first[i + 1] {
+                if !(rs.list.touch_bit[slot] || rs.beyond_contact) {
+                    continue;
+                }
+                let jtag = p.tag[rs.list.j[slot] as usize];
+                if let Some(code) = plist.find(jtag) {
+                    rs.touch[slot] = true;
+                    saved.values_into(code, &mut rs.hist[slot * dnum..slot * dnum + dnum]);
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     /// Both layouts give each tag its entries in save order, and nothing for others.
     #[test]
-    fn groups_in_save_order() {
+    pub(super) fn groups_in_save_order() {
         let entries = [
             (5, 1, 0),
             (3, 9, 1),

@@ -36,57 +36,13 @@ type SlotChunk<'a> = (usize, ((&'a mut [[f64; 3]], &'a mut [f64]), &'a mut [bool
 /// One gather task: chunk index, its atoms' forces and torques.
 type AtomChunk<'a> = (usize, (&'a mut [[f64; 3]], &'a mut [[f64; 3]]));
 
-thread_local! {
-    /// Whether the step running on this thread uses the pool (see [`with_parallel`]).
-    static PARALLEL: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-/// Whether this thread runs a step whose loops are parallel: it is one of rayon's
-/// workers and the step asked for threads ([`with_parallel`]).
-pub fn in_pool() -> bool {
-    PARALLEL.with(std::cell::Cell::get) && rayon::current_thread_index().is_some()
-}
-
-/// Runs `f` with this thread's parallel loops switched on or off, then restores the
-/// previous setting.
-pub fn with_parallel<R>(on: bool, f: impl FnOnce() -> R) -> R {
-    let before = PARALLEL.with(|p| p.replace(on));
-    let r = f();
-    PARALLEL.with(|p| p.set(before));
-    r
-}
-
-/// Atoms from which a step uses more than one thread (below, rayon's scheduling costs
-/// more than it saves: the 427-atom deck ran slower on 2 threads than on 1).
-pub const PAR_MIN_ATOMS: usize = 4096;
-
-/// [`PAR_MIN_ATOMS`], or `LMP_RS_PAR_MIN_ATOMS` from the environment: the thread tests set
-/// it to 1 so that their small decks take the parallel path, and a user can move the
-/// threshold to where threads pay on their machine (README, "Speed").
-pub fn par_min_atoms() -> usize {
-    static MIN: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
-    *MIN.get_or_init(|| {
-        std::env::var("LMP_RS_PAR_MIN_ATOMS")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(PAR_MIN_ATOMS)
-    })
-}
+// SHIM(#15): the thread switch moved to `physics::parallel`.
+pub use super::parallel::{in_pool, par_min_atoms, with_parallel, PAR_MIN_ATOMS};
 
 /// LAMMPS's EPSILON in the tangential frame-update test.
 const EPSILON: f64 = 1e-10;
 
-/// Items per task in a parallel pass over `n` items: one contiguous piece per thread
-/// (a multiple of 64, the kernel's block), so that the evaluation and the gather give
-/// each thread the same range of slots and atoms every step and the data it writes
-/// stay in its own core's cache. With 2048-slot pieces taken by work-stealing the force
-/// computation of the paper deck took ~10% longer on two threads. (The per-atom loops
-/// of the fixes keep rayon's adaptive split: forced to one piece per thread they were
-/// slower, since the second thread often joins late.)
-fn task_len(n: usize) -> usize {
-    let threads = rayon::current_num_threads().max(1);
-    n.div_ceil(threads).div_ceil(64).max(1) * 64
-}
+use super::parallel::task_len;
 
 /// Coefficients of one type pair that the specialised kernel reads.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -8,18 +8,9 @@ use rayon::prelude::*;
 
 use crate::engine::system::{Atoms, Domain};
 
-/// `dst.copy_from_slice(src)`, split over the pool's threads inside a parallel step (a
-/// serial copy is part of the step's serial fraction).
-pub fn copy_par<T: Copy + Send + Sync>(dst: &mut [T], src: &[T]) {
-    const CHUNK: usize = 4096;
-    if super::hot::in_pool() && dst.len() > CHUNK && dst.len() == src.len() {
-        dst.par_chunks_mut(CHUNK)
-            .zip(src.par_chunks(CHUNK))
-            .for_each(|(d, s)| d.copy_from_slice(s));
-    } else {
-        dst.copy_from_slice(src);
-    }
-}
+// SHIM(#15): moved to `physics::parallel`.
+pub use super::parallel::copy_par;
+use super::parallel::in_pool;
 
 /// Copies x, v, ω and returns the OR of (x_z XOR the first x_z) | v_z | ω_x | ω_y (bits)
 /// over them, in one pass (in parallel inside a parallel step; an OR is the same for any
@@ -40,7 +31,7 @@ fn copy_moving(dst: Moving<'_>, src: MovingSrc<'_>) -> u64 {
         o
     };
     let n = src.0.len();
-    if super::hot::in_pool() && n > CHUNK {
+    if in_pool() && n > CHUNK {
         dst.0
             .par_chunks_mut(CHUNK)
             .zip(dst.1.par_chunks_mut(CHUNK))

@@ -16,8 +16,9 @@ use std::collections::HashMap;
 use serde::{Deserialize, Serialize};
 
 use super::fixes::FixKind;
+use super::history::Partners;
 use super::neighbor::Bins;
-use super::{Partners, Physics};
+use super::Physics;
 use crate::diag::Diagnostic;
 use crate::engine::system::{Atoms, Domain};
 use crate::engine::world::World;
@@ -147,7 +148,7 @@ impl Physics {
             for itag in partners.keys() {
                 for (jtag, code) in partners.get(itag).to_vec() {
                     let mut v = vec![0.0; rs.dnum];
-                    super::decode_values(&rs.hist, code, rs.rescale, &mut v);
+                    super::history::decode_values(&rs.hist, code, rs.rescale, &mut v);
                     flat.push((itag, jtag, v));
                 }
             }

@@ -38,7 +38,8 @@
 
 use rayon::prelude::*;
 
-use super::{in_pool, task_len, HotCoeff, HotModel, HotState, EPSILON};
+use super::super::parallel::{in_pool, task_len};
+use super::{HotCoeff, HotModel, HotState, EPSILON};
 use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
 
 /// One evaluation task: chunk index, its gather rows, history and touch flags.
