@@ -28,7 +28,10 @@
 
 mod args;
 pub mod classic;
-pub mod fixes;
+pub mod fix;
+// SHIM(#15): old paths of the fixes and fix pour.
+pub use self::fix as fixes;
+pub use self::fix::pour;
 pub mod granular;
 mod history;
 pub mod hot;
@@ -37,7 +40,6 @@ pub mod liggghts;
 pub mod liggghts_props;
 pub mod neighbor;
 pub mod parallel;
-pub mod pour;
 pub mod query;
 pub mod restart;
 pub mod stability;

@@ -8,8 +8,8 @@
 //! (`Neighbor::decide` returns early, before `ago` is advanced). Molecule mode (`mol`,
 //! `rigid`, `shake`, `molfrac`) is refused.
 
-use super::args;
-use super::fixes::{Fix, FixKind};
+use super::super::args;
+use super::{Fix, FixKind};
 use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
 use crate::engine::region::{Region, Shape};

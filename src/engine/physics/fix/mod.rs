@@ -2,6 +2,8 @@
 //! semantics: `nve/sphere`, `nve`, `enforce2d`, `setforce`, `move linear|wiggle`,
 //! `freeze`, `viscous`.
 
+pub mod pour;
+
 use std::collections::HashMap;
 
 use rayon::prelude::*;
@@ -241,7 +243,7 @@ pub enum FixKind {
         spec: Option<Box<GravitySpec>>,
     },
     /// Particle insertion (built by physics.rs from the regions, see pour.rs).
-    Pour(Box<super::pour::Pour>),
+    Pour(Box<pour::Pour>),
 }
 
 /// `fix gravity` arguments when some are variables: magnitude, then the style's angles
