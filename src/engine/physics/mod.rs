@@ -5,7 +5,7 @@
 //! Public API used by the setup side (`engine::mod`):
 //! * [`Physics::new`]; [`Physics::command`] handles `pair_style` (granular, gran/hooke,
 //!   gran/hooke/history, gran/hertz/history, none), `pair_coeff`, `neighbor`,
-//!   `neigh_modify`, `fix` for the styles in [`fixes::STYLES`] (and `fix pour` through
+//!   `neigh_modify`, `fix` for the styles in [`fix::STYLES`] (and `fix pour` through
 //!   [`Physics::fix_pour`], which needs the regions) and `unfix` of those fixes;
 //!   it returns `Ok(false)` for other commands, other fix styles and unknown unfix IDs.
 //! * `run N`: call [`Physics::setup`] at the start unless `pre no` (and not the first run),
@@ -49,7 +49,7 @@ pub mod wall;
 pub mod wall_region;
 
 use self::classic::ClassicPair;
-use self::fixes::{Fix, FixKind};
+use self::fix::{Fix, FixKind};
 use self::granular::PairGranular;
 pub use self::query::PairLocalRow;
 pub(crate) use self::verlet::pbc;
@@ -194,7 +194,7 @@ impl Physics {
                 if liggghts::LiggghtsWall::is_liggghts_syntax(cmd) {
                     return liggghts::add_wall(self, cmd, world);
                 }
-                if !fixes::STYLES.contains(&style.text.as_str()) {
+                if !fix::STYLES.contains(&style.text.as_str()) {
                     return Ok(false);
                 }
                 if style.text == "wall/gran"
@@ -648,7 +648,7 @@ impl Physics {
     /// Run setup (LAMMPS `Verlet::setup`): neighbour build, forces with history frozen,
     /// fix setup hooks. Called at the start of every `run` without `pre no`.
     pub fn setup(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
-        self.setup_with(world, flags, &mut fixes::NoVars)
+        self.setup_with(world, flags, &mut fix::NoVars)
     }
 
     /// A run is starting (with or without setup): atom properties may have been edited
@@ -660,7 +660,7 @@ impl Physics {
     /// One timestep: increments `world.ntimestep`, integrates, rebuilds neighbours when
     /// due, computes forces, applies fixes. `flags` say what this step's output needs.
     pub fn step(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
-        self.step_with(world, flags, &mut fixes::NoVars)
+        self.step_with(world, flags, &mut fix::NoVars)
     }
 
     /// Global virial of the last force computation that asked for it, LAMMPS order

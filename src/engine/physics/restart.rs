@@ -15,7 +15,7 @@ use std::collections::HashMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::fixes::FixKind;
+use super::fix::FixKind;
 use super::history::Partners;
 use super::neighbor::Bins;
 use super::Physics;

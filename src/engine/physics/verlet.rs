@@ -4,7 +4,7 @@
 
 use rayon::prelude::*;
 
-use super::fixes::{self, Fix, FixKind};
+use super::fix::{self, Fix, FixKind};
 use super::granular::ComputeCtx;
 use super::history::{PartnerTable, SavedHistory};
 use super::hot::{HotModel, HotState};
@@ -199,7 +199,7 @@ impl Physics {
         &mut self,
         world: &mut World,
         flags: ForceFlags,
-        vars: &mut dyn fixes::FixVars,
+        vars: &mut dyn fix::FixVars,
     ) -> Result<(), Diagnostic> {
         let Some(domain) = world.domain.clone() else {
             return Err(Diagnostic::error(
@@ -380,7 +380,7 @@ impl Physics {
         &mut self,
         world: &mut World,
         flags: ForceFlags,
-        vars: &mut dyn fixes::FixVars,
+        vars: &mut dyn fix::FixVars,
     ) -> Result<(), Diagnostic> {
         let par =
             rayon::current_num_threads() > 1 && world.atoms.len() >= parallel::par_min_atoms();
@@ -397,9 +397,7 @@ impl Physics {
         // (one cross-thread hand-off per step).
         if par && !pool_thread {
             return rayon::scope(|_| {
-                parallel::with_parallel(true, || {
-                    self.step_in_pool(world, flags, &mut fixes::NoVars)
-                })
+                parallel::with_parallel(true, || self.step_in_pool(world, flags, &mut fix::NoVars))
             });
         }
         parallel::with_parallel(par, || self.step_in_pool(world, flags, vars))
@@ -409,7 +407,7 @@ impl Physics {
         &mut self,
         world: &mut World,
         flags: ForceFlags,
-        vars: &mut dyn fixes::FixVars,
+        vars: &mut dyn fix::FixVars,
     ) -> Result<(), Diagnostic> {
         // A run without setup after the atom count changed would index stale lists.
         if !self.run.ready || world.atoms.len() != self.run.xhold.len() {

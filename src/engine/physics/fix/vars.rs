@@ -1,0 +1,138 @@
+//! `v_name` arguments of the fixes and the variable evaluation the setup side provides.
+
+use super::args;
+use crate::diag::Diagnostic;
+use crate::engine::world::World;
+
+/// Style of a variable a fix names (`v_name`), as the fixes' init checks need it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarStyle {
+    Missing,
+    /// equal (or internal) style: one value.
+    Equal,
+    /// atom style: one value per local atom.
+    Atom,
+    Other,
+}
+
+/// Variable evaluation for fixes during a run (the setup side owns the variables).
+pub trait FixVars {
+    fn style(&self, name: &str) -> VarStyle;
+    fn equal(&mut self, world: &mut World, name: &str) -> Result<f64, String>;
+    /// One value per local atom, in local order.
+    fn atom(&mut self, world: &mut World, name: &str) -> Result<Vec<f64>, String>;
+    /// Some dynamic group is re-evaluated at the post_integrate of `step`.
+    fn post_integrate_due(&self, _step: i64) -> bool {
+        false
+    }
+    /// Re-evaluate the dynamic groups due (all of them at `setup`): LAMMPS's fixes
+    /// GROUP_ID, at their setup and post_integrate.
+    fn post_integrate(&mut self, _world: &mut World, _setup: bool) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// No variables (physics driven without the interpreter): every `v_` fails.
+pub struct NoVars;
+
+impl FixVars for NoVars {
+    fn style(&self, _: &str) -> VarStyle {
+        VarStyle::Missing
+    }
+    fn equal(&mut self, _: &mut World, name: &str) -> Result<f64, String> {
+        Err(format!("Variable {name} is not available here"))
+    }
+    fn atom(&mut self, _: &mut World, name: &str) -> Result<Vec<f64>, String> {
+        Err(format!("Variable {name} is not available here"))
+    }
+}
+
+/// A fix argument given as `v_name`, with its values from the last evaluation.
+#[derive(Clone, Debug)]
+pub struct VarArg {
+    pub name: String,
+    pub atom: bool,
+    pub value: f64,
+    pub per_atom: Vec<f64>,
+}
+
+impl VarArg {
+    pub(super) fn new(name: &str) -> Self {
+        VarArg {
+            name: name.to_string(),
+            atom: false,
+            value: 0.0,
+            per_atom: Vec::new(),
+        }
+    }
+
+    /// Value for local atom i.
+    pub(super) fn get(&self, i: usize) -> f64 {
+        if self.atom {
+            self.per_atom.get(i).copied().unwrap_or(0.0)
+        } else {
+            self.value
+        }
+    }
+
+    /// LAMMPS init's check, then compute_equal / compute_atom.
+    pub(super) fn evaluate(
+        &mut self,
+        world: &mut World,
+        vars: &mut dyn FixVars,
+        fix: &str,
+        atom_ok: bool,
+    ) -> Result<(), Diagnostic> {
+        match vars.style(&self.name) {
+            VarStyle::Missing => {
+                return Err(Diagnostic::error(format!(
+                    "Variable name {} for fix {fix} does not exist",
+                    self.name
+                )))
+            }
+            VarStyle::Equal => {
+                self.atom = false;
+                self.value = vars.equal(world, &self.name).map_err(Diagnostic::error)?;
+            }
+            VarStyle::Atom if atom_ok => {
+                self.atom = true;
+                self.per_atom = vars.atom(world, &self.name).map_err(Diagnostic::error)?;
+            }
+            _ => {
+                return Err(Diagnostic::error(format!(
+                    "Variable {} for fix {fix} is invalid style",
+                    self.name
+                )))
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A constant, `NULL`, or `v_name` argument.
+pub(super) fn arg_or_var(
+    w: &crate::command::Word,
+    what: &str,
+) -> Result<(Option<f64>, Option<VarArg>), Diagnostic> {
+    if let Some(name) = w.text.strip_prefix("v_") {
+        return Ok((None, Some(VarArg::new(name))));
+    }
+    xyz_or_null(w, what).map(|v| (v, None))
+}
+
+pub(super) fn xyz_or_null(w: &crate::command::Word, what: &str) -> Result<Option<f64>, Diagnostic> {
+    if w.text == "NULL" {
+        return Ok(None);
+    }
+    if w.text.starts_with("v_") {
+        return Err(Diagnostic::error_at(
+            w.span,
+            format!(
+                "{what}: variable references ('{}') are not supported yet",
+                w.text
+            ),
+        )
+        .with_help("give a constant or NULL"));
+    }
+    args::float(w, what).map(Some)
+}
