@@ -26,7 +26,8 @@
 use rayon::prelude::*;
 
 use super::granular::{Damping, Normal, PairGranular, Roll, Tangential, Twist};
-use super::neighbor::{ForceAccum, NeighList, Particles};
+use super::neighbor::NeighList;
+use super::particles::{ForceAccum, Particles};
 
 mod twod;
 

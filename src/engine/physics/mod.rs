@@ -28,6 +28,7 @@
 
 mod args;
 pub mod classic;
+pub mod comm;
 pub mod fix;
 // SHIM(#15): old paths of the fixes and fix pour.
 pub use self::fix as fixes;
@@ -40,6 +41,7 @@ pub mod liggghts;
 pub mod liggghts_props;
 pub mod neighbor;
 pub mod parallel;
+pub mod particles;
 pub mod query;
 pub mod restart;
 pub mod stability;

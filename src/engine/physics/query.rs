@@ -1,7 +1,9 @@
 //! What the compute styles ask of the run's particles and lists between steps:
 //! `compute contact/atom`, `coord/atom` and `pair/local`.
 
-use super::neighbor::{Bins, Comm, NeighList, Particles};
+use super::comm::Comm;
+use super::neighbor::{Bins, NeighList};
+use super::particles::Particles;
 use super::{PairStyle, Physics};
 use crate::diag::Diagnostic;
 use crate::engine::system::Domain;

@@ -4,11 +4,13 @@
 
 use rayon::prelude::*;
 
+use super::comm::Comm;
 use super::fix::{self, Fix, FixKind};
 use super::granular::ComputeCtx;
 use super::history::{PartnerTable, SavedHistory};
 use super::hot::{HotModel, HotState};
-use super::neighbor::{self, Bins, Comm, ForceAccum, NeighList, Particles};
+use super::neighbor::{self, Bins, NeighList};
+use super::particles::{ForceAccum, Particles};
 use super::{liggghts_props, parallel, restart, ForceFlags, PairStyle, Physics};
 use crate::diag::Diagnostic;
 use crate::engine::system::{Atoms, Domain};

@@ -40,7 +40,8 @@ use rayon::prelude::*;
 
 use super::super::parallel::{in_pool, task_len};
 use super::{HotCoeff, HotModel, HotState, EPSILON};
-use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
+use crate::engine::physics::neighbor::NeighList;
+use crate::engine::physics::particles::{ForceAccum, Particles};
 
 /// One evaluation task: chunk index, its gather rows, history and touch flags.
 type SlotChunk<'a> = (usize, ((&'a mut [[f64; 4]], &'a mut [f64]), &'a mut [bool]));

@@ -1,0 +1,173 @@
+//! Ghost atoms of the single-process "brick" communication (`CommBrick::setup/borders`)
+//! and the forward and reverse communication over them. The order in which borders
+//! creates ghosts decides the order in which forces are summed.
+
+use super::particles::{ForceAccum, Particles};
+use crate::engine::system::Domain;
+
+/// One border swap: which atoms were sent (`sendlist`, indices into the particle arrays),
+/// the shift applied, and where the images start.
+#[derive(Clone, Debug, Default)]
+struct Swap {
+    sendlist: Vec<usize>,
+    shift: [f64; 3],
+    firstrecv: usize,
+}
+
+/// Ghost bookkeeping of the single-process "brick" communication.
+#[derive(Clone, Debug, Default)]
+pub struct Comm {
+    swaps: Vec<Swap>,
+    pub cutghost: f64,
+}
+
+impl Comm {
+    /// `CommBrick::setup` + `borders`: create ghost images of owned (and earlier ghost)
+    /// atoms within `cutghost` of periodic faces, dimension by dimension.
+    pub fn borders(
+        &mut self,
+        p: &mut Particles,
+        domain: &Domain,
+        dimension: usize,
+        cutghost: f64,
+    ) -> Result<(), String> {
+        self.cutghost = cutghost;
+        self.swaps.clear();
+        p.truncate(p.nlocal);
+        if cutghost <= 0.0 {
+            return Ok(());
+        }
+        for dim in 0..3 {
+            // One process: only periodic dimensions exchange with (images of) themselves.
+            if !domain.periodic(dim) || (dimension == 2 && dim == 2) {
+                continue;
+            }
+            let prd = domain.len(dim);
+            // LAMMPS would stack this many periodic images; beyond a few it is a mistake.
+            if prd.is_nan() || prd <= 0.0 || cutghost / prd > 100.0 {
+                return Err(format!(
+                    "Periodic box length {prd} is far smaller than the ghost cutoff {cutghost}"
+                ));
+            }
+            let maxneed = (cutghost / prd) as usize + 1;
+            let sublo = domain.lo[dim];
+            let subhi = domain.hi[dim];
+            let mid = 0.5 * (sublo + subhi);
+            let mut nfirst = 0;
+            let mut nlast = 0;
+            for ineed in 0..2 * maxneed {
+                // Even swaps send atoms near the lower face to the image above (+prd), odd
+                // swaps those near the upper face to the image below (-prd). Both swaps of
+                // a pair examine the atoms present when the pair started; later pairs only
+                // the ghosts the previous pair created.
+                if ineed % 2 == 0 {
+                    nfirst = nlast;
+                    nlast = p.nall();
+                }
+                let (lo, hi, sign) = if ineed % 2 == 0 {
+                    let lo = if ineed < 2 { f64::NEG_INFINITY } else { mid };
+                    (lo, sublo + cutghost, 1.0)
+                } else {
+                    let hi = if ineed < 2 { f64::INFINITY } else { mid };
+                    (subhi - cutghost, hi, -1.0)
+                };
+                let mut shift = [0.0; 3];
+                shift[dim] = sign * prd;
+                let mut sendlist = Vec::new();
+                for i in nfirst..nlast {
+                    let c = p.x[i][dim];
+                    if c >= lo && c <= hi {
+                        sendlist.push(i);
+                    }
+                }
+                let firstrecv = p.nall();
+                for &s in &sendlist {
+                    p.push_image(s, shift);
+                }
+                self.swaps.push(Swap {
+                    sendlist,
+                    shift,
+                    firstrecv,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// [`Comm::forward`] of what changes every step (x, v, ω; LAMMPS's `pack_comm_vel`
+    /// without `radvary`), when the sources' radius and rmass are unchanged.
+    pub fn forward_moving(&self, p: &mut Particles) {
+        for s in &self.swaps {
+            for (k, &src) in s.sendlist.iter().enumerate() {
+                let g = s.firstrecv + k;
+                let x = p.x[src];
+                p.x[g] = [x[0] + s.shift[0], x[1] + s.shift[1], x[2] + s.shift[2]];
+                p.v[g] = p.v[src];
+                p.omega[g] = p.omega[src];
+            }
+        }
+    }
+
+    /// `forward_comm`: refresh ghost positions and velocities from their sources, and their
+    /// radius and mass (a second pass in the same swap order, so a ghost that is a later
+    /// swap's source is already refreshed).
+    pub fn forward(&self, p: &mut Particles) {
+        self.forward_moving(p);
+        for s in &self.swaps {
+            for (k, &src) in s.sendlist.iter().enumerate() {
+                let g = s.firstrecv + k;
+                p.radius[g] = p.radius[src];
+                p.rmass[g] = p.rmass[src];
+            }
+        }
+    }
+
+    /// `reverse_comm` of forces and torques (newton on): ghost contributions are added
+    /// to their sources, last swap first.
+    pub fn reverse(&self, acc: &mut ForceAccum) {
+        for s in self.swaps.iter().rev() {
+            for (k, &dst) in s.sendlist.iter().enumerate() {
+                let g = s.firstrecv + k;
+                let (fg, tg) = (acc.f[g], acc.torque[g]);
+                for c in 0..3 {
+                    acc.f[dst][c] += fg[c];
+                }
+                for c in 0..3 {
+                    acc.torque[dst][c] += tg[c];
+                }
+            }
+        }
+    }
+
+    /// Reverse communication of the per-atom virial (`compute stress/atom`, newton on).
+    pub fn reverse_vatom(&self, vatom: &mut [[f64; 6]]) {
+        for s in self.swaps.iter().rev() {
+            for (k, &dst) in s.sendlist.iter().enumerate() {
+                let vg = vatom[s.firstrecv + k];
+                for c in 0..6 {
+                    vatom[dst][c] += vg[c];
+                }
+            }
+        }
+    }
+
+    /// Reverse communication of a per-atom count.
+    pub fn reverse_counts(&self, counts: &mut [f64]) {
+        for s in self.swaps.iter().rev() {
+            for (k, &dst) in s.sendlist.iter().enumerate() {
+                counts[dst] += counts[s.firstrecv + k];
+            }
+        }
+    }
+
+    /// Owner (local index) of every particle, following ghost chains.
+    pub fn owners(&self, p: &Particles) -> Vec<usize> {
+        let mut own: Vec<usize> = (0..p.nall()).collect();
+        for s in &self.swaps {
+            for (k, &src) in s.sendlist.iter().enumerate() {
+                own[s.firstrecv + k] = own[src];
+            }
+        }
+        own
+    }
+}

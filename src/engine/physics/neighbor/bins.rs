@@ -1,0 +1,159 @@
+//! Bin geometry (`NBinStandard::setup_bins`) and the binning of the particles.
+
+use super::stencil::stencil;
+use crate::engine::physics::particles::Particles;
+use crate::engine::system::Domain;
+
+/// Bin geometry (`NBinStandard::setup_bins`) and stencil (`NStencil::create_setup`).
+#[derive(Clone, Debug, Default)]
+pub struct Bins {
+    pub(super) nbin: [i32; 3],
+    pub(super) mbinlo: [i32; 3],
+    pub(super) mbin: [i32; 3],
+    pub(super) bininv: [f64; 3],
+    pub(super) bboxlo: [f64; 3],
+    pub(super) bboxhi: [f64; 3],
+    pub(super) stencil: Vec<i32>,
+    pub(super) half_stencil: bool,
+    pub(super) binhead: Vec<i32>,
+    pub(super) next: Vec<i32>,
+    pub(super) atom2bin: Vec<i32>,
+}
+
+const SMALL: f64 = 1.0e-6;
+const CUT2BIN_RATIO: f64 = 100.0;
+
+impl Bins {
+    /// `binsize_user`: 0 for the default half of the neighbour cutoff.
+    pub fn setup(
+        domain: &Domain,
+        dimension: usize,
+        cutneighmax: f64,
+        cutghost: f64,
+        binsize_user: f64,
+        newton: bool,
+    ) -> Result<Self, String> {
+        let bboxlo = domain.lo;
+        let bboxhi = domain.hi;
+        let bbox = [
+            bboxhi[0] - bboxlo[0],
+            bboxhi[1] - bboxlo[1],
+            bboxhi[2] - bboxlo[2],
+        ];
+        let mut binsize_optimal = if binsize_user > 0.0 {
+            binsize_user
+        } else {
+            0.5 * cutneighmax
+        };
+        if binsize_optimal == 0.0 {
+            binsize_optimal = bbox[0];
+        }
+        let binsizeinv = 1.0 / binsize_optimal;
+        let mut nbin = [1i32; 3];
+        for d in 0..3 {
+            if d == 2 && dimension == 2 {
+                continue;
+            }
+            let v = bbox[d] * binsizeinv;
+            if v > i32::MAX as f64 {
+                return Err("Domain too large for neighbor bins".into());
+            }
+            nbin[d] = (v as i32).max(1);
+        }
+        let mut binsize = [0.0; 3];
+        let mut bininv = [0.0; 3];
+        for d in 0..3 {
+            binsize[d] = bbox[d] / nbin[d] as f64;
+            bininv[d] = 1.0 / binsize[d];
+            if binsize_optimal * bininv[d] > CUT2BIN_RATIO {
+                return Err("Cannot use neighbor bins - box size << cutoff".into());
+            }
+        }
+        let mut mbinlo = [0i32; 3];
+        let mut mbin = [1i32; 3];
+        for d in 0..3 {
+            if d == 2 && dimension == 2 {
+                mbinlo[2] = 0;
+                mbin[2] = 1;
+                continue;
+            }
+            let lo = domain.lo[d] - cutghost;
+            let hi = domain.hi[d] + cutghost;
+            let coord = lo - SMALL * bbox[d];
+            let mut mlo = ((coord - bboxlo[d]) * bininv[d]) as i32;
+            if coord < bboxlo[d] {
+                mlo -= 1;
+            }
+            let coord = hi + SMALL * bbox[d];
+            let mhi = ((coord - bboxlo[d]) * bininv[d]) as i32;
+            let mlo = mlo - 1;
+            let mhi = mhi + 1;
+            mbinlo[d] = mlo;
+            mbin[d] = mhi - mlo + 1;
+        }
+        let total = mbin[0] as i64 * mbin[1] as i64 * mbin[2] as i64 + 1;
+        if total > i32::MAX as i64 || total > 50_000_000 {
+            return Err("Too many neighbor bins".into());
+        }
+
+        let stencil = stencil(cutneighmax, binsize, bininv, mbin, dimension, newton);
+        Ok(Bins {
+            nbin,
+            mbinlo,
+            mbin,
+            bininv,
+            bboxlo,
+            bboxhi,
+            stencil,
+            half_stencil: newton,
+            binhead: Vec::new(),
+            next: Vec::new(),
+            atom2bin: Vec::new(),
+        })
+    }
+
+    pub(super) fn coord2bin(&self, x: &[f64; 3]) -> Result<i32, String> {
+        if !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite()) {
+            return Err("Non-numeric positions - simulation unstable".into());
+        }
+        let mut idx = [0i32; 3];
+        for d in 0..3 {
+            idx[d] = if x[d] >= self.bboxhi[d] {
+                ((x[d] - self.bboxhi[d]) * self.bininv[d]) as i32 + self.nbin[d]
+            } else if x[d] >= self.bboxlo[d] {
+                (((x[d] - self.bboxlo[d]) * self.bininv[d]) as i32).min(self.nbin[d] - 1)
+            } else {
+                ((x[d] - self.bboxlo[d]) * self.bininv[d]) as i32 - 1
+            };
+        }
+        let b = (idx[2] - self.mbinlo[2]) * self.mbin[1] * self.mbin[0]
+            + (idx[1] - self.mbinlo[1]) * self.mbin[0]
+            + (idx[0] - self.mbinlo[0]);
+        let nb = self.mbin[0] * self.mbin[1] * self.mbin[2];
+        if b < 0 || b >= nb {
+            return Err(
+                "Atom is outside the neighbor bins (moved too far between rebuilds)".into(),
+            );
+        }
+        Ok(b)
+    }
+
+    /// `bin_atoms`: linked lists per bin, ascending index within a bin.
+    pub(super) fn bin_atoms(&mut self, p: &Particles) -> Result<(), String> {
+        let nb = (self.mbin[0] * self.mbin[1] * self.mbin[2]) as usize;
+        self.binhead.clear();
+        self.binhead.resize(nb, -1);
+        let nall = p.nall();
+        self.next.clear();
+        self.next.resize(nall, -1);
+        self.atom2bin.clear();
+        self.atom2bin.resize(nall, 0);
+        for i in (0..nall).rev() {
+            let b = self.coord2bin(&p.x[i])?;
+            self.atom2bin[i] = b;
+            self.next[i] = self.binhead[b as usize];
+            self.binhead[b as usize] = i as i32;
+        }
+        Ok(())
+    }
+}
