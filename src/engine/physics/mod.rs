@@ -35,7 +35,9 @@ pub use self::fix as fixes;
 pub use self::fix::pour;
 pub mod granular;
 mod history;
-pub mod hot;
+// SHIM(#15): the specialised kernels were `physics::hot`.
+pub use self::kernel as hot;
+pub mod kernel;
 mod libm;
 pub mod liggghts;
 pub mod liggghts_props;

@@ -8,7 +8,7 @@ use super::comm::Comm;
 use super::fix::{self, Fix, FixKind};
 use super::granular::ComputeCtx;
 use super::history::{PartnerTable, SavedHistory};
-use super::hot::{HotModel, HotState};
+use super::kernel::{HotModel, HotState};
 use super::neighbor::{self, Bins, NeighList};
 use super::particles::{ForceAccum, Particles};
 use super::{liggghts_props, parallel, restart, ForceFlags, PairStyle, Physics};
