@@ -1,0 +1,660 @@
+//! The force and time-integration side of the engine: pair styles, neighbour lists with
+//! contact history, fixes, and one velocity-Verlet step in LAMMPS's stage order
+//! (`Verlet::setup`, `Verlet::run`, LAMMPS 29 Sep 2021, single process).
+//!
+//! Public API used by the setup side (`engine::mod`):
+//! * [`Physics::new`]; [`Physics::command`] handles `pair_style` (granular, gran/hooke,
+//!   gran/hooke/history, gran/hertz/history, none), `pair_coeff`, `neighbor`,
+//!   `neigh_modify`, `fix` for the styles in [`fix::STYLES`] (and `fix pour` through
+//!   [`Physics::fix_pour`], which needs the regions) and `unfix` of those fixes;
+//!   it returns `Ok(false)` for other commands, other fix styles and unknown unfix IDs.
+//! * `run N`: call [`Physics::setup`] at the start unless `pre no` (and not the first run),
+//!   then [`Physics::step`] N times. `step` increments `world.ntimestep` itself. Pass
+//!   [`ForceFlags`] asking for the virial on the steps whose output needs it.
+//! * After `setup`/`step`, `world.atoms` holds x, v, ω, f, τ as LAMMPS has them at the end
+//!   of that step (f after the post_force fixes). Atoms may have been re-ordered (LAMMPS's
+//!   spatial sort) and wrapped into periodic boxes (image flags updated).
+//! * Results: [`Physics::virial_global`], [`Physics::virial_atom`] (local order),
+//!   [`Physics::contact_counts`] (compute contact/atom), [`Physics::coord_counts`]
+//!   (compute coord/atom), [`Physics::pair_local`] (compute pair/local),
+//!   [`Physics::fix_scalar`] / [`Physics::fix_vector`] (`f_ID`, `f_ID[i]`),
+//!   [`Physics::neighbor_stats`] and [`Physics::neighbor_info`] (log lines),
+//!   [`Physics::has_fix`].
+//! * [`Physics::reinit`] where LAMMPS runs `init()` outside a run (write_data, ...).
+//!
+//! World fields read: units, dimension, domain, atoms, groups (mask bits), ntypes,
+//! lattice_spacing (fix move default units), ntimestep, dt, newton_pair, comm_vel,
+//! comm_cutoff, sort_every, sort_binsize.
+
+mod args;
+pub mod comm;
+pub mod contact;
+pub mod fix;
+mod history;
+pub mod kernel;
+pub mod neighbor;
+pub mod pair;
+pub mod parallel;
+pub mod particles;
+pub mod query;
+pub mod restart;
+mod verlet;
+pub mod wall;
+pub mod wall_region;
+
+// SHIM(#15): old module paths.
+pub use self::contact::{stability, validate}; // SHIM(#15)
+pub use self::fix as fixes; // SHIM(#15)
+pub use self::fix::pour; // SHIM(#15)
+pub use self::kernel as hot; // SHIM(#15)
+pub use self::pair::{classic, granular, liggghts, liggghts_props}; // SHIM(#15)
+
+use self::pair::classic::ClassicPair;
+use self::fix::{Fix, FixKind};
+use self::pair::granular::PairGranular;
+pub(crate) use self::pair::PairStyle;
+pub use self::query::PairLocalRow;
+pub(crate) use self::verlet::pbc;
+use self::verlet::RunState;
+use super::world::World;
+use crate::command::Command;
+use crate::diag::Diagnostic;
+
+/// What the force computation of a step must also produce (LAMMPS's vflag).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ForceFlags {
+    /// Global virial (thermo `press`, `pxx`, ..., `compute pressure`).
+    pub virial_global: bool,
+    /// Per-atom virial (`compute stress/atom`).
+    pub virial_atom: bool,
+}
+
+/// What LAMMPS prints in its "Neighbor list info ..." block and run summary, from the
+/// last run setup (see [`Physics::neighbor_info`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct NeighborInfo {
+    pub every: i64,
+    pub delay: i64,
+    pub check: bool,
+    pub one: usize,
+    pub page: usize,
+    /// "master list distance cutoff" (pair cutoff + skin).
+    pub cutneighmax: f64,
+    /// "ghost atom cutoff".
+    pub cutghost: f64,
+    /// "binsize = ..., bins = nx ny nz" as printed (ceil(box/binsize) per axis).
+    pub binsize: f64,
+    pub bins: [f64; 3],
+    /// Pair style name, e.g. `granular`, `gran/hooke/history`; None without a pair style.
+    pub pair_style: Option<String>,
+    /// "pair build: half/size/bin/newton" etc. and "stencil: half/bin/2d" etc.
+    pub pair_build: String,
+    pub stencil: String,
+    /// Ghost atoms after the last rebuild (run summary "Nghost").
+    pub nghost: usize,
+}
+
+/// `neighbor` / `neigh_modify` settings (LAMMPS 2021 defaults).
+#[derive(Clone, Debug)]
+pub struct NeighSettings {
+    /// `None`: the unit style's default skin.
+    pub skin: Option<f64>,
+    pub every: i64,
+    pub delay: i64,
+    pub check: bool,
+    pub once: bool,
+    pub one: usize,
+    pub page: usize,
+    pub binsize_user: f64,
+}
+
+impl Default for NeighSettings {
+    fn default() -> Self {
+        NeighSettings {
+            skin: None,
+            every: 1,
+            delay: 10,
+            check: true,
+            once: false,
+            one: 2000,
+            page: 100000,
+            binsize_user: 0.0,
+        }
+    }
+}
+
+/// Pair style, neighbour settings, fixes, and the run loop's physics.
+#[derive(Debug, Default)]
+pub struct Physics {
+    pair: Option<PairStyle>,
+    neigh: NeighSettings,
+    fixes: Vec<Fix>,
+    run: RunState,
+    /// LIGGGHTS `fix property/global` material tables.
+    pub liggghts_props: liggghts_props::Props,
+    /// Atoms and warnings from fix pour since the last [`Physics::take_inserted`].
+    inserted: pour::Inserted,
+    /// A restart read and not yet used by a run setup (restart.rs).
+    resume: Option<Box<restart::Pending>>,
+}
+
+/// `fix ID group wall/gran granular ...` or `wall/gran/region granular ...`: the commands
+/// whose law `-wall-law` selects.
+pub fn is_granular_wall(cmd: &Command) -> bool {
+    cmd.name.text == "fix"
+        && cmd
+            .args
+            .get(2)
+            .is_some_and(|w| w.text == "wall/gran" || w.text == "wall/gran/region")
+        && cmd.args.get(3).is_some_and(|w| w.text == "granular")
+}
+
+impl Physics {
+    pub fn new() -> Self {
+        Physics::default()
+    }
+
+    /// Handle a physics command: `pair_style`, `pair_coeff`, `fix` (the styles this side
+    /// implements), `unfix`, `neighbor`, `neigh_modify`. Returns `Ok(false)` when `cmd` is
+    /// not one of them (including `fix` styles and `unfix` IDs this side does not own).
+    pub fn command(&mut self, cmd: &Command, world: &mut World) -> Result<bool, Diagnostic> {
+        match cmd.name.text.as_str() {
+            "pair_style" => self.pair_style(cmd, world).map(|_| true),
+            "pair_coeff" => {
+                if matches!(self.pair, Some(PairStyle::Granular(_))) {
+                    validate::granular_models(cmd.args.get(2..).unwrap_or(&[]), "pair_coeff")?;
+                }
+                self.pair_coeff(cmd, world).map(|_| true)
+            }
+            "neighbor" => self.neighbor(cmd).map(|_| true),
+            "neigh_modify" => self.neigh_modify(cmd, world).map(|_| true),
+            "fix" => {
+                let Some(style) = cmd.args.get(2) else {
+                    return Err(args::missing(cmd, "fix ID, group and style"));
+                };
+                if liggghts_props::STYLES.contains(&style.text.as_str()) {
+                    return liggghts::fix_property_global(self, cmd);
+                }
+                if liggghts::LiggghtsWall::is_liggghts_syntax(cmd) {
+                    return liggghts::add_wall(self, cmd, world);
+                }
+                if !fix::STYLES.contains(&style.text.as_str()) {
+                    return Ok(false);
+                }
+                if style.text == "wall/gran"
+                    && cmd.args.get(3).is_some_and(|w| w.text == "granular")
+                {
+                    validate::granular_models(&cmd.args[4..], "fix wall/gran")?;
+                }
+                let fix = Fix::parse(cmd, world)?;
+                self.install(fix, style)?;
+                Ok(true)
+            }
+            "unfix" => {
+                let id = cmd.arg(0, "fix ID")?;
+                if let Some(w) = cmd.args.get(1) {
+                    return Err(Diagnostic::error_at(w.span, "Illegal unfix command"));
+                }
+                match self.fixes.iter().position(|f| f.id == id.text) {
+                    Some(k) => {
+                        self.fixes.remove(k);
+                        Ok(true)
+                    }
+                    None => Ok(self.liggghts_props.remove(&id.text)),
+                }
+            }
+            _ => Ok(false),
+        }
+    }
+
+    /// Add `fix` or replace the fix of the same ID (LAMMPS `Modify::add_fix`).
+    fn install(&mut self, fix: Fix, style: &crate::command::Word) -> Result<(), Diagnostic> {
+        if fix.style == "freeze"
+            && self
+                .fixes
+                .iter()
+                .any(|f| f.style == "freeze" && f.id != fix.id)
+        {
+            return Err(Diagnostic::error_at(style.span, "More than one fix freeze"));
+        }
+        match self.fixes.iter().position(|f| f.id == fix.id) {
+            Some(k) => {
+                if self.fixes[k].style != fix.style {
+                    return Err(Diagnostic::error_at(
+                        style.span,
+                        "Replacing a fix, but new style != old style",
+                    ));
+                }
+                self.fixes[k] = fix;
+            }
+            None => self.fixes.push(fix),
+        }
+        Ok(())
+    }
+
+    /// `fix ID group pour ...` (it needs the regions, which the setup side owns).
+    /// Returns the "Particle insertion: ..." line to print.
+    pub fn fix_pour(
+        &mut self,
+        cmd: &Command,
+        world: &World,
+        regions: &[super::region::Region],
+    ) -> Result<String, Diagnostic> {
+        let id = cmd.arg(0, "fix ID")?;
+        let group = cmd.arg(1, "group ID")?;
+        let style = cmd.arg(2, "fix style")?;
+        let group_bit = args::group_bit(world, group)?;
+        let (p, message) = pour::Pour::parse(cmd, world, regions, &self.fixes)?;
+        let fix = Fix {
+            id: id.text.clone(),
+            group_bit,
+            style: "pour".into(),
+            kind: FixKind::Pour(Box::new(p)),
+        };
+        self.install(fix, style)?;
+        Ok(message)
+    }
+
+    /// Atoms fix pour added and the warnings it raised since the last call.
+    pub fn take_inserted(&mut self) -> (usize, Vec<String>) {
+        let t = std::mem::take(&mut self.inserted);
+        (t.atoms, t.messages)
+    }
+
+    fn pair_style(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
+        let style = cmd.arg(0, "pair style")?;
+        match style.text.as_str() {
+            "granular" => {
+                if let Some(PairStyle::Granular(p)) = &mut self.pair {
+                    return p.settings(cmd);
+                }
+                self.pair = Some(PairStyle::Granular(PairGranular::new(cmd, world.ntypes)?));
+                self.run.ready = false;
+                Ok(())
+            }
+            "gran" => {
+                let p = liggghts::PairGran::new(cmd, world.ntypes, world.units.nktv2p)?;
+                self.pair = Some(PairStyle::Liggghts(p));
+                self.run.ready = false;
+                Ok(())
+            }
+            "none" => {
+                self.pair = None;
+                self.run.ready = false;
+                Ok(())
+            }
+            "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" => {
+                let mut p = ClassicPair::new(cmd, world.ntypes, world.units.nktv2p)?;
+                // Re-issuing the same classic style keeps its pair_coeff settings.
+                if let Some(PairStyle::Classic(old)) = &self.pair {
+                    if old.kind == p.kind {
+                        p.set = old.set.clone();
+                    }
+                }
+                self.pair = Some(PairStyle::Classic(p));
+                self.run.ready = false;
+                Ok(())
+            }
+            _ => Err(Diagnostic::error_at(
+                style.span,
+                format!("Unrecognized pair style '{}'", style.text),
+            )
+            .with_help("this engine implements `pair_style granular`")),
+        }
+    }
+
+    fn pair_coeff(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
+        world.domain_or_err(cmd, "Pair_coeff")?;
+        match &mut self.pair {
+            None => Err(Diagnostic::error_at(
+                cmd.name.span,
+                "Pair_coeff command before pair_style is defined",
+            )),
+            Some(PairStyle::Granular(p)) => {
+                if p.ntypes != world.ntypes {
+                    // pair_style came before create_box: allocate now (LAMMPS allocates
+                    // at the first pair_coeff).
+                    p.ntypes = world.ntypes;
+                    p.coeffs = vec![None; (world.ntypes + 1) * (world.ntypes + 1)];
+                }
+                p.coeff(cmd)
+            }
+            Some(PairStyle::Classic(p)) => {
+                if p.ntypes != world.ntypes {
+                    p.ntypes = world.ntypes;
+                    p.set = vec![false; (world.ntypes + 1) * (world.ntypes + 1)];
+                }
+                p.coeff(cmd)
+            }
+            Some(PairStyle::Liggghts(p)) => p.coeff(cmd, world.ntypes),
+        }
+    }
+
+    fn neighbor(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+        let skin_w = cmd.arg(0, "skin distance")?;
+        let style = cmd.arg(1, "neighbor style (bin)")?;
+        if let Some(w) = cmd.args.get(2) {
+            return Err(Diagnostic::error_at(
+                w.span,
+                "Illegal neighbor command: too many arguments",
+            ));
+        }
+        let skin = args::float(skin_w, "the neighbor skin")?;
+        if skin < 0.0 {
+            return Err(Diagnostic::error_at(
+                skin_w.span,
+                "Illegal neighbor command: skin must be >= 0",
+            ));
+        }
+        match style.text.as_str() {
+            "bin" => {}
+            "nsq" | "multi" | "multi/old" => {
+                return Err(Diagnostic::error_at(
+                    style.span,
+                    format!(
+                        "neighbor style {} is not supported yet (use bin)",
+                        style.text
+                    ),
+                ))
+            }
+            _ => {
+                return Err(args::unknown(
+                    style,
+                    "neighbor",
+                    &["bin", "nsq", "multi", "multi/old"],
+                ))
+            }
+        }
+        self.neigh.skin = Some(skin);
+        Ok(())
+    }
+
+    fn neigh_modify(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
+        let a = &cmd.args;
+        if a.is_empty() {
+            return Err(args::missing(cmd, "keyword"));
+        }
+        let mut k = 0;
+        while k < a.len() {
+            let w = &a[k];
+            let val = || {
+                a.get(k + 1)
+                    .ok_or_else(|| args::missing(cmd, &format!("value for {}", w.text)))
+            };
+            match w.text.as_str() {
+                "every" => {
+                    let v = val()?;
+                    let n = args::int(v, "neigh_modify every")?;
+                    if n <= 0 {
+                        return Err(Diagnostic::error_at(
+                            v.span,
+                            "Illegal neigh_modify command: every must be > 0",
+                        ));
+                    }
+                    self.neigh.every = n;
+                }
+                "delay" => {
+                    let v = val()?;
+                    let n = args::int(v, "neigh_modify delay")?;
+                    if n < 0 {
+                        return Err(Diagnostic::error_at(
+                            v.span,
+                            "Illegal neigh_modify command: delay must be >= 0",
+                        ));
+                    }
+                    self.neigh.delay = n;
+                }
+                "check" => self.neigh.check = args::yes_no(val()?, "neigh_modify check")?,
+                "once" => self.neigh.once = args::yes_no(val()?, "neigh_modify once")?,
+                "one" | "page" => {
+                    let v = val()?;
+                    let n = args::int(v, &format!("neigh_modify {}", w.text))?;
+                    if n <= 0 {
+                        return Err(Diagnostic::error_at(
+                            v.span,
+                            format!("Illegal neigh_modify command: {} must be > 0", w.text),
+                        ));
+                    }
+                    if w.text == "one" {
+                        self.neigh.one = n as usize;
+                    } else {
+                        self.neigh.page = n as usize;
+                    }
+                }
+                "binsize" => {
+                    let v = val()?;
+                    self.neigh.binsize_user = args::float(v, "neigh_modify binsize")?.max(0.0);
+                }
+                "exclude" => {
+                    let v = val()?;
+                    if v.text == "none" {
+                        k += 2;
+                        continue;
+                    }
+                    return Err(Diagnostic::error_at(
+                        w.span,
+                        "neigh_modify exclude is not supported by this engine",
+                    )
+                    .with_help("excluded pairs would change which contacts exist; remove it or use `exclude none`"));
+                }
+                "include" | "cluster" | "collection/type" | "collection/interval" => {
+                    return Err(Diagnostic::error_at(
+                        w.span,
+                        format!("neigh_modify {} is not supported by this engine", w.text),
+                    ))
+                }
+                _ => {
+                    return Err(args::unknown(
+                        w,
+                        "neigh_modify",
+                        &[
+                            "every", "delay", "check", "once", "one", "page", "binsize", "exclude",
+                        ],
+                    ))
+                }
+            }
+            k += 2;
+        }
+        let _ = world;
+        if self.neigh.page < 10 * self.neigh.one {
+            return Err(Diagnostic::error_at(
+                cmd.name.span,
+                "Neighbor page size must be >= 10x the one atom setting",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The neighbour settings in force (`neighbor`, `neigh_modify`, or the defaults).
+    pub fn neigh_settings(&self) -> &NeighSettings {
+        &self.neigh
+    }
+
+    /// The equal-style variables the fixes read each step (dynamic regions of
+    /// wall/gran/region), which the run loop evaluates before each setup and step.
+    pub fn step_variables(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for v in self.fixes.iter().flat_map(|f| f.step_variables()) {
+            if !out.contains(&v) {
+                out.push(v);
+            }
+        }
+        out
+    }
+
+    /// Reorder (or drop) atoms between runs (new k = old `perm[k]`), moving the fixes'
+    /// per-atom data along, as LAMMPS's `avec->copy` does (delete_atoms).
+    pub fn permute_atoms(&mut self, world: &mut World, perm: &[usize]) {
+        world.atoms.permute(perm);
+        for f in &mut self.fixes {
+            f.permute(perm);
+        }
+    }
+
+    /// The atoms were given new IDs in place (delete_atoms compress): per-atom fix data
+    /// stays with the atoms.
+    pub fn retag(&mut self, tags: &[i64]) {
+        for f in &mut self.fixes {
+            f.retag(tags);
+        }
+        if self.run.p.nlocal == tags.len() && self.run.p.tag.len() >= tags.len() {
+            self.run.new_tags = Some(tags.to_vec());
+        }
+    }
+
+    /// Hand the values of [`Physics::step_variables`] to the fixes.
+    pub fn set_step_variables(&mut self, values: &[(String, f64)]) {
+        for f in &mut self.fixes {
+            f.set_step_variables(values);
+        }
+    }
+
+    /// Whether a fix with this ID exists (for `f_ID` references and `unfix`).
+    pub fn has_fix(&self, id: &str) -> bool {
+        self.fixes.iter().any(|f| f.id == id) || self.liggghts_props.has_fix(id)
+    }
+
+    /// Some fix has `v_name` arguments (see [`Physics::step_with`]).
+    pub fn fixes_need_vars(&self) -> bool {
+        self.fixes.iter().any(Fix::has_vars)
+    }
+
+    /// Style name of a fix (e.g. `setforce`), for the output side's LAMMPS flags
+    /// (extensive or intensive values).
+    pub fn fix_style(&self, id: &str) -> Option<&str> {
+        self.fixes
+            .iter()
+            .find(|f| f.id == id)
+            .map(|f| f.style.as_str())
+    }
+
+    /// `f_ID[i]` (1-based) of a fix with a global vector (setforce, freeze: the force on
+    /// the group before it was reset).
+    pub fn fix_vector(&self, id: &str, i: usize) -> Option<f64> {
+        self.fixes.iter().find(|f| f.id == id)?.vector(i)
+    }
+
+    /// Neighbour-list facts of the last setup, for the log (valid after [`Physics::setup`]).
+    pub fn neighbor_info(&self, world: &World) -> NeighborInfo {
+        let rs = &self.run;
+        let mut bins = [0.0; 3];
+        let mut binsize = if self.neigh.binsize_user > 0.0 {
+            self.neigh.binsize_user
+        } else {
+            0.5 * rs.cutneighmax
+        };
+        if let Some(d) = &world.domain {
+            let len = match rs.init_box_len {
+                Some(l) if rs.ready => l,
+                _ => [d.len(0), d.len(1), d.len(2)],
+            };
+            if binsize == 0.0 {
+                binsize = len[0];
+            }
+            for (k, b) in bins.iter_mut().enumerate() {
+                *b = (len[k] / binsize).ceil();
+            }
+        }
+        let dim = if world.dimension == 2 { "2d" } else { "3d" };
+        let newton = world.newton_pair;
+        NeighborInfo {
+            every: self.neigh.every,
+            delay: self.neigh.delay,
+            check: self.neigh.check,
+            one: self.neigh.one,
+            page: self.neigh.page,
+            cutneighmax: rs.cutneighmax,
+            cutghost: rs.cutghost,
+            binsize,
+            bins,
+            pair_style: self.pair.as_ref().map(|p| match p {
+                PairStyle::Granular(_) => "granular".to_string(),
+                PairStyle::Classic(c) => match c.kind {
+                    classic::ClassicKind::Hooke => "gran/hooke".into(),
+                    classic::ClassicKind::HookeHistory => "gran/hooke/history".into(),
+                    classic::ClassicKind::HertzHistory => "gran/hertz/history".into(),
+                },
+                PairStyle::Liggghts(_) => "gran".into(),
+            }),
+            pair_build: format!(
+                "half/size/bin/{}",
+                if newton { "newton" } else { "newtoff" }
+            ),
+            stencil: format!("{}/bin/{dim}", if newton { "half" } else { "full" }),
+            nghost: rs.p.nall().saturating_sub(rs.p.nlocal),
+        }
+    }
+
+    /// `f_ID` of a fix with a global scalar (gravity: its potential energy).
+    pub fn fix_scalar(&self, id: &str) -> Option<f64> {
+        self.fixes.iter().find(|f| f.id == id)?.scalar()
+    }
+
+    /// Number of fixes defined (LAMMPS warns "No fixes defined" at run init when 0).
+    /// (ID, style, group bit) of every fix, in order.
+    pub fn fix_groups(&self) -> impl Iterator<Item = (&str, &str, u32)> {
+        self.fixes
+            .iter()
+            .map(|f| (f.id.as_str(), f.style.as_str(), f.group_bit))
+    }
+
+    pub fn fix_count(&self) -> usize {
+        self.fixes.len()
+    }
+
+    /// Whether the pair style of the last setup keeps contact history (the `history`
+    /// attribute of its neighbour request in the "Neighbor list info" block).
+    pub fn pair_uses_history(&self) -> bool {
+        self.run.use_history
+    }
+
+    /// (total neighbours in the pair list, list builds since the last setup, dangerous
+    /// builds) as LAMMPS prints them after a run.
+    pub fn neighbor_stats(&self) -> (usize, u64, u64) {
+        (self.run.list.j.len(), self.run.ncalls, self.run.ndanger)
+    }
+
+    fn skin(&self, world: &World) -> f64 {
+        self.neigh.skin.unwrap_or(world.units.skin)
+    }
+
+    /// LAMMPS `lmp->init()` outside a run: call it where LAMMPS re-initialises without
+    /// running (`write_data` without `noinit`, `write_restart`, `minimize`,
+    /// `delete_atoms`, ...). It matters only for the 2021 `fix wall/gran` bug that
+    /// re-applies its Tsuji conversion at every init. [`Physics::setup`] does this itself.
+    pub fn reinit(&mut self, world: &World) -> Result<(), Diagnostic> {
+        for f in &mut self.fixes {
+            f.init(world)?;
+        }
+        Ok(())
+    }
+
+    /// Run setup (LAMMPS `Verlet::setup`): neighbour build, forces with history frozen,
+    /// fix setup hooks. Called at the start of every `run` without `pre no`.
+    pub fn setup(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
+        self.setup_with(world, flags, &mut fix::NoVars)
+    }
+
+    /// A run is starting (with or without setup): atom properties may have been edited
+    /// since the last step, so the next one reloads them all.
+    pub fn begin_run(&mut self) {
+        self.run.p.invalidate_static();
+    }
+
+    /// One timestep: increments `world.ntimestep`, integrates, rebuilds neighbours when
+    /// due, computes forces, applies fixes. `flags` say what this step's output needs.
+    pub fn step(&mut self, world: &mut World, flags: ForceFlags) -> Result<(), Diagnostic> {
+        self.step_with(world, flags, &mut fix::NoVars)
+    }
+
+    /// Global virial of the last force computation that asked for it, LAMMPS order
+    /// xx yy zz xy xz yz (Σ over pairs of d_a·F_b).
+    pub fn virial_global(&self) -> [f64; 6] {
+        self.run.virial
+    }
+
+    /// Per-atom virial (local order) of the last force computation that asked for it.
+    pub fn virial_atom(&self) -> &[[f64; 6]] {
+        &self.run.vatom
+    }
+}
