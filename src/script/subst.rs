@@ -9,10 +9,10 @@
 //! text is not scanned again.
 
 use super::syntax::{span_of, text_at, to_string, Ch, Origin, Quotes, Text};
-use crate::command::EvalContext;
 use crate::diag::{suggest, Diagnostic};
-use crate::expr;
-use crate::variables::{format_float, Style, Variables};
+use crate::script::vars::expr;
+use crate::script::vars::variables::{format_float, Style, Variables};
+use crate::script::vars::EvalContext;
 
 /// Substitute `text` (no spans: errors carry LAMMPS's message only).
 pub fn substitute_str(
@@ -183,7 +183,7 @@ fn immediate(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::command::NoSimulation;
+    use crate::script::command::NoSimulation;
 
     #[test]
     fn substitute_str_follows_lammps_rules() {

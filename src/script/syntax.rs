@@ -14,8 +14,17 @@
 //! * A word that starts with a quote extends to the matching quote, which must be
 //!   followed by white space or the end of the line; the quotes are removed.
 
-use crate::command::Word;
+mod input;
+
+use super::command::Word;
 use crate::diag::{Diagnostic, FileId, Span};
+pub use input::Src;
+use nom::branch::alt;
+use nom::bytes::complete::{tag, take_till, take_till1, take_until, take_while, take_while1};
+use nom::combinator::opt;
+use nom::multi::fold_many0;
+use nom::sequence::{pair, preceded, terminated};
+use nom::{IResult, Parser};
 
 /// Where one character of a logical line came from. `len` is 1 for a character read
 /// from the file and the length of the whole reference for text produced by `${x}`.
@@ -78,18 +87,33 @@ impl Lines {
     }
 }
 
+/// `"""`, the triple quote.
+const TRIPLE: &str = "\"\"\"";
+
+/// How many `"""` the text holds, counted left to right without overlap.
 fn count_triple(t: &[Ch]) -> usize {
-    let mut n = 0;
-    let mut i = 0;
-    while i + 3 <= t.len() {
-        if t[i].c == '"' && t[i + 1].c == '"' && t[i + 2].c == '"' {
-            n += 1;
-            i += 3;
-        } else {
-            i += 1;
-        }
-    }
-    n
+    let triples = fold_many0(
+        preceded(take_until(TRIPLE), tag(TRIPLE)),
+        || 0usize,
+        |n, _| n + 1,
+    );
+    let r: IResult<Src, usize> = terminated(triples, take_while(|_| true)).parse(Src(t));
+    r.map_or(0, |(_, n)| n)
+}
+
+/// Index after the last non-blank character (0 when the text is all blank), read as
+/// runs of blanks and non-blanks.
+fn content_end(t: &[Ch]) -> usize {
+    let mut runs = fold_many0(
+        pair(take_while(is_space), take_while1(|c| !is_space(c))),
+        || (0usize, 0usize),
+        |(read, _), (blank, word): (Src, Src)| {
+            let end = read + blank.len() + word.len();
+            (end, end)
+        },
+    );
+    let r: IResult<Src, (usize, usize)> = runs.parse(Src(t));
+    r.map_or(0, |(_, (_, end))| end)
 }
 
 fn is_space(c: char) -> bool {
@@ -124,19 +148,18 @@ pub fn read_logical(src: &Lines, pos: &mut usize) -> Option<Text> {
             keep = buf.len();
             continue;
         }
-        let mut m = buf.len() as isize - 1;
-        while m >= 0 && is_space(buf[m as usize].c) {
-            m -= 1;
-        }
-        if m >= 0 && buf[m as usize].c == '&' {
-            keep = m as usize;
+        // `end` is one past the last non-blank character.
+        let end = content_end(&buf);
+        if end > 0 && buf[end - 1].c == '&' {
+            keep = end - 1;
             continue;
         }
         if count_triple(&buf) % 2 == 1 {
-            keep = ((m + 2) as usize).min(buf.len());
+            // LAMMPS keeps one character after the text: the newline, or the first blank.
+            keep = (end + 1).min(buf.len());
             continue;
         }
-        buf.truncate((m + 1) as usize);
+        buf.truncate(end);
         return Some(buf);
     }
 }
@@ -209,16 +232,41 @@ impl Quotes {
     }
 }
 
+/// A quoted run: `"""..."""`, `"..."` or `'...'`, or `None` when it is not closed.
+fn quoted(i: Src) -> IResult<Src, Option<Src>> {
+    let closed = |q| opt(terminated(take_until(q), tag(q)));
+    alt((
+        preceded(tag(TRIPLE), closed(TRIPLE)),
+        preceded(tag("\""), closed("\"")),
+        preceded(tag("'"), closed("'")),
+    ))
+    .parse(i)
+}
+
+/// Index of the `#` that starts a comment: the first one outside quotes. Quotes count
+/// wherever they appear; after an unclosed quote there is no comment.
+fn comment_start(t: &[Ch]) -> Option<usize> {
+    let mut rest = Src(t);
+    loop {
+        let r: IResult<Src, Src> = take_till(|c| matches!(c, '#' | '"' | '\'')).parse(rest);
+        let (after, _) = r.ok()?;
+        if after.is_empty() {
+            return None;
+        }
+        if after.0[0].c == '#' {
+            return Some(t.len() - after.len());
+        }
+        match quoted(after) {
+            Ok((next, Some(_))) => rest = next,
+            _ => return None,
+        }
+    }
+}
+
 /// Drop a `#` comment (outside quotes) and everything after it.
 pub fn strip_comment(t: &mut Text) {
-    let mut q = Quotes::default();
-    let mut i = 0;
-    while i < t.len() {
-        if t[i].c == '#' && q.flag == 0 {
-            t.truncate(i);
-            return;
-        }
-        i += q.step(t, i) + 1;
+    if let Some(i) = comment_start(t) {
+        t.truncate(i);
     }
 }
 
@@ -254,68 +302,81 @@ fn err_at(t: &[Ch], msg: &str, fallback: Span) -> Diagnostic {
     Diagnostic::error_at(span_of(t).unwrap_or(fallback), msg)
 }
 
+/// What the word lexer found at the start of the remaining text.
+enum Lexeme<'a> {
+    /// A quoted word: the text between the quotes, and what follows the closing quote.
+    Quoted(Src<'a>, Src<'a>),
+    /// An opening quote never closed.
+    Unbalanced,
+    /// A word without quotes (it ends at a blank).
+    Bare(Src<'a>),
+}
+
+/// The next word of a line (leading blanks already skipped, the text not empty). A word
+/// that starts with a quote runs to the matching quote, as LAMMPS's `nextword` reads it.
+fn lexeme(i: Src<'_>) -> IResult<Src<'_>, Lexeme<'_>> {
+    let closed = |q| {
+        move |i| -> IResult<Src, Lexeme> {
+            let r: IResult<Src, Src> = terminated(take_until(q), tag(q)).parse(i);
+            Ok(match r {
+                Ok((rest, inner)) => (rest, Lexeme::Quoted(inner, rest)),
+                Err(_) => (i, Lexeme::Unbalanced),
+            })
+        }
+    };
+    alt((
+        preceded(tag(TRIPLE), closed(TRIPLE)),
+        preceded(tag("\""), closed("\"")),
+        preceded(tag("'"), closed("'")),
+        take_till1(is_space).map(Lexeme::Bare),
+    ))
+    .parse(i)
+}
+
 /// Split a (comment-stripped, substituted) line into words as LAMMPS's `nextword` does.
 pub fn split_words(t: &[Ch], fallback: Span) -> Result<Vec<RawWord>, Diagnostic> {
     let mut words = Vec::new();
-    let mut i = 0;
-    let n = t.len();
+    let at = |s: Src| t.len() - s.len();
+    let mut rest = Src(t);
     loop {
-        while i < n && is_space(t[i].c) {
-            i += 1;
-        }
-        if i >= n {
+        let r: IResult<Src, Src> = take_while(is_space).parse(rest);
+        let Ok((start, _)) = r else {
+            return Ok(words);
+        };
+        if start.is_empty() {
             return Ok(words);
         }
-        let triple = i + 2 < n && t[i].c == '"' && t[i + 1].c == '"' && t[i + 2].c == '"';
-        let (qlen, quote) = if triple {
-            (3, Some('"'))
-        } else if t[i].c == '"' || t[i].c == '\'' {
-            (1, Some(t[i].c))
-        } else {
-            (0, None)
+        let i = at(start);
+        let Ok((after, lex)) = lexeme(start) else {
+            return Ok(words);
         };
-        match quote {
-            Some(q) => {
-                let start = i + qlen;
-                let mut j = start;
-                let stop = loop {
-                    if j + qlen > n {
-                        break None;
-                    }
-                    if (0..qlen).all(|k| t[j + k].c == q) {
-                        break Some(j);
-                    }
-                    j += 1;
-                };
-                let Some(stop) = stop else {
-                    return Err(err_at(&t[i..], "Unbalanced quotes in input line", fallback));
-                };
-                let after = stop + qlen;
-                if after < n && !is_space(t[after].c) {
+        match lex {
+            Lexeme::Unbalanced => {
+                return Err(err_at(&t[i..], "Unbalanced quotes in input line", fallback));
+            }
+            Lexeme::Quoted(inner, next) => {
+                let end = at(next);
+                if next.0.first().is_some_and(|c| !is_space(c.c)) {
                     return Err(err_at(
-                        &t[i..=after],
+                        &t[i..=end],
                         "Input line quote not followed by white-space",
                         fallback,
                     ));
                 }
                 words.push(RawWord {
-                    chars: t[start..stop].to_vec(),
-                    whole: t[i..after].to_vec(),
+                    chars: inner.0.to_vec(),
+                    whole: t[i..end].to_vec(),
                     quoted: true,
                 });
-                i = after + 1;
+                rest = next;
             }
-            None => {
-                let start = i;
-                while i < n && !is_space(t[i].c) {
-                    i += 1;
-                }
+            Lexeme::Bare(w) => {
                 words.push(RawWord {
-                    chars: t[start..i].to_vec(),
-                    whole: t[start..i].to_vec(),
+                    chars: w.0.to_vec(),
+                    whole: w.0.to_vec(),
                     quoted: false,
                 });
-                i += 1;
+                rest = after;
             }
         }
     }

@@ -1,8 +1,8 @@
 //! Reading LAMMPS logs and dumps, and comparing two runs (`lmp-rs diff`).
 
 pub mod compare;
-pub mod dump;
-pub mod log;
+pub use crate::io::read_dump as dump; // SHIM(#15): old path verify::dump
+pub use crate::io::read_log as log; // SHIM(#15): old path verify::log
 pub mod run;
 
 use compare::{DiffReport, Tolerance};

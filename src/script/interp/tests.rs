@@ -1,7 +1,7 @@
 use super::*;
-use crate::command::NoSimulation;
-use crate::output::Output;
-use crate::variables::Variables;
+use crate::io::log_streams::Output;
+use crate::script::command::NoSimulation;
+use crate::script::vars::variables::Variables;
 
 fn interp(opts: InterpOptions) -> (Interpreter, std::sync::Arc<std::sync::Mutex<Vec<u8>>>) {
     let (out, screen) = Output::capture();
@@ -481,4 +481,24 @@ fn formula_typos_get_hints() {
         r.unwrap_err().message,
         "Variable evaluation before simulation box is defined"
     );
+}
+
+/// Every dispatched command is an interpreter command and has a support row (but
+/// `python`, which is refused), and each row matches the central registry's.
+#[test]
+fn dispatch_table_and_registry_rows_agree() {
+    let names: Vec<&str> = DISPATCH.iter().map(|(n, _)| *n).collect();
+    let mut sorted = names.clone();
+    sorted.sort_unstable();
+    let mut want = INTERPRETER_COMMANDS.to_vec();
+    want.sort_unstable();
+    assert_eq!(sorted, want);
+    for n in names.iter().filter(|n| **n != "python") {
+        assert!(REGISTRY.iter().any(|r| r.name == *n), "no row for {n}");
+    }
+    for r in REGISTRY {
+        assert!(names.contains(&r.name), "{} is not dispatched", r.name);
+        let c = crate::registry::find(r.kind, r.name).expect("central row");
+        assert_eq!((c.support, c.note), (r.support, r.note), "{}", r.name);
+    }
 }

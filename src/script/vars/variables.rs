@@ -8,10 +8,11 @@
 //! stores the new value in the wrong slot, so a redefinition has no effect: verified
 //! with lmp). Redefining as a different style is an error.
 
-use crate::command::EvalContext;
+use super::context::{EvalContext, VarStore};
+use super::expr::{self, Mode, Value};
+use super::random::RanMars;
 use crate::diag::Span;
-use crate::expr::{self, Mode, RanMars, Value};
-use crate::format::{c_format, FmtArg};
+use crate::io::printf::{c_format, FmtArg};
 
 /// The style and data of one variable.
 #[derive(Clone, Debug, PartialEq)]
@@ -127,7 +128,7 @@ pub struct Variables {
 }
 
 /// Nesting allowed (variables and parentheses together).
-pub(crate) const MAX_DEPTH: usize = 128;
+pub(crate) use super::context::MAX_DEPTH;
 
 /// Styles LAMMPS has that lmp-rs does not.
 const UNSUPPORTED_STYLES: &[&str] = &[
@@ -721,6 +722,34 @@ impl Variables {
     }
 }
 
+impl VarStore for Variables {
+    fn depth_mut(&mut self) -> &mut usize {
+        &mut self.depth
+    }
+    fn exists(&self, name: &str) -> bool {
+        Variables::exists(self, name)
+    }
+    fn is_atom_style(&self, name: &str) -> bool {
+        Variables::is_atom_style(self, name)
+    }
+    fn internal_value(&self, name: &str) -> Option<f64> {
+        Variables::internal_value(self, name)
+    }
+    fn evaluate_atom(&mut self, name: &str, ctx: &mut dyn EvalContext) -> Result<Vec<f64>, String> {
+        Variables::evaluate_atom(self, name, ctx)
+    }
+    fn retrieve(
+        &mut self,
+        name: &str,
+        ctx: &mut dyn EvalContext,
+    ) -> Result<Option<String>, String> {
+        Variables::retrieve(self, name, ctx)
+    }
+    fn random_equal(&mut self, seed: i32) -> Result<&mut RanMars, String> {
+        Variables::random_equal(self, seed)
+    }
+}
+
 /// Formula errors LAMMPS reports without naming the variable (they are raised outside
 /// its variable-error helper, or with the name shadowed by a missing reference).
 const UNPREFIXED: &[&str] = &[
@@ -748,7 +777,7 @@ fn prefix(name: &str, e: String) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::command::NoSimulation;
+    use crate::script::command::NoSimulation;
 
     fn def(v: &mut Variables, line: &str) -> Result<(), String> {
         let args: Vec<&str> = line.split_whitespace().collect();

@@ -2,7 +2,7 @@
 //! box, `Atoms # sphere` (id type diameter density x y z [ix iy iz]) and `Velocities`
 //! (id vx vy vz wx wy wz), numbers in the shortest round-trip form LAMMPS 2021 writes.
 
-use crate::format::fmt_shortest;
+use crate::io::printf::fmt_shortest;
 
 /// One atom of a data file.
 #[derive(Clone, Debug, PartialEq)]

@@ -91,7 +91,7 @@ pub fn frames(text: &str) -> Result<Vec<Frame>, String> {
             let (n, l) = next(&mut lines, "atom line")?;
             let v: Vec<f64> = l
                 .split_whitespace()
-                .map(|w| super::log::parse_number(w).ok_or(()))
+                .map(|w| super::read_log::parse_number(w).ok_or(()))
                 .collect::<Result<_, _>>()
                 .map_err(|_| format!("line {n}: bad atom line {l:?}"))?;
             if v.len() != columns.len() {
