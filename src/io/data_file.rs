@@ -115,7 +115,11 @@ fn int<T: std::str::FromStr>(w: &str, line: usize) -> Result<T, String> {
 }
 
 /// Parse a data file for atom_style sphere. Errors name the line.
-pub fn parse(text: &str) -> Result<DataFile, String> {
+pub fn parse(text: &str) -> Result<DataFile, super::ReadError> {
+    parse_text(text).map_err(super::ReadError::DataFile)
+}
+
+fn parse_text(text: &str) -> Result<DataFile, String> {
     let mut d = DataFile::default();
     let mut natoms: Option<usize> = None;
     let lines: Vec<&str> = text.lines().collect();
@@ -305,7 +309,10 @@ Velocities
         assert!(parse("t\n\n2 atoms\n1 atom types\n\nAtoms\n\n1 1 1 1 0 0 0\n").is_err());
         assert!(parse("t\n\n1 atoms\n1 atom types\n\nBonds\n\n1 1 1 1\n").is_err());
         assert!(parse("t\n\n1 atoms\n1 atom types\n\nAtoms\n\n1 1 x 1 0 0 0\n").is_err());
-        let atoms = |l: &str| parse(&format!("t\n\n1 atoms\n1 atom types\n\nAtoms\n\n{l}\n"));
+        let atoms = |l: &str| {
+            parse(&format!("t\n\n1 atoms\n1 atom types\n\nAtoms\n\n{l}\n"))
+                .map_err(|e| e.to_string())
+        };
         assert!(atoms("1 1 -1 1 0 0 0")
             .unwrap_err()
             .contains("Invalid diameter -1"));

@@ -29,7 +29,11 @@ fn next<'a>(
 }
 
 /// Parse every frame of a dump file's text.
-pub fn frames(text: &str) -> Result<Vec<Frame>, String> {
+pub fn frames(text: &str) -> Result<Vec<Frame>, super::ReadError> {
+    parse_frames(text).map_err(super::ReadError::Dump)
+}
+
+fn parse_frames(text: &str) -> Result<Vec<Frame>, String> {
     let mut out = Vec::new();
     let mut lines = text.lines().enumerate();
     while let Some((n, line)) = lines.next() {
