@@ -307,11 +307,10 @@ impl Variables {
 
     /// The `variable` command. `args` are the words after `variable`, with a string-style
     /// value already substituted by the caller. Errors use LAMMPS's wording.
-    pub fn define(&mut self, args: &[&str]) -> Result<(), String> {
+    /// The style a `variable` command (at least two words) defines; `None` when nothing
+    /// is added (`delete`, or a redefinition LAMMPS ignores).
+    fn new_style(&mut self, args: &[&str]) -> Result<Option<Style>, String> {
         let illegal = || Err("Illegal variable command".to_string());
-        if args.len() < 2 {
-            return illegal();
-        }
         let (name, style) = (args[0], args[1]);
         let existing = self.find(name);
         let new_style = match style {
@@ -322,14 +321,14 @@ impl Variables {
                 if let Some(i) = existing {
                     self.vars.remove(i);
                 }
-                return Ok(());
+                return Ok(None);
             }
             "index" => {
                 if args.len() < 3 {
                     return illegal();
                 }
                 if existing.is_some() {
-                    return Ok(());
+                    return Ok(None);
                 }
                 Style::Index {
                     values: args[2..].iter().map(|s| s.to_string()).collect(),
@@ -338,7 +337,7 @@ impl Variables {
             }
             "loop" => {
                 if existing.is_some() {
-                    return Ok(());
+                    return Ok(None);
                 }
                 let padded = args.last() == Some(&"pad");
                 let nums = if padded {
@@ -390,7 +389,7 @@ impl Variables {
                     if !matches!(st, Style::Internal(_)) {
                         self.vars[i].style = st;
                     }
-                    return Ok(());
+                    return Ok(None);
                 }
                 st
             }
@@ -399,7 +398,7 @@ impl Variables {
                     return illegal();
                 }
                 if existing.is_some() {
-                    return Ok(());
+                    return Ok(None);
                 }
                 if !expr::valid_float_format(args[3]) {
                     return Err("Incorrect conversion in format string".into());
@@ -414,7 +413,7 @@ impl Variables {
                     return illegal();
                 }
                 if existing.is_some() {
-                    return Ok(());
+                    return Ok(None);
                 }
                 // lmp-rs runs one partition.
                 if args.len() != 3 {
@@ -428,7 +427,7 @@ impl Variables {
                         return illegal();
                     }
                     if existing.is_some() {
-                        return Ok(());
+                        return Ok(None);
                     }
                     Style::Universe {
                         values: args[2..].iter().map(|s| s.to_string()).collect(),
@@ -439,7 +438,7 @@ impl Variables {
                         return illegal();
                     }
                     if existing.is_some() {
-                        return Ok(());
+                        return Ok(None);
                     }
                     let count = inumeric(args[2])?;
                     let pad = if args.len() == 4 {
@@ -472,7 +471,7 @@ impl Variables {
                     return illegal();
                 }
                 if existing.is_some() {
-                    return Ok(());
+                    return Ok(None);
                 }
                 let text = std::fs::read_to_string(args[2]).map_err(|e| {
                     let why = e.to_string();
@@ -489,11 +488,22 @@ impl Variables {
                 if existing.is_some()
                     && matches!(s, "world" | "universe" | "uloop" | "file" | "atomfile")
                 {
-                    return Ok(());
+                    return Ok(None);
                 }
                 return Err(format!("Variable style '{s}' is not supported by lmp-rs"));
             }
             _ => return illegal(),
+        };
+        Ok(Some(new_style))
+    }
+
+    pub fn define(&mut self, args: &[&str]) -> Result<(), String> {
+        if args.len() < 2 {
+            return Err("Illegal variable command".to_string());
+        }
+        let name = args[0];
+        let Some(new_style) = self.new_style(args)? else {
+            return Ok(());
         };
         if !is_id(name) {
             return Err(format!(

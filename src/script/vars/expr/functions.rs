@@ -193,7 +193,6 @@ impl Evaluator<'_> {
     fn time_function(&mut self, word: &str, x: &[f64]) -> Result<f64, String> {
         let bad = || Err::<f64, String>("Invalid math function in variable formula".into());
         let arg = |k: usize| x.get(k).copied().unwrap_or(0.0);
-        let ia = |k: usize| arg(k) as i64;
         let step = match self.ctx.thermo_keyword("step") {
             Some(Ok(s)) => s as i64,
             _ => 0,
@@ -212,137 +211,8 @@ impl Evaluator<'_> {
                 }
                 Ok(arg(0) + delta * (arg(1) - arg(0)))
             }
-            "stagger" => {
-                let (a, b) = (ia(0), ia(1));
-                if a <= 0 || b <= 0 || a <= b {
-                    return bad();
-                }
-                let lower = step / a * a;
-                Ok(if step - lower < b {
-                    lower + b
-                } else {
-                    lower + a
-                } as f64)
-            }
-            "logfreq" => {
-                let (a, b, c) = (ia(0), ia(1), ia(2));
-                if a <= 0 || b <= 0 || c <= 0 || b >= c {
-                    return bad();
-                }
-                if step < a {
-                    return Ok(a as f64);
-                }
-                let mut lower = a;
-                while step >= c.saturating_mul(lower) {
-                    lower = lower.saturating_mul(c);
-                }
-                let multiple = step / lower;
-                Ok(if multiple < b {
-                    (multiple + 1) * lower
-                } else {
-                    lower * c
-                } as f64)
-            }
-            "logfreq2" => {
-                let (a, b, c) = (ia(0), ia(1), ia(2));
-                if a <= 0 || b <= 0 || c <= 0 {
-                    return bad();
-                }
-                if step < a {
-                    return Ok(a as f64);
-                }
-                let mut value = a as f64;
-                let mut delta = a as f64 * (c as f64 - 1.0) / b as f64;
-                let mut count = 0i64;
-                while step as f64 >= value {
-                    value += delta;
-                    count += 1;
-                    if count % b == 0 {
-                        delta *= c as f64;
-                    }
-                    if count > 10_000_000 {
-                        return bad();
-                    }
-                }
-                Ok(value.ceil())
-            }
-            "logfreq3" => {
-                let (a, b, c) = (ia(0), ia(1), ia(2));
-                if a <= 0 || b <= 1 || c <= 0 || c - a + 1 < b {
-                    return bad();
-                }
-                // LAMMPS runs the loop below and then reports this; the loop has no
-                // effect, so report it first (a huge step would loop for ages).
-                if step > c {
-                    return Err("Calls to variable exceeded limit".into());
-                }
-                let mut value = a as f64;
-                if step >= a {
-                    let mut logsp = a as f64;
-                    let factor = (c as f64 / a as f64).powf(1.0 / (b - 1) as f64);
-                    let mut linsp = a;
-                    while step as f64 >= value {
-                        logsp *= factor;
-                        linsp += 1;
-                        value = if linsp as f64 > logsp {
-                            linsp as f64
-                        } else {
-                            logsp.ceil() - ((logsp.ceil() as i64 - 1) / c) as f64
-                        };
-                    }
-                }
-                Ok(value)
-            }
-            "stride" => {
-                let (a, b, c) = (ia(0), ia(1), ia(2));
-                if a < 0 || b < 0 || c <= 0 || a > b {
-                    return bad();
-                }
-                Ok(if step < a {
-                    a as f64
-                } else if step < b {
-                    let v = a + (step - a) / c * c + c;
-                    if v > b {
-                        i64::MAX as f64
-                    } else {
-                        v as f64
-                    }
-                } else {
-                    i64::MAX as f64
-                })
-            }
-            "stride2" => {
-                let v: Vec<i64> = (0..6).map(ia).collect();
-                let (a, b, c, d, e, f) = (v[0], v[1], v[2], v[3], v[4], v[5]);
-                if a < 0 || b < 0 || c <= 0 || a > b || d < 0 || e < 0 || f <= 0 || d > e {
-                    return bad();
-                }
-                if d < a || e > b {
-                    return bad();
-                }
-                let istep = if step < a {
-                    a
-                } else if step < b {
-                    if step < d || step > e {
-                        let mut s = a + (step - a) / c * c + c;
-                        if step < d && s > d {
-                            s = d;
-                        }
-                        s
-                    } else {
-                        let mut s = d + (step - d) / f * f + f;
-                        if s > e {
-                            s = a + (e - a) / c * c + c;
-                            if s > b {
-                                s = i64::MAX;
-                            }
-                        }
-                        s
-                    }
-                } else {
-                    i64::MAX
-                };
-                Ok(istep as f64)
+            "stagger" | "logfreq" | "logfreq2" | "logfreq3" | "stride" | "stride2" => {
+                step_sequence(word, x, step)
             }
             "vdisplace" => {
                 let (begin, _, dt) = in_run(self, "vdisplace")?;
@@ -365,6 +235,149 @@ impl Evaluator<'_> {
                 "Invalid math/group/special function '{word}()'in variable formula"
             )),
         }
+    }
+}
+
+/// The step-sequence functions (`stagger`, `logfreq*`, `stride*`): the next step of the
+/// sequence at or after `step`.
+fn step_sequence(word: &str, x: &[f64], step: i64) -> Result<f64, String> {
+    let bad = || Err::<f64, String>("Invalid math function in variable formula".into());
+    let arg = |k: usize| x.get(k).copied().unwrap_or(0.0);
+    let ia = |k: usize| arg(k) as i64;
+    match word {
+        "stagger" => {
+            let (a, b) = (ia(0), ia(1));
+            if a <= 0 || b <= 0 || a <= b {
+                return bad();
+            }
+            let lower = step / a * a;
+            Ok(if step - lower < b {
+                lower + b
+            } else {
+                lower + a
+            } as f64)
+        }
+        "logfreq" => {
+            let (a, b, c) = (ia(0), ia(1), ia(2));
+            if a <= 0 || b <= 0 || c <= 0 || b >= c {
+                return bad();
+            }
+            if step < a {
+                return Ok(a as f64);
+            }
+            let mut lower = a;
+            while step >= c.saturating_mul(lower) {
+                lower = lower.saturating_mul(c);
+            }
+            let multiple = step / lower;
+            Ok(if multiple < b {
+                (multiple + 1) * lower
+            } else {
+                lower * c
+            } as f64)
+        }
+        "logfreq2" => {
+            let (a, b, c) = (ia(0), ia(1), ia(2));
+            if a <= 0 || b <= 0 || c <= 0 {
+                return bad();
+            }
+            if step < a {
+                return Ok(a as f64);
+            }
+            let mut value = a as f64;
+            let mut delta = a as f64 * (c as f64 - 1.0) / b as f64;
+            let mut count = 0i64;
+            while step as f64 >= value {
+                value += delta;
+                count += 1;
+                if count % b == 0 {
+                    delta *= c as f64;
+                }
+                if count > 10_000_000 {
+                    return bad();
+                }
+            }
+            Ok(value.ceil())
+        }
+        "logfreq3" => {
+            let (a, b, c) = (ia(0), ia(1), ia(2));
+            if a <= 0 || b <= 1 || c <= 0 || c - a + 1 < b {
+                return bad();
+            }
+            // LAMMPS runs the loop below and then reports this; the loop has no
+            // effect, so report it first (a huge step would loop for ages).
+            if step > c {
+                return Err("Calls to variable exceeded limit".into());
+            }
+            let mut value = a as f64;
+            if step >= a {
+                let mut logsp = a as f64;
+                let factor = (c as f64 / a as f64).powf(1.0 / (b - 1) as f64);
+                let mut linsp = a;
+                while step as f64 >= value {
+                    logsp *= factor;
+                    linsp += 1;
+                    value = if linsp as f64 > logsp {
+                        linsp as f64
+                    } else {
+                        logsp.ceil() - ((logsp.ceil() as i64 - 1) / c) as f64
+                    };
+                }
+            }
+            Ok(value)
+        }
+        "stride" => {
+            let (a, b, c) = (ia(0), ia(1), ia(2));
+            if a < 0 || b < 0 || c <= 0 || a > b {
+                return bad();
+            }
+            Ok(if step < a {
+                a as f64
+            } else if step < b {
+                let v = a + (step - a) / c * c + c;
+                if v > b {
+                    i64::MAX as f64
+                } else {
+                    v as f64
+                }
+            } else {
+                i64::MAX as f64
+            })
+        }
+        "stride2" => {
+            let v: Vec<i64> = (0..6).map(ia).collect();
+            let (a, b, c, d, e, f) = (v[0], v[1], v[2], v[3], v[4], v[5]);
+            if a < 0 || b < 0 || c <= 0 || a > b || d < 0 || e < 0 || f <= 0 || d > e {
+                return bad();
+            }
+            if d < a || e > b {
+                return bad();
+            }
+            let istep = if step < a {
+                a
+            } else if step < b {
+                if step < d || step > e {
+                    let mut s = a + (step - a) / c * c + c;
+                    if step < d && s > d {
+                        s = d;
+                    }
+                    s
+                } else {
+                    let mut s = d + (step - d) / f * f + f;
+                    if s > e {
+                        s = a + (e - a) / c * c + c;
+                        if s > b {
+                            s = i64::MAX;
+                        }
+                    }
+                    s
+                }
+            } else {
+                i64::MAX
+            };
+            Ok(istep as f64)
+        }
+        _ => bad(),
     }
 }
 
