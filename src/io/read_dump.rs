@@ -29,7 +29,11 @@ fn next<'a>(
 }
 
 /// Parse every frame of a dump file's text.
-pub fn frames(text: &str) -> Result<Vec<Frame>, String> {
+pub fn frames(text: &str) -> Result<Vec<Frame>, super::ReadError> {
+    parse_frames(text).map_err(super::ReadError::Dump)
+}
+
+fn parse_frames(text: &str) -> Result<Vec<Frame>, String> {
     let mut out = Vec::new();
     let mut lines = text.lines().enumerate();
     while let Some((n, line)) = lines.next() {
@@ -91,7 +95,7 @@ pub fn frames(text: &str) -> Result<Vec<Frame>, String> {
             let (n, l) = next(&mut lines, "atom line")?;
             let v: Vec<f64> = l
                 .split_whitespace()
-                .map(|w| super::log::parse_number(w).ok_or(()))
+                .map(|w| super::read_log::parse_number(w).ok_or(()))
                 .collect::<Result<_, _>>()
                 .map_err(|_| format!("line {n}: bad atom line {l:?}"))?;
             if v.len() != columns.len() {

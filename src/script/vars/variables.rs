@@ -8,10 +8,11 @@
 //! stores the new value in the wrong slot, so a redefinition has no effect: verified
 //! with lmp). Redefining as a different style is an error.
 
-use crate::command::EvalContext;
+use super::context::{EvalContext, VarStore};
+use super::expr::{self, Mode, Value};
+use super::random::RanMars;
 use crate::diag::Span;
-use crate::expr::{self, Mode, RanMars, Value};
-use crate::format::{c_format, FmtArg};
+use crate::io::printf::{c_format, FmtArg};
 
 /// The style and data of one variable.
 #[derive(Clone, Debug, PartialEq)]
@@ -127,7 +128,7 @@ pub struct Variables {
 }
 
 /// Nesting allowed (variables and parentheses together).
-pub(crate) const MAX_DEPTH: usize = 128;
+pub(crate) use super::context::MAX_DEPTH;
 
 /// Styles LAMMPS has that lmp-rs does not.
 const UNSUPPORTED_STYLES: &[&str] = &[
@@ -306,11 +307,10 @@ impl Variables {
 
     /// The `variable` command. `args` are the words after `variable`, with a string-style
     /// value already substituted by the caller. Errors use LAMMPS's wording.
-    pub fn define(&mut self, args: &[&str]) -> Result<(), String> {
+    /// The style a `variable` command (at least two words) defines; `None` when nothing
+    /// is added (`delete`, or a redefinition LAMMPS ignores).
+    fn new_style(&mut self, args: &[&str]) -> Result<Option<Style>, String> {
         let illegal = || Err("Illegal variable command".to_string());
-        if args.len() < 2 {
-            return illegal();
-        }
         let (name, style) = (args[0], args[1]);
         let existing = self.find(name);
         let new_style = match style {
@@ -321,14 +321,14 @@ impl Variables {
                 if let Some(i) = existing {
                     self.vars.remove(i);
                 }
-                return Ok(());
+                return Ok(None);
             }
             "index" => {
                 if args.len() < 3 {
                     return illegal();
                 }
                 if existing.is_some() {
-                    return Ok(());
+                    return Ok(None);
                 }
                 Style::Index {
                     values: args[2..].iter().map(|s| s.to_string()).collect(),
@@ -337,7 +337,7 @@ impl Variables {
             }
             "loop" => {
                 if existing.is_some() {
-                    return Ok(());
+                    return Ok(None);
                 }
                 let padded = args.last() == Some(&"pad");
                 let nums = if padded {
@@ -389,7 +389,7 @@ impl Variables {
                     if !matches!(st, Style::Internal(_)) {
                         self.vars[i].style = st;
                     }
-                    return Ok(());
+                    return Ok(None);
                 }
                 st
             }
@@ -398,7 +398,7 @@ impl Variables {
                     return illegal();
                 }
                 if existing.is_some() {
-                    return Ok(());
+                    return Ok(None);
                 }
                 if !expr::valid_float_format(args[3]) {
                     return Err("Incorrect conversion in format string".into());
@@ -413,7 +413,7 @@ impl Variables {
                     return illegal();
                 }
                 if existing.is_some() {
-                    return Ok(());
+                    return Ok(None);
                 }
                 // lmp-rs runs one partition.
                 if args.len() != 3 {
@@ -427,7 +427,7 @@ impl Variables {
                         return illegal();
                     }
                     if existing.is_some() {
-                        return Ok(());
+                        return Ok(None);
                     }
                     Style::Universe {
                         values: args[2..].iter().map(|s| s.to_string()).collect(),
@@ -438,7 +438,7 @@ impl Variables {
                         return illegal();
                     }
                     if existing.is_some() {
-                        return Ok(());
+                        return Ok(None);
                     }
                     let count = inumeric(args[2])?;
                     let pad = if args.len() == 4 {
@@ -471,7 +471,7 @@ impl Variables {
                     return illegal();
                 }
                 if existing.is_some() {
-                    return Ok(());
+                    return Ok(None);
                 }
                 let text = std::fs::read_to_string(args[2]).map_err(|e| {
                     let why = e.to_string();
@@ -488,11 +488,22 @@ impl Variables {
                 if existing.is_some()
                     && matches!(s, "world" | "universe" | "uloop" | "file" | "atomfile")
                 {
-                    return Ok(());
+                    return Ok(None);
                 }
                 return Err(format!("Variable style '{s}' is not supported by lmp-rs"));
             }
             _ => return illegal(),
+        };
+        Ok(Some(new_style))
+    }
+
+    pub fn define(&mut self, args: &[&str]) -> Result<(), String> {
+        if args.len() < 2 {
+            return Err("Illegal variable command".to_string());
+        }
+        let name = args[0];
+        let Some(new_style) = self.new_style(args)? else {
+            return Ok(());
         };
         if !is_id(name) {
             return Err(format!(
@@ -721,6 +732,34 @@ impl Variables {
     }
 }
 
+impl VarStore for Variables {
+    fn depth_mut(&mut self) -> &mut usize {
+        &mut self.depth
+    }
+    fn exists(&self, name: &str) -> bool {
+        Variables::exists(self, name)
+    }
+    fn is_atom_style(&self, name: &str) -> bool {
+        Variables::is_atom_style(self, name)
+    }
+    fn internal_value(&self, name: &str) -> Option<f64> {
+        Variables::internal_value(self, name)
+    }
+    fn evaluate_atom(&mut self, name: &str, ctx: &mut dyn EvalContext) -> Result<Vec<f64>, String> {
+        Variables::evaluate_atom(self, name, ctx)
+    }
+    fn retrieve(
+        &mut self,
+        name: &str,
+        ctx: &mut dyn EvalContext,
+    ) -> Result<Option<String>, String> {
+        Variables::retrieve(self, name, ctx)
+    }
+    fn random_equal(&mut self, seed: i32) -> Result<&mut RanMars, String> {
+        Variables::random_equal(self, seed)
+    }
+}
+
 /// Formula errors LAMMPS reports without naming the variable (they are raised outside
 /// its variable-error helper, or with the name shadowed by a missing reference).
 const UNPREFIXED: &[&str] = &[
@@ -748,7 +787,7 @@ fn prefix(name: &str, e: String) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::command::NoSimulation;
+    use crate::script::command::NoSimulation;
 
     fn def(v: &mut Variables, line: &str) -> Result<(), String> {
         let args: Vec<&str> = line.split_whitespace().collect();
