@@ -1,6 +1,9 @@
 //! The table of LAMMPS commands and styles lmp-rs knows, with their support level. It is
-//! the one source for `lmp-rs styles`, the README coverage table and the checker's
-//! "not supported yet" messages.
+//! the one source for `lmp-rs styles`, the README and STYLES.md coverage tables
+//! (`tools/readme-styles`) and the checker's "not supported yet" messages.
+//!
+//! Rows live beside the code that implements a style (a `REGISTRY` const there) or, for
+//! names lmp-rs does not have yet, in [`ENTRIES`]; [`entries`] joins the lists.
 
 /// How far lmp-rs implements a command or style.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -206,12 +209,14 @@ pub const ENTRIES: &[Entry] = &[
     e("diamond", Lattice, Full, ""),
 ];
 
+/// The row lists [`entries`] joins: the central list and the rows kept beside the code
+/// that implements them (LAYOUT rule 4). A module that registers its styles adds its
+/// `REGISTRY` const here.
+const SOURCES: &[&[Entry]] = &[ENTRIES, crate::engine::support::ENTRIES];
+
 /// Every command and style lmp-rs recognises, grouped by kind.
 pub fn entries() -> Vec<&'static Entry> {
-    let mut all: Vec<&'static Entry> = ENTRIES
-        .iter()
-        .chain(crate::engine::support::ENTRIES)
-        .collect();
+    let mut all: Vec<&'static Entry> = SOURCES.iter().flat_map(|s| s.iter()).collect();
     all.sort_by_key(|r| r.kind as u8);
     all
 }
@@ -223,7 +228,7 @@ pub fn find(kind: Kind, name: &str) -> Option<&'static Entry> {
         .find(|r| r.kind == kind && r.name == name)
 }
 
-/// The table as plain text (`lmp-rs styles`) or as a Markdown table (README).
+/// The table as plain text (`lmp-rs styles`) or as a Markdown table (STYLES.md).
 pub fn render(markdown: bool) -> String {
     let mut s = String::new();
     if markdown {
@@ -251,6 +256,32 @@ pub fn render(markdown: bool) -> String {
     s
 }
 
+/// The compact Markdown table README shows: one row per kind, the names of each support
+/// level comma-separated in registry order (the notes are in STYLES.md, [`render`]).
+pub fn render_compact() -> String {
+    let all = entries();
+    let mut s = String::from("| kind | full | partial | not yet |\n|---|---|---|---|\n");
+    let mut kinds: Vec<Kind> = all.iter().map(|r| r.kind).collect();
+    kinds.dedup();
+    for kind in kinds {
+        let names = |support: Support| {
+            all.iter()
+                .filter(|r| r.kind == kind && r.support == support)
+                .map(|r| format!("`{}`", r.name))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        s.push_str(&format!(
+            "| {} | {} | {} | {} |\n",
+            kind.label(),
+            names(Full),
+            names(Partial),
+            names(No)
+        ));
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -262,11 +293,27 @@ mod tests {
             for b in &all[i + 1..] {
                 assert!(
                     !(a.kind == b.kind && a.name == b.name),
-                    "duplicate {}",
+                    "duplicate {} {}",
+                    a.kind.label(),
                     a.name
                 );
             }
         }
+    }
+
+    #[test]
+    fn compact_table_has_every_name_once() {
+        let t = render_compact();
+        for r in entries() {
+            assert_eq!(
+                t.matches(&format!("`{}`", r.name)).count(),
+                entries().iter().filter(|o| o.name == r.name).count(),
+                "{}",
+                r.name
+            );
+        }
+        // header, rule and one row per kind
+        assert_eq!(t.lines().count(), 2 + 7);
     }
 }
 
@@ -286,5 +333,212 @@ mod engine_agreement {
                 "no registry row for `{c}`"
             );
         }
+    }
+
+    /// The names the engine dispatches today, read off its dispatch code (`Engine::execute`,
+    /// `Physics::command` and `pair_style`, `Region::parse`, `Engine::cmd_compute`,
+    /// `cmd_dump`, `Lattice::from_command`). Where a const table exists it is used; the
+    /// rest are copied from the `match` arms, until each module dispatches from its
+    /// `REGISTRY` (issue #15).
+    fn dispatched() -> Vec<(Kind, &'static str)> {
+        use crate::engine::physics::{fixes, liggghts_props};
+        let commands: &[&str] = &[
+            "units",
+            "dimension",
+            "boundary",
+            "atom_style",
+            "atom_modify",
+            "comm_modify",
+            "communicate",
+            "newton",
+            "timestep",
+            "lattice",
+            "region",
+            "create_box",
+            "change_box",
+            "create_atoms",
+            "set",
+            "group",
+            "velocity",
+            "reset_timestep",
+            "thermo",
+            "thermo_style",
+            "thermo_modify",
+            "compute",
+            "uncompute",
+            "compute_modify",
+            "processors",
+            "dump",
+            "dump_modify",
+            "undump",
+            "write_dump",
+            "read_data",
+            "write_data",
+            "write_restart",
+            "read_restart",
+            "restart",
+            "run",
+            "delete_atoms",
+            "displace_atoms",
+            "balance",
+            "pair_style",
+            "pair_coeff",
+            "neighbor",
+            "neigh_modify",
+            "fix",
+            "unfix",
+        ];
+        let pair_styles: &[&str] = &[
+            "granular",
+            "gran",
+            "none",
+            "gran/hooke",
+            "gran/hooke/history",
+            "gran/hertz/history",
+        ];
+        let regions: &[&str] = &["block", "sphere", "cylinder", "plane", "union", "intersect"];
+        let computes: &[&str] = &[
+            "temp",
+            "ke",
+            "erotate/sphere",
+            "pe",
+            "contact/atom",
+            "pressure",
+            "stress/atom",
+            "property/atom",
+            "reduce",
+            "pair/local",
+            "temp/sphere",
+        ];
+        let dumps: &[&str] = &["atom", "custom", "local"];
+        let lattices: &[&str] = &[
+            "none", "sc", "bcc", "fcc", "hcp", "diamond", "sq", "sq2", "hex", "custom",
+        ];
+        let mut v: Vec<(Kind, &'static str)> = Vec::new();
+        let mut add = |k: Kind, names: &[&'static str]| v.extend(names.iter().map(|n| (k, *n)));
+        add(Kind::Command, commands);
+        add(
+            Kind::Command,
+            &crate::script::INTERPRETER_COMMANDS
+                .iter()
+                .copied()
+                .filter(|c| *c != "python")
+                .collect::<Vec<_>>(),
+        );
+        add(Kind::Fix, fixes::STYLES);
+        add(Kind::Fix, liggghts_props::STYLES);
+        add(Kind::Fix, &["pour"]);
+        add(Kind::PairStyle, pair_styles);
+        add(Kind::Region, regions);
+        add(Kind::Compute, computes);
+        add(Kind::Dump, dumps);
+        add(Kind::Lattice, lattices);
+        v
+    }
+
+    /// Every name the engine dispatches has a row, and no row says "not yet" for it.
+    #[test]
+    fn every_dispatched_name_has_a_row() {
+        let mut missing = Vec::new();
+        for (kind, name) in dispatched() {
+            match find(kind, name) {
+                None => missing.push(format!("{} {name}: no row", kind.label())),
+                Some(r) if r.support == Support::No => missing.push(format!(
+                    "{} {name}: dispatched but its row says not yet",
+                    kind.label()
+                )),
+                Some(_) => {}
+            }
+        }
+        assert!(missing.is_empty(), "{}", missing.join("\n"));
+    }
+
+    /// Every row with support full or partial is dispatched.
+    #[test]
+    fn every_supported_row_is_dispatched() {
+        let d = dispatched();
+        let stray: Vec<String> = entries()
+            .into_iter()
+            .filter(|r| r.support != Support::No && !d.contains(&(r.kind, r.name)))
+            .map(|r| format!("{} {}", r.kind.label(), r.name))
+            .collect();
+        assert!(
+            stray.is_empty(),
+            "rows not dispatched:\n{}",
+            stray.join("\n")
+        );
+    }
+
+    /// A minimal deck naming `r` in the place its kind takes, after a box exists (a style
+    /// needs one before its arguments are read).
+    fn deck_for(r: &Entry) -> String {
+        let line = match r.kind {
+            Kind::Command => r.name.to_string(),
+            Kind::Fix => format!("fix 1 all {}", r.name),
+            Kind::Compute => format!("compute 1 all {}", r.name),
+            Kind::PairStyle => format!("pair_style {}", r.name),
+            Kind::Region => format!("region r {}", r.name),
+            Kind::Dump => format!("dump d all {} 1 f", r.name),
+            Kind::Lattice => format!("lattice {} 1.0", r.name),
+        };
+        format!("atom_style sphere\nregion box block 0 1 0 1 0 1\ncreate_box 1 box\n{line}\n")
+    }
+
+    /// The checker's words for a name it does not know.
+    fn is_unknown(msg: &str) -> bool {
+        msg.starts_with("Unrecognized")
+            || msg.starts_with("Unknown command")
+            || msg.contains("unknown lattice style")
+    }
+
+    /// The checker's words for a name it knows and refuses: "<Kind> style NAME is not
+    /// supported by lmp-rs yet", "Command NAME is not supported by lmp-rs yet".
+    fn is_not_yet(msg: &str, name: &str) -> bool {
+        msg.contains(&format!(" {name} is not supported by lmp-rs yet"))
+    }
+
+    /// `lmp-rs check` agrees with each row: full and partial names are never unknown or
+    /// "not supported yet"; "not yet" names always get the "not supported yet" message.
+    #[test]
+    fn check_agrees_with_every_row() {
+        let args = crate::cli::RunArgs::default();
+        let mut wrong = Vec::new();
+        for r in entries() {
+            let deck = deck_for(r);
+            let messages: Vec<String> =
+                match crate::cli::check::check_text(&args, "<registry>", &deck) {
+                    Ok(interp) => interp
+                        .diagnostics()
+                        .iter()
+                        .filter(|d| d.severity == crate::diag::Severity::Error)
+                        .map(|d| d.message.clone())
+                        .collect(),
+                    Err(d) => vec![d.message],
+                };
+            let unknown = messages.iter().any(|m| is_unknown(m));
+            let not_yet = messages.iter().any(|m| is_not_yet(m, r.name));
+            let ok = match r.support {
+                Support::Full | Support::Partial => !unknown && !not_yet,
+                Support::No => not_yet,
+            };
+            if !ok {
+                wrong.push(format!(
+                    "{} {} ({}): {}",
+                    r.kind.label(),
+                    r.name,
+                    r.support.label(),
+                    if messages.is_empty() {
+                        "ok".to_string()
+                    } else {
+                        messages.join(" | ")
+                    }
+                ));
+            }
+        }
+        assert!(
+            wrong.is_empty(),
+            "check disagrees with the registry:\n{}",
+            wrong.join("\n")
+        );
     }
 }

@@ -2,12 +2,12 @@
 //! frame as discs coloured by a column) and `lmp-rs plot --sweep` (the analysis and
 //! figures of the paper reproduction; see tools/paper-sweep and golden/paper/README.md).
 
-pub mod accuracy;
-pub mod analysis;
 pub mod chart;
+pub mod paper;
 pub mod snapshot;
-pub mod sweep;
-mod tsv;
+
+// SHIM(#15): old paths (tests use lmp_rs::plot::accuracy and lmp_rs::plot::analysis).
+pub use paper::{accuracy, analysis, sweep};
 
 use crate::verify::{dump, log};
 use chart::{draw_chart, ramp, Canvas, Chart, Series};
@@ -252,9 +252,9 @@ pub fn plot_main(args: &[String]) -> i32 {
     }
     let result = Args::parse(args, &["--logy"]).and_then(|a| {
         if a.has("--accuracy") {
-            accuracy::accuracy_main(&a)
+            paper::accuracy::accuracy_main(&a)
         } else if a.has("--sweep") {
-            sweep::sweep_main(&a)
+            paper::sweep::sweep_main(&a)
         } else {
             plot_logs(&a)
         }

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use super::compare::{DiffReport, Tolerance};
+use super::VerifyError;
 
 /// How to run the two programs.
 #[derive(Clone, Debug)]
@@ -34,44 +35,49 @@ fn var_args(vars: &[(String, Vec<String>)]) -> Vec<String> {
     a
 }
 
-fn run(mut cmd: Command, dir: &Path, what: &str) -> Result<(), String> {
+fn run(mut cmd: Command, dir: &Path, what: &str) -> Result<(), VerifyError> {
     let out = cmd
         .current_dir(dir)
         .output()
-        .map_err(|e| format!("cannot start {what}: {e}"))?;
+        .map_err(|e| VerifyError::Run(format!("cannot start {what}: {e}")))?;
     if out.status.success() {
         return Ok(());
     }
     let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap_or_default();
     let tail: Vec<&str> = log.lines().rev().take(8).collect();
-    Err(format!(
+    Err(VerifyError::Run(format!(
         "{what} failed ({}):\n{}{}",
         out.status,
         String::from_utf8_lossy(&out.stderr),
         tail.into_iter().rev().collect::<Vec<_>>().join("\n")
-    ))
+    )))
 }
 
 /// Run both programs and compare. Relative paths inside the deck resolve against each
 /// scratch directory.
-pub fn verify(opts: &VerifyOptions) -> Result<Vec<FileReport>, String> {
+pub fn verify(opts: &VerifyOptions) -> Result<Vec<FileReport>, VerifyError> {
     let deck = std::fs::canonicalize(&opts.deck)
-        .map_err(|e| format!("cannot open input script {}: {e}", opts.deck.display()))?;
+        .map_err(|e| {
+        VerifyError::Io(format!(
+            "cannot open input script {}: {e}",
+            opts.deck.display()
+        ))
+    })?;
     let ours_dir = tempfile::Builder::new()
         .prefix("lmp-rs-verify-ours-")
         .tempdir()
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| VerifyError::Io(e.to_string()))?;
     let theirs_dir = tempfile::Builder::new()
         .prefix("lmp-rs-verify-lmp-")
         .tempdir()
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| VerifyError::Io(e.to_string()))?;
     let common: Vec<String> = ["-in".to_string(), deck.to_string_lossy().into_owned()]
         .into_iter()
         .chain(var_args(&opts.vars))
         .chain(["-log", "log.lammps", "-screen", "none"].map(String::from))
         .collect();
 
-    let me = std::env::current_exe().map_err(|e| e.to_string())?;
+    let me = std::env::current_exe().map_err(|e| VerifyError::Run(e.to_string()))?;
     let mut ours = Command::new(me);
     ours.args(&common);
     run(ours, ours_dir.path(), "lmp-rs")?;
@@ -94,9 +100,9 @@ pub fn verify(opts: &VerifyOptions) -> Result<Vec<FileReport>, String> {
 
     let mut reports = Vec::new();
     let read =
-        |p: PathBuf| std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()));
+        |p: PathBuf| std::fs::read_to_string(&p).map_err(|e| VerifyError::Io(format!("{}: {e}", p.display())));
     let mut names: Vec<String> = std::fs::read_dir(ours_dir.path())
-        .map_err(|e| e.to_string())?
+        .map_err(|e| VerifyError::Io(e.to_string()))?
         .flatten()
         .map(|e| e.file_name().to_string_lossy().into_owned())
         .collect();
@@ -116,8 +122,10 @@ pub fn verify(opts: &VerifyOptions) -> Result<Vec<FileReport>, String> {
                 None,
             )
         } else if ta.starts_with("ITEM: TIMESTEP") {
-            let fa = super::dump::frames(&ta).map_err(|e| format!("lmp-rs {name}: {e}"))?;
-            let fb = super::dump::frames(&read(b)?).map_err(|e| format!("LAMMPS {name}: {e}"))?;
+            let fa = super::dump::frames(&ta)
+                .map_err(|e| VerifyError::Content(format!("lmp-rs {name}: {e}")))?;
+            let fb = super::dump::frames(&read(b)?)
+                .map_err(|e| VerifyError::Content(format!("LAMMPS {name}: {e}")))?;
             super::compare::diff_dumps(&fa, &fb, opts.tolerance, None)
         } else {
             continue;

@@ -9,13 +9,13 @@
 //! ([`reference_of`]) and the error of a run is sigma_Y / sigma_Y(reference) - 1.
 
 use super::analysis::{pick_yield, YieldRule};
-use super::chart::{ramp, Chart, Mark, Series};
+use crate::plot::chart::{ramp, Chart, Mark, Series};
 use super::sweep::{fmt_opt, read_curves, save_chart, write, yield_window};
 use super::tsv;
-use super::{read_text, Args};
+use crate::plot::{read_text, Args};
 use plotters::prelude::*;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Relative errors below this are drawn at this value on the log axis.
 pub const ERROR_FLOOR: f64 = 1e-6;
@@ -150,7 +150,7 @@ fn short_value(r: &AccuracyRun) -> String {
     }
 }
 
-pub(super) fn accuracy_main(a: &Args) -> Result<(), String> {
+pub(in crate::plot) fn accuracy_main(a: &Args) -> Result<(), String> {
     a.check_known(&["--accuracy", "-o", "--modulus", "--gamma-skip"])?;
     let runs_dir = PathBuf::from(a.get("--accuracy").ok_or("--accuracy RUNS_DIR")?);
     let out = PathBuf::from(a.get("-o").ok_or("-o OUT_DIR is required")?);
@@ -178,7 +178,18 @@ pub(super) fn accuracy_main(a: &Args) -> Result<(), String> {
     }
     let res = relative_errors(&runs, &yields);
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    write_tables(&out, &runs, &res, rule, &windows)?;
+    draw_figure(&out, &runs, &res)
+}
 
+/// accuracy.csv and summary.txt (also printed).
+fn write_tables(
+    out: &Path,
+    runs: &[AccuracyRun],
+    res: &[AccuracyResult],
+    rule: YieldRule,
+    windows: &[f64],
+) -> Result<(), String> {
     let mut csv = String::from(
         "knob,value,nx,ny,atoms,mu_p,rate,dt,skin,steps,sigma_Y_over_E,gamma_Y,reference_value,rel_error,cpu_s,wall_s,cpu_ns_per_atom_step\n",
     );
@@ -248,6 +259,11 @@ pub(super) fn accuracy_main(a: &Args) -> Result<(), String> {
     write(&out.join("summary.txt"), &summary)?;
     print!("{summary}");
 
+    Ok(())
+}
+
+/// accuracy.png: |error| and sigma_Y against CPU time, one series per knob.
+fn draw_figure(out: &Path, runs: &[AccuracyRun], res: &[AccuracyResult]) -> Result<(), String> {
     // ---- figure: |error| and sigma_Y vs CPU time, one series per knob ----
     let knobs: Vec<&str> = ["rate", "dt", "size", "skin"]
         .into_iter()

@@ -10,7 +10,10 @@
 //! `print` the line is kept as a comment with a warning; for anything else emit fails,
 //! naming the line, rather than write a deck that would silently differ.
 
-use crate::command::{Command, Env, EvalContext, Executor, Flow, Word};
+mod lammps;
+mod liggghts;
+
+use crate::command::{Command, Env, EvalContext, Executor, Flow};
 use crate::data::DataFile;
 use crate::diag::{Diagnostic, Span};
 use crate::engine::Engine;
@@ -22,14 +25,48 @@ pub struct EmitOptions {
     pub data: bool,
 }
 
+/// Which program the emitted deck is written for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Dialect {
+    #[default]
+    Lammps,
+    Liggghts,
+}
+
+impl Dialect {
+    /// The deck's file name in the output directory.
+    pub fn deck_name(self) -> &'static str {
+        match self {
+            Dialect::Lammps => "in.lammps",
+            Dialect::Liggghts => "in.liggghts",
+        }
+    }
+
+    /// The header line naming the syntax written.
+    pub fn header_note(self) -> &'static str {
+        match self {
+            Dialect::Lammps => lammps::HEADER_NOTE,
+            Dialect::Liggghts => liggghts::HEADER_NOTE,
+        }
+    }
+
+    /// Whether the recorded deck can be written in this dialect as recorded.
+    pub fn check(self, rec: &Recorder) -> Result<(), Diagnostic> {
+        match self {
+            Dialect::Lammps => Ok(()),
+            Dialect::Liggghts => liggghts::check(rec.engine),
+        }
+    }
+}
+
 /// One recorded line of the emitted deck.
 #[derive(Clone, Debug, PartialEq)]
-struct Line {
-    text: String,
-    name: String,
-    span: Span,
+pub(crate) struct Line {
+    pub(crate) text: String,
+    pub(crate) name: String,
+    pub(crate) span: Span,
     /// Before the first `run` (candidates for replacement by the data file).
-    before_first_run: bool,
+    pub(crate) before_first_run: bool,
 }
 
 /// An executor that runs the dry-run engine and records what it executes.
@@ -44,12 +81,9 @@ pub struct Recorder<'a> {
     pub warnings: Vec<Diagnostic>,
 }
 
-/// Commands whose position-like arguments default to lattice units in LAMMPS.
-const LATTICE_UNIT_COMMANDS: &[&str] = &["region", "velocity", "displace_atoms"];
-
 /// Commands that build or change the atoms before the first run; with `--data` their
 /// effect is carried by the data file.
-const ATOM_SETUP_COMMANDS: &[&str] = &[
+pub(crate) const ATOM_SETUP_COMMANDS: &[&str] = &[
     "create_box",
     "create_atoms",
     "read_data",
@@ -120,7 +154,7 @@ impl<'a> Recorder<'a> {
             .with_help("run the deck with lmp-rs or lmp instead, or make the value a variable the deck defines"));
         }
         self.lines.push(Line {
-            text: normalize(cmd),
+            text: lammps::normalize(cmd),
             name,
             span: cmd.span,
             before_first_run: self.runs == 0,
@@ -139,53 +173,14 @@ impl<'a> Recorder<'a> {
 
     /// The emitted input deck and, with `--data`, the data file.
     pub fn finish(self, header: &str) -> (String, Option<String>) {
-        let mut out = String::new();
-        for l in header.lines() {
-            out.push_str(&format!("# {l}\n"));
-        }
-        out.push('\n');
-        let mut seen_neighbor = false;
-        let mut seen_neigh_modify = false;
-        let mut first_run = true;
-        let mut read_data_written = false;
-        let neigh = self.engine.physics.neigh_settings().clone();
-        let skin = neigh.skin.unwrap_or(self.engine.world.units.skin);
-        for l in &self.lines {
-            if self.opts.data
-                && l.before_first_run
-                && ATOM_SETUP_COMMANDS.contains(&l.name.as_str())
-            {
-                if (l.name == "create_box" || l.name == "read_data") && !read_data_written {
-                    out.push_str("read_data data.lammps\n");
-                    read_data_written = true;
-                }
-                continue;
-            }
-            match l.name.as_str() {
-                "neighbor" => seen_neighbor = true,
-                "neigh_modify" => seen_neigh_modify = true,
-                "run" if first_run => {
-                    first_run = false;
-                    if !seen_neighbor {
-                        out.push_str(&format!(
-                            "neighbor {} bin\n",
-                            crate::format::fmt_g(skin, 17)
-                        ));
-                    }
-                    if !seen_neigh_modify {
-                        out.push_str(&format!(
-                            "neigh_modify every {} delay {} check {}\n",
-                            neigh.every,
-                            neigh.delay,
-                            if neigh.check { "yes" } else { "no" }
-                        ));
-                    }
-                }
-                _ => {}
-            }
-            out.push_str(&l.text);
-            out.push('\n');
-        }
+        let n = self.engine.physics.neigh_settings();
+        let neigh = lammps::Neigh {
+            skin: n.skin.unwrap_or(self.engine.world.units.skin),
+            every: n.every,
+            delay: n.delay,
+            check: n.check,
+        };
+        let out = lammps::write_deck(header, &self.lines, self.opts.data, &neigh);
         let data = if self.opts.data {
             self.data.as_ref().map(crate::data::write)
         } else {
@@ -193,43 +188,6 @@ impl<'a> Recorder<'a> {
         };
         (out, data)
     }
-}
-
-/// A word as LAMMPS must read it back: quoted when it was quoted or holds spaces.
-fn quote(w: &Word) -> String {
-    let t = &w.text;
-    let needs = w.quoted || t.is_empty() || t.contains(char::is_whitespace) || t.contains('#');
-    if !needs {
-        t.clone()
-    } else if !t.contains('"') {
-        format!("\"{t}\"")
-    } else if !t.contains('\'') {
-        format!("'{t}'")
-    } else {
-        format!("\"\"\"{t}\"\"\"")
-    }
-}
-
-/// The command with its words requoted and LAMMPS's implicit defaults made explicit.
-fn normalize(cmd: &Command) -> String {
-    let mut words: Vec<String> = std::iter::once(&cmd.name)
-        .chain(&cmd.args)
-        .map(quote)
-        .collect();
-    let name = cmd.name.text.as_str();
-    let has_units = cmd.args.iter().any(|w| w.text == "units");
-    let lattice_default = LATTICE_UNIT_COMMANDS.contains(&name)
-        || (name == "create_atoms" && cmd.args.get(1).is_some_and(|w| w.text == "single"))
-        || (name == "fix" && cmd.args.get(2).is_some_and(|w| w.text == "move"));
-    // `velocity ... create/ramp` keep their own keyword tails; `units` goes last either way.
-    if lattice_default
-        && !has_units
-        && !(name == "region" && cmd.args.get(1).is_some_and(|w| w.text == "delete"))
-    {
-        words.push("units".into());
-        words.push("lattice".into());
-    }
-    words.join(" ")
 }
 
 impl EvalContext for Recorder<'_> {
@@ -314,65 +272,5 @@ impl Executor for Recorder<'_> {
 
     fn finish(&mut self, env: &mut Env) {
         self.engine.finish(env);
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn w(t: &str) -> Word {
-        Word {
-            text: t.into(),
-            span: Span::default(),
-            quoted: false,
-        }
-    }
-
-    fn cmd(line: &str) -> Command {
-        let mut it = line.split_whitespace().map(w);
-        let name = it.next().unwrap();
-        Command {
-            name,
-            args: it.collect(),
-            span: Span::default(),
-            text: line.into(),
-        }
-    }
-
-    #[test]
-    fn lattice_unit_defaults_are_written_out() {
-        assert_eq!(
-            normalize(&cmd("region r block 0 1 0 1 0 1")),
-            "region r block 0 1 0 1 0 1 units lattice"
-        );
-        assert_eq!(
-            normalize(&cmd("region r block 0 1 0 1 0 1 units box")),
-            "region r block 0 1 0 1 0 1 units box"
-        );
-        assert_eq!(
-            normalize(&cmd("fix m top move linear 1 0 0")),
-            "fix m top move linear 1 0 0 units lattice"
-        );
-        assert_eq!(
-            normalize(&cmd("fix 1 all nve/sphere")),
-            "fix 1 all nve/sphere"
-        );
-        assert_eq!(
-            normalize(&cmd("create_atoms 1 single 0 0 0")),
-            "create_atoms 1 single 0 0 0 units lattice"
-        );
-        assert_eq!(normalize(&cmd("create_atoms 1 box")), "create_atoms 1 box");
-    }
-
-    #[test]
-    fn quoted_words_stay_quoted() {
-        let mut c = cmd("print x");
-        c.args[0] = Word {
-            text: "a b \"c\"".into(),
-            span: Span::default(),
-            quoted: true,
-        };
-        assert_eq!(normalize(&c), "print 'a b \"c\"'");
     }
 }

@@ -8,10 +8,10 @@ use super::analysis::{
     fit_line, orowan_period, oscillation_period, periodic_centre, periodic_concentration,
     pick_yield, LineFit, YieldRule,
 };
-use super::chart::{draw_chart, ramp, Canvas, Chart, Mark, Series};
-use super::snapshot::{draw_snapshot, Coloring, Snapshot, MATCH_COLOR, OTHER_COLOR};
+use crate::plot::chart::{draw_chart, ramp, Canvas, Chart, Mark, Series};
+use crate::plot::snapshot::{draw_snapshot, Coloring, Snapshot, MATCH_COLOR, OTHER_COLOR};
 use super::tsv;
-use super::{read_text, Args};
+use crate::plot::{read_text, Args};
 use crate::verify::{dump, log};
 use plotters::prelude::*;
 use std::fmt::Write as _;
@@ -333,7 +333,7 @@ fn mu_label(mu: f64) -> String {
     format!("μp = {mu}")
 }
 
-pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
+pub(in crate::plot) fn sweep_main(a: &Args) -> Result<(), String> {
     a.check_known(&["--sweep", "-o", "--modulus", "--gamma-skip", "--window"])?;
     let runs = PathBuf::from(a.get("--sweep").ok_or("--sweep RUNS_DIR")?);
     let out = PathBuf::from(a.get("-o").ok_or("-o OUT_DIR is required")?);
@@ -344,19 +344,7 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
     }
     let window = a.number("--window")?;
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let index = read_index(&runs)?;
-    let mut results = Vec::new();
-    let mut windows = Vec::new();
-    for r in &index {
-        // the window must stay under half the Peierls oscillation period of sigma_xy,
-        // alpha d / (H (N_x + 1)) in gamma, which shrinks with the box
-        let w = window.unwrap_or_else(|| yield_window(rule, r.nx, r.ny));
-        windows.push(w);
-        results.push(analyse(r, modulus, YieldRule { window: w, ..rule })?);
-    }
-    windows.sort_by(f64::total_cmp);
-    windows.dedup();
-    let windows: Vec<String> = windows.iter().map(|w| format!("{w:.3e}")).collect();
+    let (results, windows) = analyse_all(&runs, modulus, rule, window)?;
     let sweep = |crystal: &str| -> Vec<&RunResult> {
         let mut v: Vec<&RunResult> = results
             .iter()
@@ -373,12 +361,53 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
             .partial_cmp(&(b.info.mu, b.info.rate))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
+    write_tables(&out, &disl, &perf, &rate_runs, modulus)?;
+    let fit = write_summary(&out, &results, &disl, &perf, &rate_runs, rule, &windows)?;
+    fig3(&out, &disl, &perf)?;
+    fig2c(&out, &disl)?;
+    fig4(&out, &disl, &perf, fit)?;
+    fig_rate(&out, &rate_runs)?;
+    fig2a(&out, &disl)?;
+    fig2b(&out, &disl)?;
+    Ok(())
+}
 
-    // ---- tables ----
+/// Analyse every run of RUNS/runs.tsv; also the yield windows used (sorted, distinct,
+/// formatted for the summary).
+fn analyse_all(
+    runs: &Path,
+    modulus: f64,
+    rule: YieldRule,
+    window: Option<f64>,
+) -> Result<(Vec<RunResult>, Vec<String>), String> {
+    let index = read_index(runs)?;
+    let mut results = Vec::new();
+    let mut windows = Vec::new();
+    for r in &index {
+        // the window must stay under half the Peierls oscillation period of sigma_xy,
+        // alpha d / (H (N_x + 1)) in gamma, which shrinks with the box
+        let w = window.unwrap_or_else(|| yield_window(rule, r.nx, r.ny));
+        windows.push(w);
+        results.push(analyse(r, modulus, YieldRule { window: w, ..rule })?);
+    }
+    windows.sort_by(f64::total_cmp);
+    windows.dedup();
+    let windows: Vec<String> = windows.iter().map(|w| format!("{w:.3e}")).collect();
+    Ok((results, windows))
+}
+
+/// sweep.csv (one row per sweep run) and rate.csv (one per rate run).
+fn write_tables(
+    out: &Path,
+    disl: &[&RunResult],
+    perf: &[&RunResult],
+    rate_runs: &[&RunResult],
+    modulus: f64,
+) -> Result<(), String> {
     let mut csv = String::from(
         "mu_p,crystal,sigma_Y_over_E,gamma_Y,sigma_xx_over_E_end,sigma_yy_over_E_end,zbar_end,gamma_end,intact,wall_s,orowan_period_core,orowan_period_sxy\n",
     );
-    for r in disl.iter().chain(&perf) {
+    for r in disl.iter().chain(perf) {
         let gend = r.curves.gamma.last().copied().unwrap_or(f64::NAN);
         let _ = writeln!(
             csv,
@@ -399,7 +428,7 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
     }
     write(&out.join("sweep.csv"), &csv)?;
     let mut rcsv = String::from("rate,mu_p,inertia_number,sigma_Y_over_E,gamma_Y,wall_s\n");
-    for r in &rate_runs {
+    for r in rate_runs {
         let inertia = r.info.rate * D / (r.end.1.abs() * modulus / RHO).sqrt();
         let _ = writeln!(
             rcsv,
@@ -414,7 +443,20 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
     }
     write(&out.join("rate.csv"), &rcsv)?;
 
-    // ---- fit over mu_p <= 0.1 (dislocation) ----
+    Ok(())
+}
+
+/// The line fit over mu_p <= 0.1 (dislocation) and summary.txt (also printed); returns
+/// the fit for Fig. 4.
+fn write_summary(
+    out: &Path,
+    results: &[RunResult],
+    disl: &[&RunResult],
+    perf: &[&RunResult],
+    rate_runs: &[&RunResult],
+    rule: YieldRule,
+    windows: &[String],
+) -> Result<Option<LineFit>, String> {
     let (fx, fy): (Vec<f64>, Vec<f64>) = disl
         .iter()
         .filter(|r| r.info.mu <= 0.1 + 1e-12)
@@ -454,7 +496,7 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
         summary,
         "paper: sigma_Y/E = {PAPER_A:.1e} + {PAPER_B:.1e} mu_p"
     );
-    for r in &disl {
+    for r in disl {
         if r.orowan_dump.is_some() || r.orowan_sxy.is_some() {
             let nx = r.info.nx as f64;
             let _ = writeln!(
@@ -467,7 +509,7 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
             );
         }
     }
-    for r in &rate_runs {
+    for r in rate_runs {
         let _ = writeln!(
             summary,
             "rate {} /s, mu_p {}: sigma_Y/E = {} at gamma {}",
@@ -485,16 +527,22 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
     write(&out.join("summary.txt"), &summary)?;
     print!("{summary}");
 
-    // ---- figures ----
+    Ok(fit)
+}
+
+/// The values `ys` of a run against its gamma (negated with `neg`).
+fn gamma_series(r: &RunResult, ys: &[f64], neg: bool) -> Vec<(f64, f64)> {
+    r.curves
+        .gamma
+        .iter()
+        .zip(ys)
+        .map(|(&g, &y)| (g, if neg { -y } else { y }))
+        .collect()
+}
+
+/// Fig. 3(a) (sigma_xy, log y) and Fig. 3(b) (-sigma_yy with -sigma_xx as inset).
+fn fig3(out: &Path, disl: &[&RunResult], perf: &[&RunResult]) -> Result<(), String> {
     let n = disl.len();
-    let gamma_series = |r: &RunResult, ys: &[f64], neg: bool| -> Vec<(f64, f64)> {
-        r.curves
-            .gamma
-            .iter()
-            .zip(ys)
-            .map(|(&g, &y)| (g, if neg { -y } else { y }))
-            .collect()
-    };
     // Fig. 3(a): sigma_xy / E vs gamma, log y
     let mut f3a = Chart {
         title: "Fig. 3(a): shear stress (with dislocation; black: perfect, μp = 0)".into(),
@@ -546,6 +594,12 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
         ));
     }
     save_chart(&out.join("fig3b_syy_sxx.png"), 1400, 600, &[f3b, f3bi], 2)?;
+    Ok(())
+}
+
+/// Fig. 2(c): the bulk's mean contact number against gamma.
+fn fig2c(out: &Path, disl: &[&RunResult]) -> Result<(), String> {
+    let n = disl.len();
     // Fig. 2(c): Zbar vs gamma
     let mut f2c = Chart {
         title: "Fig. 2(c): mean contact number of the bulk (with dislocation)".into(),
@@ -560,10 +614,11 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
             ramp(i, n),
         ));
     }
-    save_chart(&out.join("fig2c_zbar.png"), 1000, 650, &[f2c], 1)?;
-    // Fig. 4: sigma_Y vs mu_p
-    fig4(&out, &disl, &perf, fit)?;
-    // rate dependence: one panel per mu_p of the rate series
+    save_chart(&out.join("fig2c_zbar.png"), 1000, 650, &[f2c], 1)
+}
+
+/// The rate dependence of sigma_Y: one panel per mu_p of the rate series.
+fn fig_rate(out: &Path, rate_runs: &[&RunResult]) -> Result<(), String> {
     let mut rate_mus: Vec<f64> = rate_runs.iter().map(|r| r.info.mu).collect();
     rate_mus.sort_by(f64::total_cmp);
     rate_mus.dedup();
@@ -602,8 +657,6 @@ pub(super) fn sweep_main(a: &Args) -> Result<(), String> {
         let w = 700 * panels.len() as u32;
         save_chart(&out.join("fig_rate.png"), w, 550, &panels, panels.len())?;
     }
-    fig2a(&out, &disl)?;
-    fig2b(&out, &disl)?;
     Ok(())
 }
 
@@ -706,16 +759,16 @@ fn fig2a(out: &Path, disl: &[&RunResult]) -> Result<(), String> {
     let cols = 3;
     let rows = snaps.len().div_ceil(cols);
     let pw = 500u32;
-    let ph = super::snapshot_height(&snaps[0].1, pw, true);
+    let ph = crate::plot::snapshot_height(&snaps[0].1, pw, true);
     let mut canvas = Canvas::new(pw * cols as u32, ph * rows as u32 + 30);
     canvas.draw(|root| {
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let (head, body) = root.split_vertically(30);
-        super::chart::register_font();
+        crate::plot::chart::register_font();
         head.draw(&Text::new(
             "Fig. 2(a): last dumped frame; yellow Z = 6, red Z ≠ 6",
             (8, 6),
-            (super::chart::FONT, 18.0).into_font().color(&BLACK),
+            (crate::plot::chart::FONT, 18.0).into_font().color(&BLACK),
         ))
         .map_err(|e| e.to_string())?;
         for (a, (t, s)) in body.split_evenly((rows, cols)).iter().zip(&snaps) {
