@@ -1,0 +1,8 @@
+//! LIGGGHTS agreement: the recorded LIGGGHTS goldens and the LIGGGHTS decks and refusals.
+//! One binary (one link of the crate); cargo runs its tests on parallel threads.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod liggghts_decks;
+mod liggghts_golden;

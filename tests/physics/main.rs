@@ -1,0 +1,16 @@
+//! Physics tests: contact laws against lmp bit for bit and against closed forms, the
+//! kernels and thread counts, wall laws, dense 3-D packs and fix pour. One binary (one link
+//! of the crate); cargo runs its tests on parallel threads.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod physics_closed_form;
+mod physics_commands;
+mod physics_extremes;
+mod physics_kernel2d;
+mod physics_lammps;
+mod physics_threads;
+mod wall_law;
+mod dense3d_lammps;
+mod pour_lammps;
