@@ -4,6 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use crate::support::{LIGGGHTS, LMP, MPIRUN};
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
 }
@@ -25,7 +27,7 @@ fn text(b: &[u8]) -> String {
 fn require_lmp() {
     // From a scratch directory: LAMMPS-family binaries open a log where they start.
     let tmp = tempfile::tempdir().unwrap();
-    let ok = Command::new("lmp")
+    let ok = Command::new(LMP)
         .arg("-h")
         .current_dir(tmp.path())
         .output()
@@ -100,7 +102,7 @@ fn emitted_deck_runs_the_same_in_lmp(data: bool) {
     assert_eq!(out_dir.join("data.lammps").exists(), data);
     let lmp = run_in(
         &out_dir,
-        Command::new("lmp").args(["-in", "in.lammps", "-log", "log.lmp", "-screen", "none"]),
+        Command::new(LMP).args(["-in", "in.lammps", "-log", "log.lmp", "-screen", "none"]),
     );
     assert!(lmp.status.success(), "lmp failed on the emitted deck");
     let diff = bin()
@@ -152,6 +154,7 @@ fn emit_is_a_fixed_point() {
 #[test]
 fn verify_against_lmp_on_two_mpi_ranks() {
     require_lmp();
+    crate::support::require(MPIRUN, "verify --np 2 runs lmp under Debian's mpirun");
     // The paper's scene, small and short: two MPI ranks sum forces in another order, so
     // agreement is to the tolerance, judged on each column's scale.
     let dislocation = Path::new(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/in.dislocation");
@@ -266,7 +269,7 @@ fn sigint_finishes_the_step_keeps_the_log_and_saves_the_atoms() {
 fn emitted_liggghts_deck_runs_the_same_in_liggghts() {
     // From a scratch directory: LAMMPS-family binaries open a log where they start.
     let tmp = tempfile::tempdir().unwrap();
-    let ok = Command::new("liggghts")
+    let ok = Command::new(LIGGGHTS)
         .arg("-h")
         .current_dir(tmp.path())
         .output()
@@ -299,7 +302,7 @@ fn emitted_liggghts_deck_runs_the_same_in_liggghts() {
     let out = dir.path().join("out");
     let lig = run_in(
         &out,
-        Command::new("liggghts").args(["-in", "in.liggghts", "-log", "none", "-screen", "none"]),
+        Command::new(LIGGGHTS).args(["-in", "in.liggghts", "-log", "none", "-screen", "none"]),
     );
     assert!(lig.status.success(), "liggghts failed on the emitted deck");
     let mut compared = 0;

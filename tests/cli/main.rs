@@ -7,7 +7,7 @@ mod support;
 
 mod cli;
 mod emit_snapshots;
-mod readme;
 mod plot;
 mod plot_accuracy;
 mod plot_sweep;
+mod readme;

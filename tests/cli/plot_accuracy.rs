@@ -1,7 +1,7 @@
 //! `lmp-rs plot --accuracy` on a synthetic runs directory whose yield points are known by
 //! construction: the per-series references, relative errors, CSV, summary and PNG.
 
-mod common;
+use crate::support::golden as common;
 
 use lmp_rs::plot::accuracy::{parse_index, reference_of, relative_errors};
 use lmp_rs::plot::plot_main;

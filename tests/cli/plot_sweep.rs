@@ -1,7 +1,7 @@
 //! `lmp-rs plot --sweep` end to end on a synthetic runs directory whose yield points,
 //! fit and Orowan period are known by construction.
 
-mod common;
+use crate::support::golden as common;
 
 use lmp_rs::plot::plot_main;
 use std::fmt::Write as _;

@@ -43,7 +43,7 @@ fn commands_before_the_box_fail_as_in_lammps() {
             err.contains(&format!("error: {msg}\n  --> in.t:3:1\n")),
             "{line}: {err}"
         );
-        let lmp = Command::new("lmp")
+        let lmp = Command::new(crate::support::LMP)
             .args(["-in", "in.t", "-log", "none"])
             .current_dir(dir.path())
             .output()
@@ -82,5 +82,5 @@ fn a_dump_defined_before_the_box_is_written_as_lmp_writes_it() {
     };
     let ours = run(env!("CARGO_BIN_EXE_lmp-rs"));
     assert_eq!(ours.matches("ITEM: TIMESTEP").count(), 3, "{ours}");
-    assert_eq!(ours, run("lmp"));
+    assert_eq!(ours, run(crate::support::LMP));
 }

@@ -5,8 +5,7 @@
 //! `%.17g`, so equal text is equal bits), the box messages, `print` lines and dump files
 //! must be identical.
 
-#[path = "engine_util.rs"]
-mod util;
+use crate::support::engine as util;
 
 use std::path::Path;
 

@@ -2,8 +2,7 @@
 //! values (which need `atom_modify map`), thermo keywords and per-atom vectors, compared
 //! with what lmp's immediate variables print for the same configuration.
 
-#[path = "engine_util.rs"]
-mod util;
+use crate::support::engine as util;
 
 use lmp_rs::command::EvalContext;
 use util::*;
@@ -215,12 +214,12 @@ fn special_functions_and_masks_match_lmp() {
     for i in 0..g.len() {
         total += g[i] * r[i] + 2.0 * gr[i];
     }
-    let row = thermo_block(&log)
-        .into_iter()
+    let lmp_total = crate::support::thermo(&log)
+        .iter()
         .rev()
-        .find(|l| l.trim_start().starts_with('0'))
-        .unwrap();
-    let lmp_total: f64 = row.split_whitespace().nth(1).unwrap().parse().unwrap();
+        .flat_map(|b| b.rows.iter().rev())
+        .find(|r| r[0] == 0.0)
+        .expect("a thermo row of step 0")[1];
     assert_eq!(total, lmp_total);
     assert!(e.per_atom("gmask(nope)").unwrap().is_err());
     assert_eq!(e.run_window(), None, "no run window between runs");

@@ -4,8 +4,7 @@
 //! extensive, so norm divides them by the atom count, but not the variables built on
 //! them), and LAMMPS's error for each kind of bad reference.
 
-#[path = "engine_util.rs"]
-mod util;
+use crate::support::engine as util;
 
 use util::*;
 

@@ -3,8 +3,7 @@
 //! `index`, `dump_modify label/format/every`), byte for byte, with newton on and off;
 //! compute reduce over local rows; and the errors LAMMPS gives for mismatched references.
 
-#[path = "engine_util.rs"]
-mod util;
+use crate::support::engine as util;
 
 use util::*;
 

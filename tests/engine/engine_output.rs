@@ -3,8 +3,7 @@
 //! over several runs, computes (ke, erotate/sphere, temp, pressure, stress/atom,
 //! reduce, property/atom) and dump text, byte for byte.
 
-#[path = "engine_util.rs"]
-mod util;
+use crate::support::engine as util;
 
 use util::*;
 
@@ -269,7 +268,7 @@ fn dump_schedule_across_reset_timestep_matches_lmp() {
     for f in ["a.dump", "b.dump"] {
         let t = std::fs::read_to_string(theirs.path().join(f)).unwrap();
         let o = std::fs::read_to_string(mine.path().join(f)).unwrap();
-        let steps = |s: &str| parse_dump(s).iter().map(|x| x.step).collect::<Vec<_>>();
+        let steps = |s: &str| parse_dump(s).iter().map(|x| x.timestep).collect::<Vec<_>>();
         assert_eq!(steps(&o), steps(&t), "{f} steps");
         assert_eq!(o, t, "{f}");
     }

@@ -2,8 +2,7 @@
 //! enforce2d). They are ignored until `engine::physics` lands; run them with
 //! `cargo test --test engine_physics -- --ignored`.
 
-#[path = "engine_util.rs"]
-mod util;
+use crate::support::engine as util;
 
 use util::*;
 

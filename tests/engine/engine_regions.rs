@@ -2,8 +2,7 @@
 //! delete_atoms, and the refusals and errors of fix wall/gran/region (the comparisons
 //! with lmp are the golden cases `region_*`, tests/golden.rs).
 
-#[path = "engine_util.rs"]
-mod util;
+use crate::support::engine as util;
 
 const BOX: &str = "units lj\natom_style sphere\nboundary f f f\n\
     region b block 0 10 0 10 0 10 units box\ncreate_box 1 b\n";

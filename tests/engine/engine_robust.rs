@@ -1,8 +1,7 @@
 //! No input makes the engine panic: random decks built from real and broken commands
 //! must end in Ok or a Diagnostic, in both run and check mode.
 
-#[path = "engine_util.rs"]
-mod util;
+use crate::support::engine as util;
 
 use proptest::prelude::*;
 

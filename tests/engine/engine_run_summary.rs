@@ -8,8 +8,7 @@
 //! lmp-rs leaves out what it does not measure: the CPU-use line and the timing table
 //! (and the memory estimate differs); the comparison drops those lines from both logs.
 
-#[path = "engine_util.rs"]
-mod util;
+use crate::support::engine as util;
 
 use util::*;
 

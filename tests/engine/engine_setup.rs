@@ -2,8 +2,7 @@
 //! regions (bit-exact, via `%.17g` dumps), masses and radii from `set`, velocities,
 //! groups, and the informative lines LAMMPS prints.
 
-#[path = "engine_util.rs"]
-mod util;
+use crate::support::engine as util;
 
 use util::*;
 

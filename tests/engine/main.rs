@@ -5,6 +5,8 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod before_box;
+mod domain_lammps;
 mod engine_eval;
 mod engine_fix_values;
 mod engine_local;
@@ -14,6 +16,4 @@ mod engine_regions;
 mod engine_robust;
 mod engine_run_summary;
 mod engine_setup;
-mod before_box;
 mod restart;
-mod domain_lammps;

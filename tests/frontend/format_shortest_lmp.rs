@@ -98,7 +98,7 @@ fn fmt_shortest_matches_lmp_write_data() {
     deck.push_str(&format!("write_data {} noinit\n", data.display()));
     let deck_path = dir.path().join("in.deck");
     std::fs::write(&deck_path, deck).expect("write deck");
-    let status = Command::new("lmp")
+    let status = Command::new(crate::support::LMP)
         .current_dir(dir.path())
         .args(["-log", "none", "-screen", "none", "-in"])
         .arg(&deck_path)

@@ -11,7 +11,7 @@ use lmp_rs::variables::Variables;
 use std::path::Path;
 use std::process::Command;
 
-const LMP: &str = "/usr/bin/lmp";
+use crate::support::LMP;
 
 fn header(text: &str, key: &str) -> Option<String> {
     text.lines()
@@ -81,7 +81,7 @@ fn lmp_errors(root: &str) -> std::collections::HashMap<String, String> {
 fn error_decks() {
     let root = env!("CARGO_MANIFEST_DIR");
     let lmp = lmp_errors(root);
-    insta::glob!("../lammps_decks/frontend/errors", "in.*", |path| {
+    insta::glob!("../../lammps_decks/frontend/errors", "in.*", |path| {
         let rel = path
             .strip_prefix(root)
             .map(|p| p.to_string_lossy().to_string())

@@ -11,7 +11,7 @@ use lmp_rs::variables::Variables;
 use std::path::Path;
 use std::process::Command;
 
-const LMP: &str = "/usr/bin/lmp";
+use crate::support::LMP;
 const DECK_DIR: &str = "lammps_decks/frontend";
 
 /// `-var` groups from a deck's `# lmp-args:` line.

@@ -6,10 +6,9 @@
 #[path = "../support/mod.rs"]
 mod support;
 
-mod frontend_errors;
-mod frontend_examples;
-mod frontend_lmp;
-mod frontend_props;
 mod format_glibc;
 mod format_shortest_lmp;
+mod frontend_errors;
+mod frontend_lmp;
+mod frontend_props;
 mod fuzz_corpus;

@@ -10,7 +10,7 @@
 //! A blocked deck may also carry a `variant`: the same deck with the blocking lines
 //! replaced by equivalents lmp-rs has, compared with `lmp` running the same variant.
 
-mod live_deck;
+use crate::support::live_deck;
 
 use live_deck::{compare, run_lmp, run_rs, tail};
 use lmp_rs::verify::compare::Tolerance;

@@ -5,7 +5,7 @@
 //! compares every thermo column of every run and every dump frame (atoms matched by id)
 //! with the golden, to a relative 1e-6 of each value.
 
-mod common;
+use crate::support::golden as common;
 
 use common::{read, Case};
 use lmp_rs::verify::compare::{diff_dumps, diff_logs, Tolerance};

@@ -4,5 +4,5 @@
 #[path = "../support/mod.rs"]
 mod support;
 
-mod golden;
 mod examples_lammps;
+mod golden;

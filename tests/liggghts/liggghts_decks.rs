@@ -137,8 +137,7 @@ fn unsupported_rolling_friction_refused_by_name() {
     );
 }
 
-#[path = "engine_util.rs"]
-mod engine_util;
+use crate::support::engine as engine_util;
 
 const LIGGGHTS_DECK: &str = "units si
 atom_style granular
@@ -242,7 +241,7 @@ fn emitted_rolling_cohesion_cylinder_decks_run_the_same_in_liggghts() {
             String::from_utf8_lossy(&emit.stderr)
         );
         let out = tmp.path().join("out");
-        let lig = std::process::Command::new("liggghts")
+        let lig = std::process::Command::new(crate::support::LIGGGHTS)
             .args(["-in", "in.liggghts", "-log", "none", "-screen", "none"])
             .current_dir(&out)
             .output()

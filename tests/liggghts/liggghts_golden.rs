@@ -10,7 +10,7 @@
 //! LIGGGHTS prints `c_ID` columns without the `c_` prefix, so columns are matched by
 //! position after checking the names agree up to that prefix.
 
-mod common;
+use crate::support::golden as common;
 
 use common::{read, Case};
 use lmp_rs::verify::log;

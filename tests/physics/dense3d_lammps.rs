@@ -7,8 +7,7 @@
 //! (the specialised 3-D kernel) and `gran/hertz/history`, and a 5120-atom pack above the
 //! size from which lmp-rs evaluates contacts in parallel.
 
-#[path = "engine_util.rs"]
-mod util;
+use crate::support::engine as util;
 
 use std::path::{Path, PathBuf};
 

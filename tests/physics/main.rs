@@ -5,12 +5,12 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod dense3d_lammps;
 mod physics_closed_form;
 mod physics_commands;
 mod physics_extremes;
 mod physics_kernel2d;
 mod physics_lammps;
 mod physics_threads;
-mod wall_law;
-mod dense3d_lammps;
 mod pour_lammps;
+mod wall_law;

@@ -4,8 +4,8 @@
 //! e = 0.01 to 1, energy conservation without damping, the spin after an oblique impact in
 //! gross sliding.
 
-mod closed_form_support;
-mod physics_support;
+use crate::support::closed_form as closed_form_support;
+use crate::support::physics as physics_support;
 
 use closed_form_support::{
     collide, hertz_closed_form, mass, rel, run_collision, two_spheres, E, NU, R,

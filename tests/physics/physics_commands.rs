@@ -1,7 +1,7 @@
 //! Argument checking of the physics commands: bad input gives a Diagnostic at the
 //! offending word, never a panic.
 
-mod physics_support;
+use crate::support::physics as physics_support;
 
 use lmp_rs::diag::Diagnostic;
 use lmp_rs::engine::physics::{ForceFlags, Physics};

@@ -5,8 +5,8 @@
 //! critical Hertz timestep. Restitution, Hertz forces over E = 1e4..1e9 Pa and energy
 //! conservation are in tests/physics_closed_form.rs.
 
-mod closed_form_support;
-mod physics_support;
+use crate::support::closed_form as closed_form_support;
+use crate::support::physics as physics_support;
 
 use closed_form_support::{
     hertz_closed_form, mass, rel, run_collision, two_spheres, Collision, E, NU, R, RHO,

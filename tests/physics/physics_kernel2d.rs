@@ -5,7 +5,7 @@
 //! the 2-D one, so the history passes between them), thermo output and a %.17g final
 //! dump of x, v, ω, f and τ (all components) compared.
 
-mod common;
+use crate::support::golden as common;
 
 /// (thermo lines of the log, final dump) of one run, with the kernel switch `env` set.
 fn run(env: Option<&str>, threads: &str) -> (String, String) {

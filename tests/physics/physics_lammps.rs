@@ -1,7 +1,7 @@
 //! Physics engine vs Debian's LAMMPS (29 Sep 2021): each case is run live with `lmp` into
 //! a temporary directory and compared value by value with the engine.
 
-mod physics_support;
+use crate::support::physics as physics_support;
 
 use physics_support::{run_and_compare, Case, Particle};
 

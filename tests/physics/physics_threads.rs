@@ -5,7 +5,7 @@
 //! agree too, since it is the one that reproduces LAMMPS's loop literally.
 //! (tests/dense3d_lammps.rs covers a deck above the parallel threshold with lmp itself.)
 
-mod common;
+use crate::support::golden as common;
 
 /// (thermo lines of the log, final dump) of one run.
 fn run(threads: &str, generic: bool) -> (String, String) {

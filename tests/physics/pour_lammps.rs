@@ -3,7 +3,7 @@
 //! output and dumps bit for bit (same seed: same particles, steps, tags, positions,
 //! diameters, densities, velocities), and the same insertion messages and warnings.
 
-mod live_deck;
+use crate::support::live_deck;
 
 use live_deck::{compare, lines_with, repo_file, run_lmp, run_rs, EXACT};
 

@@ -62,38 +62,22 @@ fn run_ok(deck_name: &str, law: Option<&str>, vars: &[(&str, &str)]) -> Run {
 
 /// x y z vx vy vz ωx ωy ωz of atom 1 in the last dump frame.
 fn final_state(dump: &str) -> [f64; 9] {
-    let frame = dump.rsplit("ITEM: ATOMS").next().expect("a dump frame");
-    let line = frame
-        .lines()
-        .find(|l| l.split_whitespace().next() == Some("1"))
+    let frames = crate::support::frames(dump);
+    let frame = frames.last().expect("a dump frame");
+    let row = frame
+        .rows
+        .iter()
+        .find(|r| r[0] == 1.0)
         .expect("atom 1 in the last frame");
-    let v: Vec<f64> = line
-        .split_whitespace()
-        .skip(1)
-        .map(|w| w.parse().expect("a number"))
-        .collect();
-    v.try_into().expect("nine columns")
+    row[1..].try_into().expect("nine columns")
 }
 
-/// The thermo rows (all-numeric lines after a `Step` header) of a log.
+/// The thermo rows of every run in a log.
 fn thermo_rows(log: &str) -> Vec<Vec<f64>> {
-    let mut rows = Vec::new();
-    let mut inside = false;
-    for l in log.lines() {
-        if l.starts_with("Step ") {
-            inside = true;
-            continue;
-        }
-        if !inside {
-            continue;
-        }
-        let v: Result<Vec<f64>, _> = l.split_whitespace().map(str::parse).collect();
-        match v {
-            Ok(v) if !v.is_empty() => rows.push(v),
-            _ => inside = false,
-        }
-    }
-    rows
+    crate::support::thermo(log)
+        .into_iter()
+        .flat_map(|b| b.rows)
+        .collect()
 }
 
 /// Largest difference of two final states, each component over its scale (R for
@@ -336,7 +320,7 @@ fn the_log_names_the_corrected_law_and_bad_values_are_refused() {
 /// printed as nan/-nan).
 fn lmp_final_line(deck_name: &str, vars: &[(&str, &str)]) -> String {
     let dir = tempfile::tempdir().expect("temp dir");
-    let mut cmd = Command::new("lmp");
+    let mut cmd = Command::new(crate::support::LMP);
     cmd.arg("-in").arg(deck(deck_name));
     for (k, v) in vars {
         cmd.args(["-var", k, v]);

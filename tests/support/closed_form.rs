@@ -1,10 +1,7 @@
 //! Two equal spheres colliding in a large non-periodic box, stepped by the engine, with
-//! what the closed-form checks measure (tests/physics_closed_form.rs,
-//! tests/physics_extremes.rs).
+//! what the closed-form checks measure (physics_closed_form, physics_extremes).
 
-#![allow(dead_code)]
-
-use crate::physics_support::{Case, Particle};
+use super::physics::{Case, Particle};
 use lmp_rs::engine::physics::{ForceFlags, Physics};
 use lmp_rs::engine::world::World;
 

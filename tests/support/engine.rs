@@ -1,81 +1,17 @@
-//! Shared helpers for the engine tests: a tiny command splitter (so these tests do not
-//! depend on the interpreter), a driver for `Engine`, and a runner for Debian's `lmp`.
-//! Included by the engine test files with `#[path]`; compiled alone it has no tests.
-#![allow(dead_code)]
+//! Helpers for the engine tests: a driver for `Engine` that feeds it the commands of a deck
+//! as the lexer splits them (no interpreter: no substitution, no control flow), and a runner
+//! for Debian's `lmp`. The engine test files use it as `util`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command as Proc;
 
-use lmp_rs::command::{Command, Env, Executor, Word};
-use lmp_rs::diag::{Diagnostic, Span};
+use lmp_rs::command::{Env, Executor};
+use lmp_rs::diag::Diagnostic;
 use lmp_rs::engine::Engine;
 use lmp_rs::output::Output;
 use lmp_rs::variables::Variables;
 
-pub const LMP: &str = "/usr/bin/lmp";
-
-/// Split a deck into commands: whitespace words, "double" and 'single' quotes, `#`
-/// comments. No substitution, no continuation lines (test decks avoid them).
-pub fn commands(text: &str) -> Vec<Command> {
-    let mut out = Vec::new();
-    for (lineno, raw) in text.lines().enumerate() {
-        let mut words: Vec<Word> = Vec::new();
-        let chars: Vec<char> = raw.chars().collect();
-        let mut i = 0;
-        while i < chars.len() {
-            let c = chars[i];
-            if c.is_whitespace() {
-                i += 1;
-                continue;
-            }
-            if c == '#' {
-                break;
-            }
-            let start = i;
-            let (text, quoted) = if c == '"' || c == '\'' {
-                let mut j = i + 1;
-                while j < chars.len() && chars[j] != c {
-                    j += 1;
-                }
-                let t: String = chars[i + 1..j.min(chars.len())].iter().collect();
-                i = (j + 1).min(chars.len());
-                (t, true)
-            } else {
-                let mut j = i;
-                while j < chars.len() && !chars[j].is_whitespace() {
-                    j += 1;
-                }
-                let t: String = chars[i..j].iter().collect();
-                i = j;
-                (t, false)
-            };
-            words.push(Word {
-                text,
-                span: Span {
-                    file: 0,
-                    line: lineno as u32 + 1,
-                    col: start as u32 + 1,
-                    len: (i - start) as u32,
-                },
-                quoted,
-            });
-        }
-        if words.is_empty() {
-            continue;
-        }
-        let name = words.remove(0);
-        out.push(Command {
-            span: Span {
-                len: raw.len() as u32,
-                ..name.span
-            },
-            name,
-            args: words,
-            text: raw.trim().to_string(),
-        });
-    }
-    out
-}
+pub use super::{col, commands, frames as parse_dump, LMP};
 
 /// Our side of a comparison: the engine after the deck, what it printed, and the first
 /// error (execution stops there).
@@ -143,58 +79,13 @@ pub fn path_str(p: &Path, name: &str) -> String {
     full.to_string_lossy().into_owned()
 }
 
-/// One dump snapshot as text.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Snapshot {
-    pub step: i64,
-    pub columns: Vec<String>,
-    pub rows: Vec<Vec<String>>,
-}
+/// One dump snapshot, as `lmp_rs::verify::dump` reads it.
+pub type Snapshot = lmp_rs::verify::dump::Frame;
 
-pub fn parse_dump(text: &str) -> Vec<Snapshot> {
-    let lines: Vec<&str> = text.lines().collect();
-    let mut snaps = Vec::new();
-    let mut i = 0;
-    while i < lines.len() {
-        if lines[i] != "ITEM: TIMESTEP" {
-            i += 1;
-            continue;
-        }
-        let step: i64 = lines[i + 1].trim().parse().expect("step");
-        let n: usize = lines[i + 3].trim().parse().expect("natoms");
-        let columns: Vec<String> = lines[i + 8]
-            .trim_start_matches("ITEM: ATOMS")
-            .split_whitespace()
-            .map(String::from)
-            .collect();
-        let rows = lines[i + 9..i + 9 + n]
-            .iter()
-            .map(|l| l.split_whitespace().map(String::from).collect())
-            .collect();
-        snaps.push(Snapshot {
-            step,
-            columns,
-            rows,
-        });
-        i += 9 + n;
-    }
-    snaps
-}
-
-/// The value of column `col` of a snapshot row as f64.
-pub fn col(s: &Snapshot, row: usize, col: &str) -> f64 {
-    let j = s
-        .columns
-        .iter()
-        .position(|c| c == col)
-        .unwrap_or_else(|| panic!("no column {col}"));
-    s.rows[row][j]
-        .parse()
-        .unwrap_or_else(|_| panic!("bad number {}", s.rows[row][j]))
-}
-
-/// Thermo blocks of a log: from each header (the memory line or, after `run ... pre
-/// no`, the `Step` header) to `Loop time`, warnings left out.
+/// Thermo blocks of a log as text: from each header (the memory line or, after `run ...
+/// pre no`, the `Step` header) to `Loop time`, warnings left out. Text, not numbers: the
+/// tests compare the layout byte for byte (column widths, `%g` forms), which the numeric
+/// reader `support::thermo` cannot see.
 pub fn thermo_block(log: &str) -> Vec<String> {
     let mut out = Vec::new();
     let mut inside = false;

@@ -1,17 +1,12 @@
-//! Shared by tests/golden.rs (Debian's `lmp`) and tests/liggghts_golden.rs (Debian's
-//! `liggghts`): the golden cases tools/make-golden recorded, with each recorded command
-//! turned into an lmp-rs command line. Also the dislocation-deck run that the kernel
-//! equality tests (tests/physics_threads.rs, tests/physics_kernel2d.rs) compare, and the
-//! synthetic runs directories of the `lmp-rs plot` tests (tests/plot_accuracy.rs,
-//! tests/plot_sweep.rs).
-
-#![allow(dead_code)]
+//! The golden cases tools/make-golden recorded (golden/NAME/meta.json), each recorded
+//! command turned into an lmp-rs command line: read by the lammps binary (Debian's `lmp`)
+//! and the liggghts binary (Debian's `liggghts`). Also the dislocation-deck run that the
+//! kernel equality tests (physics_threads, physics_kernel2d) compare, and the synthetic
+//! runs directories of the `lmp-rs plot` tests (plot_accuracy, plot_sweep).
 
 use std::path::{Path, PathBuf};
 
-pub fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+pub use super::repo;
 
 /// One golden case: golden/NAME/ and the recorded argv without the program name.
 pub struct Case {

@@ -1,8 +1,6 @@
 //! Run one deck (with its side files) under Debian's `lmp` and under lmp-rs, each in its
 //! own scratch directory, and compare their thermo output and dumps.
 
-#![allow(dead_code)]
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -16,14 +14,6 @@ pub struct Outcome {
     pub log: String,
     /// (file name, text) of every `dump.*` file.
     pub dumps: Vec<(String, String)>,
-}
-
-fn lmp() -> String {
-    if Path::new("/usr/bin/lmp").exists() {
-        "/usr/bin/lmp".into()
-    } else {
-        "lmp".into()
-    }
 }
 
 /// Run `program` on `deck` (a file name among `files`) in a fresh directory holding
@@ -61,18 +51,18 @@ fn run(program: &str, files: &[(String, String)], deck: &str, vars: &[(&str, &st
 }
 
 pub fn run_lmp(files: &[(String, String)], deck: &str, vars: &[(&str, &str)]) -> Outcome {
-    let o = run(&lmp(), files, deck, vars);
+    let o = run(super::LMP, files, deck, vars);
     assert_eq!(o.code, Some(0), "lmp failed on {deck}:\n{}", tail(&o.log));
     o
 }
 
 /// lmp, whatever its exit status (for decks that must fail).
 pub fn run_lmp_any(files: &[(String, String)], deck: &str) -> Outcome {
-    run(&lmp(), files, deck, &[])
+    run(super::LMP, files, deck, &[])
 }
 
 pub fn run_rs(files: &[(String, String)], deck: &str, vars: &[(&str, &str)]) -> Outcome {
-    run(env!("CARGO_BIN_EXE_lmp-rs"), files, deck, vars)
+    run(super::LMP_RS, files, deck, vars)
 }
 
 pub fn tail(s: &str) -> String {

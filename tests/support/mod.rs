@@ -123,8 +123,6 @@ pub fn frames(text: &str) -> Vec<dump::Frame> {
 
 /// The value of column `name` in row `row` of a frame.
 pub fn col(f: &dump::Frame, row: usize, name: &str) -> f64 {
-    let j = f
-        .column(name)
-        .unwrap_or_else(|| panic!("no column {name}"));
+    let j = f.column(name).unwrap_or_else(|| panic!("no column {name}"));
     f.rows[row][j]
 }

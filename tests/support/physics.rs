@@ -3,15 +3,12 @@
 //! run with Debian's `lmp` into a temporary directory and its `%.17g` dump is compared with
 //! the engine's state at the same steps.
 
-#![allow(dead_code)]
-
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::Path;
 use std::process::Command as Proc;
 
-use lmp_rs::command::{Command, Word};
-use lmp_rs::diag::Span;
+pub use super::command;
 use lmp_rs::engine::physics::{ForceFlags, Physics};
 use lmp_rs::engine::system::{Domain, Face, Units};
 use lmp_rs::engine::world::World;
@@ -335,97 +332,30 @@ impl Case {
     }
 }
 
-/// Split a line into a Command (file 0, line 1).
-pub fn command(line: &str) -> Command {
-    let mut words = Vec::new();
-    let mut col = 1u32;
-    let mut rest = line;
-    while !rest.is_empty() {
-        let trimmed = rest.trim_start();
-        col += (rest.len() - trimmed.len()) as u32;
-        if trimmed.is_empty() {
-            break;
-        }
-        let end = trimmed.find(char::is_whitespace).unwrap_or(trimmed.len());
-        let text = &trimmed[..end];
-        words.push(Word {
-            text: text.to_string(),
-            span: Span {
-                file: 0,
-                line: 1,
-                col,
-                len: text.len() as u32,
-            },
-            quoted: false,
-        });
-        col += end as u32;
-        rest = &trimmed[end..];
-    }
-    let name = words.remove(0);
-    Command {
-        span: name.span,
-        name,
-        args: words,
-        text: line.to_string(),
-    }
-}
-
 /// One dump frame: step → id → values (in dump column order after id).
 pub type Frames = Vec<(i64, HashMap<i64, Vec<f64>>)>;
 
+/// The frames of a `%.17g` dump (id first), read by `lmp_rs::verify::dump`.
 pub fn parse_dump(text: &str) -> Frames {
-    let mut frames = Vec::new();
-    let mut lines = text.lines();
-    while let Some(l) = lines.next() {
-        if l.starts_with("ITEM: TIMESTEP") {
-            let step: i64 = lines.next().unwrap().trim().parse().unwrap();
-            lines.next();
-            let n: usize = lines.next().unwrap().trim().parse().unwrap();
-            for _ in 0..4 {
-                lines.next();
-            }
-            lines.next(); // ITEM: ATOMS ...
-            let mut m = HashMap::new();
-            for _ in 0..n {
-                let vals: Vec<f64> = lines
-                    .next()
-                    .unwrap()
-                    .split_whitespace()
-                    .map(|t| t.parse().unwrap())
-                    .collect();
-                m.insert(vals[0] as i64, vals[1..].to_vec());
-            }
-            frames.push((step, m));
-        }
-    }
-    frames
+    super::frames(text)
+        .into_iter()
+        .map(|f| {
+            let m = f
+                .rows
+                .iter()
+                .map(|r| (r[0] as i64, r[1..].to_vec()))
+                .collect();
+            (f.timestep, m)
+        })
+        .collect()
 }
 
-/// `dump local` frames: step → rows.
+/// `dump local` frames: step → rows (the first frame of a step), read by
+/// `lmp_rs::verify::dump`.
 pub fn parse_local(text: &str) -> HashMap<i64, Vec<Vec<f64>>> {
     let mut out = HashMap::new();
-    let mut lines = text.lines();
-    while let Some(l) = lines.next() {
-        if l.starts_with("ITEM: TIMESTEP") {
-            let step: i64 = lines.next().unwrap().trim().parse().unwrap();
-            lines.next();
-            let n: usize = lines.next().unwrap().trim().parse().unwrap();
-            for _ in 0..4 {
-                lines.next();
-            }
-            lines.next();
-            let rows = (0..n)
-                .map(|_| {
-                    lines
-                        .next()
-                        .unwrap()
-                        .split_whitespace()
-                        .map(|t| t.parse().unwrap())
-                        .collect()
-                })
-                .collect();
-            out.entry(step).or_insert(rows);
-        }
+    for f in super::frames(text) {
+        out.entry(f.timestep).or_insert(f.rows);
     }
     out
 }
@@ -445,12 +375,8 @@ pub fn run_lammps_log(case: &Case) -> (Frames, String) {
         let _ = std::fs::write(Path::new(&keep).join(format!("in.{}", case.name)), &deck);
     }
     std::fs::write(dir.path().join("in.deck"), &deck).unwrap();
-    let lmp = if Path::new("/usr/bin/lmp").exists() {
-        "/usr/bin/lmp".to_string()
-    } else {
-        "lmp".to_string()
-    };
-    let out = Proc::new(&lmp)
+    let lmp = super::LMP;
+    let out = Proc::new(lmp)
         .args(["-in", "in.deck", "-log", "log.lammps", "-screen", "none"])
         .current_dir(dir.path())
         .output()
@@ -483,27 +409,17 @@ pub fn run_lammps_log(case: &Case) -> (Frames, String) {
     )
 }
 
-/// Thermo rows `step c_p[1..6]` of a log (runs with `virial`).
+/// Thermo rows `step c_p[1..6]` of a log (runs with `virial`), read by
+/// `lmp_rs::verify::log` (through `support::thermo`, which also sees `run N pre no` tables).
 pub fn parse_thermo(log: &str) -> HashMap<i64, Vec<f64>> {
     let mut m = HashMap::new();
-    let mut on = false;
-    for l in log.lines() {
-        if l.starts_with("Step c_p[1]") {
-            on = true;
+    for b in super::thermo(log) {
+        if b.columns.len() < 2 || b.columns[0] != "Step" || b.columns[1] != "c_p[1]" {
             continue;
         }
-        if l.starts_with("Loop time") {
-            on = false;
-        }
-        if on {
-            let v: Vec<f64> = l
-                .split_whitespace()
-                .filter_map(|t| t.parse().ok())
-                .collect();
-            if v.len() == 7 {
-                // A run boundary prints the step twice; the first row is the end of the run.
-                m.entry(v[0] as i64).or_insert_with(|| v[1..].to_vec());
-            }
+        for v in b.rows.iter().filter(|v| v.len() == 7) {
+            // A run boundary prints the step twice; the first row is the end of the run.
+            m.entry(v[0] as i64).or_insert_with(|| v[1..].to_vec());
         }
     }
     m

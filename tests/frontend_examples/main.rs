@@ -4,6 +4,9 @@
 //! produce a syntax-level error: quoting, continuation, substitution syntax, formula
 //! syntax, or an interpreter command's arguments. (Semantic errors that come from the
 //! fake answers, such as a division by a fake 0, are allowed.)
+//!
+//! A binary of its own: it changes the working directory, which every other test binary
+//! relies on.
 
 use lmp_rs::command::{Command, Env, EvalContext, Executor, Flow};
 use lmp_rs::diag::Diagnostic;
