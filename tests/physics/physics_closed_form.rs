@@ -5,7 +5,6 @@
 //! gross sliding.
 
 use crate::support::closed_form as closed_form_support;
-use crate::support::physics as physics_support;
 
 use closed_form_support::{
     collide, hertz_closed_form, mass, rel, run_collision, two_spheres, E, NU, R,

@@ -11,6 +11,8 @@ use lmp_rs::engine::Engine;
 use lmp_rs::output::Output;
 use lmp_rs::variables::Variables;
 
+// The engine tests `use util::*`; binaries that use only a part would call the rest unused.
+#[allow(unused_imports)]
 pub use super::{col, commands, frames as parse_dump, LMP};
 
 /// Our side of a comparison: the engine after the deck, what it printed, and the first
