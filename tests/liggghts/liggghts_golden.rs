@@ -1,0 +1,241 @@
+//! lmp-rs against the goldens made by Debian's LIGGGHTS-PUBLIC 3.8.0 (golden/liggghts_*/,
+//! written by tools/make-golden, which records the liggghts version and command line in
+//! meta.json).
+//!
+//! Each case re-runs the recorded deck with lmp-rs in a scratch directory. Every dump
+//! value (x, v, ω, f, τ of every atom in every frame, printed with %.17g) must be
+//! **bit-identical** to LIGGGHTS's. Every thermo column of every row must agree to a
+//! relative 1e-12: LIGGGHTS sums the kinetic energy in another order than LAMMPS 2021
+//! (whose summation lmp-rs's thermo reproduces), which moves KinEng by ~1e-16.
+//! LIGGGHTS prints `c_ID` columns without the `c_` prefix, so columns are matched by
+//! position after checking the names agree up to that prefix.
+
+use crate::support::golden as common;
+
+use common::{read, Case};
+use lmp_rs::verify::log;
+
+fn cases() -> Vec<Case> {
+    common::cases("liggghts", Some(("log.liggghts", "log.lmp-rs")))
+}
+
+/// Compare one case; returns (dump values compared, thermo values compared) or a report.
+fn compare(case: &Case) -> Result<(usize, usize), String> {
+    let tmp = common::run_lmp_rs(case)?;
+    let mut ndump = 0;
+    let mut nthermo = 0;
+    for (fname, path) in common::golden_files(case)? {
+        if fname == "log.liggghts" {
+            let gold = log::thermo_blocks(&read(&path)?);
+            let ours = log::thermo_blocks(&read(&tmp.path().join("log.lmp-rs"))?);
+            if gold.is_empty() || gold.len() != ours.len() {
+                return Err(format!(
+                    "thermo blocks: golden {} ours {}",
+                    gold.len(),
+                    ours.len()
+                ));
+            }
+            for (g, o) in gold.iter().zip(&ours) {
+                if g.columns.len() != o.columns.len() {
+                    return Err(format!("thermo columns {:?} vs {:?}", g.columns, o.columns));
+                }
+                for (gc, oc) in g.columns.iter().zip(&o.columns) {
+                    if gc != oc && oc.strip_prefix("c_") != Some(gc.as_str()) {
+                        return Err(format!("thermo column {gc} vs {oc}"));
+                    }
+                }
+                if g.rows.len() != o.rows.len() {
+                    return Err(format!("thermo rows {} vs {}", g.rows.len(), o.rows.len()));
+                }
+                for (gr, or) in g.rows.iter().zip(&o.rows) {
+                    for (c, (a, b)) in gr.iter().zip(or).enumerate() {
+                        let rel = (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
+                        if !(a == b || rel <= 1e-12) {
+                            return Err(format!(
+                                "thermo {} at step {}: liggghts {a:e}, lmp-rs {b:e} (rel {rel:e})",
+                                g.columns[c], gr[0]
+                            ));
+                        }
+                        nthermo += 1;
+                    }
+                }
+            }
+        } else if fname.starts_with("dump.") {
+            let gold = common::read_frames(&path, &fname)?;
+            let ours = common::read_frames(&tmp.path().join(&fname), &fname)?;
+            if gold.len() != ours.len() || gold.is_empty() {
+                return Err(format!("{fname}: {} frames vs {}", gold.len(), ours.len()));
+            }
+            for (g, o) in gold.iter().zip(&ours) {
+                if g.timestep != o.timestep
+                    || g.columns != o.columns
+                    || g.rows.len() != o.rows.len()
+                {
+                    return Err(format!(
+                        "{fname}: frame layout differs at step {}",
+                        g.timestep
+                    ));
+                }
+                for (gr, or) in g.rows.iter().zip(&o.rows) {
+                    for (c, (a, b)) in gr.iter().zip(or).enumerate() {
+                        if a.to_bits() != b.to_bits() {
+                            return Err(format!(
+                                "{fname}: step {} atom {} {}: liggghts {a:e}, lmp-rs {b:e}",
+                                g.timestep, gr[0], g.columns[c]
+                            ));
+                        }
+                        ndump += 1;
+                    }
+                }
+            }
+        }
+    }
+    Ok((ndump, nthermo))
+}
+
+fn run(filter: impl Fn(&str) -> bool) {
+    common::check_cases(&cases(), filter, "no liggghts golden matched", |c| {
+        let (d, t) = compare(c).map_err(|e| format!("{} FAILED: {e}", c.name))?;
+        assert!(d > 0, "{}: no dump values compared", c.name);
+        Ok(format!(
+            "{}: {d} dump values bit-identical, {t} thermo values",
+            c.name
+        ))
+    });
+}
+
+#[test]
+fn liggghts_collisions_bit_identical() {
+    run(|n| n.starts_with("liggghts_collide"));
+}
+
+#[test]
+fn liggghts_pack_bit_identical() {
+    run(|n| n.starts_with("liggghts_pack"));
+}
+
+#[test]
+fn liggghts_walls_bit_identical() {
+    run(|n| n.starts_with("liggghts_wall"));
+}
+
+#[test]
+fn liggghts_shear_survives_separation_until_rebuild() {
+    run(|n| n == "liggghts_rebounce");
+}
+
+#[test]
+fn liggghts_rolling_friction_bit_identical() {
+    run(|n| {
+        n.starts_with("liggghts_silo_cdt")
+            || n.starts_with("liggghts_silo_epsd")
+            || n == "liggghts_silo_sjkr_reduce"
+    });
+}
+
+#[test]
+fn liggghts_cohesion_bit_identical() {
+    run(|n| n.starts_with("liggghts_silo_sjkr") || n == "liggghts_silo_epsd_nohist");
+}
+
+#[test]
+fn liggghts_cylinder_walls_bit_identical() {
+    run(|n| {
+        matches!(
+            n,
+            "liggghts_silo_hertz" | "liggghts_silo_xcyl" | "liggghts_silo_ycyl"
+        )
+    });
+}
+
+/// Every LIGGGHTS golden file is byte for byte what tools/make-golden recorded from
+/// `liggghts` (its sha256 is in meta.json).
+#[test]
+fn golden_files_are_the_recorded_liggghts_outputs() {
+    assert!(common::check_recorded_outputs(&cases(), "log.liggghts") > 0);
+}
+
+/// A run's part of a LIGGGHTS-layout log (from "Setting up run at" on) with what differs
+/// between two identical runs masked: dates, memory, loop time, the section timings
+/// (which lmp-rs does not print), and each thermo number (compared numerically above).
+fn run_layout(log: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut in_table = false;
+    let mut started = false;
+    for line in log.lines() {
+        if line.starts_with("Setting up run at ") {
+            started = true;
+            out.push("Setting up run at DATE".into());
+            continue;
+        }
+        if !started || line.contains(" time (%) = ") {
+            continue;
+        }
+        if line.starts_with("Memory usage per processor = ") {
+            out.push("Memory usage per processor = M Mbytes".into());
+            in_table = true;
+            out.push(String::new()); // the header follows: keep it as is
+            continue;
+        }
+        if let Some(rest) = line.strip_prefix("Loop time of ") {
+            in_table = false;
+            let (_, tail) = rest.split_once(" on ").unwrap_or(("", rest));
+            let (head, _) = tail.split_once(", finish time ").unwrap_or((tail, ""));
+            out.push(format!("Loop time of T on {head}, finish time DATE"));
+            continue;
+        }
+        if in_table && out.last().is_some_and(|l| l.is_empty()) {
+            *out.last_mut().unwrap() = line.to_string(); // the header line
+            continue;
+        }
+        if in_table {
+            let masked: String = line
+                .split(' ')
+                .map(|t| if t.is_empty() { "" } else { "N" })
+                .collect::<Vec<_>>()
+                .join(" ");
+            out.push(masked);
+            continue;
+        }
+        // lmp-rs counts ghosts by LAMMPS 2021's rule; LIGGGHTS images fewer atoms on
+        // periodic decks (liggghts_pack_hertz: 226, lmp-rs 232), so the count is masked
+        if line.starts_with("Nghost:") {
+            out.push("Nghost: N".into());
+            continue;
+        }
+        out.push(line.to_string());
+    }
+    // the blank line that opened the timing lines LIGGGHTS prints and lmp-rs does not
+    let mut dedup: Vec<String> = Vec::new();
+    for l in out {
+        if l.is_empty() && dedup.len() >= 2 && dedup[dedup.len() - 1].is_empty() {
+            let before = &dedup[dedup.len() - 2];
+            if before.starts_with("Loop time of") {
+                continue;
+            }
+        }
+        dedup.push(l);
+    }
+    dedup
+}
+
+/// lmp-rs prints LIGGGHTS's log layout for LIGGGHTS decks: every line of every run's
+/// part of the log (setup lines, thermo header, row layout, Loop time line, statistics)
+/// is LIGGGHTS's, up to timings, dates and memory.
+#[test]
+fn liggghts_log_layout_matches() {
+    let all = cases();
+    assert!(!all.is_empty());
+    for c in &all {
+        let tmp = common::run_lmp_rs(c).unwrap_or_else(|e| panic!("{}: {e}", c.name));
+        let gold = run_layout(&read(&c.dir.join("log.liggghts")).unwrap());
+        let ours = run_layout(&read(&tmp.path().join("log.lmp-rs")).unwrap());
+        assert!(gold.len() > 10, "{}: no run in the golden log", c.name);
+        assert_eq!(ours, gold, "{}: log layout differs", c.name);
+    }
+}
+
+#[test]
+fn liggghts_2d_bit_identical() {
+    run(|n| n.starts_with("liggghts_pack2d"));
+}
