@@ -489,12 +489,12 @@ mod tests {
     #[test]
     fn foreign_and_newer_files_are_refused() {
         let e = RestartFile::parse("LAMMPS data file\n").unwrap_err();
-        assert!(e.contains("not an lmp-rs restart file"), "{e}");
+        assert!(e.message.contains("not an lmp-rs restart file"), "{e}");
         let e = RestartFile::parse(r#"{"format":"lmp-rs restart","version":7}"#).unwrap_err();
-        assert!(e.contains("version 7 is newer"), "{e}");
+        assert!(e.message.contains("version 7 is newer"), "{e}");
         let e = RestartFile::parse(r#"{"format":"other","version":1}"#).unwrap_err();
-        assert!(e.contains("not an lmp-rs restart"), "{e}");
+        assert!(e.message.contains("not an lmp-rs restart"), "{e}");
         let e = RestartFile::parse(r#"{"format":"lmp-rs restart","version":1}"#).unwrap_err();
-        assert!(e.contains("missing field"), "{e}");
+        assert!(e.message.contains("missing field"), "{e}");
     }
 }
