@@ -30,6 +30,20 @@ pub(crate) const REGISTRY: &[Entry] = &[
     e("diamond", Kind::Lattice, Full, ""),
 ];
 
+/// The lattice styles (rows in [`REGISTRY`]) paired with what they build.
+const STYLES: &[(&str, LatticeStyle)] = &[
+    ("none", LatticeStyle::None),
+    ("sc", LatticeStyle::Sc),
+    ("bcc", LatticeStyle::Bcc),
+    ("fcc", LatticeStyle::Fcc),
+    ("hcp", LatticeStyle::Hcp),
+    ("diamond", LatticeStyle::Diamond),
+    ("sq", LatticeStyle::Sq),
+    ("sq2", LatticeStyle::Sq2),
+    ("hex", LatticeStyle::Hex),
+    ("custom", LatticeStyle::Custom),
+];
+
 /// `lattice style scale [keywords]`: the new lattice, after printing its spacing (as
 /// LAMMPS does for every style but `none`) and recording it in the world.
 pub(crate) fn command(
@@ -97,24 +111,12 @@ impl Lattice {
     /// Parse a `lattice` command for a `dimension`-d world in `units` (si or lj).
     pub fn from_command(cmd: &Command, dimension: usize, units: &str) -> Result<Self, Diagnostic> {
         let style_w = cmd.arg(0, "lattice style")?;
-        let style = match style_w.text.as_str() {
-            "none" => LatticeStyle::None,
-            "sc" => LatticeStyle::Sc,
-            "bcc" => LatticeStyle::Bcc,
-            "fcc" => LatticeStyle::Fcc,
-            "hcp" => LatticeStyle::Hcp,
-            "diamond" => LatticeStyle::Diamond,
-            "sq" => LatticeStyle::Sq,
-            "sq2" => LatticeStyle::Sq2,
-            "hex" => LatticeStyle::Hex,
-            "custom" => LatticeStyle::Custom,
-            other => {
-                return Err(illegal(
-                    cmd,
-                    style_w,
-                    &format!("unknown lattice style '{other}'"),
-                ))
-            }
+        let Some(&(_, style)) = STYLES.iter().find(|(name, _)| *name == style_w.text) else {
+            return Err(illegal(
+                cmd,
+                style_w,
+                &format!("unknown lattice style '{}'", style_w.text),
+            ));
         };
         if style == LatticeStyle::None {
             if cmd.args.len() != 2 {
@@ -146,34 +148,7 @@ impl Lattice {
         if scale <= 0.0 {
             return Err(illegal(cmd, scale_w, "scale must be > 0"));
         }
-        let mut basis: Vec<[f64; 3]> = match style {
-            Sc | Sq => vec![[0.0, 0.0, 0.0]],
-            Bcc => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.5]],
-            Fcc => vec![
-                [0.0, 0.0, 0.0],
-                [0.5, 0.5, 0.0],
-                [0.5, 0.0, 0.5],
-                [0.0, 0.5, 0.5],
-            ],
-            Hcp => vec![
-                [0.0, 0.0, 0.0],
-                [0.5, 0.5, 0.0],
-                [0.5, 5.0 / 6.0, 0.5],
-                [0.0, 1.0 / 3.0, 0.5],
-            ],
-            Sq2 | Hex => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.0]],
-            Diamond => vec![
-                [0.0, 0.0, 0.0],
-                [0.0, 0.5, 0.5],
-                [0.5, 0.0, 0.5],
-                [0.5, 0.5, 0.0],
-                [0.25, 0.25, 0.25],
-                [0.25, 0.75, 0.75],
-                [0.75, 0.25, 0.75],
-                [0.75, 0.75, 0.25],
-            ],
-            Custom | None => Vec::new(),
-        };
+        let mut basis = standard_basis(style);
         let mut origin = [0.0f64; 3];
         let mut orient: [[i64; 3]; 3] = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
         let mut a = [[1.0f64, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
@@ -280,52 +255,7 @@ impl Lattice {
 
         let whole = &cmd.name;
         let fail = |msg: &str| crate::engine::setup::args::err_at(whole, msg);
-        if basis.is_empty() {
-            return Err(fail("No basis atoms in lattice"));
-        }
-        let dot_i = |u: [i64; 3], v: [i64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-        if dot_i(orient[0], orient[1]) != 0
-            || dot_i(orient[1], orient[2]) != 0
-            || dot_i(orient[0], orient[2]) != 0
-        {
-            return Err(fail("Lattice orient vectors are not orthogonal"));
-        }
-        let (ox, oy, oz) = (orient[0], orient[1], orient[2]);
-        let xy = [
-            ox[1] * oy[2] - ox[2] * oy[1],
-            ox[2] * oy[0] - ox[0] * oy[2],
-            ox[0] * oy[1] - ox[1] * oy[0],
-        ];
-        if dot_i(xy, oz) <= 0 {
-            return Err(fail("Lattice orient vectors are not right-handed"));
-        }
-        let collinear = |u: [f64; 3], v: [f64; 3]| {
-            let c = cross(u, v);
-            dot(c, c) == 0.0
-        };
-        if collinear(a[0], a[1]) || collinear(a[1], a[2]) || collinear(a[0], a[2]) {
-            return Err(fail("Lattice primitive vectors are collinear"));
-        }
-        if dimension == 2
-            && (origin[2] != 0.0
-                || ox[2] != 0
-                || oy[2] != 0
-                || oz[0] != 0
-                || oz[1] != 0
-                || a[0][2] != 0.0
-                || a[1][2] != 0.0
-                || a[2][0] != 0.0
-                || a[2][1] != 0.0)
-        {
-            return Err(fail(
-                "Lattice settings are not compatible with 2d simulation",
-            ));
-        }
-        if let Some(s) = user_spacing {
-            if s.iter().any(|&v| v <= 0.0) {
-                return Err(fail("Lattice spacings are invalid"));
-            }
-        }
+        check_cell(whole, dimension, origin, orient, &a, &basis, user_spacing)?;
         if units == "lj" {
             // scale is a reduced density: n_basis / (V_cell · ρ*) to the 1/dim
             let volume = dot(a[0], cross(a[1], a[2]));
@@ -344,8 +274,15 @@ impl Lattice {
             rotatecol: [[0.0; 3]; 3],
         };
         lat.setup_transform(a, orient).map_err(|m| fail(&m))?;
+        lat.set_spacing(user_spacing);
+        Ok(lat)
+    }
+
+    /// The spacing: the user's (times the scale), or the extent of the rotated, scaled
+    /// unit cell.
+    fn set_spacing(&mut self, user_spacing: Option<[f64; 3]>) {
         match user_spacing {
-            Some(s) => lat.spacing = [s[0] * scale, s[1] * scale, s[2] * scale],
+            Some(s) => self.spacing = [s[0] * self.scale, s[1] * self.scale, s[2] * self.scale],
             Option::None => {
                 // extent of the rotated, scaled unit cell (origin offset is 0 here)
                 let mut lo = [1.0e30f64; 3];
@@ -356,16 +293,15 @@ impl Lattice {
                         ((corner >> 1) & 1) as f64,
                         ((corner >> 2) & 1) as f64,
                     ];
-                    let q = lat.lattice2box(p);
+                    let q = self.lattice2box(p);
                     for k in 0..3 {
                         lo[k] = lo[k].min(q[k]);
                         hi[k] = hi[k].max(q[k]);
                     }
                 }
-                lat.spacing = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+                self.spacing = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
             }
         }
-        Ok(lat)
     }
 
     fn setup_transform(&mut self, a: [[f64; 3]; 3], orient: [[i64; 3]; 3]) -> Result<(), String> {
@@ -463,4 +399,97 @@ fn cross(u: [f64; 3], v: [f64; 3]) -> [f64; 3] {
         u[2] * v[0] - u[0] * v[2],
         u[0] * v[1] - u[1] * v[0],
     ]
+}
+
+/// The basis of a standard style (custom: from `basis` keywords).
+fn standard_basis(style: LatticeStyle) -> Vec<[f64; 3]> {
+    use LatticeStyle::*;
+    match style {
+        Sc | Sq => vec![[0.0, 0.0, 0.0]],
+        Bcc => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.5]],
+        Fcc => vec![
+            [0.0, 0.0, 0.0],
+            [0.5, 0.5, 0.0],
+            [0.5, 0.0, 0.5],
+            [0.0, 0.5, 0.5],
+        ],
+        Hcp => vec![
+            [0.0, 0.0, 0.0],
+            [0.5, 0.5, 0.0],
+            [0.5, 5.0 / 6.0, 0.5],
+            [0.0, 1.0 / 3.0, 0.5],
+        ],
+        Sq2 | Hex => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.0]],
+        Diamond => vec![
+            [0.0, 0.0, 0.0],
+            [0.0, 0.5, 0.5],
+            [0.5, 0.0, 0.5],
+            [0.5, 0.5, 0.0],
+            [0.25, 0.25, 0.25],
+            [0.25, 0.75, 0.75],
+            [0.75, 0.25, 0.75],
+            [0.75, 0.75, 0.25],
+        ],
+        Custom | None => Vec::new(),
+    }
+}
+
+/// Lattice::Lattice's checks of the cell once the keywords are read, in its order.
+fn check_cell(
+    whole: &crate::command::Word,
+    dimension: usize,
+    origin: [f64; 3],
+    orient: [[i64; 3]; 3],
+    a: &[[f64; 3]; 3],
+    basis: &[[f64; 3]],
+    user_spacing: Option<[f64; 3]>,
+) -> Result<(), Diagnostic> {
+    let fail = |msg: &str| crate::engine::setup::args::err_at(whole, msg);
+    if basis.is_empty() {
+        return Err(fail("No basis atoms in lattice"));
+    }
+    let dot_i = |u: [i64; 3], v: [i64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    if dot_i(orient[0], orient[1]) != 0
+        || dot_i(orient[1], orient[2]) != 0
+        || dot_i(orient[0], orient[2]) != 0
+    {
+        return Err(fail("Lattice orient vectors are not orthogonal"));
+    }
+    let (ox, oy, oz) = (orient[0], orient[1], orient[2]);
+    let xy = [
+        ox[1] * oy[2] - ox[2] * oy[1],
+        ox[2] * oy[0] - ox[0] * oy[2],
+        ox[0] * oy[1] - ox[1] * oy[0],
+    ];
+    if dot_i(xy, oz) <= 0 {
+        return Err(fail("Lattice orient vectors are not right-handed"));
+    }
+    let collinear = |u: [f64; 3], v: [f64; 3]| {
+        let c = cross(u, v);
+        dot(c, c) == 0.0
+    };
+    if collinear(a[0], a[1]) || collinear(a[1], a[2]) || collinear(a[0], a[2]) {
+        return Err(fail("Lattice primitive vectors are collinear"));
+    }
+    if dimension == 2
+        && (origin[2] != 0.0
+            || ox[2] != 0
+            || oy[2] != 0
+            || oz[0] != 0
+            || oz[1] != 0
+            || a[0][2] != 0.0
+            || a[1][2] != 0.0
+            || a[2][0] != 0.0
+            || a[2][1] != 0.0)
+    {
+        return Err(fail(
+            "Lattice settings are not compatible with 2d simulation",
+        ));
+    }
+    if let Some(s) = user_spacing {
+        if s.iter().any(|&v| v <= 0.0) {
+            return Err(fail("Lattice spacings are invalid"));
+        }
+    }
+    Ok(())
 }
