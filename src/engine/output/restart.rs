@@ -488,13 +488,21 @@ mod tests {
 
     #[test]
     fn foreign_and_newer_files_are_refused() {
-        let e = RestartFile::parse("LAMMPS data file\n").unwrap_err();
+        let e = RestartFile::parse("LAMMPS data file\n")
+            .unwrap_err()
+            .message;
         assert!(e.contains("not an lmp-rs restart file"), "{e}");
-        let e = RestartFile::parse(r#"{"format":"lmp-rs restart","version":7}"#).unwrap_err();
+        let e = RestartFile::parse(r#"{"format":"lmp-rs restart","version":7}"#)
+            .unwrap_err()
+            .message;
         assert!(e.contains("version 7 is newer"), "{e}");
-        let e = RestartFile::parse(r#"{"format":"other","version":1}"#).unwrap_err();
+        let e = RestartFile::parse(r#"{"format":"other","version":1}"#)
+            .unwrap_err()
+            .message;
         assert!(e.contains("not an lmp-rs restart"), "{e}");
-        let e = RestartFile::parse(r#"{"format":"lmp-rs restart","version":1}"#).unwrap_err();
+        let e = RestartFile::parse(r#"{"format":"lmp-rs restart","version":1}"#)
+            .unwrap_err()
+            .message;
         assert!(e.contains("missing field"), "{e}");
     }
 }
