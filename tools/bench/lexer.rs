@@ -189,11 +189,12 @@ mod old {
 
 /// What a lexer made of one deck: per logical line, the words (text, span, quoted) or
 /// the error (message, span).
-type Lexed = Vec<Result<Vec<(String, Span, bool)>, (String, Option<Span>)>>;
+type Lexed = Vec<LineWords>;
 
-fn summarise(
-    r: Result<Vec<RawWord>, lmp_rs::diag::Diagnostic>,
-) -> Result<Vec<(String, Span, bool)>, (String, Option<Span>)> {
+/// One logical line's words (text, span, quoted), or its error (message, span).
+type LineWords = Result<Vec<(String, Span, bool)>, (String, Option<Span>)>;
+
+fn summarise(r: Result<Vec<RawWord>, lmp_rs::diag::Diagnostic>) -> LineWords {
     r.map(|ws| {
         ws.iter()
             .map(|w| (w.text(), w.span(Span::default()), w.quoted))
