@@ -56,8 +56,7 @@ fn run(mut cmd: Command, dir: &Path, what: &str) -> Result<(), VerifyError> {
 /// Run both programs and compare. Relative paths inside the deck resolve against each
 /// scratch directory.
 pub fn verify(opts: &VerifyOptions) -> Result<Vec<FileReport>, VerifyError> {
-    let deck = std::fs::canonicalize(&opts.deck)
-        .map_err(|e| {
+    let deck = std::fs::canonicalize(&opts.deck).map_err(|e| {
         VerifyError::Io(format!(
             "cannot open input script {}: {e}",
             opts.deck.display()
@@ -99,8 +98,9 @@ pub fn verify(opts: &VerifyOptions) -> Result<Vec<FileReport>, VerifyError> {
     run(theirs, theirs_dir.path(), "LAMMPS")?;
 
     let mut reports = Vec::new();
-    let read =
-        |p: PathBuf| std::fs::read_to_string(&p).map_err(|e| VerifyError::Io(format!("{}: {e}", p.display())));
+    let read = |p: PathBuf| {
+        std::fs::read_to_string(&p).map_err(|e| VerifyError::Io(format!("{}: {e}", p.display())))
+    };
     let mut names: Vec<String> = std::fs::read_dir(ours_dir.path())
         .map_err(|e| VerifyError::Io(e.to_string()))?
         .flatten()

@@ -9,9 +9,9 @@
 //! ([`reference_of`]) and the error of a run is sigma_Y / sigma_Y(reference) - 1.
 
 use super::analysis::{pick_yield, YieldRule};
-use crate::plot::chart::{ramp, Chart, Mark, Series};
 use super::sweep::{fmt_opt, read_curves, save_chart, write, yield_window};
 use super::tsv;
+use crate::plot::chart::{ramp, Chart, Mark, Series};
 use crate::plot::{read_text, Args};
 use plotters::prelude::*;
 use std::fmt::Write as _;

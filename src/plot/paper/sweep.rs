@@ -8,9 +8,9 @@ use super::analysis::{
     fit_line, orowan_period, oscillation_period, periodic_centre, periodic_concentration,
     pick_yield, LineFit, YieldRule,
 };
+use super::tsv;
 use crate::plot::chart::{draw_chart, ramp, Canvas, Chart, Mark, Series};
 use crate::plot::snapshot::{draw_snapshot, Coloring, Snapshot, MATCH_COLOR, OTHER_COLOR};
-use super::tsv;
 use crate::plot::{read_text, Args};
 use crate::verify::{dump, log};
 use plotters::prelude::*;
