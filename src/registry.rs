@@ -78,39 +78,17 @@ use Support::*;
 /// does not have; the engine's setup and output rows live beside their code in
 /// `engine::support` and are joined by [`entries`].
 pub const ENTRIES: &[Entry] = &[
-    e("variable", Command, Partial, "index loop world universe uloop string getenv file format equal atom internal; atomfile/vector/python refused"),
-    e("next", Command, Full, ""),
-    e("label", Command, Full, ""),
-    e("include", Command, Full, ""),
-    e("log", Command, Full, ""),
-    e("echo", Command, Full, ""),
-    e("quit", Command, Full, ""),
-    e("clear", Command, Full, ""),
-    e("partition", Command, Full, ""),
-    e("print", Command, Full, "screen, file, append, universe"),
-    e("if", Command, Full, "then/elif/else"),
-    e("jump", Command, Full, "SELF or file; a loop with no next or command is stopped"),
-    e("shell", Command, Partial, "refused unless --allow-shell"),
-    e("neighbor", Command, Full, ""),
-    e("neigh_modify", Command, Partial, "every delay check once one page binsize; exclude refused"),
-    e("unfix", Command, Full, ""),
-    e("fix", Command, Full, "styles listed below"),
-    e("pair_style", Command, Full, "styles listed below"),
-    e("pair_coeff", Command, Full, "styles listed below"),
     e("angle_coeff", Command, No, ""),
     e("angle_style", Command, No, ""),
-    e("balance", Command, Full, "accepted and checked; one process: nothing to redistribute (the thermo is unchanged, as with lmp on 1 rank)"),
     e("bond_coeff", Command, No, ""),
     e("bond_style", Command, No, ""),
     e("bond_write", Command, No, ""),
     e("comm_style", Command, No, ""),
     e("create_bonds", Command, No, ""),
-    e("delete_atoms", Command, Partial, "group, region (moving/rotating regions too), overlap; compress yes|no (compress after a run with pair contact history is not LAMMPS's stale-tag matching); porosity, bond/mol yes refused (no molecules)"),
     e("delete_bonds", Command, No, ""),
     e("dielectric", Command, No, ""),
     e("dihedral_coeff", Command, No, ""),
     e("dihedral_style", Command, No, ""),
-    e("displace_atoms", Command, Full, "move (constants, equal- and atom-style v_), ramp, random (RanPark), rotate; units box|lattice"),
     e("group2ndx", Command, No, ""),
     e("improper_coeff", Command, No, ""),
     e("improper_style", Command, No, ""),
@@ -144,23 +122,7 @@ pub const ENTRIES: &[Entry] = &[
     e("plugin", Command, No, ""),
     e("kim", Command, No, ""),
     e("fitpod", Command, No, ""),
-    e("granular", PairStyle, Full, "hooke hertz hertz/material dmt jkr; velocity mass_velocity viscoelastic tsuji; all tangential, rolling sds, twisting marshall/sds, limit_damping; unset i,j pairs refused (2021 mixing bug)"),
-    e("gran/hooke", PairStyle, Full, ""),
-    e("gran/hooke/history", PairStyle, Full, ""),
-    e("gran/hertz/history", PairStyle, Full, ""),
-    e("nve/sphere", Fix, Full, "disc"),
-    e("nve", Fix, Full, ""),
-    e("enforce2d", Fix, Full, ""),
-    e("freeze", Fix, Full, ""),
-    e("viscous", Fix, Full, ""),
-    e("setforce", Fix, Partial, "constants, NULL, equal- or atom-style v_; region refused"),
-    e("aveforce", Fix, Partial, "constants, NULL, equal-style v_; region refused"),
-    e("gravity", Fix, Full, "chute, spherical, vector; constants or equal-style v_"),
-    e("move", Fix, Full, "linear, wiggle, rotate, variable (equal- or atom-style v_, NULL)"),
-    e("wall/gran", Fix, Partial, "granular (2021 wall bugs reproduced) and classic; planes, zcylinder, wiggle, shear; contacts refused"),
-    e("pour", Fix, Partial, "atoms (LAMMPS RanPark: same seed, same particles); block or z-cylinder region; diam one/range/poly, dens, vol, rate, vel, id, ignore; mol/rigid/shake refused"),
     e("deposit", Fix, No, ""),
-    e("wall/gran/region", Fix, Partial, "hooke, hooke/history, hertz/history, granular on block/sphere/cylinder/plane/union/intersect regions, moving, rotating, open faces; history per region surface as LAMMPS; contacts refused"),
     e("nve/limit", Fix, No, ""),
     e("langevin", Fix, No, ""),
     e("rigid", Fix, No, ""),
@@ -189,7 +151,6 @@ pub const ENTRIES: &[Entry] = &[
     e("heat/flux", Compute, No, ""),
     e("global/atom", Compute, No, ""),
     e("slice", Compute, No, ""),
-    e("local", Dump, No, ""),
     e("xyz", Dump, No, ""),
     e("cfg", Dump, No, ""),
     e("image", Dump, No, ""),
@@ -197,26 +158,57 @@ pub const ENTRIES: &[Entry] = &[
     e("netcdf", Dump, No, ""),
     e("h5md", Dump, No, ""),
     e("yaml", Dump, No, ""),
-    e("none", Lattice, Full, ""),
-    e("sc", Lattice, Full, ""),
-    e("bcc", Lattice, Full, ""),
-    e("fcc", Lattice, Full, ""),
-    e("sq", Lattice, Full, ""),
-    e("sq2", Lattice, Full, ""),
-    e("hex", Lattice, Full, ""),
-    e("custom", Lattice, Full, ""),
-    e("hcp", Lattice, Full, ""),
-    e("diamond", Lattice, Full, ""),
 ];
 
 /// The row lists [`entries`] joins: the central list and the rows kept beside the code
 /// that implements them (LAYOUT rule 4). A module that registers its styles adds its
 /// `REGISTRY` const here.
-const SOURCES: &[&[Entry]] = &[ENTRIES, crate::engine::support::ENTRIES];
+const SOURCES: &[&[&[Entry]]] = {
+    use crate::engine::geometry::region;
+    use crate::engine::output::{dump, restart, thermo};
+    use crate::engine::physics::{self, pair, wall, wall_region};
+    use crate::engine::setup::{change_box, create, datafile, edit, group, lattice, set, settings};
+    use crate::engine::{compute, run};
+    &[
+        &[
+            crate::script::interp::REGISTRY,
+            settings::REGISTRY,
+            change_box::REGISTRY,
+            lattice::REGISTRY,
+            region::REGISTRY,
+            create::REGISTRY,
+            set::REGISTRY,
+            group::REGISTRY,
+            edit::REGISTRY,
+            datafile::REGISTRY,
+            physics::REGISTRY,
+            run::REGISTRY,
+            thermo::commands::REGISTRY,
+            compute::COMMANDS,
+            dump::REGISTRY,
+            restart::REGISTRY,
+            pair::granular::REGISTRY,
+            pair::classic::REGISTRY,
+            pair::liggghts::REGISTRY,
+        ],
+        physics::fix::REGISTRIES,
+        &[
+            wall::REGISTRY,
+            wall_region::REGISTRY,
+            pair::liggghts_props::REGISTRY,
+        ],
+        compute::REGISTRY,
+        &[ENTRIES],
+    ]
+};
 
 /// Every command and style lmp-rs recognises, grouped by kind.
 pub fn entries() -> Vec<&'static Entry> {
-    let mut all: Vec<&'static Entry> = SOURCES.iter().flat_map(|s| s.iter()).collect();
+    let mut all: Vec<&'static Entry> = SOURCES
+        .iter()
+        .flat_map(|group| group.iter())
+        .flat_map(|rows| rows.iter())
+        .collect();
     all.sort_by_key(|r| r.kind as u8);
     all
 }

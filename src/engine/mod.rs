@@ -25,7 +25,6 @@ pub mod physics;
 pub mod run;
 pub mod setup;
 pub mod state;
-pub mod support;
 
 // SHIM(#15): old module paths, imported by physics/, compute, output, tests and tools.
 pub use geometry::region; // SHIM(#15)

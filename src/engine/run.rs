@@ -3,6 +3,18 @@
 //! always at the last step, dumps every N steps; LAMMPS's vflag rules decide when the
 //! physics must tally the global and per-atom virial.
 
+use crate::registry::{e, Entry, Kind::*, Support::*};
+
+/// Support row of `run` (registry, `lmp-rs styles`).
+pub(crate) const REGISTRY: &[Entry] = &[
+    e(
+        "run",
+        Command,
+        Partial,
+        "N, upto, start, stop, pre, post; every refused",
+    ),
+];
+
 use std::collections::BTreeSet;
 use std::time::Instant;
 

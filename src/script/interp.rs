@@ -631,8 +631,6 @@ const DISPATCH: &[(&str, Handler)] = &[
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
 
 /// Support rows of the interpreter's commands (`python` has none: it is refused).
-// Unused until the integrator joins it into `registry::entries` (#15).
-#[allow(dead_code)]
 pub(crate) const REGISTRY: &[Entry] = &[
     e("variable", Cmd, Partial, "index loop world universe uloop string getenv file format equal atom internal; atomfile/vector/python refused"),
     e("next", Cmd, Full, ""),

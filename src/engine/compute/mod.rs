@@ -82,9 +82,15 @@ pub(crate) const STYLES: &[(&str, Parser)] = &[
     ("temp/sphere", temp_sphere::parse),
 ];
 
-/// The registry rows of the styles above, in the order engine::support lists them
-/// (`pub` until `registry::entries` reads it; the integrator wires it, #15).
-pub const REGISTRY: &[&[Entry]] = &[
+/// Support rows of the compute commands.
+pub(crate) const COMMANDS: &[Entry] = &[
+    crate::registry::e("compute", Kind::Command, Support::Full, ""),
+    crate::registry::e("uncompute", Kind::Command, Support::Full, ""),
+    crate::registry::e("compute_modify", Kind::Command, Support::Full, "extra/dof, dynamic/dof"),
+];
+
+/// The registry rows of the styles above, each declared beside its code.
+pub(crate) const REGISTRY: &[&[Entry]] = &[
     temp::REGISTRY,
     temp_sphere::REGISTRY,
     ke::REGISTRY,
@@ -640,18 +646,6 @@ mod tests {
                 "{} not dispatched",
                 e.name
             );
-        }
-    }
-
-    /// The rows are the ones engine::support lists today, byte for byte.
-    #[test]
-    fn rows_match_support_table() {
-        for e in REGISTRY.iter().flat_map(|r| r.iter()) {
-            let s = crate::engine::support::ENTRIES
-                .iter()
-                .find(|s| s.kind == Kind::Compute && s.name == e.name);
-            let Some(s) = s else { continue };
-            assert_eq!((s.support, s.note), (e.support, e.note), "{}", e.name);
         }
     }
 }

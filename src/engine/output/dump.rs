@@ -3,6 +3,24 @@
 //! it: the ITEM header, bounds with `%-1.16e`, ints `%d` and doubles `%g` separated by
 //! single spaces (dump local also ends its column list and every row with a space).
 
+use crate::registry::{e, Entry, Kind::*, Support::*};
+
+/// Support rows of the dump commands and dump styles.
+pub(crate) const REGISTRY: &[Entry] = &[
+    e("local", Dump, Partial, "c_ID, c_ID[i] of local computes (pair/local), index"),
+    e("dump", Command, Full, ""),
+    e(
+        "dump_modify",
+        Command,
+        Partial,
+        "sort id/off, format, every, first, flush",
+    ),
+    e("undump", Command, Full, ""),
+    e("write_dump", Command, Full, "custom and atom styles"),
+    e("custom", Dump, Partial, "atom attributes, per-atom c_ID/c_ID[i], v_name; f_ refused"),
+    e("atom", Dump, Full, "scaled coordinates"),
+];
+
 use std::io::Write;
 
 use crate::command::{Command, Env, Word};

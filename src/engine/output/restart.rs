@@ -15,6 +15,15 @@
 //! settings, regions, the pair style or neighbour settings: the deck that reads it
 //! re-issues them (a fix with the same ID and style gets its saved state back).
 
+use crate::registry::{e, Entry, Kind::*, Support::*};
+
+/// Support rows of the restart commands.
+pub(crate) const REGISTRY: &[Entry] = &[
+    e("write_restart", Command, Partial, "noinit; `*` = step; lmp-rs's own versioned JSON format (not LAMMPS binary); fileper/nfile refused"),
+    e("read_restart", Command, Partial, "lmp-rs restart files; the next run continues bit for bit (fixes with the same ID and style get their state back)"),
+    e("restart", Command, Partial, "0, N file (`*` = step), N file1 file2 (toggled); fileper/nfile refused"),
+];
+
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};

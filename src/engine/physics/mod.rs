@@ -60,6 +60,20 @@ use super::world::World;
 use crate::command::Command;
 use crate::diag::Diagnostic;
 
+/// Support rows of the commands the physics facade handles itself.
+pub(crate) const REGISTRY: &[crate::registry::Entry] = {
+    use crate::registry::{e, Kind::*, Support::*};
+    &[
+        e("neighbor", Command, Full, ""),
+        e("neigh_modify", Command, Partial, "every delay check once one page binsize; exclude refused"),
+        e("unfix", Command, Full, ""),
+        e("fix", Command, Full, "styles listed below"),
+        e("pair_style", Command, Full, "styles listed below"),
+        e("pair_coeff", Command, Full, "styles listed below"),
+        e("none", PairStyle, Full, "no pair interactions"),
+    ]
+};
+
 /// What the force computation of a step must also produce (LAMMPS's vflag).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ForceFlags {

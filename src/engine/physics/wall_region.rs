@@ -17,8 +17,6 @@ use crate::engine::system::Atoms;
 use crate::engine::world::World;
 
 /// The registry row of `fix wall/gran/region` (moved from `registry::ENTRIES`).
-// Until the integrator joins it into `registry::entries` (issue #15).
-#[allow(dead_code)]
 pub(crate) const REGISTRY: &[crate::registry::Entry] = &[crate::registry::e(
     "wall/gran/region",
     crate::registry::Kind::Fix,

@@ -16,9 +16,6 @@ use crate::engine::setup::Handler;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
 
-/// These rows are still also in `crate::registry::ENTRIES` (CLI's list), which the
-/// registry reads today; the integrator removes them there and wires this table.
-#[allow(dead_code)] // read by support.rs's test until the integrator wires it (#15)
 pub(crate) const REGISTRY: &[Entry] = &[
     e("balance", Cmd, Full, "accepted and checked; one process: nothing to redistribute (the thermo is unchanged, as with lmp on 1 rank)"),
     e("delete_atoms", Cmd, Partial, "group, region (moving/rotating regions too), overlap; compress yes|no (compress after a run with pair contact history is not LAMMPS's stale-tag matching); porosity, bond/mol yes refused (no molecules)"),

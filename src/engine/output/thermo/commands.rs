@@ -1,5 +1,24 @@
 //! `thermo N`, `thermo_style one|custom ...` and `thermo_modify ...`.
 
+use crate::registry::{e, Entry, Kind::*, Support::*};
+
+/// Support rows of the thermo commands.
+pub(crate) const REGISTRY: &[Entry] = &[
+    e("thermo", Command, Full, ""),
+    e(
+        "thermo_style",
+        Command,
+        Partial,
+        "one, custom; multi/yaml refused",
+    ),
+    e(
+        "thermo_modify",
+        Command,
+        Partial,
+        "norm, format, lost, flush, temp; press refused",
+    ),
+];
+
 use super::{Lost, Thermo, ThermoField, ThermoValue, VType, KEYWORDS, UNSUPPORTED};
 use crate::command::{Command, Word};
 use crate::diag::Diagnostic;

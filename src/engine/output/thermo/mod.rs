@@ -2,7 +2,7 @@
 //! and how each is printed (thermo.cpp: `%8ld` for step-like integers, `%8d` ints,
 //! `%12.8g` floats, every value followed by one space).
 
-mod commands;
+pub(crate) mod commands;
 pub mod lammps;
 pub mod liggghts;
 mod values;

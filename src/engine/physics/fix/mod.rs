@@ -143,9 +143,6 @@ impl Args<'_> {
 }
 
 /// The support rows of the fix styles above, each declared beside its code.
-// Not yet read: the integrator joins it into `registry::entries` and removes the rows
-// from `registry::ENTRIES` / `engine::support` (#15).
-#[allow(dead_code)]
 pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     nve_sphere::REGISTRY,
     nve::REGISTRY,

@@ -9,8 +9,6 @@ use crate::engine::physics::contact::classic as tangential;
 use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
 
 /// The registry rows of the classic granular pair styles (moved from `registry::ENTRIES`).
-// Until the integrator joins it into `registry::entries` (issue #15).
-#[allow(dead_code)]
 pub(crate) const REGISTRY: &[crate::registry::Entry] = {
     use crate::registry::{e, Kind::PairStyle, Support::Full};
     &[

@@ -22,8 +22,6 @@ pub use crate::engine::physics::contact::law::{
 };
 
 /// The registry row of `pair_style granular` (moved from `registry::ENTRIES`).
-// Until the integrator joins it into `registry::entries` (issue #15).
-#[allow(dead_code)]
 pub(crate) const REGISTRY: &[crate::registry::Entry] = &[crate::registry::e(
     "granular",
     crate::registry::Kind::PairStyle,

@@ -13,6 +13,15 @@
 //! contact distance factor 1 is never called). It survives until the next neighbour
 //! rebuild, where only pairs overlapping at build time keep it (as in LAMMPS).
 
+/// Support rows of LIGGGHTS's pair style and its `communicate` command.
+pub(crate) const REGISTRY: &[crate::registry::Entry] = {
+    use crate::registry::{e, Kind::*, Support::*};
+    &[
+        e("gran", PairStyle, Partial, "LIGGGHTS 3.8.0 model hertz|hooke, tangential history|no_history, rolling_friction cdt|epsd|epsd2, cohesion sjkr|sjkr2"),
+        e("communicate", Command, Partial, "LIGGGHTS: single vel yes|no; multi refused"),
+    ]
+};
+
 use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
 use crate::engine::physics::args;

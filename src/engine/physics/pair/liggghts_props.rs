@@ -7,6 +7,15 @@
 //! derived by the pair style at run init, as LIGGGHTS does (see
 //! `physics::liggghts::Materials`).
 
+/// Support rows of LIGGGHTS's material-table fixes.
+pub(crate) const REGISTRY: &[crate::registry::Entry] = {
+    use crate::registry::{e, Kind::Fix, Support::Full};
+    &[
+        e("property/global", Fix, Full, "LIGGGHTS: scalar, vector, peratomtype, matrix, peratomtypepair"),
+        e("custom_property/global", Fix, Full, "LIGGGHTS: as property/global"),
+    ]
+};
+
 use crate::command::Command;
 use crate::diag::Diagnostic;
 use crate::engine::physics::args;
