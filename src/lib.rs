@@ -5,6 +5,9 @@
 //! [`command::Command`]s; every command the interpreter does not handle itself goes to an
 //! [`command::Executor`] (the [`engine`] runs it, the checker only validates it).
 
+// Library code propagates errors or states why a value must exist (`expect`); tests may unwrap.
+#![cfg_attr(not(test), deny(clippy::unwrap_used))]
+
 pub mod cli;
 pub mod diag;
 pub mod emit;

@@ -5,16 +5,27 @@ fn readme() -> String {
     std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap()
 }
 
-#[test]
-fn styles_table_is_the_registry() {
-    let text = readme();
+/// The text between a file's `<!-- styles:begin -->` and `<!-- styles:end -->` markers.
+fn styles_block(text: &str) -> &str {
     let begin = "<!-- styles:begin -->\n";
     let a = text.find(begin).expect("styles markers") + begin.len();
     let b = text.find("<!-- styles:end -->").expect("styles end marker");
+    &text[a..b]
+}
+
+#[test]
+fn styles_tables_are_the_registry() {
     assert_eq!(
-        &text[a..b],
-        lmp_rs::registry::render(true),
+        styles_block(&readme()),
+        lmp_rs::registry::render_compact(),
         "README table is stale: run tools/readme-styles"
+    );
+    let styles =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/STYLES.md")).unwrap();
+    assert_eq!(
+        styles_block(&styles),
+        lmp_rs::registry::render(true),
+        "STYLES.md is stale: run tools/readme-styles"
     );
 }
 
