@@ -14,12 +14,3 @@ pub mod plot;
 pub mod registry;
 pub mod script;
 pub mod verify;
-
-// Old paths, kept until every importer uses the new ones.
-pub use io::data_file as data; // SHIM(#15): old path crate::data
-pub use io::log_streams as output; // SHIM(#15): old path crate::output
-pub use io::printf as format; // SHIM(#15): old path crate::format
-pub use io::signal; // SHIM(#15): old path crate::signal
-pub use script::command; // SHIM(#15): old path crate::command
-pub use script::vars::expr; // SHIM(#15): old path crate::expr
-pub use script::vars::variables; // SHIM(#15): old path crate::variables

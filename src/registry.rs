@@ -333,7 +333,7 @@ mod engine_agreement {
     /// rest are copied from the `match` arms, until each module dispatches from its
     /// `REGISTRY` (issue #15).
     fn dispatched() -> Vec<(Kind, &'static str)> {
-        use crate::engine::physics::{fixes, liggghts_props};
+        use crate::engine::physics::{fix, pair::liggghts_props};
         let commands: &[&str] = &[
             "units",
             "dimension",
@@ -417,7 +417,7 @@ mod engine_agreement {
                 .filter(|c| *c != "python")
                 .collect::<Vec<_>>(),
         );
-        add(Kind::Fix, fixes::STYLES);
+        add(Kind::Fix, fix::STYLES);
         add(Kind::Fix, liggghts_props::STYLES);
         add(Kind::Fix, &["pour"]);
         add(Kind::PairStyle, pair_styles);

@@ -3,7 +3,7 @@
 use super::{interpreter, read_input, RunArgs, EXIT_ERROR};
 use crate::diag::Diagnostic;
 use crate::engine::Engine;
-use crate::output::Output;
+use crate::io::log_streams::Output;
 use crate::script::Interpreter;
 
 /// Check the deck `text` (called `name` in diagnostics) with a dry-run engine; the

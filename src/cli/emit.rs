@@ -6,7 +6,7 @@ use super::{
 };
 use crate::emit::{Dialect, EmitOptions, Recorder};
 use crate::engine::Engine;
-use crate::output::Output;
+use crate::io::log_streams::Output;
 
 pub(super) fn emit(args: &[String]) -> i32 {
     let mut rest = args.to_vec();
@@ -77,7 +77,7 @@ pub(super) fn emit(args: &[String]) -> i32 {
         std::fs::create_dir_all(&dir)?;
         std::fs::write(format!("{dir}/{deck_name}"), &deck)?;
         if let Some(d) = &datafile {
-            crate::data::write_atomic(&format!("{dir}/data.lammps"), d)?;
+            crate::io::data_file::write_atomic(&format!("{dir}/data.lammps"), d)?;
         }
         Ok(())
     };

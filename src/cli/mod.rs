@@ -16,10 +16,10 @@ mod verify;
 
 use std::io::Read as _;
 
-use crate::command::{Env, Executor, Flow};
 use crate::diag::Diagnostic;
-use crate::engine::world::WallLaw;
-use crate::output::Output;
+use crate::engine::state::world::WallLaw;
+use crate::io::log_streams::Output;
+use crate::script::command::{Env, Executor, Flow};
 use crate::script::{InterpOptions, Interpreter};
 
 /// Exit code for bad input, as LAMMPS users expect a non-zero status for an error.

@@ -41,7 +41,7 @@ pub(super) fn run_deck(a: &RunArgs) -> i32 {
         env!("CARGO_PKG_VERSION"),
         rayon::current_num_threads()
     ));
-    crate::signal::install();
+    crate::io::signal::install();
     let mut engine = Engine::new(false);
     engine.world.wall_law = a.wall_law;
     // The interpreter calls Engine::finish at the end of the input, whatever happened, so
@@ -60,8 +60,8 @@ pub(super) fn run_deck(a: &RunArgs) -> i32 {
         }
     };
     interp.env_mut().out.flush();
-    match crate::signal::pending() {
-        Some(sig) => crate::signal::exit_code(sig),
+    match crate::io::signal::pending() {
+        Some(sig) => crate::io::signal::exit_code(sig),
         None => code,
     }
 }

@@ -2,7 +2,7 @@
 //! and dumps.
 
 use super::{parse_run_args, take_flag, usage_error, CliError, EXIT_ERROR};
-use crate::engine::world::WallLaw;
+use crate::engine::state::world::WallLaw;
 use crate::verify::compare::Tolerance;
 use crate::verify::run::VerifyOptions;
 

@@ -3,7 +3,7 @@
 //! `read_data`.
 
 use super::{Line, ATOM_SETUP_COMMANDS};
-use crate::command::{Command, Word};
+use crate::script::command::{Command, Word};
 
 /// The header line of a LAMMPS deck.
 pub(super) const HEADER_NOTE: &str =
@@ -49,7 +49,7 @@ pub(super) fn write_deck(header: &str, lines: &[Line], data: bool, neigh: &Neigh
                 if !seen_neighbor {
                     out.push_str(&format!(
                         "neighbor {} bin\n",
-                        crate::format::fmt_g(neigh.skin, 17)
+                        crate::io::printf::fmt_g(neigh.skin, 17)
                     ));
                 }
                 if !seen_neigh_modify {

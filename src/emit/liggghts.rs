@@ -7,10 +7,10 @@ use crate::diag::Diagnostic;
 use crate::engine::Engine;
 
 /// The header line of a LIGGGHTS deck.
-pub(super) const HEADER_NOTE: &str = crate::engine::physics::liggghts::EMIT_HEADER_NOTE;
+pub(super) const HEADER_NOTE: &str = crate::engine::physics::pair::liggghts::EMIT_HEADER_NOTE;
 
 /// LAMMPS-only physics (pair_style granular or gran/*, LAMMPS's fix wall/gran) has no
 /// LIGGGHTS equivalent with the same numbers: refused rather than translated.
 pub(super) fn check(engine: &Engine) -> Result<(), Diagnostic> {
-    crate::engine::physics::liggghts::check_emit_liggghts(&engine.physics)
+    crate::engine::physics::pair::liggghts::check_emit_liggghts(&engine.physics)
 }

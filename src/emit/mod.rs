@@ -13,10 +13,11 @@
 mod lammps;
 mod liggghts;
 
-use crate::command::{Command, Env, EvalContext, Executor, Flow};
-use crate::data::DataFile;
 use crate::diag::{Diagnostic, Span};
 use crate::engine::Engine;
+use crate::io::data_file::DataFile;
+use crate::script::command::{Command, Env, Executor, Flow};
+use crate::script::vars::context::EvalContext;
 
 /// What to write.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -113,7 +114,7 @@ impl<'a> Recorder<'a> {
     }
 
     fn record(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
-        if self.engine.world.wall_law == crate::engine::world::WallLaw::Corrected
+        if self.engine.world.wall_law == crate::engine::state::world::WallLaw::Corrected
             && crate::engine::physics::is_granular_wall(cmd)
         {
             // No LAMMPS 2021 input gives the corrected law: its wall code fixes the torque
@@ -168,7 +169,7 @@ impl<'a> Recorder<'a> {
         self.data = w
             .domain
             .as_ref()
-            .map(|d| crate::engine::datafile::snapshot(w, d));
+            .map(|d| crate::engine::setup::datafile::snapshot(w, d));
     }
 
     /// The emitted input deck and, with `--data`, the data file.
@@ -182,7 +183,7 @@ impl<'a> Recorder<'a> {
         };
         let out = lammps::write_deck(header, &self.lines, self.opts.data, &neigh);
         let data = if self.opts.data {
-            self.data.as_ref().map(crate::data::write)
+            self.data.as_ref().map(crate::io::data_file::write)
         } else {
             None
         };

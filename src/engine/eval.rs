@@ -6,7 +6,7 @@
 
 use super::state::atomfield;
 use super::{compute, setup, Engine};
-use crate::command::EvalContext;
+use crate::script::vars::context::EvalContext;
 
 impl Engine {
     /// Computes and fix values are out of reach of a variable a fix evaluates mid-step
@@ -349,7 +349,10 @@ impl EvalContext for Engine {
                     }
                 };
                 if self.in_fix_vars {
-                    return Some(self.compute_peratom_raw(ci, idx, None).map_err(|d| d.message));
+                    return Some(
+                        self.compute_peratom_raw(ci, idx, None)
+                            .map_err(|d| d.message),
+                    );
                 }
                 Some(self.compute_peratom(ci, idx, None).map_err(|d| d.message))
             }

@@ -2,11 +2,11 @@
 //! positions, velocities and forces (at thermo output and after each neighbour build,
 //! never per contact), and the atom IDs behind a lost-atom count.
 
-use super::physics::stability::{Estimate, SAFE_FRACTION};
+use super::physics::contact::stability::{Estimate, SAFE_FRACTION};
 use super::Engine;
-use crate::command::Env;
 use crate::diag::Diagnostic;
-use crate::format::fmt_shortest;
+use crate::io::printf::fmt_shortest;
+use crate::script::command::Env;
 
 /// Engine state of these guards.
 #[derive(Clone, Debug, Default)]
@@ -153,9 +153,9 @@ impl Engine {
 }
 
 fn g4(x: f64) -> String {
-    crate::format::c_format("%.4g", &[crate::format::FmtArg::Float(x)]).unwrap_or_default()
+    crate::io::printf::c_format("%.4g", &[crate::io::printf::FmtArg::Float(x)]).unwrap_or_default()
 }
 
 fn ratio(x: f64) -> String {
-    crate::format::c_format("%.3g", &[crate::format::FmtArg::Float(x)]).unwrap_or_default()
+    crate::io::printf::c_format("%.3g", &[crate::io::printf::FmtArg::Float(x)]).unwrap_or_default()
 }

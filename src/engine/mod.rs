@@ -26,26 +26,19 @@ pub mod run;
 pub mod setup;
 pub mod state;
 
-// SHIM(#15): old module paths, imported by physics/, compute, output, tests and tools.
-pub use geometry::region; // SHIM(#15)
-pub use guards as robust; // SHIM(#15)
-pub use output::{dump, restart, thermo}; // SHIM(#15)
-pub use setup::{args, change_box, create, datafile, edit, fixvars, group, lattice, set}; // SHIM(#15)
-pub use state::{atomfield, system, world}; // SHIM(#15)
-
 use std::time::Instant;
 
 use self::compute::{Compute, ComputeStyle};
-use self::dump::Dump;
 use self::geometry::region::Region;
+use self::output::dump::Dump;
+use self::output::thermo::Thermo;
 use self::physics::Physics;
 use self::setup::args::{err_at, illegal};
 use self::setup::lattice::Lattice;
 use self::state::system::Face;
 use self::state::world::World;
-use self::thermo::Thermo;
-use crate::command::{Command, Env, Executor, Flow};
 use crate::diag::Diagnostic;
+use crate::script::command::{Command, Env, Executor, Flow};
 
 /// The engine: world state, physics, and the output machinery.
 pub struct Engine {
@@ -92,11 +85,11 @@ pub struct Engine {
     /// Serial number of the last compute defined (same purpose, for computes).
     pub(crate) compute_serial: u64,
     /// The neighbour requests of the last "Neighbor list info" block.
-    pub(crate) neigh_printed: run::NeighSignature,
+    pub(crate) neigh_printed: output::run_summary::NeighSignature,
     /// `restart N file [file2]` (restart.rs).
-    pub(crate) restart_schedule: Option<restart::Schedule>,
+    pub(crate) restart_schedule: Option<output::restart::Schedule>,
     /// Critical-timestep and NaN guards (robust.rs).
-    pub(crate) guards: robust::Guards,
+    pub(crate) guards: guards::Guards,
     /// A fix's variable is being evaluated inside a step (physics moved out, fixvars.rs).
     pub(crate) in_fix_vars: bool,
     /// `group ID dynamic ...`: LAMMPS's internal fixes GROUP_ID (group.rs).
@@ -138,9 +131,9 @@ impl Engine {
             thermo_temp_id: "thermo_temp".to_string(),
             pair_instance: 0,
             compute_serial: 0,
-            neigh_printed: run::NeighSignature::default(),
+            neigh_printed: output::run_summary::NeighSignature::default(),
             restart_schedule: None,
-            guards: robust::Guards::default(),
+            guards: guards::Guards::default(),
             in_fix_vars: false,
             dynamic_groups: Vec::new(),
         };
@@ -178,7 +171,10 @@ impl Engine {
         self.dry_run
     }
 
-    pub(crate) fn require_atom_style(&self, at: &crate::command::Word) -> Result<(), Diagnostic> {
+    pub(crate) fn require_atom_style(
+        &self,
+        at: &crate::script::command::Word,
+    ) -> Result<(), Diagnostic> {
         match &self.atom_style {
             Some(_) => Ok(()),
             None => Err(err_at(
@@ -190,7 +186,7 @@ impl Engine {
 
     pub(crate) fn require_sphere(
         &self,
-        at: &crate::command::Word,
+        at: &crate::script::command::Word,
         msg: &str,
     ) -> Result<(), Diagnostic> {
         if self.atom_style.as_deref() == Some("sphere") {
@@ -215,14 +211,14 @@ impl Engine {
         }
         let tmp_id = "WRITE_DUMP".to_string();
         let mut dump_args = vec![
-            crate::command::Word {
+            crate::script::command::Word {
                 text: tmp_id.clone(),
                 span: cmd.name.span,
                 quoted: false,
             },
             group.clone(),
             style.clone(),
-            crate::command::Word {
+            crate::script::command::Word {
                 text: "1".into(),
                 span: style.span,
                 quoted: false,
@@ -231,7 +227,7 @@ impl Engine {
         ];
         dump_args.extend(cmd.args[3..cols_end].iter().cloned());
         let dcmd = Command {
-            name: crate::command::Word {
+            name: crate::script::command::Word {
                 text: "dump".into(),
                 ..cmd.name.clone()
             },
@@ -242,14 +238,14 @@ impl Engine {
         self.cmd_dump(&dcmd, env)?;
         let result = (|| -> Result<(), Diagnostic> {
             if cols_end < cmd.args.len() {
-                let mut margs = vec![crate::command::Word {
+                let mut margs = vec![crate::script::command::Word {
                     text: tmp_id.clone(),
                     span: cmd.name.span,
                     quoted: false,
                 }];
                 margs.extend(cmd.args[cols_end + 1..].iter().cloned());
                 let mcmd = Command {
-                    name: crate::command::Word {
+                    name: crate::script::command::Word {
                         text: "dump_modify".into(),
                         ..cmd.name.clone()
                     },
@@ -346,7 +342,7 @@ impl Executor for Engine {
             return Ok(Flow::Continue);
         }
         match name {
-            "communicate" => physics::liggghts::communicate(cmd, &mut self.world.comm_vel)?,
+            "communicate" => physics::pair::liggghts::communicate(cmd, &mut self.world.comm_vel)?,
             "thermo" => self.cmd_thermo(cmd)?,
             "thermo_style" => self.cmd_thermo_style(cmd, env)?,
             "thermo_modify" => self.cmd_thermo_modify(cmd, env)?,

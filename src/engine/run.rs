@@ -6,28 +6,24 @@
 use crate::registry::{e, Entry, Kind::*, Support::*};
 
 /// Support row of `run` (registry, `lmp-rs styles`).
-pub(crate) const REGISTRY: &[Entry] = &[
-    e(
-        "run",
-        Command,
-        Partial,
-        "N, upto, start, stop, pre, post; every refused",
-    ),
-];
+pub(crate) const REGISTRY: &[Entry] = &[e(
+    "run",
+    Command,
+    Partial,
+    "N, upto, start, stop, pre, post; every refused",
+)];
 
 use std::collections::BTreeSet;
 use std::time::Instant;
 
-use super::args::{err_at, illegal, parse_i64, parse_yes_no};
 use super::compute::{ComputeStyle, ReduceInput};
 use super::output::thermo::{format_row, Lost, ThermoValue};
 use super::physics::ForceFlags;
+use super::setup::args::{err_at, illegal, parse_i64, parse_yes_no};
 use super::Engine;
-use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
-use crate::format::{c_format, fmt_shortest, FmtArg};
-
-pub use super::output::run_summary::NeighSignature; // SHIM(#15): engine/mod.rs names run::NeighSignature
+use crate::io::printf::{c_format, fmt_shortest, FmtArg};
+use crate::script::command::{Command, Env, Word};
 
 /// Per-atom bytes of the sphere arrays lmp-rs keeps (for the memory line).
 const BYTES_PER_ATOM: f64 = (8 + 8 + 4 + 5 * 24 + 8 + 8 + 12) as f64;
@@ -187,10 +183,11 @@ impl Engine {
         let do_setup = ra.pre || !self.first_run_done;
         self.physics.begin_run();
         self.in_run = true;
-        crate::signal::set_in_run(true);
+        crate::io::signal::set_in_run(true);
         let result = (|| -> Result<(), Diagnostic> {
             if do_setup {
-                self.thermo.liggghts = super::physics::liggghts::is_liggghts_deck(&self.physics);
+                self.thermo.liggghts =
+                    super::physics::pair::liggghts::is_liggghts_deck(&self.physics);
                 self.run_setup(cmd, env)?;
             }
             let t0 = Instant::now();
@@ -200,7 +197,7 @@ impl Engine {
             self.run_finish(cmd, env, &ra, t0.elapsed().as_secs_f64())
         })();
         self.in_run = false;
-        crate::signal::set_in_run(false);
+        crate::io::signal::set_in_run(false);
         self.in_setup_output = false;
         self.run_timer = None;
         result
@@ -464,7 +461,7 @@ impl Engine {
                 self.thermo_line(env).map_err(&place)?;
                 next_thermo = self.next_thermo_after(next);
             }
-            if let Some(sig) = crate::signal::pending() {
+            if let Some(sig) = crate::io::signal::pending() {
                 return Err(self.interrupted(sig, env, &cmd.name));
             }
         }
@@ -520,7 +517,12 @@ impl Engine {
     /// SIGINT/SIGTERM arrived: the step in progress has finished; dumps are flushed and
     /// the atoms are saved as a data file, then the run stops with an error naming it.
     /// (No extra thermo line: the virials it may need were not tallied on this step.)
-    fn interrupted(&mut self, sig: i32, env: &mut Env, at: &crate::command::Word) -> Diagnostic {
+    fn interrupted(
+        &mut self,
+        sig: i32,
+        env: &mut Env,
+        at: &crate::script::command::Word,
+    ) -> Diagnostic {
         let step = self.world.ntimestep;
         self.flush_dumps();
         let restart = format!("interrupted.{step}.restart");
@@ -534,9 +536,9 @@ impl Engine {
             .message(&format!("Restart file written on signal {sig}: {restart}"));
         let name = format!("interrupted.{step}.data");
         let saved = match &self.world.domain {
-            Some(d) => crate::data::write_atomic(
+            Some(d) => crate::io::data_file::write_atomic(
                 &name,
-                &crate::data::write(&super::datafile::snapshot(&self.world, d)),
+                &crate::io::data_file::write(&super::setup::datafile::snapshot(&self.world, d)),
             )
             .map(|_| format!("; atoms also saved to {name} (read_data restores positions and velocities, not contact history)"))
             .unwrap_or_else(|e| format!("; could not write {name}: {e}")),

@@ -6,10 +6,7 @@ pub mod chart;
 pub mod paper;
 pub mod snapshot;
 
-// SHIM(#15): old paths (tests use lmp_rs::plot::accuracy and lmp_rs::plot::analysis).
-pub use paper::{accuracy, analysis, sweep};
-
-use crate::verify::{dump, log};
+use crate::io::{read_dump, read_log};
 use chart::{draw_chart, ramp, Canvas, Chart, Series};
 use snapshot::{draw_snapshot, select_frame, Coloring, Snapshot};
 use std::path::Path;
@@ -109,11 +106,11 @@ pub fn thermo_columns(
     cols: &[&str],
     run: Option<usize>,
 ) -> Result<Vec<Vec<f64>>, String> {
-    let blocks = log::thermo_blocks(text);
+    let blocks = read_log::thermo_blocks(text);
     if blocks.is_empty() {
         return Err("no thermo output found".into());
     }
-    let chosen: Vec<&log::ThermoBlock> = match run {
+    let chosen: Vec<&read_log::ThermoBlock> = match run {
         Some(k) => {
             let b = k
                 .checked_sub(1)
@@ -296,7 +293,7 @@ fn render(a: &Args) -> Result<(), String> {
         None => 1200,
     };
     let text = read_text(Path::new(path))?;
-    let frames = dump::frames(&text).map_err(|e| format!("{path}: {e}"))?;
+    let frames = read_dump::frames(&text).map_err(|e| format!("{path}: {e}"))?;
     let frame = select_frame(&frames, a.get("--frame").unwrap_or("last"))?;
     let snap = Snapshot::from_frame(frame, color, diameter)?;
     let coloring = match a.number("--discrete")? {

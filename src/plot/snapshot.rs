@@ -1,7 +1,7 @@
 //! 2-D atom snapshots: one disc per atom, coloured by a per-atom value.
 
 use super::chart::{colormap, FONT};
-use crate::verify::dump::Frame;
+use crate::io::read_dump::Frame;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

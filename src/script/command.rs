@@ -7,12 +7,10 @@
 //! [`Variables`], passing itself as the [`EvalContext`] that resolves
 //! thermo keywords, `c_`/`f_` references and per-atom vectors.
 
+use super::vars::context::EvalContext;
 use super::vars::variables::Variables;
 use crate::diag::{Diagnostic, Span};
 use crate::io::log_streams::Output;
-
-// The trait lives in the vars leaf so formulas need not import this module.
-pub use super::vars::context::EvalContext; // SHIM(#15): old path command::EvalContext
 
 /// One word of a command after substitution, with the span of the source text it came
 /// from (for a word produced by `${x}`, the span of the reference).

@@ -31,9 +31,10 @@
 //! assert_eq!(String::from_utf8(screen.lock().unwrap().clone()).unwrap(), "a = 64\n");
 //! ```
 
-use super::command::{Command, Env, EvalContext, Executor, Flow, Word};
+use super::command::{Command, Env, Executor, Flow, Word};
 use super::subst;
 use super::syntax;
+use super::vars::context::EvalContext;
 use super::vars::expr;
 use super::vars::variables::{self, ALL_STYLES};
 use crate::diag::{suggest, Diagnostic, FileId, SourceMap, Span};

@@ -2,8 +2,8 @@
 
 use std::collections::BTreeMap;
 
-use super::dump::Frame;
-use super::log::ThermoBlock;
+use crate::io::read_dump::Frame;
+use crate::io::read_log::ThermoBlock;
 
 /// When two numbers agree: |a − b| ≤ atol, or |a − b| ≤ rtol·max(|a|, |b|). NaN agrees
 /// only with NaN.
@@ -360,7 +360,7 @@ pub fn diff_dumps(a: &[Frame], b: &[Frame], tol: Tolerance, cols: Option<&[Strin
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::verify::log::thermo_blocks;
+    use crate::io::read_log::thermo_blocks;
 
     fn log(rows: &str) -> Vec<ThermoBlock> {
         thermo_blocks(&format!(

@@ -1,10 +1,9 @@
 //! Reading LAMMPS logs and dumps, and comparing two runs (`lmp-rs diff`).
 
 pub mod compare;
-pub use crate::io::read_dump as dump; // SHIM(#15): old path verify::dump
-pub use crate::io::read_log as log; // SHIM(#15): old path verify::log
 pub mod run;
 
+use crate::io::{read_dump, read_log};
 use compare::{DiffReport, Tolerance};
 
 /// Why two runs or two files could not be compared (the text is printed after `ERROR: `).
@@ -35,13 +34,15 @@ pub fn diff_files(
     let is_dump = |t: &str| t.trim_start().starts_with("ITEM: TIMESTEP");
     match (is_dump(&ta), is_dump(&tb)) {
         (true, true) => {
-            let fa = dump::frames(&ta).map_err(|e| VerifyError::Content(format!("{a}: {e}")))?;
-            let fb = dump::frames(&tb).map_err(|e| VerifyError::Content(format!("{b}: {e}")))?;
+            let fa =
+                read_dump::frames(&ta).map_err(|e| VerifyError::Content(format!("{a}: {e}")))?;
+            let fb =
+                read_dump::frames(&tb).map_err(|e| VerifyError::Content(format!("{b}: {e}")))?;
             Ok(compare::diff_dumps(&fa, &fb, tol, cols))
         }
         (false, false) => {
-            let la = log::thermo_blocks(&ta);
-            let lb = log::thermo_blocks(&tb);
+            let la = read_log::thermo_blocks(&ta);
+            let lb = read_log::thermo_blocks(&tb);
             if la.is_empty() {
                 return Err(VerifyError::Content(format!("{a}: no thermo output found")));
             }

@@ -116,15 +116,15 @@ pub fn verify(opts: &VerifyOptions) -> Result<Vec<FileReport>, VerifyError> {
         let ta = read(a)?;
         let report = if name == "log.lammps" {
             super::compare::diff_logs(
-                &super::log::thermo_blocks(&ta),
-                &super::log::thermo_blocks(&read(b)?),
+                &crate::io::read_log::thermo_blocks(&ta),
+                &crate::io::read_log::thermo_blocks(&read(b)?),
                 opts.tolerance,
                 None,
             )
         } else if ta.starts_with("ITEM: TIMESTEP") {
-            let fa = super::dump::frames(&ta)
+            let fa = crate::io::read_dump::frames(&ta)
                 .map_err(|e| VerifyError::Content(format!("lmp-rs {name}: {e}")))?;
-            let fb = super::dump::frames(&read(b)?)
+            let fb = crate::io::read_dump::frames(&read(b)?)
                 .map_err(|e| VerifyError::Content(format!("LAMMPS {name}: {e}")))?;
             super::compare::diff_dumps(&fa, &fb, opts.tolerance, None)
         } else {

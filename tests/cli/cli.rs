@@ -257,10 +257,11 @@ fn sigint_finishes_the_step_keeps_the_log_and_saves_the_atoms() {
         })
         .collect();
     assert_eq!(saved.len(), 1, "one data file expected");
-    let data = lmp_rs::data::parse(&std::fs::read_to_string(saved[0].path()).unwrap()).unwrap();
+    let data =
+        lmp_rs::io::data_file::parse(&std::fs::read_to_string(saved[0].path()).unwrap()).unwrap();
     assert_eq!(data.atoms.len(), 585);
     // Every thermo line written before the signal is in the log.
-    let blocks = lmp_rs::verify::log::thermo_blocks(&std::fs::read_to_string(&log).unwrap());
+    let blocks = lmp_rs::io::read_log::thermo_blocks(&std::fs::read_to_string(&log).unwrap());
     assert_eq!(blocks.len(), 2);
     assert!(!blocks[1].rows.is_empty());
 }

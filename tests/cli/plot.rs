@@ -1,7 +1,7 @@
 //! The paper-reproduction analysis (yield picker, Orowan period, fits) on synthetic curves
 //! with known answers, and `plot` / `render` writing PNGs that are decoded back.
 
-use lmp_rs::plot::analysis::{
+use lmp_rs::plot::paper::analysis::{
     fit_line, orowan_period, oscillation_period, periodic_centre, periodic_concentration,
     pick_yield, unwrap_periodic, YieldRule,
 };

@@ -3,7 +3,7 @@
 
 use crate::support::golden as common;
 
-use lmp_rs::plot::accuracy::{parse_index, reference_of, relative_errors};
+use lmp_rs::plot::paper::accuracy::{parse_index, reference_of, relative_errors};
 use lmp_rs::plot::plot_main;
 use std::fmt::Write as _;
 use std::path::Path;

@@ -4,7 +4,7 @@
 
 use crate::support::engine as util;
 
-use lmp_rs::command::EvalContext;
+use lmp_rs::script::vars::context::EvalContext;
 use util::*;
 
 const SETUP: &str = "\

@@ -173,7 +173,7 @@ fn write_dump_matches_lmp() {
 /// Thermo keywords in variables need a current compute between runs, like LAMMPS.
 #[test]
 fn thermo_keywords_between_runs_follow_lammps() {
-    use lmp_rs::command::EvalContext;
+    use lmp_rs::script::vars::context::EvalContext;
     let deck =
         "units si\natom_style sphere\nregion box block 0 1 0 1 0 1 units box\ncreate_box 1 box\n\
                 create_atoms 1 single 0.5 0.5 0.5 units box\nvelocity all set 1 0 0\n";

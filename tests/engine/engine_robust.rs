@@ -188,7 +188,7 @@ fn hooke_bound() -> f64 {
 
 #[test]
 fn critical_timestep_api_matches_the_closed_form() {
-    use lmp_rs::engine::physics::stability::{critical_timestep, ContactLaw};
+    use lmp_rs::engine::physics::contact::stability::{critical_timestep, ContactLaw};
     let m = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.005f64.powi(3);
     let dt = critical_timestep(ContactLaw::Hooke { kn: 1e3 }, 0.5 * m, 0.0);
     assert!((dt - hooke_bound()).abs() <= 1e-15 * dt, "{dt}");

@@ -4,7 +4,7 @@
 // Literals are written as LAMMPS prints them; their exact double is what matters.
 #![allow(clippy::excessive_precision)]
 
-use lmp_rs::format::{c_format, fmt_g, FmtArg};
+use lmp_rs::io::printf::{c_format, fmt_g, FmtArg};
 use proptest::prelude::*;
 use std::io::Write;
 use std::path::PathBuf;

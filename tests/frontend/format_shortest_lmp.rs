@@ -3,7 +3,7 @@
 //! in the Velocities section must equal fmt_shortest of the double we set. A missing `lmp`
 //! fails the test.
 
-use lmp_rs::format::fmt_shortest;
+use lmp_rs::io::printf::fmt_shortest;
 use std::process::Command;
 
 fn chosen_values() -> Vec<f64> {

@@ -4,10 +4,10 @@
 //! Debian's `lmp` must stop on the same deck with exactly the same error message, unless
 //! the deck says `# lmp-differs: <why>`.
 
-use lmp_rs::command::{Env, NoSimulation};
-use lmp_rs::output::Output;
+use lmp_rs::io::log_streams::Output;
+use lmp_rs::script::command::{Env, NoSimulation};
+use lmp_rs::script::vars::variables::Variables;
 use lmp_rs::script::{InterpOptions, Interpreter};
-use lmp_rs::variables::Variables;
 use std::path::Path;
 use std::process::Command;
 

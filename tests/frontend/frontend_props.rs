@@ -1,13 +1,13 @@
 //! Property tests: no input makes the lexer, the formula evaluator or the interpreter
 //! panic, and the interpreter always terminates (its loop guards are bounded).
 
-use lmp_rs::command::{Env, NoSimulation};
 use lmp_rs::diag::Span;
-use lmp_rs::expr::{self, Mode};
-use lmp_rs::output::Output;
+use lmp_rs::io::log_streams::Output;
+use lmp_rs::script::command::{Env, NoSimulation};
 use lmp_rs::script::syntax::{read_logical, split_words, strip_comment, Lines};
+use lmp_rs::script::vars::expr::{self, Mode};
+use lmp_rs::script::vars::variables::Variables;
 use lmp_rs::script::{InterpOptions, Interpreter};
-use lmp_rs::variables::Variables;
 use proptest::prelude::*;
 
 /// Characters that matter to LAMMPS's syntax, plus some that do not.

@@ -8,11 +8,12 @@
 //! A binary of its own: it changes the working directory, which every other test binary
 //! relies on.
 
-use lmp_rs::command::{Command, Env, EvalContext, Executor, Flow};
 use lmp_rs::diag::Diagnostic;
-use lmp_rs::output::Output;
+use lmp_rs::io::log_streams::Output;
+use lmp_rs::script::command::{Command, Env, Executor, Flow};
+use lmp_rs::script::vars::context::EvalContext;
+use lmp_rs::script::vars::variables::Variables;
 use lmp_rs::script::{InterpOptions, Interpreter};
-use lmp_rs::variables::Variables;
 use std::path::{Path, PathBuf};
 
 const EXAMPLES: &str = "/usr/share/lammps/examples";

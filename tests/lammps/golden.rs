@@ -8,8 +8,8 @@
 use crate::support::golden as common;
 
 use common::{read, Case};
+use lmp_rs::io::read_log;
 use lmp_rs::verify::compare::{diff_dumps, diff_logs, Tolerance};
-use lmp_rs::verify::log;
 
 /// The recorded `lmp` commands with `lmp` replaced by lmp-rs and the deck path made
 /// absolute (LIGGGHTS goldens: tests/liggghts_golden.rs).
@@ -24,8 +24,8 @@ fn compare_case(case: &Case, tol: Tolerance) -> Result<String, String> {
     for (fname, gold) in common::golden_files(case)? {
         let ours = tmp.path().join(&fname);
         let r = if fname == "log.lammps" {
-            let mut a = log::thermo_blocks(&read(&ours)?);
-            let b = log::thermo_blocks(&read(&gold)?);
+            let mut a = read_log::thermo_blocks(&read(&ours)?);
+            let b = read_log::thermo_blocks(&read(&gold)?);
             excuse_lammps_bugs(&case.name, &mut a, &b)?;
             diff_logs(&a, &b, tol, None)
         } else if fname.starts_with("dump.") {
@@ -58,8 +58,8 @@ const LAMMPS_BUGS: &[(&str, usize, &str, f64, &str)] = &[(
 
 fn excuse_lammps_bugs(
     case: &str,
-    ours: &mut [log::ThermoBlock],
-    gold: &[log::ThermoBlock],
+    ours: &mut [read_log::ThermoBlock],
+    gold: &[read_log::ThermoBlock],
 ) -> Result<(), String> {
     for &(c, run, col, step, why) in LAMMPS_BUGS.iter().filter(|b| b.0 == case) {
         let (Some(a), Some(b)) = (ours.get_mut(run), gold.get(run)) else {

@@ -156,7 +156,7 @@ fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
 
 #[test]
 fn emit_liggghts_accepts_gran_and_refuses_lammps_granular() {
-    use lmp_rs::engine::physics::liggghts::check_emit_liggghts;
+    use lmp_rs::engine::physics::pair::liggghts::check_emit_liggghts;
     let gran = format!(
         "{LIGGGHTS_DECK}pair_style gran model hertz tangential history\npair_coeff * *\n\
          fix w all wall/gran model hertz tangential history primitive type 1 zplane -0.04\n"

@@ -13,7 +13,7 @@
 use crate::support::golden as common;
 
 use common::{read, Case};
-use lmp_rs::verify::log;
+use lmp_rs::io::read_log;
 
 fn cases() -> Vec<Case> {
     common::cases("liggghts", Some(("log.liggghts", "log.lmp-rs")))
@@ -26,8 +26,8 @@ fn compare(case: &Case) -> Result<(usize, usize), String> {
     let mut nthermo = 0;
     for (fname, path) in common::golden_files(case)? {
         if fname == "log.liggghts" {
-            let gold = log::thermo_blocks(&read(&path)?);
-            let ours = log::thermo_blocks(&read(&tmp.path().join("log.lmp-rs"))?);
+            let gold = read_log::thermo_blocks(&read(&path)?);
+            let ours = read_log::thermo_blocks(&read(&tmp.path().join("log.lmp-rs"))?);
             if gold.is_empty() || gold.len() != ours.len() {
                 return Err(format!(
                     "thermo blocks: golden {} ours {}",

@@ -5,7 +5,7 @@ use crate::support::physics as physics_support;
 
 use lmp_rs::diag::Diagnostic;
 use lmp_rs::engine::physics::{ForceFlags, Physics};
-use lmp_rs::engine::world::World;
+use lmp_rs::engine::state::world::World;
 use physics_support::{command, Case, Particle};
 
 fn world(dimension: usize, ntypes: usize) -> World {

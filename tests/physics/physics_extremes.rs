@@ -12,7 +12,7 @@ use closed_form_support::{
     hertz_closed_form, mass, rel, run_collision, two_spheres, Collision, E, NU, R, RHO,
 };
 use lmp_rs::engine::physics::ForceFlags;
-use lmp_rs::engine::world::World;
+use lmp_rs::engine::state::world::World;
 use physics_support::{run_and_compare, Case, Particle};
 
 /// Unit normal from atom 1 to atom 0 and the force on atom 0, split into its normal

@@ -3,7 +3,7 @@
 
 use super::physics::{Case, Particle};
 use lmp_rs::engine::physics::{ForceFlags, Physics};
-use lmp_rs::engine::world::World;
+use lmp_rs::engine::state::world::World;
 
 pub const R: f64 = 0.005;
 pub const RHO: f64 = 2500.0;

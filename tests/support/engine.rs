@@ -5,11 +5,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command as Proc;
 
-use lmp_rs::command::{Env, Executor};
 use lmp_rs::diag::Diagnostic;
 use lmp_rs::engine::Engine;
-use lmp_rs::output::Output;
-use lmp_rs::variables::Variables;
+use lmp_rs::io::log_streams::Output;
+use lmp_rs::script::command::{Env, Executor};
+use lmp_rs::script::vars::variables::Variables;
 
 // The engine tests `use util::*`; binaries that use only a part would call the rest unused.
 #[allow(unused_imports)]
@@ -81,8 +81,8 @@ pub fn path_str(p: &Path, name: &str) -> String {
     full.to_string_lossy().into_owned()
 }
 
-/// One dump snapshot, as `lmp_rs::verify::dump` reads it.
-pub type Snapshot = lmp_rs::verify::dump::Frame;
+/// One dump snapshot, as `lmp_rs::io::read_dump` reads it.
+pub type Snapshot = lmp_rs::io::read_dump::Frame;
 
 /// Thermo blocks of a log as text: from each header (the memory line or, after `run ...
 /// pre no`, the `Step` header) to `Loop time`, warnings left out. Text, not numbers: the

@@ -110,8 +110,8 @@ pub fn golden_files(case: &Case) -> Result<Vec<(String, PathBuf)>, String> {
 }
 
 /// The frames of dump file `p`; errors are prefixed with its golden file name `fname`.
-pub fn read_frames(p: &Path, fname: &str) -> Result<Vec<lmp_rs::verify::dump::Frame>, String> {
-    lmp_rs::verify::dump::frames(&read(p)?).map_err(|e| format!("{fname}: {e}"))
+pub fn read_frames(p: &Path, fname: &str) -> Result<Vec<lmp_rs::io::read_dump::Frame>, String> {
+    lmp_rs::io::read_dump::frames(&read(p)?).map_err(|e| format!("{fname}: {e}"))
 }
 
 /// A file as text (lossy: LIGGGHTS logs may hold non-UTF-8 bytes).

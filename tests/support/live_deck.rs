@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use lmp_rs::io::{read_dump, read_log};
 use lmp_rs::verify::compare::{diff_dumps, diff_logs, Tolerance};
-use lmp_rs::verify::{dump, log};
 
 /// What one program left behind.
 pub struct Outcome {
@@ -97,8 +97,8 @@ pub fn compare(lmp: &Outcome, rs: &Outcome, tol: Tolerance) -> Result<(), String
             tail(&rs.stderr)
         ));
     }
-    let a = log::thermo_blocks(&rs.log);
-    let b = log::thermo_blocks(&lmp.log);
+    let a = read_log::thermo_blocks(&rs.log);
+    let b = read_log::thermo_blocks(&lmp.log);
     let mut report = String::new();
     let r = diff_logs(&a, &b, tol, None);
     let mut ok = r.passed();
@@ -112,8 +112,8 @@ pub fn compare(lmp: &Outcome, rs: &Outcome, tol: Tolerance) -> Result<(), String
         ));
     }
     for ((na, ta), (nb, tb)) in rs.dumps.iter().zip(&lmp.dumps) {
-        let fa = dump::frames(ta).map_err(|e| format!("{na}: {e}"))?;
-        let fb = dump::frames(tb).map_err(|e| format!("{nb}: {e}"))?;
+        let fa = read_dump::frames(ta).map_err(|e| format!("{na}: {e}"))?;
+        let fb = read_dump::frames(tb).map_err(|e| format!("{nb}: {e}"))?;
         let r = diff_dumps(&fa, &fb, tol, None);
         ok &= r.passed() && na == nb;
         report.push_str(&format!("-- {na}\n{}", r.render()));

@@ -1,7 +1,7 @@
 //! The one support module of every test binary (each `main.rs` includes it with
 //! `#[path = "../support/mod.rs"] mod support;`): where the reference programs live, a deck
 //! runner that splits decks with the crate's own lexer, and thermo and dump reading through
-//! the crate's own readers (`lmp_rs::verify::log`, `lmp_rs::verify::dump`).
+//! the crate's own readers (`lmp_rs::io::read_log`, `lmp_rs::io::read_dump`).
 //!
 //! Area helpers are submodules: `engine` (driving `Engine` directly, Debian's lmp in a
 //! scratch directory), `physics` (one system as a hand-built World and as a LAMMPS deck),
@@ -19,12 +19,12 @@ pub mod physics;
 
 use std::path::{Path, PathBuf};
 
-use lmp_rs::command::Command;
 use lmp_rs::diag::Span;
+use lmp_rs::io::{read_dump, read_log};
+use lmp_rs::script::command::Command;
 use lmp_rs::script::syntax::{
     ascii_substitute, read_logical, split_words, strip_comment, to_string, Lines,
 };
-use lmp_rs::verify::{dump, log};
 
 /// Debian's LAMMPS 2021 (apt-get install lammps), the reference of most live tests.
 pub const LMP: &str = "/usr/bin/lmp";
@@ -97,10 +97,10 @@ fn line_span(t: &[lmp_rs::script::syntax::Ch]) -> Span {
     }
 }
 
-/// Every thermo table of a log, read by `lmp_rs::verify::log`. A run with `pre no` prints
+/// Every thermo table of a log, read by `lmp_rs::io::read_log`. A run with `pre no` prints
 /// its `Step` header without the memory line the reader starts a table at, so such a header
 /// gets one first.
-pub fn thermo(text: &str) -> Vec<log::ThermoBlock> {
+pub fn thermo(text: &str) -> Vec<read_log::ThermoBlock> {
     let mut fixed = String::with_capacity(text.len());
     let mut after_memory = false;
     for l in text.lines() {
@@ -113,16 +113,16 @@ pub fn thermo(text: &str) -> Vec<log::ThermoBlock> {
         fixed.push_str(l);
         fixed.push('\n');
     }
-    log::thermo_blocks(&fixed)
+    read_log::thermo_blocks(&fixed)
 }
 
-/// Every frame of a dump file, read by `lmp_rs::verify::dump`; a dump it cannot read fails.
-pub fn frames(text: &str) -> Vec<dump::Frame> {
-    dump::frames(text).unwrap_or_else(|e| panic!("unreadable dump: {e}"))
+/// Every frame of a dump file, read by `lmp_rs::io::read_dump`; a dump it cannot read fails.
+pub fn frames(text: &str) -> Vec<read_dump::Frame> {
+    read_dump::frames(text).unwrap_or_else(|e| panic!("unreadable dump: {e}"))
 }
 
 /// The value of column `name` in row `row` of a frame.
-pub fn col(f: &dump::Frame, row: usize, name: &str) -> f64 {
+pub fn col(f: &read_dump::Frame, row: usize, name: &str) -> f64 {
     let j = f.column(name).unwrap_or_else(|| panic!("no column {name}"));
     f.rows[row][j]
 }

@@ -10,8 +10,8 @@ use std::process::Command as Proc;
 
 pub use super::command;
 use lmp_rs::engine::physics::{ForceFlags, Physics};
-use lmp_rs::engine::system::{Domain, Face, Units};
-use lmp_rs::engine::world::World;
+use lmp_rs::engine::state::system::{Domain, Face, Units};
+use lmp_rs::engine::state::world::World;
 
 #[derive(Clone, Debug)]
 pub struct Particle {
@@ -335,7 +335,7 @@ impl Case {
 /// One dump frame: step → id → values (in dump column order after id).
 pub type Frames = Vec<(i64, HashMap<i64, Vec<f64>>)>;
 
-/// The frames of a `%.17g` dump (id first), read by `lmp_rs::verify::dump`.
+/// The frames of a `%.17g` dump (id first), read by `lmp_rs::io::read_dump`.
 pub fn parse_dump(text: &str) -> Frames {
     super::frames(text)
         .into_iter()
@@ -351,7 +351,7 @@ pub fn parse_dump(text: &str) -> Frames {
 }
 
 /// `dump local` frames: step → rows (the first frame of a step), read by
-/// `lmp_rs::verify::dump`.
+/// `lmp_rs::io::read_dump`.
 pub fn parse_local(text: &str) -> HashMap<i64, Vec<Vec<f64>>> {
     let mut out = HashMap::new();
     for f in super::frames(text) {
@@ -410,7 +410,7 @@ pub fn run_lammps_log(case: &Case) -> (Frames, String) {
 }
 
 /// Thermo rows `step c_p[1..6]` of a log (runs with `virial`), read by
-/// `lmp_rs::verify::log` (through `support::thermo`, which also sees `run N pre no` tables).
+/// `lmp_rs::io::read_log` (through `support::thermo`, which also sees `run N pre no` tables).
 pub fn parse_thermo(log: &str) -> HashMap<i64, Vec<f64>> {
     let mut m = HashMap::new();
     for b in super::thermo(log) {

@@ -12,12 +12,15 @@
 //! `cargo bench --bench physics`; whole-program timings against LAMMPS: tools/bench/run.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use lmp_rs::command::{Command, Word};
 use lmp_rs::diag::Span;
-use lmp_rs::engine::physics::granular::{ComputeCtx, PairGranular};
-use lmp_rs::engine::physics::hot::{with_parallel, HotModel, HotState};
-use lmp_rs::engine::physics::neighbor::{Bins, Comm, ForceAccum, NeighList, Particles};
-use lmp_rs::engine::system::{Domain, Face};
+use lmp_rs::engine::physics::comm::Comm;
+use lmp_rs::engine::physics::kernel::{HotModel, HotState};
+use lmp_rs::engine::physics::neighbor::{Bins, NeighList};
+use lmp_rs::engine::physics::pair::granular::{ComputeCtx, PairGranular};
+use lmp_rs::engine::physics::parallel::with_parallel;
+use lmp_rs::engine::physics::particles::{ForceAccum, Particles};
+use lmp_rs::engine::state::system::{Domain, Face};
+use lmp_rs::script::command::{Command, Word};
 use std::time::Duration;
 
 const D: f64 = 1.0e-3;

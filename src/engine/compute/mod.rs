@@ -21,13 +21,13 @@ mod wildcards;
 pub use pair_local::PairValue;
 pub use reduce::{ReduceInput, ReduceMode};
 
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
-use crate::engine::args::{err_at, illegal};
-use crate::engine::atomfield::AtomField;
+use crate::engine::setup::args::{err_at, illegal};
+use crate::engine::state::atomfield::AtomField;
 use crate::engine::Engine;
 use crate::registry::{Entry, Kind, Support};
-use crate::variables::Variables;
+use crate::script::command::{Command, Word};
+use crate::script::vars::variables::Variables;
 
 /// `compute erotate/sphere` and `temp/sphere` inertia prefactor: always 0.4.
 const INERTIA: f64 = 0.4;
@@ -86,7 +86,12 @@ pub(crate) const STYLES: &[(&str, Parser)] = &[
 pub(crate) const COMMANDS: &[Entry] = &[
     crate::registry::e("compute", Kind::Command, Support::Full, ""),
     crate::registry::e("uncompute", Kind::Command, Support::Full, ""),
-    crate::registry::e("compute_modify", Kind::Command, Support::Full, "extra/dof, dynamic/dof"),
+    crate::registry::e(
+        "compute_modify",
+        Kind::Command,
+        Support::Full,
+        "extra/dof, dynamic/dof",
+    ),
 ];
 
 /// The registry rows of the styles above, each declared beside its code.
@@ -361,10 +366,11 @@ impl Engine {
             let v = cmd.arg(i + 1, "keyword value")?;
             match kw.text.as_str() {
                 "extra" | "extra/dof" => {
-                    self.computes[ci].extra_dof = Some(crate::engine::args::parse_f64(v)?)
+                    self.computes[ci].extra_dof = Some(crate::engine::setup::args::parse_f64(v)?)
                 }
                 "dynamic" | "dynamic/dof" => {
-                    self.computes[ci].dynamic_dof = crate::engine::args::parse_yes_no(cmd, v)?
+                    self.computes[ci].dynamic_dof =
+                        crate::engine::setup::args::parse_yes_no(cmd, v)?
                 }
                 _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
             }

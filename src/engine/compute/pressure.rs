@@ -4,7 +4,7 @@
 
 use super::{ComputeStyle, StyleArgs};
 use crate::diag::Diagnostic;
-use crate::engine::args::{err_at, illegal};
+use crate::engine::setup::args::{err_at, illegal};
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Compute as K, Support::Partial};
 

@@ -3,8 +3,8 @@
 
 use super::{ComputeStyle, StyleArgs};
 use crate::diag::Diagnostic;
-use crate::engine::args::{err_at, illegal};
-use crate::engine::atomfield::AtomField;
+use crate::engine::setup::args::{err_at, illegal};
+use crate::engine::state::atomfield::AtomField;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Compute as K, Support::Partial};
 

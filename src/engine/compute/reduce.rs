@@ -3,13 +3,13 @@
 //! local compute (compute_reduce.cpp).
 
 use super::{ComputeStyle, StyleArgs, BIG};
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
-use crate::engine::args::{err_at, illegal, split_reference};
-use crate::engine::atomfield::AtomField;
+use crate::engine::setup::args::{err_at, illegal, split_reference};
+use crate::engine::state::atomfield::AtomField;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Compute as K, Support::Partial};
-use crate::variables::Variables;
+use crate::script::command::{Command, Word};
+use crate::script::vars::variables::Variables;
 
 pub(crate) const REGISTRY: &[Entry] = &[e(
     "reduce",

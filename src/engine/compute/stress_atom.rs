@@ -3,7 +3,7 @@
 
 use super::{ComputeStyle, StyleArgs};
 use crate::diag::Diagnostic;
-use crate::engine::args::illegal;
+use crate::engine::setup::args::illegal;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Compute as K, Support::Full};
 

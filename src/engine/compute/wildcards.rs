@@ -1,8 +1,8 @@
 //! `c_ID[*]`-style wildcards of thermo, dump and compute reduce arguments.
 
-use crate::command::Word;
 use crate::diag::Diagnostic;
 use crate::engine::Engine;
+use crate::script::command::Word;
 
 impl Engine {
     /// LAMMPS `utils::expand_args`: `c_ID[*]`, `c_ID[2*]`, `c_ID[*3]`, `c_ID[2*4]` (and
@@ -54,7 +54,7 @@ impl Engine {
                         text: wc,
                         ..w.clone()
                     };
-                    let (lo, hi) = crate::engine::args::bounds(&range, 1, nmax as i64)?;
+                    let (lo, hi) = crate::engine::setup::args::bounds(&range, 1, nmax as i64)?;
                     for k in lo..=hi {
                         out.push(Word {
                             text: format!("{kind}_{id}[{k}]{tail}"),

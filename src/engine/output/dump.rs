@@ -7,7 +7,12 @@ use crate::registry::{e, Entry, Kind::*, Support::*};
 
 /// Support rows of the dump commands and dump styles.
 pub(crate) const REGISTRY: &[Entry] = &[
-    e("local", Dump, Partial, "c_ID, c_ID[i] of local computes (pair/local), index"),
+    e(
+        "local",
+        Dump,
+        Partial,
+        "c_ID, c_ID[i] of local computes (pair/local), index",
+    ),
     e("dump", Command, Full, ""),
     e(
         "dump_modify",
@@ -17,19 +22,24 @@ pub(crate) const REGISTRY: &[Entry] = &[
     ),
     e("undump", Command, Full, ""),
     e("write_dump", Command, Full, "custom and atom styles"),
-    e("custom", Dump, Partial, "atom attributes, per-atom c_ID/c_ID[i], v_name; f_ refused"),
+    e(
+        "custom",
+        Dump,
+        Partial,
+        "atom attributes, per-atom c_ID/c_ID[i], v_name; f_ refused",
+    ),
     e("atom", Dump, Full, "scaled coordinates"),
 ];
 
 use std::io::Write;
 
-use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
-use crate::engine::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
-use crate::engine::atomfield::AtomField;
+use crate::engine::setup::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
+use crate::engine::state::atomfield::AtomField;
 use crate::engine::Engine;
-use crate::format::{c_format, FmtArg};
-use crate::variables::Variables;
+use crate::io::printf::{c_format, FmtArg};
+use crate::script::command::{Command, Env, Word};
+use crate::script::vars::variables::Variables;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum DumpColumn {
@@ -710,7 +720,7 @@ impl Engine {
 }
 
 /// `ITEM: BOX BOUNDS` and the three bounds lines (orthogonal boxes).
-fn box_bounds(domain: &crate::engine::system::Domain) -> Result<String, Diagnostic> {
+fn box_bounds(domain: &crate::engine::state::system::Domain) -> Result<String, Diagnostic> {
     let mut bstr = String::new();
     for axis in 0..3 {
         if axis > 0 {

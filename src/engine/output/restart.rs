@@ -28,13 +28,13 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
-use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
-use crate::engine::args::{err_at, illegal, parse_i64};
 use crate::engine::physics::restart::PhysicsState;
-use crate::engine::system::{Atoms, Domain, Face, Units};
+use crate::engine::setup::args::{err_at, illegal, parse_i64};
+use crate::engine::state::system::{Atoms, Domain, Face, Units};
 use crate::engine::Engine;
-use crate::format::{c_format, FmtArg};
+use crate::io::printf::{c_format, FmtArg};
+use crate::script::command::{Command, Env, Word};
 
 pub const FORMAT: &str = "lmp-rs restart";
 pub const VERSION: u32 = 1;
@@ -289,7 +289,7 @@ impl Engine {
     /// Write the restart of the current state to `path` (temporary file + rename).
     pub(crate) fn write_restart_file(&self, path: &str) -> Result<(), Diagnostic> {
         let text = self.restart_snapshot()?.to_json()?;
-        crate::data::write_atomic(path, &text)
+        crate::io::data_file::write_atomic(path, &text)
             .map_err(|e| Diagnostic::error(format!("Cannot open restart file {path}: {e}")))
     }
 

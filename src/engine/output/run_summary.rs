@@ -3,11 +3,11 @@
 //! statistics, in the layout of the program being reproduced.
 
 use super::thermo::RunStats;
-use crate::command::Env;
 use crate::diag::Diagnostic;
 use crate::engine::compute::ComputeStyle;
 use crate::engine::Engine;
-use crate::format::{c_format, FmtArg};
+use crate::io::printf::{c_format, FmtArg};
+use crate::script::command::Env;
 
 /// The neighbour lists LAMMPS would have requested at a run init, for deciding when
 /// it prints "Neighbor list info ..." (Neighbor::init_pair: when `neigh_modify one` or

@@ -3,7 +3,7 @@
 //! creates ghosts decides the order in which forces are summed.
 
 use super::particles::{ForceAccum, Particles};
-use crate::engine::system::Domain;
+use crate::engine::state::system::Domain;
 
 /// One border swap: which atoms were sent (`sendlist`, indices into the particle arrays),
 /// the shift applied, and where the images start.

@@ -26,7 +26,6 @@
 //! lattice_spacing (fix move default units), ntimestep, dt, newton_pair, comm_vel,
 //! comm_cutoff, sort_every, sort_binsize.
 
-mod args;
 pub mod comm;
 pub mod contact;
 pub mod fix;
@@ -42,30 +41,32 @@ mod verlet;
 pub mod wall;
 pub mod wall_region;
 
-// SHIM(#15): old module paths.
-pub use self::contact::{stability, validate}; // SHIM(#15)
-pub use self::fix as fixes; // SHIM(#15)
-pub use self::fix::pour; // SHIM(#15)
-pub use self::kernel as hot; // SHIM(#15)
-pub use self::pair::{classic, granular, liggghts, liggghts_props}; // SHIM(#15)
-
-use self::pair::classic::ClassicPair;
+use self::contact::validate;
+use self::fix::pour;
 use self::fix::{Fix, FixKind};
+use self::pair::classic::ClassicPair;
 use self::pair::granular::PairGranular;
 pub(crate) use self::pair::PairStyle;
+use self::pair::{classic, liggghts, liggghts_props};
 pub use self::query::PairLocalRow;
 pub(crate) use self::verlet::pbc;
 use self::verlet::RunState;
-use super::world::World;
-use crate::command::Command;
+use super::setup::args;
+use super::state::world::World;
 use crate::diag::Diagnostic;
+use crate::script::command::Command;
 
 /// Support rows of the commands the physics facade handles itself.
 pub(crate) const REGISTRY: &[crate::registry::Entry] = {
     use crate::registry::{e, Kind::*, Support::*};
     &[
         e("neighbor", Command, Full, ""),
-        e("neigh_modify", Command, Partial, "every delay check once one page binsize; exclude refused"),
+        e(
+            "neigh_modify",
+            Command,
+            Partial,
+            "every delay check once one page binsize; exclude refused",
+        ),
         e("unfix", Command, Full, ""),
         e("fix", Command, Full, "styles listed below"),
         e("pair_style", Command, Full, "styles listed below"),
@@ -222,7 +223,11 @@ impl Physics {
     }
 
     /// Add `fix` or replace the fix of the same ID (LAMMPS `Modify::add_fix`).
-    fn install(&mut self, fix: Fix, style: &crate::command::Word) -> Result<(), Diagnostic> {
+    fn install(
+        &mut self,
+        fix: Fix,
+        style: &crate::script::command::Word,
+    ) -> Result<(), Diagnostic> {
         if fix.style == "freeze"
             && self
                 .fixes
@@ -252,7 +257,7 @@ impl Physics {
         &mut self,
         cmd: &Command,
         world: &World,
-        regions: &[super::region::Region],
+        regions: &[super::geometry::region::Region],
     ) -> Result<String, Diagnostic> {
         let id = cmd.arg(0, "fix ID")?;
         let group = cmd.arg(1, "group ID")?;

@@ -5,7 +5,7 @@
 use rayon::prelude::*;
 
 use super::parallel::{copy_par, in_pool};
-use crate::engine::system::Atoms;
+use crate::engine::state::system::Atoms;
 
 /// Copies x, v, ω and returns the OR of (x_z XOR the first x_z) | v_z | ω_x | ω_y (bits)
 /// over them, in one pass (in parallel inside a parallel step; an OR is the same for any

@@ -6,8 +6,8 @@ use super::neighbor::{Bins, NeighList};
 use super::particles::Particles;
 use super::{PairStyle, Physics};
 use crate::diag::Diagnostic;
-use crate::engine::system::Domain;
-use crate::engine::world::World;
+use crate::engine::state::system::Domain;
+use crate::engine::state::world::World;
 
 /// One row of `compute pair/local` (see [`Physics::pair_local`]).
 #[derive(Clone, Debug, PartialEq)]

@@ -20,8 +20,8 @@ use super::history::Partners;
 use super::neighbor::Bins;
 use super::Physics;
 use crate::diag::Diagnostic;
-use crate::engine::system::{Atoms, Domain};
-use crate::engine::world::World;
+use crate::engine::state::system::{Atoms, Domain};
+use crate::engine::state::world::World;
 
 /// Run-time state of one fix (restored into a fix of the same ID and style defined
 /// after read_restart, as LAMMPS's "Resetting global/peratom fix info").

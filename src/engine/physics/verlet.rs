@@ -6,15 +6,16 @@ use rayon::prelude::*;
 
 use super::comm::Comm;
 use super::fix::{self, Fix, FixKind};
-use super::granular::ComputeCtx;
 use super::history::{PartnerTable, SavedHistory};
 use super::kernel::{HotModel, HotState};
 use super::neighbor::{self, Bins, NeighList};
+use super::pair::granular::ComputeCtx;
+use super::pair::liggghts_props;
 use super::particles::{ForceAccum, Particles};
-use super::{liggghts_props, parallel, restart, ForceFlags, PairStyle, Physics};
+use super::{parallel, restart, ForceFlags, PairStyle, Physics};
 use crate::diag::Diagnostic;
-use crate::engine::system::{Atoms, Domain};
-use crate::engine::world::World;
+use crate::engine::state::system::{Atoms, Domain};
+use crate::engine::state::world::World;
 
 /// Neighbour-list, ghost and force state that lives from one run setup to the next.
 #[derive(Debug, Default)]

@@ -22,12 +22,12 @@
 mod model;
 
 pub(super) use self::model::Model;
-use super::args;
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
 use crate::engine::physics::contact::law::{Normal, PI};
-use crate::engine::system::Atoms;
-use crate::engine::world::World;
+use crate::engine::setup::args;
+use crate::engine::state::system::Atoms;
+use crate::engine::state::world::World;
+use crate::script::command::{Command, Word};
 
 /// The registry row of `fix wall/gran` (moved from `registry::ENTRIES`).
 pub(crate) const REGISTRY: &[crate::registry::Entry] = &[crate::registry::e(

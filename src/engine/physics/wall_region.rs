@@ -8,13 +8,13 @@
 //! * an atom outside the region (`match` false) keeps its history untouched;
 //! * JKR's "no longer touching" reset clears the first slot, whichever contact it was.
 
-use super::args;
 use super::wall::Model;
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
-use crate::engine::region::{Contact, Region};
-use crate::engine::system::Atoms;
-use crate::engine::world::World;
+use crate::engine::geometry::region::{Contact, Region};
+use crate::engine::setup::args;
+use crate::engine::state::system::Atoms;
+use crate::engine::state::world::World;
+use crate::script::command::{Command, Word};
 
 /// The registry row of `fix wall/gran/region` (moved from `registry::ENTRIES`).
 pub(crate) const REGISTRY: &[crate::registry::Entry] = &[crate::registry::e(

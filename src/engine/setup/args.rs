@@ -7,9 +7,9 @@
 //! the physics commands name what was expected (`float`, `int`, `type_range`, `yes_no`).
 //! Both accept exactly the same words ([`is_lammps_double`], [`is_lammps_int`]).
 
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
 use crate::engine::state::world::World;
+use crate::script::command::{Command, Word};
 
 /// LAMMPS accepts a floating-point argument only in plain decimal or exponent notation:
 /// optional sign, digits with an optional point (or a point and digits), optional exponent.

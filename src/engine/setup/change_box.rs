@@ -4,7 +4,6 @@
 //! box saved at the start (or at the last `set` / `remap`) to the current one; at the end
 //! the box is shrink-wrapped again and every atom is wrapped into the periodic axes.
 
-use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
 use crate::engine::physics::pbc;
 use crate::engine::setup::args::{err_at, illegal, parse_f64};
@@ -13,6 +12,7 @@ use crate::engine::state::system::Face;
 use crate::engine::state::world::BoxError;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
+use crate::script::command::{Command, Env, Word};
 
 pub(crate) const REGISTRY: &[Entry] = &[e(
     "change_box",

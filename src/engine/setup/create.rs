@@ -1,8 +1,6 @@
 //! `create_box` and `create_atoms` (create_box.cpp, create_atoms.cpp): the box from a
 //! region's extent, and atoms on lattice sites in LAMMPS's k, j, i, basis order.
 
-use crate::command::Word;
-use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
 use crate::engine::geometry::region::Region;
 use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
@@ -10,8 +8,10 @@ use crate::engine::setup::lattice::{Lattice, LatticeStyle};
 use crate::engine::setup::Handler;
 use crate::engine::state::system::{Domain, Face};
 use crate::engine::Engine;
-use crate::format::{c_format, FmtArg};
+use crate::io::printf::{c_format, FmtArg};
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
+use crate::script::command::Word;
+use crate::script::command::{Command, Env};
 
 pub(crate) const REGISTRY: &[Entry] = &[
     e(

@@ -1,19 +1,19 @@
-//! `read_data` and `write_data` for atom_style sphere, on top of [`crate::data`]
+//! `read_data` and `write_data` for atom_style sphere, on top of [`crate::io::data_file`]
 //! (read_data.cpp, write_data.cpp): the box and atoms from a file, and the file from
 //! the current atoms (after LAMMPS's init-time periodic remap unless `noinit`).
 
 use std::time::Instant;
 
-use crate::command::{Command, Env};
-use crate::data::{self, DataAtom, DataFile};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::err_at;
 use crate::engine::setup::Handler;
 use crate::engine::state::system::{Domain, Face};
 use crate::engine::state::world::World;
 use crate::engine::Engine;
-use crate::format::{c_format, FmtArg};
+use crate::io::data_file::{self, DataAtom, DataFile};
+use crate::io::printf::{c_format, FmtArg};
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
+use crate::script::command::{Command, Env};
 
 pub(crate) const REGISTRY: &[Entry] = &[
     e("read_data", Cmd, Partial, "atom_style sphere, new box only; add/offset/shift/extra refused"),
@@ -54,7 +54,7 @@ impl Engine {
         }
         let text = std::fs::read_to_string(&file.text)
             .map_err(|e| err_at(file, format!("Cannot open file {}: {e}", file.text)))?;
-        let d = data::parse(&text)
+        let d = data_file::parse(&text)
             .map_err(|e| err_at(file, format!("Invalid data file {}: {e}", file.text)))?;
         if d.ntypes == 0 {
             return Err(err_at(file, "Invalid data file: no atom types"));
@@ -103,7 +103,7 @@ impl Engine {
             let k = atoms.len() - 1;
             atoms.image[k] = image;
             atoms.radius[k] = 0.5 * a.diameter;
-            atoms.rmass[k] = data::sphere_mass(a.diameter, a.density);
+            atoms.rmass[k] = data_file::sphere_mass(a.diameter, a.density);
             atoms.v[k] = a.v;
             atoms.omega[k] = a.omega;
         }
@@ -177,7 +177,7 @@ impl Engine {
         }
         let domain = self.world.domain.clone().unwrap_or(domain);
         let d = snapshot(&self.world, &domain);
-        data::write_atomic(&file.text, &data::write(&d))
+        data_file::write_atomic(&file.text, &data_file::write(&d))
             .map_err(|e| err_at(file, format!("Cannot open data file {}: {e}", file.text)))
     }
 }
@@ -190,7 +190,7 @@ pub fn snapshot(world: &World, domain: &Domain) -> DataFile {
             id: a.tag[i],
             type_: a.type_[i],
             diameter: 2.0 * a.radius[i],
-            density: data::sphere_density(a.radius[i], a.rmass[i]),
+            density: data_file::sphere_density(a.radius[i], a.rmass[i]),
             x: a.x[i],
             image: a.image[i],
             v: a.v[i],

@@ -8,13 +8,13 @@
 //! `avec->copy`), so the order of the remaining atoms is LAMMPS's; per-atom fix data
 //! moves with the atoms. `compress yes` (the default) renumbers the IDs 1..N in that order.
 
-use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
 use crate::engine::geometry::region::Region;
 use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
 use crate::engine::setup::Handler;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
+use crate::script::command::{Command, Env, Word};
 
 pub(crate) const REGISTRY: &[Entry] = &[
     e("balance", Cmd, Full, "accepted and checked; one process: nothing to redistribute (the thermo is unchanged, as with lmp on 1 rank)"),

@@ -8,11 +8,11 @@
 //! is an error (`Engine::in_fix_vars`), not a silently empty value.
 
 use crate::diag::Diagnostic;
-use crate::engine::physics::fixes::{FixVars, VarStyle};
+use crate::engine::physics::fix::{FixVars, VarStyle};
 use crate::engine::physics::ForceFlags;
 use crate::engine::state::world::World;
 use crate::engine::Engine;
-use crate::variables::Variables;
+use crate::script::vars::variables::Variables;
 
 struct Hook<'a> {
     engine: &'a mut Engine,

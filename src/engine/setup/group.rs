@@ -2,13 +2,13 @@
 //! region, union, subtract, intersect, delete, clear, empty, dynamic, static. At most
 //! 32 groups.
 
-use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal};
 use crate::engine::setup::Handler;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
-use crate::variables::Variables;
+use crate::script::command::{Command, Env};
+use crate::script::vars::variables::Variables;
 
 pub(crate) const REGISTRY: &[Entry] = &[
     e("group", Cmd, Partial, "type, id (lists, ranges, conditions), region, union, subtract, intersect, delete, clear, empty, dynamic (region, var, every), static"),
@@ -248,7 +248,7 @@ impl Engine {
     }
 
     /// The slot of group `id`, created if new.
-    fn group_slot(&mut self, id: &crate::command::Word) -> Result<usize, Diagnostic> {
+    fn group_slot(&mut self, id: &crate::script::command::Word) -> Result<usize, Diagnostic> {
         let name = id.text.as_str();
         if let Some(g) = self.group_index(name) {
             return Ok(g);

@@ -1,13 +1,13 @@
 //! The `lattice` command: unit cell, basis, orientation and the lattice↔box maps, with
 //! LAMMPS's operation order (lattice.cpp) so that created positions are bit-identical.
 
-use crate::command::Command;
-use crate::command::Env;
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{illegal, parse_f64, parse_i64};
 use crate::engine::setup::create::fmt8;
 use crate::engine::state::world::World;
 use crate::registry::{e, Entry, Kind, Support::*};
+use crate::script::command::Command;
+use crate::script::command::Env;
 
 /// The `lattice` command's row, then its styles' rows (the style rows are still also in
 /// `crate::registry::ENTRIES`, CLI's list; the integrator removes them there).
@@ -436,7 +436,7 @@ fn standard_basis(style: LatticeStyle) -> Vec<[f64; 3]> {
 
 /// Lattice::Lattice's checks of the cell once the keywords are read, in its order.
 fn check_cell(
-    whole: &crate::command::Word,
+    whole: &crate::script::command::Word,
     dimension: usize,
     origin: [f64; 3],
     orient: [[i64; 3]; 3],

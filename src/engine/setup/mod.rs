@@ -16,9 +16,9 @@ pub mod lattice;
 pub mod set;
 pub mod settings;
 
-use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
 use crate::engine::Engine;
+use crate::script::command::{Command, Env};
 
 /// A setup command's handler.
 pub(crate) type Handler = fn(&mut Engine, &Command, &mut Env) -> Result<(), Diagnostic>;

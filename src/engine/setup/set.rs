@@ -2,12 +2,12 @@
 //! to right, each over the whole selection, so `diameter` then `density` differs from
 //! the reverse order exactly as in LAMMPS.
 
-use crate::command::{Command, Env, Word};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{bounds, err_at, illegal, parse_f64, parse_i64, parse_yes_no};
 use crate::engine::setup::Handler;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
+use crate::script::command::{Command, Env, Word};
 
 pub(crate) const REGISTRY: &[Entry] = &[
     e("set", Cmd, Partial, "type, type/fraction, x y z, vx vy vz, mass, diameter, density, density/disc, omega (constants or v_); type/ratio, type/subset, image refused"),

@@ -3,7 +3,6 @@
 //! input.cpp and atom.cpp/comm.cpp settings). Those that touch only the world take it,
 //! not the whole engine.
 
-use crate::command::{Command, Env};
 use crate::diag::Diagnostic;
 use crate::engine::compute;
 use crate::engine::setup::args::{self, err_at, illegal, parse_f64, parse_i64};
@@ -12,6 +11,7 @@ use crate::engine::state::system::{Face, Units};
 use crate::engine::state::world::World;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
+use crate::script::command::{Command, Env};
 
 pub(crate) const REGISTRY: &[Entry] = &[
     e("units", Cmd, Partial, "si, lj; other unit styles refused"),
@@ -88,7 +88,7 @@ impl Engine {
         self.world.dt = units.dt;
         if !self.dt_default {
             let g = |x: f64| {
-                crate::format::c_format("%#.6g", &[crate::format::FmtArg::Float(x)])
+                crate::io::printf::c_format("%#.6g", &[crate::io::printf::FmtArg::Float(x)])
                     .unwrap_or_default()
             };
             env.out.message(&format!(
@@ -176,7 +176,7 @@ impl Engine {
 
     pub(crate) fn cmd_newton(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
         let w = cmd.arg(0, "on or off")?;
-        let onoff = |w: &crate::command::Word| match w.text.as_str() {
+        let onoff = |w: &crate::script::command::Word| match w.text.as_str() {
             "on" => Ok(true),
             "off" => Ok(false),
             _ => Err(illegal(cmd, w, "expected on or off")),

@@ -4,9 +4,9 @@
 //! Owned by the engine's setup side (`engine::mod`); the physics side (`engine::physics`)
 //! reads it and moves the atoms.
 
-use crate::command::Command;
 use crate::diag::Diagnostic;
 use crate::engine::state::system::{Atoms, Domain, Face, Units};
+use crate::script::command::Command;
 
 /// The simulated world between commands.
 #[derive(Clone, Debug)]

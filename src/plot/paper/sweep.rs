@@ -9,10 +9,10 @@ use super::analysis::{
     pick_yield, LineFit, YieldRule,
 };
 use super::tsv;
+use crate::io::{read_dump, read_log};
 use crate::plot::chart::{draw_chart, ramp, Canvas, Chart, Mark, Series};
 use crate::plot::snapshot::{draw_snapshot, Coloring, Snapshot, MATCH_COLOR, OTHER_COLOR};
 use crate::plot::{read_text, Args};
-use crate::verify::{dump, log};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -78,7 +78,7 @@ pub(super) struct Curves {
 
 pub(super) fn read_curves(path: &Path, modulus: f64) -> Result<Curves, String> {
     let text = read_text(path)?;
-    let blocks = log::thermo_blocks(&text);
+    let blocks = read_log::thermo_blocks(&text);
     let b = blocks
         .iter()
         .rev()
@@ -156,15 +156,15 @@ fn read_interface(
     r: &RunInfo,
     g: Geometry,
     shear_start: i64,
-) -> Result<(Interface, Vec<dump::Frame>), String> {
+) -> Result<(Interface, Vec<read_dump::Frame>), String> {
     let p = r.dir.join("dump.dislocation");
     let text = read_text(&p)?;
-    let frames = dump::frames(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+    let frames = read_dump::frames(&text).map_err(|e| format!("{}: {e}", p.display()))?;
     let start = frames
         .iter()
         .min_by_key(|f| (f.timestep - shear_start).abs())
         .ok_or_else(|| format!("{}: no frames", p.display()))?;
-    let col = |f: &dump::Frame, n: &str| {
+    let col = |f: &read_dump::Frame, n: &str| {
         f.column(n)
             .ok_or_else(|| format!("{}: no column {n}", p.display()))
     };
@@ -225,7 +225,7 @@ struct RunResult {
     /// Crystal order kept: mean Zbar over the last tenth of the run >= Zbar(0) - 3 / N_bulk.
     intact: bool,
     interface: Option<Interface>,
-    last_frame: Option<dump::Frame>,
+    last_frame: Option<read_dump::Frame>,
 }
 
 pub(super) fn fmt_opt(v: Option<f64>) -> String {

@@ -22,7 +22,6 @@ mod lexer;
 mod names;
 
 use super::context::{EvalContext, VarStore, MAX_DEPTH as NESTING};
-pub use super::random::RanMars; // SHIM(#15): old path expr::RanMars
 pub use boolean::evaluate_boolean;
 use functions::pick_atom;
 pub use lexer::{atof, split_args, valid_float_format};
@@ -515,6 +514,7 @@ impl Evaluator<'_> {
 mod tests {
     use super::*;
     use crate::script::command::NoSimulation;
+    use crate::script::vars::random::RanMars;
     use crate::script::vars::variables::Variables;
 
     fn ev(s: &str) -> Result<f64, String> {

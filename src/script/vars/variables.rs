@@ -146,7 +146,7 @@ pub fn is_id(name: &str) -> bool {
     !name.is_empty() && name.bytes().all(|c| c.is_ascii_alphanumeric() || c == b'_')
 }
 
-/// printf one float with a C format (through crate::format).
+/// printf one float with a C format (through crate::io::printf).
 pub fn format_float(spec: &str, x: f64) -> Result<String, String> {
     c_format(spec, &[FmtArg::Float(x)])
 }

@@ -14,14 +14,14 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use lmp_rs::command::{Env, NoSimulation};
+use lmp_rs::script::command::{Env, NoSimulation};
 use lmp_rs::diag::Span;
 use lmp_rs::engine::Engine;
-use lmp_rs::expr::{self, Mode};
-use lmp_rs::output::Output;
+use lmp_rs::script::vars::expr::{self, Mode};
+use lmp_rs::io::log_streams::Output;
 use lmp_rs::script::syntax::{read_logical, split_words, strip_comment, Lines};
 use lmp_rs::script::{InterpOptions, Interpreter};
-use lmp_rs::variables::Variables;
+use lmp_rs::script::vars::variables::Variables;
 
 /// Largest mutated input (bytes).
 const MAX_LEN: usize = 1 << 21;

@@ -17,10 +17,10 @@ mod motion;
 mod parse;
 mod surface;
 
-use crate::command::Command;
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::err_at;
 use crate::registry::{e, Entry, Kind, Support::*};
+use crate::script::command::Command;
 
 /// The `region` command's row, then its styles' rows (dispatched by `parse::STYLES`).
 pub(crate) const REGISTRY: &[Entry] = &[
@@ -280,8 +280,8 @@ pub(crate) fn command(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::command::Word;
     use crate::diag::Span;
+    use crate::script::command::Word;
 
     fn cmd(line: &str) -> Command {
         let w = |t: &str| Word {

@@ -5,10 +5,10 @@
 //! scale they set applies to the shape), then the motion, then the shape's numbers.
 
 use super::{Motion, Region, Rotation, Shape, BIG};
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
 use crate::engine::state::system::Domain;
+use crate::script::command::{Command, Word};
 
 /// What a shape parser sees: the command, its style word, the lattice scale, the box.
 struct ShapeArgs<'a> {

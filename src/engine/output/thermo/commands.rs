@@ -20,11 +20,11 @@ pub(crate) const REGISTRY: &[Entry] = &[
 ];
 
 use super::{Lost, Thermo, ThermoField, ThermoValue, VType, KEYWORDS, UNSUPPORTED};
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
-use crate::engine::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
+use crate::engine::setup::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
 use crate::engine::Engine;
-use crate::format::{c_format, FmtArg};
+use crate::io::printf::{c_format, FmtArg};
+use crate::script::command::{Command, Word};
 
 impl Engine {
     /// `thermo N`.
@@ -51,7 +51,7 @@ impl Engine {
     pub(crate) fn cmd_thermo_style(
         &mut self,
         cmd: &Command,
-        env: &mut crate::command::Env,
+        env: &mut crate::script::command::Env,
     ) -> Result<(), Diagnostic> {
         let style = cmd.arg(0, "thermo style")?;
         self.world.domain_or_err(cmd, "Thermo_style")?;
@@ -91,7 +91,10 @@ impl Engine {
         }
     }
 
-    fn parse_thermo_field(&self, w: &crate::command::Word) -> Result<ThermoField, Diagnostic> {
+    fn parse_thermo_field(
+        &self,
+        w: &crate::script::command::Word,
+    ) -> Result<ThermoField, Diagnostic> {
         let t = w.text.as_str();
         if let Some((k, h, ty)) = KEYWORDS.iter().find(|e| e.0 == t).copied() {
             return Ok(ThermoField {
@@ -195,7 +198,7 @@ impl Engine {
     pub(crate) fn cmd_thermo_modify(
         &mut self,
         cmd: &Command,
-        env: &mut crate::command::Env,
+        env: &mut crate::script::command::Env,
     ) -> Result<(), Diagnostic> {
         if cmd.args.is_empty() {
             return Err(illegal(cmd, &cmd.name, "no keywords"));
@@ -366,7 +369,7 @@ impl Engine {
 }
 
 /// Reject a user format that the printf engine cannot render for this value type.
-fn check_format(w: &crate::command::Word, spec: &str, ty: VType) -> Result<(), Diagnostic> {
+fn check_format(w: &crate::script::command::Word, spec: &str, ty: VType) -> Result<(), Diagnostic> {
     let arg = if ty == VType::Float {
         FmtArg::Float(1.0)
     } else {

@@ -8,7 +8,7 @@ use std::time::SystemTime;
 
 use super::{Layout, RunStats, Thermo};
 use crate::diag::Diagnostic;
-use crate::format::{c_format, FmtArg};
+use crate::io::printf::{c_format, FmtArg};
 
 /// LAMMPS 29 Oct 2020 / 2021 stable, as Debian ships it.
 pub struct Lammps2021;

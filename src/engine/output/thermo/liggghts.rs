@@ -1,5 +1,5 @@
 //! The log and screen layout of LIGGGHTS-PUBLIC 3.8.0, used instead of LAMMPS 2021's when
-//! the deck is a LIGGGHTS deck ([`crate::engine::physics::liggghts::is_liggghts_deck`]).
+//! the deck is a LIGGGHTS deck ([`crate::engine::physics::pair::liggghts::is_liggghts_deck`]).
 //!
 //! Learned from the LIGGGHTS sources (verlet.cpp, output.cpp, thermo.cpp, finish.cpp) and
 //! checked on Debian's `liggghts` logs: the run starts with "Setting up run at DATE" and
@@ -14,7 +14,7 @@ use std::time::SystemTime;
 
 use super::{Layout, RunStats, Thermo, ThermoValue, VType};
 use crate::diag::Diagnostic;
-use crate::format::{c_format, FmtArg};
+use crate::io::printf::{c_format, FmtArg};
 
 /// C `ctime` without its newline, for UTC ("Tue Dec 15 07:53:08 2026").
 pub fn ctime(t: SystemTime) -> String {

@@ -10,7 +10,7 @@ mod values;
 use std::time::SystemTime;
 
 use crate::diag::Diagnostic;
-use crate::format::{c_format, FmtArg};
+use crate::io::printf::{c_format, FmtArg};
 
 /// The log layout of one program version: the thermo header and default float format,
 /// and the lines that open and close a run. [`Thermo::layout`] picks one per run; a

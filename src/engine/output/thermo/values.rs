@@ -167,7 +167,7 @@ impl Engine {
     /// Values of the current thermo line.
     pub(crate) fn thermo_values(
         &mut self,
-        vars: &mut crate::variables::Variables,
+        vars: &mut crate::script::vars::variables::Variables,
     ) -> Result<Vec<ThermoNumber>, Diagnostic> {
         let fields = self.thermo.fields.clone();
         let natoms = self.world.atoms.len() as f64;

@@ -10,10 +10,10 @@
 //! steps, hence the warning fires above [`SAFE_FRACTION`] of the bound (dt > 0.2/ω,
 //! about t_c/16).
 
-use crate::engine::physics::fixes::FixKind;
+use crate::engine::physics::fix::FixKind;
 use crate::engine::physics::pair::PairStyle;
 use crate::engine::physics::Physics;
-use crate::engine::world::World;
+use crate::engine::state::world::World;
 
 /// The run setup warns when dt exceeds this fraction of [`critical_timestep`].
 pub const SAFE_FRACTION: f64 = 0.1;
@@ -76,7 +76,8 @@ impl Estimate {
     /// "hertz, types 1-1, m* = ..., R* = ..., E* = ..., v = ..." for messages.
     pub fn describe(&self) -> String {
         let g = |x: f64| {
-            crate::format::c_format("%.4g", &[crate::format::FmtArg::Float(x)]).unwrap_or_default()
+            crate::io::printf::c_format("%.4g", &[crate::io::printf::FmtArg::Float(x)])
+                .unwrap_or_default()
         };
         let (a, b) = self.types;
         match self.law {

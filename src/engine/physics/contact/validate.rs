@@ -4,8 +4,8 @@
 //! [0, 1] is an error pointing at the word, instead of NaN forces steps later.
 //! Words that are not numbers are left to the command's own parser.
 
-use crate::command::Word;
 use crate::diag::Diagnostic;
+use crate::script::command::Word;
 
 enum Range {
     NonNegative,

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use super::{Args, FixKind, PAR_MIN_ATOMS};
 use crate::diag::Diagnostic;
 use crate::engine::physics::parallel::in_pool;
-use crate::engine::system::Atoms;
+use crate::engine::state::system::Atoms;
 use crate::registry::{e, Entry, Kind::*, Support::*};
 
 /// Support rows of the styles this file implements (LAYOUT rule 4).

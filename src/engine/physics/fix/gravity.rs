@@ -3,8 +3,8 @@
 
 use super::{args, Args, FixKind, FixVars, VarArg};
 use crate::diag::Diagnostic;
-use crate::engine::system::Atoms;
-use crate::engine::world::World;
+use crate::engine::state::system::Atoms;
+use crate::engine::state::world::World;
 use crate::registry::{e, Entry, Kind::*, Support::*};
 
 /// Support rows of the styles this file implements (LAYOUT rule 4).

@@ -23,11 +23,11 @@ pub use self::gravity::GravitySpec;
 pub use self::move_::{MoveStyle, MoveVars};
 use self::vars::{arg_or_var, xyz_or_null};
 pub use self::vars::{FixVars, NoVars, VarArg, VarStyle};
-use super::args;
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
-use crate::engine::system::{Atoms, Domain};
-use crate::engine::world::World;
+use crate::engine::setup::args;
+use crate::engine::state::system::{Atoms, Domain};
+use crate::engine::state::world::World;
+use crate::script::command::{Command, Word};
 
 /// Per-atom loops split into rayon tasks of at least this many atoms (scheduling costs
 /// microseconds; small systems stay on one thread).
@@ -80,7 +80,7 @@ pub enum FixKind {
         nevery: i64,
     },
     /// LIGGGHTS `wall/gran model ... primitive` (built by physics.rs, see liggghts.rs).
-    LiggghtsWall(Box<super::liggghts::LiggghtsWall>),
+    LiggghtsWall(Box<super::pair::liggghts::LiggghtsWall>),
     /// Constant acceleration (xacc, yacc, zacc); `egrav` is the scalar (potential energy).
     Gravity {
         acc: [f64; 3],

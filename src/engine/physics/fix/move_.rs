@@ -4,11 +4,11 @@
 use std::collections::HashMap;
 
 use super::{args, xyz_or_null, Args, FixKind, FixVars, VarArg};
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
-use crate::engine::system::{Atoms, Domain};
-use crate::engine::world::World;
+use crate::engine::state::system::{Atoms, Domain};
+use crate::engine::state::world::World;
 use crate::registry::{e, Entry, Kind::*, Support::*};
+use crate::script::command::{Command, Word};
 
 /// Support rows of the styles this file implements (LAYOUT rule 4).
 pub(crate) const REGISTRY: &[Entry] = &[e(

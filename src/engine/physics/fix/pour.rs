@@ -9,13 +9,13 @@
 //! `rigid`, `shake`, `molfrac`) is refused.
 
 use super::{args, Fix, FixKind};
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
-use crate::engine::region::{Region, Shape};
-use crate::engine::set::RanPark;
-use crate::engine::system::{Atoms, Domain};
-use crate::engine::world::World;
+use crate::engine::geometry::region::{Region, Shape};
+use crate::engine::setup::set::RanPark;
+use crate::engine::state::system::{Atoms, Domain};
+use crate::engine::state::world::World;
 use crate::registry::{e, Entry, Kind::*, Support::*};
+use crate::script::command::{Command, Word};
 
 use std::f64::consts::PI;
 

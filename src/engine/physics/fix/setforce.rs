@@ -3,7 +3,7 @@
 
 use super::{arg_or_var, args, Args, FixKind, VarArg};
 use crate::diag::Diagnostic;
-use crate::engine::system::Atoms;
+use crate::engine::state::system::Atoms;
 use crate::registry::{e, Entry, Kind::*, Support::*};
 
 /// Support rows of the styles this file implements (LAYOUT rule 4).

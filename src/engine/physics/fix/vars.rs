@@ -2,7 +2,7 @@
 
 use super::args;
 use crate::diag::Diagnostic;
-use crate::engine::world::World;
+use crate::engine::state::world::World;
 
 /// Style of a variable a fix names (`v_name`), as the fixes' init checks need it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -111,7 +111,7 @@ impl VarArg {
 
 /// A constant, `NULL`, or `v_name` argument.
 pub(super) fn arg_or_var(
-    w: &crate::command::Word,
+    w: &crate::script::command::Word,
     what: &str,
 ) -> Result<(Option<f64>, Option<VarArg>), Diagnostic> {
     if let Some(name) = w.text.strip_prefix("v_") {
@@ -120,7 +120,10 @@ pub(super) fn arg_or_var(
     xyz_or_null(w, what).map(|v| (v, None))
 }
 
-pub(super) fn xyz_or_null(w: &crate::command::Word, what: &str) -> Result<Option<f64>, Diagnostic> {
+pub(super) fn xyz_or_null(
+    w: &crate::script::command::Word,
+    what: &str,
+) -> Result<Option<f64>, Diagnostic> {
     if w.text == "NULL" {
         return Ok(None);
     }

@@ -25,8 +25,8 @@
 
 use rayon::prelude::*;
 
-use super::granular::{Damping, Normal, PairGranular, Roll, Tangential, Twist};
 use super::neighbor::NeighList;
+use super::pair::granular::{Damping, Normal, PairGranular, Roll, Tangential, Twist};
 use super::particles::{ForceAccum, Particles};
 
 mod twod;
@@ -37,13 +37,10 @@ type SlotChunk<'a> = (usize, ((&'a mut [[f64; 3]], &'a mut [f64]), &'a mut [bool
 /// One gather task: chunk index, its atoms' forces and torques.
 type AtomChunk<'a> = (usize, (&'a mut [[f64; 3]], &'a mut [[f64; 3]]));
 
-// SHIM(#15): the thread switch moved to `physics::parallel`.
-pub use super::parallel::{in_pool, par_min_atoms, with_parallel, PAR_MIN_ATOMS};
-
 /// LAMMPS's EPSILON in the tangential frame-update test.
 const EPSILON: f64 = 1e-10;
 
-use super::parallel::task_len;
+use super::parallel::{in_pool, task_len};
 
 /// Coefficients of one type pair that the specialised kernel reads.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -2,7 +2,7 @@
 
 use super::stencil::stencil;
 use crate::engine::physics::particles::Particles;
-use crate::engine::system::Domain;
+use crate::engine::state::system::Domain;
 
 /// Bin geometry (`NBinStandard::setup_bins`) and stencil (`NStencil::create_setup`).
 #[derive(Clone, Debug, Default)]

@@ -13,8 +13,3 @@ mod stencil;
 pub use self::bins::Bins;
 pub use self::list::NeighList;
 pub use self::sort::sort_permutation;
-
-// SHIM(#15): old paths (tools/bench/physics.rs and other areas import them from here).
-pub use super::comm::Comm;
-pub use super::parallel::copy_par;
-pub use super::particles::{ForceAccum, Particles};

@@ -1,6 +1,6 @@
 //! The spatial sort of the owned atoms (`Atom::sort`).
 
-use crate::engine::system::{Atoms, Domain};
+use crate::engine::state::system::{Atoms, Domain};
 
 /// `Atom::setup_sort_bins` + `Atom::sort`: the permutation that orders owned atoms by
 /// spatial bin (bin index z·ny·nx + y·nx + x, stable within a bin). `None` when sorting is

@@ -2,11 +2,12 @@
 //! `gran/hertz/history` (LAMMPS 29 Sep 2021): one global coefficient set from
 //! `pair_style`, `pair_coeff * *` without arguments. Arithmetic in LAMMPS's order.
 
-use crate::command::Command;
 use crate::diag::Diagnostic;
-use crate::engine::physics::args;
 use crate::engine::physics::contact::classic as tangential;
-use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
+use crate::engine::physics::neighbor::NeighList;
+use crate::engine::physics::particles::{ForceAccum, Particles};
+use crate::engine::setup::args;
+use crate::script::command::Command;
 
 /// The registry rows of the classic granular pair styles (moved from `registry::ENTRIES`).
 pub(crate) const REGISTRY: &[crate::registry::Entry] = {

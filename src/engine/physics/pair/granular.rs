@@ -4,14 +4,15 @@
 //! The arithmetic in [`PairGranular::compute`] follows LAMMPS's evaluation order operation
 //! by operation, because the goal is bit-identical trajectories; do not "simplify" it.
 
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
+use crate::script::command::{Command, Word};
 mod coeff;
 
 use self::coeff::CoeffBlocks;
-use crate::engine::physics::args;
 use crate::engine::physics::contact::libm::cbrt;
-use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
+use crate::engine::physics::neighbor::NeighList;
+use crate::engine::physics::particles::{ForceAccum, Particles};
+use crate::engine::setup::args;
 
 use crate::engine::physics::contact::law::{
     self, Kinematics, Outcome, Slots, Step, Variant, PI, THREEQUARTERS,

@@ -22,11 +22,12 @@ pub(crate) const REGISTRY: &[crate::registry::Entry] = {
     ]
 };
 
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
-use crate::engine::physics::args;
-use crate::engine::physics::neighbor::{ForceAccum, NeighList, Particles};
+use crate::engine::physics::neighbor::NeighList;
 use crate::engine::physics::pair::liggghts_props::Props;
+use crate::engine::physics::particles::{ForceAccum, Particles};
+use crate::engine::setup::args;
+use crate::script::command::{Command, Word};
 
 /// √(5/6), the literal LIGGGHTS writes (rounded to a double by the compiler, as in C).
 #[allow(clippy::excessive_precision)]
@@ -486,7 +487,7 @@ impl PairGran {
     pub fn resolve(
         &mut self,
         props: &Props,
-        world: &crate::engine::world::World,
+        world: &crate::engine::state::world::World,
     ) -> Result<(), Diagnostic> {
         refuse_2d(world)?;
         if self.history() && world.newton_pair {
@@ -1129,7 +1130,10 @@ impl LiggghtsWall {
     }
 
     /// Parse `fix ID g wall/gran model ... primitive type N xplane|yplane|zplane POS`.
-    pub fn parse(cmd: &Command, world: &crate::engine::world::World) -> Result<Self, Diagnostic> {
+    pub fn parse(
+        cmd: &Command,
+        world: &crate::engine::state::world::World,
+    ) -> Result<Self, Diagnostic> {
         let rest = &cmd.args[3..];
         // LIGGGHTS reads the model words, then the wall (`primitive ...`), then the model
         // settings (`limitForce on` ...) from the words after the wall's.
@@ -1274,7 +1278,7 @@ impl LiggghtsWall {
     pub fn resolve(
         &mut self,
         props: &Props,
-        world: &crate::engine::world::World,
+        world: &crate::engine::state::world::World,
     ) -> Result<(), Diagnostic> {
         refuse_2d(world)?;
         self.mat = Materials::from_props(
@@ -1340,7 +1344,7 @@ impl LiggghtsWall {
     /// post_force (and its run-setup call, `setup` = true: no shear increment).
     pub fn post_force(
         &mut self,
-        atoms: &mut crate::engine::system::Atoms,
+        atoms: &mut crate::engine::state::system::Atoms,
         group_bit: u32,
         setup: bool,
     ) {
@@ -1403,15 +1407,15 @@ impl LiggghtsWall {
 pub fn add_wall(
     phys: &mut crate::engine::physics::Physics,
     cmd: &Command,
-    world: &crate::engine::world::World,
+    world: &crate::engine::state::world::World,
 ) -> Result<bool, Diagnostic> {
     let wall = LiggghtsWall::parse(cmd, world)?;
     let group = cmd.args.get(1).ok_or_else(|| args::missing(cmd, "group"))?;
-    let fix = crate::engine::physics::fixes::Fix {
+    let fix = crate::engine::physics::fix::Fix {
         id: cmd.args[0].text.clone(),
         group_bit: args::group_bit(world, group)?,
         style: "wall/gran".into(),
-        kind: crate::engine::physics::fixes::FixKind::LiggghtsWall(Box::new(wall)),
+        kind: crate::engine::physics::fix::FixKind::LiggghtsWall(Box::new(wall)),
     };
     match phys.fixes.iter().position(|f| f.id == fix.id) {
         Some(k) => phys.fixes[k] = fix,
@@ -1428,7 +1432,7 @@ pub fn is_liggghts_deck(phys: &crate::engine::physics::Physics) -> bool {
         || phys.fixes.iter().any(|f| {
             matches!(
                 f.kind,
-                crate::engine::physics::fixes::FixKind::LiggghtsWall(_)
+                crate::engine::physics::fix::FixKind::LiggghtsWall(_)
             )
         })
 }
@@ -1462,7 +1466,7 @@ pub fn check_emit_liggghts(phys: &crate::engine::physics::Physics) -> Result<(),
         }
     }
     for f in &phys.fixes {
-        if let crate::engine::physics::fixes::FixKind::WallGran(_) = f.kind {
+        if let crate::engine::physics::fix::FixKind::WallGran(_) = f.kind {
             return Err(Diagnostic::error(format!(
                 "emit --dialect liggghts: fix {} is LAMMPS's wall/gran, which LIGGGHTS cannot reproduce",
                 f.id
@@ -1477,7 +1481,7 @@ pub fn check_emit_liggghts(phys: &crate::engine::physics::Physics) -> Result<(),
 /// the mass π r² ρ and `fix nve/sphere` the inertia 0.5 m r² by itself. lmp-rs does the
 /// same for `atom_style granular` (World::liggghts_atoms); a 2-d deck that uses LIGGGHTS's
 /// physics with `atom_style sphere` would get LAMMPS's sphere masses, so it is refused.
-fn refuse_2d(world: &crate::engine::world::World) -> Result<(), Diagnostic> {
+fn refuse_2d(world: &crate::engine::state::world::World) -> Result<(), Diagnostic> {
     if world.dimension == 2 && !world.liggghts_atoms {
         return Err(Diagnostic::error(
             "2-d LIGGGHTS decks need atom_style granular in lmp-rs",

@@ -11,14 +11,24 @@
 pub(crate) const REGISTRY: &[crate::registry::Entry] = {
     use crate::registry::{e, Kind::Fix, Support::Full};
     &[
-        e("property/global", Fix, Full, "LIGGGHTS: scalar, vector, peratomtype, matrix, peratomtypepair"),
-        e("custom_property/global", Fix, Full, "LIGGGHTS: as property/global"),
+        e(
+            "property/global",
+            Fix,
+            Full,
+            "LIGGGHTS: scalar, vector, peratomtype, matrix, peratomtypepair",
+        ),
+        e(
+            "custom_property/global",
+            Fix,
+            Full,
+            "LIGGGHTS: as property/global",
+        ),
     ]
 };
 
-use crate::command::Command;
 use crate::diag::Diagnostic;
-use crate::engine::physics::args;
+use crate::engine::setup::args;
+use crate::script::command::Command;
 
 /// How a property/global stores its values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -3,15 +3,15 @@
 //! tangential law) and `granular` (the one contact law with the wall as body j, under the
 //! 2021 or the corrected [`Variant`]); parsing of the `granular` model blocks.
 
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
-use crate::engine::physics::args;
 use crate::engine::physics::contact::classic as tangential;
 use crate::engine::physics::contact::law::{
     self, tsuji_alpha, tsuji_alpha_pow, Damping, Kinematics, Normal, PairCoeff, Roll, Slots, Step,
     Tangential, Twist, Variant,
 };
-use crate::engine::world::{WallLaw, World};
+use crate::engine::setup::args;
+use crate::engine::state::world::{WallLaw, World};
+use crate::script::command::{Command, Word};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Classic {

@@ -2,12 +2,12 @@
 //! checks and the stored coefficients.
 
 use super::PairGranular;
-use crate::command::{Command, Word};
 use crate::diag::Diagnostic;
-use crate::engine::physics::args;
 use crate::engine::physics::contact::law::{
     tsuji_alpha, Damping, Normal, PairCoeff, Roll, Tangential, Twist, Variant,
 };
+use crate::engine::setup::args;
+use crate::script::command::{Command, Word};
 
 /// The model blocks of one `pair_coeff` command, as parsed so far.
 pub(super) struct CoeffBlocks<'a> {
