@@ -166,7 +166,8 @@ pub const ENTRIES: &[Entry] = &[
 const SOURCES: &[&[&[Entry]]] = {
     use crate::engine::geometry::region;
     use crate::engine::output::{dump, restart, thermo};
-    use crate::engine::physics::{self, pair, wall, wall_region};
+    use crate::engine::physics::fix::{wall_gran, wall_gran_region};
+    use crate::engine::physics::{self, pair};
     use crate::engine::setup::{change_box, create, datafile, edit, group, lattice, set, settings};
     use crate::engine::{compute, run};
     &[
@@ -193,8 +194,8 @@ const SOURCES: &[&[&[Entry]]] = {
         ],
         physics::fix::REGISTRIES,
         &[
-            wall::REGISTRY,
-            wall_region::REGISTRY,
+            wall_gran::REGISTRY,
+            wall_gran_region::REGISTRY,
             pair::liggghts_props::REGISTRY,
         ],
         compute::REGISTRY,

@@ -38,8 +38,6 @@ pub mod particles;
 pub mod query;
 pub mod restart;
 mod verlet;
-pub mod wall;
-pub mod wall_region;
 
 use self::contact::validate;
 use self::fix::pour;

@@ -1,8 +1,8 @@
 //! The time-integration and force-modifying fixes of the physics side, with LAMMPS 2021
 //! semantics, one file per style: `nve/sphere`, `nve`, `enforce2d`, `setforce`,
-//! `aveforce`, `move`, `freeze`, `viscous`, `gravity`, `balance`, `pour`. [`Fix`] holds
-//! the fix's ID, group and [`FixKind`]; its hooks dispatch to the style's file. The wall
-//! fixes live in `physics::wall` and `physics::wall_region` for now.
+//! `aveforce`, `move`, `freeze`, `viscous`, `gravity`, `balance`, `pour`, `wall/gran`
+//! (wall_gran.rs + wall_gran/), `wall/gran/region` (wall_gran_region.rs). [`Fix`] holds
+//! the fix's ID, group and [`FixKind`]; its hooks dispatch to the style's file.
 
 mod aveforce;
 mod balance;
@@ -16,6 +16,8 @@ pub mod pour;
 mod setforce;
 mod vars;
 mod viscous;
+pub mod wall_gran;
+pub mod wall_gran_region;
 
 use std::collections::HashMap;
 
@@ -70,8 +72,8 @@ pub enum FixKind {
         vars: [Option<VarArg>; 3],
         fsum: [f64; 3],
     },
-    WallGran(Box<super::wall::WallGran>),
-    WallGranRegion(Box<super::wall_region::WallGranRegion>),
+    WallGran(Box<wall_gran::WallGran>),
+    WallGranRegion(Box<wall_gran_region::WallGranRegion>),
     /// `fix balance`: moves work between MPI ranks, so nothing to do on one process;
     /// its scalar (the imbalance factor after the last rebalance) stays 0 because with
     /// one rank LAMMPS never computes one. It still forces a reneighbouring every
@@ -176,14 +178,14 @@ const PARSERS: &[(&str, Parser)] = &[
 ];
 
 fn parse_wall_gran(a: &Args) -> Result<FixKind, Diagnostic> {
-    Ok(FixKind::WallGran(Box::new(super::wall::WallGran::parse(
+    Ok(FixKind::WallGran(Box::new(wall_gran::WallGran::parse(
         a.cmd, a.world, a.rest,
     )?)))
 }
 
 fn parse_wall_gran_region(a: &Args) -> Result<FixKind, Diagnostic> {
     Ok(FixKind::WallGranRegion(Box::new(
-        super::wall_region::WallGranRegion::parse(a.cmd, a.world, a.rest)?,
+        wall_gran_region::WallGranRegion::parse(a.cmd, a.world, a.rest)?,
     )))
 }
 

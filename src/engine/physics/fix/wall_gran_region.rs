@@ -1,5 +1,5 @@
 //! `fix wall/gran/region` with LAMMPS 29 Sep 2021 semantics: the contact laws of
-//! `fix wall/gran` (wall.rs, shared) against the surfaces of a region, which may move
+//! `fix wall/gran` (wall_gran.rs, shared) against the surfaces of a region, which may move
 //! or rotate (region.rs). Per atom it keeps one history slot per touched region surface,
 //! matched by surface index from step to step as FixWallGranRegion::update_contacts does,
 //! quirks included:
@@ -8,7 +8,7 @@
 //! * an atom outside the region (`match` false) keeps its history untouched;
 //! * JKR's "no longer touching" reset clears the first slot, whichever contact it was.
 
-use super::wall::Model;
+use super::wall_gran::Model;
 use crate::diag::Diagnostic;
 use crate::engine::geometry::region::{Contact, Region};
 use crate::engine::setup::args;
