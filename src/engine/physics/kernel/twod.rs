@@ -218,44 +218,52 @@ impl HotState {
         let (nlocal, newton) = (p.nlocal, self.newton);
         // f_z and τ_x, τ_y stay +0, as the gather stores them.
         let nslots = self.serial_start(list, acc);
-        let mut blk = Block::default();
-        let mut rows = [[0.0f64; 3]; 2 * BLOCK];
-        // Atom i's own slots are consecutive (slot_i ascends): its sums stay in
-        // registers over them, loaded with what earlier slots added to it as a j and
-        // stored back before later slots can add to it again.
-        let (mut ci, mut fx, mut fy, mut tz) = (usize::MAX, 0.0f64, 0.0f64, 0.0f64);
-        let mut s0 = 0;
-        while s0 < nslots {
-            let n = BLOCK.min(nslots - s0);
-            let bi = &self.slot_i[s0..s0 + n];
-            let bj = &list.j[s0..s0 + n];
-            let pc = self.pair_const.get(s0, n);
-            let h = &mut hist[3 * s0..3 * (s0 + n)];
-            let r = &mut rows[..2 * n];
-            blk.eval(model, p, (bi, bj, pc), h, r, &mut touch[s0..s0 + n], dt);
-            // A non-touching slot's rows are +0: subtracting them changes no sum.
-            for ((&i, &j), rr) in bi.iter().zip(bj).zip(r.chunks_exact(2)) {
-                let (i, j) = (i as usize, j as usize);
-                if i != ci {
-                    store(acc, ci, fx, fy, tz);
-                    ci = i;
-                    (fx, fy, tz) = load(acc, i);
-                }
-                fx -= rr[0][0];
-                fy -= rr[0][1];
-                tz -= rr[0][2];
-                if newton || j < nlocal {
-                    if let (Some(fj), Some(tj)) = (acc.f.get_mut(j), acc.torque.get_mut(j)) {
-                        fj[0] -= rr[1][0];
-                        fj[1] -= rr[1][1];
-                        tj[2] -= rr[1][2];
+        // The block scratch (~15 kB) is kept per thread rather than zeroed every step:
+        // eval writes every lane it reads, so what earlier steps left there is unread.
+        SERIAL_SCRATCH.with_borrow_mut(|(blk, rows)| {
+            // Atom i's own slots are consecutive (slot_i ascends): its sums stay in
+            // registers over them, loaded with what earlier slots added to it as a j and
+            // stored back before later slots can add to it again.
+            let (mut ci, mut fx, mut fy, mut tz) = (usize::MAX, 0.0f64, 0.0f64, 0.0f64);
+            let mut s0 = 0;
+            while s0 < nslots {
+                let n = BLOCK.min(nslots - s0);
+                let bi = &self.slot_i[s0..s0 + n];
+                let bj = &list.j[s0..s0 + n];
+                let pc = self.pair_const.get(s0, n);
+                let h = &mut hist[3 * s0..3 * (s0 + n)];
+                let r = &mut rows[..2 * n];
+                blk.eval(model, p, (bi, bj, pc), h, r, &mut touch[s0..s0 + n], dt);
+                // A non-touching slot's rows are +0: subtracting them changes no sum.
+                for ((&i, &j), rr) in bi.iter().zip(bj).zip(r.chunks_exact(2)) {
+                    let (i, j) = (i as usize, j as usize);
+                    if i != ci {
+                        store(acc, ci, fx, fy, tz);
+                        ci = i;
+                        (fx, fy, tz) = load(acc, i);
+                    }
+                    fx -= rr[0][0];
+                    fy -= rr[0][1];
+                    tz -= rr[0][2];
+                    if newton || j < nlocal {
+                        if let (Some(fj), Some(tj)) = (acc.f.get_mut(j), acc.torque.get_mut(j)) {
+                            fj[0] -= rr[1][0];
+                            fj[1] -= rr[1][1];
+                            tj[2] -= rr[1][2];
+                        }
                     }
                 }
+                s0 += n;
             }
-            s0 += n;
-        }
-        store(acc, ci, fx, fy, tz);
+            store(acc, ci, fx, fy, tz);
+        });
     }
+}
+
+thread_local! {
+    /// [`HotState::compute_2d_serial`]'s block and rows, reused from step to step.
+    static SERIAL_SCRATCH: std::cell::RefCell<(Block, [[f64; 3]; 2 * BLOCK])> =
+        std::cell::RefCell::new((Block::default(), [[0.0; 3]; 2 * BLOCK]));
 }
 
 /// Atom `a`'s f_x, f_y, τ_z (nothing for an index past the end).
