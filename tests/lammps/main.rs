@@ -6,3 +6,4 @@ mod support;
 
 mod examples_lammps;
 mod golden;
+mod golden_2025;

@@ -19,8 +19,14 @@ pub struct Case {
 /// name. The deck path is made absolute; a `-log` file named `rename_log.0` becomes
 /// `rename_log.1` (lmp-rs writes its own log next to the golden's name).
 pub fn cases(program: &str, rename_log: Option<(&str, &str)>) -> Vec<Case> {
+    cases_in(&repo().join("golden"), program, rename_log)
+}
+
+/// The cases of one golden tree: golden/ (LAMMPS 2021 and LIGGGHTS) or golden/lammps-2025/
+/// (LAMMPS 22 Jul 2025, `tools/make-golden --lammps 2025`).
+pub fn cases_in(root: &Path, program: &str, rename_log: Option<(&str, &str)>) -> Vec<Case> {
     let mut out = Vec::new();
-    let Ok(entries) = std::fs::read_dir(repo().join("golden")) else {
+    let Ok(entries) = std::fs::read_dir(root) else {
         return out;
     };
     for e in entries.flatten() {

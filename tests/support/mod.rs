@@ -32,6 +32,15 @@ pub const LMP: &str = "/usr/bin/lmp";
 pub const LIGGGHTS: &str = "/usr/bin/liggghts";
 /// The MPI launcher `lmp-rs verify --np N` runs lmp under (Debian's openmpi-bin).
 pub const MPIRUN: &str = "/usr/bin/mpirun";
+/// LAMMPS 22 Jul 2025 - Update 4 from PyPI: the wrapper tools/lammps-2025 installs (under
+/// target/, or under $LMP_RS_LAMMPS_2025_DIR when set); tools/test runs it first.
+pub fn lmp_2025() -> PathBuf {
+    match std::env::var_os("LMP_RS_LAMMPS_2025_DIR") {
+        Some(dir) => PathBuf::from(dir).join("lmp"),
+        None => repo().join("target/lammps-2025/lmp"),
+    }
+}
+
 /// The lmp-rs binary cargo built for these tests.
 pub const LMP_RS: &str = env!("CARGO_BIN_EXE_lmp-rs");
 
