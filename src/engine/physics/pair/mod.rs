@@ -1,7 +1,7 @@
 //! Pair styles: `pair_style granular` (granular.rs, on the one contact law of
 //! [`super::contact::law`]), the classic `gran/hooke`, `gran/hooke/history`,
 //! `gran/hertz/history` (classic.rs) and LIGGGHTS's `gran model hertz|hooke`
-//! (liggghts.rs, liggghts_props.rs). The physics facade holds one [`PairStyle`] and asks
+//! (liggghts/, liggghts_props.rs). The physics facade holds one [`PairStyle`] and asks
 //! it through the [`Pair`] trait what the neighbour lists must keep per contact.
 
 pub mod classic;
