@@ -5,6 +5,7 @@
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{bounds, err_at, illegal, parse_f64, parse_i64, parse_yes_no};
 use crate::engine::setup::Handler;
+use crate::engine::state::system::Atoms;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
 use crate::script::command::{Command, Env, Word};
@@ -69,9 +70,27 @@ impl Engine {
         let style = cmd.arg(0, "selection style (atom, type, group, region)")?;
         let id = cmd.arg(1, "selection ID")?;
         cmd.arg(2, "keyword")?;
-        let n = self.world.atoms.len();
+        let select = self.set_selection(cmd, style, id)?;
+        let count = select.iter().filter(|&&s| s).count();
+        let plan = self.set_plan(cmd)?;
+        env.out.message("Setting atom values ...");
+        for i in plan {
+            let made = self.set_keyword(cmd, i, &select, count, env)?;
+            env.out
+                .message(&format!("  {made} settings made for {}", cmd.args[i].text));
+        }
+        Ok(())
+    }
+
+    /// Which atoms `set STYLE ID` selects.
+    fn set_selection(
+        &self,
+        cmd: &Command,
+        style: &Word,
+        id: &Word,
+    ) -> Result<Vec<bool>, Diagnostic> {
         let a = &self.world.atoms;
-        let select: Vec<bool> = match style.text.as_str() {
+        Ok(match style.text.as_str() {
             "atom" => {
                 let (lo, hi) = bounds(id, 1, i64::from(i32::MAX))?;
                 a.tag.iter().map(|&t| t >= lo && t <= hi).collect()
@@ -111,12 +130,15 @@ impl Engine {
                     "selection must be atom, type, group or region",
                 ))
             }
-        };
-        let count = select.iter().filter(|&&s| s).count();
-        // validate every keyword first so a bad one changes nothing (LAMMPS would
-        // abort part-way; the order of the valid ones is unaffected)
+        })
+    }
+
+    /// Validate every keyword first so a bad one changes nothing (LAMMPS would abort
+    /// part-way; the order of the valid ones is unaffected). Returns the keywords' word
+    /// indices.
+    fn set_plan(&self, cmd: &Command) -> Result<Vec<usize>, Diagnostic> {
         let mut i = 2;
-        let mut plan: Vec<(usize, usize)> = Vec::new();
+        let mut plan = Vec::new();
         while i < cmd.args.len() {
             let kw = &cmd.args[i];
             let nvals = match kw.text.as_str() {
@@ -173,126 +195,90 @@ impl Engine {
             {
                 return Err(err_at(&cmd.args[i + 1], "Invalid density in set command"));
             }
-            plan.push((i, nvals));
+            plan.push(i);
             i += 1 + nvals;
         }
-        env.out.message("Setting atom values ...");
-        for (i, nvals) in plan {
-            let kw = cmd.args[i].text.clone();
-            let vw = &cmd.args[i + 1];
-            match kw.as_str() {
-                "type" => {
-                    let vals: Vec<f64> = if vw.text.starts_with("v_") {
-                        let v = Self::set_value(vw)?;
-                        self.set_values(&v, vw, env)?
-                    } else {
-                        vec![parse_i64(vw)? as f64; n]
-                    };
-                    for j in 0..n {
-                        if select[j] {
-                            let t = vals[j] as i64;
-                            if t <= 0 || t as usize > self.world.ntypes {
-                                return Err(err_at(vw, "Invalid value in set command"));
-                            }
-                            self.world.atoms.type_[j] = t as usize;
-                        }
-                    }
-                }
-                "type/fraction" => {
-                    // each selected atom draws from a generator seeded by (seed, x):
-                    // RanPark::reset, then one uniform against the fraction
-                    let t = parse_i64(&cmd.args[i + 1])? as usize;
-                    let frac = parse_f64(&cmd.args[i + 2])?;
-                    let seed = parse_i64(&cmd.args[i + 3])? as i32;
-                    let mut changed = 0usize;
-                    for j in 0..n {
-                        if !select[j] {
-                            continue;
-                        }
-                        let mut rng = RanPark::reset(seed, self.world.atoms.x[j]);
-                        if rng.uniform() > frac {
-                            continue;
-                        }
-                        self.world.atoms.type_[j] = t;
-                        changed += 1;
-                    }
-                    env.out
-                        .message(&format!("  {changed} settings made for {kw}"));
-                    continue;
-                }
-                "omega" => {
-                    let mut cols = Vec::new();
-                    for k in 0..3 {
-                        let w = &cmd.args[i + 1 + k];
-                        let v = Self::set_value(w)?;
-                        cols.push(self.set_values(&v, w, env)?);
-                    }
-                    for j in 0..n {
-                        if select[j] {
-                            self.world.atoms.omega[j] = [cols[0][j], cols[1][j], cols[2][j]];
-                        }
-                    }
-                }
-                _ => {
+        Ok(plan)
+    }
+
+    /// Apply the (validated) keyword at word `i` to the selected atoms; returns the
+    /// number of settings made (`count`, the selection's size, except for type/fraction).
+    fn set_keyword(
+        &mut self,
+        cmd: &Command,
+        i: usize,
+        select: &[bool],
+        count: usize,
+        env: &mut Env,
+    ) -> Result<usize, Diagnostic> {
+        let n = self.world.atoms.len();
+        let kw = cmd.args[i].text.as_str();
+        let vw = &cmd.args[i + 1];
+        match kw {
+            "type" => {
+                let vals: Vec<f64> = if vw.text.starts_with("v_") {
                     let v = Self::set_value(vw)?;
-                    let vals = self.set_values(&v, vw, env)?;
-                    let atoms = &mut self.world.atoms;
-                    for j in 0..n {
-                        if !select[j] {
-                            continue;
+                    self.set_values(&v, vw, env)?
+                } else {
+                    vec![parse_i64(vw)? as f64; n]
+                };
+                for j in 0..n {
+                    if select[j] {
+                        let t = vals[j] as i64;
+                        if t <= 0 || t as usize > self.world.ntypes {
+                            return Err(err_at(vw, "Invalid value in set command"));
                         }
-                        let d = vals[j];
-                        match kw.as_str() {
-                            "x" => atoms.x[j][0] = d,
-                            "y" => atoms.x[j][1] = d,
-                            "z" => atoms.x[j][2] = d,
-                            "vx" => atoms.v[j][0] = d,
-                            "vy" => atoms.v[j][1] = d,
-                            "vz" => atoms.v[j][2] = d,
-                            // LIGGGHTS spells `omega` per component
-                            "omegax" => atoms.omega[j][0] = d,
-                            "omegay" => atoms.omega[j][1] = d,
-                            "omegaz" => atoms.omega[j][2] = d,
-                            "mass" => {
-                                if d <= 0.0 {
-                                    return Err(err_at(vw, "Invalid mass in set command"));
-                                }
-                                atoms.rmass[j] = d;
-                            }
-                            "diameter" => {
-                                if d < 0.0 {
-                                    return Err(err_at(vw, "Invalid diameter in set command"));
-                                }
-                                atoms.radius[j] = 0.5 * d;
-                            }
-                            "density" | "density/disc" => {
-                                if d <= 0.0 {
-                                    return Err(err_at(vw, "Invalid density in set command"));
-                                }
-                                let r = atoms.radius[j];
-                                atoms.rmass[j] = if r > 0.0 {
-                                    // LIGGGHTS: every 2-d density is a disc's
-                                    let lig2d =
-                                        self.world.liggghts_atoms && self.world.dimension == 2;
-                                    if kw == "density/disc" || lig2d {
-                                        std::f64::consts::PI * r * r * d
-                                    } else {
-                                        4.0 * std::f64::consts::PI / 3.0 * r * r * r * d
-                                    }
-                                } else {
-                                    d
-                                };
-                            }
-                            _ => {}
-                        }
+                        self.world.atoms.type_[j] = t as usize;
                     }
                 }
             }
-            let _ = nvals;
-            env.out
-                .message(&format!("  {count} settings made for {kw}"));
+            "type/fraction" => {
+                // each selected atom draws from a generator seeded by (seed, x):
+                // RanPark::reset, then one uniform against the fraction
+                let t = parse_i64(&cmd.args[i + 1])? as usize;
+                let frac = parse_f64(&cmd.args[i + 2])?;
+                let seed = parse_i64(&cmd.args[i + 3])? as i32;
+                let mut changed = 0usize;
+                for j in 0..n {
+                    if !select[j] {
+                        continue;
+                    }
+                    let mut rng = RanPark::reset(seed, self.world.atoms.x[j]);
+                    if rng.uniform() > frac {
+                        continue;
+                    }
+                    self.world.atoms.type_[j] = t;
+                    changed += 1;
+                }
+                return Ok(changed);
+            }
+            "omega" => {
+                let mut cols = Vec::new();
+                for k in 0..3 {
+                    let w = &cmd.args[i + 1 + k];
+                    let v = Self::set_value(w)?;
+                    cols.push(self.set_values(&v, w, env)?);
+                }
+                for j in 0..n {
+                    if select[j] {
+                        self.world.atoms.omega[j] = [cols[0][j], cols[1][j], cols[2][j]];
+                    }
+                }
+            }
+            _ => {
+                let v = Self::set_value(vw)?;
+                let vals = self.set_values(&v, vw, env)?;
+                // LIGGGHTS: every 2-d density is a disc's
+                let lig2d = self.world.liggghts_atoms && self.world.dimension == 2;
+                let atoms = &mut self.world.atoms;
+                for j in 0..n {
+                    if select[j] {
+                        set_scalar(atoms, j, kw, vals[j], vw, lig2d)?;
+                    }
+                }
+            }
         }
-        Ok(())
+        Ok(count)
     }
 
     /// `velocity group set vx vy vz [keywords]` and `velocity group zero linear`.
@@ -631,6 +617,58 @@ impl Engine {
         }
         Ok(())
     }
+}
+
+/// One atom's value of a one-value `set` keyword (x ... omegaz, mass, diameter, density).
+fn set_scalar(
+    atoms: &mut Atoms,
+    j: usize,
+    kw: &str,
+    d: f64,
+    vw: &Word,
+    lig2d: bool,
+) -> Result<(), Diagnostic> {
+    match kw {
+        "x" => atoms.x[j][0] = d,
+        "y" => atoms.x[j][1] = d,
+        "z" => atoms.x[j][2] = d,
+        "vx" => atoms.v[j][0] = d,
+        "vy" => atoms.v[j][1] = d,
+        "vz" => atoms.v[j][2] = d,
+        // LIGGGHTS spells `omega` per component
+        "omegax" => atoms.omega[j][0] = d,
+        "omegay" => atoms.omega[j][1] = d,
+        "omegaz" => atoms.omega[j][2] = d,
+        "mass" => {
+            if d <= 0.0 {
+                return Err(err_at(vw, "Invalid mass in set command"));
+            }
+            atoms.rmass[j] = d;
+        }
+        "diameter" => {
+            if d < 0.0 {
+                return Err(err_at(vw, "Invalid diameter in set command"));
+            }
+            atoms.radius[j] = 0.5 * d;
+        }
+        "density" | "density/disc" => {
+            if d <= 0.0 {
+                return Err(err_at(vw, "Invalid density in set command"));
+            }
+            let r = atoms.radius[j];
+            atoms.rmass[j] = if r > 0.0 {
+                if kw == "density/disc" || lig2d {
+                    std::f64::consts::PI * r * r * d
+                } else {
+                    4.0 * std::f64::consts::PI / 3.0 * r * r * r * d
+                }
+            } else {
+                d
+            };
+        }
+        _ => {}
+    }
+    Ok(())
 }
 
 /// LAMMPS's Park–Miller minimal standard generator (random_park.cpp).
