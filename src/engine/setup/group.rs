@@ -27,52 +27,8 @@ impl Engine {
         let style = cmd.arg(1, "group style")?;
         let name = id.text.as_str();
         match style.text.as_str() {
-            "delete" => {
-                if cmd.args.len() != 2 {
-                    return Err(illegal(cmd, &cmd.args[2], "delete takes no arguments"));
-                }
-                let g = self
-                    .group_index(name)
-                    .ok_or_else(|| err_at(id, "Could not find group delete group ID"))?;
-                if g == 0 {
-                    return Err(err_at(id, "Cannot delete group all"));
-                }
-                if self.computes.iter().any(|c| c.group == name) {
-                    return Err(err_at(
-                        id,
-                        "Cannot delete group currently used by a compute",
-                    ));
-                }
-                if self.dumps.iter().any(|d| d.group == name) {
-                    return Err(err_at(id, "Cannot delete group currently used by a dump"));
-                }
-                // the internal fix GROUP_<child> of a dynamic group belongs to its parent
-                if self.dynamic_groups.iter().any(|d| d.parent == name) {
-                    return Err(err_at(id, "Cannot delete group currently used by a fix"));
-                }
-                self.dynamic_groups.retain(|d| d.group != name);
-                let keep = !(1u32 << g);
-                for m in &mut self.world.atoms.mask {
-                    *m &= keep;
-                }
-                // free the slot but keep other groups' bits where they are; the
-                // placeholder cannot collide with a group ID (those are alphanumeric)
-                self.world.groups[g] = DELETED.to_string();
-                return Ok(());
-            }
-            "clear" => {
-                let g = self
-                    .group_index(name)
-                    .ok_or_else(|| err_at(id, "Could not find group clear group ID"))?;
-                if g == 0 {
-                    return Err(err_at(id, "Cannot clear group all"));
-                }
-                let keep = !(1u32 << g);
-                for m in &mut self.world.atoms.mask {
-                    *m &= keep;
-                }
-                return Ok(());
-            }
+            "delete" => return self.group_delete(cmd, id),
+            "clear" => return self.group_clear(id),
             _ => {}
         }
         if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
@@ -83,13 +39,12 @@ impl Engine {
         }
         // validate everything before creating the group, so a failed command leaves no trace
         let n = self.world.atoms.len();
-        let mut add = vec![false; n];
-        let a = &self.world.atoms;
-        match style.text.as_str() {
+        let add = match style.text.as_str() {
             "empty" => {
                 if cmd.args.len() != 2 {
                     return Err(illegal(cmd, &cmd.args[2], "empty takes no arguments"));
                 }
+                vec![false; n]
             }
             "region" => {
                 if cmd.args.len() != 3 {
@@ -102,105 +57,15 @@ impl Engine {
                     .iter()
                     .find(|x| x.id == r.text)
                     .ok_or_else(|| err_at(r, "Group region ID does not exist"))?;
-                for i in 0..n {
-                    add[i] = region.matches(a.x[i]);
-                }
+                self.world
+                    .atoms
+                    .x
+                    .iter()
+                    .map(|&x| region.matches(x))
+                    .collect()
             }
-            "type" | "id" | "molecule" => {
-                if style.text == "molecule" {
-                    return Err(err_at(
-                        style,
-                        "Group command requires atom attribute molecule",
-                    ));
-                }
-                if cmd.args.len() < 3 {
-                    return Err(illegal(cmd, style, "missing values"));
-                }
-                let attr: Vec<i64> = if style.text == "type" {
-                    a.type_.iter().map(|&t| t as i64).collect()
-                } else {
-                    a.tag.clone()
-                };
-                let ops = ["<", ">", "<=", ">=", "==", "!=", "<>"];
-                let op = cmd.args[2].text.as_str();
-                if cmd.args.len() > 3 && ops.contains(&op) {
-                    let b1 = crate::engine::setup::args::parse_i64(&cmd.args[3])?;
-                    let b2 = if op == "<>" {
-                        if cmd.args.len() != 5 {
-                            return Err(illegal(cmd, &cmd.args[2], "<> needs two bounds"));
-                        }
-                        crate::engine::setup::args::parse_i64(&cmd.args[4])?
-                    } else {
-                        if cmd.args.len() != 4 {
-                            return Err(illegal(cmd, &cmd.args[4], "unexpected argument"));
-                        }
-                        -1
-                    };
-                    for i in 0..n {
-                        let v = attr[i];
-                        add[i] = match op {
-                            "<" => v < b1,
-                            ">" => v > b1,
-                            "<=" => v <= b1,
-                            ">=" => v >= b1,
-                            "==" => v == b1,
-                            "!=" => v != b1,
-                            _ => v >= b1 && v <= b2,
-                        };
-                    }
-                } else {
-                    for w in &cmd.args[2..] {
-                        let (start, stop, delta) = parse_range(&w.text).ok_or_else(|| {
-                            err_at(
-                                w,
-                                format!("Incorrect range string '{}': Syntax error", w.text),
-                            )
-                        })?;
-                        if delta < 1 {
-                            return Err(err_at(w, "Illegal range increment value"));
-                        }
-                        for i in 0..n {
-                            let v = attr[i];
-                            if v >= start && v <= stop && (v - start) % delta == 0 {
-                                add[i] = true;
-                            }
-                        }
-                    }
-                }
-            }
-            "union" | "subtract" | "intersect" => {
-                let min_args = if style.text == "union" { 3 } else { 4 };
-                if cmd.args.len() < min_args {
-                    return Err(illegal(cmd, style, "not enough group IDs"));
-                }
-                let mut bits = Vec::new();
-                for w in &cmd.args[2..] {
-                    if self.group_index(&w.text).is_some() && self.is_dynamic(&w.text) {
-                        let verb = match style.text.as_str() {
-                            "union" => "union",
-                            "subtract" => "subtract",
-                            _ => "intersect",
-                        };
-                        return Err(err_at(
-                            w,
-                            format!("Cannot {verb} groups using a dynamic group"),
-                        ));
-                    }
-                    let b = self
-                        .world
-                        .group_bit(&w.text)
-                        .ok_or_else(|| err_at(w, "Group ID does not exist"))?;
-                    bits.push(b);
-                }
-                for i in 0..n {
-                    let m = a.mask[i];
-                    add[i] = match style.text.as_str() {
-                        "union" => bits.iter().any(|&b| m & b != 0),
-                        "intersect" => bits.iter().all(|&b| m & b != 0),
-                        _ => m & bits[0] != 0 && bits[1..].iter().all(|&b| m & b == 0),
-                    };
-                }
-            }
+            "type" | "id" | "molecule" => self.group_by_attribute(cmd, style)?,
+            "union" | "subtract" | "intersect" => self.group_by_logic(cmd, style)?,
             "dynamic" => {
                 let dynamic = self.parse_dynamic(cmd)?;
                 self.group_slot(id)?;
@@ -214,6 +79,7 @@ impl Engine {
                     return Err(illegal(cmd, &cmd.args[2], "static takes no arguments"));
                 }
                 self.dynamic_groups.retain(|d| d.group != name);
+                vec![false; n]
             }
             "variable" | "include" => {
                 return Err(err_at(
@@ -228,7 +94,7 @@ impl Engine {
                     &format!("unknown group style '{other}'"),
                 ))
             }
-        }
+        };
         let g = self.group_slot(id)?;
         let bit = 1u32 << g;
         for (m, &yes) in self.world.atoms.mask.iter_mut().zip(&add) {
@@ -245,6 +111,175 @@ impl Engine {
             .count();
         env.out.message(&format!("{count} atoms in group {name}"));
         Ok(())
+    }
+
+    /// `group ID delete`: free the group's slot and clear its bit.
+    fn group_delete(
+        &mut self,
+        cmd: &Command,
+        id: &crate::script::command::Word,
+    ) -> Result<(), Diagnostic> {
+        let name = id.text.as_str();
+        if cmd.args.len() != 2 {
+            return Err(illegal(cmd, &cmd.args[2], "delete takes no arguments"));
+        }
+        let g = self
+            .group_index(name)
+            .ok_or_else(|| err_at(id, "Could not find group delete group ID"))?;
+        if g == 0 {
+            return Err(err_at(id, "Cannot delete group all"));
+        }
+        if self.computes.iter().any(|c| c.group == name) {
+            return Err(err_at(
+                id,
+                "Cannot delete group currently used by a compute",
+            ));
+        }
+        if self.dumps.iter().any(|d| d.group == name) {
+            return Err(err_at(id, "Cannot delete group currently used by a dump"));
+        }
+        // the internal fix GROUP_<child> of a dynamic group belongs to its parent
+        if self.dynamic_groups.iter().any(|d| d.parent == name) {
+            return Err(err_at(id, "Cannot delete group currently used by a fix"));
+        }
+        self.dynamic_groups.retain(|d| d.group != name);
+        let keep = !(1u32 << g);
+        for m in &mut self.world.atoms.mask {
+            *m &= keep;
+        }
+        // free the slot but keep other groups' bits where they are; the
+        // placeholder cannot collide with a group ID (those are alphanumeric)
+        self.world.groups[g] = DELETED.to_string();
+        Ok(())
+    }
+
+    /// `group ID clear`: no atom keeps the group's bit.
+    fn group_clear(&mut self, id: &crate::script::command::Word) -> Result<(), Diagnostic> {
+        let g = self
+            .group_index(&id.text)
+            .ok_or_else(|| err_at(id, "Could not find group clear group ID"))?;
+        if g == 0 {
+            return Err(err_at(id, "Cannot clear group all"));
+        }
+        let keep = !(1u32 << g);
+        for m in &mut self.world.atoms.mask {
+            *m &= keep;
+        }
+        Ok(())
+    }
+
+    /// `group ID type|id ...`: a condition (`< 3`, `<> 2 5`) or lists of ranges.
+    fn group_by_attribute(
+        &self,
+        cmd: &Command,
+        style: &crate::script::command::Word,
+    ) -> Result<Vec<bool>, Diagnostic> {
+        let a = &self.world.atoms;
+        let n = a.len();
+        let mut add = vec![false; n];
+        if style.text == "molecule" {
+            return Err(err_at(
+                style,
+                "Group command requires atom attribute molecule",
+            ));
+        }
+        if cmd.args.len() < 3 {
+            return Err(illegal(cmd, style, "missing values"));
+        }
+        let attr: Vec<i64> = if style.text == "type" {
+            a.type_.iter().map(|&t| t as i64).collect()
+        } else {
+            a.tag.clone()
+        };
+        let ops = ["<", ">", "<=", ">=", "==", "!=", "<>"];
+        let op = cmd.args[2].text.as_str();
+        if cmd.args.len() > 3 && ops.contains(&op) {
+            let b1 = crate::engine::setup::args::parse_i64(&cmd.args[3])?;
+            let b2 = if op == "<>" {
+                if cmd.args.len() != 5 {
+                    return Err(illegal(cmd, &cmd.args[2], "<> needs two bounds"));
+                }
+                crate::engine::setup::args::parse_i64(&cmd.args[4])?
+            } else {
+                if cmd.args.len() != 4 {
+                    return Err(illegal(cmd, &cmd.args[4], "unexpected argument"));
+                }
+                -1
+            };
+            for i in 0..n {
+                let v = attr[i];
+                add[i] = match op {
+                    "<" => v < b1,
+                    ">" => v > b1,
+                    "<=" => v <= b1,
+                    ">=" => v >= b1,
+                    "==" => v == b1,
+                    "!=" => v != b1,
+                    _ => v >= b1 && v <= b2,
+                };
+            }
+        } else {
+            for w in &cmd.args[2..] {
+                let (start, stop, delta) = parse_range(&w.text).ok_or_else(|| {
+                    err_at(
+                        w,
+                        format!("Incorrect range string '{}': Syntax error", w.text),
+                    )
+                })?;
+                if delta < 1 {
+                    return Err(err_at(w, "Illegal range increment value"));
+                }
+                for i in 0..n {
+                    let v = attr[i];
+                    if v >= start && v <= stop && (v - start) % delta == 0 {
+                        add[i] = true;
+                    }
+                }
+            }
+        }
+        Ok(add)
+    }
+
+    /// `group ID union|subtract|intersect G1 G2 ...` (static groups only).
+    fn group_by_logic(
+        &self,
+        cmd: &Command,
+        style: &crate::script::command::Word,
+    ) -> Result<Vec<bool>, Diagnostic> {
+        let min_args = if style.text == "union" { 3 } else { 4 };
+        if cmd.args.len() < min_args {
+            return Err(illegal(cmd, style, "not enough group IDs"));
+        }
+        let mut bits = Vec::new();
+        for w in &cmd.args[2..] {
+            if self.group_index(&w.text).is_some() && self.is_dynamic(&w.text) {
+                let verb = match style.text.as_str() {
+                    "union" => "union",
+                    "subtract" => "subtract",
+                    _ => "intersect",
+                };
+                return Err(err_at(
+                    w,
+                    format!("Cannot {verb} groups using a dynamic group"),
+                ));
+            }
+            let b = self
+                .world
+                .group_bit(&w.text)
+                .ok_or_else(|| err_at(w, "Group ID does not exist"))?;
+            bits.push(b);
+        }
+        Ok(self
+            .world
+            .atoms
+            .mask
+            .iter()
+            .map(|&m| match style.text.as_str() {
+                "union" => bits.iter().any(|&b| m & b != 0),
+                "intersect" => bits.iter().all(|&b| m & b != 0),
+                _ => m & bits[0] != 0 && bits[1..].iter().all(|&b| m & b == 0),
+            })
+            .collect())
     }
 
     /// The slot of group `id`, created if new.
