@@ -12,6 +12,7 @@ use crate::diag::Diagnostic;
 use crate::engine::geometry::region::Region;
 use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
 use crate::engine::setup::Handler;
+use crate::engine::state::system::Domain;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
 use crate::script::command::{Command, Env, Word};
@@ -326,29 +327,81 @@ impl Engine {
         for k in 0..nargs {
             cmd.arg(2 + k, "displace_atoms parameters")?;
         }
-        let mut lattice_units = true;
-        let mut i = 2 + nargs;
-        while i < cmd.args.len() {
-            let kw = &cmd.args[i];
-            if kw.text != "units" {
-                return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text)));
-            }
-            let v = cmd.arg(i + 1, "box or lattice")?;
-            lattice_units = match v.text.as_str() {
-                "box" => false,
-                "lattice" => true,
-                _ => return Err(illegal(cmd, v, "units must be box or lattice")),
-            };
-            i += 2;
-        }
-        let scale = if lattice_units {
+        let scale = if displace_lattice_units(cmd, 2 + nargs)? {
             self.lattice.spacing
         } else {
             [1.0; 3]
         };
-        let a = |k: usize| &cmd.args[2 + k];
-        let n = self.world.atoms.len();
         let in_group: Vec<bool> = self.world.atoms.mask.iter().map(|m| m & bit != 0).collect();
+        match style.text.as_str() {
+            "move" => self.displace_move(cmd, &in_group, scale, env)?,
+            "ramp" => self.displace_ramp(cmd, &in_group, scale)?,
+            "random" => self.displace_random(cmd, &in_group, scale)?,
+            _ => self.displace_rotate(cmd, &in_group, scale, &domain)?,
+        }
+        // Domain::remap of every atom
+        let atoms = &mut self.world.atoms;
+        for i in 0..atoms.len() {
+            let (x, img) =
+                crate::engine::setup::datafile::remap(&domain, atoms.x[i], atoms.image[i]);
+            atoms.x[i] = x;
+            atoms.image[i] = img;
+        }
+        Ok(())
+    }
+
+    /// `displace_atoms g move dx dy dz`: constants or equal- or atom-style variables.
+    fn displace_move(
+        &mut self,
+        cmd: &Command,
+        in_group: &[bool],
+        scale: [f64; 3],
+        env: &mut Env,
+    ) -> Result<(), Diagnostic> {
+        let n = self.world.atoms.len();
+        for d in 0..3 {
+            let w = &cmd.args[2 + d];
+            let delta: Vec<f64> = match w.text.strip_prefix("v_") {
+                None => vec![scale[d] * parse_f64(w)?; n],
+                Some(name) => {
+                    if !env.vars.exists(name) {
+                        return Err(err_at(w, "Variable name for displace_atoms does not exist"));
+                    }
+                    if env.vars.is_equal_style(name) {
+                        let v = env
+                            .vars
+                            .evaluate_equal(name, self)
+                            .map_err(|e| err_at(w, e))?;
+                        vec![scale[d] * v; n]
+                    } else if env.vars.is_atom_style(name) {
+                        let v = env
+                            .vars
+                            .evaluate_atom(name, self)
+                            .map_err(|e| err_at(w, e))?;
+                        v.iter().map(|x| scale[d] * x).collect()
+                    } else {
+                        return Err(err_at(w, "Variable for displace_atoms is invalid style"));
+                    }
+                }
+            };
+            let x = &mut self.world.atoms.x;
+            for i in 0..n {
+                if in_group[i] {
+                    x[i][d] += delta[i];
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// `displace_atoms g ramp ddim dlo dhi dim clo chi`.
+    fn displace_ramp(
+        &mut self,
+        cmd: &Command,
+        in_group: &[bool],
+        scale: [f64; 3],
+    ) -> Result<(), Diagnostic> {
+        let a = |k: usize| &cmd.args[2 + k];
         let dim_of = |w: &Word| -> Result<usize, Diagnostic> {
             match w.text.as_str() {
                 "x" => Ok(0),
@@ -357,147 +410,114 @@ impl Engine {
                 _ => Err(illegal(cmd, w, "expected x, y or z")),
             }
         };
-        match style.text.as_str() {
-            "move" => {
-                for d in 0..3 {
-                    let w = a(d);
-                    let delta: Vec<f64> = match w.text.strip_prefix("v_") {
-                        None => vec![scale[d] * parse_f64(w)?; n],
-                        Some(name) => {
-                            if !env.vars.exists(name) {
-                                return Err(err_at(
-                                    w,
-                                    "Variable name for displace_atoms does not exist",
-                                ));
-                            }
-                            if env.vars.is_equal_style(name) {
-                                let v = env
-                                    .vars
-                                    .evaluate_equal(name, self)
-                                    .map_err(|e| err_at(w, e))?;
-                                vec![scale[d] * v; n]
-                            } else if env.vars.is_atom_style(name) {
-                                let v = env
-                                    .vars
-                                    .evaluate_atom(name, self)
-                                    .map_err(|e| err_at(w, e))?;
-                                v.iter().map(|x| scale[d] * x).collect()
-                            } else {
-                                return Err(err_at(
-                                    w,
-                                    "Variable for displace_atoms is invalid style",
-                                ));
-                            }
-                        }
-                    };
-                    let x = &mut self.world.atoms.x;
-                    for i in 0..n {
-                        if in_group[i] {
-                            x[i][d] += delta[i];
-                        }
-                    }
-                }
-            }
-            "ramp" => {
-                let dd = dim_of(a(0))?;
-                let d_lo = scale[dd] * parse_f64(a(1))?;
-                let d_hi = scale[dd] * parse_f64(a(2))?;
-                let cd = dim_of(a(3))?;
-                let c_lo = scale[cd] * parse_f64(a(4))?;
-                let c_hi = scale[cd] * parse_f64(a(5))?;
-                let x = &mut self.world.atoms.x;
-                for i in 0..n {
-                    if in_group[i] {
-                        // LAMMPS's MAX/MIN macros (a NaN fraction becomes 0)
-                        let f = (x[i][cd] - c_lo) / (c_hi - c_lo);
-                        let f = if f > 0.0 { f } else { 0.0 };
-                        let fraction = if f < 1.0 { f } else { 1.0 };
-                        x[i][dd] += d_lo + fraction * (d_hi - d_lo);
-                    }
-                }
-            }
-            "random" => {
-                let dx = scale[0] * parse_f64(a(0))?;
-                let dy = scale[1] * parse_f64(a(1))?;
-                let dz = scale[2] * parse_f64(a(2))?;
-                let seed = parse_i64(a(3))?;
-                if seed <= 0 || seed > i64::from(i32::MAX) {
-                    return Err(illegal(cmd, a(3), "seed must be a positive integer"));
-                }
-                let x = &mut self.world.atoms.x;
-                for i in 0..n {
-                    if in_group[i] {
-                        let mut rng = crate::engine::setup::set::RanPark::reset(seed as i32, x[i]);
-                        x[i][0] += dx * 2.0 * (rng.uniform() - 0.5);
-                        x[i][1] += dy * 2.0 * (rng.uniform() - 0.5);
-                        x[i][2] += dz * 2.0 * (rng.uniform() - 0.5);
-                    }
-                }
-            }
-            _ => {
-                let point = [
-                    scale[0] * parse_f64(a(0))?,
-                    scale[1] * parse_f64(a(1))?,
-                    scale[2] * parse_f64(a(2))?,
-                ];
-                let axis = [parse_f64(a(3))?, parse_f64(a(4))?, parse_f64(a(5))?];
-                let theta = parse_f64(a(6))?;
-                let dim = self.world.dimension;
-                if dim == 2 && (axis[0] != 0.0 || axis[1] != 0.0) {
-                    return Err(err_at(a(3), "Invalid displace_atoms rotate axis for 2d"));
-                }
-                let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
-                if len == 0.0 {
-                    return Err(err_at(
-                        a(3),
-                        "Zero length rotation vector with displace_atoms",
-                    ));
-                }
-                let u = [axis[0] / len, axis[1] / len, axis[2] / len];
-                let angle = PI * theta / 180.0;
-                let (cosine, sine) = (angle.cos(), angle.sin());
-                let atoms = &mut self.world.atoms;
-                for i in 0..n {
-                    if !in_group[i] {
-                        continue;
-                    }
-                    // Domain::unmap, images reset
-                    let img = atoms.image[i];
-                    let mut x = atoms.x[i];
-                    for k in 0..3 {
-                        x[k] += img[k] as f64 * domain.len(k);
-                    }
-                    atoms.image[i] = [0; 3];
-                    let d = [x[0] - point[0], x[1] - point[1], x[2] - point[2]];
-                    let ddotr = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
-                    let c = [ddotr * u[0], ddotr * u[1], ddotr * u[2]];
-                    let av = [d[0] - c[0], d[1] - c[1], d[2] - c[2]];
-                    let b = [
-                        u[1] * av[2] - u[2] * av[1],
-                        u[2] * av[0] - u[0] * av[2],
-                        u[0] * av[1] - u[1] * av[0],
-                    ];
-                    let disp = [
-                        av[0] * cosine + b[0] * sine,
-                        av[1] * cosine + b[1] * sine,
-                        av[2] * cosine + b[2] * sine,
-                    ];
-                    x[0] = point[0] + c[0] + disp[0];
-                    x[1] = point[1] + c[1] + disp[1];
-                    if dim == 3 {
-                        x[2] = point[2] + c[2] + disp[2];
-                    }
-                    atoms.x[i] = x;
-                }
+        let dd = dim_of(a(0))?;
+        let d_lo = scale[dd] * parse_f64(a(1))?;
+        let d_hi = scale[dd] * parse_f64(a(2))?;
+        let cd = dim_of(a(3))?;
+        let c_lo = scale[cd] * parse_f64(a(4))?;
+        let c_hi = scale[cd] * parse_f64(a(5))?;
+        let x = &mut self.world.atoms.x;
+        for i in 0..x.len() {
+            if in_group[i] {
+                // LAMMPS's MAX/MIN macros (a NaN fraction becomes 0)
+                let f = (x[i][cd] - c_lo) / (c_hi - c_lo);
+                let f = if f > 0.0 { f } else { 0.0 };
+                let fraction = if f < 1.0 { f } else { 1.0 };
+                x[i][dd] += d_lo + fraction * (d_hi - d_lo);
             }
         }
-        // Domain::remap of every atom
+        Ok(())
+    }
+
+    /// `displace_atoms g random dx dy dz seed`: one generator per atom, seeded by x.
+    fn displace_random(
+        &mut self,
+        cmd: &Command,
+        in_group: &[bool],
+        scale: [f64; 3],
+    ) -> Result<(), Diagnostic> {
+        let a = |k: usize| &cmd.args[2 + k];
+        let dx = scale[0] * parse_f64(a(0))?;
+        let dy = scale[1] * parse_f64(a(1))?;
+        let dz = scale[2] * parse_f64(a(2))?;
+        let seed = parse_i64(a(3))?;
+        if seed <= 0 || seed > i64::from(i32::MAX) {
+            return Err(illegal(cmd, a(3), "seed must be a positive integer"));
+        }
+        let x = &mut self.world.atoms.x;
+        for i in 0..x.len() {
+            if in_group[i] {
+                let mut rng = crate::engine::setup::set::RanPark::reset(seed as i32, x[i]);
+                x[i][0] += dx * 2.0 * (rng.uniform() - 0.5);
+                x[i][1] += dy * 2.0 * (rng.uniform() - 0.5);
+                x[i][2] += dz * 2.0 * (rng.uniform() - 0.5);
+            }
+        }
+        Ok(())
+    }
+
+    /// `displace_atoms g rotate Px Py Pz Rx Ry Rz theta` (unmapped, images reset).
+    fn displace_rotate(
+        &mut self,
+        cmd: &Command,
+        in_group: &[bool],
+        scale: [f64; 3],
+        domain: &Domain,
+    ) -> Result<(), Diagnostic> {
+        let a = |k: usize| &cmd.args[2 + k];
+        let point = [
+            scale[0] * parse_f64(a(0))?,
+            scale[1] * parse_f64(a(1))?,
+            scale[2] * parse_f64(a(2))?,
+        ];
+        let axis = [parse_f64(a(3))?, parse_f64(a(4))?, parse_f64(a(5))?];
+        let theta = parse_f64(a(6))?;
+        let dim = self.world.dimension;
+        if dim == 2 && (axis[0] != 0.0 || axis[1] != 0.0) {
+            return Err(err_at(a(3), "Invalid displace_atoms rotate axis for 2d"));
+        }
+        let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+        if len == 0.0 {
+            return Err(err_at(
+                a(3),
+                "Zero length rotation vector with displace_atoms",
+            ));
+        }
+        let u = [axis[0] / len, axis[1] / len, axis[2] / len];
+        let angle = PI * theta / 180.0;
+        let (cosine, sine) = (angle.cos(), angle.sin());
         let atoms = &mut self.world.atoms;
-        for i in 0..n {
-            let (x, img) =
-                crate::engine::setup::datafile::remap(&domain, atoms.x[i], atoms.image[i]);
+        for i in 0..atoms.len() {
+            if !in_group[i] {
+                continue;
+            }
+            // Domain::unmap, images reset
+            let img = atoms.image[i];
+            let mut x = atoms.x[i];
+            for k in 0..3 {
+                x[k] += img[k] as f64 * domain.len(k);
+            }
+            atoms.image[i] = [0; 3];
+            let d = [x[0] - point[0], x[1] - point[1], x[2] - point[2]];
+            let ddotr = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
+            let c = [ddotr * u[0], ddotr * u[1], ddotr * u[2]];
+            let av = [d[0] - c[0], d[1] - c[1], d[2] - c[2]];
+            let b = [
+                u[1] * av[2] - u[2] * av[1],
+                u[2] * av[0] - u[0] * av[2],
+                u[0] * av[1] - u[1] * av[0],
+            ];
+            let disp = [
+                av[0] * cosine + b[0] * sine,
+                av[1] * cosine + b[1] * sine,
+                av[2] * cosine + b[2] * sine,
+            ];
+            x[0] = point[0] + c[0] + disp[0];
+            x[1] = point[1] + c[1] + disp[1];
+            if dim == 3 {
+                x[2] = point[2] + c[2] + disp[2];
+            }
             atoms.x[i] = x;
-            atoms.image[i] = img;
         }
         Ok(())
     }
@@ -514,4 +534,23 @@ impl Engine {
         cmd.arg(1, "balance style (x, y, z, shift or rcb)")?;
         Ok(())
     }
+}
+
+/// The `units box|lattice` keywords of displace_atoms from word `i` on (default lattice).
+fn displace_lattice_units(cmd: &Command, mut i: usize) -> Result<bool, Diagnostic> {
+    let mut lattice_units = true;
+    while i < cmd.args.len() {
+        let kw = &cmd.args[i];
+        if kw.text != "units" {
+            return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text)));
+        }
+        let v = cmd.arg(i + 1, "box or lattice")?;
+        lattice_units = match v.text.as_str() {
+            "box" => false,
+            "lattice" => true,
+            _ => return Err(illegal(cmd, v, "units must be box or lattice")),
+        };
+        i += 2;
+    }
+    Ok(lattice_units)
 }
