@@ -141,13 +141,44 @@ impl Engine {
         }
         let t_w = cmd.arg(0, "atom type")?;
         let style_w = cmd.arg(1, "create_atoms style (box, region or single)")?;
-        enum Style {
-            Box,
-            Region(usize),
-            Single([f64; 3]),
+        let (style, iarg) = self.create_style(cmd, style_w)?;
+        let ntype = parse_i64(t_w)?;
+        let opts = self.create_options(cmd, iarg, ntype, lat.basis.len())?;
+        if ntype <= 0 || ntype as usize > self.world.ntypes {
+            return Err(err_at(t_w, "Invalid atom type in create_atoms command"));
         }
-        let (style, mut iarg) = match style_w.text.as_str() {
-            "box" => (Style::Box, 2),
+        let created = self.create_sites(&style, &opts, &lat, &domain, style_w, ntype)?;
+        let mut next = self.world.atoms.tag.iter().copied().max().unwrap_or(0);
+        let count = created.len();
+        for (x, t) in created {
+            next += 1;
+            self.world.atoms.push_default(next, t, x);
+        }
+        self.natoms_ref = self.world.atoms.len();
+        env.out.message(&format!("Created {count} atoms"));
+        let prefix = if opts.lattice_units {
+            "  using lattice units in "
+        } else {
+            "  using box units in "
+        };
+        if let Some(m) = self.box_message(prefix) {
+            env.out.message(&m);
+        }
+        let secs =
+            c_format("%.3f", &[FmtArg::Float(t0.elapsed().as_secs_f64())]).unwrap_or_default();
+        env.out
+            .message(&format!("  create_atoms CPU = {secs} seconds"));
+        Ok(())
+    }
+
+    /// The create_atoms style and the index of the first keyword after its arguments.
+    fn create_style(
+        &self,
+        cmd: &Command,
+        style_w: &Word,
+    ) -> Result<(CreateStyle, usize), Diagnostic> {
+        Ok(match style_w.text.as_str() {
+            "box" => (CreateStyle::Box, 2),
             "region" => {
                 let r = cmd.arg(2, "region ID")?;
                 let ri = self
@@ -155,7 +186,7 @@ impl Engine {
                     .iter()
                     .position(|x| x.id == r.text)
                     .ok_or_else(|| err_at(r, "Create_atoms region ID does not exist"))?;
-                (Style::Region(ri), 3)
+                (CreateStyle::Region(ri), 3)
             }
             "single" => {
                 let x = [
@@ -163,7 +194,7 @@ impl Engine {
                     parse_f64(cmd.arg(3, "y coordinate")?)?,
                     parse_f64(cmd.arg(4, "z coordinate")?)?,
                 ];
-                (Style::Single(x), 5)
+                (CreateStyle::Single(x), 5)
             }
             "random" => {
                 return Err(err_at(
@@ -178,12 +209,22 @@ impl Engine {
                     "style must be box, region, single or random",
                 ))
             }
+        })
+    }
+
+    /// The keywords `basis`, `units`, `remap` from word `iarg` on.
+    fn create_options(
+        &self,
+        cmd: &Command,
+        mut iarg: usize,
+        ntype: i64,
+        nbasis: usize,
+    ) -> Result<CreateOptions, Diagnostic> {
+        let mut o = CreateOptions {
+            basistype: vec![ntype; nbasis],
+            lattice_units: true,
+            remap: false,
         };
-        let ntype = parse_i64(t_w)?;
-        let nbasis = lat.basis.len();
-        let mut basistype = vec![ntype; nbasis];
-        let mut lattice_units = true;
-        let mut remap = false;
         while iarg < cmd.args.len() {
             let kw = &cmd.args[iarg];
             match kw.text.as_str() {
@@ -194,12 +235,12 @@ impl Engine {
                     {
                         return Err(err_at(kw, "Invalid basis setting in create_atoms command"));
                     }
-                    basistype[(ib - 1) as usize] = it;
+                    o.basistype[(ib - 1) as usize] = it;
                     iarg += 3;
                 }
                 "units" => {
                     let v = cmd.arg(iarg + 1, "units value")?;
-                    lattice_units = match v.text.as_str() {
+                    o.lattice_units = match v.text.as_str() {
                         "box" => false,
                         "lattice" => true,
                         _ => return Err(illegal(cmd, v, "units must be box or lattice")),
@@ -208,7 +249,7 @@ impl Engine {
                 }
                 "remap" => {
                     let v = cmd.arg(iarg + 1, "remap value")?;
-                    remap = crate::engine::setup::args::parse_yes_no(cmd, v)?;
+                    o.remap = crate::engine::setup::args::parse_yes_no(cmd, v)?;
                     iarg += 2;
                 }
                 "mol" | "var" | "set" | "rotate" | "ratio" | "subset" => {
@@ -223,17 +264,26 @@ impl Engine {
                 _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
             }
         }
-        if ntype <= 0 || ntype as usize > self.world.ntypes {
-            return Err(err_at(t_w, "Invalid atom type in create_atoms command"));
-        }
-        let is_lattice_style = !matches!(style, Style::Single(_));
-        if is_lattice_style && nbasis == 0 {
+        Ok(o)
+    }
+
+    /// The new atoms' positions and types.
+    fn create_sites(
+        &self,
+        style: &CreateStyle,
+        o: &CreateOptions,
+        lat: &Lattice,
+        domain: &Domain,
+        style_w: &Word,
+        ntype: i64,
+    ) -> Result<Vec<([f64; 3], usize)>, Diagnostic> {
+        let is_lattice_style = !matches!(style, CreateStyle::Single(_));
+        if is_lattice_style && lat.basis.is_empty() {
             return Err(err_at(
                 style_w,
                 "Cannot create atoms with undefined lattice",
             ));
         }
-
         // insertion subdomain; for lattice styles shifted inward on periodic axes so a
         // site on the upper periodic face is not created twice
         let mut sublo = domain.lo;
@@ -248,53 +298,46 @@ impl Engine {
             }
         }
         let inside = |x: &[f64; 3]| (0..3).all(|k| x[k] >= sublo[k] && x[k] < subhi[k]);
-
-        let mut created: Vec<([f64; 3], usize)> = Vec::new();
-        match style {
-            Style::Single(mut x) => {
-                if lattice_units {
+        match *style {
+            CreateStyle::Single(mut x) => {
+                let mut created = Vec::new();
+                if o.lattice_units {
                     x[0] *= lat.spacing[0];
                     x[1] *= lat.spacing[1];
                     x[2] *= lat.spacing[2];
                 }
-                if remap {
-                    x = remap_into(&domain, x);
+                if o.remap {
+                    x = remap_into(domain, x);
                 }
                 if inside(&x) {
                     created.push((x, ntype as usize));
                 }
+                Ok(created)
             }
-            Style::Box | Style::Region(_) => {
-                let region = match style {
-                    Style::Region(ri) => self.regions.get(ri).cloned(),
+            CreateStyle::Box | CreateStyle::Region(_) => {
+                let region = match *style {
+                    CreateStyle::Region(ri) => self.regions.get(ri).cloned(),
                     _ => None,
                 };
-                created =
-                    lattice_sites(&lat, &domain, region.as_ref(), &basistype, inside, style_w)?;
+                lattice_sites(lat, domain, region.as_ref(), &o.basistype, inside, style_w)
             }
         }
-        let mut next = self.world.atoms.tag.iter().copied().max().unwrap_or(0);
-        let count = created.len();
-        for (x, t) in created {
-            next += 1;
-            self.world.atoms.push_default(next, t, x);
-        }
-        self.natoms_ref = self.world.atoms.len();
-        env.out.message(&format!("Created {count} atoms"));
-        let prefix = if lattice_units {
-            "  using lattice units in "
-        } else {
-            "  using box units in "
-        };
-        if let Some(m) = self.box_message(prefix) {
-            env.out.message(&m);
-        }
-        let secs =
-            c_format("%.3f", &[FmtArg::Float(t0.elapsed().as_secs_f64())]).unwrap_or_default();
-        env.out
-            .message(&format!("  create_atoms CPU = {secs} seconds"));
-        Ok(())
     }
+}
+
+/// Where `create_atoms` puts atoms.
+enum CreateStyle {
+    Box,
+    /// The index into the engine's regions.
+    Region(usize),
+    Single([f64; 3]),
+}
+
+/// The keywords of `create_atoms`.
+struct CreateOptions {
+    basistype: Vec<i64>,
+    lattice_units: bool,
+    remap: bool,
 }
 
 /// Map a point into the periodic box (LAMMPS `Domain::remap` without image bookkeeping).
