@@ -148,110 +148,13 @@ impl Lattice {
         if scale <= 0.0 {
             return Err(illegal(cmd, scale_w, "scale must be > 0"));
         }
-        let mut basis = standard_basis(style);
-        let mut origin = [0.0f64; 3];
-        let mut orient: [[i64; 3]; 3] = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
-        let mut a = [[1.0f64, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-        if matches!(style, Hex | Hcp) {
-            a[1][1] = 3.0f64.sqrt();
-        }
-        if style == Hcp {
-            a[2][2] = (8.0f64 / 3.0).sqrt();
-        }
-        let mut user_spacing: Option<[f64; 3]> = Option::None;
-
-        let mut i = 2;
-        let n = cmd.args.len();
-        while i < n {
-            let kw = &cmd.args[i];
-            let need = |k: usize| -> Result<(), Diagnostic> {
-                if i + k >= n {
-                    Err(illegal(
-                        cmd,
-                        kw,
-                        &format!("'{}' needs {} values", kw.text, k),
-                    ))
-                } else {
-                    Ok(())
-                }
-            };
-            let three = |j: usize| -> Result<[f64; 3], Diagnostic> {
-                Ok([
-                    parse_f64(&cmd.args[j])?,
-                    parse_f64(&cmd.args[j + 1])?,
-                    parse_f64(&cmd.args[j + 2])?,
-                ])
-            };
-            match kw.text.as_str() {
-                "origin" => {
-                    need(3)?;
-                    let o = three(i + 1)?;
-                    for (k, &v) in o.iter().enumerate() {
-                        if !(0.0..1.0).contains(&v) {
-                            return Err(illegal(
-                                cmd,
-                                &cmd.args[i + 1 + k],
-                                "origin must be in [0,1)",
-                            ));
-                        }
-                    }
-                    origin = o;
-                    i += 4;
-                }
-                "orient" => {
-                    need(4)?;
-                    let d = match cmd.args[i + 1].text.as_str() {
-                        "x" => 0,
-                        "y" => 1,
-                        "z" => 2,
-                        _ => return Err(illegal(cmd, &cmd.args[i + 1], "orient needs x, y or z")),
-                    };
-                    for k in 0..3 {
-                        orient[d][k] = parse_i64(&cmd.args[i + 2 + k])?;
-                    }
-                    i += 5;
-                }
-                "spacing" => {
-                    need(3)?;
-                    user_spacing = Some(three(i + 1)?);
-                    i += 4;
-                }
-                "a1" | "a2" | "a3" => {
-                    need(3)?;
-                    if style != Custom {
-                        return Err(crate::engine::setup::args::err_at(
-                            kw,
-                            "Invalid option in lattice command for non-custom style",
-                        ));
-                    }
-                    let k = (kw.text.as_bytes()[1] - b'1') as usize;
-                    a[k] = three(i + 1)?;
-                    i += 4;
-                }
-                "basis" => {
-                    need(3)?;
-                    if style != Custom {
-                        return Err(crate::engine::setup::args::err_at(
-                            kw,
-                            "Invalid option in lattice command for non-custom style",
-                        ));
-                    }
-                    let b = three(i + 1)?;
-                    for (k, &v) in b.iter().enumerate() {
-                        if !(0.0..1.0).contains(&v) {
-                            return Err(illegal(
-                                cmd,
-                                &cmd.args[i + 1 + k],
-                                "basis coordinates must be in [0,1)",
-                            ));
-                        }
-                    }
-                    basis.push(b);
-                    i += 4;
-                }
-                other => return Err(illegal(cmd, kw, &format!("unknown keyword '{other}'"))),
-            }
-        }
+        let CellKeywords {
+            basis,
+            origin,
+            orient,
+            a,
+            user_spacing,
+        } = CellKeywords::parse(cmd, style)?;
 
         let whole = &cmd.name;
         let fail = |msg: &str| crate::engine::setup::args::err_at(whole, msg);
@@ -399,6 +302,129 @@ fn cross(u: [f64; 3], v: [f64; 3]) -> [f64; 3] {
         u[2] * v[0] - u[0] * v[2],
         u[0] * v[1] - u[1] * v[0],
     ]
+}
+
+/// The unit cell as the `lattice` keywords (origin, orient, spacing, a1-a3, basis) leave
+/// it, starting from the style's standard cell.
+struct CellKeywords {
+    basis: Vec<[f64; 3]>,
+    origin: [f64; 3],
+    orient: [[i64; 3]; 3],
+    a: [[f64; 3]; 3],
+    user_spacing: Option<[f64; 3]>,
+}
+
+impl CellKeywords {
+    /// The keywords after `lattice STYLE SCALE`.
+    fn parse(cmd: &Command, style: LatticeStyle) -> Result<Self, Diagnostic> {
+        use LatticeStyle::*;
+        let mut c = CellKeywords {
+            basis: standard_basis(style),
+            origin: [0.0f64; 3],
+            orient: [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+            a: [[1.0f64, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            user_spacing: Option::None,
+        };
+        if matches!(style, Hex | Hcp) {
+            c.a[1][1] = 3.0f64.sqrt();
+        }
+        if style == Hcp {
+            c.a[2][2] = (8.0f64 / 3.0).sqrt();
+        }
+        let mut i = 2;
+        let n = cmd.args.len();
+        while i < n {
+            let kw = &cmd.args[i];
+            let need = |k: usize| -> Result<(), Diagnostic> {
+                if i + k >= n {
+                    Err(illegal(
+                        cmd,
+                        kw,
+                        &format!("'{}' needs {} values", kw.text, k),
+                    ))
+                } else {
+                    Ok(())
+                }
+            };
+            let three = |j: usize| -> Result<[f64; 3], Diagnostic> {
+                Ok([
+                    parse_f64(&cmd.args[j])?,
+                    parse_f64(&cmd.args[j + 1])?,
+                    parse_f64(&cmd.args[j + 2])?,
+                ])
+            };
+            match kw.text.as_str() {
+                "origin" => {
+                    need(3)?;
+                    let o = three(i + 1)?;
+                    for (k, &v) in o.iter().enumerate() {
+                        if !(0.0..1.0).contains(&v) {
+                            return Err(illegal(
+                                cmd,
+                                &cmd.args[i + 1 + k],
+                                "origin must be in [0,1)",
+                            ));
+                        }
+                    }
+                    c.origin = o;
+                    i += 4;
+                }
+                "orient" => {
+                    need(4)?;
+                    let d = match cmd.args[i + 1].text.as_str() {
+                        "x" => 0,
+                        "y" => 1,
+                        "z" => 2,
+                        _ => return Err(illegal(cmd, &cmd.args[i + 1], "orient needs x, y or z")),
+                    };
+                    for k in 0..3 {
+                        c.orient[d][k] = parse_i64(&cmd.args[i + 2 + k])?;
+                    }
+                    i += 5;
+                }
+                "spacing" => {
+                    need(3)?;
+                    c.user_spacing = Some(three(i + 1)?);
+                    i += 4;
+                }
+                "a1" | "a2" | "a3" => {
+                    need(3)?;
+                    if style != Custom {
+                        return Err(crate::engine::setup::args::err_at(
+                            kw,
+                            "Invalid option in lattice command for non-custom style",
+                        ));
+                    }
+                    let k = (kw.text.as_bytes()[1] - b'1') as usize;
+                    c.a[k] = three(i + 1)?;
+                    i += 4;
+                }
+                "basis" => {
+                    need(3)?;
+                    if style != Custom {
+                        return Err(crate::engine::setup::args::err_at(
+                            kw,
+                            "Invalid option in lattice command for non-custom style",
+                        ));
+                    }
+                    let b = three(i + 1)?;
+                    for (k, &v) in b.iter().enumerate() {
+                        if !(0.0..1.0).contains(&v) {
+                            return Err(illegal(
+                                cmd,
+                                &cmd.args[i + 1 + k],
+                                "basis coordinates must be in [0,1)",
+                            ));
+                        }
+                    }
+                    c.basis.push(b);
+                    i += 4;
+                }
+                other => return Err(illegal(cmd, kw, &format!("unknown keyword '{other}'"))),
+            }
+        }
+        Ok(c)
+    }
 }
 
 /// The basis of a standard style (custom: from `basis` keywords).
