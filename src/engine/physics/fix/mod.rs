@@ -23,7 +23,7 @@ use std::collections::HashMap;
 
 pub use self::gravity::GravitySpec;
 pub use self::move_::{MoveStyle, MoveVars};
-use self::vars::{arg_or_var, xyz_or_null};
+use self::vars::xyz_or_null;
 pub use self::vars::{FixVars, NoVars, VarArg, VarStyle};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args;
@@ -81,7 +81,7 @@ pub enum FixKind {
     Balance {
         nevery: i64,
     },
-    /// LIGGGHTS `wall/gran model ... primitive` (built by physics.rs, see liggghts.rs).
+    /// LIGGGHTS `wall/gran model ... primitive` (built by physics.rs, see pair/liggghts/wall.rs).
     LiggghtsWall(Box<super::pair::liggghts::LiggghtsWall>),
     /// Constant acceleration (xacc, yacc, zacc); `egrav` is the scalar (potential energy).
     Gravity {

@@ -1,7 +1,8 @@
 //! `fix setforce`: set force components of the group (constants, NULL, `v_name`);
 //! its vector is the group force before the reset.
 
-use super::{arg_or_var, args, Args, FixKind, VarArg};
+use super::vars::force_components;
+use super::{Args, FixKind, VarArg};
 use crate::diag::Diagnostic;
 use crate::engine::state::system::Atoms;
 use crate::registry::{e, Entry, Kind::*, Support::*};
@@ -15,32 +16,11 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
 )];
 
 pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
-    let (cmd, rest) = (a.cmd, a.rest);
-    Ok({
-        if rest.len() < 3 {
-            return Err(args::missing(cmd, "fx fy fz"));
-        }
-        let (x, y, z) = (
-            arg_or_var(&rest[0], "fix setforce fx")?,
-            arg_or_var(&rest[1], "fix setforce fy")?,
-            arg_or_var(&rest[2], "fix setforce fz")?,
-        );
-        let value = [x.0, y.0, z.0];
-        let vars = [x.1, y.1, z.1];
-        if let Some(w) = rest.get(3) {
-            if w.text == "region" {
-                return Err(Diagnostic::error_at(
-                    w.span,
-                    "fix setforce region is not supported yet",
-                ));
-            }
-            return Err(args::unknown(w, "fix setforce", &["region"]));
-        }
-        FixKind::SetForce {
-            value,
-            vars,
-            foriginal: [0.0; 3],
-        }
+    let (value, vars) = force_components(a, "setforce")?;
+    Ok(FixKind::SetForce {
+        value,
+        vars,
+        foriginal: [0.0; 3],
     })
 }
 

@@ -139,3 +139,31 @@ pub(super) fn xyz_or_null(
     }
     args::float(w, what).map(Some)
 }
+
+/// `fx fy fz` of `fix setforce|aveforce` (each a constant, NULL or `v_name`); nothing may
+/// follow but the refused `region` keyword.
+#[allow(clippy::type_complexity)]
+pub(super) fn force_components(
+    a: &super::Args,
+    style: &str,
+) -> Result<([Option<f64>; 3], [Option<VarArg>; 3]), Diagnostic> {
+    let (cmd, rest) = (a.cmd, a.rest);
+    if rest.len() < 3 {
+        return Err(args::missing(cmd, "fx fy fz"));
+    }
+    let (x, y, z) = (
+        arg_or_var(&rest[0], &format!("fix {style} fx"))?,
+        arg_or_var(&rest[1], &format!("fix {style} fy"))?,
+        arg_or_var(&rest[2], &format!("fix {style} fz"))?,
+    );
+    if let Some(w) = rest.get(3) {
+        if w.text == "region" {
+            return Err(Diagnostic::error_at(
+                w.span,
+                format!("fix {style} region is not supported yet"),
+            ));
+        }
+        return Err(args::unknown(w, &format!("fix {style}"), &["region"]));
+    }
+    Ok(([x.0, y.0, z.0], [x.1, y.1, z.1]))
+}
