@@ -6,9 +6,9 @@
 
 use crate::diag::Diagnostic;
 use crate::script::command::{Command, Word};
-mod coeff;
+pub(crate) mod coeff;
 
-use self::coeff::CoeffBlocks;
+use self::coeff::{Dialect, ModelBlocks};
 use crate::engine::physics::contact::libm::cbrt;
 use crate::engine::physics::neighbor::NeighList;
 use crate::engine::physics::particles::{ForceAccum, Particles};
@@ -112,48 +112,15 @@ impl PairGranular {
         }
         let (ilo, ihi) = args::type_range(&a[0], self.ntypes)?;
         let (jlo, jhi) = args::type_range(&a[1], self.ntypes)?;
-        let mut b = CoeffBlocks::new(a);
-        let mut k = 2;
-        while k < a.len() {
-            let w = &a[k];
-            k = match w.text.as_str() {
-                "hooke" | "hertz" | "hertz/material" | "dmt" | "jkr" => b.normal(self, k)?,
-                "damping" => b.damping(k)?,
-                "tangential" => b.tangential(self, k)?,
-                "rolling" => b.rolling(self, k)?,
-                "twisting" => b.twisting(self, k)?,
-                "cutoff" => {
-                    b.need(k, 1, "cutoff")?;
-                    b.cutoff_one = args::float(&a[k + 1], "the pair cutoff")?;
-                    k + 2
-                }
-                "limit_damping" => {
-                    b.ld_flag = true;
-                    b.ld_word = Some(k);
-                    k + 1
-                }
-                _ => {
-                    return Err(args::unknown(
-                        w,
-                        "pair_coeff",
-                        &[
-                            "hooke",
-                            "hertz",
-                            "hertz/material",
-                            "dmt",
-                            "jkr",
-                            "damping",
-                            "tangential",
-                            "rolling",
-                            "twisting",
-                            "cutoff",
-                            "limit_damping",
-                        ],
-                    ))
-                }
-            };
-        }
-        let c = b.finish(cmd)?;
+        let mut b = ModelBlocks::new(cmd, a, Dialect::PairCoeff);
+        let read = read_blocks(&mut b, a);
+        // LAMMPS sets these while it reads, so they stand even if a later word fails
+        self.beyond_contact |= b.beyond_contact;
+        self.tangential_history |= b.tangential_history;
+        self.roll_history |= b.roll_history;
+        self.twist_history |= b.twist_history;
+        read?;
+        let c = b.finish_pair()?;
         self.set_coeffs(a, c, (ilo, ihi), (jlo, jhi))
     }
 
@@ -488,6 +455,51 @@ impl PairGranular {
             }
         }
     }
+}
+
+/// The keyword loop of pair granular's `pair_coeff I J ...` (words from 2 on).
+fn read_blocks(b: &mut ModelBlocks, a: &[Word]) -> Result<(), Diagnostic> {
+    let mut k = 2;
+    while k < a.len() {
+        let w = &a[k];
+        k = match w.text.as_str() {
+            "hooke" | "hertz" | "hertz/material" | "dmt" | "jkr" => b.normal(k)?,
+            "damping" => b.damping(k)?,
+            "tangential" => b.tangential(k)?,
+            "rolling" => b.rolling(k)?,
+            "twisting" => b.twisting(k)?,
+            "cutoff" => {
+                b.need(k, 1, "cutoff")?;
+                b.cutoff_one = args::float(&a[k + 1], "the pair cutoff")?;
+                k + 2
+            }
+            "limit_damping" => {
+                b.ld_flag = true;
+                b.ld_word = Some(k);
+                k + 1
+            }
+            _ => {
+                return Err(args::unknown(
+                    w,
+                    "pair_coeff",
+                    &[
+                        "hooke",
+                        "hertz",
+                        "hertz/material",
+                        "dmt",
+                        "jkr",
+                        "damping",
+                        "tangential",
+                        "rolling",
+                        "twisting",
+                        "cutoff",
+                        "limit_damping",
+                    ],
+                ))
+            }
+        };
+    }
+    Ok(())
 }
 
 /// The two bodies of a pair contact as the law needs them.

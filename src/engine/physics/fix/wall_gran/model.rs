@@ -9,6 +9,7 @@ use crate::engine::physics::contact::law::{
     self, tsuji_alpha, tsuji_alpha_pow, Damping, Kinematics, Normal, PairCoeff, Roll, Slots, Step,
     Tangential, Twist, Variant,
 };
+use crate::engine::physics::pair::granular::coeff::{Dialect, ModelBlocks};
 use crate::engine::setup::args;
 use crate::engine::state::world::{WallLaw, World};
 use crate::script::command::{Command, Word};
@@ -254,51 +255,23 @@ pub(crate) fn parse_granular(
     mut k: usize,
     corrected: bool,
 ) -> Result<(GranularWall, usize), Diagnostic> {
-    let mut g = GranularWall {
-        c: PairCoeff {
-            normal: Normal::Hooke,
-            damping: Damping::Viscoelastic,
-            tangential: Tangential::LinearNoHistory,
-            roll: Roll::None,
-            twist: Twist::None,
-            limit_damping: false,
-            kn: 0.0,
-            damp: 0.0,
-            cohesion: 0.0,
-            emod: 0.0,
-            poiss: 0.0,
-            kt: 0.0,
-            xgammat: 0.0,
-            mu: 0.0,
-            roll_coeffs: [0.0; 3],
-            twist_coeffs: [0.0; 3],
-            cutoff: -1.0,
-        },
-        tangential_history: false,
-        slots: Slots::default(),
-        law: if corrected {
-            Variant::WALL_CORRECTED
-        } else {
-            Variant::WALL_2021
-        },
+    let law = if corrected {
+        Variant::WALL_CORRECTED
+    } else {
+        Variant::WALL_2021
     };
-    let mut p = WallParse {
-        cmd,
-        rest,
-        have_normal: false,
-        have_tangential: false,
-        material: None,
-    };
+    let mut b = ModelBlocks::new(cmd, rest, Dialect::Wall(law));
+    let mut limit_damping = false;
     while k < rest.len() {
         let w = &rest[k];
         k = match w.text.as_str() {
-            "hooke" | "hertz" | "hertz/material" | "dmt" | "jkr" => p.normal(&mut g, k)?,
-            "damping" => p.damping(&mut g, k)?,
-            "tangential" => p.tangential(&mut g, k)?,
-            "rolling" => p.rolling(&mut g, k)?,
-            "twisting" => p.twisting(&mut g, k)?,
+            "hooke" | "hertz" | "hertz/material" | "dmt" | "jkr" => b.normal(k)?,
+            "damping" => b.damping(k)?,
+            "tangential" => b.tangential(k)?,
+            "rolling" => b.rolling(k)?,
+            "twisting" => b.twisting(k)?,
             "limit_damping" => {
-                g.c.limit_damping = true;
+                limit_damping = true;
                 k + 1
             }
             "xplane" | "yplane" | "zplane" | "zcylinder" | "region" => break,
@@ -326,12 +299,18 @@ pub(crate) fn parse_granular(
             }
         };
     }
-    if !p.have_normal || !p.have_tangential {
+    let Some(c) = b.finish_wall(limit_damping) else {
         return Err(Diagnostic::error_at(
             cmd.name.span,
             "fix wall/gran granular needs a normal model and a tangential model",
         ));
-    }
+    };
+    let mut g = GranularWall {
+        c,
+        tangential_history: b.tangential_history,
+        slots: Slots::default(),
+        law,
+    };
     if g.c.limit_damping && matches!(g.c.normal, Normal::Jkr | Normal::Dmt) {
         return Err(Diagnostic::error_at(
             cmd.name.span,
@@ -542,152 +521,4 @@ fn wall_slots(g: &GranularWall) -> Slots {
         slots.twist += 1;
     }
     slots
-}
-
-/// The `fix wall/gran ... granular` keyword handlers; each returns the next word index.
-struct WallParse<'a> {
-    cmd: &'a Command,
-    rest: &'a [Word],
-    have_normal: bool,
-    have_tangential: bool,
-    /// (E, ν) of a material normal model, for Mindlin's `NULL` stiffness.
-    material: Option<(f64, f64)>,
-}
-
-impl WallParse<'_> {
-    fn num(&self, k: usize, what: &str) -> Result<f64, Diagnostic> {
-        let w = self
-            .rest
-            .get(k)
-            .ok_or_else(|| args::missing(self.cmd, what))?;
-        args::float(w, what)
-    }
-
-    fn model_word(&self, k: usize, what: &str) -> Result<&Word, Diagnostic> {
-        self.rest
-            .get(k + 1)
-            .ok_or_else(|| args::missing(self.cmd, what))
-    }
-
-    fn normal(&mut self, g: &mut GranularWall, k: usize) -> Result<usize, Diagnostic> {
-        let w = &self.rest[k];
-        if w.text == "hooke" || w.text == "hertz" {
-            g.c.normal = if w.text == "hooke" {
-                Normal::Hooke
-            } else {
-                Normal::Hertz
-            };
-            g.c.kn = self.num(k + 1, "kn")?;
-            g.c.damp = self.num(k + 2, "the normal damping")?;
-            self.have_normal = true;
-            return Ok(k + 3);
-        }
-        g.c.normal = match w.text.as_str() {
-            "hertz/material" => Normal::HertzMaterial,
-            "dmt" => Normal::Dmt,
-            _ => Normal::Jkr,
-        };
-        let e = self.num(k + 1, "Young's modulus E")?;
-        g.c.damp = self.num(k + 2, "the normal damping")?;
-        let nu = self.num(k + 3, "Poisson's ratio")?;
-        g.c.kn = (g.law.kn_material)(e, nu);
-        g.c.poiss = nu;
-        self.material = Some((e, nu));
-        let mut k = k + 4;
-        if g.c.normal != Normal::HertzMaterial {
-            g.c.cohesion = self.num(k, "the surface energy")?;
-            k += 1;
-        }
-        self.have_normal = true;
-        Ok(k)
-    }
-
-    fn damping(&mut self, g: &mut GranularWall, k: usize) -> Result<usize, Diagnostic> {
-        let m = self.model_word(k, "damping model")?;
-        g.c.damping = Damping::from_name(&m.text)
-            .ok_or_else(|| args::unknown(m, "fix wall/gran (damping model)", Damping::NAMES))?;
-        Ok(k + 2)
-    }
-
-    fn tangential(&mut self, g: &mut GranularWall, k: usize) -> Result<usize, Diagnostic> {
-        let m = self.model_word(k, "tangential model")?;
-        g.c.tangential = Tangential::from_name(&m.text).ok_or_else(|| {
-            args::unknown(m, "fix wall/gran (tangential model)", Tangential::NAMES)
-        })?;
-        self.have_tangential = true;
-        if g.c.tangential == Tangential::LinearNoHistory {
-            g.c.kt = 0.0;
-            g.c.xgammat = self.num(k + 2, "x_gammat")?;
-            g.c.mu = self.num(k + 3, "the friction coefficient")?;
-            return Ok(k + 4);
-        }
-        let ktw = self
-            .rest
-            .get(k + 2)
-            .ok_or_else(|| args::missing(self.cmd, "kt"))?;
-        let mindlin = !matches!(g.c.tangential, Tangential::LinearHistory);
-        if mindlin && ktw.text == "NULL" {
-            if matches!(g.c.normal, Normal::Hooke | Normal::Hertz) && self.have_normal {
-                return Err(Diagnostic::error_at(ktw.span, "NULL setting for Mindlin tangential stiffness requires a normal contact model that specifies material properties"));
-            }
-            let Some((e, nu)) = self.material else {
-                return Err(Diagnostic::error_at(ktw.span, "fix wall/gran: give the material normal model before `tangential ... NULL` (LAMMPS would read an unset modulus)"));
-            };
-            g.c.kt = (g.law.kt_mindlin_null)(e, nu);
-        } else {
-            g.c.kt = args::float(ktw, "kt")?;
-        }
-        g.tangential_history = true;
-        g.c.xgammat = self.num(k + 3, "x_gammat")?;
-        g.c.mu = self.num(k + 4, "the friction coefficient")?;
-        Ok(k + 5)
-    }
-
-    fn rolling(&mut self, g: &mut GranularWall, k: usize) -> Result<usize, Diagnostic> {
-        let m = self.model_word(k, "rolling model")?;
-        match m.text.as_str() {
-            "none" => {
-                g.c.roll = Roll::None;
-                Ok(k + 2)
-            }
-            "sds" => {
-                g.c.roll = Roll::Sds;
-                for c in 0..3 {
-                    g.c.roll_coeffs[c] = self.num(k + 2 + c, "rolling coefficient")?;
-                }
-                Ok(k + 5)
-            }
-            _ => Err(args::unknown(
-                m,
-                "fix wall/gran (rolling model)",
-                &["none", "sds"],
-            )),
-        }
-    }
-
-    fn twisting(&mut self, g: &mut GranularWall, k: usize) -> Result<usize, Diagnostic> {
-        let m = self.model_word(k, "twisting model")?;
-        match m.text.as_str() {
-            "none" => {
-                g.c.twist = Twist::None;
-                Ok(k + 2)
-            }
-            "marshall" => {
-                g.c.twist = Twist::Marshall;
-                Ok(k + 2)
-            }
-            "sds" => {
-                g.c.twist = Twist::Sds;
-                for c in 0..3 {
-                    g.c.twist_coeffs[c] = self.num(k + 2 + c, "twisting coefficient")?;
-                }
-                Ok(k + 5)
-            }
-            _ => Err(args::unknown(
-                m,
-                "fix wall/gran (twisting model)",
-                &["none", "marshall", "sds"],
-            )),
-        }
-    }
 }

@@ -1,7 +1,9 @@
-//! `pair_coeff I J <model blocks>` for pair granular: one handler per keyword, then the
-//! checks and the stored coefficients.
+//! The granular model blocks (`hooke|hertz|hertz/material|dmt|jkr ...`, `damping`,
+//! `tangential`, `rolling`, `twisting`) shared by `pair_coeff I J ...` of pair granular
+//! and `fix wall/gran ... granular ...`: one handler per keyword, then each command's
+//! checks and stored coefficients. The two commands differ only in their messages (which
+//! [`Dialect`] picks) and in when Mindlin's `NULL` stiffness is resolved.
 
-use super::PairGranular;
 use crate::diag::Diagnostic;
 use crate::engine::physics::contact::law::{
     tsuji_alpha, Damping, Normal, PairCoeff, Roll, Tangential, Twist, Variant,
@@ -9,29 +11,53 @@ use crate::engine::physics::contact::law::{
 use crate::engine::setup::args;
 use crate::script::command::{Command, Word};
 
-/// The model blocks of one `pair_coeff` command, as parsed so far.
-pub(super) struct CoeffBlocks<'a> {
+/// Which command the blocks belong to.
+#[derive(Clone, Copy)]
+pub(crate) enum Dialect {
+    /// `pair_coeff`: a keyword's parameter count is checked before its values are read;
+    /// a `NULL` Mindlin stiffness is resolved in [`ModelBlocks::finish_pair`].
+    PairCoeff,
+    /// `fix wall/gran ... granular`: each missing value is reported by name; a `NULL`
+    /// Mindlin stiffness is resolved where it is read, under the wall's law.
+    Wall(Variant),
+}
+
+/// The model blocks of one command, as parsed so far.
+pub(crate) struct ModelBlocks<'a> {
+    cmd: &'a Command,
     a: &'a [Word],
-    normal: Option<Normal>,
+    dialect: Dialect,
+    pub(crate) normal: Option<Normal>,
+    /// kn | E, the normal damping, ν, the surface energy (each as last given).
     nc: [f64; 4],
     damping: Damping,
-    tangential: Option<Tangential>,
+    pub(crate) tangential: Option<Tangential>,
     kt_null: bool,
     kt_word: Option<usize>,
+    /// kt (−1 for a pair's `NULL`, the resolved value for a wall's), x_γt, μ.
     tc: [f64; 3],
     roll: Roll,
     rc: [f64; 3],
     twist: Twist,
     twc: [f64; 3],
-    pub(super) cutoff_one: f64,
-    pub(super) ld_flag: bool,
-    pub(super) ld_word: Option<usize>,
+    /// Set once any block asks for them (and kept even if a later block does not),
+    /// as LAMMPS sets its flags while it reads.
+    pub(crate) beyond_contact: bool,
+    pub(crate) tangential_history: bool,
+    pub(crate) roll_history: bool,
+    pub(crate) twist_history: bool,
+    pub(crate) cutoff_one: f64,
+    pub(crate) ld_flag: bool,
+    pub(crate) ld_word: Option<usize>,
 }
 
-impl<'a> CoeffBlocks<'a> {
-    pub(super) fn new(a: &'a [Word]) -> Self {
-        CoeffBlocks {
+impl<'a> ModelBlocks<'a> {
+    /// The blocks in `a` (words of `cmd`).
+    pub(crate) fn new(cmd: &'a Command, a: &'a [Word], dialect: Dialect) -> Self {
+        ModelBlocks {
+            cmd,
             a,
+            dialect,
             normal: None,
             nc: [0.0; 4],
             damping: Damping::Viscoelastic,
@@ -43,15 +69,27 @@ impl<'a> CoeffBlocks<'a> {
             rc: [0.0; 3],
             twist: Twist::None,
             twc: [0.0; 3],
+            beyond_contact: false,
+            tangential_history: false,
+            roll_history: false,
+            twist_history: false,
             cutoff_one: -1.0,
             ld_flag: false,
             ld_word: None,
         }
     }
 
-    /// `n` parameters must follow the keyword at `k`.
-    pub(super) fn need(&self, k: usize, n: usize, what: &str) -> Result<(), Diagnostic> {
-        if k + n >= self.a.len() {
+    fn who(&self) -> &'static str {
+        match self.dialect {
+            Dialect::PairCoeff => "pair_coeff",
+            Dialect::Wall(_) => "fix wall/gran",
+        }
+    }
+
+    /// pair_coeff: `n` parameters must follow the keyword at `k` (the wall checks each
+    /// value as it reads it).
+    pub(crate) fn need(&self, k: usize, n: usize, what: &str) -> Result<(), Diagnostic> {
+        if matches!(self.dialect, Dialect::PairCoeff) && k + n >= self.a.len() {
             Err(Diagnostic::error_at(
                 self.a[k].span,
                 format!("Illegal pair_coeff command: not enough parameters for {what} (needs {n})"),
@@ -61,11 +99,29 @@ impl<'a> CoeffBlocks<'a> {
         }
     }
 
-    pub(super) fn normal(
-        &mut self,
-        pair: &mut PairGranular,
-        k: usize,
-    ) -> Result<usize, Diagnostic> {
+    /// The word at `k`; the wall names a missing one `wall_what`.
+    fn word(&self, k: usize, wall_what: &str) -> Result<&'a Word, Diagnostic> {
+        self.a
+            .get(k)
+            .ok_or_else(|| args::missing(self.cmd, wall_what))
+    }
+
+    /// The number at `k`, called `what` by pair_coeff and `wall_what` by the wall.
+    fn num(&self, k: usize, what: &str, wall_what: &str) -> Result<f64, Diagnostic> {
+        let w = self.word(k, wall_what)?;
+        match self.dialect {
+            Dialect::PairCoeff => args::float(w, what),
+            Dialect::Wall(_) => args::float(w, wall_what),
+        }
+    }
+
+    /// The model name after the keyword at `k` (`kw` for pair_coeff's count check).
+    fn model_word(&self, k: usize, kw: &str) -> Result<&'a Word, Diagnostic> {
+        self.need(k, 1, kw)?;
+        self.word(k + 1, &format!("{kw} model"))
+    }
+
+    pub(crate) fn normal(&mut self, k: usize) -> Result<usize, Diagnostic> {
         let a = self.a;
         let w = &a[k];
         match w.text.as_str() {
@@ -76,16 +132,16 @@ impl<'a> CoeffBlocks<'a> {
                 } else {
                     Normal::Hertz
                 });
-                self.nc[0] = args::float(&a[k + 1], "kn")?;
-                self.nc[1] = args::float(&a[k + 2], "the normal damping")?;
+                self.nc[0] = self.num(k + 1, "kn", "kn")?;
+                self.nc[1] = self.num(k + 2, "the normal damping", "the normal damping")?;
                 Ok(k + 3)
             }
             "hertz/material" => {
                 self.need(k, 3, "hertz/material")?;
                 self.normal = Some(Normal::HertzMaterial);
-                self.nc[0] = args::float(&a[k + 1], "Young's modulus E")?;
-                self.nc[1] = args::float(&a[k + 2], "the normal damping")?;
-                self.nc[2] = args::float(&a[k + 3], "Poisson's ratio")?;
+                self.nc[0] = self.num(k + 1, "Young's modulus E", "Young's modulus E")?;
+                self.nc[1] = self.num(k + 2, "the normal damping", "the normal damping")?;
+                self.nc[2] = self.num(k + 3, "Poisson's ratio", "Poisson's ratio")?;
                 Ok(k + 4)
             }
             _ => {
@@ -93,66 +149,70 @@ impl<'a> CoeffBlocks<'a> {
                 let jkr = w.text == "jkr";
                 self.normal = Some(if jkr { Normal::Jkr } else { Normal::Dmt });
                 if jkr {
-                    pair.beyond_contact = true;
+                    self.beyond_contact = true;
                 }
-                self.nc[0] = args::float(&a[k + 1], "Young's modulus E")?;
-                self.nc[1] = args::float(&a[k + 2], "the normal damping")?;
-                self.nc[2] = args::float(&a[k + 3], "Poisson's ratio")?;
-                self.nc[3] = args::float(&a[k + 4], "the surface energy")?;
+                self.nc[0] = self.num(k + 1, "Young's modulus E", "Young's modulus E")?;
+                self.nc[1] = self.num(k + 2, "the normal damping", "the normal damping")?;
+                self.nc[2] = self.num(k + 3, "Poisson's ratio", "Poisson's ratio")?;
+                self.nc[3] = self.num(k + 4, "the surface energy", "the surface energy")?;
                 Ok(k + 5)
             }
         }
     }
 
-    pub(super) fn damping(&mut self, k: usize) -> Result<usize, Diagnostic> {
-        self.need(k, 1, "damping")?;
-        let m = &self.a[k + 1];
-        self.damping = Damping::from_name(&m.text)
-            .ok_or_else(|| args::unknown(m, "pair_coeff (damping model)", Damping::NAMES))?;
+    pub(crate) fn damping(&mut self, k: usize) -> Result<usize, Diagnostic> {
+        let m = self.model_word(k, "damping")?;
+        let who = format!("{} (damping model)", self.who());
+        self.damping =
+            Damping::from_name(&m.text).ok_or_else(|| args::unknown(m, &who, Damping::NAMES))?;
         Ok(k + 2)
     }
 
-    pub(super) fn tangential(
-        &mut self,
-        pair: &mut PairGranular,
-        k: usize,
-    ) -> Result<usize, Diagnostic> {
-        let a = self.a;
-        self.need(k, 1, "tangential")?;
-        let m = &a[k + 1];
+    pub(crate) fn tangential(&mut self, k: usize) -> Result<usize, Diagnostic> {
+        let m = self.model_word(k, "tangential")?;
+        let who = format!("{} (tangential model)", self.who());
         let model = Tangential::from_name(&m.text)
-            .ok_or_else(|| args::unknown(m, "pair_coeff (tangential model)", Tangential::NAMES))?;
+            .ok_or_else(|| args::unknown(m, &who, Tangential::NAMES))?;
         self.tangential = Some(model);
+        let xgammat = "the tangential damping ratio x_gammat";
+        let mu = "the friction coefficient";
         if model == Tangential::LinearNoHistory {
             self.need(k, 3, "tangential linear_nohistory")?;
             self.tc[0] = 0.0;
-            self.tc[1] = args::float(&a[k + 2], "the tangential damping ratio x_gammat")?;
-            self.tc[2] = args::float(&a[k + 3], "the friction coefficient")?;
+            self.tc[1] = self.num(k + 2, xgammat, "x_gammat")?;
+            self.tc[2] = self.num(k + 3, mu, mu)?;
             return Ok(k + 4);
         }
         self.need(k, 4, &format!("tangential {}", m.text))?;
-        pair.tangential_history = true;
+        self.tangential_history = true;
         self.kt_null = false;
-        if model.mindlin() && a[k + 2].text == "NULL" {
+        let ktw = self.word(k + 2, "kt")?;
+        if model.mindlin() && ktw.text == "NULL" {
             self.kt_null = true;
             self.kt_word = Some(k + 2);
-            self.tc[0] = -1.0;
+            self.tc[0] = match self.dialect {
+                Dialect::PairCoeff => -1.0,
+                Dialect::Wall(law) => self.wall_kt_null(ktw, &law)?,
+            };
         } else {
-            self.tc[0] = args::float(&a[k + 2], "the tangential stiffness kt")?;
+            self.tc[0] = self.num(k + 2, "the tangential stiffness kt", "kt")?;
         }
-        self.tc[1] = args::float(&a[k + 3], "the tangential damping ratio x_gammat")?;
-        self.tc[2] = args::float(&a[k + 4], "the friction coefficient")?;
+        self.tc[1] = self.num(k + 3, xgammat, "x_gammat")?;
+        self.tc[2] = self.num(k + 4, mu, mu)?;
         Ok(k + 5)
     }
 
-    pub(super) fn rolling(
-        &mut self,
-        pair: &mut PairGranular,
-        k: usize,
-    ) -> Result<usize, Diagnostic> {
-        let a = self.a;
-        self.need(k, 1, "rolling")?;
-        let m = &a[k + 1];
+    /// The wall's Mindlin `NULL` stiffness, from the material normal model given before.
+    fn wall_kt_null(&self, ktw: &Word, law: &Variant) -> Result<f64, Diagnostic> {
+        match self.normal {
+            Some(Normal::Hooke | Normal::Hertz) => Err(Diagnostic::error_at(ktw.span, "NULL setting for Mindlin tangential stiffness requires a normal contact model that specifies material properties")),
+            None => Err(Diagnostic::error_at(ktw.span, "fix wall/gran: give the material normal model before `tangential ... NULL` (LAMMPS would read an unset modulus)")),
+            Some(_) => Ok((law.kt_mindlin_null)(self.nc[0], self.nc[2])),
+        }
+    }
+
+    pub(crate) fn rolling(&mut self, k: usize) -> Result<usize, Diagnostic> {
+        let m = self.model_word(k, "rolling")?;
         match m.text.as_str() {
             "none" => {
                 self.roll = Roll::None;
@@ -161,28 +221,23 @@ impl<'a> CoeffBlocks<'a> {
             "sds" => {
                 self.need(k, 4, "rolling sds")?;
                 self.roll = Roll::Sds;
-                pair.roll_history = true;
-                self.rc[0] = args::float(&a[k + 2], "the rolling stiffness")?;
-                self.rc[1] = args::float(&a[k + 3], "the rolling damping")?;
-                self.rc[2] = args::float(&a[k + 4], "the rolling friction")?;
+                self.roll_history = true;
+                let c = "rolling coefficient";
+                self.rc[0] = self.num(k + 2, "the rolling stiffness", c)?;
+                self.rc[1] = self.num(k + 3, "the rolling damping", c)?;
+                self.rc[2] = self.num(k + 4, "the rolling friction", c)?;
                 Ok(k + 5)
             }
             _ => Err(args::unknown(
                 m,
-                "pair_coeff (rolling model)",
+                &format!("{} (rolling model)", self.who()),
                 &["none", "sds"],
             )),
         }
     }
 
-    pub(super) fn twisting(
-        &mut self,
-        pair: &mut PairGranular,
-        k: usize,
-    ) -> Result<usize, Diagnostic> {
-        let a = self.a;
-        self.need(k, 1, "twisting")?;
-        let m = &a[k + 1];
+    pub(crate) fn twisting(&mut self, k: usize) -> Result<usize, Diagnostic> {
+        let m = self.model_word(k, "twisting")?;
         match m.text.as_str() {
             "none" => {
                 self.twist = Twist::None;
@@ -190,31 +245,32 @@ impl<'a> CoeffBlocks<'a> {
             }
             "marshall" => {
                 self.twist = Twist::Marshall;
-                pair.twist_history = true;
+                self.twist_history = true;
                 Ok(k + 2)
             }
             "sds" => {
                 self.need(k, 4, "twisting sds")?;
                 self.twist = Twist::Sds;
-                pair.twist_history = true;
-                self.twc[0] = args::float(&a[k + 2], "the twisting stiffness")?;
-                self.twc[1] = args::float(&a[k + 3], "the twisting damping")?;
-                self.twc[2] = args::float(&a[k + 4], "the twisting friction")?;
+                self.twist_history = true;
+                let c = "twisting coefficient";
+                self.twc[0] = self.num(k + 2, "the twisting stiffness", c)?;
+                self.twc[1] = self.num(k + 3, "the twisting damping", c)?;
+                self.twc[2] = self.num(k + 4, "the twisting friction", c)?;
                 Ok(k + 5)
             }
             _ => Err(args::unknown(
                 m,
-                "pair_coeff (twisting model)",
+                &format!("{} (twisting model)", self.who()),
                 &["none", "marshall", "sds"],
             )),
         }
     }
 
-    /// The checks after the last block, and the stored coefficients (material stiffness
-    /// and the Tsuji conversion applied once, as pair granular does).
-    pub(super) fn finish(self, cmd: &Command) -> Result<PairCoeff, Diagnostic> {
-        let a = self.a;
-        let CoeffBlocks {
+    /// pair_coeff's checks after the last block, and the stored coefficients (material
+    /// stiffness and the Tsuji conversion applied once, as pair granular does).
+    pub(crate) fn finish_pair(self) -> Result<PairCoeff, Diagnostic> {
+        let (a, cmd) = (self.a, self.cmd);
+        let ModelBlocks {
             normal,
             nc,
             damping,
@@ -292,6 +348,42 @@ impl<'a> CoeffBlocks<'a> {
             roll_coeffs: rc,
             twist_coeffs: twc,
             cutoff: cutoff_one,
+        })
+    }
+
+    /// The wall's coefficients as FixWallGran stores them: the material stiffness under
+    /// the wall's law, ν and the surface energy as last given, no modulus, the damping
+    /// as given (the caller applies Tsuji). None without a normal and a tangential model.
+    pub(crate) fn finish_wall(&self, limit_damping: bool) -> Option<PairCoeff> {
+        let law = match self.dialect {
+            Dialect::Wall(law) => law,
+            Dialect::PairCoeff => Variant::PAIR,
+        };
+        let (normal, tangential) = (self.normal?, self.tangential?);
+        let nc = self.nc;
+        let kn = if matches!(normal, Normal::Hooke | Normal::Hertz) {
+            nc[0]
+        } else {
+            (law.kn_material)(nc[0], nc[2])
+        };
+        Some(PairCoeff {
+            normal,
+            damping: self.damping,
+            tangential,
+            roll: self.roll,
+            twist: self.twist,
+            limit_damping,
+            kn,
+            damp: nc[1],
+            cohesion: nc[3],
+            emod: 0.0,
+            poiss: nc[2],
+            kt: self.tc[0],
+            xgammat: self.tc[1],
+            mu: self.tc[2],
+            roll_coeffs: self.rc,
+            twist_coeffs: self.twc,
+            cutoff: -1.0,
         })
     }
 }
