@@ -331,17 +331,8 @@ impl Region {
                 };
             }
         } else {
-            let mut mindist = BIG;
-            for face in 0..6 {
-                if self.open[face] {
-                    continue;
-                }
-                let (dist, xc) = block_closest_point(*lo, *hi, face, x);
-                if dist < mindist {
-                    xp = xc;
-                    mindist = dist;
-                }
-            }
+            let faces = (0..6).filter(|&face| !self.open[face]);
+            xp = nearest(faces.map(|face| block_closest_point(*lo, *hi, face, x))).1;
         }
         Some(xp)
     }
@@ -503,19 +494,24 @@ fn block_closest_point(lo: [f64; 3], hi: [f64; 3], face: usize, x: [f64; 3]) -> 
             [xproj[0] + c0[0], xproj[1] + c0[1], xproj[2] + c0[2]],
         );
     }
-    let mut d2min = BIG;
-    let mut best = [0.0; 3];
-    for k in 0..4 {
+    nearest((0..4).map(|k| {
         let p = point_on_line_segment(corners[k], corners[(k + 1) % 4], x);
         let d2 = (p[0] - x[0]) * (p[0] - x[0])
             + (p[1] - x[1]) * (p[1] - x[1])
             + (p[2] - x[2]) * (p[2] - x[2]);
-        if d2 < d2min {
-            d2min = d2;
-            best = p;
-        }
-    }
-    (d2min, best)
+        (d2, p)
+    }))
+}
+
+/// The nearest of the candidates (distance, point): LAMMPS's search loops, starting at
+/// (BIG, origin) and taking a candidate only when strictly nearer, so the first of equal
+/// ones wins. The cylinder's search (cylinder_exterior_point) is not one of these: LAMMPS
+/// stops updating its best distance after the top cap, which that loop keeps.
+fn nearest(candidates: impl Iterator<Item = (f64, [f64; 3])>) -> (f64, [f64; 3]) {
+    candidates.fold(
+        (BIG, [0.0; 3]),
+        |best, c| if c.0 < best.0 { c } else { best },
+    )
 }
 
 /// Region::point_on_line_segment: the point of segment a-b nearest to c.
