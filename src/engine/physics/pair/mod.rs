@@ -13,10 +13,20 @@ use self::classic::ClassicPair;
 use self::granular::PairGranular;
 use self::liggghts::PairGran;
 
-/// What every pair style tells the neighbour-list and history machinery.
+/// What every pair style tells the neighbour-list and history machinery, the log and
+/// the emitter.
 pub trait Pair {
     /// (history values per contact, JKR keeps all slots, rescale transfer rule).
     fn history_layout(&self) -> (usize, bool, bool);
+
+    /// LIGGGHTS's own contact law: the deck's runs print LIGGGHTS's log layout.
+    fn is_liggghts(&self) -> bool {
+        false
+    }
+
+    /// How `emit --dialect liggghts` names a LAMMPS-only style it must refuse (no
+    /// LIGGGHTS equivalent with the same numbers); None for LIGGGHTS's own.
+    fn lammps_only(&self) -> Option<&'static str>;
 }
 
 impl Pair for PairGranular {
@@ -27,17 +37,33 @@ impl Pair for PairGranular {
             self.layout.rescale,
         )
     }
+
+    fn lammps_only(&self) -> Option<&'static str> {
+        Some("pair_style granular")
+    }
 }
 
 impl Pair for ClassicPair {
     fn history_layout(&self) -> (usize, bool, bool) {
         (if self.history() { 3 } else { 0 }, false, false)
     }
+
+    fn lammps_only(&self) -> Option<&'static str> {
+        Some("pair_style gran/* (LAMMPS)")
+    }
 }
 
 impl Pair for PairGran {
     fn history_layout(&self) -> (usize, bool, bool) {
         (self.history_size(), false, false)
+    }
+
+    fn is_liggghts(&self) -> bool {
+        true
+    }
+
+    fn lammps_only(&self) -> Option<&'static str> {
+        None
     }
 }
 

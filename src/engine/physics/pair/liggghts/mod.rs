@@ -309,7 +309,7 @@ pub fn communicate(cmd: &Command, comm_vel: &mut bool) -> Result<(), Diagnostic>
 /// Whether the deck is a LIGGGHTS deck (LIGGGHTS's pair style, walls or material
 /// properties): its runs then print LIGGGHTS's log layout (engine/liggghts_log.rs).
 pub fn is_liggghts_deck(phys: &crate::engine::physics::Physics) -> bool {
-    matches!(phys.pair, Some(super::PairStyle::Liggghts(_)))
+    phys.pair.as_ref().is_some_and(|p| p.pair().is_liggghts())
         || !phys.liggghts_props.list.is_empty()
         || phys.fixes.iter().any(|f| {
             matches!(
@@ -332,20 +332,11 @@ pub const EMIT_HEADER_NOTE: &str =
 /// refused here rather than translated (see lammps_decks/liggghts/README.md).
 pub fn check_emit_liggghts(phys: &crate::engine::physics::Physics) -> Result<(), Diagnostic> {
     let help = "LIGGGHTS has other contact formulas (lammps_decks/liggghts/README.md); write the deck with pair_style gran and fix property/global";
-    match &phys.pair {
-        None | Some(super::PairStyle::Liggghts(_)) => {}
-        Some(super::PairStyle::Granular(_)) => {
-            return Err(Diagnostic::error(
-                "emit --dialect liggghts: pair_style granular has no LIGGGHTS equivalent with the same numbers",
-            )
-            .with_help(help))
-        }
-        Some(super::PairStyle::Classic(_)) => {
-            return Err(Diagnostic::error(
-                "emit --dialect liggghts: pair_style gran/* (LAMMPS) has no LIGGGHTS equivalent with the same numbers",
-            )
-            .with_help(help))
-        }
+    if let Some(what) = phys.pair.as_ref().and_then(|p| p.pair().lammps_only()) {
+        return Err(Diagnostic::error(format!(
+            "emit --dialect liggghts: {what} has no LIGGGHTS equivalent with the same numbers"
+        ))
+        .with_help(help));
     }
     for f in &phys.fixes {
         if let crate::engine::physics::fix::FixKind::WallGran(_) = f.kind {
