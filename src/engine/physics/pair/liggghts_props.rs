@@ -5,7 +5,7 @@
 //!
 //! The values are kept as given; the effective per-type-pair quantities (Y*, G*, β) are
 //! derived by the pair style at run init, as LIGGGHTS does (see
-//! `physics::liggghts::Materials`).
+//! `pair::liggghts::Materials`, materials.rs).
 
 /// Support rows of LIGGGHTS's material-table fixes.
 pub(crate) const REGISTRY: &[crate::registry::Entry] = {

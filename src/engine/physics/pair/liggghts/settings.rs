@@ -189,7 +189,24 @@ pub fn parse_models(
             k += 2;
         }
     }
-    // settings: key on|off pairs
+    let k = parse_switches(a, k, &mut s, anchor, what)?;
+    Ok((s, k))
+}
+
+/// The model settings after the model words: `key on|off` pairs from `a[k]` on, up to
+/// the first word that is not such a key; returns the index of that word.
+fn parse_switches(
+    a: &[Word],
+    mut k: usize,
+    s: &mut GranSettings,
+    anchor: &Word,
+    what: &str,
+) -> Result<usize, Diagnostic> {
+    let word = |k: usize, why: &str| {
+        a.get(k).ok_or_else(|| {
+            Diagnostic::error_at(anchor.span, format!("Illegal {what} command: {why}"))
+        })
+    };
     while k < a.len() {
         let key = &a[k];
         let val = match key.text.as_str() {
@@ -241,5 +258,5 @@ pub fn parse_models(
         }
         k += 2;
     }
-    Ok((s, k))
+    Ok(k)
 }

@@ -146,89 +146,7 @@ impl LiggghtsWall {
                 ),
             ));
         }
-        let a = &rest[p..rest.len().min(p + 4)];
-        let help = "fix ID group wall/gran model hertz|hooke [tangential history|no_history] primitive type N xplane|yplane|zplane POS | xcylinder|ycylinder|zcylinder R C1 C2";
-        let bad = |w: Option<&Word>, what: &str| {
-            Diagnostic::error_at(
-                w.map(|w| w.span).unwrap_or(cmd.name.span),
-                format!("Illegal fix wall/gran command: {what}"),
-            )
-            .with_help(help)
-        };
-        match a.first().map(|w| w.text.as_str()) {
-            Some("primitive") => {}
-            Some("mesh") => {
-                return Err(Diagnostic::error_at(
-                    a[0].span,
-                    "LIGGGHTS mesh walls (fix wall/gran ... mesh n_meshes N meshes ...) are not supported by lmp-rs yet",
-                )
-                .with_help("use primitive walls: xplane|yplane|zplane|xcylinder|ycylinder|zcylinder"))
-            }
-            _ => return Err(bad(a.first(), "expected `primitive type N ...`")),
-        }
-        if a.get(1).map(|w| w.text.as_str()) != Some("type") {
-            return Err(bad(a.get(1), "expected `type N` after primitive"));
-        }
-        let tw = a
-            .get(2)
-            .ok_or_else(|| bad(None, "missing the wall's atom type"))?;
-        let wall_type = args::int(tw, "wall atom type")?;
-        if wall_type < 1 || wall_type as usize > world.ntypes {
-            return Err(Diagnostic::error_at(
-                tw.span,
-                format!("wall atom type {wall_type} out of range 1-{}", world.ntypes),
-            ));
-        }
-        let geom = a
-            .get(3)
-            .ok_or_else(|| bad(None, "missing the wall geometry"))?;
-        let (cyl, axis) = match geom.text.as_str() {
-            "xplane" => (false, 0),
-            "yplane" => (false, 1),
-            "zplane" => (false, 2),
-            "xcylinder" => (true, 0),
-            "ycylinder" => (true, 1),
-            "zcylinder" => (true, 2),
-            _ => {
-                return Err(args::unknown(
-                    geom,
-                    "primitive wall",
-                    &[
-                        "xplane",
-                        "yplane",
-                        "zplane",
-                        "xcylinder",
-                        "ycylinder",
-                        "zcylinder",
-                    ],
-                ))
-            }
-        };
-        let nparam = if cyl { 3 } else { 1 };
-        let mut param = [0.0; 3];
-        for (q, v) in param.iter_mut().enumerate().take(nparam) {
-            let what = match (cyl, q) {
-                (false, _) => "plane position",
-                (true, 0) => "cylinder radius",
-                _ => "cylinder axis coordinate",
-            };
-            let w = rest
-                .get(p + 4 + q)
-                .ok_or_else(|| bad(None, &format!("missing the {what}")))?;
-            *v = args::float(w, what)?;
-        }
-        let geom = if cyl {
-            WallGeom::Cylinder {
-                axis,
-                radius: param[0],
-                c: [param[1], param[2]],
-            }
-        } else {
-            WallGeom::Plane {
-                axis,
-                pos: param[0],
-            }
-        };
+        let (wall_type, geom) = parse_primitive(cmd, rest, p, world)?;
         Ok(LiggghtsWall {
             settings,
             wall_type: wall_type as usize,
@@ -389,4 +307,98 @@ pub fn add_wall(
         None => phys.fixes.push(fix),
     }
     Ok(true)
+}
+
+/// The wall after the model words: `primitive type N GEOMETRY ARGS` at `rest[p]`;
+/// returns the wall's atom type and its geometry.
+fn parse_primitive(
+    cmd: &Command,
+    rest: &[Word],
+    p: usize,
+    world: &crate::engine::state::world::World,
+) -> Result<(i64, WallGeom), Diagnostic> {
+    let a = &rest[p..rest.len().min(p + 4)];
+    let help = "fix ID group wall/gran model hertz|hooke [tangential history|no_history] primitive type N xplane|yplane|zplane POS | xcylinder|ycylinder|zcylinder R C1 C2";
+    let bad = |w: Option<&Word>, what: &str| {
+        Diagnostic::error_at(
+            w.map(|w| w.span).unwrap_or(cmd.name.span),
+            format!("Illegal fix wall/gran command: {what}"),
+        )
+        .with_help(help)
+    };
+    match a.first().map(|w| w.text.as_str()) {
+        Some("primitive") => {}
+        Some("mesh") => {
+            return Err(Diagnostic::error_at(
+                a[0].span,
+                "LIGGGHTS mesh walls (fix wall/gran ... mesh n_meshes N meshes ...) are not supported by lmp-rs yet",
+            )
+            .with_help("use primitive walls: xplane|yplane|zplane|xcylinder|ycylinder|zcylinder"))
+        }
+        _ => return Err(bad(a.first(), "expected `primitive type N ...`")),
+    }
+    if a.get(1).map(|w| w.text.as_str()) != Some("type") {
+        return Err(bad(a.get(1), "expected `type N` after primitive"));
+    }
+    let tw = a
+        .get(2)
+        .ok_or_else(|| bad(None, "missing the wall's atom type"))?;
+    let wall_type = args::int(tw, "wall atom type")?;
+    if wall_type < 1 || wall_type as usize > world.ntypes {
+        return Err(Diagnostic::error_at(
+            tw.span,
+            format!("wall atom type {wall_type} out of range 1-{}", world.ntypes),
+        ));
+    }
+    let geom = a
+        .get(3)
+        .ok_or_else(|| bad(None, "missing the wall geometry"))?;
+    let (cyl, axis) = match geom.text.as_str() {
+        "xplane" => (false, 0),
+        "yplane" => (false, 1),
+        "zplane" => (false, 2),
+        "xcylinder" => (true, 0),
+        "ycylinder" => (true, 1),
+        "zcylinder" => (true, 2),
+        _ => {
+            return Err(args::unknown(
+                geom,
+                "primitive wall",
+                &[
+                    "xplane",
+                    "yplane",
+                    "zplane",
+                    "xcylinder",
+                    "ycylinder",
+                    "zcylinder",
+                ],
+            ))
+        }
+    };
+    let nparam = if cyl { 3 } else { 1 };
+    let mut param = [0.0; 3];
+    for (q, v) in param.iter_mut().enumerate().take(nparam) {
+        let what = match (cyl, q) {
+            (false, _) => "plane position",
+            (true, 0) => "cylinder radius",
+            _ => "cylinder axis coordinate",
+        };
+        let w = rest
+            .get(p + 4 + q)
+            .ok_or_else(|| bad(None, &format!("missing the {what}")))?;
+        *v = args::float(w, what)?;
+    }
+    let geom = if cyl {
+        WallGeom::Cylinder {
+            axis,
+            radius: param[0],
+            c: [param[1], param[2]],
+        }
+    } else {
+        WallGeom::Plane {
+            axis,
+            pos: param[0],
+        }
+    };
+    Ok((wall_type, geom))
 }
