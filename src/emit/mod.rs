@@ -18,6 +18,7 @@ use crate::engine::Engine;
 use crate::io::data_file::DataFile;
 use crate::script::command::{Command, Env, Executor, Flow};
 use crate::script::vars::context::EvalContext;
+use crate::script::vars::EvalError;
 
 /// What to write.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -195,26 +196,26 @@ impl EvalContext for Recorder<'_> {
     fn box_exists(&self) -> bool {
         self.engine.box_exists()
     }
-    fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {
+    fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, EvalError>> {
         let r = self.engine.thermo_keyword(name);
         if r.is_some() {
             self.note_read();
         }
         r
     }
-    fn compute_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+    fn compute_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, EvalError> {
         self.note_read();
         self.engine.compute_global(id, i, j)
     }
-    fn fix_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+    fn fix_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, EvalError> {
         self.note_read();
         self.engine.fix_global(id, i, j)
     }
-    fn atom_value(&mut self, name: &str, id: i64) -> Result<f64, String> {
+    fn atom_value(&mut self, name: &str, id: i64) -> Result<f64, EvalError> {
         self.note_read();
         self.engine.atom_value(name, id)
     }
-    fn per_atom(&mut self, name: &str) -> Option<Result<Vec<f64>, String>> {
+    fn per_atom(&mut self, name: &str) -> Option<Result<Vec<f64>, EvalError>> {
         let r = self.engine.per_atom(name);
         if r.is_some() {
             self.note_read();
@@ -224,11 +225,11 @@ impl EvalContext for Recorder<'_> {
     fn nlocal(&self) -> usize {
         self.engine.nlocal()
     }
-    fn group_function(&mut self, func: &str, group: &str, args: &[&str]) -> Result<f64, String> {
+    fn group_function(&mut self, func: &str, group: &str, args: &[&str]) -> Result<f64, EvalError> {
         self.note_read();
         self.engine.group_function(func, group, args)
     }
-    fn special_function(&mut self, func: &str, args: &[&str]) -> Result<f64, String> {
+    fn special_function(&mut self, func: &str, args: &[&str]) -> Result<f64, EvalError> {
         self.note_read();
         self.engine.special_function(func, args)
     }

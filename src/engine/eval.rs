@@ -1,27 +1,29 @@
 //! The engine as the interpreter's [`EvalContext`]: what variables read from the
 //! simulation (computes, fixes, atoms, groups, regions, special functions).
 //!
-//! The `Result<_, String>` here is the trait's (defined by the script front end); the
+//! The `Result<_, EvalError>` here is the trait's (defined by the script front end); the
 //! interpreter places the message on the variable's word.
 
 use super::state::atomfield;
 use super::{compute, setup, Engine};
 use crate::script::vars::context::EvalContext;
+use crate::script::vars::EvalError;
 
 impl Engine {
     /// Computes and fix values are out of reach of a variable a fix evaluates mid-step
     /// (the physics is moved out then): an error rather than stale or empty values.
-    fn no_fix_vars_reference(&self, kind: &str, id: &str) -> Result<(), String> {
+    fn no_fix_vars_reference(&self, kind: &str, id: &str) -> Result<(), EvalError> {
         if self.in_fix_vars {
             return Err(format!(
                 "A variable evaluated by a fix during a run cannot read {kind} {id} in lmp-rs yet"
-            ));
+            )
+            .into());
         }
         Ok(())
     }
 
     /// `gmask(g)`, `rmask(r)`, `grmask(g,r)`: 1 for atoms in the group / region.
-    fn mask_vector(&self, func: &str, inner: &str) -> Result<Vec<f64>, String> {
+    fn mask_vector(&self, func: &str, inner: &str) -> Result<Vec<f64>, EvalError> {
         let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
         let group_of = |g: &str| {
             self.world
@@ -63,12 +65,12 @@ impl Engine {
                     })
                     .collect()
             }
-            _ => return Err(bad()),
+            _ => return Err(bad().into()),
         })
     }
 
     /// `sum()`, `min()`, `max()`, `ave()`, `trap()`, `slope()` of a compute's global vector.
-    fn reduce_vector(&mut self, func: &str, args: &[&str]) -> Result<f64, String> {
+    fn reduce_vector(&mut self, func: &str, args: &[&str]) -> Result<f64, EvalError> {
         let arg = match args {
             [a] => *a,
             _ => return Err("Invalid special function in variable formula".into()),
@@ -83,9 +85,10 @@ impl Engine {
                     format!("Special function {func}() of fix values is not supported by lmp-rs yet")
                 } else {
                     format!("Invalid fix ID '{id}' in variable formula")
-                })
+                }
+                .into())
             }
-            _ => return Err(format!("Special function {func}() of vector-style variables is not supported by lmp-rs yet")),
+            _ => return Err(format!("Special function {func}() of vector-style variables is not supported by lmp-rs yet").into()),
         }
         let ci = self
             .find_compute(id)
@@ -100,7 +103,10 @@ impl Engine {
         }
         let mut vec = Vec::with_capacity(nvec);
         for k in 1..=nvec {
-            vec.push(self.compute_vector(ci, k, None).map_err(|d| d.message)?);
+            vec.push(
+                self.compute_vector(ci, k, None)
+                    .map_err(|d| EvalError::new(d.message))?,
+            );
         }
         let big = 1.0e20;
         let mut value: f64 = match func {
@@ -152,7 +158,7 @@ impl EvalContext for Engine {
             .then_some((self.beginstep, self.endstep, self.world.dt))
     }
 
-    fn special_function(&mut self, func: &str, args: &[&str]) -> Result<f64, String> {
+    fn special_function(&mut self, func: &str, args: &[&str]) -> Result<f64, EvalError> {
         match func {
             "is_defined" => {
                 let (category, name) = match args {
@@ -166,26 +172,24 @@ impl EvalContext for Engine {
                     "group" => self.group_index(name).is_some(),
                     "region" => self.regions.iter().any(|r| r.id == name),
                     _ => {
-                        return Err(format!(
-                            "Unknown category for info is_defined(): {category}"
-                        ))
+                        return Err(
+                            format!("Unknown category for info is_defined(): {category}").into(),
+                        )
                     }
                 };
                 Ok(if yes { 1.0 } else { 0.0 })
             }
             "sum" | "min" | "max" | "ave" | "trap" | "slope" => self.reduce_vector(func, args),
-            _ => Err(format!(
-                "Special function {func}() is not supported by lmp-rs yet"
-            )),
+            _ => Err(format!("Special function {func}() is not supported by lmp-rs yet").into()),
         }
     }
 
-    fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {
+    fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, EvalError>> {
         self.thermo_keyword_value(name)
-            .map(|r| r.map_err(|d| d.message))
+            .map(|r| r.map_err(|d| EvalError::new(d.message)))
     }
 
-    fn compute_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+    fn compute_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, EvalError> {
         self.no_fix_vars_reference("compute", id)?;
         if self.world.domain.is_none() {
             return Err("Variable evaluation before simulation box is defined".into());
@@ -217,33 +221,38 @@ impl EvalContext for Engine {
             if i as i64 > maxtag {
                 return Err("Variable atom ID is too large".into());
             }
-            let values = self.compute_peratom(ci, col, None).map_err(|d| d.message)?;
+            let values = self
+                .compute_peratom(ci, col, None)
+                .map_err(|d| EvalError::new(d.message))?;
             let local = self.world.atoms.tag.iter().position(|&t| t == i as i64);
             return Ok(local.and_then(|k| values.get(k).copied()).unwrap_or(0.0));
         }
         if j != 0 {
             return Err(format!(
                 "Mismatched compute in variable formula: {id} has no global array"
-            ));
+            )
+            .into());
         }
         if i == 0 {
             if !self.computes[ci].has_scalar() {
-                return Err(format!(
-                    "Mismatched compute in variable formula: {id} has no scalar"
-                ));
+                return Err(
+                    format!("Mismatched compute in variable formula: {id} has no scalar").into(),
+                );
             }
-            self.compute_scalar(ci, None).map_err(|d| d.message)
+            self.compute_scalar(ci, None)
+                .map_err(|d| EvalError::new(d.message))
         } else {
             if self.computes[ci].vector_len() == 0 {
-                return Err(format!(
-                    "Mismatched compute in variable formula: {id} has no vector"
-                ));
+                return Err(
+                    format!("Mismatched compute in variable formula: {id} has no vector").into(),
+                );
             }
-            self.compute_vector(ci, i, None).map_err(|d| d.message)
+            self.compute_vector(ci, i, None)
+                .map_err(|d| EvalError::new(d.message))
         }
     }
 
-    fn fix_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+    fn fix_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, EvalError> {
         self.no_fix_vars_reference("fix", id)?;
         // LAMMPS variable.cpp's f_ID rules; every fix here has global_freq 1, so values
         // are current at any step, and between runs they are those of the last step
@@ -251,32 +260,33 @@ impl EvalContext for Engine {
             return Err("Variable evaluation before simulation box is defined".into());
         }
         if !self.physics.has_fix(id) {
-            return Err(format!("Invalid fix ID '{id}' in variable formula"));
+            return Err(format!("Invalid fix ID '{id}' in variable formula").into());
         }
         let nvec = self.fix_vector_len(id);
         match (i, j) {
             (0, 0) if self.physics.fix_scalar(id).is_some() => {
-                self.fix_value(id, 0).map_err(|d| d.message)
+                self.fix_value(id, 0).map_err(|d| EvalError::new(d.message))
             }
             (0, 0) if nvec > 0 => Err("Fix global vector in equal-style variable formula".into()),
             (i, 0) if i > 0 && nvec > 0 => {
                 if i > nvec {
                     return Err("Variable formula fix vector is accessed out-of-range".into());
                 }
-                self.fix_value(id, i).map_err(|d| d.message)
+                self.fix_value(id, i).map_err(|d| EvalError::new(d.message))
             }
             _ => Err("Mismatched fix in variable formula".into()),
         }
     }
 
-    fn atom_value(&mut self, name: &str, id: i64) -> Result<f64, String> {
+    fn atom_value(&mut self, name: &str, id: i64) -> Result<f64, EvalError> {
         if self.world.domain.is_none() {
             return Err("Variable evaluation before simulation box is defined".into());
         }
         if !self.world.atom_map {
             return Err(format!(
                 "Indexed per-atom vector {name} in variable formula without atom map"
-            ));
+            )
+            .into());
         }
         let field = atomfield::AtomField::parse(name)
             .filter(|f| {
@@ -301,7 +311,7 @@ impl EvalContext for Engine {
         Ok(field.value(&self.world, i))
     }
 
-    fn per_atom(&mut self, name: &str) -> Option<Result<Vec<f64>, String>> {
+    fn per_atom(&mut self, name: &str) -> Option<Result<Vec<f64>, EvalError>> {
         if let Some(inner) = ["gmask(", "rmask(", "grmask("].iter().find_map(|p| {
             name.strip_prefix(p)
                 .and_then(|r| r.strip_suffix(')'))
@@ -345,22 +355,28 @@ impl EvalContext for Engine {
                 let idx = match idx {
                     Ok(v) => v,
                     Err(()) => {
-                        return Some(Err(format!("Invalid reference {name} in variable formula")))
+                        return Some(Err(
+                            format!("Invalid reference {name} in variable formula").into()
+                        ))
                     }
                 };
                 if self.in_fix_vars {
                     return Some(
                         self.compute_peratom_raw(ci, idx, None)
-                            .map_err(|d| d.message),
+                            .map_err(|d| EvalError::new(d.message)),
                     );
                 }
-                Some(self.compute_peratom(ci, idx, None).map_err(|d| d.message))
+                Some(
+                    self.compute_peratom(ci, idx, None)
+                        .map_err(|d| EvalError::new(d.message)),
+                )
             }
             Some(('f', id, _)) => {
                 if self.physics.has_fix(id) {
                     Some(Err(format!(
                         "Per-atom fix {id} values in variables are not supported by lmp-rs yet"
-                    )))
+                    )
+                    .into()))
                 } else {
                     None
                 }
@@ -373,11 +389,12 @@ impl EvalContext for Engine {
         self.world.atoms.len()
     }
 
-    fn group_function(&mut self, func: &str, group: &str, args: &[&str]) -> Result<f64, String> {
+    fn group_function(&mut self, func: &str, group: &str, args: &[&str]) -> Result<f64, EvalError> {
         if self.world.domain.is_none() {
             return Err(format!(
                 "Group function {func}() in variable formula before simulation box is defined"
-            ));
+            )
+            .into());
         }
         let bit = self
             .world
@@ -393,12 +410,13 @@ impl EvalContext for Engine {
             m
         };
         let axis = |s: &str| match s {
-            "x" => Ok(0),
+            "x" => Ok::<_, EvalError>(0),
             "y" => Ok(1),
             "z" => Ok(2),
-            _ => Err(format!(
-                "Invalid group function {func}() argument '{s}' in variable formula"
-            )),
+            _ => Err(
+                format!("Invalid group function {func}() argument '{s}' in variable formula")
+                    .into(),
+            ),
         };
         match func {
             "count" => Ok(members.len() as f64),
@@ -443,7 +461,11 @@ impl EvalContext for Engine {
                     "ymax" => (1, false),
                     "zmin" => (2, true),
                     "zmax" => (2, false),
-                    _ => return Err(format!("Invalid group function bound() argument '{which}'")),
+                    _ => {
+                        return Err(
+                            format!("Invalid group function bound() argument '{which}'").into()
+                        )
+                    }
                 };
                 // group->bounds starts from ±BIG (1e20)
                 let mut v: f64 = if lo { 1.0e20 } else { -1.0e20 };
@@ -457,9 +479,7 @@ impl EvalContext for Engine {
                 }
                 Ok(v)
             }
-            _ => Err(format!(
-                "Group function {func}() is not supported by lmp-rs yet"
-            )),
+            _ => Err(format!("Group function {func}() is not supported by lmp-rs yet").into()),
         }
     }
 }

@@ -431,7 +431,8 @@ impl Engine {
                 progress.set_position((next - self.firststep) as u64);
             }
             let flags = self.step_flags(next, next_thermo);
-            self.feed_step_variables(env, next).map_err(&at)?;
+            self.feed_step_variables(env, next)
+                .map_err(|e| at(e.into()))?;
             self.physics_step(flags, &mut env.vars)
                 .map_err(|d| d.with_span(cmd.name.span))?;
             if self.world.ntimestep != next {
@@ -501,8 +502,8 @@ impl Engine {
             let t_step = loop_time / nsteps as f64;
             let step_t = 1.0 / t_step;
             let tau_day = 24.0 * 3600.0 / t_step * self.world.dt;
-            let a = c_format("%.3f", &[FmtArg::Float(tau_day)]).map_err(&at)?;
-            let b = c_format("%.3f", &[FmtArg::Float(step_t)]).map_err(&at)?;
+            let a = c_format("%.3f", &[FmtArg::Float(tau_day)]).map_err(|e| at(e.into()))?;
+            let b = c_format("%.3f", &[FmtArg::Float(step_t)]).map_err(|e| at(e.into()))?;
             env.out
                 .message(&format!("Performance: {a} tau/day, {b} timesteps/s"));
         }

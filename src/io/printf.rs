@@ -8,6 +8,30 @@
 //! fmt's Dragonbox does. This module only lays those digits out. The tests check the layout
 //! against the real glibc `snprintf` and the real `lmp` `write_data`.
 
+/// A format string `c_format` refuses (the message names the conversion and the format).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct FormatError(String);
+
+impl From<String> for FormatError {
+    fn from(message: String) -> Self {
+        FormatError(message)
+    }
+}
+
+impl From<&str> for FormatError {
+    fn from(message: &str) -> Self {
+        FormatError(message.to_string())
+    }
+}
+
+/// The message itself, for `Diagnostic::error(e)` where the engine reports it.
+impl From<FormatError> for String {
+    fn from(e: FormatError) -> Self {
+        e.0
+    }
+}
+
 /// One value passed to a printf-style format.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum FmtArg {
@@ -28,14 +52,15 @@ pub enum FmtArg {
 /// the length modifier. `%u %x %o` without `l`/`ll`/`j`/`z`/`t` treat a value in the 32-bit
 /// range as C's `unsigned int` (so `%x` of -1 is `ffffffff`), otherwise as a 64-bit
 /// unsigned value. A different number of arguments than conversions is an error.
-pub fn c_format(spec: &str, args: &[FmtArg]) -> Result<String, String> {
+pub fn c_format(spec: &str, args: &[FmtArg]) -> Result<String, FormatError> {
     let mut out = String::with_capacity(spec.len() + 16 * args.len());
     let mut remaining_args = args.iter();
     let mut rest = spec;
     while let Some(pos) = rest.find('%') {
         out.push_str(&rest[..pos]);
         let after = &rest[pos + 1..];
-        let (conv, consumed) = parse_conversion(after).map_err(|e| format!("{e} in '{spec}'"))?;
+        let (conv, consumed) =
+            parse_conversion(after).map_err(|e| FormatError(format!("{e} in '{spec}'")))?;
         rest = &after[consumed..];
         if conv.kind == 'p' {
             // '%' kind reused as marker for a literal percent sign
@@ -55,7 +80,8 @@ pub fn c_format(spec: &str, args: &[FmtArg]) -> Result<String, String> {
         return Err(format!(
             "format '{spec}' has fewer conversions than the {} argument(s) given",
             args.len()
-        ));
+        )
+        .into());
     }
     Ok(out)
 }
@@ -145,7 +171,7 @@ struct Conversion {
 const MAX_FIELD: usize = 60_000;
 
 /// Parse the part of a conversion after `%`. Returns it and the number of bytes consumed.
-fn parse_conversion(s: &str) -> Result<(Conversion, usize), String> {
+fn parse_conversion(s: &str) -> Result<(Conversion, usize), FormatError> {
     let bytes = s.as_bytes();
     let mut i = 0;
     let mut conv = Conversion::default();
@@ -186,7 +212,7 @@ fn parse_conversion(s: &str) -> Result<(Conversion, usize), String> {
         Some(&b) if b"diuxXoeEfFgG".contains(&b) => b as char,
         Some(_) => {
             let bad: String = s[i..].chars().take(1).collect();
-            return Err(format!("unsupported printf conversion '%{bad}'"));
+            return Err(format!("unsupported printf conversion '%{bad}'").into());
         }
     };
     conv.kind = kind;
@@ -194,7 +220,7 @@ fn parse_conversion(s: &str) -> Result<(Conversion, usize), String> {
 }
 
 /// Parse a run of decimal digits; `None` if there are none.
-fn parse_number(bytes: &[u8]) -> Result<(Option<usize>, usize), String> {
+fn parse_number(bytes: &[u8]) -> Result<(Option<usize>, usize), FormatError> {
     let mut value: usize = 0;
     let mut used = 0;
     while let Some(&b) = bytes.get(used) {
@@ -203,14 +229,14 @@ fn parse_number(bytes: &[u8]) -> Result<(Option<usize>, usize), String> {
         }
         value = value * 10 + usize::from(b - b'0');
         if value > MAX_FIELD {
-            return Err(format!("printf width or precision above {MAX_FIELD}"));
+            return Err(format!("printf width or precision above {MAX_FIELD}").into());
         }
         used += 1;
     }
     Ok(((used > 0).then_some(value), used))
 }
 
-fn format_one(conv: &Conversion, arg: FmtArg, out: &mut String) -> Result<(), String> {
+fn format_one(conv: &Conversion, arg: FmtArg, out: &mut String) -> Result<(), FormatError> {
     match (conv.kind, arg) {
         ('e' | 'E' | 'f' | 'F' | 'g' | 'G', FmtArg::Float(x)) => format_float(conv, x, out),
         // Exact for |v| <= 2^53, which covers every count LAMMPS prints.
@@ -220,7 +246,8 @@ fn format_one(conv: &Conversion, arg: FmtArg, out: &mut String) -> Result<(), St
             return Err(format!(
                 "floating-point value {} given to integer conversion '%{kind}'",
                 fmt_shortest(x)
-            ))
+            )
+            .into())
         }
     }
     Ok(())
@@ -452,7 +479,7 @@ mod tests {
     use super::*;
 
     fn f(spec: &str, x: f64) -> String {
-        c_format(spec, &[FmtArg::Float(x)]).unwrap_or_else(|e| e)
+        c_format(spec, &[FmtArg::Float(x)]).unwrap_or_else(String::from)
     }
 
     #[test]

@@ -98,7 +98,7 @@ fn indexed_atom_values_need_an_atom_map() {
     assert!(ours.error.is_none(), "{:?}", ours.error);
     let err = ours.engine.atom_value("x", 3).unwrap_err();
     assert_eq!(
-        err,
+        err.message(),
         "Indexed per-atom vector x in variable formula without atom map"
     );
     // and lmp agrees that this is an error

@@ -180,7 +180,7 @@ fn thermo_keywords_between_runs_follow_lammps() {
     let mut ours = run_ours(deck, false);
     let err = ours.engine.thermo_keyword("temp").unwrap().unwrap_err();
     assert_eq!(
-        err,
+        err.message(),
         "Thermo keyword in variable requires thermo to use/init temp"
     );
     let dir = tempdir();
@@ -208,7 +208,7 @@ fn thermo_keywords_between_runs_follow_lammps() {
     let mut none = run_ours(&format!("{deck}thermo_style custom step\nrun 0\n"), false);
     let err = none.engine.thermo_keyword("temp").unwrap().unwrap_err();
     assert_eq!(
-        err,
+        err.message(),
         "Thermo keyword in variable requires thermo to use/init temp"
     );
     let dir = tempdir();

@@ -13,6 +13,7 @@ use lmp_rs::io::log_streams::Output;
 use lmp_rs::script::command::{Command, Env, Executor, Flow};
 use lmp_rs::script::vars::context::EvalContext;
 use lmp_rs::script::vars::variables::Variables;
+use lmp_rs::script::vars::EvalError;
 use lmp_rs::script::{InterpOptions, Interpreter};
 use std::path::{Path, PathBuf};
 
@@ -40,22 +41,22 @@ impl EvalContext for AcceptAll {
     fn box_exists(&self) -> bool {
         true
     }
-    fn thermo_keyword(&mut self, _name: &str) -> Option<Result<f64, String>> {
+    fn thermo_keyword(&mut self, _name: &str) -> Option<Result<f64, EvalError>> {
         Some(Ok(1.0))
     }
-    fn compute_global(&mut self, _id: &str, _i: usize, _j: usize) -> Result<f64, String> {
+    fn compute_global(&mut self, _id: &str, _i: usize, _j: usize) -> Result<f64, EvalError> {
         Ok(1.0)
     }
-    fn fix_global(&mut self, _id: &str, _i: usize, _j: usize) -> Result<f64, String> {
+    fn fix_global(&mut self, _id: &str, _i: usize, _j: usize) -> Result<f64, EvalError> {
         Ok(1.0)
     }
-    fn atom_value(&mut self, _name: &str, _id: i64) -> Result<f64, String> {
+    fn atom_value(&mut self, _name: &str, _id: i64) -> Result<f64, EvalError> {
         Ok(1.0)
     }
-    fn group_function(&mut self, _f: &str, _g: &str, _a: &[&str]) -> Result<f64, String> {
+    fn group_function(&mut self, _f: &str, _g: &str, _a: &[&str]) -> Result<f64, EvalError> {
         Ok(1.0)
     }
-    fn special_function(&mut self, _f: &str, _a: &[&str]) -> Result<f64, String> {
+    fn special_function(&mut self, _f: &str, _a: &[&str]) -> Result<f64, EvalError> {
         Ok(1.0)
     }
     fn run_window(&mut self) -> Option<(i64, i64, f64)> {

@@ -15,6 +15,7 @@ use crate::engine::setup::Handler;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
 use crate::script::command::{Command, Env, Word};
+use crate::script::vars::EvalError;
 
 pub(crate) const REGISTRY: &[Entry] = &[
     e("balance", Cmd, Full, "accepted and checked; one process: nothing to redistribute (the thermo is unchanged, as with lmp on 1 rank)"),
@@ -59,7 +60,7 @@ impl Engine {
         Ok(r)
     }
 
-    fn region_variable(&mut self, env: &mut Env, name: &str) -> Result<f64, String> {
+    fn region_variable(&mut self, env: &mut Env, name: &str) -> Result<f64, EvalError> {
         if !env.vars.exists(name) {
             return Err("Variable name for region does not exist".into());
         }
@@ -73,7 +74,11 @@ impl Engine {
     /// wall/gran/region) and hand them over. Called by the run loop before the setup and
     /// before each step, with the step counter showing the step being computed, so
     /// `step`, `elapsed` and `time` are as LAMMPS sees them in post_force.
-    pub(crate) fn feed_step_variables(&mut self, env: &mut Env, step: i64) -> Result<(), String> {
+    pub(crate) fn feed_step_variables(
+        &mut self,
+        env: &mut Env,
+        step: i64,
+    ) -> Result<(), EvalError> {
         let names = self.physics.step_variables();
         if names.is_empty() {
             return Ok(());

@@ -13,6 +13,7 @@ use crate::engine::physics::ForceFlags;
 use crate::engine::state::world::World;
 use crate::engine::Engine;
 use crate::script::vars::variables::Variables;
+use crate::script::vars::EvalError;
 
 struct Hook<'a> {
     engine: &'a mut Engine,
@@ -41,11 +42,11 @@ impl FixVars for Hook<'_> {
         }
     }
 
-    fn equal(&mut self, world: &mut World, name: &str) -> Result<f64, String> {
+    fn equal(&mut self, world: &mut World, name: &str) -> Result<f64, EvalError> {
         self.with_world(world, |h| h.vars.evaluate_equal(name, &mut *h.engine))
     }
 
-    fn atom(&mut self, world: &mut World, name: &str) -> Result<Vec<f64>, String> {
+    fn atom(&mut self, world: &mut World, name: &str) -> Result<Vec<f64>, EvalError> {
         self.with_world(world, |h| h.vars.evaluate_atom(name, &mut *h.engine))
     }
 
@@ -53,7 +54,7 @@ impl FixVars for Hook<'_> {
         self.engine.dynamic_groups_due(step)
     }
 
-    fn post_integrate(&mut self, world: &mut World, setup: bool) -> Result<(), String> {
+    fn post_integrate(&mut self, world: &mut World, setup: bool) -> Result<(), EvalError> {
         self.with_world(world, |h| h.engine.update_dynamic_groups(h.vars, setup))
     }
 }

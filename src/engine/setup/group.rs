@@ -9,6 +9,7 @@ use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
 use crate::script::command::{Command, Env};
 use crate::script::vars::variables::Variables;
+use crate::script::vars::EvalError;
 
 pub(crate) const REGISTRY: &[Entry] = &[
     e("group", Cmd, Partial, "type, id (lists, ranges, conditions), region, union, subtract, intersect, delete, clear, empty, dynamic (region, var, every), static"),
@@ -401,7 +402,7 @@ impl Engine {
         &mut self,
         vars: &mut Variables,
         setup: bool,
-    ) -> Result<(), String> {
+    ) -> Result<(), EvalError> {
         let step = self.world.ntimestep;
         let due: Vec<Dynamic> = self
             .dynamic_groups

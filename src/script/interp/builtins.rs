@@ -63,6 +63,7 @@ impl Interpreter {
         let a = &c.a;
         let names: Vec<&str> = a.iter().map(String::as_str).collect();
         let outcome = self.env.vars.next(&names).map_err(|e| {
+            let e = String::from(e);
             let k = a
                 .iter()
                 .position(|n| e.contains(&format!("'{n}'")))
@@ -301,6 +302,8 @@ impl Interpreter {
             }
         }
         defined.map_err(|e| {
+            // The message decides which word the error points at.
+            let e = String::from(e);
             let span_at = |k: usize| args.get(k).map_or(nspan, |w| w.span(lspan));
             let mut d;
             if e == "Illegal variable command" && a.len() >= 2 && !ALL_STYLES.contains(&refs[1]) {

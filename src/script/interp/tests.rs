@@ -2,6 +2,7 @@ use super::*;
 use crate::io::log_streams::Output;
 use crate::script::command::NoSimulation;
 use crate::script::vars::variables::Variables;
+use crate::script::vars::EvalError;
 
 fn interp(opts: InterpOptions) -> (Interpreter, std::sync::Arc<std::sync::Mutex<Vec<u8>>>) {
     let (out, screen) = Output::capture();
@@ -35,14 +36,14 @@ impl EvalContext for Recorder {
     fn box_exists(&self) -> bool {
         true
     }
-    fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, String>> {
+    fn thermo_keyword(&mut self, name: &str) -> Option<Result<f64, EvalError>> {
         match name {
             "step" => Some(Ok(250.0)),
             "vol" => Some(Ok(8.0)),
             _ => None,
         }
     }
-    fn per_atom(&mut self, name: &str) -> Option<Result<Vec<f64>, String>> {
+    fn per_atom(&mut self, name: &str) -> Option<Result<Vec<f64>, EvalError>> {
         match name {
             "x" => Some(Ok(vec![1.0, 2.0, 3.0])),
             "id" => Some(Ok(vec![10.0, 20.0, 30.0])),
@@ -53,23 +54,21 @@ impl EvalContext for Recorder {
     fn nlocal(&self) -> usize {
         3
     }
-    fn compute_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, String> {
+    fn compute_global(&mut self, id: &str, i: usize, j: usize) -> Result<f64, EvalError> {
         Ok(match (id, i, j) {
             ("t", 0, 0) => 1.5,
             ("s", 2, 0) => 7.0,
-            _ => return Err(format!("Invalid compute ID '{id}' in variable formula")),
+            _ => return Err(format!("Invalid compute ID '{id}' in variable formula").into()),
         })
     }
-    fn atom_value(&mut self, name: &str, id: i64) -> Result<f64, String> {
+    fn atom_value(&mut self, name: &str, id: i64) -> Result<f64, EvalError> {
         Ok(if name == "x" { id as f64 * 0.5 } else { -1.0 })
     }
-    fn group_function(&mut self, func: &str, group: &str, args: &[&str]) -> Result<f64, String> {
+    fn group_function(&mut self, func: &str, group: &str, args: &[&str]) -> Result<f64, EvalError> {
         match (func, group, args) {
             ("count", "all", []) => Ok(3.0),
             ("xcm", "all", ["x"]) => Ok(2.0),
-            _ => Err(format!(
-                "Group ID '{group}' in variable formula does not exist"
-            )),
+            _ => Err(format!("Group ID '{group}' in variable formula does not exist").into()),
         }
     }
     fn run_window(&mut self) -> Option<(i64, i64, f64)> {
@@ -334,7 +333,7 @@ fn formulas_reach_the_eval_context() {
     assert_eq!(v, vec![1.5, 3.25, 5.125]);
     assert!(it.env().vars.is_atom_style("a"));
     let e = it.env_mut().vars.evaluate_equal("a", &mut rec).unwrap_err();
-    assert!(e.contains("not equal-style"), "{e}");
+    assert!(e.message().contains("not equal-style"), "{e}");
 }
 
 #[test]

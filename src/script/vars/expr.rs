@@ -22,6 +22,7 @@ mod lexer;
 mod names;
 
 use super::context::{EvalContext, VarStore, MAX_DEPTH as NESTING};
+use super::error::EvalError;
 pub use boolean::evaluate_boolean;
 use functions::pick_atom;
 pub use lexer::{atof, split_args, valid_float_format};
@@ -47,7 +48,7 @@ pub enum Value {
 
 impl Value {
     /// The scalar, or an error for a per-atom value in a scalar context.
-    pub fn scalar(&self) -> Result<f64, String> {
+    pub fn scalar(&self) -> Result<f64, EvalError> {
         match self {
             Value::Scalar(x) => Ok(*x),
             Value::PerAtom(_) => Err("Atom-style value in equal-style variable formula".into()),
@@ -112,7 +113,7 @@ pub(super) fn truth(b: bool) -> f64 {
     }
 }
 
-pub(super) fn apply_scalar(op: Op, a: f64, b: f64) -> Result<f64, String> {
+pub(super) fn apply_scalar(op: Op, a: f64, b: f64) -> Result<f64, EvalError> {
     Ok(match op {
         Op::Add => a + b,
         Op::Sub => a - b,
@@ -157,8 +158,8 @@ pub(super) fn apply_scalar(op: Op, a: f64, b: f64) -> Result<f64, String> {
 pub(super) fn zip_values(
     a: Value,
     b: Value,
-    mut f: impl FnMut(f64, f64) -> Result<f64, String>,
-) -> Result<Value, String> {
+    mut f: impl FnMut(f64, f64) -> Result<f64, EvalError>,
+) -> Result<Value, EvalError> {
     match (a, b) {
         (Value::Scalar(x), Value::Scalar(y)) => Ok(Value::Scalar(f(x, y)?)),
         (Value::PerAtom(xs), Value::Scalar(y)) => Ok(Value::PerAtom(
@@ -183,8 +184,8 @@ pub(super) fn zip_values(
 
 pub(super) fn map_value(
     a: Value,
-    mut f: impl FnMut(f64) -> Result<f64, String>,
-) -> Result<Value, String> {
+    mut f: impl FnMut(f64) -> Result<f64, EvalError>,
+) -> Result<Value, EvalError> {
     zip_values(a, Value::Scalar(0.0), |x, _| f(x))
 }
 
@@ -206,17 +207,22 @@ pub fn evaluate(
     mode: Mode,
     vars: &mut dyn VarStore,
     ctx: &mut dyn EvalContext,
-) -> Result<Value, String> {
+) -> Result<Value, EvalError> {
     let mut ev = Evaluator { vars, ctx, mode };
     ev.eval(formula)
 }
 
-pub(super) fn syntax() -> String {
+pub(super) fn syntax() -> EvalError {
     "Invalid syntax in variable formula".into()
 }
 
 impl Evaluator<'_> {
-    fn push_op(&mut self, op: Op, ops: &mut Vec<Op>, args: &mut Vec<Value>) -> Result<(), String> {
+    fn push_op(
+        &mut self,
+        op: Op,
+        ops: &mut Vec<Op>,
+        args: &mut Vec<Value>,
+    ) -> Result<(), EvalError> {
         while let Some(&top) = ops.last() {
             if top.precedence() < op.precedence() {
                 break;
@@ -238,7 +244,7 @@ impl Evaluator<'_> {
     }
 
     /// Evaluate one formula (or the contents of parentheses / a function argument).
-    pub fn eval(&mut self, formula: &str) -> Result<Value, String> {
+    pub fn eval(&mut self, formula: &str) -> Result<Value, EvalError> {
         if *self.vars.depth_mut() >= NESTING {
             return Err("Variable formula is nested too deeply".into());
         }
@@ -248,7 +254,7 @@ impl Evaluator<'_> {
         r
     }
 
-    fn eval_inner(&mut self, s: &str) -> Result<Value, String> {
+    fn eval_inner(&mut self, s: &str) -> Result<Value, EvalError> {
         let b = s.as_bytes();
         let mut i = 0;
         let mut expect_arg = true;
@@ -355,7 +361,7 @@ impl Evaluator<'_> {
     }
 
     /// Bracket index after a name: digits, or `v_name` (value truncated to an integer).
-    fn bracket_index(&mut self, s: &str, i: &mut usize) -> Result<i64, String> {
+    fn bracket_index(&mut self, s: &str, i: &mut usize) -> Result<i64, EvalError> {
         let b = s.as_bytes();
         let start = *i + 1;
         let close = s[start..]
@@ -398,7 +404,7 @@ impl Evaluator<'_> {
         Ok(index)
     }
 
-    fn word(&mut self, s: &str, word: &str, i: &mut usize) -> Result<Value, String> {
+    fn word(&mut self, s: &str, word: &str, i: &mut usize) -> Result<Value, EvalError> {
         let b = s.as_bytes();
         let at = |k: usize| b.get(k).copied().unwrap_or(0);
         let lower2 = word.get(..2).map(|p| p.to_ascii_lowercase());
@@ -434,9 +440,9 @@ impl Evaluator<'_> {
         }
         if let Some(name) = word.strip_prefix("v_") {
             if !self.vars.exists(name) {
-                return Err(format!(
-                    "Invalid variable reference {word} in variable formula"
-                ));
+                return Err(
+                    format!("Invalid variable reference {word} in variable formula").into(),
+                );
             }
             if at(*i) == b'[' {
                 let k = self.bracket_index(s, i)?;
@@ -445,16 +451,17 @@ impl Evaluator<'_> {
                     let id = self.ctx.per_atom("id");
                     return pick_atom(all, id, k).map(Value::Scalar);
                 }
-                return Err(format!(
-                    "Variable {name}: Mismatched variable in variable formula"
-                ));
+                return Err(
+                    format!("Variable {name}: Mismatched variable in variable formula").into(),
+                );
             }
             if self.vars.is_atom_style(name) {
                 if self.mode == Mode::Equal {
                     // LAMMPS names the referenced variable here.
                     return Err(format!(
                         "Variable {name}: Atom-style variable in equal-style variable formula"
-                    ));
+                    )
+                    .into());
                 }
                 return self.vars.evaluate_atom(name, self.ctx).map(Value::PerAtom);
             }
@@ -484,7 +491,7 @@ impl Evaluator<'_> {
                 return Err(NO_BOX.into());
             }
             return match self.ctx.per_atom(word) {
-                None => Err(format!("Invalid atom vector {word} in variable formula")),
+                None => Err(format!("Invalid atom vector {word} in variable formula").into()),
                 Some(Err(e)) => Err(e),
                 Some(Ok(v)) => {
                     if self.mode == Mode::Equal {
@@ -503,9 +510,7 @@ impl Evaluator<'_> {
         }
         match self.ctx.thermo_keyword(word) {
             Some(r) => r.map(Value::Scalar),
-            None => Err(format!(
-                "Invalid thermo keyword '{word}' in variable formula"
-            )),
+            None => Err(format!("Invalid thermo keyword '{word}' in variable formula").into()),
         }
     }
 }
@@ -517,7 +522,7 @@ mod tests {
     use crate::script::vars::random::RanMars;
     use crate::script::vars::variables::Variables;
 
-    fn ev(s: &str) -> Result<f64, String> {
+    fn ev(s: &str) -> Result<f64, EvalError> {
         let mut vars = Variables::default();
         let mut ctx = NoSimulation;
         evaluate(s, Mode::Equal, &mut vars, &mut ctx).and_then(|v| v.scalar())
@@ -582,14 +587,20 @@ mod tests {
         assert_eq!(ev("1 2"), Err("Invalid syntax in variable formula".into()));
         assert!(ev("foo(1)")
             .unwrap_err()
+            .message()
             .contains("Invalid math/group/special function"));
         assert!(ev("sqrt(1,2)")
             .unwrap_err()
+            .message()
             .contains("Invalid math function"));
         assert!(ev("v_nope")
             .unwrap_err()
+            .message()
             .contains("Invalid variable reference v_nope"));
-        assert!(ev("ramp(0,1)").unwrap_err().contains("between runs"));
+        assert!(ev("ramp(0,1)")
+            .unwrap_err()
+            .message()
+            .contains("between runs"));
         assert_eq!(
             ev("gmask(all)"),
             Err("Gmask function in equal-style variable formula".into())

@@ -5,8 +5,10 @@
 //! `variables` nor `command` (the old command/expr/variables import cycle).
 
 pub mod context;
+pub mod error;
 pub mod expr;
 pub mod random;
 pub mod variables;
 
 pub use context::{EvalContext, VarStore};
+pub use error::EvalError;

@@ -1,6 +1,8 @@
 //! The random generator of `random()` and `normal()` in equal-style formulas (a leaf:
 //! the variable store owns one and formulas draw from it).
 
+use super::error::EvalError;
+
 /// Marsaglia's universal random number generator, as LAMMPS's RanMars uses it for
 /// `random()` and `normal()` in equal-style formulas.
 #[derive(Clone, Debug)]
@@ -15,7 +17,7 @@ pub struct RanMars {
 }
 
 impl RanMars {
-    pub fn new(seed: i32) -> Result<Self, String> {
+    pub fn new(seed: i32) -> Result<Self, EvalError> {
         if seed <= 0 || seed > 900_000_000 {
             return Err("Invalid seed for Marsaglia random # generator".into());
         }

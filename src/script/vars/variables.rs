@@ -9,6 +9,7 @@
 //! with lmp). Redefining as a different style is an error.
 
 use super::context::{EvalContext, VarStore};
+use super::error::EvalError;
 use super::expr::{self, Mode, Value};
 use super::random::RanMars;
 use crate::diag::Span;
@@ -147,8 +148,8 @@ pub fn is_id(name: &str) -> bool {
 }
 
 /// printf one float with a C format (through crate::io::printf).
-pub fn format_float(spec: &str, x: f64) -> Result<String, String> {
-    c_format(spec, &[FmtArg::Float(x)])
+pub fn format_float(spec: &str, x: f64) -> Result<String, EvalError> {
+    Ok(c_format(spec, &[FmtArg::Float(x)])?)
 }
 
 /// C's `%.15g`, LAMMPS's format for equal-style values in `${name}`.
@@ -157,27 +158,28 @@ pub fn fmt15(x: f64) -> String {
 }
 
 /// LAMMPS's `utils::inumeric`: an integer, or the LAMMPS error for anything else.
-pub fn inumeric(s: &str) -> Result<i64, String> {
+pub fn inumeric(s: &str) -> Result<i64, EvalError> {
     let t = s.trim();
     let digits = t.strip_prefix(['-', '+']).unwrap_or(t);
     if digits.is_empty() || !digits.bytes().all(|c| c.is_ascii_digit()) {
         return Err(format!(
             "Expected integer parameter instead of '{s}' in input script or data file"
-        ));
+        )
+        .into());
     }
     t.parse::<i64>().map_err(|_| {
-        format!("Expected integer parameter instead of '{s}' in input script or data file")
+        format!("Expected integer parameter instead of '{s}' in input script or data file").into()
     })
 }
 
 /// LAMMPS's `utils::bounds`: a range `N`, `*`, `*N`, `N*` or `M*N` within
 /// `[nmin, nmax]` (as pair_coeff, mass and partition take them).
-pub fn bounds(s: &str, nmin: i64, nmax: i64) -> Result<(i64, i64), String> {
+pub fn bounds(s: &str, nmin: i64, nmax: i64) -> Result<(i64, i64), EvalError> {
     if !s
         .chars()
         .all(|c| c == '*' || c == '-' || c.is_ascii_digit())
     {
-        return Err(format!("Invalid range string: {s}"));
+        return Err(format!("Invalid range string: {s}").into());
     }
     // strtol: the leading integer, 0 when there is none.
     let num = |t: &str| -> i64 {
@@ -195,26 +197,22 @@ pub fn bounds(s: &str, nmin: i64, nmax: i64) -> Result<(i64, i64), String> {
         Some(k) => (num(s), num(&s[k + 1..])),
     };
     if lo <= 0 || hi <= 0 {
-        return Err(format!("Invalid range string: {s}"));
+        return Err(format!("Invalid range string: {s}").into());
     }
     if lo < nmin {
-        return Err(format!(
-            "Numeric index {lo} is out of bounds ({nmin}-{nmax})"
-        ));
+        return Err(format!("Numeric index {lo} is out of bounds ({nmin}-{nmax})").into());
     }
     if hi > nmax {
-        return Err(format!(
-            "Numeric index {hi} is out of bounds ({nmin}-{nmax})"
-        ));
+        return Err(format!("Numeric index {hi} is out of bounds ({nmin}-{nmax})").into());
     }
     if lo > hi {
-        return Err(format!("Numeric index {lo} is out of bounds ({nmin}-{hi})"));
+        return Err(format!("Numeric index {lo} is out of bounds ({nmin}-{hi})").into());
     }
     Ok((lo, hi))
 }
 
 /// LAMMPS's `utils::numeric`: a floating-point number, or the LAMMPS error.
-pub fn numeric(s: &str) -> Result<f64, String> {
+pub fn numeric(s: &str) -> Result<f64, EvalError> {
     let t = s.trim();
     let ok = !t.is_empty()
         && t.bytes()
@@ -223,9 +221,10 @@ pub fn numeric(s: &str) -> Result<f64, String> {
     if !ok {
         return Err(format!(
             "Expected floating point parameter instead of '{s}' in input script or data file"
-        ));
+        )
+        .into());
     }
-    t.parse::<f64>().map_err(|e| e.to_string())
+    t.parse::<f64>().map_err(|e| EvalError::new(e.to_string()))
 }
 
 impl Variables {
@@ -279,21 +278,21 @@ impl Variables {
     }
 
     /// Set an internal-style variable (as fixes and `run every` do).
-    pub fn set_internal(&mut self, name: &str, value: f64) -> Result<(), String> {
+    pub fn set_internal(&mut self, name: &str, value: f64) -> Result<(), EvalError> {
         match self.find(name) {
             Some(i) => match &mut self.vars[i].style {
                 Style::Internal(x) => {
                     *x = value;
                     Ok(())
                 }
-                _ => Err(format!("Variable {name} is not internal-style")),
+                _ => Err(format!("Variable {name} is not internal-style").into()),
             },
-            None => Err(format!("Invalid variable name '{name}'")),
+            None => Err(format!("Invalid variable name '{name}'").into()),
         }
     }
 
     /// The generator of `random()`/`normal()` in equal-style formulas, seeded on first use.
-    pub fn random_equal(&mut self, seed: i32) -> Result<&mut RanMars, String> {
+    pub fn random_equal(&mut self, seed: i32) -> Result<&mut RanMars, EvalError> {
         if self.random.is_none() {
             if seed <= 0 {
                 return Err("Invalid math function in variable formula".into());
@@ -302,15 +301,15 @@ impl Variables {
         }
         self.random
             .as_mut()
-            .ok_or_else(|| "Invalid math function in variable formula".to_string())
+            .ok_or_else(|| "Invalid math function in variable formula".into())
     }
 
     /// The `variable` command. `args` are the words after `variable`, with a string-style
     /// value already substituted by the caller. Errors use LAMMPS's wording.
     /// The style a `variable` command (at least two words) defines; `None` when nothing
     /// is added (`delete`, or a redefinition LAMMPS ignores).
-    fn new_style(&mut self, args: &[&str]) -> Result<Option<Style>, String> {
-        let illegal = || Err("Illegal variable command".to_string());
+    fn new_style(&mut self, args: &[&str]) -> Result<Option<Style>, EvalError> {
+        let illegal = || Err("Illegal variable command".into());
         let (name, style) = (args[0], args[1]);
         let existing = self.find(name);
         let new_style = match style {
@@ -490,16 +489,16 @@ impl Variables {
                 {
                     return Ok(None);
                 }
-                return Err(format!("Variable style '{s}' is not supported by lmp-rs"));
+                return Err(format!("Variable style '{s}' is not supported by lmp-rs").into());
             }
             _ => return illegal(),
         };
         Ok(Some(new_style))
     }
 
-    pub fn define(&mut self, args: &[&str]) -> Result<(), String> {
+    pub fn define(&mut self, args: &[&str]) -> Result<(), EvalError> {
         if args.len() < 2 {
-            return Err("Illegal variable command".to_string());
+            return Err("Illegal variable command".into());
         }
         let name = args[0];
         let Some(new_style) = self.new_style(args)? else {
@@ -508,7 +507,8 @@ impl Variables {
         if !is_id(name) {
             return Err(format!(
                 "Variable name '{name}' must have only alphanumeric characters or underscores"
-            ));
+            )
+            .into());
         }
         self.vars.push(Var {
             name: name.to_string(),
@@ -521,7 +521,7 @@ impl Variables {
 
     /// A command-line `-var NAME v1 v2 ...`: an index-style variable, so that a later
     /// `variable NAME index ...` in the script keeps it.
-    pub fn set_cli(&mut self, name: &str, values: &[String]) -> Result<(), String> {
+    pub fn set_cli(&mut self, name: &str, values: &[String]) -> Result<(), EvalError> {
         let mut args = vec![name, "index"];
         args.extend(values.iter().map(|s| s.as_str()));
         self.define(&args)
@@ -529,7 +529,7 @@ impl Variables {
 
     /// The `next` command. `exhausted` when a variable ran out (it is then deleted, and
     /// LAMMPS skips the next `jump`); `message` is a line LAMMPS prints (universe styles).
-    pub fn next(&mut self, names: &[&str]) -> Result<NextOutcome, String> {
+    pub fn next(&mut self, names: &[&str]) -> Result<NextOutcome, EvalError> {
         if names.is_empty() {
             return Err("Illegal next command".into());
         }
@@ -537,7 +537,7 @@ impl Variables {
         let mut first_style = None;
         for n in names {
             let Some(i) = self.find(n) else {
-                return Err(format!("Invalid variable '{n}' in next command"));
+                return Err(format!("Invalid variable '{n}' in next command").into());
             };
             let s = self.vars[i].style.name();
             let f = *first_style.get_or_insert(s);
@@ -623,12 +623,12 @@ impl Variables {
         &mut self,
         name: &str,
         ctx: &mut dyn EvalContext,
-    ) -> Result<Option<String>, String> {
+    ) -> Result<Option<String>, EvalError> {
         let Some(i) = self.find(name) else {
             return Ok(None);
         };
         if self.vars[i].busy {
-            return Err(format!("Variable {name}: has a circular dependency"));
+            return Err(format!("Variable {name}: has a circular dependency").into());
         }
         let style = self.vars[i].style.clone();
         let text = match style {
@@ -662,8 +662,8 @@ impl Variables {
     fn with_busy<T>(
         &mut self,
         i: usize,
-        f: impl FnOnce(&mut Variables) -> Result<T, String>,
-    ) -> Result<T, String> {
+        f: impl FnOnce(&mut Variables) -> Result<T, EvalError>,
+    ) -> Result<T, EvalError> {
         if self.depth >= MAX_DEPTH {
             return Err("Variable formula is nested too deeply".into());
         }
@@ -680,12 +680,16 @@ impl Variables {
 
     /// Value of an equal-style (or internal-style) variable, as `v_name` in thermo
     /// output, `fix move variable` or `fix setforce v_name` uses it.
-    pub fn evaluate_equal(&mut self, name: &str, ctx: &mut dyn EvalContext) -> Result<f64, String> {
+    pub fn evaluate_equal(
+        &mut self,
+        name: &str,
+        ctx: &mut dyn EvalContext,
+    ) -> Result<f64, EvalError> {
         let Some(i) = self.find(name) else {
-            return Err(format!("Invalid variable name '{name}'"));
+            return Err(format!("Invalid variable name '{name}'").into());
         };
         if self.vars[i].busy {
-            return Err(format!("Variable {name}: has a circular dependency"));
+            return Err(format!("Variable {name}: has a circular dependency").into());
         }
         match self.vars[i].style.clone() {
             Style::Internal(x) => Ok(x),
@@ -694,10 +698,7 @@ impl Variables {
                     expr::evaluate(&formula, Mode::Equal, vars, ctx)?.scalar()
                 })
                 .map_err(|e| prefix(name, e)),
-            s => Err(format!(
-                "Variable {name} is {}-style, not equal-style",
-                s.name()
-            )),
+            s => Err(format!("Variable {name} is {}-style, not equal-style", s.name()).into()),
         }
     }
 
@@ -706,15 +707,15 @@ impl Variables {
         &mut self,
         name: &str,
         ctx: &mut dyn EvalContext,
-    ) -> Result<Vec<f64>, String> {
+    ) -> Result<Vec<f64>, EvalError> {
         let Some(i) = self.find(name) else {
-            return Err(format!("Invalid variable name '{name}'"));
+            return Err(format!("Invalid variable name '{name}'").into());
         };
         if self.vars[i].busy {
-            return Err(format!("Variable {name}: has a circular dependency"));
+            return Err(format!("Variable {name}: has a circular dependency").into());
         }
         let Style::Atom(formula) = self.vars[i].style.clone() else {
-            return Err(format!("Variable {name} is not atom-style"));
+            return Err(format!("Variable {name} is not atom-style").into());
         };
         let n = ctx.nlocal();
         self.with_busy(i, |vars| expr::evaluate(&formula, Mode::Atom, vars, ctx))
@@ -727,7 +728,7 @@ impl Variables {
         &mut self,
         formula: &str,
         ctx: &mut dyn EvalContext,
-    ) -> Result<f64, String> {
+    ) -> Result<f64, EvalError> {
         expr::evaluate(formula, Mode::Equal, self, ctx)?.scalar()
     }
 }
@@ -745,17 +746,21 @@ impl VarStore for Variables {
     fn internal_value(&self, name: &str) -> Option<f64> {
         Variables::internal_value(self, name)
     }
-    fn evaluate_atom(&mut self, name: &str, ctx: &mut dyn EvalContext) -> Result<Vec<f64>, String> {
+    fn evaluate_atom(
+        &mut self,
+        name: &str,
+        ctx: &mut dyn EvalContext,
+    ) -> Result<Vec<f64>, EvalError> {
         Variables::evaluate_atom(self, name, ctx)
     }
     fn retrieve(
         &mut self,
         name: &str,
         ctx: &mut dyn EvalContext,
-    ) -> Result<Option<String>, String> {
+    ) -> Result<Option<String>, EvalError> {
         Variables::retrieve(self, name, ctx)
     }
-    fn random_equal(&mut self, seed: i32) -> Result<&mut RanMars, String> {
+    fn random_equal(&mut self, seed: i32) -> Result<&mut RanMars, EvalError> {
         Variables::random_equal(self, seed)
     }
 }
@@ -776,11 +781,12 @@ const UNPREFIXED: &[&str] = &[
 ];
 
 /// LAMMPS prefixes a formula error with the variable it belongs to, once.
-fn prefix(name: &str, e: String) -> String {
-    if e.starts_with("Variable ") || UNPREFIXED.iter().any(|u| e.starts_with(u)) {
+fn prefix(name: &str, e: EvalError) -> EvalError {
+    let m = e.message();
+    if m.starts_with("Variable ") || UNPREFIXED.iter().any(|u| m.starts_with(u)) {
         e
     } else {
-        format!("Variable {name}: {e}")
+        format!("Variable {name}: {m}").into()
     }
 }
 
@@ -789,7 +795,7 @@ mod tests {
     use super::*;
     use crate::script::command::NoSimulation;
 
-    fn def(v: &mut Variables, line: &str) -> Result<(), String> {
+    fn def(v: &mut Variables, line: &str) -> Result<(), EvalError> {
         let args: Vec<&str> = line.split_whitespace().collect();
         v.define(&args)
     }
@@ -827,7 +833,7 @@ mod tests {
         def(&mut v, "b equal v_a+1").unwrap();
         let mut ctx = NoSimulation;
         let e = v.retrieve("a", &mut ctx).unwrap_err();
-        assert!(e.contains("circular dependency"), "{e}");
+        assert!(e.message().contains("circular dependency"), "{e}");
         // The flags are cleared afterwards.
         def(&mut v, "b equal 1").unwrap();
         assert_eq!(v.evaluate_equal("a", &mut ctx), Ok(2.0));
@@ -839,7 +845,7 @@ mod tests {
         let mut ctx = NoSimulation;
         let deep = format!("{}1{}", "(".repeat(500), ")".repeat(500));
         let e = v.evaluate_immediate(&deep, &mut ctx).unwrap_err();
-        assert!(e.contains("nested too deeply"), "{e}");
+        assert!(e.message().contains("nested too deeply"), "{e}");
         let ok = format!("{}1{}", "sqrt(".repeat(60), ")".repeat(60));
         assert_eq!(v.evaluate_immediate(&ok, &mut ctx), Ok(1.0));
         for k in 0..300 {
@@ -847,7 +853,7 @@ mod tests {
         }
         def(&mut v, "c300 equal 0").unwrap();
         let e = v.evaluate_equal("c0", &mut ctx).unwrap_err();
-        assert!(e.contains("nested too deeply"), "{e}");
+        assert!(e.message().contains("nested too deeply"), "{e}");
         // A chain within the bound works: c250 = 50.
         assert_eq!(v.evaluate_equal("c250", &mut ctx), Ok(50.0));
     }
@@ -888,19 +894,24 @@ mod tests {
         assert!(def(&mut v, "x loop 5 2").is_err());
         assert!(def(&mut v, "x-y index 1")
             .unwrap_err()
+            .message()
             .contains("alphanumeric"));
         assert!(def(&mut v, "f format a %d")
             .unwrap_err()
+            .message()
             .contains("Incorrect conversion"));
         assert!(def(&mut v, "w vector 1")
             .unwrap_err()
+            .message()
             .contains("not supported"));
         assert!(def(&mut v, "w world a b")
             .unwrap_err()
+            .message()
             .contains("partitions"));
         def(&mut v, "u universe a b").unwrap();
         assert!(def(&mut v, "l uloop 3")
             .unwrap_err()
+            .message()
             .contains("same # of values"));
         assert_eq!(
             def(&mut v, "x bogus 1"),

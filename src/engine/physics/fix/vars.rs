@@ -3,6 +3,7 @@
 use super::args;
 use crate::diag::Diagnostic;
 use crate::engine::state::world::World;
+use crate::script::vars::EvalError;
 
 /// Style of a variable a fix names (`v_name`), as the fixes' init checks need it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -18,16 +19,16 @@ pub enum VarStyle {
 /// Variable evaluation for fixes during a run (the setup side owns the variables).
 pub trait FixVars {
     fn style(&self, name: &str) -> VarStyle;
-    fn equal(&mut self, world: &mut World, name: &str) -> Result<f64, String>;
+    fn equal(&mut self, world: &mut World, name: &str) -> Result<f64, EvalError>;
     /// One value per local atom, in local order.
-    fn atom(&mut self, world: &mut World, name: &str) -> Result<Vec<f64>, String>;
+    fn atom(&mut self, world: &mut World, name: &str) -> Result<Vec<f64>, EvalError>;
     /// Some dynamic group is re-evaluated at the post_integrate of `step`.
     fn post_integrate_due(&self, _step: i64) -> bool {
         false
     }
     /// Re-evaluate the dynamic groups due (all of them at `setup`): LAMMPS's fixes
     /// GROUP_ID, at their setup and post_integrate.
-    fn post_integrate(&mut self, _world: &mut World, _setup: bool) -> Result<(), String> {
+    fn post_integrate(&mut self, _world: &mut World, _setup: bool) -> Result<(), EvalError> {
         Ok(())
     }
 }
@@ -39,11 +40,11 @@ impl FixVars for NoVars {
     fn style(&self, _: &str) -> VarStyle {
         VarStyle::Missing
     }
-    fn equal(&mut self, _: &mut World, name: &str) -> Result<f64, String> {
-        Err(format!("Variable {name} is not available here"))
+    fn equal(&mut self, _: &mut World, name: &str) -> Result<f64, EvalError> {
+        Err(format!("Variable {name} is not available here").into())
     }
-    fn atom(&mut self, _: &mut World, name: &str) -> Result<Vec<f64>, String> {
-        Err(format!("Variable {name} is not available here"))
+    fn atom(&mut self, _: &mut World, name: &str) -> Result<Vec<f64>, EvalError> {
+        Err(format!("Variable {name} is not available here").into())
     }
 }
 

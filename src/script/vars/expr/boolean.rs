@@ -2,6 +2,7 @@
 
 use super::lexer::{atof, matching_paren};
 use super::{apply_scalar, syntax, truth, Op, MAX_DEPTH};
+use crate::script::vars::EvalError;
 
 /// One operand of the `if` test: a number or a bare word.
 #[derive(Clone, Debug)]
@@ -10,17 +11,17 @@ enum BoolArg {
     Word(String),
 }
 
-fn bool_err() -> String {
+fn bool_err() -> EvalError {
     "Invalid Boolean syntax in if command".into()
 }
 
 /// The Boolean test of `if`: numbers, bare words (compared as strings with `==`/`!=`),
 /// comparison and logical operators and parentheses; no arithmetic.
-pub fn evaluate_boolean(s: &str) -> Result<f64, String> {
+pub fn evaluate_boolean(s: &str) -> Result<f64, EvalError> {
     evaluate_boolean_depth(s, 0)
 }
 
-fn evaluate_boolean_depth(s: &str, depth: usize) -> Result<f64, String> {
+fn evaluate_boolean_depth(s: &str, depth: usize) -> Result<f64, EvalError> {
     if depth > MAX_DEPTH {
         return Err(bool_err());
     }

@@ -3,7 +3,7 @@
 use super::*;
 
 impl Evaluator<'_> {
-    pub(super) fn function(&mut self, word: &str, contents: &str) -> Result<Value, String> {
+    pub(super) fn function(&mut self, word: &str, contents: &str) -> Result<Value, EvalError> {
         if MATH_FUNCTIONS.contains(&word) {
             return self.math_function(word, contents);
         }
@@ -23,27 +23,25 @@ impl Evaluator<'_> {
             if self.mode == Mode::Equal {
                 let mut cap = word.to_string();
                 cap[..1].make_ascii_uppercase();
-                return Err(format!("{cap} function in equal-style variable formula"));
+                return Err(format!("{cap} function in equal-style variable formula").into());
             }
             let parts = split_args(contents)?;
             let name = format!("{word}({})", parts.join(","));
             return match self.ctx.per_atom(&name) {
                 Some(r) => r.map(Value::PerAtom),
-                None => Err(format!(
-                    "Invalid special function {word}() in variable formula"
-                )),
+                None => {
+                    Err(format!("Invalid special function {word}() in variable formula").into())
+                }
             };
         }
         if SPECIAL_FUNCTIONS.contains(&word) {
             let parts = split_args(contents)?;
             return self.special_function(word, &parts).map(Value::Scalar);
         }
-        Err(format!(
-            "Invalid math/group/special function '{word}()'in variable formula"
-        ))
+        Err(format!("Invalid math/group/special function '{word}()'in variable formula").into())
     }
 
-    fn special_function(&mut self, word: &str, parts: &[&str]) -> Result<f64, String> {
+    fn special_function(&mut self, word: &str, parts: &[&str]) -> Result<f64, EvalError> {
         match word {
             "is_file" => {
                 if parts.len() != 1 {
@@ -65,9 +63,7 @@ impl Evaluator<'_> {
                     "compute" | "dump" | "fix" | "group" | "region" => {
                         self.ctx.special_function(word, parts)
                     }
-                    _ => Err(format!(
-                        "Unknown category for info is_defined(): {category}"
-                    )),
+                    _ => Err(format!("Unknown category for info is_defined(): {category}").into()),
                 }
             }
             "sum" | "min" | "max" | "ave" | "trap" | "slope" if !self.ctx.box_exists() => {
@@ -77,9 +73,9 @@ impl Evaluator<'_> {
                 if parts.len() != 1 {
                     Err("Invalid special function in variable formula".into())
                 } else if let Some(c) = id.strip_prefix("c_") {
-                    Err(format!("Invalid compute ID '{c}' in variable formula"))
+                    Err(format!("Invalid compute ID '{c}' in variable formula").into())
                 } else if let Some(f) = id.strip_prefix("f_") {
-                    Err(format!("Invalid fix ID '{f}' in variable formula"))
+                    Err(format!("Invalid fix ID '{f}' in variable formula").into())
                 } else {
                     self.ctx.special_function(word, parts)
                 }
@@ -88,7 +84,7 @@ impl Evaluator<'_> {
         }
     }
 
-    fn math_function(&mut self, word: &str, contents: &str) -> Result<Value, String> {
+    fn math_function(&mut self, word: &str, contents: &str) -> Result<Value, EvalError> {
         let parts = split_args(contents)?;
         let mut vals = Vec::with_capacity(parts.len());
         for p in &parts {
@@ -104,7 +100,7 @@ impl Evaluator<'_> {
         if vals.len() != want {
             return Err("Invalid math function in variable formula".into());
         }
-        let one = |v: Value, f: fn(f64) -> Result<f64, String>| map_value(v, f);
+        let one = |v: Value, f: fn(f64) -> Result<f64, EvalError>| map_value(v, f);
         let mut it = vals.into_iter();
         let mut next = || it.next().unwrap_or(Value::Scalar(0.0));
         match word {
@@ -164,7 +160,8 @@ impl Evaluator<'_> {
                 if self.mode == Mode::Atom {
                     return Err(format!(
                         "{word}() in an atom-style variable is not supported by lmp-rs"
-                    ));
+                    )
+                    .into());
                 }
                 let lo = next().scalar()?;
                 let hi = next().scalar()?;
@@ -190,8 +187,8 @@ impl Evaluator<'_> {
     }
 
     /// The functions of the current timestep (ramp, stagger, logfreq, stride, wiggles).
-    fn time_function(&mut self, word: &str, x: &[f64]) -> Result<f64, String> {
-        let bad = || Err::<f64, String>("Invalid math function in variable formula".into());
+    fn time_function(&mut self, word: &str, x: &[f64]) -> Result<f64, EvalError> {
+        let bad = || Err::<f64, EvalError>("Invalid math function in variable formula".into());
         let arg = |k: usize| x.get(k).copied().unwrap_or(0.0);
         let step = match self.ctx.thermo_keyword("step") {
             Some(Ok(s)) => s as i64,
@@ -231,17 +228,17 @@ impl Evaluator<'_> {
                     arg(0) + arg(1) * (1.0 - t.cos())
                 })
             }
-            _ => Err(format!(
-                "Invalid math/group/special function '{word}()'in variable formula"
-            )),
+            _ => Err(
+                format!("Invalid math/group/special function '{word}()'in variable formula").into(),
+            ),
         }
     }
 }
 
 /// The step-sequence functions (`stagger`, `logfreq*`, `stride*`): the next step of the
 /// sequence at or after `step`.
-fn step_sequence(word: &str, x: &[f64], step: i64) -> Result<f64, String> {
-    let bad = || Err::<f64, String>("Invalid math function in variable formula".into());
+fn step_sequence(word: &str, x: &[f64], step: i64) -> Result<f64, EvalError> {
+    let bad = || Err::<f64, EvalError>("Invalid math function in variable formula".into());
     let arg = |k: usize| x.get(k).copied().unwrap_or(0.0);
     let ia = |k: usize| arg(k) as i64;
     match word {
@@ -383,13 +380,11 @@ fn step_sequence(word: &str, x: &[f64], step: i64) -> Result<f64, String> {
 
 /// Group functions before the box exists, as LAMMPS answers them: only group `all`
 /// exists, it is empty (sums 0, `bound()` gives +-1e20), and no region exists yet.
-fn group_function_before_box(func: &str, group: &str, args: &[&str]) -> Result<f64, String> {
+fn group_function_before_box(func: &str, group: &str, args: &[&str]) -> Result<f64, EvalError> {
     if group != "all" {
-        return Err(format!(
-            "Group ID '{group}' in variable formula does not exist"
-        ));
+        return Err(format!("Group ID '{group}' in variable formula does not exist").into());
     }
-    let bad = || Err::<f64, String>("Invalid group function in variable formula".into());
+    let bad = || Err::<f64, EvalError>("Invalid group function in variable formula".into());
     let (keyword, extra): (Option<&str>, &[&str]) = match func {
         "count" | "mass" | "charge" | "ke" | "gyration" => (None, args),
         _ => match args.split_first() {
@@ -401,9 +396,7 @@ fn group_function_before_box(func: &str, group: &str, args: &[&str]) -> Result<f
         return bad();
     }
     if let Some(r) = extra.first() {
-        return Err(format!(
-            "Region ID '{r}' in variable formula does not exist"
-        ));
+        return Err(format!("Region ID '{r}' in variable formula does not exist").into());
     }
     let Some(k) = keyword else { return Ok(0.0) };
     let valid = match func {
@@ -424,9 +417,9 @@ fn group_function_before_box(func: &str, group: &str, args: &[&str]) -> Result<f
 /// The value of atom `id` in a per-atom vector (LAMMPS's `v_name[id]`).
 pub(super) fn pick_atom(
     values: Vec<f64>,
-    ids: Option<Result<Vec<f64>, String>>,
+    ids: Option<Result<Vec<f64>, EvalError>>,
     id: i64,
-) -> Result<f64, String> {
+) -> Result<f64, EvalError> {
     let ids = match ids {
         Some(r) => r?,
         None => return Err("Variable evaluation before simulation box is defined".into()),
@@ -434,5 +427,5 @@ pub(super) fn pick_atom(
     ids.iter()
         .position(|&x| x as i64 == id)
         .and_then(|k| values.get(k).copied())
-        .ok_or_else(|| "Variable atom ID is too large".to_string())
+        .ok_or_else(|| "Variable atom ID is too large".into())
 }

@@ -7,6 +7,8 @@ use nom::combinator::{opt, recognize};
 use nom::sequence::pair;
 use nom::{IResult, Parser};
 
+use crate::script::vars::EvalError;
+
 /// A LAMMPS number: digits and dots, then an optional exponent (`1.`, `.5`, `2e-3`).
 pub(super) fn number_token(s: &str) -> IResult<&str, &str> {
     recognize(pair(
@@ -108,7 +110,7 @@ pub(super) fn matching_paren(b: &[u8], open: usize) -> Option<usize> {
 }
 
 /// Split function arguments at top-level commas, trimming each (LAMMPS allows 6).
-pub fn split_args(s: &str) -> Result<Vec<&str>, String> {
+pub fn split_args(s: &str) -> Result<Vec<&str>, EvalError> {
     let mut out = Vec::new();
     let mut level = 0i32;
     let mut start = 0;

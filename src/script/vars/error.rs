@@ -1,0 +1,55 @@
+//! The error of evaluating a formula or handling a variable.
+
+use crate::diag::Diagnostic;
+use crate::io::printf::FormatError;
+
+/// A formula or variable error. Its text is LAMMPS's message, word for word (the
+/// interpreter puts it on the offending word). One type without variants: callers only
+/// ever report it, and the `Variable NAME:` prefix LAMMPS adds depends on the wording.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct EvalError(String);
+
+impl EvalError {
+    pub fn new(message: impl Into<String>) -> Self {
+        EvalError(message.into())
+    }
+
+    /// LAMMPS's message.
+    pub fn message(&self) -> &str {
+        &self.0
+    }
+}
+
+impl From<String> for EvalError {
+    fn from(message: String) -> Self {
+        EvalError(message)
+    }
+}
+
+impl From<&str> for EvalError {
+    fn from(message: &str) -> Self {
+        EvalError(message.to_string())
+    }
+}
+
+/// A bad format of a format-style variable or of `$(x:%fmt)`.
+impl From<FormatError> for EvalError {
+    fn from(e: FormatError) -> Self {
+        EvalError(e.to_string())
+    }
+}
+
+/// The message itself, for `Diagnostic::error(e)` and `error_at(span, e)` at the command
+/// boundary.
+impl From<EvalError> for String {
+    fn from(e: EvalError) -> Self {
+        e.0
+    }
+}
+
+impl From<EvalError> for Diagnostic {
+    fn from(e: EvalError) -> Self {
+        Diagnostic::error(e.0)
+    }
+}
