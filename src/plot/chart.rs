@@ -2,6 +2,7 @@
 //! as PNG with the `png` crate. Text uses the bundled DejaVu Sans subset (ASCII, Greek,
 //! a few math signs), registered with plotters' ab_glyph font table on first use.
 
+use super::PlotError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::sync::Once;
@@ -125,7 +126,7 @@ fn to_plot(p: (f64, f64), c: &Chart) -> Option<(f64, f64)> {
 pub fn draw_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     chart: &Chart,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     register_font();
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let pts: Vec<Vec<(f64, f64)>> = chart
@@ -267,20 +268,20 @@ impl Canvas {
     /// Run `f` on a white drawing area covering the canvas.
     pub fn draw(
         &mut self,
-        f: impl FnOnce(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>,
-    ) -> Result<(), String> {
+        f: impl FnOnce(&DrawingArea<BitMapBackend, Shift>) -> Result<(), PlotError>,
+    ) -> Result<(), PlotError> {
         let (w, h) = (self.width, self.height);
         let root = BitMapBackend::with_buffer(&mut self.rgb, (w, h)).into_drawing_area();
         f(&root)?;
-        root.present().map_err(|e| e.to_string())
+        root.present().map_err(|e| e.to_string().into())
     }
 
-    pub fn save(&self, path: &str) -> Result<(), String> {
+    pub fn save(&self, path: &str) -> Result<(), PlotError> {
         write_png(path, self.width, self.height, &self.rgb)
     }
 }
 
-pub fn write_png(path: &str, width: u32, height: u32, rgb: &[u8]) -> Result<(), String> {
+pub fn write_png(path: &str, width: u32, height: u32, rgb: &[u8]) -> Result<(), PlotError> {
     let file = std::fs::File::create(path).map_err(|e| format!("cannot create {path}: {e}"))?;
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), width, height);
     enc.set_color(png::ColorType::Rgb);
@@ -291,7 +292,7 @@ pub fn write_png(path: &str, width: u32, height: u32, rgb: &[u8]) -> Result<(), 
     let mut w = enc.write_header().map_err(|e| format!("{path}: {e}"))?;
     w.write_image_data(rgb)
         .map_err(|e| format!("{path}: {e}"))?;
-    w.finish().map_err(|e| format!("{path}: {e}"))
+    w.finish().map_err(|e| format!("{path}: {e}").into())
 }
 
 /// Colour of the i-th of n series: a blue-to-red ramp (HSL hue 240 -> 0).

@@ -3,8 +3,11 @@
 //! figures of the paper reproduction; see tools/paper-sweep and golden/paper/README.md).
 
 pub mod chart;
+pub mod error;
 pub mod paper;
 pub mod snapshot;
+
+pub use error::PlotError;
 
 use crate::io::{read_dump, read_log};
 use chart::{draw_chart, ramp, Canvas, Chart, Series};
@@ -27,7 +30,7 @@ struct Args {
 
 impl Args {
     /// `switches` take no value; every other `-x`/`--x` takes the next word.
-    fn parse(args: &[String], switches: &[&str]) -> Result<Args, String> {
+    fn parse(args: &[String], switches: &[&str]) -> Result<Args, PlotError> {
         let mut out = Args {
             positional: Vec::new(),
             flags: Vec::new(),
@@ -60,41 +63,41 @@ impl Args {
         self.flags.iter().any(|(k, _)| k == name)
     }
 
-    fn check_known(&self, known: &[&str]) -> Result<(), String> {
+    fn check_known(&self, known: &[&str]) -> Result<(), PlotError> {
         match self
             .flags
             .iter()
             .find(|(k, _)| !known.contains(&k.as_str()))
         {
-            Some((k, _)) => Err(format!("unknown option {k}")),
+            Some((k, _)) => Err(format!("unknown option {k}").into()),
             None => Ok(()),
         }
     }
 
-    fn number(&self, name: &str) -> Result<Option<f64>, String> {
+    fn number(&self, name: &str) -> Result<Option<f64>, PlotError> {
         self.get(name)
             .map(|v| {
                 v.parse::<f64>()
                     .ok()
                     .filter(|x| x.is_finite())
-                    .ok_or_else(|| format!("{name} wants a number, got {v:?}"))
+                    .ok_or_else(|| format!("{name} wants a number, got {v:?}").into())
             })
             .transpose()
     }
 }
 
 /// A file's text, or "cannot read PATH: why" (every input of the plots is read so).
-fn read_text(path: &Path) -> Result<String, String> {
-    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+fn read_text(path: &Path) -> Result<String, PlotError> {
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()).into())
 }
 
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
+fn parse_size(s: &str) -> Result<(u32, u32), PlotError> {
     let bad = || format!("--size wants WxH (e.g. 900x600), got {s:?}");
     let (w, h) = s.split_once('x').ok_or_else(bad)?;
     let w: u32 = w.parse().map_err(|_| bad())?;
     let h: u32 = h.parse().map_err(|_| bad())?;
     if !(16..=8000).contains(&w) || !(16..=8000).contains(&h) {
-        return Err(bad());
+        return Err(bad().into());
     }
     Ok((w, h))
 }
@@ -105,7 +108,7 @@ pub fn thermo_columns(
     text: &str,
     cols: &[&str],
     run: Option<usize>,
-) -> Result<Vec<Vec<f64>>, String> {
+) -> Result<Vec<Vec<f64>>, PlotError> {
     let blocks = read_log::thermo_blocks(text);
     if blocks.is_empty() {
         return Err("no thermo output found".into());
@@ -138,7 +141,8 @@ pub fn thermo_columns(
                 b.line,
                 missing.join(", "),
                 b.columns.join(" ")
-            ));
+            )
+            .into());
         };
         found = true;
         for (r_i, row) in b.rows.iter().enumerate() {
@@ -158,12 +162,12 @@ pub fn thermo_columns(
         }
     }
     if !found {
-        return Err(format!("no run has all of the columns {}", cols.join(", ")));
+        return Err(format!("no run has all of the columns {}", cols.join(", ")).into());
     }
     Ok(out)
 }
 
-fn plot_logs(a: &Args) -> Result<(), String> {
+fn plot_logs(a: &Args) -> Result<(), PlotError> {
     a.check_known(&[
         "--x", "--y", "--logy", "--run", "-o", "--xscale", "--yscale", "--title", "--xlabel",
         "--ylabel", "--size",
@@ -265,7 +269,7 @@ pub fn plot_main(args: &[String]) -> i32 {
     }
 }
 
-fn render(a: &Args) -> Result<(), String> {
+fn render(a: &Args) -> Result<(), PlotError> {
     a.check_known(&[
         "--frame",
         "--color",

@@ -1,6 +1,7 @@
 //! 2-D atom snapshots: one disc per atom, coloured by a per-atom value.
 
 use super::chart::{colormap, FONT};
+use super::PlotError;
 use crate::io::read_dump::Frame;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -37,7 +38,7 @@ impl Snapshot {
         frame: &Frame,
         color_col: &str,
         diameter: Option<f64>,
-    ) -> Result<Snapshot, String> {
+    ) -> Result<Snapshot, PlotError> {
         let col = |name: &str| {
             frame.column(name).ok_or_else(|| {
                 format!(
@@ -62,10 +63,7 @@ impl Snapshot {
             None => diameter.unwrap_or(f64::NAN),
         };
         let (Some(bx), Some(by)) = (frame.bounds.first(), frame.bounds.get(1)) else {
-            return Err(format!(
-                "dump frame {} has no x/y box bounds",
-                frame.timestep
-            ));
+            return Err(format!("dump frame {} has no x/y box bounds", frame.timestep).into());
         };
         let extent = |b: &[f64; 2]| b[1] - b[0];
         if !(extent(bx) > 0.0
@@ -76,7 +74,8 @@ impl Snapshot {
             return Err(format!(
                 "dump frame {} has an empty or non-finite x/y box",
                 frame.timestep
-            ));
+            )
+            .into());
         }
         let mut s = Snapshot {
             x: Vec::new(),
@@ -175,7 +174,7 @@ pub fn draw_snapshot<DB: DrawingBackend>(
     s: &Snapshot,
     coloring: Coloring,
     title: &str,
-) -> Result<Layout, String> {
+) -> Result<Layout, PlotError> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let (w, h) = area.dim_in_pixel();
     let lay = Layout::fit(s, w, h, !title.is_empty());
@@ -218,14 +217,12 @@ pub fn draw_snapshot<DB: DrawingBackend>(
 }
 
 /// Pick a frame: "last", "first", or a timestep (the frame with exactly that step).
-pub fn select_frame<'a>(frames: &'a [Frame], which: &str) -> Result<&'a Frame, String> {
+pub fn select_frame<'a>(frames: &'a [Frame], which: &str) -> Result<&'a Frame, PlotError> {
     match which {
-        "last" => frames
-            .last()
-            .ok_or_else(|| "the dump has no frames".to_string()),
+        "last" => frames.last().ok_or_else(|| "the dump has no frames".into()),
         "first" => frames
             .first()
-            .ok_or_else(|| "the dump has no frames".to_string()),
+            .ok_or_else(|| "the dump has no frames".into()),
         s => {
             let step: i64 = s
                 .parse()
@@ -240,6 +237,7 @@ pub fn select_frame<'a>(frames: &'a [Frame], which: &str) -> Result<&'a Frame, S
                     "no frame at timestep {step} (frames at {} ...)",
                     steps.join(", ")
                 )
+                .into()
             })
         }
     }

@@ -12,14 +12,14 @@ use super::syntax::{span_of, text_at, to_string, Ch, Origin, Quotes, Text};
 use crate::diag::{suggest, Diagnostic};
 use crate::script::vars::expr;
 use crate::script::vars::variables::{format_float, Style, Variables};
-use crate::script::vars::EvalContext;
+use crate::script::vars::{EvalContext, EvalError};
 
 /// Substitute `text` (no spans: errors carry LAMMPS's message only).
 pub fn substitute_str(
     text: &str,
     vars: &mut Variables,
     ctx: &mut dyn EvalContext,
-) -> Result<String, String> {
+) -> Result<String, EvalError> {
     let o = Origin {
         file: 0,
         line: 0,
@@ -28,7 +28,7 @@ pub fn substitute_str(
     };
     substitute(&text_at(text, o), vars, ctx, &mut |_| {})
         .map(|t| to_string(&t))
-        .map_err(|d| d.message)
+        .map_err(|d| EvalError::new(d.message))
 }
 
 /// Substitute `$x`, `${name}`, `$(formula)` and `$(formula:%fmt)` outside quotes in

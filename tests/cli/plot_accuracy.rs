@@ -77,7 +77,7 @@ fn references_are_the_most_accurate_setting_of_each_series() {
     assert_eq!(e[7], None, "no yield point, no error");
     // malformed rows are errors with the line number
     let bad = format!("{HEADER}a\tspeed\t1\t4\t2\t0.1\t1\t1\t1\t1\t1\t1\n");
-    let err = parse_index(&bad, "x.tsv").unwrap_err();
+    let err = parse_index(&bad, "x.tsv").unwrap_err().to_string();
     assert!(err.contains("x.tsv:2") && err.contains("speed"), "{err}");
     assert!(parse_index(&format!("{HEADER}a\trate\t1\n"), "x.tsv").is_err());
 }

@@ -2,6 +2,7 @@
 //! and the forward and reverse communication over them. The order in which borders
 //! creates ghosts decides the order in which forces are summed.
 
+use super::neighbor::NeighborError;
 use super::particles::{ForceAccum, Particles};
 use crate::engine::state::system::Domain;
 
@@ -30,7 +31,7 @@ impl Comm {
         domain: &Domain,
         dimension: usize,
         cutghost: f64,
-    ) -> Result<(), String> {
+    ) -> Result<(), NeighborError> {
         self.cutghost = cutghost;
         self.swaps.clear();
         p.truncate(p.nlocal);
@@ -47,7 +48,8 @@ impl Comm {
             if prd.is_nan() || prd <= 0.0 || cutghost / prd > 100.0 {
                 return Err(format!(
                     "Periodic box length {prd} is far smaller than the ghost cutoff {cutghost}"
-                ));
+                )
+                .into());
             }
             let maxneed = (cutghost / prd) as usize + 1;
             let sublo = domain.lo[dim];

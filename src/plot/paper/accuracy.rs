@@ -12,6 +12,7 @@ use super::analysis::{pick_yield, YieldRule};
 use super::sweep::{fmt_opt, read_curves, save_chart, write, yield_window};
 use super::tsv;
 use crate::plot::chart::{ramp, Chart, Mark, Series};
+use crate::plot::PlotError;
 use crate::plot::{read_text, Args};
 use plotters::prelude::*;
 use std::fmt::Write as _;
@@ -44,7 +45,7 @@ impl AccuracyRun {
 }
 
 /// Parse accuracy.tsv (header line first).
-pub fn parse_index(text: &str, what: &str) -> Result<Vec<AccuracyRun>, String> {
+pub fn parse_index(text: &str, what: &str) -> Result<Vec<AccuracyRun>, PlotError> {
     let mut out = Vec::new();
     for row in tsv::rows(text, what, 12) {
         let row = row?;
@@ -61,7 +62,8 @@ pub fn parse_index(text: &str, what: &str) -> Result<Vec<AccuracyRun>, String> {
                 "{}: unknown knob {:?} (rate, dt, size, skin)",
                 row.at(),
                 f[1]
-            ));
+            )
+            .into());
         }
         out.push(AccuracyRun {
             dir: f[0].to_string(),
@@ -150,7 +152,7 @@ fn short_value(r: &AccuracyRun) -> String {
     }
 }
 
-pub(in crate::plot) fn accuracy_main(a: &Args) -> Result<(), String> {
+pub(in crate::plot) fn accuracy_main(a: &Args) -> Result<(), PlotError> {
     a.check_known(&["--accuracy", "-o", "--modulus", "--gamma-skip"])?;
     let runs_dir = PathBuf::from(a.get("--accuracy").ok_or("--accuracy RUNS_DIR")?);
     let out = PathBuf::from(a.get("-o").ok_or("-o OUT_DIR is required")?);
@@ -163,7 +165,7 @@ pub(in crate::plot) fn accuracy_main(a: &Args) -> Result<(), String> {
     let text = read_text(&p)?;
     let runs = parse_index(&text, &p.to_string_lossy())?;
     if runs.is_empty() {
-        return Err(format!("{}: no runs", p.display()));
+        return Err(format!("{}: no runs", p.display()).into());
     }
     let mut yields = Vec::new();
     let mut windows = Vec::new();
@@ -189,7 +191,7 @@ fn write_tables(
     res: &[AccuracyResult],
     rule: YieldRule,
     windows: &[f64],
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let mut csv = String::from(
         "knob,value,nx,ny,atoms,mu_p,rate,dt,skin,steps,sigma_Y_over_E,gamma_Y,reference_value,rel_error,cpu_s,wall_s,cpu_ns_per_atom_step\n",
     );
@@ -263,7 +265,7 @@ fn write_tables(
 }
 
 /// accuracy.png: |error| and sigma_Y against CPU time, one series per knob.
-fn draw_figure(out: &Path, runs: &[AccuracyRun], res: &[AccuracyResult]) -> Result<(), String> {
+fn draw_figure(out: &Path, runs: &[AccuracyRun], res: &[AccuracyResult]) -> Result<(), PlotError> {
     // ---- figure: |error| and sigma_Y vs CPU time, one series per knob ----
     let knobs: Vec<&str> = ["rate", "dt", "size", "skin"]
         .into_iter()

@@ -12,6 +12,7 @@ use super::tsv;
 use crate::io::{read_dump, read_log};
 use crate::plot::chart::{draw_chart, ramp, Canvas, Chart, Mark, Series};
 use crate::plot::snapshot::{draw_snapshot, Coloring, Snapshot, MATCH_COLOR, OTHER_COLOR};
+use crate::plot::PlotError;
 use crate::plot::{read_text, Args};
 use plotters::prelude::*;
 use std::fmt::Write as _;
@@ -43,7 +44,7 @@ struct RunInfo {
     wall_s: f64,
 }
 
-fn read_index(runs: &Path) -> Result<Vec<RunInfo>, String> {
+fn read_index(runs: &Path) -> Result<Vec<RunInfo>, PlotError> {
     let p = runs.join("runs.tsv");
     let text = read_text(&p)?;
     let what = p.display().to_string();
@@ -76,7 +77,7 @@ pub(super) struct Curves {
     pub zbar: Vec<f64>,
 }
 
-pub(super) fn read_curves(path: &Path, modulus: f64) -> Result<Curves, String> {
+pub(super) fn read_curves(path: &Path, modulus: f64) -> Result<Curves, PlotError> {
     let text = read_text(path)?;
     let blocks = read_log::thermo_blocks(&text);
     let b = blocks
@@ -106,7 +107,7 @@ pub(super) fn read_curves(path: &Path, modulus: f64) -> Result<Curves, String> {
         c.zbar.push(r[iz]);
     }
     if c.step.is_empty() {
-        return Err(format!("{}: the shear run has no rows", path.display()));
+        return Err(format!("{}: the shear run has no rows", path.display()).into());
     }
     Ok(c)
 }
@@ -156,7 +157,7 @@ fn read_interface(
     r: &RunInfo,
     g: Geometry,
     shear_start: i64,
-) -> Result<(Interface, Vec<read_dump::Frame>), String> {
+) -> Result<(Interface, Vec<read_dump::Frame>), PlotError> {
     let p = r.dir.join("dump.dislocation");
     let text = read_text(&p)?;
     let frames = read_dump::frames(&text).map_err(|e| format!("{}: {e}", p.display()))?;
@@ -189,7 +190,7 @@ fn read_interface(
     };
     for f in frames.iter().filter(|f| f.timestep >= start.timestep) {
         if f.columns != start.columns {
-            return Err(format!("{}: columns change between frames", p.display()));
+            return Err(format!("{}: columns change between frames", p.display()).into());
         }
         let t = (f.timestep - shear_start) as f64 * DT * r.rate * g.h / g.a;
         let mut defect_x = Vec::new();
@@ -233,7 +234,7 @@ pub(super) fn fmt_opt(v: Option<f64>) -> String {
         .unwrap_or_else(|| "nan".into())
 }
 
-fn analyse(r: &RunInfo, modulus: f64, rule: YieldRule) -> Result<RunResult, String> {
+fn analyse(r: &RunInfo, modulus: f64, rule: YieldRule) -> Result<RunResult, PlotError> {
     let curves = read_curves(&r.dir.join("log.lammps"), modulus)?;
     let g = geometry(r);
     let yp = pick_yield(&curves.gamma, &curves.sxy, rule).map(|y| (y.sigma, y.gamma));
@@ -315,7 +316,7 @@ pub(super) fn save_chart(
     h: u32,
     panels: &[Chart],
     cols: usize,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let mut canvas = Canvas::new(w, h);
     let rows = panels.len().div_ceil(cols.max(1));
     canvas.draw(|root| {
@@ -333,7 +334,7 @@ fn mu_label(mu: f64) -> String {
     format!("μp = {mu}")
 }
 
-pub(in crate::plot) fn sweep_main(a: &Args) -> Result<(), String> {
+pub(in crate::plot) fn sweep_main(a: &Args) -> Result<(), PlotError> {
     a.check_known(&["--sweep", "-o", "--modulus", "--gamma-skip", "--window"])?;
     let runs = PathBuf::from(a.get("--sweep").ok_or("--sweep RUNS_DIR")?);
     let out = PathBuf::from(a.get("-o").ok_or("-o OUT_DIR is required")?);
@@ -379,7 +380,7 @@ fn analyse_all(
     modulus: f64,
     rule: YieldRule,
     window: Option<f64>,
-) -> Result<(Vec<RunResult>, Vec<String>), String> {
+) -> Result<(Vec<RunResult>, Vec<String>), PlotError> {
     let index = read_index(runs)?;
     let mut results = Vec::new();
     let mut windows = Vec::new();
@@ -403,7 +404,7 @@ fn write_tables(
     perf: &[&RunResult],
     rate_runs: &[&RunResult],
     modulus: f64,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let mut csv = String::from(
         "mu_p,crystal,sigma_Y_over_E,gamma_Y,sigma_xx_over_E_end,sigma_yy_over_E_end,zbar_end,gamma_end,intact,wall_s,orowan_period_core,orowan_period_sxy\n",
     );
@@ -456,7 +457,7 @@ fn write_summary(
     rate_runs: &[&RunResult],
     rule: YieldRule,
     windows: &[String],
-) -> Result<Option<LineFit>, String> {
+) -> Result<Option<LineFit>, PlotError> {
     let (fx, fy): (Vec<f64>, Vec<f64>) = disl
         .iter()
         .filter(|r| r.info.mu <= 0.1 + 1e-12)
@@ -541,7 +542,7 @@ fn gamma_series(r: &RunResult, ys: &[f64], neg: bool) -> Vec<(f64, f64)> {
 }
 
 /// Fig. 3(a) (sigma_xy, log y) and Fig. 3(b) (-sigma_yy with -sigma_xx as inset).
-fn fig3(out: &Path, disl: &[&RunResult], perf: &[&RunResult]) -> Result<(), String> {
+fn fig3(out: &Path, disl: &[&RunResult], perf: &[&RunResult]) -> Result<(), PlotError> {
     let n = disl.len();
     // Fig. 3(a): sigma_xy / E vs gamma, log y
     let mut f3a = Chart {
@@ -598,7 +599,7 @@ fn fig3(out: &Path, disl: &[&RunResult], perf: &[&RunResult]) -> Result<(), Stri
 }
 
 /// Fig. 2(c): the bulk's mean contact number against gamma.
-fn fig2c(out: &Path, disl: &[&RunResult]) -> Result<(), String> {
+fn fig2c(out: &Path, disl: &[&RunResult]) -> Result<(), PlotError> {
     let n = disl.len();
     // Fig. 2(c): Zbar vs gamma
     let mut f2c = Chart {
@@ -618,7 +619,7 @@ fn fig2c(out: &Path, disl: &[&RunResult]) -> Result<(), String> {
 }
 
 /// The rate dependence of sigma_Y: one panel per mu_p of the rate series.
-fn fig_rate(out: &Path, rate_runs: &[&RunResult]) -> Result<(), String> {
+fn fig_rate(out: &Path, rate_runs: &[&RunResult]) -> Result<(), PlotError> {
     let mut rate_mus: Vec<f64> = rate_runs.iter().map(|r| r.info.mu).collect();
     rate_mus.sort_by(f64::total_cmp);
     rate_mus.dedup();
@@ -665,7 +666,7 @@ fn fig4(
     disl: &[&RunResult],
     perf: &[&RunResult],
     fit: Option<LineFit>,
-) -> Result<(), String> {
+) -> Result<(), PlotError> {
     let pts = |v: &[&RunResult]| -> Vec<(f64, f64)> {
         v.iter()
             .filter_map(|r| r.yield_pt.map(|y| (r.info.mu, y.0)))
@@ -734,7 +735,7 @@ fn fig4(
     save_chart(&out.join("fig4_yield.png"), 1400, 600, &[left, right], 2)
 }
 
-fn fig2a(out: &Path, disl: &[&RunResult]) -> Result<(), String> {
+fn fig2a(out: &Path, disl: &[&RunResult]) -> Result<(), PlotError> {
     let snaps: Vec<(String, Snapshot)> = disl
         .iter()
         .filter_map(|r| {
@@ -779,7 +780,7 @@ fn fig2a(out: &Path, disl: &[&RunResult]) -> Result<(), String> {
     canvas.save(&out.join("fig2a_snapshots.png").to_string_lossy())
 }
 
-fn fig2b(out: &Path, disl: &[&RunResult]) -> Result<(), String> {
+fn fig2b(out: &Path, disl: &[&RunResult]) -> Result<(), PlotError> {
     let mut panels = Vec::new();
     for r in disl {
         let Some(iface) = &r.interface else { continue };
@@ -816,6 +817,6 @@ fn fig2b(out: &Path, disl: &[&RunResult]) -> Result<(), String> {
     )
 }
 
-pub(super) fn write(path: &Path, text: &str) -> Result<(), String> {
-    std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
+pub(super) fn write(path: &Path, text: &str) -> Result<(), PlotError> {
+    std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()).into())
 }

@@ -1,6 +1,7 @@
 //! The run indexes the sweep tools write (runs.tsv, accuracy.tsv: a header line, then one
 //! tab-separated run per line), read one way so every error names the file and line alike.
 
+use crate::plot::PlotError;
 use std::str::FromStr;
 
 /// One data line of an index, with `fields` fields.
@@ -29,8 +30,8 @@ impl Row<'_> {
     }
 
     /// Field `i` parsed as a `T`, or [`Row::bad`].
-    pub fn parse<T: FromStr>(&self, i: usize) -> Result<T, String> {
-        self.f[i].parse().map_err(|_| self.bad())
+    pub fn parse<T: FromStr>(&self, i: usize) -> Result<T, PlotError> {
+        self.f[i].parse().map_err(|_| self.bad().into())
     }
 }
 
@@ -40,7 +41,7 @@ pub(super) fn rows<'a>(
     text: &'a str,
     what: &'a str,
     fields: usize,
-) -> impl Iterator<Item = Result<Row<'a>, String>> {
+) -> impl Iterator<Item = Result<Row<'a>, PlotError>> {
     text.lines()
         .enumerate()
         .skip(1)
@@ -56,7 +57,7 @@ pub(super) fn rows<'a>(
             if row.f.len() == fields {
                 Ok(row)
             } else {
-                Err(row.bad())
+                Err(row.bad().into())
             }
         })
 }
@@ -75,10 +76,10 @@ mod tests {
         assert_eq!(r.at(), "runs.tsv:5");
         assert_eq!(
             r.parse::<f64>(1),
-            Err("runs.tsv:5: expected 2 tab-separated fields, got \"3\\tx\"".to_string())
+            Err("runs.tsv:5: expected 2 tab-separated fields, got \"3\\tx\"".into())
         );
         assert_eq!(
-            it.next().unwrap().err().unwrap(),
+            it.next().unwrap().err().unwrap().to_string(),
             "runs.tsv:6: expected 2 tab-separated fields, got \"4\""
         );
         assert!(it.next().is_none());

@@ -33,6 +33,13 @@ impl From<&str> for EvalError {
     }
 }
 
+/// Comparing with the message (tests, and callers that place an error by its wording).
+impl PartialEq<&str> for EvalError {
+    fn eq(&self, other: &&str) -> bool {
+        self.0 == *other
+    }
+}
+
 /// A bad format of a format-style variable or of `$(x:%fmt)`.
 impl From<FormatError> for EvalError {
     fn from(e: FormatError) -> Self {

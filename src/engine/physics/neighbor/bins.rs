@@ -1,6 +1,7 @@
 //! Bin geometry (`NBinStandard::setup_bins`) and the binning of the particles.
 
 use super::stencil::stencil;
+use super::NeighborError;
 use crate::engine::physics::particles::Particles;
 use crate::engine::state::system::Domain;
 
@@ -32,7 +33,7 @@ impl Bins {
         cutghost: f64,
         binsize_user: f64,
         newton: bool,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, NeighborError> {
         let bboxlo = domain.lo;
         let bboxhi = domain.hi;
         let bbox = [
@@ -112,7 +113,7 @@ impl Bins {
         })
     }
 
-    pub(super) fn coord2bin(&self, x: &[f64; 3]) -> Result<i32, String> {
+    pub(super) fn coord2bin(&self, x: &[f64; 3]) -> Result<i32, NeighborError> {
         if !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite()) {
             return Err("Non-numeric positions - simulation unstable".into());
         }
@@ -139,7 +140,7 @@ impl Bins {
     }
 
     /// `bin_atoms`: linked lists per bin, ascending index within a bin.
-    pub(super) fn bin_atoms(&mut self, p: &Particles) -> Result<(), String> {
+    pub(super) fn bin_atoms(&mut self, p: &Particles) -> Result<(), NeighborError> {
         let nb = (self.mbin[0] * self.mbin[1] * self.mbin[2]) as usize;
         self.binhead.clear();
         self.binhead.resize(nb, -1);

@@ -2,6 +2,7 @@
 //! the occasional counts of compute coord/atom.
 
 use super::bins::Bins;
+use super::NeighborError;
 use crate::engine::physics::particles::Particles;
 
 impl Bins {
@@ -13,7 +14,7 @@ impl Bins {
         skin: f64,
         one: usize,
         list: &mut NeighList,
-    ) -> Result<(), String> {
+    ) -> Result<(), NeighborError> {
         self.bin_atoms(p)?;
         self.build_from_bins(p, skin, one, list)
     }
@@ -26,7 +27,7 @@ impl Bins {
         skin: f64,
         one: usize,
         list: &mut NeighList,
-    ) -> Result<(), String> {
+    ) -> Result<(), NeighborError> {
         if self.atom2bin.len() != p.nall() {
             return Err("neighbor bins are out of date".into());
         }
@@ -56,7 +57,7 @@ impl Bins {
         p: &Particles,
         skin: f64,
         mut f: impl FnMut(usize, usize, f64, f64),
-    ) -> Result<(), String> {
+    ) -> Result<(), NeighborError> {
         self.bin_atoms(p)?;
         for i in 0..p.nlocal {
             self.listed(p, i, skin, |j, rsq, radsum| f(i, j, rsq, radsum));
@@ -149,7 +150,7 @@ impl Bins {
         jgroup: u32,
         cutneighsq: &[f64],
         ntypes: usize,
-    ) -> Result<(Vec<f64>, usize), String> {
+    ) -> Result<(Vec<f64>, usize), NeighborError> {
         if self.half_stencil {
             return Err("count_within needs a full stencil".into());
         }

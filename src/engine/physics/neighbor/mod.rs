@@ -13,3 +13,28 @@ mod stencil;
 pub use self::bins::Bins;
 pub use self::list::NeighList;
 pub use self::sort::sort_permutation;
+
+/// A neighbour build or ghost exchange that cannot go on (LAMMPS's message, or lmp-rs's
+/// where LAMMPS would run into trouble); the run stops with it.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct NeighborError(String);
+
+impl From<String> for NeighborError {
+    fn from(message: String) -> Self {
+        NeighborError(message)
+    }
+}
+
+impl From<&str> for NeighborError {
+    fn from(message: &str) -> Self {
+        NeighborError(message.to_string())
+    }
+}
+
+/// The message itself, for `Diagnostic::error(e)` where the run reports it.
+impl From<NeighborError> for String {
+    fn from(e: NeighborError) -> Self {
+        e.0
+    }
+}
