@@ -9,10 +9,17 @@
 //! with lmp). Redefining as a different style is an error.
 
 use super::context::{EvalContext, VarStore};
+use super::error::EvalError;
 use super::expr::{self, Mode, Value};
 use super::random::RanMars;
 use crate::diag::Span;
-use crate::io::printf::{c_format, FmtArg};
+
+mod define;
+mod next;
+mod numbers;
+
+pub use next::NextOutcome;
+pub use numbers::{bounds, fmt15, format_float, inumeric, is_id, numeric};
 
 /// The style and data of one variable.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,34 +62,6 @@ pub enum Style {
         which: i64,
         pad: usize,
     },
-}
-
-/// The values of a file-style variable file, as LAMMPS reads them.
-fn file_values(text: &str) -> std::collections::VecDeque<String> {
-    text.lines()
-        .filter_map(|l| {
-            let l = l.split('#').next().unwrap_or("");
-            l.split([' ', '\t', '\r', '\x0c'])
-                .find(|w| !w.is_empty())
-                .map(str::to_string)
-        })
-        .collect()
-}
-
-/// What `next` did.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct NextOutcome {
-    pub exhausted: bool,
-    pub message: Option<String>,
-}
-
-/// How many values a universe/uloop variable has (0 for other styles).
-fn universe_count(s: &Style) -> i64 {
-    match s {
-        Style::Universe { values, .. } => values.len() as i64,
-        Style::Uloop { count, .. } => *count,
-        _ => 0,
-    }
 }
 
 impl Style {
@@ -130,103 +109,11 @@ pub struct Variables {
 /// Nesting allowed (variables and parentheses together).
 pub(crate) use super::context::MAX_DEPTH;
 
-/// Styles LAMMPS has that lmp-rs does not.
-const UNSUPPORTED_STYLES: &[&str] = &[
-    "world", "universe", "uloop", "file", "atomfile", "vector", "python",
-];
-
 /// Every style name `variable` accepts in LAMMPS 2021 (for "did you mean" hints).
 pub const ALL_STYLES: &[&str] = &[
     "delete", "index", "loop", "world", "universe", "uloop", "string", "getenv", "file",
     "atomfile", "format", "equal", "vector", "atom", "python", "internal",
 ];
-
-/// Whether `name` is a valid LAMMPS ID (letters, digits, underscores).
-pub fn is_id(name: &str) -> bool {
-    !name.is_empty() && name.bytes().all(|c| c.is_ascii_alphanumeric() || c == b'_')
-}
-
-/// printf one float with a C format (through crate::io::printf).
-pub fn format_float(spec: &str, x: f64) -> Result<String, String> {
-    c_format(spec, &[FmtArg::Float(x)])
-}
-
-/// C's `%.15g`, LAMMPS's format for equal-style values in `${name}`.
-pub fn fmt15(x: f64) -> String {
-    format_float("%.15g", x).unwrap_or_else(|_| format!("{x}"))
-}
-
-/// LAMMPS's `utils::inumeric`: an integer, or the LAMMPS error for anything else.
-pub fn inumeric(s: &str) -> Result<i64, String> {
-    let t = s.trim();
-    let digits = t.strip_prefix(['-', '+']).unwrap_or(t);
-    if digits.is_empty() || !digits.bytes().all(|c| c.is_ascii_digit()) {
-        return Err(format!(
-            "Expected integer parameter instead of '{s}' in input script or data file"
-        ));
-    }
-    t.parse::<i64>().map_err(|_| {
-        format!("Expected integer parameter instead of '{s}' in input script or data file")
-    })
-}
-
-/// LAMMPS's `utils::bounds`: a range `N`, `*`, `*N`, `N*` or `M*N` within
-/// `[nmin, nmax]` (as pair_coeff, mass and partition take them).
-pub fn bounds(s: &str, nmin: i64, nmax: i64) -> Result<(i64, i64), String> {
-    if !s
-        .chars()
-        .all(|c| c == '*' || c == '-' || c.is_ascii_digit())
-    {
-        return Err(format!("Invalid range string: {s}"));
-    }
-    // strtol: the leading integer, 0 when there is none.
-    let num = |t: &str| -> i64 {
-        let end = t
-            .char_indices()
-            .take_while(|&(k, c)| c.is_ascii_digit() || (k == 0 && c == '-'))
-            .count();
-        t[..end].parse().unwrap_or(0)
-    };
-    let (lo, hi) = match s.find('*') {
-        None => (num(s), num(s)),
-        Some(_) if s.len() == 1 => (nmin, nmax),
-        Some(0) => (nmin, num(&s[1..])),
-        Some(k) if k + 1 == s.len() => (num(s), nmax),
-        Some(k) => (num(s), num(&s[k + 1..])),
-    };
-    if lo <= 0 || hi <= 0 {
-        return Err(format!("Invalid range string: {s}"));
-    }
-    if lo < nmin {
-        return Err(format!(
-            "Numeric index {lo} is out of bounds ({nmin}-{nmax})"
-        ));
-    }
-    if hi > nmax {
-        return Err(format!(
-            "Numeric index {hi} is out of bounds ({nmin}-{nmax})"
-        ));
-    }
-    if lo > hi {
-        return Err(format!("Numeric index {lo} is out of bounds ({nmin}-{hi})"));
-    }
-    Ok((lo, hi))
-}
-
-/// LAMMPS's `utils::numeric`: a floating-point number, or the LAMMPS error.
-pub fn numeric(s: &str) -> Result<f64, String> {
-    let t = s.trim();
-    let ok = !t.is_empty()
-        && t.bytes()
-            .all(|c| c.is_ascii_digit() || b"+-.eE".contains(&c))
-        && t.parse::<f64>().is_ok();
-    if !ok {
-        return Err(format!(
-            "Expected floating point parameter instead of '{s}' in input script or data file"
-        ));
-    }
-    t.parse::<f64>().map_err(|e| e.to_string())
-}
 
 impl Variables {
     fn find(&self, name: &str) -> Option<usize> {
@@ -279,21 +166,21 @@ impl Variables {
     }
 
     /// Set an internal-style variable (as fixes and `run every` do).
-    pub fn set_internal(&mut self, name: &str, value: f64) -> Result<(), String> {
+    pub fn set_internal(&mut self, name: &str, value: f64) -> Result<(), EvalError> {
         match self.find(name) {
             Some(i) => match &mut self.vars[i].style {
                 Style::Internal(x) => {
                     *x = value;
                     Ok(())
                 }
-                _ => Err(format!("Variable {name} is not internal-style")),
+                _ => Err(format!("Variable {name} is not internal-style").into()),
             },
-            None => Err(format!("Invalid variable name '{name}'")),
+            None => Err(format!("Invalid variable name '{name}'").into()),
         }
     }
 
     /// The generator of `random()`/`normal()` in equal-style formulas, seeded on first use.
-    pub fn random_equal(&mut self, seed: i32) -> Result<&mut RanMars, String> {
+    pub fn random_equal(&mut self, seed: i32) -> Result<&mut RanMars, EvalError> {
         if self.random.is_none() {
             if seed <= 0 {
                 return Err("Invalid math function in variable formula".into());
@@ -302,318 +189,7 @@ impl Variables {
         }
         self.random
             .as_mut()
-            .ok_or_else(|| "Invalid math function in variable formula".to_string())
-    }
-
-    /// The `variable` command. `args` are the words after `variable`, with a string-style
-    /// value already substituted by the caller. Errors use LAMMPS's wording.
-    /// The style a `variable` command (at least two words) defines; `None` when nothing
-    /// is added (`delete`, or a redefinition LAMMPS ignores).
-    fn new_style(&mut self, args: &[&str]) -> Result<Option<Style>, String> {
-        let illegal = || Err("Illegal variable command".to_string());
-        let (name, style) = (args[0], args[1]);
-        let existing = self.find(name);
-        let new_style = match style {
-            "delete" => {
-                if args.len() != 2 {
-                    return illegal();
-                }
-                if let Some(i) = existing {
-                    self.vars.remove(i);
-                }
-                return Ok(None);
-            }
-            "index" => {
-                if args.len() < 3 {
-                    return illegal();
-                }
-                if existing.is_some() {
-                    return Ok(None);
-                }
-                Style::Index {
-                    values: args[2..].iter().map(|s| s.to_string()).collect(),
-                    which: 0,
-                }
-            }
-            "loop" => {
-                if existing.is_some() {
-                    return Ok(None);
-                }
-                let padded = args.last() == Some(&"pad");
-                let nums = if padded {
-                    &args[2..args.len() - 1]
-                } else {
-                    &args[2..]
-                };
-                let (first, last) = match nums {
-                    [n] => {
-                        let n = inumeric(n)?;
-                        if n <= 0 {
-                            return illegal();
-                        }
-                        (1, n)
-                    }
-                    [a, b] => {
-                        let (a, b) = (inumeric(a)?, inumeric(b)?);
-                        if a > b || b < 0 {
-                            return illegal();
-                        }
-                        (a, b)
-                    }
-                    _ => return illegal(),
-                };
-                let pad = if padded { last.to_string().len() } else { 0 };
-                Style::Loop {
-                    first,
-                    last,
-                    current: first,
-                    pad,
-                }
-            }
-            "string" | "getenv" | "equal" | "atom" | "internal" => {
-                if args.len() != 3 {
-                    return illegal();
-                }
-                let text = args[2].to_string();
-                let st = match style {
-                    "string" => Style::Str(text),
-                    "getenv" => Style::Getenv(text),
-                    "equal" => Style::Equal(text),
-                    "atom" => Style::Atom(text),
-                    _ => Style::Internal(numeric(&text)?),
-                };
-                if let Some(i) = existing {
-                    if self.vars[i].style.name() != st.name() {
-                        return Err("Cannot redefine variable as a different style".into());
-                    }
-                    if !matches!(st, Style::Internal(_)) {
-                        self.vars[i].style = st;
-                    }
-                    return Ok(None);
-                }
-                st
-            }
-            "format" => {
-                if args.len() != 4 {
-                    return illegal();
-                }
-                if existing.is_some() {
-                    return Ok(None);
-                }
-                if !expr::valid_float_format(args[3]) {
-                    return Err("Incorrect conversion in format string".into());
-                }
-                Style::Format {
-                    var: args[2].to_string(),
-                    fmt: args[3].to_string(),
-                }
-            }
-            "world" => {
-                if args.len() < 3 {
-                    return illegal();
-                }
-                if existing.is_some() {
-                    return Ok(None);
-                }
-                // lmp-rs runs one partition.
-                if args.len() != 3 {
-                    return Err("World variable count doesn't match # of partitions".into());
-                }
-                Style::World(args[2].to_string())
-            }
-            "universe" | "uloop" => {
-                let st = if style == "universe" {
-                    if args.len() < 3 {
-                        return illegal();
-                    }
-                    if existing.is_some() {
-                        return Ok(None);
-                    }
-                    Style::Universe {
-                        values: args[2..].iter().map(|s| s.to_string()).collect(),
-                        which: 0,
-                    }
-                } else {
-                    if args.len() < 3 || args.len() > 4 || (args.len() == 4 && args[3] != "pad") {
-                        return illegal();
-                    }
-                    if existing.is_some() {
-                        return Ok(None);
-                    }
-                    let count = inumeric(args[2])?;
-                    let pad = if args.len() == 4 {
-                        count.to_string().len()
-                    } else {
-                        0
-                    };
-                    Style::Uloop {
-                        count,
-                        which: 0,
-                        pad,
-                    }
-                };
-                let n = universe_count(&st);
-                if n < 1 {
-                    return Err("Universe/uloop variable count < # of partitions".into());
-                }
-                self.universe_next = 1;
-                let mismatch = self.vars.iter().any(|v| {
-                    let m = universe_count(&v.style);
-                    m > 0 && m != n
-                });
-                if mismatch {
-                    return Err("All universe/uloop variables must have same # of values".into());
-                }
-                st
-            }
-            "file" => {
-                if args.len() != 3 {
-                    return illegal();
-                }
-                if existing.is_some() {
-                    return Ok(None);
-                }
-                let text = std::fs::read_to_string(args[2]).map_err(|e| {
-                    let why = e.to_string();
-                    let why = why.split(" (os error").next().unwrap_or("").to_string();
-                    format!("Cannot open file variable file {}: {why}", args[2])
-                })?;
-                let mut rest = file_values(&text);
-                let Some(current) = rest.pop_front() else {
-                    return Err("File variable could not read value".into());
-                };
-                Style::File { current, rest }
-            }
-            s if UNSUPPORTED_STYLES.contains(&s) => {
-                if existing.is_some()
-                    && matches!(s, "world" | "universe" | "uloop" | "file" | "atomfile")
-                {
-                    return Ok(None);
-                }
-                return Err(format!("Variable style '{s}' is not supported by lmp-rs"));
-            }
-            _ => return illegal(),
-        };
-        Ok(Some(new_style))
-    }
-
-    pub fn define(&mut self, args: &[&str]) -> Result<(), String> {
-        if args.len() < 2 {
-            return Err("Illegal variable command".to_string());
-        }
-        let name = args[0];
-        let Some(new_style) = self.new_style(args)? else {
-            return Ok(());
-        };
-        if !is_id(name) {
-            return Err(format!(
-                "Variable name '{name}' must have only alphanumeric characters or underscores"
-            ));
-        }
-        self.vars.push(Var {
-            name: name.to_string(),
-            style: new_style,
-            busy: false,
-            origin: None,
-        });
-        Ok(())
-    }
-
-    /// A command-line `-var NAME v1 v2 ...`: an index-style variable, so that a later
-    /// `variable NAME index ...` in the script keeps it.
-    pub fn set_cli(&mut self, name: &str, values: &[String]) -> Result<(), String> {
-        let mut args = vec![name, "index"];
-        args.extend(values.iter().map(|s| s.as_str()));
-        self.define(&args)
-    }
-
-    /// The `next` command. `exhausted` when a variable ran out (it is then deleted, and
-    /// LAMMPS skips the next `jump`); `message` is a line LAMMPS prints (universe styles).
-    pub fn next(&mut self, names: &[&str]) -> Result<NextOutcome, String> {
-        if names.is_empty() {
-            return Err("Illegal next command".into());
-        }
-        let universal = |s: &str| s == "universe" || s == "uloop";
-        let mut first_style = None;
-        for n in names {
-            let Some(i) = self.find(n) else {
-                return Err(format!("Invalid variable '{n}' in next command"));
-            };
-            let s = self.vars[i].style.name();
-            let f = *first_style.get_or_insert(s);
-            if f != s && !(universal(f) && universal(s)) {
-                return Err("All variables in next command must have same style".into());
-            }
-        }
-        let Some(style) = first_style else {
-            return Err("Illegal next command".into());
-        };
-        if !matches!(style, "index" | "loop" | "file" | "universe" | "uloop") {
-            return Err("Invalid variable style with next command".into());
-        }
-        let mut out = NextOutcome::default();
-        if universal(style) {
-            if self
-                .vars
-                .iter()
-                .any(|v| universal(v.style.name()) && !names.contains(&v.name.as_str()))
-            {
-                return Err("Next command must list all universe and uloop variables".into());
-            }
-            let index = self.universe_next;
-            self.universe_next += 1;
-            out.message = Some(format!(
-                "Increment via next: value {} on partition 0",
-                index + 1
-            ));
-            for n in names {
-                let Some(i) = self.find(n) else { continue };
-                let done = match &mut self.vars[i].style {
-                    Style::Universe { values, which } => {
-                        *which = usize::try_from(index).unwrap_or(usize::MAX);
-                        *which >= values.len()
-                    }
-                    Style::Uloop { count, which, .. } => {
-                        *which = index;
-                        *which >= *count
-                    }
-                    _ => false,
-                };
-                if done {
-                    out.exhausted = true;
-                    self.vars.remove(i);
-                }
-            }
-            return Ok(out);
-        }
-        let mut exhausted = false;
-        for n in names {
-            let Some(i) = self.find(n) else { continue };
-            let done = match &mut self.vars[i].style {
-                Style::Index { values, which } => {
-                    *which += 1;
-                    *which >= values.len()
-                }
-                Style::Loop { last, current, .. } => {
-                    *current += 1;
-                    *current > *last
-                }
-                Style::File { current, rest } => match rest.pop_front() {
-                    Some(v) => {
-                        *current = v;
-                        false
-                    }
-                    None => true,
-                },
-                _ => false,
-            };
-            if done {
-                exhausted = true;
-                self.vars.remove(i);
-            }
-        }
-        out.exhausted = exhausted;
-        Ok(out)
+            .ok_or_else(|| "Invalid math function in variable formula".into())
     }
 
     /// The text `${name}` substitutes; `Ok(None)` when there is no such variable or it
@@ -623,12 +199,12 @@ impl Variables {
         &mut self,
         name: &str,
         ctx: &mut dyn EvalContext,
-    ) -> Result<Option<String>, String> {
+    ) -> Result<Option<String>, EvalError> {
         let Some(i) = self.find(name) else {
             return Ok(None);
         };
         if self.vars[i].busy {
-            return Err(format!("Variable {name}: has a circular dependency"));
+            return Err(format!("Variable {name}: has a circular dependency").into());
         }
         let style = self.vars[i].style.clone();
         let text = match style {
@@ -662,8 +238,8 @@ impl Variables {
     fn with_busy<T>(
         &mut self,
         i: usize,
-        f: impl FnOnce(&mut Variables) -> Result<T, String>,
-    ) -> Result<T, String> {
+        f: impl FnOnce(&mut Variables) -> Result<T, EvalError>,
+    ) -> Result<T, EvalError> {
         if self.depth >= MAX_DEPTH {
             return Err("Variable formula is nested too deeply".into());
         }
@@ -680,12 +256,16 @@ impl Variables {
 
     /// Value of an equal-style (or internal-style) variable, as `v_name` in thermo
     /// output, `fix move variable` or `fix setforce v_name` uses it.
-    pub fn evaluate_equal(&mut self, name: &str, ctx: &mut dyn EvalContext) -> Result<f64, String> {
+    pub fn evaluate_equal(
+        &mut self,
+        name: &str,
+        ctx: &mut dyn EvalContext,
+    ) -> Result<f64, EvalError> {
         let Some(i) = self.find(name) else {
-            return Err(format!("Invalid variable name '{name}'"));
+            return Err(format!("Invalid variable name '{name}'").into());
         };
         if self.vars[i].busy {
-            return Err(format!("Variable {name}: has a circular dependency"));
+            return Err(format!("Variable {name}: has a circular dependency").into());
         }
         match self.vars[i].style.clone() {
             Style::Internal(x) => Ok(x),
@@ -694,10 +274,7 @@ impl Variables {
                     expr::evaluate(&formula, Mode::Equal, vars, ctx)?.scalar()
                 })
                 .map_err(|e| prefix(name, e)),
-            s => Err(format!(
-                "Variable {name} is {}-style, not equal-style",
-                s.name()
-            )),
+            s => Err(format!("Variable {name} is {}-style, not equal-style", s.name()).into()),
         }
     }
 
@@ -706,15 +283,15 @@ impl Variables {
         &mut self,
         name: &str,
         ctx: &mut dyn EvalContext,
-    ) -> Result<Vec<f64>, String> {
+    ) -> Result<Vec<f64>, EvalError> {
         let Some(i) = self.find(name) else {
-            return Err(format!("Invalid variable name '{name}'"));
+            return Err(format!("Invalid variable name '{name}'").into());
         };
         if self.vars[i].busy {
-            return Err(format!("Variable {name}: has a circular dependency"));
+            return Err(format!("Variable {name}: has a circular dependency").into());
         }
         let Style::Atom(formula) = self.vars[i].style.clone() else {
-            return Err(format!("Variable {name} is not atom-style"));
+            return Err(format!("Variable {name} is not atom-style").into());
         };
         let n = ctx.nlocal();
         self.with_busy(i, |vars| expr::evaluate(&formula, Mode::Atom, vars, ctx))
@@ -727,7 +304,7 @@ impl Variables {
         &mut self,
         formula: &str,
         ctx: &mut dyn EvalContext,
-    ) -> Result<f64, String> {
+    ) -> Result<f64, EvalError> {
         expr::evaluate(formula, Mode::Equal, self, ctx)?.scalar()
     }
 }
@@ -745,17 +322,21 @@ impl VarStore for Variables {
     fn internal_value(&self, name: &str) -> Option<f64> {
         Variables::internal_value(self, name)
     }
-    fn evaluate_atom(&mut self, name: &str, ctx: &mut dyn EvalContext) -> Result<Vec<f64>, String> {
+    fn evaluate_atom(
+        &mut self,
+        name: &str,
+        ctx: &mut dyn EvalContext,
+    ) -> Result<Vec<f64>, EvalError> {
         Variables::evaluate_atom(self, name, ctx)
     }
     fn retrieve(
         &mut self,
         name: &str,
         ctx: &mut dyn EvalContext,
-    ) -> Result<Option<String>, String> {
+    ) -> Result<Option<String>, EvalError> {
         Variables::retrieve(self, name, ctx)
     }
-    fn random_equal(&mut self, seed: i32) -> Result<&mut RanMars, String> {
+    fn random_equal(&mut self, seed: i32) -> Result<&mut RanMars, EvalError> {
         Variables::random_equal(self, seed)
     }
 }
@@ -776,11 +357,12 @@ const UNPREFIXED: &[&str] = &[
 ];
 
 /// LAMMPS prefixes a formula error with the variable it belongs to, once.
-fn prefix(name: &str, e: String) -> String {
-    if e.starts_with("Variable ") || UNPREFIXED.iter().any(|u| e.starts_with(u)) {
+fn prefix(name: &str, e: EvalError) -> EvalError {
+    let m = e.message();
+    if m.starts_with("Variable ") || UNPREFIXED.iter().any(|u| m.starts_with(u)) {
         e
     } else {
-        format!("Variable {name}: {e}")
+        format!("Variable {name}: {m}").into()
     }
 }
 
@@ -789,7 +371,7 @@ mod tests {
     use super::*;
     use crate::script::command::NoSimulation;
 
-    fn def(v: &mut Variables, line: &str) -> Result<(), String> {
+    fn def(v: &mut Variables, line: &str) -> Result<(), EvalError> {
         let args: Vec<&str> = line.split_whitespace().collect();
         v.define(&args)
     }
@@ -827,7 +409,7 @@ mod tests {
         def(&mut v, "b equal v_a+1").unwrap();
         let mut ctx = NoSimulation;
         let e = v.retrieve("a", &mut ctx).unwrap_err();
-        assert!(e.contains("circular dependency"), "{e}");
+        assert!(e.message().contains("circular dependency"), "{e}");
         // The flags are cleared afterwards.
         def(&mut v, "b equal 1").unwrap();
         assert_eq!(v.evaluate_equal("a", &mut ctx), Ok(2.0));
@@ -839,7 +421,7 @@ mod tests {
         let mut ctx = NoSimulation;
         let deep = format!("{}1{}", "(".repeat(500), ")".repeat(500));
         let e = v.evaluate_immediate(&deep, &mut ctx).unwrap_err();
-        assert!(e.contains("nested too deeply"), "{e}");
+        assert!(e.message().contains("nested too deeply"), "{e}");
         let ok = format!("{}1{}", "sqrt(".repeat(60), ")".repeat(60));
         assert_eq!(v.evaluate_immediate(&ok, &mut ctx), Ok(1.0));
         for k in 0..300 {
@@ -847,7 +429,7 @@ mod tests {
         }
         def(&mut v, "c300 equal 0").unwrap();
         let e = v.evaluate_equal("c0", &mut ctx).unwrap_err();
-        assert!(e.contains("nested too deeply"), "{e}");
+        assert!(e.message().contains("nested too deeply"), "{e}");
         // A chain within the bound works: c250 = 50.
         assert_eq!(v.evaluate_equal("c250", &mut ctx), Ok(50.0));
     }
@@ -888,19 +470,24 @@ mod tests {
         assert!(def(&mut v, "x loop 5 2").is_err());
         assert!(def(&mut v, "x-y index 1")
             .unwrap_err()
+            .message()
             .contains("alphanumeric"));
         assert!(def(&mut v, "f format a %d")
             .unwrap_err()
+            .message()
             .contains("Incorrect conversion"));
         assert!(def(&mut v, "w vector 1")
             .unwrap_err()
+            .message()
             .contains("not supported"));
         assert!(def(&mut v, "w world a b")
             .unwrap_err()
+            .message()
             .contains("partitions"));
         def(&mut v, "u universe a b").unwrap();
         assert!(def(&mut v, "l uloop 3")
             .unwrap_err()
+            .message()
             .contains("same # of values"));
         assert_eq!(
             def(&mut v, "x bogus 1"),
