@@ -1,5 +1,5 @@
 //! The 2-D form of the specialised kernel: the x and y force, the z torque and the three
-//! history values of [`HotState::compute`]'s 3-D arithmetic, bit for bit, with the
+//! history values of [`HotState::compute`](super::HotState::compute)'s 3-D arithmetic, bit for bit, with the
 //! z components that are provably zero (or provably irrelevant) left out.
 //!
 //! It applies when every particle (owned and ghost) has the same bits in x_z, and +0 in
@@ -38,22 +38,13 @@
 
 use rayon::prelude::*;
 
-use super::super::parallel::{in_pool, task_len};
-use super::{HotCoeff, HotModel, HotState, EPSILON};
-use crate::engine::physics::neighbor::NeighList;
+use super::driver::{Dim, Eval, ScatterCtx, Scratch, Slots, BLOCK};
+use super::{HotCoeff, HotModel, EPSILON};
+use crate::engine::physics::parallel::in_pool;
 use crate::engine::physics::particles::{ForceAccum, Particles};
 
-/// One evaluation task: chunk index, its gather rows, history and touch flags.
-type SlotChunk<'a> = (usize, ((&'a mut [[f64; 4]], &'a mut [f64]), &'a mut [bool]));
-
-/// A task's scratch: the block and its slots' two gather rows.
-type Scratch = (Block, [[f64; 3]; 2 * BLOCK]);
-
-/// One gather task: chunk index, its atoms' forces and torques.
-type AtomChunk<'a> = (usize, (&'a mut [[f64; 3]], &'a mut [[f64; 3]]));
-
-/// Slots per stage loop (as in the 3-D kernel).
-const BLOCK: usize = 64;
+/// One slot's two rows: (−f_x, −f_y, τ_i,z) for i and (f_x, f_y, τ_j,z) for j.
+type Out = [[f64; 3]; 2];
 
 /// Whether the particles satisfy the 2-D invariants of the module docs.
 pub(super) fn planar(p: &Particles) -> bool {
@@ -102,168 +93,137 @@ pub(super) fn coeffs_ok(c: &HotCoeff) -> bool {
         && c.kt > 0.0
 }
 
-impl HotState {
-    /// The 2-D force evaluation (see the module docs for when the caller may use it).
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn compute_2d(
-        &mut self,
-        model: &HotModel,
-        p: &Particles,
-        list: &NeighList,
-        hist: &mut [f64],
-        touch: &mut [bool],
-        dt: f64,
-        acc: &mut ForceAccum,
-    ) {
-        let nslots = list.j.len();
-        // Every slot's z history is a zero from here on (until the next list build or
-        // 3-D evaluation), so the next step need not scan for it.
-        self.zhist_zero = true;
-        if !in_pool() {
-            self.compute_2d_serial(model, p, list, hist, touch, dt, acc);
-            return;
-        }
-        self.build_inc(list, p.nlocal);
-        if self.rows2d.len() != nslots {
-            self.rows2d.clear();
-            self.rows2d.reserve_exact(nslots);
-            self.rows2d.resize(nslots, [0.0; 4]);
-        }
-        let slot_chunk = task_len(nslots);
-        let atom_chunk = task_len(acc.f.len());
-        let slot_i = &self.slot_i;
-        let pair_const = &self.pair_const;
-        // One scratch block per task (zeroing it per chunk was ~50 Ir/atom-step of memset).
-        let pass1 = |(blk, local): &mut Scratch, (c, ((rows, hist), touch)): SlotChunk<'_>| {
-            let base = c * slot_chunk;
-            let mut k0 = 0;
-            let nc = touch.len();
-            while k0 < nc {
-                let n = BLOCK.min(nc - k0);
-                let s0 = base + k0;
-                let bi = &slot_i[s0..s0 + n];
-                let bj = &list.j[s0..s0 + n];
-                let pc = pair_const.get(s0, n);
-                let h = &mut hist[3 * k0..3 * (k0 + n)];
-                let r = &mut local[..2 * n];
-                blk.eval(model, p, (bi, bj, pc), h, r, &mut touch[k0..k0 + n], dt);
-                // Row i is (−f_x, −f_y, τ_i), row j (f_x, f_y, τ_j): j's force and both
-                // torques are kept; the gather negates for i, as the kernel did.
-                for (o, r) in rows[k0..k0 + n].iter_mut().zip(r.chunks_exact(2)) {
-                    *o = [r[1][0], r[1][1], r[0][2], r[1][2]];
-                }
-                k0 += n;
-            }
-        };
-        self.rows2d
-            .par_chunks_mut(slot_chunk)
-            .zip(hist.par_chunks_mut(3 * slot_chunk))
-            .zip(touch.par_chunks_mut(slot_chunk))
-            .enumerate()
-            .for_each_init(|| (Block::default(), [[0.0; 3]; 2 * BLOCK]), pass1);
+/// The 2-D kernel for the generic driver.
+pub(super) struct TwoD;
 
-        // Gather: each atom's rows in increasing slot order (LAMMPS's summation order).
-        // A non-touching slot is skipped: its stored zeros, negated for i, would turn a
-        // −0 sum into +0 (the kernel's +0 rows leave every sum as it is).
-        let rows = &self.rows2d;
-        let touch: &[bool] = touch;
-        let inc_first = &self.inc_first;
-        let inc = &self.inc;
-        let pass2 = |(c, (f, tq)): AtomChunk<'_>| {
-            let base = c * atom_chunk;
-            for (k, (fa, ta)) in f.iter_mut().zip(tq.iter_mut()).enumerate() {
-                let a = base + k;
-                let (s, e) = (inc_first[a] as usize, inc_first[a + 1] as usize);
-                let (mut fx, mut fy, mut tz) = (0.0f64, 0.0f64, 0.0f64);
-                for &code in inc.get(s..e).unwrap_or(&[]) {
-                    let slot = (code >> 1) as usize;
-                    let (Some(r), Some(true)) = (rows.get(slot), touch.get(slot)) else {
-                        continue;
-                    };
-                    if code & 1 == 1 {
-                        fx -= r[0];
-                        fy -= r[1];
-                        tz -= r[3];
-                    } else {
-                        fx -= -r[0];
-                        fy -= -r[1];
-                        tz -= r[2];
-                    }
-                }
-                *fa = [fx, fy, 0.0];
-                *ta = [0.0, 0.0, tz];
-            }
-        };
-        acc.f
-            .par_chunks_mut(atom_chunk)
-            .zip(acc.torque.par_chunks_mut(atom_chunk))
-            .enumerate()
-            .for_each(pass2);
+/// The serial scatter's running sums of atom `ci` (see [`TwoD::scatter`]).
+pub(super) struct Carry {
+    ci: usize,
+    fx: f64,
+    fy: f64,
+    tz: f64,
+}
+
+impl Dim for TwoD {
+    type Block = Block;
+    type Out = Out;
+    /// (f_x, f_y, τ_i,z, τ_j,z) on j: 32 B per slot; the gather negates f for i.
+    type Row = [f64; 4];
+    type Sum = (f64, f64, f64);
+    type Carry = Carry;
+
+    const ZERO_OUT: Out = [[0.0; 3]; 2];
+    const ZERO_ROW: [f64; 4] = [0.0; 4];
+
+    fn block() -> Block {
+        Block::default()
     }
 
-    /// [`HotState::compute_2d`] on one thread: each block's two rows per slot are
-    /// subtracted from i's and j's sums at once (see [`HotState::compute_serial`] for
-    /// why this is the gather's order and bits), so no per-slot rows are stored.
-    #[allow(clippy::too_many_arguments)]
-    fn compute_2d_serial(
-        &self,
-        model: &HotModel,
-        p: &Particles,
-        list: &NeighList,
+    /// Always updates the history: the caller takes this kernel only then.
+    #[inline]
+    fn eval(
+        blk: &mut Block,
+        e: &Eval<'_>,
+        s: Slots<'_>,
         hist: &mut [f64],
         touch: &mut [bool],
-        dt: f64,
-        acc: &mut ForceAccum,
+        out: &mut [Out],
     ) {
-        let (nlocal, newton) = (p.nlocal, self.newton);
-        // f_z and τ_x, τ_y stay +0, as the gather stores them.
-        let nslots = self.serial_start(list, acc);
-        // The block scratch (~15 kB) is kept per thread rather than zeroed every step:
-        // eval writes every lane it reads, so what earlier steps left there is unread.
-        SERIAL_SCRATCH.with_borrow_mut(|(blk, rows)| {
-            // Atom i's own slots are consecutive (slot_i ascends): its sums stay in
-            // registers over them, loaded with what earlier slots added to it as a j and
-            // stored back before later slots can add to it again.
-            let (mut ci, mut fx, mut fy, mut tz) = (usize::MAX, 0.0f64, 0.0f64, 0.0f64);
-            let mut s0 = 0;
-            while s0 < nslots {
-                let n = BLOCK.min(nslots - s0);
-                let bi = &self.slot_i[s0..s0 + n];
-                let bj = &list.j[s0..s0 + n];
-                let pc = self.pair_const.get(s0, n);
-                let h = &mut hist[3 * s0..3 * (s0 + n)];
-                let r = &mut rows[..2 * n];
-                blk.eval(model, p, (bi, bj, pc), h, r, &mut touch[s0..s0 + n], dt);
-                // A non-touching slot's rows are +0: subtracting them changes no sum.
-                for ((&i, &j), rr) in bi.iter().zip(bj).zip(r.chunks_exact(2)) {
-                    let (i, j) = (i as usize, j as usize);
-                    if i != ci {
-                        store(acc, ci, fx, fy, tz);
-                        ci = i;
-                        (fx, fy, tz) = load(acc, i);
-                    }
-                    fx -= rr[0][0];
-                    fy -= rr[0][1];
-                    tz -= rr[0][2];
-                    if newton || j < nlocal {
-                        if let (Some(fj), Some(tj)) = (acc.f.get_mut(j), acc.torque.get_mut(j)) {
-                            fj[0] -= rr[1][0];
-                            fj[1] -= rr[1][1];
-                            tj[2] -= rr[1][2];
-                        }
-                    }
-                }
-                s0 += n;
+        blk.eval(e.model, e.p, (s.i, s.j, s.pc), hist, out, touch, e.dt);
+    }
+
+    /// j's force and both torques are kept; the gather negates for i, as the kernel did.
+    #[inline]
+    fn keep(out: &[Out], rows: &mut [[f64; 4]]) {
+        for (o, r) in rows.iter_mut().zip(out) {
+            *o = [r[1][0], r[1][1], r[0][2], r[1][2]];
+        }
+    }
+
+    #[inline]
+    fn add((fx, fy, tz): &mut Self::Sum, r: &[f64; 4], as_j: bool) {
+        if as_j {
+            *fx -= r[0];
+            *fy -= r[1];
+            *tz -= r[3];
+        } else {
+            *fx -= -r[0];
+            *fy -= -r[1];
+            *tz -= r[2];
+        }
+    }
+
+    #[inline]
+    fn put((fx, fy, tz): Self::Sum, f: &mut [f64; 3], t: &mut [f64; 3]) {
+        *f = [fx, fy, 0.0];
+        *t = [0.0, 0.0, tz];
+    }
+
+    fn carry() -> Carry {
+        Carry {
+            ci: usize::MAX,
+            fx: 0.0,
+            fy: 0.0,
+            tz: 0.0,
+        }
+    }
+
+    /// Both rows of every slot are subtracted: a non-touching slot's rows are +0, which
+    /// changes no sum. f_z and τ_x, τ_y stay the +0 of the serial start. Atom i's own
+    /// slots are consecutive (slot_i ascends): its sums stay in registers over them,
+    /// loaded with what earlier slots added to it as a j and stored back before later
+    /// slots can add to it again.
+    #[inline]
+    fn scatter(
+        out: &[Out],
+        s: Slots<'_>,
+        _touch: &[bool],
+        carry: &mut Carry,
+        acc: &mut ForceAccum,
+        _p: &Particles,
+        sc: ScatterCtx,
+    ) {
+        let (nlocal, newton) = (sc.nlocal, sc.newton);
+        let Carry {
+            mut ci,
+            mut fx,
+            mut fy,
+            mut tz,
+        } = *carry;
+        for ((&i, &j), rr) in s.i.iter().zip(s.j).zip(out) {
+            let (i, j) = (i as usize, j as usize);
+            if i != ci {
+                store(acc, ci, fx, fy, tz);
+                ci = i;
+                (fx, fy, tz) = load(acc, i);
             }
-            store(acc, ci, fx, fy, tz);
-        });
+            fx -= rr[0][0];
+            fy -= rr[0][1];
+            tz -= rr[0][2];
+            if newton || j < nlocal {
+                if let (Some(fj), Some(tj)) = (acc.f.get_mut(j), acc.torque.get_mut(j)) {
+                    fj[0] -= rr[1][0];
+                    fj[1] -= rr[1][1];
+                    tj[2] -= rr[1][2];
+                }
+            }
+        }
+        *carry = Carry { ci, fx, fy, tz };
+    }
+
+    fn flush(c: Carry, acc: &mut ForceAccum) {
+        store(acc, c.ci, c.fx, c.fy, c.tz);
+    }
+
+    fn with_scratch<R>(f: impl FnOnce(&mut Scratch<Self>) -> R) -> R {
+        SERIAL_SCRATCH.with_borrow_mut(f)
     }
 }
 
 thread_local! {
-    /// [`HotState::compute_2d_serial`]'s block and rows, reused from step to step.
-    static SERIAL_SCRATCH: std::cell::RefCell<(Block, [[f64; 3]; 2 * BLOCK])> =
-        std::cell::RefCell::new((Block::default(), [[0.0; 3]; 2 * BLOCK]));
+    /// The serial pass's block and rows (~15 kB), reused from step to step.
+    static SERIAL_SCRATCH: std::cell::RefCell<Scratch<TwoD>> =
+        std::cell::RefCell::new(Scratch::new());
 }
 
 /// Atom `a`'s f_x, f_y, τ_z (nothing for an index past the end).
@@ -285,7 +245,7 @@ fn store(acc: &mut ForceAccum, a: usize, fx: f64, fy: f64, tz: f64) {
 
 /// Slots evaluated stage by stage, as in the 3-D kernel's `Block`.
 #[derive(Clone, Copy)]
-struct Block {
+pub(super) struct Block {
     n: usize,
     touch: [bool; BLOCK],
     coeff: [HotCoeff; BLOCK],
@@ -363,7 +323,7 @@ impl Block {
         p: &Particles,
         slots: (&[u32], &[u32], &[[f64; 2]]),
         hist: &mut [f64],
-        rows: &mut [[f64; 3]],
+        rows: &mut [Out],
         touch: &mut [bool],
         dt: f64,
     ) {
@@ -480,7 +440,7 @@ impl Block {
     fn history_tangential(
         &mut self,
         hist: &mut [f64],
-        rows: &mut [[f64; 3]],
+        rows: &mut [Out],
         touch: &mut [bool],
         dt: f64,
     ) {
@@ -526,7 +486,7 @@ impl Block {
         let mut ns = 0usize;
         for (k, ((h, o), t)) in hist
             .chunks_exact_mut(3)
-            .zip(rows.chunks_exact_mut(2))
+            .zip(rows.iter_mut())
             .zip(touch.iter_mut())
             .take(n)
             .enumerate()
@@ -566,16 +526,13 @@ impl Block {
 
     /// The sliding slots queued by [`Block::history_tangential`]: Coulomb rescale of
     /// the force and the history (LAMMPS's order of operations), rows rewritten.
-    fn slide(&self, hist: &mut [f64], rows: &mut [[f64; 3]]) {
+    fn slide(&self, hist: &mut [f64], rows: &mut [Out]) {
         for &k in &self.sl[..self.nslide.min(BLOCK)] {
             let k = usize::from(k);
             if !self.touch[k] {
                 continue;
             }
-            let (Some(h), Some(o)) = (
-                hist.get_mut(3 * k..3 * k + 3),
-                rows.get_mut(2 * k..2 * k + 2),
-            ) else {
+            let (Some(h), Some(o)) = (hist.get_mut(3 * k..3 * k + 3), rows.get_mut(k)) else {
                 continue;
             };
             let (k_t, damp_t, fscrit) = (self.k_t[k], self.damp_t[k], self.fscrit[k]);
