@@ -39,6 +39,7 @@ pub mod query;
 pub mod restart;
 mod verlet;
 
+use self::contact::stability::{self, ContactLaw};
 use self::contact::validate;
 use self::fix::pour;
 use self::fix::{Fix, FixKind};
@@ -673,5 +674,64 @@ impl Physics {
     /// Per-atom virial (local order) of the last force computation that asked for it.
     pub fn virial_atom(&self) -> &[[f64; 6]] {
         &self.run.vatom
+    }
+
+    /// Estimate the critical timestep of the current pair style over the atoms present
+    /// ([`stability::smallest_bound`], with the box's longest side as the free-fall
+    /// height under `fix gravity`). None without a pair style, atoms or a finite bound.
+    pub fn critical_timestep_estimate(&self, world: &World) -> Option<stability::Estimate> {
+        let pair = self.pair.as_ref()?;
+        let a = &world.atoms;
+        let atoms = stability::Sample {
+            type_: &a.type_,
+            radius: &a.radius,
+            rmass: &a.rmass,
+            v: &a.v,
+        };
+        let span = world
+            .domain
+            .as_ref()
+            .map(|d| (0..world.dimension).map(|k| d.len(k)).fold(0.0, f64::max));
+        let gravity = self.fixes.iter().filter_map(|f| match &f.kind {
+            FixKind::Gravity { acc, .. } => Some(*acc),
+            _ => None,
+        });
+        stability::smallest_bound(world.ntypes, atoms, span, gravity, |i, j, r_star| {
+            contact_law(pair, i, j, r_star)
+        })
+    }
+}
+
+/// The normal law of type pair (i, j), i ≤ j, for the stability estimate.
+fn contact_law(pair: &PairStyle, i: usize, j: usize, r_star: f64) -> Option<ContactLaw> {
+    use self::contact::law::Normal;
+    use self::pair::classic::ClassicKind;
+    match pair {
+        PairStyle::Granular(p) => {
+            let c = p.coeff_at(i, j)?;
+            Some(match c.normal {
+                Normal::Hooke => ContactLaw::Hooke { kn: c.kn },
+                // kn is (4/3)·E* for the material models and F = kn·sqrt(R*)·δ^{3/2}
+                // for plain hertz, so E* = 3/4·kn throughout
+                _ => ContactLaw::Hertz {
+                    e_star: 0.75 * c.kn,
+                    r_star,
+                },
+            })
+        }
+        PairStyle::Classic(p) => Some(match p.kind {
+            ClassicKind::Hooke | ClassicKind::HookeHistory => ContactLaw::Hooke { kn: p.kn },
+            ClassicKind::HertzHistory => ContactLaw::Hertz {
+                e_star: 0.75 * p.kn,
+                r_star,
+            },
+        }),
+        // LIGGGHTS derives both of its models from Y*, its hooke stiffness matched to
+        // Hertz at the characteristic velocity: the Hertz bound is a fair estimate.
+        PairStyle::Liggghts(p) => {
+            let k = i * (p.mat.ntypes + 1) + j;
+            let e_star = *p.mat.yeff.get(k)?;
+            Some(ContactLaw::Hertz { e_star, r_star })
+        }
     }
 }

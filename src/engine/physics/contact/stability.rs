@@ -9,11 +9,9 @@
 //! accurate: a contact lasts t_c = π·sqrt(m*/k) (Hooke) and resolving it needs 10-50
 //! steps, hence the warning fires above [`SAFE_FRACTION`] of the bound (dt > 0.2/ω,
 //! about t_c/16).
-
-use crate::engine::physics::fix::FixKind;
-use crate::engine::physics::pair::PairStyle;
-use crate::engine::physics::Physics;
-use crate::engine::state::world::World;
+//!
+//! Nothing here knows the pair styles or fixes: the caller (`Physics`) names each type
+//! pair's law and the accelerations of the gravity fixes.
 
 /// The run setup warns when dt exceeds this fraction of [`critical_timestep`].
 pub const SAFE_FRACTION: f64 = 0.1;
@@ -97,101 +95,75 @@ impl Estimate {
     }
 }
 
-impl Physics {
-    /// Estimate the critical timestep of the current pair style over the atoms present
-    /// (smallest radius and mass per type; impact speed twice the fastest atom, or the
-    /// free fall over the box under `fix gravity`, whichever is larger). None without a
-    /// pair style, atoms or a finite bound.
-    pub fn critical_timestep_estimate(&self, world: &World) -> Option<Estimate> {
-        let pair = self.pair.as_ref()?;
-        let n = world.ntypes;
-        let a = &world.atoms;
-        let mut rmin = vec![f64::INFINITY; n + 1];
-        let mut mmin = vec![f64::INFINITY; n + 1];
-        let mut vmax: f64 = 0.0;
-        for i in 0..a.len() {
-            let t = a.type_[i];
-            if t > n {
-                continue;
-            }
-            rmin[t] = rmin[t].min(a.radius[i]);
-            mmin[t] = mmin[t].min(a.rmass[i]);
-            let v = a.v[i];
-            let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            // a non-finite speed is the NaN check's business, not an impact speed
-            if speed.is_finite() {
-                vmax = vmax.max(speed);
-            }
-        }
-        let mut v_impact = 2.0 * vmax;
-        if let Some(d) = &world.domain {
-            let span = (0..world.dimension).map(|k| d.len(k)).fold(0.0, f64::max);
-            for f in &self.fixes {
-                if let FixKind::Gravity { acc, .. } = &f.kind {
-                    let g = (acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]).sqrt();
-                    v_impact = v_impact.max((2.0 * g * span).sqrt());
-                }
-            }
-        }
-        let mut best: Option<Estimate> = None;
-        for i in 1..=n {
-            for j in i..=n {
-                if !(rmin[i].is_finite() && rmin[j].is_finite()) {
-                    continue;
-                }
-                let r_star = rmin[i] * rmin[j] / (rmin[i] + rmin[j]);
-                let m_star = mmin[i] * mmin[j] / (mmin[i] + mmin[j]);
-                let Some(law) = law_of(pair, i, j, r_star) else {
-                    continue;
-                };
-                let dt_crit = critical_timestep(law, m_star, v_impact);
-                if dt_crit.is_finite() && best.as_ref().is_none_or(|b| dt_crit < b.dt_crit) {
-                    best = Some(Estimate {
-                        dt_crit,
-                        law,
-                        types: (i, j),
-                        m_star,
-                        v_impact,
-                    });
-                }
-            }
-        }
-        best
-    }
+/// The atoms the estimate samples (per-atom arrays of equal length).
+#[derive(Clone, Copy)]
+pub struct Sample<'a> {
+    pub type_: &'a [usize],
+    pub radius: &'a [f64],
+    pub rmass: &'a [f64],
+    pub v: &'a [[f64; 3]],
 }
 
-/// The normal law of type pair (i, j), i ≤ j.
-fn law_of(pair: &PairStyle, i: usize, j: usize, r_star: f64) -> Option<ContactLaw> {
-    use super::law::Normal;
-    use crate::engine::physics::pair::classic::ClassicKind;
-    match pair {
-        PairStyle::Granular(p) => {
-            let c = p.coeff_at(i, j)?;
-            Some(match c.normal {
-                Normal::Hooke => ContactLaw::Hooke { kn: c.kn },
-                // kn is (4/3)·E* for the material models and F = kn·sqrt(R*)·δ^{3/2}
-                // for plain hertz, so E* = 3/4·kn throughout
-                _ => ContactLaw::Hertz {
-                    e_star: 0.75 * c.kn,
-                    r_star,
-                },
-            })
+/// The smallest critical timestep over the type pairs 1..=`ntypes` of the atoms present
+/// (smallest radius and mass per type; impact speed twice the fastest atom, or the free
+/// fall over `span` under each acceleration of `gravity`, whichever is larger). `law_of`
+/// gives the normal law of type pair (i, j), i ≤ j, at effective radius R*. None without
+/// atoms or a finite bound.
+pub fn smallest_bound(
+    ntypes: usize,
+    atoms: Sample<'_>,
+    span: Option<f64>,
+    gravity: impl Iterator<Item = [f64; 3]>,
+    law_of: impl Fn(usize, usize, f64) -> Option<ContactLaw>,
+) -> Option<Estimate> {
+    let n = ntypes;
+    let mut rmin = vec![f64::INFINITY; n + 1];
+    let mut mmin = vec![f64::INFINITY; n + 1];
+    let mut vmax: f64 = 0.0;
+    let per_atom = atoms.type_.iter().zip(atoms.radius).zip(atoms.rmass);
+    for (((&t, &r), &m), v) in per_atom.zip(atoms.v) {
+        if t > n {
+            continue;
         }
-        PairStyle::Classic(p) => Some(match p.kind {
-            ClassicKind::Hooke | ClassicKind::HookeHistory => ContactLaw::Hooke { kn: p.kn },
-            ClassicKind::HertzHistory => ContactLaw::Hertz {
-                e_star: 0.75 * p.kn,
-                r_star,
-            },
-        }),
-        // LIGGGHTS derives both of its models from Y*, its hooke stiffness matched to
-        // Hertz at the characteristic velocity: the Hertz bound is a fair estimate.
-        PairStyle::Liggghts(p) => {
-            let k = i * (p.mat.ntypes + 1) + j;
-            let e_star = *p.mat.yeff.get(k)?;
-            Some(ContactLaw::Hertz { e_star, r_star })
+        rmin[t] = rmin[t].min(r);
+        mmin[t] = mmin[t].min(m);
+        let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        // a non-finite speed is the NaN check's business, not an impact speed
+        if speed.is_finite() {
+            vmax = vmax.max(speed);
         }
     }
+    let mut v_impact = 2.0 * vmax;
+    if let Some(span) = span {
+        for acc in gravity {
+            let g = (acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]).sqrt();
+            v_impact = v_impact.max((2.0 * g * span).sqrt());
+        }
+    }
+    let mut best: Option<Estimate> = None;
+    for i in 1..=n {
+        for j in i..=n {
+            if !(rmin[i].is_finite() && rmin[j].is_finite()) {
+                continue;
+            }
+            let r_star = rmin[i] * rmin[j] / (rmin[i] + rmin[j]);
+            let m_star = mmin[i] * mmin[j] / (mmin[i] + mmin[j]);
+            let Some(law) = law_of(i, j, r_star) else {
+                continue;
+            };
+            let dt_crit = critical_timestep(law, m_star, v_impact);
+            if dt_crit.is_finite() && best.as_ref().is_none_or(|b| dt_crit < b.dt_crit) {
+                best = Some(Estimate {
+                    dt_crit,
+                    law,
+                    types: (i, j),
+                    m_star,
+                    v_impact,
+                });
+            }
+        }
+    }
+    best
 }
 
 #[cfg(test)]
