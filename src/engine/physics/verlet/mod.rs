@@ -1,0 +1,94 @@
+//! The velocity-Verlet driver in LAMMPS's stage order (`Verlet::setup`, `Verlet::run`,
+//! LAMMPS 29 Sep 2021, single process): run init, the neighbour decision, exchange, sort,
+//! borders and list build, the force computation and the fixes' hooks around it.
+//!
+//! `setup` is the run setup (init, cutoffs, the first build and forces), `step` one
+//! timestep and the reneighbouring decision, `reneighbor` the stages of a rebuild
+//! (insertion, exchange, sort, borders and list), `forces` the force computation.
+
+mod forces;
+mod reneighbor;
+mod setup;
+mod step;
+
+use super::comm::Comm;
+use super::history::SavedHistory;
+use super::kernel::{HotModel, HotState};
+use super::neighbor::{Bins, NeighList};
+use super::particles::{ForceAccum, Particles};
+use crate::engine::state::system::{Atoms, Domain};
+
+/// Neighbour-list, ghost and force state that lives from one run setup to the next.
+#[derive(Debug, Default)]
+pub(super) struct RunState {
+    pub(super) ready: bool,
+    pub(super) newton: bool,
+    pub(super) p: Particles,
+    pub(super) comm: Comm,
+    pub(super) bins: Option<Bins>,
+    pub(super) list: NeighList,
+    pub(super) hist: Vec<f64>,
+    pub(super) touch: Vec<bool>,
+    pub(super) acc: ForceAccum,
+    pub(super) dnum: usize,
+    pub(super) beyond_contact: bool,
+    pub(super) rescale: bool,
+    pub(super) use_history: bool,
+    pub(super) ago: i64,
+    pub(super) xhold: Vec<[f64; 3]>,
+    pub(super) nextsort: i64,
+    pub(super) sort_binsize: f64,
+    pub(super) skin: f64,
+    pub(super) cutneighmax: f64,
+    /// Largest pair cutoff (LAMMPS `cutforce`).
+    pub(super) cutforce: f64,
+    /// Per type pair (pair cutoff + skin)², index i*(ntypes+1)+j (LAMMPS `cutneighsq`).
+    pub(super) cutneighsq: Vec<f64>,
+    /// Per type pair cutoff², same indexing (LAMMPS pair `cutsq`).
+    pub(super) cutsq: Vec<f64>,
+    pub(super) cutghost: f64,
+    pub(super) dt: f64,
+    pub(super) freeze_bit: u32,
+    pub(super) ncalls: u64,
+    pub(super) ndanger: u64,
+    pub(super) virial: [f64; 6],
+    pub(super) vatom: Vec<[f64; 6]>,
+    /// The specialised parallel contact kernel, when the pair model allows it.
+    pub(super) hot_model: Option<HotModel>,
+    pub(super) hot: HotState,
+    /// Box lengths at the last run's init, before its shrink-wrap (the log's "bins =").
+    pub(super) init_box_len: Option<[f64; 3]>,
+    /// The 2-D kernel may leave out f_z and τ_x, τ_y (see [`Physics::enforce2d_first`]).
+    pub(super) twod: bool,
+    /// New IDs of the owned atoms from delete_atoms compress, until the next borders.
+    /// LAMMPS saved the contact history at the end of the run (FixNeighHistory::post_run)
+    /// as per-atom partner lists of old IDs, which stay with the atoms: the next setup
+    /// finds them under the atoms' new IDs, naming partners by their old ones.
+    pub(super) new_tags: Option<Vec<i64>>,
+    /// The box of the last `borders` (the ghosts' periodic shifts).
+    pub(super) borders_domain: Option<Domain>,
+    /// The buffers of the last saved history, reused by the next save (allocating them
+    /// at every reneighbouring left the heap with holes that stayed resident).
+    pub(super) saved: SavedHistory,
+}
+
+/// `Domain::pbc`: wrap owned atoms into periodic dimensions, updating image flags.
+pub(crate) fn pbc(atoms: &mut Atoms, domain: &Domain) {
+    for i in 0..atoms.len() {
+        for d in 0..3 {
+            if !domain.periodic(d) {
+                continue;
+            }
+            let (lo, hi, period) = (domain.lo[d], domain.hi[d], domain.len(d));
+            if atoms.x[i][d] < lo {
+                atoms.x[i][d] += period;
+                atoms.image[i][d] -= 1;
+            }
+            if atoms.x[i][d] >= hi {
+                atoms.x[i][d] -= period;
+                atoms.x[i][d] = atoms.x[i][d].max(lo);
+                atoms.image[i][d] += 1;
+            }
+        }
+    }
+}

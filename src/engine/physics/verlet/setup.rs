@@ -1,0 +1,284 @@
+//! The run setup (`lmp->init()` + `Verlet::setup`): pair and fix init, the kernel
+//! choice, the first neighbour build with the saved contact history restored, and the
+//! forces with history frozen.
+
+use super::pbc;
+use super::RunState;
+use crate::diag::Diagnostic;
+use crate::engine::physics::fix::{self, Fix, FixKind};
+use crate::engine::physics::history::{PartnerTable, SavedHistory};
+use crate::engine::physics::kernel::HotModel;
+use crate::engine::physics::pair::liggghts_props;
+use crate::engine::physics::{restart, ForceFlags, PairStyle, Physics};
+use crate::engine::state::system::Domain;
+use crate::engine::state::world::World;
+
+/// What a run's init computed, stored into [`RunState`] once the previous run's contact
+/// history has been saved.
+struct RunInit {
+    skin: f64,
+    freeze_bit: u32,
+    cutneighmax: f64,
+    cutforce: f64,
+    cutneighsq: Vec<f64>,
+    cutsq: Vec<f64>,
+    dnum: usize,
+    beyond: bool,
+    rescale: bool,
+    use_history: bool,
+    hot_model: Option<HotModel>,
+    cutghost: f64,
+}
+
+impl RunState {
+    fn store_init(&mut self, init: RunInit, dt: f64) {
+        self.dnum = init.dnum;
+        self.beyond_contact = init.beyond;
+        self.rescale = init.rescale;
+        self.use_history = init.use_history;
+        self.skin = init.skin;
+        self.cutneighmax = init.cutneighmax;
+        self.cutforce = init.cutforce;
+        self.cutneighsq = init.cutneighsq;
+        self.cutsq = init.cutsq;
+        self.cutghost = init.cutghost;
+        self.dt = dt;
+        self.freeze_bit = init.freeze_bit;
+        self.ncalls = 0;
+        self.ndanger = 0;
+        self.hot_model = init.hot_model;
+    }
+}
+
+impl Physics {
+    /// Pair init: history layout and the neighbour cutoff (LAMMPS `Pair::init` +
+    /// `Neighbor::init`): cutneighmax = max over type pairs of sqrt(cutsq) + skin.
+    pub(in crate::engine::physics) fn init_pair(
+        pair: &mut PairStyle,
+        props: &liggghts_props::Props,
+        world: &World,
+        fixes: &[Fix],
+        freeze_bit: u32,
+        skin: f64,
+    ) -> Result<(f64, f64, Vec<f64>, Vec<f64>), Diagnostic> {
+        let n = world.ntypes;
+        let mut dyn_ = vec![0.0f64; n + 1];
+        let mut frz = vec![0.0f64; n + 1];
+        // future particles of the first fix pour count as dynamic (pair init_style)
+        if let Some(p) = fixes.iter().find_map(|f| match &f.kind {
+            FixKind::Pour(p) => Some(p),
+            _ => None,
+        }) {
+            for (t, r) in dyn_.iter_mut().enumerate().skip(1) {
+                *r = p.radius_of_type(t);
+            }
+        }
+        let a = &world.atoms;
+        for i in 0..a.len() {
+            let t = a.type_[i];
+            if t > n {
+                continue;
+            }
+            if a.mask[i] & freeze_bit != 0 {
+                frz[t] = frz[t].max(a.radius[i]);
+            } else {
+                dyn_[t] = dyn_[t].max(a.radius[i]);
+            }
+        }
+        let cutsq = match pair {
+            PairStyle::Granular(p) => p.init(&dyn_, &frz)?,
+            PairStyle::Classic(p) => p.init(&dyn_, &frz)?,
+            PairStyle::Liggghts(p) => {
+                p.resolve(props, world)?;
+                p.init(&dyn_, &frz)?
+            }
+        };
+        let mut cutforce: f64 = 0.0;
+        for c in &cutsq {
+            cutforce = cutforce.max(c.sqrt());
+        }
+        let mut cutneighmax: f64 = 0.0;
+        let mut cutneighsq = vec![0.0; (n + 1) * (n + 1)];
+        for i in 1..=n {
+            for j in 1..=n {
+                let cutoff = cutsq[i * (n + 1) + j].sqrt();
+                let cut = if cutoff > 0.0 { cutoff + skin } else { 0.0 };
+                cutneighsq[i * (n + 1) + j] = cut * cut;
+                cutneighmax = cutneighmax.max(cut);
+            }
+        }
+        Ok((cutneighmax, cutforce, cutneighsq, cutsq))
+    }
+
+    pub(in crate::engine::physics) fn freeze_bit(&self) -> u32 {
+        self.fixes
+            .iter()
+            .find(|f| matches!(f.kind, FixKind::Freeze { .. }))
+            .map(|f| f.group_bit)
+            .unwrap_or(0)
+    }
+
+    /// [`Physics::setup`] with the variables the fixes' `v_` arguments name.
+    pub fn setup_with(
+        &mut self,
+        world: &mut World,
+        flags: ForceFlags,
+        vars: &mut dyn fix::FixVars,
+    ) -> Result<(), Diagnostic> {
+        let Some(domain) = world.domain.clone() else {
+            return Err(Diagnostic::error(
+                "Run command before simulation box is defined",
+            ));
+        };
+        let init = self.run_init(world)?;
+
+        // --- setup_pre_exchange: fix pour schedules its insertion, the contact history
+        // of the previous run is saved ---
+        for f in &mut self.fixes {
+            if let FixKind::Pour(p) = &mut f.kind {
+                p.setup_pre_exchange(world.ntimestep);
+            }
+        }
+        let partners = if self.run.ready
+            && self.run.use_history
+            && init.use_history
+            && self.run.dnum == init.dnum
+        {
+            Some(self.take_history())
+        } else {
+            None
+        };
+        let rescale = init.rescale;
+        self.run.store_init(init, world.dt);
+        // read_restart: continue exactly, or restore contact history by tags (restart.rs)
+        let partners = match self.resume_setup(world, &domain, flags)? {
+            restart::Resumed::Exact => {
+                self.run.ready = true;
+                return Ok(());
+            }
+            restart::Resumed::History(p) => p.map(|(mut m, v)| {
+                for e in m.values_mut().flatten() {
+                    e.1 <<= 1;
+                }
+                SavedHistory {
+                    table: PartnerTable::from_map(&m),
+                    values: v,
+                    rescale,
+                }
+            }),
+            restart::Resumed::None => partners,
+        };
+        self.setup_neighbors(world, domain, partners)?;
+
+        // --- forces with history frozen ---
+        self.compute_forces(world, flags, false);
+        vars.post_integrate(world, true)
+            .map_err(Diagnostic::error)?;
+        for f in &mut self.fixes {
+            if f.post_force_in_setup() {
+                if f.has_vars() {
+                    f.update_vars(world, vars, false)?;
+                }
+                f.post_force(&mut world.atoms, world.ntimestep, true)?;
+            }
+        }
+        self.run.ready = true;
+        Ok(())
+    }
+
+    /// The init part of a run setup (`lmp->init()`): pair init (cutoffs, history
+    /// layout), the kernel choice, the fixes' init.
+    fn run_init(&mut self, world: &World) -> Result<RunInit, Diagnostic> {
+        let skin = self.skin(world);
+        let freeze_bit = self.freeze_bit();
+        let mut cutneighmax = 0.0;
+        let mut cutforce = 0.0;
+        let mut cutneighsq = Vec::new();
+        let mut cutsq = Vec::new();
+        let (mut dnum, mut beyond, mut rescale, mut use_history) = (0, false, false, false);
+        if let Some(pair) = &mut self.pair {
+            if !world.comm_vel {
+                return Err(
+                    Diagnostic::error("Pair granular requires ghost atoms store velocity")
+                        .with_help("add `comm_modify vel yes` before the run"),
+                );
+            }
+            (cutneighmax, cutforce, cutneighsq, cutsq) = Self::init_pair(
+                pair,
+                &self.liggghts_props,
+                world,
+                &self.fixes,
+                freeze_bit,
+                skin,
+            )?;
+            (dnum, beyond, rescale) = pair.layout();
+            use_history = dnum > 0 || beyond;
+        }
+        let hot_model = match &self.pair {
+            Some(PairStyle::Granular(p)) if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none() => {
+                HotModel::detect(p)
+            }
+            _ => None,
+        };
+        for f in &mut self.fixes {
+            if let FixKind::LiggghtsWall(w) = &mut f.kind {
+                w.resolve(&self.liggghts_props, world)?;
+            }
+            f.init(world)?;
+        }
+        for f in &self.fixes {
+            if let FixKind::Pour(p) = &f.kind {
+                p.init(world, &self.fixes)?;
+            }
+        }
+        let cutghost = cutneighmax.max(world.comm_cutoff);
+        Ok(RunInit {
+            skin,
+            freeze_bit,
+            cutneighmax,
+            cutforce,
+            cutneighsq,
+            cutsq,
+            dnum,
+            beyond,
+            rescale,
+            use_history,
+            hot_model,
+            cutghost,
+        })
+    }
+
+    /// The neighbour part of a run setup: wrap and shrink-wrap the box, bin, exchange,
+    /// sort, borders and the list build, the saved contact history restored.
+    fn setup_neighbors(
+        &mut self,
+        world: &mut World,
+        domain: Domain,
+        partners: Option<SavedHistory>,
+    ) -> Result<(), Diagnostic> {
+        let rs = &mut self.run;
+        let cutneighmax = rs.cutneighmax;
+        pbc(&mut world.atoms, &domain);
+        // Neighbor::init reports bins of the box before Verlet::setup shrink-wraps it
+        rs.init_box_len = Some([domain.len(0), domain.len(1), domain.len(2)]);
+        world.reset_box().map_err(Diagnostic::error)?;
+        let domain = world.domain.clone().unwrap_or(domain);
+        self.setup_bins(world, &domain)?;
+        // Atom::setup: sort bins from the current cutoff (the exchange does not read it).
+        self.run.sort_binsize = if world.sort_every > 0 {
+            if world.sort_binsize > 0.0 {
+                world.sort_binsize
+            } else {
+                0.5 * cutneighmax
+            }
+        } else {
+            0.0
+        };
+        self.rebuild(world, &domain, partners, true)?;
+        self.run.ncalls = 0;
+        // LMP_RS_KERNEL_3D: keep the 3-D kernel (tests compare the two).
+        self.run.twod =
+            self.enforce2d_first(world) && std::env::var_os("LMP_RS_KERNEL_3D").is_none();
+        Ok(())
+    }
+}
