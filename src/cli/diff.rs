@@ -9,8 +9,17 @@ use super::EXIT_ERROR;
     about = "Compare two LAMMPS logs (thermo, by column name) or two dumps (frames by timestep, atoms by id)"
 )]
 struct DiffArgs {
+    /// The first file; with --ensemble, the reference log(s), comma-separated.
     a: String,
-    b: String,
+    /// The second file (not with --ensemble).
+    b: Option<String>,
+    /// Replica logs (comma-separated): judge A statistically against them (README,
+    /// "Statistical verification").
+    #[arg(long, value_delimiter = ',')]
+    ensemble: Option<Vec<String>>,
+    /// Family-wise false-alarm rate of --ensemble.
+    #[arg(long, default_value_t = 0.01)]
+    alpha: f64,
     /// Relative tolerance.
     #[arg(long, default_value_t = 1e-6)]
     rtol: f64,
@@ -39,12 +48,82 @@ pub(super) fn diff(args: &[String]) -> i32 {
             return if e.use_stderr() { EXIT_ERROR } else { 0 };
         }
     };
+    if let Some(replicas) = &parsed.ensemble {
+        return diff_ensemble(&parsed, replicas);
+    }
+    let Some(b) = &parsed.b else {
+        eprintln!("ERROR: lmp-rs diff needs two files (or --ensemble A1,A2,... B)");
+        return EXIT_ERROR;
+    };
     let tol = crate::verify::compare::Tolerance {
         rtol: parsed.rtol,
         atol: parsed.atol,
         column_scaled: parsed.column_scaled,
     };
-    match crate::verify::diff_files(&parsed.a, &parsed.b, tol, parsed.cols.as_deref()) {
+    match crate::verify::diff_files(&parsed.a, b, tol, parsed.cols.as_deref()) {
+        Ok(report) => {
+            if parsed.json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&report).unwrap_or_default()
+                );
+            } else {
+                print!("{}", report.render());
+            }
+            if report.passed() {
+                0
+            } else {
+                1
+            }
+        }
+        Err(e) => {
+            eprintln!("ERROR: {e}");
+            EXIT_ERROR
+        }
+    }
+}
+
+/// Read a log's thermo, or say why not.
+fn thermo_of(path: &str) -> Result<Vec<crate::io::read_log::ThermoBlock>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?;
+    let blocks = crate::io::read_log::thermo_blocks(&text);
+    if blocks.is_empty() {
+        return Err(format!("{path}: no thermo output found"));
+    }
+    Ok(blocks)
+}
+
+/// `diff --ensemble A1,A2,... B`: the logs on disk, judged as `verify --ensemble` does.
+fn diff_ensemble(parsed: &DiffArgs, replicas: &[String]) -> i32 {
+    if parsed.b.is_some() {
+        eprintln!(
+            "ERROR: with --ensemble, give one file (or a comma-separated list): the reference"
+        );
+        return EXIT_ERROR;
+    }
+    if !(parsed.alpha > 0.0 && parsed.alpha < 1.0) {
+        eprintln!(
+            "ERROR: --alpha {}: a probability between 0 and 1",
+            parsed.alpha
+        );
+        return EXIT_ERROR;
+    }
+    let read_all = |paths: &[String]| -> Result<Vec<_>, String> {
+        paths.iter().map(|p| thermo_of(p)).collect()
+    };
+    let refs: Vec<String> = parsed.a.split(',').map(String::from).collect();
+    let (ens, refs) = match (read_all(replicas), read_all(&refs)) {
+        (Ok(e), Ok(r)) => (e, r),
+        (Err(e), _) | (_, Err(e)) => {
+            eprintln!("ERROR: {e}");
+            return EXIT_ERROR;
+        }
+    };
+    let options = crate::verify::ensemble::EnsembleOptions {
+        alpha: parsed.alpha,
+        rtol: parsed.rtol,
+    };
+    match crate::verify::ensemble::compare(&ens, &refs, options) {
         Ok(report) => {
             if parsed.json {
                 println!(

@@ -86,6 +86,8 @@ pub struct RunArgs {
     pub threads: Option<usize>,
     /// `-wall-law 2021|corrected` (fix wall/gran granular's contact law).
     pub wall_law: WallLaw,
+    /// `-perturb SEED`: move every coordinate by one ulp at the first run setup (ensembles).
+    pub perturb: Option<u64>,
 }
 
 impl Default for RunArgs {
@@ -101,6 +103,7 @@ impl Default for RunArgs {
             allow_shell: false,
             threads: None,
             wall_law: WallLaw::Lammps2021,
+            perturb: None,
         }
     }
 }
@@ -130,6 +133,9 @@ Flags (as LAMMPS spells them):
   -threads N                 worker threads (default: RAYON_NUM_THREADS or all cores)
   -wall-law 2021|corrected   fix wall/gran granular's law: LAMMPS 2021's, bugs included
                              (default), or corrected (README: Where LAMMPS 2021 differs)
+  -perturb SEED              move each atom coordinate one ulp up or down (chosen by SEED
+                             and the atom id) at the first run setup: one replica of an
+                             ensemble (verify --ensemble)
   --allow-shell              let the deck run `shell` commands (refused otherwise)
 ";
 
@@ -223,6 +229,14 @@ pub fn parse_run_args(args: &[String]) -> Result<RunArgs, CliError> {
                 })?;
                 i += 2;
             }
+            "-perturb" | "--perturb" => {
+                let v = value(i, flag)?;
+                let seed: u64 = v.parse().map_err(|_| {
+                    CliError::InvalidArgument(format!("-perturb {v} (a non-negative integer seed)"))
+                })?;
+                out.perturb = Some(seed);
+                i += 2;
+            }
             "-suffix" | "-sf" | "-package" | "-pk" | "-partition" | "-p" | "-restart2data"
             | "-r2data" | "-restart2dump" | "-r2dump" | "-mpicolor" | "-cite" | "-kokkos"
             | "-k" | "-reorder" | "-nonbuf" | "-nb" | "-plog" | "-pscreen" | "-skiprun" | "-sr" => {
@@ -239,6 +253,7 @@ pub fn parse_run_args(args: &[String]) -> Result<RunArgs, CliError> {
                     "-help",
                     "-threads",
                     "-wall-law",
+                    "-perturb",
                 ];
                 let hint = crate::diag::suggest(other, known)
                     .map(|s| format!(" (did you mean {s}?)"))

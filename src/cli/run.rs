@@ -44,6 +44,7 @@ pub(super) fn run_deck(a: &RunArgs) -> i32 {
     crate::io::signal::install();
     let mut engine = Engine::new(false);
     engine.world.wall_law = a.wall_law;
+    engine.world.perturb = a.perturb;
     // The interpreter calls Engine::finish at the end of the input, whatever happened, so
     // dumps and logs keep what was written.
     let result = interp.run_str(&name, &text, &mut engine);

@@ -8,6 +8,11 @@ use crate::verify::run::VerifyOptions;
 
 pub(super) fn verify(args: &[String]) -> i32 {
     let mut rest = args.to_vec();
+    match take_flag(&mut rest, &["--ensemble"], true) {
+        Ok(Some(k)) => return verify_ensemble(&k, rest),
+        Ok(None) => {}
+        Err(e) => return usage_error(&e),
+    }
     let parsed = (|| -> Result<(VerifyOptions, bool), CliError> {
         let lmp = take_flag(&mut rest, &["--lmp"], true)?.unwrap_or_else(|| "lmp".into());
         let np = match take_flag(&mut rest, &["--np", "-np"], true)? {
@@ -77,6 +82,110 @@ pub(super) fn verify(args: &[String]) -> i32 {
                 }
             }
             if pass {
+                0
+            } else {
+                1
+            }
+        }
+        Err(e) => {
+            eprintln!("ERROR: {e}");
+            EXIT_ERROR
+        }
+    }
+}
+
+fn parse_number<T: std::str::FromStr>(flag: &str, v: &str) -> Result<T, CliError> {
+    v.parse()
+        .map_err(|_| CliError::InvalidArgument(format!("{flag} {v}: not a number")))
+}
+
+/// `verify --ensemble K`: K perturbed lmp-rs replicas against LAMMPS (or against lmp-rs with
+/// `--ref-lmp-rs "ARGS"`), judged column by column (README, "Statistical verification").
+fn verify_ensemble(k: &str, mut rest: Vec<String>) -> i32 {
+    use crate::verify::ensemble::EnsembleOptions;
+    use crate::verify::ensemble_run::{EnsembleRun, Reference};
+    let parsed = (|| -> Result<(EnsembleRun, bool), CliError> {
+        let replicas: usize = parse_number("--ensemble", k)?;
+        if replicas < 2 {
+            return Err(CliError::InvalidArgument(format!(
+                "--ensemble {k}: an ensemble needs at least 2 replicas"
+            )));
+        }
+        let lmp = take_flag(&mut rest, &["--lmp"], true)?.unwrap_or_else(|| "lmp".into());
+        let np: usize = match take_flag(&mut rest, &["--np", "-np"], true)? {
+            Some(n) => parse_number("--np", &n)?,
+            None => 1,
+        };
+        let mut options = EnsembleOptions::default();
+        if let Some(a) = take_flag(&mut rest, &["--alpha"], true)? {
+            options.alpha = parse_number("--alpha", &a)?;
+            if !(options.alpha > 0.0 && options.alpha < 1.0) {
+                return Err(CliError::InvalidArgument(format!(
+                    "--alpha {a}: a probability between 0 and 1"
+                )));
+            }
+        }
+        if let Some(r) = take_flag(&mut rest, &["--rtol"], true)? {
+            options.rtol = parse_number("--rtol", &r)?;
+        }
+        let jobs = match take_flag(&mut rest, &["--jobs", "-j"], true)? {
+            Some(j) => parse_number("--jobs", &j)?,
+            None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        };
+        let runs: usize = match take_flag(&mut rest, &["--references"], true)? {
+            Some(r) => parse_number("--references", &r)?,
+            None => 1,
+        };
+        let vary = take_flag(&mut rest, &["--vary"], true)?;
+        let reference = match take_flag(&mut rest, &["--ref-lmp-rs"], true)? {
+            Some(a) => Reference::LmpRs {
+                args: a.split_whitespace().map(String::from).collect(),
+                runs: runs.max(1),
+            },
+            None if runs > 1 && vary.is_none() => {
+                return Err(CliError::InvalidArgument(
+                    "--references R: LAMMPS cannot be perturbed, so R > 1 needs --vary VAR \
+                     (other seeds) or --ref-lmp-rs"
+                        .into(),
+                ))
+            }
+            None => Reference::Lammps {
+                lmp,
+                np,
+                runs: runs.max(1),
+            },
+        };
+        let json = take_flag(&mut rest, &["--json"], false)?.is_some();
+        let a = parse_run_args(&rest)?;
+        let deck = a.input.ok_or("verify needs -in FILE")?;
+        Ok((
+            EnsembleRun {
+                deck: deck.into(),
+                vars: a.vars,
+                replicas,
+                jobs,
+                reference,
+                options,
+                vary,
+            },
+            json,
+        ))
+    })();
+    let (spec, json) = match parsed {
+        Ok(p) => p,
+        Err(e) => return usage_error(&e),
+    };
+    match crate::verify::ensemble_run::run(&spec) {
+        Ok(report) => {
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&report).unwrap_or_default()
+                );
+            } else {
+                print!("{}", report.render());
+            }
+            if report.passed() {
                 0
             } else {
                 1

@@ -389,10 +389,12 @@ impl Executor for Engine {
         let dry = self.dry_run;
         let started = self.started;
         let wall_law = self.world.wall_law;
+        let perturb = self.world.perturb;
         *self = Engine::new(dry);
         self.started = started;
-        // A command-line setting, not deck state: `clear` keeps it.
+        // Command-line settings, not deck state: `clear` keeps them.
         self.world.wall_law = wall_law;
+        self.world.perturb = perturb;
     }
 
     fn finish(&mut self, env: &mut Env) {

@@ -311,6 +311,13 @@ impl Engine {
     /// its list info, then Verlet::setup announces itself (screen only).
     fn run_setup(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
         let place = place(&cmd.name);
+        if let Some(seed) = self.world.perturb {
+            if !self.world.atoms.is_empty() {
+                let dim = self.world.dimension;
+                crate::engine::setup::perturb::by_one_ulp(&mut self.world.atoms, dim, seed);
+                self.world.perturb = None;
+            }
+        }
         // every granular pair style adds an internal fix (NEIGH_HISTORY dummy)
         let pair = self.physics.neighbor_info(&self.world).pair_style;
         if self.physics.fix_count() == 0 && pair.is_none() {

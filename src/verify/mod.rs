@@ -1,7 +1,10 @@
 //! Reading LAMMPS logs and dumps, and comparing two runs (`lmp-rs diff`).
 
 pub mod compare;
+pub mod ensemble;
+pub mod ensemble_run;
 pub mod run;
+pub mod stats;
 
 use crate::io::{read_dump, read_log};
 use compare::{DiffReport, Tolerance};

@@ -7,6 +7,7 @@ mod support;
 
 mod cli;
 mod emit_snapshots;
+mod ensemble;
 mod plot;
 mod plot_accuracy;
 mod plot_sweep;

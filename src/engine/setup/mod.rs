@@ -13,6 +13,7 @@ pub mod edit;
 pub mod fixvars;
 pub mod group;
 pub mod lattice;
+pub mod perturb;
 pub mod set;
 pub mod settings;
 
