@@ -117,6 +117,9 @@ Usage: lmp-rs [flags]            run a LAMMPS deck (standard input when -in is a
                                  with the same results
        lmp-rs verify -in FILE [-var ...] [--lmp PATH] [--np N] [--rtol R] [--column-scaled]
                                  run lmp-rs and LAMMPS on the deck and diff their logs and dumps
+       lmp-rs verify -in FILE --ensemble K [--ref-lmp-rs ARGS] [--vary VAR --references R]
+                                 [--alpha A] [--jobs J]   chaotic runs judged statistically
+       lmp-rs diff --ensemble A1,A2,... B   the same for logs on disk
        lmp-rs plot LOG --x COL --y COL[,COL] [--logy] -o OUT.png    thermo columns as a figure
        lmp-rs render DUMP --color COL [--frame STEP|last] -o OUT.png  2-D snapshot of a dump
        lmp-rs diff A B [--rtol R] [--atol A] [--cols c1,c2] [--json]
