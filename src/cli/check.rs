@@ -13,6 +13,7 @@ pub(crate) fn check_text(a: &RunArgs, name: &str, text: &str) -> Result<Interpre
     let mut interp = interpreter(a, Output::default(), true)?;
     let mut engine = Engine::new(true);
     engine.world.wall_law = a.wall_law;
+    engine.world.lammps = a.lammps;
     // A fatal error is recorded among the diagnostics too.
     let _ = interp.run_str(name, text, &mut engine);
     Ok(interp)

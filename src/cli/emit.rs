@@ -47,6 +47,7 @@ pub(super) fn emit(args: &[String]) -> i32 {
     };
     let mut engine = Engine::new(true);
     engine.world.wall_law = a.wall_law;
+    engine.world.lammps = a.lammps;
     let mut rec = Recorder::new(&mut engine, EmitOptions { data });
     let result = interp.run_str(&name, &text, &mut rec);
     for w in &rec.warnings {

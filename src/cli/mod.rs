@@ -18,6 +18,7 @@ use std::io::Read as _;
 
 use crate::diag::Diagnostic;
 use crate::engine::state::world::WallLaw;
+use crate::engine::version::LammpsVersion;
 use crate::io::log_streams::Output;
 use crate::script::command::{Env, Executor, Flow};
 use crate::script::{InterpOptions, Interpreter};
@@ -86,6 +87,8 @@ pub struct RunArgs {
     pub threads: Option<usize>,
     /// `-wall-law 2021|corrected` (fix wall/gran granular's contact law).
     pub wall_law: WallLaw,
+    /// `-lammps 2021|2025`: the LAMMPS release whose semantics the run follows.
+    pub lammps: LammpsVersion,
 }
 
 impl Default for RunArgs {
@@ -101,6 +104,7 @@ impl Default for RunArgs {
             allow_shell: false,
             threads: None,
             wall_law: WallLaw::Lammps2021,
+            lammps: LammpsVersion::default(),
         }
     }
 }
@@ -130,6 +134,8 @@ Flags (as LAMMPS spells them):
   -threads N                 worker threads (default: RAYON_NUM_THREADS or all cores)
   -wall-law 2021|corrected   fix wall/gran granular's law: LAMMPS 2021's, bugs included
                              (default), or corrected (README: Where LAMMPS 2021 differs)
+  -lammps 2021|2025          the LAMMPS release to reproduce: 29 Sep 2021 (default, Debian's)
+                             or 22 Jul 2025 (golden/lammps-2025/README.md)
   --allow-shell              let the deck run `shell` commands (refused otherwise)
 ";
 
@@ -223,6 +229,17 @@ pub fn parse_run_args(args: &[String]) -> Result<RunArgs, CliError> {
                 })?;
                 i += 2;
             }
+            "-lammps" | "--lammps" => {
+                let v = value(i, flag)?;
+                out.lammps = LammpsVersion::parse(&v).ok_or_else(|| {
+                    let known: Vec<&str> = LammpsVersion::ALL.iter().map(|v| v.name()).collect();
+                    CliError::InvalidArgument(format!(
+                        "-lammps {v} (known releases: {})",
+                        known.join(", ")
+                    ))
+                })?;
+                i += 2;
+            }
             "-suffix" | "-sf" | "-package" | "-pk" | "-partition" | "-p" | "-restart2data"
             | "-r2data" | "-restart2dump" | "-r2dump" | "-mpicolor" | "-cite" | "-kokkos"
             | "-k" | "-reorder" | "-nonbuf" | "-nb" | "-plog" | "-pscreen" | "-skiprun" | "-sr" => {
@@ -239,6 +256,7 @@ pub fn parse_run_args(args: &[String]) -> Result<RunArgs, CliError> {
                     "-help",
                     "-threads",
                     "-wall-law",
+                    "-lammps",
                 ];
                 let hint = crate::diag::suggest(other, known)
                     .map(|s| format!(" (did you mean {s}?)"))
@@ -387,6 +405,9 @@ mod tests {
         assert_eq!(a.screen, Sink::None);
         assert_eq!(a.echo, Some(Echo::Both));
         assert!(a.nocite);
+        assert_eq!(a.lammps, LammpsVersion::Lammps2021);
+        let a = parse_run_args(&s(&["-lammps", "2025"])).unwrap();
+        assert_eq!(a.lammps, LammpsVersion::Lammps2025);
     }
 
     #[test]
@@ -396,6 +417,13 @@ mod tests {
         assert!(parse_run_args(&s(&["-var", "x"])).is_err());
         assert!(parse_run_args(&s(&["-echo", "loud"])).is_err());
         assert!(parse_run_args(&s(&["-threads", "0"])).is_err());
+        let e = parse_run_args(&s(&["-lammps", "2023"]))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("-lammps 2023") && e.contains("2021, 2025"),
+            "{e}"
+        );
         assert!(parse_run_args(&s(&["-sf", "omp"]))
             .unwrap_err()
             .to_string()

@@ -37,13 +37,15 @@ pub(super) fn run_deck(a: &RunArgs) -> i32 {
     };
     // The second line in the place of LAMMPS's "using 1 OpenMP thread(s) per MPI task".
     interp.env_mut().out.message(&format!(
-        "lmp-rs {} (LAMMPS 29 Sep 2021 - Update 2 semantics)\n  using {} thread(s)",
+        "lmp-rs {} (LAMMPS {} semantics)\n  using {} thread(s)",
         env!("CARGO_PKG_VERSION"),
+        a.lammps.banner_date(),
         rayon::current_num_threads()
     ));
     crate::io::signal::install();
     let mut engine = Engine::new(false);
     engine.world.wall_law = a.wall_law;
+    engine.world.lammps = a.lammps;
     // The interpreter calls Engine::finish at the end of the input, whatever happened, so
     // dumps and logs keep what was written.
     let result = interp.run_str(&name, &text, &mut engine);

@@ -25,6 +25,7 @@ pub mod physics;
 pub mod run;
 pub mod setup;
 pub mod state;
+pub mod version;
 
 use std::time::Instant;
 

@@ -48,6 +48,8 @@ pub struct World {
     pub regions: Vec<crate::engine::geometry::region::Region>,
     /// The contact law of `fix wall/gran(/region) granular` (command-line `-wall-law`).
     pub wall_law: WallLaw,
+    /// The LAMMPS release whose semantics the run follows (command-line `-lammps`).
+    pub lammps: crate::engine::version::LammpsVersion,
 }
 
 /// Which law `fix wall/gran granular` applies. LAMMPS 29 Sep 2021 has four wall-only
@@ -99,6 +101,7 @@ impl World {
             box_min_hi: [0.0; 3],
             regions: Vec::new(),
             wall_law: WallLaw::Lammps2021,
+            lammps: Default::default(),
         }
     }
 
