@@ -285,7 +285,8 @@ impl Physics {
                 if let Some(PairStyle::Granular(p)) = &mut self.pair {
                     return p.settings(cmd);
                 }
-                self.pair = Some(PairStyle::Granular(PairGranular::new(cmd, world.ntypes)?));
+                let p = PairGranular::new(cmd, world.ntypes)?.under(world.lammps.semantics());
+                self.pair = Some(PairStyle::Granular(p));
                 self.run.ready = false;
                 Ok(())
             }

@@ -294,7 +294,12 @@ impl Physics {
             use_history = dnum > 0 || beyond;
         }
         let hot_model = match &self.pair {
-            Some(PairStyle::Granular(p)) if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none() => {
+            // The kernels follow 2021's operation order: other releases take the general
+            // law (issue #16; their speed is a later step).
+            Some(PairStyle::Granular(p))
+                if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none()
+                    && p.sem.fast_kernel_exact() =>
+            {
                 HotModel::detect(p)
             }
             _ => None,

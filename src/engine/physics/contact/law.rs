@@ -15,6 +15,10 @@ pub use super::model::{
     mix_stiffness_e, mix_stiffness_g, tsuji_alpha, tsuji_alpha_pow, Damping, Normal, PairCoeff,
     Roll, Tangential, Twist,
 };
+use crate::engine::version::{
+    CoulombCap, ElasticOrder, ForceIncrement, RollingForm, Semantics, TsujiForm, TwistForm,
+    ViscoelasticOrder,
+};
 
 pub const PI: f64 = std::f64::consts::PI;
 const TWO_PI: f64 = std::f64::consts::TAU;
@@ -56,6 +60,9 @@ pub struct Variant {
     pub kn_material: fn(f64, f64) -> f64,
     /// Mindlin `NULL` tangential stiffness from (E, ν).
     pub kt_mindlin_null: fn(f64, f64) -> f64,
+    /// The LAMMPS release whose operation orders the law follows (2021 unless
+    /// [`Variant::under`] says otherwise).
+    pub sem: &'static Semantics,
 }
 
 fn kn_material_pair(e: f64, nu: f64) -> f64 {
@@ -76,6 +83,17 @@ fn kt_mindlin_wall_2021(e: f64, nu: f64) -> f64 {
     e / 4.0 * (2.0 - nu) * (1.0 + nu)
 }
 
+/// 2025 wall (`mix_stiffnessE_wall`): 4/3·(E/(2(1 − ν²))), the pair's E* in the wall's
+/// rounding.
+fn kn_material_wall_2025(e: f64, nu: f64) -> f64 {
+    FOURTHIRDS * (e / (2.0 * (1.0 - nu * nu)))
+}
+
+/// 2025 wall (`mix_stiffnessG_wall`): 8·(E/(4(2 − ν)(1 + ν))).
+fn kt_mindlin_wall_2025(e: f64, nu: f64) -> f64 {
+    8.0 * (e / (4.0 * (2.0 - nu) * (1.0 + nu)))
+}
+
 impl Variant {
     /// `pair_style granular` compute.
     pub const PAIR: Variant = Variant {
@@ -87,6 +105,7 @@ impl Variant {
         tsuji_every_init: false,
         kn_material: kn_material_pair,
         kt_mindlin_null: kt_mindlin_pair,
+        sem: &Semantics::LAMMPS_2021,
     };
     /// `pair_style granular` single() (compute pair/local): adds the pull-off distance.
     pub const PAIR_SINGLE: Variant = Variant {
@@ -103,6 +122,7 @@ impl Variant {
         tsuji_every_init: true,
         kn_material: kn_material_wall_2021,
         kt_mindlin_null: kt_mindlin_wall_2021,
+        sem: &Semantics::LAMMPS_2021,
     };
     /// `-wall-law corrected`: the wall is a particle of infinite radius and mass under pair
     /// granular's law.
@@ -110,6 +130,19 @@ impl Variant {
         two_pi: TWOPI_WALL,
         ..Variant::PAIR
     };
+    /// LAMMPS 2025's wall (`GranularModel` with a WALL contact, 2025 §2.4): the corrected
+    /// law, but the tangential torque acts at the full radius.
+    pub const WALL_2025: Variant = Variant {
+        full_radius_arm: true,
+        kn_material: kn_material_wall_2025,
+        kt_mindlin_null: kt_mindlin_wall_2025,
+        ..Variant::WALL_CORRECTED
+    };
+
+    /// This variant under another release's semantics.
+    pub const fn under(self, sem: &'static Semantics) -> Variant {
+        Variant { sem, ..self }
+    }
 
     /// The distance from a centre at which the torque of the tangential force acts.
     #[inline(always)]
@@ -233,6 +266,10 @@ pub fn normal(
         if c.normal != Normal::Hooke {
             fne *= a;
             k *= a;
+            if v.sem.elastic_order == ElasticOrder::RadiusFirst {
+                // 2025 §1.1: (k·a)·δ.
+                fne = k * delta;
+            }
         }
         if c.normal == Normal::Dmt {
             fne -= 4.0 * PI * c.cohesion * reff;
@@ -243,7 +280,23 @@ pub fn normal(
 
 /// The damping sub-model: the normal damping prefactor (η_n).
 #[inline(always)]
-pub fn damping(c: &PairCoeff, meff: f64, nf: &NormalForce) -> f64 {
+pub fn damping(v: &Variant, c: &PairCoeff, meff: f64, nf: &NormalForce, delta: f64) -> f64 {
+    match c.damping {
+        // 2025 §1.2: sqrt(max((m_eff·F_ne)/δ, 0))·α.
+        Damping::Tsuji if v.sem.tsuji_form == TsujiForm::SqrtMassForceOverOverlap => {
+            let s = if delta > 0.0 {
+                max0((meff * nf.fne) / delta).sqrt()
+            } else {
+                0.0
+            };
+            return s * c.damp;
+        }
+        // 2025 §1.4: (damp·m_eff)·a.
+        Damping::Viscoelastic if v.sem.viscoelastic_order == ViscoelasticOrder::DampMassFirst => {
+            return (c.damp * meff) * nf.a;
+        }
+        _ => {}
+    }
     let damp_normal = match c.damping {
         Damping::Velocity => 1.0,
         Damping::MassVelocity => meff,
@@ -316,6 +369,7 @@ pub struct Tangent {
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn tangential(
+    v: &Variant,
     c: &PairCoeff,
     history: bool,
     h: &mut [f64],
@@ -364,6 +418,12 @@ pub fn tangential(
                 h[t] += vtr1 * dt;
                 h[t + 1] += vtr2 * dt;
                 h[t + 2] += vtr3 * dt;
+            } else if v.sem.force_increment == ForceIncrement::StiffnessDtFirst {
+                // 2025 §1.8: h += ((−k)·dt)·v.
+                let kdt = -k_tangential * dt;
+                h[t] += kdt * vtr1;
+                h[t + 1] += kdt * vtr2;
+                h[t + 2] += kdt * vtr3;
             } else {
                 h[t] -= k_tangential * vtr1 * dt;
                 h[t + 1] -= k_tangential * vtr2 * dt;
@@ -385,7 +445,27 @@ pub fn tangential(
         fs = (fs1 * fs1 + fs2 * fs2 + fs3 * fs3).sqrt();
         if fs > fscrit {
             let shrmag = (h[t] * h[t] + h[t + 1] * h[t + 1] + h[t + 2] * h[t + 2]).sqrt();
-            if shrmag != 0.0 {
+            if shrmag != 0.0 && v.sem.coulomb_cap == CoulombCap::ScaleFactor {
+                // 2025 §1.6, §1.7: one scale factor s = F_s·(1/|f|), from the pre-cap f.
+                let s = fscrit * (1.0 / fs);
+                if !step.probe {
+                    let g = damp_tangential;
+                    if tm.displacement() {
+                        let kinv = -1.0 / k_tangential;
+                        h[t] = (s * fs1 + g * vtr1) * kinv;
+                        h[t + 1] = (s * fs2 + g * vtr2) * kinv;
+                        h[t + 2] = (s * fs3 + g * vtr3) * kinv;
+                    } else {
+                        h[t] = s * fs1 + g * vtr1;
+                        h[t + 1] = s * fs2 + g * vtr2;
+                        h[t + 2] = s * fs3 + g * vtr3;
+                    }
+                }
+                fs1 *= s;
+                fs2 *= s;
+                fs3 *= s;
+                fs *= s;
+            } else if shrmag != 0.0 {
                 if !step.probe {
                     if tm.displacement() {
                         h[t] = -1.0 / k_tangential * (fscrit * fs1 / fs + damp_tangential * vtr1);
@@ -451,6 +531,7 @@ fn rotate_into_plane(h: &mut [f64], k: usize, dotn: f64, n: [f64; 3]) {
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn rolling(
+    v: &Variant,
     c: &PairCoeff,
     h: &mut [f64],
     r: usize,
@@ -467,6 +548,9 @@ pub fn rolling(
     let vrl3 = reff * (relrot1 * ny - relrot2 * nx);
     let [k_roll, damp_roll, mu_roll] = c.roll_coeffs;
     let frcrit = mu_roll * fncrit;
+    if v.sem.rolling_form == RollingForm::Lammps2025 {
+        return rolling_2025(c, h, r, n, [vrl1, vrl2, vrl3], frcrit, step);
+    }
     if step.update {
         let rolldotn = h[r] * nx + h[r + 1] * ny + h[r + 2] * nz;
         if rolldotn.abs() * k_roll > EPSILON * frcrit {
@@ -503,11 +587,68 @@ pub fn rolling(
     ([fr1, fr2, fr3], fr)
 }
 
+/// SDS rolling as LAMMPS 2025 has it (2025 §1.12): on a copy of the history, written back
+/// only when the history is being updated; the cap in its own order.
+#[inline(always)]
+fn rolling_2025(
+    c: &PairCoeff,
+    h: &mut [f64],
+    r: usize,
+    n: [f64; 3],
+    vrl: [f64; 3],
+    frcrit: f64,
+    step: Step,
+) -> ([f64; 3], f64) {
+    let [nx, ny, nz] = n;
+    let [vrl1, vrl2, vrl3] = vrl;
+    let [k_roll, damp_roll, _] = c.roll_coeffs;
+    let mut hr = [h[r], h[r + 1], h[r + 2]];
+    if step.update {
+        let rolldotn = hr[0] * nx + hr[1] * ny + hr[2] * nz;
+        if rolldotn.abs() * k_roll > EPSILON * frcrit {
+            rotate_into_plane(&mut hr, 0, rolldotn, n);
+        }
+        let dt = step.dt;
+        hr[0] += vrl1 * dt;
+        hr[1] += vrl2 * dt;
+        hr[2] += vrl3 * dt;
+    }
+    let mut fr1 = -k_roll * hr[0] - damp_roll * vrl1;
+    let mut fr2 = -k_roll * hr[1] - damp_roll * vrl2;
+    let mut fr3 = -k_roll * hr[2] - damp_roll * vrl3;
+    let mut fr = (fr1 * fr1 + fr2 * fr2 + fr3 * fr3).sqrt();
+    if fr > frcrit {
+        let rollmag = (hr[0] * hr[0] + hr[1] * hr[1] + hr[2] * hr[2]).sqrt();
+        if rollmag != 0.0 {
+            let kinv = 1.0 / k_roll;
+            let frinv = 1.0 / fr;
+            let a = (-frcrit * kinv) * frinv;
+            let b = -damp_roll * kinv;
+            hr = [a * fr1 + b * vrl1, a * fr2 + b * vrl2, a * fr3 + b * vrl3];
+            let s = frcrit * frinv;
+            fr1 *= s;
+            fr2 *= s;
+            fr3 *= s;
+            fr *= s;
+        } else {
+            fr1 = 0.0;
+            fr2 = 0.0;
+            fr3 = 0.0;
+            fr = 0.0;
+        }
+    }
+    if step.update && !step.probe {
+        h[r..r + 3].copy_from_slice(&hr);
+    }
+    ([fr1, fr2, fr3], fr)
+}
+
 /// The twisting sub-model (Marshall or SDS): the twisting torque magnitude; history at
 /// `h[w]`. `tan` is the tangential result (Marshall derives its coefficients from it).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn twisting(
+    v: &Variant,
     c: &PairCoeff,
     h: &mut [f64],
     w: usize,
@@ -519,7 +660,15 @@ pub fn twisting(
     step: Step,
 ) -> f64 {
     let magtwist = relrot[0] * n[0] + relrot[1] * n[1] + relrot[2] * n[2];
-    let (k_twist, damp_twist, mu_twist) = if c.twist == Twist::Marshall {
+    let v2025 = v.sem.twist_form == TwistForm::Lammps2025;
+    let (k_twist, damp_twist, mu_twist) = if c.twist == Twist::Marshall && v2025 {
+        // 2025 §1.11: the unscaled tangential k (a semantic change with Mindlin).
+        (
+            0.5 * c.kt * a * a,
+            0.5 * tan.damp * a * a,
+            c.mu * TWOTHIRDS * a,
+        )
+    } else if c.twist == Twist::Marshall {
         (
             0.5 * tan.k * a * a,
             0.5 * tan.damp * a * a,
@@ -535,7 +684,9 @@ pub fn twisting(
     let signtwist = ((magtwist > 0.0) as i32 - (magtwist < 0.0) as i32) as f64;
     let mtcrit = mu_twist * fncrit;
     if magtortwist.abs() > mtcrit {
-        if !step.probe {
+        if !step.probe && v2025 {
+            h[w] = (mtcrit * signtwist - damp_twist * magtwist) / k_twist;
+        } else if !step.probe {
             h[w] = 1.0 / k_twist * (mtcrit * signtwist - damp_twist * magtwist);
         }
         -mtcrit * signtwist
@@ -630,11 +781,12 @@ pub fn contact(
 ) -> Outcome {
     let dr = k.delta * k.reff;
     let nf = normal(v, c, k.delta, dr, k.reff, coh);
-    let damp_normal_prefactor = damping(c, k.meff, &nf);
+    let damp_normal_prefactor = damping(v, c, k.meff, &nf, k.delta);
     let fntot = normal_total(c, nf.fne, damp_normal_prefactor, k.vnnr);
     let fncrit = fncrit(c, nf.fne, fntot, *coh, k.reff);
     let fscrit = c.mu * fncrit;
     let tan = tangential(
+        v,
         c,
         tangential_history,
         h,
@@ -649,12 +801,23 @@ pub fn contact(
     );
     // single() evaluates the rolling model whenever twisting is on too.
     let (fr, fr_mag) = if c.roll != Roll::None || (step.probe && c.twist != Twist::None) {
-        rolling(c, h, slots.roll, k.n, k.relrot, k.reff, fncrit, step)
+        rolling(v, c, h, slots.roll, k.n, k.relrot, k.reff, fncrit, step)
     } else {
         ([0.0; 3], 0.0)
     };
     let twist = if c.twist != Twist::None {
-        twisting(c, h, slots.twist, k.n, k.relrot, nf.a, &tan, fncrit, step)
+        twisting(
+            v,
+            c,
+            h,
+            slots.twist,
+            k.n,
+            k.relrot,
+            nf.a,
+            &tan,
+            fncrit,
+            step,
+        )
     } else {
         0.0
     };

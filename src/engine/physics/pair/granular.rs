@@ -7,12 +7,15 @@
 use crate::diag::Diagnostic;
 use crate::script::command::{Command, Word};
 mod coeff;
+mod per_contact;
 
 use self::coeff::CoeffBlocks;
+use self::per_contact::accumulate_per_contact;
 use crate::engine::physics::contact::libm::cbrt;
 use crate::engine::physics::neighbor::NeighList;
 use crate::engine::physics::particles::{ForceAccum, Particles};
 use crate::engine::setup::args;
+use crate::engine::version::{PairSingle as SingleForm, Semantics, TorqueAccumulation};
 
 use crate::engine::physics::contact::law::{
     self, Kinematics, Outcome, Slots, Step, Variant, PI, THREEQUARTERS,
@@ -53,6 +56,8 @@ pub struct PairGranular {
     pub twist_history: bool,
     pub beyond_contact: bool,
     pub layout: HistoryLayout,
+    /// The LAMMPS release whose semantics the law follows (`-lammps`).
+    pub sem: &'static Semantics,
 }
 
 /// Per-compute inputs that are not particle data.
@@ -75,6 +80,7 @@ impl PairGranular {
             twist_history: false,
             beyond_contact: false,
             layout: HistoryLayout::default(),
+            sem: &Semantics::LAMMPS_2021,
         };
         p.settings(cmd)?;
         Ok(p)
@@ -100,6 +106,18 @@ impl PairGranular {
         Ok(())
     }
 
+    /// This pair style under a release's semantics (set before any `pair_coeff`).
+    pub fn under(mut self, sem: &'static Semantics) -> Self {
+        self.sem = sem;
+        self
+    }
+
+    /// The law as this pair style's compute runs it.
+    #[inline(always)]
+    fn variant(&self) -> Variant {
+        Variant::PAIR.under(self.sem)
+    }
+
     pub fn coeff_at(&self, i: usize, j: usize) -> Option<&PairCoeff> {
         self.coeffs.get(i * (self.ntypes + 1) + j)?.as_ref()
     }
@@ -114,10 +132,14 @@ impl PairGranular {
         let (jlo, jhi) = args::type_range(&a[1], self.ntypes)?;
         let mut b = CoeffBlocks::new(a);
         let mut k = 2;
+        let mut normal_at = None;
         while k < a.len() {
             let w = &a[k];
             k = match w.text.as_str() {
-                "hooke" | "hertz" | "hertz/material" | "dmt" | "jkr" => b.normal(self, k)?,
+                "hooke" | "hertz" | "hertz/material" | "dmt" | "jkr" => {
+                    normal_at = Some(k);
+                    b.normal(self, k)?
+                }
                 "damping" => b.damping(k)?,
                 "tangential" => b.tangential(self, k)?,
                 "rolling" => b.rolling(self, k)?,
@@ -153,7 +175,14 @@ impl PairGranular {
                 }
             };
         }
-        let c = b.finish(cmd)?;
+        let mut c = b.finish(cmd)?;
+        // 2025 §1.3: each release sums the Tsuji polynomial of the restitution
+        // coefficient (the normal block's second value) in its own order.
+        if c.damping == Damping::Tsuji && *self.sem != Semantics::LAMMPS_2021 {
+            if let Some(w) = normal_at.and_then(|k| a.get(k + 2)) {
+                c.damp = self.sem.tsuji_alpha(args::float(w, "the normal damping")?);
+            }
+        }
         self.set_coeffs(a, c, (ilo, ihi), (jlo, jhi))
     }
 
@@ -335,6 +364,7 @@ impl PairGranular {
             probe: false,
         };
         let slots = self.slots();
+        let variant = self.variant();
         // LAMMPS declares the surface energy `coh` once per compute() and assigns it only
         // for JKR pairs, yet DMT's F_ncrit reads it: Debian's binary behaves as if it
         // starts at 0 and carries the last JKR value (verified: pure DMT runs match lmp
@@ -397,7 +427,7 @@ impl PairGranular {
                 let k = pair_kinematics(&b, c, reff);
                 let h = &mut hist[h0..h0 + dnum];
                 let out = law::contact(
-                    &Variant::PAIR,
+                    &variant,
                     c,
                     self.tangential_history,
                     slots,
@@ -406,7 +436,11 @@ impl PairGranular {
                     &mut coh,
                     step,
                 );
-                Self::accumulate(acc, c, &k, &out, i, j, radi, radj, nlocal, ctx.newton_pair);
+                if self.sem.torque_accumulation == TorqueAccumulation::PerContactRollFirst {
+                    accumulate_per_contact(acc, c, &k, &out, (i, j), (radi, radj), nlocal, ctx);
+                } else {
+                    Self::accumulate(acc, c, &k, &out, i, j, radi, radj, nlocal, ctx.newton_pair);
+                }
                 acc.tally(
                     i,
                     j,
@@ -624,13 +658,14 @@ impl PairGranular {
         let mut h = [0.0; 16];
         let nh = hist.len().min(h.len());
         h[..nh].copy_from_slice(&hist[..nh]);
+        // 2025's single() runs the force law itself (no history update, on this copy).
         let step = Step {
             dt: 0.0,
             update: false,
-            probe: true,
+            probe: self.sem.pair_single == SingleForm::OwnCopy,
         };
         let out = law::contact(
-            &Variant::PAIR_SINGLE,
+            &Variant::PAIR_SINGLE.under(self.sem),
             c,
             self.tangential_history,
             self.slots(),

@@ -6,11 +6,12 @@
 use crate::diag::Diagnostic;
 use crate::engine::physics::contact::classic as tangential;
 use crate::engine::physics::contact::law::{
-    self, tsuji_alpha, tsuji_alpha_pow, Damping, Kinematics, Normal, PairCoeff, Roll, Slots, Step,
-    Tangential, Twist, Variant,
+    self, tsuji_alpha_pow, Damping, Kinematics, Normal, PairCoeff, Roll, Slots, Step, Tangential,
+    Twist, Variant,
 };
 use crate::engine::setup::args;
 use crate::engine::state::world::{WallLaw, World};
+use crate::engine::version::{Semantics, TorqueAccumulation};
 use crate::script::command::{Command, Word};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -118,8 +119,10 @@ impl Model {
             }
             "granular" => {
                 k = 1;
+                // 2025 §2.4: LAMMPS 2025's wall granular is pair granular's law.
+                let sem = world.lammps.semantics();
                 let corrected = world.wall_law == WallLaw::Corrected;
-                let (g, next) = parse_granular(cmd, rest, k, corrected)?;
+                let (g, next) = parse_granular(cmd, rest, k, corrected, sem)?;
                 k = next;
                 Model::Granular(Box::new(g))
             }
@@ -253,6 +256,7 @@ pub(crate) fn parse_granular(
     rest: &[Word],
     mut k: usize,
     corrected: bool,
+    sem: &'static Semantics,
 ) -> Result<(GranularWall, usize), Diagnostic> {
     let mut g = GranularWall {
         c: PairCoeff {
@@ -276,11 +280,14 @@ pub(crate) fn parse_granular(
         },
         tangential_history: false,
         slots: Slots::default(),
-        law: if corrected {
+        law: if sem.wall_granular_model {
+            Variant::WALL_2025
+        } else if corrected {
             Variant::WALL_CORRECTED
         } else {
             Variant::WALL_2021
-        },
+        }
+        .under(sem),
     };
     let mut p = WallParse {
         cmd,
@@ -339,7 +346,7 @@ pub(crate) fn parse_granular(
         ));
     }
     if !g.law.tsuji_every_init && g.c.damping == Damping::Tsuji {
-        g.c.damp = tsuji_alpha(g.c.damp);
+        g.c.damp = sem.tsuji_alpha(g.c.damp);
     }
     g.slots = wall_slots(&g);
     Ok((g, k))
@@ -505,6 +512,16 @@ fn granular_force(
     let arm = g.law.arm(radius, delta);
     let twist = (c.twist != Twist::None).then(|| out.twist_torque(n));
     let roll = (c.roll != Roll::None).then(|| out.roll_torque(n, reff));
+    if g.law.sem.torque_accumulation == TorqueAccumulation::PerContactRollFirst {
+        // 2025 §1.13: the contact's total (tangential, roll, twist) added once.
+        let mut t = [-(arm * tor1), -(arm * tor2), -(arm * tor3)];
+        for extra in [roll, twist].into_iter().flatten() {
+            for d in 0..3 {
+                t[d] += extra[d];
+            }
+        }
+        return (f, [Some(t), None, None]);
+    }
     (
         f,
         [
