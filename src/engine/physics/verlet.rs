@@ -310,6 +310,11 @@ impl Physics {
             }
             f.init(world)?;
         }
+        for f in &mut self.fixes {
+            if let FixKind::Pour(p) = &mut f.kind {
+                p.first_init(world.dt, world.ntimestep);
+            }
+        }
         for f in &self.fixes {
             if let FixKind::Pour(p) = &f.kind {
                 p.init(world, &self.fixes)?;

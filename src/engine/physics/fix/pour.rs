@@ -74,6 +74,10 @@ pub struct Pour {
     pub nfreq: i64,
     pub nper: i64,
     nfirst: i64,
+    /// Fall time through the region; 2025 derives nfreq from it at the first init
+    /// (2025 §4), until then `nfreq_pending`.
+    t_fall: f64,
+    nfreq_pending: bool,
     ninserted: i64,
     /// Step of the next insertion (0: none).
     pub next_reneighbor: i64,
@@ -241,6 +245,8 @@ impl Pour {
                 nfreq,
                 nper,
                 nfirst,
+                t_fall: t,
+                nfreq_pending: world.lammps.semantics().pour_nfreq_at_init,
                 ninserted: 0,
                 next_reneighbor: nfirst,
                 maxtag_all,
@@ -274,6 +280,17 @@ impl Pour {
             ));
         }
         Ok(())
+    }
+
+    /// LAMMPS 2025's first `FixPour::init` (2025 §4): nfreq = lround(t/dt) with the dt of
+    /// the first run, and the first insertion on the next step.
+    pub fn first_init(&mut self, dt: f64, ntimestep: i64) {
+        if self.nfreq_pending {
+            self.nfreq_pending = false;
+            self.nfreq = (self.t_fall / dt).round() as i64;
+            self.nfirst = ntimestep + 1;
+            self.next_reneighbor = self.nfirst;
+        }
     }
 
     /// `setup_pre_exchange`: each run inserts on its first step while particles remain.
