@@ -18,6 +18,7 @@ use std::io::Read as _;
 
 use crate::diag::Diagnostic;
 use crate::engine::state::world::WallLaw;
+use crate::engine::version::LammpsVersion;
 use crate::io::log_streams::Output;
 use crate::script::command::{Env, Executor, Flow};
 use crate::script::{InterpOptions, Interpreter};
@@ -88,6 +89,8 @@ pub struct RunArgs {
     pub wall_law: WallLaw,
     /// `-perturb SEED`: move every coordinate by one ulp at the first run setup (ensembles).
     pub perturb: Option<u64>,
+    /// `-lammps 2021|2025`: the LAMMPS release whose semantics the run follows.
+    pub lammps: LammpsVersion,
 }
 
 impl Default for RunArgs {
@@ -104,6 +107,7 @@ impl Default for RunArgs {
             threads: None,
             wall_law: WallLaw::Lammps2021,
             perturb: None,
+            lammps: LammpsVersion::default(),
         }
     }
 }
@@ -139,6 +143,8 @@ Flags (as LAMMPS spells them):
   -perturb SEED              move each atom coordinate one ulp up or down (chosen by SEED
                              and the atom id) at the first run setup: one replica of an
                              ensemble (verify --ensemble)
+  -lammps 2021|2025          the LAMMPS release to reproduce: 29 Sep 2021 (default, Debian's)
+                             or 22 Jul 2025 (golden/lammps-2025/README.md)
   --allow-shell              let the deck run `shell` commands (refused otherwise)
 ";
 
@@ -240,6 +246,17 @@ pub fn parse_run_args(args: &[String]) -> Result<RunArgs, CliError> {
                 out.perturb = Some(seed);
                 i += 2;
             }
+            "-lammps" | "--lammps" => {
+                let v = value(i, flag)?;
+                out.lammps = LammpsVersion::parse(&v).ok_or_else(|| {
+                    let known: Vec<&str> = LammpsVersion::ALL.iter().map(|v| v.name()).collect();
+                    CliError::InvalidArgument(format!(
+                        "-lammps {v} (known releases: {})",
+                        known.join(", ")
+                    ))
+                })?;
+                i += 2;
+            }
             "-suffix" | "-sf" | "-package" | "-pk" | "-partition" | "-p" | "-restart2data"
             | "-r2data" | "-restart2dump" | "-r2dump" | "-mpicolor" | "-cite" | "-kokkos"
             | "-k" | "-reorder" | "-nonbuf" | "-nb" | "-plog" | "-pscreen" | "-skiprun" | "-sr" => {
@@ -257,6 +274,7 @@ pub fn parse_run_args(args: &[String]) -> Result<RunArgs, CliError> {
                     "-threads",
                     "-wall-law",
                     "-perturb",
+                    "-lammps",
                 ];
                 let hint = crate::diag::suggest(other, known)
                     .map(|s| format!(" (did you mean {s}?)"))
@@ -405,6 +423,9 @@ mod tests {
         assert_eq!(a.screen, Sink::None);
         assert_eq!(a.echo, Some(Echo::Both));
         assert!(a.nocite);
+        assert_eq!(a.lammps, LammpsVersion::Lammps2021);
+        let a = parse_run_args(&s(&["-lammps", "2025"])).unwrap();
+        assert_eq!(a.lammps, LammpsVersion::Lammps2025);
     }
 
     #[test]
@@ -414,6 +435,13 @@ mod tests {
         assert!(parse_run_args(&s(&["-var", "x"])).is_err());
         assert!(parse_run_args(&s(&["-echo", "loud"])).is_err());
         assert!(parse_run_args(&s(&["-threads", "0"])).is_err());
+        let e = parse_run_args(&s(&["-lammps", "2023"]))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("-lammps 2023") && e.contains("2021, 2025"),
+            "{e}"
+        );
         assert!(parse_run_args(&s(&["-sf", "omp"]))
             .unwrap_err()
             .to_string()

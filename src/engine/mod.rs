@@ -25,6 +25,7 @@ pub mod physics;
 pub mod run;
 pub mod setup;
 pub mod state;
+pub mod version;
 
 use std::time::Instant;
 
@@ -390,11 +391,13 @@ impl Executor for Engine {
         let started = self.started;
         let wall_law = self.world.wall_law;
         let perturb = self.world.perturb;
+        let lammps = self.world.lammps;
         *self = Engine::new(dry);
         self.started = started;
         // Command-line settings, not deck state: `clear` keeps them.
         self.world.wall_law = wall_law;
         self.world.perturb = perturb;
+        self.world.lammps = lammps;
     }
 
     fn finish(&mut self, env: &mut Env) {

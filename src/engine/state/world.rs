@@ -50,6 +50,8 @@ pub struct World {
     pub wall_law: WallLaw,
     /// `-perturb SEED` (command line): pending until a run setup finds atoms to perturb.
     pub perturb: Option<u64>,
+    /// The LAMMPS release whose semantics the run follows (command-line `-lammps`).
+    pub lammps: crate::engine::version::LammpsVersion,
 }
 
 /// Which law `fix wall/gran granular` applies. LAMMPS 29 Sep 2021 has four wall-only
@@ -102,6 +104,7 @@ impl World {
             regions: Vec::new(),
             wall_law: WallLaw::Lammps2021,
             perturb: None,
+            lammps: Default::default(),
         }
     }
 
