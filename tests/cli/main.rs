@@ -8,6 +8,7 @@ mod support;
 mod cli;
 mod emit_snapshots;
 mod ensemble;
+mod layers;
 mod plot;
 mod plot_accuracy;
 mod plot_sweep;
