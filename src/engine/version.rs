@@ -226,25 +226,6 @@ impl Semantics {
             && self.coulomb_cap == k.coulomb_cap
             && self.torque_accumulation == k.torque_accumulation
     }
-
-    /// The Tsuji α of a restitution coefficient e, summed as this release sums it
-    /// (powers as LAMMPS's powint: e⁴ = (e²)², e⁵ = e·e⁴, e⁶ = e²·e⁴).
-    pub fn tsuji_alpha(&self, e: f64) -> f64 {
-        match self.tsuji_alpha_sum {
-            TsujiAlphaSum::LeftToRight => crate::engine::physics::contact::law::tsuji_alpha(e),
-            TsujiAlphaSum::ThreeGroups => {
-                let e2 = e * e;
-                let e3 = e2 * e;
-                let e4 = e2 * e2;
-                let e5 = e * e4;
-                let e6 = e2 * e4;
-                let a = (1.2728 - 4.2783 * e) + 11.087 * e2;
-                let b = -22.348 * e3 + 27.467 * e4;
-                let c = -18.022 * e5 + 4.8218 * e6;
-                (a + b) + c
-            }
-        }
-    }
 }
 
 #[cfg(test)]
@@ -271,8 +252,15 @@ mod tests {
     #[test]
     fn tsuji_alpha_sums_as_each_release() {
         // 2025 §1.3: e = 0.6 is one ulp apart.
-        assert_eq!(Semantics::LAMMPS_2021.tsuji_alpha(0.6), 0.25327038080000047);
-        assert_eq!(Semantics::LAMMPS_2025.tsuji_alpha(0.6), 0.2532703808000005);
+        use crate::engine::physics::contact::law::tsuji_alpha_in;
+        assert_eq!(
+            tsuji_alpha_in(&Semantics::LAMMPS_2021, 0.6),
+            0.25327038080000047
+        );
+        assert_eq!(
+            tsuji_alpha_in(&Semantics::LAMMPS_2025, 0.6),
+            0.2532703808000005
+        );
     }
 
     #[test]

@@ -16,6 +16,8 @@ const STAGES: &[(&str, u32)] = &[
     ("script", 2),
     ("engine/state", 3),
     ("engine/setup/args", 3),
+    // the semantics table of each LAMMPS release (-lammps), read by every stage
+    ("engine/version", 3),
     ("engine/geometry", 4),
     ("engine/setup", 5),
     ("engine/physics", 6),

@@ -830,3 +830,23 @@ pub fn contact(
         twist,
     }
 }
+
+/// The Tsuji α of a restitution coefficient e, summed as release `sem` sums it (2025 §1.3;
+/// powers as LAMMPS's powint: e⁴ = (e²)², e⁵ = e·e⁴, e⁶ = e²·e⁴).
+pub fn tsuji_alpha_in(sem: &crate::engine::version::Semantics, e: f64) -> f64 {
+    use crate::engine::version::TsujiAlphaSum;
+    match sem.tsuji_alpha_sum {
+        TsujiAlphaSum::LeftToRight => tsuji_alpha(e),
+        TsujiAlphaSum::ThreeGroups => {
+            let e2 = e * e;
+            let e3 = e2 * e;
+            let e4 = e2 * e2;
+            let e5 = e * e4;
+            let e6 = e2 * e4;
+            let a = (1.2728 - 4.2783 * e) + 11.087 * e2;
+            let b = -22.348 * e3 + 27.467 * e4;
+            let c = -18.022 * e5 + 4.8218 * e6;
+            (a + b) + c
+        }
+    }
+}

@@ -149,7 +149,7 @@ impl PairGranular {
                 )
             });
             if let Some(w) = normal_at.and_then(|k| a.get(k + 2 + 2)) {
-                c.damp = self.sem.tsuji_alpha(args::float(w, "the normal damping")?);
+                c.damp = law::tsuji_alpha_in(self.sem, args::float(w, "the normal damping")?);
             }
         }
         self.set_coeffs(a, c, (ilo, ihi), (jlo, jhi))

@@ -325,7 +325,7 @@ pub(crate) fn parse_granular(
         ));
     }
     if !g.law.tsuji_every_init && g.c.damping == Damping::Tsuji {
-        g.c.damp = sem.tsuji_alpha(g.c.damp);
+        g.c.damp = law::tsuji_alpha_in(sem, g.c.damp);
     }
     g.slots = wall_slots(&g);
     Ok((g, k))
