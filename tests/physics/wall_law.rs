@@ -316,6 +316,24 @@ fn the_log_names_the_corrected_law_and_bad_values_are_refused() {
     assert!(String::from_utf8_lossy(&verify.stderr).contains("no lmp counterpart"));
 }
 
+/// lmp-rs's final line `ours` is one that Debian's lmp writes for `deck` and `vars`.
+/// LAMMPS 2021 is not deterministic on every model: with dmt + rolling sds + twisting
+/// marshall, 5 of 40 runs of in.wall_impact_pair (same binary, same input,
+/// OMP_NUM_THREADS=1) ended elsewhere (x = -6.89e-5 instead of 3.30e-4), so when `first`
+/// differs lmp runs again, up to 10 times, before the test fails (a miss rate of 0.125^10).
+fn assert_lmp_gives(ours: &str, first: String, deck: &str, vars: &[(&str, &str)], model: &str) {
+    let mut seen = vec![first];
+    while !seen.iter().any(|l| l == ours) && seen.len() < 10 {
+        seen.push(lmp_final_line(deck, vars));
+    }
+    assert!(
+        seen.iter().any(|l| l == ours),
+        "{model} ({deck}): lmp-rs gave\n{ours}\nlmp gave, in {} runs:\n{}",
+        seen.len(),
+        seen.join("\n")
+    );
+}
+
 /// Run `deck` in Debian's `lmp` with -var pairs; the final state of atom 1 as text (NaN
 /// printed as nan/-nan).
 fn lmp_final_line(deck_name: &str, vars: &[(&str, &str)]) -> String {
@@ -350,17 +368,22 @@ fn default_law_and_the_pair_equivalent_match_lmp_bit_for_bit() {
             assert!(lmp_wall.contains("nan"), "{model}: lmp gave {lmp_wall}");
         } else {
             let ours = run_ok("in.wall_impact", None, &v);
-            assert_eq!(
-                lmp_rs_final_line(&ours),
+            assert_lmp_gives(
+                &lmp_rs_final_line(&ours),
                 lmp_wall,
-                "{model} ({wall}) 2021 wall"
+                "in.wall_impact",
+                &v,
+                model,
             );
         }
         let ours = run_ok("in.wall_impact_pair", None, &v);
-        assert_eq!(
-            lmp_rs_final_line(&ours),
-            lmp_final_line("in.wall_impact_pair", &v),
-            "{model}: pair equivalent"
+        let first = lmp_final_line("in.wall_impact_pair", &v);
+        assert_lmp_gives(
+            &lmp_rs_final_line(&ours),
+            first,
+            "in.wall_impact_pair",
+            &v,
+            model,
         );
     }
 }
