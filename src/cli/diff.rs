@@ -60,27 +60,12 @@ pub(super) fn diff(args: &[String]) -> i32 {
         atol: parsed.atol,
         column_scaled: parsed.column_scaled,
     };
-    match crate::verify::diff_files(&parsed.a, b, tol, parsed.cols.as_deref()) {
-        Ok(report) => {
-            if parsed.json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&report).unwrap_or_default()
-                );
-            } else {
-                print!("{}", report.render());
-            }
-            if report.passed() {
-                0
-            } else {
-                1
-            }
-        }
-        Err(e) => {
-            eprintln!("ERROR: {e}");
-            EXIT_ERROR
-        }
-    }
+    super::report_exit(
+        crate::verify::diff_files(&parsed.a, b, tol, parsed.cols.as_deref()),
+        parsed.json,
+        |r| r.render(),
+        |r| r.passed(),
+    )
 }
 
 /// Read a log's thermo, or say why not.
@@ -123,25 +108,10 @@ fn diff_ensemble(parsed: &DiffArgs, replicas: &[String]) -> i32 {
         alpha: parsed.alpha,
         rtol: parsed.rtol,
     };
-    match crate::verify::ensemble::compare(&ens, &refs, options) {
-        Ok(report) => {
-            if parsed.json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&report).unwrap_or_default()
-                );
-            } else {
-                print!("{}", report.render());
-            }
-            if report.passed() {
-                0
-            } else {
-                1
-            }
-        }
-        Err(e) => {
-            eprintln!("ERROR: {e}");
-            EXIT_ERROR
-        }
-    }
+    super::report_exit(
+        crate::verify::ensemble::compare(&ens, &refs, options),
+        parsed.json,
+        |r| r.render(),
+        |r| r.passed(),
+    )
 }

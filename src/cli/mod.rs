@@ -373,6 +373,37 @@ pub(crate) fn interpreter(
 }
 
 /// Take `flag VALUE` out of `args` (emit's own flags), leaving the LAMMPS flags.
+/// Print a comparison's outcome (JSON or its table) and give the exit code: 0 agree,
+/// 1 differ, 2 error.
+fn report_exit<R: serde::Serialize>(
+    outcome: Result<R, crate::verify::VerifyError>,
+    json: bool,
+    render: impl Fn(&R) -> String,
+    passed: impl Fn(&R) -> bool,
+) -> i32 {
+    match outcome {
+        Ok(report) => {
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&report).unwrap_or_default()
+                );
+            } else {
+                print!("{}", render(&report));
+            }
+            if passed(&report) {
+                0
+            } else {
+                1
+            }
+        }
+        Err(e) => {
+            eprintln!("ERROR: {e}");
+            EXIT_ERROR
+        }
+    }
+}
+
 fn take_flag(
     args: &mut Vec<String>,
     names: &[&str],

@@ -175,25 +175,10 @@ fn verify_ensemble(k: &str, mut rest: Vec<String>) -> i32 {
         Ok(p) => p,
         Err(e) => return usage_error(&e),
     };
-    match crate::verify::ensemble_run::run(&spec) {
-        Ok(report) => {
-            if json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(&report).unwrap_or_default()
-                );
-            } else {
-                print!("{}", report.render());
-            }
-            if report.passed() {
-                0
-            } else {
-                1
-            }
-        }
-        Err(e) => {
-            eprintln!("ERROR: {e}");
-            EXIT_ERROR
-        }
-    }
+    super::report_exit(
+        crate::verify::ensemble_run::run(&spec),
+        json,
+        |r| r.render(),
+        |r| r.passed(),
+    )
 }

@@ -7,6 +7,7 @@ use std::process::{Child, Command};
 use std::time::Instant;
 
 use super::ensemble::{self, EnsembleOptions, EnsembleReport};
+use super::run::var_args;
 use super::VerifyError;
 
 /// What the ensemble is compared with.
@@ -47,16 +48,6 @@ struct Job {
     label: String,
     cmd: Command,
     dir: tempfile::TempDir,
-}
-
-fn var_args(vars: &[(String, Vec<String>)]) -> Vec<String> {
-    let mut a = Vec::new();
-    for (n, v) in vars {
-        a.push("-var".to_string());
-        a.push(n.clone());
-        a.extend(v.iter().cloned());
-    }
-    a
 }
 
 fn scratch(prefix: &str) -> Result<tempfile::TempDir, VerifyError> {

@@ -25,7 +25,8 @@ pub struct FileReport {
     pub report: DiffReport,
 }
 
-fn var_args(vars: &[(String, Vec<String>)]) -> Vec<String> {
+/// `-var NAME V...` arguments for both programs.
+pub(super) fn var_args(vars: &[(String, Vec<String>)]) -> Vec<String> {
     let mut a = Vec::new();
     for (n, v) in vars {
         a.push("-var".to_string());
