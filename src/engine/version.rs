@@ -147,13 +147,6 @@ pub enum PairSingle {
     SameLaw,
 }
 
-/// The log's layout (2025 §7).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LogLayout {
-    Lammps2021,
-    Lammps2025,
-}
-
 /// Everything one LAMMPS release computes in its own way, as named switches.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Semantics {
@@ -175,7 +168,7 @@ pub struct Semantics {
     /// particle of infinite radius and mass (2025 §2.4: lmp-rs's `-wall-law corrected`,
     /// with the torque at the full radius).
     pub wall_granular_model: bool,
-    pub log_layout: LogLayout,
+    // The log layout (2025 §7) is not a switch yet: every release writes 2021's layout.
 }
 
 impl Semantics {
@@ -194,7 +187,6 @@ impl Semantics {
         pair_single: PairSingle::OwnCopy,
         pour_nfreq_at_init: false,
         wall_granular_model: false,
-        log_layout: LogLayout::Lammps2021,
     };
 
     /// LAMMPS 22 Jul 2025 - Update 4: GranularModel and its sub-models
@@ -213,7 +205,6 @@ impl Semantics {
         pair_single: PairSingle::SameLaw,
         pour_nfreq_at_init: true,
         wall_granular_model: true,
-        log_layout: LogLayout::Lammps2025,
     };
 
     /// The specialised contact kernels (physics/kernel) follow 2021's operation order for
