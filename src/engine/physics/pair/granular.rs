@@ -138,20 +138,7 @@ impl PairGranular {
         self.roll_history |= b.roll_history;
         self.twist_history |= b.twist_history;
         read?;
-        let mut c = b.finish_pair()?;
-        // 2025 §1.3: each release sums the Tsuji polynomial of the restitution
-        // coefficient (the normal block's second value) in its own order.
-        if c.damping == Damping::Tsuji && *self.sem != Semantics::LAMMPS_2021 {
-            let normal_at = a.iter().skip(2).position(|w| {
-                matches!(
-                    w.text.as_str(),
-                    "hooke" | "hertz" | "hertz/material" | "dmt" | "jkr"
-                )
-            });
-            if let Some(w) = normal_at.and_then(|k| a.get(k + 2 + 2)) {
-                c.damp = law::tsuji_alpha_in(self.sem, args::float(w, "the normal damping")?);
-            }
-        }
+        let c = b.finish_pair(self.sem)?;
         self.set_coeffs(a, c, (ilo, ihi), (jlo, jhi))
     }
 

@@ -6,7 +6,7 @@
 
 use crate::diag::Diagnostic;
 use crate::engine::physics::contact::law::{
-    tsuji_alpha, Damping, Normal, PairCoeff, Roll, Tangential, Twist, Variant,
+    tsuji_alpha_in, Damping, Normal, PairCoeff, Roll, Tangential, Twist, Variant,
 };
 use crate::engine::setup::args;
 use crate::script::command::{Command, Word};
@@ -268,7 +268,11 @@ impl<'a> ModelBlocks<'a> {
 
     /// pair_coeff's checks after the last block, and the stored coefficients (material
     /// stiffness and the Tsuji conversion applied once, as pair granular does).
-    pub(crate) fn finish_pair(self) -> Result<PairCoeff, Diagnostic> {
+    /// `sem`: the release whose Tsuji polynomial sum the damping takes (2025 §1.3).
+    pub(crate) fn finish_pair(
+        self,
+        sem: &crate::engine::version::Semantics,
+    ) -> Result<PairCoeff, Diagnostic> {
         let (a, cmd) = (self.a, self.cmd);
         let ModelBlocks {
             normal,
@@ -312,7 +316,7 @@ impl<'a> ModelBlocks<'a> {
             ));
         }
         let damp = if damping == Damping::Tsuji {
-            tsuji_alpha(nc[1])
+            tsuji_alpha_in(sem, nc[1])
         } else {
             nc[1]
         };
