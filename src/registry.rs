@@ -188,10 +188,8 @@ const SOURCES: &[&[&[Entry]]] = {
             compute::COMMANDS,
             dump::REGISTRY,
             restart::REGISTRY,
-            pair::granular::REGISTRY,
-            pair::classic::REGISTRY,
-            pair::liggghts::REGISTRY,
         ],
+        pair::REGISTRIES,
         physics::fix::REGISTRIES,
         &[
             wall_gran::REGISTRY,

@@ -39,14 +39,12 @@ pub mod query;
 pub mod restart;
 mod verlet;
 
-use self::contact::stability::{self, ContactLaw};
+use self::contact::stability;
 use self::contact::validate;
 use self::fix::pour;
 use self::fix::{Fix, FixKind};
-use self::pair::classic::ClassicPair;
-use self::pair::granular::PairGranular;
 pub(crate) use self::pair::PairStyle;
-use self::pair::{classic, liggghts, liggghts_props};
+use self::pair::{liggghts, liggghts_props};
 pub use self::query::PairLocalRow;
 pub(crate) use self::verlet::pbc;
 use self::verlet::RunState;
@@ -174,12 +172,7 @@ impl Physics {
     pub fn command(&mut self, cmd: &Command, world: &mut World) -> Result<bool, Diagnostic> {
         match cmd.name.text.as_str() {
             "pair_style" => self.pair_style(cmd, world).map(|_| true),
-            "pair_coeff" => {
-                if matches!(self.pair, Some(PairStyle::Granular(_))) {
-                    validate::granular_models(cmd.args.get(2..).unwrap_or(&[]), "pair_coeff")?;
-                }
-                self.pair_coeff(cmd, world).map(|_| true)
-            }
+            "pair_coeff" => self.pair_coeff(cmd, world).map(|_| true),
             "neighbor" => self.neighbor(cmd).map(|_| true),
             "neigh_modify" => self.neigh_modify(cmd, world).map(|_| true),
             "fix" => {
@@ -279,47 +272,31 @@ impl Physics {
         (t.atoms, t.messages)
     }
 
+    /// `pair_style NAME ...`: the same style again re-reads its settings and keeps its
+    /// coefficients (LAMMPS's `Force::create_pair`); another builds a new one from the
+    /// style table (pair/mod.rs).
     fn pair_style(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
         let style = cmd.arg(0, "pair style")?;
-        match style.text.as_str() {
-            "granular" => {
-                if let Some(PairStyle::Granular(p)) = &mut self.pair {
-                    return p.settings(cmd);
-                }
-                let p = PairGranular::new(cmd, world.ntypes)?.under(world.lammps.semantics());
-                self.pair = Some(PairStyle::Granular(p));
-                self.run.ready = false;
-                Ok(())
-            }
-            "gran" => {
-                let p = liggghts::PairGran::new(cmd, world.ntypes, world.units.nktv2p)?;
-                self.pair = Some(PairStyle::Liggghts(p));
-                self.run.ready = false;
-                Ok(())
-            }
-            "none" => {
-                self.pair = None;
-                self.run.ready = false;
-                Ok(())
-            }
-            "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" => {
-                let mut p = ClassicPair::new(cmd, world.ntypes, world.units.nktv2p)?;
-                // Re-issuing the same classic style keeps its pair_coeff settings.
-                if let Some(PairStyle::Classic(old)) = &self.pair {
-                    if old.kind == p.kind {
-                        p.set = old.set.clone();
-                    }
-                }
-                self.pair = Some(PairStyle::Classic(p));
-                self.run.ready = false;
-                Ok(())
-            }
-            _ => Err(Diagnostic::error_at(
+        self.run.ready = false;
+        if style.text == "none" {
+            self.pair = None;
+            return Ok(());
+        }
+        if let Some(p) = self.pair.as_mut().filter(|p| p.pair().name() == style.text) {
+            return p.pair_mut().restyle(cmd, world);
+        }
+        let Some(new) = pair::constructor(&style.text) else {
+            return Err(Diagnostic::error_at(
                 style.span,
                 format!("Unrecognized pair style '{}'", style.text),
             )
-            .with_help("this engine implements `pair_style granular`")),
-        }
+            .with_help(format!(
+                "lmp-rs implements the pair styles {} and none",
+                pair::style_names().join(", ")
+            )));
+        };
+        self.pair = Some(PairStyle(new(cmd, world)?));
+        Ok(())
     }
 
     fn pair_coeff(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
@@ -329,23 +306,7 @@ impl Physics {
                 cmd.name.span,
                 "Pair_coeff command before pair_style is defined",
             )),
-            Some(PairStyle::Granular(p)) => {
-                if p.ntypes != world.ntypes {
-                    // pair_style came before create_box: allocate now (LAMMPS allocates
-                    // at the first pair_coeff).
-                    p.ntypes = world.ntypes;
-                    p.coeffs = vec![None; (world.ntypes + 1) * (world.ntypes + 1)];
-                }
-                p.coeff(cmd)
-            }
-            Some(PairStyle::Classic(p)) => {
-                if p.ntypes != world.ntypes {
-                    p.ntypes = world.ntypes;
-                    p.set = vec![false; (world.ntypes + 1) * (world.ntypes + 1)];
-                }
-                p.coeff(cmd)
-            }
-            Some(PairStyle::Liggghts(p)) => p.coeff(cmd, world.ntypes),
+            Some(p) => p.pair_mut().coeff(cmd, world),
         }
     }
 
@@ -586,15 +547,7 @@ impl Physics {
             cutghost: rs.cutghost,
             binsize,
             bins,
-            pair_style: self.pair.as_ref().map(|p| match p {
-                PairStyle::Granular(_) => "granular".to_string(),
-                PairStyle::Classic(c) => match c.kind {
-                    classic::ClassicKind::Hooke => "gran/hooke".into(),
-                    classic::ClassicKind::HookeHistory => "gran/hooke/history".into(),
-                    classic::ClassicKind::HertzHistory => "gran/hertz/history".into(),
-                },
-                PairStyle::Liggghts(_) => "gran".into(),
-            }),
+            pair_style: self.pair.as_ref().map(|p| p.pair().name().to_string()),
             pair_build: format!(
                 "half/size/bin/{}",
                 if newton { "newton" } else { "newtoff" }
@@ -698,41 +651,7 @@ impl Physics {
             _ => None,
         });
         stability::smallest_bound(world.ntypes, atoms, span, gravity, |i, j, r_star| {
-            contact_law(pair, i, j, r_star)
+            pair.pair().contact_law(i, j, r_star)
         })
-    }
-}
-
-/// The normal law of type pair (i, j), i ≤ j, for the stability estimate.
-fn contact_law(pair: &PairStyle, i: usize, j: usize, r_star: f64) -> Option<ContactLaw> {
-    use self::contact::law::Normal;
-    use self::pair::classic::ClassicKind;
-    match pair {
-        PairStyle::Granular(p) => {
-            let c = p.coeff_at(i, j)?;
-            Some(match c.normal {
-                Normal::Hooke => ContactLaw::Hooke { kn: c.kn },
-                // kn is (4/3)·E* for the material models and F = kn·sqrt(R*)·δ^{3/2}
-                // for plain hertz, so E* = 3/4·kn throughout
-                _ => ContactLaw::Hertz {
-                    e_star: 0.75 * c.kn,
-                    r_star,
-                },
-            })
-        }
-        PairStyle::Classic(p) => Some(match p.kind {
-            ClassicKind::Hooke | ClassicKind::HookeHistory => ContactLaw::Hooke { kn: p.kn },
-            ClassicKind::HertzHistory => ContactLaw::Hertz {
-                e_star: 0.75 * p.kn,
-                r_star,
-            },
-        }),
-        // LIGGGHTS derives both of its models from Y*, its hooke stiffness matched to
-        // Hertz at the characteristic velocity: the Hertz bound is a fair estimate.
-        PairStyle::Liggghts(p) => {
-            let k = i * (p.mat.ntypes + 1) + j;
-            let e_star = *p.mat.yeff.get(k)?;
-            Some(ContactLaw::Hertz { e_star, r_star })
-        }
     }
 }

@@ -4,7 +4,7 @@
 use super::comm::Comm;
 use super::neighbor::{Bins, NeighList};
 use super::particles::Particles;
-use super::{PairStyle, Physics};
+use super::Physics;
 use crate::diag::Diagnostic;
 use crate::engine::state::system::Domain;
 use crate::engine::state::world::World;
@@ -208,7 +208,7 @@ impl Physics {
         group_bit: u32,
         cutoff_radius: bool,
     ) -> Result<Vec<PairLocalRow>, Diagnostic> {
-        let Some(PairStyle::Granular(pair)) = &self.pair else {
+        let Some(pair) = self.pair.as_ref().and_then(|p| p.granular()) else {
             return Err(Diagnostic::error(
                 "compute pair/local is implemented for pair_style granular only",
             ));

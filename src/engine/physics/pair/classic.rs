@@ -4,9 +4,12 @@
 
 use crate::diag::Diagnostic;
 use crate::engine::physics::contact::classic as tangential;
+use crate::engine::physics::contact::stability::ContactLaw;
 use crate::engine::physics::neighbor::NeighList;
+use crate::engine::physics::pair::{ForceCall, Pair, PairInit};
 use crate::engine::physics::particles::{ForceAccum, Particles};
 use crate::engine::setup::args;
+use crate::engine::state::world::World;
 use crate::script::command::Command;
 
 /// The registry rows of the classic granular pair styles (moved from `registry::ENTRIES`).
@@ -18,6 +21,21 @@ pub(crate) const REGISTRY: &[crate::registry::Entry] = {
         e("gran/hertz/history", PairStyle, Full, ""),
     ]
 };
+
+/// The constructor rows of the classic styles (joined in [`super::STYLES`]).
+pub(crate) const STYLES: &[(&str, super::PairNew)] = &[
+    ("gran/hooke", new_style),
+    ("gran/hooke/history", new_style),
+    ("gran/hertz/history", new_style),
+];
+
+fn new_style(cmd: &Command, world: &World) -> Result<Box<dyn Pair>, Diagnostic> {
+    Ok(Box::new(ClassicPair::new(
+        cmd,
+        world.ntypes,
+        world.units.nktv2p,
+    )?))
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ClassicKind {
@@ -304,5 +322,86 @@ impl ClassicPair {
                 acc.tally(i, j, nlocal, newton_pair, [fx, fy, fz], [delx, dely, delz]);
             }
         }
+    }
+}
+
+impl Pair for ClassicPair {
+    fn name(&self) -> &'static str {
+        match self.kind {
+            ClassicKind::Hooke => "gran/hooke",
+            ClassicKind::HookeHistory => "gran/hooke/history",
+            ClassicKind::HertzHistory => "gran/hertz/history",
+        }
+    }
+
+    /// The same style again takes the new settings and keeps its pair_coeff settings.
+    fn restyle(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
+        let mut p = ClassicPair::new(cmd, world.ntypes, world.units.nktv2p)?;
+        p.set = std::mem::take(&mut self.set);
+        *self = p;
+        Ok(())
+    }
+
+    fn coeff(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
+        if self.ntypes != world.ntypes {
+            self.ntypes = world.ntypes;
+            self.set = vec![false; (world.ntypes + 1) * (world.ntypes + 1)];
+        }
+        ClassicPair::coeff(self, cmd)
+    }
+
+    fn init(&mut self, ctx: &PairInit) -> Result<Vec<f64>, Diagnostic> {
+        ClassicPair::init(self, ctx.dynamic_radius, ctx.frozen_radius)
+    }
+
+    fn compute(&self, call: ForceCall) {
+        // gran/hooke with newton on: LAMMPS sums the global virial as F·r over owned +
+        // ghost atoms after the pair loop, not pair by pair.
+        let fdotr = self.uses_fdotr(call.newton) && call.acc.virial_global;
+        if fdotr {
+            call.acc.virial_global = false;
+        }
+        ClassicPair::compute(
+            self,
+            call.p,
+            call.list,
+            call.hist,
+            call.touch,
+            call.dt,
+            call.history_update,
+            call.newton,
+            call.freeze_bit,
+            call.acc,
+        );
+        if fdotr {
+            call.acc.virial_global = true;
+            call.acc.virial_fdotr(call.p);
+        }
+    }
+
+    fn history_layout(&self) -> (usize, bool, bool) {
+        (if self.history() { 3 } else { 0 }, false, false)
+    }
+
+    fn contact_law(&self, _i: usize, _j: usize, r_star: f64) -> Option<ContactLaw> {
+        Some(match self.kind {
+            ClassicKind::Hooke | ClassicKind::HookeHistory => ContactLaw::Hooke { kn: self.kn },
+            ClassicKind::HertzHistory => ContactLaw::Hertz {
+                e_star: 0.75 * self.kn,
+                r_star,
+            },
+        })
+    }
+
+    fn lammps_only(&self) -> Option<&'static str> {
+        Some("pair_style gran/* (LAMMPS)")
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn clone_box(&self) -> Box<dyn Pair> {
+        Box::new(self.clone())
     }
 }

@@ -8,6 +8,7 @@ use crate::diag::Diagnostic;
 use crate::script::command::{Command, Word};
 pub(crate) mod coeff;
 mod per_contact;
+mod style;
 
 use self::coeff::{Dialect, ModelBlocks};
 use self::per_contact::accumulate_per_contact;
@@ -32,6 +33,9 @@ pub(crate) const REGISTRY: &[crate::registry::Entry] = &[crate::registry::e(
     crate::registry::Support::Full,
     "hooke hertz hertz/material dmt jkr; velocity mass_velocity viscoelastic tsuji; all tangential, rolling sds, twisting marshall/sds, limit_damping; unset i,j pairs refused (2021 mixing bug)",
 )];
+
+/// The constructor row of `pair_style granular` (joined in [`super::STYLES`]).
+pub(crate) const STYLES: &[(&str, super::PairNew)] = &[("granular", style::new_style)];
 
 /// History layout derived at init (LAMMPS `init_style`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -3,19 +3,10 @@
 //! ghosts' parts summed back onto their owners.
 
 use super::RunState;
-use crate::engine::physics::neighbor::NeighList;
-use crate::engine::physics::pair::classic::ClassicPair;
-use crate::engine::physics::pair::granular::ComputeCtx;
-use crate::engine::physics::pair::liggghts::PairGran;
-use crate::engine::physics::particles::{ForceAccum, Particles};
+use crate::engine::physics::pair::ForceCall;
 use crate::engine::physics::{parallel, ForceFlags, PairStyle, Physics};
 use crate::engine::state::system::Atoms;
 use crate::engine::state::world::World;
-
-/// The compute of the half-list pair styles that take the run state's arguments as they
-/// are (`gran/*` and LIGGGHTS's `gran`).
-type HalfListCompute<P> =
-    fn(&P, &Particles, &NeighList, &mut [f64], &mut [bool], f64, bool, bool, u32, &mut ForceAccum);
 
 impl Physics {
     pub(in crate::engine::physics) fn compute_forces(
@@ -42,7 +33,8 @@ impl Physics {
             rs.vatom = Vec::new();
         }
         let nall = rs.p.nall();
-        let overwrite = matches!(self.pair, Some(PairStyle::Granular(_))) && rs.hot_model.is_some();
+        // only pair granular's kernel writes every slot of the accumulators itself
+        let overwrite = rs.hot_model.is_some();
         if overwrite {
             rs.acc.prepare(nall, flags.virial_global, flags.virial_atom);
         } else {
@@ -60,76 +52,19 @@ impl Physics {
 
 /// The pair style's forces (and virial, when `rs.acc` asks) on owned + ghost atoms.
 fn pair_forces(pair: &PairStyle, rs: &mut RunState, history_update: bool, newton: bool) {
-    match pair {
-        PairStyle::Granular(pair) => {
-            if let Some(model) = &rs.hot_model {
-                rs.hot.compute(
-                    model,
-                    &rs.p,
-                    &rs.list,
-                    &mut rs.hist,
-                    &mut rs.touch,
-                    rs.dt,
-                    history_update,
-                    newton,
-                    rs.freeze_bit,
-                    rs.twod,
-                    &mut rs.acc,
-                );
-            } else {
-                let ctx = ComputeCtx {
-                    dt: rs.dt,
-                    history_update,
-                    newton_pair: newton,
-                    freeze_group_bit: rs.freeze_bit,
-                };
-                pair.compute(
-                    &rs.p,
-                    &rs.list,
-                    &mut rs.hist,
-                    &mut rs.touch,
-                    &ctx,
-                    &mut rs.acc,
-                );
-            }
-        }
-        PairStyle::Classic(pair) => {
-            // gran/hooke with newton on: LAMMPS sums the global virial as F·r over owned
-            // + ghost atoms after the pair loop, not pair by pair.
-            let fdotr = pair.uses_fdotr(newton) && rs.acc.virial_global;
-            if fdotr {
-                rs.acc.virial_global = false;
-            }
-            half_list(pair, ClassicPair::compute, rs, history_update, newton);
-            if fdotr {
-                rs.acc.virial_global = true;
-                rs.acc.virial_fdotr(&rs.p);
-            }
-        }
-        PairStyle::Liggghts(pair) => half_list(pair, PairGran::compute, rs, history_update, newton),
-    }
-}
-
-/// Calls a [`HalfListCompute`] with the run state's list, history and accumulators.
-fn half_list<P>(
-    pair: &P,
-    compute: HalfListCompute<P>,
-    rs: &mut RunState,
-    history_update: bool,
-    newton: bool,
-) {
-    compute(
-        pair,
-        &rs.p,
-        &rs.list,
-        &mut rs.hist,
-        &mut rs.touch,
-        rs.dt,
+    pair.pair().compute(ForceCall {
+        p: &rs.p,
+        list: &rs.list,
+        hist: &mut rs.hist,
+        touch: &mut rs.touch,
+        dt: rs.dt,
         history_update,
         newton,
-        rs.freeze_bit,
-        &mut rs.acc,
-    );
+        freeze_bit: rs.freeze_bit,
+        twod: rs.twod,
+        acc: &mut rs.acc,
+        kernel: rs.hot_model.as_ref().map(|m| (m, &mut rs.hot)),
+    });
 }
 
 /// The owned atoms' f and τ (and virial) back into the atoms: the buffers themselves

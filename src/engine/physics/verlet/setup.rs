@@ -8,7 +8,7 @@ use crate::diag::Diagnostic;
 use crate::engine::physics::fix::{self, Fix, FixKind};
 use crate::engine::physics::history::{PartnerTable, SavedHistory};
 use crate::engine::physics::kernel::HotModel;
-use crate::engine::physics::pair::liggghts_props;
+use crate::engine::physics::pair::{liggghts_props, PairInit};
 use crate::engine::physics::{restart, ForceFlags, PairStyle, Physics};
 use crate::engine::state::system::Domain;
 use crate::engine::state::world::World;
@@ -85,14 +85,12 @@ impl Physics {
                 dyn_[t] = dyn_[t].max(a.radius[i]);
             }
         }
-        let cutsq = match pair {
-            PairStyle::Granular(p) => p.init(&dyn_, &frz)?,
-            PairStyle::Classic(p) => p.init(&dyn_, &frz)?,
-            PairStyle::Liggghts(p) => {
-                p.resolve(props, world)?;
-                p.init(&dyn_, &frz)?
-            }
-        };
+        let cutsq = pair.pair_mut().init(&PairInit {
+            world,
+            props,
+            dynamic_radius: &dyn_,
+            frozen_radius: &frz,
+        })?;
         let mut cutforce: f64 = 0.0;
         for c in &cutsq {
             cutforce = cutforce.max(c.sqrt());
@@ -214,10 +212,10 @@ impl Physics {
             (dnum, beyond, rescale) = pair.layout();
             use_history = dnum > 0 || beyond;
         }
-        let hot_model = match &self.pair {
+        let hot_model = match self.pair.as_ref().and_then(|p| p.granular()) {
             // The kernels follow 2021's operation order: other releases take the general
             // law (issue #16; their speed is a later step).
-            Some(PairStyle::Granular(p))
+            Some(p)
                 if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none()
                     && p.sem.fast_kernel_exact() =>
             {

@@ -27,6 +27,17 @@ pub(crate) const REGISTRY: &[crate::registry::Entry] = {
     ]
 };
 
+/// The constructor row of LIGGGHTS's pair style (joined in [`super::STYLES`]).
+pub(crate) const STYLES: &[(&str, super::PairNew)] = &[("gran", new_style)];
+
+fn new_style(cmd: &Command, world: &World) -> Result<Box<dyn Pair>, Diagnostic> {
+    Ok(Box::new(PairGran::new(
+        cmd,
+        world.ntypes,
+        world.units.nktv2p,
+    )?))
+}
+
 mod cohesion;
 mod contact;
 mod materials;
@@ -44,10 +55,13 @@ pub use self::settings::{
 pub use self::wall::{add_wall, LiggghtsWall, WallGeom};
 
 use crate::diag::Diagnostic;
+use crate::engine::physics::contact::stability::ContactLaw;
 use crate::engine::physics::neighbor::NeighList;
 use crate::engine::physics::pair::liggghts_props::Props;
+use crate::engine::physics::pair::{ForceCall, Pair, PairInit};
 use crate::engine::physics::particles::{ForceAccum, Particles};
 use crate::engine::setup::args;
+use crate::engine::state::world::World;
 use crate::script::command::Command;
 
 /// `pair_style gran ...` with its resolved materials.
@@ -362,4 +376,68 @@ pub(super) fn refuse_2d(world: &crate::engine::state::world::World) -> Result<()
         .with_help("LIGGGHTS uses disc masses (pi r^2 rho) and disc inertia in 2-d; lmp-rs does so for atom_style granular"));
     }
     Ok(())
+}
+
+impl Pair for PairGran {
+    fn name(&self) -> &'static str {
+        "gran"
+    }
+
+    /// LIGGGHTS builds a new pair style: its pair_coeff settings are gone.
+    fn restyle(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
+        *self = PairGran::new(cmd, world.ntypes, world.units.nktv2p)?;
+        Ok(())
+    }
+
+    fn coeff(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
+        PairGran::coeff(self, cmd, world.ntypes)
+    }
+
+    fn init(&mut self, ctx: &PairInit) -> Result<Vec<f64>, Diagnostic> {
+        self.resolve(ctx.props, ctx.world)?;
+        PairGran::init(self, ctx.dynamic_radius, ctx.frozen_radius)
+    }
+
+    fn compute(&self, call: ForceCall) {
+        PairGran::compute(
+            self,
+            call.p,
+            call.list,
+            call.hist,
+            call.touch,
+            call.dt,
+            call.history_update,
+            call.newton,
+            call.freeze_bit,
+            call.acc,
+        );
+    }
+
+    fn history_layout(&self) -> (usize, bool, bool) {
+        (self.history_size(), false, false)
+    }
+
+    /// LIGGGHTS derives both of its models from Y*, its hooke stiffness matched to Hertz
+    /// at the characteristic velocity: the Hertz bound is a fair estimate.
+    fn contact_law(&self, i: usize, j: usize, r_star: f64) -> Option<ContactLaw> {
+        let k = i * (self.mat.ntypes + 1) + j;
+        let e_star = *self.mat.yeff.get(k)?;
+        Some(ContactLaw::Hertz { e_star, r_star })
+    }
+
+    fn is_liggghts(&self) -> bool {
+        true
+    }
+
+    fn lammps_only(&self) -> Option<&'static str> {
+        None
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn clone_box(&self) -> Box<dyn Pair> {
+        Box::new(self.clone())
+    }
 }
