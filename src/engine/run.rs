@@ -298,7 +298,7 @@ impl Engine {
             let flags = self.setup_flags();
             self.physics.apply_restart_fixes();
             self.feed_step_variables(env, self.world.ntimestep)
-                .map_err(|e| err_at(&cmd.name, e))?;
+                .map_err(|e| err_at(&cmd.name, e.to_string()))?;
             self.physics_setup(flags, &mut env.vars)
                 .map_err(|d| d.with_span(cmd.name.span))?;
             self.first_run_done = true;
@@ -332,7 +332,7 @@ impl Engine {
             env.out.message(&note);
         }
         self.feed_step_variables(env, self.world.ntimestep)
-            .map_err(|e| err_at(&cmd.name, e))?;
+            .map_err(|e| err_at(&cmd.name, e.to_string()))?;
         self.physics_setup(flags, &mut env.vars)
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.stability_setup(env);
@@ -439,7 +439,7 @@ impl Engine {
             }
             let flags = self.step_flags(next, next_thermo);
             self.feed_step_variables(env, next)
-                .map_err(|e| at(e.into()))?;
+                .map_err(|e| at(e.to_string()))?;
             self.physics_step(flags, &mut env.vars)
                 .map_err(|d| d.with_span(cmd.name.span))?;
             if self.world.ntimestep != next {
@@ -509,8 +509,8 @@ impl Engine {
             let t_step = loop_time / nsteps as f64;
             let step_t = 1.0 / t_step;
             let tau_day = 24.0 * 3600.0 / t_step * self.world.dt;
-            let a = c_format("%.3f", &[FmtArg::Float(tau_day)]).map_err(|e| at(e.into()))?;
-            let b = c_format("%.3f", &[FmtArg::Float(step_t)]).map_err(|e| at(e.into()))?;
+            let a = c_format("%.3f", &[FmtArg::Float(tau_day)]).map_err(|e| at(e.to_string()))?;
+            let b = c_format("%.3f", &[FmtArg::Float(step_t)]).map_err(|e| at(e.to_string()))?;
             env.out
                 .message(&format!("Performance: {a} tau/day, {b} timesteps/s"));
         }

@@ -25,10 +25,10 @@ impl From<&str> for FormatError {
     }
 }
 
-/// The message itself, for `Diagnostic::error(e)` where the engine reports it.
-impl From<FormatError> for String {
+/// A bad format reported at the command that used it.
+impl From<FormatError> for crate::diag::Diagnostic {
     fn from(e: FormatError) -> Self {
-        e.0
+        crate::diag::Diagnostic::error(e.0)
     }
 }
 
@@ -479,7 +479,7 @@ mod tests {
     use super::*;
 
     fn f(spec: &str, x: f64) -> String {
-        c_format(spec, &[FmtArg::Float(x)]).unwrap_or_else(String::from)
+        c_format(spec, &[FmtArg::Float(x)]).unwrap_or_else(|e| e.to_string())
     }
 
     #[test]

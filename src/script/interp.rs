@@ -221,7 +221,7 @@ impl Interpreter {
         self.env
             .vars
             .set_cli(name, &values)
-            .map_err(Diagnostic::error)
+            .map_err(Diagnostic::from)
     }
 
     /// All source text read so far (to render diagnostics).

@@ -144,7 +144,7 @@ fn retrieve(
             }
             Err(d)
         }
-        Err(e) => Err(Diagnostic::error_at(span, e)),
+        Err(e) => Err(Diagnostic::error_at(span, e.to_string())),
     }
 }
 
@@ -167,8 +167,8 @@ fn immediate(
     }
     let x = vars
         .evaluate_immediate(formula, ctx)
-        .map_err(|e| Diagnostic::error_at(span, e))?;
-    let mut s = format_float(fmt, x).map_err(|e| Diagnostic::error_at(span, e))?;
+        .map_err(|e| Diagnostic::error_at(span, e.to_string()))?;
+    let mut s = format_float(fmt, x).map_err(|e| Diagnostic::error_at(span, e.to_string()))?;
     // LAMMPS formats into a 256-byte buffer.
     if s.len() > 255 {
         let mut k = 255;

@@ -189,7 +189,7 @@ impl Engine {
                             "Compute reduce variable {name} is not atom-style variable"
                         )));
                     }
-                    v.evaluate_atom(name, self).map_err(Diagnostic::error)?
+                    v.evaluate_atom(name, self).map_err(Diagnostic::from)?
                 }
                 // check mode integrates nothing, so a placeholder is as good as any value
                 None if self.dry_run => return Ok(0.0),

@@ -589,7 +589,7 @@ impl Engine {
                     Some(self.compute_peratom(ci, *col, Some(vars))?)
                 }
                 DumpColumn::Variable(name) => {
-                    Some(vars.evaluate_atom(name, self).map_err(Diagnostic::error)?)
+                    Some(vars.evaluate_atom(name, self).map_err(Diagnostic::from)?)
                 }
                 _ => None,
             });
@@ -630,7 +630,7 @@ impl Engine {
                             .unwrap_or(0.0),
                     ),
                 };
-                s.push_str(&c_format(&formats[j], &[arg]).map_err(Diagnostic::error)?);
+                s.push_str(&c_format(&formats[j], &[arg]).map_err(Diagnostic::from)?);
             }
             s.push('\n');
         }
@@ -702,7 +702,7 @@ impl Engine {
                     }
                     _ => return Err(Diagnostic::error("invalid dump local column")),
                 };
-                s.push_str(&c_format(&formats[j], &[arg]).map_err(Diagnostic::error)?);
+                s.push_str(&c_format(&formats[j], &[arg]).map_err(Diagnostic::from)?);
                 s.push(' ');
             }
             s.push('\n');
@@ -739,7 +739,7 @@ fn box_bounds(domain: &crate::engine::state::system::Domain) -> Result<String, D
                     FmtArg::Float(domain.hi[axis]),
                 ],
             )
-            .map_err(Diagnostic::error)?,
+            .map_err(Diagnostic::from)?,
         );
     }
     Ok(s)

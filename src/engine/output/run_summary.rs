@@ -87,8 +87,8 @@ impl Engine {
             return Ok(());
         }
         let info = self.physics.neighbor_info(&self.world);
-        let g8 = |x: f64| c_format("%.8g", &[FmtArg::Float(x)]).map_err(Diagnostic::error);
-        let g = |x: f64| c_format("%g", &[FmtArg::Float(x)]).map_err(Diagnostic::error);
+        let g8 = |x: f64| c_format("%.8g", &[FmtArg::Float(x)]).map_err(Diagnostic::from);
+        let g = |x: f64| c_format("%g", &[FmtArg::Float(x)]).map_err(Diagnostic::from);
         let newton = if self.world.newton_pair { "on" } else { "off" };
         let mut lines = vec![
             "Neighbor list info ...".to_string(),

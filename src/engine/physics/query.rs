@@ -174,7 +174,7 @@ impl Physics {
         p.load_local(&world.atoms);
         let mut comm = Comm::default();
         comm.borders(&mut p, domain, world.dimension, self.run.cutghost)
-            .map_err(Diagnostic::error)?;
+            .map_err(Diagnostic::from)?;
         let mut bins = Bins::setup(
             domain,
             world.dimension,
@@ -183,7 +183,7 @@ impl Physics {
             self.neigh.binsize_user,
             false,
         )
-        .map_err(Diagnostic::error)?;
+        .map_err(Diagnostic::from)?;
         bins.count_within(
             &p,
             rc,
@@ -192,7 +192,7 @@ impl Physics {
             &self.run.cutneighsq,
             world.ntypes,
         )
-        .map_err(Diagnostic::error)
+        .map_err(Diagnostic::from)
     }
 
     /// `compute ID g pair/local ... [cutoff type|radius]` for pair granular: one row per
@@ -238,7 +238,7 @@ impl Physics {
         };
         let mut list = NeighList::default();
         bins.build_from_bins(p, rs.skin, usize::MAX, &mut list)
-            .map_err(Diagnostic::error)?;
+            .map_err(Diagnostic::from)?;
         let vel = |k: usize| -> ([f64; 3], [f64; 3]) {
             if k < nlocal {
                 (a.v[k], a.omega[k])

@@ -257,7 +257,7 @@ impl Physics {
                 self.neigh.binsize_user,
                 world.newton_pair,
             )
-            .map_err(Diagnostic::error)?,
+            .map_err(Diagnostic::from)?,
         );
         self.run.sort_binsize = if world.sort_every > 0 {
             if world.sort_binsize > 0.0 {

@@ -72,7 +72,7 @@ impl Engine {
             [1.0; 3]
         };
         let move_atoms = ops.iter().any(|o| !matches!(o, Op::Ortho));
-        let err = |e: BoxError| err_at(&cmd.name, e);
+        let err = |e: BoxError| err_at(&cmd.name, e.to_string());
 
         // atoms into the current box, the box to the atoms, then remember it
         if let Some(d) = self.world.domain.clone() {

@@ -108,7 +108,9 @@ impl Engine {
             atoms.omega[k] = a.omega;
         }
         self.natoms_ref = self.world.atoms.len();
-        self.world.reset_box().map_err(|e| err_at(&cmd.name, e))?;
+        self.world
+            .reset_box()
+            .map_err(|e| err_at(&cmd.name, e.to_string()))?;
         env.out.message(&format!("  {} atoms", d.atoms.len()));
         if text
             .lines()
@@ -170,7 +172,9 @@ impl Engine {
                 }
             }
             // ... and shrink-wraps the box to them (Domain::reset_box)
-            self.world.reset_box().map_err(|e| err_at(&cmd.name, e))?;
+            self.world
+                .reset_box()
+                .map_err(|e| err_at(&cmd.name, e.to_string()))?;
         }
         if self.dry_run {
             return Ok(());

@@ -49,7 +49,9 @@ impl Engine {
         let names = r.variables();
         let mut vals = Vec::new();
         for n in names {
-            let v = self.region_variable(env, &n).map_err(|e| err_at(w, e))?;
+            let v = self
+                .region_variable(env, &n)
+                .map_err(|e| err_at(w, e.to_string()))?;
             vals.push((n, v));
         }
         r.prematch(&|name: &str| {
@@ -376,13 +378,13 @@ impl Engine {
                         let v = env
                             .vars
                             .evaluate_equal(name, self)
-                            .map_err(|e| err_at(w, e))?;
+                            .map_err(|e| err_at(w, e.to_string()))?;
                         vec![scale[d] * v; n]
                     } else if env.vars.is_atom_style(name) {
                         let v = env
                             .vars
                             .evaluate_atom(name, self)
-                            .map_err(|e| err_at(w, e))?;
+                            .map_err(|e| err_at(w, e.to_string()))?;
                         v.iter().map(|x| scale[d] * x).collect()
                     } else {
                         return Err(err_at(w, "Variable for displace_atoms is invalid style"));

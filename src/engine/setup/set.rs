@@ -49,7 +49,7 @@ impl Engine {
                 } else {
                     env.vars.evaluate_equal(name, self).map(|x| vec![x; n])
                 };
-                let vals = r.map_err(|e| err_at(w, e))?;
+                let vals = r.map_err(|e| err_at(w, e.to_string()))?;
                 if vals.len() != n {
                     return Err(err_at(
                         w,

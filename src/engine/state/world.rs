@@ -204,10 +204,10 @@ pub enum BoxError {
     Illegal,
 }
 
-/// Callers that build a `Diagnostic` from a message (`Diagnostic::error`, `err_at`).
-impl From<BoxError> for String {
-    fn from(e: BoxError) -> String {
-        e.to_string()
+/// The box error as the run reports it (callers with a command place it there instead).
+impl From<BoxError> for crate::diag::Diagnostic {
+    fn from(e: BoxError) -> Self {
+        crate::diag::Diagnostic::error(e.to_string())
     }
 }
 

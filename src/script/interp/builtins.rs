@@ -63,7 +63,7 @@ impl Interpreter {
         let a = &c.a;
         let names: Vec<&str> = a.iter().map(String::as_str).collect();
         let outcome = self.env.vars.next(&names).map_err(|e| {
-            let e = String::from(e);
+            let e = e.to_string();
             let k = a
                 .iter()
                 .position(|n| e.contains(&format!("'{n}'")))
@@ -83,7 +83,8 @@ impl Interpreter {
     pub(super) fn quit(&mut self, c: &Call) -> Result<Flow, Diagnostic> {
         let status = match c.a.as_slice() {
             [] => 0,
-            [s] => variables::inumeric(s).map_err(|e| Diagnostic::error_at(c.aspan(0), e))?,
+            [s] => variables::inumeric(s)
+                .map_err(|e| Diagnostic::error_at(c.aspan(0), e.to_string()))?,
             _ => return Err(c.illegal("quit")),
         };
         self.exit_status = Some(i32::try_from(status).unwrap_or(i32::MAX));
@@ -303,7 +304,7 @@ impl Interpreter {
         }
         defined.map_err(|e| {
             // The message decides which word the error points at.
-            let e = String::from(e);
+            let e = e.to_string();
             let span_at = |k: usize| args.get(k).map_or(nspan, |w| w.span(lspan));
             let mut d;
             if e == "Illegal variable command" && a.len() >= 2 && !ALL_STYLES.contains(&refs[1]) {

@@ -23,7 +23,7 @@ impl Interpreter {
             _ => return Err(illegal(args[0].span(lspan))),
         };
         let (lo, hi) = variables::bounds(&a[1], 1, 1)
-            .map_err(|e| Diagnostic::error_at(args[1].span(lspan), e))?;
+            .map_err(|e| Diagnostic::error_at(args[1].span(lspan), e.to_string()))?;
         if a[2] == "partition" {
             return Err(illegal(args[2].span(lspan)));
         }
@@ -65,7 +65,7 @@ impl Interpreter {
             let w = &args[k];
             let t = me.substitute(&w.chars, false, exec)?;
             expr::evaluate_boolean(&to_string(&t))
-                .map_err(|e| Diagnostic::error_at(w.span(nspan), e))
+                .map_err(|e| Diagnostic::error_at(w.span(nspan), e.to_string()))
         };
         let mut btest = test(self, 0, exec)?;
         if a[1] != "then" {

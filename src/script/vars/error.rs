@@ -47,14 +47,6 @@ impl From<FormatError> for EvalError {
     }
 }
 
-/// The message itself, for `Diagnostic::error(e)` and `error_at(span, e)` at the command
-/// boundary.
-impl From<EvalError> for String {
-    fn from(e: EvalError) -> Self {
-        e.0
-    }
-}
-
 impl From<EvalError> for Diagnostic {
     fn from(e: EvalError) -> Self {
         Diagnostic::error(e.0)

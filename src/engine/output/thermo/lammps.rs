@@ -15,7 +15,7 @@ pub struct Lammps2021;
 
 /// `printf`-style formatting of one float, as a [`Diagnostic`] on a bad spec.
 fn cf(spec: &str, x: f64) -> Result<String, Diagnostic> {
-    c_format(spec, &[FmtArg::Float(x)]).map_err(Diagnostic::error)
+    c_format(spec, &[FmtArg::Float(x)]).map_err(Diagnostic::from)
 }
 
 /// `{:.N}` of the {fmt} library LAMMPS logs with: like `%#.Ng`, but a number whose

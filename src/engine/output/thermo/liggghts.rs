@@ -58,7 +58,7 @@ pub const FLOAT_FORMAT: &str = "%14.8g";
 
 /// `%g`.
 pub fn g(x: f64) -> Result<String, Diagnostic> {
-    c_format("%g", &[FmtArg::Float(x)]).map_err(Diagnostic::error)
+    c_format("%g", &[FmtArg::Float(x)]).map_err(Diagnostic::from)
 }
 
 impl Layout for Liggghts380 {

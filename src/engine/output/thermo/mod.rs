@@ -324,7 +324,7 @@ pub fn format_row(thermo: &Thermo, values: &[ThermoNumber]) -> Result<String, Di
             ThermoNumber::Float(x) => FmtArg::Float(*x),
             ThermoNumber::Int(n) => FmtArg::Int(*n),
         };
-        line.push_str(&c_format(&spec, &[arg]).map_err(Diagnostic::error)?);
+        line.push_str(&c_format(&spec, &[arg]).map_err(Diagnostic::from)?);
         line.push(' ');
     }
     Ok(line)

@@ -221,7 +221,7 @@ impl Engine {
                     if !vars.exists(name) {
                         return Err(Diagnostic::error("Could not find thermo variable name"));
                     }
-                    ThermoNumber::Float(vars.evaluate_equal(name, self).map_err(Diagnostic::error)?)
+                    ThermoNumber::Float(vars.evaluate_equal(name, self).map_err(Diagnostic::from)?)
                 }
             };
             out.push(v);

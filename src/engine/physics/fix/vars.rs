@@ -93,11 +93,11 @@ impl VarArg {
             }
             VarStyle::Equal => {
                 self.atom = false;
-                self.value = vars.equal(world, &self.name).map_err(Diagnostic::error)?;
+                self.value = vars.equal(world, &self.name).map_err(Diagnostic::from)?;
             }
             VarStyle::Atom if atom_ok => {
                 self.atom = true;
-                self.per_atom = vars.atom(world, &self.name).map_err(Diagnostic::error)?;
+                self.per_atom = vars.atom(world, &self.name).map_err(Diagnostic::from)?;
             }
             _ => {
                 return Err(Diagnostic::error(format!(

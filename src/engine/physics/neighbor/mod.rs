@@ -32,9 +32,9 @@ impl From<&str> for NeighborError {
     }
 }
 
-/// The message itself, for `Diagnostic::error(e)` where the run reports it.
-impl From<NeighborError> for String {
+/// The run stops with LAMMPS's message.
+impl From<NeighborError> for crate::diag::Diagnostic {
     fn from(e: NeighborError) -> Self {
-        e.0
+        crate::diag::Diagnostic::error(e.0)
     }
 }

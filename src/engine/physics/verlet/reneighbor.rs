@@ -20,7 +20,7 @@ impl Physics {
         if !domain.shrink_wrapped() {
             return Ok(domain);
         }
-        world.reset_box().map_err(Diagnostic::error)?;
+        world.reset_box().map_err(Diagnostic::from)?;
         let domain = world.domain.clone().unwrap_or(domain);
         self.setup_bins(world, &domain)?;
         Ok(domain)
@@ -38,7 +38,7 @@ impl Physics {
                 self.neigh.binsize_user,
                 world.newton_pair,
             )
-            .map_err(Diagnostic::error)?,
+            .map_err(Diagnostic::from)?,
         );
         Ok(())
     }
@@ -147,7 +147,7 @@ impl Physics {
         rs.borders_domain = None;
         rs.comm
             .borders(&mut rs.p, domain, world.dimension, rs.cutghost)
-            .map_err(Diagnostic::error)?;
+            .map_err(Diagnostic::from)?;
         rs.borders_domain = Some(domain.clone());
         rs.ago = 0;
         rs.ncalls += 1;
@@ -156,7 +156,7 @@ impl Physics {
         rs.xhold.extend_from_slice(&world.atoms.x);
         if let Some(bins) = &mut rs.bins {
             bins.build(&rs.p, rs.skin, self.neigh.one, &mut rs.list)
-                .map_err(Diagnostic::error)?;
+                .map_err(Diagnostic::from)?;
         }
         Ok(())
     }

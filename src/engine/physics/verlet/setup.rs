@@ -170,8 +170,7 @@ impl Physics {
 
         // --- forces with history frozen ---
         self.compute_forces(world, flags, false);
-        vars.post_integrate(world, true)
-            .map_err(Diagnostic::error)?;
+        vars.post_integrate(world, true).map_err(Diagnostic::from)?;
         for f in &mut self.fixes {
             if f.post_force_in_setup() {
                 if f.has_vars() {
@@ -269,7 +268,7 @@ impl Physics {
         pbc(&mut world.atoms, &domain);
         // Neighbor::init reports bins of the box before Verlet::setup shrink-wraps it
         rs.init_box_len = Some([domain.len(0), domain.len(1), domain.len(2)]);
-        world.reset_box().map_err(Diagnostic::error)?;
+        world.reset_box().map_err(Diagnostic::from)?;
         let domain = world.domain.clone().unwrap_or(domain);
         self.setup_bins(world, &domain)?;
         // Atom::setup: sort bins from the current cutoff (the exchange does not read it).

@@ -65,7 +65,7 @@ impl Physics {
         }
         if vars.post_integrate_due(ntimestep) {
             vars.post_integrate(world, false)
-                .map_err(Diagnostic::error)?;
+                .map_err(Diagnostic::from)?;
         }
         if self.decide(world) {
             let partners = if self.run.use_history {
