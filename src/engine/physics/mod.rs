@@ -42,7 +42,7 @@ mod verlet;
 use self::contact::stability;
 use self::contact::validate;
 use self::fix::pour;
-use self::fix::{Fix, FixKind};
+use self::fix::{Fix, Gravity};
 pub(crate) use self::pair::PairStyle;
 use self::pair::{liggghts, liggghts_props};
 pub use self::query::PairLocalRow;
@@ -260,7 +260,7 @@ impl Physics {
             id: id.text.clone(),
             group_bit,
             style: "pour".into(),
-            kind: FixKind::Pour(Box::new(p)),
+            imp: Box::new(p),
         };
         self.install(fix, style)?;
         Ok(message)
@@ -646,10 +646,10 @@ impl Physics {
             .domain
             .as_ref()
             .map(|d| (0..world.dimension).map(|k| d.len(k)).fold(0.0, f64::max));
-        let gravity = self.fixes.iter().filter_map(|f| match &f.kind {
-            FixKind::Gravity { acc, .. } => Some(*acc),
-            _ => None,
-        });
+        let gravity = self
+            .fixes
+            .iter()
+            .filter_map(|f| f.get::<Gravity>().map(|g| g.acc));
         stability::smallest_bound(world.ntypes, atoms, span, gravity, |i, j, r_star| {
             pair.pair().contact_law(i, j, r_star)
         })

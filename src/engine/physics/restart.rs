@@ -15,7 +15,6 @@ use std::collections::HashMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::fix::FixKind;
 use super::history::Partners;
 use super::neighbor::Bins;
 use super::Physics;
@@ -324,69 +323,10 @@ fn fix_state(f: &super::Fix) -> FixState {
         style: f.style.clone(),
         ..FixState::default()
     };
-    match &f.kind {
-        FixKind::Move {
-            time_origin,
-            x0_by_tag,
-            ..
-        } => {
-            s.time_origin = Some(*time_origin);
-            s.x0_by_tag = x0_by_tag.iter().map(|(t, x)| (*t, *x)).collect();
-            s.x0_by_tag.sort_by_key(|e| e.0);
-        }
-        FixKind::WallGran(w) => {
-            let (origin, hist, tags) = w.restart_state();
-            s.time_origin = Some(origin);
-            s.history = hist.to_vec();
-            s.history_tags = tags.to_vec();
-        }
-        FixKind::LiggghtsWall(w) => {
-            let (hist, tags) = w.restart_state();
-            s.history = hist.to_vec();
-            s.history_tags = tags.to_vec();
-        }
-        FixKind::SetForce { foriginal, .. } | FixKind::Freeze { foriginal } => {
-            s.values = foriginal.to_vec();
-        }
-        FixKind::AveForce { fsum, .. } => s.values = fsum.to_vec(),
-        FixKind::Gravity { egrav, .. } => s.values = vec![*egrav],
-        _ => {}
-    }
+    f.imp.save_restart(&mut s);
     s
 }
 
 fn load_fix_state(f: &mut super::Fix, s: &FixState) {
-    let v3 = |v: &[f64]| -> Option<[f64; 3]> { v.try_into().ok() };
-    match &mut f.kind {
-        FixKind::Move {
-            time_origin,
-            x0_by_tag,
-            ..
-        } => {
-            if let Some(t) = s.time_origin {
-                *time_origin = t;
-            }
-            *x0_by_tag = s.x0_by_tag.iter().copied().collect();
-        }
-        FixKind::WallGran(w) => {
-            w.set_restart_state(s.time_origin, &s.history, &s.history_tags);
-        }
-        FixKind::LiggghtsWall(w) => w.set_restart_state(&s.history, &s.history_tags),
-        FixKind::SetForce { foriginal, .. } | FixKind::Freeze { foriginal } => {
-            if let Some(v) = v3(&s.values) {
-                *foriginal = v;
-            }
-        }
-        FixKind::AveForce { fsum, .. } => {
-            if let Some(v) = v3(&s.values) {
-                *fsum = v;
-            }
-        }
-        FixKind::Gravity { egrav, .. } => {
-            if let Some(&v) = s.values.first() {
-                *egrav = v;
-            }
-        }
-        _ => {}
-    }
+    f.imp.load_restart(s);
 }

@@ -2,9 +2,11 @@
 //! its vector is the group force before the change.
 
 use super::vars::force_components;
-use super::{Args, FixKind, VarArg};
+use super::{fix_style_any, Args, FixStyle, FixVars, VarArg};
 use crate::diag::Diagnostic;
+use crate::engine::physics::restart::FixState;
 use crate::engine::state::system::Atoms;
+use crate::engine::state::world::World;
 use crate::registry::{e, Entry, Kind::*, Support::*};
 
 /// Support rows of the styles this file implements (LAYOUT rule 4).
@@ -15,16 +17,78 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     "constants, NULL, equal-style v_; region refused",
 )];
 
-pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
+/// Sets each non-NULL component to the group average plus the value; `fsum` is the
+/// group's total force before the change (the fix's global vector).
+#[derive(Clone, Debug)]
+pub(super) struct AveForce {
+    value: [Option<f64>; 3],
+    /// `v_name` components (equal-style), evaluated at each post_force.
+    vars: [Option<VarArg>; 3],
+    fsum: [f64; 3],
+}
+
+pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     let (value, vars) = force_components(a, "aveforce")?;
-    Ok(FixKind::AveForce {
+    Ok(Box::new(AveForce {
         value,
         vars,
         fsum: [0.0; 3],
-    })
+    }))
 }
 
-pub(super) fn post_force(
+impl FixStyle for AveForce {
+    fn post_force(
+        &mut self,
+        atoms: &mut Atoms,
+        bit: u32,
+        _ntimestep: i64,
+        _setup: bool,
+    ) -> Result<(), Diagnostic> {
+        let n = atoms.len();
+        post_force(&mut self.value, &self.vars, &mut self.fsum, atoms, bit, n);
+        Ok(())
+    }
+
+    fn post_force_in_setup(&self) -> bool {
+        true
+    }
+
+    fn vector(&self, i: usize) -> Option<f64> {
+        self.fsum.get(i.checked_sub(1)?).copied()
+    }
+
+    fn has_vars(&self) -> bool {
+        self.vars.iter().any(Option::is_some)
+    }
+
+    fn update_vars(
+        &mut self,
+        world: &mut World,
+        vars: &mut dyn FixVars,
+        initial: bool,
+    ) -> Result<(), Diagnostic> {
+        if !initial {
+            for a in self.vars.iter_mut().flatten() {
+                a.evaluate(world, vars, "aveforce", false)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn save_restart(&self, s: &mut FixState) {
+        s.values = self.fsum.to_vec();
+    }
+
+    fn load_restart(&mut self, s: &FixState) {
+        if let Ok(v) = s.values.as_slice().try_into() {
+            self.fsum = v;
+        }
+    }
+
+    fix_style_any!();
+}
+
+fn post_force(
     value: &mut [Option<f64>; 3],
     vars: &[Option<VarArg>; 3],
     fsum: &mut [f64; 3],

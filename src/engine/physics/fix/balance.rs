@@ -1,6 +1,6 @@
 //! `fix balance`: checked and kept; on one process there is nothing to redistribute.
 
-use super::{args, Args, FixKind};
+use super::{args, fix_style_any, Args, FixStyle};
 use crate::diag::Diagnostic;
 use crate::registry::{e, Entry, Kind::*, Support::*};
 
@@ -12,7 +12,29 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     "one process: nothing to redistribute; scalar 0 as lmp on 1 rank",
 )];
 
-pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
+/// `fix balance`: moves work between MPI ranks, so nothing to do on one process; its
+/// scalar (the imbalance factor after the last rebalance) stays 0 because with one rank
+/// LAMMPS never computes one. It still forces a reneighbouring every `nevery` steps (its
+/// next_reneighbor), which moves the atom sort.
+#[derive(Clone, Debug)]
+pub(super) struct Balance {
+    nevery: i64,
+}
+
+impl FixStyle for Balance {
+    fn scalar(&self) -> Option<f64> {
+        Some(0.0)
+    }
+
+    /// Its next_reneighbor is the next multiple of nevery after the setup step.
+    fn forces_reneighbor(&self, ntimestep: i64) -> bool {
+        self.nevery > 0 && ntimestep % self.nevery == 0
+    }
+
+    fix_style_any!();
+}
+
+pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     let (cmd, rest) = (a.cmd, a.rest);
     Ok({
         let nevery = rest.first().ok_or_else(|| args::missing(cmd, "Nevery"))?;
@@ -27,8 +49,8 @@ pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
         args::float(th, "thresh")?;
         rest.get(2)
             .ok_or_else(|| args::missing(cmd, "balance style (shift or rcb)"))?;
-        FixKind::Balance {
+        Box::new(Balance {
             nevery: nevery_value,
-        }
+        })
     })
 }

@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use super::{Args, FixKind, PAR_MIN_ATOMS};
+use super::{fix_style_any, Args, FixStyle, StepRole, PAR_MIN_ATOMS};
 use crate::diag::Diagnostic;
 use crate::engine::physics::parallel::in_pool;
 use crate::engine::state::system::Atoms;
@@ -18,7 +18,34 @@ type Enforce2dItem<'a> = (
     ),
     &'a u32,
 );
-pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
+/// `fix enforce2d`: zeroes the out-of-plane velocity, force and in-plane spins.
+#[derive(Clone, Debug)]
+pub(super) struct Enforce2d;
+
+impl FixStyle for Enforce2d {
+    fn post_force(
+        &mut self,
+        atoms: &mut Atoms,
+        bit: u32,
+        _ntimestep: i64,
+        _setup: bool,
+    ) -> Result<(), Diagnostic> {
+        post_force(atoms, bit);
+        Ok(())
+    }
+
+    fn post_force_in_setup(&self) -> bool {
+        true
+    }
+
+    fn step_role(&self) -> StepRole {
+        StepRole::Enforce2d
+    }
+
+    fix_style_any!();
+}
+
+pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     let (world, style) = (a.world, a.style);
     Ok({
         a.no_more(0)?;
@@ -28,11 +55,11 @@ pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
                 "Cannot use fix enforce2d with 3d simulation",
             ));
         }
-        FixKind::Enforce2d
+        Box::new(Enforce2d)
     })
 }
 
-pub(super) fn post_force(atoms: &mut Atoms, bit: u32) {
+fn post_force(atoms: &mut Atoms, bit: u32) {
     let a = &mut *atoms;
     let per_atom = |((((v, f), w), t), &mask): Enforce2dItem<'_>| {
         if mask & bit != 0 {

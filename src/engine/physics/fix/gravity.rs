@@ -1,8 +1,9 @@
 //! `fix gravity`: constant acceleration (chute, spherical, vector); each number may be an
 //! equal-style `v_name`. Its scalar is the potential energy.
 
-use super::{args, Args, FixKind, FixVars, VarArg};
+use super::{args, fix_style_any, Args, FixStyle, FixVars, VarArg};
 use crate::diag::Diagnostic;
+use crate::engine::physics::restart::FixState;
 use crate::engine::state::system::Atoms;
 use crate::engine::state::world::World;
 use crate::registry::{e, Entry, Kind::*, Support::*};
@@ -72,9 +73,68 @@ pub(super) fn gravity_acc(style: GravityStyle, a: [f64; 4], three_d: bool) -> [f
     ]
 }
 
+/// Constant acceleration (xacc, yacc, zacc); `egrav` is the scalar (potential energy).
+#[derive(Clone, Debug)]
+pub struct Gravity {
+    pub acc: [f64; 3],
+    egrav: f64,
+    /// With `v_` arguments: the arguments, re-evaluated at each post_force.
+    spec: Option<Box<GravitySpec>>,
+}
+
+impl FixStyle for Gravity {
+    fn post_force(
+        &mut self,
+        atoms: &mut Atoms,
+        bit: u32,
+        _ntimestep: i64,
+        _setup: bool,
+    ) -> Result<(), Diagnostic> {
+        let n = atoms.len();
+        post_force(&self.acc, &mut self.egrav, atoms, bit, n);
+        Ok(())
+    }
+
+    fn post_force_in_setup(&self) -> bool {
+        true
+    }
+
+    fn scalar(&self) -> Option<f64> {
+        Some(self.egrav)
+    }
+
+    fn has_vars(&self) -> bool {
+        self.spec.is_some()
+    }
+
+    fn update_vars(
+        &mut self,
+        world: &mut World,
+        vars: &mut dyn FixVars,
+        initial: bool,
+    ) -> Result<(), Diagnostic> {
+        match &mut self.spec {
+            Some(spec) if !initial => update_vars(&mut self.acc, spec, world, vars),
+            _ => Ok(()),
+        }
+    }
+
+    fn save_restart(&self, s: &mut FixState) {
+        s.values = vec![self.egrav];
+    }
+
+    fn load_restart(&mut self, s: &FixState) {
+        if let Some(&v) = s.values.first() {
+            self.egrav = v;
+        }
+    }
+
+    fix_style_any!();
+}
+
 /// `fix ID g gravity magnitude chute|spherical|vector ... [disable]`; each number
 /// may be an equal-style `v_name` (then re-evaluated at every post_force).
-pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
+pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     let (cmd, world, rest) = (a.cmd, a.world, a.rest);
     let num = |k: usize, what: &str| -> Result<(f64, Option<VarArg>), Diagnostic> {
         let w = rest.get(k).ok_or_else(|| args::missing(cmd, what))?;
@@ -130,11 +190,11 @@ pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
             three_d,
             disable,
         };
-        return Ok(FixKind::Gravity {
+        return Ok(Box::new(Gravity {
             acc: [0.0; 3],
             egrav: 0.0,
             spec: Some(Box::new(spec)),
-        });
+        }));
     }
     let acc = if disable {
         [0.0; 3]
@@ -147,15 +207,15 @@ pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
             "fix gravity: the direction vector has zero length",
         ));
     }
-    Ok(FixKind::Gravity {
+    Ok(Box::new(Gravity {
         acc,
         egrav: 0.0,
         spec: None,
-    })
+    }))
 }
 
 /// Re-evaluate the `v_` arguments and the acceleration (before each post_force).
-pub(super) fn update_vars(
+fn update_vars(
     acc: &mut [f64; 3],
     spec: &mut GravitySpec,
     world: &mut World,
@@ -176,7 +236,7 @@ pub(super) fn update_vars(
     Ok(())
 }
 
-pub(super) fn post_force(acc: &[f64; 3], egrav: &mut f64, atoms: &mut Atoms, bit: u32, n: usize) {
+fn post_force(acc: &[f64; 3], egrav: &mut f64, atoms: &mut Atoms, bit: u32, n: usize) {
     // `disable` is folded into acc = 0 (LAMMPS skips the loop; adding 0 is the same).
     *egrav = 0.0;
     for i in 0..n {

@@ -1,8 +1,13 @@
 //! The time-integration and force-modifying fixes of the physics side, with LAMMPS 2021
 //! semantics, one file per style: `nve/sphere`, `nve`, `enforce2d`, `setforce`,
 //! `aveforce`, `move`, `freeze`, `viscous`, `gravity`, `balance`, `pour`, `wall/gran`
-//! (wall_gran.rs + wall_gran/), `wall/gran/region` (wall_gran_region.rs). [`Fix`] holds
-//! the fix's ID, group and [`FixKind`]; its hooks dispatch to the style's file.
+//! (wall_gran.rs + wall_gran/), `wall/gran/region` (wall_gran_region.rs).
+//!
+//! Each style is one type implementing [`FixStyle`] in its own file, with its registry
+//! row and its parser; [`Fix`] holds the fix's ID, group and that type, and the run loop
+//! calls the hooks through the trait (LAMMPS's `Fix` virtuals: every hook a style does
+//! not override does nothing). A new style is one file plus its line in [`PARSERS`],
+//! [`STYLES`] and [`REGISTRIES`].
 
 mod aveforce;
 mod balance;
@@ -19,13 +24,15 @@ mod viscous;
 pub mod wall_gran;
 pub mod wall_gran_region;
 
-use std::collections::HashMap;
+use std::any::Any;
 
-pub use self::gravity::GravitySpec;
+pub use self::freeze::Freeze;
+pub use self::gravity::{Gravity, GravitySpec};
 pub use self::move_::{MoveStyle, MoveVars};
 use self::vars::xyz_or_null;
 pub use self::vars::{FixVars, NoVars, VarArg, VarStyle};
 use crate::diag::Diagnostic;
+use crate::engine::physics::restart::FixState;
 use crate::engine::setup::args;
 use crate::engine::state::system::{Atoms, Domain};
 use crate::engine::state::world::World;
@@ -35,71 +42,164 @@ use crate::script::command::{Command, Word};
 /// microseconds; small systems stay on one thread).
 const PAR_MIN_ATOMS: usize = 2048;
 
-#[derive(Clone, Debug)]
-pub enum FixKind {
-    /// Inertia prefactor 0.4, or 0.5 with `disc`.
-    NveSphere {
-        inertia: f64,
-    },
-    Nve,
-    Enforce2d,
-    SetForce {
-        value: [Option<f64>; 3],
-        /// `v_name` components (equal- or atom-style), evaluated at each post_force.
-        vars: [Option<VarArg>; 3],
-        foriginal: [f64; 3],
-    },
-    Move {
-        style: MoveStyle,
-        time_origin: i64,
-        /// Unwrapped position at creation, by atom tag (LAMMPS `xoriginal`).
-        x0_by_tag: HashMap<i64, [f64; 3]>,
-        /// The same in the current local order (rebuilt at run setup, permuted on sort).
-        x0: Vec<[f64; 3]>,
-    },
-    Freeze {
-        foriginal: [f64; 3],
-    },
-    /// Drag coefficient per type (index 0 unused).
-    Viscous {
-        gamma: Vec<f64>,
-    },
-    /// Sets each non-NULL component to the group average plus the value; `fsum` is the
-    /// group's total force before the change (the fix's global vector).
-    AveForce {
-        value: [Option<f64>; 3],
-        /// `v_name` components (equal-style), evaluated at each post_force.
-        vars: [Option<VarArg>; 3],
-        fsum: [f64; 3],
-    },
-    WallGran(Box<wall_gran::WallGran>),
-    WallGranRegion(Box<wall_gran_region::WallGranRegion>),
-    /// `fix balance`: moves work between MPI ranks, so nothing to do on one process;
-    /// its scalar (the imbalance factor after the last rebalance) stays 0 because with
-    /// one rank LAMMPS never computes one. It still forces a reneighbouring every
-    /// `nevery` steps (its next_reneighbor), which moves the atom sort.
-    Balance {
-        nevery: i64,
-    },
-    /// LIGGGHTS `wall/gran model ... primitive` (built by physics.rs, see pair/liggghts/wall.rs).
-    LiggghtsWall(Box<super::pair::liggghts::LiggghtsWall>),
-    /// Constant acceleration (xacc, yacc, zacc); `egrav` is the scalar (potential energy).
-    Gravity {
-        acc: [f64; 3],
-        egrav: f64,
-        /// With `v_` arguments: the arguments, re-evaluated at each post_force.
-        spec: Option<Box<GravitySpec>>,
-    },
-    /// Particle insertion (built by physics.rs from the regions, see pour.rs).
-    Pour(Box<pour::Pour>),
+/// What an integration hook reads besides the atoms.
+#[derive(Clone, Copy)]
+pub struct StepInfo<'a> {
+    pub ntimestep: i64,
+    pub dt: f64,
+    /// The unit style's force-to-velocity factor.
+    pub ftm2v: f64,
+    pub domain: Option<&'a Domain>,
 }
 
-#[derive(Clone, Debug)]
+impl StepInfo<'_> {
+    /// Half a step of force on velocity, as LAMMPS's dtf.
+    pub fn dtf(&self) -> f64 {
+        0.5 * self.dt * self.ftm2v
+    }
+}
+
+/// Where a fix stands in a step's force phase: the 2-D kernel may skip the first
+/// `enforce2d` when only integrators come before it (verlet/step.rs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepRole {
+    /// Integrates only (nve, nve/sphere, move): reads no force before the pair's.
+    Integrator,
+    /// `fix enforce2d`.
+    Enforce2d,
+    /// Anything else.
+    Other,
+}
+
+/// One fix style: LAMMPS's `Fix` hooks, each a no-op unless the style overrides it.
+pub trait FixStyle: std::fmt::Debug + Send + Sync {
+    /// Per-run init: checks and local-order data.
+    fn init(&mut self, _world: &World, _group_bit: u32) -> Result<(), Diagnostic> {
+        Ok(())
+    }
+
+    fn initial_integrate(&mut self, _atoms: &mut Atoms, _group_bit: u32, _step: &StepInfo) {}
+
+    /// post_force; also run by the setup of each run (`setup` = true: no history
+    /// increments) when [`FixStyle::post_force_in_setup`].
+    fn post_force(
+        &mut self,
+        _atoms: &mut Atoms,
+        _group_bit: u32,
+        _ntimestep: i64,
+        _setup: bool,
+    ) -> Result<(), Diagnostic> {
+        Ok(())
+    }
+
+    /// Whether this fix has a setup() that re-runs post_force.
+    fn post_force_in_setup(&self) -> bool {
+        false
+    }
+
+    fn final_integrate(&mut self, _atoms: &mut Atoms, _group_bit: u32, _step: &StepInfo) {}
+
+    /// Atoms were appended (fix pour): extend local-order data with what LAMMPS's
+    /// `create_attribute` gives a new atom.
+    fn atoms_added(&mut self, _atoms: &Atoms) {}
+
+    /// Reorder local-order data after atoms were permuted (new k = old `perm[k]`).
+    fn permute(&mut self, _perm: &[usize]) {}
+
+    /// New atom IDs in the current local order (delete_atoms compress).
+    fn retag(&mut self, _tags: &[i64]) {}
+
+    /// Global scalar (`f_ID`), where LAMMPS defines one.
+    fn scalar(&self) -> Option<f64> {
+        None
+    }
+
+    /// Global vector element (`f_ID[i]`, 1-based), where LAMMPS defines one.
+    fn vector(&self, _i: usize) -> Option<f64> {
+        None
+    }
+
+    /// Whether [`FixStyle::update_vars`] has anything to do (`v_` arguments).
+    fn has_vars(&self) -> bool {
+        false
+    }
+
+    /// Evaluate the `v_` arguments for the hook about to run (`initial`: the
+    /// initial_integrate; otherwise post_force), as LAMMPS does inside it.
+    fn update_vars(
+        &mut self,
+        _world: &mut World,
+        _vars: &mut dyn FixVars,
+        _initial: bool,
+    ) -> Result<(), Diagnostic> {
+        Ok(())
+    }
+
+    /// The equal-style variables this fix needs each step (dynamic regions).
+    fn step_variables(&self) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// Values of [`FixStyle::step_variables`] for the step about to be computed.
+    fn set_step_variables(&mut self, _values: &[(String, f64)]) {}
+
+    /// The state `write_restart` keeps (LAMMPS's `write_restart` of the fix).
+    fn save_restart(&self, _state: &mut FixState) {}
+
+    /// The state back from a restart file.
+    fn load_restart(&mut self, _state: &FixState) {}
+
+    fn step_role(&self) -> StepRole {
+        StepRole::Other
+    }
+
+    /// This step must rebuild the neighbour lists (the fix's next_reneighbor).
+    fn forces_reneighbor(&self, _ntimestep: i64) -> bool {
+        false
+    }
+
+    /// For the fixes that look another up by style (pour reads gravity, run setup
+    /// resolves LIGGGHTS walls): LAMMPS's `modify->get_fix_by_style`.
+    fn as_any(&self) -> &dyn Any;
+    fn as_any_mut(&mut self) -> &mut dyn Any;
+    fn clone_box(&self) -> Box<dyn FixStyle>;
+}
+
+/// The [`FixStyle::as_any`], [`FixStyle::as_any_mut`] and [`FixStyle::clone_box`] of a
+/// `Clone` style.
+macro_rules! fix_style_any {
+    () => {
+        fn as_any(&self) -> &dyn std::any::Any {
+            self
+        }
+        fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+            self
+        }
+        fn clone_box(&self) -> Box<dyn crate::engine::physics::fix::FixStyle> {
+            Box::new(self.clone())
+        }
+    };
+}
+pub(crate) use fix_style_any;
+
+#[derive(Debug)]
 pub struct Fix {
     pub id: String,
     pub group_bit: u32,
     pub style: String,
-    pub kind: FixKind,
+    /// The style's own state and hooks.
+    pub imp: Box<dyn FixStyle>,
+}
+
+impl Clone for Fix {
+    fn clone(&self) -> Self {
+        Fix {
+            id: self.id.clone(),
+            group_bit: self.group_bit,
+            style: self.style.clone(),
+            imp: self.imp.clone_box(),
+        }
+    }
 }
 
 /// Styles this side implements.
@@ -159,7 +259,7 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     balance::REGISTRY,
 ];
 
-type Parser = fn(&Args) -> Result<FixKind, Diagnostic>;
+type Parser = fn(&Args) -> Result<Box<dyn FixStyle>, Diagnostic>;
 
 /// Style name → parser, for [`STYLES`] (the `REGISTRY` rows sit beside each parser).
 const PARSERS: &[(&str, Parser)] = &[
@@ -172,22 +272,10 @@ const PARSERS: &[(&str, Parser)] = &[
     ("viscous", viscous::parse),
     ("gravity", gravity::parse),
     ("aveforce", aveforce::parse),
-    ("wall/gran", parse_wall_gran),
-    ("wall/gran/region", parse_wall_gran_region),
+    ("wall/gran", wall_gran::parse),
+    ("wall/gran/region", wall_gran_region::parse),
     ("balance", balance::parse),
 ];
-
-fn parse_wall_gran(a: &Args) -> Result<FixKind, Diagnostic> {
-    Ok(FixKind::WallGran(Box::new(wall_gran::WallGran::parse(
-        a.cmd, a.world, a.rest,
-    )?)))
-}
-
-fn parse_wall_gran_region(a: &Args) -> Result<FixKind, Diagnostic> {
-    Ok(FixKind::WallGranRegion(Box::new(
-        wall_gran_region::WallGranRegion::parse(a.cmd, a.world, a.rest)?,
-    )))
-}
 
 impl Fix {
     /// Parse `fix ID group style args...` for one of [`STYLES`].
@@ -212,7 +300,7 @@ impl Fix {
         let Some(&(_, parse)) = PARSERS.iter().find(|(name, _)| *name == style.text) else {
             return Err(args::unknown(style, "fix (physics)", STYLES));
         };
-        let kind = parse(&Args {
+        let imp = parse(&Args {
             cmd,
             world,
             style,
@@ -223,99 +311,42 @@ impl Fix {
             id: id.text.clone(),
             group_bit,
             style: style.text.clone(),
-            kind,
+            imp,
         })
     }
 
-    /// Evaluate the fix's `v_` arguments for the hook about to run (`initial`: the
-    /// initial_integrate of fix move; otherwise post_force), as LAMMPS does inside it.
+    /// The style as type `T`, if it is one (`fix pour`, `fix gravity`, ...).
+    pub fn get<T: 'static>(&self) -> Option<&T> {
+        self.imp.as_any().downcast_ref::<T>()
+    }
+
+    pub fn get_mut<T: 'static>(&mut self) -> Option<&mut T> {
+        self.imp.as_any_mut().downcast_mut::<T>()
+    }
+
     pub fn update_vars(
         &mut self,
         world: &mut World,
         vars: &mut dyn FixVars,
         initial: bool,
     ) -> Result<(), Diagnostic> {
-        match &mut self.kind {
-            FixKind::SetForce { vars: v, .. } if !initial => {
-                for a in v.iter_mut().flatten() {
-                    a.evaluate(world, vars, "setforce", true)?;
-                }
-            }
-            FixKind::AveForce { vars: v, .. } if !initial => {
-                for a in v.iter_mut().flatten() {
-                    a.evaluate(world, vars, "aveforce", false)?;
-                }
-            }
-            FixKind::Gravity {
-                acc,
-                spec: Some(spec),
-                ..
-            } if !initial => gravity::update_vars(acc, spec, world, vars)?,
-            FixKind::Move {
-                style: MoveStyle::Variable(mv),
-                ..
-            } if initial => move_::update_vars(mv, world, vars)?,
-            _ => {}
-        }
-        Ok(())
+        self.imp.update_vars(world, vars, initial)
     }
 
-    /// Whether [`Fix::update_vars`] has anything to do (a fix with `v_` arguments).
     pub fn has_vars(&self) -> bool {
-        match &self.kind {
-            FixKind::SetForce { vars, .. } | FixKind::AveForce { vars, .. } => {
-                vars.iter().any(Option::is_some)
-            }
-            FixKind::Gravity { spec, .. } => spec.is_some(),
-            FixKind::Move { style, .. } => matches!(style, MoveStyle::Variable(_)),
-            _ => false,
-        }
+        self.imp.has_vars()
     }
 
-    /// Per-run init: re-derive local-order data.
     pub fn init(&mut self, world: &World) -> Result<(), Diagnostic> {
-        match &mut self.kind {
-            FixKind::WallGran(w) => w.init(world),
-            FixKind::WallGranRegion(w) => w.init(world)?,
-            FixKind::NveSphere { .. } => nve_sphere::init(world, self.group_bit)?,
-            FixKind::Move { x0_by_tag, x0, .. } => move_::init(x0_by_tag, x0, world),
-            _ => {}
-        }
-        Ok(())
+        self.imp.init(world, self.group_bit)
     }
 
-    /// Atoms were appended to `atoms` (fix pour): extend local-order data with what
-    /// LAMMPS's `create_attribute` gives a new atom (zero wall history, x as xoriginal).
     pub fn atoms_added(&mut self, atoms: &Atoms) {
-        match &mut self.kind {
-            FixKind::WallGran(w) => w.atoms_added(&atoms.tag),
-            FixKind::LiggghtsWall(w) => w.atoms_added(&atoms.tag),
-            FixKind::Move { x0, .. } if x0.len() <= atoms.len() => {
-                let from = x0.len();
-                x0.extend_from_slice(&atoms.x[from..]);
-            }
-            _ => {}
-        }
+        self.imp.atoms_added(atoms)
     }
 
-    /// Reorder local-order data after atoms were permuted (new k = old `perm[k]`).
     pub fn permute(&mut self, perm: &[usize]) {
-        if let FixKind::WallGran(w) = &mut self.kind {
-            w.permute(perm);
-        }
-        if let FixKind::LiggghtsWall(w) = &mut self.kind {
-            w.permute(perm);
-        }
-        if let FixKind::WallGranRegion(w) = &mut self.kind {
-            w.permute(perm);
-        }
-        if let FixKind::Move { x0, .. } = &mut self.kind {
-            let old = std::mem::take(x0);
-            x0.extend(
-                perm.iter()
-                    .map(|&i| old.get(i).copied().unwrap_or([0.0; 3])),
-            );
-        }
+        self.imp.permute(perm)
     }
 
     pub fn initial_integrate(
@@ -326,136 +357,56 @@ impl Fix {
         ftm2v: f64,
         domain: Option<&Domain>,
     ) {
-        let dtv = dt;
-        let dtf = 0.5 * dt * ftm2v;
-        let bit = self.group_bit;
-        let n = atoms.len();
-        match &self.kind {
-            FixKind::NveSphere { inertia } => {
-                nve_sphere::initial_integrate(inertia, atoms, bit, dtv, dtf)
-            }
-            FixKind::Nve => nve::initial_integrate(atoms, bit, n, dtv, dtf),
-            FixKind::Move {
-                style,
-                time_origin,
-                x0,
-                ..
-            } => move_::initial_integrate(
-                style,
-                *time_origin,
-                x0,
-                atoms,
-                ntimestep,
-                (dt, dtv, dtf),
-                bit,
-                domain,
-            ),
-            _ => {}
-        }
+        let step = StepInfo {
+            ntimestep,
+            dt,
+            ftm2v,
+            domain,
+        };
+        self.imp.initial_integrate(atoms, self.group_bit, &step)
     }
 
-    /// post_force (also run by the setup of each run, `setup` = true: no history
-    /// increments).
     pub fn post_force(
         &mut self,
         atoms: &mut Atoms,
         ntimestep: i64,
         setup: bool,
     ) -> Result<(), Diagnostic> {
-        let bit = self.group_bit;
-        let n = atoms.len();
-        match &mut self.kind {
-            FixKind::WallGran(w) => w.post_force(atoms, bit, ntimestep, setup),
-            FixKind::WallGranRegion(w) => w.post_force(atoms, bit, ntimestep, setup)?,
-            FixKind::LiggghtsWall(w) => w.post_force(atoms, bit, setup),
-            FixKind::Enforce2d => enforce2d::post_force(atoms, bit),
-            FixKind::SetForce {
-                value,
-                vars,
-                foriginal,
-            } => setforce::post_force(value, vars, foriginal, atoms, bit, n),
-            FixKind::Freeze { foriginal } => freeze::post_force(foriginal, atoms, bit, n),
-            FixKind::AveForce { value, vars, fsum } => {
-                aveforce::post_force(value, vars, fsum, atoms, bit, n)
-            }
-            FixKind::Gravity { acc, egrav, .. } => gravity::post_force(acc, egrav, atoms, bit, n),
-            FixKind::Viscous { gamma } => viscous::post_force(gamma, atoms, bit, n),
-            _ => {}
-        }
-        Ok(())
+        self.imp.post_force(atoms, self.group_bit, ntimestep, setup)
     }
 
-    /// Whether this fix has a setup() that re-runs post_force.
     pub fn post_force_in_setup(&self) -> bool {
-        matches!(
-            self.kind,
-            FixKind::Enforce2d
-                | FixKind::SetForce { .. }
-                | FixKind::Freeze { .. }
-                | FixKind::Viscous { .. }
-                | FixKind::Gravity { .. }
-                | FixKind::AveForce { .. }
-                | FixKind::WallGran(_)
-                | FixKind::WallGranRegion(_)
-                | FixKind::LiggghtsWall(_)
-        )
+        self.imp.post_force_in_setup()
     }
 
     pub fn final_integrate(&mut self, atoms: &mut Atoms, dt: f64, ftm2v: f64) {
-        let dtf = 0.5 * dt * ftm2v;
-        let bit = self.group_bit;
-        let n = atoms.len();
-        match &self.kind {
-            FixKind::NveSphere { inertia } => nve_sphere::final_integrate(inertia, atoms, bit, dtf),
-            FixKind::Nve => nve::final_integrate(atoms, bit, n, dtf),
-            FixKind::Move { style, .. } => move_::final_integrate(style, atoms, bit, n, dtf),
-            _ => {}
-        }
+        let step = StepInfo {
+            ntimestep: 0,
+            dt,
+            ftm2v,
+            domain: None,
+        };
+        self.imp.final_integrate(atoms, self.group_bit, &step)
     }
 
-    /// Global scalar of the fix (`f_ID`), where LAMMPS defines one.
     pub fn scalar(&self) -> Option<f64> {
-        match &self.kind {
-            FixKind::Gravity { egrav, .. } => Some(*egrav),
-            FixKind::Balance { .. } => Some(0.0),
-            _ => None,
-        }
+        self.imp.scalar()
     }
 
-    /// Global vector of the fix (`f_ID[i]`, 1-based), where LAMMPS defines one.
     pub fn vector(&self, i: usize) -> Option<f64> {
-        match &self.kind {
-            FixKind::SetForce { foriginal, .. }
-            | FixKind::Freeze { foriginal }
-            | FixKind::AveForce {
-                fsum: foriginal, ..
-            } => foriginal.get(i.checked_sub(1)?).copied(),
-            _ => None,
-        }
+        self.imp.vector(i)
     }
 
-    /// The equal-style variables this fix needs each step (dynamic regions).
     pub fn step_variables(&self) -> Vec<String> {
-        match &self.kind {
-            FixKind::WallGranRegion(w) => w.variables(),
-            _ => Vec::new(),
-        }
+        self.imp.step_variables()
     }
 
-    /// New atom IDs in the current local order (delete_atoms compress).
     pub fn retag(&mut self, tags: &[i64]) {
-        match &mut self.kind {
-            FixKind::WallGran(w) => w.retag(tags),
-            FixKind::WallGranRegion(w) => w.retag(tags),
-            _ => {}
-        }
+        self.imp.retag(tags)
     }
 
-    /// Values of [`Fix::step_variables`] for the step about to be computed.
     pub fn set_step_variables(&mut self, values: &[(String, f64)]) {
-        if let FixKind::WallGranRegion(w) = &mut self.kind {
-            w.set_values(values);
-        }
+        self.imp.set_step_variables(values)
     }
 }
 

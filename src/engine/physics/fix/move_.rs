@@ -3,8 +3,11 @@
 
 use std::collections::HashMap;
 
-use super::{args, xyz_or_null, Args, FixKind, FixVars, VarArg};
+use super::{
+    args, fix_style_any, xyz_or_null, Args, FixStyle, FixVars, StepInfo, StepRole, VarArg,
+};
 use crate::diag::Diagnostic;
+use crate::engine::physics::restart::FixState;
 use crate::engine::state::system::{Atoms, Domain};
 use crate::engine::state::world::World;
 use crate::registry::{e, Entry, Kind::*, Support::*};
@@ -40,7 +43,93 @@ pub struct MoveVars {
     pub(super) vel: [Option<VarArg>; 3],
 }
 
-pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
+/// `fix move` itself: the style, the step it was defined at, and the creation positions.
+#[derive(Clone, Debug)]
+pub(super) struct Move {
+    style: MoveStyle,
+    time_origin: i64,
+    /// Unwrapped position at creation, by atom tag (LAMMPS `xoriginal`).
+    x0_by_tag: HashMap<i64, [f64; 3]>,
+    /// The same in the current local order (rebuilt at run setup, permuted on sort).
+    x0: Vec<[f64; 3]>,
+}
+
+impl FixStyle for Move {
+    fn init(&mut self, world: &World, _group_bit: u32) -> Result<(), Diagnostic> {
+        init(&self.x0_by_tag, &mut self.x0, world);
+        Ok(())
+    }
+
+    fn initial_integrate(&mut self, atoms: &mut Atoms, bit: u32, step: &StepInfo) {
+        initial_integrate(
+            &self.style,
+            self.time_origin,
+            &self.x0,
+            atoms,
+            step.ntimestep,
+            (step.dt, step.dt, step.dtf()),
+            bit,
+            step.domain,
+        )
+    }
+
+    fn final_integrate(&mut self, atoms: &mut Atoms, bit: u32, step: &StepInfo) {
+        let n = atoms.len();
+        final_integrate(&self.style, atoms, bit, n, step.dtf())
+    }
+
+    fn atoms_added(&mut self, atoms: &Atoms) {
+        if self.x0.len() <= atoms.len() {
+            let from = self.x0.len();
+            self.x0.extend_from_slice(&atoms.x[from..]);
+        }
+    }
+
+    fn permute(&mut self, perm: &[usize]) {
+        let old = std::mem::take(&mut self.x0);
+        self.x0.extend(
+            perm.iter()
+                .map(|&i| old.get(i).copied().unwrap_or([0.0; 3])),
+        );
+    }
+
+    fn has_vars(&self) -> bool {
+        matches!(self.style, MoveStyle::Variable(_))
+    }
+
+    fn update_vars(
+        &mut self,
+        world: &mut World,
+        vars: &mut dyn FixVars,
+        initial: bool,
+    ) -> Result<(), Diagnostic> {
+        match &mut self.style {
+            MoveStyle::Variable(mv) if initial => update_vars(mv, world, vars),
+            _ => Ok(()),
+        }
+    }
+
+    fn save_restart(&self, s: &mut FixState) {
+        s.time_origin = Some(self.time_origin);
+        s.x0_by_tag = self.x0_by_tag.iter().map(|(t, x)| (*t, *x)).collect();
+        s.x0_by_tag.sort_by_key(|e| e.0);
+    }
+
+    fn load_restart(&mut self, s: &FixState) {
+        if let Some(t) = s.time_origin {
+            self.time_origin = t;
+        }
+        self.x0_by_tag = s.x0_by_tag.iter().copied().collect();
+    }
+
+    fn step_role(&self) -> StepRole {
+        StepRole::Integrator
+    }
+
+    fix_style_any!();
+}
+
+pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     let (cmd, world, rest, group_bit) = (a.cmd, a.world, a.rest, a.group_bit);
     let m = rest
         .first()
@@ -105,12 +194,12 @@ pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
             x0_by_tag.insert(world.atoms.tag[i], unmap(world, i));
         }
     }
-    Ok(FixKind::Move {
+    Ok(Box::new(Move {
         style,
         time_origin: world.ntimestep,
         x0_by_tag,
         x0: Vec::new(),
-    })
+    }))
 }
 
 /// The motion style and its arguments; returns it and the index of the next keyword.
@@ -240,7 +329,7 @@ fn parse_style(
 }
 
 /// Per-run init: the creation positions in the current local order.
-pub(super) fn init(x0_by_tag: &HashMap<i64, [f64; 3]>, x0: &mut Vec<[f64; 3]>, world: &World) {
+fn init(x0_by_tag: &HashMap<i64, [f64; 3]>, x0: &mut Vec<[f64; 3]>, world: &World) {
     x0.clear();
     for i in 0..world.atoms.len() {
         // Atoms created after the fix get their current position (LAMMPS
@@ -254,7 +343,7 @@ pub(super) fn init(x0_by_tag: &HashMap<i64, [f64; 3]>, x0: &mut Vec<[f64; 3]>, w
 }
 
 /// Evaluate the `variable` style's arguments (before each initial_integrate).
-pub(super) fn update_vars(
+fn update_vars(
     mv: &mut MoveVars,
     world: &mut World,
     vars: &mut dyn FixVars,
@@ -266,7 +355,7 @@ pub(super) fn update_vars(
 }
 
 #[allow(clippy::too_many_arguments)]
-pub(super) fn initial_integrate(
+fn initial_integrate(
     style: &MoveStyle,
     time_origin: i64,
     x0: &[[f64; 3]],
@@ -396,7 +485,7 @@ pub(super) fn initial_integrate(
     }
 }
 
-pub(super) fn final_integrate(style: &MoveStyle, atoms: &mut Atoms, bit: u32, n: usize, dtf: f64) {
+fn final_integrate(style: &MoveStyle, atoms: &mut Atoms, bit: u32, n: usize, dtf: f64) {
     let vals = match style {
         MoveStyle::Linear { v } => *v,
         MoveStyle::Wiggle { amp, .. } => *amp,

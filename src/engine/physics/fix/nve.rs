@@ -1,6 +1,6 @@
 //! `fix nve`: velocity-Verlet of x and v for point particles.
 
-use super::{Args, FixKind};
+use super::{fix_style_any, Args, FixStyle, StepInfo, StepRole};
 use crate::diag::Diagnostic;
 use crate::engine::state::system::Atoms;
 use crate::registry::{e, Entry, Kind::*, Support::*};
@@ -8,12 +8,34 @@ use crate::registry::{e, Entry, Kind::*, Support::*};
 /// Support rows of the styles this file implements (LAYOUT rule 4).
 pub(crate) const REGISTRY: &[Entry] = &[e("nve", Fix, Full, "")];
 
-pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
+/// `fix nve`: velocity Verlet on the group's positions and velocities.
+#[derive(Clone, Debug)]
+pub(super) struct Nve;
+
+pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     a.no_more(0)?;
-    Ok(FixKind::Nve)
+    Ok(Box::new(Nve))
 }
 
-pub(super) fn initial_integrate(atoms: &mut Atoms, bit: u32, n: usize, dtv: f64, dtf: f64) {
+impl FixStyle for Nve {
+    fn initial_integrate(&mut self, atoms: &mut Atoms, bit: u32, step: &StepInfo) {
+        let n = atoms.len();
+        initial_integrate(atoms, bit, n, step.dt, step.dtf())
+    }
+
+    fn final_integrate(&mut self, atoms: &mut Atoms, bit: u32, step: &StepInfo) {
+        let n = atoms.len();
+        final_integrate(atoms, bit, n, step.dtf())
+    }
+
+    fn step_role(&self) -> StepRole {
+        StepRole::Integrator
+    }
+
+    fix_style_any!();
+}
+
+fn initial_integrate(atoms: &mut Atoms, bit: u32, n: usize, dtv: f64, dtf: f64) {
     for i in 0..n {
         if atoms.mask[i] & bit == 0 {
             continue;
@@ -28,7 +50,7 @@ pub(super) fn initial_integrate(atoms: &mut Atoms, bit: u32, n: usize, dtv: f64,
     }
 }
 
-pub(super) fn final_integrate(atoms: &mut Atoms, bit: u32, n: usize, dtf: f64) {
+fn final_integrate(atoms: &mut Atoms, bit: u32, n: usize, dtf: f64) {
     for i in 0..n {
         if atoms.mask[i] & bit == 0 {
             continue;

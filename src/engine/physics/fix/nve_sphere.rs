@@ -3,7 +3,7 @@
 
 use rayon::prelude::*;
 
-use super::{args, Args, FixKind, PAR_MIN_ATOMS};
+use super::{args, fix_style_any, Args, FixStyle, StepInfo, StepRole, PAR_MIN_ATOMS};
 use crate::diag::Diagnostic;
 use crate::engine::physics::parallel::in_pool;
 use crate::engine::state::system::Atoms;
@@ -35,7 +35,34 @@ type NveSphereFinalItem<'a> = (
     &'a u32,
 );
 
-pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
+/// `fix nve/sphere`: velocity Verlet with rotation; inertia prefactor 0.4, or 0.5
+/// with `disc`.
+#[derive(Clone, Debug)]
+pub(super) struct NveSphere {
+    inertia: f64,
+}
+
+impl FixStyle for NveSphere {
+    fn init(&mut self, world: &World, group_bit: u32) -> Result<(), Diagnostic> {
+        init(world, group_bit)
+    }
+
+    fn initial_integrate(&mut self, atoms: &mut Atoms, bit: u32, step: &StepInfo) {
+        initial_integrate(&self.inertia, atoms, bit, step.dt, step.dtf())
+    }
+
+    fn final_integrate(&mut self, atoms: &mut Atoms, bit: u32, step: &StepInfo) {
+        final_integrate(&self.inertia, atoms, bit, step.dtf())
+    }
+
+    fn step_role(&self) -> StepRole {
+        StepRole::Integrator
+    }
+
+    fix_style_any!();
+}
+
+pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     let (world, rest) = (a.world, a.rest);
     Ok({
         // LIGGGHTS integrates 2-d granular atoms as discs by itself
@@ -64,12 +91,12 @@ pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
                         _ => return Err(args::unknown(w, "fix nve/sphere", &["disc", "update"])),
                     }
         }
-        FixKind::NveSphere { inertia }
+        Box::new(NveSphere { inertia })
     })
 }
 
 /// Init: every atom of the group must have a radius.
-pub(super) fn init(world: &World, group_bit: u32) -> Result<(), Diagnostic> {
+fn init(world: &World, group_bit: u32) -> Result<(), Diagnostic> {
     for i in 0..world.atoms.len() {
         if world.atoms.mask[i] & group_bit != 0 && world.atoms.radius[i] == 0.0 {
             return Err(Diagnostic::error(format!(
@@ -81,7 +108,7 @@ pub(super) fn init(world: &World, group_bit: u32) -> Result<(), Diagnostic> {
     Ok(())
 }
 
-pub(super) fn initial_integrate(inertia: &f64, atoms: &mut Atoms, bit: u32, dtv: f64, dtf: f64) {
+fn initial_integrate(inertia: &f64, atoms: &mut Atoms, bit: u32, dtv: f64, dtf: f64) {
     let dtfrotate = dtf / *inertia;
     // Zipped iterators (no bounds checks), atoms in parallel: each atom's
     // update is independent, so every thread count gives the same bits.
@@ -122,7 +149,7 @@ pub(super) fn initial_integrate(inertia: &f64, atoms: &mut Atoms, bit: u32, dtv:
     }
 }
 
-pub(super) fn final_integrate(inertia: &f64, atoms: &mut Atoms, bit: u32, dtf: f64) {
+fn final_integrate(inertia: &f64, atoms: &mut Atoms, bit: u32, dtf: f64) {
     let dtfrotate = dtf / *inertia;
     let a = &mut *atoms;
     let per_atom = |((((v, w), (f, t)), (&m, &r)), &mask): NveSphereFinalItem<'_>| {

@@ -8,7 +8,7 @@
 //! (`Neighbor::decide` returns early, before `ago` is advanced). Molecule mode (`mol`,
 //! `rigid`, `shake`, `molfrac`) is refused.
 
-use super::{args, Fix, FixKind};
+use super::{args, Fix};
 use crate::diag::Diagnostic;
 use crate::engine::geometry::region::{Region, Shape};
 use crate::engine::setup::set::RanPark;
@@ -97,10 +97,9 @@ fn illegal(w: &Word, why: &str) -> Diagnostic {
 
 /// `(x_acc, y_acc, z_acc)` of the first fix gravity (LAMMPS `find_fix_by_style("^gravity")`).
 fn gravity(fixes: &[Fix]) -> Option<[f64; 3]> {
-    fixes.iter().find_map(|f| match &f.kind {
-        FixKind::Gravity { acc, .. } => Some(*acc),
-        _ => None,
-    })
+    fixes
+        .iter()
+        .find_map(|f| f.get::<super::Gravity>().map(|g| g.acc))
 }
 
 /// Magnitude and unit direction of fix gravity's acceleration. fix gravity keeps only
@@ -788,4 +787,14 @@ fn minimum_image(domain: &Domain, mut d: [f64; 3]) -> [f64; 3] {
 
 fn max_tag(atoms: &Atoms) -> i64 {
     atoms.tag.iter().copied().max().unwrap_or(0).max(0)
+}
+
+/// Fix pour's hooks are called by the physics side itself (insertion between steps);
+/// the run loop only asks it for its next_reneighbor.
+impl super::FixStyle for Pour {
+    fn forces_reneighbor(&self, ntimestep: i64) -> bool {
+        self.next_reneighbor == ntimestep
+    }
+
+    super::fix_style_any!();
 }

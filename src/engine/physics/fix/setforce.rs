@@ -2,9 +2,11 @@
 //! its vector is the group force before the reset.
 
 use super::vars::force_components;
-use super::{Args, FixKind, VarArg};
+use super::{fix_style_any, Args, FixStyle, FixVars, VarArg};
 use crate::diag::Diagnostic;
+use crate::engine::physics::restart::FixState;
 use crate::engine::state::system::Atoms;
+use crate::engine::state::world::World;
 use crate::registry::{e, Entry, Kind::*, Support::*};
 
 /// Support rows of the styles this file implements (LAYOUT rule 4).
@@ -15,16 +17,76 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     "constants, NULL, equal- or atom-style v_; region refused",
 )];
 
-pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
+#[derive(Clone, Debug)]
+pub(super) struct SetForce {
+    value: [Option<f64>; 3],
+    /// `v_name` components (equal- or atom-style), evaluated at each post_force.
+    vars: [Option<VarArg>; 3],
+    foriginal: [f64; 3],
+}
+
+pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     let (value, vars) = force_components(a, "setforce")?;
-    Ok(FixKind::SetForce {
+    Ok(Box::new(SetForce {
         value,
         vars,
         foriginal: [0.0; 3],
-    })
+    }))
 }
 
-pub(super) fn post_force(
+impl FixStyle for SetForce {
+    fn post_force(
+        &mut self,
+        atoms: &mut Atoms,
+        bit: u32,
+        _ntimestep: i64,
+        _setup: bool,
+    ) -> Result<(), Diagnostic> {
+        let n = atoms.len();
+        post_force(&self.value, &self.vars, &mut self.foriginal, atoms, bit, n);
+        Ok(())
+    }
+
+    fn post_force_in_setup(&self) -> bool {
+        true
+    }
+
+    fn vector(&self, i: usize) -> Option<f64> {
+        self.foriginal.get(i.checked_sub(1)?).copied()
+    }
+
+    fn has_vars(&self) -> bool {
+        self.vars.iter().any(Option::is_some)
+    }
+
+    fn update_vars(
+        &mut self,
+        world: &mut World,
+        vars: &mut dyn FixVars,
+        initial: bool,
+    ) -> Result<(), Diagnostic> {
+        if !initial {
+            for a in self.vars.iter_mut().flatten() {
+                a.evaluate(world, vars, "setforce", true)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn save_restart(&self, s: &mut FixState) {
+        s.values = self.foriginal.to_vec();
+    }
+
+    fn load_restart(&mut self, s: &FixState) {
+        if let Ok(v) = s.values.as_slice().try_into() {
+            self.foriginal = v;
+        }
+    }
+
+    fix_style_any!();
+}
+
+fn post_force(
     value: &[Option<f64>; 3],
     vars: &[Option<VarArg>; 3],
     foriginal: &mut [f64; 3],

@@ -1,6 +1,6 @@
 //! `fix viscous`: drag force -γ v per type (`scale`).
 
-use super::{args, Args, FixKind};
+use super::{args, fix_style_any, Args, FixStyle};
 use crate::diag::Diagnostic;
 use crate::engine::state::system::Atoms;
 use crate::registry::{e, Entry, Kind::*, Support::*};
@@ -8,7 +8,33 @@ use crate::registry::{e, Entry, Kind::*, Support::*};
 /// Support rows of the styles this file implements (LAYOUT rule 4).
 pub(crate) const REGISTRY: &[Entry] = &[e("viscous", Fix, Full, "")];
 
-pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
+/// `fix viscous`: a drag force −γ·v, γ per type.
+#[derive(Clone, Debug)]
+pub(super) struct Viscous {
+    /// Drag coefficient per type (index 0 unused).
+    gamma: Vec<f64>,
+}
+
+impl FixStyle for Viscous {
+    fn post_force(
+        &mut self,
+        atoms: &mut Atoms,
+        bit: u32,
+        _ntimestep: i64,
+        _setup: bool,
+    ) -> Result<(), Diagnostic> {
+        post_force(&self.gamma, atoms, bit, atoms.len());
+        Ok(())
+    }
+
+    fn post_force_in_setup(&self) -> bool {
+        true
+    }
+
+    fix_style_any!();
+}
+
+pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     let (cmd, world, rest) = (a.cmd, a.world, a.rest);
     Ok({
         let g = rest.first().ok_or_else(|| args::missing(cmd, "gamma"))?;
@@ -35,11 +61,11 @@ pub(super) fn parse(a: &Args) -> Result<FixKind, Diagnostic> {
             gamma[t as usize] = gamma_one * s;
             k += 3;
         }
-        FixKind::Viscous { gamma }
+        Box::new(Viscous { gamma })
     })
 }
 
-pub(super) fn post_force(gamma: &[f64], atoms: &mut Atoms, bit: u32, n: usize) {
+fn post_force(gamma: &[f64], atoms: &mut Atoms, bit: u32, n: usize) {
     for i in 0..n {
         if atoms.mask[i] & bit != 0 {
             let drag = gamma.get(atoms.type_[i]).copied().unwrap_or(0.0);

@@ -385,3 +385,55 @@ impl WallGran {
         }
     }
 }
+
+/// `fix ID group wall/gran ...` (the fix table's parser).
+pub(super) fn parse(a: &super::Args) -> Result<Box<dyn super::FixStyle>, Diagnostic> {
+    Ok(Box::new(WallGran::parse(a.cmd, a.world, a.rest)?))
+}
+
+impl super::FixStyle for WallGran {
+    fn init(&mut self, world: &World, _group_bit: u32) -> Result<(), Diagnostic> {
+        WallGran::init(self, world);
+        Ok(())
+    }
+
+    fn post_force(
+        &mut self,
+        atoms: &mut Atoms,
+        group_bit: u32,
+        ntimestep: i64,
+        setup: bool,
+    ) -> Result<(), Diagnostic> {
+        WallGran::post_force(self, atoms, group_bit, ntimestep, setup);
+        Ok(())
+    }
+
+    fn post_force_in_setup(&self) -> bool {
+        true
+    }
+
+    fn atoms_added(&mut self, atoms: &Atoms) {
+        WallGran::atoms_added(self, &atoms.tag)
+    }
+
+    fn permute(&mut self, perm: &[usize]) {
+        WallGran::permute(self, perm)
+    }
+
+    fn retag(&mut self, tags: &[i64]) {
+        WallGran::retag(self, tags)
+    }
+
+    fn save_restart(&self, s: &mut crate::engine::physics::restart::FixState) {
+        let (origin, hist, tags) = self.restart_state();
+        s.time_origin = Some(origin);
+        s.history = hist.to_vec();
+        s.history_tags = tags.to_vec();
+    }
+
+    fn load_restart(&mut self, s: &crate::engine::physics::restart::FixState) {
+        self.set_restart_state(s.time_origin, &s.history, &s.history_tags);
+    }
+
+    super::fix_style_any!();
+}

@@ -355,3 +355,46 @@ impl WallGranRegion {
         Ok(())
     }
 }
+
+/// `fix ID group wall/gran/region ...` (the fix table's parser).
+pub(super) fn parse(a: &super::Args) -> Result<Box<dyn super::FixStyle>, Diagnostic> {
+    Ok(Box::new(WallGranRegion::parse(a.cmd, a.world, a.rest)?))
+}
+
+impl super::FixStyle for WallGranRegion {
+    fn init(&mut self, world: &World, _group_bit: u32) -> Result<(), Diagnostic> {
+        WallGranRegion::init(self, world)
+    }
+
+    fn post_force(
+        &mut self,
+        atoms: &mut Atoms,
+        group_bit: u32,
+        ntimestep: i64,
+        setup: bool,
+    ) -> Result<(), Diagnostic> {
+        WallGranRegion::post_force(self, atoms, group_bit, ntimestep, setup)
+    }
+
+    fn post_force_in_setup(&self) -> bool {
+        true
+    }
+
+    fn permute(&mut self, perm: &[usize]) {
+        WallGranRegion::permute(self, perm)
+    }
+
+    fn retag(&mut self, tags: &[i64]) {
+        WallGranRegion::retag(self, tags)
+    }
+
+    fn step_variables(&self) -> Vec<String> {
+        self.variables()
+    }
+
+    fn set_step_variables(&mut self, values: &[(String, f64)]) {
+        self.set_values(values)
+    }
+
+    super::fix_style_any!();
+}

@@ -2,7 +2,7 @@
 //! bins, exchange, sort, borders and the list build.
 
 use crate::diag::Diagnostic;
-use crate::engine::physics::fix::FixKind;
+use crate::engine::physics::fix::pour::Pour;
 use crate::engine::physics::history::SavedHistory;
 use crate::engine::physics::neighbor::{self, Bins};
 use crate::engine::physics::Physics;
@@ -68,14 +68,15 @@ impl Physics {
     pub(in crate::engine::physics) fn pre_exchange(&mut self, world: &mut World, domain: &Domain) {
         let n0 = world.atoms.len();
         for f in &mut self.fixes {
-            if let FixKind::Pour(p) = &mut f.kind {
+            let group_bit = f.group_bit;
+            if let Some(p) = f.get_mut::<Pour>() {
                 let ins = p.pre_exchange(
                     &mut world.atoms,
                     domain,
                     world.dimension,
                     world.ntimestep,
                     world.dt,
-                    f.group_bit,
+                    group_bit,
                 );
                 self.inserted.atoms += ins.atoms;
                 self.inserted.messages.extend(ins.messages);

@@ -5,9 +5,11 @@
 use super::pbc;
 use super::RunState;
 use crate::diag::Diagnostic;
-use crate::engine::physics::fix::{self, Fix, FixKind};
+use crate::engine::physics::fix::pour::Pour;
+use crate::engine::physics::fix::{self, Fix, Freeze};
 use crate::engine::physics::history::{PartnerTable, SavedHistory};
 use crate::engine::physics::kernel::HotModel;
+use crate::engine::physics::pair::liggghts::LiggghtsWall;
 use crate::engine::physics::pair::{liggghts_props, PairInit};
 use crate::engine::physics::{restart, ForceFlags, PairStyle, Physics};
 use crate::engine::state::system::Domain;
@@ -65,10 +67,7 @@ impl Physics {
         let mut dyn_ = vec![0.0f64; n + 1];
         let mut frz = vec![0.0f64; n + 1];
         // future particles of the first fix pour count as dynamic (pair init_style)
-        if let Some(p) = fixes.iter().find_map(|f| match &f.kind {
-            FixKind::Pour(p) => Some(p),
-            _ => None,
-        }) {
+        if let Some(p) = fixes.iter().find_map(|f| f.get::<Pour>()) {
             for (t, r) in dyn_.iter_mut().enumerate().skip(1) {
                 *r = p.radius_of_type(t);
             }
@@ -111,7 +110,7 @@ impl Physics {
     pub(in crate::engine::physics) fn freeze_bit(&self) -> u32 {
         self.fixes
             .iter()
-            .find(|f| matches!(f.kind, FixKind::Freeze { .. }))
+            .find(|f| f.get::<Freeze>().is_some())
             .map(|f| f.group_bit)
             .unwrap_or(0)
     }
@@ -133,7 +132,7 @@ impl Physics {
         // --- setup_pre_exchange: fix pour schedules its insertion, the contact history
         // of the previous run is saved ---
         for f in &mut self.fixes {
-            if let FixKind::Pour(p) = &mut f.kind {
+            if let Some(p) = f.get_mut::<Pour>() {
                 p.setup_pre_exchange(world.ntimestep);
             }
         }
@@ -223,18 +222,18 @@ impl Physics {
             _ => None,
         };
         for f in &mut self.fixes {
-            if let FixKind::LiggghtsWall(w) = &mut f.kind {
+            if let Some(w) = f.get_mut::<LiggghtsWall>() {
                 w.resolve(&self.liggghts_props, world)?;
             }
             f.init(world)?;
         }
         for f in &mut self.fixes {
-            if let FixKind::Pour(p) = &mut f.kind {
+            if let Some(p) = f.get_mut::<Pour>() {
                 p.first_init(world.dt, world.ntimestep);
             }
         }
         for f in &self.fixes {
-            if let FixKind::Pour(p) = &f.kind {
+            if let Some(p) = f.get::<Pour>() {
                 p.init(world, &self.fixes)?;
             }
         }

@@ -4,7 +4,7 @@ use rayon::prelude::*;
 
 use super::pbc;
 use crate::diag::Diagnostic;
-use crate::engine::physics::fix::{self, Fix, FixKind};
+use crate::engine::physics::fix::{self, Fix, StepRole};
 use crate::engine::physics::{parallel, ForceFlags, Physics};
 use crate::engine::state::world::World;
 
@@ -104,14 +104,12 @@ impl Physics {
         let ntimestep = world.ntimestep;
         let mut skip2d = self.run.hot_model.is_some() && self.run.hot.used_2d();
         for f in &mut self.fixes {
-            if skip2d && matches!(f.kind, FixKind::Enforce2d) && !f.has_vars() {
+            let role = f.imp.step_role();
+            if skip2d && role == StepRole::Enforce2d && !f.has_vars() {
                 skip2d = false;
                 continue;
             }
-            skip2d &= matches!(
-                f.kind,
-                FixKind::Nve | FixKind::NveSphere { .. } | FixKind::Move { .. }
-            );
+            skip2d &= role == StepRole::Integrator;
             if f.has_vars() {
                 f.update_vars(world, vars, false)?;
             }
@@ -130,12 +128,12 @@ impl Physics {
             return false;
         }
         for f in &self.fixes {
-            match f.kind {
-                FixKind::Nve | FixKind::NveSphere { .. } | FixKind::Move { .. } => {}
-                FixKind::Enforce2d => {
+            match f.imp.step_role() {
+                StepRole::Integrator => {}
+                StepRole::Enforce2d => {
                     return world.atoms.mask.iter().all(|&m| m & f.group_bit != 0);
                 }
-                _ => return false,
+                StepRole::Other => return false,
             }
         }
         false
@@ -145,12 +143,7 @@ impl Physics {
     pub(in crate::engine::physics) fn decide(&mut self, world: &World) -> bool {
         // a fix that inserts atoms forces the rebuild (before `ago` advances)
         let n = world.ntimestep;
-        if self.fixes.iter().any(|f| match &f.kind {
-            FixKind::Pour(p) => p.next_reneighbor == n,
-            // its next_reneighbor is the next multiple of nevery after the setup step
-            FixKind::Balance { nevery } => *nevery > 0 && n % nevery == 0,
-            _ => false,
-        }) {
+        if self.fixes.iter().any(|f| f.imp.forces_reneighbor(n)) {
             return true;
         }
         let rs = &mut self.run;

@@ -325,12 +325,7 @@ pub fn communicate(cmd: &Command, comm_vel: &mut bool) -> Result<(), Diagnostic>
 pub fn is_liggghts_deck(phys: &crate::engine::physics::Physics) -> bool {
     phys.pair.as_ref().is_some_and(|p| p.pair().is_liggghts())
         || !phys.liggghts_props.list.is_empty()
-        || phys.fixes.iter().any(|f| {
-            matches!(
-                f.kind,
-                crate::engine::physics::fix::FixKind::LiggghtsWall(_)
-            )
-        })
+        || phys.fixes.iter().any(|f| f.get::<LiggghtsWall>().is_some())
 }
 
 /// First line of the header of a deck emitted for LIGGGHTS (`lmp-rs emit --dialect
@@ -353,7 +348,9 @@ pub fn check_emit_liggghts(phys: &crate::engine::physics::Physics) -> Result<(),
         .with_help(help));
     }
     for f in &phys.fixes {
-        if let crate::engine::physics::fix::FixKind::WallGran(_) = f.kind {
+        if f.get::<crate::engine::physics::fix::wall_gran::WallGran>()
+            .is_some()
+        {
             return Err(Diagnostic::error(format!(
                 "emit --dialect liggghts: fix {} is LAMMPS's wall/gran, which LIGGGHTS cannot reproduce",
                 f.id

@@ -300,7 +300,7 @@ pub fn add_wall(
         id: cmd.args[0].text.clone(),
         group_bit: args::group_bit(world, group)?,
         style: "wall/gran".into(),
-        kind: crate::engine::physics::fix::FixKind::LiggghtsWall(Box::new(wall)),
+        imp: Box::new(wall),
     };
     match phys.fixes.iter().position(|f| f.id == fix.id) {
         Some(k) => phys.fixes[k] = fix,
@@ -401,4 +401,41 @@ fn parse_primitive(
         }
     };
     Ok((wall_type, geom))
+}
+
+impl crate::engine::physics::fix::FixStyle for LiggghtsWall {
+    fn post_force(
+        &mut self,
+        atoms: &mut crate::engine::state::system::Atoms,
+        group_bit: u32,
+        _ntimestep: i64,
+        setup: bool,
+    ) -> Result<(), Diagnostic> {
+        LiggghtsWall::post_force(self, atoms, group_bit, setup);
+        Ok(())
+    }
+
+    fn post_force_in_setup(&self) -> bool {
+        true
+    }
+
+    fn atoms_added(&mut self, atoms: &crate::engine::state::system::Atoms) {
+        LiggghtsWall::atoms_added(self, &atoms.tag)
+    }
+
+    fn permute(&mut self, perm: &[usize]) {
+        LiggghtsWall::permute(self, perm)
+    }
+
+    fn save_restart(&self, s: &mut crate::engine::physics::restart::FixState) {
+        let (hist, tags) = self.restart_state();
+        s.history = hist.to_vec();
+        s.history_tags = tags.to_vec();
+    }
+
+    fn load_restart(&mut self, s: &crate::engine::physics::restart::FixState) {
+        self.set_restart_state(&s.history, &s.history_tags);
+    }
+
+    crate::engine::physics::fix::fix_style_any!();
 }
