@@ -1,10 +1,9 @@
 //! `fix aveforce`: set force components of the group to their average plus a value;
 //! its vector is the group force before the change.
 
-use super::vars::force_components;
-use super::{fix_style_any, Args, FixStyle, FixVars, VarArg};
+use super::vars::{evaluate_components, force_before_hooks, force_components, ForceBefore};
+use super::{fix_style_any, Args, FixStyle, FixVars, ForceStep, VarArg};
 use crate::diag::Diagnostic;
-use crate::engine::physics::restart::FixState;
 use crate::engine::state::system::Atoms;
 use crate::engine::state::world::World;
 use crate::registry::{e, Entry, Kind::*, Support::*};
@@ -24,7 +23,7 @@ pub(super) struct AveForce {
     value: [Option<f64>; 3],
     /// `v_name` components (equal-style), evaluated at each post_force.
     vars: [Option<VarArg>; 3],
-    fsum: [f64; 3],
+    fsum: ForceBefore,
 }
 
 pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
@@ -32,29 +31,26 @@ pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     Ok(Box::new(AveForce {
         value,
         vars,
-        fsum: [0.0; 3],
+        fsum: ForceBefore::default(),
     }))
 }
 
 impl FixStyle for AveForce {
-    fn post_force(
-        &mut self,
-        atoms: &mut Atoms,
-        bit: u32,
-        _ntimestep: i64,
-        _setup: bool,
-    ) -> Result<(), Diagnostic> {
+    fn post_force(&mut self, atoms: &mut Atoms, at: &ForceStep) -> Result<(), Diagnostic> {
         let n = atoms.len();
-        post_force(&mut self.value, &self.vars, &mut self.fsum, atoms, bit, n);
+        post_force(
+            &mut self.value,
+            &self.vars,
+            &mut self.fsum.0,
+            atoms,
+            at.group_bit,
+            n,
+        );
         Ok(())
     }
 
     fn post_force_in_setup(&self) -> bool {
         true
-    }
-
-    fn vector(&self, i: usize) -> Option<f64> {
-        self.fsum.get(i.checked_sub(1)?).copied()
     }
 
     fn has_vars(&self) -> bool {
@@ -67,23 +63,13 @@ impl FixStyle for AveForce {
         vars: &mut dyn FixVars,
         initial: bool,
     ) -> Result<(), Diagnostic> {
-        if !initial {
-            for a in self.vars.iter_mut().flatten() {
-                a.evaluate(world, vars, "aveforce", false)?;
-            }
+        if initial {
+            return Ok(());
         }
-        Ok(())
+        evaluate_components(&mut self.vars, world, vars, "aveforce", false)
     }
 
-    fn save_restart(&self, s: &mut FixState) {
-        s.values = self.fsum.to_vec();
-    }
-
-    fn load_restart(&mut self, s: &FixState) {
-        if let Ok(v) = s.values.as_slice().try_into() {
-            self.fsum = v;
-        }
-    }
+    force_before_hooks!(fsum);
 
     fix_style_any!();
 }

@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use super::{fix_style_any, Args, FixStyle, StepRole, PAR_MIN_ATOMS};
+use super::{fix_style_any, Args, FixStyle, ForceStep, StepRole, PAR_MIN_ATOMS};
 use crate::diag::Diagnostic;
 use crate::engine::physics::parallel::in_pool;
 use crate::engine::state::system::Atoms;
@@ -23,14 +23,8 @@ type Enforce2dItem<'a> = (
 pub(super) struct Enforce2d;
 
 impl FixStyle for Enforce2d {
-    fn post_force(
-        &mut self,
-        atoms: &mut Atoms,
-        bit: u32,
-        _ntimestep: i64,
-        _setup: bool,
-    ) -> Result<(), Diagnostic> {
-        post_force(atoms, bit);
+    fn post_force(&mut self, atoms: &mut Atoms, at: &ForceStep) -> Result<(), Diagnostic> {
+        post_force(atoms, at.group_bit);
         Ok(())
     }
 

@@ -1,9 +1,9 @@
 //! `fix freeze`: zero force and torque of the group (the pair style skips frozen pairs);
 //! its vector is the group force before the reset.
 
-use super::{fix_style_any, Args, FixStyle};
+use super::vars::{force_before_hooks, ForceBefore};
+use super::{fix_style_any, Args, FixStyle, ForceStep};
 use crate::diag::Diagnostic;
-use crate::engine::physics::restart::FixState;
 use crate::engine::state::system::Atoms;
 use crate::registry::{e, Entry, Kind::*, Support::*};
 
@@ -13,25 +13,19 @@ pub(crate) const REGISTRY: &[Entry] = &[e("freeze", Fix, Full, "")];
 /// `fix freeze`: zeroes force and torque; its vector is the group force before.
 #[derive(Clone, Debug)]
 pub struct Freeze {
-    foriginal: [f64; 3],
+    foriginal: ForceBefore,
 }
 
 pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     a.no_more(0)?;
     Ok(Box::new(Freeze {
-        foriginal: [0.0; 3],
+        foriginal: ForceBefore::default(),
     }))
 }
 
 impl FixStyle for Freeze {
-    fn post_force(
-        &mut self,
-        atoms: &mut Atoms,
-        bit: u32,
-        _ntimestep: i64,
-        _setup: bool,
-    ) -> Result<(), Diagnostic> {
-        post_force(&mut self.foriginal, atoms, bit, atoms.len());
+    fn post_force(&mut self, atoms: &mut Atoms, at: &ForceStep) -> Result<(), Diagnostic> {
+        post_force(&mut self.foriginal.0, atoms, at.group_bit, atoms.len());
         Ok(())
     }
 
@@ -39,19 +33,7 @@ impl FixStyle for Freeze {
         true
     }
 
-    fn vector(&self, i: usize) -> Option<f64> {
-        self.foriginal.get(i.checked_sub(1)?).copied()
-    }
-
-    fn save_restart(&self, s: &mut FixState) {
-        s.values = self.foriginal.to_vec();
-    }
-
-    fn load_restart(&mut self, s: &FixState) {
-        if let Ok(v) = s.values.as_slice().try_into() {
-            self.foriginal = v;
-        }
-    }
+    force_before_hooks!(foriginal);
 
     fix_style_any!();
 }

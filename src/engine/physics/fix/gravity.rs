@@ -1,7 +1,7 @@
 //! `fix gravity`: constant acceleration (chute, spherical, vector); each number may be an
 //! equal-style `v_name`. Its scalar is the potential energy.
 
-use super::{args, fix_style_any, Args, FixStyle, FixVars, VarArg};
+use super::{args, fix_style_any, Args, FixStyle, FixVars, ForceStep, VarArg};
 use crate::diag::Diagnostic;
 use crate::engine::physics::restart::FixState;
 use crate::engine::state::system::Atoms;
@@ -83,15 +83,9 @@ pub struct Gravity {
 }
 
 impl FixStyle for Gravity {
-    fn post_force(
-        &mut self,
-        atoms: &mut Atoms,
-        bit: u32,
-        _ntimestep: i64,
-        _setup: bool,
-    ) -> Result<(), Diagnostic> {
+    fn post_force(&mut self, atoms: &mut Atoms, at: &ForceStep) -> Result<(), Diagnostic> {
         let n = atoms.len();
-        post_force(&self.acc, &mut self.egrav, atoms, bit, n);
+        post_force(&self.acc, &mut self.egrav, atoms, at.group_bit, n);
         Ok(())
     }
 

@@ -59,6 +59,15 @@ impl StepInfo<'_> {
     }
 }
 
+/// What a post_force hook reads besides the atoms.
+#[derive(Clone, Copy, Debug)]
+pub struct ForceStep {
+    pub group_bit: u32,
+    pub ntimestep: i64,
+    /// The run setup's call: no history increments.
+    pub setup: bool,
+}
+
 /// Where a fix stands in a step's force phase: the 2-D kernel may skip the first
 /// `enforce2d` when only integrators come before it (verlet/step.rs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -82,13 +91,7 @@ pub trait FixStyle: std::fmt::Debug + Send + Sync {
 
     /// post_force; also run by the setup of each run (`setup` = true: no history
     /// increments) when [`FixStyle::post_force_in_setup`].
-    fn post_force(
-        &mut self,
-        _atoms: &mut Atoms,
-        _group_bit: u32,
-        _ntimestep: i64,
-        _setup: bool,
-    ) -> Result<(), Diagnostic> {
+    fn post_force(&mut self, _atoms: &mut Atoms, _at: &ForceStep) -> Result<(), Diagnostic> {
         Ok(())
     }
 
@@ -372,7 +375,12 @@ impl Fix {
         ntimestep: i64,
         setup: bool,
     ) -> Result<(), Diagnostic> {
-        self.imp.post_force(atoms, self.group_bit, ntimestep, setup)
+        let at = ForceStep {
+            group_bit: self.group_bit,
+            ntimestep,
+            setup,
+        };
+        self.imp.post_force(atoms, &at)
     }
 
     pub fn post_force_in_setup(&self) -> bool {

@@ -1,10 +1,9 @@
 //! `fix setforce`: set force components of the group (constants, NULL, `v_name`);
 //! its vector is the group force before the reset.
 
-use super::vars::force_components;
-use super::{fix_style_any, Args, FixStyle, FixVars, VarArg};
+use super::vars::{evaluate_components, force_before_hooks, force_components, ForceBefore};
+use super::{fix_style_any, Args, FixStyle, FixVars, ForceStep, VarArg};
 use crate::diag::Diagnostic;
-use crate::engine::physics::restart::FixState;
 use crate::engine::state::system::Atoms;
 use crate::engine::state::world::World;
 use crate::registry::{e, Entry, Kind::*, Support::*};
@@ -22,7 +21,7 @@ pub(super) struct SetForce {
     value: [Option<f64>; 3],
     /// `v_name` components (equal- or atom-style), evaluated at each post_force.
     vars: [Option<VarArg>; 3],
-    foriginal: [f64; 3],
+    foriginal: ForceBefore,
 }
 
 pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
@@ -30,29 +29,26 @@ pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
     Ok(Box::new(SetForce {
         value,
         vars,
-        foriginal: [0.0; 3],
+        foriginal: ForceBefore::default(),
     }))
 }
 
 impl FixStyle for SetForce {
-    fn post_force(
-        &mut self,
-        atoms: &mut Atoms,
-        bit: u32,
-        _ntimestep: i64,
-        _setup: bool,
-    ) -> Result<(), Diagnostic> {
+    fn post_force(&mut self, atoms: &mut Atoms, at: &ForceStep) -> Result<(), Diagnostic> {
         let n = atoms.len();
-        post_force(&self.value, &self.vars, &mut self.foriginal, atoms, bit, n);
+        post_force(
+            &self.value,
+            &self.vars,
+            &mut self.foriginal.0,
+            atoms,
+            at.group_bit,
+            n,
+        );
         Ok(())
     }
 
     fn post_force_in_setup(&self) -> bool {
         true
-    }
-
-    fn vector(&self, i: usize) -> Option<f64> {
-        self.foriginal.get(i.checked_sub(1)?).copied()
     }
 
     fn has_vars(&self) -> bool {
@@ -65,23 +61,13 @@ impl FixStyle for SetForce {
         vars: &mut dyn FixVars,
         initial: bool,
     ) -> Result<(), Diagnostic> {
-        if !initial {
-            for a in self.vars.iter_mut().flatten() {
-                a.evaluate(world, vars, "setforce", true)?;
-            }
+        if initial {
+            return Ok(());
         }
-        Ok(())
+        evaluate_components(&mut self.vars, world, vars, "setforce", true)
     }
 
-    fn save_restart(&self, s: &mut FixState) {
-        s.values = self.foriginal.to_vec();
-    }
-
-    fn load_restart(&mut self, s: &FixState) {
-        if let Ok(v) = s.values.as_slice().try_into() {
-            self.foriginal = v;
-        }
-    }
+    force_before_hooks!(foriginal);
 
     fix_style_any!();
 }

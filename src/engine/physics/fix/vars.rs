@@ -2,6 +2,7 @@
 
 use super::args;
 use crate::diag::Diagnostic;
+use crate::engine::physics::restart::FixState;
 use crate::engine::state::world::World;
 use crate::script::vars::EvalError;
 
@@ -167,4 +168,58 @@ pub(super) fn force_components(
         return Err(args::unknown(w, &format!("fix {style}"), &["region"]));
     }
     Ok(([x.0, y.0, z.0], [x.1, y.1, z.1]))
+}
+
+/// The group force a fix saw before changing it (setforce, aveforce, freeze): the fix's
+/// global vector `f_ID[1..3]`, kept in restart files.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct ForceBefore(pub(super) [f64; 3]);
+
+impl ForceBefore {
+    pub(super) fn element(&self, i: usize) -> Option<f64> {
+        self.0.get(i.checked_sub(1)?).copied()
+    }
+
+    pub(super) fn save(&self, s: &mut FixState) {
+        s.values = self.0.to_vec();
+    }
+
+    pub(super) fn load(&mut self, s: &FixState) {
+        if let Ok(v) = s.values.as_slice().try_into() {
+            self.0 = v;
+        }
+    }
+}
+
+/// The [`super::FixStyle`] vector and restart hooks of a fix whose state is one
+/// [`ForceBefore`] field.
+macro_rules! force_before_hooks {
+    ($field:ident) => {
+        fn vector(&self, i: usize) -> Option<f64> {
+            self.$field.element(i)
+        }
+
+        fn save_restart(&self, s: &mut crate::engine::physics::restart::FixState) {
+            self.$field.save(s)
+        }
+
+        fn load_restart(&mut self, s: &crate::engine::physics::restart::FixState) {
+            self.$field.load(s)
+        }
+    };
+}
+pub(super) use force_before_hooks;
+
+/// Evaluate the `v_` components of setforce or aveforce before their post_force.
+pub(super) fn evaluate_components(
+    components: &mut [Option<VarArg>; 3],
+    world: &mut World,
+    vars: &mut dyn FixVars,
+    fix: &str,
+    atom_ok: bool,
+) -> Result<(), Diagnostic> {
+    for a in components.iter_mut().flatten() {
+        a.evaluate(world, vars, fix, atom_ok)?;
+    }
+    Ok(())
 }

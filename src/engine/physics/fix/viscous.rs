@@ -1,6 +1,6 @@
 //! `fix viscous`: drag force -γ v per type (`scale`).
 
-use super::{args, fix_style_any, Args, FixStyle};
+use super::{args, fix_style_any, Args, FixStyle, ForceStep};
 use crate::diag::Diagnostic;
 use crate::engine::state::system::Atoms;
 use crate::registry::{e, Entry, Kind::*, Support::*};
@@ -16,14 +16,8 @@ pub(super) struct Viscous {
 }
 
 impl FixStyle for Viscous {
-    fn post_force(
-        &mut self,
-        atoms: &mut Atoms,
-        bit: u32,
-        _ntimestep: i64,
-        _setup: bool,
-    ) -> Result<(), Diagnostic> {
-        post_force(&self.gamma, atoms, bit, atoms.len());
+    fn post_force(&mut self, atoms: &mut Atoms, at: &ForceStep) -> Result<(), Diagnostic> {
+        post_force(&self.gamma, atoms, at.group_bit, atoms.len());
         Ok(())
     }
 

@@ -397,14 +397,8 @@ impl super::FixStyle for WallGran {
         Ok(())
     }
 
-    fn post_force(
-        &mut self,
-        atoms: &mut Atoms,
-        group_bit: u32,
-        ntimestep: i64,
-        setup: bool,
-    ) -> Result<(), Diagnostic> {
-        WallGran::post_force(self, atoms, group_bit, ntimestep, setup);
+    fn post_force(&mut self, atoms: &mut Atoms, at: &super::ForceStep) -> Result<(), Diagnostic> {
+        WallGran::post_force(self, atoms, at.group_bit, at.ntimestep, at.setup);
         Ok(())
     }
 

@@ -366,14 +366,8 @@ impl super::FixStyle for WallGranRegion {
         WallGranRegion::init(self, world)
     }
 
-    fn post_force(
-        &mut self,
-        atoms: &mut Atoms,
-        group_bit: u32,
-        ntimestep: i64,
-        setup: bool,
-    ) -> Result<(), Diagnostic> {
-        WallGranRegion::post_force(self, atoms, group_bit, ntimestep, setup)
+    fn post_force(&mut self, atoms: &mut Atoms, at: &super::ForceStep) -> Result<(), Diagnostic> {
+        WallGranRegion::post_force(self, atoms, at.group_bit, at.ntimestep, at.setup)
     }
 
     fn post_force_in_setup(&self) -> bool {

@@ -354,25 +354,14 @@ impl Pair for ClassicPair {
         ClassicPair::init(self, ctx.dynamic_radius, ctx.frozen_radius)
     }
 
-    fn compute(&self, call: ForceCall) {
+    fn compute(&self, mut call: ForceCall) {
         // gran/hooke with newton on: LAMMPS sums the global virial as F·r over owned +
         // ghost atoms after the pair loop, not pair by pair.
         let fdotr = self.uses_fdotr(call.newton) && call.acc.virial_global;
         if fdotr {
             call.acc.virial_global = false;
         }
-        ClassicPair::compute(
-            self,
-            call.p,
-            call.list,
-            call.hist,
-            call.touch,
-            call.dt,
-            call.history_update,
-            call.newton,
-            call.freeze_bit,
-            call.acc,
-        );
+        call.half_list(self, ClassicPair::compute);
         if fdotr {
             call.acc.virial_global = true;
             call.acc.virial_fdotr(call.p);

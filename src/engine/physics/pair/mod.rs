@@ -41,6 +41,29 @@ pub struct ForceCall<'a> {
     pub kernel: Option<(&'a HotModel, &'a mut HotState)>,
 }
 
+/// The compute of the half-list pair styles that take a [`ForceCall`]'s arguments as they
+/// are (`gran/*` and LIGGGHTS's `gran`).
+pub(crate) type HalfListCompute<P> =
+    fn(&P, &Particles, &NeighList, &mut [f64], &mut [bool], f64, bool, bool, u32, &mut ForceAccum);
+
+impl ForceCall<'_> {
+    /// Runs a [`HalfListCompute`] on this call's list, history and accumulators.
+    pub(crate) fn half_list<P>(&mut self, pair: &P, compute: HalfListCompute<P>) {
+        compute(
+            pair,
+            self.p,
+            self.list,
+            self.hist,
+            self.touch,
+            self.dt,
+            self.history_update,
+            self.newton,
+            self.freeze_bit,
+            self.acc,
+        )
+    }
+}
+
 /// What a pair style's run init (LAMMPS `init_style` + `init_one`) reads.
 pub struct PairInit<'a> {
     pub world: &'a World,

@@ -395,19 +395,8 @@ impl Pair for PairGran {
         PairGran::init(self, ctx.dynamic_radius, ctx.frozen_radius)
     }
 
-    fn compute(&self, call: ForceCall) {
-        PairGran::compute(
-            self,
-            call.p,
-            call.list,
-            call.hist,
-            call.touch,
-            call.dt,
-            call.history_update,
-            call.newton,
-            call.freeze_bit,
-            call.acc,
-        );
+    fn compute(&self, mut call: ForceCall) {
+        call.half_list(self, PairGran::compute);
     }
 
     fn history_layout(&self) -> (usize, bool, bool) {

@@ -407,11 +407,9 @@ impl crate::engine::physics::fix::FixStyle for LiggghtsWall {
     fn post_force(
         &mut self,
         atoms: &mut crate::engine::state::system::Atoms,
-        group_bit: u32,
-        _ntimestep: i64,
-        setup: bool,
+        at: &crate::engine::physics::fix::ForceStep,
     ) -> Result<(), Diagnostic> {
-        LiggghtsWall::post_force(self, atoms, group_bit, setup);
+        LiggghtsWall::post_force(self, atoms, at.group_bit, at.setup);
         Ok(())
     }
 
