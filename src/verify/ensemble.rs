@@ -29,6 +29,11 @@ const TIMING_COLUMNS: &[&str] = &["CPU", "T/CPU", "S/CPU", "CPULeft"];
 /// as decorrelated.
 const DECORRELATED_FRACTION: f64 = 0.1;
 
+/// Below this relative spread (sd / |mean| on the last row) the replicas still differ only
+/// at the rounding level they started from: the chaos has not grown to physical size, so
+/// the test compares round-off patterns and the report says so.
+const UNDECORRELATED_SPREAD: f64 = 1e-6;
+
 #[derive(Clone, Copy, Debug)]
 pub struct EnsembleOptions {
     /// Family-wise false-alarm rate.
@@ -75,6 +80,9 @@ pub enum ColumnResult {
         rows: usize,
         window: Statistic,
         last: Statistic,
+        /// The replicas' spread on the last row relative to their mean: below
+        /// [`UNDECORRELATED_SPREAD`] they have not decorrelated.
+        final_relative_spread: f64,
     },
 }
 
@@ -107,6 +115,21 @@ pub struct EnsembleReport {
 impl EnsembleReport {
     pub fn passed(&self) -> bool {
         self.columns.iter().all(|c| c.result.agrees())
+    }
+
+    /// The stochastic columns whose replicas still differ only at the rounding level, with
+    /// their final relative spread.
+    pub fn undecorrelated(&self) -> Vec<(&str, f64)> {
+        self.columns
+            .iter()
+            .filter_map(|c| match c.result {
+                ColumnResult::Stochastic {
+                    final_relative_spread: rel,
+                    ..
+                } if rel < UNDECORRELATED_SPREAD => Some((c.column.as_str(), rel)),
+                _ => None,
+            })
+            .collect()
     }
 
     pub fn differing(&self) -> Vec<&str> {
@@ -174,6 +197,14 @@ impl EnsembleReport {
                 }
             }
         }
+        for (column, rel) in self.undecorrelated() {
+            let _ = writeln!(
+                s,
+                "note: the replicas of {column} have not decorrelated (final spread {rel:.1e} of \
+                 the mean): the test compares rounding-level differences, which any other \
+                 summation order also makes; run longer, or perturb the physics (--vary)"
+            );
+        }
         if self.passed() {
             s.push_str("AGREE (no column differs beyond the ensemble's own spread)\n");
         } else {
@@ -186,9 +217,24 @@ impl EnsembleReport {
 /// A log's thermo as rows keyed by (block, step), column names per block.
 struct Series<'a> {
     blocks: &'a [ThermoBlock],
+    /// (block, step) → row index (the first row of that step), so a lookup is O(1).
+    rows: std::collections::HashMap<(usize, i64), usize>,
 }
 
-impl Series<'_> {
+impl<'a> Series<'a> {
+    fn new(blocks: &'a [ThermoBlock]) -> Self {
+        let mut rows = std::collections::HashMap::new();
+        for (b, blk) in blocks.iter().enumerate() {
+            let Some(sc) = blk.column("Step") else {
+                continue;
+            };
+            for (i, r) in blk.rows.iter().enumerate() {
+                rows.entry((b, r[sc] as i64)).or_insert(i);
+            }
+        }
+        Series { blocks, rows }
+    }
+
     /// (block, row) of each (block, step), in log order.
     fn keys(&self) -> Vec<(usize, i64)> {
         let mut out = Vec::new();
@@ -205,12 +251,8 @@ impl Series<'_> {
 
     fn value(&self, key: (usize, i64), column: &str) -> Option<f64> {
         let blk = self.blocks.get(key.0)?;
-        let sc = blk.column("Step")?;
         let c = blk.column(column)?;
-        blk.rows
-            .iter()
-            .find(|r| r[sc] as i64 == key.1)
-            .map(|r| r[c])
+        blk.rows.get(*self.rows.get(&key)?).map(|r| r[c])
     }
 }
 
@@ -367,11 +409,18 @@ fn judge_stochastic(col: &ColumnSeries, k: usize, level: f64) -> ColumnResult {
     let window =
         |logs: &[Vec<f64>]| -> Vec<f64> { logs.iter().map(|s| mean(&s[from..])).collect() };
     let final_row = |logs: &[Vec<f64>]| -> Vec<f64> { logs.iter().map(|s| s[last]).collect() };
+    let finals = final_row(ens);
+    let m = mean(&finals).abs();
     ColumnResult::Stochastic {
         from_step: col.rows[from].1 as f64,
         rows: col.rows.len() - from,
         window: t_test(&window(ens), &window(refs), level),
-        last: t_test(&final_row(ens), &final_row(refs), level),
+        last: t_test(&finals, &final_row(refs), level),
+        final_relative_spread: if m > 0.0 {
+            sd(&finals) / m
+        } else {
+            f64::INFINITY
+        },
     }
 }
 
@@ -395,7 +444,7 @@ pub fn compare(
     let series: Vec<Series> = replicas
         .iter()
         .chain(references)
-        .map(|b| Series { blocks: b })
+        .map(|b| Series::new(b))
         .collect();
     let key_sets: Vec<std::collections::HashSet<(usize, i64)>> = series
         .iter()
@@ -539,6 +588,28 @@ mod tests {
             }
         }
         assert!(caught_small < 40, "0.3 caught {caught_small} of 200 times");
+    }
+
+    #[test]
+    fn replicas_that_differ_only_by_rounding_are_reported_as_not_decorrelated() {
+        let mut rng = Normal(4);
+        let tiny = |rng: &mut Normal| {
+            let mut l = log(rng, 0.0);
+            for r in &mut l[0].rows {
+                // a positive column whose replicas differ in the 13th digit only
+                r[3] = 1.0 + 1e-13 * r[3].ln();
+            }
+            l
+        };
+        let ens: Vec<_> = (0..8).map(|_| tiny(&mut rng)).collect();
+        let rep = compare(&ens, &[tiny(&mut rng)], EnsembleOptions::default()).unwrap();
+        let cols: Vec<&str> = rep.undecorrelated().iter().map(|c| c.0).collect();
+        assert_eq!(cols, vec!["KinEng"], "{}", rep.render());
+        assert!(rep.render().contains("have not decorrelated"));
+        // the ordinary draws have decorrelated: no note
+        let ens: Vec<_> = (0..8).map(|_| log(&mut rng, 0.0)).collect();
+        let rep = compare(&ens, &[log(&mut rng, 0.0)], EnsembleOptions::default()).unwrap();
+        assert!(rep.undecorrelated().is_empty(), "{}", rep.render());
     }
 
     #[test]
