@@ -168,6 +168,15 @@ pub struct Semantics {
     /// particle of infinite radius and mass (2025 §2.4: lmp-rs's `-wall-law corrected`,
     /// with the torque at the full radius).
     pub wall_granular_model: bool,
+    /// fix wall/gran(/region) hooke, hooke/history and hertz/history are parameters of
+    /// the one contact law (GranularModel::define_classic_model, 2025 §2.1, §2.2): unit
+    /// normal, x_γt = γt/γn, tangential `linear_nohistory`, `linear_history_classic` or
+    /// `mindlin_classic` (both with the spring scaled by a), instead of 2021's own wall
+    /// arithmetic on the raw del vector.
+    pub wall_classic_model: bool,
+    /// A wall contact touches when rsq < R² (GranSubModNormal::touch), not rsq ≤ R²; a
+    /// region surface that does not touch clears its history slot (2025 §2.5).
+    pub wall_touch_strict: bool,
     // The log layout (2025 §7) is not a switch yet: every release writes 2021's layout.
 }
 
@@ -187,6 +196,8 @@ impl Semantics {
         pair_single: PairSingle::OwnCopy,
         pour_nfreq_at_init: false,
         wall_granular_model: false,
+        wall_classic_model: false,
+        wall_touch_strict: false,
     };
 
     /// LAMMPS 22 Jul 2025 - Update 4: GranularModel and its sub-models
@@ -205,6 +216,8 @@ impl Semantics {
         pair_single: PairSingle::SameLaw,
         pour_nfreq_at_init: true,
         wall_granular_model: true,
+        wall_classic_model: true,
+        wall_touch_strict: true,
     };
 
     /// The specialised contact kernels (physics/kernel) follow 2021's operation order for

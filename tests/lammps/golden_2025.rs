@@ -136,64 +136,7 @@ fn lammps_2025_goldens_cover_every_lammps_case_as_recorded() {
 /// 2025 goldens that `lmp-rs -lammps 2025` does not reproduce yet, with why (the items of
 /// golden/lammps-2025/README.md still to build). Each must still differ from its golden,
 /// so an entry is dropped as soon as it is no longer needed.
-const NOT_YET_2025: &[(&str, &str)] = &[
-    (
-        "pour2d",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet; KinEng differs at step 4400",
-    ),
-    (
-        "pour3d",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet; KinEng differs at step 3000",
-    ),
-    (
-        "region_block_hertz_history",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet; c_rke differs at step 750",
-    ),
-    (
-        "region_block_hooke",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet; KinEng differs at step 1250",
-    ),
-    (
-        "region_block_hooke_history",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet; KinEng differs at step 750",
-    ),
-    (
-        "region_compound",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet (wall/gran/region hertz/history); KinEng differs at step 250",
-    ),
-    (
-        "region_edit",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet (wall/gran hooke/history); KinEng differs at step 500",
-    ),
-    (
-        "region_open",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet (wall/gran/region hertz/history); KinEng differs at step 1000",
-    ),
-    (
-        "settle3d_hertz_history",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet; KinEng differs at step 1500",
-    ),
-    (
-        "settle3d_hertz_history_cyl",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet; KinEng differs at step 500",
-    ),
-    (
-        "settle3d_hooke",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet; c_erot differs at step 2500",
-    ),
-    (
-        "settle3d_hooke_cyl",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet; KinEng differs at step 1500",
-    ),
-    (
-        "settle3d_hooke_history",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet; KinEng differs at step 1500",
-    ),
-    (
-        "settle3d_hooke_history_cyl",
-        "fix wall/gran(/region) classic keywords go through GranularModel in 2025 (README §2), not built yet; KinEng differs at step 500",
-    ),
-];
+const NOT_YET_2025: &[(&str, &str)] = &[];
 
 /// Run lmp-rs with `-lammps 2025` on the recorded command, in a scratch directory.
 fn run_lmp_rs_2025(case: &Case) -> Result<tempfile::TempDir, String> {

@@ -13,4 +13,5 @@ mod physics_kernel2d;
 mod physics_lammps;
 mod physics_threads;
 mod pour_lammps;
+mod wall_2025;
 mod wall_law;

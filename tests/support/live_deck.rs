@@ -19,12 +19,24 @@ pub struct Outcome {
 /// Run `program` on `deck` (a file name among `files`) in a fresh directory holding
 /// `files` (name, text).
 fn run(program: &str, files: &[(String, String)], deck: &str, vars: &[(&str, &str)]) -> Outcome {
+    run_with(program, &[], files, deck, vars)
+}
+
+/// [`run`] with `pre` arguments before the deck's (lmp-rs's `-lammps 2025`).
+fn run_with(
+    program: &str,
+    pre: &[&str],
+    files: &[(String, String)],
+    deck: &str,
+    vars: &[(&str, &str)],
+) -> Outcome {
     let dir = tempfile::tempdir().unwrap();
     for (name, text) in files {
         std::fs::write(dir.path().join(name), text).unwrap();
     }
     let mut cmd = Command::new(program);
-    cmd.args(["-in", deck, "-log", "log.lammps", "-screen", "none"])
+    cmd.args(pre)
+        .args(["-in", deck, "-log", "log.lammps", "-screen", "none"])
         .current_dir(dir.path())
         .env("OMP_NUM_THREADS", "1");
     for (k, v) in vars {
@@ -63,6 +75,26 @@ pub fn run_lmp_any(files: &[(String, String)], deck: &str) -> Outcome {
 
 pub fn run_rs(files: &[(String, String)], deck: &str, vars: &[(&str, &str)]) -> Outcome {
     run(super::LMP_RS, files, deck, vars)
+}
+
+/// LAMMPS 22 Jul 2025 (the PyPI build tools/lammps-2025 installs), which must succeed.
+pub fn run_lmp_2025(files: &[(String, String)], deck: &str, vars: &[(&str, &str)]) -> Outcome {
+    let lmp = super::lmp_2025();
+    let lmp = lmp.to_str().unwrap_or("");
+    super::require(lmp, "tools/lammps-2025 installs LAMMPS 22 Jul 2025");
+    let o = run(lmp, files, deck, vars);
+    assert_eq!(
+        o.code,
+        Some(0),
+        "LAMMPS 2025 failed on {deck}:\n{}",
+        tail(&o.log)
+    );
+    o
+}
+
+/// lmp-rs under LAMMPS 2025 semantics (`-lammps 2025`).
+pub fn run_rs_2025(files: &[(String, String)], deck: &str, vars: &[(&str, &str)]) -> Outcome {
+    run_with(super::LMP_RS, &["-lammps", "2025"], files, deck, vars)
 }
 
 pub fn tail(s: &str) -> String {

@@ -13,6 +13,7 @@
 use super::libm::cbrt;
 
 mod rotation;
+mod tangential_classic;
 pub use super::model::{
     mix_stiffness_e, mix_stiffness_g, tsuji_alpha, tsuji_alpha_pow, Damping, Normal, PairCoeff,
     Roll, Tangential, Twist,
@@ -389,6 +390,9 @@ pub fn tangential(
     let mut k_tangential = c.kt;
     let damp_tangential = c.xgammat * damp_normal_prefactor;
     let (mut fs1, mut fs2, mut fs3, mut fs);
+    if history && c.tangential.classic() {
+        return tangential_classic::tangential(c, h, t, n, a, fscrit, damp_tangential, vtr, step);
+    }
     if history {
         let tm = c.tangential;
         if step.probe {

@@ -42,6 +42,11 @@ pub enum Tangential {
     MindlinRescale,
     MindlinForce,
     MindlinRescaleForce,
+    /// `linear_history_classic`: LAMMPS 2025's wall hooke/history (2025 §2.2); no name
+    /// of its own in a deck.
+    LinearHistoryClassic,
+    /// `mindlin_classic`: LAMMPS 2025's wall hertz/history (2025 §2.2).
+    MindlinClassic,
 }
 
 impl Tangential {
@@ -84,6 +89,13 @@ impl Tangential {
         matches!(
             self,
             Tangential::MindlinRescale | Tangential::MindlinRescaleForce
+        )
+    }
+    /// The classic wall keywords' history models under LAMMPS 2025 (2025 §2.2).
+    pub fn classic(self) -> bool {
+        matches!(
+            self,
+            Tangential::LinearHistoryClassic | Tangential::MindlinClassic
         )
     }
     pub fn mindlin(self) -> bool {

@@ -59,6 +59,8 @@ pub struct WallGran {
     /// Per-atom history in local order, and the tags it belongs to.
     history: Vec<f64>,
     history_tags: Vec<i64>,
+    /// 2025 §2.5: contact needs rsq < R² (2021: rsq ≤ R²).
+    touch_strict: bool,
 }
 
 const BIG: f64 = 1.0e20;
@@ -187,6 +189,7 @@ impl WallGran {
             }
         }
         let (size_history, use_history) = model.history_layout();
+        let model_is_jkr = model.is_jkr();
         Ok(WallGran {
             model,
             geometry,
@@ -198,6 +201,7 @@ impl WallGran {
             use_history,
             history: vec![0.0; size_history * world.atoms.len()],
             history_tags: world.atoms.tag.clone(),
+            touch_strict: world.lammps.semantics().wall_touch_strict && !model_is_jkr,
         })
     }
 
@@ -341,7 +345,7 @@ impl WallGran {
             let rsq = dx * dx + dy * dy + dz * dz;
             let h = &mut self.history[i * nh..i * nh + nh];
             let rad = self.model.reach(radius);
-            if rsq > rad * rad {
+            if rsq > rad * rad || (self.touch_strict && rsq == rad * rad) {
                 if self.use_history {
                     h.fill(0.0);
                 }

@@ -43,6 +43,8 @@ pub struct WallGranRegion {
     contacts: Vec<Contact>,
     /// The region's motion variables at the step being computed (set by the run loop).
     values: Vec<(String, f64)>,
+    /// 2025 §2.5: a surface touches when r² < R²; one that does not clears its slot.
+    touch_strict: bool,
 }
 
 impl WallGranRegion {
@@ -94,7 +96,6 @@ impl WallGranRegion {
         let tmax = region.tmax();
         let n = world.atoms.len();
         Ok(WallGranRegion {
-            model,
             region_id: idw.text.clone(),
             region,
             tmax,
@@ -108,6 +109,8 @@ impl WallGranRegion {
             c2r: vec![0; tmax],
             contacts: Vec::with_capacity(6),
             values: Vec::new(),
+            touch_strict: world.lammps.semantics().wall_touch_strict && !model.is_jkr(),
+            model,
         })
     }
 
@@ -311,6 +314,12 @@ impl WallGranRegion {
                 let rsq = c.r * c.r;
                 let slot = if self.use_history { self.c2r[ic] } else { 0 };
                 let base = i * t * sh;
+                if self.touch_strict && rsq >= radius * radius {
+                    if self.use_history {
+                        self.history[base + slot * sh..base + (slot + 1) * sh].fill(0.0);
+                    }
+                    continue;
+                }
                 if self.model.is_jkr()
                     && self.history[base + slot * sh] == 0.0
                     && rsq > radius * radius

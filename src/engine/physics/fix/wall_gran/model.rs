@@ -108,14 +108,25 @@ impl Model {
                     limit_damping = true;
                     k += 1;
                 }
-                Model::Classic {
-                    kind,
-                    kn,
-                    kt,
-                    gamman,
-                    gammat,
-                    xmu,
-                    limit_damping,
+                let sem = world.lammps.semantics();
+                if sem.wall_classic_model {
+                    let c = classic_as_law(kind, kn, kt, gamman, gammat, xmu, limit_damping);
+                    Model::Granular(Box::new(GranularWall {
+                        c,
+                        tangential_history: kind != Classic::Hooke,
+                        slots: Slots::default(),
+                        law: Variant::WALL_2025.under(sem),
+                    }))
+                } else {
+                    Model::Classic {
+                        kind,
+                        kn,
+                        kt,
+                        gamman,
+                        gammat,
+                        xmu,
+                        limit_damping,
+                    }
                 }
             }
             "granular" => {
@@ -329,6 +340,59 @@ pub(crate) fn parse_granular(
     }
     g.slots = wall_slots(&g);
     Ok((g, k))
+}
+
+/// A classic wall keyword as LAMMPS 2025 maps it onto the sub-models of the one law
+/// (GranularModel::define_classic_model, 2025 §2): hooke = hooke + mass_velocity +
+/// linear_nohistory, hooke/history = hooke + mass_velocity + linear_history_classic,
+/// hertz/history = hertz + viscoelastic + mindlin_classic; the normal damping is γn and
+/// the tangential damping the ratio γt/γn (so that x_γt·η_n = γt·m, times a for Hertz).
+fn classic_as_law(
+    kind: Classic,
+    kn: f64,
+    kt: f64,
+    gamman: f64,
+    gammat: f64,
+    xmu: f64,
+    limit_damping: bool,
+) -> PairCoeff {
+    let (normal, damping, tangential) = match kind {
+        Classic::Hooke => (
+            Normal::Hooke,
+            Damping::MassVelocity,
+            Tangential::LinearNoHistory,
+        ),
+        Classic::HookeHistory => (
+            Normal::Hooke,
+            Damping::MassVelocity,
+            Tangential::LinearHistoryClassic,
+        ),
+        Classic::HertzHistory => (
+            Normal::Hertz,
+            Damping::Viscoelastic,
+            Tangential::MindlinClassic,
+        ),
+    };
+    PairCoeff {
+        normal,
+        damping,
+        tangential,
+        roll: Roll::None,
+        twist: Twist::None,
+        limit_damping,
+        kn,
+        damp: gamman,
+        cohesion: 0.0,
+        emod: 0.0,
+        poiss: 0.0,
+        // linear_nohistory has no spring
+        kt: if kind == Classic::Hooke { 0.0 } else { kt },
+        xgammat: gammat / gamman,
+        mu: xmu,
+        roll_coeffs: [0.0; 3],
+        twist_coeffs: [0.0; 3],
+        cutoff: -1.0,
+    }
 }
 
 pub(crate) type Torques = [Option<[f64; 3]>; 3];

@@ -1,0 +1,199 @@
+//! fix wall/gran and wall/gran/region under LAMMPS 22 Jul 2025 (issue #16): `lmp-rs -lammps
+//! 2025` against the 2025 binary, live, bit for bit (every thermo value to the last bit,
+//! every dump byte for byte), on lammps_decks/physics/wall_2025/in.walls (27 spheres
+//! bouncing, sliding and spinning in a closed container of walls) and in.touch (a sphere
+//! exactly touching a floor). The classic keywords are the sub-models of the one contact
+//! law in 2025 (golden/lammps-2025/README.md §2), so these runs also show that the 2021
+//! arithmetic no longer fits: lmp-rs's 2021 semantics part from the 2025 binary.
+
+use crate::support::live_deck::{
+    compare, repo_file, run_lmp, run_lmp_2025, run_rs, run_rs_2025, Outcome, EXACT,
+};
+
+const WALLS: &str = "lammps_decks/physics/wall_2025/in.walls";
+const TOUCH: &str = "lammps_decks/physics/wall_2025/in.touch";
+
+/// The classic wall keywords (hooke with and without tangential damping).
+const CLASSIC: &[&str] = &[
+    "hooke 2000.0 NULL 50.0 NULL 0.5 1",
+    "hooke 2000.0 NULL 50.0 NULL 0.5 0",
+    "hooke/history 2000.0 NULL 50.0 NULL 0.5 1",
+    "hertz/history 2000.0 NULL 50.0 NULL 0.5 1",
+];
+
+const GEOMETRIES: &[&str] = &[
+    "planes",
+    "zcylinder",
+    "region_block",
+    "region_cylinder",
+    "region_sphere",
+];
+
+/// `granular` walls with rolling and twisting resistance.
+const GRANULAR: &[&str] = &[
+    "granular hertz/material 1e5 0.6 0.3 tangential mindlin NULL 1.0 0.5 damping tsuji \
+     rolling sds 500 20 0.1 twisting marshall",
+    "granular hooke 2000 30 tangential linear_history 600 0.5 0.4 rolling sds 500 20 0.1 \
+     twisting marshall",
+    "granular hertz 2000 30 tangential mindlin 600 0.5 0.4 rolling sds 500 20 0.1 \
+     twisting sds 200 10 0.2",
+];
+
+/// Thermo and dumps equal as numbers (the shared comparison) and the dumps equal as text.
+fn same(reference: &Outcome, rs: &Outcome) -> Result<(), String> {
+    compare(reference, rs, EXACT)?;
+    for ((na, ta), (_, tb)) in rs.dumps.iter().zip(&reference.dumps) {
+        if ta != tb {
+            return Err(format!("{na}: not byte for byte"));
+        }
+    }
+    Ok(())
+}
+
+/// Run `deck` with `vars` under the 2025 binary and lmp-rs -lammps 2025.
+fn against_2025(deck: &str, vars: &[(&str, &str)]) -> Result<(Outcome, Outcome), String> {
+    let files = [repo_file(deck)];
+    let name = &files[0].0;
+    let lmp = run_lmp_2025(&files, name, vars);
+    let rs = run_rs_2025(&files, name, vars);
+    same(&lmp, &rs).map_err(|e| format!("{deck} {vars:?}:\n{e}"))?;
+    Ok((lmp, rs))
+}
+
+/// Every case reproduced; the report names each one that is not.
+fn all_reproduced(cases: &[Vec<(&str, &str)>]) {
+    let failures: Vec<String> = cases
+        .iter()
+        .filter_map(|v| against_2025(WALLS, v).err())
+        .collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases differ from LAMMPS 2025:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn classic_walls_reproduce_lammps_2025() {
+    let mut cases = Vec::new();
+    for model in CLASSIC {
+        for wall in GEOMETRIES {
+            cases.push(vec![("model", *model), ("wall", *wall)]);
+        }
+    }
+    all_reproduced(&cases);
+}
+
+#[test]
+fn moving_classic_walls_reproduce_lammps_2025() {
+    let mut cases = Vec::new();
+    for model in [
+        "hooke 2000.0 NULL 50.0 NULL 0.5 1",
+        "hooke/history 2000.0 NULL 50.0 NULL 0.5 1",
+        "hertz/history 2000.0 NULL 50.0 NULL 0.5 1 limit_damping",
+    ] {
+        for wall in ["planes", "zcylinder"] {
+            for motion in ["wiggle", "shear"] {
+                cases.push(vec![("model", model), ("wall", wall), ("motion", motion)]);
+            }
+        }
+    }
+    all_reproduced(&cases);
+}
+
+#[test]
+fn granular_walls_with_rolling_and_twisting_reproduce_lammps_2025() {
+    let mut cases = Vec::new();
+    for model in GRANULAR {
+        for wall in ["planes", "zcylinder", "region_block", "region_sphere"] {
+            cases.push(vec![("model", *model), ("wall", wall)]);
+        }
+    }
+    all_reproduced(&cases);
+}
+
+/// The pair styles under 2025 beside a hertz/history wall: the classic gran/* styles
+/// (unchanged in 2025, README §3) and pair granular sub-models (README §1).
+#[test]
+fn pair_styles_beside_walls_reproduce_lammps_2025() {
+    let wall = "hertz/history 2000.0 NULL 50.0 NULL 0.5 1";
+    let pairs = [
+        ("gran/hooke 2000.0 NULL 50.0 NULL 0.5 1", "* *"),
+        ("gran/hertz/history 2000.0 NULL 50.0 NULL 0.5 1", "* *"),
+        (
+            "granular",
+            "* * hertz/material 1e5 0.6 0.3 tangential mindlin NULL 1.0 0.5 damping tsuji \
+             rolling sds 500 20 0.1 twisting marshall",
+        ),
+        (
+            "granular",
+            "* * hooke 2000 30 tangential linear_history 600 0.5 0.4 rolling sds 500 20 0.1 \
+             twisting sds 200 10 0.2",
+        ),
+        (
+            "granular",
+            "* * hertz 2000 0.5 damping velocity tangential mindlin/force 600 0.5 0.4 \
+             limit_damping",
+        ),
+        (
+            "granular",
+            "* * hertz 2000 0.5 damping mass_velocity tangential mindlin_rescale/force 600 \
+             0.5 0.4",
+        ),
+    ];
+    let cases: Vec<Vec<(&str, &str)>> = pairs
+        .iter()
+        .map(|(p, c)| vec![("model", wall), ("pair", *p), ("coeff", *c)])
+        .collect();
+    all_reproduced(&cases);
+}
+
+/// The classic wall changed between the releases: the 2025 binary's run is not the 2021
+/// one (which lmp-rs and Debian's lmp agree on), so the cases above can tell them apart.
+#[test]
+fn classic_walls_part_between_2021_and_2025() {
+    let files = [repo_file(WALLS)];
+    for model in CLASSIC {
+        let v = [("model", *model), ("wall", "planes")];
+        let (lmp25, _) = against_2025(WALLS, &v).unwrap_or_else(|e| panic!("{e}"));
+        let lmp21 = run_lmp(&files, "in.walls", &v);
+        let rs21 = run_rs(&files, "in.walls", &v);
+        same(&lmp21, &rs21).unwrap_or_else(|e| panic!("2021, {model}:\n{e}"));
+        assert!(
+            same(&lmp25, &rs21).is_err(),
+            "{model}: LAMMPS 2025 ran the 2021 wall law"
+        );
+    }
+}
+
+/// A sphere exactly touching a floor (rsq = R²) at setup: a contact in 2021, none in
+/// 2025 (README §2.5); a region surface is touched in neither. Hooke walls only: at zero
+/// overlap a Hertz wall's force is 0 either way.
+#[test]
+fn exact_touch_is_a_contact_only_in_2021() {
+    let files = [repo_file(TOUCH)];
+    let fz = |o: &Outcome| -> f64 {
+        let text = &o.dumps.first().expect("dump.t").1;
+        let frames = crate::support::frames(text);
+        let row = &frames[0].rows[0];
+        assert_eq!(row[0], 1.0, "atom 1 first");
+        row[9]
+    };
+    for model in &CLASSIC[..3] {
+        for wall in ["plane", "region"] {
+            let v = [("model", *model), ("wall", wall)];
+            let (lmp25, _) = against_2025(TOUCH, &v).unwrap_or_else(|e| panic!("{e}"));
+            let lmp21 = run_lmp(&files, "in.touch", &v);
+            let rs21 = run_rs(&files, "in.touch", &v);
+            same(&lmp21, &rs21).unwrap_or_else(|e| panic!("2021, {model} {wall}:\n{e}"));
+            assert_eq!(fz(&lmp25), 0.0, "{model} {wall}: 2025 touches");
+            if wall == "plane" {
+                assert!(fz(&lmp21) > 0.0, "{model}: 2021 does not touch");
+            } else {
+                assert_eq!(fz(&lmp21), 0.0, "{model}: 2021 touches a region");
+            }
+        }
+    }
+}
