@@ -177,6 +177,13 @@ pub struct Semantics {
     /// A wall contact touches when rsq < R² (GranSubModNormal::touch), not rsq ≤ R²; a
     /// region surface that does not touch clears its history slot (2025 §2.5).
     pub wall_touch_strict: bool,
+    /// DMT's friction limit is |F_ne + 2·4πγR_eff| with the pair's own surface energy γ
+    /// (GranSubModNormalDMT::set_fncrit), where 2021 read a function-wide variable that
+    /// only a JKR pair sets, so 0 in a pure-DMT run (2025 §1.15).
+    pub dmt_fncrit_own_cohesion: bool,
+    /// pair_coeff and fix wall/gran granular refuse `damping tsuji` with dmt or jkr
+    /// ("Cannot use tsuji model with a cohesive normal model", 2025 §1.16).
+    pub tsuji_refuses_cohesion: bool,
     // The log layout (2025 §7) is not a switch yet: every release writes 2021's layout.
 }
 
@@ -198,6 +205,8 @@ impl Semantics {
         wall_granular_model: false,
         wall_classic_model: false,
         wall_touch_strict: false,
+        dmt_fncrit_own_cohesion: false,
+        tsuji_refuses_cohesion: false,
     };
 
     /// LAMMPS 22 Jul 2025 - Update 4: GranularModel and its sub-models
@@ -218,6 +227,8 @@ impl Semantics {
         wall_granular_model: true,
         wall_classic_model: true,
         wall_touch_strict: true,
+        dmt_fncrit_own_cohesion: true,
+        tsuji_refuses_cohesion: true,
     };
 
     /// The specialised contact kernels (physics/kernel) follow 2021's operation order for

@@ -7,7 +7,8 @@
 //! arithmetic no longer fits: lmp-rs's 2021 semantics part from the 2025 binary.
 
 use crate::support::live_deck::{
-    compare, repo_file, run_lmp, run_lmp_2025, run_rs, run_rs_2025, Outcome, EXACT,
+    compare, repo_file, run_lmp, run_lmp_2025, run_lmp_2025_any, run_rs, run_rs_2025, Outcome,
+    EXACT,
 };
 
 const WALLS: &str = "lammps_decks/physics/wall_2025/in.walls";
@@ -142,6 +143,17 @@ fn pair_styles_beside_walls_reproduce_lammps_2025() {
             "* * hertz 2000 0.5 damping mass_velocity tangential mindlin_rescale/force 600 \
              0.5 0.4",
         ),
+        // DMT's friction limit with its own surface energy (README §1.15)
+        (
+            "granular",
+            "* * dmt 1e5 0.5 0.3 0.05 damping viscoelastic tangential mindlin_rescale NULL \
+             1.0 0.5",
+        ),
+        (
+            "granular",
+            "* * dmt 1e5 0.5 0.3 0.05 damping velocity tangential linear_history 600 0.5 0.4 \
+             rolling sds 500 20 0.1 twisting marshall",
+        ),
     ];
     let cases: Vec<Vec<(&str, &str)>> = pairs
         .iter()
@@ -196,4 +208,45 @@ fn exact_touch_is_a_contact_only_in_2021() {
             }
         }
     }
+}
+
+/// LAMMPS 2025 refuses Tsuji damping with a cohesive normal model, in pair_coeff and in a
+/// granular wall (README §1.16); lmp-rs -lammps 2025 refuses the same lines with the same
+/// message and exit code 2, and 2021 (lmp and lmp-rs) accepts the pair deck.
+#[test]
+fn tsuji_with_cohesion_is_refused_as_in_2025() {
+    let files = [repo_file(WALLS)];
+    let pair = [
+        ("pair", "granular"),
+        (
+            "coeff",
+            "* * dmt 1e5 0.5 0.3 0.05 damping tsuji tangential mindlin NULL 1.0 0.5",
+        ),
+        ("steps", "200"),
+    ];
+    let wall = [
+        (
+            "model",
+            "granular jkr 1e5 0.5 0.3 0.05 damping tsuji tangential mindlin NULL 1.0 0.5",
+        ),
+        ("steps", "200"),
+    ];
+    for (v, normal) in [(&pair[..], "dmt"), (&wall[..], "jkr")] {
+        let message = format!("Cannot use tsuji model with a cohesive normal model, {normal}");
+        let lmp = run_lmp_2025_any(&files, "in.walls", v);
+        assert!(
+            lmp.code != Some(0) && lmp.log.contains(&format!("ERROR: {message}")),
+            "{v:?}: LAMMPS 2025 accepted it:\n{}",
+            lmp.log
+        );
+        let rs = run_rs_2025(&files, "in.walls", v);
+        assert_eq!(rs.code, Some(2), "{v:?}: {}", rs.stderr);
+        assert!(rs.stderr.contains(&message), "{v:?}: {}", rs.stderr);
+    }
+    // 2021's DMT friction limit reads an unset variable (README), so its run is only
+    // required to be accepted, not compared.
+    let lmp21 = run_lmp(&files, "in.walls", &pair);
+    assert!(lmp21.log.contains("Loop time"), "{}", lmp21.log);
+    let rs21 = run_rs(&files, "in.walls", &pair);
+    assert_eq!(rs21.code, Some(0), "lmp-rs 2021 refused: {}", rs21.stderr);
 }

@@ -92,6 +92,14 @@ pub fn run_lmp_2025(files: &[(String, String)], deck: &str, vars: &[(&str, &str)
     o
 }
 
+/// LAMMPS 22 Jul 2025, whatever its exit status (for decks that must fail).
+pub fn run_lmp_2025_any(files: &[(String, String)], deck: &str, vars: &[(&str, &str)]) -> Outcome {
+    let lmp = super::lmp_2025();
+    let lmp = lmp.to_str().unwrap_or("");
+    super::require(lmp, "tools/lammps-2025 installs LAMMPS 22 Jul 2025");
+    run(lmp, files, deck, vars)
+}
+
 /// lmp-rs under LAMMPS 2025 semantics (`-lammps 2025`).
 pub fn run_rs_2025(files: &[(String, String)], deck: &str, vars: &[(&str, &str)]) -> Outcome {
     run_with(super::LMP_RS, &["-lammps", "2025"], files, deck, vars)

@@ -618,7 +618,13 @@ pub fn contact(
     let nf = normal(v, c, k.delta, dr, k.reff, coh);
     let damp_normal_prefactor = damping(v, c, k.meff, &nf, k.delta);
     let fntot = normal_total(c, nf.fne, damp_normal_prefactor, k.vnnr);
-    let fncrit = fncrit(c, nf.fne, fntot, *coh, k.reff);
+    // 2025 §1.15: DMT's friction limit reads its own surface energy.
+    let coh_fncrit = if v.sem.dmt_fncrit_own_cohesion && c.normal == Normal::Dmt {
+        c.cohesion
+    } else {
+        *coh
+    };
+    let fncrit = fncrit(c, nf.fne, fntot, coh_fncrit, k.reff);
     let fscrit = c.mu * fncrit;
     let tan = tangential(
         v,

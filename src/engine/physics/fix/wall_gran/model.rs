@@ -317,6 +317,7 @@ pub(crate) fn parse_granular(
             }
         };
     }
+    b.check_cohesion(sem)?;
     let Some(c) = b.finish_wall(limit_damping) else {
         return Err(Diagnostic::error_at(
             cmd.name.span,

@@ -31,6 +31,8 @@ pub(crate) struct ModelBlocks<'a> {
     /// kn | E, the normal damping, ν, the surface energy (each as last given).
     nc: [f64; 4],
     damping: Damping,
+    /// The word naming the damping model, if one was given.
+    damping_word: Option<usize>,
     pub(crate) tangential: Option<Tangential>,
     kt_null: bool,
     kt_word: Option<usize>,
@@ -61,6 +63,7 @@ impl<'a> ModelBlocks<'a> {
             normal: None,
             nc: [0.0; 4],
             damping: Damping::Viscoelastic,
+            damping_word: None,
             tangential: None,
             kt_null: false,
             kt_word: None,
@@ -165,7 +168,33 @@ impl<'a> ModelBlocks<'a> {
         let who = format!("{} (damping model)", self.who());
         self.damping =
             Damping::from_name(&m.text).ok_or_else(|| args::unknown(m, &who, Damping::NAMES))?;
+        self.damping_word = Some(k + 1);
         Ok(k + 2)
+    }
+
+    /// LAMMPS 2025 refuses Tsuji damping with a cohesive normal model (GranularModel::init:
+    /// the Tsuji sub-model does not allow cohesion; 2025 §1.16); 2021 accepted it.
+    pub(crate) fn check_cohesion(
+        &self,
+        sem: &crate::engine::version::Semantics,
+    ) -> Result<(), Diagnostic> {
+        let cohesive = match self.normal {
+            Some(Normal::Dmt) => "dmt",
+            Some(Normal::Jkr) => "jkr",
+            _ => return Ok(()),
+        };
+        if !sem.tsuji_refuses_cohesion || self.damping != Damping::Tsuji {
+            return Ok(());
+        }
+        let span = self
+            .damping_word
+            .map(|k| self.a[k].span)
+            .unwrap_or(self.cmd.name.span);
+        Err(Diagnostic::error_at(
+            span,
+            format!("Cannot use tsuji model with a cohesive normal model, {cohesive}"),
+        )
+        .with_help("LAMMPS 2025 allows tsuji damping only with hooke, hertz and hertz/material"))
     }
 
     pub(crate) fn tangential(&mut self, k: usize) -> Result<usize, Diagnostic> {
@@ -273,6 +302,7 @@ impl<'a> ModelBlocks<'a> {
         self,
         sem: &crate::engine::version::Semantics,
     ) -> Result<PairCoeff, Diagnostic> {
+        self.check_cohesion(sem)?;
         let (a, cmd) = (self.a, self.cmd);
         let ModelBlocks {
             normal,
