@@ -168,6 +168,22 @@ pub struct Semantics {
     /// particle of infinite radius and mass (2025 §2.4: lmp-rs's `-wall-law corrected`,
     /// with the torque at the full radius).
     pub wall_granular_model: bool,
+    /// fix wall/gran(/region) hooke, hooke/history and hertz/history are parameters of
+    /// the one contact law (GranularModel::define_classic_model, 2025 §2.1, §2.2): unit
+    /// normal, x_γt = γt/γn, tangential `linear_nohistory`, `linear_history_classic` or
+    /// `mindlin_classic` (both with the spring scaled by a), instead of 2021's own wall
+    /// arithmetic on the raw del vector.
+    pub wall_classic_model: bool,
+    /// A wall contact touches when rsq < R² (GranSubModNormal::touch), not rsq ≤ R²; a
+    /// region surface that does not touch clears its history slot (2025 §2.5).
+    pub wall_touch_strict: bool,
+    /// DMT's friction limit is |F_ne + 2·4πγR_eff| with the pair's own surface energy γ
+    /// (GranSubModNormalDMT::set_fncrit), where 2021 read a function-wide variable that
+    /// only a JKR pair sets, so 0 in a pure-DMT run (2025 §1.15).
+    pub dmt_fncrit_own_cohesion: bool,
+    /// pair_coeff and fix wall/gran granular refuse `damping tsuji` with dmt or jkr
+    /// ("Cannot use tsuji model with a cohesive normal model", 2025 §1.16).
+    pub tsuji_refuses_cohesion: bool,
     // The log layout (2025 §7) is not a switch yet: every release writes 2021's layout.
 }
 
@@ -187,6 +203,10 @@ impl Semantics {
         pair_single: PairSingle::OwnCopy,
         pour_nfreq_at_init: false,
         wall_granular_model: false,
+        wall_classic_model: false,
+        wall_touch_strict: false,
+        dmt_fncrit_own_cohesion: false,
+        tsuji_refuses_cohesion: false,
     };
 
     /// LAMMPS 22 Jul 2025 - Update 4: GranularModel and its sub-models
@@ -205,6 +225,10 @@ impl Semantics {
         pair_single: PairSingle::SameLaw,
         pour_nfreq_at_init: true,
         wall_granular_model: true,
+        wall_classic_model: true,
+        wall_touch_strict: true,
+        dmt_fncrit_own_cohesion: true,
+        tsuji_refuses_cohesion: true,
     };
 
     /// The specialised contact kernels (physics/kernel) follow 2021's operation order for

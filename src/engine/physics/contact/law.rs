@@ -13,6 +13,7 @@
 use super::libm::cbrt;
 
 mod rotation;
+mod tangential_classic;
 pub use super::model::{
     mix_stiffness_e, mix_stiffness_g, tsuji_alpha, tsuji_alpha_pow, Damping, Normal, PairCoeff,
     Roll, Tangential, Twist,
@@ -389,6 +390,9 @@ pub fn tangential(
     let mut k_tangential = c.kt;
     let damp_tangential = c.xgammat * damp_normal_prefactor;
     let (mut fs1, mut fs2, mut fs3, mut fs);
+    if history && c.tangential.classic() {
+        return tangential_classic::tangential(c, h, t, n, a, fscrit, damp_tangential, vtr, step);
+    }
     if history {
         let tm = c.tangential;
         if step.probe {
@@ -614,7 +618,13 @@ pub fn contact(
     let nf = normal(v, c, k.delta, dr, k.reff, coh);
     let damp_normal_prefactor = damping(v, c, k.meff, &nf, k.delta);
     let fntot = normal_total(c, nf.fne, damp_normal_prefactor, k.vnnr);
-    let fncrit = fncrit(c, nf.fne, fntot, *coh, k.reff);
+    // 2025 §1.15: DMT's friction limit reads its own surface energy.
+    let coh_fncrit = if v.sem.dmt_fncrit_own_cohesion && c.normal == Normal::Dmt {
+        c.cohesion
+    } else {
+        *coh
+    };
+    let fncrit = fncrit(c, nf.fne, fntot, coh_fncrit, k.reff);
     let fscrit = c.mu * fncrit;
     let tan = tangential(
         v,
