@@ -206,17 +206,6 @@ impl Semantics {
         pour_nfreq_at_init: true,
         wall_granular_model: true,
     };
-
-    /// The specialised contact kernels (physics/kernel) follow 2021's operation order for
-    /// hertz(/material) + tsuji + mindlin; they are exact for a release whose switches in
-    /// their remit are 2021's.
-    pub fn fast_kernel_exact(&self) -> bool {
-        let k = &Semantics::LAMMPS_2021;
-        self.elastic_order == k.elastic_order
-            && self.tsuji_form == k.tsuji_form
-            && self.coulomb_cap == k.coulomb_cap
-            && self.torque_accumulation == k.torque_accumulation
-    }
 }
 
 #[cfg(test)]
@@ -252,11 +241,5 @@ mod tests {
             tsuji_alpha_in(&Semantics::LAMMPS_2025, 0.6),
             0.2532703808000005
         );
-    }
-
-    #[test]
-    fn only_2021_runs_the_fast_kernel() {
-        assert!(Semantics::LAMMPS_2021.fast_kernel_exact());
-        assert!(!Semantics::LAMMPS_2025.fast_kernel_exact());
     }
 }

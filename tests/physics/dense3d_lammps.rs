@@ -169,3 +169,40 @@ fn granular_5120_atoms_parallel_kernel() {
         false,
     );
 }
+
+/// The same 5120 atoms under `-lammps 2025`: the 3-D kernel in 2025's operation orders, on
+/// one thread and in parallel on two, gives the bits of the generic law (the one the 2025
+/// goldens check; this deck's wall/gran hertz/history floor is outside them), and differs
+/// from the 2021 run.
+#[test]
+fn granular_5120_atoms_parallel_kernel_under_lammps_2025() {
+    let vars = [
+        ("nx", "16"),
+        ("nz", "20"),
+        ("steps", "800"),
+        ("every", "100"),
+        ("newton", "on"),
+    ];
+    let exe = env!("CARGO_BIN_EXE_lmp-rs");
+    let one = |release: &str, threads: &str, generic: bool| {
+        let dir = tempdir();
+        let extra = ["-lammps", release, "-threads", threads];
+        let log = run_in(dir.path(), exe, &vars, &extra, generic);
+        let dump = std::fs::read_to_string(dir.path().join("dump.dense3d")).expect("dump");
+        (thermo_block(&log), dump)
+    };
+    let (t, d) = one("2025", "1", true);
+    assert!(t.len() > 5, "no thermo output");
+    assert!(d.lines().count() > 5120, "dump too short");
+    for threads in ["1", "2"] {
+        let (t2, d2) = one("2025", threads, false);
+        assert!(
+            d2 == d,
+            "-threads {threads}: dump differs from the generic law, first at {}",
+            first_difference(&d, &d2)
+        );
+        assert_eq!(t2, t, "-threads {threads}: thermo differs");
+    }
+    let (_, d21) = one("2021", "1", false);
+    assert!(d21 != d, "2021 and 2025 dumps are equal");
+}

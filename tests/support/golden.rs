@@ -168,6 +168,18 @@ pub fn run_dislocation(
     post: Option<&str>,
     dump: &str,
 ) -> (String, String) {
+    run_dislocation_as("2021", vars, threads, env, post, dump)
+}
+
+/// [`run_dislocation`] with `-lammps release`.
+pub fn run_dislocation_as(
+    release: &str,
+    vars: &[(&str, &str)],
+    threads: &str,
+    env: Option<&str>,
+    post: Option<&str>,
+    dump: &str,
+) -> (String, String) {
     let dir = tempfile::tempdir().expect("temp dir");
     let mut deck = repo().join("lammps_decks/in.dislocation");
     if let Some(post) = post {
@@ -178,7 +190,8 @@ pub fn run_dislocation(
     }
     let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"));
     cmd.current_dir(dir.path())
-        .args(["-log", "log.t", "-screen", "none", "-threads", threads]);
+        .args(["-log", "log.t", "-screen", "none", "-threads", threads])
+        .args(["-lammps", release]);
     for (k, v) in vars {
         cmd.args(["-var", k, v]);
     }

@@ -6,6 +6,7 @@
 
 use rayon::prelude::*;
 
+use super::orders::Orders;
 use super::slots::SlotTable;
 use super::HotModel;
 use crate::engine::physics::neighbor::NeighList;
@@ -62,8 +63,9 @@ pub(super) trait Dim: Sized {
 
     fn block() -> Self::Block;
 
-    /// Evaluates `s` (updating its history and touch flags) into `out`, one per slot.
-    fn eval(
+    /// Evaluates `s` (updating its history and touch flags) into `out`, one per slot, in
+    /// the operation orders `O`.
+    fn eval<O: Orders>(
         blk: &mut Self::Block,
         e: &Eval<'_>,
         s: Slots<'_>,
@@ -79,7 +81,7 @@ pub(super) trait Dim: Sized {
     /// evaluates into them directly.
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    fn eval_rows(
+    fn eval_rows<O: Orders>(
         blk: &mut Self::Block,
         out: &mut [Self::Out],
         e: &Eval<'_>,
@@ -88,7 +90,7 @@ pub(super) trait Dim: Sized {
         touch: &mut [bool],
         rows: &mut [Self::Row],
     ) {
-        Self::eval(blk, e, s, hist, touch, out);
+        Self::eval::<O>(blk, e, s, hist, touch, out);
         Self::keep(out, rows);
     }
 
@@ -139,7 +141,7 @@ impl<D: Dim> Scratch<D> {
 /// i and j at once. Slots are visited in increasing order, so every atom receives its
 /// terms in the gather's order (the same additions from the same +0 start give the same
 /// bits), and no per-slot rows or incidence lists are stored.
-pub(super) fn serial<D: Dim>(
+pub(super) fn serial<D: Dim, O: Orders>(
     table: &SlotTable,
     e: &Eval<'_>,
     hist: &mut [f64],
@@ -161,7 +163,7 @@ pub(super) fn serial<D: Dim>(
             let h = &mut hist[3 * s0..3 * (s0 + n)];
             let t = &mut touch[s0..s0 + n];
             let out = &mut scr.out[..n];
-            D::eval(&mut scr.blk, e, s, h, t, out);
+            D::eval::<O>(&mut scr.blk, e, s, h, t, out);
             D::scatter(out, s, t, &mut carry, acc, e.p, sc);
             s0 += n;
         }
@@ -178,7 +180,7 @@ type AtomChunk<'a> = (usize, (&'a mut [[f64; 3]], &'a mut [[f64; 3]]));
 /// A parallel evaluation in two passes that give the same bits for any thread count:
 /// every slot evaluated independently into `rows`, then every atom summing its rows in
 /// increasing slot order (LAMMPS's order). `table`'s incidence lists must be built.
-pub(super) fn parallel<D: Dim>(
+pub(super) fn parallel<D: Dim, O: Orders>(
     table: &SlotTable,
     rows: &mut Vec<D::Row>,
     e: &Eval<'_>,
@@ -205,7 +207,7 @@ pub(super) fn parallel<D: Dim>(
             let s = table.block(e.list, base + k0, n);
             let h = &mut hist[3 * k0..3 * (k0 + n)];
             let (t, r) = (&mut touch[k0..k0 + n], &mut rows[k0..k0 + n]);
-            D::eval_rows(&mut scr.blk, &mut scr.out[..n], e, s, h, t, r);
+            D::eval_rows::<O>(&mut scr.blk, &mut scr.out[..n], e, s, h, t, r);
             k0 += n;
         }
     };

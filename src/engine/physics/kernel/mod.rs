@@ -21,13 +21,17 @@
 //!
 //! The per-contact arithmetic repeats `PairGranular::compute` operation by operation for
 //! this model (no fused multiply-adds, same association), so results stay bit-identical
-//! with LAMMPS. The virial is tallied serially in slot order, only on steps that need it.
+//! with LAMMPS, in the operation orders of the run's release (`orders`: one monomorphised
+//! kernel per set of orders, chosen once per run, no per-contact switch). The virial is
+//! tallied serially in slot order, only on steps that need it.
 //!
 //! Layout: `driver` holds both passes and the serial fusion once, generic over a
-//! `driver::Dim`; `threed` and `twod` supply the block arithmetic and row layouts of the
-//! 3-D kernel and of its 2-D form; `slots` the per-list slot table.
+//! `driver::Dim` and an `orders::Orders`; `threed` and `twod` supply the block arithmetic
+//! and row layouts of the 3-D kernel and of its 2-D form; `orders` the release-dependent
+//! expressions; `slots` the per-list slot table.
 
 use self::driver::Eval;
+use self::orders::{Instance, Orders, Orders2021, Orders2025};
 use self::slots::SlotTable;
 use self::threed::ThreeD;
 use self::twod::TwoD;
@@ -37,6 +41,7 @@ use super::parallel::in_pool;
 use super::particles::{ForceAccum, Particles};
 
 mod driver;
+mod orders;
 mod slots;
 mod threed;
 mod twod;
@@ -64,12 +69,16 @@ pub struct HotModel {
     uniform: Option<HotCoeff>,
     /// The coefficients allow the 2-D kernel (see `twod`).
     twod_ok: bool,
+    /// The operation orders of the run's release.
+    orders: Instance,
 }
 
 impl HotModel {
     /// The kernel applies when the pair's history is exactly the three Mindlin shear
-    /// displacements and every set type pair is hertz(/material) + tsuji + mindlin.
+    /// displacements, every set type pair is hertz(/material) + tsuji + mindlin, and the
+    /// release's switches in the kernel's remit have an instance (`orders`).
     pub fn detect(pair: &PairGranular) -> Option<HotModel> {
+        let orders = Instance::of(pair.sem)?;
         let l = pair.layout;
         if l.size != 3 || l.rescale || l.beyond_contact || !pair.tangential_history {
             return None;
@@ -116,6 +125,7 @@ impl HotModel {
             coeffs,
             uniform,
             twod_ok,
+            orders,
         })
     }
 }
@@ -186,16 +196,33 @@ impl HotState {
             dt,
             history_update,
         };
-        if twod && self.twod_applies(&e, hist, acc) {
+        match model.orders {
+            Instance::Lammps2021 => self.evaluate::<Orders2021>(&e, hist, touch, twod, acc),
+            Instance::Lammps2025 => self.evaluate::<Orders2025>(&e, hist, touch, twod, acc),
+        }
+    }
+
+    /// [`HotState::compute`] in the operation orders `O`: the 2-D kernel when it applies,
+    /// else the 3-D one, serial or parallel.
+    fn evaluate<O: Orders>(
+        &mut self,
+        e: &Eval<'_>,
+        hist: &mut [f64],
+        touch: &mut [bool],
+        twod: bool,
+        acc: &mut ForceAccum,
+    ) {
+        let (model, p, list) = (e.model, e.p, e.list);
+        if twod && self.twod_applies(e, hist, acc) {
             // Every slot's z history is a zero from here on (until the next list build
             // or 3-D evaluation), so the next step need not scan for it.
             self.zhist_zero = true;
             self.used_2d = true;
             if in_pool() {
                 self.table.build_inc(list, p.nlocal);
-                driver::parallel::<TwoD>(&self.table, &mut self.rows2d, &e, hist, touch, acc);
+                driver::parallel::<TwoD, O>(&self.table, &mut self.rows2d, e, hist, touch, acc);
             } else {
-                driver::serial::<TwoD>(&self.table, &e, hist, touch, acc);
+                driver::serial::<TwoD, O>(&self.table, e, hist, touch, acc);
             }
             return;
         }
@@ -206,13 +233,13 @@ impl HotState {
         // atoms: max RSS 147.6 -> 137.7 MiB; 131.0 with the 2-D kernel's 32 B/slot,
         // against 135.8 for `lmp -np 1`).
         if !in_pool() || (twod && model.twod_ok) {
-            driver::serial::<ThreeD>(&self.table, &e, hist, touch, acc);
+            driver::serial::<ThreeD, O>(&self.table, e, hist, touch, acc);
             return;
         }
         self.table.build_inc(list, p.nlocal);
-        driver::parallel::<ThreeD>(&self.table, &mut self.rows, &e, hist, touch, acc);
+        driver::parallel::<ThreeD, O>(&self.table, &mut self.rows, e, hist, touch, acc);
         if acc.virial_global || acc.virial_atom {
-            threed::tally_rows(&self.table, &self.rows, &e, touch, acc);
+            threed::tally_rows(&self.table, &self.rows, e, touch, acc);
         }
     }
 

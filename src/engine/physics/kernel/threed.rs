@@ -1,10 +1,11 @@
 //! The 3-D form of the specialised kernel: [`PairGranular::compute`]'s arithmetic for
 //! hertz(/material) + tsuji + mindlin, operation by operation (no fused multiply-adds,
-//! same association), over blocks of slots.
+//! same association), over blocks of slots, in the release's orders ([`Orders`]).
 //!
 //! [`PairGranular::compute`]: crate::engine::physics::pair::granular::PairGranular::compute
 
 use super::driver::{Dim, Eval, ScatterCtx, Scratch, Slots, BLOCK};
+use super::orders::{self, Orders};
 use super::slots::SlotTable;
 use super::{HotCoeff, HotModel, EPSILON};
 use crate::engine::physics::particles::{ForceAccum, Particles};
@@ -32,7 +33,7 @@ impl Dim for ThreeD {
     }
 
     #[inline]
-    fn eval(
+    fn eval<O: Orders>(
         blk: &mut Block,
         e: &Eval<'_>,
         s: Slots<'_>,
@@ -40,11 +41,11 @@ impl Dim for ThreeD {
         touch: &mut [bool],
         out: &mut [Out],
     ) {
-        blk.normal(e.model, e.p, s.i, s.j, s.pc);
+        blk.normal::<O>(e.model, e.p, s.i, s.j, s.pc);
         if e.history_update {
             blk.history(hist, e.dt);
         }
-        blk.tangential(hist, out, touch);
+        blk.tangential::<O>(hist, out, touch);
     }
 
     fn keep(out: &[Out], rows: &mut [Out]) {
@@ -52,7 +53,7 @@ impl Dim for ThreeD {
     }
 
     #[inline]
-    fn eval_rows(
+    fn eval_rows<O: Orders>(
         blk: &mut Block,
         _out: &mut [Out],
         e: &Eval<'_>,
@@ -61,7 +62,7 @@ impl Dim for ThreeD {
         touch: &mut [bool],
         rows: &mut [Out],
     ) {
-        Self::eval(blk, e, s, hist, touch, rows);
+        Self::eval::<O>(blk, e, s, hist, touch, rows);
     }
 
     #[inline]
@@ -244,7 +245,14 @@ impl Block {
     /// Geometry, Hertz normal force with Tsuji damping, relative tangential velocity,
     /// Coulomb limit (LAMMPS's order of operations), in three short loops, each with a
     /// single sqrt on its dependency chain, so that many slots are in flight at once.
-    fn normal(&mut self, model: &HotModel, p: &Particles, bi: &[u32], bj: &[u32], pc: &[[f64; 2]]) {
+    fn normal<O: Orders>(
+        &mut self,
+        model: &HotModel,
+        p: &Particles,
+        bi: &[u32],
+        bj: &[u32],
+        pc: &[[f64; 2]],
+    ) {
         let n = bi.len().min(bj.len()).min(pc.len()).min(BLOCK);
         self.n = n;
         // One range test against the shortest particle array lets the compiler drop the
@@ -320,15 +328,8 @@ impl Block {
             let meff = pc[k][1];
             let delta = self.delta[k];
             let a = self.a[k];
-            let e = c.kn;
-            let mut kk = e;
-            let mut fne = kk * delta;
-            fne *= a;
-            kk *= a;
-            let knfac = kk;
-
-            let damp_normal = (meff * knfac).sqrt();
-            let damp_normal_prefactor = c.damp * damp_normal;
+            let (fne, damp_normal_prefactor) =
+                orders::normal_force::<O>(c.kn, delta, a, meff, c.damp);
             let fdamp = -damp_normal_prefactor * vnnr;
             let fntot = fne + fdamp;
 
@@ -384,7 +385,7 @@ impl Block {
     /// Tangential force with the Coulomb cap (history rescaled when sliding), the
     /// per-slot force and torque terms (f, τ_i and τ_j terms);
     /// non-touching slots get zero history and rows.
-    fn tangential(&self, hist: &mut [f64], out: &mut [Out], touch: &mut [bool]) {
+    fn tangential<O: Orders>(&self, hist: &mut [f64], out: &mut [Out], touch: &mut [bool]) {
         for (k, ((h, o), t)) in hist
             .chunks_exact_mut(3)
             .zip(out.iter_mut())
@@ -405,10 +406,10 @@ impl Block {
             let slide = fs > fscrit;
             let shrmag = (h0 * h0 + h1 * h1 + h2 * h2).sqrt();
             let minv = -1.0 / k_t;
-            let s0 = minv * (fscrit * fs1 / fs + damp_t * vtr1);
-            let s1 = minv * (fscrit * fs2 / fs + damp_t * vtr2);
-            let s2 = minv * (fscrit * fs3 / fs + damp_t * vtr3);
-            let ratio = fscrit / fs;
+            let s0 = orders::cap::<O>(fs1, damp_t * vtr1, minv, fscrit, fs);
+            let s1 = orders::cap::<O>(fs2, damp_t * vtr2, minv, fscrit, fs);
+            let s2 = orders::cap::<O>(fs3, damp_t * vtr3, minv, fscrit, fs);
+            let ratio = orders::scale::<O>(fscrit, fs);
             let ((fs1, fs2, fs3), (h0, h1, h2)) = if slide {
                 if shrmag != 0.0 {
                     ((fs1 * ratio, fs2 * ratio, fs3 * ratio), (s0, s1, s2))

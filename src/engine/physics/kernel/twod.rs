@@ -20,8 +20,9 @@
 //!   rsht is used only through |rsht| in the frame-update test (false) and in the
 //!   projection that test then discards;
 //! * fs3 = (−kt)(+0) − damp_t (+0) = −0; when sliding with a non-zero history the
-//!   rescaled h_z = minv ((fscrit (−0))/fs + damp_t (+0)) = minv (+0) = −0 (minv < 0),
-//!   otherwise h_z stays +0; non-touching slots store +0.
+//!   rescaled h_z = minv ((fscrit (−0))/fs + damp_t (+0)) = minv (+0) = −0 (minv < 0;
+//!   in 2025's order ((s (−0)) + damp_t (+0)) minv, with s = fscrit (1/fs) ≥ 0, is the
+//!   same −0), otherwise h_z stays +0; non-touching slots store +0.
 //!
 //! The z force and the x/y torques are not computed: the caller uses this kernel only
 //! when `fix enforce2d` over every atom is the first fix to touch forces after the pair
@@ -39,6 +40,7 @@
 use rayon::prelude::*;
 
 use super::driver::{Dim, Eval, ScatterCtx, Scratch, Slots, BLOCK};
+use super::orders::{self, Orders};
 use super::{HotCoeff, HotModel, EPSILON};
 use crate::engine::physics::parallel::in_pool;
 use crate::engine::physics::particles::{ForceAccum, Particles};
@@ -121,7 +123,7 @@ impl Dim for TwoD {
 
     /// Always updates the history: the caller takes this kernel only then.
     #[inline]
-    fn eval(
+    fn eval<O: Orders>(
         blk: &mut Block,
         e: &Eval<'_>,
         s: Slots<'_>,
@@ -129,7 +131,7 @@ impl Dim for TwoD {
         touch: &mut [bool],
         out: &mut [Out],
     ) {
-        blk.eval(e.model, e.p, (s.i, s.j, s.pc), hist, out, touch, e.dt);
+        blk.eval::<O>(e.model, e.p, (s.i, s.j, s.pc), hist, out, touch, e.dt);
     }
 
     /// j's force and both torques are kept; the gather negates for i, as the kernel did.
@@ -317,7 +319,7 @@ impl Default for Block {
 impl Block {
     /// All stages for one block of slots: `slots` = (i, j, pair constants) per slot.
     #[allow(clippy::too_many_arguments)]
-    fn eval(
+    fn eval<O: Orders>(
         &mut self,
         model: &HotModel,
         p: &Particles,
@@ -329,16 +331,16 @@ impl Block {
     ) {
         let (bi, bj, pc) = slots;
         match &model.uniform {
-            Some(u) => self.normal::<true>(model, u, p, bi, bj, pc),
-            None => self.normal::<false>(model, &HotCoeff::default(), p, bi, bj, pc),
+            Some(u) => self.normal::<O, true>(model, u, p, bi, bj, pc),
+            None => self.normal::<O, false>(model, &HotCoeff::default(), p, bi, bj, pc),
         }
         self.history_tangential(hist, rows, touch, dt);
-        self.slide(hist, rows);
+        self.slide::<O>(hist, rows);
     }
 
     /// Geometry, Hertz + Tsuji normal force, tangential relative velocity and Coulomb
     /// limit; `U`: every type pair has the coefficients `uc`.
-    fn normal<const U: bool>(
+    fn normal<O: Orders, const U: bool>(
         &mut self,
         model: &HotModel,
         uc: &HotCoeff,
@@ -417,9 +419,8 @@ impl Block {
             let meff = pc[k][1];
             let delta = self.delta[k];
             let a = self.a[k];
-            let fne = c.kn * delta * a;
-            let knfac = c.kn * a;
-            let damp_normal_prefactor = c.damp * (meff * knfac).sqrt();
+            let (fne, damp_normal_prefactor) =
+                orders::normal_force::<O>(c.kn, delta, a, meff, c.damp);
             let fdamp = -damp_normal_prefactor * vnnr;
             let fntot = fne + fdamp;
             let wr3 = self.wr3[k];
@@ -526,7 +527,7 @@ impl Block {
 
     /// The sliding slots queued by [`Block::history_tangential`]: Coulomb rescale of
     /// the force and the history (LAMMPS's order of operations), rows rewritten.
-    fn slide(&self, hist: &mut [f64], rows: &mut [Out]) {
+    fn slide<O: Orders>(&self, hist: &mut [f64], rows: &mut [Out]) {
         for &k in &self.sl[..self.nslide.min(BLOCK)] {
             let k = usize::from(k);
             if !self.touch[k] {
@@ -541,10 +542,10 @@ impl Block {
             let (h0, h1) = (h[0], h[1]);
             // shrmag != 0 exactly when its square-sum is (sqrt of a positive is positive)
             let (fs1, fs2) = if h0 * h0 + h1 * h1 != 0.0 {
-                let ratio = fscrit / fs;
+                let ratio = orders::scale::<O>(fscrit, fs);
                 let minv = -1.0 / k_t;
-                h[0] = minv * (fscrit * fs1 / fs + damp_t * vtr1);
-                h[1] = minv * (fscrit * fs2 / fs + damp_t * vtr2);
+                h[0] = orders::cap::<O>(fs1, damp_t * vtr1, minv, fscrit, fs);
+                h[1] = orders::cap::<O>(fs2, damp_t * vtr2, minv, fscrit, fs);
                 h[2] = -0.0;
                 (fs1 * ratio, fs2 * ratio)
             } else {

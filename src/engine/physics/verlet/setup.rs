@@ -215,12 +215,9 @@ impl Physics {
             use_history = dnum > 0 || beyond;
         }
         let hot_model = match &self.pair {
-            // The kernels follow 2021's operation order: other releases take the general
-            // law (issue #16; their speed is a later step).
-            Some(PairStyle::Granular(p))
-                if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none()
-                    && p.sem.fast_kernel_exact() =>
-            {
+            // The kernels follow the release's operation orders where they have an
+            // instance for them (kernel/orders.rs); detect says None otherwise.
+            Some(PairStyle::Granular(p)) if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none() => {
                 HotModel::detect(p)
             }
             _ => None,
