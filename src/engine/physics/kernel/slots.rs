@@ -189,13 +189,15 @@ impl SlotTable {
     }
 
     /// Start of a one-thread evaluation, which adds each block's terms into f and τ:
-    /// zeroes them and returns how many slots there are to walk. Inlined: called from
-    /// its own frame, the fills became memset calls (+50 Ir/atom-step on the paper deck,
-    /// callgrind counting `rep stosb` per byte).
+    /// zeroes them and returns how many slots there are to walk. The zero is passed
+    /// through `black_box`, so the compiler cannot turn the fills into memset calls,
+    /// which it did or did not depending on inlining (+50 Ir/atom-step on the paper deck
+    /// when it did, callgrind counting `rep stosb` per byte); it is +0 all the same.
     #[inline(always)]
     pub(super) fn serial_start(&self, list: &NeighList, acc: &mut ForceAccum) -> usize {
-        acc.f.fill([0.0; 3]);
-        acc.torque.fill([0.0; 3]);
+        let zero = std::hint::black_box(0.0_f64);
+        acc.f.fill([zero; 3]);
+        acc.torque.fill([zero; 3]);
         list.j
             .len()
             .min(self.slot_i.len())
