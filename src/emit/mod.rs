@@ -179,7 +179,7 @@ impl<'a> Recorder<'a> {
         let neigh = lammps::Neigh {
             skin: n.skin.unwrap_or(self.engine.world.units.skin),
             every: n.every,
-            delay: n.delay,
+            delay: n.delay_in(self.engine.world.lammps.semantics()),
             check: n.check,
         };
         let out = lammps::write_deck(header, &self.lines, self.opts.data, &neigh);

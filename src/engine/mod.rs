@@ -359,8 +359,9 @@ impl Executor for Engine {
             "restart" => self.cmd_restart(cmd)?,
             "run" => self.cmd_run(cmd, env)?,
             "fix" if cmd.args.get(2).is_some_and(|w| w.text == "pour") => {
-                let msg = self.physics.fix_pour(cmd, &self.world, &self.regions)?;
-                env.out.message(&msg);
+                if let Some(msg) = self.physics.fix_pour(cmd, &self.world, &self.regions)? {
+                    env.out.message(&msg);
+                }
             }
             _ => {
                 let handled = self.physics.command(cmd, &mut self.world)?;

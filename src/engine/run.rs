@@ -22,7 +22,7 @@ use super::physics::ForceFlags;
 use super::setup::args::{err_at, illegal, parse_i64, parse_yes_no};
 use super::Engine;
 use crate::diag::Diagnostic;
-use crate::io::printf::{c_format, fmt_shortest, FmtArg};
+use crate::io::printf::fmt_shortest;
 use crate::script::command::{Command, Env, Word};
 
 /// Per-atom bytes of the sphere arrays lmp-rs keeps (for the memory line).
@@ -185,6 +185,7 @@ impl Engine {
         self.in_run = true;
         crate::io::signal::set_in_run(true);
         let result = (|| -> Result<(), Diagnostic> {
+            self.thermo.log_layout = self.world.lammps.semantics().log_layout;
             if do_setup {
                 self.thermo.liggghts =
                     super::physics::pair::liggghts::is_liggghts_deck(&self.physics);
@@ -337,6 +338,7 @@ impl Engine {
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.stability_setup(env);
         self.fault_check(true).map_err(&place)?;
+        self.print_init_lines(env);
         if !self.thermo.liggghts {
             self.print_neighbor_info(env)
                 .map_err(|d| d.with_span(cmd.name.span))?;
@@ -485,7 +487,6 @@ impl Engine {
         ra: &RunArgs,
         loop_time: f64,
     ) -> Result<(), Diagnostic> {
-        let at = at(&cmd.name);
         let nsteps = ra.nsteps;
         // Verlet::cleanup → update_time
         self.atime += (self.world.ntimestep - self.atimestep) as f64 * self.world.dt;
@@ -509,10 +510,12 @@ impl Engine {
             let t_step = loop_time / nsteps as f64;
             let step_t = 1.0 / t_step;
             let tau_day = 24.0 * 3600.0 / t_step * self.world.dt;
-            let a = c_format("%.3f", &[FmtArg::Float(tau_day)]).map_err(|e| at(e.into()))?;
-            let b = c_format("%.3f", &[FmtArg::Float(step_t)]).map_err(|e| at(e.into()))?;
-            env.out
-                .message(&format!("Performance: {a} tau/day, {b} timesteps/s"));
+            let line = self
+                .thermo
+                .layout()
+                .performance_line(tau_day, step_t, natoms)
+                .map_err(|d| d.with_span(cmd.name.span))?;
+            env.out.message(&line);
         }
         if ra.post {
             self.print_run_summary(env)

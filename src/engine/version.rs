@@ -147,6 +147,19 @@ pub enum PairSingle {
     SameLaw,
 }
 
+/// How the log and screen output is laid out (2025 §7): the thermo columns, the
+/// `{fmt}` number formats of the messages, the neighbour-list block and the run summary.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LogLayout {
+    /// Thermo names and values each followed by one space (`%8ld`, `%12.8g`); {fmt} 7's
+    /// `{:.8}` keeps trailing zeros (`0.0050000000`).
+    Lammps2021,
+    /// Centred thermo names in 11 (integer) or 14 (float) columns, values `%10ld ` and
+    /// `% -14.8g` joined by one space, no trailing blank after a user format; `{:.8}`
+    /// prints the shortest digits (`0.005`).
+    Lammps2025,
+}
+
 /// Everything one LAMMPS release computes in its own way, as named switches.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Semantics {
@@ -168,10 +181,65 @@ pub struct Semantics {
     /// particle of infinite radius and mass (2025 §2.4: lmp-rs's `-wall-law corrected`,
     /// with the torque at the full radius).
     pub wall_granular_model: bool,
-    // The log layout (2025 §7) is not a switch yet: every release writes 2021's layout.
+    /// `neigh_modify delay` when the deck does not set it (2025 §8: 10 in 2021, 0 in
+    /// 2025). It changes when lists are rebuilt, so the neighbour counts in the log.
+    pub neigh_delay_default: i64,
+    /// The log layout (2025 §7).
+    pub log_layout: LogLayout,
+}
+
+/// A switch of [`Semantics`] that changes numbers: its field name, the item of
+/// golden/lammps-2025/README.md that documents it, and what it changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct SwitchInfo {
+    pub name: &'static str,
+    pub item: &'static str,
+    pub what: &'static str,
+}
+
+/// Every switch that can change a run's numbers (the log layout only changes its text).
+pub const SWITCHES: &[SwitchInfo] = &[
+    sw("elastic_order", "1.1", "Hertz-family elastic force: (k·δ)·a in 2021, (k·a)·δ in 2025"),
+    sw("tsuji_form", "1.2", "Tsuji damping prefactor: α·sqrt(m·k_n) in 2021, sqrt((m·F_ne)/δ)·α in 2025"),
+    sw("tsuji_alpha_sum", "1.3", "Tsuji α(e) polynomial summed left to right in 2021, in three groups in 2025"),
+    sw("viscoelastic_order", "1.4", "viscoelastic damping: damp·(a·m) in 2021, (damp·m)·a in 2025"),
+    sw("coulomb_cap", "1.6-1.7", "Coulomb cap of the tangential force and history: divide each component (2021) or scale by F_s/|f| (2025)"),
+    sw("force_increment", "1.8", "force-history increment: −(k·v)·dt in 2021, ((−k)·dt)·v in 2025"),
+    sw("twist_form", "1.11", "twisting marshall: 2025 takes k_tw from the unscaled tangential k (a different torque with mindlin)"),
+    sw("rolling_form", "1.12", "rolling sds: 2025 does not cap the history at setup, and caps it in another order"),
+    sw("torque_accumulation", "1.13", "with rolling/twisting, 2025 sums each contact's torque first (roll before twist)"),
+    sw("pair_single", "1, 6", "compute pair/local: 2021 evaluates its own copy of the law, 2025 the force law itself"),
+    sw("pour_nfreq_at_init", "4", "fix pour's insertion interval: from the dt at the fix (2021) or of the first run, rounded with lround (2025)"),
+    sw("wall_granular_model", "2.4", "fix wall/gran granular: 2021's law with its bugs, or pair granular's law with the wall as a particle (2025)"),
+    sw("neigh_delay_default", "8", "neigh_modify delay when the deck sets none: 10 in 2021, 0 in 2025 (when lists are rebuilt)"),
+];
+
+const fn sw(name: &'static str, item: &'static str, what: &'static str) -> SwitchInfo {
+    SwitchInfo { name, item, what }
 }
 
 impl Semantics {
+    /// Whether the switch `name` ([`SWITCHES`]) has another value in `other`.
+    pub fn differs_on(&self, other: &Semantics, name: &str) -> bool {
+        let (a, b) = (self, other);
+        match name {
+            "elastic_order" => a.elastic_order != b.elastic_order,
+            "tsuji_form" => a.tsuji_form != b.tsuji_form,
+            "tsuji_alpha_sum" => a.tsuji_alpha_sum != b.tsuji_alpha_sum,
+            "viscoelastic_order" => a.viscoelastic_order != b.viscoelastic_order,
+            "coulomb_cap" => a.coulomb_cap != b.coulomb_cap,
+            "force_increment" => a.force_increment != b.force_increment,
+            "twist_form" => a.twist_form != b.twist_form,
+            "rolling_form" => a.rolling_form != b.rolling_form,
+            "torque_accumulation" => a.torque_accumulation != b.torque_accumulation,
+            "pair_single" => a.pair_single != b.pair_single,
+            "pour_nfreq_at_init" => a.pour_nfreq_at_init != b.pour_nfreq_at_init,
+            "wall_granular_model" => a.wall_granular_model != b.wall_granular_model,
+            "neigh_delay_default" => a.neigh_delay_default != b.neigh_delay_default,
+            _ => false,
+        }
+    }
+
     /// LAMMPS 29 Sep 2021 - Update 2.
     pub const LAMMPS_2021: Semantics = Semantics {
         version: LammpsVersion::Lammps2021,
@@ -187,6 +255,8 @@ impl Semantics {
         pair_single: PairSingle::OwnCopy,
         pour_nfreq_at_init: false,
         wall_granular_model: false,
+        neigh_delay_default: 10,
+        log_layout: LogLayout::Lammps2021,
     };
 
     /// LAMMPS 22 Jul 2025 - Update 4: GranularModel and its sub-models
@@ -205,6 +275,8 @@ impl Semantics {
         pair_single: PairSingle::SameLaw,
         pour_nfreq_at_init: true,
         wall_granular_model: true,
+        neigh_delay_default: 0,
+        log_layout: LogLayout::Lammps2025,
     };
 
     /// The specialised contact kernels (physics/kernel) follow 2021's operation order for
@@ -252,6 +324,20 @@ mod tests {
             tsuji_alpha_in(&Semantics::LAMMPS_2025, 0.6),
             0.2532703808000005
         );
+    }
+
+    #[test]
+    fn every_numeric_switch_is_listed_and_differs_between_2021_and_2025() {
+        let (a, b) = (&Semantics::LAMMPS_2021, &Semantics::LAMMPS_2025);
+        for s in SWITCHES {
+            assert!(a.differs_on(b, s.name), "{}", s.name);
+            assert!(!a.differs_on(a, s.name), "{}", s.name);
+        }
+        assert!(!a.differs_on(b, "no_such_switch"));
+        // a switch added to Semantics needs a row here (the struct's field count)
+        let fields = format!("{a:?}").matches(": ").count();
+        // version and log_layout are not numeric switches
+        assert_eq!(fields, SWITCHES.len() + 2);
     }
 
     #[test]

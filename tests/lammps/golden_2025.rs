@@ -215,7 +215,43 @@ fn run_lmp_rs_2025(case: &Case) -> Result<tempfile::TempDir, String> {
     Ok(tmp)
 }
 
-/// lmp-rs's thermo values and dump values equal the 2025 golden's to the last bit.
+/// The lines of each run's thermo block: after "Per MPI rank memory ..." up to "Loop time"
+/// (the header, the rows and any warning printed between them).
+fn thermo_text(log: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let mut inside = false;
+    for l in log.lines() {
+        if l.starts_with("Per MPI rank memory") {
+            inside = true;
+        } else if l.starts_with("Loop time of") {
+            inside = false;
+        } else if inside {
+            out.push(l);
+        }
+    }
+    out
+}
+
+/// The first line where lmp-rs's thermo text and the golden's part, if any.
+fn layout_difference(ours: &str, gold: &str) -> Option<String> {
+    let (a, b) = (thermo_text(ours), thermo_text(gold));
+    if b.is_empty() {
+        return Some("no thermo block in the golden log".into());
+    }
+    let n = a.len().max(b.len());
+    (0..n).find(|&i| a.get(i) != b.get(i)).map(|i| {
+        format!(
+            "thermo line {}: lmp-rs {:?}\n  golden {:?}",
+            i + 1,
+            a.get(i).copied().unwrap_or("(none)"),
+            b.get(i).copied().unwrap_or("(none)")
+        )
+    })
+}
+
+/// lmp-rs's thermo values and dump values equal the 2025 golden's to the last bit, and
+/// its log's thermo blocks (2025's layout, README §7) and its dump files equal the
+/// golden's byte for byte.
 fn lmp_rs_reproduces(case: &Case) -> Result<String, String> {
     let tmp = run_lmp_rs_2025(case)?;
     let exact = Tolerance {
@@ -243,6 +279,12 @@ fn lmp_rs_reproduces(case: &Case) -> Result<String, String> {
         };
         if !r.passed() {
             report.push_str(&format!("-- {fname}\n{}", r.render()));
+        } else if fname == "log.lammps" {
+            if let Some(d) = layout_difference(&read(&ours)?, &read(&gold)?) {
+                report.push_str(&format!("-- {fname}: the 2025 layout differs at {d}\n"));
+            }
+        } else if read(&ours)? != read(&gold)? {
+            report.push_str(&format!("-- {fname}: same values, other bytes\n"));
         }
         files += 1;
     }
@@ -306,4 +348,55 @@ fn lmp_rs_2025_not_yet_list_names_goldens() {
     for (n, _) in NOT_YET_2025 {
         assert!(names.iter().any(|m| m == n), "{n}: no such 2025 golden");
     }
+}
+
+/// The layout check fails on 2021's layout of the same thermo block.
+#[test]
+fn the_2025_layout_check_tells_2021s_layout() {
+    let gold = "Per MPI rank memory allocation (min/avg/max) = 10.64 | 10.64 | 10.64 Mbytes\n   Step        Atoms        KinEng     \n         0           2  1.4726215563702154e-09\nLoop time of 0.00142831 on 1 procs\n";
+    let old = "Per MPI rank memory allocation (min/avg/max) = 11.89 | 11.89 | 11.89 Mbytes\nStep Atoms KinEng \n       0        2 1.4726215563702154e-09 \nLoop time of 0.000868032 on 1 procs\n";
+    assert_eq!(layout_difference(gold, gold), None);
+    let d = layout_difference(old, gold).expect("2021's header is not 2025's");
+    assert!(d.starts_with("thermo line 1"), "{d}");
+}
+
+/// Live: every thermo_style / thermo_modify variant of lammps_decks/log_layout/ (integer
+/// and float columns in every order, negative and huge values, style one, user float,
+/// int, column and line formats, `format none`) prints as LAMMPS 2025 prints it, line for
+/// line, and differently from 2021's layout.
+#[test]
+fn lmp_rs_2025_prints_thermo_as_lammps_2025_does() {
+    require(
+        lmp_2025().to_str().unwrap_or(""),
+        "tools/lammps-2025 installs LAMMPS 22 Jul 2025 (tools/test runs it)",
+    );
+    let deck = repo().join("lammps_decks/log_layout/in.thermo_styles");
+    let run = |exe: &Path, pre: &[&str]| -> String {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = std::process::Command::new(exe)
+            .args(pre)
+            .arg("-in")
+            .arg(&deck)
+            .args(["-log", "log.lammps", "-screen", "none"])
+            .env("OMP_NUM_THREADS", "1")
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            exe.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        read(&tmp.path().join("log.lammps")).unwrap()
+    };
+    let lmp_rs = Path::new(env!("CARGO_BIN_EXE_lmp-rs"));
+    let theirs = run(&lmp_2025(), &[]);
+    let ours = run(lmp_rs, &["-lammps", "2025"]);
+    let blocks = theirs.matches("Loop time of").count();
+    assert_eq!(blocks, 12, "the deck's runs");
+    assert_eq!(thermo_text(&ours).len(), thermo_text(&theirs).len());
+    assert_eq!(layout_difference(&ours, &theirs), None);
+    let old = run(lmp_rs, &["-lammps", "2021"]);
+    assert!(layout_difference(&old, &theirs).is_some());
 }

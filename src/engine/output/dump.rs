@@ -36,6 +36,7 @@ use std::io::Write;
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
 use crate::engine::state::atomfield::AtomField;
+use crate::engine::version::LogLayout;
 use crate::engine::Engine;
 use crate::io::printf::{c_format, FmtArg};
 use crate::script::command::{Command, Env, Word};
@@ -223,8 +224,13 @@ impl Engine {
                         "Dump local attributes contain no compute or fix",
                     ));
                 }
-                // dump_local.cpp keeps a space after every column name
-                let header = words.iter().map(|w| format!("{} ", w.text)).collect();
+                // 2021's dump_local.cpp keeps a space after every column name; 2025's
+                // joins them with one (§7)
+                let names: Vec<&str> = words.iter().map(|w| w.text.as_str()).collect();
+                let header = match self.world.lammps.semantics().log_layout {
+                    LogLayout::Lammps2021 => names.iter().map(|n| format!("{n} ")).collect(),
+                    LogLayout::Lammps2025 => names.join(" "),
+                };
                 (cols, header)
             }
             "xyz" | "cfg" | "image" | "movie" | "netcdf" | "h5md" | "yaml" | "grid" => {

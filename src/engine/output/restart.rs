@@ -320,6 +320,7 @@ impl Engine {
             self.physics
                 .reinit(&self.world)
                 .map_err(|d| d.with_span(cmd.name.span))?;
+            self.print_init_lines(env);
         }
         if self.dry_run {
             return Ok(());

@@ -75,6 +75,20 @@ impl Engine {
         out
     }
 
+    /// What an init prints after Force::init (2025: the pair-mixing line) and the lines
+    /// the fixes' init produced (2025's fix pour insertion line).
+    pub(crate) fn print_init_lines(&mut self, env: &mut Env) {
+        if self.physics.neighbor_info(&self.world).pair_style.is_some() {
+            let layout = super::thermo::layout_of(self.world.lammps.semantics().log_layout);
+            for l in layout.init_lines(self.world.ntypes) {
+                env.out.message(&l);
+            }
+        }
+        for l in self.physics.take_init_notes() {
+            env.out.message(&l);
+        }
+    }
+
     /// Neighbor::print_pairwise_info, when the requests changed since the last block.
     pub(crate) fn print_neighbor_info(&mut self, env: &mut Env) -> Result<(), Diagnostic> {
         let ns = self.physics.neigh_settings();
@@ -90,14 +104,10 @@ impl Engine {
         let g8 = |x: f64| c_format("%.8g", &[FmtArg::Float(x)]).map_err(Diagnostic::error);
         let g = |x: f64| c_format("%g", &[FmtArg::Float(x)]).map_err(Diagnostic::error);
         let newton = if self.world.newton_pair { "on" } else { "off" };
+        let layout = self.thermo.layout();
         let mut lines = vec![
             "Neighbor list info ...".to_string(),
-            format!(
-                "  update every {} steps, delay {} steps, check {}",
-                info.every,
-                info.delay,
-                if info.check { "yes" } else { "no" }
-            ),
+            layout.neighbor_update_line(info.every, info.delay, info.check),
             format!(
                 "  max neighbors/atom: {}, page size: {}",
                 info.one, info.page
@@ -145,7 +155,10 @@ impl Engine {
                 lines.push("      stencil: none".to_string());
                 lines.push("      bin: none".to_string());
             } else {
-                lines.push(format!("      pair build: {}", info.pair_build));
+                lines.push(format!(
+                    "      pair build: {}",
+                    layout.pair_build(&info.pair_build)
+                ));
                 lines.push(format!("      stencil: {}", info.stencil));
                 lines.push("      bin: standard".to_string());
             }

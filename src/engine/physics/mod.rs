@@ -52,6 +52,7 @@ pub(crate) use self::verlet::pbc;
 use self::verlet::RunState;
 use super::setup::args;
 use super::state::world::World;
+use super::version::Semantics;
 use crate::diag::Diagnostic;
 use crate::script::command::Command;
 
@@ -114,7 +115,8 @@ pub struct NeighSettings {
     /// `None`: the unit style's default skin.
     pub skin: Option<f64>,
     pub every: i64,
-    pub delay: i64,
+    /// `None`: the release's default ([`Semantics::neigh_delay_default`]).
+    pub delay: Option<i64>,
     pub check: bool,
     pub once: bool,
     pub one: usize,
@@ -122,12 +124,19 @@ pub struct NeighSettings {
     pub binsize_user: f64,
 }
 
+impl NeighSettings {
+    /// The delay in force under release `sem`.
+    pub fn delay_in(&self, sem: &Semantics) -> i64 {
+        self.delay.unwrap_or(sem.neigh_delay_default)
+    }
+}
+
 impl Default for NeighSettings {
     fn default() -> Self {
         NeighSettings {
             skin: None,
             every: 1,
-            delay: 10,
+            delay: None,
             check: true,
             once: false,
             one: 2000,
@@ -148,6 +157,8 @@ pub struct Physics {
     pub liggghts_props: liggghts_props::Props,
     /// Atoms and warnings from fix pour since the last [`Physics::take_inserted`].
     inserted: pour::Inserted,
+    /// Lines the last run init printed after the pair init (2025's fix pour line).
+    init_notes: Vec<String>,
     /// A restart read and not yet used by a run setup (restart.rs).
     resume: Option<Box<restart::Pending>>,
 }
@@ -251,13 +262,14 @@ impl Physics {
     }
 
     /// `fix ID group pour ...` (it needs the regions, which the setup side owns).
-    /// Returns the "Particle insertion: ..." line to print.
+    /// Returns the "Particle insertion: ..." line to print there, if the release prints
+    /// it at the command.
     pub fn fix_pour(
         &mut self,
         cmd: &Command,
         world: &World,
         regions: &[super::geometry::region::Region],
-    ) -> Result<String, Diagnostic> {
+    ) -> Result<Option<String>, Diagnostic> {
         let id = cmd.arg(0, "fix ID")?;
         let group = cmd.arg(1, "group ID")?;
         let style = cmd.arg(2, "fix style")?;
@@ -271,6 +283,11 @@ impl Physics {
         };
         self.install(fix, style)?;
         Ok(message)
+    }
+
+    /// The lines the last run init printed after the pair init (in fix order).
+    pub fn take_init_notes(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.init_notes)
     }
 
     /// Atoms fix pour added and the warnings it raised since the last call.
@@ -421,7 +438,7 @@ impl Physics {
                             "Illegal neigh_modify command: delay must be >= 0",
                         ));
                     }
-                    self.neigh.delay = n;
+                    self.neigh.delay = Some(n);
                 }
                 "check" => self.neigh.check = args::yes_no(val()?, "neigh_modify check")?,
                 "once" => self.neigh.once = args::yes_no(val()?, "neigh_modify once")?,
@@ -578,7 +595,7 @@ impl Physics {
         let newton = world.newton_pair;
         NeighborInfo {
             every: self.neigh.every,
-            delay: self.neigh.delay,
+            delay: self.neigh.delay_in(world.lammps.semantics()),
             check: self.neigh.check,
             one: self.neigh.one,
             page: self.neigh.page,

@@ -7,6 +7,7 @@ use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
 use crate::engine::setup::lattice::{Lattice, LatticeStyle};
 use crate::engine::setup::Handler;
 use crate::engine::state::system::{Domain, Face};
+use crate::engine::version::LogLayout;
 use crate::engine::Engine;
 use crate::io::printf::{c_format, FmtArg};
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
@@ -33,15 +34,21 @@ pub(crate) const COMMANDS: &[(&str, Handler)] = &[
     ("create_atoms", Engine::cmd_create_atoms),
 ];
 
-/// fmt's `{:.8}` for a double as LAMMPS's box/lattice messages print it (`%#.8g`-like:
-/// eight significant digits, trailing zeros kept).
-pub(crate) fn fmt8(x: f64) -> String {
-    c_format("%#.8g", &[FmtArg::Float(x)]).unwrap_or_else(|_| format!("{x}"))
+/// fmt's `{:.8}` for a double as LAMMPS's box/lattice messages print it: 2021's {fmt}
+/// keeps trailing zeros (`%#.8g`), 2025's prints the shortest digits (`%.8g`, §7).
+pub(crate) fn fmt8(x: f64, log: LogLayout) -> String {
+    let spec = match log {
+        LogLayout::Lammps2021 => "%#.8g",
+        LogLayout::Lammps2025 => "%.8g",
+    };
+    c_format(spec, &[FmtArg::Float(x)]).unwrap_or_else(|_| format!("{x}"))
 }
 
 impl Engine {
     pub(crate) fn box_message(&self, prefix: &str) -> Option<String> {
         let d = self.world.domain.as_ref()?;
+        let log = self.world.lammps.semantics().log_layout;
+        let fmt8 = |x: f64| fmt8(x, log);
         Some(format!(
             "{prefix}orthogonal box = ({} {} {}) to ({} {} {})",
             fmt8(d.lo[0]),

@@ -151,6 +151,7 @@ impl Engine {
             // LAMMPS's init before writing wraps atoms into the periodic box (Domain::pbc);
             // the physics side has no init hook to call here
             env.out.message("System init for write_data ...");
+            self.print_init_lines(env);
             let atoms = &mut self.world.atoms;
             for i in 0..atoms.len() {
                 for k in 0..3 {

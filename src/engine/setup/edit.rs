@@ -147,6 +147,7 @@ impl Engine {
                 }
                 // lmp->init(): fixes re-initialise (wall/gran re-converts Tsuji damping)
                 self.physics.reinit(&self.world)?;
+                self.print_init_lines(env);
                 (self.overlap_list(cut, g1, g2), 4, false)
             }
             "porosity" => {

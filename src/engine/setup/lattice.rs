@@ -53,6 +53,8 @@ pub(crate) fn command(
 ) -> Result<Lattice, Diagnostic> {
     let lat = Lattice::from_command(cmd, world.dimension, world.units.name)?;
     if lat.style != LatticeStyle::None {
+        let log = world.lammps.semantics().log_layout;
+        let fmt8 = |x: f64| fmt8(x, log);
         env.out.message(&format!(
             "Lattice spacing in x,y,z = {} {} {}",
             fmt8(lat.spacing[0]),

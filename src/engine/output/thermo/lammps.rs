@@ -6,7 +6,7 @@
 
 use std::time::SystemTime;
 
-use super::{Layout, RunStats, Thermo};
+use super::{Layout, RunStats, Thermo, VType};
 use crate::diag::Diagnostic;
 use crate::io::printf::{c_format, FmtArg};
 
@@ -47,8 +47,12 @@ impl Layout for Lammps2021 {
         s
     }
 
-    fn float_format(&self) -> &'static str {
-        "%12.8g"
+    fn default_format(&self, vtype: VType) -> &'static str {
+        match vtype {
+            VType::Float => "%12.8g",
+            VType::Int => "%8d",
+            VType::BigInt => "%8ld",
+        }
     }
 
     fn setup_lines(&self, _now: SystemTime, mbytes: f64) -> Result<Vec<String>, Diagnostic> {

@@ -84,8 +84,12 @@ impl Layout for Liggghts380 {
         s
     }
 
-    fn float_format(&self) -> &'static str {
-        FLOAT_FORMAT
+    fn default_format(&self, vtype: VType) -> &'static str {
+        match vtype {
+            VType::Float => FLOAT_FORMAT,
+            VType::Int => "%8d",
+            VType::BigInt => "%8ld",
+        }
     }
 
     /// The lines that open a run's output (Verlet::setup, Output::setup).

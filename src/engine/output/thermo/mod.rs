@@ -1,15 +1,17 @@
 //! `thermo`, `thermo_style one|custom`, `thermo_modify`: which values a thermo line holds
-//! and how each is printed (thermo.cpp: `%8ld` for step-like integers, `%8d` ints,
-//! `%12.8g` floats, every value followed by one space).
+//! and how each is printed (the default formats and the joining of columns are the
+//! [`Layout`]'s: [`lammps`] for 2021, [`lammps2025`], [`liggghts`]).
 
 pub(crate) mod commands;
 pub mod lammps;
+pub mod lammps2025;
 pub mod liggghts;
 mod values;
 
 use std::time::SystemTime;
 
 use crate::diag::Diagnostic;
+use crate::engine::version::LogLayout;
 use crate::io::printf::{c_format, FmtArg};
 
 /// The log layout of one program version: the thermo header and default float format,
@@ -18,8 +20,46 @@ use crate::io::printf::{c_format, FmtArg};
 pub trait Layout: Sync {
     /// The thermo header line.
     fn header(&self, t: &Thermo) -> String;
-    /// The default printf format of float columns.
-    fn float_format(&self) -> &'static str;
+    /// The default printf format of a column of this type.
+    fn default_format(&self, vtype: VType) -> &'static str;
+    /// A thermo row from its formatted values: each followed by one space (LAMMPS 2021,
+    /// LIGGGHTS).
+    fn row(&self, cells: &[String]) -> String {
+        let mut line = String::new();
+        for c in cells {
+            line.push_str(c);
+            line.push(' ');
+        }
+        line
+    }
+    /// The "Neighbor list info" block's update line.
+    fn neighbor_update_line(&self, every: i64, delay: i64, check: bool) -> String {
+        let check = if check { "yes" } else { "no" };
+        format!("  update every {every} steps, delay {delay} steps, check {check}")
+    }
+    /// The block's "pair build:" name for a size list lmp-rs calls `build`
+    /// (`half/size/bin/newton`).
+    fn pair_build(&self, build: &str) -> String {
+        build.to_string()
+    }
+    /// Finish::end's "Performance:" line of an lj run.
+    fn performance_line(
+        &self,
+        tau_day: f64,
+        steps_per_s: f64,
+        _natoms: usize,
+    ) -> Result<String, Diagnostic> {
+        let f = |x: f64| c_format("%.3f", &[FmtArg::Float(x)]).map_err(Diagnostic::error);
+        Ok(format!(
+            "Performance: {} tau/day, {} timesteps/s",
+            f(tau_day)?,
+            f(steps_per_s)?
+        ))
+    }
+    /// Lines a run init prints before the neighbour-list block (Force::init).
+    fn init_lines(&self, _ntypes: usize) -> Vec<String> {
+        Vec::new()
+    }
     /// Output::setup's lines before the thermo header (the memory estimate).
     fn setup_lines(&self, now: SystemTime, mbytes: f64) -> Result<Vec<String>, Diagnostic>;
     /// Finish::end's "Loop time" line and the lines after it.
@@ -96,6 +136,8 @@ pub struct Thermo {
     pub liggghts: bool,
     /// `thermo_style one`, whose run init adds a Volume column while the box can change.
     pub style_one: bool,
+    /// The LAMMPS release's log layout (set at each run from `-lammps`).
+    pub log_layout: LogLayout,
 }
 
 /// (keyword, header, type). The thermo keywords lmp-rs evaluates.
@@ -216,6 +258,7 @@ impl Thermo {
             init_norm: None,
             liggghts: false,
             style_one: false,
+            log_layout: LogLayout::Lammps2021,
         }
     }
 
@@ -265,10 +308,9 @@ impl Thermo {
     /// The log layout this thermo prints in.
     pub fn layout(&self) -> &'static dyn Layout {
         if self.liggghts {
-            &liggghts::Liggghts380
-        } else {
-            &lammps::Lammps2021
+            return &liggghts::Liggghts380;
         }
+        layout_of(self.log_layout)
     }
 
     /// Fix formats and norm as a run init does.
@@ -288,23 +330,21 @@ impl Thermo {
             return f.clone();
         }
         let line_word = self.format_line.as_ref().and_then(|l| l.get(i)).cloned();
-        match self.fields.get(i).map(|f| f.vtype).unwrap_or(VType::Float) {
-            VType::Float => self
-                .format_float
-                .clone()
-                .or(line_word)
-                .unwrap_or_else(|| self.layout().float_format().into()),
-            VType::Int => self
-                .format_int
-                .clone()
-                .or(line_word)
-                .unwrap_or_else(|| "%8d".into()),
-            VType::BigInt => self
-                .format_int
-                .clone()
-                .or(line_word)
-                .unwrap_or_else(|| "%8ld".into()),
-        }
+        let vtype = self.fields.get(i).map(|f| f.vtype).unwrap_or(VType::Float);
+        let user = match vtype {
+            VType::Float => self.format_float.clone(),
+            VType::Int | VType::BigInt => self.format_int.clone(),
+        };
+        user.or(line_word)
+            .unwrap_or_else(|| self.layout().default_format(vtype).into())
+    }
+}
+
+/// The layout of a LAMMPS release's log.
+pub fn layout_of(log: LogLayout) -> &'static dyn Layout {
+    match log {
+        LogLayout::Lammps2021 => &lammps::Lammps2021,
+        LogLayout::Lammps2025 => &lammps2025::Lammps2025,
     }
 }
 
@@ -315,17 +355,16 @@ pub enum ThermoNumber {
     Int(i64),
 }
 
-/// Format one thermo row (with LAMMPS's trailing space).
+/// Format one thermo row as the layout joins its columns.
 pub fn format_row(thermo: &Thermo, values: &[ThermoNumber]) -> Result<String, Diagnostic> {
-    let mut line = String::new();
+    let mut cells = Vec::with_capacity(values.len());
     for (i, v) in values.iter().enumerate() {
         let spec = thermo.format_of(i);
         let arg = match v {
             ThermoNumber::Float(x) => FmtArg::Float(*x),
             ThermoNumber::Int(n) => FmtArg::Int(*n),
         };
-        line.push_str(&c_format(&spec, &[arg]).map_err(Diagnostic::error)?);
-        line.push(' ');
+        cells.push(c_format(&spec, &[arg]).map_err(Diagnostic::error)?);
     }
-    Ok(line)
+    Ok(thermo.layout().row(&cells))
 }

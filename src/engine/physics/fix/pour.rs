@@ -14,6 +14,7 @@ use crate::engine::geometry::region::{Region, Shape};
 use crate::engine::setup::set::RanPark;
 use crate::engine::state::system::{Atoms, Domain};
 use crate::engine::state::world::World;
+use crate::engine::version::LogLayout;
 use crate::registry::{e, Entry, Kind::*, Support::*};
 use crate::script::command::{Command, Word};
 
@@ -78,6 +79,9 @@ pub struct Pour {
     /// (2025 §4), until then `nfreq_pending`.
     t_fall: f64,
     nfreq_pending: bool,
+    /// The warning of an insertion event that placed fewer spheres than asked (its text
+    /// and source line are the release's: 2025 §4).
+    fewer_warning: &'static str,
     ninserted: i64,
     /// Step of the next insertion (0: none).
     pub next_reneighbor: i64,
@@ -89,6 +93,12 @@ pub struct Pour {
 pub struct Inserted {
     pub atoms: usize,
     pub messages: Vec<String>,
+}
+
+/// "Particle insertion: ..." with the last insertion step counted from `ntimestep`.
+fn insertion_line(nper: i64, nfreq: i64, ninsert: i64, ntimestep: i64) -> String {
+    let nfinal = ntimestep + 1 + (ninsert - 1) / nper * nfreq;
+    format!("Particle insertion: {nper} every {nfreq} steps, {ninsert} by step {nfinal}")
 }
 
 fn illegal(w: &Word, why: &str) -> Diagnostic {
@@ -114,13 +124,14 @@ fn magnitude_direction(acc: [f64; 3]) -> (f64, [f64; 3]) {
 
 impl Pour {
     /// `fix ID group pour N type seed keyword values ...`; returns the fix and the
-    /// "Particle insertion: ..." line LAMMPS prints.
+    /// "Particle insertion: ..." line LAMMPS prints there (2021; 2025 prints it at the
+    /// first init, [`Pour::first_init`]).
     pub fn parse(
         cmd: &Command,
         world: &World,
         regions: &[Region],
         fixes: &[Fix],
-    ) -> Result<(Pour, String), Diagnostic> {
+    ) -> Result<(Pour, Option<String>), Diagnostic> {
         let a = &cmd.args;
         let rest = &a[3.min(a.len())..];
         if rest.len() < 3 {
@@ -223,9 +234,17 @@ impl Pour {
                 "Fix pour insertion count per timestep is 0",
             ));
         }
-        let nfinal = world.ntimestep + 1 + (ninsert - 1) / nper * nfreq;
-        let message =
-            format!("Particle insertion: {nper} every {nfreq} steps, {ninsert} by step {nfinal}");
+        let sem = world.lammps.semantics();
+        let message = (!sem.pour_nfreq_at_init)
+            .then(|| insertion_line(nper, nfreq, ninsert, world.ntimestep));
+        let fewer_warning = match sem.log_layout {
+            LogLayout::Lammps2021 => {
+                "WARNING: Less insertions than requested (src/GRANULAR/fix_pour.cpp:706)"
+            }
+            LogLayout::Lammps2025 => {
+                "WARNING: Fewer insertions than requested (src/src/GRANULAR/fix_pour.cpp:691)"
+            }
+        };
         Ok((
             Pour {
                 ninsert,
@@ -246,7 +265,8 @@ impl Pour {
                 nper,
                 nfirst,
                 t_fall: t,
-                nfreq_pending: world.lammps.semantics().pour_nfreq_at_init,
+                nfreq_pending: sem.pour_nfreq_at_init,
+                fewer_warning,
                 ninserted: 0,
                 next_reneighbor: nfirst,
                 maxtag_all,
@@ -283,14 +303,22 @@ impl Pour {
     }
 
     /// LAMMPS 2025's first `FixPour::init` (2025 §4): nfreq = lround(t/dt) with the dt of
-    /// the first run, and the first insertion on the next step.
-    pub fn first_init(&mut self, dt: f64, ntimestep: i64) {
-        if self.nfreq_pending {
-            self.nfreq_pending = false;
-            self.nfreq = (self.t_fall / dt).round() as i64;
-            self.nfirst = ntimestep + 1;
-            self.next_reneighbor = self.nfirst;
+    /// the first run, and the first insertion on the next step. Returns the "Particle
+    /// insertion" line 2025 prints there.
+    pub fn first_init(&mut self, dt: f64, ntimestep: i64) -> Option<String> {
+        if !self.nfreq_pending {
+            return None;
         }
+        self.nfreq_pending = false;
+        self.nfreq = (self.t_fall / dt).round() as i64;
+        self.nfirst = ntimestep + 1;
+        self.next_reneighbor = self.nfirst;
+        Some(insertion_line(
+            self.nper,
+            self.nfreq,
+            self.ninsert,
+            ntimestep,
+        ))
     }
 
     /// `setup_pre_exchange`: each run inserts on its first step while particles remain.
@@ -453,9 +481,7 @@ impl Pour {
         let ninserted_atoms = near.len() - nprevious;
         self.ninserted += ninserted_atoms as i64;
         if (ninserted_atoms as i64) < nnew {
-            out.messages.push(
-                "WARNING: Less insertions than requested (src/GRANULAR/fix_pour.cpp:706)".into(),
-            );
+            out.messages.push(self.fewer_warning.into());
         }
         out.atoms = ninserted_atoms;
         self.next_reneighbor = if self.ninserted < self.ninsert {

@@ -233,7 +233,9 @@ impl Physics {
         }
         for f in &mut self.fixes {
             if let FixKind::Pour(p) = &mut f.kind {
-                p.first_init(world.dt, world.ntimestep);
+                if let Some(line) = p.first_init(world.dt, world.ntimestep) {
+                    self.init_notes.push(line);
+                }
             }
         }
         for f in &self.fixes {

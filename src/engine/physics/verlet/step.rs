@@ -155,7 +155,10 @@ impl Physics {
         }
         let rs = &mut self.run;
         rs.ago += 1;
-        let (every, delay) = (self.neigh.every, self.neigh.delay);
+        let (every, delay) = (
+            self.neigh.every,
+            self.neigh.delay_in(world.lammps.semantics()),
+        );
         if rs.ago >= delay && rs.ago % every == 0 {
             if self.neigh.once {
                 return false;
