@@ -35,19 +35,36 @@ struct DiffArgs {
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
+    /// The LAMMPS release (2021, 2025) both logs must have been written under: each log's
+    /// banner (LAMMPS's, or lmp-rs's `-lammps` line) is checked first.
+    #[arg(long)]
+    lammps: Option<String>,
 }
 
 pub(super) fn diff(args: &[String]) -> i32 {
     use clap::Parser as _;
-    let parsed = match DiffArgs::try_parse_from(
-        std::iter::once("lmp-rs diff".to_string()).chain(args.iter().cloned()),
-    ) {
-        Ok(p) => p,
-        Err(e) => {
-            let _ = e.print();
-            return if e.use_stderr() { EXIT_ERROR } else { 0 };
+    // `-lammps` is spelt as on every other subcommand
+    let args = args.iter().map(|a| {
+        if a == "-lammps" {
+            "--lammps".to_string()
+        } else {
+            a.clone()
         }
-    };
+    });
+    let parsed =
+        match DiffArgs::try_parse_from(std::iter::once("lmp-rs diff".to_string()).chain(args)) {
+            Ok(p) => p,
+            Err(e) => {
+                let _ = e.print();
+                return if e.use_stderr() { EXIT_ERROR } else { 0 };
+            }
+        };
+    if let Some(v) = &parsed.lammps {
+        if let Err(e) = check_releases(&parsed, v) {
+            eprintln!("ERROR: {e}");
+            return EXIT_ERROR;
+        }
+    }
     if let Some(replicas) = &parsed.ensemble {
         return diff_ensemble(&parsed, replicas);
     }
@@ -66,6 +83,41 @@ pub(super) fn diff(args: &[String]) -> i32 {
         |r| r.render(),
         |r| r.passed(),
     )
+}
+
+/// `--lammps V`: every log among the files names release V in its banner (dumps carry
+/// none and are not checked).
+fn check_releases(parsed: &DiffArgs, v: &str) -> Result<(), String> {
+    use crate::engine::version::LammpsVersion;
+    let want = LammpsVersion::parse(v).ok_or_else(|| {
+        let known: Vec<&str> = LammpsVersion::ALL.iter().map(|v| v.name()).collect();
+        format!("-lammps {v} (known releases: {})", known.join(", "))
+    })?;
+    let mut files: Vec<String> = parsed.a.split(',').map(String::from).collect();
+    files.extend(parsed.b.iter().cloned());
+    files.extend(parsed.ensemble.iter().flatten().cloned());
+    for f in files {
+        let text = std::fs::read_to_string(&f).map_err(|e| format!("cannot read {f}: {e}"))?;
+        if text.trim_start().starts_with("ITEM: TIMESTEP") {
+            continue;
+        }
+        match crate::verify::run::release_in_banner(&text) {
+            Some(r) if r == want => {}
+            Some(r) => {
+                return Err(format!(
+                    "{f} was written under LAMMPS {} semantics, not {} (-lammps {v})",
+                    r.banner_date(),
+                    want.banner_date()
+                ))
+            }
+            None => {
+                return Err(format!(
+                    "{f}: no LAMMPS banner lmp-rs knows, so its release cannot be checked (-lammps {v})"
+                ))
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Read a log's thermo, or say why not.

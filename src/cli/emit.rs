@@ -1,10 +1,12 @@
-//! `lmp-rs emit -in FILE -o DIR [--data] [--dialect lammps|liggghts]`: write a deck
-//! (and a data file) that real LAMMPS or LIGGGHTS runs with the same results.
+//! `lmp-rs emit -in FILE -o DIR [--data] [--dialect lammps|liggghts] [-lammps 2021|2025]`:
+//! write a deck (and a data file) that real LAMMPS (of that release) or LIGGGHTS runs
+//! with the same results.
 
 use super::{
     interpreter, parse_run_args, read_input, take_flag, usage_error, CliError, RunArgs, EXIT_ERROR,
 };
 use crate::emit::{Dialect, EmitOptions, Recorder};
+use crate::engine::version::LammpsVersion;
 use crate::engine::Engine;
 use crate::io::log_streams::Output;
 
@@ -45,10 +47,23 @@ pub(super) fn emit(args: &[String]) -> i32 {
             return EXIT_ERROR;
         }
     };
+    if dialect == Dialect::Liggghts && a.lammps != LammpsVersion::Lammps2021 {
+        return usage_error(
+            &"-lammps chooses a LAMMPS release; --dialect liggghts writes for LIGGGHTS 3.8".into(),
+        );
+    }
+    // The deck means what it means under 2021 (the recorder runs it so); `-lammps` is the
+    // release the deck is written for.
     let mut engine = Engine::new(true);
     engine.world.wall_law = a.wall_law;
-    engine.world.lammps = a.lammps;
-    let mut rec = Recorder::new(&mut engine, EmitOptions { data });
+    engine.world.lammps = LammpsVersion::Lammps2021;
+    let mut rec = Recorder::new(
+        &mut engine,
+        EmitOptions {
+            data,
+            target: a.lammps,
+        },
+    );
     let result = interp.run_str(&name, &text, &mut rec);
     for w in &rec.warnings {
         eprint!("{}", interp.sources().render(w));
@@ -66,7 +81,7 @@ pub(super) fn emit(args: &[String]) -> i32 {
         eprint!("{}", interp.sources().render(&d));
         return EXIT_ERROR;
     }
-    let dialect_note = dialect.header_note();
+    let dialect_note = dialect.header_note(a.lammps);
     let header = format!(
         "Emitted by lmp-rs {} from {name} {}\n{dialect_note}",
         env!("CARGO_PKG_VERSION"),

@@ -7,6 +7,7 @@
 
 pub(crate) mod check;
 mod diff;
+mod diff_versions;
 mod emit;
 mod plot;
 mod render;
@@ -116,18 +117,24 @@ pub const USAGE: &str = "\
 Usage: lmp-rs [flags]            run a LAMMPS deck (standard input when -in is absent)
        lmp-rs check -in FILE     validate a whole deck without running it (exit 0 clean, 2 otherwise)
        lmp-rs styles [--markdown]  list every command and style with its support level
-       lmp-rs emit -in FILE -o DIR [--data] [--dialect lammps|liggghts]
-                                 write DIR/in.lammps (and DIR/data.lammps) that real LAMMPS runs
-                                 with the same results
+       lmp-rs emit -in FILE -o DIR [--data] [--dialect lammps|liggghts] [-lammps 2021|2025]
+                                 write DIR/in.lammps (and DIR/data.lammps) that real LAMMPS (of
+                                 that release) runs with the same results, or refuse the line
        lmp-rs verify -in FILE [-var ...] [--lmp PATH] [--np N] [--rtol R] [--column-scaled]
-                                 run lmp-rs and LAMMPS on the deck and diff their logs and dumps
+                                 [-lammps 2021|2025]   run lmp-rs and LAMMPS on the deck and diff
+                                 their logs and dumps (the release: -lammps, else lmp's banner)
+       lmp-rs diff-versions -in FILE [-var ...] [--json]
+                                 run the deck under 2021's and 2025's semantics: the first step,
+                                 column and atom where they part, and the difference that causes
+                                 it (exit 0 identical, 1 differ, 2 error)
        lmp-rs verify -in FILE --ensemble K [--ref-lmp-rs ARGS] [--vary VAR --references R]
                                  [--alpha A] [--jobs J]   chaotic runs judged statistically
        lmp-rs diff --ensemble A1,A2,... B   the same for logs on disk
        lmp-rs plot LOG --x COL --y COL[,COL] [--logy] -o OUT.png    thermo columns as a figure
        lmp-rs render DUMP --color COL [--frame STEP|last] -o OUT.png  2-D snapshot of a dump
-       lmp-rs diff A B [--rtol R] [--atol A] [--cols c1,c2] [--json]
-                                 compare two logs or two dumps (exit 0 agree, 1 differ, 2 error)
+       lmp-rs diff A B [--rtol R] [--atol A] [--cols c1,c2] [--json] [-lammps 2021|2025]
+                                 compare two logs or two dumps (exit 0 agree, 1 differ, 2 error);
+                                 -lammps: both logs' banners must name that release
 
 Flags (as LAMMPS spells them):
   -in, -i FILE               input script
@@ -143,8 +150,9 @@ Flags (as LAMMPS spells them):
   -perturb SEED              move each atom coordinate one ulp up or down (chosen by SEED
                              and the atom id) at the first run setup: one replica of an
                              ensemble (verify --ensemble)
-  -lammps 2021|2025          the LAMMPS release to reproduce: 29 Sep 2021 (default, Debian's)
-                             or 22 Jul 2025 (golden/lammps-2025/README.md)
+  -lammps 2021|2025          the LAMMPS release to reproduce, numbers and log layout:
+                             29 Sep 2021 (default, Debian's) or 22 Jul 2025
+                             (golden/lammps-2025/README.md)
   --allow-shell              let the deck run `shell` commands (refused otherwise)
 ";
 
@@ -294,6 +302,7 @@ pub fn run(args: Vec<String>) -> i32 {
             Err(e) => usage_error(&e),
         },
         Some("diff") => diff::diff(&args[1..]),
+        Some("diff-versions") => diff_versions::diff_versions(&args[1..]),
         Some("emit") => emit::emit(&args[1..]),
         Some("verify") => verify::verify(&args[1..]),
         Some("plot") => plot::plot(&args[1..]),

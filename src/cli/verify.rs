@@ -3,6 +3,7 @@
 
 use super::{parse_run_args, take_flag, usage_error, CliError, EXIT_ERROR};
 use crate::engine::state::world::WallLaw;
+use crate::engine::version::LammpsVersion;
 use crate::verify::compare::Tolerance;
 use crate::verify::run::VerifyOptions;
 
@@ -33,15 +34,17 @@ pub(super) fn verify(args: &[String]) -> i32 {
         };
         let column_scaled = take_flag(&mut rest, &["--column-scaled"], false)?.is_some();
         let json = take_flag(&mut rest, &["--json"], false)?.is_some();
+        let given = rest.iter().any(|w| w == "-lammps" || w == "--lammps");
         let a = parse_run_args(&rest)?;
         if a.wall_law != WallLaw::Lammps2021 {
             return Err(
-                "verify compares with LAMMPS 2021, which applies its own wall law; \
-                 -wall-law corrected has no lmp counterpart (use lmp-rs emit --wall-law, README)"
+                "verify compares with LAMMPS, which applies its release's own wall law; \
+                 -wall-law corrected has no lmp counterpart (use -lammps 2025, README)"
                     .into(),
             );
         }
         let deck = a.input.ok_or("verify needs -in FILE")?;
+        let lammps = release_for(&lmp, given.then_some(a.lammps))?;
         Ok((
             VerifyOptions {
                 deck: deck.into(),
@@ -53,12 +56,17 @@ pub(super) fn verify(args: &[String]) -> i32 {
                     atol,
                     column_scaled,
                 },
+                lammps,
             },
             json,
         ))
     })();
     let (opts, json) = match parsed {
         Ok(p) => p,
+        Err(CliError::Io(e)) => {
+            eprintln!("ERROR: {e}");
+            return EXIT_ERROR;
+        }
         Err(e) => return usage_error(&e),
     };
     match crate::verify::run::verify(&opts) {
@@ -91,6 +99,27 @@ pub(super) fn verify(args: &[String]) -> i32 {
             eprintln!("ERROR: {e}");
             EXIT_ERROR
         }
+    }
+}
+
+/// The release lmp-rs follows against `lmp`: `-lammps` when given (a note on stderr when
+/// the binary's banner names another), else the one the banner names; an unknown banner
+/// without `-lammps` is an error.
+fn release_for(lmp: &str, given: Option<LammpsVersion>) -> Result<LammpsVersion, CliError> {
+    let banner = crate::verify::run::lammps_release(lmp);
+    match (given, banner) {
+        (Some(v), Ok(b)) if b != v => {
+            eprintln!(
+                "note: {lmp} is LAMMPS {}, but -lammps {} asks for {} semantics",
+                b.banner_date(),
+                v.name(),
+                v.banner_date()
+            );
+            Ok(v)
+        }
+        (Some(v), _) => Ok(v),
+        (None, Ok(b)) => Ok(b),
+        (None, Err(e)) => Err(CliError::Io(e.to_string())),
     }
 }
 

@@ -11,9 +11,11 @@
 //! naming the line, rather than write a deck that would silently differ.
 
 mod lammps;
+mod lammps2025;
 mod liggghts;
 
 use crate::diag::{Diagnostic, Span};
+use crate::engine::version::LammpsVersion;
 use crate::engine::Engine;
 use crate::io::data_file::DataFile;
 use crate::script::command::{Command, Env, Executor, Flow};
@@ -25,6 +27,9 @@ use crate::script::vars::EvalError;
 pub struct EmitOptions {
     /// Replace the atom set-up before the first `run` by `read_data data.lammps`.
     pub data: bool,
+    /// The LAMMPS release the deck is written for (`-lammps`); the deck keeps the
+    /// meaning it has under 2021 ([`lammps2025`]).
+    pub target: LammpsVersion,
 }
 
 /// Which program the emitted deck is written for.
@@ -45,10 +50,11 @@ impl Dialect {
     }
 
     /// The header line naming the syntax written.
-    pub fn header_note(self) -> &'static str {
-        match self {
-            Dialect::Lammps => lammps::HEADER_NOTE,
-            Dialect::Liggghts => liggghts::HEADER_NOTE,
+    pub fn header_note(self, target: LammpsVersion) -> &'static str {
+        match (self, target) {
+            (Dialect::Lammps, LammpsVersion::Lammps2021) => lammps::HEADER_NOTE,
+            (Dialect::Lammps, LammpsVersion::Lammps2025) => lammps2025::HEADER_NOTE,
+            (Dialect::Liggghts, _) => liggghts::HEADER_NOTE,
         }
     }
 
@@ -81,6 +87,7 @@ pub struct Recorder<'a> {
     read_state: bool,
     data: Option<DataFile>,
     pub warnings: Vec<Diagnostic>,
+    to_2025: lammps2025::Translate,
 }
 
 /// Commands that build or change the atoms before the first run; with `--data` their
@@ -105,6 +112,7 @@ impl<'a> Recorder<'a> {
             read_state: false,
             data: None,
             warnings: Vec::new(),
+            to_2025: Default::default(),
         }
     }
 
@@ -117,6 +125,7 @@ impl<'a> Recorder<'a> {
     fn record(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
         if self.engine.world.wall_law == crate::engine::state::world::WallLaw::Corrected
             && crate::engine::physics::is_granular_wall(cmd)
+            && self.opts.target == LammpsVersion::Lammps2021
         {
             // No LAMMPS 2021 input gives the corrected law: its wall code fixes the torque
             // arm, the JKR reach and the Tsuji re-conversion whatever the coefficients.
@@ -155,8 +164,12 @@ impl<'a> Recorder<'a> {
             )
             .with_help("run the deck with lmp-rs or lmp instead, or make the value a variable the deck defines"));
         }
+        let mut text = lammps::normalize(cmd);
+        if self.opts.target == LammpsVersion::Lammps2025 {
+            text = self.to_2025.line(cmd, text, self.engine, self.runs)?;
+        }
         self.lines.push(Line {
-            text: lammps::normalize(cmd),
+            text,
             name,
             span: cmd.span,
             before_first_run: self.runs == 0,

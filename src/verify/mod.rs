@@ -5,6 +5,7 @@ pub mod ensemble;
 pub mod ensemble_run;
 pub mod run;
 pub mod stats;
+pub mod versions;
 
 use crate::io::{read_dump, read_log};
 use compare::{DiffReport, Tolerance};

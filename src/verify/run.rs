@@ -6,6 +6,7 @@ use std::process::Command;
 
 use super::compare::{DiffReport, Tolerance};
 use super::VerifyError;
+use crate::engine::version::LammpsVersion;
 
 /// How to run the two programs.
 #[derive(Clone, Debug)]
@@ -17,6 +18,54 @@ pub struct VerifyOptions {
     /// MPI ranks for LAMMPS (`mpirun -np N lmp` when N > 1).
     pub np: usize,
     pub tolerance: Tolerance,
+    /// The release whose semantics lmp-rs follows (`-lammps`, else the binary's banner).
+    pub lammps: LammpsVersion,
+}
+
+/// The release of the LAMMPS binary `lmp`, from the banner its `-h` prints
+/// ("Large-scale Atomic/Molecular Massively Parallel Simulator - 22 Jul 2025 - Update 4")
+/// or a run prints ("LAMMPS (22 Jul 2025 - Update 4)").
+pub fn lammps_release(lmp: &str) -> Result<LammpsVersion, VerifyError> {
+    let out = Command::new(lmp)
+        .arg("-h")
+        .env("OMP_NUM_THREADS", "1")
+        .output()
+        .map_err(|e| VerifyError::Run(format!("cannot start {lmp}: {e}")))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    release_in_banner(&text).ok_or_else(|| {
+        let first = text
+            .lines()
+            .find(|l| !l.trim().is_empty())
+            .unwrap_or("(nothing)");
+        let known: Vec<String> = LammpsVersion::ALL
+            .iter()
+            .map(|v| format!("{} ({})", v.name(), v.banner_date()))
+            .collect();
+        VerifyError::Content(format!(
+            "{lmp} -h names no LAMMPS release lmp-rs knows (its first line: {first:?}); \
+             known: {}; give -lammps 2021|2025 to choose the semantics",
+            known.join(", ")
+        ))
+    })
+}
+
+/// The release a LAMMPS banner or help text names, or lmp-rs's own first log line
+/// ("lmp-rs 0.1.0 (LAMMPS 22 Jul 2025 - Update 4 semantics)"), if lmp-rs knows it.
+pub fn release_in_banner(text: &str) -> Option<LammpsVersion> {
+    text.lines().find_map(|l| {
+        let l = l.trim();
+        let date = if let Some(rest) = l.strip_prefix("LAMMPS (") {
+            rest.strip_suffix(')')?
+        } else if l.starts_with("lmp-rs ") {
+            l.split_once("(LAMMPS ")?.1.strip_suffix(" semantics)")?
+        } else {
+            l.split_once("Parallel Simulator - ")?.1
+        };
+        LammpsVersion::ALL
+            .iter()
+            .copied()
+            .find(|v| v.banner_date() == date.trim())
+    })
 }
 
 /// One compared file.
@@ -79,7 +128,7 @@ pub fn verify(opts: &VerifyOptions) -> Result<Vec<FileReport>, VerifyError> {
 
     let me = std::env::current_exe().map_err(|e| VerifyError::Run(e.to_string()))?;
     let mut ours = Command::new(me);
-    ours.args(&common);
+    ours.args(&common).args(["-lammps", opts.lammps.name()]);
     run(ours, ours_dir.path(), "lmp-rs")?;
 
     let mut theirs = if opts.np > 1 {

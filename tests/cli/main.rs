@@ -8,6 +8,7 @@ mod support;
 mod cli;
 mod emit_snapshots;
 mod ensemble;
+mod lammps2025;
 mod layers;
 mod plot;
 mod plot_accuracy;
