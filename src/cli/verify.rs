@@ -185,10 +185,12 @@ fn verify_ensemble(k: &str, mut rest: Vec<String>) -> i32 {
             },
         };
         let json = take_flag(&mut rest, &["--json"], false)?.is_some();
+        let given = rest.iter().any(|w| w == "-lammps" || w == "--lammps");
         let a = parse_run_args(&rest)?;
         let deck = a.input.ok_or("verify needs -in FILE")?;
         Ok((
             EnsembleRun {
+                lammps: given.then_some(a.lammps),
                 deck: deck.into(),
                 vars: a.vars,
                 replicas,

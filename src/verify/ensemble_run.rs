@@ -34,6 +34,10 @@ pub struct EnsembleRun {
     /// run its own v), so the ensemble spans initial states rather than roundings, and the
     /// reference runs take other values of VAR.
     pub vary: Option<String>,
+    /// `-lammps`: the release the replicas (and lmp-rs references) follow. Unlike plain
+    /// verify, an ensemble does not take it from the reference binary's banner, so that
+    /// 2021 replicas can be judged against LAMMPS 2025 (README, statistical verification).
+    pub lammps: Option<crate::engine::version::LammpsVersion>,
 }
 
 /// Values of a `--vary` variable: replicas 100001.., references 200001.. (positive, as
@@ -149,8 +153,12 @@ pub fn run(spec: &EnsembleRun) -> Result<EnsembleReport, VerifyError> {
     };
     let lmp_rs = |seed: u64, extra: &[String]| {
         let mut c = Command::new(&me);
-        c.args(&common)
-            .args(["-threads", "1", "-perturb", &seed.to_string()])
+        c.args(&common);
+        // before `extra`, so that a reference's own `-lammps` (--ref-lmp-rs) wins
+        if let Some(v) = spec.lammps {
+            c.args(["-lammps", v.name()]);
+        }
+        c.args(["-threads", "1", "-perturb", &seed.to_string()])
             .args(extra);
         c
     };
