@@ -226,7 +226,8 @@ fn emit_writes_2021s_neighbour_delay_for_lammps_2025() {
 
 /// What no 2025 input can mean is refused at its line (file:line:col, the word, exit 2):
 /// fix pour defined under another timestep than the first run's (README §4), and 2021's
-/// wall/gran granular law (§2.4), which `-wall-law corrected` turns into 2025's.
+/// wall/gran granular law (§2.4), which `-wall-law corrected` turns into 2025's: that
+/// deck LAMMPS 2025 then runs with lmp-rs's numbers.
 #[test]
 fn emit_for_2025_refuses_what_2025_means_otherwise() {
     let dir = tempfile::tempdir().unwrap();
@@ -270,6 +271,29 @@ fn emit_for_2025_refuses_what_2025_means_otherwise() {
     assert!(err.contains("-wall-law corrected"), "{err}");
     let out = emit(&wall, &["-wall-law", "corrected"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
+    // live: LAMMPS 2025 runs the corrected-law wall as lmp-rs -lammps 2025 does, and as
+    // the deck means it (-wall-law corrected under 2021) to rounding
+    require_2025();
+    let d = dir.path();
+    run_deck(d, &lmp_2025(), &[], Path::new("out/in.lammps"), "log.2025");
+    run_deck(d, &lmp_rs(), &["-lammps", "2025"], &wall, "log.ours25");
+    run_deck(
+        d,
+        &lmp_rs(),
+        &["-wall-law", "corrected"],
+        &wall,
+        "log.corrected",
+    );
+    let (code, report) = exact_diff(&d.join("log.2025"), &d.join("log.ours25"));
+    assert_eq!(code, Some(0), "{report}");
+    let close = bin()
+        .arg("diff")
+        .arg(d.join("log.2025"))
+        .arg(d.join("log.corrected"))
+        .args(["--rtol", "1e-12"])
+        .output()
+        .unwrap();
+    assert_eq!(close.status.code(), Some(0), "{}", text(&close.stdout));
 }
 
 /// diff-versions on two decks: pour_2d, whose runs agree bit for bit under both releases
@@ -335,5 +359,58 @@ fn diff_versions_says_where_2021_and_2025_part() {
         text(&bad.stderr).contains("in.bad:2:1"),
         "{}",
         text(&bad.stderr)
+    );
+}
+
+/// A timestep change after a run while a fix pour exists is an error in LAMMPS 2025 (live),
+/// so emit refuses it at the `timestep`; twisting marshall with mindlin means another
+/// torque in 2025 (README §1.11): refused at `marshall`.
+#[test]
+fn emit_for_2025_refuses_a_pour_timestep_change_and_marshall_with_mindlin() {
+    require_2025();
+    let dir = tempfile::tempdir().unwrap();
+    let pour = std::fs::read_to_string(deck("physics/in.pour_2d")).unwrap();
+    let n = pour.lines().count();
+    std::fs::write(
+        dir.path().join("in.pour_dt"),
+        format!("{pour}timestep 0.0005\nrun 10\n"),
+    )
+    .unwrap();
+    let vars = ["-var", "steps", "100", "-var", "every", "100"];
+    let out = run_in(
+        dir.path(),
+        bin()
+            .args(["emit", "-lammps", "2025", "-o", "out", "-in", "in.pour_dt"])
+            .args(vars),
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(err.contains(&format!("in.pour_dt:{}:1", n + 1)), "{err}");
+    assert!(
+        err.contains("Cannot change timestep with fix pour"),
+        "{err}"
+    );
+    let lmp = run_in(
+        dir.path(),
+        Command::new(lmp_2025())
+            .args(["-in", "in.pour_dt", "-log", "none"])
+            .args(vars)
+            .env("OMP_NUM_THREADS", "1"),
+    );
+    assert!(!lmp.status.success());
+    assert!(text(&lmp.stdout).contains("ERROR: Cannot change timestep with fix pour"));
+
+    let marshall = deck("physics/in.zoo_twist_marshall");
+    let out = run_in(
+        dir.path(),
+        bin()
+            .args(["emit", "-lammps", "2025", "-o", "out2", "-in"])
+            .arg(&marshall),
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("in.zoo_twist_marshall:19:98") && err.contains("§1.11"),
+        "{err}"
     );
 }
