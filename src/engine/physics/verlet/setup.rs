@@ -226,7 +226,9 @@ impl Physics {
         }
         for f in &mut self.fixes {
             if let Some(p) = f.get_mut::<Pour>() {
-                p.first_init(world.dt, world.ntimestep);
+                if let Some(line) = p.first_init(world.dt, world.ntimestep) {
+                    self.init_notes.push(line);
+                }
             }
         }
         for f in &self.fixes {
