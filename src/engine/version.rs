@@ -138,6 +138,16 @@ pub enum TorqueAccumulation {
     PerContactRollFirst,
 }
 
+/// The JKR normal model (2025 §1.17).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JkrForm {
+    /// E* = (3/4)·k; a contact holds to radsum − δ_p, δ_p = a0²/R − 2·sqrt(π γ a0/E*).
+    Lammps2021,
+    /// E* as mixed; a contact holds to radsum + cbrt(3π²/16)·cbrt(R·γ²/E*²), and a
+    /// wall/gran/region surface is looked up at the radius alone.
+    Lammps2025,
+}
+
 /// What `PairGranular::single` (compute pair/local) evaluates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PairSingle {
@@ -184,6 +194,7 @@ pub struct Semantics {
     /// pair_coeff and fix wall/gran granular refuse `damping tsuji` with dmt or jkr
     /// ("Cannot use tsuji model with a cohesive normal model", 2025 §1.16).
     pub tsuji_refuses_cohesion: bool,
+    pub jkr_form: JkrForm,
     // The log layout (2025 §7) is not a switch yet: every release writes 2021's layout.
 }
 
@@ -207,6 +218,7 @@ impl Semantics {
         wall_touch_strict: false,
         dmt_fncrit_own_cohesion: false,
         tsuji_refuses_cohesion: false,
+        jkr_form: JkrForm::Lammps2021,
     };
 
     /// LAMMPS 22 Jul 2025 - Update 4: GranularModel and its sub-models
@@ -229,6 +241,7 @@ impl Semantics {
         wall_touch_strict: true,
         dmt_fncrit_own_cohesion: true,
         tsuji_refuses_cohesion: true,
+        jkr_form: JkrForm::Lammps2025,
     };
 
     /// The specialised contact kernels (physics/kernel) follow 2021's operation order for

@@ -38,6 +38,10 @@ const GRANULAR: &[&str] = &[
      twisting marshall",
     "granular hertz 2000 30 tangential mindlin 600 0.5 0.4 rolling sds 500 20 0.1 \
      twisting sds 200 10 0.2",
+    // JKR: E* as mixed, 2π itself, the 2025 pull-off reach (README §1.17)
+    "granular jkr 1e4 0.5 0.3 20 damping viscoelastic tangential mindlin NULL 1.0 0.5",
+    "granular jkr 1e5 0.5 0.3 0.5 damping mass_velocity tangential linear_history 600 0.5 \
+     0.4 rolling sds 500 20 0.1 twisting marshall",
 ];
 
 /// Thermo and dumps equal as numbers (the shared comparison) and the dumps equal as text.
@@ -153,6 +157,16 @@ fn pair_styles_beside_walls_reproduce_lammps_2025() {
             "granular",
             "* * dmt 1e5 0.5 0.3 0.05 damping velocity tangential linear_history 600 0.5 0.4 \
              rolling sds 500 20 0.1 twisting marshall",
+        ),
+        // JKR with strong adhesion: contacts held beyond touching (README §1.17)
+        (
+            "granular",
+            "* * jkr 1e4 0.5 0.3 20 damping viscoelastic tangential mindlin NULL 1.0 0.5",
+        ),
+        (
+            "granular",
+            "* * jkr 1e5 0.5 0.3 0.5 damping mass_velocity tangential linear_history 600 0.5 \
+             0.4 rolling sds 500 20 0.1 twisting marshall",
         ),
     ];
     let cases: Vec<Vec<(&str, &str)>> = pairs

@@ -19,8 +19,8 @@ pub use super::model::{
     Roll, Tangential, Twist,
 };
 use crate::engine::version::{
-    CoulombCap, ElasticOrder, ForceIncrement, RollingForm, Semantics, TsujiForm, TwistForm,
-    ViscoelasticOrder,
+    CoulombCap, ElasticOrder, ForceIncrement, JkrForm, RollingForm, Semantics, TsujiForm,
+    TwistForm, ViscoelasticOrder,
 };
 pub use rotation::{rolling, twisting};
 
@@ -34,6 +34,8 @@ pub const FOURTHIRDS: f64 = 4.0 / 3.0;
 pub const THREEQUARTERS: f64 = 0.75;
 const TWOTHIRDS: f64 = 2.0 / 3.0;
 const EPSILON: f64 = 1e-10;
+/// cbrt(3π²/16) as the 2025 binary stores it (JKR pull-off distance).
+const JKR_PULLOFF_2025: f64 = 1.227_722_850_784_288_8;
 /// The 2021 wall's truncated 4/3.
 const FOURTHIRDS_WALL: f64 = 1.333333333333333;
 /// The 2021 wall writes 2π as the literal 6.28318530717959, which is not `TAU`.
@@ -64,9 +66,20 @@ pub struct Variant {
     pub kn_material: fn(f64, f64) -> f64,
     /// Mindlin `NULL` tangential stiffness from (E, ν).
     pub kt_mindlin_null: fn(f64, f64) -> f64,
+    /// E* of a material model from one (E, ν), before the 4/3 (2025's JKR reads it).
+    pub emix_material: fn(f64, f64) -> f64,
     /// The LAMMPS release whose operation orders the law follows (2021 unless
     /// [`Variant::under`] says otherwise).
     pub sem: &'static Semantics,
+}
+
+fn emix_pair(e: f64, nu: f64) -> f64 {
+    mix_stiffness_e(e, e, nu, nu)
+}
+
+/// 2025 wall (`mix_stiffnessE_wall`).
+fn emix_wall(e: f64, nu: f64) -> f64 {
+    e / (2.0 * (1.0 - nu * nu))
 }
 
 fn kn_material_pair(e: f64, nu: f64) -> f64 {
@@ -109,6 +122,7 @@ impl Variant {
         tsuji_every_init: false,
         kn_material: kn_material_pair,
         kt_mindlin_null: kt_mindlin_pair,
+        emix_material: emix_pair,
         sem: &Semantics::LAMMPS_2021,
     };
     /// `pair_style granular` single() (compute pair/local): adds the pull-off distance.
@@ -126,6 +140,7 @@ impl Variant {
         tsuji_every_init: true,
         kn_material: kn_material_wall_2021,
         kt_mindlin_null: kt_mindlin_wall_2021,
+        emix_material: emix_wall,
         sem: &Semantics::LAMMPS_2021,
     };
     /// `-wall-law corrected`: the wall is a particle of infinite radius and mass under pair
@@ -137,9 +152,13 @@ impl Variant {
     /// LAMMPS 2025's wall (`GranularModel` with a WALL contact, 2025 §2.4): the corrected
     /// law, but the tangential torque acts at the full radius.
     pub const WALL_2025: Variant = Variant {
+        // JKR's adhesive term takes 2π itself (0x2056bf8 in the binary), not the 2021
+        // wall's rounded literal.
+        two_pi: TWO_PI,
         full_radius_arm: true,
         kn_material: kn_material_wall_2025,
         kt_mindlin_null: kt_mindlin_wall_2025,
+        emix_material: emix_wall,
         ..Variant::WALL_CORRECTED
     };
 
@@ -168,9 +187,22 @@ impl Variant {
         a * a / reff - 2.0 * (PI * coh * a / e).sqrt()
     }
 
+    /// LAMMPS 2025's JKR pull-off distance (`GranSubModNormalJKR::pulloff_distance` and
+    /// `touch`): cbrt(3π²/16)·cbrt(R_eff·γ²/E*²), 0 for R_eff ≤ 0 (2025 §1.17).
+    #[inline(always)]
+    pub fn pulloff_2025(c: &PairCoeff, reff: f64) -> f64 {
+        if reff <= 0.0 {
+            return 0.0;
+        }
+        cbrt(((reff * c.cohesion) * c.cohesion) / (c.emix * c.emix)) * JKR_PULLOFF_2025
+    }
+
     /// The centre distance up to which a JKR contact holds (`radsum` the touching distance).
     #[inline(always)]
     pub fn jkr_reach(&self, c: &PairCoeff, radsum: f64, reff: f64) -> f64 {
+        if self.sem.jkr_form == JkrForm::Lammps2025 {
+            return radsum + Variant::pulloff_2025(c, reff);
+        }
         if self.pulloff_added {
             radsum + self.pulloff(c, reff)
         } else {
@@ -243,7 +275,12 @@ pub fn normal(
 ) -> NormalForce {
     let e = c.kn;
     if c.normal == Normal::Jkr {
-        let e = e * THREEQUARTERS;
+        // 2025 keeps E* itself; 2021 takes it back from k = (4/3)E* (one ulp apart at times).
+        let e = if v.sem.jkr_form == JkrForm::Lammps2025 {
+            c.emix
+        } else {
+            e * THREEQUARTERS
+        };
         let r2 = reff * reff;
         *coh = c.cohesion;
         let coh = *coh;

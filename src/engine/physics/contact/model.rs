@@ -141,6 +141,9 @@ pub struct PairCoeff {
     pub cohesion: f64,
     pub emod: f64,
     pub poiss: f64,
+    /// The mixed modulus E* of a material model before the 4/3 (`Emix` of LAMMPS 2025's
+    /// JKR sub-model), 0 otherwise.
+    pub emix: f64,
     /// tangential_coeffs: kt (Mindlin NULL: 8·G*), x_γt, μ.
     pub kt: f64,
     pub xgammat: f64,

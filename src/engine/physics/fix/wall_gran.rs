@@ -189,7 +189,6 @@ impl WallGran {
             }
         }
         let (size_history, use_history) = model.history_layout();
-        let model_is_jkr = model.is_jkr();
         Ok(WallGran {
             model,
             geometry,
@@ -201,7 +200,7 @@ impl WallGran {
             use_history,
             history: vec![0.0; size_history * world.atoms.len()],
             history_tags: world.atoms.tag.clone(),
-            touch_strict: world.lammps.semantics().wall_touch_strict && !model_is_jkr,
+            touch_strict: world.lammps.semantics().wall_touch_strict,
         })
     }
 
@@ -344,7 +343,7 @@ impl WallGran {
             }
             let rsq = dx * dx + dy * dy + dz * dz;
             let h = &mut self.history[i * nh..i * nh + nh];
-            let rad = self.model.reach(radius);
+            let rad = self.model.reach(radius, rwall);
             if rsq > rad * rad || (self.touch_strict && rsq == rad * rad) {
                 if self.use_history {
                     h.fill(0.0);
@@ -354,7 +353,7 @@ impl WallGran {
             if let Model::Granular(g) = &self.model {
                 if g.c.normal == Normal::Jkr
                     && h.first().copied() == Some(0.0)
-                    && rsq > radius * radius
+                    && (rsq > radius * radius || (self.touch_strict && rsq == radius * radius))
                 {
                     h.fill(0.0);
                     continue;

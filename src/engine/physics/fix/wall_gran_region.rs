@@ -279,7 +279,7 @@ impl WallGranRegion {
             }
             let radius = atoms.radius[i];
             self.region
-                .surface(x, self.model.reach(radius), &mut contacts);
+                .surface(x, self.model.region_reach(radius), &mut contacts);
             let nc = contacts.len();
             if nc > t {
                 self.contacts = contacts;

@@ -15,7 +15,7 @@ use crate::engine::physics::contact::libm::cbrt;
 use crate::engine::physics::neighbor::NeighList;
 use crate::engine::physics::particles::{ForceAccum, Particles};
 use crate::engine::setup::args;
-use crate::engine::version::{PairSingle as SingleForm, Semantics, TorqueAccumulation};
+use crate::engine::version::{JkrForm, PairSingle as SingleForm, Semantics, TorqueAccumulation};
 
 use crate::engine::physics::contact::law::{
     self, Kinematics, Outcome, Slots, Step, Variant, PI, THREEQUARTERS,
@@ -252,8 +252,11 @@ impl PairGranular {
         Ok(cutsq)
     }
 
-    fn pulloff_distance(c: &PairCoeff, radi: f64, radj: f64) -> f64 {
+    fn pulloff_distance(&self, c: &PairCoeff, radi: f64, radj: f64) -> f64 {
         let reff = radi * radj / (radi + radj);
+        if self.sem.jkr_form == JkrForm::Lammps2025 {
+            return Variant::pulloff_2025(c, reff);
+        }
         if reff <= 0.0 {
             return 0.0;
         }
@@ -272,15 +275,15 @@ impl PairGranular {
                 let mut cutoff = di + dj;
                 let mut pulloff = 0.0;
                 if jkr {
-                    pulloff = Self::pulloff_distance(c, di, dj);
+                    pulloff = self.pulloff_distance(c, di, dj);
                     cutoff += pulloff;
                 }
                 if jkr {
-                    pulloff = Self::pulloff_distance(c, fi, dj);
+                    pulloff = self.pulloff_distance(c, fi, dj);
                 }
                 cutoff = cutoff.max(fi + dj + pulloff);
                 if jkr {
-                    pulloff = Self::pulloff_distance(c, di, fj);
+                    pulloff = self.pulloff_distance(c, di, fj);
                 }
                 cutoff.max(di + fj + pulloff)
             } else {
@@ -347,7 +350,7 @@ impl PairGranular {
                 let h0 = slot * dnum;
                 let touchflag = if c.normal == Normal::Jkr && touch[slot] {
                     coh = c.cohesion;
-                    let dist_pulloff = Variant::PAIR.jkr_reach(c, radsum, reff);
+                    let dist_pulloff = variant.jkr_reach(c, radsum, reff);
                     rsq < dist_pulloff * dist_pulloff
                 } else {
                     rsq < radsum * radsum

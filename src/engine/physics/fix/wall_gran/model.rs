@@ -12,7 +12,7 @@ use crate::engine::physics::contact::law::{
 use crate::engine::physics::pair::granular::coeff::{Dialect, ModelBlocks};
 use crate::engine::setup::args;
 use crate::engine::state::world::{WallLaw, World};
-use crate::engine::version::{Semantics, TorqueAccumulation};
+use crate::engine::version::{JkrForm, Semantics, TorqueAccumulation};
 use crate::script::command::{Command, Word};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -186,15 +186,34 @@ impl Model {
         matches!(self, Model::Granular(g) if g.c.normal == Normal::Jkr)
     }
 
-    /// The contact reach for a sphere of this radius (radius + JKR pull-off distance).
-    pub(crate) fn reach(&self, radius: f64) -> f64 {
+    /// The contact reach for a sphere of this radius (radius + JKR pull-off distance);
+    /// `rwall` is the wall's radius (0 for a plane), which LAMMPS 2025 folds into R_eff.
+    pub(crate) fn reach(&self, radius: f64, rwall: f64) -> f64 {
         match self {
-            // 2021 adds the pull-off overlap (the contact outlives its physical end, and
-            // the JKR radius solution can turn NaN); pair granular subtracts it.
             Model::Granular(g) if g.c.normal == Normal::Jkr => {
+                if g.law.sem.jkr_form == JkrForm::Lammps2025 {
+                    let reff = if rwall == 0.0 {
+                        radius
+                    } else {
+                        radius * rwall / (radius + rwall)
+                    };
+                    return g.law.jkr_reach(&g.c, radius, reff);
+                }
+                // 2021 adds the pull-off overlap (the contact outlives its physical end,
+                // and the JKR radius solution can turn NaN); pair granular subtracts it.
                 g.law.jkr_reach(&g.c, radius, radius)
             }
             _ => radius,
+        }
+    }
+
+    /// The distance up to which wall/gran/region asks its region for surfaces. LAMMPS
+    /// 2025 asks at radius + pulloff_distance(radius, 0), and a zero radius makes that
+    /// pull-off 0, so a region never holds a JKR contact beyond touching.
+    pub(crate) fn region_reach(&self, radius: f64) -> f64 {
+        match self {
+            Model::Granular(g) if g.law.sem.jkr_form == JkrForm::Lammps2025 => radius,
+            _ => self.reach(radius, 0.0),
         }
     }
 
@@ -386,6 +405,7 @@ fn classic_as_law(
         cohesion: 0.0,
         emod: 0.0,
         poiss: 0.0,
+        emix: 0.0,
         // linear_nohistory has no spring
         kt: if kind == Classic::Hooke { 0.0 } else { kt },
         xgammat: gammat / gamman,

@@ -376,6 +376,11 @@ impl<'a> ModelBlocks<'a> {
             },
             emod,
             poiss,
+            emix: if material {
+                (Variant::PAIR.emix_material)(nc[0], nc[2])
+            } else {
+                0.0
+            },
             kt,
             xgammat: tc[1],
             mu: tc[2],
@@ -412,6 +417,11 @@ impl<'a> ModelBlocks<'a> {
             cohesion: nc[3],
             emod: 0.0,
             poiss: nc[2],
+            emix: if matches!(normal, Normal::Hooke | Normal::Hertz) {
+                0.0
+            } else {
+                (law.emix_material)(nc[0], nc[2])
+            },
             kt: self.tc[0],
             xgammat: self.tc[1],
             mu: self.tc[2],
