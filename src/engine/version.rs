@@ -194,6 +194,7 @@ pub struct Semantics {
     /// pair_coeff and fix wall/gran granular refuse `damping tsuji` with dmt or jkr
     /// ("Cannot use tsuji model with a cohesive normal model", 2025 §1.16).
     pub tsuji_refuses_cohesion: bool,
+    /// JKR's modulus and pull-off reach (2025 §1.17).
     pub jkr_form: JkrForm,
     // The log layout (2025 §7) is not a switch yet: every release writes 2021's layout.
 }
