@@ -1,7 +1,8 @@
 //! The interaction models of `fix wall/gran` and `wall/gran/region`: the classic
-//! hooke, hooke/history, hertz/history (their own normal law, the shared classic
-//! tangential law) and `granular` (the one contact law with the wall as body j, under the
-//! 2021 or the corrected [`Variant`]); parsing of the `granular` model blocks.
+//! hooke, hooke/history, hertz/history (under LAMMPS 2021 their own normal law and the
+//! shared classic tangential law; under 2025 coefficients of the one contact law,
+//! [`classic_as_law`]) and `granular` (the one contact law with the wall as body j, under
+//! the 2021, the corrected or the 2025 [`Variant`]); parsing of the `granular` model blocks.
 
 use crate::diag::Diagnostic;
 use crate::engine::physics::contact::classic as tangential;
