@@ -138,6 +138,16 @@ pub enum TorqueAccumulation {
     PerContactRollFirst,
 }
 
+/// The JKR normal model (2025 §1.17).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JkrForm {
+    /// E* = (3/4)·k; a contact holds to radsum − δ_p, δ_p = a0²/R − 2·sqrt(π γ a0/E*).
+    Lammps2021,
+    /// E* as mixed; a contact holds to radsum + cbrt(3π²/16)·cbrt(R·γ²/E*²), and a
+    /// wall/gran/region surface is looked up at the radius alone.
+    Lammps2025,
+}
+
 /// What `PairGranular::single` (compute pair/local) evaluates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PairSingle {
@@ -197,6 +207,8 @@ pub struct Semantics {
     /// pair_coeff and fix wall/gran granular refuse `damping tsuji` with dmt or jkr
     /// ("Cannot use tsuji model with a cohesive normal model", 2025 §1.16).
     pub tsuji_refuses_cohesion: bool,
+    /// JKR's modulus and pull-off reach (2025 §1.17).
+    pub jkr_form: JkrForm,
     /// `neigh_modify delay` when the deck does not set it (2025 §8: 10 in 2021, 0 in
     /// 2025). It changes when lists are rebuilt, so the neighbour counts in the log.
     pub neigh_delay_default: i64,
@@ -231,6 +243,7 @@ pub const SWITCHES: &[SwitchInfo] = &[
     sw("wall_touch_strict", "2.5", "a wall contact touches at rsq < R² in 2025 (rsq ≤ R² in 2021); a region surface that stops touching clears its history"),
     sw("dmt_fncrit_own_cohesion", "1.15", "DMT's friction limit uses the pair's own surface energy in 2025 (0 in a pure-DMT run in 2021)"),
     sw("tsuji_refuses_cohesion", "1.16", "2025 refuses damping tsuji with dmt or jkr"),
+    sw("jkr_form", "1.17", "JKR: 2025 uses the mixed modulus itself and a new pull-off reach (force bits and contact lifetime)"),
     sw("neigh_delay_default", "8", "neigh_modify delay when the deck sets none: 10 in 2021, 0 in 2025 (when lists are rebuilt)"),
 ];
 
@@ -259,6 +272,7 @@ impl Semantics {
             "wall_touch_strict" => a.wall_touch_strict != b.wall_touch_strict,
             "dmt_fncrit_own_cohesion" => a.dmt_fncrit_own_cohesion != b.dmt_fncrit_own_cohesion,
             "tsuji_refuses_cohesion" => a.tsuji_refuses_cohesion != b.tsuji_refuses_cohesion,
+            "jkr_form" => a.jkr_form != b.jkr_form,
             "neigh_delay_default" => a.neigh_delay_default != b.neigh_delay_default,
             _ => false,
         }
@@ -283,6 +297,7 @@ impl Semantics {
         wall_touch_strict: false,
         dmt_fncrit_own_cohesion: false,
         tsuji_refuses_cohesion: false,
+        jkr_form: JkrForm::Lammps2021,
         neigh_delay_default: 10,
         log_layout: LogLayout::Lammps2021,
     };
@@ -307,6 +322,7 @@ impl Semantics {
         wall_touch_strict: true,
         dmt_fncrit_own_cohesion: true,
         tsuji_refuses_cohesion: true,
+        jkr_form: JkrForm::Lammps2025,
         neigh_delay_default: 0,
         log_layout: LogLayout::Lammps2025,
     };
@@ -360,5 +376,4 @@ mod tests {
         // version and log_layout are not numeric switches
         assert_eq!(fields, SWITCHES.len() + 2);
     }
-
 }

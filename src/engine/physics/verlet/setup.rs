@@ -213,9 +213,7 @@ impl Physics {
         let hot_model = match self.pair.as_ref().and_then(|p| p.granular()) {
             // The kernels follow the release's operation orders where they have an
             // instance for them (kernel/orders.rs); detect says None otherwise.
-            Some(p) if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none() => {
-                HotModel::detect(p)
-            }
+            Some(p) if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none() => HotModel::detect(p),
             _ => None,
         };
         for f in &mut self.fixes {
