@@ -177,6 +177,9 @@ pub struct Semantics {
     /// fix pour computes nfreq at the first init with the dt of that run, rounded with
     /// lround, instead of at the fix command with the dt then in force (2025 §4).
     pub pour_nfreq_at_init: bool,
+    /// `timestep` after a run while a fix pour exists is an error, even to the same value
+    /// (2025 §4: FixPour::reset_dt).
+    pub pour_timestep_error: bool,
     /// fix wall/gran(/region) granular follows pair granular's law with the wall as a
     /// particle of infinite radius and mass (2025 §2.4: lmp-rs's `-wall-law corrected`,
     /// with the torque at the full radius).
@@ -210,6 +213,7 @@ pub const SWITCHES: &[SwitchInfo] = &[
     sw("torque_accumulation", "1.13", "with rolling/twisting, 2025 sums each contact's torque first (roll before twist)"),
     sw("pair_single", "1, 6", "compute pair/local: 2021 evaluates its own copy of the law, 2025 the force law itself"),
     sw("pour_nfreq_at_init", "4", "fix pour's insertion interval: from the dt at the fix (2021) or of the first run, rounded with lround (2025)"),
+    sw("pour_timestep_error", "4", "`timestep` after a run with a fix pour: allowed in 2021, an error in 2025"),
     sw("wall_granular_model", "2.4", "fix wall/gran granular: 2021's law with its bugs, or pair granular's law with the wall as a particle (2025)"),
     sw("neigh_delay_default", "8", "neigh_modify delay when the deck sets none: 10 in 2021, 0 in 2025 (when lists are rebuilt)"),
 ];
@@ -234,6 +238,7 @@ impl Semantics {
             "torque_accumulation" => a.torque_accumulation != b.torque_accumulation,
             "pair_single" => a.pair_single != b.pair_single,
             "pour_nfreq_at_init" => a.pour_nfreq_at_init != b.pour_nfreq_at_init,
+            "pour_timestep_error" => a.pour_timestep_error != b.pour_timestep_error,
             "wall_granular_model" => a.wall_granular_model != b.wall_granular_model,
             "neigh_delay_default" => a.neigh_delay_default != b.neigh_delay_default,
             _ => false,
@@ -254,6 +259,7 @@ impl Semantics {
         torque_accumulation: TorqueAccumulation::Direct,
         pair_single: PairSingle::OwnCopy,
         pour_nfreq_at_init: false,
+        pour_timestep_error: false,
         wall_granular_model: false,
         neigh_delay_default: 10,
         log_layout: LogLayout::Lammps2021,
@@ -274,6 +280,7 @@ impl Semantics {
         torque_accumulation: TorqueAccumulation::PerContactRollFirst,
         pair_single: PairSingle::SameLaw,
         pour_nfreq_at_init: true,
+        pour_timestep_error: true,
         wall_granular_model: true,
         neigh_delay_default: 0,
         log_layout: LogLayout::Lammps2025,

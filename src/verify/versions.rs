@@ -142,7 +142,10 @@ pub fn consulted(cmds: &[Command]) -> (Vec<&'static str>, Vec<Unbuilt>) {
                 add("pair_single", &mut used)
             }
             "fix" => match words.get(2).copied() {
-                Some("pour") => add("pour_nfreq_at_init", &mut used),
+                Some("pour") => {
+                    add("pour_nfreq_at_init", &mut used);
+                    add("pour_timestep_error", &mut used);
+                }
                 Some("wall/gran" | "wall/gran/region") => {
                     if words.get(3) == Some(&"granular") {
                         add("wall_granular_model", &mut used);

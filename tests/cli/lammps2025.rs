@@ -362,8 +362,8 @@ fn diff_versions_says_where_2021_and_2025_part() {
     );
 }
 
-/// A timestep change after a run while a fix pour exists is an error in LAMMPS 2025 (live),
-/// so emit refuses it at the `timestep`; twisting marshall with mindlin means another
+/// A timestep change after a run while a fix pour exists is an error in LAMMPS 2025 (live)
+/// and in lmp-rs -lammps 2025, so emit refuses it at the `timestep`; twisting marshall with mindlin means another
 /// torque in 2025 (README §1.11): refused at `marshall`.
 #[test]
 fn emit_for_2025_refuses_a_pour_timestep_change_and_marshall_with_mindlin() {
@@ -399,6 +399,33 @@ fn emit_for_2025_refuses_a_pour_timestep_change_and_marshall_with_mindlin() {
     );
     assert!(!lmp.status.success());
     assert!(text(&lmp.stdout).contains("ERROR: Cannot change timestep with fix pour"));
+    // lmp-rs follows each release: the same error under 2025, none under 2021
+    let ours = |v: &str| {
+        run_in(
+            dir.path(),
+            bin()
+                .args([
+                    "-lammps",
+                    v,
+                    "-in",
+                    "in.pour_dt",
+                    "-log",
+                    "none",
+                    "-screen",
+                    "none",
+                ])
+                .args(vars),
+        )
+    };
+    let e25 = ours("2025");
+    assert_eq!(e25.status.code(), Some(2));
+    let err = text(&e25.stderr);
+    assert!(
+        err.contains("Cannot change timestep with fix pour"),
+        "{err}"
+    );
+    assert!(err.contains(&format!("in.pour_dt:{}:1", n + 1)), "{err}");
+    assert!(ours("2021").status.success());
 
     let marshall = deck("physics/in.zoo_twist_marshall");
     let out = run_in(

@@ -550,6 +550,11 @@ impl Physics {
         self.fixes.iter().any(|f| f.id == id) || self.liggghts_props.has_fix(id)
     }
 
+    /// Whether some fix of this style exists.
+    pub fn has_fix_style(&self, style: &str) -> bool {
+        self.fixes.iter().any(|f| f.style == style)
+    }
+
     /// Some fix has `v_name` arguments (see [`Physics::step_with`]).
     pub fn fixes_need_vars(&self) -> bool {
         self.fixes.iter().any(Fix::has_vars)

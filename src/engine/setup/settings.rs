@@ -207,7 +207,16 @@ impl Engine {
         if let Some(extra) = cmd.args.get(1) {
             return Err(illegal(cmd, extra, "unexpected argument"));
         }
-        self.world.dt = parse_f64(w)?;
+        let dt = parse_f64(w)?;
+        // 2025's `timestep` resets the time-dependent fixes once a run has happened, and
+        // fix pour refuses (whatever the new value)
+        if self.first_run_done
+            && self.world.lammps.semantics().pour_timestep_error
+            && self.physics.has_fix_style("pour")
+        {
+            return Err(err_at(&cmd.name, "Cannot change timestep with fix pour"));
+        }
+        self.world.dt = dt;
         self.dt_default = false;
         Ok(())
     }
