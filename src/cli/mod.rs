@@ -115,7 +115,8 @@ impl Default for RunArgs {
 
 pub const USAGE: &str = "\
 Usage: lmp-rs [flags]            run a LAMMPS deck (standard input when -in is absent)
-       lmp-rs check -in FILE     validate a whole deck without running it (exit 0 clean, 2 otherwise)
+       lmp-rs check -in FILE [-lammps 2021|2025]
+                                 validate a whole deck without running it (exit 0 clean, 2 otherwise)
        lmp-rs styles [--markdown]  list every command and style with its support level
        lmp-rs emit -in FILE -o DIR [--data] [--dialect lammps|liggghts] [-lammps 2021|2025]
                                  write DIR/in.lammps (and DIR/data.lammps) that real LAMMPS (of
