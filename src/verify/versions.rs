@@ -40,13 +40,6 @@ pub struct FileParting {
     pub problem: Option<String>,
 }
 
-/// A difference the deck exercises that lmp-rs does not reproduce yet (README item).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Unbuilt {
-    pub item: &'static str,
-    pub what: &'static str,
-}
-
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct VersionsReport {
     pub a: &'static str,
@@ -54,7 +47,6 @@ pub struct VersionsReport {
     pub files: Vec<FileParting>,
     /// The switches the deck consults whose values differ between the two releases.
     pub causes: Vec<SwitchInfo>,
-    pub unbuilt: Vec<Unbuilt>,
 }
 
 impl VersionsReport {
@@ -103,12 +95,6 @@ impl VersionsReport {
                 s.push_str(&format!("  §{} {}: {}\n", c.item, c.name, c.what));
             }
         }
-        for u in &self.unbuilt {
-            s.push_str(&format!(
-                "not reproduced by lmp-rs yet, so not shown above: §{} {}\n",
-                u.item, u.what
-            ));
-        }
         s.push_str(if differ { "DIFFER\n" } else { "IDENTICAL\n" });
         s
     }
@@ -118,10 +104,9 @@ fn g17(x: f64) -> String {
     fmt_g(x, 17)
 }
 
-/// Which switches (names of [`SWITCHES`]) the commands consult, and the unbuilt items.
-pub fn consulted(cmds: &[Command]) -> (Vec<&'static str>, Vec<Unbuilt>) {
+/// Which switches (names of [`SWITCHES`]) the commands consult.
+pub fn consulted(cmds: &[Command]) -> Vec<&'static str> {
     let mut used: Vec<&'static str> = Vec::new();
-    let mut unbuilt = Vec::new();
     let add = |n: &'static str, used: &mut Vec<&'static str>| {
         if !used.contains(&n) {
             used.push(n);
@@ -147,17 +132,13 @@ pub fn consulted(cmds: &[Command]) -> (Vec<&'static str>, Vec<Unbuilt>) {
                     add("pour_timestep_error", &mut used);
                 }
                 Some("wall/gran" | "wall/gran/region") => {
+                    add("wall_touch_strict", &mut used);
                     if words.get(3) == Some(&"granular") {
                         add("wall_granular_model", &mut used);
                         contact_words(&words, false, &mut |n| add(n, &mut used));
                     } else {
-                        let u = Unbuilt {
-                            item: "2",
-                            what: "fix wall/gran(/region) with the classic models goes through GranularModel in 2025",
-                        };
-                        if !unbuilt.contains(&u) {
-                            unbuilt.push(u);
-                        }
+                        // hooke, hooke/history, hertz/history: 2025's shared model
+                        add("wall_classic_model", &mut used);
                     }
                 }
                 _ => {}
@@ -169,7 +150,7 @@ pub fn consulted(cmds: &[Command]) -> (Vec<&'static str>, Vec<Unbuilt>) {
     if any_pair && !delay_set {
         add("neigh_delay_default", &mut used);
     }
-    (used, unbuilt)
+    used
 }
 
 /// The contact-law switches a pair_coeff (or a granular wall's) words consult.
@@ -185,6 +166,15 @@ fn contact_words(words: &[&str], pair: bool, add: &mut dyn FnMut(&'static str)) 
     if has("tsuji") {
         add("tsuji_form");
         add("tsuji_alpha_sum");
+        if has("dmt") || has("jkr") {
+            add("tsuji_refuses_cohesion");
+        }
+    }
+    if has("dmt") {
+        add("dmt_fncrit_own_cohesion");
+    }
+    if has("jkr") {
+        add("jkr_form");
     }
     if has("viscoelastic") || (pair && !has("damping")) {
         add("viscoelastic_order");
@@ -363,7 +353,7 @@ pub fn compare(
             "the two runs wrote no log or dump to compare".into(),
         ));
     }
-    let (used, unbuilt) = consulted(cmds);
+    let used = consulted(cmds);
     let (sa, sb) = (releases[0].semantics(), releases[1].semantics());
     let causes = SWITCHES
         .iter()
@@ -375,7 +365,6 @@ pub fn compare(
         b: releases[1].name(),
         files,
         causes,
-        unbuilt,
     })
 }
 
@@ -506,7 +495,7 @@ mod tests {
             "fix w all wall/gran hooke 1 1 1 1 0.5 0 zplane 0 NULL",
         ];
         let cmds: Vec<Command> = deck.iter().map(|l| cmd(l)).collect();
-        let (used, unbuilt) = consulted(&cmds);
+        let used = consulted(&cmds);
         for s in [
             "elastic_order",
             "tsuji_form",
@@ -524,9 +513,12 @@ mod tests {
         ] {
             assert!(!used.contains(&s), "{s}: {used:?}");
         }
-        assert_eq!(unbuilt.len(), 1);
+        // the classic wall keywords go through 2025's shared model (README §2)
+        for s in ["wall_classic_model", "wall_touch_strict"] {
+            assert!(used.contains(&s), "{s}: {used:?}");
+        }
         // classic pair styles consult none of the contact-law switches (README §3)
-        let (used, _) = consulted(&[cmd("pair_style gran/hooke 1 1 1 1 0.5 0")]);
+        let used = consulted(&[cmd("pair_style gran/hooke 1 1 1 1 0.5 0")]);
         assert_eq!(used, vec!["neigh_delay_default"]);
     }
 
