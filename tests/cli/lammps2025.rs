@@ -296,9 +296,11 @@ fn emit_for_2025_refuses_what_2025_means_otherwise() {
     assert_eq!(close.status.code(), Some(0), "{}", text(&close.stdout));
 }
 
-/// diff-versions on two decks: pour_2d, whose runs agree bit for bit under both releases
-/// (exit 0), and compress2d, which parts at step 800 on the pair law (README §1.1–1.3 and
-/// the Coulomb cap of its mindlin contacts, §1.6).
+/// diff-versions on three decks: a gas of gran/hooke/history discs, whose runs agree bit
+/// for bit under both releases (exit 0: the classic pair styles did not change, README §3),
+/// pour_2d, whose gran/hooke/history walls go through 2025's shared model (§2), and
+/// compress2d, which parts at step 800 on the pair law (§1.1–1.3 and the Coulomb cap of its
+/// mindlin contacts, §1.6).
 #[test]
 fn diff_versions_says_where_2021_and_2025_part() {
     let dir = tempfile::tempdir().unwrap();
@@ -306,8 +308,7 @@ fn diff_versions_says_where_2021_and_2025_part() {
         dir.path(),
         bin()
             .args(["diff-versions", "-in"])
-            .arg(deck("physics/in.pour_2d"))
-            .args(["-var", "steps", "10000", "-var", "every", "5000"]),
+            .arg(deck("physics/in.classic_gas_hooke_history")),
     );
     let report = text(&same.stdout);
     assert_eq!(
@@ -317,8 +318,22 @@ fn diff_versions_says_where_2021_and_2025_part() {
         text(&same.stderr)
     );
     assert!(report.contains("log.lammps: identical"), "{report}");
-    assert!(report.contains("dump.pour: identical"), "{report}");
-    assert!(report.contains("§4 pour_nfreq_at_init"), "{report}");
+    assert!(report.contains("dump.out: identical"), "{report}");
+    assert!(
+        report.contains("uses none of the 2021/2025 differences"),
+        "{report}"
+    );
+
+    let walls = run_in(
+        dir.path(),
+        bin()
+            .args(["diff-versions", "-in"])
+            .arg(deck("physics/in.pour_2d"))
+            .args(["-var", "steps", "10000", "-var", "every", "5000"]),
+    );
+    let report = text(&walls.stdout);
+    assert_eq!(walls.status.code(), Some(1), "{report}");
+    assert!(report.contains("§2.1-2.2 wall_classic_model"), "{report}");
 
     let differ = run_in(
         dir.path(),
