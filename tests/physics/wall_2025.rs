@@ -264,3 +264,29 @@ fn tsuji_with_cohesion_is_refused_as_in_2025() {
     let rs21 = run_rs(&files, "in.walls", &pair);
     assert_eq!(rs21.code, Some(0), "lmp-rs 2021 refused: {}", rs21.stderr);
 }
+
+/// compute pair/local and contact/atom on a JKR pair pulled apart past touching: 2025's
+/// `PairGranular::single` runs the force loop's contact test with the pair's touch flag, so
+/// the contact's force is reported out to the pull-off reach. lmp-rs matches the 2025
+/// binary byte for byte, and 2021's binary under 2021 (which reports a different force).
+#[test]
+fn pair_local_of_a_jkr_contact_beyond_touching_reproduces_both_releases() {
+    const DECK: &str = "lammps_decks/physics/wall_2025/in.jkr_local";
+    let (lmp25, _) = against_2025(DECK, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let files = [repo_file(DECK)];
+    let lmp21 = run_lmp(&files, "in.jkr_local", &[]);
+    let rs21 = run_rs(&files, "in.jkr_local", &[]);
+    same(&lmp21, &rs21).unwrap_or_else(|e| panic!("2021:\n{e}"));
+    let local = |o: &Outcome| {
+        o.dumps
+            .iter()
+            .find(|(n, _)| n == "dump.local")
+            .map(|(_, t)| t.clone())
+            .expect("dump.local")
+    };
+    assert_ne!(
+        local(&lmp25),
+        local(&lmp21),
+        "the releases agree: the test shows nothing"
+    );
+}

@@ -294,6 +294,7 @@ impl Physics {
                 let hist = pslot
                     .and_then(|k| rs.hist.get(k * dnum..k * dnum + dnum))
                     .unwrap_or(&[]);
+                let touched = pslot.is_some_and(|k| rs.touch.get(k).copied().unwrap_or(false));
                 let s = pair.single(
                     xi,
                     p.x[j],
@@ -310,6 +311,7 @@ impl Physics {
                     p.mask[i] & rs.freeze_bit != 0,
                     p.mask[j] & rs.freeze_bit != 0,
                     hist,
+                    touched,
                 );
                 let r = rsq.sqrt();
                 rows.push(PairLocalRow {

@@ -601,7 +601,8 @@ pub struct PairSingle {
 
 impl PairGranular {
     /// `PairGranular::single` for the pair (i, j): no history update; `hist` is the
-    /// pair's history slot. The particle data are what `compute pair/local` sees.
+    /// pair's history slot and `touched` its touch flag (from the last force
+    /// computation). The particle data are what `compute pair/local` sees.
     #[allow(clippy::too_many_arguments)]
     pub fn single(
         &self,
@@ -620,6 +621,7 @@ impl PairGranular {
         frozen_i: bool,
         frozen_j: bool,
         hist: &[f64],
+        touched: bool,
     ) -> PairSingle {
         let zero = PairSingle {
             fforce: 0.0,
@@ -639,7 +641,19 @@ impl PairGranular {
             0.0
         };
         let mut coh = 0.0;
-        let touch = if c.normal == Normal::Jkr {
+        let touch = if self.sem.pair_single == SingleForm::SameLaw {
+            // 2025: the force loop's own contact test, with the pair's touch flag (a JKR
+            // contact that touched holds to its pull-off reach)
+            if c.normal == Normal::Jkr {
+                coh = c.cohesion;
+            }
+            if c.normal == Normal::Jkr && touched {
+                let dist_pulloff = self.variant().jkr_reach(c, radsum, reff);
+                rsq < dist_pulloff * dist_pulloff
+            } else {
+                rsq < radsum * radsum
+            }
+        } else if c.normal == Normal::Jkr {
             coh = c.cohesion;
             // LAMMPS adds the pull-off distance here (the force loop subtracts it).
             let dist_pulloff = Variant::PAIR_SINGLE.jkr_reach(c, radsum, reff);
