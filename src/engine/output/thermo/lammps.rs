@@ -69,11 +69,7 @@ impl Layout for Lammps2021 {
         natoms: usize,
         _now: SystemTime,
     ) -> Result<Vec<String>, Diagnostic> {
-        let lt = cf("%.6g", loop_time)?;
-        Ok(vec![
-            format!("Loop time of {lt} on 1 procs for {nsteps} steps with {natoms} atoms"),
-            String::new(),
-        ])
+        loop_time_lines(loop_time, nsteps, natoms)
     }
 
     fn summary_lines(&self, s: &RunStats) -> Result<Vec<String>, Diagnostic> {
@@ -94,20 +90,41 @@ impl Layout for Lammps2021 {
             ));
             out.push("Histogram: 1 0 0 0 0 0 0 0 0 0".to_string());
         }
-        out.push(String::new());
-        out.push(format!("Total # of neighbors = {}", cf("%.8g", s.neighs)?));
-        if s.nlocal > 0.0 {
-            out.push(format!(
-                "Ave neighs/atom = {}",
-                fmt_general(s.neighs / s.nlocal, 8)?
-            ));
-        }
-        out.push(format!("Neighbor list builds = {}", s.builds));
-        if s.check {
-            out.push(format!("Dangerous builds = {}", s.dangerous));
-        } else {
-            out.push("Dangerous builds not checked".to_string());
-        }
+        neighbor_totals(&mut out, s, |x| fmt_general(x, 8))?;
         Ok(out)
     }
+}
+
+/// The neighbour totals that close LAMMPS's run summary (both releases); `ave` formats
+/// the neighbours per atom.
+pub(super) fn neighbor_totals(
+    out: &mut Vec<String>,
+    s: &RunStats,
+    ave: impl Fn(f64) -> Result<String, Diagnostic>,
+) -> Result<(), Diagnostic> {
+    out.push(String::new());
+    out.push(format!("Total # of neighbors = {}", cf("%.8g", s.neighs)?));
+    if s.nlocal > 0.0 {
+        out.push(format!("Ave neighs/atom = {}", ave(s.neighs / s.nlocal)?));
+    }
+    out.push(format!("Neighbor list builds = {}", s.builds));
+    if s.check {
+        out.push(format!("Dangerous builds = {}", s.dangerous));
+    } else {
+        out.push("Dangerous builds not checked".to_string());
+    }
+    Ok(())
+}
+
+/// `Loop time of ...` and the blank line after it (both releases).
+pub(super) fn loop_time_lines(
+    loop_time: f64,
+    nsteps: i64,
+    natoms: usize,
+) -> Result<Vec<String>, Diagnostic> {
+    let lt = cf("%.6g", loop_time)?;
+    Ok(vec![
+        format!("Loop time of {lt} on 1 procs for {nsteps} steps with {natoms} atoms"),
+        String::new(),
+    ])
 }

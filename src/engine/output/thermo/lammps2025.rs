@@ -123,11 +123,7 @@ impl Layout for Lammps2025 {
         natoms: usize,
         _now: SystemTime,
     ) -> Result<Vec<String>, Diagnostic> {
-        let lt = cf("%.6g", loop_time)?;
-        Ok(vec![
-            format!("Loop time of {lt} on 1 procs for {nsteps} steps with {natoms} atoms"),
-            String::new(),
-        ])
+        super::lammps::loop_time_lines(loop_time, nsteps, natoms)
     }
 
     /// `Nlocal:    {:11.6} ave ...` with the shortest digits (`2`, not `2.00000`).
@@ -144,20 +140,7 @@ impl Layout for Lammps2025 {
             out.push(format!("{name}:    {v} ave {v} max {v} min"));
             out.push("Histogram: 1 0 0 0 0 0 0 0 0 0".to_string());
         }
-        out.push(String::new());
-        out.push(format!("Total # of neighbors = {}", cf("%.8g", s.neighs)?));
-        if s.nlocal > 0.0 {
-            out.push(format!(
-                "Ave neighs/atom = {}",
-                cf("%.8g", s.neighs / s.nlocal)?
-            ));
-        }
-        out.push(format!("Neighbor list builds = {}", s.builds));
-        if s.check {
-            out.push(format!("Dangerous builds = {}", s.dangerous));
-        } else {
-            out.push("Dangerous builds not checked".to_string());
-        }
+        super::lammps::neighbor_totals(&mut out, s, |x| cf("%.8g", x))?;
         Ok(out)
     }
 }
