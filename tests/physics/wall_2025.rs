@@ -126,7 +126,12 @@ fn pair_styles_beside_walls_reproduce_lammps_2025() {
     let wall = "hertz/history 2000.0 NULL 50.0 NULL 0.5 1";
     let pairs = [
         ("gran/hooke 2000.0 NULL 50.0 NULL 0.5 1", "* *"),
+        ("gran/hooke/history 2000.0 NULL 50.0 NULL 0.5 1", "* *"),
         ("gran/hertz/history 2000.0 NULL 50.0 NULL 0.5 1", "* *"),
+        (
+            "granular",
+            "* * hooke 2000 30 tangential linear_nohistory 0.5 0.4",
+        ),
         (
             "granular",
             "* * hertz/material 1e5 0.6 0.3 tangential mindlin NULL 1.0 0.5 damping tsuji \
