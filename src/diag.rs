@@ -3,6 +3,10 @@
 //! Every word keeps a [`Span`] back to the file it came from, through `include` and
 //! `$`-substitution, so an error can name file, line, column and the offending word.
 
+/// The exit code of every error lmp-rs reports (bad input, unreadable files); 1 is kept
+/// for "differ" (diff, verify).
+pub const EXIT_ERROR: i32 = 2;
+
 use std::fmt::Write as _;
 
 /// Index of a file in a [`SourceMap`].

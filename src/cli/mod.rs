@@ -24,8 +24,9 @@ use crate::io::log_streams::Output;
 use crate::script::command::{Env, Executor, Flow};
 use crate::script::{InterpOptions, Interpreter};
 
-/// Exit code for bad input, as LAMMPS users expect a non-zero status for an error.
-pub const EXIT_ERROR: i32 = 2;
+/// Exit code for bad input, as LAMMPS users expect a non-zero status for an error (1 means
+/// "differ" for diff and verify).
+pub const EXIT_ERROR: i32 = crate::diag::EXIT_ERROR;
 
 /// Why the command line or its files could not be used (the text is what is printed
 /// after `ERROR: `).
@@ -297,6 +298,20 @@ pub fn parse_run_args(args: &[String]) -> Result<RunArgs, CliError> {
 
 /// Run the program with `args` (without the program name); returns the exit code.
 pub fn run(args: Vec<String>) -> i32 {
+    // the subcommands without a usage of their own answer -h with the program's
+    let asks_help = args
+        .iter()
+        .skip(1)
+        .any(|a| matches!(a.as_str(), "-h" | "-help" | "--help"));
+    if asks_help
+        && matches!(
+            args.first().map(String::as_str),
+            Some("check" | "emit" | "verify" | "diff-versions" | "styles")
+        )
+    {
+        print!("{USAGE}");
+        return 0;
+    }
     match args.first().map(String::as_str) {
         Some("check") => match parse_run_args(&args[1..]) {
             Ok(a) => check::check(&a),

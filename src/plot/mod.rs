@@ -264,7 +264,7 @@ pub fn plot_main(args: &[String]) -> i32 {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("lmp-rs plot: error: {e}\n{PLOT_USAGE}");
-            1
+            crate::diag::EXIT_ERROR
         }
     }
 }
@@ -353,7 +353,7 @@ pub fn render_main(args: &[String]) -> i32 {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("lmp-rs render: error: {e}\n{RENDER_USAGE}");
-            1
+            crate::diag::EXIT_ERROR
         }
     }
 }

@@ -72,6 +72,56 @@ fn bad_command_line_flags_exit_2() {
     assert!(text(&out.stderr).contains("did you mean -in"));
 }
 
+/// Every subcommand answers `--help` with its usage and exit 0 (check used to read standard
+/// input instead; emit, verify and diff-versions printed an error); plot and render exit 2 on
+/// bad input, as every other error does (1 means "differ").
+#[test]
+fn help_exits_0_and_plot_render_errors_exit_2() {
+    for sub in [
+        "check",
+        "emit",
+        "verify",
+        "diff",
+        "diff-versions",
+        "plot",
+        "render",
+        "styles",
+    ] {
+        let out = bin()
+            .args([sub, "--help"])
+            .stdin(std::process::Stdio::null())
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{sub} --help: {}",
+            text(&out.stderr)
+        );
+        let all = text(&out.stdout) + &text(&out.stderr);
+        assert!(
+            all.to_lowercase().contains("usage"),
+            "{sub} --help printed:\n{all}"
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        [
+            "plot", "no.log", "--x", "Step", "--y", "KinEng", "-o", "x.png",
+        ]
+        .as_slice(),
+        ["render", "no.dump", "--color", "type", "-o", "x.png"].as_slice(),
+    ] {
+        let out = run_in(dir.path(), bin().args(args));
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            text(&out.stderr)
+        );
+    }
+}
+
 fn lmp_rs_log(dir: &Path) -> PathBuf {
     let out = run_in(
         dir,

@@ -275,7 +275,7 @@ fn plot_writes_a_png_of_the_requested_size_with_the_curve() {
         vec!["/nonexistent/log", "--x", "a", "--y", "b", "-o", o],
         vec![l, "--x"],
     ] {
-        assert_eq!(plot_main(&args(&bad)), 1, "{bad:?}");
+        assert_eq!(plot_main(&args(&bad)), 2, "{bad:?}");
     }
 }
 
@@ -377,19 +377,19 @@ fn render_colours_discs_at_the_atom_positions() {
         vec![d, "--color", "c_zc", "--diameter", "-1", "-o", o],
         vec![d, "--color", "c_zc", "--diameter", "1"],
     ] {
-        assert_eq!(render_main(&args(&bad)), 1, "{bad:?}");
+        assert_eq!(render_main(&args(&bad)), 2, "{bad:?}");
     }
     // a zero-width box would give an unbounded pixel scale
     let flat = dump_text().replace("\n0 10\n", "\n3 3\n");
     std::fs::write(&dump, flat).unwrap();
     assert_eq!(
         render_main(&args(&[d, "--color", "c_zc", "--diameter", "1", "-o", o])),
-        1
+        2
     );
     std::fs::write(&dump, "ITEM: TIMESTEP\n1\nITEM: NUMBER OF ATOMS\n").unwrap();
     assert_eq!(
         render_main(&args(&[d, "--color", "c_zc", "--diameter", "1", "-o", o])),
-        1
+        2
     );
 }
 

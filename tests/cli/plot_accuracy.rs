@@ -117,5 +117,5 @@ fn accuracy_writes_the_table_and_the_figure() {
     common::assert_png(&out.join("accuracy.png"));
     // a missing log is an error, not a panic
     std::fs::remove_file(runs.path().join("r2").join("log.lammps")).unwrap();
-    assert_eq!(plot_main(&args), 1);
+    assert_eq!(plot_main(&args), 2);
 }

@@ -155,5 +155,5 @@ fn sweep_finds_the_constructed_yield_points_fit_and_orowan_period() {
     }
     // a broken index is an error, not a panic
     std::fs::write(runs.path().join("runs.tsv"), "header\nd0\tsweep\n").unwrap();
-    assert_eq!(plot_main(&args), 1);
+    assert_eq!(plot_main(&args), 2);
 }
