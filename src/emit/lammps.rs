@@ -109,25 +109,9 @@ pub(super) fn normalize(cmd: &Command) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::diag::Span;
-
-    fn w(t: &str) -> Word {
-        Word {
-            text: t.into(),
-            span: Span::default(),
-            quoted: false,
-        }
-    }
 
     fn cmd(line: &str) -> Command {
-        let mut it = line.split_whitespace().map(w);
-        let name = it.next().unwrap();
-        Command {
-            name,
-            args: it.collect(),
-            span: Span::default(),
-            text: line.into(),
-        }
+        crate::script::command::command_from_line(line)
     }
 
     #[test]
@@ -160,7 +144,7 @@ mod tests {
         let mut c = cmd("print x");
         c.args[0] = Word {
             text: "a b \"c\"".into(),
-            span: Span::default(),
+            span: crate::diag::Span::default(),
             quoted: true,
         };
         assert_eq!(normalize(&c), "print 'a b \"c\"'");

@@ -99,3 +99,25 @@ impl Executor for NoSimulation {
         ))
     }
 }
+
+/// A command from one line of text, through the real word lexer (quotes included), for
+/// unit tests that need a `Command` without running the interpreter.
+#[cfg(test)]
+pub(crate) fn command_from_line(line: &str) -> Command {
+    use crate::script::syntax::{split_words, text_at, Origin};
+    let origin = Origin {
+        file: crate::diag::FileId::default(),
+        line: 1,
+        col: 1,
+        len: 1,
+    };
+    let words = split_words(&text_at(line, origin), Span::default()).expect("a valid line");
+    let mut words = words.iter().map(|w| w.to_word(Span::default()));
+    let name = words.next().expect("a command name");
+    Command {
+        name,
+        args: words.collect(),
+        span: Span::default(),
+        text: line.into(),
+    }
+}

@@ -468,22 +468,9 @@ fn dump_parting(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::diag::Span;
-    use crate::script::command::Word;
 
     fn cmd(line: &str) -> Command {
-        let w = |t: &str| Word {
-            text: t.into(),
-            span: Span::default(),
-            quoted: false,
-        };
-        let mut it = line.split_whitespace().map(w);
-        Command {
-            name: it.next().unwrap(),
-            args: it.collect(),
-            span: Span::default(),
-            text: line.into(),
-        }
+        crate::script::command::command_from_line(line)
     }
 
     #[test]
