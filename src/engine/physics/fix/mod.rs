@@ -100,7 +100,8 @@ pub trait FixStyle: std::fmt::Debug + Send + Sync {
         false
     }
 
-    fn final_integrate(&mut self, _atoms: &mut Atoms, _group_bit: u32, _step: &StepInfo) {}
+    /// The second half-kick, `dtf` = ½·dt·ftm2v.
+    fn final_integrate(&mut self, _atoms: &mut Atoms, _group_bit: u32, _dtf: f64) {}
 
     /// Atoms were appended (fix pour): extend local-order data with what LAMMPS's
     /// `create_attribute` gives a new atom.
@@ -388,13 +389,8 @@ impl Fix {
     }
 
     pub fn final_integrate(&mut self, atoms: &mut Atoms, dt: f64, ftm2v: f64) {
-        let step = StepInfo {
-            ntimestep: 0,
-            dt,
-            ftm2v,
-            domain: None,
-        };
-        self.imp.final_integrate(atoms, self.group_bit, &step)
+        self.imp
+            .final_integrate(atoms, self.group_bit, 0.5 * dt * ftm2v)
     }
 
     pub fn scalar(&self) -> Option<f64> {

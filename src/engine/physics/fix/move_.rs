@@ -73,9 +73,9 @@ impl FixStyle for Move {
         )
     }
 
-    fn final_integrate(&mut self, atoms: &mut Atoms, bit: u32, step: &StepInfo) {
+    fn final_integrate(&mut self, atoms: &mut Atoms, bit: u32, dtf: f64) {
         let n = atoms.len();
-        final_integrate(&self.style, atoms, bit, n, step.dtf())
+        final_integrate(&self.style, atoms, bit, n, dtf)
     }
 
     fn atoms_added(&mut self, atoms: &Atoms) {

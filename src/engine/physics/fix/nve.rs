@@ -23,9 +23,9 @@ impl FixStyle for Nve {
         initial_integrate(atoms, bit, n, step.dt, step.dtf())
     }
 
-    fn final_integrate(&mut self, atoms: &mut Atoms, bit: u32, step: &StepInfo) {
+    fn final_integrate(&mut self, atoms: &mut Atoms, bit: u32, dtf: f64) {
         let n = atoms.len();
-        final_integrate(atoms, bit, n, step.dtf())
+        final_integrate(atoms, bit, n, dtf)
     }
 
     fn step_role(&self) -> StepRole {

@@ -51,8 +51,8 @@ impl FixStyle for NveSphere {
         initial_integrate(&self.inertia, atoms, bit, step.dt, step.dtf())
     }
 
-    fn final_integrate(&mut self, atoms: &mut Atoms, bit: u32, step: &StepInfo) {
-        final_integrate(&self.inertia, atoms, bit, step.dtf())
+    fn final_integrate(&mut self, atoms: &mut Atoms, bit: u32, dtf: f64) {
+        final_integrate(&self.inertia, atoms, bit, dtf)
     }
 
     fn step_role(&self) -> StepRole {
