@@ -5,7 +5,7 @@
 //! interpreter places the message on the variable's word.
 
 use super::state::atomfield;
-use super::{compute, setup, Engine};
+use super::{setup, Engine};
 use crate::script::vars::context::EvalContext;
 use crate::script::vars::EvalError;
 
@@ -339,12 +339,9 @@ impl EvalContext for Engine {
             Some(('c', id, idx)) => {
                 // property/atom reads only the atoms, so it is in reach mid-step (a dynamic
                 // group's variable); uncached, as the atoms change later in the step
-                let pure = self.find_compute(id).is_some_and(|ci| {
-                    matches!(
-                        self.computes[ci].style,
-                        compute::ComputeStyle::PropertyAtom(_)
-                    )
-                });
+                let pure = self
+                    .find_compute(id)
+                    .is_some_and(|ci| self.computes[ci].style.reads_only_atoms());
                 if !pure {
                     if let Err(e) = self.no_fix_vars_reference("compute", id) {
                         return Some(Err(e));

@@ -29,7 +29,7 @@ pub mod version;
 
 use std::time::Instant;
 
-use self::compute::{Compute, ComputeStyle};
+use self::compute::{Compute, ComputeStyle, Pe, Pressure, Temp};
 use self::geometry::region::Region;
 use self::output::dump::Dump;
 use self::output::thermo::Thermo;
@@ -144,7 +144,7 @@ impl Engine {
 
     /// LAMMPS creates these at startup; decks may refer to them.
     fn add_thermo_computes(&mut self) {
-        let mk = |id: &str, style| Compute {
+        let mk = |id: &str, style: Box<dyn ComputeStyle>| Compute {
             id: id.into(),
             group: "all".into(),
             style,
@@ -155,16 +155,16 @@ impl Engine {
             dof_at_init: None,
             serial: 0,
         };
-        self.computes.push(mk("thermo_temp", ComputeStyle::Temp));
+        self.computes.push(mk("thermo_temp", Box::new(Temp)));
         self.computes.push(mk(
             "thermo_press",
-            ComputeStyle::Pressure {
+            Box::new(Pressure {
                 temp: Some("thermo_temp".into()),
                 ke: true,
                 virial: true,
-            },
+            }),
         ));
-        self.computes.push(mk("thermo_pe", ComputeStyle::Pe));
+        self.computes.push(mk("thermo_pe", Box::new(Pe)));
     }
 
     /// Whether `check` mode (validate, no integration).

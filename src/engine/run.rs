@@ -16,7 +16,7 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
 use std::collections::BTreeSet;
 use std::time::Instant;
 
-use super::compute::{ComputeStyle, ReduceInput};
+use super::compute::Reads;
 use super::output::thermo::{format_row, Lost, ThermoValue};
 use super::physics::ForceFlags;
 use super::setup::args::{err_at, illegal, parse_i64, parse_yes_no};
@@ -57,24 +57,9 @@ impl Engine {
             let mut more = Vec::new();
             for id in &ids {
                 if let Some(ci) = self.find_compute(id) {
-                    match &self.computes[ci].style {
-                        ComputeStyle::Pressure { temp: Some(t), .. }
-                        | ComputeStyle::StressAtom { temp: Some(t), .. } => more.push(t.clone()),
-                        ComputeStyle::Reduce { inputs, .. } => {
-                            for inp in inputs {
-                                match inp {
-                                    ReduceInput::Compute(c, _) | ReduceInput::Local(c, _) => {
-                                        more.push(c.clone())
-                                    }
-                                    // an atom-style variable may reference any compute
-                                    ReduceInput::Variable(_) => {
-                                        return self.computes.iter().map(|c| c.id.clone()).collect()
-                                    }
-                                    ReduceInput::Atom(_) => {}
-                                }
-                            }
-                        }
-                        _ => {}
+                    match self.computes[ci].style.reads() {
+                        Reads::Computes(read) => more.extend(read),
+                        Reads::Any => return self.computes.iter().map(|c| c.id.clone()).collect(),
                     }
                 }
             }

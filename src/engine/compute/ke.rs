@@ -1,15 +1,41 @@
 //! `compute ke`: the group's translational kinetic energy (compute_ke.cpp).
 
-use super::{ComputeStyle, StyleArgs};
+use super::{compute_style_any, ComputeStyle, Invocation, StyleArgs};
 use crate::diag::Diagnostic;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Compute as K, Support::Full};
+use crate::script::vars::variables::Variables;
 
 pub(crate) const REGISTRY: &[Entry] = &[e("ke", K, Full, "")];
 
-pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnostic> {
+/// `compute ke`.
+#[derive(Clone, Debug)]
+pub(crate) struct Ke;
+
+pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<Box<dyn ComputeStyle>, Diagnostic> {
     a.no_args()?;
-    Ok(ComputeStyle::Ke)
+    Ok(Box::new(Ke))
+}
+
+impl ComputeStyle for Ke {
+    fn name(&self) -> &'static str {
+        "ke"
+    }
+    fn has_scalar(&self) -> bool {
+        true
+    }
+    fn extensive_scalar(&self) -> bool {
+        true
+    }
+    fn scalar(
+        &self,
+        engine: &mut Engine,
+        at: Invocation,
+        _: Option<&mut Variables>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        Ok(Some(engine.ke_scalar(at.bit)))
+    }
+    compute_style_any!();
 }
 
 impl Engine {

@@ -2,8 +2,9 @@
 //! stress/atom, contact/atom, property/atom, reduce and pair/local. They are evaluated on demand at
 //! output time, in LAMMPS's summation order (serial, local atom order).
 //!
-//! Each style lives in its own file with its registry row and its parser; [`STYLES`]
-//! pairs every name `compute` accepts with that parser.
+//! Each style lives in its own file: its registry row, its parser and a type implementing
+//! [`ComputeStyle`] (what it provides and how it evaluates). [`STYLES`] pairs every name
+//! `compute` accepts with its parser, so a new style touches no other file but this list.
 
 mod contact_atom;
 mod erotate_sphere;
@@ -19,11 +20,13 @@ mod temp_sphere;
 mod wildcards;
 
 pub use pair_local::PairValue;
+pub(crate) use pe::Pe;
+pub(crate) use pressure::Pressure;
 pub use reduce::{ReduceInput, ReduceMode};
+pub(crate) use temp::Temp;
 
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal};
-use crate::engine::state::atomfield::AtomField;
 use crate::engine::Engine;
 use crate::registry::{Entry, Kind, Support};
 use crate::script::command::{Command, Word};
@@ -65,7 +68,7 @@ impl StyleArgs<'_> {
 }
 
 /// Parses a style's arguments into its [`ComputeStyle`].
-pub(crate) type Parser = fn(&Engine, &StyleArgs) -> Result<ComputeStyle, Diagnostic>;
+pub(crate) type Parser = fn(&Engine, &StyleArgs) -> Result<Box<dyn ComputeStyle>, Diagnostic>;
 
 /// Every compute style lmp-rs runs, with its parser.
 pub(crate) const STYLES: &[(&str, Parser)] = &[
@@ -109,45 +112,134 @@ pub(crate) const REGISTRY: &[&[Entry]] = &[
     reduce::REGISTRY,
 ];
 
-#[derive(Clone, Debug, PartialEq)]
-pub enum ComputeStyle {
-    Temp,
-    /// `temp/sphere [dof all|rotate]`: translational + rotational (inertia 0.4).
-    TempSphere {
-        rotate_only: bool,
-    },
-    Ke,
-    ERotateSphere,
-    /// Always 0: pair styles lmp-rs implements (granular) tally no energy.
-    Pe,
-    Pressure {
-        temp: Option<String>,
-        ke: bool,
-        virial: bool,
-    },
-    StressAtom {
-        temp: Option<String>,
-        ke: bool,
-        virial: bool,
-    },
-    ContactAtom,
-    PropertyAtom(Vec<AtomField>),
-    Reduce {
-        mode: ReduceMode,
-        inputs: Vec<ReduceInput>,
-    },
-    /// `pair/local values... [cutoff type|radius]`: one row per neighbour pair.
-    PairLocal {
-        values: Vec<PairValue>,
-        cutoff_radius: bool,
-    },
+/// What other computes a compute reads when it is evaluated (an output closes over them).
+pub(crate) enum Reads {
+    Computes(Vec<String>),
+    /// An atom-style variable input may reference any compute.
+    Any,
 }
+
+/// One compute style: what it provides to thermo, dumps, variables and other computes,
+/// and how it is evaluated. Each style implements it in its own file; an evaluator a style
+/// lacks answers `Ok(None)`, which the caller turns into LAMMPS's "does not compute" error.
+pub(crate) trait ComputeStyle: std::fmt::Debug + 'static {
+    fn name(&self) -> &'static str;
+    fn has_scalar(&self) -> bool {
+        false
+    }
+    /// Length of the global vector (0 = none).
+    fn vector_len(&self) -> usize {
+        0
+    }
+    /// `Some(0)` per-atom vector, `Some(n)` per-atom array with n columns, `None` none.
+    fn peratom_cols(&self) -> Option<usize> {
+        None
+    }
+    /// `Some(0)` local vector, `Some(n)` local array with n columns, `None` no local data.
+    fn local_cols(&self) -> Option<usize> {
+        None
+    }
+    /// Whether thermo `norm yes` divides the scalar by N.
+    fn extensive_scalar(&self) -> bool {
+        false
+    }
+    fn extensive_vector(&self) -> bool {
+        false
+    }
+    /// A temperature compute (usable as temp-ID by pressure and thermo_modify temp).
+    fn is_temperature(&self) -> bool {
+        false
+    }
+    /// Needs the global virial on the steps it is evaluated.
+    fn needs_virial_global(&self) -> bool {
+        false
+    }
+    /// Needs the per-atom virial on the steps it is evaluated.
+    fn needs_virial_atom(&self) -> bool {
+        false
+    }
+    /// Reads only the atoms' own attributes, so it can be evaluated mid-step.
+    fn reads_only_atoms(&self) -> bool {
+        false
+    }
+    /// Asks the neighbour code for an occasional list (the run summary lists it).
+    fn occasional_list(&self) -> bool {
+        false
+    }
+    fn reads(&self) -> Reads {
+        Reads::Computes(Vec::new())
+    }
+    /// The degrees of freedom of a temperature compute now (`c` is this compute).
+    fn current_dof(&self, _engine: &Engine, _c: &Compute) -> Option<f64> {
+        None
+    }
+    fn scalar(
+        &self,
+        _engine: &mut Engine,
+        _at: Invocation,
+        _vars: Option<&mut Variables>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        Ok(None)
+    }
+    /// Element `i` (1-based, checked against [`ComputeStyle::vector_len`]).
+    fn vector(
+        &self,
+        _engine: &mut Engine,
+        _at: Invocation,
+        _i: usize,
+        _vars: Option<&mut Variables>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        Ok(None)
+    }
+    /// Column `col` (0 = the per-atom vector, else 1-based, checked against
+    /// [`ComputeStyle::peratom_cols`]).
+    fn peratom(
+        &self,
+        _engine: &mut Engine,
+        _at: Invocation,
+        _col: usize,
+    ) -> Result<Option<Vec<f64>>, Diagnostic> {
+        Ok(None)
+    }
+    fn as_any(&self) -> &dyn std::any::Any;
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any;
+    fn clone_box(&self) -> Box<dyn ComputeStyle>;
+}
+
+impl Clone for Box<dyn ComputeStyle> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// The compute being evaluated: its index in the engine's list and its group's bit.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Invocation {
+    pub idx: usize,
+    pub bit: u32,
+}
+
+/// The boilerplate every [`ComputeStyle`] implementation shares.
+macro_rules! compute_style_any {
+    () => {
+        fn as_any(&self) -> &dyn std::any::Any {
+            self
+        }
+        fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+            self
+        }
+        fn clone_box(&self) -> Box<dyn super::ComputeStyle> {
+            Box::new(self.clone())
+        }
+    };
+}
+pub(crate) use compute_style_any;
 
 #[derive(Clone, Debug)]
 pub struct Compute {
     pub id: String,
     pub group: String,
-    pub style: ComputeStyle,
+    pub(crate) style: Box<dyn ComputeStyle>,
     /// Step of the last evaluation (LAMMPS `invoked_*`), for "not current" checks.
     pub invoked: Option<i64>,
     /// Values computed at a step, reused while the step is unchanged (LAMMPS returns a
@@ -175,86 +267,35 @@ pub struct ComputeCache {
 
 impl Compute {
     pub fn has_scalar(&self) -> bool {
-        match &self.style {
-            ComputeStyle::Temp
-            | ComputeStyle::TempSphere { .. }
-            | ComputeStyle::Ke
-            | ComputeStyle::ERotateSphere
-            | ComputeStyle::Pe
-            | ComputeStyle::Pressure { .. } => true,
-            ComputeStyle::Reduce { inputs, .. } => inputs.len() == 1,
-            _ => false,
-        }
+        self.style.has_scalar()
     }
-
-    /// Length of the global vector (0 = none).
     pub fn vector_len(&self) -> usize {
-        match &self.style {
-            ComputeStyle::Temp
-            | ComputeStyle::TempSphere { .. }
-            | ComputeStyle::Pressure { .. } => 6,
-            ComputeStyle::Reduce { inputs, .. } if inputs.len() > 1 => inputs.len(),
-            _ => 0,
-        }
+        self.style.vector_len()
     }
-
-    /// `Some(0)` per-atom vector, `Some(n)` per-atom array with n columns, `None` none.
     pub fn peratom_cols(&self) -> Option<usize> {
-        match &self.style {
-            ComputeStyle::StressAtom { .. } => Some(6),
-            ComputeStyle::ContactAtom => Some(0),
-            ComputeStyle::PropertyAtom(f) if f.len() == 1 => Some(0),
-            ComputeStyle::PropertyAtom(f) => Some(f.len()),
-            _ => None,
-        }
+        self.style.peratom_cols()
     }
-
-    /// `Some(0)` local vector, `Some(n)` local array with n columns, `None` no local data.
     pub fn local_cols(&self) -> Option<usize> {
-        match &self.style {
-            ComputeStyle::PairLocal { values, .. } if values.len() == 1 => Some(0),
-            ComputeStyle::PairLocal { values, .. } => Some(values.len()),
-            _ => None,
-        }
+        self.style.local_cols()
     }
-
-    /// Whether thermo `norm yes` divides the scalar by N.
     pub fn extensive_scalar(&self) -> bool {
-        match &self.style {
-            ComputeStyle::Ke | ComputeStyle::ERotateSphere | ComputeStyle::Pe => true,
-            ComputeStyle::Reduce { mode, .. } => {
-                matches!(mode, ReduceMode::Sum | ReduceMode::SumSq)
-            }
-            _ => false,
-        }
+        self.style.extensive_scalar()
     }
-
     pub fn extensive_vector(&self) -> bool {
-        match &self.style {
-            ComputeStyle::Temp | ComputeStyle::TempSphere { .. } => true,
-            ComputeStyle::Reduce { mode, .. } => {
-                matches!(mode, ReduceMode::Sum | ReduceMode::SumSq)
-            }
-            _ => false,
-        }
+        self.style.extensive_vector()
     }
-
-    /// A temperature compute (usable as temp-ID by pressure and thermo_modify temp).
     pub fn is_temperature(&self) -> bool {
-        matches!(
-            self.style,
-            ComputeStyle::Temp | ComputeStyle::TempSphere { .. }
-        )
+        self.style.is_temperature()
     }
-
-    /// Needs the global virial on the steps it is evaluated.
     pub fn needs_virial_global(&self) -> bool {
-        matches!(self.style, ComputeStyle::Pressure { virial: true, .. })
+        self.style.needs_virial_global()
     }
-
-    /// Needs the per-atom virial on the steps it is evaluated.
     pub fn needs_virial_atom(&self) -> bool {
-        matches!(self.style, ComputeStyle::StressAtom { virial: true, .. })
+        self.style.needs_virial_atom()
+    }
+    /// The style's own value, when it is of type `T` (a style-specific setting).
+    pub(crate) fn get<T: 'static>(&self) -> Option<&T> {
+        self.style.as_any().downcast_ref::<T>()
     }
 }
 
@@ -467,43 +508,40 @@ impl Engine {
         Ok(v)
     }
 
+    /// Compute `idx`, cloned so that its style can borrow the engine while it evaluates.
+    fn compute_clone(&self, idx: usize) -> Result<Compute, Diagnostic> {
+        self.computes
+            .get(idx)
+            .cloned()
+            .ok_or_else(|| Diagnostic::error("invalid compute"))
+    }
+
+    fn invocation(&self, idx: usize, c: &Compute) -> Result<Invocation, Diagnostic> {
+        let bit = self.group_bit_of(&c.group)?;
+        Ok(Invocation { idx, bit })
+    }
+
+    fn mark_invoked(&mut self, idx: usize) {
+        let step = self.world.ntimestep;
+        if let Some(cm) = self.computes.get_mut(idx) {
+            cm.invoked = Some(step);
+        }
+    }
+
     /// Global scalar of compute `idx`.
     fn compute_scalar_raw(
         &mut self,
         idx: usize,
         vars: Option<&mut Variables>,
     ) -> Result<f64, Diagnostic> {
-        let c = self
-            .computes
-            .get(idx)
-            .ok_or_else(|| Diagnostic::error("invalid compute"))?
-            .clone();
-        let bit = self.group_bit_of(&c.group)?;
-        let value = match &c.style {
-            ComputeStyle::Temp => self.temp_scalar(idx, bit),
-            ComputeStyle::TempSphere { rotate_only } => {
-                self.temp_sphere_scalar(idx, bit, *rotate_only)
-            }
-            ComputeStyle::Ke => self.ke_scalar(bit),
-            ComputeStyle::ERotateSphere => self.erotate_sphere_scalar(bit),
-            ComputeStyle::Pe => 0.0,
-            ComputeStyle::Pressure { temp, ke, virial } => {
-                self.pressure_scalar(temp, *ke, *virial)?
-            }
-            ComputeStyle::Reduce { mode, inputs } if inputs.len() == 1 => {
-                let (mode, input) = (*mode, inputs[0].clone());
-                self.reduce_one(mode, &input, bit, vars)?
-            }
-            _ => {
-                return Err(Diagnostic::error(format!(
-                    "Compute {} does not compute a scalar",
-                    c.id
-                )))
-            }
-        };
-        if let Some(cm) = self.computes.get_mut(idx) {
-            cm.invoked = Some(self.world.ntimestep);
+        let c = self.compute_clone(idx)?;
+        let at = self.invocation(idx, &c)?;
+        let value = match c.has_scalar() {
+            true => c.style.scalar(self, at, vars)?,
+            false => None,
         }
+        .ok_or_else(|| Diagnostic::error(format!("Compute {} does not compute a scalar", c.id)))?;
+        self.mark_invoked(idx);
         Ok(value)
     }
 
@@ -514,17 +552,12 @@ impl Engine {
         i: usize,
         vars: Option<&mut Variables>,
     ) -> Result<f64, Diagnostic> {
-        let c = self
-            .computes
-            .get(idx)
-            .ok_or_else(|| Diagnostic::error("invalid compute"))?
-            .clone();
+        let c = self.compute_clone(idx)?;
         let n = c.vector_len();
+        let not_vector =
+            || Diagnostic::error(format!("Compute {} does not compute a vector", c.id));
         if n == 0 {
-            return Err(Diagnostic::error(format!(
-                "Compute {} does not compute a vector",
-                c.id
-            )));
+            return Err(not_vector());
         }
         if i == 0 || i > n {
             return Err(Diagnostic::error(format!(
@@ -532,29 +565,9 @@ impl Engine {
                 c.id
             )));
         }
-        let bit = self.group_bit_of(&c.group)?;
-        let value = match &c.style {
-            ComputeStyle::Temp => self.temp_tensor(bit)[i - 1],
-            ComputeStyle::TempSphere { rotate_only } => {
-                self.temp_sphere_tensor(bit, *rotate_only)[i - 1]
-            }
-            ComputeStyle::Pressure { temp, ke, virial } => {
-                self.pressure_tensor(temp, *ke, *virial)?[i - 1]
-            }
-            ComputeStyle::Reduce { mode, inputs } => {
-                let (mode, input) = (*mode, inputs[i - 1].clone());
-                self.reduce_one(mode, &input, bit, vars)?
-            }
-            _ => {
-                return Err(Diagnostic::error(format!(
-                    "Compute {} does not compute a vector",
-                    c.id
-                )))
-            }
-        };
-        if let Some(cm) = self.computes.get_mut(idx) {
-            cm.invoked = Some(self.world.ntimestep);
-        }
+        let at = self.invocation(idx, &c)?;
+        let value = c.style.vector(self, at, i, vars)?.ok_or_else(not_vector)?;
+        self.mark_invoked(idx);
         Ok(value)
     }
 
@@ -567,40 +580,19 @@ impl Engine {
         vars: Option<&mut Variables>,
     ) -> Result<Vec<f64>, Diagnostic> {
         let _ = vars;
-        let c = self
-            .computes
-            .get(idx)
-            .ok_or_else(|| Diagnostic::error("invalid compute"))?
-            .clone();
-        let cols = c.peratom_cols().ok_or_else(|| {
-            Diagnostic::error(format!("Compute {} does not compute per-atom values", c.id))
-        })?;
+        let c = self.compute_clone(idx)?;
+        let not_peratom =
+            || Diagnostic::error(format!("Compute {} does not compute per-atom values", c.id));
+        let cols = c.peratom_cols().ok_or_else(not_peratom)?;
         if (cols == 0 && col != 0) || (cols > 0 && (col == 0 || col > cols)) {
             return Err(Diagnostic::error(format!(
                 "Compute {} per-atom values are accessed out-of-range",
                 c.id
             )));
         }
-        let bit = self.group_bit_of(&c.group)?;
-        let out = match &c.style {
-            ComputeStyle::ContactAtom => self.contact_atom_values(bit),
-            ComputeStyle::PropertyAtom(fields) => {
-                self.property_atom_values(fields[if cols == 0 { 0 } else { col - 1 }], bit)
-            }
-            // temp/NULL only selects a velocity bias; plain temp has none
-            ComputeStyle::StressAtom { ke, virial, .. } => {
-                self.stress_atom_values(col, bit, *ke, *virial)?
-            }
-            _ => {
-                return Err(Diagnostic::error(format!(
-                    "Compute {} does not compute per-atom values",
-                    c.id
-                )))
-            }
-        };
-        if let Some(cm) = self.computes.get_mut(idx) {
-            cm.invoked = Some(self.world.ntimestep);
-        }
+        let at = self.invocation(idx, &c)?;
+        let out = c.style.peratom(self, at, col)?.ok_or_else(not_peratom)?;
+        self.mark_invoked(idx);
         Ok(out)
     }
 }

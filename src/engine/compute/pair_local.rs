@@ -1,7 +1,7 @@
 //! `compute pair/local values... [cutoff type|radius]`: one row per neighbour pair with
 //! the pair style's single() values (compute_pair_local.cpp).
 
-use super::{ComputeStyle, StyleArgs};
+use super::{compute_style_any, ComputeStyle, StyleArgs};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal};
 use crate::engine::Engine;
@@ -31,7 +31,14 @@ const PAIR_GRANULAR_EXTRA: usize = 12;
 
 /// `compute ID g pair/local values... [cutoff type|radius]` (values end at the first
 /// word that is not one; only the cutoff keyword may follow).
-pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnostic> {
+/// `compute pair/local values... [cutoff type|radius]`.
+#[derive(Clone, Debug)]
+pub(crate) struct PairLocal {
+    values: Vec<PairValue>,
+    cutoff_radius: bool,
+}
+
+pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<Box<dyn ComputeStyle>, Diagnostic> {
     let StyleArgs {
         cmd, args, style_w, ..
     } = *a;
@@ -81,10 +88,27 @@ pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnosti
         };
         k += 2;
     }
-    Ok(ComputeStyle::PairLocal {
+    Ok(Box::new(PairLocal {
         values,
         cutoff_radius,
-    })
+    }))
+}
+
+impl ComputeStyle for PairLocal {
+    fn name(&self) -> &'static str {
+        "pair/local"
+    }
+    fn local_cols(&self) -> Option<usize> {
+        Some(if self.values.len() == 1 {
+            0
+        } else {
+            self.values.len()
+        })
+    }
+    fn occasional_list(&self) -> bool {
+        true
+    }
+    compute_style_any!();
 }
 
 impl Engine {
@@ -92,7 +116,7 @@ impl Engine {
     pub(crate) fn check_local_computes(&self) -> Result<(), Diagnostic> {
         let pair = self.physics.neighbor_info(&self.world).pair_style;
         for c in &self.computes {
-            let ComputeStyle::PairLocal { values, .. } = &c.style else {
+            let Some(PairLocal { values, .. }) = c.get::<PairLocal>() else {
                 continue;
             };
             let Some(style) = pair.as_deref() else {
@@ -138,10 +162,10 @@ impl Engine {
                 return Ok(rows.clone());
             }
         }
-        let ComputeStyle::PairLocal {
+        let Some(PairLocal {
             values,
             cutoff_radius,
-        } = c.style.clone()
+        }) = c.get::<PairLocal>().cloned()
         else {
             return Err(Diagnostic::error(format!(
                 "Compute {} does not compute local info",

@@ -2,11 +2,12 @@
 //! pressure tensor from a temperature compute's kinetic part and the global virial
 //! (compute_pressure.cpp).
 
-use super::{ComputeStyle, StyleArgs};
+use super::{compute_style_any, ComputeStyle, Invocation, Reads, StyleArgs};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal};
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Compute as K, Support::Partial};
+use crate::script::vars::variables::Variables;
 
 pub(crate) const REGISTRY: &[Entry] = &[e(
     "pressure",
@@ -15,7 +16,16 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     "temp-ID or NULL, ke, virial/pair; pair/hybrid refused",
 )];
 
-pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnostic> {
+/// `compute pressure temp-ID|NULL [ke] [virial|pair]`.
+#[derive(Clone, Debug)]
+pub(crate) struct Pressure {
+    /// The temperature compute of the kinetic part (thermo_modify temp replaces it).
+    pub temp: Option<String>,
+    pub ke: bool,
+    pub virial: bool,
+}
+
+pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<Box<dyn ComputeStyle>, Diagnostic> {
     let StyleArgs {
         cmd,
         args,
@@ -54,7 +64,47 @@ pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diag
             "Compute pressure requires temperature ID to include kinetic energy",
         ));
     }
-    Ok(ComputeStyle::Pressure { temp, ke, virial })
+    Ok(Box::new(Pressure { temp, ke, virial }))
+}
+
+impl ComputeStyle for Pressure {
+    fn name(&self) -> &'static str {
+        "pressure"
+    }
+    fn has_scalar(&self) -> bool {
+        true
+    }
+    fn vector_len(&self) -> usize {
+        6
+    }
+    fn needs_virial_global(&self) -> bool {
+        self.virial
+    }
+    fn reads(&self) -> Reads {
+        Reads::Computes(self.temp.iter().cloned().collect())
+    }
+    fn scalar(
+        &self,
+        engine: &mut Engine,
+        _: Invocation,
+        _: Option<&mut Variables>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        engine
+            .pressure_scalar(&self.temp, self.ke, self.virial)
+            .map(Some)
+    }
+    fn vector(
+        &self,
+        engine: &mut Engine,
+        _: Invocation,
+        i: usize,
+        _: Option<&mut Variables>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        Ok(Some(
+            engine.pressure_tensor(&self.temp, self.ke, self.virial)?[i - 1],
+        ))
+    }
+    compute_style_any!();
 }
 
 impl Engine {

@@ -1,7 +1,7 @@
 //! `compute property/atom`: atom attributes as per-atom values
 //! (compute_property_atom.cpp).
 
-use super::{ComputeStyle, StyleArgs};
+use super::{compute_style_any, ComputeStyle, Invocation, StyleArgs};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal};
 use crate::engine::state::atomfield::AtomField;
@@ -15,7 +15,11 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     "id type mass radius diameter x y z xu yu zu ix iy iz vx vy vz fx fy fz omegax.. tqx..",
 )];
 
-pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnostic> {
+/// `compute property/atom fields...`.
+#[derive(Clone, Debug)]
+pub(crate) struct PropertyAtom(pub Vec<AtomField>);
+
+pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<Box<dyn ComputeStyle>, Diagnostic> {
     let StyleArgs {
         cmd, args, style_w, ..
     } = *a;
@@ -37,7 +41,29 @@ pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnosti
             }
         }
     }
-    Ok(ComputeStyle::PropertyAtom(fields))
+    Ok(Box::new(PropertyAtom(fields)))
+}
+
+impl ComputeStyle for PropertyAtom {
+    fn name(&self) -> &'static str {
+        "property/atom"
+    }
+    fn peratom_cols(&self) -> Option<usize> {
+        Some(if self.0.len() == 1 { 0 } else { self.0.len() })
+    }
+    fn reads_only_atoms(&self) -> bool {
+        true
+    }
+    fn peratom(
+        &self,
+        engine: &mut Engine,
+        at: Invocation,
+        col: usize,
+    ) -> Result<Option<Vec<f64>>, Diagnostic> {
+        let field = self.0[if self.0.len() == 1 { 0 } else { col - 1 }];
+        Ok(Some(engine.property_atom_values(field, at.bit)))
+    }
+    compute_style_any!();
 }
 
 impl Engine {

@@ -2,7 +2,7 @@
 //! atom attributes, per-atom computes and atom-style variables, or over the rows of a
 //! local compute (compute_reduce.cpp).
 
-use super::{ComputeStyle, StyleArgs, BIG};
+use super::{compute_style_any, ComputeStyle, Invocation, Reads, StyleArgs, BIG};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal, split_reference};
 use crate::engine::state::atomfield::AtomField;
@@ -40,7 +40,14 @@ pub enum ReduceInput {
     Local(String, usize),
 }
 
-pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnostic> {
+/// `compute reduce mode inputs...`: a scalar for one input, else a vector.
+#[derive(Clone, Debug)]
+pub(crate) struct Reduce {
+    mode: ReduceMode,
+    inputs: Vec<ReduceInput>,
+}
+
+pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<Box<dyn ComputeStyle>, Diagnostic> {
     let StyleArgs {
         cmd, args, style_w, ..
     } = *a;
@@ -88,7 +95,62 @@ pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diag
     if inputs.is_empty() {
         return Err(illegal(cmd, mode_w, "no values to reduce"));
     }
-    Ok(ComputeStyle::Reduce { mode, inputs })
+    Ok(Box::new(Reduce { mode, inputs }))
+}
+
+impl ComputeStyle for Reduce {
+    fn name(&self) -> &'static str {
+        "reduce"
+    }
+    fn has_scalar(&self) -> bool {
+        self.inputs.len() == 1
+    }
+    fn vector_len(&self) -> usize {
+        if self.inputs.len() > 1 {
+            self.inputs.len()
+        } else {
+            0
+        }
+    }
+    fn extensive_scalar(&self) -> bool {
+        matches!(self.mode, ReduceMode::Sum | ReduceMode::SumSq)
+    }
+    fn extensive_vector(&self) -> bool {
+        self.extensive_scalar()
+    }
+    fn reads(&self) -> Reads {
+        let mut ids = Vec::new();
+        for input in &self.inputs {
+            match input {
+                ReduceInput::Compute(c, _) | ReduceInput::Local(c, _) => ids.push(c.clone()),
+                ReduceInput::Variable(_) => return Reads::Any,
+                ReduceInput::Atom(_) => {}
+            }
+        }
+        Reads::Computes(ids)
+    }
+    fn scalar(
+        &self,
+        engine: &mut Engine,
+        at: Invocation,
+        vars: Option<&mut Variables>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        engine
+            .reduce_one(self.mode, &self.inputs[0], at.bit, vars)
+            .map(Some)
+    }
+    fn vector(
+        &self,
+        engine: &mut Engine,
+        at: Invocation,
+        i: usize,
+        vars: Option<&mut Variables>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        engine
+            .reduce_one(self.mode, &self.inputs[i - 1], at.bit, vars)
+            .map(Some)
+    }
+    compute_style_any!();
 }
 
 /// A `c_ID[i]`, `f_ID` or `v_name` input, checked against what the compute provides.

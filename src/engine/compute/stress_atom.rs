@@ -1,7 +1,7 @@
 //! `compute stress/atom temp-ID|NULL [ke] [pair|virial]`: the per-atom stress tensor
 //! times volume, from the per-atom virial and kinetic part (compute_stress_atom.cpp).
 
-use super::{ComputeStyle, StyleArgs};
+use super::{compute_style_any, ComputeStyle, Invocation, Reads, StyleArgs};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::illegal;
 use crate::engine::Engine;
@@ -14,7 +14,16 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     "temp-ID or NULL (no velocity bias), ke, pair, virial",
 )];
 
-pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnostic> {
+/// `compute stress/atom temp-ID|NULL [ke] [pair|virial]`.
+#[derive(Clone, Debug)]
+pub(crate) struct StressAtom {
+    /// Only selects a velocity bias in LAMMPS; plain temp has none.
+    temp: Option<String>,
+    ke: bool,
+    virial: bool,
+}
+
+pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<Box<dyn ComputeStyle>, Diagnostic> {
     let StyleArgs {
         cmd, args, style_w, ..
     } = *a;
@@ -35,7 +44,33 @@ pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diag
             }
         }
     }
-    Ok(ComputeStyle::StressAtom { temp, ke, virial })
+    Ok(Box::new(StressAtom { temp, ke, virial }))
+}
+
+impl ComputeStyle for StressAtom {
+    fn name(&self) -> &'static str {
+        "stress/atom"
+    }
+    fn peratom_cols(&self) -> Option<usize> {
+        Some(6)
+    }
+    fn needs_virial_atom(&self) -> bool {
+        self.virial
+    }
+    fn reads(&self) -> Reads {
+        Reads::Computes(self.temp.iter().cloned().collect())
+    }
+    fn peratom(
+        &self,
+        engine: &mut Engine,
+        at: Invocation,
+        col: usize,
+    ) -> Result<Option<Vec<f64>>, Diagnostic> {
+        engine
+            .stress_atom_values(col, at.bit, self.ke, self.virial)
+            .map(Some)
+    }
+    compute_style_any!();
 }
 
 impl Engine {

@@ -1,16 +1,57 @@
 //! `compute temp`: the translational temperature of a group, its kinetic-energy tensor,
 //! and the degrees of freedom every temperature compute shares (compute_temp.cpp).
 
-use super::{Compute, ComputeStyle, StyleArgs};
+use super::{compute_style_any, Compute, ComputeStyle, Invocation, StyleArgs};
 use crate::diag::Diagnostic;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Compute as K, Support::Full};
+use crate::script::vars::variables::Variables;
 
 pub(crate) const REGISTRY: &[Entry] = &[e("temp", K, Full, "")];
 
-pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnostic> {
+/// `compute temp`.
+#[derive(Clone, Debug)]
+pub(crate) struct Temp;
+
+pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<Box<dyn ComputeStyle>, Diagnostic> {
     a.no_args()?;
-    Ok(ComputeStyle::Temp)
+    Ok(Box::new(Temp))
+}
+
+impl ComputeStyle for Temp {
+    fn name(&self) -> &'static str {
+        "temp"
+    }
+    fn has_scalar(&self) -> bool {
+        true
+    }
+    fn vector_len(&self) -> usize {
+        6
+    }
+    fn extensive_vector(&self) -> bool {
+        true
+    }
+    fn is_temperature(&self) -> bool {
+        true
+    }
+    fn scalar(
+        &self,
+        engine: &mut Engine,
+        at: Invocation,
+        _: Option<&mut Variables>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        Ok(Some(engine.temp_scalar(at.idx, at.bit)))
+    }
+    fn vector(
+        &self,
+        engine: &mut Engine,
+        at: Invocation,
+        i: usize,
+        _: Option<&mut Variables>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        Ok(Some(engine.temp_tensor(at.bit)[i - 1]))
+    }
+    compute_style_any!();
 }
 
 impl Engine {
@@ -78,8 +119,8 @@ impl Engine {
             .filter(|&&m| m & bit != 0)
             .count() as f64;
         let dim = self.world.dimension as f64;
-        if let ComputeStyle::TempSphere { rotate_only } = c.style {
-            return self.temp_sphere_dof(bit, rotate_only, c.extra_dof);
+        if let Some(dof) = c.style.current_dof(self, c) {
+            return dof;
         }
         dim * n - c.extra_dof.unwrap_or(dim)
     }

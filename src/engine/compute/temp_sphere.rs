@@ -1,16 +1,23 @@
 //! `compute temp/sphere [dof all|rotate]`: translational plus rotational temperature
 //! (inertia 0.4 m r², compute_temp_sphere.cpp).
 
-use super::{ComputeStyle, StyleArgs, INERTIA};
+use super::{compute_style_any, Compute, ComputeStyle, Invocation, StyleArgs, INERTIA};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal};
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Compute as K, Support::Partial};
+use crate::script::vars::variables::Variables;
 
 pub(crate) const REGISTRY: &[Entry] =
     &[e("temp/sphere", K, Partial, "dof all|rotate; bias refused")];
 
-pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnostic> {
+/// `compute temp/sphere [dof all|rotate]`.
+#[derive(Clone, Debug)]
+pub(crate) struct TempSphere {
+    rotate_only: bool,
+}
+
+pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<Box<dyn ComputeStyle>, Diagnostic> {
     let StyleArgs {
         cmd, args, style_w, ..
     } = *a;
@@ -38,7 +45,53 @@ pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diag
         }
         k += 2;
     }
-    Ok(ComputeStyle::TempSphere { rotate_only })
+    Ok(Box::new(TempSphere { rotate_only }))
+}
+
+impl ComputeStyle for TempSphere {
+    fn name(&self) -> &'static str {
+        "temp/sphere"
+    }
+    fn has_scalar(&self) -> bool {
+        true
+    }
+    fn vector_len(&self) -> usize {
+        6
+    }
+    fn extensive_vector(&self) -> bool {
+        true
+    }
+    fn is_temperature(&self) -> bool {
+        true
+    }
+    fn current_dof(&self, engine: &Engine, c: &Compute) -> Option<f64> {
+        let bit = engine.world.group_bit(&c.group).unwrap_or(0);
+        Some(engine.temp_sphere_dof(bit, self.rotate_only, c.extra_dof))
+    }
+    fn scalar(
+        &self,
+        engine: &mut Engine,
+        at: Invocation,
+        _: Option<&mut Variables>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        Ok(Some(engine.temp_sphere_scalar(
+            at.idx,
+            at.bit,
+            self.rotate_only,
+        )))
+    }
+    fn vector(
+        &self,
+        engine: &mut Engine,
+        at: Invocation,
+        i: usize,
+        _: Option<&mut Variables>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        Ok(Some(
+            engine.temp_sphere_tensor(at.bit, self.rotate_only)[i - 1],
+        ))
+    }
+    compute_style_any!();
 }
 
 impl Engine {

@@ -4,7 +4,6 @@
 
 use super::thermo::RunStats;
 use crate::diag::Diagnostic;
-use crate::engine::compute::ComputeStyle;
 use crate::engine::Engine;
 use crate::io::printf::{c_format, FmtArg};
 use crate::script::command::Env;
@@ -60,11 +59,10 @@ impl Engine {
             });
         }
         for c in &self.computes {
-            let style = match c.style {
-                ComputeStyle::ContactAtom => "contact/atom",
-                ComputeStyle::PairLocal { .. } => "pair/local",
-                _ => continue,
-            };
+            if !c.style.occasional_list() {
+                continue;
+            }
+            let style = c.style.name();
             out.push(ListRequest {
                 label: format!("compute {style}"),
                 instance: c.serial,

@@ -358,10 +358,12 @@ impl Engine {
         // the thermo pressure now uses this temperature too (LAMMPS resets
         // thermo_press's temperature compute, permanently)
         if let Some(pi) = self.find_compute("thermo_press") {
-            if let crate::engine::compute::ComputeStyle::Pressure { temp, .. } =
-                &mut self.computes[pi].style
+            if let Some(p) = self.computes[pi]
+                .style
+                .as_any_mut()
+                .downcast_mut::<crate::engine::compute::Pressure>()
             {
-                *temp = Some(v.text.clone());
+                p.temp = Some(v.text.clone());
             }
         }
         Ok(())
