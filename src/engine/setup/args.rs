@@ -91,11 +91,15 @@ pub fn parse_f64(word: &Word) -> Result<f64, Diagnostic> {
             format!("Floating point parameter '{s}' is out of range"),
         )),
         Some(v) => Ok(v),
-        None => Err(err_at(
-            word,
-            format!(
+        None => Err(with_2021_note(
+            err_at(
+                word,
+                format!(
                 "Expected floating point parameter instead of '{s}' in input script or data file"
             ),
+            ),
+            s,
+            false,
         )),
     }
 }
@@ -109,11 +113,23 @@ pub fn parse_i64(word: &Word) -> Result<i64, Diagnostic> {
         None
     };
     value.ok_or_else(|| {
-        err_at(
-            word,
-            format!("Expected integer parameter instead of '{s}' in input script or data file"),
+        with_2021_note(
+            err_at(
+                word,
+                format!("Expected integer parameter instead of '{s}' in input script or data file"),
+            ),
+            s,
+            true,
         )
     })
+}
+
+/// Adds the note on a malformed number LAMMPS 2021 would have read anyway.
+fn with_2021_note(d: Diagnostic, s: &str, integer: bool) -> Diagnostic {
+    match crate::script::vars::variables::lammps2021_reads_as(s, integer) {
+        Some(note) if d.help.is_none() => d.with_help(note),
+        _ => d,
+    }
 }
 
 /// `yes` / `no`.

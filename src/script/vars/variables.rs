@@ -19,7 +19,7 @@ mod next;
 mod numbers;
 
 pub use next::NextOutcome;
-pub use numbers::{bounds, fmt15, format_float, inumeric, is_id, numeric};
+pub use numbers::{bounds, fmt15, format_float, inumeric, is_id, lammps2021_reads_as, numeric};
 
 /// The style and data of one variable.
 #[derive(Clone, Debug, PartialEq)]

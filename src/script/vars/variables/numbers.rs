@@ -88,3 +88,68 @@ pub fn numeric(s: &str) -> Result<f64, EvalError> {
     }
     t.parse::<f64>().map_err(|e| EvalError::new(e.to_string()))
 }
+
+/// C's `atof`: the value of the longest numeric prefix (0 when there is none).
+fn c_atof(s: &str) -> f64 {
+    (0..=s.len())
+        .rev()
+        .filter(|&k| s.is_char_boundary(k))
+        .find_map(|k| {
+            s[..k]
+                .parse::<f64>()
+                .ok()
+                .filter(|_| !s[..k].ends_with(['e', 'E']))
+        })
+        .unwrap_or(0.0)
+}
+
+/// C's `atoi`: an optional sign and the digits after it (0 when there are none).
+fn c_atoi(s: &str) -> i64 {
+    let (sign, rest) = match s.strip_prefix('-') {
+        Some(r) => (-1, r),
+        None => (1, s.strip_prefix('+').unwrap_or(s)),
+    };
+    let digits: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
+    sign * digits.parse::<i64>().unwrap_or(0)
+}
+
+/// A word LAMMPS 2021 takes as a number although it is malformed: its `utils::numeric`
+/// checks only that every character is a digit, a sign, '.', 'e' or 'E' (`inumeric`:
+/// a digit or a sign) and then reads the word with `atof` (`atoi`). LAMMPS 2025 refuses
+/// such words, and so does lmp-rs; this is the note its error carries.
+pub fn lammps2021_reads_as(s: &str, integer: bool) -> Option<String> {
+    let allowed: &[u8] = if integer { b"+-" } else { b"+-.eE" };
+    let lenient = !s.is_empty()
+        && s.bytes()
+            .all(|c| c.is_ascii_digit() || allowed.contains(&c));
+    if !lenient {
+        return None;
+    }
+    let value = if integer {
+        c_atoi(s).to_string()
+    } else {
+        fmt15(c_atof(s))
+    };
+    Some(format!(
+        "LAMMPS 2021 accepts '{s}' and reads it as {value}; lmp-rs refuses it, as LAMMPS 2025 does"
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lammps2021_reads_as;
+
+    /// The values are what Debian's lmp 2021 printed for `timestep W` / `thermo W`.
+    #[test]
+    fn malformed_numbers_lammps_2021_reads() {
+        let note = |s, int| lammps2021_reads_as(s, int).unwrap_or_default();
+        assert!(note("e0", false).contains("reads it as 0;"));
+        assert!(note("1.2.3", false).contains("reads it as 1.2;"));
+        assert!(note("1e+", false).contains("reads it as 1;"));
+        assert!(note("-.5e-1x", false).is_empty());
+        assert!(note("1-2", true).contains("reads it as 1;"));
+        assert!(note("--3", true).contains("reads it as 0;"));
+        assert!(note("5.", true).is_empty());
+        assert!(lammps2021_reads_as("inf", false).is_none());
+    }
+}
