@@ -83,6 +83,12 @@ impl SourceMap {
         if let Some(h) = &d.help {
             let _ = writeln!(s, "  = help: {h}");
         }
+        if d.is_unsupported() {
+            let _ = writeln!(
+                s,
+                "  = note: LAMMPS (or LIGGGHTS) accepts this; lmp-rs does not implement it yet"
+            );
+        }
         s
     }
 }
@@ -143,6 +149,13 @@ impl Diagnostic {
             self.span = Some(span);
         }
         self
+    }
+
+    /// A refusal of something the real binaries run (a style or keyword lmp-rs lacks),
+    /// as opposed to an error in the deck.
+    pub fn is_unsupported(&self) -> bool {
+        let m = &self.message;
+        m.contains("not supported by lmp-rs") || m.contains("not supported yet")
     }
 
     pub fn with_help(mut self, help: impl Into<String>) -> Self {

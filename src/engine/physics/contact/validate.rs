@@ -31,6 +31,10 @@ fn check(w: Option<&Word>, what: &str, range: Range, cmd: &str) -> Result<(), Di
         Err(Diagnostic::error_at(
             w.span,
             format!("Illegal {cmd} command: {what} {} {need}", w.text),
+        )
+        .with_help(
+            "LAMMPS 2021 accepts this value (it checks no granular coefficient's range); \
+             lmp-rs refuses it, since it gives NaN or unphysical forces steps later",
         ))
     }
 }
