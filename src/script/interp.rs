@@ -127,6 +127,18 @@ pub struct Interpreter {
     if_depth: usize,
     /// Variables whose definition failed (check mode does not report their later use).
     failed_vars: Vec<String>,
+    /// Check mode: errors met so far, repeats included.
+    errors_met: u64,
+    /// Check mode: `errors_met` when each jump (by its span) last ran. A jump that met
+    /// new errors since its last run is not followed again: the loop can never end (a
+    /// failed `next`), and another pass would only repeat its errors.
+    jump_marks: Vec<(Span, u64)>,
+}
+
+/// C0 control characters other than the whitespace ones (tab, line feed, vertical tab,
+/// form feed, carriage return), and DEL: never meaningful in a deck.
+fn is_refused_control(c: char) -> bool {
+    (c.is_ascii_control() && !matches!(c, '\t' | '\n' | '\x0b' | '\x0c' | '\r')) || c == '\x7f'
 }
 
 /// Nested `if` commands allowed (a string variable can make `if` run itself).
@@ -207,6 +219,8 @@ impl Interpreter {
             lines_run: 0,
             if_depth: 0,
             failed_vars: Vec::new(),
+            errors_met: 0,
+            jump_marks: Vec::new(),
         }
     }
 
@@ -362,6 +376,7 @@ impl Interpreter {
     /// Check mode: keep a diagnostic unless it repeats one already kept (a loop runs the
     /// same line again) or follows from a variable whose definition already failed.
     fn record(&mut self, d: Diagnostic) {
+        self.errors_met += 1;
         let cascade = d
             .message
             .strip_prefix("Substitution for illegal variable ")
@@ -397,6 +412,22 @@ impl Interpreter {
         }
         let raw = line.clone();
         strip_comment(&mut line);
+        if let Some(bad) = line.iter().find(|c| is_refused_control(c.c)) {
+            let o = bad.o;
+            return Err(Diagnostic::error_at(
+                Span {
+                    file: o.file,
+                    line: o.line,
+                    col: o.col,
+                    len: 1,
+                },
+                format!("Control character U+{:04X} in input line", bad.c as u32),
+            )
+            .with_help(
+                "LAMMPS 2021 refuses a NUL (its line ends there) but accepts other control \
+                 bytes inside words; lmp-rs refuses both outside comments",
+            ));
+        }
         if ascii_substitute(&mut line) && !self.utf8_warned {
             self.utf8_warned = true;
             // Worded (and located) exactly as lmp prints it.

@@ -183,6 +183,19 @@ impl Interpreter {
         r
     }
 
+    /// Check mode: whether a jump is followed (see `jump_marks`).
+    fn follow_in_check_mode(&mut self, at: Span) -> bool {
+        let now = self.errors_met;
+        match self.jump_marks.iter_mut().find(|(s, _)| *s == at) {
+            Some((_, seen)) if *seen < now => false,
+            Some(_) => true,
+            None => {
+                self.jump_marks.push((at, now));
+                true
+            }
+        }
+    }
+
     pub(super) fn jump(
         &mut self,
         a: &[String],
@@ -194,6 +207,9 @@ impl Interpreter {
         }
         if self.jump_skip {
             self.jump_skip = false;
+            return Ok(Flow::Continue);
+        }
+        if self.opts.check && !self.follow_in_check_mode(nspan) {
             return Ok(Flow::Continue);
         }
         self.idle_jumps += 1;

@@ -501,3 +501,51 @@ fn dispatch_table_and_registry_rows_agree() {
         assert_eq!((c.support, c.note), (r.support, r.note), "{}", r.name);
     }
 }
+
+#[test]
+fn check_mode_leaves_a_loop_whose_next_fails() {
+    // `next i` of an undefined variable can never end the loop: check reports the body's
+    // errors once and carries on after the jump (it used to spin a million times)
+    let (mut it, _) = interp(InterpOptions {
+        check: true,
+        ..InterpOptions::default()
+    });
+    let text = "label lp\nprint \"i=$i\"\nnext i\njump SELF lp\nprint ${undefined_after}\n";
+    it.run_str("in.x", text, &mut NoSimulation).unwrap();
+    let msgs: Vec<&str> = it
+        .diagnostics()
+        .iter()
+        .map(|d| d.message.as_str())
+        .collect();
+    assert_eq!(
+        msgs,
+        [
+            "Substitution for illegal variable i",
+            "Invalid variable 'i' in next command",
+            "Substitution for illegal variable undefined_after"
+        ]
+    );
+}
+
+#[test]
+fn control_characters_are_errors_with_their_place() {
+    let (mut it, _) = interp(InterpOptions::default());
+    let e = it
+        .run_str(
+            "in.x",
+            "# a\u{1}b is fine here\nprint \"a\u{0}b\"\n",
+            &mut NoSimulation,
+        )
+        .unwrap_err();
+    assert_eq!(e.message, "Control character U+0000 in input line");
+    let sp = e.span.unwrap();
+    assert_eq!((sp.line, sp.col), (2, 9));
+    let e = it
+        .run_str("in.y", "print x\u{7}y\n", &mut NoSimulation)
+        .unwrap_err();
+    assert_eq!(e.message, "Control character U+0007 in input line");
+    assert!(e.help.unwrap().contains("accepts other control bytes"));
+    // tabs, form feeds and carriage returns are whitespace
+    it.run_str("in.z", "print\tx\u{c}\r\n", &mut NoSimulation)
+        .unwrap();
+}
