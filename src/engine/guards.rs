@@ -101,7 +101,11 @@ impl Engine {
             fmt_shortest(val[0]),
             fmt_shortest(val[1]),
             fmt_shortest(val[2]),
-        )))
+        ))
+        .with_help(
+            "LAMMPS accepts this and goes on integrating NaN or infinite values; lmp-rs \
+             stops the run here, with the log and dumps written so far",
+        ))
     }
 
     /// "the timestep ... is Nx the estimated critical timestep ..." when dt is above the

@@ -287,6 +287,8 @@ impl Engine {
                 .map_err(|e| err_at(&cmd.name, e.to_string()))?;
             self.physics_setup(flags, &mut env.vars)
                 .map_err(|d| d.with_span(cmd.name.span))?;
+            self.check_thermo_init(&env.vars)
+                .map_err(|d| d.with_span(cmd.name.span))?;
             self.first_run_done = true;
         }
         self.world.ntimestep = self.laststep;
@@ -320,6 +322,8 @@ impl Engine {
         self.feed_step_variables(env, self.world.ntimestep)
             .map_err(|e| err_at(&cmd.name, e.to_string()))?;
         self.physics_setup(flags, &mut env.vars)
+            .map_err(|d| d.with_span(cmd.name.span))?;
+        self.check_thermo_init(&env.vars)
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.stability_setup(env);
         self.fault_check(true).map_err(&place)?;

@@ -403,13 +403,23 @@ fn lattice_sites(
             lmax[k] = lmax[k].max(q[k]);
         }
     }
-    // C++ static_cast<int> truncates toward zero; one extra cell on each side
-    let lo_i = |v: f64| -> i64 { (v as i64) - 1 - i64::from(v < 0.0) };
-    let hi_i = |v: f64| -> i64 { (v as i64) + 1 };
+    // C++ static_cast<int> truncates toward zero, and gives INT_MIN out of range on x86
+    // (a 1e30 box then makes hi < lo: no sites, as in LAMMPS); one extra cell each side
+    let c_int = |v: f64| -> i32 {
+        if v > -2147483649.0 && v < 2147483648.0 {
+            v as i32
+        } else {
+            i32::MIN
+        }
+    };
+    let lo_i =
+        |v: f64| -> i64 { i64::from(c_int(v).wrapping_sub(1).wrapping_sub(i32::from(v < 0.0))) };
+    let hi_i = |v: f64| -> i64 { i64::from(c_int(v).wrapping_add(1)) };
     let (ilo, ihi) = (lo_i(lmin[0]), hi_i(lmax[0]));
     let (jlo, jhi) = (lo_i(lmin[1]), hi_i(lmax[1]));
     let (klo, khi) = (lo_i(lmin[2]), hi_i(lmax[2]));
-    let ncells = (ihi - ilo + 1) as f64 * (jhi - jlo + 1) as f64 * (khi - klo + 1) as f64;
+    let span = |lo: i64, hi: i64| (hi - lo + 1).max(0) as f64;
+    let ncells = span(ilo, ihi) * span(jlo, jhi) * span(klo, khi);
     if ncells * nbasis as f64 > 2.0e9 {
         return Err(err_at(
             style_w,

@@ -625,6 +625,11 @@ mod tests {
         assert_eq!(evaluate_boolean("-1.5e1 < -14"), Ok(1.0));
         assert!(evaluate_boolean("1 + 2").is_err());
         assert!(evaluate_boolean("abc == 1").is_err());
+        // LAMMPS 2025's rule (2021 tests an uninitialised value)
+        let lone = evaluate_boolean("abc").unwrap_err();
+        assert!(lone
+            .message()
+            .starts_with("If command boolean cannot be single string"));
     }
 
     #[test]

@@ -81,7 +81,7 @@ impl Engine {
                 let mut fields = Vec::new();
                 let words = self.expand_wildcards(&cmd.args[1..], true)?;
                 for w in &words {
-                    let f = self.parse_thermo_field(w)?;
+                    let f = self.parse_thermo_field(w, &env.vars)?;
                     fields.push(f);
                 }
                 self.thermo = Thermo::with_fields(fields);
@@ -94,6 +94,7 @@ impl Engine {
     fn parse_thermo_field(
         &self,
         w: &crate::script::command::Word,
+        vars: &crate::script::vars::variables::Variables,
     ) -> Result<ThermoField, Diagnostic> {
         let t = w.text.as_str();
         if let Some((k, h, ty)) = KEYWORDS.iter().find(|e| e.0 == t).copied() {
@@ -166,10 +167,21 @@ impl Engine {
                         ThermoValue::Fix(id.into(), idx)
                     }
                     _ => {
+                        // Thermo::parse_fields runs at thermo_style: the variable must
+                        // exist already
+                        if !vars.exists(id) {
+                            return Err(err_at(w, "Could not find thermo custom variable name"));
+                        }
                         if idx != 0 {
                             return Err(err_at(
                                 w,
                                 "thermo v_name[i] is not supported by lmp-rs yet",
+                            ));
+                        }
+                        if !vars.is_equal_style(id) {
+                            return Err(err_at(
+                                w,
+                                "Thermo custom variable is not equal-style variable",
                             ));
                         }
                         ThermoValue::Variable(id.into())
@@ -377,7 +389,10 @@ fn check_format(w: &crate::script::command::Word, spec: &str, ty: VType) -> Resu
     } else {
         FmtArg::Int(1)
     };
-    c_format(spec, &[arg])
-        .map(|_| ())
-        .map_err(|e| err_at(w, format!("Invalid thermo format '{spec}': {e}")))
+    c_format(spec, &[arg]).map(|_| ()).map_err(|e| {
+        err_at(w, format!("Invalid thermo format '{spec}': {e}")).with_help(
+            "LAMMPS accepts any text as a thermo format and prints it as printf does; \
+                 lmp-rs refuses a format that cannot print the value",
+        )
+    })
 }

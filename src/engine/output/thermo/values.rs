@@ -3,6 +3,7 @@
 use super::{keyword_static, ThermoNumber, ThermoValue, VType};
 use crate::diag::Diagnostic;
 use crate::engine::Engine;
+use crate::script::vars::variables::Variables;
 
 impl Engine {
     /// Whether thermo `norm` is on (user setting, else yes only in lj units).
@@ -162,6 +163,35 @@ impl Engine {
             }
         };
         Ok(v)
+    }
+
+    /// Thermo::init at every run: each compute, fix and variable the thermo line names
+    /// must still exist (in LAMMPS's order: computes, fixes, variables).
+    pub(crate) fn check_thermo_init(&self, vars: &Variables) -> Result<(), Diagnostic> {
+        let fields = &self.thermo.fields;
+        let missing = |msg: &str| Err(Diagnostic::error(msg.to_string()));
+        for f in fields {
+            if let ThermoValue::Compute(id, _) = &f.value {
+                if self.find_compute(id).is_none() {
+                    return missing("Could not find thermo compute ID");
+                }
+            }
+        }
+        for f in fields {
+            if let ThermoValue::Fix(id, _) = &f.value {
+                if !self.physics.has_fix(id) {
+                    return missing("Could not find thermo fix ID");
+                }
+            }
+        }
+        for f in fields {
+            if let ThermoValue::Variable(name) = &f.value {
+                if !vars.exists(name) {
+                    return missing("Could not find thermo variable name");
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Values of the current thermo line.

@@ -128,6 +128,12 @@ pub trait FixStyle: std::fmt::Debug + Send + Sync {
         false
     }
 
+    /// The init check of the `v_` arguments (FixMove::init and the like): each exists
+    /// with a style the fix can use, even when no step will evaluate it (`run 0`).
+    fn check_vars(&self, _world: &World, _vars: &dyn FixVars) -> Result<(), Diagnostic> {
+        Ok(())
+    }
+
     /// Evaluate the `v_` arguments for the hook about to run (`initial`: the
     /// initial_integrate; otherwise post_force), as LAMMPS does inside it.
     fn update_vars(
@@ -339,6 +345,10 @@ impl Fix {
 
     pub fn has_vars(&self) -> bool {
         self.imp.has_vars()
+    }
+
+    pub fn check_vars(&self, world: &World, vars: &dyn FixVars) -> Result<(), Diagnostic> {
+        self.imp.check_vars(world, vars)
     }
 
     pub fn init(&mut self, world: &World) -> Result<(), Diagnostic> {

@@ -97,6 +97,15 @@ impl FixStyle for Move {
         matches!(self.style, MoveStyle::Variable(_))
     }
 
+    fn check_vars(&self, world: &World, vars: &dyn FixVars) -> Result<(), Diagnostic> {
+        if let MoveStyle::Variable(mv) = &self.style {
+            for a in mv.disp.iter().chain(mv.vel.iter()).flatten() {
+                a.check(world, vars, "move", true)?;
+            }
+        }
+        Ok(())
+    }
+
     fn update_vars(
         &mut self,
         world: &mut World,

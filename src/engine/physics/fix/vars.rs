@@ -4,6 +4,7 @@ use super::args;
 use crate::diag::Diagnostic;
 use crate::engine::physics::restart::FixState;
 use crate::engine::state::world::World;
+use crate::engine::version::LammpsVersion;
 use crate::script::vars::EvalError;
 
 /// Style of a variable a fix names (`v_name`), as the fixes' init checks need it.
@@ -77,6 +78,28 @@ impl VarArg {
         }
     }
 
+    /// The fix's init check: the variable exists and has a style the fix can use.
+    pub(super) fn check(
+        &self,
+        world: &World,
+        vars: &dyn FixVars,
+        fix: &str,
+        atom_ok: bool,
+    ) -> Result<(), Diagnostic> {
+        let problem = match vars.style(&self.name) {
+            VarStyle::Missing => "does not exist",
+            VarStyle::Equal => return Ok(()),
+            VarStyle::Atom if atom_ok => return Ok(()),
+            _ => "is invalid style",
+        };
+        Err(Diagnostic::error(variable_message(
+            world.lammps,
+            fix,
+            &self.name,
+            problem,
+        )))
+    }
+
     /// LAMMPS init's check, then compute_equal / compute_atom.
     pub(super) fn evaluate(
         &mut self,
@@ -85,13 +108,8 @@ impl VarArg {
         fix: &str,
         atom_ok: bool,
     ) -> Result<(), Diagnostic> {
+        self.check(world, vars, fix, atom_ok)?;
         match vars.style(&self.name) {
-            VarStyle::Missing => {
-                return Err(Diagnostic::error(format!(
-                    "Variable name {} for fix {fix} does not exist",
-                    self.name
-                )))
-            }
             VarStyle::Equal => {
                 self.atom = false;
                 self.value = vars.equal(world, &self.name).map_err(Diagnostic::from)?;
@@ -100,15 +118,23 @@ impl VarArg {
                 self.atom = true;
                 self.per_atom = vars.atom(world, &self.name).map_err(Diagnostic::from)?;
             }
-            _ => {
-                return Err(Diagnostic::error(format!(
-                    "Variable {} for fix {fix} is invalid style",
-                    self.name
-                )))
-            }
+            // refused by the check above
+            _ => {}
         }
         Ok(())
     }
+}
+
+/// A fix's error about its variable, worded as the release words it (2021 never names
+/// the variable; 2025 does for setforce and move, each its own way).
+fn variable_message(release: LammpsVersion, fix: &str, name: &str, problem: &str) -> String {
+    let subject = match (release, fix, problem) {
+        (LammpsVersion::Lammps2025, "setforce", _) => format!("Variable {name}"),
+        (LammpsVersion::Lammps2025, "move", _) => format!("Variable name {name}"),
+        (_, _, "does not exist") => "Variable name".to_string(),
+        _ => "Variable".to_string(),
+    };
+    format!("{subject} for fix {fix} {problem}")
 }
 
 /// A constant, `NULL`, or `v_name` argument.

@@ -50,16 +50,16 @@ impl Bins {
             binsize_optimal = bbox[0];
         }
         let binsizeinv = 1.0 / binsize_optimal;
+        // LAMMPS tests z too in 2-d (a huge z extent is refused even there)
+        if bbox.iter().any(|&b| b * binsizeinv > i32::MAX as f64) {
+            return Err("Domain too large for neighbor bins".into());
+        }
         let mut nbin = [1i32; 3];
         for d in 0..3 {
             if d == 2 && dimension == 2 {
                 continue;
             }
-            let v = bbox[d] * binsizeinv;
-            if v > i32::MAX as f64 {
-                return Err("Domain too large for neighbor bins".into());
-            }
-            nbin[d] = (v as i32).max(1);
+            nbin[d] = ((bbox[d] * binsizeinv) as i32).max(1);
         }
         let mut binsize = [0.0; 3];
         let mut bininv = [0.0; 3];

@@ -128,6 +128,9 @@ impl Physics {
             ));
         };
         let init = self.run_init(world)?;
+        for f in &self.fixes {
+            f.check_vars(world, vars)?;
+        }
 
         // --- setup_pre_exchange: fix pour schedules its insertion, the contact history
         // of the previous run is saved ---

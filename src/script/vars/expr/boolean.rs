@@ -148,7 +148,11 @@ fn evaluate_boolean_depth(s: &str, depth: usize) -> Result<f64, EvalError> {
     }
     match args.pop() {
         Some(BoolArg::Num(x)) => Ok(x),
-        // A lone word: LAMMPS reads an unset value; treat it as false.
-        _ => Ok(0.0),
+        // LAMMPS 2021 returns the lone word's unset number (garbage: the then-branch ran
+        // in every test here); 2025 refuses it with these words, and so does lmp-rs
+        _ => Err(EvalError::new(
+            "If command boolean cannot be single string (LAMMPS 2021 accepts it and tests \
+             an uninitialised value; LAMMPS 2025 refuses it too)",
+        )),
     }
 }
