@@ -396,7 +396,7 @@ impl EvalContext for Engine {
         let bit = self
             .world
             .group_bit(group)
-            .ok_or_else(|| format!("Group ID {group} in variable formula does not exist"))?;
+            .ok_or_else(|| format!("Group ID '{group}' in variable formula does not exist"))?;
         let a = &self.world.atoms;
         let members: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & bit != 0).collect();
         let masstotal: f64 = {

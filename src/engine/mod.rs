@@ -347,7 +347,7 @@ impl Executor for Engine {
             "thermo" => self.cmd_thermo(cmd)?,
             "thermo_style" => self.cmd_thermo_style(cmd, env)?,
             "thermo_modify" => self.cmd_thermo_modify(cmd, env)?,
-            "compute" => self.cmd_compute(cmd)?,
+            "compute" => self.cmd_compute(cmd, &env.vars)?,
             "uncompute" => self.cmd_uncompute(cmd)?,
             "compute_modify" => self.cmd_compute_modify(cmd)?,
             "dump" => self.cmd_dump(cmd, env)?,

@@ -289,6 +289,13 @@ impl Engine {
                 .map_err(|d| d.with_span(cmd.name.span))?;
             self.check_thermo_init(&env.vars)
                 .map_err(|d| d.with_span(cmd.name.span))?;
+            // the first thermo line: its variables must resolve every name they use
+            // (values mean nothing in check mode, so only a missing name counts)
+            if let Err(d) = self.thermo_values(&mut env.vars) {
+                if d.message.contains("does not exist") || d.message.starts_with("Could not find") {
+                    return Err(d.with_span(cmd.name.span));
+                }
+            }
             self.first_run_done = true;
         }
         self.world.ntimestep = self.laststep;

@@ -6,6 +6,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod difftest;
 mod format_glibc;
 mod format_shortest_lmp;
 mod frontend_errors;

@@ -45,6 +45,8 @@ pub(crate) struct StyleArgs<'a> {
     pub args: &'a [Word],
     pub style_w: &'a Word,
     pub group_w: &'a Word,
+    /// The variables defined so far (a style that names one checks it at once).
+    pub vars: &'a Variables,
 }
 
 impl StyleArgs<'_> {
@@ -305,7 +307,11 @@ impl Engine {
     }
 
     /// `compute ID group style args...`
-    pub(crate) fn cmd_compute(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
+    pub(crate) fn cmd_compute(
+        &mut self,
+        cmd: &Command,
+        vars: &Variables,
+    ) -> Result<(), Diagnostic> {
         let id_w = cmd.arg(0, "compute ID")?;
         let group_w = cmd.arg(1, "group ID")?;
         let style_w = cmd.arg(2, "compute style")?;
@@ -334,6 +340,7 @@ impl Engine {
                     args,
                     style_w,
                     group_w,
+                    vars,
                 },
             )?,
             None => return Err(unknown_style(style_w)),

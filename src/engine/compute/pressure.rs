@@ -31,6 +31,7 @@ pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<Box<dyn ComputeSty
         args,
         style_w,
         group_w,
+        ..
     } = *a;
     if group_w.text != "all" {
         return Err(err_at(group_w, "Compute pressure must use group all"));

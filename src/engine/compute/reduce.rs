@@ -90,7 +90,7 @@ pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<Box<dyn ComputeSty
             inputs.push(ReduceInput::Atom(f));
             continue;
         }
-        inputs.push(parse_reference(engine, cmd, w)?);
+        inputs.push(parse_reference(engine, a.vars, cmd, w)?);
     }
     if inputs.is_empty() {
         return Err(illegal(cmd, mode_w, "no values to reduce"));
@@ -154,7 +154,12 @@ impl ComputeStyle for Reduce {
 }
 
 /// A `c_ID[i]`, `f_ID` or `v_name` input, checked against what the compute provides.
-fn parse_reference(engine: &Engine, cmd: &Command, w: &Word) -> Result<ReduceInput, Diagnostic> {
+fn parse_reference(
+    engine: &Engine,
+    vars: &Variables,
+    cmd: &Command,
+    w: &Word,
+) -> Result<ReduceInput, Diagnostic> {
     match split_reference(&w.text) {
         Some(('c', id, idx)) => {
             let idx = idx.map_err(|_| illegal(cmd, w, "bad index"))?;
@@ -207,7 +212,18 @@ fn parse_reference(engine: &Engine, cmd: &Command, w: &Word) -> Result<ReduceInp
             w,
             "compute reduce of fix values is not supported by lmp-rs yet",
         )),
-        Some(('v', name, Ok(0))) => Ok(ReduceInput::Variable(name.to_string())),
+        Some(('v', name, Ok(0))) => {
+            if !vars.exists(name) {
+                return Err(err_at(w, "Variable name for compute reduce does not exist"));
+            }
+            if !vars.is_atom_style(name) {
+                return Err(err_at(
+                    w,
+                    "Compute reduce variable is not atom-style variable",
+                ));
+            }
+            Ok(ReduceInput::Variable(name.to_string()))
+        }
         _ => Err(illegal(
             cmd,
             w,

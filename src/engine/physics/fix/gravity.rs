@@ -199,6 +199,9 @@ pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
         return Err(Diagnostic::error_at(
             style_w.span,
             "fix gravity: the direction vector has zero length",
+        )
+        .with_help(
+            "LAMMPS accepts this and divides by the zero length: every acceleration is NaN",
         ));
     }
     Ok(Box::new(Gravity {

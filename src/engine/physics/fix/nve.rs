@@ -13,7 +13,12 @@ pub(crate) const REGISTRY: &[Entry] = &[e("nve", Fix, Full, "")];
 pub(super) struct Nve;
 
 pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
-    a.no_more(0)?;
+    a.no_more(0).map_err(|d| {
+        d.with_help(
+            "LAMMPS 2021 and LIGGGHTS accept and ignore extra arguments to fix nve; \
+             LAMMPS 2025 refuses them, and so does lmp-rs",
+        )
+    })?;
     Ok(Box::new(Nve))
 }
 

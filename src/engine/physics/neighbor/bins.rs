@@ -80,20 +80,25 @@ impl Bins {
             }
             let lo = domain.lo[d] - cutghost;
             let hi = domain.hi[d] + cutghost;
+            // in i64, so that a ghost cutoff of 1e30 (a huge particle) ends in "Too many
+            // neighbor bins" below instead of an overflow
             let coord = lo - SMALL * bbox[d];
-            let mut mlo = ((coord - bboxlo[d]) * bininv[d]) as i32;
+            let mut mlo = ((coord - bboxlo[d]) * bininv[d]) as i32 as i64;
             if coord < bboxlo[d] {
                 mlo -= 1;
             }
             let coord = hi + SMALL * bbox[d];
-            let mhi = ((coord - bboxlo[d]) * bininv[d]) as i32;
+            let mhi = ((coord - bboxlo[d]) * bininv[d]) as i32 as i64;
             let mlo = mlo - 1;
             let mhi = mhi + 1;
-            mbinlo[d] = mlo;
-            mbin[d] = mhi - mlo + 1;
+            let (Ok(lo32), Ok(n32)) = (i32::try_from(mlo), i32::try_from(mhi - mlo + 1)) else {
+                return Err("Too many neighbor bins".into());
+            };
+            mbinlo[d] = lo32;
+            mbin[d] = n32;
         }
-        let total = mbin[0] as i64 * mbin[1] as i64 * mbin[2] as i64 + 1;
-        if total > i32::MAX as i64 || total > 50_000_000 {
+        let total = mbin[0] as f64 * mbin[1] as f64 * mbin[2] as f64 + 1.0;
+        if total > i32::MAX as f64 || total > 50_000_000.0 {
             return Err("Too many neighbor bins".into());
         }
 
