@@ -48,6 +48,8 @@ pub struct Engine {
     pub(crate) dry_run: bool,
     /// `atom_style` given (only `sphere` is accepted).
     pub(crate) atom_style: Option<String>,
+    /// Where `atom_style granular` (LIGGGHTS's name) was given, for the run's dialect check.
+    pub(crate) granular_atom_style_at: Option<crate::diag::Span>,
     pub(crate) boundary: [[Face; 2]; 3],
     pub lattice: Lattice,
     pub regions: Vec<Region>,
@@ -104,6 +106,7 @@ impl Engine {
             physics: Physics::new(),
             dry_run,
             atom_style: None,
+            granular_atom_style_at: None,
             boundary: [[Face::Periodic; 2]; 3],
             lattice: Lattice::none(1.0),
             regions: Vec::new(),

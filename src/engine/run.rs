@@ -277,6 +277,7 @@ impl Engine {
         env: &mut Env,
         pre: bool,
     ) -> Result<(), Diagnostic> {
+        self.check_atom_style_dialect()?;
         if pre || !self.first_run_done {
             self.init_computes();
             self.check_local_computes()
@@ -289,10 +290,11 @@ impl Engine {
                 .map_err(|d| d.with_span(cmd.name.span))?;
             self.check_thermo_init(&env.vars)
                 .map_err(|d| d.with_span(cmd.name.span))?;
-            // the first thermo line: its variables must resolve every name they use
-            // (values mean nothing in check mode, so only a missing name counts)
+            // the first thermo line: its variables must parse and resolve every name they
+            // use; check mode's values are placeholders, so errors that depend on a value
+            // (a division by zero) do not count
             if let Err(d) = self.thermo_values(&mut env.vars) {
-                if d.message.contains("does not exist") || d.message.starts_with("Could not find") {
+                if !depends_on_values(&d.message) {
                     return Err(d.with_span(cmd.name.span));
                 }
             }
@@ -313,6 +315,7 @@ impl Engine {
                 self.world.perturb = None;
             }
         }
+        self.check_atom_style_dialect()?;
         // every granular pair style adds an internal fix (NEIGH_HISTORY dummy)
         let pair = self.physics.neighbor_info(&self.world).pair_style;
         if self.physics.fix_count() == 0 && pair.is_none() {
@@ -625,4 +628,42 @@ fn progress_bar(nsteps: i64, first: i64) -> indicatif::ProgressBar {
     }
     bar.set_message(format!("{first}+"));
     bar
+}
+
+impl Engine {
+    /// `atom_style granular` is LIGGGHTS's: a deck whose pair style is LAMMPS's is a LAMMPS
+    /// deck, and LAMMPS refuses the name at that line.
+    fn check_atom_style_dialect(&self) -> Result<(), Diagnostic> {
+        let Some(at) = self.granular_atom_style_at else {
+            return Ok(());
+        };
+        let liggghts = super::physics::pair::liggghts::is_liggghts_deck(&self.physics);
+        if liggghts || self.physics.neighbor_info(&self.world).pair_style.is_none() {
+            return Ok(());
+        }
+        Err(
+            Diagnostic::error_at(at, "Unrecognized atom style 'granular'").with_help(
+                "`granular` is LIGGGHTS's atom style; this deck's pair style is LAMMPS's, and \
+                 LAMMPS knows the style as `sphere`",
+            ),
+        )
+    }
+}
+
+/// Formula errors that come from a value (which check mode only has placeholders for), not
+/// from the formula's text or the names it uses.
+fn depends_on_values(message: &str) -> bool {
+    const VALUE_ERRORS: &[&str] = &[
+        "Divide by",
+        "Modulo",
+        "Sqrt of",
+        "Log of",
+        "Arccos of",
+        "Arcsin of",
+        "Invalid power expression",
+        "NaN",
+        "is too large",
+        "is not current",
+    ];
+    VALUE_ERRORS.iter().any(|e| message.contains(e))
 }

@@ -164,6 +164,7 @@ impl Engine {
                 }
                 self.atom_style = Some("sphere".into());
                 self.world.liggghts_atoms = w.text == "granular";
+                self.granular_atom_style_at = (w.text == "granular").then_some(w.span);
                 Ok(())
             }
             s if known.contains(&s) => Err(err_at(
