@@ -157,6 +157,16 @@ pub enum PairSingle {
     SameLaw,
 }
 
+/// Which program compresses a dump whose name ends in a compression suffix (2025 §9).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DumpCompression {
+    /// `.gz` and `.zst` both through `gzip -6` (2021's dump.cpp checks either suffix and
+    /// opens one gzip pipe); other suffixes write plain text.
+    GzipForGzZst,
+    /// By suffix: gz gzip, bz2 bzip2, zst zstd, xz xz, lzma xz --format=lzma, lz4 lz4.
+    ByExtension,
+}
+
 /// How the log and screen output is laid out (2025 §7): the thermo columns, the
 /// `{fmt}` number formats of the messages, the neighbour-list block and the run summary.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -217,6 +227,8 @@ pub struct Semantics {
     pub neigh_delay_default: i64,
     /// The log layout (2025 §7).
     pub log_layout: LogLayout,
+    /// The compressor of `.gz`, `.zst`, ... dump files (2025 §9).
+    pub dump_compression: DumpCompression,
 }
 
 /// A switch of [`Semantics`] that changes numbers: its field name, the item of
@@ -306,6 +318,7 @@ impl Semantics {
         jkr_form: JkrForm::Lammps2021,
         neigh_delay_default: 10,
         log_layout: LogLayout::Lammps2021,
+        dump_compression: DumpCompression::GzipForGzZst,
     };
 
     /// LAMMPS 22 Jul 2025 - Update 4: GranularModel and its sub-models
@@ -332,6 +345,7 @@ impl Semantics {
         jkr_form: JkrForm::Lammps2025,
         neigh_delay_default: 0,
         log_layout: LogLayout::Lammps2025,
+        dump_compression: DumpCompression::ByExtension,
     };
 }
 
@@ -380,7 +394,7 @@ mod tests {
         assert!(!a.differs_on(b, "no_such_switch"));
         // a switch added to Semantics needs a row here (the struct's field count)
         let fields = format!("{a:?}").matches(": ").count();
-        // version and log_layout are not numeric switches
-        assert_eq!(fields, SWITCHES.len() + 2);
+        // version, log_layout and dump_compression are not numeric switches
+        assert_eq!(fields, SWITCHES.len() + 3);
     }
 }

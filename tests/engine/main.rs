@@ -7,6 +7,7 @@ mod support;
 
 mod before_box;
 mod domain_lammps;
+mod dump_files;
 mod engine_eval;
 mod engine_fix_values;
 mod engine_local;

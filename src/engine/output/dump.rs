@@ -18,7 +18,7 @@ pub(crate) const REGISTRY: &[Entry] = &[
         "dump_modify",
         Command,
         Partial,
-        "sort id/off, format, every, first, flush",
+        "sort id/off, format, every, first, flush, pad, maxfiles",
     ),
     e("undump", Command, Full, ""),
     e("write_dump", Command, Full, "custom and atom styles"),
@@ -31,10 +31,9 @@ pub(crate) const REGISTRY: &[Entry] = &[
     e("atom", Dump, Full, "scaled coordinates"),
 ];
 
-use std::io::Write;
-
+use super::dump_file::{DumpTarget, Sink};
 use crate::diag::Diagnostic;
-use crate::engine::setup::args::{err_at, illegal, parse_i64, parse_yes_no, split_reference};
+use crate::engine::setup::args::{err_at, illegal, parse_i64, split_reference};
 use crate::engine::state::atomfield::AtomField;
 use crate::engine::version::LogLayout;
 use crate::engine::Engine;
@@ -57,7 +56,7 @@ pub enum DumpColumn {
 }
 
 impl DumpColumn {
-    fn is_int(&self) -> bool {
+    pub(super) fn is_int(&self) -> bool {
         matches!(self, DumpColumn::Atom(f) if f.is_int()) || *self == DumpColumn::Index
     }
 }
@@ -76,7 +75,10 @@ pub struct Dump {
     pub format_float: Option<String>,
     pub format_column: Vec<Option<String>>,
     pub last_dump: Option<i64>,
-    pub file: Option<std::io::BufWriter<std::fs::File>>,
+    /// The open file of a single-file dump (a multi-file dump opens one per snapshot).
+    pub file: Option<Sink>,
+    /// The file name: `*` for the step, compression by suffix.
+    pub target: DumpTarget,
     /// `dump local`: rows are local-compute entries, not atoms.
     pub local: bool,
     /// Dump local's `ITEM: NUMBER OF <label>` / `ITEM: <label> ...` (`dump_modify label`).
@@ -137,7 +139,7 @@ impl Dump {
 }
 
 impl Engine {
-    fn find_dump(&self, id: &str) -> Option<usize> {
+    pub(super) fn find_dump(&self, id: &str) -> Option<usize> {
         self.dumps.iter().position(|d| d.id == id)
     }
 
@@ -158,21 +160,7 @@ impl Engine {
         if every <= 0 {
             return Err(illegal(cmd, every_w, "dump frequency must be > 0"));
         }
-        if file_w.text.contains('*') || file_w.text.contains('%') {
-            return Err(err_at(
-                file_w,
-                "Multi-file dumps (* or % in the name) are not supported by lmp-rs yet",
-            ));
-        }
-        if file_w.text.ends_with(".gz")
-            || file_w.text.ends_with(".bin")
-            || file_w.text.ends_with(".zst")
-        {
-            return Err(err_at(
-                file_w,
-                "Compressed or binary dump files are not supported by lmp-rs yet",
-            ));
-        }
+        let target = DumpTarget::parse(file_w, self.world.lammps.semantics().dump_compression)?;
         let (columns, header) = match style.text.as_str() {
             "atom" => {
                 if let Some(extra) = cmd.args.get(5) {
@@ -241,16 +229,16 @@ impl Engine {
             }
             other => return Err(err_at(style, format!("Unrecognized dump style '{other}'"))),
         };
-        let file = if self.dry_run {
+        let file = if self.dry_run || target.multifile {
             None
         } else {
-            let f = std::fs::File::create(&file_w.text).map_err(|e| {
+            let f = Sink::open(&file_w.text, target.compressor.as_ref()).map_err(|e| {
                 err_at(
                     file_w,
                     format!("Cannot open dump file {}: {e}", file_w.text),
                 )
             })?;
-            Some(std::io::BufWriter::new(f))
+            Some(f)
         };
         let n = columns.len();
         self.dumps.push(Dump {
@@ -268,6 +256,7 @@ impl Engine {
             format_column: vec![None; n],
             last_dump: None,
             file,
+            target,
             local: style.text == "local",
             label: "ENTRIES".into(),
         });
@@ -387,134 +376,6 @@ impl Engine {
         }
     }
 
-    /// `dump_modify ID keyword value ...`
-    pub(crate) fn cmd_dump_modify(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
-        let id = cmd.arg(0, "dump ID")?;
-        let di = self
-            .find_dump(&id.text)
-            .ok_or_else(|| err_at(id, "Could not find dump_modify ID"))?;
-        if cmd.args.len() < 2 {
-            return Err(illegal(cmd, id, "no keywords"));
-        }
-        let mut i = 1;
-        while i < cmd.args.len() {
-            let kw = &cmd.args[i];
-            match kw.text.as_str() {
-                "sort" => {
-                    let v = cmd.arg(i + 1, "sort value")?;
-                    if self.dumps[di].local && v.text == "id" {
-                        return Err(err_at(v, "Dump local cannot sort by atom ID"));
-                    }
-                    self.dumps[di].sort_id = match v.text.as_str() {
-                        "off" => false,
-                        "id" => true,
-                        _ => {
-                            return Err(err_at(
-                                v,
-                                "dump_modify sort by a column is not supported by lmp-rs yet",
-                            ))
-                        }
-                    };
-                    i += 2;
-                }
-                "every" => {
-                    let v = cmd.arg(i + 1, "every value")?;
-                    let n = parse_i64(v)?;
-                    if n <= 0 {
-                        return Err(illegal(cmd, v, "every must be > 0"));
-                    }
-                    self.dumps[di].every = n;
-                    i += 2;
-                }
-                "label" if self.dumps[di].local => {
-                    let v = cmd.arg(i + 1, "label")?;
-                    self.dumps[di].label = v.text.clone();
-                    i += 2;
-                }
-                "first" => {
-                    let v = cmd.arg(i + 1, "first value")?;
-                    self.dumps[di].first = parse_yes_no(cmd, v)?;
-                    i += 2;
-                }
-                "flush" => {
-                    let v = cmd.arg(i + 1, "flush value")?;
-                    parse_yes_no(cmd, v)?;
-                    i += 2;
-                }
-                "format" => {
-                    let what = cmd.arg(i + 1, "format target")?;
-                    let d = &mut self.dumps[di];
-                    if what.text == "none" {
-                        d.format_line = None;
-                        d.format_int = None;
-                        d.format_float = None;
-                        d.format_column = vec![None; d.columns.len()];
-                        i += 2;
-                        continue;
-                    }
-                    if what.text.contains('%') {
-                        // LIGGGHTS (old LAMMPS) form: `format "STRING"` is the whole line
-                        let words: Vec<String> =
-                            what.text.split_whitespace().map(String::from).collect();
-                        if words.len() < d.columns.len() {
-                            return Err(err_at(what, "Dump_modify format line is too short"));
-                        }
-                        for (j, f) in words.iter().enumerate().take(d.columns.len()) {
-                            check_dump_format(what, f, d.columns[j].is_int())?;
-                        }
-                        d.format_line = Some(words);
-                        i += 2;
-                        continue;
-                    }
-                    let spec_w = cmd.arg(i + 2, "format string")?;
-                    let spec = spec_w.text.clone();
-                    match what.text.as_str() {
-                        "line" => {
-                            let words: Vec<String> =
-                                spec.split_whitespace().map(String::from).collect();
-                            if words.len() < d.columns.len() {
-                                return Err(err_at(spec_w, "Dump_modify format line is too short"));
-                            }
-                            for (j, f) in words.iter().enumerate().take(d.columns.len()) {
-                                check_dump_format(spec_w, f, d.columns[j].is_int())?;
-                            }
-                            d.format_line = Some(words);
-                        }
-                        "int" => {
-                            check_dump_format(spec_w, &spec, true)?;
-                            d.format_int = Some(spec);
-                        }
-                        "float" => {
-                            check_dump_format(spec_w, &spec, false)?;
-                            d.format_float = Some(spec);
-                        }
-                        _ => {
-                            let n = parse_i64(what)?;
-                            let nc = d.columns.len() as i64;
-                            if n < 1 || n > nc {
-                                return Err(illegal(
-                                    cmd,
-                                    what,
-                                    &format!("column must be in 1..{nc}"),
-                                ));
-                            }
-                            check_dump_format(spec_w, &spec, d.columns[(n - 1) as usize].is_int())?;
-                            d.format_column[(n - 1) as usize] = Some(spec);
-                        }
-                    }
-                    i += 3;
-                }
-                other => {
-                    return Err(err_at(
-                        kw,
-                        format!("dump_modify {other} is not supported by lmp-rs yet"),
-                    ))
-                }
-            }
-        }
-        Ok(())
-    }
-
     /// `undump ID`.
     pub(crate) fn cmd_undump(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
         let id = cmd.arg(0, "dump ID")?;
@@ -523,13 +384,25 @@ impl Engine {
             .ok_or_else(|| err_at(id, "Could not find undump ID"))?;
         let mut d = self.dumps.remove(di);
         if let Some(f) = d.file.as_mut() {
-            let _ = f.flush();
+            f.finish().map_err(|e| {
+                err_at(
+                    id,
+                    format!("Error writing dump file {}: {e}", d.target.pattern),
+                )
+            })?;
         }
         Ok(())
     }
 
     /// Write dump `di` for the current step.
     pub(crate) fn write_dump(&mut self, di: usize, vars: &mut Variables) -> Result<(), Diagnostic> {
+        if self.thermo.liggghts {
+            if let Some(d) = self.dumps.get_mut(di) {
+                d.target
+                    .as_liggghts(&mut d.file)
+                    .map_err(Diagnostic::error)?;
+            }
+        }
         self.clear_compute_caches();
         let text = self.dump_text(di, vars)?;
         let step = self.world.ntimestep;
@@ -538,7 +411,15 @@ impl Engine {
             .get_mut(di)
             .ok_or_else(|| Diagnostic::error("invalid dump"))?;
         d.last_dump = Some(step);
-        if let Some(f) = d.file.as_mut() {
+        if d.target.multifile && !self.dry_run {
+            let name = d.target.file_name(step);
+            let fail =
+                |e: std::io::Error| Diagnostic::error(format!("Cannot open dump file {name}: {e}"));
+            let (_, mut sink) = d.target.open_snapshot(step).map_err(fail)?;
+            sink.write_all(text.as_bytes())
+                .and_then(|_| sink.finish())
+                .map_err(fail)?;
+        } else if let Some(f) = d.file.as_mut() {
             f.write_all(text.as_bytes())
                 .and_then(|_| f.flush())
                 .map_err(|e| {
@@ -610,8 +491,17 @@ impl Engine {
         s.push_str(&format!("{}\n", self.world.ntimestep));
         s.push_str("ITEM: NUMBER OF ATOMS\n");
         s.push_str(&format!("{}\n", rows.len()));
-        s.push_str(&box_bounds(&domain)?);
-        s.push_str(&format!("ITEM: ATOMS {header}\n"));
+        // LIGGGHTS 3.8's dump_custom.cpp (older LAMMPS) prints the bounds with %g and ends
+        // every column name and value with a space
+        let liggghts = self.thermo.liggghts;
+        if liggghts {
+            s.push_str(&box_bounds_with(&domain, "%g %g\n")?);
+            let names: String = header.split(' ').map(|n| format!("{n} ")).collect();
+            s.push_str(&format!("ITEM: ATOMS {names}\n"));
+        } else {
+            s.push_str(&box_bounds(&domain)?);
+            s.push_str(&format!("ITEM: ATOMS {header}\n"));
+        }
         let d = self
             .dumps
             .get(di)
@@ -619,7 +509,7 @@ impl Engine {
         let formats: Vec<String> = (0..columns.len()).map(|j| d.format_of(j)).collect();
         for &i in &rows {
             for (j, c) in columns.iter().enumerate() {
-                if j > 0 {
+                if j > 0 && !liggghts {
                     s.push(' ');
                 }
                 let arg = match c {
@@ -637,6 +527,9 @@ impl Engine {
                     ),
                 };
                 s.push_str(&c_format(&formats[j], &[arg]).map_err(Diagnostic::from)?);
+                if liggghts {
+                    s.push(' ');
+                }
             }
             s.push('\n');
         }
@@ -727,6 +620,14 @@ impl Engine {
 
 /// `ITEM: BOX BOUNDS` and the three bounds lines (orthogonal boxes).
 fn box_bounds(domain: &crate::engine::state::system::Domain) -> Result<String, Diagnostic> {
+    box_bounds_with(domain, "%-1.16e %-1.16e\n")
+}
+
+/// [`box_bounds`] with the printf format of one bounds line.
+fn box_bounds_with(
+    domain: &crate::engine::state::system::Domain,
+    line: &str,
+) -> Result<String, Diagnostic> {
     let mut bstr = String::new();
     for axis in 0..3 {
         if axis > 0 {
@@ -739,7 +640,7 @@ fn box_bounds(domain: &crate::engine::state::system::Domain) -> Result<String, D
     for axis in 0..3 {
         s.push_str(
             &c_format(
-                "%-1.16e %-1.16e\n",
+                line,
                 &[
                     FmtArg::Float(domain.lo[axis]),
                     FmtArg::Float(domain.hi[axis]),
@@ -749,15 +650,4 @@ fn box_bounds(domain: &crate::engine::state::system::Domain) -> Result<String, D
         );
     }
     Ok(s)
-}
-
-fn check_dump_format(w: &Word, spec: &str, is_int: bool) -> Result<(), Diagnostic> {
-    let arg = if is_int {
-        FmtArg::Int(1)
-    } else {
-        FmtArg::Float(1.0)
-    };
-    c_format(spec, &[arg])
-        .map(|_| ())
-        .map_err(|e| err_at(w, format!("Invalid dump format '{spec}': {e}")))
 }

@@ -2,6 +2,8 @@
 //! being reproduced), dump files, restart files and the end-of-run summary.
 
 pub mod dump;
+pub mod dump_file;
+mod dump_modify;
 pub mod restart;
 pub mod run_summary;
 pub mod thermo;
