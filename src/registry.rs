@@ -165,7 +165,7 @@ pub const ENTRIES: &[Entry] = &[
 /// `REGISTRY` const here.
 const SOURCES: &[&[&[Entry]]] = {
     use crate::engine::geometry::region;
-    use crate::engine::output::{dump, restart, thermo};
+    use crate::engine::output::{ave_time, dump, restart, thermo};
     use crate::engine::physics::fix::{wall_gran, wall_gran_region};
     use crate::engine::physics::{self, pair};
     use crate::engine::setup::{change_box, create, datafile, edit, group, lattice, set, settings};
@@ -187,6 +187,7 @@ const SOURCES: &[&[&[Entry]]] = {
             thermo::commands::REGISTRY,
             compute::COMMANDS,
             dump::REGISTRY,
+            ave_time::REGISTRY,
             restart::REGISTRY,
         ],
         pair::REGISTRIES,
@@ -418,7 +419,7 @@ mod engine_agreement {
         );
         add(Kind::Fix, fix::STYLES);
         add(Kind::Fix, liggghts_props::STYLES);
-        add(Kind::Fix, &["pour"]);
+        add(Kind::Fix, &["pour", "ave/time"]);
         add(Kind::PairStyle, pair_styles);
         add(Kind::Region, regions);
         add(Kind::Compute, computes);

@@ -168,7 +168,7 @@ impl EvalContext for Engine {
                 let yes = match category {
                     "compute" => self.find_compute(name).is_some(),
                     "dump" => self.dumps.iter().any(|d| d.id == name),
-                    "fix" => self.physics.has_fix(name),
+                    "fix" => self.fix_exists(name),
                     "group" => self.group_index(name).is_some(),
                     "region" => self.regions.iter().any(|r| r.id == name),
                     _ => {
@@ -259,12 +259,16 @@ impl EvalContext for Engine {
         if self.world.domain.is_none() {
             return Err("Variable evaluation before simulation box is defined".into());
         }
-        if !self.physics.has_fix(id) {
+        if !self.fix_exists(id) {
             return Err(format!("Invalid fix ID '{id}' in variable formula").into());
+        }
+        // fix ave/time has values only every Nfreq steps
+        if self.in_run && self.world.ntimestep % self.fix_global_freq(id) != 0 {
+            return Err("Fix in variable not computed at a compatible time".into());
         }
         let nvec = self.fix_vector_len(id);
         match (i, j) {
-            (0, 0) if self.physics.fix_scalar(id).is_some() => {
+            (0, 0) if self.fix_value(id, 0).is_ok() => {
                 self.fix_value(id, 0).map_err(|d| EvalError::new(d.message))
             }
             (0, 0) if nvec > 0 => Err("Fix global vector in equal-style variable formula".into()),

@@ -95,6 +95,8 @@ pub struct Engine {
     pub(crate) in_fix_vars: bool,
     /// `group ID dynamic ...`: LAMMPS's internal fixes GROUP_ID (group.rs).
     pub(crate) dynamic_groups: Vec<setup::group::Dynamic>,
+    /// `fix ave/time`: fixes that only observe, run at the end of a step (ave_time.rs).
+    pub(crate) ave_times: Vec<output::ave_time::AveTime>,
 }
 
 impl Engine {
@@ -137,6 +139,7 @@ impl Engine {
             guards: guards::Guards::default(),
             in_fix_vars: false,
             dynamic_groups: Vec::new(),
+            ave_times: Vec::new(),
         };
         e.add_thermo_computes();
         e
@@ -358,6 +361,17 @@ impl Executor for Engine {
             "read_restart" => self.cmd_read_restart(cmd, env)?,
             "restart" => self.cmd_restart(cmd)?,
             "run" => self.cmd_run(cmd, env)?,
+            "fix" if cmd.args.get(2).is_some_and(|w| w.text == "ave/time") => {
+                self.cmd_fix_ave_time(cmd, &env.vars)?
+            }
+            "unfix"
+                if cmd
+                    .args
+                    .first()
+                    .is_some_and(|w| self.find_ave_time(&w.text).is_some()) =>
+            {
+                self.unfix_ave_time(&cmd.args[0].text);
+            }
             "fix" if cmd.args.get(2).is_some_and(|w| w.text == "pour") => {
                 if let Some(msg) = self.physics.fix_pour(cmd, &self.world, &self.regions)? {
                     env.out.message(&msg);

@@ -147,6 +147,13 @@ impl Engine {
                 ids.extend(self.dump_computes(di));
             }
         }
+        // fix ave/time's addstep_compute: its computes on its sample steps
+        for a in &self.ave_times {
+            if a.next_sample() == step {
+                let (cs, uses_vars) = a.inputs();
+                ids.extend(self.close_over(cs, uses_vars));
+            }
+        }
         self.flags_for(&ids)
     }
 
@@ -190,6 +197,11 @@ impl Engine {
                 self.thermo.liggghts =
                     super::physics::pair::liggghts::is_liggghts_deck(&self.physics);
                 self.run_setup(cmd, env)?;
+                self.ave_time_init()
+                    .map_err(|d| d.with_span(cmd.name.span))?;
+                // Modify::setup: fix ave/time samples when its step is due
+                self.ave_time_end_of_step(&mut env.vars, true)
+                    .map_err(|d| d.with_span(cmd.name.span))?;
             }
             let t0 = Instant::now();
             self.run_timer = Some(t0);
@@ -457,6 +469,8 @@ impl Engine {
             for w in warnings {
                 env.out.message(&w);
             }
+            self.ave_time_end_of_step(&mut env.vars, false)
+                .map_err(&place)?;
             let output = next == next_thermo || self.dumps.iter().any(|d| next % d.every == 0);
             self.fault_check(output).map_err(&place)?;
             self.restart_due(next).map_err(&place)?;

@@ -118,7 +118,7 @@ impl Engine {
         match split_reference(t) {
             Some((kind, id, idx)) => {
                 // f_ID[i][j]: no fix lmp-rs implements has a global array
-                if kind == 'f' && t.contains("][") && self.physics.has_fix(id) {
+                if kind == 'f' && t.contains("][") && self.fix_exists(id) {
                     return Err(err_at(w, "Thermo fix does not compute array"));
                 }
                 let idx = idx.map_err(|_| err_at(w, format!("Invalid thermo keyword '{t}'")))?;
@@ -145,10 +145,10 @@ impl Engine {
                         ThermoValue::Compute(id.into(), idx)
                     }
                     'f' => {
-                        if !self.physics.has_fix(id) {
+                        if !self.fix_exists(id) {
                             return Err(err_at(w, "Could not find thermo custom fix ID"));
                         }
-                        if idx == 0 && self.physics.fix_scalar(id).is_none() {
+                        if idx == 0 && self.fix_value(id, 0).is_err() {
                             return Err(err_at(w, "Thermo fix does not compute scalar"));
                         }
                         if idx > 0 {

@@ -200,12 +200,12 @@ impl Engine {
                     ThermoNumber::Float(x)
                 }
                 ThermoValue::Fix(id, idx) => {
-                    if !self.physics.has_fix(id) {
+                    if !self.fix_exists(id) {
                         return Err(Diagnostic::error("Could not find thermo fix ID"));
                     }
                     let mut x = self.fix_value(id, *idx)?;
                     if norm {
-                        match self.physics.fix_style(id).and_then(fix_style_extensive) {
+                        match self.fix_extensive(id, *idx) {
                             Some(true) => x /= natoms,
                             Some(false) => {}
                             None => {
@@ -245,6 +245,9 @@ fn fix_style_extensive(style: &str) -> Option<bool> {
 impl Engine {
     /// Length of fix `id`'s global vector (0: none).
     pub(crate) fn fix_vector_len(&self, id: &str) -> usize {
+        if let Some(a) = self.find_ave_time(id) {
+            return a.vector_len();
+        }
         // the physics side answers None past the end
         (1..=4096)
             .take_while(|&i| self.physics.fix_vector(id, i).is_some())
@@ -253,11 +256,42 @@ impl Engine {
 
     /// `f_ID` (index 0: the global scalar) or `f_ID[i]` of an existing fix.
     pub(crate) fn fix_value(&self, id: &str, idx: usize) -> Result<f64, Diagnostic> {
-        let v = if idx == 0 {
+        let v = if let Some(a) = self.find_ave_time(id) {
+            if idx == 0 {
+                a.scalar()
+            } else {
+                a.vector(idx)
+            }
+        } else if idx == 0 {
             self.physics.fix_scalar(id)
         } else {
             self.physics.fix_vector(id, idx)
         };
         v.ok_or_else(|| Diagnostic::error(format!("Fix {id} has no global value {idx}")))
+    }
+
+    /// A fix of the physics side or an ave/time fix.
+    pub(crate) fn fix_exists(&self, id: &str) -> bool {
+        self.physics.has_fix(id) || self.find_ave_time(id).is_some()
+    }
+
+    /// Whether value `idx` of fix `id` is extensive (None: unknown to lmp-rs).
+    pub(crate) fn fix_extensive(&self, id: &str, idx: usize) -> Option<bool> {
+        match self.find_ave_time(id) {
+            Some(a) => a.extensive(idx),
+            None => self.physics.fix_style(id).and_then(fix_style_extensive),
+        }
+    }
+
+    /// The fixes thermo prints (f_ID columns).
+    pub(crate) fn thermo_fix_ids(&self) -> Vec<String> {
+        self.thermo
+            .fields
+            .iter()
+            .filter_map(|f| match &f.value {
+                ThermoValue::Fix(id, _) => Some(id.clone()),
+                _ => None,
+            })
+            .collect()
     }
 }
