@@ -26,9 +26,13 @@ struct DiffArgs {
     /// Absolute tolerance.
     #[arg(long, default_value_t = 0.0)]
     atol: f64,
-    /// Only these columns (comma-separated names).
+    /// Only these columns (comma-separated names). Without it every column but the
+    /// timing ones (CPU, T/CPU, S/CPU, CPULeft) is compared.
     #[arg(long, value_delimiter = ',')]
     cols: Option<Vec<String>>,
+    /// Logs: compare only the steps both have (e.g. a resumed run against the whole one).
+    #[arg(long)]
+    common_steps: bool,
     /// Also accept deviations up to rtol times the column's largest reference magnitude.
     #[arg(long)]
     column_scaled: bool,
@@ -78,7 +82,15 @@ pub(super) fn diff(args: &[String]) -> i32 {
         column_scaled: parsed.column_scaled,
     };
     super::report_exit(
-        crate::verify::diff_files(&parsed.a, b, tol, parsed.cols.as_deref()),
+        crate::verify::diff_files_with(
+            &parsed.a,
+            b,
+            tol,
+            parsed.cols.as_deref(),
+            crate::verify::compare::LogOptions {
+                common_steps: parsed.common_steps,
+            },
+        ),
         parsed.json,
         |r| r.render(),
         |r| r.passed(),

@@ -76,6 +76,30 @@ pub struct ColumnDiff {
     pub worst_at: String,
 }
 
+/// Thermo columns of wall-clock timing (cpu, tpcpu, spcpu, cpuremain): two runs never
+/// agree on them, so a log comparison leaves them out unless `--cols` names them.
+pub const TIMING_COLUMNS: &[&str] = &["CPU", "T/CPU", "S/CPU", "CPULeft"];
+
+/// How two logs' rows are paired.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LogOptions {
+    /// Compare only the steps both logs have (a resumed run against the whole one):
+    /// rows are paired by step, the k-th row of a step with the other's k-th, over all
+    /// runs; steps only one log has are not a failure.
+    pub common_steps: bool,
+}
+
+/// The first value outside the tolerance, in the order the files are read.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct FirstFailure {
+    pub column: String,
+    /// e.g. `run 1 step 400` or `step 400 id 12`.
+    pub at: String,
+    pub a: f64,
+    pub b: f64,
+    pub rel: f64,
+}
+
 /// The whole comparison.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct DiffReport {
@@ -84,6 +108,12 @@ pub struct DiffReport {
     pub columns: Vec<ColumnDiff>,
     /// Structural problems (missing runs, columns, atoms, frames): always a failure.
     pub problems: Vec<String>,
+    /// Where the files first differ (None when every value agrees).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_failure: Option<FirstFailure>,
+    /// Columns left out (timing) and, with common steps, how many rows were paired.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 impl DiffReport {
@@ -113,6 +143,15 @@ impl DiffReport {
         for p in &self.problems {
             s.push_str(&format!("problem: {p}\n"));
         }
+        for n in &self.notes {
+            s.push_str(&format!("note: {n}\n"));
+        }
+        if let Some(f) = &self.first_failure {
+            s.push_str(&format!(
+                "first differs at {} in {}: {:e} against {:e} (rel {:.3e})\n",
+                f.at, f.column, f.a, f.b, f.rel
+            ));
+        }
         s.push_str(if self.passed() { "PASS\n" } else { "FAIL\n" });
         s
     }
@@ -122,6 +161,7 @@ struct Acc {
     tol: Tolerance,
     cols: BTreeMap<String, ColumnDiff>,
     order: Vec<String>,
+    first: Option<FirstFailure>,
 }
 
 impl Acc {
@@ -130,6 +170,7 @@ impl Acc {
             tol,
             cols: BTreeMap::new(),
             order: Vec::new(),
+            first: None,
         }
     }
 
@@ -166,13 +207,31 @@ impl Acc {
         if abs > e.max_abs || abs.is_nan() {
             e.max_abs = abs;
         }
-        if rel > e.max_rel || (!ok && e.worst_at.is_empty()) {
-            e.max_rel = e.max_rel.max(rel);
-            e.worst_at = at();
+        let first_missing = !ok && self.first.is_none();
+        if rel > e.max_rel || (!ok && e.worst_at.is_empty()) || first_missing {
+            let place = at();
+            if first_missing {
+                self.first = Some(FirstFailure {
+                    column: col.to_string(),
+                    at: place.clone(),
+                    a,
+                    b,
+                    rel,
+                });
+            }
+            if rel > e.max_rel || (!ok && e.worst_at.is_empty()) {
+                e.max_rel = e.max_rel.max(rel);
+                e.worst_at = place;
+            }
         }
     }
 
-    fn finish(mut self, kind: &'static str, problems: Vec<String>) -> DiffReport {
+    fn finish(
+        mut self,
+        kind: &'static str,
+        problems: Vec<String>,
+        notes: Vec<String>,
+    ) -> DiffReport {
         let columns = self
             .order
             .iter()
@@ -183,6 +242,8 @@ impl Acc {
             tolerance: self.tol,
             columns,
             problems,
+            first_failure: self.first,
+            notes,
         }
     }
 }
@@ -212,27 +273,65 @@ fn column_tolerances(
         .collect()
 }
 
-/// Compare thermo tables run by run; columns matched by name (optionally only `cols`),
-/// rows matched by `Step` when both have it.
+/// Compare thermo tables run by run; columns matched by name (optionally only `cols`;
+/// timing columns only when named), rows matched by `Step` when both have it.
 pub fn diff_logs(
     a: &[ThermoBlock],
     b: &[ThermoBlock],
     tol: Tolerance,
     cols: Option<&[String]>,
 ) -> DiffReport {
+    diff_logs_with(a, b, tol, cols, LogOptions::default())
+}
+
+/// [`diff_logs`] with the pairing of `opts`.
+pub fn diff_logs_with(
+    a: &[ThermoBlock],
+    b: &[ThermoBlock],
+    tol: Tolerance,
+    cols: Option<&[String]>,
+    opts: LogOptions,
+) -> DiffReport {
     let mut acc = Acc::new(tol);
     let mut problems = Vec::new();
-    if a.len() != b.len() {
-        problems.push(format!("{} thermo blocks against {}", a.len(), b.len()));
-    }
+    let mut notes = Vec::new();
     if a.is_empty() && b.is_empty() {
         problems.push("no thermo output in either log".into());
     }
+    let names_of = |block: &ThermoBlock| -> Vec<String> {
+        match cols {
+            Some(c) => c.to_vec(),
+            None => block
+                .columns
+                .iter()
+                .filter(|c| !TIMING_COLUMNS.contains(&c.as_str()))
+                .cloned()
+                .collect(),
+        }
+    };
+    if cols.is_none() {
+        let timing: Vec<&str> = TIMING_COLUMNS
+            .iter()
+            .copied()
+            .filter(|t| a.iter().chain(b).any(|blk| blk.column(t).is_some()))
+            .collect();
+        if !timing.is_empty() {
+            notes.push(format!(
+                "timing columns {} not compared (name them with --cols to compare)",
+                timing.join(", ")
+            ));
+        }
+    }
+    if opts.common_steps {
+        common_step_rows(a, b, &names_of, &tol, &mut acc, &mut problems, &mut notes);
+        return acc.finish("log", problems, notes);
+    }
+    if a.len() != b.len() {
+        problems.push(format!("{} thermo blocks against {}", a.len(), b.len()));
+    }
     for (run, (ba, bb)) in a.iter().zip(b).enumerate() {
-        let names: Vec<&String> = match cols {
-            Some(c) => c.iter().collect(),
-            None => ba.columns.iter().collect(),
-        };
+        let owned = names_of(ba);
+        let names: Vec<&String> = owned.iter().collect();
         for name in &names {
             if ba.column(name).is_none() || bb.column(name).is_none() {
                 problems.push(format!("run {}: column {name} missing in one log", run + 1));
@@ -271,7 +370,77 @@ pub fn diff_logs(
             }
         }
     }
-    acc.finish("log", problems)
+    acc.finish("log", problems, notes)
+}
+
+/// `--common-steps`: every (step, occurrence) both logs print, in the first log's order.
+fn common_step_rows(
+    a: &[ThermoBlock],
+    b: &[ThermoBlock],
+    names_of: &dyn Fn(&ThermoBlock) -> Vec<String>,
+    tol: &Tolerance,
+    acc: &mut Acc,
+    problems: &mut Vec<String>,
+    notes: &mut Vec<String>,
+) {
+    // (step bits, occurrence) -> (block, row) of each log
+    type Key = (u64, usize);
+    let index = |log: &[ThermoBlock]| -> Option<Vec<(Key, usize, usize)>> {
+        let mut seen: BTreeMap<u64, usize> = BTreeMap::new();
+        let mut out = Vec::new();
+        for (k, blk) in log.iter().enumerate() {
+            let s = blk.column("Step")?;
+            for (r, row) in blk.rows.iter().enumerate() {
+                let n = seen.entry(row[s].to_bits()).or_insert(0);
+                out.push(((row[s].to_bits(), *n), k, r));
+                *n += 1;
+            }
+        }
+        Some(out)
+    };
+    let (Some(ia), Some(ib)) = (index(a), index(b)) else {
+        problems.push("--common-steps needs a Step column in both logs".into());
+        return;
+    };
+    let bmap: BTreeMap<Key, (usize, usize)> = ib.iter().map(|&(k, blk, r)| (k, (blk, r))).collect();
+    let mut paired = 0;
+    // the names and tolerances of each pair of blocks, computed once
+    let mut per_pair: BTreeMap<(usize, usize), (Vec<String>, Vec<Tolerance>)> = BTreeMap::new();
+    for &(key, ka, r) in &ia {
+        let Some(&(kb, rb)) = bmap.get(&key) else {
+            continue;
+        };
+        paired += 1;
+        let (ba, bb) = (&a[ka], &b[kb]);
+        let (names, col_tol) = per_pair.entry((ka, kb)).or_insert_with(|| {
+            let owned = names_of(ba);
+            let refs: Vec<&String> = owned.iter().collect();
+            let t = column_tolerances(tol, &refs, &bb.rows, |n| bb.column(n));
+            (owned, t)
+        });
+        let step = f64::from_bits(key.0);
+        for (name, t) in names.iter().zip(col_tol.iter()) {
+            match (ba.column(name), bb.column(name)) {
+                (Some(x), Some(y)) => acc.add(name, ba.rows[r][x], bb.rows[rb][y], t, || {
+                    format!("step {step}")
+                }),
+                _ => {
+                    let p = format!("step {step}: column {name} missing in one log");
+                    if !problems.contains(&p) {
+                        problems.push(p);
+                    }
+                }
+            }
+        }
+    }
+    if paired == 0 {
+        problems.push("the logs have no step in common".into());
+    }
+    notes.push(format!(
+        "compared the {paired} steps both logs have ({} rows against {})",
+        ia.len(),
+        ib.len()
+    ));
 }
 
 /// Compare dumps: frames matched by timestep, atoms by `id`, columns by name. Dumps
@@ -354,7 +523,7 @@ pub fn diff_dumps(a: &[Frame], b: &[Frame], tol: Tolerance, cols: Option<&[Strin
             }
         }
     }
-    acc.finish("dump", problems)
+    acc.finish("dump", problems, Vec::new())
 }
 
 #[cfg(test)]

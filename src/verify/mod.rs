@@ -31,6 +31,17 @@ pub fn diff_files(
     tol: Tolerance,
     cols: Option<&[String]>,
 ) -> Result<DiffReport, VerifyError> {
+    diff_files_with(a, b, tol, cols, compare::LogOptions::default())
+}
+
+/// [`diff_files`], logs paired as `opts` says.
+pub fn diff_files_with(
+    a: &str,
+    b: &str,
+    tol: Tolerance,
+    cols: Option<&[String]>,
+    opts: compare::LogOptions,
+) -> Result<DiffReport, VerifyError> {
     let ta =
         std::fs::read_to_string(a).map_err(|e| VerifyError::Io(format!("cannot read {a}: {e}")))?;
     let tb =
@@ -53,7 +64,7 @@ pub fn diff_files(
             if lb.is_empty() {
                 return Err(VerifyError::Content(format!("{b}: no thermo output found")));
             }
-            Ok(compare::diff_logs(&la, &lb, tol, cols))
+            Ok(compare::diff_logs_with(&la, &lb, tol, cols, opts))
         }
         _ => Err(VerifyError::Content(format!(
             "{a} and {b} are not both logs or both dumps"

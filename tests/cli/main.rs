@@ -6,6 +6,7 @@
 mod support;
 
 mod cli;
+mod diff_logs;
 mod emit_snapshots;
 mod ensemble;
 mod lammps2025;
