@@ -5,6 +5,8 @@
 //! Rows live beside the code that implements a style (a `REGISTRY` const there) or, for
 //! names lmp-rs does not have yet, in [`ENTRIES`]; [`entries`] joins the lists.
 
+pub mod names;
+
 /// How far lmp-rs implements a command or style.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub enum Support {

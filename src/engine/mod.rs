@@ -278,8 +278,10 @@ impl Engine {
         match name {
             "fix" => {
                 if let Some(style) = cmd.args.get(2) {
-                    return err_at(
-                        style,
+                    return crate::registry::names::style_diagnostic(
+                        style.span,
+                        crate::registry::Kind::Fix,
+                        &style.text,
                         format!("Fix style {} is not supported by lmp-rs yet", style.text),
                     );
                 }
@@ -287,8 +289,10 @@ impl Engine {
             }
             "pair_style" => {
                 if let Some(style) = cmd.args.first() {
-                    return err_at(
-                        style,
+                    return crate::registry::names::style_diagnostic(
+                        style.span,
+                        crate::registry::Kind::PairStyle,
+                        &style.text,
                         format!("Pair style {} is not supported by lmp-rs yet", style.text),
                     );
                 }

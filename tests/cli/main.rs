@@ -15,3 +15,4 @@ mod plot;
 mod plot_accuracy;
 mod plot_sweep;
 mod readme;
+mod style_names;

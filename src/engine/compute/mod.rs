@@ -605,32 +605,16 @@ impl Engine {
     }
 }
 
-/// `compute ID g NAME` with a NAME lmp-rs does not run: "not supported yet" for a LAMMPS
-/// style, "Unrecognized" (with a near name) otherwise.
+/// `compute ID g NAME` with a NAME lmp-rs does not run: "not supported yet" for a style
+/// LAMMPS or LIGGGHTS has, "Unrecognized" (with a near name) otherwise.
 fn unknown_style(style_w: &Word) -> Diagnostic {
-    match style_w.text.as_str() {
-        other
-            if other.contains('/')
-                || crate::registry::find(Kind::Compute, other)
-                    .is_some_and(|e| e.support == Support::No) =>
-        {
-            err_at(
-                style_w,
-                format!("Compute style {other} is not supported by lmp-rs yet"),
-            )
-        }
-        other => {
-            let mut d = err_at(style_w, format!("Unrecognized compute style '{other}'"));
-            let supported = crate::registry::entries()
-                .into_iter()
-                .filter(|e| e.kind == Kind::Compute && e.support != Support::No)
-                .map(|e| e.name);
-            if let Some(s) = crate::diag::suggest(other, supported) {
-                d = d.with_help(format!("did you mean `{s}`?"));
-            }
-            d
-        }
-    }
+    let other = style_w.text.as_str();
+    crate::registry::names::style_diagnostic(
+        style_w.span,
+        Kind::Compute,
+        other,
+        format!("Compute style {other} is not supported by lmp-rs yet"),
+    )
 }
 
 #[cfg(test)]

@@ -227,7 +227,14 @@ impl Engine {
                     format!("Dump style {} is not supported by lmp-rs yet", style.text),
                 ))
             }
-            other => return Err(err_at(style, format!("Unrecognized dump style '{other}'"))),
+            other => {
+                return Err(crate::registry::names::style_diagnostic(
+                    style.span,
+                    crate::registry::Kind::Dump,
+                    other,
+                    format!("Dump style {other} is not supported by lmp-rs yet"),
+                ))
+            }
         };
         let file = if self.dry_run || target.multifile {
             None

@@ -303,14 +303,20 @@ impl Physics {
             return p.pair_mut().restyle(cmd, world);
         }
         let Some(new) = pair::constructor(&style.text) else {
-            return Err(Diagnostic::error_at(
-                style.span,
-                format!("Unrecognized pair style '{}'", style.text),
-            )
-            .with_help(format!(
-                "lmp-rs implements the pair styles {} and none",
-                pair::style_names().join(", ")
-            )));
+            // a LAMMPS or LIGGGHTS style lmp-rs lacks, or a misspelling (with a near name)
+            let (msg, near) = crate::registry::names::style_error(
+                crate::registry::Kind::PairStyle,
+                &style.text,
+                format!("Pair style {} is not supported by lmp-rs yet", style.text),
+            );
+            return Err(
+                Diagnostic::error_at(style.span, msg).with_help(near.unwrap_or_else(|| {
+                    format!(
+                        "lmp-rs implements the pair styles {} and none",
+                        pair::style_names().join(", ")
+                    )
+                })),
+            );
         };
         self.pair = Some(PairStyle(new(cmd, world)?));
         Ok(())

@@ -73,9 +73,11 @@ impl Region {
                 ))
             }
             (None, other) => {
-                return Err(err_at(
-                    style,
-                    format!("Unrecognized region style '{other}'"),
+                return Err(crate::registry::names::style_diagnostic(
+                    style.span,
+                    crate::registry::Kind::Region,
+                    other,
+                    format!("Region style {other} is not supported by lmp-rs yet"),
                 ))
             }
         };
