@@ -6,6 +6,7 @@
 mod support;
 
 mod cli;
+mod diff_logs;
 mod emit_snapshots;
 mod ensemble;
 mod lammps2025;
@@ -14,3 +15,4 @@ mod plot;
 mod plot_accuracy;
 mod plot_sweep;
 mod readme;
+mod style_names;

@@ -5,8 +5,10 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod ave_time;
 mod before_box;
 mod domain_lammps;
+mod dump_files;
 mod engine_eval;
 mod engine_fix_values;
 mod engine_local;

@@ -1,7 +1,10 @@
 //! What a run writes besides the physics: the thermo lines (in the layout of the program
 //! being reproduced), dump files, restart files and the end-of-run summary.
 
+pub mod ave_time;
 pub mod dump;
+pub mod dump_file;
+mod dump_modify;
 pub mod restart;
 pub mod run_summary;
 pub mod thermo;
