@@ -419,6 +419,7 @@ mod engine_agreement {
         add(Kind::Fix, fix::STYLES);
         add(Kind::Fix, liggghts_props::STYLES);
         add(Kind::Fix, &["pour"]);
+        add(Kind::Fix, crate::engine::physics::liggghts_insert::STYLES);
         add(Kind::PairStyle, pair_styles);
         add(Kind::Region, regions);
         add(Kind::Compute, computes);

@@ -358,6 +358,14 @@ impl Executor for Engine {
             "read_restart" => self.cmd_read_restart(cmd, env)?,
             "restart" => self.cmd_restart(cmd)?,
             "run" => self.cmd_run(cmd, env)?,
+            "fix" if physics::liggghts_insert::is_insertion_fix(cmd) => {
+                for msg in self
+                    .physics
+                    .fix_liggghts_insertion(cmd, &self.world, &self.regions)?
+                {
+                    env.out.message(&msg);
+                }
+            }
             "fix" if cmd.args.get(2).is_some_and(|w| w.text == "pour") => {
                 if let Some(msg) = self.physics.fix_pour(cmd, &self.world, &self.regions)? {
                     env.out.message(&msg);

@@ -414,11 +414,19 @@ impl Engine {
         if do_setup {
             let mb = self.world.atoms.len() as f64 * BYTES_PER_ATOM / (1024.0 * 1024.0);
             let now = std::time::SystemTime::now();
-            let lines = self
+            let mut lines = self
                 .thermo
                 .layout()
                 .setup_lines(now, mb)
                 .map_err(|d| d.with_span(cmd.name.span))?;
+            // LIGGGHTS's FixInsert::setup prints between "Setting up run" and the memory
+            let notes = self.physics.take_setup_notes();
+            let at = if self.thermo.liggghts {
+                2.min(lines.len())
+            } else {
+                0
+            };
+            lines.splice(at..at, notes);
             for l in lines {
                 env.out.message(&l);
             }
@@ -572,10 +580,15 @@ impl Engine {
             self.note_tags();
             return Ok(());
         }
+        let lost = if self.thermo.liggghts && !self.thermo.lost_set {
+            Lost::Ignore
+        } else {
+            self.thermo.lost
+        };
         let ids = self.lost_ids();
         let mut msg = format!("Lost atoms: original {} current {n}", self.natoms_ref);
         // warn keeps LAMMPS's exact text (logs are compared with lmp's)
-        if !ids.is_empty() && self.thermo.lost == Lost::Error {
+        if !ids.is_empty() && lost == Lost::Error {
             let list: Vec<String> = ids.iter().take(10).map(|t| t.to_string()).collect();
             let more = if ids.len() > 10 { " ..." } else { "" };
             msg.push_str(&format!(
@@ -587,7 +600,7 @@ impl Engine {
                     .unwrap_or_default()
             ));
         }
-        match self.thermo.lost {
+        match lost {
             Lost::Ignore => {}
             Lost::Error => return Err(Diagnostic::error(msg)),
             Lost::Warn => {

@@ -239,3 +239,69 @@ fn liggghts_log_layout_matches() {
 fn liggghts_2d_bit_identical() {
     run(|n| n.starts_with("liggghts_pack2d"));
 }
+
+/// LIGGGHTS's own insertion: fix particletemplate/sphere, particledistribution/discrete
+/// and insert/pack draw the same spheres at the same places (lammps_decks/liggghts/
+/// in.insert_pack; the cases are listed in tools/make-golden).
+#[test]
+fn liggghts_insertion_bit_identical() {
+    run(|n| n.starts_with("liggghts_insert_pack"));
+}
+
+/// The insertion's log lines (the start line of the run setup, each step's "inserted"
+/// pair of lines, the distribution's warning) are LIGGGHTS's, in the same place among
+/// the thermo rows.
+#[test]
+fn liggghts_insertion_log_lines_match() {
+    let keep = |text: &str| -> Vec<String> {
+        text.lines()
+            .filter(|l| {
+                l.starts_with("INFO: Particle insertion")
+                    || l.starts_with(" - a total of")
+                    || l.starts_with("WARNING: Particle insertion")
+                    || l.starts_with("WARNING: particledistribution")
+                    || l.starts_with("Memory usage")
+                    || l.trim_start().starts_with("Step")
+                    || l.split_whitespace()
+                        .next()
+                        .is_some_and(|w| w.parse::<i64>().is_ok())
+            })
+            .map(|l| {
+                // thermo rows: the step and atom count only (values are checked above)
+                let w: Vec<&str> = l.split_whitespace().collect();
+                match w.first().map(|s| s.parse::<i64>()) {
+                    Some(Ok(_)) if w.len() > 1 => format!("{} {}", w[0], w[1]),
+                    _ if l.starts_with("Memory usage") => "Memory usage".into(),
+                    _ => l.trim_end().to_string(),
+                }
+            })
+            .collect()
+    };
+    common::check_cases(
+        &cases(),
+        |n| n.starts_with("liggghts_insert_pack"),
+        "no liggghts insertion golden",
+        |c| {
+            let tmp = common::run_lmp_rs(c)?;
+            let gold = keep(&read(&c.dir.join("log.liggghts"))?);
+            let ours = keep(&read(&tmp.path().join("log.lmp-rs"))?);
+            if gold.iter().filter(|l| l.starts_with("INFO")).count() < 2 {
+                return Err(format!("{}: golden has no insertion lines", c.name));
+            }
+            if gold != ours {
+                let k = gold.iter().zip(&ours).take_while(|(a, b)| a == b).count();
+                return Err(format!(
+                    "{}: log differs at kept line {k}: liggghts {:?}, lmp-rs {:?}",
+                    c.name,
+                    gold.get(k),
+                    ours.get(k)
+                ));
+            }
+            Ok(format!(
+                "{}: {} insertion/thermo lines as liggghts",
+                c.name,
+                gold.len()
+            ))
+        },
+    );
+}

@@ -13,7 +13,7 @@ pub(super) fn parse(_: &Engine, a: &StyleArgs) -> Result<ComputeStyle, Diagnosti
 }
 
 impl Engine {
-    pub(super) fn ke_scalar(&self, bit: u32) -> f64 {
+    pub(crate) fn ke_scalar(&self, bit: u32) -> f64 {
         let w = &self.world;
         let a = &w.atoms;
         let mut ke = 0.0;

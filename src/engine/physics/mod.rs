@@ -31,6 +31,7 @@ pub mod contact;
 pub mod fix;
 mod history;
 pub mod kernel;
+pub mod liggghts_insert;
 pub mod neighbor;
 pub mod pair;
 pub mod parallel;
@@ -157,6 +158,8 @@ pub struct Physics {
     inserted: pour::Inserted,
     /// Lines the last run init printed after the pair init (2025's fix pour line).
     init_notes: Vec<String>,
+    /// Lines the last run setup printed before the memory line (LIGGGHTS's insertion).
+    setup_notes: Vec<String>,
     /// A restart read and not yet used by a run setup (restart.rs).
     resume: Option<Box<restart::Pending>>,
 }

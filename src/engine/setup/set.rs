@@ -728,7 +728,7 @@ impl RanPark {
         (1.0 / Self::IM as f64) * self.seed as f64
     }
 
-    fn gaussian(&mut self) -> f64 {
+    pub(crate) fn gaussian(&mut self) -> f64 {
         if let Some(s) = self.save.take() {
             return s;
         }

@@ -227,6 +227,7 @@ impl Engine {
                         "error" => Lost::Error,
                         _ => return Err(illegal(cmd, v, "lost must be ignore, warn or error")),
                     };
+                    self.thermo.lost_set = true;
                     i += 2;
                 }
                 "lost/bond" | "warn" => {

@@ -126,6 +126,9 @@ pub struct Thermo {
     pub format_int: Option<String>,
     pub format_column: Vec<Option<String>>,
     pub lost: Lost,
+    /// `thermo_modify lost` was given (else LIGGGHTS's default, ignore, applies to a
+    /// LIGGGHTS deck: its Thermo sets lostflag = IGNORE).
+    pub lost_set: bool,
     pub flush: bool,
     /// Formats and norm fixed at the last run init (LAMMPS `Thermo::init`); a
     /// `run ... pre no` reuses them even if `thermo_modify` changed since.
@@ -253,6 +256,7 @@ impl Thermo {
             format_int: None,
             format_column: vec![None; n],
             lost: Lost::Error,
+            lost_set: false,
             flush: false,
             init_formats: None,
             init_norm: None,

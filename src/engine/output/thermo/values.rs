@@ -91,6 +91,15 @@ impl Engine {
                     .ok_or_else(|| Diagnostic::error("Could not find thermo_temp"))?;
                 self.compute_scalar(ci, None)?
             }
+            // LIGGGHTS's thermo ke is its compute ke (thermo_kin_eng): Σ m v² · ½mvv2e
+            // over all atoms, whatever the temperature's degrees of freedom
+            "ke" if self.thermo.liggghts => {
+                let mut ke = self.ke_scalar(1);
+                if norm {
+                    ke /= natoms;
+                }
+                ke
+            }
             "ke" => {
                 let ci = self
                     .find_compute(&self.thermo_temp_id.clone())

@@ -1,7 +1,9 @@
 //! The time-integration and force-modifying fixes of the physics side, with LAMMPS 2021
 //! semantics, one file per style: `nve/sphere`, `nve`, `enforce2d`, `setforce`,
 //! `aveforce`, `move`, `freeze`, `viscous`, `gravity`, `balance`, `pour`, `wall/gran`
-//! (wall_gran.rs + wall_gran/), `wall/gran/region` (wall_gran_region.rs).
+//! (wall_gran.rs + wall_gran/), `wall/gran/region` (wall_gran_region.rs), and LIGGGHTS's
+//! `particletemplate/sphere`, `particledistribution/discrete` and `insert/pack`
+//! (insert.rs + insert_pack.rs).
 //!
 //! Each style is one type implementing [`FixStyle`] in its own file, with its registry
 //! row and its parser; [`Fix`] holds the fix's ID, group and that type, and the run loop
@@ -11,14 +13,18 @@
 
 mod aveforce;
 mod balance;
+pub mod distribution_discrete;
 mod enforce2d;
 mod freeze;
 mod gravity;
+pub mod insert;
+pub mod insert_pack;
 mod move_;
 mod nve;
 mod nve_sphere;
 pub mod pour;
 mod setforce;
+pub mod template_sphere;
 mod vars;
 mod viscous;
 pub mod wall_gran;
@@ -261,6 +267,9 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     move_::REGISTRY,
     pour::REGISTRY,
     balance::REGISTRY,
+    template_sphere::REGISTRY,
+    distribution_discrete::REGISTRY,
+    insert_pack::REGISTRY,
 ];
 
 type Parser = fn(&Args) -> Result<Box<dyn FixStyle>, Diagnostic>;

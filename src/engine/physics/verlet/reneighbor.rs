@@ -1,4 +1,4 @@
-//! The stages of a neighbour-list rebuild: fix pour's insertion, the shrink-wrap and
+//! The stages of a neighbour-list rebuild: fix pour's and LIGGGHTS's insertions, the shrink-wrap and
 //! bins, exchange, sort, borders and the list build.
 
 use crate::diag::Diagnostic;
@@ -65,7 +65,11 @@ impl Physics {
 
     /// `Modify::pre_exchange`: fix pour inserts, in fix order; the other fixes grow
     /// their per-atom data for the new atoms.
-    pub(in crate::engine::physics) fn pre_exchange(&mut self, world: &mut World, domain: &Domain) {
+    pub(in crate::engine::physics) fn pre_exchange(
+        &mut self,
+        world: &mut World,
+        domain: &Domain,
+    ) -> Result<(), Diagnostic> {
         let n0 = world.atoms.len();
         for f in &mut self.fixes {
             let group_bit = f.group_bit;
@@ -82,11 +86,14 @@ impl Physics {
                 self.inserted.messages.extend(ins.messages);
             }
         }
+        // LIGGGHTS's fix insert/* (liggghts_insert.rs)
+        self.insert_pre_exchange(world, domain)?;
         if world.atoms.len() != n0 {
             for f in &mut self.fixes {
                 f.atoms_added(&world.atoms);
             }
         }
+        Ok(())
     }
 
     /// `comm->exchange` on one process: atoms outside a non-periodic face are deleted

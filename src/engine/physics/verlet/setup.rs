@@ -72,6 +72,10 @@ impl Physics {
                 *r = p.radius_of_type(t);
             }
         }
+        // LIGGGHTS: every insertion fix's and distribution's max_rad
+        for (t, r) in dyn_.iter_mut().enumerate().skip(1) {
+            *r = r.max(Physics::insertion_radius(fixes, t));
+        }
         let a = &world.atoms;
         for i in 0..a.len() {
             let t = a.type_[i];
@@ -169,6 +173,10 @@ impl Physics {
 
         // --- forces with history frozen ---
         self.compute_forces(world, flags, false);
+        // Modify::setup: LIGGGHTS's FixInsert::setup (first run only)
+        if let Some(domain) = world.domain.clone() {
+            self.insert_setup(&domain)?;
+        }
         vars.post_integrate(world, true).map_err(Diagnostic::from)?;
         for f in &mut self.fixes {
             if f.post_force_in_setup() {

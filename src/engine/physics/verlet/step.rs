@@ -73,7 +73,7 @@ impl Physics {
             } else {
                 None
             };
-            self.pre_exchange(world, &domain);
+            self.pre_exchange(world, &domain)?;
             pbc(&mut world.atoms, &domain);
             let domain = self.shrink_wrap(world, domain)?;
             let sort_due = ntimestep >= self.run.nextsort;

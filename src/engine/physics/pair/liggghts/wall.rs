@@ -210,7 +210,8 @@ impl LiggghtsWall {
     pub fn atoms_added(&mut self, tags: &[i64]) {
         let from = self.history_tags.len().min(tags.len());
         self.history_tags.extend_from_slice(&tags[from..]);
-        self.history.resize(self.history_tags.len() * 3, 0.0);
+        self.history
+            .resize(self.history_tags.len() * WALL_HIST, 0.0);
     }
 
     pub fn permute(&mut self, perm: &[usize]) {

@@ -1,0 +1,145 @@
+//! The physics side's door to LIGGGHTS's particle insertion (fix/template_sphere.rs,
+//! fix/distribution_discrete.rs, fix/insert_pack.rs): defining the three fixes (they read
+//! other fixes and the regions), the insertions of a reneighbouring step's pre_exchange,
+//! the first run setup's `FixInsert::setup`, and the radii the pair cutoffs count.
+
+use super::fix::distribution_discrete::Distribution;
+use super::fix::insert_pack::InsertPack;
+use super::fix::template_sphere::TemplateSphere;
+use super::fix::Fix;
+use super::Physics;
+use crate::diag::Diagnostic;
+use crate::engine::geometry::region::Region;
+use crate::engine::setup::args;
+use crate::engine::state::system::Domain;
+use crate::engine::state::world::World;
+use crate::script::command::Command;
+
+/// The LIGGGHTS insertion styles defined through [`Physics::fix_liggghts_insertion`].
+pub const STYLES: &[&str] = &[
+    "particletemplate/sphere",
+    "particledistribution/discrete",
+    "insert/pack",
+];
+
+/// Whether `cmd` is `fix ID group STYLE ...` of one of [`STYLES`].
+pub fn is_insertion_fix(cmd: &Command) -> bool {
+    cmd.name.text == "fix"
+        && cmd
+            .args
+            .get(2)
+            .is_some_and(|w| STYLES.contains(&w.text.as_str()))
+}
+
+impl Physics {
+    /// `fix ID group particletemplate/sphere|particledistribution/discrete|insert/pack
+    /// ...`; returns the WARNING lines LIGGGHTS prints at the command.
+    pub fn fix_liggghts_insertion(
+        &mut self,
+        cmd: &Command,
+        world: &World,
+        regions: &[Region],
+    ) -> Result<Vec<String>, Diagnostic> {
+        let id = cmd.arg(0, "fix ID")?;
+        let group = cmd.arg(1, "group ID")?;
+        let style = cmd.arg(2, "fix style")?;
+        world.domain_or_err(cmd, "Fix")?;
+        let group_bit = args::group_bit(world, group)?;
+        let mut notes = Vec::new();
+        let imp: Box<dyn super::fix::FixStyle> = match style.text.as_str() {
+            "particletemplate/sphere" => Box::new(TemplateSphere::parse(cmd, group_bit)?),
+            "particledistribution/discrete" => {
+                let mut d = Distribution::parse(cmd, &self.fixes, group_bit)?;
+                notes = std::mem::take(&mut d.warnings);
+                Box::new(d)
+            }
+            _ => Box::new(InsertPack::parse(
+                cmd,
+                world,
+                regions,
+                &self.fixes,
+                group_bit,
+            )?),
+        };
+        let fix = Fix {
+            id: id.text.clone(),
+            group_bit,
+            style: style.text.clone(),
+            imp,
+        };
+        self.install(fix, style)?;
+        Ok(notes)
+    }
+
+    /// `FixInsert::pre_exchange` of each insertion fix, in fix order. The distribution's
+    /// generator is the distribution fix's own (shared by the fixes inserting from it).
+    pub(super) fn insert_pre_exchange(
+        &mut self,
+        world: &mut World,
+        domain: &Domain,
+    ) -> Result<(), Diagnostic> {
+        for k in 0..self.fixes.len() {
+            let Some(dist_id) = self.fixes[k]
+                .get::<InsertPack>()
+                .map(|p| p.base.dist.id.clone())
+            else {
+                continue;
+            };
+            let Some(j) = self.fixes.iter().position(|f| f.id == dist_id) else {
+                return Err(Diagnostic::error(format!(
+                    "fix {}: its particle distribution {dist_id} was deleted",
+                    self.fixes[k].id
+                )));
+            };
+            let Some(mut dist) = self.fixes[j].get::<Distribution>().cloned() else {
+                return Err(Diagnostic::error(format!(
+                    "fix {dist_id} is no longer a particle distribution"
+                )));
+            };
+            let Some(p) = self.fixes[k].get_mut::<InsertPack>() else {
+                continue;
+            };
+            let ins = p.pre_exchange(&mut world.atoms, domain, world.ntimestep, &mut dist)?;
+            if let Some(d) = self.fixes[j].get_mut::<Distribution>() {
+                d.rng = dist.rng;
+            }
+            self.inserted.atoms += ins.atoms;
+            self.inserted.messages.extend(ins.messages);
+        }
+        Ok(())
+    }
+
+    /// `FixInsert::setup` (first run only): the region volume and the start line,
+    /// kept for the run's log ([`Physics::take_setup_notes`]).
+    pub(super) fn insert_setup(&mut self, domain: &Domain) -> Result<(), Diagnostic> {
+        for f in &mut self.fixes {
+            if let Some(p) = f.get_mut::<InsertPack>() {
+                p.setup(domain)?;
+                if let Some(n) = p.setup_note.take() {
+                    self.setup_notes.push(n);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The lines the last run setup printed between "Setting up run" and the memory line.
+    pub fn take_setup_notes(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.setup_notes)
+    }
+
+    /// The largest radius the insertion fixes (and distributions) will insert of type
+    /// `itype`: LIGGGHTS's pair init counts every fix's max_rad as a future particle.
+    pub(super) fn insertion_radius(fixes: &[Fix], itype: usize) -> f64 {
+        let mut r: f64 = 0.0;
+        for f in fixes {
+            if let Some(p) = f.get::<InsertPack>() {
+                r = r.max(p.max_rad(itype));
+            }
+            if let Some(d) = f.get::<Distribution>() {
+                r = r.max(d.max_rad(itype));
+            }
+        }
+        r
+    }
+}
