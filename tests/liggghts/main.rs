@@ -6,3 +6,4 @@ mod support;
 
 mod liggghts_decks;
 mod liggghts_golden;
+mod liggghts_insert;

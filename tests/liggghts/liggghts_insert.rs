@@ -1,0 +1,228 @@
+//! LIGGGHTS insertion decks that Debian's liggghts 3.8.0 refuses are refused by lmp-rs
+//! with the same words, exit code 2 and the place in the deck. Each expected text was
+//! copied from the binary's `ERROR:` line for lammps_decks/liggghts/in.insert_pack with
+//! the one edit shown (liggghts appends its source file and line, lmp-rs the deck's).
+
+use std::path::PathBuf;
+
+/// Run lmp-rs on in.insert_pack with `from` replaced by `to`; (exit code, stderr).
+fn run_edited(from: &str, to: &str) -> (Option<i32>, String) {
+    let deck =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/liggghts/in.insert_pack");
+    let text = std::fs::read_to_string(&deck).expect("deck");
+    assert!(text.contains(from), "edit anchor {from:?} not in the deck");
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let path = tmp.path().join("in.edited");
+    std::fs::write(&path, text.replacen(from, to, 1)).expect("write deck");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+        .args(["-in", path.to_str().expect("utf-8 path")])
+        .args(["-var", "steps", "10", "-screen", "none", "-log", "none"])
+        .current_dir(tmp.path())
+        .output()
+        .expect("run lmp-rs");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Refused with `message`, exit 2, pointing at `in.edited:LINE:` (the offending word's
+/// line of a continued command; the command's first line for the run-time checks).
+fn refused(from: &str, to: &str, message: &str, line: usize) {
+    let (code, stderr) = run_edited(from, to);
+    assert_eq!(code, Some(2), "exit code for {from:?} -> {to:?}:\n{stderr}");
+    assert!(
+        stderr.contains(message),
+        "expected {message:?} in:\n{stderr}"
+    );
+    let place = format!("in.edited:{line}:");
+    assert!(stderr.contains(&place), "expected {place} in:\n{stderr}");
+}
+
+const PTS1: &str = "radius constant 0.0025";
+
+#[test]
+fn unedited_deck_runs() {
+    let (code, stderr) = run_edited("run ${steps}", "run ${steps}");
+    assert_eq!(code, Some(0), "{stderr}");
+}
+
+#[test]
+fn radius_random_styles_other_than_constant_refused() {
+    for style in [
+        "uniform 0.002 0.003",
+        "gaussian 0.0025 0.0001",
+        "lognormal 1 2",
+    ] {
+        refused(
+            PTS1,
+            &format!("radius {style}"),
+            "Fix particletemplate/sphere (id pts1): invalid radius random style",
+            41,
+        );
+    }
+}
+
+#[test]
+fn density_random_styles_other_than_constant_refused() {
+    refused(
+        "density constant 2500",
+        "density uniform 2000 2500",
+        "Fix particletemplate/sphere (id pts1): invalid density random style",
+        41,
+    );
+}
+
+#[test]
+fn template_unknown_keyword_refused() {
+    refused(
+        PTS1,
+        "radius constant 0.0025 foo bar",
+        "Fix particletemplate/sphere (id pts1): unrecognized keyword",
+        41,
+    );
+}
+
+#[test]
+fn too_small_template_volume_refused() {
+    refused(
+        "radius constant ${r2} volume_limit 1e-14",
+        "radius constant 0.00001",
+        "Fix particletemplate/sphere (id pts2): Volume expectancy too small. Change 'volume_limit' if you are sure you know what you're doing",
+        43,
+    );
+}
+
+#[test]
+fn seeds_must_be_primes_above_10000() {
+    refused(
+        "particletemplate/sphere 15485863",
+        "particletemplate/sphere 15485862",
+        "Random number generation: It is required that the random seed value is > 10000 and a prime number.\nThe random seed used was 15485862",
+        41,
+    );
+}
+
+#[test]
+fn a_template_used_twice_refused() {
+    refused(
+        "pts2 0.7",
+        "pts1 0.7",
+        "Fix particledistribution/discrete (id pdd): cannot use the same template twice",
+        43,
+    );
+}
+
+#[test]
+fn insert_pack_keyword_checks() {
+    refused(
+        "ntry_mc 10000\njump SELF vel_done",
+        "ntry_mc 100\njump SELF vel_done",
+        "Fix insert/pack (id ins): ntry_mc must be > 1000",
+        50,
+    );
+    refused(
+        "vel constant 0.0 0.0 -0.5",
+        "vel foo 0.0 0.0 -0.5",
+        "Fix insert/pack (id ins): expecting keyword 'constant' or 'uniform' or 'gaussian' after keyword 'vel'",
+        48,
+    );
+    refused(
+        "omega constant 0.0 5.0 0.0 insert_every ${every} overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
+        "omega uniform 0.0 5.0 0.0 insert_every ${every} overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
+        "Fix insert/pack (id ins): expecting keyword 'constant' after keyword 'omega'",
+        49,
+    );
+    // FixInsert's keywords come first: one after insert/pack's own is unknown to it
+    refused(
+        "region ins ntry_mc 10000\njump SELF vel_done",
+        "region ins ntry_mc 10000 vel constant 0 0 0\njump SELF vel_done",
+        "Fix insert/pack (id ins): unknown keyword",
+        50,
+    );
+}
+
+#[test]
+fn insert_pack_setup_checks_at_the_run() {
+    // checked by FixInsert::setup at the first run, pointing at the fix
+    refused(
+        " region ins ntry_mc 10000\njump SELF vel_done",
+        " ntry_mc 10000\njump SELF vel_done",
+        "Fix insert/pack (id ins): must define an insertion region",
+        48,
+    );
+    refused(
+        "omega constant 0.0 5.0 0.0 insert_every ${every} overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
+        "omega constant 0.0 5.0 0.0 overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
+        "Fix insert/pack (id ins): must define 'insert_every'",
+        48,
+    );
+    refused(
+        "${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
+        "particles_in_region 10 mass_in_region 0.1 region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
+        "Fix insert/pack (id ins): must define exactly one keyword out of 'volumefraction_region', 'particles_in_region', and 'mass_in_region'",
+        48,
+    );
+}
+
+/// `emit --dialect liggghts` writes the insertion commands back (jumps and variables
+/// resolved, continued lines joined) and Debian's liggghts, run on the emitted deck,
+/// writes the golden's dump byte for byte.
+#[test]
+fn emitted_insertion_decks_run_the_same_in_liggghts() {
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    for case in ["liggghts_insert_pack", "liggghts_insert_pack_allin_no"] {
+        let gold_dir = repo.join("golden").join(case);
+        let meta: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(gold_dir.join("meta.json")).unwrap())
+                .unwrap();
+        let words: Vec<String> = meta["command"]
+            .as_str()
+            .unwrap()
+            .split_whitespace()
+            .map(str::to_string)
+            .collect();
+        // liggghts -in DECK -var ... -log log.liggghts -screen /dev/null
+        let vars: Vec<&String> = words[3..]
+            .iter()
+            .take_while(|w| w.as_str() != "-log")
+            .collect();
+        let tmp = tempfile::tempdir().unwrap();
+        let emit = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+            .args(["emit", "--dialect", "liggghts", "-in"])
+            .arg(repo.join(&words[2]))
+            .args(&vars)
+            .args(["-o", "out"])
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        assert!(
+            emit.status.success(),
+            "{case}: {}",
+            String::from_utf8_lossy(&emit.stderr)
+        );
+        let out = tmp.path().join("out");
+        let deck = std::fs::read_to_string(out.join("in.liggghts")).unwrap();
+        for style in [
+            "particletemplate/sphere",
+            "particledistribution/discrete",
+            "insert/pack",
+        ] {
+            assert!(deck.contains(style), "{case}: emitted deck lacks {style}");
+        }
+        // liggghts 3.8.0 crashes under -screen none once a region's generator is reset
+        let lig = std::process::Command::new(crate::support::LIGGGHTS)
+            .args(["-in", "in.liggghts", "-log", "none", "-screen", "/dev/null"])
+            .current_dir(&out)
+            .output()
+            .expect("Debian's liggghts is required (apt-get install liggghts)");
+        assert!(
+            lig.status.success(),
+            "{case}: liggghts failed on the emitted deck"
+        );
+        let ours = std::fs::read(out.join("dump.insert")).unwrap();
+        let gold = std::fs::read(gold_dir.join("dump.insert")).unwrap();
+        assert!(!gold.is_empty());
+        assert!(ours == gold, "{case}: dump differs from the golden");
+    }
+}
