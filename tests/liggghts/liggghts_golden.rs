@@ -240,12 +240,13 @@ fn liggghts_2d_bit_identical() {
     run(|n| n.starts_with("liggghts_pack2d"));
 }
 
-/// LIGGGHTS's own insertion: fix particletemplate/sphere, particledistribution/discrete
-/// and insert/pack draw the same spheres at the same places (lammps_decks/liggghts/
-/// in.insert_pack; the cases are listed in tools/make-golden).
+/// LIGGGHTS's own insertion: fix particletemplate/sphere, particledistribution/discrete,
+/// insert/pack and insert/rate/region draw the same spheres at the same places
+/// (lammps_decks/liggghts/in.insert_pack, in.insert_rate; the cases are listed in
+/// tools/make-golden).
 #[test]
 fn liggghts_insertion_bit_identical() {
-    run(|n| n.starts_with("liggghts_insert_pack"));
+    run(|n| n.starts_with("liggghts_insert_"));
 }
 
 /// The insertion's log lines (the start line of the run setup, each step's "inserted"
@@ -258,6 +259,7 @@ fn liggghts_insertion_log_lines_match() {
             .filter(|l| {
                 l.starts_with("INFO: Particle insertion")
                     || l.starts_with(" - a total of")
+                    || l.starts_with("      ")
                     || l.starts_with("WARNING: Particle insertion")
                     || l.starts_with("WARNING: particledistribution")
                     || l.starts_with("Memory usage")
@@ -279,7 +281,7 @@ fn liggghts_insertion_log_lines_match() {
     };
     common::check_cases(
         &cases(),
-        |n| n.starts_with("liggghts_insert_pack"),
+        |n| n.starts_with("liggghts_insert_"),
         "no liggghts insertion golden",
         |c| {
             let tmp = common::run_lmp_rs(c)?;

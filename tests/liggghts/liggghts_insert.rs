@@ -7,8 +7,14 @@ use std::path::PathBuf;
 
 /// Run lmp-rs on in.insert_pack with `from` replaced by `to`; (exit code, stderr).
 fn run_edited(from: &str, to: &str) -> (Option<i32>, String) {
-    let deck =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/liggghts/in.insert_pack");
+    run_edited_deck("in.insert_pack", from, to)
+}
+
+/// The same on lammps_decks/liggghts/`name`.
+fn run_edited_deck(name: &str, from: &str, to: &str) -> (Option<i32>, String) {
+    let deck = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("lammps_decks/liggghts")
+        .join(name);
     let text = std::fs::read_to_string(&deck).expect("deck");
     assert!(text.contains(from), "edit anchor {from:?} not in the deck");
     let tmp = tempfile::tempdir().expect("tempdir");
@@ -29,7 +35,11 @@ fn run_edited(from: &str, to: &str) -> (Option<i32>, String) {
 /// Refused with `message`, exit 2, pointing at `in.edited:LINE:` (the offending word's
 /// line of a continued command; the command's first line for the run-time checks).
 fn refused(from: &str, to: &str, message: &str, line: usize) {
-    let (code, stderr) = run_edited(from, to);
+    refused_in("in.insert_pack", from, to, message, line)
+}
+
+fn refused_in(deck: &str, from: &str, to: &str, message: &str, line: usize) {
+    let (code, stderr) = run_edited_deck(deck, from, to);
     assert_eq!(code, Some(2), "exit code for {from:?} -> {to:?}:\n{stderr}");
     assert!(
         stderr.contains(message),
@@ -225,4 +235,39 @@ fn emitted_insertion_decks_run_the_same_in_liggghts() {
         assert!(!gold.is_empty());
         assert!(ours == gold, "{case}: dump differs from the golden");
     }
+}
+
+#[test]
+fn insert_rate_region_checks() {
+    let deck = "in.insert_rate";
+    let (code, stderr) = run_edited_deck(deck, "run ${steps}", "run ${steps}");
+    assert_eq!(code, Some(0), "{stderr}");
+    refused_in(
+        deck,
+        "insert_every ${every}",
+        "insert_every once",
+        "Fix insert/rate/region (id ins): must not define 'particlerate' or 'massrate' for 'insert_every' = 0",
+        38,
+    );
+    refused_in(
+        deck,
+        "${total} ${amount} ",
+        "",
+        "Fix insert/rate/region (id ins): must define either 'nparticles' or 'mass'",
+        38,
+    );
+    refused_in(
+        deck,
+        "${ratekw} ${rate} ",
+        "",
+        "Fix insert/rate/region (id ins): must define either 'massrate' or 'particlerate'",
+        38,
+    );
+    refused_in(
+        deck,
+        "region ins ntry_mc 10000",
+        "region ins ntry_mc 10000 foo 1",
+        "Fix insert/rate/region (id ins): unknown keyword or wrong keyword order",
+        40,
+    );
 }

@@ -20,6 +20,7 @@ pub const STYLES: &[&str] = &[
     "particletemplate/sphere",
     "particledistribution/discrete",
     "insert/pack",
+    "insert/rate/region",
 ];
 
 /// Whether `cmd` is `fix ID group STYLE ...` of one of [`STYLES`].
@@ -32,8 +33,8 @@ pub fn is_insertion_fix(cmd: &Command) -> bool {
 }
 
 impl Physics {
-    /// `fix ID group particletemplate/sphere|particledistribution/discrete|insert/pack
-    /// ...`; returns the WARNING lines LIGGGHTS prints at the command.
+    /// `fix ID group particletemplate/sphere|particledistribution/discrete|insert/pack|
+    /// insert/rate/region ...`; returns the WARNING lines LIGGGHTS prints at the command.
     pub fn fix_liggghts_insertion(
         &mut self,
         cmd: &Command,
@@ -111,10 +112,10 @@ impl Physics {
 
     /// `FixInsert::setup` (first run only): the region volume and the start line,
     /// kept for the run's log ([`Physics::take_setup_notes`]).
-    pub(super) fn insert_setup(&mut self, domain: &Domain) -> Result<(), Diagnostic> {
+    pub(super) fn insert_setup(&mut self, domain: &Domain, dt: f64) -> Result<(), Diagnostic> {
         for f in &mut self.fixes {
             if let Some(p) = f.get_mut::<InsertPack>() {
-                p.setup(domain)?;
+                p.setup(domain, dt)?;
                 if let Some(n) = p.setup_note.take() {
                     self.setup_notes.push(n);
                 }

@@ -34,6 +34,8 @@ pub struct InsertBase {
     pub massinsert: f64,
     pub nflowrate: f64,
     pub massflowrate: f64,
+    /// Spheres per insertion step (insert/rate/region; 0 for insert/pack).
+    pub ninsert_per: f64,
     /// −1 unset, 0 once.
     pub insert_every: i64,
     pub first_ins_step: i64,
@@ -102,6 +104,7 @@ impl InsertBase {
             massinsert: 0.0,
             nflowrate: 0.0,
             massflowrate: 0.0,
+            ninsert_per: 0.0,
             insert_every: -1,
             first_ins_step: ntimestep + 1,
             check_ol: true,
@@ -407,7 +410,7 @@ impl InsertBase {
             format!(
                 "INFO: Particle insertion {}: {:.6} particles every {every} steps - particle rate {:.6}, (mass rate {})\n      {} particles (mass {}) within {} steps",
                 self.id,
-                self.ninsert_per(),
+                self.ninsert_per,
                 self.nflowrate,
                 exp_e(self.massflowrate),
                 self.ninsert,
@@ -418,7 +421,7 @@ impl InsertBase {
             format!(
                 "INFO: Particle insertion {}: {:.6} particles every {every} steps - particle rate {:.6}, (mass rate {})",
                 self.id,
-                self.ninsert_per(),
+                self.ninsert_per,
                 self.nflowrate,
                 exp_e(self.massflowrate)
             )
@@ -430,9 +433,29 @@ impl InsertBase {
         }
     }
 
-    /// `ninsert_per` of the styles that have one (insert/pack does not: 0).
-    fn ninsert_per(&self) -> f64 {
-        0.0
+    /// FixInsert::calc_ninsert_this: ninsert_per rounded with a draw, clipped to what
+    /// is left of a total.
+    pub fn ninsert_this(&mut self, at: &Word) -> Result<i64, Diagnostic> {
+        if self.ninsert_per == 0.0 {
+            return Err(fix_error(&self.style, &self.id, at, "ninsert_per == 0."));
+        }
+        let mut n = (self.ninsert_per + self.rng.uniform()) as i32 as i64;
+        if self.ninsert_exists && self.ninserted + n > self.ninsert {
+            n = self.ninsert - self.ninserted;
+        }
+        Ok(n)
+    }
+
+    /// The last insertion step FixInsert::setup computes (-1 without a total).
+    pub fn final_ins_step(&self) -> i64 {
+        if !self.ninsert_exists {
+            return -1;
+        }
+        if self.ninsert as f64 <= self.ninsert_per {
+            return self.first_ins_step;
+        }
+        let periods = (self.ninsert as f64 / self.ninsert_per) as i32;
+        (self.first_ins_step as f64 + f64::from(periods) * self.insert_every as f64) as i64
     }
 
     /// print_stats_during.

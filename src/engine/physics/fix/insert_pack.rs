@@ -38,24 +38,36 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
 /// LIGGGHTS's region tolerance (region.cpp SMALL) and the domain's (SMALL_DMBRDR).
 const SMALL: f64 = 1e-8;
 const SMALL_DMBRDR: f64 = 1.0e-8;
+/// insert/pack's own keywords (insert/rate/region reads them too).
+const PACK_KEYWORDS: &[&str] = &[
+    "region",
+    "volumefraction_region",
+    "particles_in_region",
+    "mass_in_region",
+    "ntry_mc",
+    "warn_region",
+    "check_dist_from_subdomain_border",
+];
 /// Give up on a region that has no room for a candidate (LIGGGHTS would loop forever).
 const MAX_DRAWS: u64 = 100_000_000;
 
 #[derive(Clone, Debug)]
 pub struct InsertPack {
     pub base: InsertBase,
-    lo: [f64; 3],
-    hi: [f64; 3],
-    dynamic: bool,
-    ntry_mc: i64,
+    /// `insert/rate/region` (insert_rate_region.rs): FixInsert's rate-driven count.
+    pub(super) rate: bool,
+    pub(super) lo: [f64; 3],
+    pub(super) hi: [f64; 3],
+    pub(super) dynamic: bool,
+    pub(super) ntry_mc: i64,
     volumefraction: f64,
     ntotal_region: i64,
     masstotal_region: f64,
     warn_region: bool,
     check_border: bool,
-    region_rng: RanPark,
-    region_volume: f64,
-    region_volume_local: f64,
+    pub(super) region_rng: RanPark,
+    pub(super) region_volume: f64,
+    pub(super) region_volume_local: f64,
     insertion_ratio: f64,
     /// Lines the run setup prints before the memory line, taken by the run.
     pub setup_note: Option<String>,
@@ -78,7 +90,13 @@ impl InsertPack {
         fixes: &[Fix],
         group_bit: u32,
     ) -> Result<InsertPack, Diagnostic> {
-        const STYLE: &str = "insert/pack";
+        let style_w = cmd.args.get(2).map_or("", |w| w.text.as_str());
+        let rate = style_w == "insert/rate/region";
+        let style: &str = if rate {
+            "insert/rate/region"
+        } else {
+            "insert/pack"
+        };
         let dt = Some(world.dt);
         let (mut base, mut k) = InsertBase::parse(cmd, fixes, group_bit, world.ntimestep, dt)?;
         base.maxrad = (1..=world.ntypes)
@@ -86,11 +104,12 @@ impl InsertPack {
             .fold(0.0, f64::max);
         let id = base.id.clone();
         let a = &cmd.args;
-        let err = |w: &Word, why: &str| fix_error(STYLE, &id, w, why);
-        let ill = |w: &Word| super::insert::illegal(STYLE, &id, w);
+        let err = |w: &Word, why: &str| fix_error(style, &id, w, why);
+        let ill = |w: &Word| super::insert::illegal(style, &id, w);
         let mut region: Option<&Region> = None;
         let mut p = InsertPack {
             base,
+            rate,
             lo: [0.0; 3],
             hi: [0.0; 3],
             dynamic: false,
@@ -110,7 +129,11 @@ impl InsertPack {
         while k < a.len() {
             let w = &a[k];
             let Some(v) = a.get(k + 1) else {
-                return Err(ill(w));
+                return Err(if rate && !PACK_KEYWORDS.contains(&w.text.as_str()) {
+                    err(w, "unknown keyword or wrong keyword order")
+                } else {
+                    ill(w)
+                });
             };
             let yes_no = |why: &str| match v.text.as_str() {
                 "yes" => Ok(true),
@@ -155,6 +178,7 @@ impl InsertPack {
                     p.check_border =
                         yes_no("expecting 'yes' or 'no' after 'check_dist_from_subdomain_border'")?
                 }
+                _ if rate => return Err(err(w, "unknown keyword or wrong keyword order")),
                 _ => return Err(err(w, "unknown keyword")),
             }
             k += 2;
@@ -177,6 +201,10 @@ impl InsertPack {
         } else {
             p.hi = [-1.0; 3];
         }
+        // insert/pack has no total (FixInsertPack's constructor)
+        if !rate {
+            p.base.ninsert_exists = false;
+        }
         Ok(p)
     }
 
@@ -186,7 +214,7 @@ impl InsertPack {
     }
 
     /// FixInsert::setup of the first run: calc_insertion_properties and the start line.
-    pub fn setup(&mut self, domain: &Domain) -> Result<(), Diagnostic> {
+    pub fn setup(&mut self, domain: &Domain, dt: f64) -> Result<(), Diagnostic> {
         let at = &self.at.clone();
         if self.base.setup_done {
             return Ok(());
@@ -199,6 +227,9 @@ impl InsertPack {
         }
         self.region_rng = RanPark::new(self.base.seed + 12);
         self.volume_mc(domain, at)?;
+        if self.rate {
+            return self.rate_setup(dt, at);
+        }
         let (v, vl) = (self.region_volume, self.region_volume_local);
         if v <= 0.0 || vl < 0.0 || (vl - v) / v > 1e-3 {
             return Err(Diagnostic::error_at(
@@ -224,14 +255,12 @@ impl InsertPack {
         if defined != 1 {
             return Err(err("must define exactly one keyword out of 'volumefraction_region', 'particles_in_region', and 'mass_in_region'"));
         }
-        // insert/pack has no total: FixInsert::setup's final step is -1
-        self.base.ninsert_exists = false;
         self.setup_note = Some(self.base.stats_start(-1));
         Ok(())
     }
 
     /// Region::volume_mc on one process: ntry_mc points in the bounding box.
-    fn volume_mc(&mut self, domain: &Domain, at: &Word) -> Result<(), Diagnostic> {
+    pub(super) fn volume_mc(&mut self, domain: &Domain, at: &Word) -> Result<(), Diagnostic> {
         let cut = self.base.dist.max_r_bound();
         let (lo, hi) = (self.lo, self.hi);
         let (mut n_global, mut n_local) = (0i64, 0i64);
@@ -301,6 +330,9 @@ impl InsertPack {
         domain: &Domain,
         at: &Word,
     ) -> Result<i64, Diagnostic> {
+        if self.rate {
+            return self.rate_ninsert_this(domain, at);
+        }
         if self.warn_region && self.bbox_outside(domain) {
             let fixed = domain.boundary.iter().flatten().any(|f| *f == Face::Fixed);
             if fixed {
@@ -341,7 +373,7 @@ impl InsertPack {
         Ok(n.max(0))
     }
 
-    fn bbox_outside(&self, domain: &Domain) -> bool {
+    pub(super) fn bbox_outside(&self, domain: &Domain) -> bool {
         let min = [self.lo[0] + SMALL, self.lo[1] + SMALL, self.lo[2] + SMALL];
         let max = [self.hi[0] - SMALL, self.hi[1] - SMALL, self.hi[2] - SMALL];
         !in_domain(domain, min) || !in_domain(domain, max)
@@ -381,22 +413,38 @@ impl InsertPack {
             return Ok(out);
         }
         self.base.most_recent_ins_step = ntimestep;
-        let n = self.ninsert_this(atoms, domain, at)?;
+        let mut n = self.ninsert_this(atoms, domain, at)?;
+        let b = &mut self.base;
+        // the last insertion of a total splits its count exactly, from then on
+        if b.ninsert_exists && b.ninserted + n >= b.ninsert {
+            n = (b.ninsert - b.ninserted).max(0);
+            b.exact_number = true;
+        }
         let n = self.distribute(n, domain, at)?;
         let list = dist.randomize_list(n, self.base.exact_number);
+        let b = &mut self.base;
         if list.is_empty() {
-            if self.base.insert_every != 0 {
-                self.base.next_reneighbor += self.base.insert_every;
-            } else {
-                self.base.next_reneighbor = -1;
+            if b.nflowrate > 0.0 || b.massflowrate > 0.0 {
+                out.messages.push("WARNING: Particle insertion: Inserting no particle - check particle insertion settings (./src/fix_insert.cpp:703)".into());
+            }
+            if b.insert_every != 0 && (!b.ninsert_exists || b.ninserted < b.ninsert) {
+                b.next_reneighbor += b.insert_every;
+            } else if b.insert_every == 0 {
+                b.next_reneighbor = -1;
             }
             return Ok(out);
         }
+        let exceeded = b.ninsert_exists && b.ninserted + list.len() as i64 > b.ninsert;
         let rbound = self.base.dist.max_r_bound();
         let min_extent = (0..3).map(|d| domain.len(d)).fold(f64::INFINITY, f64::min);
         if min_extent < 2.2 * rbound {
             let dim = (0..3).find(|&d| domain.len(d) == min_extent).unwrap_or(0);
             out.messages.push(format!("WARNING: Particle insertion on proc 0: sub-domain is smaller than the bounding radius of insert particles to insert: \nMax. bounding sphere diameter is {:.6}, sub-domain extent in {} direction is only {:.6}  (./src/fix_insert.cpp:729)", 2.0 * rbound, ["x", "y", "z"][dim], min_extent));
+        }
+        const EXCEEDED: &str = "WARNING: INFO: Particle insertion: Number of particles to insert was slightly exceeded by random process";
+        if exceeded {
+            out.messages
+                .push(format!("{EXCEEDED} (./src/fix_insert.cpp:736)"));
         }
         let mut near = if self.base.check_ol {
             self.load_near(atoms, domain)
@@ -404,6 +452,10 @@ impl InsertPack {
             Vec::new()
         };
         let placed = self.place(&list, &mut near, domain, at)?;
+        if exceeded {
+            out.messages
+                .push(format!("{EXCEEDED} (./src/fix_insert.cpp:767)"));
+        }
         let mass = self.base.create(atoms, &placed);
         self.base.ninserted += placed.len() as i64;
         self.base.massinserted += mass;
@@ -416,11 +468,13 @@ impl InsertPack {
             );
         }
         out.atoms = placed.len();
-        self.base.next_reneighbor = if self.base.insert_every != 0 {
-            self.base.next_reneighbor + self.base.insert_every
-        } else {
-            0
-        };
+        let b = &self.base;
+        self.base.next_reneighbor =
+            if b.insert_every != 0 && (!b.ninsert_exists || b.ninserted < b.ninsert) {
+                b.next_reneighbor + b.insert_every
+            } else {
+                0
+            };
         Ok(out)
     }
 
@@ -525,7 +579,7 @@ impl InsertPack {
             return Ok(placed);
         }
         let attempts = (n as i32).wrapping_mul(self.base.maxattempt as i32);
-        let maxtry = if self.insertion_ratio >= 1.0 {
+        let maxtry = if self.rate || self.insertion_ratio >= 1.0 {
             i64::from(attempts)
         } else {
             (f64::from(attempts) / (1. - self.insertion_ratio)) as i32 as i64

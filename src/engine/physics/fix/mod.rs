@@ -2,8 +2,8 @@
 //! semantics, one file per style: `nve/sphere`, `nve`, `enforce2d`, `setforce`,
 //! `aveforce`, `move`, `freeze`, `viscous`, `gravity`, `balance`, `pour`, `wall/gran`
 //! (wall_gran.rs + wall_gran/), `wall/gran/region` (wall_gran_region.rs), and LIGGGHTS's
-//! `particletemplate/sphere`, `particledistribution/discrete` and `insert/pack`
-//! (insert.rs + insert_pack.rs).
+//! `particletemplate/sphere`, `particledistribution/discrete`, `insert/pack` and
+//! `insert/rate/region` (insert.rs + insert_pack.rs + insert_rate_region.rs).
 //!
 //! Each style is one type implementing [`FixStyle`] in its own file, with its registry
 //! row and its parser; [`Fix`] holds the fix's ID, group and that type, and the run loop
@@ -19,6 +19,7 @@ mod freeze;
 mod gravity;
 pub mod insert;
 pub mod insert_pack;
+mod insert_rate_region;
 mod move_;
 mod nve;
 mod nve_sphere;
@@ -270,6 +271,7 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     template_sphere::REGISTRY,
     distribution_discrete::REGISTRY,
     insert_pack::REGISTRY,
+    insert_rate_region::REGISTRY,
 ];
 
 type Parser = fn(&Args) -> Result<Box<dyn FixStyle>, Diagnostic>;

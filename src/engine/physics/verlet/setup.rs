@@ -175,7 +175,7 @@ impl Physics {
         self.compute_forces(world, flags, false);
         // Modify::setup: LIGGGHTS's FixInsert::setup (first run only)
         if let Some(domain) = world.domain.clone() {
-            self.insert_setup(&domain)?;
+            self.insert_setup(&domain, world.dt)?;
         }
         vars.post_integrate(world, true).map_err(Diagnostic::from)?;
         for f in &mut self.fixes {
