@@ -250,8 +250,8 @@ fn liggghts_insertion_bit_identical() {
 }
 
 /// The insertion's log lines (the start line of the run setup, each step's "inserted"
-/// pair of lines, the distribution's warning) are LIGGGHTS's, in the same place among
-/// the thermo rows.
+/// pair of lines, the distribution's warning) and fix check/timestep/gran's warnings are
+/// LIGGGHTS's, in the same place among the thermo rows.
 #[test]
 fn liggghts_insertion_log_lines_match() {
     let keep = |text: &str| -> Vec<String> {
@@ -262,6 +262,7 @@ fn liggghts_insertion_log_lines_match() {
                     || l.starts_with("      ")
                     || l.starts_with("WARNING: Particle insertion")
                     || l.starts_with("WARNING: particledistribution")
+                    || l.starts_with("WARNING: time")
                     || l.starts_with("Memory usage")
                     || l.trim_start().starts_with("Step")
                     || l.split_whitespace()

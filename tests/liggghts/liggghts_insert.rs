@@ -247,27 +247,40 @@ fn insert_rate_region_checks() {
         "insert_every ${every}",
         "insert_every once",
         "Fix insert/rate/region (id ins): must not define 'particlerate' or 'massrate' for 'insert_every' = 0",
-        38,
+        42,
     );
     refused_in(
         deck,
         "${total} ${amount} ",
         "",
         "Fix insert/rate/region (id ins): must define either 'nparticles' or 'mass'",
-        38,
+        42,
     );
     refused_in(
         deck,
         "${ratekw} ${rate} ",
         "",
         "Fix insert/rate/region (id ins): must define either 'massrate' or 'particlerate'",
-        38,
+        42,
     );
     refused_in(
         deck,
         "region ins ntry_mc 10000",
         "region ins ntry_mc 10000 foo 1",
         "Fix insert/rate/region (id ins): unknown keyword or wrong keyword order",
-        40,
+        44,
+    );
+}
+
+/// fix check/timestep/gran with `error yes` stops the run at its first check with
+/// LIGGGHTS's words.
+#[test]
+fn check_timestep_gran_error_yes() {
+    refused_in(
+        "in.insert_rate",
+        "check/timestep/gran 500 ${frac_r} ${frac_h} warn ${tswarn}",
+        "check/timestep/gran 5 ${frac_r} ${frac_h} warn ${tswarn} error yes",
+        "Fix check/timestep/gran (id ts): time-step is 9.234152 % of rayleigh time",
+        45,
     );
 }

@@ -1,8 +1,10 @@
 //! The physics side's door to LIGGGHTS's particle insertion (fix/template_sphere.rs,
-//! fix/distribution_discrete.rs, fix/insert_pack.rs): defining the three fixes (they read
-//! other fixes and the regions), the insertions of a reneighbouring step's pre_exchange,
-//! the first run setup's `FixInsert::setup`, and the radii the pair cutoffs count.
+//! fix/distribution_discrete.rs, fix/insert_pack.rs, fix/insert_rate_region.rs):
+//! defining the fixes (they read other fixes and the regions), the insertions of a
+//! reneighbouring step's pre_exchange, the first run setup's `FixInsert::setup`, and the
+//! radii the pair cutoffs count. Also `fix check/timestep/gran`'s init and end_of_step.
 
+use super::fix::check_timestep_gran::CheckTimestepGran;
 use super::fix::distribution_discrete::Distribution;
 use super::fix::insert_pack::InsertPack;
 use super::fix::template_sphere::TemplateSphere;
@@ -21,6 +23,7 @@ pub const STYLES: &[&str] = &[
     "particledistribution/discrete",
     "insert/pack",
     "insert/rate/region",
+    "check/timestep/gran",
 ];
 
 /// Whether `cmd` is `fix ID group STYLE ...` of one of [`STYLES`].
@@ -49,6 +52,7 @@ impl Physics {
         let mut notes = Vec::new();
         let imp: Box<dyn super::fix::FixStyle> = match style.text.as_str() {
             "particletemplate/sphere" => Box::new(TemplateSphere::parse(cmd, group_bit)?),
+            "check/timestep/gran" => Box::new(CheckTimestepGran::parse(cmd)?),
             "particledistribution/discrete" => {
                 let mut d = Distribution::parse(cmd, &self.fixes, group_bit)?;
                 notes = std::mem::take(&mut d.warnings);
@@ -142,5 +146,34 @@ impl Physics {
             }
         }
         r
+    }
+}
+
+impl Physics {
+    /// FixCheckTimestepGran::init of each such fix (run init).
+    pub(super) fn check_timestep_init(&mut self, world: &World) -> Result<(), Diagnostic> {
+        let gran = self.pair.as_ref().is_some_and(|p| p.pair().is_liggghts());
+        for f in &mut self.fixes {
+            if let Some(c) = f.get_mut::<CheckTimestepGran>() {
+                c.resolve(&self.liggghts_props, world.ntypes, world.dimension, gran)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Modify::end_of_step for fix check/timestep/gran (every N steps); its warnings go
+    /// to the log after the step.
+    pub(super) fn check_timestep_end_of_step(&mut self, world: &World) -> Result<(), Diagnostic> {
+        let skin = self.skin(world);
+        for f in &mut self.fixes {
+            let bit = f.group_bit;
+            if let Some(c) = f.get_mut::<CheckTimestepGran>() {
+                if world.ntimestep % c.nevery == 0 {
+                    let w = c.end_of_step(&world.atoms, bit, self.run.dt, skin)?;
+                    self.inserted.messages.extend(w);
+                }
+            }
+        }
+        Ok(())
     }
 }

@@ -3,7 +3,8 @@
 //! `aveforce`, `move`, `freeze`, `viscous`, `gravity`, `balance`, `pour`, `wall/gran`
 //! (wall_gran.rs + wall_gran/), `wall/gran/region` (wall_gran_region.rs), and LIGGGHTS's
 //! `particletemplate/sphere`, `particledistribution/discrete`, `insert/pack` and
-//! `insert/rate/region` (insert.rs + insert_pack.rs + insert_rate_region.rs).
+//! `insert/rate/region` (insert.rs + insert_pack.rs + insert_rate_region.rs) and
+//! `check/timestep/gran`.
 //!
 //! Each style is one type implementing [`FixStyle`] in its own file, with its registry
 //! row and its parser; [`Fix`] holds the fix's ID, group and that type, and the run loop
@@ -13,6 +14,7 @@
 
 mod aveforce;
 mod balance;
+pub mod check_timestep_gran;
 pub mod distribution_discrete;
 mod enforce2d;
 mod freeze;
@@ -272,6 +274,7 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     distribution_discrete::REGISTRY,
     insert_pack::REGISTRY,
     insert_rate_region::REGISTRY,
+    check_timestep_gran::REGISTRY,
 ];
 
 type Parser = fn(&Args) -> Result<Box<dyn FixStyle>, Diagnostic>;

@@ -224,6 +224,7 @@ impl Physics {
             Some(p) if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none() => HotModel::detect(p),
             _ => None,
         };
+        self.check_timestep_init(world)?;
         for f in &mut self.fixes {
             if let Some(w) = f.get_mut::<LiggghtsWall>() {
                 w.resolve(&self.liggghts_props, world)?;

@@ -91,6 +91,7 @@ impl Physics {
         for f in &mut self.fixes {
             f.final_integrate(&mut world.atoms, dt, ftm2v);
         }
+        self.check_timestep_end_of_step(world)?;
         Ok(())
     }
 
