@@ -68,7 +68,7 @@ fn radius_random_styles_other_than_constant_refused() {
             PTS1,
             &format!("radius {style}"),
             "Fix particletemplate/sphere (id pts1): invalid radius random style",
-            41,
+            43,
         );
     }
 }
@@ -79,7 +79,7 @@ fn density_random_styles_other_than_constant_refused() {
         "density constant 2500",
         "density uniform 2000 2500",
         "Fix particletemplate/sphere (id pts1): invalid density random style",
-        41,
+        43,
     );
 }
 
@@ -89,7 +89,7 @@ fn template_unknown_keyword_refused() {
         PTS1,
         "radius constant 0.0025 foo bar",
         "Fix particletemplate/sphere (id pts1): unrecognized keyword",
-        41,
+        43,
     );
 }
 
@@ -99,7 +99,7 @@ fn too_small_template_volume_refused() {
         "radius constant ${r2} volume_limit 1e-14",
         "radius constant 0.00001",
         "Fix particletemplate/sphere (id pts2): Volume expectancy too small. Change 'volume_limit' if you are sure you know what you're doing",
-        43,
+        45,
     );
 }
 
@@ -109,7 +109,7 @@ fn seeds_must_be_primes_above_10000() {
         "particletemplate/sphere 15485863",
         "particletemplate/sphere 15485862",
         "Random number generation: It is required that the random seed value is > 10000 and a prime number.\nThe random seed used was 15485862",
-        41,
+        43,
     );
 }
 
@@ -119,7 +119,7 @@ fn a_template_used_twice_refused() {
         "pts2 0.7",
         "pts1 0.7",
         "Fix particledistribution/discrete (id pdd): cannot use the same template twice",
-        43,
+        45,
     );
 }
 
@@ -129,26 +129,26 @@ fn insert_pack_keyword_checks() {
         "ntry_mc 10000\njump SELF vel_done",
         "ntry_mc 100\njump SELF vel_done",
         "Fix insert/pack (id ins): ntry_mc must be > 1000",
-        50,
+        62,
     );
     refused(
         "vel constant 0.0 0.0 -0.5",
         "vel foo 0.0 0.0 -0.5",
         "Fix insert/pack (id ins): expecting keyword 'constant' or 'uniform' or 'gaussian' after keyword 'vel'",
-        48,
+        60,
     );
     refused(
         "omega constant 0.0 5.0 0.0 insert_every ${every} overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "omega uniform 0.0 5.0 0.0 insert_every ${every} overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "Fix insert/pack (id ins): expecting keyword 'constant' after keyword 'omega'",
-        49,
+        61,
     );
     // FixInsert's keywords come first: one after insert/pack's own is unknown to it
     refused(
         "region ins ntry_mc 10000\njump SELF vel_done",
         "region ins ntry_mc 10000 vel constant 0 0 0\njump SELF vel_done",
         "Fix insert/pack (id ins): unknown keyword",
-        50,
+        62,
     );
 }
 
@@ -159,19 +159,19 @@ fn insert_pack_setup_checks_at_the_run() {
         " region ins ntry_mc 10000\njump SELF vel_done",
         " ntry_mc 10000\njump SELF vel_done",
         "Fix insert/pack (id ins): must define an insertion region",
-        48,
+        60,
     );
     refused(
         "omega constant 0.0 5.0 0.0 insert_every ${every} overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "omega constant 0.0 5.0 0.0 overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "Fix insert/pack (id ins): must define 'insert_every'",
-        48,
+        60,
     );
     refused(
         "${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "particles_in_region 10 mass_in_region 0.1 region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "Fix insert/pack (id ins): must define exactly one keyword out of 'volumefraction_region', 'particles_in_region', and 'mass_in_region'",
-        48,
+        60,
     );
 }
 

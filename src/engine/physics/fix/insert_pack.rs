@@ -9,16 +9,16 @@
 //! and the region's, reset to the insert's seed + 12 at the first run setup (the
 //! Monte-Carlo region volume, then every candidate position).
 //!
-//! The region must be a static block (LIGGGHTS's block inside and surface tests are
-//! LAMMPS's). In periodic boxes the overlap check sees the images of the atoms where
+//! The region must be a static side-in block or cylinder (insert_region.rs). In periodic boxes the overlap check sees the images of the atoms where
 //! they are now; LIGGGHTS's ghost images are a step older (one process).
 
 use super::distribution_discrete::Distribution;
 use super::insert::{InsertBase, Placed};
+use super::insert_region::InsRegion;
 use super::template_sphere::{atof, atol, fix_error};
 use super::{fix_style_any, Fix, FixStyle};
 use crate::diag::Diagnostic;
-use crate::engine::geometry::region::{Region, Shape};
+use crate::engine::geometry::region::Region;
 use crate::engine::setup::set::RanPark;
 use crate::engine::state::system::{Atoms, Domain, Face};
 use crate::engine::state::world::World;
@@ -32,7 +32,7 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     "insert/pack",
     Fix,
     Partial,
-    "LIGGGHTS (its Park-Miller draws and log lines): static block region; particles_in_region, volumefraction_region, mass_in_region, insert_every, overlapcheck, all_in, vel constant/uniform/gaussian, omega constant, orientation, ntry_mc, maxattempt, random_distribute, start, verbose, warn_region, check_dist_from_subdomain_border",
+    "LIGGGHTS (its Park-Miller draws and log lines): static block or cylinder region; particles_in_region, volumefraction_region, mass_in_region, insert_every, overlapcheck, all_in, vel constant/uniform/gaussian, omega constant, orientation, ntry_mc, maxattempt, random_distribute, start, verbose, warn_region, check_dist_from_subdomain_border",
 )];
 
 /// LIGGGHTS's region tolerance (region.cpp SMALL) and the domain's (SMALL_DMBRDR).
@@ -59,6 +59,7 @@ pub struct InsertPack {
     pub(super) lo: [f64; 3],
     pub(super) hi: [f64; 3],
     pub(super) dynamic: bool,
+    shape: InsRegion,
     pub(super) ntry_mc: i64,
     volumefraction: f64,
     ntotal_region: i64,
@@ -113,6 +114,10 @@ impl InsertPack {
             lo: [0.0; 3],
             hi: [0.0; 3],
             dynamic: false,
+            shape: InsRegion::Block {
+                lo: [0.0; 3],
+                hi: [-1.0; 3],
+            },
             ntry_mc: 100000,
             volumefraction: 0.0,
             ntotal_region: 0,
@@ -184,18 +189,10 @@ impl InsertPack {
             k += 2;
         }
         if let Some(r) = region {
-            let Shape::Block { lo, hi } = r.shape else {
-                return Err(Diagnostic::error_at(
-                    cmd.name.span,
-                    format!("fix insert/pack: region {} is a {}; lmp-rs inserts into block regions only yet", r.id, r.style),
-                ));
-            };
-            if !r.interior || r.open.iter().any(|&o| o) {
-                return Err(Diagnostic::error_at(
-                    cmd.name.span,
-                    "fix insert/pack: lmp-rs inserts into closed side-in block regions only yet",
-                ));
-            }
+            p.shape = InsRegion::from_region(r).map_err(|why| {
+                Diagnostic::error_at(cmd.name.span, format!("fix {style}: {why}"))
+            })?;
+            let (lo, hi) = p.shape.extent();
             (p.lo, p.hi) = (lo, hi);
             p.dynamic = r.motion.is_some();
         } else {
@@ -294,28 +291,15 @@ impl InsertPack {
     }
 
     fn matches(&self, x: [f64; 3]) -> bool {
-        (0..3).all(|d| x[d] >= self.lo[d] && x[d] <= self.hi[d])
+        self.shape.matches(x)
     }
 
-    /// RegBlock::surface_interior found a face closer than `cut` (match_cut).
     fn near_surface(&self, x: [f64; 3], cut: f64) -> bool {
-        self.matches(x) && (0..3).any(|d| x[d] - self.lo[d] < cut || self.hi[d] - x[d] < cut)
+        self.shape.near_surface(x, cut)
     }
 
-    /// match_expandby_cut: inside, or outside within `cut` of the surface.
     fn matches_expanded(&self, x: [f64; 3], cut: f64) -> bool {
-        if self.matches(x) {
-            return true;
-        }
-        if (0..3).any(|d| x[d] <= self.lo[d] - cut || x[d] >= self.hi[d] + cut) {
-            return false;
-        }
-        let mut del = [0.0; 3];
-        for d in 0..3 {
-            let p = x[d].clamp(self.lo[d], self.hi[d]);
-            del[d] = x[d] - p;
-        }
-        (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt() < cut
+        self.shape.matches_expanded(x, cut)
     }
 
     /// The largest radius this fix inserts of type `itype`.

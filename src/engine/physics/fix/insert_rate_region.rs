@@ -17,7 +17,7 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     "insert/rate/region",
     Fix,
     Partial,
-    "LIGGGHTS (its Park-Miller draws and log lines): nparticles|mass, particlerate|massrate, insert_every, static block region, and insert/pack's placement keywords",
+    "LIGGGHTS (its Park-Miller draws and log lines): nparticles|mass, particlerate|massrate, insert_every, static block or cylinder region, and insert/pack's placement keywords",
 )];
 
 impl InsertPack {

@@ -22,6 +22,7 @@ mod gravity;
 pub mod insert;
 pub mod insert_pack;
 mod insert_rate_region;
+mod insert_region;
 mod move_;
 mod nve;
 mod nve_sphere;
