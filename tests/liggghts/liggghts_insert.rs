@@ -50,6 +50,25 @@ fn refused_in(deck: &str, from: &str, to: &str, message: &str, line: usize) {
 }
 
 const PTS1: &str = "radius constant 0.0025";
+/// The first line of the `vel constant` insert command.
+const INS: &str = "fix ins all insert/pack seed 32452867 distributiontemplate pdd vel constant";
+
+/// The 1-based line of lammps_decks/liggghts/`deck` that starts with `start` (so the
+/// expected places follow the deck's edits).
+fn line_in(deck: &str, start: &str) -> usize {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("lammps_decks/liggghts")
+        .join(deck);
+    let text = std::fs::read_to_string(path).expect("deck");
+    1 + text
+        .lines()
+        .position(|l| l.starts_with(start))
+        .unwrap_or_else(|| panic!("no line starting with {start:?} in {deck}"))
+}
+
+fn line(start: &str) -> usize {
+    line_in("in.insert_pack", start)
+}
 
 #[test]
 fn unedited_deck_runs() {
@@ -68,7 +87,7 @@ fn radius_random_styles_other_than_constant_refused() {
             PTS1,
             &format!("radius {style}"),
             "Fix particletemplate/sphere (id pts1): invalid radius random style",
-            43,
+            line("fix pts1 "),
         );
     }
 }
@@ -79,7 +98,7 @@ fn density_random_styles_other_than_constant_refused() {
         "density constant 2500",
         "density uniform 2000 2500",
         "Fix particletemplate/sphere (id pts1): invalid density random style",
-        43,
+        line("fix pts1 "),
     );
 }
 
@@ -89,7 +108,7 @@ fn template_unknown_keyword_refused() {
         PTS1,
         "radius constant 0.0025 foo bar",
         "Fix particletemplate/sphere (id pts1): unrecognized keyword",
-        43,
+        line("fix pts1 "),
     );
 }
 
@@ -99,7 +118,7 @@ fn too_small_template_volume_refused() {
         "radius constant ${r2} volume_limit 1e-14",
         "radius constant 0.00001",
         "Fix particletemplate/sphere (id pts2): Volume expectancy too small. Change 'volume_limit' if you are sure you know what you're doing",
-        45,
+        line("fix pdd "),
     );
 }
 
@@ -109,7 +128,7 @@ fn seeds_must_be_primes_above_10000() {
         "particletemplate/sphere 15485863",
         "particletemplate/sphere 15485862",
         "Random number generation: It is required that the random seed value is > 10000 and a prime number.\nThe random seed used was 15485862",
-        43,
+        line("fix pts1 "),
     );
 }
 
@@ -119,7 +138,7 @@ fn a_template_used_twice_refused() {
         "pts2 0.7",
         "pts1 0.7",
         "Fix particledistribution/discrete (id pdd): cannot use the same template twice",
-        45,
+        line("fix pdd "),
     );
 }
 
@@ -129,26 +148,26 @@ fn insert_pack_keyword_checks() {
         "ntry_mc 10000\njump SELF vel_done",
         "ntry_mc 100\njump SELF vel_done",
         "Fix insert/pack (id ins): ntry_mc must be > 1000",
-        62,
+        line(INS) + 2,
     );
     refused(
         "vel constant 0.0 0.0 -0.5",
         "vel foo 0.0 0.0 -0.5",
         "Fix insert/pack (id ins): expecting keyword 'constant' or 'uniform' or 'gaussian' after keyword 'vel'",
-        60,
+        line(INS),
     );
     refused(
         "omega constant 0.0 5.0 0.0 insert_every ${every} overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "omega uniform 0.0 5.0 0.0 insert_every ${every} overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "Fix insert/pack (id ins): expecting keyword 'constant' after keyword 'omega'",
-        61,
+        line(INS) + 1,
     );
     // FixInsert's keywords come first: one after insert/pack's own is unknown to it
     refused(
         "region ins ntry_mc 10000\njump SELF vel_done",
         "region ins ntry_mc 10000 vel constant 0 0 0\njump SELF vel_done",
         "Fix insert/pack (id ins): unknown keyword",
-        62,
+        line(INS) + 2,
     );
 }
 
@@ -159,19 +178,19 @@ fn insert_pack_setup_checks_at_the_run() {
         " region ins ntry_mc 10000\njump SELF vel_done",
         " ntry_mc 10000\njump SELF vel_done",
         "Fix insert/pack (id ins): must define an insertion region",
-        60,
+        line(INS),
     );
     refused(
         "omega constant 0.0 5.0 0.0 insert_every ${every} overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "omega constant 0.0 5.0 0.0 overlapcheck ${olap} all_in ${allin} &\n    random_distribute ${split} orientation ${orient} ${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "Fix insert/pack (id ins): must define 'insert_every'",
-        60,
+        line(INS),
     );
     refused(
         "${target} ${amount} region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "particles_in_region 10 mass_in_region 0.1 region ins ntry_mc 10000\njump SELF vel_done\nlabel vel_uniform",
         "Fix insert/pack (id ins): must define exactly one keyword out of 'volumefraction_region', 'particles_in_region', and 'mass_in_region'",
-        60,
+        line(INS),
     );
 }
 
@@ -247,28 +266,28 @@ fn insert_rate_region_checks() {
         "insert_every ${every}",
         "insert_every once",
         "Fix insert/rate/region (id ins): must not define 'particlerate' or 'massrate' for 'insert_every' = 0",
-        42,
+        line_in(deck, "fix ins "),
     );
     refused_in(
         deck,
         "${total} ${amount} ",
         "",
         "Fix insert/rate/region (id ins): must define either 'nparticles' or 'mass'",
-        42,
+        line_in(deck, "fix ins "),
     );
     refused_in(
         deck,
         "${ratekw} ${rate} ",
         "",
         "Fix insert/rate/region (id ins): must define either 'massrate' or 'particlerate'",
-        42,
+        line_in(deck, "fix ins "),
     );
     refused_in(
         deck,
         "region ins ntry_mc 10000",
         "region ins ntry_mc 10000 foo 1",
         "Fix insert/rate/region (id ins): unknown keyword or wrong keyword order",
-        44,
+        line_in(deck, "fix ins ") + 2,
     );
 }
 
@@ -281,6 +300,6 @@ fn check_timestep_gran_error_yes() {
         "check/timestep/gran 500 ${frac_r} ${frac_h} warn ${tswarn}",
         "check/timestep/gran 5 ${frac_r} ${frac_h} warn ${tswarn} error yes",
         "Fix check/timestep/gran (id ts): time-step is 9.234152 % of rayleigh time",
-        45,
+        line_in("in.insert_rate", "fix ts "),
     );
 }
