@@ -83,7 +83,6 @@ impl InsertBase {
         let id = a.first().map_or("", |w| w.text.as_str()).to_string();
         let style = a.get(2).map_or("", |w| w.text.as_str()).to_string();
         let err = |w: &Word, why: &str| fix_error(&style, &id, w, why);
-        let ill = |w: &Word| illegal(&style, &id, w);
         if a.len() < 7 {
             return Err(err(a.last().unwrap_or(&cmd.name), "not enough arguments"));
         }
@@ -125,138 +124,10 @@ impl InsertBase {
         };
         let mut dist = None;
         let mut k = 5;
-        let yes_no = |w: Option<&Word>, at: &Word| -> Result<bool, Diagnostic> {
-            match w.map(|w| w.text.as_str()) {
-                Some("yes") => Ok(true),
-                Some("no") => Ok(false),
-                _ => Err(ill(w.unwrap_or(at))),
-            }
-        };
         while k < a.len() {
-            let w = &a[k];
-            let v = a.get(k + 1);
-            let val = || v.ok_or_else(|| ill(w));
-            match w.text.as_str() {
-                "distributiontemplate" => {
-                    let v = val()?;
-                    let d = fixes
-                        .iter()
-                        .find(|f| f.id == v.text)
-                        .and_then(|f| f.get::<Distribution>());
-                    let Some(d) = d else {
-                        return Err(err(v, "Fix insert requires you to define a valid ID for a fix of type particledistribution/discrete"));
-                    };
-                    dist = Some(d.clone());
-                    k += 2;
-                }
-                "maxattempt" => {
-                    b.maxattempt = atol(&val()?.text);
-                    k += 2;
-                }
-                "nparticles" | "mass" => {
-                    let v = val()?;
-                    if v.text == "INF" {
-                        b.ninsert_exists = false;
-                    } else if w.text == "mass" {
-                        b.massinsert = atof(&v.text);
-                    } else {
-                        b.ninsert = atof(&v.text) as i32 as i64;
-                    }
-                    k += 2;
-                }
-                "massrate" => {
-                    b.massflowrate = atof(&val()?.text);
-                    k += 2;
-                }
-                "particlerate" => {
-                    b.nflowrate = atof(&val()?.text);
-                    k += 2;
-                }
-                "insert_every_time" | "insert_every" | "every" => {
-                    let v = val()?;
-                    b.insert_every = if v.text == "once" {
-                        0
-                    } else if w.text == "insert_every_time" {
-                        let Some(dt) = dt else {
-                            return Err(err(v, "need so set 'timestep' before"));
-                        };
-                        (atof(&v.text) / dt) as i32 as i64
-                    } else {
-                        atol(&v.text)
-                    };
-                    if b.insert_every < 0 {
-                        return Err(err(v, "insert_every must be >= 0"));
-                    }
-                    k += 2;
-                }
-                "start" => {
-                    let v = val()?;
-                    b.first_ins_step = atol(&v.text);
-                    if b.first_ins_step < ntimestep + 1 {
-                        return Err(err(v, "'start' step can not be before current step"));
-                    }
-                    k += 2;
-                }
-                "overlapcheck" => {
-                    b.check_ol = yes_no(v, w)?;
-                    k += 2;
-                }
-                "all_in" => {
-                    b.all_in = yes_no(v, w)?;
-                    k += 2;
-                }
-                "random_distribute" => {
-                    b.exact_number = match v.map(|w| w.text.as_str()) {
-                        Some("uncorrelated") => false,
-                        Some("exact") => true,
-                        _ => return Err(ill(v.unwrap_or(w))),
-                    };
-                    k += 2;
-                }
-                "verbose" => {
-                    b.verbose = yes_no(v, w)?;
-                    k += 2;
-                }
-                "compress_tags" => {
-                    let v = val()?;
-                    match v.text.as_str() {
-                        "no" => {}
-                        "yes" => {
-                            return Err(Diagnostic::error_at(
-                                v.span,
-                                format!(
-                                    "fix {style}: compress_tags yes is not supported by lmp-rs yet"
-                                ),
-                            ))
-                        }
-                        _ => return Err(err(v, "expecting 'yes' or 'no' after 'compress_tags'")),
-                    }
-                    k += 2;
-                }
-                "vel" => k = b.parse_vel(cmd, k)?,
-                "omega" => {
-                    if k + 5 > a.len() {
-                        return Err(ill(w));
-                    }
-                    if a[k + 1].text != "constant" {
-                        return Err(err(
-                            &a[k + 1],
-                            "expecting keyword 'constant' after keyword 'omega'",
-                        ));
-                    }
-                    for d in 0..3 {
-                        b.omega[d] = atof(&a[k + 2 + d].text);
-                    }
-                    k += 5;
-                }
-                "orientation" => k = b.parse_orientation(cmd, k)?,
-                "set_property" => {
-                    return Err(Diagnostic::error_at(
-                        w.span,
-                        format!("fix {style}: set_property is not supported by lmp-rs yet"),
-                    ))
-                }
-                _ => break,
+            match b.keyword(cmd, k, fixes, ntimestep, dt, &mut dist)? {
+                Some(next) => k = next,
+                None => break,
             }
         }
         let Some(dist) = dist else {
@@ -285,6 +156,157 @@ impl InsertBase {
         b.next_reneighbor = b.first_ins_step;
         b.maxrad = b.dist.max_r_bound();
         Ok((b, k))
+    }
+
+    /// One FixInsert keyword at `k`: the index after it, or None for a word FixInsert
+    /// does not know (the style's own keywords start there).
+    fn keyword(
+        &mut self,
+        cmd: &Command,
+        mut k: usize,
+        fixes: &[Fix],
+        ntimestep: i64,
+        dt: Option<f64>,
+        dist: &mut Option<Distribution>,
+    ) -> Result<Option<usize>, Diagnostic> {
+        let a = &cmd.args;
+        let (style, id) = (self.style.clone(), self.id.clone());
+        let err = |w: &Word, why: &str| fix_error(&style, &id, w, why);
+        let ill = |w: &Word| illegal(&style, &id, w);
+        let yes_no = |w: Option<&Word>, at: &Word| -> Result<bool, Diagnostic> {
+            match w.map(|w| w.text.as_str()) {
+                Some("yes") => Ok(true),
+                Some("no") => Ok(false),
+                _ => Err(ill(w.unwrap_or(at))),
+            }
+        };
+        let b = self;
+        let w = &a[k];
+        let v = a.get(k + 1);
+        let val = || v.ok_or_else(|| ill(w));
+        match w.text.as_str() {
+            "distributiontemplate" => {
+                let v = val()?;
+                let d = fixes
+                    .iter()
+                    .find(|f| f.id == v.text)
+                    .and_then(|f| f.get::<Distribution>());
+                let Some(d) = d else {
+                    return Err(err(v, "Fix insert requires you to define a valid ID for a fix of type particledistribution/discrete"));
+                };
+                *dist = Some(d.clone());
+                k += 2;
+            }
+            "maxattempt" => {
+                b.maxattempt = atol(&val()?.text);
+                k += 2;
+            }
+            "nparticles" | "mass" => {
+                let v = val()?;
+                if v.text == "INF" {
+                    b.ninsert_exists = false;
+                } else if w.text == "mass" {
+                    b.massinsert = atof(&v.text);
+                } else {
+                    b.ninsert = atof(&v.text) as i32 as i64;
+                }
+                k += 2;
+            }
+            "massrate" => {
+                b.massflowrate = atof(&val()?.text);
+                k += 2;
+            }
+            "particlerate" => {
+                b.nflowrate = atof(&val()?.text);
+                k += 2;
+            }
+            "insert_every_time" | "insert_every" | "every" => {
+                let v = val()?;
+                b.insert_every = if v.text == "once" {
+                    0
+                } else if w.text == "insert_every_time" {
+                    let Some(dt) = dt else {
+                        return Err(err(v, "need so set 'timestep' before"));
+                    };
+                    (atof(&v.text) / dt) as i32 as i64
+                } else {
+                    atol(&v.text)
+                };
+                if b.insert_every < 0 {
+                    return Err(err(v, "insert_every must be >= 0"));
+                }
+                k += 2;
+            }
+            "start" => {
+                let v = val()?;
+                b.first_ins_step = atol(&v.text);
+                if b.first_ins_step < ntimestep + 1 {
+                    return Err(err(v, "'start' step can not be before current step"));
+                }
+                k += 2;
+            }
+            "overlapcheck" => {
+                b.check_ol = yes_no(v, w)?;
+                k += 2;
+            }
+            "all_in" => {
+                b.all_in = yes_no(v, w)?;
+                k += 2;
+            }
+            "random_distribute" => {
+                b.exact_number = match v.map(|w| w.text.as_str()) {
+                    Some("uncorrelated") => false,
+                    Some("exact") => true,
+                    _ => return Err(ill(v.unwrap_or(w))),
+                };
+                k += 2;
+            }
+            "verbose" => {
+                b.verbose = yes_no(v, w)?;
+                k += 2;
+            }
+            "compress_tags" => {
+                let v = val()?;
+                match v.text.as_str() {
+                    "no" => {}
+                    "yes" => {
+                        return Err(Diagnostic::error_at(
+                            v.span,
+                            format!(
+                                "fix {style}: compress_tags yes is not supported by lmp-rs yet"
+                            ),
+                        ))
+                    }
+                    _ => return Err(err(v, "expecting 'yes' or 'no' after 'compress_tags'")),
+                }
+                k += 2;
+            }
+            "vel" => k = b.parse_vel(cmd, k)?,
+            "omega" => {
+                if k + 5 > a.len() {
+                    return Err(ill(w));
+                }
+                if a[k + 1].text != "constant" {
+                    return Err(err(
+                        &a[k + 1],
+                        "expecting keyword 'constant' after keyword 'omega'",
+                    ));
+                }
+                for d in 0..3 {
+                    b.omega[d] = atof(&a[k + 2 + d].text);
+                }
+                k += 5;
+            }
+            "orientation" => k = b.parse_orientation(cmd, k)?,
+            "set_property" => {
+                return Err(Diagnostic::error_at(
+                    w.span,
+                    format!("fix {style}: set_property is not supported by lmp-rs yet"),
+                ))
+            }
+            _ => return Ok(None),
+        }
+        Ok(Some(k))
     }
 
     fn parse_vel(&mut self, cmd: &Command, k: usize) -> Result<usize, Diagnostic> {
