@@ -303,3 +303,80 @@ fn check_timestep_gran_error_yes() {
         line_in("in.insert_rate", "fix ts "),
     );
 }
+
+/// Run `program` with `args` in `dir`; panics with its stderr when it fails.
+fn run_in(dir: &std::path::Path, program: &str, args: &[&str]) {
+    let out = std::process::Command::new(program)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap_or_else(|e| panic!("{program}: {e} (Debian's liggghts: apt-get install liggghts)"));
+    assert!(
+        out.status.success(),
+        "{program} {args:?} failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// write_restart / read_restart keeps the insertion's generators: in.insert_pack (vel
+/// uniform) runs 3000 steps and writes a restart file, in.insert_pack_restart reads it, defines the
+/// fixes again and runs on through the insertion at step 5001. liggghts (with its
+/// restart files) and lmp-rs (with its own) dump the same values bit for bit; without the
+/// saved states (or with the region's generator reset from the original seed, not from
+/// the saved state + 12, as LIGGGHTS does) the spheres of step 5001 land elsewhere.
+#[test]
+fn insertion_continues_across_a_restart_as_in_liggghts() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/liggghts");
+    let first = std::fs::read_to_string(dir.join("in.insert_pack")).expect("deck")
+        + "write_restart restart.ins\n";
+    let second = dir.join("in.insert_pack_restart");
+    let second = second.to_str().expect("utf-8 path");
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut dumps = Vec::new();
+    for (program, screen) in [
+        (crate::support::LIGGGHTS, "/dev/null"),
+        (env!("CARGO_BIN_EXE_lmp-rs"), "none"),
+    ] {
+        let d = tmp.path().join(dumps.len().to_string());
+        std::fs::create_dir(&d).unwrap();
+        std::fs::write(d.join("in.first"), &first).unwrap();
+        let common = ["-log", "log.run", "-screen", screen];
+        // vel uniform: the insert's generator has moved on when the restart is written
+        let mut a = vec![
+            "-in", "in.first", "-var", "steps", "3000", "-var", "vel", "uniform",
+        ];
+        a.extend(common);
+        run_in(&d, program, &a);
+        let mut b = vec!["-in", second];
+        b.extend(common);
+        run_in(&d, program, &b);
+        dumps.push(
+            crate::support::golden::read_frames(&d.join("dump.insert"), "dump.insert").unwrap(),
+        );
+    }
+    let (gold, ours) = (&dumps[0], &dumps[1]);
+    assert_eq!(gold.len(), 4, "frames 3000..6000");
+    assert_eq!(gold.len(), ours.len());
+    let mut n = 0;
+    for (g, o) in gold.iter().zip(ours) {
+        assert_eq!(g.rows.len(), o.rows.len(), "atoms at step {}", g.timestep);
+        for (gr, or) in g.rows.iter().zip(&o.rows) {
+            for (a, b) in gr.iter().zip(or) {
+                assert_eq!(
+                    a.to_bits(),
+                    b.to_bits(),
+                    "step {} atom {}",
+                    g.timestep,
+                    gr[0]
+                );
+                n += 1;
+            }
+        }
+    }
+    // frames 3000, 4000, 5000, 6000: the step-5001 insertion is in the last one
+    assert!(
+        gold[3].rows.len() > gold[2].rows.len(),
+        "no insertion after the restart"
+    );
+    eprintln!("{n} dump values bit-identical across the restart");
+}

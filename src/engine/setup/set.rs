@@ -688,6 +688,11 @@ impl RanPark {
         RanPark { seed, save: None }
     }
 
+    /// `RanPark::state()`: the current seed (what LIGGGHTS's fixes write to a restart).
+    pub(crate) fn state(&self) -> i32 {
+        self.seed
+    }
+
     /// LAMMPS `RanPark::reset(ibase, coord)`: a one-at-a-time hash of the seed's and the
     /// coordinates' bytes (as signed chars), 27 bits kept, then five warm-up draws.
     pub(crate) fn reset(ibase: i32, coord: [f64; 3]) -> Self {

@@ -202,5 +202,16 @@ impl Distribution {
 }
 
 impl FixStyle for Distribution {
+    /// write_restart: the generator's state.
+    fn save_restart(&self, s: &mut crate::engine::physics::restart::FixState) {
+        s.values = vec![f64::from(self.rng.state())];
+    }
+
+    fn load_restart(&mut self, s: &crate::engine::physics::restart::FixState) {
+        if let Some(&seed) = s.values.first() {
+            self.rng = RanPark::new(seed as i32);
+        }
+    }
+
     fix_style_any!();
 }

@@ -635,5 +635,38 @@ impl FixStyle for InsertPack {
         self.base.next_reneighbor == ntimestep
     }
 
+    /// FixInsert::write_restart: the generator's state, the counts and the schedule.
+    fn save_restart(&self, s: &mut crate::engine::physics::restart::FixState) {
+        let b = &self.base;
+        s.values = vec![
+            f64::from(b.rng.state()),
+            b.ninserted as f64,
+            b.first_ins_step as f64,
+            b.next_reneighbor as f64,
+            b.massinserted,
+        ];
+    }
+
+    /// FixInsert::restart: the generator reset to the saved state (its Gaussian spare
+    /// dropped, as RanPark::reset does); the schedule kept unless the fix had finished.
+    /// A restarted run is not bit-identical with liggghts's: liggghts's own restart
+    /// changes the last bits (its atom order), but it inserts the same spheres.
+    fn load_restart(&mut self, s: &crate::engine::physics::restart::FixState) {
+        let &[seed, ninserted, first, next, mass] = s.values.as_slice() else {
+            return;
+        };
+        let b = &mut self.base;
+        // LIGGGHTS overwrites its `seed` too: the region's generator restarts from the
+        // saved state + 12 at the next setup
+        b.seed = seed as i32;
+        b.rng = RanPark::new(seed as i32);
+        b.ninserted = ninserted as i64;
+        b.first_ins_step = first as i64;
+        if next != 0.0 {
+            b.next_reneighbor = next as i64;
+        }
+        b.massinserted = mass;
+    }
+
     fix_style_any!();
 }

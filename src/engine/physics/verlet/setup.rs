@@ -155,6 +155,8 @@ impl Physics {
         let partners = match self.resume_setup(world, &domain, flags)? {
             restart::Resumed::Exact => {
                 self.run.ready = true;
+                // Modify::setup still runs: LIGGGHTS's FixInsert::setup
+                self.insert_setup(&domain, world.dt)?;
                 return Ok(());
             }
             restart::Resumed::History(p) => p.map(|(mut m, v)| {
