@@ -380,3 +380,13 @@ fn insertion_continues_across_a_restart_as_in_liggghts() {
     );
     eprintln!("{n} dump values bit-identical across the restart");
 }
+
+#[test]
+fn template_type_beyond_the_box_refused_at_the_run() {
+    refused(
+        "atom_type 2 density constant 2000",
+        "atom_type 3 density constant 2000",
+        "Please increase the number of atom types in the 'create_box' command to match the number of atom types you use in the simulation",
+        line("run ${steps}"),
+    );
+}

@@ -116,7 +116,26 @@ impl Physics {
 
     /// `FixInsert::setup` (first run only): the region volume and the start line,
     /// kept for the run's log ([`Physics::take_setup_notes`]).
-    pub(super) fn insert_setup(&mut self, domain: &Domain, dt: f64) -> Result<(), Diagnostic> {
+    pub(super) fn insert_setup(
+        &mut self,
+        domain: &Domain,
+        dt: f64,
+        ntypes: usize,
+    ) -> Result<(), Diagnostic> {
+        // Properties::max_type: a template's type beyond create_box's
+        for f in &self.fixes {
+            if let Some(t) = f.get::<TemplateSphere>() {
+                if t.atom_type > ntypes {
+                    return Err(Diagnostic::error(
+                        "Please increase the number of atom types in the 'create_box' command to match the number of atom types you use in the simulation",
+                    )
+                    .with_help(format!(
+                        "fix {} inserts atom type {}; the box has {ntypes}",
+                        t.id, t.atom_type
+                    )));
+                }
+            }
+        }
         for f in &mut self.fixes {
             if let Some(p) = f.get_mut::<InsertPack>() {
                 p.setup(domain, dt)?;

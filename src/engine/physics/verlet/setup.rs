@@ -156,7 +156,7 @@ impl Physics {
             restart::Resumed::Exact => {
                 self.run.ready = true;
                 // Modify::setup still runs: LIGGGHTS's FixInsert::setup
-                self.insert_setup(&domain, world.dt)?;
+                self.insert_setup(&domain, world.dt, world.ntypes)?;
                 return Ok(());
             }
             restart::Resumed::History(p) => p.map(|(mut m, v)| {
@@ -177,7 +177,7 @@ impl Physics {
         self.compute_forces(world, flags, false);
         // Modify::setup: LIGGGHTS's FixInsert::setup (first run only)
         if let Some(domain) = world.domain.clone() {
-            self.insert_setup(&domain, world.dt)?;
+            self.insert_setup(&domain, world.dt, world.ntypes)?;
         }
         vars.post_integrate(world, true).map_err(Diagnostic::from)?;
         for f in &mut self.fixes {
