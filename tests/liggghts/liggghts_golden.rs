@@ -4,9 +4,9 @@
 //!
 //! Each case re-runs the recorded deck with lmp-rs in a scratch directory. Every dump
 //! value (x, v, ω, f, τ of every atom in every frame, printed with %.17g) must be
-//! **bit-identical** to LIGGGHTS's. Every thermo column of every row must agree to a
-//! relative 1e-12: LIGGGHTS sums the kinetic energy in another order than LAMMPS 2021
-//! (whose summation lmp-rs's thermo reproduces), which moves KinEng by ~1e-16.
+//! **bit-identical** to LIGGGHTS's, and so must every thermo value as printed (%.17g):
+//! for a LIGGGHTS deck KinEng is LIGGGHTS's compute ke, summed in its order (LAMMPS
+//! 2021's temperature-based KinEng differed from it by ~1e-16).
 //! LIGGGHTS prints `c_ID` columns without the `c_` prefix, so columns are matched by
 //! position after checking the names agree up to that prefix.
 
@@ -50,7 +50,7 @@ fn compare(case: &Case) -> Result<(usize, usize), String> {
                 for (gr, or) in g.rows.iter().zip(&o.rows) {
                     for (c, (a, b)) in gr.iter().zip(or).enumerate() {
                         let rel = (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
-                        if !(a == b || rel <= 1e-12) {
+                        if a != b {
                             return Err(format!(
                                 "thermo {} at step {}: liggghts {a:e}, lmp-rs {b:e} (rel {rel:e})",
                                 g.columns[c], gr[0]
