@@ -390,3 +390,55 @@ fn template_type_beyond_the_box_refused_at_the_run() {
         line("run ${steps}"),
     );
 }
+
+/// `reset_timestep` between two runs moves the next insertion with it (LIGGGHTS's
+/// FixInsert::reset_timestep): in.insert_pack runs 3000 steps, resets the step to 10000
+/// and runs 3000 more; the insertion due at 5001 comes at 12001, and liggghts and lmp-rs
+/// dump the same values bit for bit (live run of both).
+#[test]
+fn reset_timestep_moves_the_next_insertion() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("lammps_decks/liggghts");
+    let deck = std::fs::read_to_string(dir.join("in.insert_pack"))
+        .expect("deck")
+        .replace("run ${steps}", "run 3000\nreset_timestep 10000\nrun 3000");
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut dumps = Vec::new();
+    for (program, screen) in [
+        (crate::support::LIGGGHTS, "/dev/null"),
+        (env!("CARGO_BIN_EXE_lmp-rs"), "none"),
+    ] {
+        let d = tmp.path().join(dumps.len().to_string());
+        std::fs::create_dir(&d).unwrap();
+        std::fs::write(d.join("in.reset"), &deck).unwrap();
+        run_in(
+            &d,
+            program,
+            &["-in", "in.reset", "-log", "log.run", "-screen", screen],
+        );
+        let log = std::fs::read_to_string(d.join("log.run")).unwrap();
+        assert!(
+            log.contains("at step 12001"),
+            "{program}: no insertion at step 12001"
+        );
+        dumps.push(
+            crate::support::golden::read_frames(&d.join("dump.insert"), "dump.insert").unwrap(),
+        );
+    }
+    let (gold, ours) = (&dumps[0], &dumps[1]);
+    assert!(gold.len() > 4 && gold.len() == ours.len(), "frames");
+    for (g, o) in gold.iter().zip(ours) {
+        assert_eq!(g.timestep, o.timestep);
+        assert_eq!(g.rows.len(), o.rows.len(), "atoms at step {}", g.timestep);
+        for (gr, or) in g.rows.iter().zip(&o.rows) {
+            for (a, b) in gr.iter().zip(or) {
+                assert_eq!(
+                    a.to_bits(),
+                    b.to_bits(),
+                    "step {} atom {}",
+                    g.timestep,
+                    gr[0]
+                );
+            }
+        }
+    }
+}

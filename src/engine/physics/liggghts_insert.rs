@@ -196,3 +196,15 @@ impl Physics {
         Ok(())
     }
 }
+
+impl Physics {
+    /// `reset_timestep N`: FixInsert::reset_timestep moves the next insertion by the
+    /// same number of steps.
+    pub fn insertion_reset_timestep(&mut self, newstep: i64, oldstep: i64) {
+        for f in &mut self.fixes {
+            if let Some(p) = f.get_mut::<InsertPack>() {
+                p.base.next_reneighbor += newstep - oldstep;
+            }
+        }
+    }
+}

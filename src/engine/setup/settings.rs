@@ -233,6 +233,9 @@ impl Engine {
         if n < 0 {
             return Err(err_at(w, "Timestep must be >= 0"));
         }
+        // LIGGGHTS's insertion fixes shift their schedule (FixInsert::reset_timestep)
+        self.physics
+            .insertion_reset_timestep(n, self.world.ntimestep);
         self.world.ntimestep = n;
         self.atimestep = n;
         self.virial_global_step = None;
