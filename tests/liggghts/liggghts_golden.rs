@@ -4,9 +4,9 @@
 //!
 //! Each case re-runs the recorded deck with lmp-rs in a scratch directory. Every dump
 //! value (x, v, ω, f, τ of every atom in every frame, printed with %.17g) must be
-//! **bit-identical** to LIGGGHTS's. Every thermo column of every row must agree to a
-//! relative 1e-12: LIGGGHTS sums the kinetic energy in another order than LAMMPS 2021
-//! (whose summation lmp-rs's thermo reproduces), which moves KinEng by ~1e-16.
+//! **bit-identical** to LIGGGHTS's, and so must every thermo value as printed (%.17g):
+//! for a LIGGGHTS deck KinEng is LIGGGHTS's compute ke, summed in its order (LAMMPS
+//! 2021's temperature-based KinEng differed from it by ~1e-16).
 //! LIGGGHTS prints `c_ID` columns without the `c_` prefix, so columns are matched by
 //! position after checking the names agree up to that prefix.
 
@@ -50,7 +50,7 @@ fn compare(case: &Case) -> Result<(usize, usize), String> {
                 for (gr, or) in g.rows.iter().zip(&o.rows) {
                     for (c, (a, b)) in gr.iter().zip(or).enumerate() {
                         let rel = (a - b).abs() / a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
-                        if !(a == b || rel <= 1e-12) {
+                        if a != b {
                             return Err(format!(
                                 "thermo {} at step {}: liggghts {a:e}, lmp-rs {b:e} (rel {rel:e})",
                                 g.columns[c], gr[0]
@@ -238,4 +238,73 @@ fn liggghts_log_layout_matches() {
 #[test]
 fn liggghts_2d_bit_identical() {
     run(|n| n.starts_with("liggghts_pack2d"));
+}
+
+/// LIGGGHTS's own insertion: fix particletemplate/sphere, particledistribution/discrete,
+/// insert/pack and insert/rate/region draw the same spheres at the same places
+/// (lammps_decks/liggghts/in.insert_pack, in.insert_rate; the cases are listed in
+/// tools/make-golden).
+#[test]
+fn liggghts_insertion_bit_identical() {
+    run(|n| n.starts_with("liggghts_insert_"));
+}
+
+/// The insertion's log lines (the start line of the run setup, each step's "inserted"
+/// pair of lines, the distribution's warning) and fix check/timestep/gran's warnings are
+/// LIGGGHTS's, in the same place among the thermo rows.
+#[test]
+fn liggghts_insertion_log_lines_match() {
+    let keep = |text: &str| -> Vec<String> {
+        text.lines()
+            .filter(|l| {
+                l.starts_with("INFO: Particle insertion")
+                    || l.starts_with(" - a total of")
+                    || l.starts_with("      ")
+                    || l.starts_with("WARNING: Particle insertion")
+                    || l.starts_with("WARNING: particledistribution")
+                    || l.starts_with("WARNING: time")
+                    || l.starts_with("Memory usage")
+                    || l.trim_start().starts_with("Step")
+                    || l.split_whitespace()
+                        .next()
+                        .is_some_and(|w| w.parse::<i64>().is_ok())
+            })
+            .map(|l| {
+                // thermo rows: the step and atom count only (values are checked above)
+                let w: Vec<&str> = l.split_whitespace().collect();
+                match w.first().map(|s| s.parse::<i64>()) {
+                    Some(Ok(_)) if w.len() > 1 => format!("{} {}", w[0], w[1]),
+                    _ if l.starts_with("Memory usage") => "Memory usage".into(),
+                    _ => l.trim_end().to_string(),
+                }
+            })
+            .collect()
+    };
+    common::check_cases(
+        &cases(),
+        |n| n.starts_with("liggghts_insert_"),
+        "no liggghts insertion golden",
+        |c| {
+            let tmp = common::run_lmp_rs(c)?;
+            let gold = keep(&read(&c.dir.join("log.liggghts"))?);
+            let ours = keep(&read(&tmp.path().join("log.lmp-rs"))?);
+            if gold.iter().filter(|l| l.starts_with("INFO")).count() < 2 {
+                return Err(format!("{}: golden has no insertion lines", c.name));
+            }
+            if gold != ours {
+                let k = gold.iter().zip(&ours).take_while(|(a, b)| a == b).count();
+                return Err(format!(
+                    "{}: log differs at kept line {k}: liggghts {:?}, lmp-rs {:?}",
+                    c.name,
+                    gold.get(k),
+                    ours.get(k)
+                ));
+            }
+            Ok(format!(
+                "{}: {} insertion/thermo lines as liggghts",
+                c.name,
+                gold.len()
+            ))
+        },
+    );
 }

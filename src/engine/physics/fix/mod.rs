@@ -1,7 +1,10 @@
 //! The time-integration and force-modifying fixes of the physics side, with LAMMPS 2021
 //! semantics, one file per style: `nve/sphere`, `nve`, `enforce2d`, `setforce`,
 //! `aveforce`, `move`, `freeze`, `viscous`, `gravity`, `balance`, `pour`, `wall/gran`
-//! (wall_gran.rs + wall_gran/), `wall/gran/region` (wall_gran_region.rs).
+//! (wall_gran.rs + wall_gran/), `wall/gran/region` (wall_gran_region.rs), and LIGGGHTS's
+//! `particletemplate/sphere`, `particledistribution/discrete`, `insert/pack` and
+//! `insert/rate/region` (insert.rs + insert_pack.rs + insert_rate_region.rs) and
+//! `check/timestep/gran`.
 //!
 //! Each style is one type implementing [`FixStyle`] in its own file, with its registry
 //! row and its parser; [`Fix`] holds the fix's ID, group and that type, and the run loop
@@ -11,14 +14,21 @@
 
 mod aveforce;
 mod balance;
+pub mod check_timestep_gran;
+pub mod distribution_discrete;
 mod enforce2d;
 mod freeze;
 mod gravity;
+pub mod insert;
+pub mod insert_pack;
+mod insert_rate_region;
+mod insert_region;
 mod move_;
 mod nve;
 mod nve_sphere;
 pub mod pour;
 mod setforce;
+pub mod template_sphere;
 mod vars;
 mod viscous;
 pub mod wall_gran;
@@ -267,6 +277,11 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     move_::REGISTRY,
     pour::REGISTRY,
     balance::REGISTRY,
+    template_sphere::REGISTRY,
+    distribution_discrete::REGISTRY,
+    insert_pack::REGISTRY,
+    insert_rate_region::REGISTRY,
+    check_timestep_gran::REGISTRY,
 ];
 
 type Parser = fn(&Args) -> Result<Box<dyn FixStyle>, Diagnostic>;

@@ -72,6 +72,10 @@ impl Physics {
                 *r = p.radius_of_type(t);
             }
         }
+        // LIGGGHTS: every insertion fix's and distribution's max_rad
+        for (t, r) in dyn_.iter_mut().enumerate().skip(1) {
+            *r = r.max(Physics::insertion_radius(fixes, t));
+        }
         let a = &world.atoms;
         for i in 0..a.len() {
             let t = a.type_[i];
@@ -154,6 +158,8 @@ impl Physics {
         let partners = match self.resume_setup(world, &domain, flags)? {
             restart::Resumed::Exact => {
                 self.run.ready = true;
+                // Modify::setup still runs: LIGGGHTS's FixInsert::setup
+                self.insert_setup(&domain, world.dt, world.ntypes)?;
                 return Ok(());
             }
             restart::Resumed::History(p) => p.map(|(mut m, v)| {
@@ -172,6 +178,10 @@ impl Physics {
 
         // --- forces with history frozen ---
         self.compute_forces(world, flags, false);
+        // Modify::setup: LIGGGHTS's FixInsert::setup (first run only)
+        if let Some(domain) = world.domain.clone() {
+            self.insert_setup(&domain, world.dt, world.ntypes)?;
+        }
         vars.post_integrate(world, true).map_err(Diagnostic::from)?;
         for f in &mut self.fixes {
             if f.post_force_in_setup() {
@@ -219,6 +229,7 @@ impl Physics {
             Some(p) if std::env::var_os("LMP_RS_GENERIC_KERNEL").is_none() => HotModel::detect(p),
             _ => None,
         };
+        self.check_timestep_init(world)?;
         for f in &mut self.fixes {
             if let Some(w) = f.get_mut::<LiggghtsWall>() {
                 w.resolve(&self.liggghts_props, world)?;

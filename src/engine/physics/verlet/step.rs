@@ -73,7 +73,7 @@ impl Physics {
             } else {
                 None
             };
-            self.pre_exchange(world, &domain);
+            self.pre_exchange(world, &domain)?;
             pbc(&mut world.atoms, &domain);
             let domain = self.shrink_wrap(world, domain)?;
             let sort_due = ntimestep >= self.run.nextsort;
@@ -91,6 +91,7 @@ impl Physics {
         for f in &mut self.fixes {
             f.final_integrate(&mut world.atoms, dt, ftm2v);
         }
+        self.check_timestep_end_of_step(world)?;
         Ok(())
     }
 
