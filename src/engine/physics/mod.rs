@@ -469,6 +469,16 @@ impl Physics {
 
     /// The equal-style variables the fixes read each step (dynamic regions of
     /// wall/gran/region), which the run loop evaluates before each setup and step.
+    /// Each fix wall/gran/region takes up its region again if it was redefined (before
+    /// the run setup reads the step variables; errors are left to the fix's init).
+    pub fn resolve_wall_regions(&mut self, world: &World) {
+        for f in &mut self.fixes {
+            if let Some(w) = f.get_mut::<fix::wall_gran_region::WallGranRegion>() {
+                let _ = w.resolve_region(world);
+            }
+        }
+    }
+
     pub fn step_variables(&self) -> Vec<String> {
         let mut out: Vec<String> = Vec::new();
         for v in self.fixes.iter().flat_map(|f| f.step_variables()) {

@@ -82,6 +82,7 @@ impl Engine {
         env: &mut Env,
         step: i64,
     ) -> Result<(), EvalError> {
+        self.physics.resolve_wall_regions(&self.world);
         let names = self.physics.step_variables();
         if names.is_empty() {
             return Ok(());

@@ -130,29 +130,7 @@ impl WallGranRegion {
     pub fn init(&mut self, world: &World) -> Result<(), Diagnostic> {
         self.dt = world.dt;
         self.model.init();
-        let r = world
-            .regions
-            .iter()
-            .find(|r| r.id == self.region_id)
-            .ok_or_else(|| {
-                Diagnostic::error("Region ID for fix wall/gran/region does not exist")
-            })?;
-        if r.style != self.region.style
-            || r.shape != self.region.shape
-            || r.interior != self.region.interior
-        {
-            // a redefined region is a new object in LAMMPS, with its motion from rest
-            self.region = r.clone();
-            if self.region.tmax() != self.tmax {
-                // a new layout: start without contacts
-                self.tmax = self.region.tmax();
-                let n = self.ncontact.len();
-                self.ncontact = vec![0; n];
-                self.walls = vec![0; n * self.tmax];
-                self.history = vec![0.0; n * self.tmax * self.size_history];
-                self.c2r = vec![0; self.tmax];
-            }
-        }
+        self.resolve_region(world)?;
         self.region.init_motion();
         if self.tags != world.atoms.tag {
             let old_tags = std::mem::take(&mut self.tags);
@@ -167,6 +145,33 @@ impl WallGranRegion {
             self.tags = old_tags;
             self.permute(&perm);
             self.tags = world.atoms.tag.clone();
+        }
+        Ok(())
+    }
+
+    /// The region looked up again by ID: a redefined one (LAMMPS: a new object) replaces
+    /// the fix's copy, its motion from rest. The run setup calls this before it reads
+    /// the step variables, so a region redefined with `rotate v_x` is fed at the setup.
+    pub fn resolve_region(&mut self, world: &World) -> Result<(), Diagnostic> {
+        let r = world
+            .regions
+            .iter()
+            .find(|r| r.id == self.region_id)
+            .ok_or_else(|| {
+                Diagnostic::error("Region ID for fix wall/gran/region does not exist")
+            })?;
+        if !same_definition(r, &self.region) {
+            // a redefined region is a new object in LAMMPS, with its motion from rest
+            self.region = r.clone();
+            if self.region.tmax() != self.tmax {
+                // a new layout: start without contacts
+                self.tmax = self.region.tmax();
+                let n = self.ncontact.len();
+                self.ncontact = vec![0; n];
+                self.walls = vec![0; n * self.tmax];
+                self.history = vec![0.0; n * self.tmax * self.size_history];
+                self.c2r = vec![0; self.tmax];
+            }
         }
         Ok(())
     }
@@ -366,6 +371,21 @@ impl WallGranRegion {
 }
 
 /// `fix ID group wall/gran/region ...` (the fix table's parser).
+/// Whether `a` and `b` are one region definition (the fix's copy carries motion state,
+/// which a redefinition, even with a new `move`/`rotate`, starts afresh).
+fn same_definition(a: &Region, b: &Region) -> bool {
+    let motion = |r: &Region| {
+        r.motion
+            .as_ref()
+            .map(|m| (m.moving, m.vars.clone(), m.rotation.clone()))
+    };
+    a.style == b.style
+        && a.shape == b.shape
+        && a.interior == b.interior
+        && a.open == b.open
+        && motion(a) == motion(b)
+}
+
 pub(super) fn parse(a: &super::Args) -> Result<Box<dyn super::FixStyle>, Diagnostic> {
     Ok(Box::new(WallGranRegion::parse(a.cmd, a.world, a.rest)?))
 }
