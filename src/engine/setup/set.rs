@@ -12,7 +12,7 @@ use crate::script::command::{Command, Env, Word};
 
 pub(crate) const REGISTRY: &[Entry] = &[
     e("set", Cmd, Partial, "type, type/fraction, x y z, vx vy vz, mass, diameter, density, density/disc, omega (constants or v_); type/ratio, type/subset, image refused"),
-    e("velocity", Cmd, Partial, "create (dist, mom, loop all/local, sum), set (units, sum, NULL, v_), zero linear; rot yes, loop geom, temp/bias, scale, ramp refused"),
+    e("velocity", Cmd, Partial, "create (dist, mom, loop all/local/geom, sum), set (units, sum, NULL, v_), zero linear; rot yes, temp/bias, scale, ramp refused"),
 ];
 
 pub(crate) const COMMANDS: &[(&str, Handler)] =
@@ -316,7 +316,7 @@ impl Engine {
         }
         let mut sum = false;
         let mut lattice_units = true;
-        let (mut mom, mut gaussian, mut loop_local) = (true, false, false);
+        let (mut mom, mut gaussian, mut looping) = (true, false, VelocityLoop::All);
         let mut i = 2 + nfixed;
         while i < cmd.args.len() {
             let kw = &cmd.args[i];
@@ -344,15 +344,10 @@ impl Engine {
                     }
                 }
                 "loop" => {
-                    loop_local = match v.text.as_str() {
-                        "all" => false,
-                        "local" => true,
-                        "geom" => {
-                            return Err(err_at(
-                                v,
-                                "velocity loop geom is not supported by lmp-rs yet",
-                            ))
-                        }
+                    looping = match v.text.as_str() {
+                        "all" => VelocityLoop::All,
+                        "local" => VelocityLoop::Local,
+                        "geom" => VelocityLoop::Geom,
                         _ => return Err(illegal(cmd, v, "loop must be all, local or geom")),
                     }
                 }
@@ -381,7 +376,7 @@ impl Engine {
                     "seed must be a positive 32-bit integer",
                 ));
             }
-            return self.velocity_create(cmd, bit, t_desired, seed, mom, gaussian, loop_local, sum);
+            return self.velocity_create(cmd, bit, t_desired, seed, mom, gaussian, looping, sum);
         }
         if style.text == "zero" {
             let what = &cmd.args[2];
@@ -445,7 +440,7 @@ impl Engine {
         seed: i64,
         mom: bool,
         gaussian: bool,
-        loop_local: bool,
+        looping: VelocityLoop,
         sum: bool,
     ) -> Result<(), Diagnostic> {
         let n = self.world.atoms.len();
@@ -469,7 +464,17 @@ impl Engine {
             atoms.v[m][1] = r[1] * factor;
             atoms.v[m][2] = if dim3 { r[2] * factor } else { 0.0 };
         };
-        if loop_local {
+        if looping == VelocityLoop::Geom {
+            // one generator per atom, seeded by a hash of the seed and its coordinates:
+            // the same velocities whatever the atom order or the process count
+            for m in 0..n {
+                if self.world.atoms.mask[m] & bit != 0 {
+                    let mut g = RanPark::reset(seed as i32, self.world.atoms.x[m]);
+                    let r = draw(&mut g);
+                    assign(&mut self.world.atoms, m, r);
+                }
+            }
+        } else if looping == VelocityLoop::Local {
             for _ in 0..100 {
                 rng.uniform();
             }
@@ -669,6 +674,14 @@ fn set_scalar(
         _ => {}
     }
     Ok(())
+}
+
+/// `velocity create ... loop all|local|geom`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum VelocityLoop {
+    All,
+    Local,
+    Geom,
 }
 
 /// LAMMPS's Park–Miller minimal standard generator (random_park.cpp).
