@@ -386,6 +386,8 @@ mod engine_agreement {
             "gran/hooke",
             "gran/hooke/history",
             "gran/hertz/history",
+            "hybrid",
+            "hybrid/overlay",
         ];
         let regions: &[&str] = &["block", "sphere", "cylinder", "plane", "union", "intersect"];
         let computes: &[&str] = &[

@@ -26,6 +26,8 @@ struct Variant {
 enum Plan {
     /// Runs as shipped; thermo compared.
     Compare,
+    /// Runs as shipped; every thermo value equal to the last bit.
+    Exact,
     /// (text lmp-rs's error contains, what is missing) — the first blocker met stops it.
     Blocked {
         needs: &'static [(&'static str, &'static str)],
@@ -85,6 +87,32 @@ const DECKS: &[Deck] = &[
         runs: &[1000, 500],
         thermo: 100,
         plan: Plan::Compare,
+    },
+    // pair_style hybrid gran/hooke, a container redefined between runs with and
+    // without `rotate v_theta` (fix wall/gran/region takes up the new region)
+    Deck {
+        path: "granregion/in.granregion.box",
+        runs: &[1000, 1000, 1000, 1000, 1000],
+        thermo: 50,
+        plan: Plan::Exact,
+    },
+    Deck {
+        path: "granregion/in.granregion.funnel",
+        runs: &[1000, 1000, 1000],
+        thermo: 100,
+        plan: Plan::Blocked {
+            needs: &[("neighbor style multi", "neighbor multi (issue #20)")],
+            variant: None,
+        },
+    },
+    Deck {
+        path: "granregion/in.granregion.mixer",
+        runs: &[1000, 1000],
+        thermo: 100,
+        plan: Plan::Blocked {
+            needs: &[("neighbor style multi", "neighbor multi (issue #20)")],
+            variant: None,
+        },
     },
 ];
 
@@ -154,7 +182,11 @@ fn compare_deck(d: &Deck, variant: Option<&Variant>) {
     let (files, deck) = prepare(d, variant);
     let lmp = run_lmp(&files, &deck, &[]);
     let rs = run_rs(&files, &deck, &[]);
-    if let Err(report) = compare(&lmp, &rs, Tolerance::default()) {
+    let tol = match d.plan {
+        Plan::Exact => live_deck::EXACT,
+        _ => Tolerance::default(),
+    };
+    if let Err(report) = compare(&lmp, &rs, tol) {
         let what = variant.map(|v| v.why).unwrap_or("as shipped");
         panic!("{} ({what}) differs from lmp:\n{report}", d.path);
     }
@@ -166,7 +198,7 @@ fn check(path: &str) {
         .find(|d| d.path == path)
         .unwrap_or_else(|| panic!("{path} is not in DECKS"));
     match &d.plan {
-        Plan::Compare => compare_deck(d, None),
+        Plan::Compare | Plan::Exact => compare_deck(d, None),
         Plan::Blocked { needs, variant } => {
             let (files, deck) = prepare(d, None);
             let rs = run_rs(&files, &deck, &[]);
@@ -194,7 +226,7 @@ fn check(path: &str) {
 #[test]
 fn every_example_deck_is_in_the_table() {
     let mut found = Vec::new();
-    for dir in ["granular", "pour"] {
+    for dir in ["granular", "pour", "granregion"] {
         let p = std::path::Path::new(EXAMPLES).join(dir);
         for e in std::fs::read_dir(&p)
             .unwrap_or_else(|e| panic!("{}: {e} (install Debian's lammps-examples)", p.display()))
@@ -235,4 +267,19 @@ fn granular_in_pour_flatwall() {
 #[test]
 fn granular_in_pour_drum() {
     check("granular/in.pour.drum");
+}
+
+#[test]
+fn granregion_in_granregion_box() {
+    check("granregion/in.granregion.box");
+}
+
+#[test]
+fn granregion_in_granregion_funnel() {
+    check("granregion/in.granregion.funnel");
+}
+
+#[test]
+fn granregion_in_granregion_mixer() {
+    check("granregion/in.granregion.mixer");
 }

@@ -98,10 +98,19 @@ fn excuse_lammps_bugs(
 }
 
 fn run_cases(filter: impl Fn(&str) -> bool) {
+    run_cases_to(filter, 1e-6)
+}
+
+/// [`run_cases`] with every value equal to the last bit.
+fn run_cases_exact(filter: impl Fn(&str) -> bool) {
+    run_cases_to(filter, 0.0)
+}
+
+fn run_cases_to(filter: impl Fn(&str) -> bool, rtol: f64) {
     let all = cases();
     assert!(!all.is_empty(), "no goldens found under golden/");
     let tol = Tolerance {
-        rtol: 1e-6,
+        rtol,
         atol: 0.0,
         column_scaled: false,
     };
@@ -144,6 +153,14 @@ fn region_walls_and_atom_edits_match_lammps() {
     // branch regions: wall/gran/region on moving and rotating regions, delete_atoms,
     // displace_atoms
     run_cases(|n| n.starts_with("region_"));
+}
+
+/// Issue #20: pair_style hybrid and hybrid/overlay over granular sub-styles (skip lists,
+/// a mixed pair, two history layouts, one style twice, a pair none), velocity loop geom;
+/// bit for bit.
+#[test]
+fn hybrid_pair_styles_match_lammps_bit_for_bit() {
+    run_cases_exact(|n| n.starts_with("hybrid_"));
 }
 
 /// Every golden file is byte for byte what tools/make-golden recorded from `lmp` (its

@@ -186,12 +186,27 @@ impl ClassicPair {
 
     /// `init_one` for every pair: cutsq (index i*(n+1)+j).
     pub fn init(&self, dyn_: &[f64], frz: &[f64]) -> Result<Vec<f64>, Diagnostic> {
+        self.init_pairs(dyn_, frz, None)
+    }
+
+    /// [`ClassicPair::init`]; as a hybrid sub-style only the pairs with `used`.
+    pub fn init_pairs(
+        &self,
+        dyn_: &[f64],
+        frz: &[f64],
+        used: Option<&[bool]>,
+    ) -> Result<Vec<f64>, Diagnostic> {
         let n = self.ntypes;
         let g = |v: &[f64], k: usize| v.get(k).copied().unwrap_or(0.0);
         let mut cutsq = vec![0.0; (n + 1) * (n + 1)];
         for i in 1..=n {
             for j in i..=n {
-                if !self.set[i * (n + 1) + j] {
+                if used.is_some_and(|u| !u.get(i * (n + 1) + j).copied().unwrap_or(false)) {
+                    continue;
+                }
+                // as a hybrid sub-style a pair may be mixed onto it unset (LAMMPS's
+                // hybrid calls its init_one, which checks nothing)
+                if used.is_none() && !self.set[i * (n + 1) + j] {
                     return Err(Diagnostic::error(format!(
                         "All pair coeffs are not set (types {i} {j})"
                     ))
@@ -352,6 +367,10 @@ impl Pair for ClassicPair {
 
     fn init(&mut self, ctx: &PairInit) -> Result<Vec<f64>, Diagnostic> {
         ClassicPair::init(self, ctx.dynamic_radius, ctx.frozen_radius)
+    }
+
+    fn init_subset(&mut self, ctx: &PairInit, used: &[bool]) -> Result<Vec<f64>, Diagnostic> {
+        self.init_pairs(ctx.dynamic_radius, ctx.frozen_radius, Some(used))
     }
 
     fn compute(&self, mut call: ForceCall) {

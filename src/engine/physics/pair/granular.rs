@@ -181,11 +181,23 @@ impl PairGranular {
         maxrad_dynamic: &[f64],
         maxrad_frozen: &[f64],
     ) -> Result<Vec<f64>, Diagnostic> {
+        self.init_pairs(maxrad_dynamic, maxrad_frozen, None)
+    }
+
+    /// [`PairGranular::init`]; as a hybrid sub-style, `used` names the pairs it must
+    /// have (the others are neither checked nor given a cutoff).
+    pub fn init_pairs(
+        &mut self,
+        maxrad_dynamic: &[f64],
+        maxrad_frozen: &[f64],
+        used: Option<&[bool]>,
+    ) -> Result<Vec<f64>, Diagnostic> {
         let n = self.ntypes;
         let n1 = n + 1;
+        let wanted = |k: usize| used.is_none_or(|u| u.get(k).copied().unwrap_or(false));
         for i in 1..=n {
             for j in i..=n {
-                if self.coeffs[i * n1 + j].is_none() {
+                if wanted(i * n1 + j) && self.coeffs[i * n1 + j].is_none() {
                     return Err(Diagnostic::error(format!(
                         "pair granular: no pair_coeff was given for types {i} {j}"
                     ))
@@ -245,7 +257,7 @@ impl PairGranular {
         let mut cutsq = vec![0.0; n1 * n1];
         for i in 1..=n {
             for j in i..=n {
-                let Some(c) = self.coeffs[i * n1 + j] else {
+                let Some(c) = self.coeffs[i * n1 + j].filter(|_| wanted(i * n1 + j)) else {
                     continue;
                 };
                 let cut = self.init_one(&c, i, j, maxrad_dynamic, maxrad_frozen);

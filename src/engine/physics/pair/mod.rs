@@ -10,6 +10,7 @@
 
 pub mod classic;
 pub mod granular;
+pub mod hybrid;
 pub mod liggghts;
 pub mod liggghts_props;
 
@@ -91,6 +92,14 @@ pub trait Pair: std::fmt::Debug + Send + Sync {
     /// Run init: checks every type pair is set and returns cutsq, indexed i*(n+1)+j.
     fn init(&mut self, ctx: &PairInit) -> Result<Vec<f64>, Diagnostic>;
 
+    /// Run init as a `pair_style hybrid` sub-style: only the type pairs with `used`
+    /// (index i*(n+1)+j) must be set, and only theirs get a cutoff (LAMMPS's hybrid
+    /// calls the sub-style's `init_one` for its own pairs only).
+    fn init_subset(&mut self, ctx: &PairInit, used: &[bool]) -> Result<Vec<f64>, Diagnostic> {
+        let _ = used;
+        self.init(ctx)
+    }
+
     /// One force evaluation over the half neighbour list.
     fn compute(&self, call: ForceCall);
 
@@ -120,12 +129,20 @@ pub trait Pair: std::fmt::Debug + Send + Sync {
 pub(crate) type PairNew = fn(&Command, &World) -> Result<Box<dyn Pair>, Diagnostic>;
 
 /// Style name → constructor, joined from the rows each style file declares.
-pub(crate) const STYLES: &[&[(&str, PairNew)]] =
-    &[granular::STYLES, classic::STYLES, liggghts::STYLES];
+pub(crate) const STYLES: &[&[(&str, PairNew)]] = &[
+    granular::STYLES,
+    classic::STYLES,
+    liggghts::STYLES,
+    hybrid::STYLES,
+];
 
 /// The pair styles' registry rows, each declared beside its code.
-pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] =
-    &[granular::REGISTRY, classic::REGISTRY, liggghts::REGISTRY];
+pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
+    granular::REGISTRY,
+    classic::REGISTRY,
+    liggghts::REGISTRY,
+    hybrid::REGISTRY,
+];
 
 /// The constructor of pair style `name`, if lmp-rs has it.
 pub(crate) fn constructor(name: &str) -> Option<PairNew> {

@@ -42,6 +42,10 @@ impl Pair for PairGranular {
         PairGranular::init(self, ctx.dynamic_radius, ctx.frozen_radius)
     }
 
+    fn init_subset(&mut self, ctx: &PairInit, used: &[bool]) -> Result<Vec<f64>, Diagnostic> {
+        self.init_pairs(ctx.dynamic_radius, ctx.frozen_radius, Some(used))
+    }
+
     fn compute(&self, call: ForceCall) {
         match call.kernel {
             Some((model, hot)) => hot.compute(
