@@ -134,12 +134,13 @@ impl Clone for PairHybrid {
     }
 }
 
-/// A word that ends a sub-style's settings: the name of a pair style.
+/// A word that ends a sub-style's settings: the name of a pair style (`none` is not
+/// one: LAMMPS hands it to the sub-style as a setting).
 fn is_style_name(w: &str) -> bool {
-    constructor(w).is_some()
-        || crate::registry::find(crate::registry::Kind::PairStyle, w).is_some()
-        || w.starts_with("hybrid")
-        || w == "none"
+    w != "none"
+        && (constructor(w).is_some()
+            || crate::registry::find(crate::registry::Kind::PairStyle, w).is_some()
+            || w.starts_with("hybrid"))
 }
 
 impl PairHybrid {
