@@ -177,6 +177,7 @@ const SOURCES: &[&[&[Entry]]] = {
             change_box::REGISTRY,
             lattice::REGISTRY,
             region::REGISTRY,
+            region::cone::REGISTRY,
             create::REGISTRY,
             set::REGISTRY,
             group::REGISTRY,
@@ -389,7 +390,15 @@ mod engine_agreement {
             "hybrid",
             "hybrid/overlay",
         ];
-        let regions: &[&str] = &["block", "sphere", "cylinder", "plane", "union", "intersect"];
+        let regions: &[&str] = &[
+            "block",
+            "sphere",
+            "cylinder",
+            "cone",
+            "plane",
+            "union",
+            "intersect",
+        ];
         let computes: &[&str] = &[
             "temp",
             "ke",

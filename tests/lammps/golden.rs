@@ -163,6 +163,13 @@ fn hybrid_pair_styles_match_lammps_bit_for_bit() {
     run_cases_exact(|n| n.starts_with("hybrid_"));
 }
 
+/// Issue #20: region cone as a granular wall (inside, outside, open faces 1-3, each
+/// axis, lattice units) and as create_atoms's region; bit for bit.
+#[test]
+fn cone_regions_match_lammps_bit_for_bit() {
+    run_cases_exact(|n| n.starts_with("region_cone"));
+}
+
 /// Every golden file is byte for byte what tools/make-golden recorded from `lmp` (its
 /// sha256 is in meta.json), so none has been edited by hand or lost from the repository.
 #[test]

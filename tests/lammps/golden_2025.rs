@@ -99,6 +99,11 @@ fn lammps_2025_reproduces_its_pour_and_region_goldens() {
 }
 
 #[test]
+fn lammps_2025_reproduces_its_hybrid_goldens() {
+    run_cases(|n| n.starts_with("hybrid"));
+}
+
+#[test]
 fn lammps_2025_reproduces_its_settling_goldens() {
     run_cases(|n| n.starts_with("settle"));
 }
@@ -277,6 +282,12 @@ fn lmp_rs_2025_reproduces_the_dislocation_goldens() {
 #[test]
 fn lmp_rs_2025_reproduces_the_pour_and_region_goldens() {
     run_lmp_rs_cases(|n| n.starts_with("pour") || n.starts_with("region"));
+}
+
+/// Issue #20: pair_style hybrid/hybrid/overlay with granular sub-styles.
+#[test]
+fn lmp_rs_2025_reproduces_the_hybrid_goldens() {
+    run_lmp_rs_cases(|n| n.starts_with("hybrid"));
 }
 
 #[test]

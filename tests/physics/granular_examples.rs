@@ -91,3 +91,72 @@ fn hybrid_errors_use_lammps_words() {
         );
     }
 }
+
+/// `region cone` as create_atoms's region, LAMMPS 2021's bound quirks included (`hi`
+/// is the box edge when `lo` is EDGE; a y-axis cone's `hi INF` is the box edge): the
+/// atoms created are lmp's, position for position.
+#[test]
+fn cone_regions_fill_like_lammps() {
+    for cone in [
+        "z 0.5 -0.5 1 3.5 EDGE 2",
+        "y 0 0 3 0.5 -3 INF",
+        "x 1 1 0 2.5 INF 4 side out",
+        "z 0 0 2 2 -2 2 units lattice",
+        "x 0 0.5 2.5 1 EDGE EDGE open 2",
+    ] {
+        let deck = format!(
+            "units lj\natom_style sphere\nboundary p p p\nregion box block -5 5 -5 5 -5 5\n\
+             create_box 1 box\nlattice sc 0.8\nregion c cone {cone}\ncreate_atoms 1 region c\n\
+             dump d all custom 1 dump.c id x y z\ndump_modify d format float %.17g sort id\n\
+             thermo_style custom step atoms\nrun 0\n"
+        );
+        let lmp = run_lmp(&files(&deck), "in.deck", &[]);
+        let rs = run_rs(&files(&deck), "in.deck", &[]);
+        if let Err(report) = compare(&lmp, &rs, EXACT) {
+            panic!("create_atoms in cone {cone} differs from lmp:\n{report}");
+        }
+    }
+}
+
+/// Bad `region cone` lines: lmp's words, exit 2.
+#[test]
+fn cone_errors_use_lammps_words() {
+    let head = "units lj\natom_style sphere\nregion box block -5 5 -5 5 -5 5\ncreate_box 1 box\n";
+    for (line, message) in [
+        (
+            "region c cone z 0 0 1 2 -1 1 open 4",
+            "Invalid region cone open setting",
+        ),
+        (
+            "region c cone w 0 0 1 2 -1 1",
+            "Illegal region cylinder command",
+        ),
+        (
+            "region c cone z 0 0 -1 2 -1 1",
+            "Illegal radius in region cone command",
+        ),
+        (
+            "region c cone z 0 0 0 0 -1 1",
+            "Illegal radius in region cone command",
+        ),
+        (
+            "region c cone z 0 0 1 2 1 1",
+            "Illegal cone length in region cone command",
+        ),
+    ] {
+        let deck = format!("{head}{line}\n");
+        let lmp = run_lmp_any(&files(&deck), "in.deck");
+        assert!(
+            lmp.log.contains(&format!("ERROR: {message}")),
+            "lmp no longer says '{message}' for {line}:\n{}",
+            lmp.log
+        );
+        let rs = run_rs(&files(&deck), "in.deck", &[]);
+        assert_eq!(rs.code, Some(2), "{line}: lmp-rs exit code\n{}", rs.stderr);
+        assert!(
+            rs.stderr.contains(message),
+            "{line}: lmp-rs's error does not say '{message}':\n{}",
+            rs.stderr
+        );
+    }
+}

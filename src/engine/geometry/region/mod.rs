@@ -1,4 +1,4 @@
-//! The `region` command: block, sphere, cylinder, plane, union and intersect with
+//! The `region` command: block, sphere, cylinder, cone, plane, union and intersect with
 //! `units box|lattice` (LAMMPS's default is lattice), `side in|out`, `INF`/`EDGE` bounds
 //! and the time-dependent `move v_x v_y v_z` / `rotate v_theta Px Py Pz Rx Ry Rz`
 //! keywords. Inside tests are inclusive, as in region_block.cpp & co.
@@ -13,6 +13,7 @@
 //! * the first step after a region is defined differences against a zero displacement;
 //! * move displacements are not scaled by the lattice (only the rotation point is).
 
+pub(crate) mod cone;
 mod motion;
 mod parse;
 mod surface;
@@ -24,12 +25,11 @@ use crate::script::command::Command;
 
 /// The `region` command's row, then its styles' rows (dispatched by `parse::STYLES`).
 pub(crate) const REGISTRY: &[Entry] = &[
-    e("region", Kind::Command, Partial, "block, sphere, cylinder, plane, union, intersect; units, side, move, rotate (equal-style v_), open, delete; variable shape parameters refused"),
+    e("region", Kind::Command, Partial, "block, sphere, cylinder, cone, plane, union, intersect; units, side, move, rotate (equal-style v_), open, delete; variable shape parameters refused"),
     e("block", Kind::Region, Full, ""),
     e("sphere", Kind::Region, Full, ""),
     e("cylinder", Kind::Region, Full, ""),
     e("prism", Kind::Region, No, ""),
-    e("cone", Kind::Region, No, ""),
     e("plane", Kind::Region, Full, ""),
     e("union", Kind::Region, Full, "sub-regions copied at definition"),
     e("intersect", Kind::Region, Full, "sub-regions copied at definition"),
@@ -62,6 +62,8 @@ pub enum Shape {
         p: [f64; 3],
         n: [f64; 3],
     },
+    /// `cone` (cone.rs).
+    Cone(cone::Cone),
     /// Copies of the sub-regions as they were when this region was defined.
     Union(Vec<Region>),
     Intersect(Vec<Region>),
@@ -169,6 +171,7 @@ impl Region {
             Shape::Plane { p, n } => {
                 (x[0] - p[0]) * n[0] + (x[1] - p[1]) * n[1] + (x[2] - p[2]) * n[2] >= 0.0
             }
+            Shape::Cone(c) => c.inside(x),
         }
     }
 
@@ -222,6 +225,7 @@ impl Region {
                 acc?
             }
             Shape::Plane { .. } => return None,
+            Shape::Cone(c) => c.extent(),
             Shape::Block { lo, hi } => (*lo, *hi),
             Shape::Sphere { c, r } => (
                 [c[0] - r, c[1] - r, c[2] - r],

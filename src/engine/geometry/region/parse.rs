@@ -11,16 +11,16 @@ use crate::engine::state::system::Domain;
 use crate::script::command::{Command, Word};
 
 /// What a shape parser sees: the command, its style word, the lattice scale, the box.
-struct ShapeArgs<'a> {
+pub(super) struct ShapeArgs<'a> {
     cmd: &'a Command,
     style: &'a Word,
-    scale: [f64; 3],
-    domain: Option<&'a Domain>,
+    pub(super) scale: [f64; 3],
+    pub(super) domain: Option<&'a Domain>,
 }
 
 impl ShapeArgs<'_> {
     /// Shape parameter `k` (argument 2 + k).
-    fn a(&self, k: usize) -> &Word {
+    pub(super) fn a(&self, k: usize) -> &Word {
         &self.cmd.args[2 + k]
     }
 }
@@ -33,6 +33,7 @@ const STYLES: &[(&str, usize, ShapeParser)] = &[
     ("block", 6, block),
     ("sphere", 4, sphere),
     ("cylinder", 6, cylinder),
+    ("cone", 7, super::cone::parse),
     ("plane", 6, plane),
 ];
 
@@ -66,7 +67,7 @@ impl Region {
                 1 + subs.len()
             }
             (None, "none") => return Err(err_at(style, "Unrecognized region style 'none'")),
-            (None, "cone" | "prism" | "ellipsoid") => {
+            (None, "prism" | "ellipsoid") => {
                 return Err(err_at(
                     style,
                     format!("Region style {} is not supported by lmp-rs yet", style.text),
@@ -219,6 +220,9 @@ fn options<'a>(cmd: &'a Command, style: &Word, first: usize) -> Result<Options<'
                 }
                 if style.text == "cylinder" && f > 3 {
                     return Err(err_at(v, "Invalid region cylinder open setting"));
+                }
+                if style.text == "cone" && f > 3 {
+                    return Err(err_at(v, "Invalid region cone open setting"));
                 }
                 o.open[f as usize - 1] = true;
                 i += 2;

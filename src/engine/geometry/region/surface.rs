@@ -8,7 +8,7 @@ impl Region {
     pub(super) fn cmax(&self) -> usize {
         match &self.shape {
             Shape::Block { .. } => 6,
-            Shape::Cylinder { .. } => 3,
+            Shape::Cylinder { .. } | Shape::Cone(_) => 3,
             Shape::Union(s) | Shape::Intersect(s) => s.iter().map(|r| r.cmax()).sum(),
             _ => 1,
         }
@@ -68,7 +68,7 @@ impl Region {
     pub(super) fn curved_contact(&self, c: &Contact) -> bool {
         match &self.shape {
             Shape::Sphere { .. } => true,
-            Shape::Cylinder { .. } => c.radius != 0.0,
+            Shape::Cylinder { .. } | Shape::Cone(_) => c.radius != 0.0,
             _ => false,
         }
     }
@@ -77,7 +77,7 @@ impl Region {
     pub fn tmax(&self) -> usize {
         match &self.shape {
             Shape::Block { .. } if self.interior => 3,
-            Shape::Cylinder { .. } if self.interior => 2,
+            Shape::Cylinder { .. } | Shape::Cone(_) if self.interior => 2,
             Shape::Union(s) | Shape::Intersect(s) => {
                 if self.interior {
                     s.iter().map(|r| r.tmax()).sum()
@@ -232,6 +232,7 @@ impl Region {
                     });
                 }
             }
+            Shape::Cone(cone) => cone.surface_interior(x, cutoff, &self.open, out),
             Shape::Union(subs) => self.compound_surface(subs, true, x, cutoff, true, out),
             Shape::Intersect(subs) => self.compound_surface(subs, false, x, cutoff, true, out),
         }
@@ -297,6 +298,11 @@ impl Region {
                         radius: 0.0,
                         iwall: 0,
                     });
+                }
+            }
+            Shape::Cone(cone) => {
+                if let Some((xp, crad)) = cone.exterior_point(x, cutoff, &self.open) {
+                    add(xp, crad);
                 }
             }
             Shape::Union(subs) => self.compound_surface(subs, true, x, cutoff, false, out),
@@ -515,7 +521,7 @@ fn nearest(candidates: impl Iterator<Item = (f64, [f64; 3])>) -> (f64, [f64; 3])
 }
 
 /// Region::point_on_line_segment: the point of segment a-b nearest to c.
-fn point_on_line_segment(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
+pub(super) fn point_on_line_segment(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
     let ba = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
     let ca = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
     let t = (ca[0] * ba[0] + ca[1] * ba[1] + ca[2] * ba[2])
