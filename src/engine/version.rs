@@ -215,6 +215,9 @@ pub struct Semantics {
     /// `neigh_modify delay` when the deck does not set it (2025 §8: 10 in 2021, 0 in
     /// 2025). It changes when lists are rebuilt, so the neighbour counts in the log.
     pub neigh_delay_default: i64,
+    /// create_atoms random takes `overlap D` and `maxtry N` and gives up on an atom after
+    /// maxtry attempts (2025 §9; 2021 refuses the keywords and tries until one fits).
+    pub create_atoms_overlap: bool,
     /// The log layout (2025 §7).
     pub log_layout: LogLayout,
 }
@@ -249,6 +252,7 @@ pub const SWITCHES: &[SwitchInfo] = &[
     sw("tsuji_refuses_cohesion", "1.16", "2025 refuses damping tsuji with dmt or jkr"),
     sw("jkr_form", "1.17", "JKR: 2025 uses the mixed modulus itself and a new pull-off reach (force bits and contact lifetime)"),
     sw("neigh_delay_default", "8", "neigh_modify delay when the deck sets none: 10 in 2021, 0 in 2025 (when lists are rebuilt)"),
+    sw("create_atoms_overlap", "9", "create_atoms random: 2021 tries each atom until it fits, without overlap/maxtry; 2025 gives up after maxtry (1000) attempts and takes overlap D"),
 ];
 
 const fn sw(name: &'static str, item: &'static str, what: &'static str) -> SwitchInfo {
@@ -279,6 +283,7 @@ impl Semantics {
             "tsuji_refuses_cohesion" => a.tsuji_refuses_cohesion != b.tsuji_refuses_cohesion,
             "jkr_form" => a.jkr_form != b.jkr_form,
             "neigh_delay_default" => a.neigh_delay_default != b.neigh_delay_default,
+            "create_atoms_overlap" => a.create_atoms_overlap != b.create_atoms_overlap,
             _ => false,
         }
     }
@@ -305,6 +310,7 @@ impl Semantics {
         tsuji_refuses_cohesion: false,
         jkr_form: JkrForm::Lammps2021,
         neigh_delay_default: 10,
+        create_atoms_overlap: false,
         log_layout: LogLayout::Lammps2021,
     };
 
@@ -331,6 +337,7 @@ impl Semantics {
         tsuji_refuses_cohesion: true,
         jkr_form: JkrForm::Lammps2025,
         neigh_delay_default: 0,
+        create_atoms_overlap: true,
         log_layout: LogLayout::Lammps2025,
     };
 }

@@ -144,6 +144,9 @@ pub fn consulted(cmds: &[Command]) -> Vec<&'static str> {
                 _ => {}
             },
             "neigh_modify" if words.contains(&"delay") => delay_set = true,
+            "create_atoms" if words.get(1) == Some(&"random") => {
+                add("create_atoms_overlap", &mut used)
+            }
             _ => {}
         }
     }

@@ -170,6 +170,12 @@ fn cone_regions_match_lammps_bit_for_bit() {
     run_cases_exact(|n| n.starts_with("region_cone"));
 }
 
+/// Issue #20: create_atoms random (box and region, 3-d and 2-d); bit for bit.
+#[test]
+fn create_atoms_random_matches_lammps_bit_for_bit() {
+    run_cases_exact(|n| n.starts_with("create_random"));
+}
+
 /// Every golden file is byte for byte what tools/make-golden recorded from `lmp` (its
 /// sha256 is in meta.json), so none has been edited by hand or lost from the repository.
 #[test]

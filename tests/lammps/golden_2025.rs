@@ -100,7 +100,7 @@ fn lammps_2025_reproduces_its_pour_and_region_goldens() {
 
 #[test]
 fn lammps_2025_reproduces_its_hybrid_goldens() {
-    run_cases(|n| n.starts_with("hybrid"));
+    run_cases(|n| n.starts_with("hybrid") || n.starts_with("create_random"));
 }
 
 #[test]
@@ -284,10 +284,11 @@ fn lmp_rs_2025_reproduces_the_pour_and_region_goldens() {
     run_lmp_rs_cases(|n| n.starts_with("pour") || n.starts_with("region"));
 }
 
-/// Issue #20: pair_style hybrid/hybrid/overlay with granular sub-styles.
+/// Issue #20: pair_style hybrid/hybrid/overlay with granular sub-styles, create_atoms
+/// random.
 #[test]
 fn lmp_rs_2025_reproduces_the_hybrid_goldens() {
-    run_lmp_rs_cases(|n| n.starts_with("hybrid"));
+    run_lmp_rs_cases(|n| n.starts_with("hybrid") || n.starts_with("create_random"));
 }
 
 #[test]

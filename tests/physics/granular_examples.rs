@@ -4,7 +4,9 @@
 
 use crate::support::live_deck;
 
-use live_deck::{compare, run_lmp, run_lmp_any, run_rs, EXACT};
+use live_deck::{
+    compare, lines_with, run_lmp, run_lmp_2025, run_lmp_any, run_rs, run_rs_2025, EXACT,
+};
 
 fn files(deck: &str) -> Vec<(String, String)> {
     vec![("in.deck".to_string(), deck.to_string())]
@@ -156,6 +158,56 @@ fn cone_errors_use_lammps_words() {
         assert!(
             rs.stderr.contains(message),
             "{line}: lmp-rs's error does not say '{message}':\n{}",
+            rs.stderr
+        );
+    }
+}
+
+/// `create_atoms random` with LAMMPS 2025's `overlap` and `maxtry` (and the attempt bound
+/// that applies without them): `lmp-rs -lammps 2025` against the 2025 binary, atom for
+/// atom, with its "Only inserted" warnings; LAMMPS 2021 has neither keyword, and lmp-rs
+/// refuses them there in its words.
+#[test]
+fn create_atoms_random_overlap_maxtry_match_lammps_2025() {
+    let deck = "units lj\natom_style sphere\nboundary p p f\n\
+                region box block 0 10 0 10 0 10 units box\ncreate_box 2 box\n\
+                region a sphere 1 1 1 0.5 units box\nregion b sphere 9 9 9 0.5 units box\n\
+                region u union 2 a b\nregion s sphere 5 5 5 1 side out units box\n\
+                create_atoms 1 random 50 4811 NULL\n\
+                create_atoms 1 random 300 4711 NULL overlap 1.3 maxtry 5\n\
+                create_atoms 2 random 200 4712 s overlap 0.8\n\
+                create_atoms 2 random 100 991 u\n\
+                create_atoms 1 random 100 992 u maxtry 2000\n\
+                dump d all custom 1 dump.c id type x y z\n\
+                dump_modify d format float %.17g sort id\nthermo_style custom step atoms\nrun 0\n";
+    let lmp = run_lmp_2025(&files(deck), "in.deck", &[]);
+    let rs = run_rs_2025(&files(deck), "in.deck", &[]);
+    if let Err(report) = compare(&lmp, &rs, EXACT) {
+        panic!("create_atoms random overlap/maxtry differs from LAMMPS 2025:\n{report}");
+    }
+    let msgs = ["Created", "WARNING: Only inserted"];
+    let theirs = lines_with(&lmp.log, &msgs);
+    assert_eq!(lines_with(&rs.log, &msgs), theirs);
+    assert!(
+        theirs.iter().filter(|l| l.starts_with("WARNING")).count() >= 2,
+        "the deck no longer makes LAMMPS 2025 give up on atoms:\n{theirs:?}"
+    );
+    for kw in ["overlap 1.0", "maxtry 10"] {
+        let bad = format!(
+            "units lj\natom_style sphere\nregion box block 0 4 0 4 0 4\ncreate_box 1 box\n\
+             create_atoms 1 random 10 4811 NULL {kw}\n"
+        );
+        let lmp = run_lmp_any(&files(&bad), "in.deck");
+        assert!(
+            lmp.log.contains("ERROR: Illegal create_atoms command"),
+            "{}",
+            lmp.log
+        );
+        let rs = run_rs(&files(&bad), "in.deck", &[]);
+        assert_eq!(rs.code, Some(2), "{kw}: {}", rs.stderr);
+        assert!(
+            rs.stderr.contains("Illegal create_atoms command"),
+            "{}",
             rs.stderr
         );
     }

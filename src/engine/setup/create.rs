@@ -4,6 +4,7 @@
 use crate::diag::Diagnostic;
 use crate::engine::geometry::region::Region;
 use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
+use crate::engine::setup::create_random::{Random, Site, DEFAULT_MAXTRY};
 use crate::engine::setup::lattice::{Lattice, LatticeStyle};
 use crate::engine::setup::Handler;
 use crate::engine::state::system::{Domain, Face};
@@ -25,7 +26,7 @@ pub(crate) const REGISTRY: &[Entry] = &[
         "create_atoms",
         Cmd,
         Partial,
-        "box, region, single; basis, units, remap; random/mol/var refused",
+        "box, region, single, random (overlap, maxtry: 2025 only); basis, units, remap; mol/var refused",
     ),
 ];
 
@@ -148,13 +149,26 @@ impl Engine {
         }
         let t_w = cmd.arg(0, "atom type")?;
         let style_w = cmd.arg(1, "create_atoms style (box, region or single)")?;
-        let (style, iarg) = self.create_style(cmd, style_w)?;
+        let (mut style, iarg) = self.create_style(cmd, style_w)?;
         let ntype = parse_i64(t_w)?;
         let opts = self.create_options(cmd, iarg, ntype, lat.basis.len())?;
+        if let CreateStyle::Random(r) = &mut style {
+            r.overlap = opts.overlap;
+            r.maxtry = opts.maxtry.unwrap_or(DEFAULT_MAXTRY);
+        }
         if ntype <= 0 || ntype as usize > self.world.ntypes {
             return Err(err_at(t_w, "Invalid atom type in create_atoms command"));
         }
-        let created = self.create_sites(&style, &opts, &lat, &domain, style_w, ntype)?;
+        let (created, failed) = self.create_sites(&style, &opts, &lat, &domain, style_w, ntype)?;
+        if failed > 0 {
+            if let CreateStyle::Random(r) = &style {
+                env.out.message(&format!(
+                    "WARNING: Only inserted {} particles out of {} (src/src/create_atoms.cpp:937)",
+                    created.len(),
+                    r.n
+                ));
+            }
+        }
         let mut next = self.world.atoms.tag.iter().copied().max().unwrap_or(0);
         let count = created.len();
         for (x, t) in created {
@@ -204,10 +218,38 @@ impl Engine {
                 (CreateStyle::Single(x), 5)
             }
             "random" => {
-                return Err(err_at(
-                    style_w,
-                    "create_atoms random is not supported by lmp-rs yet",
-                ))
+                let n_w = cmd.arg(2, "number of atoms")?;
+                let seed_w = cmd.arg(3, "random seed")?;
+                let r = cmd.arg(4, "region ID or NULL")?;
+                let region = if r.text == "NULL" {
+                    None
+                } else {
+                    Some(
+                        self.regions
+                            .iter()
+                            .position(|x| x.id == r.text)
+                            .ok_or_else(|| err_at(r, "Create_atoms region ID does not exist"))?,
+                    )
+                };
+                let n = parse_i64(n_w)?;
+                let seed = parse_i64(seed_w)?;
+                if n < 0 {
+                    return Err(illegal(cmd, n_w, "the number of atoms must be >= 0"));
+                }
+                if seed <= 0 || seed > i64::from(i32::MAX) {
+                    return Err(illegal(cmd, seed_w, "the seed must be a positive integer"));
+                }
+                (
+                    CreateStyle::Random(Random {
+                        n: n as usize,
+                        seed: seed as i32,
+                        region,
+                        overlap: None,
+                        maxtry: DEFAULT_MAXTRY,
+                        bounded: self.world.lammps.semantics().create_atoms_overlap,
+                    }),
+                    5,
+                )
             }
             _ => {
                 return Err(illegal(
@@ -231,7 +273,10 @@ impl Engine {
             basistype: vec![ntype; nbasis],
             lattice_units: true,
             remap: false,
+            overlap: None,
+            maxtry: None,
         };
+        let has_overlap = self.world.lammps.semantics().create_atoms_overlap;
         while iarg < cmd.args.len() {
             let kw = &cmd.args[iarg];
             match kw.text.as_str() {
@@ -259,6 +304,33 @@ impl Engine {
                     o.remap = crate::engine::setup::args::parse_yes_no(cmd, v)?;
                     iarg += 2;
                 }
+                "overlap" | "maxtry" if has_overlap => {
+                    let v = cmd.arg(iarg + 1, &format!("{} value", kw.text))?;
+                    if kw.text == "overlap" {
+                        let d = parse_f64(v)?;
+                        if d <= 0.0 {
+                            return Err(err_at(
+                                v,
+                                format!("Illegal create_atoms overlap value: {}", v.text),
+                            ));
+                        }
+                        o.overlap = Some(d);
+                    } else {
+                        let n = parse_i64(v)?;
+                        if n <= 0 {
+                            return Err(err_at(
+                                v,
+                                format!("Illegal create_atoms maxtry value {}", v.text),
+                            ));
+                        }
+                        o.maxtry = Some(n as usize);
+                    }
+                    iarg += 2;
+                }
+                "overlap" | "maxtry" => {
+                    return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))
+                        .with_help("LAMMPS 29 Sep 2021 has no overlap/maxtry keywords; a later release does (lmp-rs -lammps 2025)"))
+                }
                 "mol" | "var" | "set" | "rotate" | "ratio" | "subset" => {
                     return Err(err_at(
                         kw,
@@ -283,8 +355,8 @@ impl Engine {
         domain: &Domain,
         style_w: &Word,
         ntype: i64,
-    ) -> Result<Vec<([f64; 3], usize)>, Diagnostic> {
-        let is_lattice_style = !matches!(style, CreateStyle::Single(_));
+    ) -> Result<(Vec<Site>, usize), Diagnostic> {
+        let is_lattice_style = matches!(style, CreateStyle::Box | CreateStyle::Region(_));
         if is_lattice_style && lat.basis.is_empty() {
             return Err(err_at(
                 style_w,
@@ -305,8 +377,12 @@ impl Engine {
             }
         }
         let inside = |x: &[f64; 3]| (0..3).all(|k| x[k] >= sublo[k] && x[k] < subhi[k]);
-        match *style {
-            CreateStyle::Single(mut x) => {
+        match style {
+            CreateStyle::Random(r) => {
+                let region = r.region.and_then(|ri| self.regions.get(ri));
+                r.sites(domain, region, &self.world.atoms, ntype as usize, style_w)
+            }
+            &CreateStyle::Single(mut x) => {
                 let mut created = Vec::new();
                 if o.lattice_units {
                     x[0] *= lat.spacing[0];
@@ -319,14 +395,15 @@ impl Engine {
                 if inside(&x) {
                     created.push((x, ntype as usize));
                 }
-                Ok(created)
+                Ok((created, 0))
             }
             CreateStyle::Box | CreateStyle::Region(_) => {
-                let region = match *style {
-                    CreateStyle::Region(ri) => self.regions.get(ri).cloned(),
+                let region = match style {
+                    &CreateStyle::Region(ri) => self.regions.get(ri).cloned(),
                     _ => None,
                 };
                 lattice_sites(lat, domain, region.as_ref(), &o.basistype, inside, style_w)
+                    .map(|v| (v, 0))
             }
         }
     }
@@ -338,6 +415,7 @@ enum CreateStyle {
     /// The index into the engine's regions.
     Region(usize),
     Single([f64; 3]),
+    Random(Random),
 }
 
 /// The keywords of `create_atoms`.
@@ -345,6 +423,9 @@ struct CreateOptions {
     basistype: Vec<i64>,
     lattice_units: bool,
     remap: bool,
+    /// `overlap D`, `maxtry N` (LAMMPS 2025's random style).
+    overlap: Option<f64>,
+    maxtry: Option<usize>,
 }
 
 /// Map a point into the periodic box (LAMMPS `Domain::remap` without image bookkeeping).

@@ -8,6 +8,7 @@
 pub mod args;
 pub mod change_box;
 pub mod create;
+pub mod create_random;
 pub mod datafile;
 pub mod edit;
 pub mod fixvars;
