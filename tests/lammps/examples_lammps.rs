@@ -96,24 +96,65 @@ const DECKS: &[Deck] = &[
         thermo: 50,
         plan: Plan::Exact,
     },
+    // the variants: neighbor bin for multi, no comm_style/comm_modify mode multi, no
+    // cpu column; the rest as shipped (the funnel's cone and cylinder with open faces
+    // in a union, the mixer's rotating blades in an intersect, fix pour, fix balance)
     Deck {
         path: "granregion/in.granregion.funnel",
-        runs: &[1000, 1000, 1000],
+        runs: &[2000, 1000, 1000],
         thermo: 100,
         plan: Plan::Blocked {
             needs: &[("neighbor style multi", "neighbor multi (issue #20)")],
-            variant: None,
+            variant: Some(Variant {
+                edits: GRANREGION_BIN_EDITS_FUNNEL,
+                why: "neighbor bin, comm_modify vel yes, no cpu column",
+            }),
         },
     },
     Deck {
         path: "granregion/in.granregion.mixer",
-        runs: &[1000, 1000],
+        runs: &[2000, 1000],
         thermo: 100,
         plan: Plan::Blocked {
             needs: &[("neighbor style multi", "neighbor multi (issue #20)")],
-            variant: None,
+            variant: Some(Variant {
+                edits: GRANREGION_BIN_EDITS_MIXER,
+                why: "neighbor bin, comm_modify vel yes, no cpu column",
+            }),
         },
     },
+];
+
+/// granregion's funnel and mixer without what lmp-rs lacks (neighbor multi, comm_style,
+/// comm_modify mode multi) and without the cpu column; thermo every 100 steps.
+const GRANREGION_BIN_EDITS_FUNNEL: &[(&str, &str)] = &[
+    (
+        "neighbor        ${skin} multi",
+        "neighbor        ${skin} bin",
+    ),
+    ("thermo \t\t${logfreq}", "thermo 100"),
+    ("comm_style\tbrick\n", ""),
+    (
+        "comm_modify \tmode multi group all vel yes",
+        "comm_modify vel yes",
+    ),
+    ("custom step cpu atoms ke", "custom step atoms ke"),
+];
+const GRANREGION_BIN_EDITS_MIXER: &[(&str, &str)] = &[
+    (
+        "neighbor        ${skin} multi",
+        "neighbor        ${skin} bin",
+    ),
+    ("thermo \t\t${logfreq}", "thermo 100"),
+    ("comm_style\tbrick\n", ""),
+    (
+        "comm_modify \tmode multi group all vel yes",
+        "comm_modify vel yes",
+    ),
+    (
+        "custom step cpu atoms ke v_theta",
+        "custom step atoms ke v_theta",
+    ),
 ];
 
 /// The deck's directory as (name, text) files, the deck edited: runs, thermo, variant.
@@ -182,8 +223,10 @@ fn compare_deck(d: &Deck, variant: Option<&Variant>) {
     let (files, deck) = prepare(d, variant);
     let lmp = run_lmp(&files, &deck, &[]);
     let rs = run_rs(&files, &deck, &[]);
+    // the granregion decks (and their variants) to the last bit
     let tol = match d.plan {
         Plan::Exact => live_deck::EXACT,
+        _ if d.path.starts_with("granregion/") => live_deck::EXACT,
         _ => Tolerance::default(),
     };
     if let Err(report) = compare(&lmp, &rs, tol) {

@@ -170,6 +170,13 @@ fn cone_regions_match_lammps_bit_for_bit() {
     run_cases_exact(|n| n.starts_with("region_cone"));
 }
 
+/// Issue #20: union and intersect regions with moving and rotating sub-regions as
+/// walls (granregion.mixer's drum); bit for bit.
+#[test]
+fn compound_regions_with_moving_parts_match_lammps_bit_for_bit() {
+    run_cases_exact(|n| n.starts_with("region_mixer"));
+}
+
 /// Issue #20: create_atoms random (box and region, 3-d and 2-d); bit for bit.
 #[test]
 fn create_atoms_random_matches_lammps_bit_for_bit() {

@@ -31,8 +31,8 @@ pub(crate) const REGISTRY: &[Entry] = &[
     e("cylinder", Kind::Region, Full, ""),
     e("prism", Kind::Region, No, ""),
     e("plane", Kind::Region, Full, ""),
-    e("union", Kind::Region, Full, "sub-regions copied at definition"),
-    e("intersect", Kind::Region, Full, "sub-regions copied at definition"),
+    e("union", Kind::Region, Full, "sub-regions copied at definition; moving/rotating ones move as walls (zero wall velocity, as LAMMPS)"),
+    e("intersect", Kind::Region, Full, "sub-regions copied at definition; moving/rotating ones move as walls (zero wall velocity, as LAMMPS)"),
 ];
 
 /// LAMMPS's "infinite" region bound.
@@ -377,7 +377,7 @@ mod tests {
     }
 
     #[test]
-    fn dynamic_union_and_bad_rotation_are_refused() {
+    fn dynamic_sub_regions_are_taken_dynamic_union_and_bad_rotation_refused() {
         let e = Region::from_command(
             &cmd("region p plane 0 0 0 0 0 1 rotate v_t 0 0 0 0 0 0"),
             [1.0; 3],
@@ -385,8 +385,21 @@ mod tests {
             &[],
         );
         assert!(e.unwrap_err().message.contains("0 length rotation vector"));
+        // a moving sub-region is taken (issue #20), a moving union is not
         let a = region("region a sphere 0 0 0 1 move v_x NULL NULL");
-        let e = Region::from_command(&cmd("region u union 2 a a"), [1.0; 3], None, &[a]);
-        assert!(e.is_err());
+        let u = Region::from_command(
+            &cmd("region u union 2 a a"),
+            [1.0; 3],
+            None,
+            std::slice::from_ref(&a),
+        );
+        assert!(u.unwrap().is_dynamic());
+        let e = Region::from_command(
+            &cmd("region u union 2 a a move v_x NULL NULL"),
+            [1.0; 3],
+            None,
+            &[a],
+        );
+        assert!(e.unwrap_err().message.contains("cannot be dynamic"));
     }
 }

@@ -2,20 +2,52 @@
 //! before each use, the wall velocity, and the transforms between the moved region and
 //! its definition, with LAMMPS 29 Sep 2021's quirks (see the module docs).
 
-use super::{Contact, Region, Rotation};
+use super::{Contact, Region, Rotation, Shape};
 
 impl Region {
-    /// The variables a dynamic region reads each step.
+    /// The sub-regions of a union or intersect (their copies, which carry their motion).
+    fn subs_mut(&mut self) -> &mut [Region] {
+        match &mut self.shape {
+            Shape::Union(s) | Shape::Intersect(s) => s,
+            _ => &mut [],
+        }
+    }
+
+    fn subs(&self) -> &[Region] {
+        match &self.shape {
+            Shape::Union(s) | Shape::Intersect(s) => s,
+            _ => &[],
+        }
+    }
+
+    /// LAMMPS `dynamic`: the region moves or rotates, or a sub-region of it does.
+    pub fn is_dynamic(&self) -> bool {
+        self.motion.is_some() || self.subs().iter().any(Region::is_dynamic)
+    }
+
+    /// The variables a dynamic region (and its sub-regions, in order) reads each step.
     pub fn variables(&self) -> Vec<String> {
-        self.motion
+        let mut out = self
+            .motion
             .as_ref()
             .map(|m| m.variables())
-            .unwrap_or_default()
+            .unwrap_or_default();
+        for r in self.subs() {
+            for v in r.variables() {
+                if !out.contains(&v) {
+                    out.push(v);
+                }
+            }
+        }
+        out
     }
 
     /// LAMMPS `Region::prematch` → `pretransform`: read the motion variables, looked up
-    /// by name in `value`.
+    /// by name in `value`; a union or intersect moves its sub-regions instead.
     pub fn prematch(&mut self, value: &dyn Fn(&str) -> f64) {
+        for r in self.subs_mut() {
+            r.prematch(value);
+        }
         let Some(m) = self.motion.as_mut() else {
             return;
         };
@@ -34,13 +66,21 @@ impl Region {
     /// LAMMPS `Region::init` part that matters here: the velocity is recomputed once
     /// per step, starting afresh at each run.
     pub fn init_motion(&mut self) {
+        for r in self.subs_mut() {
+            r.init_motion();
+        }
         if let Some(m) = self.motion.as_mut() {
             m.vel_timestep = -1;
         }
     }
 
-    /// LAMMPS `Region::set_velocity`: finite-difference velocities of the motion.
+    /// LAMMPS `Region::set_velocity`: finite-difference velocities of the motion (a
+    /// compound region sets its sub-regions'; its own wall velocity stays zero, as in
+    /// LAMMPS 2021, whose union/intersect have no move or rotate of their own).
     pub fn set_velocity(&mut self, ntimestep: i64, dt: f64) {
+        for r in self.subs_mut() {
+            r.set_velocity(ntimestep, dt);
+        }
         let Some(m) = self.motion.as_mut() else {
             return;
         };

@@ -130,15 +130,7 @@ fn sub_regions(
             .iter()
             .find(|r| r.id == w.text)
             .ok_or_else(|| err_at(w, format!("Region {} region ID does not exist", style.text)))?;
-        if r.motion.is_some() {
-            return Err(err_at(
-                w,
-                format!(
-                    "Region {} with a moving or rotating sub-region is not supported by lmp-rs yet",
-                    style.text
-                ),
-            ));
-        }
+        // a dynamic sub-region's copy moves with it: the wall feeds its variables
         subs.push(r.clone());
     }
     Ok(subs)

@@ -259,7 +259,7 @@ impl WallGranRegion {
             self.permute(&perm);
             self.tags = atoms.tag.clone();
         }
-        let dynamic = self.region.motion.is_some();
+        let dynamic = self.region.is_dynamic();
         if dynamic {
             let values = std::mem::take(&mut self.values);
             self.region.prematch(&|name: &str| {
@@ -374,13 +374,21 @@ impl WallGranRegion {
 /// Whether `a` and `b` are one region definition (the fix's copy carries motion state,
 /// which a redefinition, even with a new `move`/`rotate`, starts afresh).
 fn same_definition(a: &Region, b: &Region) -> bool {
+    use crate::engine::geometry::region::Shape;
     let motion = |r: &Region| {
         r.motion
             .as_ref()
             .map(|m| (m.moving, m.vars.clone(), m.rotation.clone()))
     };
-    a.style == b.style
-        && a.shape == b.shape
+    let shape = match (&a.shape, &b.shape) {
+        (Shape::Union(x), Shape::Union(y)) | (Shape::Intersect(x), Shape::Intersect(y)) => {
+            x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same_definition(p, q))
+        }
+        (p, q) => p == q,
+    };
+    a.id == b.id
+        && a.style == b.style
+        && shape
         && a.interior == b.interior
         && a.open == b.open
         && motion(a) == motion(b)
