@@ -32,6 +32,7 @@ impl Bins {
             return Err("neighbor bins are out of date".into());
         }
         let nlocal = p.nlocal;
+        list.generation = next_generation();
         list.first.clear();
         list.j.clear();
         list.touch_bit.clear();
@@ -204,4 +205,13 @@ pub struct NeighList {
     pub j: Vec<u32>,
     /// rsq < (ri+rj)² when the list was built (LAMMPS's history bit).
     pub touch_bit: Vec<bool>,
+    /// A number no other build of any list has had (0: never built), so lists derived
+    /// from this one (pair hybrid's skip lists) know when to derive again.
+    pub generation: u64,
+}
+
+/// The next [`NeighList::generation`].
+fn next_generation() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }

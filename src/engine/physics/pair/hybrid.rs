@@ -91,14 +91,22 @@ impl Clone for Sub {
     }
 }
 
-/// One sub-style's skip list and its slots' history, rebuilt at each evaluation.
+/// One sub-style's skip list (derived again when the parent list is rebuilt) and the
+/// history of its slots.
 #[derive(Debug, Default)]
-struct Scratch {
+struct SubList {
     list: NeighList,
     /// The parent slot of each entry of `list`.
     slots: Vec<usize>,
     hist: Vec<f64>,
     touch: Vec<bool>,
+}
+
+/// The evaluation's scratch: the skip lists of the parent list of `generation`.
+#[derive(Debug, Default)]
+struct Scratch {
+    generation: Option<u64>,
+    subs: Vec<SubList>,
     vatom: Vec<[f64; 6]>,
     touch_or: Vec<bool>,
 }
@@ -467,12 +475,21 @@ impl Pair for PairHybrid {
         let direct =
             single && self.subs[0].ijskip.is_none() && self.subs[0].hist == (0, self.stride);
         // no history anywhere: the run keeps no touch flags
-        let has_touch = touch.len() == list.j.len();
+        let has_touch = touch.len() == list.j.len() && self.stride > 0;
         if !direct {
-            scr.touch_or.clear();
-            scr.touch_or.resize(touch.len(), false);
+            if scr.generation != Some(list.generation) || scr.subs.len() != self.subs.len() {
+                scr.subs.resize_with(self.subs.len(), SubList::default);
+                for (s, sl) in self.subs.iter().zip(scr.subs.iter_mut()) {
+                    derive(sl, s, list, p.type_.as_slice(), p.nlocal, self.ntypes);
+                }
+                scr.generation = Some(list.generation);
+            }
+            if has_touch {
+                scr.touch_or.clear();
+                scr.touch_or.resize(touch.len(), false);
+            }
         }
-        for s in &self.subs {
+        for (m, s) in self.subs.iter().enumerate() {
             if !single {
                 acc.virial = [0.0; 6];
                 if acc.virial_atom {
@@ -503,20 +520,23 @@ impl Pair for PairHybrid {
             if direct {
                 run(list, hist, touch, &mut *acc);
             } else {
-                gather(scr, s, list, p.type_.as_slice(), p.nlocal, self.ntypes);
+                let sl = &mut scr.subs[m];
                 let (off, dnum) = s.hist;
-                for (k, &slot) in scr.slots.iter().enumerate() {
-                    let src = slot * self.stride + off;
-                    scr.hist[k * dnum..(k + 1) * dnum].copy_from_slice(&hist[src..src + dnum]);
-                    if has_touch {
-                        scr.touch[k] = touch[slot];
+                let with_history = dnum > 0 && has_touch;
+                if with_history {
+                    for (k, &slot) in sl.slots.iter().enumerate() {
+                        let src = slot * self.stride + off;
+                        sl.hist[k * dnum..(k + 1) * dnum].copy_from_slice(&hist[src..src + dnum]);
+                        sl.touch[k] = touch[slot];
                     }
                 }
-                run(&scr.list, &mut scr.hist, &mut scr.touch, &mut *acc);
-                for (k, &slot) in scr.slots.iter().enumerate() {
-                    let dst = slot * self.stride + off;
-                    hist[dst..dst + dnum].copy_from_slice(&scr.hist[k * dnum..(k + 1) * dnum]);
-                    scr.touch_or[slot] |= scr.touch[k];
+                run(&sl.list, &mut sl.hist, &mut sl.touch, &mut *acc);
+                if with_history {
+                    for (k, &slot) in sl.slots.iter().enumerate() {
+                        let dst = slot * self.stride + off;
+                        hist[dst..dst + dnum].copy_from_slice(&sl.hist[k * dnum..(k + 1) * dnum]);
+                        scr.touch_or[slot] |= sl.touch[k];
+                    }
                 }
             }
             if !single {
@@ -583,13 +603,13 @@ fn run_sub(pair: &dyn Pair, mut call: ForceCall) {
 
 /// Sub-style `s`'s skip list from the parent `list` (NPairSkipSize: the parent's order,
 /// atoms of skipped types empty), with room for its history.
-fn gather(scr: &mut Scratch, s: &Sub, list: &NeighList, type_: &[usize], nlocal: usize, n: usize) {
+fn derive(sl: &mut SubList, s: &Sub, list: &NeighList, type_: &[usize], nlocal: usize, n: usize) {
     let n1 = n + 1;
-    let l = &mut scr.list;
+    let l = &mut sl.list;
     l.first.clear();
     l.j.clear();
     l.touch_bit.clear();
-    scr.slots.clear();
+    sl.slots.clear();
     for i in 0..nlocal {
         l.first.push(l.j.len());
         let ti = type_[i];
@@ -602,13 +622,14 @@ fn gather(scr: &mut Scratch, s: &Sub, list: &NeighList, type_: &[usize], nlocal:
             if keep {
                 l.j.push(j);
                 l.touch_bit.push(list.touch_bit[slot]);
-                scr.slots.push(slot);
+                sl.slots.push(slot);
             }
         }
     }
     l.first.push(l.j.len());
-    scr.hist.clear();
-    scr.hist.resize(scr.slots.len() * s.hist.1, 0.0);
-    scr.touch.clear();
-    scr.touch.resize(scr.slots.len(), false);
+    l.generation = list.generation;
+    sl.hist.clear();
+    sl.hist.resize(sl.slots.len() * s.hist.1, 0.0);
+    sl.touch.clear();
+    sl.touch.resize(sl.slots.len(), false);
 }
