@@ -476,8 +476,12 @@ impl Pair for PairHybrid {
             single && self.subs[0].ijskip.is_none() && self.subs[0].hist == (0, self.stride);
         // no history anywhere: the run keeps no touch flags
         let has_touch = touch.len() == list.j.len() && self.stride > 0;
+        // a new parent list: derive the skip lists and take the history the rebuild
+        // restored; else each skip list's history is still the one it left last time
+        let mut fresh = false;
         if !direct {
             if scr.generation != Some(list.generation) || scr.subs.len() != self.subs.len() {
+                fresh = true;
                 scr.subs.resize_with(self.subs.len(), SubList::default);
                 for (s, sl) in self.subs.iter().zip(scr.subs.iter_mut()) {
                     derive(sl, s, list, p.type_.as_slice(), p.nlocal, self.ntypes);
@@ -523,18 +527,23 @@ impl Pair for PairHybrid {
                 let sl = &mut scr.subs[m];
                 let (off, dnum) = s.hist;
                 let with_history = dnum > 0 && has_touch;
-                if with_history {
+                if with_history && fresh {
                     for (k, &slot) in sl.slots.iter().enumerate() {
                         let src = slot * self.stride + off;
-                        sl.hist[k * dnum..(k + 1) * dnum].copy_from_slice(&hist[src..src + dnum]);
+                        for c in 0..dnum {
+                            sl.hist[k * dnum + c] = hist[src + c];
+                        }
                         sl.touch[k] = touch[slot];
                     }
                 }
                 run(&sl.list, &mut sl.hist, &mut sl.touch, &mut *acc);
+                // the parent's copy stays current: the next rebuild saves from it
                 if with_history {
                     for (k, &slot) in sl.slots.iter().enumerate() {
                         let dst = slot * self.stride + off;
-                        hist[dst..dst + dnum].copy_from_slice(&sl.hist[k * dnum..(k + 1) * dnum]);
+                        for c in 0..dnum {
+                            hist[dst + c] = sl.hist[k * dnum + c];
+                        }
                         scr.touch_or[slot] |= sl.touch[k];
                     }
                 }
