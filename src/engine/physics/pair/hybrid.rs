@@ -488,7 +488,7 @@ impl Pair for PairHybrid {
                 }
                 scr.generation = Some(list.generation);
             }
-            if has_touch {
+            if has_touch && self.overlay {
                 scr.touch_or.clear();
                 scr.touch_or.resize(touch.len(), false);
             }
@@ -527,24 +527,36 @@ impl Pair for PairHybrid {
                 let sl = &mut scr.subs[m];
                 let (off, dnum) = s.hist;
                 let with_history = dnum > 0 && has_touch;
+                let stride = self.stride;
                 if with_history && fresh {
-                    for (k, &slot) in sl.slots.iter().enumerate() {
-                        let src = slot * self.stride + off;
-                        for c in 0..dnum {
-                            sl.hist[k * dnum + c] = hist[src + c];
-                        }
-                        sl.touch[k] = touch[slot];
+                    for ((&slot, h), t) in sl
+                        .slots
+                        .iter()
+                        .zip(sl.hist.chunks_exact_mut(dnum))
+                        .zip(sl.touch.iter_mut())
+                    {
+                        let src = &hist[slot * stride + off..][..dnum];
+                        h.iter_mut().zip(src).for_each(|(d, s)| *d = *s);
+                        *t = touch[slot];
                     }
                 }
                 run(&sl.list, &mut sl.hist, &mut sl.touch, &mut *acc);
                 // the parent's copy stays current: the next rebuild saves from it
                 if with_history {
-                    for (k, &slot) in sl.slots.iter().enumerate() {
-                        let dst = slot * self.stride + off;
-                        for c in 0..dnum {
-                            hist[dst + c] = sl.hist[k * dnum + c];
+                    for ((&slot, h), &t) in sl
+                        .slots
+                        .iter()
+                        .zip(sl.hist.chunks_exact(dnum))
+                        .zip(&sl.touch)
+                    {
+                        let dst = &mut hist[slot * stride + off..][..dnum];
+                        dst.iter_mut().zip(h).for_each(|(d, s)| *d = *s);
+                        // hybrid's pairs are disjoint; overlay's touch if any style does
+                        if self.overlay {
+                            scr.touch_or[slot] |= t;
+                        } else {
+                            touch[slot] = t;
                         }
-                        scr.touch_or[slot] |= sl.touch[k];
                     }
                 }
             }
@@ -562,7 +574,7 @@ impl Pair for PairHybrid {
                 }
             }
         }
-        if !direct && has_touch {
+        if !direct && has_touch && self.overlay {
             touch.copy_from_slice(&scr.touch_or);
         }
         if !single {
