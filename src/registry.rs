@@ -179,6 +179,7 @@ const SOURCES: &[&[&[Entry]]] = {
             change_box::REGISTRY,
             lattice::REGISTRY,
             region::REGISTRY,
+            region::cone::REGISTRY,
             create::REGISTRY,
             set::REGISTRY,
             group::REGISTRY,
@@ -389,8 +390,18 @@ mod engine_agreement {
             "gran/hooke",
             "gran/hooke/history",
             "gran/hertz/history",
+            "hybrid",
+            "hybrid/overlay",
         ];
-        let regions: &[&str] = &["block", "sphere", "cylinder", "plane", "union", "intersect"];
+        let regions: &[&str] = &[
+            "block",
+            "sphere",
+            "cylinder",
+            "cone",
+            "plane",
+            "union",
+            "intersect",
+        ];
         let computes: &[&str] = &[
             "temp",
             "ke",

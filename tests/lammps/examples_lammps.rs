@@ -26,6 +26,8 @@ struct Variant {
 enum Plan {
     /// Runs as shipped; thermo compared.
     Compare,
+    /// Runs as shipped; every thermo value equal to the last bit.
+    Exact,
     /// (text lmp-rs's error contains, what is missing) — the first blocker met stops it.
     Blocked {
         needs: &'static [(&'static str, &'static str)],
@@ -86,6 +88,73 @@ const DECKS: &[Deck] = &[
         thermo: 100,
         plan: Plan::Compare,
     },
+    // pair_style hybrid gran/hooke, a container redefined between runs with and
+    // without `rotate v_theta` (fix wall/gran/region takes up the new region)
+    Deck {
+        path: "granregion/in.granregion.box",
+        runs: &[1000, 1000, 1000, 1000, 1000],
+        thermo: 50,
+        plan: Plan::Exact,
+    },
+    // the variants: neighbor bin for multi, no comm_style/comm_modify mode multi, no
+    // cpu column; the rest as shipped (the funnel's cone and cylinder with open faces
+    // in a union, the mixer's rotating blades in an intersect, fix pour, fix balance)
+    Deck {
+        path: "granregion/in.granregion.funnel",
+        runs: &[2000, 1000, 1000],
+        thermo: 100,
+        plan: Plan::Blocked {
+            needs: &[("neighbor style multi", "neighbor multi (issue #20)")],
+            variant: Some(Variant {
+                edits: GRANREGION_BIN_EDITS_FUNNEL,
+                why: "neighbor bin, comm_modify vel yes, no cpu column",
+            }),
+        },
+    },
+    Deck {
+        path: "granregion/in.granregion.mixer",
+        runs: &[2000, 1000],
+        thermo: 100,
+        plan: Plan::Blocked {
+            needs: &[("neighbor style multi", "neighbor multi (issue #20)")],
+            variant: Some(Variant {
+                edits: GRANREGION_BIN_EDITS_MIXER,
+                why: "neighbor bin, comm_modify vel yes, no cpu column",
+            }),
+        },
+    },
+];
+
+/// granregion's funnel and mixer without what lmp-rs lacks (neighbor multi, comm_style,
+/// comm_modify mode multi) and without the cpu column; thermo every 100 steps.
+const GRANREGION_BIN_EDITS_FUNNEL: &[(&str, &str)] = &[
+    (
+        "neighbor        ${skin} multi",
+        "neighbor        ${skin} bin",
+    ),
+    ("thermo \t\t${logfreq}", "thermo 100"),
+    ("comm_style\tbrick\n", ""),
+    (
+        "comm_modify \tmode multi group all vel yes",
+        "comm_modify vel yes",
+    ),
+    ("custom step cpu atoms ke", "custom step atoms ke"),
+];
+const GRANREGION_BIN_EDITS_MIXER: &[(&str, &str)] = &[
+    (
+        "neighbor        ${skin} multi",
+        "neighbor        ${skin} bin",
+    ),
+    ("thermo \t\t${logfreq}", "thermo 100"),
+    ("comm_style\tbrick\n", ""),
+    (
+        "comm_modify \tmode multi group all vel yes",
+        "comm_modify vel yes",
+    ),
+    (
+        "custom step cpu atoms ke v_theta",
+        "custom step atoms ke v_theta",
+    ),
 ];
 
 /// The deck's directory as (name, text) files, the deck edited: runs, thermo, variant.
@@ -154,7 +223,13 @@ fn compare_deck(d: &Deck, variant: Option<&Variant>) {
     let (files, deck) = prepare(d, variant);
     let lmp = run_lmp(&files, &deck, &[]);
     let rs = run_rs(&files, &deck, &[]);
-    if let Err(report) = compare(&lmp, &rs, Tolerance::default()) {
+    // the granregion decks (and their variants) to the last bit
+    let tol = match d.plan {
+        Plan::Exact => live_deck::EXACT,
+        _ if d.path.starts_with("granregion/") => live_deck::EXACT,
+        _ => Tolerance::default(),
+    };
+    if let Err(report) = compare(&lmp, &rs, tol) {
         let what = variant.map(|v| v.why).unwrap_or("as shipped");
         panic!("{} ({what}) differs from lmp:\n{report}", d.path);
     }
@@ -166,7 +241,7 @@ fn check(path: &str) {
         .find(|d| d.path == path)
         .unwrap_or_else(|| panic!("{path} is not in DECKS"));
     match &d.plan {
-        Plan::Compare => compare_deck(d, None),
+        Plan::Compare | Plan::Exact => compare_deck(d, None),
         Plan::Blocked { needs, variant } => {
             let (files, deck) = prepare(d, None);
             let rs = run_rs(&files, &deck, &[]);
@@ -194,7 +269,7 @@ fn check(path: &str) {
 #[test]
 fn every_example_deck_is_in_the_table() {
     let mut found = Vec::new();
-    for dir in ["granular", "pour"] {
+    for dir in ["granular", "pour", "granregion"] {
         let p = std::path::Path::new(EXAMPLES).join(dir);
         for e in std::fs::read_dir(&p)
             .unwrap_or_else(|e| panic!("{}: {e} (install Debian's lammps-examples)", p.display()))
@@ -235,4 +310,19 @@ fn granular_in_pour_flatwall() {
 #[test]
 fn granular_in_pour_drum() {
     check("granular/in.pour.drum");
+}
+
+#[test]
+fn granregion_in_granregion_box() {
+    check("granregion/in.granregion.box");
+}
+
+#[test]
+fn granregion_in_granregion_funnel() {
+    check("granregion/in.granregion.funnel");
+}
+
+#[test]
+fn granregion_in_granregion_mixer() {
+    check("granregion/in.granregion.mixer");
 }

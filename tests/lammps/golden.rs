@@ -98,10 +98,19 @@ fn excuse_lammps_bugs(
 }
 
 fn run_cases(filter: impl Fn(&str) -> bool) {
+    run_cases_to(filter, 1e-6)
+}
+
+/// [`run_cases`] with every value equal to the last bit.
+fn run_cases_exact(filter: impl Fn(&str) -> bool) {
+    run_cases_to(filter, 0.0)
+}
+
+fn run_cases_to(filter: impl Fn(&str) -> bool, rtol: f64) {
     let all = cases();
     assert!(!all.is_empty(), "no goldens found under golden/");
     let tol = Tolerance {
-        rtol: 1e-6,
+        rtol,
         atol: 0.0,
         column_scaled: false,
     };
@@ -144,6 +153,34 @@ fn region_walls_and_atom_edits_match_lammps() {
     // branch regions: wall/gran/region on moving and rotating regions, delete_atoms,
     // displace_atoms
     run_cases(|n| n.starts_with("region_"));
+}
+
+/// Issue #20: pair_style hybrid and hybrid/overlay over granular sub-styles (skip lists,
+/// a mixed pair, two history layouts, one style twice, a pair none), velocity loop geom;
+/// bit for bit.
+#[test]
+fn hybrid_pair_styles_match_lammps_bit_for_bit() {
+    run_cases_exact(|n| n.starts_with("hybrid_"));
+}
+
+/// Issue #20: region cone as a granular wall (inside, outside, open faces 1-3, each
+/// axis, lattice units) and as create_atoms's region; bit for bit.
+#[test]
+fn cone_regions_match_lammps_bit_for_bit() {
+    run_cases_exact(|n| n.starts_with("region_cone"));
+}
+
+/// Issue #20: union and intersect regions with moving and rotating sub-regions as
+/// walls (granregion.mixer's drum); bit for bit.
+#[test]
+fn compound_regions_with_moving_parts_match_lammps_bit_for_bit() {
+    run_cases_exact(|n| n.starts_with("region_mixer"));
+}
+
+/// Issue #20: create_atoms random (box and region, 3-d and 2-d); bit for bit.
+#[test]
+fn create_atoms_random_matches_lammps_bit_for_bit() {
+    run_cases_exact(|n| n.starts_with("create_random"));
 }
 
 /// Every golden file is byte for byte what tools/make-golden recorded from `lmp` (its
