@@ -302,6 +302,10 @@ impl Engine {
                 .map_err(|d| d.with_span(cmd.name.span))?;
             self.check_thermo_init(&env.vars)
                 .map_err(|d| d.with_span(cmd.name.span))?;
+            // atoms the setup dropped outside the box (the first thermo line's check)
+            self.thermo.liggghts = super::physics::pair::liggghts::is_liggghts_deck(&self.physics);
+            self.lost_check(env)
+                .map_err(|d| d.with_span(cmd.name.span))?;
             // the first thermo line: its variables must parse and resolve every name they
             // use; check mode's values are placeholders, so errors that depend on a value
             // (a division by zero) do not count

@@ -228,6 +228,9 @@ pub struct Semantics {
     /// create_atoms random takes `overlap D` and `maxtry N` and gives up on an atom after
     /// maxtry attempts (2025 §10; 2021 refuses the keywords and tries until one fits).
     pub create_atoms_overlap: bool,
+    /// A granular pair style given before the box exists is refused (2021 adds its history
+    /// fix at pair_style: "Fix command before simulation box is defined"; 2025 §11).
+    pub pair_style_needs_box: bool,
     /// The log layout (2025 §7).
     pub log_layout: LogLayout,
     /// The compressor of `.gz`, `.zst`, ... dump files (2025 §9).
@@ -264,6 +267,7 @@ pub const SWITCHES: &[SwitchInfo] = &[
     sw("tsuji_refuses_cohesion", "1.16", "2025 refuses damping tsuji with dmt or jkr"),
     sw("jkr_form", "1.17", "JKR: 2025 uses the mixed modulus itself and a new pull-off reach (force bits and contact lifetime)"),
     sw("neigh_delay_default", "8", "neigh_modify delay when the deck sets none: 10 in 2021, 0 in 2025 (when lists are rebuilt)"),
+    sw("pair_style_needs_box", "11", "a granular pair_style before create_box: refused by 2021 (its internal fix needs the box), accepted by 2025"),
     sw("create_atoms_overlap", "10", "create_atoms random: 2021 tries each atom until it fits, without overlap/maxtry; 2025 gives up after maxtry (1000) attempts and takes overlap D"),
 ];
 
@@ -296,6 +300,7 @@ impl Semantics {
             "jkr_form" => a.jkr_form != b.jkr_form,
             "neigh_delay_default" => a.neigh_delay_default != b.neigh_delay_default,
             "create_atoms_overlap" => a.create_atoms_overlap != b.create_atoms_overlap,
+            "pair_style_needs_box" => a.pair_style_needs_box != b.pair_style_needs_box,
             _ => false,
         }
     }
@@ -323,6 +328,7 @@ impl Semantics {
         jkr_form: JkrForm::Lammps2021,
         neigh_delay_default: 10,
         create_atoms_overlap: false,
+        pair_style_needs_box: true,
         log_layout: LogLayout::Lammps2021,
         dump_compression: DumpCompression::GzipForGzZst,
     };
@@ -351,6 +357,7 @@ impl Semantics {
         jkr_form: JkrForm::Lammps2025,
         neigh_delay_default: 0,
         create_atoms_overlap: true,
+        pair_style_needs_box: false,
         log_layout: LogLayout::Lammps2025,
         dump_compression: DumpCompression::ByExtension,
     };

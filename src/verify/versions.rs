@@ -115,13 +115,18 @@ pub fn consulted(cmds: &[Command]) -> Vec<&'static str> {
     let mut granular = false;
     let mut any_pair = false;
     let mut delay_set = false;
+    let mut box_defined = false;
     for c in cmds {
         let words: Vec<&str> = c.args.iter().map(|w| w.text.as_str()).collect();
         match c.name.text.as_str() {
             "pair_style" => {
                 granular = words.first() == Some(&"granular");
                 any_pair = true;
+                if !box_defined && !matches!(words.first(), Some(&"none" | &"gran")) {
+                    add("pair_style_needs_box", &mut used);
+                }
             }
+            "create_box" | "read_data" | "read_restart" => box_defined = true,
             "pair_coeff" if granular => contact_words(&words, true, &mut |n| add(n, &mut used)),
             "compute" if granular && words.get(2) == Some(&"pair/local") => {
                 add("pair_single", &mut used)

@@ -305,6 +305,23 @@ impl Physics {
         if let Some(p) = self.pair.as_mut().filter(|p| p.pair().name() == style.text) {
             return p.pair_mut().restyle(cmd, world);
         }
+        // LAMMPS 2021's granular pair styles add their history fix in the constructor,
+        // which needs the box (LIGGGHTS's `gran` does not)
+        if world.domain.is_none()
+            && style.text != "gran"
+            && world.lammps.semantics().pair_style_needs_box
+            && pair::constructor(&style.text).is_some()
+        {
+            return Err(Diagnostic::error_at(
+                cmd.name.span,
+                format!("Pair style {} before simulation box is defined", style.text),
+            )
+            .with_help(
+                "LAMMPS 2021 refuses this line as \"Fix command before simulation box is \
+                 defined\": the granular pair styles add an internal fix here, which needs \
+                 the box; move pair_style after create_box (LAMMPS 2025 accepts it)",
+            ));
+        }
         let Some(new) = pair::constructor(&style.text) else {
             // a LAMMPS or LIGGGHTS style lmp-rs lacks, or a misspelling (with a near name)
             let (msg, near) = crate::registry::names::style_error(

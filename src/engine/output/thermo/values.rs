@@ -188,7 +188,7 @@ impl Engine {
         }
         for f in fields {
             if let ThermoValue::Fix(id, _) = &f.value {
-                if !self.physics.has_fix(id) {
+                if !self.fix_exists(id) {
                     return missing("Could not find thermo fix ID");
                 }
             }
