@@ -75,6 +75,9 @@ fn quote(w: &Word) -> String {
     let needs = w.quoted || t.is_empty() || t.contains(char::is_whitespace) || t.contains('#');
     if !needs {
         t.clone()
+    } else if t.contains('\n') {
+        // only triple quotes span lines in LAMMPS
+        format!("\"\"\"{t}\"\"\"")
     } else if !t.contains('"') {
         format!("\"{t}\"")
     } else if !t.contains('\'') {
@@ -137,6 +140,14 @@ mod tests {
             "create_atoms 1 single 0 0 0 units lattice"
         );
         assert_eq!(normalize(&cmd("create_atoms 1 box")), "create_atoms 1 box");
+    }
+
+    #[test]
+    fn a_word_with_a_line_break_is_triple_quoted() {
+        let mut c = cmd("print x");
+        c.args[0].text = "a\nb".into();
+        c.args[0].quoted = true;
+        assert_eq!(normalize(&c), "print \"\"\"a\nb\"\"\"");
     }
 
     #[test]

@@ -513,8 +513,14 @@ mod tests {
             assert!(used.contains(&s), "{s}: {used:?}");
         }
         // classic pair styles consult none of the contact-law switches (README §3)
-        let used = consulted(&[cmd("pair_style gran/hooke 1 1 1 1 0.5 0")]);
+        let used = consulted(&[
+            cmd("create_box 1 b"),
+            cmd("pair_style gran/hooke 1 1 1 1 0.5 0"),
+        ]);
         assert_eq!(used, vec!["neigh_delay_default"]);
+        // before the box, 2021 refuses any granular pair style (2025 README §11)
+        let used = consulted(&[cmd("pair_style gran/hooke 1 1 1 1 0.5 0")]);
+        assert_eq!(used, vec!["pair_style_needs_box", "neigh_delay_default"]);
     }
 
     #[test]
