@@ -156,6 +156,10 @@ impl Engine {
         match w.text.as_str() {
             // LIGGGHTS's `granular` is its sphere style (same columns and per-atom data)
             "sphere" | "granular" => {
+                if let (Some(extra), "granular") = (cmd.args.get(1), w.text.as_str()) {
+                    // LIGGGHTS's AtomVec takes no argument after the style
+                    return Err(err_at(extra, "Invalid atom_style command"));
+                }
                 if let Some(flag) = cmd.args.get(1) {
                     match flag.text.as_str() {
                         "0" | "1" => {}

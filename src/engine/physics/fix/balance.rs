@@ -47,8 +47,26 @@ pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
         }
         let th = rest.get(1).ok_or_else(|| args::missing(cmd, "thresh"))?;
         args::float(th, "thresh")?;
-        rest.get(2)
+        let style = rest
+            .get(2)
             .ok_or_else(|| args::missing(cmd, "balance style (shift or rcb)"))?;
+        // FixBalance's own checks of its style words (it balances nothing on one process)
+        let illegal = |w: &crate::script::command::Word| {
+            Diagnostic::error_at(w.span, "Illegal fix balance command")
+        };
+        match style.text.as_str() {
+            "shift" => {
+                let last = rest.get(5).ok_or_else(|| illegal(style))?;
+                if args::int(&rest[4], "Niter")? <= 0 {
+                    return Err(illegal(&rest[4]));
+                }
+                if args::float(last, "stopthresh")? < 1.0 {
+                    return Err(illegal(last));
+                }
+            }
+            "rcb" => {}
+            _ => return Err(illegal(style)),
+        }
         Box::new(Balance {
             nevery: nevery_value,
         })

@@ -98,8 +98,15 @@ impl Bins {
             mbin[d] = n32;
         }
         let total = mbin[0] as f64 * mbin[1] as f64 * mbin[2] as f64 + 1.0;
-        if total > i32::MAX as f64 || total > 50_000_000.0 {
+        if total > i32::MAX as f64 {
             return Err("Too many neighbor bins".into());
+        }
+        if total > 50_000_000.0 {
+            return Err(format!(
+                "Too many neighbor bins ({total:.3e}; LAMMPS accepts up to 2^31, lmp-rs stops \
+                 at 5e7 to bound its memory: check the units and the box)"
+            )
+            .into());
         }
 
         let stencil = stencil(cutneighmax, binsize, bininv, mbin, dimension, newton);

@@ -122,14 +122,15 @@ fn evaluate_boolean_depth(s: &str, depth: usize) -> Result<f64, EvalError> {
                         }
                         (Op::Eq | Op::Ne, _, _) => return Err(bool_err()),
                         (_, _, BoolArg::Word(_)) => return Err(bool_err()),
-                        // LAMMPS checks only the right operand's kind; a word on the
-                        // left reads as 0.
-                        (_, a, BoolArg::Num(y)) => {
-                            let x = match a {
-                                BoolArg::Num(x) => x,
-                                BoolArg::Word(_) => 0.0,
-                            };
-                            apply_scalar(top, x, y)?
+                        (_, BoolArg::Num(x), BoolArg::Num(y)) => apply_scalar(top, x, y)?,
+                        // LAMMPS 2021 checks only the right operand's kind and compares
+                        // the left word's unset number; 2025 refuses it in these words
+                        (_, BoolArg::Word(_), BoolArg::Num(_)) => {
+                            return Err(EvalError::new(
+                                "If command boolean can only operate on numbers (LAMMPS 2021 \
+                                 accepts a word left of a comparison and compares an \
+                                 uninitialised value; LAMMPS 2025 refuses it too)",
+                            ))
                         }
                     }
                 };
