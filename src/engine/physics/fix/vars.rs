@@ -85,11 +85,12 @@ impl VarArg {
         vars: &dyn FixVars,
         fix: &str,
         atom_ok: bool,
-    ) -> Result<(), Diagnostic> {
-        let problem = match vars.style(&self.name) {
+    ) -> Result<VarStyle, Diagnostic> {
+        let style = vars.style(&self.name);
+        let problem = match style {
             VarStyle::Missing => "does not exist",
-            VarStyle::Equal => return Ok(()),
-            VarStyle::Atom if atom_ok => return Ok(()),
+            VarStyle::Equal => return Ok(style),
+            VarStyle::Atom if atom_ok => return Ok(style),
             _ => "is invalid style",
         };
         Err(Diagnostic::error(variable_message(
@@ -108,18 +109,12 @@ impl VarArg {
         fix: &str,
         atom_ok: bool,
     ) -> Result<(), Diagnostic> {
-        self.check(world, vars, fix, atom_ok)?;
-        match vars.style(&self.name) {
-            VarStyle::Equal => {
-                self.atom = false;
-                self.value = vars.equal(world, &self.name).map_err(Diagnostic::from)?;
-            }
-            VarStyle::Atom if atom_ok => {
-                self.atom = true;
-                self.per_atom = vars.atom(world, &self.name).map_err(Diagnostic::from)?;
-            }
-            // refused by the check above
-            _ => {}
+        if self.check(world, vars, fix, atom_ok)? == VarStyle::Equal {
+            self.atom = false;
+            self.value = vars.equal(world, &self.name).map_err(Diagnostic::from)?;
+        } else {
+            self.atom = true;
+            self.per_atom = vars.atom(world, &self.name).map_err(Diagnostic::from)?;
         }
         Ok(())
     }
