@@ -37,7 +37,7 @@ pub(super) fn run_deck(a: &RunArgs) -> i32 {
     };
     // The second line in the place of LAMMPS's "using 1 OpenMP thread(s) per MPI task".
     interp.env_mut().out.message(&format!(
-        "lmp-rs {} (LAMMPS {} semantics)\n  using {} thread(s)",
+        "lmp-rs {} (LAMMPS {} semantics)\n  a pool of {} thread(s); each run says how many it uses",
         env!("CARGO_PKG_VERSION"),
         a.lammps.banner_date(),
         rayon::current_num_threads()

@@ -359,6 +359,10 @@ impl Engine {
                 .map_err(|d| d.with_span(cmd.name.span))?;
         }
         self.setup_comm_warnings(env);
+        env.out
+            .message(&crate::engine::physics::parallel::thread_plan(
+                self.world.atoms.len(),
+            ));
         if !self.thermo.liggghts {
             env.out.screen_line("Setting up Verlet run ...");
             env.out

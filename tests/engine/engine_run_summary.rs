@@ -24,7 +24,7 @@ fn run_lmp_rs(dir: &std::path::Path, deck: &str) -> (bool, String) {
 }
 
 /// A log without what depends on the clock or the program: timings, the CPU table,
-/// the banner and thread count, the memory estimate, LAMMPS's `(src/file.cpp:N)` suffixes; runs of
+/// the banner and the thread lines, the memory estimate, LAMMPS's `(src/file.cpp:N)` suffixes; runs of
 /// blank lines collapse to one.
 fn comparable(log: &str) -> Vec<String> {
     let drop = |l: &str| {
@@ -37,7 +37,8 @@ fn comparable(log: &str) -> Vec<String> {
             || l.starts_with("LAMMPS (")
             || l.starts_with("lmp-rs ")
             || l.contains("OpenMP thread")
-            || (l.starts_with("  using ") && l.ends_with(" thread(s)"))
+            || l.starts_with("  a pool of ")
+            || l.starts_with("lmp-rs: this run uses ")
             || l.starts_with("Per MPI rank memory")
             || l.starts_with("Total wall time")
             || l.contains("CPU = ")

@@ -79,9 +79,57 @@ fn thread_count_from_the_flag_or_the_environment() {
             .trim()
             .to_string()
     };
-    assert_eq!(threads_line(Some("3"), None), "using 3 thread(s)");
-    assert_eq!(threads_line(Some("3"), Some("2")), "using 2 thread(s)");
-    assert_eq!(threads_line(None, Some("1")), "using 1 thread(s)");
+    let pool = |n| format!("a pool of {n} thread(s); each run says how many it uses");
+    assert_eq!(threads_line(Some("3"), None), pool(3));
+    assert_eq!(threads_line(Some("3"), Some("2")), pool(2));
+    assert_eq!(threads_line(None, Some("1")), pool(1));
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    assert_eq!(threads_line(None, None), format!("using {cores} thread(s)"));
+    assert_eq!(threads_line(None, None), pool(cores));
+}
+
+/// Each run's setup says how many threads it uses and why (#24): a small deck on a pool
+/// of two runs on one thread, below the parallel threshold, unless the threshold is moved.
+#[test]
+fn each_run_says_how_many_threads_it_uses() {
+    let deck = "atom_style sphere\nlattice sc 1.0\nregion b block 0 3 0 3 0 3\n\
+                create_box 1 b\ncreate_atoms 1 box\nrun 0\n";
+    let plan = |threads: &str, min: Option<&str>| {
+        let dir = tempfile::tempdir().expect("temp dir");
+        std::fs::write(dir.path().join("in.t"), deck).expect("write deck");
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_lmp-rs"));
+        cmd.current_dir(dir.path())
+            .args([
+                "-in", "in.t", "-log", "log.t", "-screen", "none", "-threads", threads,
+            ])
+            .env_remove("LMP_RS_PAR_MIN_ATOMS");
+        if let Some(m) = min {
+            cmd.env("LMP_RS_PAR_MIN_ATOMS", m);
+        }
+        let out = cmd.output().expect("run lmp-rs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let log = std::fs::read_to_string(dir.path().join("log.t")).expect("log");
+        log.lines()
+            .filter(|l| l.starts_with("lmp-rs: this run uses"))
+            .map(str::to_string)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        plan("2", None),
+        [
+            "lmp-rs: this run uses 1 thread: 27 atoms is below the parallel threshold of 4096 \
+          (LMP_RS_PAR_MIN_ATOMS)"
+        ]
+    );
+    assert_eq!(
+        plan("2", Some("10")),
+        ["lmp-rs: this run uses 2 threads: 27 atoms, parallel threshold 10 (LMP_RS_PAR_MIN_ATOMS)"]
+    );
+    assert_eq!(
+        plan("1", Some("10")),
+        ["lmp-rs: this run uses 1 thread: the pool has 1 (-threads or RAYON_NUM_THREADS)"]
+    );
 }

@@ -42,6 +42,32 @@ pub fn par_min_atoms() -> usize {
     })
 }
 
+/// Whether a step over `natoms` atoms runs its loops on the pool: only with several
+/// threads and at least [`par_min_atoms`] atoms.
+pub fn step_is_parallel(natoms: usize) -> bool {
+    rayon::current_num_threads() > 1 && natoms >= par_min_atoms()
+}
+
+/// The log line that says how many threads a run over `natoms` atoms uses, and why
+/// (the banner gives only the pool's size, which small decks do not use).
+pub fn thread_plan(natoms: usize) -> String {
+    let pool = rayon::current_num_threads();
+    let min = par_min_atoms();
+    if pool <= 1 {
+        "lmp-rs: this run uses 1 thread: the pool has 1 (-threads or RAYON_NUM_THREADS)".to_string()
+    } else if natoms < min {
+        format!(
+            "lmp-rs: this run uses 1 thread: {natoms} atoms is below the parallel threshold \
+             of {min} (LMP_RS_PAR_MIN_ATOMS)"
+        )
+    } else {
+        format!(
+            "lmp-rs: this run uses {pool} threads: {natoms} atoms, parallel threshold {min} \
+             (LMP_RS_PAR_MIN_ATOMS)"
+        )
+    }
+}
+
 /// Items per task in a parallel pass over `n` items: one contiguous piece per thread
 /// (a multiple of 64, the kernel's block), so that the evaluation and the gather give
 /// each thread the same range of slots and atoms every step and the data it writes

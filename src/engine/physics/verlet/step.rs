@@ -17,8 +17,7 @@ impl Physics {
         flags: ForceFlags,
         vars: &mut dyn fix::FixVars,
     ) -> Result<(), Diagnostic> {
-        let par =
-            rayon::current_num_threads() > 1 && world.atoms.len() >= parallel::par_min_atoms();
+        let par = parallel::step_is_parallel(world.atoms.len());
         let pool_thread = rayon::current_thread_index().is_some();
         if self.fixes.iter().any(Fix::has_vars) || vars.post_integrate_due(world.ntimestep + 1) {
             // Variables are evaluated on this thread: parallel loops only if it is a
