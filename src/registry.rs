@@ -85,7 +85,6 @@ pub const ENTRIES: &[Entry] = &[
     e("bond_coeff", Command, No, ""),
     e("bond_style", Command, No, ""),
     e("bond_write", Command, No, ""),
-    e("comm_style", Command, No, ""),
     e("create_bonds", Command, No, ""),
     e("delete_bonds", Command, No, ""),
     e("dielectric", Command, No, ""),

@@ -25,6 +25,9 @@ pub struct DataFile {
     pub lo: [f64; 3],
     pub hi: [f64; 3],
     pub atoms: Vec<DataAtom>,
+    /// A header line lmp-rs reads past but does not implement (a triclinic box's tilts),
+    /// for the reader to refuse after `check` has what it needs to carry on.
+    pub unsupported: Option<String>,
 }
 
 /// Mass of a sphere of diameter `d` and density `rho` as LAMMPS computes it on read
@@ -139,10 +142,10 @@ fn parse_text(text: &str) -> Result<DataFile, String> {
             [lo, hi, "ylo", "yhi"] => (d.lo[1], d.hi[1]) = (num(lo, n)?, num(hi, n)?),
             [lo, hi, "zlo", "zhi"] => (d.lo[2], d.hi[2]) = (num(lo, n)?, num(hi, n)?),
             [_, "bonds" | "angles" | "dihedrals" | "impropers"] => {}
-            [_, _, "xy", "xz", "yz"] => {
-                return Err(format!(
+            [_, _, _, "xy", "xz", "yz"] => {
+                d.unsupported.get_or_insert(format!(
                     "line {n}: triclinic boxes are not supported by lmp-rs yet"
-                ))
+                ));
             }
             _ => break,
         }

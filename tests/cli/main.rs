@@ -9,6 +9,7 @@ mod cli;
 mod diff_logs;
 mod emit_snapshots;
 mod ensemble;
+mod knock_on;
 mod lammps2025;
 mod layers;
 mod plot;

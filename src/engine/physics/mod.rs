@@ -121,6 +121,9 @@ pub struct NeighSettings {
     pub one: usize,
     pub page: usize,
     pub binsize_user: f64,
+    /// `neighbor ... multi` was asked for (lmp-rs refuses it, but comm_modify's check
+    /// that mode multi needs it must see the request).
+    pub multi_requested: bool,
 }
 
 impl NeighSettings {
@@ -141,6 +144,7 @@ impl Default for NeighSettings {
             one: 2000,
             page: 100000,
             binsize_user: 0.0,
+            multi_requested: false,
         }
     }
 }
@@ -162,6 +166,9 @@ pub struct Physics {
     setup_notes: Vec<String>,
     /// A restart read and not yet used by a run setup (restart.rs).
     resume: Option<Box<restart::Pending>>,
+    /// The last pair_style was refused: its pair_coeff lines are not reported again as
+    /// "before pair_style" (a knock-on of the error already given).
+    pair_refused: bool,
 }
 
 /// `fix ID group wall/gran granular ...` or `wall/gran/region granular ...`: the commands
@@ -180,12 +187,21 @@ impl Physics {
         Physics::default()
     }
 
+    /// Whether the deck asked for `neighbor ... multi`.
+    pub fn neighbor_multi_requested(&self) -> bool {
+        self.neigh.multi_requested
+    }
+
     /// Handle a physics command: `pair_style`, `pair_coeff`, `fix` (the styles this side
     /// implements), `unfix`, `neighbor`, `neigh_modify`. Returns `Ok(false)` when `cmd` is
     /// not one of them (including `fix` styles and `unfix` IDs this side does not own).
     pub fn command(&mut self, cmd: &Command, world: &mut World) -> Result<bool, Diagnostic> {
         match cmd.name.text.as_str() {
-            "pair_style" => self.pair_style(cmd, world).map(|_| true),
+            "pair_style" => {
+                let r = self.pair_style(cmd, world);
+                self.pair_refused = r.is_err() && self.pair.is_none();
+                r.map(|_| true)
+            }
             "pair_coeff" => self.pair_coeff(cmd, world).map(|_| true),
             "neighbor" => self.neighbor(cmd).map(|_| true),
             "neigh_modify" => self.neigh_modify(cmd, world).map(|_| true),
@@ -345,6 +361,7 @@ impl Physics {
     fn pair_coeff(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
         world.domain_or_err(cmd, "Pair_coeff")?;
         match &mut self.pair {
+            None if self.pair_refused => Ok(()),
             None => Err(Diagnostic::error_at(
                 cmd.name.span,
                 "Pair_coeff command before pair_style is defined",
@@ -369,6 +386,10 @@ impl Physics {
                 "Illegal neighbor command: skin must be >= 0",
             ));
         }
+        // The skin holds whatever the style: after a refused style, `check` carries on
+        // with the cutoffs the deck asked for.
+        self.neigh.skin = Some(skin);
+        self.neigh.multi_requested = matches!(style.text.as_str(), "multi" | "multi/old");
         match style.text.as_str() {
             "bin" => {}
             "nsq" | "multi" | "multi/old" => {
@@ -388,7 +409,6 @@ impl Physics {
                 ))
             }
         }
-        self.neigh.skin = Some(skin);
         Ok(())
     }
 
@@ -456,14 +476,14 @@ impl Physics {
                     }
                     return Err(Diagnostic::error_at(
                         w.span,
-                        "neigh_modify exclude is not supported by this engine",
+                        "neigh_modify exclude is not supported by lmp-rs yet",
                     )
                     .with_help("excluded pairs would change which contacts exist; remove it or use `exclude none`"));
                 }
                 "include" | "cluster" | "collection/type" | "collection/interval" => {
                     return Err(Diagnostic::error_at(
                         w.span,
-                        format!("neigh_modify {} is not supported by this engine", w.text),
+                        format!("neigh_modify {} is not supported by lmp-rs yet", w.text),
                     ))
                 }
                 _ => {

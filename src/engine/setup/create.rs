@@ -189,7 +189,10 @@ impl Engine {
             c_format("%.3f", &[FmtArg::Float(t0.elapsed().as_secs_f64())]).unwrap_or_default();
         env.out
             .message(&format!("  create_atoms CPU = {secs} seconds"));
-        Ok(())
+        match opts.refused {
+            Some(d) => Err(d),
+            None => Ok(()),
+        }
     }
 
     /// The create_atoms style and the index of the first keyword after its arguments.
@@ -275,6 +278,7 @@ impl Engine {
             remap: false,
             overlap: None,
             maxtry: None,
+            refused: None,
         };
         let has_overlap = self.world.lammps.semantics().create_atoms_overlap;
         while iarg < cmd.args.len() {
@@ -332,13 +336,24 @@ impl Engine {
                         .with_help("LAMMPS 29 Sep 2021 has no overlap/maxtry keywords; a later release does (lmp-rs -lammps 2025)"))
                 }
                 "mol" | "var" | "set" | "rotate" | "ratio" | "subset" => {
-                    return Err(err_at(
+                    let refused = err_at(
                         kw,
                         format!(
                             "create_atoms keyword {} is not supported by lmp-rs yet",
                             kw.text
                         ),
-                    ))
+                    );
+                    if !self.dry_run {
+                        return Err(refused);
+                    }
+                    o.refused.get_or_insert(refused);
+                    // LAMMPS's value counts: mol ID seed, var NAME, set DIM NAME,
+                    // rotate THETA RX RY RZ, ratio FRAC SEED, subset N SEED
+                    iarg += match kw.text.as_str() {
+                        "var" => 2,
+                        "rotate" => 5,
+                        _ => 3,
+                    };
                 }
                 _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
             }
@@ -426,6 +441,10 @@ struct CreateOptions {
     /// `overlap D`, `maxtry N` (LAMMPS 2025's random style).
     overlap: Option<f64>,
     maxtry: Option<usize>,
+    /// A keyword lmp-rs does not implement, met by `check`: it creates the atoms without
+    /// it and reports the refusal afterwards, so that later commands see atoms instead of
+    /// failing with false follow-on errors ("Set command with no atoms existing").
+    refused: Option<Diagnostic>,
 }
 
 /// Map a point into the periodic box (LAMMPS `Domain::remap` without image bookkeeping).

@@ -56,6 +56,15 @@ impl Engine {
             .map_err(|e| err_at(file, format!("Cannot open file {}: {e}", file.text)))?;
         let d = data_file::parse(&text)
             .map_err(|e| err_at(file, format!("Invalid data file {}: {e}", file.text)))?;
+        // `check` reads an unsupported header as far as it can, so that the commands
+        // after it see the box and atoms instead of failing "before simulation box".
+        let refused = d
+            .unsupported
+            .as_ref()
+            .map(|u| err_at(file, format!("Invalid data file {}: {u}", file.text)));
+        if let Some(r) = refused.clone().filter(|_| !self.dry_run) {
+            return Err(r);
+        }
         if d.ntypes == 0 {
             return Err(err_at(file, "Invalid data file: no atom types"));
         }
@@ -123,7 +132,7 @@ impl Engine {
             c_format("%.3f", &[FmtArg::Float(t0.elapsed().as_secs_f64())]).unwrap_or_default();
         env.out
             .message(&format!("  read_data CPU = {secs} seconds"));
-        Ok(())
+        refused.map_or(Ok(()), Err)
     }
 
     /// `write_data FILE [noinit]`.
@@ -208,6 +217,7 @@ pub fn snapshot(world: &World, domain: &Domain) -> DataFile {
         lo: domain.lo,
         hi: domain.hi,
         atoms,
+        unsupported: None,
     }
 }
 
