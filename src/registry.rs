@@ -343,6 +343,7 @@ mod engine_agreement {
             "atom_style",
             "atom_modify",
             "comm_modify",
+            "comm_style",
             "communicate",
             "newton",
             "timestep",

@@ -7,6 +7,8 @@
 pub struct Frame {
     pub timestep: i64,
     pub bounds: Vec<[f64; 2]>,
+    /// Per axis, whether the box is periodic (`pp` in the BOX BOUNDS line).
+    pub periodic: Vec<bool>,
     pub columns: Vec<String>,
     /// One row per atom (dump local: per entry), in file order.
     pub rows: Vec<Vec<f64>>,
@@ -65,9 +67,15 @@ fn parse_frames(text: &str) -> Result<Vec<Frame>, String> {
             .parse()
             .map_err(|_| format!("line {n}: bad atom count {l:?}"))?;
         let (n, l) = next(&mut lines, "ITEM: BOX BOUNDS")?;
-        if !l.starts_with("ITEM: BOX BOUNDS") {
+        let Some(flags) = l.strip_prefix("ITEM: BOX BOUNDS") else {
             return Err(format!("line {n}: expected ITEM: BOX BOUNDS"));
-        }
+        };
+        // triclinic dumps put `xy xz yz` before the per-axis flags
+        let periodic: Vec<bool> = flags
+            .split_whitespace()
+            .filter(|f| f.len() == 2 && f.chars().all(|c| "pfsm".contains(c)))
+            .map(|f| f == "pp")
+            .collect();
         let mut bounds = Vec::new();
         for _ in 0..3 {
             let (n, l) = next(&mut lines, "box bounds")?;
@@ -110,6 +118,7 @@ fn parse_frames(text: &str) -> Result<Vec<Frame>, String> {
         out.push(Frame {
             timestep,
             bounds,
+            periodic,
             columns,
             rows,
         });

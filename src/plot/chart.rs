@@ -84,7 +84,14 @@ fn padded(lo: f64, hi: f64, log: bool) -> (f64, f64) {
     (lo - d, hi + d)
 }
 
-fn tick_label(v: f64, log: bool) -> String {
+/// A tick's text. `span` is the axis length: a tick within 1e-9 of it from zero is zero
+/// (plotters' steps accumulate rounding, which printed 8.7e-19 for the first tick).
+fn tick_label(v: f64, log: bool, span: f64) -> String {
+    let v = if !log && v.abs() <= 1e-9 * span.abs() {
+        0.0
+    } else {
+        v
+    };
     if log {
         if (v - v.round()).abs() < 1e-9 {
             return format!("1e{}", v.round() as i64);
@@ -120,6 +127,44 @@ fn to_plot(p: (f64, f64), c: &Chart) -> Option<(f64, f64)> {
         p.1
     };
     (x.is_finite() && y.is_finite()).then_some((x, y))
+}
+
+/// The corner whose legend box (about a third of the width, a line per label) covers
+/// the fewest data points, so that the legend does not hide the curves.
+fn emptiest_corner(
+    pts: &[Vec<(f64, f64)>],
+    xr: [f64; 2],
+    yr: [f64; 2],
+    labels: usize,
+) -> SeriesLabelPosition {
+    let (w, h) = (xr[1] - xr[0], yr[1] - yr[0]);
+    let box_w = 0.38 * w;
+    let box_h = (0.08 * labels as f64 + 0.04).min(0.9) * h;
+    let corners = [
+        (SeriesLabelPosition::UpperLeft, xr[0], yr[1] - box_h),
+        (
+            SeriesLabelPosition::UpperRight,
+            xr[1] - box_w,
+            yr[1] - box_h,
+        ),
+        (SeriesLabelPosition::LowerLeft, xr[0], yr[0]),
+        (SeriesLabelPosition::LowerRight, xr[1] - box_w, yr[0]),
+    ];
+    let covered = |bx: f64, by: f64| {
+        pts.iter()
+            .flatten()
+            .filter(|(x, y)| (bx..=bx + box_w).contains(x) && (by..=by + box_h).contains(y))
+            .count()
+    };
+    // the first corner with the fewest points (upper left on a tie, as before)
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperLeft);
+    for (pos, bx, by) in corners {
+        let n = covered(bx, by);
+        if n < best.0 {
+            best = (n, pos);
+        }
+    }
+    best.1
 }
 
 /// Draw `chart` on `area`. Errors are plotters' drawing errors as text.
@@ -166,8 +211,8 @@ pub fn draw_chart<DB: DrawingBackend>(
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
     let (logx, logy) = (chart.logx, chart.logy);
-    let xf = move |v: &f64| tick_label(*v, logx);
-    let yf = move |v: &f64| tick_label(*v, logy);
+    let xf = move |v: &f64| tick_label(*v, logx, x1 - x0);
+    let yf = move |v: &f64| tick_label(*v, logy, y1 - y0);
     cc.configure_mesh()
         .x_desc(chart.xlabel.as_str())
         .y_desc(chart.ylabel.as_str())
@@ -237,12 +282,10 @@ pub fn draw_chart<DB: DrawingBackend>(
             .label_font((FONT, font))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .position(
-                chart
-                    .legend
-                    .clone()
-                    .unwrap_or(SeriesLabelPosition::UpperLeft),
-            )
+            .position(chart.legend.clone().unwrap_or_else(|| {
+                let labelled = chart.series.iter().filter(|s| s.label.is_some()).count();
+                emptiest_corner(&pts, [x0, x1], [y0, y1], labelled)
+            }))
             .draw()
             .map_err(err)?;
     }
@@ -342,4 +385,31 @@ pub fn colormap(f: f64) -> RGBColor {
     let (a, b) = (stops[i], stops[i + 1]);
     let mix = |x: f64, y: f64| (x + t * (y - x)).round() as u8;
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tick_at_rounding_distance_from_zero_reads_0() {
+        assert_eq!(tick_label(8.7e-19, false, 0.5), "0");
+        assert_eq!(tick_label(0.1, false, 0.5), "0.1");
+        // a tick that is small but not small against the axis stays
+        assert_eq!(tick_label(1e-12, false, 1e-11), "1.0e-12");
+    }
+
+    #[test]
+    fn the_legend_goes_to_the_corner_without_data() {
+        // a rising line: upper left and lower right are empty, upper left wins the tie
+        let rising: Vec<(f64, f64)> = (0..=100).map(|i| (i as f64, i as f64)).collect();
+        let at = |pts: Vec<(f64, f64)>| emptiest_corner(&[pts], [0.0, 100.0], [0.0, 100.0], 1);
+        assert_eq!(at(rising.clone()), SeriesLabelPosition::UpperLeft);
+        // a falling line: the upper left is full, the upper right empty
+        let falling: Vec<(f64, f64)> = rising.iter().map(|&(x, y)| (x, 100.0 - y)).collect();
+        assert_eq!(at(falling), SeriesLabelPosition::UpperRight);
+        // a curve near the top everywhere: a lower corner
+        let high: Vec<(f64, f64)> = (0..=100).map(|i| (i as f64, 95.0)).collect();
+        assert_eq!(at(high), SeriesLabelPosition::LowerLeft);
+    }
 }

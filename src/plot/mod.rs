@@ -20,7 +20,10 @@ const PLOT_USAGE: &str =
 lmp-rs plot --sweep RUNS_DIR -o OUT_DIR [--modulus E]\n       \
 lmp-rs plot --accuracy RUNS_DIR -o OUT_DIR [--modulus E] [--gamma-skip G]";
 const RENDER_USAGE: &str = "usage: lmp-rs render DUMP [--frame STEP|first|last] --color COL \
-[--discrete V] [--diameter D] [--title T] [--width W] -o OUT.png";
+[--discrete V] [--diameter D] [--plane xy|xz|yz] [--slab LO:HI] [--title T] [--width W] -o OUT.png\n       \
+3-D dumps: --plane picks the view (default xy, a top view), --slab keeps the atoms whose third \
+coordinate is in LO..HI; periodic coordinates are wrapped and discs crossing a periodic face are \
+drawn on both sides.";
 
 /// Parsed `--flag value` / `--switch` arguments plus positionals.
 struct Args {
@@ -162,7 +165,20 @@ pub fn thermo_columns(
         }
     }
     if !found {
-        return Err(format!("no run has all of the columns {}", cols.join(", ")).into());
+        let mut have: Vec<&str> = Vec::new();
+        for b in &blocks {
+            for c in &b.columns {
+                if !have.contains(&c.as_str()) {
+                    have.push(c);
+                }
+            }
+        }
+        return Err(format!(
+            "no run has all of the columns {} (the log's runs have {})",
+            cols.join(", "),
+            have.join(" ")
+        )
+        .into());
     }
     Ok(out)
 }
@@ -277,6 +293,8 @@ fn render(a: &Args) -> Result<(), PlotError> {
         "--diameter",
         "--title",
         "--width",
+        "--plane",
+        "--slab",
         "-o",
     ])?;
     let [path] = a.positional.as_slice() else {
@@ -299,7 +317,8 @@ fn render(a: &Args) -> Result<(), PlotError> {
     let text = read_text(Path::new(path))?;
     let frames = read_dump::frames(&text).map_err(|e| format!("{path}: {e}"))?;
     let frame = select_frame(&frames, a.get("--frame").unwrap_or("last"))?;
-    let snap = Snapshot::from_frame(frame, color, diameter)?;
+    let view = snapshot::View::parse(a.get("--plane"), a.get("--slab"))?;
+    let snap = Snapshot::from_frame(frame, color, diameter, view)?;
     let coloring = match a.number("--discrete")? {
         Some(t) => Coloring::Discrete { target: t },
         None => snap.auto_coloring(),

@@ -405,3 +405,112 @@ fn thermo_columns_joins_runs_and_drops_the_repeated_boundary_row() {
     assert!(thermo_columns(LOG, &["nope"], None).is_err());
     assert!(thermo_columns("no thermo here", &["Step"], None).is_err());
 }
+
+/// A 3-D frame (box 0..10 on each axis, periodic in x and y): A at z 2 and B at z 8 on
+/// the same x-y spot, C crossing the periodic x face, D outside the box in x (unwrapped).
+fn dump_3d() -> String {
+    "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n4\nITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n\
+ITEM: ATOMS id type x y z c_v\n1 1 5 5 2 1\n2 1 5 5 8 2\n3 1 9.8 2 5 1\n4 1 10.3 7 5 1\n"
+        .to_string()
+}
+
+#[test]
+fn render_shows_a_plane_a_slab_and_wraps_periodic_faces() {
+    let dir = tempfile::tempdir().unwrap();
+    let dump = dir.path().join("dump.3d");
+    std::fs::write(&dump, dump_3d()).unwrap();
+    let out = dir.path().join("r.png");
+    let (d, o) = (dump.to_str().unwrap(), out.to_str().unwrap());
+    let draw = |extra: &[&str]| {
+        let mut a = vec![
+            d,
+            "--color",
+            "c_v",
+            "--discrete",
+            "1",
+            "--diameter",
+            "1",
+            "--width",
+            "408",
+            "--title",
+            "",
+            "-o",
+            o,
+        ];
+        a.extend_from_slice(extra);
+        assert_eq!(render_main(&args(&a)), 0, "{extra:?}");
+        decode(&out)
+    };
+    // both axes of the picture span 10 plus one diameter: scale as in the 2-D test
+    let scale = 400.0 / 11.0;
+    let px = |x: f64| (4.0 + 0.5 * scale + x * scale).round() as u32;
+    let py = |y: f64| (4.0 + 0.5 * scale + (10.0 - y) * scale).round() as u32;
+    const YELLOW: [u8; 3] = [255, 236, 139];
+    const RED: [u8; 3] = [214, 39, 40];
+    const WHITE: [u8; 3] = [255, 255, 255];
+    // side view x-z: A low, B high
+    let img = draw(&["--plane", "xz"]);
+    assert_eq!(pixel(&img, px(5.0), py(2.0)), YELLOW, "A at z 2");
+    assert_eq!(pixel(&img, px(5.0), py(8.0)), RED, "B at z 8");
+    // top view, slabs in z: only A below 4, only B above 6
+    assert_eq!(pixel(&draw(&["--slab", "0:4"]), px(5.0), py(5.0)), YELLOW);
+    assert_eq!(pixel(&draw(&["--slab", "6:10"]), px(5.0), py(5.0)), RED);
+    // periodic x: C's image inside the left face, nothing beyond the right face; D wrapped
+    let img = draw(&[]);
+    assert_eq!(pixel(&img, px(9.6), py(2.0)), YELLOW, "C itself");
+    assert_eq!(pixel(&img, px(0.1), py(2.0)), YELLOW, "C's periodic image");
+    assert_eq!(pixel(&img, px(10.2), py(2.0)), WHITE, "C cut at the face");
+    assert_eq!(
+        pixel(&img, px(0.3), py(7.0)),
+        YELLOW,
+        "D wrapped into the box"
+    );
+    for bad in [
+        ["--plane", "zx"],
+        ["--slab", "4"],
+        ["--slab", "5:1"],
+        ["--slab", "a:b"],
+    ] {
+        let mut a = vec![d, "--color", "c_v", "--diameter", "1", "-o", o];
+        a.extend_from_slice(&bad);
+        assert_eq!(render_main(&args(&a)), 2, "{bad:?}");
+    }
+}
+
+/// A title longer than the picture is shrunk to fit: no ink in the top row or at the
+/// right edge, and some ink in the title band.
+#[test]
+fn render_keeps_a_long_title_inside_the_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let dump = dir.path().join("dump.3d");
+    std::fs::write(&dump, dump_3d()).unwrap();
+    let out = dir.path().join("r.png");
+    let (d, o) = (dump.to_str().unwrap(), out.to_str().unwrap());
+    let title = "a very long title that would run far past the right edge of a small picture";
+    let a = [
+        d,
+        "--color",
+        "c_v",
+        "--diameter",
+        "1",
+        "--width",
+        "300",
+        "--title",
+        title,
+        "-o",
+        o,
+    ];
+    assert_eq!(render_main(&args(&a)), 0);
+    let img = decode(&out);
+    let band = (300 / 24).clamp(14, 30);
+    let dark = |x: u32, y: u32| pixel(&img, x, y).iter().all(|&c| c < 128);
+    assert!((0..img.0).all(|x| !dark(x, 0)), "ink in the top row");
+    assert!(
+        (0..band).all(|y| (img.0 - 4..img.0).all(|x| !dark(x, y))),
+        "ink at the right edge"
+    );
+    assert!(
+        (0..band).any(|y| (0..img.0).any(|x| dark(x, y))),
+        "no title drawn"
+    );
+}

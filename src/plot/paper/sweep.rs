@@ -11,7 +11,7 @@ use super::analysis::{
 use super::tsv;
 use crate::io::{read_dump, read_log};
 use crate::plot::chart::{draw_chart, ramp, Canvas, Chart, Mark, Series};
-use crate::plot::snapshot::{draw_snapshot, Coloring, Snapshot, MATCH_COLOR, OTHER_COLOR};
+use crate::plot::snapshot::{draw_snapshot, Coloring, Snapshot, View, MATCH_COLOR, OTHER_COLOR};
 use crate::plot::PlotError;
 use crate::plot::{read_text, Args};
 use plotters::prelude::*;

@@ -237,7 +237,7 @@ pub(super) fn fig2a(out: &Path, disl: &[&RunResult]) -> Result<(), PlotError> {
             let f = r.last_frame.as_ref()?;
             let g = geometry(&r.info);
             let gamma = (f.timestep as f64 - r.curves.step[0]) * DT * r.info.rate;
-            let s = Snapshot::from_frame(f, "c_zc", Some(D)).ok()?;
+            let s = Snapshot::from_frame(f, "c_zc", Some(D), View::TOP).ok()?;
             Some((
                 format!(
                     "μp = {}, γ = {:.3} (γH/αd = {:.2})",
