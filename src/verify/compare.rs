@@ -111,6 +111,9 @@ pub struct DiffReport {
     /// Where the files first differ (None when every value agrees).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub first_failure: Option<FirstFailure>,
+    /// The first value that differs at all, within the tolerance or not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_difference: Option<FirstFailure>,
     /// Columns left out (timing) and, with common steps, how many rows were paired.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<String>,
@@ -152,8 +155,38 @@ impl DiffReport {
                 f.at, f.column, f.a, f.b, f.rel
             ));
         }
+        if let Some(note) = self.chaos_note() {
+            s.push_str(&note);
+        }
         s.push_str(if self.passed() { "PASS\n" } else { "FAIL\n" });
         s
+    }
+
+    /// When a failing comparison starts at the rounding level and grows by orders of
+    /// magnitude, says so: that is how a chaotic trajectory parts from a run summed in
+    /// another order, not a difference in the physics.
+    pub fn chaos_note(&self) -> Option<String> {
+        if self.passed() {
+            return None;
+        }
+        let first = self.first_difference.as_ref()?;
+        let worst = self
+            .columns
+            .iter()
+            .map(|c| c.max_rel)
+            .filter(|r| r.is_finite())
+            .fold(0.0, f64::max);
+        let rounding = first.rel > 0.0 && first.rel <= 1e-9;
+        if !(rounding && worst >= 1e-6 && worst >= 1e3 * first.rel) {
+            return None;
+        }
+        Some(format!(
+            "first differs at {} in {} by {:.1e} relative, then grows to {:.1e}: chaotic \
+             divergence. A dense pack amplifies a rounding difference (another summation \
+             order: MPI ranks, another release or build) until the trajectories part; judge \
+             such runs statistically with verify --ensemble\n",
+            first.at, first.column, first.rel, worst
+        ))
     }
 }
 
@@ -162,6 +195,7 @@ struct Acc {
     cols: BTreeMap<String, ColumnDiff>,
     order: Vec<String>,
     first: Option<FirstFailure>,
+    first_difference: Option<FirstFailure>,
 }
 
 impl Acc {
@@ -171,10 +205,11 @@ impl Acc {
             cols: BTreeMap::new(),
             order: Vec::new(),
             first: None,
+            first_difference: None,
         }
     }
 
-    fn add(&mut self, col: &str, a: f64, b: f64, tol: &Tolerance, at: impl FnOnce() -> String) {
+    fn add(&mut self, col: &str, a: f64, b: f64, tol: &Tolerance, at: impl Fn() -> String) {
         if !self.cols.contains_key(col) {
             self.order.push(col.to_string());
         }
@@ -206,6 +241,15 @@ impl Acc {
         };
         if abs > e.max_abs || abs.is_nan() {
             e.max_abs = abs;
+        }
+        if rel > 0.0 && self.first_difference.is_none() {
+            self.first_difference = Some(FirstFailure {
+                column: col.to_string(),
+                at: at(),
+                a,
+                b,
+                rel,
+            });
         }
         let first_missing = !ok && self.first.is_none();
         if rel > e.max_rel || (!ok && e.worst_at.is_empty()) || first_missing {
@@ -243,6 +287,7 @@ impl Acc {
             columns,
             problems,
             first_failure: self.first,
+            first_difference: self.first_difference,
             notes,
         }
     }
@@ -551,6 +596,31 @@ mod tests {
         assert!(t.agrees(f64::NAN, f64::NAN));
     }
 
+    /// A difference that starts at one ulp and grows is named chaotic divergence, with
+    /// its first step; a difference that is large from the start is not.
+    #[test]
+    fn rounding_level_start_that_grows_is_called_chaotic() {
+        let a = log("0 1.0\n10 2.0\n20 3.0\n30 4.0\n");
+        let b = log("0 1.0\n10 2.0000000000000004\n20 3.0000001\n30 4.4\n");
+        let r = diff_logs(&a, &b, Tolerance::default(), None);
+        assert!(!r.passed());
+        let note = r.chaos_note().expect("a chaos note");
+        assert!(
+            note.starts_with("first differs at run 1 step 10 in KinEng by 2.2e-16 relative"),
+            "{note}"
+        );
+        assert!(r.render().contains("chaotic divergence"), "{}", r.render());
+        let c = log("0 1.0\n10 2.2\n20 3.3\n30 4.4\n");
+        assert_eq!(
+            diff_logs(&a, &c, Tolerance::default(), None).chaos_note(),
+            None
+        );
+        assert_eq!(
+            diff_logs(&a, &a, Tolerance::default(), None).chaos_note(),
+            None
+        );
+    }
+
     #[test]
     fn logs_within_and_outside_tolerance() {
         let a = log("0 1.0\n10 2.0\n");
@@ -579,6 +649,7 @@ mod tests {
         let frame = |rows: Vec<Vec<f64>>| Frame {
             timestep: 6,
             bounds: vec![[0.0, 1.0]; 3],
+            periodic: vec![true; 3],
             columns: vec!["c_pl[1]".into(), "c_pl[2]".into()],
             rows,
         };
