@@ -48,3 +48,58 @@ fn first_commands_are_the_main_job_and_the_test_command() {
         ".ci/run must run README's test command"
     );
 }
+
+/// README's "First steps" lines run as written (with this build's lmp-rs and a scratch
+/// directory of the test's own): run, render, plot, emit and verify all exit 0 and leave
+/// their files.
+#[test]
+fn first_steps_run_as_written() {
+    let text = readme();
+    let begin = "<!-- first-steps:begin -->\n```sh\n";
+    let a = text.find(begin).expect("first-steps markers") + begin.len();
+    let b = text
+        .find("```\n<!-- first-steps:end -->")
+        .expect("first-steps end");
+    let bin = std::path::Path::new(env!("CARGO_BIN_EXE_lmp-rs"))
+        .parent()
+        .expect("binary directory")
+        .to_str()
+        .expect("utf-8 path")
+        .to_string();
+    let dir = tempfile::tempdir().expect("temp dir");
+    let script = text[a..b]
+        .replace("$PWD/target/release", &bin)
+        .replace(
+            "$PWD/lammps_decks",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/lammps_decks"),
+        )
+        .replace(
+            "cd \"$(mktemp -d)\"",
+            &format!("cd '{}'", dir.path().display()),
+        );
+    assert_eq!(
+        script.lines().count(),
+        6,
+        "the block changed shape:\n{script}"
+    );
+    let out = std::process::Command::new("bash")
+        .args(["-euo", "pipefail", "-c", &script])
+        .output()
+        .expect("bash starts");
+    assert!(
+        out.status.success(),
+        "{script}\nstdout:\n{}\nstderr:\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "settle.log",
+        "dump.final",
+        "side.png",
+        "ke.png",
+        "emitted/in.lammps",
+    ] {
+        assert!(dir.path().join(f).exists(), "{f} missing");
+    }
+    assert!(String::from_utf8_lossy(&out.stdout).contains("PASS"));
+}
