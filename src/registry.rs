@@ -154,8 +154,6 @@ pub const ENTRIES: &[Entry] = &[
     e("slice", Compute, No, ""),
     e("xyz", Dump, No, ""),
     e("cfg", Dump, No, ""),
-    e("image", Dump, No, ""),
-    e("movie", Dump, No, ""),
     e("netcdf", Dump, No, ""),
     e("h5md", Dump, No, ""),
     e("yaml", Dump, No, ""),
@@ -166,7 +164,7 @@ pub const ENTRIES: &[Entry] = &[
 /// `REGISTRY` const here.
 const SOURCES: &[&[&[Entry]]] = {
     use crate::engine::geometry::region;
-    use crate::engine::output::{ave_time, dump, restart, thermo};
+    use crate::engine::output::{ave_time, dump, dump_image, restart, thermo};
     use crate::engine::physics::fix::{wall_gran, wall_gran_region};
     use crate::engine::physics::{self, pair};
     use crate::engine::setup::{change_box, create, datafile, edit, group, lattice, set, settings};
@@ -189,6 +187,7 @@ const SOURCES: &[&[&[Entry]]] = {
             thermo::commands::REGISTRY,
             compute::COMMANDS,
             dump::REGISTRY,
+            dump_image::REGISTRY,
             ave_time::REGISTRY,
             restart::REGISTRY,
         ],
@@ -415,7 +414,7 @@ mod engine_agreement {
             "pair/local",
             "temp/sphere",
         ];
-        let dumps: &[&str] = &["atom", "custom", "local"];
+        let dumps: &[&str] = &["atom", "custom", "local", "image", "movie"];
         let lattices: &[&str] = &[
             "none", "sc", "bcc", "fcc", "hcp", "diamond", "sq", "sq2", "hex", "custom",
         ];

@@ -5,6 +5,7 @@ pub mod data_file;
 pub mod error;
 pub mod log_streams;
 pub mod printf;
+pub mod raster;
 pub mod read_dump;
 pub mod read_log;
 pub mod signal;

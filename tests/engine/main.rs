@@ -9,6 +9,7 @@ mod ave_time;
 mod before_box;
 mod domain_lammps;
 mod dump_files;
+mod dump_image;
 mod engine_eval;
 mod engine_fix_values;
 mod engine_local;

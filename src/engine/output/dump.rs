@@ -32,6 +32,7 @@ pub(crate) const REGISTRY: &[Entry] = &[
 ];
 
 use super::dump_file::{DumpTarget, Sink};
+use super::dump_image::ImageSpec;
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal, parse_i64, split_reference};
 use crate::engine::state::atomfield::AtomField;
@@ -83,6 +84,8 @@ pub struct Dump {
     pub local: bool,
     /// Dump local's `ITEM: NUMBER OF <label>` / `ITEM: <label> ...` (`dump_modify label`).
     pub label: String,
+    /// `dump image`: its picture settings (the text fields are unused).
+    pub image: Option<Box<ImageSpec>>,
 }
 
 impl std::fmt::Debug for Dump {
@@ -161,7 +164,12 @@ impl Engine {
             return Err(illegal(cmd, every_w, "dump frequency must be > 0"));
         }
         let target = DumpTarget::parse(file_w, self.world.lammps.semantics().dump_compression)?;
+        let mut image = None;
         let (columns, header) = match style.text.as_str() {
+            "image" | "movie" => {
+                image = Some(Box::new(self.parse_dump_image(cmd, env)?));
+                (Vec::new(), String::new())
+            }
             "atom" => {
                 if let Some(extra) = cmd.args.get(5) {
                     return Err(illegal(cmd, extra, "dump atom takes no columns"));
@@ -221,7 +229,7 @@ impl Engine {
                 };
                 (cols, header)
             }
-            "xyz" | "cfg" | "image" | "movie" | "netcdf" | "h5md" | "yaml" | "grid" => {
+            "xyz" | "cfg" | "netcdf" | "h5md" | "yaml" | "grid" => {
                 return Err(err_at(
                     style,
                     format!("Dump style {} is not supported by lmp-rs yet", style.text),
@@ -266,6 +274,7 @@ impl Engine {
             target,
             local: style.text == "local",
             label: "ENTRIES".into(),
+            image,
         });
         Ok(())
     }
@@ -310,7 +319,11 @@ impl Engine {
         }
     }
 
-    fn parse_dump_column(&self, w: &Word, vars: &Variables) -> Result<DumpColumn, Diagnostic> {
+    pub(super) fn parse_dump_column(
+        &self,
+        w: &Word,
+        vars: &Variables,
+    ) -> Result<DumpColumn, Diagnostic> {
         if let Some(f) = AtomField::parse(&w.text) {
             return Ok(DumpColumn::Atom(f));
         }
@@ -411,6 +424,9 @@ impl Engine {
             }
         }
         self.clear_compute_caches();
+        if self.dumps.get(di).is_some_and(|d| d.image.is_some()) {
+            return self.write_dump_image(di, vars);
+        }
         let text = self.dump_text(di, vars)?;
         let step = self.world.ntimestep;
         let d = self
@@ -434,6 +450,37 @@ impl Engine {
                 })?;
         }
         Ok(())
+    }
+
+    /// The per-atom inputs of dump columns, evaluated first over all local atoms: a
+    /// compute's or variable's values (`None` for the atoms' own fields).
+    pub(super) fn column_inputs(
+        &mut self,
+        columns: &[DumpColumn],
+        vars: &mut Variables,
+    ) -> Result<Vec<Option<Vec<f64>>>, Diagnostic> {
+        let mut colvals: Vec<Option<Vec<f64>>> = Vec::with_capacity(columns.len());
+        for c in columns {
+            colvals.push(match c {
+                DumpColumn::Compute(id, col) => {
+                    let ci = self.find_compute(id).ok_or_else(|| {
+                        Diagnostic::error(format!("Could not find dump custom compute ID {id}"))
+                    })?;
+                    let current = self.computes[ci].invoked == Some(self.world.ntimestep);
+                    if !self.in_run && !self.dry_run && !current {
+                        return Err(Diagnostic::error(
+                            "Compute used in dump between runs is not current",
+                        ));
+                    }
+                    Some(self.compute_peratom(ci, *col, Some(vars))?)
+                }
+                DumpColumn::Variable(name) => {
+                    Some(vars.evaluate_atom(name, self).map_err(Diagnostic::from)?)
+                }
+                _ => None,
+            });
+        }
+        Ok(colvals)
     }
 
     /// The text of one dump snapshot.
@@ -466,28 +513,7 @@ impl Engine {
             .domain
             .clone()
             .ok_or_else(|| Diagnostic::error("Dump before simulation box is defined"))?;
-        // evaluate per-atom inputs first (computes and variables over all local atoms)
-        let mut colvals: Vec<Option<Vec<f64>>> = Vec::with_capacity(columns.len());
-        for c in &columns {
-            colvals.push(match c {
-                DumpColumn::Compute(id, col) => {
-                    let ci = self.find_compute(id).ok_or_else(|| {
-                        Diagnostic::error(format!("Could not find dump custom compute ID {id}"))
-                    })?;
-                    let current = self.computes[ci].invoked == Some(self.world.ntimestep);
-                    if !self.in_run && !self.dry_run && !current {
-                        return Err(Diagnostic::error(
-                            "Compute used in dump between runs is not current",
-                        ));
-                    }
-                    Some(self.compute_peratom(ci, *col, Some(vars))?)
-                }
-                DumpColumn::Variable(name) => {
-                    Some(vars.evaluate_atom(name, self).map_err(Diagnostic::from)?)
-                }
-                _ => None,
-            });
-        }
+        let colvals = self.column_inputs(&columns, vars)?;
         let a = &self.world.atoms;
         let mut rows: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & bit != 0).collect();
         if sort_id {

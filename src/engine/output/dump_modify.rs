@@ -19,6 +19,10 @@ impl Engine {
         }
         let mut i = 1;
         while i < cmd.args.len() {
+            if let Some(n) = self.dump_modify_image(di, cmd, i)? {
+                i += n;
+                continue;
+            }
             let kw = &cmd.args[i];
             match kw.text.as_str() {
                 "sort" => {

@@ -4,6 +4,7 @@
 pub mod ave_time;
 pub mod dump;
 pub mod dump_file;
+pub mod dump_image;
 mod dump_modify;
 pub mod restart;
 pub mod run_summary;
