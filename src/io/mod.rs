@@ -1,5 +1,6 @@
 //! Files and streams: C printf formatting, data files, the screen/log streams, the
-//! signal flags, and the readers of LAMMPS logs and dumps (shared by `verify` and tests).
+//! signal flags, the readers of LAMMPS logs and dumps (shared by `verify` and tests) and
+//! of STL triangle files (LIGGGHTS meshes).
 
 pub mod data_file;
 pub mod error;
@@ -8,5 +9,6 @@ pub mod printf;
 pub mod read_dump;
 pub mod read_log;
 pub mod signal;
+pub mod stl;
 
 pub use error::ReadError;
