@@ -387,6 +387,11 @@ impl Executor for Engine {
                     env.out.message(&msg);
                 }
             }
+            "fix" if physics::is_mesh_fix(cmd) => {
+                for line in self.physics.fix_mesh_surface(cmd, &self.world)? {
+                    env.out.screen_line(&line);
+                }
+            }
             "fix" if cmd.args.get(2).is_some_and(|w| w.text == "pour") => {
                 if let Some(msg) = self.physics.fix_pour(cmd, &self.world, &self.regions)? {
                     env.out.message(&msg);

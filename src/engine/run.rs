@@ -443,7 +443,10 @@ impl Engine {
             };
             lines.splice(at..at, notes);
             for l in lines {
-                env.out.message(&l);
+                match l.strip_prefix(crate::engine::physics::SCREEN_ONLY) {
+                    Some(s) => env.out.screen_line(s),
+                    None => env.out.message(&l),
+                }
             }
         }
         env.out.message(&self.thermo.header());

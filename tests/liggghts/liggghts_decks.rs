@@ -82,11 +82,13 @@ fn asymmetric_pair_matrix_refused() {
 }
 
 #[test]
-fn liggghts_mesh_wall_refused_by_name() {
+fn liggghts_mesh_wall_without_its_mesh_refused() {
+    // mesh walls are supported since #19 (tests/liggghts/liggghts_mesh.rs); without the
+    // fix mesh/surface they name, liggghts stops at the wall's line with these words
     refused(
         "fix 1 all nve/sphere",
         "fix w all wall/gran model hertz tangential history mesh n_meshes 1 meshes cad\nfix 1 all nve/sphere",
-        "LIGGGHTS mesh walls (fix wall/gran ... mesh n_meshes N meshes ...) are not supported by lmp-rs yet",
+        "Fix wall/gran (id w): could not find fix mesh id you provided",
     );
 }
 

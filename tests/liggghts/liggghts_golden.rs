@@ -148,6 +148,14 @@ fn liggghts_cylinder_walls_bit_identical() {
     });
 }
 
+/// Triangle-mesh walls (fix mesh/surface + fix wall/gran ... mesh): 300 spheres settling
+/// on a flat 32-triangle floor and on a faceted valley, ASCII and binary STL, moved,
+/// scaled and rotated, hertz and hooke, history and no_history.
+#[test]
+fn liggghts_mesh_walls_bit_identical() {
+    run(|n| n.starts_with("liggghts_mesh"));
+}
+
 /// Every LIGGGHTS golden file is byte for byte what tools/make-golden recorded from
 /// `liggghts` (its sha256 is in meta.json).
 #[test]

@@ -3,8 +3,8 @@
 //! `aveforce`, `move`, `freeze`, `viscous`, `gravity`, `balance`, `pour`, `wall/gran`
 //! (wall_gran.rs + wall_gran/), `wall/gran/region` (wall_gran_region.rs), and LIGGGHTS's
 //! `particletemplate/sphere`, `particledistribution/discrete`, `insert/pack` and
-//! `insert/rate/region` (insert.rs + insert_pack.rs + insert_rate_region.rs) and
-//! `check/timestep/gran`.
+//! `insert/rate/region` (insert.rs + insert_pack.rs + insert_rate_region.rs),
+//! `check/timestep/gran` and `mesh/surface` (mesh_surface.rs).
 //!
 //! Each style is one type implementing [`FixStyle`] in its own file, with its registry
 //! row and its parser; [`Fix`] holds the fix's ID, group and that type, and the run loop
@@ -23,6 +23,7 @@ pub mod insert;
 pub mod insert_pack;
 mod insert_rate_region;
 mod insert_region;
+pub mod mesh_surface;
 mod move_;
 mod nve;
 mod nve_sphere;
@@ -119,6 +120,10 @@ pub trait FixStyle: std::fmt::Debug + Send + Sync {
 
     /// Reorder local-order data after atoms were permuted (new k = old `perm[k]`).
     fn permute(&mut self, _perm: &[usize]) {}
+
+    /// After every neighbour-list rebuild (run setup and reneighbouring steps), with the
+    /// atoms in their new order and the neighbour skin (LIGGGHTS's mesh neighbour lists).
+    fn post_rebuild(&mut self, _atoms: &Atoms, _group_bit: u32, _skin: f64) {}
 
     /// New atom IDs in the current local order (delete_atoms compress).
     fn retag(&mut self, _tags: &[i64]) {}
@@ -282,6 +287,7 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     insert_pack::REGISTRY,
     insert_rate_region::REGISTRY,
     check_timestep_gran::REGISTRY,
+    mesh_surface::REGISTRY,
 ];
 
 type Parser = fn(&Args) -> Result<Box<dyn FixStyle>, Diagnostic>;
@@ -376,6 +382,10 @@ impl Fix {
 
     pub fn permute(&mut self, perm: &[usize]) {
         self.imp.permute(perm)
+    }
+
+    pub fn post_rebuild(&mut self, atoms: &Atoms, skin: f64) {
+        self.imp.post_rebuild(atoms, self.group_bit, skin)
     }
 
     pub fn initial_integrate(

@@ -34,7 +34,7 @@ pub(crate) const REGISTRY: &[crate::registry::Entry] = &[crate::registry::e(
     "wall/gran",
     crate::registry::Kind::Fix,
     crate::registry::Support::Partial,
-    "granular (2021 wall bugs reproduced) and classic; planes, zcylinder, wiggle, shear; contacts refused",
+    "granular (2021 wall bugs reproduced) and classic; planes, zcylinder, wiggle, shear; contacts refused; LIGGGHTS syntax: primitive planes and cylinders, and static mesh walls (mesh n_meshes N meshes ID...: faces, edges, corners, history per triangle)",
 )];
 
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -60,6 +60,10 @@ impl Physics {
         self.borders_and_build(world, domain)?;
         self.restore_history(partners.as_ref());
         self.keep_history(partners);
+        let skin = self.run.skin;
+        for f in &mut self.fixes {
+            f.post_rebuild(&world.atoms, skin);
+        }
         Ok(())
     }
 

@@ -5,11 +5,12 @@
 use super::pbc;
 use super::RunState;
 use crate::diag::Diagnostic;
+use crate::engine::physics::fix::mesh_surface::MeshSurface;
 use crate::engine::physics::fix::pour::Pour;
 use crate::engine::physics::fix::{self, Fix, Freeze};
 use crate::engine::physics::history::{PartnerTable, SavedHistory};
 use crate::engine::physics::kernel::HotModel;
-use crate::engine::physics::pair::liggghts::LiggghtsWall;
+use crate::engine::physics::pair::liggghts::{LiggghtsWall, MeshWall};
 use crate::engine::physics::pair::{liggghts_props, PairInit};
 use crate::engine::physics::{restart, ForceFlags, PairStyle, Physics};
 use crate::engine::state::system::Domain;
@@ -230,9 +231,19 @@ impl Physics {
             _ => None,
         };
         self.check_timestep_init(world)?;
+        self.mesh_setup(world)?;
+        let others: Vec<_> = self
+            .fixes
+            .iter()
+            .filter(|f| f.get::<MeshSurface>().is_some())
+            .cloned()
+            .collect();
         for f in &mut self.fixes {
             if let Some(w) = f.get_mut::<LiggghtsWall>() {
                 w.resolve(&self.liggghts_props, world)?;
+            }
+            if let Some(w) = f.get_mut::<MeshWall>() {
+                w.resolve(&self.liggghts_props, world, &others)?;
             }
             f.init(world)?;
         }

@@ -46,6 +46,7 @@ mod rolling;
 mod settings;
 mod tangential;
 mod wall;
+mod wall_mesh;
 
 pub use self::contact::{contact, ContactIn, ContactOut};
 pub use self::materials::Materials;
@@ -53,6 +54,7 @@ pub use self::settings::{
     parse_models, CohesionModel, GranSettings, NormalModel, RollingModel, TangentialModel,
 };
 pub use self::wall::{add_wall, LiggghtsWall, WallGeom};
+pub use self::wall_mesh::MeshWall;
 
 use crate::diag::Diagnostic;
 use crate::engine::physics::contact::stability::ContactLaw;
@@ -325,7 +327,10 @@ pub fn communicate(cmd: &Command, comm_vel: &mut bool) -> Result<(), Diagnostic>
 pub fn is_liggghts_deck(phys: &crate::engine::physics::Physics) -> bool {
     phys.pair.as_ref().is_some_and(|p| p.pair().is_liggghts())
         || !phys.liggghts_props.list.is_empty()
-        || phys.fixes.iter().any(|f| f.get::<LiggghtsWall>().is_some())
+        || phys
+            .fixes
+            .iter()
+            .any(|f| f.get::<LiggghtsWall>().is_some() || f.get::<MeshWall>().is_some())
 }
 
 /// First line of the header of a deck emitted for LIGGGHTS (`lmp-rs emit --dialect

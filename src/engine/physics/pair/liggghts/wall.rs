@@ -295,13 +295,25 @@ pub fn add_wall(
     cmd: &Command,
     world: &crate::engine::state::world::World,
 ) -> Result<bool, Diagnostic> {
-    let wall = LiggghtsWall::parse(cmd, world)?;
+    let rest = &cmd.args[3..];
+    let mesh_at = rest
+        .iter()
+        .position(|w| w.text == "primitive" || w.text == "mesh")
+        .filter(|&p| rest[p].text == "mesh");
+    let imp: Box<dyn crate::engine::physics::fix::FixStyle> = match mesh_at {
+        Some(p) => {
+            let w = super::wall_mesh::MeshWall::parse(cmd, world, p)?;
+            w.check_meshes(cmd, &phys.fixes)?;
+            Box::new(w)
+        }
+        None => Box::new(LiggghtsWall::parse(cmd, world)?),
+    };
     let group = cmd.args.get(1).ok_or_else(|| args::missing(cmd, "group"))?;
     let fix = crate::engine::physics::fix::Fix {
         id: cmd.args[0].text.clone(),
         group_bit: args::group_bit(world, group)?,
         style: "wall/gran".into(),
-        imp: Box::new(wall),
+        imp,
     };
     match phys.fixes.iter().position(|f| f.id == fix.id) {
         Some(k) => phys.fixes[k] = fix,

@@ -1,0 +1,68 @@
+//! The physics side's door to LIGGGHTS's meshes (fix/mesh_surface.rs, mesh/): defining
+//! `fix mesh/surface` and its first run setup (topology, checks, messages), which the
+//! mesh walls (pair/liggghts/wall_mesh.rs) read at their init.
+
+use super::fix::mesh_surface::MeshSurface;
+use super::fix::Fix;
+use super::Physics;
+use crate::diag::Diagnostic;
+use crate::engine::setup::args;
+use crate::engine::state::world::World;
+use crate::script::command::Command;
+
+/// A run-setup note that goes to the screen only (LIGGGHTS prints the mesh lines with
+/// `fprintf(screen, ...)`); run.rs strips it.
+pub const SCREEN_ONLY: &str = "\u{1}screen:";
+
+/// Whether `cmd` is `fix ID group mesh/surface ...`.
+pub fn is_mesh_fix(cmd: &Command) -> bool {
+    cmd.name.text == "fix" && cmd.args.get(2).is_some_and(|w| w.text == "mesh/surface")
+}
+
+impl Physics {
+    /// `fix ID group mesh/surface ...`: reads the mesh; returns its screen lines.
+    pub fn fix_mesh_surface(
+        &mut self,
+        cmd: &Command,
+        world: &World,
+    ) -> Result<Vec<String>, Diagnostic> {
+        world.domain_or_err(cmd, "Fix")?;
+        let group = cmd.arg(1, "group ID")?;
+        let style = cmd.arg(2, "fix style")?;
+        let group_bit = args::group_bit(world, group)?;
+        let (m, lines) = MeshSurface::parse(cmd)?;
+        let fix = Fix {
+            id: m.id.clone(),
+            group_bit,
+            style: style.text.clone(),
+            imp: Box::new(m),
+        };
+        self.install(fix, style)?;
+        Ok(lines)
+    }
+
+    /// FixMesh::setup_pre_force's first call: each mesh's initial setup, its lines kept
+    /// for the run's setup output.
+    pub(super) fn mesh_setup(&mut self, world: &World) -> Result<(), Diagnostic> {
+        let Some(domain) = world.domain.clone() else {
+            return Ok(());
+        };
+        for f in &mut self.fixes {
+            if let Some(m) = f.get_mut::<MeshSurface>() {
+                if m.set_up {
+                    continue;
+                }
+                if domain.shrink_wrapped() || (0..3).any(|d| domain.periodic(d)) {
+                    return Err(Diagnostic::error(format!(
+                        "fix {}: LIGGGHTS meshes in a periodic or shrink-wrapped box are not supported by lmp-rs yet",
+                        m.id
+                    ))
+                    .with_help("use boundary f f f"));
+                }
+                let lines = m.initial_setup(&domain, SCREEN_ONLY)?;
+                self.setup_notes.extend(lines);
+            }
+        }
+        Ok(())
+    }
+}
