@@ -139,3 +139,35 @@ fn corrupt_stl_is_liggghts_error_with_file_and_line() {
         "{ours}"
     );
 }
+
+/// A mesh with nodes outside the box but every element centre inside: both warn with the
+/// same line, and run on with the same thermo.
+#[test]
+fn nodes_outside_the_box_warn_as_liggghts() {
+    let text = std::fs::read_to_string(repo().join("lammps_decks/liggghts/in.mesh")).expect("deck");
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let edited = text.replacen("move 0.0 0.0 ${dz}", "move 0.004 0.0 ${dz}", 1);
+    std::fs::write(tmp.path().join("in.edited"), edited).expect("deck");
+    let mesh = repo().join("lammps_decks/liggghts/meshes/floor_grid.stl");
+    let mesh = mesh.to_string_lossy().into_owned();
+    let v = ["mesh", mesh.as_str(), "steps", "2000", "every", "1000"];
+    let (ok, lig) = run(crate::support::LIGGGHTS, tmp.path(), &v);
+    assert!(ok, "{lig}");
+    let warn: Vec<&str> = lig
+        .lines()
+        .filter(|l| l.contains("Not all nodes"))
+        .collect();
+    assert!(!warn.is_empty(), "liggghts did not warn:\n{lig}");
+    let thermo = |s: &str| -> Vec<String> {
+        s.lines()
+            .filter(|l| l.starts_with("    ") && l.split_whitespace().count() == 4)
+            .map(str::to_string)
+            .collect()
+    };
+    let want = thermo(&std::fs::read_to_string(tmp.path().join("log.txt")).unwrap_or_default());
+    let (ok, ours) = run(env!("CARGO_BIN_EXE_lmp-rs"), tmp.path(), &v);
+    assert!(ok, "{ours}");
+    assert!(ours.contains(warn[0]), "{:?} not in:\n{ours}", warn[0]);
+    let got = thermo(&std::fs::read_to_string(tmp.path().join("log.txt")).unwrap_or_default());
+    assert!(want.len() >= 3 && want == got, "{want:?}\n{got:?}");
+}

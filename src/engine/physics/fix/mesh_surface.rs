@@ -196,7 +196,7 @@ impl MeshSurface {
             .flat_map(|t| t.node.iter())
             .all(|p| (0..3).all(|d| p[d] >= lo[d] && p[d] <= hi[d]));
         if !all_in {
-            out.push("WARNING: Not all nodes of fix mesh inside simulation box, elements will be deleted or wrapped around periodic boundary conditions".into());
+            out.push("WARNING: Not all nodes of fix mesh inside simulation box, elements will be deleted or wrapped around periodic boundary conditions (./src/fix_mesh.cpp:531)".into());
         }
         out.push(format!(
             "{screen}Import and parallelization of mesh {id} containing {} triangle(s) successful",

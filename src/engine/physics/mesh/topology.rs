@@ -233,7 +233,7 @@ impl TriMesh {
                 super::soft_limit().acos() * 180. / std::f64::consts::PI
             ));
             q.warnings.push(
-                "Fix mesh: Mesh contains highly skewed element, moving mesh (if used) will not parallelize well".into(),
+                "Fix mesh: Mesh contains highly skewed element, moving mesh (if used) will not parallelize well (./src/surface_mesh_I.h:657)".into(),
             );
         }
         let hard = self
