@@ -257,6 +257,16 @@ fn liggghts_insertion_bit_identical() {
     run(|n| n.starts_with("liggghts_insert_"));
 }
 
+/// fix insert/stream through a planar face (fix mesh/surface and mesh/surface/planar):
+/// the face's and the insert's draws, the stream carried along the extrusion until each
+/// sphere's release step (lammps_decks/liggghts/in.insert_stream; extrude_length,
+/// insert_every + duration, overlapcheck no, mass/massrate with parallel yes, a tilted
+/// velocity).
+#[test]
+fn liggghts_insert_stream_bit_identical() {
+    run(|n| n.starts_with("liggghts_stream"));
+}
+
 /// The insertion's log lines (the start line of the run setup, each step's "inserted"
 /// pair of lines, the distribution's warning) and fix check/timestep/gran's warnings are
 /// LIGGGHTS's, in the same place among the thermo rows.
@@ -290,7 +300,7 @@ fn liggghts_insertion_log_lines_match() {
     };
     common::check_cases(
         &cases(),
-        |n| n.starts_with("liggghts_insert_"),
+        |n| n.starts_with("liggghts_insert_") || n.starts_with("liggghts_stream"),
         "no liggghts insertion golden",
         |c| {
             let tmp = common::run_lmp_rs(c)?;

@@ -9,3 +9,4 @@ mod liggghts_golden;
 mod liggghts_insert;
 mod liggghts_mesh;
 mod liggghts_stl;
+mod liggghts_stream;

@@ -7,13 +7,15 @@
 use super::fix::check_timestep_gran::CheckTimestepGran;
 use super::fix::distribution_discrete::Distribution;
 use super::fix::insert_pack::InsertPack;
+use super::fix::insert_stream::InsertStream;
+use super::fix::mesh_surface::MeshSurface;
 use super::fix::template_sphere::TemplateSphere;
 use super::fix::Fix;
 use super::Physics;
 use crate::diag::Diagnostic;
 use crate::engine::geometry::region::Region;
 use crate::engine::setup::args;
-use crate::engine::state::system::Domain;
+use crate::engine::state::system::{Atoms, Domain};
 use crate::engine::state::world::World;
 use crate::script::command::Command;
 
@@ -23,6 +25,7 @@ pub const STYLES: &[&str] = &[
     "particledistribution/discrete",
     "insert/pack",
     "insert/rate/region",
+    "insert/stream",
     "check/timestep/gran",
 ];
 
@@ -58,6 +61,12 @@ impl Physics {
                 notes = std::mem::take(&mut d.warnings);
                 Box::new(d)
             }
+            "insert/stream" => {
+                let mut st = InsertStream::parse(cmd, world, &self.fixes, group_bit)?;
+                // FixInsertStream::init: the first of the style integrates the streams
+                st.integrator = !self.fixes.iter().any(|f| f.get::<InsertStream>().is_some());
+                Box::new(st)
+            }
             _ => Box::new(InsertPack::parse(
                 cmd,
                 world,
@@ -84,9 +93,11 @@ impl Physics {
         domain: &Domain,
     ) -> Result<(), Diagnostic> {
         for k in 0..self.fixes.len() {
-            let Some(dist_id) = self.fixes[k]
+            let f = &self.fixes[k];
+            let Some(dist_id) = f
                 .get::<InsertPack>()
                 .map(|p| p.base.dist.id.clone())
+                .or_else(|| f.get::<InsertStream>().map(|p| p.base.dist.id.clone()))
             else {
                 continue;
             };
@@ -101,10 +112,14 @@ impl Physics {
                     "fix {dist_id} is no longer a particle distribution"
                 )));
             };
-            let Some(p) = self.fixes[k].get_mut::<InsertPack>() else {
+            let (step, dt) = (world.ntimestep, world.dt);
+            let ins = if let Some(p) = self.fixes[k].get_mut::<InsertPack>() {
+                p.pre_exchange(&mut world.atoms, domain, step, &mut dist)?
+            } else if let Some(p) = self.fixes[k].get_mut::<InsertStream>() {
+                p.pre_exchange(&mut world.atoms, domain, step, dt, &mut dist)?
+            } else {
                 continue;
             };
-            let ins = p.pre_exchange(&mut world.atoms, domain, world.ntimestep, &mut dist)?;
             if let Some(d) = self.fixes[j].get_mut::<Distribution>() {
                 d.rng = dist.rng;
             }
@@ -136,9 +151,27 @@ impl Physics {
                 }
             }
         }
-        for f in &mut self.fixes {
-            if let Some(p) = f.get_mut::<InsertPack>() {
+        for k in 0..self.fixes.len() {
+            if let Some(p) = self.fixes[k].get_mut::<InsertPack>() {
                 p.setup(domain, dt)?;
+                if let Some(n) = p.setup_note.take() {
+                    self.setup_notes.push(n);
+                }
+            }
+            let Some(face_id) = self.fixes[k]
+                .get::<InsertStream>()
+                .map(|s| s.face_id().to_string())
+            else {
+                continue;
+            };
+            let face = self
+                .fixes
+                .iter()
+                .find(|f| f.id == face_id)
+                .and_then(|f| f.get::<MeshSurface>())
+                .map(|m| m.mesh.clone());
+            if let Some(p) = self.fixes[k].get_mut::<InsertStream>() {
+                p.setup(face.as_ref(), dt)?;
                 if let Some(n) = p.setup_note.take() {
                     self.setup_notes.push(n);
                 }
@@ -158,6 +191,9 @@ impl Physics {
         let mut r: f64 = 0.0;
         for f in fixes {
             if let Some(p) = f.get::<InsertPack>() {
+                r = r.max(p.max_rad(itype));
+            }
+            if let Some(p) = f.get::<InsertStream>() {
                 r = r.max(p.max_rad(itype));
             }
             if let Some(d) = f.get::<Distribution>() {
@@ -180,12 +216,22 @@ impl Physics {
         Ok(())
     }
 
-    /// Modify::end_of_step for fix check/timestep/gran (every N steps); its warnings go
-    /// to the log after the step.
-    pub(super) fn check_timestep_end_of_step(&mut self, world: &World) -> Result<(), Diagnostic> {
+    /// Modify::end_of_step in fix order: fix insert/stream's release of its streams
+    /// (the first of the style integrates them, every step) and fix check/timestep/gran
+    /// (every N steps; its warnings go to the log after the step).
+    pub(super) fn check_timestep_end_of_step(
+        &mut self,
+        world: &mut World,
+    ) -> Result<(), Diagnostic> {
         let skin = self.skin(world);
+        let (step, dt) = (world.ntimestep, self.run.dt);
         for f in &mut self.fixes {
             let bit = f.group_bit;
+            if let Some(s) = f.get_mut::<InsertStream>() {
+                if s.integrator {
+                    s.end_of_step(&mut world.atoms, bit, step, dt);
+                }
+            }
             if let Some(c) = f.get_mut::<CheckTimestepGran>() {
                 if world.ntimestep % c.nevery == 0 {
                     let w = c.end_of_step(&world.atoms, bit, self.run.dt, skin)?;
@@ -200,10 +246,13 @@ impl Physics {
 impl Physics {
     /// `reset_timestep N`: FixInsert::reset_timestep moves the next insertion by the
     /// same number of steps.
-    pub fn insertion_reset_timestep(&mut self, newstep: i64, oldstep: i64) {
+    pub fn insertion_reset_timestep(&mut self, atoms: &Atoms, newstep: i64, oldstep: i64) {
         for f in &mut self.fixes {
             if let Some(p) = f.get_mut::<InsertPack>() {
                 p.base.next_reneighbor += newstep - oldstep;
+            }
+            if let Some(p) = f.get_mut::<InsertStream>() {
+                p.reset_timestep(atoms, newstep, oldstep);
             }
         }
     }

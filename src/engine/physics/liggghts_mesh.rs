@@ -16,7 +16,11 @@ pub const SCREEN_ONLY: &str = "\u{1}screen:";
 
 /// Whether `cmd` is `fix ID group mesh/surface ...`.
 pub fn is_mesh_fix(cmd: &Command) -> bool {
-    cmd.name.text == "fix" && cmd.args.get(2).is_some_and(|w| w.text == "mesh/surface")
+    cmd.name.text == "fix"
+        && cmd
+            .args
+            .get(2)
+            .is_some_and(|w| w.text == "mesh/surface" || w.text == "mesh/surface/planar")
 }
 
 impl Physics {

@@ -240,7 +240,7 @@ impl Engine {
         }
         // LIGGGHTS's insertion fixes shift their schedule (FixInsert::reset_timestep)
         self.physics
-            .insertion_reset_timestep(n, self.world.ntimestep);
+            .insertion_reset_timestep(&self.world.atoms, n, self.world.ntimestep);
         self.world.ntimestep = n;
         self.atimestep = n;
         self.virial_global_step = None;

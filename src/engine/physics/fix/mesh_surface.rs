@@ -17,12 +17,20 @@ use crate::registry::{e, Entry, Kind::*, Support::*};
 use crate::script::command::{Command, Word};
 
 /// Support rows of the styles this file implements.
-pub(crate) const REGISTRY: &[Entry] = &[e(
-    "mesh/surface",
-    Fix,
-    Partial,
-    "LIGGGHTS static STL meshes (ASCII and binary): type, verbose, heal, precision, move, rotate, scale, curvature, curvature_tolerant; its topology, quality checks and messages",
-)];
+pub(crate) const REGISTRY: &[Entry] = &[
+    e(
+        "mesh/surface",
+        Fix,
+        Partial,
+        "LIGGGHTS static STL meshes (ASCII and binary): type, verbose, heal, precision, move, rotate, scale, curvature, curvature_tolerant; its topology, quality checks and messages",
+    ),
+    e(
+        "mesh/surface/planar",
+        Fix,
+        Partial,
+        "LIGGGHTS: mesh/surface's keywords, and its check at the first run that the mesh is planar (an insertion face of fix insert/stream)",
+    ),
+];
 
 #[derive(Clone, Debug)]
 pub struct MeshSurface {
@@ -30,6 +38,8 @@ pub struct MeshSurface {
     pub atom_type: usize,
     pub mesh: TriMesh,
     heal: bool,
+    /// `mesh/surface/planar` (TriMeshPlanar): the first setup checks that it is planar.
+    planar: bool,
     /// The first run setup built the topology (FixMesh::setupFlag_).
     pub set_up: bool,
     /// The style word: setup errors point at it.
@@ -154,6 +164,7 @@ impl MeshSurface {
             atom_type: atom_type as usize,
             mesh,
             heal: p1.heal,
+            planar: style.text == "mesh/surface/planar",
             set_up: false,
             at: style.clone(),
         };
@@ -188,6 +199,13 @@ impl MeshSurface {
         let q = m
             .quality_check(id, self.heal)
             .map_err(|e| Diagnostic::error_at(self.at.span, e))?;
+        // TriMeshPlanar::postInitialSetup
+        if self.planar && !m.is_planar() {
+            return Err(Diagnostic::error_at(
+                self.at.span,
+                "Face defined as planar face is in fact not planar. You might want to check the 'curvature' setting",
+            ));
+        }
         let mut out: Vec<String> = q.screen.iter().map(|l| format!("{screen}{l}")).collect();
         out.extend(q.warnings.iter().map(|w| format!("WARNING: {w}")));
         let all_in = m

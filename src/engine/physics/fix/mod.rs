@@ -4,7 +4,8 @@
 //! (wall_gran.rs + wall_gran/), `wall/gran/region` (wall_gran_region.rs), and LIGGGHTS's
 //! `particletemplate/sphere`, `particledistribution/discrete`, `insert/pack` and
 //! `insert/rate/region` (insert.rs + insert_pack.rs + insert_rate_region.rs),
-//! `check/timestep/gran` and `mesh/surface` (mesh_surface.rs).
+//! `insert/stream` (insert_stream.rs + insert_stream_step.rs),
+//! `check/timestep/gran` and `mesh/surface`, `mesh/surface/planar` (mesh_surface.rs).
 //!
 //! Each style is one type implementing [`FixStyle`] in its own file, with its registry
 //! row and its parser; [`Fix`] holds the fix's ID, group and that type, and the run loop
@@ -23,6 +24,7 @@ pub mod insert;
 pub mod insert_pack;
 mod insert_rate_region;
 mod insert_region;
+pub mod insert_stream;
 pub mod mesh_surface;
 mod move_;
 mod nve;
@@ -286,6 +288,7 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     distribution_discrete::REGISTRY,
     insert_pack::REGISTRY,
     insert_rate_region::REGISTRY,
+    insert_stream::REGISTRY,
     check_timestep_gran::REGISTRY,
     mesh_surface::REGISTRY,
 ];

@@ -46,6 +46,15 @@ impl TriMesh {
         dot(&self.tris[a].surface_norm, &self.tris[b].surface_norm).abs() >= self.curvature
     }
 
+    /// SurfaceMesh::isPlanar: every pair of neighbours coplanar (areCoplanarNeighs).
+    pub fn is_planar(&self) -> bool {
+        self.tris.iter().all(|t| {
+            t.neighs
+                .iter()
+                .all(|&j| dot(&t.surface_norm, &self.tris[j].surface_norm).abs() > self.curvature)
+        })
+    }
+
     /// SurfaceMesh::areCoplanarNodeNeighs: neighbours (or sharing a node) and coplanar.
     pub fn coplanar_node_neighs(&self, a: usize, b: usize) -> bool {
         let ta = &self.tris[a];
