@@ -156,6 +156,14 @@ fn liggghts_mesh_walls_bit_identical() {
     run(|n| n.starts_with("liggghts_mesh"));
 }
 
+/// Shrink-wrapped boxes (boundary m m m) that LIGGGHTS enlarges to the nodes of its
+/// meshes: a floor reaching past the box and below it, an insertion face
+/// (lammps_decks/liggghts/in.mesh_shrink; the box volume is a thermo column).
+#[test]
+fn liggghts_mesh_shrink_wrapped_bit_identical() {
+    run(|n| n.starts_with("liggghts_mesh_shrink"));
+}
+
 /// Every LIGGGHTS golden file is byte for byte what tools/make-golden recorded from
 /// `liggghts` (its sha256 is in meta.json).
 #[test]

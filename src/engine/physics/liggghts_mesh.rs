@@ -48,25 +48,56 @@ impl Physics {
     /// FixMesh::setup_pre_force's first call: each mesh's initial setup, its lines kept
     /// for the run's setup output.
     pub(super) fn mesh_setup(&mut self, world: &World) -> Result<(), Diagnostic> {
-        let Some(domain) = world.domain.clone() else {
+        let Some(mut domain) = world.domain.clone() else {
             return Ok(());
         };
+        // Verlet::setup shrink-wraps the box around the atoms and the meshes
+        // (Modify::box_extent) before the meshes' first setup
+        if let Some(d) = world
+            .shrunk_box(self.mesh_extent())
+            .map_err(Diagnostic::from)?
+        {
+            domain = d;
+        }
         for f in &mut self.fixes {
             if let Some(m) = f.get_mut::<MeshSurface>() {
                 if m.set_up {
                     continue;
                 }
-                if domain.shrink_wrapped() || (0..3).any(|d| domain.periodic(d)) {
+                if (0..3).any(|d| domain.periodic(d)) {
                     return Err(Diagnostic::error(format!(
-                        "fix {}: LIGGGHTS meshes in a periodic or shrink-wrapped box are not supported by lmp-rs yet",
+                        "fix {}: LIGGGHTS meshes in a periodic box are not supported by lmp-rs yet",
                         m.id
                     ))
-                    .with_help("use boundary f f f"));
+                    .with_help("use boundary f or m"));
                 }
                 let lines = m.initial_setup(&domain, SCREEN_ONLY)?;
                 self.setup_notes.extend(lines);
             }
         }
         Ok(())
+    }
+}
+
+impl Physics {
+    /// FixMesh::box_extent over every mesh: the span of their nodes (None without a
+    /// mesh), which a shrink-wrapped box also holds.
+    pub(super) fn mesh_extent(&self) -> Option<([f64; 3], [f64; 3])> {
+        let mut ext: Option<([f64; 3], [f64; 3])> = None;
+        for f in &self.fixes {
+            let Some(m) = f.get::<MeshSurface>() else {
+                continue;
+            };
+            for t in &m.mesh.tris {
+                for p in &t.node {
+                    let (lo, hi) = ext.get_or_insert((*p, *p));
+                    for d in 0..3 {
+                        lo[d] = lo[d].min(p[d]);
+                        hi[d] = hi[d].max(p[d]);
+                    }
+                }
+            }
+        }
+        ext
     }
 }

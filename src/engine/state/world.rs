@@ -158,12 +158,30 @@ impl World {
     /// shrink-wrapped face goes to the atom extent plus the margin (`m`: never inside its
     /// minimum). Does nothing without shrink-wrapped faces or atoms.
     pub fn reset_box(&mut self) -> Result<(), BoxError> {
-        let Some(d) = self.domain.as_mut() else {
-            return Ok(());
-        };
-        if !d.shrink_wrapped() || self.atoms.is_empty() {
-            return Ok(());
+        self.reset_box_with(None)
+    }
+
+    /// [`World::reset_box`] with an extent the box must also hold (LIGGGHTS's
+    /// Modify::box_extent: the nodes of its meshes).
+    pub fn reset_box_with(&mut self, extra: Option<([f64; 3], [f64; 3])>) -> Result<(), BoxError> {
+        if let Some(d) = self.shrunk_box(extra)? {
+            self.domain = Some(d);
         }
+        Ok(())
+    }
+
+    /// The box Domain::reset_box would set (None when it keeps the current one).
+    pub fn shrunk_box(
+        &self,
+        extra: Option<([f64; 3], [f64; 3])>,
+    ) -> Result<Option<Domain>, BoxError> {
+        let Some(d) = self.domain.as_ref() else {
+            return Ok(None);
+        };
+        if !d.shrink_wrapped() || (self.atoms.is_empty() && extra.is_none()) {
+            return Ok(None);
+        }
+        let mut d = d.clone();
         const BIG: f64 = 1.0e20;
         let mut lo = [BIG; 3];
         let mut hi = [-BIG; 3];
@@ -171,6 +189,12 @@ impl World {
             for k in 0..3 {
                 lo[k] = lo[k].min(x[k]);
                 hi[k] = hi[k].max(x[k]);
+            }
+        }
+        if let Some((elo, ehi)) = extra {
+            for k in 0..3 {
+                lo[k] = lo[k].min(elo[k]);
+                hi[k] = hi[k].max(ehi[k]);
             }
         }
         for k in 0..3 {
@@ -192,7 +216,7 @@ impl World {
                 return Err(BoxError::Illegal);
             }
         }
-        Ok(())
+        Ok(Some(d))
     }
 }
 

@@ -20,7 +20,9 @@ impl Physics {
         if !domain.shrink_wrapped() {
             return Ok(domain);
         }
-        world.reset_box().map_err(Diagnostic::from)?;
+        world
+            .reset_box_with(self.mesh_extent())
+            .map_err(Diagnostic::from)?;
         let domain = world.domain.clone().unwrap_or(domain);
         self.setup_bins(world, &domain)?;
         Ok(domain)

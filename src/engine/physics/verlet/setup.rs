@@ -289,7 +289,9 @@ impl Physics {
         pbc(&mut world.atoms, &domain);
         // Neighbor::init reports bins of the box before Verlet::setup shrink-wraps it
         rs.init_box_len = Some([domain.len(0), domain.len(1), domain.len(2)]);
-        world.reset_box().map_err(Diagnostic::from)?;
+        world
+            .reset_box_with(self.mesh_extent())
+            .map_err(Diagnostic::from)?;
         let domain = world.domain.clone().unwrap_or(domain);
         self.setup_bins(world, &domain)?;
         // Atom::setup: sort bins from the current cutoff (the exchange does not read it).
