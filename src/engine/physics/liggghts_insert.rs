@@ -225,6 +225,12 @@ impl Physics {
     ) -> Result<(), Diagnostic> {
         let skin = self.skin(world);
         let (step, dt) = (world.ntimestep, self.run.dt);
+        let templates: Vec<(f64, f64, f64)> = self
+            .fixes
+            .iter()
+            .filter_map(|f| f.get::<TemplateSphere>())
+            .map(|t| (t.radius, t.mass, t.density))
+            .collect();
         for f in &mut self.fixes {
             let bit = f.group_bit;
             if let Some(s) = f.get_mut::<InsertStream>() {
@@ -234,7 +240,7 @@ impl Physics {
             }
             if let Some(c) = f.get_mut::<CheckTimestepGran>() {
                 if world.ntimestep % c.nevery == 0 {
-                    let w = c.end_of_step(&world.atoms, bit, self.run.dt, skin)?;
+                    let w = c.end_of_step(&world.atoms, bit, dt, skin, &templates)?;
                     self.inserted.messages.extend(w);
                 }
             }

@@ -138,8 +138,9 @@ impl CheckTimestepGran {
         group_bit: u32,
         dt: f64,
         skin: f64,
+        templates: &[(f64, f64, f64)],
     ) -> Result<Vec<String>, Diagnostic> {
-        let (rayleigh, hertz, v_rel, r_min) = self.estimates(atoms, group_bit);
+        let (rayleigh, hertz, v_rel, r_min) = self.estimates(atoms, group_bit, templates);
         let fr = dt / rayleigh;
         let fh = dt / hertz;
         let fs = (v_rel * dt) / skin;
@@ -179,12 +180,24 @@ impl CheckTimestepGran {
     }
 
     /// calc_rayleigh_hertz_estims: (Rayleigh time, Hertz time, v_rel_max, r_min).
-    fn estimates(&self, atoms: &Atoms, group_bit: u32) -> (f64, f64, f64, f64) {
+    /// `templates` are the (radius, mass, density) of the particle templates: LIGGGHTS
+    /// keeps an inserted sphere's density as the template's, which its mass divided by
+    /// the volume does not always give back to the last bit (r 5 mm, ρ 2500).
+    fn estimates(
+        &self,
+        atoms: &Atoms,
+        group_bit: u32,
+        templates: &[(f64, f64, f64)],
+    ) -> (f64, f64, f64, f64) {
         let mut rayleigh = BIG;
         let mut r_min = BIG;
         let mut vmax_sqr: f64 = 0.0;
         let density = |i: usize| {
             let r = atoms.radius[i];
+            let m = atoms.rmass[i];
+            if let Some(t) = templates.iter().find(|t| t.0 == r && t.1 == m) {
+                return t.2;
+            }
             if self.dimension == 2 {
                 atoms.rmass[i] / (PI * r * r)
             } else {
