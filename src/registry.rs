@@ -434,7 +434,7 @@ mod engine_agreement {
         add(Kind::Fix, liggghts_props::STYLES);
         add(Kind::Fix, &["pour", "ave/time"]);
         add(Kind::Fix, crate::engine::physics::liggghts_insert::STYLES);
-        add(Kind::Fix, &["mesh/surface"]);
+        add(Kind::Fix, crate::engine::physics::MESH_STYLES);
         add(Kind::PairStyle, pair_styles);
         add(Kind::Region, regions);
         add(Kind::Compute, computes);

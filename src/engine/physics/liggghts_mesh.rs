@@ -14,13 +14,16 @@ use crate::script::command::Command;
 /// `fprintf(screen, ...)`); run.rs strips it.
 pub const SCREEN_ONLY: &str = "\u{1}screen:";
 
-/// Whether `cmd` is `fix ID group mesh/surface ...`.
+/// The mesh styles defined through [`Physics::fix_mesh_surface`].
+pub const STYLES: &[&str] = &["mesh/surface", "mesh/surface/planar"];
+
+/// Whether `cmd` is `fix ID group mesh/surface[/planar] ...`.
 pub fn is_mesh_fix(cmd: &Command) -> bool {
     cmd.name.text == "fix"
         && cmd
             .args
             .get(2)
-            .is_some_and(|w| w.text == "mesh/surface" || w.text == "mesh/surface/planar")
+            .is_some_and(|w| STYLES.contains(&w.text.as_str()))
 }
 
 impl Physics {

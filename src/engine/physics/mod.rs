@@ -46,7 +46,7 @@ use self::contact::stability;
 use self::contact::validate;
 use self::fix::pour;
 use self::fix::{Fix, Gravity};
-pub use self::liggghts_mesh::{is_mesh_fix, SCREEN_ONLY};
+pub use self::liggghts_mesh::{is_mesh_fix, SCREEN_ONLY, STYLES as MESH_STYLES};
 pub(crate) use self::pair::PairStyle;
 use self::pair::{liggghts, liggghts_props};
 pub use self::query::PairLocalRow;
