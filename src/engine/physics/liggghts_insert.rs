@@ -61,12 +61,7 @@ impl Physics {
                 notes = std::mem::take(&mut d.warnings);
                 Box::new(d)
             }
-            "insert/stream" => {
-                let mut st = InsertStream::parse(cmd, world, &self.fixes, group_bit)?;
-                // FixInsertStream::init: the first of the style integrates the streams
-                st.integrator = !self.fixes.iter().any(|f| f.get::<InsertStream>().is_some());
-                Box::new(st)
-            }
+            "insert/stream" => Box::new(InsertStream::parse(cmd, world, &self.fixes, group_bit)?),
             _ => Box::new(InsertPack::parse(
                 cmd,
                 world,
@@ -217,7 +212,7 @@ impl Physics {
     }
 
     /// Modify::end_of_step in fix order: fix insert/stream's release of its streams
-    /// (the first of the style integrates them, every step) and fix check/timestep/gran
+    /// (every step) and fix check/timestep/gran
     /// (every N steps; its warnings go to the log after the step).
     pub(super) fn check_timestep_end_of_step(
         &mut self,
@@ -233,10 +228,12 @@ impl Physics {
             .collect();
         for f in &mut self.fixes {
             let bit = f.group_bit;
+            // LIGGGHTS shares one release array among its insert/stream fixes and the
+            // first integrates it over its group; here each fix carries its own spheres
+            // (the same unless the fixes' groups differ; two streams are not checked
+            // against liggghts)
             if let Some(s) = f.get_mut::<InsertStream>() {
-                if s.integrator {
-                    s.end_of_step(&mut world.atoms, bit, step, dt);
-                }
+                s.end_of_step(&mut world.atoms, bit, step, dt);
             }
             if let Some(c) = f.get_mut::<CheckTimestepGran>() {
                 if world.ntimestep % c.nevery == 0 {

@@ -76,8 +76,6 @@ pub struct InsertStream {
     vol_hi: [f64; 3],
     /// By atom tag (tags are never reused by insertion).
     release: BTreeMap<i64, Release>,
-    /// The first insert/stream fix integrates the streams of all of them.
-    pub integrator: bool,
     pub setup_note: Option<String>,
     at: Word,
 }
@@ -119,7 +117,6 @@ impl InsertStream {
             vol_lo: [0.0; 3],
             vol_hi: [0.0; 3],
             release: BTreeMap::new(),
-            integrator: false,
             setup_note: None,
             at: a.get(2).cloned().unwrap_or_else(|| cmd.name.clone()),
         };
