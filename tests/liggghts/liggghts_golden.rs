@@ -148,6 +148,22 @@ fn liggghts_cylinder_walls_bit_identical() {
     });
 }
 
+/// Triangle-mesh walls (fix mesh/surface + fix wall/gran ... mesh): 300 spheres settling
+/// on a flat 32-triangle floor and on a faceted valley, ASCII and binary STL, moved,
+/// scaled and rotated, hertz and hooke, history and no_history.
+#[test]
+fn liggghts_mesh_walls_bit_identical() {
+    run(|n| n.starts_with("liggghts_mesh"));
+}
+
+/// Shrink-wrapped boxes (boundary m m m) that LIGGGHTS enlarges to the nodes of its
+/// meshes: a floor reaching past the box and below it, an insertion face
+/// (lammps_decks/liggghts/in.mesh_shrink; the box volume is a thermo column).
+#[test]
+fn liggghts_mesh_shrink_wrapped_bit_identical() {
+    run(|n| n.starts_with("liggghts_mesh_shrink"));
+}
+
 /// Every LIGGGHTS golden file is byte for byte what tools/make-golden recorded from
 /// `liggghts` (its sha256 is in meta.json).
 #[test]
@@ -249,6 +265,16 @@ fn liggghts_insertion_bit_identical() {
     run(|n| n.starts_with("liggghts_insert_"));
 }
 
+/// fix insert/stream through a planar face (fix mesh/surface and mesh/surface/planar):
+/// the face's and the insert's draws, the stream carried along the extrusion until each
+/// sphere's release step (lammps_decks/liggghts/in.insert_stream; extrude_length,
+/// insert_every + duration, overlapcheck no, mass/massrate with parallel yes, a tilted
+/// velocity).
+#[test]
+fn liggghts_insert_stream_bit_identical() {
+    run(|n| n.starts_with("liggghts_stream"));
+}
+
 /// The insertion's log lines (the start line of the run setup, each step's "inserted"
 /// pair of lines, the distribution's warning) and fix check/timestep/gran's warnings are
 /// LIGGGHTS's, in the same place among the thermo rows.
@@ -282,7 +308,7 @@ fn liggghts_insertion_log_lines_match() {
     };
     common::check_cases(
         &cases(),
-        |n| n.starts_with("liggghts_insert_"),
+        |n| n.starts_with("liggghts_insert_") || n.starts_with("liggghts_stream"),
         "no liggghts insertion golden",
         |c| {
             let tmp = common::run_lmp_rs(c)?;

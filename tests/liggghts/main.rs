@@ -7,3 +7,6 @@ mod support;
 mod liggghts_decks;
 mod liggghts_golden;
 mod liggghts_insert;
+mod liggghts_mesh;
+mod liggghts_stl;
+mod liggghts_stream;

@@ -5,11 +5,12 @@
 use super::pbc;
 use super::RunState;
 use crate::diag::Diagnostic;
+use crate::engine::physics::fix::mesh_surface::MeshSurface;
 use crate::engine::physics::fix::pour::Pour;
 use crate::engine::physics::fix::{self, Fix, Freeze};
 use crate::engine::physics::history::{PartnerTable, SavedHistory};
 use crate::engine::physics::kernel::HotModel;
-use crate::engine::physics::pair::liggghts::LiggghtsWall;
+use crate::engine::physics::pair::liggghts::{LiggghtsWall, MeshWall};
 use crate::engine::physics::pair::{liggghts_props, PairInit};
 use crate::engine::physics::{restart, ForceFlags, PairStyle, Physics};
 use crate::engine::state::system::Domain;
@@ -230,9 +231,19 @@ impl Physics {
             _ => None,
         };
         self.check_timestep_init(world)?;
+        self.mesh_setup(world)?;
+        let others: Vec<_> = self
+            .fixes
+            .iter()
+            .filter(|f| f.get::<MeshSurface>().is_some())
+            .cloned()
+            .collect();
         for f in &mut self.fixes {
             if let Some(w) = f.get_mut::<LiggghtsWall>() {
                 w.resolve(&self.liggghts_props, world)?;
+            }
+            if let Some(w) = f.get_mut::<MeshWall>() {
+                w.resolve(&self.liggghts_props, world, &others)?;
             }
             f.init(world)?;
         }
@@ -278,7 +289,9 @@ impl Physics {
         pbc(&mut world.atoms, &domain);
         // Neighbor::init reports bins of the box before Verlet::setup shrink-wraps it
         rs.init_box_len = Some([domain.len(0), domain.len(1), domain.len(2)]);
-        world.reset_box().map_err(Diagnostic::from)?;
+        world
+            .reset_box_with(self.mesh_extent())
+            .map_err(Diagnostic::from)?;
         let domain = world.domain.clone().unwrap_or(domain);
         self.setup_bins(world, &domain)?;
         // Atom::setup: sort bins from the current cutoff (the exchange does not read it).
