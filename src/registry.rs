@@ -137,7 +137,6 @@ pub const ENTRIES: &[Entry] = &[
     e("msd", Compute, No, ""),
     e("rdf", Compute, No, ""),
     e("group/group", Compute, No, ""),
-    e("chunk/atom", Compute, No, ""),
     e("fabric", Compute, No, ""),
     e("displace/atom", Compute, No, ""),
     e("voronoi/atom", Compute, No, ""),
@@ -167,7 +166,7 @@ pub const ENTRIES: &[Entry] = &[
 /// `REGISTRY` const here.
 const SOURCES: &[&[&[Entry]]] = {
     use crate::engine::geometry::region;
-    use crate::engine::output::{ave_time, dump, restart, thermo};
+    use crate::engine::output::{ave_atom, ave_chunk, ave_time, dump, restart, thermo};
     use crate::engine::physics::fix::{wall_gran, wall_gran_region};
     use crate::engine::physics::{self, pair};
     use crate::engine::setup::{change_box, create, datafile, edit, group, lattice, set, settings};
@@ -191,6 +190,8 @@ const SOURCES: &[&[&[Entry]]] = {
             compute::COMMANDS,
             dump::REGISTRY,
             ave_time::REGISTRY,
+            ave_chunk::REGISTRY,
+            ave_atom::REGISTRY,
             restart::REGISTRY,
         ],
         pair::REGISTRIES,
@@ -414,6 +415,7 @@ mod engine_agreement {
             "reduce",
             "pair/local",
             "temp/sphere",
+            "chunk/atom",
         ];
         let dumps: &[&str] = &["atom", "custom", "local"];
         let lattices: &[&str] = &[
@@ -432,7 +434,7 @@ mod engine_agreement {
         );
         add(Kind::Fix, fix::STYLES);
         add(Kind::Fix, liggghts_props::STYLES);
-        add(Kind::Fix, &["pour", "ave/time"]);
+        add(Kind::Fix, &["pour", "ave/time", "ave/chunk", "ave/atom"]);
         add(Kind::Fix, crate::engine::physics::liggghts_insert::STYLES);
         add(Kind::PairStyle, pair_styles);
         add(Kind::Region, regions);

@@ -99,6 +99,11 @@ pub struct Engine {
     pub(crate) dynamic_groups: Vec<setup::group::Dynamic>,
     /// `fix ave/time`: fixes that only observe, run at the end of a step (ave_time.rs).
     pub(crate) ave_times: Vec<output::ave_time::AveTime>,
+    /// `fix ave/chunk` (ave_chunk.rs) and `fix ave/atom` (ave_atom.rs), the same kind.
+    pub(crate) ave_chunks: Vec<output::ave_chunk::AveChunk>,
+    pub(crate) ave_atoms: Vec<output::ave_atom::AveAtom>,
+    /// Counts the observing fixes defined, which run at the end of a step in that order.
+    pub(crate) observer_serial: u64,
 }
 
 impl Engine {
@@ -143,6 +148,9 @@ impl Engine {
             in_fix_vars: false,
             dynamic_groups: Vec::new(),
             ave_times: Vec::new(),
+            ave_chunks: Vec::new(),
+            ave_atoms: Vec::new(),
+            observer_serial: 0,
         };
         e.add_thermo_computes();
         e
@@ -371,13 +379,21 @@ impl Executor for Engine {
             "fix" if cmd.args.get(2).is_some_and(|w| w.text == "ave/time") => {
                 self.cmd_fix_ave_time(cmd, &env.vars)?
             }
+            "fix" if cmd.args.get(2).is_some_and(|w| w.text == "ave/chunk") => {
+                self.cmd_fix_ave_chunk(cmd, &env.vars)?
+            }
+            "fix" if cmd.args.get(2).is_some_and(|w| w.text == "ave/atom") => {
+                self.cmd_fix_ave_atom(cmd, &env.vars)?
+            }
             "unfix"
                 if cmd
                     .args
                     .first()
-                    .is_some_and(|w| self.find_ave_time(&w.text).is_some()) =>
+                    .is_some_and(|w| self.observer_exists(&w.text)) =>
             {
-                self.unfix_ave_time(&cmd.args[0].text);
+                let id = &cmd.args[0].text;
+                let _ =
+                    self.unfix_ave_time(id) || self.unfix_ave_chunk(id) || self.unfix_ave_atom(id);
             }
             "fix" if physics::liggghts_insert::is_insertion_fix(cmd) => {
                 for msg in self

@@ -139,6 +139,16 @@ impl Engine {
                 ids.extend(self.close_over(cs, uses_vars));
             }
         }
+        let chunk_inputs = self
+            .ave_chunks
+            .iter()
+            .map(|a| (a.next_sample(), a.inputs()));
+        let atom_inputs = self.ave_atoms.iter().map(|a| (a.next_sample(), a.inputs()));
+        for (next, (cs, uses_vars)) in chunk_inputs.chain(atom_inputs) {
+            if next == step {
+                ids.extend(self.close_over(cs, uses_vars));
+            }
+        }
         self.flags_for(&ids)
     }
 
@@ -182,10 +192,13 @@ impl Engine {
                 self.thermo.liggghts =
                     super::physics::pair::liggghts::is_liggghts_deck(&self.physics);
                 self.run_setup(cmd, env)?;
-                self.ave_time_init()
+                self.observers_init()
                     .map_err(|d| d.with_span(cmd.name.span))?;
-                // Modify::setup: fix ave/time samples when its step is due
-                self.ave_time_end_of_step(&mut env.vars, true)
+                // Modify::setup: computes first (chunk/atom lays out its bins), then the
+                // fixes (ave/time, ave/chunk, ave/atom sample when their step is due)
+                self.chunk_run_setup()
+                    .map_err(|d| d.with_span(cmd.name.span))?;
+                self.observers_end_of_step(&mut env.vars, true)
                     .map_err(|d| d.with_span(cmd.name.span))?;
             }
             let t0 = Instant::now();
@@ -480,7 +493,7 @@ impl Engine {
             for w in warnings {
                 env.out.message(&w);
             }
-            self.ave_time_end_of_step(&mut env.vars, false)
+            self.observers_end_of_step(&mut env.vars, false)
                 .map_err(&place)?;
             let output = next == next_thermo || self.dumps.iter().any(|d| next % d.every == 0);
             self.fault_check(output).map_err(&place)?;

@@ -235,6 +235,9 @@ pub struct Semantics {
     pub log_layout: LogLayout,
     /// The compressor of `.gz`, `.zst`, ... dump files (2025 §9).
     pub dump_compression: DumpCompression,
+    /// fix ave/chunk writes each block's total count with {fmt}'s `{}` (shortest digits,
+    /// `280.00000000000006`) instead of `%g` (`280`) (2025 §12).
+    pub ave_chunk_count_shortest: bool,
 }
 
 /// A switch of [`Semantics`] that changes numbers: its field name, the item of
@@ -268,6 +271,7 @@ pub const SWITCHES: &[SwitchInfo] = &[
     sw("jkr_form", "1.17", "JKR: 2025 uses the mixed modulus itself and a new pull-off reach (force bits and contact lifetime)"),
     sw("neigh_delay_default", "8", "neigh_modify delay when the deck sets none: 10 in 2021, 0 in 2025 (when lists are rebuilt)"),
     sw("pair_style_needs_box", "11", "a granular pair_style before create_box: refused by 2021 (its internal fix needs the box), accepted by 2025"),
+    sw("ave_chunk_count_shortest", "12", "fix ave/chunk file: the total count of a block in %g (2021) or in shortest round-trip digits (2025)"),
     sw("create_atoms_overlap", "10", "create_atoms random: 2021 tries each atom until it fits, without overlap/maxtry; 2025 gives up after maxtry (1000) attempts and takes overlap D"),
 ];
 
@@ -301,6 +305,7 @@ impl Semantics {
             "neigh_delay_default" => a.neigh_delay_default != b.neigh_delay_default,
             "create_atoms_overlap" => a.create_atoms_overlap != b.create_atoms_overlap,
             "pair_style_needs_box" => a.pair_style_needs_box != b.pair_style_needs_box,
+            "ave_chunk_count_shortest" => a.ave_chunk_count_shortest != b.ave_chunk_count_shortest,
             _ => false,
         }
     }
@@ -331,6 +336,7 @@ impl Semantics {
         pair_style_needs_box: true,
         log_layout: LogLayout::Lammps2021,
         dump_compression: DumpCompression::GzipForGzZst,
+        ave_chunk_count_shortest: false,
     };
 
     /// LAMMPS 22 Jul 2025 - Update 4: GranularModel and its sub-models
@@ -360,6 +366,7 @@ impl Semantics {
         pair_style_needs_box: false,
         log_layout: LogLayout::Lammps2025,
         dump_compression: DumpCompression::ByExtension,
+        ave_chunk_count_shortest: true,
     };
 }
 

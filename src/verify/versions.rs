@@ -132,6 +132,7 @@ pub fn consulted(cmds: &[Command]) -> Vec<&'static str> {
                 add("pair_single", &mut used)
             }
             "fix" => match words.get(2).copied() {
+                Some("ave/chunk") => add("ave_chunk_count_shortest", &mut used),
                 Some("pour") => {
                     add("pour_nfreq_at_init", &mut used);
                     add("pour_timestep_error", &mut used);

@@ -5,6 +5,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod ave_chunk;
 mod ave_time;
 mod before_box;
 mod domain_lammps;

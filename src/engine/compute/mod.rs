@@ -6,6 +6,7 @@
 //! [`ComputeStyle`] (what it provides and how it evaluates). [`STYLES`] pairs every name
 //! `compute` accepts with its parser, so a new style touches no other file but this list.
 
+mod chunk_atom;
 mod contact_atom;
 mod erotate_sphere;
 mod ke;
@@ -19,6 +20,7 @@ mod temp;
 mod temp_sphere;
 mod wildcards;
 
+pub(crate) use chunk_atom::ChunkAtom;
 pub use pair_local::PairValue;
 pub(crate) use pe::Pe;
 pub(crate) use pressure::Pressure;
@@ -85,6 +87,7 @@ pub(crate) const STYLES: &[(&str, Parser)] = &[
     ("reduce", reduce::parse),
     ("pair/local", pair_local::parse),
     ("temp/sphere", temp_sphere::parse),
+    ("chunk/atom", chunk_atom::parse),
 ];
 
 /// Support rows of the compute commands.
@@ -112,6 +115,7 @@ pub(crate) const REGISTRY: &[&[Entry]] = &[
     property_atom::REGISTRY,
     pair_local::REGISTRY,
     reduce::REGISTRY,
+    chunk_atom::REGISTRY,
 ];
 
 /// What other computes a compute reads when it is evaluated (an output closes over them).
@@ -394,7 +398,7 @@ impl Engine {
         })
     }
 
-    fn compute_by_id(&self, id: &str) -> Result<usize, Diagnostic> {
+    pub(crate) fn compute_by_id(&self, id: &str) -> Result<usize, Diagnostic> {
         self.find_compute(id)
             .ok_or_else(|| Diagnostic::error(format!("Could not find compute ID '{id}'")))
     }

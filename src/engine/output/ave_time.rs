@@ -48,6 +48,8 @@ struct Value {
 #[derive(Debug)]
 pub struct AveTime {
     pub id: String,
+    /// Definition order among the observing fixes (end-of-step order).
+    pub serial: u64,
     nevery: i64,
     nrepeat: usize,
     pub nfreq: i64,
@@ -374,7 +376,7 @@ impl Engine {
         if self.world.group_bit(&group.text).is_none() {
             return Err(err_at(group, "Could not find fix group ID"));
         }
-        if self.physics.has_fix(&id.text) || self.find_ave_time(&id.text).is_some() {
+        if self.physics.has_fix(&id.text) || self.observer_exists(&id.text) {
             return Err(err_at(
                 id,
                 "Replacing an existing fix with fix ave/time is not supported by lmp-rs yet",
@@ -434,8 +436,10 @@ impl Engine {
             Ave::Window(n) => vec![vec![vec![0.0; nvals]; nrows]; n],
             _ => Vec::new(),
         };
+        self.observer_serial += 1;
         let mut a = AveTime {
             id: id.text.clone(),
+            serial: self.observer_serial,
             nevery,
             nrepeat: nrepeat as usize,
             nfreq,
@@ -560,45 +564,43 @@ impl Engine {
         self.find_ave_time(id).map_or(1, |a| a.nfreq)
     }
 
-    /// The end of a step (and the setup of a run, `fix->setup()`): each ave/time fix whose
-    /// sample is due takes it.
-    pub(crate) fn ave_time_end_of_step(
+    /// end_of_step() of ave/time fix `k` (and the setup of a run, `fix->setup()`): the
+    /// sample when it is due.
+    pub(crate) fn ave_time_sample(
         &mut self,
+        k: usize,
         vars: &mut Variables,
         setup: bool,
     ) -> Result<(), Diagnostic> {
         let step = self.world.ntimestep;
-        for k in 0..self.ave_times.len() {
-            let a = &self.ave_times[k];
-            // LAMMPS calls end_of_step only on multiples of Nevery (setup: always)
-            if !a.active || (!setup && step % a.nevery != 0) {
-                continue;
-            }
-            if step < a.nvalid_last || step > a.nvalid {
-                return Err(Diagnostic::error("Invalid timestep reset for fix ave/time"));
-            }
-            if step != a.nvalid {
-                continue;
-            }
-            let (values, vector_mode, nrows) = (a.values.clone(), a.vector_mode, a.nrows);
-            self.ave_times[k].nvalid_last = step;
-            self.clear_compute_caches();
-            let mut got = vec![vec![0.0; values.len()]; nrows];
-            for (j, v) in values.iter().enumerate() {
-                if vector_mode {
-                    for (i, row) in got.iter_mut().enumerate() {
-                        row[j] = self.sample(v, i + 1, vars)?;
-                    }
-                } else {
-                    got[0][j] = self.sample(v, v.index, vars)?;
-                }
-            }
-            let a = &mut self.ave_times[k];
-            a.accumulate(step, got).map_err(|e| {
-                Diagnostic::error(format!("Error writing file of fix ave/time {}: {e}", a.id))
-            })?;
+        let a = &self.ave_times[k];
+        // LAMMPS calls end_of_step only on multiples of Nevery (setup: always)
+        if !a.active || (!setup && step % a.nevery != 0) {
+            return Ok(());
         }
-        Ok(())
+        if step < a.nvalid_last || step > a.nvalid {
+            return Err(Diagnostic::error("Invalid timestep reset for fix ave/time"));
+        }
+        if step != a.nvalid {
+            return Ok(());
+        }
+        let (values, vector_mode, nrows) = (a.values.clone(), a.vector_mode, a.nrows);
+        self.ave_times[k].nvalid_last = step;
+        self.clear_compute_caches();
+        let mut got = vec![vec![0.0; values.len()]; nrows];
+        for (j, v) in values.iter().enumerate() {
+            if vector_mode {
+                for (i, row) in got.iter_mut().enumerate() {
+                    row[j] = self.sample(v, i + 1, vars)?;
+                }
+            } else {
+                got[0][j] = self.sample(v, v.index, vars)?;
+            }
+        }
+        let a = &mut self.ave_times[k];
+        a.accumulate(step, got).map_err(|e| {
+            Diagnostic::error(format!("Error writing file of fix ave/time {}: {e}", a.id))
+        })
     }
 
     fn sample(&mut self, v: &Value, idx: usize, vars: &mut Variables) -> Result<f64, Diagnostic> {

@@ -26,7 +26,7 @@ pub(crate) const REGISTRY: &[Entry] = &[
         "custom",
         Dump,
         Partial,
-        "atom attributes, per-atom c_ID/c_ID[i], v_name; f_ refused",
+        "atom attributes, per-atom c_ID/c_ID[i], f_ID/f_ID[i] of fix ave/atom, v_name",
     ),
     e("atom", Dump, Full, "scaled coordinates"),
 ];
@@ -49,6 +49,8 @@ pub enum DumpColumn {
     /// Per-atom compute, column 0 = its vector.
     Compute(String, usize),
     Variable(String),
+    /// Per-atom values of a fix ave/atom, column 0 = its vector.
+    Fix(String, usize),
     /// Dump local: a local compute, column 0 = its vector.
     Local(String, usize),
     /// Dump local `index`: the row number, from 1.
@@ -356,10 +358,37 @@ impl Engine {
                 }
                 Ok(DumpColumn::Variable(name.into()))
             }
-            Some(('f', _, _)) => Err(err_at(
-                w,
-                "Dump custom fix columns are not supported by lmp-rs yet",
-            )),
+            Some(('f', id, idx)) => {
+                let idx = idx.map_err(|_| err_at(w, "Invalid attribute in dump custom command"))?;
+                let Some(f) = self.find_ave_atom(id) else {
+                    if self.observer_exists(id) || self.physics.has_fix(id) {
+                        return Err(err_at(
+                            w,
+                            format!("Dump custom fix {id} does not compute per-atom info"),
+                        ));
+                    }
+                    return Err(err_at(
+                        w,
+                        format!("Could not find dump custom fix ID: {id}"),
+                    ));
+                };
+                match (f.peratom_cols(), idx) {
+                    (0, 0) => Ok(DumpColumn::Fix(id.into(), 0)),
+                    (0, _) => Err(err_at(
+                        w,
+                        format!("Dump custom fix {id} does not compute per-atom array"),
+                    )),
+                    (_, 0) => Err(err_at(
+                        w,
+                        format!("Dump custom fix {id} does not compute per-atom vector"),
+                    )),
+                    (n, i) if i > n => Err(err_at(
+                        w,
+                        format!("Dump custom fix {id} vector is accessed out-of-range"),
+                    )),
+                    (_, i) => Ok(DumpColumn::Fix(id.into(), i)),
+                }
+            }
             _ => {
                 let known = [
                     "mol", "proc", "procp1", "element", "q", "xs", "ys", "zs", "xsu", "ysu", "zsu",
@@ -485,6 +514,13 @@ impl Engine {
                 DumpColumn::Variable(name) => {
                     Some(vars.evaluate_atom(name, self).map_err(Diagnostic::from)?)
                 }
+                DumpColumn::Fix(id, col) => Some(
+                    self.find_ave_atom(id)
+                        .map(|f| f.column_for(&self.world.atoms.tag, *col))
+                        .ok_or_else(|| {
+                            Diagnostic::error(format!("Could not find dump custom fix ID {id}"))
+                        })?,
+                ),
                 _ => None,
             });
         }

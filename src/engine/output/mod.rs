@@ -1,6 +1,8 @@
 //! What a run writes besides the physics: the thermo lines (in the layout of the program
 //! being reproduced), dump files, restart files and the end-of-run summary.
 
+pub mod ave_atom;
+pub mod ave_chunk;
 pub mod ave_time;
 pub mod dump;
 pub mod dump_file;
