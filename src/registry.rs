@@ -124,17 +124,14 @@ pub const ENTRIES: &[Entry] = &[
     e("plugin", Command, No, ""),
     e("kim", Command, No, ""),
     e("fitpod", Command, No, ""),
-    e("deposit", Fix, No, ""),
     e("nve/limit", Fix, No, ""),
     e("langevin", Fix, No, ""),
     e("rigid", Fix, No, ""),
-    e("coord/atom", Compute, No, ""),
     e("ke/atom", Compute, No, ""),
     e("erotate/sphere/atom", Compute, No, ""),
     e("centro/atom", Compute, No, ""),
     e("cluster/atom", Compute, No, ""),
     e("com", Compute, No, ""),
-    e("msd", Compute, No, ""),
     e("rdf", Compute, No, ""),
     e("group/group", Compute, No, ""),
     e("fabric", Compute, No, ""),
@@ -416,6 +413,8 @@ mod engine_agreement {
             "pair/local",
             "temp/sphere",
             "chunk/atom",
+            "coord/atom",
+            "msd",
         ];
         let dumps: &[&str] = &["atom", "custom", "local"];
         let lattices: &[&str] = &[
@@ -434,7 +433,10 @@ mod engine_agreement {
         );
         add(Kind::Fix, fix::STYLES);
         add(Kind::Fix, liggghts_props::STYLES);
-        add(Kind::Fix, &["pour", "ave/time", "ave/chunk", "ave/atom"]);
+        add(
+            Kind::Fix,
+            &["pour", "deposit", "ave/time", "ave/chunk", "ave/atom"],
+        );
         add(Kind::Fix, crate::engine::physics::liggghts_insert::STYLES);
         add(Kind::PairStyle, pair_styles);
         add(Kind::Region, regions);

@@ -403,6 +403,9 @@ impl Executor for Engine {
                     env.out.message(&msg);
                 }
             }
+            "fix" if cmd.args.get(2).is_some_and(|w| w.text == "deposit") => {
+                self.physics.fix_deposit(cmd, &self.world, &self.regions)?
+            }
             "fix" if cmd.args.get(2).is_some_and(|w| w.text == "pour") => {
                 if let Some(msg) = self.physics.fix_pour(cmd, &self.world, &self.regions)? {
                     env.out.message(&msg);

@@ -352,6 +352,7 @@ impl Engine {
                 .message("WARNING: No fixes defined, atoms won't move");
         }
         self.init_computes();
+        self.msd_init().map_err(|d| d.with_span(cmd.name.span))?;
         self.check_local_computes()
             .map_err(|d| d.with_span(cmd.name.span))?;
         let flags = self.setup_flags();
@@ -363,6 +364,8 @@ impl Engine {
         self.physics_setup(flags, &mut env.vars)
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.check_thermo_init(&env.vars)
+            .map_err(|d| d.with_span(cmd.name.span))?;
+        self.check_coord_computes()
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.stability_setup(env);
         self.fault_check(true).map_err(&place)?;
@@ -490,6 +493,9 @@ impl Engine {
             // fix pour books its atoms into atom->natoms (the lost-atom reference)
             let (added, warnings) = self.physics.take_inserted();
             self.natoms_ref += added;
+            if added > 0 {
+                self.msd_new_atoms();
+            }
             for w in warnings {
                 env.out.message(&w);
             }

@@ -238,6 +238,13 @@ pub struct Semantics {
     /// fix ave/chunk writes each block's total count with {fmt}'s `{}` (shortest digits,
     /// `280.00000000000006`) instead of `%g` (`280`) (2025 §12).
     pub ave_chunk_count_shortest: bool,
+    /// fix deposit warns once per fix that some depositions failed, in 2025's words, where
+    /// 2021 warns at each failed one (2025 §13).
+    pub deposit_warn_once: bool,
+    /// compute msd refuses a group whose atom count changed since the run's init ("Number
+    /// of atoms in compute msd group must not change."; 2021 sums the atoms there now and
+    /// divides by the old count) (2025 §14).
+    pub msd_count_fixed: bool,
 }
 
 /// A switch of [`Semantics`] that changes numbers: its field name, the item of
@@ -271,6 +278,8 @@ pub const SWITCHES: &[SwitchInfo] = &[
     sw("jkr_form", "1.17", "JKR: 2025 uses the mixed modulus itself and a new pull-off reach (force bits and contact lifetime)"),
     sw("neigh_delay_default", "8", "neigh_modify delay when the deck sets none: 10 in 2021, 0 in 2025 (when lists are rebuilt)"),
     sw("pair_style_needs_box", "11", "a granular pair_style before create_box: refused by 2021 (its internal fix needs the box), accepted by 2025"),
+    sw("msd_count_fixed", "14", "compute msd after atoms joined or left its group: 2021 divides the new sum by the init count, 2025 stops with an error"),
+    sw("deposit_warn_once", "13", "fix deposit: a warning at each failed deposition (2021) or once per fix (2025)"),
     sw("ave_chunk_count_shortest", "12", "fix ave/chunk file: the total count of a block in %g (2021) or in shortest round-trip digits (2025)"),
     sw("create_atoms_overlap", "10", "create_atoms random: 2021 tries each atom until it fits, without overlap/maxtry; 2025 gives up after maxtry (1000) attempts and takes overlap D"),
 ];
@@ -306,6 +315,8 @@ impl Semantics {
             "create_atoms_overlap" => a.create_atoms_overlap != b.create_atoms_overlap,
             "pair_style_needs_box" => a.pair_style_needs_box != b.pair_style_needs_box,
             "ave_chunk_count_shortest" => a.ave_chunk_count_shortest != b.ave_chunk_count_shortest,
+            "deposit_warn_once" => a.deposit_warn_once != b.deposit_warn_once,
+            "msd_count_fixed" => a.msd_count_fixed != b.msd_count_fixed,
             _ => false,
         }
     }
@@ -337,6 +348,8 @@ impl Semantics {
         log_layout: LogLayout::Lammps2021,
         dump_compression: DumpCompression::GzipForGzZst,
         ave_chunk_count_shortest: false,
+        deposit_warn_once: false,
+        msd_count_fixed: false,
     };
 
     /// LAMMPS 22 Jul 2025 - Update 4: GranularModel and its sub-models
@@ -367,6 +380,8 @@ impl Semantics {
         log_layout: LogLayout::Lammps2025,
         dump_compression: DumpCompression::ByExtension,
         ave_chunk_count_shortest: true,
+        deposit_warn_once: true,
+        msd_count_fixed: true,
     };
 }
 

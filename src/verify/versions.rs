@@ -128,11 +128,13 @@ pub fn consulted(cmds: &[Command]) -> Vec<&'static str> {
             }
             "create_box" | "read_data" | "read_restart" => box_defined = true,
             "pair_coeff" if granular => contact_words(&words, true, &mut |n| add(n, &mut used)),
+            "compute" if words.get(2) == Some(&"msd") => add("msd_count_fixed", &mut used),
             "compute" if granular && words.get(2) == Some(&"pair/local") => {
                 add("pair_single", &mut used)
             }
             "fix" => match words.get(2).copied() {
                 Some("ave/chunk") => add("ave_chunk_count_shortest", &mut used),
+                Some("deposit") => add("deposit_warn_once", &mut used),
                 Some("pour") => {
                     add("pour_nfreq_at_init", &mut used);
                     add("pour_timestep_error", &mut used);

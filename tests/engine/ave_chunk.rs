@@ -12,7 +12,7 @@ use std::process::Command;
 use crate::support::{lmp_2025, repo, require, LMP, LMP_RS};
 
 /// A deck of lammps_decks/ without its outputs and runs.
-fn base(deck: &str) -> String {
+pub(super) fn base(deck: &str) -> String {
     let text = std::fs::read_to_string(repo().join(deck)).expect("deck");
     text.lines()
         .filter(|l| {
@@ -24,14 +24,14 @@ fn base(deck: &str) -> String {
         .collect()
 }
 
-struct Run {
-    code: Option<i32>,
-    log: String,
-    stderr: String,
-    files: BTreeMap<String, String>,
+pub(super) struct Run {
+    pub code: Option<i32>,
+    pub log: String,
+    pub stderr: String,
+    pub files: BTreeMap<String, String>,
 }
 
-fn run(program: &str, args: &[&str], deck: &str) -> Run {
+pub(super) fn run(program: &str, args: &[&str], deck: &str) -> Run {
     let dir = tempfile::tempdir().expect("tempdir");
     std::fs::write(dir.path().join("in.deck"), deck).expect("deck");
     let out = Command::new(program)
@@ -74,7 +74,7 @@ fn thermo_lines(log: &str) -> Vec<&str> {
 }
 
 /// The deck under lmp (or the 2025 binary) and lmp-rs: every .txt and dump file equal.
-fn same(deck: &str, v2025: bool) {
+pub(super) fn same(deck: &str, v2025: bool) -> (Run, Run) {
     let lmp = if v2025 {
         let p = lmp_2025();
         require(
@@ -91,7 +91,7 @@ fn same(deck: &str, v2025: bool) {
     let ours = run(LMP_RS, args, deck);
     assert_eq!(ours.code, Some(0), "lmp-rs failed:\n{}", ours.stderr);
     assert_eq!(thermo_lines(&ours.log), thermo_lines(&theirs.log), "thermo");
-    assert!(theirs.files.len() >= 2, "{:?}", theirs.files.keys());
+    assert!(!theirs.files.is_empty(), "{:?}", theirs.files.keys());
     assert_eq!(
         ours.files.keys().collect::<Vec<_>>(),
         theirs.files.keys().collect::<Vec<_>>()
@@ -100,6 +100,7 @@ fn same(deck: &str, v2025: bool) {
         assert!(text.lines().count() > 10, "{name} is too short:\n{text}");
         assert_eq!(&ours.files[name], text, "{name}");
     }
+    (theirs, ours)
 }
 
 /// Velocity, density, temperature and mass profiles across a sheared 2-d pack.

@@ -8,6 +8,8 @@ mod support;
 mod ave_chunk;
 mod ave_time;
 mod before_box;
+mod coord_msd;
+mod deposit;
 mod domain_lammps;
 mod dump_files;
 mod engine_eval;

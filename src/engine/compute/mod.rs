@@ -8,8 +8,10 @@
 
 mod chunk_atom;
 mod contact_atom;
+mod coord_atom;
 mod erotate_sphere;
 mod ke;
+mod msd;
 mod pair_local;
 mod pe;
 mod pressure;
@@ -88,6 +90,8 @@ pub(crate) const STYLES: &[(&str, Parser)] = &[
     ("pair/local", pair_local::parse),
     ("temp/sphere", temp_sphere::parse),
     ("chunk/atom", chunk_atom::parse),
+    ("coord/atom", coord_atom::parse),
+    ("msd", msd::parse),
 ];
 
 /// Support rows of the compute commands.
@@ -116,6 +120,8 @@ pub(crate) const REGISTRY: &[&[Entry]] = &[
     pair_local::REGISTRY,
     reduce::REGISTRY,
     chunk_atom::REGISTRY,
+    coord_atom::REGISTRY,
+    msd::REGISTRY,
 ];
 
 /// What other computes a compute reads when it is evaluated (an output closes over them).
@@ -171,6 +177,14 @@ pub(crate) trait ComputeStyle: std::fmt::Debug + 'static {
     /// Asks the neighbour code for an occasional list (the run summary lists it).
     fn occasional_list(&self) -> bool {
         false
+    }
+    /// That occasional list is a full one (coord/atom), not a copy of the pair's half list.
+    fn full_list(&self) -> bool {
+        false
+    }
+    /// The size of its full list when last built (Finish's FullNghs).
+    fn full_neighs(&self) -> Option<usize> {
+        None
     }
     fn reads(&self) -> Reads {
         Reads::Computes(Vec::new())

@@ -41,6 +41,8 @@ struct ListRequest {
     instance: u64,
     occasional: bool,
     history: bool,
+    /// A full list (coord/atom) rather than a half size one.
+    full: bool,
 }
 
 impl Engine {
@@ -56,6 +58,7 @@ impl Engine {
                 instance: self.pair_instance,
                 occasional: false,
                 history: self.physics.pair_uses_history(),
+                full: false,
             });
         }
         for c in &self.computes {
@@ -68,6 +71,7 @@ impl Engine {
                 instance: c.serial,
                 occasional: true,
                 history: false,
+                full: c.style.full_list(),
             });
         }
         out
@@ -140,10 +144,19 @@ impl Engine {
             } else {
                 "perpetual"
             };
-            let copy = r.occasional && pair_plain;
+            let copy = r.occasional && pair_plain && !r.full;
             let from = if copy { ", copy from (1)" } else { "" };
             lines.push(format!("  ({}) {}, {kind}{from}", k + 1, r.label));
             let history = if r.history { ", history" } else { "" };
+            if r.full {
+                // coord/atom's own full list of point particles
+                lines.push(format!("      attributes: full, newton {newton}"));
+                lines.push("      pair build: full/bin/atomonly".to_string());
+                let d = self.world.dimension;
+                lines.push(format!("      stencil: full/bin/{d}d"));
+                lines.push("      bin: standard".to_string());
+                continue;
+            }
             // every granular list is a size list (the pair's, and the computes copy it)
             lines.push(format!(
                 "      attributes: half, newton {newton}, size{history}"
@@ -183,10 +196,17 @@ impl Engine {
         // with a zero ghost cutoff LAMMPS still images atoms lying exactly on a lower
         // periodic face, which lmp-rs does not: leave out a count it cannot vouch for
         let nghost = (info.cutghost > 0.0 || nlocal == 0.0).then_some(info.nghost as f64);
+        // Finish::end: the first full list's size as last built, and the larger count
+        let full = self
+            .computes
+            .iter()
+            .find(|c| c.style.full_list())
+            .map(|c| c.style.full_neighs().unwrap_or(0) as f64);
         let stats = RunStats {
             nlocal,
             nghost,
             neighs: total,
+            full_neighs: full,
             builds,
             dangerous,
             check: info.check,

@@ -281,6 +281,27 @@ impl Physics {
         Ok(message)
     }
 
+    /// `fix ID group deposit ...` (it needs the regions, which the setup side owns).
+    pub fn fix_deposit(
+        &mut self,
+        cmd: &Command,
+        world: &World,
+        regions: &[super::geometry::region::Region],
+    ) -> Result<(), Diagnostic> {
+        let id = cmd.arg(0, "fix ID")?;
+        let group = cmd.arg(1, "group ID")?;
+        let style = cmd.arg(2, "fix style")?;
+        let group_bit = args::group_bit(world, group)?;
+        let d = fix::deposit::Deposit::parse(cmd, world, regions)?;
+        let fix = Fix {
+            id: id.text.clone(),
+            group_bit,
+            style: "deposit".into(),
+            imp: Box::new(d),
+        };
+        self.install(fix, style)
+    }
+
     /// The lines the last run init printed after the pair init (in fix order).
     pub fn take_init_notes(&mut self) -> Vec<String> {
         std::mem::take(&mut self.init_notes)

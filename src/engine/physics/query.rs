@@ -149,6 +149,15 @@ impl Physics {
         group_bit: u32,
         jgroup_bit: u32,
     ) -> Result<(Vec<f64>, usize), Diagnostic> {
+        let ranges = [(1, world.ntypes)];
+        let (mut cols, full) =
+            self.coord_counts_by_type(world, rc, group_bit, Some(jgroup_bit), &ranges)?;
+        Ok((cols.pop().unwrap_or_default(), full))
+    }
+
+    /// ComputeCoordAtom::init's checks, after a run setup: a pair style, and a cutoff
+    /// within its force cutoff.
+    pub fn coord_cutoff_check(&self, rc: f64) -> Result<(), Diagnostic> {
         if self.pair.is_none() {
             return Err(Diagnostic::error(
                 "Compute coord/atom requires a pair style be defined",
@@ -165,6 +174,20 @@ impl Physics {
                 rc, self.run.cutforce
             )));
         }
+        Ok(())
+    }
+
+    /// [`Physics::coord_counts`] split into columns by ranges of neighbour types
+    /// (`jgroup_bit` None: every neighbour, as LAMMPS's multi-column form counts).
+    pub fn coord_counts_by_type(
+        &self,
+        world: &World,
+        rc: f64,
+        group_bit: u32,
+        jgroup_bit: Option<u32>,
+        ranges: &[(usize, usize)],
+    ) -> Result<(Vec<Vec<f64>>, usize), Diagnostic> {
+        self.coord_cutoff_check(rc)?;
         let Some(domain) = &world.domain else {
             return Err(Diagnostic::error(
                 "compute coord/atom before the box exists",
@@ -184,11 +207,12 @@ impl Physics {
             false,
         )
         .map_err(Diagnostic::from)?;
-        bins.count_within(
+        bins.count_within_types(
             &p,
             rc,
             group_bit,
             jgroup_bit,
+            ranges,
             &self.run.cutneighsq,
             world.ntypes,
         )

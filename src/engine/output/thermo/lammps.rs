@@ -80,10 +80,15 @@ impl Layout for Lammps2021 {
             rows.push(("Nghost", n));
         }
         rows.push(("Neighs", s.neighs));
+        if let Some(n) = s.full_neighs {
+            rows.push(("FullNghs", n));
+        }
         for (name, v) in rows {
             // one process: ave = max = min, and the histogram has one entry
+            // the names end in one 11-column field ("FullNghs:  ")
+            let label = format!("{name}:");
             out.push(format!(
-                "{name}:    {} ave {} max {} min",
+                "{label:<11}{} ave {} max {} min",
                 fmt_general_width(v, 11, 6)?,
                 g6(v)?,
                 g6(v)?
@@ -103,9 +108,10 @@ pub(super) fn neighbor_totals(
     ave: impl Fn(f64) -> Result<String, Diagnostic>,
 ) -> Result<(), Diagnostic> {
     out.push(String::new());
-    out.push(format!("Total # of neighbors = {}", cf("%.8g", s.neighs)?));
+    let total = s.neighs.max(s.full_neighs.unwrap_or(0.0));
+    out.push(format!("Total # of neighbors = {}", cf("%.8g", total)?));
     if s.nlocal > 0.0 {
-        out.push(format!("Ave neighs/atom = {}", ave(s.neighs / s.nlocal)?));
+        out.push(format!("Ave neighs/atom = {}", ave(total / s.nlocal)?));
     }
     out.push(format!("Neighbor list builds = {}", s.builds));
     if s.check {

@@ -135,9 +135,13 @@ impl Layout for Lammps2025 {
             rows.push(("Nghost", n));
         }
         rows.push(("Neighs", s.neighs));
+        if let Some(n) = s.full_neighs {
+            rows.push(("FullNghs", n));
+        }
         for (name, v) in rows {
             let v = g6(v)?;
-            out.push(format!("{name}:    {v} ave {v} max {v} min"));
+            let label = format!("{name}:");
+            out.push(format!("{label:<11}{v} ave {v} max {v} min"));
             out.push("Histogram: 1 0 0 0 0 0 0 0 0 0".to_string());
         }
         super::lammps::neighbor_totals(&mut out, s, |x| cf("%.8g", x))?;

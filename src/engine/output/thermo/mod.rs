@@ -81,6 +81,8 @@ pub struct RunStats {
     /// Left out when lmp-rs cannot vouch for the count.
     pub nghost: Option<f64>,
     pub neighs: f64,
+    /// FullNghs: the first full list's size (a compute coord/atom exists).
+    pub full_neighs: Option<f64>,
     pub builds: u64,
     pub dangerous: u64,
     /// `neigh_modify check yes`.

@@ -15,6 +15,7 @@
 mod aveforce;
 mod balance;
 pub mod check_timestep_gran;
+pub mod deposit;
 pub mod distribution_discrete;
 mod enforce2d;
 mod freeze;
@@ -276,6 +277,7 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     gravity::REGISTRY,
     move_::REGISTRY,
     pour::REGISTRY,
+    deposit::REGISTRY,
     balance::REGISTRY,
     template_sphere::REGISTRY,
     distribution_discrete::REGISTRY,

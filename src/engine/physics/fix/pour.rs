@@ -610,7 +610,7 @@ fn outside(domain: &Domain, dim: usize, value: f64, lo: f64, hi: f64) -> bool {
 }
 
 /// `Domain::minimum_image` of an orthogonal box.
-fn minimum_image(domain: &Domain, mut d: [f64; 3]) -> [f64; 3] {
+pub(super) fn minimum_image(domain: &Domain, mut d: [f64; 3]) -> [f64; 3] {
     for (k, dk) in d.iter_mut().enumerate() {
         if domain.periodic(k) {
             let prd = domain.len(k);
@@ -627,7 +627,7 @@ fn minimum_image(domain: &Domain, mut d: [f64; 3]) -> [f64; 3] {
     d
 }
 
-fn max_tag(atoms: &Atoms) -> i64 {
+pub(super) fn max_tag(atoms: &Atoms) -> i64 {
     atoms.tag.iter().copied().max().unwrap_or(0).max(0)
 }
 

@@ -139,32 +139,38 @@ impl Bins {
 }
 
 impl Bins {
-    /// `compute coord/atom cutoff rc group g2`: for each owned atom in `igroup`, the
-    /// number of other atoms (ghost images included) in `jgroup` with r < rc; also the
-    /// size of LAMMPS's occasional full list (pairs with rsq ≤ `cutneighsq` of the two
-    /// types, table index ti*(ntypes+1)+tj). Needs bins with the full (newton off) stencil.
-    pub fn count_within(
+    /// `compute coord/atom cutoff rc [group g2] [types...]`: for each owned atom in
+    /// `igroup`, the number of other atoms (ghost images included) with r < rc, one
+    /// column per range of neighbour types; also the size of LAMMPS's occasional full list
+    /// (pairs with rsq ≤ `cutneighsq` of the two types, table index ti*(ntypes+1)+tj).
+    /// Needs bins with the full (newton off) stencil.
+    /// `jgroup` None: every neighbour counts, as
+    /// LAMMPS's array form ignores `group` (it tests the group only with one column).
+    #[allow(clippy::too_many_arguments)]
+    pub fn count_within_types(
         &mut self,
         p: &Particles,
         rc: f64,
         igroup: u32,
-        jgroup: u32,
+        jgroup: Option<u32>,
+        ranges: &[(usize, usize)],
         cutneighsq: &[f64],
         ntypes: usize,
-    ) -> Result<(Vec<f64>, usize), NeighborError> {
+    ) -> Result<(Vec<Vec<f64>>, usize), NeighborError> {
         if self.half_stencil {
             return Err("count_within needs a full stencil".into());
         }
         self.bin_atoms(p)?;
         let cutsq = rc * rc;
         let nb = self.binhead.len() as i32;
-        let mut out = vec![0.0; p.nlocal];
+        let mut out = vec![vec![0.0; p.nlocal]; ranges.len()];
         let mut full = 0usize;
-        for (i, o) in out.iter_mut().enumerate() {
+        let mut n = vec![0u64; ranges.len()];
+        for i in 0..p.nlocal {
             let xi = p.x[i];
             let ti = p.type_[i];
             let in_group = p.mask[i] & igroup != 0;
-            let mut n = 0u64;
+            n.iter_mut().for_each(|c| *c = 0);
             for &s in &self.stencil {
                 let b = self.atom2bin[i] + s;
                 if b < 0 || b >= nb {
@@ -178,21 +184,29 @@ impl Bins {
                         let dy = xi[1] - p.x[ju][1];
                         let dz = xi[2] - p.x[ju][2];
                         let rsq = dx * dx + dy * dy + dz * dz;
+                        let tj = p.type_[ju];
                         let cn = cutneighsq
-                            .get(ti * (ntypes + 1) + p.type_[ju])
+                            .get(ti * (ntypes + 1) + tj)
                             .copied()
                             .unwrap_or(0.0);
                         if rsq <= cn {
                             full += 1;
                         }
-                        if in_group && p.mask[ju] & jgroup != 0 && rsq < cutsq {
-                            n += 1;
+                        let j_ok = jgroup.is_none_or(|g| p.mask[ju] & g != 0);
+                        if in_group && j_ok && rsq < cutsq {
+                            for (c, &(lo, hi)) in n.iter_mut().zip(ranges) {
+                                if tj >= lo && tj <= hi {
+                                    *c += 1;
+                                }
+                            }
                         }
                     }
                     j = self.next[ju];
                 }
             }
-            *o = n as f64;
+            for (col, c) in out.iter_mut().zip(&n) {
+                col[i] = *c as f64;
+            }
         }
         Ok((out, full))
     }

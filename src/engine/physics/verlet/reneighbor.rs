@@ -2,6 +2,7 @@
 //! bins, exchange, sort, borders and the list build.
 
 use crate::diag::Diagnostic;
+use crate::engine::physics::fix::deposit::Deposit;
 use crate::engine::physics::fix::pour::Pour;
 use crate::engine::physics::history::SavedHistory;
 use crate::engine::physics::neighbor::{self, Bins};
@@ -63,7 +64,7 @@ impl Physics {
         Ok(())
     }
 
-    /// `Modify::pre_exchange`: fix pour inserts, in fix order; the other fixes grow
+    /// `Modify::pre_exchange`: fix pour and fix deposit insert, in fix order; the other fixes grow
     /// their per-atom data for the new atoms.
     pub(in crate::engine::physics) fn pre_exchange(
         &mut self,
@@ -71,8 +72,22 @@ impl Physics {
         domain: &Domain,
     ) -> Result<(), Diagnostic> {
         let n0 = world.atoms.len();
+        let lammps_2025 = world.lammps.semantics().deposit_warn_once;
         for f in &mut self.fixes {
             let group_bit = f.group_bit;
+            if let Some(d) = f.get_mut::<Deposit>() {
+                let ins = d.pre_exchange(
+                    &mut world.atoms,
+                    domain,
+                    world.dimension,
+                    world.ntimestep,
+                    world.dt,
+                    group_bit,
+                    lammps_2025,
+                );
+                self.inserted.atoms += ins.atoms;
+                self.inserted.messages.extend(ins.messages);
+            }
             if let Some(p) = f.get_mut::<Pour>() {
                 let ins = p.pre_exchange(
                     &mut world.atoms,

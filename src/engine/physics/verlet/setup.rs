@@ -5,6 +5,7 @@
 use super::pbc;
 use super::RunState;
 use crate::diag::Diagnostic;
+use crate::engine::physics::fix::deposit::Deposit;
 use crate::engine::physics::fix::pour::Pour;
 use crate::engine::physics::fix::{self, Fix, Freeze};
 use crate::engine::physics::history::{PartnerTable, SavedHistory};
@@ -70,6 +71,12 @@ impl Physics {
         if let Some(p) = fixes.iter().find_map(|f| f.get::<Pour>()) {
             for (t, r) in dyn_.iter_mut().enumerate().skip(1) {
                 *r = p.radius_of_type(t);
+            }
+        }
+        // ... and those of the first fix deposit, which replace them
+        if let Some(d) = crate::engine::physics::fix::deposit::first(fixes) {
+            for (t, r) in dyn_.iter_mut().enumerate().skip(1) {
+                *r = d.radius_of_type(t);
             }
         }
         // LIGGGHTS: every insertion fix's and distribution's max_rad
@@ -141,6 +148,9 @@ impl Physics {
         for f in &mut self.fixes {
             if let Some(p) = f.get_mut::<Pour>() {
                 p.setup_pre_exchange(world.ntimestep);
+            }
+            if let Some(d) = f.get_mut::<Deposit>() {
+                d.setup_pre_exchange(world.ntimestep);
             }
         }
         let partners = if self.run.ready
@@ -246,6 +256,12 @@ impl Physics {
         for f in &self.fixes {
             if let Some(p) = f.get::<Pour>() {
                 p.init(world, &self.fixes)?;
+            }
+            if let Some(d) = f.get::<Deposit>() {
+                let v2025 = world.lammps.semantics().deposit_warn_once;
+                if let Some(w) = d.init_warning(&world.atoms, v2025) {
+                    self.init_notes.push(w);
+                }
             }
         }
         let cutghost = cutneighmax.max(world.comm_cutoff);
