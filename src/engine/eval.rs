@@ -266,6 +266,22 @@ impl EvalContext for Engine {
         if self.in_run && self.world.ntimestep % self.fix_global_freq(id) != 0 {
             return Err("Fix in variable not computed at a compatible time".into());
         }
+        if let Some(a) = self.find_ave_chunk(id) {
+            let ci = self.find_compute(&a.chunk).ok_or_else(|| {
+                EvalError::from("Chunk/atom compute does not exist for fix ave/chunk")
+            })?;
+            let chunk = self
+                .chunk_state(ci)
+                .map_err(|d| EvalError::new(d.message))?;
+            return match (i, j) {
+                (0, 0) => Err("Variable formula fix array is accessed out-of-range".into()),
+                (_, 0) => Err("Mismatched fix in variable formula".into()),
+                (_, j) if j > a.array_cols(chunk) => {
+                    Err("Variable formula fix array is accessed out-of-range".into())
+                }
+                (i, j) => Ok(a.array(i, j, chunk)),
+            };
+        }
         let nvec = self.fix_vector_len(id);
         match (i, j) {
             (0, 0) if self.fix_value(id, 0).is_ok() => {

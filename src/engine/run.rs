@@ -315,6 +315,10 @@ impl Engine {
                 .map_err(|d| d.with_span(cmd.name.span))?;
             self.check_thermo_init(&env.vars)
                 .map_err(|d| d.with_span(cmd.name.span))?;
+            self.check_coord_computes()
+                .and_then(|_| self.ave_chunk_init())
+                .and_then(|_| self.ave_atom_init())
+                .map_err(|d| d.with_span(cmd.name.span))?;
             // atoms the setup dropped outside the box (the first thermo line's check)
             self.thermo.liggghts = super::physics::pair::liggghts::is_liggghts_deck(&self.physics);
             self.lost_check(env)

@@ -86,6 +86,24 @@ pub fn c_format(spec: &str, args: &[FmtArg]) -> Result<String, FormatError> {
     Ok(out)
 }
 
+/// [`c_format`] as C's printf takes extra arguments: a format with fewer conversions than
+/// `args` (`dump_modify format float .17g`, no `%` at all) prints with the first ones and
+/// ignores the rest. More conversions than arguments is still an error.
+pub fn c_format_extra_ok(spec: &str, args: &[FmtArg]) -> Result<String, FormatError> {
+    let mut n = 0;
+    let mut rest = spec;
+    while let Some(pos) = rest.find('%') {
+        let after = &rest[pos + 1..];
+        let (conv, consumed) =
+            parse_conversion(after).map_err(|e| FormatError(format!("{e} in '{spec}'")))?;
+        rest = &after[consumed..];
+        if conv.kind != 'p' {
+            n += 1;
+        }
+    }
+    c_format(spec, &args[..n.min(args.len())])
+}
+
 /// `%g` with the given precision (what LAMMPS's default `%g` dump and print use).
 pub fn fmt_g(x: f64, precision: usize) -> String {
     let conv = Conversion {

@@ -138,6 +138,35 @@ fn shear_profiles_match_lammps_2025() {
     same(&shear_deck(), true);
 }
 
+/// fix ave/chunk's global array read by equal-style variables (f_ID[i][j]): counts,
+/// coordinates, values, rows past the chunks (0) and a compressed chunk's columns.
+#[test]
+fn ave_chunk_array_in_variables_matches_lmp() {
+    let tail = "\
+compute cl all chunk/atom bin/2d x 0.001 0.007 y lower 0.0075 units box compress yes discard yes
+fix acl all ave/chunk 25 1 500 cl vx density/mass
+variable a1 equal f_ac[2][1]
+variable a2 equal f_ac[3][3]
+variable a3 equal f_ac[8][4]
+variable a4 equal f_ac2[5][4]
+variable a5 equal f_acl[3][1]
+variable a6 equal f_acl[3][2]
+variable a7 equal f_acl[4][5]
+variable a8 equal f_ac[20][2]
+thermo_style custom step v_a1 v_a2 v_a3 v_a4 v_a5 v_a6 v_a7 v_a8
+thermo_modify format float %.17g
+thermo 1000
+run 3000
+";
+    let head: String = shear_deck()
+        .lines()
+        .filter(|l| !l.starts_with("thermo") && !l.starts_with("run"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let (theirs, _) = same(&format!("{head}{tail}"), false);
+    assert!(thermo_lines(&theirs.log).len() == 5, "{}", theirs.log);
+}
+
 /// bin/3d with each origin, reduced units, compress with bounds, type chunks, ave/atom,
 /// per-atom compute and variable inputs, and f_ inputs from ave/atom.
 const GAS3D: &str = "\

@@ -24,7 +24,8 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     Partial,
     "vx vy vz fx fy fz density/number density/mass mass temp, c_ID, c_ID[i], f_ID, f_ID[i], \
      v_name, [*]; norm all|sample|none, ave one|running|window, adof, cdof, file, format, \
-     title1/2/3; no bias, overwrite, or f_ID[i][j] reads of its array",
+     title1/2/3, its array f_ID[i][j] in variables; no bias, overwrite, or f_ID[i][j] in \
+     thermo_style",
 )];
 
 #[derive(Clone, Debug, PartialEq)]
@@ -64,7 +65,7 @@ pub struct AveChunk {
     nevery: i64,
     nrepeat: usize,
     pub nfreq: i64,
-    chunk: String,
+    pub(crate) chunk: String,
     inputs: Vec<Input>,
     norm: Norm,
     ave: Ave,
@@ -127,6 +128,43 @@ impl AveChunk {
             .collect();
         ids.insert(self.chunk.clone());
         (ids, self.inputs.iter().any(|v| matches!(v, Input::Var(_))))
+    }
+
+    /// Columns of the global array: chunk ID (compress), coordinates, count, values.
+    pub(crate) fn array_cols(&self, chunk: &crate::engine::compute::ChunkAtom) -> usize {
+        usize::from(chunk.compress) + chunk.ncoord() + 1 + self.inputs.len()
+    }
+
+    /// compute_array(): element (i, j) from 1 of the global array; 0 past the current
+    /// chunks or before the first average. Like LAMMPS, a compressed chunk's coordinates
+    /// are read at the row of its new ID.
+    pub(crate) fn array(
+        &self,
+        i: usize,
+        j: usize,
+        chunk: &crate::engine::compute::ChunkAtom,
+    ) -> f64 {
+        let (i, j) = (i - 1, j - 1);
+        if i >= self.nchunk {
+            return 0.0;
+        }
+        let extra = usize::from(chunk.compress) + chunk.ncoord();
+        let coord = |r: usize, k: usize| chunk.coord.get(r).and_then(|c| c.get(k)).copied();
+        if j < extra {
+            return match (chunk.compress, j) {
+                (true, 0) => chunk.chunk_id.get(i).copied().unwrap_or(0) as f64,
+                (true, _) => coord(i, j - 1).unwrap_or(0.0),
+                _ => coord(i, j).unwrap_or(0.0),
+            };
+        }
+        if self.normcount == 0 {
+            return 0.0;
+        }
+        let norm = self.normcount as f64;
+        match j - extra {
+            0 => self.count_total[i] / norm,
+            k => self.values_total[i][k - 1] / norm,
+        }
     }
 
     /// allocate(): grow the per-chunk arrays; a regrowth restarts the running totals.

@@ -559,9 +559,13 @@ impl Engine {
         }
     }
 
-    /// `f_ID` of an ave/time fix: its Nfreq; any other fix: every step.
+    /// `f_ID` of an ave/time or ave/chunk fix: its Nfreq; any other fix: every step.
     pub(crate) fn fix_global_freq(&self, id: &str) -> i64 {
-        self.find_ave_time(id).map_or(1, |a| a.nfreq)
+        match (self.find_ave_time(id), self.find_ave_chunk(id)) {
+            (Some(a), _) => a.nfreq,
+            (_, Some(a)) => a.nfreq,
+            _ => 1,
+        }
     }
 
     /// end_of_step() of ave/time fix `k` (and the setup of a run, `fix->setup()`): the

@@ -37,7 +37,7 @@ use crate::engine::setup::args::{err_at, illegal, parse_i64, split_reference};
 use crate::engine::state::atomfield::AtomField;
 use crate::engine::version::LogLayout;
 use crate::engine::Engine;
-use crate::io::printf::{c_format, FmtArg};
+use crate::io::printf::{c_format, c_format_extra_ok, FmtArg};
 use crate::script::command::{Command, Env, Word};
 use crate::script::vars::variables::Variables;
 
@@ -569,7 +569,7 @@ impl Engine {
                             .unwrap_or(0.0),
                     ),
                 };
-                s.push_str(&c_format(&formats[j], &[arg]).map_err(Diagnostic::from)?);
+                s.push_str(&c_format_extra_ok(&formats[j], &[arg]).map_err(Diagnostic::from)?);
                 if liggghts {
                     s.push(' ');
                 }
@@ -644,7 +644,7 @@ impl Engine {
                     }
                     _ => return Err(Diagnostic::error("invalid dump local column")),
                 };
-                s.push_str(&c_format(&formats[j], &[arg]).map_err(Diagnostic::from)?);
+                s.push_str(&c_format_extra_ok(&formats[j], &[arg]).map_err(Diagnostic::from)?);
                 s.push(' ');
             }
             s.push('\n');

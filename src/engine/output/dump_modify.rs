@@ -4,7 +4,7 @@
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal, parse_i64, parse_yes_no};
 use crate::engine::Engine;
-use crate::io::printf::{c_format, FmtArg};
+use crate::io::printf::{c_format_extra_ok, FmtArg};
 use crate::script::command::{Command, Word};
 
 impl Engine {
@@ -168,7 +168,8 @@ fn check_dump_format(w: &Word, spec: &str, is_int: bool) -> Result<(), Diagnosti
     } else {
         FmtArg::Float(1.0)
     };
-    c_format(spec, &[arg])
+    // like C's printf, a format without a conversion prints itself (LAMMPS accepts it)
+    c_format_extra_ok(spec, &[arg])
         .map(|_| ())
         .map_err(|e| err_at(w, format!("Invalid dump format '{spec}': {e}")))
 }

@@ -119,6 +119,13 @@ impl Engine {
         match split_reference(t) {
             Some((kind, id, idx)) => {
                 // f_ID[i][j]: no fix lmp-rs implements has a global array
+                if kind == 'f' && t.contains("][") && self.find_ave_chunk(id).is_some() {
+                    return Err(err_at(
+                        w,
+                        "fix ave/chunk's global array (f_ID[i][j]) is not supported by lmp-rs yet; \
+                         its file holds the same values",
+                    ));
+                }
                 if kind == 'f' && t.contains("][") && self.fix_exists(id) {
                     return Err(err_at(w, "Thermo fix does not compute array"));
                 }

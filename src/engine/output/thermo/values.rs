@@ -309,9 +309,9 @@ impl Engine {
         v.ok_or_else(|| Diagnostic::error(format!("Fix {id} has no global value {idx}")))
     }
 
-    /// A fix of the physics side or an ave/time fix.
+    /// A fix of the physics side or an observing one (ave/time, ave/chunk, ave/atom).
     pub(crate) fn fix_exists(&self, id: &str) -> bool {
-        self.physics.has_fix(id) || self.find_ave_time(id).is_some()
+        self.physics.has_fix(id) || self.observer_exists(id)
     }
 
     /// Whether value `idx` of fix `id` is extensive (None: unknown to lmp-rs).
