@@ -123,20 +123,16 @@ pub const ENTRIES: &[Entry] = &[
     e("plugin", Command, No, ""),
     e("kim", Command, No, ""),
     e("fitpod", Command, No, ""),
-    e("deposit", Fix, No, ""),
     e("nve/limit", Fix, No, ""),
     e("langevin", Fix, No, ""),
     e("rigid", Fix, No, ""),
-    e("coord/atom", Compute, No, ""),
     e("ke/atom", Compute, No, ""),
     e("erotate/sphere/atom", Compute, No, ""),
     e("centro/atom", Compute, No, ""),
     e("cluster/atom", Compute, No, ""),
     e("com", Compute, No, ""),
-    e("msd", Compute, No, ""),
     e("rdf", Compute, No, ""),
     e("group/group", Compute, No, ""),
-    e("chunk/atom", Compute, No, ""),
     e("fabric", Compute, No, ""),
     e("displace/atom", Compute, No, ""),
     e("voronoi/atom", Compute, No, ""),
@@ -164,7 +160,7 @@ pub const ENTRIES: &[Entry] = &[
 /// `REGISTRY` const here.
 const SOURCES: &[&[&[Entry]]] = {
     use crate::engine::geometry::region;
-    use crate::engine::output::{ave_time, dump, dump_image, restart, thermo};
+    use crate::engine::output::{ave_atom, ave_chunk, ave_time, dump, dump_image, restart, thermo};
     use crate::engine::physics::fix::{wall_gran, wall_gran_region};
     use crate::engine::physics::{self, pair};
     use crate::engine::setup::{change_box, create, datafile, edit, group, lattice, set, settings};
@@ -189,6 +185,8 @@ const SOURCES: &[&[&[Entry]]] = {
             dump::REGISTRY,
             dump_image::REGISTRY,
             ave_time::REGISTRY,
+            ave_chunk::REGISTRY,
+            ave_atom::REGISTRY,
             restart::REGISTRY,
         ],
         pair::REGISTRIES,
@@ -413,6 +411,9 @@ mod engine_agreement {
             "reduce",
             "pair/local",
             "temp/sphere",
+            "chunk/atom",
+            "coord/atom",
+            "msd",
         ];
         let dumps: &[&str] = &["atom", "custom", "local", "image", "movie"];
         let lattices: &[&str] = &[
@@ -431,7 +432,10 @@ mod engine_agreement {
         );
         add(Kind::Fix, fix::STYLES);
         add(Kind::Fix, liggghts_props::STYLES);
-        add(Kind::Fix, &["pour", "ave/time"]);
+        add(
+            Kind::Fix,
+            &["pour", "deposit", "ave/time", "ave/chunk", "ave/atom"],
+        );
         add(Kind::Fix, crate::engine::physics::liggghts_insert::STYLES);
         add(Kind::Fix, crate::engine::physics::MESH_STYLES);
         add(Kind::PairStyle, pair_styles);

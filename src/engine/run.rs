@@ -139,6 +139,16 @@ impl Engine {
                 ids.extend(self.close_over(cs, uses_vars));
             }
         }
+        let chunk_inputs = self
+            .ave_chunks
+            .iter()
+            .map(|a| (a.next_sample(), a.inputs()));
+        let atom_inputs = self.ave_atoms.iter().map(|a| (a.next_sample(), a.inputs()));
+        for (next, (cs, uses_vars)) in chunk_inputs.chain(atom_inputs) {
+            if next == step {
+                ids.extend(self.close_over(cs, uses_vars));
+            }
+        }
         self.flags_for(&ids)
     }
 
@@ -182,10 +192,13 @@ impl Engine {
                 self.thermo.liggghts =
                     super::physics::pair::liggghts::is_liggghts_deck(&self.physics);
                 self.run_setup(cmd, env)?;
-                self.ave_time_init()
+                self.observers_init()
                     .map_err(|d| d.with_span(cmd.name.span))?;
-                // Modify::setup: fix ave/time samples when its step is due
-                self.ave_time_end_of_step(&mut env.vars, true)
+                // Modify::setup: computes first (chunk/atom lays out its bins), then the
+                // fixes (ave/time, ave/chunk, ave/atom sample when their step is due)
+                self.chunk_run_setup()
+                    .map_err(|d| d.with_span(cmd.name.span))?;
+                self.observers_end_of_step(&mut env.vars, true)
                     .map_err(|d| d.with_span(cmd.name.span))?;
             }
             let t0 = Instant::now();
@@ -302,6 +315,10 @@ impl Engine {
                 .map_err(|d| d.with_span(cmd.name.span))?;
             self.check_thermo_init(&env.vars)
                 .map_err(|d| d.with_span(cmd.name.span))?;
+            self.check_coord_computes()
+                .and_then(|_| self.ave_chunk_init())
+                .and_then(|_| self.ave_atom_init())
+                .map_err(|d| d.with_span(cmd.name.span))?;
             // atoms the setup dropped outside the box (the first thermo line's check)
             self.thermo.liggghts = super::physics::pair::liggghts::is_liggghts_deck(&self.physics);
             self.lost_check(env)
@@ -339,6 +356,7 @@ impl Engine {
                 .message("WARNING: No fixes defined, atoms won't move");
         }
         self.init_computes();
+        self.msd_init().map_err(|d| d.with_span(cmd.name.span))?;
         self.check_local_computes()
             .map_err(|d| d.with_span(cmd.name.span))?;
         let flags = self.setup_flags();
@@ -350,6 +368,8 @@ impl Engine {
         self.physics_setup(flags, &mut env.vars)
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.check_thermo_init(&env.vars)
+            .map_err(|d| d.with_span(cmd.name.span))?;
+        self.check_coord_computes()
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.stability_setup(env);
         self.fault_check(true).map_err(&place)?;
@@ -484,10 +504,13 @@ impl Engine {
             // fix pour books its atoms into atom->natoms (the lost-atom reference)
             let (added, warnings) = self.physics.take_inserted();
             self.natoms_ref += added;
+            if added > 0 {
+                self.msd_new_atoms();
+            }
             for w in warnings {
                 env.out.message(&w);
             }
-            self.ave_time_end_of_step(&mut env.vars, false)
+            self.observers_end_of_step(&mut env.vars, false)
                 .map_err(&place)?;
             let output = next == next_thermo || self.dumps.iter().any(|d| next % d.every == 0);
             self.fault_check(output).map_err(&place)?;

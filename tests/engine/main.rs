@@ -5,8 +5,11 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod ave_chunk;
 mod ave_time;
 mod before_box;
+mod coord_msd;
+mod deposit;
 mod domain_lammps;
 mod dump_files;
 mod dump_image;

@@ -6,9 +6,12 @@
 //! [`ComputeStyle`] (what it provides and how it evaluates). [`STYLES`] pairs every name
 //! `compute` accepts with its parser, so a new style touches no other file but this list.
 
+mod chunk_atom;
 mod contact_atom;
+mod coord_atom;
 mod erotate_sphere;
 mod ke;
+mod msd;
 mod pair_local;
 mod pe;
 mod pressure;
@@ -19,6 +22,7 @@ mod temp;
 mod temp_sphere;
 mod wildcards;
 
+pub(crate) use chunk_atom::ChunkAtom;
 pub use pair_local::PairValue;
 pub(crate) use pe::Pe;
 pub(crate) use pressure::Pressure;
@@ -85,6 +89,9 @@ pub(crate) const STYLES: &[(&str, Parser)] = &[
     ("reduce", reduce::parse),
     ("pair/local", pair_local::parse),
     ("temp/sphere", temp_sphere::parse),
+    ("chunk/atom", chunk_atom::parse),
+    ("coord/atom", coord_atom::parse),
+    ("msd", msd::parse),
 ];
 
 /// Support rows of the compute commands.
@@ -112,6 +119,9 @@ pub(crate) const REGISTRY: &[&[Entry]] = &[
     property_atom::REGISTRY,
     pair_local::REGISTRY,
     reduce::REGISTRY,
+    chunk_atom::REGISTRY,
+    coord_atom::REGISTRY,
+    msd::REGISTRY,
 ];
 
 /// What other computes a compute reads when it is evaluated (an output closes over them).
@@ -167,6 +177,14 @@ pub(crate) trait ComputeStyle: std::fmt::Debug + 'static {
     /// Asks the neighbour code for an occasional list (the run summary lists it).
     fn occasional_list(&self) -> bool {
         false
+    }
+    /// That occasional list is a full one (coord/atom), not a copy of the pair's half list.
+    fn full_list(&self) -> bool {
+        false
+    }
+    /// The size of its full list when last built (Finish's FullNghs).
+    fn full_neighs(&self) -> Option<usize> {
+        None
     }
     fn reads(&self) -> Reads {
         Reads::Computes(Vec::new())
@@ -394,7 +412,7 @@ impl Engine {
         })
     }
 
-    fn compute_by_id(&self, id: &str) -> Result<usize, Diagnostic> {
+    pub(crate) fn compute_by_id(&self, id: &str) -> Result<usize, Diagnostic> {
         self.find_compute(id)
             .ok_or_else(|| Diagnostic::error(format!("Could not find compute ID '{id}'")))
     }

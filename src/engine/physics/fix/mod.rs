@@ -16,6 +16,7 @@
 mod aveforce;
 mod balance;
 pub mod check_timestep_gran;
+pub mod deposit;
 pub mod distribution_discrete;
 mod enforce2d;
 mod freeze;
@@ -283,6 +284,7 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     gravity::REGISTRY,
     move_::REGISTRY,
     pour::REGISTRY,
+    deposit::REGISTRY,
     balance::REGISTRY,
     template_sphere::REGISTRY,
     distribution_discrete::REGISTRY,
