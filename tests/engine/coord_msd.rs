@@ -9,10 +9,13 @@ use crate::support::{LMP, LMP_RS};
 
 /// The lines of a log from the first starting with `from` up to (without) the first
 /// after it starting with `to`.
+/// The log's lines from the one starting with `from` to the one before `to`, without
+/// lmp-rs's own thread line (which LAMMPS does not print).
 fn section<'a>(log: &'a str, from: &str, to: &str) -> Vec<&'a str> {
     log.lines()
         .skip_while(|l| !l.starts_with(from))
         .take_while(|l| !l.starts_with(to))
+        .filter(|l| !l.starts_with("lmp-rs: this run uses "))
         .collect()
 }
 

@@ -397,7 +397,7 @@ impl Engine {
         let a = &self.world.atoms;
         let chosen: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & bit != 0).collect();
         let color_col = matches!(spec.color, ByWhat::Attribute(_)).then_some(0);
-        let diam_col = matches!(spec.diameter, ByWhat::Attribute(_)).then_some(columns.len() - 1);
+        let diam_col = matches!(spec.diameter, ByWhat::Attribute(_)).then(|| columns.len() - 1);
         // the attribute's range over the drawn atoms: blue at its minimum, red at its maximum
         let (lo, hi) = color_col.map_or((0.0, 1.0), |k| {
             chosen
