@@ -138,6 +138,14 @@ fn liggghts_cohesion_bit_identical() {
     run(|n| n.starts_with("liggghts_silo_sjkr") || n == "liggghts_silo_epsd_nohist");
 }
 
+/// `model hooke/hysteresis`: loading on k_n, unloading on k_2(δ_max), the k2max limit
+/// past the plasticity depth and the adhesive branch, with deltaMax as contact history
+/// (lammps_decks/liggghts/in.hysteresis).
+#[test]
+fn liggghts_hysteresis_bit_identical() {
+    run(|n| n.starts_with("liggghts_hysteresis"));
+}
+
 #[test]
 fn liggghts_cylinder_walls_bit_identical() {
     run(|n| {

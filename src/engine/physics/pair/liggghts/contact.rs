@@ -4,8 +4,8 @@
 //! [`ContactOut`] as LIGGGHTS's ForceData does.
 
 use super::materials::{at, Materials};
-use super::settings::{CohesionModel, GranSettings, RollingModel};
-use super::{cohesion, normal, rolling, tangential};
+use super::settings::{CohesionModel, GranSettings, NormalModel, RollingModel, DELTA_MAX};
+use super::{cohesion, hysteresis, normal, rolling, tangential};
 
 /// One contact's inputs (particle–particle, or particle–wall with `wall = true`, where
 /// j's radius is unused, R_eff = r_i, m_eff = m_i and the lever arm is r_i − δ/2).
@@ -121,7 +121,16 @@ pub fn contact(
     let en = sf.en;
     let nm = normal::model(s, mat, c, k, sf.deltan, nktv2p);
     // sidata.Fn: the normal model's force (plus cohesion with tangential_reduce)
-    let mut fnorm = nm.force(s, sf.vn, sf.deltan);
+    let mut fnorm = if s.normal == NormalModel::HookeHysteresis {
+        let mut dmax = shear.get(DELTA_MAX).copied().unwrap_or(0.0);
+        let f = hysteresis::force(mat, &nm, k, sf.vn, sf.deltan, &mut dmax, update_history);
+        if let Some(h) = shear.get_mut(DELTA_MAX) {
+            *h = dmax;
+        }
+        f
+    } else {
+        nm.force(s, sf.vn, sf.deltan)
+    };
     // ForceData starts at zero; each model adds into it.
     let mut out = ContactOut::default();
     out.fi[0] += fnorm * en[0];

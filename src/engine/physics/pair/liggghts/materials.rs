@@ -25,6 +25,11 @@ pub struct Materials {
     pub coeff_roll_visc: Vec<f64>,
     /// sjkr, sjkr2: cohesionEnergyDensity.
     pub coh_energy_dens: Vec<f64>,
+    /// hooke/hysteresis: coefficientMaxElasticStiffness (k2max / kn),
+    /// coefficientAdhesionStiffness (kc / kn), coefficientPlasticityDepth (φ_f).
+    pub kn2k2max: Vec<f64>,
+    pub kn2kc: Vec<f64>,
+    pub phif: Vec<f64>,
     /// 2-d run (epsd's rolling inertia factor 1.5 instead of 1.4).
     pub dim2: bool,
 }
@@ -101,7 +106,7 @@ impl Materials {
         if s.tangential != TangentialModel::Off {
             m.coeff_frict = props.per_type_pair("coefficientFriction", ntypes, caller)?;
         }
-        if s.normal == NormalModel::Hooke {
+        if matches!(s.normal, NormalModel::Hooke | NormalModel::HookeHysteresis) {
             let cv = props.scalar("characteristicVelocity", caller)?;
             if units == "si" && cv < 1e-2 {
                 return Err(Diagnostic::error(
@@ -109,6 +114,12 @@ impl Materials {
                 ));
             }
             m.char_vel = cv;
+        }
+        if s.normal == NormalModel::HookeHysteresis {
+            let who = "model hooke/hysteresis";
+            m.kn2k2max = props.per_type_pair("coefficientMaxElasticStiffness", ntypes, who)?;
+            m.kn2kc = props.per_type_pair("coefficientAdhesionStiffness", ntypes, who)?;
+            m.phif = props.per_type_pair("coefficientPlasticityDepth", ntypes, who)?;
         }
         // LIGGGHTS names the model as the requester ("rolling_model cdt")
         let rolling = match s.rolling {

@@ -22,7 +22,7 @@
 pub(crate) const REGISTRY: &[crate::registry::Entry] = {
     use crate::registry::{e, Kind::*, Support::*};
     &[
-        e("gran", PairStyle, Partial, "LIGGGHTS 3.8.0 model hertz|hooke, tangential history|no_history, rolling_friction cdt|epsd|epsd2, cohesion sjkr|sjkr2"),
+        e("gran", PairStyle, Partial, "LIGGGHTS 3.8.0 model hertz|hooke|hooke/hysteresis, tangential history|no_history, rolling_friction cdt|epsd|epsd2, cohesion sjkr|sjkr2"),
         e("communicate", Command, Partial, "LIGGGHTS: single vel yes|no; multi refused"),
     ]
 };
@@ -40,6 +40,7 @@ fn new_style(cmd: &Command, world: &World) -> Result<Box<dyn Pair>, Diagnostic> 
 
 mod cohesion;
 mod contact;
+mod hysteresis;
 mod materials;
 mod normal;
 mod rolling;
@@ -399,8 +400,11 @@ impl Pair for PairGran {
         call.half_list(self, PairGran::compute);
     }
 
+    /// hooke/hysteresis's largest overlap (slot 3) keeps its sign in the partner's view,
+    /// the rule the third value turns on.
     fn history_layout(&self) -> (usize, bool, bool) {
-        (self.history_size(), false, false)
+        let keep_slot3 = self.settings.normal == NormalModel::HookeHysteresis;
+        (self.history_size(), false, keep_slot3)
     }
 
     /// LIGGGHTS derives both of its models from Y*, its hooke stiffness matched to Hertz

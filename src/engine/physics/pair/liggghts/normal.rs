@@ -65,6 +65,7 @@ pub(super) fn model(
                 0.0
             };
         }
+        NormalModel::HookeHysteresis => return super::hysteresis::coeffs(mat, c, k, nktv2p),
         NormalModel::Hooke => {
             let sqrtval = reff.sqrt();
             let cv = mat.char_vel;

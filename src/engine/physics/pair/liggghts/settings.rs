@@ -9,6 +9,9 @@ use crate::script::command::Word;
 pub enum NormalModel {
     Hertz,
     Hooke,
+    /// `hooke/hysteresis`: Hooke's stiffness with a plastic unloading branch and adhesion
+    /// (hysteresis.rs); keeps the largest overlap as contact history.
+    HookeHysteresis,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -41,6 +44,12 @@ pub enum RollingModel {
     Epsd2,
 }
 
+/// The slot of hooke/hysteresis's largest overlap in a contact's history. It is slot 3
+/// whatever the tangential model (slots 0-2 then unused), because slot 3 is the one the
+/// history transfer keeps unsigned for the partner's view (LIGGGHTS registers deltaMax
+/// without sign flip; the `rescale` rule of [`crate::engine::physics::pair::Pair::history_layout`]).
+pub const DELTA_MAX: usize = 3;
+
 /// `pair_style gran` settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GranSettings {
@@ -61,14 +70,18 @@ pub struct GranSettings {
 }
 
 impl GranSettings {
-    /// History values per contact: 3 tangential (history), then 3 rolling (epsd, epsd2).
+    /// History values per contact: 3 tangential (history), hooke/hysteresis's largest
+    /// overlap at 3, then 3 rolling (epsd, epsd2).
     pub fn history_size(&self) -> usize {
         self.rolling_offset() + if self.rolling_history() { 3 } else { 0 }
     }
 
-    /// Where the rolling torque's history starts (after the tangential shear).
+    /// Where the rolling torque's history starts (after the tangential shear and the
+    /// largest overlap).
     pub(super) fn rolling_offset(&self) -> usize {
-        if self.tangential == TangentialModel::History {
+        if self.normal == NormalModel::HookeHysteresis {
+            DELTA_MAX + 1
+        } else if self.tangential == TangentialModel::History {
             3
         } else {
             0
@@ -127,9 +140,9 @@ pub fn parse_models(
     s.normal = match m.text.as_str() {
         "hertz" => NormalModel::Hertz,
         "hooke" => NormalModel::Hooke,
+        "hooke/hysteresis" => NormalModel::HookeHysteresis,
         "hertz/stiffness"
         | "hooke/stiffness"
-        | "hooke/hysteresis"
         | "luding"
         | "thornton_ning"
         | "edinburgh"
@@ -142,7 +155,13 @@ pub fn parse_models(
                 ),
             ))
         }
-        _ => return Err(args::unknown(m, "model", &["hertz", "hooke"])),
+        _ => {
+            return Err(args::unknown(
+                m,
+                "model",
+                &["hertz", "hooke", "hooke/hysteresis"],
+            ))
+        }
     };
     k += 2;
     if a.get(k).map(|w| w.text.as_str()) == Some("tangential") {
@@ -231,6 +250,8 @@ fn parse_switches(
             "tangential_damping" => s.tangential_damping = val,
             "limitForce" => s.limit_force = val,
             "ktToKnUser" if s.normal == NormalModel::Hooke => s.kt_to_kn = val,
+            // hooke/hysteresis registers Hooke's keys but reads neither this nor limitForce
+            "ktToKnUser" if s.normal == NormalModel::HookeHysteresis => {}
             "torsionTorque" if s.rolling != RollingModel::Off => s.torsion_torque = val,
             "tangential_reduce" if s.cohesion != CohesionModel::Off => s.tangential_reduce = val,
             // only the chosen models register these keys; LIGGGHTS refuses them otherwise

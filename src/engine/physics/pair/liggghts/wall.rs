@@ -137,6 +137,13 @@ impl LiggghtsWall {
         let mut model_words: Vec<Word> = rest[..p].to_vec();
         model_words.extend(rest.iter().skip(p + 4 + nparam).cloned());
         let (settings, used) = parse_models(&model_words, &cmd.args[2], "fix wall/gran")?;
+        if settings.normal == super::NormalModel::HookeHysteresis {
+            return Err(Diagnostic::error_at(
+                model_words[1].span,
+                "LIGGGHTS wall model hooke/hysteresis is not supported by lmp-rs yet",
+            )
+            .with_help("pair_style gran takes hooke/hysteresis; the wall takes hertz or hooke"));
+        }
         if let Some(w) = model_words.get(used) {
             return Err(Diagnostic::error_at(
                 w.span,
