@@ -167,7 +167,7 @@ pub const ENTRIES: &[Entry] = &[
 /// `REGISTRY` const here.
 const SOURCES: &[&[&[Entry]]] = {
     use crate::engine::geometry::region;
-    use crate::engine::output::{ave_time, dump, restart, thermo};
+    use crate::engine::output::{ave_time, dump, dump_vtk, restart, thermo};
     use crate::engine::physics::fix::{wall_gran, wall_gran_region};
     use crate::engine::physics::{self, pair};
     use crate::engine::setup::{change_box, create, datafile, edit, group, lattice, set, settings};
@@ -190,6 +190,7 @@ const SOURCES: &[&[&[Entry]]] = {
             thermo::commands::REGISTRY,
             compute::COMMANDS,
             dump::REGISTRY,
+            dump_vtk::REGISTRY,
             ave_time::REGISTRY,
             restart::REGISTRY,
         ],

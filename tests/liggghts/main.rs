@@ -7,3 +7,4 @@ mod support;
 mod liggghts_decks;
 mod liggghts_golden;
 mod liggghts_insert;
+mod liggghts_vtk;

@@ -83,6 +83,8 @@ pub struct Dump {
     pub local: bool,
     /// Dump local's `ITEM: NUMBER OF <label>` / `ITEM: <label> ...` (`dump_modify label`).
     pub label: String,
+    /// `dump custom/vtk` (LIGGGHTS): the VTK arrays; each snapshot is written whole.
+    pub vtk: Option<super::dump_vtk::VtkLayout>,
 }
 
 impl std::fmt::Debug for Dump {
@@ -161,6 +163,7 @@ impl Engine {
             return Err(illegal(cmd, every_w, "dump frequency must be > 0"));
         }
         let target = DumpTarget::parse(file_w, self.world.lammps.semantics().dump_compression)?;
+        let mut vtk = None;
         let (columns, header) = match style.text.as_str() {
             "atom" => {
                 if let Some(extra) = cmd.args.get(5) {
@@ -221,6 +224,18 @@ impl Engine {
                 };
                 (cols, header)
             }
+            "custom/vtk" => {
+                super::dump_vtk::check_file(file_w)?;
+                if cmd.args.len() < 6 {
+                    return Err(err_at(file_w, "No dump custom/vtk arguments specified"));
+                }
+                let words = self.expand_wildcards(&cmd.args[5..], false)?;
+                let (cols, layout) = super::dump_vtk::parse_fields(&words, |w| {
+                    self.parse_dump_column(w, &env.vars)
+                })?;
+                vtk = Some(layout);
+                (cols, String::new())
+            }
             "xyz" | "cfg" | "image" | "movie" | "netcdf" | "h5md" | "yaml" | "grid" => {
                 return Err(err_at(
                     style,
@@ -236,7 +251,7 @@ impl Engine {
                 ))
             }
         };
-        let file = if self.dry_run || target.multifile {
+        let file = if self.dry_run || target.multifile || vtk.is_some() {
             None
         } else {
             let f = Sink::open(&file_w.text, target.compressor.as_ref()).map_err(|e| {
@@ -266,6 +281,7 @@ impl Engine {
             target,
             local: style.text == "local",
             label: "ENTRIES".into(),
+            vtk,
         });
         Ok(())
     }
@@ -411,6 +427,9 @@ impl Engine {
             }
         }
         self.clear_compute_caches();
+        if self.dumps.get(di).is_some_and(|d| d.vtk.is_some()) {
+            return self.write_vtk(di, vars);
+        }
         let text = self.dump_text(di, vars)?;
         let step = self.world.ntimestep;
         let d = self
@@ -466,28 +485,7 @@ impl Engine {
             .domain
             .clone()
             .ok_or_else(|| Diagnostic::error("Dump before simulation box is defined"))?;
-        // evaluate per-atom inputs first (computes and variables over all local atoms)
-        let mut colvals: Vec<Option<Vec<f64>>> = Vec::with_capacity(columns.len());
-        for c in &columns {
-            colvals.push(match c {
-                DumpColumn::Compute(id, col) => {
-                    let ci = self.find_compute(id).ok_or_else(|| {
-                        Diagnostic::error(format!("Could not find dump custom compute ID {id}"))
-                    })?;
-                    let current = self.computes[ci].invoked == Some(self.world.ntimestep);
-                    if !self.in_run && !self.dry_run && !current {
-                        return Err(Diagnostic::error(
-                            "Compute used in dump between runs is not current",
-                        ));
-                    }
-                    Some(self.compute_peratom(ci, *col, Some(vars))?)
-                }
-                DumpColumn::Variable(name) => {
-                    Some(vars.evaluate_atom(name, self).map_err(Diagnostic::from)?)
-                }
-                _ => None,
-            });
-        }
+        let colvals = self.eval_dump_columns(&columns, vars)?;
         let a = &self.world.atoms;
         let mut rows: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & bit != 0).collect();
         if sort_id {
@@ -541,6 +539,37 @@ impl Engine {
             s.push('\n');
         }
         Ok(s)
+    }
+
+    /// The per-atom inputs of a dump's columns, evaluated first (computes and variables
+    /// over all local atoms); None for atom attributes, read row by row.
+    pub(super) fn eval_dump_columns(
+        &mut self,
+        columns: &[DumpColumn],
+        vars: &mut Variables,
+    ) -> Result<Vec<Option<Vec<f64>>>, Diagnostic> {
+        let mut colvals: Vec<Option<Vec<f64>>> = Vec::with_capacity(columns.len());
+        for c in columns {
+            colvals.push(match c {
+                DumpColumn::Compute(id, col) => {
+                    let ci = self.find_compute(id).ok_or_else(|| {
+                        Diagnostic::error(format!("Could not find dump custom compute ID {id}"))
+                    })?;
+                    let current = self.computes[ci].invoked == Some(self.world.ntimestep);
+                    if !self.in_run && !self.dry_run && !current {
+                        return Err(Diagnostic::error(
+                            "Compute used in dump between runs is not current",
+                        ));
+                    }
+                    Some(self.compute_peratom(ci, *col, Some(vars))?)
+                }
+                DumpColumn::Variable(name) => {
+                    Some(vars.evaluate_atom(name, self).map_err(Diagnostic::from)?)
+                }
+                _ => None,
+            });
+        }
+        Ok(colvals)
     }
 
     /// One dump local snapshot: every column's local compute is evaluated (once per

@@ -5,6 +5,7 @@ pub mod ave_time;
 pub mod dump;
 pub mod dump_file;
 mod dump_modify;
+pub mod dump_vtk;
 pub mod restart;
 pub mod run_summary;
 pub mod thermo;
