@@ -416,7 +416,7 @@ mod engine_agreement {
             "pair/local",
             "temp/sphere",
         ];
-        let dumps: &[&str] = &["atom", "custom", "local"];
+        let dumps: &[&str] = &["atom", "custom", "local", "custom/vtk"];
         let lattices: &[&str] = &[
             "none", "sc", "bcc", "fcc", "hcp", "diamond", "sq", "sq2", "hex", "custom",
         ];

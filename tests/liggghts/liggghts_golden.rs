@@ -146,6 +146,13 @@ fn liggghts_hysteresis_bit_identical() {
     run(|n| n.starts_with("liggghts_hysteresis"));
 }
 
+/// `fix heat/gran`: every particle's temperature and heat flux and the total Σ c m T,
+/// with overlap, projection and constant contact areas (lammps_decks/liggghts/in.heat).
+#[test]
+fn liggghts_heat_conduction_bit_identical() {
+    run(|n| n.starts_with("liggghts_heat"));
+}
+
 #[test]
 fn liggghts_cylinder_walls_bit_identical() {
     run(|n| {

@@ -53,6 +53,9 @@ pub enum DumpColumn {
     Local(String, usize),
     /// Dump local `index`: the row number, from 1.
     Index,
+    /// LIGGGHTS `f_Temp`, `f_heatFlux`, `f_heatSource` (or `f_ID` of fix heat/gran),
+    /// `[0]` allowed: the per-atom values fix heat/gran keeps.
+    Heat(String),
 }
 
 impl DumpColumn {
@@ -372,6 +375,14 @@ impl Engine {
                 }
                 Ok(DumpColumn::Variable(name.into()))
             }
+            Some(('f', id, _))
+                if self
+                    .physics
+                    .is_heat_property(w.text[2..].strip_suffix("[0]").unwrap_or(id)) =>
+            {
+                let name = w.text[2..].strip_suffix("[0]").unwrap_or(id);
+                Ok(DumpColumn::Heat(name.into()))
+            }
             Some(('f', _, _)) => Err(err_at(
                 w,
                 "Dump custom fix columns are not supported by lmp-rs yet",
@@ -565,6 +576,12 @@ impl Engine {
                 }
                 DumpColumn::Variable(name) => {
                     Some(vars.evaluate_atom(name, self).map_err(Diagnostic::from)?)
+                }
+                DumpColumn::Heat(name) => {
+                    let tags = self.world.atoms.tag.clone();
+                    Some(self.physics.heat_property(name, &tags).ok_or_else(|| {
+                        Diagnostic::error(format!("Could not find dump custom fix ID {name}"))
+                    })?)
                 }
                 _ => None,
             });

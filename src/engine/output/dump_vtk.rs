@@ -170,6 +170,8 @@ pub fn parse_fields(
                 DumpColumn::Compute(_, k) => Some(*k),
                 _ => None,
             };
+            // f_Temp[0] is the vector (index 0), as f_Temp
+            let index = index.or(matches!(col, DumpColumn::Heat(_)).then_some(0));
             // LIGGGHTS names a variable's array without its v_
             let name = t.strip_prefix("v_").unwrap_or(t).to_string();
             Entry1 {

@@ -24,6 +24,8 @@ pub const STYLES: &[&str] = &[
     "insert/pack",
     "insert/rate/region",
     "check/timestep/gran",
+    "heat/gran",
+    "heat/gran/conduction",
 ];
 
 /// Whether `cmd` is `fix ID group STYLE ...` of one of [`STYLES`].
@@ -53,6 +55,9 @@ impl Physics {
         let imp: Box<dyn super::fix::FixStyle> = match style.text.as_str() {
             "particletemplate/sphere" => Box::new(TemplateSphere::parse(cmd, group_bit)?),
             "check/timestep/gran" => Box::new(CheckTimestepGran::parse(cmd)?),
+            "heat/gran" | "heat/gran/conduction" => {
+                Box::new(super::fix::heat_gran::HeatGran::parse(cmd)?)
+            }
             "particledistribution/discrete" => {
                 let mut d = Distribution::parse(cmd, &self.fixes, group_bit)?;
                 notes = std::mem::take(&mut d.warnings);

@@ -73,7 +73,12 @@ impl Engine {
         let select = self.set_selection(cmd, style, id)?;
         let count = select.iter().filter(|&&s| s).count();
         let plan = self.set_plan(cmd)?;
-        env.out.message("Setting atom values ...");
+        // LIGGGHTS's set.cpp prints this line to the screen only
+        if self.thermo.liggghts || self.world.liggghts_atoms {
+            env.out.screen_line("Setting atom values ...");
+        } else {
+            env.out.message("Setting atom values ...");
+        }
         for i in plan {
             let made = self.set_keyword(cmd, i, &select, count, env)?;
             env.out
@@ -150,6 +155,26 @@ impl Engine {
                     1
                 }
                 "omega" | "type/fraction" => 3,
+                // LIGGGHTS: a per-atom property of fix heat/gran (Temp, heatFlux)
+                "property/atom" => {
+                    let name = cmd.arg(i + 1, "property name")?;
+                    cmd.arg(i + 2, "value")?;
+                    if !self.physics.is_heat_property(&name.text) || name.text == "heatSource" {
+                        return Err(err_at(
+                            name,
+                            "Could not identify the per-atom property you want to set",
+                        ));
+                    }
+                    if cmd.args[i + 2].text.starts_with("v_") {
+                        return Err(err_at(
+                            &cmd.args[i + 2],
+                            "set property/atom with a variable is not supported by lmp-rs yet",
+                        ));
+                    }
+                    plan.push(i);
+                    i += 3;
+                    continue;
+                }
                 "type/ratio" | "type/subset" | "mol" | "charge" | "dipole" | "dipole/random"
                 | "quat" | "quat/random" | "angmom" | "theta" | "theta/random" | "shape"
                 | "length" | "tri" | "volume" | "bond" | "angle" | "dihedral" | "improper"
@@ -215,6 +240,18 @@ impl Engine {
         let kw = cmd.args[i].text.as_str();
         let vw = &cmd.args[i + 1];
         match kw {
+            "property/atom" => {
+                let tags = self.world.atoms.tag.clone();
+                return self
+                    .physics
+                    .set_heat_property(&vw.text, &tags, select, &cmd.args[i + 2].text)
+                    .ok_or_else(|| {
+                        err_at(
+                            vw,
+                            "Could not identify the per-atom property you want to set",
+                        )
+                    });
+            }
             "type" => {
                 let vals: Vec<f64> = if vw.text.starts_with("v_") {
                     let v = Self::set_value(vw)?;

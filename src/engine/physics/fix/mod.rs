@@ -19,6 +19,7 @@ pub mod distribution_discrete;
 mod enforce2d;
 mod freeze;
 mod gravity;
+pub mod heat_gran;
 pub mod insert;
 pub mod insert_pack;
 mod insert_rate_region;
@@ -282,6 +283,7 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     insert_pack::REGISTRY,
     insert_rate_region::REGISTRY,
     check_timestep_gran::REGISTRY,
+    heat_gran::REGISTRY,
 ];
 
 type Parser = fn(&Args) -> Result<Box<dyn FixStyle>, Diagnostic>;

@@ -230,6 +230,7 @@ impl Physics {
             _ => None,
         };
         self.check_timestep_init(world)?;
+        self.heat_init(world)?;
         for f in &mut self.fixes {
             if let Some(w) = f.get_mut::<LiggghtsWall>() {
                 w.resolve(&self.liggghts_props, world)?;

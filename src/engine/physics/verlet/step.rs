@@ -104,6 +104,13 @@ impl Physics {
     ) -> Result<(), Diagnostic> {
         let ntimestep = world.ntimestep;
         let mut skip2d = self.run.hot_model.is_some() && self.run.hot.used_2d();
+        // heat/gran reads the neighbour list: its conduction is a pass of its own, at
+        // its place among the fixes (no other fix reads the temperatures)
+        for k in 0..self.fixes.len() {
+            if self.fixes[k].get::<fix::heat_gran::HeatGran>().is_some() {
+                self.heat_conduct(k, world.newton_pair);
+            }
+        }
         for f in &mut self.fixes {
             let role = f.imp.step_role();
             if skip2d && role == StepRole::Enforce2d && !f.has_vars() {
