@@ -153,6 +153,13 @@ fn liggghts_heat_conduction_bit_identical() {
     run(|n| n.starts_with("liggghts_heat"));
 }
 
+/// `fix adapt ... atom diameter`: sizes, masses and the motion of growing particles,
+/// with LIGGGHTS's radius-aware neighbour check (lammps_decks/liggghts/in.adapt).
+#[test]
+fn liggghts_adapt_diameter_bit_identical() {
+    run(|n| n.starts_with("liggghts_adapt"));
+}
+
 #[test]
 fn liggghts_cylinder_walls_bit_identical() {
     run(|n| {

@@ -26,6 +26,7 @@ pub const STYLES: &[&str] = &[
     "check/timestep/gran",
     "heat/gran",
     "heat/gran/conduction",
+    "adapt",
 ];
 
 /// Whether `cmd` is `fix ID group STYLE ...` of one of [`STYLES`].
@@ -55,6 +56,7 @@ impl Physics {
         let imp: Box<dyn super::fix::FixStyle> = match style.text.as_str() {
             "particletemplate/sphere" => Box::new(TemplateSphere::parse(cmd, group_bit)?),
             "check/timestep/gran" => Box::new(CheckTimestepGran::parse(cmd)?),
+            "adapt" => Box::new(super::fix::adapt::Adapt::parse(cmd)?),
             "heat/gran" | "heat/gran/conduction" => {
                 Box::new(super::fix::heat_gran::HeatGran::parse(cmd)?)
             }

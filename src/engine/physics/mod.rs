@@ -31,6 +31,7 @@ pub mod contact;
 pub mod fix;
 mod history;
 pub mod kernel;
+pub mod liggghts_adapt;
 pub mod liggghts_heat;
 pub mod liggghts_insert;
 pub mod neighbor;

@@ -12,6 +12,7 @@
 //! not override does nothing). A new style is one file plus its line in [`PARSERS`],
 //! [`STYLES`] and [`REGISTRIES`].
 
+pub mod adapt;
 mod aveforce;
 mod balance;
 pub mod check_timestep_gran;
@@ -284,6 +285,7 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     insert_rate_region::REGISTRY,
     check_timestep_gran::REGISTRY,
     heat_gran::REGISTRY,
+    adapt::REGISTRY,
 ];
 
 type Parser = fn(&Args) -> Result<Box<dyn FixStyle>, Diagnostic>;

@@ -36,6 +36,11 @@ pub(super) struct RunState {
     pub(super) use_history: bool,
     pub(super) ago: i64,
     pub(super) xhold: Vec<[f64; 3]>,
+    /// LIGGGHTS's `atom->radvary_flag`: set at a run init with a fix adapt and never
+    /// cleared; the neighbour check then also weighs each radius change since the build.
+    pub(super) radvary: bool,
+    /// The radii at the last build (kept while `radvary`).
+    pub(super) rhold: Vec<f64>,
     pub(super) nextsort: i64,
     pub(super) sort_binsize: f64,
     pub(super) skin: f64,

@@ -162,6 +162,10 @@ impl Physics {
         rs.hot.invalidate();
         rs.xhold.clear();
         rs.xhold.extend_from_slice(&world.atoms.x);
+        if rs.radvary {
+            rs.rhold.clear();
+            rs.rhold.extend_from_slice(&world.atoms.radius);
+        }
         if let Some(bins) = &mut rs.bins {
             bins.build(&rs.p, rs.skin, self.neigh.one, &mut rs.list)
                 .map_err(Diagnostic::from)?;

@@ -176,7 +176,8 @@ impl Physics {
         };
         self.setup_neighbors(world, domain, partners)?;
 
-        // --- forces with history frozen ---
+        // --- forces with history frozen (after the pre_force of fix adapt) ---
+        self.adapt_pre_force(world, vars, true)?;
         self.compute_forces(world, flags, false);
         // Modify::setup: LIGGGHTS's FixInsert::setup (first run only)
         if let Some(domain) = world.domain.clone() {
@@ -231,6 +232,12 @@ impl Physics {
         };
         self.check_timestep_init(world)?;
         self.heat_init(world)?;
+        if self.fixes.iter().any(|f| {
+            f.get::<crate::engine::physics::fix::adapt::Adapt>()
+                .is_some()
+        }) {
+            self.run.radvary = true;
+        }
         for f in &mut self.fixes {
             if let Some(w) = f.get_mut::<LiggghtsWall>() {
                 w.resolve(&self.liggghts_props, world)?;

@@ -86,6 +86,7 @@ impl Physics {
                 self.run.comm.forward_moving(&mut self.run.p);
             }
         }
+        self.adapt_pre_force(world, vars, false)?;
         self.compute_forces(world, flags, true);
         self.post_force_fixes(world, vars)?;
         for f in &mut self.fixes {
@@ -147,6 +148,38 @@ impl Physics {
         false
     }
 
+    /// LIGGGHTS's `check_distance` with `radvary`: an atom triggers when its radius
+    /// changed by more than the trigger distance δ, or it moved more than δ less the
+    /// growth: |Δx|² > δ² − 2Δr δ + Δr².
+    fn radvary_moved(
+        rs: &mut super::RunState,
+        world: &World,
+        deltasq: f64,
+        first_check: i64,
+    ) -> bool {
+        let delta = deltasq.sqrt();
+        let a = &world.atoms;
+        let mut flag = a.x.len() != rs.xhold.len() || a.radius.len() != rs.rhold.len();
+        if !flag {
+            for i in 0..a.x.len() {
+                let (x, h) = (a.x[i], rs.xhold[i]);
+                let dx = x[0] - h[0];
+                let dy = x[1] - h[1];
+                let dz = x[2] - h[2];
+                let delr = a.radius[i] - rs.rhold[i];
+                let rsq = dx * dx + dy * dy + dz * dz;
+                let delrsq = delr * delr;
+                if delrsq > deltasq || rsq > deltasq - 2. * delr * delta + delrsq {
+                    flag = true;
+                }
+            }
+        }
+        if flag && rs.ago == first_check {
+            rs.ndanger += 1;
+        }
+        flag
+    }
+
     /// `Neighbor::decide` + `check_distance`.
     pub(in crate::engine::physics) fn decide(&mut self, world: &World) -> bool {
         // a fix that inserts atoms forces the rebuild (before `ago` advances)
@@ -168,6 +201,9 @@ impl Physics {
                 return true;
             }
             let triggersq = 0.25 * rs.skin * rs.skin;
+            if rs.radvary {
+                return Self::radvary_moved(rs, world, triggersq, every.max(delay));
+            }
             let moved = |(x, h): (&[f64; 3], &[f64; 3])| {
                 let dx = x[0] - h[0];
                 let dy = x[1] - h[1];
