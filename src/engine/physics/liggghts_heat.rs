@@ -73,7 +73,7 @@ impl Physics {
         text: &str,
     ) -> Option<usize> {
         let v = super::fix::template_sphere::atof(text);
-        if !PROPERTIES.contains(&name) || name == "heatSource" {
+        if !PROPERTIES.contains(&name) {
             return None;
         }
         for f in &mut self.fixes {

@@ -79,6 +79,9 @@ impl Physics {
             style: style.text.clone(),
             imp,
         };
+        if style.text.starts_with("insert/") {
+            self.insertion_defined = true;
+        }
         self.install(fix, style)?;
         Ok(notes)
     }
@@ -205,6 +208,16 @@ impl Physics {
 }
 
 impl Physics {
+    /// Whether a fix inserts (or inserted) atoms during runs: LIGGGHTS's insertion
+    /// fixes, fix pour.
+    pub fn inserts_atoms(&self) -> bool {
+        self.insertion_defined
+            || self
+                .fixes
+                .iter()
+                .any(|f| f.get::<super::fix::pour::Pour>().is_some())
+    }
+
     /// `reset_timestep N`: FixInsert::reset_timestep moves the next insertion by the
     /// same number of steps.
     pub fn insertion_reset_timestep(&mut self, newstep: i64, oldstep: i64) {

@@ -164,6 +164,9 @@ pub struct Physics {
     setup_notes: Vec<String>,
     /// A restart read and not yet used by a run setup (restart.rs).
     resume: Option<Box<restart::Pending>>,
+    /// A LIGGGHTS insertion fix was defined (`check`, which inserts nothing, then lets
+    /// a later `set` find no atoms).
+    insertion_defined: bool,
 }
 
 /// `fix ID group wall/gran granular ...` or `wall/gran/region granular ...`: the commands

@@ -65,6 +65,12 @@ impl Engine {
     pub(crate) fn cmd_set(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
         self.world.domain_or_err(cmd, "Set")?;
         if self.world.atoms.is_empty() {
+            // `check` inserts no atoms: a deck whose insertion fixes would have made
+            // some is checked for its words only
+            if self.dry_run && self.physics.inserts_atoms() {
+                self.set_plan(cmd)?;
+                return Ok(());
+            }
             return Err(err_at(&cmd.name, "Set command with no atoms existing"));
         }
         let style = cmd.arg(0, "selection style (atom, type, group, region)")?;
@@ -159,7 +165,7 @@ impl Engine {
                 "property/atom" => {
                     let name = cmd.arg(i + 1, "property name")?;
                     cmd.arg(i + 2, "value")?;
-                    if !self.physics.is_heat_property(&name.text) || name.text == "heatSource" {
+                    if !self.physics.is_heat_property(&name.text) {
                         return Err(err_at(
                             name,
                             "Could not identify the per-atom property you want to set",

@@ -12,7 +12,8 @@
 //!   (final_integrate, skipped where |c| ≤ 1e-8);
 //! - the run setup computes no flux: `heatFlux` keeps the last step's;
 //! - `f_ID` is Σ c m T over the atoms, in their order; `f_ID`, `f_Temp` (per atom) are
-//!   T, `f_heatFlux` the flux.
+//!   T, `f_heatFlux` the flux, `f_heatSource` the source each atom adds to it (0 unless
+//!   `set ... property/atom heatSource` gives one).
 //!
 //! k and c are `fix property/global thermalConductivity|thermalCapacity peratomtype`.
 //! The values follow the atoms by tag: sorting, insertion and deletion keep them.
@@ -35,7 +36,7 @@ pub(crate) const REGISTRY: &[Entry] = &[
         "heat/gran",
         Fix,
         Partial,
-        "LIGGGHTS: initial_temperature, contact_area overlap|projection|constant; conduction through particle contacts; f_ID = sum c m T; per-atom f_Temp, f_heatFlux (set property/atom Temp); area_correction, store_contact_data refused",
+        "LIGGGHTS: initial_temperature, contact_area overlap|projection|constant; conduction through particle contacts; f_ID = sum c m T; per-atom f_Temp, f_heatFlux, f_heatSource (set property/atom Temp|heatFlux|heatSource); area_correction, store_contact_data refused",
     ),
     e(
         "heat/gran/conduction",
@@ -65,6 +66,8 @@ pub struct HeatGran {
     /// Temp, heatFlux per atom, with the tags of the atoms they belong to.
     pub temp: Vec<f64>,
     pub flux: Vec<f64>,
+    /// heatSource per atom (`set ... property/atom heatSource`; 0 for new atoms).
+    pub source: Vec<f64>,
     tags: Vec<i64>,
     /// Per type (index = type): conductivity, capacity (run init).
     conductivity: Vec<f64>,
@@ -172,6 +175,7 @@ impl HeatGran {
             area,
             temp: Vec::new(),
             flux: Vec::new(),
+            source: Vec::new(),
             tags: Vec::new(),
             conductivity: Vec::new(),
             capacity: Vec::new(),
@@ -187,24 +191,29 @@ impl HeatGran {
             return;
         }
         let old: HashMap<i64, usize> = self.tags.iter().enumerate().map(|(k, &t)| (t, k)).collect();
-        let (mut temp, mut flux) = (
-            Vec::with_capacity(tags.len()),
-            Vec::with_capacity(tags.len()),
+        let n = tags.len();
+        let (mut temp, mut flux, mut source) = (
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
         );
         for t in tags {
             match old.get(t) {
                 Some(&k) => {
                     temp.push(self.temp[k]);
                     flux.push(self.flux[k]);
+                    source.push(self.source[k]);
                 }
                 None => {
                     temp.push(self.t0);
                     flux.push(0.0);
+                    source.push(0.0);
                 }
             }
         }
         self.temp = temp;
         self.flux = flux;
+        self.source = source;
         self.tags = tags.to_vec();
     }
 
@@ -326,10 +335,10 @@ impl HeatGran {
     /// `set ... property/atom Temp|heatFlux V` on the selected atoms; the count set.
     pub fn set_property(&mut self, name: &str, tags: &[i64], select: &[bool], v: f64) -> usize {
         self.follow(tags);
-        let dst = if name == "Temp" {
-            &mut self.temp
-        } else {
-            &mut self.flux
+        let dst = match name {
+            "Temp" => &mut self.temp,
+            "heatSource" => &mut self.source,
+            _ => &mut self.flux,
         };
         let mut n = 0;
         for (k, d) in dst.iter_mut().enumerate() {
@@ -348,7 +357,7 @@ impl HeatGran {
         match name {
             "Temp" => Some(self.temp.clone()),
             "heatFlux" => Some(self.flux.clone()),
-            "heatSource" => Some(vec![0.0; tags.len()]),
+            "heatSource" => Some(self.source.clone()),
             _ => None,
         }
     }
@@ -368,8 +377,9 @@ impl FixStyle for HeatGran {
             }
             let c = self.capacity.get(atoms.type_[i]).copied().unwrap_or(0.0);
             if c.abs() > SMALL_C {
-                // (flux + source·nevery) dt / (m c), with no heat source
-                self.temp[i] += (self.flux[i] + 0.0) * self.dt / (atoms.rmass[i] * c);
+                // (flux + source·nevery) dt / (m c), nevery 1
+                let q = self.flux[i] + self.source[i] * 1.0;
+                self.temp[i] += q * self.dt / (atoms.rmass[i] * c);
             }
         }
         self.sum = self.total(atoms);
