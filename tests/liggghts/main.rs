@@ -7,4 +7,5 @@ mod support;
 mod liggghts_decks;
 mod liggghts_golden;
 mod liggghts_insert;
+mod liggghts_models;
 mod liggghts_vtk;

@@ -245,12 +245,16 @@ pub fn float(w: &Word, what: &str) -> Result<f64, Diagnostic> {
             }
         }
     }
-    Err(Diagnostic::error_at(
-        w.span,
-        format!(
-            "Expected floating point parameter instead of '{}' for {}",
-            w.text, what
+    Err(with_2021_note(
+        Diagnostic::error_at(
+            w.span,
+            format!(
+                "Expected floating point parameter instead of '{}' for {}",
+                w.text, what
+            ),
         ),
+        &w.text,
+        false,
     ))
 }
 

@@ -222,10 +222,16 @@ impl Engine {
         } else {
             for w in &cmd.args[2..] {
                 let (start, stop, delta) = parse_range(&w.text).ok_or_else(|| {
-                    err_at(
+                    let e = err_at(
                         w,
                         format!("Incorrect range string '{}': Syntax error", w.text),
-                    )
+                    );
+                    // LIGGGHTS 3.8's older bounds() reads the range with atoi
+                    if w.text.starts_with(|c: char| c.is_ascii_digit()) {
+                        e.with_help("LAMMPS 2021 refuses it too; LIGGGHTS 3.8 accepts it (its atoi reads the leading digits)")
+                    } else {
+                        e
+                    }
                 })?;
                 if delta < 1 {
                     return Err(err_at(w, "Illegal range increment value"));
