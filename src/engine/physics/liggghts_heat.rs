@@ -27,6 +27,14 @@ impl Physics {
         }
         for f in &mut self.fixes {
             if let Some(h) = f.get_mut::<HeatGran>() {
+                // LIGGGHTS sums the ghosts' share into their owners by reverse
+                // communication under newton on; lmp-rs does not reproduce that order
+                if world.newton_pair {
+                    return Err(Diagnostic::error(
+                        "fix heat/gran with newton on is not supported by lmp-rs yet",
+                    )
+                    .with_help("LIGGGHTS accepts it; use `newton off` (tangential history needs it anyway)"));
+                }
                 h.resolve(&self.liggghts_props, world, gran)?;
             }
         }
