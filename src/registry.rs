@@ -160,7 +160,9 @@ pub const ENTRIES: &[Entry] = &[
 /// `REGISTRY` const here.
 const SOURCES: &[&[&[Entry]]] = {
     use crate::engine::geometry::region;
-    use crate::engine::output::{ave_atom, ave_chunk, ave_time, dump, dump_image, restart, thermo};
+    use crate::engine::output::{
+        ave_atom, ave_chunk, ave_time, dump, dump_image, dump_vtk, restart, thermo,
+    };
     use crate::engine::physics::fix::{wall_gran, wall_gran_region};
     use crate::engine::physics::{self, pair};
     use crate::engine::setup::{change_box, create, datafile, edit, group, lattice, set, settings};
@@ -184,6 +186,7 @@ const SOURCES: &[&[&[Entry]]] = {
             compute::COMMANDS,
             dump::REGISTRY,
             dump_image::REGISTRY,
+            dump_vtk::REGISTRY,
             ave_time::REGISTRY,
             ave_chunk::REGISTRY,
             ave_atom::REGISTRY,
@@ -415,7 +418,7 @@ mod engine_agreement {
             "coord/atom",
             "msd",
         ];
-        let dumps: &[&str] = &["atom", "custom", "local", "image", "movie"];
+        let dumps: &[&str] = &["atom", "custom", "local", "image", "movie", "custom/vtk"];
         let lattices: &[&str] = &[
             "none", "sc", "bcc", "fcc", "hcp", "diamond", "sq", "sq2", "hex", "custom",
         ];

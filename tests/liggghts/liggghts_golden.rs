@@ -138,6 +138,28 @@ fn liggghts_cohesion_bit_identical() {
     run(|n| n.starts_with("liggghts_silo_sjkr") || n == "liggghts_silo_epsd_nohist");
 }
 
+/// `model hooke/hysteresis`: loading on k_n, unloading on k_2(δ_max), the k2max limit
+/// past the plasticity depth and the adhesive branch, with deltaMax as contact history
+/// (lammps_decks/liggghts/in.hysteresis).
+#[test]
+fn liggghts_hysteresis_bit_identical() {
+    run(|n| n.starts_with("liggghts_hysteresis"));
+}
+
+/// `fix heat/gran`: every particle's temperature and heat flux and the total Σ c m T,
+/// with overlap, projection and constant contact areas (lammps_decks/liggghts/in.heat).
+#[test]
+fn liggghts_heat_conduction_bit_identical() {
+    run(|n| n.starts_with("liggghts_heat"));
+}
+
+/// `fix adapt ... atom diameter`: sizes, masses and the motion of growing particles,
+/// with LIGGGHTS's radius-aware neighbour check (lammps_decks/liggghts/in.adapt).
+#[test]
+fn liggghts_adapt_diameter_bit_identical() {
+    run(|n| n.starts_with("liggghts_adapt"));
+}
+
 #[test]
 fn liggghts_cylinder_walls_bit_identical() {
     run(|n| {

@@ -56,6 +56,9 @@ pub enum DumpColumn {
     Local(String, usize),
     /// Dump local `index`: the row number, from 1.
     Index,
+    /// LIGGGHTS `f_Temp`, `f_heatFlux`, `f_heatSource` (or `f_ID` of fix heat/gran),
+    /// `[0]` allowed: the per-atom values fix heat/gran keeps.
+    Heat(String),
 }
 
 impl DumpColumn {
@@ -88,6 +91,8 @@ pub struct Dump {
     pub label: String,
     /// `dump image`: its picture settings (the text fields are unused).
     pub image: Option<Box<ImageSpec>>,
+    /// `dump custom/vtk` (LIGGGHTS): the VTK arrays; each snapshot is written whole.
+    pub vtk: Option<super::dump_vtk::VtkLayout>,
 }
 
 impl std::fmt::Debug for Dump {
@@ -167,6 +172,7 @@ impl Engine {
         }
         let target = DumpTarget::parse(file_w, self.world.lammps.semantics().dump_compression)?;
         let mut image = None;
+        let mut vtk = None;
         let (columns, header) = match style.text.as_str() {
             "image" | "movie" => {
                 image = Some(Box::new(self.parse_dump_image(cmd, env)?));
@@ -231,6 +237,18 @@ impl Engine {
                 };
                 (cols, header)
             }
+            "custom/vtk" => {
+                super::dump_vtk::check_file(file_w)?;
+                if cmd.args.len() < 6 {
+                    return Err(err_at(file_w, "No dump custom/vtk arguments specified"));
+                }
+                let words = self.expand_wildcards(&cmd.args[5..], false)?;
+                let (cols, layout) = super::dump_vtk::parse_fields(&words, |w| {
+                    self.parse_dump_column(w, &env.vars)
+                })?;
+                vtk = Some(layout);
+                (cols, String::new())
+            }
             "xyz" | "cfg" | "netcdf" | "h5md" | "yaml" | "grid" => {
                 return Err(err_at(
                     style,
@@ -246,7 +264,7 @@ impl Engine {
                 ))
             }
         };
-        let file = if self.dry_run || target.multifile {
+        let file = if self.dry_run || target.multifile || vtk.is_some() {
             None
         } else {
             let f = Sink::open(&file_w.text, target.compressor.as_ref()).map_err(|e| {
@@ -277,6 +295,7 @@ impl Engine {
             local: style.text == "local",
             label: "ENTRIES".into(),
             image,
+            vtk,
         });
         Ok(())
     }
@@ -371,6 +390,14 @@ impl Engine {
                 }
                 Ok(DumpColumn::Variable(name.into()))
             }
+            Some(('f', id, _))
+                if self
+                    .physics
+                    .is_heat_property(w.text[2..].strip_suffix("[0]").unwrap_or(id)) =>
+            {
+                let name = w.text[2..].strip_suffix("[0]").unwrap_or(id);
+                Ok(DumpColumn::Heat(name.into()))
+            }
             Some(('f', id, idx)) => {
                 let idx = idx.map_err(|_| err_at(w, "Invalid attribute in dump custom command"))?;
                 let Some(f) = self.find_ave_atom(id) else {
@@ -456,6 +483,9 @@ impl Engine {
         if self.dumps.get(di).is_some_and(|d| d.image.is_some()) {
             return self.write_dump_image(di, vars);
         }
+        if self.dumps.get(di).is_some_and(|d| d.vtk.is_some()) {
+            return self.write_vtk(di, vars);
+        }
         let text = self.dump_text(di, vars)?;
         let step = self.world.ntimestep;
         let d = self
@@ -505,6 +535,12 @@ impl Engine {
                 }
                 DumpColumn::Variable(name) => {
                     Some(vars.evaluate_atom(name, self).map_err(Diagnostic::from)?)
+                }
+                DumpColumn::Heat(name) => {
+                    let tags = self.world.atoms.tag.clone();
+                    Some(self.physics.heat_property(name, &tags).ok_or_else(|| {
+                        Diagnostic::error(format!("Could not find dump custom fix ID {name}"))
+                    })?)
                 }
                 DumpColumn::Fix(id, col) => Some(
                     self.find_ave_atom(id)

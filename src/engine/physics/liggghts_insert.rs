@@ -27,6 +27,9 @@ pub const STYLES: &[&str] = &[
     "insert/rate/region",
     "insert/stream",
     "check/timestep/gran",
+    "heat/gran",
+    "heat/gran/conduction",
+    "adapt",
 ];
 
 /// Whether `cmd` is `fix ID group STYLE ...` of one of [`STYLES`].
@@ -56,6 +59,10 @@ impl Physics {
         let imp: Box<dyn super::fix::FixStyle> = match style.text.as_str() {
             "particletemplate/sphere" => Box::new(TemplateSphere::parse(cmd, group_bit)?),
             "check/timestep/gran" => Box::new(CheckTimestepGran::parse(cmd)?),
+            "adapt" => Box::new(super::fix::adapt::Adapt::parse(cmd)?),
+            "heat/gran" | "heat/gran/conduction" => {
+                Box::new(super::fix::heat_gran::HeatGran::parse(cmd)?)
+            }
             "particledistribution/discrete" => {
                 let mut d = Distribution::parse(cmd, &self.fixes, group_bit)?;
                 notes = std::mem::take(&mut d.warnings);
@@ -76,6 +83,9 @@ impl Physics {
             style: style.text.clone(),
             imp,
         };
+        if style.text.starts_with("insert/") {
+            self.insertion_defined = true;
+        }
         self.install(fix, style)?;
         Ok(notes)
     }
@@ -247,6 +257,16 @@ impl Physics {
 }
 
 impl Physics {
+    /// Whether a fix inserts (or inserted) atoms during runs: LIGGGHTS's insertion
+    /// fixes, fix pour.
+    pub fn inserts_atoms(&self) -> bool {
+        self.insertion_defined
+            || self
+                .fixes
+                .iter()
+                .any(|f| f.get::<super::fix::pour::Pour>().is_some())
+    }
+
     /// `reset_timestep N`: FixInsert::reset_timestep moves the next insertion by the
     /// same number of steps.
     pub fn insertion_reset_timestep(&mut self, atoms: &Atoms, newstep: i64, oldstep: i64) {

@@ -31,6 +31,8 @@ pub mod contact;
 pub mod fix;
 mod history;
 pub mod kernel;
+pub mod liggghts_adapt;
+pub mod liggghts_heat;
 pub mod liggghts_insert;
 mod liggghts_mesh;
 pub mod mesh;
@@ -172,6 +174,9 @@ pub struct Physics {
     /// The last pair_style was refused: its pair_coeff lines are not reported again as
     /// "before pair_style" (a knock-on of the error already given).
     pair_refused: bool,
+    /// A LIGGGHTS insertion fix was defined (`check`, which inserts nothing, then lets
+    /// a later `set` find no atoms).
+    insertion_defined: bool,
 }
 
 /// `fix ID group wall/gran granular ...` or `wall/gran/region granular ...`: the commands

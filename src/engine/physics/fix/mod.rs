@@ -13,6 +13,7 @@
 //! not override does nothing). A new style is one file plus its line in [`PARSERS`],
 //! [`STYLES`] and [`REGISTRIES`].
 
+pub mod adapt;
 mod aveforce;
 mod balance;
 pub mod check_timestep_gran;
@@ -21,6 +22,7 @@ pub mod distribution_discrete;
 mod enforce2d;
 mod freeze;
 mod gravity;
+pub mod heat_gran;
 pub mod insert;
 pub mod insert_pack;
 mod insert_rate_region;
@@ -293,6 +295,8 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     insert_stream::REGISTRY,
     check_timestep_gran::REGISTRY,
     mesh_surface::REGISTRY,
+    heat_gran::REGISTRY,
+    adapt::REGISTRY,
 ];
 
 type Parser = fn(&Args) -> Result<Box<dyn FixStyle>, Diagnostic>;
