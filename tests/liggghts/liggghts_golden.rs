@@ -196,6 +196,7 @@ fn golden_files_are_the_recorded_liggghts_outputs() {
 /// A run's part of a LIGGGHTS-layout log (from "Setting up run at" on) with what differs
 /// between two identical runs masked: dates, memory, loop time, the section timings
 /// (which lmp-rs does not print), and each thermo number (compared numerically above).
+/// lmp-rs's own line saying how many threads a run uses is left out.
 fn run_layout(log: &str) -> Vec<String> {
     let mut out = Vec::new();
     let mut in_table = false;
@@ -206,7 +207,7 @@ fn run_layout(log: &str) -> Vec<String> {
             out.push("Setting up run at DATE".into());
             continue;
         }
-        if !started || line.contains(" time (%) = ") {
+        if !started || line.contains(" time (%) = ") || line.starts_with("lmp-rs: this run uses ") {
             continue;
         }
         if line.starts_with("Memory usage per processor = ") {

@@ -61,7 +61,7 @@ fn both_refuse(from: &str, to: &str, stl: Option<&str>, vars: &[&str]) {
     // under a loaded machine liggghts's ERROR line is sometimes lost (.cargo/config.toml):
     // a run that stops without one is repeated
     let mut lig = String::new();
-    for _ in 0..4 {
+    for _ in 0..10 {
         let (ok, text) = run(crate::support::LIGGGHTS, tmp.path(), &v);
         assert!(!ok, "liggghts accepted the edit {to:?}");
         lig = text;

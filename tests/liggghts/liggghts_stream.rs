@@ -66,7 +66,7 @@ fn both_refuse(from: &str, to: &str, vars: &[&str]) {
     }
     // under a loaded machine liggghts's ERROR line is sometimes lost: such a run is repeated
     let mut lig = String::new();
-    for _ in 0..4 {
+    for _ in 0..10 {
         let (ok, text) = run(crate::support::LIGGGHTS, tmp.path(), &v);
         assert!(!ok, "liggghts accepted the edit {to:?} {vars:?}");
         lig = text;

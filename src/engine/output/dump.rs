@@ -511,6 +511,30 @@ impl Engine {
         Ok(())
     }
 
+    /// The box and the atoms (local indices) a dump of `group` writes, by atom ID when
+    /// `sort_id`.
+    pub(super) fn dump_selection(
+        &self,
+        group: &str,
+        sort_id: bool,
+    ) -> Result<(crate::engine::state::system::Domain, Vec<usize>), Diagnostic> {
+        let bit = self
+            .world
+            .group_bit(group)
+            .ok_or_else(|| Diagnostic::error("Dump group no longer exists"))?;
+        let domain = self
+            .world
+            .domain
+            .clone()
+            .ok_or_else(|| Diagnostic::error("Dump before simulation box is defined"))?;
+        let a = &self.world.atoms;
+        let mut rows: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & bit != 0).collect();
+        if sort_id {
+            rows.sort_by_key(|&i| a.tag[i]);
+        }
+        Ok((domain, rows))
+    }
+
     /// The per-atom inputs of dump columns, evaluated first over all local atoms: a
     /// compute's or variable's values (`None` for the atoms' own fields).
     pub(super) fn column_inputs(
@@ -576,21 +600,9 @@ impl Engine {
                 d.header.clone(),
             )
         };
-        let bit = self
-            .world
-            .group_bit(&group)
-            .ok_or_else(|| Diagnostic::error("Dump group no longer exists"))?;
-        let domain = self
-            .world
-            .domain
-            .clone()
-            .ok_or_else(|| Diagnostic::error("Dump before simulation box is defined"))?;
+        let (domain, rows) = self.dump_selection(&group, sort_id)?;
         let colvals = self.column_inputs(&columns, vars)?;
         let a = &self.world.atoms;
-        let mut rows: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & bit != 0).collect();
-        if sort_id {
-            rows.sort_by_key(|&i| a.tag[i]);
-        }
         let mut s = String::new();
         s.push_str("ITEM: TIMESTEP\n");
         s.push_str(&format!("{}\n", self.world.ntimestep));

@@ -367,15 +367,7 @@ impl Engine {
                 .ok_or_else(|| Diagnostic::error("not an image dump"))?;
             (spec, d.group.clone())
         };
-        let bit = self
-            .world
-            .group_bit(&group)
-            .ok_or_else(|| Diagnostic::error("Dump group no longer exists"))?;
-        let domain = self
-            .world
-            .domain
-            .clone()
-            .ok_or_else(|| Diagnostic::error("Dump before simulation box is defined"))?;
+        let (domain, chosen) = self.dump_selection(&group, false)?;
         let attribute = |b: &ByWhat| match b {
             ByWhat::Attribute(c) => Some(c.clone()),
             ByWhat::Type => None,
@@ -395,7 +387,6 @@ impl Engine {
                 .unwrap_or(0.0),
         };
         let a = &self.world.atoms;
-        let chosen: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & bit != 0).collect();
         let color_col = matches!(spec.color, ByWhat::Attribute(_)).then_some(0);
         let diam_col = matches!(spec.diameter, ByWhat::Attribute(_)).then(|| columns.len() - 1);
         // the attribute's range over the drawn atoms: blue at its minimum, red at its maximum

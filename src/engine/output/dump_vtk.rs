@@ -373,21 +373,8 @@ impl crate::engine::Engine {
             .ok_or_else(|| Diagnostic::error("invalid dump"))?;
         let (group, columns, sort_id) = (d.group.clone(), d.columns.clone(), d.sort_id);
         let layout = d.vtk.clone().unwrap_or(VtkLayout { fields: Vec::new() });
-        let bit = self
-            .world
-            .group_bit(&group)
-            .ok_or_else(|| Diagnostic::error("Dump group no longer exists"))?;
-        let domain = self
-            .world
-            .domain
-            .clone()
-            .ok_or_else(|| Diagnostic::error("Dump before simulation box is defined"))?;
+        let (domain, rows) = self.dump_selection(&group, sort_id)?;
         let colvals = self.column_inputs(&columns, vars)?;
-        let a = &self.world.atoms;
-        let mut rows: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & bit != 0).collect();
-        if sort_id {
-            rows.sort_by_key(|&i| a.tag[i]);
-        }
         let vals: Vec<Vec<f64>> = columns
             .iter()
             .zip(&colvals)

@@ -206,6 +206,33 @@ impl Props {
         })
     }
 
+    /// LIGGGHTS's FixPropertyGlobal::init at each run: a per-type vector holds exactly one
+    /// value per atom type, a per-type-pair matrix exactly ntypes² (longer ones too are
+    /// refused, though the pair reads only the first values).
+    pub fn check_lengths(&self, ntypes: usize) -> Result<(), Diagnostic> {
+        for p in &self.list {
+            let (expected, what) = match p.style {
+                PropStyle::Vector { per_type: true } => (ntypes, "(= number of atom types)"),
+                PropStyle::Matrix {
+                    per_type_pair: true,
+                    ..
+                } => (
+                    ntypes * ntypes,
+                    "( = number of atom types * number of atom types)",
+                ),
+                _ => continue,
+            };
+            if p.values.len() != expected {
+                return Err(Diagnostic::error(format!(
+                    "Fix property/global (id {}): Fix property/global: Length not correct for \
+                     variable {}, length should be equal to {expected} {what}",
+                    p.fix_id, p.name
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// A per-type vector, index 1..=ntypes (index 0 unused).
     pub fn per_type(
         &self,

@@ -140,6 +140,8 @@ impl Physics {
             ));
         };
         let init = self.run_init(world)?;
+        // Modify::init after the pair's init: fix property/global's length checks
+        self.liggghts_props.check_lengths(world.ntypes)?;
         for f in &self.fixes {
             f.check_vars(world, vars)?;
         }
