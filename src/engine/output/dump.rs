@@ -130,6 +130,26 @@ impl Dump {
         }
     }
 
+    /// Write one snapshot's bytes: its own file for a multi-file dump, else after the
+    /// previous snapshots in the open file (images too, as LAMMPS writes them).
+    pub(super) fn write_snapshot(&mut self, step: i64, bytes: &[u8]) -> Result<(), Diagnostic> {
+        if self.target.multifile {
+            let name = self.target.file_name(step);
+            let fail =
+                |e: std::io::Error| Diagnostic::error(format!("Cannot open dump file {name}: {e}"));
+            let (_, mut sink) = self.target.open_snapshot(step).map_err(fail)?;
+            sink.write_all(bytes)
+                .and_then(|_| sink.finish())
+                .map_err(fail)
+        } else if let Some(f) = self.file.as_mut() {
+            f.write_all(bytes).and_then(|_| f.flush()).map_err(|e| {
+                Diagnostic::error(format!("Error writing dump file {}: {e}", self.path))
+            })
+        } else {
+            Ok(())
+        }
+    }
+
     /// The computes this dump evaluates (for virial scheduling).
     pub fn compute_ids(&self) -> Vec<String> {
         self.columns
@@ -493,22 +513,10 @@ impl Engine {
             .get_mut(di)
             .ok_or_else(|| Diagnostic::error("invalid dump"))?;
         d.last_dump = Some(step);
-        if d.target.multifile && !self.dry_run {
-            let name = d.target.file_name(step);
-            let fail =
-                |e: std::io::Error| Diagnostic::error(format!("Cannot open dump file {name}: {e}"));
-            let (_, mut sink) = d.target.open_snapshot(step).map_err(fail)?;
-            sink.write_all(text.as_bytes())
-                .and_then(|_| sink.finish())
-                .map_err(fail)?;
-        } else if let Some(f) = d.file.as_mut() {
-            f.write_all(text.as_bytes())
-                .and_then(|_| f.flush())
-                .map_err(|e| {
-                    Diagnostic::error(format!("Error writing dump file {}: {e}", d.path))
-                })?;
+        if self.dry_run {
+            return Ok(());
         }
-        Ok(())
+        d.write_snapshot(step, text.as_bytes())
     }
 
     /// The box and the atoms (local indices) a dump of `group` writes, by atom ID when

@@ -336,21 +336,7 @@ impl Engine {
         let bytes = raster
             .encode(format)
             .map_err(|e| Diagnostic::error(format!("Cannot write dump image: {e}")))?;
-        if d.target.multifile {
-            let name = d.target.file_name(step);
-            let fail =
-                |e: std::io::Error| Diagnostic::error(format!("Cannot open dump file {name}: {e}"));
-            let (_, mut sink) = d.target.open_snapshot(step).map_err(fail)?;
-            sink.write_all(&bytes)
-                .and_then(|_| sink.finish())
-                .map_err(fail)?;
-        } else if let Some(f) = d.file.as_mut() {
-            // one file: LAMMPS writes each image after the last
-            f.write_all(&bytes).and_then(|_| f.flush()).map_err(|e| {
-                Diagnostic::error(format!("Error writing dump file {}: {e}", d.path))
-            })?;
-        }
-        Ok(())
+        d.write_snapshot(step, &bytes)
     }
 
     /// The picture of image dump `di` now.
