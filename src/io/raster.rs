@@ -15,13 +15,15 @@ pub enum ImageFormat {
 
 impl ImageFormat {
     pub fn from_name(name: &str) -> ImageFormat {
-        let lower = name.to_ascii_lowercase();
-        // LAMMPS checks the exact spellings .jpg .JPG .jpeg .JPEG .png .PNG
-        let is =
-            |suffix: &str| name.ends_with(suffix) || name.ends_with(&suffix.to_ascii_uppercase());
-        if (is(".jpg") || is(".jpeg")) && lower.len() > 4 {
+        // LAMMPS checks the exact spellings .jpg .JPG .jpeg .JPEG .png .PNG, after at
+        // least one other character
+        let is = |suffix: &str| {
+            name.len() > suffix.len()
+                && (name.ends_with(suffix) || name.ends_with(&suffix.to_ascii_uppercase()))
+        };
+        if is(".jpg") || is(".jpeg") {
             ImageFormat::Jpeg
-        } else if is(".png") && lower.len() > 4 {
+        } else if is(".png") {
             ImageFormat::Png
         } else {
             ImageFormat::Ppm
@@ -202,6 +204,7 @@ mod tests {
         assert_eq!(ImageFormat::from_name("a.Png"), ImageFormat::Ppm);
         assert_eq!(ImageFormat::from_name("a.ppm"), ImageFormat::Ppm);
         assert_eq!(ImageFormat::from_name("img"), ImageFormat::Ppm);
+        assert_eq!(ImageFormat::from_name(".png"), ImageFormat::Ppm);
     }
 
     #[test]
