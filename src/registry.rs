@@ -161,7 +161,7 @@ pub const ENTRIES: &[Entry] = &[
 const SOURCES: &[&[&[Entry]]] = {
     use crate::engine::geometry::region;
     use crate::engine::output::{
-        ave_atom, ave_chunk, ave_time, dump, dump_image, dump_vtk, restart, thermo,
+        ave_atom, ave_chunk, ave_time, dump, dump_image, dump_movie, dump_vtk, restart, thermo,
     };
     use crate::engine::physics::fix::{wall_gran, wall_gran_region};
     use crate::engine::physics::{self, pair};
@@ -186,6 +186,7 @@ const SOURCES: &[&[&[Entry]]] = {
             compute::COMMANDS,
             dump::REGISTRY,
             dump_image::REGISTRY,
+            dump_movie::REGISTRY,
             dump_vtk::REGISTRY,
             ave_time::REGISTRY,
             ave_chunk::REGISTRY,

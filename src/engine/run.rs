@@ -193,6 +193,7 @@ impl Engine {
                     super::physics::pair::liggghts::is_liggghts_deck(&self.physics);
                 self.run_setup(cmd, env)?;
                 self.observers_init()
+                    .and_then(|_| self.dumps_init())
                     .map_err(|d| d.with_span(cmd.name.span))?;
                 // Modify::setup: computes first (chunk/atom lays out its bins), then the
                 // fixes (ave/time, ave/chunk, ave/atom sample when their step is due)
@@ -318,6 +319,7 @@ impl Engine {
             self.check_coord_computes()
                 .and_then(|_| self.ave_chunk_init())
                 .and_then(|_| self.ave_atom_init())
+                .and_then(|_| self.dumps_init())
                 .map_err(|d| d.with_span(cmd.name.span))?;
             // atoms the setup dropped outside the box (the first thermo line's check)
             self.thermo.liggghts = super::physics::pair::liggghts::is_liggghts_deck(&self.physics);

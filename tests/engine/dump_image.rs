@@ -3,10 +3,10 @@
 //! background) and the same colour where both cover a pixel. lmp-rs shades with its own
 //! light, so pixel values are not compared.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::support::{LMP, LMP_RS};
+use crate::support::{lmp_2025, LMP, LMP_RS};
 
 /// The files `program` writes for `deck`, by name.
 fn pictures(program: &str, deck: &str, names: &[&str]) -> Vec<Vec<u8>> {
@@ -127,47 +127,226 @@ fn dump_image_shows_lammps_scene() {
     }
 }
 
-/// PNG and JPEG files by suffix, readable at the size asked for; `dump movie` refused in
-/// Debian lmp's words (its build has no FFmpeg).
+/// PNG and JPEG files by suffix, readable at the size asked for.
 #[test]
-fn dump_image_formats_and_movie() {
-    let deck = |line: &str| {
-        format!(
-            "atom_style sphere\nlattice sc 1.0\nregion b block 0 2 0 2 0 2\ncreate_box 1 b\n\
-             create_atoms 1 box\n{line}\nrun 0\n"
-        )
-    };
+fn dump_image_formats() {
     let files = pictures(
         LMP_RS,
-        &deck("dump a all image 1 a.png type type size 64 48\ndump b all image 1 b.jpg type type"),
-        &["a.png", "b.jpg"],
+        &small_deck(
+            "dump a all image 1 a.*.png type type size 64 48\ndump b all image 1 b.*.jpg type type",
+        ),
+        &["a.0.png", "b.0.jpg"],
     );
     let png = png::Decoder::new(std::io::Cursor::new(&files[0]))
         .read_info()
         .expect("a PNG");
     assert_eq!((png.info().width, png.info().height), (64, 48));
     assert_eq!(&files[1][..3], &[0xFF, 0xD8, 0xFF], "a JPEG");
-    let dir = tempfile::tempdir().expect("tempdir");
-    std::fs::write(
-        dir.path().join("in.deck"),
-        deck("dump m all movie 1 m.mpg type type"),
+}
+
+fn small_deck(line: &str) -> String {
+    format!(
+        "atom_style sphere\nlattice sc 1.0\nregion b block 0 2 0 2 0 2\ncreate_box 1 b\n\
+         create_atoms 1 box\n{line}\nrun 0\n"
     )
-    .unwrap();
-    let error_of = |program: &str| {
-        let out = Command::new(program)
-            .args(["-in", "in.deck", "-log", "none"])
+}
+
+/// Everything `program` printed for `deck`, and whether it succeeded.
+fn outcome(program: &Path, deck: &str, dir: &Path) -> (String, bool) {
+    std::fs::write(dir.join("in.deck"), deck).expect("deck");
+    let out = Command::new(program)
+        .args(["-in", "in.deck", "-log", "none"])
+        .current_dir(dir)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", program.display()));
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    (text, out.status.success())
+}
+
+/// A picture dump without `*` in its name: each release refuses it at the run, in its
+/// own words, and so does lmp-rs under each.
+#[test]
+fn dump_image_needs_one_file_per_snapshot() {
+    let deck = small_deck("dump a all image 1 a.ppm type type");
+    let cases: [(PathBuf, Vec<&str>, &str); 2] = [
+        (
+            PathBuf::from(LMP),
+            vec![],
+            "Dump image requires one snapshot per file",
+        ),
+        (
+            lmp_2025(),
+            vec!["-lammps", "2025"],
+            "Dump image requires file name with '*' requesting one snapshot per file",
+        ),
+    ];
+    for (reference, flags, words) in cases {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let (text, ok) = outcome(&reference, &deck, dir.path());
+        assert!(
+            !ok && text.contains(words),
+            "{}: {text}",
+            reference.display()
+        );
+        let dir = tempfile::tempdir().expect("tempdir");
+        std::fs::write(dir.path().join("in.deck"), &deck).expect("deck");
+        let out = Command::new(LMP_RS)
+            .args(
+                flags
+                    .iter()
+                    .copied()
+                    .chain(["-in", "in.deck", "-log", "none"]),
+            )
             .current_dir(dir.path())
             .output()
             .expect("runs");
-        let text = String::from_utf8_lossy(&out.stdout).to_string()
-            + &String::from_utf8_lossy(&out.stderr);
-        assert!(
-            text.contains("Support for writing movies not included"),
-            "{program}: {text}"
-        );
-        out.status.success()
+        let text = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{text}");
+        assert!(text.contains(words), "lmp-rs {flags:?}: {text}");
+    }
+}
+
+/// Frames in a movie file, as ffprobe decodes them.
+fn movie_frames(path: &Path) -> usize {
+    let out = Command::new("ffprobe")
+        .args(["-v", "error", "-count_frames", "-select_streams", "v:0"])
+        .args(["-show_entries", "stream=nb_read_frames", "-of", "csv=p=0"])
+        .arg(path)
+        .output()
+        .expect("ffprobe runs (tools/test installs ffmpeg)");
+    let text = String::from_utf8_lossy(&out.stdout);
+    text.trim()
+        .parse()
+        .unwrap_or_else(|_| panic!("ffprobe: {text} {}", String::from_utf8_lossy(&out.stderr)))
+}
+
+/// Frame `n` of a movie, decoded to a binary PPM.
+fn movie_frame(path: &Path, n: usize) -> Vec<u8> {
+    let out = Command::new("ffmpeg")
+        .args(["-v", "error", "-i"])
+        .arg(path)
+        .args(["-vf", &format!("select=eq(n\\,{n})"), "-frames:v", "1"])
+        .args(["-f", "image2pipe", "-c:v", "ppm", "-"])
+        .output()
+        .expect("ffmpeg runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
+/// Mean absolute difference of two PPMs' bytes, 0-255.
+fn mean_abs_difference(a: &[u8], b: &[u8]) -> f64 {
+    let (pa, pb) = (ppm(a), ppm(b));
+    assert_eq!((pa.0, pa.1), (pb.0, pb.1), "picture sizes");
+    let sum: u64 =
+        pa.2.iter()
+            .zip(pb.2)
+            .map(|(x, y)| x.abs_diff(*y) as u64)
+            .sum();
+    sum as f64 / pa.2.len() as f64
+}
+
+/// `dump movie`: lmp-rs pipes its pictures into ffmpeg as LAMMPS built with FFmpeg does.
+/// The movie holds one frame per snapshot at the default 24 frames per second (ffmpeg
+/// repeats each twice at framerate 12), and each frame is the dump image of its step up
+/// to the encoder's loss. Debian's lmp has no FFmpeg and refuses the dump.
+#[test]
+fn dump_movie_holds_the_dump_images() {
+    let deck = |extra: &str| {
+        format!(
+            "units lj\natom_style sphere\nlattice sc 1.0\nregion b block 0 4 0 4 0 4\n\
+             create_box 2 b\ncreate_atoms 1 box\nset type 1 type/fraction 2 0.5 77\n\
+             velocity all create 3.0 4928\nfix 1 all nve\n\
+             dump d all image 10 img.*.ppm type type size 320 240\n\
+             dump m all movie 10 movie.mp4 type type size 320 240\n{extra}run 100\n"
+        )
     };
-    assert!(!error_of(LMP));
-    assert!(!error_of(LMP_RS));
-    assert!(!Path::new(&dir.path().join("m.mpg")).exists());
+    let dir = tempfile::tempdir().expect("tempdir");
+    let (text, ok) = outcome(Path::new(LMP), &deck(""), dir.path());
+    assert!(
+        !ok && text.contains("Support for writing movies not included"),
+        "{text}"
+    );
+    let (text, ok) = outcome(Path::new(LMP_RS), &deck(""), dir.path());
+    assert!(ok, "{text}");
+    let movie = dir.path().join("movie.mp4");
+    assert_eq!(movie_frames(&movie), 11, "steps 0, 10, ..., 100");
+    let still = |step: usize| std::fs::read(dir.path().join(format!("img.{step}.ppm"))).unwrap();
+    for (frame, step) in [(0, 0), (5, 50), (10, 100)] {
+        let own = mean_abs_difference(&movie_frame(&movie, frame), &still(step));
+        // the same step against a moved scene: what a wrong frame would score
+        let other = mean_abs_difference(&movie_frame(&movie, frame), &still(100 - step));
+        assert!(
+            own < 4.0,
+            "frame {frame} differs from its step by {own:.2} on average"
+        );
+        if step != 50 {
+            assert!(
+                other > 2.0 * own,
+                "frame {frame}: own {own:.2}, other step {other:.2}"
+            );
+        }
+    }
+    let (text, ok) = outcome(
+        Path::new(LMP_RS),
+        &deck("dump_modify m framerate 12\n"),
+        dir.path(),
+    );
+    assert!(ok, "{text}");
+    assert_eq!(
+        movie_frames(&movie),
+        22,
+        "24 frames per second of a 12 per second input"
+    );
+}
+
+/// The movie's own refusals: a name for several files or a compressor, a frame rate
+/// out of (0.1, 24], and no ffmpeg to run.
+#[test]
+fn dump_movie_refusals() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for (line, words) in [
+        (
+            "dump m all movie 1 m.*.mp4 type type",
+            "Invalid dump movie filename",
+        ),
+        (
+            "dump m all movie 1 m.mp4.gz type type",
+            "Invalid dump movie filename",
+        ),
+        (
+            "dump m all movie 1 m.mp4 type type\ndump_modify m framerate 30",
+            "Illegal dump_modify framerate command",
+        ),
+        (
+            "dump m all movie 1 m.mp4 type type\ndump_modify m bitrate 0",
+            "Illegal dump_modify command",
+        ),
+    ] {
+        let (text, ok) = outcome(Path::new(LMP), &small_deck(line), dir.path());
+        assert!(!ok && text.contains(words), "lmp on {line}: {text}");
+        let (text, ok) = outcome(Path::new(LMP_RS), &small_deck(line), dir.path());
+        assert!(!ok && text.contains(words), "lmp-rs on {line}: {text}");
+    }
+    std::fs::write(
+        dir.path().join("in.deck"),
+        small_deck("dump m all movie 1 m.mp4 type type"),
+    )
+    .expect("deck");
+    let out = Command::new(LMP_RS)
+        .args(["-in", "in.deck", "-log", "none"])
+        .current_dir(dir.path())
+        .env("PATH", dir.path())
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{text}");
+    assert!(
+        text.contains("Failed to open FFmpeg pipeline to file m.mp4"),
+        "{text}"
+    );
 }

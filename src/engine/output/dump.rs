@@ -195,6 +195,9 @@ impl Engine {
         let mut vtk = None;
         let (columns, header) = match style.text.as_str() {
             "image" | "movie" => {
+                if style.text == "movie" {
+                    super::dump_movie::check_file(file_w, &target)?;
+                }
                 image = Some(Box::new(self.parse_dump_image(cmd, env)?));
                 (Vec::new(), String::new())
             }
@@ -284,7 +287,9 @@ impl Engine {
                 ))
             }
         };
-        let file = if self.dry_run || target.multifile || vtk.is_some() {
+        // a movie's ffmpeg starts at the first snapshot, after dump_modify has set its rates
+        let movie = image.as_ref().is_some_and(|s| s.movie.is_some());
+        let file = if self.dry_run || target.multifile || vtk.is_some() || movie {
             None
         } else {
             let f = Sink::open(&file_w.text, target.compressor.as_ref()).map_err(|e| {
@@ -470,6 +475,27 @@ impl Engine {
                 }
             }
         }
+    }
+
+    /// LAMMPS's dump init at each run's setup: a picture dump (not a movie) writes one
+    /// file per snapshot, so its name needs a `*`.
+    pub(crate) fn dumps_init(&self) -> Result<(), Diagnostic> {
+        for d in &self.dumps {
+            let still = d.image.as_ref().is_some_and(|s| s.movie.is_none());
+            if still && !d.target.multifile {
+                let message = match self.world.lammps.semantics().log_layout {
+                    LogLayout::Lammps2021 => "Dump image requires one snapshot per file",
+                    LogLayout::Lammps2025 => {
+                        "Dump image requires file name with '*' requesting one snapshot per file"
+                    }
+                };
+                return Err(Diagnostic::error(message).with_help(format!(
+                    "dump {} writes {}: put a * in the name for the step (or use dump movie)",
+                    d.id, d.path
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// `undump ID`.

@@ -50,10 +50,12 @@ pub fn compressor_for(name: &str, mode: DumpCompression) -> Option<Compressor> {
     }
 }
 
-/// An open dump file: plain, or the stdin of a compressor writing the file.
+/// An open dump file: plain, or the stdin of a program writing the file (a compressor,
+/// or ffmpeg for a movie).
 pub enum Sink {
     Plain(BufWriter<File>),
     Pipe {
+        program: String,
         child: Child,
         stdin: Option<BufWriter<ChildStdin>>,
     },
@@ -74,7 +76,28 @@ impl Sink {
             .spawn()
             .map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", comp.program)))?;
         let stdin = child.stdin.take().map(BufWriter::new);
-        Ok(Sink::Pipe { child, stdin })
+        Ok(Sink::Pipe {
+            program: comp.program.to_string(),
+            child,
+            stdin,
+        })
+    }
+
+    /// Start `program args`, which reads the bytes on stdin and writes the file itself.
+    /// Its messages go to lmp-rs's stderr, as they do under LAMMPS's popen.
+    pub fn program(program: &str, args: &[String]) -> std::io::Result<Sink> {
+        let mut child = Command::new(program)
+            .args(args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::null())
+            .spawn()
+            .map_err(|e| std::io::Error::new(e.kind(), format!("{program}: {e}")))?;
+        let stdin = child.stdin.take().map(BufWriter::new);
+        Ok(Sink::Pipe {
+            program: program.to_string(),
+            child,
+            stdin,
+        })
     }
 
     pub fn write_all(&mut self, bytes: &[u8]) -> std::io::Result<()> {
@@ -93,20 +116,24 @@ impl Sink {
         }
     }
 
-    /// Flush and, for a compressor, close its input and wait until it has written the file.
+    /// Flush and, for a program, close its input and wait until it has written the file.
     pub fn finish(&mut self) -> std::io::Result<()> {
         match self {
             Sink::Plain(f) => f.flush(),
-            Sink::Pipe { child, stdin } => {
-                if let Some(mut s) = stdin.take() {
-                    s.flush()?;
-                }
+            Sink::Pipe {
+                program,
+                child,
+                stdin,
+            } => {
+                // wait for the program even when it stopped reading (no zombie)
+                let flushed = stdin.take().map_or(Ok(()), |mut s| s.flush());
                 let status = child.wait()?;
+                flushed?;
                 if status.success() {
                     Ok(())
                 } else {
                     Err(std::io::Error::other(format!(
-                        "compressor exited with {status}"
+                        "{program} exited with {status}"
                     )))
                 }
             }

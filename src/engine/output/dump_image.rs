@@ -3,10 +3,10 @@
 //! camera (view θ φ, up, zoom and centre, the image spanning twice the longest box edge
 //! at zoom 1), its default colours and diameters per type, a blue-to-red map for an
 //! attribute, the box as yellow lines on black. The shading is lmp-rs's own, so the
-//! pixels are not LAMMPS's. `dump movie` is refused with the words of Debian's lmp and
-//! of the PyPI 2025 build, neither of which has FFmpeg.
+//! pixels are not LAMMPS's. `dump movie` (dump_movie.rs) draws the same pictures.
 
 use super::dump::DumpColumn;
+use super::dump_movie::MovieSettings;
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64, parse_yes_no};
 use crate::engine::Engine;
@@ -15,24 +15,14 @@ use crate::registry::{e, Entry, Kind::*, Support::*};
 use crate::script::command::{Command, Env, Word};
 use crate::script::vars::variables::Variables;
 
-pub(crate) const REGISTRY: &[Entry] = &[
-    e(
-        "image",
-        Dump,
-        Partial,
-        "colour and diameter by type or attribute; size, view, zoom, center, up, box, shiny; \
+pub(crate) const REGISTRY: &[Entry] = &[e(
+    "image",
+    Dump,
+    Partial,
+    "colour and diameter by type or attribute; size, view, zoom, center, up, box, shiny; \
          dump_modify acolor, adiam, backcolor, boxcolor, pad; PNG, JPEG, PPM; lmp-rs's own \
          shading (the same scene, not LAMMPS's pixels); bonds, axes, persp, ssao refused",
-    ),
-    // "full": what both reference builds do, a refusal in their words
-    e(
-        "movie",
-        Dump,
-        Full,
-        "refused in the words of Debian's lmp and the PyPI 2025 build, which have no \
-         FFmpeg: write dump image frames and join them with ffmpeg",
-    ),
-];
+)];
 
 /// What colours or sizes the atoms: their type's setting or a per-atom attribute.
 #[derive(Clone, Debug, PartialEq)]
@@ -67,6 +57,8 @@ pub struct ImageSpec {
     pub background: [f64; 3],
     pub box_color: [f64; 3],
     pub format: ImageFormat,
+    /// `dump movie`: the frames go to ffmpeg.
+    pub movie: Option<MovieSettings>,
 }
 
 /// LAMMPS's colour names that granular decks use (a subset of its X11 table).
@@ -111,14 +103,6 @@ impl Engine {
         env: &Env,
     ) -> Result<ImageSpec, Diagnostic> {
         let style = cmd.arg(2, "dump style")?;
-        if style.text == "movie" {
-            return Err(
-                err_at(style, "Support for writing movies not included").with_help(
-                    "Debian's lmp and the PyPI LAMMPS 2025 are built without FFmpeg; write dump \
-                 image frames (img.*.png) and join them with ffmpeg",
-                ),
-            );
-        }
         let file = cmd.arg(4, "dump file name")?;
         let color_w = cmd.arg(5, "atom color setting (type or an attribute)")?;
         let diam_w = cmd.arg(6, "atom diameter setting (type or an attribute)")?;
@@ -159,7 +143,13 @@ impl Engine {
             background: [0.0; 3],
             box_color: [1.0, 1.0, 0.0],
             format: ImageFormat::from_name(&file.text),
+            movie: None,
         };
+        if style.text == "movie" {
+            // ffmpeg reads PPM frames whatever the movie's suffix
+            spec.format = ImageFormat::Ppm;
+            spec.movie = Some(MovieSettings::default());
+        }
         self.image_keywords(cmd, 7, &mut spec)?;
         Ok(spec)
     }
@@ -271,7 +261,7 @@ impl Engine {
     }
 
     /// `dump_modify` keywords of an image dump at word `i`: acolor, adiam, backcolor,
-    /// boxcolor. Returns the words used, or None when `i` is none of them.
+    /// boxcolor (and a movie's framerate, bitrate). Returns the words used, or None when `i` is none of them.
     pub(super) fn dump_modify_image(
         &mut self,
         di: usize,
@@ -290,6 +280,11 @@ impl Engine {
                 )
             })
         };
+        if let Some(movie) = spec.movie.as_mut() {
+            if let Some(n) = super::dump_movie::modify(movie, cmd, i)? {
+                return Ok(Some(n));
+            }
+        }
         let kw = &cmd.args[i];
         match kw.text.as_str() {
             "backcolor" => spec.background = color(cmd.arg(i + 1, "color")?)?,
@@ -336,7 +331,15 @@ impl Engine {
         let bytes = raster
             .encode(format)
             .map_err(|e| Diagnostic::error(format!("Cannot write dump image: {e}")))?;
-        d.write_snapshot(step, &bytes)
+        let Some(movie) = d.image.as_ref().and_then(|s| s.movie.as_ref()) else {
+            return d.write_snapshot(step, &bytes);
+        };
+        if d.file.is_none() {
+            d.file = Some(super::dump_movie::open_pipeline(&d.path, movie)?);
+        }
+        d.write_snapshot(step, &bytes).map_err(|e| {
+            e.with_help("ffmpeg stopped reading the frames: its own message is printed above")
+        })
     }
 
     /// The picture of image dump `di` now.
