@@ -92,7 +92,7 @@ impl Engine {
                     ids.insert(id.clone());
                 }
                 // fixes evaluate no compute; a variable may reference any
-                ThermoValue::Fix(..) => {}
+                ThermoValue::Fix(..) | ThermoValue::FixArray(..) => {}
                 ThermoValue::Variable(_) => all = true,
             }
         }

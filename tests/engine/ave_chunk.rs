@@ -167,6 +167,34 @@ run 3000
     assert!(thermo_lines(&theirs.log).len() == 5, "{}", theirs.log);
 }
 
+/// fix ave/chunk's global array as thermo columns (f_ID[i][j]): a coordinate, the count,
+/// values, a row past the chunks, a compressed chunk's columns, and `norm yes` (the array
+/// is intensive, so nothing is divided).
+#[test]
+fn ave_chunk_array_in_thermo_matches_lmp() {
+    let tail = "\
+compute cl all chunk/atom bin/2d x 0.001 0.007 y lower 0.0075 units box compress yes discard yes
+fix acl all ave/chunk 25 1 500 cl vx density/mass
+thermo_style custom step f_ac[2][1] f_ac[3][2] f_ac[3][3] f_ac[8][4] f_ac[30][2] f_acl[3][1] f_acl[3][2] f_acl[4][5]
+thermo_modify format float %.17g norm yes
+thermo 1000
+run 3000
+";
+    let head: String = shear_deck()
+        .lines()
+        .filter(|l| !l.starts_with("thermo") && !l.starts_with("run"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let (theirs, _) = same(&format!("{head}{tail}"), false);
+    let rows = thermo_lines(&theirs.log);
+    assert_eq!(rows.len(), 5, "{}", theirs.log);
+    // the averages are not all zero: the columns carry the array
+    assert!(rows[4]
+        .split_whitespace()
+        .skip(1)
+        .any(|v| v.parse::<f64>().unwrap_or(0.0) != 0.0));
+}
+
 /// bin/3d with each origin, reduced units, compress with bounds, type chunks, ave/atom,
 /// per-atom compute and variable inputs, and f_ inputs from ave/atom.
 const GAS3D: &str = "\
@@ -354,6 +382,42 @@ fn errors_carry_lmp_words() {
         (
             "fix a all ave/chunk 10 1 20 cc vx\nrun 20\nreset_timestep 5",
             "Invalid timestep reset for fix ave/chunk",
+        ),
+        (
+            "fix a all ave/chunk 10 1 20 cc vx\nthermo_style custom step f_a[1][4]",
+            "Thermo fix array is accessed out-of-range",
+        ),
+        (
+            "fix a all ave/chunk 10 1 20 cc vx\nthermo_style custom step f_a[0][2]",
+            "Thermo fix does not compute scalar",
+        ),
+        (
+            "thermo_style custom step f_k[1][1]",
+            "Could not find thermo custom fix ID",
+        ),
+        (
+            "thermo_style custom step c_k[1][1]",
+            "Thermo compute does not compute array",
+        ),
+        (
+            "thermo_style custom step c_cc[2][1]",
+            "Thermo compute does not compute array",
+        ),
+        (
+            "thermo_style custom step v_e[1][1]",
+            "Thermo custom variable is not vector-style variable",
+        ),
+        (
+            "thermo_style custom step v_e[2]",
+            "Thermo custom variable is not vector-style variable",
+        ),
+        (
+            "fix a all ave/chunk 10 1 20 cc vx\nthermo_style custom step f_a[1][x]",
+            "Unknown keyword 'f_a[1][x]' in thermo_style custom command",
+        ),
+        (
+            "thermo_style custom step c_k[1]x",
+            "Unknown keyword 'c_k[1]x' in thermo_style custom command",
         ),
     ];
     let head = base("lammps_decks/physics/in.shear_newton_true");

@@ -27,8 +27,7 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     Partial,
     "vx vy vz fx fy fz density/number density/mass mass temp, c_ID, c_ID[i], f_ID, f_ID[i], \
      v_name, [*]; norm all|sample|none, ave one|running|window, adof, cdof, file, format, \
-     title1/2/3, its array f_ID[i][j] in variables; no bias, overwrite, or f_ID[i][j] in \
-     thermo_style",
+     title1/2/3, its array f_ID[i][j] in variables and thermo_style; no bias or overwrite",
 )];
 
 #[derive(Clone, Debug, PartialEq)]
@@ -371,6 +370,18 @@ impl AveChunk {
 impl Engine {
     pub(crate) fn find_ave_chunk(&self, id: &str) -> Option<&AveChunk> {
         self.ave_chunks.iter().find(|a| a.id == id)
+    }
+
+    /// Element (i, j), both from 1, of fix ave/chunk `id`'s global array (thermo's
+    /// f_ID[i][j], whose indices thermo_style checked).
+    pub(crate) fn fix_array_value(&self, id: &str, i: usize, j: usize) -> Result<f64, Diagnostic> {
+        let a = self
+            .find_ave_chunk(id)
+            .ok_or_else(|| Diagnostic::error("Could not find thermo fix ID"))?;
+        let ci = self.find_compute(&a.chunk).ok_or_else(|| {
+            Diagnostic::error("Chunk/atom compute does not exist for fix ave/chunk")
+        })?;
+        Ok(a.array(i, j, self.chunk_state(ci)?))
     }
 
     /// `fix ID group ave/chunk ...`.

@@ -118,18 +118,15 @@ impl Engine {
         }
         match split_reference(t) {
             Some((kind, id, idx)) => {
-                // f_ID[i][j]: no fix lmp-rs implements has a global array
-                if kind == 'f' && t.contains("][") && self.find_ave_chunk(id).is_some() {
-                    return Err(err_at(
+                if t.contains("][") {
+                    return self.thermo_array_field(w, kind, id, vars);
+                }
+                let idx = idx.map_err(|_| {
+                    err_at(
                         w,
-                        "fix ave/chunk's global array (f_ID[i][j]) is not supported by lmp-rs yet; \
-                         its file holds the same values",
-                    ));
-                }
-                if kind == 'f' && t.contains("][") && self.fix_exists(id) {
-                    return Err(err_at(w, "Thermo fix does not compute array"));
-                }
-                let idx = idx.map_err(|_| err_at(w, format!("Invalid thermo keyword '{t}'")))?;
+                        format!("Unknown keyword '{t}' in thermo_style custom command"),
+                    )
+                })?;
                 let value = match kind {
                     'c' => {
                         let ci = self
@@ -180,10 +177,7 @@ impl Engine {
                             return Err(err_at(w, "Could not find thermo custom variable name"));
                         }
                         if idx != 0 {
-                            return Err(err_at(
-                                w,
-                                "thermo v_name[i] is not supported by lmp-rs yet",
-                            ));
+                            return Err(not_vector_style(w));
                         }
                         if !vars.is_equal_style(id) {
                             return Err(err_at(
@@ -214,6 +208,72 @@ impl Engine {
     }
 
     /// `thermo_modify keyword value ...`.
+    /// `c_ID[i][j]`, `f_ID[i][j]`, `v_name[i][j]`: an element of a global array. Of
+    /// lmp-rs's styles only fix ave/chunk has one. As Thermo::parse_fields checks it, i = 0
+    /// asks for the scalar, a column past the array's is an error, a row past the chunks
+    /// prints 0.
+    fn thermo_array_field(
+        &self,
+        w: &crate::script::command::Word,
+        kind: char,
+        id: &str,
+        vars: &crate::script::vars::variables::Variables,
+    ) -> Result<ThermoField, Diagnostic> {
+        let bad = || {
+            err_at(
+                w,
+                format!(
+                    "Unknown keyword '{}' in thermo_style custom command",
+                    w.text
+                ),
+            )
+        };
+        let index = |s: &str| {
+            (!s.is_empty() && s.bytes().all(|b| b.is_ascii_digit()))
+                .then(|| s.parse::<usize>().ok())
+                .flatten()
+        };
+        let inner = w.text[2 + id.len()..]
+            .strip_prefix('[')
+            .and_then(|r| r.strip_suffix(']'))
+            .ok_or_else(bad)?;
+        let (i, j) = inner.split_once("][").ok_or_else(bad)?;
+        let (i, j) = (index(i).ok_or_else(bad)?, index(j).ok_or_else(bad)?);
+        match kind {
+            'c' if self.find_compute(id).is_none() => {
+                return Err(err_at(w, "Could not find thermo custom compute ID"))
+            }
+            'c' => return Err(err_at(w, "Thermo compute does not compute array")),
+            'v' if !vars.exists(id) => {
+                return Err(err_at(w, "Could not find thermo custom variable name"))
+            }
+            'v' => return Err(not_vector_style(w)),
+            _ if !self.fix_exists(id) => {
+                return Err(err_at(w, "Could not find thermo custom fix ID"))
+            }
+            _ => {}
+        }
+        let Some(a) = self.find_ave_chunk(id) else {
+            return Err(err_at(w, "Thermo fix does not compute array"));
+        };
+        if i == 0 {
+            return Err(err_at(w, "Thermo fix does not compute scalar"));
+        }
+        let cols = self
+            .find_compute(&a.chunk)
+            .and_then(|ci| self.chunk_state(ci).ok())
+            .map(|chunk| a.array_cols(chunk))
+            .ok_or_else(|| err_at(w, "Chunk/atom compute does not exist for fix ave/chunk"))?;
+        if j == 0 || j > cols {
+            return Err(err_at(w, "Thermo fix array is accessed out-of-range"));
+        }
+        Ok(ThermoField {
+            header: w.text.clone(),
+            value: ThermoValue::FixArray(id.into(), i, j),
+            vtype: VType::Float,
+        })
+    }
+
     pub(crate) fn cmd_thermo_modify(
         &mut self,
         cmd: &Command,
@@ -391,6 +451,12 @@ impl Engine {
 }
 
 /// Reject a user format that the printf engine cannot render for this value type.
+/// v_name[i] asks for a vector-style variable, which lmp-rs does not define (it refuses
+/// `variable ... vector`), so every variable it has is the wrong style.
+fn not_vector_style(w: &crate::script::command::Word) -> Diagnostic {
+    err_at(w, "Thermo custom variable is not vector-style variable")
+}
+
 fn check_format(w: &crate::script::command::Word, spec: &str, ty: VType) -> Result<(), Diagnostic> {
     let arg = if ty == VType::Float {
         FmtArg::Float(1.0)

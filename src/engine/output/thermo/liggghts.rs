@@ -68,7 +68,10 @@ impl Layout for Liggghts380 {
         for f in &t.fields {
             let name = match &f.value {
                 // the ID after c_/f_/v_ (brackets included), at most 8 characters
-                ThermoValue::Compute(..) | ThermoValue::Fix(..) | ThermoValue::Variable(_) => {
+                ThermoValue::Compute(..)
+                | ThermoValue::Fix(..)
+                | ThermoValue::FixArray(..)
+                | ThermoValue::Variable(_) => {
                     f.header.get(2..).unwrap_or("").chars().take(8).collect()
                 }
                 ThermoValue::Keyword(_) => f.header.clone(),

@@ -102,6 +102,8 @@ pub enum ThermoValue {
     /// `c_ID` (index 0) or `c_ID[i]`.
     Compute(String, usize),
     Fix(String, usize),
+    /// `f_ID[i][j]` (both from 1) of a fix's global array.
+    FixArray(String, usize, usize),
     Variable(String),
 }
 

@@ -187,7 +187,7 @@ impl Engine {
             }
         }
         for f in fields {
-            if let ThermoValue::Fix(id, _) = &f.value {
+            if let ThermoValue::Fix(id, _) | ThermoValue::FixArray(id, ..) = &f.value {
                 if !self.fix_exists(id) {
                     return missing("Could not find thermo fix ID");
                 }
@@ -255,6 +255,9 @@ impl Engine {
                         }
                     }
                     ThermoNumber::Float(x)
+                }
+                ThermoValue::FixArray(id, i, j) => {
+                    ThermoNumber::Float(self.fix_array_value(id, *i, *j)?)
                 }
                 ThermoValue::Variable(name) => {
                     if !vars.exists(name) {
@@ -328,7 +331,7 @@ impl Engine {
             .fields
             .iter()
             .filter_map(|f| match &f.value {
-                ThermoValue::Fix(id, _) => Some(id.clone()),
+                ThermoValue::Fix(id, _) | ThermoValue::FixArray(id, ..) => Some(id.clone()),
                 _ => None,
             })
             .collect()
