@@ -75,6 +75,8 @@ pub struct Engine {
     pub(crate) newton_bond: bool,
     /// LAMMPS `atom->natoms`: the count thermo's lost-atom check compares against.
     pub(crate) natoms_ref: usize,
+    /// compute msd references read by read_restart, for computes defined after it.
+    pub(crate) restart_msd: Vec<compute::msd::MsdState>,
     pub(crate) lost_warned: bool,
     /// The timestep is the unit style's default (no `timestep` since `units`).
     pub(crate) dt_default: bool,
@@ -136,6 +138,7 @@ impl Engine {
             started: Instant::now(),
             newton_bond: true,
             natoms_ref: 0,
+            restart_msd: Vec::new(),
             lost_warned: false,
             dt_default: true,
             thermo_modified: false,

@@ -64,6 +64,95 @@ fn a_2d_pile_matches_lammps_2025_which_warns_once() {
     );
 }
 
+/// The pile's settings again after read_restart (a restart holds no fixes or computes).
+const PILE_AGAIN: &str = "\
+neighbor 0.2 bin
+neigh_modify delay 0
+pair_style gran/hooke/history 4000.0 NULL 100.0 NULL 0.5 0
+pair_coeff * *
+timestep 0.001
+fix 1 all nve/sphere
+fix 2 all gravity 1.0 spherical 0.0 -180.0
+fix ywalls all wall/gran hooke/history 4000.0 NULL 100.0 NULL 0 1 yplane 0 NULL
+region slab block 1.0 19.0 24 26 -0.5 0.5 units box
+fix 3 all enforce2d
+compute_modify thermo_temp dynamic/dof yes
+";
+
+const DEPOSIT_MSD: &str = "\
+fix dep all deposit 60 1 50 4767548 region slab near 1.0 vy -1.0 -0.5 vx -0.2 0.2 units box attempt 20
+compute m all msd
+thermo_style custom step atoms ke c_m[4]
+thermo_modify lost ignore norm no format float %.17g
+thermo 500
+";
+
+/// Thermo rows of the last of `decks`, which `program` runs one after another in one
+/// directory.
+fn rows_of_last(program: &str, decks: &[&str]) -> Vec<Vec<String>> {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut rows = Vec::new();
+    for (k, deck) in decks.iter().enumerate() {
+        let name = format!("in.{k}");
+        let name = name.as_str();
+        std::fs::write(dir.path().join(name), deck).expect("deck");
+        let out = std::process::Command::new(program)
+            .args(["-in", name, "-log", "log.run", "-screen", "none"])
+            .current_dir(dir.path())
+            .output()
+            .expect("runs");
+        let log = std::fs::read_to_string(dir.path().join("log.run")).unwrap_or_default();
+        assert!(out.status.success(), "{program} {name}: {log}");
+        rows = log
+            .lines()
+            .skip_while(|l| !l.trim_start().starts_with("Step"))
+            .skip(1)
+            .take_while(|l| !l.starts_with("Loop time"))
+            .filter(|l| !l.starts_with("WARNING"))
+            .map(|l| l.split_whitespace().map(String::from).collect())
+            .collect();
+    }
+    rows
+}
+
+/// fix deposit's generator, count and schedule and compute msd's references survive
+/// write_restart / read_restart, as in LAMMPS (its "Resetting global fix info" and
+/// fix STORE): after the restart lmp-rs deposits the same atoms on the same steps as lmp
+/// and the displacement continues from the old references. lmp-rs's restart continues
+/// the run exactly, so its atoms and energies equal the run done in one go; lmp redoes the
+/// setup at the restart (a new neighbour list and forces), so its values differ in the
+/// last bits. (The displacement is not the one-go run's: msd divides by the group's atom
+/// count at each run's init, and the first run started with none.)
+#[test]
+fn deposit_and_msd_state_survive_a_restart() {
+    let first = pile(&format!("{DEPOSIT_MSD}run 2000\nwrite_restart r.bin\n"));
+    let second = format!("read_restart r.bin\n{PILE_AGAIN}{DEPOSIT_MSD}run 2000\n");
+    let ours = rows_of_last(LMP_RS, &[&first, &second]);
+    let theirs = rows_of_last(LMP, &[&first, &second]);
+    let whole = rows_of_last(LMP_RS, &[&pile(&format!("{DEPOSIT_MSD}run 4000\n"))]);
+    assert_eq!(ours.len(), 5, "{ours:?}");
+    let one_go = &whole[whole.len() - 5..];
+    for (o, w) in ours.iter().zip(one_go) {
+        assert_eq!(o[..3], w[..3], "restarted {o:?}, in one go {w:?}");
+    }
+    for (o, t) in ours.iter().zip(&theirs) {
+        assert_eq!(
+            o[..2],
+            t[..2],
+            "step and atom count: lmp-rs {o:?}, lmp {t:?}"
+        );
+        for k in 2..4 {
+            let (a, b): (f64, f64) = (o[k].parse().unwrap(), t[k].parse().unwrap());
+            assert!(
+                (a - b).abs() <= 1e-6 * b.abs(),
+                "column {k}: lmp-rs {o:?}, lmp {t:?}"
+            );
+        }
+    }
+    // the references came back: without them the displacement would restart from 0
+    assert!(ours[0][3].parse::<f64>().unwrap() > 1.0, "{:?}", ours[0]);
+}
+
 #[test]
 fn id_next_and_a_second_run_match_lmp() {
     let tail = "\

@@ -11,7 +11,7 @@ mod contact_atom;
 mod coord_atom;
 mod erotate_sphere;
 mod ke;
-mod msd;
+pub(crate) mod msd;
 mod pair_local;
 mod pe;
 mod pressure;

@@ -9,6 +9,8 @@
 
 use std::collections::HashMap;
 
+use serde::{Deserialize, Serialize};
+
 use super::{compute_style_any, ComputeStyle, Invocation, StyleArgs};
 use crate::diag::Diagnostic;
 use crate::engine::setup::args::err_at;
@@ -21,7 +23,7 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     "msd",
     K,
     Partial,
-    "com yes|no, average yes|no; the references are not kept in restart files",
+    "com yes|no, average yes|no; the references kept in restart files",
 )];
 
 #[derive(Clone, Debug)]
@@ -36,6 +38,16 @@ pub(crate) struct Msd {
     masstotal: f64,
     /// The vector of the last evaluation.
     last: [f64; 4],
+}
+
+/// A compute msd's references in a restart file (LAMMPS keeps them in the per-atom fix
+/// STORE `ID_COMPUTE_STORE`, which a compute of the same ID defined after read_restart
+/// takes back).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MsdState {
+    pub id: String,
+    /// Reference positions by atom ID, ascending IDs.
+    pub reference: Vec<(i64, [f64; 3])>,
 }
 
 /// Unwrapped coordinate `d` of atom `i` (Domain::unmap of an orthogonal box).
@@ -96,6 +108,20 @@ pub(super) fn parse(engine: &Engine, a: &StyleArgs) -> Result<Box<dyn ComputeSty
     let bit = w
         .group_bit(&a.group_w.text)
         .ok_or_else(|| err_at(a.group_w, "Could not find compute group ID"))?;
+    // defined again after read_restart: the references continue (com or not, they were
+    // stored as computed)
+    let id = a.cmd.arg(0, "compute ID")?;
+    if let Some(saved) = engine.restart_msd.iter().find(|m| m.id == id.text) {
+        return Ok(Box::new(Msd {
+            com,
+            average,
+            reference: saved.reference.iter().copied().collect(),
+            naverage: 0,
+            nmsd: 0,
+            masstotal: 0.0,
+            last: [0.0; 4],
+        }));
+    }
     let mut reference = HashMap::new();
     let at = &w.atoms;
     for k in 0..at.len() {
@@ -165,6 +191,23 @@ impl Engine {
             .style
             .as_any_mut()
             .downcast_mut::<Msd>()
+    }
+
+    /// The references of every compute msd, for write_restart.
+    pub(crate) fn msd_restart_states(&self) -> Vec<MsdState> {
+        self.computes
+            .iter()
+            .filter_map(|c| {
+                let m = c.get::<Msd>()?;
+                let mut reference: Vec<(i64, [f64; 3])> =
+                    m.reference.iter().map(|(t, x)| (*t, *x)).collect();
+                reference.sort_by_key(|e| e.0);
+                Some(MsdState {
+                    id: c.id.clone(),
+                    reference,
+                })
+            })
+            .collect()
     }
 
     /// ComputeMSD::init at each run: the group's atom count and mass.

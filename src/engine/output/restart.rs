@@ -7,7 +7,8 @@
 //! groups, settings (newton, comm_modify, atom_modify, lattice spacing), every per-atom
 //! array of atom_style sphere in local order (tag, type, mask, x, v, f, omega, torque,
 //! radius, rmass, image) and the physics state: fix states by fix ID, the neighbour list
-//! state and the pair contact history (per slot and by atom tags). Numbers are written in
+//! state and the pair contact history (per slot and by atom tags), and the references of
+//! every compute msd. Numbers are written in
 //! shortest round-trip form and read back exactly (serde_json `float_roundtrip`). A file
 //! of another format or a newer version is refused with a message.
 //!
@@ -29,6 +30,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use crate::diag::Diagnostic;
+use crate::engine::compute::msd::MsdState;
 use crate::engine::physics::restart::PhysicsState;
 use crate::engine::setup::args::{err_at, illegal, parse_i64};
 use crate::engine::state::system::{Atoms, Domain, Face, Units};
@@ -73,6 +75,9 @@ pub struct RestartFile {
     pub natoms_ref: usize,
     pub atoms: Atoms,
     pub physics: PhysicsState,
+    /// compute msd references (absent in files of older builds).
+    #[serde(default)]
+    pub msd: Vec<MsdState>,
 }
 
 #[derive(Deserialize)]
@@ -283,6 +288,7 @@ impl Engine {
             natoms_ref: self.natoms_ref,
             atoms: a.clone(),
             physics,
+            msd: self.msd_restart_states(),
         })
     }
 
@@ -416,6 +422,7 @@ impl Engine {
         self.atom_style = Some("sphere".into());
         w.atoms = r.atoms;
         self.natoms_ref = r.natoms_ref;
+        self.restart_msd = r.msd;
         self.physics.set_restart(r.physics, &self.world.atoms);
         if let Some(m) = self.box_message("  ") {
             env.out.message(&m);

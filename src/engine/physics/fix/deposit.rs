@@ -21,8 +21,8 @@ pub(super) const REGISTRY: &[Entry] = &[e(
     Fix,
     Partial,
     "atoms (LAMMPS RanPark: same seed, same atoms); region, id max|next, global, local, near, \
-     attempt, rate, vx vy vz, target, gaussian, units; mol/rigid/shake/orient refused, not kept \
-     in restart files",
+     attempt, rate, vx vy vz, target, gaussian, units, its state in restart files; \
+     mol/rigid/shake/orient refused",
 )];
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -455,6 +455,29 @@ pub fn first(fixes: &[Fix]) -> Option<&Deposit> {
 impl super::FixStyle for Deposit {
     fn forces_reneighbor(&self, ntimestep: i64) -> bool {
         self.next_reneighbor == ntimestep
+    }
+
+    /// FixDeposit::write_restart: the generator's state, the count and the schedule.
+    fn save_restart(&self, s: &mut crate::engine::physics::restart::FixState) {
+        s.values = vec![
+            f64::from(self.rng.state()),
+            self.ninserted as f64,
+            self.nfirst as f64,
+            self.next_reneighbor as f64,
+        ];
+    }
+
+    /// FixDeposit::restart: the generator reset to the saved seed (its Gaussian spare
+    /// dropped, as RanPark::reset does), the count and the schedule's origin; setup then
+    /// schedules the next deposition from them.
+    fn load_restart(&mut self, s: &crate::engine::physics::restart::FixState) {
+        let &[seed, ninserted, nfirst, next] = s.values.as_slice() else {
+            return;
+        };
+        self.rng = RanPark::new(seed as i32);
+        self.ninserted = ninserted as i64;
+        self.nfirst = nfirst as i64;
+        self.next_reneighbor = next as i64;
     }
 
     super::fix_style_any!();
