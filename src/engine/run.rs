@@ -339,17 +339,31 @@ impl Engine {
         Ok(())
     }
 
+    /// `-perturb SEED`: the atoms not perturbed yet move one ulp (all of them the first
+    /// time there are atoms; later the ones inserted since, by their higher IDs).
+    fn perturb_new_atoms(&mut self) {
+        let Some(seed) = self.world.perturb else {
+            return;
+        };
+        let w = &mut self.world;
+        if w.atoms.is_empty() {
+            return;
+        }
+        crate::engine::setup::perturb::by_one_ulp_above(
+            &mut w.atoms,
+            w.dimension,
+            seed,
+            w.perturbed_upto,
+        );
+        let top = w.atoms.tag.iter().copied().max().unwrap_or(0);
+        w.perturbed_upto = Some(w.perturbed_upto.map_or(top, |u| u.max(top)));
+    }
+
     /// lmp->init() and Verlet::setup: Verlet::init warns first, Neighbor::init prints
     /// its list info, then Verlet::setup announces itself (screen only).
     fn run_setup(&mut self, cmd: &Command, env: &mut Env) -> Result<(), Diagnostic> {
         let place = place(&cmd.name);
-        if let Some(seed) = self.world.perturb {
-            if !self.world.atoms.is_empty() {
-                let dim = self.world.dimension;
-                crate::engine::setup::perturb::by_one_ulp(&mut self.world.atoms, dim, seed);
-                self.world.perturb = None;
-            }
-        }
+        self.perturb_new_atoms();
         self.check_atom_style_dialect()?;
         // every granular pair style adds an internal fix (NEIGH_HISTORY dummy)
         let pair = self.physics.neighbor_info(&self.world).pair_style;
@@ -507,6 +521,7 @@ impl Engine {
             let (added, warnings) = self.physics.take_inserted();
             self.natoms_ref += added;
             if added > 0 {
+                self.perturb_new_atoms();
                 self.msd_new_atoms();
             }
             for w in warnings {

@@ -151,3 +151,37 @@ fn perturb_changes_the_run_only_at_the_rounding_level_first() {
         "the replicas decorrelated"
     );
 }
+
+/// Atoms that fix pour inserts during the run are perturbed too, at the end of the step
+/// that made them: a pour deck starts empty, so before this its replicas were identical.
+/// Now two seeds decorrelate, one seed twice gives the same run, and the first rows (no
+/// atoms yet) agree.
+#[test]
+fn perturb_reaches_atoms_inserted_during_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let deck = repo().join("lammps_decks/physics/in.pour_2d");
+    let run = |seed: &str, log: &str| {
+        let st = Command::new(LMP_RS)
+            .current_dir(dir.path())
+            .arg("-in")
+            .arg(&deck)
+            .args(["-var", "steps", "10000", "-var", "every", "10000"])
+            .args(["-screen", "none", "-perturb", seed, "-log", log])
+            .status()
+            .unwrap();
+        assert!(st.success());
+        crate::support::thermo(&std::fs::read_to_string(dir.path().join(log)).unwrap())
+    };
+    let (a, again, b) = (run("1", "log.1"), run("1", "log.1b"), run("2", "log.2"));
+    let ke = a[0].column("KinEng").unwrap();
+    let last = a[0].rows.len() - 1;
+    assert_eq!(a[0].rows[0], b[0].rows[0], "step 0: no atoms yet");
+    assert_eq!(
+        a[0].rows[last], again[0].rows[last],
+        "a seed is one replica"
+    );
+    assert_ne!(
+        a[0].rows[last][ke], b[0].rows[last][ke],
+        "two seeds decorrelate"
+    );
+}

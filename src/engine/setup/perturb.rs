@@ -1,7 +1,8 @@
 //! `-perturb SEED`: the rounding-level nudge that makes one replica of an ensemble
 //! (`lmp-rs verify --ensemble K`). Each coordinate of each atom moves to the neighbouring
 //! double above or below it; the direction is a hash of (SEED, atom id, axis), so it does
-//! not depend on the order atoms are stored in. In 2-D the z coordinates stay put.
+//! not depend on the order atoms are stored in. In 2-D the z coordinates stay put. Atoms
+//! inserted during a run move the same way at the end of the step that made them.
 
 use crate::engine::state::system::Atoms;
 
@@ -27,7 +28,16 @@ fn step_ulp(x: f64, up: bool) -> f64 {
 
 /// Move each coordinate of each atom by one ulp, in `dimension` axes.
 pub fn by_one_ulp(atoms: &mut Atoms, dimension: usize, seed: u64) {
+    by_one_ulp_above(atoms, dimension, seed, None);
+}
+
+/// [`by_one_ulp`] of the atoms whose ID is above `upto` (all when None): the atoms
+/// inserted since the last perturbation, whose IDs are above every earlier one.
+pub fn by_one_ulp_above(atoms: &mut Atoms, dimension: usize, seed: u64, upto: Option<i64>) {
     for (x, &tag) in atoms.x.iter_mut().zip(&atoms.tag) {
+        if upto.is_some_and(|u| tag <= u) {
+            continue;
+        }
         for (axis, c) in x.iter_mut().enumerate().take(dimension) {
             let h = mix(mix(seed ^ mix(tag as u64)) ^ axis as u64);
             *c = step_ulp(*c, h & 1 == 1);

@@ -48,8 +48,12 @@ pub struct World {
     pub regions: Vec<crate::engine::geometry::region::Region>,
     /// The contact law of `fix wall/gran(/region) granular` (command-line `-wall-law`).
     pub wall_law: WallLaw,
-    /// `-perturb SEED` (command line): pending until a run setup finds atoms to perturb.
+    /// `-perturb SEED` (command line): applied at the first run setup that has atoms, and
+    /// then to each atom inserted later (fix pour, deposit, LIGGGHTS insertion).
     pub perturb: Option<u64>,
+    /// The atoms already perturbed: all at the first perturbation, then those with IDs up
+    /// to this one (None before the first).
+    pub perturbed_upto: Option<i64>,
     /// The LAMMPS release whose semantics the run follows (command-line `-lammps`).
     pub lammps: crate::engine::version::LammpsVersion,
 }
@@ -104,6 +108,7 @@ impl World {
             regions: Vec::new(),
             wall_law: WallLaw::Lammps2021,
             perturb: None,
+            perturbed_upto: None,
             lammps: Default::default(),
         }
     }
