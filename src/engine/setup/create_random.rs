@@ -9,7 +9,7 @@
 use crate::diag::Diagnostic;
 use crate::engine::geometry::region::Region;
 use crate::engine::setup::args::err_at;
-use crate::engine::setup::set::RanPark;
+use crate::engine::setup::random_park::RanPark;
 use crate::engine::state::system::{Atoms, Domain};
 use crate::script::command::Word;
 

@@ -456,7 +456,7 @@ impl Engine {
         let x = &mut self.world.atoms.x;
         for i in 0..x.len() {
             if in_group[i] {
-                let mut rng = crate::engine::setup::set::RanPark::reset(seed as i32, x[i]);
+                let mut rng = crate::engine::setup::random_park::RanPark::reset(seed as i32, x[i]);
                 x[i][0] += dx * 2.0 * (rng.uniform() - 0.5);
                 x[i][1] += dy * 2.0 * (rng.uniform() - 0.5);
                 x[i][2] += dz * 2.0 * (rng.uniform() - 0.5);

@@ -15,6 +15,7 @@ pub mod fixvars;
 pub mod group;
 pub mod lattice;
 pub mod perturb;
+pub mod random_park;
 pub mod set;
 pub mod settings;
 

@@ -9,7 +9,7 @@ use super::pour::{max_tag, minimum_image, Inserted};
 use super::{args, Fix};
 use crate::diag::Diagnostic;
 use crate::engine::geometry::region::Region;
-use crate::engine::setup::set::RanPark;
+use crate::engine::setup::random_park::RanPark;
 use crate::engine::state::system::{Atoms, Domain};
 use crate::engine::state::world::World;
 use crate::io::printf::fmt_shortest;

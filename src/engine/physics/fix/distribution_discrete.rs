@@ -11,7 +11,7 @@
 use super::template_sphere::{atol, fix_error, liggghts_seed, TemplateSphere};
 use super::{fix_style_any, Fix, FixStyle};
 use crate::diag::Diagnostic;
-use crate::engine::setup::set::RanPark;
+use crate::engine::setup::random_park::RanPark;
 use crate::registry::{e, Entry, Kind::*, Support::*};
 use crate::script::command::Command;
 

@@ -7,7 +7,7 @@ use super::distribution_discrete::Distribution;
 use super::template_sphere::{atof, atol, fix_error, liggghts_seed};
 use super::Fix;
 use crate::diag::Diagnostic;
-use crate::engine::setup::set::RanPark;
+use crate::engine::setup::random_park::RanPark;
 use crate::engine::state::system::Atoms;
 use crate::script::command::{Command, Word};
 

@@ -19,7 +19,7 @@ use super::template_sphere::{atof, atol, fix_error};
 use super::{fix_style_any, Fix, FixStyle};
 use crate::diag::Diagnostic;
 use crate::engine::physics::mesh::{cross, dot, mag, Tri, TriMesh};
-use crate::engine::setup::set::RanPark;
+use crate::engine::setup::random_park::RanPark;
 use crate::engine::state::system::{Atoms, Domain};
 use crate::engine::state::world::World;
 use crate::registry::{e, Entry, Kind::*, Support::*};

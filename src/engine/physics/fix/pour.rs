@@ -11,7 +11,7 @@
 use super::{args, Fix};
 use crate::diag::Diagnostic;
 use crate::engine::geometry::region::{Region, Shape};
-use crate::engine::setup::set::RanPark;
+use crate::engine::setup::random_park::RanPark;
 use crate::engine::state::system::{Atoms, Domain};
 use crate::engine::state::world::World;
 use crate::engine::version::LogLayout;
