@@ -360,6 +360,7 @@ impl Executor for Engine {
             handler(self, cmd, env)?;
             return Ok(Flow::Continue);
         }
+        self.check_unfix_dumped_mesh(cmd)?;
         match name {
             "communicate" => physics::pair::liggghts::communicate(cmd, &mut self.world.comm_vel)?,
             "thermo" => self.cmd_thermo(cmd)?,
@@ -369,6 +370,7 @@ impl Executor for Engine {
             "uncompute" => self.cmd_uncompute(cmd)?,
             "compute_modify" => self.cmd_compute_modify(cmd)?,
             "dump" => self.cmd_dump(cmd, env)?,
+            "dump_modify" if self.is_stl_dump_modify(cmd) => self.cmd_dump_modify_stl(cmd, env)?,
             "dump_modify" => self.cmd_dump_modify(cmd)?,
             "undump" => self.cmd_undump(cmd)?,
             "write_dump" => self.cmd_write_dump(cmd, env)?,

@@ -314,6 +314,7 @@ impl Engine {
             self.physics_setup(flags, &mut env.vars)
                 .map_err(|d| d.with_span(cmd.name.span))?;
             self.check_thermo_init(&env.vars)
+                .and_then(|_| self.check_stl_dumps_init())
                 .map_err(|d| d.with_span(cmd.name.span))?;
             self.check_coord_computes()
                 .and_then(|_| self.ave_chunk_init())
@@ -368,6 +369,7 @@ impl Engine {
         self.physics_setup(flags, &mut env.vars)
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.check_thermo_init(&env.vars)
+            .and_then(|_| self.check_stl_dumps_init())
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.check_coord_computes()
             .map_err(|d| d.with_span(cmd.name.span))?;

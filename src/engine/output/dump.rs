@@ -93,6 +93,8 @@ pub struct Dump {
     pub image: Option<Box<ImageSpec>>,
     /// `dump custom/vtk` (LIGGGHTS): the VTK arrays; each snapshot is written whole.
     pub vtk: Option<super::dump_vtk::VtkLayout>,
+    /// `dump mesh/stl` (LIGGGHTS): the meshes it writes.
+    pub stl: Option<Box<super::dump_stl::StlSpec>>,
 }
 
 impl std::fmt::Debug for Dump {
@@ -190,9 +192,15 @@ impl Engine {
         if every <= 0 {
             return Err(illegal(cmd, every_w, "dump frequency must be > 0"));
         }
-        let target = DumpTarget::parse(file_w, self.world.lammps.semantics().dump_compression)?;
+        let mode = self.world.lammps.semantics().dump_compression;
+        let target = if style.text == "mesh/stl" {
+            super::dump_stl::target(file_w, mode)?
+        } else {
+            DumpTarget::parse(file_w, mode)?
+        };
         let mut image = None;
         let mut vtk = None;
+        let mut stl = None;
         let (columns, header) = match style.text.as_str() {
             "image" | "movie" => {
                 image = Some(Box::new(self.parse_dump_image(cmd, env)?));
@@ -269,6 +277,10 @@ impl Engine {
                 vtk = Some(layout);
                 (cols, String::new())
             }
+            "mesh/stl" => {
+                stl = Some(Box::new(self.parse_dump_stl(cmd, env)?));
+                (Vec::new(), String::new())
+            }
             "xyz" | "cfg" | "netcdf" | "h5md" | "yaml" | "grid" => {
                 return Err(err_at(
                     style,
@@ -284,7 +296,7 @@ impl Engine {
                 ))
             }
         };
-        let file = if self.dry_run || target.multifile || vtk.is_some() {
+        let file = if self.dry_run || target.multifile || vtk.is_some() || stl.is_some() {
             None
         } else {
             let f = Sink::open(&file_w.text, target.compressor.as_ref()).map_err(|e| {
@@ -316,6 +328,7 @@ impl Engine {
             label: "ENTRIES".into(),
             image,
             vtk,
+            stl,
         });
         Ok(())
     }
@@ -505,6 +518,9 @@ impl Engine {
         }
         if self.dumps.get(di).is_some_and(|d| d.vtk.is_some()) {
             return self.write_vtk(di, vars);
+        }
+        if self.dumps.get(di).is_some_and(|d| d.stl.is_some()) {
+            return self.write_stl(di);
         }
         let text = self.dump_text(di, vars)?;
         let step = self.world.ntimestep;

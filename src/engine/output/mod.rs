@@ -8,6 +8,7 @@ pub mod dump;
 pub mod dump_file;
 pub mod dump_image;
 mod dump_modify;
+pub mod dump_stl;
 pub mod dump_vtk;
 pub mod restart;
 pub mod run_summary;

@@ -104,3 +104,25 @@ impl Physics {
         ext
     }
 }
+
+impl Physics {
+    /// The IDs of the fixes whose style starts with `mesh/surface`, in fix order (what
+    /// LIGGGHTS's Modify::find_fix_style("mesh/surface", i) walks; dump mesh/stl's "all
+    /// meshes").
+    pub fn mesh_fix_ids(&self) -> Vec<String> {
+        self.fixes
+            .iter()
+            .filter(|f| f.style.starts_with("mesh/surface"))
+            .map(|f| f.id.clone())
+            .collect()
+    }
+
+    /// The triangle mesh of mesh fix `id` (read-only, for dumps).
+    pub fn mesh_of(&self, id: &str) -> Option<&crate::engine::physics::mesh::TriMesh> {
+        self.fixes
+            .iter()
+            .find(|f| f.id == id)
+            .and_then(|f| f.get::<MeshSurface>())
+            .map(|m| &m.mesh)
+    }
+}
