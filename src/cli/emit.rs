@@ -88,7 +88,13 @@ pub(super) fn emit(args: &[String]) -> i32 {
         vars.join(" ")
     );
     let deck_name = dialect.deck_name();
-    let (deck, datafile) = rec.finish(&header);
+    let (deck, datafile) = match rec.finish(&header, dialect) {
+        Ok(x) => x,
+        Err(d) => {
+            eprint!("{}", interp.sources().render(&d));
+            return EXIT_ERROR;
+        }
+    };
     let write = || -> std::io::Result<()> {
         std::fs::create_dir_all(&dir)?;
         std::fs::write(format!("{dir}/{deck_name}"), &deck)?;

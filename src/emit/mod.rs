@@ -13,6 +13,8 @@
 mod lammps;
 mod lammps2025;
 mod liggghts;
+mod liggghts_lammps;
+mod liggghts_pour;
 
 use crate::diag::{Diagnostic, Span};
 use crate::engine::version::LammpsVersion;
@@ -75,6 +77,8 @@ pub(crate) struct Line {
     pub(crate) span: Span,
     /// Before the first `run` (candidates for replacement by the data file).
     pub(crate) before_first_run: bool,
+    /// The command's arguments as resolved (for the LIGGGHTS → LAMMPS translation).
+    pub(crate) words: Vec<String>,
 }
 
 /// An executor that runs the dry-run engine and records what it executes.
@@ -153,6 +157,7 @@ impl<'a> Recorder<'a> {
                     name: "#".into(),
                     span: cmd.span,
                     before_first_run: self.runs == 0,
+                    words: Vec::new(),
                 });
                 return Ok(());
             }
@@ -173,6 +178,7 @@ impl<'a> Recorder<'a> {
             name,
             span: cmd.span,
             before_first_run: self.runs == 0,
+            words: cmd.args.iter().map(|w| w.text.clone()).collect(),
         });
         Ok(())
     }
@@ -186,8 +192,13 @@ impl<'a> Recorder<'a> {
             .map(|d| crate::engine::setup::datafile::snapshot(w, d));
     }
 
-    /// The emitted input deck and, with `--data`, the data file.
-    pub fn finish(self, header: &str) -> (String, Option<String>) {
+    /// The emitted input deck and, with `--data`, the data file. A LIGGGHTS deck
+    /// written for LAMMPS (`dialect` Lammps) is translated (liggghts_lammps.rs).
+    pub fn finish(
+        self,
+        header: &str,
+        dialect: Dialect,
+    ) -> Result<(String, Option<String>), Diagnostic> {
         let n = self.engine.physics.neigh_settings();
         let neigh = lammps::Neigh {
             skin: n.skin.unwrap_or(self.engine.world.units.skin),
@@ -195,13 +206,24 @@ impl<'a> Recorder<'a> {
             delay: n.delay_in(self.engine.world.lammps.semantics()),
             check: n.check,
         };
-        let out = lammps::write_deck(header, &self.lines, self.opts.data, &neigh);
+        let liggghts = dialect == Dialect::Lammps
+            && crate::engine::physics::pair::liggghts::is_liggghts_deck(&self.engine.physics);
+        let lines = if !liggghts {
+            self.lines
+        } else if self.opts.target == LammpsVersion::Lammps2021 {
+            liggghts_lammps::translate(&self.lines)?
+        } else {
+            return Err(Diagnostic::error(
+                "emit -lammps 2025 of a LIGGGHTS deck is not supported by lmp-rs yet (emit it for 2021)",
+            ));
+        };
+        let out = lammps::write_deck(header, &lines, self.opts.data, &neigh);
         let data = if self.opts.data {
             self.data.as_ref().map(crate::io::data_file::write)
         } else {
             None
         };
-        (out, data)
+        Ok((out, data))
     }
 }
 
@@ -282,6 +304,7 @@ impl Executor for Recorder<'_> {
             name: "clear".into(),
             span: Span::default(),
             before_first_run: self.runs == 0,
+            words: Vec::new(),
         });
     }
 

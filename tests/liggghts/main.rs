@@ -6,6 +6,7 @@ mod support;
 
 mod liggghts_decks;
 mod liggghts_dump_stl;
+mod liggghts_emit_lammps;
 mod liggghts_golden;
 mod liggghts_insert;
 mod liggghts_mesh;
