@@ -361,6 +361,10 @@ impl Executor for Engine {
             return Ok(Flow::Continue);
         }
         self.check_unfix_dumped_mesh(cmd)?;
+        physics::pair::liggghts::check_pair_style_in_liggghts_deck(
+            cmd,
+            self.granular_atom_style_at.is_some(),
+        )?;
         match name {
             "communicate" => physics::pair::liggghts::communicate(cmd, &mut self.world.comm_vel)?,
             "thermo" => self.cmd_thermo(cmd)?,

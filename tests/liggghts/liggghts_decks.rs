@@ -258,3 +258,45 @@ fn emitted_rolling_cohesion_cylinder_decks_run_the_same_in_liggghts() {
         assert!(ours == gold, "{case}: dump differs from the golden");
     }
 }
+
+/// LIGGGHTS 3.8.0 knows none of LAMMPS's classic granular pair styles (the syntax of the
+/// LIGGGHTS 2.x tutorials, `pair_style gran/hertz/history kn kt γn γt μ flag` and `fix
+/// wall/gran kn kt ... zplane`): liggghts stops at the pair style with "Invalid pair
+/// style", and so does lmp-rs in a deck with `atom_style granular` (checked live).
+#[test]
+fn classic_gran_pair_styles_are_invalid_in_liggghts_decks() {
+    for style in ["gran/hertz/history", "gran/hooke/history", "gran/hooke"] {
+        let deck = format!(
+            "{LIGGGHTS_DECK}pair_style {style} 266000.0 NULL 500.0 NULL 0.5 1\npair_coeff * *\n\
+             fix zwalls all wall/gran 266000.0 NULL 500.0 NULL 0.5 1 zplane -0.04 0.04\n\
+             fix 1 all nve/sphere\nrun 10\n"
+        );
+        let tmp = tempfile::tempdir().expect("tempdir");
+        std::fs::write(tmp.path().join("in.old"), &deck).expect("deck");
+        let mut said = Vec::new();
+        for program in [crate::support::LIGGGHTS, env!("CARGO_BIN_EXE_lmp-rs")] {
+            let out = std::process::Command::new(program)
+                .args(["-in", "in.old", "-log", "log.txt", "-screen", "none"])
+                .current_dir(tmp.path())
+                .output()
+                .expect("run");
+            let log = std::fs::read_to_string(tmp.path().join("log.txt")).unwrap_or_default();
+            let text = format!("{log}{}", String::from_utf8_lossy(&out.stderr));
+            assert!(
+                !out.status.success() || text.contains("ERROR"),
+                "{program} ran {style}"
+            );
+            said.push(text);
+        }
+        assert!(
+            said[0].contains("ERROR: Invalid pair style (./src/force.cpp"),
+            "liggghts: {}",
+            said[0]
+        );
+        assert!(
+            said[1].contains("Invalid pair style"),
+            "lmp-rs: {}",
+            said[1]
+        );
+    }
+}

@@ -323,6 +323,30 @@ pub fn communicate(cmd: &Command, comm_vel: &mut bool) -> Result<(), Diagnostic>
     Ok(())
 }
 
+/// The classic LAMMPS granular pair styles, which LIGGGHTS 2.x had and 3.8.0 no longer
+/// knows.
+const CLASSIC_GRAN: &[&str] = &["gran/hooke", "gran/hooke/history", "gran/hertz/history"];
+
+/// `pair_style gran/hooke|gran/hooke/history|gran/hertz/history ...` in a deck written
+/// for LIGGGHTS (`atom_style granular`, LIGGGHTS's name of the style): LIGGGHTS 3.8.0's
+/// Force::create_pair refuses it with "Invalid pair style", as it does the old tutorial
+/// syntax `pair_style gran/hertz/history kn kt γn γt μ flag`.
+pub fn check_pair_style_in_liggghts_deck(
+    cmd: &Command,
+    granular_atom_style: bool,
+) -> Result<(), Diagnostic> {
+    let Some(style) = cmd.args.first().filter(|_| cmd.name.text == "pair_style") else {
+        return Ok(());
+    };
+    if granular_atom_style && CLASSIC_GRAN.contains(&style.text.as_str()) {
+        return Err(Diagnostic::error_at(style.span, "Invalid pair style").with_help(format!(
+            "LIGGGHTS 3.8.0 has no pair style {}: its granular model is `pair_style gran model hertz|hooke ...` (with `atom_style sphere` the deck is read as LAMMPS's)",
+            style.text
+        )));
+    }
+    Ok(())
+}
+
 /// Whether the deck is a LIGGGHTS deck (LIGGGHTS's pair style, walls or material
 /// properties): its runs then print LIGGGHTS's log layout (engine/liggghts_log.rs).
 pub fn is_liggghts_deck(phys: &crate::engine::physics::Physics) -> bool {
