@@ -174,3 +174,45 @@ fn mesh_stl_without_meshes_warns_as_liggghts() {
         b"solid LIGGGHTS_STL_EXPORT\nendsolid LIGGGHTS_STL_EXPORT\n"
     );
 }
+
+/// `emit --dialect liggghts` writes the mesh/stl dumps back, and liggghts run on the
+/// emitted in.mesh_stl writes the golden's 36 STL files byte for byte.
+#[test]
+fn emitted_mesh_stl_deck_runs_the_same_in_liggghts() {
+    let meshes = repo().join("lammps_decks/liggghts/meshes");
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let emit = Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+        .args(["emit", "--dialect", "liggghts", "-in"])
+        .arg(repo().join("lammps_decks/liggghts/in.mesh_stl"))
+        .args(["-var", "mesh"])
+        .arg(meshes.join("floor_grid.stl"))
+        .args(["-var", "mesh2"])
+        .arg(meshes.join("valley.stl"))
+        .arg("-o")
+        .arg(tmp.path())
+        .output()
+        .expect("lmp-rs emit");
+    assert!(
+        emit.status.success(),
+        "{}",
+        String::from_utf8_lossy(&emit.stderr)
+    );
+    let deck = std::fs::read_to_string(tmp.path().join("in.liggghts")).expect("deck");
+    assert_eq!(deck.matches(" mesh/stl ").count(), 6, "{deck}");
+    let out = Command::new(crate::support::LIGGGHTS)
+        .args([
+            "-in",
+            "in.liggghts",
+            "-log",
+            "log.txt",
+            "-screen",
+            "/dev/null",
+        ])
+        .current_dir(tmp.path())
+        .output()
+        .expect("liggghts");
+    assert!(out.status.success(), "liggghts failed on the emitted deck");
+    let gold = stl_files(&repo().join("golden/liggghts_mesh_stl"));
+    assert_eq!(gold.len(), 36);
+    assert_eq!(stl_files(tmp.path()), gold);
+}
