@@ -149,9 +149,10 @@ pub(super) fn insertion(v: &View, w: &[&str], l: &Line) -> Result<String, Diagno
     if rwords.first().map(String::as_str) == Some("cylinder")
         && counts.iter().filter(|n| **n > 0).count() > 1
     {
-        // seen on Debian's lmp: the second pour's first insertion aborts ("corrupted
-        // double-linked list") once the first has filled the cylinder
-        return Err(refuse(l, "several templates into a z cylinder: LAMMPS 2021 aborts when a second fix pour fills a z-cylinder region the first one has filled"));
+        // seen on Debian's lmp: with in.insert_pack's z-cylinder fill (59 + 338 spheres)
+        // the second pour's first insertion aborts ("corrupted double-linked list"); a
+        // small fill (10 + 20) runs. Where the limit lies is not known, so none is written
+        return Err(refuse(l, "several templates into a z cylinder: Debian's LAMMPS 2021 aborted when a second fix pour filled a z-cylinder region the first had filled (59 + 338 spheres; 10 + 20 ran)"));
     }
     let mut text: String = notes.iter().map(|n| format!("# {n}\n")).collect();
     for (k, (t, n)) in tpl.iter().zip(&counts).enumerate() {
