@@ -156,6 +156,8 @@ pub(super) fn translate(lines: &[Line]) -> Result<Vec<Line>, Diagnostic> {
         ..Deck::default()
     };
     let mut out = Vec::with_capacity(lines.len());
+    let mut topups: Vec<(i64, super::liggghts_pour::TopUp)> = Vec::new();
+    let mut step = 0i64;
     let push = |out: &mut Vec<Line>, l: &Line, text: String| {
         out.push(Line {
             text,
@@ -226,16 +228,7 @@ pub(super) fn translate(lines: &[Line]) -> Result<Vec<Line>, Diagnostic> {
                 );
             }
             ("fix", "particledistribution/discrete") => {
-                let n: usize = w.get(4).and_then(|x| x.parse().ok()).unwrap_or(0);
-                let mut v = Vec::new();
-                for k in 0..n {
-                    let (id, wt) = (w.get(5 + 2 * k), w.get(6 + 2 * k));
-                    let t = d.templates.iter().find(|t| Some(&t.0.as_str()) == id);
-                    match (t, wt) {
-                        (Some(t), Some(wt)) => v.push((t.1, num(wt, l)?)),
-                        _ => return Err(refuse(l, "a template of the distribution is missing")),
-                    }
-                }
+                let v = distribution(&d, &w, l)?;
                 d.dists.push((w[0].to_string(), v));
                 push(
                     &mut out,
@@ -246,11 +239,23 @@ pub(super) fn translate(lines: &[Line]) -> Result<Vec<Line>, Diagnostic> {
                     ),
                 );
             }
-            ("fix", "insert/pack" | "insert/rate/region") => push(
-                &mut out,
-                l,
-                super::liggghts_pour::insertion(&d_view(&d), &w, l)?,
-            ),
+            ("fix", "insert/pack" | "insert/rate/region") => {
+                let (text, topup) = super::liggghts_pour::insertion(&d_view(&d), &w, l)?;
+                // LIGGGHTS's first insertion is on the next step, as the pours'
+                topups.extend(topup.map(|t| (step, t)));
+                push(&mut out, l, text)
+            }
+            ("reset_timestep", _) => {
+                if !topups.is_empty() {
+                    return Err(refuse(
+                        l,
+                        "reset_timestep with insert/pack top-ups is not translated",
+                    ));
+                }
+                step = num(w.first().copied().unwrap_or(""), l)? as i64;
+                out.push(l.clone());
+            }
+            ("run", _) => run_with_top_ups(l, &w, &mut step, &mut topups, &mut out)?,
             ("fix", "check/timestep/gran") => {
                 d.dropped.push(w[0].to_string());
                 push(&mut out, l, format!("# {} (not expressible: LAMMPS 2021 has no time-step check; dropped with its thermo columns)", l.text));
@@ -295,6 +300,52 @@ pub(super) fn translate(lines: &[Line]) -> Result<Vec<Line>, Diagnostic> {
     Ok(out)
 }
 
+/// `run N` of a deck whose insert/pack tops its region up: the run split before each of
+/// LIGGGHTS's insertion steps, with the top-up's pours between the parts.
+fn run_with_top_ups(
+    l: &Line,
+    w: &[&str],
+    step: &mut i64,
+    topups: &mut [(i64, super::liggghts_pour::TopUp)],
+    out: &mut Vec<Line>,
+) -> Result<(), Diagnostic> {
+    let n = num(w.first().copied().unwrap_or(""), l)? as i64;
+    if topups.is_empty() {
+        *step += n;
+        out.push(l.clone());
+        return Ok(());
+    }
+    if w.len() > 1 {
+        return Err(refuse(
+            l,
+            "a run with keywords and insert/pack top-ups is not translated",
+        ));
+    }
+    let line = |text: String| Line { text, ..l.clone() };
+    let end = *step + n;
+    loop {
+        // the next top-up: LIGGGHTS inserts at s0 + 1 + m·every
+        let next = topups
+            .iter()
+            .enumerate()
+            .map(|(i, (s0, t))| (s0 + (t.done + 1) * t.every, i))
+            .min();
+        let Some((at, i)) = next.filter(|(at, _)| *at < end) else {
+            break;
+        };
+        if at > *step {
+            out.push(line(format!("run {}", at - *step)));
+            *step = at;
+        }
+        out.push(line(topups[i].1.block(at + 1)));
+    }
+    if end > *step {
+        out.push(line(format!("run {}", end - *step)));
+    }
+    *step = end;
+    Ok(())
+}
+
 /// LIGGGHTS fixes the translation does not rewrite (and LAMMPS lacks).
 const LIGGGHTS_ONLY_FIXES: &[&str] = &[
     "mesh/surface",
@@ -331,6 +382,21 @@ fn d_view(d: &Deck) -> View<'_> {
             .collect(),
         regions: &d.regions,
     }
+}
+
+/// `fix ID g particledistribution/discrete SEED N t1 w1 ...`: its templates and weights.
+fn distribution(d: &Deck, w: &[&str], l: &Line) -> Result<Vec<(Template, f64)>, Diagnostic> {
+    let n: usize = w.get(4).and_then(|x| x.parse().ok()).unwrap_or(0);
+    let mut v = Vec::new();
+    for k in 0..n {
+        let (id, wt) = (w.get(5 + 2 * k), w.get(6 + 2 * k));
+        let t = d.templates.iter().find(|t| Some(&t.0.as_str()) == id);
+        match (t, wt) {
+            (Some(t), Some(wt)) => v.push((t.1, num(wt, l)?)),
+            _ => return Err(refuse(l, "a template of the distribution is missing")),
+        }
+    }
+    Ok(v)
 }
 
 /// `fix ID all property/global NAME kind ... values`.

@@ -59,8 +59,62 @@ fn split(n: usize, f: &[f64]) -> Vec<usize> {
     out
 }
 
-/// The insertion fix as pours, with its comment.
-pub(super) fn insertion(v: &View, w: &[&str], l: &Line) -> Result<String, Diagnostic> {
+/// insert/pack's top-ups to `particles_in_region N` every `every` steps: before each of
+/// LIGGGHTS's insertion steps the run is split and new pours add the deficit, counted by
+/// `count(group, region)` (LIGGGHTS counts the spheres whose centre is in the region).
+pub(super) struct TopUp {
+    id: String,
+    group: String,
+    region: String,
+    target: usize,
+    pub every: i64,
+    /// Per template: type, seed, the pour's words after the seed, number fraction.
+    pours: Vec<(usize, i64, String, f64)>,
+    /// Top-ups written so far.
+    pub done: i64,
+}
+
+impl TopUp {
+    /// The commands of the next top-up (written just before LIGGGHTS's insertion step
+    /// `step`: a pour defined now inserts on the next step).
+    pub fn block(&mut self, step: i64) -> String {
+        self.done += 1;
+        let (id, m) = (&self.id, self.done);
+        let mut s = format!(
+            "# LIGGGHTS insert/pack {id}: top-up at step {step} to {} spheres in region {}
+variable {id}_need equal {}-count({},{})
+",
+            self.target, self.region, self.target, self.group, self.region
+        );
+        let last = self.pours.len().saturating_sub(1);
+        let mut before = String::new();
+        for (k, (ty, seed, rest, f)) in self.pours.iter().enumerate() {
+            let n = if k == last {
+                format!("v_{id}_need{before}")
+            } else {
+                format!("round(v_{id}_need*{})", g(*f))
+            };
+            s.push_str(&format!(
+                "variable {id}_n{k} equal {n}
+"
+            ));
+            before.push_str(&format!("-v_{id}_n{k}"));
+            s.push_str(&format!(
+                "if \"${{{id}_n{k}}} > 0\" then \"fix {id}_{m}_{k} {} pour ${{{id}_n{k}}} {ty} {} {rest}\"\n",
+                self.group,
+                seed + 100 * m
+            ));
+        }
+        s.trim_end().to_string()
+    }
+}
+
+/// The insertion fix as pours, with its comment (and insert/pack's top-ups, if any).
+pub(super) fn insertion(
+    v: &View,
+    w: &[&str],
+    l: &Line,
+) -> Result<(String, Option<TopUp>), Diagnostic> {
     let (id, group, style) = (w[0], w[1], w[2]);
     let at = |kw: &str| w.iter().position(|x| *x == kw);
     let dist_id = at("distributiontemplate")
@@ -105,8 +159,13 @@ pub(super) fn insertion(v: &View, w: &[&str], l: &Line) -> Result<String, Diagno
         "LIGGGHTS {style} {id} as fix pour: {total} spheres in all, by number fraction per template, into region {region} with overlap checks"
     )];
     let every = at("insert_every").and_then(|k| w.get(k + 1)).copied();
-    if style == "insert/pack" && every.is_some_and(|e| e != "once") {
-        notes.push(format!("not expressible: the top-ups to the target every {} steps (pour inserts the count once)", every.unwrap_or("")));
+    let every_n = every.and_then(|e| e.parse::<i64>().ok()).filter(|n| *n > 0);
+    let topup = style == "insert/pack" && every_n.is_some();
+    let by_count = at("particles_in_region").is_some();
+    if topup && by_count {
+        notes.push(format!("the top-ups to the target every {} steps: the runs are split before LIGGGHTS's insertion steps and pours add the deficit count(group,region), by number fraction", every.unwrap_or("")));
+    } else if topup {
+        notes.push(format!("not expressible: the top-ups every {} steps to a volume or mass in the region (pour inserts the count once)", every.unwrap_or("")));
     }
     if style == "insert/rate/region" {
         notes.push("not expressible: the particle rate and insert_every (pour inserts a batch each time the previous one has fallen out of the region)".into());
@@ -155,28 +214,41 @@ pub(super) fn insertion(v: &View, w: &[&str], l: &Line) -> Result<String, Diagno
         return Err(refuse(l, "several templates into a z cylinder: Debian's LAMMPS 2021 aborted when a second fix pour filled a z-cylinder region the first had filled (59 + 338 spheres; 10 + 20 ran)"));
     }
     let mut text: String = notes.iter().map(|n| format!("# {n}\n")).collect();
+    let mut pours = Vec::new();
     for (k, (t, n)) in tpl.iter().zip(&counts).enumerate() {
-        if *n == 0 {
-            continue;
-        }
         let v_one = 4.0 / 3.0 * PI * t.0.powi(3);
         // enough volume fraction for the whole count in one batch
-        let frac = (*n as f64 * v_one / vol * 1.000001).min(1.0);
-        text.push_str(&format!(
-            "fix {id}_{k} {group} pour {n} {} {} region {region} diam one {} dens {} {} vol {} 1000{vtext}\n",
-            t.2,
-            seed + k as i64,
+        let frac = (*n.max(&1) as f64 * v_one / vol * 1.000001).min(1.0);
+        let rest = format!(
+            "region {region} diam one {} dens {} {} vol {} 1000{vtext}",
             g(2.0 * t.0),
             g(t.1),
             g(t.1),
             g(frac)
-        ));
+        );
+        pours.push((t.2, seed + k as i64, rest.clone(), nfrac[k]));
+        if *n > 0 {
+            text.push_str(&format!(
+                "fix {id}_{k} {group} pour {n} {} {} {rest}\n",
+                t.2,
+                seed + k as i64
+            ));
+        }
     }
+    let topup = (topup && by_count).then(|| TopUp {
+        id: id.to_string(),
+        group: group.to_string(),
+        region: region.to_string(),
+        target: total,
+        every: every_n.unwrap_or(1),
+        pours,
+        done: 0,
+    });
     // LAMMPS's thermo ke is its temperature's: with the atoms counted when the run starts
     // (none yet) it stays 0 (LIGGGHTS's ke is ½ Σ m v²); lost atoms are ignored as in
     // LIGGGHTS
     text.push_str("compute_modify thermo_temp dynamic/dof yes\nthermo_modify lost ignore");
-    Ok(text)
+    Ok((text, topup))
 }
 
 #[cfg(test)]

@@ -116,6 +116,19 @@ fn emitted_insertion_inserts_the_same_spheres_in_lammps() {
     }
 }
 
+/// insert/pack's top-ups to 40 in the region every 2500 steps (LIGGGHTS: 40 + 14 + 21):
+/// the emitted deck splits the run and pours the deficit each time; how many are still in
+/// the region when it counts depends on the dynamics, so the total is within 10 %, and
+/// the mass too.
+#[test]
+fn emitted_top_ups_refill_the_region_in_lammps() {
+    let (a, b, text) = both("in.insert_pack", &[]);
+    assert_eq!(text.matches("count(all,ins)").count(), 2, "{text}");
+    assert!(a.n > 60 && b.n > 40, "{a:?} vs {b:?}");
+    assert!(rel(a.n as f64, b.n as f64) < 0.1, "{a:?} vs {b:?}");
+    assert!(rel(a.mass, b.mass) < 0.1, "{a:?} vs {b:?}");
+}
+
 /// A dense fill (volumefraction_region 0.12, 392 spheres) settled for 0.3 s: the count
 /// within one (LIGGGHTS rounds its count with a draw), the mass within 1 %, every sphere
 /// in the bed (below 1 cm) in both, and the bed's centre of mass within 2 %.
@@ -149,7 +162,8 @@ fn emitted_deck_says_what_lammps_cannot_express() {
     assert!(ok, "{err}");
     let text = std::fs::read_to_string(tmp.path().join("in.lammps")).expect("deck");
     for want in [
-        "not expressible: the top-ups to the target every 2500 steps",
+        "the top-ups to the target every 2500 steps: the runs are split",
+        "variable ins_need equal 40-count(all,ins)",
         "not expressible: omega",
         "atom_style sphere",
         "pair_style granular",
