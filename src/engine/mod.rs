@@ -363,6 +363,11 @@ impl Executor for Engine {
             handler(self, cmd, env)?;
             return Ok(Flow::Continue);
         }
+        self.check_unfix_dumped_mesh(cmd)?;
+        physics::pair::liggghts::check_pair_style_in_liggghts_deck(
+            cmd,
+            self.granular_atom_style_at.is_some(),
+        )?;
         match name {
             "communicate" => physics::pair::liggghts::communicate(cmd, &mut self.world.comm_vel)?,
             "thermo" => self.cmd_thermo(cmd)?,
@@ -372,6 +377,7 @@ impl Executor for Engine {
             "uncompute" => self.cmd_uncompute(cmd)?,
             "compute_modify" => self.cmd_compute_modify(cmd)?,
             "dump" => self.cmd_dump(cmd, env)?,
+            "dump_modify" if self.is_stl_dump_modify(cmd) => self.cmd_dump_modify_stl(cmd, env)?,
             "dump_modify" => self.cmd_dump_modify(cmd)?,
             "undump" => self.cmd_undump(cmd)?,
             "write_dump" => self.cmd_write_dump(cmd, env)?,

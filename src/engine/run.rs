@@ -315,6 +315,7 @@ impl Engine {
             self.physics_setup(flags, &mut env.vars)
                 .map_err(|d| d.with_span(cmd.name.span))?;
             self.check_thermo_init(&env.vars)
+                .and_then(|_| self.check_stl_dumps_init())
                 .map_err(|d| d.with_span(cmd.name.span))?;
             self.check_coord_computes()
                 .and_then(|_| self.ave_chunk_init())
@@ -384,6 +385,7 @@ impl Engine {
         self.physics_setup(flags, &mut env.vars)
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.check_thermo_init(&env.vars)
+            .and_then(|_| self.check_stl_dumps_init())
             .map_err(|d| d.with_span(cmd.name.span))?;
         self.check_coord_computes()
             .map_err(|d| d.with_span(cmd.name.span))?;
