@@ -441,6 +441,7 @@ mod engine_agreement {
         );
         add(Kind::Fix, crate::engine::physics::liggghts_insert::STYLES);
         add(Kind::Fix, crate::engine::physics::MESH_STYLES);
+        add(Kind::Fix, crate::engine::physics::MESH_MOVE_STYLES);
         add(Kind::PairStyle, pair_styles);
         add(Kind::Region, regions);
         add(Kind::Compute, computes);

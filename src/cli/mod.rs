@@ -177,8 +177,10 @@ pub fn parse_run_args(args: &[String]) -> Result<RunArgs, CliError> {
             }
             "-var" | "-v" => {
                 let name = value(i, flag)?;
-                let mut vals = Vec::new();
-                let mut k = i + 2;
+                // LAMMPS takes the first value whatever it is (`-var d -0.3`), the
+                // others up to the next word starting with '-'
+                let mut vals: Vec<String> = args.get(i + 2).cloned().into_iter().collect();
+                let mut k = i + 2 + vals.len();
                 while k < args.len() && !args[k].starts_with('-') {
                     vals.push(args[k].clone());
                     k += 1;

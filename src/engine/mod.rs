@@ -403,6 +403,11 @@ impl Executor for Engine {
                     env.out.message(&msg);
                 }
             }
+            "fix" if physics::is_move_mesh_fix(cmd) => {
+                for line in self.physics.fix_move_mesh(cmd, &self.world)? {
+                    env.out.message(&line);
+                }
+            }
             "fix" if physics::is_mesh_fix(cmd) => {
                 for line in self.physics.fix_mesh_surface(cmd, &self.world)? {
                     env.out.screen_line(&line);

@@ -61,8 +61,10 @@ fn styles_lists_lammps_and_liggghts_names_with_their_status() {
     };
     assert!(row("fix", "ave/time").contains("partial"));
     assert!(row("fix", "nve/sphere").contains("supported"));
-    // a LIGGGHTS-only style lmp-rs lacks (insert/pack landed in #18, insert/stream in #19)
-    assert!(row("fix", "move/mesh").contains("unknown   LIGGGHTS"));
+    // a LIGGGHTS-only style lmp-rs lacks (insert/pack landed in #18, insert/stream and
+    // move/mesh in #19)
+    assert!(row("fix", "move/mesh/gran").contains("unknown   LIGGGHTS"));
+    assert!(row("fix", "move/mesh").contains("partial   LIGGGHTS"));
     assert!(row("fix", "insert/stream").contains("partial   LIGGGHTS"));
     assert!(row("fix", "insert/pack").contains("LIGGGHTS"));
     assert!(row("pair_style", "hybrid").contains("LAMMPS+LIGGGHTS"));

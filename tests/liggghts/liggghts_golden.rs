@@ -175,7 +175,28 @@ fn liggghts_cylinder_walls_bit_identical() {
 /// scaled and rotated, hertz and hooke, history and no_history.
 #[test]
 fn liggghts_mesh_walls_bit_identical() {
-    run(|n| n.starts_with("liggghts_mesh"));
+    run(|n| {
+        n.starts_with("liggghts_mesh")
+            && !n.starts_with("liggghts_mesh_move")
+            && !n.starts_with("liggghts_mesh_stress")
+    });
+}
+
+/// Moving meshes (fix move/mesh: linear, linear/variable, wiggle, rotate,
+/// rotate/variable, riggle; two superposed; unfixed and replaced): the floor's node
+/// velocities drag the spheres through the wall contact
+/// (lammps_decks/liggghts/in.mesh_move).
+#[test]
+fn liggghts_moving_mesh_bit_identical() {
+    run(|n| n.starts_with("liggghts_mesh_move"));
+}
+
+/// fix mesh/surface/stress: the force and torque on the floor (f_cad[1..6]) and its
+/// reference point (f_cad[7..9], which moves with a moving mesh) as thermo columns,
+/// every value bit-identical.
+#[test]
+fn liggghts_mesh_stress_bit_identical() {
+    run(|n| n.starts_with("liggghts_mesh_stress"));
 }
 
 /// Shrink-wrapped boxes (boundary m m m) that LIGGGHTS enlarges to the nodes of its

@@ -48,7 +48,10 @@ use self::contact::stability;
 use self::contact::validate;
 use self::fix::pour;
 use self::fix::{Fix, Gravity};
-pub use self::liggghts_mesh::{is_mesh_fix, SCREEN_ONLY, STYLES as MESH_STYLES};
+pub use self::liggghts_mesh::{
+    is_mesh_fix, is_move_mesh_fix, MOVE_STYLES as MESH_MOVE_STYLES, SCREEN_ONLY,
+    STYLES as MESH_STYLES,
+};
 pub(crate) use self::pair::PairStyle;
 use self::pair::{liggghts, liggghts_props};
 pub use self::query::PairLocalRow;
@@ -242,6 +245,7 @@ impl Physics {
                 }
                 match self.fixes.iter().position(|f| f.id == id.text) {
                     Some(k) => {
+                        self.unfix_mesh(k, cmd)?;
                         self.fixes.remove(k);
                         Ok(true)
                     }

@@ -10,6 +10,7 @@
 
 use super::{fix_style_any, FixStyle};
 use crate::diag::Diagnostic;
+use crate::engine::physics::mesh::motion::{Motion, Stress, Wear};
 use crate::engine::physics::mesh::TriMesh;
 use crate::engine::setup::args;
 use crate::engine::state::system::Domain;
@@ -23,6 +24,12 @@ pub(crate) const REGISTRY: &[Entry] = &[
         Fix,
         Partial,
         "LIGGGHTS static STL meshes (ASCII and binary): type, verbose, heal, precision, move, rotate, scale, curvature, curvature_tolerant; its topology, quality checks and messages",
+    ),
+    e(
+        "mesh/surface/stress",
+        Fix,
+        Partial,
+        "LIGGGHTS: mesh/surface's keywords, then reference_point, stress on/off, wear finnie/off; f_ID[1..9]: force, torque about the reference point, the reference point (it moves with the mesh)",
     ),
     e(
         "mesh/surface/planar",
@@ -44,6 +51,10 @@ pub struct MeshSurface {
     pub set_up: bool,
     /// The style word: setup errors point at it.
     at: Word,
+    /// Node velocities, movers and rebuild state (mesh/motion.rs).
+    pub motion: Motion,
+    /// `mesh/surface/stress`'s module.
+    pub stress: Option<Stress>,
 }
 
 fn err(id: &str, w: &Word, why: &str) -> Diagnostic {
@@ -147,11 +158,28 @@ impl MeshSurface {
             mesh.precision = x;
         }
         let lines = read_mesh(idt, fname, &mut mesh, p1.heal)?;
+        let k0 = k;
         k = pass2(idt, a, k, &mut mesh)?;
+        let manipulated = k > k0;
         let Some(atom_type) = p1.atom_type else {
             return Err(err(idt, style, "expecting keyword 'type'"));
         };
-        k = pass3(idt, a, k, &mut mesh)?;
+        let mut motion = Motion::new();
+        k = pass3(
+            idt,
+            a,
+            k,
+            &mut mesh,
+            &mut motion,
+            style.text == "mesh/surface",
+        )?;
+        let mut stress = None;
+        let mut warnings = Vec::new();
+        if style.text == "mesh/surface/stress" {
+            let (s, w) = parse_stress(idt, a, &mut k, manipulated)?;
+            stress = Some(s);
+            warnings = w;
+        }
         if let Some(w) = a.get(k) {
             return Err(err(
                 idt,
@@ -167,7 +195,13 @@ impl MeshSurface {
             planar: style.text == "mesh/surface/planar",
             set_up: false,
             at: style.clone(),
+            motion,
+            stress,
         };
+        let mut fix = fix;
+        fix.init_surface_vel();
+        let mut lines = lines;
+        lines.extend(warnings);
         Ok((fix, lines))
     }
 
@@ -376,7 +410,14 @@ fn pass2(id: &str, a: &[Word], mut k: usize, mesh: &mut TriMesh) -> Result<usize
 }
 
 /// Pass 3 (FixMeshSurface): curvature, curvature_tolerant.
-fn pass3(id: &str, a: &[Word], mut k: usize, mesh: &mut TriMesh) -> Result<usize, Diagnostic> {
+fn pass3(
+    id: &str,
+    a: &[Word],
+    mut k: usize,
+    mesh: &mut TriMesh,
+    motion: &mut Motion,
+    plain: bool,
+) -> Result<usize, Diagnostic> {
     while let Some(w) = a.get(k) {
         match w.text.as_str() {
             "curvature" => {
@@ -407,7 +448,25 @@ fn pass3(id: &str, a: &[Word], mut k: usize, mesh: &mut TriMesh) -> Result<usize
                 };
                 k += 2;
             }
-            "surface_vel" | "surface_ang_vel" | "extrude_planar" => {
+            "surface_vel" => {
+                if a.len() < k + 4 {
+                    return Err(err(id, w, "not enough arguments"));
+                }
+                let mut v = [0.0; 3];
+                for d in 0..3 {
+                    let x = &a[k + 1 + d];
+                    if x.text.starts_with("v_") {
+                        return Err(Diagnostic::error_at(
+                            x.span,
+                            "fix mesh/surface 'surface_vel' from variables is not supported by lmp-rs yet",
+                        ));
+                    }
+                    v[d] = args::float(x, "surface_vel")?;
+                }
+                motion.surface_vel = Some(v);
+                k += 4;
+            }
+            "surface_ang_vel" | "extrude_planar" => {
                 return Err(Diagnostic::error_at(
                     w.span,
                     format!(
@@ -416,12 +475,193 @@ fn pass3(id: &str, a: &[Word], mut k: usize, mesh: &mut TriMesh) -> Result<usize
                     ),
                 ))
             }
+            _ if plain => {
+                return Err(err(
+                    id,
+                    w,
+                    &format!("unknown keyword or wrong keyword order: {}", w.text),
+                ))
+            }
             _ => break,
         }
     }
     Ok(k)
 }
 
+/// MeshModuleStress's keywords: reference_point, stress on/off, wear finnie/off.
+fn parse_stress(
+    id: &str,
+    a: &[Word],
+    k: &mut usize,
+    manipulated: bool,
+) -> Result<(Stress, Vec<String>), Diagnostic> {
+    let mut s = Stress::default();
+    let mut warnings = Vec::new();
+    let mut on = true;
+    let mut wear = false;
+    let short = |w: &Word| Diagnostic::error_at(w.span, "not enough arguments");
+    while let Some(w) = a.get(*k) {
+        match w.text.as_str() {
+            "reference_point" => {
+                if a.len() < *k + 4 {
+                    return Err(short(w));
+                }
+                if manipulated {
+                    warnings.push("WARNING: Mesh for fix mesh/surface/stress has been scaled, moved, or rotated.\nPlease note that values for 'reference_point' refer to the scaled, moved, or rotated configuration (./src/mesh_module_stress.cpp:106)".to_string());
+                }
+                for d in 0..3 {
+                    s.p_ref[d] = args::float(&a[*k + 1 + d], "reference_point")?;
+                }
+                *k += 4;
+            }
+            "stress" | "wear" => {
+                let Some(v) = a.get(*k + 1) else {
+                    return Err(short(w));
+                };
+                match (w.text.as_str(), v.text.as_str()) {
+                    ("stress", "on") => on = true,
+                    ("stress", "off") => on = false,
+                    ("wear", "finnie") => wear = true,
+                    ("wear", "off") => wear = false,
+                    ("stress", _) => {
+                        return Err(Diagnostic::error_at(
+                            v.span,
+                            "expecting 'on' or 'off' as stress argument",
+                        ))
+                    }
+                    _ => {
+                        return Err(Diagnostic::error_at(
+                            v.span,
+                            "expecting 'finnie' or 'off' as wear argument",
+                        ))
+                    }
+                }
+                *k += 2;
+            }
+            _ => break,
+        }
+    }
+    if !on {
+        return Err(err(
+            id,
+            &a[2],
+            "'stress off' is not supported by lmp-rs yet",
+        ));
+    }
+    if wear {
+        s.wear = Some(Wear::default());
+    }
+    Ok((s, warnings))
+}
+
+impl MeshSurface {
+    /// FixMeshSurface::initVel (constant `surface_vel`): each node's velocity is the
+    /// surface velocity's part in the element's plane, scaled to its full magnitude.
+    fn init_surface_vel(&mut self) {
+        let Some(cv) = self.motion.surface_vel else {
+            return;
+        };
+        let mag = |v: &[f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let vmag = mag(&cv);
+        let v: Vec<[[f64; 3]; 3]> = self
+            .mesh
+            .tris
+            .iter()
+            .map(|t| {
+                let n = t.surface_norm;
+                let scp = cv[0] * n[0] + cv[1] * n[1] + cv[2] * n[2];
+                let tmp = [n[0] * scp, n[1] * scp, n[2] * scp];
+                let mut e = [cv[0] - tmp[0], cv[1] - tmp[1], cv[2] - tmp[2]];
+                let m = mag(&e);
+                if m > 0. {
+                    let inv = 1. / m;
+                    e = [inv * e[0], inv * e[1], inv * e[2]];
+                    e = [e[0] * vmag, e[1] * vmag, e[2] * vmag];
+                }
+                [e; 3]
+            })
+            .collect();
+        self.motion.v = Some(v);
+    }
+
+    /// The per-run init of the stress module: k_finnie for wear (MeshModuleStress::init).
+    pub fn stress_init(
+        &mut self,
+        props: &crate::engine::physics::pair::liggghts_props::Props,
+        ntypes: usize,
+    ) -> Result<(), Diagnostic> {
+        let n = self.mesh.tris.len();
+        let Some(s) = &mut self.stress else {
+            return Ok(());
+        };
+        s.f.resize(n, [0.0; 3]);
+        if let Some(w) = &mut s.wear {
+            w.k = props.per_type_pair("k_finnie", ntypes, "meshmodule/stress")?;
+            w.n1 = ntypes + 1;
+            w.wear.resize(n, 0.0);
+            w.step.resize(n, 0.0);
+        }
+        Ok(())
+    }
+
+    /// MeshModuleStress::pre_force, and the clearing of the reverse-communicated
+    /// per-element values (FixMesh::pre_force and setup_pre_force).
+    pub fn stress_pre_force(&mut self, step: bool) {
+        let Some(s) = &mut self.stress else {
+            return;
+        };
+        if step {
+            s.f_old = s.f_total;
+            s.t_old = s.t_total;
+            s.f_total = [0.0; 3];
+            s.t_total = [0.0; 3];
+            s.updated = false;
+        }
+        s.f.iter_mut().for_each(|f| *f = [0.0; 3]);
+        if let Some(w) = &mut s.wear {
+            w.step.iter_mut().for_each(|x| *x = 0.0);
+        }
+    }
+}
+
 impl FixStyle for MeshSurface {
+    /// MeshModuleStress::calc_total_force: the step's wear added, the totals current.
+    fn final_integrate(
+        &mut self,
+        _atoms: &mut crate::engine::state::system::Atoms,
+        _g: u32,
+        _dtf: f64,
+    ) {
+        if let Some(s) = &mut self.stress {
+            if let Some(w) = &mut s.wear {
+                for (a, b) in w.wear.iter_mut().zip(w.step.iter_mut()) {
+                    *a += *b;
+                    *b = 0.0;
+                }
+            }
+            s.updated = true;
+        }
+    }
+
+    fn forces_reneighbor(&self, ntimestep: i64) -> bool {
+        self.motion.next_reneighbor == ntimestep
+    }
+
+    /// f_ID[1..9]: total force, torque about p_ref, p_ref.
+    fn vector(&self, i: usize) -> Option<f64> {
+        let s = self.stress.as_ref()?;
+        let (f, t) = if s.updated {
+            (s.f_total, s.t_total)
+        } else {
+            (s.f_old, s.t_old)
+        };
+        match i {
+            1..=3 => Some(f[i - 1]),
+            4..=6 => Some(t[i - 4]),
+            7..=9 => Some(s.p_ref[i - 7]),
+            _ => None,
+        }
+    }
+
     fix_style_any!();
 }

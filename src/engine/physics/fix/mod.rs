@@ -30,6 +30,7 @@ mod insert_region;
 pub mod insert_stream;
 pub mod mesh_surface;
 mod move_;
+pub mod move_mesh;
 mod nve;
 mod nve_sphere;
 pub mod pour;
@@ -295,6 +296,7 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     insert_stream::REGISTRY,
     check_timestep_gran::REGISTRY,
     mesh_surface::REGISTRY,
+    move_mesh::REGISTRY,
     heat_gran::REGISTRY,
     adapt::REGISTRY,
 ];

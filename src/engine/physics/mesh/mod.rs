@@ -6,6 +6,7 @@
 //! checks) and the sphere contact (contact.rs). All in LIGGGHTS's arithmetic order.
 
 pub mod contact;
+pub mod motion;
 pub mod topology;
 
 /// LIGGGHTS's default node precision (multi_node_mesh.h EPSILON_PRECISION).
@@ -79,6 +80,8 @@ pub struct Tri {
     pub neighs: Vec<usize>,
     pub edge_active: [bool; 3],
     pub corner_active: [bool; 3],
+    /// TriMesh::calcArea at the last recalculation (not turned with the mesh).
+    pub area: f64,
 }
 
 /// A surface mesh; element ids are the indices (LIGGGHTS numbers them from 0 in file
@@ -141,6 +144,7 @@ impl TriMesh {
             neighs: Vec::new(),
             edge_active: [true; 3],
             corner_active: [true; 3],
+            area: 0.0,
         };
         if dedup && self.tris.iter().any(|o| shared_nodes(self, o, &t) == 3) {
             return false;
@@ -188,18 +192,39 @@ impl TriMesh {
     pub fn rotate_deg(&mut self, axis: [f64; 3], angle: f64) {
         #[allow(clippy::approx_constant)]
         let phi = angle * 3.14159265 / 180.0;
+        self.rotate(phi, axis, [0.0; 3]);
+    }
+
+    /// MultiNodeMesh::rotate(dAngle, axis, p) as TrackingMesh does it: the nodes turned
+    /// by `phi` (radians) about `axis` through `p`, the centres recomputed, and the
+    /// element vectors that are not rotation invariant (edge vectors, edge normals,
+    /// surface normal) turned by the same quaternion; LIGGGHTS recomputes them from
+    /// the nodes only at the next reneighbouring of a moving mesh.
+    pub fn rotate(&mut self, phi: f64, axis: [f64; 3], p: [f64; 3]) {
         let mut a = axis;
         div(&mut a, mag(&axis));
         let (s, c) = ((phi * 0.5).sin(), (phi * 0.5).cos());
         let q = [c, a[0] * s, a[1] * s, a[2] * s];
+        let trans = dot(&p, &p) > 0.;
         for t in &mut self.tris {
             let mut ctr = [0.0; 3];
             for n in &mut t.node {
+                if trans {
+                    *n = sub(n, &p);
+                }
                 *n = quat_rotate(n, &q);
+                if trans {
+                    *n = [n[0] + p[0], n[1] + p[1], n[2] + p[2]];
+                }
                 ctr = [n[0] + ctr[0], n[1] + ctr[1], n[2] + ctr[2]];
             }
             div(&mut ctr, 3.0);
             t.center = ctr;
+            for j in 0..3 {
+                t.edge_vec[j] = quat_rotate(&t.edge_vec[j], &q);
+                t.edge_norm[j] = quat_rotate(&t.edge_norm[j], &q);
+            }
+            t.surface_norm = quat_rotate(&t.surface_norm, &q);
         }
     }
 
@@ -251,7 +276,7 @@ pub(crate) fn shared_nodes(m: &TriMesh, a: &Tri, b: &Tri) -> usize {
 }
 
 /// MathExtraLiggghts::vec_quat_rotate: q·(0,v)·q̄ with LAMMPS's quatquat.
-fn quat_rotate(v: &[f64; 3], q: &[f64; 4]) -> [f64; 3] {
+pub(crate) fn quat_rotate(v: &[f64; 3], q: &[f64; 4]) -> [f64; 3] {
     let vq = [0.0, v[0], v[1], v[2]];
     let qc = [q[0], -q[1], -q[2], -q[3]];
     let t = quatquat(q, &vq);
@@ -316,5 +341,7 @@ impl Tri {
             self.edge_norm[i] = en;
         }
         self.obtuse = if self.angle_dot(2) > 0. { 2 } else { -1 };
+        let c = cross(&self.edge_vec[0], &self.edge_vec[1]);
+        self.area = 0.5 * mag(&c) * self.edge_len[0] * self.edge_len[1];
     }
 }

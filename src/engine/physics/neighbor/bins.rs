@@ -151,6 +151,15 @@ impl Bins {
         Ok(b)
     }
 
+    /// The order LIGGGHTS's mesh neighbour lists visit atom `i` in (FixNeighlistMesh
+    /// loops bins x-, then y-, then z-major; ascending index within a bin): its bin's
+    /// (x, y, z) indices, from the last binning.
+    pub fn visit_key(&self, i: usize) -> (i32, i32, i32) {
+        let b = self.atom2bin.get(i).copied().unwrap_or(0);
+        let (mx, my) = (self.mbin[0].max(1), self.mbin[1].max(1));
+        (b % mx, (b / mx) % my, b / (mx * my))
+    }
+
     /// `bin_atoms`: linked lists per bin, ascending index within a bin.
     pub(super) fn bin_atoms(&mut self, p: &Particles) -> Result<(), NeighborError> {
         let nb = (self.mbin[0] * self.mbin[1] * self.mbin[2]) as usize;

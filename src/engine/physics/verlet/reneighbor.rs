@@ -67,6 +67,8 @@ impl Physics {
         for f in &mut self.fixes {
             f.post_rebuild(&world.atoms, skin);
         }
+        self.mesh_rebuilt(domain)?;
+        self.mesh_wall_rebuild(&world.atoms);
         Ok(())
     }
 

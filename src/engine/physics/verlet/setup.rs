@@ -197,7 +197,12 @@ impl Physics {
             self.insert_setup(&domain, world.dt, world.ntypes)?;
         }
         vars.post_integrate(world, true).map_err(Diagnostic::from)?;
-        for f in &mut self.fixes {
+        for k in 0..self.fixes.len() {
+            self.move_mesh_setup(k);
+            if self.mesh_wall_post_force(k, &mut world.atoms, true) {
+                continue;
+            }
+            let f = &mut self.fixes[k];
             if f.post_force_in_setup() {
                 if f.has_vars() {
                     f.update_vars(world, vars, false)?;
@@ -252,6 +257,7 @@ impl Physics {
             self.run.radvary = true;
         }
         self.mesh_setup(world)?;
+        self.mesh_run_setup(world)?;
         let others: Vec<_> = self
             .fixes
             .iter()

@@ -56,17 +56,20 @@ impl Physics {
         let dt = self.run.dt;
         let ftm2v = world.units.ftm2v;
         let ntimestep = world.ntimestep;
-        for f in &mut self.fixes {
+        for k in 0..self.fixes.len() {
+            let f = &mut self.fixes[k];
             if f.has_vars() {
                 f.update_vars(world, vars, true)?;
             }
             f.initial_integrate(&mut world.atoms, ntimestep, dt, ftm2v, Some(&domain));
+            self.move_mesh_step(k);
         }
         if vars.post_integrate_due(ntimestep) {
             vars.post_integrate(world, false)
                 .map_err(Diagnostic::from)?;
         }
-        if self.decide(world) {
+        let rebuilt = self.decide(world);
+        if rebuilt {
             let partners = if self.run.use_history {
                 Some(self.take_history())
             } else {
@@ -85,6 +88,7 @@ impl Physics {
                 self.run.comm.forward_moving(&mut self.run.p);
             }
         }
+        self.mesh_pre_force(ntimestep, rebuilt);
         self.adapt_pre_force(world, vars, false)?;
         self.compute_forces(world, flags, true);
         self.post_force_fixes(world, vars)?;
@@ -111,7 +115,12 @@ impl Physics {
                 self.heat_conduct(k, world.newton_pair);
             }
         }
-        for f in &mut self.fixes {
+        for k in 0..self.fixes.len() {
+            if self.mesh_wall_post_force(k, &mut world.atoms, false) {
+                skip2d = false;
+                continue;
+            }
+            let f = &mut self.fixes[k];
             let role = f.imp.step_role();
             if skip2d && role == StepRole::Enforce2d && !f.has_vars() {
                 skip2d = false;

@@ -55,7 +55,7 @@ pub use self::settings::{
     parse_models, CohesionModel, GranSettings, NormalModel, RollingModel, TangentialModel,
 };
 pub use self::wall::{add_wall, LiggghtsWall, WallGeom};
-pub use self::wall_mesh::MeshWall;
+pub use self::wall_mesh::{MeshFixes, MeshWall};
 
 use crate::diag::Diagnostic;
 use crate::engine::physics::contact::stability::ContactLaw;

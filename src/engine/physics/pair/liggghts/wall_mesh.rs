@@ -19,11 +19,11 @@ use crate::diag::Diagnostic;
 use crate::engine::physics::fix::mesh_surface::MeshSurface;
 use crate::engine::physics::fix::Fix;
 use crate::engine::physics::mesh::contact::{near, resolve};
-use crate::engine::physics::mesh::TriMesh;
+use crate::engine::physics::mesh::motion::Stress;
+use crate::engine::physics::mesh::{cross, dot, mag, Tri, TriMesh};
 use crate::engine::physics::pair::liggghts_props::Props;
 use crate::engine::state::system::Atoms;
 use crate::script::command::{Command, Word};
-use std::sync::Arc;
 
 /// One particle's contact slots with one mesh.
 #[derive(Clone, Debug, Default)]
@@ -61,11 +61,10 @@ impl Slots {
     }
 }
 
-/// One mesh as the wall sees it.
+/// One mesh as the wall sees it (the mesh itself stays with its fix).
 #[derive(Clone, Debug)]
 struct MeshState {
     id: String,
-    mesh: Arc<TriMesh>,
     atom_type: usize,
     /// Per local atom.
     slots: Vec<Slots>,
@@ -197,14 +196,12 @@ impl MeshWall {
                     ),
                 ));
             }
-            let mesh = Arc::new(m.mesh.clone());
             let slots = match old.iter().position(|o| o.id == w.text) {
                 Some(k) => std::mem::take(&mut old[k].slots),
                 None => Vec::new(),
             };
             self.meshes.push(MeshState {
                 id: w.text.clone(),
-                mesh,
                 atom_type: m.atom_type,
                 slots,
                 near: Vec::new(),
@@ -231,8 +228,18 @@ impl MeshWall {
     }
 
     /// At each neighbour rebuild: compact the slots and list the atoms near each
-    /// triangle (within skin/2 of it, FixNeighlistMesh on a static mesh).
-    pub fn rebuild(&mut self, atoms: &Atoms, group_bit: u32, skin: f64) {
+    /// triangle (FixNeighlistMesh: within skin/2 of a static mesh, within the skin of a
+    /// moving one).
+    /// The atoms of a triangle's list come in LIGGGHTS's order (`keys`: bins x-major,
+    /// then ascending index), which orders the stress module's sums.
+    pub fn rebuild(
+        &mut self,
+        atoms: &Atoms,
+        group_bit: u32,
+        skin: f64,
+        keys: &[(i32, i32, i32)],
+        meshes: &mut MeshFixes,
+    ) {
         let dnum = self.settings.history_size();
         let n = atoms.len();
         self.sync_len(atoms);
@@ -240,17 +247,28 @@ impl MeshWall {
             for s in &mut ms.slots {
                 s.compact(dnum);
             }
-            ms.near = ms
+            let Some((_, surf)) = meshes.find(&ms.id) else {
+                ms.near.clear();
+                continue;
+            };
+            let threshold = if surf.motion.moving() {
+                skin
+            } else {
+                0.5 * skin
+            };
+            ms.near = surf
                 .mesh
                 .tris
                 .iter()
                 .map(|t| {
-                    (0..n)
+                    let mut l: Vec<usize> = (0..n)
                         .filter(|&i| {
                             atoms.mask[i] & group_bit != 0
-                                && near(t, atoms.radius[i], &atoms.x[i], 0.5 * skin)
+                                && near(t, atoms.radius[i], &atoms.x[i], threshold)
                         })
-                        .collect()
+                        .collect();
+                    l.sort_by_key(|&i| keys.get(i).copied().unwrap_or_default());
+                    l
                 })
                 .collect();
         }
@@ -266,7 +284,7 @@ impl MeshWall {
         }
     }
 
-    pub fn post_force(&mut self, atoms: &mut Atoms, setup: bool) {
+    pub fn post_force(&mut self, atoms: &mut Atoms, setup: bool, meshes: &mut MeshFixes) {
         let dnum = self.settings.history_size();
         let n = atoms.len();
         self.sync_len(atoms);
@@ -274,7 +292,16 @@ impl MeshWall {
             for s in &mut ms.slots {
                 s.keep.iter_mut().for_each(|k| *k = false);
             }
-            let mesh = Arc::clone(&ms.mesh);
+            let Some((mesh_bit, surf)) = meshes.find(&ms.id) else {
+                continue;
+            };
+            let MeshSurface {
+                mesh,
+                motion,
+                stress,
+                ..
+            } = surf;
+            let vmesh = motion.v.as_deref();
             for (it, t) in mesh.tris.iter().enumerate() {
                 let Some(list) = ms.near.get(it) else { break };
                 for &i in list {
@@ -287,10 +314,17 @@ impl MeshWall {
                         continue;
                     }
                     let Some(slot) =
-                        handle_contact(&mesh, &mut ms.slots[i], it as i64, c.face, dnum)
+                        handle_contact(mesh, &mut ms.slots[i], it as i64, c.face, dnum)
                     else {
                         continue;
                     };
+                    let mut v_wall = [0.0; 3];
+                    if let Some(v) = vmesh.and_then(|v| v.get(it)) {
+                        let b = c.bary;
+                        for d in 0..3 {
+                            v_wall[d] = b[0] * v[0][d] + b[1] * v[1][d] + b[2] * v[2][d];
+                        }
+                    }
                     let overlap = -c.gap;
                     let ci = ContactIn {
                         del: [-c.delta[0], -c.delta[1], -c.delta[2]],
@@ -300,7 +334,7 @@ impl MeshWall {
                         radj: 0.0,
                         radsum: radi,
                         vi: atoms.v[i],
-                        vj: [0.0; 3],
+                        vj: v_wall,
                         wi: atoms.omega[i],
                         wj: [0.0; 3],
                         meff: atoms.rmass[i],
@@ -320,9 +354,32 @@ impl MeshWall {
                         self.dt,
                         !setup,
                     );
+                    let f_old = atoms.f[i];
                     for d in 0..3 {
                         atoms.f[i][d] += o.fi[d];
                         atoms.torque[i][d] += o.ti[d];
+                    }
+                    if let Some(s) = stress.as_mut() {
+                        if atoms.mask[i] & mesh_bit != 0 {
+                            let f = atoms.f[i];
+                            let f_pw = [f[0] - f_old[0], f[1] - f_old[1], f[2] - f_old[2]];
+                            let p = Particle {
+                                x: atoms.x[i],
+                                v: atoms.v[i],
+                                itype: atoms.type_[i],
+                            };
+                            add_particle_contribution(
+                                s,
+                                it,
+                                &p,
+                                f_pw,
+                                c.delta,
+                                v_wall,
+                                t,
+                                ms.atom_type,
+                                self.dt,
+                            );
+                        }
                     }
                 }
             }
@@ -404,15 +461,94 @@ fn handle_contact(
     Some(k)
 }
 
-impl crate::engine::physics::fix::FixStyle for MeshWall {
-    fn post_force(
-        &mut self,
-        atoms: &mut Atoms,
-        at: &crate::engine::physics::fix::ForceStep,
-    ) -> Result<(), Diagnostic> {
-        MeshWall::post_force(self, atoms, at.setup);
-        Ok(())
+/// The particle side of a contact the stress module reads.
+struct Particle {
+    x: [f64; 3],
+    v: [f64; 3],
+    itype: usize,
+}
+
+/// MeshModuleStress::add_particle_contribution: the contact's force on the particle
+/// (`frc`, the change of its force) reversed onto the mesh: the element's force, the
+/// totals, the torque about p_ref at the contact point x + `delta`; and Finnie wear.
+#[allow(clippy::too_many_arguments)]
+fn add_particle_contribution(
+    s: &mut Stress,
+    it: usize,
+    p: &Particle,
+    frc: [f64; 3],
+    delta: [f64; 3],
+    v_wall: [f64; 3],
+    t: &Tri,
+    mesh_type: usize,
+    dt: f64,
+) {
+    let frc = [-frc[0], -frc[1], -frc[2]];
+    let x = p.x;
+    let cp = [x[0] + delta[0], x[1] + delta[1], x[2] + delta[2]];
+    if let Some(f) = s.f.get_mut(it) {
+        *f = [f[0] + frc[0], f[1] + frc[1], f[2] + frc[2]];
     }
+    let ft = s.f_total;
+    s.f_total = [ft[0] + frc[0], ft[1] + frc[1], ft[2] + frc[2]];
+    let tmp = [cp[0] - s.p_ref[0], cp[1] - s.p_ref[1], cp[2] - s.p_ref[2]];
+    let tq = cross(&tmp, &frc);
+    let tt = s.t_total;
+    s.t_total = [tt[0] + tq[0], tt[1] + tq[1], tt[2] + tq[2]];
+    let Some(w) = s.wear.as_mut() else {
+        return;
+    };
+    let c = [cp[0] - x[0], cp[1] - x[1], cp[2] - x[2]];
+    let v_rel = [p.v[0] - v_wall[0], p.v[1] - v_wall[1], p.v[2] - v_wall[2]];
+    if dot(&c, &v_rel) < 0. {
+        return;
+    }
+    let v_rel_mag = mag(&v_rel);
+    let n = t.surface_norm;
+    if 0.0000001 > v_rel_mag {
+        return;
+    }
+    let mut sin_g = dot(&v_rel, &n).abs() / v_rel_mag;
+    let mut cos_g = mag(&cross(&v_rel, &n)).abs() / v_rel_mag;
+    cos_g = cos_g.min(1.);
+    sin_g = sin_g.min(1.);
+    let mut e = if cos_g < 0.0001 || 3. * sin_g > cos_g {
+        0.33333 * cos_g * cos_g
+    } else {
+        let sin_2g = 2. * sin_g * cos_g;
+        sin_2g - 3. * sin_g * sin_g
+    };
+    let k = w.k.get(mesh_type * w.n1 + p.itype).copied().unwrap_or(0.0);
+    e *= 2. * k * v_rel_mag * mag(&frc);
+    if let Some(step) = w.step.get_mut(it) {
+        *step += e * dt / t.area;
+    }
+}
+
+/// The fixes a mesh wall reads its meshes from: those before it and after it in the
+/// fix list (the physics side splits the list around the wall).
+pub struct MeshFixes<'a> {
+    pub before: &'a mut [Fix],
+    pub after: &'a mut [Fix],
+}
+
+impl MeshFixes<'_> {
+    /// The mesh fix `id`: its group bit and its state.
+    fn find(&mut self, id: &str) -> Option<(u32, &mut MeshSurface)> {
+        self.before
+            .iter_mut()
+            .chain(self.after.iter_mut())
+            .filter(|f| f.id == id)
+            .find_map(|f| {
+                let bit = f.group_bit;
+                f.get_mut::<MeshSurface>().map(|m| (bit, m))
+            })
+    }
+}
+
+impl crate::engine::physics::fix::FixStyle for MeshWall {
+    // post_force and the rebuild's lists need the meshes: the physics side calls
+    // MeshWall::post_force and MeshWall::rebuild with them (liggghts_mesh.rs)
 
     fn post_force_in_setup(&self) -> bool {
         true
@@ -424,10 +560,6 @@ impl crate::engine::physics::fix::FixStyle for MeshWall {
 
     fn permute(&mut self, perm: &[usize]) {
         MeshWall::permute(self, perm)
-    }
-
-    fn post_rebuild(&mut self, atoms: &Atoms, group_bit: u32, skin: f64) {
-        self.rebuild(atoms, group_bit, skin)
     }
 
     crate::engine::physics::fix::fix_style_any!();
