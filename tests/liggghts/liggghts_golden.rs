@@ -179,6 +179,7 @@ fn liggghts_mesh_walls_bit_identical() {
         n.starts_with("liggghts_mesh")
             && !n.starts_with("liggghts_mesh_move")
             && !n.starts_with("liggghts_mesh_stress")
+            && n != "liggghts_mesh_surface_vel"
     });
 }
 
@@ -189,6 +190,13 @@ fn liggghts_mesh_walls_bit_identical() {
 #[test]
 fn liggghts_moving_mesh_bit_identical() {
     run(|n| n.starts_with("liggghts_mesh_move"));
+}
+
+/// `fix mesh/surface ... surface_vel` (a conveyor): the floor stays, its surface
+/// velocity drags the spheres.
+#[test]
+fn liggghts_mesh_surface_vel_bit_identical() {
+    run(|n| n == "liggghts_mesh_surface_vel");
 }
 
 /// fix mesh/surface/stress: the force and torque on the floor (f_cad[1..6]) and its

@@ -43,7 +43,7 @@ fn liggghts_error(log: &str) -> String {
     rest[..end].to_string()
 }
 
-fn both_refuse(from: &str, to: &str, stl: Option<&str>, vars: &[&str]) {
+pub(crate) fn both_refuse(from: &str, to: &str, stl: Option<&str>, vars: &[&str]) {
     let text = std::fs::read_to_string(repo().join("lammps_decks/liggghts/in.mesh")).expect("deck");
     assert!(text.contains(from), "edit anchor {from:?}");
     let tmp = tempfile::tempdir().expect("tempdir");

@@ -9,6 +9,7 @@ mod liggghts_golden;
 mod liggghts_insert;
 mod liggghts_mesh;
 mod liggghts_models;
+mod liggghts_move_mesh;
 mod liggghts_stl;
 mod liggghts_stream;
 mod liggghts_vtk;

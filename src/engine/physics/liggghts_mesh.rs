@@ -169,8 +169,17 @@ impl Physics {
     pub(super) fn unfix_mesh(&mut self, k: usize, cmd: &Command) -> Result<(), Diagnostic> {
         let at = cmd.args.first().map_or(cmd.name.span, |w| w.span);
         if let Some(m) = self.fixes[k].get::<MeshSurface>() {
+            // FixMeshSurface::pre_delete: a wall's contact tracker is on the mesh (LIGGGHTS
+            // keeps it after the wall is unfixed too; here only a current wall counts)
+            let walled = self
+                .fixes
+                .iter()
+                .any(|f| f.get::<MeshWall>().is_some_and(|w| w.uses_mesh(&m.id)));
+            if walled {
+                return Err(Diagnostic::error_at(at, format!("Fix {} (id {}): can not unfix while fix wall/gran command is active on mesh; need to unfix fix wall/gran first, then mesh", self.fixes[k].style, m.id)));
+            }
             if let Some(s) = m.motion.movers.first() {
-                return Err(Diagnostic::error_at(at, format!("illegal unfix command, may not unfix a moving mesh while a fix move is applied to it. Unfix the fix move/mesh first (id: {})", s.id)));
+                return Err(Diagnostic::error_at(at, format!("Fix {} (id {}): illegal unfix command, may not unfix a moving mesh while a fix move is applied to it. Unfix the fix move/mesh first (id: {})", self.fixes[k].style, m.id, s.id)));
             }
         }
         let Some(mm) = self.fixes[k].get::<MoveMesh>() else {

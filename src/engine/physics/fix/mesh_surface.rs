@@ -57,8 +57,9 @@ pub struct MeshSurface {
     pub stress: Option<Stress>,
 }
 
+/// LIGGGHTS's fix_error words; `id` is the label "STYLE (id ID)" (see [`label`]).
 fn err(id: &str, w: &Word, why: &str) -> Diagnostic {
-    Diagnostic::error_at(w.span, format!("Fix mesh/surface (id {id}): {why}"))
+    Diagnostic::error_at(w.span, format!("Fix {id}: {why}"))
 }
 
 /// Pass-1 keywords (FixMesh before the file is read).
@@ -139,7 +140,8 @@ impl MeshSurface {
         let a = &cmd.args;
         let id = a.first().ok_or_else(|| args::missing(cmd, "fix ID"))?;
         let style = a.get(2).ok_or_else(|| args::missing(cmd, "fix style"))?;
-        let idt = id.text.as_str();
+        let label = format!("{} (id {})", style.text, id.text);
+        let idt = label.as_str();
         if a.len() < 5 {
             return Err(err(
                 idt,
@@ -157,7 +159,7 @@ impl MeshSurface {
         if let Some(x) = p1.precision.filter(|x| *x > 0.0) {
             mesh.precision = x;
         }
-        let lines = read_mesh(idt, fname, &mut mesh, p1.heal)?;
+        let lines = read_mesh(&id.text, fname, &mut mesh, p1.heal)?;
         let k0 = k;
         k = pass2(idt, a, k, &mut mesh)?;
         let manipulated = k > k0;

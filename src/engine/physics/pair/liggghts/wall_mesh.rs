@@ -138,6 +138,11 @@ impl MeshWall {
         })
     }
 
+    /// Whether this wall reads the mesh fix `id`.
+    pub fn uses_mesh(&self, id: &str) -> bool {
+        self.id_words.iter().any(|w| w.text == id)
+    }
+
     /// FixWallGran's constructor: every mesh ID names a `fix mesh/surface` defined before.
     pub fn check_meshes(&self, cmd: &Command, fixes: &[Fix]) -> Result<(), Diagnostic> {
         for w in &self.id_words {
