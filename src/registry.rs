@@ -161,7 +161,7 @@ pub const ENTRIES: &[Entry] = &[
 const SOURCES: &[&[&[Entry]]] = {
     use crate::engine::geometry::region;
     use crate::engine::output::{
-        ave_atom, ave_chunk, ave_time, dump, dump_image, dump_vtk, restart, thermo,
+        ave_atom, ave_chunk, ave_time, dump, dump_image, dump_mesh_vtk, dump_vtk, restart, thermo,
     };
     use crate::engine::physics::fix::{wall_gran, wall_gran_region};
     use crate::engine::physics::{self, pair};
@@ -187,6 +187,7 @@ const SOURCES: &[&[&[Entry]]] = {
             dump::REGISTRY,
             dump_image::REGISTRY,
             dump_vtk::REGISTRY,
+            dump_mesh_vtk::REGISTRY,
             ave_time::REGISTRY,
             ave_chunk::REGISTRY,
             ave_atom::REGISTRY,
@@ -418,7 +419,16 @@ mod engine_agreement {
             "coord/atom",
             "msd",
         ];
-        let dumps: &[&str] = &["atom", "custom", "local", "image", "movie", "custom/vtk"];
+        let dumps: &[&str] = &[
+            "atom",
+            "custom",
+            "local",
+            "image",
+            "movie",
+            "custom/vtk",
+            "mesh/vtk",
+            "mesh/gran/VTK",
+        ];
         let lattices: &[&str] = &[
             "none", "sc", "bcc", "fcc", "hcp", "diamond", "sq", "sq2", "hex", "custom",
         ];

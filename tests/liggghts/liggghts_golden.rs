@@ -60,6 +60,14 @@ fn compare(case: &Case) -> Result<(usize, usize), String> {
                     }
                 }
             }
+        } else if fname.ends_with(".vtk") {
+            // VTK files (dump custom/vtk, dump mesh/vtk): byte for byte
+            let ours =
+                std::fs::read(tmp.path().join(&fname)).map_err(|e| format!("{fname}: {e}"))?;
+            let gold = std::fs::read(&path).map_err(|e| format!("{fname}: {e}"))?;
+            if ours != gold {
+                return Err(format!("{fname}: not byte-identical"));
+            }
         } else if fname.starts_with("dump.") {
             let gold = common::read_frames(&path, &fname)?;
             let ours = common::read_frames(&tmp.path().join(&fname), &fname)?;

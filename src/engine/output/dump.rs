@@ -93,6 +93,8 @@ pub struct Dump {
     pub image: Option<Box<ImageSpec>>,
     /// `dump custom/vtk` (LIGGGHTS): the VTK arrays; each snapshot is written whole.
     pub vtk: Option<super::dump_vtk::VtkLayout>,
+    /// `dump mesh/vtk` (LIGGGHTS): the mesh and its quantities.
+    pub mesh: Option<super::dump_mesh_vtk::MeshDumpSpec>,
 }
 
 impl std::fmt::Debug for Dump {
@@ -193,7 +195,20 @@ impl Engine {
         let target = DumpTarget::parse(file_w, self.world.lammps.semantics().dump_compression)?;
         let mut image = None;
         let mut vtk = None;
+        let mut mesh = None;
         let (columns, header) = match style.text.as_str() {
+            "mesh/vtk" | "mesh/gran/VTK" => {
+                let ids: Vec<String> = self
+                    .physics
+                    .mesh_views()
+                    .iter()
+                    .map(|v| v.id.to_string())
+                    .collect();
+                mesh = Some(super::dump_mesh_vtk::parse(file_w, &cmd.args[5..], |id| {
+                    ids.iter().any(|m| m == id)
+                })?);
+                (Vec::new(), String::new())
+            }
             "image" | "movie" => {
                 image = Some(Box::new(self.parse_dump_image(cmd, env)?));
                 (Vec::new(), String::new())
@@ -284,7 +299,7 @@ impl Engine {
                 ))
             }
         };
-        let file = if self.dry_run || target.multifile || vtk.is_some() {
+        let file = if self.dry_run || target.multifile || vtk.is_some() || mesh.is_some() {
             None
         } else {
             let f = Sink::open(&file_w.text, target.compressor.as_ref()).map_err(|e| {
@@ -316,6 +331,7 @@ impl Engine {
             label: "ENTRIES".into(),
             image,
             vtk,
+            mesh,
         });
         Ok(())
     }
@@ -505,6 +521,9 @@ impl Engine {
         }
         if self.dumps.get(di).is_some_and(|d| d.vtk.is_some()) {
             return self.write_vtk(di, vars);
+        }
+        if self.dumps.get(di).is_some_and(|d| d.mesh.is_some()) {
+            return self.write_mesh_vtk(di);
         }
         let text = self.dump_text(di, vars)?;
         let step = self.world.ntimestep;

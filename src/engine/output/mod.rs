@@ -7,6 +7,7 @@ pub mod ave_time;
 pub mod dump;
 pub mod dump_file;
 pub mod dump_image;
+pub mod dump_mesh_vtk;
 mod dump_modify;
 pub mod dump_vtk;
 pub mod restart;

@@ -339,3 +339,36 @@ impl Physics {
         }
     }
 }
+
+/// What `dump mesh/vtk` reads of one mesh.
+pub struct MeshView<'a> {
+    pub id: &'a str,
+    pub tris: &'a [super::mesh::Tri],
+    /// The stress module's per-element normal and shear stress.
+    pub sigma: Option<(&'a [f64], &'a [f64])>,
+    /// Finnie wear per element.
+    pub wear: Option<&'a [f64]>,
+}
+
+impl Physics {
+    /// Every `fix mesh/surface*` in fix order (DumpMesh's mesh list).
+    pub fn mesh_views(&self) -> Vec<MeshView<'_>> {
+        self.fixes
+            .iter()
+            .filter_map(|f| f.get::<MeshSurface>())
+            .map(|m| MeshView {
+                id: &m.id,
+                tris: &m.mesh.tris,
+                sigma: m
+                    .stress
+                    .as_ref()
+                    .map(|s| (s.sigma_n.as_slice(), s.sigma_t.as_slice())),
+                wear: m
+                    .stress
+                    .as_ref()
+                    .and_then(|s| s.wear.as_ref())
+                    .map(|w| w.wear.as_slice()),
+            })
+            .collect()
+    }
+}

@@ -49,7 +49,7 @@ use self::contact::validate;
 use self::fix::pour;
 use self::fix::{Fix, Gravity};
 pub use self::liggghts_mesh::{
-    is_mesh_fix, is_move_mesh_fix, MOVE_STYLES as MESH_MOVE_STYLES, SCREEN_ONLY,
+    is_mesh_fix, is_move_mesh_fix, MeshView, MOVE_STYLES as MESH_MOVE_STYLES, SCREEN_ONLY,
     STYLES as MESH_STYLES,
 };
 pub(crate) use self::pair::PairStyle;

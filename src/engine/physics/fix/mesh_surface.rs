@@ -641,6 +641,7 @@ impl FixStyle for MeshSurface {
                     *b = 0.0;
                 }
             }
+            s.calc_sigma(&self.mesh);
             s.updated = true;
         }
     }

@@ -50,6 +50,39 @@ pub struct Stress {
     pub f: Vec<[f64; 3]>,
     /// `wear finnie`: per-element wear and this step's increments.
     pub wear: Option<Wear>,
+    /// Per element: |f·n| and |f − (f·n)n| over the area, at the last final_integrate.
+    pub sigma_n: Vec<f64>,
+    pub sigma_t: Vec<f64>,
+}
+
+/// MathExtraLiggghts::abs (−0 stays −0).
+#[inline]
+pub fn labs(x: f64) -> f64 {
+    if x < 0. {
+        -x
+    } else {
+        x
+    }
+}
+
+impl Stress {
+    /// MeshModuleStress::calc_total_force's per-element stresses.
+    pub fn calc_sigma(&mut self, mesh: &TriMesh) {
+        let n = mesh.tris.len();
+        self.sigma_n.resize(n, 0.0);
+        self.sigma_t.resize(n, 0.0);
+        for (i, t) in mesh.tris.iter().enumerate() {
+            let f = self.f.get(i).copied().unwrap_or([0.0; 3]);
+            let sn = &t.surface_norm;
+            let inv = 1. / t.area;
+            let s = dot(&f, sn);
+            let tmp = [sn[0] * s, sn[1] * s, sn[2] * s];
+            let tmp = sub(&f, &tmp);
+            let st = mag(&tmp);
+            self.sigma_n[i] = labs(s) * inv;
+            self.sigma_t[i] = labs(st) * inv;
+        }
+    }
 }
 
 #[derive(Clone, Debug, Default)]

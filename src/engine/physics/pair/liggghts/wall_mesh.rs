@@ -19,7 +19,7 @@ use crate::diag::Diagnostic;
 use crate::engine::physics::fix::mesh_surface::MeshSurface;
 use crate::engine::physics::fix::Fix;
 use crate::engine::physics::mesh::contact::{near, resolve};
-use crate::engine::physics::mesh::motion::Stress;
+use crate::engine::physics::mesh::motion::{labs, Stress};
 use crate::engine::physics::mesh::{cross, dot, mag, Tri, TriMesh};
 use crate::engine::physics::pair::liggghts_props::Props;
 use crate::engine::state::system::Atoms;
@@ -513,8 +513,8 @@ fn add_particle_contribution(
     if 0.0000001 > v_rel_mag {
         return;
     }
-    let mut sin_g = dot(&v_rel, &n).abs() / v_rel_mag;
-    let mut cos_g = mag(&cross(&v_rel, &n)).abs() / v_rel_mag;
+    let mut sin_g = labs(dot(&v_rel, &n)) / v_rel_mag;
+    let mut cos_g = labs(mag(&cross(&v_rel, &n))) / v_rel_mag;
     cos_g = cos_g.min(1.);
     sin_g = sin_g.min(1.);
     let mut e = if cos_g < 0.0001 || 3. * sin_g > cos_g {
