@@ -486,6 +486,23 @@ mod tests {
         assert_eq!(a.lammps, LammpsVersion::Lammps2025);
     }
 
+    /// LAMMPS takes `-var`'s first value whatever it starts with (lammps.cpp), the
+    /// others up to the next word starting with '-'.
+    #[test]
+    fn var_first_value_may_start_with_a_minus() {
+        let a = parse_run_args(&s(&[
+            "-var", "q", "-0.3", "-var", "l", "-1", "2", "-in", "x",
+        ]))
+        .unwrap();
+        assert_eq!(
+            a.vars,
+            vec![
+                ("q".to_string(), s(&["-0.3"])),
+                ("l".to_string(), s(&["-1", "2"]))
+            ]
+        );
+    }
+
     #[test]
     fn bad_flags_are_errors_with_hints() {
         let e = parse_run_args(&s(&["-inn", "x"])).unwrap_err().to_string();

@@ -2,7 +2,7 @@
 //! fix_move_mesh.cpp, mesh_mover_linear.cpp, mesh_mover_rotation.cpp): moves a
 //! `fix mesh/surface` each step and sets its node velocities, which the mesh wall reads
 //! at each contact (pair/liggghts/wall_mesh.rs). Styles: linear, linear/variable,
-//! wiggle, rotate, rotate/variable, riggle. Several may act on one mesh: each step they
+//! wiggle, viblin, rotate, rotate/variable, riggle, vibrot. Several may act on one mesh: each step they
 //! apply in the order they were defined, the first one clearing the velocities, and a
 //! rotation's reference point travels with the movements of the movers before it and
 //! its own (FixMesh::move/rotate pass each movement to the movers from the caller on).
@@ -24,7 +24,7 @@ pub(crate) const REGISTRY: &[Entry] = &[e(
     "move/mesh",
     Fix,
     Partial,
-    "LIGGGHTS: linear, linear/variable, wiggle, rotate, rotate/variable, riggle (several on one mesh superpose); the node velocities feed the mesh walls",
+    "LIGGGHTS: linear, linear/variable, wiggle, viblin, rotate, rotate/variable, riggle, vibrot (several on one mesh superpose); the node velocities feed the mesh walls",
 )];
 
 #[derive(Clone, Debug, PartialEq)]
@@ -53,6 +53,25 @@ enum Mover {
         omega: f64,
         amp: f64,
     },
+    /// viblin/vibrot: Σ amplitude·cos(ω t + phase) along the axis / about it.
+    VibLin {
+        axis: [f64; 3],
+        terms: Vec<[f64; 3]>,
+    },
+    VibRot {
+        point: [f64; 3],
+        axis: [f64; 3],
+        terms: Vec<[f64; 3]>,
+    },
+}
+
+/// −Σ a ω sin(ω t + φ) over the terms [a, φ, ω], in LIGGGHTS's order.
+fn vib_rate(terms: &[[f64; 3]], t: f64) -> f64 {
+    let mut v = 0.0;
+    for [a, phi, w] in terms {
+        v -= a * w * (w * t + phi).sin();
+    }
+    v
 }
 
 #[derive(Clone, Debug)]
@@ -215,12 +234,7 @@ fn parse_mover(m: &[Word], cmd: &Command) -> Result<(Mover, Option<String>), Dia
         "rotate" => (11, "mesh_mover_rotation.cpp", 73),
         "rotate/variable" => (11, "mesh_mover_rotation.cpp", 151),
         "riggle" => (13, "mesh_mover_rotation.cpp", 259),
-        "viblin" | "vibrot" => {
-            return Err(Diagnostic::error_at(
-                m[0].span,
-                format!("fix move/mesh {style} is not supported by lmp-rs yet"),
-            ))
-        }
+        "viblin" | "vibrot" => return parse_vib(m, cmd),
         _ => {
             return Err(Diagnostic::error_at(
                 m[0].span,
@@ -288,6 +302,83 @@ fn parse_mover(m: &[Word], cmd: &Command) -> Result<(Mover, Option<String>), Dia
     Ok((mover, warning))
 }
 
+/// MeshMoverVibLin / MeshMoverVibRot: `viblin axis ax ay az order n amplitude a.. phase
+/// p.. period T..` and `vibrot origin x y z axis ax ay az order n ...`. LIGGGHTS checks
+/// the length against 10 + 2n (14 + 2n) words, so a complete command warns.
+fn parse_vib(m: &[Word], cmd: &Command) -> Result<(Mover, Option<String>), Diagnostic> {
+    let rot = m[0].text == "vibrot";
+    let style = m[0].text.as_str();
+    let short = || {
+        Diagnostic::error_at(
+            m[0].span,
+            format!("Not enough arguments for movement type {style}"),
+        )
+    };
+    let base = if rot { 14 } else { 10 };
+    let ko = if rot { 9 } else { 5 };
+    if m.len() < if rot { 11 } else { 7 } {
+        return Err(short());
+    }
+    expect(m, ko, "order")?;
+    let ord = args::int(&m[ko + 1], "order")?;
+    let order_err = || {
+        Diagnostic::error_at(
+            m[ko + 1].span,
+            "order can be at most 30 and must be greater 0",
+        )
+    };
+    if rot && !(1..=30).contains(&ord) {
+        return Err(order_err());
+    }
+    let n = usize::try_from(ord).unwrap_or(0);
+    if m.len() < base + 2 * n {
+        return Err(short());
+    }
+    let warning = (m.len() > base + 2 * n).then(|| {
+        let (name, file, line) = if rot {
+            ("vibrot", "mesh_mover_rotation.cpp", 347)
+        } else {
+            ("wiggle", "mesh_mover_linear.cpp", 303)
+        };
+        excess(name, &format!("({base} + 2*$order)"), file, line)
+    });
+    if !rot && !(1..=30).contains(&ord) {
+        return Err(order_err());
+    }
+    let (point, ka) = if rot {
+        expect(m, 1, "origin")?;
+        (point(m, cmd)?, 5)
+    } else {
+        ([0.0; 3], 1)
+    };
+    expect(m, ka, "axis")?;
+    let axis = norm([
+        num(m.get(ka + 1), cmd)?,
+        num(m.get(ka + 2), cmd)?,
+        num(m.get(ka + 3), cmd)?,
+    ]);
+    let k0 = ko + 2;
+    expect(m, k0, "amplitude")?;
+    if m.len() <= k0 + 2 + 2 * n {
+        return Err(short());
+    }
+    expect(m, k0 + 1 + n, "phase")?;
+    expect(m, k0 + 2 + 2 * n, "period")?;
+    let mut terms = Vec::with_capacity(n);
+    for j in 0..n {
+        let a = num(m.get(k0 + 1 + j), cmd)?;
+        let phi = num(m.get(k0 + 2 + n + j), cmd)?;
+        let w = 2. * std::f64::consts::PI / num(m.get(k0 + 3 + 2 * n + j), cmd)?;
+        terms.push([a, phi, w]);
+    }
+    let mover = if rot {
+        Mover::VibRot { point, axis, terms }
+    } else {
+        Mover::VibLin { axis, terms }
+    };
+    Ok((mover, warning))
+}
+
 impl FixStyle for MoveMesh {
     fn initial_integrate(&mut self, _atoms: &mut Atoms, _group_bit: u32, step: &StepInfo) {
         let dt = step.dt;
@@ -333,6 +424,22 @@ impl FixStyle for MoveMesh {
                     dphi: pre * dt,
                     axis: *axis,
                     omega: pre,
+                    center: Some(*point),
+                }
+            }
+            Mover::VibLin { axis, terms } => {
+                let v = scale(axis, vib_rate(terms, t));
+                MeshOp::Translate {
+                    dx: scale(&v, dt),
+                    vel: v,
+                }
+            }
+            Mover::VibRot { point, axis, terms } => {
+                let w = vib_rate(terms, t);
+                MeshOp::Rotate {
+                    dphi: w * dt,
+                    axis: *axis,
+                    omega: w,
                     center: Some(*point),
                 }
             }
