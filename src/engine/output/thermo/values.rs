@@ -275,6 +275,8 @@ impl Engine {
 fn fix_style_extensive(style: &str) -> Option<bool> {
     match style {
         "setforce" | "freeze" | "aveforce" | "gravity" => Some(true),
+        // LIGGGHTS's stress module sets extvector 1: force, torque and the reference point
+        "mesh/surface/stress" => Some(true),
         // the imbalance factor
         "balance" => Some(false),
         _ => None,
