@@ -161,8 +161,8 @@ pub const ENTRIES: &[Entry] = &[
 const SOURCES: &[&[&[Entry]]] = {
     use crate::engine::geometry::region;
     use crate::engine::output::{
-        ave_atom, ave_chunk, ave_time, dump, dump_image, dump_movie, dump_stl, dump_vtk, restart,
-        thermo,
+        ave_atom, ave_chunk, ave_time, dump, dump_image, dump_mesh_vtk, dump_movie, dump_stl,
+        dump_vtk, restart, thermo,
     };
     use crate::engine::physics::fix::{wall_gran, wall_gran_region};
     use crate::engine::physics::{self, pair};
@@ -190,6 +190,7 @@ const SOURCES: &[&[&[Entry]]] = {
             dump_movie::REGISTRY,
             dump_vtk::REGISTRY,
             dump_stl::REGISTRY,
+            dump_mesh_vtk::REGISTRY,
             ave_time::REGISTRY,
             ave_chunk::REGISTRY,
             ave_atom::REGISTRY,
@@ -429,6 +430,8 @@ mod engine_agreement {
             "movie",
             "custom/vtk",
             "mesh/stl",
+            "mesh/vtk",
+            "mesh/gran/VTK",
         ];
         let lattices: &[&str] = &[
             "none", "sc", "bcc", "fcc", "hcp", "diamond", "sq", "sq2", "hex", "custom",
@@ -452,6 +455,7 @@ mod engine_agreement {
         );
         add(Kind::Fix, crate::engine::physics::liggghts_insert::STYLES);
         add(Kind::Fix, crate::engine::physics::MESH_STYLES);
+        add(Kind::Fix, crate::engine::physics::MESH_MOVE_STYLES);
         add(Kind::PairStyle, pair_styles);
         add(Kind::Region, regions);
         add(Kind::Compute, computes);

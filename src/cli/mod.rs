@@ -177,8 +177,10 @@ pub fn parse_run_args(args: &[String]) -> Result<RunArgs, CliError> {
             }
             "-var" | "-v" => {
                 let name = value(i, flag)?;
-                let mut vals = Vec::new();
-                let mut k = i + 2;
+                // LAMMPS takes the first value whatever it is (`-var d -0.3`), the
+                // others up to the next word starting with '-'
+                let mut vals: Vec<String> = args.get(i + 2).cloned().into_iter().collect();
+                let mut k = i + 2 + vals.len();
                 while k < args.len() && !args[k].starts_with('-') {
                     vals.push(args[k].clone());
                     k += 1;
@@ -482,6 +484,23 @@ mod tests {
         assert_eq!(a.lammps, LammpsVersion::Lammps2021);
         let a = parse_run_args(&s(&["-lammps", "2025"])).unwrap();
         assert_eq!(a.lammps, LammpsVersion::Lammps2025);
+    }
+
+    /// LAMMPS takes `-var`'s first value whatever it starts with (lammps.cpp), the
+    /// others up to the next word starting with '-'.
+    #[test]
+    fn var_first_value_may_start_with_a_minus() {
+        let a = parse_run_args(&s(&[
+            "-var", "q", "-0.3", "-var", "l", "-1", "2", "-in", "x",
+        ]))
+        .unwrap();
+        assert_eq!(
+            a.vars,
+            vec![
+                ("q".to_string(), s(&["-0.3"])),
+                ("l".to_string(), s(&["-1", "2"]))
+            ]
+        );
     }
 
     #[test]

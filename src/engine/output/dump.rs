@@ -95,6 +95,8 @@ pub struct Dump {
     pub vtk: Option<super::dump_vtk::VtkLayout>,
     /// `dump mesh/stl` (LIGGGHTS): the meshes it writes.
     pub stl: Option<Box<super::dump_stl::StlSpec>>,
+    /// `dump mesh/vtk` (LIGGGHTS): the mesh and its quantities.
+    pub mesh: Option<super::dump_mesh_vtk::MeshDumpSpec>,
 }
 
 impl std::fmt::Debug for Dump {
@@ -201,7 +203,20 @@ impl Engine {
         let mut image = None;
         let mut vtk = None;
         let mut stl = None;
+        let mut mesh = None;
         let (columns, header) = match style.text.as_str() {
+            "mesh/vtk" | "mesh/gran/VTK" => {
+                let ids: Vec<String> = self
+                    .physics
+                    .mesh_views()
+                    .iter()
+                    .map(|v| v.id.to_string())
+                    .collect();
+                mesh = Some(super::dump_mesh_vtk::parse(file_w, &cmd.args[5..], |id| {
+                    ids.iter().any(|m| m == id)
+                })?);
+                (Vec::new(), String::new())
+            }
             "image" | "movie" => {
                 if style.text == "movie" {
                     super::dump_movie::check_file(file_w, &target)?;
@@ -301,7 +316,13 @@ impl Engine {
         };
         // a movie's ffmpeg starts at the first snapshot, after dump_modify has set its rates
         let movie = image.as_ref().is_some_and(|s| s.movie.is_some());
-        let file = if self.dry_run || target.multifile || vtk.is_some() || stl.is_some() || movie {
+        let file = if self.dry_run
+            || target.multifile
+            || vtk.is_some()
+            || stl.is_some()
+            || mesh.is_some()
+            || movie
+        {
             None
         } else {
             let f = Sink::open(&file_w.text, target.compressor.as_ref()).map_err(|e| {
@@ -334,6 +355,7 @@ impl Engine {
             image,
             vtk,
             stl,
+            mesh,
         });
         Ok(())
     }
@@ -547,6 +569,9 @@ impl Engine {
         }
         if self.dumps.get(di).is_some_and(|d| d.stl.is_some()) {
             return self.write_stl(di);
+        }
+        if self.dumps.get(di).is_some_and(|d| d.mesh.is_some()) {
+            return self.write_mesh_vtk(di);
         }
         let text = self.dump_text(di, vars)?;
         let step = self.world.ntimestep;
