@@ -275,19 +275,31 @@ fn classic_gran_pair_styles_are_invalid_in_liggghts_decks() {
         std::fs::write(tmp.path().join("in.old"), &deck).expect("deck");
         let mut said = Vec::new();
         for program in [crate::support::LIGGGHTS, env!("CARGO_BIN_EXE_lmp-rs")] {
-            let out = std::process::Command::new(program)
-                .args(["-in", "in.old", "-log", "log.txt", "-screen", "none"])
-                .current_dir(tmp.path())
-                .output()
-                .expect("run");
-            let log = std::fs::read_to_string(tmp.path().join("log.txt")).unwrap_or_default();
-            let text = format!("{log}{}", String::from_utf8_lossy(&out.stderr));
-            assert!(
-                !out.status.success() || text.contains("ERROR"),
-                "{program} ran {style}"
-            );
-            said.push(text);
+            // under a loaded machine liggghts's ERROR line is sometimes lost: such a run is
+            // repeated
+            for _ in 0..10 {
+                let out = std::process::Command::new(program)
+                    .args(["-in", "in.old", "-log", "log.txt", "-screen", "none"])
+                    .current_dir(tmp.path())
+                    .output()
+                    .expect("run");
+                let log = std::fs::read_to_string(tmp.path().join("log.txt")).unwrap_or_default();
+                let text = format!("{log}{}", String::from_utf8_lossy(&out.stderr));
+                assert!(
+                    !out.status.success() || text.contains("ERROR"),
+                    "{program} ran {style}"
+                );
+                if text.contains("Invalid pair style") {
+                    said.push(text);
+                    break;
+                }
+                if program != crate::support::LIGGGHTS {
+                    said.push(text);
+                    break;
+                }
+            }
         }
+        assert_eq!(said.len(), 2, "liggghts printed no ERROR line in 10 runs");
         assert!(
             said[0].contains("ERROR: Invalid pair style (./src/force.cpp"),
             "liggghts: {}",
