@@ -165,12 +165,15 @@ const SOURCES: &[&[&[Entry]]] = {
     };
     use crate::engine::physics::fix::{wall_gran, wall_gran_region};
     use crate::engine::physics::{self, pair};
-    use crate::engine::setup::{change_box, create, datafile, edit, group, lattice, set, settings};
+    use crate::engine::setup::{
+        change_box, comm, create, datafile, edit, group, lattice, set, settings,
+    };
     use crate::engine::{compute, run};
     &[
         &[
             crate::script::interp::REGISTRY,
             settings::REGISTRY,
+            comm::REGISTRY,
             change_box::REGISTRY,
             lattice::REGISTRY,
             region::REGISTRY,
@@ -181,6 +184,7 @@ const SOURCES: &[&[&[Entry]]] = {
             edit::REGISTRY,
             datafile::REGISTRY,
             physics::REGISTRY,
+            physics::NEIGH_REGISTRY,
             run::REGISTRY,
             thermo::commands::REGISTRY,
             compute::COMMANDS,

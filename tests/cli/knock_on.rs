@@ -58,13 +58,13 @@ fn one_refusal_gives_one_error() {
         (
             "a refused neighbor style keeps its skin; comm mode multi is then the \
              unsupported feature, not an error",
-            "atom_style sphere\nneighbor 0.2 multi\ncomm_modify mode multi vel yes\n\
+            "atom_style sphere\nneighbor 0.2 multi/old\ncomm_modify mode multi/old vel yes\n\
              region b block 0 4 0 4 0 4\ncreate_box 1 b\ncreate_atoms 1 single 1 1 1\n\
              pair_style granular\n\
              pair_coeff * * hooke 1000 50 tangential linear_history 1000 1 0.5\nrun 0\n",
             &[
-                "neighbor style multi is not supported yet (use bin)",
-                "comm_modify mode multi is not supported by lmp-rs yet",
+                "neighbor style multi/old is not supported yet (use bin)",
+                "comm_modify mode multi/old is not supported by lmp-rs yet",
             ],
         ),
     ];
@@ -82,20 +82,25 @@ fn one_refusal_gives_one_error() {
     }
 }
 
-/// LAMMPS's granregion.funnel example as Debian ships it: only the features lmp-rs lacks
-/// are reported (there were 13 errors, half of them knock-ons).
+/// LAMMPS's granregion.funnel example as Debian ships it: once reported only the features
+/// lmp-rs lacked (there were 13 errors, half of them knock-ons); with neighbor multi and
+/// comm_modify mode multi (#20) `check` accepts it.
 #[test]
-fn funnel_reports_only_its_real_problems() {
+fn funnel_passes_check() {
     let dir = Path::new("/usr/share/lammps/examples/granregion");
     assert!(
         dir.join("in.granregion.funnel").exists(),
         "Debian's lammps-examples is required (tools/test installs it)"
     );
+    let out = Command::new(env!("CARGO_BIN_EXE_lmp-rs"))
+        .args(["check", "-in", "in.granregion.funnel"])
+        .current_dir(dir)
+        .output()
+        .expect("lmp-rs starts");
     assert_eq!(
-        check_errors(dir, "in.granregion.funnel"),
-        [
-            "neighbor style multi is not supported yet (use bin)",
-            "comm_modify mode multi is not supported by lmp-rs yet",
-        ]
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
 }

@@ -96,65 +96,21 @@ const DECKS: &[Deck] = &[
         thermo: 50,
         plan: Plan::Exact,
     },
-    // the variants: neighbor bin for multi, no comm_style/comm_modify mode multi, no
-    // cpu column; the rest as shipped (the funnel's cone and cylinder with open faces
-    // in a union, the mixer's rotating blades in an intersect, fix pour, fix balance)
+    // as shipped: neighbor multi, comm_modify mode multi group all vel yes (#20), the
+    // funnel's cone and cylinder with open faces in a union, the mixer's rotating blades
+    // in an intersect, fix pour, fix balance; the cpu column is left out of the comparison
     Deck {
         path: "granregion/in.granregion.funnel",
         runs: &[2000, 1000, 1000],
         thermo: 100,
-        plan: Plan::Blocked {
-            needs: &[("neighbor style multi", "neighbor multi (issue #20)")],
-            variant: Some(Variant {
-                edits: GRANREGION_BIN_EDITS_FUNNEL,
-                why: "neighbor bin, comm_modify vel yes, no cpu column",
-            }),
-        },
+        plan: Plan::Exact,
     },
     Deck {
         path: "granregion/in.granregion.mixer",
         runs: &[2000, 1000],
         thermo: 100,
-        plan: Plan::Blocked {
-            needs: &[("neighbor style multi", "neighbor multi (issue #20)")],
-            variant: Some(Variant {
-                edits: GRANREGION_BIN_EDITS_MIXER,
-                why: "neighbor bin, comm_modify vel yes, no cpu column",
-            }),
-        },
+        plan: Plan::Exact,
     },
-];
-
-/// granregion's funnel and mixer without what lmp-rs lacks (neighbor multi, comm_style,
-/// comm_modify mode multi) and without the cpu column; thermo every 100 steps.
-const GRANREGION_BIN_EDITS_FUNNEL: &[(&str, &str)] = &[
-    (
-        "neighbor        ${skin} multi",
-        "neighbor        ${skin} bin",
-    ),
-    ("thermo \t\t${logfreq}", "thermo 100"),
-    ("comm_style\tbrick\n", ""),
-    (
-        "comm_modify \tmode multi group all vel yes",
-        "comm_modify vel yes",
-    ),
-    ("custom step cpu atoms ke", "custom step atoms ke"),
-];
-const GRANREGION_BIN_EDITS_MIXER: &[(&str, &str)] = &[
-    (
-        "neighbor        ${skin} multi",
-        "neighbor        ${skin} bin",
-    ),
-    ("thermo \t\t${logfreq}", "thermo 100"),
-    ("comm_style\tbrick\n", ""),
-    (
-        "comm_modify \tmode multi group all vel yes",
-        "comm_modify vel yes",
-    ),
-    (
-        "custom step cpu atoms ke v_theta",
-        "custom step atoms ke v_theta",
-    ),
 ];
 
 /// The deck's directory as (name, text) files, the deck edited: runs, thermo, variant.

@@ -7,6 +7,7 @@ mod support;
 
 mod dense3d_lammps;
 mod granular_examples;
+mod multi_lammps;
 mod physics_closed_form;
 mod physics_commands;
 mod physics_extremes;

@@ -171,7 +171,7 @@ impl Engine {
                     layout.pair_build(&info.pair_build)
                 ));
                 lines.push(format!("      stencil: {}", info.stencil));
-                lines.push("      bin: standard".to_string());
+                lines.push(format!("      bin: {}", info.bin));
             }
         }
         for l in &lines {

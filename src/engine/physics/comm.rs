@@ -2,6 +2,7 @@
 //! and the forward and reverse communication over them. The order in which borders
 //! creates ghosts decides the order in which forces are summed.
 
+use super::neighbor::Collections;
 use super::neighbor::NeighborError;
 use super::particles::{ForceAccum, Particles};
 use crate::engine::state::system::Domain;
@@ -20,6 +21,17 @@ struct Swap {
 pub struct Comm {
     swaps: Vec<Swap>,
     pub cutghost: f64,
+    /// `comm_style tiled`: one swap per direction, the send boxes of
+    /// `CommTiled::setup` on one process (half-open, bounds from the box's far face).
+    pub tiled: bool,
+}
+
+/// `comm_modify mode multi`: each collection's ghost cutoff (`cutghostmulti`), which
+/// bounds the slab its atoms are sent from; `cutghost` still sets how many swaps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MultiGhost {
+    pub collections: Collections,
+    pub cut: Vec<f64>,
 }
 
 impl Comm {
@@ -32,12 +44,27 @@ impl Comm {
         dimension: usize,
         cutghost: f64,
     ) -> Result<(), NeighborError> {
+        self.borders_multi(p, domain, dimension, cutghost, None)
+    }
+
+    /// [`Comm::borders`], under `comm_modify mode multi` when `multi` is given: an atom
+    /// is sent when within its collection's cutoff of the face.
+    pub fn borders_multi(
+        &mut self,
+        p: &mut Particles,
+        domain: &Domain,
+        dimension: usize,
+        cutghost: f64,
+        multi: Option<&MultiGhost>,
+    ) -> Result<(), NeighborError> {
         self.cutghost = cutghost;
         self.swaps.clear();
         p.truncate(p.nlocal);
         if cutghost <= 0.0 {
             return Ok(());
         }
+        // mode multi: the collection of each atom present (ghosts keep their source's)
+        let mut coll: Vec<usize> = Vec::new();
         for dim in 0..3 {
             // One process: only periodic dimensions exchange with (images of) themselves.
             if !domain.periodic(dim) || (dimension == 2 && dim == 2) {
@@ -50,6 +77,12 @@ impl Comm {
                     "Periodic box length {prd} is far smaller than the ghost cutoff {cutghost}"
                 )
                 .into());
+            }
+            if self.tiled && cutghost > prd {
+                return Err(
+                    "Communication cutoff for comm_style tiled cannot exceed periodic box length"
+                        .into(),
+                );
             }
             let maxneed = (cutghost / prd) as usize + 1;
             let sublo = domain.lo[dim];
@@ -76,10 +109,39 @@ impl Comm {
                 let mut shift = [0.0; 3];
                 shift[dim] = sign * prd;
                 let mut sendlist = Vec::new();
-                for i in nfirst..nlast {
-                    let c = p.x[i][dim];
-                    if c >= lo && c <= hi {
-                        sendlist.push(i);
+                if self.tiled {
+                    self.tiled_sends(
+                        p,
+                        domain,
+                        dim,
+                        ineed,
+                        nlast,
+                        multi,
+                        &mut coll,
+                        &mut sendlist,
+                    )?;
+                } else if let Some(m) = multi {
+                    for i in coll.len()..p.nall() {
+                        coll.push(m.collections.of(p.type_[i], p.radius[i])?);
+                    }
+                    for i in nfirst..nlast {
+                        let c = p.x[i][dim];
+                        let cut = m.cut[coll[i]];
+                        let (lo, hi) = if ineed % 2 == 0 {
+                            (lo, sublo + cut)
+                        } else {
+                            (subhi - cut, hi)
+                        };
+                        if c >= lo && c <= hi {
+                            sendlist.push(i);
+                        }
+                    }
+                } else {
+                    for i in nfirst..nlast {
+                        let c = p.x[i][dim];
+                        if c >= lo && c <= hi {
+                            sendlist.push(i);
+                        }
                     }
                 }
                 let firstrecv = p.nall();
@@ -91,6 +153,50 @@ impl Comm {
                     shift,
                     firstrecv,
                 });
+            }
+        }
+        Ok(())
+    }
+
+    /// `CommTiled::borders`' send list of swap `ineed` (0: lower face, sent to the
+    /// image above; 1: upper face) in dimension `dim` on one process: the atoms (owned,
+    /// and ghosts of earlier dimensions) in the half-open send box, whose faces LAMMPS
+    /// derives from the far face of the box and the period.
+    #[allow(clippy::too_many_arguments)]
+    fn tiled_sends(
+        &self,
+        p: &Particles,
+        domain: &Domain,
+        dim: usize,
+        ineed: usize,
+        nlast: usize,
+        multi: Option<&MultiGhost>,
+        coll: &mut Vec<usize>,
+        sendlist: &mut Vec<usize>,
+    ) -> Result<(), NeighborError> {
+        let (lo, hi, prd) = (domain.lo, domain.hi, domain.len(dim));
+        if let Some(m) = multi {
+            for i in coll.len()..p.nall() {
+                coll.push(m.collections.of(p.type_[i], p.radius[i])?);
+            }
+        }
+        for i in 0..nlast {
+            let cut = multi.map_or(self.cutghost, |m| m.cut[coll[i]]);
+            let x = p.x[i];
+            let (a, b) = if ineed == 0 {
+                (lo[dim], (hi[dim] - prd + cut).min(hi[dim]))
+            } else {
+                ((lo[dim] + prd - cut).max(lo[dim]), hi[dim])
+            };
+            if !(x[dim] >= a && x[dim] < b) {
+                continue;
+            }
+            // earlier dimensions: the box widened by the cutoff on both sides
+            let inside = (0..dim).all(|d| x[d] >= lo[d] - cut && x[d] < hi[d] + cut);
+            // later dimensions: the box itself
+            let inside = inside && (dim + 1..3).all(|d| x[d] >= lo[d] && x[d] < hi[d]);
+            if inside {
+                sendlist.push(i);
             }
         }
         Ok(())

@@ -36,6 +36,7 @@ pub mod liggghts_heat;
 pub mod liggghts_insert;
 mod liggghts_mesh;
 pub mod mesh;
+mod neigh_cmd;
 pub mod neighbor;
 pub mod pair;
 pub mod parallel;
@@ -49,6 +50,8 @@ use self::contact::validate;
 use self::fix::pour;
 use self::fix::{Fix, Gravity};
 pub use self::liggghts_mesh::{is_mesh_fix, SCREEN_ONLY, STYLES as MESH_STYLES};
+pub use self::neigh_cmd::NeighSettings;
+pub(crate) use self::neigh_cmd::REGISTRY as NEIGH_REGISTRY;
 pub(crate) use self::pair::PairStyle;
 use self::pair::{liggghts, liggghts_props};
 pub use self::query::PairLocalRow;
@@ -56,7 +59,6 @@ pub(crate) use self::verlet::pbc;
 use self::verlet::RunState;
 use super::setup::args;
 use super::state::world::World;
-use super::version::Semantics;
 use crate::diag::Diagnostic;
 use crate::script::command::Command;
 
@@ -64,13 +66,6 @@ use crate::script::command::Command;
 pub(crate) const REGISTRY: &[crate::registry::Entry] = {
     use crate::registry::{e, Kind::*, Support::*};
     &[
-        e("neighbor", Command, Full, ""),
-        e(
-            "neigh_modify",
-            Command,
-            Partial,
-            "every delay check once one page binsize; exclude refused",
-        ),
         e("unfix", Command, Full, ""),
         e("fix", Command, Full, "styles listed below"),
         e("pair_style", Command, Full, "styles listed below"),
@@ -109,49 +104,10 @@ pub struct NeighborInfo {
     /// "pair build: half/size/bin/newton" etc. and "stencil: half/bin/2d" etc.
     pub pair_build: String,
     pub stencil: String,
+    /// "bin: standard" or "bin: multi".
+    pub bin: &'static str,
     /// Ghost atoms after the last rebuild (run summary "Nghost").
     pub nghost: usize,
-}
-
-/// `neighbor` / `neigh_modify` settings (LAMMPS 2021 defaults).
-#[derive(Clone, Debug)]
-pub struct NeighSettings {
-    /// `None`: the unit style's default skin.
-    pub skin: Option<f64>,
-    pub every: i64,
-    /// `None`: the release's default ([`Semantics::neigh_delay_default`]).
-    pub delay: Option<i64>,
-    pub check: bool,
-    pub once: bool,
-    pub one: usize,
-    pub page: usize,
-    pub binsize_user: f64,
-    /// `neighbor ... multi` was asked for (lmp-rs refuses it, but comm_modify's check
-    /// that mode multi needs it must see the request).
-    pub multi_requested: bool,
-}
-
-impl NeighSettings {
-    /// The delay in force under release `sem`.
-    pub fn delay_in(&self, sem: &Semantics) -> i64 {
-        self.delay.unwrap_or(sem.neigh_delay_default)
-    }
-}
-
-impl Default for NeighSettings {
-    fn default() -> Self {
-        NeighSettings {
-            skin: None,
-            every: 1,
-            delay: None,
-            check: true,
-            once: false,
-            one: 2000,
-            page: 100000,
-            binsize_user: 0.0,
-            multi_requested: false,
-        }
-    }
 }
 
 /// Pair style, neighbour settings, fixes, and the run loop's physics.
@@ -211,7 +167,7 @@ impl Physics {
                 r.map(|_| true)
             }
             "pair_coeff" => self.pair_coeff(cmd, world).map(|_| true),
-            "neighbor" => self.neighbor(cmd).map(|_| true),
+            "neighbor" => self.neighbor(cmd, world).map(|_| true),
             "neigh_modify" => self.neigh_modify(cmd, world).map(|_| true),
             "fix" => {
                 let Some(style) = cmd.args.get(2) else {
@@ -399,144 +355,6 @@ impl Physics {
         }
     }
 
-    fn neighbor(&mut self, cmd: &Command) -> Result<(), Diagnostic> {
-        let skin_w = cmd.arg(0, "skin distance")?;
-        let style = cmd.arg(1, "neighbor style (bin)")?;
-        if let Some(w) = cmd.args.get(2) {
-            return Err(Diagnostic::error_at(
-                w.span,
-                "Illegal neighbor command: too many arguments",
-            ));
-        }
-        let skin = args::float(skin_w, "the neighbor skin")?;
-        if skin < 0.0 {
-            return Err(Diagnostic::error_at(
-                skin_w.span,
-                "Illegal neighbor command: skin must be >= 0",
-            ));
-        }
-        // The skin holds whatever the style: after a refused style, `check` carries on
-        // with the cutoffs the deck asked for.
-        self.neigh.skin = Some(skin);
-        self.neigh.multi_requested = matches!(style.text.as_str(), "multi" | "multi/old");
-        match style.text.as_str() {
-            "bin" => {}
-            "nsq" | "multi" | "multi/old" => {
-                return Err(Diagnostic::error_at(
-                    style.span,
-                    format!(
-                        "neighbor style {} is not supported yet (use bin)",
-                        style.text
-                    ),
-                ))
-            }
-            _ => {
-                return Err(args::unknown(
-                    style,
-                    "neighbor",
-                    &["bin", "nsq", "multi", "multi/old"],
-                ))
-            }
-        }
-        Ok(())
-    }
-
-    fn neigh_modify(&mut self, cmd: &Command, world: &World) -> Result<(), Diagnostic> {
-        let a = &cmd.args;
-        if a.is_empty() {
-            return Err(args::missing(cmd, "keyword"));
-        }
-        let mut k = 0;
-        while k < a.len() {
-            let w = &a[k];
-            let val = || {
-                a.get(k + 1)
-                    .ok_or_else(|| args::missing(cmd, &format!("value for {}", w.text)))
-            };
-            match w.text.as_str() {
-                "every" => {
-                    let v = val()?;
-                    let n = args::int(v, "neigh_modify every")?;
-                    if n <= 0 {
-                        return Err(Diagnostic::error_at(
-                            v.span,
-                            "Illegal neigh_modify command: every must be > 0",
-                        ));
-                    }
-                    self.neigh.every = n;
-                }
-                "delay" => {
-                    let v = val()?;
-                    let n = args::int(v, "neigh_modify delay")?;
-                    if n < 0 {
-                        return Err(Diagnostic::error_at(
-                            v.span,
-                            "Illegal neigh_modify command: delay must be >= 0",
-                        ));
-                    }
-                    self.neigh.delay = Some(n);
-                }
-                "check" => self.neigh.check = args::yes_no(val()?, "neigh_modify check")?,
-                "once" => self.neigh.once = args::yes_no(val()?, "neigh_modify once")?,
-                "one" | "page" => {
-                    let v = val()?;
-                    let n = args::int(v, &format!("neigh_modify {}", w.text))?;
-                    if n <= 0 {
-                        return Err(Diagnostic::error_at(
-                            v.span,
-                            format!("Illegal neigh_modify command: {} must be > 0", w.text),
-                        ));
-                    }
-                    if w.text == "one" {
-                        self.neigh.one = n as usize;
-                    } else {
-                        self.neigh.page = n as usize;
-                    }
-                }
-                "binsize" => {
-                    let v = val()?;
-                    self.neigh.binsize_user = args::float(v, "neigh_modify binsize")?.max(0.0);
-                }
-                "exclude" => {
-                    let v = val()?;
-                    if v.text == "none" {
-                        k += 2;
-                        continue;
-                    }
-                    return Err(Diagnostic::error_at(
-                        w.span,
-                        "neigh_modify exclude is not supported by lmp-rs yet",
-                    )
-                    .with_help("excluded pairs would change which contacts exist; remove it or use `exclude none`"));
-                }
-                "include" | "cluster" | "collection/type" | "collection/interval" => {
-                    return Err(Diagnostic::error_at(
-                        w.span,
-                        format!("neigh_modify {} is not supported by lmp-rs yet", w.text),
-                    ))
-                }
-                _ => {
-                    return Err(args::unknown(
-                        w,
-                        "neigh_modify",
-                        &[
-                            "every", "delay", "check", "once", "one", "page", "binsize", "exclude",
-                        ],
-                    ))
-                }
-            }
-            k += 2;
-        }
-        let _ = world;
-        if self.neigh.page < 10 * self.neigh.one {
-            return Err(Diagnostic::error_at(
-                cmd.name.span,
-                "Neighbor page size must be >= 10x the one atom setting",
-            ));
-        }
-        Ok(())
-    }
-
     /// The neighbour settings in force (`neighbor`, `neigh_modify`, or the defaults).
     pub fn neigh_settings(&self) -> &NeighSettings {
         &self.neigh
@@ -625,8 +443,12 @@ impl Physics {
     pub fn neighbor_info(&self, world: &World) -> NeighborInfo {
         let rs = &self.run;
         let mut bins = [0.0; 3];
+        let multi = self.neigh.multi;
+        // Neighbor::print_pairwise_info: multi reports the bins of the smallest cutoff
         let mut binsize = if self.neigh.binsize_user > 0.0 {
             self.neigh.binsize_user
+        } else if multi {
+            0.5 * rs.cutneighmin
         } else {
             0.5 * rs.cutneighmax
         };
@@ -656,10 +478,16 @@ impl Physics {
             bins,
             pair_style: self.pair.as_ref().map(|p| p.pair().name().to_string()),
             pair_build: format!(
-                "half/size/bin/{}",
+                "half/size/{}/{}",
+                if multi { "multi" } else { "bin" },
                 if newton { "newton" } else { "newtoff" }
             ),
-            stencil: format!("{}/bin/{dim}", if newton { "half" } else { "full" }),
+            stencil: format!(
+                "{}/{}/{dim}",
+                if newton { "half" } else { "full" },
+                if multi { "multi" } else { "bin" }
+            ),
+            bin: if multi { "multi" } else { "standard" },
             nghost: rs.p.nall().saturating_sub(rs.p.nlocal),
         }
     }

@@ -16,7 +16,6 @@ use std::collections::HashMap;
 use serde::{Deserialize, Serialize};
 
 use super::history::Partners;
-use super::neighbor::Bins;
 use super::Physics;
 use crate::diag::Diagnostic;
 use crate::engine::state::system::{Atoms, Domain};
@@ -247,17 +246,16 @@ impl Physics {
         if !same {
             return Ok(by_tags());
         }
-        self.run.bins = Some(
-            Bins::setup(
+        let bins = self
+            .run
+            .make_bins(
                 domain,
                 world.dimension,
-                self.run.cutneighmax,
-                self.run.cutghost,
                 self.neigh.binsize_user,
                 world.newton_pair,
             )
-            .map_err(Diagnostic::from)?,
-        );
+            .map_err(Diagnostic::from)?;
+        self.run.bins = Some(bins);
         self.run.sort_binsize = if world.sort_every > 0 {
             if world.sort_binsize > 0.0 {
                 world.sort_binsize

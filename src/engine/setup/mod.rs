@@ -7,6 +7,7 @@
 
 pub mod args;
 pub mod change_box;
+pub mod comm;
 pub mod create;
 pub mod create_random;
 pub mod datafile;

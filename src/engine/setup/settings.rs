@@ -1,18 +1,17 @@
 //! The settings commands: `units`, `dimension`, `boundary`, `atom_style`, `atom_modify`,
-//! `comm_modify`, `newton`, `processors`, `timestep`, `reset_timestep` (LAMMPS's
+//! `newton`, `processors`, `timestep`, `reset_timestep` (LAMMPS's
 //! input.cpp and atom.cpp/comm.cpp settings). Those that touch only the world take it,
 //! not the whole engine.
 
 use crate::diag::Diagnostic;
 use crate::engine::compute;
-use crate::engine::setup::args::{self, err_at, illegal, parse_f64, parse_i64};
+use crate::engine::setup::args::{err_at, illegal, parse_f64, parse_i64};
 use crate::engine::setup::Handler;
 use crate::engine::state::system::{Face, Units};
 use crate::engine::state::world::World;
-use crate::engine::version::LammpsVersion;
 use crate::engine::Engine;
 use crate::registry::{e, Entry, Kind::Command as Cmd, Support::*};
-use crate::script::command::{Command, Env, Word};
+use crate::script::command::{Command, Env};
 
 pub(crate) const REGISTRY: &[Entry] = &[
     e("units", Cmd, Partial, "si, lj; other unit styles refused"),
@@ -30,8 +29,6 @@ pub(crate) const REGISTRY: &[Entry] = &[
         Partial,
         "map, sort, id yes; first refused",
     ),
-    e("comm_modify", Cmd, Partial, "vel, cutoff, mode single"),
-    e("comm_style", Cmd, Partial, "brick; tiled refused"),
     e("newton", Cmd, Full, ""),
     e("timestep", Cmd, Full, ""),
     e("reset_timestep", Cmd, Full, ""),
@@ -52,9 +49,13 @@ pub(crate) const COMMANDS: &[(&str, Handler)] = &[
     ("atom_modify", |e, c, _| atom_modify(&mut e.world, c)),
     ("comm_modify", |e, c, _| {
         let multi_lists = e.physics.neighbor_multi_requested();
-        comm_modify(&mut e.world, c, multi_lists)
+        let ncollections = e.physics.neighbor_collections(e.world.ntypes);
+        super::comm::comm_modify(&mut e.world, c, multi_lists, ncollections)
     }),
-    ("comm_style", |e, c, _| comm_style(e.world.lammps, c)),
+    ("comm_style", |e, c, _| {
+        let release = e.world.lammps;
+        super::comm::comm_style(&mut e.world, release, c)
+    }),
     ("newton", |e, c, _| e.cmd_newton(c)),
     ("timestep", |e, c, _| e.cmd_timestep(c)),
     ("reset_timestep", |e, c, _| e.cmd_reset_timestep(c)),
@@ -338,102 +339,6 @@ pub(crate) fn atom_modify(world: &mut World, cmd: &Command) -> Result<(), Diagno
         }
     }
     Ok(())
-}
-
-/// `multi_lists`: the deck asked for `neighbor ... multi`, without which LAMMPS refuses
-/// mode multi outright.
-pub(crate) fn comm_modify(
-    world: &mut World,
-    cmd: &Command,
-    multi_lists: bool,
-) -> Result<(), Diagnostic> {
-    if cmd.args.is_empty() {
-        return Err(illegal(cmd, &cmd.name, "no keywords"));
-    }
-    // A keyword lmp-rs does not implement, or mode multi without multi lists, is reported
-    // after the others are applied, so that `comm_modify mode multi vel yes` still leaves
-    // `vel yes` for the checks that follow (no false "ghost atoms store velocity" errors).
-    let mut refused: Option<Diagnostic> = None;
-    let mut i = 0;
-    while i < cmd.args.len() {
-        let kw = &cmd.args[i];
-        let mut step = 2;
-        let unsupported = |w: &Word, what: &str| {
-            err_at(
-                w,
-                format!("comm_modify {what} is not supported by lmp-rs yet"),
-            )
-        };
-        match kw.text.as_str() {
-            "vel" => world.comm_vel = args::parse_yes_no(cmd, cmd.arg(i + 1, "keyword value")?)?,
-            "cutoff" => {
-                let v = cmd.arg(i + 1, "keyword value")?;
-                let c = parse_f64(v)?;
-                if c < 0.0 {
-                    return Err(illegal(cmd, v, "cutoff must be >= 0"));
-                }
-                world.comm_cutoff = c;
-            }
-            "mode" => {
-                let v = cmd.arg(i + 1, "keyword value")?;
-                match v.text.as_str() {
-                    "single" => {}
-                    "multi" if !multi_lists => {
-                        refused.get_or_insert(err_at(
-                            v,
-                            "Cannot use comm mode 'multi' without 'multi' style neighbor lists",
-                        ));
-                    }
-                    "multi" | "multi/old" => {
-                        refused.get_or_insert(unsupported(v, &format!("mode {}", v.text)));
-                    }
-                    _ => return Err(illegal(cmd, v, "mode must be single or multi")),
-                }
-            }
-            "group" => {
-                cmd.arg(i + 1, "keyword value")?;
-                refused.get_or_insert(unsupported(kw, "group"));
-            }
-            // cutoff/multi TYPES CUT takes two values, reduce/multi none
-            "cutoff/multi" | "cutoff/multi/old" => {
-                cmd.arg(i + 2, "keyword value")?;
-                refused.get_or_insert(unsupported(kw, &kw.text));
-                step = 3;
-            }
-            "reduce/multi" => {
-                refused.get_or_insert(unsupported(kw, "reduce/multi"));
-                step = 1;
-            }
-            _ => return Err(illegal(cmd, kw, &format!("unknown keyword '{}'", kw.text))),
-        }
-        i += step;
-    }
-    match refused {
-        Some(d) => Err(d),
-        None => Ok(()),
-    }
-}
-
-/// `comm_style brick|tiled`: brick is what lmp-rs's one process does; words after the
-/// style are ignored, as LAMMPS ignores them.
-pub(crate) fn comm_style(release: LammpsVersion, cmd: &Command) -> Result<(), Diagnostic> {
-    let is_2025 = release == LammpsVersion::Lammps2025;
-    let Some(style) = cmd.args.first() else {
-        let detail = if is_2025 { "missing argument(s)" } else { "" };
-        return Err(illegal(cmd, &cmd.name, detail));
-    };
-    match style.text.as_str() {
-        "brick" => Ok(()),
-        "tiled" => Err(err_at(
-            style,
-            "comm_style tiled is not supported by lmp-rs yet",
-        )),
-        _ if is_2025 => Err(err_at(
-            style,
-            format!("Unknown comm_style argument: {}", style.text),
-        )),
-        _ => Err(illegal(cmd, style, "")),
-    }
 }
 
 /// `processors Px Py Pz`: lmp-rs is one process, so only `*` or 1 per axis.

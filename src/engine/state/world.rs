@@ -33,8 +33,18 @@ pub struct World {
     pub sort_binsize: f64,
     /// Number of atom types (`create_box N`, `read_data`); 0 before the box exists.
     pub ntypes: usize,
-    /// `comm_modify cutoff` (LAMMPS cutghostuser; 0 = none).
+    /// `comm_modify cutoff` (LAMMPS cutghostuser; 0 = none); in mode multi the largest
+    /// `cutoff/multi`.
     pub comm_cutoff: f64,
+    /// `comm_modify mode multi` (per-collection ghost cutoffs).
+    pub comm_multi: bool,
+    /// `comm_modify cutoff/multi`: the cutoff of each collection (-1: none given), for
+    /// the number of collections defined when it was given.
+    pub comm_cut_multi: Option<Vec<f64>>,
+    /// `comm_modify reduce/multi`.
+    pub comm_reduce_multi: bool,
+    /// `comm_style tiled` (one process: the same ghosts as brick).
+    pub comm_tiled: bool,
     /// Shrink-wrap margins (LAMMPS `Domain::small`: 1e-4 of each box length when the box
     /// was last set by create_box, read_data or change_box).
     pub box_small: [f64; 3],
@@ -98,6 +108,10 @@ impl World {
             sort_binsize: 0.0,
             ntypes: 0,
             comm_cutoff: 0.0,
+            comm_multi: false,
+            comm_cut_multi: None,
+            comm_reduce_multi: false,
+            comm_tiled: false,
             box_small: [0.0; 3],
             box_min_lo: [0.0; 3],
             box_min_hi: [0.0; 3],

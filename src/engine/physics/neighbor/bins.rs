@@ -1,5 +1,7 @@
 //! Bin geometry (`NBinStandard::setup_bins`) and the binning of the particles.
 
+use super::collections::Collections;
+use super::multi::Multi;
 use super::stencil::stencil;
 use super::NeighborError;
 use crate::engine::physics::particles::Particles;
@@ -19,6 +21,9 @@ pub struct Bins {
     pub(super) binhead: Vec<i32>,
     pub(super) next: Vec<i32>,
     pub(super) atom2bin: Vec<i32>,
+    /// `neighbor ... multi`: the per-collection grids and stencils, which then replace
+    /// the standard ones above (`next` and `atom2bin` are shared).
+    pub(super) multi: Option<Box<Multi>>,
 }
 
 const SMALL: f64 = 1.0e-6;
@@ -122,7 +127,40 @@ impl Bins {
             binhead: Vec::new(),
             next: Vec::new(),
             atom2bin: Vec::new(),
+            multi: None,
         })
+    }
+
+    /// `neighbor ... multi`: the standard geometry (kept for what reads it, such as the
+    /// sort) plus one grid per collection and the collection-pair stencils.
+    pub fn setup_multi(
+        coll: Collections,
+        domain: &Domain,
+        dimension: usize,
+        cutneighmax: f64,
+        cutghost: f64,
+        binsize_user: f64,
+        newton: bool,
+    ) -> Result<Self, NeighborError> {
+        let multi = Multi::setup(coll, domain, dimension, cutghost, binsize_user, newton)?;
+        let mut bins = Bins::setup(
+            domain,
+            dimension,
+            cutneighmax,
+            cutghost,
+            binsize_user,
+            newton,
+        )
+        .unwrap_or_default();
+        bins.stencil.clear();
+        bins.half_stencil = newton;
+        bins.multi = Some(Box::new(multi));
+        Ok(bins)
+    }
+
+    /// The collection of each atom of the last binning, under `neighbor ... multi`.
+    pub fn collections_of_atoms(&self) -> Option<&[u32]> {
+        self.multi.as_ref().map(|m| m.collection.as_slice())
     }
 
     pub(super) fn coord2bin(&self, x: &[f64; 3]) -> Result<i32, NeighborError> {
@@ -153,14 +191,17 @@ impl Bins {
 
     /// `bin_atoms`: linked lists per bin, ascending index within a bin.
     pub(super) fn bin_atoms(&mut self, p: &Particles) -> Result<(), NeighborError> {
-        let nb = (self.mbin[0] * self.mbin[1] * self.mbin[2]) as usize;
-        self.binhead.clear();
-        self.binhead.resize(nb, -1);
         let nall = p.nall();
         self.next.clear();
         self.next.resize(nall, -1);
         self.atom2bin.clear();
         self.atom2bin.resize(nall, 0);
+        if let Some(m) = &mut self.multi {
+            return m.bin_atoms(p, &mut self.next, &mut self.atom2bin);
+        }
+        let nb = (self.mbin[0] * self.mbin[1] * self.mbin[2]) as usize;
+        self.binhead.clear();
+        self.binhead.resize(nb, -1);
         for i in (0..nall).rev() {
             let b = self.coord2bin(&p.x[i])?;
             self.atom2bin[i] = b;

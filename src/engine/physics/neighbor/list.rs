@@ -89,6 +89,9 @@ impl Bins {
     /// atoms, or the half stencil's rule for ghosts there, then the stencil bins).
     #[inline(always)]
     fn candidates(&self, p: &Particles, i: usize, mut consider: impl FnMut(usize)) {
+        if let Some(m) = &self.multi {
+            return m.candidates(p, &self.next, &self.atom2bin, i, consider);
+        }
         let nlocal = p.nlocal;
         let nb = self.binhead.len() as i32;
         let xi = p.x[i];
@@ -157,8 +160,8 @@ impl Bins {
         cutneighsq: &[f64],
         ntypes: usize,
     ) -> Result<(Vec<Vec<f64>>, usize), NeighborError> {
-        if self.half_stencil {
-            return Err("count_within needs a full stencil".into());
+        if self.half_stencil || self.multi.is_some() {
+            return Err("count_within needs a full standard stencil".into());
         }
         self.bin_atoms(p)?;
         let cutsq = rc * rc;

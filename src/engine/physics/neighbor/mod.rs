@@ -6,11 +6,14 @@
 //! `physics::comm`.
 
 mod bins;
+mod collections;
 mod list;
+mod multi;
 mod sort;
 mod stencil;
 
 pub use self::bins::Bins;
+pub use self::collections::{CollectionSpec, Collections};
 pub use self::list::NeighList;
 pub use self::sort::sort_permutation;
 

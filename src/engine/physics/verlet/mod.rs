@@ -11,10 +11,10 @@ mod reneighbor;
 mod setup;
 mod step;
 
-use super::comm::Comm;
+use super::comm::{Comm, MultiGhost};
 use super::history::SavedHistory;
 use super::kernel::{HotModel, HotState};
-use super::neighbor::{Bins, NeighList};
+use super::neighbor::{Bins, Collections, NeighList, NeighborError};
 use super::particles::{ForceAccum, Particles};
 use crate::engine::state::system::{Atoms, Domain};
 
@@ -52,6 +52,13 @@ pub(super) struct RunState {
     /// Per type pair cutoff², same indexing (LAMMPS pair `cutsq`).
     pub(super) cutsq: Vec<f64>,
     pub(super) cutghost: f64,
+    /// Smallest type-pair neighbour cutoff (LAMMPS `cutneighmin`; the log's multi
+    /// bin size is half of it).
+    pub(super) cutneighmin: f64,
+    /// `neighbor ... multi`: the collections of this run.
+    pub(super) collections: Option<Collections>,
+    /// `comm_modify mode multi`: the per-collection ghost cutoffs.
+    pub(super) multi_ghost: Option<MultiGhost>,
     pub(super) dt: f64,
     pub(super) freeze_bit: u32,
     pub(super) ncalls: u64,
@@ -75,6 +82,37 @@ pub(super) struct RunState {
     /// The buffers of the last saved history, reused by the next save (allocating them
     /// at every reneighbouring left the heap with holes that stayed resident).
     pub(super) saved: SavedHistory,
+}
+
+impl RunState {
+    /// `Neighbor::setup_bins`: standard bins, or multi bins when the run has collections.
+    pub(super) fn make_bins(
+        &self,
+        domain: &Domain,
+        dimension: usize,
+        binsize_user: f64,
+        newton: bool,
+    ) -> Result<Bins, NeighborError> {
+        match &self.collections {
+            Some(c) => Bins::setup_multi(
+                c.clone(),
+                domain,
+                dimension,
+                self.cutneighmax,
+                self.cutghost,
+                binsize_user,
+                newton,
+            ),
+            None => Bins::setup(
+                domain,
+                dimension,
+                self.cutneighmax,
+                self.cutghost,
+                binsize_user,
+                newton,
+            ),
+        }
+    }
 }
 
 /// `Domain::pbc`: wrap owned atoms into periodic dimensions, updating image flags.

@@ -5,7 +5,7 @@ use crate::diag::Diagnostic;
 use crate::engine::physics::fix::deposit::Deposit;
 use crate::engine::physics::fix::pour::Pour;
 use crate::engine::physics::history::SavedHistory;
-use crate::engine::physics::neighbor::{self, Bins};
+use crate::engine::physics::neighbor;
 use crate::engine::physics::Physics;
 use crate::engine::state::system::Domain;
 use crate::engine::state::world::World;
@@ -32,17 +32,15 @@ impl Physics {
     /// `Neighbor::setup_bins` for `domain` (run setup and shrink-wrapped rebuilds).
     pub(super) fn setup_bins(&mut self, world: &World, domain: &Domain) -> Result<(), Diagnostic> {
         let rs = &mut self.run;
-        rs.bins = Some(
-            Bins::setup(
+        let bins = rs
+            .make_bins(
                 domain,
                 world.dimension,
-                rs.cutneighmax,
-                rs.cutghost,
                 self.neigh.binsize_user,
                 world.newton_pair,
             )
-            .map_err(Diagnostic::from)?,
-        );
+            .map_err(Diagnostic::from)?;
+        rs.bins = Some(bins);
         Ok(())
     }
 
@@ -174,8 +172,15 @@ impl Physics {
         rs.p.load_local(&world.atoms);
         rs.new_tags = None;
         rs.borders_domain = None;
+        rs.comm.tiled = world.comm_tiled;
         rs.comm
-            .borders(&mut rs.p, domain, world.dimension, rs.cutghost)
+            .borders_multi(
+                &mut rs.p,
+                domain,
+                world.dimension,
+                rs.cutghost,
+                rs.multi_ghost.as_ref(),
+            )
             .map_err(Diagnostic::from)?;
         rs.borders_domain = Some(domain.clone());
         rs.ago = 0;

@@ -5,12 +5,14 @@
 use super::pbc;
 use super::RunState;
 use crate::diag::Diagnostic;
+use crate::engine::physics::comm::MultiGhost;
 use crate::engine::physics::fix::deposit::Deposit;
 use crate::engine::physics::fix::mesh_surface::MeshSurface;
 use crate::engine::physics::fix::pour::Pour;
 use crate::engine::physics::fix::{self, Fix, Freeze};
 use crate::engine::physics::history::{PartnerTable, SavedHistory};
 use crate::engine::physics::kernel::HotModel;
+use crate::engine::physics::neighbor::{CollectionSpec, Collections};
 use crate::engine::physics::pair::liggghts::{LiggghtsWall, MeshWall};
 use crate::engine::physics::pair::{liggghts_props, PairInit};
 use crate::engine::physics::{restart, ForceFlags, PairStyle, Physics};
@@ -32,6 +34,9 @@ struct RunInit {
     use_history: bool,
     hot_model: Option<HotModel>,
     cutghost: f64,
+    cutneighmin: f64,
+    collections: Option<Collections>,
+    multi_ghost: Option<MultiGhost>,
 }
 
 impl RunState {
@@ -46,6 +51,9 @@ impl RunState {
         self.cutneighsq = init.cutneighsq;
         self.cutsq = init.cutsq;
         self.cutghost = init.cutghost;
+        self.cutneighmin = init.cutneighmin;
+        self.collections = init.collections;
+        self.multi_ghost = init.multi_ghost;
         self.dt = dt;
         self.freeze_bit = init.freeze_bit;
         self.ncalls = 0;
@@ -286,6 +294,15 @@ impl Physics {
             }
         }
         let cutghost = cutneighmax.max(world.comm_cutoff);
+        let (collections, multi_ghost) = self.multi_init(world, &cutneighsq, skin, beyond)?;
+        // LAMMPS's cutneighmin starts at BIG and takes every type pair's cutoff
+        let cutneighmin = (1..=world.ntypes)
+            .flat_map(|i| (1..=world.ntypes).map(move |j| (i, j)))
+            .map(|(i, j)| {
+                let k = i * (world.ntypes + 1) + j;
+                cutneighsq.get(k).copied().unwrap_or(0.0).sqrt()
+            })
+            .fold(1.0e20, f64::min);
         Ok(RunInit {
             skin,
             freeze_bit,
@@ -299,7 +316,64 @@ impl Physics {
             use_history,
             hot_model,
             cutghost,
+            cutneighmin,
+            collections,
+            multi_ghost,
         })
+    }
+
+    /// `Neighbor::init`'s collections under `neighbor ... multi`, and `CommBrick::setup`'s
+    /// per-collection ghost cutoffs under `comm_modify mode multi`.
+    fn multi_init(
+        &self,
+        world: &World,
+        cutneighsq: &[f64],
+        skin: f64,
+        beyond: bool,
+    ) -> Result<(Option<Collections>, Option<MultiGhost>), Diagnostic> {
+        if world.comm_multi && !self.neigh.multi {
+            return Err(Diagnostic::error(
+                "Cannot use comm mode multi without multi-style neighbor lists",
+            ));
+        }
+        if !self.neigh.multi {
+            return Ok((None, None));
+        }
+        if self.pair.as_ref().is_some_and(|p| p.pair().is_liggghts()) {
+            return Err(Diagnostic::error(
+                "neighbor multi is implemented as LAMMPS 2021 has it, not for LIGGGHTS's pair styles",
+            ));
+        }
+        if beyond && matches!(self.neigh.collections, CollectionSpec::Interval(_)) {
+            return Err(Diagnostic::error(
+                "neigh_modify collection/interval with a pair that acts beyond contact (JKR) \
+                 is not supported by lmp-rs yet",
+            ));
+        }
+        let ntypes = world.ntypes;
+        let coll = Collections::new(&self.neigh.collections, ntypes, cutneighsq, skin, true)
+            .map_err(Diagnostic::from)?;
+        if !world.comm_multi {
+            return Ok((Some(coll), None));
+        }
+        if world.comm_reduce_multi && !world.newton_pair {
+            return Err(Diagnostic::error(
+                "Cannot use multi/reduce communication with Newton off",
+            ));
+        }
+        // cutoff/multi given for another number of collections is discarded (LAMMPS warns)
+        let user = world
+            .comm_cut_multi
+            .as_deref()
+            .filter(|u| u.len() == coll.len());
+        let cut = coll.ghost_cutoffs(user, world.comm_reduce_multi);
+        Ok((
+            Some(coll.clone()),
+            Some(MultiGhost {
+                collections: coll,
+                cut,
+            }),
+        ))
     }
 
     /// The neighbour part of a run setup: wrap and shrink-wrap the box, bin, exchange,

@@ -67,6 +67,13 @@ impl Physics {
                 .map_err(Diagnostic::from)?;
         }
         if self.decide(world) {
+            // FixNeighHistory::pre_exchange_newton's reverse communication, which
+            // LAMMPS 2021's CommTiled lacks
+            if world.comm_tiled && world.newton_pair && self.run.use_history {
+                return Err(Diagnostic::error(
+                    "Reverse comm fix variable not yet supported by CommTiled",
+                ));
+            }
             let partners = if self.run.use_history {
                 Some(self.take_history())
             } else {
