@@ -7,7 +7,9 @@
 
 use crate::support::live_deck;
 
-use live_deck::{compare, lines_with, repo_file, run_lmp, run_lmp_any, run_rs, EXACT};
+use live_deck::{
+    compare, lines_with, repo_file, run_lmp, run_lmp_2025, run_lmp_any, run_rs, run_rs_2025, EXACT,
+};
 
 fn same_as_lammps(deck: &str, vars: &[(&str, &str)]) {
     let files = vec![repo_file(&format!("lammps_decks/physics/{deck}"))];
@@ -183,4 +185,134 @@ fn multi_2d_collection_type_comm_multi_cutoff_tiled() {
             ("comm", "mode multi vel yes"),
         ],
     );
+}
+
+/// LAMMPS 2025 (`-lammps 2025`) lists the same neighbours in the same order.
+fn same_as_lammps_2025(deck: &str, vars: &[(&str, &str)]) {
+    let files = vec![repo_file(&format!("lammps_decks/physics/{deck}"))];
+    let lmp = run_lmp_2025(&files, deck, vars);
+    let rs = run_rs_2025(&files, deck, vars);
+    if let Err(report) = compare(&lmp, &rs, EXACT) {
+        panic!("{deck} {vars:?} differs from LAMMPS 2025:\n{report}");
+    }
+}
+
+#[test]
+fn multi_2025_3d_interval_comm_multi_reduce() {
+    same_as_lammps_2025(
+        "in.multi_3d",
+        &[
+            ("steps", "1500"),
+            ("coll", "collection/interval 3 0.1 0.5 2.0"),
+            ("comm", "mode multi reduce/multi"),
+        ],
+    );
+}
+
+#[test]
+fn multi_2025_2d_newton_off_tiled() {
+    same_as_lammps_2025(
+        "in.multi_2d",
+        &[
+            ("steps", "1500"),
+            ("newton", "off"),
+            ("commstyle", "tiled"),
+            ("coll", "collection/type 2 1 2*3"),
+            ("comm", "mode multi vel yes"),
+        ],
+    );
+}
+
+/// What LAMMPS 2021 refuses around the multi settings, refused by lmp-rs in its words.
+#[test]
+fn multi_settings_errors_as_lammps() {
+    let head = "units lj\natom_style sphere\nregion b block 0 4 0 4 0 4\ncreate_box 3 b\n\
+                create_atoms 1 single 1 1 1\ncreate_atoms 2 single 3 3 3\n\
+                create_atoms 3 single 2 2 2\nset type 1 diameter 1.0\n\
+                set type 2 diameter 0.2\nset type 3 diameter 0.5\ncomm_modify vel yes\n\
+                pair_style gran/hooke 2000 NULL 50 NULL 0.5 1\npair_coeff * *\n";
+    let cases = [
+        (
+            "neigh_modify collection/type 2 1 2\n",
+            "Cannot use collection/type command without multi setting",
+        ),
+        (
+            "neighbor 0.1 multi\nneigh_modify collection/type 2 1 2\n",
+            "Type missing in collection/type commnd",
+        ),
+        (
+            "neighbor 0.1 multi\nneigh_modify collection/type 2 1*2 2*3\n",
+            "Type specified more than once in collection/type commnd",
+        ),
+        (
+            "neighbor 0.1 multi\nneigh_modify collection/interval 2 1.0 0.5\n",
+            "Nonsequential interval cutoffs in collection/interval setting",
+        ),
+        (
+            "neighbor 0.1 multi\nneigh_modify collection/interval 2 0.5 0.8\nrun 0\n",
+            "Atom cutoff exceeds interval cutoffs for multi",
+        ),
+        (
+            "comm_modify mode multi\n",
+            "Cannot use comm mode 'multi' without 'multi' style neighbor lists",
+        ),
+        (
+            "neighbor 0.1 multi\ncomm_modify mode multi cutoff 2.0\n",
+            "Use cutoff/multi keyword to set cutoff in multi mode",
+        ),
+        (
+            "neighbor 0.1 multi\ncomm_modify cutoff/multi 1 2.0\n",
+            "Use cutoff keyword to set cutoff in single mode",
+        ),
+        (
+            "neighbor 0.1 multi\ncomm_modify reduce/multi\n",
+            "Use reduce/multi in mode multi only",
+        ),
+        (
+            "neighbor 0.1 multi\ncomm_modify mode multi\nneighbor 0.1 bin\nrun 0\n",
+            "Cannot use comm mode multi without multi-style neighbor lists",
+        ),
+        (
+            "comm_modify group nosuch\n",
+            "Invalid group in comm_modify command",
+        ),
+        (
+            "group one id 1\ncomm_modify group one\n",
+            "Comm_modify group != atom_modify first group",
+        ),
+        (
+            "comm_style tiled\ncomm_modify cutoff 5.0\nrun 0\n",
+            "Communication cutoff for comm_style tiled cannot exceed periodic box length",
+        ),
+    ];
+    // newton off (pair and bond) must come before the box
+    let newton_off = format!(
+        "newton off\n{head}neighbor 0.1 multi\ncomm_modify mode multi reduce/multi\nrun 0\n"
+    );
+    let cases = cases
+        .iter()
+        .map(|(b, m)| (format!("{head}{b}"), *m))
+        .chain([(
+            newton_off,
+            "Cannot use multi/reduce communication with Newton off",
+        )]);
+    for (deck, message) in cases {
+        let body = &deck[head.len().min(deck.len())..];
+        let files = vec![("in.deck".to_string(), deck.clone())];
+        let lmp = run_lmp_any(&files, "in.deck");
+        // error->one says "ERROR on proc 0: ..."
+        assert!(
+            lmp.log.contains(&format!("ERROR: {message}"))
+                || lmp.log.contains(&format!("ERROR on proc 0: {message}")),
+            "lmp no longer says '{message}' for:\n{body}\n{}",
+            lmp.log
+        );
+        let rs = run_rs(&files, "in.deck", &[]);
+        assert_eq!(rs.code, Some(2), "{body}: lmp-rs exit code\n{}", rs.stderr);
+        assert!(
+            rs.stderr.contains(message),
+            "{body}: lmp-rs's error does not say '{message}':\n{}",
+            rs.stderr
+        );
+    }
 }

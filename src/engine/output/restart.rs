@@ -407,6 +407,7 @@ impl Engine {
         w.groups = r.groups;
         w.newton_pair = r.newton_pair;
         self.newton_bond = r.newton_bond;
+        w.newton_any = r.newton_pair || r.newton_bond;
         w.comm_vel = r.comm_vel;
         w.comm_cutoff = r.comm_cutoff;
         w.atom_map = r.atom_map;

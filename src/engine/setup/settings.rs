@@ -211,6 +211,7 @@ impl Engine {
         }
         self.newton_bond = bond;
         self.world.newton_pair = pair;
+        self.world.newton_any = pair || bond;
         Ok(())
     }
 

@@ -36,6 +36,8 @@ pub struct World {
     /// `comm_modify cutoff` (LAMMPS cutghostuser; 0 = none); in mode multi the largest
     /// `cutoff/multi`.
     pub comm_cutoff: f64,
+    /// LAMMPS `force->newton`: newton pair or newton bond is on.
+    pub newton_any: bool,
     /// `comm_modify mode multi` (per-collection ghost cutoffs).
     pub comm_multi: bool,
     /// `comm_modify cutoff/multi`: the cutoff of each collection (-1: none given), for
@@ -108,6 +110,7 @@ impl World {
             sort_binsize: 0.0,
             ntypes: 0,
             comm_cutoff: 0.0,
+            newton_any: true,
             comm_multi: false,
             comm_cut_multi: None,
             comm_reduce_multi: false,

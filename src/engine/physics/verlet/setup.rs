@@ -356,7 +356,7 @@ impl Physics {
         if !world.comm_multi {
             return Ok((Some(coll), None));
         }
-        if world.comm_reduce_multi && !world.newton_pair {
+        if world.comm_reduce_multi && !world.newton_any {
             return Err(Diagnostic::error(
                 "Cannot use multi/reduce communication with Newton off",
             ));
