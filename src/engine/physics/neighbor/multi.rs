@@ -39,6 +39,9 @@ pub(super) struct Multi {
     same_size: Vec<bool>,
     newton: bool,
     binhead: Vec<i32>,
+    /// The heads the last binning set (the others are still -1): clearing only these
+    /// keeps a rebuild from sweeping the small collections' many empty bins.
+    touched: Vec<u32>,
     /// The collection of every atom of the last binning (owned and ghost).
     pub(super) collection: Vec<u32>,
 }
@@ -120,6 +123,7 @@ impl Multi {
             same_size,
             newton,
             binhead: vec![-1; total],
+            touched: Vec::new(),
             collection: Vec::new(),
         })
     }
@@ -151,7 +155,10 @@ impl Multi {
         next: &mut [i32],
         atom2bin: &mut [i32],
     ) -> Result<(), NeighborError> {
-        self.binhead.iter_mut().for_each(|h| *h = -1);
+        for &t in &self.touched {
+            self.binhead[t as usize] = -1;
+        }
+        self.touched.clear();
         let nall = p.nall();
         self.collection.clear();
         self.collection.reserve(nall);
@@ -173,7 +180,11 @@ impl Multi {
                 );
             }
             atom2bin[i] = b;
-            let h = &mut self.binhead[g.offset + b as usize];
+            let k = g.offset + b as usize;
+            let h = &mut self.binhead[k];
+            if *h < 0 {
+                self.touched.push(k as u32);
+            }
             next[i] = *h;
             *h = i as i32;
         }
