@@ -224,7 +224,12 @@ impl Engine {
                 "Run command before simulation box is defined",
             ));
         }
-        let n_input = parse_i64(n_w)?;
+        // LIGGGHTS 3.8 reads N with ATOBIGINT (atoll): a leading integer, the rest ignored
+        let liggghts = super::physics::pair::liggghts::is_liggghts_deck(&self.physics);
+        let n_input = match parse_i64(n_w) {
+            Err(_) if liggghts => atoll(&n_w.text),
+            r => r?,
+        };
         let (mut upto, mut pre, mut post) = (false, true, true);
         let (mut start, mut stop) = (None, None);
         let mut i = 1;
@@ -727,4 +732,23 @@ fn depends_on_values(message: &str) -> bool {
         "is not current",
     ];
     VALUE_ERRORS.iter().any(|e| message.contains(e))
+}
+
+/// C's `atoll`: optional leading whitespace and sign, then digits; 0 when there are none.
+fn atoll(s: &str) -> i64 {
+    let t = s.trim_start();
+    let (neg, digits) = match t.as_bytes().first() {
+        Some(b'-') => (true, &t[1..]),
+        Some(b'+') => (false, &t[1..]),
+        _ => (false, t),
+    };
+    let end = digits
+        .find(|c: char| !c.is_ascii_digit())
+        .unwrap_or(digits.len());
+    let v = digits[..end].parse::<i64>().unwrap_or(0);
+    if neg {
+        -v
+    } else {
+        v
+    }
 }

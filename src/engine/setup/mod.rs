@@ -34,13 +34,38 @@ const STATE_COMMANDS: &[(&str, Handler)] = &[
         e.lattice = lattice::command(c, &mut e.world, env)?;
         Ok(())
     }),
-    ("region", |e, c, _| {
+    ("region", |e, c, env| {
         let domain = e.world.domain.as_ref();
         crate::engine::geometry::region::command(c, &mut e.regions, e.lattice.spacing, domain)?;
         e.world.regions = e.regions.clone();
-        Ok(())
+        region_variables_exist(e, c, env)
     }),
 ];
+
+/// `Region::init`, which `Domain::add_region` calls at once: the move and rotate
+/// variables of the region just defined must exist and be equal-style.
+fn region_variables_exist(e: &Engine, c: &Command, env: &Env) -> Result<(), Diagnostic> {
+    let Some(id) = c.args.first() else {
+        return Ok(());
+    };
+    let Some(r) = e.regions.iter().find(|r| r.id == id.text) else {
+        return Ok(());
+    };
+    for name in r.variables() {
+        let at = c
+            .args
+            .iter()
+            .find(|w| w.text.strip_prefix("v_") == Some(name.as_str()))
+            .unwrap_or(&c.name);
+        if !env.vars.exists(&name) {
+            return Err(args::err_at(at, "Variable name for region does not exist"));
+        }
+        if !env.vars.is_equal_style(&name) {
+            return Err(args::err_at(at, "Variable for region is not equal style"));
+        }
+    }
+    Ok(())
+}
 
 /// Every setup command table.
 const TABLES: &[&[(&str, Handler)]] = &[
