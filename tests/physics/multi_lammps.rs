@@ -273,6 +273,10 @@ fn multi_settings_errors_as_lammps() {
             "Cannot use comm mode multi without multi-style neighbor lists",
         ),
         (
+            "neighbor 0.1 multi\ncomm_modify mode multi reduce/multi\ncomm_modify mode single\nrun 0\n",
+            "Cannot use multi/reduce communication without mode multi",
+        ),
+        (
             "comm_modify group nosuch\n",
             "Invalid group in comm_modify command",
         ),

@@ -336,6 +336,12 @@ impl Physics {
                 "Cannot use comm mode multi without multi-style neighbor lists",
             ));
         }
+        // reduce/multi survives a later `mode single`; Comm::init refuses it then
+        if world.comm_reduce_multi && !world.comm_multi {
+            return Err(Diagnostic::error(
+                "Cannot use multi/reduce communication without mode multi",
+            ));
+        }
         if !self.neigh.multi {
             return Ok((None, None));
         }
