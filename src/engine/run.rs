@@ -184,6 +184,8 @@ impl Engine {
         }
         let do_setup = ra.pre || !self.first_run_done;
         self.physics.begin_run();
+        self.physics
+            .set_run_span(self.firststep, self.beginstep, self.endstep);
         self.in_run = true;
         crate::io::signal::set_in_run(true);
         let result = (|| -> Result<(), Diagnostic> {

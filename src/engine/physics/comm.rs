@@ -13,6 +13,9 @@ struct Swap {
     sendlist: Vec<usize>,
     shift: [f64; 3],
     firstrecv: usize,
+    /// The dimension crossed and its direction (LAMMPS's pbc flags: ±1 there).
+    dim: usize,
+    sign: f64,
 }
 
 /// Ghost bookkeeping of the single-process "brick" communication.
@@ -90,10 +93,20 @@ impl Comm {
                     sendlist,
                     shift,
                     firstrecv,
+                    dim,
+                    sign,
                 });
             }
         }
         Ok(())
+    }
+
+    /// The box changed between borders (fix deform): the ghosts' shifts are the flags
+    /// times the current box lengths, as `pack_comm` computes them from `domain->prd`.
+    pub fn set_box(&mut self, domain: &Domain) {
+        for s in &mut self.swaps {
+            s.shift[s.dim] = s.sign * domain.len(s.dim);
+        }
     }
 
     /// [`Comm::forward`] of what changes every step (x, v, ω; LAMMPS's `pack_comm_vel`

@@ -177,6 +177,8 @@ pub struct Physics {
     /// A LIGGGHTS insertion fix was defined (`check`, which inserts nothing, then lets
     /// a later `set` find no atoms).
     insertion_defined: bool,
+    /// The current run's first, start and stop steps (fix deform's init reads them).
+    run_span: fix::deform::RunSpan,
 }
 
 /// `fix ID group wall/gran granular ...` or `wall/gran/region granular ...`: the commands

@@ -5,7 +5,8 @@
 //! `particletemplate/sphere`, `particledistribution/discrete`, `insert/pack` and
 //! `insert/rate/region` (insert.rs + insert_pack.rs + insert_rate_region.rs),
 //! `insert/stream` (insert_stream.rs + insert_stream_step.rs),
-//! `check/timestep/gran` and `mesh/surface`, `mesh/surface/planar` (mesh_surface.rs).
+//! `check/timestep/gran` and `mesh/surface`, `mesh/surface/planar` (mesh_surface.rs),
+//! `deform` (orthogonal boxes).
 //!
 //! Each style is one type implementing [`FixStyle`] in its own file, with its registry
 //! row and its parser; [`Fix`] holds the fix's ID, group and that type, and the run loop
@@ -17,6 +18,7 @@ pub mod adapt;
 mod aveforce;
 mod balance;
 pub mod check_timestep_gran;
+pub mod deform;
 pub mod deposit;
 pub mod distribution_discrete;
 mod enforce2d;
@@ -246,6 +248,7 @@ pub const STYLES: &[&str] = &[
     "wall/gran",
     "wall/gran/region",
     "balance",
+    "deform",
 ];
 
 /// The arguments of `fix ID group style args...` a style's parser reads.
@@ -297,6 +300,7 @@ pub(crate) const REGISTRIES: &[&[crate::registry::Entry]] = &[
     mesh_surface::REGISTRY,
     heat_gran::REGISTRY,
     adapt::REGISTRY,
+    deform::REGISTRY,
 ];
 
 type Parser = fn(&Args) -> Result<Box<dyn FixStyle>, Diagnostic>;
@@ -315,6 +319,7 @@ const PARSERS: &[(&str, Parser)] = &[
     ("wall/gran", wall_gran::parse),
     ("wall/gran/region", wall_gran_region::parse),
     ("balance", balance::parse),
+    ("deform", deform::parse),
 ];
 
 impl Fix {

@@ -6,6 +6,7 @@
 //! timestep and the reneighbouring decision, `reneighbor` the stages of a rebuild
 //! (insertion, exchange, sort, borders and list), `forces` the force computation.
 
+mod box_change;
 mod forces;
 mod reneighbor;
 mod setup;

@@ -19,6 +19,10 @@ impl Physics {
         domain: Domain,
     ) -> Result<Domain, Diagnostic> {
         if !domain.shrink_wrapped() {
+            // fix deform changed the box: bins for the new one
+            if self.box_deforms() {
+                self.setup_bins(world, &domain)?;
+            }
             return Ok(domain);
         }
         world

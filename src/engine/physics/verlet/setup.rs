@@ -245,6 +245,7 @@ impl Physics {
         };
         self.check_timestep_init(world)?;
         self.heat_init(world)?;
+        self.deform_init(world)?;
         if self.fixes.iter().any(|f| {
             f.get::<crate::engine::physics::fix::adapt::Adapt>()
                 .is_some()

@@ -92,6 +92,7 @@ impl Physics {
             f.final_integrate(&mut world.atoms, dt, ftm2v);
         }
         self.check_timestep_end_of_step(world)?;
+        self.deform_end_of_step(world);
         Ok(())
     }
 
@@ -186,6 +187,7 @@ impl Physics {
         if self.fixes.iter().any(|f| f.imp.forces_reneighbor(n)) {
             return true;
         }
+        let box_sq = self.box_trigger_sq(world);
         let rs = &mut self.run;
         rs.ago += 1;
         let (every, delay) = (
@@ -199,7 +201,7 @@ impl Physics {
             if !self.neigh.check {
                 return true;
             }
-            let triggersq = 0.25 * rs.skin * rs.skin;
+            let triggersq = box_sq.unwrap_or(0.25 * rs.skin * rs.skin);
             if rs.radvary {
                 return Self::radvary_moved(rs, world, triggersq, every.max(delay));
             }
