@@ -18,11 +18,35 @@ struct Swap {
     sign: f64,
 }
 
+/// `fix deform ... remap v` (LAMMPS's deform_vremap): an atom of the fix's group that
+/// crosses a periodic face, or is imaged across one as a ghost, gains the box edge's
+/// velocity `h_rate` in that dimension.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VRemap {
+    pub h_rate: [f64; 3],
+    pub group_bit: u32,
+}
+
+impl VRemap {
+    /// The velocity offset of an image `sign` periods away in `dim` (pack_comm_vel's
+    /// dv = pbc·h_rate, the tilt terms zero on an orthogonal box).
+    fn offset(&self, dim: usize, sign: f64) -> [f64; 3] {
+        let pbc = |d: usize| if d == dim { sign } else { 0.0 };
+        [
+            pbc(0) * self.h_rate[0] + 0.0 + 0.0,
+            pbc(1) * self.h_rate[1] + 0.0,
+            pbc(2) * self.h_rate[2],
+        ]
+    }
+}
+
 /// Ghost bookkeeping of the single-process "brick" communication.
 #[derive(Clone, Debug, Default)]
 pub struct Comm {
     swaps: Vec<Swap>,
     pub cutghost: f64,
+    /// Set while a fix deform remaps velocities.
+    pub vremap: Option<VRemap>,
 }
 
 impl Comm {
@@ -89,6 +113,10 @@ impl Comm {
                 for &s in &sendlist {
                     p.push_image(s, shift);
                 }
+                if let Some(vr) = self.vremap {
+                    let dv = vr.offset(dim, sign);
+                    Self::add_vremap(p, &sendlist, firstrecv, dv, vr.group_bit);
+                }
                 self.swaps.push(Swap {
                     sendlist,
                     shift,
@@ -119,6 +147,24 @@ impl Comm {
                 p.x[g] = [x[0] + s.shift[0], x[1] + s.shift[1], x[2] + s.shift[2]];
                 p.v[g] = p.v[src];
                 p.omega[g] = p.omega[src];
+            }
+            if let Some(vr) = self.vremap {
+                let dv = vr.offset(s.dim, s.sign);
+                Self::add_vremap(p, &s.sendlist, s.firstrecv, dv, vr.group_bit);
+            }
+        }
+    }
+
+    /// A deforming box's velocity offset on a swap's ghosts: LAMMPS tests the mask of
+    /// the k-th owned atom for the k-th ghost (its pack loops index `mask` by the list
+    /// position, not the source), so the same test here.
+    fn add_vremap(p: &mut Particles, sendlist: &[usize], firstrecv: usize, dv: [f64; 3], bit: u32) {
+        for k in 0..sendlist.len() {
+            if p.mask[k] & bit != 0 {
+                let g = firstrecv + k;
+                for c in 0..3 {
+                    p.v[g][c] += dv[c];
+                }
             }
         }
     }

@@ -76,7 +76,7 @@ impl Engine {
 
         // atoms into the current box, the box to the atoms, then remember it
         if let Some(d) = self.world.domain.clone() {
-            pbc(&mut self.world.atoms, &d);
+            pbc(&mut self.world.atoms, &d, None);
         }
         self.world.reset_box().map_err(err)?;
         self.apply_box_ops(cmd, env, ops, scale, groupbit)?;

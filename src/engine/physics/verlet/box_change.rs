@@ -4,7 +4,8 @@
 //! each reneighbouring, and the neighbour check weighs how far the box faces moved).
 
 use crate::diag::Diagnostic;
-use crate::engine::physics::fix::deform::{Deform, RunSpan};
+use crate::engine::physics::comm::VRemap;
+use crate::engine::physics::fix::deform::{Deform, Remap, RunSpan};
 use crate::engine::physics::Physics;
 use crate::engine::state::world::World;
 
@@ -42,6 +43,7 @@ impl Physics {
                 d.init_run(domain, span, world.dt)?;
             }
         }
+        self.run.comm.vremap = self.vremap();
         Ok(())
     }
 
@@ -58,7 +60,20 @@ impl Physics {
             if let Some(domain) = world.domain.as_ref() {
                 self.run.comm.set_box(domain);
             }
+            // trate's edge rates change with the box
+            self.run.comm.vremap = self.vremap();
         }
+    }
+
+    /// Domain::init's deform_vremap: the fix deform with `remap v`, its rates and group.
+    fn vremap(&self) -> Option<VRemap> {
+        self.fixes.iter().find_map(|f| {
+            let d = f.get::<Deform>()?;
+            (d.remap == Remap::V).then_some(VRemap {
+                h_rate: d.h_rate,
+                group_bit: f.group_bit,
+            })
+        })
     }
 
     /// Neighbor::check_distance's trigger² with `boxcheck`: half the skin less how far

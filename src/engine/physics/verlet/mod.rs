@@ -12,7 +12,7 @@ mod reneighbor;
 mod setup;
 mod step;
 
-use super::comm::Comm;
+use super::comm::{Comm, VRemap};
 use super::history::SavedHistory;
 use super::kernel::{HotModel, HotState};
 use super::neighbor::{Bins, NeighList};
@@ -78,23 +78,55 @@ pub(super) struct RunState {
     pub(super) saved: SavedHistory,
 }
 
-/// `Domain::pbc`: wrap owned atoms into periodic dimensions, updating image flags.
-pub(crate) fn pbc(atoms: &mut Atoms, domain: &Domain) {
+/// `Domain::pbc`: wrap owned atoms into periodic dimensions, updating image flags (and,
+/// under `fix deform ... remap v`, the velocities of its group by the box-edge rate).
+pub(crate) fn pbc(atoms: &mut Atoms, domain: &Domain, vremap: Option<&VRemap>) {
     for i in 0..atoms.len() {
         for d in 0..3 {
             if !domain.periodic(d) {
                 continue;
             }
             let (lo, hi, period) = (domain.lo[d], domain.hi[d], domain.len(d));
+            let remap = vremap.filter(|vr| atoms.mask[i] & vr.group_bit != 0);
             if atoms.x[i][d] < lo {
                 atoms.x[i][d] += period;
+                if let Some(vr) = remap {
+                    vremap_velocity(&mut atoms.v[i], d, vr, 1.0);
+                }
                 atoms.image[i][d] -= 1;
             }
             if atoms.x[i][d] >= hi {
                 atoms.x[i][d] -= period;
                 atoms.x[i][d] = atoms.x[i][d].max(lo);
+                if let Some(vr) = remap {
+                    vremap_velocity(&mut atoms.v[i], d, vr, -1.0);
+                }
                 atoms.image[i][d] += 1;
             }
+        }
+    }
+}
+
+/// Domain::pbc's velocity change of a crossing in `d` (`sign` +1 for the lower face):
+/// the tilt rates it also adds are zero on an orthogonal box, added as LAMMPS does.
+fn vremap_velocity(v: &mut [f64; 3], d: usize, vr: &VRemap, sign: f64) {
+    let add = |v: &mut f64, r: f64| {
+        if sign > 0.0 {
+            *v += r
+        } else {
+            *v -= r
+        }
+    };
+    match d {
+        0 => add(&mut v[0], vr.h_rate[0]),
+        1 => {
+            add(&mut v[0], 0.0);
+            add(&mut v[1], vr.h_rate[1]);
+        }
+        _ => {
+            add(&mut v[0], 0.0);
+            add(&mut v[1], 0.0);
+            add(&mut v[2], vr.h_rate[2]);
         }
     }
 }

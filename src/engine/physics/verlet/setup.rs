@@ -313,7 +313,7 @@ impl Physics {
     ) -> Result<(), Diagnostic> {
         let rs = &mut self.run;
         let cutneighmax = rs.cutneighmax;
-        pbc(&mut world.atoms, &domain);
+        pbc(&mut world.atoms, &domain, rs.comm.vremap.as_ref());
         // Neighbor::init reports bins of the box before Verlet::setup shrink-wraps it
         rs.init_box_len = Some([domain.len(0), domain.len(1), domain.len(2)]);
         world

@@ -73,7 +73,7 @@ impl Physics {
                 None
             };
             self.pre_exchange(world, &domain)?;
-            pbc(&mut world.atoms, &domain);
+            pbc(&mut world.atoms, &domain, self.run.comm.vremap.as_ref());
             let domain = self.shrink_wrap(world, domain)?;
             let sort_due = ntimestep >= self.run.nextsort;
             self.rebuild(world, &domain, partners, sort_due)?;
