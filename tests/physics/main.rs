@@ -5,6 +5,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod deform_lammps;
 mod dense3d_lammps;
 mod granular_examples;
 mod physics_closed_form;
