@@ -245,6 +245,11 @@ pub struct Semantics {
     /// of atoms in compute msd group must not change."; 2021 sums the atoms there now and
     /// divides by the old count) (2025 §14).
     pub msd_count_fixed: bool,
+    /// fix deform's `volume` dimensions: 2025 gives them an edge rate (h_rate, which
+    /// `remap v` adds at the periodic faces) from the step's change and takes the
+    /// two-from-one square root as V·L/L/L, where 2021 leaves the rate 0 and takes
+    /// V/L/L·L (2025 §15).
+    pub deform_volume_rate: bool,
 }
 
 /// A switch of [`Semantics`] that changes numbers: its field name, the item of
@@ -281,6 +286,7 @@ pub const SWITCHES: &[SwitchInfo] = &[
     sw("msd_count_fixed", "14", "compute msd after atoms joined or left its group: 2021 divides the new sum by the init count, 2025 stops with an error"),
     sw("deposit_warn_once", "13", "fix deposit: a warning at each failed deposition (2021) or once per fix (2025)"),
     sw("ave_chunk_count_shortest", "12", "fix ave/chunk file: the total count of a block in %g (2021) or in shortest round-trip digits (2025)"),
+    sw("deform_volume_rate", "15", "fix deform volume: no edge rate (2021) or one from the step's change (2025), and the two-from-one length in another order"),
     sw("create_atoms_overlap", "10", "create_atoms random: 2021 tries each atom until it fits, without overlap/maxtry; 2025 gives up after maxtry (1000) attempts and takes overlap D"),
 ];
 
@@ -317,6 +323,7 @@ impl Semantics {
             "ave_chunk_count_shortest" => a.ave_chunk_count_shortest != b.ave_chunk_count_shortest,
             "deposit_warn_once" => a.deposit_warn_once != b.deposit_warn_once,
             "msd_count_fixed" => a.msd_count_fixed != b.msd_count_fixed,
+            "deform_volume_rate" => a.deform_volume_rate != b.deform_volume_rate,
             _ => false,
         }
     }
@@ -350,6 +357,7 @@ impl Semantics {
         ave_chunk_count_shortest: false,
         deposit_warn_once: false,
         msd_count_fixed: false,
+        deform_volume_rate: false,
     };
 
     /// LAMMPS 22 Jul 2025 - Update 4: GranularModel and its sub-models
@@ -382,6 +390,7 @@ impl Semantics {
         ave_chunk_count_shortest: true,
         deposit_warn_once: true,
         msd_count_fixed: true,
+        deform_volume_rate: true,
     };
 }
 

@@ -1,8 +1,8 @@
 //! `fix deform` on orthogonal boxes (issue #20), live against Debian's `lmp` and the
 //! LAMMPS 2025 binary, bit for bit (every thermo value, every `%.17g` dump byte): a 2-D
 //! granular pack (lammps_decks/physics/deform/in.deform2d, two consecutive runs) under
-//! each box style (erate, trate, vel, final, delta, scale), remap x, v and none, units
-//! lattice and every N steps; and a 3-D bidisperse pack (in.deform3d, runs with start and
+//! each box style (erate, trate, vel, final, delta, scale, wiggle, volume), remap x, v
+//! and none, units lattice and every N steps; and a 3-D bidisperse pack (in.deform3d, runs with start and
 //! stop) with gran/hooke/history and granular. The pack is compressed far enough that
 //! contacts form, atoms cross the moving periodic faces and the lists are rebuilt for
 //! the shrinking box. Refused and erroneous settings exit with code 2.
@@ -74,6 +74,8 @@ fn deform_2d_styles_remap_x() {
                 ("units", "lattice"),
             ],
             &[("nev", "7")],
+            &[("dx", "wiggle 0.8 0.7"), ("dy", "erate -0.05")],
+            &[("dx", "erate -0.1"), ("dy", "volume")],
         ],
     );
 }
@@ -87,6 +89,11 @@ fn deform_2d_remap_v_and_none() {
             &[("rmp", "none")],
             &[("rmp", "v"), ("dx", "trate -0.1"), ("dy", "trate 0.05")],
             &[("rmp", "v"), ("dx", "vel -1.0"), ("dy", "vel 0.5")],
+            &[
+                ("rmp", "v"),
+                ("dx", "wiggle 0.8 0.7"),
+                ("dy", "wiggle -0.5 1.3"),
+            ],
         ],
     );
 }
@@ -99,6 +106,9 @@ fn deform_3d_pack() {
             &[],
             &[("rmp", "v")],
             &[("rmp", "none"), ("dx", "vel -0.5")],
+            // volume from one dimension with the third fixed, and two from one
+            &[("dz", "volume")],
+            &[("dy", "volume"), ("dz", "volume"), ("rmp", "v")],
             &[
                 ("pair", "granular"),
                 (
@@ -112,10 +122,23 @@ fn deform_3d_pack() {
 
 #[test]
 fn deform_against_lammps_2025() {
-    check_2025(D3, &[&[], &[("rmp", "v")]]);
+    // volume dimensions have an edge rate in 2025 only (Semantics::deform_volume_rate)
+    check_2025(
+        D3,
+        &[
+            &[],
+            &[("rmp", "v")],
+            &[("dy", "volume"), ("dz", "volume")],
+            &[("dy", "volume"), ("dz", "volume"), ("rmp", "v")],
+            &[("dy", "trate 0.1"), ("dz", "volume"), ("rmp", "v")],
+        ],
+    );
     check_2025(
         D2,
-        &[&[("rmp", "v"), ("dx", "trate -0.1"), ("dy", "scale 1.05")]],
+        &[
+            &[("rmp", "v"), ("dx", "trate -0.1"), ("dy", "scale 1.05")],
+            &[("rmp", "v"), ("dx", "wiggle 0.8 0.7"), ("dy", "volume")],
+        ],
     );
 }
 
@@ -135,11 +158,9 @@ fn deform_refusals_and_errors() {
         line.contains("triclinic") && line.contains("not supported by lmp-rs yet"),
         "{line}"
     );
-    for style in ["volume", "wiggle 0.5 1.0", "variable v_a v_b"] {
-        let (code, line) = rs_error(D2, &[("dx", style)]);
-        assert_eq!(code, Some(2), "{line}");
-        assert!(line.contains("not supported by lmp-rs yet"), "{line}");
-    }
+    let (code, line) = rs_error(D2, &[("dx", "variable v_a v_b")]);
+    assert_eq!(code, Some(2), "{line}");
+    assert!(line.contains("not supported by lmp-rs yet"), "{line}");
     // the same errors as lmp: a shrink-wrapped deformed dimension, a box shrunk below 0
     let text = repo_file(D2).1;
     let cases = [
@@ -150,6 +171,10 @@ fn deform_refusals_and_errors() {
         (
             text.replace("index \"erate -0.1\"", "index \"erate -2.0\""),
             "Final box dimension due to fix deform is < 0.0",
+        ),
+        (
+            text.replace("index \"erate -0.1\"", "index volume"),
+            "Fix deform volume setting is invalid",
         ),
     ];
     for (deck, msg) in cases {
