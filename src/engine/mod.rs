@@ -421,6 +421,10 @@ impl Executor for Engine {
                 if !handled {
                     return Err(self.unknown_command(cmd));
                 }
+                if name == "fix" && cmd.args.get(2).is_some_and(|w| w.text == "deform") {
+                    // its end_of_step comes after the observing fixes defined before it
+                    self.physics.deform_after_observers(self.observer_serial);
+                }
                 if name == "fix"
                     && self.world.wall_law == state::world::WallLaw::Corrected
                     && physics::is_granular_wall(cmd)

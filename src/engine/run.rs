@@ -184,6 +184,7 @@ impl Engine {
         }
         let do_setup = ra.pre || !self.first_run_done;
         self.physics.begin_run();
+        self.physics.set_deform_by_caller(true);
         self.physics
             .set_run_span(self.firststep, self.beginstep, self.endstep);
         self.in_run = true;
@@ -512,7 +513,12 @@ impl Engine {
             for w in warnings {
                 env.out.message(&w);
             }
-            self.observers_end_of_step(&mut env.vars, false)
+            // Modify::end_of_step in fix order: fix deform between the observing fixes
+            let split = self.physics.deform_observers_before().unwrap_or(u64::MAX);
+            self.observers_end_of_step_in(&mut env.vars, false, |s| s <= split)
+                .map_err(&place)?;
+            self.physics.deform_end_of_step(&mut self.world);
+            self.observers_end_of_step_in(&mut env.vars, false, |s| s > split)
                 .map_err(&place)?;
             let output = next == next_thermo || self.dumps.iter().any(|d| next % d.every == 0);
             self.fault_check(output).map_err(&place)?;

@@ -194,3 +194,27 @@ fn deform_refusals_and_errors() {
         );
     }
 }
+
+/// Modify::end_of_step runs the fixes in their order: a fix ave/time of the box length
+/// defined before fix deform samples the box before the step's change, one defined after
+/// it the changed box.
+#[test]
+fn deform_between_observing_fixes() {
+    let text = repo_file(D2).1;
+    let observe = "variable lxv equal lx\nfix av all ave/time 1 1 1 v_lxv\n";
+    let thermo = "thermo_style custom step atoms ke vol press lx ly xlo xhi";
+    let before = text.replace("fix 3 all deform", &format!("{observe}fix 3 all deform"));
+    let after = text.replace(thermo, &format!("{observe}{thermo}"));
+    let mut failures = Vec::new();
+    for deck in [before, after] {
+        let deck = deck.replace(thermo, "thermo_style custom step lx f_av");
+        assert!(deck.contains("f_av") && deck.contains("ave/time"));
+        let files = [("in.av".to_string(), deck)];
+        let lmp = run_lmp(&files, "in.av", &[]);
+        let rs = run_rs(&files, "in.av", &[]);
+        if let Err(e) = same(&lmp, &rs) {
+            failures.push(e);
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -390,6 +390,16 @@ impl Engine {
         vars: &mut Variables,
         setup: bool,
     ) -> Result<(), Diagnostic> {
+        self.observers_end_of_step_in(vars, setup, |_| true)
+    }
+
+    /// [`Engine::observers_end_of_step`] of the observers whose serial `take` accepts.
+    pub(crate) fn observers_end_of_step_in(
+        &mut self,
+        vars: &mut Variables,
+        setup: bool,
+        take: impl Fn(u64) -> bool,
+    ) -> Result<(), Diagnostic> {
         let mut order: Vec<(u64, u8, usize)> = Vec::new();
         order.extend(
             self.ave_times
@@ -409,6 +419,7 @@ impl Engine {
                 .enumerate()
                 .map(|(k, a)| (a.serial, 2, k)),
         );
+        order.retain(|&(serial, _, _)| take(serial));
         order.sort_unstable();
         for (_, kind, k) in order {
             match kind {

@@ -179,6 +179,8 @@ pub struct Physics {
     insertion_defined: bool,
     /// The current run's first, start and stop steps (fix deform's init reads them).
     run_span: fix::deform::RunSpan,
+    /// fix deform's end_of_step is the run loop's (see Physics::set_deform_by_caller).
+    deform_by_caller: bool,
 }
 
 /// `fix ID group wall/gran granular ...` or `wall/gran/region granular ...`: the commands

@@ -94,6 +94,9 @@ pub struct Deform {
     /// Box-edge velocities (LAMMPS's domain->h_rate, h_ratelo), per dimension.
     pub h_rate: [f64; 3],
     pub h_ratelo: [f64; 3],
+    /// How many observing fixes (ave/time, ave/chunk, ave/atom) were defined before this
+    /// one: Modify::end_of_step calls those first, and they see the box before its change.
+    pub observers_before: u64,
 }
 
 impl FixStyle for Deform {
@@ -265,6 +268,7 @@ pub(super) fn parse(a: &Args) -> Result<Box<dyn FixStyle>, Diagnostic> {
         span: RunSpan::default(),
         h_rate: [0.0; 3],
         h_ratelo: [0.0; 3],
+        observers_before: 0,
     }))
 }
 

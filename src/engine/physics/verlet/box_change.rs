@@ -47,8 +47,32 @@ impl Physics {
         Ok(())
     }
 
+    /// Record, for the fix deform just defined, how many observing fixes precede it.
+    pub fn deform_after_observers(&mut self, observers: u64) {
+        for f in &mut self.fixes {
+            if let Some(d) = f.get_mut::<Deform>() {
+                d.observers_before = observers;
+            }
+        }
+    }
+
+    /// The observing fixes (by serial, 1-based) that Modify::end_of_step calls before fix
+    /// deform's, when a run's loop hands the deform to the caller
+    /// ([`Physics::set_deform_by_caller`]).
+    pub fn deform_observers_before(&self) -> Option<u64> {
+        self.fixes
+            .iter()
+            .find_map(|f| f.get::<Deform>().map(|d| d.observers_before))
+    }
+
+    /// The run loop calls [`Physics::deform_end_of_step`] itself, between the observing
+    /// fixes, instead of the step (the engine's runs; other callers of `step` keep it).
+    pub fn set_deform_by_caller(&mut self, yes: bool) {
+        self.deform_by_caller = yes;
+    }
+
     /// Modify::end_of_step of fix deform: the new box, then the ghosts' shifts for it.
-    pub(super) fn deform_end_of_step(&mut self, world: &mut World) {
+    pub fn deform_end_of_step(&mut self, world: &mut World) {
         let mut changed = false;
         for f in &mut self.fixes {
             let bit = f.group_bit;

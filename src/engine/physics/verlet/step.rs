@@ -92,7 +92,9 @@ impl Physics {
             f.final_integrate(&mut world.atoms, dt, ftm2v);
         }
         self.check_timestep_end_of_step(world)?;
-        self.deform_end_of_step(world);
+        if !self.deform_by_caller {
+            self.deform_end_of_step(world);
+        }
         Ok(())
     }
 
