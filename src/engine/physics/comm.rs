@@ -14,6 +14,31 @@ struct Swap {
     sendlist: Vec<usize>,
     shift: [f64; 3],
     firstrecv: usize,
+    /// The dimension crossed and its direction (LAMMPS's pbc flags: ±1 there).
+    dim: usize,
+    sign: f64,
+}
+
+/// `fix deform ... remap v` (LAMMPS's deform_vremap): an atom of the fix's group that
+/// crosses a periodic face, or is imaged across one as a ghost, gains the box edge's
+/// velocity `h_rate` in that dimension.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VRemap {
+    pub h_rate: [f64; 3],
+    pub group_bit: u32,
+}
+
+impl VRemap {
+    /// The velocity offset of an image `sign` periods away in `dim` (pack_comm_vel's
+    /// dv = pbc·h_rate, the tilt terms zero on an orthogonal box).
+    fn offset(&self, dim: usize, sign: f64) -> [f64; 3] {
+        let pbc = |d: usize| if d == dim { sign } else { 0.0 };
+        [
+            pbc(0) * self.h_rate[0] + 0.0 + 0.0,
+            pbc(1) * self.h_rate[1] + 0.0,
+            pbc(2) * self.h_rate[2],
+        ]
+    }
 }
 
 /// Ghost bookkeeping of the single-process "brick" communication.
@@ -21,6 +46,8 @@ struct Swap {
 pub struct Comm {
     swaps: Vec<Swap>,
     pub cutghost: f64,
+    /// Set while a fix deform remaps velocities.
+    pub vremap: Option<VRemap>,
     /// `comm_style tiled`: one swap per direction, the send boxes of
     /// `CommTiled::setup` on one process (half-open, bounds from the box's far face).
     pub tiled: bool,
@@ -148,10 +175,16 @@ impl Comm {
                 for &s in &sendlist {
                     p.push_image(s, shift);
                 }
+                if let Some(vr) = self.vremap {
+                    let dv = vr.offset(dim, sign);
+                    Self::add_vremap(p, &sendlist, firstrecv, dv, vr.group_bit);
+                }
                 self.swaps.push(Swap {
                     sendlist,
                     shift,
                     firstrecv,
+                    dim,
+                    sign,
                 });
             }
         }
@@ -202,6 +235,14 @@ impl Comm {
         Ok(())
     }
 
+    /// The box changed between borders (fix deform): the ghosts' shifts are the flags
+    /// times the current box lengths, as `pack_comm` computes them from `domain->prd`.
+    pub fn set_box(&mut self, domain: &Domain) {
+        for s in &mut self.swaps {
+            s.shift[s.dim] = s.sign * domain.len(s.dim);
+        }
+    }
+
     /// [`Comm::forward`] of what changes every step (x, v, ω; LAMMPS's `pack_comm_vel`
     /// without `radvary`), when the sources' radius and rmass are unchanged.
     pub fn forward_moving(&self, p: &mut Particles) {
@@ -212,6 +253,24 @@ impl Comm {
                 p.x[g] = [x[0] + s.shift[0], x[1] + s.shift[1], x[2] + s.shift[2]];
                 p.v[g] = p.v[src];
                 p.omega[g] = p.omega[src];
+            }
+            if let Some(vr) = self.vremap {
+                let dv = vr.offset(s.dim, s.sign);
+                Self::add_vremap(p, &s.sendlist, s.firstrecv, dv, vr.group_bit);
+            }
+        }
+    }
+
+    /// A deforming box's velocity offset on a swap's ghosts: LAMMPS tests the mask of
+    /// the k-th owned atom for the k-th ghost (its pack loops index `mask` by the list
+    /// position, not the source), so the same test here.
+    fn add_vremap(p: &mut Particles, sendlist: &[usize], firstrecv: usize, dv: [f64; 3], bit: u32) {
+        for k in 0..sendlist.len() {
+            if p.mask[k] & bit != 0 {
+                let g = firstrecv + k;
+                for c in 0..3 {
+                    p.v[g][c] += dv[c];
+                }
             }
         }
     }

@@ -136,6 +136,10 @@ pub struct Physics {
     /// A LIGGGHTS insertion fix was defined (`check`, which inserts nothing, then lets
     /// a later `set` find no atoms).
     insertion_defined: bool,
+    /// The current run's first, start and stop steps (fix deform's init reads them).
+    run_span: fix::deform::RunSpan,
+    /// fix deform's end_of_step is the run loop's (see Physics::set_deform_by_caller).
+    deform_by_caller: bool,
 }
 
 /// `fix ID group wall/gran granular ...` or `wall/gran/region granular ...`: the commands

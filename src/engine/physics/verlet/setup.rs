@@ -258,6 +258,7 @@ impl Physics {
         };
         self.check_timestep_init(world)?;
         self.heat_init(world)?;
+        self.deform_init(world)?;
         if self.fixes.iter().any(|f| {
             f.get::<crate::engine::physics::fix::adapt::Adapt>()
                 .is_some()
@@ -398,7 +399,7 @@ impl Physics {
     ) -> Result<(), Diagnostic> {
         let rs = &mut self.run;
         let cutneighmax = rs.cutneighmax;
-        pbc(&mut world.atoms, &domain);
+        pbc(&mut world.atoms, &domain, rs.comm.vremap.as_ref());
         // Neighbor::init reports bins of the box before Verlet::setup shrink-wraps it
         rs.init_box_len = Some([domain.len(0), domain.len(1), domain.len(2)]);
         world

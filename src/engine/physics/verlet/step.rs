@@ -83,7 +83,7 @@ impl Physics {
                 None
             };
             self.pre_exchange(world, &domain)?;
-            pbc(&mut world.atoms, &domain);
+            pbc(&mut world.atoms, &domain, self.run.comm.vremap.as_ref());
             let domain = self.shrink_wrap(world, domain)?;
             let sort_due = ntimestep >= self.run.nextsort;
             self.rebuild(world, &domain, partners, sort_due)?;
@@ -103,6 +103,9 @@ impl Physics {
             f.final_integrate(&mut world.atoms, dt, ftm2v);
         }
         self.check_timestep_end_of_step(world)?;
+        if !self.deform_by_caller {
+            self.deform_end_of_step(world);
+        }
         Ok(())
     }
 
@@ -202,6 +205,7 @@ impl Physics {
         if self.fixes.iter().any(|f| f.imp.forces_reneighbor(n)) {
             return true;
         }
+        let box_sq = self.box_trigger_sq(world);
         let rs = &mut self.run;
         rs.ago += 1;
         let (every, delay) = (
@@ -215,7 +219,7 @@ impl Physics {
             if !self.neigh.check {
                 return true;
             }
-            let triggersq = 0.25 * rs.skin * rs.skin;
+            let triggersq = box_sq.unwrap_or(0.25 * rs.skin * rs.skin);
             if rs.radvary {
                 return Self::radvary_moved(rs, world, triggersq, every.max(delay));
             }
