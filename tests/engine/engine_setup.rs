@@ -432,3 +432,40 @@ fn write_data_and_read_data_match_lmp() {
     };
     assert_eq!(pick(&ours.screen), pick(&log));
 }
+
+/// `processors`: a count of 0 means "any", like `*` (LAMMPS's Comm::set_processors reads
+/// it so), and a negative count is illegal, in lmp and in lmp-rs alike.
+#[test]
+fn processors_zero_means_any_as_in_lmp() {
+    for (line, accepted) in [
+        ("processors * * 0", true),
+        ("processors 0 1 *", true),
+        ("processors * * -1", false),
+    ] {
+        let deck = format!(
+            "units lj\natom_style sphere\n{line}\nregion b block 0 4 0 4 0 4\ncreate_box 1 b\n"
+        );
+        let dir = util::tempdir();
+        std::fs::write(dir.path().join("in.p"), &deck).expect("deck");
+        for program in [crate::support::LMP, crate::support::LMP_RS] {
+            let out = std::process::Command::new(program)
+                .args(["-in", "in.p", "-log", "none"])
+                .current_dir(dir.path())
+                .output()
+                .expect("runs");
+            let text = String::from_utf8_lossy(&out.stdout).to_string()
+                + &String::from_utf8_lossy(&out.stderr);
+            assert_eq!(
+                out.status.success(),
+                accepted,
+                "{program} on {line}: {text}"
+            );
+            if !accepted {
+                assert!(
+                    text.contains("Illegal processors command"),
+                    "{program}: {text}"
+                );
+            }
+        }
+    }
+}

@@ -342,14 +342,18 @@ pub(crate) fn atom_modify(world: &mut World, cmd: &Command) -> Result<(), Diagno
     Ok(())
 }
 
-/// `processors Px Py Pz`: lmp-rs is one process, so only `*` or 1 per axis.
+/// `processors Px Py Pz`: lmp-rs is one process, so only `*` (or 0, which LAMMPS reads as
+/// `*`) or 1 per axis.
 pub(crate) fn processors(cmd: &Command) -> Result<(), Diagnostic> {
     for k in 0..3 {
         let w = cmd.arg(k, "processor count for each of x, y, z")?;
         if w.text != "*" {
             let n = parse_i64(w)?;
-            if n <= 0 {
-                return Err(illegal(cmd, w, "processor counts must be > 0 or *"));
+            if n < 0 {
+                return Err(illegal(cmd, w, "processor counts must be >= 0 or *"));
+            }
+            if n == 0 {
+                continue;
             }
             if n != 1 {
                 return Err(err_at(w, "Specified processors != physical processors"));
