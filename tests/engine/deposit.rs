@@ -15,6 +15,11 @@ boundary p f p
 comm_modify vel yes
 region reg block 0 20 0 30 -0.5 0.5 units box
 create_box 2 reg
+";
+
+/// The pile's settings: after the box, and again after read_restart (a restart holds no
+/// fixes, computes or pair style).
+const PILE_SETTINGS: &str = "\
 neighbor 0.2 bin
 neigh_modify delay 0
 pair_style gran/hooke/history 4000.0 NULL 100.0 NULL 0.5 0
@@ -26,12 +31,15 @@ fix ywalls all wall/gran hooke/history 4000.0 NULL 100.0 NULL 0 1 yplane 0 NULL
 region slab block 1.0 19.0 24 26 -0.5 0.5 units box
 fix 3 all enforce2d
 compute_modify thermo_temp dynamic/dof yes
+";
+
+const PILE_THERMO: &str = "\
 thermo_style custom step atoms ke
 thermo_modify lost ignore norm no format float %.17g
 ";
 
 fn pile(tail: &str) -> String {
-    format!("{PILE}{tail}")
+    format!("{PILE}{PILE_SETTINGS}{PILE_THERMO}{tail}")
 }
 
 const PILE_RUN: &str = "\
@@ -63,21 +71,6 @@ fn a_2d_pile_matches_lammps_2025_which_warns_once() {
         1
     );
 }
-
-/// The pile's settings again after read_restart (a restart holds no fixes or computes).
-const PILE_AGAIN: &str = "\
-neighbor 0.2 bin
-neigh_modify delay 0
-pair_style gran/hooke/history 4000.0 NULL 100.0 NULL 0.5 0
-pair_coeff * *
-timestep 0.001
-fix 1 all nve/sphere
-fix 2 all gravity 1.0 spherical 0.0 -180.0
-fix ywalls all wall/gran hooke/history 4000.0 NULL 100.0 NULL 0 1 yplane 0 NULL
-region slab block 1.0 19.0 24 26 -0.5 0.5 units box
-fix 3 all enforce2d
-compute_modify thermo_temp dynamic/dof yes
-";
 
 const DEPOSIT_MSD: &str = "\
 fix dep all deposit 60 1 50 4767548 region slab near 1.0 vy -1.0 -0.5 vx -0.2 0.2 units box attempt 20
@@ -126,7 +119,7 @@ fn rows_of_last(program: &str, decks: &[&str]) -> Vec<Vec<String>> {
 #[test]
 fn deposit_and_msd_state_survive_a_restart() {
     let first = pile(&format!("{DEPOSIT_MSD}run 2000\nwrite_restart r.bin\n"));
-    let second = format!("read_restart r.bin\n{PILE_AGAIN}{DEPOSIT_MSD}run 2000\n");
+    let second = format!("read_restart r.bin\n{PILE_SETTINGS}{DEPOSIT_MSD}run 2000\n");
     let ours = rows_of_last(LMP_RS, &[&first, &second]);
     let theirs = rows_of_last(LMP, &[&first, &second]);
     let whole = rows_of_last(LMP_RS, &[&pile(&format!("{DEPOSIT_MSD}run 4000\n"))]);
