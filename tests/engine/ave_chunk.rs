@@ -119,6 +119,15 @@ thermo_modify format float %.17g
 run 3000
 ";
 
+/// The shear deck without its thermo settings and runs (for decks that add their own).
+fn shear_setup() -> String {
+    shear_deck()
+        .lines()
+        .filter(|l| !l.starts_with("thermo") && !l.starts_with("run"))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
 fn shear_deck() -> String {
     let region = "region inner block 0.0 0.06 0.01 0.05 -1 1 units box\n";
     format!(
@@ -158,11 +167,7 @@ thermo_modify format float %.17g
 thermo 1000
 run 3000
 ";
-    let head: String = shear_deck()
-        .lines()
-        .filter(|l| !l.starts_with("thermo") && !l.starts_with("run"))
-        .map(|l| format!("{l}\n"))
-        .collect();
+    let head = shear_setup();
     let (theirs, _) = same(&format!("{head}{tail}"), false);
     assert!(thermo_lines(&theirs.log).len() == 5, "{}", theirs.log);
 }
@@ -180,11 +185,7 @@ thermo_modify format float %.17g norm yes
 thermo 1000
 run 3000
 ";
-    let head: String = shear_deck()
-        .lines()
-        .filter(|l| !l.starts_with("thermo") && !l.starts_with("run"))
-        .map(|l| format!("{l}\n"))
-        .collect();
+    let head = shear_setup();
     let (theirs, _) = same(&format!("{head}{tail}"), false);
     let rows = thermo_lines(&theirs.log);
     assert_eq!(rows.len(), 5, "{}", theirs.log);

@@ -574,6 +574,12 @@ impl Engine {
             return self.write_mesh_vtk(di);
         }
         let text = self.dump_text(di, vars)?;
+        self.write_snapshot_now(di, text.as_bytes())
+    }
+
+    /// Dump `di` has made this step's snapshot: the step is its last, and (but in check
+    /// mode) the bytes go to its file.
+    pub(super) fn write_snapshot_now(&mut self, di: usize, bytes: &[u8]) -> Result<(), Diagnostic> {
         let step = self.world.ntimestep;
         let d = self
             .dumps
@@ -583,7 +589,7 @@ impl Engine {
         if self.dry_run {
             return Ok(());
         }
-        d.write_snapshot(step, text.as_bytes())
+        d.write_snapshot(step, bytes)
     }
 
     /// The box and the atoms (local indices) a dump of `group` writes, by atom ID when

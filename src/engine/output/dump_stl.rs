@@ -315,16 +315,7 @@ impl Engine {
         } else {
             ascii_text(&facets).into_bytes()
         };
-        let step = self.world.ntimestep;
-        let d = self
-            .dumps
-            .get_mut(di)
-            .ok_or_else(|| Diagnostic::error("invalid dump"))?;
-        d.last_dump = Some(step);
-        if self.dry_run {
-            return Ok(());
-        }
-        d.write_snapshot(step, &bytes)
+        self.write_snapshot_now(di, &bytes)
     }
 }
 
