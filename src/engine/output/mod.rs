@@ -5,6 +5,7 @@ pub mod ave_atom;
 pub mod ave_chunk;
 pub mod ave_time;
 pub mod dump;
+mod dump_columns;
 pub mod dump_file;
 pub mod dump_image;
 pub mod dump_mesh_vtk;
